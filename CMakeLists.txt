@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(furbake VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Shell-and-fin fur: bake toolchain and lean GL runtime")
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(FURBAKE_WERROR "Treat warnings in our own code as errors" OFF)
+option(FURBAKE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FURBAKE_TESTS "Build the test suite" ON)
+set(FURBAKE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Shared test data (tests that need it skip when it is absent)")
+
+include(GNUInstallDirs)
+include(cmake/warnings.cmake)
+
+if(FURBAKE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(formats)
+add_subdirectory(libbake)
+add_subdirectory(runtime)
+add_subdirectory(tools)
+
+if(FURBAKE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- install: tools, public headers, CMake package, pkg-config --------------
+include(CMakePackageConfigHelpers)
+install(EXPORT furbakeTargets NAMESPACE furbake::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furbake)
+configure_package_config_file(cmake/furbakeConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/furbakeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furbake)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/furbakeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/furbakeConfig.cmake
+              ${PROJECT_BINARY_DIR}/furbakeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furbake)

@@ -1,0 +1,1 @@
+# formats/: the .fur container (spec, reader, writer); libc only. Arrives with the bake issue.

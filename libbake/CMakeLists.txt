@@ -1,0 +1,35 @@
+# libbake: the bake library (C API). C sources in src/, thin C++17 bridges to
+# tinygltf, Draco, OpenMesh and OpenImageIO in import/.
+file(GLOB bake_c_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+file(GLOB bake_bridge_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/import/*.cpp)
+
+find_package(draco REQUIRED CONFIG)
+find_package(OpenMesh REQUIRED CONFIG)
+find_package(cJSON REQUIRED CONFIG)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(nlohmann_json REQUIRED CONFIG)
+
+add_library(bake SHARED ${bake_c_sources} ${bake_bridge_sources})
+add_library(furbake::bake ALIAS bake)
+set_target_properties(bake PROPERTIES OUTPUT_NAME furbake_bake
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME bake)
+furbake_target(bake)
+target_include_directories(bake
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/import)
+# Debian's libdraco.so exports its own copy of tinygltf's symbols: link the
+# static archive so our tinygltf (built with Draco in gltf_bridge.cpp) is the one used.
+target_link_libraries(bake PRIVATE
+  draco::draco_static OpenMeshCore PkgConfig::OIIO nlohmann_json::nlohmann_json
+  cjson Threads::Threads m)
+target_include_directories(bake SYSTEM PRIVATE /usr/include/cjson)
+
+install(TARGETS bake EXPORT furbakeTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/bake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+configure_file(furbake-bake.pc.in ${CMAKE_CURRENT_BINARY_DIR}/furbake-bake.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/furbake-bake.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,48 @@
+/* bake/import.h — read a mesh file into a bake_mesh.
+ *
+ * Formats, chosen by the file's extension (case-insensitive):
+ *   .gltf .glb  glTF 2.0 (tinygltf), incl. KHR_draco_mesh_compression, sparse
+ *               accessors, strips and fans; every primitive of the default
+ *               scene (or of all meshes when there is none), node transforms applied
+ *   .obj .ply .off .stl   through OpenMesh; per-corner texcoords kept,
+ *               polygons triangulated; an OBJ material's map_Kd is the base colour
+ *   .drc        a raw Draco mesh
+ * Images (base colour) are decoded with OpenImageIO.
+ *
+ * Every failure returns a result code and fills err with a message that names
+ * the file and the element at fault. A successful import has at least one
+ * triangle and every index in range; it may still hold NaN/Inf attribute
+ * values or degenerate triangles: reporting those is validation's job.
+ */
+#ifndef BAKE_IMPORT_H
+#define BAKE_IMPORT_H
+
+#include "bake/mesh.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct bake_import_desc {
+    int skip_images;      /* 0: decode base colour images (default); 1: keep references only */
+} bake_import_desc;
+
+/* Reads path into *out (set to NULL on failure). desc may be NULL for defaults. */
+bake_result bake_import(const char *path, const bake_import_desc *desc, bake_mesh **out,
+                        bake_error *err);
+
+/* The file kinds bake_import() recognises. */
+typedef enum bake_file_kind {
+    BAKE_FILE_UNKNOWN = 0,
+    BAKE_FILE_GLTF,   /* .gltf or .glb */
+    BAKE_FILE_POLY,   /* .obj .ply .off .stl */
+    BAKE_FILE_DRACO   /* .drc */
+} bake_file_kind;
+
+/* The kind of file path names, by its extension. */
+bake_file_kind bake_file_kind_of(const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* BAKE_IMPORT_H */

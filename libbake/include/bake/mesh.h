@@ -1,0 +1,149 @@
+/* bake/mesh.h — furbake's mesh model, result codes and errors.
+ *
+ * Every importer reads into one bake_mesh: split vertices (one per unique
+ * combination of position, normal, tangent and UVs, as a GPU wants them),
+ * triangle indices, the primitive each triangle came from, materials and the
+ * decoded base colour images. Validation and the bake stages read only this.
+ *
+ * Ownership: a bake_mesh and everything it points to is one allocation tree,
+ * freed by bake_mesh_free(). Arrays are allocated by bake_mesh_create();
+ * strings and images through the bake_mesh_* setters below.
+ *
+ * The header compiles as C11 and as C++.
+ */
+#ifndef BAKE_MESH_H
+#define BAKE_MESH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Result codes. 0 is success; each failure has a one-line meaning. */
+typedef enum bake_result {
+    BAKE_OK = 0,
+    BAKE_ERR_IO,          /* a file cannot be opened, read or written */
+    BAKE_ERR_FORMAT,      /* the bytes are not a well-formed file of their kind */
+    BAKE_ERR_DATA,        /* well-formed, but the data is inconsistent (range, size, index) */
+    BAKE_ERR_UNSUPPORTED, /* valid, but uses a feature furbake does not read (e.g. line primitives) */
+    BAKE_ERR_EMPTY,       /* the file holds no triangles */
+    BAKE_ERR_NOMEM,       /* an allocation failed or a size would overflow */
+    BAKE_ERR_ARGUMENT,    /* the caller passed an invalid argument */
+    BAKE_ERR_INTERNAL,    /* a library raised an unexpected exception */
+    BAKE_RESULT_COUNT_
+} bake_result;
+
+/* A stable lower-case name for a result code ("ok", "io", "format", ...). */
+const char *bake_result_name(bake_result r);
+
+/* A failure's code and a message naming the file and the element at fault,
+ * e.g. "Duck.gltf: mesh 0 primitive 0: accessor 3 reads past the end of bufferView 1". */
+#define BAKE_ERROR_MESSAGE_MAX 512
+typedef struct bake_error {
+    bake_result code;
+    char message[BAKE_ERROR_MESSAGE_MAX];
+} bake_error;
+
+/* Sets err (if not NULL) to code and a printf-formatted message; returns code. */
+bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Limits. */
+#define BAKE_MAX_UV_SETS 4          /* TEXCOORD_0..3; more are ignored on import */
+#define BAKE_MAX_VERTICES 0x7fffffffu /* indices are uint32; keep headroom for int math */
+
+/* A decoded image: 8-bit RGBA, rows top to bottom, as the file stores them. */
+typedef struct bake_image {
+    char *uri;        /* reference as written in the source ("DuckCM.png"), or "" when embedded */
+    char *name;       /* the file's name for it, or "" */
+    uint32_t width;   /* 0 when the image could not be decoded (then rgba is NULL) */
+    uint32_t height;
+    uint8_t *rgba;    /* width * height * 4 bytes */
+} bake_image;
+
+typedef struct bake_material {
+    char *name;                /* "" when unnamed */
+    float base_color[4];       /* base colour factor, linear RGBA; 1,1,1,1 by default */
+    int32_t base_color_image;  /* index into bake_mesh.images, or -1 */
+    uint32_t base_color_uv;    /* which UV set the base colour texture reads */
+} bake_material;
+
+/* One source primitive (glTF mesh primitive, OBJ material group, ...). */
+typedef struct bake_primitive {
+    int32_t mesh;             /* source mesh index (glTF), or -1 */
+    int32_t primitive;        /* primitive index within that mesh, or -1 */
+    int32_t node;             /* glTF node that instanced it, or -1 */
+    int32_t material;         /* index into bake_mesh.materials, or -1 */
+    uint32_t first_triangle;  /* its triangles are [first_triangle, first_triangle + triangle_count) */
+    uint32_t triangle_count;
+} bake_primitive;
+
+typedef struct bake_mesh {
+    char *source;               /* path it was read from (for messages), or a generator name */
+
+    uint32_t vertex_count;
+    float *positions;           /* 3 * vertex_count, world space (node transforms applied) */
+    float *normals;             /* 3 * vertex_count, or NULL when the file has none */
+    float *tangents;            /* 4 * vertex_count (xyz, w = handedness), or NULL */
+    uint32_t uv_set_count;
+    float *uv[BAKE_MAX_UV_SETS];/* 2 * vertex_count each; u right, v down (glTF convention) */
+
+    uint32_t triangle_count;
+    uint32_t *indices;          /* 3 * triangle_count, counter-clockwise front faces */
+    uint32_t *triangle_primitive; /* triangle_count: index into primitives */
+
+    uint32_t primitive_count;
+    bake_primitive *primitives;
+    uint32_t material_count;
+    bake_material *materials;
+    uint32_t image_count;
+    bake_image *images;
+
+    /* As counted by the file itself, for checks: glTF: sum of the POSITION
+     * accessors' counts over the instanced primitives; OBJ/PLY/OFF/STL/DRC:
+     * the file's vertex (position) count. */
+    uint64_t source_vertex_count;
+} bake_mesh;
+
+/* Attributes a bake_mesh_create() call allocates besides positions. */
+enum {
+    BAKE_MESH_NORMALS = 1u << 0,
+    BAKE_MESH_TANGENTS = 1u << 1
+};
+
+/* Allocates a mesh with zeroed arrays: positions, indices and
+ * triangle_primitive always; normals/tangents per flags; uv_sets UV arrays
+ * (0..BAKE_MAX_UV_SETS). primitive, material and image arrays of the given
+ * counts are zeroed (materials get base_color 1 and base_color_image -1).
+ * source is copied. Returns NULL when out of memory or a count is too large. */
+bake_mesh *bake_mesh_create(const char *source, uint32_t vertex_count, uint32_t triangle_count,
+                            unsigned flags, uint32_t uv_sets, uint32_t primitive_count,
+                            uint32_t material_count, uint32_t image_count);
+
+/* Frees the mesh and everything it owns. NULL is a no-op. */
+void bake_mesh_free(bake_mesh *mesh);
+
+/* Copies s into *dst (freeing what was there). Returns BAKE_ERR_NOMEM on failure. */
+bake_result bake_mesh_set_string(char **dst, const char *s);
+
+/* Takes ownership of a malloc'ed RGBA8 buffer for mesh->images[i]. */
+void bake_mesh_set_image_pixels(bake_mesh *mesh, uint32_t i, uint32_t width, uint32_t height,
+                                uint8_t *rgba);
+
+/* Library allocation: everything the library owns goes through these. */
+void *bake_malloc(size_t size);
+void *bake_calloc(size_t count, size_t size);
+void *bake_realloc(void *p, size_t size);
+void bake_free(void *p);
+/* count * size, or SIZE_MAX when that overflows (so the allocation fails). */
+size_t bake_mul_size(size_t count, size_t size);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* BAKE_MESH_H */

@@ -1,0 +1,2 @@
+add_subdirectory(furbake)
+add_subdirectory(bench)
