@@ -25,6 +25,7 @@ target_link_libraries(bake PRIVATE
   draco::draco_static OpenMeshCore PkgConfig::OIIO nlohmann_json::nlohmann_json
   cjson Threads::Threads m)
 target_include_directories(bake SYSTEM PRIVATE /usr/include/cjson)
+target_compile_definitions(bake PRIVATE FURBAKE_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS bake EXPORT furbakeTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -18,6 +18,12 @@ size_t bake_mul_size(size_t count, size_t size)
     return count * size;
 }
 
+#ifndef FURBAKE_VERSION
+#define FURBAKE_VERSION "0.0.0"
+#endif
+
+const char *bake_version(void) { return FURBAKE_VERSION; }
+
 const char *bake_result_name(bake_result r)
 {
     static const char *const names[BAKE_RESULT_COUNT_] = {

@@ -1,10 +1,37 @@
-/* main.c — furbake: the command-line front end. */
-#include <stdio.h>
+/* main.c — furbake: bake meshes into .fur fur assets; validate them for fur. */
+#include "cli.h"
+
 #include <string.h>
+
+static const char usage[] =
+    "usage: furbake COMMAND [options]\n"
+    "\n"
+    "commands:\n"
+    "  validate MESH...   check whether meshes can carry fur (UVs, overlap, topology);\n"
+    "                     JSON report and overlay picture; see furbake validate --help\n"
+    "\n"
+    "  furbake --version  print the version\n"
+    "  furbake --help     this text\n"
+    "\n"
+    "exit status: 0 success, 1 the input has errors, 2 usage error, 3 an input cannot be read\n";
 
 int main(int argc, char **argv)
 {
-    (void)argc; (void)argv;
-    fprintf(stderr, "furbake: not yet\n");
-    return 2;
+    if (argc < 2) {
+        fputs(usage, stderr);
+        return EXIT_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "validate") == 0)
+        return cmd_validate(argc - 1, argv + 1);
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        fputs(usage, stdout);
+        return EXIT_PASS;
+    }
+    if (strcmp(cmd, "--version") == 0) {
+        printf("furbake %s\n", bake_version());
+        return EXIT_PASS;
+    }
+    fprintf(stderr, "furbake: unknown command '%s'\n\n%s", cmd, usage);
+    return EXIT_USAGE;
 }

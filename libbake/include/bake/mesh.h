@@ -35,6 +35,9 @@ typedef enum bake_result {
     BAKE_RESULT_COUNT_
 } bake_result;
 
+/* The library's version, "MAJOR.MINOR.PATCH". */
+const char *bake_version(void);
+
 /* A stable lower-case name for a result code ("ok", "io", "format", ...). */
 const char *bake_result_name(bake_result r);
 

@@ -1,0 +1,42 @@
+/* cli.h — what furbake's commands share. */
+#ifndef FURBAKE_CLI_H
+#define FURBAKE_CLI_H
+
+#include "bake/bake.h"
+
+#include <stdio.h>
+
+/* Exit codes, documented in --help. */
+enum {
+    EXIT_PASS = 0,       /* done, no errors */
+    EXIT_ERRORS = 1,     /* the mesh (or asset) has errors */
+    EXIT_USAGE = 2,      /* bad command line */
+    EXIT_UNREADABLE = 3  /* an input cannot be read */
+};
+
+/* Loads MESH: a file path, or builtin:NAME[:SEGMENTS] (sphere, torus). */
+bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err);
+/* Whether arg names a built-in mesh. */
+int cli_is_builtin(const char *arg);
+
+/* Progress bar on stderr, only when stderr is a terminal and the job is big. */
+typedef struct cli_progress {
+    const char *label;
+    int enabled;
+    int last_permille;
+    const char *last_stage;
+} cli_progress;
+void cli_progress_init(cli_progress *p, const char *label, uint64_t work_items);
+void cli_progress_update(void *user, const char *stage, double fraction);
+void cli_progress_done(cli_progress *p);
+
+/* Parses a non-negative integer / a finite double; 0 on success. */
+int cli_parse_u32(const char *s, uint32_t *out);
+int cli_parse_double(const char *s, double *out);
+
+/* Writes text to path ("-" = stdout) through a temporary file and rename. */
+int cli_write_text(const char *path, const char *text, bake_error *err);
+
+int cmd_validate(int argc, char **argv);
+
+#endif

@@ -1,0 +1,127 @@
+/* common.c — mesh arguments, progress bar, number parsing, atomic text output. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define BUILTIN_PREFIX "builtin:"
+
+int cli_is_builtin(const char *arg) { return strncmp(arg, BUILTIN_PREFIX, strlen(BUILTIN_PREFIX)) == 0; }
+
+bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err)
+{
+    *out = NULL;
+    if (!cli_is_builtin(arg))
+        return bake_import(arg, NULL, out, err);
+    char name[32];
+    const char *spec = arg + strlen(BUILTIN_PREFIX);
+    const char *colon = strchr(spec, ':');
+    size_t n = colon ? (size_t)(colon - spec) : strlen(spec);
+    if (n >= sizeof name)
+        n = sizeof name - 1;
+    memcpy(name, spec, n);
+    name[n] = 0;
+    bake_primitive_desc desc = {0};
+    desc.kind = bake_primitive_kind_from_name(name);
+    if (desc.kind == BAKE_PRIM_KIND_COUNT_)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: unknown built-in mesh (sphere, torus)", arg);
+    if (colon && cli_parse_u32(colon + 1, &desc.segments) != 0)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: segments must be a number", arg);
+    return bake_primitive_generate(&desc, out, err);
+}
+
+int cli_parse_u32(const char *s, uint32_t *out)
+{
+    char *end;
+    errno = 0;
+    if (!s || !*s || *s == '-')
+        return -1;
+    unsigned long v = strtoul(s, &end, 10);
+    if (errno || *end || v > UINT32_MAX)
+        return -1;
+    *out = (uint32_t)v;
+    return 0;
+}
+
+int cli_parse_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    if (!s || !*s)
+        return -1;
+    double v = strtod(s, &end);
+    if (errno || *end || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+void cli_progress_init(cli_progress *p, const char *label, uint64_t work_items)
+{
+    p->label = label;
+    p->enabled = isatty(STDERR_FILENO) && work_items >= 200000;
+    p->last_permille = -1;
+    p->last_stage = NULL;
+}
+
+void cli_progress_update(void *user, const char *stage, double fraction)
+{
+    cli_progress *p = user;
+    if (!p->enabled)
+        return;
+    int permille = (int)(fraction * 1000.0);
+    if (permille < 0) permille = 0;
+    if (permille > 1000) permille = 1000;
+    if (permille / 10 == p->last_permille / 10 && stage == p->last_stage)
+        return;
+    p->last_permille = permille;
+    p->last_stage = stage;
+    enum { WIDTH = 30 };
+    char bar[WIDTH + 1];
+    int full = permille * WIDTH / 1000;
+    for (int i = 0; i < WIDTH; i++)
+        bar[i] = i < full ? '#' : '.';
+    bar[WIDTH] = 0;
+    fprintf(stderr, "\r%s [%s] %3d%% %-16s", p->label, bar, permille / 10, stage ? stage : "");
+    fflush(stderr);
+}
+
+void cli_progress_done(cli_progress *p)
+{
+    if (p->enabled && p->last_permille >= 0)
+        fprintf(stderr, "\r\033[K");
+}
+
+int cli_write_text(const char *path, const char *text, bake_error *err)
+{
+    if (strcmp(path, "-") == 0) {
+        if (fputs(text, stdout) < 0 || fputc('\n', stdout) < 0 || fflush(stdout) != 0) {
+            bake_error_set(err, BAKE_ERR_IO, "stdout: write failed");
+            return -1;
+        }
+        return 0;
+    }
+    size_t n = strlen(path);
+    char *tmp = malloc(n + 32);
+    if (!tmp) {
+        bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
+        return -1;
+    }
+    snprintf(tmp, n + 32, "%s.tmp%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "wb");
+    int ok = f != NULL;
+    ok = ok && fputs(text, f) >= 0 && fputc('\n', f) >= 0;
+    if (f)
+        ok = (fclose(f) == 0) && ok;
+    ok = ok && rename(tmp, path) == 0;
+    if (!ok) {
+        bake_error_set(err, BAKE_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+        remove(tmp);
+    }
+    free(tmp);
+    return ok ? 0 : -1;
+}
