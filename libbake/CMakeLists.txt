@@ -31,6 +31,8 @@ install(TARGETS bake EXPORT furbakeTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/bake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Relocatable: the prefix is found from the .pc file's own place.
+file(RELATIVE_PATH pc_to_prefix /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
 configure_file(furbake-bake.pc.in ${CMAKE_CURRENT_BINARY_DIR}/furbake-bake.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/furbake-bake.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,240 @@
+/* test_cli.c — `furbake validate` end to end: exit codes, JSON report, overlay, batches. */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include "bake/bake.h"
+
+static const char *furbake_exe;
+static const char *work;
+
+/* Runs furbake with args (a shell fragment); returns its exit status. */
+static int run(const char *args)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "'%s' %s 2>%s/stderr.txt", furbake_exe, args, work);
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    size_t got = fread(s, 1, (size_t)n, f);
+    s[got] = 0;
+    fclose(f);
+    return s;
+}
+
+static cJSON *load_json(const char *name)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", work, name);
+    char *text = slurp(path);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    assert_non_null(j);
+    return j;
+}
+
+static double num_at(const cJSON *j, const char *a, const char *b)
+{
+    const cJSON *x = cJSON_GetObjectItemCaseSensitive(j, a);
+    if (b)
+        x = cJSON_GetObjectItemCaseSensitive(x, b);
+    assert_true(cJSON_IsNumber(x));
+    return x->valuedouble;
+}
+
+static const cJSON *finding(const cJSON *report, const char *code)
+{
+    const cJSON *f;
+    cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(report, "findings"))
+    {
+        const cJSON *c = cJSON_GetObjectItemCaseSensitive(f, "code");
+        if (cJSON_IsString(c) && strcmp(c->valuestring, code) == 0)
+            return f;
+    }
+    return NULL;
+}
+
+/* Two 0.5x0.5 quads in UV, the second shifted by (0.25, 0.125): they overlap by 0.25 * 0.375. */
+static void write_overlap_obj(const char *path)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+          "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+          "vt 0 0\nvt 0.5 0\nvt 0.5 0.5\nvt 0 0.5\n"
+          "vt 0.25 0.125\nvt 0.75 0.125\nvt 0.75 0.625\nvt 0.25 0.625\n"
+          "f 1/1 2/2 3/3 4/4\nf 5/5 6/6 7/7 8/8\n",
+          f);
+    fclose(f);
+}
+
+static void test_builtin_passes(void **state)
+{
+    (void)state;
+    char args[1024];
+    snprintf(args, sizeof args, "validate builtin:sphere:32 --json %s/sphere.json --overlay %s/sphere.png --size 512", work, work);
+    assert_int_equal(run(args), 0);
+    cJSON *j = load_json("sphere.json");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(j, "result")->valuestring, "pass");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(j, "schema")->valuestring, "furbake.validate/1");
+    assert_int_equal((int)num_at(j, "counts", "triangles"), 2 * 32 * 15);
+    assert_int_equal((int)num_at(j, "counts", "errors"), 0);
+    assert_int_equal((int)num_at(j, "texture_size", NULL), 512);
+    const cJSON *topo = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(j, "stats"), "topology");
+    assert_int_equal((int)num_at(topo, "boundary_edges", NULL), 0);
+    assert_int_equal((int)num_at(topo, "components", NULL), 1);
+    cJSON_Delete(j);
+
+    /* The overlay: the right size; no problem colours on a clean layout. */
+    char png[1024];
+    snprintf(png, sizeof png, "%s/sphere.png", work);
+    uint32_t w = 0, h = 0;
+    uint8_t *rgba = NULL;
+    assert_int_equal(bake_image_load(png, &w, &h, &rgba, NULL), BAKE_OK);
+    assert_int_equal(w, 1024);
+    assert_int_equal(h, 1024);
+    size_t magenta = 0, red = 0;
+    for (size_t i = 0; i < (size_t)w * h; i++) {
+        const uint8_t *p = &rgba[4 * i];
+        if (p[0] > 200 && p[1] < 100 && p[2] > 180) magenta++;
+        if (p[0] > 200 && p[1] < 80 && p[2] < 80) red++;
+    }
+    assert_int_equal(magenta, 0);
+    assert_int_equal(red, 0);
+    bake_free(rgba);
+}
+
+static void test_overlap_fails_and_overrides(void **state)
+{
+    (void)state;
+    char obj[1024], args[2048];
+    snprintf(obj, sizeof obj, "%s/overlap.obj", work);
+    write_overlap_obj(obj);
+    snprintf(args, sizeof args, "validate %s --json %s/overlap.json --overlay %s/overlap.png --overlay-size 256", obj, work, work);
+    assert_int_equal(run(args), 1);
+    cJSON *j = load_json("overlap.json");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(j, "result")->valuestring, "fail");
+    const cJSON *f = finding(j, "uv.overlap");
+    assert_non_null(f);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(f, "severity")->valuestring, "error");
+    /* exact: 0.25 * 0.375 of UV area */
+    const cJSON *ov = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(j, "stats"), "overlap");
+    assert_true(fabs(num_at(ov, "area", NULL) - 0.25 * 0.375) < 1e-6);
+    cJSON_Delete(j);
+
+    /* Magenta, doubled where the quads overlap, in the overlay. */
+    char png[1024];
+    snprintf(png, sizeof png, "%s/overlap.png", work);
+    uint32_t w, h;
+    uint8_t *rgba = NULL;
+    assert_int_equal(bake_image_load(png, &w, &h, &rgba, NULL), BAKE_OK);
+    size_t magenta = 0;
+    for (size_t i = 0; i < (size_t)w * h; i++)
+        if (rgba[4 * i] > 150 && rgba[4 * i + 1] < 120 && rgba[4 * i + 2] > 130)
+            magenta++;
+    assert_true(magenta > 100);
+    bake_free(rgba);
+
+    snprintf(args, sizeof args, "validate %s --severity uv.overlap=warning -q", obj);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "validate %s --ignore uv.overlap,uv.flipped -q --json -", obj);
+    assert_int_equal(run(args), 0);
+}
+
+static void test_usage_and_unreadable(void **state)
+{
+    (void)state;
+    assert_int_equal(run("validate"), 2);
+    assert_int_equal(run("validate builtin:sphere --ignore no.such.code"), 2);
+    assert_int_equal(run("validate builtin:sphere --severity uv.overlap=fatal"), 2);
+    assert_int_equal(run("validate builtin:sphere --size abc"), 2);
+    assert_int_equal(run("frobnicate"), 2);
+    assert_int_equal(run("validate --help >/dev/null"), 0);
+    assert_int_equal(run("validate /nonexistent/mesh.obj"), 3);
+    char *err = NULL;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/stderr.txt", work);
+    err = slurp(path);
+    assert_non_null(strstr(err, "/nonexistent/mesh.obj"));
+    free(err);
+}
+
+static void test_directory_batch(void **state)
+{
+    (void)state;
+    char dir[1024], path[1100], args[2048];
+    snprintf(dir, sizeof dir, "%s/batch", work);
+    mkdir(dir, 0777);
+    snprintf(path, sizeof path, "%s/sub", dir);
+    mkdir(path, 0777);
+    snprintf(path, sizeof path, "%s/sub/overlap.obj", dir);
+    write_overlap_obj(path);
+    snprintf(path, sizeof path, "%s/broken.obj", dir);
+    FILE *f = fopen(path, "w");
+    fputs("f 1 2 3\n", f); /* no vertices */
+    fclose(f);
+    snprintf(path, sizeof path, "%s/notes.txt", dir); /* not a mesh: skipped */
+    f = fopen(path, "w");
+    fputs("hello\n", f);
+    fclose(f);
+    snprintf(args, sizeof args, "validate %s --json %s/batch.json --overlay %s/overlays", dir, work, work);
+    assert_int_equal(run(args), 3);
+    cJSON *j = load_json("batch.json");
+    const cJSON *total = cJSON_GetObjectItemCaseSensitive(j, "total");
+    assert_int_equal((int)num_at(total, "files", NULL), 2);
+    assert_int_equal((int)num_at(total, "failed", NULL), 1);
+    assert_int_equal((int)num_at(total, "unreadable", NULL), 1);
+    const cJSON *files = cJSON_GetObjectItemCaseSensitive(j, "files");
+    assert_int_equal(cJSON_GetArraySize(files), 2);
+    /* sorted: broken.obj before sub/ */
+    const cJSON *first = cJSON_GetArrayItem(files, 0);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(first, "result")->valuestring, "unreadable");
+    cJSON_Delete(j);
+    struct stat st;
+    snprintf(path, sizeof path, "%s/overlays", work);
+    assert_int_equal(stat(path, &st), 0);
+    assert_true(S_ISDIR(st.st_mode));
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_cli FURBAKE WORKDIR\n");
+        return 2;
+    }
+    furbake_exe = argv[1];
+    work = argv[2];
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
+    if (system(cmd) != 0)
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_builtin_passes),
+        cmocka_unit_test(test_overlap_fails_and_overrides),
+        cmocka_unit_test(test_usage_and_unreadable),
+        cmocka_unit_test(test_directory_batch),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,11 @@
+# Installs the project into a scratch prefix, then builds a consumer against it
+# twice: with find_package(furbake) and with pkg-config.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DSANITIZE=${FURBAKE_SANITIZE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install_consumer PROPERTIES RUN_SERIAL TRUE)
