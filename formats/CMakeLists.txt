@@ -1,1 +1,13 @@
-# formats/: the .fur container (spec, reader, writer); libc only. Arrives with the bake issue.
+# formats/: the .fur container — spec (FORMAT.md), reader and writer. C, libc only:
+# xxHash comes in as Debian's header, compiled inline (no library to link).
+add_library(formats STATIC src/fur_read.c src/fur_write.c src/checksum.c)
+add_library(furbake::formats ALIAS formats)
+set_target_properties(formats PROPERTIES OUTPUT_NAME furbake_formats EXPORT_NAME formats)
+furbake_target(formats)
+target_include_directories(formats
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(formats PRIVATE m)
+install(TARGETS formats EXPORT furbakeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/fur DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

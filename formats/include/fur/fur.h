@@ -1,0 +1,192 @@
+/* fur/fur.h — the .fur asset container: reader and writer (C11, libc only).
+ *
+ * The byte layout is formats/FORMAT.md. This header is the whole API:
+ *
+ *   Reading.  fur_open_file() maps a file, fur_open_memory() reads a block you
+ *   hold. Both check everything before they hand out a pointer: the header and
+ *   its checksum, the chunk table (bounds, order, alignment, overlap), every
+ *   chunk's checksum, and for the chunks of this version their sizes, counts,
+ *   index ranges and texture levels. THE READER IS SAFE ON UNTRUSTED BYTES:
+ *   whatever the input, it returns an error or an asset whose every pointer
+ *   and index lies inside the file. It is fuzzed (tests/formats).
+ *   fur_asset_view() then gives typed pointers straight into the mapping.
+ *
+ *   Writing.  fur_writer_create(), fur_writer_add() per chunk, then
+ *   fur_writer_commit(): the file is written to a temporary file beside the
+ *   target and renamed over it, so an interrupted write never leaves a partial
+ *   .fur and never destroys the previous one. fur_writer_abort() discards.
+ *
+ * Nothing here allocates behind your back except the fur_asset / fur_writer
+ * objects themselves, freed by fur_close() / fur_writer_commit()/abort().
+ * The header compiles as C and as C++.
+ */
+#ifndef FUR_FUR_H
+#define FUR_FUR_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FUR_VERSION_MAJOR 1
+#define FUR_VERSION_MINOR 0
+#define FUR_HEADER_SIZE 64u
+#define FUR_TABLE_ENTRY_SIZE 32u
+#define FUR_CHUNK_ALIGN 64u
+#define FUR_MAX_CHUNKS 1024u        /* more is no asset of ours: refuse before allocating */
+#define FUR_MAX_TEXTURE_SIDE 16384u /* GL 3.3 drivers offer no larger textures */
+#define FUR_MAX_FIN_SEGMENTS 64u
+
+typedef enum fur_result {
+    FUR_OK = 0,
+    FUR_ERR_IO,        /* the file cannot be opened, mapped, read or written */
+    FUR_ERR_TRUNCATED, /* shorter than its header, table or a chunk says */
+    FUR_ERR_MAGIC,     /* not a .fur file */
+    FUR_ERR_VERSION,   /* a major version this reader does not know */
+    FUR_ERR_HEADER,    /* a header field or the header checksum is wrong */
+    FUR_ERR_TABLE,     /* the chunk table: checksum, bounds, order, alignment, duplicates */
+    FUR_ERR_CHECKSUM,  /* a chunk's bytes do not match its checksum */
+    FUR_ERR_REQUIRED,  /* an unknown chunk type is flagged required */
+    FUR_ERR_MISSING,   /* a chunk this version requires is absent */
+    FUR_ERR_LAYOUT,    /* a chunk's size or contents disagree with its layout */
+    FUR_ERR_NOMEM,     /* out of memory */
+    FUR_ERR_ARGUMENT,  /* the caller passed an invalid argument */
+    FUR_RESULT_COUNT_
+} fur_result;
+
+/* Stable lower-case name ("truncated", "checksum", ...). */
+const char *fur_result_name(fur_result r);
+
+typedef struct fur_error {
+    fur_result code;
+    char message[256]; /* names the file and the chunk / element at fault */
+} fur_error;
+
+#define FUR_FOURCC(a, b, c, d) \
+    ((uint32_t)(uint8_t)(a) | ((uint32_t)(uint8_t)(b) << 8) | ((uint32_t)(uint8_t)(c) << 16) | \
+     ((uint32_t)(uint8_t)(d) << 24))
+
+enum {
+    FUR_CHUNK_PARM = FUR_FOURCC('P', 'A', 'R', 'M'),
+    FUR_CHUNK_VPOS = FUR_FOURCC('V', 'P', 'O', 'S'),
+    FUR_CHUNK_VNRM = FUR_FOURCC('V', 'N', 'R', 'M'),
+    FUR_CHUNK_VTAN = FUR_FOURCC('V', 'T', 'A', 'N'),
+    FUR_CHUNK_VUVF = FUR_FOURCC('V', 'U', 'V', 'F'),
+    FUR_CHUNK_VUVM = FUR_FOURCC('V', 'U', 'V', 'M'),
+    FUR_CHUNK_TIDX = FUR_FOURCC('T', 'I', 'D', 'X'),
+    FUR_CHUNK_WELD = FUR_FOURCC('W', 'E', 'L', 'D'),
+    FUR_CHUNK_EDGE = FUR_FOURCC('E', 'D', 'G', 'E'),
+    FUR_CHUNK_FINS = FUR_FOURCC('F', 'I', 'N', 'S'),
+    FUR_CHUNK_HAIR = FUR_FOURCC('H', 'A', 'I', 'R'),
+    FUR_CHUNK_BASE = FUR_FOURCC('B', 'A', 'S', 'E'),
+    FUR_CHUNK_META = FUR_FOURCC('M', 'E', 'T', 'A')
+};
+
+enum { FUR_CHUNK_REQUIRED = 1u << 0 };
+
+/* PARM (FORMAT.md), 128 bytes. */
+typedef struct fur_params {
+    uint32_t vertex_count, triangle_count, welded_count, edge_count, fin_count, fin_segments;
+    float hair_length, hair_radius, density, length_variation, taper;
+    uint32_t seed;
+    float bounds_min[3], bounds_max[3];
+    uint32_t flags;
+    uint8_t reserved[52];
+} fur_params;
+enum { FUR_PARAMS_NONMANIFOLD_FINS = 1u << 0 };
+
+#define FUR_NO_FACE 0xFFFFFFFFu
+typedef struct fur_edge {
+    uint32_t v0, v1, f0, f1;
+} fur_edge;
+
+enum { FUR_FIN_BOUNDARY = 1u << 0, FUR_FIN_NONMANIFOLD = 1u << 1 };
+typedef struct fur_fin {
+    uint32_t edge, va, vb, flags;
+    float n0[3], length;
+    float n1[3], reserved;
+    float uva[2], uvb[2];
+} fur_fin;
+
+enum { FUR_TEXTURE_RG8 = 1, FUR_TEXTURE_RGBA8 = 2 };
+#define FUR_MAX_LEVELS 15
+typedef struct fur_texture {
+    uint32_t width, height, levels, format;
+    const uint8_t *level_data[FUR_MAX_LEVELS]; /* into the mapping */
+    uint64_t level_size[FUR_MAX_LEVELS];
+} fur_texture;
+
+/* Compile-time checks that the structs are the file's bytes. */
+#ifndef __cplusplus
+_Static_assert(sizeof(fur_params) == 128, "PARM is 128 bytes");
+_Static_assert(sizeof(fur_edge) == 16, "EDGE entries are 16 bytes");
+_Static_assert(sizeof(fur_fin) == 64, "FINS entries are 64 bytes");
+#endif
+
+typedef struct fur_chunk_info {
+    uint32_t type, flags;
+    uint64_t offset, size, checksum;
+    int known; /* a type of this version */
+} fur_chunk_info;
+
+typedef struct fur_asset fur_asset;
+
+/* Typed pointers into an opened asset (valid until fur_close). Optional chunks are NULL. */
+typedef struct fur_view {
+    const fur_params *params;
+    const float *positions, *normals, *tangents, *fur_uv, *mesh_uv;
+    const uint32_t *triangles, *weld;
+    const fur_edge *edges;
+    const fur_fin *fins;
+    fur_texture hair, base;
+    const char *meta; /* not NUL-terminated: meta_size bytes */
+    uint64_t meta_size;
+} fur_view;
+
+enum {
+    FUR_OPEN_NO_COPY = 1u << 0 /* fur_open_memory: keep pointers into the caller's block (it must outlive the asset) */
+};
+
+fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err);
+fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const char *name,
+                           fur_asset **out, fur_error *err);
+void fur_close(fur_asset *asset);
+
+const fur_view *fur_asset_view(const fur_asset *asset);
+uint32_t fur_asset_chunk_count(const fur_asset *asset);
+const fur_chunk_info *fur_asset_chunk(const fur_asset *asset, uint32_t i);
+uint16_t fur_asset_minor_version(const fur_asset *asset);
+/* The whole file's bytes (mapped or copied). */
+const uint8_t *fur_asset_bytes(const fur_asset *asset, uint64_t *size);
+
+/* "VPOS" for a type; buf must hold 5 bytes. */
+const char *fur_fourcc_str(uint32_t type, char buf[5]);
+
+/* XXH64 (seed 0) as the format uses it. */
+uint64_t fur_checksum(const void *data, size_t size);
+
+/* --- writer ------------------------------------------------------------- */
+typedef struct fur_writer fur_writer;
+
+fur_result fur_writer_create(const char *path, fur_writer **out, fur_error *err);
+/* Adds a chunk; data is copied. Types must be unique. */
+fur_result fur_writer_add(fur_writer *w, uint32_t type, uint32_t flags, const void *data,
+                          uint64_t size, fur_error *err);
+/* Adds a chunk in pieces: begin, then append any number of times. */
+fur_result fur_writer_begin_chunk(fur_writer *w, uint32_t type, uint32_t flags, fur_error *err);
+fur_result fur_writer_append(fur_writer *w, const void *data, uint64_t size, fur_error *err);
+/* Writes the file atomically and frees the writer (also on failure). */
+fur_result fur_writer_commit(fur_writer *w, fur_error *err);
+void fur_writer_abort(fur_writer *w);
+
+/* The texture chunk bytes for levels given as pointers (FORMAT.md "Textures"): header,
+ * level table, 16-aligned level data. Returns the size; writes only when out is not NULL. */
+uint64_t fur_texture_encode(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
+                            const uint8_t *const *level_data, uint8_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FUR_FUR_H */

@@ -1,0 +1,35 @@
+/* fur_internal.h — byte helpers shared by the reader and the writer. */
+#ifndef FUR_INTERNAL_H
+#define FUR_INTERNAL_H
+
+#include "fur/fur.h"
+
+#include <string.h>
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "the .fur reader hands out pointers to little-endian data: big-endian hosts are not supported"
+#endif
+
+static inline uint16_t fur_rd16(const uint8_t *p) { uint16_t v; memcpy(&v, p, 2); return v; }
+static inline uint32_t fur_rd32(const uint8_t *p) { uint32_t v; memcpy(&v, p, 4); return v; }
+static inline uint64_t fur_rd64(const uint8_t *p) { uint64_t v; memcpy(&v, p, 8); return v; }
+static inline void fur_wr16(uint8_t *p, uint16_t v) { memcpy(p, &v, 2); }
+static inline void fur_wr32(uint8_t *p, uint32_t v) { memcpy(p, &v, 4); }
+static inline void fur_wr64(uint8_t *p, uint64_t v) { memcpy(p, &v, 8); }
+static inline uint64_t fur_align64(uint64_t x) { return (x + 63u) & ~(uint64_t)63u; }
+
+fur_result fur_set_error(fur_error *err, fur_result code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Streaming checksum for the writer. */
+typedef struct fur_hasher {
+    _Alignas(8) unsigned char state[96]; /* XXH64_state_t (88 bytes), opaque here */
+} fur_hasher;
+void fur_hasher_reset(fur_hasher *h);
+void fur_hasher_update(fur_hasher *h, const void *data, size_t size);
+uint64_t fur_hasher_digest(const fur_hasher *h);
+
+#endif

@@ -1,0 +1,463 @@
+/* fur_read.c — the .fur reader: every byte checked before a pointer is handed out.
+ *
+ * Order of checks (each failure has its own code, FORMAT.md "Reader errors"):
+ * magic, header checksum, version, header fields, table bounds and checksum,
+ * table entries, chunk checksums, then the layouts of the chunks this version
+ * knows (sizes from PARM's counts, every index range, texture level tables).
+ * All arithmetic on sizes from the file is done in uint64 with overflow checks.
+ */
+#define _DEFAULT_SOURCE
+#include "fur/fur.h"
+#include "fur_internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+struct fur_asset {
+    const uint8_t *bytes;
+    uint64_t size;
+    void *mapping;   /* munmap on close, or NULL */
+    void *owned;     /* free on close, or NULL */
+    uint16_t minor;
+    uint32_t chunk_count;
+    fur_chunk_info *chunks;
+    fur_view view;
+};
+
+static const char *const result_names[FUR_RESULT_COUNT_] = {
+    "ok", "io", "truncated", "magic", "version", "header", "table", "checksum",
+    "required", "missing", "layout", "nomem", "argument",
+};
+
+const char *fur_result_name(fur_result r)
+{
+    return (unsigned)r < FUR_RESULT_COUNT_ ? result_names[r] : "unknown";
+}
+
+fur_result fur_set_error(fur_error *err, fur_result code, const char *fmt, ...)
+{
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        err->code = code;
+        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+const char *fur_fourcc_str(uint32_t type, char buf[5])
+{
+    for (int i = 0; i < 4; i++) {
+        unsigned char c = (unsigned char)(type >> (8 * i));
+        buf[i] = (c >= 0x20 && c < 0x7f) ? (char)c : '?';
+    }
+    buf[4] = 0;
+    return buf;
+}
+
+/* The chunks this version knows: their flags and fixed element size (0: variable). */
+typedef struct known_chunk {
+    uint32_t type;
+    int required;
+} known_chunk;
+
+static const known_chunk known[] = {
+    {FUR_CHUNK_PARM, 1}, {FUR_CHUNK_VPOS, 1}, {FUR_CHUNK_VNRM, 1}, {FUR_CHUNK_VTAN, 1},
+    {FUR_CHUNK_VUVF, 1}, {FUR_CHUNK_VUVM, 0}, {FUR_CHUNK_TIDX, 1}, {FUR_CHUNK_WELD, 1},
+    {FUR_CHUNK_EDGE, 1}, {FUR_CHUNK_FINS, 1}, {FUR_CHUNK_HAIR, 1}, {FUR_CHUNK_BASE, 1},
+    {FUR_CHUNK_META, 0},
+};
+#define KNOWN_COUNT (sizeof known / sizeof known[0])
+
+static int known_index(uint32_t type)
+{
+    for (size_t i = 0; i < KNOWN_COUNT; i++)
+        if (known[i].type == type)
+            return (int)i;
+    return -1;
+}
+
+static int is_pow2(uint32_t x) { return x && !(x & (x - 1)); }
+
+/* Checks a texture chunk and fills t with pointers into it. */
+static fur_result check_texture(const char *name, const char *tag, const uint8_t *d, uint64_t size,
+                                uint32_t want_format, fur_texture *t, fur_error *err)
+{
+    if (size < 32)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, shorter than its 32-byte header",
+                             name, tag, (unsigned long long)size);
+    uint32_t w = fur_rd32(d), h = fur_rd32(d + 4), levels = fur_rd32(d + 8), format = fur_rd32(d + 12);
+    if (!is_pow2(w) || !is_pow2(h) || w > FUR_MAX_TEXTURE_SIDE || h > FUR_MAX_TEXTURE_SIDE)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: size %ux%u is not a power of two up to %u",
+                             name, tag, w, h, FUR_MAX_TEXTURE_SIDE);
+    if (format != want_format)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: format %u, expected %u", name, tag,
+                             format, want_format);
+    uint32_t max_levels = 1;
+    for (uint32_t s = w > h ? w : h; s > 1; s >>= 1)
+        max_levels++;
+    if (levels < 1 || levels > max_levels)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %u mip levels, expected 1..%u", name,
+                             tag, levels, max_levels);
+    for (int i = 16; i < 32; i++)
+        if (d[i])
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: reserved header bytes not zero",
+                                 name, tag);
+    if (size < 32 + 16ull * levels)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: level table past the chunk's end",
+                             name, tag);
+    const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
+    t->width = w;
+    t->height = h;
+    t->levels = levels;
+    t->format = format;
+    uint32_t lw = w, lh = h;
+    for (uint32_t l = 0; l < levels; l++) {
+        uint64_t off = fur_rd64(d + 32 + 16 * l), sz = fur_rd64(d + 40 + 16 * l);
+        uint64_t want = (uint64_t)lw * lh * bpp;
+        if (sz != want)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: level %u holds %llu bytes, %ux%u needs %llu",
+                                 name, tag, l, (unsigned long long)sz, lw, lh, (unsigned long long)want);
+        if (off % 16 || off < 32 + 16ull * levels || off > size || sz > size - off)
+            return fur_set_error(err, FUR_ERR_LAYOUT,
+                                 "%s: chunk %s: level %u at offset %llu is misaligned or past the chunk's end",
+                                 name, tag, l, (unsigned long long)off);
+        t->level_data[l] = d + off;
+        t->level_size[l] = sz;
+        lw = lw > 1 ? lw / 2 : 1;
+        lh = lh > 1 ? lh / 2 : 1;
+    }
+    return FUR_OK;
+}
+
+static int finite_nonneg(float x) { return isfinite(x) && x >= 0.0f; }
+
+/* The layouts of the chunks of this version. */
+static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_info *by_known[],
+                                fur_error *err)
+{
+    char tag[5];
+    for (size_t k = 0; k < KNOWN_COUNT; k++)
+        if (known[k].required && !by_known[k])
+            return fur_set_error(err, FUR_ERR_MISSING, "%s: required chunk %s is missing", name,
+                                 fur_fourcc_str(known[k].type, tag));
+#define DATA(k) (a->bytes + by_known[k]->offset)
+#define SIZE(k) (by_known[k]->size)
+    /* PARM first: the others' sizes follow from its counts. */
+    const int kp = known_index(FUR_CHUNK_PARM);
+    if (SIZE(kp) != sizeof(fur_params))
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: %llu bytes, expected %zu", name,
+                             (unsigned long long)SIZE(kp), sizeof(fur_params));
+    const fur_params *p = (const fur_params *)DATA(kp);
+    const uint64_t V = p->vertex_count, T = p->triangle_count, W = p->welded_count,
+                   E = p->edge_count, F = p->fin_count;
+    if (V < 3 || T < 1 || W < 1 || W > V || F > E || p->fin_segments < 1 ||
+        p->fin_segments > FUR_MAX_FIN_SEGMENTS)
+        return fur_set_error(err, FUR_ERR_LAYOUT,
+                             "%s: chunk PARM: inconsistent counts (vertices %llu, triangles %llu, welded %llu, "
+                             "edges %llu, fins %llu, fin segments %u)",
+                             name, (unsigned long long)V, (unsigned long long)T, (unsigned long long)W,
+                             (unsigned long long)E, (unsigned long long)F, p->fin_segments);
+    if (!finite_nonneg(p->hair_length) || !finite_nonneg(p->hair_radius) || !finite_nonneg(p->density) ||
+        !finite_nonneg(p->length_variation) || !finite_nonneg(p->taper) || p->taper > 1.0f)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: a hair parameter is negative or not finite",
+                             name);
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(p->bounds_min[i]) || !isfinite(p->bounds_max[i]) || p->bounds_min[i] > p->bounds_max[i])
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: bounds are not finite or inverted", name);
+
+    static const struct { uint32_t type; uint64_t per; char count; } sized[] = {
+        {FUR_CHUNK_VPOS, 12, 'V'}, {FUR_CHUNK_VNRM, 12, 'V'}, {FUR_CHUNK_VTAN, 16, 'V'},
+        {FUR_CHUNK_VUVF, 8, 'V'},  {FUR_CHUNK_VUVM, 8, 'V'},  {FUR_CHUNK_TIDX, 12, 'T'},
+        {FUR_CHUNK_WELD, 4, 'V'},  {FUR_CHUNK_EDGE, 16, 'E'}, {FUR_CHUNK_FINS, 64, 'F'},
+    };
+    for (size_t i = 0; i < sizeof sized / sizeof sized[0]; i++) {
+        int k = known_index(sized[i].type);
+        if (!by_known[k])
+            continue;
+        uint64_t n = sized[i].count == 'V' ? V : sized[i].count == 'T' ? T : sized[i].count == 'E' ? E : F;
+        uint64_t want = n * sized[i].per; /* n < 2^32, per <= 64: no overflow */
+        if (SIZE(k) != want)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, %llu %s need %llu", name,
+                                 fur_fourcc_str(sized[i].type, tag), (unsigned long long)SIZE(k),
+                                 (unsigned long long)n,
+                                 sized[i].count == 'T' ? "triangles" : sized[i].count == 'E' ? "edges"
+                                 : sized[i].count == 'F' ? "fins" : "vertices",
+                                 (unsigned long long)want);
+    }
+
+    fur_view *v = &a->view;
+    v->params = p;
+    v->positions = (const float *)DATA(known_index(FUR_CHUNK_VPOS));
+    v->normals = (const float *)DATA(known_index(FUR_CHUNK_VNRM));
+    v->tangents = (const float *)DATA(known_index(FUR_CHUNK_VTAN));
+    v->fur_uv = (const float *)DATA(known_index(FUR_CHUNK_VUVF));
+    int km = known_index(FUR_CHUNK_VUVM);
+    v->mesh_uv = by_known[km] ? (const float *)DATA(km) : NULL;
+    v->triangles = (const uint32_t *)DATA(known_index(FUR_CHUNK_TIDX));
+    v->weld = (const uint32_t *)DATA(known_index(FUR_CHUNK_WELD));
+    v->edges = (const fur_edge *)DATA(known_index(FUR_CHUNK_EDGE));
+    v->fins = (const fur_fin *)DATA(known_index(FUR_CHUNK_FINS));
+
+    /* Index ranges: one pass each, branch-light so it runs at memory speed. */
+    uint32_t maxi = 0;
+    for (uint64_t i = 0; i < 3 * T; i++)
+        maxi = v->triangles[i] > maxi ? v->triangles[i] : maxi;
+    if (maxi >= V)
+        for (uint64_t i = 0; i < 3 * T; i++)
+            if (v->triangles[i] >= V)
+                return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk TIDX: triangle %llu: vertex %u of %llu",
+                                     name, (unsigned long long)(i / 3), v->triangles[i], (unsigned long long)V);
+    maxi = 0;
+    for (uint64_t i = 0; i < V; i++)
+        maxi = v->weld[i] > maxi ? v->weld[i] : maxi;
+    if (maxi >= W)
+        for (uint64_t i = 0; i < V; i++)
+            if (v->weld[i] >= W)
+                return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk WELD: vertex %llu: welded vertex %u of %llu",
+                                     name, (unsigned long long)i, v->weld[i], (unsigned long long)W);
+    for (uint64_t i = 0; i < E; i++) {
+        const fur_edge *e = &v->edges[i];
+        if (e->v0 >= e->v1 || e->v1 >= W || e->f0 >= T || (e->f1 >= T && e->f1 != FUR_NO_FACE))
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk EDGE: edge %llu (%u-%u, faces %u %u) out of range",
+                                 name, (unsigned long long)i, e->v0, e->v1, e->f0, e->f1);
+    }
+    for (uint64_t i = 0; i < F; i++) {
+        const fur_fin *f = &v->fins[i];
+        if (f->edge >= E || f->va >= V || f->vb >= V || (f->flags & ~3u))
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu (edge %u, vertices %u %u) out of range",
+                                 name, (unsigned long long)i, f->edge, f->va, f->vb);
+    }
+    int kh = known_index(FUR_CHUNK_HAIR), kb = known_index(FUR_CHUNK_BASE);
+    fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, &v->hair, err);
+    if (r == FUR_OK)
+        r = check_texture(name, "BASE", DATA(kb), SIZE(kb), FUR_TEXTURE_RGBA8, &v->base, err);
+    if (r != FUR_OK)
+        return r;
+    int kt = known_index(FUR_CHUNK_META);
+    if (by_known[kt]) {
+        v->meta = (const char *)DATA(kt);
+        v->meta_size = SIZE(kt);
+    }
+#undef DATA
+#undef SIZE
+    return FUR_OK;
+}
+
+/* A fuzzing build ignores checksum mismatches so mutated inputs reach the layout
+ * checks behind them (the fuzzer cannot forge XXH64); never in a real build. */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define CHECKSUM_BAD(computed, stored) ((void)(computed), (void)(stored), 0)
+#else
+#define CHECKSUM_BAD(computed, stored) ((computed) != (stored))
+#endif
+
+static const uint8_t magic[8] = {0x89, 'F', 'U', 'R', '\r', '\n', 0x1a, '\n'};
+
+/* Parses a's bytes. On failure the caller frees a. */
+static fur_result parse(fur_asset *a, const char *name, fur_error *err)
+{
+    const uint8_t *d = a->bytes;
+    const uint64_t n = a->size;
+    if (n < 8 || memcmp(d, magic, 8) != 0) {
+        if (n < 8 && memcmp(d, magic, (size_t)n) == 0)
+            return fur_set_error(err, FUR_ERR_TRUNCATED, "%s: truncated: %llu bytes, no room for a header",
+                                 name, (unsigned long long)n);
+        return fur_set_error(err, FUR_ERR_MAGIC, "%s: not a .fur asset (bad magic)", name);
+    }
+    if (n < FUR_HEADER_SIZE)
+        return fur_set_error(err, FUR_ERR_TRUNCATED, "%s: truncated: %llu bytes, the header needs 64", name,
+                             (unsigned long long)n);
+    if (CHECKSUM_BAD(fur_checksum(d, 56), fur_rd64(d + 56)))
+        return fur_set_error(err, FUR_ERR_HEADER, "%s: header checksum mismatch", name);
+    uint16_t major = fur_rd16(d + 8);
+    a->minor = fur_rd16(d + 10);
+    if (major != FUR_VERSION_MAJOR)
+        return fur_set_error(err, FUR_ERR_VERSION, "%s: format version %u.%u; this reader knows %u.x", name,
+                             major, a->minor, FUR_VERSION_MAJOR);
+    uint32_t header_size = fur_rd32(d + 12), count = fur_rd32(d + 16), flags = fur_rd32(d + 20);
+    uint64_t file_size = fur_rd64(d + 24), table_offset = fur_rd64(d + 32), reserved = fur_rd64(d + 48);
+    if (header_size != FUR_HEADER_SIZE || flags != 0 || reserved != 0 || table_offset != FUR_HEADER_SIZE ||
+        count > FUR_MAX_CHUNKS)
+        return fur_set_error(err, FUR_ERR_HEADER, "%s: bad header fields (header size %u, flags %u, table at %llu, %u chunks)",
+                             name, header_size, flags, (unsigned long long)table_offset, count);
+    if (file_size > n)
+        return fur_set_error(err, FUR_ERR_TRUNCATED, "%s: truncated: %llu bytes of %llu", name,
+                             (unsigned long long)n, (unsigned long long)file_size);
+    if (file_size < n)
+        return fur_set_error(err, FUR_ERR_HEADER, "%s: %llu trailing bytes after the asset's end", name,
+                             (unsigned long long)(n - file_size));
+    const uint64_t table_end = table_offset + (uint64_t)count * FUR_TABLE_ENTRY_SIZE;
+    if (table_end > n)
+        return fur_set_error(err, FUR_ERR_TRUNCATED, "%s: truncated: the chunk table ends past the file", name);
+    if (CHECKSUM_BAD(fur_checksum(d + table_offset, (size_t)(table_end - table_offset)), fur_rd64(d + 40)))
+        return fur_set_error(err, FUR_ERR_TABLE, "%s: chunk table checksum mismatch", name);
+
+    a->chunk_count = count;
+    a->chunks = calloc(count ? count : 1, sizeof *a->chunks);
+    if (!a->chunks)
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name);
+    const fur_chunk_info *by_known[KNOWN_COUNT] = {0};
+    uint64_t end = table_end;
+    char tag[5];
+    for (uint32_t i = 0; i < count; i++) {
+        const uint8_t *e = d + table_offset + (uint64_t)i * FUR_TABLE_ENTRY_SIZE;
+        fur_chunk_info *c = &a->chunks[i];
+        c->type = fur_rd32(e);
+        c->flags = fur_rd32(e + 4);
+        c->offset = fur_rd64(e + 8);
+        c->size = fur_rd64(e + 16);
+        c->checksum = fur_rd64(e + 24);
+        fur_fourcc_str(c->type, tag);
+        if (c->offset % FUR_CHUNK_ALIGN || c->offset < end || c->offset > file_size ||
+            c->size > file_size - c->offset)
+            return fur_set_error(err, FUR_ERR_TABLE,
+                                 "%s: chunk %u (%s): offset %llu size %llu misaligned, overlapping or past the end",
+                                 name, i, tag, (unsigned long long)c->offset, (unsigned long long)c->size);
+        if (c->flags & ~(uint32_t)FUR_CHUNK_REQUIRED)
+            return fur_set_error(err, FUR_ERR_TABLE, "%s: chunk %u (%s): unknown flags 0x%x", name, i, tag, c->flags);
+        end = c->offset + c->size;
+        int k = known_index(c->type);
+        c->known = k >= 0;
+        if (k >= 0) {
+            if (by_known[k])
+                return fur_set_error(err, FUR_ERR_TABLE, "%s: chunk %s appears twice", name, tag);
+            by_known[k] = c;
+        } else {
+            for (uint32_t j = 0; j < i; j++)
+                if (a->chunks[j].type == c->type)
+                    return fur_set_error(err, FUR_ERR_TABLE, "%s: chunk %s appears twice", name, tag);
+            if (c->flags & FUR_CHUNK_REQUIRED)
+                return fur_set_error(err, FUR_ERR_REQUIRED,
+                                     "%s: chunk %s is required but unknown to this reader (version %u.%u)", name,
+                                     tag, FUR_VERSION_MAJOR, FUR_VERSION_MINOR);
+        }
+    }
+    if (fur_align64(end) != file_size)
+        return fur_set_error(err, FUR_ERR_TABLE, "%s: the last chunk ends at %llu, the file at %llu", name,
+                             (unsigned long long)end, (unsigned long long)file_size);
+    /* Bytes between the table and the chunks are zero, so no byte of the file escapes a check. */
+    uint64_t gap = table_end;
+    for (uint32_t i = 0; i <= count; i++) {
+        uint64_t next = i < count ? a->chunks[i].offset : file_size;
+        for (uint64_t b = gap; b < next; b++)
+            if (d[b])
+                return fur_set_error(err, FUR_ERR_TABLE, "%s: padding byte at %llu is not zero", name,
+                                     (unsigned long long)b);
+        if (i < count)
+            gap = a->chunks[i].offset + a->chunks[i].size;
+    }
+    for (uint32_t i = 0; i < count; i++) {
+        const fur_chunk_info *c = &a->chunks[i];
+        if (CHECKSUM_BAD(fur_checksum(d + c->offset, (size_t)c->size), c->checksum))
+            return fur_set_error(err, FUR_ERR_CHECKSUM, "%s: chunk %s: checksum mismatch (corrupted data)",
+                                 name, fur_fourcc_str(c->type, tag));
+    }
+    return check_layouts(a, name, by_known, err);
+}
+
+static fur_result finish(fur_asset *a, const char *name, fur_asset **out, fur_error *err)
+{
+    fur_result r = parse(a, name ? name : "(memory)", err);
+    if (r != FUR_OK) {
+        fur_close(a);
+        return r;
+    }
+    *out = a;
+    return FUR_OK;
+}
+
+fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const char *name,
+                           fur_asset **out, fur_error *err)
+{
+    if (!out || (!data && size))
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_memory: bad arguments");
+    *out = NULL;
+    fur_asset *a = calloc(1, sizeof *a);
+    if (!a)
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name ? name : "(memory)");
+    /* Pointers into the block must be aligned as the format promises: copy when it is not. */
+    if ((flags & FUR_OPEN_NO_COPY) && ((uintptr_t)data % FUR_CHUNK_ALIGN) == 0) {
+        a->bytes = data;
+    } else {
+        a->owned = aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1));
+        if (!a->owned) {
+            free(a);
+            return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name ? name : "(memory)");
+        }
+        if (size)
+            memcpy(a->owned, data, size);
+        a->bytes = a->owned;
+    }
+    a->size = size;
+    return finish(a, name, out, err);
+}
+
+fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err)
+{
+    if (!path || !out)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_file: bad arguments");
+    *out = NULL;
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
+        return fur_set_error(err, FUR_ERR_IO, "%s: not a regular file", path);
+    }
+    fur_asset *a = calloc(1, sizeof *a);
+    if (!a) {
+        close(fd);
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
+    }
+    a->size = (uint64_t)st.st_size;
+    if (a->size == 0) {
+        a->bytes = (const uint8_t *)"";
+    } else {
+        void *m = mmap(NULL, (size_t)a->size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        if (m == MAP_FAILED) {
+            close(fd);
+            free(a);
+            return fur_set_error(err, FUR_ERR_IO, "%s: cannot map: %s", path, strerror(errno));
+        }
+        a->mapping = m;
+        a->bytes = m;
+    }
+    close(fd);
+    return finish(a, path, out, err);
+}
+
+void fur_close(fur_asset *a)
+{
+    if (!a)
+        return;
+    if (a->mapping)
+        munmap(a->mapping, (size_t)a->size);
+    free(a->owned);
+    free(a->chunks);
+    free(a);
+}
+
+const fur_view *fur_asset_view(const fur_asset *a) { return a ? &a->view : NULL; }
+uint32_t fur_asset_chunk_count(const fur_asset *a) { return a ? a->chunk_count : 0; }
+const fur_chunk_info *fur_asset_chunk(const fur_asset *a, uint32_t i)
+{
+    return a && i < a->chunk_count ? &a->chunks[i] : NULL;
+}
+uint16_t fur_asset_minor_version(const fur_asset *a) { return a ? a->minor : 0; }
+const uint8_t *fur_asset_bytes(const fur_asset *a, uint64_t *size)
+{
+    if (size)
+        *size = a ? a->size : 0;
+    return a ? a->bytes : NULL;
+}

@@ -1,0 +1,239 @@
+/* fur_write.c — the .fur writer: streamed into a temporary file, renamed when whole.
+ *
+ * Chunks go straight to the temporary file (no copy of the asset in memory);
+ * the header and table are written last into room reserved at the start, so a
+ * crash at any point leaves at most a stray temporary file, never a partial
+ * .fur under the target name, and the previous file stays until the rename.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "fur/fur.h"
+#include "fur_internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* Room reserved for the table: a writer takes at most this many chunks. */
+#define FUR_WRITER_MAX_CHUNKS 64u
+
+struct fur_writer {
+    char *path, *tmp;
+    int fd;
+    uint64_t pos;          /* where the next byte goes */
+    uint32_t count;
+    fur_chunk_info chunks[FUR_WRITER_MAX_CHUNKS];
+    int chunk_open;
+    fur_hasher hash;
+};
+
+static fur_result write_at(fur_writer *w, const void *data, uint64_t size, uint64_t at, fur_error *err)
+{
+    const uint8_t *p = data;
+    while (size) {
+        size_t n = size > (1u << 30) ? (1u << 30) : (size_t)size;
+        ssize_t k = pwrite(w->fd, p, n, (off_t)at);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            return fur_set_error(err, FUR_ERR_IO, "%s: write failed: %s", w->path,
+                                 k < 0 ? strerror(errno) : "no space");
+        p += k;
+        at += (uint64_t)k;
+        size -= (uint64_t)k;
+    }
+    return FUR_OK;
+}
+
+fur_result fur_writer_create(const char *path, fur_writer **out, fur_error *err)
+{
+    if (!path || !*path || !out)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_create: bad arguments");
+    *out = NULL;
+    fur_writer *w = calloc(1, sizeof *w);
+    size_t n = strlen(path);
+    if (!w || !(w->path = malloc(n + 1)) || !(w->tmp = malloc(n + 32))) {
+        if (w)
+            free(w->path);
+        free(w);
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
+    }
+    memcpy(w->path, path, n + 1);
+    /* The temporary file sits beside the target, so the rename never crosses filesystems. */
+    const char *slash = strrchr(path, '/');
+    size_t dir = slash ? (size_t)(slash - path) + 1 : 0;
+    snprintf(w->tmp, n + 32, "%.*s.%s.tmp-XXXXXX", (int)dir, path, path + dir);
+    w->fd = mkstemp(w->tmp);
+    if (w->fd < 0) {
+        fur_result r = fur_set_error(err, FUR_ERR_IO, "%s: cannot create a temporary file beside it: %s",
+                                     path, strerror(errno));
+        free(w->tmp);
+        free(w->path);
+        free(w);
+        return r;
+    }
+    w->pos = fur_align64(FUR_HEADER_SIZE + (uint64_t)FUR_WRITER_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE);
+    *out = w;
+    return FUR_OK;
+}
+
+static void close_chunk(fur_writer *w)
+{
+    if (!w->chunk_open)
+        return;
+    fur_chunk_info *c = &w->chunks[w->count - 1];
+    c->checksum = fur_hasher_digest(&w->hash);
+    w->pos = fur_align64(c->offset + c->size);
+    w->chunk_open = 0;
+}
+
+fur_result fur_writer_begin_chunk(fur_writer *w, uint32_t type, uint32_t flags, fur_error *err)
+{
+    if (!w)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_begin_chunk: no writer");
+    close_chunk(w);
+    char tag[5];
+    if (w->count == FUR_WRITER_MAX_CHUNKS)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "%s: more than %u chunks", w->path, FUR_WRITER_MAX_CHUNKS);
+    for (uint32_t i = 0; i < w->count; i++)
+        if (w->chunks[i].type == type)
+            return fur_set_error(err, FUR_ERR_ARGUMENT, "%s: chunk %s added twice", w->path,
+                                 fur_fourcc_str(type, tag));
+    if (flags & ~(uint32_t)FUR_CHUNK_REQUIRED)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "%s: chunk %s: unknown flags", w->path,
+                             fur_fourcc_str(type, tag));
+    fur_chunk_info *c = &w->chunks[w->count++];
+    memset(c, 0, sizeof *c);
+    c->type = type;
+    c->flags = flags;
+    c->offset = w->pos;
+    fur_hasher_reset(&w->hash);
+    w->chunk_open = 1;
+    return FUR_OK;
+}
+
+fur_result fur_writer_append(fur_writer *w, const void *data, uint64_t size, fur_error *err)
+{
+    if (!w || !w->chunk_open || (!data && size))
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_append: no chunk begun");
+    fur_chunk_info *c = &w->chunks[w->count - 1];
+    fur_result r = write_at(w, data, size, c->offset + c->size, err);
+    if (r != FUR_OK)
+        return r;
+    fur_hasher_update(&w->hash, data, (size_t)size);
+    c->size += size;
+    return FUR_OK;
+}
+
+fur_result fur_writer_add(fur_writer *w, uint32_t type, uint32_t flags, const void *data, uint64_t size,
+                          fur_error *err)
+{
+    fur_result r = fur_writer_begin_chunk(w, type, flags, err);
+    return r != FUR_OK ? r : fur_writer_append(w, data, size, err);
+}
+
+static void writer_free(fur_writer *w)
+{
+    free(w->tmp);
+    free(w->path);
+    free(w);
+}
+
+void fur_writer_abort(fur_writer *w)
+{
+    if (!w)
+        return;
+    close(w->fd);
+    unlink(w->tmp);
+    writer_free(w);
+}
+
+fur_result fur_writer_commit(fur_writer *w, fur_error *err)
+{
+    if (!w)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_commit: no writer");
+    close_chunk(w);
+    uint64_t end = FUR_HEADER_SIZE + (uint64_t)w->count * FUR_TABLE_ENTRY_SIZE;
+    if (w->count)
+        end = w->chunks[w->count - 1].offset + w->chunks[w->count - 1].size;
+    const uint64_t file_size = fur_align64(end);
+
+    uint8_t table[FUR_WRITER_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE];
+    for (uint32_t i = 0; i < w->count; i++) {
+        uint8_t *e = table + i * FUR_TABLE_ENTRY_SIZE;
+        fur_wr32(e, w->chunks[i].type);
+        fur_wr32(e + 4, w->chunks[i].flags);
+        fur_wr64(e + 8, w->chunks[i].offset);
+        fur_wr64(e + 16, w->chunks[i].size);
+        fur_wr64(e + 24, w->chunks[i].checksum);
+    }
+    const size_t table_size = (size_t)w->count * FUR_TABLE_ENTRY_SIZE;
+    uint8_t header[FUR_HEADER_SIZE] = {0x89, 'F', 'U', 'R', '\r', '\n', 0x1a, '\n'};
+    fur_wr16(header + 8, FUR_VERSION_MAJOR);
+    fur_wr16(header + 10, FUR_VERSION_MINOR);
+    fur_wr32(header + 12, FUR_HEADER_SIZE);
+    fur_wr32(header + 16, w->count);
+    fur_wr64(header + 24, file_size);
+    fur_wr64(header + 32, FUR_HEADER_SIZE);
+    fur_wr64(header + 40, fur_checksum(table, table_size));
+    fur_wr64(header + 56, fur_checksum(header, 56));
+
+    /* Padding and the reserved table room read as zeros: ftruncate fills them. */
+    fur_result r = FUR_OK;
+    if (ftruncate(w->fd, (off_t)file_size) != 0)
+        r = fur_set_error(err, FUR_ERR_IO, "%s: cannot size the file: %s", w->path, strerror(errno));
+    if (r == FUR_OK)
+        r = write_at(w, table, table_size, FUR_HEADER_SIZE, err);
+    if (r == FUR_OK)
+        r = write_at(w, header, sizeof header, 0, err);
+    if (r == FUR_OK && fsync(w->fd) != 0)
+        r = fur_set_error(err, FUR_ERR_IO, "%s: fsync failed: %s", w->path, strerror(errno));
+    if (close(w->fd) != 0 && r == FUR_OK)
+        r = fur_set_error(err, FUR_ERR_IO, "%s: close failed: %s", w->path, strerror(errno));
+    /* The file is private to its creator from mkstemp (0600): give it the usual mode. */
+    if (r == FUR_OK) {
+        mode_t mask = umask(0);
+        umask(mask);
+        chmod(w->tmp, 0666 & ~mask);
+    }
+    if (r == FUR_OK && rename(w->tmp, w->path) != 0)
+        r = fur_set_error(err, FUR_ERR_IO, "%s: cannot rename the finished file into place: %s", w->path,
+                          strerror(errno));
+    if (r != FUR_OK)
+        unlink(w->tmp);
+    writer_free(w);
+    return r;
+}
+
+uint64_t fur_texture_encode(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
+                            const uint8_t *const *level_data, uint8_t *out)
+{
+    const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
+    uint64_t pos = 32 + 16ull * levels;
+    pos = (pos + 15) & ~(uint64_t)15;
+    if (out) {
+        memset(out, 0, pos);
+        fur_wr32(out, width);
+        fur_wr32(out + 4, height);
+        fur_wr32(out + 8, levels);
+        fur_wr32(out + 12, format);
+    }
+    uint32_t w = width, h = height;
+    for (uint32_t l = 0; l < levels; l++) {
+        uint64_t size = (uint64_t)w * h * bpp;
+        if (out) {
+            fur_wr64(out + 32 + 16 * l, pos);
+            fur_wr64(out + 40 + 16 * l, size);
+            memcpy(out + pos, level_data[l], (size_t)size);
+            uint64_t padded = (pos + size + 15) & ~(uint64_t)15;
+            memset(out + pos + size, 0, (size_t)(padded - pos - size));
+        }
+        pos = (pos + size + 15) & ~(uint64_t)15;
+        w = w > 1 ? w / 2 : 1;
+        h = h > 1 ? h / 2 : 1;
+    }
+    return pos;
+}

@@ -1,0 +1,120 @@
+/* fur_sample.h — a small, valid .fur asset written with the formats/ writer,
+ * for format, fuzz-seed and runtime tests (a tetrahedron with textures). */
+#ifndef FURBAKE_FUR_SAMPLE_H
+#define FURBAKE_FUR_SAMPLE_H
+
+#include "fur/fur.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct fur_sample {
+    fur_params params;
+    float positions[4 * 3], normals[4 * 3], tangents[4 * 4], uv[4 * 2];
+    uint32_t triangles[4 * 3], weld[4];
+    fur_edge edges[6];
+    fur_fin fins[6];
+    uint8_t hair[8 * 8 * 2 + 4 * 4 * 2 + 2 * 2 * 2 + 2];
+    uint8_t base[4 * 4 * 4 + 2 * 2 * 4 + 4];
+    const char *meta;
+} fur_sample;
+
+static inline void fur_sample_init(fur_sample *s)
+{
+    memset(s, 0, sizeof *s);
+    static const float P[12] = {1, 1, 1, -1, -1, 1, -1, 1, -1, 1, -1, -1};
+    static const uint32_t Tr[12] = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+    memcpy(s->positions, P, sizeof P);
+    memcpy(s->triangles, Tr, sizeof Tr);
+    for (int i = 0; i < 4; i++) {
+        for (int k = 0; k < 3; k++)
+            s->normals[3 * i + k] = P[3 * i + k] * 0.57735027f;
+        s->tangents[4 * i + 0] = 1.0f;
+        s->tangents[4 * i + 3] = 1.0f;
+        s->uv[2 * i] = 0.25f * (float)i;
+        s->uv[2 * i + 1] = 0.5f;
+        s->weld[i] = (uint32_t)i;
+    }
+    static const uint32_t E[6][4] = {{0, 1, 0, 1}, {0, 2, 0, 2}, {0, 3, 1, 2},
+                                     {1, 2, 0, 3}, {1, 3, 1, 3}, {2, 3, 2, 3}};
+    for (int e = 0; e < 6; e++) {
+        s->edges[e] = (fur_edge){E[e][0], E[e][1], E[e][2], E[e][3]};
+        s->fins[e].edge = (uint32_t)e;
+        s->fins[e].va = E[e][0];
+        s->fins[e].vb = E[e][1];
+        s->fins[e].length = 2.8284271f;
+        s->fins[e].n0[2] = s->fins[e].n1[2] = 1.0f;
+    }
+    for (size_t i = 0; i < sizeof s->hair; i++)
+        s->hair[i] = (uint8_t)(i * 37u);
+    for (size_t i = 0; i < sizeof s->base; i++)
+        s->base[i] = (uint8_t)(i * 11u + 3u);
+    fur_params *p = &s->params;
+    p->vertex_count = 4;
+    p->triangle_count = 4;
+    p->welded_count = 4;
+    p->edge_count = 6;
+    p->fin_count = 6;
+    p->fin_segments = 4;
+    p->hair_length = 0.2f;
+    p->hair_radius = 0.01f;
+    p->density = 1000.0f;
+    p->taper = 0.5f;
+    for (int k = 0; k < 3; k++) {
+        p->bounds_min[k] = -1.0f;
+        p->bounds_max[k] = 1.0f;
+    }
+    s->meta = "{\"tool\":\"test\"}";
+}
+
+/* Writes the sample to path; extra (may be NULL) is called before commit to add chunks.
+ * skip: a chunk type to leave out (0 for none). */
+static inline fur_result fur_sample_write(const fur_sample *s, const char *path, uint32_t skip,
+                                          fur_result (*extra)(fur_writer *, void *), void *user)
+{
+    fur_writer *w = NULL;
+    fur_error err;
+    fur_result r = fur_writer_create(path, &w, &err);
+    if (r != FUR_OK)
+        return r;
+    const uint8_t *hair_levels[3] = {s->hair, s->hair + 128, s->hair + 160};
+    const uint8_t *base_levels[2] = {s->base, s->base + 64};
+    uint64_t hs = fur_texture_encode(8, 8, 3, FUR_TEXTURE_RG8, hair_levels, NULL);
+    uint64_t bs = fur_texture_encode(4, 4, 2, FUR_TEXTURE_RGBA8, base_levels, NULL);
+    uint8_t *hair = malloc(hs), *base = malloc(bs);
+    fur_texture_encode(8, 8, 3, FUR_TEXTURE_RG8, hair_levels, hair);
+    fur_texture_encode(4, 4, 2, FUR_TEXTURE_RGBA8, base_levels, base);
+    const struct { uint32_t type; const void *data; uint64_t size; } chunks[] = {
+        {FUR_CHUNK_PARM, &s->params, sizeof s->params},
+        {FUR_CHUNK_VPOS, s->positions, sizeof s->positions},
+        {FUR_CHUNK_VNRM, s->normals, sizeof s->normals},
+        {FUR_CHUNK_VTAN, s->tangents, sizeof s->tangents},
+        {FUR_CHUNK_VUVF, s->uv, sizeof s->uv},
+        {FUR_CHUNK_VUVM, s->uv, sizeof s->uv},
+        {FUR_CHUNK_TIDX, s->triangles, sizeof s->triangles},
+        {FUR_CHUNK_WELD, s->weld, sizeof s->weld},
+        {FUR_CHUNK_EDGE, s->edges, sizeof s->edges},
+        {FUR_CHUNK_FINS, s->fins, sizeof s->fins},
+        {FUR_CHUNK_HAIR, hair, hs},
+        {FUR_CHUNK_BASE, base, bs},
+        {FUR_CHUNK_META, s->meta, strlen(s->meta)},
+    };
+    for (size_t i = 0; r == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++) {
+        if (chunks[i].type == skip)
+            continue;
+        int req = chunks[i].type != FUR_CHUNK_VUVM && chunks[i].type != FUR_CHUNK_META;
+        r = fur_writer_add(w, chunks[i].type, req ? FUR_CHUNK_REQUIRED : 0, chunks[i].data,
+                           chunks[i].size, &err);
+    }
+    if (r == FUR_OK && extra)
+        r = extra(w, user);
+    free(hair);
+    free(base);
+    if (r != FUR_OK) {
+        fur_writer_abort(w);
+        return r;
+    }
+    return fur_writer_commit(w, &err);
+}
+
+#endif

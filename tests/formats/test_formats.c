@@ -1,0 +1,336 @@
+/* test_formats.c — the .fur container: round trip, every truncation, every bit flip,
+ * versions, unknown and missing chunks, layout checks, atomic writes. */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "fur_sample.h"
+
+static char work[1024];
+
+static char *path_in(const char *name)
+{
+    static char buf[4][1200];
+    static int k;
+    k = (k + 1) % 4;
+    snprintf(buf[k], sizeof buf[k], "%s/%s", work, name);
+    return buf[k];
+}
+
+static uint8_t *slurp(const char *path, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    uint8_t *d = malloc((size_t)n + 1);
+    assert_int_equal(fread(d, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    *size = (size_t)n;
+    return d;
+}
+
+static void spit(const char *path, const void *d, size_t n)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(d, 1, n, f), n);
+    fclose(f);
+}
+
+static fur_result open_bytes(const uint8_t *d, size_t n)
+{
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    fur_result r = fur_open_memory(d, n, 0, "t.fur", &a, &err);
+    if (r == FUR_OK)
+        assert_non_null(a);
+    else
+        assert_null(a);
+    fur_close(a);
+    return r;
+}
+
+static void test_round_trip(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_sample_init(&s);
+    assert_int_equal(fur_sample_write(&s, path_in("a.fur"), 0, NULL, NULL), FUR_OK);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    assert_int_equal(fur_open_file(path_in("a.fur"), &a, &err), FUR_OK);
+    const fur_view *v = fur_asset_view(a);
+    assert_memory_equal(v->params, &s.params, sizeof s.params);
+    assert_memory_equal(v->positions, s.positions, sizeof s.positions);
+    assert_memory_equal(v->normals, s.normals, sizeof s.normals);
+    assert_memory_equal(v->tangents, s.tangents, sizeof s.tangents);
+    assert_memory_equal(v->fur_uv, s.uv, sizeof s.uv);
+    assert_memory_equal(v->mesh_uv, s.uv, sizeof s.uv);
+    assert_memory_equal(v->triangles, s.triangles, sizeof s.triangles);
+    assert_memory_equal(v->weld, s.weld, sizeof s.weld);
+    assert_memory_equal(v->edges, s.edges, sizeof s.edges);
+    assert_memory_equal(v->fins, s.fins, sizeof s.fins);
+    assert_int_equal(v->hair.width, 8);
+    assert_int_equal(v->hair.levels, 3);
+    assert_memory_equal(v->hair.level_data[0], s.hair, 128);
+    assert_memory_equal(v->hair.level_data[1], s.hair + 128, 32);
+    assert_memory_equal(v->hair.level_data[2], s.hair + 160, 8);
+    assert_int_equal(v->base.levels, 2);
+    assert_memory_equal(v->base.level_data[1], s.base + 64, 16);
+    assert_int_equal(v->meta_size, strlen(s.meta));
+    assert_memory_equal(v->meta, s.meta, v->meta_size);
+    /* Every pointer the reader hands out is 16-byte aligned (GL takes them as they are). */
+    assert_int_equal((uintptr_t)v->positions % 16, 0);
+    assert_int_equal((uintptr_t)v->hair.level_data[1] % 16, 0);
+    assert_int_equal(fur_asset_chunk_count(a), 13);
+    fur_close(a);
+}
+
+static void test_every_truncation(void **state)
+{
+    (void)state;
+    size_t n;
+    uint8_t *d = slurp(path_in("a.fur"), &n);
+    for (size_t len = 0; len < n; len++)
+        if (open_bytes(d, len) != FUR_ERR_TRUNCATED)
+            fail_msg("truncated at %zu of %zu: not reported as truncated", len, n);
+    assert_int_equal(open_bytes(d, n), FUR_OK);
+    free(d);
+}
+
+/* Every single-bit flip anywhere is refused, each with the error for where it lands. */
+static void test_every_bit_flip(void **state)
+{
+    (void)state;
+    size_t n;
+    uint8_t *d = slurp(path_in("a.fur"), &n);
+    fur_asset *a = NULL;
+    assert_int_equal(fur_open_memory(d, n, 0, "a", &a, NULL), FUR_OK);
+    uint64_t first_chunk = fur_asset_chunk(a, 0)->offset;
+    uint64_t table_end = 64 + 32ull * fur_asset_chunk_count(a);
+    fur_close(a);
+    size_t counts[FUR_RESULT_COUNT_] = {0};
+    for (size_t byte = 0; byte < n; byte++)
+        for (int bit = 0; bit < 8; bit++) {
+            d[byte] ^= (uint8_t)(1u << bit);
+            fur_result r = open_bytes(d, n);
+            d[byte] ^= (uint8_t)(1u << bit);
+            if (r == FUR_OK)
+                fail_msg("flip of bit %d in byte %zu went unnoticed", bit, byte);
+            counts[r]++;
+            fur_result want = byte < 8 ? FUR_ERR_MAGIC : byte < 64 ? FUR_ERR_HEADER
+                              : byte < first_chunk ? FUR_ERR_TABLE : FUR_ERR_CHECKSUM;
+            (void)table_end;
+            /* in chunk padding the flip is a table (padding) error, not a checksum one */
+            if (want == FUR_ERR_CHECKSUM && r == FUR_ERR_TABLE)
+                continue;
+            if (r != want)
+                fail_msg("flip of bit %d in byte %zu: %s, expected %s", bit, byte, fur_result_name(r),
+                         fur_result_name(want));
+        }
+    printf("bit flips: %zu magic, %zu header, %zu table, %zu checksum\n", counts[FUR_ERR_MAGIC],
+           counts[FUR_ERR_HEADER], counts[FUR_ERR_TABLE], counts[FUR_ERR_CHECKSUM]);
+    assert_true(counts[FUR_ERR_CHECKSUM] > counts[FUR_ERR_TABLE] / 4);
+    free(d);
+}
+
+static void reseal_header(uint8_t *d)
+{
+    uint64_t c = fur_checksum(d, 56);
+    memcpy(d + 56, &c, 8);
+}
+
+static void test_newer_major(void **state)
+{
+    (void)state;
+    size_t n;
+    uint8_t *d = slurp(path_in("a.fur"), &n);
+    d[8] = 2; /* major 2, header checksum made right: a genuine newer file */
+    reseal_header(d);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    assert_int_equal(fur_open_memory(d, n, 0, "new.fur", &a, &err), FUR_ERR_VERSION);
+    assert_non_null(strstr(err.message, "new.fur"));
+    assert_non_null(strstr(err.message, "2.0"));
+    d[8] = 1;
+    d[10] = 7; /* a newer minor is read */
+    reseal_header(d);
+    assert_int_equal(fur_open_memory(d, n, 0, "minor.fur", &a, &err), FUR_OK);
+    assert_int_equal(fur_asset_minor_version(a), 7);
+    fur_close(a);
+    free(d);
+}
+
+static fur_result add_unknown_required(fur_writer *w, void *user)
+{
+    (void)user;
+    return fur_writer_add(w, FUR_FOURCC('X', 'T', 'R', 'A'), FUR_CHUNK_REQUIRED, "abc", 3, NULL);
+}
+
+static fur_result add_unknown_optional(fur_writer *w, void *user)
+{
+    (void)user;
+    return fur_writer_add(w, FUR_FOURCC('X', 'T', 'R', 'A'), 0, "abc", 3, NULL);
+}
+
+static void test_unknown_and_missing_chunks(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_sample_init(&s);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    assert_int_equal(fur_sample_write(&s, path_in("opt.fur"), 0, add_unknown_optional, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("opt.fur"), &a, &err), FUR_OK);
+    assert_int_equal(fur_asset_chunk_count(a), 14);
+    assert_false(fur_asset_chunk(a, 13)->known);
+    fur_close(a);
+    assert_int_equal(fur_sample_write(&s, path_in("req.fur"), 0, add_unknown_required, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("req.fur"), &a, &err), FUR_ERR_REQUIRED);
+    assert_non_null(strstr(err.message, "XTRA"));
+    assert_int_equal(fur_sample_write(&s, path_in("miss.fur"), FUR_CHUNK_FINS, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("miss.fur"), &a, &err), FUR_ERR_MISSING);
+    assert_non_null(strstr(err.message, "FINS"));
+    /* optional chunks may be absent */
+    assert_int_equal(fur_sample_write(&s, path_in("nometa.fur"), FUR_CHUNK_META, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("nometa.fur"), &a, &err), FUR_OK);
+    assert_null(fur_asset_view(a)->meta);
+    fur_close(a);
+}
+
+/* Written with valid checksums, but the contents break the layout: each is caught. */
+static void test_layout_checks(void **state)
+{
+    (void)state;
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    fur_sample s;
+
+    fur_sample_init(&s);
+    s.triangles[7] = 4; /* vertex 4 of 4 */
+    assert_int_equal(fur_sample_write(&s, path_in("l1.fur"), 0, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("l1.fur"), &a, &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "TIDX: triangle 2"));
+
+    fur_sample_init(&s);
+    s.params.vertex_count = 5; /* VPOS then holds too few bytes */
+    assert_int_equal(fur_sample_write(&s, path_in("l2.fur"), 0, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("l2.fur"), &a, &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "VPOS"));
+
+    fur_sample_init(&s);
+    s.edges[3].f1 = 9;
+    assert_int_equal(fur_sample_write(&s, path_in("l3.fur"), 0, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("l3.fur"), &a, &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "EDGE: edge 3"));
+
+    fur_sample_init(&s);
+    s.fins[5].vb = 100;
+    assert_int_equal(fur_sample_write(&s, path_in("l4.fur"), 0, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("l4.fur"), &a, &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "FINS: fin 5"));
+
+    fur_sample_init(&s);
+    s.weld[2] = 4;
+    assert_int_equal(fur_sample_write(&s, path_in("l5.fur"), 0, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("l5.fur"), &a, &err), FUR_ERR_LAYOUT);
+
+    fur_sample_init(&s);
+    s.params.hair_length = -1.0f;
+    assert_int_equal(fur_sample_write(&s, path_in("l6.fur"), 0, NULL, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path_in("l6.fur"), &a, &err), FUR_ERR_LAYOUT);
+    assert_null(a);
+}
+
+static int count_temp_files(void)
+{
+    DIR *d = opendir(work);
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strstr(e->d_name, ".tmp-"))
+            n++;
+    closedir(d);
+    return n;
+}
+
+static void test_atomic_write(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_sample_init(&s);
+    const char *p = path_in("atomic.fur");
+    assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+    size_t n0;
+    uint8_t *before = slurp(p, &n0);
+    /* An interrupted write (aborted half way) leaves the previous file as it was and no temp file. */
+    fur_writer *w = NULL;
+    assert_int_equal(fur_writer_create(p, &w, NULL), FUR_OK);
+    assert_int_equal(fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL), FUR_OK);
+    assert_int_equal(count_temp_files(), 1);
+    fur_writer_abort(w);
+    assert_int_equal(count_temp_files(), 0);
+    size_t n1;
+    uint8_t *after = slurp(p, &n1);
+    assert_int_equal(n0, n1);
+    assert_memory_equal(before, after, n0);
+    free(before);
+    free(after);
+    /* Same input, same bytes. */
+    assert_int_equal(fur_sample_write(&s, path_in("again.fur"), 0, NULL, NULL), FUR_OK);
+    size_t na;
+    uint8_t *again = slurp(path_in("again.fur"), &na);
+    before = slurp(p, &n0);
+    assert_int_equal(na, n0);
+    assert_memory_equal(again, before, na);
+    free(again);
+    free(before);
+    /* No directory: an IO error, nothing written. */
+    fur_error err = {0};
+    assert_int_equal(fur_writer_create("/nonexistent-dir/x.fur", &w, &err), FUR_ERR_IO);
+    assert_non_null(strstr(err.message, "/nonexistent-dir/x.fur"));
+    /* Duplicate chunk types are refused by the writer. */
+    assert_int_equal(fur_writer_create(path_in("dup.fur"), &w, NULL), FUR_OK);
+    assert_int_equal(fur_writer_add(w, FUR_CHUNK_META, 0, "x", 1, NULL), FUR_OK);
+    assert_int_equal(fur_writer_add(w, FUR_CHUNK_META, 0, "y", 1, NULL), FUR_ERR_ARGUMENT);
+    fur_writer_abort(w);
+}
+
+static void test_not_a_fur(void **state)
+{
+    (void)state;
+    assert_int_equal(open_bytes((const uint8_t *)"glTF\x02\0\0\0garbage-garbage", 23), FUR_ERR_MAGIC);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    assert_int_equal(fur_open_file(path_in("does-not-exist.fur"), &a, &err), FUR_ERR_IO);
+    assert_int_equal(fur_open_file(work, &a, &err), FUR_ERR_IO);
+    spit(path_in("empty.fur"), "", 0);
+    assert_int_equal(fur_open_file(path_in("empty.fur"), &a, &err), FUR_ERR_TRUNCATED);
+}
+
+int main(int argc, char **argv)
+{
+    snprintf(work, sizeof work, "%s", argc > 1 ? argv[1] : "fur-work");
+    char cmd[2200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
+    if (system(cmd) != 0)
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_round_trip),       cmocka_unit_test(test_every_truncation),
+        cmocka_unit_test(test_every_bit_flip),   cmocka_unit_test(test_newer_major),
+        cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),
+        cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
