@@ -5,6 +5,8 @@
  *   bake/image.h       image files in and out
  *   bake/validate.h    the UV and topology checks, JSON report, overlay picture
  *   bake/primitives.h  generated UV-mapped sphere and torus
+ *   bake/tangents.h    MikkTSpace-compatible tangent frames
+ *   bake/hairmap.h     the hair-height texture
  */
 #ifndef BAKE_BAKE_H
 #define BAKE_BAKE_H
@@ -13,4 +15,6 @@
 #include "bake/image.h"
 #include "bake/validate.h"
 #include "bake/primitives.h"
+#include "bake/tangents.h"
+#include "bake/hairmap.h"
 #endif
