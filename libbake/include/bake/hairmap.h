@@ -23,7 +23,7 @@ extern "C" {
 typedef struct bake_hair_desc {
     uint32_t uv_set;          /* the fur UV layout the texture is drawn in (default 0) */
     uint32_t size;            /* texture side, a power of two; 0 = auto from the texel density */
-    double density;           /* hairs per world unit^2; 0 = about 40 hairs per texel-radius^2... see bake_hair_defaults() */
+    double density;           /* hairs per world unit^2; 0 = default (bake_hair_defaults) */
     double length;            /* world length of the longest hair; 0 = default */
     double length_variation;  /* 0..1: each hair's length is length * (1 - variation * U[0,1)) */
     double radius;            /* hair radius in world units; 0 = default */
