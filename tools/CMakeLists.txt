@@ -1,2 +1,3 @@
 add_subdirectory(furbake)
+add_subdirectory(furview)
 add_subdirectory(bench)

@@ -1,0 +1,279 @@
+/* asset.c — loads a .fur through the formats reader and uploads it straight from the
+ * mapping: every buffer and texture level goes to GL as the file holds it. */
+#include "furrt_internal.h"
+
+#include <string.h>
+
+/* Pixel-unpack state the uploads depend on; saved and restored around them. */
+typedef struct unpack_state {
+    GLint alignment, row_length, skip_rows, skip_pixels, image_height, skip_images, pbo;
+} unpack_state;
+
+static void unpack_save_and_reset(unpack_state *s)
+{
+    glGetIntegerv(GL_UNPACK_ALIGNMENT, &s->alignment);
+    glGetIntegerv(GL_UNPACK_ROW_LENGTH, &s->row_length);
+    glGetIntegerv(GL_UNPACK_SKIP_ROWS, &s->skip_rows);
+    glGetIntegerv(GL_UNPACK_SKIP_PIXELS, &s->skip_pixels);
+    glGetIntegerv(GL_UNPACK_IMAGE_HEIGHT, &s->image_height);
+    glGetIntegerv(GL_UNPACK_SKIP_IMAGES, &s->skip_images);
+    glGetIntegerv(GL_PIXEL_UNPACK_BUFFER_BINDING, &s->pbo);
+    /* RG8 rows of a 1-texel-wide level are 2 bytes: no row padding. */
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+    glPixelStorei(GL_UNPACK_SKIP_ROWS, 0);
+    glPixelStorei(GL_UNPACK_SKIP_PIXELS, 0);
+    glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, 0);
+    glPixelStorei(GL_UNPACK_SKIP_IMAGES, 0);
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+}
+
+static void unpack_restore(const unpack_state *s)
+{
+    glPixelStorei(GL_UNPACK_ALIGNMENT, s->alignment);
+    glPixelStorei(GL_UNPACK_ROW_LENGTH, s->row_length);
+    glPixelStorei(GL_UNPACK_SKIP_ROWS, s->skip_rows);
+    glPixelStorei(GL_UNPACK_SKIP_PIXELS, s->skip_pixels);
+    glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, s->image_height);
+    glPixelStorei(GL_UNPACK_SKIP_IMAGES, s->skip_images);
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, (GLuint)s->pbo);
+}
+
+static void upload_texture(GLuint tex, const fur_texture *t, GLenum internal, GLenum format)
+{
+    glBindTexture(GL_TEXTURE_2D, tex);
+    uint32_t w = t->width, h = t->height;
+    for (uint32_t l = 0; l < t->levels; l++) {
+        glTexImage2D(GL_TEXTURE_2D, (GLint)l, (GLint)internal, (GLsizei)w, (GLsizei)h, 0, format,
+                     GL_UNSIGNED_BYTE, t->level_data[l]);
+        w = w > 1 ? w / 2 : 1;
+        h = h > 1 ? h / 2 : 1;
+    }
+    /* The file may stop the chain early: only the levels present count. */
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, (GLint)t->levels - 1);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    /* Clamp, not repeat: UV charts end at the layout's border, nothing wraps around. */
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+static void upload_buffer(GLenum target, GLuint buf, uint64_t size, const void *data)
+{
+    glBindBuffer(target, buf);
+    glBufferData(target, (GLsizeiptr)size, data, GL_STATIC_DRAW);
+}
+
+static void buffer_texture(GLuint tex, GLenum format, GLuint buf)
+{
+    glBindTexture(GL_TEXTURE_BUFFER, tex);
+    glTexBuffer(GL_TEXTURE_BUFFER, format, buf);
+}
+
+static void asset_release_gl(furrt_asset *a)
+{
+    glDeleteVertexArrays(FURRT_ASSET_VAOS, a->vaos);
+    glDeleteTextures(FURRT_ASSET_TEXTURES, a->textures);
+    glDeleteBuffers(FURRT_ASSET_BUFFERS, a->buffers);
+    memset(a->vaos, 0, sizeof a->vaos);
+    memset(a->textures, 0, sizeof a->textures);
+    memset(a->buffers, 0, sizeof a->buffers);
+}
+
+static void upload(furrt_asset *a, const fur_view *v)
+{
+    const fur_params *p = v->params;
+    uint64_t nv = p->vertex_count;
+    glGenBuffers(FURRT_ASSET_BUFFERS, a->buffers);
+    glGenTextures(FURRT_ASSET_TEXTURES, a->textures);
+    glGenVertexArrays(FURRT_ASSET_VAOS, a->vaos);
+
+    glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
+    upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_POS], 12 * nv, v->positions);
+    glVertexAttribPointer(FURRT_ATTR_POS, 3, GL_FLOAT, GL_FALSE, 12, NULL);
+    upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_NRM], 12 * nv, v->normals);
+    glVertexAttribPointer(FURRT_ATTR_NRM, 3, GL_FLOAT, GL_FALSE, 12, NULL);
+    upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_TAN], 16 * nv, v->tangents);
+    glVertexAttribPointer(FURRT_ATTR_TAN, 4, GL_FLOAT, GL_FALSE, 16, NULL);
+    upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_UV], 8 * nv, v->fur_uv);
+    glVertexAttribPointer(FURRT_ATTR_UV, 2, GL_FLOAT, GL_FALSE, 8, NULL);
+    for (GLuint i = 0; i < 4; i++)
+        glEnableVertexAttribArray(i);
+    /* The element buffer binding is VAO state: bind it while the mesh VAO is bound. */
+    upload_buffer(GL_ELEMENT_ARRAY_BUFFER, a->buffers[FURRT_BUF_IDX],
+                  12 * (uint64_t)p->triangle_count, v->triangles);
+
+    /* Fins: the FINS records are per-instance attributes as they lie in the file
+     * (FORMAT.md "FINS entries": u32 edge, va, vb, flags; f32 n0[3], length; n1[3], pad;
+     * uva, uvb). */
+    glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
+    if (p->fin_count > 0) {
+        upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_FINS], 64 * (uint64_t)p->fin_count,
+                      v->fins);
+        glVertexAttribIPointer(0, 4, GL_UNSIGNED_INT, 64, (const void *)0);
+        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 64, (const void *)16);
+        glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 64, (const void *)32);
+        glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 64, (const void *)48);
+        for (GLuint i = 0; i < 4; i++) {
+            glEnableVertexAttribArray(i);
+            glVertexAttribDivisor(i, 1);
+        }
+    } else {
+        /* Keep the name bound once so that it is a buffer object like the others. */
+        upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_FINS], 64, NULL);
+    }
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+
+    /* The fin vertex shader reads vertices by index: the vertex buffers themselves, seen as
+     * buffer textures. VPOS/VNRM are 12-byte texels, which GL 3.3 buffer textures lack
+     * (RGB32F needs 4.0), so they are read as 3 R32F texels. */
+    buffer_texture(a->textures[FURRT_TEX_POS], GL_R32F, a->buffers[FURRT_BUF_POS]);
+    buffer_texture(a->textures[FURRT_TEX_NRM], GL_R32F, a->buffers[FURRT_BUF_NRM]);
+    buffer_texture(a->textures[FURRT_TEX_TAN], GL_RGBA32F, a->buffers[FURRT_BUF_TAN]);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+
+    unpack_state us;
+    unpack_save_and_reset(&us);
+    upload_texture(a->textures[FURRT_TEX_HAIR], &v->hair, GL_RG8, GL_RG);
+    /* BASE is sRGB (FORMAT.md): the sampler returns linear colour. */
+    upload_texture(a->textures[FURRT_TEX_BASE], &v->base, GL_SRGB8_ALPHA8, GL_RGBA);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    unpack_restore(&us);
+}
+
+furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_asset **out,
+                              furrt_error *err)
+{
+    if (err)
+        memset(err, 0, sizeof *err);
+    if (!rt || !desc || !out || (!desc->path && !desc->data) || (desc->path && desc->data))
+        return furrt__fail(rt ? &rt->logger : NULL, err, FURRT_ERR_ARGUMENT,
+                           FURRT_LOGID_ARGUMENT,
+                           "furrt_asset_load: needs a runtime, out, and either path or data");
+    *out = NULL;
+    const furrt_logger *log = &rt->logger;
+    const char *name = desc->path ? desc->path : desc->name ? desc->name : "memory";
+
+    fur_asset *fa = NULL;
+    fur_error fe;
+    memset(&fe, 0, sizeof fe);
+    fur_result fr = desc->path
+                        ? fur_open_file(desc->path, &fa, &fe)
+                        : fur_open_memory(desc->data, desc->size, FUR_OPEN_NO_COPY, name, &fa, &fe);
+    if (fr != FUR_OK) {
+        furrt_result r = furrt__fail(log, err, FURRT_ERR_ASSET, FURRT_LOGID_ASSET_OPEN, "%s",
+                                     fe.message[0] ? fe.message : fur_result_name(fr));
+        if (err)
+            err->fur_code = (int)fr;
+        return r;
+    }
+    const fur_view *v = fur_asset_view(fa);
+    const fur_params *p = v->params;
+
+    /* Limits of this GL, checked before anything is made. */
+    const fur_texture *texs[2] = {&v->hair, &v->base};
+    for (int i = 0; i < 2; i++) {
+        if (texs[i]->width > (uint32_t)rt->max_texture_size ||
+            texs[i]->height > (uint32_t)rt->max_texture_size) {
+            fur_close(fa);
+            return furrt__fail(log, err, FURRT_ERR_LIMIT, FURRT_LOGID_ASSET_LIMIT,
+                               "%s: %s texture %ux%u exceeds GL_MAX_TEXTURE_SIZE %d", name,
+                               i == 0 ? "HAIR" : "BASE", texs[i]->width, texs[i]->height,
+                               rt->max_texture_size);
+        }
+    }
+    if (3ull * p->vertex_count > (uint64_t)rt->max_texture_buffer_texels) {
+        fur_close(fa);
+        return furrt__fail(log, err, FURRT_ERR_LIMIT, FURRT_LOGID_ASSET_LIMIT,
+                           "%s: %u vertices need %llu buffer-texture texels, "
+                           "GL_MAX_TEXTURE_BUFFER_SIZE is %d",
+                           name, p->vertex_count, 3ull * p->vertex_count,
+                           rt->max_texture_buffer_texels);
+    }
+
+    furrt_asset *a = furrt__alloc(&rt->allocator, sizeof *a);
+    if (!a) {
+        fur_close(fa);
+        return furrt__fail(log, err, FURRT_ERR_NOMEM, FURRT_LOGID_ALLOC,
+                           "%s: out of memory", name);
+    }
+    GLenum pending = furrt__gl_error();
+    if (pending != GL_NO_ERROR)
+        furrt__log(log, FURRT_LOG_WARNING, FURRT_LOGID_GL_ERROR,
+                   "furrt_asset_load: %s was pending before the call (not the runtime's)",
+                   furrt__gl_error_name(pending));
+    upload(a, v);
+    GLenum e = furrt__gl_error();
+
+    furrt_asset_info *info = &a->info;
+    info->vertex_count = p->vertex_count;
+    info->triangle_count = p->triangle_count;
+    info->fin_count = p->fin_count;
+    info->fin_segments = p->fin_segments;
+    info->hair_length = p->hair_length;
+    info->hair_radius = p->hair_radius;
+    info->taper = p->taper;
+    memcpy(info->bounds_min, p->bounds_min, sizeof info->bounds_min);
+    memcpy(info->bounds_max, p->bounds_max, sizeof info->bounds_max);
+    info->hair_size[0] = v->hair.width;
+    info->hair_size[1] = v->hair.height;
+    info->base_size[0] = v->base.width;
+    info->base_size[1] = v->base.height;
+    a->index_count = 3 * p->triangle_count;
+    fur_close(fa); /* everything lives in GL now */
+
+    if (e != GL_NO_ERROR) {
+        asset_release_gl(a);
+        furrt__free(&rt->allocator, a);
+        return furrt__fail(log, err, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,
+                           "%s: %s while uploading the asset", name, furrt__gl_error_name(e));
+    }
+    a->rt = rt;
+    a->next = rt->assets;
+    if (rt->assets)
+        rt->assets->prev = a;
+    rt->assets = a;
+    furrt__log(log, FURRT_LOG_INFO, FURRT_LOGID_ASSET_LOADED,
+               "%s: %u vertices, %u triangles, %u fins x %u segments, hair %ux%u, base %ux%u",
+               name, info->vertex_count, info->triangle_count, info->fin_count,
+               info->fin_segments, info->hair_size[0], info->hair_size[1], info->base_size[0],
+               info->base_size[1]);
+    *out = a;
+    return FURRT_OK;
+}
+
+void furrt_asset_destroy(furrt *rt, furrt_asset *a)
+{
+    if (!a)
+        return;
+    if (!rt || a->rt != rt) {
+        furrt__log(rt ? &rt->logger : NULL, FURRT_LOG_ERROR, FURRT_LOGID_ARGUMENT,
+                   "furrt_asset_destroy: the asset belongs to another runtime");
+        return;
+    }
+    if (a->prev)
+        a->prev->next = a->next;
+    else
+        rt->assets = a->next;
+    if (a->next)
+        a->next->prev = a->prev;
+    asset_release_gl(a);
+    GLenum e = furrt__gl_error();
+    if (e != GL_NO_ERROR)
+        furrt__log(&rt->logger, FURRT_LOG_ERROR, FURRT_LOGID_GL_ERROR,
+                   "furrt_asset_destroy: %s while deleting GL objects", furrt__gl_error_name(e));
+    furrt__free(&rt->allocator, a);
+}
+
+void furrt_asset_get_info(const furrt_asset *asset, furrt_asset_info *info)
+{
+    if (!info)
+        return;
+    if (!asset) {
+        memset(info, 0, sizeof *info);
+        return;
+    }
+    *info = asset->info;
+}

@@ -1,0 +1,251 @@
+/* draw.c — one frame of fur: base mesh, shells (one instanced draw), fins (one instanced
+ * draw). Parameters resolve to their defaults here; all per-draw values go to the GPU in
+ * one uniform-buffer update, so the three draws change as little state as they can. */
+#include "furrt_internal.h"
+
+#include <cglm/cglm.h>
+#include <math.h>
+#include <string.h>
+
+static int all_zero(const float *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (v[i] != 0.0f)
+            return 0;
+    return 1;
+}
+
+static float or_default(float v, float d) { return v != 0.0f ? v : d; }
+
+static void clamped(const furrt *rt, const char *what, double given, double used)
+{
+    furrt__log(&rt->logger, FURRT_LOG_WARNING, FURRT_LOGID_PARAM_CLAMPED,
+               "furrt_draw: %s %g is out of range, using %g", what, given, used);
+}
+
+static float clampf_logged(const furrt *rt, const char *what, float v, float lo, float hi)
+{
+    float c = v < lo ? lo : v > hi ? hi : v;
+    if (c != v || v != v) {
+        if (v != v)
+            c = lo;
+        clamped(rt, what, v, c);
+    }
+    return c;
+}
+
+/* Projected diameter in pixels of the asset's bounding sphere, fur included. */
+static float projected_size(const furrt_asset *a, mat4 model, mat4 view, mat4 proj, float length,
+                            float viewport_h)
+{
+    const furrt_asset_info *in = &a->info;
+    vec4 c = {0.5f * (in->bounds_min[0] + in->bounds_max[0]),
+              0.5f * (in->bounds_min[1] + in->bounds_max[1]),
+              0.5f * (in->bounds_min[2] + in->bounds_max[2]), 1.0f};
+    vec3 ext = {in->bounds_max[0] - in->bounds_min[0], in->bounds_max[1] - in->bounds_min[1],
+                in->bounds_max[2] - in->bounds_min[2]};
+    float r = 0.5f * glm_vec3_norm(ext) + length;
+    float s = 0.0f; /* the model's largest axis scale */
+    for (int i = 0; i < 3; i++) {
+        float l = glm_vec3_norm(model[i]);
+        s = l > s ? l : s;
+    }
+    r *= s;
+    vec4 w, e;
+    glm_mat4_mulv(model, c, w);
+    glm_mat4_mulv(view, w, e);
+    float focal = proj[1][1] * 0.5f * viewport_h; /* pixels per unit at distance 1 */
+    if (proj[3][3] == 1.0f)                       /* orthographic */
+        return 2.0f * r * focal;
+    float depth = -e[2];
+    if (depth <= r) /* the camera is inside the sphere or it is behind: as large as it gets */
+        return INFINITY;
+    return 2.0f * r * focal / depth;
+}
+
+furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *d,
+                        furrt_draw_stats *stats)
+{
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    if (!rt || !a || !d || a->rt != rt)
+        return furrt__fail(rt ? &rt->logger : NULL, NULL, FURRT_ERR_ARGUMENT,
+                           FURRT_LOGID_ARGUMENT,
+                           "furrt_draw: needs a runtime, one of its assets and a descriptor");
+    if (all_zero(d->view, 16) || all_zero(d->proj, 16))
+        return furrt__fail(&rt->logger, NULL, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
+                           "furrt_draw: view and proj are required");
+    GLenum pending = furrt__gl_error();
+    if (pending != GL_NO_ERROR)
+        furrt__log(&rt->logger, FURRT_LOG_WARNING, FURRT_LOGID_GL_ERROR,
+                   "furrt_draw: %s was pending before the call (not the runtime's)",
+                   furrt__gl_error_name(pending));
+
+    mat4 model, view, proj, view_proj, inv_view;
+    if (all_zero(d->model, 16))
+        glm_mat4_identity(model);
+    else
+        memcpy(model, d->model, sizeof model);
+    memcpy(view, d->view, sizeof view);
+    memcpy(proj, d->proj, sizeof proj);
+    glm_mat4_mul(proj, view, view_proj);
+    glm_mat4_inv(view, inv_view);
+
+    /* --- parameters, defaults and ranges (furrt.h) --- */
+    uint32_t shells = d->shell_count ? d->shell_count : FURRT_DEFAULT_SHELLS;
+    if (shells > FURRT_MAX_SHELLS) {
+        clamped(rt, "shell_count", shells, FURRT_MAX_SHELLS);
+        shells = FURRT_MAX_SHELLS;
+    }
+    float length_scale = clampf_logged(rt, "length_scale", or_default(d->length_scale, 1.0f),
+                                       0.0f, 1e6f);
+    float length = a->info.hair_length * length_scale;
+    float fade = clampf_logged(rt, "fin_fade", or_default(d->fin_fade, 0.2f), 1e-4f, 1.0f);
+    float band = clampf_logged(rt, "fin_band", or_default(d->fin_band, 3.0f), 0.0f, 64.0f);
+    float ambient = clampf_logged(rt, "ambient", or_default(d->ambient, 0.2f), 0.0f, 1e3f);
+    float spec = clampf_logged(rt, "specular", or_default(d->specular, 0.3f), 0.0f, 1e3f);
+    float spec_exp = clampf_logged(rt, "specular_exponent",
+                                   or_default(d->specular_exponent, 48.0f), 1.0f, 4096.0f);
+    float root_shade = clampf_logged(rt, "root_shade", or_default(d->root_shade, 0.4f), 0.0f,
+                                     1.0f);
+    vec3 light_dir = {0.4f, 0.8f, 0.45f};
+    if (!all_zero(d->light_dir, 3))
+        memcpy(light_dir, d->light_dir, sizeof light_dir);
+    glm_vec3_normalize(light_dir);
+    vec3 light_color = {1, 1, 1}, tint = {1, 1, 1};
+    if (!all_zero(d->light_color, 3))
+        memcpy(light_color, d->light_color, sizeof light_color);
+    if (!all_zero(d->tint, 3))
+        memcpy(tint, d->tint, sizeof tint);
+
+    float size_px = 0.0f;
+    if (d->lod.enabled) {
+        float vh = (float)d->viewport_height;
+        if (vh <= 0.0f) {
+            GLint vp[4] = {0, 0, 0, 0};
+            glGetIntegerv(GL_VIEWPORT, vp);
+            vh = (float)vp[3];
+        }
+        size_px = projected_size(a, model, view, proj, length, vh);
+        float full = d->lod.full_size_px > 0.0f ? d->lod.full_size_px : 256.0f;
+        uint32_t lo = d->lod.min_shells ? d->lod.min_shells : 4;
+        lo = lo < shells ? lo : shells;
+        if (size_px < full) {
+            uint32_t n = (uint32_t)ceilf((float)shells * size_px / full);
+            shells = n < lo ? lo : n;
+        }
+    }
+
+    /* --- the frame's uniform block --- */
+    furrt_frame_ubo u;
+    memset(&u, 0, sizeof u);
+    memcpy(u.model, model, sizeof u.model);
+    memcpy(u.view_proj, view_proj, sizeof u.view_proj);
+    mat3 m3, nm;
+    glm_mat4_pick3(model, m3);
+    glm_mat3_inv(m3, nm);
+    glm_mat3_transpose(nm);
+    for (int c = 0; c < 3; c++)
+        for (int r = 0; r < 3; r++)
+            u.normal_matrix[4 * c + r] = nm[c][r];
+    int ortho = proj[3][3] == 1.0f;
+    u.eye[0] = inv_view[3][0];
+    u.eye[1] = inv_view[3][1];
+    u.eye[2] = inv_view[3][2];
+    u.eye[3] = ortho ? 1.0f : 0.0f;
+    vec3 back = {inv_view[2][0], inv_view[2][1], inv_view[2][2]}; /* eye +z, toward the viewer */
+    glm_vec3_normalize(back);
+    memcpy(u.view_dir, back, sizeof back);
+    u.view_dir[3] = fade;
+    memcpy(u.light_dir, light_dir, sizeof light_dir);
+    u.light_dir[3] = ambient;
+    memcpy(u.light_color, light_color, sizeof light_color);
+    u.light_color[3] = spec;
+    memcpy(u.tint, tint, sizeof tint);
+    u.tint[3] = root_shade;
+    u.spec[0] = spec_exp;
+    u.spec[1] = d->specular_shift;
+    u.spec[2] = a->info.taper;
+    u.spec[3] = length;
+    u.shells[0] = 1.0f / (float)shells;
+    u.shells[1] = band * a->info.hair_radius;
+    u.shells[2] = (float)(a->info.fin_segments ? a->info.fin_segments : 1);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, rt->ubo);
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof u, &u);
+
+    static const GLenum units[FURRT_ASSET_TEXTURES][2] = {
+        [FURRT_TEX_HAIR] = {FURRT_UNIT_HAIR, GL_TEXTURE_2D},
+        [FURRT_TEX_BASE] = {FURRT_UNIT_BASE, GL_TEXTURE_2D},
+        [FURRT_TEX_POS] = {FURRT_UNIT_POS, GL_TEXTURE_BUFFER},
+        [FURRT_TEX_NRM] = {FURRT_UNIT_NRM, GL_TEXTURE_BUFFER},
+        [FURRT_TEX_TAN] = {FURRT_UNIT_TAN, GL_TEXTURE_BUFFER},
+    };
+    int fins = !d->disable_fins && a->info.fin_count > 0 && length > 0.0f;
+    int shells_on = !d->disable_shells && length > 0.0f;
+    /* The buffer textures feed only the fins. */
+    int ntex = fins ? FURRT_ASSET_TEXTURES : FURRT_TEX_BASE + 1;
+    for (int i = 0; i < ntex; i++) {
+        glActiveTexture(GL_TEXTURE0 + units[i][0]);
+        glBindTexture(units[i][1], a->textures[i]);
+    }
+    glActiveTexture(GL_TEXTURE0);
+
+    uint32_t calls = 0;
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+    glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
+    if (!d->disable_base) {
+        glUseProgram(rt->programs[FURRT_PROG_BASE]);
+        glDrawElements(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL);
+        calls++;
+    }
+    if (shells_on || fins) {
+        if (d->alpha_to_coverage) {
+            glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+        } else {
+            glEnable(GL_BLEND);
+            glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE,
+                                GL_ONE_MINUS_SRC_ALPHA);
+            glDepthMask(GL_FALSE);
+        }
+    }
+    if (shells_on) {
+        /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
+        glUseProgram(rt->programs[FURRT_PROG_SHELL]);
+        glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
+                                (GLsizei)shells);
+        calls++;
+    }
+    if (fins) {
+        glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
+        glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
+        glUseProgram(rt->programs[FURRT_PROG_FIN]);
+        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, (GLsizei)(2 * (u.shells[2] + 1)),
+                              (GLsizei)a->info.fin_count);
+        calls++;
+    }
+
+    /* Leave the state furrt.h promises. */
+    glUseProgram(0);
+    glBindVertexArray(0);
+    glDisable(GL_BLEND);
+    glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+
+    if (stats) {
+        stats->shells = shells_on ? shells : 0;
+        stats->fins = fins ? a->info.fin_count : 0;
+        stats->draw_calls = calls;
+        stats->projected_size_px = size_px;
+    }
+    GLenum e = furrt__gl_error();
+    if (e != GL_NO_ERROR)
+        return furrt__fail(&rt->logger, NULL, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,
+                           "furrt_draw: %s while drawing", furrt__gl_error_name(e));
+    return FURRT_OK;
+}

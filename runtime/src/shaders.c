@@ -1,0 +1,308 @@
+/* shaders.c — the built-in GLSL 3.30 programs: base mesh, shells, fins. Compiled once per
+ * runtime (furrt_create); shaders are deleted as soon as their program links. */
+#include "furrt_internal.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* Shared by every stage: the per-draw uniform block (furrt_frame_ubo) and the view vector. */
+static const char common_src[] =
+    "#version 330 core\n"
+    "layout(std140) uniform FurFrame {\n"
+    "    mat4 u_model;\n"
+    "    mat4 u_view_proj;\n"
+    "    mat4 u_normal_matrix;\n"
+    "    vec4 u_eye;         /* xyz eye (world), w 1: orthographic */\n"
+    "    vec4 u_view_dir;    /* xyz toward the viewer (orthographic), w fin fade width */\n"
+    "    vec4 u_light_dir;   /* xyz toward the light, w ambient */\n"
+    "    vec4 u_light_color; /* rgb, w specular strength */\n"
+    "    vec4 u_tint;        /* rgb, w root shade */\n"
+    "    vec4 u_spec;        /* x exponent, y shift, z taper, w hair length */\n"
+    "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments */\n"
+    "};\n"
+    "vec3 fur_view_vec(vec3 wpos) {\n"
+    "    return u_eye.w > 0.5 ? u_view_dir.xyz : normalize(u_eye.xyz - wpos);\n"
+    "}\n";
+
+/* Fragment stages: hair direction and Kajiya-Kay shading (the formulas of furrt.h). */
+static const char shade_src[] =
+    "/* The hair's direction: straight up the normal today. The motion texture bends it\n"
+    " * here (and back-traces the root UV) when it arrives. */\n"
+    "vec3 fur_hair_dir(vec3 n, vec3 tg) { return n; }\n"
+    "vec3 fur_shade(vec3 base, vec3 n, vec3 tg, vec3 wpos, float h) {\n"
+    "    vec3 N = normalize(n);\n"
+    "    vec3 T = fur_hair_dir(N, tg);\n"
+    "    vec3 L = u_light_dir.xyz;\n"
+    "    vec3 V = fur_view_vec(wpos);\n"
+    "    float tl = dot(T, L);\n"
+    "    float diffuse = sqrt(max(1.0 - tl * tl, 0.0));\n"
+    "    vec3 Ts = normalize(T + u_spec.y * tg);\n"
+    "    vec3 H = normalize(L + V);\n"
+    "    float th = dot(Ts, H);\n"
+    "    float specular = pow(max(1.0 - th * th, 0.0), 0.5 * u_spec.x);\n"
+    "    float shadow = clamp(0.5 + 2.0 * dot(N, L), 0.0, 1.0);\n"
+    "    float depth = mix(u_tint.w, 1.0, h);\n"
+    "    vec3 light = u_light_color.rgb;\n"
+    "    return depth * (base * u_tint.rgb * (u_light_dir.w + light * diffuse * shadow)\n"
+    "                    + light * (u_light_color.w * specular * shadow));\n"
+    "}\n";
+
+/* Base mesh (FUR_BASE) and shells: one vertex shader. Shell i = gl_InstanceID. */
+static const char mesh_vs[] =
+    "layout(location = 0) in vec3 a_pos;\n"
+    "layout(location = 1) in vec3 a_nrm;\n"
+    "layout(location = 2) in vec4 a_tan;\n"
+    "layout(location = 3) in vec2 a_uv;\n"
+    "out vec2 v_uv;\n"
+    "out vec3 v_n;\n"
+    "out vec3 v_tg;\n"
+    "out vec3 v_wpos;\n"
+    "flat out float v_h;\n"
+    "void main() {\n"
+    "#ifdef FUR_BASE\n"
+    "    float h = 0.0;\n"
+    "#else\n"
+    "    float h = float(gl_InstanceID + 1) * u_shells.x;\n"
+    "#endif\n"
+    "    vec4 w = u_model * vec4(a_pos + a_nrm * (h * u_spec.w), 1.0);\n"
+    "    v_wpos = w.xyz;\n"
+    "    v_n = mat3(u_normal_matrix) * a_nrm;\n"
+    "    v_tg = mat3(u_model) * a_tan.xyz;\n"
+    "    v_uv = a_uv;\n"
+    "    v_h = h;\n"
+    "    gl_Position = u_view_proj * w;\n"
+    "}\n";
+
+static const char base_fs[] =
+    "uniform sampler2D u_base;\n"
+    "in vec2 v_uv;\n"
+    "in vec3 v_n;\n"
+    "in vec3 v_tg;\n"
+    "in vec3 v_wpos;\n"
+    "flat in float v_h;\n"
+    "out vec4 o_color;\n"
+    "void main() {\n"
+    "    vec3 base = texture(u_base, v_uv).rgb;\n"
+    "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, 0.0), 1.0);\n"
+    "}\n";
+
+/* A shell fragment lives where a hair at least h tall stands (R) and its cross-section,
+ * tapered toward the tip, covers the fragment (G: distance to the hair's axis / radius;
+ * FORMAT.md "HAIR"). The edge is anti-aliased over one pixel's change of G. */
+static const char shell_fs[] =
+    "uniform sampler2D u_hair;\n"
+    "uniform sampler2D u_base;\n"
+    "in vec2 v_uv;\n"
+    "in vec3 v_n;\n"
+    "in vec3 v_tg;\n"
+    "in vec3 v_wpos;\n"
+    "flat in float v_h;\n"
+    "out vec4 o_color;\n"
+    "void main() {\n"
+    "    vec2 hg = texture(u_hair, v_uv).rg;\n"
+    "    float fw = max(fwidth(hg.g), 1.0 / 64.0);\n"
+    "    if (hg.r < v_h || hg.r <= 0.0) discard;\n"
+    "    float keep = 1.0 - u_spec.z * v_h / hg.r;\n"
+    "    float a = clamp((keep - hg.g) / fw + 0.5, 0.0, 1.0);\n"
+    "    if (a <= 0.0) discard;\n"
+    "    vec3 base = texture(u_base, v_uv).rgb;\n"
+    "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, v_h), a);\n"
+    "}\n";
+
+/* Fins: instance = FINS record, vertex = strip corner (2 per segment boundary). Fins whose
+ * edge faces the viewer get weight 0 and collapse outside the clip volume. */
+static const char fin_vs[] =
+    "layout(location = 0) in uvec4 a_fin;  /* edge, va, vb, flags */\n"
+    "layout(location = 1) in vec4 a_n0;    /* n0, edge length */\n"
+    "layout(location = 2) in vec4 a_n1;    /* n1, reserved */\n"
+    "layout(location = 3) in vec4 a_uvab;  /* uva, uvb */\n"
+    "uniform samplerBuffer u_pos;\n"
+    "uniform samplerBuffer u_nrm;\n"
+    "uniform samplerBuffer u_tan;\n"
+    "out vec2 v_st;\n"
+    "out vec3 v_n;\n"
+    "out vec3 v_tg;\n"
+    "out vec3 v_wpos;\n"
+    "flat out vec4 v_uvab;\n"
+    "flat out vec2 v_band;\n"
+    "flat out float v_weight;\n"
+    "vec3 fetch3(samplerBuffer b, uint v) {\n"
+    "    int i = int(v) * 3;\n"
+    "    return vec3(texelFetch(b, i).r, texelFetch(b, i + 1).r, texelFetch(b, i + 2).r);\n"
+    "}\n"
+    "void main() {\n"
+    "    int seg = gl_VertexID >> 1;\n"
+    "    int side = gl_VertexID & 1;\n"
+    "    vec3 pa = fetch3(u_pos, a_fin.y);\n"
+    "    vec3 pb = fetch3(u_pos, a_fin.z);\n"
+    "    vec3 ne = mat3(u_normal_matrix) * (a_n0.xyz + a_n1.xyz);\n"
+    "    vec3 mid = (u_model * vec4(0.5 * (pa + pb), 1.0)).xyz;\n"
+    "    vec3 V = fur_view_vec(mid);\n"
+    "    /* Opposite faces (a knife edge) sum to 0: such an edge is always a silhouette. */\n"
+    "    ne = dot(ne, ne) > 1e-12 ? normalize(ne) : vec3(0.0);\n"
+    "    float weight = 1.0 - smoothstep(0.0, u_view_dir.w, abs(dot(ne, V)));\n"
+    "    /* A fin seen edge-on squeezes its hairs into a streak: fade those out as well\n"
+    "     * (Lengyel et al. 2001 fade fins by the angle between fin plane and view). */\n"
+    "    vec3 ed = mat3(u_model) * (pb - pa);\n"
+    "    vec3 fn = cross(ed, ne);\n"
+    "    float facing = dot(fn, fn) > 1e-20 ? abs(dot(normalize(fn), V)) : 0.0;\n"
+    "    weight *= smoothstep(0.1, 0.4, facing);\n"
+    "    v_uvab = a_uvab;\n"
+    "    v_weight = weight;\n"
+    "    if (weight <= 0.0) {\n"
+    "        v_st = vec2(0.0); v_n = vec3(0.0); v_tg = vec3(0.0); v_wpos = vec3(0.0);\n"
+    "        v_band = vec2(0.0);\n"
+    "        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);\n"
+    "        return;\n"
+    "    }\n"
+    "    uint vi = side == 0 ? a_fin.y : a_fin.z;\n"
+    "    vec3 n = fetch3(u_nrm, vi);\n"
+    "    float t = float(seg) / u_shells.z;\n"
+    "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + n * (t * u_spec.w), 1.0);\n"
+    "    v_wpos = w.xyz;\n"
+    "    v_n = mat3(u_normal_matrix) * n;\n"
+    "    v_tg = mat3(u_model) * texelFetch(u_tan, int(vi)).xyz;\n"
+    "    v_st = vec2(float(side), t);\n"
+    "    /* The band runs across the edge in UV; its UV width follows the edge's UV per world\n"
+    "     * unit (a conformal-UV estimate): rot90(uvb - uva) * band / length. */\n"
+    "    vec2 e = a_uvab.zw - a_uvab.xy;\n"
+    "    v_band = vec2(-e.y, e.x) * (u_shells.y / max(a_n0.w, 1e-20));\n"
+    "    gl_Position = u_view_proj * w;\n"
+    "}\n";
+
+/* A fin fragment at (s along the edge, h up the hair) samples the hair-height texture across
+ * the band: the hairs standing there, projected onto the fin, with the same height and taper
+ * test as the shells. Colour comes from the base texture at the root of the hair it shows. */
+static const char fin_fs[] =
+    "#define FUR_BAND_SAMPLES 8\n"
+    "uniform sampler2D u_hair;\n"
+    "uniform sampler2D u_base;\n"
+    "in vec2 v_st;\n"
+    "in vec3 v_n;\n"
+    "in vec3 v_tg;\n"
+    "in vec3 v_wpos;\n"
+    "flat in vec4 v_uvab;\n"
+    "flat in vec2 v_band;\n"
+    "flat in float v_weight;\n"
+    "out vec4 o_color;\n"
+    "void main() {\n"
+    "    vec2 uv0 = mix(v_uvab.xy, v_uvab.zw, v_st.x);\n"
+    "    vec2 gx = dFdx(uv0);\n"
+    "    vec2 gy = dFdy(uv0);\n"
+    "    float h = v_st.y;\n"
+    "    float best = 0.0;\n"
+    "    vec2 best_uv = uv0;\n"
+    "    for (int k = 0; k < FUR_BAND_SAMPLES; k++) {\n"
+    "        float d = (float(k) + 0.5) * (2.0 / float(FUR_BAND_SAMPLES)) - 1.0;\n"
+    "        vec2 uv = uv0 + v_band * d;\n"
+    "        vec2 hg = textureGrad(u_hair, uv, gx, gy).rg;\n"
+    "        if (hg.r >= h && hg.r > 0.0) {\n"
+    "            float keep = 1.0 - u_spec.z * h / hg.r;\n"
+    "            float a = clamp((keep - hg.g) * 4.0 + 0.5, 0.0, 1.0);\n"
+    "            if (a > best) { best = a; best_uv = uv; }\n"
+    "        }\n"
+    "    }\n"
+    "    float alpha = best * v_weight;\n"
+    "    if (alpha <= 0.0) discard;\n"
+    "    vec3 base = textureGrad(u_base, best_uv, gx, gy).rgb;\n"
+    "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, h), alpha);\n"
+    "}\n";
+
+static const char *const program_names[FURRT_PROG_COUNT] = {"base", "shell", "fin"};
+
+static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *program,
+                      const char *define, const char *body, int with_shading)
+{
+    const char *parts[4] = {common_src, define, with_shading ? shade_src : "", body};
+    GLuint s = glCreateShader(stage);
+    if (!s)
+        return 0;
+    glShaderSource(s, 4, parts, NULL);
+    glCompileShader(s);
+    GLint ok = GL_FALSE;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char info[768] = "";
+        glGetShaderInfoLog(s, sizeof info, NULL, info);
+        furrt__fail(&rt->logger, err, FURRT_ERR_SHADER, FURRT_LOGID_SHADER_COMPILE,
+                    "furrt: the %s program's %s shader does not compile: %s", program,
+                    stage == GL_VERTEX_SHADER ? "vertex" : "fragment", info);
+        glDeleteShader(s);
+        return 0;
+    }
+    return s;
+}
+
+static furrt_result link(furrt *rt, furrt_error *err, int which, const char *vs_define,
+                         const char *vs, const char *fs)
+{
+    const char *name = program_names[which];
+    GLuint v = compile(rt, err, GL_VERTEX_SHADER, name, vs_define, vs, 0);
+    if (!v)
+        return FURRT_ERR_SHADER;
+    GLuint f = compile(rt, err, GL_FRAGMENT_SHADER, name, "", fs, 1);
+    if (!f) {
+        glDeleteShader(v);
+        return FURRT_ERR_SHADER;
+    }
+    GLuint p = glCreateProgram();
+    glAttachShader(p, v);
+    glAttachShader(p, f);
+    glLinkProgram(p);
+    /* A linked program keeps its code: the shader objects can go now. */
+    glDetachShader(p, v);
+    glDetachShader(p, f);
+    glDeleteShader(v);
+    glDeleteShader(f);
+    GLint ok = GL_FALSE;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char info[768] = "";
+        glGetProgramInfoLog(p, sizeof info, NULL, info);
+        glDeleteProgram(p);
+        return furrt__fail(&rt->logger, err, FURRT_ERR_SHADER, FURRT_LOGID_PROGRAM_LINK,
+                           "furrt: the %s program does not link: %s", name, info);
+    }
+    GLuint block = glGetUniformBlockIndex(p, "FurFrame");
+    if (block != GL_INVALID_INDEX)
+        glUniformBlockBinding(p, block, 0);
+    static const struct { const char *name; GLint unit; } samplers[] = {
+        {"u_hair", FURRT_UNIT_HAIR}, {"u_base", FURRT_UNIT_BASE}, {"u_pos", FURRT_UNIT_POS},
+        {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},
+    };
+    glUseProgram(p);
+    for (size_t i = 0; i < sizeof samplers / sizeof samplers[0]; i++) {
+        GLint loc = glGetUniformLocation(p, samplers[i].name);
+        if (loc >= 0)
+            glUniform1i(loc, samplers[i].unit);
+    }
+    glUseProgram(0);
+    rt->programs[which] = p;
+    return FURRT_OK;
+}
+
+furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
+{
+    furrt_result r = link(rt, err, FURRT_PROG_BASE, "#define FUR_BASE 1\n", mesh_vs, base_fs);
+    if (r == FURRT_OK)
+        r = link(rt, err, FURRT_PROG_SHELL, "", mesh_vs, shell_fs);
+    if (r == FURRT_OK)
+        r = link(rt, err, FURRT_PROG_FIN, "", fin_vs, fin_fs);
+    if (r == FURRT_OK) {
+        GLenum e = furrt__gl_error();
+        if (e != GL_NO_ERROR)
+            r = furrt__fail(&rt->logger, err, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,
+                            "furrt_create: %s while building the shaders",
+                            furrt__gl_error_name(e));
+    }
+    return r;
+}
+
+void furrt__delete_programs(furrt *rt)
+{
+    for (int i = 0; i < FURRT_PROG_COUNT; i++) {
+        if (rt->programs[i])
+            glDeleteProgram(rt->programs[i]);
+        rt->programs[i] = 0;
+    }
+}

@@ -1,0 +1,130 @@
+#define _POSIX_C_SOURCE 200809L
+/* bench.c — furview --headless --bench: what a shell and the fins cost, against one
+ * base-mesh draw, on a generated 100k-triangle sphere at 512x512 (or --size).
+ *
+ * Each frame is bracketed by glFinish, so a measured time is the whole frame's GPU (on
+ * llvmpipe: CPU) work. base = t(base only) - t(clear only); a shell = (t(N shells) -
+ * t(base only)) / N; fins = t(N shells + fins) - t(N shells). Targets: a shell at most
+ * 1.1 base draws, all fins at most two shells. */
+#include "offscreen.h"
+#include "synth.h"
+#include "view.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+enum { WARMUP = 3, RUNS = 21 };
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Median frame time in ms; draw NULL: clear only. */
+static double measure(furrt *rt, furrt_asset *asset, const furrt_draw_desc *draw, int *failed)
+{
+    double t[RUNS];
+    for (int i = 0; i < WARMUP + RUNS; i++) {
+        glFinish();
+        double t0 = now_ms();
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        if (draw && furrt_draw(rt, asset, draw, NULL))
+            *failed = 1;
+        glFinish();
+        if (i >= WARMUP)
+            t[i - WARMUP] = now_ms() - t0;
+    }
+    qsort(t, RUNS, sizeof t[0], cmp_double);
+    return t[RUNS / 2];
+}
+
+int view_bench(const view_options *opt)
+{
+    char msg[256], dir[] = "/tmp/furview-bench-XXXXXX", path[64];
+    if (!mkdtemp(dir)) {
+        fprintf(stderr, "furview: cannot create a temporary directory\n");
+        return EXIT_FAIL;
+    }
+    snprintf(path, sizeof path, "%s/sphere.fur", dir);
+    /* 256 x 197: 2 * 256 * 196 = 100352 triangles. */
+    synth_sphere_desc sd = {.segments = 256, .rings = 197, .hair_size = 1024, .seed = 1};
+    if (synth_sphere_write(&sd, path, msg, sizeof msg)) {
+        fprintf(stderr, "furview: %s\n", msg);
+        rmdir(dir);
+        return EXIT_FAIL;
+    }
+    offscreen os;
+    offscreen_desc od = {.width = opt->width, .height = opt->height, .samples = opt->samples};
+    if (offscreen_create(&os, &od, msg, sizeof msg)) {
+        fprintf(stderr, "furview: %s\n", msg);
+        unlink(path);
+        rmdir(dir);
+        return EXIT_FAIL;
+    }
+    int quiet = 1, rc = EXIT_FAIL, failed = 0;
+    furrt *rt = NULL;
+    furrt_asset *asset = NULL;
+    furrt_error err;
+    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err) ||
+        furrt_asset_load(rt, &(furrt_asset_desc){.path = path}, &asset, &err))
+        goto done;
+    furrt_asset_info info;
+    furrt_asset_get_info(asset, &info);
+    view_camera cam = opt->camera;
+    view_camera_fit(&cam, &info);
+    furrt_draw_desc base = opt->draw;
+    view_camera_matrices(&cam, (float)opt->width / (float)opt->height, base.view, base.proj);
+    glClearColor(0.03f, 0.03f, 0.03f, 1.0f);
+
+    printf("furview bench: %u triangles, %u fins x %u segments, %dx%d%s, %s\n",
+           info.triangle_count, info.fin_count, info.fin_segments, opt->width, opt->height,
+           opt->samples ? " MSAA" : "", (const char *)glGetString(GL_RENDERER));
+    printf("median of %d frames, each bracketed by glFinish\n\n", RUNS);
+    double clear = measure(rt, asset, NULL, &failed);
+    static const uint32_t counts[] = {0, 16, 32, 64};
+    double t[4][2];
+    printf("%8s %14s %14s\n", "shells", "no fins (ms)", "fins (ms)");
+    for (int i = 0; i < 4; i++) {
+        for (int fins = 0; fins < 2; fins++) {
+            furrt_draw_desc d = base;
+            d.shell_count = counts[i] ? counts[i] : 1;
+            d.disable_shells = counts[i] == 0;
+            d.disable_fins = !fins;
+            t[i][fins] = measure(rt, asset, &d, &failed);
+        }
+        printf("%8u %14.3f %14.3f\n", counts[i], t[i][0], t[i][1]);
+    }
+    double base_ms = t[0][0] - clear;
+    printf("\nclear only %.3f ms; one base-mesh draw %.3f ms\n", clear, base_ms);
+    int pass = base_ms > 0;
+    for (int i = 1; i < 4; i++) {
+        double shell = (t[i][0] - t[0][0]) / counts[i];
+        double fins = t[i][1] - t[i][0];
+        double ratio = shell / base_ms, fins_in_shells = fins / shell;
+        printf("%2u shells: a shell %.3f ms = %.2fx a base draw (target <= 1.1); "
+               "fins %.3f ms = %.2f shells (target <= 2)\n",
+               counts[i], shell, ratio, fins, fins_in_shells);
+        if (counts[i] == 64)
+            pass = pass && ratio <= 1.1 && fins_in_shells <= 2.0;
+    }
+    printf("\n%s (judged at 64 shells, where the per-shell figure is least noisy)\n",
+           pass ? "targets met" : "targets NOT met");
+    rc = failed ? EXIT_FAIL : EXIT_OK;
+done:
+    furrt_asset_destroy(rt, asset);
+    furrt_destroy(rt);
+    offscreen_destroy(&os);
+    unlink(path);
+    rmdir(dir);
+    return rc;
+}

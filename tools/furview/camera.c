@@ -1,0 +1,54 @@
+/* camera.c — the orbit camera and the object's spin. */
+#include "view.h"
+
+#include <cglm/cglm.h>
+#include <math.h>
+#include <string.h>
+
+void view_camera_fit(view_camera *cam, const furrt_asset_info *info)
+{
+    vec3 ext;
+    for (int i = 0; i < 3; i++) {
+        cam->target[i] = 0.5f * (info->bounds_min[i] + info->bounds_max[i]);
+        ext[i] = info->bounds_max[i] - info->bounds_min[i];
+    }
+    if (cam->fov <= 0.0f)
+        cam->fov = 35.0f;
+    if (cam->distance <= 0.0f) {
+        float r = 0.5f * glm_vec3_norm(ext) + info->hair_length;
+        cam->distance = 1.15f * r / sinf(glm_rad(0.5f * cam->fov));
+    }
+}
+
+void view_camera_matrices(const view_camera *cam, float aspect, float view[16], float proj[16])
+{
+    float yaw = glm_rad(cam->yaw), pitch = glm_rad(cam->pitch);
+    vec3 target = {cam->target[0], cam->target[1], cam->target[2]};
+    vec3 eye = {target[0] + cam->distance * cosf(pitch) * sinf(yaw),
+                target[1] + cam->distance * sinf(pitch),
+                target[2] + cam->distance * cosf(pitch) * cosf(yaw)};
+    vec3 up = {0.0f, 1.0f, 0.0f};
+    mat4 v, p;
+    glm_lookat(eye, target, up, v);
+    float near = cam->distance * 0.05f, far = cam->distance * 4.0f;
+    glm_perspective(glm_rad(cam->fov), aspect, near, far, p);
+    memcpy(view, v, sizeof v);
+    memcpy(proj, p, sizeof p);
+}
+
+void view_spin_matrix(float degrees, float model[16])
+{
+    mat4 m;
+    glm_rotate_make(m, glm_rad(degrees), (vec3){0.0f, 1.0f, 0.0f});
+    memcpy(model, m, sizeof m);
+}
+
+void view_log(void *user, furrt_log_level level, furrt_log_id id, const char *message)
+{
+    const int *quiet = user;
+    if (level == FURRT_LOG_INFO && (!quiet || *quiet))
+        return;
+    fprintf(stderr, "furview: %s [%s]: %s\n",
+            level == FURRT_LOG_ERROR ? "error" : level == FURRT_LOG_WARNING ? "warning" : "info",
+            furrt_log_id_name(id), message);
+}

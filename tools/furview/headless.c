@@ -1,0 +1,91 @@
+#define _POSIX_C_SOURCE 200809L
+/* headless.c — furview --headless: render frames offscreen (EGL surfaceless) to PNG. */
+#include "offscreen.h"
+#include "view.h"
+
+#include <stb_image_write.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static int write_png(const char *path, const uint8_t *rgba, int w, int h)
+{
+    uint8_t *rgb = malloc((size_t)w * (size_t)h * 3);
+    if (!rgb)
+        return -1;
+    for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+        memcpy(rgb + 3 * i, rgba + 4 * i, 3);
+    int ok = stbi_write_png(path, w, h, 3, rgb, w * 3);
+    free(rgb);
+    return ok ? 0 : -1;
+}
+
+int view_headless(const view_options *opt)
+{
+    char msg[256];
+    offscreen os;
+    offscreen_desc od = {.width = opt->width, .height = opt->height, .samples = opt->samples};
+    if (offscreen_create(&os, &od, msg, sizeof msg)) {
+        fprintf(stderr, "furview: %s\n", msg);
+        return EXIT_FAIL;
+    }
+    int quiet = opt->quiet, rc = EXIT_FAIL;
+    furrt *rt = NULL;
+    furrt_asset *asset = NULL;
+    furrt_error err;
+    uint8_t *pixels = NULL;
+    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
+        goto done;
+    if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, &asset, &err)) {
+        rc = err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+        goto done;
+    }
+    if (opt->out_dir && mkdir(opt->out_dir, 0777) != 0) {
+        struct stat st;
+        if (stat(opt->out_dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "furview: cannot create directory %s\n", opt->out_dir);
+            goto done;
+        }
+    }
+    furrt_asset_info info;
+    furrt_asset_get_info(asset, &info);
+    view_camera cam = opt->camera;
+    view_camera_fit(&cam, &info);
+    furrt_draw_desc d = opt->draw;
+    view_camera_matrices(&cam, (float)opt->width / (float)opt->height, d.view, d.proj);
+    pixels = malloc((size_t)opt->width * (size_t)opt->height * 4);
+    if (!pixels)
+        goto done;
+    for (int f = 0; f < opt->frames; f++) {
+        view_spin_matrix(opt->spin * (float)f, d.model);
+        offscreen_begin(&os);
+        glClearColor(opt->background[0], opt->background[1], opt->background[2], 1.0f);
+        glClearDepth(1.0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        furrt_draw_stats stats;
+        if (furrt_draw(rt, asset, &d, &stats))
+            goto done;
+        if (opt->out_dir || f == opt->frames - 1) {
+            char path[4096];
+            if (opt->out_dir)
+                snprintf(path, sizeof path, "%s/frame_%04d.png", opt->out_dir, f);
+            else
+                snprintf(path, sizeof path, "%s", opt->out);
+            offscreen_read_rgba8(&os, pixels);
+            if (write_png(path, pixels, opt->width, opt->height)) {
+                fprintf(stderr, "furview: cannot write %s\n", path);
+                goto done;
+            }
+            if (!opt->quiet)
+                fprintf(stderr, "furview: %s (%u shells, %u fins)\n", path, stats.shells,
+                        stats.fins);
+        }
+    }
+    rc = EXIT_OK;
+done:
+    free(pixels);
+    furrt_asset_destroy(rt, asset);
+    furrt_destroy(rt);
+    offscreen_destroy(&os);
+    return rc;
+}

@@ -1,0 +1,218 @@
+#define _POSIX_C_SOURCE 200809L
+/* main.c — furview: look at a .fur asset in a window, or render it headless to PNG. */
+#include "view.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage[] =
+    "usage: furview ASSET.fur [options]                      a window (GLFW)\n"
+    "       furview ASSET.fur --headless [--size 512x512] [--frames N]\n"
+    "                         (--out FRAME.png | --out-dir DIR) [options]\n"
+    "       furview --headless --bench [--size 512x512]      shell and fin costs on llvmpipe\n"
+    "\n"
+    "camera:   --yaw DEG  --pitch DEG  --distance D (default: fit)  --fov DEG (35)\n"
+    "          --spin DEG  object turn per frame (default 0; 360/frames with --out-dir)\n"
+    "shells:   --shells N (1..256, default 32)  --length SCALE  --no-shells  --no-base\n"
+    "          --lod [FULL_PX]  fewer shells when the object is small on screen\n"
+    "fins:     --no-fins  --fin-fade W (0.2)  --fin-band RADII (3)\n"
+    "light:    --light X,Y,Z  --light-color R,G,B  --ambient A  --specular S\n"
+    "          --spec-exp P  --spec-shift S  --tint R,G,B  --root-shade F\n"
+    "output:   --msaa N  --a2c (alpha-to-coverage; needs --msaa)  --background R,G,B\n"
+    "          -q (quiet)\n"
+    "\n"
+    "window keys: drag = orbit, wheel = zoom, space = spin, up/down = shells x2 / /2,\n"
+    "             F fins, S shells, B base mesh, R reset, Esc quit\n"
+    "exit status: 0 success, 1 failure, 2 usage error, 3 the asset cannot be loaded\n";
+
+static int parse_float(const char *s, float *out)
+{
+    char *end;
+    errno = 0;
+    float v = strtof(s, &end);
+    if (errno || end == s || *end || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < lo || v > hi)
+        return -1;
+    *out = (int)v;
+    return 0;
+}
+
+static int parse_vec3(const char *s, float out[3])
+{
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", s);
+    char *save = NULL, *tok = strtok_r(buf, ",", &save);
+    for (int i = 0; i < 3; i++) {
+        if (!tok || parse_float(tok, &out[i]))
+            return -1;
+        tok = strtok_r(NULL, ",", &save);
+    }
+    return tok ? -1 : 0;
+}
+
+static int parse_size(const char *s, int *w, int *h)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, "%s", s);
+    char *x = strchr(buf, 'x');
+    if (!x)
+        return -1;
+    *x = 0;
+    return parse_int(buf, 1, 16384, w) || parse_int(x + 1, 1, 16384, h) ? -1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+    view_options o;
+    memset(&o, 0, sizeof o);
+    o.width = o.height = 512;
+    o.frames = 1;
+    o.spin = NAN;
+    o.background[0] = o.background[1] = o.background[2] = 0.03f;
+    o.camera.pitch = 15.0f;
+    o.camera.yaw = 30.0f;
+    int n;
+    float f;
+#define NEED_ARG()                                                              \
+    do {                                                                        \
+        if (i + 1 >= argc) {                                                    \
+            fprintf(stderr, "furview: %s needs a value\n\n%s", a, usage);       \
+            return EXIT_USAGE;                                                  \
+        }                                                                       \
+        v = argv[++i];                                                          \
+    } while (0)
+#define BAD()                                                                   \
+    do {                                                                        \
+        fprintf(stderr, "furview: bad value '%s' for %s\n", v, a);              \
+        return EXIT_USAGE;                                                      \
+    } while (0)
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = NULL;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        } else if (!strcmp(a, "--headless")) {
+            o.headless = 1;
+        } else if (!strcmp(a, "--bench")) {
+            o.bench = 1;
+        } else if (!strcmp(a, "-q")) {
+            o.quiet = 1;
+        } else if (!strcmp(a, "--size")) {
+            NEED_ARG();
+            if (parse_size(v, &o.width, &o.height))
+                BAD();
+        } else if (!strcmp(a, "--frames")) {
+            NEED_ARG();
+            if (parse_int(v, 1, 100000, &o.frames))
+                BAD();
+        } else if (!strcmp(a, "--out")) {
+            NEED_ARG();
+            o.out = v;
+        } else if (!strcmp(a, "--out-dir")) {
+            NEED_ARG();
+            o.out_dir = v;
+        } else if (!strcmp(a, "--msaa")) {
+            NEED_ARG();
+            if (parse_int(v, 0, 64, &o.samples))
+                BAD();
+        } else if (!strcmp(a, "--a2c")) {
+            o.draw.alpha_to_coverage = true;
+        } else if (!strcmp(a, "--yaw") || !strcmp(a, "--pitch") || !strcmp(a, "--distance") ||
+                   !strcmp(a, "--fov") || !strcmp(a, "--spin") || !strcmp(a, "--length") ||
+                   !strcmp(a, "--fin-fade") || !strcmp(a, "--fin-band") ||
+                   !strcmp(a, "--ambient") || !strcmp(a, "--specular") ||
+                   !strcmp(a, "--spec-exp") || !strcmp(a, "--spec-shift") ||
+                   !strcmp(a, "--root-shade")) {
+            NEED_ARG();
+            if (parse_float(v, &f))
+                BAD();
+            if (!strcmp(a, "--yaw")) o.camera.yaw = f;
+            else if (!strcmp(a, "--pitch")) o.camera.pitch = f;
+            else if (!strcmp(a, "--distance")) { if (f <= 0) BAD(); o.camera.distance = f; }
+            else if (!strcmp(a, "--fov")) { if (f <= 1 || f >= 170) BAD(); o.camera.fov = f; }
+            else if (!strcmp(a, "--spin")) o.spin = f;
+            else if (!strcmp(a, "--length")) { if (f <= 0) BAD(); o.draw.length_scale = f; }
+            else if (!strcmp(a, "--fin-fade")) { if (f <= 0) BAD(); o.draw.fin_fade = f; }
+            else if (!strcmp(a, "--fin-band")) { if (f <= 0) BAD(); o.draw.fin_band = f; }
+            else if (!strcmp(a, "--ambient")) o.draw.ambient = f;
+            else if (!strcmp(a, "--specular")) o.draw.specular = f;
+            else if (!strcmp(a, "--spec-exp")) o.draw.specular_exponent = f;
+            else if (!strcmp(a, "--spec-shift")) o.draw.specular_shift = f;
+            else o.draw.root_shade = f;
+        } else if (!strcmp(a, "--light") || !strcmp(a, "--light-color") || !strcmp(a, "--tint") ||
+                   !strcmp(a, "--background")) {
+            NEED_ARG();
+            float *dst = !strcmp(a, "--light") ? o.draw.light_dir
+                         : !strcmp(a, "--light-color") ? o.draw.light_color
+                         : !strcmp(a, "--tint") ? o.draw.tint : o.background;
+            if (parse_vec3(v, dst))
+                BAD();
+        } else if (!strcmp(a, "--shells")) {
+            NEED_ARG();
+            if (parse_int(v, 1, (int)FURRT_MAX_SHELLS, &n))
+                BAD();
+            o.draw.shell_count = (uint32_t)n;
+        } else if (!strcmp(a, "--lod")) {
+            o.draw.lod.enabled = true;
+            if (i + 1 < argc && argv[i + 1][0] != '-' && !parse_float(argv[i + 1], &f) && f > 0) {
+                o.draw.lod.full_size_px = f;
+                i++;
+            }
+        } else if (!strcmp(a, "--no-fins")) {
+            o.draw.disable_fins = true;
+        } else if (!strcmp(a, "--no-shells")) {
+            o.draw.disable_shells = true;
+        } else if (!strcmp(a, "--no-base")) {
+            o.draw.disable_base = true;
+        } else if (a[0] == '-') {
+            fprintf(stderr, "furview: unknown option '%s'\n\n%s", a, usage);
+            return EXIT_USAGE;
+        } else if (!o.asset) {
+            o.asset = a;
+        } else {
+            fprintf(stderr, "furview: one asset at a time ('%s' and '%s')\n", o.asset, a);
+            return EXIT_USAGE;
+        }
+    }
+#undef NEED_ARG
+#undef BAD
+    if (o.bench) {
+        if (!o.headless) {
+            fprintf(stderr, "furview: --bench runs headless: add --headless\n");
+            return EXIT_USAGE;
+        }
+        return view_bench(&o);
+    }
+    if (!o.asset) {
+        fputs(usage, stderr);
+        return EXIT_USAGE;
+    }
+    if (o.draw.alpha_to_coverage && o.samples == 0 && o.headless) {
+        fprintf(stderr, "furview: --a2c needs a multisampled target: add --msaa 4\n");
+        return EXIT_USAGE;
+    }
+    if (o.headless) {
+        if (!o.out == !o.out_dir) {
+            fprintf(stderr, "furview: --headless needs --out FRAME.png or --out-dir DIR\n");
+            return EXIT_USAGE;
+        }
+        if (isnan(o.spin))
+            o.spin = o.out_dir && o.frames > 1 ? 360.0f / (float)o.frames : 0.0f;
+        return view_headless(&o);
+    }
+    if (isnan(o.spin))
+        o.spin = 0.0f;
+    return view_window(&o);
+}

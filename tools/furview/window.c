@@ -1,0 +1,164 @@
+/* window.c — furview's window (GLFW): orbit, zoom, spin, shell count and toggles. */
+#include "view.h"
+
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+#include <math.h>
+#include <string.h>
+
+typedef struct window_state {
+    view_options opt;      /* the command line: R resets to it */
+    view_camera cam, cam0;
+    furrt_draw_desc draw;
+    int spinning;
+    float angle;
+    int dragging;
+    double last_x, last_y;
+} window_state;
+
+static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
+{
+    (void)scancode;
+    (void)mods;
+    if (action != GLFW_PRESS && action != GLFW_REPEAT)
+        return;
+    window_state *s = glfwGetWindowUserPointer(w);
+    uint32_t n = s->draw.shell_count ? s->draw.shell_count : FURRT_DEFAULT_SHELLS;
+    switch (key) {
+    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, GLFW_TRUE); break;
+    case GLFW_KEY_SPACE: s->spinning = !s->spinning; break;
+    case GLFW_KEY_UP: s->draw.shell_count = n * 2 > FURRT_MAX_SHELLS ? FURRT_MAX_SHELLS : n * 2; break;
+    case GLFW_KEY_DOWN: s->draw.shell_count = n / 2 ? n / 2 : 1; break;
+    case GLFW_KEY_F: s->draw.disable_fins = !s->draw.disable_fins; break;
+    case GLFW_KEY_S: s->draw.disable_shells = !s->draw.disable_shells; break;
+    case GLFW_KEY_B: s->draw.disable_base = !s->draw.disable_base; break;
+    case GLFW_KEY_R:
+        s->cam = s->cam0;
+        s->draw = s->opt.draw;
+        s->angle = 0.0f;
+        s->spinning = 0;
+        break;
+    default: break;
+    }
+}
+
+static void on_button(GLFWwindow *w, int button, int action, int mods)
+{
+    (void)mods;
+    window_state *s = glfwGetWindowUserPointer(w);
+    if (button == GLFW_MOUSE_BUTTON_LEFT) {
+        s->dragging = action == GLFW_PRESS;
+        glfwGetCursorPos(w, &s->last_x, &s->last_y);
+    }
+}
+
+static void on_cursor(GLFWwindow *w, double x, double y)
+{
+    window_state *s = glfwGetWindowUserPointer(w);
+    if (!s->dragging)
+        return;
+    s->cam.yaw -= (float)(x - s->last_x) * 0.4f;
+    s->cam.pitch += (float)(y - s->last_y) * 0.4f;
+    s->cam.pitch = s->cam.pitch > 89.0f ? 89.0f : s->cam.pitch < -89.0f ? -89.0f : s->cam.pitch;
+    s->last_x = x;
+    s->last_y = y;
+}
+
+static void on_scroll(GLFWwindow *w, double dx, double dy)
+{
+    (void)dx;
+    window_state *s = glfwGetWindowUserPointer(w);
+    s->cam.distance *= powf(0.9f, (float)dy);
+}
+
+int view_window(const view_options *opt)
+{
+    if (!glfwInit()) {
+        fprintf(stderr, "furview: no display (GLFW cannot start); use --headless\n");
+        return EXIT_FAIL;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
+    glfwWindowHint(GLFW_SAMPLES, opt->samples ? opt->samples : 4);
+    GLFWwindow *win = glfwCreateWindow(opt->width, opt->height, "furview", NULL, NULL);
+    if (!win) {
+        fprintf(stderr, "furview: cannot open an OpenGL 3.3 core window\n");
+        glfwTerminate();
+        return EXIT_FAIL;
+    }
+    glfwMakeContextCurrent(win);
+    glfwSwapInterval(0); /* the title shows real frame rates */
+
+    int quiet = opt->quiet, rc = EXIT_FAIL;
+    furrt *rt = NULL;
+    furrt_asset *asset = NULL;
+    furrt_error err;
+    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
+        goto done;
+    if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, &asset, &err)) {
+        rc = err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+        goto done;
+    }
+    furrt_asset_info info;
+    furrt_asset_get_info(asset, &info);
+    window_state s;
+    memset(&s, 0, sizeof s);
+    s.opt = *opt;
+    s.cam = opt->camera;
+    view_camera_fit(&s.cam, &info);
+    s.cam0 = s.cam;
+    s.draw = opt->draw;
+    glfwSetWindowUserPointer(win, &s);
+    glfwSetKeyCallback(win, on_key);
+    glfwSetMouseButtonCallback(win, on_button);
+    glfwSetCursorPosCallback(win, on_cursor);
+    glfwSetScrollCallback(win, on_scroll);
+
+    const char *name = strrchr(opt->asset, '/');
+    name = name ? name + 1 : opt->asset;
+    double last = glfwGetTime(), title_time = last;
+    int frames = 0;
+    rc = EXIT_OK;
+    while (!glfwWindowShouldClose(win)) {
+        double now = glfwGetTime();
+        if (s.spinning)
+            s.angle += (float)(now - last) * 45.0f; /* degrees per second */
+        last = now;
+        int fw, fh;
+        glfwGetFramebufferSize(win, &fw, &fh);
+        glViewport(0, 0, fw, fh);
+        glEnable(GL_FRAMEBUFFER_SRGB);
+        glClearColor(opt->background[0], opt->background[1], opt->background[2], 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        furrt_draw_desc d = s.draw;
+        view_camera_matrices(&s.cam, fh > 0 ? (float)fw / (float)fh : 1.0f, d.view, d.proj);
+        view_spin_matrix(s.angle, d.model);
+        d.viewport_height = (uint32_t)fh;
+        furrt_draw_stats stats;
+        if (furrt_draw(rt, asset, &d, &stats)) {
+            rc = EXIT_FAIL;
+            break;
+        }
+        glfwSwapBuffers(win);
+        glfwPollEvents();
+        frames++;
+        if (now - title_time >= 0.5) {
+            char title[256];
+            snprintf(title, sizeof title, "furview - %s - %u shells%s - %.0f fps", name,
+                     stats.shells, stats.fins ? " + fins" : "",
+                     (double)frames / (now - title_time));
+            glfwSetWindowTitle(win, title);
+            title_time = now;
+            frames = 0;
+        }
+    }
+done:
+    furrt_asset_destroy(rt, asset);
+    furrt_destroy(rt);
+    glfwDestroyWindow(win);
+    glfwTerminate();
+    return rc;
+}
