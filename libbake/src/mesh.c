@@ -28,6 +28,7 @@ const char *bake_result_name(bake_result r)
 {
     static const char *const names[BAKE_RESULT_COUNT_] = {
         "ok", "io", "format", "data", "unsupported", "empty", "nomem", "argument", "internal",
+        "validation",
     };
     return (unsigned)r < BAKE_RESULT_COUNT_ ? names[r] : "unknown";
 }
@@ -105,6 +106,22 @@ bake_mesh *bake_mesh_create(const char *source, uint32_t vertex_count, uint32_t 
     return m;
 }
 
+bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path)
+{
+    for (uint32_t i = 0; i < mesh->file_count; i++)
+        if (strcmp(mesh->files[i], path) == 0)
+            return BAKE_OK;
+    char **files = bake_realloc(mesh->files, (mesh->file_count + 1) * sizeof *files);
+    if (!files)
+        return BAKE_ERR_NOMEM;
+    mesh->files = files;
+    files[mesh->file_count] = NULL;
+    if (bake_mesh_set_string(&files[mesh->file_count], path) != BAKE_OK)
+        return BAKE_ERR_NOMEM;
+    mesh->file_count++;
+    return BAKE_OK;
+}
+
 void bake_mesh_set_image_pixels(bake_mesh *mesh, uint32_t i, uint32_t width, uint32_t height,
                                 uint8_t *rgba)
 {
@@ -139,5 +156,8 @@ void bake_mesh_free(bake_mesh *m)
             bake_free(m->images[i].rgba);
         }
     bake_free(m->images);
+    for (uint32_t i = 0; i < m->file_count; i++)
+        bake_free(m->files[i]);
+    bake_free(m->files);
     bake_free(m);
 }

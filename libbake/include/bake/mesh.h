@@ -32,6 +32,7 @@ typedef enum bake_result {
     BAKE_ERR_NOMEM,       /* an allocation failed or a size would overflow */
     BAKE_ERR_ARGUMENT,    /* the caller passed an invalid argument */
     BAKE_ERR_INTERNAL,    /* a library raised an unexpected exception */
+    BAKE_ERR_VALIDATION,  /* the bake refused a mesh with validation errors (see the report) */
     BAKE_RESULT_COUNT_
 } bake_result;
 
@@ -111,6 +112,11 @@ typedef struct bake_mesh {
      * accessors' counts over the instanced primitives; OBJ/PLY/OFF/STL/DRC:
      * the file's vertex (position) count. */
     uint64_t source_vertex_count;
+
+    /* Every other file the import read (glTF buffers and images, OBJ .mtl and
+     * textures), as paths usable from the working directory: for depfiles. */
+    uint32_t file_count;
+    char **files;
 } bake_mesh;
 
 /* Attributes a bake_mesh_create() call allocates besides positions. */
@@ -133,6 +139,9 @@ void bake_mesh_free(bake_mesh *mesh);
 
 /* Copies s into *dst (freeing what was there). Returns BAKE_ERR_NOMEM on failure. */
 bake_result bake_mesh_set_string(char **dst, const char *s);
+
+/* Records a file the import read (see bake_mesh.files); duplicates are kept once. */
+bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path);
 
 /* Takes ownership of a malloc'ed RGBA8 buffer for mesh->images[i]. */
 void bake_mesh_set_image_pixels(bake_mesh *mesh, uint32_t i, uint32_t width, uint32_t height,
