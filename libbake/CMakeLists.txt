@@ -22,7 +22,7 @@ target_include_directories(bake
 # Debian's libdraco.so exports its own copy of tinygltf's symbols: link the
 # static archive so our tinygltf (built with Draco in gltf_bridge.cpp) is the one used.
 target_link_libraries(bake PRIVATE
-  draco::draco_static OpenMeshCore PkgConfig::OIIO nlohmann_json::nlohmann_json
+  furbake::formats draco::draco_static OpenMeshCore PkgConfig::OIIO nlohmann_json::nlohmann_json xxhash
   cjson Threads::Threads m)
 target_include_directories(bake SYSTEM PRIVATE /usr/include/cjson)
 target_compile_definitions(bake PRIVATE FURBAKE_VERSION="${PROJECT_VERSION}")

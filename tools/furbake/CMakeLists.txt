@@ -1,5 +1,5 @@
 file(GLOB furbake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(furbake ${furbake_sources})
 furbake_target(furbake)
-target_link_libraries(furbake PRIVATE furbake::bake m)
+target_link_libraries(furbake PRIVATE furbake::bake furbake::formats m)
 install(TARGETS furbake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -37,6 +37,16 @@ int cli_parse_double(const char *s, double *out);
 /* Writes text to path ("-" = stdout) through a temporary file and rename. */
 int cli_write_text(const char *path, const char *text, bake_error *err);
 
+/* The validation summary on stderr: a line, then errors and warnings (all with verbose). */
+void cli_print_report(const bake_report *r, const char *name, int verbose);
+/* --ignore / --severity lists; return the offending item or NULL. */
+const char *cli_parse_codes(char *list, uint32_t *mask);
+const char *cli_parse_severities(char *list, bake_validate_desc *d);
+/* A JSON string literal for s. */
+void cli_json_string(FILE *f, const char *s);
+
 int cmd_validate(int argc, char **argv);
+int cmd_bake(int argc, char **argv);
+int cmd_info(int argc, char **argv);
 
 #endif

@@ -130,7 +130,7 @@ static int walk_dir(input_list *l, const char *dir, int depth)
 }
 
 /* Parses "a,b,c" codes into a mask; returns the bad code or NULL. */
-static const char *parse_codes(char *list, uint32_t *mask)
+const char *cli_parse_codes(char *list, uint32_t *mask)
 {
     for (char *save = NULL, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         bake_check c = bake_check_from_code(tok);
@@ -141,7 +141,7 @@ static const char *parse_codes(char *list, uint32_t *mask)
     return NULL;
 }
 
-static const char *parse_severities(char *list, bake_validate_desc *d)
+const char *cli_parse_severities(char *list, bake_validate_desc *d)
 {
     for (char *save = NULL, *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         char *eq = strchr(tok, '=');
@@ -161,7 +161,7 @@ static const char *parse_severities(char *list, bake_validate_desc *d)
 }
 
 /* JSON string escaping for the few strings the tool writes itself. */
-static void json_string(FILE *f, const char *s)
+void cli_json_string(FILE *f, const char *s)
 {
     fputc('"', f);
     for (; *s; s++) {
@@ -176,7 +176,7 @@ static void json_string(FILE *f, const char *s)
     fputc('"', f);
 }
 
-static void print_summary(const bake_report *r, const char *name, int verbose)
+void cli_print_report(const bake_report *r, const char *name, int verbose)
 {
     const bake_finding *isl = bake_report_finding(r, BAKE_CHECK_UV_ISLANDS);
     fprintf(stderr, "%s: %s  %u triangles, UV set %u", name, r->failed ? "FAIL" : "pass",
@@ -265,13 +265,13 @@ int cmd_validate(int argc, char **argv)
                 goto usage_bad;
             break;
         case OPT_IGNORE:
-            if ((bad = parse_codes(optarg, &desc.ignore_mask))) {
+            if ((bad = cli_parse_codes(optarg, &desc.ignore_mask))) {
                 fprintf(stderr, "furbake validate: --ignore: unknown code '%s'\n", bad);
                 return EXIT_USAGE;
             }
             break;
         case OPT_SEVERITY:
-            if ((bad = parse_severities(optarg, &desc))) {
+            if ((bad = cli_parse_severities(optarg, &desc))) {
                 fprintf(stderr, "furbake validate: --severity: expected CODE=error|warning|info, got '%s'\n", bad);
                 return EXIT_USAGE;
             }
@@ -354,10 +354,10 @@ int cmd_validate(int argc, char **argv)
             fprintf(stderr, "furbake validate: %s\n", err.message);
             if (json) {
                 fputs("{\"schema\": \"furbake.validate/1\", \"source\": ", json);
-                json_string(json, in->display);
+                cli_json_string(json, in->display);
                 fprintf(json, ", \"result\": \"unreadable\", \"error\": {\"code\": \"%s\", \"message\": ",
                         bake_result_name(err.code));
-                json_string(json, err.message);
+                cli_json_string(json, err.message);
                 fputs("}}", json);
             }
             continue;
@@ -380,7 +380,7 @@ int cmd_validate(int argc, char **argv)
         else
             passed++;
         if (!quiet)
-            print_summary(report, in->display, verbose);
+            cli_print_report(report, in->display, verbose);
         if (json) {
             char *text = bake_report_to_json(report);
             if (text)

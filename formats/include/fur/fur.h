@@ -161,6 +161,29 @@ uint16_t fur_asset_minor_version(const fur_asset *asset);
 /* The whole file's bytes (mapped or copied). */
 const uint8_t *fur_asset_bytes(const fur_asset *asset, uint64_t *size);
 
+/* Inspection for tools (furbake info): what a file says about itself, even when
+ * it is broken. Reads the header and as much of the table as lies inside the
+ * file, checks each chunk's bounds and checksum on its own, and runs the full
+ * open (fur_open_memory) for the verdict. Never hands out chunk pointers. */
+enum { FUR_CHUNK_OK = 0, FUR_CHUNK_BAD_CHECKSUM, FUR_CHUNK_OUT_OF_BOUNDS };
+typedef struct fur_inspection {
+    fur_result verdict;          /* what fur_open would say */
+    fur_error verdict_error;
+    uint64_t actual_size;        /* bytes in the file */
+    int header_read;             /* the header (64 bytes, right magic) was there to read */
+    uint16_t major, minor;
+    uint64_t file_size;          /* as the header says */
+    uint32_t chunk_count;        /* entries read (those inside the file) */
+    fur_chunk_info *chunks;
+    int *chunk_status;           /* FUR_CHUNK_OK / _BAD_CHECKSUM / _OUT_OF_BOUNDS */
+    fur_params params;           /* when a PARM chunk of the right size was found, else zero */
+    int has_params;
+    char *meta;                  /* META as a NUL-terminated copy, or NULL */
+} fur_inspection;
+
+fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *err);
+void fur_inspection_free(fur_inspection *in);
+
 /* "VPOS" for a type; buf must hold 5 bytes. */
 const char *fur_fourcc_str(uint32_t type, char buf[5]);
 

@@ -1,0 +1,92 @@
+/* bake/asset.h — bake a mesh into a .fur asset (formats/FORMAT.md).
+ *
+ * The stages, in order (each timed in bake_stats):
+ *   validate    the fur checks (bake/validate.h); --fix-tiles shifts islands that a
+ *               whole-tile shift brings into [0,1], then validation runs again;
+ *               a mesh with errors is refused (BAKE_ERR_VALIDATION) unless forced
+ *   normals     smooth area-weighted normals over the position weld, when the file has none
+ *   tangents    MikkTSpace-compatible (bake/tangents.h) where the file has none
+ *               (or always with regen_tangents); may split vertices on mirror seams
+ *   weld        positions welded across UV and normal seams (exact, or epsilon)
+ *   adjacency   welded edges with their one or two faces; non-manifold edges noted
+ *   fins        one fin per eligible edge: face normals, UVs on one side, length
+ *   hair        the hair-height texture and its mips (bake/hairmap.h)
+ *   base        base colour resampled into the fur UV layout, with mips
+ *   write       the asset, written atomically (temporary file + rename)
+ *
+ * The fur UV layout is the mesh's chosen UV set (after --fix-tiles) when it
+ * passes the fur checks. Deterministic: the same mesh and options give a
+ * byte-identical file.
+ */
+#ifndef BAKE_ASSET_H
+#define BAKE_ASSET_H
+
+#include "bake/hairmap.h"
+#include "bake/mesh.h"
+#include "bake/validate.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum bake_stage {
+    BAKE_STAGE_VALIDATE = 0,
+    BAKE_STAGE_NORMALS,
+    BAKE_STAGE_TANGENTS,
+    BAKE_STAGE_WELD,
+    BAKE_STAGE_ADJACENCY,
+    BAKE_STAGE_FINS,
+    BAKE_STAGE_HAIR,
+    BAKE_STAGE_BASE,
+    BAKE_STAGE_WRITE,
+    BAKE_STAGE_COUNT_
+} bake_stage;
+
+const char *bake_stage_name(bake_stage stage); /* "validate", "normals", ... */
+
+typedef struct bake_desc {
+    uint32_t uv_set;              /* the UV set to check and to lay the fur out in (default 0) */
+    bake_hair_desc hair;          /* zero fields take bake_hair_defaults(); hair.uv_set is set from uv_set */
+    uint32_t fin_segments;        /* segments per fin strip, 1..64; 0 = 4 */
+    double weld_epsilon;          /* 0 = exact position weld */
+    int keep_nonmanifold_fins;    /* 0: drop fins on non-manifold edges (default); 1: keep them */
+    int fix_tiles;                /* shift islands into [0,1] where a whole-tile shift fixes them */
+    int force;                    /* bake despite validation errors */
+    int regen_tangents;           /* ignore the file's tangents */
+    /* Base colour: color_image (a path, read through the mesh's UVs like the
+     * material's own texture) overrides the material's texture; with neither, the
+     * materials' base colour factors (or flat_color when has_flat_color) fill it. */
+    const char *color_image;
+    int has_flat_color;
+    float flat_color[4];          /* linear RGBA */
+    uint32_t base_size;           /* base colour texture side; 0 = the hair texture's, at most 2048 */
+    bake_validate_desc validate;  /* severity overrides etc.; uv_set and texture_size are set from above */
+    const char *write_maps_dir;   /* when set, also write hair.png, hair-distance.png, base.png there */
+    void (*progress)(void *user, bake_stage stage, double fraction);
+    void *progress_user;
+} bake_desc;
+
+typedef struct bake_stats {
+    double seconds[BAKE_STAGE_COUNT_];
+    double total_seconds;
+    uint32_t vertices, triangles, welded_vertices;
+    uint32_t edges, boundary_edges, nonmanifold_edges, fins;
+    uint32_t split_vertices;      /* added by the tangent stage */
+    uint32_t fixed_islands;       /* shifted by fix_tiles */
+    uint32_t hair_size, base_size;
+    uint64_t hairs;
+    uint64_t asset_bytes;
+    double tangent_mean_deg, tangent_max_deg; /* vs the file's tangents, when it had them; else NAN */
+} bake_stats;
+
+/* Bakes mesh into a .fur at out_path. mesh is modified (fixed tiles, generated
+ * normals and tangents, split vertices). *report (may be NULL) receives the
+ * validation report, also when the bake is refused; the caller frees it.
+ * mesh->source, when it names a readable file, is hashed (XXH64) into the metadata. */
+bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_path,
+                       bake_report **report, bake_stats *stats, bake_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* BAKE_ASSET_H */

@@ -1,0 +1,448 @@
+/* asset.c — bake_asset(): the bake stages in order, then the .fur file. */
+#define _POSIX_C_SOURCE 200809L
+#include "bake/asset.h"
+#include "bake/image.h"
+#include "bake/tangents.h"
+#include "bake_internal.h"
+
+#include <cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <xxhash.h>
+
+#ifndef FURBAKE_VERSION
+#define FURBAKE_VERSION "0.0.0"
+#endif
+
+#define PI 3.14159265358979323846
+
+static const char *const stage_names[BAKE_STAGE_COUNT_] = {
+    "validate", "normals", "tangents", "weld", "adjacency", "fins", "hair", "base", "write",
+};
+
+const char *bake_stage_name(bake_stage s)
+{
+    return (unsigned)s < BAKE_STAGE_COUNT_ ? stage_names[s] : "unknown";
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct stage_clock {
+    const bake_desc *desc;
+    bake_stats *stats;
+    double t0;
+    bake_stage stage;
+} stage_clock;
+
+static void stage_begin(stage_clock *c, bake_stage s)
+{
+    c->stage = s;
+    c->t0 = now();
+    if (c->desc->progress)
+        c->desc->progress(c->desc->progress_user, s, 0.0);
+}
+
+static void stage_end(stage_clock *c)
+{
+    c->stats->seconds[c->stage] += now() - c->t0;
+    if (c->desc->progress)
+        c->desc->progress(c->desc->progress_user, c->stage, 1.0);
+}
+
+/* XXH64 of a file's bytes, streamed; 0 with *ok = 0 when it cannot be read. */
+static uint64_t hash_file(const char *path, int *ok)
+{
+    *ok = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    XXH64_state_t *st = XXH64_createState();
+    if (!st) {
+        fclose(f);
+        return 0;
+    }
+    XXH64_reset(st, 0);
+    unsigned char buf[1 << 16];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+        XXH64_update(st, buf, n);
+    *ok = !ferror(f);
+    fclose(f);
+    uint64_t h = XXH64_digest(st);
+    XXH64_freeState(st);
+    return h;
+}
+
+/* The META chunk: who made the asset from what, with which options, and what validation said. */
+static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hair_map *hair,
+                       const bake_report *report, const bake_stats *stats)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON *tool = cJSON_AddObjectToObject(root, "tool");
+    cJSON_AddStringToObject(tool, "name", "furbake");
+    cJSON_AddStringToObject(tool, "version", FURBAKE_VERSION);
+    cJSON *src = cJSON_AddObjectToObject(root, "source");
+    const char *slash = strrchr(mesh->source, '/');
+    cJSON_AddStringToObject(src, "file", slash ? slash + 1 : mesh->source);
+    int ok = 0;
+    uint64_t h = hash_file(mesh->source, &ok);
+    if (ok) {
+        char hex[17];
+        snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
+        cJSON_AddStringToObject(src, "xxh64", hex);
+    }
+    cJSON_AddNumberToObject(src, "vertices", (double)mesh->source_vertex_count);
+    cJSON *opt = cJSON_AddObjectToObject(root, "bake");
+    cJSON_AddNumberToObject(opt, "uv_set", d->uv_set);
+    cJSON_AddNumberToObject(opt, "density", hair->density);
+    cJSON_AddNumberToObject(opt, "length", hair->hair_length);
+    cJSON_AddNumberToObject(opt, "length_variation", d->hair.length_variation);
+    cJSON_AddNumberToObject(opt, "hair_radius", hair->hair_radius);
+    cJSON_AddNumberToObject(opt, "taper", d->hair.taper);
+    cJSON_AddNumberToObject(opt, "seed", (double)d->hair.seed);
+    cJSON_AddNumberToObject(opt, "hair_size", hair->size);
+    cJSON_AddNumberToObject(opt, "base_size", stats->base_size);
+    cJSON_AddNumberToObject(opt, "fin_segments", d->fin_segments);
+    cJSON_AddNumberToObject(opt, "weld_epsilon", d->weld_epsilon);
+    cJSON_AddBoolToObject(opt, "keep_nonmanifold_fins", d->keep_nonmanifold_fins);
+    cJSON_AddBoolToObject(opt, "fix_tiles", d->fix_tiles);
+    cJSON_AddBoolToObject(opt, "forced", d->force && report->failed);
+    cJSON_AddBoolToObject(opt, "regen_tangents", d->regen_tangents);
+    cJSON *res = cJSON_AddObjectToObject(root, "result");
+    cJSON_AddNumberToObject(res, "hairs", (double)hair->hair_count);
+    cJSON_AddNumberToObject(res, "fins", stats->fins);
+    cJSON_AddNumberToObject(res, "edges", stats->edges);
+    cJSON_AddNumberToObject(res, "boundary_edges", stats->boundary_edges);
+    cJSON_AddNumberToObject(res, "nonmanifold_edges", stats->nonmanifold_edges);
+    cJSON_AddNumberToObject(res, "split_vertices", stats->split_vertices);
+    cJSON_AddNumberToObject(res, "fixed_islands", stats->fixed_islands);
+    cJSON *val = cJSON_AddObjectToObject(root, "validation");
+    cJSON_AddStringToObject(val, "result", report->failed ? "fail" : "pass");
+    cJSON_AddNumberToObject(val, "islands", report->island_count);
+    cJSON_AddNumberToObject(val, "coverage", report->coverage);
+    cJSON_AddNumberToObject(val, "overlap_percent", report->overlap_percent);
+    cJSON_AddNumberToObject(val, "stretch_cv", isfinite(report->stretch.cv) ? report->stretch.cv : 0);
+    cJSON *codes = cJSON_AddArrayToObject(val, "findings");
+    for (uint32_t i = 0; i < report->finding_count; i++) {
+        const bake_finding *f = &report->findings[i];
+        if (f->severity == BAKE_SEVERITY_INFO)
+            continue;
+        cJSON *j = cJSON_CreateObject();
+        cJSON_AddStringToObject(j, "code", bake_check_code(f->check));
+        cJSON_AddStringToObject(j, "severity", bake_severity_name(f->severity));
+        cJSON_AddNumberToObject(j, "count", (double)f->count);
+        cJSON_AddItemToArray(codes, j);
+    }
+    char *text = cJSON_PrintUnformatted(root);
+    cJSON_Delete(root);
+    return text;
+}
+
+static bake_result write_maps(const char *dir, const bake_hair_map *hair, const bake_texture *base,
+                              bake_error *err)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return bake_error_set(err, BAKE_ERR_IO, "%s: cannot create directory: %s", dir, strerror(errno));
+    const uint32_t s = hair->size;
+    uint8_t *img = bake_malloc((size_t)s * s * 4);
+    if (!img)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
+    char path[4096];
+    bake_result r = BAKE_OK;
+    for (int ch = 0; ch < 2 && r == BAKE_OK; ch++) {
+        /* Images are written top row first = v 0 first, like the mesh's own textures. */
+        for (size_t i = 0; i < (size_t)s * s; i++) {
+            uint8_t v = hair->level[0][2 * i + (size_t)ch];
+            img[4 * i] = img[4 * i + 1] = img[4 * i + 2] = v;
+            img[4 * i + 3] = 255;
+        }
+        snprintf(path, sizeof path, "%s/%s", dir, ch == 0 ? "hair-height.png" : "hair-distance.png");
+        r = bake_image_write_png(path, s, s, img, err);
+    }
+    bake_free(img);
+    if (r == BAKE_OK) {
+        snprintf(path, sizeof path, "%s/base.png", dir);
+        r = bake_image_write_png(path, base->size, base->size, base->level[0], err);
+    }
+    return r;
+}
+
+/* Encodes a texture's levels into one chunk through the writer. */
+static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint32_t levels,
+                              uint32_t format, uint8_t *const *level, fur_error *ferr)
+{
+    const uint8_t *lv[FUR_MAX_LEVELS];
+    for (uint32_t l = 0; l < levels && l < FUR_MAX_LEVELS; l++)
+        lv[l] = level[l];
+    uint64_t n = fur_texture_encode(size, size, levels, format, lv, NULL);
+    uint8_t *buf = bake_malloc((size_t)n);
+    if (!buf)
+        return FUR_ERR_NOMEM;
+    fur_texture_encode(size, size, levels, format, lv, buf);
+    fur_result r = fur_writer_add(w, type, FUR_CHUNK_REQUIRED, buf, n, ferr);
+    bake_free(buf);
+    return r;
+}
+
+bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *out_path,
+                       bake_report **report_out, bake_stats *stats_out, bake_error *err)
+{
+    if (report_out)
+        *report_out = NULL;
+    if (!mesh || !desc_in || !out_path)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: mesh, desc and out_path are required");
+    bake_desc d = *desc_in;
+    bake_stats local_stats;
+    bake_stats *stats = stats_out ? stats_out : &local_stats;
+    memset(stats, 0, sizeof *stats);
+    stats->tangent_mean_deg = stats->tangent_max_deg = NAN;
+    if (d.fin_segments == 0)
+        d.fin_segments = 4;
+    if (d.fin_segments > FUR_MAX_FIN_SEGMENTS)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "fin segments %u: at most %u", d.fin_segments,
+                              FUR_MAX_FIN_SEGMENTS);
+    d.hair.uv_set = d.uv_set;
+    d.validate.uv_set = d.uv_set;
+    stage_clock clk = {&d, stats, 0, BAKE_STAGE_VALIDATE};
+    const double t_start = now();
+
+    bake_report *report = NULL;
+    bake_hair_map *hair = NULL;
+    bake_texture base = {0};
+    bake_weld weld = {0};
+    bake_edges edges = {0};
+    bake_fin_set fins = {0};
+    char *meta = NULL;
+    uint8_t *color = NULL;
+    uint32_t color_w = 0, color_h = 0;
+    uint32_t fur_uv = d.uv_set;
+    bake_result r;
+
+    /* validate (and fix tiles) */
+    stage_begin(&clk, BAKE_STAGE_VALIDATE);
+    r = bake_validate(mesh, &d.validate, &report, err);
+    if (r == BAKE_OK && d.fix_tiles && report->fixable_islands) {
+        /* The fur layout becomes a UV set of its own, so the mesh's stays as read. */
+        if (mesh->uv_set_count >= BAKE_MAX_UV_SETS) {
+            r = bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                               "%s: --fix-tiles needs a free UV set slot (the mesh has %u)", mesh->source,
+                               mesh->uv_set_count);
+        } else {
+            float *copy = bake_malloc(bake_mul_size(mesh->vertex_count, 2 * sizeof(float)));
+            if (!copy) {
+                r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mesh->source);
+            } else {
+                memcpy(copy, mesh->uv[d.uv_set], (size_t)mesh->vertex_count * 2 * sizeof(float));
+                fur_uv = mesh->uv_set_count;
+                mesh->uv[fur_uv] = copy;
+                mesh->uv_set_count++;
+                stats->fixed_islands = bake_fix_tiles(mesh, fur_uv, report);
+                bake_report_free(report);
+                report = NULL;
+                d.validate.uv_set = fur_uv;
+                r = bake_validate(mesh, &d.validate, &report, err);
+            }
+        }
+    }
+    stage_end(&clk);
+    if (r != BAKE_OK)
+        goto done;
+    if (report->failed && !d.force) {
+        r = bake_error_set(err, BAKE_ERR_VALIDATION,
+                           "%s: validation errors: the mesh cannot carry fur as it is (bake --force to bake anyway)",
+                           mesh->source);
+        goto done;
+    }
+    if (fur_uv >= mesh->uv_set_count) {
+        r = bake_error_set(err, BAKE_ERR_DATA, "%s: no UV set %u to lay the fur out in", mesh->source, fur_uv);
+        goto done;
+    }
+    d.hair.uv_set = fur_uv;
+
+    /* normals, tangents */
+    stage_begin(&clk, BAKE_STAGE_NORMALS);
+    if (!mesh->normals)
+        r = bake_mesh_generate_normals(mesh, err);
+    stage_end(&clk);
+    if (r != BAKE_OK)
+        goto done;
+    stage_begin(&clk, BAKE_STAGE_TANGENTS);
+    {
+        const uint32_t before = mesh->vertex_count;
+        float *file_tangents = NULL;
+        if (mesh->tangents && d.regen_tangents) {
+            file_tangents = mesh->tangents;
+            mesh->tangents = NULL;
+        }
+        /* Tangents follow the layout the runtime samples (tile shifts do not change them). */
+        if (!mesh->tangents)
+            r = bake_mesh_generate_tangents(mesh, fur_uv, err);
+        if (r == BAKE_OK && file_tangents) {
+            /* Split vertices are appended: the first `before` still match the file's. */
+            bake_tangents_compare(file_tangents, mesh->tangents, before, &stats->tangent_mean_deg,
+                                  &stats->tangent_max_deg);
+            stats->tangent_mean_deg *= 180.0 / PI;
+            stats->tangent_max_deg *= 180.0 / PI;
+        }
+        bake_free(file_tangents);
+        stats->split_vertices = mesh->vertex_count - before;
+    }
+    stage_end(&clk);
+    if (r != BAKE_OK)
+        goto done;
+
+    /* weld, adjacency, fins */
+    stage_begin(&clk, BAKE_STAGE_WELD);
+    r = bake_weld_positions(mesh->positions, mesh->vertex_count, d.weld_epsilon, &weld);
+    stage_end(&clk);
+    if (r != BAKE_OK) {
+        bake_error_set(err, r, "%s: weld: out of memory", mesh->source);
+        goto done;
+    }
+    stage_begin(&clk, BAKE_STAGE_ADJACENCY);
+    r = bake_edges_build(mesh->indices, mesh->triangle_count, &weld, NULL, &edges);
+    stage_end(&clk);
+    if (r != BAKE_OK) {
+        bake_error_set(err, r, "%s: adjacency: out of memory", mesh->source);
+        goto done;
+    }
+    stage_begin(&clk, BAKE_STAGE_FINS);
+    r = bake_fins_build(mesh, fur_uv, &weld, &edges, d.keep_nonmanifold_fins, &fins, err);
+    stage_end(&clk);
+    if (r != BAKE_OK)
+        goto done;
+
+    /* hair */
+    stage_begin(&clk, BAKE_STAGE_HAIR);
+    r = bake_hair_generate(mesh, &d.hair, &hair, err);
+    stage_end(&clk);
+    if (r != BAKE_OK)
+        goto done;
+
+    /* base colour */
+    stage_begin(&clk, BAKE_STAGE_BASE);
+    if (d.color_image) {
+        r = bake_image_load(d.color_image, &color_w, &color_h, &color, err);
+        if (r != BAKE_OK)
+            goto done;
+    }
+    {
+        uint32_t bs = d.base_size ? d.base_size : (hair->size < 2048 ? hair->size : 2048);
+        r = bake_base_color(mesh, fur_uv, bs, color, color_w, color_h,
+                            d.has_flat_color ? d.flat_color : NULL, &base, err);
+    }
+    stage_end(&clk);
+    if (r != BAKE_OK)
+        goto done;
+
+    stats->vertices = mesh->vertex_count;
+    stats->triangles = mesh->triangle_count;
+    stats->welded_vertices = weld.welded_count;
+    stats->edges = fins.edge_count;
+    stats->boundary_edges = fins.boundary_edges;
+    stats->nonmanifold_edges = fins.nonmanifold_edges;
+    stats->fins = fins.fin_count;
+    stats->hair_size = hair->size;
+    stats->base_size = base.size;
+    stats->hairs = hair->hair_count;
+
+    if (d.write_maps_dir && (r = write_maps(d.write_maps_dir, hair, &base, err)) != BAKE_OK)
+        goto done;
+
+    /* write */
+    stage_begin(&clk, BAKE_STAGE_WRITE);
+    {
+        fur_params p;
+        memset(&p, 0, sizeof p);
+        p.vertex_count = mesh->vertex_count;
+        p.triangle_count = mesh->triangle_count;
+        p.welded_count = weld.welded_count;
+        p.edge_count = fins.edge_count;
+        p.fin_count = fins.fin_count;
+        p.fin_segments = d.fin_segments;
+        p.hair_length = (float)hair->hair_length;
+        p.hair_radius = (float)hair->hair_radius;
+        p.density = (float)hair->density;
+        p.length_variation = (float)d.hair.length_variation;
+        p.taper = (float)d.hair.taper;
+        p.seed = (uint32_t)d.hair.seed;
+        for (int k = 0; k < 3; k++) {
+            p.bounds_min[k] = INFINITY;
+            p.bounds_max[k] = -INFINITY;
+        }
+        for (uint32_t v = 0; v < mesh->vertex_count; v++)
+            for (int k = 0; k < 3; k++) {
+                float x = mesh->positions[3 * (size_t)v + k];
+                if (isfinite(x)) {
+                    p.bounds_min[k] = fminf(p.bounds_min[k], x);
+                    p.bounds_max[k] = fmaxf(p.bounds_max[k], x);
+                }
+            }
+        for (int k = 0; k < 3; k++)
+            if (p.bounds_min[k] > p.bounds_max[k])
+                p.bounds_min[k] = p.bounds_max[k] = 0;
+        p.flags = d.keep_nonmanifold_fins ? FUR_PARAMS_NONMANIFOLD_FINS : 0;
+        meta = meta_json(mesh, &d, hair, report, stats);
+
+        const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
+        const struct { uint32_t type; uint32_t flags; const void *data; uint64_t size; } chunks[] = {
+            {FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &p, sizeof p},
+            {FUR_CHUNK_VPOS, FUR_CHUNK_REQUIRED, mesh->positions, 12 * V},
+            {FUR_CHUNK_VNRM, FUR_CHUNK_REQUIRED, mesh->normals, 12 * V},
+            {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, mesh->tangents, 16 * V},
+            {FUR_CHUNK_VUVF, FUR_CHUNK_REQUIRED, mesh->uv[fur_uv], 8 * V},
+            {FUR_CHUNK_VUVM, 0, mesh->uv[d.uv_set], 8 * V},
+            {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
+            {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, weld.remap, 4 * V},
+            {FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, fins.edges, 16ull * fins.edge_count},
+            {FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, fins.fins, 64ull * fins.fin_count},
+        };
+        fur_writer *w = NULL;
+        fur_error ferr = {0};
+        fur_result fr = fur_writer_create(out_path, &w, &ferr);
+        for (size_t i = 0; fr == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++)
+            fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
+        if (fr == FUR_OK)
+            fr = add_texture(w, FUR_CHUNK_HAIR, hair->size, hair->levels, FUR_TEXTURE_RG8, hair->level, &ferr);
+        if (fr == FUR_OK)
+            fr = add_texture(w, FUR_CHUNK_BASE, base.size, base.levels, FUR_TEXTURE_RGBA8, base.level, &ferr);
+        if (fr == FUR_OK && meta)
+            fr = fur_writer_add(w, FUR_CHUNK_META, 0, meta, strlen(meta), &ferr);
+        if (fr == FUR_OK) {
+            fr = fur_writer_commit(w, &ferr);
+        } else if (w) {
+            fur_writer_abort(w);
+        }
+        if (fr != FUR_OK)
+            r = bake_error_set(err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s",
+                               ferr.message[0] ? ferr.message : "cannot write the asset");
+        struct stat st;
+        if (r == BAKE_OK && stat(out_path, &st) == 0)
+            stats->asset_bytes = (uint64_t)st.st_size;
+    }
+    stage_end(&clk);
+
+done:
+    stats->total_seconds = now() - t_start;
+    cJSON_free(meta);
+    bake_free(color);
+    bake_fin_set_free(&fins);
+    bake_edges_free(&edges);
+    bake_weld_free(&weld);
+    bake_texture_free(&base);
+    bake_hair_map_free(hair);
+    if (report_out)
+        *report_out = report;
+    else
+        bake_report_free(report);
+    return r;
+}

@@ -1,0 +1,224 @@
+/* basecolor.c — the base colour texture, resampled into the fur UV layout.
+ *
+ * Every triangle is rasterised in fur-UV space; at each covered texel centre
+ * the triangle's material colour is looked up: its base colour texture read
+ * through the material's own UV set (bilinear, REPEAT, as glTF samples by
+ * default), times its base colour factor, in linear light. Texels no triangle
+ * covers are filled from their covered neighbours (a few rings, so mip levels
+ * do not bleed background into the fur at UV seams), the rest with the mean.
+ * Mips average 2x2 in linear light. Rows run from v = 0 up (GL order).
+ */
+#include "bake_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+static float srgb_to_linear(float c)
+{
+    return c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f);
+}
+
+static uint8_t linear_to_srgb8(float c)
+{
+    c = c < 0 ? 0 : c > 1 ? 1 : c;
+    float s = c <= 0.0031308f ? c * 12.92f : 1.055f * powf(c, 1.0f / 2.4f) - 0.055f;
+    return (uint8_t)(s * 255.0f + 0.5f);
+}
+
+typedef struct image_ref {
+    const uint8_t *rgba;
+    uint32_t w, h;
+} image_ref;
+
+/* Bilinear, REPEAT, in linear light; uv in glTF convention (v = 0 at the image's first row). */
+static void sample(const image_ref *img, const float lut[256], double u, double v, float out[4])
+{
+    double x = u * img->w - 0.5, y = v * img->h - 0.5;
+    double fx = floor(x), fy = floor(y);
+    float ax = (float)(x - fx), ay = (float)(y - fy);
+    long x0 = (long)fx, y0 = (long)fy;
+    float acc[4] = {0, 0, 0, 0};
+    for (int j = 0; j < 2; j++)
+        for (int i = 0; i < 2; i++) {
+            long xi = (x0 + i) % (long)img->w, yi = (y0 + j) % (long)img->h;
+            if (xi < 0) xi += img->w;
+            if (yi < 0) yi += img->h;
+            const uint8_t *p = &img->rgba[((size_t)yi * img->w + (size_t)xi) * 4];
+            float wgt = (i ? ax : 1 - ax) * (j ? ay : 1 - ay);
+            for (int k = 0; k < 3; k++)
+                acc[k] += wgt * lut[p[k]];
+            acc[3] += wgt * (p[3] / 255.0f);
+        }
+    memcpy(out, acc, sizeof acc);
+}
+
+bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t size,
+                            const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
+                            const float *flat_color, bake_texture *out, bake_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (size < 1 || size > FUR_MAX_TEXTURE_SIDE || (size & (size - 1)))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: base colour size %u is not a power of two",
+                              m->source, size);
+    float lut[256];
+    for (int i = 0; i < 256; i++)
+        lut[i] = srgb_to_linear(i / 255.0f);
+    const size_t texels = (size_t)size * size;
+    float *lin = bake_calloc(texels, 4 * sizeof(float));
+    uint8_t *covered = bake_calloc(texels, 1);
+    if (!lin || !covered) {
+        bake_free(lin);
+        bake_free(covered);
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
+    }
+    const float *fuv = m->uv[fur_uv_set];
+    for (uint32_t t = 0; t < m->triangle_count; t++) {
+        uint32_t prim = m->triangle_primitive ? m->triangle_primitive[t] : 0;
+        int32_t mat = prim < m->primitive_count ? m->primitives[prim].material : -1;
+        const bake_material *material = mat >= 0 && (uint32_t)mat < m->material_count ? &m->materials[mat] : NULL;
+        float factor[4] = {1, 1, 1, 1};
+        if (flat_color)
+            memcpy(factor, flat_color, sizeof factor);
+        else if (material)
+            memcpy(factor, material->base_color, sizeof factor);
+        image_ref img = {0};
+        const float *tuv = fuv;
+        if (override_rgba) {
+            img = (image_ref){override_rgba, override_w, override_h};
+        } else if (!flat_color && material && material->base_color_image >= 0 &&
+                   (uint32_t)material->base_color_image < m->image_count &&
+                   m->images[material->base_color_image].rgba) {
+            const bake_image *im = &m->images[material->base_color_image];
+            img = (image_ref){im->rgba, im->width, im->height};
+            if (material->base_color_uv < m->uv_set_count)
+                tuv = m->uv[material->base_color_uv];
+        }
+        const uint32_t *ix = &m->indices[3 * (size_t)t];
+        double px[3], py[3];
+        for (int k = 0; k < 3; k++) {
+            px[k] = fuv[2 * (size_t)ix[k]] * size;
+            py[k] = fuv[2 * (size_t)ix[k] + 1] * size;
+        }
+        double area = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
+        if (!(fabs(area) > 0) || !isfinite(area))
+            continue;
+        long x0 = (long)floor(fmin(px[0], fmin(px[1], px[2]))), x1 = (long)ceil(fmax(px[0], fmax(px[1], px[2])));
+        long y0 = (long)floor(fmin(py[0], fmin(py[1], py[2]))), y1 = (long)ceil(fmax(py[0], fmax(py[1], py[2])));
+        if (x0 < 0) x0 = 0;
+        if (y0 < 0) y0 = 0;
+        if (x1 > (long)size - 1) x1 = (long)size - 1;
+        if (y1 > (long)size - 1) y1 = (long)size - 1;
+        for (long y = y0; y <= y1; y++)
+            for (long x = x0; x <= x1; x++) {
+                double cx = x + 0.5, cy = y + 0.5;
+                double w0 = ((px[1] - cx) * (py[2] - cy) - (px[2] - cx) * (py[1] - cy)) / area;
+                double w1 = ((px[2] - cx) * (py[0] - cy) - (px[0] - cx) * (py[2] - cy)) / area;
+                double w2 = 1.0 - w0 - w1;
+                const double eps = -1e-9;
+                if (w0 < eps || w1 < eps || w2 < eps)
+                    continue;
+                float c[4] = {1, 1, 1, 1};
+                if (img.rgba) {
+                    double u = w0 * tuv[2 * (size_t)ix[0]] + w1 * tuv[2 * (size_t)ix[1]] + w2 * tuv[2 * (size_t)ix[2]];
+                    double v = w0 * tuv[2 * (size_t)ix[0] + 1] + w1 * tuv[2 * (size_t)ix[1] + 1] +
+                               w2 * tuv[2 * (size_t)ix[2] + 1];
+                    sample(&img, lut, u, v, c);
+                }
+                float *d = &lin[4 * ((size_t)y * size + (size_t)x)];
+                for (int k = 0; k < 4; k++)
+                    d[k] = c[k] * factor[k];
+                covered[(size_t)y * size + (size_t)x] = 1;
+            }
+    }
+    /* Fill uncovered texels from covered neighbours, ring by ring. */
+    for (int ring = 0; ring < 8; ring++) {
+        int changed = 0;
+        for (uint32_t y = 0; y < size; y++)
+            for (uint32_t x = 0; x < size; x++) {
+                size_t i = (size_t)y * size + x;
+                if (covered[i])
+                    continue;
+                float acc[4] = {0, 0, 0, 0};
+                int n = 0;
+                for (int dy = -1; dy <= 1; dy++)
+                    for (int dx = -1; dx <= 1; dx++) {
+                        long nx = (long)x + dx, ny = (long)y + dy;
+                        if (nx < 0 || ny < 0 || nx >= (long)size || ny >= (long)size)
+                            continue;
+                        size_t j = (size_t)ny * size + (size_t)nx;
+                        if (covered[j] == 1) {
+                            for (int k = 0; k < 4; k++)
+                                acc[k] += lin[4 * j + k];
+                            n++;
+                        }
+                    }
+                if (n) {
+                    for (int k = 0; k < 4; k++)
+                        lin[4 * i + k] = acc[k] / (float)n;
+                    covered[i] = 2; /* filled this ring: a source from the next ring on */
+                    changed = 1;
+                }
+            }
+        for (size_t i = 0; i < texels; i++)
+            covered[i] = covered[i] ? 1 : 0;
+        if (!changed)
+            break;
+    }
+    double mean[4] = {0, 0, 0, 0};
+    size_t ncov = 0;
+    for (size_t i = 0; i < texels; i++)
+        if (covered[i]) {
+            for (int k = 0; k < 4; k++)
+                mean[k] += lin[4 * i + k];
+            ncov++;
+        }
+    for (size_t i = 0; i < texels; i++)
+        if (!covered[i])
+            for (int k = 0; k < 4; k++)
+                lin[4 * i + k] = ncov ? (float)(mean[k] / (double)ncov) : 1.0f;
+
+    /* Levels, averaged in linear light, encoded to sRGB8. */
+    out->size = size;
+    uint32_t levels = 1;
+    for (uint32_t s = size; s > 1; s >>= 1)
+        levels++;
+    out->levels = levels;
+    uint32_t s = size;
+    bake_result r = BAKE_OK;
+    for (uint32_t l = 0; l < levels; l++) {
+        out->level[l] = bake_malloc((size_t)s * s * 4);
+        if (!out->level[l]) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
+            break;
+        }
+        for (size_t i = 0; i < (size_t)s * s; i++) {
+            for (int k = 0; k < 3; k++)
+                out->level[l][4 * i + k] = linear_to_srgb8(lin[4 * i + k]);
+            float a = lin[4 * i + 3];
+            out->level[l][4 * i + 3] = (uint8_t)((a < 0 ? 0 : a > 1 ? 1 : a) * 255.0f + 0.5f);
+        }
+        if (s == 1)
+            break;
+        uint32_t n = s / 2;
+        for (uint32_t y = 0; y < n; y++)
+            for (uint32_t x = 0; x < n; x++)
+                for (int k = 0; k < 4; k++) {
+                    const float *a = &lin[4 * ((size_t)(2 * y) * s + 2 * x) + k];
+                    const float *b = &lin[4 * ((size_t)(2 * y + 1) * s + 2 * x) + k];
+                    lin[4 * ((size_t)y * n + x) + k] = 0.25f * (a[0] + a[4] + b[0] + b[4]);
+                }
+        s = n;
+    }
+    bake_free(lin);
+    bake_free(covered);
+    if (r != BAKE_OK)
+        bake_texture_free(out);
+    return r;
+}
+
+void bake_texture_free(bake_texture *t)
+{
+    for (int l = 0; l < 16; l++)
+        bake_free(t->level[l]);
+    memset(t, 0, sizeof *t);
+}

@@ -1,0 +1,47 @@
+/* normals.c — smooth vertex normals for meshes whose file has none.
+ * Face normals weighted by face area (the unnormalised cross product), summed
+ * over the welded position so UV seams do not crease, normalised. */
+#include "bake_internal.h"
+
+#include <math.h>
+
+bake_result bake_mesh_generate_normals(bake_mesh *m, bake_error *err)
+{
+    bake_weld weld = {0};
+    bake_result r = bake_weld_positions(m->positions, m->vertex_count, 0.0, &weld);
+    if (r != BAKE_OK)
+        return bake_error_set(err, r, "%s: normals: cannot weld positions", m->source);
+    double *acc = bake_calloc(weld.welded_count, 3 * sizeof(double));
+    float *normals = bake_malloc(bake_mul_size(m->vertex_count, 3 * sizeof(float)));
+    if (!acc || !normals) {
+        bake_free(acc);
+        bake_free(normals);
+        bake_weld_free(&weld);
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: normals: out of memory", m->source);
+    }
+    for (uint32_t t = 0; t < m->triangle_count; t++) {
+        const uint32_t *ix = &m->indices[3 * (size_t)t];
+        const float *a = &m->positions[3 * (size_t)ix[0]], *b = &m->positions[3 * (size_t)ix[1]],
+                    *c = &m->positions[3 * (size_t)ix[2]];
+        double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
+        double e2[3] = {(double)c[0] - a[0], (double)c[1] - a[1], (double)c[2] - a[2]};
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        if (!isfinite(n[0] + n[1] + n[2]))
+            continue;
+        for (int k = 0; k < 3; k++)
+            for (int j = 0; j < 3; j++)
+                acc[3 * (size_t)weld.remap[ix[k]] + j] += n[j];
+    }
+    for (uint32_t v = 0; v < m->vertex_count; v++) {
+        const double *n = &acc[3 * (size_t)weld.remap[v]];
+        double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int j = 0; j < 3; j++)
+            normals[3 * (size_t)v + j] = len > 0 ? (float)(n[j] / len) : (j == 2 ? 1.0f : 0.0f);
+    }
+    bake_free(acc);
+    bake_weld_free(&weld);
+    bake_free(m->normals);
+    m->normals = normals;
+    return BAKE_OK;
+}

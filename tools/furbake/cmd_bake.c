@@ -1,0 +1,384 @@
+/* cmd_bake.c — `furbake bake`: a mesh into the one .fur asset the runtime needs. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include "bake/asset.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const char bake_usage[] =
+    "usage: furbake bake MESH -o OUT.fur [options]\n"
+    "\n"
+    "Validates MESH for fur, then bakes everything that does not change per frame into\n"
+    "one .fur asset (formats/FORMAT.md): vertex streams with tangent frames, welded edge\n"
+    "adjacency and fin strips, the hair-height texture with its mips, the base colour in\n"
+    "the fur UV layout, and the bake's parameters. Written atomically: an interrupted bake\n"
+    "leaves no partial file and keeps the previous one. A mesh with validation errors is\n"
+    "refused (the same report as furbake validate) unless --force.\n"
+    "\n"
+    "MESH: .gltf .glb .obj .ply .off .stl .drc, or builtin:sphere[:N] / builtin:torus[:N].\n"
+    "\n"
+    "hair (defaults derived from the mesh's size):\n"
+    "  --density D            hairs per world unit^2 of surface\n"
+    "  --length L             longest hair, world units (default 2% of the bounding box diagonal)\n"
+    "  --length-variation V   0..1: hairs are L * (1 - V * random) long (default 0)\n"
+    "  --hair-radius R        hair radius, world units (default L / 20)\n"
+    "  --taper T              0..1: how much a hair thins toward its tip (default 0.5)\n"
+    "  --hair-size auto|N     hair-height texture side, a power of two (default auto)\n"
+    "  --seed N               random seed (default 1)\n"
+    "  --length-map IMG       grey image in the fur UV layout scaling hair length\n"
+    "  --density-map IMG      grey image in the fur UV layout scaling hair density\n"
+    "mesh:\n"
+    "  --uv N                 UV set to use (default 0)\n"
+    "  --fix-tiles            shift UV islands by whole tiles into [0,1] where that fixes them\n"
+    "  --fin-segments S       segments per fin strip, 1..64 (default 4)\n"
+    "  --weld-epsilon E       weld positions closer than E (default 0: exact)\n"
+    "  --keep-nonmanifold-fins  keep fins on non-manifold edges (default: dropped)\n"
+    "  --regen-tangents       compute tangents even where the file has them\n"
+    "  --color IMG|#RRGGBB    base colour: an image read through the mesh's UVs, or a flat colour\n"
+    "  --base-size N          base colour texture side (default: the hair texture's, at most 2048)\n"
+    "  --force                bake despite validation errors\n"
+    "  --ignore CODE,...      --severity CODE=SEV,...   as in furbake validate\n"
+    "output:\n"
+    "  -o, --output OUT.fur   the asset (required)\n"
+    "  --write-maps DIR       also write the hair and base colour maps as PNGs for inspection\n"
+    "  --json FILE|-          bake report: stage timings, counts, the validation report\n"
+    "  --depfile FILE         Make-style dependencies of OUT.fur (the mesh and every file it read)\n"
+    "  -q, --quiet            no summary;  -v, --verbose  stage timings on stderr\n"
+    "  -h, --help             this text\n"
+    "\n"
+    "exit status: 0 baked, 1 refused (validation errors), 2 usage error,\n"
+    "             3 an input cannot be read or the output cannot be written\n";
+
+typedef struct bake_progress {
+    int enabled;
+    int last;
+} bake_progress;
+
+static void on_progress(void *user, bake_stage stage, double fraction)
+{
+    bake_progress *p = user;
+    if (!p->enabled || fraction < 1.0)
+        return;
+    int done = (int)stage + 1;
+    fprintf(stderr, "\rbake [%-*.*s%*s] %-10s", done, done, "#########", BAKE_STAGE_COUNT_ - done, "",
+            bake_stage_name(stage));
+    fflush(stderr);
+    p->last = 1;
+}
+
+static int parse_hex_color(const char *s, float out[4])
+{
+    if (s[0] != '#' || strlen(s) != 7)
+        return -1;
+    for (int k = 0; k < 3; k++) {
+        char hex[3] = {s[1 + 2 * k], s[2 + 2 * k], 0};
+        char *end;
+        long v = strtol(hex, &end, 16);
+        if (*end)
+            return -1;
+        float c = (float)v / 255.0f; /* sRGB in, linear out */
+        out[k] = c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f);
+    }
+    out[3] = 1.0f;
+    return 0;
+}
+
+static int load_map(const char *path, uint8_t **rgba, uint32_t *w, uint32_t *h)
+{
+    bake_error err = {0};
+    uint8_t *px = NULL;
+    if (bake_image_load(path, w, h, &px, &err) != BAKE_OK) {
+        fprintf(stderr, "furbake bake: %s\n", err.message);
+        return -1;
+    }
+    *rgba = px;
+    return 0;
+}
+
+/* A Make rule: target, then each dependency, with spaces escaped. */
+static void depfile_path(FILE *f, const char *p)
+{
+    fputc(' ', f);
+    for (; *p; p++) {
+        if (*p == ' ' || *p == '#' || *p == '\\')
+            fputc('\\', f);
+        if (*p == '$')
+            fputc('$', f);
+        fputc(*p, f);
+    }
+}
+
+static int write_depfile(const char *path, const char *out, const bake_mesh *mesh, const char *mesh_arg,
+                         const char *const extra[], int nextra)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f)
+        return -1;
+    depfile_path(f, out);
+    fputc(':', f);
+    if (!cli_is_builtin(mesh_arg))
+        depfile_path(f, mesh_arg);
+    for (uint32_t i = 0; i < mesh->file_count; i++)
+        depfile_path(f, mesh->files[i]);
+    for (int i = 0; i < nextra; i++)
+        if (extra[i])
+            depfile_path(f, extra[i]);
+    fclose(f);
+    bake_error err = {0};
+    /* The leading space before the target is dropped. */
+    int rc = cli_write_text(path, buf + 1, &err);
+    if (rc)
+        fprintf(stderr, "furbake bake: %s\n", err.message);
+    free(buf);
+    return rc;
+}
+
+static void print_stats(const bake_stats *s)
+{
+    fprintf(stderr, "  stages:");
+    for (int i = 0; i < BAKE_STAGE_COUNT_; i++)
+        fprintf(stderr, " %s %.1f ms", bake_stage_name((bake_stage)i), 1e3 * s->seconds[i]);
+    fprintf(stderr, "; total %.1f ms\n", 1e3 * s->total_seconds);
+}
+
+static int write_json(const char *path, const char *out, const bake_stats *s, const bake_report *report,
+                      int baked)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f)
+        return -1;
+    fprintf(f, "{\n\"schema\": \"furbake.bake/1\",\n\"output\": ");
+    cli_json_string(f, out);
+    fprintf(f, ",\n\"result\": \"%s\",\n", baked ? "baked" : "refused");
+    if (baked) {
+        fprintf(f, "\"counts\": {\"vertices\": %u, \"triangles\": %u, \"welded_vertices\": %u, \"edges\": %u, "
+                   "\"boundary_edges\": %u, \"nonmanifold_edges\": %u, \"fins\": %u, \"split_vertices\": %u, "
+                   "\"fixed_islands\": %u, \"hairs\": %llu, \"hair_size\": %u, \"base_size\": %u, "
+                   "\"asset_bytes\": %llu},\n",
+                s->vertices, s->triangles, s->welded_vertices, s->edges, s->boundary_edges,
+                s->nonmanifold_edges, s->fins, s->split_vertices, s->fixed_islands,
+                (unsigned long long)s->hairs, s->hair_size, s->base_size, (unsigned long long)s->asset_bytes);
+        if (isfinite(s->tangent_mean_deg))
+            fprintf(f, "\"tangents_vs_file_deg\": {\"mean\": %.6g, \"max\": %.6g},\n", s->tangent_mean_deg,
+                    s->tangent_max_deg);
+        fprintf(f, "\"seconds\": {");
+        for (int i = 0; i < BAKE_STAGE_COUNT_; i++)
+            fprintf(f, "\"%s\": %.6f, ", bake_stage_name((bake_stage)i), s->seconds[i]);
+        fprintf(f, "\"total\": %.6f},\n", s->total_seconds);
+    }
+    char *rep = report ? bake_report_to_json(report) : NULL;
+    fprintf(f, "\"validation\": %s\n}", rep ? rep : "null");
+    bake_free(rep);
+    fclose(f);
+    bake_error err = {0};
+    int rc = cli_write_text(path, buf, &err);
+    if (rc)
+        fprintf(stderr, "furbake bake: %s\n", err.message);
+    free(buf);
+    return rc;
+}
+
+enum { OPT_DENSITY = 300, OPT_LENGTH, OPT_VARIATION, OPT_RADIUS, OPT_TAPER, OPT_HAIR_SIZE, OPT_SEED,
+       OPT_LENGTH_MAP, OPT_DENSITY_MAP, OPT_UV, OPT_FIX_TILES, OPT_FIN_SEGMENTS, OPT_WELD, OPT_KEEP_NM,
+       OPT_REGEN, OPT_COLOR, OPT_BASE_SIZE, OPT_FORCE, OPT_IGNORE, OPT_SEVERITY, OPT_WRITE_MAPS, OPT_JSON,
+       OPT_DEPFILE };
+
+int cmd_bake(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"density", required_argument, 0, OPT_DENSITY},
+        {"length", required_argument, 0, OPT_LENGTH},
+        {"length-variation", required_argument, 0, OPT_VARIATION},
+        {"hair-radius", required_argument, 0, OPT_RADIUS},
+        {"taper", required_argument, 0, OPT_TAPER},
+        {"hair-size", required_argument, 0, OPT_HAIR_SIZE},
+        {"seed", required_argument, 0, OPT_SEED},
+        {"length-map", required_argument, 0, OPT_LENGTH_MAP},
+        {"density-map", required_argument, 0, OPT_DENSITY_MAP},
+        {"uv", required_argument, 0, OPT_UV},
+        {"fix-tiles", no_argument, 0, OPT_FIX_TILES},
+        {"fin-segments", required_argument, 0, OPT_FIN_SEGMENTS},
+        {"weld-epsilon", required_argument, 0, OPT_WELD},
+        {"keep-nonmanifold-fins", no_argument, 0, OPT_KEEP_NM},
+        {"regen-tangents", no_argument, 0, OPT_REGEN},
+        {"color", required_argument, 0, OPT_COLOR},
+        {"base-size", required_argument, 0, OPT_BASE_SIZE},
+        {"force", no_argument, 0, OPT_FORCE},
+        {"ignore", required_argument, 0, OPT_IGNORE},
+        {"severity", required_argument, 0, OPT_SEVERITY},
+        {"write-maps", required_argument, 0, OPT_WRITE_MAPS},
+        {"json", required_argument, 0, OPT_JSON},
+        {"depfile", required_argument, 0, OPT_DEPFILE},
+        {"output", required_argument, 0, 'o'},
+        {"quiet", no_argument, 0, 'q'},
+        {"verbose", no_argument, 0, 'v'},
+        {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0},
+    };
+    bake_desc d = {0};
+    d.hair.taper = 0.5;
+    d.hair.seed = 1;
+    const char *out = NULL, *json = NULL, *depfile = NULL, *length_map = NULL, *density_map = NULL;
+    int quiet = 0, verbose = 0, c, li = 0;
+    const char *bad;
+    double x;
+    uint32_t u;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:qvh", opts, &li)) != -1) {
+        switch (c) {
+        case OPT_DENSITY:
+            if (cli_parse_double(optarg, &d.hair.density) || d.hair.density <= 0) goto usage_bad;
+            break;
+        case OPT_LENGTH:
+            if (cli_parse_double(optarg, &d.hair.length) || d.hair.length <= 0) goto usage_bad;
+            break;
+        case OPT_VARIATION:
+            if (cli_parse_double(optarg, &x) || x < 0 || x > 1) goto usage_bad;
+            d.hair.length_variation = x;
+            break;
+        case OPT_RADIUS:
+            if (cli_parse_double(optarg, &d.hair.radius) || d.hair.radius <= 0) goto usage_bad;
+            break;
+        case OPT_TAPER:
+            if (cli_parse_double(optarg, &x) || x < 0 || x > 1) goto usage_bad;
+            d.hair.taper = x;
+            break;
+        case OPT_HAIR_SIZE:
+            if (strcmp(optarg, "auto") == 0)
+                d.hair.size = 0;
+            else if (cli_parse_u32(optarg, &u) || u < 16 || u > 16384 || (u & (u - 1)))
+                goto usage_bad;
+            else
+                d.hair.size = u;
+            break;
+        case OPT_SEED:
+            if (cli_parse_u32(optarg, &u)) goto usage_bad;
+            d.hair.seed = u;
+            break;
+        case OPT_LENGTH_MAP: length_map = optarg; break;
+        case OPT_DENSITY_MAP: density_map = optarg; break;
+        case OPT_UV:
+            if (cli_parse_u32(optarg, &d.uv_set) || d.uv_set >= BAKE_MAX_UV_SETS) goto usage_bad;
+            break;
+        case OPT_FIX_TILES: d.fix_tiles = 1; break;
+        case OPT_FIN_SEGMENTS:
+            if (cli_parse_u32(optarg, &d.fin_segments) || d.fin_segments < 1 || d.fin_segments > 64)
+                goto usage_bad;
+            break;
+        case OPT_WELD:
+            if (cli_parse_double(optarg, &d.weld_epsilon) || d.weld_epsilon < 0) goto usage_bad;
+            break;
+        case OPT_KEEP_NM: d.keep_nonmanifold_fins = 1; break;
+        case OPT_REGEN: d.regen_tangents = 1; break;
+        case OPT_COLOR:
+            if (optarg[0] == '#') {
+                if (parse_hex_color(optarg, d.flat_color)) goto usage_bad;
+                d.has_flat_color = 1;
+            } else {
+                d.color_image = optarg;
+            }
+            break;
+        case OPT_BASE_SIZE:
+            if (cli_parse_u32(optarg, &d.base_size) || d.base_size < 1 || d.base_size > 16384 ||
+                (d.base_size & (d.base_size - 1)))
+                goto usage_bad;
+            break;
+        case OPT_FORCE: d.force = 1; break;
+        case OPT_IGNORE:
+            if ((bad = cli_parse_codes(optarg, &d.validate.ignore_mask))) {
+                fprintf(stderr, "furbake bake: --ignore: unknown code '%s'\n", bad);
+                return EXIT_USAGE;
+            }
+            break;
+        case OPT_SEVERITY:
+            if ((bad = cli_parse_severities(optarg, &d.validate))) {
+                fprintf(stderr, "furbake bake: --severity: expected CODE=error|warning|info, got '%s'\n", bad);
+                return EXIT_USAGE;
+            }
+            break;
+        case OPT_WRITE_MAPS: d.write_maps_dir = optarg; break;
+        case OPT_JSON: json = optarg; break;
+        case OPT_DEPFILE: depfile = optarg; break;
+        case 'o': out = optarg; break;
+        case 'q': quiet = 1; break;
+        case 'v': verbose = 1; break;
+        case 'h': fputs(bake_usage, stdout); return EXIT_PASS;
+        default: fputs(bake_usage, stderr); return EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1 || !out) {
+        fprintf(stderr, "furbake bake: %s\n\n%s", !out ? "no output given (-o OUT.fur)" : "expected one MESH",
+                bake_usage);
+        return EXIT_USAGE;
+    }
+    const char *mesh_arg = argv[optind];
+    uint8_t *lmap = NULL, *dmap = NULL;
+    if (length_map && load_map(length_map, &lmap, &d.hair.length_map_w, &d.hair.length_map_h))
+        return EXIT_UNREADABLE;
+    if (density_map && load_map(density_map, &dmap, &d.hair.density_map_w, &d.hair.density_map_h)) {
+        bake_free(lmap);
+        return EXIT_UNREADABLE;
+    }
+    d.hair.length_map = lmap;
+    d.hair.density_map = dmap;
+
+    int rc = EXIT_PASS;
+    bake_error err = {0};
+    bake_mesh *mesh = NULL;
+    bake_report *report = NULL;
+    bake_stats stats;
+    if (cli_load_mesh(mesh_arg, &mesh, &err) != BAKE_OK) {
+        fprintf(stderr, "furbake bake: %s\n", err.message);
+        rc = EXIT_UNREADABLE;
+        goto done;
+    }
+    bake_progress prog = {isatty(STDERR_FILENO) && !quiet, 0};
+    d.progress = on_progress;
+    d.progress_user = &prog;
+    bake_result r = bake_asset(mesh, &d, out, &report, &stats, &err);
+    if (prog.last)
+        fprintf(stderr, "\r\033[K");
+    if (report && !quiet && (r == BAKE_ERR_VALIDATION || verbose))
+        cli_print_report(report, mesh_arg, verbose);
+    if (r != BAKE_OK) {
+        fprintf(stderr, "furbake bake: %s\n", err.message);
+        rc = r == BAKE_ERR_VALIDATION ? EXIT_ERRORS : EXIT_UNREADABLE;
+        if (json)
+            write_json(json, out, &stats, report, 0);
+        goto done;
+    }
+    if (!quiet) {
+        fprintf(stderr, "%s: baked %s: %u triangles, %u fins, %llu hairs on a %ux%u hair map, %.1f MB in %.2f s\n",
+                mesh_arg, out, stats.triangles, stats.fins, (unsigned long long)stats.hairs, stats.hair_size,
+                stats.hair_size, stats.asset_bytes / 1e6, stats.total_seconds);
+        if (verbose)
+            print_stats(&stats);
+    }
+    if (json && write_json(json, out, &stats, report, 1))
+        rc = EXIT_UNREADABLE;
+    if (depfile) {
+        const char *extra[] = {length_map, density_map, d.color_image};
+        if (write_depfile(depfile, out, mesh, mesh_arg, extra, 3))
+            rc = EXIT_UNREADABLE;
+    }
+
+done:
+    bake_report_free(report);
+    bake_mesh_free(mesh);
+    bake_free(lmap);
+    bake_free(dmap);
+    return rc;
+
+usage_bad:
+    fprintf(stderr, "furbake bake: bad value '%s' for --%s\n", optarg, opts[li].name);
+    return EXIT_USAGE;
+}

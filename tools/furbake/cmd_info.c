@@ -1,0 +1,130 @@
+/* cmd_info.c — `furbake info`: what a .fur asset holds, and whether it is whole. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include "fur/fur.h"
+
+#include <getopt.h>
+#include <string.h>
+
+static const char info_usage[] =
+    "usage: furbake info ASSET.fur [--json]\n"
+    "\n"
+    "Lists every chunk of a .fur asset with its offset, size and checksum status, and\n"
+    "the bake parameters; says whether the runtime would load it.\n"
+    "\n"
+    "  --json       the same as JSON on stdout\n"
+    "  -h, --help   this text\n"
+    "\n"
+    "exit status: 0 the asset is whole, 1 it is broken (with the reader's error),\n"
+    "             2 usage error, 3 the file cannot be read\n";
+
+static const char *status_name(int s)
+{
+    return s == FUR_CHUNK_OK ? "ok" : s == FUR_CHUNK_BAD_CHECKSUM ? "bad-checksum" : "out-of-bounds";
+}
+
+static void print_text(const char *path, const fur_inspection *in)
+{
+    printf("%s: %s\n", path, in->verdict == FUR_OK ? "ok" : in->verdict_error.message);
+    if (in->header_read)
+        printf("format %u.%u, %llu bytes (header says %llu), %u chunks\n", in->major, in->minor,
+               (unsigned long long)in->actual_size, (unsigned long long)in->file_size, in->chunk_count);
+    for (uint32_t i = 0; i < in->chunk_count; i++) {
+        const fur_chunk_info *c = &in->chunks[i];
+        char tag[5];
+        printf("  %s %s offset %10llu size %10llu xxh64 %016llx %s\n", fur_fourcc_str(c->type, tag),
+               (c->flags & FUR_CHUNK_REQUIRED) ? "req" : "opt", (unsigned long long)c->offset,
+               (unsigned long long)c->size, (unsigned long long)c->checksum, status_name(in->chunk_status[i]));
+    }
+    if (in->has_params) {
+        const fur_params *p = &in->params;
+        printf("vertices %u, triangles %u, welded %u, edges %u, fins %u x %u segments\n", p->vertex_count,
+               p->triangle_count, p->welded_count, p->edge_count, p->fin_count, p->fin_segments);
+        printf("hair: length %g, radius %g, density %g /unit^2, variation %g, taper %g, seed %u\n",
+               (double)p->hair_length, (double)p->hair_radius, (double)p->density,
+               (double)p->length_variation, (double)p->taper, p->seed);
+        printf("bounds: (%g %g %g) .. (%g %g %g)\n", (double)p->bounds_min[0], (double)p->bounds_min[1],
+               (double)p->bounds_min[2], (double)p->bounds_max[0], (double)p->bounds_max[1],
+               (double)p->bounds_max[2]);
+    }
+    if (in->meta)
+        printf("meta: %s\n", in->meta);
+}
+
+static void print_json(const char *path, const fur_inspection *in)
+{
+    printf("{\n\"schema\": \"furbake.info/1\",\n\"file\": ");
+    cli_json_string(stdout, path);
+    printf(",\n\"ok\": %s,\n", in->verdict == FUR_OK ? "true" : "false");
+    if (in->verdict != FUR_OK) {
+        printf("\"error\": {\"code\": \"%s\", \"message\": ", fur_result_name(in->verdict));
+        cli_json_string(stdout, in->verdict_error.message);
+        printf("},\n");
+    }
+    printf("\"size\": %llu,\n", (unsigned long long)in->actual_size);
+    if (in->header_read)
+        printf("\"version\": [%u, %u],\n", in->major, in->minor);
+    printf("\"chunks\": [");
+    for (uint32_t i = 0; i < in->chunk_count; i++) {
+        const fur_chunk_info *c = &in->chunks[i];
+        char tag[5];
+        printf("%s\n  {\"type\": \"%s\", \"required\": %s, \"offset\": %llu, \"size\": %llu, "
+               "\"xxh64\": \"%016llx\", \"status\": \"%s\"}",
+               i ? "," : "", fur_fourcc_str(c->type, tag), (c->flags & FUR_CHUNK_REQUIRED) ? "true" : "false",
+               (unsigned long long)c->offset, (unsigned long long)c->size, (unsigned long long)c->checksum,
+               status_name(in->chunk_status[i]));
+    }
+    printf("\n]");
+    if (in->has_params) {
+        const fur_params *p = &in->params;
+        printf(",\n\"params\": {\"vertices\": %u, \"triangles\": %u, \"welded_vertices\": %u, \"edges\": %u, "
+               "\"fins\": %u, \"fin_segments\": %u, \"hair_length\": %.9g, \"hair_radius\": %.9g, "
+               "\"density\": %.9g, \"length_variation\": %.9g, \"taper\": %.9g, \"seed\": %u, "
+               "\"bounds_min\": [%.9g, %.9g, %.9g], \"bounds_max\": [%.9g, %.9g, %.9g]}",
+               p->vertex_count, p->triangle_count, p->welded_count, p->edge_count, p->fin_count,
+               p->fin_segments, (double)p->hair_length, (double)p->hair_radius, (double)p->density,
+               (double)p->length_variation, (double)p->taper, p->seed, (double)p->bounds_min[0],
+               (double)p->bounds_min[1], (double)p->bounds_min[2], (double)p->bounds_max[0],
+               (double)p->bounds_max[1], (double)p->bounds_max[2]);
+    }
+    /* META is JSON written by the bake; a broken asset's META may not be, so it is embedded only when whole. */
+    if (in->meta && in->verdict == FUR_OK)
+        printf(",\n\"meta\": %s", in->meta);
+    printf("\n}\n");
+}
+
+int cmd_info(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"json", no_argument, 0, 'j'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+    int json = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'j': json = 1; break;
+        case 'h': fputs(info_usage, stdout); return EXIT_PASS;
+        default: fputs(info_usage, stderr); return EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1) {
+        fprintf(stderr, "furbake info: expected one ASSET.fur\n\n%s", info_usage);
+        return EXIT_USAGE;
+    }
+    const char *path = argv[optind];
+    fur_inspection in;
+    fur_error err = {0};
+    if (fur_inspect_file(path, &in, &err) != FUR_OK) {
+        fprintf(stderr, "furbake info: %s\n", err.message);
+        return EXIT_UNREADABLE;
+    }
+    if (json)
+        print_json(path, &in);
+    else
+        print_text(path, &in);
+    if (in.verdict != FUR_OK && !json)
+        fprintf(stderr, "furbake info: %s\n", in.verdict_error.message);
+    int rc = in.verdict == FUR_OK ? EXIT_PASS : EXIT_ERRORS;
+    fur_inspection_free(&in);
+    return rc;
+}
