@@ -6,6 +6,9 @@ target_compile_options(furbake_warnings INTERFACE
   -Wvla -Wnull-dereference
   $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes -Wmissing-prototypes -Wold-style-definition>
   $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor -Woverloaded-virtual>
+  # The C++ libraries' templates, inlined into our bridges at -O2, trip GCC 12's
+  # maybe-uninitialized heuristics inside libstdc++ headers: false positives.
+  $<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>
   $<$<BOOL:${FURBAKE_WERROR}>:-Werror>)
 
 # furbake_target(NAME): our warnings on an own target.

@@ -1,0 +1,48 @@
+// openmesh_baseline.cpp — bake/baseline.h: triangles into OpenMesh's half-edge
+// mesh, and OpenMesh's own counts back out. Conversion only.
+#include "bake/baseline.h"
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include <exception>
+#include <vector>
+
+namespace {
+struct Traits : OpenMesh::DefaultTraits {};
+using Mesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
+} // namespace
+
+extern "C" bake_result bake_openmesh_adjacency(const uint32_t *indices, uint32_t triangle_count,
+                                               const uint32_t *weld, uint32_t welded_count,
+                                               bake_openmesh_counts *out, bake_error *err)
+{
+    *out = bake_openmesh_counts{};
+    try {
+        Mesh mesh;
+        // OpenMesh prints each refused face to its log; keep stderr for our messages.
+        omerr().disable();
+        mesh.reserve(welded_count, 3u * triangle_count / 2u, triangle_count);
+        std::vector<Mesh::VertexHandle> v(welded_count);
+        for (uint32_t i = 0; i < welded_count; i++)
+            v[i] = mesh.add_vertex(Mesh::Point(0, 0, 0));
+        for (uint32_t t = 0; t < triangle_count; t++) {
+            uint32_t a = weld[indices[3 * t]], b = weld[indices[3 * t + 1]], c = weld[indices[3 * t + 2]];
+            if (a >= welded_count || b >= welded_count || c >= welded_count)
+                return bake_error_set(err, BAKE_ERR_ARGUMENT, "triangle %u: welded id out of range", t);
+            if (mesh.add_face(v[a], v[b], v[c]).is_valid())
+                out->faces++;
+            else
+                out->failed_faces++;
+        }
+        omerr().enable();
+        out->vertices = mesh.n_vertices();
+        out->edges = mesh.n_edges();
+        for (auto e : mesh.edges())
+            out->boundary_edges += mesh.is_boundary(e);
+        return BAKE_OK;
+    } catch (const std::exception &e) {
+        return bake_error_set(err, BAKE_ERR_INTERNAL, "OpenMesh: %s", e.what());
+    } catch (...) {
+        return bake_error_set(err, BAKE_ERR_INTERNAL, "OpenMesh failed");
+    }
+}
