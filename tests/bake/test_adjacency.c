@@ -116,7 +116,8 @@ static void walk(const char *dir)
     qsort(names, (size_t)n, sizeof names[0], (int (*)(const void *, const void *))strcmp);
     for (int i = 0; i < n; i++) {
         char p[1024];
-        snprintf(p, sizeof p, "%s/%s", dir, names[i]);
+        if (snprintf(p, sizeof p, "%s/%s", dir, names[i]) >= (int)sizeof p)
+            continue;
         struct stat st;
         if (stat(p, &st) != 0)
             continue;
