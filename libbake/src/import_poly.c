@@ -1,10 +1,725 @@
-/* import_poly.c — placeholder until the poly importer lands. */
+/* import_poly.c — OBJ, PLY, OFF and STL into a bake_mesh, over the OpenMesh
+ * bridge (polymesh.h: the file's polygons on the file's vertices).
+ *
+ * What each format gives:
+ *   OBJ  positions; per-corner normals (vn) and texcoords (vt); polygons
+ *        triangulated; usemtl groups become primitives, their .mtl materials
+ *        (newmtl, Kd, d/Tr, map_Kd) materials, map_Kd the base colour image.
+ *        OpenMesh's OBJ reader removes a face's repeated vertices and skips faces
+ *        left with fewer than 3; we follow it. It exposes no material name per
+ *        face, so we read the usemtl/mtllib lines and the .mtl files ourselves
+ *        and check that our face count matches OpenMesh's.
+ *   PLY  positions; vertex normals (nx ny nz); vertex texcoords (u v / s t) or
+ *        per-face "texcoord" lists (one (u, v) per corner). Header counts are
+ *        checked against what was read (OpenMesh's ascii reader stops early on a
+ *        short file without failing). Lone-CR (old Mac) header line ends are
+ *        read as line ends; OpenMesh itself would refuse such a header.
+ *   OFF  positions, vertex normals, vertex texcoords (NOFF/STOFF).
+ *   STL  positions only. OpenMesh welds STL corners by exact position and skips
+ *        facets whose corners weld together; facet normals are face data, not
+ *        vertex normals, so they are not kept. source_vertex_count for STL is the
+ *        number of vertex records the file stores: 3 per facet.
+ * Texcoords are stored with v flipped (v' = 1 - v): OBJ/PLY/OFF put v = 0 at the
+ * bottom of the image, the bake mesh (glTF convention) at the top.
+ * Vertex indices in messages are as the file writes them (OBJ 1-based, PLY/OFF
+ * 0-based); face numbers count the file's faces from 0.
+ */
 #include "import_internal.h"
+#include "mesh_build.h"
+#include "polymesh.h"
+
+#include "bake/image.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- small text helpers -------------------------------------------------- */
+
+typedef struct line_reader {
+    const char *p, *end;
+} line_reader;
+
+/* Next line without its terminator (\n, \r\n or \r); 0 at the end. */
+static int next_line(line_reader *lr, const char **s, size_t *n)
+{
+    if (lr->p >= lr->end)
+        return 0;
+    const char *b = lr->p, *e = b;
+    while (e < lr->end && *e != '\n' && *e != '\r')
+        e++;
+    *s = b;
+    *n = (size_t)(e - b);
+    if (e < lr->end && *e == '\r')
+        e++;
+    if (e < lr->end && *e == '\n')
+        e++;
+    lr->p = e;
+    return 1;
+}
+
+static void trim(const char **s, size_t *n)
+{
+    while (*n && isspace((unsigned char)**s))
+        (*s)++, (*n)--;
+    while (*n && isspace((unsigned char)(*s)[*n - 1]))
+        (*n)--;
+}
+
+/* Splits off the first whitespace-separated word; the rest is trimmed. */
+static void first_word(const char *s, size_t n, const char **w, size_t *wn, const char **rest,
+                       size_t *rn)
+{
+    trim(&s, &n);
+    size_t i = 0;
+    while (i < n && !isspace((unsigned char)s[i]))
+        i++;
+    *w = s;
+    *wn = i;
+    *rest = s + i;
+    *rn = n - i;
+    trim(rest, rn);
+}
+
+static int word_is(const char *w, size_t n, const char *kw)
+{
+    return strlen(kw) == n && memcmp(w, kw, n) == 0;
+}
+
+static int word_is_nocase(const char *w, size_t n, const char *kw)
+{
+    if (strlen(kw) != n)
+        return 0;
+    for (size_t i = 0; i < n; i++)
+        if (tolower((unsigned char)w[i]) != kw[i])
+            return 0;
+    return 1;
+}
+
+static char *dup_n(const char *s, size_t n)
+{
+    char *d = bake_malloc(n + 1);
+    if (d) {
+        memcpy(d, s, n);
+        d[n] = 0;
+    }
+    return d;
+}
+
+/* dir of path (with trailing '/'), or "" */
+static char *dir_of(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return dup_n(path, slash ? (size_t)(slash - path + 1) : 0);
+}
+
+/* base + ref, ref made to use '/' (references written on Windows use '\'). */
+static char *join_path(const char *base, const char *ref)
+{
+    size_t bn = ref[0] == '/' ? 0 : strlen(base), rn = strlen(ref);
+    char *p = bake_malloc(bn + rn + 1);
+    if (!p)
+        return NULL;
+    memcpy(p, base, bn);
+    for (size_t i = 0; i <= rn; i++)
+        p[bn + i] = ref[i] == '\\' ? '/' : ref[i];
+    return p;
+}
+
+/* ---- OBJ materials ------------------------------------------------------- */
+
+typedef struct obj_material {
+    char *name;
+    float color[4];
+    char *map_kd;      /* as written, or NULL */
+    char *map_kd_path; /* resolved against the .mtl's folder */
+} obj_material;
+
+typedef struct obj_materials {
+    obj_material *items;
+    uint32_t count, cap;
+    uint32_t *face_material; /* per face OpenMesh kept: material index, or UINT32_MAX */
+    uint64_t faces;          /* faces our scan expects OpenMesh to have kept */
+    int any_usemtl;
+} obj_materials;
+
+static void obj_materials_free(obj_materials *om)
+{
+    for (uint32_t i = 0; i < om->count; i++) {
+        bake_free(om->items[i].name);
+        bake_free(om->items[i].map_kd);
+        bake_free(om->items[i].map_kd_path);
+    }
+    bake_free(om->items);
+    bake_free(om->face_material);
+    memset(om, 0, sizeof *om);
+}
+
+static uint32_t find_material(const obj_materials *om, const char *s, size_t n)
+{
+    for (uint32_t i = 0; i < om->count; i++)
+        if (strlen(om->items[i].name) == n && memcmp(om->items[i].name, s, n) == 0)
+            return i;
+    return UINT32_MAX;
+}
+
+/* Returns the index of material `name`, adding it with defaults when new. */
+static bake_result add_material(obj_materials *om, const char *s, size_t n, uint32_t *index)
+{
+    uint32_t i = find_material(om, s, n);
+    if (i != UINT32_MAX) {
+        *index = i;
+        return BAKE_OK;
+    }
+    if (om->count == om->cap) {
+        if (om->cap > UINT32_MAX / 4)
+            return BAKE_ERR_NOMEM;
+        uint32_t cap = om->cap ? om->cap * 2 : 8;
+        obj_material *items = bake_realloc(om->items, bake_mul_size(cap, sizeof *items));
+        if (!items)
+            return BAKE_ERR_NOMEM;
+        om->items = items;
+        om->cap = cap;
+    }
+    obj_material *m = &om->items[om->count];
+    memset(m, 0, sizeof *m);
+    m->color[0] = m->color[1] = m->color[2] = m->color[3] = 1.0f;
+    if (!(m->name = dup_n(s, n)))
+        return BAKE_ERR_NOMEM;
+    *index = om->count++;
+    return BAKE_OK;
+}
+
+static float parse_float(const char **s, const char *end, int *ok)
+{
+    char buf[64];
+    while (*s < end && isspace((unsigned char)**s))
+        (*s)++;
+    size_t n = 0;
+    while (*s + n < end && !isspace((unsigned char)(*s)[n]) && n < sizeof buf - 1)
+        n++;
+    memcpy(buf, *s, n);
+    buf[n] = 0;
+    char *e;
+    float v = strtof(buf, &e);
+    *ok = n > 0 && e == buf + n;
+    *s += n;
+    return v;
+}
+
+/* Reads one .mtl file (Wavefront MTL: newmtl, Kd, d, Tr, map_Kd). A missing
+ * file is not an error: the materials keep their defaults. */
+static bake_result read_mtl(const char *mtl_path, obj_materials *om, bake_error *err)
+{
+    uint8_t *data;
+    size_t size;
+    bake_error ignored;
+    if (bake_read_file(mtl_path, &data, &size, &ignored) != BAKE_OK)
+        return BAKE_OK;
+    char *dir = dir_of(mtl_path);
+    if (!dir) {
+        bake_free(data);
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
+    }
+    line_reader lr = {(const char *)data, (const char *)data + size};
+    const char *line, *w, *rest;
+    size_t ln, wn, rn;
+    uint32_t cur = UINT32_MAX;
+    bake_result r = BAKE_OK;
+    while (r == BAKE_OK && next_line(&lr, &line, &ln)) {
+        first_word(line, ln, &w, &wn, &rest, &rn);
+        if (word_is(w, wn, "newmtl")) {
+            const char *nm, *tail;
+            size_t nmn, tn;
+            first_word(rest, rn, &nm, &nmn, &tail, &tn);
+            r = add_material(om, nm, nmn, &cur);
+        } else if (cur == UINT32_MAX) {
+            continue;
+        } else if (word_is(w, wn, "Kd")) {
+            const char *s = rest;
+            int ok0, ok1, ok2;
+            float c0 = parse_float(&s, rest + rn, &ok0), c1 = parse_float(&s, rest + rn, &ok1),
+                  c2 = parse_float(&s, rest + rn, &ok2);
+            if (ok0 && ok1 && ok2) {
+                om->items[cur].color[0] = c0;
+                om->items[cur].color[1] = c1;
+                om->items[cur].color[2] = c2;
+            }
+        } else if (word_is(w, wn, "d") || word_is(w, wn, "Tr")) {
+            const char *s = rest;
+            int ok;
+            float a = parse_float(&s, rest + rn, &ok);
+            if (ok)
+                om->items[cur].color[3] = word_is(w, wn, "d") ? a : 1.0f - a;
+        } else if (word_is(w, wn, "map_Kd") && rn > 0) {
+            /* Options (-s 1 1 1, -bm 0.5, ...) come before the file name: then
+             * the name is the last word. Without options the whole rest is the
+             * name, so names with spaces work. */
+            const char *ref = rest;
+            size_t refn = rn;
+            if (rest[0] == '-') {
+                size_t i = rn;
+                while (i > 0 && !isspace((unsigned char)rest[i - 1]))
+                    i--;
+                ref = rest + i;
+                refn = rn - i;
+            }
+            obj_material *m = &om->items[cur];
+            bake_free(m->map_kd);
+            bake_free(m->map_kd_path);
+            m->map_kd_path = NULL;
+            m->map_kd = dup_n(ref, refn);
+            if (!m->map_kd || !(m->map_kd_path = join_path(dir, m->map_kd)))
+                r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
+        }
+    }
+    if (r == BAKE_ERR_NOMEM && err && err->code != BAKE_ERR_NOMEM)
+        bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
+    bake_free(dir);
+    bake_free(data);
+    return r;
+}
+
+/* The OBJ's mtllib/usemtl lines and the material of each face OpenMesh keeps
+ * (a face line with at least 3 distinct vertex indices, as OpenMesh's reader
+ * counts them: the number before the first '/', negative = relative). */
+static bake_result scan_obj_materials(const char *path, const uint8_t *data, size_t size,
+                                      obj_materials *om, bake_error *err)
+{
+    const char *name = bake_path_basename(path);
+    char *dir = dir_of(path);
+    if (!dir)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    line_reader lr = {(const char *)data, (const char *)data + size};
+    const char *line, *w, *rest;
+    size_t ln, wn, rn;
+    uint64_t positions = 0, cap = 0;
+    uint32_t cur = UINT32_MAX;
+    long long small[3];
+    bake_result r = BAKE_OK;
+    while (r == BAKE_OK && next_line(&lr, &line, &ln)) {
+        first_word(line, ln, &w, &wn, &rest, &rn);
+        if (wn == 0 || w[0] == '#')
+            continue;
+        if (word_is(w, wn, "v")) {
+            positions++;
+        } else if (word_is(w, wn, "mtllib")) {
+            /* mtllib names one or more files, separated by spaces. */
+            while (rn > 0 && r == BAKE_OK) {
+                const char *f, *tail;
+                size_t fn, tn;
+                first_word(rest, rn, &f, &fn, &tail, &tn);
+                char *ref = dup_n(f, fn), *mtl = ref ? join_path(dir, ref) : NULL;
+                r = mtl ? read_mtl(mtl, om, err)
+                        : bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                bake_free(ref);
+                bake_free(mtl);
+                rest = tail;
+                rn = tn;
+            }
+        } else if (word_is(w, wn, "usemtl")) {
+            const char *nm, *tail;
+            size_t nmn, tn;
+            first_word(rest, rn, &nm, &nmn, &tail, &tn);
+            om->any_usemtl = 1;
+            if (nmn == 0)
+                cur = UINT32_MAX;
+            else if (add_material(om, nm, nmn, &cur) != BAKE_OK)
+                r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        } else if (word_is(w, wn, "f")) {
+            /* distinct position indices: OpenMesh keeps the face when there are 3 */
+            uint32_t distinct = 0;
+            const char *s = rest, *end = rest + rn;
+            while (s < end && distinct < 3) {
+                while (s < end && isspace((unsigned char)*s))
+                    s++;
+                if (s >= end)
+                    break;
+                const char *tok = s;
+                while (s < end && !isspace((unsigned char)*s))
+                    s++;
+                if (*tok == '/')
+                    continue;
+                char buf[32];
+                size_t tn = 0;
+                while (tok + tn < s && tok[tn] != '/' && tn < sizeof buf - 1)
+                    tn++;
+                memcpy(buf, tok, tn);
+                buf[tn] = 0;
+                char *e;
+                long long v = strtoll(buf, &e, 10);
+                if (e == buf)
+                    continue;
+                if (v < 0)
+                    v = (long long)positions + v + 1;
+                int seen = 0;
+                for (uint32_t k = 0; k < distinct; k++)
+                    seen |= small[k] == v;
+                if (!seen)
+                    small[distinct++] = v;
+            }
+            if (distinct < 3)
+                continue;
+            if (om->faces == cap) {
+                uint64_t ncap = cap ? cap * 2 : 1024;
+                uint32_t *fm = bake_realloc(om->face_material, bake_mul_size(ncap, sizeof *fm));
+                if (!fm) {
+                    r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                    break;
+                }
+                om->face_material = fm;
+                cap = ncap;
+            }
+            om->face_material[om->faces++] = cur;
+        }
+    }
+    bake_free(dir);
+    return r;
+}
+
+/* ---- file checks before OpenMesh ------------------------------------------ */
+
+static uint32_t le32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static int starts_with_word(const uint8_t *data, size_t size, const char *word)
+{
+    size_t i = 0, n = strlen(word);
+    while (i < size && isspace(data[i]))
+        i++;
+    if (size - i < n)
+        return 0;
+    for (size_t k = 0; k < n; k++)
+        if (tolower(data[i + k]) != word[k])
+            return 0;
+    return 1;
+}
+
+/* Binary STL: 80-byte header, uint32 count, 50 bytes per facet. ASCII: "solid".
+ * A binary file's size must match its count exactly (that is how OpenMesh tells
+ * the two apart; a short binary file would otherwise be parsed as text). */
+static bake_result check_stl(const char *name, const uint8_t *data, size_t size,
+                             bake_poly_format *fmt, uint64_t *facets, bake_error *err)
+{
+    if (size >= 84) {
+        uint64_t n = le32(data + 80);
+        if (84 + 50 * n == size) {
+            *fmt = BAKE_POLY_STL_BINARY;
+            *facets = n;
+            return BAKE_OK;
+        }
+    }
+    if (starts_with_word(data, size, "solid")) {
+        *fmt = BAKE_POLY_STL_ASCII;
+        line_reader lr = {(const char *)data, (const char *)data + size};
+        const char *line, *w, *rest;
+        size_t ln, wn, rn;
+        uint64_t count = 0;
+        while (next_line(&lr, &line, &ln)) {
+            first_word(line, ln, &w, &wn, &rest, &rn);
+            if (word_is_nocase(w, wn, "facet"))
+                count++;
+        }
+        *facets = count;
+        return BAKE_OK;
+    }
+    if (size < 84)
+        return bake_error_set(err, BAKE_ERR_FORMAT,
+                              "%s: %zu bytes: too short for a binary STL (84-byte header) and "
+                              "not ASCII STL (no 'solid')",
+                              name, size);
+    uint64_t n = le32(data + 80);
+    return bake_error_set(err, BAKE_ERR_FORMAT,
+                          "%s: binary STL header declares %llu triangles (%llu bytes) but the "
+                          "file has %zu bytes (truncated?)",
+                          name, (unsigned long long)n, (unsigned long long)(84 + 50 * n), size);
+}
+
+/* PLY headers with lone CR line ends: made LF (same length, so the binary
+ * body that follows keeps its offsets). */
+static bake_result check_ply(const char *name, uint8_t *data, size_t size, bake_error *err)
+{
+    if (size < 4 || memcmp(data, "ply", 3) != 0 || (data[3] != '\n' && data[3] != '\r'))
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a PLY file (no 'ply' line)", name);
+    const char *eh = NULL;
+    for (size_t i = 0; i + 10 <= size; i++)
+        if (memcmp(data + i, "end_header", 10) == 0) {
+            eh = (const char *)data + i;
+            break;
+        }
+    if (!eh)
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no end_header", name);
+    size_t stop = (size_t)(eh - (const char *)data) + 10;
+    for (size_t i = 0; i < stop + 1 && i < size; i++)
+        if (data[i] == '\r' && (i + 1 >= size || data[i + 1] != '\n'))
+            data[i] = '\n';
+    return BAKE_OK;
+}
+
+/* ---- the importer -------------------------------------------------------- */
+
+static float *expand_per_corner(const float *per_vertex, const int64_t *corner_vertex,
+                                uint64_t corners, int comps)
+{
+    float *out = bake_malloc(bake_mul_size(corners, (size_t)comps * sizeof(float)));
+    if (!out)
+        return NULL;
+    for (uint64_t c = 0; c < corners; c++)
+        memcpy(&out[c * (uint64_t)comps], &per_vertex[(uint64_t)corner_vertex[c] * (uint64_t)comps],
+               (size_t)comps * sizeof(float));
+    return out;
+}
+
+static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const uint32_t *group_mat,
+                                  const bake_import_desc *desc)
+{
+    for (uint32_t g = 0; g < m->primitive_count; g++)
+        m->primitives[g].material = group_mat[g] == UINT32_MAX ? -1 : (int32_t)group_mat[g];
+    uint32_t images = 0;
+    for (uint32_t i = 0; i < om->count; i++) {
+        const obj_material *src = &om->items[i];
+        bake_material *dst = &m->materials[i];
+        if (bake_mesh_set_string(&dst->name, src->name) != BAKE_OK)
+            return BAKE_ERR_NOMEM;
+        memcpy(dst->base_color, src->color, sizeof dst->base_color);
+        if (!src->map_kd_path)
+            continue;
+        /* one image per distinct file */
+        uint32_t k = 0;
+        for (; k < i; k++)
+            if (om->items[k].map_kd_path && strcmp(om->items[k].map_kd_path, src->map_kd_path) == 0)
+                break;
+        if (k < i) {
+            dst->base_color_image = m->materials[k].base_color_image;
+            continue;
+        }
+        bake_image *img = &m->images[images];
+        if (bake_mesh_set_string(&img->uri, src->map_kd) != BAKE_OK)
+            return BAKE_ERR_NOMEM;
+        dst->base_color_image = (int32_t)images;
+        if (!desc->skip_images) {
+            uint32_t w = 0, h = 0;
+            uint8_t *rgba = NULL;
+            bake_error ierr;
+            /* A missing or broken image keeps its reference with width 0. */
+            if (bake_image_load(src->map_kd_path, &w, &h, &rgba, &ierr) == BAKE_OK)
+                bake_mesh_set_image_pixels(m, images, w, h, rgba);
+            else if (ierr.code == BAKE_ERR_NOMEM)
+                return BAKE_ERR_NOMEM;
+        }
+        images++;
+    }
+    return BAKE_OK;
+}
 
 bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bake_mesh **out,
-                          bake_error *err)
+                             bake_error *err)
 {
-    (void)desc;
     *out = NULL;
-    return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: importer not built yet", path);
+    const char *name = bake_path_basename(path);
+    const char *dot = strrchr(name, '.');
+    bake_poly_format fmt;
+    if (dot && tolower((unsigned char)dot[1]) == 'o' && tolower((unsigned char)dot[2]) == 'b')
+        fmt = BAKE_POLY_OBJ;
+    else if (dot && tolower((unsigned char)dot[1]) == 'p')
+        fmt = BAKE_POLY_PLY;
+    else if (dot && tolower((unsigned char)dot[1]) == 'o')
+        fmt = BAKE_POLY_OFF;
+    else
+        fmt = BAKE_POLY_STL_ASCII;
+
+    uint8_t *data;
+    size_t size;
+    bake_result r = bake_read_file(path, &data, &size, err);
+    if (r != BAKE_OK)
+        return r;
+
+    uint64_t stl_facets = 0;
+    if (fmt == BAKE_POLY_STL_ASCII)
+        r = check_stl(name, data, size, &fmt, &stl_facets, err);
+    else if (fmt == BAKE_POLY_PLY)
+        r = check_ply(name, data, size, err);
+
+    bake_polymesh pm;
+    memset(&pm, 0, sizeof pm);
+    obj_materials om;
+    memset(&om, 0, sizeof om);
+    float *normals = NULL, *uvs = NULL;
+    uint32_t *face_group = NULL, *group_mat = NULL;
+    bake_mesh *m = NULL;
+
+    if (r == BAKE_OK)
+        r = bake_polymesh_read(name, data, size, fmt, &pm, err);
+    if (r == BAKE_OK && fmt == BAKE_POLY_OBJ)
+        r = scan_obj_materials(path, data, size, &om, err);
+    bake_free(data);
+    if (r != BAKE_OK)
+        goto done;
+
+    /* What the file promised against what was read. */
+    if (fmt == BAKE_POLY_PLY && pm.stream_failed) {
+        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: malformed PLY data: a value cannot be read",
+                           name);
+        goto done;
+    }
+    if (fmt == BAKE_POLY_PLY && pm.has_declared &&
+        (pm.vertex_count < pm.declared_vertices || pm.face_count < pm.declared_faces)) {
+        r = bake_error_set(err, BAKE_ERR_FORMAT,
+                           "%s: truncated: header declares %llu vertices and %llu faces, file "
+                           "holds %llu and %llu",
+                           name, (unsigned long long)pm.declared_vertices,
+                           (unsigned long long)pm.declared_faces, (unsigned long long)pm.vertex_count,
+                           (unsigned long long)pm.face_count);
+        goto done;
+    }
+    if (pm.face_count == 0) {
+        r = bake_error_set(err, pm.vertex_count ? BAKE_ERR_EMPTY : BAKE_ERR_FORMAT,
+                           pm.vertex_count ? "%s: no faces (%llu vertices, a point cloud?)"
+                                           : "%s: no vertices and no faces",
+                           name, (unsigned long long)pm.vertex_count);
+        goto done;
+    }
+    for (uint64_t f = 0; f < pm.face_count; f++)
+        for (uint64_t c = pm.face_first[f]; c < pm.face_first[f + 1]; c++)
+            if (pm.corner_vertex[c] < 0 || (uint64_t)pm.corner_vertex[c] >= pm.vertex_count) {
+                long long shown = (long long)pm.corner_vertex[c] + (fmt == BAKE_POLY_OBJ);
+                r = bake_error_set(err, BAKE_ERR_DATA,
+                                   "%s: face %llu: vertex index %lld out of range (%llu vertices)",
+                                   name, (unsigned long long)f, shown,
+                                   (unsigned long long)pm.vertex_count);
+                goto done;
+            }
+
+    /* Normals and texcoords per corner. */
+    const uint64_t corners = pm.corner_count;
+    const float *corner_normals = NULL;
+    if (fmt == BAKE_POLY_OBJ)
+        corner_normals = pm.corner_normals;
+    else if ((fmt == BAKE_POLY_PLY || fmt == BAKE_POLY_OFF) && pm.vertex_normals) {
+        if (!(normals = expand_per_corner(pm.vertex_normals, pm.corner_vertex, corners, 3))) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        corner_normals = normals;
+    }
+    if (pm.corner_uvs && pm.face_uv_count) {
+        for (uint64_t f = 0; f < pm.face_count; f++) {
+            uint64_t n = pm.face_first[f + 1] - pm.face_first[f];
+            uint32_t given = pm.face_uv_count[f];
+            if (given == BAKE_POLY_UV_COUNT_ODD) {
+                r = bake_error_set(err, BAKE_ERR_DATA,
+                                   "%s: face %llu: texcoord list has an odd number of values",
+                                   name, (unsigned long long)f);
+                goto done;
+            }
+            if (given != 0 && given != n) {
+                r = bake_error_set(err, BAKE_ERR_DATA,
+                                   "%s: face %llu: %u texture coordinates for %llu corners (a corner "
+                                   "without one, or a texcoord index out of range)",
+                                   name, (unsigned long long)f, given, (unsigned long long)n);
+                goto done;
+            }
+        }
+        uvs = bake_malloc(bake_mul_size(corners, 2 * sizeof(float)));
+        if (uvs)
+            memcpy(uvs, pm.corner_uvs, corners * 2 * sizeof(float));
+    } else if (pm.vertex_uvs && fmt != BAKE_POLY_OBJ) {
+        uvs = expand_per_corner(pm.vertex_uvs, pm.corner_vertex, corners, 2);
+    }
+    if ((pm.corner_uvs || (pm.vertex_uvs && fmt != BAKE_POLY_OBJ)) && !uvs) {
+        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        goto done;
+    }
+    if (uvs)
+        for (uint64_t c = 0; c < corners; c++)
+            uvs[2 * c + 1] = 1.0f - uvs[2 * c + 1]; /* NaN stays NaN */
+
+    /* Groups: OBJ usemtl materials in order of first use; else one group. */
+    uint32_t groups = 1;
+    if (fmt == BAKE_POLY_OBJ && om.any_usemtl) {
+        if (om.faces != pm.face_count) {
+            r = bake_error_set(err, BAKE_ERR_FORMAT,
+                               "%s: cannot match usemtl groups to faces: %llu face lines with 3 "
+                               "or more vertices, OpenMesh read %llu faces",
+                               name, (unsigned long long)om.faces, (unsigned long long)pm.face_count);
+            goto done;
+        }
+        face_group = bake_malloc(bake_mul_size(pm.face_count, sizeof *face_group));
+        group_mat = bake_malloc(bake_mul_size((size_t)om.count + 1, sizeof *group_mat));
+        uint32_t *mat_group = bake_malloc(bake_mul_size((size_t)om.count + 1, sizeof *mat_group));
+        if (!face_group || !group_mat || !mat_group) {
+            bake_free(mat_group);
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        for (uint32_t i = 0; i <= om.count; i++)
+            mat_group[i] = UINT32_MAX;
+        groups = 0;
+        for (uint64_t f = 0; f < pm.face_count; f++) {
+            uint32_t mi = om.face_material[f];
+            uint32_t slot = mi == UINT32_MAX ? om.count : mi;
+            if (mat_group[slot] == UINT32_MAX) {
+                group_mat[groups] = mi;
+                mat_group[slot] = groups++;
+            }
+            face_group[f] = mat_group[slot];
+        }
+        bake_free(mat_group);
+    } else {
+        group_mat = bake_malloc(sizeof *group_mat);
+        if (!group_mat) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        group_mat[0] = UINT32_MAX;
+    }
+
+    bake_corner_input in;
+    memset(&in, 0, sizeof in);
+    in.name = name;
+    in.source = path;
+    in.one_based = fmt == BAKE_POLY_OBJ;
+    in.position_count = pm.vertex_count;
+    in.positions = pm.positions;
+    in.face_count = pm.face_count;
+    in.face_first = pm.face_first;
+    in.corner_position = pm.corner_vertex;
+    in.corner_normals = corner_normals;
+    in.uv_sets = uvs ? 1 : 0;
+    in.corner_uvs[0] = uvs;
+    in.face_group = face_group;
+    in.group_count = groups;
+    in.source_vertex_count =
+        (fmt == BAKE_POLY_STL_ASCII || fmt == BAKE_POLY_STL_BINARY) ? 3 * stl_facets : pm.vertex_count;
+
+    uint32_t image_slots = 0; /* distinct map_Kd files, as fill_materials() numbers them */
+    for (uint32_t i = 0; i < om.count; i++) {
+        if (!om.items[i].map_kd_path)
+            continue;
+        uint32_t k = 0;
+        while (k < i && !(om.items[k].map_kd_path &&
+                          strcmp(om.items[k].map_kd_path, om.items[i].map_kd_path) == 0))
+            k++;
+        image_slots += k == i;
+    }
+    r = bake_build_from_corners(&in, om.count, image_slots, &m, err);
+    if (r == BAKE_OK && fill_materials(m, &om, group_mat, desc) != BAKE_OK)
+        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+
+done:
+    if (r != BAKE_OK) {
+        bake_mesh_free(m);
+        m = NULL;
+    }
+    bake_polymesh_free(&pm);
+    obj_materials_free(&om);
+    bake_free(normals);
+    bake_free(uvs);
+    bake_free(face_group);
+    bake_free(group_mat);
+    *out = m;
+    return r;
 }
