@@ -7,6 +7,7 @@
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/Options.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <OpenMesh/Core/IO/reader/OFFReader.hh>
 #include <OpenMesh/Core/Mesh/ArrayKernel.hh>
 
 #include <cmath>
@@ -247,7 +248,8 @@ extern "C" void bake_polymesh_free(bake_polymesh *m)
     std::memset(m, 0, sizeof *m);
 }
 
-extern "C" bake_result bake_polymesh_read(const char *name, const void *data, size_t size,
+extern "C" bake_result bake_polymesh_read(const char *path, const char *name, const void *data,
+                                          size_t size,
                                           bake_poly_format fmt, bake_polymesh *out,
                                           bake_error *err)
 {
@@ -266,7 +268,13 @@ extern "C" bake_result bake_polymesh_read(const char *name, const void *data, si
             // single value and loses its place in the file (ascii and binary).
             opt += IO::Options::Custom;
             break;
-        case BAKE_POLY_OFF: ext = "off"; break;
+        case BAKE_POLY_OFF:
+            ext = "off";
+            // The OFF reader's stream read uses the header flags its last
+            // can_u_read(filename) found (reader state, not per call): set them.
+            if (!IO::OFFReader().can_u_read(std::string(path)))
+                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a readable OFF file", name);
+            break;
         case BAKE_POLY_STL_ASCII: ext = "stl"; break;
         case BAKE_POLY_STL_BINARY:
             ext = "stl";
@@ -277,7 +285,7 @@ extern "C" bake_result bake_polymesh_read(const char *name, const void *data, si
         std::istringstream in(std::string((const char *)data, size),
                               std::ios_base::in | std::ios_base::binary);
         if (!IO::IOManager().read(in, ext, rec, opt))
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a readable %s file", name,
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: OpenMesh cannot read it as %s (malformed or truncated)", name,
                                   fmt == BAKE_POLY_OBJ   ? "OBJ"
                                   : fmt == BAKE_POLY_PLY ? "PLY"
                                   : fmt == BAKE_POLY_OFF ? "OFF"

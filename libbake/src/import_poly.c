@@ -14,7 +14,8 @@
  *        checked against what was read (OpenMesh's ascii reader stops early on a
  *        short file without failing). Lone-CR (old Mac) header line ends are
  *        read as line ends; OpenMesh itself would refuse such a header.
- *   OFF  positions, vertex normals, vertex texcoords (NOFF/STOFF).
+ *   OFF  positions, vertex normals, vertex texcoords (NOFF/STOFF); '#' comments.
+ *        Checked in full before OpenMesh reads it (see check_off()).
  *   STL  positions only. OpenMesh welds STL corners by exact position and skips
  *        facets whose corners weld together; facet normals are face data, not
  *        vertex normals, so they are not kept. source_vertex_count for STL is the
@@ -459,6 +460,123 @@ static bake_result check_ply(const char *name, uint8_t *data, size_t size, bake_
     return BAKE_OK;
 }
 
+/* OFF ([ST][C][N]OFF; Princeton shape benchmark / Geomview): OpenMesh's OFF
+ * reader knows no comments, trusts the header's face count (its face loop has
+ * no end-of-file check, so a short file makes it add faces until memory runs
+ * out) and reads a face's corner count without bound. So the C side checks the
+ * whole structure first: comments blanked, the header's counts bounded by the
+ * file size, every vertex's 3 coordinates and every face's corners present. */
+static int next_token(const uint8_t *d, size_t size, size_t *at, const char **tok, size_t *n)
+{
+    size_t i = *at;
+    while (i < size && isspace(d[i]))
+        i++;
+    if (i >= size)
+        return 0;
+    size_t b = i;
+    while (i < size && !isspace(d[i]))
+        i++;
+    *tok = (const char *)d + b;
+    *n = i - b;
+    *at = i;
+    return 1;
+}
+
+static int token_number(const char *t, size_t n, int integer, unsigned long long *value)
+{
+    char buf[64];
+    if (n == 0 || n >= sizeof buf)
+        return 0;
+    memcpy(buf, t, n);
+    buf[n] = 0;
+    char *e;
+    if (integer) {
+        if (buf[0] == '-')
+            return 0;
+        *value = strtoull(buf, &e, 10);
+    } else {
+        (void)strtod(buf, &e);
+    }
+    return e == buf + n;
+}
+
+static bake_result check_off(const char *name, uint8_t *data, size_t size, bake_error *err)
+{
+    for (size_t i = 0; i < size; i++)
+        if (data[i] == '#')
+            while (i < size && data[i] != '\n' && data[i] != '\r')
+                data[i++] = ' ';
+    line_reader lr = {(const char *)data, (const char *)data + size};
+    const char *line, *w, *rest;
+    size_t ln, wn, rn;
+    if (!next_line(&lr, &line, &ln))
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: no OFF header", name);
+    first_word(line, ln, &w, &wn, &rest, &rn);
+    size_t k = 0;
+    if (wn >= k + 2 && w[k] == 'S' && w[k + 1] == 'T')
+        k += 2;
+    int colors = wn > k && w[k] == 'C';
+    k += (size_t)colors;
+    if (wn > k && w[k] == 'N')
+        k++;
+    if (wn > k && (w[k] == '4' || w[k] == 'n'))
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %.*s: only 3D OFF is supported",
+                              name, (int)wn, w);
+    if (!(wn == k + 3 && memcmp(w + k, "OFF", 3) == 0))
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not an OFF file (header '%.*s')", name,
+                              (int)(wn < 40 ? wn : 40), w);
+    if (rn > 0)
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                              "%s: '%.*s' after the OFF keyword (binary OFF, or counts on the "
+                              "header line) is not supported",
+                              name, (int)(rn < 40 ? rn : 40), rest);
+    size_t at = (size_t)(lr.p - (const char *)data);
+    const char *t;
+    size_t tn;
+    unsigned long long cnt[3];
+    for (int c = 0; c < 3; c++)
+        if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 1, &cnt[c]))
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: OFF header needs vertex, face and edge counts", name);
+    /* a vertex takes at least 6 bytes ("0 0 0\n"), a face at least 2 ("0\n") */
+    if (cnt[0] > size / 6 + 1 || cnt[1] > size / 2 + 1)
+        return bake_error_set(err, BAKE_ERR_FORMAT,
+                              "%s: header declares %llu vertices and %llu faces, more than its "
+                              "%zu bytes can hold",
+                              name, cnt[0], cnt[1], size);
+    for (unsigned long long v = 0; v < cnt[0]; v++) {
+        for (int c = 0; c < 3; c++) {
+            unsigned long long dummy;
+            if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 0, &dummy))
+                return bake_error_set(err, BAKE_ERR_FORMAT,
+                                      "%s: vertex %llu: missing or bad coordinate (truncated?)",
+                                      name, v);
+        }
+        while (at < size && data[at] != '\n' && data[at] != '\r') /* normals, colours, texcoords */
+            at++;
+    }
+    for (unsigned long long f = 0; f < cnt[1]; f++) {
+        unsigned long long n;
+        if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 1, &n))
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: face %llu: missing or bad corner count (truncated?)", name, f);
+        if (n > size / 2)
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: face %llu: %llu corners, past the end",
+                                  name, f, n);
+        for (unsigned long long c = 0; c < n; c++) {
+            unsigned long long idx;
+            if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 1, &idx))
+                return bake_error_set(err, BAKE_ERR_FORMAT,
+                                      "%s: face %llu: corner %llu: missing or bad vertex index",
+                                      name, f, c);
+        }
+        if (colors)
+            while (at < size && data[at] != '\n' && data[at] != '\r')
+                at++;
+    }
+    return BAKE_OK;
+}
+
 /* ---- the importer -------------------------------------------------------- */
 
 static float *expand_per_corner(const float *per_vertex, const int64_t *corner_vertex,
@@ -542,6 +660,8 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
         r = check_stl(name, data, size, &fmt, &stl_facets, err);
     else if (fmt == BAKE_POLY_PLY)
         r = check_ply(name, data, size, err);
+    else if (fmt == BAKE_POLY_OFF)
+        r = check_off(name, data, size, err);
 
     bake_polymesh pm;
     memset(&pm, 0, sizeof pm);
@@ -552,7 +672,7 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
     bake_mesh *m = NULL;
 
     if (r == BAKE_OK)
-        r = bake_polymesh_read(name, data, size, fmt, &pm, err);
+        r = bake_polymesh_read(path, name, data, size, fmt, &pm, err);
     if (r == BAKE_OK && fmt == BAKE_POLY_OBJ)
         r = scan_obj_materials(path, data, size, &om, err);
     bake_free(data);
@@ -560,11 +680,6 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
         goto done;
 
     /* What the file promised against what was read. */
-    if (fmt == BAKE_POLY_PLY && pm.stream_failed) {
-        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: malformed PLY data: a value cannot be read",
-                           name);
-        goto done;
-    }
     if (fmt == BAKE_POLY_PLY && pm.has_declared &&
         (pm.vertex_count < pm.declared_vertices || pm.face_count < pm.declared_faces)) {
         r = bake_error_set(err, BAKE_ERR_FORMAT,
@@ -573,6 +688,11 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
                            name, (unsigned long long)pm.declared_vertices,
                            (unsigned long long)pm.declared_faces, (unsigned long long)pm.vertex_count,
                            (unsigned long long)pm.face_count);
+        goto done;
+    }
+    if (fmt == BAKE_POLY_PLY && pm.stream_failed) {
+        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: truncated or malformed PLY data: a value cannot be read",
+                           name);
         goto done;
     }
     if (pm.face_count == 0) {
