@@ -143,6 +143,8 @@ typedef struct obj_materials {
     uint32_t *face_material; /* per face OpenMesh kept: material index, or UINT32_MAX */
     uint64_t faces;          /* faces our scan expects OpenMesh to have kept */
     int any_usemtl;
+    char *mtl_files[16];     /* the .mtl files read (for depfiles) */
+    uint32_t mtl_count;
 } obj_materials;
 
 static void obj_materials_free(obj_materials *om)
@@ -154,6 +156,8 @@ static void obj_materials_free(obj_materials *om)
     }
     bake_free(om->items);
     bake_free(om->face_material);
+    for (uint32_t i = 0; i < om->mtl_count; i++)
+        bake_free(om->mtl_files[i]);
     memset(om, 0, sizeof *om);
 }
 
@@ -218,6 +222,9 @@ static bake_result read_mtl(const char *mtl_path, obj_materials *om, bake_error 
     bake_error ignored;
     if (bake_read_file(mtl_path, &data, &size, &ignored) != BAKE_OK)
         return BAKE_OK;
+    if (om->mtl_count < sizeof om->mtl_files / sizeof om->mtl_files[0] &&
+        bake_mesh_set_string(&om->mtl_files[om->mtl_count], mtl_path) == BAKE_OK)
+        om->mtl_count++;
     char *dir = dir_of(mtl_path);
     if (!dir) {
         bake_free(data);
@@ -596,6 +603,9 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
 {
     for (uint32_t g = 0; g < m->primitive_count; g++)
         m->primitives[g].material = group_mat[g] == UINT32_MAX ? -1 : (int32_t)group_mat[g];
+    for (uint32_t i = 0; i < om->mtl_count; i++)
+        if (bake_mesh_add_file(m, om->mtl_files[i]) != BAKE_OK)
+            return BAKE_ERR_NOMEM;
     uint32_t images = 0;
     for (uint32_t i = 0; i < om->count; i++) {
         const obj_material *src = &om->items[i];
@@ -623,9 +633,11 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
             uint8_t *rgba = NULL;
             bake_error ierr;
             /* A missing or broken image keeps its reference with width 0. */
-            if (bake_image_load(src->map_kd_path, &w, &h, &rgba, &ierr) == BAKE_OK)
+            if (bake_image_load(src->map_kd_path, &w, &h, &rgba, &ierr) == BAKE_OK) {
                 bake_mesh_set_image_pixels(m, images, w, h, rgba);
-            else if (ierr.code == BAKE_ERR_NOMEM)
+                if (bake_mesh_add_file(m, src->map_kd_path) != BAKE_OK)
+                    return BAKE_ERR_NOMEM;
+            } else if (ierr.code == BAKE_ERR_NOMEM)
                 return BAKE_ERR_NOMEM;
         }
         images++;
