@@ -1,0 +1,19 @@
+/* hair_internal.h — pieces of the hair-map stage shared between its files (private). */
+#ifndef BAKE_HAIR_INTERNAL_H
+#define BAKE_HAIR_INTERNAL_H
+
+#include <stdint.h>
+
+/* Orders two RG8 hair texels: the taller hair wins; at equal height the texel
+ * nearer its hair's axis (smaller G) wins. An empty texel (R = 0) loses to any
+ * hair. Equal keys mean equal texels, so a max over keys is order-independent. */
+static inline uint32_t bake_hair_texel_key(const uint8_t *t)
+{
+    return t[0] ? ((uint32_t)t[0] << 8) | (uint32_t)(255u - t[1]) : 0u;
+}
+
+/* hair_mips.c: fills dst (size/2 x size/2 RG8) from src (size x size RG8, size >= 2),
+ * each texel the winner (bake_hair_texel_key) of its four children. */
+void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst);
+
+#endif

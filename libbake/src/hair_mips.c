@@ -1,0 +1,35 @@
+/* hair_mips.c — the hair-keeping mip filter (FORMAT.md "Textures", HAIR).
+ *
+ * A box filter would average a hair with the bare skin around it into a short
+ * grey haze. Instead each coarser texel takes the tallest hair among its four
+ * children, height and distance-to-axis together, so distant fur thins out
+ * into fewer, whole hairs. Ties go to the texel nearest the axis; see
+ * bake_hair_texel_key.
+ */
+#include "hair_internal.h"
+
+#include <string.h>
+
+void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
+{
+    const uint32_t half = size / 2;
+    const size_t row = (size_t)size * 2; /* bytes per source row */
+    for (uint32_t y = 0; y < half; y++) {
+        const uint8_t *r0 = src + (size_t)(2 * y) * row;
+        const uint8_t *r1 = r0 + row;
+        uint8_t *d = dst + (size_t)y * half * 2;
+        for (uint32_t x = 0; x < half; x++, r0 += 4, r1 += 4, d += 2) {
+            const uint8_t *best = r0;
+            uint32_t bk = bake_hair_texel_key(r0);
+            const uint8_t *c[3] = {r0 + 2, r1, r1 + 2};
+            for (int i = 0; i < 3; i++) {
+                uint32_t k = bake_hair_texel_key(c[i]);
+                if (k > bk) {
+                    bk = k;
+                    best = c[i];
+                }
+            }
+            memcpy(d, best, 2);
+        }
+    }
+}
