@@ -1,0 +1,65 @@
+/* bench_hairmap.c — the hair-height texture of a 1M-triangle sphere at 2048^2.
+ *
+ * The whole bake of such a mesh must fit in 2 s; the hair map's share is
+ * 0.6 s. Prints the median of 5 runs (defaults: density, length, radius),
+ * the hairs placed and the ratio against that budget (< 1 is within it).
+ * Usage: bench_hairmap [triangles] [size]
+ */
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "bake/bake.h"
+
+#define RUNS 5
+#define BUDGET_S 0.6
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv)
+{
+    uint64_t tris = argc > 1 ? strtoull(argv[1], NULL, 10) : 1000000;
+    uint32_t size = argc > 2 ? (uint32_t)strtoul(argv[2], NULL, 10) : 2048;
+    bake_primitive_desc pd = {.kind = BAKE_PRIM_SPHERE};
+    bake_primitive_desc_for_triangles(&pd, tris);
+    bake_mesh *mesh = NULL;
+    bake_error err = {0};
+    if (bake_primitive_generate(&pd, &mesh, &err) != BAKE_OK) {
+        fprintf(stderr, "bench_hairmap: %s\n", err.message);
+        return 1;
+    }
+    bake_hair_desc d = {.size = size, .length_variation = 0.3, .seed = 1};
+    double t[RUNS];
+    uint64_t hairs = 0;
+    for (int i = 0; i < RUNS; i++) {
+        bake_hair_map *map = NULL;
+        double t0 = now();
+        if (bake_hair_generate(mesh, &d, &map, &err) != BAKE_OK) {
+            fprintf(stderr, "bench_hairmap: %s\n", err.message);
+            bake_mesh_free(mesh);
+            return 1;
+        }
+        t[i] = now() - t0;
+        hairs = map->hair_count;
+        bake_hair_map_free(map);
+    }
+    qsort(t, RUNS, sizeof t[0], cmp);
+    printf("hairmap: %u triangles, %ux%u, %llu hairs placed: median %.3f s of %d (min %.3f max %.3f); "
+           "ratio to the %.1f s budget %.2f\n",
+           mesh->triangle_count, size, size, (unsigned long long)hairs, t[RUNS / 2], RUNS, t[0],
+           t[RUNS - 1], BUDGET_S, t[RUNS / 2] / BUDGET_S);
+    bake_mesh_free(mesh);
+    return 0;
+}
