@@ -439,6 +439,20 @@ static void test_density_map(void **state)
     assert_true(right > 0);
     assert_in_range(map->hair_count, 160, 240);
     bake_hair_map_free(map);
+
+    /* image row 0 is v = 0 and so is texel row 0: a map black in its top rows
+     * leaves the first texel rows bare (radius 0.01 is 0.01 in v) */
+    for (uint32_t y = 0; y < 8; y++)
+        for (uint32_t x = 0; x < 8; x++)
+            img[4 * (y * 8 + x)] = y < 4 ? 0 : 255;
+    map = generate(m, &d);
+    bald = 3.5 / 8 - 0.01 - 1.0 / size;
+    for (uint32_t y = 0; y < size; y++)
+        for (uint32_t x = 0; x < size; x++)
+            if (map->level[0][2 * (y * size + x)])
+                assert_true((y + 0.5) / size >= bald);
+    assert_in_range(map->hair_count, 160, 240);
+    bake_hair_map_free(map);
     free(img);
 
     /* a uniform 50% map thins to half */
@@ -548,6 +562,22 @@ static void test_defaults(void **state)
     bake_mesh_free(m);
 }
 
+/* The smallest textures: every hair lands in the one texel, mip chain of 1 and 2. */
+static void test_tiny_sizes(void **state)
+{
+    (void)state;
+    bake_mesh *m = make_plane(0.5, 2);
+    for (uint32_t size = 1; size <= 2; size++) {
+        bake_hair_desc d = {.size = size, .density = 50, .radius = 0.01, .length = 1};
+        bake_hair_map *map = generate(m, &d);
+        assert_int_equal(map->levels, size);
+        assert_true(map->hair_count > 50);
+        assert_int_equal(map->level[map->levels - 1][0], 255);
+        bake_hair_map_free(map);
+    }
+    bake_mesh_free(m);
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -591,6 +621,7 @@ int main(void)
         cmocka_unit_test(test_length_map),
         cmocka_unit_test(test_auto_size),
         cmocka_unit_test(test_defaults),
+        cmocka_unit_test(test_tiny_sizes),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
