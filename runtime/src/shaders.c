@@ -88,7 +88,8 @@ static const char base_fs[] =
 
 /* A shell fragment lives where a hair at least h tall stands (R) and its cross-section,
  * tapered toward the tip, covers the fragment (G: distance to the hair's axis / radius;
- * FORMAT.md "HAIR"). The edge is anti-aliased over one pixel's change of G. */
+ * FORMAT.md "HAIR"). Both edges are anti-aliased over one pixel's change of R and G: G's
+ * edge is the round one; R's contour is the edge where empty texels hold G = 0. */
 static const char shell_fs[] =
     "uniform sampler2D u_hair;\n"
     "uniform sampler2D u_base;\n"
@@ -100,11 +101,11 @@ static const char shell_fs[] =
     "out vec4 o_color;\n"
     "void main() {\n"
     "    vec2 hg = texture(u_hair, v_uv).rg;\n"
-    "    float fw = max(fwidth(hg.g), 1.0 / 64.0);\n"
-    "    if (hg.r < v_h || hg.r <= 0.0) discard;\n"
-    "    float keep = 1.0 - u_spec.z * v_h / hg.r;\n"
-    "    float a = clamp((keep - hg.g) / fw + 0.5, 0.0, 1.0);\n"
-    "    if (a <= 0.0) discard;\n"
+    "    vec2 fw = max(fwidth(hg), vec2(1.0 / 255.0, 1.0 / 64.0));\n"
+    "    float keep = 1.0 - u_spec.z * v_h / max(hg.r, 1.0 / 255.0);\n"
+    "    float a = min(clamp((keep - hg.g) / fw.y + 0.5, 0.0, 1.0),\n"
+    "                  clamp((hg.r - v_h) / fw.x + 0.5, 0.0, 1.0));\n"
+    "    if (hg.r <= 0.0 || a <= 0.0) discard;\n"
     "    vec3 base = texture(u_base, v_uv).rgb;\n"
     "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, v_h), a);\n"
     "}\n";
@@ -190,15 +191,17 @@ static const char fin_fs[] =
     "    vec2 gx = dFdx(uv0);\n"
     "    vec2 gy = dFdy(uv0);\n"
     "    float h = v_st.y;\n"
+    "    float fh = max(fwidth(h), 1.0 / 255.0);\n"
     "    float best = 0.0;\n"
     "    vec2 best_uv = uv0;\n"
     "    for (int k = 0; k < FUR_BAND_SAMPLES; k++) {\n"
     "        float d = (float(k) + 0.5) * (2.0 / float(FUR_BAND_SAMPLES)) - 1.0;\n"
     "        vec2 uv = uv0 + v_band * d;\n"
     "        vec2 hg = textureGrad(u_hair, uv, gx, gy).rg;\n"
-    "        if (hg.r >= h && hg.r > 0.0) {\n"
+    "        if (hg.r > 0.0) {\n"
     "            float keep = 1.0 - u_spec.z * h / hg.r;\n"
-    "            float a = clamp((keep - hg.g) * 4.0 + 0.5, 0.0, 1.0);\n"
+    "            float a = min(clamp((keep - hg.g) * 4.0 + 0.5, 0.0, 1.0),\n"
+    "                          clamp((hg.r - h) / fh + 0.5, 0.0, 1.0));\n"
     "            if (a > best) { best = a; best_uv = uv; }\n"
     "        }\n"
     "    }\n"

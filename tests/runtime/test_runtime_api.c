@@ -1,0 +1,529 @@
+/* test_runtime_api.c — the runtime's contract: every GL object released (counted by
+ * wrapping libepoxy's entry points, and by glIs* on the names), corrupt assets refused with
+ * the reader's message and no GL object left behind, logger ids, parameter clamps, the LOD,
+ * no context, memory assets, the allocator, alpha-to-coverage on a multisampled target. */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "fur/fur.h"
+#include "harness.h"
+
+#define SIZE 64
+
+/* --- GL object ledger: libepoxy calls through public function pointers; wrapping them
+ * sees every object the runtime creates and deletes. --- */
+enum { K_BUFFER, K_TEXTURE, K_VAO, K_PROGRAM, K_SHADER, K_COUNT };
+#define MAX_LIVE 4096
+static struct { int kind; GLuint name; } live[MAX_LIVE];
+static int live_count, created[K_COUNT];
+
+static void ledger_add(int kind, GLuint name)
+{
+    if (!name)
+        return;
+    assert_true(live_count < MAX_LIVE);
+    live[live_count].kind = kind;
+    live[live_count].name = name;
+    live_count++;
+    created[kind]++;
+}
+
+static void ledger_remove(int kind, GLuint name)
+{
+    for (int i = 0; i < live_count; i++)
+        if (live[i].kind == kind && live[i].name == name) {
+            live[i] = live[--live_count];
+            return;
+        }
+}
+
+static PFNGLGENBUFFERSPROC real_gen_buffers;
+static PFNGLDELETEBUFFERSPROC real_delete_buffers;
+static PFNGLGENTEXTURESPROC real_gen_textures;
+static PFNGLDELETETEXTURESPROC real_delete_textures;
+static PFNGLGENVERTEXARRAYSPROC real_gen_vaos;
+static PFNGLDELETEVERTEXARRAYSPROC real_delete_vaos;
+static PFNGLCREATEPROGRAMPROC real_create_program;
+static PFNGLDELETEPROGRAMPROC real_delete_program;
+static PFNGLCREATESHADERPROC real_create_shader;
+static PFNGLDELETESHADERPROC real_delete_shader;
+
+#define WRAP_GEN(fn, real, kind)                                 \
+    static void APIENTRY fn(GLsizei n, GLuint *names)            \
+    {                                                            \
+        real(n, names);                                          \
+        for (GLsizei i = 0; i < n; i++)                          \
+            ledger_add(kind, names[i]);                          \
+    }
+#define WRAP_DEL(fn, real, kind)                                 \
+    static void APIENTRY fn(GLsizei n, const GLuint *names)      \
+    {                                                            \
+        for (GLsizei i = 0; i < n; i++)                          \
+            ledger_remove(kind, names[i]);                       \
+        real(n, names);                                          \
+    }
+WRAP_GEN(wrap_gen_buffers, real_gen_buffers, K_BUFFER)
+WRAP_DEL(wrap_delete_buffers, real_delete_buffers, K_BUFFER)
+WRAP_GEN(wrap_gen_textures, real_gen_textures, K_TEXTURE)
+WRAP_DEL(wrap_delete_textures, real_delete_textures, K_TEXTURE)
+WRAP_GEN(wrap_gen_vaos, real_gen_vaos, K_VAO)
+WRAP_DEL(wrap_delete_vaos, real_delete_vaos, K_VAO)
+
+static GLuint APIENTRY wrap_create_program(void)
+{
+    GLuint p = real_create_program();
+    ledger_add(K_PROGRAM, p);
+    return p;
+}
+static void APIENTRY wrap_delete_program(GLuint p)
+{
+    ledger_remove(K_PROGRAM, p);
+    real_delete_program(p);
+}
+static GLuint APIENTRY wrap_create_shader(GLenum type)
+{
+    GLuint s = real_create_shader(type);
+    ledger_add(K_SHADER, s);
+    return s;
+}
+static void APIENTRY wrap_delete_shader(GLuint s)
+{
+    ledger_remove(K_SHADER, s);
+    real_delete_shader(s);
+}
+
+static void ledger_install(void)
+{
+    /* libepoxy's pointers start at resolver stubs that overwrite themselves on the first
+     * call: call each once so they hold the driver's functions, then wrap those. */
+    GLuint b = 0, t = 0, v = 0;
+    glGenBuffers(1, &b);
+    glDeleteBuffers(1, &b);
+    glGenTextures(1, &t);
+    glDeleteTextures(1, &t);
+    glGenVertexArrays(1, &v);
+    glDeleteVertexArrays(1, &v);
+    glDeleteProgram(glCreateProgram());
+    glDeleteShader(glCreateShader(GL_VERTEX_SHADER));
+    real_gen_buffers = epoxy_glGenBuffers, epoxy_glGenBuffers = wrap_gen_buffers;
+    real_delete_buffers = epoxy_glDeleteBuffers, epoxy_glDeleteBuffers = wrap_delete_buffers;
+    real_gen_textures = epoxy_glGenTextures, epoxy_glGenTextures = wrap_gen_textures;
+    real_delete_textures = epoxy_glDeleteTextures, epoxy_glDeleteTextures = wrap_delete_textures;
+    real_gen_vaos = epoxy_glGenVertexArrays, epoxy_glGenVertexArrays = wrap_gen_vaos;
+    real_delete_vaos = epoxy_glDeleteVertexArrays, epoxy_glDeleteVertexArrays = wrap_delete_vaos;
+    real_create_program = epoxy_glCreateProgram, epoxy_glCreateProgram = wrap_create_program;
+    real_delete_program = epoxy_glDeleteProgram, epoxy_glDeleteProgram = wrap_delete_program;
+    real_create_shader = epoxy_glCreateShader, epoxy_glCreateShader = wrap_create_shader;
+    real_delete_shader = epoxy_glDeleteShader, epoxy_glDeleteShader = wrap_delete_shader;
+}
+
+static void ledger_reset(void)
+{
+    live_count = 0;
+    memset(created, 0, sizeof created);
+}
+
+/* --- logger that records message ids --- */
+typedef struct log_record {
+    int count[FURRT_LOGID_COUNT_];
+    char last[FURRT_LOGID_COUNT_][512];
+} log_record;
+
+static void record_log(void *user, furrt_log_level level, furrt_log_id id, const char *msg)
+{
+    (void)level;
+    log_record *r = user;
+    assert_true(id > 0 && id < FURRT_LOGID_COUNT_);
+    r->count[id]++;
+    snprintf(r->last[id], sizeof r->last[id], "%s", msg);
+}
+
+static char sphere_path[1024];
+
+/* --- names the runtime reports, checked with glIs* --- */
+typedef struct names {
+    int n;
+    furrt_gl_kind kind[256];
+    GLuint name[256];
+} names;
+
+static void collect(void *user, furrt_gl_kind kind, uint32_t name)
+{
+    names *s = user;
+    assert_true(s->n < 256);
+    s->kind[s->n] = kind;
+    s->name[s->n] = name;
+    s->n++;
+}
+
+static int gl_is(furrt_gl_kind kind, GLuint name)
+{
+    switch (kind) {
+    case FURRT_GL_BUFFER: return glIsBuffer(name);
+    case FURRT_GL_TEXTURE: return glIsTexture(name);
+    case FURRT_GL_VERTEX_ARRAY: return glIsVertexArray(name);
+    case FURRT_GL_PROGRAM: return glIsProgram(name);
+    }
+    return -1;
+}
+
+static furrt_draw_desc ortho_desc(void)
+{
+    furrt_draw_desc d = {.shell_count = 8};
+    harness_ortho(&d, 1.4f);
+    return d;
+}
+
+static void test_every_gl_object_released(void **state)
+{
+    (void)state;
+    ledger_reset();
+    log_record log;
+    memset(&log, 0, sizeof log);
+    furrt *rt = NULL;
+    furrt_error err;
+    assert_int_equal(furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, &err), FURRT_OK);
+    /* Shaders are deleted once linked: 3 programs and 1 uniform buffer remain. */
+    assert_int_equal(created[K_SHADER], 6);
+    assert_int_equal(live_count, 4);
+    furrt_asset *a = NULL, *b = NULL;
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, &err), FURRT_OK);
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &b, &err), FURRT_OK);
+    assert_int_equal(log.count[FURRT_LOGID_ASSET_LOADED], 2);
+    furrt_draw_desc d = ortho_desc();
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    assert_int_equal(harness_render(rt, b, &d, NULL), FURRT_OK);
+
+    /* Per asset: 6 buffers (4 vertex streams, indices, fins), 5 textures (hair, base and
+     * three buffer textures), 2 vertex arrays. */
+    assert_int_equal(live_count, 4 + 2 * 13);
+    names before = {0};
+    assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
+    for (int i = 0; i < before.n; i++)
+        assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_TRUE);
+
+    furrt_asset_destroy(rt, a);
+    assert_int_equal(live_count, 4 + 13);
+    furrt_destroy(rt); /* b still alive: freed with a warning */
+    assert_int_equal(log.count[FURRT_LOGID_ASSETS_ALIVE], 1);
+    assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);
+    print_message("created %d buffers, %d textures, %d vertex arrays, %d programs, %d shaders; "
+                  "%d alive after destroy\n",
+                  created[K_BUFFER], created[K_TEXTURE], created[K_VAO], created[K_PROGRAM],
+                  created[K_SHADER], live_count);
+    assert_int_equal(live_count, 0);
+    for (int i = 0; i < before.n; i++)
+        assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_FALSE);
+    assert_int_equal(glGetError(), GL_NO_ERROR);
+}
+
+static const char *write_corrupt(const char *name, long offset, long truncate_to)
+{
+    static char path[1024];
+    snprintf(path, sizeof path, "%s/%s", H.work, name);
+    FILE *in = fopen(sphere_path, "rb"), *out = fopen(path, "wb");
+    assert_non_null(in);
+    assert_non_null(out);
+    long i = 0;
+    int c;
+    while ((c = fgetc(in)) != EOF && (truncate_to < 0 || i < truncate_to)) {
+        fputc(i == offset ? c ^ 0x5A : c, out);
+        i++;
+    }
+    fclose(in);
+    fclose(out);
+    return path;
+}
+
+static void test_corrupt_assets_refused(void **state)
+{
+    (void)state;
+    log_record log;
+    memset(&log, 0, sizeof log);
+    furrt *rt = NULL;
+    assert_int_equal(furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, NULL), FURRT_OK);
+    ledger_reset();
+    struct { const char *name; long offset, truncate; int fur_code; } cases[] = {
+        {"flipped.fur", 5000, -1, FUR_ERR_CHECKSUM},
+        {"truncated.fur", -1, 3000, FUR_ERR_TRUNCATED},
+        {"magic.fur", 1, -1, FUR_ERR_MAGIC},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        const char *path = write_corrupt(cases[k].name, cases[k].offset, cases[k].truncate);
+        furrt_asset *a = (furrt_asset *)1;
+        furrt_error err;
+        assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = path}, &a, &err),
+                         FURRT_ERR_ASSET);
+        assert_null(a);
+        assert_int_equal(err.code, FURRT_ERR_ASSET);
+        assert_int_equal(err.fur_code, cases[k].fur_code);
+        assert_non_null(strstr(err.message, cases[k].name)); /* the reader names the file */
+        assert_string_equal(log.last[FURRT_LOGID_ASSET_OPEN], err.message);
+        print_message("%s: %s\n", cases[k].name, err.message);
+    }
+    furrt_asset *a = NULL;
+    furrt_error err;
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = "/nonexistent/x.fur"}, &a, &err),
+                     FURRT_ERR_ASSET);
+    assert_int_equal(err.fur_code, FUR_ERR_IO);
+    /* Garbage in memory. */
+    static const uint8_t junk[100] = {0x89, 'F', 'U', 'R'};
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.data = junk, .size = sizeof junk,
+                                                              .name = "junk"}, &a, &err),
+                     FURRT_ERR_ASSET);
+    assert_non_null(strstr(err.message, "junk"));
+    assert_int_equal(log.count[FURRT_LOGID_ASSET_OPEN], 5);
+    assert_int_equal(created[K_BUFFER] + created[K_TEXTURE] + created[K_VAO], 0);
+    furrt_destroy(rt);
+}
+
+typedef struct alloc_counts {
+    int allocs, frees;
+} alloc_counts;
+
+static void *alloc_counted(size_t size, void *user)
+{
+    ((alloc_counts *)user)->allocs++;
+    return malloc(size);
+}
+
+static void free_counted(void *p, void *user)
+{
+    ((alloc_counts *)user)->frees++;
+    free(p);
+}
+
+static void test_memory_asset_and_allocator(void **state)
+{
+    (void)state;
+    FILE *f = fopen(sphere_path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    uint8_t *bytes = malloc((size_t)size);
+    assert_int_equal(fread(bytes, 1, (size_t)size, f), (size_t)size);
+    fclose(f);
+
+    alloc_counts c = {0, 0};
+    furrt_allocator al = {
+        .alloc_fn = NULL, .free_fn = NULL, .user_data = &c,
+    };
+    /* Only one of the two: refused. */
+    al.free_fn = free_counted;
+    furrt *rt = NULL;
+    furrt_error err;
+    assert_int_equal(furrt_create(&(furrt_desc){.allocator = al}, &rt, &err), FURRT_ERR_ARGUMENT);
+    al.alloc_fn = alloc_counted;
+    assert_int_equal(furrt_create(&(furrt_desc){.allocator = al}, &rt, &err), FURRT_OK);
+    furrt_asset *a = NULL;
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.data = bytes, .size = (size_t)size},
+                                      &a, &err),
+                     FURRT_OK);
+    free(bytes); /* uploaded: the runtime keeps no pointer into it */
+    furrt_asset_info info;
+    furrt_asset_get_info(a, &info);
+    assert_int_equal(info.triangle_count, 2 * 48 * 24 - 2 * 48);
+    assert_int_equal(info.fin_segments, 4);
+    furrt_draw_desc d = ortho_desc();
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    int covered = 0;
+    for (int k = 0; k < SIZE * SIZE; k++)
+        covered += H.img[4 * k + 3] > 0.5f;
+    assert_true(covered > SIZE * SIZE / 4);
+    furrt_asset_destroy(rt, a);
+    furrt_destroy(rt);
+    assert_true(c.allocs >= 2);
+    assert_int_equal(c.allocs, c.frees);
+}
+
+static void test_parameters_clamped_and_logged(void **state)
+{
+    (void)state;
+    log_record log;
+    memset(&log, 0, sizeof log);
+    furrt *rt = NULL;
+    furrt_asset *a = NULL;
+    assert_int_equal(furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, NULL), FURRT_OK);
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, NULL), FURRT_OK);
+    furrt_draw_desc d = ortho_desc();
+    furrt_draw_stats st;
+    d.shell_count = 1000;
+    assert_int_equal(harness_render(rt, a, &d, &st), FURRT_OK);
+    assert_int_equal(st.shells, FURRT_MAX_SHELLS);
+    assert_int_equal(st.draw_calls, 3);
+    assert_int_equal(log.count[FURRT_LOGID_PARAM_CLAMPED], 1);
+    assert_non_null(strstr(log.last[FURRT_LOGID_PARAM_CLAMPED], "shell_count"));
+    d.shell_count = 0; /* default */
+    d.root_shade = 7.0f;
+    assert_int_equal(harness_render(rt, a, &d, &st), FURRT_OK);
+    assert_int_equal(st.shells, FURRT_DEFAULT_SHELLS);
+    assert_int_equal(log.count[FURRT_LOGID_PARAM_CLAMPED], 2);
+    assert_non_null(strstr(log.last[FURRT_LOGID_PARAM_CLAMPED], "root_shade"));
+    /* Toggles: draw calls follow. */
+    d.root_shade = 0;
+    d.disable_base = d.disable_fins = true;
+    assert_int_equal(harness_render(rt, a, &d, &st), FURRT_OK);
+    assert_int_equal(st.draw_calls, 1);
+    assert_int_equal(st.fins, 0);
+    /* Missing matrices and foreign assets are argument errors. */
+    furrt_draw_desc empty = {0};
+    assert_int_equal(furrt_draw(rt, a, &empty, NULL), FURRT_ERR_ARGUMENT);
+    assert_int_equal(furrt_draw(rt, NULL, &d, NULL), FURRT_ERR_ARGUMENT);
+    assert_true(log.count[FURRT_LOGID_ARGUMENT] >= 2);
+    assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);
+    furrt_destroy(rt);
+}
+
+/* LOD: shells follow the projected size, from all of them down to min_shells. */
+static void test_lod(void **state)
+{
+    (void)state;
+    furrt *rt = NULL;
+    furrt_asset *a = NULL;
+    assert_int_equal(furrt_create(NULL, &rt, NULL), FURRT_OK);
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, NULL), FURRT_OK);
+    static const float dist[] = {4, 8, 16, 64, 1000};
+    uint32_t prev = 1000;
+    float prev_size = INFINITY;
+    for (size_t k = 0; k < sizeof dist / sizeof dist[0]; k++) {
+        /* perspective, 60 degrees vertical, camera on +z */
+        float f = 1.0f / tanf(0.5f * (float)(H_PI / 3)), n = 0.1f, fa = 2000.0f;
+        furrt_draw_desc d = {.shell_count = 64, .lod = {.enabled = true, .full_size_px = 48}};
+        float view[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, -dist[k], 1};
+        float proj[16] = {f, 0, 0, 0, 0, f, 0, 0, 0, 0, (fa + n) / (n - fa), -1,
+                          0, 0, 2 * fa * n / (n - fa), 0};
+        memcpy(d.view, view, sizeof view);
+        memcpy(d.proj, proj, sizeof proj);
+        furrt_draw_stats st;
+        assert_int_equal(harness_render(rt, a, &d, &st), FURRT_OK);
+        /* bounding sphere of the [-1,1]^3 box plus the hair: sqrt(3) + 0.15 */
+        double expect = 2 * (sqrt(3.0) + 0.15) * f * 0.5 * SIZE / dist[k];
+        print_message("distance %6.0f: %.1f px -> %u shells\n", dist[k], st.projected_size_px,
+                      st.shells);
+        assert_true(fabs(st.projected_size_px - expect) < 1e-3 * expect);
+        assert_true(st.shells <= prev);
+        assert_true(st.projected_size_px < prev_size);
+        if (st.projected_size_px >= 48)
+            assert_int_equal(st.shells, 64);
+        else
+            assert_int_equal(st.shells, (uint32_t)fmax(4, ceil(64 * st.projected_size_px / 48)));
+        prev = st.shells;
+        prev_size = st.projected_size_px;
+    }
+    assert_int_equal(prev, 4); /* min_shells default */
+    furrt_destroy(rt);
+}
+
+/* Alpha-to-coverage: on a 4x multisampled target the fur still shows outside the silhouette,
+ * with partial coverage at hair edges after the resolve. */
+static void test_alpha_to_coverage(void **state)
+{
+    (void)state;
+    furrt *rt = NULL;
+    furrt_asset *a = NULL;
+    assert_int_equal(furrt_create(NULL, &rt, NULL), FURRT_OK);
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, NULL), FURRT_OK);
+    const int S = 96;
+    GLuint fbo[2], rb[3];
+    glGenFramebuffers(2, fbo);
+    glGenRenderbuffers(3, rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb[0]);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_RGBA16F, S, S);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb[1]);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_DEPTH_COMPONENT24, S, S);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb[2]);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA16F, S, S);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
+    assert_int_equal(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[1]);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[2]);
+    float *img = malloc(sizeof(float) * 4 * S * S);
+    int outside[2], partial[2];
+    for (int a2c = 0; a2c < 2; a2c++) {
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+        glViewport(0, 0, S, S);
+        glClearColor(0, 0, 0, 0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        furrt_draw_desc d = ortho_desc();
+        d.shell_count = 32;
+        d.disable_fins = true;
+        d.alpha_to_coverage = a2c;
+        assert_int_equal(furrt_draw(rt, a, &d, NULL), FURRT_OK);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
+        glBlitFramebuffer(0, 0, S, S, 0, 0, S, S, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
+        glReadPixels(0, 0, S, S, GL_RGBA, GL_FLOAT, img);
+        outside[a2c] = partial[a2c] = 0;
+        for (int j = 0; j < S; j++)
+            for (int i = 0; i < S; i++) {
+                double x = ((i + 0.5) / S * 2 - 1) * 1.4, y = ((j + 0.5) / S * 2 - 1) * 1.4;
+                float al = img[4 * (j * S + i) + 3];
+                if (x * x + y * y > 1.02 * 1.02 && al > 0.1f)
+                    outside[a2c]++;
+                partial[a2c] += al > 0.05f && al < 0.95f;
+            }
+    }
+    print_message("fur pixels outside the silhouette: %d blended, %d alpha-to-coverage "
+                  "(%d partly covered)\n", outside[0], outside[1], partial[1]);
+    assert_true(outside[1] > 0.5 * outside[0]);
+    assert_true(partial[1] > 20);
+    free(img);
+    glDeleteFramebuffers(2, fbo);
+    glDeleteRenderbuffers(3, rb);
+    furrt_destroy(rt);
+    offscreen_begin(&H.os);
+    assert_int_equal(glGetError(), GL_NO_ERROR);
+}
+
+static void test_no_context(void **state)
+{
+    (void)state;
+    log_record log;
+    memset(&log, 0, sizeof log);
+    eglMakeCurrent(H.os.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    furrt *rt = (furrt *)1;
+    furrt_error err;
+    furrt_result r = furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, &err);
+    eglMakeCurrent(H.os.display, EGL_NO_SURFACE, EGL_NO_SURFACE, H.os.context);
+    assert_int_equal(r, FURRT_ERR_CONTEXT);
+    assert_null(rt);
+    assert_int_equal(log.count[FURRT_LOGID_CONTEXT], 1);
+    assert_string_equal(furrt_result_name(r), "context");
+    assert_string_equal(furrt_log_id_name(FURRT_LOGID_GL_ERROR), "GL_ERROR");
+    assert_int_equal(furrt_create(NULL, NULL, NULL), FURRT_ERR_ARGUMENT);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    synth_sphere_desc d = harness_sphere_defaults();
+    d.hair_size = 256;
+    return harness_sphere("sphere.fur", &d, sphere_path, sizeof sphere_path) ? 0 : -1;
+}
+
+int main(int argc, char **argv)
+{
+    if (harness_init(argc > 1 ? argv[1] : "work", SIZE))
+        return 1;
+    ledger_install();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_gl_object_released),
+        cmocka_unit_test(test_corrupt_assets_refused),
+        cmocka_unit_test(test_memory_asset_and_allocator),
+        cmocka_unit_test(test_parameters_clamped_and_logged),
+        cmocka_unit_test(test_lod),
+        cmocka_unit_test(test_alpha_to_coverage),
+        cmocka_unit_test(test_no_context),
+    };
+    int rc = cmocka_run_group_tests(tests, setup, NULL);
+    harness_free();
+    return rc;
+}
