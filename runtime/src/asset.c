@@ -104,35 +104,25 @@ static void upload(furrt_asset *a, const fur_view *v)
     upload_buffer(GL_ELEMENT_ARRAY_BUFFER, a->buffers[FURRT_BUF_IDX],
                   12 * (uint64_t)p->triangle_count, v->triangles);
 
-    /* Fins: the FINS records are per-instance attributes as they lie in the file
-     * (FORMAT.md "FINS entries": u32 edge, va, vb, flags; f32 n0[3], length; n1[3], pad;
-     * uva, uvb). */
-    glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
-    if (p->fin_count > 0) {
-        upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_FINS], 64 * (uint64_t)p->fin_count,
-                      v->fins);
-        glVertexAttribIPointer(0, 4, GL_UNSIGNED_INT, 64, (const void *)0);
-        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 64, (const void *)16);
-        glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 64, (const void *)32);
-        glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 64, (const void *)48);
-        for (GLuint i = 0; i < 4; i++) {
-            glEnableVertexAttribArray(i);
-            glVertexAttribDivisor(i, 1);
-        }
-    } else {
-        /* Keep the name bound once so that it is a buffer object like the others. */
-        upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_FINS], 64, NULL);
-    }
+    /* Fins: the vertex shader reads the FINS records by fin index from buffer textures over
+     * the records as they lie in the file (FORMAT.md "FINS entries", 4 texels of 16 bytes:
+     * u32 edge, va, vb, flags | f32 n0, length | n1, pad | uva, uvb), and the vertices they
+     * name from the vertex buffers themselves. VPOS/VNRM are 12-byte texels, which GL 3.3
+     * buffer textures lack (RGB32F needs 4.0), so they are read as 3 R32F texels each. */
     glBindVertexArray(0);
+    upload_buffer(GL_TEXTURE_BUFFER, a->buffers[FURRT_BUF_FINS],
+                  p->fin_count > 0 ? 64 * (uint64_t)p->fin_count : 64, p->fin_count ? v->fins : NULL);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
-
-    /* The fin vertex shader reads vertices by index: the vertex buffers themselves, seen as
-     * buffer textures. VPOS/VNRM are 12-byte texels, which GL 3.3 buffer textures lack
-     * (RGB32F needs 4.0), so they are read as 3 R32F texels. */
     buffer_texture(a->textures[FURRT_TEX_POS], GL_R32F, a->buffers[FURRT_BUF_POS]);
     buffer_texture(a->textures[FURRT_TEX_NRM], GL_R32F, a->buffers[FURRT_BUF_NRM]);
     buffer_texture(a->textures[FURRT_TEX_TAN], GL_RGBA32F, a->buffers[FURRT_BUF_TAN]);
+    buffer_texture(a->textures[FURRT_TEX_FINU], GL_RGBA32UI, a->buffers[FURRT_BUF_FINS]);
+    buffer_texture(a->textures[FURRT_TEX_FINF], GL_RGBA32F, a->buffers[FURRT_BUF_FINS]);
     glBindTexture(GL_TEXTURE_BUFFER, 0);
+    /* Core profiles draw only with a vertex array bound: the fins' has no attributes. */
+    glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
+    glBindVertexArray(0);
 
     unpack_state us;
     unpack_save_and_reset(&us);
@@ -184,13 +174,17 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
                                rt->max_texture_size);
         }
     }
-    if (3ull * p->vertex_count > (uint64_t)rt->max_texture_buffer_texels) {
+    uint64_t texels = 3ull * p->vertex_count > 4ull * p->fin_count ? 3ull * p->vertex_count
+                                                                       : 4ull * p->fin_count;
+    /* One draw covers all fins: its vertex count must fit a GLsizei. */
+    uint64_t fin_vertices = (uint64_t)p->fin_count * (2ull * p->fin_segments + 4);
+    if (texels > (uint64_t)rt->max_texture_buffer_texels || fin_vertices > 0x7FFFFFFFull) {
         fur_close(fa);
         return furrt__fail(log, err, FURRT_ERR_LIMIT, FURRT_LOGID_ASSET_LIMIT,
-                           "%s: %u vertices need %llu buffer-texture texels, "
-                           "GL_MAX_TEXTURE_BUFFER_SIZE is %d",
-                           name, p->vertex_count, 3ull * p->vertex_count,
-                           rt->max_texture_buffer_texels);
+                           "%s: %u vertices and %u fins need %llu buffer-texture texels "
+                           "(GL_MAX_TEXTURE_BUFFER_SIZE is %d) and %llu fin vertices",
+                           name, p->vertex_count, p->fin_count, (unsigned long long)texels,
+                           rt->max_texture_buffer_texels, (unsigned long long)fin_vertices);
     }
 
     furrt_asset *a = furrt__alloc(&rt->allocator, sizeof *a);

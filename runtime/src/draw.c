@@ -179,6 +179,8 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         [FURRT_TEX_POS] = {FURRT_UNIT_POS, GL_TEXTURE_BUFFER},
         [FURRT_TEX_NRM] = {FURRT_UNIT_NRM, GL_TEXTURE_BUFFER},
         [FURRT_TEX_TAN] = {FURRT_UNIT_TAN, GL_TEXTURE_BUFFER},
+        [FURRT_TEX_FINU] = {FURRT_UNIT_FINU, GL_TEXTURE_BUFFER},
+        [FURRT_TEX_FINF] = {FURRT_UNIT_FINF, GL_TEXTURE_BUFFER},
     };
     int fins = !d->disable_fins && a->info.fin_count > 0 && length > 0.0f;
     int shells_on = !d->disable_shells && length > 0.0f;
@@ -223,8 +225,8 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
         glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
         glUseProgram(rt->programs[FURRT_PROG_FIN]);
-        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, (GLsizei)(2 * (u.shells[2] + 1)),
-                              (GLsizei)a->info.fin_count);
+        GLsizei per_fin = (GLsizei)(2 * u.shells[2] + 4);
+        glDrawArrays(GL_TRIANGLE_STRIP, 0, per_fin * (GLsizei)a->info.fin_count);
         calls++;
     }
 

@@ -13,7 +13,9 @@ enum {
     FURRT_UNIT_BASE = 1,
     FURRT_UNIT_POS = 2, /* buffer texture over VPOS, R32F: 3 texels per vertex */
     FURRT_UNIT_NRM = 3, /* buffer texture over VNRM, R32F */
-    FURRT_UNIT_TAN = 4  /* buffer texture over VTAN, RGBA32F */
+    FURRT_UNIT_TAN = 4, /* buffer texture over VTAN, RGBA32F */
+    FURRT_UNIT_FINU = 5, /* buffer texture over FINS, RGBA32UI: texel 4i = edge, va, vb, flags */
+    FURRT_UNIT_FINF = 6  /* buffer texture over FINS, RGBA32F: texels 4i+1..3 = n0|len, n1|-, uva|uvb */
 };
 
 /* Vertex attribute locations of the mesh programs. */
@@ -35,10 +37,11 @@ typedef struct furrt_frame_ubo {
     float shells[4];         /* x 1/N, y fin band half width (object units), z fin segments, w unused */
 } furrt_frame_ubo;
 
-enum { FURRT_ASSET_BUFFERS = 6, FURRT_ASSET_TEXTURES = 5, FURRT_ASSET_VAOS = 2 };
+enum { FURRT_ASSET_BUFFERS = 6, FURRT_ASSET_TEXTURES = 7, FURRT_ASSET_VAOS = 2 };
 enum { FURRT_BUF_POS, FURRT_BUF_NRM, FURRT_BUF_TAN, FURRT_BUF_UV, FURRT_BUF_IDX, FURRT_BUF_FINS };
-enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_TAN };
-enum { FURRT_VAO_MESH, FURRT_VAO_FINS };
+enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_TAN, FURRT_TEX_FINU,
+       FURRT_TEX_FINF };
+enum { FURRT_VAO_MESH, FURRT_VAO_FINS /* no attributes: fins come from gl_VertexID */ };
 
 struct furrt_asset {
     furrt *rt;

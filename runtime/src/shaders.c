@@ -110,13 +110,13 @@ static const char shell_fs[] =
     "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, v_h), a);\n"
     "}\n";
 
-/* Fins: instance = FINS record, vertex = strip corner (2 per segment boundary). Fins whose
- * edge faces the viewer get weight 0 and collapse outside the clip volume. */
+/* Fins: one triangle strip for all of them, 2S + 4 vertices per fin (the S-quad strip plus
+ * one repeated vertex at each end, so that the triangles joining two fins have no area).
+ * gl_VertexID gives the fin and the corner. Fins whose edge faces the viewer get weight 0
+ * and collapse to one point outside the clip volume: no fragments. */
 static const char fin_vs[] =
-    "layout(location = 0) in uvec4 a_fin;  /* edge, va, vb, flags */\n"
-    "layout(location = 1) in vec4 a_n0;    /* n0, edge length */\n"
-    "layout(location = 2) in vec4 a_n1;    /* n1, reserved */\n"
-    "layout(location = 3) in vec4 a_uvab;  /* uva, uvb */\n"
+    "uniform usamplerBuffer u_finu; /* per fin: edge, va, vb, flags */\n"
+    "uniform samplerBuffer u_finf;  /* per fin, texels 1..3: n0|length, n1|-, uva|uvb */\n"
     "uniform samplerBuffer u_pos;\n"
     "uniform samplerBuffer u_nrm;\n"
     "uniform samplerBuffer u_tan;\n"
@@ -132,11 +132,19 @@ static const char fin_vs[] =
     "    return vec3(texelFetch(b, i).r, texelFetch(b, i + 1).r, texelFetch(b, i + 2).r);\n"
     "}\n"
     "void main() {\n"
-    "    int seg = gl_VertexID >> 1;\n"
-    "    int side = gl_VertexID & 1;\n"
-    "    vec3 pa = fetch3(u_pos, a_fin.y);\n"
-    "    vec3 pb = fetch3(u_pos, a_fin.z);\n"
-    "    vec3 ne = mat3(u_normal_matrix) * (a_n0.xyz + a_n1.xyz);\n"
+    "    int segments = int(u_shells.z);\n"
+    "    int per_fin = 2 * segments + 4;\n"
+    "    int fin = gl_VertexID / per_fin;\n"
+    "    int corner = clamp(gl_VertexID - fin * per_fin - 1, 0, 2 * segments + 1);\n"
+    "    int seg = corner >> 1;\n"
+    "    int side = corner & 1;\n"
+    "    uvec4 rec = texelFetch(u_finu, 4 * fin);\n"
+    "    vec4 n0 = texelFetch(u_finf, 4 * fin + 1);\n"
+    "    vec4 n1 = texelFetch(u_finf, 4 * fin + 2);\n"
+    "    vec4 uvab = texelFetch(u_finf, 4 * fin + 3);\n"
+    "    vec3 pa = fetch3(u_pos, rec.y);\n"
+    "    vec3 pb = fetch3(u_pos, rec.z);\n"
+    "    vec3 ne = mat3(u_normal_matrix) * (n0.xyz + n1.xyz);\n"
     "    vec3 mid = (u_model * vec4(0.5 * (pa + pb), 1.0)).xyz;\n"
     "    vec3 V = fur_view_vec(mid);\n"
     "    /* Opposite faces (a knife edge) sum to 0: such an edge is always a silhouette. */\n"
@@ -148,7 +156,7 @@ static const char fin_vs[] =
     "    vec3 fn = cross(ed, ne);\n"
     "    float facing = dot(fn, fn) > 1e-20 ? abs(dot(normalize(fn), V)) : 0.0;\n"
     "    weight *= smoothstep(0.1, 0.4, facing);\n"
-    "    v_uvab = a_uvab;\n"
+    "    v_uvab = uvab;\n"
     "    v_weight = weight;\n"
     "    if (weight <= 0.0) {\n"
     "        v_st = vec2(0.0); v_n = vec3(0.0); v_tg = vec3(0.0); v_wpos = vec3(0.0);\n"
@@ -156,9 +164,9 @@ static const char fin_vs[] =
     "        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);\n"
     "        return;\n"
     "    }\n"
-    "    uint vi = side == 0 ? a_fin.y : a_fin.z;\n"
+    "    uint vi = side == 0 ? rec.y : rec.z;\n"
     "    vec3 n = fetch3(u_nrm, vi);\n"
-    "    float t = float(seg) / u_shells.z;\n"
+    "    float t = float(seg) / float(segments);\n"
     "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + n * (t * u_spec.w), 1.0);\n"
     "    v_wpos = w.xyz;\n"
     "    v_n = mat3(u_normal_matrix) * n;\n"
@@ -166,8 +174,8 @@ static const char fin_vs[] =
     "    v_st = vec2(float(side), t);\n"
     "    /* The band runs across the edge in UV; its UV width follows the edge's UV per world\n"
     "     * unit (a conformal-UV estimate): rot90(uvb - uva) * band / length. */\n"
-    "    vec2 e = a_uvab.zw - a_uvab.xy;\n"
-    "    v_band = vec2(-e.y, e.x) * (u_shells.y / max(a_n0.w, 1e-20));\n"
+    "    vec2 e = uvab.zw - uvab.xy;\n"
+    "    v_band = vec2(-e.y, e.x) * (u_shells.y / max(n0.w, 1e-20));\n"
     "    gl_Position = u_view_proj * w;\n"
     "}\n";
 
@@ -271,7 +279,8 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *vs_
         glUniformBlockBinding(p, block, 0);
     static const struct { const char *name; GLint unit; } samplers[] = {
         {"u_hair", FURRT_UNIT_HAIR}, {"u_base", FURRT_UNIT_BASE}, {"u_pos", FURRT_UNIT_POS},
-        {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},
+        {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},   {"u_finu", FURRT_UNIT_FINU},
+        {"u_finf", FURRT_UNIT_FINF},
     };
     glUseProgram(p);
     for (size_t i = 0; i < sizeof samplers / sizeof samplers[0]; i++) {

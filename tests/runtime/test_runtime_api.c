@@ -198,16 +198,16 @@ static void test_every_gl_object_released(void **state)
     assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
     assert_int_equal(harness_render(rt, b, &d, NULL), FURRT_OK);
 
-    /* Per asset: 6 buffers (4 vertex streams, indices, fins), 5 textures (hair, base and
-     * three buffer textures), 2 vertex arrays. */
-    assert_int_equal(live_count, 4 + 2 * 13);
+    /* Per asset: 6 buffers (4 vertex streams, indices, fins), 7 textures (hair, base and
+     * five buffer textures: positions, normals, tangents, fin records twice), 2 vertex arrays. */
+    assert_int_equal(live_count, 4 + 2 * 15);
     names before = {0};
     assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
     for (int i = 0; i < before.n; i++)
         assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_TRUE);
 
     furrt_asset_destroy(rt, a);
-    assert_int_equal(live_count, 4 + 13);
+    assert_int_equal(live_count, 4 + 15);
     furrt_destroy(rt); /* b still alive: freed with a warning */
     assert_int_equal(log.count[FURRT_LOGID_ASSETS_ALIVE], 1);
     assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);

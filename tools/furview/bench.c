@@ -15,7 +15,8 @@
 #include <time.h>
 #include <unistd.h>
 
-enum { WARMUP = 3, RUNS = 21 };
+enum { WARMUP = 3, MAX_RUNS = 201 };
+static int RUNS = 21; /* --frames N overrides */
 
 static double now_ms(void)
 {
@@ -33,7 +34,7 @@ static int cmp_double(const void *a, const void *b)
 /* Median frame time in ms; draw NULL: clear only. */
 static double measure(furrt *rt, furrt_asset *asset, const furrt_draw_desc *draw, int *failed)
 {
-    double t[RUNS];
+    double t[MAX_RUNS];
     for (int i = 0; i < WARMUP + RUNS; i++) {
         glFinish();
         double t0 = now_ms();
@@ -51,6 +52,8 @@ static double measure(furrt *rt, furrt_asset *asset, const furrt_draw_desc *draw
 int view_bench(const view_options *opt)
 {
     char msg[256], dir[] = "/tmp/furview-bench-XXXXXX", path[64];
+    if (opt->frames > 1)
+        RUNS = opt->frames < MAX_RUNS ? opt->frames : MAX_RUNS;
     if (!mkdtemp(dir)) {
         fprintf(stderr, "furview: cannot create a temporary directory\n");
         return EXIT_FAIL;

@@ -12,8 +12,9 @@
  *        stands and the hair's tapered cross-section (the texture's distance channel)
  *        covers it; soft edges by blending (depth test on, depth writes off) or by
  *        alpha-to-coverage (multisampled targets);
- *     3. fins, one instanced strip of PARM.fin_segments quads per FINS record, built in
- *        the vertex shader from gl_VertexID / gl_InstanceID; each fin shows the hairs of
+ *     3. fins, in one draw: a strip of PARM.fin_segments quads per FINS record, built in
+ *        the vertex shader from gl_VertexID (fin and corner) reading the records and
+ *        vertices through buffer textures over the uploaded buffers; each fin shows the hairs of
  *        a band of the hair-height texture along its edge, projected onto it, and fades
  *        in only near the silhouette (edge normal against the view direction), so fins
  *        and shells never show the same hair twice. Fins facing the viewer are dropped
@@ -57,7 +58,7 @@
  * GL STATE
  *   furrt_draw() sets what it needs and leaves: program 0, vertex array 0, blending
  *   off, depth test on with GL_LESS, depth writes on, face culling off, alpha-to-coverage
- *   off, the active texture unit GL_TEXTURE0; texture units 0..4 may hold its textures.
+ *   off, the active texture unit GL_TEXTURE0; texture units 0..6 may hold its textures.
  *   furrt_asset_load() restores the pixel-unpack state it changes.
  *
  * Matrices are column-major float[16] (OpenGL's and cglm's layout). The header
