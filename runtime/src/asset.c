@@ -39,7 +39,8 @@ static void unpack_restore(const unpack_state *s)
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, (GLuint)s->pbo);
 }
 
-static void upload_texture(GLuint tex, const fur_texture *t, GLenum internal, GLenum format)
+static void upload_texture(GLuint tex, const fur_texture *t, GLenum internal, GLenum format,
+                           GLenum min_filter)
 {
     glBindTexture(GL_TEXTURE_2D, tex);
     uint32_t w = t->width, h = t->height;
@@ -52,7 +53,7 @@ static void upload_texture(GLuint tex, const fur_texture *t, GLenum internal, GL
     /* The file may stop the chain early: only the levels present count. */
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, (GLint)t->levels - 1);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, (GLint)min_filter);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     /* Clamp, not repeat: UV charts end at the layout's border, nothing wraps around. */
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -79,6 +80,14 @@ static void asset_release_gl(furrt_asset *a)
     memset(a->vaos, 0, sizeof a->vaos);
     memset(a->textures, 0, sizeof a->textures);
     memset(a->buffers, 0, sizeof a->buffers);
+}
+
+static void asset_free_cpu(furrt *rt, furrt_asset *a)
+{
+    furrt__free(&rt->allocator, a->clusters);
+    furrt__free(&rt->allocator, a->run_first);
+    furrt__free(&rt->allocator, a->run_count);
+    furrt__free(&rt->allocator, a);
 }
 
 static void upload(furrt_asset *a, const fur_view *v)
@@ -126,9 +135,10 @@ static void upload(furrt_asset *a, const fur_view *v)
 
     unpack_state us;
     unpack_save_and_reset(&us);
-    upload_texture(a->textures[FURRT_TEX_HAIR], &v->hair, GL_RG8, GL_RG);
+    upload_texture(a->textures[FURRT_TEX_HAIR], &v->hair, GL_RG8, GL_RG, GL_LINEAR_MIPMAP_LINEAR);
     /* BASE is sRGB (FORMAT.md): the sampler returns linear colour. */
-    upload_texture(a->textures[FURRT_TEX_BASE], &v->base, GL_SRGB8_ALPHA8, GL_RGBA);
+    upload_texture(a->textures[FURRT_TEX_BASE], &v->base, GL_SRGB8_ALPHA8, GL_RGBA,
+                   GL_LINEAR_MIPMAP_LINEAR);
     glBindTexture(GL_TEXTURE_2D, 0);
     unpack_restore(&us);
 }
@@ -216,11 +226,15 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     info->base_size[0] = v->base.width;
     info->base_size[1] = v->base.height;
     a->index_count = 3 * p->triangle_count;
+    furrt_result cr = furrt__build_fin_clusters(rt, a, v);
     fur_close(fa); /* everything lives in GL now */
 
-    if (e != GL_NO_ERROR) {
+    if (e != GL_NO_ERROR || cr != FURRT_OK) {
         asset_release_gl(a);
-        furrt__free(&rt->allocator, a);
+        asset_free_cpu(rt, a);
+        if (cr != FURRT_OK)
+            return furrt__fail(log, err, FURRT_ERR_NOMEM, FURRT_LOGID_ALLOC,
+                               "%s: out of memory", name);
         return furrt__fail(log, err, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,
                            "%s: %s while uploading the asset", name, furrt__gl_error_name(e));
     }
@@ -258,7 +272,7 @@ void furrt_asset_destroy(furrt *rt, furrt_asset *a)
     if (e != GL_NO_ERROR)
         furrt__log(&rt->logger, FURRT_LOG_ERROR, FURRT_LOGID_GL_ERROR,
                    "furrt_asset_destroy: %s while deleting GL objects", furrt__gl_error_name(e));
-    furrt__free(&rt->allocator, a);
+    asset_free_cpu(rt, a);
 }
 
 void furrt_asset_get_info(const furrt_asset *asset, furrt_asset_info *info)

@@ -100,7 +100,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     float length_scale = clampf_logged(rt, "length_scale", or_default(d->length_scale, 1.0f),
                                        0.0f, 1e6f);
     float length = a->info.hair_length * length_scale;
-    float fade = clampf_logged(rt, "fin_fade", or_default(d->fin_fade, 0.2f), 1e-4f, 1.0f);
+    float fade = clampf_logged(rt, "fin_fade", or_default(d->fin_fade, 3.0f), 1e-3f, 100.0f);
     float band = clampf_logged(rt, "fin_band", or_default(d->fin_band, 3.0f), 0.0f, 64.0f);
     float ambient = clampf_logged(rt, "ambient", or_default(d->ambient, 0.2f), 0.0f, 1e3f);
     float spec = clampf_logged(rt, "specular", or_default(d->specular, 0.3f), 0.0f, 1e3f);
@@ -221,13 +221,19 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
                                 (GLsizei)shells);
         calls++;
     }
+    uint32_t fins_drawn = 0;
     if (fins) {
-        glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
-        glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
-        glUseProgram(rt->programs[FURRT_PROG_FIN]);
         GLsizei per_fin = (GLsizei)(2 * u.shells[2] + 4);
-        glDrawArrays(GL_TRIANGLE_STRIP, 0, per_fin * (GLsizei)a->info.fin_count);
-        calls++;
+        uint32_t runs = 0;
+        fins_drawn = furrt__select_fins(a, u.model, u.eye, u.view_dir, ortho,
+                                        fade, per_fin, &runs);
+        if (runs > 0) {
+            glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
+            glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
+            glUseProgram(rt->programs[FURRT_PROG_FIN]);
+            glMultiDrawArrays(GL_TRIANGLE_STRIP, a->run_first, a->run_count, (GLsizei)runs);
+            calls++;
+        }
     }
 
     /* Leave the state furrt.h promises. */
@@ -241,7 +247,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
 
     if (stats) {
         stats->shells = shells_on ? shells : 0;
-        stats->fins = fins ? a->info.fin_count : 0;
+        stats->fins = fins_drawn;
         stats->draw_calls = calls;
         stats->projected_size_px = size_px;
     }

@@ -43,6 +43,15 @@ enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_T
        FURRT_TEX_FINF };
 enum { FURRT_VAO_MESH, FURRT_VAO_FINS /* no attributes: fins come from gl_VertexID */ };
 
+/* Fin clusters (fins.c): consecutive FINS records culled together on the CPU per frame. */
+#define FURRT_FIN_CLUSTER 8u
+#define FURRT_FIN_MIN_DIHEDRAL 0.02f
+typedef struct furrt_fin_cluster {
+    float center[3], radius; /* bounding sphere of the edge midpoints (object space) */
+    float axis[3], cone;     /* edge normals lie within `cone` radians of axis */
+    float dihedral;          /* the largest per-fin bound factor (fins.c, fin_dihedral) */
+} furrt_fin_cluster;
+
 struct furrt_asset {
     furrt *rt;
     furrt_asset *prev, *next; /* the runtime's list of live assets */
@@ -51,6 +60,10 @@ struct furrt_asset {
     GLuint vaos[FURRT_ASSET_VAOS];
     furrt_asset_info info;
     uint32_t index_count;
+    uint32_t cluster_count;
+    furrt_fin_cluster *clusters;
+    GLint *run_first; /* per-frame scratch for glMultiDrawArrays, cluster_count long */
+    GLsizei *run_count;
 };
 
 struct furrt {
@@ -75,6 +88,14 @@ void furrt__log(const furrt_logger *log, furrt_log_level level, furrt_log_id id,
 /* Drains GL errors; returns the first (GL_NO_ERROR when none). */
 GLenum furrt__gl_error(void);
 const char *furrt__gl_error_name(GLenum e);
+
+/* fins.c */
+furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view *v);
+/* Fills a->run_first/run_count with the vertex ranges of the clusters that may show a fin;
+ * returns the fins in them, *runs the number of ranges. */
+uint32_t furrt__select_fins(const furrt_asset *a, const float model[16], const float eye_world[3],
+                            const float toward_viewer[3], int ortho, float fade, GLsizei per_fin,
+                            uint32_t *runs);
 
 /* shaders.c: builds the three programs into rt->programs (once, in furrt_create). */
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err);

@@ -9,3 +9,10 @@ foreach(t test_render test_runtime_api)
                ARGS ${CMAKE_CURRENT_BINARY_DIR}/work_${t})
   target_include_directories(${t} PRIVATE ${furview_dir})
 endforeach()
+
+# furview --headless end to end (PNG output, sequences, exit codes, corrupt assets).
+pkg_check_modules(STB_T REQUIRED IMPORTED_TARGET stb)
+furbake_test(test_furview SOURCES test_furview.c ${furview_dir}/synth.c
+             LIBS furbake::formats PkgConfig::STB_T
+             ARGS $<TARGET_FILE:furview> ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview)
+target_include_directories(test_furview PRIVATE ${furview_dir})

@@ -162,7 +162,14 @@ static void test_fins_fill_silhouette_gaps(void **state)
         d.disable_fins = !fins;
         furrt_draw_stats st;
         assert_int_equal(harness_render(rt, sphere, &d, &st), FURRT_OK);
-        assert_int_equal(st.fins, fins ? 3312 : 0); /* 48 x 24 sphere: 3 T / 2 edges */
+        /* Of the 48 x 24 sphere's 3312 fins (3 T / 2 edges) only clusters near the
+         * silhouette are submitted. */
+        if (fins)
+            assert_true(st.fins > 0 && st.fins < 3312);
+        else
+            assert_int_equal(st.fins, 0);
+        if (fins)
+            print_message("16 shells: %u of 3312 fins submitted\n", st.fins);
         g[fins] = gap_fraction(mask, ring_r0(), ring_r1());
     }
     print_message("16 shells: gaps in the ring %.3f without fins, %.3f with (factor %.1f)\n", g[0],
@@ -179,7 +186,7 @@ static void test_fins_fade_face_on(void **state)
 {
     (void)state;
     float *img[3];
-    static const float fades[3] = {0.0f, 0.0f, 1.0f};
+    static const float fades[3] = {0.0f, 0.0f, 40.0f};
     for (int k = 0; k < 3; k++) {
         furrt_draw_desc d = view_desc();
         d.shell_count = 16;
@@ -204,7 +211,7 @@ static void test_fins_fade_face_on(void **state)
             }
         }
     print_message("face-on centre (%d px): fins change %d px (max %.2g) with the default fade, "
-                  "%d px (max %.2g) with fade 1.0\n",
+                  "%d px (max %.2g) with fade 40\n",
                   n, changed[0], maxdiff[0], changed[1], maxdiff[1]);
     assert_int_equal(changed[0], 0);
     assert_true(changed[1] > n / 50);
@@ -388,6 +395,13 @@ static void test_two_colour_fur(void **state)
     free(mask);
 }
 
+static int reset_view(void **state)
+{
+    (void)state;
+    zoomed = 0;
+    return 0;
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -423,13 +437,13 @@ int main(int argc, char **argv)
     if (harness_init(argc > 1 ? argv[1] : "work", SIZE))
         return 1;
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_fur_visible),
-        cmocka_unit_test(test_more_shells_fewer_gaps),
-        cmocka_unit_test(test_fins_fill_silhouette_gaps),
-        cmocka_unit_test(test_fins_fade_face_on),
-        cmocka_unit_test(test_kajiya_kay_brightness),
-        cmocka_unit_test(test_root_darkening),
-        cmocka_unit_test(test_two_colour_fur),
+        cmocka_unit_test_setup(test_fur_visible, reset_view),
+        cmocka_unit_test_setup(test_more_shells_fewer_gaps, reset_view),
+        cmocka_unit_test_setup(test_fins_fill_silhouette_gaps, reset_view),
+        cmocka_unit_test_setup(test_fins_fade_face_on, reset_view),
+        cmocka_unit_test_setup(test_kajiya_kay_brightness, reset_view),
+        cmocka_unit_test_setup(test_root_darkening, reset_view),
+        cmocka_unit_test_setup(test_two_colour_fur, reset_view),
     };
     int rc = cmocka_run_group_tests(tests, setup, teardown);
     harness_free();

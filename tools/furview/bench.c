@@ -31,22 +31,16 @@ static int cmp_double(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-/* Median frame time in ms; draw NULL: clear only. */
-static double measure(furrt *rt, furrt_asset *asset, const furrt_draw_desc *draw, int *failed)
+/* One frame, bracketed by glFinish; draw NULL: clear only. Returns ms. */
+static double frame_ms(furrt *rt, furrt_asset *asset, const furrt_draw_desc *draw, int *failed)
 {
-    double t[MAX_RUNS];
-    for (int i = 0; i < WARMUP + RUNS; i++) {
-        glFinish();
-        double t0 = now_ms();
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        if (draw && furrt_draw(rt, asset, draw, NULL))
-            *failed = 1;
-        glFinish();
-        if (i >= WARMUP)
-            t[i - WARMUP] = now_ms() - t0;
-    }
-    qsort(t, RUNS, sizeof t[0], cmp_double);
-    return t[RUNS / 2];
+    glFinish();
+    double t0 = now_ms();
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (draw && furrt_draw(rt, asset, draw, NULL))
+        *failed = 1;
+    glFinish();
+    return now_ms() - t0;
 }
 
 int view_bench(const view_options *opt)
@@ -92,21 +86,45 @@ int view_bench(const view_options *opt)
     printf("furview bench: %u triangles, %u fins x %u segments, %dx%d%s, %s\n",
            info.triangle_count, info.fin_count, info.fin_segments, opt->width, opt->height,
            opt->samples ? " MSAA" : "", (const char *)glGetString(GL_RENDERER));
-    printf("median of %d frames, each bracketed by glFinish\n\n", RUNS);
-    double clear = measure(rt, asset, NULL, &failed);
+    printf("median of %d frames per configuration, each bracketed by glFinish\n\n", RUNS);
+    /* The configurations take turns frame by frame, so that load from other processes on
+     * the machine falls on all of them alike; each one's median is taken afterwards. */
+    enum { CONFIGS = 9 };
     static const uint32_t counts[] = {0, 16, 32, 64};
-    double t[4][2];
-    printf("%8s %14s %14s\n", "shells", "no fins (ms)", "fins (ms)");
-    for (int i = 0; i < 4; i++) {
+    furrt_draw_desc cfg[CONFIGS - 1];
+    for (int i = 0; i < 4; i++)
         for (int fins = 0; fins < 2; fins++) {
-            furrt_draw_desc d = base;
-            d.shell_count = counts[i] ? counts[i] : 1;
-            d.disable_shells = counts[i] == 0;
-            d.disable_fins = !fins;
-            t[i][fins] = measure(rt, asset, &d, &failed);
+            furrt_draw_desc *d = &cfg[2 * i + fins];
+            *d = base;
+            d->shell_count = counts[i] ? counts[i] : 1;
+            d->disable_shells = counts[i] == 0;
+            d->disable_fins = !fins;
         }
-        printf("%8u %14.3f %14.3f\n", counts[i], t[i][0], t[i][1]);
+    static double samples[CONFIGS][MAX_RUNS];
+    for (int r = 0; r < WARMUP + RUNS; r++)
+        for (int c = 0; c < CONFIGS; c++) {
+            double ms = frame_ms(rt, asset, c == 0 ? NULL : &cfg[c - 1], &failed);
+            if (r >= WARMUP)
+                samples[c][r - WARMUP] = ms;
+        }
+    double med[CONFIGS], lo[CONFIGS];
+    for (int c = 0; c < CONFIGS; c++) {
+        qsort(samples[c], (size_t)RUNS, sizeof(double), cmp_double);
+        med[c] = samples[c][RUNS / 2];
+        lo[c] = samples[c][0];
     }
+    furrt_draw_stats st;
+    furrt_draw(rt, asset, &cfg[1], &st);
+    double clear = med[0];
+    double t[4][2];
+    printf("%8s %22s %22s\n", "shells", "no fins: median (min)", "fins: median (min)");
+    for (int i = 0; i < 4; i++) {
+        t[i][0] = med[1 + 2 * i];
+        t[i][1] = med[2 + 2 * i];
+        printf("%8u %13.3f (%6.3f) %13.3f (%6.3f) ms\n", counts[i], t[i][0], lo[1 + 2 * i], t[i][1],
+               lo[2 + 2 * i]);
+    }
+    printf("fins submitted after the cluster test: %u of %u\n", st.fins, info.fin_count);
     double base_ms = t[0][0] - clear;
     printf("\nclear only %.3f ms; one base-mesh draw %.3f ms\n", clear, base_ms);
     int pass = base_ms > 0;

@@ -17,7 +17,7 @@ static const char usage[] =
     "          --spin DEG  object turn per frame (default 0; 360/frames with --out-dir)\n"
     "shells:   --shells N (1..256, default 32)  --length SCALE  --no-shells  --no-base\n"
     "          --lod [FULL_PX]  fewer shells when the object is small on screen\n"
-    "fins:     --no-fins  --fin-fade W (0.2)  --fin-band RADII (3)\n"
+    "fins:     --no-fins  --fin-fade S (3)  --fin-band RADII (3)\n"
     "light:    --light X,Y,Z  --light-color R,G,B  --ambient A  --specular S\n"
     "          --spec-exp P  --spec-shift S  --tint R,G,B  --root-shade F\n"
     "output:   --msaa N  --a2c (alpha-to-coverage; needs --msaa)  --background R,G,B\n"

@@ -17,8 +17,11 @@
  *        vertices through buffer textures over the uploaded buffers; each fin shows the hairs of
  *        a band of the hair-height texture along its edge, projected onto it, and fades
  *        in only near the silhouette (edge normal against the view direction), so fins
- *        and shells never show the same hair twice. Fins facing the viewer are dropped
- *        in the vertex shader and cost no fragments.
+ *        and shells never show the same hair twice. Fins facing the viewer are dropped:
+ *        clusters of 8 fins by a CPU test per frame against bounds computed once at
+ *        load (a read over FINS and VPOS: the one CPU pass at load, because a software GL
+ *        cannot afford the fin vertex shader for every fin), single fins in the vertex
+ *        shader; they cost no fragments.
  *   Colour: the base colour texture at the hair's root, lit with Kajiya-Kay (1989)
  *   along the hair direction T (today the surface normal: hairs stand straight):
  *       diffuse  = sin(T, L)                 = sqrt(1 - (T.L)^2)
@@ -196,7 +199,11 @@ typedef struct furrt_draw_desc {
     bool disable_base;       /* skip the base mesh */
     bool disable_shells;     /* skip the shells */
     bool disable_fins;       /* skip the fins */
-    float fin_fade;          /* fins fade out as |edge normal . view| goes 0 -> fin_fade; 0 = 0.2 */
+    float fin_fade;          /* how far from the silhouette fins show, in edges: with c0, c1 the
+                                edge's two face normals against the view, s = |c0 + c1| / |c0 - c1|
+                                is < 1 on a silhouette edge and grows by about 2 per edge away;
+                                a fin's weight falls from 1 to 0 as s goes fin_fade/2 -> fin_fade;
+                                0 = 3 */
     float fin_band;          /* half width of the band of hairs a fin shows, in hair radii; 0 = 3 */
     bool alpha_to_coverage;  /* soft edges by alpha-to-coverage and depth writes (use an MSAA
                                 target) instead of blending; default off */
@@ -214,7 +221,8 @@ typedef struct furrt_draw_desc {
 
 typedef struct furrt_draw_stats {
     uint32_t shells;         /* shells drawn (after the LOD) */
-    uint32_t fins;           /* fin instances submitted (the vertex shader drops the faded ones) */
+    uint32_t fins;           /* fins submitted after the per-cluster test (the vertex shader
+                                drops the faded ones among them) */
     uint32_t draw_calls;
     float projected_size_px; /* the projected diameter of the bounding sphere the LOD used */
 } furrt_draw_stats;
