@@ -1,10 +1,1220 @@
-/* import_gltf.c — placeholder until the gltf importer lands. */
-#include "import_internal.h"
+/* import_gltf.c — glTF 2.0 (.gltf, .glb, KHR_draco_mesh_compression) into a bake_mesh.
+ *
+ * The file is untrusted. gltf_container.c checks the GLB container and the
+ * JSON, the bridge (gltf_bridge.cpp) turns tinygltf's model into gltf_doc.h,
+ * and this file checks every index, size and range it reads before reading.
+ *
+ * What is read: every primitive instanced by the default scene (scene 0 when
+ * the file names none; every mesh once, untransformed, when it has no
+ * scenes), with node transforms applied. Per vertex: POSITION (required),
+ * NORMAL, TANGENT and TEXCOORD_0..3. An attribute is kept only when every
+ * instanced primitive has it (UV sets: the leading TEXCOORD_n present in all
+ * of them), so no vertex gets made-up values; the rest are dropped.
+ * Morph targets and skinning are not applied (the bind pose is read).
+ */
+#include "gltf_internal.h"
+
+#include "bake/image.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Output limits: a file's accessors are bounded by its bytes, but accessors
+ * without a bufferView (zeros) and node instancing are not; these keep a small
+ * hostile file from asking for gigabytes. */
+#define GLTF_MAX_OUT_VERTICES (1u << 26)
+#define GLTF_MAX_OUT_TRIANGLES (1u << 26)
+#define GLTF_MAX_INSTANCES (1u << 20)
+#define GLTF_MAX_NODE_DEPTH 512
+
+typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDICES } sem;
+static const char *const sem_names[] = {"POSITION", "NORMAL", "TANGENT", "TEXCOORD", "indices"};
+
+typedef struct ctx {
+    const char *name;
+    const bake_gltf_doc *doc;
+    const gltf_draco_table *draco;
+    bake_error *err;
+    int quantized; /* KHR_mesh_quantization is used: more component types allowed */
+} ctx;
+
+#define PFX "%s: mesh %u primitive %u: "
+
+/* --- accessors ----------------------------------------------------------- */
+
+static uint32_t component_size(int64_t type)
+{
+    switch (type) {
+    case BAKE_GLTF_BYTE:
+    case BAKE_GLTF_UNSIGNED_BYTE: return 1;
+    case BAKE_GLTF_SHORT:
+    case BAKE_GLTF_UNSIGNED_SHORT: return 2;
+    case BAKE_GLTF_UNSIGNED_INT:
+    case BAKE_GLTF_FLOAT: return 4;
+    default: return 0;
+    }
+}
+
+static const char *component_name(int64_t type)
+{
+    switch (type) {
+    case BAKE_GLTF_BYTE: return "BYTE";
+    case BAKE_GLTF_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
+    case BAKE_GLTF_SHORT: return "SHORT";
+    case BAKE_GLTF_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
+    case BAKE_GLTF_UNSIGNED_INT: return "UNSIGNED_INT";
+    case BAKE_GLTF_FLOAT: return "FLOAT";
+    default: return "an invalid component type";
+    }
+}
+
+/* glTF 2.0 §3.7.2.1 (meshes: attribute accessor types), widened by
+ * KHR_mesh_quantization when the file uses it. */
+static int type_allowed(sem s, int64_t t, int normalized, int quantized)
+{
+    int i8 = t == BAKE_GLTF_BYTE, u8 = t == BAKE_GLTF_UNSIGNED_BYTE;
+    int i16 = t == BAKE_GLTF_SHORT, u16 = t == BAKE_GLTF_UNSIGNED_SHORT;
+    int f = t == BAKE_GLTF_FLOAT;
+    if (f && normalized)
+        return 0; /* glTF 2.0 §3.6.2.1: normalized MUST NOT be true for FLOAT */
+    switch (s) {
+    case SEM_POSITION: return f || (quantized && (i8 || u8 || i16 || u16));
+    case SEM_NORMAL:
+    case SEM_TANGENT: return f || (quantized && (i8 || i16) && normalized);
+    case SEM_TEXCOORD:
+        return f || ((u8 || u16) && normalized) || (quantized && (i8 || u8 || i16 || u16));
+    case SEM_INDICES: return (u8 || u16 || t == BAKE_GLTF_UNSIGNED_INT) && !normalized;
+    }
+    return 0;
+}
+
+/* One component as float; normalized integers per glTF 2.0 §3.11 (the
+ * normalization table: c / 255, max(c / 127, -1), ...). */
+static float component_float(const uint8_t *p, int64_t type, int normalized)
+{
+    switch (type) {
+    case BAKE_GLTF_FLOAT: {
+        float f;
+        memcpy(&f, p, 4);
+        return f;
+    }
+    case BAKE_GLTF_UNSIGNED_BYTE: return normalized ? p[0] / 255.0f : (float)p[0];
+    case BAKE_GLTF_BYTE: {
+        int8_t v = (int8_t)p[0];
+        return normalized ? fmaxf(v / 127.0f, -1.0f) : (float)v;
+    }
+    case BAKE_GLTF_UNSIGNED_SHORT: {
+        uint16_t v;
+        memcpy(&v, p, 2);
+        return normalized ? v / 65535.0f : (float)v;
+    }
+    case BAKE_GLTF_SHORT: {
+        int16_t v;
+        memcpy(&v, p, 2);
+        return normalized ? fmaxf(v / 32767.0f, -1.0f) : (float)v;
+    }
+    default: return 0.0f;
+    }
+}
+
+static uint32_t component_u32(const uint8_t *p, int64_t type)
+{
+    if (type == BAKE_GLTF_UNSIGNED_BYTE)
+        return p[0];
+    if (type == BAKE_GLTF_UNSIGNED_SHORT) {
+        uint16_t v;
+        memcpy(&v, p, 2);
+        return v;
+    }
+    uint32_t v;
+    memcpy(&v, p, 4);
+    return v;
+}
+
+/* The bytes of bufferView vi, checked against its buffer. what names the
+ * referrer for messages ("mesh 0 primitive 0: accessor 3"). */
+static bake_result view_bytes(const ctx *c, const char *what, int64_t vi, const uint8_t **data,
+                              uint64_t *len, uint64_t *stride)
+{
+    const bake_gltf_doc *d = c->doc;
+    if (vi < 0 || vi >= d->view_count)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: bufferView %lld does not exist",
+                              c->name, what, (long long)vi);
+    const bake_gltf_view *v = &d->views[vi];
+    if (v->buffer < 0 || v->buffer >= d->buffer_count)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: bufferView %lld: buffer %lld does not exist",
+                              c->name, (long long)vi, (long long)v->buffer);
+    const bake_gltf_buffer *b = &d->buffers[v->buffer];
+    if (v->length == 0)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: bufferView %lld has byteLength 0",
+                              c->name, (long long)vi);
+    if (v->offset > b->size || v->length > b->size - v->offset)
+        return bake_error_set(c->err, BAKE_ERR_DATA,
+                              "%s: bufferView %lld (offset %llu, length %llu) reaches past the end "
+                              "of buffer %lld (%zu bytes)",
+                              c->name, (long long)vi, (unsigned long long)v->offset,
+                              (unsigned long long)v->length, (long long)v->buffer, b->size);
+    *data = b->data + v->offset;
+    *len = v->length;
+    if (stride)
+        *stride = v->stride;
+    return BAKE_OK;
+}
+
+/* A checked accessor, ready to read. */
+typedef struct acc_view {
+    const bake_gltf_accessor *a;
+    const uint8_t *base;   /* first element, or NULL when there is no bufferView */
+    uint64_t stride;
+    uint32_t csize, comps;
+    const uint8_t *sparse_indices, *sparse_values;
+} acc_view;
+
+/* Checks accessor ai as an attribute/index accessor of semantic s with comps
+ * components: type, alignment (glTF 2.0 §3.6.2.4), and that every element and
+ * the sparse data lie inside their bufferViews. declared_only: a Draco
+ * attribute, whose data is in the compressed stream (type and count only). */
+static bake_result check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai, sem s,
+                                  uint32_t comps, int declared_only, acc_view *out)
+{
+    const bake_gltf_doc *d = c->doc;
+    memset(out, 0, sizeof *out);
+    if (ai < 0 || ai >= d->accessor_count)
+        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "%s accessor %lld does not exist", c->name,
+                              mi, pi, sem_names[s], (long long)ai);
+    const bake_gltf_accessor *a = &d->accessors[ai];
+    out->a = a;
+    if (a->components != comps || a->is_matrix)
+        return bake_error_set(c->err, BAKE_ERR_DATA,
+                              PFX "accessor %lld (%s) has %u components, %u expected", c->name, mi,
+                              pi, (long long)ai, sem_names[s], a->components, comps);
+    if (!type_allowed(s, a->component_type, a->normalized, c->quantized))
+        return bake_error_set(c->err, BAKE_ERR_DATA,
+                              PFX "accessor %lld (%s) is %s%s, which glTF does not allow there",
+                              c->name, mi, pi, (long long)ai, sem_names[s],
+                              a->normalized ? "normalized " : "", component_name(a->component_type));
+    if (a->count == 0)
+        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "accessor %lld has count 0", c->name, mi,
+                              pi, (long long)ai);
+    uint64_t limit = s == SEM_INDICES ? 3ull * GLTF_MAX_OUT_TRIANGLES + 2 : GLTF_MAX_OUT_VERTICES;
+    if (a->count > limit)
+        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                              PFX "accessor %lld has %llu elements, more than furbake reads",
+                              c->name, mi, pi, (long long)ai, (unsigned long long)a->count);
+    out->csize = component_size(a->component_type);
+    out->comps = comps;
+    if (declared_only)
+        return BAKE_OK;
+    const uint64_t elem = (uint64_t)comps * out->csize;
+    char what[96];
+    snprintf(what, sizeof what, "mesh %u primitive %u: accessor %lld", mi, pi, (long long)ai);
+    if (a->view >= 0) {
+        const uint8_t *data;
+        uint64_t len, vstride;
+        bake_result r = view_bytes(c, what, a->view, &data, &len, &vstride);
+        if (r != BAKE_OK)
+            return r;
+        if (s == SEM_INDICES && vstride != 0)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "index accessor %lld: bufferView %lld has a byteStride", c->name,
+                                  mi, pi, (long long)ai, (long long)a->view);
+        if (vstride != 0 && vstride < elem)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld: byteStride %llu of bufferView %lld is smaller "
+                                  "than an element (%llu bytes)",
+                                  c->name, mi, pi, (long long)ai, (unsigned long long)vstride,
+                                  (long long)a->view, (unsigned long long)elem);
+        const uint64_t stride = vstride ? vstride : elem;
+        const uint64_t total = d->views[a->view].offset + a->offset;
+        if (a->offset % out->csize != 0 || total % out->csize != 0)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld: byte offset %llu is not a multiple of its "
+                                  "component size %u",
+                                  c->name, mi, pi, (long long)ai, (unsigned long long)total,
+                                  out->csize);
+        /* glTF 2.0 §3.6.2.4: vertex attribute elements are 4-byte aligned. */
+        if (s != SEM_INDICES && (total % 4 != 0 || stride % 4 != 0))
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld (%s) is not aligned to 4 bytes", c->name, mi,
+                                  pi, (long long)ai, sem_names[s]);
+        if (a->offset > len || len - a->offset < elem ||
+            (a->count - 1) > (len - a->offset - elem) / stride)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld reads past the end of bufferView %lld",
+                                  c->name, mi, pi, (long long)ai, (long long)a->view);
+        out->base = data + a->offset;
+        out->stride = stride;
+    }
+    if (a->sparse) {
+        /* glTF 2.0 §3.6.2.3 (sparse accessors). */
+        if (a->sparse_count < 1 || (uint64_t)a->sparse_count > a->count)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld: sparse count %lld is outside 1..%llu", c->name,
+                                  mi, pi, (long long)ai, (long long)a->sparse_count,
+                                  (unsigned long long)a->count);
+        uint32_t isize = component_size(a->sparse_indices_type);
+        if (a->sparse_indices_type != BAKE_GLTF_UNSIGNED_BYTE &&
+            a->sparse_indices_type != BAKE_GLTF_UNSIGNED_SHORT &&
+            a->sparse_indices_type != BAKE_GLTF_UNSIGNED_INT)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld: sparse indices are %s", c->name, mi, pi,
+                                  (long long)ai, component_name(a->sparse_indices_type));
+        const int64_t views[2] = {a->sparse_indices_view, a->sparse_values_view};
+        const int64_t offs[2] = {a->sparse_indices_offset, a->sparse_values_offset};
+        const uint64_t sizes[2] = {isize, elem};
+        const char *parts[2] = {"sparse indices", "sparse values"};
+        for (int k = 0; k < 2; k++) {
+            const uint8_t *data;
+            uint64_t len, vstride;
+            char w2[128];
+            snprintf(w2, sizeof w2, "%s %s", what, parts[k]);
+            bake_result r = view_bytes(c, w2, views[k], &data, &len, &vstride);
+            if (r != BAKE_OK)
+                return r;
+            if (vstride != 0)
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      PFX "accessor %lld: %s bufferView %lld has a byteStride",
+                                      c->name, mi, pi, (long long)ai, parts[k], (long long)views[k]);
+            const uint64_t need = (uint64_t)a->sparse_count * sizes[k];
+            const uint64_t vtotal = d->views[views[k]].offset + (uint64_t)offs[k];
+            if (offs[k] < 0 || (uint64_t)offs[k] > len || len - (uint64_t)offs[k] < need)
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      PFX "accessor %lld: %s read past the end of bufferView %lld",
+                                      c->name, mi, pi, (long long)ai, parts[k], (long long)views[k]);
+            if (vtotal % (k == 0 ? isize : out->csize) != 0)
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      PFX "accessor %lld: %s are not aligned to their component size",
+                                      c->name, mi, pi, (long long)ai, parts[k]);
+            if (k == 0)
+                out->sparse_indices = data + offs[k];
+            else
+                out->sparse_values = data + offs[k];
+        }
+    }
+    return BAKE_OK;
+}
+
+/* Applies a sparse accessor's substitutions through put(element, bytes). */
+static bake_result read_sparse(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai,
+                               const acc_view *v, float *fout, uint32_t *uout)
+{
+    const bake_gltf_accessor *a = v->a;
+    const uint32_t isize = component_size(a->sparse_indices_type);
+    const uint64_t elem = (uint64_t)v->comps * v->csize;
+    uint64_t prev = 0;
+    for (uint64_t k = 0; k < (uint64_t)a->sparse_count; k++) {
+        uint64_t idx = component_u32(v->sparse_indices + k * isize, a->sparse_indices_type);
+        if (idx >= a->count || (k > 0 && idx <= prev))
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld: sparse index %llu (entry %llu) is out of range "
+                                  "or not increasing",
+                                  c->name, mi, pi, (long long)ai, (unsigned long long)idx,
+                                  (unsigned long long)k);
+        prev = idx;
+        const uint8_t *src = v->sparse_values + k * elem;
+        for (uint32_t j = 0; j < v->comps; j++) {
+            if (fout)
+                fout[idx * v->comps + j] =
+                    component_float(src + j * v->csize, a->component_type, a->normalized);
+            else
+                uout[idx] = component_u32(src, a->component_type);
+        }
+    }
+    return BAKE_OK;
+}
+
+/* Reads a checked accessor as count * comps floats. */
+static bake_result read_floats(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai,
+                               const acc_view *v, float *out)
+{
+    const bake_gltf_accessor *a = v->a;
+    for (uint64_t i = 0; i < a->count; i++)
+        for (uint32_t j = 0; j < v->comps; j++)
+            out[i * v->comps + j] =
+                v->base ? component_float(v->base + i * v->stride + j * v->csize, a->component_type,
+                                          a->normalized)
+                        : 0.0f; /* glTF 2.0 §3.6.2.1: no bufferView: zeros */
+    return a->sparse ? read_sparse(c, mi, pi, ai, v, out, NULL) : BAKE_OK;
+}
+
+static bake_result read_u32(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai, const acc_view *v,
+                            uint32_t *out)
+{
+    const bake_gltf_accessor *a = v->a;
+    for (uint64_t i = 0; i < a->count; i++)
+        out[i] = v->base ? component_u32(v->base + i * v->stride, a->component_type) : 0;
+    return a->sparse ? read_sparse(c, mi, pi, ai, v, NULL, out) : BAKE_OK;
+}
+
+/* --- transforms ---------------------------------------------------------- */
+
+/* 4x4 column-major, as glTF stores node.matrix. */
+static void mat_identity(double m[16])
+{
+    memset(m, 0, 16 * sizeof *m);
+    m[0] = m[5] = m[10] = m[15] = 1.0;
+}
+
+static void mat_mul(const double a[16], const double b[16], double out[16])
+{
+    double r[16];
+    for (int col = 0; col < 4; col++)
+        for (int row = 0; row < 4; row++) {
+            double s = 0.0;
+            for (int k = 0; k < 4; k++)
+                s += a[k * 4 + row] * b[col * 4 + k];
+            r[col * 4 + row] = s;
+        }
+    memcpy(out, r, sizeof r);
+}
+
+static int mat_is_identity(const double m[16])
+{
+    double id[16];
+    mat_identity(id);
+    return memcmp(m, id, sizeof id) == 0;
+}
+
+/* glTF 2.0 §3.5.3 (transformations): matrix, or T * R * S. */
+static bake_result node_local(const ctx *c, int64_t ni, double m[16])
+{
+    const bake_gltf_node *n = &c->doc->nodes[ni];
+    mat_identity(m);
+    if (n->matrix_len) {
+        if (n->matrix_len != 16)
+            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: matrix has %u numbers, not 16",
+                                  c->name, (long long)ni, n->matrix_len);
+        memcpy(m, n->matrix, 16 * sizeof *m);
+        return BAKE_OK;
+    }
+    if ((n->translation_len && n->translation_len != 3) || (n->scale_len && n->scale_len != 3) ||
+        (n->rotation_len && n->rotation_len != 4))
+        return bake_error_set(c->err, BAKE_ERR_DATA,
+                              "%s: node %lld: translation, rotation or scale has the wrong length",
+                              c->name, (long long)ni);
+    double t[3] = {0, 0, 0}, s[3] = {1, 1, 1}, q[4] = {0, 0, 0, 1};
+    if (n->translation_len)
+        memcpy(t, n->translation, sizeof t);
+    if (n->scale_len)
+        memcpy(s, n->scale, sizeof s);
+    if (n->rotation_len) {
+        memcpy(q, n->rotation, sizeof q);
+        /* Unit quaternions are required; renormalize what rounding left. */
+        double len = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        if (len > 0.0 && isfinite(len))
+            for (int i = 0; i < 4; i++)
+                q[i] /= len;
+    }
+    const double x = q[0], y = q[1], z = q[2], w = q[3];
+    const double r[9] = {/* column-major rotation from (x, y, z, w) */
+                         1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),
+                         2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),
+                         2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y)};
+    for (int col = 0; col < 3; col++)
+        for (int row = 0; row < 3; row++)
+            m[col * 4 + row] = r[col * 3 + row] * s[col];
+    m[12] = t[0];
+    m[13] = t[1];
+    m[14] = t[2];
+    return BAKE_OK;
+}
+
+/* What a primitive instance's matrix does to normals and tangents. */
+typedef struct xform {
+    int identity;
+    double m[16];
+    double nrm[9]; /* |det| * inverse-transpose of the 3x3 part (column-major) */
+    double det;
+} xform;
+
+static void xform_init(xform *x, const double m[16])
+{
+    memcpy(x->m, m, sizeof x->m);
+    x->identity = mat_is_identity(m);
+    const double a = m[0], b = m[4], cc = m[8];
+    const double d = m[1], e = m[5], f = m[9];
+    const double g = m[2], h = m[6], i = m[10];
+    /* Cofactors: cof(M) = det(M) * M^-T, defined even when M is singular. */
+    const double cof[9] = {e * i - f * h, -(b * i - cc * h), b * f - cc * e,
+                           -(d * i - f * g), a * i - cc * g, -(a * f - cc * d),
+                           d * h - e * g, -(a * h - b * g), a * e - b * d};
+    x->det = a * (e * i - f * h) - b * (d * i - f * g) + cc * (d * h - e * g);
+    const double sign = x->det < 0 ? -1.0 : 1.0;
+    /* cof is row-major in (row of M^-T); store column-major. */
+    for (int row = 0; row < 3; row++)
+        for (int col = 0; col < 3; col++)
+            x->nrm[col * 3 + row] = sign * cof[row * 3 + col];
+}
+
+static void normalize3(float *v)
+{
+    double l = sqrt((double)v[0] * v[0] + (double)v[1] * v[1] + (double)v[2] * v[2]);
+    if (l > 0.0) {
+        v[0] = (float)(v[0] / l);
+        v[1] = (float)(v[1] / l);
+        v[2] = (float)(v[2] / l);
+    }
+}
+
+static void xform_apply(const xform *x, uint32_t n, float *pos, float *nrm, float *tan)
+{
+    if (x->identity)
+        return;
+    const double *m = x->m;
+    for (uint32_t v = 0; v < n; v++) {
+        float *p = pos + 3 * (size_t)v;
+        double px = p[0], py = p[1], pz = p[2];
+        p[0] = (float)(m[0] * px + m[4] * py + m[8] * pz + m[12]);
+        p[1] = (float)(m[1] * px + m[5] * py + m[9] * pz + m[13]);
+        p[2] = (float)(m[2] * px + m[6] * py + m[10] * pz + m[14]);
+        if (nrm) {
+            float *q = nrm + 3 * (size_t)v;
+            double nx = q[0], ny = q[1], nz = q[2];
+            const double *k = x->nrm;
+            q[0] = (float)(k[0] * nx + k[3] * ny + k[6] * nz);
+            q[1] = (float)(k[1] * nx + k[4] * ny + k[7] * nz);
+            q[2] = (float)(k[2] * nx + k[5] * ny + k[8] * nz);
+            normalize3(q);
+        }
+        if (tan) {
+            float *t = tan + 4 * (size_t)v;
+            double tx = t[0], ty = t[1], tz = t[2];
+            t[0] = (float)(m[0] * tx + m[4] * ty + m[8] * tz);
+            t[1] = (float)(m[1] * tx + m[5] * ty + m[9] * tz);
+            t[2] = (float)(m[2] * tx + m[6] * ty + m[10] * tz);
+            normalize3(t);
+            /* A mirroring transform turns the bitangent cross(N, T) * w
+             * around relative to the mirrored surface: keep it by flipping w. */
+            if (x->det < 0)
+                t[3] = -t[3];
+        }
+    }
+}
+
+/* --- primitive plans ----------------------------------------------------- */
+
+typedef struct plan {
+    uint32_t mi, pi;
+    int64_t node;
+    double m[16];
+    int64_t pos, nrm, tan, uv[BAKE_MAX_UV_SETS];
+    uint32_t uv_count;   /* leading TEXCOORD_n present */
+    int64_t indices;     /* accessor, or -1 */
+    int64_t mode, material;
+    const gltf_draco_prim *draco;
+    uint64_t vcount, icount, tris;
+} plan;
+
+typedef struct plans {
+    plan *p;
+    size_t n, cap;
+} plans;
+
+static int64_t find_attr(const bake_gltf_primitive *p, const char *name)
+{
+    for (uint32_t i = 0; i < p->attribute_count; i++)
+        if (p->attributes[i].name && strcmp(p->attributes[i].name, name) == 0)
+            return p->attributes[i].accessor;
+    return -1;
+}
+
+static int draco_has(const gltf_draco_prim *d, const char *name, uint32_t *id)
+{
+    for (uint32_t i = 0; d && i < d->attribute_count; i++)
+        if (strcmp(d->attributes[i].name, name) == 0) {
+            if (id)
+                *id = d->attributes[i].id;
+            return 1;
+        }
+    return 0;
+}
+
+static const char *mode_name(int64_t mode)
+{
+    static const char *const names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+    return mode >= 0 && mode < 4 ? names[mode] : "unknown";
+}
+
+/* Checks primitive (mi, pi) as far as it can without reading its data, and
+ * counts its vertices and triangles. */
+static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *pl)
+{
+    const bake_gltf_primitive *p = &c->doc->meshes[mi].primitives[pi];
+    pl->mi = mi;
+    pl->pi = pi;
+    pl->mode = p->mode;
+    pl->material = p->material;
+    pl->draco = gltf_draco_find(c->draco, mi, pi);
+    if (p->mode >= BAKE_GLTF_POINTS && p->mode <= BAKE_GLTF_LINE_STRIP)
+        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                              PFX "mode %s (%lld) is not supported: furbake reads TRIANGLES, "
+                              "TRIANGLE_STRIP and TRIANGLE_FAN",
+                              c->name, mi, pi, mode_name(p->mode), (long long)p->mode);
+    if (p->mode < BAKE_GLTF_TRIANGLES || p->mode > BAKE_GLTF_TRIANGLE_FAN)
+        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "invalid mode %lld", c->name, mi, pi,
+                              (long long)p->mode);
+    if (pl->draco && p->mode != BAKE_GLTF_TRIANGLES)
+        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                              PFX "Draco-compressed primitive with mode %lld (furbake reads "
+                              "TRIANGLES)",
+                              c->name, mi, pi, (long long)p->mode);
+    if (p->material < -1 || p->material >= (int64_t)c->doc->material_count)
+        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "material %lld does not exist", c->name,
+                              mi, pi, (long long)p->material);
+
+    acc_view v;
+    pl->pos = find_attr(p, "POSITION");
+    if (pl->pos < 0)
+        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "has no POSITION attribute", c->name, mi,
+                              pi);
+    bake_result r = check_accessor(c, mi, pi, pl->pos, SEM_POSITION, 3,
+                                   draco_has(pl->draco, "POSITION", NULL), &v);
+    if (r != BAKE_OK)
+        return r;
+    pl->vcount = v.a->count;
+
+    struct {
+        const char *name;
+        sem s;
+        uint32_t comps;
+        int64_t *slot;
+    } opt[2 + BAKE_MAX_UV_SETS] = {{"NORMAL", SEM_NORMAL, 3, &pl->nrm},
+                                   {"TANGENT", SEM_TANGENT, 4, &pl->tan}};
+    static const char *const uv_names[BAKE_MAX_UV_SETS] = {"TEXCOORD_0", "TEXCOORD_1",
+                                                           "TEXCOORD_2", "TEXCOORD_3"};
+    for (int s = 0; s < BAKE_MAX_UV_SETS; s++) {
+        opt[2 + s].name = uv_names[s];
+        opt[2 + s].s = SEM_TEXCOORD;
+        opt[2 + s].comps = 2;
+        opt[2 + s].slot = &pl->uv[s];
+    }
+    pl->uv_count = 0;
+    int uv_gap = 0;
+    for (int k = 0; k < 2 + BAKE_MAX_UV_SETS; k++) {
+        int64_t ai = find_attr(p, opt[k].name);
+        *opt[k].slot = ai;
+        if (ai < 0) {
+            if (k >= 2)
+                uv_gap = 1;
+            continue;
+        }
+        r = check_accessor(c, mi, pi, ai, opt[k].s, opt[k].comps,
+                           draco_has(pl->draco, opt[k].name, NULL), &v);
+        if (r != BAKE_OK)
+            return r;
+        /* glTF 2.0 §3.7.2.1: all attribute accessors of a primitive have the same count. */
+        if (v.a->count != pl->vcount)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "accessor %lld (%s) has %llu elements, POSITION has %llu",
+                                  c->name, mi, pi, (long long)ai, opt[k].name,
+                                  (unsigned long long)v.a->count, (unsigned long long)pl->vcount);
+        if (k >= 2 && !uv_gap)
+            pl->uv_count++;
+    }
+
+    pl->indices = pl->draco ? pl->draco->indices : p->indices;
+    if (pl->draco && pl->indices < 0)
+        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                              PFX "Draco-compressed primitive without indices", c->name, mi, pi);
+    if (pl->indices >= 0) {
+        r = check_accessor(c, mi, pi, pl->indices, SEM_INDICES, 1, pl->draco != NULL, &v);
+        if (r != BAKE_OK)
+            return r;
+        pl->icount = v.a->count;
+    } else {
+        pl->icount = pl->vcount;
+    }
+    /* glTF 2.0 §3.7.2.1 (topology types). Indices past the last whole
+     * triangle are ignored, as GL draws them. */
+    if (p->mode == BAKE_GLTF_TRIANGLES)
+        pl->tris = pl->icount / 3;
+    else
+        pl->tris = pl->icount >= 3 ? pl->icount - 2 : 0;
+    return BAKE_OK;
+}
+
+static bake_result add_instances(const ctx *c, plans *ps, uint32_t mi, int64_t node,
+                                 const double m[16])
+{
+    const bake_gltf_mesh *mesh = &c->doc->meshes[mi];
+    for (uint32_t pi = 0; pi < mesh->primitive_count; pi++) {
+        if (ps->n >= GLTF_MAX_INSTANCES)
+            return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                                  "%s: more than %u primitive instances", c->name,
+                                  GLTF_MAX_INSTANCES);
+        if (ps->n == ps->cap) {
+            size_t cap = ps->cap ? ps->cap * 2 : 16;
+            plan *np = bake_realloc(ps->p, bake_mul_size(cap, sizeof *np));
+            if (!np)
+                return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            ps->p = np;
+            ps->cap = cap;
+        }
+        plan *pl = &ps->p[ps->n];
+        memset(pl, 0, sizeof *pl);
+        bake_result r = plan_primitive(c, mi, pi, pl);
+        if (r != BAKE_OK)
+            return r;
+        pl->node = node;
+        memcpy(pl->m, m, sizeof pl->m);
+        ps->n++;
+    }
+    return BAKE_OK;
+}
+
+typedef struct walk {
+    const ctx *c;
+    plans *ps;
+    uint8_t *visited;
+} walk;
+
+/* glTF 2.0 §3.5.2: nodes form disjoint strict trees. A node reached twice
+ * (a cycle, or two parents) is refused, which also bounds the walk by the
+ * node count; the depth limit bounds the recursion. */
+static bake_result visit(walk *w, int64_t ni, const double parent[16], uint32_t depth)
+{
+    const ctx *c = w->c;
+    if (ni < 0 || ni >= c->doc->node_count)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld does not exist", c->name,
+                              (long long)ni);
+    if (w->visited[ni])
+        return bake_error_set(c->err, BAKE_ERR_DATA,
+                              "%s: node %lld is reached twice (the node hierarchy must be a set "
+                              "of disjoint trees)",
+                              c->name, (long long)ni);
+    if (depth > GLTF_MAX_NODE_DEPTH)
+        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                              "%s: node hierarchy deeper than %u at node %lld", c->name,
+                              GLTF_MAX_NODE_DEPTH, (long long)ni);
+    w->visited[ni] = 1;
+    const bake_gltf_node *n = &c->doc->nodes[ni];
+    double local[16], world[16];
+    bake_result r = node_local(c, ni, local);
+    if (r != BAKE_OK)
+        return r;
+    mat_mul(parent, local, world);
+    if (n->mesh >= 0 || n->mesh < -1) {
+        if (n->mesh >= c->doc->mesh_count || n->mesh < 0)
+            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: mesh %lld does not exist",
+                                  c->name, (long long)ni, (long long)n->mesh);
+        /* glTF 2.0 §3.7.3.3: the transform of a skinned mesh's node is
+         * ignored; without animation its vertices are the bind pose as stored. */
+        double id[16];
+        mat_identity(id);
+        r = add_instances(c, w->ps, (uint32_t)n->mesh, ni, n->skin >= 0 ? id : world);
+        if (r != BAKE_OK)
+            return r;
+    }
+    for (uint32_t k = 0; k < n->child_count; k++) {
+        r = visit(w, n->children[k], world, depth + 1);
+        if (r != BAKE_OK)
+            return r;
+    }
+    return BAKE_OK;
+}
+
+static bake_result collect(const ctx *c, plans *ps)
+{
+    const bake_gltf_doc *d = c->doc;
+    double id[16];
+    mat_identity(id);
+    if (d->scene_count == 0) {
+        for (uint32_t mi = 0; mi < d->mesh_count; mi++) {
+            bake_result r = add_instances(c, ps, mi, -1, id);
+            if (r != BAKE_OK)
+                return r;
+        }
+        return BAKE_OK;
+    }
+    int64_t si = d->default_scene >= 0 ? d->default_scene : 0;
+    if (d->default_scene < -1 || si >= d->scene_count)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: scene %lld does not exist", c->name,
+                              (long long)d->default_scene);
+    walk w = {c, ps, bake_calloc(d->node_count, 1)};
+    if (!w.visited)
+        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+    bake_result r = BAKE_OK;
+    const bake_gltf_scene *s = &d->scenes[si];
+    for (uint32_t k = 0; r == BAKE_OK && k < s->node_count; k++)
+        r = visit(&w, s->nodes[k], id, 0);
+    bake_free(w.visited);
+    return r;
+}
+
+/* --- reading a primitive instance ---------------------------------------- */
+
+typedef struct out_cursor {
+    bake_mesh *m;
+    uint32_t vbase, tbase, prim;
+} out_cursor;
+
+/* Decodes a Draco primitive's stream and checks it against its accessors
+ * (KHR_draco_mesh_compression: the accessors describe the decoded data). */
+static bake_result draco_decode(const ctx *c, const plan *pl, const uint32_t *ids, uint32_t nids,
+                                bake_gltf_draco_mesh *dm)
+{
+    char what[64];
+    snprintf(what, sizeof what, "mesh %u primitive %u: Draco", pl->mi, pl->pi);
+    const uint8_t *data;
+    uint64_t len;
+    bake_result r = view_bytes(c, what, pl->draco->view, &data, &len, NULL);
+    if (r != BAKE_OK)
+        return r;
+    char label[BAKE_ERROR_MESSAGE_MAX / 2];
+    snprintf(label, sizeof label, "%s: mesh %u primitive %u", c->name, pl->mi, pl->pi);
+    r = bake_gltf_draco_decode(data, (size_t)len, ids, nids, label, dm, c->err);
+    if (r != BAKE_OK)
+        return r;
+    if (dm->point_count != pl->vcount)
+        return bake_error_set(c->err, BAKE_ERR_DATA,
+                              PFX "Draco stream has %u points, the POSITION accessor says %llu",
+                              c->name, pl->mi, pl->pi, dm->point_count,
+                              (unsigned long long)pl->vcount);
+    if (3ull * dm->face_count != pl->icount)
+        return bake_error_set(c->err, BAKE_ERR_DATA,
+                              PFX "Draco stream has %u triangles, the indices accessor says %llu "
+                              "indices",
+                              c->name, pl->mi, pl->pi, dm->face_count,
+                              (unsigned long long)pl->icount);
+    return BAKE_OK;
+}
+
+/* Reads one attribute of an instance into out (vcount * comps floats). */
+static bake_result read_attr(const ctx *c, const plan *pl, const char *name, int64_t ai, sem s,
+                             uint32_t comps, const bake_gltf_draco_mesh *dm, float *out)
+{
+    uint32_t id;
+    if (draco_has(pl->draco, name, &id)) {
+        for (uint32_t k = 0; k < dm->attribute_count; k++)
+            if (dm->attributes[k].unique_id == id) {
+                const bake_gltf_draco_attribute *da = &dm->attributes[k];
+                if (da->components != comps)
+                    return bake_error_set(c->err, BAKE_ERR_DATA,
+                                          PFX "Draco attribute %u (%s) has %u components, %u "
+                                          "expected",
+                                          c->name, pl->mi, pl->pi, id, name, da->components, comps);
+                memcpy(out, da->values, (size_t)pl->vcount * comps * sizeof(float));
+                return BAKE_OK;
+            }
+        return bake_error_set(c->err, BAKE_ERR_INTERNAL, PFX "Draco attribute %u not decoded",
+                              c->name, pl->mi, pl->pi, id);
+    }
+    acc_view v;
+    bake_result r = check_accessor(c, pl->mi, pl->pi, ai, s, comps, 0, &v);
+    if (r != BAKE_OK)
+        return r;
+    return read_floats(c, pl->mi, pl->pi, ai, &v, out);
+}
+
+static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, uint32_t uv_sets,
+                                 out_cursor *oc)
+{
+    bake_mesh *m = oc->m;
+    bake_gltf_draco_mesh dm = {0};
+    uint32_t *raw = NULL;
+    bake_result r = BAKE_OK;
+    const uint32_t vcount = (uint32_t)pl->vcount;
+
+    if (pl->draco) {
+        uint32_t ids[3 + BAKE_MAX_UV_SETS], nids = 0, id;
+        if (draco_has(pl->draco, "POSITION", &id))
+            ids[nids++] = id;
+        if ((want & BAKE_MESH_NORMALS) && draco_has(pl->draco, "NORMAL", &id))
+            ids[nids++] = id;
+        if ((want & BAKE_MESH_TANGENTS) && draco_has(pl->draco, "TANGENT", &id))
+            ids[nids++] = id;
+        static const char *const uvn[] = {"TEXCOORD_0", "TEXCOORD_1", "TEXCOORD_2", "TEXCOORD_3"};
+        for (uint32_t s = 0; s < uv_sets; s++)
+            if (draco_has(pl->draco, uvn[s], &id))
+                ids[nids++] = id;
+        r = draco_decode(c, pl, ids, nids, &dm);
+        if (r != BAKE_OK)
+            goto done;
+    }
+
+    float *pos = m->positions + 3 * (size_t)oc->vbase;
+    float *nrm = (want & BAKE_MESH_NORMALS) ? m->normals + 3 * (size_t)oc->vbase : NULL;
+    float *tan = (want & BAKE_MESH_TANGENTS) ? m->tangents + 4 * (size_t)oc->vbase : NULL;
+    r = read_attr(c, pl, "POSITION", pl->pos, SEM_POSITION, 3, &dm, pos);
+    if (r == BAKE_OK && nrm)
+        r = read_attr(c, pl, "NORMAL", pl->nrm, SEM_NORMAL, 3, &dm, nrm);
+    if (r == BAKE_OK && tan)
+        r = read_attr(c, pl, "TANGENT", pl->tan, SEM_TANGENT, 4, &dm, tan);
+    static const char *const uvn[] = {"TEXCOORD_0", "TEXCOORD_1", "TEXCOORD_2", "TEXCOORD_3"};
+    for (uint32_t s = 0; r == BAKE_OK && s < uv_sets; s++)
+        r = read_attr(c, pl, uvn[s], pl->uv[s], SEM_TEXCOORD, 2, &dm,
+                      m->uv[s] + 2 * (size_t)oc->vbase);
+    if (r != BAKE_OK)
+        goto done;
+    xform x;
+    xform_init(&x, pl->m);
+    xform_apply(&x, vcount, pos, nrm, tan);
+
+    /* Indices as the primitive lists them, then triangles by mode. */
+    if (pl->draco) {
+        raw = dm.faces;
+        dm.faces = NULL;
+    } else if (pl->indices >= 0) {
+        raw = bake_malloc(bake_mul_size(pl->icount, sizeof *raw));
+        if (!raw) {
+            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            goto done;
+        }
+        acc_view v;
+        r = check_accessor(c, pl->mi, pl->pi, pl->indices, SEM_INDICES, 1, 0, &v);
+        if (r == BAKE_OK)
+            r = read_u32(c, pl->mi, pl->pi, pl->indices, &v, raw);
+        if (r != BAKE_OK)
+            goto done;
+    }
+    if (raw)
+        for (uint64_t i = 0; i < pl->icount; i++)
+            if (raw[i] >= vcount) {
+                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                                   PFX "index %u (entry %llu of accessor %lld) is out of range: "
+                                   "the primitive has %u vertices",
+                                   c->name, pl->mi, pl->pi, raw[i], (unsigned long long)i,
+                                   (long long)pl->indices, vcount);
+                goto done;
+            }
+    const int flip = x.det < 0; /* a mirroring transform turns the winding around */
+    uint32_t *tri = m->indices + 3 * (size_t)oc->tbase;
+    for (uint64_t t = 0; t < pl->tris; t++) {
+        uint64_t k[3];
+        if (pl->mode == BAKE_GLTF_TRIANGLES) {
+            k[0] = 3 * t, k[1] = 3 * t + 1, k[2] = 3 * t + 2;
+        } else if (pl->mode == BAKE_GLTF_TRIANGLE_STRIP) {
+            /* p_i = {v_i, v_(i+(1+i%2)), v_(i+(2-i%2))} */
+            k[0] = t, k[1] = t + 1 + t % 2, k[2] = t + 2 - t % 2;
+        } else {
+            /* fan: p_i = {v_(i+1), v_(i+2), v_0} */
+            k[0] = t + 1, k[1] = t + 2, k[2] = 0;
+        }
+        uint32_t v[3];
+        for (int j = 0; j < 3; j++)
+            v[j] = (raw ? raw[k[j]] : (uint32_t)k[j]) + oc->vbase;
+        tri[3 * t] = v[0];
+        tri[3 * t + 1] = flip ? v[2] : v[1];
+        tri[3 * t + 2] = flip ? v[1] : v[2];
+        m->triangle_primitive[oc->tbase + t] = oc->prim;
+    }
+    bake_primitive *bp = &m->primitives[oc->prim];
+    bp->mesh = (int32_t)pl->mi;
+    bp->primitive = (int32_t)pl->pi;
+    bp->node = (int32_t)pl->node;
+    bp->material = (int32_t)pl->material;
+    bp->first_triangle = oc->tbase;
+    bp->triangle_count = (uint32_t)pl->tris;
+    oc->vbase += vcount;
+    oc->tbase += (uint32_t)pl->tris;
+    oc->prim++;
+done:
+    bake_free(raw);
+    bake_gltf_draco_mesh_free(&dm);
+    return r;
+}
+
+/* --- materials and images ------------------------------------------------ */
+
+static bake_result copy_materials(const ctx *c, bake_mesh *m)
+{
+    const bake_gltf_doc *d = c->doc;
+    for (uint32_t i = 0; i < d->material_count; i++) {
+        const bake_gltf_material *s = &d->materials[i];
+        bake_material *o = &m->materials[i];
+        if (bake_mesh_set_string(&o->name, s->name) != BAKE_OK)
+            return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        if (s->base_color_len != 4)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  "%s: material %u: baseColorFactor has %u numbers, not 4", c->name,
+                                  i, s->base_color_len);
+        for (int k = 0; k < 4; k++)
+            o->base_color[k] = (float)s->base_color[k];
+        o->base_color_image = -1;
+        if (s->base_color_texture >= 0) {
+            if (s->base_color_texture >= d->texture_count)
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      "%s: material %u: texture %lld does not exist", c->name, i,
+                                      (long long)s->base_color_texture);
+            int64_t img = d->texture_sources[s->base_color_texture];
+            if (img < -1 || img >= d->image_count)
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      "%s: texture %lld: image %lld does not exist", c->name,
+                                      (long long)s->base_color_texture, (long long)img);
+            /* No source: the image is in an extension (KTX2, WebP) we do not read. */
+            o->base_color_image = (int32_t)img;
+        }
+        if (s->base_color_texcoord < 0 || s->base_color_texcoord > UINT32_MAX)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  "%s: material %u: invalid baseColorTexture texCoord %lld",
+                                  c->name, i, (long long)s->base_color_texcoord);
+        o->base_color_uv = (uint32_t)s->base_color_texcoord;
+    }
+    return BAKE_OK;
+}
+
+static int hexval(char ch)
+{
+    if (ch >= '0' && ch <= '9')
+        return ch - '0';
+    if (ch >= 'a' && ch <= 'f')
+        return ch - 'a' + 10;
+    if (ch >= 'A' && ch <= 'F')
+        return ch - 'A' + 10;
+    return -1;
+}
+
+/* dir + "/" + the URI with %XX escapes decoded (RFC 3986 §2.1), or NULL when
+ * the URI is not a relative reference to a file (a scheme, an absolute path). */
+static char *resolve_uri(const char *dir, const char *uri)
+{
+    if (!uri[0] || uri[0] == '/')
+        return NULL;
+    for (const char *p = uri; *p && *p != '/'; p++)
+        if (*p == ':')
+            return NULL;
+    size_t dl = strlen(dir), ul = strlen(uri);
+    char *o = bake_malloc(dl + 1 + ul + 1);
+    if (!o)
+        return NULL;
+    memcpy(o, dir, dl);
+    size_t k = dl;
+    o[k++] = '/';
+    for (size_t i = 0; i < ul; i++) {
+        int hi, lo;
+        if (uri[i] == '%' && i + 2 < ul + 1 && (hi = hexval(uri[i + 1])) >= 0 &&
+            (lo = hexval(uri[i + 2])) >= 0) {
+            char ch = (char)(hi * 16 + lo);
+            if (ch == 0) {
+                bake_free(o);
+                return NULL;
+            }
+            o[k++] = ch;
+            i += 2;
+        } else {
+            o[k++] = uri[i];
+        }
+    }
+    o[k] = 0;
+    return o;
+}
+
+/* Images are optional for the mesh: one that is missing or does not decode
+ * keeps its reference with width 0 (validation reports it). */
+static bake_result copy_images(const ctx *c, const char *dir, int decode, bake_mesh *m)
+{
+    const bake_gltf_doc *d = c->doc;
+    for (uint32_t i = 0; i < d->image_count; i++) {
+        const bake_gltf_image *s = &d->images[i];
+        int data_uri = strncmp(s->uri, "data:", 5) == 0;
+        if (bake_mesh_set_string(&m->images[i].uri, data_uri ? "" : s->uri) != BAKE_OK ||
+            bake_mesh_set_string(&m->images[i].name, s->name) != BAKE_OK)
+            return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        if (!decode)
+            continue;
+        char label[BAKE_ERROR_MESSAGE_MAX / 2];
+        snprintf(label, sizeof label, "%s: image %u", c->name, i);
+        bake_error ierr;
+        ctx ic = *c; /* a broken image is not the mesh's error: messages go to ierr */
+        ic.err = &ierr;
+        uint32_t w = 0, h = 0;
+        uint8_t *rgba = NULL;
+        bake_result r = BAKE_ERR_DATA;
+        if (s->view >= 0) {
+            const uint8_t *data;
+            uint64_t len;
+            if (view_bytes(&ic, label, s->view, &data, &len, NULL) == BAKE_OK)
+                r = bake_image_load_memory(data, (size_t)len, label, &w, &h, &rgba, &ierr);
+        } else if (s->bytes) {
+            r = bake_image_load_memory(s->bytes, s->size, label, &w, &h, &rgba, &ierr);
+        } else if (!data_uri) {
+            char *path = resolve_uri(dir, s->uri);
+            if (path)
+                r = bake_image_load(path, &w, &h, &rgba, &ierr);
+            bake_free(path);
+        }
+        if (r == BAKE_OK)
+            bake_mesh_set_image_pixels(m, i, w, h, rgba);
+        else
+            bake_free(rgba);
+    }
+    return BAKE_OK;
+}
+
+/* Required extensions furbake can honour: its own geometry ones, and those
+ * that change only materials, textures or lights, which it does not read. */
+static int extension_supported(const char *e)
+{
+    static const char *const ok[] = {"KHR_draco_mesh_compression", "KHR_mesh_quantization",
+                                     "KHR_texture_basisu", "EXT_texture_webp",
+                                     "KHR_lights_punctual", "KHR_materials_"};
+    for (size_t i = 0; i < sizeof ok / sizeof *ok; i++) {
+        size_t n = strlen(ok[i]);
+        if (ok[i][n - 1] == '_' ? strncmp(e, ok[i], n) == 0 : strcmp(e, ok[i]) == 0)
+            return 1;
+    }
+    return 0;
+}
+
+/* --- the importer -------------------------------------------------------- */
+
+static bake_result build(const ctx *c, const char *path, const char *dir,
+                         const bake_import_desc *desc, bake_mesh **out)
+{
+    const bake_gltf_doc *d = c->doc;
+    for (uint32_t i = 0; i < d->extensions_required_count; i++)
+        if (!extension_supported(d->extensions_required[i]))
+            return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                                  "%s: requires extension %s, which furbake does not support",
+                                  c->name, d->extensions_required[i]);
+    plans ps = {0};
+    bake_result r = collect(c, &ps);
+    bake_mesh *m = NULL;
+    if (r != BAKE_OK)
+        goto fail;
+    uint64_t verts = 0, tris = 0, source_verts = 0;
+    unsigned want = BAKE_MESH_NORMALS | BAKE_MESH_TANGENTS;
+    uint32_t uv_sets = BAKE_MAX_UV_SETS;
+    for (size_t i = 0; i < ps.n; i++) {
+        const plan *pl = &ps.p[i];
+        verts += pl->vcount;
+        tris += pl->tris;
+        source_verts += pl->vcount;
+        if (pl->nrm < 0)
+            want &= ~(unsigned)BAKE_MESH_NORMALS;
+        if (pl->tan < 0)
+            want &= ~(unsigned)BAKE_MESH_TANGENTS;
+        if (pl->uv_count < uv_sets)
+            uv_sets = pl->uv_count;
+        if (verts > GLTF_MAX_OUT_VERTICES || tris > GLTF_MAX_OUT_TRIANGLES) {
+            r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                               "%s: the scene has more than %u vertices or triangles", c->name,
+                               GLTF_MAX_OUT_VERTICES);
+            goto fail;
+        }
+    }
+    if (tris == 0) {
+        r = bake_error_set(c->err, BAKE_ERR_EMPTY,
+                           "%s: no triangles (%zu primitive instances in the %s)", c->name, ps.n,
+                           d->scene_count ? "scene" : "file's meshes");
+        goto fail;
+    }
+    m = bake_mesh_create(path, (uint32_t)verts, (uint32_t)tris, want, uv_sets, (uint32_t)ps.n,
+                         d->material_count, d->image_count);
+    if (!m) {
+        r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        goto fail;
+    }
+    m->source_vertex_count = source_verts;
+    out_cursor oc = {m, 0, 0, 0};
+    for (size_t i = 0; i < ps.n; i++) {
+        r = read_instance(c, &ps.p[i], want, uv_sets, &oc);
+        if (r != BAKE_OK)
+            goto fail;
+    }
+    r = copy_materials(c, m);
+    if (r == BAKE_OK)
+        r = copy_images(c, dir, !desc->skip_images, m);
+    if (r != BAKE_OK)
+        goto fail;
+    bake_free(ps.p);
+    *out = m;
+    return BAKE_OK;
+fail:
+    bake_free(ps.p);
+    bake_mesh_free(m);
+    return r;
+}
 
 bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bake_mesh **out,
-                          bake_error *err)
+                             bake_error *err)
 {
-    (void)desc;
+    static const bake_import_desc defaults = {0};
     *out = NULL;
-    return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: importer not built yet", path);
+    if (!desc)
+        desc = &defaults;
+    const char *name = bake_path_basename(path);
+    uint8_t *file = NULL, *composed = NULL;
+    char *rewritten = NULL, *dir = NULL;
+    size_t size = 0;
+    gltf_draco_table draco = {0};
+    bake_gltf_doc *doc = NULL;
+
+    bake_result r = gltf_read_file(path, name, &file, &size, err);
+    if (r != BAKE_OK)
+        return r;
+    /* The container is told by its magic; a .glb that is not one says so. */
+    const int binary = gltf_is_glb(file, size);
+    const size_t ext_len = strlen(name);
+    if (!binary && ext_len >= 4 && strcmp(name + ext_len - 4, ".glb") == 0) {
+        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
+        goto done;
+    }
+    gltf_glb glb = {0};
+    const uint8_t *json = file;
+    size_t json_size = size;
+    if (binary) {
+        r = gltf_glb_split(name, file, size, &glb, err);
+        if (r != BAKE_OK)
+            goto done;
+        json = glb.json;
+        json_size = glb.json_size;
+    }
+    size_t rewritten_size = 0;
+    r = gltf_json_prepass(name, json, json_size, &draco, &rewritten, &rewritten_size, err);
+    if (r != BAKE_OK)
+        goto done;
+    if (rewritten) {
+        json = (const uint8_t *)rewritten;
+        json_size = rewritten_size;
+    }
+    const uint8_t *bytes = json;
+    size_t bytes_size = json_size;
+    if (binary) {
+        /* tinygltf gets a canonical container: JSON, then BIN if not empty. */
+        r = gltf_glb_compose(name, json, json_size, glb.bin, glb.has_bin ? glb.bin_size : 0,
+                             &composed, &bytes_size, err);
+        if (r != BAKE_OK)
+            goto done;
+        bytes = composed;
+    }
+    const char *slash = strrchr(path, '/');
+    const char *dir_src = slash ? path : ".";
+    size_t dl = !slash ? 1 : slash == path ? 1 : (size_t)(slash - path);
+    dir = bake_malloc(dl + 1);
+    if (!dir) {
+        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        goto done;
+    }
+    memcpy(dir, dir_src, dl);
+    dir[dl] = 0;
+    r = bake_gltf_doc_load(bytes, bytes_size, binary, dir, name, &doc, err);
+    if (r != BAKE_OK)
+        goto done;
+    if (doc->mesh_count != draco.mesh_count) {
+        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: meshes could not be read", name);
+        goto done;
+    }
+    for (uint32_t mi = 0; mi < doc->mesh_count; mi++)
+        if (draco.mesh_first &&
+            doc->meshes[mi].primitive_count != draco.mesh_first[mi + 1] - draco.mesh_first[mi]) {
+            r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: mesh %u: primitives could not be read",
+                               name, mi);
+            goto done;
+        }
+    ctx c = {name, doc, &draco, err, 0};
+    for (uint32_t i = 0; i < doc->extensions_used_count; i++)
+        if (strcmp(doc->extensions_used[i], "KHR_mesh_quantization") == 0)
+            c.quantized = 1;
+    r = build(&c, path, dir, desc, out);
+done:
+    bake_gltf_doc_free(doc);
+    gltf_draco_table_free(&draco);
+    bake_free(dir);
+    bake_free(rewritten);
+    bake_free(composed);
+    bake_free(file);
+    return r;
 }

@@ -5,6 +5,7 @@
  *   bake/image.h       image files in and out
  *   bake/validate.h    the UV and topology checks, JSON report, overlay picture
  *   bake/primitives.h  generated UV-mapped sphere and torus
+ *   bake/export.h      write a bake_mesh as GLB
  */
 #ifndef BAKE_BAKE_H
 #define BAKE_BAKE_H
@@ -13,4 +14,5 @@
 #include "bake/image.h"
 #include "bake/validate.h"
 #include "bake/primitives.h"
+#include "bake/export.h"
 #endif

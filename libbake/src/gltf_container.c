@@ -1,0 +1,414 @@
+/* gltf_container.c — the bytes around a glTF document: reading the file,
+ * splitting a GLB container, and the JSON pre-pass that finds Draco
+ * primitives before tinygltf sees the document (see gltf_bridge.cpp for why
+ * tinygltf's own Draco path stays off). */
+#define _POSIX_C_SOURCE 200809L /* fileno */
+#include "gltf_internal.h"
+
+#include <cJSON.h>
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define GLB_MAGIC 0x46546C67u      /* "glTF" */
+#define GLB_CHUNK_JSON 0x4E4F534Au /* "JSON" */
+#define GLB_CHUNK_BIN 0x004E4942u  /* "BIN\0" */
+
+static uint32_t rd32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static void wr32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
+                           bake_error *err)
+{
+    *bytes = NULL;
+    *size = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open: %s", name, strerror(errno));
+    struct stat st;
+    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+        fclose(f);
+        return bake_error_set(err, BAKE_ERR_IO, "%s: not a regular file", name);
+    }
+    /* tinygltf takes sizes as unsigned int, and GLB's length field is 32 bits. */
+    if ((uint64_t)st.st_size > GLTF_MAX_FILE_SIZE) {
+        fclose(f);
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %lld bytes, more than furbake reads",
+                              name, (long long)st.st_size);
+    }
+    size_t n = (size_t)st.st_size;
+    uint8_t *b = bake_malloc(n + 1);
+    if (!b) {
+        fclose(f);
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    }
+    size_t got = n ? fread(b, 1, n, f) : 0;
+    int failed = got != n || ferror(f);
+    fclose(f);
+    if (failed) {
+        bake_free(b);
+        return bake_error_set(err, BAKE_ERR_IO, "%s: read error", name);
+    }
+    b[n] = 0;
+    *bytes = b;
+    *size = n;
+    return BAKE_OK;
+}
+
+int gltf_is_glb(const uint8_t *bytes, size_t size)
+{
+    return size >= 4 && rd32(bytes) == GLB_MAGIC;
+}
+
+/* glTF 2.0 §4.4 (Binary glTF layout): a 12-byte header (magic, version 2,
+ * total length), then chunks of (length, type, data), each 4-byte aligned;
+ * the first chunk is JSON, an optional BIN chunk comes second, chunks of other
+ * types are skipped. tinygltf 2.7 checks less (its BIN bound ignores the chunk
+ * header), so every rule it relies on is checked here first. */
+bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_glb *out,
+                           bake_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (n < 12)
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB header truncated (%zu bytes)", name,
+                              n);
+    if (rd32(b) != GLB_MAGIC)
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
+    uint32_t version = rd32(b + 4), length = rd32(b + 8);
+    if (version != 2)
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: GLB version %u (furbake reads 2)",
+                              name, version);
+    if (length != n)
+        return bake_error_set(err, BAKE_ERR_FORMAT,
+                              "%s: GLB header says %u bytes, the file has %zu", name, length, n);
+    size_t off = 12;
+    unsigned chunk = 0;
+    while (off < n) {
+        if (n - off < 8)
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB chunk %u: header truncated",
+                                  name, chunk);
+        uint32_t clen = rd32(b + off), ctype = rd32(b + off + 4);
+        if (clen % 4 != 0)
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: GLB chunk %u: length %u is not a multiple of 4", name,
+                                  chunk, clen);
+        if (clen > n - off - 8)
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: GLB chunk %u: %u bytes run past the end of the file", name,
+                                  chunk, clen);
+        const uint8_t *data = b + off + 8;
+        if (chunk == 0 && ctype != GLB_CHUNK_JSON)
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB: the first chunk is not JSON",
+                                  name);
+        if (ctype == GLB_CHUNK_JSON) {
+            if (chunk != 0)
+                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB chunk %u: a second JSON chunk",
+                                      name, chunk);
+            if (clen == 0)
+                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB: the JSON chunk is empty",
+                                      name);
+            out->json = data;
+            out->json_size = clen;
+        } else if (ctype == GLB_CHUNK_BIN) {
+            if (chunk != 1)
+                return bake_error_set(err, BAKE_ERR_FORMAT,
+                                      "%s: GLB chunk %u: a BIN chunk must be the second chunk",
+                                      name, chunk);
+            out->bin = data;
+            out->bin_size = clen;
+            out->has_bin = 1;
+        }
+        off += 8 + (size_t)clen;
+        chunk++;
+    }
+    if (!out->json)
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB has no JSON chunk", name);
+    return BAKE_OK;
+}
+
+bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_size,
+                             const uint8_t *bin, size_t bin_size, uint8_t **bytes, size_t *size,
+                             bake_error *err)
+{
+    *bytes = NULL;
+    size_t jpad = (json_size + 3) & ~(size_t)3;
+    /* tinygltf wants a BIN chunk of at least 4 bytes; an empty one is dropped. */
+    size_t bpad = bin_size ? ((bin_size + 3) & ~(size_t)3) : 0;
+    uint64_t total = 12 + 8 + (uint64_t)jpad + (bpad ? 8 + (uint64_t)bpad : 0);
+    if (total > GLTF_MAX_FILE_SIZE)
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: GLB too large", name);
+    uint8_t *o = bake_malloc((size_t)total);
+    if (!o)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    wr32(o, GLB_MAGIC);
+    wr32(o + 4, 2);
+    wr32(o + 8, (uint32_t)total);
+    wr32(o + 12, (uint32_t)jpad);
+    wr32(o + 16, GLB_CHUNK_JSON);
+    memcpy(o + 20, json, json_size);
+    memset(o + 20 + json_size, ' ', jpad - json_size);
+    if (bpad) {
+        uint8_t *c = o + 20 + jpad;
+        wr32(c, (uint32_t)bpad);
+        wr32(c + 4, GLB_CHUNK_BIN);
+        memcpy(c + 8, bin, bin_size);
+        memset(c + 8 + bin_size, 0, bpad - bin_size);
+    }
+    *bytes = o;
+    *size = (size_t)total;
+    return BAKE_OK;
+}
+
+/* --- JSON pre-pass ------------------------------------------------------ */
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* glTF 2.0 §3.? (JSON encoding): names within a JSON object MUST be unique.
+ * Parsers disagree on duplicates (cJSON keeps the first, tinygltf's the last),
+ * so a file with them is refused rather than read two ways. */
+static bake_result check_unique_keys(const cJSON *o, const char *name, bake_error *err)
+{
+    if (cJSON_IsObject(o)) {
+        size_t n = 0;
+        for (const cJSON *c = o->child; c; c = c->next)
+            n++;
+        if (n > 1) {
+            const char **keys = bake_malloc(bake_mul_size(n, sizeof *keys));
+            if (!keys)
+                return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            size_t i = 0;
+            for (const cJSON *c = o->child; c; c = c->next)
+                keys[i++] = c->string ? c->string : "";
+            qsort(keys, n, sizeof *keys, cmp_str);
+            for (i = 1; i < n; i++)
+                if (strcmp(keys[i - 1], keys[i]) == 0) {
+                    bake_result r = bake_error_set(err, BAKE_ERR_FORMAT,
+                                                   "%s: JSON object has the key \"%.64s\" twice",
+                                                   name, keys[i]);
+                    bake_free(keys);
+                    return r;
+                }
+            bake_free(keys);
+        }
+    }
+    if (cJSON_IsObject(o) || cJSON_IsArray(o))
+        for (const cJSON *c = o->child; c; c = c->next) {
+            bake_result r = check_unique_keys(c, name, err);
+            if (r != BAKE_OK)
+                return r;
+        }
+    return BAKE_OK;
+}
+
+/* A JSON number that is an integer in [lo, hi], as int64. */
+static int json_int(const cJSON *v, int64_t lo, int64_t hi, int64_t *out)
+{
+    if (!cJSON_IsNumber(v))
+        return 0;
+    double d = v->valuedouble;
+    if (!(d >= (double)lo && d <= (double)hi) || d != (double)(int64_t)d)
+        return 0;
+    *out = (int64_t)d;
+    return 1;
+}
+
+void gltf_draco_table_free(gltf_draco_table *t)
+{
+    if (!t->prims)
+        return;
+    for (uint32_t i = 0; i < t->prim_count; i++) {
+        for (uint32_t a = 0; a < t->prims[i].attribute_count; a++)
+            bake_free(t->prims[i].attributes[a].name);
+        bake_free(t->prims[i].attributes);
+    }
+    bake_free(t->prims);
+    bake_free(t->mesh_first);
+    memset(t, 0, sizeof *t);
+}
+
+const gltf_draco_prim *gltf_draco_find(const gltf_draco_table *t, uint32_t mesh, uint32_t prim)
+{
+    if (!t->prims || mesh >= t->mesh_count)
+        return NULL;
+    uint32_t first = t->mesh_first[mesh], end = t->mesh_first[mesh + 1];
+    if (prim >= end - first)
+        return NULL;
+    const gltf_draco_prim *p = &t->prims[first + prim];
+    return p->present ? p : NULL;
+}
+
+/* Records one primitive's KHR_draco_mesh_compression object. */
+static bake_result record_draco(const char *name, uint32_t mi, uint32_t pi, cJSON *prim,
+                                const cJSON *ext, gltf_draco_prim *d, bake_error *err)
+{
+    d->present = 1;
+    const cJSON *bv = cJSON_GetObjectItemCaseSensitive(ext, "bufferView");
+    if (!json_int(bv, 0, INT32_MAX, &d->view))
+        return bake_error_set(err, BAKE_ERR_DATA,
+                              "%s: mesh %u primitive %u: KHR_draco_mesh_compression needs an "
+                              "integer bufferView",
+                              name, mi, pi);
+    const cJSON *attrs = cJSON_GetObjectItemCaseSensitive(ext, "attributes");
+    if (!cJSON_IsObject(attrs))
+        return bake_error_set(err, BAKE_ERR_DATA,
+                              "%s: mesh %u primitive %u: KHR_draco_mesh_compression needs an "
+                              "attributes object",
+                              name, mi, pi);
+    uint32_t n = 0;
+    for (const cJSON *c = attrs->child; c; c = c->next)
+        n++;
+    d->attributes = bake_calloc(n, sizeof *d->attributes);
+    if (!d->attributes)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    for (const cJSON *c = attrs->child; c; c = c->next) {
+        int64_t id;
+        if (!json_int(c, 0, UINT32_MAX, &id))
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: mesh %u primitive %u: Draco attribute \"%.64s\" needs an "
+                                  "unsigned integer id",
+                                  name, mi, pi, c->string ? c->string : "");
+        gltf_draco_attr *a = &d->attributes[d->attribute_count++];
+        a->id = (uint32_t)id;
+        if (bake_mesh_set_string(&a->name, c->string ? c->string : "") != BAKE_OK)
+            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    }
+    /* The indices accessor of a Draco primitive has no bufferView (the data
+     * is in the compressed stream); tinygltf refuses that, so the pre-pass
+     * keeps the index here and takes it out of what tinygltf parses. */
+    d->indices = -1;
+    cJSON *idx = cJSON_GetObjectItemCaseSensitive(prim, "indices");
+    if (idx) {
+        if (!json_int(idx, 0, INT32_MAX, &d->indices))
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: mesh %u primitive %u: indices is not an accessor index",
+                                  name, mi, pi);
+        cJSON_DeleteItemFromObjectCaseSensitive(prim, "indices");
+    }
+    return BAKE_OK;
+}
+
+bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
+                              gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
+                              bake_error *err)
+{
+    memset(table, 0, sizeof *table);
+    *rewritten = NULL;
+    *rewritten_size = 0;
+    /* glTF 2.0 §3.? (JSON encoding): UTF-8 without a byte order mark. */
+    if (size >= 3 && json[0] == 0xEF && json[1] == 0xBB && json[2] == 0xBF)
+        return bake_error_set(err, BAKE_ERR_FORMAT,
+                              "%s: JSON starts with a byte order mark (glTF forbids it)", name);
+    const char *end = NULL;
+    cJSON *root = cJSON_ParseWithLengthOpts((const char *)json, size, &end, 0);
+    if (!root) {
+        size_t at = end && end >= (const char *)json ? (size_t)(end - (const char *)json) : 0;
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: invalid JSON near byte %zu", name, at);
+    }
+    bake_result r = BAKE_OK;
+    if (!cJSON_IsObject(root)) {
+        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: the JSON is not an object", name);
+        goto done;
+    }
+    r = check_unique_keys(root, name, err);
+    if (r != BAKE_OK)
+        goto done;
+
+    const cJSON *meshes = cJSON_GetObjectItemCaseSensitive(root, "meshes");
+    uint32_t mesh_count = cJSON_IsArray(meshes) ? (uint32_t)cJSON_GetArraySize(meshes) : 0;
+    uint64_t prims = 0;
+    int any = 0;
+    const cJSON *m;
+    if (mesh_count) {
+        table->mesh_first = bake_calloc((size_t)mesh_count + 1, sizeof *table->mesh_first);
+        if (!table->mesh_first) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        table->mesh_count = mesh_count;
+        uint32_t mi = 0;
+        cJSON_ArrayForEach(m, meshes)
+        {
+            table->mesh_first[mi++] = (uint32_t)prims;
+            const cJSON *ps = cJSON_IsObject(m) ? cJSON_GetObjectItemCaseSensitive(m, "primitives")
+                                                : NULL;
+            if (cJSON_IsArray(ps))
+                prims += (uint64_t)cJSON_GetArraySize(ps);
+            if (prims > UINT32_MAX / 2) {
+                r = bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: too many primitives", name);
+                goto done;
+            }
+        }
+        table->mesh_first[mesh_count] = (uint32_t)prims;
+        table->prims = bake_calloc(prims, sizeof *table->prims);
+        if (!table->prims) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        table->prim_count = (uint32_t)prims;
+        mi = 0;
+        cJSON_ArrayForEach(m, meshes)
+        {
+            const cJSON *ps = cJSON_IsObject(m) ? cJSON_GetObjectItemCaseSensitive(m, "primitives")
+                                                : NULL;
+            uint32_t pi = 0;
+            cJSON *p;
+            if (cJSON_IsArray(ps))
+                cJSON_ArrayForEach(p, ps)
+                {
+                    const cJSON *exts = cJSON_IsObject(p)
+                                            ? cJSON_GetObjectItemCaseSensitive(p, "extensions")
+                                            : NULL;
+                    const cJSON *ext = cJSON_IsObject(exts) ? cJSON_GetObjectItemCaseSensitive(
+                                                                  exts, "KHR_draco_mesh_compression")
+                                                            : NULL;
+                    if (ext) {
+                        r = record_draco(name, mi, pi, p, ext,
+                                         &table->prims[table->mesh_first[mi] + pi], err);
+                        if (r != BAKE_OK)
+                            goto done;
+                        any = 1;
+                    }
+                    pi++;
+                }
+            mi++;
+        }
+    }
+    if (any) {
+        char *s = cJSON_PrintUnformatted(root);
+        if (!s) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        size_t len = strlen(s);
+        *rewritten = bake_malloc(len + 1);
+        if (!*rewritten) {
+            cJSON_free(s);
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        memcpy(*rewritten, s, len + 1);
+        *rewritten_size = len;
+        cJSON_free(s);
+    }
+done:
+    cJSON_Delete(root);
+    if (r != BAKE_OK)
+        gltf_draco_table_free(table);
+    return r;
+}

@@ -1,0 +1,66 @@
+/* gltf_internal.h — the pieces of the glTF importer (import_gltf.c, gltf_container.c). */
+#ifndef BAKE_GLTF_INTERNAL_H
+#define BAKE_GLTF_INTERNAL_H
+
+#include "gltf_doc.h"
+#include "import_internal.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* The largest .gltf/.glb furbake reads: GLB's length field and tinygltf's
+ * sizes are 32 bits. */
+#define GLTF_MAX_FILE_SIZE 0xFFFFFFF0u
+
+/* Reads the whole file (NUL-terminated, size excludes the NUL). */
+bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
+                           bake_error *err);
+
+/* A GLB container's chunks (pointers into the file's bytes). */
+typedef struct gltf_glb {
+    const uint8_t *json;
+    size_t json_size;
+    const uint8_t *bin;
+    size_t bin_size;
+    int has_bin;
+} gltf_glb;
+
+int gltf_is_glb(const uint8_t *bytes, size_t size);
+bake_result gltf_glb_split(const char *name, const uint8_t *bytes, size_t size, gltf_glb *out,
+                           bake_error *err);
+/* A canonical GLB (header, JSON chunk, BIN chunk when bin_size > 0). */
+bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_size,
+                             const uint8_t *bin, size_t bin_size, uint8_t **bytes, size_t *size,
+                             bake_error *err);
+
+/* What the JSON says about one primitive's KHR_draco_mesh_compression. */
+typedef struct gltf_draco_attr {
+    char *name;   /* "POSITION", ... */
+    uint32_t id;  /* Draco attribute unique id */
+} gltf_draco_attr;
+
+typedef struct gltf_draco_prim {
+    int present;
+    int64_t view;     /* the compressed bufferView */
+    int64_t indices;  /* the primitive's indices accessor, or -1 */
+    gltf_draco_attr *attributes;
+    uint32_t attribute_count;
+} gltf_draco_prim;
+
+typedef struct gltf_draco_table {
+    uint32_t mesh_count;
+    uint32_t *mesh_first;   /* mesh_count + 1 offsets into prims */
+    uint32_t prim_count;
+    gltf_draco_prim *prims;
+} gltf_draco_table;
+
+/* Parses the JSON with cJSON: refuses a BOM, invalid JSON and duplicate keys,
+ * records the Draco primitives in table and, when there are any, returns the
+ * JSON with their "indices" removed in *rewritten (bake_free it). */
+bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
+                              gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
+                              bake_error *err);
+const gltf_draco_prim *gltf_draco_find(const gltf_draco_table *t, uint32_t mesh, uint32_t prim);
+void gltf_draco_table_free(gltf_draco_table *t);
+
+#endif
