@@ -242,20 +242,19 @@ void gltf_draco_table_free(gltf_draco_table *t)
     memset(t, 0, sizeof *t);
 }
 
-const gltf_draco_prim *gltf_draco_find(const gltf_draco_table *t, uint32_t mesh, uint32_t prim)
+const gltf_draco_prim *gltf_prim_info(const gltf_draco_table *t, uint32_t mesh, uint32_t prim)
 {
     if (!t->prims || mesh >= t->mesh_count)
         return NULL;
     uint32_t first = t->mesh_first[mesh], end = t->mesh_first[mesh + 1];
     if (prim >= end - first)
         return NULL;
-    const gltf_draco_prim *p = &t->prims[first + prim];
-    return p->present ? p : NULL;
+    return &t->prims[first + prim];
 }
 
 /* Records one primitive's KHR_draco_mesh_compression object. */
-static bake_result record_draco(const char *name, uint32_t mi, uint32_t pi, cJSON *prim,
-                                const cJSON *ext, gltf_draco_prim *d, bake_error *err)
+static bake_result record_draco(const char *name, uint32_t mi, uint32_t pi, const cJSON *ext,
+                                gltf_draco_prim *d, bake_error *err)
 {
     d->present = 1;
     const cJSON *bv = cJSON_GetObjectItemCaseSensitive(ext, "bufferView");
@@ -288,17 +287,57 @@ static bake_result record_draco(const char *name, uint32_t mi, uint32_t pi, cJSO
         if (bake_mesh_set_string(&a->name, c->string ? c->string : "") != BAKE_OK)
             return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     }
-    /* The indices accessor of a Draco primitive has no bufferView (the data
-     * is in the compressed stream); tinygltf refuses that, so the pre-pass
-     * keeps the index here and takes it out of what tinygltf parses. */
+    return BAKE_OK;
+}
+
+/* Records a primitive's indices accessor. tinygltf refuses an indices
+ * accessor without a bufferView, which glTF allows (zeros, or sparse data)
+ * and which every Draco primitive has (its data is in the compressed
+ * stream); such an "indices" is taken out of what tinygltf parses. Returns 1
+ * when it was taken out. */
+static int record_indices(const char *name, uint32_t mi, uint32_t pi, cJSON *prim,
+                          const cJSON *accessors, gltf_draco_prim *d, bake_result *r,
+                          bake_error *err)
+{
     d->indices = -1;
+    *r = BAKE_OK;
     cJSON *idx = cJSON_GetObjectItemCaseSensitive(prim, "indices");
-    if (idx) {
-        if (!json_int(idx, 0, INT32_MAX, &d->indices))
-            return bake_error_set(err, BAKE_ERR_DATA,
-                                  "%s: mesh %u primitive %u: indices is not an accessor index",
-                                  name, mi, pi);
-        cJSON_DeleteItemFromObjectCaseSensitive(prim, "indices");
+    if (!idx)
+        return 0;
+    if (!json_int(idx, 0, INT32_MAX, &d->indices)) {
+        *r = bake_error_set(err, BAKE_ERR_DATA,
+                            "%s: mesh %u primitive %u: indices is not an accessor index", name, mi,
+                            pi);
+        return 0;
+    }
+    const cJSON *acc = cJSON_GetArrayItem(accessors, (int)d->indices);
+    if (!d->present && cJSON_IsObject(acc) && cJSON_GetObjectItemCaseSensitive(acc, "bufferView"))
+        return 0;
+    cJSON_DeleteItemFromObjectCaseSensitive(prim, "indices");
+    return 1;
+}
+
+/* glTF 2.0 §3.2 (asset): version is "<major>.<minor>"; furbake reads 2.x
+ * files that do not require more than 2.0 (minVersion). */
+static bake_result check_version(const char *name, const cJSON *root, bake_error *err)
+{
+    const cJSON *asset = cJSON_GetObjectItemCaseSensitive(root, "asset");
+    const cJSON *keys[2] = {cJSON_GetObjectItemCaseSensitive(asset, "version"),
+                            cJSON_GetObjectItemCaseSensitive(asset, "minVersion")};
+    for (int k = 0; k < 2; k++) {
+        if (!keys[k] && k == 1)
+            continue;
+        const char *v = cJSON_GetStringValue(keys[k]);
+        unsigned major = 0, minor = 0;
+        int used = 0;
+        if (!v || sscanf(v, "%3u.%3u%n", &major, &minor, &used) != 2 || v[used] != 0 ||
+            !(v[0] >= '0' && v[0] <= '9'))
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: asset.%s is missing or not \"2.0\"",
+                                  name, k ? "minVersion" : "version");
+        if (major != 2 || (k == 1 && minor != 0))
+            return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                                  "%s: asset.%s is %s (furbake reads glTF 2.0)", name,
+                                  k ? "minVersion" : "version", v);
     }
     return BAKE_OK;
 }
@@ -326,8 +365,11 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
         goto done;
     }
     r = check_unique_keys(root, name, err);
+    if (r == BAKE_OK)
+        r = check_version(name, root, err);
     if (r != BAKE_OK)
         goto done;
+    const cJSON *accessors = cJSON_GetObjectItemCaseSensitive(root, "accessors");
 
     const cJSON *meshes = cJSON_GetObjectItemCaseSensitive(root, "meshes");
     uint32_t mesh_count = cJSON_IsArray(meshes) ? (uint32_t)cJSON_GetArraySize(meshes) : 0;
@@ -377,12 +419,18 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
                     const cJSON *ext = cJSON_IsObject(exts) ? cJSON_GetObjectItemCaseSensitive(
                                                                   exts, "KHR_draco_mesh_compression")
                                                             : NULL;
+                    gltf_draco_prim *d = &table->prims[table->mesh_first[mi] + pi];
                     if (ext) {
-                        r = record_draco(name, mi, pi, p, ext,
-                                         &table->prims[table->mesh_first[mi] + pi], err);
+                        r = record_draco(name, mi, pi, ext, d, err);
                         if (r != BAKE_OK)
                             goto done;
-                        any = 1;
+                    }
+                    if (cJSON_IsObject(p)) {
+                        any |= record_indices(name, mi, pi, p, accessors, d, &r, err);
+                        if (r != BAKE_OK)
+                            goto done;
+                    } else {
+                        d->indices = -1;
                     }
                     pi++;
                 }

@@ -33,14 +33,15 @@ bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_
                              const uint8_t *bin, size_t bin_size, uint8_t **bytes, size_t *size,
                              bake_error *err);
 
-/* What the JSON says about one primitive's KHR_draco_mesh_compression. */
+/* What the JSON says about one primitive: its indices accessor, and its
+ * KHR_draco_mesh_compression object when present. */
 typedef struct gltf_draco_attr {
     char *name;   /* "POSITION", ... */
     uint32_t id;  /* Draco attribute unique id */
 } gltf_draco_attr;
 
 typedef struct gltf_draco_prim {
-    int present;
+    int present;      /* has KHR_draco_mesh_compression */
     int64_t view;     /* the compressed bufferView */
     int64_t indices;  /* the primitive's indices accessor, or -1 */
     gltf_draco_attr *attributes;
@@ -54,13 +55,15 @@ typedef struct gltf_draco_table {
     gltf_draco_prim *prims;
 } gltf_draco_table;
 
-/* Parses the JSON with cJSON: refuses a BOM, invalid JSON and duplicate keys,
- * records the Draco primitives in table and, when there are any, returns the
- * JSON with their "indices" removed in *rewritten (bake_free it). */
+/* Parses the JSON with cJSON: refuses a BOM, invalid JSON, duplicate keys
+ * and versions other than 2.0; records every primitive's indices and Draco
+ * extension in table and, when tinygltf would refuse an indices accessor
+ * (Draco, or no bufferView), returns the JSON without those "indices" in
+ * *rewritten (bake_free it). */
 bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
                               gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
                               bake_error *err);
-const gltf_draco_prim *gltf_draco_find(const gltf_draco_table *t, uint32_t mesh, uint32_t prim);
+const gltf_draco_prim *gltf_prim_info(const gltf_draco_table *t, uint32_t mesh, uint32_t prim);
 void gltf_draco_table_free(gltf_draco_table *t);
 
 #endif

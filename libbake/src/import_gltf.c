@@ -546,7 +546,11 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
     pl->pi = pi;
     pl->mode = p->mode;
     pl->material = p->material;
-    pl->draco = gltf_draco_find(c->draco, mi, pi);
+    const gltf_draco_prim *info = gltf_prim_info(c->draco, mi, pi);
+    if (!info)
+        return bake_error_set(c->err, BAKE_ERR_INTERNAL, PFX "not in the JSON pre-pass", c->name,
+                              mi, pi);
+    pl->draco = info->present ? info : NULL;
     if (p->mode >= BAKE_GLTF_POINTS && p->mode <= BAKE_GLTF_LINE_STRIP)
         return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
                               PFX "mode %s (%lld) is not supported: furbake reads TRIANGLES, "
@@ -614,7 +618,8 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
             pl->uv_count++;
     }
 
-    pl->indices = pl->draco ? pl->draco->indices : p->indices;
+    /* From the pre-pass, which may have hidden it from tinygltf. */
+    pl->indices = info->indices;
     if (pl->draco && pl->indices < 0)
         return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
                               PFX "Draco-compressed primitive without indices", c->name, mi, pi);
@@ -1193,13 +1198,12 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
     r = bake_gltf_doc_load(bytes, bytes_size, binary, dir, name, &doc, err);
     if (r != BAKE_OK)
         goto done;
-    if (doc->mesh_count != draco.mesh_count) {
+    if (doc->mesh_count != draco.mesh_count || (doc->mesh_count && !draco.mesh_first)) {
         r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: meshes could not be read", name);
         goto done;
     }
     for (uint32_t mi = 0; mi < doc->mesh_count; mi++)
-        if (draco.mesh_first &&
-            doc->meshes[mi].primitive_count != draco.mesh_first[mi + 1] - draco.mesh_first[mi]) {
+        if (doc->meshes[mi].primitive_count != draco.mesh_first[mi + 1] - draco.mesh_first[mi]) {
             r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: mesh %u: primitives could not be read",
                                name, mi);
             goto done;
