@@ -1,5 +1,5 @@
 # Tests: CTest runs them all; unit tests use cmocka.
-find_package(cmocka REQUIRED CONFIG)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # Tests that read ../shared/data get its path in FURBAKE_DATA_DIR and skip
 # (exit 77, reported as skipped with a message) when it is absent.
@@ -11,7 +11,7 @@ function(furbake_test name)
   add_executable(${name} ${T_SOURCES})
   furbake_target(${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
-  target_link_libraries(${name} PRIVATE cmocka::cmocka ${T_LIBS} m)
+  target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA ${T_LIBS} m)
   add_test(NAME ${name} COMMAND ${name} ${T_ARGS})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${FURBAKE_TEST_ENV}" SKIP_RETURN_CODE 77)
 endfunction()

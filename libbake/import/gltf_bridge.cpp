@@ -101,7 +101,7 @@ void convert(Holder &h)
 {
     tinygltf::Model &m = h.model;
     for (const auto &b : m.buffers)
-        h.buffers.push_back({b.data.data(), b.data.size()});
+        h.buffers.push_back({b.data.data(), b.data.size(), b.uri.c_str()});
     for (const auto &v : m.bufferViews)
         h.views.push_back({v.buffer, v.byteOffset, v.byteLength, v.byteStride});
     for (const auto &a : m.accessors) {

@@ -45,6 +45,7 @@ enum {
 typedef struct bake_gltf_buffer {
     const uint8_t *data;
     size_t size;
+    const char *uri;         /* as written: a file, a data: URI, or "" (GLB BIN chunk) */
 } bake_gltf_buffer;
 
 typedef struct bake_gltf_view {

@@ -436,16 +436,15 @@ static void xform_init(xform *x, const double m[16])
     const double a = m[0], b = m[4], cc = m[8];
     const double d = m[1], e = m[5], f = m[9];
     const double g = m[2], h = m[6], i = m[10];
-    /* Cofactors: cof(M) = det(M) * M^-T, defined even when M is singular. */
-    const double cof[9] = {e * i - f * h, -(b * i - cc * h), b * f - cc * e,
-                           -(d * i - f * g), a * i - cc * g, -(a * f - cc * d),
-                           d * h - e * g, -(a * h - b * g), a * e - b * d};
+    /* The cofactor matrix C = det(M) * M^-T, defined even when M is singular;
+     * listed here column by column, as nrm is stored. */
+    const double cof[9] = {e * i - f * h,    -(b * i - cc * h), b * f - cc * e,
+                           -(d * i - f * g), a * i - cc * g,    -(a * f - cc * d),
+                           d * h - e * g,    -(a * h - b * g),  a * e - b * d};
     x->det = a * (e * i - f * h) - b * (d * i - f * g) + cc * (d * h - e * g);
     const double sign = x->det < 0 ? -1.0 : 1.0;
-    /* cof is row-major in (row of M^-T); store column-major. */
-    for (int row = 0; row < 3; row++)
-        for (int col = 0; col < 3; col++)
-            x->nrm[col * 3 + row] = sign * cof[row * 3 + col];
+    for (int k = 0; k < 9; k++)
+        x->nrm[k] = sign * cof[k];
 }
 
 static void normalize3(float *v)
