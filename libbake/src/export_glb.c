@@ -292,7 +292,7 @@ bake_result bake_export_glb(const bake_mesh *m, const char *path, bake_error *er
         if (ok && m->tangents)
             ok = add_attribute(attrs, "TANGENT", views, accessors, &b, m->tangents, 4, gr, 0);
         for (uint32_t s = 0; ok && s < m->uv_set_count; s++) {
-            char nm[16];
+            char nm[24];
             snprintf(nm, sizeof nm, "TEXCOORD_%u", s);
             ok = m->uv[s] && add_attribute(attrs, nm, views, accessors, &b, m->uv[s], 2, gr, 0);
         }

@@ -122,6 +122,9 @@ bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_gl
                                       name);
             out->json = data;
             out->json_size = clen;
+            /* Padding is spaces (§4.4.3.1); some writers pad with zeros. */
+            while (out->json_size > 0 && out->json[out->json_size - 1] == 0)
+                out->json_size--;
         } else if (ctype == GLB_CHUNK_BIN) {
             if (chunk != 1)
                 return bake_error_set(err, BAKE_ERR_FORMAT,
@@ -342,6 +345,68 @@ static bake_result check_version(const char *name, const cJSON *root, bake_error
     return BAKE_OK;
 }
 
+/* tinygltf's DecodeDataURI: the media types it knows, and data it decodes
+ * to at least one byte (two leading base64 characters). */
+static int tinygltf_decodes(const char *uri)
+{
+    static const char *const prefixes[] = {
+        "data:application/octet-stream;base64,", "data:image/jpeg;base64,",
+        "data:image/png;base64,", "data:image/bmp;base64,", "data:image/gif;base64,",
+        "data:text/plain;base64,", "data:application/gltf-buffer;base64,"};
+    for (size_t i = 0; i < sizeof prefixes / sizeof *prefixes; i++) {
+        size_t n = strlen(prefixes[i]);
+        if (strncmp(uri, prefixes[i], n) == 0) {
+            const char *d = uri + n;
+            int ok = 1;
+            for (int k = 0; k < 2; k++)
+                ok = ok && ((d[k] >= 'A' && d[k] <= 'Z') || (d[k] >= 'a' && d[k] <= 'z') ||
+                            (d[k] >= '0' && d[k] <= '9') || d[k] == '+' || d[k] == '/');
+            return ok;
+        }
+    }
+    return 0;
+}
+
+/* An image tinygltf would fail the whole file on (a data: URI it cannot
+ * decode, a bufferView that does not exist, both or neither of uri and
+ * bufferView) gets GLTF_UNREADABLE_IMAGE as its uri instead: images are
+ * optional for the mesh, so such an image ends up undecoded (width 0).
+ * Returns 1 when the JSON changed. */
+static int neutralize_images(cJSON *root)
+{
+    const cJSON *views = cJSON_GetObjectItemCaseSensitive(root, "bufferViews");
+    const cJSON *buffers = cJSON_GetObjectItemCaseSensitive(root, "buffers");
+    const int64_t nviews = cJSON_GetArraySize(views), nbuffers = cJSON_GetArraySize(buffers);
+    int changed = 0;
+    cJSON *img;
+    cJSON_ArrayForEach(img, cJSON_GetObjectItemCaseSensitive(root, "images"))
+    {
+        if (!cJSON_IsObject(img))
+            continue; /* tinygltf refuses the file: malformed JSON, not a bad image */
+        const cJSON *uri = cJSON_GetObjectItemCaseSensitive(img, "uri");
+        const cJSON *bv = cJSON_GetObjectItemCaseSensitive(img, "bufferView");
+        int64_t v, b;
+        int ok;
+        if (bv && !uri)
+            ok = json_int(bv, 0, nviews - 1, &v) &&
+                 json_int(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(views, (int)v),
+                                                           "buffer"),
+                          0, nbuffers - 1, &b);
+        else if (uri && !bv)
+            ok = cJSON_IsString(uri) &&
+                 (strncmp(uri->valuestring, "data:", 5) != 0 || tinygltf_decodes(uri->valuestring));
+        else
+            ok = 0;
+        if (ok)
+            continue;
+        cJSON_DeleteItemFromObjectCaseSensitive(img, "bufferView");
+        cJSON_DeleteItemFromObjectCaseSensitive(img, "uri");
+        cJSON_AddStringToObject(img, "uri", GLTF_UNREADABLE_IMAGE);
+        changed = 1;
+    }
+    return changed;
+}
+
 bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
                               gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
                               bake_error *err)
@@ -437,6 +502,7 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
             mi++;
         }
     }
+    any |= neutralize_images(root);
     if (any) {
         char *s = cJSON_PrintUnformatted(root);
         if (!s) {

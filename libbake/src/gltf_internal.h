@@ -12,6 +12,9 @@
  * sizes are 32 bits. */
 #define GLTF_MAX_FILE_SIZE 0xFFFFFFF0u
 
+/* The uri the pre-pass gives an image tinygltf could not parse. */
+#define GLTF_UNREADABLE_IMAGE "furbake:unreadable-image"
+
 /* Reads the whole file (NUL-terminated, size excludes the NUL). */
 bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
                            bake_error *err);

@@ -1012,7 +1012,7 @@ static bake_result copy_images(const ctx *c, const char *dir, int decode, bake_m
     const bake_gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->image_count; i++) {
         const bake_gltf_image *s = &d->images[i];
-        int data_uri = strncmp(s->uri, "data:", 5) == 0;
+        int data_uri = strncmp(s->uri, "data:", 5) == 0 || strcmp(s->uri, GLTF_UNREADABLE_IMAGE) == 0;
         if (bake_mesh_set_string(&m->images[i].uri, data_uri ? "" : s->uri) != BAKE_OK ||
             bake_mesh_set_string(&m->images[i].name, s->name) != BAKE_OK)
             return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
@@ -1033,7 +1033,7 @@ static bake_result copy_images(const ctx *c, const char *dir, int decode, bake_m
                 r = bake_image_load_memory(data, (size_t)len, label, &w, &h, &rgba, &ierr);
         } else if (s->bytes) {
             r = bake_image_load_memory(s->bytes, s->size, label, &w, &h, &rgba, &ierr);
-        } else if (!data_uri) {
+        } else if (!data_uri && s->uri[0]) {
             char *path = resolve_uri(dir, s->uri);
             if (path)
                 r = bake_image_load(path, &w, &h, &rgba, &ierr);
@@ -1152,7 +1152,8 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
     /* The container is told by its magic; a .glb that is not one says so. */
     const int binary = gltf_is_glb(file, size);
     const size_t ext_len = strlen(name);
-    if (!binary && ext_len >= 4 && strcmp(name + ext_len - 4, ".glb") == 0) {
+    if (!binary && bake_file_kind_of(path) == BAKE_FILE_GLTF && ext_len >= 4 &&
+        (name[ext_len - 1] | 0x20) == 'b' && name[ext_len - 4] == '.') {
         r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
         goto done;
     }

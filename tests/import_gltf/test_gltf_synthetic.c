@@ -482,7 +482,9 @@ static void test_data_uri(void **state)
     free(png);
 }
 
-/* A missing image does not fail the mesh: its reference stays, width 0. */
+/* An image that is missing or cannot be read does not fail the mesh: its
+ * reference stays, width 0 (a missing file, a data: URI of a type tinygltf
+ * does not decode, a bufferView that does not exist). */
 static void test_missing_image(void **state)
 {
     (void)state;
@@ -494,7 +496,8 @@ static void test_missing_image(void **state)
     char json[2048];
     snprintf(json, sizeof json,
              "{\"asset\":{\"version\":\"2.0\"},\"meshes\":[{\"primitives\":[{\"attributes\":"
-             "{\"POSITION\":0}}]}],\"images\":[{\"uri\":\"no%%20such.png\"}],"
+             "{\"POSITION\":0}}]}],\"images\":[{\"uri\":\"no%%20such.png\"},"
+             "{\"uri\":\"data:image/x-unknown;base64,AAAA\"},{\"bufferView\":99}],"
              "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}],"
              "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],"
              "\"buffers\":[{\"byteLength\":36,\"uri\":\"data:application/octet-stream;base64,%s\"}]}",
@@ -503,10 +506,14 @@ static void test_missing_image(void **state)
     bake_mesh *m = NULL;
     bake_error err = {0};
     assert_int_equal(bake_import(path, NULL, &m, &err), BAKE_OK);
-    assert_int_equal(m->image_count, 1);
+    assert_int_equal(m->image_count, 3);
     assert_string_equal(m->images[0].uri, "no%20such.png");
-    assert_int_equal(m->images[0].width, 0);
-    assert_null(m->images[0].rgba);
+    assert_string_equal(m->images[1].uri, "");
+    assert_string_equal(m->images[2].uri, "");
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(m->images[i].width, 0);
+        assert_null(m->images[i].rgba);
+    }
     bake_mesh_free(m);
     remove(path);
     free(b64);
