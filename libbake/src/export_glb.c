@@ -1,6 +1,6 @@
 /* export_glb.c — bake_export_glb(): a bake_mesh as binary glTF 2.0.
  *
- * Layout (glTF 2.0 §4.4): 12-byte header, JSON chunk (space-padded), BIN
+ * Layout (glTF 2.0 §4, GLB file format): 12-byte header, JSON chunk (space-padded), BIN
  * chunk (zero-padded). Each bake_primitive becomes a glTF primitive with its
  * own compacted vertices, so importing the file gives back the same vertices
  * and triangles in the same order. Every accessor has its own tightly packed

@@ -73,7 +73,7 @@ int gltf_is_glb(const uint8_t *bytes, size_t size)
     return size >= 4 && rd32(bytes) == GLB_MAGIC;
 }
 
-/* glTF 2.0 §4.4 (Binary glTF layout): a 12-byte header (magic, version 2,
+/* glTF 2.0 §4 (GLB file format): a 12-byte header (magic, version 2,
  * total length), then chunks of (length, type, data), each 4-byte aligned;
  * the first chunk is JSON, an optional BIN chunk comes second, chunks of other
  * types are skipped. tinygltf 2.7 checks less (its BIN bound ignores the chunk
@@ -122,7 +122,7 @@ bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_gl
                                       name);
             out->json = data;
             out->json_size = clen;
-            /* Padding is spaces (§4.4.3.1); some writers pad with zeros. */
+            /* glTF 2.0 §4.4: JSON padding is spaces; some writers pad with zeros. */
             while (out->json_size > 0 && out->json[out->json_size - 1] == 0)
                 out->json_size--;
         } else if (ctype == GLB_CHUNK_BIN) {
@@ -182,7 +182,7 @@ static int cmp_str(const void *a, const void *b)
     return strcmp(*(const char *const *)a, *(const char *const *)b);
 }
 
-/* glTF 2.0 §3.? (JSON encoding): names within a JSON object MUST be unique.
+/* glTF 2.0, "JSON Encoding": names within a JSON object MUST be unique.
  * Parsers disagree on duplicates (cJSON keeps the first, tinygltf's the last),
  * so a file with them is refused rather than read two ways. */
 static bake_result check_unique_keys(const cJSON *o, const char *name, bake_error *err)
@@ -414,7 +414,7 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
     memset(table, 0, sizeof *table);
     *rewritten = NULL;
     *rewritten_size = 0;
-    /* glTF 2.0 §3.? (JSON encoding): UTF-8 without a byte order mark. */
+    /* glTF 2.0, "JSON Encoding": UTF-8 without a byte order mark. */
     if (size >= 3 && json[0] == 0xEF && json[1] == 0xBB && json[2] == 0xBF)
         return bake_error_set(err, BAKE_ERR_FORMAT,
                               "%s: JSON starts with a byte order mark (glTF forbids it)", name);

@@ -78,7 +78,7 @@ static int type_allowed(sem s, int64_t t, int normalized, int quantized)
     int i16 = t == BAKE_GLTF_SHORT, u16 = t == BAKE_GLTF_UNSIGNED_SHORT;
     int f = t == BAKE_GLTF_FLOAT;
     if (f && normalized)
-        return 0; /* glTF 2.0 §3.6.2.1: normalized MUST NOT be true for FLOAT */
+        return 0; /* glTF 2.0 §3.6.2: normalized MUST NOT be true for FLOAT */
     switch (s) {
     case SEM_POSITION: return f || (quantized && (i8 || u8 || i16 || u16));
     case SEM_NORMAL:
@@ -703,7 +703,7 @@ static bake_result visit(walk *w, int64_t ni, const double parent[16], uint32_t 
         if (n->mesh >= c->doc->mesh_count || n->mesh < 0)
             return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: mesh %lld does not exist",
                                   c->name, (long long)ni, (long long)n->mesh);
-        /* glTF 2.0 §3.7.3.3: the transform of a skinned mesh's node is
+        /* glTF 2.0 §3.7.3 (skins): the transform of a skinned mesh's node is
          * ignored; without animation its vertices are the bind pose as stored. */
         double id[16];
         mat_identity(id);
