@@ -1035,8 +1035,14 @@ static bake_result copy_images(const ctx *c, const char *dir, int decode, bake_m
             r = bake_image_load_memory(s->bytes, s->size, label, &w, &h, &rgba, &ierr);
         } else if (!data_uri && s->uri[0]) {
             char *path = resolve_uri(dir, s->uri);
-            if (path)
+            if (path) {
                 r = bake_image_load(path, &w, &h, &rgba, &ierr);
+                if (r == BAKE_OK && bake_mesh_add_file(m, path) != BAKE_OK) {
+                    bake_free(path);
+                    bake_free(rgba);
+                    return BAKE_ERR_NOMEM;
+                }
+            }
             bake_free(path);
         }
         if (r == BAKE_OK)
@@ -1121,6 +1127,16 @@ static bake_result build(const ctx *c, const char *path, const char *dir,
     r = copy_materials(c, m);
     if (r == BAKE_OK)
         r = copy_images(c, dir, !desc->skip_images, m);
+    /* External buffers are files the mesh depends on (depfiles). */
+    for (uint32_t i = 0; r == BAKE_OK && i < d->buffer_count; i++) {
+        const char *uri = d->buffers[i].uri;
+        if (!uri || !uri[0] || strncmp(uri, "data:", 5) == 0)
+            continue;
+        char *bpath = resolve_uri(dir, uri);
+        if (bpath && bake_mesh_add_file(m, bpath) != BAKE_OK)
+            r = BAKE_ERR_NOMEM;
+        bake_free(bpath);
+    }
     if (r != BAKE_OK)
         goto fail;
     bake_free(ps.p);
