@@ -1,0 +1,116 @@
+/* topology.h — welding and edge adjacency, the base validation and the later
+ * bake stages (fin strips, tangent frames) share. Internal to libbake.
+ *
+ * A bake_mesh has split vertices (one per position+normal+UV combination), so
+ * every UV or normal seam would be a border. Topology is computed on a *weld*:
+ * a map from each vertex to a welded vertex id, where vertices with equal (or,
+ * with an epsilon, close) keys share one id. Edges are then pairs of welded
+ * ids with the triangle corners ("half-edges") that use them.
+ *
+ * Half-edge h = 3 * t + k is the edge of triangle t from corner k to corner
+ * (k + 1) % 3, in the triangle's own (counter-clockwise front) order.
+ */
+#ifndef BAKE_TOPOLOGY_H
+#define BAKE_TOPOLOGY_H
+
+#include "bake/mesh.h"
+
+#define BAKE_NO_EDGE UINT32_MAX
+
+/* A vertex -> welded vertex map. Ids are dense, 0..welded_count-1, numbered in
+ * the order of each id's first vertex (so a weld is deterministic). */
+typedef struct bake_weld {
+    uint32_t vertex_count;
+    uint32_t welded_count;
+    uint32_t *remap; /* vertex_count: welded id of each vertex */
+    uint32_t *first; /* welded_count: the lowest vertex index with that id */
+} bake_weld;
+
+/* Welds vertices whose positions are equal (epsilon <= 0: bit-exact, with
+ * -0 == +0) or at most epsilon apart (Euclidean, in double). The epsilon weld is greedy in
+ * vertex order: a vertex joins the lowest-numbered earlier welded vertex whose
+ * *first* vertex lies within epsilon, else starts a new one. That is not
+ * transitive (a chain of points each epsilon apart stays split), which is the
+ * usual meaning of "weld distance" in DCC tools. Non-finite positions are
+ * never welded with anything. */
+bake_result bake_weld_positions(const float *positions, uint32_t vertex_count, double epsilon,
+                                bake_weld *out);
+
+/* Welds vertices whose concatenated attributes are bit-exactly equal (-0 ==
+ * +0): a_dim floats from a and b_dim floats from b per vertex (b may be NULL
+ * with b_dim 0). E.g. position + UV for UV islands. */
+bake_result bake_weld_exact(uint32_t vertex_count, const float *a, unsigned a_dim, const float *b,
+                            unsigned b_dim, bake_weld *out);
+
+void bake_weld_free(bake_weld *weld);
+
+/* Undirected edges between welded vertices and the half-edges on each.
+ * Edges are sorted by (lower id, higher id); an edge's half-edges by index. */
+typedef struct bake_edges {
+    uint32_t triangle_count;
+    uint32_t edge_count;
+    uint32_t *verts;   /* 2 * edge_count: welded ids, verts[2e] < verts[2e + 1] */
+    uint32_t *first;   /* edge_count + 1: edge e's half-edges are he[first[e] .. first[e + 1]) */
+    uint32_t *he;      /* the half-edges grouped by edge (first[edge_count] of them) */
+    uint32_t *he_edge; /* 3 * triangle_count: the edge of each half-edge, or BAKE_NO_EDGE */
+} bake_edges;
+
+/* Number of faces (half-edges) on edge e. */
+static inline uint32_t bake_edge_faces(const bake_edges *e, uint32_t edge)
+{
+    return e->first[edge + 1] - e->first[edge];
+}
+
+/* Builds the edges of the triangles indices[3t..3t+2] through weld->remap.
+ * skip (triangle_count bytes, may be NULL): non-zero skips a triangle (e.g.
+ * indices out of range, non-finite positions); the caller must skip every
+ * triangle with an index >= weld->vertex_count. Triangles with two corners on
+ * the same welded vertex ("collapsed") have no edges either. Half-edges are
+ * sorted by a counting sort on the lower welded id, then by the higher id
+ * within each (short) bucket: O(n) time, no per-element allocation. */
+bake_result bake_edges_build(const uint32_t *indices, uint32_t triangle_count,
+                             const bake_weld *weld, const uint8_t *skip, bake_edges *out);
+void bake_edges_free(bake_edges *edges);
+
+/* Fans around each welded vertex: the triangles at a vertex, joined when they
+ * share an edge through it (any edge with two or more faces, so a vertex on a
+ * non-manifold edge is not counted again as a non-manifold vertex). fans[v]
+ * (weld->welded_count) gets the number of groups; a manifold vertex has one
+ * (zero when no edge-carrying triangle uses it). Union-find over corners. */
+bake_result bake_vertex_fans(const uint32_t *indices, const bake_weld *weld,
+                             const bake_edges *edges, uint32_t *fans);
+
+/* Connected components of the welded mesh over the triangles not skipped
+ * (collapsed triangles included). component[t] (triangle_count, may be NULL)
+ * gets a dense component id numbered by first triangle, UINT32_MAX for skipped
+ * triangles; returns the count in *count. */
+bake_result bake_components(const uint32_t *indices, uint32_t triangle_count,
+                            const bake_weld *weld, const uint8_t *skip, uint32_t *component,
+                            uint32_t *count);
+
+/* Union-find over flat arrays (path halving, the lower root wins so the
+ * result does not depend on the order of unions). */
+static inline uint32_t bake_uf_find(uint32_t *parent, uint32_t x)
+{
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+/* Returns 1 when a and b were in different sets. */
+static inline int bake_uf_union(uint32_t *parent, uint32_t a, uint32_t b)
+{
+    a = bake_uf_find(parent, a);
+    b = bake_uf_find(parent, b);
+    if (a == b)
+        return 0;
+    if (a < b)
+        parent[b] = a;
+    else
+        parent[a] = b;
+    return 1;
+}
+
+#endif

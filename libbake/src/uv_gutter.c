@@ -1,0 +1,254 @@
+/* uv_gutter.c — uv.gutter: the smallest distance between the borders of two
+ * different UV islands, in texels at desc->texture_size.
+ *
+ * An island's border is its UV edges (edges of the position + UV weld, see
+ * uv_islands.c) with one triangle. Every pair of border edges of different
+ * islands closer than the search radius is measured exactly (segment to
+ * segment distance, 0 when they touch or cross). The search is bounded:
+ * radius = max(BV_GUTTER_RADIUS texels, 2 * desc->min_gutter_texels). Border
+ * edges are listed in a uniform grid (cells at least the radius) with their
+ * boxes grown by half the radius, so two edges within the radius share a
+ * cell; a pair is measured once, in the cell of its grown boxes' overlap
+ * corner. When no two islands come within the radius, min_gutter_texels is
+ * INFINITY (as with one island) and the message says so: gutters wider than
+ * the radius are never a bleeding problem. The layout is not wrapped: islands
+ * in different tiles are as far apart as their coordinates say.
+ */
+#include "validate_internal.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define BV_GUTTER_RADIUS 32.0
+
+typedef struct seg {
+    float x0, y0, x1, y1;
+    uint32_t island, tri;
+} seg;
+
+static double pt_seg2(double px, double py, double ax, double ay, double bx, double by)
+{
+    double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+    double t = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double ex = ax + t * dx - px, ey = ay + t * dy - py;
+    return ex * ex + ey * ey;
+}
+
+/* Squared distance between segments a and b; (mx, my) gets the endpoint that
+ * realises it (the crossing's neighbourhood when they cross), for the example. */
+static double seg_dist2(const seg *a, const seg *b, double *mx, double *my)
+{
+    double o1 = bv_orient(a->x0, a->y0, a->x1, a->y1, b->x0, b->y0);
+    double o2 = bv_orient(a->x0, a->y0, a->x1, a->y1, b->x1, b->y1);
+    double o3 = bv_orient(b->x0, b->y0, b->x1, b->y1, a->x0, a->y0);
+    double o4 = bv_orient(b->x0, b->y0, b->x1, b->y1, a->x1, a->y1);
+    if (((o1 < 0 && o2 > 0) || (o1 > 0 && o2 < 0)) && ((o3 < 0 && o4 > 0) || (o3 > 0 && o4 < 0))) {
+        *mx = 0.25 * ((double)a->x0 + a->x1 + b->x0 + b->x1);
+        *my = 0.25 * ((double)a->y0 + a->y1 + b->y0 + b->y1);
+        return 0;
+    }
+    double d[4] = {pt_seg2(a->x0, a->y0, b->x0, b->y0, b->x1, b->y1),
+                   pt_seg2(a->x1, a->y1, b->x0, b->y0, b->x1, b->y1),
+                   pt_seg2(b->x0, b->y0, a->x0, a->y0, a->x1, a->y1),
+                   pt_seg2(b->x1, b->y1, a->x0, a->y0, a->x1, a->y1)};
+    int k = 0;
+    for (int i = 1; i < 4; i++)
+        k = d[i] < d[k] ? i : k;
+    *mx = k == 0 ? a->x0 : k == 1 ? a->x1 : k == 2 ? b->x0 : b->x1;
+    *my = k == 0 ? a->y0 : k == 1 ? a->y1 : k == 2 ? b->y0 : b->y1;
+    return d[k];
+}
+
+static int64_t cell_of(double v, double v0, double s, int64_t g)
+{
+    double f = (v - v0) * s;
+    int64_t i = f > 0 ? (int64_t)f : 0;
+    return i < g ? i : g - 1;
+}
+
+bake_result bv_gutter(bv_ctx *c)
+{
+    bake_report *r = c->r;
+    r->min_gutter_texels = INFINITY;
+    r->gutter_islands[0] = r->gutter_islands[1] = -1;
+    if (!c->uv || r->island_count < 2)
+        return BAKE_OK;
+    const double ts = c->d.texture_size;
+    const double radius_tx = BV_GUTTER_RADIUS > 2 * c->d.min_gutter_texels
+                                 ? BV_GUTTER_RADIUS
+                                 : 2 * c->d.min_gutter_texels;
+    const double R = radius_tx / ts, half = 0.5 * R;
+    bake_edges E;
+    bake_result res = bake_edges_build(c->mesh->indices, c->T, &c->uv_weld, c->skip_uv, &E);
+    if (res != BAKE_OK)
+        return res;
+    uint32_t ns = 0;
+    for (uint32_t e = 0; e < E.edge_count; e++)
+        ns += bake_edge_faces(&E, e) == 1;
+    seg *S = bake_malloc(bake_mul_size(ns ? ns : 1, sizeof *S));
+    if (!S) {
+        bake_edges_free(&E);
+        return BAKE_ERR_NOMEM;
+    }
+    double X0 = INFINITY, Y0 = INFINITY, X1 = -INFINITY, Y1 = -INFINITY;
+    ns = 0;
+    for (uint32_t e = 0; e < E.edge_count; e++) {
+        if (bake_edge_faces(&E, e) != 1)
+            continue;
+        uint32_t h = E.he[E.first[e]];
+        const float *a = &c->uv[2 * (size_t)c->uv_weld.first[E.verts[2 * (size_t)e]]];
+        const float *b = &c->uv[2 * (size_t)c->uv_weld.first[E.verts[2 * (size_t)e + 1]]];
+        seg s = {a[0], a[1], b[0], b[1], r->triangle_island[h / 3], h / 3};
+        S[ns++] = s;
+        X0 = fmin(X0, fmin(s.x0, s.x1));
+        Y0 = fmin(Y0, fmin(s.y0, s.y1));
+        X1 = fmax(X1, fmax(s.x0, s.x1));
+        Y1 = fmax(Y1, fmax(s.y0, s.y1));
+    }
+    bake_edges_free(&E);
+    X0 -= half;
+    Y0 -= half;
+    X1 += half;
+    Y1 += half;
+    /* cells of at least R, at most ~4 per border edge */
+    double W = X1 - X0, H = Y1 - Y0;
+    double fx = fmax(1, floor(W / R)), fy = fmax(1, floor(H / R));
+    double maxcells = 4.0 * ns + 64;
+    if (fx * fy > maxcells) {
+        double f = sqrt(fx * fy / maxcells);
+        fx = fmax(1, floor(fx / f));
+        fy = fmax(1, floor(fy / f));
+    }
+    const int64_t gx = (int64_t)fx, gy = (int64_t)fy;
+    const double sx = (double)gx / W, sy = (double)gy / H;
+    size_t ncells = (size_t)(gx * gy);
+    uint32_t *start = bake_calloc(ncells + 1, sizeof *start);
+    uint64_t entries = 0;
+    if (start)
+        for (uint32_t i = 0; i < ns; i++) {
+            const seg *s = &S[i];
+            entries += (uint64_t)(cell_of(fmax(s->x0, s->x1) + half, X0, sx, gx) -
+                                  cell_of(fmin(s->x0, s->x1) - half, X0, sx, gx) + 1) *
+                       (uint64_t)(cell_of(fmax(s->y0, s->y1) + half, Y0, sy, gy) -
+                                  cell_of(fmin(s->y0, s->y1) - half, Y0, sy, gy) + 1);
+        }
+    uint32_t *items = start && entries <= UINT32_MAX
+                          ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items))
+                          : NULL;
+    if (!items) {
+        bake_free(S);
+        bake_free(start);
+        return BAKE_ERR_NOMEM;
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        for (uint32_t i = 0; i < ns; i++) {
+            const seg *s = &S[i];
+            int64_t cx0 = cell_of(fmin(s->x0, s->x1) - half, X0, sx, gx);
+            int64_t cx1 = cell_of(fmax(s->x0, s->x1) + half, X0, sx, gx);
+            int64_t cy0 = cell_of(fmin(s->y0, s->y1) - half, Y0, sy, gy);
+            int64_t cy1 = cell_of(fmax(s->y0, s->y1) + half, Y0, sy, gy);
+            for (int64_t y = cy0; y <= cy1; y++)
+                for (int64_t x = cx0; x <= cx1; x++) {
+                    size_t cell = (size_t)(y * gx + x);
+                    if (pass == 0)
+                        start[cell + 1]++;
+                    else
+                        items[start[cell]++] = i;
+                }
+        }
+        if (pass == 0) {
+            for (size_t k = 0; k < ncells; k++)
+                start[k + 1] += start[k];
+        } else {
+            for (size_t k = ncells; k > 0; k--)
+                start[k] = start[k - 1];
+            start[0] = 0;
+        }
+    }
+    const double limit = c->d.min_gutter_texels / ts; /* pairs closer than this are counted */
+    double best2 = INFINITY, bu = NAN, bv = NAN;
+    uint32_t bi = 0, bj = 0;
+    uint64_t close = 0;
+    bv_examples *ex = &c->note[BAKE_CHECK_UV_GUTTER].ex;
+    for (size_t cell = 0; cell < ncells; cell++) {
+        const uint32_t *L = items + start[cell];
+        uint32_t n = start[cell + 1] - start[cell];
+        int64_t cx = (int64_t)(cell % (size_t)gx), cy = (int64_t)(cell / (size_t)gx);
+        for (uint32_t a = 0; a + 1 < n; a++) {
+            const seg *A = &S[L[a]];
+            double ax0 = fmin(A->x0, A->x1) - half, ax1 = fmax(A->x0, A->x1) + half;
+            double ay0 = fmin(A->y0, A->y1) - half, ay1 = fmax(A->y0, A->y1) + half;
+            for (uint32_t b = a + 1; b < n; b++) {
+                const seg *B = &S[L[b]];
+                if (A->island == B->island)
+                    continue;
+                double bx0 = fmin(B->x0, B->x1) - half, bx1 = fmax(B->x0, B->x1) + half;
+                double by0 = fmin(B->y0, B->y1) - half, by1 = fmax(B->y0, B->y1) + half;
+                if (ax0 > bx1 || bx0 > ax1 || ay0 > by1 || by0 > ay1)
+                    continue;
+                if (cell_of(fmax(ax0, bx0), X0, sx, gx) != cx ||
+                    cell_of(fmax(ay0, by0), Y0, sy, gy) != cy)
+                    continue;
+                double mx, my, d2 = seg_dist2(A, B, &mx, &my);
+                if (d2 > R * R)
+                    continue;
+                double d = sqrt(d2);
+                if (d < limit) {
+                    close++;
+                    bake_example e = bv_example();
+                    e.triangle = A->tri;
+                    e.other = B->tri;
+                    e.island = A->island;
+                    e.value = d * ts;
+                    e.u = mx;
+                    e.v = my;
+                    bv_add_example(ex, &e);
+                }
+                if (d2 < best2) {
+                    best2 = d2;
+                    bi = L[a];
+                    bj = L[b];
+                    bu = mx;
+                    bv = my;
+                }
+            }
+        }
+    }
+    if (best2 < INFINITY) {
+        uint32_t ia = S[bi].island, ib = S[bj].island;
+        r->min_gutter_texels = sqrt(best2) * ts;
+        r->gutter_islands[0] = ia < ib ? ia : ib;
+        r->gutter_islands[1] = ia < ib ? ib : ia;
+        if (close == 0) {
+            bake_example e = bv_example();
+            e.triangle = S[bi].tri;
+            e.other = S[bj].tri;
+            e.island = S[bi].island;
+            e.value = r->min_gutter_texels;
+            e.u = bu;
+            e.v = bv;
+            bv_add_example(ex, &e);
+        }
+    }
+    if (close)
+        bv_note_set(c, BAKE_CHECK_UV_GUTTER, close, BAKE_SEVERITY_WARNING,
+                    "the smallest gutter is %.4g texels at %u (islands %lld and %lld); %llu pairs "
+                    "of border edges are closer than %.4g texels",
+                    r->min_gutter_texels, c->d.texture_size, (long long)r->gutter_islands[0],
+                    (long long)r->gutter_islands[1], (unsigned long long)close,
+                    c->d.min_gutter_texels);
+    else if (best2 < INFINITY)
+        bv_note_set(c, BAKE_CHECK_UV_GUTTER, 0, BAKE_SEVERITY_INFO,
+                    "the smallest gutter is %.4g texels at %u (islands %lld and %lld)",
+                    r->min_gutter_texels, c->d.texture_size, (long long)r->gutter_islands[0],
+                    (long long)r->gutter_islands[1]);
+    else
+        bv_note_set(c, BAKE_CHECK_UV_GUTTER, 0, BAKE_SEVERITY_INFO,
+                    "no two of the %u islands come within %.4g texels of each other at %u",
+                    r->island_count, radius_tx, c->d.texture_size);
+    bake_free(S);
+    bake_free(start);
+    bake_free(items);
+    return BAKE_OK;
+}

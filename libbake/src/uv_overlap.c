@@ -1,0 +1,359 @@
+/* uv_overlap.c — uv.overlap (exact) and uv.coverage.
+ *
+ * Broad phase: a uniform grid over the layout's bounding box, cells about
+ * the mean triangle bounding box, each triangle listed in every cell its box
+ * touches (counting sort into flat arrays). A pair is examined only in the
+ * cell that holds the lower-left corner of the two boxes' intersection, so
+ * each pair is seen once; boxes that merely touch are skipped.
+ *
+ * Narrow phase, in double precision:
+ *  1. Separating axis test on the six edge lines (Ericson, Real-Time
+ *     Collision Detection, 5.2.1 / 4.4): the pair is disjoint when one
+ *     triangle lies entirely on the closed outer side of an edge line of the
+ *     other. The orientation signs are exact for float input (see
+ *     bv_orient), so triangles that share an edge or a vertex and lie side by
+ *     side are "touching", never "overlapping", without any epsilon.
+ *  2. Pairs that survive have interiors that intersect; their intersection
+ *     polygon is A clipped by B's three edge half-planes (Sutherland and
+ *     Hodgman, "Reentrant polygon clipping", CACM 17(1), 1974) and its area
+ *     is the shoelace sum. An area at most BV_OVERLAP_REL of the smaller
+ *     triangle's is round-off of the clip and is not counted.
+ * Degenerate UV triangles have no interior and take no part.
+ *
+ * Coverage: the sum over triangles of their area inside [0,1]^2 (clipped the
+ * same way), minus the sum over overlapping pairs of their intersection's area
+ * inside [0,1]^2 (inclusion-exclusion to the second order). That is exact when
+ * no point of the square lies in three or more triangles; with deeper stacks
+ * it undercounts (Bonferroni: it is then a lower bound, clamped at 0).
+ */
+#include "validate_internal.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define BV_OVERLAP_REL 1e-6
+#define CLIP_MAX 16
+
+typedef struct pt {
+    double x, y;
+} pt;
+
+static void load_tri(const bv_ctx *c, uint32_t t, pt v[3])
+{
+    const uint32_t *i = &c->mesh->indices[3 * (size_t)t];
+    for (int k = 0; k < 3; k++) {
+        v[k].x = c->uv[2 * (size_t)i[k]];
+        v[k].y = c->uv[2 * (size_t)i[k] + 1];
+    }
+}
+
+static double orient(pt a, pt b, pt d) { return bv_orient(a.x, a.y, b.x, b.y, d.x, d.y); }
+
+/* 1 when an edge line of a has all of b on its closed outer side. */
+static int separates(const pt a[3], const pt b[3])
+{
+    for (int k = 0; k < 3; k++) {
+        pt p = a[k], q = a[(k + 1) % 3];
+        double s = orient(p, q, a[(k + 2) % 3]);
+        if (s == 0)
+            return 1; /* a has no interior */
+        int inside = 0;
+        for (int j = 0; j < 3 && !inside; j++) {
+            double o = orient(p, q, b[j]);
+            inside = s > 0 ? o > 0 : o < 0;
+        }
+        if (!inside)
+            return 1;
+    }
+    return 0;
+}
+
+/* Keeps the part of poly on the left of p->q (orient >= 0). */
+static int clip_edge(const pt *in, int n, pt *out, pt p, pt q)
+{
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        pt a = in[i], b = in[(i + 1) % n];
+        double da = orient(p, q, a), db = orient(p, q, b);
+        if (da >= 0)
+            out[m++] = a;
+        if ((da >= 0) != (db >= 0)) {
+            double t = da / (da - db);
+            out[m++] = (pt){a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+        }
+    }
+    return m;
+}
+
+static double poly_area(const pt *v, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++) {
+        pt a = v[i], b = v[(i + 1) % n];
+        s += a.x * b.y - b.x * a.y;
+    }
+    return 0.5 * s;
+}
+
+/* Clips poly (n vertices, in buf) by the convex CCW polygon clip[0..m); the
+ * result is in buf, its vertex count returned. tmp is scratch. */
+static int clip_convex(pt *buf, int n, pt *tmp, const pt *clip, int m)
+{
+    for (int k = 0; k < m && n > 0; k++) {
+        n = clip_edge(buf, n, tmp, clip[k], clip[(k + 1) % m]);
+        memcpy(buf, tmp, (size_t)n * sizeof *buf);
+    }
+    return n;
+}
+
+static const pt unit_square[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+
+static int inside_unit(const pt *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!(v[i].x >= 0 && v[i].x <= 1 && v[i].y >= 0 && v[i].y <= 1))
+            return 0;
+    return 1;
+}
+
+/* |poly ∩ [0,1]^2|; poly in buf (destroyed). */
+static double area_in_unit(pt *buf, int n, pt *tmp)
+{
+    if (!inside_unit(buf, n))
+        n = clip_convex(buf, n, tmp, unit_square, 4);
+    return fabs(poly_area(buf, n));
+}
+
+typedef struct grid {
+    double x0, y0, sx, sy;
+    int64_t gx, gy;
+} grid;
+
+static int64_t cell_of(double v, double v0, double s, int64_t g)
+{
+    double f = (v - v0) * s;
+    int64_t i = f > 0 ? (int64_t)f : 0;
+    return i < g ? i : g - 1;
+}
+
+bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
+{
+    bake_report *r = c->r;
+    *coverage_seconds = 0;
+    if (!c->uv)
+        return BAKE_OK;
+    /* the triangles that take part and their UV boxes */
+    uint32_t m = 0;
+    for (uint32_t t = 0; t < c->T; t++)
+        m += !c->skip_uv[t] && !(r->triangle_flags[t] & BAKE_TRI_DEGENERATE_UV);
+    uint32_t *ids = bake_malloc(bake_mul_size(m ? m : 1, sizeof *ids));
+    float *box = bake_malloc(bake_mul_size(m ? m : 1, 4 * sizeof *box));
+    if (!ids || !box) {
+        bake_free(ids);
+        bake_free(box);
+        return BAKE_ERR_NOMEM;
+    }
+    double X0 = INFINITY, Y0 = INFINITY, X1 = -INFINITY, Y1 = -INFINITY, mw = 0, mh = 0;
+    {
+        uint32_t j = 0;
+        const uint32_t *idx = c->mesh->indices;
+        for (uint32_t t = 0; t < c->T; t++) {
+            if (c->skip_uv[t] || (r->triangle_flags[t] & BAKE_TRI_DEGENERATE_UV))
+                continue;
+            const float *a = &c->uv[2 * (size_t)idx[3 * (size_t)t]];
+            const float *b = &c->uv[2 * (size_t)idx[3 * (size_t)t + 1]];
+            const float *d = &c->uv[2 * (size_t)idx[3 * (size_t)t + 2]];
+            float *B = &box[4 * (size_t)j];
+            B[0] = fminf(a[0], fminf(b[0], d[0]));
+            B[1] = fminf(a[1], fminf(b[1], d[1]));
+            B[2] = fmaxf(a[0], fmaxf(b[0], d[0]));
+            B[3] = fmaxf(a[1], fmaxf(b[1], d[1]));
+            X0 = B[0] < X0 ? B[0] : X0;
+            Y0 = B[1] < Y0 ? B[1] : Y0;
+            X1 = B[2] > X1 ? B[2] : X1;
+            Y1 = B[3] > Y1 ? B[3] : Y1;
+            mw += (double)B[2] - B[0];
+            mh += (double)B[3] - B[1];
+            ids[j++] = t;
+        }
+    }
+    uint64_t pairs = 0, tests = 0;
+    double area = 0, cover_overlap = 0;
+    int truncated = 0;
+    uint32_t *start = NULL, *items = NULL;
+    bv_examples *ex = &c->note[BAKE_CHECK_UV_OVERLAP].ex;
+    pt buf[CLIP_MAX], tmp[CLIP_MAX];
+    if (m >= 2) {
+        /* grid: cells about the mean box; at most ~2 cells per triangle, and
+         * coarser while boxes would make too many entries (huge triangles) */
+        mw /= m;
+        mh /= m;
+        double W = X1 - X0, H = Y1 - Y0;
+        double fx = W / (mw > 0 ? mw : W), fy = H / (mh > 0 ? mh : H);
+        fx = fx < 1 ? 1 : fx > 65536 ? 65536 : fx;
+        fy = fy < 1 ? 1 : fy > 65536 ? 65536 : fy;
+        double maxcells = 2.0 * m + 64;
+        if (fx * fy > maxcells) {
+            double f = sqrt(fx * fy / maxcells);
+            fx = fx / f < 1 ? 1 : fx / f;
+            fy = fy / f < 1 ? 1 : fy / f;
+        }
+        grid g = {X0, Y0, 0, 0, (int64_t)ceil(fx), (int64_t)ceil(fy)};
+        uint64_t entries;
+        for (;;) {
+            g.sx = W > 0 ? (double)g.gx / W : 0;
+            g.sy = H > 0 ? (double)g.gy / H : 0;
+            entries = 0;
+            for (uint32_t j = 0; j < m; j++) {
+                const float *B = &box[4 * (size_t)j];
+                entries += (uint64_t)(cell_of(B[2], g.x0, g.sx, g.gx) - cell_of(B[0], g.x0, g.sx, g.gx) + 1) *
+                           (uint64_t)(cell_of(B[3], g.y0, g.sy, g.gy) - cell_of(B[1], g.y0, g.sy, g.gy) + 1);
+            }
+            if (entries <= 8ull * m + 4096 || (g.gx == 1 && g.gy == 1))
+                break;
+            g.gx = (g.gx + 1) / 2;
+            g.gy = (g.gy + 1) / 2;
+        }
+        size_t ncells = (size_t)(g.gx * g.gy);
+        start = bake_calloc(ncells + 1, sizeof *start);
+        items = entries <= UINT32_MAX ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items)) : NULL;
+        if (!start || !items) {
+            bake_free(ids);
+            bake_free(box);
+            bake_free(start);
+            bake_free(items);
+            return BAKE_ERR_NOMEM;
+        }
+        for (int pass = 0; pass < 2; pass++) {
+            for (uint32_t j = 0; j < m; j++) {
+                const float *B = &box[4 * (size_t)j];
+                int64_t cx0 = cell_of(B[0], g.x0, g.sx, g.gx), cx1 = cell_of(B[2], g.x0, g.sx, g.gx);
+                int64_t cy0 = cell_of(B[1], g.y0, g.sy, g.gy), cy1 = cell_of(B[3], g.y0, g.sy, g.gy);
+                for (int64_t y = cy0; y <= cy1; y++)
+                    for (int64_t x = cx0; x <= cx1; x++) {
+                        size_t cell = (size_t)(y * g.gx + x);
+                        if (pass == 0)
+                            start[cell + 1]++;
+                        else
+                            items[start[cell]++] = j;
+                    }
+            }
+            if (pass == 0)
+                for (size_t k = 0; k < ncells; k++)
+                    start[k + 1] += start[k];
+            else /* start[k] is now the end of cell k; shift back */
+                for (size_t k = ncells; k > 0; k--)
+                    start[k] = start[k - 1];
+            if (pass == 1)
+                start[0] = 0;
+        }
+        const uint64_t budget = 64ull * m + (1ull << 22);
+        const double progress_every = ncells / 16.0 + 1;
+        double next_progress = progress_every;
+        for (size_t cell = 0; cell < ncells && !truncated; cell++) {
+            if ((double)cell >= next_progress) {
+                bv_progress(c, "uv.overlap", 0.3 + 0.45 * (double)cell / (double)ncells);
+                next_progress += progress_every;
+            }
+            const uint32_t *L = items + start[cell];
+            uint32_t n = start[cell + 1] - start[cell];
+            int64_t cx = (int64_t)(cell % (size_t)g.gx), cy = (int64_t)(cell / (size_t)g.gx);
+            for (uint32_t a = 0; a + 1 < n && !truncated; a++) {
+                const float *A = &box[4 * (size_t)L[a]];
+                for (uint32_t b = a + 1; b < n; b++) {
+                    const float *B = &box[4 * (size_t)L[b]];
+                    if (!(A[0] < B[2] && B[0] < A[2] && A[1] < B[3] && B[1] < A[3]))
+                        continue;
+                    float mx = A[0] > B[0] ? A[0] : B[0], my = A[1] > B[1] ? A[1] : B[1];
+                    if (cell_of(mx, g.x0, g.sx, g.gx) != cx || cell_of(my, g.y0, g.sy, g.gy) != cy)
+                        continue;
+                    if (++tests > budget) {
+                        truncated = 1;
+                        break;
+                    }
+                    uint32_t ti = ids[L[a]], tj = ids[L[b]];
+                    pt P[3], Q[3];
+                    load_tri(c, ti, P);
+                    load_tri(c, tj, Q);
+                    if (separates(P, Q) || separates(Q, P))
+                        continue;
+                    /* clip P by Q (Q's edges counter-clockwise) */
+                    pt qc[3] = {Q[0], Q[1], Q[2]};
+                    if (c->uv_area[tj] < 0) {
+                        qc[1] = Q[2];
+                        qc[2] = Q[1];
+                    }
+                    memcpy(buf, P, sizeof P);
+                    int k = clip_convex(buf, 3, tmp, qc, 3);
+                    double ai = fabs(poly_area(buf, k));
+                    double amin = fabs(c->uv_area[ti]) < fabs(c->uv_area[tj]) ? fabs(c->uv_area[ti])
+                                                                              : fabs(c->uv_area[tj]);
+                    if (!(ai > BV_OVERLAP_REL * amin))
+                        continue;
+                    pairs++;
+                    area += ai;
+                    r->triangle_flags[ti] |= BAKE_TRI_OVERLAP;
+                    r->triangle_flags[tj] |= BAKE_TRI_OVERLAP;
+                    if (ex->count < ex->cap) {
+                        bake_example e = bv_example();
+                        e.triangle = ti < tj ? ti : tj;
+                        e.other = ti < tj ? tj : ti;
+                        e.island = r->triangle_island[e.triangle];
+                        e.value = ai;
+                        double sx = 0, sy = 0;
+                        for (int q = 0; q < k; q++) {
+                            sx += buf[q].x;
+                            sy += buf[q].y;
+                        }
+                        e.u = sx / k;
+                        e.v = sy / k;
+                        bv_add_example(ex, &e);
+                    }
+                    cover_overlap += area_in_unit(buf, k, tmp);
+                }
+            }
+        }
+    }
+    uint64_t tris = 0;
+    for (uint32_t j = 0; j < m; j++)
+        tris += (r->triangle_flags[ids[j]] & BAKE_TRI_OVERLAP) != 0;
+    r->overlap_pairs = pairs;
+    r->overlap_triangles = tris;
+    r->overlap_area = area;
+    r->overlap_percent = r->uv_area > 0 ? 100.0 * area / r->uv_area : 0;
+    if (pairs) {
+        int above = r->overlap_percent > c->d.overlap_threshold;
+        bv_note_set(c, BAKE_CHECK_UV_OVERLAP, pairs, above ? BAKE_SEVERITY_ERROR : BAKE_SEVERITY_WARNING,
+                    "%llu pairs of UV triangles overlap (%llu triangles), intersection area %.6g = "
+                    "%.4g%% of the layout's UV area (%s the %.4g%% threshold)%s",
+                    (unsigned long long)pairs, (unsigned long long)tris, area, r->overlap_percent,
+                    above ? "above" : "at or below", c->d.overlap_threshold,
+                    truncated ? "; stopped after the pair budget: a lower bound" : "");
+    }
+    /* coverage */
+    double t0 = bv_now();
+    double inside = 0;
+    for (uint32_t j = 0; j < m; j++) {
+        const float *B = &box[4 * (size_t)j];
+        double a = fabs(c->uv_area[ids[j]]);
+        if (B[0] >= 0 && B[1] >= 0 && B[2] <= 1 && B[3] <= 1) {
+            inside += a;
+            continue;
+        }
+        if (B[2] <= 0 || B[3] <= 0 || B[0] >= 1 || B[1] >= 1)
+            continue;
+        load_tri(c, ids[j], buf);
+        inside += area_in_unit(buf, 3, tmp);
+    }
+    double cov = inside - cover_overlap;
+    r->coverage = cov < 0 ? 0 : cov > 1 ? 1 : cov;
+    bv_note_set(c, BAKE_CHECK_UV_COVERAGE, m, BAKE_SEVERITY_INFO,
+                "the UV triangles cover %.4g%% of [0,1]^2 (overlap counted once%s)",
+                100 * r->coverage, pairs ? "; exact unless three or more triangles stack" : "");
+    *coverage_seconds = bv_now() - t0;
+    bake_free(ids);
+    bake_free(box);
+    bake_free(start);
+    bake_free(items);
+    return BAKE_OK;
+}

@@ -1,0 +1,150 @@
+/* bench_validate.c — how long bake_validate() takes, per check and in total.
+ *
+ *   bench_validate [--triangles N] [--runs K] [--kind sphere|torus] [MESH]
+ *
+ * Without MESH it validates a generated UV-mapped mesh of about N triangles
+ * (default 1,000,000) with every check on (exact overlap included) and prints
+ * each check's median time over K runs (default 7), the median wall time and
+ * its ratio to the target: 0.5 s for 1M triangles. With MESH it imports the
+ * file with bake_import() and times import and validation separately.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "bake/bake.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define TARGET_SECONDS 0.5
+#define MAX_RUNS 101
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
+{
+    static double per[BAKE_CHECK_COUNT_][MAX_RUNS];
+    double wall[MAX_RUNS];
+    bake_report *last = NULL;
+    for (int k = 0; k < runs; k++) {
+        bake_error err = {0};
+        bake_report *r = NULL;
+        double t0 = now();
+        if (bake_validate(mesh, NULL, &r, &err) != BAKE_OK) {
+            fprintf(stderr, "bench_validate: %s\n", err.message);
+            return 1;
+        }
+        wall[k] = now() - t0;
+        for (int c = 0; c < BAKE_CHECK_COUNT_; c++)
+            per[c][k] = r->seconds[c];
+        if (last)
+            bake_report_free(last);
+        last = r;
+    }
+    double sum = 0;
+    printf("%-28s %10s\n", "check", "median ms");
+    for (int c = 0; c < BAKE_CHECK_COUNT_; c++) {
+        double m = median(per[c], runs);
+        sum += m;
+        printf("%-28s %10.2f\n", bake_check_code((bake_check)c), 1e3 * m);
+    }
+    *wall_med = median(wall, runs);
+    printf("%-28s %10.2f\n", "sum of checks", 1e3 * sum);
+    printf("%-28s %10.2f   (topology runs on a second thread beside the UV checks)\n",
+           "total (wall)", 1e3 * *wall_med);
+    printf("findings: %u, failed: %d, islands %u, overlap pairs %llu, coverage %.6f, "
+           "components %u, boundary edges %llu\n",
+           last->finding_count, last->failed, last->island_count,
+           (unsigned long long)last->overlap_pairs, last->coverage, last->components,
+           (unsigned long long)last->boundary_edges);
+    bake_report_free(last);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    uint64_t triangles = 1000000;
+    int runs = 7;
+    const char *path = NULL, *kind = "sphere";
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--triangles") == 0 && i + 1 < argc)
+            triangles = strtoull(argv[++i], NULL, 10);
+        else if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
+            runs = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--kind") == 0 && i + 1 < argc)
+            kind = argv[++i];
+        else if (argv[i][0] == '-') {
+            fprintf(stderr, "usage: bench_validate [--triangles N] [--runs K] "
+                            "[--kind sphere|torus] [MESH]\n");
+            return 2;
+        } else
+            path = argv[i];
+    }
+    if (runs < 1)
+        runs = 1;
+    if (runs > MAX_RUNS)
+        runs = MAX_RUNS;
+    bake_error err = {0};
+    bake_mesh *mesh = NULL;
+    double wall = 0;
+    if (path) {
+        /* A mesh file: import and validation timed apart. The lead's plan:
+         * GLB-EXPORT-HOOK — once bake_export_glb() lands, the generated mesh
+         * below is also written to a temporary .glb and timed through this
+         * same path (import + validate from a GLB file). */
+        double imp[MAX_RUNS];
+        for (int k = 0; k < runs; k++) {
+            bake_mesh_free(mesh);
+            mesh = NULL;
+            double t0 = now();
+            if (bake_import(path, NULL, &mesh, &err) != BAKE_OK) {
+                fprintf(stderr, "bench_validate: %s\n", err.message);
+                return 1;
+            }
+            imp[k] = now() - t0;
+        }
+        printf("mesh %s: %u vertices, %u triangles; import median %.2f ms over %d runs\n", path,
+               mesh->vertex_count, mesh->triangle_count, 1e3 * median(imp, runs), runs);
+    } else {
+        bake_primitive_desc d;
+        memset(&d, 0, sizeof d);
+        d.kind = bake_primitive_kind_from_name(kind);
+        if (d.kind == BAKE_PRIM_KIND_COUNT_) {
+            fprintf(stderr, "bench_validate: unknown kind %s\n", kind);
+            return 2;
+        }
+        bake_primitive_desc_for_triangles(&d, triangles);
+        if (bake_primitive_generate(&d, &mesh, &err) != BAKE_OK) {
+            fprintf(stderr, "bench_validate: %s\n", err.message);
+            return 1;
+        }
+        printf("generated %s %ux%u: %u vertices, %u triangles; %d runs, every check on, "
+               "exact overlap\n",
+               kind, d.segments, d.rings, mesh->vertex_count, mesh->triangle_count, runs);
+    }
+    int rc = validate_runs(mesh, runs, &wall);
+    if (rc == 0) {
+        double target = TARGET_SECONDS * (double)mesh->triangle_count / 1e6;
+        printf("target %.3f s (0.5 s per 1M triangles): median %.3f s = %.2fx the target (%s)\n",
+               target, wall, wall / target, wall <= target ? "met" : "MISSED");
+    }
+    bake_mesh_free(mesh);
+    return rc;
+}
