@@ -28,17 +28,25 @@ static int tri_corners(const uint32_t *indices, const bake_weld *w, const uint8_
     return c[0] != c[1] && c[1] != c[2] && c[2] != c[0];
 }
 
-typedef struct he_entry {
-    uint32_t hi, he;
-} he_entry;
-
+/* (hi, he) pairs, for the rare long buckets. */
 static int he_entry_cmp(const void *pa, const void *pb)
 {
-    const he_entry *a = pa, *b = pb;
-    if (a->hi != b->hi)
-        return a->hi < b->hi ? -1 : 1;
-    return a->he < b->he ? -1 : a->he > b->he;
+    const uint32_t *a = pa, *b = pb;
+    if (a[0] != b[0])
+        return a[0] < b[0] ? -1 : 1;
+    return a[1] < b[1] ? -1 : a[1] > b[1];
 }
+
+/* The higher welded id of half-edge h's ends. */
+static uint32_t he_hi(const uint32_t *indices, const bake_weld *w, uint32_t h)
+{
+    uint32_t t = h / 3, k = h % 3;
+    uint32_t a = w->remap[indices[3 * (size_t)t + k]];
+    uint32_t b = w->remap[indices[3 * (size_t)t + (k + 1) % 3]];
+    return a > b ? a : b;
+}
+
+#define SHORT_BUCKET 64
 
 bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_weld *w,
                              const uint8_t *skip, bake_edges *out)
@@ -76,68 +84,91 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_wel
         start[v] = sum;
         sum += n;
     }
-    he_entry *ent = bake_malloc(bake_mul_size(H, sizeof *ent));
-    if (!ent) {
+    uint32_t *he = bake_malloc(bake_mul_size(H ? H : 1, sizeof *he));
+    if (!he) {
         bake_free(start);
         bake_edges_free(out);
         return BAKE_ERR_NOMEM;
     }
+    out->he = he;
     /* scatter in half-edge order: each bucket comes out sorted by half-edge */
     for (uint32_t t = 0; t < T; t++) {
         if (!tri_corners(indices, w, skip, t, c))
             continue;
         for (int k = 0; k < 3; k++) {
             uint32_t a = c[k], b = c[(k + 1) % 3];
-            uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
-            ent[start[lo]++] = (he_entry){hi, 3 * t + (uint32_t)k};
+            he[start[a < b ? a : b]++] = 3 * t + (uint32_t)k;
         }
     }
-    /* start[v] is now the end of bucket v: bucket v is [start[v-1], start[v]) */
-    size_t edge_count = 0;
-    for (uint32_t v = 0, b0 = 0; v < W; b0 = start[v], v++) {
-        uint32_t b1 = start[v], n = b1 - b0;
-        he_entry *e = ent + b0;
-        if (n > 32) {
-            qsort(e, n, sizeof *e, he_entry_cmp);
+    /* start[v] is now the end of bucket v: bucket v is [start[v-1], start[v]).
+     * Each bucket is sorted by the higher id (stable), then its edges are
+     * written. Short buckets (all of them in a typical mesh) sort in a local
+     * array, long ones (fans around one vertex) with qsort. There are at most
+     * H edges: verts and first get that much address space, of which only the
+     * part written is ever touched, and are shrunk at the end. */
+    out->verts = bake_malloc(bake_mul_size(H ? H : 1, 2 * sizeof *out->verts));
+    out->first = bake_malloc(bake_mul_size(H + 1, sizeof *out->first));
+    uint32_t *big = NULL;
+    size_t big_cap = 0;
+    uint32_t e = 0;
+    int oom = !out->verts || !out->first;
+    for (uint32_t v = 0, b0 = 0; v < W && !oom; b0 = start[v], v++) {
+        uint32_t n = start[v] - b0, *L = he + b0;
+        uint32_t local[2 * SHORT_BUCKET], *P = local;
+        if (n > SHORT_BUCKET) {
+            if (2 * (size_t)n > big_cap) {
+                uint32_t *q = bake_realloc(big, bake_mul_size(n, 2 * sizeof *q));
+                if (!q) {
+                    oom = 1;
+                    break;
+                }
+                big = q;
+                big_cap = 2 * (size_t)n;
+            }
+            P = big;
+        }
+        for (uint32_t i = 0; i < n; i++) {
+            P[2 * i] = he_hi(indices, w, L[i]);
+            P[2 * i + 1] = L[i];
+        }
+        if (n > SHORT_BUCKET) {
+            qsort(P, n, 2 * sizeof *P, he_entry_cmp);
         } else {
             for (uint32_t i = 1; i < n; i++) { /* stable insertion sort by hi */
-                he_entry x = e[i];
-                uint32_t j = i;
-                while (j > 0 && e[j - 1].hi > x.hi) {
-                    e[j] = e[j - 1];
+                uint32_t xh = P[2 * i], xe = P[2 * i + 1], j = i;
+                while (j > 0 && P[2 * (j - 1)] > xh) {
+                    P[2 * j] = P[2 * (j - 1)];
+                    P[2 * j + 1] = P[2 * (j - 1) + 1];
                     j--;
                 }
-                e[j] = x;
+                P[2 * j] = xh;
+                P[2 * j + 1] = xe;
             }
         }
-        for (uint32_t i = 0; i < n; i++)
-            edge_count += (i == 0 || e[i].hi != e[i - 1].hi);
+        for (uint32_t i = 0; i < n; i++) {
+            if (i == 0 || P[2 * i] != P[2 * (i - 1)]) {
+                out->verts[2 * (size_t)e] = v;
+                out->verts[2 * (size_t)e + 1] = P[2 * i];
+                out->first[e++] = b0 + i;
+            }
+            L[i] = P[2 * i + 1];
+            out->he_edge[L[i]] = e - 1;
+        }
     }
-    out->verts = bake_malloc(bake_mul_size(edge_count, 2 * sizeof *out->verts));
-    out->first = bake_malloc(bake_mul_size(edge_count + 1, sizeof *out->first));
-    out->he = bake_malloc(bake_mul_size(H, sizeof *out->he));
-    if (!out->verts || !out->first || !out->he) {
-        bake_free(start);
-        bake_free(ent);
+    bake_free(big);
+    bake_free(start);
+    if (oom) {
         bake_edges_free(out);
         return BAKE_ERR_NOMEM;
     }
-    uint32_t e = 0;
-    for (uint32_t v = 0, b0 = 0; v < W; b0 = start[v], v++) {
-        for (uint32_t i = b0; i < start[v]; i++) {
-            if (i == b0 || ent[i].hi != ent[i - 1].hi) {
-                out->verts[2 * (size_t)e] = v;
-                out->verts[2 * (size_t)e + 1] = ent[i].hi;
-                out->first[e++] = i;
-            }
-            out->he[i] = ent[i].he;
-            out->he_edge[ent[i].he] = e - 1;
-        }
-    }
     out->first[e] = (uint32_t)H;
     out->edge_count = e;
-    bake_free(start);
-    bake_free(ent);
+    uint32_t *q = bake_realloc(out->verts, bake_mul_size(e ? e : 1, 2 * sizeof *q));
+    if (q)
+        out->verts = q;
+    q = bake_realloc(out->first, bake_mul_size((size_t)e + 1, sizeof *q));
+    if (q)
+        out->first = q;
     return BAKE_OK;
 }
 

@@ -1,10 +1,11 @@
 /* uv_overlap.c — uv.overlap (exact) and uv.coverage.
  *
  * Broad phase: a uniform grid over the layout's bounding box, cells about
- * the mean triangle bounding box, each triangle listed in every cell its box
- * touches (counting sort into flat arrays). A pair is examined only in the
- * cell that holds the lower-left corner of the two boxes' intersection, so
- * each pair is seen once; boxes that merely touch are skipped.
+ * the mean triangle bounding box, each triangle listed in every cell its box's
+ * interior reaches (counting sort into flat arrays). A pair is examined only
+ * in the cell that holds the lower-left corner of the two boxes'
+ * intersection, so each pair is seen once; boxes that merely touch are
+ * skipped (their triangles cannot share area).
  *
  * Narrow phase, in double precision:
  *  1. Separating axis test on the six edge lines (Ericson, Real-Time
@@ -124,6 +125,18 @@ static double area_in_unit(pt *buf, int n, pt *tmp)
     return fabs(poly_area(buf, n));
 }
 
+static float min3f(float a, float b, float c)
+{
+    float m = a < b ? a : b;
+    return m < c ? m : c;
+}
+
+static float max3f(float a, float b, float c)
+{
+    float m = a > b ? a : b;
+    return m > c ? m : c;
+}
+
 typedef struct grid {
     double x0, y0, sx, sy;
     int64_t gx, gy;
@@ -133,6 +146,19 @@ static int64_t cell_of(double v, double v0, double s, int64_t g)
 {
     double f = (v - v0) * s;
     int64_t i = f > 0 ? (int64_t)f : 0;
+    return i < g ? i : g - 1;
+}
+
+/* The last cell a box [lo, hi] needs: only cells its interior reaches, since
+ * boxes that merely touch are never a pair; hi exactly on a cell border does
+ * not reach into the next cell. (Distinct floats stay distinct through
+ * (v - v0) * s, so a pair's max(lo) still lands at or below each hi cell.) */
+static int64_t cell_hi(double hi, int64_t lo_cell, double v0, double s, int64_t g)
+{
+    double f = (hi - v0) * s;
+    int64_t i = f > 0 ? (int64_t)f : 0;
+    if ((double)i == f && i > lo_cell)
+        i--;
     return i < g ? i : g - 1;
 }
 
@@ -164,10 +190,11 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
             const float *b = &c->uv[2 * (size_t)idx[3 * (size_t)t + 1]];
             const float *d = &c->uv[2 * (size_t)idx[3 * (size_t)t + 2]];
             float *B = &box[4 * (size_t)j];
-            B[0] = fminf(a[0], fminf(b[0], d[0]));
-            B[1] = fminf(a[1], fminf(b[1], d[1]));
-            B[2] = fmaxf(a[0], fmaxf(b[0], d[0]));
-            B[3] = fmaxf(a[1], fmaxf(b[1], d[1]));
+            /* (the values are finite: plain compares, not fminf's NaN rules) */
+            B[0] = min3f(a[0], b[0], d[0]);
+            B[1] = min3f(a[1], b[1], d[1]);
+            B[2] = max3f(a[0], b[0], d[0]);
+            B[3] = max3f(a[1], b[1], d[1]);
             X0 = B[0] < X0 ? B[0] : X0;
             Y0 = B[1] < Y0 ? B[1] : Y0;
             X1 = B[2] > X1 ? B[2] : X1;
@@ -199,54 +226,56 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
             fy = fy / f < 1 ? 1 : fy / f;
         }
         grid g = {X0, Y0, 0, 0, (int64_t)ceil(fx), (int64_t)ceil(fy)};
+        /* count the entries per cell; coarser while boxes would make too many */
+        start = bake_malloc(bake_mul_size((size_t)(g.gx * g.gy) + 1, sizeof *start));
+        if (!start) {
+            bake_free(ids);
+            bake_free(box);
+            return BAKE_ERR_NOMEM;
+        }
         uint64_t entries;
+        size_t ncells;
         for (;;) {
             g.sx = W > 0 ? (double)g.gx / W : 0;
             g.sy = H > 0 ? (double)g.gy / H : 0;
+            ncells = (size_t)(g.gx * g.gy);
+            memset(start, 0, (ncells + 1) * sizeof *start);
             entries = 0;
             for (uint32_t j = 0; j < m; j++) {
                 const float *B = &box[4 * (size_t)j];
-                entries += (uint64_t)(cell_of(B[2], g.x0, g.sx, g.gx) - cell_of(B[0], g.x0, g.sx, g.gx) + 1) *
-                           (uint64_t)(cell_of(B[3], g.y0, g.sy, g.gy) - cell_of(B[1], g.y0, g.sy, g.gy) + 1);
+                int64_t cx0 = cell_of(B[0], g.x0, g.sx, g.gx), cy0 = cell_of(B[1], g.y0, g.sy, g.gy);
+                int64_t cx1 = cell_hi(B[2], cx0, g.x0, g.sx, g.gx), cy1 = cell_hi(B[3], cy0, g.y0, g.sy, g.gy);
+                entries += (uint64_t)(cx1 - cx0 + 1) * (uint64_t)(cy1 - cy0 + 1);
+                for (int64_t y = cy0; y <= cy1; y++)
+                    for (int64_t x = cx0; x <= cx1; x++)
+                        start[(size_t)(y * g.gx + x) + 1]++;
             }
             if (entries <= 8ull * m + 4096 || (g.gx == 1 && g.gy == 1))
                 break;
             g.gx = (g.gx + 1) / 2;
             g.gy = (g.gy + 1) / 2;
         }
-        size_t ncells = (size_t)(g.gx * g.gy);
-        start = bake_calloc(ncells + 1, sizeof *start);
         items = entries <= UINT32_MAX ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items)) : NULL;
-        if (!start || !items) {
+        if (!items) {
             bake_free(ids);
             bake_free(box);
             bake_free(start);
-            bake_free(items);
             return BAKE_ERR_NOMEM;
         }
-        for (int pass = 0; pass < 2; pass++) {
-            for (uint32_t j = 0; j < m; j++) {
-                const float *B = &box[4 * (size_t)j];
-                int64_t cx0 = cell_of(B[0], g.x0, g.sx, g.gx), cx1 = cell_of(B[2], g.x0, g.sx, g.gx);
-                int64_t cy0 = cell_of(B[1], g.y0, g.sy, g.gy), cy1 = cell_of(B[3], g.y0, g.sy, g.gy);
-                for (int64_t y = cy0; y <= cy1; y++)
-                    for (int64_t x = cx0; x <= cx1; x++) {
-                        size_t cell = (size_t)(y * g.gx + x);
-                        if (pass == 0)
-                            start[cell + 1]++;
-                        else
-                            items[start[cell]++] = j;
-                    }
-            }
-            if (pass == 0)
-                for (size_t k = 0; k < ncells; k++)
-                    start[k + 1] += start[k];
-            else /* start[k] is now the end of cell k; shift back */
-                for (size_t k = ncells; k > 0; k--)
-                    start[k] = start[k - 1];
-            if (pass == 1)
-                start[0] = 0;
+        for (size_t k = 0; k < ncells; k++)
+            start[k + 1] += start[k];
+        for (uint32_t j = 0; j < m; j++) {
+            const float *B = &box[4 * (size_t)j];
+            int64_t cx0 = cell_of(B[0], g.x0, g.sx, g.gx), cy0 = cell_of(B[1], g.y0, g.sy, g.gy);
+            int64_t cx1 = cell_hi(B[2], cx0, g.x0, g.sx, g.gx), cy1 = cell_hi(B[3], cy0, g.y0, g.sy, g.gy);
+            for (int64_t y = cy0; y <= cy1; y++)
+                for (int64_t x = cx0; x <= cx1; x++)
+                    items[start[(size_t)(y * g.gx + x)]++] = j;
         }
+        /* start[k] is now the end of cell k; shift back to the starts */
+        for (size_t k = ncells; k > 0; k--)
+            start[k] = start[k - 1];
+        start[0] = 0;
         const uint64_t budget = 64ull * m + (1ull << 22);
         const double progress_every = ncells / 16.0 + 1;
         double next_progress = progress_every;

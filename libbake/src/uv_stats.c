@@ -252,19 +252,16 @@ bake_result bv_stretch(bv_ctx *c)
             tmax = t;
         }
     }
-    /* texel density from the same triangles: texture_size * sqrt(uv / world) */
-    double *dens = bake_malloc(bake_mul_size(n ? n : 1, sizeof *dens));
-    if (!dens) {
-        bake_free(v);
-        return BAKE_ERR_NOMEM;
-    }
-    const double ts = c->d.texture_size;
-    for (size_t i = 0; i < n; i++)
-        dens[i] = ts / sqrt(v[i]);
     r->stretch = bv_summarize(v, n);
-    r->texel_density = bv_summarize(dens, n);
+    /* texel density from the same triangles (texture_size * sqrt(uv / world)),
+     * in the same buffer */
+    const double ts = c->d.texture_size;
+    size_t k = 0;
+    for (uint32_t t = 0; t < c->T; t++)
+        if (r->triangle_stretch[t] != 0)
+            v[k++] = ts * sqrt(fabs(c->uv_area[t]) / c->world_area[t]);
+    r->texel_density = bv_summarize(v, k);
     bake_free(v);
-    bake_free(dens);
     if (n) {
         bake_example e = bv_example();
         e.triangle = tmin;

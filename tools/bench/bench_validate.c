@@ -38,6 +38,9 @@ static double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/* after median(): v is sorted */
+static double minimum(const double *v) { return v[0]; }
+
 static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
 {
     static double per[BAKE_CHECK_COUNT_][MAX_RUNS];
@@ -58,17 +61,20 @@ static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
             bake_report_free(last);
         last = r;
     }
-    double sum = 0;
-    printf("%-28s %10s\n", "check", "median ms");
+    double sum = 0, sum_min = 0;
+    /* the minimum shows what the code costs when the machine is shared */
+    printf("%-28s %10s %10s\n", "check", "median ms", "min ms");
     for (int c = 0; c < BAKE_CHECK_COUNT_; c++) {
         double m = median(per[c], runs);
         sum += m;
-        printf("%-28s %10.2f\n", bake_check_code((bake_check)c), 1e3 * m);
+        sum_min += minimum(per[c]);
+        printf("%-28s %10.2f %10.2f\n", bake_check_code((bake_check)c), 1e3 * m,
+               1e3 * minimum(per[c]));
     }
     *wall_med = median(wall, runs);
-    printf("%-28s %10.2f\n", "sum of checks", 1e3 * sum);
-    printf("%-28s %10.2f   (topology runs on a second thread beside the UV checks)\n",
-           "total (wall)", 1e3 * *wall_med);
+    printf("%-28s %10.2f %10.2f\n", "sum of checks", 1e3 * sum, 1e3 * sum_min);
+    printf("%-28s %10.2f %10.2f   (topology runs on a second thread beside the UV checks)\n",
+           "total (wall)", 1e3 * *wall_med, 1e3 * minimum(wall));
     printf("findings: %u, failed: %d, islands %u, overlap pairs %llu, coverage %.6f, "
            "components %u, boundary edges %llu\n",
            last->finding_count, last->failed, last->island_count,
