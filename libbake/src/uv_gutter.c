@@ -5,11 +5,12 @@
  * uv_islands.c) with one triangle. Every pair of border edges of different
  * islands closer than the search radius is measured exactly (segment to
  * segment distance, 0 when they touch or cross). The search is bounded:
- * radius = max(BV_GUTTER_RADIUS texels, 2 * desc->min_gutter_texels). Border
- * edges are listed in a uniform grid (cells at least the radius) with their
- * boxes grown by half the radius, so two edges within the radius share a
- * cell; a pair is measured once, in the cell of its grown boxes' overlap
- * corner. When no two islands come within the radius, min_gutter_texels is
+ * radius = max(BV_GUTTER_RADIUS texels, 2 * desc->min_gutter_texels), tried
+ * from max(4, 2 * min_gutter_texels) texels up by factors of 4 until a pair
+ * turns up. Border edges are listed in a uniform grid (cells at least the
+ * radius) with their boxes grown by half the radius, so two edges within the
+ * radius share a cell; a pair is measured once, in the cell of its grown
+ * boxes' overlap corner. When no two islands come within the radius, min_gutter_texels is
  * INFINITY (as with one island) and the message says so: gutters wider than
  * the radius are never a bleeding problem. The layout is not wrapped: islands
  * in different tiles are as far apart as their coordinates say.
@@ -67,46 +68,26 @@ static int64_t cell_of(double v, double v0, double s, int64_t g)
     return i < g ? i : g - 1;
 }
 
-bake_result bv_gutter(bv_ctx *c)
+/* One search with radius R (UV units): every pair of border edges of
+ * different islands within R is measured. Returns 0 or BAKE_ERR_NOMEM;
+ * *found tells whether any pair was within R. */
+typedef struct gutter_best {
+    double d2, u, v;
+    uint32_t i, j;
+    uint64_t close;
+} gutter_best;
+
+static bake_result gutter_pass(bv_ctx *c, const seg *S, uint32_t ns, double R, double limit,
+                               gutter_best *best)
 {
-    bake_report *r = c->r;
-    r->min_gutter_texels = INFINITY;
-    r->gutter_islands[0] = r->gutter_islands[1] = -1;
-    if (!c->uv || r->island_count < 2)
-        return BAKE_OK;
-    const double ts = c->d.texture_size;
-    const double radius_tx = BV_GUTTER_RADIUS > 2 * c->d.min_gutter_texels
-                                 ? BV_GUTTER_RADIUS
-                                 : 2 * c->d.min_gutter_texels;
-    const double R = radius_tx / ts, half = 0.5 * R;
-    bake_edges E;
-    bake_result res = bake_edges_build(c->mesh->indices, c->T, &c->uv_weld, c->skip_uv, &E);
-    if (res != BAKE_OK)
-        return res;
-    uint32_t ns = 0;
-    for (uint32_t e = 0; e < E.edge_count; e++)
-        ns += bake_edge_faces(&E, e) == 1;
-    seg *S = bake_malloc(bake_mul_size(ns ? ns : 1, sizeof *S));
-    if (!S) {
-        bake_edges_free(&E);
-        return BAKE_ERR_NOMEM;
-    }
+    const double half = 0.5 * R, ts = c->d.texture_size;
     double X0 = INFINITY, Y0 = INFINITY, X1 = -INFINITY, Y1 = -INFINITY;
-    ns = 0;
-    for (uint32_t e = 0; e < E.edge_count; e++) {
-        if (bake_edge_faces(&E, e) != 1)
-            continue;
-        uint32_t h = E.he[E.first[e]];
-        const float *a = &c->uv[2 * (size_t)c->uv_weld.first[E.verts[2 * (size_t)e]]];
-        const float *b = &c->uv[2 * (size_t)c->uv_weld.first[E.verts[2 * (size_t)e + 1]]];
-        seg s = {a[0], a[1], b[0], b[1], r->triangle_island[h / 3], h / 3};
-        S[ns++] = s;
-        X0 = fmin(X0, fmin(s.x0, s.x1));
-        Y0 = fmin(Y0, fmin(s.y0, s.y1));
-        X1 = fmax(X1, fmax(s.x0, s.x1));
-        Y1 = fmax(Y1, fmax(s.y0, s.y1));
+    for (uint32_t i = 0; i < ns; i++) {
+        X0 = fmin(X0, fmin(S[i].x0, S[i].x1));
+        Y0 = fmin(Y0, fmin(S[i].y0, S[i].y1));
+        X1 = fmax(X1, fmax(S[i].x0, S[i].x1));
+        Y1 = fmax(Y1, fmax(S[i].y0, S[i].y1));
     }
-    bake_edges_free(&E);
     X0 -= half;
     Y0 -= half;
     X1 += half;
@@ -124,52 +105,41 @@ bake_result bv_gutter(bv_ctx *c)
     const double sx = (double)gx / W, sy = (double)gy / H;
     size_t ncells = (size_t)(gx * gy);
     uint32_t *start = bake_calloc(ncells + 1, sizeof *start);
+    if (!start)
+        return BAKE_ERR_NOMEM;
     uint64_t entries = 0;
-    if (start)
-        for (uint32_t i = 0; i < ns; i++) {
-            const seg *s = &S[i];
-            entries += (uint64_t)(cell_of(fmax(s->x0, s->x1) + half, X0, sx, gx) -
-                                  cell_of(fmin(s->x0, s->x1) - half, X0, sx, gx) + 1) *
-                       (uint64_t)(cell_of(fmax(s->y0, s->y1) + half, Y0, sy, gy) -
-                                  cell_of(fmin(s->y0, s->y1) - half, Y0, sy, gy) + 1);
-        }
-    uint32_t *items = start && entries <= UINT32_MAX
-                          ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items))
-                          : NULL;
+    for (uint32_t i = 0; i < ns; i++) {
+        const seg *q = &S[i];
+        int64_t cx0 = cell_of(fmin(q->x0, q->x1) - half, X0, sx, gx);
+        int64_t cx1 = cell_of(fmax(q->x0, q->x1) + half, X0, sx, gx);
+        int64_t cy0 = cell_of(fmin(q->y0, q->y1) - half, Y0, sy, gy);
+        int64_t cy1 = cell_of(fmax(q->y0, q->y1) + half, Y0, sy, gy);
+        entries += (uint64_t)(cx1 - cx0 + 1) * (uint64_t)(cy1 - cy0 + 1);
+        for (int64_t y = cy0; y <= cy1; y++)
+            for (int64_t x = cx0; x <= cx1; x++)
+                start[(size_t)(y * gx + x) + 1]++;
+    }
+    uint32_t *items =
+        entries <= UINT32_MAX ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items)) : NULL;
     if (!items) {
-        bake_free(S);
         bake_free(start);
         return BAKE_ERR_NOMEM;
     }
-    for (int pass = 0; pass < 2; pass++) {
-        for (uint32_t i = 0; i < ns; i++) {
-            const seg *s = &S[i];
-            int64_t cx0 = cell_of(fmin(s->x0, s->x1) - half, X0, sx, gx);
-            int64_t cx1 = cell_of(fmax(s->x0, s->x1) + half, X0, sx, gx);
-            int64_t cy0 = cell_of(fmin(s->y0, s->y1) - half, Y0, sy, gy);
-            int64_t cy1 = cell_of(fmax(s->y0, s->y1) + half, Y0, sy, gy);
-            for (int64_t y = cy0; y <= cy1; y++)
-                for (int64_t x = cx0; x <= cx1; x++) {
-                    size_t cell = (size_t)(y * gx + x);
-                    if (pass == 0)
-                        start[cell + 1]++;
-                    else
-                        items[start[cell]++] = i;
-                }
-        }
-        if (pass == 0) {
-            for (size_t k = 0; k < ncells; k++)
-                start[k + 1] += start[k];
-        } else {
-            for (size_t k = ncells; k > 0; k--)
-                start[k] = start[k - 1];
-            start[0] = 0;
-        }
+    for (size_t k = 0; k < ncells; k++)
+        start[k + 1] += start[k];
+    for (uint32_t i = 0; i < ns; i++) {
+        const seg *q = &S[i];
+        int64_t cx0 = cell_of(fmin(q->x0, q->x1) - half, X0, sx, gx);
+        int64_t cx1 = cell_of(fmax(q->x0, q->x1) + half, X0, sx, gx);
+        int64_t cy0 = cell_of(fmin(q->y0, q->y1) - half, Y0, sy, gy);
+        int64_t cy1 = cell_of(fmax(q->y0, q->y1) + half, Y0, sy, gy);
+        for (int64_t y = cy0; y <= cy1; y++)
+            for (int64_t x = cx0; x <= cx1; x++)
+                items[start[(size_t)(y * gx + x)]++] = i;
     }
-    const double limit = c->d.min_gutter_texels / ts; /* pairs closer than this are counted */
-    double best2 = INFINITY, bu = NAN, bv = NAN;
-    uint32_t bi = 0, bj = 0;
-    uint64_t close = 0;
+    for (size_t k = ncells; k > 0; k--)
+        start[k] = start[k - 1];
+    start[0] = 0;
     bv_examples *ex = &c->note[BAKE_CHECK_UV_GUTTER].ex;
     for (size_t cell = 0; cell < ncells; cell++) {
         const uint32_t *L = items + start[cell];
@@ -195,7 +165,7 @@ bake_result bv_gutter(bv_ctx *c)
                     continue;
                 double d = sqrt(d2);
                 if (d < limit) {
-                    close++;
+                    best->close++;
                     bake_example e = bv_example();
                     e.triangle = A->tri;
                     e.other = B->tri;
@@ -205,40 +175,96 @@ bake_result bv_gutter(bv_ctx *c)
                     e.v = my;
                     bv_add_example(ex, &e);
                 }
-                if (d2 < best2) {
-                    best2 = d2;
-                    bi = L[a];
-                    bj = L[b];
-                    bu = mx;
-                    bv = my;
+                if (d2 < best->d2) {
+                    best->d2 = d2;
+                    best->i = L[a];
+                    best->j = L[b];
+                    best->u = mx;
+                    best->v = my;
                 }
             }
         }
     }
-    if (best2 < INFINITY) {
-        uint32_t ia = S[bi].island, ib = S[bj].island;
-        r->min_gutter_texels = sqrt(best2) * ts;
+    bake_free(start);
+    bake_free(items);
+    return BAKE_OK;
+}
+
+bake_result bv_gutter(bv_ctx *c)
+{
+    bake_report *r = c->r;
+    r->min_gutter_texels = INFINITY;
+    r->gutter_islands[0] = r->gutter_islands[1] = -1;
+    if (!c->uv || r->island_count < 2)
+        return BAKE_OK;
+    const double ts = c->d.texture_size, min_tx = c->d.min_gutter_texels;
+    const double radius_tx = BV_GUTTER_RADIUS > 2 * min_tx ? BV_GUTTER_RADIUS : 2 * min_tx;
+    bake_edges E;
+    bake_result res = bake_edges_build(c->mesh->indices, c->T, &c->uv_weld, c->skip_uv, &E);
+    if (res != BAKE_OK)
+        return res;
+    uint32_t ns = 0;
+    for (uint32_t e = 0; e < E.edge_count; e++)
+        ns += bake_edge_faces(&E, e) == 1;
+    seg *S = bake_malloc(bake_mul_size(ns ? ns : 1, sizeof *S));
+    if (!S) {
+        bake_edges_free(&E);
+        return BAKE_ERR_NOMEM;
+    }
+    ns = 0;
+    for (uint32_t e = 0; e < E.edge_count; e++) {
+        if (bake_edge_faces(&E, e) != 1)
+            continue;
+        uint32_t h = E.he[E.first[e]];
+        const float *a = &c->uv[2 * (size_t)c->uv_weld.first[E.verts[2 * (size_t)e]]];
+        const float *b = &c->uv[2 * (size_t)c->uv_weld.first[E.verts[2 * (size_t)e + 1]]];
+        seg s = {a[0], a[1], b[0], b[1], r->triangle_island[h / 3], h / 3};
+        S[ns++] = s;
+    }
+    bake_edges_free(&E);
+    /* The work grows with the square of the radius (every nearby pair of
+     * border edges, most of them of one island), so search small first and
+     * widen only while nothing turns up: the first pass that finds a pair has
+     * found the smallest gap. The first radius covers every pair closer than
+     * min_gutter_texels, which the warning counts. */
+    gutter_best best = {INFINITY, NAN, NAN, 0, 0, 0};
+    double rad = 2 * min_tx > 4 ? 2 * min_tx : 4;
+    for (;;) {
+        if (rad > radius_tx)
+            rad = radius_tx;
+        res = gutter_pass(c, S, ns, rad / ts, min_tx / ts, &best);
+        if (res != BAKE_OK || best.d2 < INFINITY || rad >= radius_tx)
+            break;
+        rad *= 4;
+    }
+    if (res != BAKE_OK) {
+        bake_free(S);
+        return res;
+    }
+    bv_examples *ex = &c->note[BAKE_CHECK_UV_GUTTER].ex;
+    if (best.d2 < INFINITY) {
+        uint32_t ia = S[best.i].island, ib = S[best.j].island;
+        r->min_gutter_texels = sqrt(best.d2) * ts;
         r->gutter_islands[0] = ia < ib ? ia : ib;
         r->gutter_islands[1] = ia < ib ? ib : ia;
-        if (close == 0) {
+        if (best.close == 0) {
             bake_example e = bv_example();
-            e.triangle = S[bi].tri;
-            e.other = S[bj].tri;
-            e.island = S[bi].island;
+            e.triangle = S[best.i].tri;
+            e.other = S[best.j].tri;
+            e.island = S[best.i].island;
             e.value = r->min_gutter_texels;
-            e.u = bu;
-            e.v = bv;
+            e.u = best.u;
+            e.v = best.v;
             bv_add_example(ex, &e);
         }
     }
-    if (close)
-        bv_note_set(c, BAKE_CHECK_UV_GUTTER, close, BAKE_SEVERITY_WARNING,
+    if (best.close)
+        bv_note_set(c, BAKE_CHECK_UV_GUTTER, best.close, BAKE_SEVERITY_WARNING,
                     "the smallest gutter is %.4g texels at %u (islands %lld and %lld); %llu pairs "
                     "of border edges are closer than %.4g texels",
                     r->min_gutter_texels, c->d.texture_size, (long long)r->gutter_islands[0],
-                    (long long)r->gutter_islands[1], (unsigned long long)close,
-                    c->d.min_gutter_texels);
-    else if (best2 < INFINITY)
+                    (long long)r->gutter_islands[1], (unsigned long long)best.close, min_tx);
+    else if (best.d2 < INFINITY)
         bv_note_set(c, BAKE_CHECK_UV_GUTTER, 0, BAKE_SEVERITY_INFO,
                     "the smallest gutter is %.4g texels at %u (islands %lld and %lld)",
                     r->min_gutter_texels, c->d.texture_size, (long long)r->gutter_islands[0],
@@ -248,7 +274,5 @@ bake_result bv_gutter(bv_ctx *c)
                     "no two of the %u islands come within %.4g texels of each other at %u",
                     r->island_count, radius_tx, c->d.texture_size);
     bake_free(S);
-    bake_free(start);
-    bake_free(items);
     return BAKE_OK;
 }

@@ -90,30 +90,47 @@ bake_result bake_weld_exact(uint32_t n, const float *a, unsigned ad, const float
     const size_t mask = cap - 1;
     uint32_t key[WELD_MAX_DIM], other[WELD_MAX_DIM];
     uint32_t count = 0;
-    for (uint32_t v = 0; v < n; v++) {
-        load_key(key, v, a, ad, b, bd);
-        uint64_t h = 0x243f6a8885a308d3ull;
-        for (unsigned i = 0; i < dim; i++)
-            h = mix64(h ^ key[i]);
-        uint32_t tag = (uint32_t)(h >> 32);
-        size_t s = (size_t)h & mask;
-        for (;;) {
-            uint64_t e = slots[s];
-            if (e == 0) {
-                slots[s] = ((uint64_t)tag << 32) | (uint64_t)(v + 1u);
-                out->first[count] = v;
-                out->remap[v] = count++;
-                break;
-            }
-            if ((uint32_t)(e >> 32) == tag) {
-                uint32_t u = (uint32_t)e - 1u;
-                load_key(other, u, a, ad, b, bd);
-                if (memcmp(key, other, dim * sizeof *key) == 0) {
-                    out->remap[v] = out->remap[u];
+    /* Hashes are computed a batch ahead and their slots prefetched: the
+     * table is far larger than the caches and each probe would otherwise
+     * wait for memory. */
+    enum { BATCH = 16 };
+    uint64_t hb[BATCH];
+    for (uint32_t v0 = 0; v0 < n; v0 += BATCH) {
+        uint32_t nb = n - v0 < BATCH ? n - v0 : BATCH;
+        for (uint32_t i = 0; i < nb; i++) {
+            load_key(key, v0 + i, a, ad, b, bd);
+            uint64_t h = 0x243f6a8885a308d3ull;
+            for (unsigned k = 0; k < dim; k++)
+                h = mix64(h ^ key[k]);
+            hb[i] = h;
+#if defined(__GNUC__)
+            __builtin_prefetch(&slots[(size_t)h & mask]);
+#endif
+        }
+        for (uint32_t i = 0; i < nb; i++) {
+            uint32_t v = v0 + i;
+            uint64_t h = hb[i];
+            load_key(key, v, a, ad, b, bd);
+            uint32_t tag = (uint32_t)(h >> 32);
+            size_t s = (size_t)h & mask;
+            for (;;) {
+                uint64_t e = slots[s];
+                if (e == 0) {
+                    slots[s] = ((uint64_t)tag << 32) | (uint64_t)(v + 1u);
+                    out->first[count] = v;
+                    out->remap[v] = count++;
                     break;
                 }
+                if ((uint32_t)(e >> 32) == tag) {
+                    uint32_t u = (uint32_t)e - 1u;
+                    load_key(other, u, a, ad, b, bd);
+                    if (memcmp(key, other, dim * sizeof *key) == 0) {
+                        out->remap[v] = out->remap[u];
+                        break;
+                    }
+                }
+                s = (s + 1) & mask;
             }
-            s = (s + 1) & mask;
         }
     }
     bake_free(slots);
