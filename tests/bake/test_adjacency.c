@@ -72,8 +72,17 @@ static void check_mesh(const char *path)
         assert_int_equal(edges.edge_count, om.edges);
         assert_int_equal(fins.boundary_edges, om.boundary_edges);
     } else {
-        /* OpenMesh refuses faces only at complex edges or vertices. */
+        /* OpenMesh refuses faces only at complex edges or vertices: ours must see them. */
         assert_true(om.failed_faces > collapsed);
+        uint32_t *fans = bake_calloc(weld.welded_count, sizeof *fans);
+        assert_int_equal(bake_vertex_fans(m->indices, &weld, &edges, fans), BAKE_OK);
+        uint32_t nm_vertices = 0;
+        for (uint32_t v = 0; v < weld.welded_count; v++)
+            nm_vertices += fans[v] > 1;
+        bake_free(fans);
+        printf("    OpenMesh refused faces: ours has %u non-manifold edges and %u non-manifold vertices\n",
+               fins.nonmanifold_edges, nm_vertices);
+        assert_true(fins.nonmanifold_edges + nm_vertices > 0);
     }
     /* Every edge's faces really share its two welded vertices. */
     for (uint32_t e = 0; e < fins.edge_count; e++) {
