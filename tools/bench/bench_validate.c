@@ -10,11 +10,13 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "bake/bake.h"
+#include "bake/export.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #define TARGET_SECONDS 0.5
 #define MAX_RUNS 101
@@ -111,10 +113,7 @@ int main(int argc, char **argv)
     bake_mesh *mesh = NULL;
     double wall = 0;
     if (path) {
-        /* A mesh file: import and validation timed apart. The lead's plan:
-         * GLB-EXPORT-HOOK — once bake_export_glb() lands, the generated mesh
-         * below is also written to a temporary .glb and timed through this
-         * same path (import + validate from a GLB file). */
+        /* A mesh file: import and validation timed apart. */
         double imp[MAX_RUNS];
         for (int k = 0; k < runs; k++) {
             bake_mesh_free(mesh);
@@ -145,11 +144,42 @@ int main(int argc, char **argv)
                "exact overlap\n",
                kind, d.segments, d.rings, mesh->vertex_count, mesh->triangle_count, runs);
     }
+    printf("\n== from memory\n");
     int rc = validate_runs(mesh, runs, &wall);
     if (rc == 0) {
         double target = TARGET_SECONDS * (double)mesh->triangle_count / 1e6;
         printf("target %.3f s (0.5 s per 1M triangles): median %.3f s = %.2fx the target (%s)\n",
                target, wall, wall / target, wall <= target ? "met" : "MISSED");
+    }
+    if (rc == 0 && !path) {
+        /* The same mesh through a GLB file: import timed, then the checks on what it read. */
+        char glb[256];
+        snprintf(glb, sizeof glb, "/tmp/bench_validate.%ld.glb", (long)getpid());
+        if (bake_export_glb(mesh, glb, &err) != BAKE_OK) {
+            fprintf(stderr, "bench_validate: %s\n", err.message);
+            bake_mesh_free(mesh);
+            return 1;
+        }
+        double imp[MAX_RUNS];
+        bake_mesh *from_file = NULL;
+        for (int k = 0; k < runs; k++) {
+            bake_mesh_free(from_file);
+            from_file = NULL;
+            double t0 = now();
+            if (bake_import(glb, NULL, &from_file, &err) != BAKE_OK) {
+                fprintf(stderr, "bench_validate: %s\n", err.message);
+                remove(glb);
+                bake_mesh_free(mesh);
+                return 1;
+            }
+            imp[k] = now() - t0;
+        }
+        remove(glb);
+        double imp_med = median(imp, runs), wall_glb = 0;
+        printf("\n== from a GLB file: import median %.2f ms\n", 1e3 * imp_med);
+        rc = validate_runs(from_file, runs, &wall_glb);
+        printf("import + validate from GLB: %.3f s\n", imp_med + wall_glb);
+        bake_mesh_free(from_file);
     }
     bake_mesh_free(mesh);
     return rc;
