@@ -4,9 +4,14 @@
  * implementation of Morten Mikkelsen's algorithm ("Simulation of Wrinkled
  * Surfaces Revisited", 2008; the reference mikktspace.c as used by Blender and
  * the glTF exporters): per-corner tangents from the UV gradients, grouped by
- * smoothing group and by handedness, accumulated angle-weighted, orthogonalised
- * against the normal. Results agree with exporters' MikkTSpace tangents to
- * within float noise for ordinary meshes (measured in tests/bake).
+ * shared edges and by handedness, accumulated angle-weighted, orthogonalised
+ * against the normal. Compared with exporters' tangents in tests/tangents
+ * (test_tangents_gltf prints the angles per asset).
+ *
+ * Convention: glTF's. UVs are v-down (bake_mesh), and like the Blender glTF
+ * exporter we run MikkTSpace on (u, 1 - v), so the bitangent
+ * w * cross(normal, tangent.xyz) points up the image (towards -v), as glTF
+ * normal textures expect (+Y up). tangent.xyz points along +u.
  */
 #ifndef BAKE_TANGENTS_H
 #define BAKE_TANGENTS_H
@@ -17,10 +22,14 @@
 extern "C" {
 #endif
 
-/* Computes tangents for mesh (normals required; generates flat normals first when
- * the mesh has none) from UV set uv_set into mesh->tangents (xyz unit, w = +-1).
- * Where corners of one vertex need different tangents (a mirror seam), the vertex
- * is split: vertex_count may grow, indices are rewritten, attributes copied. */
+/* Computes tangents for mesh from UV set uv_set into mesh->tangents (replacing
+ * any; xyz unit, w = +-1; a vertex no triangle uses gets 0,0,0,1). Normals are
+ * required: when the mesh has none, smooth ones are generated first (face
+ * normals, area-weighted, summed over the vertices sharing a position) and kept
+ * in mesh->normals. Where corners of one vertex need different tangents (a
+ * mirror seam), the vertex is split: vertex_count may grow, indices are
+ * rewritten, attributes copied. On failure the mesh is unchanged (except for
+ * generated normals). */
 bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err);
 
 /* Angle in radians between two tangent sets' xyz, per vertex; fills mean and max.

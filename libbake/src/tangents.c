@@ -1,0 +1,214 @@
+/* tangents.c — bake_mesh_generate_tangents(): MikkTSpace frames per vertex.
+ *
+ * The frames come per triangle corner (tangents_mikk.c). A GPU wants one per
+ * vertex, so a vertex whose corners got different frames (the two sides of a
+ * mirror seam have opposite w; fans separated by a degenerate triangle can
+ * differ too) is split: the corners with the first frame met (in index order)
+ * keep the vertex, each further frame gets an appended copy of it with all its
+ * attributes, and those corners' indices are rewritten. This is what exporters
+ * do when they weld by (position, normal, UV, tangent).
+ */
+#include "bake/tangents.h"
+
+#include "tangents_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+#define NONE UINT32_MAX
+
+/* Frames closer than this per component count as one (float noise only:
+ * corners of one group share their frame exactly). */
+#define SAME_FRAME_EPS 1e-5f
+
+typedef struct vert_slot {
+    uint32_t frame; /* NONE until a corner claims the vertex */
+    uint32_t next;  /* the next copy of the same source vertex, or NONE */
+    uint32_t src;   /* the source vertex it copies */
+} vert_slot;
+
+static int same_frame(const float *a, const float *b)
+{
+    return a[3] == b[3] && fabsf(a[0] - b[0]) <= SAME_FRAME_EPS &&
+           fabsf(a[1] - b[1]) <= SAME_FRAME_EPS && fabsf(a[2] - b[2]) <= SAME_FRAME_EPS;
+}
+
+/* Grows a per-vertex float array to n vertices of width floats; the mesh stays
+ * valid if this fails (the array is only larger). */
+static int grow(float **arr, uint32_t n, uint32_t width)
+{
+    if (!*arr)
+        return 1;
+    float *p = bake_realloc(*arr, bake_mul_size(n, width * sizeof *p));
+    if (!p)
+        return 0;
+    *arr = p;
+    return 1;
+}
+
+bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err)
+{
+    if (!mesh)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_mesh_generate_tangents: no mesh");
+    const char *src = mesh->source ? mesh->source : "(mesh)";
+    if (uv_set >= mesh->uv_set_count || uv_set >= BAKE_MAX_UV_SETS || !mesh->uv[uv_set])
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: UV set %u does not exist (%u sets)",
+                              src, uv_set, mesh->uv_set_count);
+    if (mesh->triangle_count == 0)
+        return bake_error_set(err, BAKE_ERR_EMPTY, "%s: tangents: no triangles", src);
+    if (!mesh->positions || !mesh->indices)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: mesh has no positions or indices",
+                              src);
+    const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
+    const size_t corners = 3 * (size_t)T;
+    for (size_t c = 0; c < corners; c++)
+        if (mesh->indices[c] >= V)
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: tangents: triangle %zu: vertex index %u out of range (%u vertices)",
+                                  src, c / 3, mesh->indices[c], V);
+
+    if (!mesh->normals) {
+        float *n = bake_alloc_large(V, 3 * sizeof *n);
+        if (!n)
+            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: tangents: out of memory for normals", src);
+        bake_result r = bake_normals_smooth(V, mesh->positions, T, mesh->indices, n);
+        if (r != BAKE_OK) {
+            bake_free(n);
+            return bake_error_set(err, r, "%s: tangents: generating normals failed", src);
+        }
+        mesh->normals = n;
+    }
+
+    uint32_t *corner = bake_alloc_large(corners, sizeof *corner);
+    float *frames = NULL;
+    uint32_t frame_count = 0;
+    vert_slot *slot = NULL;
+    float *tangents = NULL;
+    bake_result r = BAKE_ERR_NOMEM;
+    if (!corner)
+        goto fail;
+    r = bake_mikk_corner_frames(V, mesh->positions, mesh->normals, mesh->uv[uv_set], T,
+                                mesh->indices, corner, &frames, &frame_count);
+    if (r != BAKE_OK)
+        goto fail;
+    r = BAKE_ERR_NOMEM;
+
+    /* Assign frames to vertices; corner[c] becomes c's (possibly new) vertex. */
+    size_t cap = (size_t)V + V / 16 + 16, n = V;
+    slot = bake_alloc_large(cap, sizeof *slot);
+    if (!slot)
+        goto fail;
+    for (uint32_t v = 0; v < V; v++)
+        slot[v] = (vert_slot){NONE, NONE, v};
+    for (size_t c = 0; c < corners; c++) {
+        uint32_t v = mesh->indices[c], f = corner[c];
+        if (slot[v].frame == NONE) {
+            slot[v].frame = f;
+            corner[c] = v;
+            continue;
+        }
+        uint32_t u = v;
+        for (;;) {
+            if (slot[u].frame == f || same_frame(&frames[4 * (size_t)slot[u].frame], &frames[4 * (size_t)f]))
+                break;
+            if (slot[u].next == NONE) {
+                if (n >= BAKE_MAX_VERTICES) {
+                    r = BAKE_ERR_DATA;
+                    goto fail;
+                }
+                if (n == cap) {
+                    size_t ncap = cap + cap / 2;
+                    vert_slot *p = bake_realloc(slot, bake_mul_size(ncap, sizeof *p));
+                    if (!p)
+                        goto fail;
+                    slot = p;
+                    cap = ncap;
+                }
+                slot[n] = (vert_slot){f, NONE, v};
+                slot[u].next = (uint32_t)n;
+                u = (uint32_t)n++;
+                break;
+            }
+            u = slot[u].next;
+        }
+        corner[c] = u;
+    }
+
+    /* Allocate everything before changing the mesh, so a failure leaves it as it was. */
+    const uint32_t NV = (uint32_t)n;
+    tangents = bake_alloc_large(NV, 4 * sizeof *tangents);
+    if (!tangents)
+        goto fail;
+    if (NV > V) {
+        int ok = grow(&mesh->positions, NV, 3) && grow(&mesh->normals, NV, 3);
+        for (uint32_t s = 0; ok && s < mesh->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
+            ok = grow(&mesh->uv[s], NV, 2);
+        if (!ok)
+            goto fail;
+        for (uint32_t k = V; k < NV; k++) {
+            uint32_t s0 = slot[k].src;
+            memcpy(&mesh->positions[3 * (size_t)k], &mesh->positions[3 * (size_t)s0], 3 * sizeof(float));
+            memcpy(&mesh->normals[3 * (size_t)k], &mesh->normals[3 * (size_t)s0], 3 * sizeof(float));
+            for (uint32_t s = 0; s < mesh->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
+                if (mesh->uv[s])
+                    memcpy(&mesh->uv[s][2 * (size_t)k], &mesh->uv[s][2 * (size_t)s0], 2 * sizeof(float));
+        }
+    }
+    for (uint32_t k = 0; k < NV; k++) {
+        float *d = &tangents[4 * (size_t)k];
+        if (slot[k].frame == NONE) {
+            /* referenced by no triangle: no tangent (zero, which compare skips) */
+            d[0] = d[1] = d[2] = 0;
+            d[3] = 1;
+        } else {
+            memcpy(d, &frames[4 * (size_t)slot[k].frame], 4 * sizeof *d);
+        }
+    }
+    memcpy(mesh->indices, corner, corners * sizeof *corner);
+    bake_free(mesh->tangents);
+    mesh->tangents = tangents;
+    mesh->vertex_count = NV;
+    bake_free(corner);
+    bake_free(frames);
+    bake_free(slot);
+    return BAKE_OK;
+
+fail:
+    bake_free(corner);
+    bake_free(frames);
+    bake_free(slot);
+    bake_free(tangents);
+    if (r == BAKE_ERR_DATA)
+        return bake_error_set(err, r, "%s: tangents: splitting seams needs more than %u vertices", src,
+                              BAKE_MAX_VERTICES);
+    return bake_error_set(err, r, "%s: tangents: out of memory (%u vertices, %u triangles)", src, V, T);
+}
+
+uint32_t bake_tangents_compare(const float *a, const float *b, uint32_t vertex_count, double *mean,
+                               double *max)
+{
+    double sum = 0, worst = 0;
+    uint32_t count = 0;
+    for (uint32_t v = 0; a && b && v < vertex_count; v++) {
+        const float *p = &a[4 * (size_t)v], *q = &b[4 * (size_t)v];
+        if ((p[0] == 0 && p[1] == 0 && p[2] == 0) || (q[0] == 0 && q[1] == 0 && q[2] == 0))
+            continue;
+        double cx = (double)p[1] * q[2] - (double)p[2] * q[1];
+        double cy = (double)p[2] * q[0] - (double)p[0] * q[2];
+        double cz = (double)p[0] * q[1] - (double)p[1] * q[0];
+        double dot = (double)p[0] * q[0] + (double)p[1] * q[1] + (double)p[2] * q[2];
+        /* atan2 of |a x b| and a . b: exact near 0 and pi, no need for unit inputs */
+        double angle = atan2(sqrt(cx * cx + cy * cy + cz * cz), dot);
+        if (!isfinite(angle))
+            angle = 3.14159265358979323846; /* NaN/Inf in either: as different as can be */
+        sum += angle;
+        if (angle > worst)
+            worst = angle;
+        count++;
+    }
+    if (mean)
+        *mean = count ? sum / count : 0;
+    if (max)
+        *max = worst;
+    return count;
+}

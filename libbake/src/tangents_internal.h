@@ -1,0 +1,48 @@
+/* tangents_internal.h — the pieces behind bake_mesh_generate_tangents().
+ *
+ *   alloc_large.c    big arrays, with a huge-page hint (page faults dominate otherwise)
+ *   weld.c           vertices with bitwise-identical attributes -> one representative
+ *   normals.c        smooth normals when a mesh has none
+ *   tangents_mikk.c  MikkTSpace per-corner tangent frames
+ *   tangents.c       the public entry: checks, per-vertex output, vertex splitting
+ */
+#ifndef BAKE_TANGENTS_INTERNAL_H
+#define BAKE_TANGENTS_INTERNAL_H
+
+#include "bake/mesh.h"
+
+/* bake_malloc(count * size) (NULL on overflow) for arrays of megabytes that are
+ * written soon after: on Linux the block's interior is marked for transparent
+ * huge pages. Free with bake_free. */
+void *bake_alloc_large(size_t count, size_t size);
+
+/* One attribute array of a weld key: width floats per vertex. */
+typedef struct bake_weld_attr {
+    const float *data;
+    uint32_t width;
+} bake_weld_attr;
+
+/* rep[v] = the lowest vertex index whose key (the attrs' floats, compared as
+ * bits) equals v's, so rep[rep[v]] == rep[v]. canon_zero: treat -0.0 as +0.0.
+ * Hashing on flat arrays: O(vertex_count), one allocation. */
+bake_result bake_weld_vertices(uint32_t vertex_count, const bake_weld_attr *attrs,
+                               uint32_t attr_count, int canon_zero, uint32_t *rep);
+
+/* Unit normals (3 per vertex) into normals: each triangle's area-weighted face
+ * normal summed over all vertices that share its corners' positions (welded
+ * bitwise), so normals are smooth across UV seams. Sums of zero stay zero. */
+bake_result bake_normals_smooth(uint32_t vertex_count, const float *positions,
+                                uint32_t triangle_count, const uint32_t *indices, float *normals);
+
+/* MikkTSpace frames per triangle corner. Indices must be in range.
+ * corner_frame: 3 * triangle_count entries, each an index into *frames
+ * (4 floats per frame: unit tangent xyz, w = +-1). Frame 0 is the reference's
+ * default (1,0,0) with w = -1, used where the reference leaves a corner's
+ * space untouched. *frames is bake_malloc'ed; the caller frees it. */
+bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *positions,
+                                    const float *normals, const float *uv,
+                                    uint32_t triangle_count, const uint32_t *indices,
+                                    uint32_t *corner_frame, float **frames,
+                                    uint32_t *frame_count);
+
+#endif
