@@ -59,6 +59,9 @@ bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_e
     if (!mesh->positions || !mesh->indices)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: mesh has no positions or indices",
                               src);
+    if (mesh->triangle_count > UINT32_MAX / 3 || mesh->vertex_count > BAKE_MAX_VERTICES)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: %u triangles / %u vertices: too many",
+                              src, mesh->triangle_count, mesh->vertex_count);
     const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
     const size_t corners = 3 * (size_t)T;
     for (size_t c = 0; c < corners; c++)
