@@ -74,7 +74,7 @@ bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_e
         float *n = bake_alloc_large(V, 3 * sizeof *n);
         if (!n)
             return bake_error_set(err, BAKE_ERR_NOMEM, "%s: tangents: out of memory for normals", src);
-        bake_result r = bake_normals_smooth(V, mesh->positions, T, mesh->indices, n);
+        bake_result r = bake_tangents_smooth_normals(V, mesh->positions, T, mesh->indices, n);
         if (r != BAKE_OK) {
             bake_free(n);
             return bake_error_set(err, r, "%s: tangents: generating normals failed", src);

@@ -1,8 +1,8 @@
 /* tangents_internal.h — the pieces behind bake_mesh_generate_tangents().
  *
  *   alloc_large.c    big arrays, with a huge-page hint (page faults dominate otherwise)
- *   weld.c           vertices with bitwise-identical attributes -> one representative
- *   normals.c        smooth normals when a mesh has none
+ *   tangents_weld.c  vertices with bitwise-identical attributes -> one representative
+ *   tangents_normals.c smooth normals when a mesh has none
  *   tangents_mikk.c  MikkTSpace per-corner tangent frames
  *   tangents.c       the public entry: checks, per-vertex output, vertex splitting
  */
@@ -17,21 +17,21 @@
 void *bake_alloc_large(size_t count, size_t size);
 
 /* One attribute array of a weld key: width floats per vertex. */
-typedef struct bake_weld_attr {
+typedef struct bake_tangents_weld_attr {
     const float *data;
     uint32_t width;
-} bake_weld_attr;
+} bake_tangents_weld_attr;
 
 /* rep[v] = the lowest vertex index whose key (the attrs' floats, compared as
  * bits) equals v's, so rep[rep[v]] == rep[v]. canon_zero: treat -0.0 as +0.0.
  * Hashing on flat arrays: O(vertex_count), one allocation. */
-bake_result bake_weld_vertices(uint32_t vertex_count, const bake_weld_attr *attrs,
+bake_result bake_tangents_weld(uint32_t vertex_count, const bake_tangents_weld_attr *attrs,
                                uint32_t attr_count, int canon_zero, uint32_t *rep);
 
 /* Unit normals (3 per vertex) into normals: each triangle's area-weighted face
  * normal summed over all vertices that share its corners' positions (welded
  * bitwise), so normals are smooth across UV seams. Sums of zero stay zero. */
-bake_result bake_normals_smooth(uint32_t vertex_count, const float *positions,
+bake_result bake_tangents_smooth_normals(uint32_t vertex_count, const float *positions,
                                 uint32_t triangle_count, const uint32_t *indices, float *normals);
 
 /* MikkTSpace frames per triangle corner. Indices must be in range.

@@ -37,12 +37,23 @@
  *     first good corner with the same welded index. Corners no group reached
  *     keep the reference's initial space: (1,0,0) with w = -1.
  *
- * Differences from the reference (all documented in tangents.h's caller):
+ * UVs: glTF's v runs down the image; the exporters (Blender) run MikkTSpace
+ * on v-up coordinates, 1 - v. We negate the v differences instead, which is
+ * exact in floats and gives the same frames up to rounding: dP/du unchanged,
+ * orientation (hence w) flipped.
+ *
+ * Differences from the reference:
  *  - fAngularThreshold: the reference's default entry (genTangSpaceDefault,
  *    180 degrees, what exporters call) splits a group into subgroups only when
  *    two of its projected derivatives are exactly opposite (cos <= -1); we
  *    never split. Magnitudes and bitangents (m_setTSpace) are not produced.
- *  - acosf instead of (float)acos: may differ in the last bit.
+ *  - Quads: the reference takes quads and splits them itself (along the
+ *    shorter UV diagonal, both halves always in one group, their shared
+ *    corners averaged). Our meshes are triangles already, so an exporter that
+ *    fed MikkTSpace quads may differ where its diagonal or grouping differs.
+ *  - Float detail: acosf for (float)acos, the corner angle's cosine from one
+ *    division instead of two normalised edges, UV v negated instead of 1 - v:
+ *    differences in the last bits only.
  */
 #include "tangents_internal.h"
 
@@ -222,9 +233,14 @@ static void eval_tspace(const uint32_t *members, size_t count, vec3 n, const flo
         const vec3 p0 = load3(&positions[3 * (size_t)w[prev3(c)]]);
         const vec3 p1 = load3(&positions[3 * (size_t)w[c]]);
         const vec3 p2 = load3(&positions[3 * (size_t)w[next3(c)]]);
-        const vec3 v1 = project_normalize(n, sub3(p0, p1));
-        const vec3 v2 = project_normalize(n, sub3(p2, p1));
-        float cosa = dot3(v1, v2);
+        /* the corner's angle between the edges projected on the normal's plane;
+         * the reference normalises both edges first, we divide once (same
+         * value up to rounding; a zero edge gives cos 0 in both) */
+        const vec3 e1 = sub3(p0, p1), e2 = sub3(p2, p1);
+        const vec3 v1 = sub3(e1, scale3(dot3(n, e1), n));
+        const vec3 v2 = sub3(e2, scale3(dot3(n, e2), n));
+        const float den = sqrtf(dot3(v1, v1)) * sqrtf(dot3(v2, v2));
+        float cosa = den > 0 ? dot3(v1, v2) / den : 0.0f;
         cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
         const float angle = acosf(cosa);
         sum.x += angle * os.x;
@@ -262,8 +278,8 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
 
     /* 1. Weld. */
     {
-        const bake_weld_attr key[3] = {{positions, 3}, {normals, 3}, {uv, 2}};
-        r = bake_weld_vertices(vertex_count, key, 3, 0, rep);
+        const bake_tangents_weld_attr key[3] = {{positions, 3}, {normals, 3}, {uv, 2}};
+        r = bake_tangents_weld(vertex_count, key, 3, 0, rep);
         if (r != BAKE_OK)
             goto done;
         r = BAKE_ERR_NOMEM;

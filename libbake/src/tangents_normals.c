@@ -1,4 +1,4 @@
-/* normals.c — smooth vertex normals for meshes that come without any.
+/* tangents_normals.c — smooth vertex normals for meshes that come without any.
  *
  * Each triangle adds its cross product (twice its area times its unit normal,
  * so large faces weigh more) to every position its corners sit on; positions
@@ -10,14 +10,14 @@
 #include <math.h>
 #include <string.h>
 
-bake_result bake_normals_smooth(uint32_t vertex_count, const float *positions,
+bake_result bake_tangents_smooth_normals(uint32_t vertex_count, const float *positions,
                                 uint32_t triangle_count, const uint32_t *indices, float *normals)
 {
     uint32_t *rep = bake_alloc_large(vertex_count, sizeof *rep);
     if (!rep)
         return BAKE_ERR_NOMEM;
-    const bake_weld_attr key = {positions, 3};
-    bake_result r = bake_weld_vertices(vertex_count, &key, 1, 1, rep);
+    const bake_tangents_weld_attr key = {positions, 3};
+    bake_result r = bake_tangents_weld(vertex_count, &key, 1, 1, rep);
     if (r != BAKE_OK) {
         bake_free(rep);
         return r;
