@@ -176,20 +176,72 @@ static bake_result write_maps(const char *dir, const bake_hair_map *hair, const 
     return r;
 }
 
-/* Encodes a texture's levels into one chunk through the writer. */
+/* A texture chunk (FORMAT.md "Textures") streamed into the writer: header and
+ * level table, then each level at a 16-byte boundary; no copy of the texels. */
 static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint32_t levels,
                               uint32_t format, uint8_t *const *level, fur_error *ferr)
 {
-    const uint8_t *lv[FUR_MAX_LEVELS];
-    for (uint32_t l = 0; l < levels && l < FUR_MAX_LEVELS; l++)
-        lv[l] = level[l];
-    uint64_t n = fur_texture_encode(size, size, levels, format, lv, NULL);
-    uint8_t *buf = bake_malloc((size_t)n);
+    static const uint8_t zeros[16];
+    const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
+    uint8_t head[32 + 16 * FUR_MAX_LEVELS + 16];
+    memset(head, 0, sizeof head);
+    uint64_t pos = (32 + 16ull * levels + 15) & ~(uint64_t)15;
+    const uint64_t head_size = pos;
+    uint32_t fields[4] = {size, size, levels, format};
+    memcpy(head, fields, sizeof fields);
+    uint32_t s = size;
+    for (uint32_t l = 0; l < levels; l++) {
+        uint64_t bytes = (uint64_t)s * s * bpp;
+        uint64_t entry[2] = {pos, bytes};
+        memcpy(head + 32 + 16 * l, entry, sizeof entry);
+        pos = (pos + bytes + 15) & ~(uint64_t)15;
+        s = s > 1 ? s / 2 : 1;
+    }
+    fur_result r = fur_writer_begin_chunk(w, type, FUR_CHUNK_REQUIRED, ferr);
+    if (r == FUR_OK)
+        r = fur_writer_append(w, head, head_size, ferr);
+    s = size;
+    for (uint32_t l = 0; r == FUR_OK && l < levels; l++) {
+        uint64_t bytes = (uint64_t)s * s * bpp;
+        r = fur_writer_append(w, level[l], bytes, ferr);
+        if (r == FUR_OK && bytes % 16)
+            r = fur_writer_append(w, zeros, 16 - bytes % 16, ferr);
+        s = s > 1 ? s / 2 : 1;
+    }
+    return r;
+}
+
+/* EDGE then FINS, made block by block into one reusable buffer. */
+static fur_result add_edges_and_fins(fur_writer *w, const bake_mesh *mesh, uint32_t uv_set,
+                                     const bake_weld *weld, const bake_edges *edges, int keep_nm,
+                                     const bake_fin_set *counts, double *fin_seconds, fur_error *ferr)
+{
+    enum { BLOCK = 16384 };
+    fur_fin *buf = bake_malloc(BLOCK * sizeof *buf); /* 1 MiB, reused */
     if (!buf)
         return FUR_ERR_NOMEM;
-    fur_texture_encode(size, size, levels, format, lv, buf);
-    fur_result r = fur_writer_add(w, type, FUR_CHUNK_REQUIRED, buf, n, ferr);
+    fur_result r = fur_writer_begin_chunk(w, FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, ferr);
+    for (uint32_t e = 0; r == FUR_OK && e < counts->edge_count; e += BLOCK) {
+        uint32_t n = counts->edge_count - e < BLOCK ? counts->edge_count - e : BLOCK;
+        bake_fins_emit(mesh, uv_set, weld, edges, keep_nm, e, n, (fur_edge *)(void *)buf, NULL);
+        r = fur_writer_append(w, buf, 16ull * n, ferr);
+    }
+    if (r == FUR_OK)
+        r = fur_writer_begin_chunk(w, FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, ferr);
+    uint32_t written = 0;
+    for (uint32_t e = 0; r == FUR_OK && e < counts->edge_count; e += BLOCK) {
+        uint32_t n = counts->edge_count - e < BLOCK ? counts->edge_count - e : BLOCK;
+        double t0 = now();
+        uint32_t f = bake_fins_emit(mesh, uv_set, weld, edges, keep_nm, e, n, NULL, buf);
+        *fin_seconds += now() - t0;
+        written += f;
+        r = fur_writer_append(w, buf, 64ull * f, ferr);
+    }
     bake_free(buf);
+    if (r == FUR_OK && written != counts->fin_count) { /* counted and made by one rule: cannot differ */
+        ferr->code = r = FUR_ERR_ARGUMENT;
+        snprintf(ferr->message, sizeof ferr->message, "fins: %u made, %u counted", written, counts->fin_count);
+    }
     return r;
 }
 
@@ -315,11 +367,11 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
         bake_error_set(err, r, "%s: adjacency: out of memory", mesh->source);
         goto done;
     }
+    /* Fins are counted here and their records made while they are written (in
+     * blocks: no array of them all); the time of making them is charged here. */
     stage_begin(&clk, BAKE_STAGE_FINS);
-    r = bake_fins_build(mesh, fur_uv, &weld, &edges, d.keep_nonmanifold_fins, &fins, err);
+    bake_fins_count(&edges, d.keep_nonmanifold_fins, &fins);
     stage_end(&clk);
-    if (r != BAKE_OK)
-        goto done;
 
     /* hair */
     stage_begin(&clk, BAKE_STAGE_HAIR);
@@ -403,14 +455,15 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
             {FUR_CHUNK_VUVM, 0, mesh->uv[d.uv_set], 8 * V},
             {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
             {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, weld.remap, 4 * V},
-            {FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, fins.edges, 16ull * fins.edge_count},
-            {FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, fins.fins, 64ull * fins.fin_count},
         };
         fur_writer *w = NULL;
         fur_error ferr = {0};
         fur_result fr = fur_writer_create(out_path, &w, &ferr);
         for (size_t i = 0; fr == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++)
             fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
+        if (fr == FUR_OK)
+            fr = add_edges_and_fins(w, mesh, fur_uv, &weld, &edges, d.keep_nonmanifold_fins, &fins,
+                                    &stats->seconds[BAKE_STAGE_FINS], &ferr);
         if (fr == FUR_OK)
             fr = add_texture(w, FUR_CHUNK_HAIR, hair->size, hair->levels, FUR_TEXTURE_RG8, hair->level, &ferr);
         if (fr == FUR_OK)

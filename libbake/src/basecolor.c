@@ -18,11 +18,22 @@ static float srgb_to_linear(float c)
     return c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f);
 }
 
-static uint8_t linear_to_srgb8(float c)
+/* Linear -> sRGB8 through a table over 4096 steps of linear light: exact to the
+ * 8-bit output everywhere but in the darkest few values, where it stays within 1. */
+#define SRGB_LUT_SIZE 4096
+static void srgb_encode_table(uint8_t lut[SRGB_LUT_SIZE + 1])
+{
+    for (int i = 0; i <= SRGB_LUT_SIZE; i++) {
+        float c = (float)i / SRGB_LUT_SIZE;
+        float s = c <= 0.0031308f ? c * 12.92f : 1.055f * powf(c, 1.0f / 2.4f) - 0.055f;
+        lut[i] = (uint8_t)(s * 255.0f + 0.5f);
+    }
+}
+
+static uint8_t linear_to_srgb8(const uint8_t lut[SRGB_LUT_SIZE + 1], float c)
 {
     c = c < 0 ? 0 : c > 1 ? 1 : c;
-    float s = c <= 0.0031308f ? c * 12.92f : 1.055f * powf(c, 1.0f / 2.4f) - 0.055f;
-    return (uint8_t)(s * 255.0f + 0.5f);
+    return lut[(int)(c * SRGB_LUT_SIZE + 0.5f)];
 }
 
 typedef struct image_ref {
@@ -63,9 +74,15 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
     float lut[256];
     for (int i = 0; i < 256; i++)
         lut[i] = srgb_to_linear(i / 255.0f);
+    uint8_t enc[SRGB_LUT_SIZE + 1];
+    srgb_encode_table(enc);
     const size_t texels = (size_t)size * size;
-    float *lin = bake_calloc(texels, 4 * sizeof(float));
-    uint8_t *covered = bake_calloc(texels, 1);
+    float *lin = bake_alloc_large(texels, 4 * sizeof(float));
+    uint8_t *covered = bake_alloc_large(texels, 1);
+    if (lin)
+        memset(lin, 0, texels * 4 * sizeof(float));
+    if (covered)
+        memset(covered, 0, texels);
     if (!lin || !covered) {
         bake_free(lin);
         bake_free(covered);
@@ -130,40 +147,95 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
                 covered[(size_t)y * size + (size_t)x] = 1;
             }
     }
-    /* Fill uncovered texels from covered neighbours, ring by ring. */
-    for (int ring = 0; ring < 8; ring++) {
-        int changed = 0;
+    /* Fill uncovered texels from covered neighbours, ring by ring: each ring
+     * visits only the texels next to the last one (a frontier list). */
+    uint32_t *front = NULL, *next = NULL;
+    size_t nfront = 0;
+    {
+        size_t cap = 0;
         for (uint32_t y = 0; y < size; y++)
             for (uint32_t x = 0; x < size; x++) {
                 size_t i = (size_t)y * size + x;
                 if (covered[i])
                     continue;
-                float acc[4] = {0, 0, 0, 0};
-                int n = 0;
-                for (int dy = -1; dy <= 1; dy++)
-                    for (int dx = -1; dx <= 1; dx++) {
+                int near = 0;
+                for (int dy = -1; dy <= 1 && !near; dy++)
+                    for (int dx = -1; dx <= 1 && !near; dx++) {
                         long nx = (long)x + dx, ny = (long)y + dy;
-                        if (nx < 0 || ny < 0 || nx >= (long)size || ny >= (long)size)
-                            continue;
-                        size_t j = (size_t)ny * size + (size_t)nx;
-                        if (covered[j] == 1) {
-                            for (int k = 0; k < 4; k++)
-                                acc[k] += lin[4 * j + k];
-                            n++;
-                        }
+                        near = nx >= 0 && ny >= 0 && nx < (long)size && ny < (long)size &&
+                               covered[(size_t)ny * size + (size_t)nx] == 1;
                     }
-                if (n) {
-                    for (int k = 0; k < 4; k++)
-                        lin[4 * i + k] = acc[k] / (float)n;
-                    covered[i] = 2; /* filled this ring: a source from the next ring on */
-                    changed = 1;
+                if (!near)
+                    continue;
+                if (nfront == cap) {
+                    cap = cap ? 2 * cap : 4096;
+                    uint32_t *g = bake_realloc(front, cap * sizeof *g);
+                    if (!g)
+                        break;
+                    front = g;
                 }
+                front[nfront++] = (uint32_t)i;
+                covered[i] = 3; /* queued */
             }
-        for (size_t i = 0; i < texels; i++)
-            covered[i] = covered[i] ? 1 : 0;
-        if (!changed)
-            break;
     }
+    for (int ring = 0; ring < 8 && nfront; ring++) {
+        for (size_t f = 0; f < nfront; f++) {
+            size_t i = front[f];
+            uint32_t x = (uint32_t)(i % size), y = (uint32_t)(i / size);
+            float acc[4] = {0, 0, 0, 0};
+            int n = 0;
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    long nx = (long)x + dx, ny = (long)y + dy;
+                    if (nx < 0 || ny < 0 || nx >= (long)size || ny >= (long)size)
+                        continue;
+                    size_t j = (size_t)ny * size + (size_t)nx;
+                    if (covered[j] == 1) {
+                        for (int k = 0; k < 4; k++)
+                            acc[k] += lin[4 * j + k];
+                        n++;
+                    }
+                }
+            for (int k = 0; k < 4; k++)
+                lin[4 * i + k] = n ? acc[k] / (float)n : 0.0f;
+        }
+        /* The ring becomes a source; its uncovered neighbours form the next. */
+        size_t nnext = 0, cap = nfront * 2 + 16;
+        bake_free(next);
+        next = bake_malloc(cap * sizeof *next);
+        for (size_t f = 0; f < nfront; f++)
+            covered[front[f]] = 1;
+        for (size_t f = 0; next && f < nfront; f++) {
+            size_t i = front[f];
+            uint32_t x = (uint32_t)(i % size), y = (uint32_t)(i / size);
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    long nx = (long)x + dx, ny = (long)y + dy;
+                    if (nx < 0 || ny < 0 || nx >= (long)size || ny >= (long)size)
+                        continue;
+                    size_t j = (size_t)ny * size + (size_t)nx;
+                    if (covered[j])
+                        continue;
+                    if (nnext == cap) {
+                        cap *= 2;
+                        uint32_t *g = bake_realloc(next, cap * sizeof *g);
+                        if (!g)
+                            break;
+                        next = g;
+                    }
+                    covered[j] = 3;
+                    next[nnext++] = (uint32_t)j;
+                }
+        }
+        uint32_t *t = front;
+        front = next;
+        next = t;
+        nfront = next ? nnext : 0;
+    }
+    for (size_t f = 0; f < nfront; f++)
+        covered[front[f]] = 0; /* queued but never filled */
+    bake_free(front);
+    bake_free(next);
     double mean[4] = {0, 0, 0, 0};
     size_t ncov = 0;
     for (size_t i = 0; i < texels; i++)
@@ -186,14 +258,14 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
     uint32_t s = size;
     bake_result r = BAKE_OK;
     for (uint32_t l = 0; l < levels; l++) {
-        out->level[l] = bake_malloc((size_t)s * s * 4);
+        out->level[l] = bake_alloc_large((size_t)s * s, 4);
         if (!out->level[l]) {
             r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
             break;
         }
         for (size_t i = 0; i < (size_t)s * s; i++) {
             for (int k = 0; k < 3; k++)
-                out->level[l][4 * i + k] = linear_to_srgb8(lin[4 * i + k]);
+                out->level[l][4 * i + k] = linear_to_srgb8(enc, lin[4 * i + k]);
             float a = lin[4 * i + 3];
             out->level[l][4 * i + 3] = (uint8_t)((a < 0 ? 0 : a > 1 ? 1 : a) * 255.0f + 0.5f);
         }

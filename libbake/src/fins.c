@@ -40,40 +40,38 @@ static void face_normal(const bake_mesh *m, uint32_t t, float out[3])
         out[j] = (float)(n[j] / len);
 }
 
-bake_result bake_fins_build(const bake_mesh *m, uint32_t uv_set, const bake_weld *weld,
-                            const bake_edges *edges, int keep_nonmanifold, bake_fin_set *out,
-                            bake_error *err)
+void bake_fins_count(const bake_edges *edges, int keep_nonmanifold, bake_fin_set *c)
 {
-    memset(out, 0, sizeof *out);
-    const uint32_t E = edges->edge_count;
-    out->edge_count = E;
-    out->edges = bake_malloc(bake_mul_size(E, sizeof *out->edges));
-    out->fins = bake_malloc(bake_mul_size(E, sizeof *out->fins));
-    if (!out->edges || !out->fins) {
-        bake_fin_set_free(out);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: fins: out of memory (%u edges)", m->source, E);
+    memset(c, 0, sizeof *c);
+    c->edge_count = edges->edge_count;
+    for (uint32_t e = 0; e < edges->edge_count; e++) {
+        const uint32_t nf = bake_edge_faces(edges, e);
+        c->boundary_edges += nf == 1;
+        c->nonmanifold_edges += nf > 2;
     }
+    c->fin_count = c->edge_count - (keep_nonmanifold ? 0 : c->nonmanifold_edges);
+}
+
+uint32_t bake_fins_emit(const bake_mesh *m, uint32_t uv_set, const bake_weld *weld,
+                        const bake_edges *edges, int keep_nonmanifold, uint32_t first, uint32_t n,
+                        fur_edge *edge_out, fur_fin *fin_out)
+{
     const float *uv = m->uv[uv_set];
     uint32_t F = 0;
-    for (uint32_t e = 0; e < E; e++) {
+    for (uint32_t e = first; e < first + n; e++) {
         const uint32_t nf = bake_edge_faces(edges, e);
         const uint32_t h0 = edges->he[edges->first[e]];
         const uint32_t t0 = h0 / 3, t1 = nf >= 2 ? edges->he[edges->first[e] + 1] / 3 : FUR_NO_FACE;
-        fur_edge *fe = &out->edges[e];
-        fe->v0 = edges->verts[2 * e];
-        fe->v1 = edges->verts[2 * e + 1];
-        fe->f0 = t0;
-        fe->f1 = t1;
-        uint32_t flags = nf == 1 ? FUR_FIN_BOUNDARY : nf > 2 ? FUR_FIN_NONMANIFOLD : 0;
-        out->boundary_edges += nf == 1;
-        out->nonmanifold_edges += nf > 2;
-        if (nf > 2 && !keep_nonmanifold)
+        const uint32_t v0 = edges->verts[2 * e];
+        if (edge_out)
+            edge_out[e - first] = (fur_edge){v0, edges->verts[2 * e + 1], t0, t1};
+        if (!fin_out || (nf > 2 && !keep_nonmanifold))
             continue;
-        fur_fin *f = &out->fins[F++];
+        fur_fin *f = &fin_out[F++];
         memset(f, 0, sizeof *f);
         /* The edge's vertices as face t0 has them, v0's end first. */
         uint32_t a = m->indices[h0], b = m->indices[3 * t0 + (h0 % 3 + 1) % 3];
-        if (weld->remap[a] != fe->v0) {
+        if (weld->remap[a] != v0) {
             uint32_t s = a;
             a = b;
             b = s;
@@ -81,7 +79,7 @@ bake_result bake_fins_build(const bake_mesh *m, uint32_t uv_set, const bake_weld
         f->edge = e;
         f->va = a;
         f->vb = b;
-        f->flags = flags;
+        f->flags = nf == 1 ? FUR_FIN_BOUNDARY : nf > 2 ? FUR_FIN_NONMANIFOLD : 0;
         face_normal(m, t0, f->n0);
         if (t1 != FUR_NO_FACE)
             face_normal(m, t1, f->n1);
@@ -95,7 +93,22 @@ bake_result bake_fins_build(const bake_mesh *m, uint32_t uv_set, const bake_weld
         f->uvb[0] = uv[2 * (size_t)b];
         f->uvb[1] = uv[2 * (size_t)b + 1];
     }
-    out->fin_count = F;
+    return F;
+}
+
+bake_result bake_fins_build(const bake_mesh *m, uint32_t uv_set, const bake_weld *weld,
+                            const bake_edges *edges, int keep_nonmanifold, bake_fin_set *out,
+                            bake_error *err)
+{
+    bake_fins_count(edges, keep_nonmanifold, out);
+    const uint32_t E = out->edge_count;
+    out->edges = bake_alloc_large(E, sizeof *out->edges);
+    out->fins = bake_alloc_large(E, sizeof *out->fins);
+    if (!out->edges || !out->fins) {
+        bake_fin_set_free(out);
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: fins: out of memory (%u edges)", m->source, E);
+    }
+    out->fin_count = bake_fins_emit(m, uv_set, weld, edges, keep_nonmanifold, 0, E, out->edges, out->fins);
     return BAKE_OK;
 }
 

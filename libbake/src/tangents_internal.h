@@ -14,7 +14,7 @@
 /* bake_malloc(count * size) (NULL on overflow) for arrays of megabytes that are
  * written soon after: on Linux the block's interior is marked for transparent
  * huge pages. Free with bake_free. */
-void *bake_alloc_large(size_t count, size_t size);
+#include "alloc_large.h"
 
 /* One attribute array of a weld key: width floats per vertex. */
 typedef struct bake_tangents_weld_attr {
