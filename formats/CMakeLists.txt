@@ -8,6 +8,6 @@ target_include_directories(formats
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(formats PRIVATE m)
+target_link_libraries(formats PRIVATE m PUBLIC Threads::Threads)
 install(TARGETS formats EXPORT furbakeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/fur DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

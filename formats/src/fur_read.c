@@ -12,6 +12,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -141,9 +142,154 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
 
 static int finite_nonneg(float x) { return isfinite(x) && x >= 0.0f; }
 
+/* A fuzzing build ignores checksum mismatches so mutated inputs reach the layout
+ * checks behind them (the fuzzer cannot forge XXH64); never in a real build. */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define CHECKSUM_BAD(computed, stored) ((void)(computed), (void)(stored), 0)
+#else
+#define CHECKSUM_BAD(computed, stored) ((computed) != (stored))
+#endif
+
+/* Checksums and index scans in one pass over each chunk, 64 KiB at a time:
+ * the scan reads the block while the hash has just brought it into cache, so
+ * checking the indices costs next to nothing beyond the hash. Large files
+ * split their chunks over two threads (greedy by size). */
+typedef struct scan_counts {
+    uint64_t V, T, W, E; /* from PARM, when its checksum and size were right */
+    int valid;
+} scan_counts;
+
+typedef struct chunk_check {
+    int checksum_ok;
+    int scanned;   /* the index scan ran over the whole chunk */
+    int scan_ok;   /* ... and found every index in range */
+} chunk_check;
+
+enum { SCAN_NONE = 0, SCAN_TIDX, SCAN_WELD, SCAN_EDGE, SCAN_FINS };
+
+static int scan_kind(uint32_t type, uint64_t size, const scan_counts *n)
+{
+    if (!n->valid)
+        return SCAN_NONE;
+    if (type == FUR_CHUNK_TIDX && size == 12 * n->T) return SCAN_TIDX;
+    if (type == FUR_CHUNK_WELD && size == 4 * n->V) return SCAN_WELD;
+    if (type == FUR_CHUNK_EDGE && size == 16 * n->E) return SCAN_EDGE;
+    if (type == FUR_CHUNK_FINS && size % 64 == 0) return SCAN_FINS;
+    return SCAN_NONE;
+}
+
+/* 1 when every index in the block is in range (branch-free accumulation). */
+static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const scan_counts *n)
+{
+    uint32_t bad = 0;
+    if (kind == SCAN_TIDX || kind == SCAN_WELD) {
+        const uint32_t *x = (const uint32_t *)(const void *)p;
+        const uint64_t limit = kind == SCAN_TIDX ? n->V : n->W;
+        uint32_t maxi = 0;
+        for (uint64_t i = 0; i < bytes / 4; i++)
+            maxi = x[i] > maxi ? x[i] : maxi;
+        bad = maxi >= limit;
+    } else if (kind == SCAN_EDGE) {
+        const fur_edge *e = (const fur_edge *)(const void *)p;
+        for (uint64_t i = 0; i < bytes / 16; i++)
+            bad |= (e[i].v0 >= e[i].v1) | (e[i].v1 >= n->W) | (e[i].f0 >= n->T) |
+                   ((e[i].f1 >= n->T) & (e[i].f1 != FUR_NO_FACE));
+    } else if (kind == SCAN_FINS) {
+        const fur_fin *f = (const fur_fin *)(const void *)p;
+        for (uint64_t i = 0; i < bytes / 64; i++)
+            bad |= (f[i].edge >= n->E) | (f[i].va >= n->V) | (f[i].vb >= n->V) | ((f[i].flags & ~3u) != 0);
+    }
+    return !bad;
+}
+
+static void check_chunk(const uint8_t *d, const fur_chunk_info *c, const scan_counts *n, chunk_check *out)
+{
+    const int kind = scan_kind(c->type, c->size, n);
+    if (kind == SCAN_NONE) {
+        out->checksum_ok = !CHECKSUM_BAD(fur_checksum(d + c->offset, (size_t)c->size), c->checksum);
+        return;
+    }
+    fur_hasher h;
+    fur_hasher_reset(&h);
+    int ok = 1;
+    const uint64_t block = 1u << 16; /* a multiple of every record size that divides it (4, 16, 64) */
+    for (uint64_t o = 0; o < c->size; o += block) {
+        uint64_t len = c->size - o < block ? c->size - o : block;
+        fur_hasher_update(&h, d + c->offset + o, (size_t)len);
+        ok &= scan_block(kind, d + c->offset + o, len, n);
+    }
+    out->checksum_ok = !CHECKSUM_BAD(fur_hasher_digest(&h), c->checksum);
+    out->scanned = 1;
+    out->scan_ok = ok;
+}
+
+typedef struct check_job {
+    const uint8_t *d;
+    const fur_chunk_info *chunks;
+    const uint32_t *order; /* chunk indices of this job */
+    uint32_t count;
+    const scan_counts *n;
+    chunk_check *results;
+} check_job;
+
+static void *run_job(void *arg)
+{
+    const check_job *j = arg;
+    for (uint32_t i = 0; i < j->count; i++)
+        check_chunk(j->d, &j->chunks[j->order[i]], j->n, &j->results[j->order[i]]);
+    return NULL;
+}
+
+/* Files at least this big check their chunks on two threads. */
+#define FUR_PARALLEL_BYTES (8u << 20)
+
+static void check_all_chunks(const uint8_t *d, uint64_t file_size, const fur_chunk_info *chunks,
+                             uint32_t count, const scan_counts *n, chunk_check *results, uint32_t *order)
+{
+    /* Biggest first, each to the lighter of two jobs (greedy LPT). */
+    for (uint32_t i = 0; i < count; i++)
+        order[i] = i;
+    for (uint32_t i = 1; i < count; i++) /* insertion sort: chunk counts are small */
+        for (uint32_t k = i; k > 0 && chunks[order[k]].size > chunks[order[k - 1]].size; k--) {
+            uint32_t t = order[k];
+            order[k] = order[k - 1];
+            order[k - 1] = t;
+        }
+    if (file_size < FUR_PARALLEL_BYTES || count < 2) {
+        check_job all = {d, chunks, order, count, n, results};
+        run_job(&all);
+        return;
+    }
+    /* order[0..a) for job A, order[count-b..count) for job B, built in place. */
+    uint32_t *a = order, *b = order + count;
+    uint32_t na = 0, nb = 0;
+    uint64_t la = 0, lb = 0;
+    uint32_t tmp[FUR_MAX_CHUNKS];
+    memcpy(tmp, order, count * sizeof *tmp);
+    for (uint32_t i = 0; i < count; i++) {
+        if (la <= lb) {
+            a[na++] = tmp[i];
+            la += chunks[tmp[i]].size;
+        } else {
+            *--b = tmp[i];
+            nb++;
+            lb += chunks[tmp[i]].size;
+        }
+    }
+    check_job ja = {d, chunks, a, na, n, results}, jb = {d, chunks, b, nb, n, results};
+    pthread_t th;
+    if (pthread_create(&th, NULL, run_job, &jb) != 0) {
+        run_job(&ja);
+        run_job(&jb);
+        return;
+    }
+    run_job(&ja);
+    pthread_join(th, NULL);
+}
+
 /* The layouts of the chunks of this version. */
 static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_info *by_known[],
-                                fur_error *err)
+                                const chunk_check *by_known_check[], fur_error *err)
 {
     char tag[5];
     for (size_t k = 0; k < KNOWN_COUNT; k++)
@@ -208,35 +354,35 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     v->edges = (const fur_edge *)DATA(known_index(FUR_CHUNK_EDGE));
     v->fins = (const fur_fin *)DATA(known_index(FUR_CHUNK_FINS));
 
-    /* Index ranges: one pass each, branch-light so it runs at memory speed. */
-    uint32_t maxi = 0;
-    for (uint64_t i = 0; i < 3 * T; i++)
-        maxi = v->triangles[i] > maxi ? v->triangles[i] : maxi;
-    if (maxi >= V)
+    /* Index ranges: done in the checksum pass; the loops below run only when that
+     * pass could not scan a chunk or found something, to name the element. */
+#define SCANNED_OK(t) (by_known_check[known_index(t)] && by_known_check[known_index(t)]->scanned && \
+                       by_known_check[known_index(t)]->scan_ok)
+    if (!SCANNED_OK(FUR_CHUNK_TIDX))
         for (uint64_t i = 0; i < 3 * T; i++)
             if (v->triangles[i] >= V)
                 return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk TIDX: triangle %llu: vertex %u of %llu",
                                      name, (unsigned long long)(i / 3), v->triangles[i], (unsigned long long)V);
-    maxi = 0;
-    for (uint64_t i = 0; i < V; i++)
-        maxi = v->weld[i] > maxi ? v->weld[i] : maxi;
-    if (maxi >= W)
+    if (!SCANNED_OK(FUR_CHUNK_WELD))
         for (uint64_t i = 0; i < V; i++)
             if (v->weld[i] >= W)
                 return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk WELD: vertex %llu: welded vertex %u of %llu",
                                      name, (unsigned long long)i, v->weld[i], (unsigned long long)W);
-    for (uint64_t i = 0; i < E; i++) {
-        const fur_edge *e = &v->edges[i];
-        if (e->v0 >= e->v1 || e->v1 >= W || e->f0 >= T || (e->f1 >= T && e->f1 != FUR_NO_FACE))
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk EDGE: edge %llu (%u-%u, faces %u %u) out of range",
-                                 name, (unsigned long long)i, e->v0, e->v1, e->f0, e->f1);
-    }
-    for (uint64_t i = 0; i < F; i++) {
-        const fur_fin *f = &v->fins[i];
-        if (f->edge >= E || f->va >= V || f->vb >= V || (f->flags & ~3u))
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu (edge %u, vertices %u %u) out of range",
-                                 name, (unsigned long long)i, f->edge, f->va, f->vb);
-    }
+    if (!SCANNED_OK(FUR_CHUNK_EDGE))
+        for (uint64_t i = 0; i < E; i++) {
+            const fur_edge *e = &v->edges[i];
+            if (e->v0 >= e->v1 || e->v1 >= W || e->f0 >= T || (e->f1 >= T && e->f1 != FUR_NO_FACE))
+                return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk EDGE: edge %llu (%u-%u, faces %u %u) out of range",
+                                     name, (unsigned long long)i, e->v0, e->v1, e->f0, e->f1);
+        }
+    if (!SCANNED_OK(FUR_CHUNK_FINS))
+        for (uint64_t i = 0; i < F; i++) {
+            const fur_fin *f = &v->fins[i];
+            if (f->edge >= E || f->va >= V || f->vb >= V || (f->flags & ~3u))
+                return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu (edge %u, vertices %u %u) out of range",
+                                     name, (unsigned long long)i, f->edge, f->va, f->vb);
+        }
+#undef SCANNED_OK
     int kh = known_index(FUR_CHUNK_HAIR), kb = known_index(FUR_CHUNK_BASE);
     fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, &v->hair, err);
     if (r == FUR_OK)
@@ -253,13 +399,6 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     return FUR_OK;
 }
 
-/* A fuzzing build ignores checksum mismatches so mutated inputs reach the layout
- * checks behind them (the fuzzer cannot forge XXH64); never in a real build. */
-#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
-#define CHECKSUM_BAD(computed, stored) ((void)(computed), (void)(stored), 0)
-#else
-#define CHECKSUM_BAD(computed, stored) ((computed) != (stored))
-#endif
 
 static const uint8_t magic[8] = {0x89, 'F', 'U', 'R', '\r', '\n', 0x1a, '\n'};
 
@@ -356,13 +495,36 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
         if (i < count)
             gap = a->chunks[i].offset + a->chunks[i].size;
     }
-    for (uint32_t i = 0; i < count; i++) {
-        const fur_chunk_info *c = &a->chunks[i];
-        if (CHECKSUM_BAD(fur_checksum(d + c->offset, (size_t)c->size), c->checksum))
-            return fur_set_error(err, FUR_ERR_CHECKSUM, "%s: chunk %s: checksum mismatch (corrupted data)",
-                                 name, fur_fourcc_str(c->type, tag));
+    /* PARM's counts, once its own bytes are proven, let the pass scan the index chunks. */
+    scan_counts sc = {0};
+    const fur_chunk_info *pc = by_known[known_index(FUR_CHUNK_PARM)];
+    if (pc && pc->size == sizeof(fur_params) &&
+        !CHECKSUM_BAD(fur_checksum(d + pc->offset, (size_t)pc->size), pc->checksum)) {
+        const fur_params *p = (const fur_params *)(const void *)(d + pc->offset);
+        sc = (scan_counts){p->vertex_count, p->triangle_count, p->welded_count, p->edge_count, 1};
     }
-    return check_layouts(a, name, by_known, err);
+    chunk_check *checks = calloc(count ? count : 1, sizeof *checks);
+    uint32_t *order = calloc(count ? count : 1, sizeof *order);
+    if (!checks || !order) {
+        free(checks);
+        free(order);
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name);
+    }
+    check_all_chunks(d, file_size, a->chunks, count, &sc, checks, order);
+    free(order);
+    for (uint32_t i = 0; i < count; i++)
+        if (!checks[i].checksum_ok) {
+            free(checks);
+            return fur_set_error(err, FUR_ERR_CHECKSUM, "%s: chunk %s: checksum mismatch (corrupted data)",
+                                 name, fur_fourcc_str(a->chunks[i].type, tag));
+        }
+    const chunk_check *by_known_check[KNOWN_COUNT] = {0};
+    for (size_t k = 0; k < KNOWN_COUNT; k++)
+        if (by_known[k])
+            by_known_check[k] = &checks[by_known[k] - a->chunks];
+    fur_result r = check_layouts(a, name, by_known, by_known_check, err);
+    free(checks);
+    return r;
 }
 
 static fur_result finish(fur_asset *a, const char *name, fur_asset **out, fur_error *err)
