@@ -208,11 +208,13 @@ int main(int argc, char **argv)
     printf("  asset size                 %8.1f MB (%.0f B/triangle)\n", st.asset_bytes / 1e6,
            (double)st.asset_bytes / T);
 
-    /* Opening and checking vs reading the bytes (page cache warm). */
+    /* Opening and checking vs reading the bytes from the page cache. The strict
+     * baseline reads into a buffer already faulted in (the copy alone); a loader
+     * that reads into fresh memory also pays for its pages: both are printed. */
     struct stat sb;
     stat(fur, &sb);
     char *buf = malloc((size_t)sb.st_size);
-    double t_read[32], t_open[32];
+    double t_read[32], t_open[32], t_fresh[8];
     for (int r = 0; r < 11; r++) {
         double t0 = now();
         int fd = open(fur, O_RDONLY);
@@ -233,9 +235,26 @@ int main(int argc, char **argv)
         fur_close(a);
     }
     free(buf);
-    double tr = median(t_read, 11), to = median(t_open, 11);
-    printf("  open + check %.1f ms vs read %.1f ms (%.1f MB): ratio %.2f  target <= 1.2  %s\n", 1e3 * to, 1e3 * tr,
-           sb.st_size / 1e6, to / tr, to / tr <= 1.2 ? "met" : "MISSED");
+    for (int r = 0; r < 3; r++) {
+        double t0 = now();
+        char *fresh = malloc((size_t)sb.st_size);
+        int fd = open(fur, O_RDONLY);
+        size_t got = 0;
+        while (fresh && got < (size_t)sb.st_size) {
+            ssize_t k = read(fd, fresh + got, (size_t)sb.st_size - got);
+            if (k <= 0)
+                break;
+            got += (size_t)k;
+        }
+        close(fd);
+        free(fresh);
+        t_fresh[r] = now() - t0;
+    }
+    double tr = median(t_read, 11), to = median(t_open, 11), tf = median(t_fresh, 3);
+    printf("  open + check %.1f ms vs read into a faulted-in buffer %.1f ms (%.1f MB): ratio %.2f  target <= 1.2  %s\n",
+           1e3 * to, 1e3 * tr, sb.st_size / 1e6, to / tr, to / tr <= 1.2 ? "met" : "MISSED");
+    printf("  (read into fresh memory, as a loader would: %.1f ms; open + check is %.2fx that)\n", 1e3 * tf,
+           to / tf);
     if (!keep) {
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
         if (system(cmd) != 0)
