@@ -4,6 +4,7 @@
 #include "bake_internal.h"
 
 #include <math.h>
+#include <string.h>
 
 bake_result bake_mesh_generate_normals(bake_mesh *m, bake_error *err)
 {
@@ -11,8 +12,10 @@ bake_result bake_mesh_generate_normals(bake_mesh *m, bake_error *err)
     bake_result r = bake_weld_positions(m->positions, m->vertex_count, 0.0, &weld);
     if (r != BAKE_OK)
         return bake_error_set(err, r, "%s: normals: cannot weld positions", m->source);
-    double *acc = bake_calloc(weld.welded_count, 3 * sizeof(double));
-    float *normals = bake_malloc(bake_mul_size(m->vertex_count, 3 * sizeof(float)));
+    double *acc = bake_alloc_large(weld.welded_count, 3 * sizeof(double));
+    float *normals = bake_alloc_large(m->vertex_count, 3 * sizeof(float));
+    if (acc)
+        memset(acc, 0, (size_t)weld.welded_count * 3 * sizeof(double));
     if (!acc || !normals) {
         bake_free(acc);
         bake_free(normals);

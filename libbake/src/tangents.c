@@ -10,6 +10,7 @@
  */
 #include "bake/tangents.h"
 
+#include "bake_internal.h"
 #include "tangents_internal.h"
 
 #include <math.h>
@@ -71,15 +72,9 @@ bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_e
                                   src, c / 3, mesh->indices[c], V);
 
     if (!mesh->normals) {
-        float *n = bake_alloc_large(V, 3 * sizeof *n);
-        if (!n)
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: tangents: out of memory for normals", src);
-        bake_result r = bake_tangents_smooth_normals(V, mesh->positions, T, mesh->indices, n);
-        if (r != BAKE_OK) {
-            bake_free(n);
-            return bake_error_set(err, r, "%s: tangents: generating normals failed", src);
-        }
-        mesh->normals = n;
+        bake_result r = bake_mesh_generate_normals(mesh, err); /* the bake's normals stage (normals.c) */
+        if (r != BAKE_OK)
+            return r;
     }
 
     uint32_t *corner = bake_alloc_large(corners, sizeof *corner);

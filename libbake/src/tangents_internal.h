@@ -2,7 +2,6 @@
  *
  *   alloc_large.c    big arrays, with a huge-page hint (page faults dominate otherwise)
  *   tangents_weld.c  vertices with bitwise-identical attributes -> one representative
- *   tangents_normals.c smooth normals when a mesh has none
  *   tangents_mikk.c  MikkTSpace per-corner tangent frames
  *   tangents.c       the public entry: checks, per-vertex output, vertex splitting
  */
@@ -27,12 +26,6 @@ typedef struct bake_tangents_weld_attr {
  * Hashing on flat arrays: O(vertex_count), one allocation. */
 bake_result bake_tangents_weld(uint32_t vertex_count, const bake_tangents_weld_attr *attrs,
                                uint32_t attr_count, int canon_zero, uint32_t *rep);
-
-/* Unit normals (3 per vertex) into normals: each triangle's area-weighted face
- * normal summed over all vertices that share its corners' positions (welded
- * bitwise), so normals are smooth across UV seams. Sums of zero stay zero. */
-bake_result bake_tangents_smooth_normals(uint32_t vertex_count, const float *positions,
-                                uint32_t triangle_count, const uint32_t *indices, float *normals);
 
 /* MikkTSpace frames per triangle corner. Indices must be in range.
  * corner_frame: 3 * triangle_count entries, each an index into *frames

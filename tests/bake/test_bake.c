@@ -15,6 +15,7 @@
 #include "bake/bake.h"
 #include "bake/asset.h"
 #include "fur/fur.h"
+#include "testutil.h"
 
 static char work[1024];
 
@@ -41,21 +42,6 @@ static bake_desc small_desc(void)
     d.hair.size = 128;
     d.hair.seed = 7;
     d.hair.taper = 0.5;
-    return d;
-}
-
-static uint8_t *slurp(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    uint8_t *d = malloc((size_t)len + 1);
-    assert_int_equal(fread(d, 1, (size_t)len, f), (size_t)len);
-    fclose(f);
-    *n = (size_t)len;
     return d;
 }
 
@@ -136,7 +122,7 @@ static void test_deterministic(void **state)
         bake_mesh_free(m);
     }
     size_t n1, n2;
-    uint8_t *a = slurp(path_in("det1.fur"), &n1), *b = slurp(path_in("det2.fur"), &n2);
+    uint8_t *a = test_slurp(path_in("det1.fur"), &n1), *b = test_slurp(path_in("det2.fur"), &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(a, b, n1);
     free(a);
@@ -147,8 +133,8 @@ static void test_deterministic(void **state)
     d.hair.seed = 8;
     assert_int_equal(bake_asset(m, &d, path_in("det3.fur"), NULL, NULL, NULL), BAKE_OK);
     bake_mesh_free(m);
-    a = slurp(path_in("det1.fur"), &n1);
-    b = slurp(path_in("det3.fur"), &n2);
+    a = test_slurp(path_in("det1.fur"), &n1);
+    b = test_slurp(path_in("det3.fur"), &n2);
     assert_true(n1 != n2 || memcmp(a, b, n1) != 0);
     free(a);
     free(b);
@@ -193,7 +179,7 @@ static void test_refuses_invalid(void **state)
     assert_non_null(bake_report_finding(rep, BAKE_CHECK_UV_OVERLAP));
     assert_non_null(strstr(err.message, "--force"));
     size_t n;
-    uint8_t *d0 = slurp(out, &n);
+    uint8_t *d0 = test_slurp(out, &n);
     assert_int_equal(n, 8);
     assert_memory_equal(d0, "previous", 8);
     free(d0);
@@ -244,8 +230,11 @@ static void test_corrupted_asset(void **state)
 {
     (void)state;
     size_t n;
-    uint8_t *d = slurp(path_in("det1.fur"), &n);
-    assert_non_null(d);
+    uint8_t *d = test_slurp(path_in("det1.fur"), &n);
+    if (!d) {
+        fail_msg("det1.fur is missing");
+        return;
+    }
     fur_asset *a = NULL;
     assert_int_equal(fur_open_memory(d, n / 2, 0, "half", &a, NULL), FUR_ERR_TRUNCATED);
     assert_int_equal(fur_open_memory(d, n, 0, "whole", &a, NULL), FUR_OK);

@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 
 #include "bake/bake.h"
+#include "testutil.h"
 
 static const char *furbake_exe;
 static const char *work;
@@ -28,26 +29,11 @@ static int run(const char *args)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    size_t got = fread(s, 1, (size_t)n, f);
-    s[got] = 0;
-    fclose(f);
-    return s;
-}
-
 static cJSON *load_json(const char *name)
 {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", work, name);
-    char *text = slurp(path);
+    char *text = (char *)test_slurp(path, NULL);
     assert_non_null(text);
     cJSON *j = cJSON_Parse(text);
     free(text);
@@ -176,7 +162,7 @@ static void test_usage_and_unreadable(void **state)
     char *err = NULL;
     char path[1024];
     snprintf(path, sizeof path, "%s/stderr.txt", work);
-    err = slurp(path);
+    err = (char *)test_slurp(path, NULL);
     assert_non_null(strstr(err, "/nonexistent/mesh.obj"));
     free(err);
 }

@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "fur_sample.h"
+#include "testutil.h"
 
 static char work[1024];
 
@@ -24,20 +25,6 @@ static char *path_in(const char *name)
     k = (k + 1) % 4;
     snprintf(buf[k], sizeof buf[k], "%s/%s", work, name);
     return buf[k];
-}
-
-static uint8_t *slurp(const char *path, size_t *size)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    uint8_t *d = malloc((size_t)n + 1);
-    assert_int_equal(fread(d, 1, (size_t)n, f), (size_t)n);
-    fclose(f);
-    *size = (size_t)n;
-    return d;
 }
 
 static void spit(const char *path, const void *d, size_t n)
@@ -101,7 +88,7 @@ static void test_every_truncation(void **state)
 {
     (void)state;
     size_t n;
-    uint8_t *d = slurp(path_in("a.fur"), &n);
+    uint8_t *d = test_slurp(path_in("a.fur"), &n);
     for (size_t len = 0; len < n; len++)
         if (open_bytes(d, len) != FUR_ERR_TRUNCATED)
             fail_msg("truncated at %zu of %zu: not reported as truncated", len, n);
@@ -114,7 +101,7 @@ static void test_every_bit_flip(void **state)
 {
     (void)state;
     size_t n;
-    uint8_t *d = slurp(path_in("a.fur"), &n);
+    uint8_t *d = test_slurp(path_in("a.fur"), &n);
     fur_asset *a = NULL;
     assert_int_equal(fur_open_memory(d, n, 0, "a", &a, NULL), FUR_OK);
     uint64_t first_chunk = fur_asset_chunk(a, 0)->offset;
@@ -155,7 +142,7 @@ static void test_newer_major(void **state)
 {
     (void)state;
     size_t n;
-    uint8_t *d = slurp(path_in("a.fur"), &n);
+    uint8_t *d = test_slurp(path_in("a.fur"), &n);
     d[8] = 2; /* major 2, header checksum made right: a genuine newer file */
     reseal_header(d);
     fur_asset *a = NULL;
@@ -273,7 +260,7 @@ static void test_atomic_write(void **state)
     const char *p = path_in("atomic.fur");
     assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
     size_t n0;
-    uint8_t *before = slurp(p, &n0);
+    uint8_t *before = test_slurp(p, &n0);
     /* An interrupted write (aborted half way) leaves the previous file as it was and no temp file. */
     fur_writer *w = NULL;
     assert_int_equal(fur_writer_create(p, &w, NULL), FUR_OK);
@@ -282,7 +269,7 @@ static void test_atomic_write(void **state)
     fur_writer_abort(w);
     assert_int_equal(count_temp_files(), 0);
     size_t n1;
-    uint8_t *after = slurp(p, &n1);
+    uint8_t *after = test_slurp(p, &n1);
     assert_int_equal(n0, n1);
     assert_memory_equal(before, after, n0);
     free(before);
@@ -290,8 +277,8 @@ static void test_atomic_write(void **state)
     /* Same input, same bytes. */
     assert_int_equal(fur_sample_write(&s, path_in("again.fur"), 0, NULL, NULL), FUR_OK);
     size_t na;
-    uint8_t *again = slurp(path_in("again.fur"), &na);
-    before = slurp(p, &n0);
+    uint8_t *again = test_slurp(path_in("again.fur"), &na);
+    before = test_slurp(p, &n0);
     assert_int_equal(na, n0);
     assert_memory_equal(again, before, na);
     free(again);

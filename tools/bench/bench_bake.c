@@ -28,24 +28,7 @@
 #include <time.h>
 #include <unistd.h>
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+#include "bench_util.h"
 
 static long rss_kb(void)
 {
@@ -133,13 +116,13 @@ int main(int argc, char **argv)
     double t_import[64], t_total[64], t_stage[BAKE_STAGE_COUNT_][64], t_om[64];
     bake_stats st = {0};
     for (int r = 0; r < runs && r < 64; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         bake_mesh *m = NULL;
         if (bake_import(glb, NULL, &m, &err) != BAKE_OK) {
             fprintf(stderr, "bench_bake: %s\n", err.message);
             return 1;
         }
-        t_import[r] = now() - t0;
+        t_import[r] = bench_now() - t0;
         bake_desc d = {0};
         d.hair.size = hair_size;
         d.hair.seed = 1;
@@ -159,23 +142,23 @@ int main(int argc, char **argv)
         }
         const fur_view *v = fur_asset_view(a);
         bake_openmesh_counts om;
-        double o0 = now();
+        double o0 = bench_now();
         bake_openmesh_adjacency(v->triangles, v->params->triangle_count, v->weld, v->params->welded_count, &om, &err);
-        t_om[r] = now() - o0;
+        t_om[r] = bench_now() - o0;
         fur_close(a);
         bake_mesh_free(m);
     }
-    double imp = median(t_import, runs), total = median(t_total, runs);
+    double imp = bench_median(t_import, runs), total = bench_median(t_total, runs);
     double stage[BAKE_STAGE_COUNT_];
     for (int s = 0; s < BAKE_STAGE_COUNT_; s++)
-        stage[s] = median(t_stage[s], runs);
+        stage[s] = bench_median(t_stage[s], runs);
     printf("\n%-12s %10s\n", "stage", "ms");
     printf("%-12s %10.1f\n", "import", 1e3 * imp);
     for (int s = 0; s < BAKE_STAGE_COUNT_; s++)
         printf("%-12s %10.1f\n", bake_stage_name((bake_stage)s), 1e3 * stage[s]);
     double topo = stage[BAKE_STAGE_WELD] + stage[BAKE_STAGE_ADJACENCY] + stage[BAKE_STAGE_FINS];
     double adj = stage[BAKE_STAGE_WELD] + stage[BAKE_STAGE_ADJACENCY];
-    double om = median(t_om, runs);
+    double om = bench_median(t_om, runs);
     printf("\ntargets:\n");
     printf("  bake total (stages)        %8.1f ms  target 2000 ms  ratio %.2f  %s\n", 1e3 * total, total / 2.0,
            total < 2.0 ? "met" : "MISSED");
@@ -216,7 +199,7 @@ int main(int argc, char **argv)
     char *buf = malloc((size_t)sb.st_size);
     double t_read[32], t_open[32], t_fresh[8];
     for (int r = 0; r < 11; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         int fd = open(fur, O_RDONLY);
         size_t got = 0;
         while (got < (size_t)sb.st_size) {
@@ -226,17 +209,17 @@ int main(int argc, char **argv)
             got += (size_t)k;
         }
         close(fd);
-        t_read[r] = now() - t0;
-        t0 = now();
+        t_read[r] = bench_now() - t0;
+        t0 = bench_now();
         fur_asset *a = NULL;
         if (fur_open_file(fur, &a, NULL) != FUR_OK)
             return 1;
-        t_open[r] = now() - t0;
+        t_open[r] = bench_now() - t0;
         fur_close(a);
     }
     free(buf);
     for (int r = 0; r < 3; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         char *fresh = malloc((size_t)sb.st_size);
         int fd = open(fur, O_RDONLY);
         size_t got = 0;
@@ -248,9 +231,9 @@ int main(int argc, char **argv)
         }
         close(fd);
         free(fresh);
-        t_fresh[r] = now() - t0;
+        t_fresh[r] = bench_now() - t0;
     }
-    double tr = median(t_read, 11), to = median(t_open, 11), tf = median(t_fresh, 3);
+    double tr = bench_median(t_read, 11), to = bench_median(t_open, 11), tf = bench_median(t_fresh, 3);
     printf("  open + check %.1f ms vs read into a faulted-in buffer %.1f ms (%.1f MB): ratio %.2f  target <= 1.2  %s\n",
            1e3 * to, 1e3 * tr, sb.st_size / 1e6, to / tr, to / tr <= 1.2 ? "met" : "MISSED");
     printf("  (read into fresh memory, as a loader would: %.1f ms; open + check is %.2fx that)\n", 1e3 * tf,

@@ -12,21 +12,10 @@
 
 #include "bake/bake.h"
 
+#include "bench_util.h"
+
 #define RUNS 5
 #define BUDGET_S 0.6
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 int main(int argc, char **argv)
 {
@@ -45,17 +34,17 @@ int main(int argc, char **argv)
     uint64_t hairs = 0;
     for (int i = 0; i < RUNS; i++) {
         bake_hair_map *map = NULL;
-        double t0 = now();
+        double t0 = bench_now();
         if (bake_hair_generate(mesh, &d, &map, &err) != BAKE_OK) {
             fprintf(stderr, "bench_hairmap: %s\n", err.message);
             bake_mesh_free(mesh);
             return 1;
         }
-        t[i] = now() - t0;
+        t[i] = bench_now() - t0;
         hairs = map->hair_count;
         bake_hair_map_free(map);
     }
-    qsort(t, RUNS, sizeof t[0], cmp);
+    qsort(t, RUNS, sizeof t[0], bench_cmp_double);
     printf("hairmap: %u triangles, %ux%u, %llu hairs placed: median %.3f s of %d (min %.3f max %.3f); "
            "ratio to the %.1f s budget %.2f\n",
            mesh->triangle_count, size, size, (unsigned long long)hairs, t[RUNS / 2], RUNS, t[0],

@@ -13,21 +13,10 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "bench_util.h"
+
 #define RUNS 5
 #define TARGET_S 0.3
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 int main(int argc, char **argv)
 {
@@ -45,9 +34,9 @@ int main(int argc, char **argv)
         }
         tris = m->triangle_count;
         verts = m->vertex_count;
-        double t0 = now_s();
+        double t0 = bench_now();
         bake_result r = bake_mesh_generate_tangents(m, 0, &err);
-        t[i] = now_s() - t0;
+        t[i] = bench_now() - t0;
         verts_after = m->vertex_count;
         bake_mesh_free(m);
         if (r != BAKE_OK) {
@@ -55,7 +44,7 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    qsort(t, RUNS, sizeof t[0], cmp_double);
+    qsort(t, RUNS, sizeof t[0], bench_cmp_double);
     printf("bench_tangents: sphere %ux%u, %u triangles, %u vertices (%u after splits)\n",
            desc.segments, desc.rings, tris, verts, verts_after);
     printf("bench_tangents: median of %d: %.3f s (min %.3f, max %.3f); target %.3f s; ratio %.2f (%s)\n",

@@ -18,29 +18,12 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_util.h"
+
 #define TARGET_SECONDS 0.5
 #define MAX_RUNS 101
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-/* after median(): v is sorted */
+/* after bench_median(): v is sorted */
 static double minimum(const double *v) { return v[0]; }
 
 static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
@@ -51,12 +34,12 @@ static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
     for (int k = 0; k < runs; k++) {
         bake_error err = {0};
         bake_report *r = NULL;
-        double t0 = now();
+        double t0 = bench_now();
         if (bake_validate(mesh, NULL, &r, &err) != BAKE_OK) {
             fprintf(stderr, "bench_validate: %s\n", err.message);
             return 1;
         }
-        wall[k] = now() - t0;
+        wall[k] = bench_now() - t0;
         for (int c = 0; c < BAKE_CHECK_COUNT_; c++)
             per[c][k] = r->seconds[c];
         if (last)
@@ -67,13 +50,13 @@ static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
     /* the minimum shows what the code costs when the machine is shared */
     printf("%-28s %10s %10s\n", "check", "median ms", "min ms");
     for (int c = 0; c < BAKE_CHECK_COUNT_; c++) {
-        double m = median(per[c], runs);
+        double m = bench_median(per[c], runs);
         sum += m;
         sum_min += minimum(per[c]);
         printf("%-28s %10.2f %10.2f\n", bake_check_code((bake_check)c), 1e3 * m,
                1e3 * minimum(per[c]));
     }
-    *wall_med = median(wall, runs);
+    *wall_med = bench_median(wall, runs);
     printf("%-28s %10.2f %10.2f\n", "sum of checks", 1e3 * sum, 1e3 * sum_min);
     printf("%-28s %10.2f %10.2f   (topology runs on a second thread beside the UV checks)\n",
            "total (wall)", 1e3 * *wall_med, 1e3 * minimum(wall));
@@ -118,15 +101,15 @@ int main(int argc, char **argv)
         for (int k = 0; k < runs; k++) {
             bake_mesh_free(mesh);
             mesh = NULL;
-            double t0 = now();
+            double t0 = bench_now();
             if (bake_import(path, NULL, &mesh, &err) != BAKE_OK) {
                 fprintf(stderr, "bench_validate: %s\n", err.message);
                 return 1;
             }
-            imp[k] = now() - t0;
+            imp[k] = bench_now() - t0;
         }
         printf("mesh %s: %u vertices, %u triangles; import median %.2f ms over %d runs\n", path,
-               mesh->vertex_count, mesh->triangle_count, 1e3 * median(imp, runs), runs);
+               mesh->vertex_count, mesh->triangle_count, 1e3 * bench_median(imp, runs), runs);
     } else {
         bake_primitive_desc d;
         memset(&d, 0, sizeof d);
@@ -165,17 +148,17 @@ int main(int argc, char **argv)
         for (int k = 0; k < runs; k++) {
             bake_mesh_free(from_file);
             from_file = NULL;
-            double t0 = now();
+            double t0 = bench_now();
             if (bake_import(glb, NULL, &from_file, &err) != BAKE_OK) {
                 fprintf(stderr, "bench_validate: %s\n", err.message);
                 remove(glb);
                 bake_mesh_free(mesh);
                 return 1;
             }
-            imp[k] = now() - t0;
+            imp[k] = bench_now() - t0;
         }
         remove(glb);
-        double imp_med = median(imp, runs), wall_glb = 0;
+        double imp_med = bench_median(imp, runs), wall_glb = 0;
         printf("\n== from a GLB file: import median %.2f ms\n", 1e3 * imp_med);
         rc = validate_runs(from_file, runs, &wall_glb);
         printf("import + validate from GLB: %.3f s\n", imp_med + wall_glb);

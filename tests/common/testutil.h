@@ -1,0 +1,31 @@
+/* testutil.h — small things many tests need. */
+#ifndef FURBAKE_TESTUTIL_H
+#define FURBAKE_TESTUTIL_H
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+/* A whole file, NUL-terminated (for text); NULL when it cannot be read. */
+static inline uint8_t *test_slurp(const char *path, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    uint8_t *d = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    size_t got = d ? fread(d, 1, (size_t)n, f) : 0;
+    fclose(f);
+    if (!d || got != (size_t)n) {
+        free(d);
+        return NULL;
+    }
+    d[got] = 0;
+    if (size)
+        *size = got;
+    return d;
+}
+
+#endif
