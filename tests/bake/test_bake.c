@@ -121,7 +121,7 @@ static void test_deterministic(void **state)
         assert_int_equal(bake_asset(m, &d, path_in(run ? "det2.fur" : "det1.fur"), NULL, NULL, NULL), BAKE_OK);
         bake_mesh_free(m);
     }
-    size_t n1, n2;
+    size_t n1 = 0, n2 = 0;
     uint8_t *a = test_slurp(path_in("det1.fur"), &n1), *b = test_slurp(path_in("det2.fur"), &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(a, b, n1);
@@ -231,10 +231,7 @@ static void test_corrupted_asset(void **state)
     (void)state;
     size_t n;
     uint8_t *d = test_slurp(path_in("det1.fur"), &n);
-    if (!d) {
-        fail_msg("det1.fur is missing");
-        return;
-    }
+
     fur_asset *a = NULL;
     assert_int_equal(fur_open_memory(d, n / 2, 0, "half", &a, NULL), FUR_ERR_TRUNCATED);
     assert_int_equal(fur_open_memory(d, n, 0, "whole", &a, NULL), FUR_OK);

@@ -6,12 +6,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-/* A whole file, NUL-terminated (for text); NULL when it cannot be read. */
+/* A whole file, NUL-terminated (for text). A file that cannot be read fails
+ * the test program on the spot: every caller expects it to be there. */
 static inline uint8_t *test_slurp(const char *path, size_t *size)
 {
     FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
+    if (!f) {
+        fprintf(stderr, "FAIL: %s: cannot open\n", path);
+        exit(1);
+    }
     fseek(f, 0, SEEK_END);
     long n = ftell(f);
     fseek(f, 0, SEEK_SET);
@@ -19,8 +22,8 @@ static inline uint8_t *test_slurp(const char *path, size_t *size)
     size_t got = d ? fread(d, 1, (size_t)n, f) : 0;
     fclose(f);
     if (!d || got != (size_t)n) {
-        free(d);
-        return NULL;
+        fprintf(stderr, "FAIL: %s: cannot read\n", path);
+        exit(1);
     }
     d[got] = 0;
     if (size)
