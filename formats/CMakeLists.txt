@@ -11,3 +11,6 @@ target_include_directories(formats
 target_link_libraries(formats PRIVATE m PUBLIC Threads::Threads)
 install(TARGETS formats EXPORT furbakeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/fur DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+file(RELATIVE_PATH pc_to_prefix /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+configure_file(furbake-formats.pc.in ${CMAKE_CURRENT_BINARY_DIR}/furbake-formats.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/furbake-formats.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

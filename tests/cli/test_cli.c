@@ -23,8 +23,9 @@ static const char *work;
 /* Runs furbake with args (a shell fragment); returns its exit status. */
 static int run(const char *args)
 {
-    char cmd[4096];
-    snprintf(cmd, sizeof cmd, "'%s' %s 2>%s/stderr.txt", furbake_exe, args, work);
+    char cmd[8192];
+    if (snprintf(cmd, sizeof cmd, "'%s' %s 2>%s/stderr.txt", furbake_exe, args, work) >= (int)sizeof cmd)
+        return -1;
     int st = system(cmd);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
@@ -204,6 +205,94 @@ static void test_directory_batch(void **state)
     assert_true(S_ISDIR(st.st_mode));
 }
 
+static void test_bake_info_depfile(void **state)
+{
+    (void)state;
+    char args[4096], path[1100];
+    /* An OBJ with a material and a texture: the depfile lists all three files. */
+    snprintf(path, sizeof path, "%s/tex", work);
+    mkdir(path, 0777);
+    uint8_t px[4 * 4 * 4];
+    for (int i = 0; i < 16; i++) {
+        px[4 * i] = (uint8_t)(i < 8 ? 255 : 0);
+        px[4 * i + 1] = 0;
+        px[4 * i + 2] = (uint8_t)(i < 8 ? 0 : 255);
+        px[4 * i + 3] = 255;
+    }
+    snprintf(path, sizeof path, "%s/tex/red-blue.png", work);
+    assert_int_equal(bake_image_write_png(path, 4, 4, px, NULL), BAKE_OK);
+    snprintf(path, sizeof path, "%s/tex/quad.mtl", work);
+    FILE *f = fopen(path, "w");
+    fputs("newmtl fur\nKd 1 1 1\nmap_Kd red-blue.png\n", f);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/tex/quad.obj", work);
+    f = fopen(path, "w");
+    fputs("mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+          "usemtl fur\nf 1/1 2/2 3/3 4/4\n", f);
+    fclose(f);
+    snprintf(args, sizeof args, "bake %s -o %s/quad.fur --hair-size 64 --depfile %s/quad.d --json %s/bake.json -q",
+             path, work, work, work);
+    assert_int_equal(run(args), 0);
+    snprintf(path, sizeof path, "%s/quad.d", work);
+    char *dep = (char *)test_slurp(path, NULL);
+    assert_non_null(strstr(dep, "quad.fur:"));
+    assert_non_null(strstr(dep, "tex/quad.obj"));
+    assert_non_null(strstr(dep, "tex/quad.mtl"));
+    assert_non_null(strstr(dep, "tex/red-blue.png"));
+    free(dep);
+    cJSON *j = load_json("bake.json");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(j, "result")->valuestring, "baked");
+    assert_int_equal((int)num_at(j, "counts", "triangles"), 2);
+    assert_int_equal((int)num_at(j, "counts", "boundary_edges"), 4);
+    cJSON_Delete(j);
+
+    /* info: whole, then with one byte of a chunk flipped. */
+    snprintf(args, sizeof args, "info %s/quad.fur --json > %s/info.json", work, work);
+    assert_int_equal(run(args), 0);
+    j = load_json("info.json");
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(j, "ok")));
+    const cJSON *chunks = cJSON_GetObjectItemCaseSensitive(j, "chunks");
+    assert_int_equal(cJSON_GetArraySize(chunks), 13);
+    uint64_t vpos_off = (uint64_t)num_at(cJSON_GetArrayItem(chunks, 1), "offset", NULL);
+    cJSON_Delete(j);
+    size_t n;
+    snprintf(path, sizeof path, "%s/quad.fur", work);
+    uint8_t *d = test_slurp(path, &n);
+    d[vpos_off + 3] ^= 0x40;
+    snprintf(path, sizeof path, "%s/broken.fur", work);
+    f = fopen(path, "wb");
+    fwrite(d, 1, n, f);
+    fclose(f);
+    free(d);
+    snprintf(args, sizeof args, "info %s --json > %s/info-broken.json", path, work);
+    assert_int_equal(run(args), 1);
+    j = load_json("info-broken.json");
+    assert_false(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(j, "ok")));
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(j, "error"), "code")->valuestring,
+                        "checksum");
+    chunks = cJSON_GetObjectItemCaseSensitive(j, "chunks");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(chunks, 1), "status")->valuestring,
+                        "bad-checksum");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(chunks, 2), "status")->valuestring, "ok");
+    cJSON_Delete(j);
+    snprintf(args, sizeof args, "info %s/nonexistent.fur", work);
+    assert_int_equal(run(args), 3);
+
+    /* A mesh with errors is refused (exit 1), nothing written; --force bakes it. */
+    snprintf(path, sizeof path, "%s/overlap.obj", work);
+    write_overlap_obj(path);
+    snprintf(args, sizeof args, "bake %s -o %s/refused.fur --hair-size 64", path, work);
+    assert_int_equal(run(args), 1);
+    struct stat st;
+    snprintf(path, sizeof path, "%s/refused.fur", work);
+    assert_int_not_equal(stat(path, &st), 0);
+    snprintf(args, sizeof args, "bake %s/overlap.obj -o %s/refused.fur --hair-size 64 --force -q", work, work);
+    assert_int_equal(run(args), 0);
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(run("bake builtin:sphere"), 2);                 /* no -o */
+    assert_int_equal(run("bake builtin:sphere -o x.fur --hair-size 100"), 2); /* not a power of two */
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -221,6 +310,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_overlap_fails_and_overrides),
         cmocka_unit_test(test_usage_and_unreadable),
         cmocka_unit_test(test_directory_batch),
+        cmocka_unit_test(test_bake_info_depfile),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
