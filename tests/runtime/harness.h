@@ -1,23 +1,20 @@
 /* harness.h — what the runtime tests share: a headless GL context with a linear float
- * target (values measured, not looked at), assets, orthographic cameras, pixel geometry.
- *
- * STAND-IN ASSETS: `furbake bake` is on main but its weld, topology and tangent stages are
- * still placeholders (it bakes nothing yet), so the sphere comes from furview's generator
- * (tools/furview/synth.c: same FORMAT.md layout, hairs as the bake describes them).
- * harness_sphere() is the one place to switch to `furbake bake builtin:sphere:48` once
- * the bake runs end to end. */
+ * target (values measured, not looked at), baked assets, orthographic cameras, pixel
+ * geometry. Assets are real bakes: `furbake bake builtin:sphere:48` (the path of furbake
+ * is the test's first argument). */
 #ifndef FURBAKE_TEST_RUNTIME_HARNESS_H
 #define FURBAKE_TEST_RUNTIME_HARNESS_H
 
 #include "furrt/furrt.h"
 #include "offscreen.h"
-#include "synth.h"
+#include "fur/fur.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #define H_PI 3.14159265358979
 
@@ -51,21 +48,24 @@ static inline void harness_free(void)
     offscreen_destroy(&H.os);
 }
 
-/* Test defaults for the stand-in sphere: radius 1, 48 segments (like builtin:sphere:48). */
-static inline synth_sphere_desc harness_sphere_defaults(void)
-{
-    return (synth_sphere_desc){.segments = 48, .hair_size = 1024, .hair_length = 0.15f,
-                               .hair_radius = 0.02f, .taper = 0.6f, .seed = 7};
-}
+static const char *harness_furbake;
 
-/* Writes the sphere to WORK/name and returns its path (static buffer per call site). */
-static inline const char *harness_sphere(const char *name, const synth_sphere_desc *d,
-                                         char *path, size_t size)
+/* The test sphere: radius 1, 48 segments, hairs 0.15 long (0.7..1 of it), radius 0.02,
+ * tapering to 40% (taper 0.6), on a 1024^2 hair map. */
+#define HARNESS_BAKE_OPTIONS \
+    "--length 0.15 --hair-radius 0.02 --length-variation 0.3 --taper 0.6 --seed 7 --base-size 256 -q"
+
+/* Bakes builtin:sphere:48 into WORK/name with the options above plus extra (e.g.
+ * "--color '#c8c8c8'"); returns path, or NULL when furbake fails. */
+static inline const char *harness_bake(const char *name, const char *extra, char *path, size_t size)
 {
-    char err[256];
+    char cmd[4096];
     snprintf(path, size, "%s/%s", H.work, name);
-    if (synth_sphere_write(d, path, err, sizeof err)) {
-        fprintf(stderr, "harness: %s\n", err);
+    snprintf(cmd, sizeof cmd, "'%s' bake builtin:sphere:48 -o '%s' " HARNESS_BAKE_OPTIONS " %s",
+             harness_furbake, path, extra ? extra : "");
+    int st = system(cmd);
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        fprintf(stderr, "harness: %s failed\n", cmd);
         return NULL;
     }
     return path;

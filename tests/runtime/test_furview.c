@@ -8,8 +8,6 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "synth.h"
-
 #include <stb_image.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,7 +16,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
-static const char *furview, *work;
+static const char *furview, *furbake, *work;
 static char asset[1024];
 
 static int run(const char *args)
@@ -74,7 +72,7 @@ static void test_headless_png(void **state)
     double disc = 3.14159265358979 * r_px * r_px / (w * h), fur = disc * 1.15 * 1.15;
     print_message("frame.png: %.3f of the pixels show the furry sphere (disc %.3f, with fur %.3f)\n",
                   lit, disc, fur);
-    assert_true(lit > disc && lit < fur * 1.05);
+    assert_true(lit > disc && lit < fur * 1.1); /* antialiased edges spill a little */
 }
 
 static void test_headless_sequence(void **state)
@@ -124,18 +122,22 @@ static void test_errors(void **state)
 
 int main(int argc, char **argv)
 {
-    if (argc < 3) {
-        fprintf(stderr, "usage: test_furview FURVIEW WORKDIR\n");
+    if (argc < 4) {
+        fprintf(stderr, "usage: test_furview FURVIEW FURBAKE WORKDIR\n");
         return 1;
     }
     furview = argv[1];
-    work = argv[2];
+    furbake = argv[2];
+    work = argv[3];
     mkdir(work, 0777);
-    char err[256];
     snprintf(asset, sizeof asset, "%s/sphere.fur", work);
-    synth_sphere_desc d = {.segments = 32, .hair_size = 256, .hair_radius = 0.02f, .seed = 3};
-    if (synth_sphere_write(&d, asset, err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd,
+             "'%s' bake builtin:sphere:32 -o '%s' --length 0.15 --hair-radius 0.02 "
+             "--hair-size 256 --base-size 64 --color '#966038' -q",
+             furbake, asset);
+    if (system(cmd) != 0) {
+        fprintf(stderr, "%s failed\n", cmd);
         return 1;
     }
     const struct CMUnitTest tests[] = {

@@ -10,6 +10,8 @@
 
 #include "harness.h"
 
+#include <stb_image_write.h>
+
 #define SIZE 128
 #define HALF 1.4f /* the ortho view spans [-1.4, 1.4]: the sphere (r 1) with fur up to 0.3 */
 #define R_SPHERE 1.0
@@ -24,6 +26,7 @@ static int zoomed;
 static furrt *rt;
 static furrt_asset *sphere, *sphere2c, *sphere_white;
 static char path1[1024], path2[1024], path3[1024];
+static int north_is_red; /* which hemisphere the two-colour bake made red (setup) */
 
 static double px_per_unit(void) { return SIZE / (2.0 * HALF); }
 
@@ -219,6 +222,37 @@ static void test_fins_fade_face_on(void **state)
         free(img[k]);
 }
 
+/* The sphere's tangent at a point: along u, which runs around the y axis; its sign is read
+ * from the asset's VTAN (setup), so the shift test does not assume the builtin's UV
+ * direction. */
+static double tangent_sign;
+
+static int tangent_convention(const char *path)
+{
+    fur_asset *fa = NULL;
+    fur_error fe;
+    if (fur_open_file(path, &fa, &fe) != FUR_OK)
+        return -1;
+    const fur_view *v = fur_asset_view(fa);
+    double sum = 0;
+    int n = 0;
+    for (uint32_t i = 0; i < v->params->vertex_count; i++) {
+        const float *p = v->positions + 3 * i, *t = v->tangents + 4 * i;
+        double xz = sqrt(p[0] * p[0] + p[2] * p[2]);
+        if (xz < 0.3)
+            continue;
+        sum += (-p[2] * t[0] + p[0] * t[2]) / xz;
+        n++;
+    }
+    fur_close(fa);
+    tangent_sign = sum / n;
+    print_message("tangents against (-z, 0, x) / |(x, z)|: mean %.4f\n", tangent_sign);
+    if (fabs(fabs(tangent_sign) - 1.0) > 0.01)
+        return -1; /* not a tangent around the y axis: the shift test's model would not hold */
+    tangent_sign = tangent_sign > 0 ? 1.0 : -1.0;
+    return 0;
+}
+
 /* Kajiya-Kay as furrt.h states it, computed here independently of the shader. */
 typedef struct kk_params {
     double L[3], V[3], ambient, spec, exponent, shift, base;
@@ -233,7 +267,8 @@ static double kk(const kk_params *p, const double N[3])
     /* Shifted hair direction for the highlight: T + shift * tangent; the sphere's tangent
      * runs along u, around the y axis: (-z, 0, x) / |(x, z)|. */
     double xz = sqrt(N[0] * N[0] + N[2] * N[2]);
-    double Ts[3] = {N[0] - p->shift * N[2] / xz, N[1], N[2] + p->shift * N[0] / xz};
+    double sh = p->shift * tangent_sign;
+    double Ts[3] = {N[0] - sh * N[2] / xz, N[1], N[2] + sh * N[0] / xz};
     double tsl = sqrt(Ts[0] * Ts[0] + Ts[1] * Ts[1] + Ts[2] * Ts[2]);
     double th = (Ts[0] * Hv[0] + Ts[1] * Hv[1] + Ts[2] * Hv[2]) / (hl * tsl);
     double specular = pow(fmax(1 - th * th, 0), 0.5 * p->exponent);
@@ -364,7 +399,8 @@ static void test_root_darkening(void **state)
     assert_true(fabs(mean[1][1] / mean[1][0] - 0.65) < 0.02);
 }
 
-/* Northern half red, southern green (sRGB): fur outside the silhouette takes its root's. */
+/* One hemisphere red, the other green (which one: read from the asset in setup): fur
+ * outside the silhouette takes the colour of its root. */
 static void test_two_colour_fur(void **state)
 {
     (void)state;
@@ -383,12 +419,12 @@ static void test_two_colour_fur(void **state)
             const float *p = px(H.img, i, j);
             if (mask[j * SIZE + i] || p[3] < 0.5f || fabs(y) < 0.3)
                 continue;
-            int north = y > 0;
+            int north = y > 0, red = north == north_is_red;
             n[north]++;
-            right[north] += north ? p[0] > 3 * p[1] : p[1] > 3 * p[0];
+            right[north] += red ? p[0] > 3 * p[1] : p[1] > 3 * p[0];
         }
-    print_message("fur outside the silhouette: north %d/%d red, south %d/%d green\n", right[1],
-                  n[1], right[0], n[0]);
+    print_message("fur outside the silhouette: north %d/%d %s, south %d/%d %s\n", right[1], n[1],
+                  north_is_red ? "red" : "green", right[0], n[0], north_is_red ? "green" : "red");
     assert_true(n[0] > 100 && n[1] > 100);
     assert_true(right[1] > 0.97 * n[1]);
     assert_true(right[0] > 0.97 * n[0]);
@@ -402,27 +438,64 @@ static int reset_view(void **state)
     return 0;
 }
 
+/* The two-colour base: an image, top half red, bottom half green, read by the bake
+ * through the sphere's UVs. Which half ends up north is the bake's and the builtin's
+ * business: the test reads it back from the asset (BASE sampled at the vertices' fur UVs,
+ * averaged per hemisphere), so the expectation does not come from the runtime. */
+
+static int hemisphere_colours(const char *path)
+{
+    fur_asset *fa = NULL;
+    fur_error fe;
+    if (fur_open_file(path, &fa, &fe) != FUR_OK)
+        return -1;
+    const fur_view *v = fur_asset_view(fa);
+    double red[2] = {0, 0}, green[2] = {0, 0};
+    for (uint32_t i = 0; i < v->params->vertex_count; i++) {
+        float y = v->positions[3 * i + 1];
+        if (fabsf(y) < 0.3f)
+            continue;
+        uint32_t w = v->base.width, h = v->base.height;
+        uint32_t x = (uint32_t)fminf(fmaxf(v->fur_uv[2 * i] * (float)w, 0), (float)w - 1);
+        uint32_t t = (uint32_t)fminf(fmaxf(v->fur_uv[2 * i + 1] * (float)h, 0), (float)h - 1);
+        const uint8_t *px = v->base.level_data[0] + 4 * ((size_t)t * w + x);
+        red[y > 0] += px[0];
+        green[y > 0] += px[1];
+    }
+    fur_close(fa);
+    north_is_red = red[1] > green[1];
+    /* the two hemispheres must have opposite colours */
+    return (red[1] > green[1]) != (red[0] > green[0]) ? 0 : -1;
+}
+
 static int setup(void **state)
 {
     (void)state;
-    synth_sphere_desc d = harness_sphere_defaults();
-    if (!harness_sphere("sphere.fur", &d, path1, sizeof path1))
+    char img[1100], extra[1200];
+    snprintf(img, sizeof img, "%s/two_colours.png", H.work);
+    static uint8_t px[64 * 64 * 3];
+    for (int y = 0; y < 64; y++)
+        for (int x = 0; x < 64; x++) {
+            uint8_t *p = px + 3 * (y * 64 + x);
+            p[0] = y < 32 ? 220 : 30;
+            p[1] = y < 32 ? 30 : 200;
+            p[2] = y < 32 ? 25 : 40;
+        }
+    if (!stbi_write_png(img, 64, 64, 3, px, 64 * 3))
         return -1;
-    d.two_colors = 1;
-    memcpy(d.color_a, (uint8_t[4]){220, 30, 25, 255}, 4);
-    memcpy(d.color_b, (uint8_t[4]){30, 200, 40, 255}, 4);
-    if (!harness_sphere("sphere2c.fur", &d, path2, sizeof path2))
+    snprintf(extra, sizeof extra, "--hair-size 1024 --color '%s'", img);
+    if (!harness_bake("sphere.fur", "--hair-size 1024 --color '#966038'", path1, sizeof path1) ||
+        !harness_bake("sphere2c.fur", extra, path2, sizeof path2) ||
+        !harness_bake("sphere_white.fur", "--hair-size 1024 --color '#c8c8c8'", path3, sizeof path3))
         return -1;
-    d.two_colors = 0;
-    memcpy(d.color_a, (uint8_t[4]){200, 200, 200, 255}, 4);
-    if (!harness_sphere("sphere_white.fur", &d, path3, sizeof path3))
+    if (hemisphere_colours(path2))
         return -1;
     if (furrt_create(NULL, &rt, NULL) ||
         furrt_asset_load(rt, &(furrt_asset_desc){.path = path1}, &sphere, NULL) ||
         furrt_asset_load(rt, &(furrt_asset_desc){.path = path2}, &sphere2c, NULL) ||
         furrt_asset_load(rt, &(furrt_asset_desc){.path = path3}, &sphere_white, NULL))
         return -1;
-    return 0;
+    return tangent_convention(path3);
 }
 
 static int teardown(void **state)
@@ -434,7 +507,12 @@ static int teardown(void **state)
 
 int main(int argc, char **argv)
 {
-    if (harness_init(argc > 1 ? argv[1] : "work", SIZE))
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_render FURBAKE WORKDIR\n");
+        return 1;
+    }
+    harness_furbake = argv[1];
+    if (harness_init(argv[2], SIZE))
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_fur_visible, reset_view),

@@ -504,14 +504,17 @@ static void test_no_context(void **state)
 static int setup(void **state)
 {
     (void)state;
-    synth_sphere_desc d = harness_sphere_defaults();
-    d.hair_size = 256;
-    return harness_sphere("sphere.fur", &d, sphere_path, sizeof sphere_path) ? 0 : -1;
+    return harness_bake("sphere.fur", "--hair-size 256", sphere_path, sizeof sphere_path) ? 0 : -1;
 }
 
 int main(int argc, char **argv)
 {
-    if (harness_init(argc > 1 ? argv[1] : "work", SIZE))
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_runtime_api FURBAKE WORKDIR\n");
+        return 1;
+    }
+    harness_furbake = argv[1];
+    if (harness_init(argv[2], SIZE))
         return 1;
     ledger_install();
     const struct CMUnitTest tests[] = {
