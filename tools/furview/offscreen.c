@@ -1,6 +1,9 @@
 /* offscreen.c — see offscreen.h. */
+#define _GNU_SOURCE /* dl_iterate_phdr, RTLD_NODELETE */
 #include "offscreen.h"
 
+#include <dlfcn.h>
+#include <link.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +15,24 @@ static void make_target(GLuint rb, int samples, GLenum format, int w, int h)
         glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
     else
         glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+}
+
+/* Mesa's DRI driver keeps some allocations reachable only from its own globals. When
+ * eglTerminate unloads it, leak checkers (LeakSanitizer in our sanitizer build) see them as
+ * leaks in an unknown module, which no suppression can name. Pinning the loaded driver
+ * (RTLD_NODELETE) keeps it, and so them, in place until exit; it costs nothing else. */
+static int pin_dri_driver(struct dl_phdr_info *info, size_t size, void *user)
+{
+    (void)size;
+    (void)user;
+    const char *name = info->dlpi_name;
+    size_t n = name ? strlen(name) : 0;
+    if (n > 7 && strcmp(name + n - 7, "_dri.so") == 0) {
+        void *h = dlopen(name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+        if (h)
+            dlclose(h); /* drops our reference; NODELETE keeps the module */
+    }
+    return 0;
 }
 
 int offscreen_create(offscreen *o, const offscreen_desc *desc, char *err, size_t err_size)
@@ -46,6 +67,7 @@ int offscreen_create(offscreen *o, const offscreen_desc *desc, char *err, size_t
         offscreen_destroy(o);
         return -1;
     }
+    dl_iterate_phdr(pin_dri_driver, NULL);
     int w = desc->width, h = desc->height, s = desc->samples;
     GLenum cf = desc->linear_float ? GL_RGBA16F : GL_SRGB8_ALPHA8;
     GLint max_samples = 0;
