@@ -315,7 +315,8 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
         goto done;
     }
     if (fur_uv >= mesh->uv_set_count) {
-        r = bake_error_set(err, BAKE_ERR_DATA, "%s: no UV set %u to lay the fur out in", mesh->source, fur_uv);
+        r = bake_error_set(err, BAKE_ERR_DATA, "%s: no UV set %u: fur needs a UV layout to live in (the mesh has %u UV sets)",
+                           mesh->source, fur_uv, mesh->uv_set_count);
         goto done;
     }
     d.hair.uv_set = fur_uv;

@@ -289,6 +289,13 @@ static void test_bake_info_depfile(void **state)
     snprintf(args, sizeof args, "bake %s/overlap.obj -o %s/refused.fur --hair-size 64 --force -q", work, work);
     assert_int_equal(run(args), 0);
     assert_int_equal(stat(path, &st), 0);
+    /* No UVs at all: even --force cannot bake it; the mesh's fault, exit 1. */
+    snprintf(path, sizeof path, "%s/nouv.obj", work);
+    f = fopen(path, "w");
+    fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", f);
+    fclose(f);
+    snprintf(args, sizeof args, "bake %s -o %s/nouv.fur --force", path, work);
+    assert_int_equal(run(args), 1);
     assert_int_equal(run("bake builtin:sphere"), 2);                 /* no -o */
     assert_int_equal(run("bake builtin:sphere -o x.fur --hair-size 100"), 2); /* not a power of two */
 }

@@ -51,8 +51,9 @@ static const char bake_usage[] =
     "  -q, --quiet            no summary;  -v, --verbose  stage timings on stderr\n"
     "  -h, --help             this text\n"
     "\n"
-    "exit status: 0 baked, 1 refused (validation errors), 2 usage error,\n"
-    "             3 an input cannot be read or the output cannot be written\n";
+    "exit status: 0 baked, 1 refused (validation errors, or a mesh even --force cannot bake,\n"
+    "             e.g. without UVs), 2 usage error, 3 an input cannot be read or the output\n"
+    "             cannot be written\n";
 
 typedef struct bake_progress {
     int enabled;
@@ -351,7 +352,9 @@ int cmd_bake(int argc, char **argv)
         cli_print_report(report, mesh_arg, verbose);
     if (r != BAKE_OK) {
         fprintf(stderr, "furbake bake: %s\n", err.message);
-        rc = r == BAKE_ERR_VALIDATION ? EXIT_ERRORS : EXIT_UNREADABLE;
+        /* The mesh's own faults exit 1; reading and writing files, 3. */
+        rc = (r == BAKE_ERR_VALIDATION || r == BAKE_ERR_DATA || r == BAKE_ERR_UNSUPPORTED) ? EXIT_ERRORS
+                                                                                            : EXIT_UNREADABLE;
         if (json)
             write_json(json, out, &stats, report, 0);
         goto done;
