@@ -71,11 +71,7 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
         for (uint32_t i = 0; i < count; i++) {
             const uint8_t *e = d + table + (uint64_t)i * FUR_TABLE_ENTRY_SIZE;
             fur_chunk_info *c = &out->chunks[i];
-            c->type = fur_rd32(e);
-            c->flags = fur_rd32(e + 4);
-            c->offset = fur_rd64(e + 8);
-            c->size = fur_rd64(e + 16);
-            c->checksum = fur_rd64(e + 24);
+            fur_read_table_entry(e, c);
             if (c->offset > n || c->size > n - c->offset) {
                 out->chunk_status[i] = FUR_CHUNK_OUT_OF_BOUNDS;
                 continue;

@@ -16,6 +16,17 @@ static inline uint64_t fur_rd64(const uint8_t *p) { uint64_t v; memcpy(&v, p, 8)
 static inline void fur_wr16(uint8_t *p, uint16_t v) { memcpy(p, &v, 2); }
 static inline void fur_wr32(uint8_t *p, uint32_t v) { memcpy(p, &v, 4); }
 static inline void fur_wr64(uint8_t *p, uint64_t v) { memcpy(p, &v, 8); }
+/* One chunk-table entry (FORMAT.md "Chunk table") from its 32 bytes at e. */
+static inline void fur_read_table_entry(const uint8_t *e, fur_chunk_info *c)
+{
+    c->type = fur_rd32(e);
+    c->flags = fur_rd32(e + 4);
+    c->offset = fur_rd64(e + 8);
+    c->size = fur_rd64(e + 16);
+    c->checksum = fur_rd64(e + 24);
+    c->known = 0;
+}
+
 static inline uint64_t fur_align64(uint64_t x) { return (x + 63u) & ~(uint64_t)63u; }
 
 fur_result fur_set_error(fur_error *err, fur_result code, const char *fmt, ...)

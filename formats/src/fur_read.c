@@ -451,11 +451,7 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     for (uint32_t i = 0; i < count; i++) {
         const uint8_t *e = d + table_offset + (uint64_t)i * FUR_TABLE_ENTRY_SIZE;
         fur_chunk_info *c = &a->chunks[i];
-        c->type = fur_rd32(e);
-        c->flags = fur_rd32(e + 4);
-        c->offset = fur_rd64(e + 8);
-        c->size = fur_rd64(e + 16);
-        c->checksum = fur_rd64(e + 24);
+        fur_read_table_entry(e, c);
         fur_fourcc_str(c->type, tag);
         if (c->offset % FUR_CHUNK_ALIGN || c->offset < end || c->offset > file_size ||
             c->size > file_size - c->offset)
