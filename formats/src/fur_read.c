@@ -31,7 +31,28 @@ struct fur_asset {
     uint32_t chunk_count;
     fur_chunk_info *chunks;
     fur_view view;
+    /* fur_open_file_into: the file is read into fill (= bytes) as the checks go. */
+    int fd;
+    uint8_t *fill;
 };
+
+/* Reads [off, off + len) of the file into the caller's buffer when opening with
+ * fur_open_file_into (a no-op otherwise); 0 on success. */
+static int fill_range(const fur_asset *a, uint64_t off, uint64_t len)
+{
+    if (a->fd < 0)
+        return 0;
+    while (len) {
+        ssize_t k = pread(a->fd, a->fill + off, len > (1u << 30) ? (1u << 30) : (size_t)len, (off_t)off);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            return -1;
+        off += (uint64_t)k;
+        len -= (uint64_t)k;
+    }
+    return 0;
+}
 
 static const char *const result_names[FUR_RESULT_COUNT_] = {
     "ok", "io", "truncated", "magic", "version", "header", "table", "checksum",
@@ -160,6 +181,7 @@ typedef struct scan_counts {
 } scan_counts;
 
 typedef struct chunk_check {
+    int io_error;  /* fur_open_file_into could not read it */
     int checksum_ok;
     int scanned;   /* the index scan ran over the whole chunk */
     int scan_ok;   /* ... and found every index in range */
@@ -202,29 +224,37 @@ static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const scan_cou
     return !bad;
 }
 
-static void check_chunk(const uint8_t *d, const fur_chunk_info *c, const scan_counts *n, chunk_check *out)
+static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_counts *n, chunk_check *out)
 {
+    const uint8_t *d = a->bytes;
     const int kind = scan_kind(c->type, c->size, n);
-    if (kind == SCAN_NONE) {
+    if (kind == SCAN_NONE && a->fd < 0) {
         out->checksum_ok = !CHECKSUM_BAD(fur_checksum(d + c->offset, (size_t)c->size), c->checksum);
         return;
     }
     fur_hasher h;
     fur_hasher_reset(&h);
     int ok = 1;
-    const uint64_t block = 1u << 16; /* a multiple of every record size that divides it (4, 16, 64) */
+    /* 64 KiB: a multiple of every record size (4, 16, 64), and small enough that a
+     * block just read stays in cache for the hash and the scan. */
+    const uint64_t block = 1u << 16;
     for (uint64_t o = 0; o < c->size; o += block) {
         uint64_t len = c->size - o < block ? c->size - o : block;
+        if (fill_range(a, c->offset + o, len) != 0) {
+            out->io_error = 1;
+            return;
+        }
         fur_hasher_update(&h, d + c->offset + o, (size_t)len);
-        ok &= scan_block(kind, d + c->offset + o, len, n);
+        if (kind != SCAN_NONE)
+            ok &= scan_block(kind, d + c->offset + o, len, n);
     }
     out->checksum_ok = !CHECKSUM_BAD(fur_hasher_digest(&h), c->checksum);
-    out->scanned = 1;
+    out->scanned = kind != SCAN_NONE;
     out->scan_ok = ok;
 }
 
 typedef struct check_job {
-    const uint8_t *d;
+    const fur_asset *a;
     const fur_chunk_info *chunks;
     const uint32_t *order; /* chunk indices of this job */
     uint32_t count;
@@ -236,14 +266,14 @@ static void *run_job(void *arg)
 {
     const check_job *j = arg;
     for (uint32_t i = 0; i < j->count; i++)
-        check_chunk(j->d, &j->chunks[j->order[i]], j->n, &j->results[j->order[i]]);
+        check_chunk(j->a, &j->chunks[j->order[i]], j->n, &j->results[j->order[i]]);
     return NULL;
 }
 
 /* Files at least this big check their chunks on two threads. */
 #define FUR_PARALLEL_BYTES (8u << 20)
 
-static void check_all_chunks(const uint8_t *d, uint64_t file_size, const fur_chunk_info *chunks,
+static void check_all_chunks(const fur_asset *d, uint64_t file_size, const fur_chunk_info *chunks,
                              uint32_t count, const scan_counts *n, chunk_check *results, uint32_t *order)
 {
     /* Biggest first, each to the lighter of two jobs (greedy LPT). */
@@ -484,6 +514,8 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     uint64_t gap = table_end;
     for (uint32_t i = 0; i <= count; i++) {
         uint64_t next = i < count ? a->chunks[i].offset : file_size;
+        if (fill_range(a, gap, next - gap) != 0)
+            return fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", name, strerror(errno));
         for (uint64_t b = gap; b < next; b++)
             if (d[b])
                 return fur_set_error(err, FUR_ERR_TABLE, "%s: padding byte at %llu is not zero", name,
@@ -494,6 +526,8 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     /* PARM's counts, once its own bytes are proven, let the pass scan the index chunks. */
     scan_counts sc = {0};
     const fur_chunk_info *pc = by_known[known_index(FUR_CHUNK_PARM)];
+    if (pc && fill_range(a, pc->offset, pc->size) != 0)
+        return fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", name, strerror(errno));
     if (pc && pc->size == sizeof(fur_params) &&
         !CHECKSUM_BAD(fur_checksum(d + pc->offset, (size_t)pc->size), pc->checksum)) {
         const fur_params *p = (const fur_params *)(const void *)(d + pc->offset);
@@ -506,8 +540,14 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
         free(order);
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name);
     }
-    check_all_chunks(d, file_size, a->chunks, count, &sc, checks, order);
+    check_all_chunks(a, file_size, a->chunks, count, &sc, checks, order);
     free(order);
+    for (uint32_t i = 0; i < count; i++)
+        if (checks[i].io_error) {
+            free(checks);
+            return fur_set_error(err, FUR_ERR_IO, "%s: chunk %s: read failed", name,
+                                 fur_fourcc_str(a->chunks[i].type, tag));
+        }
     for (uint32_t i = 0; i < count; i++)
         if (!checks[i].checksum_ok) {
             free(checks);
@@ -543,6 +583,7 @@ fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const 
     fur_asset *a = calloc(1, sizeof *a);
     if (!a)
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name ? name : "(memory)");
+    a->fd = -1;
     /* Pointers into the block must be aligned as the format promises: copy when it is not. */
     if ((flags & FUR_OPEN_NO_COPY) && ((uintptr_t)data % FUR_CHUNK_ALIGN) == 0) {
         a->bytes = data;
@@ -578,6 +619,7 @@ fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err)
         close(fd);
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
     }
+    a->fd = -1;
     a->size = (uint64_t)st.st_size;
     if (a->size == 0) {
         a->bytes = (const uint8_t *)"";
@@ -595,12 +637,58 @@ fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err)
     return finish(a, path, out, err);
 }
 
+fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, fur_asset **out,
+                              fur_error *err)
+{
+    if (!path || !out || !buffer || (uintptr_t)buffer % FUR_CHUNK_ALIGN)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_file_into: bad arguments (buffer must be 64-byte aligned)");
+    *out = NULL;
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
+        return fur_set_error(err, FUR_ERR_IO, "%s: not a regular file", path);
+    }
+    if ((uint64_t)st.st_size > capacity) {
+        close(fd);
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "%s: %llu bytes do not fit the %zu-byte buffer", path,
+                             (unsigned long long)st.st_size, capacity);
+    }
+    fur_asset *a = calloc(1, sizeof *a);
+    if (!a) {
+        close(fd);
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
+    }
+    a->fd = fd;
+    a->fill = buffer;
+    a->bytes = buffer;
+    a->size = (uint64_t)st.st_size;
+    /* The header and the largest table there can be; the rest is read as it is checked. */
+    uint64_t head = FUR_HEADER_SIZE + (uint64_t)FUR_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE;
+    fur_result r;
+    if (fill_range(a, 0, head < a->size ? head : a->size) != 0) {
+        r = fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", path, strerror(errno));
+        fur_close(a);
+        return r;
+    }
+    r = finish(a, path, out, err);
+    if (r == FUR_OK) {
+        close(a->fd);
+        a->fd = -1;
+    }
+    return r;
+}
+
 void fur_close(fur_asset *a)
 {
     if (!a)
         return;
     if (a->mapping)
         munmap(a->mapping, (size_t)a->size);
+    if (a->fd >= 0)
+        close(a->fd);
     free(a->owned);
     free(a->chunks);
     free(a);

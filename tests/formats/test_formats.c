@@ -294,6 +294,45 @@ static void test_atomic_write(void **state)
     fur_writer_abort(w);
 }
 
+/* fur_open_file_into: the same checks, reading into the caller's buffer. */
+static void test_open_into_buffer(void **state)
+{
+    (void)state;
+    size_t n;
+    uint8_t *file = test_slurp(path_in("a.fur"), &n);
+    size_t cap = (n + 63) & ~(size_t)63;
+    uint8_t *buf = aligned_alloc(64, cap);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    assert_int_equal(fur_open_file_into(path_in("a.fur"), buf, cap, &a, &err), FUR_OK);
+    assert_memory_equal(buf, file, n);
+    const fur_view *v = fur_asset_view(a);
+    assert_true((const uint8_t *)v->positions >= buf && (const uint8_t *)v->positions < buf + n);
+    assert_int_equal(v->params->triangle_count, 4);
+    fur_close(a);
+    /* Too small, misaligned: refused before reading. */
+    assert_int_equal(fur_open_file_into(path_in("a.fur"), buf, n - 1, &a, &err), FUR_ERR_ARGUMENT);
+    assert_int_equal(fur_open_file_into(path_in("a.fur"), buf + 16, cap - 64, &a, &err), FUR_ERR_ARGUMENT);
+    /* Truncations and flips written to disk get the errors the memory reader gives. */
+    const size_t cuts[] = {0, 5, 63, 64, 100, n / 2, n - 1};
+    for (size_t i = 0; i < sizeof cuts / sizeof cuts[0]; i++) {
+        spit(path_in("cut.fur"), file, cuts[i]);
+        assert_int_equal(fur_open_file_into(path_in("cut.fur"), buf, cap, &a, &err), FUR_ERR_TRUNCATED);
+        assert_null(a);
+    }
+    const size_t flips[] = {3, 20, 70, 2200, n - 100};
+    for (size_t i = 0; i < sizeof flips / sizeof flips[0]; i++) {
+        file[flips[i]] ^= 4;
+        spit(path_in("flip.fur"), file, n);
+        fur_result want = open_bytes(file, n);
+        assert_int_not_equal(want, FUR_OK);
+        assert_int_equal(fur_open_file_into(path_in("flip.fur"), buf, cap, &a, &err), want);
+        file[flips[i]] ^= 4;
+    }
+    free(buf);
+    free(file);
+}
+
 static void test_not_a_fur(void **state)
 {
     (void)state;
@@ -318,6 +357,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_every_bit_flip),   cmocka_unit_test(test_newer_major),
         cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
+        cmocka_unit_test(test_open_into_buffer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,7 +3,7 @@
  * The byte layout is formats/FORMAT.md. This header is the whole API:
  *
  *   Reading.  fur_open_file() maps a file, fur_open_memory() reads a block you
- *   hold. Both check everything before they hand out a pointer: the header and
+ *   hold, fur_open_file_into() reads a file into a buffer you hold. Both check everything before they hand out a pointer: the header and
  *   its checksum, the chunk table (bounds, order, alignment, overlap), every
  *   chunk's checksum, and for the chunks of this version their sizes, counts,
  *   index ranges and texture levels. THE READER IS SAFE ON UNTRUSTED BYTES:
@@ -152,6 +152,14 @@ enum {
 fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err);
 fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const char *name,
                            fur_asset **out, fur_error *err);
+/* Reads the file into buffer (64-byte aligned, at least the file's size; the
+ * caller keeps it alive while the asset lives and frees it after fur_close) and
+ * checks it as it reads: each 64 KiB block is hashed and scanned while it is
+ * still in cache, on two threads for large files. For loaders with a staging
+ * buffer of their own (a pooled buffer, a mapped GL buffer): no mapping, and
+ * the same checks as fur_open_file. */
+fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, fur_asset **out,
+                              fur_error *err);
 void fur_close(fur_asset *asset);
 
 const fur_view *fur_asset_view(const fur_asset *asset);
