@@ -31,7 +31,7 @@ static const char validate_usage[] =
     "  --tolerance X          how far outside [0,1] a UV may lie (default 1e-4)\n"
     "  --overlap-threshold P  uv.overlap is an error above P percent of the UV area (default 0.1)\n"
     "  --weld-epsilon E       weld positions closer than E for topology (default 0: exact)\n"
-    "  -q, --quiet            no summary on stderr\n"
+    "  -q, --quiet            no summary and no progress bar on stderr\n"
     "  -v, --verbose          every finding and each check's time on stderr\n"
     "  -h, --help             this text\n"
     "\n"
@@ -364,6 +364,7 @@ int cmd_validate(int argc, char **argv)
         }
         cli_progress prog;
         cli_progress_init(&prog, in->display, mesh->triangle_count);
+        prog.enabled = prog.enabled && !quiet;
         desc.progress = cli_progress_update;
         desc.progress_user = &prog;
         bake_result r = bake_validate(mesh, &desc, &report, &err);
