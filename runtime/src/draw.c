@@ -1,4 +1,4 @@
-/* draw.c — one frame of fur: base mesh, shells (one instanced draw), fins (one instanced
+/* draw.c — one frame of fur: base mesh, fins (one multi-draw), shells (one instanced
  * draw). Parameters resolve to their defaults here; all per-draw values go to the GPU in
  * one uniform-buffer update, so the three draws change as little state as they can. */
 #include "furrt_internal.h"
@@ -214,13 +214,9 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
             glDepthMask(GL_FALSE);
         }
     }
-    if (shells_on) {
-        /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
-        glUseProgram(rt->programs[FURRT_PROG_SHELL]);
-        glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
-                                (GLsizei)shells);
-        calls++;
-    }
+    /* Fins before shells: drawn after, blended over shells that write no depth, a fin
+     * painted its hairs over the shell hairs in front of it, a lighter sheet with an edge
+     * where its weight ends. Drawn first, it shows only through the shells' gaps. */
     uint32_t fins_drawn = 0;
     if (fins) {
         GLsizei per_fin = (GLsizei)(2 * u.shells[2] + 4);
@@ -232,10 +228,19 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
             glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
             glUseProgram(rt->programs[FURRT_PROG_FIN]);
             glMultiDrawArrays(GL_TRIANGLE_STRIP, a->run_first, a->run_count, (GLsizei)runs);
+            glEnable(GL_CULL_FACE);
+            glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
             calls++;
         }
     }
 
+    if (shells_on) {
+        /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
+        glUseProgram(rt->programs[FURRT_PROG_SHELL]);
+        glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
+                                (GLsizei)shells);
+        calls++;
+    }
     /* Leave the state furrt.h promises. */
     glUseProgram(0);
     glBindVertexArray(0);

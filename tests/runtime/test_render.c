@@ -184,7 +184,8 @@ static void test_fins_fill_silhouette_gaps(void **state)
 }
 
 /* Face-on, inside 80% of the radius, fins change nothing: every fin there has faded out.
- * A wide fade shows they would be visible there, so the comparison can fail. */
+ * A wide fade shows they would be visible there, so the comparison can fail. The shells
+ * stay off: they are drawn over the fins and would hide what a fin adds. */
 static void test_fins_fade_face_on(void **state)
 {
     (void)state;
@@ -192,7 +193,7 @@ static void test_fins_fade_face_on(void **state)
     static const float fades[3] = {0.0f, 0.0f, 40.0f};
     for (int k = 0; k < 3; k++) {
         furrt_draw_desc d = view_desc();
-        d.shell_count = 16;
+        d.disable_shells = true;
         d.disable_fins = k == 0;
         d.fin_fade = fades[k];
         assert_int_equal(harness_render(rt, sphere, &d, NULL), FURRT_OK);

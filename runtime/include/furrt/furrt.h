@@ -6,13 +6,7 @@
  *   and the two textures, with no per-vertex work on the CPU. Each furrt_draw() then
  *   draws, in this order:
  *     1. the opaque base mesh (depth writes on);
- *     2. N shells, inner to outer, in one instanced draw: shell i is the mesh pushed
- *        out along its normals by h * hair_length * length_scale, h = (i+1)/N; a
- *        fragment lives where the hair-height texture says a hair at least h tall
- *        stands and the hair's tapered cross-section (the texture's distance channel)
- *        covers it; soft edges by blending (depth test on, depth writes off) or by
- *        alpha-to-coverage (multisampled targets);
- *     3. fins, in one draw: a strip of PARM.fin_segments quads per FINS record, built in
+ *     2. fins, in one draw: a strip of PARM.fin_segments quads per FINS record, built in
  *        the vertex shader from gl_VertexID (fin and corner) reading the records and
  *        vertices through buffer textures over the uploaded buffers; each fin shows the hairs of
  *        a band of the hair-height texture along its edge, projected onto it, and fades
@@ -21,7 +15,15 @@
  *        clusters of 8 fins by a CPU test per frame against bounds computed once at
  *        load (a read over FINS and VPOS: the one CPU pass at load, because a software GL
  *        cannot afford the fin vertex shader for every fin), single fins in the vertex
- *        shader; they cost no fragments.
+ *        shader; they cost no fragments. The fins go before the shells: they fill the
+ *        gaps between the shells where those are seen edge-on, and the shells in front
+ *        of a fin (which write no depth) cover it, as hair in front would;
+ *     3. N shells, inner to outer, in one instanced draw: shell i is the mesh pushed
+ *        out along its normals by h * hair_length * length_scale, h = (i+1)/N; a
+ *        fragment lives where the hair-height texture says a hair at least h tall
+ *        stands and the hair's tapered cross-section (the texture's distance channel)
+ *        covers it; soft edges by blending (depth test on, depth writes off) or by
+ *        alpha-to-coverage (multisampled targets).
  *   Colour: the base colour texture at the hair's root, lit with Kajiya-Kay (1989)
  *   along the hair direction T (today the surface normal: hairs stand straight):
  *       diffuse  = sin(T, L)                 = sqrt(1 - (T.L)^2)
