@@ -169,7 +169,12 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     u.spec[3] = length;
     u.shells[0] = 1.0f / (float)shells;
     u.shells[1] = band * a->info.hair_radius;
-    u.shells[2] = (float)(a->info.fin_segments ? a->info.fin_segments : 1);
+    u.shells[3] = band;
+    /* One quad per fin while the hairs stand straight (fur_hair_dir in shaders.c): a fin
+     * point is then root + normal * t * length, linear in t, so PARM.fin_segments quads
+     * make the same surface at fin_segments times the vertex-shader runs (the fins' largest
+     * fixed cost on a software GL). The segments come back when the motion bends the hair. */
+    u.shells[2] = 1.0f;
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, rt->ubo);
     glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof u, &u);
 

@@ -34,7 +34,7 @@ typedef struct furrt_frame_ubo {
     float light_color[4];    /* rgb, w: specular strength */
     float tint[4];           /* rgb, w: root shade */
     float spec[4];           /* x exponent, y shift, z taper, w hair length (object units) */
-    float shells[4];         /* x 1/N, y fin band half width (object units), z fin segments, w unused */
+    float shells[4];         /* x 1/N, y fin band half width (object units), z fin segments, w band in radii */
 } furrt_frame_ubo;
 
 enum { FURRT_ASSET_BUFFERS = 6, FURRT_ASSET_TEXTURES = 7, FURRT_ASSET_VAOS = 2 };

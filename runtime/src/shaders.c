@@ -18,7 +18,7 @@ static const char common_src[] =
     "    vec4 u_light_color; /* rgb, w specular strength */\n"
     "    vec4 u_tint;        /* rgb, w root shade */\n"
     "    vec4 u_spec;        /* x exponent, y shift, z taper, w hair length */\n"
-    "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments */\n"
+    "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments, w band in radii */\n"
     "};\n"
     "vec3 fur_view_vec(vec3 wpos) {\n"
     "    return u_eye.w > 0.5 ? u_view_dir.xyz : normalize(u_eye.xyz - wpos);\n"
@@ -29,7 +29,9 @@ static const char shade_src[] =
     "/* The hair's direction: straight up the normal today. The motion texture bends it\n"
     " * here (and back-traces the root UV) when it arrives. */\n"
     "vec3 fur_hair_dir(vec3 n, vec3 tg) { return n; }\n"
-    "vec3 fur_shade(vec3 base, vec3 n, vec3 tg, vec3 wpos, float h) {\n"
+    "/* The light at a point, split so that colour = depth * (base * tint * diffuse + spec):\n"
+    " * fins evaluate it per vertex, shells and the base mesh per fragment. */\n"
+    "void fur_light(vec3 n, vec3 tg, vec3 wpos, out vec3 lit, out vec3 spec) {\n"
     "    vec3 N = normalize(n);\n"
     "    vec3 T = fur_hair_dir(N, tg);\n"
     "    vec3 L = u_light_dir.xyz;\n"
@@ -41,10 +43,14 @@ static const char shade_src[] =
     "    float th = dot(Ts, H);\n"
     "    float specular = pow(max(1.0 - th * th, 0.0), 0.5 * u_spec.x);\n"
     "    float shadow = clamp(0.5 + 2.0 * dot(N, L), 0.0, 1.0);\n"
-    "    float depth = mix(u_tint.w, 1.0, h);\n"
     "    vec3 light = u_light_color.rgb;\n"
-    "    return depth * (base * u_tint.rgb * (u_light_dir.w + light * diffuse * shadow)\n"
-    "                    + light * (u_light_color.w * specular * shadow));\n"
+    "    lit = u_tint.rgb * (u_light_dir.w + light * diffuse * shadow);\n"
+    "    spec = light * (u_light_color.w * specular * shadow);\n"
+    "}\n"
+    "vec3 fur_shade(vec3 base, vec3 n, vec3 tg, vec3 wpos, float h) {\n"
+    "    vec3 lit, spec;\n"
+    "    fur_light(n, tg, wpos, lit, spec);\n"
+    "    return mix(u_tint.w, 1.0, h) * (base * lit + spec);\n"
     "}\n";
 
 /* Base mesh (FUR_BASE) and shells: one vertex shader. Shell i = gl_InstanceID. */
@@ -124,12 +130,11 @@ static const char fin_vs[] =
     "uniform samplerBuffer u_nrm;\n"
     "uniform samplerBuffer u_tan;\n"
     "out vec2 v_st;\n"
-    "out vec3 v_n;\n"
-    "out vec3 v_tg;\n"
-    "out vec3 v_wpos;\n"
     "flat out vec4 v_uvab;\n"
     "flat out vec2 v_band;\n"
     "flat out float v_weight;\n"
+    "out vec3 v_lit;\n"
+    "out vec3 v_spec;\n"
     "vec3 fetch3(samplerBuffer b, uint v) {\n"
     "    int i = int(v) * 3;\n"
     "    return vec3(texelFetch(b, i).r, texelFetch(b, i + 1).r, texelFetch(b, i + 2).r);\n"
@@ -161,8 +166,8 @@ static const char fin_vs[] =
     "    v_uvab = uvab;\n"
     "    v_weight = weight;\n"
     "    if (weight <= 0.0) {\n"
-    "        v_st = vec2(0.0); v_n = vec3(0.0); v_tg = vec3(0.0); v_wpos = vec3(0.0);\n"
-    "        v_band = vec2(0.0);\n"
+    "        v_st = vec2(0.0);\n"
+    "        v_band = vec2(0.0); v_lit = vec3(0.0); v_spec = vec3(0.0);\n"
     "        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);\n"
     "        return;\n"
     "    }\n"
@@ -170,10 +175,12 @@ static const char fin_vs[] =
     "    vec3 n = fetch3(u_nrm, vi);\n"
     "    float t = float(seg) / float(segments);\n"
     "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + n * (t * u_spec.w), 1.0);\n"
-    "    v_wpos = w.xyz;\n"
-    "    v_n = mat3(u_normal_matrix) * n;\n"
-    "    v_tg = mat3(u_model) * texelFetch(u_tan, int(vi)).xyz;\n"
+    "    vec3 wn = mat3(u_normal_matrix) * n;\n"
+    "    vec3 wt = mat3(u_model) * texelFetch(u_tan, int(vi)).xyz;\n"
     "    v_st = vec2(float(side), t);\n"
+    "    /* The light per vertex: along the fin only the normal (between the edge's two\n"
+    "     * vertices) and the view change, slowly; the fragment adds root colour and depth. */\n"
+    "    fur_light(wn, wt, w.xyz, v_lit, v_spec);\n"
     "    /* The band runs across the edge in UV; its UV width follows the edge's UV per world\n"
     "     * unit (a conformal-UV estimate): rot90(uvb - uva) * band / length. */\n"
     "    vec2 e = uvab.zw - uvab.xy;\n"
@@ -185,16 +192,15 @@ static const char fin_vs[] =
  * the band: the hairs standing there, projected onto the fin, with the same height and taper
  * test as the shells. Colour comes from the base texture at the root of the hair it shows. */
 static const char fin_fs[] =
-    "#define FUR_BAND_SAMPLES 8\n"
+    "#define FUR_BAND_SAMPLES 4\n"
     "uniform sampler2D u_hair;\n"
     "uniform sampler2D u_base;\n"
     "in vec2 v_st;\n"
-    "in vec3 v_n;\n"
-    "in vec3 v_tg;\n"
-    "in vec3 v_wpos;\n"
     "flat in vec4 v_uvab;\n"
     "flat in vec2 v_band;\n"
     "flat in float v_weight;\n"
+    "in vec3 v_lit;\n"
+    "in vec3 v_spec;\n"
     "out vec4 o_color;\n"
     "void main() {\n"
     "    vec2 uv0 = mix(v_uvab.xy, v_uvab.zw, v_st.x);\n"
@@ -204,6 +210,11 @@ static const char fin_fs[] =
     "    float lod = max(0.5 * log2(max(dot(gx, gx), dot(gy, gy))), 0.0);\n"
     "    float h = v_st.y;\n"
     "    float fh = max(fwidth(h), 1.0 / 255.0);\n"
+    "    /* A sample lies up to half a spacing (band/N radii) across from the axis of the hair\n"
+    "     * it hits, so its G overstates the distance along the fin; take off the mean square\n"
+    "     * of that offset, (band/N)^2 / 3, so that hairs keep their width on the fin. */\n"
+    "    float off = u_shells.w / float(FUR_BAND_SAMPLES);\n"
+    "    float off2 = off * off / 3.0;\n"
     "    float best = 0.0;\n"
     "    vec2 best_uv = uv0;\n"
     "    for (int k = 0; k < FUR_BAND_SAMPLES; k++) {\n"
@@ -212,9 +223,11 @@ static const char fin_fs[] =
     "        vec2 hg = textureLod(u_hair, uv, lod).rg;\n"
     "        if (hg.r > 0.0) {\n"
     "            float keep = 1.0 - u_spec.z * h / hg.r;\n"
-    "            float a = min(clamp((keep - hg.g) * 4.0 + 0.5, 0.0, 1.0),\n"
+    "            float g = sqrt(max(hg.g * hg.g - off2, 0.0));\n"
+    "            float a = min(clamp((keep - g) * 4.0 + 0.5, 0.0, 1.0),\n"
     "                          clamp((hg.r - h) / fh + 0.5, 0.0, 1.0));\n"
     "            if (a > best) { best = a; best_uv = uv; }\n"
+    "            if (best >= 1.0) break;\n"
     "        }\n"
     "    }\n"
     "    /* The roots stand where the base mesh and the dense grazing shells already are: a\n"
@@ -222,7 +235,7 @@ static const char fin_fs[] =
     "    float alpha = best * v_weight * smoothstep(0.0, 0.25, h);\n"
     "    if (alpha <= 0.0) discard;\n"
     "    vec3 base = textureLod(u_base, best_uv, lod).rgb;\n"
-    "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, h), alpha);\n"
+    "    o_color = vec4(mix(u_tint.w, 1.0, h) * (base * v_lit + v_spec), alpha);\n"
     "}\n";
 
 static const char *const program_names[FURRT_PROG_COUNT] = {"base", "shell", "fin"};
@@ -254,7 +267,8 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *vs_
                          const char *vs, const char *fs)
 {
     const char *name = program_names[which];
-    GLuint v = compile(rt, err, GL_VERTEX_SHADER, name, vs_define, vs, 0);
+    /* The fin vertex shader lights its vertices (fin_vs). */
+    GLuint v = compile(rt, err, GL_VERTEX_SHADER, name, vs_define, vs, which == FURRT_PROG_FIN);
     if (!v)
         return FURRT_ERR_SHADER;
     GLuint f = compile(rt, err, GL_FRAGMENT_SHADER, name, "", fs, 1);

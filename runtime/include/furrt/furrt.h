@@ -6,7 +6,8 @@
  *   and the two textures, with no per-vertex work on the CPU. Each furrt_draw() then
  *   draws, in this order:
  *     1. the opaque base mesh (depth writes on);
- *     2. fins, in one draw: a strip of PARM.fin_segments quads per FINS record, built in
+ *     2. fins, in one draw: a strip of quads per FINS record (one while the hairs stand
+ *        straight, as today; PARM.fin_segments once the motion bends them), built in
  *        the vertex shader from gl_VertexID (fin and corner) reading the records and
  *        vertices through buffer textures over the uploaded buffers; each fin shows the hairs of
  *        a band of the hair-height texture along its edge, projected onto it, and fades
