@@ -1,4 +1,4 @@
-/* draw.c — one frame of fur: base mesh, shells (one instanced draw), fins (one instanced
+/* draw.c — one frame of fur: base mesh, fins (one multi-draw), shells (one instanced
  * draw). Parameters resolve to their defaults here; all per-draw values go to the GPU in
  * one uniform-buffer update, so the three draws change as little state as they can. */
 #include "furrt_internal.h"
@@ -169,7 +169,12 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     u.spec[3] = length;
     u.shells[0] = 1.0f / (float)shells;
     u.shells[1] = band * a->info.hair_radius;
-    u.shells[2] = (float)(a->info.fin_segments ? a->info.fin_segments : 1);
+    u.shells[3] = band;
+    /* One quad per fin while the hairs stand straight (fur_hair_dir in shaders.c): a fin
+     * point is then root + normal * t * length, linear in t, so PARM.fin_segments quads
+     * make the same surface at fin_segments times the vertex-shader runs (the fins' largest
+     * fixed cost on a software GL). The segments come back when the motion bends the hair. */
+    u.shells[2] = 1.0f;
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, rt->ubo);
     glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof u, &u);
 
@@ -214,13 +219,9 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
             glDepthMask(GL_FALSE);
         }
     }
-    if (shells_on) {
-        /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
-        glUseProgram(rt->programs[FURRT_PROG_SHELL]);
-        glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
-                                (GLsizei)shells);
-        calls++;
-    }
+    /* Fins before shells: drawn after, blended over shells that write no depth, a fin
+     * painted its hairs over the shell hairs in front of it, a lighter sheet with an edge
+     * where its weight ends. Drawn first, it shows only through the shells' gaps. */
     uint32_t fins_drawn = 0;
     if (fins) {
         GLsizei per_fin = (GLsizei)(2 * u.shells[2] + 4);
@@ -232,10 +233,19 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
             glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
             glUseProgram(rt->programs[FURRT_PROG_FIN]);
             glMultiDrawArrays(GL_TRIANGLE_STRIP, a->run_first, a->run_count, (GLsizei)runs);
+            glEnable(GL_CULL_FACE);
+            glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
             calls++;
         }
     }
 
+    if (shells_on) {
+        /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
+        glUseProgram(rt->programs[FURRT_PROG_SHELL]);
+        glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
+                                (GLsizei)shells);
+        calls++;
+    }
     /* Leave the state furrt.h promises. */
     glUseProgram(0);
     glBindVertexArray(0);
