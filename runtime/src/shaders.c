@@ -79,14 +79,18 @@ static const char mesh_vs[] =
     "    gl_Position = u_view_proj * w;\n"
     "}\n";
 
-static const char base_fs[] =
-    "uniform sampler2D u_base;\n"
-    "in vec2 v_uv;\n"
-    "in vec3 v_n;\n"
-    "in vec3 v_tg;\n"
-    "in vec3 v_wpos;\n"
-    "flat in float v_h;\n"
+/* What the mesh vertex shader hands the base and shell fragment shaders. */
+#define MESH_FS_INTERFACE \
+    "uniform sampler2D u_base;\n" \
+    "in vec2 v_uv;\n" \
+    "in vec3 v_n;\n" \
+    "in vec3 v_tg;\n" \
+    "in vec3 v_wpos;\n" \
+    "flat in float v_h;\n" \
     "out vec4 o_color;\n"
+
+static const char base_fs[] =
+    MESH_FS_INTERFACE
     "void main() {\n"
     "    vec3 base = texture(u_base, v_uv).rgb;\n"
     "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, 0.0), 1.0);\n"
@@ -98,13 +102,7 @@ static const char base_fs[] =
  * edge is the round one; R's contour is the edge where empty texels hold G = 0. */
 static const char shell_fs[] =
     "uniform sampler2D u_hair;\n"
-    "uniform sampler2D u_base;\n"
-    "in vec2 v_uv;\n"
-    "in vec3 v_n;\n"
-    "in vec3 v_tg;\n"
-    "in vec3 v_wpos;\n"
-    "flat in float v_h;\n"
-    "out vec4 o_color;\n"
+    MESH_FS_INTERFACE
     "void main() {\n"
     "    vec2 hg = texture(u_hair, v_uv).rg;\n"
     "    vec2 fw = max(fwidth(hg), vec2(1.0 / 255.0, 1.0 / 64.0));\n"
