@@ -261,6 +261,7 @@ void furrt_asset_destroy(furrt *rt, furrt_asset *a)
                    "furrt_asset_destroy: the asset belongs to another runtime");
         return;
     }
+    furrt__destroy_motions(rt, a);
     if (a->prev)
         a->prev->next = a->next;
     else

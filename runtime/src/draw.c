@@ -75,6 +75,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     if (all_zero(d->view, 16) || all_zero(d->proj, 16))
         return furrt__fail(&rt->logger, NULL, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
                            "furrt_draw: view and proj are required");
+    const furrt_motion *motion = d->motion;
+    if (motion && (motion->rt != rt || motion->asset != a))
+        return furrt__fail(&rt->logger, NULL, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
+                           "furrt_draw: the motion state was made for another asset");
     GLenum pending = furrt__gl_error();
     if (pending != GL_NO_ERROR)
         furrt__log(&rt->logger, FURRT_LOG_WARNING, FURRT_LOGID_GL_ERROR,
@@ -170,11 +174,16 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     u.shells[0] = 1.0f / (float)shells;
     u.shells[1] = band * a->info.hair_radius;
     u.shells[3] = band;
-    /* One quad per fin while the hairs stand straight (fur_hair_dir in shaders.c): a fin
-     * point is then root + normal * t * length, linear in t, so PARM.fin_segments quads
-     * make the same surface at fin_segments times the vertex-shader runs (the fins' largest
-     * fixed cost on a software GL). The segments come back when the motion bends the hair. */
-    u.shells[2] = 1.0f;
+    /* One quad per fin while the hairs stand straight: a fin point is then root + normal *
+     * t * length, linear in t, so PARM.fin_segments quads make the same surface at
+     * fin_segments times the vertex-shader runs (the fins' largest fixed cost on a software
+     * GL). Bent hair is a curve: then the fins are strips of PARM.fin_segments quads. */
+    u.shells[2] = motion ? (float)a->info.fin_segments : 1.0f;
+    if (motion) {
+        /* The hair length in world units: the model's scale times the drawn length. */
+        u.motion[0] = cbrtf(fabsf(glm_mat3_det(m3))) * length;
+        u.motion[1] = motion->curvature > 0.0f ? motion->curvature : 2.0f;
+    }
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, rt->ubo);
     glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof u, &u);
 
@@ -191,11 +200,24 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     int shells_on = !d->disable_shells && length > 0.0f;
     /* The buffer textures feed only the fins. */
     int ntex = fins ? FURRT_ASSET_TEXTURES : FURRT_TEX_BASE + 1;
+    int deformed = motion && motion->deformed;
     for (int i = 0; i < ntex; i++) {
+        GLuint tex = a->textures[i];
+        if (deformed && i == FURRT_TEX_POS)
+            tex = motion->tex[FURRT_MTEX_VPOS];
+        if (deformed && i == FURRT_TEX_NRM)
+            tex = motion->tex[FURRT_MTEX_VNRM];
         glActiveTexture(GL_TEXTURE0 + units[i][0]);
-        glBindTexture(units[i][1], a->textures[i]);
+        glBindTexture(units[i][1], tex);
+    }
+    if (motion) {
+        glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_MSTATE);
+        glBindTexture(GL_TEXTURE_2D, motion->tex[FURRT_MTEX_STATE0 + motion->state]);
+        glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_MDISP);
+        glBindTexture(GL_TEXTURE_2D, motion->tex[FURRT_MTEX_DISP]);
     }
     glActiveTexture(GL_TEXTURE0);
+    GLuint mesh_vao = motion ? furrt__motion_vao(motion) : a->vaos[FURRT_VAO_MESH];
 
     uint32_t calls = 0;
     glEnable(GL_DEPTH_TEST);
@@ -203,7 +225,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
+    glBindVertexArray(mesh_vao);
     if (!d->disable_base) {
         glUseProgram(rt->programs[FURRT_PROG_BASE]);
         glDrawElements(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL);
@@ -226,22 +248,30 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     if (fins) {
         GLsizei per_fin = (GLsizei)(2 * u.shells[2] + 4);
         uint32_t runs = 0;
-        fins_drawn = furrt__select_fins(a, u.model, u.eye, u.view_dir, ortho,
-                                        fade, per_fin, &runs);
+        if (deformed) {
+            /* The cluster bounds describe the rest pose: the vertex shader alone culls. */
+            a->run_first[0] = 0;
+            a->run_count[0] = (GLsizei)a->info.fin_count * per_fin;
+            runs = 1;
+            fins_drawn = a->info.fin_count;
+        } else {
+            fins_drawn = furrt__select_fins(a, u.model, u.eye, u.view_dir, ortho, fade,
+                                            per_fin, &runs);
+        }
         if (runs > 0) {
             glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
             glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
-            glUseProgram(rt->programs[FURRT_PROG_FIN]);
+            glUseProgram(rt->programs[motion ? FURRT_PROG_FIN_MOTION : FURRT_PROG_FIN]);
             glMultiDrawArrays(GL_TRIANGLE_STRIP, a->run_first, a->run_count, (GLsizei)runs);
             glEnable(GL_CULL_FACE);
-            glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
+            glBindVertexArray(mesh_vao);
             calls++;
         }
     }
 
     if (shells_on) {
         /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
-        glUseProgram(rt->programs[FURRT_PROG_SHELL]);
+        glUseProgram(rt->programs[motion ? FURRT_PROG_SHELL_MOTION : FURRT_PROG_SHELL]);
         glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
                                 (GLsizei)shells);
         calls++;

@@ -15,13 +15,25 @@ enum {
     FURRT_UNIT_NRM = 3, /* buffer texture over VNRM, R32F */
     FURRT_UNIT_TAN = 4, /* buffer texture over VTAN, RGBA32F */
     FURRT_UNIT_FINU = 5, /* buffer texture over FINS, RGBA32UI: texel 4i = edge, va, vb, flags */
-    FURRT_UNIT_FINF = 6  /* buffer texture over FINS, RGBA32F: texels 4i+1..3 = n0|len, n1|-, uva|uvb */
+    FURRT_UNIT_FINF = 6, /* buffer texture over FINS, RGBA32F: texels 4i+1..3 = n0|len, n1|-, uva|uvb */
+    FURRT_UNIT_MSTATE = 7, /* motion: hair state (a, b, va, vb) */
+    FURRT_UNIT_MDISP = 8   /* motion: world displacement per hair length, energy */
 };
 
 /* Vertex attribute locations of the mesh programs. */
 enum { FURRT_ATTR_POS = 0, FURRT_ATTR_NRM = 1, FURRT_ATTR_TAN = 2, FURRT_ATTR_UV = 3 };
 
-enum { FURRT_PROG_BASE = 0, FURRT_PROG_SHELL = 1, FURRT_PROG_FIN = 2, FURRT_PROG_COUNT = 3 };
+enum {
+    FURRT_PROG_BASE,
+    FURRT_PROG_SHELL,
+    FURRT_PROG_FIN,
+    FURRT_PROG_SHELL_MOTION, /* the same shaders compiled with FUR_MOTION */
+    FURRT_PROG_FIN_MOTION,
+    FURRT_PROG_MPOS,    /* motion: the UV-space position pass */
+    FURRT_PROG_MDILATE, /* motion: gutter dilation */
+    FURRT_PROG_MUPDATE, /* motion: the hair update */
+    FURRT_PROG_COUNT
+};
 
 /* The per-draw uniform block (std140; mirrors FurFrame in shaders.c). */
 typedef struct furrt_frame_ubo {
@@ -35,6 +47,7 @@ typedef struct furrt_frame_ubo {
     float tint[4];           /* rgb, w: root shade */
     float spec[4];           /* x exponent, y shift, z taper, w hair length (object units) */
     float shells[4];         /* x 1/N, y fin band half width (object units), z fin segments, w band in radii */
+    float motion[4];         /* x hair length (world units), y curvature exponent */
 } furrt_frame_ubo;
 
 enum { FURRT_ASSET_BUFFERS = 6, FURRT_ASSET_TEXTURES = 7, FURRT_ASSET_VAOS = 2 };
@@ -66,6 +79,44 @@ struct furrt_asset {
     GLsizei *run_count;
 };
 
+/* motion.c: a drawn instance's motion state (furrt.h "motion"). */
+enum {
+    FURRT_MTEX_RAW_POS, FURRT_MTEX_RAW_TU, FURRT_MTEX_RAW_TV, /* the position pass, undilated */
+    FURRT_MTEX_POS0, FURRT_MTEX_POS1, FURRT_MTEX_POS2,         /* dilated positions: a ring of 3 */
+    FURRT_MTEX_TU0, FURRT_MTEX_TU1,                            /* dilated dP/du: this frame's */
+    FURRT_MTEX_TV0, FURRT_MTEX_TV1,                            /* and the last (dP/dv alike) */
+    FURRT_MTEX_STATE0, FURRT_MTEX_STATE1,                      /* hair state, ping-pong */
+    FURRT_MTEX_DISP,                                           /* world displacement, energy */
+    FURRT_MTEX_VPOS, FURRT_MTEX_VNRM,                          /* buffer textures, deformed */
+    FURRT_MTEX_COUNT
+};
+enum { FURRT_MFBO_RAW, FURRT_MFBO_DILATE, FURRT_MFBO_UPDATE, FURRT_MFBO_COUNT };
+
+struct furrt_motion {
+    furrt *rt;
+    const furrt_asset *asset;
+    furrt_motion *prev, *next; /* the runtime's list of live motion states */
+    uint32_t res, dilate;
+    GLuint tex[FURRT_MTEX_COUNT];
+    GLuint fbo[FURRT_MFBO_COUNT];
+    GLuint vbo_pos, vbo_nrm; /* deformed vertices (made on the first furrt_motion_set_vertices) */
+    GLuint vao_mesh;         /* the asset's streams with the deformed positions and normals */
+    GLuint vao_empty;        /* full-screen passes */
+    int deformed;
+    int ring;                /* slot (0..2) of the newest position frame */
+    int history;             /* position frames known, 0..3 */
+    int basis;               /* 0 or 1: which TU/TV pair holds this frame's basis */
+    int state;               /* 0 or 1: which STATE texture holds the current state */
+    double time, carry;      /* simulated time; time not yet simulated (< one sub-step) */
+    float dt_prev;
+    uint32_t steps, last_substeps;
+    float rot[2][9];         /* the model's rotation at the last two steps (report model) */
+    float omega_prev[3];     /* angular velocity at the last step */
+    float hair_length;       /* L at the last step (world) */
+    float scale;             /* the model's scale at the last step */
+    float stiffness, damping, bend_limit, curvature;
+};
+
 struct furrt {
     furrt_logger logger;
     furrt_allocator allocator;
@@ -73,6 +124,7 @@ struct furrt {
     GLuint ubo;
     GLint max_texture_size, max_texture_buffer_texels;
     furrt_asset *assets;
+    furrt_motion *motions;
 };
 
 void *furrt__alloc(const furrt_allocator *a, size_t size);
@@ -96,6 +148,11 @@ furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view
 uint32_t furrt__select_fins(const furrt_asset *a, const float model[16], const float eye_world[3],
                             const float toward_viewer[3], int ortho, float fade, GLsizei per_fin,
                             uint32_t *runs);
+
+/* motion.c: destroys the motion states of asset (all of them when asset is NULL). */
+void furrt__destroy_motions(furrt *rt, const furrt_asset *asset);
+/* The vertex array a motion state's passes and draws use (its deformed vertices or the asset's). */
+GLuint furrt__motion_vao(const furrt_motion *m);
 
 /* shaders.c: builds the three programs into rt->programs (once, in furrt_create). */
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err);

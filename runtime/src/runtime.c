@@ -20,6 +20,7 @@ const char *furrt_log_id_name(furrt_log_id id)
         "NONE",         "CONTEXT",       "SHADER_COMPILE", "PROGRAM_LINK",
         "ASSET_OPEN",   "ASSET_LIMIT",   "GL_ERROR",       "PARAM_CLAMPED",
         "ASSETS_ALIVE", "ALLOC",         "ASSET_LOADED",   "ARGUMENT",
+        "MOTION_ALIVE", "MOTION_CREATED", "FRAMEBUFFER",
     };
     return (unsigned)id < FURRT_LOGID_COUNT_ ? names[id] : "UNKNOWN";
 }
@@ -169,6 +170,7 @@ void furrt_destroy(furrt *rt)
 {
     if (!rt)
         return;
+    furrt__destroy_motions(rt, NULL);
     if (rt->assets) {
         uint32_t n = 0;
         for (furrt_asset *a = rt->assets; a; a = a->next)
@@ -214,6 +216,16 @@ uint32_t furrt_enumerate_gl_objects(const furrt *rt,
             FURRT_EMIT(FURRT_GL_TEXTURE, a->textures[i]);
         for (int i = 0; i < FURRT_ASSET_VAOS; i++)
             FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, a->vaos[i]);
+    }
+    for (const furrt_motion *m = rt->motions; m; m = m->next) {
+        for (int i = 0; i < FURRT_MTEX_COUNT; i++)
+            FURRT_EMIT(FURRT_GL_TEXTURE, m->tex[i]);
+        for (int i = 0; i < FURRT_MFBO_COUNT; i++)
+            FURRT_EMIT(FURRT_GL_FRAMEBUFFER, m->fbo[i]);
+        FURRT_EMIT(FURRT_GL_BUFFER, m->vbo_pos);
+        FURRT_EMIT(FURRT_GL_BUFFER, m->vbo_nrm);
+        FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, m->vao_mesh);
+        FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, m->vao_empty);
     }
 #undef FURRT_EMIT
     return n;

@@ -19,6 +19,7 @@ static const char common_src[] =
     "    vec4 u_tint;        /* rgb, w root shade */\n"
     "    vec4 u_spec;        /* x exponent, y shift, z taper, w hair length */\n"
     "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments, w band in radii */\n"
+    "    vec4 u_motion;      /* x hair length (world), y curvature exponent k */\n"
     "};\n"
     "vec3 fur_view_vec(vec3 wpos) {\n"
     "    return u_eye.w > 0.5 ? u_view_dir.xyz : normalize(u_eye.xyz - wpos);\n"
@@ -26,14 +27,21 @@ static const char common_src[] =
 
 /* Fragment stages: hair direction and Kajiya-Kay shading (the formulas of furrt.h). */
 static const char shade_src[] =
-    "/* The hair's direction: straight up the normal today. The motion texture bends it\n"
-    " * here (and back-traces the root UV) when it arrives. */\n"
-    "vec3 fur_hair_dir(vec3 n, vec3 tg) { return n; }\n"
-    "/* The light at a point, split so that colour = depth * (base * tint * diffuse + spec):\n"
-    " * fins evaluate it per vertex, shells and the base mesh per fragment. */\n"
-    "void fur_light(vec3 n, vec3 tg, vec3 wpos, out vec3 lit, out vec3 spec) {\n"
+    "#ifdef FUR_MOTION\n"
+    "uniform sampler2D u_mstate; /* a, b: tip displacement in the dP/du, dP/dv basis, per L */\n"
+    "uniform sampler2D u_mdisp;  /* s = d / L, world */\n"
+    "/* The bent hair p(t) = root + L (c t N + t^k s), c = sqrt(1 - |s|^2) (furrt.h): its\n"
+    " * direction at parameter t. */\n"
+    "vec3 fur_bent_dir(vec3 N, vec3 s, float c, float t) {\n"
+    "    float k = u_motion.y;\n"
+    "    return normalize(c * N + s * (k * pow(max(t, 1e-3), k - 1.0)));\n"
+    "}\n"
+    "#endif\n"
+    "/* The light at a point along a hair of direction T (the normal N when it stands\n"
+    " * straight), split so that colour = depth * (base * tint * diffuse + spec): fins\n"
+    " * evaluate it per vertex, shells and the base mesh per fragment. */\n"
+    "void fur_light(vec3 n, vec3 T, vec3 tg, vec3 wpos, out vec3 lit, out vec3 spec) {\n"
     "    vec3 N = normalize(n);\n"
-    "    vec3 T = fur_hair_dir(N, tg);\n"
     "    vec3 L = u_light_dir.xyz;\n"
     "    vec3 V = fur_view_vec(wpos);\n"
     "    float tl = dot(T, L);\n"
@@ -47,9 +55,9 @@ static const char shade_src[] =
     "    lit = u_tint.rgb * (u_light_dir.w + light * diffuse * shadow);\n"
     "    spec = light * (u_light_color.w * specular * shadow);\n"
     "}\n"
-    "vec3 fur_shade(vec3 base, vec3 n, vec3 tg, vec3 wpos, float h) {\n"
+    "vec3 fur_shade(vec3 base, vec3 n, vec3 T, vec3 tg, vec3 wpos, float h) {\n"
     "    vec3 lit, spec;\n"
-    "    fur_light(n, tg, wpos, lit, spec);\n"
+    "    fur_light(n, T, tg, wpos, lit, spec);\n"
     "    return mix(u_tint.w, 1.0, h) * (base * lit + spec);\n"
     "}\n";
 
@@ -93,25 +101,40 @@ static const char base_fs[] =
     MESH_FS_INTERFACE
     "void main() {\n"
     "    vec3 base = texture(u_base, v_uv).rgb;\n"
-    "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, 0.0), 1.0);\n"
+    "    o_color = vec4(fur_shade(base, v_n, normalize(v_n), v_tg, v_wpos, 0.0), 1.0);\n"
     "}\n";
 
-/* A shell fragment lives where a hair at least h tall stands (R) and its cross-section,
- * tapered toward the tip, covers the fragment (G: distance to the hair's axis / radius;
- * FORMAT.md "HAIR"). Both edges are anti-aliased over one pixel's change of R and G: G's
- * edge is the round one; R's contour is the edge where empty texels hold G = 0. */
+/* A shell fragment lives where a hair reaching at least parameter t (R) stands and its
+ * cross-section, tapered toward the tip, covers the fragment (G: distance to the hair's axis
+ * / radius; FORMAT.md "HAIR"). Both edges are anti-aliased over one pixel's change of R and
+ * G: G's edge is the round one; R's contour is the edge where empty texels hold G = 0.
+ * Straight hair: t = h and the hair stands at the fragment's own UV. With motion (furrt.h):
+ * the bent hair rises to c of its length, so the shell at height h meets it at t = h / c,
+ * and its root lies back along the displacement, at UV - L (a, b) t^k. */
 static const char shell_fs[] =
     "uniform sampler2D u_hair;\n"
     MESH_FS_INTERFACE
     "void main() {\n"
-    "    vec2 hg = texture(u_hair, v_uv).rg;\n"
+    "    vec2 uv = v_uv;\n"
+    "    float t = v_h;\n"
+    "    vec3 T = normalize(v_n);\n"
+    "#ifdef FUR_MOTION\n"
+    "    vec2 ab = texture(u_mstate, v_uv).xy;\n"
+    "    vec3 s = texture(u_mdisp, v_uv).xyz;\n"
+    "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
+    "    if (v_h > c) discard;\n"
+    "    t = min(v_h / c, 1.0);\n"
+    "    uv = v_uv - ab * (u_motion.x * pow(t, u_motion.y));\n"
+    "    T = fur_bent_dir(T, s, c, t);\n"
+    "#endif\n"
+    "    vec2 hg = texture(u_hair, uv).rg;\n"
     "    vec2 fw = max(fwidth(hg), vec2(1.0 / 255.0, 1.0 / 64.0));\n"
-    "    float keep = 1.0 - u_spec.z * v_h / max(hg.r, 1.0 / 255.0);\n"
+    "    float keep = 1.0 - u_spec.z * t / max(hg.r, 1.0 / 255.0);\n"
     "    float a = min(clamp((keep - hg.g) / fw.y + 0.5, 0.0, 1.0),\n"
-    "                  clamp((hg.r - v_h) / fw.x + 0.5, 0.0, 1.0));\n"
+    "                  clamp((hg.r - t) / fw.x + 0.5, 0.0, 1.0));\n"
     "    if (hg.r <= 0.0 || a <= 0.0) discard;\n"
-    "    vec3 base = texture(u_base, v_uv).rgb;\n"
-    "    o_color = vec4(fur_shade(base, v_n, v_tg, v_wpos, v_h), a);\n"
+    "    vec3 base = texture(u_base, uv).rgb;\n"
+    "    o_color = vec4(fur_shade(base, v_n, T, v_tg, v_wpos, t), a);\n"
     "}\n";
 
 /* Fins: one triangle strip for all of them, 2S + 4 vertices per fin (the S-quad strip plus
@@ -172,13 +195,24 @@ static const char fin_vs[] =
     "    uint vi = side == 0 ? rec.y : rec.z;\n"
     "    vec3 n = fetch3(u_nrm, vi);\n"
     "    float t = float(seg) / float(segments);\n"
-    "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + n * (t * u_spec.w), 1.0);\n"
     "    vec3 wn = mat3(u_normal_matrix) * n;\n"
     "    vec3 wt = mat3(u_model) * texelFetch(u_tan, int(vi)).xyz;\n"
+    "#ifdef FUR_MOTION\n"
+    "    /* The bent hair at the vertex's UV (furrt.h): root + L (c t N + t^k s). */\n"
+    "    vec3 s = textureLod(u_mdisp, side == 0 ? uvab.xy : uvab.zw, 0.0).xyz;\n"
+    "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
+    "    vec3 N = normalize(wn);\n"
+    "    vec4 w = u_model * vec4(side == 0 ? pa : pb, 1.0);\n"
+    "    w.xyz += u_motion.x * (c * t * N + pow(t, u_motion.y) * s);\n"
+    "    vec3 T = fur_bent_dir(N, s, c, t);\n"
+    "#else\n"
+    "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + n * (t * u_spec.w), 1.0);\n"
+    "    vec3 T = normalize(wn);\n"
+    "#endif\n"
     "    v_st = vec2(float(side), t);\n"
     "    /* The light per vertex: along the fin only the normal (between the edge's two\n"
     "     * vertices) and the view change, slowly; the fragment adds root colour and depth. */\n"
-    "    fur_light(wn, wt, w.xyz, v_lit, v_spec);\n"
+    "    fur_light(wn, T, wt, w.xyz, v_lit, v_spec);\n"
     "    /* The band runs across the edge in UV; its UV width follows the edge's UV per world\n"
     "     * unit (a conformal-UV estimate): rot90(uvb - uva) * band / length. */\n"
     "    vec2 e = uvab.zw - uvab.xy;\n"
@@ -239,7 +273,183 @@ static const char fin_fs[] =
     "    o_color = vec4(mix(u_tint.w, 1.0, h) * (base * v_lit + v_spec), alpha);\n"
     "}\n";
 
-static const char *const program_names[FURRT_PROG_COUNT] = {"base", "shell", "fin"};
+/* --- the motion passes (motion.c; furrt.h "motion") ------------------------------- */
+
+/* The UV-space position pass: the mesh laid out flat in its fur UV layout. dP/du and dP/dv
+ * come from the screen-space derivatives: position is affine in UV over a triangle, and the
+ * helper pixels of a 2x2 quad extrapolate the same triangle, so they are exact per triangle. */
+static const char mpos_vs[] =
+    "layout(location = 0) in vec3 a_pos;\n"
+    "layout(location = 3) in vec2 a_uv;\n"
+    "uniform mat4 u_mmodel;\n"
+    "out vec3 v_w;\n"
+    "void main() {\n"
+    "    v_w = (u_mmodel * vec4(a_pos, 1.0)).xyz;\n"
+    "    gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);\n"
+    "}\n";
+static const char mpos_fs[] =
+    "uniform float u_res;\n"
+    "in vec3 v_w;\n"
+    "layout(location = 0) out vec4 o_pos;\n"
+    "layout(location = 1) out vec4 o_tu;\n"
+    "layout(location = 2) out vec4 o_tv;\n"
+    "void main() {\n"
+    "    o_pos = vec4(v_w, 1.0);\n"
+    "    o_tu = vec4(dFdx(v_w) * u_res, 0.0);\n"
+    "    o_tv = vec4(dFdy(v_w) * u_res, 0.0);\n"
+    "}\n";
+
+/* One triangle over the whole target, from gl_VertexID. */
+static const char fullscreen_vs[] =
+    "void main() {\n"
+    "    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));\n"
+    "    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);\n"
+    "}\n";
+
+/* Gutters: an empty texel takes the three values of the nearest covered texel within
+ * u_dilate texels (the first in scan order among equals: deterministic), marked w = 0.5. */
+static const char mdilate_fs[] =
+    "uniform sampler2D u_rpos;\n"
+    "uniform sampler2D u_rtu;\n"
+    "uniform sampler2D u_rtv;\n"
+    "uniform int u_dilate;\n"
+    "layout(location = 0) out vec4 o_pos;\n"
+    "layout(location = 1) out vec4 o_tu;\n"
+    "layout(location = 2) out vec4 o_tv;\n"
+    "void main() {\n"
+    "    ivec2 p = ivec2(gl_FragCoord.xy);\n"
+    "    ivec2 size = textureSize(u_rpos, 0);\n"
+    "    vec4 c = texelFetch(u_rpos, p, 0);\n"
+    "    ivec2 q = p;\n"
+    "    float mark = 1.0;\n"
+    "    if (c.w == 0.0) {\n"
+    "        int best = 1 << 30;\n"
+    "        for (int dy = -u_dilate; dy <= u_dilate; dy++)\n"
+    "            for (int dx = -u_dilate; dx <= u_dilate; dx++) {\n"
+    "                ivec2 r = p + ivec2(dx, dy);\n"
+    "                int d2 = dx * dx + dy * dy;\n"
+    "                if (d2 >= best || any(lessThan(r, ivec2(0))) || any(greaterThanEqual(r, size)))\n"
+    "                    continue;\n"
+    "                if (texelFetch(u_rpos, r, 0).w > 0.0) { best = d2; q = r; }\n"
+    "            }\n"
+    "        if (best == (1 << 30)) {\n"
+    "            o_pos = vec4(0.0); o_tu = vec4(0.0); o_tv = vec4(0.0);\n"
+    "            return;\n"
+    "        }\n"
+    "        mark = 0.5;\n"
+    "    }\n"
+    "    o_pos = vec4(texelFetch(u_rpos, q, 0).xyz, mark);\n"
+    "    o_tu = texelFetch(u_rtu, q, 0);\n"
+    "    o_tv = texelFetch(u_rtv, q, 0);\n"
+    "}\n";
+
+/* The hair update, per texel (furrt.h "motion"; tests/runtime/motion_ref.c is the same
+ * update in plain C). The displacement s and velocity v are coordinates (a, b) in the basis
+ * Tu = dP/du, Tv = dP/dv per hair length L: a world vector f in the tangent plane has the
+ * coordinates (ju . f, jv . f), with ju, jv the dual basis (its normal part drops out). */
+static const char mupdate_fs[] =
+    "uniform sampler2D u_p0;\n"
+    "uniform sampler2D u_p1;\n"
+    "uniform sampler2D u_p2;\n"
+    "uniform sampler2D u_tu;\n"
+    "uniform sampler2D u_tv;\n"
+    "uniform sampler2D u_state;\n"
+    "uniform sampler2D u_tu1;  /* the last frame's basis */\n"
+    "uniform sampler2D u_tv1;\n"
+    "uniform vec4 u_dt;      /* x dt (this frame), y dt (the previous), z sub-step, w sub-steps */\n"
+    "uniform int u_history;  /* position frames known: 1, 2 or 3 */\n"
+    "uniform int u_model_kind; /* 0 spring, 1 report */\n"
+    "uniform vec4 u_grav;    /* xyz gravity, w drag */\n"
+    "uniform vec4 u_wind;    /* xyz wind, w gust fraction */\n"
+    "uniform vec4 u_gust;    /* x phase at the first sub-step (cycles), y phase per sub-step,\n"
+    "                           w 1 / L */\n"
+    "uniform vec3 u_gust_k;  /* the gusts' wave vector: cycles per world unit along the wind */\n"
+    "uniform vec4 u_spring;  /* x stiffness, y damping coefficient, z sin(bend limit), w L */\n"
+    "uniform vec4 u_report;  /* xyz angular acceleration, w blend */\n"
+    "uniform vec3 u_origin;  /* the object's origin, world (report model) */\n"
+    "layout(location = 0) out vec4 o_state;\n"
+    "layout(location = 1) out vec4 o_disp;\n"
+    "const float TWO_PI = 6.28318530718;\n"
+    "float metric(vec2 x, vec2 y, vec3 g) {\n"
+    "    return x.x * y.x * g.x + (x.x * y.y + x.y * y.x) * g.y + x.y * y.y * g.z;\n"
+    "}\n"
+    "/* The bend limit: |s| <= smax in world length; the outward velocity goes. */\n"
+    "void limit(inout vec2 s, inout vec2 v, vec3 g, float smax) {\n"
+    "    float s2 = metric(s, s, g);\n"
+    "    if (s2 > smax * smax) {\n"
+    "        s *= smax / sqrt(s2);\n"
+    "        float out_v = metric(v, s, g) / (smax * smax);\n"
+    "        if (out_v > 0.0) v -= out_v * s;\n"
+    "    }\n"
+    "}\n"
+    "float gust(float phase) {\n"
+    "    return 0.6 * sin(TWO_PI * phase) + 0.4 * sin(TWO_PI * (2.3 * phase + 0.37));\n"
+    "}\n"
+    "void main() {\n"
+    "    ivec2 p = ivec2(gl_FragCoord.xy);\n"
+    "    vec4 P0 = texelFetch(u_p0, p, 0);\n"
+    "    vec3 tu = texelFetch(u_tu, p, 0).xyz, tv = texelFetch(u_tv, p, 0).xyz;\n"
+    "    vec3 g = vec3(dot(tu, tu), dot(tu, tv), dot(tv, tv));\n"
+    "    float det = g.x * g.z - g.y * g.y;\n"
+    "    if (P0.w == 0.0 || !(det > 1e-12 * g.x * g.z)) {\n"
+    "        o_state = vec4(0.0); o_disp = vec4(0.0);\n"
+    "        return;\n"
+    "    }\n"
+    "    vec3 ju = (g.z * tu - g.y * tv) / det, jv = (g.x * tv - g.y * tu) / det;\n"
+    "    vec3 P1 = texelFetch(u_p1, p, 0).xyz, P2 = texelFetch(u_p2, p, 0).xyz;\n"
+    "    vec3 vroot = u_history >= 2 ? (P0.xyz - P1) / u_dt.x : vec3(0.0);\n"
+    "    /* The root's change of velocity: the mean velocity over this frame less the mean\n"
+    "     * over the last (after a reset, from standstill), centred on the frame's start,\n"
+    "     * where it is applied as an impulse, in the tangent plane of that moment: the last\n"
+    "     * frame's basis (with this frame's, a turning object would feel a tangential push\n"
+    "     * of order v w^2 dt, which depends on the frame rate). */\n"
+    "    vec3 dvroot = vroot - (u_history >= 3 ? (P1 - P2) / u_dt.y : vec3(0.0));\n"
+    "    vec3 pu = texelFetch(u_tu1, p, 0).xyz, pv = texelFetch(u_tv1, p, 0).xyz;\n"
+    "    vec3 pg = vec3(dot(pu, pu), dot(pu, pv), dot(pv, pv));\n"
+    "    float pdet = pg.x * pg.z - pg.y * pg.y;\n"
+    "    vec2 dvt = vec2(0.0);\n"
+    "    if (pdet > 1e-12 * pg.x * pg.z) {\n"
+    "        vec3 pju = (pg.z * pu - pg.y * pv) / pdet, pjv = (pg.x * pv - pg.y * pu) / pdet;\n"
+    "        dvt = vec2(dot(pju, dvroot), dot(pjv, dvroot));\n"
+    "    }\n"
+    "    vec4 st = texelFetch(u_state, p, 0);\n"
+    "    vec2 s = st.xy, v = st.zw;\n"
+    "    float inv_l = u_gust.w, k = u_spring.x, c = u_spring.y, smax = u_spring.z;\n"
+    "    float wphase = dot(P0.xyz, u_gust_k);\n"
+    "    if (u_model_kind == 0) {\n"
+    "        vec3 f = u_grav.xyz - u_grav.w * vroot;\n"
+    "        vec2 fc = vec2(dot(ju, f), dot(jv, f)) * inv_l;\n"
+    "        v -= dvt * inv_l;\n"
+    "        vec2 fw = vec2(dot(ju, u_wind.xyz), dot(jv, u_wind.xyz)) * inv_l;\n"
+    "        float h = u_dt.z;\n"
+    "        int n = int(u_dt.w);\n"
+    "        float den = 1.0 + h * c + h * h * k;\n"
+    "        for (int i = 0; i < n; i++) {\n"
+    "            float w = 1.0 + u_wind.w * gust(u_gust.x + float(i) * u_gust.y - wphase);\n"
+    "            /* Implicit Euler: v1 = v + h (f - k s1 - c v1), s1 = s + h v1. */\n"
+    "            v = (v + h * (fc + w * fw - k * s)) / den;\n"
+    "            s += h * v;\n"
+    "            limit(s, v, g, smax);\n"
+    "        }\n"
+    "    } else {\n"
+    "        float w = 1.0 + u_wind.w * gust(u_gust.x - wphase);\n"
+    "        vec3 f = u_grav.xyz + w * u_wind.xyz + cross(P0.xyz - u_origin, u_report.xyz);\n"
+    "        vec2 target = vec2(dot(ju, f), dot(jv, f)) * (inv_l / k);\n"
+    "        vec2 s1 = mix(s, target, u_report.w);\n"
+    "        v = (s1 - s) / u_dt.x;\n"
+    "        s = s1;\n"
+    "        limit(s, v, g, smax);\n"
+    "    }\n"
+    "    vec3 sw = s.x * tu + s.y * tv;\n"
+    "    vec3 vw = v.x * tu + v.y * tv;\n"
+    "    float L = u_spring.w;\n"
+    "    float energy = 0.5 * L * L * (dot(vw, vw) + k * dot(sw, sw)) - L * dot(u_grav.xyz, sw);\n"
+    "    o_state = vec4(s, v);\n"
+    "    o_disp = vec4(sw, energy);\n"
+    "}\n";
+
+static const char *const program_names[FURRT_PROG_COUNT] = {
+    "base", "shell", "fin", "motion shell", "motion fin", "position pass", "dilation", "update"};
 
 static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *program,
                       const char *define, const char *body, int with_shading)
@@ -264,15 +474,15 @@ static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *pro
     return s;
 }
 
-static furrt_result link(furrt *rt, furrt_error *err, int which, const char *vs_define,
-                         const char *vs, const char *fs)
+/* define goes into both stages; vs_shading: the vertex shader lights (the fins'). */
+static furrt_result link(furrt *rt, furrt_error *err, int which, const char *define,
+                         const char *vs, const char *fs, int vs_shading, int fs_shading)
 {
     const char *name = program_names[which];
-    /* The fin vertex shader lights its vertices (fin_vs). */
-    GLuint v = compile(rt, err, GL_VERTEX_SHADER, name, vs_define, vs, which == FURRT_PROG_FIN);
+    GLuint v = compile(rt, err, GL_VERTEX_SHADER, name, define, vs, vs_shading);
     if (!v)
         return FURRT_ERR_SHADER;
-    GLuint f = compile(rt, err, GL_FRAGMENT_SHADER, name, "", fs, 1);
+    GLuint f = compile(rt, err, GL_FRAGMENT_SHADER, name, define, fs, fs_shading);
     if (!f) {
         glDeleteShader(v);
         return FURRT_ERR_SHADER;
@@ -301,7 +511,12 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *vs_
     static const struct { const char *name; GLint unit; } samplers[] = {
         {"u_hair", FURRT_UNIT_HAIR}, {"u_base", FURRT_UNIT_BASE}, {"u_pos", FURRT_UNIT_POS},
         {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},   {"u_finu", FURRT_UNIT_FINU},
-        {"u_finf", FURRT_UNIT_FINF},
+        {"u_finf", FURRT_UNIT_FINF}, {"u_mstate", FURRT_UNIT_MSTATE},
+        {"u_mdisp", FURRT_UNIT_MDISP},
+        /* the motion passes' inputs (motion.c binds them to these units) */
+        {"u_rpos", 0}, {"u_rtu", 1}, {"u_rtv", 2},
+        {"u_p0", 0}, {"u_p1", 1}, {"u_p2", 2}, {"u_tu", 3}, {"u_tv", 4}, {"u_state", 5},
+        {"u_tu1", 6}, {"u_tv1", 7},
     };
     glUseProgram(p);
     for (size_t i = 0; i < sizeof samplers / sizeof samplers[0]; i++) {
@@ -316,11 +531,24 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *vs_
 
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
 {
-    furrt_result r = link(rt, err, FURRT_PROG_BASE, "#define FUR_BASE 1\n", mesh_vs, base_fs);
-    if (r == FURRT_OK)
-        r = link(rt, err, FURRT_PROG_SHELL, "", mesh_vs, shell_fs);
-    if (r == FURRT_OK)
-        r = link(rt, err, FURRT_PROG_FIN, "", fin_vs, fin_fs);
+    static const char motion[] = "#define FUR_MOTION 1\n";
+    static const struct {
+        const char *define, *vs, *fs;
+        int vs_shading, fs_shading;
+    } progs[FURRT_PROG_COUNT] = {
+        [FURRT_PROG_BASE] = {"#define FUR_BASE 1\n", mesh_vs, base_fs, 0, 1},
+        [FURRT_PROG_SHELL] = {"", mesh_vs, shell_fs, 0, 1},
+        [FURRT_PROG_FIN] = {"", fin_vs, fin_fs, 1, 1},
+        [FURRT_PROG_SHELL_MOTION] = {motion, mesh_vs, shell_fs, 0, 1},
+        [FURRT_PROG_FIN_MOTION] = {motion, fin_vs, fin_fs, 1, 1},
+        [FURRT_PROG_MPOS] = {"", mpos_vs, mpos_fs, 0, 0},
+        [FURRT_PROG_MDILATE] = {"", fullscreen_vs, mdilate_fs, 0, 0},
+        [FURRT_PROG_MUPDATE] = {"", fullscreen_vs, mupdate_fs, 0, 0},
+    };
+    furrt_result r = FURRT_OK;
+    for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++)
+        r = link(rt, err, i, progs[i].define, progs[i].vs, progs[i].fs, progs[i].vs_shading,
+                 progs[i].fs_shading);
     if (r == FURRT_OK) {
         GLenum e = furrt__gl_error();
         if (e != GL_NO_ERROR)

@@ -167,6 +167,7 @@ static int gl_is(furrt_gl_kind kind, GLuint name)
     case FURRT_GL_TEXTURE: return glIsTexture(name);
     case FURRT_GL_VERTEX_ARRAY: return glIsVertexArray(name);
     case FURRT_GL_PROGRAM: return glIsProgram(name);
+    case FURRT_GL_FRAMEBUFFER: return glIsFramebuffer(name);
     }
     return -1;
 }
@@ -187,9 +188,10 @@ static void test_every_gl_object_released(void **state)
     furrt *rt = NULL;
     furrt_error err;
     assert_int_equal(furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, &err), FURRT_OK);
-    /* Shaders are deleted once linked: 3 programs and 1 uniform buffer remain. */
-    assert_int_equal(created[K_SHADER], 6);
-    assert_int_equal(live_count, 4);
+    /* Shaders are deleted once linked: 8 programs (base, shell, fin, the motion variants of
+     * shell and fin, the three motion passes) and 1 uniform buffer remain. */
+    assert_int_equal(created[K_SHADER], 16);
+    assert_int_equal(live_count, 9);
     furrt_asset *a = NULL, *b = NULL;
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, &err), FURRT_OK);
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &b, &err), FURRT_OK);
@@ -200,14 +202,14 @@ static void test_every_gl_object_released(void **state)
 
     /* Per asset: 6 buffers (4 vertex streams, indices, fins), 7 textures (hair, base and
      * five buffer textures: positions, normals, tangents, fin records twice), 2 vertex arrays. */
-    assert_int_equal(live_count, 4 + 2 * 15);
+    assert_int_equal(live_count, 9 + 2 * 15);
     names before = {0};
     assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
     for (int i = 0; i < before.n; i++)
         assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_TRUE);
 
     furrt_asset_destroy(rt, a);
-    assert_int_equal(live_count, 4 + 15);
+    assert_int_equal(live_count, 9 + 15);
     furrt_destroy(rt); /* b still alive: freed with a warning */
     assert_int_equal(log.count[FURRT_LOGID_ASSETS_ALIVE], 1);
     assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);

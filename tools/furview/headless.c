@@ -34,6 +34,10 @@ int view_headless(const view_options *opt)
     furrt_asset *asset = NULL;
     furrt_error err;
     uint8_t *pixels = NULL;
+    float *scratch = NULL;
+    furrt_motion *motion = NULL;
+    FILE *trace = NULL;
+    const view_motion *vm = &opt->motion;
     if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
         goto done;
     if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, &asset, &err)) {
@@ -56,8 +60,51 @@ int view_headless(const view_options *opt)
     pixels = malloc((size_t)opt->width * (size_t)opt->height * 4);
     if (!pixels)
         goto done;
+    furrt_motion_step_desc step = {.dt = vm->dt, .params = vm->params};
+    if (vm->enabled) {
+        if (furrt_motion_create(rt, asset, &(furrt_motion_desc){.resolution = vm->resolution},
+                                &motion, &err))
+            goto done;
+        /* The hair settles under gravity (and wind) before the script starts. */
+        view_spin_matrix(0.0f, step.model);
+        for (double t = 0.0; t < vm->settle - 1e-9; t += vm->dt)
+            if (furrt_motion_step(rt, motion, &step, &err))
+                goto done;
+        furrt_motion_info mi;
+        furrt_motion_get_info(motion, &mi);
+        scratch = malloc(sizeof(float) * 12 * mi.resolution * mi.resolution);
+        if (!scratch)
+            goto done;
+        if (vm->trace) {
+            trace = fopen(vm->trace, "w");
+            if (!trace) {
+                fprintf(stderr, "furview: cannot write %s\n", vm->trace);
+                goto done;
+            }
+            fprintf(trace, "time,angle_deg,angular_velocity_deg_s,mean_disp,max_disp,"
+                           "mean_along_travel,energy\n");
+        }
+    }
+    d.motion = motion;
+    double angle = 0.0;
     for (int f = 0; f < opt->frames; f++) {
-        view_spin_matrix(opt->spin * (float)f, d.model);
+        double t = f * (double)vm->dt;
+        if (f > 0)
+            angle += view_turn_angle(vm, t - vm->dt, t);
+        view_spin_matrix((float)angle + opt->spin * (float)f, d.model);
+        if (motion) {
+            memcpy(step.model, d.model, sizeof step.model);
+            if (furrt_motion_step(rt, motion, &step, &err))
+                goto done;
+            if (trace) {
+                view_trace_row row;
+                if (view_trace_measure(rt, motion, scratch, &row))
+                    goto done;
+                fprintf(trace, "%.6f,%.4f,%.4f,%.6f,%.6f,%.6f,%.8g\n", t, angle,
+                        (double)view_turn_rate(vm, t), row.mean_disp, row.max_disp,
+                        row.mean_along_travel, row.energy);
+            }
+        }
         offscreen_begin(&os);
         glClearColor(opt->background[0], opt->background[1], opt->background[2], 1.0f);
         glClearDepth(1.0);
@@ -83,7 +130,13 @@ int view_headless(const view_options *opt)
     }
     rc = EXIT_OK;
 done:
+    if (trace && fclose(trace) != 0) {
+        fprintf(stderr, "furview: cannot write %s\n", vm->trace);
+        rc = EXIT_FAIL;
+    }
+    free(scratch);
     free(pixels);
+    furrt_motion_destroy(rt, motion);
     furrt_asset_destroy(rt, asset);
     furrt_destroy(rt);
     offscreen_destroy(&os);

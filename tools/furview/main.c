@@ -22,9 +22,20 @@ static const char usage[] =
     "          --spec-exp P  --spec-shift S  --tint R,G,B  --root-shade F\n"
     "output:   --msaa N  --a2c (alpha-to-coverage; needs --msaa)  --background R,G,B\n"
     "          -q (quiet)\n"
+    "motion:   on unless --no-motion (straight hair, as baked)\n"
+    "          --gravity X,Y,Z (world units/s^2, default 0,-9.81,0; 0,0,0 = off)\n"
+    "          --wind X,Y,Z (units/s^2)  --gust F (0..1)  --drag D (1/s, default 1)\n"
+    "          --stiffness K (1/s^2; default: gravity bends the hair 35%)  --damping Z (ratio, 0.25)\n"
+    "          --bend-limit DEG (60)  --curvature K (2)  --motion-model spring|report\n"
+    "          --motion-res N (256)  --settle S (seconds at rest before frame 0; default 2)\n"
+    "script:   --turn DEG_PER_S (the object turns about world +Y)  --turn-accel DEG_PER_S2\n"
+    "          --stop-at SECONDS (brake to rest)  --dt SECONDS (per frame, default 1/60)\n"
+    "          --trace FILE.csv (per frame: time, angle, angular velocity, mean and max tip\n"
+    "          displacement per hair length, mean displacement along the travel, energy)\n"
     "\n"
     "window keys: drag = orbit, wheel = zoom, space = spin, up/down = shells x2 / /2,\n"
-    "             F fins, S shells, B base mesh, R reset, Esc quit\n"
+    "             F fins, S shells, B base mesh, R reset, Esc quit;\n"
+    "             T turn (accelerate / brake), G gravity, W wind, M motion\n"
     "exit status: 0 success, 1 failure, 2 usage error, 3 the asset cannot be loaded\n";
 
 static int parse_float(const char *s, float *out)
@@ -83,6 +94,10 @@ int main(int argc, char **argv)
     o.background[0] = o.background[1] = o.background[2] = 0.03f;
     o.camera.pitch = 15.0f;
     o.camera.yaw = 30.0f;
+    o.motion.enabled = 1;
+    o.motion.dt = 1.0f / 60.0f;
+    o.motion.stop_at = -1.0f;
+    o.motion.settle = 2.0f;
     int n;
     float f;
 #define NEED_ARG()                                                              \
@@ -176,6 +191,63 @@ int main(int argc, char **argv)
             o.draw.disable_shells = true;
         } else if (!strcmp(a, "--no-base")) {
             o.draw.disable_base = true;
+        } else if (!strcmp(a, "--no-motion")) {
+            o.motion.enabled = 0;
+        } else if (!strcmp(a, "--gravity") || !strcmp(a, "--wind")) {
+            NEED_ARG();
+            float g[3];
+            if (parse_vec3(v, g))
+                BAD();
+            furrt_motion_params *mp = &o.motion.params;
+            if (!strcmp(a, "--wind")) {
+                memcpy(mp->wind, g, sizeof g);
+            } else {
+                memcpy(mp->gravity, g, sizeof g);
+                mp->no_gravity = g[0] == 0.0f && g[1] == 0.0f && g[2] == 0.0f;
+            }
+        } else if (!strcmp(a, "--motion-model")) {
+            NEED_ARG();
+            if (!strcmp(v, "spring"))
+                o.motion.params.model = FURRT_MOTION_SPRING;
+            else if (!strcmp(v, "report"))
+                o.motion.params.model = FURRT_MOTION_REPORT;
+            else
+                BAD();
+        } else if (!strcmp(a, "--motion-res")) {
+            NEED_ARG();
+            if (parse_int(v, 8, 4096, &n))
+                BAD();
+            o.motion.resolution = (uint32_t)n;
+        } else if (!strcmp(a, "--trace")) {
+            NEED_ARG();
+            o.motion.trace = v;
+        } else if (!strcmp(a, "--turn") || !strcmp(a, "--turn-accel") ||
+                   !strcmp(a, "--stop-at") || !strcmp(a, "--dt") || !strcmp(a, "--settle") ||
+                   !strcmp(a, "--stiffness") || !strcmp(a, "--damping") ||
+                   !strcmp(a, "--gust") || !strcmp(a, "--drag") ||
+                   !strcmp(a, "--bend-limit") || !strcmp(a, "--curvature")) {
+            NEED_ARG();
+            if (parse_float(v, &f))
+                BAD();
+            furrt_motion_params *mp = &o.motion.params;
+            if (!strcmp(a, "--turn")) o.motion.turn = f;
+            else if (!strcmp(a, "--turn-accel")) { if (f < 0) BAD(); o.motion.turn_accel = f; }
+            else if (!strcmp(a, "--stop-at")) { if (f < 0) BAD(); o.motion.stop_at = f; }
+            else if (!strcmp(a, "--dt")) { if (f <= 0 || f > 1) BAD(); o.motion.dt = f; }
+            else if (!strcmp(a, "--settle")) { if (f < 0 || f > 600) BAD(); o.motion.settle = f; }
+            else if (!strcmp(a, "--stiffness")) { if (f <= 0) BAD(); mp->stiffness = f; }
+            else if (!strcmp(a, "--damping")) { if (f <= 0) BAD(); mp->damping = f; }
+            else if (!strcmp(a, "--gust")) { if (f < 0 || f > 1) BAD(); mp->wind_gust = f; }
+            else if (!strcmp(a, "--drag")) {
+                if (f < 0) BAD();
+                mp->drag = f;
+                mp->no_drag = f == 0.0f;
+            }
+            else if (!strcmp(a, "--bend-limit")) {
+                if (f <= 0 || f > 85) BAD();
+                mp->bend_limit = f * 3.14159265f / 180.0f;
+            }
+            else { if (f < 1 || f > 4) BAD(); mp->curvature = f; }
         } else if (a[0] == '-') {
             fprintf(stderr, "furview: unknown option '%s'\n\n%s", a, usage);
             return EXIT_USAGE;
@@ -203,13 +275,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "furview: --a2c needs a multisampled target: add --msaa 4\n");
         return EXIT_USAGE;
     }
+    if (o.motion.trace && !o.motion.enabled) {
+        fprintf(stderr, "furview: --trace measures the motion: drop --no-motion\n");
+        return EXIT_USAGE;
+    }
     if (o.headless) {
         if (!o.out == !o.out_dir) {
             fprintf(stderr, "furview: --headless needs --out FRAME.png or --out-dir DIR\n");
             return EXIT_USAGE;
         }
+        /* A turntable by default for a still sequence; with motion the script turns it. */
         if (isnan(o.spin))
-            o.spin = o.out_dir && o.frames > 1 ? 360.0f / (float)o.frames : 0.0f;
+            o.spin = o.out_dir && o.frames > 1 && !o.motion.enabled ? 360.0f / (float)o.frames
+                                                                     : 0.0f;
         return view_headless(&o);
     }
     if (isnan(o.spin))

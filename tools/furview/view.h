@@ -15,6 +15,34 @@ typedef struct view_camera {
     float target[3];
 } view_camera;
 
+/* The scripted motion of furview: the object turns about world +Y (ramping up at turn_accel
+ * to turn, braking from stop_at), the motion state steps once per frame of dt. */
+typedef struct view_motion {
+    int enabled;           /* 1 unless --no-motion */
+    furrt_motion_params params;
+    uint32_t resolution;   /* motion texture side (0 = the runtime's default) */
+    float turn;            /* deg/s */
+    float turn_accel;      /* deg/s^2; 0 = at full rate at once (and stops at once) */
+    float stop_at;         /* seconds; < 0: never */
+    float dt;              /* seconds per frame */
+    float settle;          /* seconds simulated at rest before the first frame */
+    const char *trace;     /* CSV, a row per frame */
+} view_motion;
+
+/* Angular velocity of the script at time t (deg/s), and the angle turned from t0 to t1. */
+float view_turn_rate(const view_motion *vm, double t);
+double view_turn_angle(const view_motion *vm, double t0, double t1);
+
+/* One trace row, measured from the motion state read back (covered texels only). */
+typedef struct view_trace_row {
+    double mean_disp, max_disp; /* |s|: tip displacement per hair length */
+    double mean_along_travel;   /* mean s . (direction of the texel's travel), moving texels */
+    double energy;              /* mean energy per unit mass (furrt.h DISPLACEMENT w) */
+    uint32_t texels;
+} view_trace_row;
+/* scratch: 12 * resolution^2 floats. Returns 0 or -1. */
+int view_trace_measure(furrt *rt, const furrt_motion *m, float *scratch, view_trace_row *row);
+
 typedef struct view_options {
     const char *asset;
     int headless, bench;
@@ -26,6 +54,7 @@ typedef struct view_options {
     float background[3]; /* linear */
     view_camera camera;
     furrt_draw_desc draw;
+    view_motion motion;
     int quiet;
 } view_options;
 

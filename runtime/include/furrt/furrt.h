@@ -126,6 +126,10 @@ typedef enum furrt_log_id {
     FURRT_LOGID_ALLOC = 9,           /* an allocation failed */
     FURRT_LOGID_ASSET_LOADED = 10,   /* info: an asset was loaded (counts, texture sizes) */
     FURRT_LOGID_ARGUMENT = 11,       /* a NULL or invalid argument */
+    FURRT_LOGID_MOTION_ALIVE = 12,   /* an asset or the runtime was destroyed with motion states
+                                        still alive (they are freed with it) */
+    FURRT_LOGID_MOTION_CREATED = 13, /* info: a motion state was made (resolution, memory) */
+    FURRT_LOGID_FRAMEBUFFER = 14,    /* a float render target is incomplete on this GL */
     FURRT_LOGID_COUNT_
 } furrt_log_id;
 
@@ -148,6 +152,7 @@ typedef struct furrt_allocator {
 /* --- the runtime -------------------------------------------------------- */
 typedef struct furrt furrt;
 typedef struct furrt_asset furrt_asset;
+typedef struct furrt_motion furrt_motion;
 
 typedef struct furrt_desc {
     furrt_logger logger;       /* default: silent */
@@ -220,6 +225,11 @@ typedef struct furrt_draw_desc {
     float specular_shift;    /* tilts the highlight's hair direction toward the surface tangent; default 0 */
     float tint[3];           /* multiplies the base colour; all 0 = (1, 1, 1) */
     float root_shade;        /* brightness at the root relative to the tip, 0..1; 0 = 0.4 */
+
+    const furrt_motion *motion; /* the drawn instance's motion state (furrt_motion_step'ed for
+                                   this asset): shells back-trace, fins bend along it, and its
+                                   deformed vertices (furrt_motion_set_vertices) are drawn.
+                                   NULL = straight hair on the asset's own vertices */
 } furrt_draw_desc;
 
 typedef struct furrt_draw_stats {
@@ -234,12 +244,146 @@ typedef struct furrt_draw_stats {
 furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_desc *desc,
                         furrt_draw_stats *stats);
 
+/* --- motion -------------------------------------------------------------
+ * A motion state belongs to one drawn instance of one asset: the same asset drawn three
+ * times moving three ways has three states. It owns float textures laid out in the asset's
+ * fur UV layout (resolution R x R, default 256):
+ *   - the UV-space position pass: the mesh rasterised with gl_Position = uv * 2 - 1 writes,
+ *     per texel, its world position and the world vectors dP/du, dP/dv (from the triangle's
+ *     screen-space derivatives, exact per triangle); texels in the gutters take the values of
+ *     the nearest covered texel within `dilate` texels, so that lookups at chart borders are
+ *     valid. The last three position frames are kept.
+ *   - the hair state per texel: the tip displacement s and its velocity, in the tangent
+ *     plane, as coordinates (a, b) in the basis dP/du, dP/dv and relative to the hair length
+ *     L (world tip displacement d = L (a dP/du + b dP/dv), |d| / L = |s| <= sin(bend_limit)).
+ * furrt_motion_step() advances it by one frame (FURRT_MOTION_SPRING, the default):
+ *     v_root  = first difference of the texel's world position (its mean velocity over the frame)
+ *     dv_root = v_root - the previous frame's: the second difference over the last three
+ *               position frames (translation, angular acceleration, centrifugal terms and
+ *               deformation alike). The tip keeps its world velocity when the root's changes,
+ *               so d' -= P'(dv_root), once, at the start of the frame's sub-steps (an impulse,
+ *               centred where the change happened: no half-frame lag, whatever the frame
+ *               rate; P' projects onto the tangent plane of that moment, the last frame's)
+ *     f       = gravity + wind(t, p) - drag * v_root                 (world, per unit mass)
+ *     d''     = P(f) - stiffness * d - 2 damping sqrt(stiffness) d'  (P: onto the tangent plane)
+ *   integrated in fixed sub-steps of `substep` seconds (implicit Euler: stable for any
+ *   stiffness; a frame's left-over time is carried to the next), the bend clamped to
+ *   bend_limit after each sub-step (outward velocity removed), so the result does not depend
+ *   on the frame rate and a long frame (a 0.5 s hitch) stays stable.
+ *   FURRT_MOTION_REPORT is the original report's model for comparison: s = mix(s_prev,
+ *   P(gravity + wind + p x alpha) / (stiffness L), report_blend) per frame, with p the texel's
+ *   position relative to the object's origin and alpha the object's angular acceleration from
+ *   its model matrices (so it sees rotation, not translation or deformation, and its
+ *   smoothing depends on the frame rate).
+ * furrt_draw() with .motion then, for a shell at height h and a texel of displacement s:
+ *   the hair keeps its length: it rises to c = sqrt(1 - |s|^2) of it, so the shell meets the
+ *   hair at parameter t = h / c; the root is back-traced, root UV = UV - L (a, b) t^k
+ *   (k = curvature), the hair height and colour are read there, and the lighting uses the
+ *   curve's direction c N + k t^(k-1) s. Fins become strips of PARM.fin_segments quads whose
+ *   points are root + L (c t N + t^k s), s read at the fin vertex's UV: they bend with the
+ *   shells. */
+typedef enum furrt_motion_model {
+    FURRT_MOTION_SPRING = 0, /* the damped spring driven by the root's acceleration (default) */
+    FURRT_MOTION_REPORT = 1  /* F = F_external + p x Omega, blended with the previous frame */
+} furrt_motion_model;
+
+typedef struct furrt_motion_desc {
+    uint32_t resolution; /* texels per side of the motion textures, 8..4096; 0 = 256 */
+    uint32_t dilate;     /* gutter texels filled from their nearest covered neighbour, 0..8;
+                            0 = 3 */
+} furrt_motion_desc;
+
+/* Makes a motion state for drawing `asset` (at rest: straight hair, no history). */
+furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
+                                 const furrt_motion_desc *desc, furrt_motion **out,
+                                 furrt_error *err);
+/* NULL is a no-op. Call with the context current. */
+void furrt_motion_destroy(furrt *rt, furrt_motion *motion);
+
+/* Straight hair, at rest, no position history (the next step starts from standstill).
+ * Deformed vertices stay. */
+void furrt_motion_reset(furrt *rt, furrt_motion *motion);
+
+/* Deforming meshes: the instance's vertex positions and normals (object space, f32[3] each,
+ * the asset's vertex_count of each) for the next steps and draws, from the application's own
+ * skinning or simulation; normals may be NULL (the asset's are kept). positions NULL goes back
+ * to the asset's own vertices. Fins are then culled in the vertex shader only (the load-time
+ * cluster bounds describe the rest pose). */
+furrt_result furrt_motion_set_vertices(furrt *rt, furrt_motion *motion, const float *positions,
+                                       const float *normals, uint32_t vertex_count,
+                                       furrt_error *err);
+
+typedef struct furrt_motion_params {
+    furrt_motion_model model;
+    float gravity[3];     /* world units/s^2; all 0 = (0, -9.81, 0) */
+    bool no_gravity;      /* gravity off */
+    float wind[3];        /* the air's push on the hair, world units/s^2; default none */
+    float wind_gust;      /* 0..1: the wind's strength varies by up to this fraction, in gusts
+                             that travel along it; default 0 (steady) */
+    float wind_gust_hz;   /* gusts per second; 0 = 0.5 */
+    float drag;           /* air drag against the root's velocity, 1/s; 0 = 1 */
+    bool no_drag;         /* drag off */
+    float stiffness;      /* spring, 1/s^2; 0 = 9.81 / (0.35 L): standard gravity across the
+                             hair bends it by 35% of its length (L = the asset's hair length in
+                             world units) */
+    float damping;        /* damping ratio (1 = critical); 0 = 0.25 */
+    float bend_limit;     /* largest bend from the normal, radians, 0..1.5; 0 = 1.05 (60 deg) */
+    float curvature;      /* k: a hair at parameter t is displaced by t^k; 1..4; 0 = 2 */
+    float substep;        /* seconds per sub-step, 1/2000..1/30; 0 = 1/240 */
+    float max_frame_time; /* longer frames simulate this long (the derivatives still use the
+                             true time), seconds; 0 = 1 */
+    float report_blend;   /* FURRT_MOTION_REPORT: weight of the new value per frame, 0..1;
+                             0 = 0.2 */
+} furrt_motion_params;
+
+typedef struct furrt_motion_step_desc {
+    float model[16];           /* the instance's object-to-world matrix this frame; 0 = identity */
+    float dt;                  /* seconds since the previous step (> 0) */
+    furrt_motion_params params;
+} furrt_motion_step_desc;
+
+/* Runs the position pass and advances the hair by dt. Changes the framebuffer binding
+ * (restored), the viewport (restored) and the state furrt_draw() promises to leave. */
+furrt_result furrt_motion_step(furrt *rt, furrt_motion *motion,
+                               const furrt_motion_step_desc *desc, furrt_error *err);
+
+typedef enum furrt_motion_channel {
+    FURRT_MOTION_POSITION = 1,      /* world position (xyz), w: 1 covered, 0.5 a gutter texel
+                                       filled from its nearest covered one, 0 empty */
+    FURRT_MOTION_PREV_POSITION = 2, /* the previous frame's (w 0 before there is one) */
+    FURRT_MOTION_BASIS_U = 3,       /* dP/du (world units per UV unit), w 0 */
+    FURRT_MOTION_BASIS_V = 4,       /* dP/dv */
+    FURRT_MOTION_STATE = 5,         /* a, b (displacement), va, vb (its velocity, per s) */
+    FURRT_MOTION_DISPLACEMENT = 6,  /* s = d / L in world space (xyz), w: energy per unit mass,
+                                       0.5 |d'|^2 + 0.5 stiffness |d|^2 - gravity . d */
+    FURRT_MOTION_PREV_BASIS_U = 7,  /* the previous frame's dP/du (0 before there is one) */
+    FURRT_MOTION_PREV_BASIS_V = 8
+} furrt_motion_channel;
+
+typedef struct furrt_motion_info {
+    uint32_t resolution, dilate;
+    uint32_t steps;         /* steps since creation or reset */
+    uint32_t last_substeps; /* sub-steps the last step ran */
+    double time;            /* simulated seconds since creation or reset */
+    float hair_length;      /* L, world units (the asset's, times the model's scale) */
+    float stiffness, damping, bend_limit, curvature; /* as resolved at the last step */
+    bool deformed;          /* furrt_motion_set_vertices is in effect */
+} furrt_motion_info;
+void furrt_motion_get_info(const furrt_motion *motion, furrt_motion_info *info);
+
+/* Reads a channel back: resolution^2 RGBA float texels, row 0 at v = 0 (GL's order), into
+ * out (count floats, at least 4 * resolution^2). For tests and tools; it stalls the GPU. */
+furrt_result furrt_motion_read(furrt *rt, const furrt_motion *motion,
+                               furrt_motion_channel channel, float *out, size_t count,
+                               furrt_error *err);
+
 /* --- introspection (tests, tools) --------------------------------------- */
 typedef enum furrt_gl_kind {
     FURRT_GL_BUFFER = 1,
     FURRT_GL_TEXTURE = 2,
     FURRT_GL_VERTEX_ARRAY = 3,
-    FURRT_GL_PROGRAM = 4      /* shaders are deleted once their program is linked */
+    FURRT_GL_PROGRAM = 4,     /* shaders are deleted once their program is linked */
+    FURRT_GL_FRAMEBUFFER = 5
 } furrt_gl_kind;
 
 /* Calls fn for every GL object the runtime and its assets hold now. Returns how many. */
