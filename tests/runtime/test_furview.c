@@ -54,6 +54,24 @@ static double lit_fraction(const char *path, int *w, int *h)
     return (double)lit / (*w * *h);
 }
 
+/* Pixels (of 3 channels) that differ by more than 2 levels between two PNGs of one size. */
+static int png_diff(const char *a, const char *b)
+{
+    int w1, h1, w2, h2, n;
+    unsigned char *p = stbi_load(a, &w1, &h1, &n, 3), *q = stbi_load(b, &w2, &h2, &n, 3);
+    assert_non_null(p);
+    assert_non_null(q);
+    assert_int_equal(w1, w2);
+    assert_int_equal(h1, h2);
+    int d = 0;
+    for (int i = 0; i < w1 * h1; i++)
+        d += abs(p[3 * i] - q[3 * i]) > 2 || abs(p[3 * i + 1] - q[3 * i + 1]) > 2 ||
+             abs(p[3 * i + 2] - q[3 * i + 2]) > 2;
+    stbi_image_free(p);
+    stbi_image_free(q);
+    return d;
+}
+
 static void test_headless_png(void **state)
 {
     (void)state;
@@ -89,6 +107,90 @@ static void test_headless_sequence(void **state)
         struct stat st;
         assert_int_equal(stat(png, &st), 0);
     }
+    /* A turning object with moving hair: each frame differs from the first. */
+    snprintf(args, sizeof args, "'%s' --headless --size 64x64 --frames 3 --out-dir '%s' --turn 600 "
+             "--motion-res 32 -q", asset, dir);
+    assert_int_equal(run(args), 0);
+    char f0[1100], f2[1100];
+    snprintf(f0, sizeof f0, "%s/frame_0000.png", dir);
+    snprintf(f2, sizeof f2, "%s/frame_0002.png", dir);
+    int changed = png_diff(f0, f2);
+    print_message("turning sequence: %d pixels differ between frames 0 and 2\n", changed);
+    assert_true(changed > 64 * 64 / 50);
+}
+
+/* A scripted turn with --trace: one row a frame, the angle the script says, hair lagging
+ * while the turn speeds up, and settling after the stop. */
+static void test_motion_trace(void **state)
+{
+    (void)state;
+    char args[4096], csv[1024], png[1024];
+    snprintf(csv, sizeof csv, "%s/trace.csv", work);
+    snprintf(png, sizeof png, "%s/turn.png", work);
+    snprintf(args, sizeof args,
+             "'%s' --headless --size 64x64 --frames 300 --turn 180 --turn-accel 360 --stop-at 1.5 "
+             "--gravity 0,0,0 --settle 0 --motion-res 64 --trace '%s' --out '%s' -q",
+             asset, csv, png);
+    assert_int_equal(run(args), 0);
+    FILE *f = fopen(csv, "r");
+    assert_non_null(f);
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "time,angle_deg,angular_velocity_deg_s,mean_disp,max_disp,"
+                              "mean_along_travel,energy\n");
+    int rows = 0;
+    double ramp_along = 0, stop_angle = 0, last_angle = 0, peak_e = 0, last_e = 0, peak_disp = 0;
+    double after_peak = 0;
+    while (fgets(line, sizeof line, f)) {
+        double t, a, w, md, mx, al, e;
+        assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &a, &w, &md, &mx, &al, &e), 7);
+        assert_true(fabs(t - rows / 60.0) < 1e-5);
+        if (t > 0.1 && t < 0.5)
+            ramp_along = fmin(ramp_along, al);
+        if (fabs(t - 1.5) < 1e-6)
+            stop_angle = a;
+        if (t > 1.5 && t < 2.5)
+            after_peak = fmax(after_peak, md);
+        peak_disp = fmax(peak_disp, md);
+        peak_e = fmax(peak_e, e);
+        last_angle = a, last_e = e;
+        rows++;
+    }
+    fclose(f);
+    print_message("trace: %d rows; angle %.2f deg at the stop (0.5 * 360 * 0.5^2 + 180 * 1 = 225), "
+                  "%.2f at the end (+45 braking); along travel %.4f speeding up; mean |s| up to %.4f, %.4f "
+                  "swinging after the stop; energy %.4g at the peak, %.4g at the end\n",
+                  rows, stop_angle, last_angle, ramp_along, peak_disp, after_peak, peak_e, last_e);
+    assert_int_equal(rows, 300);
+    assert_true(fabs(stop_angle - 225.0) < 0.05);
+    /* it brakes at the same 360 deg/s^2: 0.5 s more, 180^2 / (2 * 360) = 45 deg */
+    assert_true(fabs(last_angle - (stop_angle + 45.0)) < 0.05);
+    assert_true(ramp_along < -0.02);
+    assert_true(after_peak > 0.1);
+    assert_true(last_e < 0.01 * peak_e);
+}
+
+/* --no-motion draws straight hair: the same as a motion state with no forces (but for a few
+ * fin edge pixels, drawn as S-quad strips there); gravity's default changes the picture. */
+static void test_no_motion_vs_motion(void **state)
+{
+    (void)state;
+    char args[4096], a[1024], b[1024], c[1024];
+    snprintf(a, sizeof a, "%s/straight.png", work);
+    snprintf(b, sizeof b, "%s/zero.png", work);
+    snprintf(c, sizeof c, "%s/gravity.png", work);
+    const char *common = "--headless --size 128x128 --pitch 0 --length 2 --motion-res 64 -q";
+    snprintf(args, sizeof args, "'%s' %s --no-motion --out '%s'", asset, common, a);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "'%s' %s --gravity 0,0,0 --drag 0 --out '%s'", asset, common, b);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "'%s' %s --out '%s'", asset, common, c);
+    assert_int_equal(run(args), 0);
+    int zero = png_diff(a, b), grav = png_diff(a, c);
+    print_message("pixels changed against --no-motion: %d with zero forces, %d with gravity (of %d)\n",
+                  zero, grav, 128 * 128);
+    assert_true(zero <= 128 * 128 / 200);
+    assert_true(grav > 128 * 128 / 20);
 }
 
 static void test_errors(void **state)
@@ -98,6 +200,10 @@ static void test_errors(void **state)
     assert_int_equal(run("--headless"), 2);
     assert_int_equal(run("x.fur --headless --size 0x5 --out y.png"), 2);
     assert_int_equal(run("x.fur --headless --shells 999 --out y.png"), 2);
+    assert_int_equal(run("x.fur --headless --motion-model spline --out y.png"), 2);
+    assert_int_equal(run("x.fur --headless --gravity 1,2 --out y.png"), 2);
+    assert_int_equal(run("x.fur --headless --dt 0 --out y.png"), 2);
+    assert_int_equal(run("x.fur --headless --no-motion --trace t.csv --out y.png"), 2);
     snprintf(bad, sizeof bad, "%s/bad.fur", work);
     FILE *in = fopen(asset, "rb"), *out = fopen(bad, "wb");
     assert_non_null(in);
@@ -143,6 +249,8 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_headless_png),
         cmocka_unit_test(test_headless_sequence),
+        cmocka_unit_test(test_motion_trace),
+        cmocka_unit_test(test_no_motion_vs_motion),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -530,6 +530,58 @@ static void test_bend_limit(void **state)
     furrt_motion_destroy(rt, m);
 }
 
+/* --- the report's model ------------------------------------------------------------ */
+
+/* F = F_external + p x alpha, blended with the last frame: at rest it settles where the spring
+ * does (|s| = |g_t| / (k L)); it sees the object's rotation but not its translation, which the
+ * spring model (driven by each texel's own position history) does. */
+static void test_report_model(void **state)
+{
+    (void)state;
+    furrt_motion_params rep = {.model = FURRT_MOTION_REPORT};
+    furrt_motion *m = make_motion(64);
+    for (int f = 0; f < 120; f++)
+        step(m, NULL, 1.0f / 60.0f, &rep);
+    double eq_len;
+    mean_along(m, 0.1, &eq_len);
+    furrt_motion_destroy(rt, m);
+
+    /* a shove along x without gravity: the spring model bends, the report's does not */
+    double len[2];
+    for (int k = 0; k < 2; k++) {
+        furrt_motion_params p = {.model = k ? FURRT_MOTION_REPORT : FURRT_MOTION_SPRING,
+                                 .no_gravity = true};
+        m = make_motion(64);
+        float model[16];
+        for (int f = 0; f <= 12; f++) {
+            double t = f / 60.0;
+            rot_y(0, model);
+            model[12] = (float)(0.5 * 20.0 * t * t);
+            step(m, model, 1.0f / 60.0f, &p);
+        }
+        mean_along(m, 0.9, &len[k]);
+        furrt_motion_destroy(rt, m);
+    }
+    /* a turn speeding up: p x alpha makes the report's hair lag too */
+    furrt_motion_params p = {.model = FURRT_MOTION_REPORT, .no_gravity = true};
+    m = make_motion(64);
+    turn tr = {.rate = 180, .accel = 360, .stop = 10};
+    float model[16];
+    for (int f = 0; f <= 20; f++) {
+        rot_y(turn_angle(&tr, f / 60.0), model);
+        step(m, model, 1.0f / 60.0f, &p);
+    }
+    double lag = mean_along(m, 0.7, NULL);
+    furrt_motion_destroy(rt, m);
+    print_message("report model: |s| %.4f at the equator at rest (spring: 0.35); after a shove "
+                  "along x, |s| %.4f (spring %.4f); speeding up a turn, along travel %.4f\n",
+                  eq_len, len[1], len[0], lag);
+    assert_true(fabs(eq_len - 0.35) < 0.02);
+    assert_true(len[0] > 0.05);
+    assert_true(len[1] < 1e-4);
+    assert_true(lag < -0.01);
+}
+
 /* --- rendering ------------------------------------------------------------------ */
 
 static void ortho(furrt_draw_desc *d) { harness_ortho(d, HALF); }
@@ -802,6 +854,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_frame_rate_independent),
         cmocka_unit_test(test_hitch_stable),
         cmocka_unit_test(test_bend_limit),
+        cmocka_unit_test(test_report_model),
         cmocka_unit_test(test_render_hangs_down),
         cmocka_unit_test(test_zero_motion_draws_straight),
         cmocka_unit_test(test_fins_follow_state),

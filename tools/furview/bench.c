@@ -5,7 +5,10 @@
  * Each frame is bracketed by glFinish, so a measured time is the whole frame's GPU (on
  * llvmpipe: CPU) work. base = t(base only) - t(clear only); a shell = (t(N shells) -
  * t(base only)) / N; fins = t(N shells + fins) - t(N shells). Targets: a shell at most
- * 1.1 base draws, all fins at most two shells. */
+ * 1.1 base draws, all fins at most two shells. Motion: one furrt_motion_step at 256^2 (the
+ * position pass, dilation, the update with the sub-steps of a 1/60 s frame) against one
+ * 32-shell frame with fins, target under 10%; and the same frame drawn with the motion state
+ * (back-traced shells, bent fin strips) against it without. */
 #include "offscreen.h"
 #include "synth.h"
 #include "view.h"
@@ -140,6 +143,46 @@ int view_bench(const view_options *opt)
     }
     printf("\n%s (judged at 64 shells, where the per-shell figure is least noisy)\n",
            pass ? "targets met" : "targets NOT met");
+
+    /* --- motion --- */
+    furrt_motion *motion = NULL;
+    if (furrt_motion_create(rt, asset, NULL, &motion, &err))
+        goto done;
+    furrt_draw_desc full = cfg[2 * 2 + 1], moving = full; /* 32 shells + fins */
+    moving.motion = motion;
+    furrt_motion_step_desc msd = {.dt = 1.0f / 60.0f};
+    static double msamples[3][MAX_RUNS];
+    for (int r = 0; r < WARMUP + RUNS; r++) {
+        view_spin_matrix(2.0f * (float)r, msd.model); /* turning: every pass has work */
+        glFinish();
+        double t0 = now_ms();
+        if (furrt_motion_step(rt, motion, &msd, &err))
+            failed = 1;
+        glFinish();
+        double t1 = now_ms();
+        double tf = frame_ms(rt, asset, &full, &failed);
+        double tm = frame_ms(rt, asset, &moving, &failed);
+        if (r >= WARMUP) {
+            msamples[0][r - WARMUP] = t1 - t0;
+            msamples[1][r - WARMUP] = tf;
+            msamples[2][r - WARMUP] = tm;
+        }
+    }
+    double mmed[3];
+    for (int c = 0; c < 3; c++) {
+        qsort(msamples[c], (size_t)RUNS, sizeof(double), cmp_double);
+        mmed[c] = msamples[c][RUNS / 2];
+    }
+    furrt_motion_info mi;
+    furrt_motion_get_info(motion, &mi);
+    double mratio = mmed[0] / mmed[1];
+    printf("\nmotion %ux%u (%u sub-steps per 1/60 s frame): a step %.3f ms = %.1f%% of a "
+           "32-shell frame with fins (%.3f ms; target < 10%%)\n",
+           mi.resolution, mi.resolution, mi.last_substeps, mmed[0], 100.0 * mratio, mmed[1]);
+    printf("the same frame drawn with the motion state: %.3f ms = %.2fx\n", mmed[2],
+           mmed[2] / mmed[1]);
+    printf("%s\n", mratio < 0.10 ? "motion target met" : "motion target NOT met");
+    furrt_motion_destroy(rt, motion);
     rc = failed ? EXIT_FAIL : EXIT_OK;
 done:
     furrt_asset_destroy(rt, asset);

@@ -14,7 +14,13 @@ typedef struct window_state {
     float angle;
     int dragging;
     double last_x, last_y;
+    /* motion: T turns the object up at TURN_ACCEL to TURN_RATE and brakes it again */
+    int motion_on, gravity_on, wind_on, turning;
+    float rate; /* deg/s now */
 } window_state;
+
+enum { TURN_RATE = 180, TURN_ACCEL = 360 };
+static const float window_wind[3] = {6.0f, 0.0f, 2.0f};
 
 static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
 {
@@ -32,11 +38,17 @@ static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
     case GLFW_KEY_F: s->draw.disable_fins = !s->draw.disable_fins; break;
     case GLFW_KEY_S: s->draw.disable_shells = !s->draw.disable_shells; break;
     case GLFW_KEY_B: s->draw.disable_base = !s->draw.disable_base; break;
+    case GLFW_KEY_T: s->turning = !s->turning; break;
+    case GLFW_KEY_G: s->gravity_on = !s->gravity_on; break;
+    case GLFW_KEY_W: s->wind_on = !s->wind_on; break;
+    case GLFW_KEY_M: s->motion_on = !s->motion_on; break;
     case GLFW_KEY_R:
         s->cam = s->cam0;
         s->draw = s->opt.draw;
         s->angle = 0.0f;
         s->spinning = 0;
+        s->turning = 0;
+        s->rate = 0.0f;
         break;
     default: break;
     }
@@ -95,6 +107,7 @@ int view_window(const view_options *opt)
     int quiet = opt->quiet, rc = EXIT_FAIL;
     furrt *rt = NULL;
     furrt_asset *asset = NULL;
+    furrt_motion *motion = NULL;
     furrt_error err;
     if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
         goto done;
@@ -111,6 +124,13 @@ int view_window(const view_options *opt)
     view_camera_fit(&s.cam, &info);
     s.cam0 = s.cam;
     s.draw = opt->draw;
+    s.motion_on = opt->motion.enabled;
+    s.gravity_on = !opt->motion.params.no_gravity;
+    s.wind_on = 1;
+    if (furrt_motion_create(rt, asset,
+                            &(furrt_motion_desc){.resolution = opt->motion.resolution}, &motion,
+                            &err))
+        goto done;
     glfwSetWindowUserPointer(win, &s);
     glfwSetKeyCallback(win, on_key);
     glfwSetMouseButtonCallback(win, on_button);
@@ -124,8 +144,14 @@ int view_window(const view_options *opt)
     rc = EXIT_OK;
     while (!glfwWindowShouldClose(win)) {
         double now = glfwGetTime();
+        float dt = (float)(now - last);
+        dt = dt > 0.0f ? dt : 1e-4f;
         if (s.spinning)
-            s.angle += (float)(now - last) * 45.0f; /* degrees per second */
+            s.angle += dt * 45.0f; /* degrees per second */
+        float target = s.turning ? (float)TURN_RATE : 0.0f, r0 = s.rate;
+        float dr = TURN_ACCEL * dt;
+        s.rate = s.rate < target ? fminf(s.rate + dr, target) : fmaxf(s.rate - dr, target);
+        s.angle += 0.5f * (r0 + s.rate) * dt;
         last = now;
         int fw, fh;
         glfwGetFramebufferSize(win, &fw, &fh);
@@ -137,6 +163,25 @@ int view_window(const view_options *opt)
         view_camera_matrices(&s.cam, fh > 0 ? (float)fw / (float)fh : 1.0f, d.view, d.proj);
         view_spin_matrix(s.angle, d.model);
         d.viewport_height = (uint32_t)fh;
+        if (s.motion_on) {
+            furrt_motion_step_desc sd = {.dt = dt, .params = opt->motion.params};
+            memcpy(sd.model, d.model, sizeof sd.model);
+            sd.params.no_gravity = !s.gravity_on;
+            if (!s.wind_on)
+                memset(sd.params.wind, 0, sizeof sd.params.wind);
+            else if (sd.params.wind[0] == 0.0f && sd.params.wind[1] == 0.0f &&
+                     sd.params.wind[2] == 0.0f) {
+                memcpy(sd.params.wind, window_wind, sizeof window_wind);
+                sd.params.wind_gust = sd.params.wind_gust > 0.0f ? sd.params.wind_gust : 0.6f;
+            }
+            if (furrt_motion_step(rt, motion, &sd, &err)) {
+                rc = EXIT_FAIL;
+                break;
+            }
+            d.motion = motion;
+        } else {
+            d.motion = NULL;
+        }
         furrt_draw_stats stats;
         if (furrt_draw(rt, asset, &d, &stats)) {
             rc = EXIT_FAIL;
@@ -147,8 +192,12 @@ int view_window(const view_options *opt)
         frames++;
         if (now - title_time >= 0.5) {
             char title[256];
-            snprintf(title, sizeof title, "furview - %s - %u shells%s - %.0f fps", name,
-                     stats.shells, stats.fins ? " + fins" : "",
+            char motion_text[96] = "no motion";
+            if (s.motion_on)
+                snprintf(motion_text, sizeof motion_text, "turn %.0f deg/s, gravity %s, wind %s",
+                         (double)s.rate, s.gravity_on ? "on" : "off", s.wind_on ? "on" : "off");
+            snprintf(title, sizeof title, "furview - %s - %u shells%s - %s - %.0f fps", name,
+                     stats.shells, stats.fins ? " + fins" : "", motion_text,
                      (double)frames / (now - title_time));
             glfwSetWindowTitle(win, title);
             title_time = now;
@@ -156,6 +205,7 @@ int view_window(const view_options *opt)
         }
     }
 done:
+    furrt_motion_destroy(rt, motion);
     furrt_asset_destroy(rt, asset);
     furrt_destroy(rt);
     glfwDestroyWindow(win);
