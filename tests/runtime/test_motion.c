@@ -15,12 +15,14 @@
 #include "harness.h"
 #include "motion_ref.h"
 
+#include <stb_image_write.h>
+
 #define SIZE 128
 #define HALF 1.4f
 
 static furrt *rt;
-static furrt_asset *sphere;
-static char sphere_path[1024];
+static furrt_asset *sphere, *striped;
+static char sphere_path[1024], striped_path[1024];
 static furrt_asset_info info;
 
 /* --- helpers ------------------------------------------------------------ */
@@ -36,15 +38,16 @@ static float *read_channel(const furrt_motion *m, furrt_motion_channel ch)
     return buf;
 }
 
-static furrt_motion *make_motion(uint32_t res)
+static furrt_motion *make_motion_for(furrt_asset *a, uint32_t res)
 {
     furrt_motion *m = NULL;
     furrt_error err;
-    assert_int_equal(furrt_motion_create(rt, sphere, &(furrt_motion_desc){.resolution = res}, &m,
-                                         &err),
+    assert_int_equal(furrt_motion_create(rt, a, &(furrt_motion_desc){.resolution = res}, &m, &err),
                      FURRT_OK);
     return m;
 }
+
+static furrt_motion *make_motion(uint32_t res) { return make_motion_for(sphere, res); }
 
 static void rot_y(double deg, float model[16])
 {
@@ -339,10 +342,10 @@ static void test_turn_lag_overshoot_settle(void **state)
     (void)state;
     furrt_motion *m = make_motion(64);
     furrt_motion_params p = {.no_gravity = true};
-    turn tr = {.rate = 180, .accel = 360, .stop = 1.5};
+    turn tr = {.rate = 180, .accel = 360, .stop = 3.0};
     const float dt = 1.0f / 60.0f;
     float model[16];
-    double ramp_min = 0, steady = 0, over_max = 0, end_along = 0, end_len = 0, peak_len = 0;
+    double ramp_min = 0, steady = 0, steady_expect = 0, over_max = 0, end_along = 0, end_len = 0, peak_len = 0;
     double e_prev = INFINITY, e_rise = 0, e0 = 0;
     int frames = (int)((tr.stop + 10.0) * 60 + 0.5);
     for (int f = 1; f <= frames; f++) {
@@ -353,8 +356,24 @@ static void test_turn_lag_overshoot_settle(void **state)
         peak_len = fmax(peak_len, len);
         if (t < 0.5)
             ramp_min = fmin(ramp_min, al);
-        if (fabs(t - 1.4) < 1e-6)
+        if (fabs(t - 2.9) < 1e-6) { /* 2.4 s at the full rate: the swing has died down */
             steady = al;
+            /* air drag against v = w rho: the spring holds s = -drag w rho / (k L) */
+            furrt_motion_info mi;
+            furrt_motion_get_info(m, &mi);
+            float *pos = read_channel(m, FURRT_MOTION_POSITION);
+            int n = 0;
+            for (size_t i = 0; i < 64 * 64; i++)
+                if (pos[4 * i + 3] == 1.0f && fabs(pos[4 * i + 1]) < 0.7) {
+                    double rho = sqrt((double)pos[4 * i] * pos[4 * i] + (double)pos[4 * i + 2] * pos[4 * i + 2]);
+                    if (rho > 1e-6) {
+                        steady_expect += -1.0 * H_PI * rho / (mi.stiffness * mi.hair_length);
+                        n++;
+                    }
+                }
+            steady_expect /= n;
+            free(pos);
+        }
         if (t > tr.stop && t < tr.stop + 1.0)
             over_max = fmax(over_max, al);
         if (t >= tr.stop + 3 * dt) { /* no input: the root is at rest */
@@ -368,12 +387,14 @@ static void test_turn_lag_overshoot_settle(void **state)
         if (fabs(t - (tr.stop + 3.0)) < 1e-6)
             end_along = al, end_len = len;
     }
-    print_message("turn 0 -> 180 deg/s at 360 deg/s^2, stop at 1.5 s: along travel %.4f while "
-                  "speeding up, %.4f turning steadily (drag), up to %+.4f after the stop; 3 s "
-                  "later %.5f (mean |s| %.5f of a peak %.4f); energy from %.3g, largest rise %.2g\n",
-                  ramp_min, steady, over_max, end_along, end_len, peak_len, e0, e_rise);
+    print_message("turn 0 -> 180 deg/s at 360 deg/s^2, stop at 3 s: along travel %.4f while "
+                  "speeding up, %.4f turning steadily (drag; formula %.4f), up to %+.4f after the "
+                  "stop; 3 s later %.5f (mean |s| %.5f of a peak %.4f); energy from %.3g, largest "
+                  "rise %.2g\n",
+                  ramp_min, steady, steady_expect, over_max, end_along, end_len, peak_len, e0,
+                  e_rise);
     assert_true(ramp_min < -0.02);      /* lags against the direction of travel */
-    assert_true(steady < -0.002);       /* trails while turning (air drag) */
+    assert_true(fabs(steady - steady_expect) < 0.03 * fabs(steady_expect)); /* trails (drag) */
     assert_true(over_max > 0.02);       /* swings past rest after the stop */
     assert_true(fabs(end_along) < 0.02 * fabs(ramp_min)); /* settled within 3 s */
     assert_true(end_len < 0.02 * peak_len);
@@ -683,45 +704,153 @@ static void test_zero_motion_draws_straight(void **state)
  * silhouette to the right. Drawn alone, their strands p'(t) = c N + 2 t s (furrt.h, k = 2)
  * turn from the vertical by atan(2 t s / c), with s read back at the top. (Their outline stays
  * round: a ring of hairs all bent along it is a ring again.) */
-static void test_fins_follow_state(void **state)
+/* The wind state of these two tests: +x at 5 units/s^2 against stiffness 60, no gravity. */
+static furrt_motion *windy(furrt_asset *a, double *sx, double *c)
 {
-    (void)state;
-    furrt_motion *m = make_motion(128);
+    furrt_motion *m = make_motion_for(a, 128);
     furrt_motion_params p = {.no_gravity = true, .wind = {5.0f, 0, 0}, .stiffness = 60.0f};
     for (int f = 0; f < 240; f++)
         step(m, NULL, 1.0f / 60.0f, &p);
     float *pos = read_channel(m, FURRT_MOTION_POSITION), *disp = read_channel(m, FURRT_MOTION_DISPLACEMENT);
-    double sx = 0, ss = 0;
+    double x = 0, ss = 0;
     int n = 0;
     for (size_t i = 0; i < 128 * 128; i++)
         if (pos[4 * i + 3] == 1.0f && pos[4 * i + 1] > 0.97f && fabs(pos[4 * i + 2]) < 0.2f) {
-            sx += disp[4 * i];
+            x += disp[4 * i];
             ss += disp[4 * i] * disp[4 * i] + disp[4 * i + 1] * disp[4 * i + 1] +
                   disp[4 * i + 2] * disp[4 * i + 2];
             n++;
         }
     assert_true(n > 20);
-    sx /= n, ss /= n;
-    double c = sqrt(1 - ss), L = 2.0 * info.hair_length; /* drawn at length x2 */
+    *sx = x / n;
+    *c = sqrt(1 - ss / n);
+    free(pos);
+    free(disp);
+    return m;
+}
+
+/* The top row (world y) of the last render holding coverage above 0.05. */
+static double top_of_coverage(float half)
+{
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++)
+            if (H.img[4 * ((size_t)j * SIZE + i) + 3] > 0.05f) {
+                double x, y;
+                harness_pixel_xy(i, j, half, &x, &y);
+                return y;
+            }
+    return -INFINITY;
+}
+
+/* Seen from +z, wind along +x bends the hair at the top of the silhouette to the right. The
+ * bent hair's curve is root + L (c t N + t^2 s) (furrt.h, k = 2): its strands turn from the
+ * vertical by atan(2 t s / c), about atan(s / c) over the hair, with s read back at the top;
+ * and it keeps its length, so the fur's top falls from 1 + L to about 1 + L c (a ring of hairs
+ * all bent along it is a ring again, a little higher: + (L s)^2 / (2 (1 + L c))).
+ * Fins drawn alone: their geometry bends. Shells drawn alone: their back-traced hairs. */
+static void bent_strands(int fins, double *tilt0, double *tilt1, double *expect, double *top0,
+                         double *top1, double *top_expect, double *straight_top, double *curve)
+{
+    double sx, c;
+    furrt_motion *m = windy(sphere, &sx, &c);
+    double L = 2.0 * info.hair_length; /* drawn at length x2 */
     const float half = 0.5f;
-    furrt_draw_desc d = {.disable_base = true, .disable_shells = true, .length_scale = 2.0f};
+    furrt_draw_desc d = {.disable_base = true, .disable_shells = !!fins, .disable_fins = !fins,
+                         .shell_count = 64, .length_scale = 2.0f};
     harness_ortho_at(&d, 0.0f, 1.15f, half);
-    double tilt[2];
+    double tilt[2], top[2];
     for (int pass = 0; pass < 2; pass++) {
         d.motion = pass ? m : NULL;
         assert_int_equal(harness_render(rt, sphere, &d, NULL), FURRT_OK);
         tilt[pass] = strand_tilt(half, -0.25, 0.25, 1.0 + 0.2 * L * c, 1.0 + 0.8 * L * c, 0, 1);
+        top[pass] = top_of_coverage(half);
     }
-    /* Strands tilted right (toward +x = -p for r = up) have negative beta. */
-    double expect = -atan(2 * 0.5 * sx / c) * 180.0 / H_PI;
-    print_message("fins, wind +x: s_x %.3f, c %.3f at the top; strands %.1f deg straight, %.1f "
-                  "deg bent (expected about %.1f)\n",
-                  sx, c, tilt[0], tilt[1], expect);
+    /* the curve: lower down the strands lean less (atan(2 t s / c) at t = 0.3 and 0.7) */
+    double lo = strand_tilt(half, -0.25, 0.25, 1.0 + 0.15 * L * c, 1.0 + 0.45 * L * c, 0, 1);
+    double hi = strand_tilt(half, -0.25, 0.25, 1.0 + 0.55 * L * c, 1.0 + 0.85 * L * c, 0, 1);
+    print_message("%s: strands lean %.1f deg at t 0.15..0.45, %.1f at 0.55..0.85 (expected "
+                  "about %.1f and %.1f)\n",
+                  fins ? "fins" : "shells", lo, hi, -atan(0.6 * sx / c) * 180 / H_PI,
+                  -atan(1.4 * sx / c) * 180 / H_PI);
+    *curve = lo - hi;
+    /* strands tilted right (toward +x = -p for r = up) have negative beta */
+    *tilt0 = tilt[0], *tilt1 = tilt[1];
+    *expect = -atan(sx / c) * 180.0 / H_PI;
+    *top0 = top[0], *top1 = top[1];
+    *top_expect = 1 + L * c + (L * sx) * (L * sx) / (2 * (1 + L * c));
+    *straight_top = 1 + L;
+    print_message("%s, wind +x: s_x %.3f, c %.3f at the top; strands %.1f deg straight, %.1f deg "
+                  "bent (expected about %.1f); top of the fur %.3f straight (1 + L = %.3f), %.3f "
+                  "bent (expected %.3f)\n",
+                  fins ? "fins" : "shells", sx, c, tilt[0], tilt[1], *expect, top[0], 1 + L,
+                  top[1], *top_expect);
     assert_true(sx > 0.3);
-    assert_true(fabs(tilt[0]) < 10.0);
-    assert_true(fabs(tilt[1] - expect) < 0.35 * fabs(expect));
-    free(pos);
-    free(disp);
+    furrt_motion_destroy(rt, m);
+}
+
+static void test_fins_follow_state(void **state)
+{
+    (void)state;
+    double t0, t1, e, top0, top1, te, ts, curve, px = 1.0 / SIZE; /* half 0.5: 1/128 a pixel */
+    bent_strands(1, &t0, &t1, &e, &top0, &top1, &te, &ts, &curve);
+    assert_true(curve > 10.0); /* expected about 21 deg more lean at the tips: k = 2 */
+    assert_true(fabs(t0) < 10.0);
+    assert_true(fabs(t1 - e) < 0.35 * fabs(e));
+    assert_true(fabs(top0 - ts) < 3 * px);
+    assert_true(fabs(top1 - te) < 3 * px);
+}
+
+/* The shells back-trace: at height h a shell shows the hair rooted at UV - L (a, b) t^2, t =
+ * h / c, in the colour of the base texture at that root. Face-on, where wind +x lies in the
+ * tangent plane, a sphere baked with stripes along u shows them shifted toward +x: every
+ * hair's colour comes from its root, up to L s_x to the left (the outer shells, drawn last,
+ * weigh most). At the top of the silhouette the shells stop at 1 + L c: the shell at height h
+ * shows hair only where h <= c. */
+static void test_shells_back_trace(void **state)
+{
+    (void)state;
+    double sx, c;
+    furrt_motion *m = windy(striped, &sx, &c);
+    double L = 2.0 * info.hair_length;
+    const float half = 0.5f;
+    furrt_draw_desc d = {.disable_base = true, .disable_fins = true, .shell_count = 64,
+                         .length_scale = 2.0f};
+    harness_ortho_at(&d, 0.0f, 0.0f, half);
+    assert_int_equal(harness_render(rt, striped, &d, NULL), FURRT_OK);
+    float *straight = harness_copy();
+    d.motion = m;
+    assert_int_equal(harness_render(rt, striped, &d, NULL), FURRT_OK);
+    /* the shift of the red-minus-green signal that matches best */
+    enum { W = 24, MAXS = 30 };
+    int best = 0;
+    double best_score = -INFINITY;
+    for (int sh = -MAXS; sh <= MAXS; sh++) {
+        double score = 0;
+        for (int j = SIZE / 2 - W; j < SIZE / 2 + W; j++)
+            for (int i = SIZE / 2 - W; i < SIZE / 2 + W; i++) {
+                const float *b = H.img + 4 * ((size_t)j * SIZE + i + sh);
+                const float *a = straight + 4 * ((size_t)j * SIZE + i);
+                score += (b[0] - b[1]) * (a[0] - a[1]);
+            }
+        if (score > best_score)
+            best_score = score, best = sh;
+    }
+    double shift = best * (2.0 * half / SIZE), tip = L * sx;
+    harness_ortho_at(&d, 0.0f, 1.15f, half);
+    d.motion = NULL;
+    assert_int_equal(harness_render(rt, striped, &d, NULL), FURRT_OK);
+    double top0 = top_of_coverage(half);
+    d.motion = m;
+    assert_int_equal(harness_render(rt, striped, &d, NULL), FURRT_OK);
+    double top1 = top_of_coverage(half);
+    print_message("shells, wind +x: face-on the stripes move %+.4f (the tip's L s_x = %.4f); top "
+                  "of the fur %.3f straight (1 + L = %.3f), %.3f bent (1 + L c = %.3f)\n",
+                  shift, tip, top0, 1 + L, top1, 1 + L * c);
+    assert_true(shift > 0.2 * tip && shift < 1.05 * tip);
+    double px = 2.0 * half / SIZE;
+    assert_true(fabs(top0 - (1 + L)) < 3 * px);
+    assert_true(fabs(top1 - (1 + L * c)) < 3 * px + 0.1 * L * (1 - c));
+    free(straight);
     furrt_motion_destroy(rt, m);
 }
 
@@ -818,9 +947,26 @@ static int setup(void **state)
         return -1;
     if (!harness_bake("sphere.fur", "--color '#c8c8c8'", sphere_path, sizeof sphere_path))
         return -1;
+    /* 16 stripes along u, red and green: the base colour shows where a hair's root is */
+    enum { SW = 256, SH = 16 };
+    static unsigned char img[SW * SH * 3];
+    for (int j = 0; j < SH; j++)
+        for (int i = 0; i < SW; i++) {
+            unsigned char *q = img + 3 * (j * SW + i);
+            int red = (i / (SW / 16)) % 2 == 0;
+            q[0] = red ? 220 : 30, q[1] = red ? 30 : 220, q[2] = 30;
+        }
+    char png[1100], opt[1300];
+    snprintf(png, sizeof png, "%s/stripes.png", H.work);
+    if (!stbi_write_png(png, SW, SH, 3, img, SW * 3))
+        return -1;
+    snprintf(opt, sizeof opt, "--color '%s'", png);
+    if (!harness_bake("striped.fur", opt, striped_path, sizeof striped_path))
+        return -1;
     furrt_error err;
     if (furrt_create(NULL, &rt, &err) ||
-        furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &sphere, &err)) {
+        furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &sphere, &err) ||
+        furrt_asset_load(rt, &(furrt_asset_desc){.path = striped_path}, &striped, &err)) {
         fprintf(stderr, "setup: %s\n", err.message);
         return -1;
     }
@@ -832,6 +978,7 @@ static int teardown(void **state)
 {
     (void)state;
     furrt_asset_destroy(rt, sphere);
+    furrt_asset_destroy(rt, striped);
     furrt_destroy(rt);
     harness_free();
     return 0;
@@ -858,6 +1005,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_render_hangs_down),
         cmocka_unit_test(test_zero_motion_draws_straight),
         cmocka_unit_test(test_fins_follow_state),
+        cmocka_unit_test(test_shells_back_trace),
         cmocka_unit_test(test_deforming_mesh),
         cmocka_unit_test(test_objects_and_arguments),
     };
