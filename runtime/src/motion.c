@@ -401,6 +401,7 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     GLint old_fbo = 0, old_vp[4] = {0, 0, 0, 0};
     glGetIntegerv(GL_FRAMEBUFFER_BINDING, &old_fbo);
     glGetIntegerv(GL_VIEWPORT, old_vp);
+    GLboolean srgb = glIsEnabled(GL_FRAMEBUFFER_SRGB);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glDisable(GL_CULL_FACE);
@@ -488,6 +489,8 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     glBindFramebuffer(GL_FRAMEBUFFER, (GLuint)old_fbo);
     glViewport(old_vp[0], old_vp[1], old_vp[2], old_vp[3]);
     glEnable(GL_DEPTH_TEST);
+    if (srgb)
+        glEnable(GL_FRAMEBUFFER_SRGB);
     GLenum e = furrt__gl_error();
     if (e != GL_NO_ERROR)
         return furrt__fail(&rt->logger, err, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,

@@ -7,7 +7,7 @@
  *   draws, in this order:
  *     1. the opaque base mesh (depth writes on);
  *     2. fins, in one draw: a strip of quads per FINS record (one while the hairs stand
- *        straight, as today; PARM.fin_segments once the motion bends them), built in
+ *        straight; PARM.fin_segments when a motion state bends them), built in
  *        the vertex shader from gl_VertexID (fin and corner) reading the records and
  *        vertices through buffer textures over the uploaded buffers; each fin shows the hairs of
  *        a band of the hair-height texture along its edge, projected onto it, and fades
@@ -26,7 +26,8 @@
  *        covers it; soft edges by blending (depth test on, depth writes off) or by
  *        alpha-to-coverage (multisampled targets).
  *   Colour: the base colour texture at the hair's root, lit with Kajiya-Kay (1989)
- *   along the hair direction T (today the surface normal: hairs stand straight):
+ *   along the hair direction T (the surface normal for straight hair; the bent hair's
+ *   direction with a motion state, below):
  *       diffuse  = sin(T, L)                 = sqrt(1 - (T.L)^2)
  *       specular = sin(T', H)^exponent,      T' = normalize(T + shift * tangent)
  *       shadow   = clamp(0.5 + 2 N.L, 0, 1)  (the object shadows its own far side)
@@ -38,9 +39,9 @@
  *
  * WHAT IT DOES NOT
  *   Create windows or contexts (it works on the caller's current OpenGL 3.3 core
- *   context), load anything but .fur files, sort transparent objects for you, or move
- *   the fur (the motion texture arrives later; the shell and fin shaders take the hair
- *   direction from one place so that it can bend).
+ *   context), load anything but .fur files, sort transparent objects for you, animate
+ *   the object (you hand in its model matrix, or its deformed vertices, each frame), or
+ *   collide hair with anything.
  *
  * STEP BY STEP
  *   1. Make an OpenGL 3.3 core context current (libepoxy resolves the entry points).
@@ -49,10 +50,14 @@
  *   3. furrt_asset *a; furrt_asset_load(rt, &(furrt_asset_desc){ .path = "cat.fur" }, &a, &err);
  *      On a corrupt file this returns FURRT_ERR_ASSET and err.message is the formats
  *      reader's message (file, chunk, element).
- *   4. Per frame: furrt_draw(rt, a, &(furrt_draw_desc){ .view = V, .proj = P,
- *      .shell_count = 48 }, NULL); every field left 0 takes the default given beside it.
- *   5. furrt_asset_destroy(rt, a); furrt_destroy(rt); with the context still current:
- *      every GL object the runtime made is deleted.
+ *   4. Moving fur (optional), per drawn instance: furrt_motion *m;
+ *      furrt_motion_create(rt, a, NULL, &m, &err); then per frame
+ *      furrt_motion_step(rt, m, &(furrt_motion_step_desc){ .model = M, .dt = dt }, &err).
+ *   5. Per frame: furrt_draw(rt, a, &(furrt_draw_desc){ .model = M, .view = V, .proj = P,
+ *      .shell_count = 48, .motion = m }, NULL); every field left 0 takes the default
+ *      given beside it.
+ *   6. furrt_motion_destroy(rt, m); furrt_asset_destroy(rt, a); furrt_destroy(rt); with the
+ *      context still current: every GL object the runtime made is deleted.
  *
  * ERRORS AND LOGGING
  *   Fallible calls return a furrt_result and, when err is not NULL, fill it with the
@@ -64,8 +69,10 @@
  * GL STATE
  *   furrt_draw() sets what it needs and leaves: program 0, vertex array 0, blending
  *   off, depth test on with GL_LESS, depth writes on, face culling off, alpha-to-coverage
- *   off, the active texture unit GL_TEXTURE0; texture units 0..6 may hold its textures.
- *   furrt_asset_load() restores the pixel-unpack state it changes.
+ *   off, the active texture unit GL_TEXTURE0; texture units 0..8 may hold its textures.
+ *   furrt_motion_step() leaves the same, and restores the framebuffer binding, the
+ *   viewport and GL_FRAMEBUFFER_SRGB. furrt_asset_load() restores the pixel-unpack state
+ *   it changes.
  *
  * Matrices are column-major float[16] (OpenGL's and cglm's layout). The header
  * compiles as C and as C++.
@@ -342,8 +349,8 @@ typedef struct furrt_motion_step_desc {
     furrt_motion_params params;
 } furrt_motion_step_desc;
 
-/* Runs the position pass and advances the hair by dt. Changes the framebuffer binding
- * (restored), the viewport (restored) and the state furrt_draw() promises to leave. */
+/* Runs the position pass and advances the hair by dt (GL state: as furrt_draw() leaves it,
+ * framebuffer binding, viewport and sRGB writes restored). */
 furrt_result furrt_motion_step(furrt *rt, furrt_motion *motion,
                                const furrt_motion_step_desc *desc, furrt_error *err);
 
