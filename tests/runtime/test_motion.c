@@ -930,6 +930,23 @@ static void test_objects_and_arguments(void **state)
     assert_int_equal(furrt_motion_create(rt, sphere, &(furrt_motion_desc){.resolution = 5}, &x, NULL),
                      FURRT_ERR_ARGUMENT);
     assert_null(x);
+    for (int f = 0; f < 10; f++)
+        step(m, NULL, 1.0f / 60.0f, NULL);
+    /* reset: straight hair, no history, no time */
+    furrt_motion_info mi;
+    furrt_motion_get_info(m, &mi);
+    assert_int_equal(mi.steps, 10);
+    furrt_motion_reset(rt, m);
+    furrt_motion_get_info(m, &mi);
+    assert_int_equal(mi.steps, 0);
+    assert_true(mi.time == 0.0);
+    float *st = read_channel(m, FURRT_MOTION_STATE), *pp = read_channel(m, FURRT_MOTION_PREV_POSITION);
+    double mx = 0;
+    for (int i = 0; i < 4 * 32 * 32; i++)
+        mx = fmax(mx, fabs(st[i]) + fabs(pp[i]));
+    assert_true(mx == 0.0);
+    free(st);
+    free(pp);
     step(m, NULL, 1.0f / 60.0f, NULL);
     furrt_enumerate_gl_objects(rt, count_obj, &during);
     furrt_motion_destroy(rt, m);
