@@ -7,16 +7,6 @@
 #include <math.h>
 #include <string.h>
 
-static int all_zero(const float *v, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (v[i] != 0.0f)
-            return 0;
-    return 1;
-}
-
-static float or_default(float v, float d) { return v != 0.0f ? v : d; }
-
 static void clamped(const furrt *rt, const char *what, double given, double used)
 {
     furrt__log(&rt->logger, FURRT_LOG_WARNING, FURRT_LOGID_PARAM_CLAMPED,
@@ -25,13 +15,7 @@ static void clamped(const furrt *rt, const char *what, double given, double used
 
 static float clampf_logged(const furrt *rt, const char *what, float v, float lo, float hi)
 {
-    float c = v < lo ? lo : v > hi ? hi : v;
-    if (c != v || v != v) {
-        if (v != v)
-            c = lo;
-        clamped(rt, what, v, c);
-    }
-    return c;
+    return furrt__clampf(rt, "furrt_draw", what, v, lo, hi);
 }
 
 /* Projected diameter in pixels of the asset's bounding sphere, fur included. */
@@ -72,7 +56,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         return furrt__fail(rt ? &rt->logger : NULL, NULL, FURRT_ERR_ARGUMENT,
                            FURRT_LOGID_ARGUMENT,
                            "furrt_draw: needs a runtime, one of its assets and a descriptor");
-    if (all_zero(d->view, 16) || all_zero(d->proj, 16))
+    if (furrt__all_zero(d->view, 16) || furrt__all_zero(d->proj, 16))
         return furrt__fail(&rt->logger, NULL, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
                            "furrt_draw: view and proj are required");
     const furrt_motion *motion = d->motion;
@@ -86,7 +70,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
                    furrt__gl_error_name(pending));
 
     mat4 model, view, proj, view_proj, inv_view;
-    if (all_zero(d->model, 16))
+    if (furrt__all_zero(d->model, 16))
         glm_mat4_identity(model);
     else
         memcpy(model, d->model, sizeof model);
@@ -101,25 +85,25 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         clamped(rt, "shell_count", shells, FURRT_MAX_SHELLS);
         shells = FURRT_MAX_SHELLS;
     }
-    float length_scale = clampf_logged(rt, "length_scale", or_default(d->length_scale, 1.0f),
+    float length_scale = clampf_logged(rt, "length_scale", furrt__or_default(d->length_scale, 1.0f),
                                        0.0f, 1e6f);
     float length = a->info.hair_length * length_scale;
-    float fade = clampf_logged(rt, "fin_fade", or_default(d->fin_fade, 3.0f), 1e-3f, 100.0f);
-    float band = clampf_logged(rt, "fin_band", or_default(d->fin_band, 3.0f), 0.0f, 64.0f);
-    float ambient = clampf_logged(rt, "ambient", or_default(d->ambient, 0.2f), 0.0f, 1e3f);
-    float spec = clampf_logged(rt, "specular", or_default(d->specular, 0.3f), 0.0f, 1e3f);
+    float fade = clampf_logged(rt, "fin_fade", furrt__or_default(d->fin_fade, 3.0f), 1e-3f, 100.0f);
+    float band = clampf_logged(rt, "fin_band", furrt__or_default(d->fin_band, 3.0f), 0.0f, 64.0f);
+    float ambient = clampf_logged(rt, "ambient", furrt__or_default(d->ambient, 0.2f), 0.0f, 1e3f);
+    float spec = clampf_logged(rt, "specular", furrt__or_default(d->specular, 0.3f), 0.0f, 1e3f);
     float spec_exp = clampf_logged(rt, "specular_exponent",
-                                   or_default(d->specular_exponent, 48.0f), 1.0f, 4096.0f);
-    float root_shade = clampf_logged(rt, "root_shade", or_default(d->root_shade, 0.4f), 0.0f,
+                                   furrt__or_default(d->specular_exponent, 48.0f), 1.0f, 4096.0f);
+    float root_shade = clampf_logged(rt, "root_shade", furrt__or_default(d->root_shade, 0.4f), 0.0f,
                                      1.0f);
     vec3 light_dir = {0.4f, 0.8f, 0.45f};
-    if (!all_zero(d->light_dir, 3))
+    if (!furrt__all_zero(d->light_dir, 3))
         memcpy(light_dir, d->light_dir, sizeof light_dir);
     glm_vec3_normalize(light_dir);
     vec3 light_color = {1, 1, 1}, tint = {1, 1, 1};
-    if (!all_zero(d->light_color, 3))
+    if (!furrt__all_zero(d->light_color, 3))
         memcpy(light_color, d->light_color, sizeof light_color);
-    if (!all_zero(d->tint, 3))
+    if (!furrt__all_zero(d->tint, 3))
         memcpy(tint, d->tint, sizeof tint);
 
     float size_px = 0.0f;

@@ -137,6 +137,20 @@ furrt_result furrt__fail(const furrt_logger *log, furrt_error *err, furrt_result
 void furrt__log(const furrt_logger *log, furrt_log_level level, furrt_log_id id, const char *fmt,
                 ...) __attribute__((format(printf, 4, 5)));
 
+/* Descriptor fields: 0 means the default. */
+static inline int furrt__all_zero(const float *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (v[i] != 0.0f)
+            return 0;
+    return 1;
+}
+static inline float furrt__or_default(float v, float d) { return v != 0.0f ? v : d; }
+/* v clamped to [lo, hi] (NaN to lo), with a FURRT_LOGID_PARAM_CLAMPED warning naming the call
+ * and the parameter when it changes. */
+float furrt__clampf(const furrt *rt, const char *call, const char *what, float v, float lo,
+                    float hi);
+
 /* Drains GL errors; returns the first (GL_NO_ERROR when none). */
 GLenum furrt__gl_error(void);
 const char *furrt__gl_error_name(GLenum e);

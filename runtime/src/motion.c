@@ -15,16 +15,6 @@
 
 enum { MOTION_MIN_RES = 8, MOTION_MAX_RES = 4096, MOTION_MAX_DILATE = 8 };
 
-static float or_default(float v, float d) { return v != 0.0f ? v : d; }
-
-static int all_zero(const float *v, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (v[i] != 0.0f)
-            return 0;
-    return 1;
-}
-
 static void float_texture(GLuint tex, uint32_t res)
 {
     glBindTexture(GL_TEXTURE_2D, tex);
@@ -342,7 +332,7 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
         return furrt__fail(&rt->logger, err, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
                            "furrt_motion_step: unknown motion model %d", (int)p->model);
     float model[16];
-    if (all_zero(d->model, 16))
+    if (furrt__all_zero(d->model, 16))
         glm_mat4_identity((vec4 *)model);
     else
         memcpy(model, d->model, sizeof model);
@@ -358,19 +348,25 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     float grav[3] = {0.0f, -9.81f, 0.0f};
     if (p->no_gravity)
         grav[1] = 0.0f;
-    else if (!all_zero(p->gravity, 3))
+    else if (!furrt__all_zero(p->gravity, 3))
         memcpy(grav, p->gravity, sizeof grav);
-    float drag = p->no_drag ? 0.0f : fmaxf(or_default(p->drag, 1.0f), 0.0f);
-    float k = or_default(p->stiffness, 9.81f / (0.35f * L));
-    k = fminf(fmaxf(k, 1e-3f), 1e7f);
-    float zeta = fminf(fmaxf(or_default(p->damping, 0.25f), 0.0f), 100.0f);
-    float bend = fminf(fmaxf(or_default(p->bend_limit, 1.05f), 0.0f), 1.5f);
-    float curv = fminf(fmaxf(or_default(p->curvature, 2.0f), 1.0f), 4.0f);
-    float h = fminf(fmaxf(or_default(p->substep, 1.0f / 240.0f), 1.0f / 2000.0f), 1.0f / 30.0f);
-    float max_frame = fminf(fmaxf(or_default(p->max_frame_time, 1.0f), h), 10.0f);
-    float blend = fminf(fmaxf(or_default(p->report_blend, 0.2f), 0.0f), 1.0f);
-    float gust = fminf(fmaxf(p->wind_gust, 0.0f), 1.0f);
-    float gust_hz = fmaxf(or_default(p->wind_gust_hz, 0.5f), 0.0f);
+#define CLAMP(what, v, lo, hi) furrt__clampf(rt, "furrt_motion_step", what, v, lo, hi)
+    float drag = p->no_drag ? 0.0f : CLAMP("drag", furrt__or_default(p->drag, 1.0f), 0.0f, 1e4f);
+    float k = CLAMP("stiffness", furrt__or_default(p->stiffness, 9.81f / (0.35f * L)), 1e-3f, 1e7f);
+    float zeta = CLAMP("damping", furrt__or_default(p->damping, 0.25f), 0.0f, 100.0f);
+    float bend = CLAMP("bend_limit", furrt__or_default(p->bend_limit, 1.05f), 0.0f, 1.5f);
+    float curv = CLAMP("curvature", furrt__or_default(p->curvature, 2.0f), 1.0f, 4.0f);
+    float h = CLAMP("substep", furrt__or_default(p->substep, 1.0f / 240.0f), 1.0f / 2000.0f,
+                    1.0f / 30.0f);
+    float max_frame = CLAMP("max_frame_time", furrt__or_default(p->max_frame_time, 1.0f), h, 10.0f);
+    float blend = CLAMP("report_blend", furrt__or_default(p->report_blend, 0.2f), 0.0f, 1.0f);
+    float gust = CLAMP("wind_gust", p->wind_gust, 0.0f, 1.0f);
+    float gust_hz = CLAMP("wind_gust_hz", furrt__or_default(p->wind_gust_hz, 0.5f), 0.0f, 1e3f);
+#undef CLAMP
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(grav[i]) || !isfinite(p->wind[i]))
+            return furrt__fail(&rt->logger, err, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
+                               "furrt_motion_step: gravity and wind must be finite");
     m->hair_length = L;
     m->scale = scale;
     m->stiffness = k;

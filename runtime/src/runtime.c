@@ -82,6 +82,19 @@ furrt_result furrt__fail(const furrt_logger *log, furrt_error *err, furrt_result
     return code;
 }
 
+float furrt__clampf(const furrt *rt, const char *call, const char *what, float v, float lo,
+                    float hi)
+{
+    float c = v < lo ? lo : v > hi ? hi : v;
+    if (c != v || v != v) {
+        if (v != v)
+            c = lo;
+        furrt__log(&rt->logger, FURRT_LOG_WARNING, FURRT_LOGID_PARAM_CLAMPED,
+                   "%s: %s %g is out of range, using %g", call, what, (double)v, (double)c);
+    }
+    return c;
+}
+
 GLenum furrt__gl_error(void)
 {
     GLenum first = glGetError();
