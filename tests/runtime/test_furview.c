@@ -90,7 +90,9 @@ static void test_headless_png(void **state)
     double disc = 3.14159265358979 * r_px * r_px / (w * h), fur = disc * 1.15 * 1.15;
     print_message("frame.png: %.3f of the pixels show the furry sphere (disc %.3f, with fur %.3f)\n",
                   lit, disc, fur);
-    assert_true(lit > disc && lit < fur * 1.1); /* antialiased edges spill a little */
+    /* The fur ring must be there (more than half of it lit), and nothing beyond it but
+     * antialiased edges. */
+    assert_true(lit > disc + 0.5 * (fur - disc) && lit < fur * 1.1);
 }
 
 static void test_headless_sequence(void **state)

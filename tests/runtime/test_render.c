@@ -26,7 +26,11 @@ static int zoomed;
 static furrt *rt;
 static furrt_asset *sphere, *sphere2c, *sphere_white;
 static char path1[1024], path2[1024], path3[1024];
-static int north_is_red; /* which hemisphere the two-colour bake made red (setup) */
+/* The two-colour image is red in its top half (image rows 0..31). A mesh's UV (0, 0) is the
+ * image's top-left corner (glTF 2.0, 3.8 "texcoord"; the bake reads every image that way), and
+ * builtin:sphere has v = 0 at its north pole (+Y; libbake/src/primitives.c): the north is red.
+ * The expectation comes from those two conventions, not from the asset under test. */
+static const int north_is_red = 1;
 
 static double px_per_unit(void) { return SIZE / (2.0 * HALF); }
 
@@ -439,36 +443,6 @@ static int reset_view(void **state)
     return 0;
 }
 
-/* The two-colour base: an image, top half red, bottom half green, read by the bake
- * through the sphere's UVs. Which half ends up north is the bake's and the builtin's
- * business: the test reads it back from the asset (BASE sampled at the vertices' fur UVs,
- * averaged per hemisphere), so the expectation does not come from the runtime. */
-
-static int hemisphere_colours(const char *path)
-{
-    fur_asset *fa = NULL;
-    fur_error fe;
-    if (fur_open_file(path, &fa, &fe) != FUR_OK)
-        return -1;
-    const fur_view *v = fur_asset_view(fa);
-    double red[2] = {0, 0}, green[2] = {0, 0};
-    for (uint32_t i = 0; i < v->params->vertex_count; i++) {
-        float y = v->positions[3 * i + 1];
-        if (fabsf(y) < 0.3f)
-            continue;
-        uint32_t w = v->base.width, h = v->base.height;
-        uint32_t x = (uint32_t)fminf(fmaxf(v->fur_uv[2 * i] * (float)w, 0), (float)w - 1);
-        uint32_t t = (uint32_t)fminf(fmaxf(v->fur_uv[2 * i + 1] * (float)h, 0), (float)h - 1);
-        const uint8_t *px = v->base.level_data[0] + 4 * ((size_t)t * w + x);
-        red[y > 0] += px[0];
-        green[y > 0] += px[1];
-    }
-    fur_close(fa);
-    north_is_red = red[1] > green[1];
-    /* the two hemispheres must have opposite colours */
-    return (red[1] > green[1]) != (red[0] > green[0]) ? 0 : -1;
-}
-
 static int setup(void **state)
 {
     (void)state;
@@ -488,8 +462,6 @@ static int setup(void **state)
     if (!harness_bake("sphere.fur", "--hair-size 1024 --color '#966038'", path1, sizeof path1) ||
         !harness_bake("sphere2c.fur", extra, path2, sizeof path2) ||
         !harness_bake("sphere_white.fur", "--hair-size 1024 --color '#c8c8c8'", path3, sizeof path3))
-        return -1;
-    if (hemisphere_colours(path2))
         return -1;
     if (furrt_create(NULL, &rt, NULL) ||
         furrt_asset_load(rt, &(furrt_asset_desc){.path = path1}, &sphere, NULL) ||

@@ -431,23 +431,26 @@ static void test_alpha_to_coverage(void **state)
     assert_int_equal(furrt_create(NULL, &rt, NULL), FURRT_OK);
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, NULL), FURRT_OK);
     const int S = 96;
-    GLuint fbo[2], rb[3];
+    GLuint fbo[2], rb[4];
     glGenFramebuffers(2, fbo);
-    glGenRenderbuffers(3, rb);
+    glGenRenderbuffers(4, rb);
     glBindRenderbuffer(GL_RENDERBUFFER, rb[0]);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_RGBA16F, S, S);
     glBindRenderbuffer(GL_RENDERBUFFER, rb[1]);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_DEPTH_COMPONENT24, S, S);
     glBindRenderbuffer(GL_RENDERBUFFER, rb[2]);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA16F, S, S);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb[3]);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, S, S);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
     assert_int_equal(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo[1]);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[2]);
-    float *img = malloc(sizeof(float) * 4 * S * S);
-    int outside[2], partial[2];
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[3]);
+    float *img = malloc(sizeof(float) * 4 * S * S), *depth = malloc(sizeof(float) * S * S);
+    int outside[2], partial[2], deep[2];
     for (int a2c = 0; a2c < 2; a2c++) {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
         glViewport(0, 0, S, S);
@@ -460,26 +463,35 @@ static void test_alpha_to_coverage(void **state)
         assert_int_equal(furrt_draw(rt, a, &d, NULL), FURRT_OK);
         glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
-        glBlitFramebuffer(0, 0, S, S, 0, 0, S, S, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBlitFramebuffer(0, 0, S, S, 0, 0, S, S, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                          GL_NEAREST);
         glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
         glReadPixels(0, 0, S, S, GL_RGBA, GL_FLOAT, img);
-        outside[a2c] = partial[a2c] = 0;
+        glReadPixels(0, 0, S, S, GL_DEPTH_COMPONENT, GL_FLOAT, depth);
+        outside[a2c] = partial[a2c] = deep[a2c] = 0;
         for (int j = 0; j < S; j++)
             for (int i = 0; i < S; i++) {
                 double x = ((i + 0.5) / S * 2 - 1) * 1.4, y = ((j + 0.5) / S * 2 - 1) * 1.4;
                 float al = img[4 * (j * S + i) + 3];
-                if (x * x + y * y > 1.02 * 1.02 && al > 0.1f)
+                if (x * x + y * y > 1.02 * 1.02 && al > 0.1f) {
                     outside[a2c]++;
+                    /* alpha-to-coverage writes depth where the hair covers; blending does not */
+                    deep[a2c] += depth[j * S + i] < 1.0f;
+                }
                 partial[a2c] += al > 0.05f && al < 0.95f;
             }
     }
-    print_message("fur pixels outside the silhouette: %d blended, %d alpha-to-coverage "
-                  "(%d partly covered)\n", outside[0], outside[1], partial[1]);
+    print_message("fur pixels outside the silhouette: %d blended (%d with depth written), %d "
+                  "alpha-to-coverage (%d partly covered, %d with depth written)\n", outside[0],
+                  deep[0], outside[1], partial[1], deep[1]);
     assert_true(outside[1] > 0.5 * outside[0]);
     assert_true(partial[1] > 20);
+    assert_int_equal(deep[0], 0);
+    assert_true(deep[1] > 0.9 * outside[1]);
     free(img);
+    free(depth);
     glDeleteFramebuffers(2, fbo);
-    glDeleteRenderbuffers(3, rb);
+    glDeleteRenderbuffers(4, rb);
     furrt_destroy(rt);
     offscreen_begin(&H.os);
     assert_int_equal(glGetError(), GL_NO_ERROR);
