@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
-/* bench.c — furview --headless --bench: what a shell and the fins cost, against one
- * base-mesh draw, on a generated 100k-triangle sphere at 512x512 (or --size).
+/* bench.c — furview ASSET --headless --bench: what a shell and the fins cost, against one
+ * base-mesh draw, at 512x512 (or --size), on an asset furbake baked (./dev bench bakes
+ * builtin:sphere:316, 100k triangles).
  *
  * Each frame is bracketed by glFinish, so a measured time is the whole frame's GPU (on
  * llvmpipe: CPU) work. base = t(base only) - t(clear only); a shell = (t(N shells) -
@@ -10,7 +11,6 @@
  * 32-shell frame with fins, target under 10%; and the same frame drawn with the motion state
  * (back-traced shells, bent fin strips) against it without. */
 #include "offscreen.h"
-#include "synth.h"
 #include "view.h"
 
 #include <stdlib.h>
@@ -48,36 +48,25 @@ static double frame_ms(furrt *rt, furrt_asset *asset, const furrt_draw_desc *dra
 
 int view_bench(const view_options *opt)
 {
-    char msg[256], dir[] = "/tmp/furview-bench-XXXXXX", path[64];
+    char msg[256];
     if (opt->frames > 1)
         RUNS = opt->frames < MAX_RUNS ? opt->frames : MAX_RUNS;
-    if (!mkdtemp(dir)) {
-        fprintf(stderr, "furview: cannot create a temporary directory\n");
-        return EXIT_FAIL;
-    }
-    snprintf(path, sizeof path, "%s/sphere.fur", dir);
-    /* 256 x 197: 2 * 256 * 196 = 100352 triangles. */
-    synth_sphere_desc sd = {.segments = 256, .rings = 197, .hair_size = 1024, .seed = 1};
-    if (synth_sphere_write(&sd, path, msg, sizeof msg)) {
-        fprintf(stderr, "furview: %s\n", msg);
-        rmdir(dir);
-        return EXIT_FAIL;
-    }
     offscreen os;
     offscreen_desc od = {.width = opt->width, .height = opt->height, .samples = opt->samples};
     if (offscreen_create(&os, &od, msg, sizeof msg)) {
         fprintf(stderr, "furview: %s\n", msg);
-        unlink(path);
-        rmdir(dir);
         return EXIT_FAIL;
     }
     int quiet = 1, rc = EXIT_FAIL, failed = 0;
     furrt *rt = NULL;
     furrt_asset *asset = NULL;
     furrt_error err;
-    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err) ||
-        furrt_asset_load(rt, &(furrt_asset_desc){.path = path}, &asset, &err))
+    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
         goto done;
+    if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, &asset, &err)) {
+        rc = err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+        goto done;
+    }
     furrt_asset_info info;
     furrt_asset_get_info(asset, &info);
     view_camera cam = opt->camera;
@@ -86,7 +75,7 @@ int view_bench(const view_options *opt)
     view_camera_matrices(&cam, (float)opt->width / (float)opt->height, base.view, base.proj);
     glClearColor(0.03f, 0.03f, 0.03f, 1.0f);
 
-    printf("furview bench: %u triangles, %u fins x %u segments, %dx%d%s, %s\n",
+    printf("furview bench: %s, %u triangles, %u fins x %u segments, %dx%d%s, %s\n", opt->asset,
            info.triangle_count, info.fin_count, info.fin_segments, opt->width, opt->height,
            opt->samples ? " MSAA" : "", (const char *)glGetString(GL_RENDERER));
     printf("median of %d frames per configuration, each bracketed by glFinish\n\n", RUNS);
@@ -188,7 +177,5 @@ done:
     furrt_asset_destroy(rt, asset);
     furrt_destroy(rt);
     offscreen_destroy(&os);
-    unlink(path);
-    rmdir(dir);
     return rc;
 }

@@ -11,7 +11,9 @@ static const char usage[] =
     "usage: furview ASSET.fur [options]                      a window (GLFW)\n"
     "       furview ASSET.fur --headless [--size 512x512] [--frames N]\n"
     "                         (--out FRAME.png | --out-dir DIR) [options]\n"
-    "       furview --headless --bench [--size 512x512]      shell and fin costs on llvmpipe\n"
+    "       furview ASSET.fur --headless --bench [--size 512x512] [--frames N]\n"
+    "                         shell, fin and motion costs against a base-mesh draw\n"
+    "                         (./dev bench bakes its asset: builtin:sphere:316, 100k triangles)\n"
     "\n"
     "camera:   --yaw DEG  --pitch DEG  --distance D (default: fit)  --fov DEG (35)\n"
     "          --spin DEG  object turn per frame (default 0; 360/frames with --out-dir)\n"
@@ -261,8 +263,9 @@ int main(int argc, char **argv)
 #undef NEED_ARG
 #undef BAD
     if (o.bench) {
-        if (!o.headless) {
-            fprintf(stderr, "furview: --bench runs headless: add --headless\n");
+        if (!o.headless || !o.asset) {
+            fprintf(stderr, "furview: --bench runs headless on an asset: furview ASSET.fur "
+                            "--headless --bench\n");
             return EXIT_USAGE;
         }
         return view_bench(&o);
