@@ -17,3 +17,7 @@ target_include_directories(runtime SYSTEM PRIVATE ${CGLM_INCLUDE_DIRS})
 target_link_libraries(runtime PUBLIC furbake::formats PkgConfig::EPOXY PRIVATE m)
 install(TARGETS runtime EXPORT furbakeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/furrt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Relocatable: the prefix is found from the .pc file's own place.
+file(RELATIVE_PATH pc_to_prefix /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+configure_file(furbake-runtime.pc.in ${CMAKE_CURRENT_BINARY_DIR}/furbake-runtime.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/furbake-runtime.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
