@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "bake/bake.h"
 #include "testutil.h"
@@ -62,6 +63,42 @@ static const cJSON *finding(const cJSON *report, const char *code)
     }
     return NULL;
 }
+
+/* The stderr of the last run(). */
+static char *last_stderr(void)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/stderr.txt", work);
+    char *t = (char *)test_slurp(path, NULL);
+    assert_non_null(t);
+    return t;
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* A file's bytes equal text. */
+static void assert_file_is(const char *path, const char *text)
+{
+    size_t n = 0;
+    char *d = (char *)test_slurp(path, &n);
+    assert_non_null(d);
+    assert_int_equal(n, strlen(text));
+    assert_memory_equal(d, text, n);
+    free(d);
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
 
 /* Two 0.5x0.5 quads in UV, the second shifted by (0.25, 0.125): they overlap by 0.25 * 0.375. */
 static void write_overlap_obj(const char *path)
@@ -187,18 +224,30 @@ static void test_directory_batch(void **state)
     fputs("hello\n", f);
     fclose(f);
     snprintf(args, sizeof args, "validate %s --json %s/batch.json --overlay %s/overlays", dir, work, work);
-    assert_int_equal(run(args), 3);
+    /* broken.obj's content is at fault (exit 1, "fail" with the error), not unreadable */
+    assert_int_equal(run(args), 1);
     cJSON *j = load_json("batch.json");
     const cJSON *total = cJSON_GetObjectItemCaseSensitive(j, "total");
     assert_int_equal((int)num_at(total, "files", NULL), 2);
-    assert_int_equal((int)num_at(total, "failed", NULL), 1);
-    assert_int_equal((int)num_at(total, "unreadable", NULL), 1);
+    assert_int_equal((int)num_at(total, "failed", NULL), 2);
+    assert_int_equal((int)num_at(total, "unreadable", NULL), 0);
     const cJSON *files = cJSON_GetObjectItemCaseSensitive(j, "files");
     assert_int_equal(cJSON_GetArraySize(files), 2);
     /* sorted: broken.obj before sub/ */
     const cJSON *first = cJSON_GetArrayItem(files, 0);
-    assert_string_equal(cJSON_GetObjectItemCaseSensitive(first, "result")->valuestring, "unreadable");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(first, "result")->valuestring, "fail");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(first, "error"), "code")
+                            ->valuestring, "data");
     cJSON_Delete(j);
+    /* a file that cannot be read as a mesh makes it 3 */
+    snprintf(path, sizeof path, "%s/truncated.glb", dir);
+    write_text(path, "glTF\x02");
+    snprintf(args, sizeof args, "validate %s --json %s/batch.json -q", dir, work);
+    assert_int_equal(run(args), 3);
+    j = load_json("batch.json");
+    assert_int_equal((int)num_at(cJSON_GetObjectItemCaseSensitive(j, "total"), "unreadable", NULL), 1);
+    cJSON_Delete(j);
+    unlink(path);
     struct stat st;
     snprintf(path, sizeof path, "%s/overlays", work);
     assert_int_equal(stat(path, &st), 0);
@@ -300,6 +349,197 @@ static void test_bake_info_depfile(void **state)
     assert_int_equal(run("bake builtin:sphere -o x.fur --hair-size 100"), 2); /* not a power of two */
 }
 
+/* Outputs that name an input (by any spelling or link) or each other, or a
+ * non-regular file, are refused with exit 2 before any work; the input stays. */
+static void test_outputs_never_destroy_inputs(void **state)
+{
+    (void)state;
+    char dir[512], obj[1100], mtl[1100], args[8192], p[1200];
+    snprintf(dir, sizeof dir, "%s/outs", work);
+    mkdir(dir, 0777);
+    snprintf(obj, sizeof obj, "%s/a.obj", dir);
+    snprintf(mtl, sizeof mtl, "%s/a.mtl", dir);
+    static const char text[] = "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\n";
+    static const char mtext[] = "newmtl m\nKd 1 1 1\n";
+    write_text(obj, text);
+    write_text(mtl, mtext);
+
+    snprintf(args, sizeof args, "bake %s -o %s", obj, obj);
+    assert_int_equal(run(args), 2);
+    char *e = last_stderr();
+    assert_non_null(strstr(e, "refusing to overwrite"));
+    free(e);
+    /* other spellings: ./, .., a hard link, a symbolic link */
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --json %s/../outs/./a.obj", obj, dir, dir);
+    assert_int_equal(run(args), 2);
+    snprintf(p, sizeof p, "%s/hard.obj", dir);
+    unlink(p);
+    assert_int_equal(link(obj, p), 0);
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --depfile %s", p, dir, obj);
+    assert_int_equal(run(args), 2);
+    snprintf(p, sizeof p, "%s/sym.obj", dir);
+    unlink(p);
+    assert_int_equal(symlink("a.obj", p), 0);
+    snprintf(args, sizeof args, "validate %s --json %s", obj, p);
+    assert_int_equal(run(args), 2);
+    snprintf(args, sizeof args, "validate %s --overlay %s", p, obj);
+    assert_int_equal(run(args), 2);
+    /* a file the mesh refers to (its mtllib) */
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --json %s", obj, dir, mtl);
+    assert_int_equal(run(args), 2);
+    snprintf(args, sizeof args, "validate %s --json %s", obj, mtl);
+    assert_int_equal(run(args), 2);
+    /* outputs naming each other: the asset would be overwritten by text */
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --json %s/x.fur", obj, dir, dir);
+    assert_int_equal(run(args), 2);
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --depfile %s/./x.fur", obj, dir, dir);
+    assert_int_equal(run(args), 2);
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --json %s/j --depfile %s/j", obj, dir, dir, dir);
+    assert_int_equal(run(args), 2);
+    /* --write-maps writes base.png: not over the --color image */
+    snprintf(p, sizeof p, "%s/base.png", dir);
+    uint8_t px[16] = {255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255};
+    assert_int_equal(bake_image_write_png(p, 2, 2, px, NULL), BAKE_OK);
+    size_t png_n = 0;
+    uint8_t *png = test_slurp(p, &png_n);
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --color %s --write-maps %s", obj, dir, p, dir);
+    assert_int_equal(run(args), 2);
+    size_t png_n2 = 0;
+    uint8_t *png2 = test_slurp(p, &png_n2);
+    assert_int_equal(png_n, png_n2);
+    assert_memory_equal(png, png2, png_n);
+    free(png);
+    free(png2);
+    /* non-regular outputs: a device, a FIFO, a directory; an empty name */
+    snprintf(args, sizeof args, "bake %s -o /dev/null", obj);
+    assert_int_equal(run(args), 2);
+    struct stat st;
+    assert_int_equal(stat("/dev/null", &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+    snprintf(p, sizeof p, "%s/fifo.fur", dir);
+    unlink(p);
+    assert_int_equal(mkfifo(p, 0600), 0);
+    snprintf(args, sizeof args, "bake %s -o %s", obj, p);
+    assert_int_equal(run(args), 2);
+    assert_int_equal(stat(p, &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
+    snprintf(args, sizeof args, "bake %s -o %s", obj, dir);
+    assert_int_equal(run(args), 2);
+    snprintf(args, sizeof args, "validate %s --json %s", obj, dir);
+    assert_int_equal(run(args), 2);
+    assert_int_equal(run("bake builtin:sphere -o ''"), 2);
+    e = last_stderr();
+    assert_non_null(strstr(e, "empty file name"));
+    free(e);
+    assert_int_equal(run("bake builtin:sphere -o -"), 2);
+    /* nothing was written over: the mesh and material are as they were, no asset */
+    assert_file_is(obj, text);
+    assert_file_is(mtl, mtext);
+    snprintf(p, sizeof p, "%s/x.fur", dir);
+    assert_false(exists(p));
+    snprintf(p, sizeof p, "%s/j", dir);
+    assert_false(exists(p));
+    /* and the same command with distinct outputs works */
+    snprintf(args, sizeof args, "bake %s -o %s/x.fur --json %s/j --depfile %s/d --hair-size 64 -q", obj, dir, dir, dir);
+    assert_int_equal(run(args), 0);
+}
+
+/* Every numeric option is decimal, whole and finite; colours are #RRGGBB. */
+static void test_strict_numbers_and_colours(void **state)
+{
+    (void)state;
+    static const char *const bad[] = {
+        "--color '#-1-1-1'", "--color '# f f f'", "--color '#12345g'", "--color '#+1+1+1'",
+        "--density 0x10", "--density ' 5'", "--density inf", "--density nan", "--density 1e999",
+        "--density 5x", "--length 0x1p-3", "--hair-radius ''", "--weld-epsilon -1", "--seed ' 1'",
+        "--seed +1", "--seed 0x1", "--seed -1", "--hair-size ' 64'", "--fin-segments 4.0",
+        "--taper .", "--length-variation 1e",
+    };
+    char args[1024];
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(args, sizeof args, "bake builtin:sphere:8 -o %s/n.fur %s", work, bad[i]);
+        if (run(args) != 2)
+            fail_msg("accepted: %s", bad[i]);
+    }
+    static const char *const vbad[] = {"--tolerance 0x1", "--size 0x10", "--overlap-threshold nan",
+                                       "--max-issues +3", "--weld-epsilon inf"};
+    for (size_t i = 0; i < sizeof vbad / sizeof vbad[0]; i++) {
+        snprintf(args, sizeof args, "validate builtin:sphere:8 -q %s", vbad[i]);
+        if (run(args) != 2)
+            fail_msg("accepted: %s", vbad[i]);
+    }
+    char path[512], ok[1400];
+    snprintf(path, sizeof path, "%s/n.fur", work);
+    assert_false(exists(path));
+    snprintf(ok, sizeof ok, "bake builtin:sphere:8 -o %s --hair-size 64 --color '#C08040' --density 1.5e3 "
+                                "--length 0.05 --seed 7 -q", path);
+    assert_int_equal(run(ok), 0);
+}
+
+/* 1 the mesh's content, 2 arguments, 3 unreadable; bake and validate agree. */
+static void test_exit_codes(void **state)
+{
+    (void)state;
+    char dir[512], p[1100], args[4096];
+    snprintf(dir, sizeof dir, "%s/codes", work);
+    mkdir(dir, 0777);
+    struct { const char *name, *text; int code; } cases[] = {
+        {"badindex.obj", "f 1 2 3\n", 1},                      /* index out of range */
+        {"points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", 1},      /* no triangles */
+        {"points.gltf",                                        /* POINTS mode */
+         "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":36,\"uri\":\"data:application/"
+         "octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\"}],\"bufferViews\":[{\"buffer\":0,"
+         "\"byteLength\":36}],\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+         "\"min\":[0,0,0],\"max\":[1,1,0]}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},"
+         "\"mode\":0}]}],\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}],\"scene\":0}", 1},
+        {"truncated.glb", "glTF\x02", 3},                      /* not a readable file */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        snprintf(p, sizeof p, "%s/%s", dir, cases[i].name);
+        write_text(p, cases[i].text);
+        snprintf(args, sizeof args, "validate %s -q", p);
+        if (run(args) != cases[i].code)
+            fail_msg("validate %s: expected %d", cases[i].name, cases[i].code);
+        snprintf(args, sizeof args, "bake %s -o %s/c.fur -q", p, dir);
+        if (run(args) != cases[i].code)
+            fail_msg("bake %s: expected %d", cases[i].name, cases[i].code);
+    }
+    static const char *const usage[] = {"builtin:cube", "builtin:sphere:1", "builtin:torus:x"};
+    for (size_t i = 0; i < 3; i++) {
+        snprintf(args, sizeof args, "validate %s -q", usage[i]);
+        assert_int_equal(run(args), 2);
+        snprintf(args, sizeof args, "bake %s -o %s/c.fur -q", usage[i], dir);
+        assert_int_equal(run(args), 2);
+    }
+    snprintf(args, sizeof args, "bake %s/missing.obj -o %s/c.fur", dir, dir);
+    assert_int_equal(run(args), 3);
+    snprintf(p, sizeof p, "%s/c.fur", dir);
+    assert_false(exists(p));
+    /* info on a directory: said so, exit 3 */
+    snprintf(args, sizeof args, "info %s", dir);
+    assert_int_equal(run(args), 3);
+    char *e = last_stderr();
+    assert_non_null(strstr(e, "is a directory"));
+    free(e);
+}
+
+/* The top-level help lists every command. */
+static void test_help_lists_commands(void **state)
+{
+    (void)state;
+    char args[1200];
+    snprintf(args, sizeof args, "--help > %s/help.txt", work);
+    assert_int_equal(run(args), 0);
+    char path[1100];
+    snprintf(path, sizeof path, "%s/help.txt", work);
+    char *h = (char *)test_slurp(path, NULL);
+    assert_non_null(h);
+    assert_non_null(strstr(h, "  validate MESH"));
+    assert_non_null(strstr(h, "  bake MESH -o OUT.fur"));
+    assert_non_null(strstr(h, "  info ASSET.fur"));
+    free(h);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -318,6 +558,10 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_usage_and_unreadable),
         cmocka_unit_test(test_directory_batch),
         cmocka_unit_test(test_bake_info_depfile),
+        cmocka_unit_test(test_outputs_never_destroy_inputs),
+        cmocka_unit_test(test_strict_numbers_and_colours),
+        cmocka_unit_test(test_exit_codes),
+        cmocka_unit_test(test_help_lists_commands),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

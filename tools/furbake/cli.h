@@ -6,13 +6,18 @@
 
 #include <stdio.h>
 
-/* Exit codes, documented in --help. */
+/* Exit codes, documented in --help and the README. */
 enum {
     EXIT_PASS = 0,       /* done, no errors */
-    EXIT_ERRORS = 1,     /* the mesh (or asset) has errors */
-    EXIT_USAGE = 2,      /* bad command line */
-    EXIT_UNREADABLE = 3  /* an input cannot be read */
+    EXIT_ERRORS = 1,     /* the mesh (or asset) has errors: its content is at fault */
+    EXIT_USAGE = 2,      /* bad command line or option values (checked before any work) */
+    EXIT_UNREADABLE = 3  /* an input cannot be read (or an output cannot be written) */
 };
+
+/* The exit code for a library result: the mesh's content (data, unsupported,
+ * empty, validation) 1; arguments 2; reading and writing (io, format, nomem,
+ * internal) 3. */
+int cli_exit_code(bake_result r);
 
 /* Loads MESH: a file path, or builtin:NAME[:SEGMENTS] (sphere, torus). */
 bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err);
@@ -30,7 +35,8 @@ void cli_progress_init(cli_progress *p, const char *label, uint64_t work_items);
 void cli_progress_update(void *user, const char *stage, double fraction);
 void cli_progress_done(cli_progress *p);
 
-/* Parses a non-negative integer / a finite double; 0 on success. */
+/* Parses a decimal non-negative integer / a finite decimal double, the whole
+ * string (no hexadecimal, inf, nan or blanks); 0 on success. */
 int cli_parse_u32(const char *s, uint32_t *out);
 int cli_parse_double(const char *s, double *out);
 
@@ -44,6 +50,18 @@ const char *cli_parse_codes(char *list, uint32_t *mask);
 const char *cli_parse_severities(char *list, bake_validate_desc *d);
 /* A JSON string literal for s. */
 void cli_json_string(FILE *f, const char *s);
+
+/* An output file and the option that named it, for cli_check_outputs. */
+typedef struct cli_output {
+    const char *option; /* "-o", "--json", ... */
+    const char *path;   /* NULL: not given */
+    int may_be_stdout;  /* "-" means standard output */
+} cli_output;
+/* Refuses (message on stderr, returns EXIT_USAGE) an output that is empty,
+ * names an existing non-regular file, names one of the inputs (device and
+ * inode, or normalised path) or another output; 0 when all are fine. */
+int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, const char *const *inputs,
+                      size_t nin);
 
 int cmd_validate(int argc, char **argv);
 int cmd_bake(int argc, char **argv);

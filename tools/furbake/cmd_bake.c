@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static const char bake_usage[] =
@@ -51,9 +52,15 @@ static const char bake_usage[] =
     "  -q, --quiet            no summary;  -v, --verbose  stage timings on stderr\n"
     "  -h, --help             this text\n"
     "\n"
-    "exit status: 0 baked, 1 refused (validation errors, or a mesh even --force cannot bake,\n"
-    "             e.g. without UVs), 2 usage error, 3 an input cannot be read or the output\n"
-    "             cannot be written\n";
+    "Outputs (-o, --json, --depfile, --write-maps) must not name an input (the mesh, a file\n"
+    "it refers to, an image option) or each other, and must be regular files where they\n"
+    "exist; such outputs are refused before any work. Numbers are decimal.\n"
+    "\n"
+    "exit status: 0 baked, 1 the mesh is at fault (validation errors, no triangles, an index\n"
+    "             out of range, an unsupported primitive, a mesh even --force cannot bake,\n"
+    "             e.g. without UVs), 2 usage error (bad option values, outputs refused,\n"
+    "             parameters this mesh cannot take: no hair, too many hairs, too much work),\n"
+    "             3 an input cannot be read or the output cannot be written\n";
 
 typedef struct bake_progress {
     int enabled;
@@ -72,17 +79,22 @@ static void on_progress(void *user, bake_stage stage, double fraction)
     p->last = 1;
 }
 
+static int hex_digit(char c)
+{
+    return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10
+         : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+}
+
+/* Exactly '#' and six hexadecimal digits (strtol would take signs and blanks). */
 static int parse_hex_color(const char *s, float out[4])
 {
     if (s[0] != '#' || strlen(s) != 7)
         return -1;
     for (int k = 0; k < 3; k++) {
-        char hex[3] = {s[1 + 2 * k], s[2 + 2 * k], 0};
-        char *end;
-        long v = strtol(hex, &end, 16);
-        if (*end)
+        int hi = hex_digit(s[1 + 2 * k]), lo = hex_digit(s[2 + 2 * k]);
+        if (hi < 0 || lo < 0)
             return -1;
-        float c = (float)v / 255.0f; /* sRGB in, linear out */
+        float c = (float)(16 * hi + lo) / 255.0f; /* sRGB in, linear out */
         out[k] = c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f);
     }
     out[3] = 1.0f;
@@ -322,6 +334,37 @@ int cmd_bake(int argc, char **argv)
         return EXIT_USAGE;
     }
     const char *mesh_arg = argv[optind];
+    /* Outputs that would destroy an input or each other: refused before any work. */
+    char maps[3][4200];
+    static const char *const map_names[3] = {"hair-height.png", "hair-distance.png", "base.png"};
+    for (int i = 0; i < 3; i++)
+        snprintf(maps[i], sizeof maps[i], "%s/%s", d.write_maps_dir ? d.write_maps_dir : ".", map_names[i]);
+    cli_output outs[] = {
+        {"-o", out, 0},
+        {"--json", json, 1},
+        {"--depfile", depfile, 1},
+        {"--write-maps", d.write_maps_dir ? maps[0] : NULL, 0},
+        {"--write-maps", d.write_maps_dir ? maps[1] : NULL, 0},
+        {"--write-maps", d.write_maps_dir ? maps[2] : NULL, 0},
+    };
+    const size_t nouts = sizeof outs / sizeof outs[0];
+    if (strcmp(out, "-") == 0) {
+        fprintf(stderr, "furbake bake: -o -: the asset cannot go to standard output; name a file\n");
+        return EXIT_USAGE;
+    }
+    if (d.write_maps_dir) {
+        struct stat st;
+        if (!*d.write_maps_dir || (stat(d.write_maps_dir, &st) == 0 && !S_ISDIR(st.st_mode))) {
+            fprintf(stderr, "furbake bake: --write-maps '%s': not a directory\n", d.write_maps_dir);
+            return EXIT_USAGE;
+        }
+    }
+    {
+        const char *ins[] = {mesh_arg, length_map, density_map, d.color_image};
+        int bad_out = cli_check_outputs("furbake bake", outs, nouts, ins, 4);
+        if (bad_out)
+            return bad_out;
+    }
     uint8_t *lmap = NULL, *dmap = NULL;
     if (length_map && load_map(length_map, &lmap, &d.hair.length_map_w, &d.hair.length_map_h))
         return EXIT_UNREADABLE;
@@ -337,11 +380,16 @@ int cmd_bake(int argc, char **argv)
     bake_mesh *mesh = NULL;
     bake_report *report = NULL;
     bake_stats stats;
-    if (cli_load_mesh(mesh_arg, &mesh, &err) != BAKE_OK) {
+    bake_result lr = cli_load_mesh(mesh_arg, &mesh, &err);
+    if (lr != BAKE_OK) {
         fprintf(stderr, "furbake bake: %s\n", err.message);
-        rc = EXIT_UNREADABLE;
+        rc = cli_exit_code(lr);
         goto done;
     }
+    /* The files the mesh referenced (materials, textures, buffers) are inputs too. */
+    if (mesh->file_count && (rc = cli_check_outputs("furbake bake", outs, nouts,
+                                                    (const char *const *)mesh->files, mesh->file_count)))
+        goto done;
     bake_progress prog = {isatty(STDERR_FILENO) && !quiet, 0};
     d.progress = on_progress;
     d.progress_user = &prog;
@@ -352,9 +400,8 @@ int cmd_bake(int argc, char **argv)
         cli_print_report(report, mesh_arg, verbose);
     if (r != BAKE_OK) {
         fprintf(stderr, "furbake bake: %s\n", err.message);
-        /* The mesh's own faults exit 1; reading and writing files, 3. */
-        rc = (r == BAKE_ERR_VALIDATION || r == BAKE_ERR_DATA || r == BAKE_ERR_UNSUPPORTED) ? EXIT_ERRORS
-                                                                                            : EXIT_UNREADABLE;
+        /* The mesh's own faults exit 1; parameters the mesh cannot take, 2; files, 3. */
+        rc = cli_exit_code(r);
         if (json)
             write_json(json, out, &stats, report, 0);
         goto done;

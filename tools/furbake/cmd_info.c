@@ -6,6 +6,7 @@
 
 #include <getopt.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const char info_usage[] =
     "usage: furbake info ASSET.fur [--json]\n"
@@ -114,6 +115,11 @@ int cmd_info(int argc, char **argv)
     const char *path = argv[optind];
     fur_inspection in;
     fur_error err = {0};
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "furbake info: %s: is a directory, not a .fur asset\n", path);
+        return EXIT_UNREADABLE;
+    }
     if (fur_inspect_file(path, &in, &err) != FUR_OK) {
         fprintf(stderr, "furbake info: %s\n", err.message);
         return EXIT_UNREADABLE;

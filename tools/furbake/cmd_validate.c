@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -44,7 +45,14 @@ static const char validate_usage[] =
     "  topo.nonmanifold_edges topo.nonmanifold_vertices topo.boundary_edges\n"
     "  topo.components uv.islands uv.gutter uv.coverage uv.stretch uv.texel_density\n"
     "\n"
-    "exit status: 0 no errors, 1 errors found, 2 usage error, 3 an input cannot be read\n";
+    "Outputs (--json, --overlay) must not name an input (a mesh or a file it refers to) or\n"
+    "each other, and must be regular files where they exist: refused before any work.\n"
+    "Numbers are decimal.\n"
+    "\n"
+    "exit status: 0 no errors, 1 errors found (validation errors, or a mesh whose content\n"
+    "             cannot be used: no triangles, an index out of range, an unsupported\n"
+    "             primitive), 2 usage error (bad option values, outputs refused, an\n"
+    "             unknown builtin:), 3 an input cannot be read or an output not written\n";
 
 typedef struct input {
     char *path;     /* as given or found */
@@ -72,6 +80,17 @@ static int push_input(input_list *l, const char *path, const char *display)
         return -1;
     l->count++;
     return 0;
+}
+
+static void free_inputs(input_list *l)
+{
+    for (size_t i = 0; i < l->count; i++) {
+        free(l->items[i].path);
+        free(l->items[i].display);
+    }
+    free(l->items);
+    l->items = NULL;
+    l->count = l->cap = 0;
 }
 
 static int cmp_str(const void *a, const void *b)
@@ -181,9 +200,14 @@ void cli_print_report(const bake_report *r, const char *name, int verbose)
     const bake_finding *isl = bake_report_finding(r, BAKE_CHECK_UV_ISLANDS);
     fprintf(stderr, "%s: %s  %u triangles, UV set %u", name, r->failed ? "FAIL" : "pass",
             r->triangle_count, r->uv_set);
-    if (!bake_report_finding(r, BAKE_CHECK_UV_MISSING))
-        fprintf(stderr, ", %u island%s, coverage %.1f%%, stretch cv %.2f", r->island_count,
-                r->island_count == 1 ? "" : "s", 100.0 * r->coverage, r->stretch.cv);
+    if (!bake_report_finding(r, BAKE_CHECK_UV_MISSING)) {
+        fprintf(stderr, ", %u island%s, coverage %.1f%%", r->island_count, r->island_count == 1 ? "" : "s",
+                100.0 * r->coverage);
+        if (isfinite(r->stretch.cv))
+            fprintf(stderr, ", stretch cv %.2f", r->stretch.cv);
+        else
+            fprintf(stderr, ", stretch n/a (no triangle has both 3D and UV area)");
+    }
     (void)isl;
     fputc('\n', stderr);
     for (uint32_t i = 0; i < r->finding_count; i++) {
@@ -320,6 +344,44 @@ int cmd_validate(int argc, char **argv)
             return EXIT_UNREADABLE;
         }
     }
+    /* Outputs that would destroy an input or each other: refused before any work. */
+    {
+        size_t nin = inputs.count;
+        const char **ins = malloc((nin ? nin : 1) * sizeof *ins);
+        cli_output *outs = malloc((nin + 2) * sizeof *outs);
+        char **names = calloc(nin ? nin : 1, sizeof *names);
+        size_t nouts = 0;
+        int bad_out = !ins || !outs || !names ? EXIT_UNREADABLE : 0;
+        if (!bad_out) {
+            for (size_t i = 0; i < nin; i++)
+                ins[i] = inputs.items[i].path;
+            outs[nouts++] = (cli_output){"--json", json_path, 1};
+            if (overlay_path && !batch)
+                outs[nouts++] = (cli_output){"--overlay", overlay_path, 0};
+            if (overlay_path && batch) {
+                struct stat st;
+                if (!*overlay_path || (stat(overlay_path, &st) == 0 && !S_ISDIR(st.st_mode))) {
+                    fprintf(stderr, "furbake validate: --overlay '%s': with several meshes, a directory\n",
+                            overlay_path);
+                    bad_out = EXIT_USAGE;
+                }
+                for (size_t i = 0; i < nin && !bad_out; i++)
+                    if ((names[i] = overlay_name(overlay_path, inputs.items[i].display)))
+                        outs[nouts++] = (cli_output){"--overlay", names[i], 0};
+            }
+        }
+        if (!bad_out)
+            bad_out = cli_check_outputs("furbake validate", outs, nouts, ins, nin);
+        for (size_t i = 0; names && i < nin; i++)
+            free(names[i]);
+        free(names);
+        free(outs);
+        free(ins);
+        if (bad_out) {
+            free_inputs(&inputs);
+            return bad_out;
+        }
+    }
     if (overlay_path && batch) {
         size_t n = strlen(overlay_path);
         if (n >= 4 && strcmp(overlay_path + n - 4, ".png") == 0) {
@@ -341,7 +403,7 @@ int cmd_validate(int argc, char **argv)
         fputs("{\n\"schema\": \"furbake.validate-batch/1\",\n\"files\": [\n", json);
 
     size_t passed = 0, failed = 0, unreadable = 0;
-    int write_failed = 0;
+    int write_failed = 0, usage_fault = 0;
     for (size_t i = 0; i < inputs.count; i++) {
         const input *in = &inputs.items[i];
         bake_error err = {0};
@@ -349,18 +411,41 @@ int cmd_validate(int argc, char **argv)
         bake_report *report = NULL;
         if (json && batch && i > 0)
             fputs(",\n", json);
-        if (cli_load_mesh(in->path, &mesh, &err) != BAKE_OK) {
-            unreadable++;
+        bake_result lr = cli_load_mesh(in->path, &mesh, &err);
+        if (lr != BAKE_OK) {
+            /* The mesh's content at fault (no triangles, a bad index) fails it; a
+             * file that cannot be read is unreadable; a bad builtin: is usage. */
+            int code = cli_exit_code(lr);
+            const char *result = code == EXIT_ERRORS ? "fail" : code == EXIT_USAGE ? "usage" : "unreadable";
+            if (code == EXIT_ERRORS)
+                failed++;
+            else if (code == EXIT_USAGE)
+                usage_fault = 1;
+            else
+                unreadable++;
             fprintf(stderr, "furbake validate: %s\n", err.message);
             if (json) {
                 fputs("{\"schema\": \"furbake.validate/1\", \"source\": ", json);
                 cli_json_string(json, in->display);
-                fprintf(json, ", \"result\": \"unreadable\", \"error\": {\"code\": \"%s\", \"message\": ",
-                        bake_result_name(err.code));
+                fprintf(json, ", \"result\": \"%s\", \"error\": {\"code\": \"%s\", \"message\": ",
+                        result, bake_result_name(lr));
                 cli_json_string(json, err.message);
                 fputs("}}", json);
             }
             continue;
+        }
+        if (mesh->file_count) {
+            /* The files the mesh refers to (materials, textures, buffers) are inputs too. */
+            char *ov = overlay_path ? (batch ? overlay_name(overlay_path, in->display) : strdup(overlay_path)) : NULL;
+            cli_output mo[2] = {{"--json", json_path, 1}, {"--overlay", ov, 0}};
+            int bad_out = cli_check_outputs("furbake validate", mo, 2, (const char *const *)mesh->files,
+                                            mesh->file_count);
+            free(ov);
+            if (bad_out) {
+                bake_mesh_free(mesh);
+                usage_fault = 1;
+                break;
+            }
         }
         cli_progress prog;
         cli_progress_init(&prog, in->display, mesh->triangle_count);
@@ -406,6 +491,11 @@ int cmd_validate(int argc, char **argv)
         bake_report_free(report);
         bake_mesh_free(mesh);
     }
+    if (json && usage_fault) {
+        fclose(json);
+        free(json_buf);
+        json = NULL;
+    }
     if (json) {
         if (batch)
             fprintf(json, "\n],\n\"total\": {\"files\": %zu, \"passed\": %zu, \"failed\": %zu, "
@@ -422,11 +512,9 @@ int cmd_validate(int argc, char **argv)
     if (batch && !quiet)
         fprintf(stderr, "%zu mesh%s: %zu passed, %zu failed, %zu unreadable\n", inputs.count,
                 inputs.count == 1 ? "" : "es", passed, failed, unreadable);
-    for (size_t i = 0; i < inputs.count; i++) {
-        free(inputs.items[i].path);
-        free(inputs.items[i].display);
-    }
-    free(inputs.items);
+    free_inputs(&inputs);
+    if (usage_fault)
+        return EXIT_USAGE;
     if (unreadable || any_unreadable || write_failed)
         return EXIT_UNREADABLE;
     return failed ? EXIT_ERRORS : EXIT_PASS;

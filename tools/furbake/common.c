@@ -34,30 +34,72 @@ bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err)
     return bake_primitive_generate(&desc, out, err);
 }
 
+/* Decimal digits only: no sign, no spaces, no 0x (strtoul would take all three). */
 int cli_parse_u32(const char *s, uint32_t *out)
 {
+    if (!s || !*s)
+        return -1;
+    for (const char *p = s; *p; p++)
+        if (*p < '0' || *p > '9')
+            return -1;
     char *end;
     errno = 0;
-    if (!s || !*s || *s == '-')
-        return -1;
-    unsigned long v = strtoul(s, &end, 10);
+    unsigned long long v = strtoull(s, &end, 10);
     if (errno || *end || v > UINT32_MAX)
         return -1;
     *out = (uint32_t)v;
     return 0;
 }
 
+/* The one number parser of every numeric option: a decimal number (digits, one
+ * optional sign, point and exponent), wholly consumed, finite and in range of a
+ * double. strtod alone also takes "0x10", "inf", "nan" and leading blanks. */
 int cli_parse_double(const char *s, double *out)
 {
-    char *end;
-    errno = 0;
     if (!s || !*s)
         return -1;
+    const char *p = s;
+    if (*p == '+' || *p == '-')
+        p++;
+    int digits = 0;
+    while (*p >= '0' && *p <= '9')
+        p++, digits++;
+    if (*p == '.')
+        for (p++; *p >= '0' && *p <= '9'; p++)
+            digits++;
+    if (!digits)
+        return -1;
+    if (*p == 'e' || *p == 'E') {
+        p++;
+        if (*p == '+' || *p == '-')
+            p++;
+        if (*p < '0' || *p > '9')
+            return -1;
+        while (*p >= '0' && *p <= '9')
+            p++;
+    }
+    if (*p)
+        return -1;
+    char *end;
+    errno = 0;
     double v = strtod(s, &end);
     if (errno || *end || !isfinite(v))
-        return -1;
+        return -1; /* ERANGE: overflows, or underflows to (nearly) zero */
     *out = v;
     return 0;
+}
+
+int cli_exit_code(bake_result r)
+{
+    switch (r) {
+    case BAKE_OK: return EXIT_PASS;
+    case BAKE_ERR_DATA:
+    case BAKE_ERR_UNSUPPORTED:
+    case BAKE_ERR_EMPTY:
+    case BAKE_ERR_VALIDATION: return EXIT_ERRORS;
+    case BAKE_ERR_ARGUMENT: return EXIT_USAGE;
+    default: return EXIT_UNREADABLE; /* io, format, nomem, internal */
+    }
 }
 
 void cli_progress_init(cli_progress *p, const char *label, uint64_t work_items)

@@ -7,13 +7,18 @@ static const char usage[] =
     "usage: furbake COMMAND [options]\n"
     "\n"
     "commands:\n"
-    "  validate MESH...   check whether meshes can carry fur (UVs, overlap, topology);\n"
-    "                     JSON report and overlay picture; see furbake validate --help\n"
+    "  validate MESH...      check whether meshes can carry fur (UVs, overlap, topology);\n"
+    "                        JSON report and overlay picture; see furbake validate --help\n"
+    "  bake MESH -o OUT.fur  bake a mesh into a .fur fur asset; see furbake bake --help\n"
+    "  info ASSET.fur        list a .fur asset's chunks and parameters, and whether it is\n"
+    "                        whole; see furbake info --help\n"
     "\n"
-    "  furbake --version  print the version\n"
-    "  furbake --help     this text\n"
+    "  furbake --version     print the version\n"
+    "  furbake --help        this text\n"
     "\n"
-    "exit status: 0 success, 1 the input has errors, 2 usage error, 3 an input cannot be read\n";
+    "exit status: 0 success, 1 the input has errors (the mesh's or asset's content is at\n"
+    "fault), 2 usage error (bad options or values, refused outputs; checked before any work),\n"
+    "3 an input cannot be read or an output cannot be written\n";
 
 int main(int argc, char **argv)
 {
