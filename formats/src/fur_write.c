@@ -9,12 +9,15 @@
 #include "fur/fur.h"
 #include "fur_internal.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* Room reserved for the table: a writer takes at most this many chunks. */
@@ -23,12 +26,114 @@
 struct fur_writer {
     char *path, *tmp;
     int fd;
+    int slot; /* in the temporary-file table, or -1 */
     uint64_t pos;          /* where the next byte goes */
     uint32_t count;
     fur_chunk_info chunks[FUR_WRITER_MAX_CHUNKS];
     int chunk_open;
     fur_hasher hash;
 };
+
+/* --- temporary files: removed on catchable signals, stale ones on the next write ---
+ *
+ * Every open writer's temporary path sits in a fixed table (no allocation), so
+ * a signal handler can unlink them with async-signal-safe calls only. A slot
+ * is claimed by compare-and-swap (0 free, 1 being filled, 2 live). */
+#define TEMP_SLOTS 16
+#define TEMP_PATH_MAX 4096
+static volatile sig_atomic_t temp_state[TEMP_SLOTS];
+static char temp_path[TEMP_SLOTS][TEMP_PATH_MAX];
+
+static int temp_register(const char *path)
+{
+    size_t n = strlen(path);
+    if (n >= TEMP_PATH_MAX)
+        return -1;
+    for (int i = 0; i < TEMP_SLOTS; i++)
+        if (__sync_bool_compare_and_swap(&temp_state[i], 0, 1)) {
+            memcpy(temp_path[i], path, n + 1);
+            __sync_synchronize();
+            temp_state[i] = 2;
+            return i;
+        }
+    return -1; /* more open writers than slots: this one is not cleaned on a signal */
+}
+
+static void temp_unregister(int slot)
+{
+    if (slot >= 0 && slot < TEMP_SLOTS)
+        temp_state[slot] = 0;
+}
+
+void fur_writer_remove_temporaries(void)
+{
+    for (int i = 0; i < TEMP_SLOTS; i++)
+        if (temp_state[i] == 2)
+            unlink(temp_path[i]);
+}
+
+static void on_fatal_signal(int sig)
+{
+    int saved = errno;
+    fur_writer_remove_temporaries();
+    errno = saved;
+    /* SA_RESETHAND restored the default action: re-raise to die of the signal. */
+    raise(sig);
+}
+
+void fur_writer_cleanup_on_signals(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        struct sigaction old;
+        if (sigaction(sigs[i], NULL, &old) != 0 || old.sa_handler != SIG_DFL || (old.sa_flags & SA_SIGINFO))
+            continue; /* the program handles (or ignores) it itself */
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_fatal_signal;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESETHAND;
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+/* Removes our stale temporary files for target dir/base: ".BASE.tmp-PID-XXXXXX"
+ * whose process no longer lives, or any ".BASE.tmp-..." (older writers had no
+ * pid in the name) not written to for a minute. Only regular files of our user. */
+#define FUR_STALE_SECONDS 60
+static void remove_stale(const char *dir, size_t dir_len, const char *base)
+{
+    char dpath[TEMP_PATH_MAX], prefix[TEMP_PATH_MAX], full[TEMP_PATH_MAX];
+    if (dir_len + 2 > sizeof dpath || strlen(base) + 7 > sizeof prefix)
+        return;
+    if (dir_len)
+        memcpy(dpath, dir, dir_len);
+    else
+        dpath[dir_len++] = '.';
+    dpath[dir_len] = 0;
+    int plen = snprintf(prefix, sizeof prefix, ".%s.tmp-", base);
+    DIR *d = opendir(dpath);
+    if (!d)
+        return;
+    const time_t now = time(NULL);
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        if (strncmp(e->d_name, prefix, (size_t)plen) != 0)
+            continue;
+        if (snprintf(full, sizeof full, "%s/%s", dpath, e->d_name) >= (int)sizeof full)
+            continue;
+        struct stat st;
+        if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode) || st.st_uid != geteuid())
+            continue;
+        const char *rest = e->d_name + plen;
+        char *end;
+        long pid = strtol(rest, &end, 10);
+        int dead = end != rest && *end == '-' && pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH;
+        if (dead || now - st.st_mtime > FUR_STALE_SECONDS)
+            unlink(full);
+    }
+    closedir(d);
+}
 
 static fur_result write_at(fur_writer *w, const void *data, uint64_t size, uint64_t at, fur_error *err)
 {
@@ -65,7 +170,8 @@ fur_result fur_writer_create(const char *path, fur_writer **out, fur_error *err)
     /* The temporary file sits beside the target, so the rename never crosses filesystems. */
     const char *slash = strrchr(path, '/');
     size_t dir = slash ? (size_t)(slash - path) + 1 : 0;
-    snprintf(w->tmp, n + 32, "%.*s.%s.tmp-XXXXXX", (int)dir, path, path + dir);
+    remove_stale(path, dir > 1 ? dir - 1 : dir, path + dir);
+    snprintf(w->tmp, n + 32, "%.*s.%s.tmp-%ld-XXXXXX", (int)dir, path, path + dir, (long)getpid());
     w->fd = mkstemp(w->tmp);
     if (w->fd < 0) {
         fur_result r = fur_set_error(err, FUR_ERR_IO, "%s: cannot create a temporary file beside it: %s",
@@ -75,6 +181,7 @@ fur_result fur_writer_create(const char *path, fur_writer **out, fur_error *err)
         free(w);
         return r;
     }
+    w->slot = temp_register(w->tmp);
     w->pos = fur_align64(FUR_HEADER_SIZE + (uint64_t)FUR_WRITER_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE);
     *out = w;
     return FUR_OK;
@@ -137,6 +244,7 @@ fur_result fur_writer_add(fur_writer *w, uint32_t type, uint32_t flags, const vo
 
 static void writer_free(fur_writer *w)
 {
+    temp_unregister(w->slot);
     free(w->tmp);
     free(w->path);
     free(w);

@@ -11,7 +11,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "fur_sample.h"
 #include "testutil.h"
@@ -294,6 +299,76 @@ static void test_atomic_write(void **state)
     fur_writer_abort(w);
 }
 
+/* SIGTERM / SIGINT in the middle of a write: the handler removes the temporary
+ * file and the process still dies of the signal. */
+static void test_signal_removes_temp(void **state)
+{
+    (void)state;
+    const int sigs[] = {SIGTERM, SIGINT};
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(count_temp_files(), 0);
+        pid_t pid = fork();
+        assert_true(pid >= 0);
+        if (pid == 0) {
+            fur_writer_cleanup_on_signals();
+            fur_sample s;
+            fur_sample_init(&s);
+            fur_writer *w = NULL;
+            if (fur_writer_create(path_in("sig.fur"), &w, NULL) != FUR_OK ||
+                fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL) != FUR_OK)
+                _exit(10);
+            if (count_temp_files() != 1)
+                _exit(11);
+            raise(sigs[i]);
+            _exit(12); /* not reached: the signal's default action ends the process */
+        }
+        int st = 0;
+        assert_int_equal(waitpid(pid, &st, 0), pid);
+        assert_true(WIFSIGNALED(st));
+        assert_int_equal(WTERMSIG(st), sigs[i]);
+        assert_int_equal(count_temp_files(), 0);
+    }
+    struct stat sb;
+    assert_int_not_equal(stat(path_in("sig.fur"), &sb), 0);
+}
+
+static void touch_temp(const char *name, time_t age)
+{
+    spit(path_in(name), "x", 1);
+    struct timespec ts[2];
+    ts[0].tv_sec = ts[1].tv_sec = time(NULL) - age;
+    ts[0].tv_nsec = ts[1].tv_nsec = 0;
+    assert_int_equal(utimensat(AT_FDCWD, path_in(name), ts, 0), 0);
+}
+
+/* What SIGKILL leaves is removed by the next write to the same target: temp
+ * files of a dead process, or a minute old; a live writer's fresh file and
+ * other targets' files stay. */
+static void test_stale_temps_removed(void **state)
+{
+    (void)state;
+    char live[64], live_old[64];
+    snprintf(live, sizeof live, ".st.fur.tmp-%ld-AAAAAA", (long)getppid());
+    snprintf(live_old, sizeof live_old, ".st.fur.tmp-%ld-BBBBBB", (long)getppid());
+    touch_temp(".st.fur.tmp-2147483646-CCCCCC", 0); /* no such process */
+    touch_temp(live, 0);
+    touch_temp(live_old, 120);
+    touch_temp(".st.fur.tmp-DDDDDD", 120);            /* an old writer's name, old */
+    touch_temp(".other.fur.tmp-2147483646-EEEEEE", 0); /* another target's */
+    fur_sample s;
+    fur_sample_init(&s);
+    assert_int_equal(fur_sample_write(&s, path_in("st.fur"), 0, NULL, NULL), FUR_OK);
+    struct stat sb;
+    assert_int_not_equal(stat(path_in(".st.fur.tmp-2147483646-CCCCCC"), &sb), 0);
+    assert_int_not_equal(stat(path_in(live_old), &sb), 0);
+    assert_int_not_equal(stat(path_in(".st.fur.tmp-DDDDDD"), &sb), 0);
+    assert_int_equal(stat(path_in(live), &sb), 0);
+    assert_int_equal(stat(path_in(".other.fur.tmp-2147483646-EEEEEE"), &sb), 0);
+    unlink(path_in(live));
+    unlink(path_in(".other.fur.tmp-2147483646-EEEEEE"));
+    assert_int_equal(count_temp_files(), 0);
+}
+
 /* fur_open_file_into: the same checks, reading into the caller's buffer. */
 static void test_open_into_buffer(void **state)
 {
@@ -357,7 +432,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_every_bit_flip),   cmocka_unit_test(test_newer_major),
         cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
-        cmocka_unit_test(test_open_into_buffer),
+        cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),
+        cmocka_unit_test(test_stale_temps_removed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,8 @@
 /* main.c — furbake: bake meshes into .fur fur assets; validate them for fur. */
 #include "cli.h"
 
+#include "fur/fur.h"
+
 #include <string.h>
 
 static const char usage[] =
@@ -26,6 +28,8 @@ int main(int argc, char **argv)
         fputs(usage, stderr);
         return EXIT_USAGE;
     }
+    /* An interrupted bake leaves no temporary asset behind. */
+    fur_writer_cleanup_on_signals();
     const char *cmd = argv[1];
     if (strcmp(cmd, "validate") == 0)
         return cmd_validate(argc - 1, argv + 1);

@@ -212,6 +212,18 @@ fur_result fur_writer_append(fur_writer *w, const void *data, uint64_t size, fur
 fur_result fur_writer_commit(fur_writer *w, fur_error *err);
 void fur_writer_abort(fur_writer *w);
 
+/* The temporary file of every open writer is named ".NAME.tmp-PID-XXXXXX" beside
+ * the target. fur_writer_create() first removes stale ones of the same target
+ * (of this user): those whose process no longer lives, and any not written to
+ * for a minute. fur_writer_cleanup_on_signals() installs handlers for SIGINT,
+ * SIGTERM, SIGHUP, SIGQUIT and SIGPIPE (those still at their default action)
+ * that remove the open writers' temporary files and then re-raise the signal;
+ * fur_writer_remove_temporaries() does that removal and is async-signal-safe,
+ * for programs with handlers of their own. SIGKILL cannot be caught: the next
+ * write to the same target removes what it leaves. */
+void fur_writer_cleanup_on_signals(void);
+void fur_writer_remove_temporaries(void);
+
 /* The texture chunk bytes for levels given as pointers (FORMAT.md "Textures"): header,
  * level table, 16-aligned level data. Returns the size; writes only when out is not NULL. */
 uint64_t fur_texture_encode(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
