@@ -4,6 +4,9 @@
 #include "fur_internal.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,9 +14,22 @@
 fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *err)
 {
     memset(out, 0, sizeof *out);
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    /* Read, never mapped (a file truncated meanwhile is just shorter); only a
+     * regular file, opened without blocking (a FIFO would block open()). */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0)
         return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        int dir = S_ISDIR(st.st_mode);
+        close(fd);
+        return fur_set_error(err, FUR_ERR_IO, "%s: %s", path, dir ? "is a directory" : "not a regular file");
+    }
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        close(fd);
+        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    }
     uint8_t *d = NULL;
     size_t n = 0, cap = 0;
     for (;;) {

@@ -35,6 +35,10 @@ fur_result fur_set_error(fur_error *err, fur_result code, const char *fmt, ...)
 #endif
     ;
 
+/* Tests only: called by fur_open_file / fur_open_file_into right after the
+ * file's size is taken (to truncate the file there). NULL in every program. */
+extern void (*fur_test_hook_after_size)(int fd, const char *path);
+
 /* Streaming checksum for the writer. */
 typedef struct fur_hasher {
     _Alignas(8) unsigned char state[96]; /* XXH64_state_t (88 bytes), opaque here */

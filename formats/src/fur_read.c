@@ -18,26 +18,27 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 struct fur_asset {
     const uint8_t *bytes;
     uint64_t size;
-    void *mapping;   /* munmap on close, or NULL */
     void *owned;     /* free on close, or NULL */
     uint16_t minor;
     uint32_t chunk_count;
     fur_chunk_info *chunks;
     fur_view view;
-    /* fur_open_file_into: the file is read into fill (= bytes) as the checks go. */
+    /* fur_open_file(_into): the file is read into fill (= bytes) as the checks go. */
     int fd;
     uint8_t *fill;
 };
 
-/* Reads [off, off + len) of the file into the caller's buffer when opening with
- * fur_open_file_into (a no-op otherwise); 0 on success. */
+void (*fur_test_hook_after_size)(int fd, const char *path);
+
+/* Reads [off, off + len) of the file into the buffer when the asset is read
+ * from a file descriptor (a no-op otherwise); 0 on success, -1 on a read error,
+ * 1 when the file ends early: it shrank after its size was taken. */
 static int fill_range(const fur_asset *a, uint64_t off, uint64_t len)
 {
     if (a->fd < 0)
@@ -46,12 +47,23 @@ static int fill_range(const fur_asset *a, uint64_t off, uint64_t len)
         ssize_t k = pread(a->fd, a->fill + off, len > (1u << 30) ? (1u << 30) : (size_t)len, (off_t)off);
         if (k < 0 && errno == EINTR)
             continue;
-        if (k <= 0)
+        if (k == 0)
+            return 1;
+        if (k < 0)
             return -1;
         off += (uint64_t)k;
         len -= (uint64_t)k;
     }
     return 0;
+}
+
+static fur_result read_error(int rc, const char *name, const char *what, fur_error *err)
+{
+    if (rc > 0)
+        return fur_set_error(err, FUR_ERR_TRUNCATED, "%s: truncated while being read%s%s (the file shrank)", name,
+                             what ? ": " : "", what ? what : "");
+    return fur_set_error(err, FUR_ERR_IO, "%s: read failed%s%s: %s", name, what ? ": " : "", what ? what : "",
+                         strerror(errno));
 }
 
 static const char *const result_names[FUR_RESULT_COUNT_] = {
@@ -181,7 +193,7 @@ typedef struct scan_counts {
 } scan_counts;
 
 typedef struct chunk_check {
-    int io_error;  /* fur_open_file_into could not read it */
+    int io_error;  /* reading from the file failed (-1) or found it shorter (1) */
     int checksum_ok;
     int scanned;   /* the index scan ran over the whole chunk */
     int scan_ok;   /* ... and found every index in range */
@@ -240,8 +252,9 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_
     const uint64_t block = 1u << 16;
     for (uint64_t o = 0; o < c->size; o += block) {
         uint64_t len = c->size - o < block ? c->size - o : block;
-        if (fill_range(a, c->offset + o, len) != 0) {
-            out->io_error = 1;
+        int rc = fill_range(a, c->offset + o, len);
+        if (rc != 0) {
+            out->io_error = rc;
             return;
         }
         fur_hasher_update(&h, d + c->offset + o, (size_t)len);
@@ -514,8 +527,9 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     uint64_t gap = table_end;
     for (uint32_t i = 0; i <= count; i++) {
         uint64_t next = i < count ? a->chunks[i].offset : file_size;
-        if (fill_range(a, gap, next - gap) != 0)
-            return fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", name, strerror(errno));
+        int rc = fill_range(a, gap, next - gap);
+        if (rc != 0)
+            return read_error(rc, name, NULL, err);
         for (uint64_t b = gap; b < next; b++)
             if (d[b])
                 return fur_set_error(err, FUR_ERR_TABLE, "%s: padding byte at %llu is not zero", name,
@@ -526,8 +540,9 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     /* PARM's counts, once its own bytes are proven, let the pass scan the index chunks. */
     scan_counts sc = {0};
     const fur_chunk_info *pc = by_known[known_index(FUR_CHUNK_PARM)];
-    if (pc && fill_range(a, pc->offset, pc->size) != 0)
-        return fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", name, strerror(errno));
+    int prc = pc ? fill_range(a, pc->offset, pc->size) : 0;
+    if (prc != 0)
+        return read_error(prc, name, "chunk PARM", err);
     if (pc && pc->size == sizeof(fur_params) &&
         !CHECKSUM_BAD(fur_checksum(d + pc->offset, (size_t)pc->size), pc->checksum)) {
         const fur_params *p = (const fur_params *)(const void *)(d + pc->offset);
@@ -544,9 +559,11 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     free(order);
     for (uint32_t i = 0; i < count; i++)
         if (checks[i].io_error) {
+            char what[16];
+            snprintf(what, sizeof what, "chunk %s", fur_fourcc_str(a->chunks[i].type, tag));
+            int rc = checks[i].io_error;
             free(checks);
-            return fur_set_error(err, FUR_ERR_IO, "%s: chunk %s: read failed", name,
-                                 fur_fourcc_str(a->chunks[i].type, tag));
+            return read_error(rc, name, what, err);
         }
     for (uint32_t i = 0; i < count; i++)
         if (!checks[i].checksum_ok) {
@@ -601,40 +618,72 @@ fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const 
     return finish(a, name, out, err);
 }
 
+/* Opens path for reading: a regular file, its size taken once (then the test hook). */
+static fur_result open_regular(const char *path, int *fd_out, uint64_t *size, fur_error *err)
+{
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0)
+        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        int dir = S_ISDIR(st.st_mode);
+        close(fd);
+        return fur_set_error(err, FUR_ERR_IO, "%s: %s", path, dir ? "is a directory" : "not a regular file");
+    }
+    *fd_out = fd;
+    *size = (uint64_t)st.st_size;
+    if (fur_test_hook_after_size)
+        fur_test_hook_after_size(fd, path);
+    return FUR_OK;
+}
+
+/* Checks and copies the file into buffer as it goes (a->fd, a->fill set). */
+static fur_result read_checked(fur_asset *a, const char *path, fur_asset **out, fur_error *err)
+{
+    /* The header and the largest table there can be; the rest is read as it is checked. */
+    uint64_t head = FUR_HEADER_SIZE + (uint64_t)FUR_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE;
+    int rc = fill_range(a, 0, head < a->size ? head : a->size);
+    if (rc != 0) {
+        fur_result r = read_error(rc, path, NULL, err);
+        fur_close(a);
+        return r;
+    }
+    fur_result r = finish(a, path, out, err);
+    if (r == FUR_OK) {
+        close(a->fd);
+        a->fd = -1;
+    }
+    return r;
+}
+
+/* No mapping: a file that is truncated while (or after) it is opened would
+ * raise SIGBUS on a mapped page; read into memory, it is reported as truncated
+ * and the asset's bytes stay valid whatever happens to the file. */
 fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err)
 {
     if (!path || !out)
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_file: bad arguments");
     *out = NULL;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return fur_set_error(err, FUR_ERR_IO, "%s: not a regular file", path);
-    }
+    int fd;
+    uint64_t size;
+    fur_result r = open_regular(path, &fd, &size, err);
+    if (r != FUR_OK)
+        return r;
     fur_asset *a = calloc(1, sizeof *a);
-    if (!a) {
+    void *buf = size < SIZE_MAX - 64 ? aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1)) : NULL;
+    if (!a || !buf) {
+        free(a);
+        free(buf);
         close(fd);
-        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
+                             (unsigned long long)size);
     }
-    a->fd = -1;
-    a->size = (uint64_t)st.st_size;
-    if (a->size == 0) {
-        a->bytes = (const uint8_t *)"";
-    } else {
-        void *m = mmap(NULL, (size_t)a->size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-        if (m == MAP_FAILED) {
-            close(fd);
-            free(a);
-            return fur_set_error(err, FUR_ERR_IO, "%s: cannot map: %s", path, strerror(errno));
-        }
-        a->mapping = m;
-        a->bytes = m;
-    }
-    close(fd);
-    return finish(a, path, out, err);
+    a->fd = fd;
+    a->fill = buf;
+    a->bytes = buf;
+    a->owned = buf;
+    a->size = size;
+    return read_checked(a, path, out, err);
 }
 
 fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, fur_asset **out,
@@ -643,18 +692,15 @@ fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, f
     if (!path || !out || !buffer || (uintptr_t)buffer % FUR_CHUNK_ALIGN)
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_file_into: bad arguments (buffer must be 64-byte aligned)");
     *out = NULL;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return fur_set_error(err, FUR_ERR_IO, "%s: not a regular file", path);
-    }
-    if ((uint64_t)st.st_size > capacity) {
+    int fd;
+    uint64_t size;
+    fur_result r = open_regular(path, &fd, &size, err);
+    if (r != FUR_OK)
+        return r;
+    if (size > capacity) {
         close(fd);
         return fur_set_error(err, FUR_ERR_ARGUMENT, "%s: %llu bytes do not fit the %zu-byte buffer", path,
-                             (unsigned long long)st.st_size, capacity);
+                             (unsigned long long)size, capacity);
     }
     fur_asset *a = calloc(1, sizeof *a);
     if (!a) {
@@ -664,29 +710,14 @@ fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, f
     a->fd = fd;
     a->fill = buffer;
     a->bytes = buffer;
-    a->size = (uint64_t)st.st_size;
-    /* The header and the largest table there can be; the rest is read as it is checked. */
-    uint64_t head = FUR_HEADER_SIZE + (uint64_t)FUR_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE;
-    fur_result r;
-    if (fill_range(a, 0, head < a->size ? head : a->size) != 0) {
-        r = fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", path, strerror(errno));
-        fur_close(a);
-        return r;
-    }
-    r = finish(a, path, out, err);
-    if (r == FUR_OK) {
-        close(a->fd);
-        a->fd = -1;
-    }
-    return r;
+    a->size = size;
+    return read_checked(a, path, out, err);
 }
 
 void fur_close(fur_asset *a)
 {
     if (!a)
         return;
-    if (a->mapping)
-        munmap(a->mapping, (size_t)a->size);
     if (a->fd >= 0)
         close(a->fd);
     free(a->owned);

@@ -1,5 +1,5 @@
 /* asset.c — loads a .fur through the formats reader and uploads it straight from the
- * mapping: every buffer and texture level goes to GL as the file holds it. */
+ * bytes read: every buffer and texture level goes to GL as the file holds it. */
 #include "furrt_internal.h"
 
 #include <string.h>

@@ -521,6 +521,15 @@ static void test_exit_codes(void **state)
     char *e = last_stderr();
     assert_non_null(strstr(e, "is a directory"));
     free(e);
+    /* a FIFO: refused at once, not waited on */
+    snprintf(p, sizeof p, "%s/fifo.fur", dir);
+    unlink(p);
+    assert_int_equal(mkfifo(p, 0600), 0);
+    snprintf(args, sizeof args, "info %s", p);
+    assert_int_equal(run(args), 3);
+    e = last_stderr();
+    assert_non_null(strstr(e, "not a regular file"));
+    free(e);
 }
 
 /* The top-level help lists every command. */

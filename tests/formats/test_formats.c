@@ -18,6 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "fur_internal.h"
 #include "fur_sample.h"
 #include "testutil.h"
 
@@ -369,6 +370,70 @@ static void test_stale_temps_removed(void **state)
     assert_int_equal(count_temp_files(), 0);
 }
 
+/* A file truncated right after its size was taken (cp over an asset being
+ * opened): the readers report it as truncated. A mapping would have died of
+ * SIGBUS touching the pages past the new end. */
+static uint64_t truncate_to;
+static void truncate_hook(int fd, const char *path)
+{
+    (void)fd;
+    assert_int_equal(truncate(path, (off_t)truncate_to), 0);
+}
+
+static void test_truncated_while_opening(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_sample_init(&s);
+    const char *p = path_in("shrink.fur");
+    size_t n = 0;
+    for (int i = 0; i < 5; i++) {
+        assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+        free(test_slurp(p, &n));
+        const uint64_t cuts[5] = {0, 8, 64, n / 2, n - 64};
+        truncate_to = cuts[i];
+        assert_true(truncate_to < n);
+        fur_test_hook_after_size = truncate_hook;
+        fur_asset *a = NULL;
+        fur_error err = {0};
+        fur_result r = fur_open_file(p, &a, &err);
+        assert_int_equal(r, FUR_ERR_TRUNCATED);
+        assert_null(a);
+        assert_non_null(strstr(err.message, "shrank"));
+        /* the same for the read into a caller's buffer */
+        assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+        void *buf = aligned_alloc(64, (n + 63) & ~(size_t)63);
+        r = fur_open_file_into(p, buf, (n + 63) & ~(size_t)63, &a, &err);
+        assert_int_equal(r, FUR_ERR_TRUNCATED);
+        assert_null(a);
+        free(buf);
+        fur_test_hook_after_size = NULL;
+    }
+    /* and after the open the asset's bytes are the program's own: truncating the file changes nothing */
+    assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+    fur_asset *a = NULL;
+    assert_int_equal(fur_open_file(p, &a, NULL), FUR_OK);
+    assert_int_equal(truncate(p, 0), 0);
+    const fur_view *v = fur_asset_view(a);
+    volatile float sum = 0;
+    for (uint32_t i = 0; i < 3 * v->params->vertex_count; i++)
+        sum += v->positions[i];
+    for (uint64_t i = 0; i < v->hair.level_size[0]; i++)
+        sum += v->hair.level_data[0][i];
+    (void)sum;
+    fur_close(a);
+    /* a directory and a FIFO are refused without blocking */
+    fur_error err = {0};
+    assert_int_equal(fur_open_file(work, &a, &err), FUR_ERR_IO);
+    assert_non_null(strstr(err.message, "is a directory"));
+    const char *fifo = path_in("fifo.fur");
+    unlink(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(fur_open_file(fifo, &a, &err), FUR_ERR_IO);
+    assert_non_null(strstr(err.message, "not a regular file"));
+    unlink(fifo);
+}
+
 /* fur_open_file_into: the same checks, reading into the caller's buffer. */
 static void test_open_into_buffer(void **state)
 {
@@ -433,7 +498,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
         cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),
-        cmocka_unit_test(test_stale_temps_removed),
+        cmocka_unit_test(test_stale_temps_removed), cmocka_unit_test(test_truncated_while_opening),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,14 +2,16 @@
  *
  * The byte layout is formats/FORMAT.md. This header is the whole API:
  *
- *   Reading.  fur_open_file() maps a file, fur_open_memory() reads a block you
- *   hold, fur_open_file_into() reads a file into a buffer you hold. Both check everything before they hand out a pointer: the header and
+ *   Reading.  fur_open_file() reads a file into memory it owns (no mapping: a
+ *   file truncated while it loads is reported as FUR_ERR_TRUNCATED, never a
+ *   SIGBUS), fur_open_memory() reads a block you hold, fur_open_file_into()
+ *   reads a file into a buffer you hold. Both check everything before they hand out a pointer: the header and
  *   its checksum, the chunk table (bounds, order, alignment, overlap), every
  *   chunk's checksum, and for the chunks of this version their sizes, counts,
  *   index ranges and texture levels. THE READER IS SAFE ON UNTRUSTED BYTES:
  *   whatever the input, it returns an error or an asset whose every pointer
  *   and index lies inside the file. It is fuzzed (tests/formats).
- *   fur_asset_view() then gives typed pointers straight into the mapping.
+ *   fur_asset_view() then gives typed pointers straight into the asset's bytes.
  *
  *   Writing.  fur_writer_create(), fur_writer_add() per chunk, then
  *   fur_writer_commit(): the file is written to a temporary file beside the
@@ -114,7 +116,7 @@ enum { FUR_TEXTURE_RG8 = 1, FUR_TEXTURE_RGBA8 = 2 };
 #define FUR_MAX_LEVELS 15
 typedef struct fur_texture {
     uint32_t width, height, levels, format;
-    const uint8_t *level_data[FUR_MAX_LEVELS]; /* into the mapping */
+    const uint8_t *level_data[FUR_MAX_LEVELS]; /* into the asset's bytes */
     uint64_t level_size[FUR_MAX_LEVELS];
 } fur_texture;
 

@@ -2,7 +2,7 @@
  *
  * WHAT IT DOES
  *   Loads a .fur asset (formats/FORMAT.md) through the checked formats/ reader and
- *   uploads it to OpenGL straight from the mapping: vertex buffers, the fin records
+ *   uploads it to OpenGL straight from the bytes read (a file is read, not mapped): vertex buffers, the fin records
  *   and the two textures, with no per-vertex work on the CPU. Each furrt_draw() then
  *   draws, in this order:
  *     1. the opaque base mesh (depth writes on);
