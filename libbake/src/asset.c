@@ -83,6 +83,45 @@ static uint64_t hash_file(const char *path, int *ok)
 }
 
 /* The META chunk: who made the asset from what, with which options, and what validation said. */
+/* META must be UTF-8 (FORMAT.md) but file names are any bytes: each byte that
+ * is not part of a well-formed UTF-8 sequence becomes U+FFFD (inside a JSON
+ * string, where cJSON put it). Takes text (cJSON's allocation); returns a
+ * bake_malloc'd copy or NULL. */
+static char *utf8_clean(char *text)
+{
+    size_t n = strlen(text);
+    char *out = n < (SIZE_MAX - 1) / 3 ? bake_malloc(3 * n + 1) : NULL;
+    if (out) {
+        size_t k = 0;
+        const unsigned char *p = (const unsigned char *)text, *e = p + n;
+        while (p < e) {
+            unsigned char c = *p;
+            size_t len = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3
+                       : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+            if (len > (size_t)(e - p))
+                len = 0;
+            for (size_t i = 1; i < len; i++)
+                if ((p[i] & 0xC0) != 0x80)
+                    len = 0;
+            if (len > 1 && ((c == 0xE0 && p[1] < 0xA0) || (c == 0xED && p[1] > 0x9F) ||
+                            (c == 0xF0 && p[1] < 0x90) || (c == 0xF4 && p[1] > 0x8F)))
+                len = 0;
+            if (len) {
+                memcpy(out + k, p, len);
+                k += len;
+                p += len;
+            } else {
+                memcpy(out + k, "\xEF\xBF\xBD", 3);
+                k += 3;
+                p++;
+            }
+        }
+        out[k] = 0;
+    }
+    cJSON_free(text);
+    return out;
+}
+
 static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hair_map *hair,
                        const bake_report *report, const bake_stats *stats)
 {
@@ -144,7 +183,7 @@ static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hai
     }
     char *text = cJSON_PrintUnformatted(root);
     cJSON_Delete(root);
-    return text;
+    return text ? utf8_clean(text) : NULL;
 }
 
 static bake_result write_maps(const char *dir, const bake_hair_map *hair, const bake_texture *base,
@@ -487,7 +526,7 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
 
 done:
     stats->total_seconds = now() - t_start;
-    cJSON_free(meta);
+    bake_free(meta);
     bake_free(color);
     bake_fin_set_free(&fins);
     bake_edges_free(&edges);

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "bake/bake.h"
+#include "fur_sample.h"
 #include "testutil.h"
 
 static const char *furbake_exe;
@@ -532,6 +533,60 @@ static void test_exit_codes(void **state)
     free(e);
 }
 
+static int has_byte(const char *path, unsigned char b)
+{
+    size_t n = 0;
+    unsigned char *d = test_slurp(path, &n);
+    assert_non_null(d);
+    int found = memchr(d, b, n) != NULL;
+    free(d);
+    return found;
+}
+
+/* info prints what a hostile asset holds without passing terminal escapes
+ * through, and its --json is valid JSON whatever META holds. */
+static void test_info_escapes(void **state)
+{
+    (void)state;
+    char p[1100], args[4096], out[1200];
+    fur_sample s;
+    /* META with an escape sequence (not valid JSON: the reader refuses it) in a file named with one */
+    fur_sample_init(&s);
+    s.meta = "{\"a\":\"\x1b]0;owned\x07\x1b[2J\"}";
+    snprintf(p, sizeof p, "%s/esc\x1b[1m.fur", work);
+    assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+    snprintf(out, sizeof out, "%s/info-esc.txt", work);
+    snprintf(args, sizeof args, "info '%s' > '%s'", p, out);
+    assert_int_equal(run(args), 1);
+    assert_false(has_byte(out, 0x1b));
+    assert_false(has_byte(out, 0x07));
+    char *t = (char *)test_slurp(out, NULL);
+    assert_non_null(strstr(t, "\\x1b]0;owned"));
+    assert_non_null(strstr(t, "META"));
+    free(t);
+    snprintf(args, sizeof args, "info '%s' --json > %s/info-esc.json", p, work);
+    assert_int_equal(run(args), 1);
+    cJSON *j = load_json("info-esc.json");
+    assert_false(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(j, "ok")));
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(j, "error"), "code")->valuestring,
+                        "layout");
+    cJSON_Delete(j);
+    /* valid JSON holding a C1 control (U+009B, a CSI to some terminals): whole, but escaped in text */
+    fur_sample_init(&s);
+    s.meta = "{\"a\":\"x\xc2\x9b" "31mred\"}";
+    snprintf(p, sizeof p, "%s/c1.fur", work);
+    assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+    snprintf(args, sizeof args, "info %s > %s", p, out);
+    assert_int_equal(run(args), 0);
+    assert_false(has_byte(out, 0x9b));
+    snprintf(args, sizeof args, "info %s --json > %s/info-c1.json", p, work);
+    assert_int_equal(run(args), 0);
+    j = load_json("info-c1.json");
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(j, "ok")));
+    assert_non_null(cJSON_GetObjectItemCaseSensitive(j, "meta"));
+    cJSON_Delete(j);
+}
+
 /* The top-level help lists every command. */
 static void test_help_lists_commands(void **state)
 {
@@ -571,6 +626,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_strict_numbers_and_colours),
         cmocka_unit_test(test_exit_codes),
         cmocka_unit_test(test_help_lists_commands),
+        cmocka_unit_test(test_info_escapes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

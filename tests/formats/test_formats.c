@@ -434,6 +434,99 @@ static void test_truncated_while_opening(void **state)
     unlink(fifo);
 }
 
+/* What FORMAT.md promises is checked even when the checksums match: META a
+ * UTF-8 JSON object, PARM's reserved bytes and unknown flags zero,
+ * length_variation in 0..1, EDGE sorted by (v0, v1) once each, FINS reserved 0. */
+static fur_result write_open(const fur_sample *s, const char *name, fur_error *err)
+{
+    assert_int_equal(fur_sample_write(s, path_in(name), 0, NULL, NULL), FUR_OK);
+    fur_asset *a = NULL;
+    fur_result r = fur_open_file(path_in(name), &a, err);
+    fur_close(a);
+    return r;
+}
+
+static void test_format_promises(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_error err = {0};
+    static const char *const bad_meta[] = {
+        "", "not json", "{\"a\":1", "[1,2]", "\"str\"", "{\"a\":1}x", "{\"a\":\"\x1b[2J\"}", "{\"a\":\"\xff\"}",
+        "{\"a\":\"\xc0\xaf\"}", "{\"a\":\"\xed\xa0\x80\"}", "{\"a\":01}", "{\"a\":1.}", "{\"a\":tru}",
+        "{\"a\":\"\\x\"}", "{'a':1}", "{\"a\":1,}", "{\"a\" 1}", "{\"a\":NaN}",
+    };
+    for (size_t i = 0; i < sizeof bad_meta / sizeof bad_meta[0]; i++) {
+        fur_sample_init(&s);
+        s.meta = bad_meta[i];
+        if (write_open(&s, "m.fur", &err) != FUR_ERR_LAYOUT)
+            fail_msg("META accepted: %s", bad_meta[i]);
+        assert_non_null(strstr(err.message, "META"));
+    }
+    /* nesting deeper than the reader follows: refused, not a stack overflow */
+    char deep[4096];
+    size_t k = 0;
+    deep[k++] = '{';
+    deep[k++] = '"';
+    deep[k++] = 'a';
+    deep[k++] = '"';
+    deep[k++] = ':';
+    for (int i = 0; i < 1500; i++)
+        deep[k++] = '[';
+    for (int i = 0; i < 1500; i++)
+        deep[k++] = ']';
+    deep[k++] = '}';
+    deep[k] = 0;
+    fur_sample_init(&s);
+    s.meta = deep;
+    assert_int_equal(write_open(&s, "m.fur", &err), FUR_ERR_LAYOUT);
+    static const char *const good_meta[] = {
+        "{}", " {\"a\": [1, -2.5e3, true, false, null, {\"b\": \"\\u00e9\\n\"}]} ", "{\"name\":\"h\xc3\xa9\xe2\x82\xac\xf0\x9f\x90\x88\"}",
+    };
+    for (size_t i = 0; i < sizeof good_meta / sizeof good_meta[0]; i++) {
+        fur_sample_init(&s);
+        s.meta = good_meta[i];
+        if (write_open(&s, "m.fur", &err) != FUR_OK)
+            fail_msg("META refused: %s (%s)", good_meta[i], err.message);
+    }
+
+    fur_sample_init(&s);
+    s.params.reserved[17] = 1;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "reserved byte 93"));
+    fur_sample_init(&s);
+    s.params.flags = 2;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "flags"));
+    fur_sample_init(&s);
+    s.params.flags = FUR_PARAMS_NONMANIFOLD_FINS;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_OK);
+    fur_sample_init(&s);
+    s.params.length_variation = 2.0f;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "length_variation"));
+    fur_sample_init(&s);
+    s.params.length_variation = 1.0f;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_OK);
+
+    fur_sample_init(&s); /* two edges swapped (the fins follow them) */
+    fur_edge e2 = s.edges[2];
+    s.edges[2] = s.edges[3];
+    s.edges[3] = e2;
+    s.fins[2].edge = 3;
+    s.fins[3].edge = 2;
+    assert_int_equal(write_open(&s, "e.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "EDGE: edge 3"));
+    fur_sample_init(&s); /* one edge twice */
+    s.edges[4] = s.edges[3];
+    assert_int_equal(write_open(&s, "e.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "sorted"));
+    fur_sample_init(&s);
+    s.fins[1].reserved = 1.0f;
+    assert_int_equal(write_open(&s, "f.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "FINS: fin 1"));
+}
+
 /* fur_open_file_into: the same checks, reading into the caller's buffer. */
 static void test_open_into_buffer(void **state)
 {
@@ -499,6 +592,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
         cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),
         cmocka_unit_test(test_stale_temps_removed), cmocka_unit_test(test_truncated_while_opening),
+        cmocka_unit_test(test_format_promises),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

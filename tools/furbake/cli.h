@@ -48,8 +48,11 @@ void cli_print_report(const bake_report *r, const char *name, int verbose);
 /* --ignore / --severity lists; return the offending item or NULL. */
 const char *cli_parse_codes(char *list, uint32_t *mask);
 const char *cli_parse_severities(char *list, bake_validate_desc *d);
-/* A JSON string literal for s. */
+/* A JSON string literal for s: valid JSON whatever the bytes (controls escaped,
+ * bytes that are not UTF-8 as U+FFFD). */
 void cli_json_string(FILE *f, const char *s);
+/* s for a terminal: control characters and bytes that are not UTF-8 as \xNN. */
+void cli_print_safe(FILE *f, const char *s);
 
 /* An output file and the option that named it, for cli_check_outputs. */
 typedef struct cli_output {

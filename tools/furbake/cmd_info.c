@@ -27,7 +27,10 @@ static const char *status_name(int s)
 
 static void print_text(const char *path, const fur_inspection *in)
 {
-    printf("%s: %s\n", path, in->verdict == FUR_OK ? "ok" : in->verdict_error.message);
+    cli_print_safe(stdout, path);
+    fputs(": ", stdout);
+    cli_print_safe(stdout, in->verdict == FUR_OK ? "ok" : in->verdict_error.message);
+    fputc('\n', stdout);
     if (in->header_read)
         printf("format %u.%u, %llu bytes (header says %llu), %u chunks\n", in->major, in->minor,
                (unsigned long long)in->actual_size, (unsigned long long)in->file_size, in->chunk_count);
@@ -49,8 +52,12 @@ static void print_text(const char *path, const fur_inspection *in)
                (double)p->bounds_min[2], (double)p->bounds_max[0], (double)p->bounds_max[1],
                (double)p->bounds_max[2]);
     }
-    if (in->meta)
-        printf("meta: %s\n", in->meta);
+    if (in->meta) {
+        /* META comes from the file: a broken asset's may hold anything (escape sequences). */
+        fputs("meta: ", stdout);
+        cli_print_safe(stdout, in->meta);
+        fputc('\n', stdout);
+    }
 }
 
 static void print_json(const char *path, const fur_inspection *in)
@@ -89,7 +96,8 @@ static void print_json(const char *path, const fur_inspection *in)
                (double)p->bounds_min[1], (double)p->bounds_min[2], (double)p->bounds_max[0],
                (double)p->bounds_max[1], (double)p->bounds_max[2]);
     }
-    /* META is JSON written by the bake; a broken asset's META may not be, so it is embedded only when whole. */
+    /* The reader proves META is a UTF-8 JSON object when the asset is whole; a broken asset's may be
+     * anything, so it is embedded only then. */
     if (in->meta && in->verdict == FUR_OK)
         printf(",\n\"meta\": %s", in->meta);
     printf("\n}\n");
@@ -128,8 +136,11 @@ int cmd_info(int argc, char **argv)
         print_json(path, &in);
     else
         print_text(path, &in);
-    if (in.verdict != FUR_OK && !json)
-        fprintf(stderr, "furbake info: %s\n", in.verdict_error.message);
+    if (in.verdict != FUR_OK && !json) {
+        fputs("furbake info: ", stderr);
+        cli_print_safe(stderr, in.verdict_error.message);
+        fputc('\n', stderr);
+    }
     int rc = in.verdict == FUR_OK ? EXIT_PASS : EXIT_ERRORS;
     fur_inspection_free(&in);
     return rc;

@@ -179,20 +179,66 @@ const char *cli_parse_severities(char *list, bake_validate_desc *d)
     return NULL;
 }
 
-/* JSON string escaping for the few strings the tool writes itself. */
+/* Length of the well-formed UTF-8 sequence at s (1..4), 0 if it is not one. */
+static size_t utf8_len(const unsigned char *s)
+{
+    unsigned char c = s[0];
+    if (c < 0x80)
+        return 1;
+    size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    for (size_t i = 1; i < len; i++)
+        if ((s[i] & 0xC0) != 0x80)
+            return 0;
+    if (len > 1 && ((c == 0xE0 && s[1] < 0xA0) || (c == 0xED && s[1] > 0x9F) || (c == 0xF0 && s[1] < 0x90) ||
+                    (c == 0xF4 && s[1] > 0x8F)))
+        return 0;
+    return len;
+}
+
+/* JSON string escaping for the strings the tool writes itself: always valid
+ * JSON; control characters (C0, DEL, C1) escaped; a byte that is not UTF-8
+ * becomes U+FFFD. */
 void cli_json_string(FILE *f, const char *s)
 {
     fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        unsigned char c = *p;
+        size_t n = utf8_len(p);
+        if (c == '"' || c == '\\') {
             fprintf(f, "\\%c", c);
-        else if (c < 0x20)
+        } else if (c < 0x20 || c == 0x7f) {
             fprintf(f, "\\u%04x", c);
-        else
-            fputc(c, f);
+        } else if (n == 0) {
+            fputs("\\ufffd", f);
+            n = 1;
+        } else if (n == 2 && c == 0xC2 && p[1] < 0xA0) {
+            fprintf(f, "\\u%04x", p[1]); /* C1 control */
+        } else {
+            fwrite(p, 1, n, f);
+        }
+        p += n ? n : 1;
     }
     fputc('"', f);
+}
+
+/* Text for a terminal: printable UTF-8 as it is; control characters (C0, DEL,
+ * C1: escape sequences) and bytes that are not UTF-8 as \xNN. */
+void cli_print_safe(FILE *f, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        size_t n = utf8_len(p);
+        if (n == 0 || *p < 0x20 || *p == 0x7f || (n == 2 && p[0] == 0xC2 && p[1] < 0xA0)) {
+            size_t k = n ? n : 1;
+            for (size_t i = 0; i < k; i++)
+                fprintf(f, "\\x%02x", p[i]);
+            p += k;
+        } else {
+            fwrite(p, 1, n, f);
+            p += n;
+        }
+    }
 }
 
 void cli_print_report(const bake_report *r, const char *name, int verbose)
