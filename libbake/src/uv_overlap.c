@@ -21,15 +21,19 @@
  *     triangle's is round-off of the clip and is not counted.
  * Degenerate UV triangles have no interior and take no part.
  *
- * Coverage: the sum over triangles of their area inside [0,1]^2 (clipped the
- * same way), minus the sum over overlapping pairs of their intersection's area
- * inside [0,1]^2 (inclusion-exclusion to the second order). That is exact when
- * no point of the square lies in three or more triangles; with deeper stacks
- * it undercounts (Bonferroni: it is then a lower bound, clamped at 0).
+ * Coverage: the area of the union of the UV triangles inside [0,1]^2. Triangles
+ * that overlap nothing add their area inside the square (clipped the same
+ * way); each cluster of overlapping triangles adds the exact area of its union
+ * (a slab sweep, see coverage_exact below), however deeply they stack. Only
+ * when the pair budget ran out or a cluster's sweep would exceed its work
+ * budget does it fall back to inclusion-exclusion to the second order (a lower
+ * bound, Bonferroni, clamped at 0), and the finding says so.
  */
 #include "validate_internal.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define BV_OVERLAP_REL 1e-6
@@ -162,6 +166,249 @@ static int64_t cell_hi(double hi, int64_t lo_cell, double v0, double s, int64_t 
     return i < g ? i : g - 1;
 }
 
+/* --- coverage where triangles overlap: the exact area of their union ----------
+ *
+ * Overlapping pairs join triangles into clusters (union-find). A cluster's
+ * union inside [0,1]^2 is integrated over vertical slabs between every x where
+ * the cross-section can change shape: the triangles' vertices, the crossings
+ * of their edges with each other (for the overlapping pairs) and with y = 0
+ * and y = 1, and the square's sides. Inside a slab every interval end is a
+ * linear function of x and none cross, so the union's length is linear and the
+ * midpoint rule is exact. A cluster whose sweep would exceed the work budget
+ * falls back to inclusion-exclusion (a lower bound when three or more stack). */
+
+typedef struct ov_pair {
+    uint32_t a, b;   /* indices into ids */
+    double in_unit;  /* their intersection's area inside [0,1]^2 */
+} ov_pair;
+
+static uint32_t uf_find(uint32_t *parent, uint32_t x)
+{
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+typedef struct ival {
+    double lo, hi;
+} ival;
+
+static int cmp_ival(const void *a, const void *b)
+{
+    const ival *x = a, *y = b;
+    return x->lo < y->lo ? -1 : x->lo > y->lo;
+}
+
+/* x where segments pq and rs cross (strictly inside both), or NAN. */
+static double cross_x(pt p, pt q, pt r, pt s)
+{
+    double dx = q.x - p.x, dy = q.y - p.y, ex = s.x - r.x, ey = s.y - r.y;
+    double den = dx * ey - dy * ex;
+    if (den == 0)
+        return NAN;
+    double t = ((r.x - p.x) * ey - (r.y - p.y) * ex) / den;
+    double u = ((r.x - p.x) * dy - (r.y - p.y) * dx) / den;
+    if (!(t > 0 && t < 1 && u > 0 && u < 1))
+        return NAN;
+    return p.x + t * dx;
+}
+
+/* The triangle's y-extent at x (x strictly inside its x-extent); 0 if none. */
+static int y_range(const pt v[3], double x, double *lo, double *hi)
+{
+    double a = INFINITY, b = -INFINITY;
+    for (int k = 0; k < 3; k++) {
+        pt p = v[k], q = v[(k + 1) % 3];
+        if (p.x == q.x || x < (p.x < q.x ? p.x : q.x) || x > (p.x > q.x ? p.x : q.x))
+            continue;
+        double y = p.y + (x - p.x) * (q.y - p.y) / (q.x - p.x);
+        a = y < a ? y : a;
+        b = y > b ? y : b;
+    }
+    *lo = a;
+    *hi = b;
+    return a < b;
+}
+
+#define UNION_WORK_BUDGET (64ull << 20)
+
+/* The union's area inside [0,1]^2 of the cluster's members (indices into ids),
+ * or -1 when the sweep would exceed the budget or memory runs out. */
+static double cluster_union(const bv_ctx *c, const uint32_t *ids, const uint32_t *mem, uint32_t nm,
+                            const ov_pair *pairs, const uint32_t *pair_ix, uint32_t np, uint64_t *work)
+{
+    size_t nx = 2 + 9 * (size_t)nm + 9 * (size_t)np;
+    double *xs = bake_malloc(bake_mul_size(nx, sizeof *xs));
+    pt *tri = bake_malloc(bake_mul_size(nm, sizeof(pt) * 3));
+    ival *iv = bake_malloc(bake_mul_size(nm, sizeof *iv));
+    double result = -1;
+    if (!xs || !tri || !iv)
+        goto out;
+    size_t k = 0;
+    xs[k++] = 0;
+    xs[k++] = 1;
+    for (uint32_t i = 0; i < nm; i++) {
+        pt *v = &tri[3 * (size_t)i];
+        load_tri(c, ids[mem[i]], v);
+        for (int e = 0; e < 3; e++) {
+            pt p = v[e], q = v[(e + 1) % 3];
+            xs[k++] = p.x;
+            for (int side = 0; side < 2; side++) {
+                double y = side;
+                if ((p.y - y) * (q.y - y) < 0)
+                    xs[k++] = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+            }
+        }
+    }
+    for (uint32_t i = 0; i < np; i++) {
+        pt P[3], Q[3];
+        load_tri(c, ids[pairs[pair_ix[i]].a], P);
+        load_tri(c, ids[pairs[pair_ix[i]].b], Q);
+        for (int e = 0; e < 3; e++)
+            for (int f = 0; f < 3; f++) {
+                double x = cross_x(P[e], P[(e + 1) % 3], Q[f], Q[(f + 1) % 3]);
+                if (x == x)
+                    xs[k++] = x;
+            }
+    }
+    qsort(xs, k, sizeof *xs, cmp_double);
+    double area = 0;
+    for (size_t i = 0; i + 1 < k; i++) {
+        double x0 = xs[i] < 0 ? 0 : xs[i], x1 = xs[i + 1] > 1 ? 1 : xs[i + 1];
+        if (!(x1 > x0))
+            continue;
+        double xm = 0.5 * (x0 + x1);
+        uint32_t n = 0;
+        *work += nm;
+        if (*work > UNION_WORK_BUDGET)
+            goto out;
+        for (uint32_t t = 0; t < nm; t++) {
+            double lo, hi;
+            if (!y_range(&tri[3 * (size_t)t], xm, &lo, &hi))
+                continue;
+            lo = lo < 0 ? 0 : lo;
+            hi = hi > 1 ? 1 : hi;
+            if (hi > lo)
+                iv[n++] = (ival){lo, hi};
+        }
+        qsort(iv, n, sizeof *iv, cmp_ival);
+        double len = 0, cur_lo = 0, cur_hi = -1;
+        for (uint32_t t = 0; t < n; t++) {
+            if (iv[t].lo > cur_hi) {
+                if (cur_hi > cur_lo)
+                    len += cur_hi - cur_lo;
+                cur_lo = iv[t].lo;
+                cur_hi = iv[t].hi;
+            } else if (iv[t].hi > cur_hi) {
+                cur_hi = iv[t].hi;
+            }
+        }
+        if (cur_hi > cur_lo)
+            len += cur_hi - cur_lo;
+        area += (x1 - x0) * len;
+    }
+    result = area;
+out:
+    bake_free(xs);
+    bake_free(tri);
+    bake_free(iv);
+    return result;
+}
+
+/* Coverage of [0,1]^2: triangles that overlap nothing add their area inside;
+ * each cluster of overlapping ones adds its union's (exact, or the
+ * inclusion-exclusion bound when over budget). *exact = 0 when some cluster
+ * fell back. Returns -1 when memory ran out. */
+static double coverage_exact(const bv_ctx *c, const uint32_t *ids, uint32_t m, const double *inside_of,
+                             const ov_pair *pairs, uint64_t np, int *exact)
+{
+    *exact = 1;
+    uint32_t *parent = bake_malloc(bake_mul_size(m ? m : 1, sizeof *parent));
+    uint32_t *count = bake_calloc(m ? m : 1, sizeof *count);
+    uint32_t *pcount = bake_calloc(m ? m : 1, sizeof *pcount);
+    if (!parent || !count || !pcount || np > UINT32_MAX) {
+        bake_free(parent);
+        bake_free(count);
+        bake_free(pcount);
+        return -1;
+    }
+    for (uint32_t j = 0; j < m; j++)
+        parent[j] = j;
+    for (uint64_t i = 0; i < np; i++) {
+        uint32_t a = uf_find(parent, pairs[i].a), b = uf_find(parent, pairs[i].b);
+        if (a != b)
+            parent[a < b ? b : a] = a < b ? a : b;
+    }
+    double cov = 0;
+    for (uint32_t j = 0; j < m; j++) {
+        uint32_t r = uf_find(parent, j);
+        parent[j] = r;
+        count[r]++;
+        if (r == j && c->r->triangle_flags[ids[j]] & BAKE_TRI_OVERLAP)
+            continue;
+        if (!(c->r->triangle_flags[ids[j]] & BAKE_TRI_OVERLAP))
+            cov += inside_of[j];
+    }
+    for (uint64_t i = 0; i < np; i++)
+        pcount[parent[pairs[i].a]]++;
+    /* members and pairs of each cluster, grouped by root (counting sort) */
+    uint32_t *mstart = bake_malloc(bake_mul_size((size_t)m + 1, sizeof *mstart));
+    uint32_t *pstart = bake_malloc(bake_mul_size((size_t)m + 1, sizeof *pstart));
+    uint32_t *mem = bake_malloc(bake_mul_size(m ? m : 1, sizeof *mem));
+    uint32_t *pix = bake_malloc(bake_mul_size(np ? (size_t)np : 1, sizeof *pix));
+    double result = -1;
+    if (!mstart || !pstart || !mem || !pix)
+        goto out;
+    mstart[0] = pstart[0] = 0;
+    for (uint32_t j = 0; j < m; j++) {
+        mstart[j + 1] = mstart[j] + count[j];
+        pstart[j + 1] = pstart[j] + pcount[j];
+    }
+    memset(count, 0, (size_t)m * sizeof *count);
+    memset(pcount, 0, (size_t)m * sizeof *pcount);
+    for (uint32_t j = 0; j < m; j++)
+        mem[mstart[parent[j]] + count[parent[j]]++] = j;
+    for (uint64_t i = 0; i < np; i++) {
+        uint32_t r = parent[pairs[i].a];
+        pix[pstart[r] + pcount[r]++] = (uint32_t)i;
+    }
+    uint64_t work = 0;
+    for (uint32_t r = 0; r < m; r++) {
+        uint32_t nm = mstart[r + 1] - mstart[r], npr = pstart[r + 1] - pstart[r];
+        if (!npr)
+            continue;
+        double u = cluster_union(c, ids, mem + mstart[r], nm, pairs, pix + pstart[r], npr, &work);
+        if (u < 0) {
+            *exact = 0;
+            u = 0;
+            for (uint32_t i = 0; i < nm; i++)
+                u += inside_of[mem[mstart[r] + i]];
+            for (uint32_t i = 0; i < npr; i++)
+                u -= pairs[pix[pstart[r] + i]].in_unit;
+            u = u < 0 ? 0 : u;
+        }
+        cov += u;
+    }
+    result = cov;
+out:
+    bake_free(parent);
+    bake_free(count);
+    bake_free(pcount);
+    bake_free(mstart);
+    bake_free(pstart);
+    bake_free(mem);
+    bake_free(pix);
+    return result;
+}
+
 bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
 {
     bake_report *r = c->r;
@@ -206,6 +453,9 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
     }
     uint64_t pairs = 0, tests = 0;
     double area = 0, cover_overlap = 0;
+    ov_pair *plist = NULL; /* the overlapping pairs, for the coverage's union */
+    size_t plist_cap = 0;
+    int plist_lost = 0;
     int truncated = 0;
     uint32_t *start = NULL, *items = NULL;
     bv_examples *ex = &c->note[BAKE_CHECK_UV_OVERLAP].ex;
@@ -338,7 +588,20 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
                         e.v = sy / k;
                         bv_add_example(ex, &e);
                     }
-                    cover_overlap += area_in_unit(buf, k, tmp);
+                    double in_unit = area_in_unit(buf, k, tmp);
+                    cover_overlap += in_unit;
+                    if (!plist_lost && pairs > plist_cap) {
+                        size_t cap = plist_cap ? 2 * plist_cap : 256;
+                        ov_pair *np = bake_realloc(plist, bake_mul_size(cap, sizeof *np));
+                        if (np) {
+                            plist = np;
+                            plist_cap = cap;
+                        } else {
+                            plist_lost = 1;
+                        }
+                    }
+                    if (!plist_lost)
+                        plist[pairs - 1] = (ov_pair){L[a], L[b], in_unit};
                 }
             }
         }
@@ -362,23 +625,37 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
     /* coverage */
     double t0 = bv_now();
     double inside = 0;
+    double *inside_of = pairs ? bake_malloc(bake_mul_size(m ? m : 1, sizeof *inside_of)) : NULL;
     for (uint32_t j = 0; j < m; j++) {
         const float *B = &box[4 * (size_t)j];
         double a = fabs(c->uv_area[ids[j]]);
-        if (B[0] >= 0 && B[1] >= 0 && B[2] <= 1 && B[3] <= 1) {
-            inside += a;
-            continue;
+        if (!(B[0] >= 0 && B[1] >= 0 && B[2] <= 1 && B[3] <= 1)) {
+            a = 0;
+            if (!(B[2] <= 0 || B[3] <= 0 || B[0] >= 1 || B[1] >= 1)) {
+                load_tri(c, ids[j], buf);
+                a = area_in_unit(buf, 3, tmp);
+            }
         }
-        if (B[2] <= 0 || B[3] <= 0 || B[0] >= 1 || B[1] >= 1)
-            continue;
-        load_tri(c, ids[j], buf);
-        inside += area_in_unit(buf, 3, tmp);
+        inside += a;
+        if (inside_of)
+            inside_of[j] = a;
     }
     double cov = inside - cover_overlap;
+    int exact = !pairs, bounded = 0;
+    if (pairs && inside_of && !plist_lost && !truncated) {
+        double u = coverage_exact(c, ids, m, inside_of, plist, pairs, &exact);
+        if (u >= 0)
+            cov = u;
+        else
+            exact = 0;
+    }
+    bounded = !exact;
     r->coverage = cov < 0 ? 0 : cov > 1 ? 1 : cov;
     bv_note_set(c, BAKE_CHECK_UV_COVERAGE, m, BAKE_SEVERITY_INFO,
                 "the UV triangles cover %.4g%% of [0,1]^2 (overlap counted once%s)",
-                100 * r->coverage, pairs ? "; exact unless three or more triangles stack" : "");
+                100 * r->coverage, bounded ? "; a lower bound: the overlap was too large to resolve exactly" : "");
+    bake_free(inside_of);
+    bake_free(plist);
     *coverage_seconds = bv_now() - t0;
     bake_free(ids);
     bake_free(box);

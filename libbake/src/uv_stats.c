@@ -78,6 +78,17 @@ bake_result bv_areas(bv_ctx *c)
             neg -= 0.5 * o;
         }
     }
+    /* A hair needs a triangle with surface (to stand on) and UV area (to be drawn in). */
+    if (c->uv && c->T > 0) {
+        uint64_t carriers = 0;
+        for (uint32_t t = 0; t < c->T && !carriers; t++)
+            carriers += !c->skip_topo[t] && !c->skip_uv[t] &&
+                        !(r->triangle_flags[t] & (BAKE_TRI_DEGENERATE_3D | BAKE_TRI_DEGENERATE_UV));
+        if (!carriers)
+            bv_note_set(c, BAKE_CHECK_NO_HAIR_AREA, c->T, BAKE_SEVERITY_ERROR,
+                        "none of the %u triangles has area both in 3D and in UV set %u: nothing can carry "
+                        "a hair", c->T, c->d.uv_set);
+    }
     r->world_area = world;
     r->uv_area = uvsum;
     r->degenerate_3d = deg3;

@@ -505,6 +505,19 @@ static void test_exit_codes(void **state)
         if (run(args) != cases[i].code)
             fail_msg("bake %s: expected %d", cases[i].name, cases[i].code);
     }
+    /* no triangle with 3D area: fails validation with its own code (no "nan"), and bake refuses it */
+    snprintf(p, sizeof p, "%s/flat.obj", dir);
+    write_text(p, "v 0 0 0\nv 1 0 0\nv 2 0 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+    snprintf(args, sizeof args, "validate %s", p);
+    assert_int_equal(run(args), 1);
+    char *fe = last_stderr();
+    assert_non_null(strstr(fe, "mesh.no_hair_area"));
+    assert_null(strstr(fe, "nan"));
+    free(fe);
+    snprintf(args, sizeof args, "bake %s -o %s/flat.fur", p, dir);
+    assert_int_equal(run(args), 1);
+    snprintf(p, sizeof p, "%s/flat.fur", dir);
+    assert_false(exists(p));
     static const char *const usage[] = {"builtin:cube", "builtin:sphere:1", "builtin:torus:x"};
     for (size_t i = 0; i < 3; i++) {
         snprintf(args, sizeof args, "validate %s -q", usage[i]);

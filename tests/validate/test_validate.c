@@ -354,6 +354,118 @@ static void test_overlap_matches_brute_force(void **state)
 #undef RND
 }
 
+/* Coverage is the union's area however deeply triangles stack: three (and a
+ * hundred) copies of one half-square triangle cover 50%, and a dense random
+ * scatter agrees with a point-sampled reference. */
+static int in_tri(const float *a, const float *b, const float *c, double x, double y)
+{
+    double d1 = (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
+    double d2 = (c[0] - b[0]) * (y - b[1]) - (c[1] - b[1]) * (x - b[0]);
+    double d3 = (a[0] - c[0]) * (y - c[1]) - (a[1] - c[1]) * (x - c[0]);
+    return (d1 >= 0 && d2 >= 0 && d3 >= 0) || (d1 <= 0 && d2 <= 0 && d3 <= 0);
+}
+
+static void test_coverage_deep_stacks(void **state)
+{
+    (void)state;
+    const int copies[] = {3, 4, 100};
+    for (int k = 0; k < 3; k++) {
+        mb *b = mb_new();
+        for (int i = 0; i < copies[k]; i++) {
+            uint32_t v0 = mb_vertex(b, 0, 0, (float)i, 0, 0), v1 = mb_vertex(b, 1, 0, (float)i, 1, 0),
+                     v2 = mb_vertex(b, 0, 1, (float)i, 0, 1);
+            mb_tri(b, v0, v1, v2);
+        }
+        bake_mesh *m = mb_mesh(b, 1);
+        bake_report *r = validate_or_die(m, NULL);
+        if (!(fabs(r->coverage - 0.5) < 1e-9))
+            fail_msg("%d copies: coverage %.12g, expected 0.5", copies[k], r->coverage);
+        bake_report_free(r);
+        bake_mesh_free(m);
+        free(b);
+    }
+    /* three shifted copies of a square: union 0.5 x 0.7 */
+    mb *b = mb_new();
+    for (int i = 0; i < 3; i++)
+        mb_grid(b, 1, 1, 2.0f * (float)i, 0, 0, 1, 1, 0.25f, 0.1f + 0.1f * (float)i, 0.5f, 0.5f);
+    bake_mesh *m = mb_mesh(b, 1);
+    bake_report *r = validate_or_die(m, NULL);
+    if (!(fabs(r->coverage - 0.35) < 1e-7)) /* the corners are floats */
+        fail_msg("shifted squares: coverage %.12g, expected 0.35", r->coverage);
+    bake_report_free(r);
+    bake_mesh_free(m);
+    free(b);
+
+    /* a dense scatter, stacked many deep, partly outside the square */
+    b = mb_new();
+    uint32_t seed = 777;
+    const int N = 150;
+    for (int t = 0; t < N; t++) {
+        float cx = lcg(&seed) * 0.8f + 0.1f, cy = lcg(&seed) * 0.8f + 0.1f, sz = 0.1f + 0.3f * lcg(&seed);
+        uint32_t v0 = mb_vertex(b, (float)t, 0, 0, cx + sz * (lcg(&seed) - 0.5f), cy + sz * (lcg(&seed) - 0.5f));
+        uint32_t v1 = mb_vertex(b, (float)t + 1, 0, 0, cx + sz * (lcg(&seed) - 0.5f), cy + sz * (lcg(&seed) - 0.5f));
+        uint32_t v2 = mb_vertex(b, (float)t, 1, 0, cx + sz * (lcg(&seed) - 0.5f), cy + sz * (lcg(&seed) - 0.5f));
+        mb_tri(b, v0, v1, v2);
+    }
+    m = mb_mesh(b, 1);
+    r = validate_or_die(m, NULL);
+    const int S = 1000;
+    uint64_t hit = 0;
+    for (int y = 0; y < S; y++)
+        for (int x = 0; x < S; x++) {
+            double px = (x + 0.5) / S, py = (y + 0.5) / S;
+            for (int t = 0; t < N; t++) {
+                const uint32_t *ix = &b->idx[3 * t];
+                if (in_tri(&b->uv[2 * ix[0]], &b->uv[2 * ix[1]], &b->uv[2 * ix[2]], px, py)) {
+                    hit++;
+                    break;
+                }
+            }
+        }
+    double ref = (double)hit / ((double)S * S);
+    if (!(fabs(r->coverage - ref) < 3e-3))
+        fail_msg("scatter: coverage %.6f, point-sampled %.6f", r->coverage, ref);
+    bake_report_free(r);
+    bake_mesh_free(m);
+    free(b);
+}
+
+/* Nothing that cannot carry a single hair passes: every triangle without 3D
+ * area, every one without UV area, or each lacking one of the two. */
+static void test_no_hair_area(void **state)
+{
+    (void)state;
+    for (int kind = 0; kind < 4; kind++) {
+        mb *b = mb_new();
+        for (int i = 0; i < 4; i++) {
+            float z = (float)i;
+            uint32_t v0, v1, v2;
+            int flat3d = kind == 0 || (kind == 2 && i % 2 == 0), flatuv = kind == 1 || (kind == 2 && i % 2 == 1);
+            if (kind == 3)
+                flat3d = flatuv = 0;
+            v0 = mb_vertex(b, 0, 0, z, 0.1f * (float)i, 0);
+            v1 = mb_vertex(b, 1, 0, z, 0.1f * (float)i + 0.05f, flatuv ? 0.0f : 0.05f);
+            v2 = mb_vertex(b, flat3d ? 2.0f : 0.0f, flat3d ? 0.0f : 1.0f, z, 0.1f * (float)i + 0.1f, 0);
+            mb_tri(b, v0, v1, v2);
+        }
+        bake_mesh *m = mb_mesh(b, 1);
+        bake_report *r = validate_or_die(m, NULL);
+        const bake_finding *f = bake_report_finding(r, BAKE_CHECK_NO_HAIR_AREA);
+        if (kind < 3) {
+            if (!f)
+                fail_msg("kind %d: no mesh.no_hair_area", kind);
+            assert_int_equal(f->severity, BAKE_SEVERITY_ERROR);
+            assert_true(r->failed);
+        } else {
+            assert_null(f);
+        }
+        bake_report_free(r);
+        bake_mesh_free(m);
+        free(b);
+    }
+    assert_string_equal(bake_check_code(BAKE_CHECK_NO_HAIR_AREA), "mesh.no_hair_area");
+}
+
 /* --- flipped, degenerate ----------------------------------------------- */
 
 static mb *flipped_mesh(void)
@@ -860,6 +972,7 @@ int main(void)
         cmocka_unit_test(test_outside_unfixable),
         cmocka_unit_test(test_overlap_known_area),
         cmocka_unit_test(test_overlap_touching),
+        cmocka_unit_test(test_coverage_deep_stacks), cmocka_unit_test(test_no_hair_area),
         cmocka_unit_test(test_overlap_matches_brute_force),
         cmocka_unit_test(test_flipped),
         cmocka_unit_test(test_degenerate),

@@ -55,6 +55,7 @@ typedef enum bake_check {
     BAKE_CHECK_UV_COVERAGE,           /* "uv.coverage": fraction of [0,1]^2 covered */
     BAKE_CHECK_UV_STRETCH,            /* "uv.stretch": 3D area / UV area per triangle */
     BAKE_CHECK_UV_TEXEL_DENSITY,      /* "uv.texel_density": texels per world unit at texture_size */
+    BAKE_CHECK_NO_HAIR_AREA,          /* "mesh.no_hair_area": no triangle has area both in 3D and in UV */
     BAKE_CHECK_COUNT_
 } bake_check;
 
