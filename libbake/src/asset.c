@@ -303,6 +303,36 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
                               FUR_MAX_FIN_SEGMENTS);
     d.hair.uv_set = d.uv_set;
     d.validate.uv_set = d.uv_set;
+    /* Parameters this mesh cannot take: refused before any work. */
+    if (!(d.weld_epsilon >= 0) || !isfinite(d.weld_epsilon))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d.weld_epsilon);
+    if (d.weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (uint32_t v = 0; v < mesh->vertex_count; v++)
+            for (int k = 0; k < 3; k++) {
+                double p = mesh->positions[3 * (size_t)v + k];
+                lo[k] = p < lo[k] ? p : lo[k];
+                hi[k] = p > hi[k] ? p : hi[k];
+            }
+        double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                           (hi[2] - lo[2]) * (hi[2] - lo[2]));
+        if (isfinite(diag) && d.weld_epsilon >= diag)
+            return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                                  "%s: weld epsilon %g is at least the mesh's size (bounding-box diagonal %g): "
+                                  "every vertex would weld into one, leaving no edges and no fins",
+                                  mesh->source, d.weld_epsilon, diag);
+    }
+    if (d.uv_set < mesh->uv_set_count && d.uv_set < BAKE_MAX_UV_SETS && mesh->uv[d.uv_set]) {
+        bake_hair_plan plan;
+        bake_error perr = {0};
+        bake_result pr = bake_hair_plan_make(mesh, &d.hair, &plan, &perr);
+        if (pr == BAKE_ERR_ARGUMENT) {
+            if (err)
+                *err = perr;
+            return pr;
+        }
+        /* other faults (an index out of range) are the validation's to report */
+    }
     stage_clock clk = {&d, stats, 0, BAKE_STAGE_VALIDATE};
     const double t_start = now();
 

@@ -21,6 +21,7 @@
 #include "bake/hairmap.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "hair_internal.h"
@@ -35,7 +36,7 @@
 #define MAX_SIZE 16384u  /* FORMAT.md: textures are 1..16384 wide */
 /* A guard against a density typed in the wrong units: beyond this the bake
  * would run for minutes and the texture could not show the hairs anyway. */
-#define MAX_HAIRS (1ull << 28)
+#define MAX_HAIRS BAKE_HAIR_MAX_HAIRS
 
 void bake_hair_defaults(const bake_mesh *mesh, bake_hair_desc *desc)
 {
@@ -284,6 +285,96 @@ static bake_result check(const bake_mesh *mesh, const bake_hair_desc *d, bake_er
     return BAKE_OK;
 }
 
+/* The ellipse's area in texels (1 for the root texel alone), at most the texture. */
+static double footprint_texels(const footprint *f, double size)
+{
+    double t = 1;
+    if (f->ellipse) {
+        double dq = f->qa * f->qc - f->qb * f->qb;
+        t += PI / sqrt(dq);
+    }
+    double all = size * size;
+    return t < all && t == t ? t : all;
+}
+
+bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_plan *plan,
+                                bake_error *err)
+{
+    if (!mesh || !desc || !plan)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_plan_make: mesh, desc or plan is NULL");
+    memset(plan, 0, sizeof *plan);
+    bake_hair_desc d = *desc;
+    const int default_length = d.length == 0, default_radius = d.radius == 0, default_density = d.density == 0;
+    bake_hair_defaults(mesh, &d);
+    bake_result r = check(mesh, &d, err);
+    if (r != BAKE_OK)
+        return r;
+    const char *src = mesh->source ? mesh->source : "mesh";
+    const float *uv = mesh->uv[d.uv_set];
+    const uint32_t size = d.size ? d.size : auto_size(mesh, uv, d.radius);
+    /* How the radius and density came about, for the messages. */
+    char why[160];
+    if (default_density)
+        snprintf(why, sizeof why, "the default density %g (0.33 / (pi radius^2) for radius %g%s)", d.density,
+                 d.radius, default_radius ? (default_length ? ", the default length / 20" : ", the length / 20") : "");
+    else
+        snprintf(why, sizeof why, "density %g", d.density);
+    double area = 0;
+    for (uint32_t t = 0; t < mesh->triangle_count; t++) {
+        const uint32_t *ix = &mesh->indices[3 * (size_t)t];
+        double p0[3], p1[3], p2[3], t0[2], t1[2], t2[2], e1[3], e2[3];
+        corner(mesh, uv, ix[0], p0, t0);
+        corner(mesh, uv, ix[1], p1, t1);
+        corner(mesh, uv, ix[2], p2, t2);
+        double wa = tri_world(p0, p1, p2, e1, e2);
+        if (wa > 0 && isfinite(wa))
+            area += wa;
+    }
+    if (!(area > 0)) /* the mesh's fault, not the parameters' */
+        return bake_error_set(err, BAKE_ERR_DATA, "%s: hair map: no triangle has surface area: no hair can stand",
+                              src);
+    double hairs = d.density * area;
+    if (!(hairs <= (double)MAX_HAIRS))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                              "%s: hair map: %s places %.3g hairs on %.3g units^2, more than %llu: give a "
+                              "lower --density%s",
+                              src, why, hairs, area, (unsigned long long)MAX_HAIRS,
+                              default_density ? " (or a larger --hair-radius or --length)" : "");
+    if (!(hairs >= 1))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                              "%s: hair map: %s places %.3g hairs on %.3g units^2 of surface: no hair at all "
+                              "(give a higher --density%s)",
+                              src, why, hairs, area, default_density ? ", a smaller --hair-radius or --length" : "");
+    /* The texels the raster would touch: each hair's footprint on its triangle. */
+    double texels = 0;
+    for (uint32_t t = 0; t < mesh->triangle_count; t++) {
+        const uint32_t *ix = &mesh->indices[3 * (size_t)t];
+        double p0[3], p1[3], p2[3], t0[2], t1[2], t2[2], e1[3], e2[3];
+        corner(mesh, uv, ix[0], p0, t0);
+        corner(mesh, uv, ix[1], p1, t1);
+        corner(mesh, uv, ix[2], p2, t2);
+        double wa = tri_world(p0, p1, p2, e1, e2);
+        if (!(wa > 0) || !isfinite(wa))
+            continue;
+        footprint f;
+        if (!make_footprint(e1, e2, t0, t1, t2, size, d.radius, &f))
+            continue;
+        texels += d.density * wa * footprint_texels(&f, size);
+    }
+    if (!(texels <= (double)BAKE_HAIR_MAX_TEXELS))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                              "%s: hair map: hair radius %g%s: %.3g hairs would draw %.3g texels of a %ux%u "
+                              "texture (%.3g per hair), more than %llu: give a smaller --hair-radius or --density",
+                              src, d.radius, default_radius ? " (the length / 20)" : "", hairs, texels, size, size,
+                              texels / hairs, (unsigned long long)BAKE_HAIR_MAX_TEXELS);
+    plan->desc = d;
+    plan->size = size;
+    plan->area = area;
+    plan->expected_hairs = hairs;
+    plan->expected_texels = texels;
+    return BAKE_OK;
+}
+
 void bake_hair_map_free(bake_hair_map *map)
 {
     if (!map)
@@ -362,13 +453,13 @@ bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc
     *out = NULL;
     if (!mesh || !desc)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_generate: mesh or desc is NULL");
-    bake_hair_desc d = *desc;
-    bake_hair_defaults(mesh, &d);
-    bake_result r = check(mesh, &d, err);
+    bake_hair_plan plan;
+    bake_result r = bake_hair_plan_make(mesh, desc, &plan, err);
     if (r != BAKE_OK)
         return r;
+    const bake_hair_desc d = plan.desc;
     const float *uv = mesh->uv[d.uv_set];
-    uint32_t size = d.size ? d.size : auto_size(mesh, uv, d.radius);
+    const uint32_t size = plan.size;
 
     bake_hair_map *map = bake_calloc(1, sizeof *map);
     if (!map)

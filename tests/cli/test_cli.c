@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "bake/bake.h"
@@ -600,6 +601,63 @@ static void test_info_escapes(void **state)
     cJSON_Delete(j);
 }
 
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Parameters that give no hair, no fins, or unbounded work are refused (exit 2)
+ * up front, in seconds, with the parameter named; nothing is written. */
+static void test_bake_parameters_bounded(void **state)
+{
+    (void)state;
+    char args[4096], out[1100];
+    snprintf(out, sizeof out, "%s/bounded.fur", work);
+    static const struct { const char *opts, *says; } cases[] = {
+        {"--density 1e300", "density 1e+300"},
+        {"--length 1e-30", "length / 20"},                     /* the default density, and why */
+        {"--density 1e-300", "no hair"},
+        {"--length 1e30", "no hair"},
+        {"--hair-radius 1e30", "no hair"},
+        {"--weld-epsilon 1e30", "weld epsilon"},
+        {"--hair-radius 10 --density 100 --hair-size 4096", "texels"}, /* each hair covers the texture */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        snprintf(args, sizeof args, "bake builtin:sphere:16 -o %s %s", out, cases[i].opts);
+        double t0 = now_s();
+        int rc = run(args);
+        double dt = now_s() - t0;
+        if (rc != 2)
+            fail_msg("%s: exit %d, expected 2", cases[i].opts, rc);
+        if (dt > 10)
+            fail_msg("%s: refused only after %.1f s", cases[i].opts, dt);
+        char *e = last_stderr();
+        if (!strstr(e, cases[i].says))
+            fail_msg("%s: message does not say '%s': %s", cases[i].opts, cases[i].says, e);
+        free(e);
+        assert_false(exists(out));
+    }
+    /* 100k copies of one triangle: the default density is refused before validation runs */
+    char obj[1100];
+    snprintf(obj, sizeof obj, "%s/copies.obj", work);
+    FILE *f = fopen(obj, "w");
+    assert_non_null(f);
+    fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n", f);
+    for (int i = 0; i < 100000; i++)
+        fputs("f 1/1 2/2 3/3\n", f);
+    fclose(f);
+    snprintf(args, sizeof args, "bake %s -o %s", obj, out);
+    double t0 = now_s();
+    assert_int_equal(run(args), 2);
+    assert_true(now_s() - t0 < 20);
+    char *e = last_stderr();
+    assert_non_null(strstr(e, "default density"));
+    free(e);
+    assert_false(exists(out));
+}
+
 /* The top-level help lists every command. */
 static void test_help_lists_commands(void **state)
 {
@@ -640,6 +698,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_exit_codes),
         cmocka_unit_test(test_help_lists_commands),
         cmocka_unit_test(test_info_escapes),
+        cmocka_unit_test(test_bake_parameters_bounded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

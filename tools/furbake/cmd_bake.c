@@ -406,6 +406,12 @@ int cmd_bake(int argc, char **argv)
             write_json(json, out, &stats, report, 0);
         goto done;
     }
+    if (!quiet && stats.fins == 0)
+        fprintf(stderr, "furbake bake: warning: the asset has no fins (%s)\n",
+                stats.edges == 0 ? "the welded mesh has no edges" : "every edge is non-manifold; see --keep-nonmanifold-fins");
+    if (!quiet && stats.hairs == 0)
+        fprintf(stderr, "furbake bake: warning: the asset has no hairs (none landed inside the texture, or the "
+                        "density and length maps removed them all)\n");
     if (!quiet) {
         fprintf(stderr, "%s: baked %s: %u triangles, %u fins, %llu hairs on a %ux%u hair map, %.1f MB in %.2f s\n",
                 mesh_arg, out, stats.triangles, stats.fins, (unsigned long long)stats.hairs, stats.hair_size,

@@ -79,7 +79,11 @@ typedef struct bake_stats {
     double tangent_mean_deg, tangent_max_deg; /* vs the file's tangents, when it had them; else NAN */
 } bake_stats;
 
-/* Bakes mesh into a .fur at out_path. mesh is modified (fixed tiles, generated
+/* Parameters the mesh cannot take are refused with BAKE_ERR_ARGUMENT before any
+ * stage runs: a weld epsilon at least the mesh's bounding-box diagonal (every
+ * vertex would weld into one: no edges, no fins), and what bake_hair_plan_make
+ * refuses (no hair, too many hairs, too many texels to draw).
+ * Bakes mesh into a .fur at out_path. mesh is modified (fixed tiles, generated
  * normals and tangents, split vertices). *report (may be NULL) receives the
  * validation report, also when the bake is refused; the caller frees it.
  * mesh->source, when it names a readable file, is hashed (XXH64) into the metadata. */

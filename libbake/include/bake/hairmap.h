@@ -80,12 +80,36 @@ typedef struct bake_hair_map {
  * (auto); uv_set 0, length_variation and taper 0, seed as given. */
 void bake_hair_defaults(const bake_mesh *mesh, bake_hair_desc *desc);
 
+/* What a bake of desc on mesh would do, computed in one pass over the triangles
+ * before any texel is drawn, and the limits it is held to:
+ *   - at most 2^28 hairs expected (density x world area), whether the density
+ *     was given or derived from the radius;
+ *   - at least one hair expected: a density (given or derived) that places none
+ *     on this mesh is refused;
+ *   - at most 2^31 texels drawn (each hair's footprint, its world disc pulled
+ *     back into UV, clamped to the texture): a radius that makes each hair cover
+ *     much of the texture is refused before the work is spent.
+ * Refusals are BAKE_ERR_ARGUMENT with a message naming the parameter and how
+ * it was derived; a mesh without any surface area is BAKE_ERR_DATA. */
+typedef struct bake_hair_plan {
+    bake_hair_desc desc;      /* with defaults filled in */
+    uint32_t size;            /* the texture side it would use */
+    double area;              /* world area of the triangles that can hold hairs */
+    double expected_hairs;    /* density x area */
+    double expected_texels;   /* texels drawn, summed over the hairs' footprints */
+} bake_hair_plan;
+#define BAKE_HAIR_MAX_HAIRS (1ull << 28)
+#define BAKE_HAIR_MAX_TEXELS (1ull << 31)
+bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_plan *plan,
+                                bake_error *err);
+
 /* Bakes the texture with its full mip chain; fields left 0 take the defaults
  * above (desc itself is not changed). BAKE_ERR_ARGUMENT for a missing UV set, a
  * size that is not a power of two in 1..16384, a non-positive length, radius or
  * density (a mesh without extent has no default length), variation or taper
- * outside 0..1, a map of size 0, or a density that would place more than 2^28
- * hairs; BAKE_ERR_DATA for a vertex index out of range. *out is NULL on failure. */
+ * outside 0..1, a map of size 0, and what bake_hair_plan_make refuses (too many
+ * or no hairs, too many texels); BAKE_ERR_DATA for a vertex index out of range.
+ * *out is NULL on failure. */
 bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map **out,
                                bake_error *err);
 /* Frees the map and its levels. NULL is a no-op. */
