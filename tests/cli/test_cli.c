@@ -256,6 +256,46 @@ static void test_directory_batch(void **state)
     assert_true(S_ISDIR(st.st_mode));
 }
 
+/* Links that loop (two to "..", one to a sibling, one to a file) are followed
+ * to each real folder and file once; what was skipped is said. */
+static void test_directory_links(void **state)
+{
+    (void)state;
+    char dir[512], p[1100], args[4096];
+    snprintf(dir, sizeof dir, "%s/links", work);
+    mkdir(dir, 0777);
+    snprintf(p, sizeof p, "%s/a", dir);
+    mkdir(p, 0777);
+    snprintf(p, sizeof p, "%s/b", dir);
+    mkdir(p, 0777);
+    static const char *const meshes[] = {"a/one.obj", "a/two.obj", "b/three.obj"};
+    for (int i = 0; i < 3; i++) {
+        snprintf(p, sizeof p, "%s/%s", dir, meshes[i]);
+        write_overlap_obj(p);
+    }
+    static const char *const links[][2] = {
+        {"..", "a/up1"}, {"..", "a/up2"}, {".", "b/up"}, {"../b", "a/sib"}, {"one.obj", "a/same.obj"},
+        {"nowhere.obj", "b/dangling.obj"},
+    };
+    for (int i = 0; i < 6; i++) {
+        snprintf(p, sizeof p, "%s/%s", dir, links[i][1]);
+        unlink(p);
+        assert_int_equal(symlink(links[i][0], p), 0);
+    }
+    snprintf(p, sizeof p, "%s/.hidden.obj", dir);
+    write_overlap_obj(p);
+    snprintf(args, sizeof args, "validate %s --json %s/links.json", dir, work);
+    assert_int_equal(run(args), 1);
+    cJSON *j = load_json("links.json");
+    assert_int_equal((int)num_at(cJSON_GetObjectItemCaseSensitive(j, "total"), "files", NULL), 3);
+    cJSON_Delete(j);
+    char *e = last_stderr();
+    assert_non_null(strstr(e, "1 hidden entry"));
+    assert_non_null(strstr(e, "1 dangling link"));
+    assert_non_null(strstr(e, "already visited"));
+    free(e);
+}
+
 static void test_bake_info_depfile(void **state)
 {
     (void)state;
@@ -692,6 +732,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_overlap_fails_and_overrides),
         cmocka_unit_test(test_usage_and_unreadable),
         cmocka_unit_test(test_directory_batch),
+        cmocka_unit_test(test_directory_links),
         cmocka_unit_test(test_bake_info_depfile),
         cmocka_unit_test(test_outputs_never_destroy_inputs),
         cmocka_unit_test(test_strict_numbers_and_colours),

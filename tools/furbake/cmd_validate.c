@@ -18,7 +18,9 @@ static const char validate_usage[] =
     "coverage, islands, gutters, stretch, texel density and the welded topology.\n"
     "\n"
     "MESH is a .gltf .glb .obj .ply .off .stl or .drc file, a directory (every mesh\n"
-    "below it, one report each plus a total), or builtin:sphere[:N] / builtin:torus[:N].\n"
+    "below it, one report each plus a total; each real folder and file once however\n"
+    "links lead to it; hidden entries, dangling links and special files skipped and\n"
+    "counted), or builtin:sphere[:N] / builtin:torus[:N].\n"
     "\n"
     "options:\n"
     "  --uv N                 UV set to check (default 0)\n"
@@ -99,11 +101,49 @@ static int cmp_str(const void *a, const void *b)
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* Adds every mesh file below dir, in sorted order (reports are reproducible). */
-static int walk_dir(input_list *l, const char *dir, int depth)
+/* The real folders and files a walk has seen (device and inode), so that
+ * symbolic links (to "..", to a sibling, twice to one place) never make it
+ * visit a folder or report a file twice. */
+typedef struct seen_set {
+    struct { dev_t dev; ino_t ino; } *items;
+    size_t count, cap;
+} seen_set;
+
+/* 1 when (dev, ino) was already there, else adds it and returns 0 (-1: no memory). */
+static int seen_add(seen_set *s, const struct stat *st)
 {
-    if (depth > 64)
+    for (size_t i = 0; i < s->count; i++)
+        if (s->items[i].dev == st->st_dev && s->items[i].ino == st->st_ino)
+            return 1;
+    if (s->count == s->cap) {
+        size_t cap = s->cap ? 2 * s->cap : 64;
+        void *n = realloc(s->items, cap * sizeof *s->items);
+        if (!n)
+            return -1;
+        s->items = n;
+        s->cap = cap;
+    }
+    s->items[s->count].dev = st->st_dev;
+    s->items[s->count].ino = st->st_ino;
+    s->count++;
+    return 0;
+}
+
+typedef struct walk_state {
+    seen_set dirs, files;
+    size_t hidden, dangling, revisits, other, too_deep;
+    int verbose;
+} walk_state;
+
+/* Adds every mesh file below dir, in sorted order (reports are reproducible):
+ * each real folder and file once; dotfiles, dangling links and entries that
+ * are neither folders nor regular files are skipped and counted. */
+static int walk_dir(input_list *l, const char *dir, int depth, walk_state *w)
+{
+    if (depth > 64) {
+        w->too_deep++;
         return 0;
+    }
     DIR *d = opendir(dir);
     if (!d)
         return -1;
@@ -111,8 +151,14 @@ static int walk_dir(input_list *l, const char *dir, int depth)
     size_t n = 0, cap = 0;
     struct dirent *e;
     while ((e = readdir(d))) {
-        if (e->d_name[0] == '.')
+        if (e->d_name[0] == '.') {
+            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
+                w->hidden++;
+                if (w->verbose)
+                    fprintf(stderr, "furbake validate: skipped hidden %s/%s\n", dir, e->d_name);
+            }
             continue;
+        }
         if (n == cap) {
             cap = cap ? cap * 2 : 32;
             char **nn = realloc(names, cap * sizeof *nn);
@@ -135,11 +181,37 @@ static int walk_dir(input_list *l, const char *dir, int depth)
         }
         snprintf(p, len, "%s/%s", dir, names[i]);
         struct stat st;
-        if (stat(p, &st) == 0) {
-            if (S_ISDIR(st.st_mode))
-                rc |= walk_dir(l, p, depth + 1);
-            else if (S_ISREG(st.st_mode) && bake_file_kind_of(p) != BAKE_FILE_UNKNOWN)
-                rc |= push_input(l, p, p);
+        if (stat(p, &st) != 0) {
+            struct stat lst;
+            if (lstat(p, &lst) == 0 && S_ISLNK(lst.st_mode)) {
+                w->dangling++;
+                if (w->verbose)
+                    fprintf(stderr, "furbake validate: skipped %s: a link to nothing\n", p);
+            }
+        } else if (S_ISDIR(st.st_mode)) {
+            int seen = seen_add(&w->dirs, &st);
+            if (seen < 0)
+                rc = -1;
+            else if (seen) {
+                w->revisits++;
+                if (w->verbose)
+                    fprintf(stderr, "furbake validate: skipped %s: a folder already visited\n", p);
+            } else
+                rc |= walk_dir(l, p, depth + 1, w);
+        } else if (S_ISREG(st.st_mode)) {
+            if (bake_file_kind_of(p) != BAKE_FILE_UNKNOWN) {
+                int seen = seen_add(&w->files, &st);
+                if (seen < 0)
+                    rc = -1;
+                else if (seen)
+                    w->revisits++;
+                else
+                    rc |= push_input(l, p, p);
+            }
+        } else {
+            w->other++;
+            if (w->verbose)
+                fprintf(stderr, "furbake validate: skipped %s: not a regular file\n", p);
         }
         free(p);
     }
@@ -381,11 +453,23 @@ int cmd_validate(int argc, char **argv)
         if (!cli_is_builtin(argv[i]) && stat(argv[i], &st) == 0 && S_ISDIR(st.st_mode)) {
             batch = 1;
             size_t before = inputs.count;
-            if (walk_dir(&inputs, argv[i], 0) != 0) {
+            walk_state w = {0};
+            w.verbose = verbose;
+            if (seen_add(&w.dirs, &st) < 0 || walk_dir(&inputs, argv[i], 0, &w) != 0) {
                 fprintf(stderr, "furbake validate: %s: cannot read directory\n", argv[i]);
                 any_unreadable = 1;
             } else if (inputs.count == before && !quiet)
                 fprintf(stderr, "furbake validate: %s: no meshes found\n", argv[i]);
+            if (!quiet && (w.hidden || w.dangling || w.revisits || w.other || w.too_deep))
+                fprintf(stderr,
+                        "furbake validate: %s: skipped %zu hidden entr%s, %zu dangling link%s, %zu folder%s or "
+                        "file%s already visited (links), %zu special file%s, %zu folder%s nested too deep%s\n",
+                        argv[i], w.hidden, w.hidden == 1 ? "y" : "ies", w.dangling, w.dangling == 1 ? "" : "s",
+                        w.revisits, w.revisits == 1 ? "" : "s", w.revisits == 1 ? "" : "s", w.other,
+                        w.other == 1 ? "" : "s", w.too_deep, w.too_deep == 1 ? "" : "s",
+                        verbose ? "" : " (-v lists them)");
+            free(w.dirs.items);
+            free(w.files.items);
         } else if (push_input(&inputs, argv[i], argv[i]) != 0) {
             fprintf(stderr, "furbake validate: out of memory\n");
             return EXIT_UNREADABLE;
