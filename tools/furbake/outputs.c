@@ -103,11 +103,18 @@ int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, cons
                       size_t nin)
 {
     int rc = 0;
-    file_key *ok = calloc(nout ? nout : 1, sizeof *ok);
-    if (!ok) {
+    file_key *ok = calloc(nout ? nout : 1, sizeof *ok), *ik = calloc(nin ? nin : 1, sizeof *ik);
+    if (!ok || !ik) {
+        free(ok);
+        free(ik);
         fprintf(stderr, "%s: out of memory\n", cmd);
         return EXIT_UNREADABLE;
     }
+    for (size_t j = 0; j < nin; j++)
+        if (inputs[j] && !cli_is_builtin(inputs[j])) {
+            struct stat ist;
+            key_of(inputs[j], &ik[j], &ist);
+        }
     for (size_t i = 0; i < nout && !rc; i++) {
         const cli_output *o = &outs[i];
         if (!o->path)
@@ -130,15 +137,11 @@ int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, cons
         for (size_t j = 0; j < nin && !rc; j++) {
             if (!inputs[j] || cli_is_builtin(inputs[j]))
                 continue;
-            struct stat ist;
-            file_key ik;
-            key_of(inputs[j], &ik, &ist);
-            if (same(&ok[i], &ik)) {
+            if (same(&ok[i], &ik[j])) {
                 fprintf(stderr, "%s: %s %s is the input %s: refusing to overwrite it\n", cmd, o->option,
                         o->path, inputs[j]);
                 rc = EXIT_USAGE;
             }
-            free(ik.norm);
         }
         for (size_t j = 0; j < i && !rc; j++)
             if (outs[j].path && (ok[j].exists || ok[j].norm) && same(&ok[i], &ok[j])) {
@@ -149,6 +152,9 @@ int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, cons
     }
     for (size_t i = 0; i < nout; i++)
         free(ok[i].norm);
+    for (size_t j = 0; j < nin; j++)
+        free(ik[j].norm);
     free(ok);
+    free(ik);
     return rc;
 }
