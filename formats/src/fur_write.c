@@ -43,6 +43,18 @@ struct fur_writer {
 #define TEMP_PATH_MAX 4096
 static volatile sig_atomic_t temp_state[TEMP_SLOTS];
 static char temp_path[TEMP_SLOTS][TEMP_PATH_MAX];
+static int temp_register(const char *path);
+static void temp_unregister(int slot);
+
+int fur_temp_track(const char *path)
+{
+    return temp_register(path);
+}
+
+void fur_temp_untrack(int slot)
+{
+    temp_unregister(slot);
+}
 
 static int temp_register(const char *path)
 {

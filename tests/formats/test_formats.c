@@ -318,7 +318,12 @@ static void test_signal_removes_temp(void **state)
             if (fur_writer_create(path_in("sig.fur"), &w, NULL) != FUR_OK ||
                 fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL) != FUR_OK)
                 _exit(10);
-            if (count_temp_files() != 1)
+            /* a program's own temporary file, tracked in the same table */
+            FILE *t = fopen(path_in("text.json.tmp-1"), "w");
+            if (!t || fur_temp_track(path_in("text.json.tmp-1")) < 0)
+                _exit(13);
+            fclose(t);
+            if (count_temp_files() != 2)
                 _exit(11);
             raise(sigs[i]);
             _exit(12); /* not reached: the signal's default action ends the process */

@@ -2,6 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
+#include "fur/fur.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -155,6 +157,7 @@ int cli_write_text(const char *path, const char *text, bake_error *err)
     }
     snprintf(tmp, n + 32, "%s.tmp%ld", path, (long)getpid());
     FILE *f = fopen(tmp, "wb");
+    int slot = f ? fur_temp_track(tmp) : -1; /* removed if a signal ends us meanwhile */
     int ok = f != NULL;
     ok = ok && fputs(text, f) >= 0 && fputc('\n', f) >= 0;
     if (f)
@@ -164,6 +167,7 @@ int cli_write_text(const char *path, const char *text, bake_error *err)
         bake_error_set(err, BAKE_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
         remove(tmp);
     }
+    fur_temp_untrack(slot);
     free(tmp);
     return ok ? 0 : -1;
 }

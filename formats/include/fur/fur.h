@@ -225,6 +225,10 @@ void fur_writer_abort(fur_writer *w);
  * write to the same target removes what it leaves. */
 void fur_writer_cleanup_on_signals(void);
 void fur_writer_remove_temporaries(void);
+/* Other temporary files of a program (its own atomic writes) in the same table:
+ * track returns a slot (-1 when the table is full), untrack frees it. */
+int fur_temp_track(const char *path);
+void fur_temp_untrack(int slot);
 
 /* The texture chunk bytes for levels given as pointers (FORMAT.md "Textures"): header,
  * level table, 16-aligned level data. Returns the size; writes only when out is not NULL. */
