@@ -566,6 +566,11 @@ static void test_exit_codes(void **state)
         snprintf(args, sizeof args, "bake %s -o %s/c.fur -q", usage[i], dir);
         assert_int_equal(run(args), 2);
     }
+    /* in a batch too, before any mesh is read: no report written */
+    snprintf(args, sizeof args, "validate builtin:sphere:8 builtin:cube --json %s/usage.json", dir);
+    assert_int_equal(run(args), 2);
+    snprintf(p, sizeof p, "%s/usage.json", dir);
+    assert_false(exists(p));
     snprintf(args, sizeof args, "bake %s/missing.obj -o %s/c.fur", dir, dir);
     assert_int_equal(run(args), 3);
     snprintf(p, sizeof p, "%s/c.fur", dir);

@@ -475,6 +475,20 @@ int cmd_validate(int argc, char **argv)
             return EXIT_UNREADABLE;
         }
     }
+    /* A builtin: that does not exist is a usage error, found before any mesh is read. */
+    for (size_t i = 0; i < inputs.count; i++) {
+        if (!cli_is_builtin(inputs.items[i].path))
+            continue;
+        bake_mesh *m = NULL;
+        bake_error e = {0};
+        bake_result br = cli_load_mesh(inputs.items[i].path, &m, &e);
+        bake_mesh_free(m);
+        if (br != BAKE_OK) {
+            fprintf(stderr, "furbake validate: %s\n", e.message);
+            free_inputs(&inputs);
+            return cli_exit_code(br);
+        }
+    }
     /* Outputs that would destroy an input or each other: refused before any work. */
     {
         size_t nin = inputs.count;
