@@ -18,26 +18,27 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 struct fur_asset {
     const uint8_t *bytes;
     uint64_t size;
-    void *mapping;   /* munmap on close, or NULL */
     void *owned;     /* free on close, or NULL */
     uint16_t minor;
     uint32_t chunk_count;
     fur_chunk_info *chunks;
     fur_view view;
-    /* fur_open_file_into: the file is read into fill (= bytes) as the checks go. */
+    /* fur_open_file(_into): the file is read into fill (= bytes) as the checks go. */
     int fd;
     uint8_t *fill;
 };
 
-/* Reads [off, off + len) of the file into the caller's buffer when opening with
- * fur_open_file_into (a no-op otherwise); 0 on success. */
+void (*fur_test_hook_after_size)(int fd, const char *path);
+
+/* Reads [off, off + len) of the file into the buffer when the asset is read
+ * from a file descriptor (a no-op otherwise); 0 on success, -1 on a read error,
+ * 1 when the file ends early: it shrank after its size was taken. */
 static int fill_range(const fur_asset *a, uint64_t off, uint64_t len)
 {
     if (a->fd < 0)
@@ -46,12 +47,23 @@ static int fill_range(const fur_asset *a, uint64_t off, uint64_t len)
         ssize_t k = pread(a->fd, a->fill + off, len > (1u << 30) ? (1u << 30) : (size_t)len, (off_t)off);
         if (k < 0 && errno == EINTR)
             continue;
-        if (k <= 0)
+        if (k == 0)
+            return 1;
+        if (k < 0)
             return -1;
         off += (uint64_t)k;
         len -= (uint64_t)k;
     }
     return 0;
+}
+
+static fur_result read_error(int rc, const char *name, const char *what, fur_error *err)
+{
+    if (rc > 0)
+        return fur_set_error(err, FUR_ERR_TRUNCATED, "%s: truncated while being read%s%s (the file shrank)", name,
+                             what ? ": " : "", what ? what : "");
+    return fur_set_error(err, FUR_ERR_IO, "%s: read failed%s%s: %s", name, what ? ": " : "", what ? what : "",
+                         strerror(errno));
 }
 
 static const char *const result_names[FUR_RESULT_COUNT_] = {
@@ -161,6 +173,182 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
     return FUR_OK;
 }
 
+/* --- META: UTF-8 JSON (RFC 8259) whose top level is an object ------------- */
+
+/* Length of the UTF-8 sequence at p (at most n bytes): 1..4, or 0 when it is
+ * not well-formed (overlong, a surrogate, above U+10FFFF, cut short). */
+static size_t utf8_len(const uint8_t *p, size_t n)
+{
+    uint8_t c = p[0];
+    if (c < 0x80)
+        return 1;
+    size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (!len || len > n)
+        return 0;
+    for (size_t i = 1; i < len; i++)
+        if ((p[i] & 0xC0) != 0x80)
+            return 0;
+    if ((c == 0xE0 && p[1] < 0xA0) || (c == 0xED && p[1] > 0x9F) || (c == 0xF0 && p[1] < 0x90) ||
+        (c == 0xF4 && p[1] > 0x8F))
+        return 0;
+    return len;
+}
+
+typedef struct json_in {
+    const uint8_t *p, *end;
+} json_in;
+
+#define JSON_MAX_DEPTH 64
+
+static void json_ws(json_in *j)
+{
+    while (j->p < j->end && (*j->p == ' ' || *j->p == '\t' || *j->p == '\n' || *j->p == '\r'))
+        j->p++;
+}
+
+static int json_lit(json_in *j, const char *w)
+{
+    size_t n = strlen(w);
+    if ((size_t)(j->end - j->p) < n || memcmp(j->p, w, n) != 0)
+        return 0;
+    j->p += n;
+    return 1;
+}
+
+static int is_digit(uint8_t c) { return c >= '0' && c <= '9'; }
+static int is_hex(uint8_t c) { return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
+
+static int json_string(json_in *j)
+{
+    if (j->p >= j->end || *j->p != '"')
+        return 0;
+    j->p++;
+    while (j->p < j->end) {
+        uint8_t c = *j->p;
+        if (c == '"') {
+            j->p++;
+            return 1;
+        }
+        if (c < 0x20)
+            return 0;
+        if (c == '\\') {
+            if (j->end - j->p < 2)
+                return 0;
+            uint8_t e = j->p[1];
+            if (e == 'u') {
+                if (j->end - j->p < 6)
+                    return 0;
+                for (int k = 2; k < 6; k++)
+                    if (!is_hex(j->p[k]))
+                        return 0;
+                j->p += 6;
+            } else if (strchr("\"\\/bfnrt", e) && e) {
+                j->p += 2;
+            } else {
+                return 0;
+            }
+            continue;
+        }
+        size_t n = utf8_len(j->p, (size_t)(j->end - j->p));
+        if (!n)
+            return 0;
+        j->p += n;
+    }
+    return 0;
+}
+
+static int json_number(json_in *j)
+{
+    const uint8_t *p = j->p, *e = j->end;
+    if (p < e && *p == '-')
+        p++;
+    if (p >= e || !is_digit(*p))
+        return 0;
+    if (*p == '0')
+        p++;
+    else
+        while (p < e && is_digit(*p))
+            p++;
+    if (p < e && *p == '.') {
+        p++;
+        if (p >= e || !is_digit(*p))
+            return 0;
+        while (p < e && is_digit(*p))
+            p++;
+    }
+    if (p < e && (*p == 'e' || *p == 'E')) {
+        p++;
+        if (p < e && (*p == '+' || *p == '-'))
+            p++;
+        if (p >= e || !is_digit(*p))
+            return 0;
+        while (p < e && is_digit(*p))
+            p++;
+    }
+    j->p = p;
+    return 1;
+}
+
+static int json_value(json_in *j, int depth)
+{
+    json_ws(j);
+    if (j->p >= j->end || depth > JSON_MAX_DEPTH)
+        return 0;
+    uint8_t c = *j->p;
+    if (c == '{' || c == '[') {
+        const uint8_t close = c == '{' ? '}' : ']';
+        j->p++;
+        json_ws(j);
+        if (j->p < j->end && *j->p == close) {
+            j->p++;
+            return 1;
+        }
+        for (;;) {
+            if (c == '{') {
+                json_ws(j);
+                if (!json_string(j))
+                    return 0;
+                json_ws(j);
+                if (j->p >= j->end || *j->p != ':')
+                    return 0;
+                j->p++;
+            }
+            if (!json_value(j, depth + 1))
+                return 0;
+            json_ws(j);
+            if (j->p >= j->end)
+                return 0;
+            if (*j->p == close) {
+                j->p++;
+                return 1;
+            }
+            if (*j->p != ',')
+                return 0;
+            j->p++;
+        }
+    }
+    if (c == '"')
+        return json_string(j);
+    if (c == 't')
+        return json_lit(j, "true");
+    if (c == 'f')
+        return json_lit(j, "false");
+    if (c == 'n')
+        return json_lit(j, "null");
+    return json_number(j);
+}
+
+/* 1 when [d, d + n) is one JSON object in UTF-8 (whitespace around it allowed). */
+static int meta_valid(const uint8_t *d, uint64_t n)
+{
+    json_in j = {d, d + n};
+    json_ws(&j);
+    if (j.p >= j.end || *j.p != '{' || !json_value(&j, 0))
+        return 0;
+    json_ws(&j);
+    return j.p == j.end;
+}
+
 static int finite_nonneg(float x) { return isfinite(x) && x >= 0.0f; }
 
 /* A fuzzing build ignores checksum mismatches so mutated inputs reach the layout
@@ -181,7 +369,7 @@ typedef struct scan_counts {
 } scan_counts;
 
 typedef struct chunk_check {
-    int io_error;  /* fur_open_file_into could not read it */
+    int io_error;  /* reading from the file failed (-1) or found it shorter (1) */
     int checksum_ok;
     int scanned;   /* the index scan ran over the whole chunk */
     int scan_ok;   /* ... and found every index in range */
@@ -240,8 +428,9 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_
     const uint64_t block = 1u << 16;
     for (uint64_t o = 0; o < c->size; o += block) {
         uint64_t len = c->size - o < block ? c->size - o : block;
-        if (fill_range(a, c->offset + o, len) != 0) {
-            out->io_error = 1;
+        int rc = fill_range(a, c->offset + o, len);
+        if (rc != 0) {
+            out->io_error = rc;
             return;
         }
         fur_hasher_update(&h, d + c->offset + o, (size_t)len);
@@ -347,9 +536,18 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
         !finite_nonneg(p->length_variation) || !finite_nonneg(p->taper) || p->taper > 1.0f)
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: a hair parameter is negative or not finite",
                              name);
+    if (p->length_variation > 1.0f)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: length_variation %g is not in 0..1", name,
+                             (double)p->length_variation);
     for (int i = 0; i < 3; i++)
         if (!isfinite(p->bounds_min[i]) || !isfinite(p->bounds_max[i]) || p->bounds_min[i] > p->bounds_max[i])
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: bounds are not finite or inverted", name);
+    if (p->flags & ~(uint32_t)FUR_PARAMS_NONMANIFOLD_FINS)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: unknown flags 0x%x", name, p->flags);
+    for (size_t i = 0; i < sizeof p->reserved; i++)
+        if (p->reserved[i])
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: reserved byte %zu is not zero", name,
+                                 76 + i);
 
     static const struct { uint32_t type; uint64_t per; char count; } sized[] = {
         {FUR_CHUNK_VPOS, 12, 'V'}, {FUR_CHUNK_VNRM, 12, 'V'}, {FUR_CHUNK_VTAN, 16, 'V'},
@@ -413,6 +611,23 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                                      name, (unsigned long long)i, f->edge, f->va, f->vb);
         }
 #undef SCANNED_OK
+    /* Edges sorted by (v0, v1), each once (FORMAT.md "EDGE"). */
+    for (uint64_t i = 1; i < E; i++) {
+        const fur_edge *a0 = &v->edges[i - 1], *a1 = &v->edges[i];
+        if (a1->v0 < a0->v0 || (a1->v0 == a0->v0 && a1->v1 <= a0->v1))
+            return fur_set_error(err, FUR_ERR_LAYOUT,
+                                 "%s: chunk EDGE: edge %llu (%u-%u) is not after edge %llu (%u-%u): edges must "
+                                 "be sorted by (v0, v1), each once",
+                                 name, (unsigned long long)i, a1->v0, a1->v1, (unsigned long long)(i - 1), a0->v0,
+                                 a0->v1);
+    }
+    for (uint64_t i = 0; i < F; i++) {
+        uint32_t bits;
+        memcpy(&bits, &v->fins[i].reserved, 4);
+        if (bits)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu: reserved field is not zero", name,
+                                 (unsigned long long)i);
+    }
     int kh = known_index(FUR_CHUNK_HAIR), kb = known_index(FUR_CHUNK_BASE);
     fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, &v->hair, err);
     if (r == FUR_OK)
@@ -421,6 +636,8 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
         return r;
     int kt = known_index(FUR_CHUNK_META);
     if (by_known[kt]) {
+        if (!meta_valid(DATA(kt), SIZE(kt)))
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk META: not a UTF-8 JSON object", name);
         v->meta = (const char *)DATA(kt);
         v->meta_size = SIZE(kt);
     }
@@ -514,8 +731,9 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     uint64_t gap = table_end;
     for (uint32_t i = 0; i <= count; i++) {
         uint64_t next = i < count ? a->chunks[i].offset : file_size;
-        if (fill_range(a, gap, next - gap) != 0)
-            return fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", name, strerror(errno));
+        int rc = fill_range(a, gap, next - gap);
+        if (rc != 0)
+            return read_error(rc, name, NULL, err);
         for (uint64_t b = gap; b < next; b++)
             if (d[b])
                 return fur_set_error(err, FUR_ERR_TABLE, "%s: padding byte at %llu is not zero", name,
@@ -526,8 +744,9 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     /* PARM's counts, once its own bytes are proven, let the pass scan the index chunks. */
     scan_counts sc = {0};
     const fur_chunk_info *pc = by_known[known_index(FUR_CHUNK_PARM)];
-    if (pc && fill_range(a, pc->offset, pc->size) != 0)
-        return fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", name, strerror(errno));
+    int prc = pc ? fill_range(a, pc->offset, pc->size) : 0;
+    if (prc != 0)
+        return read_error(prc, name, "chunk PARM", err);
     if (pc && pc->size == sizeof(fur_params) &&
         !CHECKSUM_BAD(fur_checksum(d + pc->offset, (size_t)pc->size), pc->checksum)) {
         const fur_params *p = (const fur_params *)(const void *)(d + pc->offset);
@@ -544,9 +763,11 @@ static fur_result parse(fur_asset *a, const char *name, fur_error *err)
     free(order);
     for (uint32_t i = 0; i < count; i++)
         if (checks[i].io_error) {
+            char what[16];
+            snprintf(what, sizeof what, "chunk %s", fur_fourcc_str(a->chunks[i].type, tag));
+            int rc = checks[i].io_error;
             free(checks);
-            return fur_set_error(err, FUR_ERR_IO, "%s: chunk %s: read failed", name,
-                                 fur_fourcc_str(a->chunks[i].type, tag));
+            return read_error(rc, name, what, err);
         }
     for (uint32_t i = 0; i < count; i++)
         if (!checks[i].checksum_ok) {
@@ -601,40 +822,72 @@ fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const 
     return finish(a, name, out, err);
 }
 
+/* Opens path for reading: a regular file, its size taken once (then the test hook). */
+static fur_result open_regular(const char *path, int *fd_out, uint64_t *size, fur_error *err)
+{
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0)
+        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        int dir = S_ISDIR(st.st_mode);
+        close(fd);
+        return fur_set_error(err, FUR_ERR_IO, "%s: %s", path, dir ? "is a directory" : "not a regular file");
+    }
+    *fd_out = fd;
+    *size = (uint64_t)st.st_size;
+    if (fur_test_hook_after_size)
+        fur_test_hook_after_size(fd, path);
+    return FUR_OK;
+}
+
+/* Checks and copies the file into buffer as it goes (a->fd, a->fill set). */
+static fur_result read_checked(fur_asset *a, const char *path, fur_asset **out, fur_error *err)
+{
+    /* The header and the largest table there can be; the rest is read as it is checked. */
+    uint64_t head = FUR_HEADER_SIZE + (uint64_t)FUR_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE;
+    int rc = fill_range(a, 0, head < a->size ? head : a->size);
+    if (rc != 0) {
+        fur_result r = read_error(rc, path, NULL, err);
+        fur_close(a);
+        return r;
+    }
+    fur_result r = finish(a, path, out, err);
+    if (r == FUR_OK) {
+        close(a->fd);
+        a->fd = -1;
+    }
+    return r;
+}
+
+/* No mapping: a file that is truncated while (or after) it is opened would
+ * raise SIGBUS on a mapped page; read into memory, it is reported as truncated
+ * and the asset's bytes stay valid whatever happens to the file. */
 fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err)
 {
     if (!path || !out)
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_file: bad arguments");
     *out = NULL;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return fur_set_error(err, FUR_ERR_IO, "%s: not a regular file", path);
-    }
+    int fd;
+    uint64_t size;
+    fur_result r = open_regular(path, &fd, &size, err);
+    if (r != FUR_OK)
+        return r;
     fur_asset *a = calloc(1, sizeof *a);
-    if (!a) {
+    void *buf = size < SIZE_MAX - 64 ? aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1)) : NULL;
+    if (!a || !buf) {
+        free(a);
+        free(buf);
         close(fd);
-        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
+                             (unsigned long long)size);
     }
-    a->fd = -1;
-    a->size = (uint64_t)st.st_size;
-    if (a->size == 0) {
-        a->bytes = (const uint8_t *)"";
-    } else {
-        void *m = mmap(NULL, (size_t)a->size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-        if (m == MAP_FAILED) {
-            close(fd);
-            free(a);
-            return fur_set_error(err, FUR_ERR_IO, "%s: cannot map: %s", path, strerror(errno));
-        }
-        a->mapping = m;
-        a->bytes = m;
-    }
-    close(fd);
-    return finish(a, path, out, err);
+    a->fd = fd;
+    a->fill = buf;
+    a->bytes = buf;
+    a->owned = buf;
+    a->size = size;
+    return read_checked(a, path, out, err);
 }
 
 fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, fur_asset **out,
@@ -643,18 +896,15 @@ fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, f
     if (!path || !out || !buffer || (uintptr_t)buffer % FUR_CHUNK_ALIGN)
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_file_into: bad arguments (buffer must be 64-byte aligned)");
     *out = NULL;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return fur_set_error(err, FUR_ERR_IO, "%s: not a regular file", path);
-    }
-    if ((uint64_t)st.st_size > capacity) {
+    int fd;
+    uint64_t size;
+    fur_result r = open_regular(path, &fd, &size, err);
+    if (r != FUR_OK)
+        return r;
+    if (size > capacity) {
         close(fd);
         return fur_set_error(err, FUR_ERR_ARGUMENT, "%s: %llu bytes do not fit the %zu-byte buffer", path,
-                             (unsigned long long)st.st_size, capacity);
+                             (unsigned long long)size, capacity);
     }
     fur_asset *a = calloc(1, sizeof *a);
     if (!a) {
@@ -664,29 +914,14 @@ fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, f
     a->fd = fd;
     a->fill = buffer;
     a->bytes = buffer;
-    a->size = (uint64_t)st.st_size;
-    /* The header and the largest table there can be; the rest is read as it is checked. */
-    uint64_t head = FUR_HEADER_SIZE + (uint64_t)FUR_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE;
-    fur_result r;
-    if (fill_range(a, 0, head < a->size ? head : a->size) != 0) {
-        r = fur_set_error(err, FUR_ERR_IO, "%s: read failed: %s", path, strerror(errno));
-        fur_close(a);
-        return r;
-    }
-    r = finish(a, path, out, err);
-    if (r == FUR_OK) {
-        close(a->fd);
-        a->fd = -1;
-    }
-    return r;
+    a->size = size;
+    return read_checked(a, path, out, err);
 }
 
 void fur_close(fur_asset *a)
 {
     if (!a)
         return;
-    if (a->mapping)
-        munmap(a->mapping, (size_t)a->size);
     if (a->fd >= 0)
         close(a->fd);
     free(a->owned);

@@ -11,8 +11,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
+#include "fur_internal.h"
 #include "fur_sample.h"
 #include "testutil.h"
 
@@ -294,6 +300,238 @@ static void test_atomic_write(void **state)
     fur_writer_abort(w);
 }
 
+/* SIGTERM / SIGINT in the middle of a write: the handler removes the temporary
+ * file and the process still dies of the signal. */
+static void test_signal_removes_temp(void **state)
+{
+    (void)state;
+    const int sigs[] = {SIGTERM, SIGINT};
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(count_temp_files(), 0);
+        pid_t pid = fork();
+        assert_true(pid >= 0);
+        if (pid == 0) {
+            fur_writer_cleanup_on_signals();
+            fur_sample s;
+            fur_sample_init(&s);
+            fur_writer *w = NULL;
+            if (fur_writer_create(path_in("sig.fur"), &w, NULL) != FUR_OK ||
+                fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL) != FUR_OK)
+                _exit(10);
+            /* a program's own temporary file, tracked in the same table */
+            FILE *t = fopen(path_in("text.json.tmp-1"), "w");
+            if (!t || fur_temp_track(path_in("text.json.tmp-1")) < 0)
+                _exit(13);
+            fclose(t);
+            if (count_temp_files() != 2)
+                _exit(11);
+            raise(sigs[i]);
+            _exit(12); /* not reached: the signal's default action ends the process */
+        }
+        int st = 0;
+        assert_int_equal(waitpid(pid, &st, 0), pid);
+        assert_true(WIFSIGNALED(st));
+        assert_int_equal(WTERMSIG(st), sigs[i]);
+        assert_int_equal(count_temp_files(), 0);
+    }
+    struct stat sb;
+    assert_int_not_equal(stat(path_in("sig.fur"), &sb), 0);
+}
+
+static void touch_temp(const char *name, time_t age)
+{
+    spit(path_in(name), "x", 1);
+    struct timespec ts[2];
+    ts[0].tv_sec = ts[1].tv_sec = time(NULL) - age;
+    ts[0].tv_nsec = ts[1].tv_nsec = 0;
+    assert_int_equal(utimensat(AT_FDCWD, path_in(name), ts, 0), 0);
+}
+
+/* What SIGKILL leaves is removed by the next write to the same target: temp
+ * files of a dead process, or a minute old; a live writer's fresh file and
+ * other targets' files stay. */
+static void test_stale_temps_removed(void **state)
+{
+    (void)state;
+    char live[64], live_old[64];
+    snprintf(live, sizeof live, ".st.fur.tmp-%ld-AAAAAA", (long)getppid());
+    snprintf(live_old, sizeof live_old, ".st.fur.tmp-%ld-BBBBBB", (long)getppid());
+    touch_temp(".st.fur.tmp-2147483646-CCCCCC", 0); /* no such process */
+    touch_temp(live, 0);
+    touch_temp(live_old, 120);
+    touch_temp(".st.fur.tmp-DDDDDD", 120);            /* an old writer's name, old */
+    touch_temp(".other.fur.tmp-2147483646-EEEEEE", 0); /* another target's */
+    fur_sample s;
+    fur_sample_init(&s);
+    assert_int_equal(fur_sample_write(&s, path_in("st.fur"), 0, NULL, NULL), FUR_OK);
+    struct stat sb;
+    assert_int_not_equal(stat(path_in(".st.fur.tmp-2147483646-CCCCCC"), &sb), 0);
+    assert_int_not_equal(stat(path_in(live_old), &sb), 0);
+    assert_int_not_equal(stat(path_in(".st.fur.tmp-DDDDDD"), &sb), 0);
+    assert_int_equal(stat(path_in(live), &sb), 0);
+    assert_int_equal(stat(path_in(".other.fur.tmp-2147483646-EEEEEE"), &sb), 0);
+    unlink(path_in(live));
+    unlink(path_in(".other.fur.tmp-2147483646-EEEEEE"));
+    assert_int_equal(count_temp_files(), 0);
+}
+
+/* A file truncated right after its size was taken (cp over an asset being
+ * opened): the readers report it as truncated. A mapping would have died of
+ * SIGBUS touching the pages past the new end. */
+static uint64_t truncate_to;
+static void truncate_hook(int fd, const char *path)
+{
+    (void)fd;
+    assert_int_equal(truncate(path, (off_t)truncate_to), 0);
+}
+
+static void test_truncated_while_opening(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_sample_init(&s);
+    const char *p = path_in("shrink.fur");
+    size_t n = 0;
+    for (int i = 0; i < 5; i++) {
+        assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+        free(test_slurp(p, &n));
+        const uint64_t cuts[5] = {0, 8, 64, n / 2, n - 64};
+        truncate_to = cuts[i];
+        assert_true(truncate_to < n);
+        fur_test_hook_after_size = truncate_hook;
+        fur_asset *a = NULL;
+        fur_error err = {0};
+        fur_result r = fur_open_file(p, &a, &err);
+        assert_int_equal(r, FUR_ERR_TRUNCATED);
+        assert_null(a);
+        assert_non_null(strstr(err.message, "shrank"));
+        /* the same for the read into a caller's buffer */
+        assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+        void *buf = aligned_alloc(64, (n + 63) & ~(size_t)63);
+        r = fur_open_file_into(p, buf, (n + 63) & ~(size_t)63, &a, &err);
+        assert_int_equal(r, FUR_ERR_TRUNCATED);
+        assert_null(a);
+        free(buf);
+        fur_test_hook_after_size = NULL;
+    }
+    /* and after the open the asset's bytes are the program's own: truncating the file changes nothing */
+    assert_int_equal(fur_sample_write(&s, p, 0, NULL, NULL), FUR_OK);
+    fur_asset *a = NULL;
+    assert_int_equal(fur_open_file(p, &a, NULL), FUR_OK);
+    assert_int_equal(truncate(p, 0), 0);
+    const fur_view *v = fur_asset_view(a);
+    volatile float sum = 0;
+    for (uint32_t i = 0; i < 3 * v->params->vertex_count; i++)
+        sum += v->positions[i];
+    for (uint64_t i = 0; i < v->hair.level_size[0]; i++)
+        sum += v->hair.level_data[0][i];
+    (void)sum;
+    fur_close(a);
+    /* a directory and a FIFO are refused without blocking */
+    fur_error err = {0};
+    assert_int_equal(fur_open_file(work, &a, &err), FUR_ERR_IO);
+    assert_non_null(strstr(err.message, "is a directory"));
+    const char *fifo = path_in("fifo.fur");
+    unlink(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(fur_open_file(fifo, &a, &err), FUR_ERR_IO);
+    assert_non_null(strstr(err.message, "not a regular file"));
+    unlink(fifo);
+}
+
+/* What FORMAT.md promises is checked even when the checksums match: META a
+ * UTF-8 JSON object, PARM's reserved bytes and unknown flags zero,
+ * length_variation in 0..1, EDGE sorted by (v0, v1) once each, FINS reserved 0. */
+static fur_result write_open(const fur_sample *s, const char *name, fur_error *err)
+{
+    assert_int_equal(fur_sample_write(s, path_in(name), 0, NULL, NULL), FUR_OK);
+    fur_asset *a = NULL;
+    fur_result r = fur_open_file(path_in(name), &a, err);
+    fur_close(a);
+    return r;
+}
+
+static void test_format_promises(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_error err = {0};
+    static const char *const bad_meta[] = {
+        "", "not json", "{\"a\":1", "[1,2]", "\"str\"", "{\"a\":1}x", "{\"a\":\"\x1b[2J\"}", "{\"a\":\"\xff\"}",
+        "{\"a\":\"\xc0\xaf\"}", "{\"a\":\"\xed\xa0\x80\"}", "{\"a\":01}", "{\"a\":1.}", "{\"a\":tru}",
+        "{\"a\":\"\\x\"}", "{'a':1}", "{\"a\":1,}", "{\"a\" 1}", "{\"a\":NaN}",
+    };
+    for (size_t i = 0; i < sizeof bad_meta / sizeof bad_meta[0]; i++) {
+        fur_sample_init(&s);
+        s.meta = bad_meta[i];
+        if (write_open(&s, "m.fur", &err) != FUR_ERR_LAYOUT)
+            fail_msg("META accepted: %s", bad_meta[i]);
+        assert_non_null(strstr(err.message, "META"));
+    }
+    /* nesting deeper than the reader follows: refused, not a stack overflow */
+    char deep[4096];
+    size_t k = 0;
+    deep[k++] = '{';
+    deep[k++] = '"';
+    deep[k++] = 'a';
+    deep[k++] = '"';
+    deep[k++] = ':';
+    for (int i = 0; i < 1500; i++)
+        deep[k++] = '[';
+    for (int i = 0; i < 1500; i++)
+        deep[k++] = ']';
+    deep[k++] = '}';
+    deep[k] = 0;
+    fur_sample_init(&s);
+    s.meta = deep;
+    assert_int_equal(write_open(&s, "m.fur", &err), FUR_ERR_LAYOUT);
+    static const char *const good_meta[] = {
+        "{}", " {\"a\": [1, -2.5e3, true, false, null, {\"b\": \"\\u00e9\\n\"}]} ", "{\"name\":\"h\xc3\xa9\xe2\x82\xac\xf0\x9f\x90\x88\"}",
+    };
+    for (size_t i = 0; i < sizeof good_meta / sizeof good_meta[0]; i++) {
+        fur_sample_init(&s);
+        s.meta = good_meta[i];
+        if (write_open(&s, "m.fur", &err) != FUR_OK)
+            fail_msg("META refused: %s (%s)", good_meta[i], err.message);
+    }
+
+    fur_sample_init(&s);
+    s.params.reserved[17] = 1;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "reserved byte 93"));
+    fur_sample_init(&s);
+    s.params.flags = 2;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "flags"));
+    fur_sample_init(&s);
+    s.params.flags = FUR_PARAMS_NONMANIFOLD_FINS;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_OK);
+    fur_sample_init(&s);
+    s.params.length_variation = 2.0f;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "length_variation"));
+    fur_sample_init(&s);
+    s.params.length_variation = 1.0f;
+    assert_int_equal(write_open(&s, "p.fur", &err), FUR_OK);
+
+    fur_sample_init(&s); /* two edges swapped (the fins follow them) */
+    fur_edge e2 = s.edges[2];
+    s.edges[2] = s.edges[3];
+    s.edges[3] = e2;
+    s.fins[2].edge = 3;
+    s.fins[3].edge = 2;
+    assert_int_equal(write_open(&s, "e.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "EDGE: edge 3"));
+    fur_sample_init(&s); /* one edge twice */
+    s.edges[4] = s.edges[3];
+    assert_int_equal(write_open(&s, "e.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "sorted"));
+    fur_sample_init(&s);
+    s.fins[1].reserved = 1.0f;
+    assert_int_equal(write_open(&s, "f.fur", &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "FINS: fin 1"));
+}
+
 /* fur_open_file_into: the same checks, reading into the caller's buffer. */
 static void test_open_into_buffer(void **state)
 {
@@ -357,7 +595,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_every_bit_flip),   cmocka_unit_test(test_newer_major),
         cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
-        cmocka_unit_test(test_open_into_buffer),
+        cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),
+        cmocka_unit_test(test_stale_temps_removed), cmocka_unit_test(test_truncated_while_opening),
+        cmocka_unit_test(test_format_promises),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

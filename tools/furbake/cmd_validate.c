@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -17,7 +18,9 @@ static const char validate_usage[] =
     "coverage, islands, gutters, stretch, texel density and the welded topology.\n"
     "\n"
     "MESH is a .gltf .glb .obj .ply .off .stl or .drc file, a directory (every mesh\n"
-    "below it, one report each plus a total), or builtin:sphere[:N] / builtin:torus[:N].\n"
+    "below it, one report each plus a total; each real folder and file once however\n"
+    "links lead to it; hidden entries, dangling links and special files skipped and\n"
+    "counted), or builtin:sphere[:N] / builtin:torus[:N].\n"
     "\n"
     "options:\n"
     "  --uv N                 UV set to check (default 0)\n"
@@ -43,8 +46,16 @@ static const char validate_usage[] =
     "  uv.outside_fixable uv.overlap uv.flipped uv.degenerate mesh.degenerate\n"
     "  topo.nonmanifold_edges topo.nonmanifold_vertices topo.boundary_edges\n"
     "  topo.components uv.islands uv.gutter uv.coverage uv.stretch uv.texel_density\n"
+    "  mesh.no_hair_area\n"
     "\n"
-    "exit status: 0 no errors, 1 errors found, 2 usage error, 3 an input cannot be read\n";
+    "Outputs (--json, --overlay) must not name an input (a mesh or a file it refers to) or\n"
+    "each other, and must be regular files where they exist: refused before any work.\n"
+    "Numbers are decimal.\n"
+    "\n"
+    "exit status: 0 no errors, 1 errors found (validation errors, or a mesh whose content\n"
+    "             cannot be used: no triangles, an index out of range, an unsupported\n"
+    "             primitive), 2 usage error (bad option values, outputs refused, an\n"
+    "             unknown builtin:), 3 an input cannot be read or an output not written\n";
 
 typedef struct input {
     char *path;     /* as given or found */
@@ -74,16 +85,65 @@ static int push_input(input_list *l, const char *path, const char *display)
     return 0;
 }
 
+static void free_inputs(input_list *l)
+{
+    for (size_t i = 0; i < l->count; i++) {
+        free(l->items[i].path);
+        free(l->items[i].display);
+    }
+    free(l->items);
+    l->items = NULL;
+    l->count = l->cap = 0;
+}
+
 static int cmp_str(const void *a, const void *b)
 {
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* Adds every mesh file below dir, in sorted order (reports are reproducible). */
-static int walk_dir(input_list *l, const char *dir, int depth)
+/* The real folders and files a walk has seen (device and inode), so that
+ * symbolic links (to "..", to a sibling, twice to one place) never make it
+ * visit a folder or report a file twice. */
+typedef struct seen_set {
+    struct { dev_t dev; ino_t ino; } *items;
+    size_t count, cap;
+} seen_set;
+
+/* 1 when (dev, ino) was already there, else adds it and returns 0 (-1: no memory). */
+static int seen_add(seen_set *s, const struct stat *st)
 {
-    if (depth > 64)
+    for (size_t i = 0; i < s->count; i++)
+        if (s->items[i].dev == st->st_dev && s->items[i].ino == st->st_ino)
+            return 1;
+    if (s->count == s->cap) {
+        size_t cap = s->cap ? 2 * s->cap : 64;
+        void *n = realloc(s->items, cap * sizeof *s->items);
+        if (!n)
+            return -1;
+        s->items = n;
+        s->cap = cap;
+    }
+    s->items[s->count].dev = st->st_dev;
+    s->items[s->count].ino = st->st_ino;
+    s->count++;
+    return 0;
+}
+
+typedef struct walk_state {
+    seen_set dirs, files;
+    size_t hidden, dangling, revisits, other, too_deep;
+    int verbose;
+} walk_state;
+
+/* Adds every mesh file below dir, in sorted order (reports are reproducible):
+ * each real folder and file once; dotfiles, dangling links and entries that
+ * are neither folders nor regular files are skipped and counted. */
+static int walk_dir(input_list *l, const char *dir, int depth, walk_state *w)
+{
+    if (depth > 64) {
+        w->too_deep++;
         return 0;
+    }
     DIR *d = opendir(dir);
     if (!d)
         return -1;
@@ -91,8 +151,14 @@ static int walk_dir(input_list *l, const char *dir, int depth)
     size_t n = 0, cap = 0;
     struct dirent *e;
     while ((e = readdir(d))) {
-        if (e->d_name[0] == '.')
+        if (e->d_name[0] == '.') {
+            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
+                w->hidden++;
+                if (w->verbose)
+                    fprintf(stderr, "furbake validate: skipped hidden %s/%s\n", dir, e->d_name);
+            }
             continue;
+        }
         if (n == cap) {
             cap = cap ? cap * 2 : 32;
             char **nn = realloc(names, cap * sizeof *nn);
@@ -115,11 +181,37 @@ static int walk_dir(input_list *l, const char *dir, int depth)
         }
         snprintf(p, len, "%s/%s", dir, names[i]);
         struct stat st;
-        if (stat(p, &st) == 0) {
-            if (S_ISDIR(st.st_mode))
-                rc |= walk_dir(l, p, depth + 1);
-            else if (S_ISREG(st.st_mode) && bake_file_kind_of(p) != BAKE_FILE_UNKNOWN)
-                rc |= push_input(l, p, p);
+        if (stat(p, &st) != 0) {
+            struct stat lst;
+            if (lstat(p, &lst) == 0 && S_ISLNK(lst.st_mode)) {
+                w->dangling++;
+                if (w->verbose)
+                    fprintf(stderr, "furbake validate: skipped %s: a link to nothing\n", p);
+            }
+        } else if (S_ISDIR(st.st_mode)) {
+            int seen = seen_add(&w->dirs, &st);
+            if (seen < 0)
+                rc = -1;
+            else if (seen) {
+                w->revisits++;
+                if (w->verbose)
+                    fprintf(stderr, "furbake validate: skipped %s: a folder already visited\n", p);
+            } else
+                rc |= walk_dir(l, p, depth + 1, w);
+        } else if (S_ISREG(st.st_mode)) {
+            if (bake_file_kind_of(p) != BAKE_FILE_UNKNOWN) {
+                int seen = seen_add(&w->files, &st);
+                if (seen < 0)
+                    rc = -1;
+                else if (seen)
+                    w->revisits++;
+                else
+                    rc |= push_input(l, p, p);
+            }
+        } else {
+            w->other++;
+            if (w->verbose)
+                fprintf(stderr, "furbake validate: skipped %s: not a regular file\n", p);
         }
         free(p);
     }
@@ -160,20 +252,66 @@ const char *cli_parse_severities(char *list, bake_validate_desc *d)
     return NULL;
 }
 
-/* JSON string escaping for the few strings the tool writes itself. */
+/* Length of the well-formed UTF-8 sequence at s (1..4), 0 if it is not one. */
+static size_t utf8_len(const unsigned char *s)
+{
+    unsigned char c = s[0];
+    if (c < 0x80)
+        return 1;
+    size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    for (size_t i = 1; i < len; i++)
+        if ((s[i] & 0xC0) != 0x80)
+            return 0;
+    if (len > 1 && ((c == 0xE0 && s[1] < 0xA0) || (c == 0xED && s[1] > 0x9F) || (c == 0xF0 && s[1] < 0x90) ||
+                    (c == 0xF4 && s[1] > 0x8F)))
+        return 0;
+    return len;
+}
+
+/* JSON string escaping for the strings the tool writes itself: always valid
+ * JSON; control characters (C0, DEL, C1) escaped; a byte that is not UTF-8
+ * becomes U+FFFD. */
 void cli_json_string(FILE *f, const char *s)
 {
     fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        unsigned char c = *p;
+        size_t n = utf8_len(p);
+        if (c == '"' || c == '\\') {
             fprintf(f, "\\%c", c);
-        else if (c < 0x20)
+        } else if (c < 0x20 || c == 0x7f) {
             fprintf(f, "\\u%04x", c);
-        else
-            fputc(c, f);
+        } else if (n == 0) {
+            fputs("\\ufffd", f);
+            n = 1;
+        } else if (n == 2 && c == 0xC2 && p[1] < 0xA0) {
+            fprintf(f, "\\u%04x", p[1]); /* C1 control */
+        } else {
+            fwrite(p, 1, n, f);
+        }
+        p += n ? n : 1;
     }
     fputc('"', f);
+}
+
+/* Text for a terminal: printable UTF-8 as it is; control characters (C0, DEL,
+ * C1: escape sequences) and bytes that are not UTF-8 as \xNN. */
+void cli_print_safe(FILE *f, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        size_t n = utf8_len(p);
+        if (n == 0 || *p < 0x20 || *p == 0x7f || (n == 2 && p[0] == 0xC2 && p[1] < 0xA0)) {
+            size_t k = n ? n : 1;
+            for (size_t i = 0; i < k; i++)
+                fprintf(f, "\\x%02x", p[i]);
+            p += k;
+        } else {
+            fwrite(p, 1, n, f);
+            p += n;
+        }
+    }
 }
 
 void cli_print_report(const bake_report *r, const char *name, int verbose)
@@ -181,9 +319,14 @@ void cli_print_report(const bake_report *r, const char *name, int verbose)
     const bake_finding *isl = bake_report_finding(r, BAKE_CHECK_UV_ISLANDS);
     fprintf(stderr, "%s: %s  %u triangles, UV set %u", name, r->failed ? "FAIL" : "pass",
             r->triangle_count, r->uv_set);
-    if (!bake_report_finding(r, BAKE_CHECK_UV_MISSING))
-        fprintf(stderr, ", %u island%s, coverage %.1f%%, stretch cv %.2f", r->island_count,
-                r->island_count == 1 ? "" : "s", 100.0 * r->coverage, r->stretch.cv);
+    if (!bake_report_finding(r, BAKE_CHECK_UV_MISSING)) {
+        fprintf(stderr, ", %u island%s, coverage %.1f%%", r->island_count, r->island_count == 1 ? "" : "s",
+                100.0 * r->coverage);
+        if (isfinite(r->stretch.cv))
+            fprintf(stderr, ", stretch cv %.2f", r->stretch.cv);
+        else
+            fprintf(stderr, ", stretch n/a (no triangle has both 3D and UV area)");
+    }
     (void)isl;
     fputc('\n', stderr);
     for (uint32_t i = 0; i < r->finding_count; i++) {
@@ -310,14 +453,78 @@ int cmd_validate(int argc, char **argv)
         if (!cli_is_builtin(argv[i]) && stat(argv[i], &st) == 0 && S_ISDIR(st.st_mode)) {
             batch = 1;
             size_t before = inputs.count;
-            if (walk_dir(&inputs, argv[i], 0) != 0) {
+            walk_state w = {0};
+            w.verbose = verbose;
+            if (seen_add(&w.dirs, &st) < 0 || walk_dir(&inputs, argv[i], 0, &w) != 0) {
                 fprintf(stderr, "furbake validate: %s: cannot read directory\n", argv[i]);
                 any_unreadable = 1;
             } else if (inputs.count == before && !quiet)
                 fprintf(stderr, "furbake validate: %s: no meshes found\n", argv[i]);
+            if (!quiet && (w.hidden || w.dangling || w.revisits || w.other || w.too_deep))
+                fprintf(stderr,
+                        "furbake validate: %s: skipped %zu hidden entr%s, %zu dangling link%s, %zu folder%s or "
+                        "file%s already visited (links), %zu special file%s, %zu folder%s nested too deep%s\n",
+                        argv[i], w.hidden, w.hidden == 1 ? "y" : "ies", w.dangling, w.dangling == 1 ? "" : "s",
+                        w.revisits, w.revisits == 1 ? "" : "s", w.revisits == 1 ? "" : "s", w.other,
+                        w.other == 1 ? "" : "s", w.too_deep, w.too_deep == 1 ? "" : "s",
+                        verbose ? "" : " (-v lists them)");
+            free(w.dirs.items);
+            free(w.files.items);
         } else if (push_input(&inputs, argv[i], argv[i]) != 0) {
             fprintf(stderr, "furbake validate: out of memory\n");
             return EXIT_UNREADABLE;
+        }
+    }
+    /* A builtin: that does not exist is a usage error, found before any mesh is read. */
+    for (size_t i = 0; i < inputs.count; i++) {
+        if (!cli_is_builtin(inputs.items[i].path))
+            continue;
+        bake_mesh *m = NULL;
+        bake_error e = {0};
+        bake_result br = cli_load_mesh(inputs.items[i].path, &m, &e);
+        bake_mesh_free(m);
+        if (br != BAKE_OK) {
+            fprintf(stderr, "furbake validate: %s\n", e.message);
+            free_inputs(&inputs);
+            return cli_exit_code(br);
+        }
+    }
+    /* Outputs that would destroy an input or each other: refused before any work. */
+    {
+        size_t nin = inputs.count;
+        const char **ins = malloc((nin ? nin : 1) * sizeof *ins);
+        cli_output *outs = malloc((nin + 2) * sizeof *outs);
+        char **names = calloc(nin ? nin : 1, sizeof *names);
+        size_t nouts = 0;
+        int bad_out = !ins || !outs || !names ? EXIT_UNREADABLE : 0;
+        if (!bad_out) {
+            for (size_t i = 0; i < nin; i++)
+                ins[i] = inputs.items[i].path;
+            outs[nouts++] = (cli_output){"--json", json_path, 1};
+            if (overlay_path && !batch)
+                outs[nouts++] = (cli_output){"--overlay", overlay_path, 0};
+            if (overlay_path && batch) {
+                struct stat st;
+                if (!*overlay_path || (stat(overlay_path, &st) == 0 && !S_ISDIR(st.st_mode))) {
+                    fprintf(stderr, "furbake validate: --overlay '%s': with several meshes, a directory\n",
+                            overlay_path);
+                    bad_out = EXIT_USAGE;
+                }
+                for (size_t i = 0; i < nin && !bad_out; i++)
+                    if ((names[i] = overlay_name(overlay_path, inputs.items[i].display)))
+                        outs[nouts++] = (cli_output){"--overlay", names[i], 0};
+            }
+        }
+        if (!bad_out)
+            bad_out = cli_check_outputs("furbake validate", outs, nouts, ins, nin);
+        for (size_t i = 0; names && i < nin; i++)
+            free(names[i]);
+        free(names);
+        free(outs);
+        free(ins);
+        if (bad_out) {
+            free_inputs(&inputs);
+            return bad_out;
         }
     }
     if (overlay_path && batch) {
@@ -341,7 +548,7 @@ int cmd_validate(int argc, char **argv)
         fputs("{\n\"schema\": \"furbake.validate-batch/1\",\n\"files\": [\n", json);
 
     size_t passed = 0, failed = 0, unreadable = 0;
-    int write_failed = 0;
+    int write_failed = 0, usage_fault = 0;
     for (size_t i = 0; i < inputs.count; i++) {
         const input *in = &inputs.items[i];
         bake_error err = {0};
@@ -349,18 +556,41 @@ int cmd_validate(int argc, char **argv)
         bake_report *report = NULL;
         if (json && batch && i > 0)
             fputs(",\n", json);
-        if (cli_load_mesh(in->path, &mesh, &err) != BAKE_OK) {
-            unreadable++;
+        bake_result lr = cli_load_mesh(in->path, &mesh, &err);
+        if (lr != BAKE_OK) {
+            /* The mesh's content at fault (no triangles, a bad index) fails it; a
+             * file that cannot be read is unreadable; a bad builtin: is usage. */
+            int code = cli_exit_code(lr);
+            const char *result = code == EXIT_ERRORS ? "fail" : code == EXIT_USAGE ? "usage" : "unreadable";
+            if (code == EXIT_ERRORS)
+                failed++;
+            else if (code == EXIT_USAGE)
+                usage_fault = 1;
+            else
+                unreadable++;
             fprintf(stderr, "furbake validate: %s\n", err.message);
             if (json) {
                 fputs("{\"schema\": \"furbake.validate/1\", \"source\": ", json);
                 cli_json_string(json, in->display);
-                fprintf(json, ", \"result\": \"unreadable\", \"error\": {\"code\": \"%s\", \"message\": ",
-                        bake_result_name(err.code));
+                fprintf(json, ", \"result\": \"%s\", \"error\": {\"code\": \"%s\", \"message\": ",
+                        result, bake_result_name(lr));
                 cli_json_string(json, err.message);
                 fputs("}}", json);
             }
             continue;
+        }
+        if (mesh->file_count) {
+            /* The files the mesh refers to (materials, textures, buffers) are inputs too. */
+            char *ov = overlay_path ? (batch ? overlay_name(overlay_path, in->display) : strdup(overlay_path)) : NULL;
+            cli_output mo[2] = {{"--json", json_path, 1}, {"--overlay", ov, 0}};
+            int bad_out = cli_check_outputs("furbake validate", mo, 2, (const char *const *)mesh->files,
+                                            mesh->file_count);
+            free(ov);
+            if (bad_out) {
+                bake_mesh_free(mesh);
+                usage_fault = 1;
+                break;
+            }
         }
         cli_progress prog;
         cli_progress_init(&prog, in->display, mesh->triangle_count);
@@ -406,6 +636,11 @@ int cmd_validate(int argc, char **argv)
         bake_report_free(report);
         bake_mesh_free(mesh);
     }
+    if (json && usage_fault) {
+        fclose(json);
+        free(json_buf);
+        json = NULL;
+    }
     if (json) {
         if (batch)
             fprintf(json, "\n],\n\"total\": {\"files\": %zu, \"passed\": %zu, \"failed\": %zu, "
@@ -422,11 +657,9 @@ int cmd_validate(int argc, char **argv)
     if (batch && !quiet)
         fprintf(stderr, "%zu mesh%s: %zu passed, %zu failed, %zu unreadable\n", inputs.count,
                 inputs.count == 1 ? "" : "es", passed, failed, unreadable);
-    for (size_t i = 0; i < inputs.count; i++) {
-        free(inputs.items[i].path);
-        free(inputs.items[i].display);
-    }
-    free(inputs.items);
+    free_inputs(&inputs);
+    if (usage_fault)
+        return EXIT_USAGE;
     if (unreadable || any_unreadable || write_failed)
         return EXIT_UNREADABLE;
     return failed ? EXIT_ERRORS : EXIT_PASS;

@@ -2,14 +2,16 @@
  *
  * The byte layout is formats/FORMAT.md. This header is the whole API:
  *
- *   Reading.  fur_open_file() maps a file, fur_open_memory() reads a block you
- *   hold, fur_open_file_into() reads a file into a buffer you hold. Both check everything before they hand out a pointer: the header and
+ *   Reading.  fur_open_file() reads a file into memory it owns (no mapping: a
+ *   file truncated while it loads is reported as FUR_ERR_TRUNCATED, never a
+ *   SIGBUS), fur_open_memory() reads a block you hold, fur_open_file_into()
+ *   reads a file into a buffer you hold. Both check everything before they hand out a pointer: the header and
  *   its checksum, the chunk table (bounds, order, alignment, overlap), every
  *   chunk's checksum, and for the chunks of this version their sizes, counts,
  *   index ranges and texture levels. THE READER IS SAFE ON UNTRUSTED BYTES:
  *   whatever the input, it returns an error or an asset whose every pointer
  *   and index lies inside the file. It is fuzzed (tests/formats).
- *   fur_asset_view() then gives typed pointers straight into the mapping.
+ *   fur_asset_view() then gives typed pointers straight into the asset's bytes.
  *
  *   Writing.  fur_writer_create(), fur_writer_add() per chunk, then
  *   fur_writer_commit(): the file is written to a temporary file beside the
@@ -114,7 +116,7 @@ enum { FUR_TEXTURE_RG8 = 1, FUR_TEXTURE_RGBA8 = 2 };
 #define FUR_MAX_LEVELS 15
 typedef struct fur_texture {
     uint32_t width, height, levels, format;
-    const uint8_t *level_data[FUR_MAX_LEVELS]; /* into the mapping */
+    const uint8_t *level_data[FUR_MAX_LEVELS]; /* into the asset's bytes */
     uint64_t level_size[FUR_MAX_LEVELS];
 } fur_texture;
 
@@ -211,6 +213,22 @@ fur_result fur_writer_append(fur_writer *w, const void *data, uint64_t size, fur
 /* Writes the file atomically and frees the writer (also on failure). */
 fur_result fur_writer_commit(fur_writer *w, fur_error *err);
 void fur_writer_abort(fur_writer *w);
+
+/* The temporary file of every open writer is named ".NAME.tmp-PID-XXXXXX" beside
+ * the target. fur_writer_create() first removes stale ones of the same target
+ * (of this user): those whose process no longer lives, and any not written to
+ * for a minute. fur_writer_cleanup_on_signals() installs handlers for SIGINT,
+ * SIGTERM, SIGHUP, SIGQUIT and SIGPIPE (those still at their default action)
+ * that remove the open writers' temporary files and then re-raise the signal;
+ * fur_writer_remove_temporaries() does that removal and is async-signal-safe,
+ * for programs with handlers of their own. SIGKILL cannot be caught: the next
+ * write to the same target removes what it leaves. */
+void fur_writer_cleanup_on_signals(void);
+void fur_writer_remove_temporaries(void);
+/* Other temporary files of a program (its own atomic writes) in the same table:
+ * track returns a slot (-1 when the table is full), untrack frees it. */
+int fur_temp_track(const char *path);
+void fur_temp_untrack(int slot);
 
 /* The texture chunk bytes for levels given as pointers (FORMAT.md "Textures"): header,
  * level table, 16-aligned level data. Returns the size; writes only when out is not NULL. */
