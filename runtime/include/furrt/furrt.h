@@ -2,8 +2,9 @@
  *
  * WHAT IT DOES
  *   Loads a .fur asset (formats/FORMAT.md) through the checked formats/ reader and
- *   uploads it to OpenGL straight from the bytes read (a file is read, not mapped): vertex buffers, the fin records
- *   and the two textures, with no per-vertex work on the CPU. Each furrt_draw() then
+ *   uploads it to OpenGL straight from the bytes read (a file is read, not mapped):
+ *   vertex buffers, the fin records and the two textures, with no per-vertex work on the
+ *   CPU. Each furrt_draw() then
  *   draws, in this order:
  *     1. the opaque base mesh (depth writes on);
  *     2. fins, in one draw: a strip of quads per FINS record (one while the hairs stand
@@ -176,7 +177,7 @@ void furrt_destroy(furrt *rt);
 
 /* --- assets ------------------------------------------------------------- */
 typedef struct furrt_asset_desc {
-    const char *path;   /* a .fur file (mapped, uploaded, unmapped); or: */
+    const char *path;   /* a .fur file (read, checked, uploaded, freed); or: */
     const void *data;   /* a .fur in memory, size bytes (read in place, not kept) */
     size_t size;
     const char *name;   /* names the memory asset in messages (default "memory") */
