@@ -200,6 +200,54 @@ void convert(Holder &h)
     d.impl_ = &h;
 }
 
+// tinygltf's file access, replaced: every external buffer is read through the
+// C side's callback (asset_ref.h's rule, regular files only). tinygltf joins
+// the uri to the base folder we give it, "" here, so the path it passes is
+// the decoded uri itself; it also tries ".", which FileExists never lets it
+// reach.
+struct FileAccess {
+    bake_gltf_read_fn read;
+    void *user;
+    bake_error err;
+    bool failed = false;
+};
+
+bool fs_exists(const std::string &, void *) { return true; }
+std::string fs_expand(const std::string &p, void *) { return p; }
+bool fs_write(std::string *err, const std::string &, const std::vector<unsigned char> &, void *)
+{
+    if (err)
+        *err = "writing is not allowed";
+    return false;
+}
+bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::string &uri, void *u)
+{
+    FileAccess *fa = static_cast<FileAccess *>(u);
+    if (fa->failed)
+        return false;
+    if (uri.find('\0') != std::string::npos) {
+        bake_error_set(&fa->err, BAKE_ERR_DATA, "a buffer uri holds a %%00 (NUL) escape");
+        fa->failed = true;
+        return false;
+    }
+    uint8_t *data = nullptr;
+    size_t size = 0;
+    if (fa->read(fa->user, uri.c_str(), &data, &size, &fa->err) != BAKE_OK) {
+        fa->failed = true;
+        if (err)
+            *err = "refused";
+        return false;
+    }
+    try {
+        out->assign(data, data + size);
+    } catch (...) {
+        bake_free(data);
+        throw;
+    }
+    bake_free(data);
+    return true;
+}
+
 bake_result io_or_format(const std::string &msg)
 {
     // tinygltf reports missing or unreadable external buffers with these words.
@@ -213,8 +261,9 @@ bake_result io_or_format(const std::string &msg)
 } // namespace
 
 extern "C" bake_result bake_gltf_doc_load(const uint8_t *bytes, size_t size, int binary,
-                                          const char *base_dir, const char *name,
-                                          bake_gltf_doc **out, bake_error *err)
+                                          bake_gltf_read_fn read, void *read_user,
+                                          const char *name, bake_gltf_doc **out,
+                                          bake_error *err)
 {
     *out = nullptr;
     if (size > UINT32_MAX)
@@ -223,12 +272,28 @@ extern "C" bake_result bake_gltf_doc_load(const uint8_t *bytes, size_t size, int
         std::unique_ptr<Holder> h(new Holder());
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(keep_image_bytes, nullptr);
+        FileAccess fa;
+        fa.read = read;
+        fa.user = read_user;
+        tinygltf::FsCallbacks fs{};
+        fs.FileExists = fs_exists;
+        fs.ExpandFilePath = fs_expand;
+        fs.ReadWholeFile = fs_read;
+        fs.WriteWholeFile = fs_write;
+        fs.user_data = &fa;
+        loader.SetFsCallbacks(fs);
         std::string terr, twarn;
         bool ok = binary ? loader.LoadBinaryFromMemory(&h->model, &terr, &twarn, bytes,
-                                                       (unsigned)size, base_dir)
+                                                       (unsigned)size, "")
                          : loader.LoadASCIIFromString(&h->model, &terr, &twarn,
-                                                      (const char *)bytes, (unsigned)size,
-                                                      base_dir);
+                                                      (const char *)bytes, (unsigned)size, "");
+        if (fa.failed) {
+            // our words, not tinygltf's ("File read error : ..."); the message
+            // names the file and the reference already
+            if (err)
+                *err = fa.err;
+            return fa.err.code;
+        }
         if (!ok) {
             std::string msg = one_line(terr.empty() ? twarn : terr);
             if (msg.empty())

@@ -144,12 +144,17 @@ typedef struct bake_gltf_doc {
     void *impl_;             /* the bridge's model */
 } bake_gltf_doc;
 
+/* Reads the external file a buffer's uri names (uri as tinygltf decoded
+ * it); fills *data (bake_malloc'ed) and *size, or err. */
+typedef bake_result (*bake_gltf_read_fn)(void *user, const char *uri, uint8_t **data,
+                                         size_t *size, bake_error *err);
+
 /* Parses glTF JSON (binary = 0) or a GLB container (binary = 1) held in
- * memory; external buffers are read relative to base_dir. External images are
- * not read (the C side does that); data: URI images come back undecoded.
- * name is used in messages. */
+ * memory; external buffers are read only through read (tinygltf's own file
+ * access is replaced). External images are not read (the C side does that);
+ * data: URI images come back undecoded. name is used in messages. */
 bake_result bake_gltf_doc_load(const uint8_t *bytes, size_t size, int binary,
-                               const char *base_dir, const char *name,
+                               bake_gltf_read_fn read, void *read_user, const char *name,
                                bake_gltf_doc **out, bake_error *err);
 void bake_gltf_doc_free(bake_gltf_doc *doc);
 

@@ -3,6 +3,7 @@
  * primitives before tinygltf sees the document (see gltf_bridge.cpp for why
  * tinygltf's own Draco path stays off). */
 #define _POSIX_C_SOURCE 200809L /* fileno */
+#include "asset_ref.h"
 #include "gltf_internal.h"
 
 #include <cJSON.h>
@@ -33,39 +34,8 @@ static void wr32(uint8_t *p, uint32_t v)
 bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
                            bake_error *err)
 {
-    *bytes = NULL;
-    *size = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open: %s", name, strerror(errno));
-    struct stat st;
-    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(f);
-        return bake_error_set(err, BAKE_ERR_IO, "%s: not a regular file", name);
-    }
     /* tinygltf takes sizes as unsigned int, and GLB's length field is 32 bits. */
-    if ((uint64_t)st.st_size > GLTF_MAX_FILE_SIZE) {
-        fclose(f);
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %lld bytes, more than furbake reads",
-                              name, (long long)st.st_size);
-    }
-    size_t n = (size_t)st.st_size;
-    uint8_t *b = bake_malloc(n + 1);
-    if (!b) {
-        fclose(f);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
-    }
-    size_t got = n ? fread(b, 1, n, f) : 0;
-    int failed = got != n || ferror(f);
-    fclose(f);
-    if (failed) {
-        bake_free(b);
-        return bake_error_set(err, BAKE_ERR_IO, "%s: read error", name);
-    }
-    b[n] = 0;
-    *bytes = b;
-    *size = n;
-    return BAKE_OK;
+    return bake_read_regular_file(path, name, GLTF_MAX_FILE_SIZE, bytes, size, err);
 }
 
 int gltf_is_glb(const uint8_t *bytes, size_t size)

@@ -12,6 +12,7 @@
  * of them), so no vertex gets made-up values; the rest are dropped.
  * Morph targets and skinning are not applied (the bind pose is read).
  */
+#include "asset_ref.h"
 #include "gltf_internal.h"
 
 #include "bake/image.h"
@@ -32,8 +33,19 @@
 typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDICES } sem;
 static const char *const sem_names[] = {"POSITION", "NORMAL", "TANGENT", "TEXCOORD", "indices"};
 
+/* External files: the rule (asset_ref.h), and the buffers read (depfiles). */
+typedef struct gltf_files {
+    const bake_refs *refs;
+    const char *dir;
+    const char *name;
+    char **deps;
+    uint32_t dep_count, dep_cap;
+    uint32_t buffer_no;
+} gltf_files;
+
 typedef struct ctx {
     const char *name;
+    gltf_files *files;
     const bake_gltf_doc *doc;
     const gltf_draco_table *draco;
     bake_error *err;
@@ -970,22 +982,15 @@ static int hexval(char ch)
     return -1;
 }
 
-/* dir + "/" + the URI with %XX escapes decoded (RFC 3986 §2.1), or NULL when
- * the URI is not a relative reference to a file (a scheme, an absolute path). */
-static char *resolve_uri(const char *dir, const char *uri)
+/* The URI with %XX escapes decoded (RFC 3986 §2.1), or NULL for a %00 or
+ * when out of memory. */
+static char *decode_uri(const char *uri)
 {
-    if (!uri[0] || uri[0] == '/')
-        return NULL;
-    for (const char *p = uri; *p && *p != '/'; p++)
-        if (*p == ':')
-            return NULL;
-    size_t dl = strlen(dir), ul = strlen(uri);
-    char *o = bake_malloc(dl + 1 + ul + 1);
+    size_t ul = strlen(uri);
+    char *o = bake_malloc(ul + 1);
     if (!o)
         return NULL;
-    memcpy(o, dir, dl);
-    size_t k = dl;
-    o[k++] = '/';
+    size_t k = 0;
     for (size_t i = 0; i < ul; i++) {
         int hi, lo;
         if (uri[i] == '%' && i + 2 < ul + 1 && (hi = hexval(uri[i + 1])) >= 0 &&
@@ -1005,6 +1010,9 @@ static char *resolve_uri(const char *dir, const char *uri)
     return o;
 }
 
+/* The largest external image file read. */
+#define GLTF_MAX_IMAGE_FILE ((size_t)1 << 30)
+
 /* Images are optional for the mesh: one that is missing or does not decode
  * keeps its reference with width 0 (validation reports it). */
 static bake_result copy_images(const ctx *c, const char *dir, int decode, bake_mesh *m)
@@ -1016,8 +1024,23 @@ static bake_result copy_images(const ctx *c, const char *dir, int decode, bake_m
         if (bake_mesh_set_string(&m->images[i].uri, data_uri ? "" : s->uri) != BAKE_OK ||
             bake_mesh_set_string(&m->images[i].name, s->name) != BAKE_OK)
             return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
-        if (!decode)
+        if (!decode) {
+            /* not read, but a reference the rule refuses is still the asset's fault */
+            if (!data_uri && s->uri[0]) {
+                char *ref = decode_uri(s->uri);
+                char what[32];
+                snprintf(what, sizeof what, "image %u uri", i);
+                bake_result r = ref ? bake_refs_check_text(c->files->refs, dir, ref, c->name,
+                                                           what, c->err)
+                                    : bake_error_set(c->err, BAKE_ERR_DATA,
+                                                     "%s: image %u: uri holds a %%00 (NUL) escape",
+                                                     c->name, i);
+                bake_free(ref);
+                if (r != BAKE_OK)
+                    return r;
+            }
             continue;
+        }
         char label[BAKE_ERROR_MESSAGE_MAX / 2];
         snprintf(label, sizeof label, "%s: image %u", c->name, i);
         bake_error ierr;
@@ -1034,16 +1057,34 @@ static bake_result copy_images(const ctx *c, const char *dir, int decode, bake_m
         } else if (s->bytes) {
             r = bake_image_load_memory(s->bytes, s->size, label, &w, &h, &rgba, &ierr);
         } else if (!data_uri && s->uri[0]) {
-            char *path = resolve_uri(dir, s->uri);
-            if (path) {
-                r = bake_image_load(path, &w, &h, &rgba, &ierr);
-                if (r == BAKE_OK && bake_mesh_add_file(m, path) != BAKE_OK) {
-                    bake_free(path);
+            char *ref = decode_uri(s->uri);
+            if (!ref)
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      "%s: image %u: uri holds a %%00 (NUL) escape", c->name, i);
+            char what[32];
+            snprintf(what, sizeof what, "image %u uri", i);
+            uint8_t *bytes = NULL;
+            size_t nbytes = 0;
+            char *dep = NULL;
+            r = bake_refs_read(c->files->refs, dir, ref, c->name, what, GLTF_MAX_IMAGE_FILE,
+                               &bytes, &nbytes, &dep, &ierr);
+            bake_free(ref);
+            if (r == BAKE_ERR_DATA || r == BAKE_ERR_NOMEM) {
+                /* refused by the rule: the asset's fault, not a broken image */
+                if (c->err)
+                    *c->err = ierr;
+                return r;
+            }
+            if (r == BAKE_OK) {
+                r = bake_image_load_memory(bytes, nbytes, label, &w, &h, &rgba, &ierr);
+                bake_free(bytes);
+                if (r == BAKE_OK && bake_mesh_add_file(m, dep) != BAKE_OK) {
+                    bake_free(dep);
                     bake_free(rgba);
                     return BAKE_ERR_NOMEM;
                 }
             }
-            bake_free(path);
+            bake_free(dep);
         }
         if (r == BAKE_OK)
             bake_mesh_set_image_pixels(m, i, w, h, rgba);
@@ -1128,15 +1169,9 @@ static bake_result build(const ctx *c, const char *path, const char *dir,
     if (r == BAKE_OK)
         r = copy_images(c, dir, !desc->skip_images, m);
     /* External buffers are files the mesh depends on (depfiles). */
-    for (uint32_t i = 0; r == BAKE_OK && i < d->buffer_count; i++) {
-        const char *uri = d->buffers[i].uri;
-        if (!uri || !uri[0] || strncmp(uri, "data:", 5) == 0)
-            continue;
-        char *bpath = resolve_uri(dir, uri);
-        if (bpath && bake_mesh_add_file(m, bpath) != BAKE_OK)
+    for (uint32_t i = 0; r == BAKE_OK && i < c->files->dep_count; i++)
+        if (bake_mesh_add_file(m, c->files->deps[i]) != BAKE_OK)
             r = BAKE_ERR_NOMEM;
-        bake_free(bpath);
-    }
     if (r != BAKE_OK)
         goto fail;
     bake_free(ps.p);
@@ -1146,6 +1181,34 @@ fail:
     bake_free(ps.p);
     bake_mesh_free(m);
     return r;
+}
+
+/* tinygltf's only way to a file: a buffer's uri, under the rule. */
+static bake_result read_buffer_file(void *user, const char *uri, uint8_t **data, size_t *size,
+                                    bake_error *err)
+{
+    gltf_files *f = user;
+    char what[32];
+    snprintf(what, sizeof what, "buffer uri");
+    char *dep = NULL;
+    bake_result r = bake_refs_read(f->refs, f->dir, uri, f->name, what, GLTF_MAX_FILE_SIZE, data,
+                                   size, &dep, err);
+    if (r != BAKE_OK)
+        return r;
+    if (f->dep_count == f->dep_cap) {
+        uint32_t cap = f->dep_cap ? 2 * f->dep_cap : 4;
+        char **d = cap < f->dep_cap ? NULL : bake_realloc(f->deps, bake_mul_size(cap, sizeof *d));
+        if (!d) {
+            bake_free(dep);
+            bake_free(*data);
+            *data = NULL;
+            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", f->name);
+        }
+        f->deps = d;
+        f->dep_cap = cap;
+    }
+    f->deps[f->dep_count++] = dep;
+    return BAKE_OK;
 }
 
 bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bake_mesh **out,
@@ -1161,6 +1224,8 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
     size_t size = 0;
     gltf_draco_table draco = {0};
     bake_gltf_doc *doc = NULL;
+    bake_refs refs = {0};
+    gltf_files files = {0};
 
     bake_result r = gltf_read_file(path, name, &file, &size, err);
     if (r != BAKE_OK)
@@ -1211,7 +1276,13 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
     }
     memcpy(dir, dir_src, dl);
     dir[dl] = 0;
-    r = bake_gltf_doc_load(bytes, bytes_size, binary, dir, name, &doc, err);
+    r = bake_refs_init(&refs, path, desc, err);
+    if (r != BAKE_OK)
+        goto done;
+    files.refs = &refs;
+    files.dir = dir;
+    files.name = name;
+    r = bake_gltf_doc_load(bytes, bytes_size, binary, read_buffer_file, &files, name, &doc, err);
     if (r != BAKE_OK)
         goto done;
     if (doc->mesh_count != draco.mesh_count || (doc->mesh_count && !draco.mesh_first)) {
@@ -1224,12 +1295,16 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
                                name, mi);
             goto done;
         }
-    ctx c = {name, doc, &draco, err, 0};
+    ctx c = {name, &files, doc, &draco, err, 0};
     for (uint32_t i = 0; i < doc->extensions_used_count; i++)
         if (strcmp(doc->extensions_used[i], "KHR_mesh_quantization") == 0)
             c.quantized = 1;
     r = build(&c, path, dir, desc, out);
 done:
+    for (uint32_t i = 0; i < files.dep_count; i++)
+        bake_free(files.deps[i]);
+    bake_free(files.deps);
+    bake_refs_free(&refs);
     bake_gltf_doc_free(doc);
     gltf_draco_table_free(&draco);
     bake_free(dir);

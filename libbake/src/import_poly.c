@@ -25,6 +25,7 @@
  * Vertex indices in messages are as the file writes them (OBJ 1-based, PLY/OFF
  * 0-based); face numbers count the file's faces from 0.
  */
+#include "asset_ref.h"
 #include "import_internal.h"
 #include "mesh_build.h"
 #include "polymesh.h"
@@ -33,6 +34,7 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -134,7 +136,9 @@ typedef struct obj_material {
     char *name;
     float color[4];
     char *map_kd;      /* as written, or NULL */
-    char *map_kd_path; /* resolved against the .mtl's folder */
+    char *map_kd_path; /* joined to the .mtl's folder (identifies the image) */
+    char *map_kd_dir;  /* the .mtl's folder, as the path was given */
+    char *map_kd_mtl;  /* the .mtl's name, for messages */
 } obj_material;
 
 typedef struct obj_materials {
@@ -145,6 +149,7 @@ typedef struct obj_materials {
     int any_usemtl;
     char *mtl_files[16];     /* the .mtl files read (for depfiles) */
     uint32_t mtl_count;
+    const bake_refs *refs;   /* what references may read */
 } obj_materials;
 
 static void obj_materials_free(obj_materials *om)
@@ -153,6 +158,8 @@ static void obj_materials_free(obj_materials *om)
         bake_free(om->items[i].name);
         bake_free(om->items[i].map_kd);
         bake_free(om->items[i].map_kd_path);
+        bake_free(om->items[i].map_kd_dir);
+        bake_free(om->items[i].map_kd_mtl);
     }
     bake_free(om->items);
     bake_free(om->face_material);
@@ -213,14 +220,30 @@ static float parse_float(const char **s, const char *end, int *ok)
     return v;
 }
 
-/* Reads one .mtl file (Wavefront MTL: newmtl, Kd, d, Tr, map_Kd). A missing
- * file is not an error: the materials keep their defaults. */
-static bake_result read_mtl(const char *mtl_path, obj_materials *om, bake_error *err)
+/* The largest .mtl read. */
+#define OBJ_MAX_MTL_SIZE ((size_t)64 << 20)
+/* The largest map_Kd image file read. */
+#define OBJ_MAX_IMAGE_FILE ((size_t)1 << 30)
+
+/* Reads one .mtl file (Wavefront MTL: newmtl, Kd, d, Tr, map_Kd), ref as the
+ * OBJ's mtllib names it, relative to obj_dir. A missing file is not an error:
+ * the materials keep their defaults. One the rule of asset_ref.h refuses (a
+ * path outside the asset's folder, a FIFO, a device) is. */
+static bake_result read_mtl(const char *obj_name, const char *obj_dir, const char *mtl_ref,
+                            obj_materials *om, bake_error *err)
 {
     uint8_t *data;
     size_t size;
-    bake_error ignored;
-    if (bake_read_file(mtl_path, &data, &size, &ignored) != BAKE_OK)
+    bake_error rerr;
+    char *mtl_path = NULL;
+    bake_result rr = bake_refs_read(om->refs, obj_dir, mtl_ref, obj_name, "mtllib", OBJ_MAX_MTL_SIZE,
+                                    &data, &size, &mtl_path, &rerr);
+    if (rr == BAKE_ERR_DATA || rr == BAKE_ERR_NOMEM) {
+        if (err)
+            *err = rerr;
+        return rr;
+    }
+    if (rr != BAKE_OK)
         return BAKE_OK;
     if (om->mtl_count < sizeof om->mtl_files / sizeof om->mtl_files[0] &&
         bake_mesh_set_string(&om->mtl_files[om->mtl_count], mtl_path) == BAKE_OK)
@@ -276,9 +299,14 @@ static bake_result read_mtl(const char *mtl_path, obj_materials *om, bake_error 
             obj_material *m = &om->items[cur];
             bake_free(m->map_kd);
             bake_free(m->map_kd_path);
-            m->map_kd_path = NULL;
+            bake_free(m->map_kd_dir);
+            bake_free(m->map_kd_mtl);
+            m->map_kd_path = m->map_kd_dir = m->map_kd_mtl = NULL;
             m->map_kd = dup_n(ref, refn);
-            if (!m->map_kd || !(m->map_kd_path = join_path(dir, m->map_kd)))
+            if (!m->map_kd || !(m->map_kd_path = join_path(dir, m->map_kd)) ||
+                !(m->map_kd_dir = dup_n(dir, strlen(dir))) ||
+                !(m->map_kd_mtl = dup_n(bake_path_basename(mtl_path),
+                                        strlen(bake_path_basename(mtl_path)))))
                 r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
         }
     }
@@ -286,7 +314,69 @@ static bake_result read_mtl(const char *mtl_path, obj_materials *om, bake_error 
         bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
     bake_free(dir);
     bake_free(data);
+    bake_free(mtl_path);
     return r;
+}
+
+/* Whether t[0..n) is a decimal number as C's strtod reads one, without the
+ * words strtod also takes (nan, inf, hexadecimal): what OpenMesh's readers
+ * (iostream >>) parse. integer: digits only, with an optional sign. */
+static int is_number(const char *t, size_t n, int integer)
+{
+    size_t i = 0, digits = 0;
+    if (i < n && (t[i] == '+' || t[i] == '-'))
+        i++;
+    while (i < n && t[i] >= '0' && t[i] <= '9')
+        i++, digits++;
+    if (integer)
+        return digits > 0 && i == n;
+    if (i < n && t[i] == '.') {
+        i++;
+        while (i < n && t[i] >= '0' && t[i] <= '9')
+            i++, digits++;
+    }
+    if (digits == 0)
+        return 0;
+    if (i < n && (t[i] == 'e' || t[i] == 'E')) {
+        i++;
+        if (i < n && (t[i] == '+' || t[i] == '-'))
+            i++;
+        size_t ed = 0;
+        while (i < n && t[i] >= '0' && t[i] <= '9')
+            i++, ed++;
+        if (ed == 0)
+            return 0;
+    }
+    return i == n;
+}
+
+/* An OBJ v/vt/vn line's values: numbers (OpenMesh skips a vertex it cannot
+ * parse, and every later index then points at the wrong vertex). */
+static bake_result check_obj_values(const char *name, uint64_t line_no, const char *kw,
+                                    const char *rest, size_t rn, bake_error *err)
+{
+    size_t need = strcmp(kw, "vt") == 0 ? 1 : 3, got = 0, i = 0;
+    while (i < rn) {
+        while (i < rn && isspace((unsigned char)rest[i]))
+            i++;
+        if (i >= rn || rest[i] == '#')
+            break;
+        size_t b = i;
+        while (i < rn && !isspace((unsigned char)rest[i]))
+            i++;
+        if (!is_number(rest + b, i - b, 0))
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: line %llu: '%s' value %llu ('%.*s') is not a number", name,
+                                  (unsigned long long)line_no, kw, (unsigned long long)got + 1,
+                                  (int)(i - b < 32 ? i - b : 32), rest + b);
+        got++;
+    }
+    if (got < need)
+        return bake_error_set(err, BAKE_ERR_FORMAT,
+                              "%s: line %llu: '%s' has %llu values, at least %llu expected", name,
+                              (unsigned long long)line_no, kw, (unsigned long long)got,
+                              (unsigned long long)need);
+    return BAKE_OK;
 }
 
 /* The OBJ's mtllib/usemtl lines and the material of each face OpenMesh keeps
@@ -306,23 +396,27 @@ static bake_result scan_obj_materials(const char *path, const uint8_t *data, siz
     uint32_t cur = UINT32_MAX;
     long long small[3];
     bake_result r = BAKE_OK;
+    uint64_t line_no = 0;
     while (r == BAKE_OK && next_line(&lr, &line, &ln)) {
+        line_no++;
         first_word(line, ln, &w, &wn, &rest, &rn);
         if (wn == 0 || w[0] == '#')
             continue;
-        if (word_is(w, wn, "v")) {
-            positions++;
+        if (word_is(w, wn, "v") || word_is(w, wn, "vt") || word_is(w, wn, "vn")) {
+            char kw[3] = {w[0], wn > 1 ? w[1] : 0, 0};
+            r = check_obj_values(name, line_no, kw, rest, rn, err);
+            positions += wn == 1;
         } else if (word_is(w, wn, "mtllib")) {
             /* mtllib names one or more files, separated by spaces. */
             while (rn > 0 && r == BAKE_OK) {
                 const char *f, *tail;
                 size_t fn, tn;
                 first_word(rest, rn, &f, &fn, &tail, &tn);
-                char *ref = dup_n(f, fn), *mtl = ref ? join_path(dir, ref) : NULL;
-                r = mtl ? read_mtl(mtl, om, err)
+                char *raw = dup_n(f, fn), *ref = raw ? join_path("", raw) : NULL;
+                r = ref ? read_mtl(name, dir, ref, om, err)
                         : bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                bake_free(raw);
                 bake_free(ref);
-                bake_free(mtl);
                 rest = tail;
                 rn = tn;
             }
@@ -386,6 +480,19 @@ static bake_result scan_obj_materials(const char *path, const uint8_t *data, siz
     return r;
 }
 
+/* Makes every mtllib line a comment for OpenMesh ("#tllib ..."). */
+static void hide_mtllib(uint8_t *data, size_t size)
+{
+    line_reader lr = {(const char *)data, (const char *)data + size};
+    const char *line, *w, *rest;
+    size_t ln, wn, rn;
+    while (next_line(&lr, &line, &ln)) {
+        first_word(line, ln, &w, &wn, &rest, &rn);
+        if (word_is(w, wn, "mtllib"))
+            data[w - (const char *)data] = '#';
+    }
+}
+
 /* ---- file checks before OpenMesh ------------------------------------------ */
 
 static uint32_t le32(const uint8_t *p)
@@ -446,9 +553,63 @@ static bake_result check_stl(const char *name, const uint8_t *data, size_t size,
                           name, (unsigned long long)n, (unsigned long long)(84 + 50 * n), size);
 }
 
-/* PLY headers with lone CR line ends: made LF (same length, so the binary
- * body that follows keeps its offsets). */
-static bake_result check_ply(const char *name, uint8_t *data, size_t size, bake_error *err)
+static int next_token(const uint8_t *d, size_t size, size_t *at, const char **tok, size_t *n);
+static int token_number(const char *t, size_t n, int integer, unsigned long long *value);
+
+/* PLY (Greg Turk's format: a text header of elements and their properties,
+ * then an ascii or binary body). OpenMesh's reader trusts the header: its
+ * counts size the arrays it reserves, and its ascii reader carries on with an
+ * uninitialised list count after a value it cannot parse. So the whole file
+ * is checked first, as for OFF: the header parsed, every count bounded by the
+ * bytes left, every value of the body present and (ascii) a number. Headers
+ * with lone CR (old Mac) line ends are made LF (same length, so a binary body
+ * keeps its offsets). */
+#define PLY_MAX_ELEMENTS 64
+#define PLY_MAX_PROPERTIES 64
+
+typedef struct ply_prop {
+    int size;       /* bytes of a value (binary) */
+    int integer;    /* integer type */
+    int list;       /* a list: count_size bytes count, then values */
+    int count_size;
+    char name[32];
+} ply_prop;
+
+typedef struct ply_element {
+    char name[32];
+    unsigned long long count;
+    ply_prop props[PLY_MAX_PROPERTIES];
+    int prop_count;
+} ply_element;
+
+/* A PLY scalar type's size (0: unknown) and whether it is an integer. */
+static int ply_type(const char *w, size_t n, int *integer)
+{
+    static const struct {
+        const char *name;
+        int size, integer;
+    } types[] = {{"char", 1, 1},   {"uchar", 1, 1},   {"short", 2, 1},   {"ushort", 2, 1},
+                 {"int", 4, 1},    {"uint", 4, 1},    {"float", 4, 0},   {"double", 8, 0},
+                 {"int8", 1, 1},   {"uint8", 1, 1},   {"int16", 2, 1},   {"uint16", 2, 1},
+                 {"int32", 4, 1},  {"uint32", 4, 1},  {"float32", 4, 0}, {"float64", 8, 0}};
+    for (size_t i = 0; i < sizeof types / sizeof *types; i++)
+        if (word_is(w, n, types[i].name)) {
+            *integer = types[i].integer;
+            return types[i].size;
+        }
+    return 0;
+}
+
+static uint64_t ply_uint(const uint8_t *p, int size, int big)
+{
+    uint64_t v = 0;
+    for (int i = 0; i < size; i++)
+        v |= (uint64_t)p[big ? i : size - 1 - i] << (8 * (size - 1 - i));
+    return v;
+}
+
+static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, ply_element *els,
+                                bake_error *err)
 {
     if (size < 4 || memcmp(data, "ply", 3) != 0 || (data[3] != '\n' && data[3] != '\r'))
         return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a PLY file (no 'ply' line)", name);
@@ -464,7 +625,175 @@ static bake_result check_ply(const char *name, uint8_t *data, size_t size, bake_
     for (size_t i = 0; i < stop + 1 && i < size; i++)
         if (data[i] == '\r' && (i + 1 >= size || data[i + 1] != '\n'))
             data[i] = '\n';
+
+    /* the header */
+    int nel = 0, format = -1; /* 0 ascii, 1 binary little endian, 2 big endian */
+    line_reader lr = {(const char *)data, (const char *)data + size};
+    const char *line, *w, *rest;
+    size_t ln, wn, rn;
+    uint64_t line_no = 0;
+    size_t body = 0;
+    while (next_line(&lr, &line, &ln)) {
+        line_no++;
+        first_word(line, ln, &w, &wn, &rest, &rn);
+        if (line_no == 1 || word_is(w, wn, "comment") || word_is(w, wn, "obj_info") || wn == 0)
+            continue;
+        const char *a, *b, *c, *d;
+        size_t an, bn, cn, dn, tn;
+        const char *tail;
+        first_word(rest, rn, &a, &an, &tail, &tn);
+        first_word(tail, tn, &b, &bn, &tail, &tn);
+        first_word(tail, tn, &c, &cn, &tail, &tn);
+        first_word(tail, tn, &d, &dn, &tail, &tn);
+        if (word_is(w, wn, "end_header")) {
+            body = (size_t)(lr.p - (const char *)data);
+            break;
+        } else if (word_is(w, wn, "format")) {
+            format = word_is(a, an, "ascii")                  ? 0
+                     : word_is(a, an, "binary_little_endian") ? 1
+                     : word_is(a, an, "binary_big_endian")    ? 2
+                                                              : -2;
+            if (format < 0)
+                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: unknown PLY format '%.*s'",
+                                      name, (unsigned long long)line_no, (int)(an < 32 ? an : 32), a);
+        } else if (word_is(w, wn, "element")) {
+            unsigned long long count;
+            if (an == 0 || !is_number(b, bn, 1) || b[0] == '-' || b[0] == '+' ||
+                !token_number(b, bn, 1, &count))
+                return bake_error_set(err, BAKE_ERR_FORMAT,
+                                      "%s: line %llu: element needs a name and a count", name,
+                                      (unsigned long long)line_no);
+            if (nel == PLY_MAX_ELEMENTS)
+                return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: more than %d PLY elements",
+                                      name, PLY_MAX_ELEMENTS);
+            ply_element *e = &els[nel++];
+            memset(e, 0, sizeof *e);
+            snprintf(e->name, sizeof e->name, "%.*s", (int)(an < 31 ? an : 31), a);
+            e->count = count;
+        } else if (word_is(w, wn, "property")) {
+            if (nel == 0)
+                return bake_error_set(err, BAKE_ERR_FORMAT,
+                                      "%s: line %llu: a property before any element", name,
+                                      (unsigned long long)line_no);
+            ply_element *e = &els[nel - 1];
+            if (e->prop_count == PLY_MAX_PROPERTIES)
+                return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                                      "%s: element %s has more than %d properties", name, e->name,
+                                      PLY_MAX_PROPERTIES);
+            ply_prop *pr = &e->props[e->prop_count++];
+            memset(pr, 0, sizeof *pr);
+            int ci = 0;
+            if (word_is(a, an, "list")) {
+                pr->list = 1;
+                pr->count_size = ply_type(b, bn, &ci);
+                pr->size = ply_type(c, cn, &pr->integer);
+                if (!pr->count_size || !ci || !pr->size || dn == 0)
+                    return bake_error_set(err, BAKE_ERR_FORMAT,
+                                          "%s: line %llu: bad list property (expected 'property "
+                                          "list COUNT_TYPE TYPE NAME' with an integer count type)",
+                                          name, (unsigned long long)line_no);
+                snprintf(pr->name, sizeof pr->name, "%.*s", (int)(dn < 31 ? dn : 31), d);
+            } else {
+                pr->size = ply_type(a, an, &pr->integer);
+                if (!pr->size || bn == 0)
+                    return bake_error_set(err, BAKE_ERR_FORMAT,
+                                          "%s: line %llu: bad property (unknown type '%.*s')", name,
+                                          (unsigned long long)line_no, (int)(an < 32 ? an : 32), a);
+                snprintf(pr->name, sizeof pr->name, "%.*s", (int)(bn < 31 ? bn : 31), b);
+            }
+        } else {
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: unknown PLY header line '%.*s'",
+                                  name, (unsigned long long)line_no, (int)(wn < 32 ? wn : 32), w);
+        }
+    }
+    if (!body)
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no end_header line", name);
+    if (format < 0)
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no format line", name);
+
+    /* counts against the bytes left: an ascii value takes at least 2 bytes
+     * ("0 "), a binary one its size; an element without properties none */
+    const size_t left = size - body;
+    for (int i = 0; i < nel; i++) {
+        uint64_t min = 0;
+        for (int k = 0; k < els[i].prop_count; k++)
+            min += format == 0 ? 2 : (uint64_t)(els[i].props[k].list ? els[i].props[k].count_size
+                                                                     : els[i].props[k].size);
+        if (min == 0 ? els[i].count > left : els[i].count > left / min)
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: header declares %llu %s elements, more than the %zu bytes "
+                                  "after the header can hold",
+                                  name, els[i].count, els[i].name, left);
+        if (els[i].count > BAKE_MAX_VERTICES)
+            return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                                  "%s: header declares %llu %s elements, more than furbake reads",
+                                  name, els[i].count, els[i].name);
+    }
+
+    /* the body, value by value */
+    size_t at = body;
+    line_no++;
+    for (int i = 0; i < nel; i++) {
+        const ply_element *e = &els[i];
+        for (unsigned long long k = 0; k < e->count; k++)
+            for (int q = 0; q < e->prop_count; q++) {
+                const ply_prop *pr = &e->props[q];
+                unsigned long long n = 1;
+                if (format != 0) {
+                    if (pr->list) {
+                        if (size - at < (size_t)pr->count_size)
+                            goto short_file;
+                        n = ply_uint(data + at, pr->count_size, format == 2);
+                        at += (size_t)pr->count_size;
+                    }
+                    if (n > (size - at) / (size_t)pr->size)
+                        goto short_file;
+                    at += (size_t)n * (size_t)pr->size;
+                    continue;
+                }
+                for (unsigned long long v = 0; v < n + (unsigned long long)pr->list; v++) {
+                    size_t b0 = at;
+                    const char *t;
+                    size_t tn;
+                    if (!next_token(data, size, &at, &t, &tn))
+                        goto short_file;
+                    for (size_t j = b0; j < (size_t)(t - (const char *)data); j++)
+                        line_no += data[j] == '\n';
+                    int integer = pr->list && v == 0 ? 1 : pr->integer;
+                    if (!is_number(t, tn, integer))
+                        return bake_error_set(err, BAKE_ERR_FORMAT,
+                                              "%s: line %llu: %s %llu, property %s: '%.*s' is not "
+                                              "%s",
+                                              name, (unsigned long long)line_no, e->name, k,
+                                              pr->name, (int)(tn < 32 ? tn : 32), t,
+                                              integer ? "an integer" : "a number");
+                    if (pr->list && v == 0) {
+                        if (t[0] == '-' || !token_number(t, tn, 1, &n) || n > (size - at) / 2 + 1)
+                            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                                  "%s: line %llu: %s %llu, property %s: list "
+                                                  "count '%.*s' is negative or past the end",
+                                                  name, (unsigned long long)line_no, e->name, k,
+                                                  pr->name, (int)(tn < 32 ? tn : 32), t);
+                    }
+                }
+                continue;
+            short_file:
+                return bake_error_set(err, BAKE_ERR_FORMAT,
+                                      "%s: truncated: %s %llu of %llu, property %s is missing",
+                                      name, e->name, k, e->count, pr->name);
+            }
+    }
     return BAKE_OK;
+}
+
+static bake_result check_ply(const char *name, uint8_t *data, size_t size, bake_error *err)
+{
+    ply_element *els = bake_calloc(PLY_MAX_ELEMENTS, sizeof *els);
+    if (!els)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    bake_result r = check_ply_in(name, data, size, els, err);
+    bake_free(els);
+    return r;
 }
 
 /* OFF ([ST][C][N]OFF; Princeton shape benchmark / Geomview): OpenMesh's OFF
@@ -598,8 +927,9 @@ static float *expand_per_corner(const float *per_vertex, const int64_t *corner_v
     return out;
 }
 
+/* BAKE_ERR_NOMEM, or another code with err set (a refused map_Kd). */
 static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const uint32_t *group_mat,
-                                  const bake_import_desc *desc)
+                                  const bake_import_desc *desc, bake_error *err)
 {
     for (uint32_t g = 0; g < m->primitive_count; g++)
         m->primitives[g].material = group_mat[g] == UINT32_MAX ? -1 : (int32_t)group_mat[g];
@@ -628,16 +958,45 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
         if (bake_mesh_set_string(&img->uri, src->map_kd) != BAKE_OK)
             return BAKE_ERR_NOMEM;
         dst->base_color_image = (int32_t)images;
-        if (!desc->skip_images) {
+        char *ref = join_path("", src->map_kd); /* '\\' made '/' */
+        if (!ref)
+            return BAKE_ERR_NOMEM;
+        if (desc->skip_images) {
+            /* not read, but a reference the rule refuses is still the asset's fault */
+            bake_result r = bake_refs_check_text(om->refs, src->map_kd_dir, ref, src->map_kd_mtl,
+                                                 "map_Kd", err);
+            bake_free(ref);
+            if (r != BAKE_OK)
+                return r;
+        } else {
             uint32_t w = 0, h = 0;
-            uint8_t *rgba = NULL;
+            uint8_t *rgba = NULL, *bytes = NULL;
+            size_t nbytes = 0;
+            char *dep = NULL;
             bake_error ierr;
+            bake_result r = bake_refs_read(om->refs, src->map_kd_dir, ref, src->map_kd_mtl,
+                                           "map_Kd", OBJ_MAX_IMAGE_FILE, &bytes, &nbytes, &dep,
+                                           &ierr);
+            bake_free(ref);
+            if (r == BAKE_ERR_DATA || r == BAKE_ERR_NOMEM) {
+                if (err)
+                    *err = ierr;
+                return r;
+            }
             /* A missing or broken image keeps its reference with width 0. */
-            if (bake_image_load(src->map_kd_path, &w, &h, &rgba, &ierr) == BAKE_OK) {
+            if (r == BAKE_OK)
+                r = bake_image_load_memory(bytes, nbytes, src->map_kd_path, &w, &h, &rgba, &ierr);
+            bake_free(bytes);
+            if (r == BAKE_OK) {
                 bake_mesh_set_image_pixels(m, images, w, h, rgba);
-                if (bake_mesh_add_file(m, src->map_kd_path) != BAKE_OK)
-                    return BAKE_ERR_NOMEM;
-            } else if (ierr.code == BAKE_ERR_NOMEM)
+                r = bake_mesh_add_file(m, dep);
+            } else if (ierr.code == BAKE_ERR_NOMEM) {
+                r = BAKE_ERR_NOMEM;
+            } else {
+                r = BAKE_OK;
+            }
+            bake_free(dep);
+            if (r != BAKE_OK)
                 return BAKE_ERR_NOMEM;
         }
         images++;
@@ -683,10 +1042,21 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
     uint32_t *face_group = NULL, *group_mat = NULL;
     bake_mesh *m = NULL;
 
+    bake_refs refs;
+    memset(&refs, 0, sizeof refs);
+    if (r == BAKE_OK && fmt == BAKE_POLY_OBJ) {
+        /* before OpenMesh: it would open the mtllib files itself, by name,
+         * anywhere (and block on a FIFO); we read them under the rule of
+         * asset_ref.h, then hide the lines from it */
+        r = bake_refs_init(&refs, path, desc, err);
+        om.refs = &refs;
+        if (r == BAKE_OK)
+            r = scan_obj_materials(path, data, size, &om, err);
+        if (r == BAKE_OK)
+            hide_mtllib(data, size);
+    }
     if (r == BAKE_OK)
         r = bake_polymesh_read(path, name, data, size, fmt, &pm, err);
-    if (r == BAKE_OK && fmt == BAKE_POLY_OBJ)
-        r = scan_obj_materials(path, data, size, &om, err);
     bake_free(data);
     if (r != BAKE_OK)
         goto done;
@@ -838,14 +1208,18 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
         image_slots += k == i;
     }
     r = bake_build_from_corners(&in, om.count, image_slots, &m, err);
-    if (r == BAKE_OK && fill_materials(m, &om, group_mat, desc) != BAKE_OK)
-        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    if (r == BAKE_OK) {
+        r = fill_materials(m, &om, group_mat, desc, err);
+        if (r == BAKE_ERR_NOMEM)
+            bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+    }
 
 done:
     if (r != BAKE_OK) {
         bake_mesh_free(m);
         m = NULL;
     }
+    bake_refs_free(&refs);
     bake_polymesh_free(&pm);
     obj_materials_free(&om);
     bake_free(normals);

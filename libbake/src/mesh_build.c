@@ -17,6 +17,8 @@
  */
 #include "mesh_build.h"
 
+#include "asset_ref.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -24,49 +26,8 @@
 
 bake_result bake_read_file(const char *path, uint8_t **data, size_t *size, bake_error *err)
 {
-    *data = NULL;
-    *size = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    uint8_t *buf = bake_malloc(cap);
-    while (buf) {
-        size_t got = fread(buf + n, 1, cap - n - 1, f);
-        n += got;
-        if (n < cap - 1) {
-            if (ferror(f)) {
-                bake_free(buf);
-                fclose(f);
-                return bake_error_set(err, BAKE_ERR_IO, "%s: read error", path);
-            }
-            break;
-        }
-        if (cap > SIZE_MAX / 2) {
-            bake_free(buf);
-            buf = NULL;
-            break;
-        }
-        uint8_t *bigger = bake_realloc(buf, cap * 2);
-        if (!bigger) {
-            bake_free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = bigger;
-        cap *= 2;
-    }
-    fclose(f);
-    if (!buf)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory reading the file", path);
-    if (n == 0) {
-        bake_free(buf);
-        return bake_error_set(err, BAKE_ERR_EMPTY, "%s: empty file", path);
-    }
-    buf[n] = 0;
-    *data = buf;
-    *size = n;
-    return BAKE_OK;
+    /* regular files only, opened without blocking (asset_ref.c) */
+    return bake_read_regular_file(path, path, (size_t)1 << 32, data, size, err);
 }
 
 /* ---- triangulation ------------------------------------------------------- */

@@ -6,8 +6,8 @@
 
 #include "bake/mesh.h"
 
-/* Reads the whole file. Empty files are BAKE_ERR_EMPTY, unreadable ones
- * BAKE_ERR_IO. *data is bake_malloc'ed, one zero byte past *size. */
+/* Reads the whole file (a regular file, at most 4 GiB). Empty files are
+ * BAKE_ERR_EMPTY, unreadable ones and other than regular files BAKE_ERR_IO. *data is bake_malloc'ed, one zero byte past *size. */
 bake_result bake_read_file(const char *path, uint8_t **data, size_t *size, bake_error *err);
 
 typedef struct bake_corner_input {

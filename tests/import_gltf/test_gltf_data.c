@@ -298,7 +298,7 @@ static void test_external_image(void **state)
     bake_mesh_free(m);
 
     /* skip_images keeps the reference and decodes nothing. */
-    bake_import_desc skip = {1};
+    bake_import_desc skip = {.skip_images = 1};
     assert_int_equal(bake_import(path, &skip, &m, &err), BAKE_OK);
     assert_string_equal(m->images[0].uri, "DuckCM.png");
     assert_int_equal(m->images[0].width, 0);

@@ -340,7 +340,7 @@ static void test_obj_materials(void **state)
     assert_null(missing->rgba);
     bake_mesh_free(m);
 
-    bake_import_desc skip = {1};
+    bake_import_desc skip = {.skip_images = 1};
     assert_int_equal(bake_import(obj, &skip, &m, &e), BAKE_OK);
     assert_int_equal(m->images[m->materials[0].base_color_image].width, 0);
     assert_string_equal(m->images[m->materials[0].base_color_image].uri, "tex.png");

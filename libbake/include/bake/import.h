@@ -11,6 +11,13 @@
  *   .drc        a raw Draco mesh
  * Images (base colour) are decoded with OpenImageIO.
  *
+ * Files read: the mesh file, and the files it refers to, only where they
+ * resolve inside the mesh file's folder (or an allow_outside folder); only
+ * regular files, never FIFOs, devices, folders or sockets. A reference the
+ * rule refuses fails the import (BAKE_ERR_DATA) whether or not its target
+ * exists; a missing image or .mtl inside the folder does not (the image keeps
+ * width 0, the material its defaults).
+ *
  * Every failure returns a result code and fills err with a message that names
  * the file and the element at fault. A successful import has at least one
  * triangle and every index in range; it may still hold NaN/Inf attribute
@@ -27,6 +34,13 @@ extern "C" {
 
 typedef struct bake_import_desc {
     int skip_images;      /* 0: decode base colour images (default); 1: keep references only */
+    /* Folders, besides the mesh file's own, that the files a mesh refers to
+     * (glTF buffer and image URIs, OBJ mtllib and map_Kd) may lie in: for a
+     * trusted pipeline. Without them a reference must resolve (".." and
+     * symbolic links followed) inside the mesh file's folder, and absolute
+     * paths and URI schemes other than glTF data: are refused. At most 16. */
+    const char *const *allow_outside;
+    uint32_t allow_outside_count;
 } bake_import_desc;
 
 /* Reads path into *out (set to NULL on failure). desc may be NULL for defaults. */
