@@ -16,6 +16,9 @@ enum {
 
 /* Loads MESH: a file path, or builtin:NAME[:SEGMENTS] (sphere, torus). */
 bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err);
+/* --allow-outside DIR: files a mesh refers to may also lie in dir (at most
+ * 16; 0 on success). */
+int cli_allow_outside(const char *dir);
 /* Whether arg names a built-in mesh. */
 int cli_is_builtin(const char *arg);
 

@@ -41,6 +41,8 @@ static const char bake_usage[] =
     "  --regen-tangents       compute tangents even where the file has them\n"
     "  --color IMG|#RRGGBB    base colour: an image read through the mesh's UVs, or a flat colour\n"
     "  --base-size N          base colour texture side (default: the hair texture's, at most 2048)\n"
+    "  --allow-outside DIR    files the mesh refers to may also lie in DIR (default: only\n"
+    "                         in the mesh file's folder); repeatable\n"
     "  --force                bake despite validation errors\n"
     "  --ignore CODE,...      --severity CODE=SEV,...   as in furbake validate\n"
     "output:\n"
@@ -191,7 +193,7 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
 enum { OPT_DENSITY = 300, OPT_LENGTH, OPT_VARIATION, OPT_RADIUS, OPT_TAPER, OPT_HAIR_SIZE, OPT_SEED,
        OPT_LENGTH_MAP, OPT_DENSITY_MAP, OPT_UV, OPT_FIX_TILES, OPT_FIN_SEGMENTS, OPT_WELD, OPT_KEEP_NM,
        OPT_REGEN, OPT_COLOR, OPT_BASE_SIZE, OPT_FORCE, OPT_IGNORE, OPT_SEVERITY, OPT_WRITE_MAPS, OPT_JSON,
-       OPT_DEPFILE };
+       OPT_DEPFILE, OPT_ALLOW_OUTSIDE };
 
 int cmd_bake(int argc, char **argv)
 {
@@ -219,6 +221,7 @@ int cmd_bake(int argc, char **argv)
         {"write-maps", required_argument, 0, OPT_WRITE_MAPS},
         {"json", required_argument, 0, OPT_JSON},
         {"depfile", required_argument, 0, OPT_DEPFILE},
+        {"allow-outside", required_argument, 0, OPT_ALLOW_OUTSIDE},
         {"output", required_argument, 0, 'o'},
         {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'},
@@ -309,6 +312,7 @@ int cmd_bake(int argc, char **argv)
         case OPT_WRITE_MAPS: d.write_maps_dir = optarg; break;
         case OPT_JSON: json = optarg; break;
         case OPT_DEPFILE: depfile = optarg; break;
+        case OPT_ALLOW_OUTSIDE: if (cli_allow_outside(optarg)) goto usage_bad; break;
         case 'o': out = optarg; break;
         case 'q': quiet = 1; break;
         case 'v': verbose = 1; break;

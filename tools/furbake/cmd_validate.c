@@ -31,6 +31,8 @@ static const char validate_usage[] =
     "  --tolerance X          how far outside [0,1] a UV may lie (default 1e-4)\n"
     "  --overlap-threshold P  uv.overlap is an error above P percent of the UV area (default 0.1)\n"
     "  --weld-epsilon E       weld positions closer than E for topology (default 0: exact)\n"
+    "  --allow-outside DIR    files a mesh refers to may also lie in DIR (default: only\n"
+    "                         in the mesh file's folder); repeatable\n"
     "  -q, --quiet            no summary and no progress bar on stderr\n"
     "  -v, --verbose          every finding and each check's time on stderr\n"
     "  -h, --help             this text\n"
@@ -220,7 +222,7 @@ static char *overlay_name(const char *dir, const char *display)
 }
 
 enum { OPT_UV = 256, OPT_SIZE, OPT_JSON, OPT_OVERLAY, OPT_OVERLAY_SIZE, OPT_IGNORE, OPT_SEVERITY,
-       OPT_MAX_ISSUES, OPT_TOLERANCE, OPT_OVERLAP, OPT_WELD };
+       OPT_MAX_ISSUES, OPT_TOLERANCE, OPT_OVERLAP, OPT_WELD, OPT_ALLOW_OUTSIDE };
 
 int cmd_validate(int argc, char **argv)
 {
@@ -236,6 +238,7 @@ int cmd_validate(int argc, char **argv)
         {"tolerance", required_argument, 0, OPT_TOLERANCE},
         {"overlap-threshold", required_argument, 0, OPT_OVERLAP},
         {"weld-epsilon", required_argument, 0, OPT_WELD},
+        {"allow-outside", required_argument, 0, OPT_ALLOW_OUTSIDE},
         {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'},
         {"help", no_argument, 0, 'h'},
@@ -290,6 +293,10 @@ int cmd_validate(int argc, char **argv)
             break;
         case OPT_WELD:
             if (cli_parse_double(optarg, &desc.weld_epsilon) || desc.weld_epsilon < 0)
+                goto usage_bad;
+            break;
+        case OPT_ALLOW_OUTSIDE:
+            if (cli_allow_outside(optarg))
                 goto usage_bad;
             break;
         case 'q': quiet = 1; break;

@@ -6,17 +6,39 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #define BUILTIN_PREFIX "builtin:"
 
 int cli_is_builtin(const char *arg) { return strncmp(arg, BUILTIN_PREFIX, strlen(BUILTIN_PREFIX)) == 0; }
 
+/* --allow-outside folders, for every mesh this run imports. */
+static const char *allow_outside[16];
+static uint32_t allow_outside_count;
+
+int cli_allow_outside(const char *dir)
+{
+    struct stat st;
+    if (!dir || !*dir || allow_outside_count == sizeof allow_outside / sizeof *allow_outside ||
+        stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "furbake: --allow-outside %s: not a folder (or more than 16)\n",
+                dir ? dir : "");
+        return -1;
+    }
+    allow_outside[allow_outside_count++] = dir;
+    return 0;
+}
+
 bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err)
 {
     *out = NULL;
-    if (!cli_is_builtin(arg))
-        return bake_import(arg, NULL, out, err);
+    if (!cli_is_builtin(arg)) {
+        bake_import_desc desc = {0};
+        desc.allow_outside = allow_outside;
+        desc.allow_outside_count = allow_outside_count;
+        return bake_import(arg, &desc, out, err);
+    }
     char name[32];
     const char *spec = arg + strlen(BUILTIN_PREFIX);
     const char *colon = strchr(spec, ':');
