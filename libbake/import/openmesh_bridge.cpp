@@ -9,6 +9,7 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/IO/reader/OFFReader.hh>
 #include <OpenMesh/Core/Mesh/ArrayKernel.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include <cmath>
 #include <cstring>
@@ -255,6 +256,11 @@ extern "C" bake_result bake_polymesh_read(const char *path, const char *name, co
 {
     std::memset(out, 0, sizeof *out);
     try {
+        // OpenMesh's readers print to stderr through these streams, in their
+        // words and for things import_poly.c reports itself: silence them.
+        omerr().disable();
+        omlog().disable();
+        omout().disable();
         namespace IO = OpenMesh::IO;
         IO::Options opt = IO::Options::VertexNormal;
         opt += IO::Options::VertexTexCoord;

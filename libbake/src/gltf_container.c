@@ -290,6 +290,88 @@ static int record_indices(const char *name, uint32_t mi, uint32_t pi, cJSON *pri
     return 1;
 }
 
+/* Integer fields. tinygltf reads indices, enums and sparse offsets as int,
+ * so 4294967296 becomes 0 and 2147483648 a negative number: every such
+ * field must be an integer in 0..INT32_MAX. Byte offsets, lengths, strides
+ * and counts it reads as size_t: integers in 0..2^53. Values of an
+ * "attributes" object (and of morph "targets") are accessor indices.
+ * "extras" is the application's and is not looked at. */
+static const char *const index_keys[] = {
+    "bufferView", "buffer", "indices", "material", "mesh", "skin", "camera", "children",
+    "nodes", "scene", "joints", "skeleton", "inverseBindMatrices", "source", "sampler", "index",
+    "texCoord", "node", "input", "output", "mode", "componentType", "target", "magFilter",
+    "minFilter", "wrapS", "wrapT", "light"};
+static const char *const size_keys[] = {"byteOffset", "byteLength", "byteStride", "count"};
+
+static int key_in(const char *k, const char *const *set, size_t n)
+{
+    for (size_t i = 0; k && i < n; i++)
+        if (strcmp(k, set[i]) == 0)
+            return 1;
+    return 0;
+}
+
+typedef struct int_walk {
+    const char *name;
+    bake_error *err;
+    char path[256];
+} int_walk;
+
+/* kind: 0 an index or enum, 1 a sparse count or offset, 2 a size_t size */
+static bake_result check_number(int_walk *w, const cJSON *v, int kind)
+{
+    static const char *const what[] = {"an index or enum", "a sparse count or byte offset",
+                                       "a byte offset, length, stride or count"};
+    const double d = v->valuedouble;
+    const double hi = kind < 2 ? (double)INT32_MAX : 9007199254740992.0;
+    if (d >= 0 && d <= hi && d == (double)(int64_t)d)
+        return BAKE_OK;
+    return bake_error_set(w->err, BAKE_ERR_DATA, "%s: %s is %.17g, which is not %s (an integer in "
+                          "0..%.0f)", w->name, w->path, d, what[kind], hi);
+}
+
+/* mode: 0 plain, 1 inside "sparse" (its count and byteOffset are int),
+ * 2 the values of an attributes object. */
+static bake_result walk_integers(int_walk *w, const cJSON *node, int mode)
+{
+    const size_t plen = strlen(w->path);
+    bake_result r = BAKE_OK;
+    unsigned i = 0;
+    for (const cJSON *c = node->child; c && r == BAKE_OK; c = c->next, i++) {
+        const char *key = cJSON_IsObject(node) ? c->string : NULL;
+        if (key && strcmp(key, "extras") == 0)
+            continue;
+        if (key)
+            snprintf(w->path + plen, sizeof w->path - plen, "%s%.40s", plen ? "." : "", key);
+        else
+            snprintf(w->path + plen, sizeof w->path - plen, "[%u]", i);
+        /* an array element checks as its array's key */
+        const char *k = key ? key : node->string;
+        int child_mode = mode == 2 && !key ? 0 : mode;
+        if (key && (strcmp(key, "attributes") == 0 || strcmp(key, "targets") == 0))
+            child_mode = 2;
+        else if (key && strcmp(key, "sparse") == 0)
+            child_mode = 1;
+        else if (mode == 2 && key)
+            child_mode = 0;
+        if (cJSON_IsNumber(c)) {
+            const int idx = (mode == 2 && key) ||
+                            key_in(k, index_keys, sizeof index_keys / sizeof *index_keys);
+            const int sz = key_in(k, size_keys, 4);
+            if (idx || sz)
+                r = check_number(w, c, idx ? 0 : mode == 1 ? 1 : 2);
+        } else if (cJSON_IsArray(c) || cJSON_IsObject(c)) {
+            /* targets: an array of attribute objects */
+            int m2 = child_mode;
+            if (!key && node->string && strcmp(node->string, "targets") == 0)
+                m2 = 2;
+            r = walk_integers(w, c, m2);
+        }
+        w->path[plen] = 0;
+    }
+    return r;
+}
+
 /* glTF 2.0 §3.2 (asset): version is "<major>.<minor>"; furbake reads 2.x
  * files that do not require more than 2.0 (minVersion). */
 static bake_result check_version(const char *name, const cJSON *root, bake_error *err)
@@ -402,6 +484,10 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
     r = check_unique_keys(root, name, err);
     if (r == BAKE_OK)
         r = check_version(name, root, err);
+    if (r == BAKE_OK) {
+        int_walk w = {name, err, {0}};
+        r = walk_integers(&w, root, 0);
+    }
     if (r != BAKE_OK)
         goto done;
     const cJSON *accessors = cJSON_GetObjectItemCaseSensitive(root, "accessors");

@@ -58,8 +58,9 @@ typedef struct gltf_draco_table {
     gltf_draco_prim *prims;
 } gltf_draco_table;
 
-/* Parses the JSON with cJSON: refuses a BOM, invalid JSON, duplicate keys
- * and versions other than 2.0; records every primitive's indices and Draco
+/* Parses the JSON with cJSON: refuses a BOM, invalid JSON, duplicate keys,
+ * versions other than 2.0 and integer fields tinygltf would wrap (an index,
+ * enum or sparse offset outside 0..INT32_MAX, a negative or fractional size); records every primitive's indices and Draco
  * extension in table and, when tinygltf would refuse an indices accessor
  * (Draco, or no bufferView), returns the JSON without those "indices" in
  * *rewritten (bake_free it). */
