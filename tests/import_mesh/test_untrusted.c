@@ -1,0 +1,565 @@
+/* test_untrusted.c — hostile assets, each made here in a private folder:
+ * references that leave the asset's folder (glTF buffer and image URIs, OBJ
+ * mtllib and map_Kd; "..", percent-encoding, absolute paths, schemes,
+ * symbolic links), files that are not regular (FIFOs, devices, folders),
+ * PLY headers and values that made OpenMesh allocate without bound, glTF
+ * integers tinygltf would wrap, and the libraries' own stderr output.
+ *
+ * Layout: ROOT/asset/ holds the mesh, ROOT/outside/ a "secret" that would
+ * import as a valid triangle if it were read. */
+#define _DEFAULT_SOURCE
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <fcntl.h>
+#include <limits.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "bake/bake.h"
+#include "bake/image.h"
+
+static char root[PATH_MAX], asset[PATH_MAX + 16], outside[PATH_MAX + 16];
+
+/* One triangle, 9 floats: what a "secret" file holds. */
+static const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+static void on_alarm(int sig)
+{
+    (void)sig;
+    static const char msg[] = "test_untrusted: an import blocked (FIFO opened?)\n";
+    if (write(2, msg, sizeof msg - 1) < 0) {
+    }
+    _exit(1);
+}
+
+static void put(const char *dir, const char *name, const void *data, size_t n)
+{
+    char path[PATH_MAX * 2];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(data, 1, n, f), n);
+    fclose(f);
+}
+
+static void put_text(const char *dir, const char *name, const char *text)
+{
+    put(dir, name, text, strlen(text));
+}
+
+static const char *in_asset(const char *name)
+{
+    static char p[PATH_MAX * 2];
+    snprintf(p, sizeof p, "%s/%s", asset, name);
+    return p;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(root, sizeof root, "%s/furbake-untrusted-XXXXXX",
+             getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+    if (!mkdtemp(root))
+        return -1;
+    snprintf(asset, sizeof asset, "%s/asset", root);
+    snprintf(outside, sizeof outside, "%s/outside", root);
+    if (mkdir(asset, 0700) || mkdir(outside, 0700))
+        return -1;
+    signal(SIGALRM, on_alarm);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[PATH_MAX + 32];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", root);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* Imports path (desc may be NULL); alarm() guards against a blocking open. */
+static bake_result import(const char *path, const bake_import_desc *desc, bake_mesh **m,
+                          bake_error *e)
+{
+    memset(e, 0, sizeof *e);
+    alarm(20);
+    bake_result r = bake_import(path, desc, m, e);
+    alarm(0);
+    printf("  %s -> %s: %s\n", strrchr(path, '/') + 1, bake_result_name(r),
+           r == BAKE_OK ? "" : e->message);
+    return r;
+}
+
+static void fails(const char *path, const bake_import_desc *desc, bake_result want,
+                  const char *w1, const char *w2)
+{
+    bake_mesh *m = NULL;
+    bake_error e;
+    bake_result r = import(path, desc, &m, &e);
+    assert_int_equal(r, want);
+    assert_null(m);
+    if (w1)
+        assert_non_null(strstr(e.message, w1));
+    if (w2)
+        assert_non_null(strstr(e.message, w2));
+}
+
+static bake_mesh *ok(const char *path, const bake_import_desc *desc)
+{
+    bake_mesh *m = NULL;
+    bake_error e;
+    bake_result r = import(path, desc, &m, &e);
+    if (r != BAKE_OK)
+        fail_msg("%s: %s", bake_result_name(r), e.message);
+    return m;
+}
+
+/* ---- glTF ---------------------------------------------------------------- */
+
+/* A .gltf whose one triangle is in buffer uri (36 bytes); with image_uri, a
+ * base colour texture too. */
+static const char *gltf(const char *name, const char *buffer_uri, const char *image_uri)
+{
+    char json[4096];
+    char img[1024] = "";
+    if (image_uri)
+        snprintf(img, sizeof img,
+                 ",\"materials\":[{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}}],"
+                 "\"textures\":[{\"source\":0}],\"images\":[{\"uri\":\"%s\"}]",
+                 image_uri);
+    snprintf(json, sizeof json,
+             "{\"asset\":{\"version\":\"2.0\"},"
+             "\"buffers\":[{\"uri\":\"%s\",\"byteLength\":36}],"
+             "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],"
+             "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,"
+             "\"type\":\"VEC3\",\"min\":[0,0,0],\"max\":[1,1,0]}],"
+             "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}%s}]}]%s}",
+             buffer_uri, image_uri ? ",\"material\":0" : "", img);
+    put_text(asset, name, json);
+    return in_asset(name);
+}
+
+static void test_gltf_buffer_outside(void **state)
+{
+    (void)state;
+    put(outside, "secret.bin", tri, sizeof tri);
+    put(asset, "ok.bin", tri, sizeof tri);
+    bake_mesh *m = ok(gltf("ok.gltf", "ok.bin", NULL), NULL);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
+
+    fails(gltf("up.gltf", "../outside/secret.bin", NULL), NULL, BAKE_ERR_DATA,
+          "\"../outside/secret.bin\"", "leads outside the asset's folder");
+    fails(gltf("up2.gltf", "../outside/nothing.bin", NULL), NULL, BAKE_ERR_DATA,
+          "\"../outside/nothing.bin\"", "leads outside the asset's folder");
+    fails(gltf("enc.gltf", "%2e%2e/outside/secret.bin", NULL), NULL, BAKE_ERR_DATA,
+          "leads outside", NULL);
+    fails(gltf("deep.gltf", "sub/../../outside/secret.bin", NULL), NULL, BAKE_ERR_DATA,
+          "leads outside", NULL);
+    char abs[PATH_MAX * 2];
+    snprintf(abs, sizeof abs, "%s/secret.bin", outside);
+    fails(gltf("abs.gltf", abs, NULL), NULL, BAKE_ERR_DATA, "an absolute path", NULL);
+    fails(gltf("etc.gltf", "/etc/passwd", NULL), NULL, BAKE_ERR_DATA, "an absolute path", NULL);
+    char furl[PATH_MAX * 2 + 8];
+    snprintf(furl, sizeof furl, "file://%s", abs);
+    fails(gltf("scheme.gltf", furl, NULL), NULL, BAKE_ERR_DATA, "a URI scheme", NULL);
+    fails(gltf("http.gltf", "http://example.com/x.bin", NULL), NULL, BAKE_ERR_DATA, "a URI scheme",
+          NULL);
+
+    /* a link inside the folder that leads outside: the same words whether
+     * its target exists or not, and no length */
+    char link[PATH_MAX * 2], target[PATH_MAX * 2];
+    snprintf(link, sizeof link, "%s/l1.bin", asset);
+    assert_int_equal(symlink(abs, link), 0);
+    snprintf(link, sizeof link, "%s/l2.bin", asset);
+    snprintf(target, sizeof target, "%s/nothing.bin", outside);
+    assert_int_equal(symlink(target, link), 0);
+    bake_mesh *m1 = NULL, *m2 = NULL;
+    bake_error e1, e2;
+    assert_int_equal(import(gltf("l1.gltf", "l1.bin", NULL), NULL, &m1, &e1), BAKE_ERR_DATA);
+    assert_int_equal(import(gltf("l2.gltf", "l2.bin", NULL), NULL, &m2, &e2), BAKE_ERR_DATA);
+    char *p1 = strstr(e1.message, "l1.bin"), *p2 = strstr(e2.message, "l2.bin");
+    assert_non_null(p1);
+    assert_non_null(p2);
+    assert_string_equal(p1 + 2, p2 + 2);
+    assert_null(strstr(e1.message, "36"));
+    /* a link to a file inside the folder is fine */
+    snprintf(link, sizeof link, "%s/l3.bin", asset);
+    assert_int_equal(symlink("ok.bin", link), 0);
+    m = ok(gltf("l3.gltf", "l3.bin", NULL), NULL);
+    bake_mesh_free(m);
+    /* a subfolder linked to the outside is outside too */
+    snprintf(link, sizeof link, "%s/lsub", asset);
+    assert_int_equal(symlink(outside, link), 0);
+    fails(gltf("lsub.gltf", "lsub/secret.bin", NULL), NULL, BAKE_ERR_DATA, "leads outside", NULL);
+
+    /* a trusted pipeline widens the rule */
+    const char *allow[] = {outside};
+    bake_import_desc d = {0};
+    d.allow_outside = allow;
+    d.allow_outside_count = 1;
+    m = ok(gltf("up3.gltf", "../outside/secret.bin", NULL), &d);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
+    m = ok(gltf("abs2.gltf", abs, NULL), &d);
+    bake_mesh_free(m);
+    fails(gltf("etc2.gltf", "/etc/passwd", NULL), &d, BAKE_ERR_DATA, "leads outside", NULL);
+    /* a folder that is not one is the caller's error */
+    const char *bad[] = {"/nonexistent-furbake"};
+    d.allow_outside = bad;
+    fails(in_asset("ok.gltf"), &d, BAKE_ERR_ARGUMENT, "not a folder", NULL);
+}
+
+static void test_gltf_not_regular(void **state)
+{
+    (void)state;
+    put(asset, "ok.bin", tri, sizeof tri);
+    char fifo[PATH_MAX * 2];
+    snprintf(fifo, sizeof fifo, "%s/fifo.bin", asset);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    fails(gltf("fifo.gltf", "fifo.bin", NULL), NULL, BAKE_ERR_DATA, "\"fifo.bin\" is a FIFO",
+          "not a regular file");
+    fails(gltf("dot.gltf", ".", NULL), NULL, BAKE_ERR_DATA, "\".\" is a folder", NULL);
+    fails(gltf("dot2.gltf", "./", NULL), NULL, BAKE_ERR_DATA, "is a folder", NULL);
+    const char *dev[] = {"/dev"};
+    bake_import_desc d = {0};
+    d.allow_outside = dev;
+    d.allow_outside_count = 1;
+    fails(gltf("zero.gltf", "/dev/zero", NULL), &d, BAKE_ERR_DATA, "is a device", NULL);
+    /* images: the same rule */
+    fails(gltf("ifi.gltf", "ok.bin", "fifo.bin"), NULL, BAKE_ERR_DATA, "image 0 uri", "FIFO");
+    fails(gltf("izero.gltf", "ok.bin", "/dev/zero"), &d, BAKE_ERR_DATA, "image 0 uri", "device");
+    fails(gltf("iabs.gltf", "ok.bin", "/dev/zero"), NULL, BAKE_ERR_DATA, "an absolute path", NULL);
+    /* the mesh file itself */
+    char mfifo[PATH_MAX * 2];
+    snprintf(mfifo, sizeof mfifo, "%s/mesh.gltf", asset);
+    assert_int_equal(mkfifo(mfifo, 0600), 0);
+    fails(mfifo, NULL, BAKE_ERR_IO, "not a regular file", NULL);
+}
+
+static void test_gltf_images(void **state)
+{
+    (void)state;
+    put(asset, "ok.bin", tri, sizeof tri);
+    uint8_t px[4 * 4 * 4];
+    memset(px, 200, sizeof px);
+    bake_error e;
+    char png[PATH_MAX * 2];
+    snprintf(png, sizeof png, "%s/secret.png", outside);
+    assert_int_equal(bake_image_write_png(png, 4, 4, px, &e), BAKE_OK);
+    snprintf(png, sizeof png, "%s/in%%20side.png", asset);
+    snprintf(png, sizeof png, "%s/in side.png", asset);
+    assert_int_equal(bake_image_write_png(png, 4, 4, px, &e), BAKE_OK);
+
+    bake_mesh *m = ok(gltf("img.gltf", "ok.bin", "in%20side.png"), NULL);
+    assert_int_equal(m->image_count, 1);
+    assert_int_equal(m->images[0].width, 4);
+    assert_int_equal(m->file_count, 2); /* the buffer and the image: depfiles */
+    bake_mesh_free(m);
+    /* missing inside: not the mesh's error, the image stays undecoded */
+    m = ok(gltf("img2.gltf", "ok.bin", "missing.png"), NULL);
+    assert_int_equal(m->images[0].width, 0);
+    bake_mesh_free(m);
+
+    fails(gltf("iup.gltf", "ok.bin", "../outside/secret.png"), NULL, BAKE_ERR_DATA, "image 0 uri",
+          "leads outside");
+    fails(gltf("ihttp.gltf", "ok.bin", "https://example.com/a.png"), NULL, BAKE_ERR_DATA,
+          "a URI scheme", NULL);
+    /* not read when images are skipped, but still refused */
+    bake_import_desc skip = {.skip_images = 1};
+    fails(gltf("iup2.gltf", "ok.bin", "../outside/secret.png"), &skip, BAKE_ERR_DATA,
+          "leads outside", NULL);
+}
+
+/* A truncated PNG as a data: URI: the image does not decode, the mesh does.
+ * (The sanitizer build once exited non-zero here: a 31-byte leak inside
+ * libpng's error path, suppressed by name in tests/lsan.supp.) */
+static void test_gltf_truncated_png_data_uri(void **state)
+{
+    (void)state;
+    /* base64 of a PNG signature, an IHDR chunk for 4x4 RGBA, then nothing */
+    const char *b64 = "iVBORw0KGgoAAAANSUhEUgAAAAQAAAAECAYAAACp8Z5+AAAAE0lEQVR4";
+    char uri[256];
+    snprintf(uri, sizeof uri, "data:image/png;base64,%s", b64);
+    put(asset, "ok.bin", tri, sizeof tri);
+    bake_mesh *m = ok(gltf("trunc.gltf", "ok.bin", uri), NULL);
+    assert_int_equal(m->image_count, 1);
+    assert_int_equal(m->images[0].width, 0);
+    bake_mesh_free(m);
+}
+
+/* tinygltf reads these as int: 2^32 wrapped to 0 (a valid accessor). */
+static void test_gltf_wrapping_integers(void **state)
+{
+    (void)state;
+    static const char *const base =
+        "{\"asset\":{\"version\":\"2.0\"},"
+        "\"buffers\":[{\"uri\":\"data:application/octet-stream;base64,"
+        "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\",\"byteLength\":36}],"
+        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],"
+        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+        "\"min\":[0,0,0],\"max\":[1,1,0]%s}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%s}%s}]}]}";
+    char json[2048];
+    snprintf(json, sizeof json, base, "", "0", "");
+    put_text(asset, "int0.gltf", json);
+    bake_mesh *m = ok(in_asset("int0.gltf"), NULL);
+    bake_mesh_free(m);
+
+    snprintf(json, sizeof json, base, "", "4294967296", "");
+    put_text(asset, "int1.gltf", json);
+    fails(in_asset("int1.gltf"), NULL, BAKE_ERR_DATA, "attributes.POSITION is 4294967296", NULL);
+    snprintf(json, sizeof json, base, "", "2147483648", "");
+    put_text(asset, "int2.gltf", json);
+    fails(in_asset("int2.gltf"), NULL, BAKE_ERR_DATA, "POSITION is 2147483648", NULL);
+    snprintf(json, sizeof json, base, "", "0", ",\"indices\":4294967296");
+    put_text(asset, "int3.gltf", json);
+    fails(in_asset("int3.gltf"), NULL, BAKE_ERR_DATA, "primitives[0].indices", NULL);
+    snprintf(json, sizeof json, base, "", "0", ",\"mode\":4294967300");
+    put_text(asset, "int4.gltf", json);
+    fails(in_asset("int4.gltf"), NULL, BAKE_ERR_DATA, "mode is 4294967300", NULL);
+    snprintf(json, sizeof json, base,
+             ",\"sparse\":{\"count\":1,\"indices\":{\"bufferView\":0,\"byteOffset\":4294967296,"
+             "\"componentType\":5125},\"values\":{\"bufferView\":0}}",
+             "0", "");
+    put_text(asset, "int5.gltf", json);
+    fails(in_asset("int5.gltf"), NULL, BAKE_ERR_DATA, "sparse.indices.byteOffset is 4294967296",
+          NULL);
+    snprintf(json, sizeof json, base, "", "0.5", "");
+    put_text(asset, "int6.gltf", json);
+    fails(in_asset("int6.gltf"), NULL, BAKE_ERR_DATA, "POSITION is 0.5", NULL);
+    snprintf(json, sizeof json, base, "", "-1", "");
+    put_text(asset, "int7.gltf", json);
+    fails(in_asset("int7.gltf"), NULL, BAKE_ERR_DATA, "POSITION is -1", NULL);
+}
+
+/* ---- OBJ ----------------------------------------------------------------- */
+
+static const char *obj(const char *name, const char *head)
+{
+    char text[2048];
+    snprintf(text, sizeof text, "%sv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                "usemtl m\nf 1/1 2/2 3/3\n",
+             head);
+    put_text(asset, name, text);
+    return in_asset(name);
+}
+
+/* Runs the import with stderr going to a file; returns what was printed. */
+static char *import_capturing_stderr(const char *path, bake_result *r)
+{
+    char cap[PATH_MAX * 2];
+    snprintf(cap, sizeof cap, "%s/stderr.txt", root);
+    fflush(stderr);
+    int saved = dup(2), fd = open(cap, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    assert_true(saved >= 0 && fd >= 0);
+    dup2(fd, 2);
+    close(fd);
+    bake_mesh *m = NULL;
+    bake_error e;
+    alarm(20);
+    *r = bake_import(path, NULL, &m, &e);
+    alarm(0);
+    bake_mesh_free(m);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    static char text[4096];
+    FILE *f = fopen(cap, "rb");
+    size_t n = f ? fread(text, 1, sizeof text - 1, f) : 0;
+    if (f)
+        fclose(f);
+    text[n] = 0;
+    return text;
+}
+
+static void test_obj_references(void **state)
+{
+    (void)state;
+    uint8_t px[4 * 4 * 4];
+    memset(px, 90, sizeof px);
+    bake_error e;
+    char png[PATH_MAX * 2];
+    snprintf(png, sizeof png, "%s/secret.png", outside);
+    assert_int_equal(bake_image_write_png(png, 4, 4, px, &e), BAKE_OK);
+    snprintf(png, sizeof png, "%s/tex.png", asset);
+    assert_int_equal(bake_image_write_png(png, 4, 4, px, &e), BAKE_OK);
+    put_text(outside, "secret.mtl", "newmtl m\nKd 0.25 0.5 0.75\n");
+    put_text(asset, "ok.mtl", "newmtl m\nKd 0.25 0.5 0.75\nmap_Kd tex.png\n");
+
+    /* read, and nothing printed by OpenMesh ("Material file ... not found!") */
+    bake_result r;
+    const char *printed = import_capturing_stderr(obj("ok.obj", "mtllib ok.mtl\n"), &r);
+    assert_int_equal(r, BAKE_OK);
+    assert_string_equal(printed, "");
+    bake_mesh *m = ok(in_asset("ok.obj"), NULL);
+    assert_int_equal(m->material_count, 1);
+    assert_true(m->materials[0].base_color[1] == 0.5f);
+    assert_int_equal(m->image_count, 1);
+    assert_int_equal(m->images[0].width, 4);
+    bake_mesh_free(m);
+
+    fails(obj("up.obj", "mtllib ../outside/secret.mtl\n"), NULL, BAKE_ERR_DATA,
+          "mtllib \"../outside/secret.mtl\"", "leads outside");
+    fails(obj("back.obj", "mtllib ..\\outside\\secret.mtl\n"), NULL, BAKE_ERR_DATA,
+          "leads outside", NULL);
+    char abs[PATH_MAX * 4];
+    snprintf(abs, sizeof abs, "mtllib %s/secret.mtl\n", outside);
+    fails(obj("abs.obj", abs), NULL, BAKE_ERR_DATA, "an absolute path", NULL);
+    fails(obj("zero.obj", "mtllib /dev/zero\n"), NULL, BAKE_ERR_DATA, "\"/dev/zero\"",
+          "an absolute path");
+    const char *dev[] = {"/dev"};
+    bake_import_desc d = {0};
+    d.allow_outside = dev;
+    d.allow_outside_count = 1;
+    fails(obj("zero2.obj", "mtllib /dev/zero\n"), &d, BAKE_ERR_DATA, "is a device", NULL);
+    char fifo[PATH_MAX * 2];
+    snprintf(fifo, sizeof fifo, "%s/f.mtl", asset);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    fails(obj("fifo.obj", "mtllib f.mtl\n"), NULL, BAKE_ERR_DATA, "\"f.mtl\" is a FIFO", NULL);
+    /* a missing .mtl inside the folder is no error (defaults) */
+    m = ok(obj("nomtl.obj", "mtllib missing.mtl\n"), NULL);
+    bake_mesh_free(m);
+
+    /* map_Kd, resolved from the .mtl's folder */
+    put_text(asset, "up.mtl", "newmtl m\nmap_Kd ../outside/secret.png\n");
+    fails(obj("mapup.obj", "mtllib up.mtl\n"), NULL, BAKE_ERR_DATA, "up.mtl: map_Kd",
+          "leads outside");
+    snprintf(abs, sizeof abs, "newmtl m\nmap_Kd -s 1 1 1 %s/secret.png\n", outside);
+    put_text(asset, "abs.mtl", abs);
+    fails(obj("mapabs.obj", "mtllib abs.mtl\n"), NULL, BAKE_ERR_DATA, "an absolute path", NULL);
+    put_text(asset, "zero.mtl", "newmtl m\nmap_Kd /dev/zero\n");
+    fails(obj("mapzero.obj", "mtllib zero.mtl\n"), &d, BAKE_ERR_DATA, "is a device", NULL);
+    snprintf(fifo, sizeof fifo, "%s/f.png", asset);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    put_text(asset, "fifo.mtl", "newmtl m\nmap_Kd f.png\n");
+    fails(obj("mapfifo.obj", "mtllib fifo.mtl\n"), NULL, BAKE_ERR_DATA, "is a FIFO", NULL);
+    bake_import_desc skip = {.skip_images = 1};
+    fails(obj("mapup2.obj", "mtllib up.mtl\n"), &skip, BAKE_ERR_DATA, "leads outside", NULL);
+    /* widened: read */
+    const char *allow[] = {outside};
+    d.allow_outside = allow;
+    m = ok(obj("mapup3.obj", "mtllib up.mtl\n"), &d);
+    assert_int_equal(m->images[0].width, 4);
+    bake_mesh_free(m);
+}
+
+static void test_obj_values(void **state)
+{
+    (void)state;
+    put_text(asset, "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    fails(in_asset("nan.obj"), NULL, BAKE_ERR_FORMAT, "line 1: 'v' value 1 ('nan') is not a number",
+          NULL);
+    put_text(asset, "zz.obj", "v 0 0 0\nv 1 zz 0\nv 0 1 0\nf 1 2 3\n");
+    fails(in_asset("zz.obj"), NULL, BAKE_ERR_FORMAT, "line 2: 'v' value 2", NULL);
+    put_text(asset, "vt.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0x10 0\nf 1 2 3\n");
+    fails(in_asset("vt.obj"), NULL, BAKE_ERR_FORMAT, "line 4: 'vt'", NULL);
+    put_text(asset, "short.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    fails(in_asset("short.obj"), NULL, BAKE_ERR_FORMAT, "line 1: 'v' has 2 values", NULL);
+    put_text(asset, "good.obj", "v 0 0 0 # c\nv 1.5e0 -0 +0\nv .0 1. 0\nf 1 2 3\n");
+    bake_mesh *m = ok(in_asset("good.obj"), NULL);
+    assert_true(m->positions[3] == 1.5f);
+    bake_mesh_free(m);
+    /* the mesh file itself as a FIFO */
+    char fifo[PATH_MAX * 2];
+    snprintf(fifo, sizeof fifo, "%s/fifo.obj", asset);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    fails(fifo, NULL, BAKE_ERR_IO, "not a regular file", NULL);
+}
+
+/* ---- PLY ----------------------------------------------------------------- */
+
+static const char ply_head[] = "ply\nformat %s 1.0\nelement vertex %s\nproperty float x\n"
+                               "property float y\nproperty float z\nelement face %s\n"
+                               "property list uchar int vertex_indices\nend_header\n";
+
+static void test_ply_bounded(void **state)
+{
+    (void)state;
+    char text[1024];
+    /* 189 bytes that asked OpenMesh for 4294967296 vertices */
+    snprintf(text, sizeof text, ply_head, "ascii", "4294967296", "1");
+    strcat(text, "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    put_text(asset, "huge.ply", text);
+    fails(in_asset("huge.ply"), NULL, BAKE_ERR_FORMAT, "4294967296 vertex elements",
+          "more than the");
+    snprintf(text, sizeof text, ply_head, "ascii", "3", "4294967295");
+    strcat(text, "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    put_text(asset, "hugef.ply", text);
+    fails(in_asset("hugef.ply"), NULL, BAKE_ERR_FORMAT, "face elements", NULL);
+
+    /* unparsable values: OpenMesh's ascii reader went on with garbage */
+    const char *bad[] = {"nan", "zz", "inf", "0x1p3"};
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        snprintf(text, sizeof text, ply_head, "ascii", "3", "1");
+        char body[128];
+        snprintf(body, sizeof body, "0 0 0\n1 %s 0\n0 1 0\n3 0 1 2\n", bad[i]);
+        strcat(text, body);
+        put_text(asset, "bad.ply", text);
+        char want[64];
+        snprintf(want, sizeof want, "'%s' is not a number", bad[i]);
+        fails(in_asset("bad.ply"), NULL, BAKE_ERR_FORMAT, "line 11: vertex 1, property y", want);
+    }
+    snprintf(text, sizeof text, ply_head, "ascii", "3", "1");
+    strcat(text, "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n");
+    put_text(asset, "badi.ply", text);
+    fails(in_asset("badi.ply"), NULL, BAKE_ERR_FORMAT, "face 0, property vertex_indices",
+          "not an integer");
+    snprintf(text, sizeof text, ply_head, "ascii", "3", "1");
+    strcat(text, "0 0 0\n1 0 0\n0 1 0\n200 0 1 2\n");
+    put_text(asset, "badn.ply", text);
+    fails(in_asset("badn.ply"), NULL, BAKE_ERR_FORMAT, "list count '200'", NULL);
+    snprintf(text, sizeof text, ply_head, "ascii", "3", "1");
+    strcat(text, "0 0 0\n1 0 0\n0 1 0\n3 0 1\n");
+    put_text(asset, "trunc.ply", text);
+    fails(in_asset("trunc.ply"), NULL, BAKE_ERR_FORMAT, "truncated", NULL);
+    snprintf(text, sizeof text, ply_head, "ascii", "3", "1");
+    strcat(text, "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    put_text(asset, "good.ply", text);
+    bake_mesh *m = ok(in_asset("good.ply"), NULL);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
+
+    /* binary: counts and list lengths against the bytes */
+    uint8_t bin[512];
+    snprintf((char *)bin, sizeof bin, ply_head, "binary_little_endian", "3", "1");
+    size_t n = strlen((char *)bin);
+    memcpy(bin + n, tri, sizeof tri);
+    n += sizeof tri;
+    const uint8_t face[13] = {3, 0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0};
+    memcpy(bin + n, face, sizeof face);
+    put(asset, "good_bin.ply", bin, n + sizeof face);
+    m = ok(in_asset("good_bin.ply"), NULL);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
+    bin[n] = 255; /* a list of 255 ints in 12 bytes */
+    put(asset, "list_bin.ply", bin, n + sizeof face);
+    fails(in_asset("list_bin.ply"), NULL, BAKE_ERR_FORMAT, "truncated", NULL);
+    snprintf((char *)bin, sizeof bin, ply_head, "binary_little_endian", "4000000000", "1");
+    put_text(asset, "huge_bin.ply", (char *)bin);
+    fails(in_asset("huge_bin.ply"), NULL, BAKE_ERR_FORMAT, "more than the", NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_gltf_buffer_outside, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_gltf_not_regular, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_gltf_images, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_gltf_truncated_png_data_uri, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_gltf_wrapping_integers, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_obj_references, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_obj_values, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_ply_bounded, setup, teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
