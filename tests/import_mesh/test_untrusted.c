@@ -35,7 +35,7 @@ static const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
 static void on_alarm(int sig)
 {
     (void)sig;
-    static const char msg[] = "test_untrusted: an import blocked (FIFO opened?)\n";
+    static const char msg[] = "test_untrusted: an import blocked or ran away (a FIFO opened, an unbounded read?)\n";
     if (write(2, msg, sizeof msg - 1) < 0) {
     }
     _exit(1);
