@@ -301,45 +301,46 @@ static void test_gltf_truncated_png_data_uri(void **state)
 static void test_gltf_wrapping_integers(void **state)
 {
     (void)state;
-    static const char *const base =
-        "{\"asset\":{\"version\":\"2.0\"},"
-        "\"buffers\":[{\"uri\":\"data:application/octet-stream;base64,"
-        "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\",\"byteLength\":36}],"
-        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],"
-        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
-        "\"min\":[0,0,0],\"max\":[1,1,0]%s}],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%s}%s}]}]}";
+#define GLTF_INT_BASE \
+        "{\"asset\":{\"version\":\"2.0\"}," \
+        "\"buffers\":[{\"uri\":\"data:application/octet-stream;base64," \
+        "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\",\"byteLength\":36}]," \
+        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}]," \
+        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"," \
+        "\"min\":[0,0,0],\"max\":[1,1,0]%s}]," \
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%s}%s}]}]}"
     char json[2048];
-    snprintf(json, sizeof json, base, "", "0", "");
+    snprintf(json, sizeof json, GLTF_INT_BASE, "", "0", "");
     put_text(asset, "int0.gltf", json);
     bake_mesh *m = ok(in_asset("int0.gltf"), NULL);
     bake_mesh_free(m);
 
-    snprintf(json, sizeof json, base, "", "4294967296", "");
+    snprintf(json, sizeof json, GLTF_INT_BASE, "", "4294967296", "");
     put_text(asset, "int1.gltf", json);
     fails(in_asset("int1.gltf"), NULL, BAKE_ERR_DATA, "attributes.POSITION is 4294967296", NULL);
-    snprintf(json, sizeof json, base, "", "2147483648", "");
+    snprintf(json, sizeof json, GLTF_INT_BASE, "", "2147483648", "");
     put_text(asset, "int2.gltf", json);
     fails(in_asset("int2.gltf"), NULL, BAKE_ERR_DATA, "POSITION is 2147483648", NULL);
-    snprintf(json, sizeof json, base, "", "0", ",\"indices\":4294967296");
+    snprintf(json, sizeof json, GLTF_INT_BASE, "", "0", ",\"indices\":4294967296");
     put_text(asset, "int3.gltf", json);
     fails(in_asset("int3.gltf"), NULL, BAKE_ERR_DATA, "primitives[0].indices", NULL);
-    snprintf(json, sizeof json, base, "", "0", ",\"mode\":4294967300");
+    snprintf(json, sizeof json, GLTF_INT_BASE, "", "0", ",\"mode\":4294967300");
     put_text(asset, "int4.gltf", json);
     fails(in_asset("int4.gltf"), NULL, BAKE_ERR_DATA, "mode is 4294967300", NULL);
-    snprintf(json, sizeof json, base,
+    snprintf(json, sizeof json, GLTF_INT_BASE,
              ",\"sparse\":{\"count\":1,\"indices\":{\"bufferView\":0,\"byteOffset\":4294967296,"
              "\"componentType\":5125},\"values\":{\"bufferView\":0}}",
              "0", "");
     put_text(asset, "int5.gltf", json);
     fails(in_asset("int5.gltf"), NULL, BAKE_ERR_DATA, "sparse.indices.byteOffset is 4294967296",
           NULL);
-    snprintf(json, sizeof json, base, "", "0.5", "");
+    snprintf(json, sizeof json, GLTF_INT_BASE, "", "0.5", "");
     put_text(asset, "int6.gltf", json);
     fails(in_asset("int6.gltf"), NULL, BAKE_ERR_DATA, "POSITION is 0.5", NULL);
-    snprintf(json, sizeof json, base, "", "-1", "");
+    snprintf(json, sizeof json, GLTF_INT_BASE, "", "-1", "");
     put_text(asset, "int7.gltf", json);
     fails(in_asset("int7.gltf"), NULL, BAKE_ERR_DATA, "POSITION is -1", NULL);
+#undef GLTF_INT_BASE
 }
 
 /* ---- OBJ ----------------------------------------------------------------- */
@@ -478,9 +479,9 @@ static void test_obj_values(void **state)
 
 /* ---- PLY ----------------------------------------------------------------- */
 
-static const char ply_head[] = "ply\nformat %s 1.0\nelement vertex %s\nproperty float x\n"
-                               "property float y\nproperty float z\nelement face %s\n"
-                               "property list uchar int vertex_indices\nend_header\n";
+#define ply_head "ply\nformat %s 1.0\nelement vertex %s\nproperty float x\n" \
+    "property float y\nproperty float z\nelement face %s\n" \
+    "property list uchar int vertex_indices\nend_header\n"
 
 static void test_ply_bounded(void **state)
 {
