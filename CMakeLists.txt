@@ -17,6 +17,7 @@ option(FURBAKE_WERROR "Treat warnings in our own code as errors" OFF)
 option(FURBAKE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FURBAKE_TESTS "Build the test suite" ON)
 option(FURBAKE_FUZZ "With clang: also build libFuzzer binaries for the importers" OFF)
+set(FURBAKE_FUZZ_SECONDS 12 CACHE STRING "How long each importer's libFuzzer test runs")
 set(FURBAKE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Shared test data (tests that need it skip when it is absent)")
 
@@ -27,6 +28,12 @@ if(FURBAKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer builds: every target is instrumented for coverage (the fuzz
+# targets themselves link -fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
+if(FURBAKE_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -38,9 +38,6 @@ foreach(kind glb gltf obj ply off stl drc)
   target_compile_definitions(replay_import_${kind} PRIVATE FUZZ_EXT=".${kind}")
   target_link_libraries(replay_import_${kind} PRIVATE furbake::bake)
   set(seed_dir ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${kind})
-  if(kind STREQUAL "glb")
-    set(seed_dir ${CMAKE_CURRENT_SOURCE_DIR}/corpus/gltf)
-  endif()
   set(data_dirs)
   if(kind STREQUAL "glb" OR kind STREQUAL "gltf")
     list(APPEND data_dirs --optional ${fuzz_data}/gltf --optional ${fuzz_data}/invalid-gltf)
@@ -49,12 +46,25 @@ foreach(kind glb gltf obj ply off stl drc)
   endif()
   add_test(NAME fuzz_replay_import_${kind}
            COMMAND replay_import_${kind} --ext .${kind} ${seed_dir} ${data_dirs})
-  # With a clang build (-DFURBAKE_FUZZ=ON, CC=clang CXX=clang++): real libFuzzer binaries.
+  # With a clang build (-DFURBAKE_FUZZ=ON, CC=clang CXX=clang++; all code is
+  # then instrumented for coverage, see the top CMakeLists.txt): real libFuzzer
+  # binaries, each run for a fixed short time over its seeds (label libfuzzer;
+  # ./dev test runs them).
   if(FURBAKE_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
     add_executable(fuzz_import_${kind} fuzz_import.c)
     target_compile_definitions(fuzz_import_${kind} PRIVATE FUZZ_EXT=".${kind}")
     target_compile_options(fuzz_import_${kind} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_import_${kind} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_import_${kind} PRIVATE furbake::bake)
+    list(APPEND fuzz_import_targets fuzz_import_${kind})
+    add_test(NAME fuzz_import_${kind}_libfuzzer
+      COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:fuzz_import_${kind}>
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/libfuzzer-${kind} -DSEEDS=${seed_dir}
+              -DSECONDS=${FURBAKE_FUZZ_SECONDS}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer_import.cmake)
+    set_tests_properties(fuzz_import_${kind}_libfuzzer PROPERTIES LABELS libfuzzer TIMEOUT 120)
   endif()
 endforeach()
+if(fuzz_import_targets)
+  add_custom_target(fuzz_importers DEPENDS ${fuzz_import_targets})
+endif()

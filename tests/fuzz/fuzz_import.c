@@ -1,7 +1,8 @@
 /* fuzz_import.c — libFuzzer target: bake_import() on arbitrary bytes, as one
  * file kind (FUZZ_EXT, e.g. ".glb"). The importers take paths (glTF resolves
- * buffers and images beside the file), so each input is written to a private
- * temporary file with that extension first. Any result is fine except a
+ * buffers and images beside the file), so each input is written to a file
+ * with that extension in a private temporary folder first (references that
+ * escape it are refused by the importers). Any result is fine except a
  * crash, a hang or a sanitizer report; a mesh that imports is walked whole. */
 #define _GNU_SOURCE
 #include "bake/import.h"
@@ -20,10 +21,25 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static volatile float sink;
 
+static char dir[64];
+
+static void remove_dir(void)
+{
+    rmdir(dir);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+    if (!dir[0]) {
+        snprintf(dir, sizeof dir, "/tmp/furbake-fuzz-XXXXXX");
+        if (!mkdtemp(dir)) {
+            dir[0] = 0;
+            return 0;
+        }
+        atexit(remove_dir);
+    }
     char path[128];
-    snprintf(path, sizeof path, "/tmp/furbake-fuzz-%ld-XXXXXX" FUZZ_EXT, (long)getpid());
+    snprintf(path, sizeof path, "%s/input-XXXXXX" FUZZ_EXT, dir);
     int fd = mkstemps(path, (int)strlen(FUZZ_EXT));
     if (fd < 0)
         return 0;
