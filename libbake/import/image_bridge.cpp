@@ -67,6 +67,88 @@ const char *format_of_bytes(const uint8_t *d, size_t n)
     return nullptr;
 }
 
+uint32_t be32(const uint8_t *p)
+{
+    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+uint32_t crc32_png(const uint8_t *p, size_t n)
+{
+    static uint32_t table[256];
+    static bool ready = false;
+    if (!ready) { // idempotent: racing threads write the same values
+        for (uint32_t i = 0; i < 256; i++) {
+            uint32_t c = i;
+            for (int k = 0; k < 8; k++)
+                c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+            table[i] = c;
+        }
+        ready = true;
+    }
+    uint32_t c = 0xFFFFFFFFu;
+    for (size_t i = 0; i < n; i++)
+        c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
+    return c ^ 0xFFFFFFFFu;
+}
+
+// A PNG's chunk structure (PNG spec, 5.3: length, type, data, CRC), checked
+// before libpng sees it, and a copy with the critical chunks only (IHDR,
+// PLTE, IDAT, IEND) and tRNS. OpenImageIO creates libpng's reader with its
+// default handlers, which print to stderr ("libpng error: ...", "libpng
+// warning: iCCP: ..."), and its read callback leaks a message when a file
+// ends early (libpng longjmps over it): a truncated file or a bad CRC is
+// refused here in our words, and ancillary chunks (colour profiles, text,
+// gamma: not used for the base colour) never reach libpng.
+bool png_clean(const uint8_t *d, size_t n, std::vector<uint8_t> &out, std::string &why)
+{
+    size_t at = 8;
+    bool ihdr = false, idat = false;
+    out.assign(d, d + 8);
+    while (true) {
+        if (n - at < 12) {
+            why = "truncated (no IEND chunk)";
+            return false;
+        }
+        const uint32_t len = be32(d + at);
+        const uint8_t *type = d + at + 4;
+        if (len > 0x7FFFFFFFu || len > n - at - 12) {
+            why = "truncated (a chunk runs past the end)";
+            return false;
+        }
+        if (crc32_png(type, 4 + (size_t)len) != be32(d + at + 8 + len)) {
+            why = std::string("chunk ") + std::string((const char *)type, 4) + ": bad CRC";
+            for (char &c : why)
+                if ((unsigned char)c < 0x20 || (unsigned char)c > 0x7e)
+                    c = '?';
+            return false;
+        }
+        const bool is_ihdr = std::memcmp(type, "IHDR", 4) == 0;
+        if (at == 8 && !is_ihdr) {
+            why = "the first chunk is not IHDR";
+            return false;
+        }
+        const bool critical = !(type[0] & 0x20);
+        const bool keep = critical || std::memcmp(type, "tRNS", 4) == 0;
+        if (critical && !is_ihdr && std::memcmp(type, "PLTE", 4) != 0 &&
+            std::memcmp(type, "IDAT", 4) != 0 && std::memcmp(type, "IEND", 4) != 0) {
+            why = "an unknown critical chunk";
+            return false;
+        }
+        ihdr |= is_ihdr;
+        idat |= std::memcmp(type, "IDAT", 4) == 0;
+        if (keep)
+            out.insert(out.end(), d + at, d + at + 12 + len);
+        at += 12 + (size_t)len;
+        if (std::memcmp(type, "IEND", 4) == 0)
+            break;
+    }
+    if (!ihdr || !idat) {
+        why = "no image data (IDAT)";
+        return false;
+    }
+    return true;
+}
+
 } // namespace
 
 extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height,
@@ -99,6 +181,14 @@ extern "C" bake_result bake_image_load_memory(const void *data, size_t size, con
         const char *fmt = format_of_bytes((const uint8_t *)data, size);
         if (!fmt)
             return bake_error_set(err, BAKE_ERR_FORMAT, "%s: unknown image format", name);
+        std::vector<uint8_t> png;
+        if (std::strcmp(fmt, "png") == 0) {
+            std::string why;
+            if (!png_clean((const uint8_t *)data, size, png, why))
+                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PNG %s", name, why.c_str());
+            data = png.data();
+            size = png.size();
+        }
         OIIO::Filesystem::IOMemReader proxy(const_cast<void *>(data), size);
         OIIO::ImageSpec config;
         auto in = OIIO::ImageInput::create(fmt);

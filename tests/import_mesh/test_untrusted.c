@@ -123,6 +123,34 @@ static bake_mesh *ok(const char *path, const bake_import_desc *desc)
     return m;
 }
 
+/* Runs the import with stderr going to a file; returns what was printed. */
+static char *import_capturing_stderr(const char *path, bake_result *r)
+{
+    char cap[PATH_MAX * 2];
+    snprintf(cap, sizeof cap, "%s/stderr.txt", root);
+    fflush(stderr);
+    int saved = dup(2), fd = open(cap, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    assert_true(saved >= 0 && fd >= 0);
+    dup2(fd, 2);
+    close(fd);
+    bake_mesh *m = NULL;
+    bake_error e;
+    alarm(20);
+    *r = bake_import(path, NULL, &m, &e);
+    alarm(0);
+    bake_mesh_free(m);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    static char text[4096];
+    FILE *f = fopen(cap, "rb");
+    size_t n = f ? fread(text, 1, sizeof text - 1, f) : 0;
+    if (f)
+        fclose(f);
+    text[n] = 0;
+    return text;
+}
+
 /* ---- glTF ---------------------------------------------------------------- */
 
 /* A .gltf whose one triangle is in buffer uri (36 bytes); with image_uri, a
@@ -281,8 +309,10 @@ static void test_gltf_images(void **state)
 }
 
 /* A truncated PNG as a data: URI: the image does not decode, the mesh does.
- * (The sanitizer build once exited non-zero here: a 31-byte leak inside
- * libpng's error path, suppressed by name in tests/lsan.supp.) */
+ * The sanitizer build exited non-zero here: OpenImageIO's PNG read callback
+ * leaks 31 bytes when libpng longjmps out of a file that ends early
+ * (tests/lsan.supp names it); the PNG is now refused before libpng reads it,
+ * so neither the leak nor libpng's message happens. */
 static void test_gltf_truncated_png_data_uri(void **state)
 {
     (void)state;
@@ -291,7 +321,11 @@ static void test_gltf_truncated_png_data_uri(void **state)
     char uri[256];
     snprintf(uri, sizeof uri, "data:image/png;base64,%s", b64);
     put(asset, "ok.bin", tri, sizeof tri);
-    bake_mesh *m = ok(gltf("trunc.gltf", "ok.bin", uri), NULL);
+    bake_result r;
+    /* libpng's own "libpng error: ... hit end of file" is not printed */
+    assert_string_equal(import_capturing_stderr(gltf("trunc.gltf", "ok.bin", uri), &r), "");
+    assert_int_equal(r, BAKE_OK);
+    bake_mesh *m = ok(in_asset("trunc.gltf"), NULL);
     assert_int_equal(m->image_count, 1);
     assert_int_equal(m->images[0].width, 0);
     bake_mesh_free(m);
@@ -353,34 +387,6 @@ static const char *obj(const char *name, const char *head)
              head);
     put_text(asset, name, text);
     return in_asset(name);
-}
-
-/* Runs the import with stderr going to a file; returns what was printed. */
-static char *import_capturing_stderr(const char *path, bake_result *r)
-{
-    char cap[PATH_MAX * 2];
-    snprintf(cap, sizeof cap, "%s/stderr.txt", root);
-    fflush(stderr);
-    int saved = dup(2), fd = open(cap, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    assert_true(saved >= 0 && fd >= 0);
-    dup2(fd, 2);
-    close(fd);
-    bake_mesh *m = NULL;
-    bake_error e;
-    alarm(20);
-    *r = bake_import(path, NULL, &m, &e);
-    alarm(0);
-    bake_mesh_free(m);
-    fflush(stderr);
-    dup2(saved, 2);
-    close(saved);
-    static char text[4096];
-    FILE *f = fopen(cap, "rb");
-    size_t n = f ? fread(text, 1, sizeof text - 1, f) : 0;
-    if (f)
-        fclose(f);
-    text[n] = 0;
-    return text;
 }
 
 static void test_obj_references(void **state)
