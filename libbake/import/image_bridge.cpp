@@ -5,7 +5,10 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <cstring>
 #include <string>
 #include <unistd.h>
@@ -156,6 +159,18 @@ extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32
 {
     *rgba = nullptr;
     try {
+        // Regular files only: OpenImageIO's format probe blocks on a FIFO and
+        // reads a device such as /dev/zero without end. Opened without
+        // blocking to look.
+        int fd = ::open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+        struct stat st;
+        if (fd < 0)
+            return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open image: %s", path,
+                                  std::strerror(errno));
+        const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+        ::close(fd);
+        if (!regular)
+            return bake_error_set(err, BAKE_ERR_IO, "%s: not a regular file", path);
         auto in = OIIO::ImageInput::open(path);
         if (!in) {
             std::string msg = OIIO::geterror();

@@ -556,6 +556,27 @@ static void test_ply_bounded(void **state)
     fails(in_asset("huge_bin.ply"), NULL, BAKE_ERR_FORMAT, "more than the", NULL);
 }
 
+/* bake_image_load (furbake bake --color/--length-map IMG): OpenImageIO's
+ * probe blocked on a FIFO and read /dev/zero without end. */
+static void test_image_load_not_regular(void **state)
+{
+    (void)state;
+    char fifo[PATH_MAX * 2];
+    snprintf(fifo, sizeof fifo, "%s/f.png", asset);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    const char *paths[] = {fifo, "/dev/zero", asset};
+    for (int i = 0; i < 3; i++) {
+        uint32_t w = 0, h = 0;
+        uint8_t *px = NULL;
+        bake_error e;
+        alarm(20);
+        assert_int_equal(bake_image_load(paths[i], &w, &h, &px, &e), BAKE_ERR_IO);
+        alarm(0);
+        assert_null(px);
+        assert_non_null(strstr(e.message, "not a regular file"));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -567,6 +588,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_obj_references, setup, teardown),
         cmocka_unit_test_setup_teardown(test_obj_values, setup, teardown),
         cmocka_unit_test_setup_teardown(test_ply_bounded, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_image_load_not_regular, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
