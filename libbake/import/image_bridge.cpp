@@ -5,6 +5,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <fcntl.h>
@@ -67,6 +68,25 @@ const char *format_of_bytes(const uint8_t *d, size_t n)
     if (n >= 12 && std::memcmp(d, "RIFF", 4) == 0 && std::memcmp(d + 8, "WEBP", 4) == 0) return "webp";
     if (n >= 2 && d[0] == 'B' && d[1] == 'M') return "bmp";
     if (n >= 4 && (std::memcmp(d, "II*\0", 4) == 0 || std::memcmp(d, "MM\0*", 4) == 0)) return "tiff";
+    return nullptr;
+}
+
+// Formats without a reliable magic (TGA, common for OBJ map_Kd) go by the
+// name's extension.
+const char *format_of_name(const char *name)
+{
+    static const char *const known[] = {"tga", "hdr", "exr", "dds", "psd", "gif"};
+    const char *dot = name ? std::strrchr(name, '.') : nullptr;
+    if (!dot)
+        return nullptr;
+    char ext[8] = {0};
+    for (size_t i = 0; i + 1 < sizeof ext && dot[1 + i]; i++)
+        ext[i] = (char)std::tolower((unsigned char)dot[1 + i]);
+    if (std::strlen(dot + 1) >= sizeof ext)
+        return nullptr;
+    for (const char *k : known)
+        if (std::strcmp(ext, k) == 0)
+            return k;
     return nullptr;
 }
 
@@ -194,6 +214,8 @@ extern "C" bake_result bake_image_load_memory(const void *data, size_t size, con
     *rgba = nullptr;
     try {
         const char *fmt = format_of_bytes((const uint8_t *)data, size);
+        if (!fmt)
+            fmt = format_of_name(name);
         if (!fmt)
             return bake_error_set(err, BAKE_ERR_FORMAT, "%s: unknown image format", name);
         std::vector<uint8_t> png;

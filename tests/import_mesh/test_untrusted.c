@@ -415,6 +415,15 @@ static void test_obj_references(void **state)
     assert_int_equal(m->images[0].width, 4);
     bake_mesh_free(m);
 
+    /* a TGA (no magic: told by its name), read from memory like the rest */
+    uint8_t tga[18 + 2 * 2 * 3] = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 2, 0, 24, 0};
+    memset(tga + 18, 77, sizeof tga - 18);
+    put(asset, "t.tga", tga, sizeof tga);
+    put_text(asset, "tga.mtl", "newmtl m\nmap_Kd t.tga\n");
+    m = ok(obj("tga.obj", "mtllib tga.mtl\n"), NULL);
+    assert_int_equal(m->images[0].width, 2);
+    bake_mesh_free(m);
+
     fails(obj("up.obj", "mtllib ../outside/secret.mtl\n"), NULL, BAKE_ERR_DATA,
           "mtllib \"../outside/secret.mtl\"", "leads outside");
     fails(obj("back.obj", "mtllib ..\\outside\\secret.mtl\n"), NULL, BAKE_ERR_DATA,
