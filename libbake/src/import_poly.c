@@ -379,6 +379,54 @@ static bake_result check_obj_values(const char *name, uint64_t line_no, const ch
     return BAKE_OK;
 }
 
+/* An OBJ f line's corners: v, v/vt, v//vn or v/vt/vn, each a nonzero integer
+ * (OpenMesh's reader asserts on others). */
+static bake_result check_obj_face(const char *name, uint64_t line_no, const char *rest, size_t rn,
+                                  bake_error *err)
+{
+    size_t i = 0, corner = 0;
+    while (i < rn) {
+        while (i < rn && isspace((unsigned char)rest[i]))
+            i++;
+        if (i >= rn || rest[i] == '#')
+            break;
+        size_t b = i;
+        while (i < rn && !isspace((unsigned char)rest[i]))
+            i++;
+        corner++;
+        /* up to three '/'-separated parts; the first required, the second may be empty */
+        size_t p = b;
+        int part = 0, ok = 1;
+        while (ok) {
+            size_t q = p;
+            while (q < i && rest[q] != '/')
+                q++;
+            int empty = q == p;
+            if (empty ? !(part == 1 && q < i) : !is_number(rest + p, q - p, 1))
+                ok = 0;
+            else if (!empty) {
+                long long v = strtoll(rest + p, NULL, 10);
+                ok = v != 0 && v > -2147483647LL && v < 2147483647LL;
+            }
+            part++;
+            if (q >= i)
+                break;
+            if (part == 3)
+                ok = 0;
+            p = q + 1;
+            if (p >= i)
+                ok = 0; /* a trailing '/' */
+        }
+        if (!ok)
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: line %llu: face corner %llu ('%.*s') is not v, v/vt, v//vn or "
+                                  "v/vt/vn with nonzero indices",
+                                  name, (unsigned long long)line_no, (unsigned long long)corner,
+                                  (int)(i - b < 32 ? i - b : 32), rest + b);
+    }
+    return BAKE_OK;
+}
+
 /* The OBJ's mtllib/usemtl lines and the material of each face OpenMesh keeps
  * (a face line with at least 3 distinct vertex indices, as OpenMesh's reader
  * counts them: the number before the first '/', negative = relative). */
@@ -430,6 +478,9 @@ static bake_result scan_obj_materials(const char *path, const uint8_t *data, siz
             else if (add_material(om, nm, nmn, &cur) != BAKE_OK)
                 r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
         } else if (word_is(w, wn, "f")) {
+            r = check_obj_face(name, line_no, rest, rn, err);
+            if (r != BAKE_OK)
+                break;
             /* distinct position indices: OpenMesh keeps the face when there are 3 */
             uint32_t distinct = 0;
             const char *s = rest, *end = rest + rn;
@@ -645,10 +696,25 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
         first_word(tail, tn, &b, &bn, &tail, &tn);
         first_word(tail, tn, &c, &cn, &tail, &tn);
         first_word(tail, tn, &d, &dn, &tail, &tn);
+        /* words on the line besides the keyword (OpenMesh's header parser
+         * loops on some malformed lines: every line is checked exactly) */
+        const int words = (an > 0) + (bn > 0) + (cn > 0) + (dn > 0) + (tn > 0);
+        const int want = word_is(w, wn, "end_header") ? 0
+                         : word_is(w, wn, "format") || word_is(w, wn, "element") ? 2
+                         : word_is(w, wn, "property") ? (word_is(a, an, "list") ? 4 : 2)
+                                                      : -1;
+        if (want >= 0 && words != want)
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: line %llu: malformed PLY header line '%.*s'", name,
+                                  (unsigned long long)line_no, (int)(ln < 60 ? ln : 60), line);
         if (word_is(w, wn, "end_header")) {
             body = (size_t)(lr.p - (const char *)data);
             break;
         } else if (word_is(w, wn, "format")) {
+            if (!word_is(b, bn, "1.0"))
+                return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                                      "%s: line %llu: PLY version '%.*s' (furbake reads 1.0)", name,
+                                      (unsigned long long)line_no, (int)(bn < 16 ? bn : 16), b);
             format = word_is(a, an, "ascii")                  ? 0
                      : word_is(a, an, "binary_little_endian") ? 1
                      : word_is(a, an, "binary_big_endian")    ? 2
@@ -710,6 +776,9 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
         return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no end_header line", name);
     if (format < 0)
         return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no format line", name);
+    if (nel == 0 || !word_is(els[0].name, strlen(els[0].name), "vertex"))
+        return bake_error_set(err, BAKE_ERR_FORMAT,
+                              "%s: PLY header's first element is not 'vertex'", name);
 
     /* counts against the bytes left: an ascii value takes at least 2 bytes
      * ("0 "), a binary one its size; an element without properties none */
@@ -836,6 +905,54 @@ static int token_number(const char *t, size_t n, int integer, unsigned long long
     return e == buf + n;
 }
 
+static size_t count_lines(const uint8_t *d, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        k += d[i] == '\n' || (d[i] == '\r' && (i + 1 >= n || d[i + 1] != '\n'));
+    return k;
+}
+
+/* The next non-blank line's values from *at: every one a number (integers
+ * only, each <= INT32_MAX, when integers); *count of them (0 at the end). */
+static bake_result off_line(const char *name, const uint8_t *d, size_t size, size_t *at,
+                            unsigned long long *line_no, int integers,
+                            unsigned long long *count, bake_error *err)
+{
+    size_t i = *at;
+    *count = 0;
+    for (;;) { /* skip blank lines */
+        while (i < size && (d[i] == ' ' || d[i] == '\t' || d[i] == '\f' || d[i] == '\v'))
+            i++;
+        if (i < size && (d[i] == '\n' || d[i] == '\r')) {
+            *line_no += d[i] == '\n' || i + 1 >= size || d[i + 1] != '\n';
+            i++;
+            continue;
+        }
+        break;
+    }
+    while (i < size && d[i] != '\n' && d[i] != '\r') {
+        if (isspace(d[i])) {
+            i++;
+            continue;
+        }
+        size_t b = i;
+        while (i < size && !isspace(d[i]))
+            i++;
+        const char *t = (const char *)d + b;
+        size_t tn = i - b;
+        unsigned long long v;
+        if (!is_number(t, tn, integers) ||
+            (integers && (t[0] == '-' || !token_number(t, tn, 1, &v) || v > 0x7fffffffull)))
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: '%.*s' is not %s", name,
+                                  *line_no, (int)(tn < 32 ? tn : 32), t,
+                                  integers ? "a vertex index or count" : "a number");
+        (*count)++;
+    }
+    *at = i;
+    return BAKE_OK;
+}
+
 static bake_result check_off(const char *name, uint8_t *data, size_t size, bake_error *err)
 {
     for (size_t i = 0; i < size; i++)
@@ -849,12 +966,13 @@ static bake_result check_off(const char *name, uint8_t *data, size_t size, bake_
         return bake_error_set(err, BAKE_ERR_FORMAT, "%s: no OFF header", name);
     first_word(line, ln, &w, &wn, &rest, &rn);
     size_t k = 0;
+    int texcoords = 0, normals = 0;
     if (wn >= k + 2 && w[k] == 'S' && w[k + 1] == 'T')
-        k += 2;
+        k += 2, texcoords = 1;
     int colors = wn > k && w[k] == 'C';
     k += (size_t)colors;
     if (wn > k && w[k] == 'N')
-        k++;
+        k++, normals = 1;
     if (wn > k && (w[k] == '4' || w[k] == 'n'))
         return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %.*s: only 3D OFF is supported",
                               name, (int)wn, w);
@@ -880,35 +998,47 @@ static bake_result check_off(const char *name, uint8_t *data, size_t size, bake_
                               "%s: header declares %llu vertices and %llu faces, more than its "
                               "%zu bytes can hold",
                               name, cnt[0], cnt[1], size);
+    /* One vertex or face per line, every value a number: OpenMesh reads
+     * values from the stream whatever the lines, and one it cannot parse
+     * leaves its later counts uninitialised (a face of billions of corners).
+     * A vertex line has 3 coordinates, + 3 with N, + 2 with ST, + 3 or 4
+     * colour values with C; a face line its corner count and the corners,
+     * + colour values with C. */
+    const unsigned long long want = 3 + 3ull * (unsigned long long)normals +
+                                    2ull * (unsigned long long)texcoords;
+    unsigned long long line_no = 1 + (unsigned long long)count_lines(data, at);
     for (unsigned long long v = 0; v < cnt[0]; v++) {
-        for (int c = 0; c < 3; c++) {
-            unsigned long long dummy;
-            if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 0, &dummy))
-                return bake_error_set(err, BAKE_ERR_FORMAT,
-                                      "%s: vertex %llu: missing or bad coordinate (truncated?)",
-                                      name, v);
-        }
-        while (at < size && data[at] != '\n' && data[at] != '\r') /* normals, colours, texcoords */
-            at++;
+        unsigned long long got;
+        bake_result r = off_line(name, data, size, &at, &line_no, 0, &got, err);
+        if (r != BAKE_OK)
+            return r;
+        if (got == 0)
+            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: vertex %llu: missing (truncated?)",
+                                  name, v);
+        if (got != want && !(colors && (got == want + 3 || got == want + 4)))
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: line %llu: vertex %llu has %llu values, %llu expected", name,
+                                  line_no, v, got, want);
     }
     for (unsigned long long f = 0; f < cnt[1]; f++) {
-        unsigned long long n;
-        if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 1, &n))
+        unsigned long long got, n;
+        size_t first = at;
+        bake_result r = off_line(name, data, size, &at, &line_no, 1, &got, err);
+        if (r != BAKE_OK)
+            return r;
+        if (got == 0)
             return bake_error_set(err, BAKE_ERR_FORMAT,
-                                  "%s: face %llu: missing or bad corner count (truncated?)", name, f);
-        if (n > size / 2)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: face %llu: %llu corners, past the end",
-                                  name, f, n);
-        for (unsigned long long c = 0; c < n; c++) {
-            unsigned long long idx;
-            if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 1, &idx))
-                return bake_error_set(err, BAKE_ERR_FORMAT,
-                                      "%s: face %llu: corner %llu: missing or bad vertex index",
-                                      name, f, c);
-        }
-        if (colors)
-            while (at < size && data[at] != '\n' && data[at] != '\r')
-                at++;
+                                  "%s: face %llu: missing (truncated?)", name, f);
+        size_t a2 = first;
+        next_token(data, size, &a2, &t, &tn);
+        if (!token_number(t, tn, 1, &n) || n > 0x7fffffffull)
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: line %llu: face %llu: bad corner count '%.*s'", name,
+                                  line_no, f, (int)(tn < 32 ? tn : 32), t);
+        if (got < n + 1 || (got != n + 1 && !colors))
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: line %llu: face %llu has %llu corners and %llu values", name,
+                                  line_no, f, n, got - 1);
     }
     return BAKE_OK;
 }

@@ -56,6 +56,8 @@ foreach(kind glb gltf obj ply off stl drc)
     target_compile_options(fuzz_import_${kind} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_import_${kind} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_import_${kind} PRIVATE furbake::bake)
+    # libbake's C++ under UBSan needs clang's C++ UBSan runtime: link as C++
+    set_target_properties(fuzz_import_${kind} PROPERTIES LINKER_LANGUAGE CXX)
     list(APPEND fuzz_import_targets fuzz_import_${kind})
     add_test(NAME fuzz_import_${kind}_libfuzzer
       COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:fuzz_import_${kind}>

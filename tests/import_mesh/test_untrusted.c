@@ -485,6 +485,21 @@ static void test_obj_values(void **state)
     bake_mesh *m = ok(in_asset("good.obj"), NULL);
     assert_true(m->positions[3] == 1.5f);
     bake_mesh_free(m);
+    /* face corners OpenMesh's reader asserted on (found by the fuzzer) */
+    put_text(asset, "f1.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf l]b /dev/zero\nf 1 2 3\n");
+    fails(in_asset("f1.obj"), NULL, BAKE_ERR_FORMAT, "line 4: face corner 1 ('l]b')", NULL);
+    const char *corners[] = {"1 2 0", "1/ 2 3", "1/2/3/4 2 3", "1 2 3x", "1///2 2 3"};
+    for (size_t i = 0; i < sizeof corners / sizeof *corners; i++) {
+        char text[128];
+        snprintf(text, sizeof text, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf %s\n", corners[i]);
+        put_text(asset, "f2.obj", text);
+        fails(in_asset("f2.obj"), NULL, BAKE_ERR_FORMAT, "line 4: face corner", NULL);
+    }
+    put_text(asset, "f3.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n"
+                              "f 1/1/1 2/1/1 -1/1/1\n");
+    m = ok(in_asset("f3.obj"), NULL);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
     /* the mesh file itself as a FIFO */
     char fifo[PATH_MAX * 2];
     snprintf(fifo, sizeof fifo, "%s/fifo.obj", asset);
@@ -563,6 +578,48 @@ static void test_ply_bounded(void **state)
     snprintf((char *)bin, sizeof bin, ply_head, "binary_little_endian", "4000000000", "1");
     put_text(asset, "huge_bin.ply", (char *)bin);
     fails(in_asset("huge_bin.ply"), NULL, BAKE_ERR_FORMAT, "more than the", NULL);
+
+    /* header lines OpenMesh's parser looped on (found by the fuzzer) */
+    put_text(asset, "loop.ply", "ply\nformat ascii ent vertex 4294967indices\nend_header\n01.0\n"
+                                "element vertex 3\nproperty float x\nend_header\n0\n");
+    fails(in_asset("loop.ply"), NULL, BAKE_ERR_FORMAT, "line 2: malformed PLY header line", NULL);
+    snprintf(text, sizeof text, ply_head, "ascii", "3 7", "1");
+    put_text(asset, "el.ply", text);
+    fails(in_asset("el.ply"), NULL, BAKE_ERR_FORMAT, "line 3: malformed", NULL);
+    put_text(asset, "nov.ply", "ply\nformat ascii 1.0\nelement face 0\n"
+                               "property list uchar int vertex_indices\nend_header\n");
+    fails(in_asset("nov.ply"), NULL, BAKE_ERR_FORMAT, "first element is not 'vertex'", NULL);
+    put_text(asset, "ver.ply", "ply\nformat ascii 2.0\nelement vertex 0\nend_header\n");
+    fails(in_asset("ver.ply"), NULL, BAKE_ERR_UNSUPPORTED, "PLY version '2.0'", NULL);
+}
+
+/* ---- OFF ----------------------------------------------------------------- */
+
+/* OpenMesh reads OFF values from the stream whatever the lines; one it cannot
+ * parse left a face count uninitialised (2 GB, found by the fuzzer). */
+static void test_off_values(void **state)
+{
+    (void)state;
+    put_text(asset, "a.off", "OFF\n3 1 0\n0 0\n0 1 0 0\n0 1 0\n3 0 1 2\n");
+    fails(in_asset("a.off"), NULL, BAKE_ERR_FORMAT, "line 3: vertex 0 has 2 values, 3 expected",
+          NULL);
+    put_text(asset, "b.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+    fails(in_asset("b.off"), NULL, BAKE_ERR_FORMAT, "line 4: 'nan' is not a number", NULL);
+    put_text(asset, "c.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9999999999999999999\n");
+    fails(in_asset("c.off"), NULL, BAKE_ERR_FORMAT, "line 6: '9999999999999999999' is not a vertex",
+          NULL);
+    put_text(asset, "d.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n2\n");
+    fails(in_asset("d.off"), NULL, BAKE_ERR_FORMAT, "line 6: face 0 has 3 corners and 2 values",
+          NULL);
+    put_text(asset, "e.off", "OFF\n3 1 0\n0 0 0 1\n1 0 0\n0 1 0\n3 0 1 2\n");
+    fails(in_asset("e.off"), NULL, BAKE_ERR_FORMAT, "vertex 0 has 4 values", NULL);
+    put_text(asset, "ok.off", "OFF\n# c\n3 1 0\n\n0 0 0\n1 0 0 # c\n0 1 0\n3 0 1 2\n");
+    bake_mesh *m = ok(in_asset("ok.off"), NULL);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
+    put_text(asset, "ok2.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n");
+    m = ok(in_asset("ok2.off"), NULL);
+    bake_mesh_free(m);
 }
 
 /* bake_image_load (furbake bake --color/--length-map IMG): OpenImageIO's
@@ -597,6 +654,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_obj_references, setup, teardown),
         cmocka_unit_test_setup_teardown(test_obj_values, setup, teardown),
         cmocka_unit_test_setup_teardown(test_ply_bounded, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_off_values, setup, teardown),
         cmocka_unit_test_setup_teardown(test_image_load_not_regular, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
