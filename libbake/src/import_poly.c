@@ -955,6 +955,11 @@ static bake_result off_line(const char *name, const uint8_t *d, size_t size, siz
 
 static bake_result check_off(const char *name, uint8_t *data, size_t size, bake_error *err)
 {
+    /* lone CR (old Mac) line ends made LF: OpenMesh's reader reads lines to
+     * LF only, and would see a different file than this check */
+    for (size_t i = 0; i < size; i++)
+        if (data[i] == '\r' && (i + 1 >= size || data[i + 1] != '\n'))
+            data[i] = '\n';
     for (size_t i = 0; i < size; i++)
         if (data[i] == '#')
             while (i < size && data[i] != '\n' && data[i] != '\r')

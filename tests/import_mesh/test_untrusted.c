@@ -617,6 +617,13 @@ static void test_off_values(void **state)
     bake_mesh *m = ok(in_asset("ok.off"), NULL);
     assert_int_equal(m->triangle_count, 1);
     bake_mesh_free(m);
+    /* lone CR line ends: OpenMesh reads lines to LF only and looped (fuzzer) */
+    put(asset, "cr.off", "OFF\r0\r\r0\r3 \n ", 13);
+    fails(in_asset("cr.off"), NULL, BAKE_ERR_FORMAT, "no vertices and no faces", NULL);
+    put_text(asset, "cr2.off", "OFF\r3 1 0\r0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r");
+    m = ok(in_asset("cr2.off"), NULL);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
     put_text(asset, "ok2.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n");
     m = ok(in_asset("ok2.off"), NULL);
     bake_mesh_free(m);
