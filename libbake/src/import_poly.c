@@ -1183,6 +1183,10 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
         /* before OpenMesh: it would open the mtllib files itself, by name,
          * anywhere (and block on a FIFO); we read them under the rule of
          * asset_ref.h, then hide the lines from it */
+        /* lone CR line ends made LF: OpenMesh reads lines to LF only */
+        for (size_t i = 0; i < size; i++)
+            if (data[i] == '\r' && (i + 1 >= size || data[i + 1] != '\n'))
+                data[i] = '\n';
         r = bake_refs_init(&refs, path, desc, err);
         om.refs = &refs;
         if (r == BAKE_OK)

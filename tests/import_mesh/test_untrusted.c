@@ -500,6 +500,11 @@ static void test_obj_values(void **state)
     m = ok(in_asset("f3.obj"), NULL);
     assert_int_equal(m->triangle_count, 1);
     bake_mesh_free(m);
+    /* lone CR line ends: read as OpenMesh would read LF ones */
+    put_text(asset, "cr.obj", "v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r");
+    m = ok(in_asset("cr.obj"), NULL);
+    assert_int_equal(m->triangle_count, 1);
+    bake_mesh_free(m);
     /* the mesh file itself as a FIFO */
     char fifo[PATH_MAX * 2];
     snprintf(fifo, sizeof fifo, "%s/fifo.obj", asset);
