@@ -5,7 +5,11 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <cstring>
 #include <string>
 #include <unistd.h>
@@ -67,6 +71,107 @@ const char *format_of_bytes(const uint8_t *d, size_t n)
     return nullptr;
 }
 
+// Formats without a reliable magic (TGA, common for OBJ map_Kd) go by the
+// name's extension.
+const char *format_of_name(const char *name)
+{
+    static const char *const known[] = {"tga", "hdr", "exr", "dds", "psd", "gif"};
+    const char *dot = name ? std::strrchr(name, '.') : nullptr;
+    if (!dot)
+        return nullptr;
+    char ext[8] = {0};
+    for (size_t i = 0; i + 1 < sizeof ext && dot[1 + i]; i++)
+        ext[i] = (char)std::tolower((unsigned char)dot[1 + i]);
+    if (std::strlen(dot + 1) >= sizeof ext)
+        return nullptr;
+    for (const char *k : known)
+        if (std::strcmp(ext, k) == 0)
+            return k;
+    return nullptr;
+}
+
+uint32_t be32(const uint8_t *p)
+{
+    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+uint32_t crc32_png(const uint8_t *p, size_t n)
+{
+    static uint32_t table[256];
+    static bool ready = false;
+    if (!ready) { // idempotent: racing threads write the same values
+        for (uint32_t i = 0; i < 256; i++) {
+            uint32_t c = i;
+            for (int k = 0; k < 8; k++)
+                c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+            table[i] = c;
+        }
+        ready = true;
+    }
+    uint32_t c = 0xFFFFFFFFu;
+    for (size_t i = 0; i < n; i++)
+        c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
+    return c ^ 0xFFFFFFFFu;
+}
+
+// A PNG's chunk structure (PNG spec, 5.3: length, type, data, CRC), checked
+// before libpng sees it, and a copy with the critical chunks only (IHDR,
+// PLTE, IDAT, IEND) and tRNS. OpenImageIO creates libpng's reader with its
+// default handlers, which print to stderr ("libpng error: ...", "libpng
+// warning: iCCP: ..."), and its read callback leaks a message when a file
+// ends early (libpng longjmps over it): a truncated file or a bad CRC is
+// refused here in our words, and ancillary chunks (colour profiles, text,
+// gamma: not used for the base colour) never reach libpng.
+bool png_clean(const uint8_t *d, size_t n, std::vector<uint8_t> &out, std::string &why)
+{
+    size_t at = 8;
+    bool ihdr = false, idat = false;
+    out.assign(d, d + 8);
+    while (true) {
+        if (n - at < 12) {
+            why = "truncated (no IEND chunk)";
+            return false;
+        }
+        const uint32_t len = be32(d + at);
+        const uint8_t *type = d + at + 4;
+        if (len > 0x7FFFFFFFu || len > n - at - 12) {
+            why = "truncated (a chunk runs past the end)";
+            return false;
+        }
+        if (crc32_png(type, 4 + (size_t)len) != be32(d + at + 8 + len)) {
+            why = std::string("chunk ") + std::string((const char *)type, 4) + ": bad CRC";
+            for (char &c : why)
+                if ((unsigned char)c < 0x20 || (unsigned char)c > 0x7e)
+                    c = '?';
+            return false;
+        }
+        const bool is_ihdr = std::memcmp(type, "IHDR", 4) == 0;
+        if (at == 8 && !is_ihdr) {
+            why = "the first chunk is not IHDR";
+            return false;
+        }
+        const bool critical = !(type[0] & 0x20);
+        const bool keep = critical || std::memcmp(type, "tRNS", 4) == 0;
+        if (critical && !is_ihdr && std::memcmp(type, "PLTE", 4) != 0 &&
+            std::memcmp(type, "IDAT", 4) != 0 && std::memcmp(type, "IEND", 4) != 0) {
+            why = "an unknown critical chunk";
+            return false;
+        }
+        ihdr |= is_ihdr;
+        idat |= std::memcmp(type, "IDAT", 4) == 0;
+        if (keep)
+            out.insert(out.end(), d + at, d + at + 12 + len);
+        at += 12 + (size_t)len;
+        if (std::memcmp(type, "IEND", 4) == 0)
+            break;
+    }
+    if (!ihdr || !idat) {
+        why = "no image data (IDAT)";
+        return false;
+    }
+    return true;
+}
+
 } // namespace
 
 extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height,
@@ -74,6 +179,18 @@ extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32
 {
     *rgba = nullptr;
     try {
+        // Regular files only: OpenImageIO's format probe blocks on a FIFO and
+        // reads a device such as /dev/zero without end. Opened without
+        // blocking to look.
+        int fd = ::open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+        struct stat st;
+        if (fd < 0)
+            return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open image: %s", path,
+                                  std::strerror(errno));
+        const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+        ::close(fd);
+        if (!regular)
+            return bake_error_set(err, BAKE_ERR_IO, "%s: not a regular file", path);
         auto in = OIIO::ImageInput::open(path);
         if (!in) {
             std::string msg = OIIO::geterror();
@@ -98,7 +215,17 @@ extern "C" bake_result bake_image_load_memory(const void *data, size_t size, con
     try {
         const char *fmt = format_of_bytes((const uint8_t *)data, size);
         if (!fmt)
+            fmt = format_of_name(name);
+        if (!fmt)
             return bake_error_set(err, BAKE_ERR_FORMAT, "%s: unknown image format", name);
+        std::vector<uint8_t> png;
+        if (std::strcmp(fmt, "png") == 0) {
+            std::string why;
+            if (!png_clean((const uint8_t *)data, size, png, why))
+                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PNG %s", name, why.c_str());
+            data = png.data();
+            size = png.size();
+        }
         OIIO::Filesystem::IOMemReader proxy(const_cast<void *>(data), size);
         OIIO::ImageSpec config;
         auto in = OIIO::ImageInput::create(fmt);
