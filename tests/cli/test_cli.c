@@ -646,15 +646,8 @@ static void test_info_escapes(void **state)
     cJSON_Delete(j);
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Parameters that give no hair, no fins, or unbounded work are refused (exit 2)
- * up front, in seconds, with the parameter named; nothing is written. */
+ * up front, before any stage runs, with the parameter named; nothing is written. */
 static void test_bake_parameters_bounded(void **state)
 {
     (void)state;
@@ -670,17 +663,18 @@ static void test_bake_parameters_bounded(void **state)
         {"--hair-radius 10 --density 100 --hair-size 4096", "texels"}, /* each hair covers the texture */
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        snprintf(args, sizeof args, "bake builtin:sphere:16 -o %s %s", out, cases[i].opts);
-        double t0 = now_s();
+        /* -v prints each stage's time once the stages ran ("stages:"), and validation's
+         * ("timings:"): a refusal up front prints neither. (Not a timed test: sanitizer
+         * builds on a busy machine take what they take.) */
+        snprintf(args, sizeof args, "bake builtin:sphere:16 -o %s %s -v", out, cases[i].opts);
         int rc = run(args);
-        double dt = now_s() - t0;
         if (rc != 2)
             fail_msg("%s: exit %d, expected 2", cases[i].opts, rc);
-        if (dt > 10)
-            fail_msg("%s: refused only after %.1f s", cases[i].opts, dt);
         char *e = last_stderr();
         if (!strstr(e, cases[i].says))
             fail_msg("%s: message does not say '%s': %s", cases[i].opts, cases[i].says, e);
+        if (strstr(e, "stages:") || strstr(e, "timings:"))
+            fail_msg("%s: refused only after the work: %s", cases[i].opts, e);
         free(e);
         assert_false(exists(out));
     }
@@ -693,12 +687,11 @@ static void test_bake_parameters_bounded(void **state)
     for (int i = 0; i < 100000; i++)
         fputs("f 1/1 2/2 3/3\n", f);
     fclose(f);
-    snprintf(args, sizeof args, "bake %s -o %s", obj, out);
-    double t0 = now_s();
+    snprintf(args, sizeof args, "bake %s -o %s -v", obj, out);
     assert_int_equal(run(args), 2);
-    assert_true(now_s() - t0 < 20);
     char *e = last_stderr();
     assert_non_null(strstr(e, "default density"));
+    assert_null(strstr(e, "timings:")); /* validation did not run */
     free(e);
     assert_false(exists(out));
 }

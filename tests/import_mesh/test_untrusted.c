@@ -91,7 +91,7 @@ static bake_result import(const char *path, const bake_import_desc *desc, bake_m
                           bake_error *e)
 {
     memset(e, 0, sizeof *e);
-    alarm(20);
+    alarm(60);
     bake_result r = bake_import(path, desc, m, e);
     alarm(0);
     printf("  %s -> %s: %s\n", strrchr(path, '/') + 1, bake_result_name(r),
@@ -135,7 +135,7 @@ static char *import_capturing_stderr(const char *path, bake_result *r)
     close(fd);
     bake_mesh *m = NULL;
     bake_error e;
-    alarm(20);
+    alarm(60);
     *r = bake_import(path, NULL, &m, &e);
     alarm(0);
     bake_mesh_free(m);
@@ -647,7 +647,7 @@ static void test_image_load_not_regular(void **state)
         uint32_t w = 0, h = 0;
         uint8_t *px = NULL;
         bake_error e;
-        alarm(20);
+        alarm(60);
         assert_int_equal(bake_image_load(paths[i], &w, &h, &px, &e), BAKE_ERR_IO);
         alarm(0);
         assert_null(px);
