@@ -45,6 +45,18 @@ bake_result copy_mesh(const char *name, const draco::Mesh &mesh, bake_dracomesh 
         const draco::PointAttribute *att = mesh.attribute(a);
         if (!att)
             continue;
+        /* Draco's bool conversion loads the stored bytes as C++ bool (undefined for any
+         * byte but 0 and 1: found by fuzzing); no mesh attribute we read is boolean. */
+        switch (att->data_type()) {
+        case draco::DT_INT8: case draco::DT_UINT8: case draco::DT_INT16: case draco::DT_UINT16:
+        case draco::DT_INT32: case draco::DT_UINT32: case draco::DT_INT64: case draco::DT_UINT64:
+        case draco::DT_FLOAT32: case draco::DT_FLOAT64:
+            break;
+        default:
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: attribute %d: data type %d is not a number type", name,
+                                  (int)a, (int)att->data_type());
+        }
         bake_draco_attribute *dst = &out->attributes[out->attribute_count++];
         dst->type = type_of(att->attribute_type());
         dst->components = att->num_components();

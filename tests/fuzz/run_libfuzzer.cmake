@@ -9,7 +9,7 @@ execute_process(COMMAND ${CLANG} -std=c11 -O1 -g -fsanitize=fuzzer,address,undef
 if(rc)
   message(FATAL_ERROR "building the fuzzer with clang failed")
 endif()
-execute_process(COMMAND ${OUT}/fuzz_fur_reader -max_total_time=20 -rss_limit_mb=2048
+execute_process(COMMAND ${OUT}/fuzz_fur_reader -seed=1 -max_total_time=20 -rss_limit_mb=2048
                   -print_final_stats=1 ${OUT}/corpus ${CORPUS} ${SEEDS}
                 RESULT_VARIABLE rc)
 if(rc)

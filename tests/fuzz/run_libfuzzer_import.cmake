@@ -1,12 +1,14 @@
 # Runs one importer's libFuzzer binary for a fixed time over its committed
 # seeds (new inputs go to a scratch corpus in the build folder, which later
-# runs start from). A crash, a leak, a timeout (-timeout, one input) or more
+# runs start from; a fresh clone starts from the seeds alone). A crash, a leak, a timeout (-timeout, one input) or more
 # than 2 GB of memory fails the test; libFuzzer leaves the input as crash-*.
 file(MAKE_DIRECTORY ${WORK}/corpus)
 if(NOT SECONDS)
   set(SECONDS 12)
 endif()
-execute_process(COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
+# A fixed seed: every run tries the same sequence of inputs (cut short on a slower machine),
+# so a red run is a finding to fix, not bad luck.
+execute_process(COMMAND ${FUZZER} -seed=1 -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
                   -print_final_stats=1 -artifact_prefix=${WORK}/ ${WORK}/corpus ${SEEDS}
                 RESULT_VARIABLE rc)
 if(rc)

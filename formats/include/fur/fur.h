@@ -1,4 +1,5 @@
-/* fur/fur.h — the .fur asset container: reader and writer (C11, libc only).
+/* fur/fur.h — the .fur asset container: reader and writer (C11 on libc and POSIX: threads, for
+ * checking large files on two cores; xxHash compiled inline from its header).
  *
  * The byte layout is formats/FORMAT.md. This header is the whole API:
  *
@@ -10,7 +11,9 @@
  *   chunk's checksum, and for the chunks of this version their sizes, counts,
  *   index ranges and texture levels. THE READER IS SAFE ON UNTRUSTED BYTES:
  *   whatever the input, it returns an error or an asset whose every pointer
- *   and index lies inside the file. It is fuzzed (tests/formats).
+ *   and index lies inside the file. It is fuzzed (tests/fuzz, fuzz_fur_reader.c; its
+ *   corpus replays in every build) and every truncation and bit flip of a sample asset
+ *   is tried (tests/formats).
  *   fur_asset_view() then gives typed pointers straight into the asset's bytes.
  *
  *   Writing.  fur_writer_create(), fur_writer_add() per chunk, then
