@@ -379,8 +379,8 @@ static bake_result check_obj_values(const char *name, uint64_t line_no, const ch
     return BAKE_OK;
 }
 
-/* An OBJ f line's corners: v, v/vt, v//vn or v/vt/vn, each a nonzero integer
- * (OpenMesh's reader asserts on others). */
+/* An OBJ f line's corners: at least one, each v, v/vt, v//vn or v/vt/vn with nonzero
+ * integers (OpenMesh's reader asserts on others). */
 static bake_result check_obj_face(const char *name, uint64_t line_no, const char *rest, size_t rn,
                                   bake_error *err)
 {
@@ -424,6 +424,10 @@ static bake_result check_obj_face(const char *name, uint64_t line_no, const char
                                   name, (unsigned long long)line_no, (unsigned long long)corner,
                                   (int)(i - b < 32 ? i - b : 32), rest + b);
     }
+    /* OpenMesh's reader asserts on a face without corners (found by fuzzing: "f #...") */
+    if (corner == 0)
+        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: face with no corners", name,
+                              (unsigned long long)line_no);
     return BAKE_OK;
 }
 

@@ -8,7 +8,15 @@ if(NOT SECONDS)
 endif()
 # A fixed seed: every run tries the same sequence of inputs (cut short on a slower machine),
 # so a red run is a finding to fix, not bad luck.
-execute_process(COMMAND ${FUZZER} -seed=1 -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
+# Draco reserves memory from the counts a stream declares before it reads the data (4.6 GB
+# of address space for a 100-byte .drc): a reservation that is never touched, or fails as
+# bad_alloc and is reported. Its target allows single allocations up to 8 GB; what is really
+# used stays bounded by -rss_limit_mb.
+set(malloc_limit "")
+if(FUZZER MATCHES "_drc$")
+  set(malloc_limit -malloc_limit_mb=8192)
+endif()
+execute_process(COMMAND ${FUZZER} -seed=1 ${malloc_limit} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
                   -print_final_stats=1 -artifact_prefix=${WORK}/ ${WORK}/corpus ${SEEDS}
                 RESULT_VARIABLE rc)
 if(rc)
