@@ -59,10 +59,20 @@ foreach(kind glb gltf obj ply off stl drc)
     # libbake's C++ under UBSan needs clang's C++ UBSan runtime: link as C++
     set_target_properties(fuzz_import_${kind} PROPERTIES LINKER_LANGUAGE CXX)
     list(APPEND fuzz_import_targets fuzz_import_${kind})
+    # A fixed number of inputs from seed 1 (about 12 s each on a 2-core machine): every
+    # fresh clone tries the same sequence, the one last seen passing; FURBAKE_FUZZ_SECONDS
+    # caps the time on a slow machine (a prefix of the same sequence).
+    set(runs_glb 140000)
+    set(runs_gltf 120000)
+    set(runs_obj 120000)
+    set(runs_ply 45000)
+    set(runs_off 240000)
+    set(runs_stl 120000)
+    set(runs_drc 45000)
     add_test(NAME fuzz_import_${kind}_libfuzzer
       COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:fuzz_import_${kind}>
               -DWORK=${CMAKE_CURRENT_BINARY_DIR}/libfuzzer-${kind} -DSEEDS=${seed_dir}
-              -DSECONDS=${FURBAKE_FUZZ_SECONDS}
+              -DSECONDS=${FURBAKE_FUZZ_SECONDS} -DRUNS=${runs_${kind}}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer_import.cmake)
     set_tests_properties(fuzz_import_${kind}_libfuzzer PROPERTIES LABELS libfuzzer TIMEOUT 120)
   endif()

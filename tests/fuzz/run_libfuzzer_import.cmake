@@ -1,10 +1,10 @@
-# Runs one importer's libFuzzer binary for a fixed time over its committed
+# Runs one importer's libFuzzer binary for a fixed number of inputs over its committed
 # seeds (new inputs go to a scratch corpus in the build folder, which later
 # runs start from; a fresh clone starts from the seeds alone). A crash, a leak, a timeout (-timeout, one input) or more
 # than 2 GB of memory fails the test; libFuzzer leaves the input as crash-*.
 file(MAKE_DIRECTORY ${WORK}/corpus)
 if(NOT SECONDS)
-  set(SECONDS 12)
+  set(SECONDS 60)
 endif()
 # A fixed seed: every run tries the same sequence of inputs (cut short on a slower machine),
 # so a red run is a finding to fix, not bad luck.
@@ -16,7 +16,11 @@ set(malloc_limit "")
 if(FUZZER MATCHES "_drc$")
   set(malloc_limit -malloc_limit_mb=8192)
 endif()
-execute_process(COMMAND ${FUZZER} -seed=1 ${malloc_limit} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
+if(NOT RUNS)
+  set(RUNS 100000)
+endif()
+execute_process(COMMAND ${FUZZER} -seed=1 -runs=${RUNS} ${malloc_limit} -max_total_time=${SECONDS}
+                  -timeout=10 -rss_limit_mb=2048
                   -print_final_stats=1 -artifact_prefix=${WORK}/ ${WORK}/corpus ${SEEDS}
                 RESULT_VARIABLE rc)
 if(rc)
