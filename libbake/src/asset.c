@@ -307,15 +307,7 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
     if (!(d.weld_epsilon >= 0) || !isfinite(d.weld_epsilon))
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d.weld_epsilon);
     if (d.weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
-        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-        for (uint32_t v = 0; v < mesh->vertex_count; v++)
-            for (int k = 0; k < 3; k++) {
-                double p = mesh->positions[3 * (size_t)v + k];
-                lo[k] = p < lo[k] ? p : lo[k];
-                hi[k] = p > hi[k] ? p : hi[k];
-            }
-        double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                           (hi[2] - lo[2]) * (hi[2] - lo[2]));
+        double diag = bake_mesh_diagonal(mesh);
         if (isfinite(diag) && d.weld_epsilon >= diag)
             return bake_error_set(err, BAKE_ERR_ARGUMENT,
                                   "%s: weld epsilon %g is at least the mesh's size (bounding-box diagonal %g): "

@@ -7,6 +7,10 @@
 #include "alloc_large.h"
 #include "topology.h"
 
+/* mesh.c: the diagonal of the positions' bounding box (NaN or infinite for such positions;
+ * 0 without vertices). */
+double bake_mesh_diagonal(const bake_mesh *mesh);
+
 /* normals.c: smooth normals, area-weighted (angle-free, as most DCC tools), over
  * the welded positions, into mesh->normals (allocated). */
 bake_result bake_mesh_generate_normals(bake_mesh *mesh, bake_error *err);

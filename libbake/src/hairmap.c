@@ -24,6 +24,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "bake_internal.h"
 #include "hair_internal.h"
 #include "rng.h"
 
@@ -42,19 +43,8 @@ void bake_hair_defaults(const bake_mesh *mesh, bake_hair_desc *desc)
 {
     if (!desc)
         return;
-    if (desc->length == 0 && mesh && mesh->positions && mesh->vertex_count > 0) {
-        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-        for (uint32_t v = 0; v < mesh->vertex_count; v++)
-            for (int k = 0; k < 3; k++) {
-                double p = mesh->positions[3 * (size_t)v + k];
-                lo[k] = p < lo[k] ? p : lo[k];
-                hi[k] = p > hi[k] ? p : hi[k];
-            }
-        double d2 = 0;
-        for (int k = 0; k < 3; k++)
-            d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-        desc->length = 0.02 * sqrt(d2);
-    }
+    if (desc->length == 0 && mesh && mesh->positions && mesh->vertex_count > 0)
+        desc->length = 0.02 * bake_mesh_diagonal(mesh);
     if (desc->radius == 0)
         desc->radius = desc->length / 20;
     if (desc->density == 0 && desc->radius > 0)

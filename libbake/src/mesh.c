@@ -1,6 +1,8 @@
 /* mesh.c — the bake_mesh allocation tree, result names, errors, allocation. */
 #include "bake/mesh.h"
+#include "bake_internal.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -160,4 +162,21 @@ void bake_mesh_free(bake_mesh *m)
         bake_free(m->files[i]);
     bake_free(m->files);
     bake_free(m);
+}
+
+double bake_mesh_diagonal(const bake_mesh *mesh)
+{
+    if (!mesh || !mesh->positions || mesh->vertex_count == 0)
+        return 0.0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (uint32_t v = 0; v < mesh->vertex_count; v++)
+        for (int k = 0; k < 3; k++) {
+            double p = mesh->positions[3 * (size_t)v + k];
+            lo[k] = p < lo[k] ? p : lo[k];
+            hi[k] = p > hi[k] ? p : hi[k];
+        }
+    double d2 = 0;
+    for (int k = 0; k < 3; k++)
+        d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    return sqrt(d2);
 }
