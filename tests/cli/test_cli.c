@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "bake/bake.h"
+#include "bake/image.h"
 #include "fur_sample.h"
 #include "testutil.h"
 
@@ -697,6 +698,66 @@ static void test_bake_parameters_bounded(void **state)
 }
 
 /* The top-level help lists every command. */
+/* Bake options take effect, each against an independent expectation: --fin-segments lands in
+ * PARM; --density scales the hair count as density x area (the 16 x 8 sphere's facets cover
+ * between 0.9 and 1 of the unit sphere's 4 pi: its area ratio is cos(pi/16) at worst per
+ * direction); --write-maps writes the hair-height, hair-distance and base pictures at the
+ * texture sizes, the base in the --color given. */
+static void test_bake_options_take_effect(void **state)
+{
+    (void)state;
+    char args[4096];
+    double hairs[2];
+    const double density[2] = {2000, 4000};
+    for (int k = 0; k < 2; k++) {
+        snprintf(args, sizeof args,
+                 "bake builtin:sphere:16 -o %s/opt%d.fur --density %g --fin-segments %d "
+                 "--hair-size 1024 --base-size 64 --color '#ff2000' --write-maps %s/maps%d "
+                 "--json %s/opt%d.json -q",
+                 work, k, density[k], k ? 7 : 3, work, k, work, k);
+        assert_int_equal(run(args), 0);
+        char name[64];
+        snprintf(name, sizeof name, "opt%d.json", k);
+        cJSON *j = load_json(name);
+        hairs[k] = num_at(j, "counts", "hairs");
+        cJSON_Delete(j);
+        snprintf(args, sizeof args, "info %s/opt%d.fur --json > %s/info%d.json", work, k, work, k);
+        assert_int_equal(run(args), 0);
+        snprintf(name, sizeof name, "info%d.json", k);
+        j = load_json(name);
+        assert_int_equal((int)num_at(j, "params", "fin_segments"), k ? 7 : 3);
+        cJSON_Delete(j);
+        double ratio = hairs[k] / (density[k] * 4 * 3.14159265358979);
+        print_message("--density %g: %.0f hairs, %.3f of density x 4 pi\n", density[k], hairs[k],
+                      ratio);
+        /* Poisson placement: 3 standard deviations of the count */
+        double slack = 3.0 / sqrt(hairs[k]);
+        assert_true(ratio > 0.9 - slack && ratio < 1.0 + slack);
+        static const struct { const char *file; uint32_t size; } maps[] = {
+            {"hair-height.png", 1024}, {"hair-distance.png", 1024}, {"base.png", 64}};
+        for (size_t m = 0; m < 3; m++) {
+            char png[1100];
+            snprintf(png, sizeof png, "%s/maps%d/%s", work, k, maps[m].file);
+            uint32_t w = 0, h = 0;
+            uint8_t *px = NULL;
+            assert_int_equal(bake_image_load(png, &w, &h, &px, NULL), BAKE_OK);
+            assert_int_equal(w, maps[m].size);
+            assert_int_equal(h, maps[m].size);
+            size_t lit = 0, red = 0;
+            for (size_t i = 0; i < (size_t)w * h; i++) {
+                lit += px[4 * i] > 0;
+                red += px[4 * i] == 255 && abs(px[4 * i + 1] - 0x20) <= 1 && px[4 * i + 2] == 0;
+            }
+            if (m == 0) /* hairs stand on part of the map, not all of it */
+                assert_true(lit > w * h / 50 && lit < w * h);
+            if (m == 2) /* the flat colour everywhere (sRGB bytes as given) */
+                assert_int_equal(red, (size_t)w * h);
+            free(px);
+        }
+    }
+    assert_true(hairs[1] > 1.8 * hairs[0] && hairs[1] < 2.2 * hairs[0]);
+}
+
 static void test_help_lists_commands(void **state)
 {
     (void)state;
@@ -738,6 +799,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_help_lists_commands),
         cmocka_unit_test(test_info_escapes),
         cmocka_unit_test(test_bake_parameters_bounded),
+        cmocka_unit_test(test_bake_options_take_effect),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

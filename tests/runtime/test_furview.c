@@ -195,6 +195,38 @@ static void test_no_motion_vs_motion(void **state)
     assert_true(grav > 128 * 128 / 20);
 }
 
+/* --tint multiplies the base colour: the brown asset (#966038) tinted green shows no red but
+ * the specular's (kept tiny here) and the ambient's tint. */
+static void test_tint(void **state)
+{
+    (void)state;
+    char args[4096], a[1024], b[1024];
+    snprintf(a, sizeof a, "%s/untinted.png", work);
+    snprintf(b, sizeof b, "%s/tinted.png", work);
+    const char *common = "--headless --size 96x96 --no-motion --specular 0.0001 -q";
+    snprintf(args, sizeof args, "'%s' %s --out '%s'", asset, common, a);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "'%s' %s --tint 0,1,0 --out '%s'", asset, common, b);
+    assert_int_equal(run(args), 0);
+    double rg[2];
+    for (int k = 0; k < 2; k++) {
+        int w, h, n;
+        unsigned char *px = stbi_load(k ? b : a, &w, &h, &n, 3);
+        assert_non_null(px);
+        double r = 0, g = 0;
+        for (int i = 0; i < w * h; i++)
+            if (abs(px[3 * i] - 48) > 12 || abs(px[3 * i + 1] - 48) > 12) { /* not background */
+                r += px[3 * i];
+                g += px[3 * i + 1];
+            }
+        stbi_image_free(px);
+        rg[k] = r / g;
+    }
+    print_message("red / green over the sphere: %.3f untinted, %.3f tinted green\n", rg[0], rg[1]);
+    assert_true(rg[0] > 1.2);  /* brown */
+    assert_true(rg[1] < 0.15); /* green */
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -253,6 +285,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_headless_sequence),
         cmocka_unit_test(test_motion_trace),
         cmocka_unit_test(test_no_motion_vs_motion),
+        cmocka_unit_test(test_tint),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
