@@ -758,6 +758,79 @@ static void test_bake_options_take_effect(void **state)
     assert_true(hairs[1] > 1.8 * hairs[0] && hairs[1] < 2.2 * hairs[0]);
 }
 
+/* Fins on a non-manifold edge: three triangles on one edge (7 edges: the shared one and 6 on
+ * the border) give 6 fins, and 7 with --keep-nonmanifold-fins. */
+static void test_keep_nonmanifold_fins(void **state)
+{
+    (void)state;
+    char obj[1100], args[4096];
+    snprintf(obj, sizeof obj, "%s/fan.obj", work);
+    write_text(obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+                    "vt 0.1 0.1\nvt 0.3 0.1\nvt 0.1 0.3\nvt 0.5 0.5\nvt 0.7 0.5\nvt 0.5 0.7\n"
+                    "vt 0.1 0.6\nvt 0.3 0.6\nvt 0.1 0.8\n"
+                    "f 1/1 2/2 3/3\nf 2/5 1/4 4/6\nf 1/7 2/8 5/9\n");
+    int fins[2];
+    for (int keep = 0; keep < 2; keep++) {
+        snprintf(args, sizeof args, "bake %s -o %s/fan%d.fur --json %s/fan%d.json -q %s", obj, work,
+                 keep, work, keep, keep ? "--keep-nonmanifold-fins" : "");
+        assert_int_equal(run(args), 0);
+        char name[64];
+        snprintf(name, sizeof name, "fan%d.json", keep);
+        cJSON *j = load_json(name);
+        assert_int_equal((int)num_at(j, "counts", "edges"), 7);
+        assert_int_equal((int)num_at(j, "counts", "nonmanifold_edges"), 1);
+        fins[keep] = (int)num_at(j, "counts", "fins");
+        cJSON_Delete(j);
+    }
+    assert_int_equal(fins[0], 6);
+    assert_int_equal(fins[1], 7);
+}
+
+/* --length-map and --density-map are read in the fur UV layout: black on the image's left half
+ * (u < 1/2) leaves no hair there, white keeps it. Seen in the written hair-height map. */
+static void test_length_and_density_maps(void **state)
+{
+    (void)state;
+    char img[1100], args[4096];
+    snprintf(img, sizeof img, "%s/half.png", work);
+    static uint8_t px[64 * 16 * 4];
+    for (int y = 0; y < 16; y++)
+        for (int x = 0; x < 64; x++) {
+            uint8_t v = x < 32 ? 0 : 255;
+            uint8_t *p = px + 4 * (y * 64 + x);
+            p[0] = p[1] = p[2] = v;
+            p[3] = 255;
+        }
+    assert_int_equal(bake_image_write_png(img, 64, 16, px, NULL), BAKE_OK);
+    static const char *const opt[2] = {"--length-map", "--density-map"};
+    for (int k = 0; k < 2; k++) {
+        snprintf(args, sizeof args,
+                 "bake builtin:sphere:32 -o %s/half%d.fur %s %s --hair-size 512 --base-size 64 "
+                 "--write-maps %s/halfmaps%d -q",
+                 work, k, opt[k], img, work, k);
+        assert_int_equal(run(args), 0);
+        char png[1100];
+        snprintf(png, sizeof png, "%s/halfmaps%d/hair-height.png", work, k);
+        uint32_t w = 0, h = 0;
+        uint8_t *m = NULL;
+        assert_int_equal(bake_image_load(png, &w, &h, &m, NULL), BAKE_OK);
+        size_t left = 0, right = 0;
+        /* away from the seam at u = 1/2 by a hair's footprint */
+        for (uint32_t y = 0; y < h; y++)
+            for (uint32_t x = 0; x < w; x++) {
+                if (x > w / 2 - 16 && x < w / 2 + 16)
+                    continue;
+                if (m[4 * ((size_t)y * w + x)] > 0)
+                    *(x < w / 2 ? &left : &right) += 1;
+            }
+        free(m);
+        print_message("%s black on the left: %zu hair texels on the left, %zu on the right\n",
+                      opt[k], left, right);
+        assert_true(right > (size_t)w * h / 100);
+        assert_true(left == 0);
+    }
+}
+
 static void test_help_lists_commands(void **state)
 {
     (void)state;
@@ -800,6 +873,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_info_escapes),
         cmocka_unit_test(test_bake_parameters_bounded),
         cmocka_unit_test(test_bake_options_take_effect),
+        cmocka_unit_test(test_keep_nonmanifold_fins),
+        cmocka_unit_test(test_length_and_density_maps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
