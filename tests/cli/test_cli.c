@@ -19,6 +19,7 @@
 #include "bake/bake.h"
 #include "bake/image.h"
 #include "fur_sample.h"
+#include "testdata.h"
 #include "testutil.h"
 
 static const char *furbake_exe;
@@ -831,6 +832,72 @@ static void test_length_and_density_maps(void **state)
     }
 }
 
+/* The xxh64 of chunk type in `furbake info --json` of asset (written to name). */
+static char *chunk_hash(const char *asset, const char *type, const char *name)
+{
+    char args[4096];
+    snprintf(args, sizeof args, "info %s --json > %s/%s", asset, work, name);
+    assert_int_equal(run(args), 0);
+    cJSON *j = load_json(name), *c;
+    char *h = NULL;
+    cJSON_ArrayForEach(c, cJSON_GetObjectItemCaseSensitive(j, "chunks"))
+        if (!strcmp(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(c, "type")), type))
+            h = strdup(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(c, "xxh64")));
+    cJSON_Delete(j);
+    assert_non_null(h);
+    return h;
+}
+
+/* --regen-tangents replaces the file's tangents with ours (VTAN changes, and the bake reports
+ * how far they are from the exporter's: MikkTSpace both, within 1 deg on average); --uv picks
+ * the UV set the fur is laid out in (VUVF changes, META says which). Shared data. */
+static void test_regen_tangents_and_uv(void **state)
+{
+    (void)state;
+    const char *data = testdata_dir();
+    if (!data) {
+        print_message("SKIP: shared test data not found\n");
+        skip();
+    }
+    char args[4096], src[1100], a0[1100], a1[1100];
+    snprintf(src, sizeof src, "%s/gltf/Sphere/sphere.gltf", data);
+    snprintf(a0, sizeof a0, "%s/tan0.fur", work);
+    snprintf(a1, sizeof a1, "%s/tan1.fur", work);
+    snprintf(args, sizeof args, "bake %s -o %s --json %s/tan0.json -q", src, a0, work);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "bake %s -o %s --regen-tangents --json %s/tan1.json -q", src, a1, work);
+    assert_int_equal(run(args), 0);
+    cJSON *j0 = load_json("tan0.json"), *j1 = load_json("tan1.json");
+    assert_null(cJSON_GetObjectItemCaseSensitive(j0, "tangents_vs_file_deg"));
+    double mean = num_at(j1, "tangents_vs_file_deg", "mean");
+    print_message("--regen-tangents: ours against the exporter's, mean %.4f deg\n", mean);
+    assert_true(mean > 0 && mean < 1.0);
+    cJSON_Delete(j0);
+    cJSON_Delete(j1);
+    char *h0 = chunk_hash(a0, "VTAN", "tan0-info.json"), *h1 = chunk_hash(a1, "VTAN", "tan1-info.json");
+    assert_string_not_equal(h0, h1);
+    free(h0), free(h1);
+
+    snprintf(src, sizeof src, "%s/gltf/MultiUVTest/MultiUVTest.gltf", data);
+    char *uvh[2];
+    for (int k = 0; k < 2; k++) {
+        snprintf(a0, sizeof a0, "%s/uv%d.fur", work, k);
+        /* set 1 overlaps itself: baked anyway for the test */
+        snprintf(args, sizeof args, "bake %s -o %s --uv %d --force -q", src, a0, k);
+        assert_int_equal(run(args), 0);
+        char name[64];
+        snprintf(name, sizeof name, "uv%d-info.json", k);
+        uvh[k] = chunk_hash(a0, "VUVF", name);
+        cJSON *j = load_json(name);
+        const cJSON *bake = cJSON_GetObjectItemCaseSensitive(
+            cJSON_GetObjectItemCaseSensitive(j, "meta"), "bake");
+        assert_int_equal((int)num_at(bake, "uv_set", NULL), k);
+        cJSON_Delete(j);
+    }
+    assert_string_not_equal(uvh[0], uvh[1]);
+    free(uvh[0]), free(uvh[1]);
+}
+
 static void test_help_lists_commands(void **state)
 {
     (void)state;
@@ -875,6 +942,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_bake_options_take_effect),
         cmocka_unit_test(test_keep_nonmanifold_fins),
         cmocka_unit_test(test_length_and_density_maps),
+        cmocka_unit_test(test_regen_tangents_and_uv),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
