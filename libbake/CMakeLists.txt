@@ -1,6 +1,16 @@
-# libbake: the bake library (C API). C sources in src/, thin C++17 bridges to
-# tinygltf, Draco, OpenMesh and OpenImageIO in import/.
-file(GLOB bake_c_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+# libbake: the bake library (C API in include/bake/). C sources in src/, by stage:
+#   src/core/      the mesh model, errors, allocation, welding and edge adjacency
+#   src/io/        mesh files in (the importers' C side) and out (GLB), built-in meshes
+#   src/validate/  the fur checks, the report (JSON) and its overlay picture
+#   src/bake/      the bake's stages (normals, tangents, fins, hair, base colour) and
+#                  the driver that runs them into a .fur
+# and the thin C++17 bridges to tinygltf, Draco, OpenMesh and OpenImageIO in import/.
+#
+# Everything is compiled once into an object library (bake_objects); the shared
+# library exports only what the public headers declare with BAKE_API (hidden
+# visibility, and a version script for what the C++ libraries would add).
+# Tests and benchmarks of internals link bake_objects.
+file(GLOB bake_c_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.c)
 file(GLOB bake_bridge_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/import/*.cpp)
 
 find_package(draco REQUIRED CONFIG)
@@ -9,23 +19,40 @@ find_package(cJSON REQUIRED CONFIG)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(nlohmann_json REQUIRED CONFIG)
 
-add_library(bake SHARED ${bake_c_sources} ${bake_bridge_sources})
+add_library(bake_objects OBJECT ${bake_c_sources} ${bake_bridge_sources})
+furbake_target(bake_objects)
+set_target_properties(bake_objects PROPERTIES
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(bake_objects PRIVATE FURBAKE_VERSION="${PROJECT_VERSION}")
+target_include_directories(bake_objects
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/core>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/io>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/validate>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/bake>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/import)
+target_include_directories(bake_objects SYSTEM PRIVATE /usr/include/cjson)
+# Debian's libdraco.so exports its own copy of tinygltf's symbols: link the
+# static archive so our tinygltf (built with Draco in gltf_bridge.cpp) is the one used.
+target_link_libraries(bake_objects PUBLIC
+  furbake::formats draco::draco_static OpenMeshCore PkgConfig::OIIO nlohmann_json::nlohmann_json
+  xxhash cjson Threads::Threads m)
+
+add_library(bake SHARED $<TARGET_OBJECTS:bake_objects>)
 add_library(furbake::bake ALIAS bake)
 set_target_properties(bake PROPERTIES OUTPUT_NAME furbake_bake
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME bake)
-furbake_target(bake)
 target_include_directories(bake
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/import)
-# Debian's libdraco.so exports its own copy of tinygltf's symbols: link the
-# static archive so our tinygltf (built with Draco in gltf_bridge.cpp) is the one used.
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bake PRIVATE
-  furbake::formats draco::draco_static OpenMeshCore PkgConfig::OIIO nlohmann_json::nlohmann_json xxhash
-  cjson Threads::Threads m)
-target_include_directories(bake SYSTEM PRIVATE /usr/include/cjson)
-target_compile_definitions(bake PRIVATE FURBAKE_VERSION="${PROJECT_VERSION}")
+  furbake::formats draco::draco_static OpenMeshCore PkgConfig::OIIO xxhash cjson Threads::Threads m)
+# Only the BAKE_API functions leave the library: the version script hides what
+# hidden visibility cannot reach (libstdc++ template instances, the Draco archive).
+target_link_options(bake PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libfurbake_bake.map -Wl,--exclude-libs,ALL)
+set_property(TARGET bake APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libfurbake_bake.map)
 
 install(TARGETS bake EXPORT furbakeTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -2,6 +2,7 @@
 // mesh into plain arrays; no other logic. Every exception is caught and
 // returned as a result code.
 #include "dracomesh.h"
+#include "core.h"
 
 #include <draco/compression/decode.h>
 #include <draco/core/decoder_buffer.h>

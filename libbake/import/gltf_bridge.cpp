@@ -28,6 +28,7 @@
 #include <draco/core/decoder_buffer.h>
 
 #include "gltf_doc.h"
+#include "core.h"
 
 #include <cstring>
 #include <memory>

@@ -1,6 +1,7 @@
 // image_bridge.cpp — bake/image.h over OpenImageIO. Converts pixels to RGBA8;
 // no other logic. Every exception is caught and returned as a result code.
 #include "bake/image.h"
+#include "core.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>

@@ -1,6 +1,7 @@
 // openmesh_baseline.cpp — bake/baseline.h: triangles into OpenMesh's half-edge
 // mesh, and OpenMesh's own counts back out. Conversion only.
 #include "bake/baseline.h"
+#include "core.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 

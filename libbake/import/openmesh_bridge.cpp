@@ -3,6 +3,7 @@
 // (see polymesh.h for why we do not build an OpenMesh mesh). Every exception is
 // caught and returned as a result code.
 #include "polymesh.h"
+#include "core.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/Options.hh>

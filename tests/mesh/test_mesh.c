@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "bake/bake.h"
+#include "core.h" /* internal: bake_error_set, bake_mul_size */
 
 static void test_result_names(void **state)
 {

@@ -28,7 +28,7 @@ static furrt_asset *sphere, *sphere2c, *sphere_white;
 static char path1[1024], path2[1024], path3[1024];
 /* The two-colour image is red in its top half (image rows 0..31). A mesh's UV (0, 0) is the
  * image's top-left corner (glTF 2.0, 3.8 "texcoord"; the bake reads every image that way), and
- * builtin:sphere has v = 0 at its north pole (+Y; libbake/src/primitives.c): the north is red.
+ * builtin:sphere has v = 0 at its north pole (+Y; libbake/src/io/primitives.c): the north is red.
  * The expectation comes from those two conventions, not from the asset under test. */
 static const int north_is_red = 1;
 

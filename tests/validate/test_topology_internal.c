@@ -1,4 +1,4 @@
-/* test_topology_internal.c — the weld and edge layer (libbake/src/topology.h)
+/* test_topology_internal.c — the weld and edge layer (libbake/src/core/topology.h)
  * that validation and the later bake stages (fins) share. */
 #include "topology.h"
 

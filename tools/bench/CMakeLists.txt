@@ -4,5 +4,6 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   furbake_target(${name})
-  target_link_libraries(${name} PRIVATE furbake::bake furbake::formats m)
+  # Benchmarks time internal stages too: they link the library's objects.
+  target_link_libraries(${name} PRIVATE bake_objects m)
 endforeach()

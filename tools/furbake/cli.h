@@ -19,6 +19,13 @@ enum {
  * internal) 3. */
 int cli_exit_code(bake_result r);
 
+/* Sets err (if not NULL) to code and a printf-formatted message; returns code. */
+bake_result cli_error(bake_error *err, bake_result code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
 /* Loads MESH: a file path, or builtin:NAME[:SEGMENTS] (sphere, torus). */
 bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err);
 /* --allow-outside DIR: files a mesh refers to may also lie in dir (at most

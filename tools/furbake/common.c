@@ -6,6 +6,8 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -52,9 +54,9 @@ bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err)
     bake_primitive_desc desc = {0};
     desc.kind = bake_primitive_kind_from_name(name);
     if (desc.kind == BAKE_PRIM_KIND_COUNT_)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: unknown built-in mesh (sphere, torus)", arg);
+        return cli_error(err, BAKE_ERR_ARGUMENT, "%s: unknown built-in mesh (sphere, torus)", arg);
     if (colon && cli_parse_u32(colon + 1, &desc.segments) != 0)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: segments must be a number", arg);
+        return cli_error(err, BAKE_ERR_ARGUMENT, "%s: segments must be a number", arg);
     return bake_primitive_generate(&desc, out, err);
 }
 
@@ -113,6 +115,18 @@ int cli_parse_double(const char *s, double *out)
     return 0;
 }
 
+bake_result cli_error(bake_error *err, bake_result code, const char *fmt, ...)
+{
+    if (err) {
+        err->code = code;
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
 int cli_exit_code(bake_result r)
 {
     switch (r) {
@@ -166,7 +180,7 @@ int cli_write_text(const char *path, const char *text, bake_error *err)
 {
     if (strcmp(path, "-") == 0) {
         if (fputs(text, stdout) < 0 || fputc('\n', stdout) < 0 || fflush(stdout) != 0) {
-            bake_error_set(err, BAKE_ERR_IO, "stdout: write failed");
+            cli_error(err, BAKE_ERR_IO, "stdout: write failed");
             return -1;
         }
         return 0;
@@ -174,7 +188,7 @@ int cli_write_text(const char *path, const char *text, bake_error *err)
     size_t n = strlen(path);
     char *tmp = malloc(n + 32);
     if (!tmp) {
-        bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
+        cli_error(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
         return -1;
     }
     snprintf(tmp, n + 32, "%s.tmp%ld", path, (long)getpid());
@@ -186,7 +200,7 @@ int cli_write_text(const char *path, const char *text, bake_error *err)
         ok = (fclose(f) == 0) && ok;
     ok = ok && rename(tmp, path) == 0;
     if (!ok) {
-        bake_error_set(err, BAKE_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+        cli_error(err, BAKE_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
         remove(tmp);
     }
     fur_temp_untrack(slot);

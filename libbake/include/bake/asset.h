@@ -42,7 +42,7 @@ typedef enum bake_stage {
     BAKE_STAGE_COUNT_
 } bake_stage;
 
-const char *bake_stage_name(bake_stage stage); /* "validate", "normals", ... */
+BAKE_API const char *bake_stage_name(bake_stage stage); /* "validate", "normals", ... */
 
 typedef struct bake_desc {
     uint32_t uv_set;              /* the UV set to check and to lay the fur out in (default 0) */
@@ -87,7 +87,7 @@ typedef struct bake_stats {
  * normals and tangents, split vertices). *report (may be NULL) receives the
  * validation report, also when the bake is refused; the caller frees it.
  * mesh->source, when it names a readable file, is hashed (XXH64) into the metadata. */
-bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_path,
+BAKE_API bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_path,
                        bake_report **report, bake_stats *stats, bake_error *err);
 
 #ifdef __cplusplus

@@ -19,7 +19,7 @@ extern "C" {
  * are not written. Positions are written as they are (world space).
  * Writes a temporary file beside path and renames it, so an interrupted write
  * never leaves a partial file. */
-bake_result bake_export_glb(const bake_mesh *mesh, const char *path, bake_error *err);
+BAKE_API bake_result bake_export_glb(const bake_mesh *mesh, const char *path, bake_error *err);
 
 #ifdef __cplusplus
 }

@@ -78,7 +78,7 @@ typedef struct bake_hair_map {
  * 0.33 / (pi radius^2), so the hairs' discs add up to a third of the surface
  * (they overlap at random, so they cover 1 - e^-0.33 ~ 28% of it). size stays 0
  * (auto); uv_set 0, length_variation and taper 0, seed as given. */
-void bake_hair_defaults(const bake_mesh *mesh, bake_hair_desc *desc);
+BAKE_API void bake_hair_defaults(const bake_mesh *mesh, bake_hair_desc *desc);
 
 /* What a bake of desc on mesh would do, computed in one pass over the triangles
  * before any texel is drawn, and the limits it is held to:
@@ -100,7 +100,7 @@ typedef struct bake_hair_plan {
 } bake_hair_plan;
 #define BAKE_HAIR_MAX_HAIRS (1ull << 28)
 #define BAKE_HAIR_MAX_TEXELS (1ull << 31)
-bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_plan *plan,
+BAKE_API bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_plan *plan,
                                 bake_error *err);
 
 /* Bakes the texture with its full mip chain; fields left 0 take the defaults
@@ -110,10 +110,10 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
  * outside 0..1, a map of size 0, and what bake_hair_plan_make refuses (too many
  * or no hairs, too many texels); BAKE_ERR_DATA for a vertex index out of range.
  * *out is NULL on failure. */
-bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map **out,
+BAKE_API bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map **out,
                                bake_error *err);
 /* Frees the map and its levels. NULL is a no-op. */
-void bake_hair_map_free(bake_hair_map *map);
+BAKE_API void bake_hair_map_free(bake_hair_map *map);
 
 #ifdef __cplusplus
 }

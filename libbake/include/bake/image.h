@@ -13,17 +13,17 @@ extern "C" {
 #endif
 
 /* Decodes the file at path into a malloc'ed RGBA8 buffer (free with bake_free). */
-bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height, uint8_t **rgba,
+BAKE_API bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height, uint8_t **rgba,
                             bake_error *err);
 
 /* Decodes an encoded image (PNG, JPEG, ...) held in memory; name is used in messages. */
-bake_result bake_image_load_memory(const void *data, size_t size, const char *name,
+BAKE_API bake_result bake_image_load_memory(const void *data, size_t size, const char *name,
                                    uint32_t *width, uint32_t *height, uint8_t **rgba,
                                    bake_error *err);
 
 /* Writes an RGBA8 image as PNG. Writes to a temporary file beside path and
  * renames it, so an interrupted write never leaves a partial file. */
-bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t height,
+BAKE_API bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t height,
                                  const uint8_t *rgba, bake_error *err);
 
 #ifdef __cplusplus

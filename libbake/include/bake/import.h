@@ -44,7 +44,7 @@ typedef struct bake_import_desc {
 } bake_import_desc;
 
 /* Reads path into *out (set to NULL on failure). desc may be NULL for defaults. */
-bake_result bake_import(const char *path, const bake_import_desc *desc, bake_mesh **out,
+BAKE_API bake_result bake_import(const char *path, const bake_import_desc *desc, bake_mesh **out,
                         bake_error *err);
 
 /* The file kinds bake_import() recognises. */
@@ -56,7 +56,7 @@ typedef enum bake_file_kind {
 } bake_file_kind;
 
 /* The kind of file path names, by its extension. */
-bake_file_kind bake_file_kind_of(const char *path);
+BAKE_API bake_file_kind bake_file_kind_of(const char *path);
 
 #ifdef __cplusplus
 }

@@ -17,6 +17,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "bake/api.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -37,10 +39,10 @@ typedef enum bake_result {
 } bake_result;
 
 /* The library's version, "MAJOR.MINOR.PATCH". */
-const char *bake_version(void);
+BAKE_API const char *bake_version(void);
 
 /* A stable lower-case name for a result code ("ok", "io", "format", ...). */
-const char *bake_result_name(bake_result r);
+BAKE_API const char *bake_result_name(bake_result r);
 
 /* A failure's code and a message naming the file and the element at fault,
  * e.g. "Duck.gltf: mesh 0 primitive 0: accessor 3 reads past the end of bufferView 1". */
@@ -49,13 +51,6 @@ typedef struct bake_error {
     bake_result code;
     char message[BAKE_ERROR_MESSAGE_MAX];
 } bake_error;
-
-/* Sets err (if not NULL) to code and a printf-formatted message; returns code. */
-bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
 
 /* Limits. */
 #define BAKE_MAX_UV_SETS 4          /* TEXCOORD_0..3; more are ignored on import */
@@ -130,30 +125,23 @@ enum {
  * (0..BAKE_MAX_UV_SETS). primitive, material and image arrays of the given
  * counts are zeroed (materials get base_color 1 and base_color_image -1).
  * source is copied. Returns NULL when out of memory or a count is too large. */
-bake_mesh *bake_mesh_create(const char *source, uint32_t vertex_count, uint32_t triangle_count,
+BAKE_API bake_mesh *bake_mesh_create(const char *source, uint32_t vertex_count, uint32_t triangle_count,
                             unsigned flags, uint32_t uv_sets, uint32_t primitive_count,
                             uint32_t material_count, uint32_t image_count);
 
 /* Frees the mesh and everything it owns. NULL is a no-op. */
-void bake_mesh_free(bake_mesh *mesh);
+BAKE_API void bake_mesh_free(bake_mesh *mesh);
 
 /* Copies s into *dst (freeing what was there). Returns BAKE_ERR_NOMEM on failure. */
-bake_result bake_mesh_set_string(char **dst, const char *s);
-
-/* Records a file the import read (see bake_mesh.files); duplicates are kept once. */
-bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path);
+BAKE_API bake_result bake_mesh_set_string(char **dst, const char *s);
 
 /* Takes ownership of a malloc'ed RGBA8 buffer for mesh->images[i]. */
-void bake_mesh_set_image_pixels(bake_mesh *mesh, uint32_t i, uint32_t width, uint32_t height,
+BAKE_API void bake_mesh_set_image_pixels(bake_mesh *mesh, uint32_t i, uint32_t width, uint32_t height,
                                 uint8_t *rgba);
 
-/* Library allocation: everything the library owns goes through these. */
-void *bake_malloc(size_t size);
-void *bake_calloc(size_t count, size_t size);
-void *bake_realloc(void *p, size_t size);
-void bake_free(void *p);
-/* count * size, or SIZE_MAX when that overflows (so the allocation fails). */
-size_t bake_mul_size(size_t count, size_t size);
+/* Frees what the library returned to you for freeing (bake_report_to_json's text, ...).
+ * NULL is a no-op. */
+BAKE_API void bake_free(void *p);
 
 #ifdef __cplusplus
 }

@@ -29,15 +29,15 @@ typedef struct bake_primitive_desc {
 
 /* Generates the mesh; *out is NULL on failure. Triangles: 2 * segments * (rings - 1)
  * for the sphere (one triangle per segment at each pole), 2 * segments * rings for the torus. */
-bake_result bake_primitive_generate(const bake_primitive_desc *desc, bake_mesh **out,
+BAKE_API bake_result bake_primitive_generate(const bake_primitive_desc *desc, bake_mesh **out,
                                     bake_error *err);
 
 /* The kind called name ("sphere", "torus"), or BAKE_PRIM_KIND_COUNT_ when unknown. */
-bake_primitive_kind bake_primitive_kind_from_name(const char *name);
-const char *bake_primitive_kind_name(bake_primitive_kind kind);
+BAKE_API bake_primitive_kind bake_primitive_kind_from_name(const char *name);
+BAKE_API const char *bake_primitive_kind_name(bake_primitive_kind kind);
 
 /* Picks segments and rings so the mesh has about triangles triangles. */
-void bake_primitive_desc_for_triangles(bake_primitive_desc *desc, uint64_t triangles);
+BAKE_API void bake_primitive_desc_for_triangles(bake_primitive_desc *desc, uint64_t triangles);
 
 #ifdef __cplusplus
 }

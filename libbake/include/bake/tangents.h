@@ -30,11 +30,11 @@ extern "C" {
  * mirror seam), the vertex is split: vertex_count may grow, indices are
  * rewritten, attributes copied. On failure the mesh is unchanged (except for
  * generated normals). */
-bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err);
+BAKE_API bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err);
 
 /* Angle in radians between two tangent sets' xyz, per vertex; fills mean and max.
  * Vertices whose tangent is zero in either set are skipped. Returns the number compared. */
-uint32_t bake_tangents_compare(const float *a, const float *b, uint32_t vertex_count, double *mean,
+BAKE_API uint32_t bake_tangents_compare(const float *a, const float *b, uint32_t vertex_count, double *mean,
                                double *max);
 
 #ifdef __cplusplus

@@ -59,10 +59,10 @@ typedef enum bake_check {
     BAKE_CHECK_COUNT_
 } bake_check;
 
-const char *bake_check_code(bake_check check);        /* "uv.overlap" */
-bake_check bake_check_from_code(const char *code);     /* BAKE_CHECK_COUNT_ when unknown */
-const char *bake_severity_name(bake_severity s);       /* "info", "warning", "error" */
-bake_severity bake_severity_from_name(const char *name); /* BAKE_SEVERITY_COUNT_ when unknown */
+BAKE_API const char *bake_check_code(bake_check check);        /* "uv.overlap" */
+BAKE_API bake_check bake_check_from_code(const char *code);     /* BAKE_CHECK_COUNT_ when unknown */
+BAKE_API const char *bake_severity_name(bake_severity s);       /* "info", "warning", "error" */
+BAKE_API bake_severity bake_severity_from_name(const char *name); /* BAKE_SEVERITY_COUNT_ when unknown */
 
 /* Options; zero-initialised fields take the defaults given beside them. */
 typedef struct bake_validate_desc {
@@ -171,20 +171,20 @@ typedef struct bake_report {
 
 /* Runs every check. *out is NULL on failure (only for bad arguments or memory:
  * a bad mesh is reported, not refused). desc may be NULL for defaults. */
-bake_result bake_validate(const bake_mesh *mesh, const bake_validate_desc *desc,
+BAKE_API bake_result bake_validate(const bake_mesh *mesh, const bake_validate_desc *desc,
                           bake_report **out, bake_error *err);
-void bake_report_free(bake_report *report);
+BAKE_API void bake_report_free(bake_report *report);
 
 /* The finding for check, or NULL when the report has none. */
-const bake_finding *bake_report_finding(const bake_report *report, bake_check check);
+BAKE_API const bake_finding *bake_report_finding(const bake_report *report, bake_check check);
 
 /* The report as JSON (schema: docs/validate-report.md); a malloc'ed string
  * the caller frees with bake_free(). NULL when out of memory. */
-char *bake_report_to_json(const bake_report *report);
+BAKE_API char *bake_report_to_json(const bake_report *report);
 
 /* Draws the overlay: the UV layout over a grid, triangles coloured by problem
  * and shaded by stretch, into a size x size RGBA8 image (rows top = v 0). */
-bake_result bake_report_overlay(const bake_mesh *mesh, const bake_report *report, uint32_t size,
+BAKE_API bake_result bake_report_overlay(const bake_mesh *mesh, const bake_report *report, uint32_t size,
                                 uint8_t *rgba);
 
 #ifdef __cplusplus

@@ -13,7 +13,7 @@
 #ifndef BAKE_TOPOLOGY_H
 #define BAKE_TOPOLOGY_H
 
-#include "bake/mesh.h"
+#include "core.h"
 
 #define BAKE_NO_EDGE UINT32_MAX
 

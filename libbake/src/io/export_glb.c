@@ -8,6 +8,7 @@
  */
 #define _POSIX_C_SOURCE 200809L /* getpid */
 #include "bake/export.h"
+#include "core.h"
 
 #include <cJSON.h>
 

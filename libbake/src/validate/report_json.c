@@ -1,5 +1,6 @@
 /* report_json.c — a bake_report as JSON (schema: docs/validate-report.md). */
 #include "bake/validate.h"
+#include "core.h"
 
 #include <cJSON.h>
 #include <math.h>

@@ -4,12 +4,8 @@
 
 #include "bake/asset.h"
 #include "fur/fur.h"
-#include "alloc_large.h"
+#include "core.h"
 #include "topology.h"
-
-/* mesh.c: the diagonal of the positions' bounding box (NaN or infinite for such positions;
- * 0 without vertices). */
-double bake_mesh_diagonal(const bake_mesh *mesh);
 
 /* normals.c: smooth normals, area-weighted (angle-free, as most DCC tools), over
  * the welded positions, into mesh->normals (allocated). */

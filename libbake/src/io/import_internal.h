@@ -3,6 +3,7 @@
 #define BAKE_IMPORT_INTERNAL_H
 
 #include "bake/import.h"
+#include "core.h"
 
 /* glTF 2.0 .gltf/.glb (import_gltf.c, over the tinygltf bridge). */
 bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bake_mesh **out,

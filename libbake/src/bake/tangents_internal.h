@@ -8,12 +8,12 @@
 #ifndef BAKE_TANGENTS_INTERNAL_H
 #define BAKE_TANGENTS_INTERNAL_H
 
-#include "bake/mesh.h"
+#include "core.h"
 
 /* bake_malloc(count * size) (NULL on overflow) for arrays of megabytes that are
  * written soon after: on Linux the block's interior is marked for transparent
  * huge pages. Free with bake_free. */
-#include "alloc_large.h"
+#include "core.h"
 
 /* One attribute array of a weld key: width floats per vertex. */
 typedef struct bake_tangents_weld_attr {

@@ -1,4 +1,4 @@
-/* asset.c — bake_asset(): the bake stages in order, then the .fur file. */
+/* bake.c — bake_asset(): the bake stages in order, then the .fur file. */
 #define _POSIX_C_SOURCE 200809L
 #include "bake/asset.h"
 #include "bake/image.h"

@@ -4,7 +4,7 @@
 #ifndef BAKE_MESH_BUILD_H
 #define BAKE_MESH_BUILD_H
 
-#include "bake/mesh.h"
+#include "core.h"
 
 /* Reads the whole file (a regular file, at most 4 GiB). Empty files are
  * BAKE_ERR_EMPTY, unreadable ones and other than regular files BAKE_ERR_IO. *data is bake_malloc'ed, one zero byte past *size. */

@@ -6,6 +6,7 @@
  * Front faces are counter-clockwise seen from outside.
  */
 #include "bake/primitives.h"
+#include "core.h"
 
 #include <math.h>
 #include <string.h>

@@ -4,6 +4,7 @@
 #define BAKE_VALIDATE_INTERNAL_H
 
 #include "bake/validate.h"
+#include "core.h"
 #include "topology.h"
 
 #include <math.h>

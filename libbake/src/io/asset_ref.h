@@ -15,6 +15,7 @@
 #define BAKE_ASSET_REF_H
 
 #include "bake/import.h"
+#include "core.h"
 
 #include <stddef.h>
 #include <stdint.h>

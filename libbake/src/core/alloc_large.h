@@ -4,7 +4,14 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* bake_malloc(count * size) (overflow-checked), hinting huge pages on Linux; free with bake_free. */
 void *bake_alloc_large(size_t count, size_t size);
 
+#ifdef __cplusplus
+}
+#endif
 #endif

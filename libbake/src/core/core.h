@@ -1,0 +1,37 @@
+/* core.h — what every part of libbake shares and its users do not see: errors,
+ * allocation, and small facts about a mesh. Internal (hidden in the shared library). */
+#ifndef BAKE_CORE_H
+#define BAKE_CORE_H
+
+#include "bake/mesh.h"
+#include "alloc_large.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Sets err (if not NULL) to code and a printf-formatted message; returns code. */
+bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Library allocation: everything the library owns goes through these (and bake_free). */
+void *bake_malloc(size_t size);
+void *bake_calloc(size_t count, size_t size);
+void *bake_realloc(void *p, size_t size);
+/* count * size, or SIZE_MAX when that overflows (so the allocation fails). */
+size_t bake_mul_size(size_t count, size_t size);
+
+/* Records a file the import read (see bake_mesh.files); duplicates are kept once. */
+bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path);
+
+/* The diagonal of the positions' bounding box (NaN or infinite for such positions;
+ * 0 without vertices). */
+double bake_mesh_diagonal(const bake_mesh *mesh);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* BAKE_CORE_H */
