@@ -328,32 +328,74 @@ fur_result fur_writer_commit(fur_writer *w, fur_error *err)
     return r;
 }
 
-uint64_t fur_texture_encode(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
-                            const uint8_t *const *level_data, uint8_t *out)
+/* The texture chunk's header and level table (FORMAT.md "Textures") into head
+ * (at least 32 + 16 * levels + 16 bytes, or NULL); returns its size, a multiple of 16.
+ * level_offset[l] / level_size[l] (may be NULL) get each level's place in the chunk. */
+static uint64_t texture_header(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
+                               uint8_t *head, uint64_t *level_size)
 {
     const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
-    uint64_t pos = 32 + 16ull * levels;
-    pos = (pos + 15) & ~(uint64_t)15;
-    if (out) {
-        memset(out, 0, pos);
-        fur_wr32(out, width);
-        fur_wr32(out + 4, height);
-        fur_wr32(out + 8, levels);
-        fur_wr32(out + 12, format);
+    const uint64_t head_size = (32 + 16ull * levels + 15) & ~(uint64_t)15;
+    if (head) {
+        memset(head, 0, (size_t)head_size);
+        fur_wr32(head, width);
+        fur_wr32(head + 4, height);
+        fur_wr32(head + 8, levels);
+        fur_wr32(head + 12, format);
     }
+    uint64_t pos = head_size;
     uint32_t w = width, h = height;
     for (uint32_t l = 0; l < levels; l++) {
         uint64_t size = (uint64_t)w * h * bpp;
-        if (out) {
-            fur_wr64(out + 32 + 16 * l, pos);
-            fur_wr64(out + 40 + 16 * l, size);
-            memcpy(out + pos, level_data[l], (size_t)size);
-            uint64_t padded = (pos + size + 15) & ~(uint64_t)15;
-            memset(out + pos + size, 0, (size_t)(padded - pos - size));
+        if (head) {
+            fur_wr64(head + 32 + 16 * l, pos);
+            fur_wr64(head + 40 + 16 * l, size);
         }
+        if (level_size)
+            level_size[l] = size;
         pos = (pos + size + 15) & ~(uint64_t)15;
         w = w > 1 ? w / 2 : 1;
         h = h > 1 ? h / 2 : 1;
     }
+    return head_size;
+}
+
+uint64_t fur_texture_encode(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
+                            const uint8_t *const *level_data, uint8_t *out)
+{
+    uint64_t level_size[FUR_MAX_LEVELS];
+    if (levels > FUR_MAX_LEVELS)
+        return 0;
+    uint64_t pos = texture_header(width, height, levels, format, out, level_size);
+    for (uint32_t l = 0; l < levels; l++) {
+        uint64_t padded = (pos + level_size[l] + 15) & ~(uint64_t)15;
+        if (out) {
+            memcpy(out + pos, level_data[l], (size_t)level_size[l]);
+            memset(out + pos + level_size[l], 0, (size_t)(padded - pos - level_size[l]));
+        }
+        pos = padded;
+    }
     return pos;
+}
+
+fur_result fur_writer_add_texture(fur_writer *w, uint32_t type, uint32_t flags, uint32_t width,
+                                  uint32_t height, uint32_t levels, uint32_t format,
+                                  const uint8_t *const *level_data, fur_error *err)
+{
+    static const uint8_t zeros[16];
+    if (!w || !level_data || levels == 0 || levels > FUR_MAX_LEVELS ||
+        (format != FUR_TEXTURE_RG8 && format != FUR_TEXTURE_RGBA8))
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_add_texture: bad arguments");
+    uint8_t head[32 + 16 * FUR_MAX_LEVELS + 16];
+    uint64_t level_size[FUR_MAX_LEVELS];
+    uint64_t head_size = texture_header(width, height, levels, format, head, level_size);
+    fur_result r = fur_writer_begin_chunk(w, type, flags, err);
+    if (r == FUR_OK)
+        r = fur_writer_append(w, head, head_size, err);
+    for (uint32_t l = 0; r == FUR_OK && l < levels; l++) {
+        r = fur_writer_append(w, level_data[l], level_size[l], err);
+        if (r == FUR_OK && level_size[l] % 16)
+            r = fur_writer_append(w, zeros, 16 - level_size[l] % 16, err);
+    }
+    return r;
 }

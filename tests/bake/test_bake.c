@@ -196,6 +196,33 @@ static void test_refuses_invalid(void **state)
     bake_mesh_free(m);
 }
 
+/* A NaN position leaves its triangles out of the weld and the edges: even --force
+ * refuses it (BAKE_ERR_DATA, naming the first such triangle), and writes nothing. */
+static void test_refuses_nonfinite_even_forced(void **state)
+{
+    (void)state;
+    const char *out = path_in("nan.fur");
+    remove(out);
+    bake_mesh *m = sphere(16);
+    /* the first triangle that uses vertex 40 is the one named */
+    uint32_t first = UINT32_MAX;
+    for (uint32_t t = 0; t < m->triangle_count && first == UINT32_MAX; t++)
+        for (int k = 0; k < 3; k++)
+            if (m->indices[3 * (size_t)t + k] == 40)
+                first = t;
+    assert_int_not_equal(first, UINT32_MAX);
+    m->positions[3 * 40 + 1] = NAN;
+    bake_desc d = small_desc();
+    d.force = 1;
+    bake_error err = {0};
+    assert_int_equal(bake_asset(m, &d, out, NULL, NULL, &err), BAKE_ERR_DATA);
+    char want[64];
+    snprintf(want, sizeof want, "triangle %u:", first);
+    assert_non_null(strstr(err.message, want));
+    assert_null(fopen(out, "rb"));
+    bake_mesh_free(m);
+}
+
 /* A sphere whose UVs sit one tile right and two up: --fix-tiles brings them home,
  * the mesh's own UVs stay in VUVM as read. */
 static void test_fix_tiles(void **state)
@@ -259,7 +286,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),      cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_refuses_invalid), cmocka_unit_test(test_fix_tiles),
-        cmocka_unit_test(test_corrupted_asset),
+        cmocka_unit_test(test_corrupted_asset), cmocka_unit_test(test_refuses_nonfinite_even_forced),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

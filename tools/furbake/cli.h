@@ -4,6 +4,8 @@
 
 #include "bake/bake.h"
 
+#include <cJSON.h>
+
 #include <stdio.h>
 
 /* Exit codes, documented in --help and the README. */
@@ -61,6 +63,14 @@ const char *cli_parse_severities(char *list, bake_validate_desc *d);
 /* A JSON string literal for s: valid JSON whatever the bytes (controls escaped,
  * bytes that are not UTF-8 as U+FFFD). */
 void cli_json_string(FILE *f, const char *s);
+/* s with every byte that is not part of well-formed UTF-8 replaced by U+FFFD (malloc'ed). */
+char *cli_utf8_clean(const char *s);
+/* JSON output through cJSON: a string member (cleaned to UTF-8), the validation
+ * report as an object (null for NULL), and the document written to path ("-" =
+ * stdout) through cli_write_text. */
+void cli_json_add_string(cJSON *obj, const char *name, const char *s);
+cJSON *cli_json_report(const bake_report *report);
+int cli_write_json(const char *path, const cJSON *root, bake_error *err);
 /* s for a terminal: control characters and bytes that are not UTF-8 as \xNN. */
 void cli_print_safe(FILE *f, const char *s);
 

@@ -64,23 +64,6 @@ static const char bake_usage[] =
     "             parameters this mesh cannot take: no hair, too many hairs, too much work),\n"
     "             3 an input cannot be read or the output cannot be written\n";
 
-typedef struct bake_progress {
-    int enabled;
-    int last;
-} bake_progress;
-
-static void on_progress(void *user, bake_stage stage, double fraction)
-{
-    bake_progress *p = user;
-    if (!p->enabled || fraction < 1.0)
-        return;
-    int done = (int)stage + 1;
-    fprintf(stderr, "\rbake [%-*.*s%*s] %-10s", done, done, "#########", BAKE_STAGE_COUNT_ - done, "",
-            bake_stage_name(stage));
-    fflush(stderr);
-    p->last = 1;
-}
-
 static int hex_digit(char c)
 {
     return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10
@@ -166,39 +149,37 @@ static void print_stats(const bake_stats *s)
 static int write_json(const char *path, const char *out, const bake_stats *s, const bake_report *report,
                       int baked)
 {
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    if (!f)
-        return -1;
-    fprintf(f, "{\n\"schema\": \"furbake.bake/1\",\n\"output\": ");
-    cli_json_string(f, out);
-    fprintf(f, ",\n\"result\": \"%s\",\n", baked ? "baked" : "refused");
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "schema", "furbake.bake/1");
+    cli_json_add_string(root, "output", out);
+    cJSON_AddStringToObject(root, "result", baked ? "baked" : "refused");
     if (baked) {
-        fprintf(f, "\"counts\": {\"vertices\": %u, \"triangles\": %u, \"welded_vertices\": %u, \"edges\": %u, "
-                   "\"boundary_edges\": %u, \"nonmanifold_edges\": %u, \"fins\": %u, \"split_vertices\": %u, "
-                   "\"fixed_islands\": %u, \"hairs\": %llu, \"hair_size\": %u, \"base_size\": %u, "
-                   "\"asset_bytes\": %llu},\n",
-                s->vertices, s->triangles, s->welded_vertices, s->edges, s->boundary_edges,
-                s->nonmanifold_edges, s->fins, s->split_vertices, s->fixed_islands,
-                (unsigned long long)s->hairs, s->hair_size, s->base_size, (unsigned long long)s->asset_bytes);
-        if (isfinite(s->tangent_mean_deg))
-            fprintf(f, "\"tangents_vs_file_deg\": {\"mean\": %.6g, \"max\": %.6g},\n", s->tangent_mean_deg,
-                    s->tangent_max_deg);
-        fprintf(f, "\"seconds\": {");
+        cJSON *c = cJSON_AddObjectToObject(root, "counts");
+        const struct { const char *name; double value; } counts[] = {
+            {"vertices", s->vertices}, {"triangles", s->triangles}, {"welded_vertices", s->welded_vertices},
+            {"edges", s->edges}, {"boundary_edges", s->boundary_edges}, {"nonmanifold_edges", s->nonmanifold_edges},
+            {"fins", s->fins}, {"split_vertices", s->split_vertices}, {"fixed_islands", s->fixed_islands},
+            {"hairs", (double)s->hairs}, {"hair_size", s->hair_size}, {"base_size", s->base_size},
+            {"asset_bytes", (double)s->asset_bytes},
+        };
+        for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++)
+            cJSON_AddNumberToObject(c, counts[i].name, counts[i].value);
+        if (isfinite(s->tangent_mean_deg)) {
+            cJSON *t = cJSON_AddObjectToObject(root, "tangents_vs_file_deg");
+            cJSON_AddNumberToObject(t, "mean", s->tangent_mean_deg);
+            cJSON_AddNumberToObject(t, "max", s->tangent_max_deg);
+        }
+        cJSON *sec = cJSON_AddObjectToObject(root, "seconds");
         for (int i = 0; i < BAKE_STAGE_COUNT_; i++)
-            fprintf(f, "\"%s\": %.6f, ", bake_stage_name((bake_stage)i), s->seconds[i]);
-        fprintf(f, "\"total\": %.6f},\n", s->total_seconds);
+            cJSON_AddNumberToObject(sec, bake_stage_name((bake_stage)i), s->seconds[i]);
+        cJSON_AddNumberToObject(sec, "total", s->total_seconds);
     }
-    char *rep = report ? bake_report_to_json(report) : NULL;
-    fprintf(f, "\"validation\": %s\n}", rep ? rep : "null");
-    bake_free(rep);
-    fclose(f);
+    cJSON_AddItemToObject(root, "validation", cli_json_report(report));
     bake_error err = {0};
-    int rc = cli_write_text(path, buf, &err);
+    int rc = cli_write_json(path, root, &err);
     if (rc)
         fprintf(stderr, "furbake bake: %s\n", err.message);
-    free(buf);
+    cJSON_Delete(root);
     return rc;
 }
 
@@ -394,12 +375,12 @@ int cmd_bake(int argc, char **argv)
     if (mesh->file_count && (rc = cli_check_outputs("furbake bake", outs, nouts,
                                                     (const char *const *)mesh->files, mesh->file_count)))
         goto done;
-    bake_progress prog = {isatty(STDERR_FILENO) && !quiet, 0};
-    d.progress = on_progress;
+    cli_progress prog;
+    cli_progress_init(&prog, "bake", quiet ? 0 : mesh->triangle_count);
+    d.progress = cli_progress_update;
     d.progress_user = &prog;
     bake_result r = bake_asset(mesh, &d, out, &report, &stats, &err);
-    if (prog.last)
-        fprintf(stderr, "\r\033[K");
+    cli_progress_done(&prog);
     if (report && !quiet && (r == BAKE_ERR_VALIDATION || verbose))
         cli_print_report(report, mesh_arg, verbose);
     if (r != BAKE_OK) {

@@ -270,6 +270,43 @@ static size_t utf8_len(const unsigned char *s)
     return len;
 }
 
+/* The report item of an input that could not be validated. */
+static cJSON *error_item(const char *source, const char *result, bake_result code, const char *message)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "schema", "furbake.validate/1");
+    cli_json_add_string(j, "source", source);
+    cJSON_AddStringToObject(j, "result", result);
+    cJSON *e = cJSON_AddObjectToObject(j, "error");
+    cJSON_AddStringToObject(e, "code", bake_result_name(code));
+    cli_json_add_string(e, "message", message);
+    return j;
+}
+
+char *cli_utf8_clean(const char *s)
+{
+    size_t n = strlen(s);
+    char *out = malloc(3 * n + 1);
+    if (!out)
+        return NULL;
+    size_t k = 0;
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        size_t len = utf8_len(p);
+        if (len) {
+            memcpy(out + k, p, len);
+            k += len;
+            p += len;
+        } else {
+            memcpy(out + k, "\xEF\xBF\xBD", 3); /* U+FFFD */
+            k += 3;
+            p++;
+        }
+    }
+    out[k] = 0;
+    return out;
+}
+
 /* JSON string escaping for the strings the tool writes itself: always valid
  * JSON; control characters (C0, DEL, C1) escaped; a byte that is not UTF-8
  * becomes U+FFFD. */
@@ -547,12 +584,10 @@ int cmd_validate(int argc, char **argv)
         }
     }
 
-    /* The JSON is assembled in memory, then written in one go (atomically for files). */
-    char *json_buf = NULL;
-    size_t json_len = 0;
-    FILE *json = json_path ? open_memstream(&json_buf, &json_len) : NULL;
-    if (json && batch)
-        fputs("{\n\"schema\": \"furbake.validate-batch/1\",\n\"files\": [\n", json);
+    /* The JSON is assembled in memory (cJSON), then written in one go (atomically for files):
+     * one report, or with several inputs a batch of them. */
+    cJSON *files = json_path ? cJSON_CreateArray() : NULL;
+    const int json = files != NULL;
 
     size_t passed = 0, failed = 0, unreadable = 0;
     int write_failed = 0, usage_fault = 0;
@@ -561,8 +596,6 @@ int cmd_validate(int argc, char **argv)
         bake_error err = {0};
         bake_mesh *mesh = NULL;
         bake_report *report = NULL;
-        if (json && batch && i > 0)
-            fputs(",\n", json);
         bake_result lr = cli_load_mesh(in->path, &mesh, &err);
         if (lr != BAKE_OK) {
             /* The mesh's content at fault (no triangles, a bad index) fails it; a
@@ -576,14 +609,8 @@ int cmd_validate(int argc, char **argv)
             else
                 unreadable++;
             fprintf(stderr, "furbake validate: %s\n", err.message);
-            if (json) {
-                fputs("{\"schema\": \"furbake.validate/1\", \"source\": ", json);
-                cli_json_string(json, in->display);
-                fprintf(json, ", \"result\": \"%s\", \"error\": {\"code\": \"%s\", \"message\": ",
-                        result, bake_result_name(lr));
-                cli_json_string(json, err.message);
-                fputs("}}", json);
-            }
+            if (json)
+                cJSON_AddItemToArray(files, error_item(in->display, result, lr, err.message));
             continue;
         }
         if (mesh->file_count) {
@@ -609,6 +636,8 @@ int cmd_validate(int argc, char **argv)
         if (r != BAKE_OK) {
             unreadable++;
             fprintf(stderr, "furbake validate: %s: %s\n", in->display, err.message);
+            if (json)
+                cJSON_AddItemToArray(files, error_item(in->display, "unreadable", r, err.message));
             bake_mesh_free(mesh);
             continue;
         }
@@ -620,12 +649,10 @@ int cmd_validate(int argc, char **argv)
         if (!quiet)
             cli_print_report(report, in->display, verbose);
         if (json) {
-            char *text = bake_report_to_json(report);
-            if (text)
-                fputs(text, json);
-            else
+            cJSON *item = cli_json_report(report);
+            if (cJSON_IsNull(item))
                 write_failed = 1;
-            bake_free(text);
+            cJSON_AddItemToArray(files, item);
         }
         if (overlay_path) {
             char *path = batch ? overlay_name(overlay_path, in->display) : strdup(overlay_path);
@@ -643,24 +670,30 @@ int cmd_validate(int argc, char **argv)
         bake_report_free(report);
         bake_mesh_free(mesh);
     }
-    if (json && usage_fault) {
-        fclose(json);
-        free(json_buf);
-        json = NULL;
-    }
-    if (json) {
-        if (batch)
-            fprintf(json, "\n],\n\"total\": {\"files\": %zu, \"passed\": %zu, \"failed\": %zu, "
-                          "\"unreadable\": %zu}\n}",
-                    inputs.count, passed, failed, unreadable);
-        fclose(json);
+    if (json && !usage_fault) {
+        cJSON *doc;
+        if (batch) {
+            doc = cJSON_CreateObject();
+            cJSON_AddStringToObject(doc, "schema", "furbake.validate-batch/1");
+            cJSON_AddItemToObject(doc, "files", files);
+            cJSON *total = cJSON_AddObjectToObject(doc, "total");
+            cJSON_AddNumberToObject(total, "files", (double)inputs.count);
+            cJSON_AddNumberToObject(total, "passed", (double)passed);
+            cJSON_AddNumberToObject(total, "failed", (double)failed);
+            cJSON_AddNumberToObject(total, "unreadable", (double)unreadable);
+        } else {
+            doc = cJSON_DetachItemFromArray(files, 0);
+            cJSON_Delete(files);
+        }
+        files = NULL;
         bake_error err = {0};
-        if (!json_buf || cli_write_text(json_path, json_buf, &err) != 0) {
+        if (!doc || cli_write_json(json_path, doc, &err) != 0) {
             fprintf(stderr, "furbake validate: %s\n", err.message[0] ? err.message : "out of memory");
             write_failed = 1;
         }
-        free(json_buf);
+        cJSON_Delete(doc);
     }
+    cJSON_Delete(files);
     if (batch && !quiet)
         fprintf(stderr, "%zu mesh%s: %zu passed, %zu failed, %zu unreadable\n", inputs.count,
                 inputs.count == 1 ? "" : "es", passed, failed, unreadable);

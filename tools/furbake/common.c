@@ -207,3 +207,30 @@ int cli_write_text(const char *path, const char *text, bake_error *err)
     free(tmp);
     return ok ? 0 : -1;
 }
+
+void cli_json_add_string(cJSON *obj, const char *name, const char *s)
+{
+    char *clean = cli_utf8_clean(s ? s : "");
+    cJSON_AddStringToObject(obj, name, clean ? clean : "");
+    free(clean);
+}
+
+cJSON *cli_json_report(const bake_report *report)
+{
+    char *text = report ? bake_report_to_json(report) : NULL;
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
+    bake_free(text);
+    return j ? j : cJSON_CreateNull();
+}
+
+int cli_write_json(const char *path, const cJSON *root, bake_error *err)
+{
+    char *text = cJSON_Print(root);
+    if (!text) {
+        cli_error(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
+        return -1;
+    }
+    int rc = cli_write_text(path, text, err);
+    cJSON_free(text);
+    return rc;
+}

@@ -238,6 +238,12 @@ void fur_temp_untrack(int slot);
 uint64_t fur_texture_encode(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
                             const uint8_t *const *level_data, uint8_t *out);
 
+/* The same chunk streamed into a writer as the next chunk (type, flags), levels read
+ * from level_data without a copy: what a baker calls for HAIR and BASE. */
+fur_result fur_writer_add_texture(fur_writer *w, uint32_t type, uint32_t flags, uint32_t width,
+                                  uint32_t height, uint32_t levels, uint32_t format,
+                                  const uint8_t *const *level_data, fur_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,18 +1,24 @@
 /* bake/asset.h — bake a mesh into a .fur asset (formats/FORMAT.md).
  *
- * The stages, in order (each timed in bake_stats):
+ * The stages, in order (each timed in bake_stats, each a function of one
+ * signature in the driver's table, libbake/src/bake/bake.c):
  *   validate    the fur checks (bake/validate.h); --fix-tiles shifts islands that a
- *               whole-tile shift brings into [0,1], then validation runs again;
- *               a mesh with errors is refused (BAKE_ERR_VALIDATION) unless forced
- *   normals     smooth area-weighted normals over the position weld, when the file has none
+ *               whole-tile shift brings into [0,1], then validation runs again; a mesh
+ *               with errors is refused (BAKE_ERR_VALIDATION) unless forced, and one with
+ *               triangles topology must leave out (an index out of range, a NaN
+ *               position) always (BAKE_ERR_DATA). Inside it, on a second thread beside
+ *               the UV checks (so their times overlap validate's):
+ *     weld      positions welded across UV and normal seams (exact, or epsilon)
+ *     adjacency welded edges with their one or two faces; non-manifold edges noted
+ *   normals     smooth area-weighted normals over the weld, when the file has none
  *   tangents    MikkTSpace-compatible (bake/tangents.h) where the file has none
  *               (or always with regen_tangents); may split vertices on mirror seams
- *   weld        positions welded across UV and normal seams (exact, or epsilon)
- *   adjacency   welded edges with their one or two faces; non-manifold edges noted
- *   fins        one fin per eligible edge: face normals, UVs on one side, length
+ *               (they join their source's welded vertex: edges do not change)
+ *   fins        the EDGE and FINS records: one fin per eligible edge
  *   hair        the hair-height texture and its mips (bake/hairmap.h)
  *   base        base colour resampled into the fur UV layout, with mips
  *   write       the asset, written atomically (temporary file + rename)
+ * The weld and the edges are built once and serve validation, normals and fins.
  *
  * The fur UV layout is the mesh's chosen UV set (after --fix-tiles) when it
  * passes the fur checks. Deterministic: the same mesh and options give a
@@ -29,12 +35,12 @@
 extern "C" {
 #endif
 
-typedef enum bake_stage {
+typedef enum bake_stage { /* in the order they run */
     BAKE_STAGE_VALIDATE = 0,
+    BAKE_STAGE_WELD,      /* inside validate */
+    BAKE_STAGE_ADJACENCY, /* inside validate */
     BAKE_STAGE_NORMALS,
     BAKE_STAGE_TANGENTS,
-    BAKE_STAGE_WELD,
-    BAKE_STAGE_ADJACENCY,
     BAKE_STAGE_FINS,
     BAKE_STAGE_HAIR,
     BAKE_STAGE_BASE,
@@ -60,9 +66,10 @@ typedef struct bake_desc {
     int has_flat_color;
     float flat_color[4];          /* linear RGBA */
     uint32_t base_size;           /* base colour texture side; 0 = the hair texture's, at most 2048 */
-    bake_validate_desc validate;  /* severity overrides etc.; uv_set and texture_size are set from above */
+    bake_validate_desc validate;  /* severity overrides etc.; the bake validates with its own copy,
+                                   * uv_set, weld_epsilon and progress set from above */
     const char *write_maps_dir;   /* when set, also write hair.png, hair-distance.png, base.png there */
-    void (*progress)(void *user, bake_stage stage, double fraction);
+    bake_progress_fn progress;    /* stage: bake_stage_name(), or a check's code during validate */
     void *progress_user;
 } bake_desc;
 
@@ -83,8 +90,10 @@ typedef struct bake_stats {
  * stage runs: a weld epsilon at least the mesh's bounding-box diagonal (every
  * vertex would weld into one: no edges, no fins), and what bake_hair_plan_make
  * refuses (no hair, too many hairs, too many texels to draw).
- * Bakes mesh into a .fur at out_path. mesh is modified (fixed tiles, generated
- * normals and tangents, split vertices). *report (may be NULL) receives the
+ * Bakes mesh into a .fur at out_path. mesh is modified: generated normals and
+ * tangents, vertices split at tangent seams (indices rewritten), and with
+ * fix_tiles a UV set appended for the shifted fur layout (the mesh's own stays as
+ * read). desc is not changed (defaults are filled into the bake's own copy). *report (may be NULL) receives the
  * validation report, also when the bake is refused; the caller frees it.
  * mesh->source, when it names a readable file, is hashed (XXH64) into the metadata. */
 BAKE_API bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_path,

@@ -52,6 +52,11 @@ typedef struct bake_error {
     char message[BAKE_ERROR_MESSAGE_MAX];
 } bake_error;
 
+/* Progress of a long call (bake_validate, bake_asset): stage is a stable name
+ * ("uv.overlap", "tangents", ...), fraction runs from 0 to 1 over the whole call
+ * and never goes back. Called on the calling thread. */
+typedef void (*bake_progress_fn)(void *user, const char *stage, double fraction);
+
 /* Limits. */
 #define BAKE_MAX_UV_SETS 4          /* TEXCOORD_0..3; more are ignored on import */
 #define BAKE_MAX_VERTICES 0x7fffffffu /* indices are uint32; keep headroom for int math */

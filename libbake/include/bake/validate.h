@@ -78,7 +78,7 @@ typedef struct bake_validate_desc {
     bake_severity severity_override[BAKE_CHECK_COUNT_];
     uint32_t ignore_mask;         /* bit c: check c is run but its finding is dropped */
     /* Progress: called now and then with done/total in [0,1]; may be NULL. */
-    void (*progress)(void *user, const char *stage, double fraction);
+    bake_progress_fn progress;
     void *progress_user;
 } bake_validate_desc;
 

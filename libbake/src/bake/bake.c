@@ -1,4 +1,10 @@
-/* bake.c — bake_asset(): the bake stages in order, then the .fur file. */
+/* bake.c — bake_asset(): a table of stages run in order over one bake_run.
+ *
+ * Every stage is a function of one signature (bake_run *) -> bake_result that
+ * reads what earlier stages left in the run and adds its own part; the driver
+ * times each one into bake_stats.seconds[stage] and reports progress the same
+ * way for all. Weld and adjacency are built inside validate (on its second
+ * thread, beside the UV checks) and timed there. */
 #define _POSIX_C_SOURCE 200809L
 #include "bake/asset.h"
 #include "bake/image.h"
@@ -19,44 +25,6 @@
 #endif
 
 #define PI 3.14159265358979323846
-
-static const char *const stage_names[BAKE_STAGE_COUNT_] = {
-    "validate", "normals", "tangents", "weld", "adjacency", "fins", "hair", "base", "write",
-};
-
-const char *bake_stage_name(bake_stage s)
-{
-    return (unsigned)s < BAKE_STAGE_COUNT_ ? stage_names[s] : "unknown";
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-typedef struct stage_clock {
-    const bake_desc *desc;
-    bake_stats *stats;
-    double t0;
-    bake_stage stage;
-} stage_clock;
-
-static void stage_begin(stage_clock *c, bake_stage s)
-{
-    c->stage = s;
-    c->t0 = now();
-    if (c->desc->progress)
-        c->desc->progress(c->desc->progress_user, s, 0.0);
-}
-
-static void stage_end(stage_clock *c)
-{
-    c->stats->seconds[c->stage] += now() - c->t0;
-    if (c->desc->progress)
-        c->desc->progress(c->desc->progress_user, c->stage, 1.0);
-}
 
 /* XXH64 of a file's bytes, streamed; 0 with *ok = 0 when it cannot be read. */
 static uint64_t hash_file(const char *path, int *ok)
@@ -215,109 +183,315 @@ static bake_result write_maps(const char *dir, const bake_hair_map *hair, const 
     return r;
 }
 
-/* A texture chunk (FORMAT.md "Textures") streamed into the writer: header and
- * level table, then each level at a 16-byte boundary; no copy of the texels. */
-static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint32_t levels,
-                              uint32_t format, uint8_t *const *level, fur_error *ferr)
+
+typedef struct bake_run {
+    bake_mesh *mesh;
+    bake_desc d;              /* the caller's desc with defaults filled in */
+    const char *out_path;
+    bake_stats *stats;
+    bake_error *err;
+    uint32_t fur_uv;          /* the UV set the fur is laid out in */
+    bake_topology topo;       /* weld + adjacency: validation, normals and fins use it */
+    bake_report *report;
+    bake_fin_set fins;
+    bake_hair_map *hair;
+    bake_texture base;
+    /* progress: the current stage's share of the whole */
+    double progress_at, progress_share;
+} bake_run;
+
+typedef bake_result (*bake_stage_fn)(bake_run *run);
+
+static double now(void)
 {
-    static const uint8_t zeros[16];
-    const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
-    uint8_t head[32 + 16 * FUR_MAX_LEVELS + 16];
-    memset(head, 0, sizeof head);
-    uint64_t pos = (32 + 16ull * levels + 15) & ~(uint64_t)15;
-    const uint64_t head_size = pos;
-    uint32_t fields[4] = {size, size, levels, format};
-    memcpy(head, fields, sizeof fields);
-    uint32_t s = size;
-    for (uint32_t l = 0; l < levels; l++) {
-        uint64_t bytes = (uint64_t)s * s * bpp;
-        uint64_t entry[2] = {pos, bytes};
-        memcpy(head + 32 + 16 * l, entry, sizeof entry);
-        pos = (pos + bytes + 15) & ~(uint64_t)15;
-        s = s > 1 ? s / 2 : 1;
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void report_progress(bake_run *run, const char *stage, double fraction)
+{
+    if (run->d.progress)
+        run->d.progress(run->d.progress_user, stage, run->progress_at + run->progress_share * fraction);
+}
+
+/* Validation's own progress, inside the validate stage's share. */
+static void validate_progress(void *user, const char *stage, double fraction)
+{
+    report_progress(user, stage, fraction);
+}
+
+static bake_result stage_validate(bake_run *run)
+{
+    bake_mesh *mesh = run->mesh;
+    bake_desc *d = &run->d;
+    /* Validation welds and builds the edges on its second thread beside the UV
+     * checks and hands them over; they are charged to weld and adjacency (and
+     * overlap validate's own time). */
+    bake_result r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err);
+    run->stats->seconds[BAKE_STAGE_WELD] = run->topo.weld_seconds;
+    run->stats->seconds[BAKE_STAGE_ADJACENCY] = run->topo.edges_seconds;
+    run->stats->welded_vertices = run->topo.weld.welded_count;
+    if (r == BAKE_OK && d->fix_tiles && run->report->fixable_islands) {
+        /* The fur layout becomes a UV set of its own, so the mesh's stays as read. */
+        if (mesh->uv_set_count >= BAKE_MAX_UV_SETS)
+            return bake_error_set(run->err, BAKE_ERR_UNSUPPORTED,
+                                  "%s: --fix-tiles needs a free UV set slot (the mesh has %u)", mesh->source,
+                                  mesh->uv_set_count);
+        float *copy = bake_malloc(bake_mul_size(mesh->vertex_count, 2 * sizeof(float)));
+        if (!copy)
+            return bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: out of memory", mesh->source);
+        memcpy(copy, mesh->uv[d->uv_set], (size_t)mesh->vertex_count * 2 * sizeof(float));
+        run->fur_uv = mesh->uv_set_count;
+        mesh->uv[run->fur_uv] = copy;
+        mesh->uv_set_count++;
+        run->stats->fixed_islands = bake_fix_tiles(mesh, run->fur_uv, run->report);
+        bake_report_free(run->report);
+        run->report = NULL;
+        d->validate.uv_set = run->fur_uv;
+        r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err); /* same topology */
     }
-    fur_result r = fur_writer_begin_chunk(w, type, FUR_CHUNK_REQUIRED, ferr);
-    if (r == FUR_OK)
-        r = fur_writer_append(w, head, head_size, ferr);
-    s = size;
-    for (uint32_t l = 0; r == FUR_OK && l < levels; l++) {
-        uint64_t bytes = (uint64_t)s * s * bpp;
-        r = fur_writer_append(w, level[l], bytes, ferr);
-        if (r == FUR_OK && bytes % 16)
-            r = fur_writer_append(w, zeros, 16 - bytes % 16, ferr);
-        s = s > 1 ? s / 2 : 1;
+    if (r != BAKE_OK)
+        return r;
+    if (run->report->failed && !d->force)
+        return bake_error_set(run->err, BAKE_ERR_VALIDATION,
+                              "%s: validation errors: the mesh cannot carry fur as it is (bake --force to bake anyway)",
+                              mesh->source);
+    /* What no option bakes around: triangles topology had to leave out. */
+    if (run->report->bad_index_triangles || run->report->nonfinite_triangles) {
+        for (uint32_t t = 0; t < mesh->triangle_count; t++)
+            if (run->topo.skip[t])
+                return bake_error_set(run->err, BAKE_ERR_DATA,
+                                      "%s: triangle %u: an index out of range or a NaN/Inf position: "
+                                      "no bake, not even forced, can place fur on it",
+                                      mesh->source, t);
+    }
+    if (run->fur_uv >= mesh->uv_set_count)
+        return bake_error_set(run->err, BAKE_ERR_DATA,
+                              "%s: no UV set %u: fur needs a UV layout to live in (the mesh has %u UV sets)",
+                              mesh->source, run->fur_uv, mesh->uv_set_count);
+    d->hair.uv_set = run->fur_uv;
+    return BAKE_OK;
+}
+
+static bake_result stage_normals(bake_run *run)
+{
+    return run->mesh->normals ? BAKE_OK : bake_mesh_generate_normals(run->mesh, &run->topo.weld, run->err);
+}
+
+static bake_result stage_tangents(bake_run *run)
+{
+    bake_mesh *mesh = run->mesh;
+    bake_stats *stats = run->stats;
+    const uint32_t before = mesh->vertex_count;
+    float *file_tangents = NULL;
+    if (mesh->tangents && run->d.regen_tangents) {
+        file_tangents = mesh->tangents;
+        mesh->tangents = NULL;
+    }
+    bake_result r = BAKE_OK;
+    uint32_t *split_src = NULL;
+    /* Tangents follow the layout the runtime samples (tile shifts do not change them). */
+    if (!mesh->tangents)
+        r = bake_tangents_generate(mesh, run->fur_uv, &run->topo.weld, &split_src, run->err);
+    if (r == BAKE_OK && file_tangents) {
+        /* Split vertices are appended: the first `before` still match the file's. */
+        bake_tangents_compare(file_tangents, mesh->tangents, before, &stats->tangent_mean_deg,
+                              &stats->tangent_max_deg);
+        stats->tangent_mean_deg *= 180.0 / PI;
+        stats->tangent_max_deg *= 180.0 / PI;
+    }
+    if (file_tangents && r != BAKE_OK)
+        mesh->tangents = file_tangents; /* the mesh stays as it was */
+    else
+        bake_free(file_tangents);
+    stats->split_vertices = mesh->vertex_count - before;
+    /* Split vertices copy a vertex's position: they join its welded id, and the
+     * edges (over welded ids and triangle corners) stay as they are. */
+    if (r == BAKE_OK && bake_weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
+        r = bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: tangents: out of memory", mesh->source);
+    bake_free(split_src);
+    return r;
+}
+
+static bake_result stage_fins(bake_run *run)
+{
+    bake_result r = bake_fins_build(run->mesh, run->fur_uv, &run->topo.weld, &run->topo.edges,
+                                    run->d.keep_nonmanifold_fins, &run->fins, run->err);
+    if (r != BAKE_OK)
+        return r;
+    run->stats->edges = run->fins.edge_count;
+    run->stats->boundary_edges = run->fins.boundary_edges;
+    run->stats->nonmanifold_edges = run->fins.nonmanifold_edges;
+    run->stats->fins = run->fins.fin_count;
+    return BAKE_OK;
+}
+
+static bake_result stage_hair(bake_run *run)
+{
+    bake_result r = bake_hair_generate(run->mesh, &run->d.hair, &run->hair, run->err);
+    if (r != BAKE_OK)
+        return r;
+    run->stats->hair_size = run->hair->size;
+    run->stats->hairs = run->hair->hair_count;
+    return BAKE_OK;
+}
+
+static bake_result stage_base(bake_run *run)
+{
+    const bake_desc *d = &run->d;
+    uint8_t *color = NULL;
+    uint32_t color_w = 0, color_h = 0;
+    if (d->color_image) {
+        bake_result r = bake_image_load(d->color_image, &color_w, &color_h, &color, run->err);
+        if (r != BAKE_OK)
+            return r;
+    }
+    uint32_t bs = d->base_size ? d->base_size : (run->hair->size < 2048 ? run->hair->size : 2048);
+    bake_result r = bake_base_color(run->mesh, run->fur_uv, bs, color, color_w, color_h,
+                                    d->has_flat_color ? d->flat_color : NULL, &run->base, run->err);
+    bake_free(color);
+    if (r == BAKE_OK) {
+        run->stats->base_size = run->base.size;
+        if (d->write_maps_dir)
+            r = write_maps(d->write_maps_dir, run->hair, &run->base, run->err);
     }
     return r;
 }
 
-/* EDGE then FINS, made block by block into one reusable buffer. */
-static fur_result add_edges_and_fins(fur_writer *w, const bake_mesh *mesh, uint32_t uv_set,
-                                     const bake_weld *weld, const bake_edges *edges, int keep_nm,
-                                     const bake_fin_set *counts, double *fin_seconds, fur_error *ferr)
+static void bounds(const bake_mesh *mesh, float lo[3], float hi[3])
 {
-    enum { BLOCK = 16384 };
-    fur_fin *buf = bake_malloc(BLOCK * sizeof *buf); /* 1 MiB, reused */
-    if (!buf)
-        return FUR_ERR_NOMEM;
-    fur_result r = fur_writer_begin_chunk(w, FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, ferr);
-    for (uint32_t e = 0; r == FUR_OK && e < counts->edge_count; e += BLOCK) {
-        uint32_t n = counts->edge_count - e < BLOCK ? counts->edge_count - e : BLOCK;
-        bake_fins_emit(mesh, uv_set, weld, edges, keep_nm, e, n, (fur_edge *)(void *)buf, NULL);
-        r = fur_writer_append(w, buf, 16ull * n, ferr);
+    for (int k = 0; k < 3; k++) {
+        lo[k] = INFINITY;
+        hi[k] = -INFINITY;
     }
-    if (r == FUR_OK)
-        r = fur_writer_begin_chunk(w, FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, ferr);
-    uint32_t written = 0;
-    for (uint32_t e = 0; r == FUR_OK && e < counts->edge_count; e += BLOCK) {
-        uint32_t n = counts->edge_count - e < BLOCK ? counts->edge_count - e : BLOCK;
-        double t0 = now();
-        uint32_t f = bake_fins_emit(mesh, uv_set, weld, edges, keep_nm, e, n, NULL, buf);
-        *fin_seconds += now() - t0;
-        written += f;
-        r = fur_writer_append(w, buf, 64ull * f, ferr);
-    }
-    bake_free(buf);
-    if (r == FUR_OK && written != counts->fin_count) { /* counted and made by one rule: cannot differ */
-        ferr->code = r = FUR_ERR_ARGUMENT;
-        snprintf(ferr->message, sizeof ferr->message, "fins: %u made, %u counted", written, counts->fin_count);
-    }
-    return r;
+    for (uint32_t v = 0; v < mesh->vertex_count; v++)
+        for (int k = 0; k < 3; k++) {
+            float x = mesh->positions[3 * (size_t)v + k];
+            if (isfinite(x)) {
+                lo[k] = fminf(lo[k], x);
+                hi[k] = fmaxf(hi[k], x);
+            }
+        }
+    for (int k = 0; k < 3; k++)
+        if (lo[k] > hi[k])
+            lo[k] = hi[k] = 0;
 }
 
-bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *out_path,
-                       bake_report **report_out, bake_stats *stats_out, bake_error *err)
+static bake_result stage_write(bake_run *run)
 {
-    if (report_out)
-        *report_out = NULL;
-    if (!mesh || !desc_in || !out_path)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: mesh, desc and out_path are required");
-    bake_desc d = *desc_in;
-    bake_stats local_stats;
-    bake_stats *stats = stats_out ? stats_out : &local_stats;
-    memset(stats, 0, sizeof *stats);
-    stats->tangent_mean_deg = stats->tangent_max_deg = NAN;
-    if (d.fin_segments == 0)
-        d.fin_segments = 4;
-    if (d.fin_segments > FUR_MAX_FIN_SEGMENTS)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "fin segments %u: at most %u", d.fin_segments,
+    const bake_mesh *mesh = run->mesh;
+    const bake_desc *d = &run->d;
+    const bake_hair_map *hair = run->hair;
+    bake_stats *stats = run->stats;
+    stats->vertices = mesh->vertex_count;
+    stats->triangles = mesh->triangle_count;
+
+    fur_params p;
+    memset(&p, 0, sizeof p);
+    p.vertex_count = mesh->vertex_count;
+    p.triangle_count = mesh->triangle_count;
+    p.welded_count = run->topo.weld.welded_count;
+    p.edge_count = run->fins.edge_count;
+    p.fin_count = run->fins.fin_count;
+    p.fin_segments = d->fin_segments;
+    p.hair_length = (float)hair->hair_length;
+    p.hair_radius = (float)hair->hair_radius;
+    p.density = (float)hair->density;
+    p.length_variation = (float)d->hair.length_variation;
+    p.taper = (float)d->hair.taper;
+    p.seed = (uint32_t)d->hair.seed;
+    bounds(mesh, p.bounds_min, p.bounds_max);
+    p.flags = d->keep_nonmanifold_fins ? FUR_PARAMS_NONMANIFOLD_FINS : 0;
+    char *meta = meta_json(mesh, d, hair, run->report, stats);
+
+    const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
+    const struct { uint32_t type; uint32_t flags; const void *data; uint64_t size; } chunks[] = {
+        {FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &p, sizeof p},
+        {FUR_CHUNK_VPOS, FUR_CHUNK_REQUIRED, mesh->positions, 12 * V},
+        {FUR_CHUNK_VNRM, FUR_CHUNK_REQUIRED, mesh->normals, 12 * V},
+        {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, mesh->tangents, 16 * V},
+        {FUR_CHUNK_VUVF, FUR_CHUNK_REQUIRED, mesh->uv[run->fur_uv], 8 * V},
+        {FUR_CHUNK_VUVM, 0, mesh->uv[d->uv_set], 8 * V},
+        {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
+        {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, run->topo.weld.remap, 4 * V},
+        {FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, run->fins.edges, sizeof *run->fins.edges * (uint64_t)run->fins.edge_count},
+        {FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, run->fins.fins, sizeof *run->fins.fins * (uint64_t)run->fins.fin_count},
+    };
+    fur_writer *w = NULL;
+    fur_error ferr = {0};
+    fur_result fr = meta ? fur_writer_create(run->out_path, &w, &ferr) : FUR_ERR_NOMEM;
+    for (size_t i = 0; fr == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++)
+        fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
+    if (fr == FUR_OK)
+        fr = fur_writer_add_texture(w, FUR_CHUNK_HAIR, FUR_CHUNK_REQUIRED, hair->size, hair->size, hair->levels,
+                                    FUR_TEXTURE_RG8, (const uint8_t *const *)hair->level, &ferr);
+    if (fr == FUR_OK)
+        fr = fur_writer_add_texture(w, FUR_CHUNK_BASE, FUR_CHUNK_REQUIRED, run->base.size, run->base.size,
+                                    run->base.levels, FUR_TEXTURE_RGBA8,
+                                    (const uint8_t *const *)run->base.level, &ferr);
+    if (fr == FUR_OK)
+        fr = fur_writer_add(w, FUR_CHUNK_META, 0, meta, strlen(meta), &ferr);
+    if (fr == FUR_OK)
+        fr = fur_writer_commit(w, &ferr);
+    else if (w)
+        fur_writer_abort(w);
+    bake_free(meta);
+    if (fr != FUR_OK)
+        return bake_error_set(run->err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s",
+                              ferr.message[0] ? ferr.message : "cannot write the asset");
+    struct stat st;
+    if (stat(run->out_path, &st) == 0)
+        stats->asset_bytes = (uint64_t)st.st_size;
+    return BAKE_OK;
+}
+
+/* The bake, in order. share: the stage's part of the progress bar (a typical
+ * bake's time, measured on meshes of 0.1-1M triangles; only the bar uses it). */
+static const struct {
+    bake_stage stage;
+    bake_stage_fn run;
+    double share;
+} stages[] = {
+    {BAKE_STAGE_VALIDATE, stage_validate, 0.35}, /* with weld and adjacency inside */
+    {BAKE_STAGE_NORMALS, stage_normals, 0.02},
+    {BAKE_STAGE_TANGENTS, stage_tangents, 0.13},
+    {BAKE_STAGE_FINS, stage_fins, 0.08},
+    {BAKE_STAGE_HAIR, stage_hair, 0.15},
+    {BAKE_STAGE_BASE, stage_base, 0.12},
+    {BAKE_STAGE_WRITE, stage_write, 0.15},
+};
+_Static_assert(sizeof stages / sizeof stages[0] == BAKE_STAGE_COUNT_ - 2, "every stage runs once");
+
+static const char *const stage_names[BAKE_STAGE_COUNT_] = {
+    "validate", "weld", "adjacency", "normals", "tangents", "fins", "hair", "base", "write",
+};
+
+const char *bake_stage_name(bake_stage s)
+{
+    return (unsigned)s < BAKE_STAGE_COUNT_ ? stage_names[s] : "unknown";
+}
+
+/* Parameters this mesh cannot take: refused before any work. */
+static bake_result check_parameters(const bake_mesh *mesh, const bake_desc *d, bake_error *err)
+{
+    if (d->fin_segments > FUR_MAX_FIN_SEGMENTS)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "fin segments %u: at most %u", d->fin_segments,
                               FUR_MAX_FIN_SEGMENTS);
-    d.hair.uv_set = d.uv_set;
-    d.validate.uv_set = d.uv_set;
-    /* Parameters this mesh cannot take: refused before any work. */
-    if (!(d.weld_epsilon >= 0) || !isfinite(d.weld_epsilon))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d.weld_epsilon);
-    if (d.weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
+    if (!(d->weld_epsilon >= 0) || !isfinite(d->weld_epsilon))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d->weld_epsilon);
+    if (d->weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
         double diag = bake_mesh_diagonal(mesh);
-        if (isfinite(diag) && d.weld_epsilon >= diag)
+        if (isfinite(diag) && d->weld_epsilon >= diag)
             return bake_error_set(err, BAKE_ERR_ARGUMENT,
                                   "%s: weld epsilon %g is at least the mesh's size (bounding-box diagonal %g): "
                                   "every vertex would weld into one, leaving no edges and no fins",
-                                  mesh->source, d.weld_epsilon, diag);
+                                  mesh->source, d->weld_epsilon, diag);
     }
-    if (d.uv_set < mesh->uv_set_count && d.uv_set < BAKE_MAX_UV_SETS && mesh->uv[d.uv_set]) {
+    if (d->uv_set < mesh->uv_set_count && d->uv_set < BAKE_MAX_UV_SETS && mesh->uv[d->uv_set]) {
         bake_hair_plan plan;
         bake_error perr = {0};
-        bake_result pr = bake_hair_plan_make(mesh, &d.hair, &plan, &perr);
+        bake_result pr = bake_hair_plan_make(mesh, &d->hair, &plan, &perr);
         if (pr == BAKE_ERR_ARGUMENT) {
             if (err)
                 *err = perr;
@@ -325,239 +499,60 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
         }
         /* other faults (an index out of range) are the validation's to report */
     }
-    stage_clock clk = {&d, stats, 0, BAKE_STAGE_VALIDATE};
-    const double t_start = now();
+    return BAKE_OK;
+}
 
-    bake_report *report = NULL;
-    bake_hair_map *hair = NULL;
-    bake_texture base = {0};
-    bake_weld weld = {0};
-    bake_edges edges = {0};
-    bake_fin_set fins = {0};
-    char *meta = NULL;
-    uint8_t *color = NULL;
-    uint32_t color_w = 0, color_h = 0;
-    uint32_t fur_uv = d.uv_set;
-    bake_result r;
-
-    /* validate (and fix tiles) */
-    stage_begin(&clk, BAKE_STAGE_VALIDATE);
-    r = bake_validate(mesh, &d.validate, &report, err);
-    if (r == BAKE_OK && d.fix_tiles && report->fixable_islands) {
-        /* The fur layout becomes a UV set of its own, so the mesh's stays as read. */
-        if (mesh->uv_set_count >= BAKE_MAX_UV_SETS) {
-            r = bake_error_set(err, BAKE_ERR_UNSUPPORTED,
-                               "%s: --fix-tiles needs a free UV set slot (the mesh has %u)", mesh->source,
-                               mesh->uv_set_count);
-        } else {
-            float *copy = bake_malloc(bake_mul_size(mesh->vertex_count, 2 * sizeof(float)));
-            if (!copy) {
-                r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mesh->source);
-            } else {
-                memcpy(copy, mesh->uv[d.uv_set], (size_t)mesh->vertex_count * 2 * sizeof(float));
-                fur_uv = mesh->uv_set_count;
-                mesh->uv[fur_uv] = copy;
-                mesh->uv_set_count++;
-                stats->fixed_islands = bake_fix_tiles(mesh, fur_uv, report);
-                bake_report_free(report);
-                report = NULL;
-                d.validate.uv_set = fur_uv;
-                r = bake_validate(mesh, &d.validate, &report, err);
-            }
-        }
-    }
-    stage_end(&clk);
-    if (r != BAKE_OK)
-        goto done;
-    if (report->failed && !d.force) {
-        r = bake_error_set(err, BAKE_ERR_VALIDATION,
-                           "%s: validation errors: the mesh cannot carry fur as it is (bake --force to bake anyway)",
-                           mesh->source);
-        goto done;
-    }
-    if (fur_uv >= mesh->uv_set_count) {
-        r = bake_error_set(err, BAKE_ERR_DATA, "%s: no UV set %u: fur needs a UV layout to live in (the mesh has %u UV sets)",
-                           mesh->source, fur_uv, mesh->uv_set_count);
-        goto done;
-    }
-    d.hair.uv_set = fur_uv;
-
-    /* normals, tangents */
-    stage_begin(&clk, BAKE_STAGE_NORMALS);
-    if (!mesh->normals)
-        r = bake_mesh_generate_normals(mesh, err);
-    stage_end(&clk);
-    if (r != BAKE_OK)
-        goto done;
-    stage_begin(&clk, BAKE_STAGE_TANGENTS);
-    {
-        const uint32_t before = mesh->vertex_count;
-        float *file_tangents = NULL;
-        if (mesh->tangents && d.regen_tangents) {
-            file_tangents = mesh->tangents;
-            mesh->tangents = NULL;
-        }
-        /* Tangents follow the layout the runtime samples (tile shifts do not change them). */
-        if (!mesh->tangents)
-            r = bake_mesh_generate_tangents(mesh, fur_uv, err);
-        if (r == BAKE_OK && file_tangents) {
-            /* Split vertices are appended: the first `before` still match the file's. */
-            bake_tangents_compare(file_tangents, mesh->tangents, before, &stats->tangent_mean_deg,
-                                  &stats->tangent_max_deg);
-            stats->tangent_mean_deg *= 180.0 / PI;
-            stats->tangent_max_deg *= 180.0 / PI;
-        }
-        bake_free(file_tangents);
-        stats->split_vertices = mesh->vertex_count - before;
-    }
-    stage_end(&clk);
-    if (r != BAKE_OK)
-        goto done;
-
-    /* weld, adjacency, fins */
-    stage_begin(&clk, BAKE_STAGE_WELD);
-    r = bake_weld_positions(mesh->positions, mesh->vertex_count, d.weld_epsilon, &weld);
-    stage_end(&clk);
-    if (r != BAKE_OK) {
-        bake_error_set(err, r, "%s: weld: out of memory", mesh->source);
-        goto done;
-    }
-    stage_begin(&clk, BAKE_STAGE_ADJACENCY);
-    r = bake_edges_build(mesh->indices, mesh->triangle_count, &weld, NULL, &edges);
-    stage_end(&clk);
-    if (r != BAKE_OK) {
-        bake_error_set(err, r, "%s: adjacency: out of memory", mesh->source);
-        goto done;
-    }
-    /* Fins are counted here and their records made while they are written (in
-     * blocks: no array of them all); the time of making them is charged here. */
-    stage_begin(&clk, BAKE_STAGE_FINS);
-    bake_fins_count(&edges, d.keep_nonmanifold_fins, &fins);
-    stage_end(&clk);
-
-    /* hair */
-    stage_begin(&clk, BAKE_STAGE_HAIR);
-    r = bake_hair_generate(mesh, &d.hair, &hair, err);
-    stage_end(&clk);
-    if (r != BAKE_OK)
-        goto done;
-
-    /* base colour */
-    stage_begin(&clk, BAKE_STAGE_BASE);
-    if (d.color_image) {
-        r = bake_image_load(d.color_image, &color_w, &color_h, &color, err);
-        if (r != BAKE_OK)
-            goto done;
-    }
-    {
-        uint32_t bs = d.base_size ? d.base_size : (hair->size < 2048 ? hair->size : 2048);
-        r = bake_base_color(mesh, fur_uv, bs, color, color_w, color_h,
-                            d.has_flat_color ? d.flat_color : NULL, &base, err);
-    }
-    stage_end(&clk);
-    if (r != BAKE_OK)
-        goto done;
-
-    stats->vertices = mesh->vertex_count;
-    stats->triangles = mesh->triangle_count;
-    stats->welded_vertices = weld.welded_count;
-    stats->edges = fins.edge_count;
-    stats->boundary_edges = fins.boundary_edges;
-    stats->nonmanifold_edges = fins.nonmanifold_edges;
-    stats->fins = fins.fin_count;
-    stats->hair_size = hair->size;
-    stats->base_size = base.size;
-    stats->hairs = hair->hair_count;
-
-    if (d.write_maps_dir && (r = write_maps(d.write_maps_dir, hair, &base, err)) != BAKE_OK)
-        goto done;
-
-    /* write */
-    stage_begin(&clk, BAKE_STAGE_WRITE);
-    {
-        fur_params p;
-        memset(&p, 0, sizeof p);
-        p.vertex_count = mesh->vertex_count;
-        p.triangle_count = mesh->triangle_count;
-        p.welded_count = weld.welded_count;
-        p.edge_count = fins.edge_count;
-        p.fin_count = fins.fin_count;
-        p.fin_segments = d.fin_segments;
-        p.hair_length = (float)hair->hair_length;
-        p.hair_radius = (float)hair->hair_radius;
-        p.density = (float)hair->density;
-        p.length_variation = (float)d.hair.length_variation;
-        p.taper = (float)d.hair.taper;
-        p.seed = (uint32_t)d.hair.seed;
-        for (int k = 0; k < 3; k++) {
-            p.bounds_min[k] = INFINITY;
-            p.bounds_max[k] = -INFINITY;
-        }
-        for (uint32_t v = 0; v < mesh->vertex_count; v++)
-            for (int k = 0; k < 3; k++) {
-                float x = mesh->positions[3 * (size_t)v + k];
-                if (isfinite(x)) {
-                    p.bounds_min[k] = fminf(p.bounds_min[k], x);
-                    p.bounds_max[k] = fmaxf(p.bounds_max[k], x);
-                }
-            }
-        for (int k = 0; k < 3; k++)
-            if (p.bounds_min[k] > p.bounds_max[k])
-                p.bounds_min[k] = p.bounds_max[k] = 0;
-        p.flags = d.keep_nonmanifold_fins ? FUR_PARAMS_NONMANIFOLD_FINS : 0;
-        meta = meta_json(mesh, &d, hair, report, stats);
-
-        const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
-        const struct { uint32_t type; uint32_t flags; const void *data; uint64_t size; } chunks[] = {
-            {FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &p, sizeof p},
-            {FUR_CHUNK_VPOS, FUR_CHUNK_REQUIRED, mesh->positions, 12 * V},
-            {FUR_CHUNK_VNRM, FUR_CHUNK_REQUIRED, mesh->normals, 12 * V},
-            {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, mesh->tangents, 16 * V},
-            {FUR_CHUNK_VUVF, FUR_CHUNK_REQUIRED, mesh->uv[fur_uv], 8 * V},
-            {FUR_CHUNK_VUVM, 0, mesh->uv[d.uv_set], 8 * V},
-            {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
-            {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, weld.remap, 4 * V},
-        };
-        fur_writer *w = NULL;
-        fur_error ferr = {0};
-        fur_result fr = fur_writer_create(out_path, &w, &ferr);
-        for (size_t i = 0; fr == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++)
-            fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
-        if (fr == FUR_OK)
-            fr = add_edges_and_fins(w, mesh, fur_uv, &weld, &edges, d.keep_nonmanifold_fins, &fins,
-                                    &stats->seconds[BAKE_STAGE_FINS], &ferr);
-        if (fr == FUR_OK)
-            fr = add_texture(w, FUR_CHUNK_HAIR, hair->size, hair->levels, FUR_TEXTURE_RG8, hair->level, &ferr);
-        if (fr == FUR_OK)
-            fr = add_texture(w, FUR_CHUNK_BASE, base.size, base.levels, FUR_TEXTURE_RGBA8, base.level, &ferr);
-        if (fr == FUR_OK && meta)
-            fr = fur_writer_add(w, FUR_CHUNK_META, 0, meta, strlen(meta), &ferr);
-        if (fr == FUR_OK) {
-            fr = fur_writer_commit(w, &ferr);
-        } else if (w) {
-            fur_writer_abort(w);
-        }
-        if (fr != FUR_OK)
-            r = bake_error_set(err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s",
-                               ferr.message[0] ? ferr.message : "cannot write the asset");
-        struct stat st;
-        if (r == BAKE_OK && stat(out_path, &st) == 0)
-            stats->asset_bytes = (uint64_t)st.st_size;
-    }
-    stage_end(&clk);
-
-done:
-    stats->total_seconds = now() - t_start;
-    bake_free(meta);
-    bake_free(color);
-    bake_fin_set_free(&fins);
-    bake_edges_free(&edges);
-    bake_weld_free(&weld);
-    bake_texture_free(&base);
-    bake_hair_map_free(hair);
+bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_path,
+                       bake_report **report_out, bake_stats *stats_out, bake_error *err)
+{
     if (report_out)
-        *report_out = report;
+        *report_out = NULL;
+    if (!mesh || !desc || !out_path)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: mesh, desc and out_path are required");
+    if ((mesh->vertex_count && !mesh->positions) || (mesh->triangle_count && !mesh->indices))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: %s: no mesh data",
+                              mesh->source ? mesh->source : "(null)");
+    bake_run run;
+    memset(&run, 0, sizeof run);
+    bake_stats local_stats;
+    run.mesh = mesh;
+    run.out_path = out_path;
+    run.err = err;
+    run.stats = stats_out ? stats_out : &local_stats;
+    memset(run.stats, 0, sizeof *run.stats);
+    run.stats->tangent_mean_deg = run.stats->tangent_max_deg = NAN;
+    run.d = *desc;
+    bake_desc *d = &run.d;
+    if (d->fin_segments == 0)
+        d->fin_segments = 4;
+    run.fur_uv = d->uv_set;
+    d->hair.uv_set = d->uv_set;
+    d->validate.uv_set = d->uv_set;
+    d->validate.weld_epsilon = d->weld_epsilon;
+    d->validate.progress = d->progress ? validate_progress : NULL;
+    d->validate.progress_user = &run;
+
+    bake_result r = check_parameters(mesh, d, err);
+    const double t_start = now();
+    for (size_t i = 0; r == BAKE_OK && i < sizeof stages / sizeof stages[0]; i++) {
+        const char *name = bake_stage_name(stages[i].stage);
+        run.progress_share = stages[i].share;
+        report_progress(&run, name, 0.0);
+        const double t0 = now();
+        r = stages[i].run(&run);
+        run.stats->seconds[stages[i].stage] += now() - t0;
+        report_progress(&run, name, 1.0);
+        run.progress_at += stages[i].share;
+    }
+    run.stats->total_seconds = now() - t_start;
+
+    bake_fin_set_free(&run.fins);
+    bake_topology_free(&run.topo);
+    bake_texture_free(&run.base);
+    bake_hair_map_free(run.hair);
+    if (report_out)
+        *report_out = run.report;
     else
-        bake_report_free(report);
+        bake_report_free(run.report);
     return r;
 }

@@ -7,9 +7,24 @@
 #include "core.h"
 #include "topology.h"
 
+/* validate.c: bake_validate() that hands its position weld and edges to the
+ * caller's stages: with topo->weld.remap set, validation uses topo as given
+ * (built with the desc's weld_epsilon and bake_topology_skip's mask); else it
+ * builds them (on its second thread, beside the UV checks) and leaves them in
+ * *topo for the caller to free with bake_topology_free. */
+bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
+                             bake_topology *topo, bake_report **out, bake_error *err);
+
 /* normals.c: smooth normals, area-weighted (angle-free, as most DCC tools), over
- * the welded positions, into mesh->normals (allocated). */
-bake_result bake_mesh_generate_normals(bake_mesh *mesh, bake_error *err);
+ * the welded positions (weld, or an exact weld of its own when NULL), into
+ * mesh->normals (allocated). Triangles with an index out of range must not be passed. */
+bake_result bake_mesh_generate_normals(bake_mesh *mesh, const bake_weld *weld, bake_error *err);
+
+/* tangents.c: bake_mesh_generate_tangents() with normals (when missing) over weld
+ * (may be NULL), and *split_src (may be NULL; bake_malloc'ed, NULL when nothing
+ * split) = the source vertex of each vertex appended at a seam. */
+bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_weld *weld,
+                                   uint32_t **split_src, bake_error *err);
 
 /* fins.c: the EDGE and FINS chunk records from the welded edges.
  * skip (triangle_count, may be NULL) marks triangles left out of topology. */

@@ -49,6 +49,14 @@ static int grow(float **arr, uint32_t n, uint32_t width)
 
 bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err)
 {
+    return bake_tangents_generate(mesh, uv_set, NULL, NULL, err);
+}
+
+bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_weld *weld,
+                                   uint32_t **split_src, bake_error *err)
+{
+    if (split_src)
+        *split_src = NULL;
     if (!mesh)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_mesh_generate_tangents: no mesh");
     const char *src = mesh->source ? mesh->source : "(mesh)";
@@ -72,7 +80,7 @@ bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_e
                                   src, c / 3, mesh->indices[c], V);
 
     if (!mesh->normals) {
-        bake_result r = bake_mesh_generate_normals(mesh, err); /* the bake's normals stage (normals.c) */
+        bake_result r = bake_mesh_generate_normals(mesh, weld, err); /* the bake's normals stage (normals.c) */
         if (r != BAKE_OK)
             return r;
     }
@@ -134,15 +142,25 @@ bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_e
 
     /* Allocate everything before changing the mesh, so a failure leaves it as it was. */
     const uint32_t NV = (uint32_t)n;
+    uint32_t *src_of = NULL;
     tangents = bake_alloc_large(NV, 4 * sizeof *tangents);
     if (!tangents)
         goto fail;
+    if (split_src && NV > V) {
+        src_of = bake_malloc(bake_mul_size(NV - V, sizeof *src_of));
+        if (!src_of)
+            goto fail;
+        for (uint32_t k = V; k < NV; k++)
+            src_of[k - V] = slot[k].src;
+    }
     if (NV > V) {
         int ok = grow(&mesh->positions, NV, 3) && grow(&mesh->normals, NV, 3);
         for (uint32_t s = 0; ok && s < mesh->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
             ok = grow(&mesh->uv[s], NV, 2);
-        if (!ok)
+        if (!ok) {
+            bake_free(src_of);
             goto fail;
+        }
         for (uint32_t k = V; k < NV; k++) {
             uint32_t s0 = slot[k].src;
             memcpy(&mesh->positions[3 * (size_t)k], &mesh->positions[3 * (size_t)s0], 3 * sizeof(float));
@@ -166,6 +184,8 @@ bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_e
     bake_free(mesh->tangents);
     mesh->tangents = tangents;
     mesh->vertex_count = NV;
+    if (split_src)
+        *split_src = src_of;
     bake_free(corner);
     bake_free(frames);
     bake_free(slot);

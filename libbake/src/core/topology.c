@@ -5,6 +5,34 @@
 #include <stdlib.h>
 #include <string.h>
 
+bake_result bake_weld_extend(bake_weld *w, uint32_t n, const uint32_t *src)
+{
+    if (n <= w->vertex_count)
+        return n == w->vertex_count ? BAKE_OK : BAKE_ERR_ARGUMENT;
+    uint32_t *remap = bake_realloc(w->remap, bake_mul_size(n, sizeof *remap));
+    if (!remap)
+        return BAKE_ERR_NOMEM;
+    w->remap = remap;
+    for (uint32_t v = w->vertex_count; v < n; v++) {
+        uint32_t from = src[v - w->vertex_count];
+        if (from >= w->vertex_count)
+            return BAKE_ERR_ARGUMENT;
+        remap[v] = remap[from];
+    }
+    w->vertex_count = n;
+    return BAKE_OK;
+}
+
+void bake_topology_free(bake_topology *t)
+{
+    if (!t)
+        return;
+    bake_free(t->skip);
+    bake_weld_free(&t->weld);
+    bake_edges_free(&t->edges);
+    memset(t, 0, sizeof *t);
+}
+
 void bake_edges_free(bake_edges *e)
 {
     if (!e)

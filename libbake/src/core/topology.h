@@ -72,6 +72,25 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t triangle_count,
                              const bake_weld *weld, const uint8_t *skip, bake_edges *out);
 void bake_edges_free(bake_edges *edges);
 
+/* The weld and edges of one mesh, built once and shared by every stage that needs
+ * them (validation's topology checks, normals, fins). Validation builds it
+ * (bake_validate_on); skip marks the triangles it left out: an index >= the
+ * vertex count or a non-finite position at a corner (mesh.index_range and
+ * mesh.nonfinite). */
+typedef struct bake_topology {
+    double epsilon;  /* the weld's epsilon (0: exact) */
+    uint8_t *skip;   /* triangle_count */
+    bake_weld weld;
+    bake_edges edges;
+    double weld_seconds, edges_seconds; /* what building them took */
+} bake_topology;
+
+/* Vertices appended to the mesh after the weld (copies of earlier vertices,
+ * e.g. split at a tangent seam) join their source's welded id:
+ * remap[old_count + i] = remap[src[i]] for i < new_count - old_count. */
+bake_result bake_weld_extend(bake_weld *weld, uint32_t new_count, const uint32_t *src);
+void bake_topology_free(bake_topology *topo);
+
 /* Fans around each welded vertex: the triangles at a vertex, joined when they
  * share an edge through it (any edge with two or more faces, so a vertex on a
  * non-manifold edge is not counted again as a non-manifold vertex). fans[v]

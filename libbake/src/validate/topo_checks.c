@@ -10,6 +10,7 @@
 #include "validate_internal.h"
 
 #include <stdio.h>
+#include <string.h>
 
 /* The UV midpoint of half-edge h, for the overlay (when the triangle has UVs). */
 static void edge_uv(const bv_ctx *c, uint32_t h, bake_example *e)
@@ -28,17 +29,48 @@ bake_result bv_topology(bv_ctx *c)
     bake_report *r = c->r;
     const uint32_t *idx = c->mesh->indices;
     double t0 = bv_now();
-    bake_weld w;
-    bake_edges E;
+    bake_weld own_weld = {0};
+    bake_edges own_edges = {0};
     uint32_t *fans = NULL, *comp = NULL, *comp_tris = NULL;
-    bake_result res = bake_weld_positions(c->pos, c->V, c->d.weld_epsilon, &w);
-    if (res != BAKE_OK)
-        return res;
-    res = bake_edges_build(idx, c->T, &w, c->skip_topo, &E);
-    if (res != BAKE_OK) {
-        bake_weld_free(&w);
-        return res;
+    bake_result res = BAKE_OK;
+    const int given = c->topo && c->topo->weld.remap;
+    if (given) {
+        /* Built by the caller with the same rule; a different mask is our bug. */
+        if (c->topo->weld.vertex_count != c->V || c->topo->edges.triangle_count != c->T ||
+            c->topo->epsilon != c->d.weld_epsilon ||
+            (c->T && memcmp(c->topo->skip, c->skip_topo, c->T) != 0))
+            return BAKE_ERR_INTERNAL;
+    } else {
+        res = bake_weld_positions(c->pos, c->V, c->d.weld_epsilon, &own_weld);
+        if (res != BAKE_OK)
+            return res;
+        double tw = bv_now();
+        res = bake_edges_build(idx, c->T, &own_weld, c->skip_topo, &own_edges);
+        if (res != BAKE_OK) {
+            bake_weld_free(&own_weld);
+            return res;
+        }
+        if (c->topo) {
+            /* Handed out: the caller's stages reuse them (see bv_ctx.topo). */
+            c->topo->skip = bake_malloc(c->T ? c->T : 1);
+            if (!c->topo->skip) {
+                bake_weld_free(&own_weld);
+                bake_edges_free(&own_edges);
+                return BAKE_ERR_NOMEM;
+            }
+            if (c->T)
+                memcpy(c->topo->skip, c->skip_topo, c->T);
+            c->topo->epsilon = c->d.weld_epsilon;
+            c->topo->weld = own_weld;
+            c->topo->edges = own_edges;
+            c->topo->weld_seconds = tw - t0;
+            c->topo->edges_seconds = bv_now() - tw;
+            memset(&own_weld, 0, sizeof own_weld);
+            memset(&own_edges, 0, sizeof own_edges);
+        }
     }
+    const bake_weld w = c->topo ? c->topo->weld : own_weld;
+    const bake_edges E = c->topo ? c->topo->edges : own_edges;
     r->welded_vertices = w.welded_count;
     r->edges = E.edge_count;
     double t1 = bv_now();
@@ -151,7 +183,7 @@ done:
     bake_free(fans);
     bake_free(comp);
     bake_free(comp_tris);
-    bake_edges_free(&E);
-    bake_weld_free(&w);
+    bake_edges_free(&own_edges);
+    bake_weld_free(&own_weld);
     return res;
 }

@@ -19,6 +19,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "validate_internal.h"
+#include "bake_internal.h"
 
 #include <pthread.h>
 #include <stdarg.h>
@@ -185,6 +186,12 @@ static void ctx_free(bv_ctx *c)
 bake_result bake_validate(const bake_mesh *mesh, const bake_validate_desc *desc, bake_report **out,
                           bake_error *err)
 {
+    return bake_validate_on(mesh, desc, NULL, out, err);
+}
+
+bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
+                             bake_topology *topo, bake_report **out, bake_error *err)
+{
     if (!out)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_validate: out is NULL");
     *out = NULL;
@@ -201,6 +208,7 @@ bake_result bake_validate(const bake_mesh *mesh, const bake_validate_desc *desc,
     c->T = mesh->triangle_count;
     c->V = mesh->vertex_count;
     c->pos = mesh->positions;
+    c->topo = topo;
     for (int k = 0; k < BAKE_CHECK_COUNT_; k++)
         c->note[k].ex.cap = c->d.max_examples;
     bake_result res = BAKE_OK;

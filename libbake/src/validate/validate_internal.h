@@ -43,6 +43,8 @@ typedef struct bv_ctx {
     double uv_area_pos, uv_area_neg; /* sums of positive / negative signed UV areas */
 
     bake_weld uv_weld;    /* position + UV weld for islands (uv_islands.c, uv_gutter.c) */
+    bake_topology *topo;  /* the position weld and edges: the caller's when topo->weld.remap
+                           * is set, else built here into it (NULL: built and freed here) */
 
     bv_note note[BAKE_CHECK_COUNT_];
     int nomem;
@@ -100,7 +102,8 @@ bake_result bv_outside(bv_ctx *c);
 bake_result bv_overlap(bv_ctx *c, double *coverage_seconds);
 /* uv_gutter.c */
 bake_result bv_gutter(bv_ctx *c);
-/* topo_checks.c */
+/* topo_checks.c: on c->topo when given (its skip mask must equal skip_topo), else
+ * on a weld and edges it builds (kept in c->topo when there is one) */
 bake_result bv_topology(bv_ctx *c);
 
 /* Summary (min, max, p05, p50, p95, mean, cv) of v[0..n), which it reorders;
