@@ -384,7 +384,7 @@ static int scan_kind(uint32_t type, uint64_t size, const scan_counts *n)
     if (type == FUR_CHUNK_TIDX && size == 12 * n->T) return SCAN_TIDX;
     if (type == FUR_CHUNK_WELD && size == 4 * n->V) return SCAN_WELD;
     if (type == FUR_CHUNK_EDGE && size == 16 * n->E) return SCAN_EDGE;
-    if (type == FUR_CHUNK_FINS && size % 64 == 0) return SCAN_FINS;
+    if (type == FUR_CHUNK_FINS && size % 16 == 0) return SCAN_FINS;
     return SCAN_NONE;
 }
 
@@ -406,7 +406,7 @@ static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const scan_cou
                    ((e[i].f1 >= n->T) & (e[i].f1 != FUR_NO_FACE));
     } else if (kind == SCAN_FINS) {
         const fur_fin *f = (const fur_fin *)(const void *)p;
-        for (uint64_t i = 0; i < bytes / 64; i++)
+        for (uint64_t i = 0; i < bytes / 16; i++)
             bad |= (f[i].edge >= n->E) | (f[i].va >= n->V) | (f[i].vb >= n->V) | ((f[i].flags & ~3u) != 0);
     }
     return !bad;
@@ -423,7 +423,7 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_
     fur_hasher h;
     fur_hasher_reset(&h);
     int ok = 1;
-    /* 64 KiB: a multiple of every record size (4, 16, 64), and small enough that a
+    /* 64 KiB: a multiple of every record size (4, 12, 16), and small enough that a
      * block just read stays in cache for the hash and the scan. */
     const uint64_t block = 1u << 16;
     for (uint64_t o = 0; o < c->size; o += block) {
@@ -552,14 +552,14 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     static const struct { uint32_t type; uint64_t per; char count; } sized[] = {
         {FUR_CHUNK_VPOS, 12, 'V'}, {FUR_CHUNK_VNRM, 12, 'V'}, {FUR_CHUNK_VTAN, 16, 'V'},
         {FUR_CHUNK_VUVF, 8, 'V'},  {FUR_CHUNK_VUVM, 8, 'V'},  {FUR_CHUNK_TIDX, 12, 'T'},
-        {FUR_CHUNK_WELD, 4, 'V'},  {FUR_CHUNK_EDGE, 16, 'E'}, {FUR_CHUNK_FINS, 64, 'F'},
+        {FUR_CHUNK_WELD, 4, 'V'},  {FUR_CHUNK_EDGE, 16, 'E'}, {FUR_CHUNK_FINS, 16, 'F'},
     };
     for (size_t i = 0; i < sizeof sized / sizeof sized[0]; i++) {
         int k = known_index(sized[i].type);
         if (!by_known[k])
             continue;
         uint64_t n = sized[i].count == 'V' ? V : sized[i].count == 'T' ? T : sized[i].count == 'E' ? E : F;
-        uint64_t want = n * sized[i].per; /* n < 2^32, per <= 64: no overflow */
+        uint64_t want = n * sized[i].per; /* n < 2^32, per <= 16: no overflow */
         if (SIZE(k) != want)
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, %llu %s need %llu", name,
                                  fur_fourcc_str(sized[i].type, tag), (unsigned long long)SIZE(k),
@@ -621,12 +621,32 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                                  name, (unsigned long long)i, a1->v0, a1->v1, (unsigned long long)(i - 1), a0->v0,
                                  a0->v1);
     }
+    /* Each fin against the chunks its geometry comes from (FORMAT.md "FINS entries"): sorted by
+     * edge with each edge at most once, its vertices the edge's ends (va at v0's) and corners of
+     * face f0, its flags what EDGE and PARM say. Indices are in range by now. */
+    const int nonmanifold_kept = (p->flags & FUR_PARAMS_NONMANIFOLD_FINS) != 0;
     for (uint64_t i = 0; i < F; i++) {
-        uint32_t bits;
-        memcpy(&bits, &v->fins[i].reserved, 4);
-        if (bits)
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu: reserved field is not zero", name,
-                                 (unsigned long long)i);
+        const fur_fin *f = &v->fins[i];
+        const fur_edge *e = &v->edges[f->edge];
+        const uint32_t *t = &v->triangles[3 * (uint64_t)e->f0];
+        const char *why = NULL;
+        if (i > 0 && f->edge <= v->fins[i - 1].edge)
+            why = "not after the previous fin's edge (fins are sorted by edge, each edge at most once)";
+        else if (v->weld[f->va] != e->v0 || v->weld[f->vb] != e->v1)
+            why = "va and vb do not weld to the edge's v0 and v1";
+        else if ((t[0] != f->va && t[1] != f->va && t[2] != f->va) ||
+                 (t[0] != f->vb && t[1] != f->vb && t[2] != f->vb))
+            why = "va and vb are not both corners of the edge's face f0";
+        else if ((f->flags & (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD)) == (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD))
+            why = "flagged both boundary (one face) and non-manifold (more than two)";
+        else if (((f->flags & FUR_FIN_BOUNDARY) != 0) != (e->f1 == FUR_NO_FACE))
+            why = e->f1 == FUR_NO_FACE ? "the edge has one face but the fin is not flagged boundary"
+                                       : "flagged boundary but the edge has two faces";
+        else if ((f->flags & FUR_FIN_NONMANIFOLD) && !nonmanifold_kept)
+            why = "flagged non-manifold but PARM says fins on non-manifold edges are not kept";
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu (edge %u, vertices %u %u): %s", name,
+                                 (unsigned long long)i, f->edge, f->va, f->vb, why);
     }
     int kh = known_index(FUR_CHUNK_HAIR), kb = known_index(FUR_CHUNK_BASE);
     fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, &v->hair, err);

@@ -251,19 +251,18 @@ static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint3
 }
 
 /* EDGE then FINS, made block by block into one reusable buffer. */
-static fur_result add_edges_and_fins(fur_writer *w, const bake_mesh *mesh, uint32_t uv_set,
-                                     const bake_weld *weld, const bake_edges *edges, int keep_nm,
+static fur_result add_edges_and_fins(fur_writer *w, const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges, int keep_nm,
                                      const bake_fin_set *counts, double *fin_seconds, fur_error *ferr)
 {
     enum { BLOCK = 16384 };
-    fur_fin *buf = bake_malloc(BLOCK * sizeof *buf); /* 1 MiB, reused */
+    fur_edge *buf = bake_malloc(BLOCK * sizeof *buf); /* 256 KiB, reused (a fin is as big as an edge) */
     if (!buf)
         return FUR_ERR_NOMEM;
     fur_result r = fur_writer_begin_chunk(w, FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, ferr);
     for (uint32_t e = 0; r == FUR_OK && e < counts->edge_count; e += BLOCK) {
         uint32_t n = counts->edge_count - e < BLOCK ? counts->edge_count - e : BLOCK;
-        bake_fins_emit(mesh, uv_set, weld, edges, keep_nm, e, n, (fur_edge *)(void *)buf, NULL);
-        r = fur_writer_append(w, buf, 16ull * n, ferr);
+        bake_fins_emit(mesh, weld, edges, keep_nm, e, n, buf, NULL);
+        r = fur_writer_append(w, buf, sizeof(fur_edge) * (uint64_t)n, ferr);
     }
     if (r == FUR_OK)
         r = fur_writer_begin_chunk(w, FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, ferr);
@@ -271,10 +270,10 @@ static fur_result add_edges_and_fins(fur_writer *w, const bake_mesh *mesh, uint3
     for (uint32_t e = 0; r == FUR_OK && e < counts->edge_count; e += BLOCK) {
         uint32_t n = counts->edge_count - e < BLOCK ? counts->edge_count - e : BLOCK;
         double t0 = now();
-        uint32_t f = bake_fins_emit(mesh, uv_set, weld, edges, keep_nm, e, n, NULL, buf);
+        uint32_t f = bake_fins_emit(mesh, weld, edges, keep_nm, e, n, NULL, (fur_fin *)(void *)buf);
         *fin_seconds += now() - t0;
         written += f;
-        r = fur_writer_append(w, buf, 64ull * f, ferr);
+        r = fur_writer_append(w, buf, sizeof(fur_fin) * (uint64_t)f, ferr);
     }
     bake_free(buf);
     if (r == FUR_OK && written != counts->fin_count) { /* counted and made by one rule: cannot differ */
@@ -514,17 +513,22 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc_in, const char *ou
             {FUR_CHUNK_VNRM, FUR_CHUNK_REQUIRED, mesh->normals, 12 * V},
             {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, mesh->tangents, 16 * V},
             {FUR_CHUNK_VUVF, FUR_CHUNK_REQUIRED, mesh->uv[fur_uv], 8 * V},
-            {FUR_CHUNK_VUVM, 0, mesh->uv[d.uv_set], 8 * V},
             {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
             {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, weld.remap, 4 * V},
         };
         fur_writer *w = NULL;
         fur_error ferr = {0};
         fur_result fr = fur_writer_create(out_path, &w, &ferr);
-        for (size_t i = 0; fr == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++)
+        for (size_t i = 0; fr == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++) {
             fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
+            /* The mesh's own UVs, after VUVF, only where they differ from it (--fix-tiles
+             * shifted islands): FORMAT.md "VUVM". */
+            if (fr == FUR_OK && chunks[i].type == FUR_CHUNK_VUVF && fur_uv != d.uv_set &&
+                memcmp(mesh->uv[d.uv_set], mesh->uv[fur_uv], 8 * V) != 0)
+                fr = fur_writer_add(w, FUR_CHUNK_VUVM, 0, mesh->uv[d.uv_set], 8 * V, &ferr);
+        }
         if (fr == FUR_OK)
-            fr = add_edges_and_fins(w, mesh, fur_uv, &weld, &edges, d.keep_nonmanifold_fins, &fins,
+            fr = add_edges_and_fins(w, mesh, &weld, &edges, d.keep_nonmanifold_fins, &fins,
                                     &stats->seconds[BAKE_STAGE_FINS], &ferr);
         if (fr == FUR_OK)
             fr = add_texture(w, FUR_CHUNK_HAIR, hair->size, hair->levels, FUR_TEXTURE_RG8, hair->level, &ferr);

@@ -113,14 +113,15 @@ static void upload(furrt_asset *a, const fur_view *v)
     upload_buffer(GL_ELEMENT_ARRAY_BUFFER, a->buffers[FURRT_BUF_IDX],
                   12 * (uint64_t)p->triangle_count, v->triangles);
 
-    /* Fins: the vertex shader reads the FINS records by fin index from buffer textures over
-     * the records as they lie in the file (FORMAT.md "FINS entries", 4 texels of 16 bytes:
-     * u32 edge, va, vb, flags | f32 n0, length | n1, pad | uva, uvb), and the vertices they
-     * name from the vertex buffers themselves. VPOS/VNRM are 12-byte texels, which GL 3.3
-     * buffer textures lack (RGB32F needs 4.0), so they are read as 3 R32F texels each. */
+    /* Fins: the vertex shader reads a record per fin from buffer textures (furrt_fin_record,
+     * 4 texels of 16 bytes: u32 edge, va, vb, flags | f32 n0, length | n1, pad | uva, uvb),
+     * made at load from the asset's FINS entries and the chunks they name
+     * (furrt__build_fin_clusters fills the buffer), and the vertices they name from the
+     * vertex buffers themselves. VPOS/VNRM are 12-byte texels, which GL 3.3 buffer textures
+     * lack (RGB32F needs 4.0), so they are read as 3 R32F texels each. */
     glBindVertexArray(0);
     upload_buffer(GL_TEXTURE_BUFFER, a->buffers[FURRT_BUF_FINS],
-                  p->fin_count > 0 ? 64 * (uint64_t)p->fin_count : 64, p->fin_count ? v->fins : NULL);
+                  p->fin_count > 0 ? sizeof(furrt_fin_record) * (uint64_t)p->fin_count : 64, NULL);
     glBindBuffer(GL_TEXTURE_BUFFER, 0);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
     buffer_texture(a->textures[FURRT_TEX_POS], GL_R32F, a->buffers[FURRT_BUF_POS]);
@@ -209,7 +210,6 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
                    "furrt_asset_load: %s was pending before the call (not the runtime's)",
                    furrt__gl_error_name(pending));
     upload(a, v);
-    GLenum e = furrt__gl_error();
 
     furrt_asset_info *info = &a->info;
     info->vertex_count = p->vertex_count;
@@ -227,6 +227,7 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     info->base_size[1] = v->base.height;
     a->index_count = 3 * p->triangle_count;
     furrt_result cr = furrt__build_fin_clusters(rt, a, v);
+    GLenum e = furrt__gl_error();
     fur_close(fa); /* everything lives in GL now */
 
     if (e != GL_NO_ERROR || cr != FURRT_OK) {

@@ -7,7 +7,8 @@
  * than twenty shells. So the fins are grouped into clusters of FURRT_FIN_CLUSTER
  * consecutive records (the bake sorts fins by edge, i.e. by welded vertex: neighbours on
  * the surface), each with a bounding sphere of its edge midpoints and a cone of its edge
- * normals, computed once at load in one read over FINS and VPOS. Per frame the CPU tests
+ * normals, computed once at load in the same pass that makes the fin records the shader
+ * reads (the asset's 16-byte FINS entries with their face normals, length and UVs). Per frame the CPU tests
  * the clusters (a few thousand), and one glMultiDrawArrays draws the runs of clusters that
  * may hold a silhouette fin. The test is conservative: a cluster is skipped only when no fin
  * in it can have a non-zero weight (the fin vertex shader's own test, furrt.h). */
@@ -30,7 +31,7 @@ static void v3_normalize_or(float v[3], const float fallback[3])
 /* A bound on |edge normal . V| for a fin that the shader's test can keep (shaders.c,
  * fin_vs): t = |c0 + c1| / max(|c0 - c1|, m) < fade, with c0 + c1 = (n0 + n1) . V and
  * |c0 - c1| <= |n0 - n1|, gives |ne . V| < fade * max(|n0 - n1|, m) / |n0 + n1|. */
-static float fin_dihedral(const fur_fin *f)
+static float fin_dihedral(const furrt_fin_record *f)
 {
     float d[3] = {f->n0[0] - f->n1[0], f->n0[1] - f->n1[1], f->n0[2] - f->n1[2]};
     float s[3] = {f->n0[0] + f->n1[0], f->n0[1] + f->n1[1], f->n0[2] + f->n1[2]};
@@ -39,6 +40,58 @@ static float fin_dihedral(const fur_fin *f)
     l = l > FURRT_FIN_MIN_DIHEDRAL ? l : FURRT_FIN_MIN_DIHEDRAL;
     return ls > 1e-3f ? l / ls : 1e3f; /* a knife edge is always a silhouette */
 }
+
+/* FORMAT.md "FINS entries": the unit normal of face t, in double precision; a face of zero
+ * area takes its corners' normals, and (0, 0, 1) when they cancel. */
+static void face_normal(const fur_view *v, uint32_t t, float out[3])
+{
+    const uint32_t *ix = &v->triangles[3 * (size_t)t];
+    const float *a = &v->positions[3 * (size_t)ix[0]], *b = &v->positions[3 * (size_t)ix[1]],
+                *c = &v->positions[3 * (size_t)ix[2]];
+    double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
+    double e2[3] = {(double)c[0] - a[0], (double)c[1] - a[1], (double)c[2] - a[2]};
+    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(len > 0) || !isfinite(len)) {
+        double s[3] = {0, 0, 0};
+        for (int k = 0; k < 3; k++)
+            for (int j = 0; j < 3; j++)
+                s[j] += v->normals[3 * (size_t)ix[k] + j];
+        len = sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+        if (!(len > 0) || !isfinite(len)) {
+            out[0] = out[1] = 0.0f;
+            out[2] = 1.0f;
+            return;
+        }
+        memcpy(n, s, sizeof n);
+    }
+    for (int j = 0; j < 3; j++)
+        out[j] = (float)(n[j] / len);
+}
+
+void furrt__fin_record(const fur_view *v, uint32_t i, furrt_fin_record *r)
+{
+    const fur_fin *f = &v->fins[i];
+    const fur_edge *e = &v->edges[f->edge];
+    memset(r, 0, sizeof *r);
+    r->edge = f->edge;
+    r->va = f->va;
+    r->vb = f->vb;
+    r->flags = f->flags;
+    face_normal(v, e->f0, r->n0);
+    if (e->f1 != FUR_NO_FACE)
+        face_normal(v, e->f1, r->n1);
+    else
+        memcpy(r->n1, r->n0, sizeof r->n1);
+    const float *pa = &v->positions[3 * (size_t)f->va], *pb = &v->positions[3 * (size_t)f->vb];
+    double d[3] = {(double)pb[0] - pa[0], (double)pb[1] - pa[1], (double)pb[2] - pa[2]};
+    r->length = (float)sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    memcpy(r->uva, &v->fur_uv[2 * (size_t)f->va], sizeof r->uva);
+    memcpy(r->uvb, &v->fur_uv[2 * (size_t)f->vb], sizeof r->uvb);
+}
+
+/* Fin records are made and uploaded this many at a time (a multiple of the cluster size). */
+#define FIN_BLOCK (256u * FURRT_FIN_CLUSTER)
 
 furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view *v)
 {
@@ -50,18 +103,32 @@ furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view
     a->clusters = furrt__alloc(&rt->allocator, sizeof *a->clusters * nc);
     a->run_first = furrt__alloc(&rt->allocator, sizeof *a->run_first * nc);
     a->run_count = furrt__alloc(&rt->allocator, sizeof *a->run_count * nc);
-    if (!a->clusters || !a->run_first || !a->run_count)
+    const uint32_t block_fins = nf < FIN_BLOCK ? nf : FIN_BLOCK;
+    furrt_fin_record *rec = furrt__alloc(&rt->allocator, sizeof *rec * block_fins);
+    if (!a->clusters || !a->run_first || !a->run_count || !rec) {
+        furrt__free(&rt->allocator, rec);
         return FURRT_ERR_NOMEM;
+    }
     const float *P = v->positions;
     static const float up[3] = {0.0f, 0.0f, 1.0f};
+    uint32_t block_first = 0;
+    glBindBuffer(GL_TEXTURE_BUFFER, a->buffers[FURRT_BUF_FINS]);
     for (uint32_t c = 0; c < nc; c++) {
         furrt_fin_cluster *cl = &a->clusters[c];
         uint32_t f0 = c * FURRT_FIN_CLUSTER, f1 = f0 + FURRT_FIN_CLUSTER;
         f1 = f1 < nf ? f1 : nf;
+        if (f0 % FIN_BLOCK == 0) {
+            /* The next block of records: made, uploaded, then read by its clusters. */
+            block_first = f0;
+            uint32_t n = nf - f0 < FIN_BLOCK ? nf - f0 : FIN_BLOCK;
+            for (uint32_t i = 0; i < n; i++)
+                furrt__fin_record(v, f0 + i, &rec[i]);
+            glBufferSubData(GL_TEXTURE_BUFFER, (GLintptr)(sizeof *rec * f0), (GLsizeiptr)(sizeof *rec * n), rec);
+        }
         float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         float sum[3] = {0, 0, 0}, dmax = 0;
         for (uint32_t i = f0; i < f1; i++) {
-            const fur_fin *f = &v->fins[i];
+            const furrt_fin_record *f = &rec[i - block_first];
             float ne[3] = {f->n0[0] + f->n1[0], f->n0[1] + f->n1[1], f->n0[2] + f->n1[2]};
             v3_normalize_or(ne, f->n0);
             for (int k = 0; k < 3; k++) {
@@ -79,7 +146,7 @@ furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view
         for (int k = 0; k < 3; k++)
             cl->center[k] = 0.5f * (lo[k] + hi[k]);
         for (uint32_t i = f0; i < f1; i++) {
-            const fur_fin *f = &v->fins[i];
+            const furrt_fin_record *f = &rec[i - block_first];
             float ne[3] = {f->n0[0] + f->n1[0], f->n0[1] + f->n1[1], f->n0[2] + f->n1[2]};
             v3_normalize_or(ne, f->n0);
             float cs = ne[0] * axis[0] + ne[1] * axis[1] + ne[2] * axis[2];
@@ -98,6 +165,8 @@ furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view
         cl->radius = sqrtf(r2) * 1.0001f + 1e-6f;
         cl->dihedral = dmax;
     }
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    furrt__free(&rt->allocator, rec);
     return FURRT_OK;
 }
 

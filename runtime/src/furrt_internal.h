@@ -14,8 +14,8 @@ enum {
     FURRT_UNIT_POS = 2, /* buffer texture over VPOS, R32F: 3 texels per vertex */
     FURRT_UNIT_NRM = 3, /* buffer texture over VNRM, R32F */
     FURRT_UNIT_TAN = 4, /* buffer texture over VTAN, RGBA32F */
-    FURRT_UNIT_FINU = 5, /* buffer texture over FINS, RGBA32UI: texel 4i = edge, va, vb, flags */
-    FURRT_UNIT_FINF = 6, /* buffer texture over FINS, RGBA32F: texels 4i+1..3 = n0|len, n1|-, uva|uvb */
+    FURRT_UNIT_FINU = 5, /* buffer texture over the fin records, RGBA32UI: texel 4i = edge, va, vb, flags */
+    FURRT_UNIT_FINF = 6, /* the same, RGBA32F: texels 4i+1..3 = n0|len, n1|-, uva|uvb (furrt_fin_record) */
     FURRT_UNIT_MSTATE = 7, /* motion: hair state (a, b, va, vb) */
     FURRT_UNIT_MDISP = 8   /* motion: world displacement per hair length, energy */
 };
@@ -156,6 +156,21 @@ GLenum furrt__gl_error(void);
 const char *furrt__gl_error_name(GLenum e);
 
 /* fins.c */
+/* What the fin vertex shader reads per fin (4 texels of 16 bytes): the FINS entry, and what
+ * FORMAT.md "FINS entries" derives from EDGE, TIDX, VPOS, VNRM and VUVF: the unit normals of
+ * the edge's faces (n1 = n0 on a boundary), the edge's length and the fur UVs of va and vb. */
+typedef struct furrt_fin_record {
+    uint32_t edge, va, vb, flags;
+    float n0[3], length;
+    float n1[3], pad; /* pad: 0 */
+    float uva[2], uvb[2];
+} furrt_fin_record;
+_Static_assert(sizeof(furrt_fin_record) == 64, "a fin record is 4 texels of 16 bytes");
+/* Fin i's record from an opened (checked) asset. */
+void furrt__fin_record(const fur_view *v, uint32_t i, furrt_fin_record *out);
+/* Makes every fin's record into the asset's fin buffer (a->buffers[FURRT_BUF_FINS], made
+ * 64 * fin_count bytes long without data), block by block, and the clusters from the same
+ * records. */
 furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view *v);
 /* Fills a->run_first/run_count with the vertex ranges of the clusters that may show a fin;
  * returns the fins in them, *runs the number of ranges. */

@@ -33,15 +33,8 @@ static void check_mesh(const char *path)
     bake_edges edges = {0};
     assert_int_equal(bake_weld_positions(m->positions, m->vertex_count, 0.0, &weld), BAKE_OK);
     assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &weld, NULL, &edges), BAKE_OK);
-    uint32_t uv_set = 0;
-    float *fake_uv = NULL;
-    if (m->uv_set_count == 0) { /* fins read UVs: give UV-less meshes zeros */
-        fake_uv = bake_calloc(m->vertex_count, 2 * sizeof(float));
-        m->uv[0] = fake_uv;
-        m->uv_set_count = 1;
-    }
     bake_fin_set fins = {0};
-    assert_int_equal(bake_fins_build(m, uv_set, &weld, &edges, 1, &fins, &err), BAKE_OK);
+    assert_int_equal(bake_fins_build(m, &weld, &edges, 1, &fins, &err), BAKE_OK);
 
     /* Triangles with two corners on one welded vertex have no edges in ours; OpenMesh refuses them. */
     uint64_t collapsed = 0;
@@ -102,11 +95,6 @@ static void check_mesh(const char *path)
     bake_fin_set_free(&fins);
     bake_edges_free(&edges);
     bake_weld_free(&weld);
-    if (fake_uv) {
-        m->uv[0] = NULL;
-        m->uv_set_count = 0;
-        bake_free(fake_uv);
-    }
     bake_mesh_free(m);
     meshes_checked++;
 }
@@ -168,14 +156,14 @@ static void test_known_topology(void **state)
     bake_error err = {0};
     assert_int_equal(bake_weld_positions(m->positions, 6, 0.0, &weld), BAKE_OK);
     assert_int_equal(bake_edges_build(m->indices, 4, &weld, NULL, &edges), BAKE_OK);
-    assert_int_equal(bake_fins_build(m, 0, &weld, &edges, 0, &fins, &err), BAKE_OK);
+    assert_int_equal(bake_fins_build(m, &weld, &edges, 0, &fins, &err), BAKE_OK);
     /* edges: 0-1 (3 faces), 0-2, 1-2, 0-3, 1-3, 0-4, 1-4, 5-2, 2-3, 3-5 */
     assert_int_equal(fins.edge_count, 10);
     assert_int_equal(fins.nonmanifold_edges, 1);
     assert_int_equal(fins.boundary_edges, 9);
     assert_int_equal(fins.fin_count, 9); /* the non-manifold edge's fin dropped by default */
     bake_fin_set_free(&fins);
-    assert_int_equal(bake_fins_build(m, 0, &weld, &edges, 1, &fins, &err), BAKE_OK);
+    assert_int_equal(bake_fins_build(m, &weld, &edges, 1, &fins, &err), BAKE_OK);
     assert_int_equal(fins.fin_count, 10);
     bake_openmesh_counts om;
     assert_int_equal(bake_openmesh_adjacency(m->indices, 4, weld.remap, weld.welded_count, &om, &err), BAKE_OK);

@@ -81,17 +81,28 @@ static void test_round_trip(void **state)
         assert_int_not_equal(v->edges[e].f1, FUR_NO_FACE);
     /* Welded: the sphere's seam column and pole fans collapse: V - E + F = 2. */
     assert_int_equal((int64_t)p->welded_count - (int64_t)p->edge_count + (int64_t)p->triangle_count, 2);
-    /* Fin normals point outward (the sphere's centre is the origin) and lengths are the edges'. */
+    /* Fin i stands on edge i (no edge is left out), between the corners of its face f0 that
+     * lie at the edge's welded ends, v0's first; a closed sphere's fins carry no flags. */
     for (uint32_t i = 0; i < p->fin_count; i++) {
         const fur_fin *f = &v->fins[i];
-        const float *pa = &v->positions[3 * f->va], *pb = &v->positions[3 * f->vb];
-        float mid[3] = {pa[0] + pb[0], pa[1] + pb[1], pa[2] + pb[2]};
-        assert_true(f->n0[0] * mid[0] + f->n0[1] * mid[1] + f->n0[2] * mid[2] > 0);
-        assert_true(f->n1[0] * mid[0] + f->n1[1] * mid[1] + f->n1[2] * mid[2] > 0);
-        float dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
-        assert_true(fabsf(sqrtf(dx * dx + dy * dy + dz * dz) - f->length) < 1e-5f);
-        assert_true(f->uva[0] == v->fur_uv[2 * f->va] && f->uvb[1] == v->fur_uv[2 * f->vb + 1]);
+        const fur_edge *e = &v->edges[f->edge];
+        assert_int_equal(f->edge, i);
+        assert_int_equal(f->flags, 0);
+        assert_int_equal(v->weld[f->va], e->v0);
+        assert_int_equal(v->weld[f->vb], e->v1);
+        int corners = 0;
+        for (int k = 0; k < 3; k++)
+            corners += (v->triangles[3 * e->f0 + k] == f->va) + (v->triangles[3 * e->f0 + k] == f->vb);
+        assert_int_equal(corners, 2);
     }
+    /* 16 bytes a fin (FORMAT.md 2.0), and no VUVM: the mesh's UVs are the fur's. */
+    for (uint32_t i = 0; i < fur_asset_chunk_count(a); i++) {
+        const fur_chunk_info *c = fur_asset_chunk(a, i);
+        if (c->type == FUR_CHUNK_FINS)
+            assert_int_equal(c->size, 16ull * p->fin_count);
+        assert_int_not_equal(c->type, FUR_CHUNK_VUVM);
+    }
+    assert_null(v->mesh_uv);
     /* The hair texture: the size asked for, a full mip chain, hairs present. */
     assert_int_equal(v->hair.width, 128);
     assert_int_equal(v->hair.levels, 8);
@@ -215,6 +226,7 @@ static void test_fix_tiles(void **state)
     fur_asset *a = NULL;
     assert_int_equal(fur_open_file(path_in("tiles.fur"), &a, NULL), FUR_OK);
     const fur_view *v = fur_asset_view(a);
+    assert_non_null(v->mesh_uv); /* the UVs differ: VUVM is written */
     for (uint32_t i = 0; i < v->params->vertex_count; i++) {
         assert_true(v->fur_uv[2 * i] >= 0.0f && v->fur_uv[2 * i] <= 1.0f);
         assert_true(v->fur_uv[2 * i + 1] >= 0.0f && v->fur_uv[2 * i + 1] <= 1.0f);
@@ -242,10 +254,11 @@ static void test_corrupted_asset(void **state)
     assert_int_equal(fur_open_memory(d, n, 0, "flip", &a, &err), FUR_ERR_CHECKSUM);
     assert_non_null(strstr(err.message, "VPOS"));
     d[off + 5] ^= 0x10;
-    d[8] = 2;
+    assert_int_equal(d[8], 2);
+    d[8] = 3;
     uint64_t c = fur_checksum(d, 56);
     memcpy(d + 56, &c, 8);
-    assert_int_equal(fur_open_memory(d, n, 0, "v2", &a, NULL), FUR_ERR_VERSION);
+    assert_int_equal(fur_open_memory(d, n, 0, "v3", &a, NULL), FUR_ERR_VERSION);
     free(d);
 }
 

@@ -345,7 +345,16 @@ static void test_bake_info_depfile(void **state)
     j = load_json("info.json");
     assert_true(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(j, "ok")));
     const cJSON *chunks = cJSON_GetObjectItemCaseSensitive(j, "chunks");
-    assert_int_equal(cJSON_GetArraySize(chunks), 13);
+    /* Format 2.0; no VUVM: the quad's UVs needed no tile shift, so they are VUVF's. */
+    const cJSON *ver = cJSON_GetObjectItemCaseSensitive(j, "version");
+    assert_int_equal((int)cJSON_GetArrayItem(ver, 0)->valuedouble, 2);
+    assert_int_equal((int)cJSON_GetArrayItem(ver, 1)->valuedouble, 0);
+    assert_int_equal(cJSON_GetArraySize(chunks), 12);
+    for (int i = 0; i < cJSON_GetArraySize(chunks); i++) {
+        const cJSON *c = cJSON_GetArrayItem(chunks, i);
+        assert_string_not_equal(cJSON_GetObjectItemCaseSensitive(c, "type")->valuestring, "VUVM");
+        assert_string_equal(cJSON_GetObjectItemCaseSensitive(c, "status")->valuestring, "ok");
+    }
     uint64_t vpos_off = (uint64_t)num_at(cJSON_GetArrayItem(chunks, 1), "offset", NULL);
     cJSON_Delete(j);
     size_t n;

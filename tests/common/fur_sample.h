@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* FINS holds params.fin_count entries (at most 6) of fins[]. */
 typedef struct fur_sample {
     fur_params params;
     float positions[4 * 3], normals[4 * 3], tangents[4 * 4], uv[4 * 2];
@@ -41,9 +42,7 @@ static inline void fur_sample_init(fur_sample *s)
         s->edges[e] = (fur_edge){E[e][0], E[e][1], E[e][2], E[e][3]};
         s->fins[e].edge = (uint32_t)e;
         s->fins[e].va = E[e][0];
-        s->fins[e].vb = E[e][1];
-        s->fins[e].length = 2.8284271f;
-        s->fins[e].n0[2] = s->fins[e].n1[2] = 1.0f;
+        s->fins[e].vb = E[e][1]; /* a corner of face f0 each; two faces: no flags */
     }
     for (size_t i = 0; i < sizeof s->hair; i++)
         s->hair[i] = (uint8_t)(i * 37u);
@@ -94,7 +93,7 @@ static inline fur_result fur_sample_write(const fur_sample *s, const char *path,
         {FUR_CHUNK_TIDX, s->triangles, sizeof s->triangles},
         {FUR_CHUNK_WELD, s->weld, sizeof s->weld},
         {FUR_CHUNK_EDGE, s->edges, sizeof s->edges},
-        {FUR_CHUNK_FINS, s->fins, sizeof s->fins},
+        {FUR_CHUNK_FINS, s->fins, sizeof s->fins[0] * (s->params.fin_count < 6 ? s->params.fin_count : 6)},
         {FUR_CHUNK_HAIR, hair, hs},
         {FUR_CHUNK_BASE, base, bs},
         {FUR_CHUNK_META, s->meta, strlen(s->meta)},

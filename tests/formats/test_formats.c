@@ -149,14 +149,20 @@ static void test_newer_major(void **state)
     (void)state;
     size_t n;
     uint8_t *d = test_slurp(path_in("a.fur"), &n);
-    d[8] = 2; /* major 2, header checksum made right: a genuine newer file */
+    assert_int_equal(d[8], 2); /* the writer writes 2.0 */
+    assert_int_equal(d[9] | d[10] | d[11], 0);
+    d[8] = 3; /* major 3, header checksum made right: a genuine newer file */
     reseal_header(d);
     fur_asset *a = NULL;
     fur_error err = {0};
     assert_int_equal(fur_open_memory(d, n, 0, "new.fur", &a, &err), FUR_ERR_VERSION);
     assert_non_null(strstr(err.message, "new.fur"));
-    assert_non_null(strstr(err.message, "2.0"));
-    d[8] = 1;
+    assert_non_null(strstr(err.message, "3.0"));
+    d[8] = 1; /* an older major (1.0 had 64-byte fins): refused as well */
+    reseal_header(d);
+    assert_int_equal(fur_open_memory(d, n, 0, "old.fur", &a, &err), FUR_ERR_VERSION);
+    assert_non_null(strstr(err.message, "1.0"));
+    d[8] = 2;
     d[10] = 7; /* a newer minor is read */
     reseal_header(d);
     assert_int_equal(fur_open_memory(d, n, 0, "minor.fur", &a, &err), FUR_OK);
@@ -441,7 +447,7 @@ static void test_truncated_while_opening(void **state)
 
 /* What FORMAT.md promises is checked even when the checksums match: META a
  * UTF-8 JSON object, PARM's reserved bytes and unknown flags zero,
- * length_variation in 0..1, EDGE sorted by (v0, v1) once each, FINS reserved 0. */
+ * length_variation in 0..1, EDGE sorted by (v0, v1) once each. */
 static fur_result write_open(const fur_sample *s, const char *name, fur_error *err)
 {
     assert_int_equal(fur_sample_write(s, path_in(name), 0, NULL, NULL), FUR_OK);
@@ -526,10 +532,119 @@ static void test_format_promises(void **state)
     s.edges[4] = s.edges[3];
     assert_int_equal(write_open(&s, "e.fur", &err), FUR_ERR_LAYOUT);
     assert_non_null(strstr(err.message, "sorted"));
+}
+
+/* FINS entries against EDGE, WELD, TIDX and PARM (FORMAT.md "FINS entries"), each written with
+ * valid checksums. The sample's fins are edge i, va = v0, vb = v1 (weld is the identity). */
+static void test_fin_records(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_error err = {0};
+    struct {
+        const char *what, *message;
+    } const cases[] = {
+        {"edge 0's f0 is face 3 (1 3 2): va 0 is not its corner", "corners of the edge's face f0"},
+        {"fin 2 flagged boundary, its edge has two faces", "flagged boundary"},
+        {"edge 5 a boundary (f1 none), fin 5 not flagged", "not flagged boundary"},
+        {"fin 3 flagged non-manifold, PARM keeps none", "non-manifold"},
+        {"fin 3 flagged boundary and non-manifold, PARM keeps them", "both boundary"},
+        {"fin 1 va and vb swapped", "weld"},
+        {"fin 4 names vertex 3 of edge 4 (1-3) as va", "weld"},
+        {"fin 1 on edge 0 again (0-1)", "each edge at most once"},
+        {"fins 1 and 2 swapped", "sorted by edge"},
+        {"fin 0 flags bit 2", "out of range"},
+        {"fin 5 edge 6 of 6", "out of range"},
+        {"fin 2 va 4 of 4", "out of range"},
+    };
+    for (int c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++) {
+        fur_sample_init(&s);
+        switch (c) {
+        case 0: s.edges[0].f0 = 3; break;
+        case 1: s.fins[2].flags = FUR_FIN_BOUNDARY; break;
+        case 2: s.edges[5].f1 = FUR_NO_FACE; break;
+        case 3: s.fins[3].flags = FUR_FIN_NONMANIFOLD; break;
+        case 4:
+            s.params.flags = FUR_PARAMS_NONMANIFOLD_FINS;
+            s.edges[3].f1 = FUR_NO_FACE;
+            s.fins[3].flags = FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD;
+            break;
+        case 5: s.fins[1].va = 2, s.fins[1].vb = 0; break;
+        case 6: s.fins[4].va = 3; break;
+        case 7: s.fins[1] = s.fins[0]; break;
+        case 8: {
+            fur_fin t = s.fins[1];
+            s.fins[1] = s.fins[2];
+            s.fins[2] = t;
+            break;
+        }
+        case 9: s.fins[0].flags = 4; break;
+        case 10: s.fins[5].edge = 6; break;
+        case 11: s.fins[2].va = 4; break;
+        }
+        fur_result r = write_open(&s, "fin.fur", &err);
+        if (r != FUR_ERR_LAYOUT || !strstr(err.message, "FINS: fin") || !strstr(err.message, cases[c].message))
+            fail_msg("%s: %s (%s)", cases[c].what, fur_result_name(r), err.message);
+    }
+    /* and what is allowed: a boundary fin on a boundary edge, a non-manifold fin where PARM keeps
+     * them, fewer fins than edges (gaps in the edge order) */
     fur_sample_init(&s);
-    s.fins[1].reserved = 1.0f;
-    assert_int_equal(write_open(&s, "f.fur", &err), FUR_ERR_LAYOUT);
-    assert_non_null(strstr(err.message, "FINS: fin 1"));
+    s.edges[5].f1 = FUR_NO_FACE;
+    s.fins[5].flags = FUR_FIN_BOUNDARY;
+    s.params.flags = FUR_PARAMS_NONMANIFOLD_FINS;
+    s.fins[3].flags = FUR_FIN_NONMANIFOLD;
+    s.fins[1] = s.fins[2];
+    s.fins[2] = s.fins[3];
+    s.fins[3] = s.fins[4];
+    s.fins[4] = s.fins[5];
+    s.params.fin_count = 5; /* the sample writes fin_count entries */
+    if (write_open(&s, "fin-ok.fur", &err) != FUR_OK)
+        fail_msg("a valid FINS refused: %s", err.message);
+}
+
+/* Every single-bit flip in every FINS entry, with the chunk, table and header checksums made
+ * right again: each is refused as a layout error (no flip leaves a record that agrees with
+ * EDGE, WELD, TIDX and PARM). */
+static void test_every_fin_bit_flip_resealed(void **state)
+{
+    (void)state;
+    size_t n;
+    uint8_t *d = test_slurp(path_in("a.fur"), &n);
+    fur_asset *a = NULL;
+    assert_int_equal(fur_open_memory(d, n, 0, "a", &a, NULL), FUR_OK);
+    uint32_t fins_entry = 0;
+    for (uint32_t i = 0; i < fur_asset_chunk_count(a); i++)
+        if (fur_asset_chunk(a, i)->type == FUR_CHUNK_FINS)
+            fins_entry = i;
+    const uint64_t off = fur_asset_chunk(a, fins_entry)->offset, size = fur_asset_chunk(a, fins_entry)->size;
+    const uint32_t count = fur_asset_chunk_count(a);
+    fur_close(a);
+    assert_int_equal(size, 6 * 16);
+    uint8_t *e = d + 64 + 32ull * fins_entry;
+    for (uint64_t byte = off; byte < off + size; byte++)
+        for (int bit = 0; bit < 8; bit++) {
+            d[byte] ^= (uint8_t)(1u << bit);
+            uint64_t c = fur_checksum(d + off, size);
+            memcpy(e + 24, &c, 8);
+            c = fur_checksum(d + 64, 32ull * count);
+            memcpy(d + 40, &c, 8);
+            reseal_header(d);
+            fur_error err = {0};
+            fur_result r = fur_open_memory(d, n, 0, "t.fur", &a, &err);
+            fur_close(a);
+            d[byte] ^= (uint8_t)(1u << bit);
+            if (r != FUR_ERR_LAYOUT || !strstr(err.message, "FINS"))
+                fail_msg("flip of bit %d in FINS byte %llu: %s (%s)", bit, (unsigned long long)(byte - off),
+                         fur_result_name(r), err.message);
+        }
+    /* restored, it opens again */
+    uint64_t c = fur_checksum(d + off, size);
+    memcpy(e + 24, &c, 8);
+    c = fur_checksum(d + 64, 32ull * count);
+    memcpy(d + 40, &c, 8);
+    reseal_header(d);
+    assert_int_equal(open_bytes(d, n), FUR_OK);
+    free(d);
 }
 
 /* fur_open_file_into: the same checks, reading into the caller's buffer. */
@@ -597,7 +712,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
         cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),
         cmocka_unit_test(test_stale_temps_removed), cmocka_unit_test(test_truncated_while_opening),
-        cmocka_unit_test(test_format_promises),
+        cmocka_unit_test(test_format_promises), cmocka_unit_test(test_fin_records),
+        cmocka_unit_test(test_every_fin_bit_flip_resealed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

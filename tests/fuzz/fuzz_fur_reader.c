@@ -37,12 +37,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     touch(v->triangles, 12ull * p->triangle_count);
     touch(v->weld, 4ull * p->vertex_count);
     touch(v->edges, 16ull * p->edge_count);
-    touch(v->fins, 64ull * p->fin_count);
+    touch(v->fins, 16ull * p->fin_count);
     /* What the reader promises: indices in range, so following them stays inside. */
     for (uint64_t i = 0; i < 3ull * p->triangle_count; i++)
         touch(v->positions + 3ull * v->triangles[i], 12);
-    for (uint64_t i = 0; i < p->fin_count; i++)
-        touch(&v->edges[v->fins[i].edge], 16);
+    for (uint64_t i = 0; i < p->fin_count; i++) {
+        const fur_fin *f = &v->fins[i];
+        const fur_edge *e = &v->edges[f->edge];
+        touch(e, 16);
+        touch(v->positions + 3ull * f->va, 12);
+        touch(v->positions + 3ull * f->vb, 12);
+        touch(v->fur_uv + 2ull * f->va, 8);
+        touch(v->triangles + 3ull * e->f0, 12);
+        if (e->f1 != FUR_NO_FACE)
+            touch(v->triangles + 3ull * e->f1, 12);
+    }
     for (uint32_t l = 0; l < v->hair.levels; l++)
         touch(v->hair.level_data[l], v->hair.level_size[l]);
     for (uint32_t l = 0; l < v->base.levels; l++)

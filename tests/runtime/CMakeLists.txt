@@ -9,6 +9,8 @@ foreach(t test_render test_runtime_api test_motion)
                ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_${t})
   target_include_directories(${t} PRIVATE ${furview_dir})
 endforeach()
+# test_runtime_api reads back the fin records the runtime derives (furrt_internal.h).
+target_include_directories(test_runtime_api PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 
 # furview --headless end to end (PNG output, sequences, exit codes, corrupt assets).
 furbake_test(test_furview SOURCES test_furview.c LIBS PkgConfig::STB_T

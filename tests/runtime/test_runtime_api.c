@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "fur/fur.h"
+#include "furrt_internal.h"
 #include "harness.h"
 
 #define SIZE 64
@@ -497,6 +498,74 @@ static void test_alpha_to_coverage(void **state)
     assert_int_equal(glGetError(), GL_NO_ERROR);
 }
 
+/* The fin records the runtime makes at load (the shader's input: FINS entries with their face
+ * normals, length and UVs) against the mesh in the asset, computed here another way: the face
+ * normal in single precision from TIDX and VPOS, pointing away from the sphere's centre. */
+static void test_fin_records_derived(void **state)
+{
+    (void)state;
+    furrt *rt = NULL;
+    furrt_error err;
+    assert_int_equal(furrt_create(&(furrt_desc){0}, &rt, &err), FURRT_OK);
+    furrt_asset *ra = NULL;
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &ra, &err), FURRT_OK);
+    fur_asset *a = NULL;
+    assert_int_equal(fur_open_file(sphere_path, &a, NULL), FUR_OK);
+    const fur_view *v = fur_asset_view(a);
+    const uint32_t F = v->params->fin_count;
+    assert_true(F > 1000);
+    furrt_fin_record *rec = calloc(F, sizeof *rec);
+    assert_non_null(rec);
+    glBindBuffer(GL_TEXTURE_BUFFER, ra->buffers[FURRT_BUF_FINS]);
+    glGetBufferSubData(GL_TEXTURE_BUFFER, 0, (GLsizeiptr)(64 * (size_t)F), rec);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    assert_int_equal(glGetError(), GL_NO_ERROR);
+    const float *P = v->positions;
+    double worst_n = 0, worst_len = 0;
+    for (uint32_t i = 0; i < F; i++) {
+        const fur_fin *f = &v->fins[i];
+        const fur_edge *e = &v->edges[f->edge];
+        const furrt_fin_record *r = &rec[i];
+        assert_int_equal(r->edge, f->edge);
+        assert_int_equal(r->va, f->va);
+        assert_int_equal(r->vb, f->vb);
+        assert_int_equal(r->flags, f->flags);
+        uint32_t faces[2] = {e->f0, e->f1 == FUR_NO_FACE ? e->f0 : e->f1};
+        const float *got[2] = {r->n0, r->n1};
+        const float *pa = &P[3 * f->va], *pb = &P[3 * f->vb];
+        for (int s = 0; s < 2; s++) {
+            const uint32_t *t = &v->triangles[3 * faces[s]];
+            const float *p0 = &P[3 * t[0]], *p1 = &P[3 * t[1]], *p2 = &P[3 * t[2]];
+            float u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+            float w[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+            float n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+            float l = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            assert_true(l > 0);
+            float c[3] = {p0[0] + p1[0] + p2[0], p0[1] + p1[1] + p2[1], p0[2] + p1[2] + p2[2]};
+            assert_true(n[0] * c[0] + n[1] * c[1] + n[2] * c[2] > 0); /* outward: the mesh is CCW */
+            for (int k = 0; k < 3; k++) {
+                double d = fabs((double)got[s][k] - n[k] / l);
+                worst_n = d > worst_n ? d : worst_n;
+            }
+        }
+        float dx = pb[0] - pa[0], dy = pb[1] - pa[1], dz = pb[2] - pa[2];
+        double len = sqrtf(dx * dx + dy * dy + dz * dz);
+        double dl = fabs(r->length - len) / len;
+        worst_len = dl > worst_len ? dl : worst_len;
+        assert_true(r->uva[0] == v->fur_uv[2 * f->va] && r->uva[1] == v->fur_uv[2 * f->va + 1]);
+        assert_true(r->uvb[0] == v->fur_uv[2 * f->vb] && r->uvb[1] == v->fur_uv[2 * f->vb + 1]);
+        assert_true(r->pad == 0.0f);
+    }
+    print_message("%u fin records: normals within %.2g, lengths within %.2g (relative)\n", F, worst_n,
+                  worst_len);
+    assert_true(worst_n < 1e-5);
+    assert_true(worst_len < 1e-6);
+    free(rec);
+    fur_close(a);
+    furrt_asset_destroy(rt, ra);
+    furrt_destroy(rt);
+}
+
 static void test_no_context(void **state)
 {
     (void)state;
@@ -533,6 +602,7 @@ int main(int argc, char **argv)
     ledger_install();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_gl_object_released),
+        cmocka_unit_test(test_fin_records_derived),
         cmocka_unit_test(test_corrupt_assets_refused),
         cmocka_unit_test(test_memory_asset_and_allocator),
         cmocka_unit_test(test_parameters_clamped_and_logged),

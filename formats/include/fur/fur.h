@@ -35,7 +35,7 @@
 extern "C" {
 #endif
 
-#define FUR_VERSION_MAJOR 1
+#define FUR_VERSION_MAJOR 2
 #define FUR_VERSION_MINOR 0
 #define FUR_HEADER_SIZE 64u
 #define FUR_TABLE_ENTRY_SIZE 32u
@@ -107,12 +107,11 @@ typedef struct fur_edge {
     uint32_t v0, v1, f0, f1;
 } fur_edge;
 
+/* A fin names its edge and the edge's two vertices as face f0 has them; its face normals,
+ * length and UVs follow from EDGE, TIDX, VPOS and VUVF (FORMAT.md "FINS entries"). */
 enum { FUR_FIN_BOUNDARY = 1u << 0, FUR_FIN_NONMANIFOLD = 1u << 1 };
 typedef struct fur_fin {
     uint32_t edge, va, vb, flags;
-    float n0[3], length;
-    float n1[3], reserved;
-    float uva[2], uvb[2];
 } fur_fin;
 
 enum { FUR_TEXTURE_RG8 = 1, FUR_TEXTURE_RGBA8 = 2 };
@@ -127,7 +126,7 @@ typedef struct fur_texture {
 #ifndef __cplusplus
 _Static_assert(sizeof(fur_params) == 128, "PARM is 128 bytes");
 _Static_assert(sizeof(fur_edge) == 16, "EDGE entries are 16 bytes");
-_Static_assert(sizeof(fur_fin) == 64, "FINS entries are 64 bytes");
+_Static_assert(sizeof(fur_fin) == 16, "FINS entries are 16 bytes");
 #endif
 
 typedef struct fur_chunk_info {
@@ -141,7 +140,7 @@ typedef struct fur_asset fur_asset;
 /* Typed pointers into an opened asset (valid until fur_close). Optional chunks are NULL. */
 typedef struct fur_view {
     const fur_params *params;
-    const float *positions, *normals, *tangents, *fur_uv, *mesh_uv;
+    const float *positions, *normals, *tangents, *fur_uv, *mesh_uv; /* mesh_uv: NULL when VUVM is absent (= fur_uv) */
     const uint32_t *triangles, *weld;
     const fur_edge *edges;
     const fur_fin *fins;

@@ -3,8 +3,10 @@
  * WHAT IT DOES
  *   Loads a .fur asset (formats/FORMAT.md) through the checked formats/ reader and
  *   uploads it to OpenGL straight from the bytes read (a file is read, not mapped):
- *   vertex buffers, the fin records and the two textures, with no per-vertex work on the
- *   CPU. Each furrt_draw() then
+ *   vertex buffers and the two textures, with no per-vertex work on the CPU; the fin
+ *   records (the asset's FINS entries with their face normals, edge length and UVs,
+ *   derived from the mesh chunks as FORMAT.md says) are made in the one CPU pass at
+ *   load (below). Each furrt_draw() then
  *   draws, in this order:
  *     1. the opaque base mesh (depth writes on);
  *     2. fins, in one draw: a strip of quads per FINS record (one while the hairs stand
@@ -15,7 +17,7 @@
  *        in only near the silhouette (edge normal against the view direction), so fins
  *        and shells never show the same hair twice. Fins facing the viewer are dropped:
  *        clusters of 8 fins by a CPU test per frame against bounds computed once at
- *        load (a read over FINS and VPOS: the one CPU pass at load, because a software GL
+ *        load (in the pass over FINS, EDGE, TIDX and VPOS that makes the fin records, because a software GL
  *        cannot afford the fin vertex shader for every fin), single fins in the vertex
  *        shader; they cost no fragments. The fins go before the shells: they fill the
  *        gaps between the shells where those are seen edge-on, and the shells in front
