@@ -1,5 +1,5 @@
 /* fur_inspect.c — a lenient look at a .fur file for tools, beside the strict open. */
-#define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE
 #include "fur/fur.h"
 #include "fur_internal.h"
 
@@ -10,6 +10,37 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* The whole file into an aligned buffer, as it is now (it may have changed size since it was
+ * first looked at); *d (capacity cap) grows when needed. 0, or -1 with errno set. */
+static int read_all(int fd, uint8_t **d, uint64_t *cap, uint64_t *n)
+{
+    *n = 0;
+    for (;;) {
+        if (*n == *cap) {
+            uint64_t c = *cap ? *cap * 2 : 1u << 16;
+            uint8_t *nd = fur_buffer_alloc(c);
+            if (!nd) {
+                errno = ENOMEM;
+                return -1;
+            }
+            if (*n)
+                memcpy(nd, *d, (size_t)*n);
+            free(*d);
+            *d = nd;
+            *cap = c;
+        }
+        uint64_t want = *cap - *n;
+        ssize_t k = pread(fd, *d + *n, want > (1u << 30) ? (1u << 30) : (size_t)want, (off_t)*n);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k < 0)
+            return -1;
+        if (k == 0)
+            return 0;
+        *n += (uint64_t)k;
+    }
+}
 
 fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *err)
 {
@@ -25,39 +56,38 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
         close(fd);
         return fur_set_error(err, FUR_ERR_IO, "%s: %s", path, dir ? "is a directory" : "not a regular file");
     }
-    FILE *f = fdopen(fd, "rb");
-    if (!f) {
+    /* One buffer of the file's size, filled once by the checked read (each block hashed and
+     * scanned while in cache, on two threads for large files): a whole asset costs one read,
+     * and every chunk's checksum is then known to match. Only a broken one is read again, as
+     * it is, for the lenient look below and the verdict on those bytes. */
+    uint64_t cap = (uint64_t)st.st_size, n = cap;
+    uint8_t *d = fur_buffer_alloc(cap);
+    if (!d) {
         close(fd);
-        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory for %llu bytes", path, (unsigned long long)cap);
     }
-    uint8_t *d = NULL;
-    size_t n = 0, cap = 0;
-    for (;;) {
-        if (n == cap) {
-            cap = cap ? cap * 2 : 1 << 16;
-            uint8_t *nd = realloc(d, cap);
-            if (!nd) {
-                free(d);
-                fclose(f);
-                return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
-            }
-            d = nd;
-        }
-        size_t k = fread(d + n, 1, cap - n, f);
-        n += k;
-        if (k == 0)
-            break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(d);
-        return fur_set_error(err, FUR_ERR_IO, "%s: read failed", path);
-    }
-    out->actual_size = n;
     fur_asset *a = NULL;
-    out->verdict = fur_open_memory(d, n, 0, path, &a, &out->verdict_error);
+    out->verdict = fur_open_fd_into(fd, path, n, d, &a, &out->verdict_error);
     fur_close(a);
+    int whole = out->verdict == FUR_OK;
+    if (!whole) {
+        int rc = read_all(fd, &d, &cap, &n);
+        if (rc != 0) {
+            int e = errno;
+            free(d);
+            close(fd);
+            return fur_set_error(err, e == ENOMEM ? FUR_ERR_NOMEM : FUR_ERR_IO, "%s: read failed: %s", path,
+                                 strerror(e));
+        }
+        memset(&out->verdict_error, 0, sizeof out->verdict_error);
+        out->verdict = fur_open_memory(d, (size_t)n, FUR_OPEN_NO_COPY, path, &a, &out->verdict_error);
+        fur_close(a);
+    }
+    close(fd);
+    out->actual_size = n;
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+    whole = 0; /* the reader ignores checksums there: hash each chunk below */
+#endif
 
     static const uint8_t magic[8] = {0x89, 'F', 'U', 'R', '\r', '\n', 0x1a, '\n'};
     if (n >= FUR_HEADER_SIZE && memcmp(d, magic, 8) == 0) {
@@ -92,7 +122,8 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
                 out->chunk_status[i] = FUR_CHUNK_OUT_OF_BOUNDS;
                 continue;
             }
-            out->chunk_status[i] = fur_checksum(d + c->offset, (size_t)c->size) == c->checksum
+            /* A whole asset's chunks were each hashed by the checked read and matched. */
+            out->chunk_status[i] = whole || fur_checksum(d + c->offset, (size_t)c->size) == c->checksum
                                        ? FUR_CHUNK_OK : FUR_CHUNK_BAD_CHECKSUM;
             if (c->type == FUR_CHUNK_PARM && c->size == sizeof(fur_params)) {
                 memcpy(&out->params, d + c->offset, sizeof out->params);

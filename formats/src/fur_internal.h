@@ -35,6 +35,15 @@ fur_result fur_set_error(fur_error *err, fur_result code, const char *fmt, ...)
 #endif
     ;
 
+/* A buffer for a whole file's bytes: 64-byte aligned, at least size bytes (NULL when out of
+ * memory or too large); free() frees it. Large ones ask for transparent huge pages. */
+void *fur_buffer_alloc(uint64_t size);
+
+/* fur_open_file_into on a regular file the caller has open (fd stays the caller's) and whose
+ * size it has taken: the same checks, reading into buffer (64-byte aligned, size bytes). */
+fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
+                            fur_error *err);
+
 /* Tests only: called by fur_open_file / fur_open_file_into right after the
  * file's size is taken (to truncate the file there). NULL in every program. */
 extern void (*fur_test_hook_after_size)(int fd, const char *path);

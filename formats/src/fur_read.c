@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -829,7 +830,7 @@ fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const 
     if ((flags & FUR_OPEN_NO_COPY) && ((uintptr_t)data % FUR_CHUNK_ALIGN) == 0) {
         a->bytes = data;
     } else {
-        a->owned = aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1));
+        a->owned = fur_buffer_alloc(size);
         if (!a->owned) {
             free(a);
             return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name ? name : "(memory)");
@@ -840,6 +841,26 @@ fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const 
     }
     a->size = size;
     return finish(a, name, out, err);
+}
+
+/* Reading a file into fresh memory costs a page fault per 4 KiB page, and on virtual machines
+ * those faults can cost more than the copy and the checks together (a 120 MB asset: over a
+ * second of faults, 50 ms on 2 MiB pages). Buffers of at least 4 MiB are 2 MiB aligned and
+ * asked to be backed by transparent huge pages; where there are none, nothing changes. */
+#define HUGE_PAGE (2u << 20)
+void *fur_buffer_alloc(uint64_t size)
+{
+    if (size >= SIZE_MAX - HUGE_PAGE)
+        return NULL;
+    if (size < 2 * HUGE_PAGE)
+        return aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1));
+    const size_t n = ((size_t)size + HUGE_PAGE - 1) & ~(size_t)(HUGE_PAGE - 1);
+    void *p = aligned_alloc(HUGE_PAGE, n);
+#ifdef MADV_HUGEPAGE
+    if (p)
+        (void)madvise(p, n, MADV_HUGEPAGE); /* advice only: without THP the pages are 4 KiB */
+#endif
+    return p;
 }
 
 /* Opens path for reading: a regular file, its size taken once (then the test hook). */
@@ -894,7 +915,7 @@ fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err)
     if (r != FUR_OK)
         return r;
     fur_asset *a = calloc(1, sizeof *a);
-    void *buf = size < SIZE_MAX - 64 ? aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1)) : NULL;
+    void *buf = fur_buffer_alloc(size);
     if (!a || !buf) {
         free(a);
         free(buf);
@@ -932,6 +953,27 @@ fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, f
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
     }
     a->fd = fd;
+    a->fill = buffer;
+    a->bytes = buffer;
+    a->size = size;
+    return read_checked(a, path, out, err);
+}
+
+fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
+                            fur_error *err)
+{
+    if (!path || !out || !buffer || (uintptr_t)buffer % FUR_CHUNK_ALIGN || fd < 0)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_fd_into: bad arguments");
+    *out = NULL;
+    fur_asset *a = calloc(1, sizeof *a);
+    if (!a)
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
+    int own = fcntl(fd, F_DUPFD_CLOEXEC, 0); /* the asset closes its own */
+    if (own < 0) {
+        free(a);
+        return fur_set_error(err, FUR_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+    }
+    a->fd = own;
     a->fill = buffer;
     a->bytes = buffer;
     a->size = size;

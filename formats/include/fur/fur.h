@@ -174,9 +174,12 @@ uint16_t fur_asset_minor_version(const fur_asset *asset);
 const uint8_t *fur_asset_bytes(const fur_asset *asset, uint64_t *size);
 
 /* Inspection for tools (furbake info): what a file says about itself, even when
- * it is broken. Reads the header and as much of the table as lies inside the
- * file, checks each chunk's bounds and checksum on its own, and runs the full
- * open (fur_open_memory) for the verdict. Never hands out chunk pointers. */
+ * it is broken. The verdict is the full open's: the file is read once, into one
+ * buffer of its size, with the checks of fur_open_file_into (a whole asset then
+ * needs nothing more: every chunk's checksum matched). A broken one is read
+ * again as it is, judged by fur_open_memory on those bytes, and looked at
+ * leniently: the header, as much of the table as lies inside the file, each
+ * chunk's bounds and checksum on its own. Never hands out chunk pointers. */
 enum { FUR_CHUNK_OK = 0, FUR_CHUNK_BAD_CHECKSUM, FUR_CHUNK_OUT_OF_BOUNDS };
 typedef struct fur_inspection {
     fur_result verdict;          /* what fur_open would say */
