@@ -1,5 +1,7 @@
 // image_bridge.cpp — bake/image.h over OpenImageIO. Converts pixels to RGBA8;
 // no other logic. Every exception is caught and returned as a result code.
+// Built as a module of its own, which src/image_module.c loads on the first
+// image call (bake_image_X calls bake_image_bridge_X).
 #include "bake/image.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -174,7 +176,7 @@ bool png_clean(const uint8_t *d, size_t n, std::vector<uint8_t> &out, std::strin
 
 } // namespace
 
-extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height,
+extern "C" bake_result bake_image_bridge_load(const char *path, uint32_t *width, uint32_t *height,
                                        uint8_t **rgba, bake_error *err)
 {
     *rgba = nullptr;
@@ -207,7 +209,7 @@ extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32
     }
 }
 
-extern "C" bake_result bake_image_load_memory(const void *data, size_t size, const char *name,
+extern "C" bake_result bake_image_bridge_load_memory(const void *data, size_t size, const char *name,
                                               uint32_t *width, uint32_t *height, uint8_t **rgba,
                                               bake_error *err)
 {
@@ -247,7 +249,7 @@ extern "C" bake_result bake_image_load_memory(const void *data, size_t size, con
     }
 }
 
-extern "C" bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t height,
+extern "C" bake_result bake_image_bridge_write_png(const char *path, uint32_t width, uint32_t height,
                                             const uint8_t *rgba, bake_error *err)
 {
     if (!path || !rgba || width == 0 || height == 0)

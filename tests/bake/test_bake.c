@@ -1,5 +1,6 @@
-/* test_bake.c — bake_asset(): round trip, determinism, refusal, fix-tiles, corruption. */
-#define _POSIX_C_SOURCE 200809L
+/* test_bake.c — bake_asset(): round trip, determinism, refusal, fix-tiles, corruption, the
+ * image library loaded only when an image is read or written. */
+#define _GNU_SOURCE
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,10 +11,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <link.h>
 #include <sys/stat.h>
 
 #include "bake/bake.h"
 #include "bake/asset.h"
+#include "bake/image.h"
 #include "fur/fur.h"
 #include "testutil.h"
 
@@ -262,6 +265,46 @@ static void test_corrupted_asset(void **state)
     free(d);
 }
 
+static int find_oiio(struct dl_phdr_info *info, size_t size, void *found)
+{
+    (void)size;
+    if (info->dlpi_name && strstr(info->dlpi_name, "libOpenImageIO"))
+        *(int *)found = 1;
+    return 0;
+}
+
+static int oiio_loaded(void)
+{
+    int found = 0;
+    dl_iterate_phdr(find_oiio, &found);
+    return found;
+}
+
+/* OpenImageIO (and what it loads) is not part of a process until an image is read or written:
+ * a bake without images leaves it out; --write-maps brings it in, and its PNGs read back. Runs
+ * first: nothing in this process has touched an image yet. */
+static void test_image_library_on_first_use(void **state)
+{
+    (void)state;
+    assert_false(oiio_loaded());
+    bake_mesh *m = sphere(12);
+    bake_desc d = small_desc();
+    assert_int_equal(bake_asset(m, &d, path_in("noimage.fur"), NULL, NULL, NULL), BAKE_OK);
+    assert_false(oiio_loaded());
+    mkdir(path_in("maps"), 0755);
+    d.write_maps_dir = path_in("maps");
+    bake_error err = {0};
+    assert_int_equal(bake_asset(m, &d, path_in("maps.fur"), NULL, NULL, &err), BAKE_OK);
+    assert_true(oiio_loaded());
+    uint32_t w = 0, h = 0;
+    uint8_t *rgba = NULL;
+    assert_int_equal(bake_image_load(path_in("maps/base.png"), &w, &h, &rgba, &err), BAKE_OK);
+    assert_int_equal(w, 128);
+    assert_int_equal(h, 128);
+    bake_free(rgba);
+    bake_mesh_free(m);
+}
+
 int main(int argc, char **argv)
 {
     snprintf(work, sizeof work, "%s", argc > 1 ? argv[1] : "bake-work");
@@ -270,6 +313,7 @@ int main(int argc, char **argv)
     if (system(cmd) != 0)
         return 1;
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_image_library_on_first_use),
         cmocka_unit_test(test_round_trip),      cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_refuses_invalid), cmocka_unit_test(test_fix_tiles),
         cmocka_unit_test(test_corrupted_asset),

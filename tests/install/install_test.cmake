@@ -20,6 +20,14 @@ execute_process(COMMAND ${prefix}/bin/furbake bake builtin:sphere:24 -o ${asset}
 if(rc)
   message(FATAL_ERROR "the installed furbake could not bake: ${rc}")
 endif()
+# Images go through the installed image module (loaded from beside the installed libbake).
+file(MAKE_DIRECTORY ${WORK_DIR}/maps)
+execute_process(COMMAND ${prefix}/bin/furbake bake builtin:sphere:12 -o ${WORK_DIR}/maps.fur --hair-size 64
+                        --write-maps ${WORK_DIR}/maps -q
+                RESULT_VARIABLE rc)
+if(rc OR NOT EXISTS ${WORK_DIR}/maps/base.png)
+  message(FATAL_ERROR "the installed furbake could not write its maps: ${rc}")
+endif()
 set(flags "")
 if(SANITIZE)
   set(flags "-fsanitize=address,undefined")

@@ -1,0 +1,100 @@
+/* image_module.c — bake/image.h: the OpenImageIO bridge (import/image_bridge.cpp) lives in a
+ * module beside this library, loaded on the first image call. Linked in, OpenImageIO and the
+ * hundreds of libraries it needs (codecs, OpenCV, ...) were loaded with every program using
+ * libbake, before main: over a second and 130 MB for `furbake info` or `validate` on a mesh
+ * without images. */
+#define _GNU_SOURCE
+#include "bake/image.h"
+
+#include <dlfcn.h>
+#include <limits.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <string.h>
+
+#ifndef BAKE_IMAGE_MODULE
+#error "BAKE_IMAGE_MODULE: the image module's file name (libbake/CMakeLists.txt)"
+#endif
+
+typedef bake_result (*load_fn)(const char *, uint32_t *, uint32_t *, uint8_t **, bake_error *);
+typedef bake_result (*load_memory_fn)(const void *, size_t, const char *, uint32_t *, uint32_t *,
+                                      uint8_t **, bake_error *);
+typedef bake_result (*write_png_fn)(const char *, uint32_t, uint32_t, const uint8_t *, bake_error *);
+
+static struct {
+    load_fn load;
+    load_memory_fn load_memory;
+    write_png_fn write_png;
+    char why[PATH_MAX + 256]; /* why the module is not there */
+} bridge;
+static pthread_once_t bridge_once = PTHREAD_ONCE_INIT;
+
+static void *symbol(void *h, const char *name)
+{
+    void *p = dlsym(h, name);
+    if (!p && !bridge.why[0])
+        snprintf(bridge.why, sizeof bridge.why, "%s: no %s", BAKE_IMAGE_MODULE, name);
+    return p;
+}
+
+static void bridge_load(void)
+{
+    /* The module lies in this library's folder (build tree and install alike). */
+    Dl_info self;
+    if (!dladdr((const void *)&bridge, &self) || !self.dli_fname) {
+        snprintf(bridge.why, sizeof bridge.why, "cannot find libbake's own path");
+        return;
+    }
+    const char *slash = strrchr(self.dli_fname, '/');
+    char path[PATH_MAX];
+    snprintf(path, sizeof path, "%.*s%s", slash ? (int)(slash - self.dli_fname + 1) : 0, self.dli_fname,
+             BAKE_IMAGE_MODULE);
+    /* The module calls back into this library (bake_error_set, bake_malloc): put it in the
+     * global scope even when it was itself opened RTLD_LOCAL (the handle is kept). */
+    (void)dlopen(self.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL);
+    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        const char *e = dlerror();
+        snprintf(bridge.why, sizeof bridge.why, "%s", e ? e : path);
+        return;
+    }
+    void *load = symbol(h, "bake_image_bridge_load"), *load_memory = symbol(h, "bake_image_bridge_load_memory"),
+         *write_png = symbol(h, "bake_image_bridge_write_png");
+    if (!load || !load_memory || !write_png)
+        return;
+    memcpy(&bridge.load, &load, sizeof load); /* object to function pointer: POSIX allows it */
+    memcpy(&bridge.load_memory, &load_memory, sizeof load_memory);
+    memcpy(&bridge.write_png, &write_png, sizeof write_png);
+}
+
+static int bridge_ready(const char *what, bake_error *err, bake_result *r)
+{
+    pthread_once(&bridge_once, bridge_load);
+    if (bridge.load && bridge.load_memory && bridge.write_png)
+        return 1;
+    *r = bake_error_set(err, BAKE_ERR_INTERNAL, "%s: the image reader cannot be loaded: %s", what, bridge.why);
+    return 0;
+}
+
+bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height, uint8_t **rgba,
+                            bake_error *err)
+{
+    bake_result r;
+    return bridge_ready(path ? path : "image", err, &r) ? bridge.load(path, width, height, rgba, err) : r;
+}
+
+bake_result bake_image_load_memory(const void *data, size_t size, const char *name, uint32_t *width,
+                                   uint32_t *height, uint8_t **rgba, bake_error *err)
+{
+    bake_result r;
+    return bridge_ready(name ? name : "image", err, &r)
+               ? bridge.load_memory(data, size, name, width, height, rgba, err)
+               : r;
+}
+
+bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t height, const uint8_t *rgba,
+                                 bake_error *err)
+{
+    bake_result r;
+    return bridge_ready(path ? path : "image", err, &r) ? bridge.write_png(path, width, height, rgba, err) : r;
+}
