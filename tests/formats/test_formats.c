@@ -647,6 +647,80 @@ static void test_every_fin_bit_flip_resealed(void **state)
     free(d);
 }
 
+static fur_result add_big_optional(fur_writer *w, void *user)
+{
+    (void)user;
+    static uint8_t big[200000];
+    for (size_t i = 0; i < sizeof big; i++)
+        big[i] = (uint8_t)(i * 7u + 1u);
+    return fur_writer_add(w, FUR_FOURCC('X', 'B', 'I', 'G'), 0, big, sizeof big, NULL);
+}
+
+/* fur_inspect_file: a whole asset (every chunk ok, PARM and META read), one with a chunk's byte
+ * flipped (that chunk bad, the rest ok, the reader's verdict), one cut short (the chunks past
+ * the end out of bounds, the verdict truncated). */
+static void test_inspect(void **state)
+{
+    (void)state;
+    size_t n;
+    uint8_t *d = test_slurp(path_in("a.fur"), &n);
+    fur_inspection in;
+    fur_error err = {0};
+    assert_int_equal(fur_inspect_file(path_in("a.fur"), &in, &err), FUR_OK);
+    assert_int_equal(in.verdict, FUR_OK);
+    assert_int_equal(in.actual_size, n);
+    assert_int_equal(in.file_size, n);
+    assert_int_equal(in.major, 2);
+    assert_int_equal(in.chunk_count, 13);
+    for (uint32_t i = 0; i < in.chunk_count; i++)
+        assert_int_equal(in.chunk_status[i], FUR_CHUNK_OK);
+    assert_true(in.has_params);
+    assert_int_equal(in.params.fin_count, 6);
+    assert_string_equal(in.meta, "{\"tool\":\"test\"}");
+    const uint64_t vnrm = in.chunks[2].offset, last = in.chunks[12].offset;
+    assert_int_equal(in.chunks[2].type, FUR_CHUNK_VNRM);
+    fur_inspection_free(&in);
+
+    d[vnrm + 1] ^= 0x20;
+    spit(path_in("i-flip.fur"), d, n);
+    d[vnrm + 1] ^= 0x20;
+    assert_int_equal(fur_inspect_file(path_in("i-flip.fur"), &in, &err), FUR_OK);
+    assert_int_equal(in.verdict, FUR_ERR_CHECKSUM);
+    assert_non_null(strstr(in.verdict_error.message, "VNRM"));
+    for (uint32_t i = 0; i < in.chunk_count; i++)
+        assert_int_equal(in.chunk_status[i], i == 2 ? FUR_CHUNK_BAD_CHECKSUM : FUR_CHUNK_OK);
+    fur_inspection_free(&in);
+
+    spit(path_in("i-cut.fur"), d, (size_t)last + 2);
+    assert_int_equal(fur_inspect_file(path_in("i-cut.fur"), &in, &err), FUR_OK);
+    assert_int_equal(in.verdict, FUR_ERR_TRUNCATED);
+    assert_int_equal(in.actual_size, last + 2);
+    assert_int_equal(in.chunk_count, 13);
+    assert_int_equal(in.chunk_status[11], FUR_CHUNK_OK);
+    assert_int_equal(in.chunk_status[12], FUR_CHUNK_OUT_OF_BOUNDS);
+    fur_inspection_free(&in);
+    assert_int_equal(fur_inspect_file(work, &in, &err), FUR_ERR_IO);
+    free(d);
+
+    /* A table checksum mismatch stops the checked read after the table: the chunks behind it,
+     * a large one far past the first read included, are still each judged on their bytes. */
+    fur_sample s;
+    fur_sample_init(&s);
+    assert_int_equal(fur_sample_write(&s, path_in("i-big.fur"), 0, add_big_optional, NULL), FUR_OK);
+    d = test_slurp(path_in("i-big.fur"), &n);
+    assert_true(n > 200000);
+    d[64 + 24] ^= 1; /* chunk 0's checksum in the table */
+    spit(path_in("i-big.fur"), d, n);
+    assert_int_equal(fur_inspect_file(path_in("i-big.fur"), &in, &err), FUR_OK);
+    assert_int_equal(in.verdict, FUR_ERR_TABLE);
+    assert_int_equal(in.chunk_count, 14);
+    assert_int_equal(in.chunks[13].type, FUR_FOURCC('X', 'B', 'I', 'G'));
+    for (uint32_t i = 0; i < in.chunk_count; i++)
+        assert_int_equal(in.chunk_status[i], i == 0 ? FUR_CHUNK_BAD_CHECKSUM : FUR_CHUNK_OK);
+    fur_inspection_free(&in);
+    free(d);
+}
+
 /* fur_open_file_into: the same checks, reading into the caller's buffer. */
 static void test_open_into_buffer(void **state)
 {
@@ -713,7 +787,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),
         cmocka_unit_test(test_stale_temps_removed), cmocka_unit_test(test_truncated_while_opening),
         cmocka_unit_test(test_format_promises), cmocka_unit_test(test_fin_records),
-        cmocka_unit_test(test_every_fin_bit_flip_resealed),
+        cmocka_unit_test(test_every_fin_bit_flip_resealed), cmocka_unit_test(test_inspect),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
