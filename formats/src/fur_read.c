@@ -424,7 +424,7 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_
     fur_hasher h;
     fur_hasher_reset(&h);
     int ok = 1;
-    /* 64 KiB: a multiple of every record size (4, 12, 16), and small enough that a
+    /* 64 KiB: a multiple of every record size the scan reads (4, 16), and small enough that a
      * block just read stays in cache for the hash and the scan. */
     const uint64_t block = 1u << 16;
     for (uint64_t o = 0; o < c->size; o += block) {
