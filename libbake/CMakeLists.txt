@@ -12,6 +12,7 @@
 # Tests and benchmarks of internals link bake_objects.
 file(GLOB bake_c_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.c)
 file(GLOB bake_bridge_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/import/*.cpp)
+list(REMOVE_ITEM bake_bridge_sources ${CMAKE_CURRENT_SOURCE_DIR}/import/image_bridge.cpp)
 
 find_package(draco REQUIRED CONFIG)
 find_package(OpenMesh REQUIRED CONFIG)
@@ -19,11 +20,25 @@ find_package(cJSON REQUIRED CONFIG)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(nlohmann_json REQUIRED CONFIG)
 
+# OpenImageIO, with the hundreds of libraries it loads (over a second and 130 MB before main
+# on a 2-core VM), is a module of its own beside the library, loaded on the first image call
+# (src/io/image_module.c): programs that read no image do not pay for it. It gets the
+# library's error and allocation functions when it is loaded (they are hidden).
+add_library(bake_image MODULE ${CMAKE_CURRENT_SOURCE_DIR}/import/image_bridge.cpp)
+set_target_properties(bake_image PROPERTIES OUTPUT_NAME furbake_image
+  SUFFIX ".so.${PROJECT_VERSION}" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+furbake_target(bake_image)
+target_include_directories(bake_image PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                              ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+target_link_libraries(bake_image PRIVATE PkgConfig::OIIO)
+
 add_library(bake_objects OBJECT ${bake_c_sources} ${bake_bridge_sources})
 furbake_target(bake_objects)
 set_target_properties(bake_objects PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_compile_definitions(bake_objects PRIVATE FURBAKE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(bake_objects PRIVATE FURBAKE_VERSION="${PROJECT_VERSION}"
+  BAKE_IMAGE_MODULE="$<TARGET_FILE_NAME:bake_image>")
+add_dependencies(bake_objects bake_image)
 target_include_directories(bake_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/core>
@@ -35,8 +50,8 @@ target_include_directories(bake_objects SYSTEM PRIVATE /usr/include/cjson)
 # Debian's libdraco.so exports its own copy of tinygltf's symbols: link the
 # static archive so our tinygltf (built with Draco in gltf_bridge.cpp) is the one used.
 target_link_libraries(bake_objects PUBLIC
-  furbake::formats draco::draco_static OpenMeshCore PkgConfig::OIIO nlohmann_json::nlohmann_json
-  xxhash cjson Threads::Threads m)
+  furbake::formats draco::draco_static OpenMeshCore nlohmann_json::nlohmann_json
+  xxhash cjson Threads::Threads ${CMAKE_DL_LIBS} m)
 
 add_library(bake SHARED $<TARGET_OBJECTS:bake_objects>)
 add_library(furbake::bake ALIAS bake)
@@ -47,7 +62,7 @@ target_include_directories(bake
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bake PRIVATE
-  furbake::formats draco::draco_static OpenMeshCore PkgConfig::OIIO xxhash cjson Threads::Threads m)
+  furbake::formats draco::draco_static OpenMeshCore xxhash cjson Threads::Threads ${CMAKE_DL_LIBS} m)
 # Only the BAKE_API functions leave the library: the version script hides what
 # hidden visibility cannot reach (libstdc++ template instances, the Draco archive).
 target_link_options(bake PRIVATE
@@ -57,6 +72,7 @@ set_property(TARGET bake APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 install(TARGETS bake EXPORT furbakeTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS bake_image LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/bake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # Relocatable: the prefix is found from the .pc file's own place.
 file(RELATIVE_PATH pc_to_prefix /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)

@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -384,7 +385,7 @@ static int scan_kind(uint32_t type, uint64_t size, const scan_counts *n)
     if (type == FUR_CHUNK_TIDX && size == 12 * n->T) return SCAN_TIDX;
     if (type == FUR_CHUNK_WELD && size == 4 * n->V) return SCAN_WELD;
     if (type == FUR_CHUNK_EDGE && size == 16 * n->E) return SCAN_EDGE;
-    if (type == FUR_CHUNK_FINS && size % 64 == 0) return SCAN_FINS;
+    if (type == FUR_CHUNK_FINS && size % 16 == 0) return SCAN_FINS;
     return SCAN_NONE;
 }
 
@@ -406,7 +407,7 @@ static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const scan_cou
                    ((e[i].f1 >= n->T) & (e[i].f1 != FUR_NO_FACE));
     } else if (kind == SCAN_FINS) {
         const fur_fin *f = (const fur_fin *)(const void *)p;
-        for (uint64_t i = 0; i < bytes / 64; i++)
+        for (uint64_t i = 0; i < bytes / 16; i++)
             bad |= (f[i].edge >= n->E) | (f[i].va >= n->V) | (f[i].vb >= n->V) | ((f[i].flags & ~3u) != 0);
     }
     return !bad;
@@ -423,7 +424,7 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_
     fur_hasher h;
     fur_hasher_reset(&h);
     int ok = 1;
-    /* 64 KiB: a multiple of every record size (4, 16, 64), and small enough that a
+    /* 64 KiB: a multiple of every record size the scan reads (4, 16), and small enough that a
      * block just read stays in cache for the hash and the scan. */
     const uint64_t block = 1u << 16;
     for (uint64_t o = 0; o < c->size; o += block) {
@@ -552,14 +553,14 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     static const struct { uint32_t type; uint64_t per; char count; } sized[] = {
         {FUR_CHUNK_VPOS, 12, 'V'}, {FUR_CHUNK_VNRM, 12, 'V'}, {FUR_CHUNK_VTAN, 16, 'V'},
         {FUR_CHUNK_VUVF, 8, 'V'},  {FUR_CHUNK_VUVM, 8, 'V'},  {FUR_CHUNK_TIDX, 12, 'T'},
-        {FUR_CHUNK_WELD, 4, 'V'},  {FUR_CHUNK_EDGE, 16, 'E'}, {FUR_CHUNK_FINS, 64, 'F'},
+        {FUR_CHUNK_WELD, 4, 'V'},  {FUR_CHUNK_EDGE, 16, 'E'}, {FUR_CHUNK_FINS, 16, 'F'},
     };
     for (size_t i = 0; i < sizeof sized / sizeof sized[0]; i++) {
         int k = known_index(sized[i].type);
         if (!by_known[k])
             continue;
         uint64_t n = sized[i].count == 'V' ? V : sized[i].count == 'T' ? T : sized[i].count == 'E' ? E : F;
-        uint64_t want = n * sized[i].per; /* n < 2^32, per <= 64: no overflow */
+        uint64_t want = n * sized[i].per; /* n < 2^32, per <= 16: no overflow */
         if (SIZE(k) != want)
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, %llu %s need %llu", name,
                                  fur_fourcc_str(sized[i].type, tag), (unsigned long long)SIZE(k),
@@ -621,12 +622,32 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                                  name, (unsigned long long)i, a1->v0, a1->v1, (unsigned long long)(i - 1), a0->v0,
                                  a0->v1);
     }
+    /* Each fin against the chunks its geometry comes from (FORMAT.md "FINS entries"): sorted by
+     * edge with each edge at most once, its vertices the edge's ends (va at v0's) and corners of
+     * face f0, its flags what EDGE and PARM say. Indices are in range by now. */
+    const int nonmanifold_kept = (p->flags & FUR_PARAMS_NONMANIFOLD_FINS) != 0;
     for (uint64_t i = 0; i < F; i++) {
-        uint32_t bits;
-        memcpy(&bits, &v->fins[i].reserved, 4);
-        if (bits)
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu: reserved field is not zero", name,
-                                 (unsigned long long)i);
+        const fur_fin *f = &v->fins[i];
+        const fur_edge *e = &v->edges[f->edge];
+        const uint32_t *t = &v->triangles[3 * (uint64_t)e->f0];
+        const char *why = NULL;
+        if (i > 0 && f->edge <= v->fins[i - 1].edge)
+            why = "not after the previous fin's edge (fins are sorted by edge, each edge at most once)";
+        else if (v->weld[f->va] != e->v0 || v->weld[f->vb] != e->v1)
+            why = "va and vb do not weld to the edge's v0 and v1";
+        else if ((t[0] != f->va && t[1] != f->va && t[2] != f->va) ||
+                 (t[0] != f->vb && t[1] != f->vb && t[2] != f->vb))
+            why = "va and vb are not both corners of the edge's face f0";
+        else if ((f->flags & (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD)) == (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD))
+            why = "flagged both boundary (one face) and non-manifold (more than two)";
+        else if (((f->flags & FUR_FIN_BOUNDARY) != 0) != (e->f1 == FUR_NO_FACE))
+            why = e->f1 == FUR_NO_FACE ? "the edge has one face but the fin is not flagged boundary"
+                                       : "flagged boundary but the edge has two faces";
+        else if ((f->flags & FUR_FIN_NONMANIFOLD) && !nonmanifold_kept)
+            why = "flagged non-manifold but PARM says fins on non-manifold edges are not kept";
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu (edge %u, vertices %u %u): %s", name,
+                                 (unsigned long long)i, f->edge, f->va, f->vb, why);
     }
     int kh = known_index(FUR_CHUNK_HAIR), kb = known_index(FUR_CHUNK_BASE);
     fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, &v->hair, err);
@@ -809,7 +830,7 @@ fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const 
     if ((flags & FUR_OPEN_NO_COPY) && ((uintptr_t)data % FUR_CHUNK_ALIGN) == 0) {
         a->bytes = data;
     } else {
-        a->owned = aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1));
+        a->owned = fur_buffer_alloc(size);
         if (!a->owned) {
             free(a);
             return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", name ? name : "(memory)");
@@ -820,6 +841,26 @@ fur_result fur_open_memory(const void *data, size_t size, unsigned flags, const 
     }
     a->size = size;
     return finish(a, name, out, err);
+}
+
+/* Reading a file into fresh memory costs a page fault per 4 KiB page, and on virtual machines
+ * those faults can cost more than the copy and the checks together (a 120 MB asset: over a
+ * second of faults, 50 ms on 2 MiB pages). Buffers of at least 4 MiB are 2 MiB aligned and
+ * asked to be backed by transparent huge pages; where there are none, nothing changes. */
+#define HUGE_PAGE (2u << 20)
+void *fur_buffer_alloc(uint64_t size)
+{
+    if (size >= SIZE_MAX - HUGE_PAGE)
+        return NULL;
+    if (size < 2 * HUGE_PAGE)
+        return aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1));
+    const size_t n = ((size_t)size + HUGE_PAGE - 1) & ~(size_t)(HUGE_PAGE - 1);
+    void *p = aligned_alloc(HUGE_PAGE, n);
+#ifdef MADV_HUGEPAGE
+    if (p)
+        (void)madvise(p, n, MADV_HUGEPAGE); /* advice only: without THP the pages are 4 KiB */
+#endif
+    return p;
 }
 
 /* Opens path for reading: a regular file, its size taken once (then the test hook). */
@@ -874,7 +915,7 @@ fur_result fur_open_file(const char *path, fur_asset **out, fur_error *err)
     if (r != FUR_OK)
         return r;
     fur_asset *a = calloc(1, sizeof *a);
-    void *buf = size < SIZE_MAX - 64 ? aligned_alloc(FUR_CHUNK_ALIGN, fur_align64(size ? size : 1)) : NULL;
+    void *buf = fur_buffer_alloc(size);
     if (!a || !buf) {
         free(a);
         free(buf);
@@ -912,6 +953,27 @@ fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, f
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
     }
     a->fd = fd;
+    a->fill = buffer;
+    a->bytes = buffer;
+    a->size = size;
+    return read_checked(a, path, out, err);
+}
+
+fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
+                            fur_error *err)
+{
+    if (!path || !out || !buffer || (uintptr_t)buffer % FUR_CHUNK_ALIGN || fd < 0)
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_fd_into: bad arguments");
+    *out = NULL;
+    fur_asset *a = calloc(1, sizeof *a);
+    if (!a)
+        return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
+    int own = fcntl(fd, F_DUPFD_CLOEXEC, 0); /* the asset closes its own */
+    if (own < 0) {
+        free(a);
+        return fur_set_error(err, FUR_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
+    }
+    a->fd = own;
     a->fill = buffer;
     a->bytes = buffer;
     a->size = size;

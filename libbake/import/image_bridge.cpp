@@ -1,5 +1,7 @@
 // image_bridge.cpp — bake/image.h over OpenImageIO. Converts pixels to RGBA8;
 // no other logic. Every exception is caught and returned as a result code.
+// Built as a module of its own, which src/image_module.c loads on the first
+// image call (bake_image_X calls bake_image_bridge_X).
 #include "bake/image.h"
 #include "core.h"
 
@@ -15,6 +17,23 @@
 #include <string>
 #include <unistd.h>
 #include <vector>
+
+// libbake's error and allocation functions are hidden in its shared library: it
+// hands them over when it loads this module (bake_image_bridge_bind, before any
+// other call), and the code below calls them by their usual names.
+#define BRIDGE_API extern "C" __attribute__((visibility("default")))
+typedef bake_result (*error_set_fn)(bake_error *, bake_result, const char *, ...)
+    __attribute__((format(printf, 3, 4)));
+typedef void *(*malloc_fn)(size_t);
+static error_set_fn host_error_set;
+static malloc_fn host_malloc;
+BRIDGE_API void bake_image_bridge_bind(error_set_fn error_set, malloc_fn alloc)
+{
+    host_error_set = error_set;
+    host_malloc = alloc;
+}
+#define bake_error_set host_error_set
+#define bake_malloc host_malloc
 
 // Images larger than this on either side are refused: a bogus header must not
 // make us allocate gigabytes. 16384 is the largest texture GL 3.3 drivers offer.
@@ -175,7 +194,7 @@ bool png_clean(const uint8_t *d, size_t n, std::vector<uint8_t> &out, std::strin
 
 } // namespace
 
-extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height,
+BRIDGE_API bake_result bake_image_bridge_load(const char *path, uint32_t *width, uint32_t *height,
                                        uint8_t **rgba, bake_error *err)
 {
     *rgba = nullptr;
@@ -208,7 +227,7 @@ extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32
     }
 }
 
-extern "C" bake_result bake_image_load_memory(const void *data, size_t size, const char *name,
+BRIDGE_API bake_result bake_image_bridge_load_memory(const void *data, size_t size, const char *name,
                                               uint32_t *width, uint32_t *height, uint8_t **rgba,
                                               bake_error *err)
 {
@@ -248,7 +267,7 @@ extern "C" bake_result bake_image_load_memory(const void *data, size_t size, con
     }
 }
 
-extern "C" bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t height,
+BRIDGE_API bake_result bake_image_bridge_write_png(const char *path, uint32_t width, uint32_t height,
                                             const uint8_t *rgba, bake_error *err)
 {
     if (!path || !rgba || width == 0 || height == 0)

@@ -1,5 +1,6 @@
-/* test_bake.c — bake_asset(): round trip, determinism, refusal, fix-tiles, corruption. */
-#define _POSIX_C_SOURCE 200809L
+/* test_bake.c — bake_asset(): round trip, determinism, refusal, fix-tiles, corruption, the
+ * image library loaded only when an image is read or written. */
+#define _GNU_SOURCE
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,10 +11,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <link.h>
 #include <sys/stat.h>
 
 #include "bake/bake.h"
 #include "bake/asset.h"
+#include "bake/image.h"
 #include "fur/fur.h"
 #include "testutil.h"
 
@@ -81,17 +84,28 @@ static void test_round_trip(void **state)
         assert_int_not_equal(v->edges[e].f1, FUR_NO_FACE);
     /* Welded: the sphere's seam column and pole fans collapse: V - E + F = 2. */
     assert_int_equal((int64_t)p->welded_count - (int64_t)p->edge_count + (int64_t)p->triangle_count, 2);
-    /* Fin normals point outward (the sphere's centre is the origin) and lengths are the edges'. */
+    /* Fin i stands on edge i (no edge is left out), between the corners of its face f0 that
+     * lie at the edge's welded ends, v0's first; a closed sphere's fins carry no flags. */
     for (uint32_t i = 0; i < p->fin_count; i++) {
         const fur_fin *f = &v->fins[i];
-        const float *pa = &v->positions[3 * f->va], *pb = &v->positions[3 * f->vb];
-        float mid[3] = {pa[0] + pb[0], pa[1] + pb[1], pa[2] + pb[2]};
-        assert_true(f->n0[0] * mid[0] + f->n0[1] * mid[1] + f->n0[2] * mid[2] > 0);
-        assert_true(f->n1[0] * mid[0] + f->n1[1] * mid[1] + f->n1[2] * mid[2] > 0);
-        float dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
-        assert_true(fabsf(sqrtf(dx * dx + dy * dy + dz * dz) - f->length) < 1e-5f);
-        assert_true(f->uva[0] == v->fur_uv[2 * f->va] && f->uvb[1] == v->fur_uv[2 * f->vb + 1]);
+        const fur_edge *e = &v->edges[f->edge];
+        assert_int_equal(f->edge, i);
+        assert_int_equal(f->flags, 0);
+        assert_int_equal(v->weld[f->va], e->v0);
+        assert_int_equal(v->weld[f->vb], e->v1);
+        int corners = 0;
+        for (int k = 0; k < 3; k++)
+            corners += (v->triangles[3 * e->f0 + k] == f->va) + (v->triangles[3 * e->f0 + k] == f->vb);
+        assert_int_equal(corners, 2);
     }
+    /* 16 bytes a fin (FORMAT.md 2.0), and no VUVM: the mesh's UVs are the fur's. */
+    for (uint32_t i = 0; i < fur_asset_chunk_count(a); i++) {
+        const fur_chunk_info *c = fur_asset_chunk(a, i);
+        if (c->type == FUR_CHUNK_FINS)
+            assert_int_equal(c->size, 16ull * p->fin_count);
+        assert_int_not_equal(c->type, FUR_CHUNK_VUVM);
+    }
+    assert_null(v->mesh_uv);
     /* The hair texture: the size asked for, a full mip chain, hairs present. */
     assert_int_equal(v->hair.width, 128);
     assert_int_equal(v->hair.levels, 8);
@@ -242,6 +256,7 @@ static void test_fix_tiles(void **state)
     fur_asset *a = NULL;
     assert_int_equal(fur_open_file(path_in("tiles.fur"), &a, NULL), FUR_OK);
     const fur_view *v = fur_asset_view(a);
+    assert_non_null(v->mesh_uv); /* the UVs differ: VUVM is written */
     for (uint32_t i = 0; i < v->params->vertex_count; i++) {
         assert_true(v->fur_uv[2 * i] >= 0.0f && v->fur_uv[2 * i] <= 1.0f);
         assert_true(v->fur_uv[2 * i + 1] >= 0.0f && v->fur_uv[2 * i + 1] <= 1.0f);
@@ -269,11 +284,52 @@ static void test_corrupted_asset(void **state)
     assert_int_equal(fur_open_memory(d, n, 0, "flip", &a, &err), FUR_ERR_CHECKSUM);
     assert_non_null(strstr(err.message, "VPOS"));
     d[off + 5] ^= 0x10;
-    d[8] = 2;
+    assert_int_equal(d[8], 2);
+    d[8] = 3;
     uint64_t c = fur_checksum(d, 56);
     memcpy(d + 56, &c, 8);
-    assert_int_equal(fur_open_memory(d, n, 0, "v2", &a, NULL), FUR_ERR_VERSION);
+    assert_int_equal(fur_open_memory(d, n, 0, "v3", &a, NULL), FUR_ERR_VERSION);
     free(d);
+}
+
+static int find_oiio(struct dl_phdr_info *info, size_t size, void *found)
+{
+    (void)size;
+    if (info->dlpi_name && strstr(info->dlpi_name, "libOpenImageIO"))
+        *(int *)found = 1;
+    return 0;
+}
+
+static int oiio_loaded(void)
+{
+    int found = 0;
+    dl_iterate_phdr(find_oiio, &found);
+    return found;
+}
+
+/* OpenImageIO (and what it loads) is not part of a process until an image is read or written:
+ * a bake without images leaves it out; --write-maps brings it in, and its PNGs read back. Runs
+ * first: nothing in this process has touched an image yet. */
+static void test_image_library_on_first_use(void **state)
+{
+    (void)state;
+    assert_false(oiio_loaded());
+    bake_mesh *m = sphere(12);
+    bake_desc d = small_desc();
+    assert_int_equal(bake_asset(m, &d, path_in("noimage.fur"), NULL, NULL, NULL), BAKE_OK);
+    assert_false(oiio_loaded());
+    mkdir(path_in("maps"), 0755);
+    d.write_maps_dir = path_in("maps");
+    bake_error err = {0};
+    assert_int_equal(bake_asset(m, &d, path_in("maps.fur"), NULL, NULL, &err), BAKE_OK);
+    assert_true(oiio_loaded());
+    uint32_t w = 0, h = 0;
+    uint8_t *rgba = NULL;
+    assert_int_equal(bake_image_load(path_in("maps/base.png"), &w, &h, &rgba, &err), BAKE_OK);
+    assert_int_equal(w, 128);
+    assert_int_equal(h, 128);
+    bake_free(rgba);
+    bake_mesh_free(m);
 }
 
 int main(int argc, char **argv)
@@ -284,6 +340,7 @@ int main(int argc, char **argv)
     if (system(cmd) != 0)
         return 1;
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_image_library_on_first_use),
         cmocka_unit_test(test_round_trip),      cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_refuses_invalid), cmocka_unit_test(test_fix_tiles),
         cmocka_unit_test(test_corrupted_asset), cmocka_unit_test(test_refuses_nonfinite_even_forced),

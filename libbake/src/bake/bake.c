@@ -316,7 +316,7 @@ static bake_result stage_tangents(bake_run *run)
 
 static bake_result stage_fins(bake_run *run)
 {
-    bake_result r = bake_fins_build(run->mesh, run->fur_uv, &run->topo.weld, &run->topo.edges,
+    bake_result r = bake_fins_build(run->mesh, &run->topo.weld, &run->topo.edges,
                                     run->d.keep_nonmanifold_fins, &run->fins, run->err);
     if (r != BAKE_OK)
         return r;
@@ -406,13 +406,16 @@ static bake_result stage_write(bake_run *run)
     char *meta = meta_json(mesh, d, hair, run->report, stats);
 
     const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
+    const int vuvm = run->fur_uv != d->uv_set && memcmp(mesh->uv[d->uv_set], mesh->uv[run->fur_uv], 8 * V) != 0;
     const struct { uint32_t type; uint32_t flags; const void *data; uint64_t size; } chunks[] = {
         {FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &p, sizeof p},
         {FUR_CHUNK_VPOS, FUR_CHUNK_REQUIRED, mesh->positions, 12 * V},
         {FUR_CHUNK_VNRM, FUR_CHUNK_REQUIRED, mesh->normals, 12 * V},
         {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, mesh->tangents, 16 * V},
         {FUR_CHUNK_VUVF, FUR_CHUNK_REQUIRED, mesh->uv[run->fur_uv], 8 * V},
-        {FUR_CHUNK_VUVM, 0, mesh->uv[d->uv_set], 8 * V},
+        /* the mesh's own UVs only where they differ from the fur layout (--fix-tiles
+         * shifted islands): FORMAT.md "VUVM" */
+        {FUR_CHUNK_VUVM, 0, vuvm ? mesh->uv[d->uv_set] : NULL, vuvm ? 8 * V : 0},
         {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
         {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, run->topo.weld.remap, 4 * V},
         {FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, run->fins.edges, sizeof *run->fins.edges * (uint64_t)run->fins.edge_count},
@@ -422,7 +425,8 @@ static bake_result stage_write(bake_run *run)
     fur_error ferr = {0};
     fur_result fr = meta ? fur_writer_create(run->out_path, &w, &ferr) : FUR_ERR_NOMEM;
     for (size_t i = 0; fr == FUR_OK && i < sizeof chunks / sizeof chunks[0]; i++)
-        fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
+        if (chunks[i].data)
+            fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
     if (fr == FUR_OK)
         fr = fur_writer_add_texture(w, FUR_CHUNK_HAIR, FUR_CHUNK_REQUIRED, hair->size, hair->size, hair->levels,
                                     FUR_TEXTURE_RG8, (const uint8_t *const *)hair->level, &ferr);
