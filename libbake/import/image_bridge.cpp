@@ -191,7 +191,9 @@ extern "C" bake_result bake_image_load(const char *path, uint32_t *width, uint32
         ::close(fd);
         if (!regular)
             return bake_error_set(err, BAKE_ERR_IO, "%s: not a regular file", path);
-        auto in = OIIO::ImageInput::open(path);
+        OIIO::ImageSpec config;
+        config.attribute("oiio:UnassociatedAlpha", 1); // the file's colours, not times alpha
+        auto in = OIIO::ImageInput::open(path, &config);
         if (!in) {
             std::string msg = OIIO::geterror();
             return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open image: %s", path,
@@ -228,6 +230,7 @@ extern "C" bake_result bake_image_load_memory(const void *data, size_t size, con
         }
         OIIO::Filesystem::IOMemReader proxy(const_cast<void *>(data), size);
         OIIO::ImageSpec config;
+        config.attribute("oiio:UnassociatedAlpha", 1); // the file's colours, not times alpha
         auto in = OIIO::ImageInput::create(fmt);
         if (!in || !in->set_ioproxy(&proxy))
             return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: no %s reader", name, fmt);
