@@ -404,8 +404,8 @@ static void test_root_darkening(void **state)
     assert_true(fabs(mean[1][1] / mean[1][0] - 0.65) < 0.02);
 }
 
-/* One hemisphere red, the other green (which one: read from the asset in setup): fur
- * outside the silhouette takes the colour of its root. */
+/* One hemisphere red, the other green (which one: north_is_red, from the glTF and
+ * generator conventions above): fur outside the silhouette takes the colour of its root. */
 static void test_two_colour_fur(void **state)
 {
     (void)state;
