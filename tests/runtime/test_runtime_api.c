@@ -421,8 +421,47 @@ static void test_lod(void **state)
     furrt_destroy(rt);
 }
 
+/* Per pixel, from a 4x multisampled colour texture: how many samples hold coverage
+ * (alpha > 0), written as x = count / 4 into a float target (a full-screen triangle). */
+static const char *const mask_vs =
+    "#version 330 core\n"
+    "void main() { vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);\n"
+    "              gl_Position = vec4(p, 0.0, 1.0); }\n";
+static const char *const mask_fs =
+    "#version 330 core\n"
+    "uniform sampler2DMS ms;\n"
+    "out vec4 o;\n"
+    "void main() { float n = 0.0;\n"
+    "  for (int s = 0; s < 4; s++) n += texelFetch(ms, ivec2(gl_FragCoord.xy), s).a > 0.0 ? 1.0 : 0.0;\n"
+    "  o = vec4(n / 4.0, 0.0, 0.0, 1.0); }\n";
+
+static GLuint mask_program(void)
+{
+    GLuint p = glCreateProgram();
+    for (int k = 0; k < 2; k++) {
+        GLuint sh = glCreateShader(k ? GL_FRAGMENT_SHADER : GL_VERTEX_SHADER);
+        glShaderSource(sh, 1, k ? &mask_fs : &mask_vs, NULL);
+        glCompileShader(sh);
+        GLint ok = 0;
+        glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+        assert_true(ok);
+        glAttachShader(p, sh);
+        glDeleteShader(sh);
+    }
+    glLinkProgram(p);
+    GLint ok = 0;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    assert_true(ok);
+    return p;
+}
+
 /* Alpha-to-coverage: on a 4x multisampled target the fur still shows outside the silhouette,
- * with partial coverage at hair edges after the resolve. */
+ * with partial coverage at hair edges after the resolve, and depth written where it covers.
+ * What tells it from blending and from plain opaque writes is the sample mask: a fragment
+ * covers as many of a pixel's samples as its alpha says, so a soft hair edge leaves pixels
+ * with 1 to 3 of 4 samples written. Without it a fragment writes every sample its triangle
+ * covers (shading is per pixel; the hair's edge is its alpha): a partial mask then comes
+ * only from a triangle's edge. */
 static void test_alpha_to_coverage(void **state)
 {
     (void)state;
@@ -431,26 +470,36 @@ static void test_alpha_to_coverage(void **state)
     assert_int_equal(furrt_create(NULL, &rt, NULL), FURRT_OK);
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, NULL), FURRT_OK);
     const int S = 96;
-    GLuint fbo[2], rb[4];
-    glGenFramebuffers(2, fbo);
+    GLuint fbo[3], rb[4], ms_tex;
+    glGenFramebuffers(3, fbo);
     glGenRenderbuffers(4, rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, rb[0]);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_RGBA16F, S, S);
+    glGenTextures(1, &ms_tex);
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, ms_tex);
+    glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, 4, GL_RGBA16F, S, S, GL_TRUE);
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
     glBindRenderbuffer(GL_RENDERBUFFER, rb[1]);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_DEPTH_COMPONENT24, S, S);
     glBindRenderbuffer(GL_RENDERBUFFER, rb[2]);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA16F, S, S);
     glBindRenderbuffer(GL_RENDERBUFFER, rb[3]);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, S, S);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb[0]);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, S, S);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE, ms_tex, 0);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
     assert_int_equal(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo[1]);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[2]);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[3]);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[2]);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+    assert_int_equal(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
+    GLuint prog = mask_program(), vao;
+    glGenVertexArrays(1, &vao);
     float *img = malloc(sizeof(float) * 4 * S * S), *depth = malloc(sizeof(float) * S * S);
-    int outside[2], partial[2], deep[2];
+    float *mask = malloc(sizeof(float) * 4 * S * S);
+    int outside[2], partial[2], deep[2], mixed[2], centre = 0;
     for (int a2c = 0; a2c < 2; a2c++) {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
         glViewport(0, 0, S, S);
@@ -468,29 +517,65 @@ static void test_alpha_to_coverage(void **state)
         glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
         glReadPixels(0, 0, S, S, GL_RGBA, GL_FLOAT, img);
         glReadPixels(0, 0, S, S, GL_DEPTH_COMPONENT, GL_FLOAT, depth);
-        outside[a2c] = partial[a2c] = deep[a2c] = 0;
+        /* The sample masks, of the fur alone (no base mesh under it), face-on. */
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        d.disable_base = true;
+        assert_int_equal(furrt_draw(rt, a, &d, NULL), FURRT_OK);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo[2]);
+        glDisable(GL_DEPTH_TEST);
+        glDisable(GL_BLEND);
+        glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+        glDisable(GL_CULL_FACE);
+        glUseProgram(prog);
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, ms_tex);
+        glUniform1i(glGetUniformLocation(prog, "ms"), 0);
+        glBindVertexArray(vao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glReadPixels(0, 0, S, S, GL_RGBA, GL_FLOAT, mask);
+        glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+        outside[a2c] = partial[a2c] = deep[a2c] = mixed[a2c] = 0;
         for (int j = 0; j < S; j++)
             for (int i = 0; i < S; i++) {
                 double x = ((i + 0.5) / S * 2 - 1) * 1.4, y = ((j + 0.5) / S * 2 - 1) * 1.4;
-                float al = img[4 * (j * S + i) + 3];
+                float al = img[4 * (j * S + i) + 3], n = mask[4 * (j * S + i)];
                 if (x * x + y * y > 1.02 * 1.02 && al > 0.1f) {
                     outside[a2c]++;
                     /* alpha-to-coverage writes depth where the hair covers; blending does not */
                     deep[a2c] += depth[j * S + i] < 1.0f;
                 }
                 partial[a2c] += al > 0.05f && al < 0.95f;
+                if (x * x + y * y < 0.8 * 0.8) {
+                    centre += !a2c;
+                    mixed[a2c] += n > 0.1f && n < 0.9f;
+                }
             }
     }
     print_message("fur pixels outside the silhouette: %d blended (%d with depth written), %d "
-                  "alpha-to-coverage (%d partly covered, %d with depth written)\n", outside[0],
-                  deep[0], outside[1], partial[1], deep[1]);
+                  "alpha-to-coverage (%d partly covered, %d with depth written); of %d pixels "
+                  "face-on, %d blended and %d alpha-to-coverage have 1..3 of 4 samples covered\n",
+                  outside[0], deep[0], outside[1], partial[1], deep[1], centre, mixed[0], mixed[1]);
     assert_true(outside[1] > 0.5 * outside[0]);
     assert_true(partial[1] > 20);
     assert_int_equal(deep[0], 0);
     assert_true(deep[1] > 0.9 * outside[1]);
+    /* Face-on, where no triangle edge of the shells is a silhouette (their inner edges are
+     * shared: the two faces cover complementary samples of one pixel and mostly decide
+     * alike), a partial mask comes from alpha-to-coverage, at the hairs' soft edges: without
+     * it only where a hair's edge happens to meet a triangle edge (the two faces extrapolate
+     * their UVs to the pixel centre differently): rare, under 0.1% of the pixels (seen 1 of
+     * 2348 with it switched off). With it, over 1%: well above that, and well below the soft
+     * edges dense face-on fur shows. */
+    assert_true(mixed[0] < centre / 1000);
+    assert_true(mixed[1] > centre / 100);
     free(img);
     free(depth);
-    glDeleteFramebuffers(2, fbo);
+    free(mask);
+    glDeleteVertexArrays(1, &vao);
+    glDeleteProgram(prog);
+    glDeleteTextures(1, &ms_tex);
+    glDeleteFramebuffers(3, fbo);
     glDeleteRenderbuffers(4, rb);
     furrt_destroy(rt);
     offscreen_begin(&H.os);
