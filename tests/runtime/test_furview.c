@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include <stb_image.h>
+#include <stb_image_write.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -95,30 +96,122 @@ static void test_headless_png(void **state)
     assert_true(lit > disc + 0.5 * (fur - disc) && lit < fur * 1.1);
 }
 
+/* The stripe asset: green, with a red meridian band at u 0.70..0.80 (image columns 45..50
+ * of 64), which builtin:sphere puts around phi = 270 deg: x = sin(theta) cos(phi) = 0,
+ * z = -sin(theta) sin(phi) > 0, the side that faces a camera on +z (libbake/src/primitives.c). */
+static char stripe[1024];
+
+/* Screen x (pixels from the image centre, + right) of the centroid of the red stripe's
+ * pixels, and how many there are. */
+static double stripe_x(const char *png, int *count)
+{
+    int w, h, n;
+    unsigned char *px = stbi_load(png, &w, &h, &n, 3);
+    assert_non_null(px);
+    double sx = 0;
+    int k = 0;
+    for (int j = 0; j < h; j++)
+        for (int i = 0; i < w; i++) {
+            const unsigned char *q = &px[3 * (j * w + i)];
+            if (q[0] > 2 * q[1] && q[0] > 60) {
+                sx += i + 0.5 - w / 2.0;
+                k++;
+            }
+        }
+    stbi_image_free(px);
+    *count = k;
+    return k ? sx / k : 0;
+}
+
+static double unit_distance(double length)
+{
+    /* furview's fit (as in test_headless_png): the bounding sphere of [-1,1]^3 plus the hair,
+     * with 15% margin, into a 35-degree view */
+    return 1.15 * (sqrt(3.0) + length) / sin(35.0 * 3.14159265358979 / 360.0);
+}
+
+static double unit_radius_px(int size, double length)
+{
+    return 1.0 / unit_distance(length) / tan(35.0 * 3.14159265358979 / 360.0) * size / 2.0;
+}
+
+/* The front of a sphere turned by a degrees about +Y (right-handed: the front moves right,
+ * README "turning right") is at x = sin(a) on the unit sphere. Drawn rigid (straight hair),
+ * the stripe's centroid moves by r_px sin(a) times the stripe's mean sin(theta) (the pixels
+ * near the poles move less), which over the visible band is above 0.5, times the
+ * perspective magnification of the near side, at most d / (d - 1): between 0.5 and
+ * d / (d - 1) of r_px sin(a) from the first frame, r_px the unit radius in pixels at the
+ * centre's depth (plus a pixel: the centroid of a rasterised band). Moving hair lags
+ * behind the turn, so there only the direction and the upper bound hold. Every frame the
+ * stripe moves right, and consecutive frames differ. Fills xs[frame]. */
+static void check_stripe_moves(const char *dir, int frames, double step_deg, int size, double length,
+                               int rigid, double *xs)
+{
+    double d = unit_distance(length), r_px = unit_radius_px(size, length);
+    for (int f = 0; f < frames; f++) {
+        char png[1100];
+        snprintf(png, sizeof png, "%s/frame_%04d.png", dir, f);
+        int n;
+        double x = stripe_x(png, &n);
+        double a = step_deg * f * 3.14159265358979 / 180.0;
+        print_message("%s frame %d: stripe of %d px at x %+.2f px (turned %.0f deg; r sin a = %.2f px)\n",
+                      dir, f, n, x, step_deg * f, r_px * sin(a));
+        assert_true(n > 10);
+        xs[f] = x;
+        if (f == 0) {
+            assert_true(fabs(x) < 1.0); /* facing the camera: centred within a pixel */
+            continue;
+        }
+        assert_true(x > xs[f - 1]); /* moves the way the turn goes, every frame */
+        double moved = x - xs[0];
+        if (rigid)
+            assert_true(moved > 0.5 * r_px * sin(a));
+        assert_true(moved < d / (d - 1) * r_px * sin(a) + 1.0);
+        char before[1100];
+        snprintf(before, sizeof before, "%s/frame_%04d.png", dir, f - 1);
+        assert_true(png_diff(before, png) > size * size / 100);
+    }
+}
+
 static void test_headless_sequence(void **state)
 {
     (void)state;
     char args[4096], dir[1024];
+    double xs[8], rigid[8];
+    /* --spin 15: frames 0, 15, 30, 45 deg, multisampled with alpha-to-coverage. */
     snprintf(dir, sizeof dir, "%s/seq", work);
-    snprintf(args, sizeof args, "'%s' --headless --size 64x64 --frames 3 --out-dir '%s' --no-fins --msaa 4 --a2c",
-             asset, dir);
+    snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 4 --out-dir '%s' --yaw 0 --pitch 0 "
+             "--spin 15 --no-fins --msaa 4 --a2c -q", stripe, dir);
     assert_int_equal(run(args), 0);
-    for (int f = 0; f < 3; f++) {
-        char png[1100];
-        snprintf(png, sizeof png, "%s/frame_%04d.png", dir, f);
-        struct stat st;
-        assert_int_equal(stat(png, &st), 0);
-    }
-    /* A turning object with moving hair: each frame differs from the first. */
-    snprintf(args, sizeof args, "'%s' --headless --size 64x64 --frames 3 --out-dir '%s' --turn 600 "
-             "--motion-res 32 -q", asset, dir);
+    check_stripe_moves(dir, 4, 15.0, 96, 0.15, 0, xs);
+    /* Without --spin, a still (--no-motion) --out-dir sequence turns by 360 / frames: 45 deg
+     * a frame here, the stripe behind the sphere (no red) in frame 4. */
+    snprintf(dir, sizeof dir, "%s/seq8", work);
+    snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 8 --out-dir '%s' --yaw 0 --pitch 0 "
+             "--no-motion -q", stripe, dir);
     assert_int_equal(run(args), 0);
-    char f0[1100], f2[1100];
-    snprintf(f0, sizeof f0, "%s/frame_0000.png", dir);
-    snprintf(f2, sizeof f2, "%s/frame_0002.png", dir);
-    int changed = png_diff(f0, f2);
-    print_message("turning sequence: %d pixels differ between frames 0 and 2\n", changed);
-    assert_true(changed > 64 * 64 / 50);
+    check_stripe_moves(dir, 2, 45.0, 96, 0.15, 1, xs);
+    char png[1100];
+    snprintf(png, sizeof png, "%s/frame_0004.png", dir);
+    int behind;
+    stripe_x(png, &behind);
+    print_message("%s frame 4 (180 deg): %d red px\n", dir, behind);
+    assert_int_equal(behind, 0);
+    /* A scripted turn, 600 deg/s from rest at 60 frames a second: 10 deg a frame. The
+     * hair's tips keep their world velocity when the turn starts, so the fur's colour trails
+     * the same turn drawn rigid (--no-motion --spin 10). */
+    snprintf(dir, sizeof dir, "%s/rigid", work);
+    snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 4 --out-dir '%s' --yaw 0 --pitch 0 "
+             "--spin 10 --no-motion -q", stripe, dir);
+    assert_int_equal(run(args), 0);
+    check_stripe_moves(dir, 4, 10.0, 96, 0.15, 1, rigid);
+    snprintf(dir, sizeof dir, "%s/turn", work);
+    snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 4 --out-dir '%s' --yaw 0 --pitch 0 "
+             "--turn 600 --gravity 0,0,0 --motion-res 32 -q", stripe, dir);
+    assert_int_equal(run(args), 0);
+    check_stripe_moves(dir, 4, 10.0, 96, 0.15, 0, xs);
+    for (int f = 1; f < 4; f++)
+        assert_true(xs[f] < rigid[f]);
 }
 
 /* A scripted turn with --trace: one row a frame, the angle the script says, hair lagging
@@ -277,6 +370,26 @@ int main(int argc, char **argv)
              "--hair-size 256 --base-size 64 --color '#966038' -q",
              furbake, asset);
     if (system(cmd) != 0) {
+        fprintf(stderr, "%s failed\n", cmd);
+        return 1;
+    }
+    char png[1100];
+    snprintf(png, sizeof png, "%s/stripe.png", work);
+    static unsigned char img[64 * 32 * 3];
+    for (int y = 0; y < 32; y++)
+        for (int x = 0; x < 64; x++) {
+            unsigned char *q = &img[3 * (y * 64 + x)];
+            int red = x >= 45 && x <= 50;
+            q[0] = red ? 230 : 20;
+            q[1] = red ? 20 : 160;
+            q[2] = 20;
+        }
+    snprintf(stripe, sizeof stripe, "%s/stripe.fur", work);
+    snprintf(cmd, sizeof cmd,
+             "'%s' bake builtin:sphere:32 -o '%s' --length 0.15 --hair-radius 0.02 "
+             "--hair-size 256 --base-size 64 --color '%s' -q",
+             furbake, stripe, png);
+    if (!stbi_write_png(png, 64, 32, 3, img, 64 * 3) || system(cmd) != 0) {
         fprintf(stderr, "%s failed\n", cmd);
         return 1;
     }
