@@ -698,12 +698,38 @@ static void test_bake_parameters_bounded(void **state)
     assert_false(exists(out));
 }
 
-/* The top-level help lists every command. */
+/* The area of builtin:sphere:S (R = S / 2 rings, radius 1), from the generator's layout
+ * (libbake/src/primitives.c): a fan at each pole, two triangles per quad between the rings,
+ * computed in double. */
+static double faceted_sphere_area(int S)
+{
+    const int R = S / 2;
+    const double pi = 3.14159265358979323846;
+    double area = 0;
+    for (int j = 0; j < R; j++)
+        for (int i = 0; i < S; i++) {
+            double p[4][3];
+            for (int k = 0; k < 4; k++) {
+                int jj = j + (k >= 2), ii = i + (k == 1 || k == 2);
+                double th = pi * jj / R, ph = 2 * pi * ii / S;
+                p[k][0] = sin(th) * cos(ph), p[k][1] = cos(th), p[k][2] = -sin(th) * sin(ph);
+            }
+            /* quad a = (j, i), d = (j, i+1), c = (j+1, i+1), b = (j+1, i): at the poles one of
+             * its rows is a point and the quad a single triangle; the cross products give it */
+            for (int t = 0; t < 2; t++) {
+                const double *a = p[0], *b = t ? p[2] : p[3], *c = t ? p[1] : p[2];
+                double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+                double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+                area += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            }
+        }
+    return area;
+}
+
 /* Bake options take effect, each against an independent expectation: --fin-segments lands in
- * PARM; --density scales the hair count as density x area (the 16 x 8 sphere's facets cover
- * between 0.9 and 1 of the unit sphere's 4 pi: its area ratio is cos(pi/16) at worst per
- * direction); --write-maps writes the hair-height, hair-distance and base pictures at the
- * texture sizes, the base in the --color given. */
+ * PARM; --density scales the hair count as density x area (the area of the 16 x 8 sphere's
+ * facets, computed here); --write-maps writes the hair-height, hair-distance and base
+ * pictures at the texture sizes, the base in the --color given. */
 static void test_bake_options_take_effect(void **state)
 {
     (void)state;
@@ -728,12 +754,14 @@ static void test_bake_options_take_effect(void **state)
         j = load_json(name);
         assert_int_equal((int)num_at(j, "params", "fin_segments"), k ? 7 : 3);
         cJSON_Delete(j);
-        double ratio = hairs[k] / (density[k] * 4 * 3.14159265358979);
-        print_message("--density %g: %.0f hairs, %.3f of density x 4 pi\n", density[k], hairs[k],
-                      ratio);
-        /* Poisson placement: 3 standard deviations of the count */
-        double slack = 3.0 / sqrt(hairs[k]);
-        assert_true(ratio > 0.9 - slack && ratio < 1.0 + slack);
+        double area = faceted_sphere_area(16);
+        double ratio = hairs[k] / (density[k] * area);
+        print_message("--density %g: %.0f hairs, %.4f of density x area (%.4f, 4 pi %.4f)\n",
+                      density[k], hairs[k], ratio, area, 4 * 3.14159265358979);
+        /* Placement draws per triangle (a floor and a Bernoulli trial): the count's
+         * standard deviation is below sqrt(count); 4 of them. */
+        double slack = 4.0 / sqrt(hairs[k]);
+        assert_true(fabs(ratio - 1) < slack);
         static const struct { const char *file; uint32_t size; } maps[] = {
             {"hair-height.png", 1024}, {"hair-distance.png", 1024}, {"base.png", 64}};
         for (size_t m = 0; m < 3; m++) {

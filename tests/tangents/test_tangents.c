@@ -407,10 +407,13 @@ static void test_unindexed_matches_indexed(void **state)
 }
 
 /* Generated normals on the sphere: smooth across the UV seam and at the poles
- * (the seam's and poles' split vertices share a position), close to the
- * analytic ones. Area weighting tilts the normals of the rings next to the
- * poles (a pole triangle is smaller than a quad): measured 0.95 deg at 64
- * segments, bound 1.5. */
+ * (the seam's and poles' split vertices share a position). They are what the
+ * method says (normals.c: face cross products, area-weighted, summed over the
+ * vertices at one position, normalised), computed here again in double: equal
+ * within 1e-4 deg (float storage of a unit vector rounds each component by
+ * 2^-24, 1e-5 deg). Area weighting tilts the normals of the rings next to the
+ * poles (a pole triangle is smaller than a quad) away from the analytic ones,
+ * by less than a face spans (pi / rings). */
 static void test_sphere_generated_normals(void **state)
 {
     (void)state;
@@ -419,16 +422,43 @@ static void test_sphere_generated_normals(void **state)
     m->normals = NULL;
     bake_error err;
     assert_int_equal(bake_mesh_generate_tangents(m, 0, &err), BAKE_OK);
-    double worst = 0;
-    for (uint32_t v = 0; v < m->vertex_count; v++) {
+    const uint32_t V = m->vertex_count;
+    uint32_t *rep = malloc(sizeof *rep * V);
+    double *acc = calloc(3 * (size_t)V, sizeof *acc);
+    for (uint32_t v = 0; v < V; v++) {
+        rep[v] = v;
+        for (uint32_t u = 0; u < v; u++)
+            if (memcmp(&m->positions[3 * u], &m->positions[3 * v], 12) == 0) {
+                rep[v] = rep[u];
+                break;
+            }
+    }
+    for (uint32_t t = 0; t < m->triangle_count; t++) {
+        const float *a = &m->positions[3 * m->indices[3 * t]], *b = &m->positions[3 * m->indices[3 * t + 1]],
+                    *c = &m->positions[3 * m->indices[3 * t + 2]];
+        double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
+        double e2[3] = {(double)c[0] - a[0], (double)c[1] - a[1], (double)c[2] - a[2]};
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        for (int k = 0; k < 3; k++)
+            for (int c2 = 0; c2 < 3; c2++)
+                acc[3 * (size_t)rep[m->indices[3 * t + k]] + c2] += n[c2];
+    }
+    double worst = 0, worst_method = 0;
+    for (uint32_t v = 0; v < V; v++) {
         double want[3] = {m->positions[3 * v], m->positions[3 * v + 1], m->positions[3 * v + 2]};
         double got[3] = {m->normals[3 * v], m->normals[3 * v + 1], m->normals[3 * v + 2]};
-        double a = angle_deg(want, got);
+        const double *mine = &acc[3 * (size_t)rep[v]];
+        double a = angle_deg(want, got), b = angle_deg(mine, got);
         worst = a > worst ? a : worst;
+        worst_method = b > worst_method ? b : worst_method;
         assert_true(fabs(sqrt(got[0] * got[0] + got[1] * got[1] + got[2] * got[2]) - 1) < 1e-5);
     }
-    print_message("sphere 64: worst generated normal %.4f deg from analytic\n", worst);
-    assert_true(worst < 1.5);
+    print_message("sphere 64: generated normals within %.2g deg of area weighting done here, worst "
+                  "%.4f deg from analytic (a face spans %.2f)\n", worst_method, worst, 180.0 / 32);
+    assert_true(worst_method < 1e-4);
+    assert_true(worst < 180.0 / 32);
+    free(rep);
+    free(acc);
     bake_mesh_free(m);
 }
 
