@@ -1,5 +1,6 @@
 /* test_furview.c — furview --headless end to end: a PNG of the right size with fur in it,
- * a numbered sequence with --out-dir, usage errors, and a corrupt asset refused with the
+ * numbered sequences with --out-dir whose frames turn the way the object does (a striped
+ * sphere followed frame by frame), usage errors, and a corrupt asset refused with the
  * formats reader's message and exit status 3. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
