@@ -1,2 +1,3 @@
-furbake_test(test_bake SOURCES test_bake.c LIBS furbake::bake furbake::formats ARGS ${CMAKE_CURRENT_BINARY_DIR}/work)
+pkg_check_modules(STB_B REQUIRED IMPORTED_TARGET stb)
+furbake_test(test_bake SOURCES test_bake.c LIBS furbake::bake furbake::formats PkgConfig::STB_B ARGS ${CMAKE_CURRENT_BINARY_DIR}/work)
 furbake_test(test_adjacency SOURCES test_adjacency.c LIBS bake_objects)
