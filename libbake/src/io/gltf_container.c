@@ -1,7 +1,18 @@
 /* gltf_container.c — the bytes around a glTF document: reading the file,
  * splitting a GLB container, and the JSON pre-pass that finds Draco
  * primitives before tinygltf sees the document (see gltf_bridge.cpp for why
- * tinygltf's own Draco path stays off). */
+ * tinygltf's own Draco path stays off).
+ *
+ * Why the JSON is parsed twice (cJSON here, then nlohmann inside tinygltf):
+ * the pre-pass checks what tinygltf cannot be asked to check and would act on
+ * unchecked: duplicate keys (nlohmann keeps the last silently), integers out
+ * of int range (tinygltf converts them with undefined behaviour), the byte
+ * order mark, the Draco extension's references (its own Draco path trusts
+ * them), and images it would fail the whole asset on (rewritten to a marker).
+ * Measured (RelWithDebInfo, 2-core VM, 50 runs each): Fox.gltf, a 45 kB
+ * document, 0.46 ms of a 2.1 ms import; CesiumMilkTruck.gltf, 13 kB, 0.12 ms
+ * of 1.7 ms; a GLB's JSON is a few kB whatever its triangle count. Parsing
+ * once would mean giving up these checks or writing our own glTF parser. */
 #define _POSIX_C_SOURCE 200809L /* fileno */
 #include "asset_ref.h"
 #include "gltf_internal.h"
