@@ -63,6 +63,62 @@ static void sample(const image_ref *img, const float lut[256], double u, double 
     memcpy(out, acc, sizeof acc);
 }
 
+/* The material (or flat colour) triangle t is drawn with, and its image (NULL for none). */
+static const bake_image *triangle_paint(const bake_mesh *m, uint32_t t, const float *flat_color, float factor[4])
+{
+    uint32_t prim = m->triangle_primitive ? m->triangle_primitive[t] : 0;
+    int32_t mat = prim < m->primitive_count ? m->primitives[prim].material : -1;
+    const bake_material *material = mat >= 0 && (uint32_t)mat < m->material_count ? &m->materials[mat] : NULL;
+    factor[0] = factor[1] = factor[2] = factor[3] = 1;
+    if (flat_color)
+        memcpy(factor, flat_color, 4 * sizeof *factor);
+    else if (material)
+        memcpy(factor, material->base_color, 4 * sizeof *factor);
+    if (!flat_color && material && material->base_color_image >= 0 &&
+        (uint32_t)material->base_color_image < m->image_count && m->images[material->base_color_image].rgba)
+        return &m->images[material->base_color_image];
+    return NULL;
+}
+
+/* 1 with the colour in c when every triangle is painted the same colour without an image. */
+static int uniform_color(const bake_mesh *m, const uint8_t *override_rgba, const float *flat_color, float c[4])
+{
+    if (override_rgba || m->triangle_count == 0)
+        return 0;
+    if (triangle_paint(m, 0, flat_color, c))
+        return 0;
+    for (uint32_t t = 1; t < m->triangle_count; t++) {
+        float f[4];
+        if (triangle_paint(m, t, flat_color, f) || memcmp(f, c, sizeof f) != 0)
+            return 0;
+    }
+    return 1;
+}
+
+static bake_result fill_uniform(const bake_mesh *m, uint32_t size, const uint8_t enc[SRGB_LUT_SIZE + 1],
+                                const float c[4], bake_texture *out, bake_error *err)
+{
+    uint8_t texel[4];
+    for (int k = 0; k < 3; k++)
+        texel[k] = linear_to_srgb8(enc, c[k]);
+    texel[3] = (uint8_t)((c[3] < 0 ? 0 : c[3] > 1 ? 1 : c[3]) * 255.0f + 0.5f);
+    out->size = size;
+    out->levels = 1;
+    for (uint32_t s = size; s > 1; s >>= 1)
+        out->levels++;
+    uint32_t s = size;
+    for (uint32_t l = 0; l < out->levels; l++, s = s > 1 ? s / 2 : 1) {
+        out->level[l] = bake_alloc_large((size_t)s * s, 4);
+        if (!out->level[l]) {
+            bake_texture_free(out);
+            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
+        }
+        for (size_t i = 0; i < (size_t)s * s; i++)
+            memcpy(&out->level[l][4 * i], texel, 4);
+    }
+    return BAKE_OK;
+}
+
 bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t size,
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
                             const float *flat_color, bake_texture *out, bake_error *err)
@@ -77,6 +133,12 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
     uint8_t enc[SRGB_LUT_SIZE + 1];
     srgb_encode_table(enc);
     const size_t texels = (size_t)size * size;
+    /* One colour for the whole mesh (no image, one base colour factor or a flat
+     * colour): every texel and every level is that colour, so nothing needs to be
+     * drawn. On a 1M-triangle mesh at 2048^2 that is most of this stage's time. */
+    float uniform[4];
+    if (uniform_color(m, override_rgba, flat_color, uniform))
+        return fill_uniform(m, size, enc, uniform, out, err);
     float *lin = bake_alloc_large(texels, 4 * sizeof(float));
     uint8_t *covered = bake_alloc_large(texels, 1);
     if (lin)
@@ -90,22 +152,14 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
     }
     const float *fuv = m->uv[fur_uv_set];
     for (uint32_t t = 0; t < m->triangle_count; t++) {
-        uint32_t prim = m->triangle_primitive ? m->triangle_primitive[t] : 0;
-        int32_t mat = prim < m->primitive_count ? m->primitives[prim].material : -1;
-        const bake_material *material = mat >= 0 && (uint32_t)mat < m->material_count ? &m->materials[mat] : NULL;
-        float factor[4] = {1, 1, 1, 1};
-        if (flat_color)
-            memcpy(factor, flat_color, sizeof factor);
-        else if (material)
-            memcpy(factor, material->base_color, sizeof factor);
+        float factor[4];
+        const bake_image *im = triangle_paint(m, t, flat_color, factor);
         image_ref img = {0};
         const float *tuv = fuv;
         if (override_rgba) {
             img = (image_ref){override_rgba, override_w, override_h};
-        } else if (!flat_color && material && material->base_color_image >= 0 &&
-                   (uint32_t)material->base_color_image < m->image_count &&
-                   m->images[material->base_color_image].rgba) {
-            const bake_image *im = &m->images[material->base_color_image];
+        } else if (im) {
+            const bake_material *material = &m->materials[m->primitives[m->triangle_primitive ? m->triangle_primitive[t] : 0].material];
             img = (image_ref){im->rgba, im->width, im->height};
             if (material->base_color_uv < m->uv_set_count)
                 tuv = m->uv[material->base_color_uv];

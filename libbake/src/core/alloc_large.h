@@ -8,8 +8,11 @@
 extern "C" {
 #endif
 
-/* bake_malloc(count * size) (overflow-checked), hinting huge pages on Linux; free with bake_free. */
+/* bake_malloc(count * size) (overflow-checked); free with bake_free. */
 void *bake_alloc_large(size_t count, size_t size);
+/* Asks for transparent huge pages on the 2 MiB-aligned interior of p's bytes
+ * when they are at least 4 MiB (alloc_large.c says why); returns p. */
+void *bake_huge_hint(void *p, size_t bytes);
 
 #ifdef __cplusplus
 }

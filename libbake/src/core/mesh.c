@@ -8,9 +8,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-void *bake_malloc(size_t size) { return malloc(size ? size : 1); }
-void *bake_calloc(size_t count, size_t size) { return calloc(count ? count : 1, size ? size : 1); }
-void *bake_realloc(void *p, size_t size) { return realloc(p, size ? size : 1); }
+void *bake_malloc(size_t size) { return bake_huge_hint(malloc(size ? size : 1), size); }
+void *bake_calloc(size_t count, size_t size)
+{
+    return bake_huge_hint(calloc(count ? count : 1, size ? size : 1), bake_mul_size(count, size));
+}
+void *bake_realloc(void *p, size_t size) { return bake_huge_hint(realloc(p, size ? size : 1), size); }
 void bake_free(void *p) { free(p); }
 
 size_t bake_mul_size(size_t count, size_t size)
