@@ -14,7 +14,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "bake/baseline.h"
+#include "openmesh_baseline.h"
 #include "bake/bake.h"
 #include "bake_internal.h"
 #include "testdata.h"
@@ -50,8 +50,8 @@ static void check_mesh(const char *path)
                  c = weld.remap[m->indices[3 * t + 2]];
         collapsed += (a == b || b == c || a == c);
     }
-    bake_openmesh_counts om;
-    assert_int_equal(bake_openmesh_adjacency(m->indices, m->triangle_count, weld.remap, weld.welded_count, &om, &err),
+    bench_openmesh_counts om;
+    assert_int_equal(bench_openmesh_adjacency(m->indices, m->triangle_count, weld.remap, weld.welded_count, &om, &err),
                      BAKE_OK);
     uint32_t fin_boundary = 0, fin_nm = 0;
     for (uint32_t i = 0; i < fins.fin_count; i++) {
@@ -177,8 +177,8 @@ static void test_known_topology(void **state)
     bake_fin_set_free(&fins);
     assert_int_equal(bake_fins_build(m, 0, &weld, &edges, 1, &fins, &err), BAKE_OK);
     assert_int_equal(fins.fin_count, 10);
-    bake_openmesh_counts om;
-    assert_int_equal(bake_openmesh_adjacency(m->indices, 4, weld.remap, weld.welded_count, &om, &err), BAKE_OK);
+    bench_openmesh_counts om;
+    assert_int_equal(bench_openmesh_adjacency(m->indices, 4, weld.remap, weld.welded_count, &om, &err), BAKE_OK);
     assert_int_equal(om.failed_faces, 1); /* the third face on 0-1 */
     bake_fin_set_free(&fins);
     bake_edges_free(&edges);

@@ -1,4 +1,22 @@
-# Benchmarks: programs that print figures and ratios; never run as tests.
+# Benchmarks: programs that print figures as rows of one table (bench_util.h;
+# ./dev bench collects them); never run as tests.
+
+# The baselines the figures are measured against, kept out of libbake: OpenMesh's
+# half-edge build (also tests/bake/test_adjacency's reference for our counts) and
+# meshoptimizer's adjacency index buffer.
+find_package(OpenMesh REQUIRED CONFIG)
+find_package(meshoptimizer REQUIRED CONFIG)
+add_library(openmesh_baseline STATIC baseline/openmesh_baseline.cpp)
+add_library(furbake::openmesh_baseline ALIAS openmesh_baseline)
+furbake_target(openmesh_baseline)
+target_include_directories(openmesh_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/baseline)
+target_link_libraries(openmesh_baseline PUBLIC furbake::bake PRIVATE OpenMeshCore)
+
+# A mesh none of our generators made: a UV torus GLB, by its own writer (no libbake).
+add_executable(gen_torus gen_torus.c)
+furbake_target(gen_torus)
+target_link_libraries(gen_torus PRIVATE m)
+
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.c)
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
@@ -6,3 +24,4 @@ foreach(src ${bench_sources})
   furbake_target(${name})
   target_link_libraries(${name} PRIVATE furbake::bake furbake::formats m)
 endforeach()
+target_link_libraries(bench_bake PRIVATE furbake::openmesh_baseline meshoptimizer::meshoptimizer)

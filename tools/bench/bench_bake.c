@@ -14,7 +14,7 @@
  */
 #define _GNU_SOURCE
 #include "bake/asset.h"
-#include "bake/baseline.h"
+#include "openmesh_baseline.h"
 #include "bake/bake.h"
 #include "bake/export.h"
 #include "fur/fur.h"
@@ -142,9 +142,9 @@ int main(int argc, char **argv)
             return 1;
         }
         const fur_view *v = fur_asset_view(a);
-        bake_openmesh_counts om;
+        bench_openmesh_counts om;
         double o0 = bench_now();
-        bake_openmesh_adjacency(v->triangles, v->params->triangle_count, v->weld, v->params->welded_count, &om, &err);
+        bench_openmesh_adjacency(v->triangles, v->params->triangle_count, v->weld, v->params->welded_count, &om, &err);
         t_om[r] = bench_now() - o0;
         fur_close(a);
         bake_mesh_free(m);

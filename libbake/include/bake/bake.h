@@ -9,7 +9,6 @@
  *   bake/tangents.h    MikkTSpace-compatible tangent frames
  *   bake/hairmap.h     the hair-height texture
  *   bake/asset.h       the whole bake into a .fur asset
- *   bake/baseline.h    OpenMesh's half-edge adjacency, as a reference
  */
 #ifndef BAKE_BAKE_H
 #define BAKE_BAKE_H
@@ -22,5 +21,4 @@
 #include "bake/tangents.h"
 #include "bake/hairmap.h"
 #include "bake/asset.h"
-#include "bake/baseline.h"
 #endif

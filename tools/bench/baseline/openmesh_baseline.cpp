@@ -1,6 +1,7 @@
-// openmesh_baseline.cpp — bake/baseline.h: triangles into OpenMesh's half-edge
-// mesh, and OpenMesh's own counts back out. Conversion only.
-#include "bake/baseline.h"
+// openmesh_baseline.cpp — openmesh_baseline.h: triangles into OpenMesh's half-edge
+// mesh, and OpenMesh's own counts back out. Conversion only; every exception is
+// caught here and becomes a bake_error.
+#include "openmesh_baseline.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
@@ -12,11 +13,11 @@ struct Traits : OpenMesh::DefaultTraits {};
 using Mesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
 } // namespace
 
-extern "C" bake_result bake_openmesh_adjacency(const uint32_t *indices, uint32_t triangle_count,
-                                               const uint32_t *weld, uint32_t welded_count,
-                                               bake_openmesh_counts *out, bake_error *err)
+extern "C" bake_result bench_openmesh_adjacency(const uint32_t *indices, uint32_t triangle_count,
+                                                const uint32_t *weld, uint32_t welded_count,
+                                                bench_openmesh_counts *out, bake_error *err)
 {
-    *out = bake_openmesh_counts{};
+    *out = bench_openmesh_counts{};
     try {
         Mesh mesh;
         // OpenMesh prints each refused face to its log; keep stderr for our messages.
