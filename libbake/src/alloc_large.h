@@ -4,7 +4,8 @@
 
 #include <stddef.h>
 
-/* bake_malloc(count * size) (overflow-checked), hinting huge pages on Linux; free with bake_free. */
+/* count * size bytes (overflow-checked: NULL), in whole huge pages on Linux from 4 MiB on;
+ * free with bake_free, grow with bake_realloc. */
 void *bake_alloc_large(size_t count, size_t size);
 
 #endif

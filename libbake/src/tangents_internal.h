@@ -10,10 +10,23 @@
 
 #include "bake/mesh.h"
 
-/* bake_malloc(count * size) (NULL on overflow) for arrays of megabytes that are
- * written soon after: on Linux the block's interior is marked for transparent
- * huge pages. Free with bake_free. */
+/* count * size bytes (NULL on overflow) for arrays of megabytes that are
+ * written soon after: on Linux whole transparent huge pages from 4 MiB on.
+ * Free with bake_free. */
 #include "alloc_large.h"
+
+/* Meshes of this many triangles or more take two threads (weld, steps 3 and 4). */
+#define BAKE_TANGENTS_THREAD_MIN 65536u
+
+/* Runs fn(ctx, 0) on this thread and fn(ctx, 1) on a second one, and waits for
+ * both; with threads == 1, or when no thread can be started, both run here one
+ * after the other. The parts must not depend on each other's order. */
+typedef void (*bake_tangents_part_fn)(void *ctx, uint32_t part);
+void bake_tangents_run2(bake_tangents_part_fn fn, void *ctx, int threads);
+
+/* Part (0 or 1) of n items: [begin, end). */
+static inline size_t bake_tangents_part_begin(size_t n, uint32_t part) { return part ? n / 2 : 0; }
+static inline size_t bake_tangents_part_end(size_t n, uint32_t part) { return part ? n : n / 2; }
 
 /* One attribute array of a weld key: width floats per vertex. */
 typedef struct bake_tangents_weld_attr {
@@ -23,7 +36,8 @@ typedef struct bake_tangents_weld_attr {
 
 /* rep[v] = the lowest vertex index whose key (the attrs' floats, compared as
  * bits) equals v's, so rep[rep[v]] == rep[v]. canon_zero: treat -0.0 as +0.0.
- * Hashing on flat arrays: O(vertex_count), one allocation. */
+ * Hashing on flat arrays: O(vertex_count); two threads from
+ * BAKE_TANGENTS_THREAD_MIN vertices on, with the same result. */
 bake_result bake_tangents_weld(uint32_t vertex_count, const bake_tangents_weld_attr *attrs,
                                uint32_t attr_count, int canon_zero, uint32_t *rep);
 

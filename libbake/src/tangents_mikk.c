@@ -37,6 +37,14 @@
  *     first good corner with the same welded index. Corners no group reached
  *     keep the reference's initial space: (1,0,0) with w = -1.
  *
+ * Speed: each corner's share of its group's tangent (step 6: its angle times
+ * the projected dP/du) depends on the corner alone, so it is computed in the
+ * per-triangle pass of step 3, and the walk of step 5 only adds the shares up,
+ * in the walk's order (the same float operations in the same order as
+ * evaluating each group afterwards). Steps 3 and 4 and the weld run on two
+ * threads for large meshes, each thread on its own range of triangles,
+ * vertices or hash-table half, so the result is the same as on one thread.
+ *
  * UVs: glTF's v runs down the image; the exporters (Blender) run MikkTSpace
  * on v-up coordinates, 1 - v. We negate the v differences instead, which is
  * exact in floats and gives the same frames up to rounding: dP/du unchanged,
@@ -55,9 +63,11 @@
  *    division instead of two normalised edges, UV v negated instead of 1 - v:
  *    differences in the last bits only.
  */
+#define _POSIX_C_SOURCE 200809L /* pthreads under -std=c11 */
 #include "tangents_internal.h"
 
 #include <float.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -104,7 +114,7 @@ static inline int veq(const float *a, const float *b)
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
 
-/* A growable array of uint32 (group members, the walk's stack). */
+/* A growable array of uint32 (the walk's stack). */
 typedef struct u32vec {
     uint32_t *v;
     size_t n, cap;
@@ -131,6 +141,30 @@ static inline int u32vec_push(u32vec *a, uint32_t x)
     return 1;
 }
 
+typedef struct mikk_thread {
+    bake_tangents_part_fn fn;
+    void *ctx;
+} mikk_thread;
+
+static void *mikk_thread_main(void *p)
+{
+    const mikk_thread *t = p;
+    t->fn(t->ctx, 1);
+    return NULL;
+}
+
+void bake_tangents_run2(bake_tangents_part_fn fn, void *ctx, int threads)
+{
+    mikk_thread t = {fn, ctx};
+    pthread_t th;
+    int started = threads > 1 && pthread_create(&th, NULL, mikk_thread_main, &t) == 0;
+    fn(ctx, 0);
+    if (started)
+        pthread_join(th, NULL);
+    else
+        fn(ctx, 1);
+}
+
 /* An edge as BuildNeighborsFast sorts it: the higher welded index (the lower
  * one is the bucket) and the corner the edge starts at (3 * triangle + edge). */
 typedef struct edge_entry {
@@ -146,53 +180,171 @@ static int edge_cmp(const void *pa, const void *pb)
     return a->corner < b->corner ? -1 : a->corner > b->corner;
 }
 
-/* Step 4: nb[3t + i] = the triangle across edge i (corner i to i + 1) of t, or NONE. */
-static bake_result build_neighbors(uint32_t vertex_count, uint32_t triangle_count,
-                                   const uint32_t *w, const uint8_t *flags, uint32_t *nb)
+/* What the parallel parts of bake_mikk_corner_frames share. */
+typedef struct mikk_ctx {
+    uint32_t vertex_count, triangle_count;
+    const float *positions, *normals, *uv;
+    const uint32_t *indices, *rep;
+    uint32_t *w, *nb;
+    uint8_t *flags;
+    size_t degenerate[2];  /* per part */
+    uint32_t *cnt[2];      /* step 4: per part, edges per bucket, then where the part's next goes */
+    /* One block, first step 4's edges, then (its bytes reused: fresh memory costs
+     * more than the work here) 3 floats per corner, its share of its group's tangent. */
+    edge_entry *edges;
+    float *share;
+} mikk_ctx;
+
+/* Steps 2 and 3 for triangle t over welded ids tw: its flags, and in *os its
+ * normalised dP/du with the orientation's sign (zero where it has none). */
+static inline uint8_t tri_derivs(const mikk_ctx *x, const uint32_t *tw, vec3 *os)
 {
-    const size_t corners = 3 * (size_t)triangle_count;
-    uint32_t *start = bake_alloc_large((size_t)vertex_count + 1, sizeof *start);
-    edge_entry *edges = bake_alloc_large(corners, sizeof *edges);
-    if (!start || !edges) {
-        bake_free(start);
-        bake_free(edges);
-        return BAKE_ERR_NOMEM;
+    const float *v1 = &x->positions[3 * (size_t)tw[0]];
+    const float *v2 = &x->positions[3 * (size_t)tw[1]];
+    const float *v3 = &x->positions[3 * (size_t)tw[2]];
+    *os = (vec3){0, 0, 0};
+    if (veq(v1, v2) || veq(v1, v3) || veq(v2, v3))
+        return TRI_DEGENERATE;
+    const float *t1 = &x->uv[2 * (size_t)tw[0]];
+    const float *t2 = &x->uv[2 * (size_t)tw[1]];
+    const float *t3 = &x->uv[2 * (size_t)tw[2]];
+    /* v negated: glTF's v runs down the image, MikkTSpace as the exporters
+     * run it sees v up (Blender hands it 1 - v); see the file comment. */
+    float t21x = t2[0] - t1[0], t21y = t1[1] - t2[1];
+    float t31x = t3[0] - t1[0], t31y = t1[1] - t3[1];
+    float d1[3] = {v2[0] - v1[0], v2[1] - v1[1], v2[2] - v1[2]};
+    float d2[3] = {v3[0] - v1[0], v3[1] - v1[1], v3[2] - v1[2]};
+    float area2 = t21x * t31y - t21y * t31x;
+    /* eq. 18, 19: the derivatives times the signed UV area */
+    float vos[3] = {t31y * d1[0] - t21y * d2[0], t31y * d1[1] - t21y * d2[1],
+                    t31y * d1[2] - t21y * d2[2]};
+    float vot[3] = {-t31x * d1[0] + t21x * d2[0], -t31x * d1[1] + t21x * d2[1],
+                    -t31x * d1[2] + t21x * d2[2]};
+    uint8_t f = TRI_GROUP_WITH_ANY | (area2 > 0 ? TRI_ORIENT : 0);
+    if (not_zero(area2)) {
+        float abs_area = fabsf(area2);
+        float len_os = sqrtf(vos[0] * vos[0] + vos[1] * vos[1] + vos[2] * vos[2]);
+        float len_ot = sqrtf(vot[0] * vot[0] + vot[1] * vot[1] + vot[2] * vot[2]);
+        float s = (f & TRI_ORIENT) ? 1.0f : -1.0f;
+        if (not_zero(len_os)) {
+            float k = s / len_os;
+            *os = (vec3){k * vos[0], k * vos[1], k * vos[2]};
+        }
+        if (not_zero(len_os / abs_area) && not_zero(len_ot / abs_area))
+            f &= (uint8_t)~TRI_GROUP_WITH_ANY;
     }
-    /* Counting sort by the lower welded index; scattering in corner order keeps
-     * the corners (hence triangles) ascending within a bucket. */
-    memset(start, 0, ((size_t)vertex_count + 1) * sizeof *start);
-    for (size_t c = 0; c < corners; c++) {
-        nb[c] = NONE;
-        if (flags[c / 3] & TRI_DEGENERATE)
-            continue;
-        uint32_t a = w[c], b = w[next3((uint32_t)c)];
-        start[(a < b ? a : b) + 1]++;
+    return f;
+}
+
+/* Steps 1 (the welded id of each corner), 2 and 3 for part's triangles. */
+static void tri_part(void *pc, uint32_t part)
+{
+    mikk_ctx *x = pc;
+    size_t degenerate = 0;
+    for (size_t t = bake_tangents_part_begin(x->triangle_count, part),
+                te = bake_tangents_part_end(x->triangle_count, part);
+         t < te; t++) {
+        uint32_t *tw = &x->w[3 * t];
+        for (size_t i = 0; i < 3; i++)
+            tw[i] = x->rep[x->indices[3 * t + i]];
+        vec3 os;
+        x->flags[t] = tri_derivs(x, tw, &os);
+        degenerate += x->flags[t] == TRI_DEGENERATE;
     }
-    for (uint32_t v = 0; v < vertex_count; v++)
-        start[v + 1] += start[v];
-    for (size_t c = 0; c < corners; c++) {
-        if (flags[c / 3] & TRI_DEGENERATE)
+    x->degenerate[part] = degenerate;
+}
+
+/* Step 6 per corner of part's triangles (EvalTspace without the sum): dP/du
+ * projected on the plane of the vertex normal, times the corner's angle between
+ * its edges projected on that plane. The reference normalises both edges first,
+ * we divide once (same value up to rounding; a zero edge gives cos 0 in both).
+ * Degenerate and GROUP_WITH_ANY triangles add nothing to a group: left unset. */
+static void share_part(void *pc, uint32_t part)
+{
+    mikk_ctx *x = pc;
+    for (size_t t = bake_tangents_part_begin(x->triangle_count, part),
+                te = bake_tangents_part_end(x->triangle_count, part);
+         t < te; t++) {
+        if (x->flags[t] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
             continue;
-        uint32_t a = w[c], b = w[next3((uint32_t)c)];
+        const uint32_t *tw = &x->w[3 * t];
+        vec3 os;
+        (void)tri_derivs(x, tw, &os); /* the same floats as in tri_part */
+        const vec3 p[3] = {load3(&x->positions[3 * (size_t)tw[0]]), load3(&x->positions[3 * (size_t)tw[1]]),
+                           load3(&x->positions[3 * (size_t)tw[2]])};
+        float *sh = &x->share[9 * t];
+        for (int i = 0; i < 3; i++) {
+            const vec3 n = load3(&x->normals[3 * (size_t)tw[i]]);
+            const vec3 pos = project_normalize(n, os);
+            const vec3 e1 = sub3(p[(i + 2) % 3], p[i]), e2 = sub3(p[(i + 1) % 3], p[i]);
+            const vec3 a1 = sub3(e1, scale3(dot3(n, e1), n));
+            const vec3 a2 = sub3(e2, scale3(dot3(n, e2), n));
+            const float den = sqrtf(dot3(a1, a1)) * sqrtf(dot3(a2, a2));
+            float cosa = den > 0 ? dot3(a1, a2) / den : 0.0f;
+            cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
+            const float angle = acosf(cosa);
+            sh[3 * i + 0] = angle * pos.x;
+            sh[3 * i + 1] = angle * pos.y;
+            sh[3 * i + 2] = angle * pos.z;
+        }
+    }
+}
+
+/* Step 4, first pass: part's edges counted per bucket (the lower welded index). */
+static void count_part(void *pc, uint32_t part)
+{
+    mikk_ctx *x = pc;
+    uint32_t *cnt = x->cnt[part];
+    memset(cnt, 0, (size_t)x->vertex_count * sizeof *cnt);
+    for (size_t c = 3 * bake_tangents_part_begin(x->triangle_count, part), ce = 3 * bake_tangents_part_end(x->triangle_count, part);
+         c < ce; c++) {
+        x->nb[c] = NONE;
+        if (x->flags[c / 3] & TRI_DEGENERATE)
+            continue;
+        uint32_t a = x->w[c], b = x->w[next3((uint32_t)c)];
+        cnt[a < b ? a : b]++;
+    }
+}
+
+/* Step 4, second pass: part's edges into their buckets, in corner order. */
+static void scatter_part(void *pc, uint32_t part)
+{
+    mikk_ctx *x = pc;
+    uint32_t *at = x->cnt[part];
+    for (size_t c = 3 * bake_tangents_part_begin(x->triangle_count, part), ce = 3 * bake_tangents_part_end(x->triangle_count, part);
+         c < ce; c++) {
+        if (x->flags[c / 3] & TRI_DEGENERATE)
+            continue;
+        uint32_t a = x->w[c], b = x->w[next3((uint32_t)c)];
         uint32_t lo = a < b ? a : b;
-        edges[start[lo]++] = (edge_entry){a < b ? b : a, (uint32_t)c};
+        x->edges[at[lo]++] = (edge_entry){a < b ? b : a, (uint32_t)c};
     }
-    /* start[v] now ends bucket v, which begins where bucket v - 1 ended. */
-    size_t begin = 0;
-    for (uint32_t v = 0; v < vertex_count; v++) {
-        size_t end = start[v];
+}
+
+/* Step 4, third pass: the buckets of part's vertices sorted and paired. Each edge
+ * lies in one bucket, so the parts write disjoint entries of nb. */
+static void pair_part(void *pc, uint32_t part)
+{
+    mikk_ctx *x = pc;
+    const uint32_t *end_of = x->cnt[1]; /* after scattering: where each bucket ends */
+    const uint32_t *w = x->w;
+    uint32_t *nb = x->nb;
+    size_t v = bake_tangents_part_begin(x->vertex_count, part), ve = bake_tangents_part_end(x->vertex_count, part);
+    size_t begin = v == 0 ? 0 : end_of[v - 1];
+    for (; v < ve; v++) {
+        size_t end = end_of[v];
         size_t k = end - begin;
-        edge_entry *e = &edges[begin];
+        edge_entry *e = &x->edges[begin];
         if (k > 1 && k <= 24) {
             /* insertion sort: buckets are small (about the vertex valence) */
             for (size_t i = 1; i < k; i++) {
-                edge_entry x = e[i];
+                edge_entry y = e[i];
                 size_t j = i;
-                while (j > 0 && edge_cmp(&e[j - 1], &x) > 0) {
+                while (j > 0 && edge_cmp(&e[j - 1], &y) > 0) {
                     e[j] = e[j - 1];
                     j--;
                 }
-                e[j] = x;
+                e[j] = y;
             }
         } else if (k > 24) {
             qsort(e, k, sizeof *e, edge_cmp); /* keys are unique: deterministic */
@@ -214,43 +366,36 @@ static bake_result build_neighbors(uint32_t vertex_count, uint32_t triangle_coun
         }
         begin = end;
     }
-    bake_free(start);
-    bake_free(edges);
-    return BAKE_OK;
 }
 
-/* Step 6 for one group (EvalTspace): members are its corners, all at the
- * welded vertex whose normal is n. */
-static void eval_tspace(const uint32_t *members, size_t count, vec3 n, const float *positions,
-                        const uint32_t *w, const uint8_t *flags, const float *tri_os, float *out)
+/* Step 4: nb[3t + i] = the triangle across edge i (corner i to i + 1) of t, or NONE.
+ * Edges bucketed by their lower welded index (a counting sort, each part's edges
+ * after the previous part's, so a bucket holds its corners in ascending order),
+ * then each bucket sorted by (higher index, corner) and paired in that order. */
+static bake_result build_neighbors(mikk_ctx *x, int threads)
 {
-    vec3 sum = {0, 0, 0};
-    for (size_t k = 0; k < count; k++) {
-        const uint32_t c = members[k], t = c / 3;
-        if (flags[t] & TRI_GROUP_WITH_ANY)
-            continue;
-        const vec3 os = project_normalize(n, load3(&tri_os[3 * (size_t)t]));
-        const vec3 p0 = load3(&positions[3 * (size_t)w[prev3(c)]]);
-        const vec3 p1 = load3(&positions[3 * (size_t)w[c]]);
-        const vec3 p2 = load3(&positions[3 * (size_t)w[next3(c)]]);
-        /* the corner's angle between the edges projected on the normal's plane;
-         * the reference normalises both edges first, we divide once (same
-         * value up to rounding; a zero edge gives cos 0 in both) */
-        const vec3 e1 = sub3(p0, p1), e2 = sub3(p2, p1);
-        const vec3 v1 = sub3(e1, scale3(dot3(n, e1), n));
-        const vec3 v2 = sub3(e2, scale3(dot3(n, e2), n));
-        const float den = sqrtf(dot3(v1, v1)) * sqrtf(dot3(v2, v2));
-        float cosa = den > 0 ? dot3(v1, v2) / den : 0.0f;
-        cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
-        const float angle = acosf(cosa);
-        sum.x += angle * os.x;
-        sum.y += angle * os.y;
-        sum.z += angle * os.z;
+    const uint32_t V = x->vertex_count;
+    x->cnt[0] = bake_alloc_large(V, sizeof(uint32_t));
+    x->cnt[1] = bake_alloc_large(V, sizeof(uint32_t));
+    bake_result r = BAKE_ERR_NOMEM;
+    if (x->cnt[0] && x->cnt[1]) {
+        bake_tangents_run2(count_part, x, threads);
+        /* where each part's edges of bucket v start: part 0's, then part 1's */
+        uint32_t at = 0;
+        for (uint32_t v = 0; v < V; v++) {
+            uint32_t n0 = x->cnt[0][v], n1 = x->cnt[1][v];
+            x->cnt[0][v] = at;
+            x->cnt[1][v] = at + n0;
+            at += n0 + n1;
+        }
+        bake_tangents_run2(scatter_part, x, threads);
+        bake_tangents_run2(pair_part, x, threads);
+        r = BAKE_OK;
     }
-    sum = normalize_safe(sum);
-    out[0] = sum.x;
-    out[1] = sum.y;
-    out[2] = sum.z;
+    bake_free(x->cnt[0]);
+    bake_free(x->cnt[1]);
+    x->cnt[0] = x->cnt[1] = NULL;
+    return r;
 }
 
 bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *positions,
@@ -262,18 +407,22 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     *frames_out = NULL;
     *frame_count_out = 0;
     const size_t corners = 3 * (size_t)triangle_count;
+    /* a second thread pays off from about this size on */
+    const int threads = triangle_count >= BAKE_TANGENTS_THREAD_MIN ? 2 : 1;
     bake_result r = BAKE_ERR_NOMEM;
     uint32_t *rep = bake_alloc_large(vertex_count, sizeof *rep);
     uint32_t *w = bake_alloc_large(corners, sizeof *w);
     uint32_t *nb = bake_alloc_large(corners, sizeof *nb);
     uint8_t *flags = bake_alloc_large(triangle_count, 1);
-    float *tri_os = bake_alloc_large(corners, sizeof *tri_os);
+    /* step 4's edges, then the corners' shares (mikk_ctx) */
+    void *scratch = bake_alloc_large(corners, 3 * sizeof(float) > sizeof(edge_entry) ? 3 * sizeof(float)
+                                                                                     : sizeof(edge_entry));
     uint32_t *first_good = NULL;
-    u32vec members = {0}, stack = {0};
+    u32vec stack = {0};
     float *frames = NULL;
     size_t frame_n = 0, frame_cap = 0;
     uint32_t *grp = corner_frame; /* NONE: not (yet) in a group */
-    if (!rep || !w || !nb || !flags || !tri_os)
+    if (!rep || !w || !nb || !flags || !scratch)
         goto done;
 
     /* 1. Weld. */
@@ -284,64 +433,28 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
             goto done;
         r = BAKE_ERR_NOMEM;
     }
-    for (size_t c = 0; c < corners; c++)
-        w[c] = rep[indices[c]];
 
-    /* 2. + 3. Degenerates; derivatives, orientation, group-with-any. */
-    size_t degenerate = 0;
-    for (uint32_t t = 0; t < triangle_count; t++) {
-        const uint32_t *tw = &w[3 * (size_t)t];
-        const float *v1 = &positions[3 * (size_t)tw[0]];
-        const float *v2 = &positions[3 * (size_t)tw[1]];
-        const float *v3 = &positions[3 * (size_t)tw[2]];
-        float *os = &tri_os[3 * (size_t)t];
-        os[0] = os[1] = os[2] = 0;
-        if (veq(v1, v2) || veq(v1, v3) || veq(v2, v3)) {
-            flags[t] = TRI_DEGENERATE;
-            degenerate++;
-            continue;
-        }
-        const float *t1 = &uv[2 * (size_t)tw[0]];
-        const float *t2 = &uv[2 * (size_t)tw[1]];
-        const float *t3 = &uv[2 * (size_t)tw[2]];
-        /* v negated: glTF's v runs down the image, MikkTSpace as the exporters
-         * run it sees v up (Blender hands it 1 - v); see the file comment. */
-        float t21x = t2[0] - t1[0], t21y = t1[1] - t2[1];
-        float t31x = t3[0] - t1[0], t31y = t1[1] - t3[1];
-        float d1[3] = {v2[0] - v1[0], v2[1] - v1[1], v2[2] - v1[2]};
-        float d2[3] = {v3[0] - v1[0], v3[1] - v1[1], v3[2] - v1[2]};
-        float area2 = t21x * t31y - t21y * t31x;
-        /* eq. 18, 19: the derivatives times the signed UV area */
-        float vos[3] = {t31y * d1[0] - t21y * d2[0], t31y * d1[1] - t21y * d2[1],
-                        t31y * d1[2] - t21y * d2[2]};
-        float vot[3] = {-t31x * d1[0] + t21x * d2[0], -t31x * d1[1] + t21x * d2[1],
-                        -t31x * d1[2] + t21x * d2[2]};
-        uint8_t f = TRI_GROUP_WITH_ANY | (area2 > 0 ? TRI_ORIENT : 0);
-        if (not_zero(area2)) {
-            float abs_area = fabsf(area2);
-            float len_os = sqrtf(vos[0] * vos[0] + vos[1] * vos[1] + vos[2] * vos[2]);
-            float len_ot = sqrtf(vot[0] * vot[0] + vot[1] * vot[1] + vot[2] * vot[2]);
-            float s = (f & TRI_ORIENT) ? 1.0f : -1.0f;
-            if (not_zero(len_os)) {
-                float k = s / len_os;
-                os[0] = k * vos[0];
-                os[1] = k * vos[1];
-                os[2] = k * vos[2];
-            }
-            if (not_zero(len_os / abs_area) && not_zero(len_ot / abs_area))
-                f &= (uint8_t)~TRI_GROUP_WITH_ANY;
-        }
-        flags[t] = f;
-    }
+    /* 1. (welded ids per corner) + 2. + 3. Degenerates; derivatives, orientation,
+     * group-with-any. */
+    mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
+                  .positions = positions, .normals = normals, .uv = uv, .indices = indices,
+                  .rep = rep, .w = w, .nb = nb, .flags = flags, .edges = scratch, .share = scratch};
+    bake_tangents_run2(tri_part, &x, threads);
+    const size_t degenerate = x.degenerate[0] + x.degenerate[1];
 
     /* 4. Neighbours across shared edges. */
-    r = build_neighbors(vertex_count, triangle_count, w, flags, nb);
+    r = build_neighbors(&x, threads);
     if (r != BAKE_OK)
         goto done;
     r = BAKE_ERR_NOMEM;
 
-    /* 5. + 6. Groups, each evaluated as soon as it is complete: evaluation reads
-     * only the good triangles' derivatives, which grouping does not change. */
+    /* 6., each corner's share, over the edges (no longer needed). */
+    bake_tangents_run2(share_part, &x, threads);
+    const float *share = x.share;
+
+    /* 5. + 6. Groups, each evaluated as soon as it is complete: its members'
+     * shares added in the order the walk reaches them (GROUP_WITH_ANY
+     * triangles' corners add none), then normalised. */
     for (size_t c = 0; c < corners; c++)
         grp[c] = NONE;
     frame_cap = (size_t)vertex_count + 1; /* about one group per vertex */
@@ -362,11 +475,12 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
             const uint32_t g = (uint32_t)frame_n;
             const uint32_t vrep = w[c0];
             const uint8_t orient = flags[f] & TRI_ORIENT;
-            members.n = 0;
             stack.n = 0;
-            if (!u32vec_push(&members, c0))
-                goto done;
             grp[c0] = g;
+            vec3 sum = {0, 0, 0};
+            sum.x += share[3 * (size_t)c0];
+            sum.y += share[3 * (size_t)c0 + 1];
+            sum.z += share[3 * (size_t)c0 + 2];
             /* AssignRecur as an explicit stack: R pushed first, so L is walked first. */
             if (nb[prev3(c0)] != NONE && !u32vec_push(&stack, nb[prev3(c0)]))
                 goto done;
@@ -384,9 +498,13 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
                     flags[t] = (uint8_t)((flags[t] & ~TRI_ORIENT) | orient);
                 if ((flags[t] & TRI_ORIENT) != orient)
                     continue;
-                if (!u32vec_push(&members, c))
-                    goto done;
                 grp[c] = g;
+                if (!(flags[t] & TRI_GROUP_WITH_ANY)) {
+                    const float *s = &share[3 * (size_t)c];
+                    sum.x += s[0];
+                    sum.y += s[1];
+                    sum.z += s[2];
+                }
                 if (nb[prev3(c)] != NONE && !u32vec_push(&stack, nb[prev3(c)]))
                     goto done;
                 if (nb[c] != NONE && !u32vec_push(&stack, nb[c]))
@@ -401,8 +519,10 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
                 frame_cap = cap;
             }
             float *out = &frames[4 * frame_n++];
-            eval_tspace(members.v, members.n, load3(&normals[3 * (size_t)vrep]), positions, w,
-                        flags, tri_os, out);
+            sum = normalize_safe(sum);
+            out[0] = sum.x;
+            out[1] = sum.y;
+            out[2] = sum.z;
             out[3] = orient ? 1.0f : -1.0f;
         }
     }
@@ -435,9 +555,8 @@ done:
     bake_free(w);
     bake_free(nb);
     bake_free(flags);
-    bake_free(tri_os);
+    bake_free(scratch);
     bake_free(first_good);
-    bake_free(members.v);
     bake_free(stack.v);
     bake_free(frames);
     return r;
