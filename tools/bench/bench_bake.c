@@ -1,16 +1,19 @@
-/* bench_bake.c — bake a generated 1M-triangle UV-mapped mesh from a GLB file.
+/* bench_bake.c — the whole bake of a 1M-triangle GLB, in one process, stage by stage.
  *
- * Prints each stage's time (median of runs), the total, the peak memory of a
- * fresh process doing import + bake, the asset size, the adjacency built with
- * OpenMesh's half-edge mesh as a baseline (ratio), and the time to open and
- * check the baked asset (read into a buffer, and mapped) against the time to read its bytes
- * from the page cache into the same buffer.
+ *   bench_bake [--mesh FILE.glb] [--triangles N] [--runs R] [--hair-size S] [--keep DIR]
  *
- *   bench_bake [--triangles N] [--runs R] [--hair-size S] [--keep DIR]
+ * With --mesh (./dev bench passes gen_torus's torus.glb) that file is baked; without, a
+ * generated UV sphere of about N triangles written as GLB. Rows (bench_util.h), medians
+ * of R runs (default 3): import and each stage; the total; weld + adjacency + fins;
+ * our weld + adjacency against OpenMesh's half-edge build and meshoptimizer's
+ * meshopt_generateAdjacencyIndexBuffer on the same triangles (both baselines timed in
+ * the same runs); the peak memory of a fresh process doing import + bake beyond the
+ * textures; and opening + checking the baked asset against reading its bytes into the
+ * same buffer.
  *
- * Targets (issue): total bake < 2 s with a 2048^2 hair map; weld + adjacency +
- * fins < 0.2 s; tangents < 0.3 s; peak memory < 400 bytes per triangle plus the
- * textures; open + check <= 1.2x reading the file.
+ * Targets (issue): total bake < 2 s with a 2048^2 hair map; weld + adjacency + fins
+ * < 0.2 s; tangents <= 0.12 s; peak memory < 400 bytes per triangle plus the textures;
+ * open + check <= 1.2x reading the file.
  */
 #define _GNU_SOURCE
 #include "bake/asset.h"
@@ -18,6 +21,8 @@
 #include "bake/bake.h"
 #include "bake/export.h"
 #include "fur/fur.h"
+
+#include <meshoptimizer.h>
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -73,7 +78,7 @@ int main(int argc, char **argv)
     uint64_t triangles = 1000000;
     int runs = 3;
     uint32_t hair_size = 2048;
-    const char *keep = NULL;
+    const char *keep = NULL, *mesh_path = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--child") == 0 && i + 3 < argc)
             return child(argv[i + 1], argv[i + 2], (uint32_t)atoi(argv[i + 3]));
@@ -85,8 +90,11 @@ int main(int argc, char **argv)
             hair_size = (uint32_t)atoi(argv[++i]);
         else if (strcmp(argv[i], "--keep") == 0 && i + 1 < argc)
             keep = argv[++i];
+        else if (strcmp(argv[i], "--mesh") == 0 && i + 1 < argc)
+            mesh_path = argv[++i];
         else {
-            fprintf(stderr, "usage: bench_bake [--triangles N] [--runs R] [--hair-size S] [--keep DIR]\n");
+            fprintf(stderr, "usage: bench_bake [--mesh FILE.glb] [--triangles N] [--runs R] [--hair-size S] "
+                            "[--keep DIR]\n");
             return 2;
         }
     }
@@ -101,20 +109,23 @@ int main(int argc, char **argv)
     snprintf(glb, sizeof glb, "%s/mesh.glb", dir);
     snprintf(fur, sizeof fur, "%s/mesh.fur", dir);
 
-    bake_primitive_desc pd = {.kind = BAKE_PRIM_SPHERE};
-    bake_primitive_desc_for_triangles(&pd, triangles);
-    bake_mesh *gen = NULL;
     bake_error err = {0};
-    if (bake_primitive_generate(&pd, &gen, &err) != BAKE_OK || bake_export_glb(gen, glb, &err) != BAKE_OK) {
-        fprintf(stderr, "bench_bake: %s\n", err.message);
-        return 1;
+    uint32_t T = 0;
+    const char *what = "generated sphere";
+    if (mesh_path) {
+        snprintf(glb, sizeof glb, "%s", mesh_path);
+        what = strrchr(mesh_path, '/') ? strrchr(mesh_path, '/') + 1 : mesh_path;
+    } else {
+        bake_primitive_desc pd = {.kind = BAKE_PRIM_SPHERE};
+        bake_primitive_desc_for_triangles(&pd, triangles);
+        bake_mesh *gen = NULL;
+        if (bake_primitive_generate(&pd, &gen, &err) != BAKE_OK || bake_export_glb(gen, glb, &err) != BAKE_OK) {
+            fprintf(stderr, "bench_bake: %s\n", err.message);
+            return 1;
+        }
+        bake_mesh_free(gen);
     }
-    const uint32_t T = gen->triangle_count;
-    printf("bench_bake: generated sphere %ux%u: %u triangles, %u vertices, hair map %u^2, %d runs (medians)\n",
-           pd.segments, pd.rings, T, gen->vertex_count, hair_size, runs);
-    bake_mesh_free(gen);
-
-    double t_import[64], t_total[64], t_stage[BAKE_STAGE_COUNT_][64], t_om[64];
+    double t_import[64], t_total[64], t_stage[BAKE_STAGE_COUNT_][64], t_om[64], t_mo[64];
     bake_stats st = {0};
     for (int r = 0; r < runs && r < 64; r++) {
         double t0 = bench_now();
@@ -124,6 +135,7 @@ int main(int argc, char **argv)
             return 1;
         }
         t_import[r] = bench_now() - t0;
+        T = m->triangle_count;
         bake_desc d = {0};
         d.hair.size = hair_size;
         d.hair.seed = 1;
@@ -146,6 +158,20 @@ int main(int argc, char **argv)
         double o0 = bench_now();
         bench_openmesh_adjacency(v->triangles, v->params->triangle_count, v->weld, v->params->welded_count, &om, &err);
         t_om[r] = bench_now() - o0;
+        /* meshoptimizer welds by position itself, then pairs the edges: the same
+         * job as our weld + adjacency, on the asset's triangles and positions */
+        size_t nidx = 3 * (size_t)v->params->triangle_count;
+        unsigned int *adj = malloc(2 * nidx * sizeof *adj);
+        if (!adj) {
+            fprintf(stderr, "bench_bake: out of memory\n");
+            return 1;
+        }
+        memset(adj, 0, 2 * nidx * sizeof *adj); /* its output faulted in before the clock starts */
+        o0 = bench_now();
+        meshopt_generateAdjacencyIndexBuffer(adj, v->triangles, nidx, v->positions, v->params->vertex_count,
+                                             3 * sizeof(float));
+        t_mo[r] = bench_now() - o0;
+        free(adj);
         fur_close(a);
         bake_mesh_free(m);
     }
@@ -153,25 +179,25 @@ int main(int argc, char **argv)
     double stage[BAKE_STAGE_COUNT_];
     for (int s = 0; s < BAKE_STAGE_COUNT_; s++)
         stage[s] = bench_median(t_stage[s], runs);
-    printf("\n%-12s %10s\n", "stage", "ms");
-    printf("%-12s %10.1f\n", "import", 1e3 * imp);
-    for (int s = 0; s < BAKE_STAGE_COUNT_; s++)
-        printf("%-12s %10.1f\n", bake_stage_name((bake_stage)s), 1e3 * stage[s]);
+    fprintf(stderr, "bench_bake: %s, %u triangles, hair map %u^2, %d runs (medians)\n", what, T, hair_size, runs);
+    char fig[160];
+    snprintf(fig, sizeof fig, "bake in-process (%s): import", what);
+    bench_row(fig, 1e3 * imp, "ms", NULL, NAN, BENCH_INFO, 0);
+    for (int s = 0; s < BAKE_STAGE_COUNT_; s++) {
+        snprintf(fig, sizeof fig, "bake in-process: stage %s", bake_stage_name((bake_stage)s));
+        if (s == BAKE_STAGE_TANGENTS)
+            bench_row(fig, 1e3 * stage[s], "ms", NULL, NAN, BENCH_AT_MOST, 120);
+        else
+            bench_row(fig, 1e3 * stage[s], "ms", NULL, NAN, BENCH_INFO, 0);
+    }
     double topo = stage[BAKE_STAGE_WELD] + stage[BAKE_STAGE_ADJACENCY] + stage[BAKE_STAGE_FINS];
     double adj = stage[BAKE_STAGE_WELD] + stage[BAKE_STAGE_ADJACENCY];
-    double om = bench_median(t_om, runs);
-    printf("\ntargets:\n");
-    printf("  bake total (stages)        %8.1f ms  target 2000 ms  ratio %.2f  %s\n", 1e3 * total, total / 2.0,
-           total < 2.0 ? "met" : "MISSED");
-    printf("  import + bake              %8.1f ms  target 2000 ms  ratio %.2f  %s\n", 1e3 * (imp + total),
-           (imp + total) / 2.0, imp + total < 2.0 ? "met" : "MISSED");
-    printf("  weld + adjacency + fins    %8.1f ms  target  200 ms  ratio %.2f  %s\n", 1e3 * topo, topo / 0.2,
-           topo < 0.2 ? "met" : "MISSED");
-    printf("  tangents                   %8.1f ms  target  300 ms  ratio %.2f  %s\n",
-           1e3 * stage[BAKE_STAGE_TANGENTS], stage[BAKE_STAGE_TANGENTS] / 0.3,
-           stage[BAKE_STAGE_TANGENTS] < 0.3 ? "met" : "MISSED");
-    printf("  OpenMesh half-edge adjacency %6.1f ms: ours (weld + adjacency) %.1f ms = %.2fx OpenMesh's time\n",
-           1e3 * om, 1e3 * adj, adj / om);
+    double om = bench_median(t_om, runs), mo = bench_median(t_mo, runs);
+    bench_row("bake in-process: stages total", 1e3 * total, "ms", NULL, NAN, BENCH_AT_MOST, 2000);
+    bench_row("bake in-process: import + stages", 1e3 * (imp + total), "ms", NULL, NAN, BENCH_AT_MOST, 2000);
+    bench_row("bake in-process: weld + adjacency + fins", 1e3 * topo, "ms", NULL, NAN, BENCH_AT_MOST, 200);
+    bench_row("adjacency: our weld + adjacency", 1e3 * adj, "ms", "OpenMesh half-edge", 1e3 * om, BENCH_INFO, 0);
+    bench_row("adjacency: our weld + adjacency", 1e3 * adj, "ms", "meshopt adjacency", 1e3 * mo, BENCH_INFO, 0);
 
     /* Peak memory of a fresh process doing import + bake. */
     char cmd[2048];
@@ -185,12 +211,12 @@ int main(int argc, char **argv)
     double textures = (double)hair_size * hair_size * 2 * 4.0 / 3.0 +
                       (double)st.base_size * st.base_size * 4 * 4.0 / 3.0;
     double used = (double)(peak - base) * 1024.0;
-    double budget = 400.0 * T + textures;
-    printf("  peak memory (import+bake)  %8.1f MB  budget %.1f MB (400 B/triangle + %.1f MB textures)  "
-           "%.0f B/triangle beyond textures  %s\n",
-           used / 1e6, budget / 1e6, textures / 1e6, (used - textures) / T, used < budget ? "met" : "MISSED");
-    printf("  asset size                 %8.1f MB (%.0f B/triangle)\n", st.asset_bytes / 1e6,
-           (double)st.asset_bytes / T);
+    fprintf(stderr, "bench_bake: peak memory of import + bake %.1f MB, textures %.1f MB\n", used / 1e6,
+            textures / 1e6);
+    bench_row("bake in-process: peak memory beyond textures, per triangle", peak ? (used - textures) / T : NAN,
+              "B", NULL, NAN, BENCH_AT_MOST, 400);
+    bench_row("bake in-process: asset size per triangle", (double)st.asset_bytes / T, "B", NULL, NAN, BENCH_INFO,
+              0);
 
     /* Opening and checking vs reading the bytes from the page cache, into one
      * buffer already faulted in (the copy alone): fur_open_file_into reads into
@@ -233,10 +259,10 @@ int main(int argc, char **argv)
         return 1;
     }
     double tr = bench_median(t_read, 11), ti = bench_median(t_into, 11), tm = bench_median(t_map, 11);
-    printf("  open + check (into a buffer) %.1f ms vs read into the same buffer %.1f ms (%.1f MB): ratio %.2f  "
-           "target <= 1.2  %s\n",
-           1e3 * ti, 1e3 * tr, sb.st_size / 1e6, ti / tr, ti / tr <= 1.2 ? "met" : "MISSED");
-    printf("  (open + check through mmap: %.1f ms = %.2fx the read)\n", 1e3 * tm, tm / tr);
+    bench_row("open + check the asset into a buffer", 1e3 * ti, "ms", "read into it", 1e3 * tr,
+              BENCH_RATIO_AT_MOST, 1.2);
+    bench_row("open + check the asset (fur_open_file)", 1e3 * tm, "ms", "read into a buffer", 1e3 * tr,
+              BENCH_INFO, 0);
     if (!keep) {
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
         if (system(cmd) != 0)

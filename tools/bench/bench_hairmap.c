@@ -1,8 +1,8 @@
 /* bench_hairmap.c — the hair-height texture of a 1M-triangle sphere at 2048^2.
  *
  * The whole bake of such a mesh must fit in 2 s; the hair map's share is
- * 0.6 s. Prints the median of 5 runs (defaults: density, length, radius),
- * the hairs placed and the ratio against that budget (< 1 is within it).
+ * 0.6 s. One row (bench_util.h): the median of 5 runs (defaults: density,
+ * length, radius) against that budget; the hairs placed on stderr.
  * Usage: bench_hairmap [triangles] [size]
  */
 #define _POSIX_C_SOURCE 199309L
@@ -44,11 +44,12 @@ int main(int argc, char **argv)
         hairs = map->hair_count;
         bake_hair_map_free(map);
     }
-    qsort(t, RUNS, sizeof t[0], bench_cmp_double);
-    printf("hairmap: %u triangles, %ux%u, %llu hairs placed: median %.3f s of %d (min %.3f max %.3f); "
-           "ratio to the %.1f s budget %.2f\n",
-           mesh->triangle_count, size, size, (unsigned long long)hairs, t[RUNS / 2], RUNS, t[0],
-           t[RUNS - 1], BUDGET_S, t[RUNS / 2] / BUDGET_S);
+    double med = bench_median(t, RUNS);
+    fprintf(stderr, "bench_hairmap: %u triangles, %ux%u, %llu hairs placed: median %.3f s of %d (min %.3f max %.3f)\n",
+            mesh->triangle_count, size, size, (unsigned long long)hairs, med, RUNS, t[0], t[RUNS - 1]);
+    char fig[128];
+    snprintf(fig, sizeof fig, "hair map %u^2 (generated sphere, %u triangles)", size, mesh->triangle_count);
+    bench_row(fig, med, "s", NULL, NAN, BENCH_AT_MOST, BUDGET_S);
     bake_mesh_free(mesh);
     return 0;
 }

@@ -1,41 +1,63 @@
-/* bench_tangents.c — bake_mesh_generate_tangents() on a 1M-triangle sphere.
+/* bench_tangents.c — bake_mesh_generate_tangents() on a 1M-triangle mesh.
  *
- * Target (from the issue): under 0.3 s per call. Prints the median of 5 runs,
- * each on a freshly generated mesh (generation is not timed), and the ratio
- * to the target. Usage: bench_tangents [triangles] (default 1000000).
+ *   bench_tangents [--runs R] [--triangles N] [MESH]
+ *
+ * With MESH (./dev bench passes gen_torus's torus.glb) the file is imported once per
+ * run; without, a UV torus of about N triangles (default 1000000) is generated per run.
+ * Neither is timed: each run times one call on a fresh mesh. Prints the median of R runs
+ * (default 7) as a row against the fixed target of 0.12 s (there is no reference
+ * implementation in Debian 12 to hold it against: meshoptimizer has no tangent
+ * generator), and min/max on stderr.
  */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime under -std=c11 */
 
+#include "bake/import.h"
 #include "bake/primitives.h"
 #include "bake/tangents.h"
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "bench_util.h"
 
-#define RUNS 5
-#define TARGET_S 0.3
+#define MAX_RUNS 51
+#define TARGET_S 0.12
 
 int main(int argc, char **argv)
 {
-    uint64_t want = argc > 1 ? strtoull(argv[1], NULL, 10) : 1000000ull;
-    bake_primitive_desc desc = {.kind = BAKE_PRIM_SPHERE};
+    uint64_t want = 1000000ull;
+    int runs = 7;
+    const char *path = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
+            runs = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--triangles") == 0 && i + 1 < argc)
+            want = strtoull(argv[++i], NULL, 10);
+        else if (argv[i][0] == '-') {
+            fprintf(stderr, "usage: bench_tangents [--runs R] [--triangles N] [MESH]\n");
+            return 2;
+        } else
+            path = argv[i];
+    }
+    runs = runs < 1 ? 1 : runs > MAX_RUNS ? MAX_RUNS : runs;
+    bake_primitive_desc desc = {.kind = BAKE_PRIM_TORUS};
     bake_primitive_desc_for_triangles(&desc, want);
-    double t[RUNS];
+    double t[MAX_RUNS];
     uint32_t tris = 0, verts = 0, verts_after = 0;
-    for (int i = 0; i < RUNS; i++) {
+    for (int i = 0; i < runs; i++) {
         bake_mesh *m = NULL;
         bake_error err;
-        if (bake_primitive_generate(&desc, &m, &err) != BAKE_OK) {
+        bake_result r = path ? bake_import(path, NULL, &m, &err) : bake_primitive_generate(&desc, &m, &err);
+        if (r != BAKE_OK) {
             fprintf(stderr, "bench_tangents: %s\n", err.message);
             return 1;
         }
         tris = m->triangle_count;
         verts = m->vertex_count;
         double t0 = bench_now();
-        bake_result r = bake_mesh_generate_tangents(m, 0, &err);
+        r = bake_mesh_generate_tangents(m, 0, &err);
         t[i] = bench_now() - t0;
         verts_after = m->vertex_count;
         bake_mesh_free(m);
@@ -44,11 +66,17 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    qsort(t, RUNS, sizeof t[0], bench_cmp_double);
-    printf("bench_tangents: sphere %ux%u, %u triangles, %u vertices (%u after splits)\n",
-           desc.segments, desc.rings, tris, verts, verts_after);
-    printf("bench_tangents: median of %d: %.3f s (min %.3f, max %.3f); target %.3f s; ratio %.2f (%s)\n",
-           RUNS, t[RUNS / 2], t[0], t[RUNS - 1], TARGET_S, t[RUNS / 2] / TARGET_S,
-           t[RUNS / 2] <= TARGET_S ? "meets target" : "MISSES target");
+    double med = bench_median(t, runs);
+    char figure[160];
+    if (path) {
+        const char *base = strrchr(path, '/');
+        snprintf(figure, sizeof figure, "tangents: %s, %u triangles", base ? base + 1 : path, tris);
+    } else {
+        snprintf(figure, sizeof figure, "tangents: generated torus, %u triangles", tris);
+    }
+    fprintf(stderr, "bench_tangents: %u triangles, %u vertices (%u after splits): median of %d %.3f s "
+                    "(min %.3f, max %.3f)\n",
+            tris, verts, verts_after, runs, med, t[0], t[runs - 1]);
+    bench_row(figure, med, "s", NULL, NAN, BENCH_AT_MOST, TARGET_S);
     return 0;
 }

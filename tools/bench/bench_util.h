@@ -1,8 +1,22 @@
-/* bench_util.h — what every benchmark here needs: a monotonic clock and medians. */
+/* bench_util.h — what every benchmark here needs: a monotonic clock, medians, and the
+ * row format of ./dev bench's one table.
+ *
+ * A figure is one line on stdout (everything else a benchmark says goes to stderr):
+ *
+ *   @row<TAB>figure<TAB>value<TAB>baseline<TAB>ratio<TAB>target<TAB>verdict
+ *
+ * value is the median; baseline is what the figure is held against, measured in the same
+ * run ("-" when there is none); ratio = value / baseline; verdict is ok or MISS against the
+ * target, "-" for a figure without one. ./dev bench collects the rows of every benchmark
+ * and prints them as one table. Header only: furview's --bench includes it too.
+ */
 #ifndef FURBAKE_BENCH_UTIL_H
 #define FURBAKE_BENCH_UTIL_H
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 static inline double bench_now(void)
@@ -23,6 +37,63 @@ static inline double bench_median(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, bench_cmp_double);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* What a row's target is. */
+typedef enum bench_target {
+    BENCH_INFO,         /* no target: the figure is shown, not judged */
+    BENCH_AT_MOST,      /* ok when value <= target (in the value's unit) */
+    BENCH_RATIO_AT_MOST /* ok when value / baseline <= target */
+} bench_target;
+
+/* "12.34 ms", "0.1234 s", "1234 MB": four significant digits above 1, four decimals
+ * below, never an exponent. */
+static inline void bench_format(char *buf, size_t size, double v, const char *unit)
+{
+    if (!isfinite(v))
+        snprintf(buf, size, "-");
+    else if (fabs(v) >= 1000)
+        snprintf(buf, size, "%.0f %s", v, unit);
+    else if (fabs(v) >= 1)
+        snprintf(buf, size, "%.4g %s", v, unit);
+    else
+        snprintf(buf, size, "%.4f %s", v, unit);
+}
+
+/* One row (see the top). base_name NULL: no baseline. value, base and an
+ * absolute target are in unit. A figure that could not be measured (NAN) is a MISS
+ * where it has a target. */
+static inline void bench_row(const char *figure, double value, const char *unit, const char *base_name,
+                             double base, bench_target kind, double target)
+{
+    char v[64], b[160], r[32], t[64], bv[64];
+    bench_format(v, sizeof v, value, unit);
+    int has_base = base_name && isfinite(base) && base > 0;
+    double ratio = has_base ? value / base : NAN;
+    if (base_name) {
+        bench_format(bv, sizeof bv, base, unit);
+        snprintf(b, sizeof b, "%s %s", base_name, bv);
+    } else {
+        snprintf(b, sizeof b, "-");
+    }
+    if (isfinite(ratio))
+        snprintf(r, sizeof r, "%.3gx", ratio);
+    else
+        snprintf(r, sizeof r, "-");
+    const char *verdict = "-";
+    if (kind == BENCH_AT_MOST) {
+        char tv[48];
+        bench_format(tv, sizeof tv, target, unit);
+        snprintf(t, sizeof t, "<= %s", tv);
+        verdict = isfinite(value) && value <= target ? "ok" : "MISS";
+    } else if (kind == BENCH_RATIO_AT_MOST) {
+        snprintf(t, sizeof t, "<= %.3gx", target);
+        verdict = isfinite(ratio) && ratio <= target ? "ok" : "MISS";
+    } else {
+        snprintf(t, sizeof t, "-");
+    }
+    printf("@row\t%s\t%s\t%s\t%s\t%s\t%s\n", figure, v, b, r, t, verdict);
+    fflush(stdout);
 }
 
 #endif

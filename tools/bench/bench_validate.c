@@ -3,10 +3,11 @@
  *   bench_validate [--triangles N] [--runs K] [--kind sphere|torus] [MESH]
  *
  * Without MESH it validates a generated UV-mapped mesh of about N triangles
- * (default 1,000,000) with every check on (exact overlap included) and prints
- * each check's median time over K runs (default 7), the median wall time and
- * its ratio to the target: 0.5 s for 1M triangles. With MESH it imports the
- * file with bake_import() and times import and validation separately.
+ * (default 1,000,000) with every check on (exact overlap included): rows
+ * (bench_util.h) for each check's median time over K runs (default 7) and the
+ * median wall time against the target, 0.5 s per 1M triangles; then the same
+ * mesh through a GLB file (import, and validation of what it read). With MESH it
+ * imports the file with bake_import() and times import and validation separately.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "bake/bake.h"
@@ -23,10 +24,8 @@
 #define TARGET_SECONDS 0.5
 #define MAX_RUNS 101
 
-/* after bench_median(): v is sorted */
-static double minimum(const double *v) { return v[0]; }
-
-static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
+/* Rows for each check and the wall time; label names the mesh. */
+static int validate_runs(const bake_mesh *mesh, int runs, const char *label, double *wall_med)
 {
     static double per[BAKE_CHECK_COUNT_][MAX_RUNS];
     double wall[MAX_RUNS];
@@ -46,25 +45,21 @@ static int validate_runs(const bake_mesh *mesh, int runs, double *wall_med)
             bake_report_free(last);
         last = r;
     }
-    double sum = 0, sum_min = 0;
-    /* the minimum shows what the code costs when the machine is shared */
-    printf("%-28s %10s %10s\n", "check", "median ms", "min ms");
+    char fig[160];
     for (int c = 0; c < BAKE_CHECK_COUNT_; c++) {
-        double m = bench_median(per[c], runs);
-        sum += m;
-        sum_min += minimum(per[c]);
-        printf("%-28s %10.2f %10.2f\n", bake_check_code((bake_check)c), 1e3 * m,
-               1e3 * minimum(per[c]));
+        snprintf(fig, sizeof fig, "validate %s: check %s", label, bake_check_code((bake_check)c));
+        bench_row(fig, 1e3 * bench_median(per[c], runs), "ms", NULL, NAN, BENCH_INFO, 0);
     }
     *wall_med = bench_median(wall, runs);
-    printf("%-28s %10.2f %10.2f\n", "sum of checks", 1e3 * sum, 1e3 * sum_min);
-    printf("%-28s %10.2f %10.2f   (topology runs on a second thread beside the UV checks)\n",
-           "total (wall)", 1e3 * *wall_med, 1e3 * minimum(wall));
-    printf("findings: %u, failed: %d, islands %u, overlap pairs %llu, coverage %.6f, "
-           "components %u, boundary edges %llu\n",
-           last->finding_count, last->failed, last->island_count,
-           (unsigned long long)last->overlap_pairs, last->coverage, last->components,
-           (unsigned long long)last->boundary_edges);
+    /* topology runs on a second thread beside the UV checks: the wall is less than the sum */
+    double target = TARGET_SECONDS * (double)mesh->triangle_count / 1e6;
+    snprintf(fig, sizeof fig, "validate %s: all checks (wall)", label);
+    bench_row(fig, *wall_med, "s", NULL, NAN, BENCH_AT_MOST, target);
+    fprintf(stderr, "bench_validate %s: findings: %u, failed: %d, islands %u, overlap pairs %llu, coverage %.6f, "
+                    "components %u, boundary edges %llu\n",
+            label, last->finding_count, last->failed, last->island_count,
+            (unsigned long long)last->overlap_pairs, last->coverage, last->components,
+            (unsigned long long)last->boundary_edges);
     bake_report_free(last);
     return 0;
 }
@@ -108,8 +103,9 @@ int main(int argc, char **argv)
             }
             imp[k] = bench_now() - t0;
         }
-        printf("mesh %s: %u vertices, %u triangles; import median %.2f ms over %d runs\n", path,
-               mesh->vertex_count, mesh->triangle_count, 1e3 * bench_median(imp, runs), runs);
+        fprintf(stderr, "bench_validate: %s: %u vertices, %u triangles, %d runs\n", path, mesh->vertex_count,
+                mesh->triangle_count, runs);
+        bench_row("validate MESH: import", 1e3 * bench_median(imp, runs), "ms", NULL, NAN, BENCH_INFO, 0);
     } else {
         bake_primitive_desc d;
         memset(&d, 0, sizeof d);
@@ -123,17 +119,13 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_validate: %s\n", err.message);
             return 1;
         }
-        printf("generated %s %ux%u: %u vertices, %u triangles; %d runs, every check on, "
-               "exact overlap\n",
-               kind, d.segments, d.rings, mesh->vertex_count, mesh->triangle_count, runs);
+        fprintf(stderr, "bench_validate: generated %s %ux%u: %u vertices, %u triangles; %d runs, every check "
+                        "on, exact overlap\n",
+                kind, d.segments, d.rings, mesh->vertex_count, mesh->triangle_count, runs);
     }
-    printf("\n== from memory\n");
-    int rc = validate_runs(mesh, runs, &wall);
-    if (rc == 0) {
-        double target = TARGET_SECONDS * (double)mesh->triangle_count / 1e6;
-        printf("target %.3f s (0.5 s per 1M triangles): median %.3f s = %.2fx the target (%s)\n",
-               target, wall, wall / target, wall <= target ? "met" : "MISSED");
-    }
+    char label[64];
+    snprintf(label, sizeof label, "%s (%u triangles)", path ? "MESH" : kind, mesh->triangle_count);
+    int rc = validate_runs(mesh, runs, label, &wall);
     if (rc == 0 && !path) {
         /* The same mesh through a GLB file: import timed, then the checks on what it read. */
         char glb[256];
@@ -159,9 +151,12 @@ int main(int argc, char **argv)
         }
         remove(glb);
         double imp_med = bench_median(imp, runs), wall_glb = 0;
-        printf("\n== from a GLB file: import median %.2f ms\n", 1e3 * imp_med);
-        rc = validate_runs(from_file, runs, &wall_glb);
-        printf("import + validate from GLB: %.3f s\n", imp_med + wall_glb);
+        snprintf(label, sizeof label, "%s GLB", kind);
+        rc = validate_runs(from_file, runs, label, &wall_glb);
+        snprintf(label, sizeof label, "validate %s GLB: import", kind);
+        bench_row(label, 1e3 * imp_med, "ms", NULL, NAN, BENCH_INFO, 0);
+        snprintf(label, sizeof label, "validate %s GLB: import + all checks", kind);
+        bench_row(label, imp_med + wall_glb, "s", NULL, NAN, BENCH_INFO, 0);
         bake_mesh_free(from_file);
     }
     bake_mesh_free(mesh);

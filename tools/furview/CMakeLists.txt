@@ -8,6 +8,8 @@ pkg_check_modules(CGLM_VIEW REQUIRED IMPORTED_TARGET cglm)
 add_executable(furview main.c camera.c headless.c window.c bench.c offscreen.c motion_script.c)
 furbake_target(furview)
 target_include_directories(furview SYSTEM PRIVATE ${CGLM_VIEW_INCLUDE_DIRS})
+# --bench prints rows in the format of the benchmarks (tools/bench/bench_util.h, header only)
+target_include_directories(furview PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
 target_link_libraries(furview PRIVATE furbake::runtime furbake::formats
                       PkgConfig::GLFW PkgConfig::EGL PkgConfig::STB m)
 install(TARGETS furview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,9 +9,12 @@
  * 1.1 base draws, all fins at most two shells. Motion: one furrt_motion_step at 256^2 (the
  * position pass, dilation, the update with the sub-steps of a 1/60 s frame) against one
  * 32-shell frame with fins, target under 10%; and the same frame drawn with the motion state
- * (back-traced shells, bent fin strips) against it without. */
+ * (back-traced shells, bent fin strips) against it without. The figures are rows of
+ * ./dev bench's table on stdout (tools/bench/bench_util.h); the rest goes to stderr. */
 #include "offscreen.h"
 #include "view.h"
+
+#include "bench_util.h" /* tools/bench: the row format of ./dev bench's table */
 
 #include <stdlib.h>
 #include <string.h>
@@ -75,10 +78,10 @@ int view_bench(const view_options *opt)
     view_camera_matrices(&cam, (float)opt->width / (float)opt->height, base.view, base.proj);
     glClearColor(0.03f, 0.03f, 0.03f, 1.0f);
 
-    printf("furview bench: %s, %u triangles, %u fins x %u segments, %dx%d%s, %s\n", opt->asset,
-           info.triangle_count, info.fin_count, info.fin_segments, opt->width, opt->height,
-           opt->samples ? " MSAA" : "", (const char *)glGetString(GL_RENDERER));
-    printf("median of %d frames per configuration, each bracketed by glFinish\n\n", RUNS);
+    fprintf(stderr, "furview bench: %s, %u triangles, %u fins x %u segments, %dx%d%s, %s\n", opt->asset,
+            info.triangle_count, info.fin_count, info.fin_segments, opt->width, opt->height,
+            opt->samples ? " MSAA" : "", (const char *)glGetString(GL_RENDERER));
+    fprintf(stderr, "median of %d frames per configuration, each bracketed by glFinish\n", RUNS);
     /* The configurations take turns frame by frame, so that load from other processes on
      * the machine falls on all of them alike; each one's median is taken afterwards. */
     enum { CONFIGS = 9 };
@@ -105,33 +108,33 @@ int view_bench(const view_options *opt)
         med[c] = samples[c][RUNS / 2];
         lo[c] = samples[c][0];
     }
-    furrt_draw_stats st;
+    furrt_draw_stats st = {0};
     furrt_draw(rt, asset, &cfg[1], &st);
     double clear = med[0];
     double t[4][2];
-    printf("%8s %22s %22s\n", "shells", "no fins: median (min)", "fins: median (min)");
+    fprintf(stderr, "%8s %22s %22s\n", "shells", "no fins: median (min)", "fins: median (min)");
     for (int i = 0; i < 4; i++) {
         t[i][0] = med[1 + 2 * i];
         t[i][1] = med[2 + 2 * i];
-        printf("%8u %13.3f (%6.3f) %13.3f (%6.3f) ms\n", counts[i], t[i][0], lo[1 + 2 * i], t[i][1],
-               lo[2 + 2 * i]);
+        fprintf(stderr, "%8u %13.3f (%6.3f) %13.3f (%6.3f) ms\n", counts[i], t[i][0], lo[1 + 2 * i], t[i][1],
+                lo[2 + 2 * i]);
     }
-    printf("fins submitted after the cluster test: %u of %u\n", st.fins, info.fin_count);
     double base_ms = t[0][0] - clear;
-    printf("\nclear only %.3f ms; one base-mesh draw %.3f ms\n", clear, base_ms);
-    int pass = base_ms > 0;
+    char fig[128];
+    bench_row("furview: clear only", clear, "ms", NULL, NAN, BENCH_INFO, 0);
+    bench_row("furview: one base-mesh draw", base_ms, "ms", NULL, NAN, BENCH_INFO, 0);
+    /* judged at 64 shells, where the per-shell figure is least noisy */
     for (int i = 1; i < 4; i++) {
         double shell = (t[i][0] - t[0][0]) / counts[i];
         double fins = t[i][1] - t[i][0];
-        double ratio = shell / base_ms, fins_in_shells = fins / shell;
-        printf("%2u shells: a shell %.3f ms = %.2fx a base draw (target <= 1.1); "
-               "fins %.3f ms = %.2f shells (target <= 2)\n",
-               counts[i], shell, ratio, fins, fins_in_shells);
-        if (counts[i] == 64)
-            pass = pass && ratio <= 1.1 && fins_in_shells <= 2.0;
+        bench_target kind = counts[i] == 64 ? BENCH_RATIO_AT_MOST : BENCH_INFO;
+        snprintf(fig, sizeof fig, "furview: a shell (of %u)", counts[i]);
+        bench_row(fig, shell, "ms", "base draw", base_ms, kind, 1.1);
+        snprintf(fig, sizeof fig, "furview: all fins (with %u shells)", counts[i]);
+        bench_row(fig, fins, "ms", "a shell", shell, kind, 2.0);
     }
-    printf("\n%s (judged at 64 shells, where the per-shell figure is least noisy)\n",
-           pass ? "targets met" : "targets NOT met");
+    snprintf(fig, sizeof fig, "furview: fins submitted after the cluster test (of %u)", info.fin_count);
+    bench_row(fig, st.fins, "fins", "all", info.fin_count, BENCH_INFO, 0);
 
     /* --- motion --- */
     furrt_motion *motion = NULL;
@@ -164,13 +167,11 @@ int view_bench(const view_options *opt)
     }
     furrt_motion_info mi;
     furrt_motion_get_info(motion, &mi);
-    double mratio = mmed[0] / mmed[1];
-    printf("\nmotion %ux%u (%u sub-steps per 1/60 s frame): a step %.3f ms = %.1f%% of a "
-           "32-shell frame with fins (%.3f ms; target < 10%%)\n",
-           mi.resolution, mi.resolution, mi.last_substeps, mmed[0], 100.0 * mratio, mmed[1]);
-    printf("the same frame drawn with the motion state: %.3f ms = %.2fx\n", mmed[2],
-           mmed[2] / mmed[1]);
-    printf("%s\n", mratio < 0.10 ? "motion target met" : "motion target NOT met");
+    fprintf(stderr, "motion %ux%u, %u sub-steps per 1/60 s frame\n", mi.resolution, mi.resolution,
+            mi.last_substeps);
+    bench_row("furview: a motion step (256^2)", mmed[0], "ms", "32 shells+fins frame", mmed[1],
+              BENCH_RATIO_AT_MOST, 0.10);
+    bench_row("furview: that frame drawn with the motion state", mmed[2], "ms", "without", mmed[1], BENCH_INFO, 0);
     furrt_motion_destroy(rt, motion);
     rc = failed ? EXIT_FAIL : EXIT_OK;
 done:

@@ -1,0 +1,204 @@
+/* bench_cli.c — furbake as a user runs it: whole processes, timed as /usr/bin/time -v does.
+ *
+ *   bench_cli [--furbake PATH] [--gen PATH] [--dir DIR] [--triangles N] [--runs R]
+ *
+ * Writes a UV torus of about N triangles (default 1000000) with gen_torus (not our
+ * generators, not our exporter) to DIR/torus.glb (default out/bench), then runs, R
+ * times each (default 3), taking turns so that load from elsewhere falls on all alike:
+ *
+ *   furbake bake DIR/torus.glb -o DIR/t.fur --hair-size 2048
+ *   furbake validate DIR/torus.glb
+ *   furbake info DIR/t.fur
+ *   and the baseline: a process that reads the same file into memory (bench_cli --read FILE)
+ *
+ * Each is fork + exec + wait4: wall time from before the fork to after wait4, peak
+ * resident memory from wait4's rusage (ru_maxrss), medians. The children's output goes to
+ * stderr. furbake and gen_torus are found beside this program in the build tree
+ * (../furbake/furbake, ./gen_torus) unless given.
+ */
+#define _GNU_SOURCE
+#include "fur/fur.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <libgen.h>
+#include <limits.h>
+#include <stdint.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "bench_util.h"
+
+#define MAX_RUNS 15
+
+/* The baseline process: the file's bytes into one malloc'ed buffer. */
+static int read_mode(const char *path)
+{
+    int fd = open(path, O_RDONLY);
+    struct stat sb;
+    if (fd < 0 || fstat(fd, &sb) != 0) {
+        fprintf(stderr, "bench_cli --read: %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    size_t size = (size_t)sb.st_size, got = 0;
+    unsigned char *buf = malloc(size ? size : 1);
+    if (!buf)
+        return 1;
+    while (got < size) {
+        ssize_t k = read(fd, buf + got, size - got);
+        if (k <= 0)
+            break;
+        got += (size_t)k;
+    }
+    close(fd);
+    /* one byte per page summed, so the read cannot be optimised away */
+    unsigned sum = 0;
+    for (size_t i = 0; i < got; i += 4096)
+        sum += buf[i];
+    free(buf);
+    return got == size ? (int)(sum & 0) : 1;
+}
+
+/* Runs argv as a child; *wall in s, *rss in bytes. Returns the exit status, -1 on failure. */
+static int spawn(char *const argv[], double *wall, double *rss)
+{
+    fflush(stdout);
+    double t0 = bench_now();
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        dup2(STDERR_FILENO, STDOUT_FILENO); /* only rows on our stdout */
+        execv(argv[0], argv);
+        fprintf(stderr, "bench_cli: cannot run %s: %s\n", argv[0], strerror(errno));
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage ru;
+    if (wait4(pid, &status, 0, &ru) != pid)
+        return -1;
+    *wall = bench_now() - t0;
+    *rss = 1024.0 * (double)ru.ru_maxrss;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+typedef struct job {
+    const char *name;
+    char *argv[12];
+    double wall[MAX_RUNS], rss[MAX_RUNS];
+} job;
+
+static int run(job *j, int r)
+{
+    int rc = spawn(j->argv, &j->wall[r], &j->rss[r]);
+    if (rc != 0) {
+        fprintf(stderr, "bench_cli: %s exited with %d\n", j->name, rc);
+        j->wall[r] = j->rss[r] = NAN;
+    }
+    return rc;
+}
+
+static double file_size(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 ? (double)sb.st_size : NAN;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc == 3 && strcmp(argv[1], "--read") == 0)
+        return read_mode(argv[2]);
+    char self[PATH_MAX], here[PATH_MAX], furbake[PATH_MAX + 32], gen[PATH_MAX + 32];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        fprintf(stderr, "bench_cli: cannot find myself\n");
+        return 1;
+    }
+    self[n] = 0;
+    snprintf(here, sizeof here, "%s", self);
+    dirname(here);
+    snprintf(furbake, sizeof furbake, "%s/../furbake/furbake", here);
+    snprintf(gen, sizeof gen, "%s/gen_torus", here);
+    const char *dir = "out/bench";
+    char *tris = "1000000";
+    int runs = 3;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--furbake") == 0 && i + 1 < argc)
+            snprintf(furbake, sizeof furbake, "%s", argv[++i]);
+        else if (strcmp(argv[i], "--gen") == 0 && i + 1 < argc)
+            snprintf(gen, sizeof gen, "%s", argv[++i]);
+        else if (strcmp(argv[i], "--dir") == 0 && i + 1 < argc)
+            dir = argv[++i];
+        else if (strcmp(argv[i], "--triangles") == 0 && i + 1 < argc)
+            tris = argv[++i];
+        else if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
+            runs = atoi(argv[++i]);
+        else {
+            fprintf(stderr, "usage: bench_cli [--furbake PATH] [--gen PATH] [--dir DIR] [--triangles N] "
+                            "[--runs R]\n");
+            return 2;
+        }
+    }
+    runs = runs < 1 ? 1 : runs > MAX_RUNS ? MAX_RUNS : runs;
+    mkdir(dir, 0777);
+    char glb[PATH_MAX], fur[PATH_MAX];
+    snprintf(glb, sizeof glb, "%s/torus.glb", dir);
+    snprintf(fur, sizeof fur, "%s/t.fur", dir);
+    double w, m;
+    char *gen_argv[] = {gen, "--triangles", tris, "-o", glb, NULL};
+    if (spawn(gen_argv, &w, &m) != 0) {
+        fprintf(stderr, "bench_cli: %s failed\n", gen);
+        return 1;
+    }
+
+    job bake = {.name = "furbake bake", .argv = {furbake, "bake", glb, "-o", fur, "--hair-size", "2048", NULL}};
+    job validate = {.name = "furbake validate", .argv = {furbake, "validate", glb, NULL}};
+    job info = {.name = "furbake info", .argv = {furbake, "info", fur, NULL}};
+    job read_glb = {.name = "read torus.glb", .argv = {self, "--read", glb, NULL}};
+    job read_fur = {.name = "read t.fur", .argv = {self, "--read", fur, NULL}};
+    /* the first bake writes t.fur for the first info; every bake writes the same file */
+    for (int r = 0; r < runs; r++) {
+        run(&read_glb, r);
+        run(&bake, r);
+        run(&validate, r);
+        run(&read_fur, r);
+        run(&info, r);
+    }
+    fprintf(stderr, "bench_cli: %s triangles, %d runs each, medians (wall s, peak RSS MB):\n", tris, runs);
+    job *all[] = {&read_glb, &bake, &validate, &read_fur, &info};
+    double wall[5], rss[5];
+    for (int k = 0; k < 5; k++) {
+        wall[k] = bench_median(all[k]->wall, runs);
+        rss[k] = bench_median(all[k]->rss, runs) / 1e6;
+        fprintf(stderr, "  %-18s %8.3f s %8.1f MB\n", all[k]->name, wall[k], rss[k]);
+    }
+
+    /* The asset's bytes beyond its two textures, per triangle. */
+    fur_inspection in;
+    fur_error err;
+    double per_tri = NAN, fur_mb = file_size(fur) / 1e6;
+    if (fur_inspect_file(fur, &in, &err) == FUR_OK && in.has_params && in.params.triangle_count) {
+        uint64_t tex = 0;
+        for (uint32_t c = 0; c < in.chunk_count; c++)
+            if (in.chunks[c].type == FUR_CHUNK_HAIR || in.chunks[c].type == FUR_CHUNK_BASE)
+                tex += in.chunks[c].size;
+        per_tri = ((double)in.actual_size - (double)tex) / in.params.triangle_count;
+        fur_inspection_free(&in);
+    } else {
+        fprintf(stderr, "bench_cli: cannot inspect %s\n", fur);
+    }
+
+    bench_row("furbake bake torus.glb --hair-size 2048: wall", wall[1], "s", "read torus.glb", wall[0],
+              BENCH_AT_MOST, 1.5);
+    bench_row("furbake bake: peak RSS", rss[1], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
+    bench_row("furbake validate torus.glb: wall", wall[2], "s", "read torus.glb", wall[0], BENCH_AT_MOST, 0.6);
+    bench_row("furbake validate: peak RSS", rss[2], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
+    bench_row("furbake info t.fur: wall", wall[4], "s", "read t.fur", wall[3], BENCH_RATIO_AT_MOST, 1.2);
+    bench_row("furbake info t.fur: peak RSS", rss[4], "MB", "t.fur's size", fur_mb, BENCH_RATIO_AT_MOST, 1.1);
+    bench_row("read t.fur (process): peak RSS", rss[3], "MB", "t.fur's size", fur_mb, BENCH_INFO, 0);
+    bench_row("t.fur bytes/triangle beyond HAIR+BASE", per_tri, "B", NULL, NAN, BENCH_AT_MOST, 120);
+    return 0;
+}
