@@ -38,12 +38,13 @@
  *     keep the reference's initial space: (1,0,0) with w = -1.
  *
  * Speed: each corner's share of its group's tangent (step 6: its angle times
- * the projected dP/du) depends on the corner alone, so it is computed in the
- * per-triangle pass of step 3, and the walk of step 5 only adds the shares up,
- * in the walk's order (the same float operations in the same order as
- * evaluating each group afterwards). Steps 3 and 4 and the weld run on two
- * threads for large meshes, each thread on its own range of triangles,
- * vertices or hash-table half, so the result is the same as on one thread.
+ * the projected dP/du) depends on the corner alone, so it is computed in a
+ * per-triangle pass after step 4 (into the memory step 4's edges used), and the
+ * walk of step 5 only adds the shares up, in the walk's order: the same float
+ * operations in the same order as evaluating each group afterwards. The weld,
+ * steps 3 and 4 and the shares run on two threads for large meshes, each
+ * thread on its own range of triangles, vertices or hash-table half, so the
+ * result is the same as on one thread, bit for bit.
  *
  * UVs: glTF's v runs down the image; the exporters (Blender) run MikkTSpace
  * on v-up coordinates, 1 - v. We negate the v differences instead, which is
