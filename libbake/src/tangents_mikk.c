@@ -188,6 +188,7 @@ typedef struct mikk_ctx {
     const uint32_t *indices, *rep;
     uint32_t *w, *nb;
     uint8_t *flags;
+    float *tri_os;         /* 3 floats per triangle: tri_derivs' dP/du */
     size_t degenerate[2];  /* per part */
     uint32_t *cnt[2];      /* step 4: per part, edges per bucket, then where the part's next goes */
     /* One block, first step 4's edges, then (its bytes reused: fresh memory costs
@@ -250,6 +251,9 @@ static void tri_part(void *pc, uint32_t part)
             tw[i] = x->rep[x->indices[3 * t + i]];
         vec3 os;
         x->flags[t] = tri_derivs(x, tw, &os);
+        x->tri_os[3 * t + 0] = os.x;
+        x->tri_os[3 * t + 1] = os.y;
+        x->tri_os[3 * t + 2] = os.z;
         degenerate += x->flags[t] == TRI_DEGENERATE;
     }
     x->degenerate[part] = degenerate;
@@ -269,8 +273,7 @@ static void share_part(void *pc, uint32_t part)
         if (x->flags[t] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
             continue;
         const uint32_t *tw = &x->w[3 * t];
-        vec3 os;
-        (void)tri_derivs(x, tw, &os); /* the same floats as in tri_part */
+        const vec3 os = load3(&x->tri_os[3 * t]);
         const vec3 p[3] = {load3(&x->positions[3 * (size_t)tw[0]]), load3(&x->positions[3 * (size_t)tw[1]]),
                            load3(&x->positions[3 * (size_t)tw[2]])};
         float *sh = &x->share[9 * t];
@@ -415,6 +418,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     uint32_t *w = bake_alloc_large(corners, sizeof *w);
     uint32_t *nb = bake_alloc_large(corners, sizeof *nb);
     uint8_t *flags = bake_alloc_large(triangle_count, 1);
+    float *tri_os = bake_alloc_large(triangle_count, 3 * sizeof *tri_os);
     /* step 4's edges, then the corners' shares (mikk_ctx) */
     void *scratch = bake_alloc_large(corners, 3 * sizeof(float) > sizeof(edge_entry) ? 3 * sizeof(float)
                                                                                      : sizeof(edge_entry));
@@ -423,7 +427,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     float *frames = NULL;
     size_t frame_n = 0, frame_cap = 0;
     uint32_t *grp = corner_frame; /* NONE: not (yet) in a group */
-    if (!rep || !w || !nb || !flags || !scratch)
+    if (!rep || !w || !nb || !flags || !tri_os || !scratch)
         goto done;
 
     /* 1. Weld. */
@@ -439,7 +443,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
      * group-with-any. */
     mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
                   .positions = positions, .normals = normals, .uv = uv, .indices = indices,
-                  .rep = rep, .w = w, .nb = nb, .flags = flags, .edges = scratch, .share = scratch};
+                  .rep = rep, .w = w, .nb = nb, .flags = flags, .tri_os = tri_os, .edges = scratch, .share = scratch};
     bake_tangents_run2(tri_part, &x, threads);
     const size_t degenerate = x.degenerate[0] + x.degenerate[1];
 
@@ -556,6 +560,7 @@ done:
     bake_free(w);
     bake_free(nb);
     bake_free(flags);
+    bake_free(tri_os);
     bake_free(scratch);
     bake_free(first_good);
     bake_free(stack.v);

@@ -61,8 +61,9 @@ static inline void bench_format(char *buf, size_t size, double v, const char *un
 }
 
 /* One row (see the top). base_name NULL: no baseline. value, base and an
- * absolute target are in unit. A figure that could not be measured (NAN) is a MISS
- * where it has a target. */
+ * absolute target are in unit. A figure that could not be measured (NAN), or came
+ * out negative (a difference of two timings lost in noise), is a MISS where it has
+ * a target: never a pass by accident. */
 static inline void bench_row(const char *figure, double value, const char *unit, const char *base_name,
                              double base, bench_target kind, double target)
 {
@@ -85,10 +86,10 @@ static inline void bench_row(const char *figure, double value, const char *unit,
         char tv[48];
         bench_format(tv, sizeof tv, target, unit);
         snprintf(t, sizeof t, "<= %s", tv);
-        verdict = isfinite(value) && value <= target ? "ok" : "MISS";
+        verdict = isfinite(value) && value >= 0 && value <= target ? "ok" : "MISS";
     } else if (kind == BENCH_RATIO_AT_MOST) {
         snprintf(t, sizeof t, "<= %.3gx", target);
-        verdict = isfinite(ratio) && ratio <= target ? "ok" : "MISS";
+        verdict = isfinite(ratio) && ratio >= 0 && value >= 0 && ratio <= target ? "ok" : "MISS";
     } else {
         snprintf(t, sizeof t, "-");
     }
