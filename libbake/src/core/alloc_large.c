@@ -1,20 +1,28 @@
-/* alloc_large.c — the transparent-huge-page hint every large library allocation gets.
+/* alloc_large.c — huge pages for the library's large blocks.
  *
  * The import and the bake stages touch hundreds of megabytes of fresh memory
  * per call. Measured on the project's build machine (a VM), first-touching
  * memory in 4 KiB pages costs about 3.5 ms per MiB (100 MiB: ~350 ms) and in
- * 2 MiB pages about 0.2 ms per MiB: page faults were most of `furbake
- * validate` on a 1M-triangle GLB (1.1 s, against 0.5-0.7 s with every large
- * block on huge pages). So on Linux bake_malloc, bake_calloc and bake_realloc
- * ask for huge pages on a block's 2 MiB-aligned interior when it is at least
- * 4 MiB (madvise(MADV_HUGEPAGE), a hint the kernel may ignore; glibc serves
- * such blocks with mmap, so their pages are not touched yet).
+ * 2 MiB pages about 0.2 ms per MiB: page faults were most of the tangent stage
+ * and of `furbake validate` on a 1M-triangle GLB (1.1 s, against 0.4-0.6 s
+ * with every large block on huge pages). Two ways in, on Linux, both for blocks
+ * of 4 MiB or more (madvise(MADV_HUGEPAGE), a hint the kernel may ignore):
+ *   bake_alloc_large  whole huge pages: 2 MiB-aligned, a whole number of 2 MiB
+ *                     pages long (marking only a malloc'ed block's aligned
+ *                     interior left up to 2 MiB at each end in small pages:
+ *                     about 1200 page faults per tangents call on a
+ *                     1M-triangle mesh, against under 200 this way);
+ *   bake_huge_hint    what bake_malloc, bake_calloc and bake_realloc do to
+ *                     every large block: mark its aligned interior (glibc
+ *                     serves such blocks with mmap, so no page is touched yet).
+ * Both are freed with bake_free and grown with bake_realloc like any other.
  */
 #define _DEFAULT_SOURCE /* madvise under -std=c11 */
 
 #include "core.h"
 
 #include <stdint.h>
+#include <stdlib.h>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -22,7 +30,18 @@
 
 void *bake_alloc_large(size_t count, size_t size)
 {
-    return bake_malloc(bake_mul_size(count, size));
+    size_t bytes = bake_mul_size(count, size);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20;
+    if (bytes != SIZE_MAX && bytes >= 2 * huge && bytes <= SIZE_MAX - huge) {
+        size_t rounded = (bytes + huge - 1) & ~(huge - 1);
+        void *p = aligned_alloc(huge, rounded);
+        if (p)
+            (void)madvise(p, rounded, MADV_HUGEPAGE); /* only a hint */
+        return p;
+    }
+#endif
+    return bake_malloc(bytes);
 }
 
 void *bake_huge_hint(void *p, size_t bytes)

@@ -8,7 +8,8 @@
 extern "C" {
 #endif
 
-/* bake_malloc(count * size) (overflow-checked); free with bake_free. */
+/* count * size bytes (overflow-checked: NULL), in whole huge pages on Linux from 4 MiB on;
+ * free with bake_free, grow with bake_realloc. */
 void *bake_alloc_large(size_t count, size_t size);
 /* Asks for transparent huge pages on the 2 MiB-aligned interior of p's bytes
  * when they are at least 4 MiB (alloc_large.c says why); returns p. */
