@@ -1,7 +1,7 @@
 /* tangents_internal.h — the pieces behind bake_mesh_generate_tangents().
  *
- *   alloc_large.c    big arrays, with a huge-page hint (page faults dominate otherwise)
- *   tangents_weld.c  vertices with bitwise-identical attributes -> one representative
+ *   (core/weld.c     bake_weld_keys: vertices with bitwise-identical attributes -> one
+ *                    representative, the start of MikkTSpace's grouping)
  *   tangents_mikk.c  MikkTSpace per-corner tangent frames
  *   tangents.c       the public entry: checks, per-vertex output, vertex splitting
  */
@@ -11,31 +11,7 @@
 #include "core.h"
 
 
-/* Meshes of this many triangles or more take two threads (weld, steps 3 and 4). */
-#define BAKE_TANGENTS_THREAD_MIN 65536u
-
-/* Runs fn(ctx, 0) on this thread and fn(ctx, 1) on a second one, and waits for
- * both; with threads == 1, or when no thread can be started, both run here one
- * after the other. The parts must not depend on each other's order. */
-typedef void (*bake_tangents_part_fn)(void *ctx, uint32_t part);
-void bake_tangents_run2(bake_tangents_part_fn fn, void *ctx, int threads);
-
-/* Part (0 or 1) of n items: [begin, end). */
-static inline size_t bake_tangents_part_begin(size_t n, uint32_t part) { return part ? n / 2 : 0; }
-static inline size_t bake_tangents_part_end(size_t n, uint32_t part) { return part ? n : n / 2; }
-
-/* One attribute array of a weld key: width floats per vertex. */
-typedef struct bake_tangents_weld_attr {
-    const float *data;
-    uint32_t width;
-} bake_tangents_weld_attr;
-
-/* rep[v] = the lowest vertex index whose key (the attrs' floats, compared as
- * bits) equals v's, so rep[rep[v]] == rep[v]. canon_zero: treat -0.0 as +0.0.
- * Hashing on flat arrays: O(vertex_count); two threads from
- * BAKE_TANGENTS_THREAD_MIN vertices on, with the same result. */
-bake_result bake_tangents_weld(uint32_t vertex_count, const bake_tangents_weld_attr *attrs,
-                               uint32_t attr_count, int canon_zero, uint32_t *rep);
+#include "topology.h" /* bake_weld_keys: the weld the tangent groups start from */
 
 /* MikkTSpace frames per triangle corner. Indices must be in range.
  * corner_frame: 3 * triangle_count entries, each an index into *frames

@@ -142,30 +142,6 @@ static inline int u32vec_push(u32vec *a, uint32_t x)
     return 1;
 }
 
-typedef struct mikk_thread {
-    bake_tangents_part_fn fn;
-    void *ctx;
-} mikk_thread;
-
-static void *mikk_thread_main(void *p)
-{
-    const mikk_thread *t = p;
-    t->fn(t->ctx, 1);
-    return NULL;
-}
-
-void bake_tangents_run2(bake_tangents_part_fn fn, void *ctx, int threads)
-{
-    mikk_thread t = {fn, ctx};
-    pthread_t th;
-    int started = threads > 1 && pthread_create(&th, NULL, mikk_thread_main, &t) == 0;
-    fn(ctx, 0);
-    if (started)
-        pthread_join(th, NULL);
-    else
-        fn(ctx, 1);
-}
-
 /* An edge as BuildNeighborsFast sorts it: the higher welded index (the lower
  * one is the bucket) and the corner the edge starts at (3 * triangle + edge). */
 typedef struct edge_entry {
@@ -243,8 +219,8 @@ static void tri_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
     size_t degenerate = 0;
-    for (size_t t = bake_tangents_part_begin(x->triangle_count, part),
-                te = bake_tangents_part_end(x->triangle_count, part);
+    for (size_t t = bake_part_begin(x->triangle_count, part),
+                te = bake_part_end(x->triangle_count, part);
          t < te; t++) {
         uint32_t *tw = &x->w[3 * t];
         for (size_t i = 0; i < 3; i++)
@@ -267,8 +243,8 @@ static void tri_part(void *pc, uint32_t part)
 static void share_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
-    for (size_t t = bake_tangents_part_begin(x->triangle_count, part),
-                te = bake_tangents_part_end(x->triangle_count, part);
+    for (size_t t = bake_part_begin(x->triangle_count, part),
+                te = bake_part_end(x->triangle_count, part);
          t < te; t++) {
         if (x->flags[t] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
             continue;
@@ -300,7 +276,7 @@ static void count_part(void *pc, uint32_t part)
     mikk_ctx *x = pc;
     uint32_t *cnt = x->cnt[part];
     memset(cnt, 0, (size_t)x->vertex_count * sizeof *cnt);
-    for (size_t c = 3 * bake_tangents_part_begin(x->triangle_count, part), ce = 3 * bake_tangents_part_end(x->triangle_count, part);
+    for (size_t c = 3 * bake_part_begin(x->triangle_count, part), ce = 3 * bake_part_end(x->triangle_count, part);
          c < ce; c++) {
         x->nb[c] = NONE;
         if (x->flags[c / 3] & TRI_DEGENERATE)
@@ -315,7 +291,7 @@ static void scatter_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
     uint32_t *at = x->cnt[part];
-    for (size_t c = 3 * bake_tangents_part_begin(x->triangle_count, part), ce = 3 * bake_tangents_part_end(x->triangle_count, part);
+    for (size_t c = 3 * bake_part_begin(x->triangle_count, part), ce = 3 * bake_part_end(x->triangle_count, part);
          c < ce; c++) {
         if (x->flags[c / 3] & TRI_DEGENERATE)
             continue;
@@ -333,7 +309,7 @@ static void pair_part(void *pc, uint32_t part)
     const uint32_t *end_of = x->cnt[1]; /* after scattering: where each bucket ends */
     const uint32_t *w = x->w;
     uint32_t *nb = x->nb;
-    size_t v = bake_tangents_part_begin(x->vertex_count, part), ve = bake_tangents_part_end(x->vertex_count, part);
+    size_t v = bake_part_begin(x->vertex_count, part), ve = bake_part_end(x->vertex_count, part);
     size_t begin = v == 0 ? 0 : end_of[v - 1];
     for (; v < ve; v++) {
         size_t end = end_of[v];
@@ -383,7 +359,7 @@ static bake_result build_neighbors(mikk_ctx *x, int threads)
     x->cnt[1] = bake_alloc_large(V, sizeof(uint32_t));
     bake_result r = BAKE_ERR_NOMEM;
     if (x->cnt[0] && x->cnt[1]) {
-        bake_tangents_run2(count_part, x, threads);
+        bake_run2(count_part, x, threads);
         /* where each part's edges of bucket v start: part 0's, then part 1's */
         uint32_t at = 0;
         for (uint32_t v = 0; v < V; v++) {
@@ -392,8 +368,8 @@ static bake_result build_neighbors(mikk_ctx *x, int threads)
             x->cnt[1][v] = at + n0;
             at += n0 + n1;
         }
-        bake_tangents_run2(scatter_part, x, threads);
-        bake_tangents_run2(pair_part, x, threads);
+        bake_run2(scatter_part, x, threads);
+        bake_run2(pair_part, x, threads);
         r = BAKE_OK;
     }
     bake_free(x->cnt[0]);
@@ -412,7 +388,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     *frame_count_out = 0;
     const size_t corners = 3 * (size_t)triangle_count;
     /* a second thread pays off from about this size on */
-    const int threads = triangle_count >= BAKE_TANGENTS_THREAD_MIN ? 2 : 1;
+    const int threads = triangle_count >= BAKE_THREAD_MIN ? 2 : 1;
     bake_result r = BAKE_ERR_NOMEM;
     uint32_t *rep = bake_alloc_large(vertex_count, sizeof *rep);
     uint32_t *w = bake_alloc_large(corners, sizeof *w);
@@ -432,8 +408,8 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
 
     /* 1. Weld. */
     {
-        const bake_tangents_weld_attr key[3] = {{positions, 3}, {normals, 3}, {uv, 2}};
-        r = bake_tangents_weld(vertex_count, key, 3, 0, rep);
+        const bake_weld_attr key[3] = {{positions, 3}, {normals, 3}, {uv, 2}};
+        r = bake_weld_keys(vertex_count, key, 3, 0, rep);
         if (r != BAKE_OK)
             goto done;
         r = BAKE_ERR_NOMEM;
@@ -444,7 +420,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
                   .positions = positions, .normals = normals, .uv = uv, .indices = indices,
                   .rep = rep, .w = w, .nb = nb, .flags = flags, .tri_os = tri_os, .edges = scratch, .share = scratch};
-    bake_tangents_run2(tri_part, &x, threads);
+    bake_run2(tri_part, &x, threads);
     const size_t degenerate = x.degenerate[0] + x.degenerate[1];
 
     /* 4. Neighbours across shared edges. */
@@ -454,7 +430,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     r = BAKE_ERR_NOMEM;
 
     /* 6., each corner's share, over the edges (no longer needed). */
-    bake_tangents_run2(share_part, &x, threads);
+    bake_run2(share_part, &x, threads);
     const float *share = x.share;
 
     /* 5. + 6. Groups, each evaluated as soon as it is complete: its members'

@@ -31,6 +31,18 @@ bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path);
  * 0 without vertices). */
 double bake_mesh_diagonal(const bake_mesh *mesh);
 
+/* Work split in two: fn(ctx, 0) on this thread and fn(ctx, 1) on a second one,
+ * then both joined; with threads == 1, or when no thread can be started, both
+ * run here one after the other. The parts must not depend on each other's order
+ * (threads.c). Worth it from about BAKE_THREAD_MIN items on. */
+#define BAKE_THREAD_MIN 65536u
+typedef void (*bake_part_fn)(void *ctx, uint32_t part);
+void bake_run2(bake_part_fn fn, void *ctx, int threads);
+
+/* Part (0 or 1) of n items: [begin, end). */
+static inline size_t bake_part_begin(size_t n, uint32_t part) { return part ? n / 2 : 0; }
+static inline size_t bake_part_end(size_t n, uint32_t part) { return part ? n : n / 2; }
+
 #ifdef __cplusplus
 }
 #endif

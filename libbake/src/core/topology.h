@@ -36,6 +36,20 @@ typedef struct bake_weld {
 bake_result bake_weld_positions(const float *positions, uint32_t vertex_count, double epsilon,
                                 bake_weld *out);
 
+/* One attribute array of a weld key: width floats per vertex. */
+typedef struct bake_weld_attr {
+    const float *data;
+    uint32_t width;
+} bake_weld_attr;
+
+/* The one exact weld engine (the others are built on it): rep[v] = the lowest
+ * vertex index whose key (the attrs' floats concatenated, at most 16, compared as
+ * bits; canon_zero: -0.0 as +0.0) equals v's, so rep[rep[v]] == rep[v]. Hashing
+ * on flat arrays, O(vertex_count), two threads from BAKE_THREAD_MIN vertices on
+ * with the same result. */
+bake_result bake_weld_keys(uint32_t vertex_count, const bake_weld_attr *attrs, uint32_t attr_count,
+                           int canon_zero, uint32_t *rep);
+
 /* Welds vertices whose concatenated attributes are bit-exactly equal (-0 ==
  * +0): a_dim floats from a and b_dim floats from b per vertex (b may be NULL
  * with b_dim 0). E.g. position + UV for UV islands. */

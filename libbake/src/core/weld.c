@@ -1,19 +1,19 @@
-/* weld.c — vertex welding: exact (hash of the key's bits) or within an epsilon
- * (uniform grid of epsilon-sized cells). Both are one pass in vertex order
- * over open-addressing tables in flat arrays. */
+/* weld.c — vertex welding, for every stage that welds: exact (a hash of the
+ * key's bits: positions, position + UV, or the tangent stage's position +
+ * normal + UV; bake_weld_keys is the one engine) or within an epsilon (uniform
+ * grid of epsilon-sized cells). Open-addressing tables in flat arrays, vertices
+ * taken in index order, so every result is deterministic.
+ *
+ * Exact: open addressing over a power-of-two table of vertex ids; the
+ * representative is always the lowest index (independent of the hash). For
+ * large meshes the hashes are computed on two threads, then each thread inserts
+ * the vertices whose hash has its top bit (equal keys have equal hashes) into
+ * its own half of the table: still in index order, so the result is the same. */
 #include "topology.h"
 
 #include <math.h>
 #include <string.h>
 
-#define WELD_MAX_DIM 8
-
-static uint32_t float_key(float f)
-{
-    uint32_t u;
-    memcpy(&u, &f, sizeof u);
-    return u == 0x80000000u ? 0u : u; /* -0 welds with +0 */
-}
 
 static uint64_t mix64(uint64_t h)
 {
@@ -63,77 +63,170 @@ void bake_weld_free(bake_weld *w)
     memset(w, 0, sizeof *w);
 }
 
-static void load_key(uint32_t *k, uint32_t v, const float *a, unsigned ad, const float *b,
-                     unsigned bd)
+#define MAX_KEY_WORDS 16
+
+static inline uint32_t key_words(const bake_weld_attr *attrs, uint32_t attr_count, int canon_zero,
+                          uint32_t v, uint32_t *key)
 {
-    for (unsigned i = 0; i < ad; i++)
-        k[i] = float_key(a[(size_t)v * ad + i]);
-    for (unsigned i = 0; i < bd; i++)
-        k[ad + i] = float_key(b[(size_t)v * bd + i]);
+    uint32_t n = 0;
+    for (uint32_t a = 0; a < attr_count; a++) {
+        const float *src = attrs[a].data + (size_t)v * attrs[a].width;
+        for (uint32_t k = 0; k < attrs[a].width; k++) {
+            uint32_t w;
+            memcpy(&w, &src[k], sizeof w);
+            if (canon_zero && w == 0x80000000u)
+                w = 0;
+            key[n++] = w;
+        }
+    }
+    return n;
+}
+
+static inline uint64_t hash_words(const uint32_t *key, uint32_t n)
+{
+    uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (uint32_t i = 0; i < n; i++) {
+        h ^= key[i];
+        h *= 0xff51afd7ed558ccdull;
+        h ^= h >> 32;
+    }
+    /* murmur3 finaliser: spread every input bit over the table bits */
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ull;
+    h ^= h >> 33;
+    return h;
+}
+
+typedef struct keys_ctx {
+    uint32_t vertex_count, words, attr_count;
+    int canon_zero;
+    const bake_weld_attr *attrs;
+    uint64_t *hashes; /* per vertex */
+    uint64_t *table;  /* two halves of half_mask + 1 slots */
+    uint64_t half_mask;
+    uint32_t *rep;
+} keys_ctx;
+
+static void hash_part(void *pc, uint32_t part)
+{
+    keys_ctx *x = pc;
+    uint32_t key[MAX_KEY_WORDS];
+    for (size_t v = bake_part_begin(x->vertex_count, part),
+                ve = bake_part_end(x->vertex_count, part);
+         v < ve; v++) {
+        key_words(x->attrs, x->attr_count, x->canon_zero, (uint32_t)v, key);
+        x->hashes[v] = hash_words(key, x->words);
+    }
+}
+
+/* Part's vertices (hash top bit == part) into part's half of the table, in index order. */
+static void insert_part(void *pc, uint32_t part)
+{
+    keys_ctx *x = pc;
+    const uint64_t mask = x->half_mask;
+    uint64_t *table = x->table + (size_t)part * (mask + 1);
+    uint32_t key[MAX_KEY_WORDS], other[MAX_KEY_WORDS];
+    /* A batch of part's vertices ahead, their slots prefetched: the table is far
+     * bigger than the caches, so each insert would otherwise wait for one miss. */
+    enum { BATCH = 32 };
+    uint32_t batch[BATCH];
+    uint32_t v = 0;
+    while (v < x->vertex_count) {
+        uint32_t n = 0;
+        for (; v < x->vertex_count && n < BATCH; v++)
+            if ((x->hashes[v] >> 63) == part) {
+                batch[n++] = v;
+                __builtin_prefetch(&table[x->hashes[v] & mask]);
+            }
+        for (uint32_t k = 0; k < n; k++) {
+            const uint32_t u0 = batch[k];
+            const uint64_t h = x->hashes[u0], tag = h >> 32;
+            uint64_t slot = h & mask;
+            int have_key = 0;
+            for (;;) {
+                uint64_t e = table[slot];
+                if (e == 0) {
+                    table[slot] = (tag << 32) | ((uint64_t)u0 + 1);
+                    x->rep[u0] = u0;
+                    break;
+                }
+                if ((e >> 32) == tag) {
+                    uint32_t u = (uint32_t)(e & 0xffffffffu) - 1;
+                    if (!have_key) {
+                        key_words(x->attrs, x->attr_count, x->canon_zero, u0, key);
+                        have_key = 1;
+                    }
+                    key_words(x->attrs, x->attr_count, x->canon_zero, u, other);
+                    if (memcmp(key, other, x->words * sizeof *key) == 0) {
+                        x->rep[u0] = u;
+                        break;
+                    }
+                }
+                slot = (slot + 1) & mask;
+            }
+        }
+    }
+}
+
+bake_result bake_weld_keys(uint32_t vertex_count, const bake_weld_attr *attrs, uint32_t attr_count,
+                           int canon_zero, uint32_t *rep)
+{
+    uint32_t words = 0;
+    for (uint32_t a = 0; a < attr_count; a++)
+        words += attrs[a].width;
+    if (words == 0 || words > MAX_KEY_WORDS)
+        return BAKE_ERR_ARGUMENT;
+    if (vertex_count == 0)
+        return BAKE_OK;
+    /* each half holds up to vertex_count entries at a load factor of 1/2 when the
+     * halves share them evenly; a slot holds vertex + 1 (0: empty) and the hash's
+     * high 32 bits, so most mismatches are seen without reading the other
+     * vertex's attributes */
+    uint64_t half = 16;
+    while (half <= vertex_count)
+        half <<= 1;
+    uint64_t *table = bake_alloc_large((size_t)(2 * half), sizeof *table);
+    uint64_t *hashes = bake_alloc_large(vertex_count, sizeof *hashes);
+    if (!table || !hashes) {
+        bake_free(table);
+        bake_free(hashes);
+        return BAKE_ERR_NOMEM;
+    }
+    memset(table, 0, (size_t)(2 * half) * sizeof *table);
+    keys_ctx x = {vertex_count, words, attr_count, canon_zero, attrs, hashes, table, half - 1, rep};
+    const int threads = vertex_count >= BAKE_THREAD_MIN ? 2 : 1;
+    bake_run2(hash_part, &x, threads);
+    bake_run2(insert_part, &x, threads);
+    bake_free(table);
+    bake_free(hashes);
+    return BAKE_OK;
 }
 
 bake_result bake_weld_exact(uint32_t n, const float *a, unsigned ad, const float *b, unsigned bd,
                             bake_weld *out)
 {
-    if (!out || !a || ad == 0 || ad + bd > WELD_MAX_DIM || (bd && !b))
+    if (!out || !a || ad == 0 || ad + bd > MAX_KEY_WORDS || (bd && !b))
         return BAKE_ERR_ARGUMENT;
     if (weld_alloc(out, n) != BAKE_OK)
         return BAKE_ERR_NOMEM;
-    const unsigned dim = ad + bd;
-    size_t cap = table_capacity(n);
-    /* slot: high 32 bits a hash tag (saves most key compares), low 32 bits vertex + 1 */
-    uint64_t *slots = bake_calloc(cap, sizeof *slots);
-    if (!slots) {
+    const bake_weld_attr attrs[2] = {{a, ad}, {b, bd}};
+    /* rep into remap, then dense ids in the order of each id's first vertex
+     * (rep[v] <= v, so its id is known when v is reached) */
+    bake_result r = bake_weld_keys(n, attrs, bd ? 2 : 1, 1, out->remap);
+    if (r != BAKE_OK) {
         bake_weld_free(out);
-        return BAKE_ERR_NOMEM;
+        return r;
     }
-    const size_t mask = cap - 1;
-    uint32_t key[WELD_MAX_DIM], other[WELD_MAX_DIM];
     uint32_t count = 0;
-    /* Hashes are computed a batch ahead and their slots prefetched: the
-     * table is far larger than the caches and each probe would otherwise
-     * wait for memory. */
-    enum { BATCH = 16 };
-    uint64_t hb[BATCH];
-    for (uint32_t v0 = 0; v0 < n; v0 += BATCH) {
-        uint32_t nb = n - v0 < BATCH ? n - v0 : BATCH;
-        for (uint32_t i = 0; i < nb; i++) {
-            load_key(key, v0 + i, a, ad, b, bd);
-            uint64_t h = 0x243f6a8885a308d3ull;
-            for (unsigned k = 0; k < dim; k++)
-                h = mix64(h ^ key[k]);
-            hb[i] = h;
-#if defined(__GNUC__)
-            __builtin_prefetch(&slots[(size_t)h & mask]);
-#endif
-        }
-        for (uint32_t i = 0; i < nb; i++) {
-            uint32_t v = v0 + i;
-            uint64_t h = hb[i];
-            load_key(key, v, a, ad, b, bd);
-            uint32_t tag = (uint32_t)(h >> 32);
-            size_t s = (size_t)h & mask;
-            for (;;) {
-                uint64_t e = slots[s];
-                if (e == 0) {
-                    slots[s] = ((uint64_t)tag << 32) | (uint64_t)(v + 1u);
-                    out->first[count] = v;
-                    out->remap[v] = count++;
-                    break;
-                }
-                if ((uint32_t)(e >> 32) == tag) {
-                    uint32_t u = (uint32_t)e - 1u;
-                    load_key(other, u, a, ad, b, bd);
-                    if (memcmp(key, other, dim * sizeof *key) == 0) {
-                        out->remap[v] = out->remap[u];
-                        break;
-                    }
-                }
-                s = (s + 1) & mask;
-            }
+    for (uint32_t v = 0; v < n; v++) {
+        uint32_t rep = out->remap[v];
+        if (rep == v) {
+            out->first[count] = v;
+            out->remap[v] = count++;
+        } else {
+            out->remap[v] = out->remap[rep];
         }
     }
-    bake_free(slots);
     out->welded_count = count;
     weld_shrink(out);
     return BAKE_OK;
