@@ -1,5 +1,6 @@
 /* fur/fur.h — the .fur asset container: reader and writer (C11 on libc and POSIX: threads, for
- * checking large files on two cores; xxHash compiled inline from its header).
+ * checking large files on two cores, POSIX file calls for the atomic writer, and on Linux a
+ * huge-page hint (madvise) for whole-file buffers; xxHash compiled inline from its header).
  *
  * The byte layout is formats/FORMAT.md. This header is the whole API:
  *
