@@ -60,9 +60,6 @@ void cli_print_report(const bake_report *r, const char *name, int verbose);
 /* --ignore / --severity lists; return the offending item or NULL. */
 const char *cli_parse_codes(char *list, uint32_t *mask);
 const char *cli_parse_severities(char *list, bake_validate_desc *d);
-/* A JSON string literal for s: valid JSON whatever the bytes (controls escaped,
- * bytes that are not UTF-8 as U+FFFD). */
-void cli_json_string(FILE *f, const char *s);
 /* s with every byte that is not part of well-formed UTF-8 replaced by U+FFFD (malloc'ed). */
 char *cli_utf8_clean(const char *s);
 /* JSON output through cJSON: a string member (cleaned to UTF-8), the validation

@@ -62,45 +62,62 @@ static void print_text(const char *path, const fur_inspection *in)
 
 static void print_json(const char *path, const fur_inspection *in)
 {
-    printf("{\n\"schema\": \"furbake.info/1\",\n\"file\": ");
-    cli_json_string(stdout, path);
-    printf(",\n\"ok\": %s,\n", in->verdict == FUR_OK ? "true" : "false");
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "schema", "furbake.info/1");
+    cli_json_add_string(root, "file", path);
+    cJSON_AddBoolToObject(root, "ok", in->verdict == FUR_OK);
     if (in->verdict != FUR_OK) {
-        printf("\"error\": {\"code\": \"%s\", \"message\": ", fur_result_name(in->verdict));
-        cli_json_string(stdout, in->verdict_error.message);
-        printf("},\n");
+        cJSON *e = cJSON_AddObjectToObject(root, "error");
+        cJSON_AddStringToObject(e, "code", fur_result_name(in->verdict));
+        cli_json_add_string(e, "message", in->verdict_error.message);
     }
-    printf("\"size\": %llu,\n", (unsigned long long)in->actual_size);
-    if (in->header_read)
-        printf("\"version\": [%u, %u],\n", in->major, in->minor);
-    printf("\"chunks\": [");
+    cJSON_AddNumberToObject(root, "size", (double)in->actual_size);
+    if (in->header_read) {
+        const int version[2] = {(int)in->major, (int)in->minor};
+        cJSON_AddItemToObject(root, "version", cJSON_CreateIntArray(version, 2));
+    }
+    cJSON *chunks = cJSON_AddArrayToObject(root, "chunks");
     for (uint32_t i = 0; i < in->chunk_count; i++) {
         const fur_chunk_info *c = &in->chunks[i];
-        char tag[5];
-        printf("%s\n  {\"type\": \"%s\", \"required\": %s, \"offset\": %llu, \"size\": %llu, "
-               "\"xxh64\": \"%016llx\", \"status\": \"%s\"}",
-               i ? "," : "", fur_fourcc_str(c->type, tag), (c->flags & FUR_CHUNK_REQUIRED) ? "true" : "false",
-               (unsigned long long)c->offset, (unsigned long long)c->size, (unsigned long long)c->checksum,
-               status_name(in->chunk_status[i]));
+        char tag[5], hash[17];
+        cJSON *j = cJSON_CreateObject();
+        cli_json_add_string(j, "type", fur_fourcc_str(c->type, tag));
+        cJSON_AddBoolToObject(j, "required", (c->flags & FUR_CHUNK_REQUIRED) != 0);
+        cJSON_AddNumberToObject(j, "offset", (double)c->offset);
+        cJSON_AddNumberToObject(j, "size", (double)c->size);
+        snprintf(hash, sizeof hash, "%016llx", (unsigned long long)c->checksum);
+        cJSON_AddStringToObject(j, "xxh64", hash);
+        cJSON_AddStringToObject(j, "status", status_name(in->chunk_status[i]));
+        cJSON_AddItemToArray(chunks, j);
     }
-    printf("\n]");
     if (in->has_params) {
         const fur_params *p = &in->params;
-        printf(",\n\"params\": {\"vertices\": %u, \"triangles\": %u, \"welded_vertices\": %u, \"edges\": %u, "
-               "\"fins\": %u, \"fin_segments\": %u, \"hair_length\": %.9g, \"hair_radius\": %.9g, "
-               "\"density\": %.9g, \"length_variation\": %.9g, \"taper\": %.9g, \"seed\": %u, "
-               "\"bounds_min\": [%.9g, %.9g, %.9g], \"bounds_max\": [%.9g, %.9g, %.9g]}",
-               p->vertex_count, p->triangle_count, p->welded_count, p->edge_count, p->fin_count,
-               p->fin_segments, (double)p->hair_length, (double)p->hair_radius, (double)p->density,
-               (double)p->length_variation, (double)p->taper, p->seed, (double)p->bounds_min[0],
-               (double)p->bounds_min[1], (double)p->bounds_min[2], (double)p->bounds_max[0],
-               (double)p->bounds_max[1], (double)p->bounds_max[2]);
+        cJSON *j = cJSON_AddObjectToObject(root, "params");
+        const struct { const char *name; double value; } fields[] = {
+            {"vertices", p->vertex_count}, {"triangles", p->triangle_count},
+            {"welded_vertices", p->welded_count}, {"edges", p->edge_count}, {"fins", p->fin_count},
+            {"fin_segments", p->fin_segments}, {"hair_length", p->hair_length},
+            {"hair_radius", p->hair_radius}, {"density", p->density},
+            {"length_variation", p->length_variation}, {"taper", p->taper}, {"seed", p->seed},
+        };
+        for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++)
+            cJSON_AddNumberToObject(j, fields[i].name, fields[i].value);
+        const double lo[3] = {p->bounds_min[0], p->bounds_min[1], p->bounds_min[2]};
+        const double hi[3] = {p->bounds_max[0], p->bounds_max[1], p->bounds_max[2]};
+        cJSON_AddItemToObject(j, "bounds_min", cJSON_CreateDoubleArray(lo, 3));
+        cJSON_AddItemToObject(j, "bounds_max", cJSON_CreateDoubleArray(hi, 3));
     }
     /* The reader proves META is a UTF-8 JSON object when the asset is whole; a broken asset's may be
      * anything, so it is embedded only then. */
-    if (in->meta && in->verdict == FUR_OK)
-        printf(",\n\"meta\": %s", in->meta);
-    printf("\n}\n");
+    if (in->meta && in->verdict == FUR_OK) {
+        cJSON *meta = cJSON_Parse(in->meta);
+        if (meta)
+            cJSON_AddItemToObject(root, "meta", meta);
+    }
+    bake_error err = {0};
+    if (cli_write_json("-", root, &err) != 0)
+        fprintf(stderr, "furbake info: %s\n", err.message);
+    cJSON_Delete(root);
 }
 
 int cmd_info(int argc, char **argv)

@@ -307,33 +307,6 @@ char *cli_utf8_clean(const char *s)
     return out;
 }
 
-/* JSON string escaping for the strings the tool writes itself: always valid
- * JSON; control characters (C0, DEL, C1) escaped; a byte that is not UTF-8
- * becomes U+FFFD. */
-void cli_json_string(FILE *f, const char *s)
-{
-    fputc('"', f);
-    const unsigned char *p = (const unsigned char *)s;
-    while (*p) {
-        unsigned char c = *p;
-        size_t n = utf8_len(p);
-        if (c == '"' || c == '\\') {
-            fprintf(f, "\\%c", c);
-        } else if (c < 0x20 || c == 0x7f) {
-            fprintf(f, "\\u%04x", c);
-        } else if (n == 0) {
-            fputs("\\ufffd", f);
-            n = 1;
-        } else if (n == 2 && c == 0xC2 && p[1] < 0xA0) {
-            fprintf(f, "\\u%04x", p[1]); /* C1 control */
-        } else {
-            fwrite(p, 1, n, f);
-        }
-        p += n ? n : 1;
-    }
-    fputc('"', f);
-}
-
 /* Text for a terminal: printable UTF-8 as it is; control characters (C0, DEL,
  * C1: escape sequences) and bytes that are not UTF-8 as \xNN. */
 void cli_print_safe(FILE *f, const char *s)
