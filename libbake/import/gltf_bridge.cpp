@@ -50,6 +50,10 @@ struct Holder {
     std::vector<bake_gltf_mesh> meshes;
     std::vector<bake_gltf_node> nodes;
     std::vector<bake_gltf_scene> scenes;
+    std::vector<bake_gltf_skin> skins;
+    std::vector<std::vector<bake_gltf_anim_channel>> channels; // per animation
+    std::vector<std::vector<bake_gltf_anim_sampler>> samplers; // per animation
+    std::vector<bake_gltf_animation> animations;
     std::vector<bake_gltf_material> materials;
     std::vector<int64_t> texture_sources;
     std::vector<bake_gltf_image> images;
@@ -131,7 +135,7 @@ void convert(Holder &h)
             h.attributes.push_back(std::move(attrs));
             const auto &stored = h.attributes.back();
             prims.push_back({stored.data(), (uint32_t)stored.size(), p.indices, p.material,
-                             p.mode});
+                             p.mode, (uint32_t)p.targets.size()});
         }
         h.primitives.push_back(std::move(prims));
     }
@@ -156,6 +160,22 @@ void convert(Holder &h)
     }
     for (const auto &s : m.scenes)
         h.scenes.push_back({s.nodes.data(), (uint32_t)s.nodes.size()});
+    for (const auto &sk : m.skins)
+        h.skins.push_back({sk.inverseBindMatrices, sk.joints.data(), (uint32_t)sk.joints.size()});
+    for (const auto &an : m.animations) {
+        std::vector<bake_gltf_anim_channel> ch;
+        for (const auto &c : an.channels)
+            ch.push_back({c.sampler, c.target_node, c.target_path.c_str()});
+        std::vector<bake_gltf_anim_sampler> sa;
+        for (const auto &s : an.samplers)
+            sa.push_back({s.input, s.output, s.interpolation.c_str()});
+        h.channels.push_back(std::move(ch));
+        h.samplers.push_back(std::move(sa));
+    }
+    for (size_t i = 0; i < m.animations.size(); i++)
+        h.animations.push_back({m.animations[i].name.c_str(), h.channels[i].data(),
+                                (uint32_t)h.channels[i].size(), h.samplers[i].data(),
+                                (uint32_t)h.samplers[i].size()});
     for (const auto &mat : m.materials) {
         const auto &pbr = mat.pbrMetallicRoughness;
         h.materials.push_back({mat.name.c_str(), pbr.baseColorFactor.data(),
@@ -187,6 +207,10 @@ void convert(Holder &h)
     d.node_count = (uint32_t)h.nodes.size();
     d.scenes = h.scenes.data();
     d.scene_count = (uint32_t)h.scenes.size();
+    d.skins = h.skins.data();
+    d.skin_count = (uint32_t)h.skins.size();
+    d.animations = h.animations.data();
+    d.animation_count = (uint32_t)h.animations.size();
     d.default_scene = m.defaultScene;
     d.materials = h.materials.data();
     d.material_count = (uint32_t)h.materials.size();

@@ -79,6 +79,7 @@ typedef struct bake_gltf_primitive {
     int64_t indices;         /* accessor, or -1 */
     int64_t material;        /* or -1 */
     int64_t mode;
+    uint32_t target_count;   /* morph targets (not read) */
 } bake_gltf_primitive;
 
 typedef struct bake_gltf_mesh {
@@ -94,6 +95,31 @@ typedef struct bake_gltf_node {
     const double *matrix, *translation, *rotation, *scale;
     uint32_t matrix_len, translation_len, rotation_len, scale_len; /* 0 when absent */
 } bake_gltf_node;
+
+typedef struct bake_gltf_skin {
+    int64_t inverse_bind_matrices; /* accessor, or -1 (identity matrices) */
+    const int *joints;       /* node indices */
+    uint32_t joint_count;
+} bake_gltf_skin;
+
+typedef struct bake_gltf_anim_channel {
+    int64_t sampler;
+    int64_t target_node;     /* -1 when absent */
+    const char *path;        /* "translation", "rotation", "scale", "weights", ... */
+} bake_gltf_anim_channel;
+
+typedef struct bake_gltf_anim_sampler {
+    int64_t input, output;   /* accessors */
+    const char *interpolation; /* "LINEAR", "STEP", "CUBICSPLINE" (tinygltf's default LINEAR) */
+} bake_gltf_anim_sampler;
+
+typedef struct bake_gltf_animation {
+    const char *name;
+    const bake_gltf_anim_channel *channels;
+    uint32_t channel_count;
+    const bake_gltf_anim_sampler *samplers;
+    uint32_t sampler_count;
+} bake_gltf_animation;
 
 typedef struct bake_gltf_scene {
     const int *nodes;
@@ -130,6 +156,10 @@ typedef struct bake_gltf_doc {
     uint32_t node_count;
     const bake_gltf_scene *scenes;
     uint32_t scene_count;
+    const bake_gltf_skin *skins;
+    uint32_t skin_count;
+    const bake_gltf_animation *animations;
+    uint32_t animation_count;
     int64_t default_scene;   /* -1 when the file names none */
     const bake_gltf_material *materials;
     uint32_t material_count;

@@ -116,4 +116,79 @@ static inline fur_result fur_sample_write(const fur_sample *s, const char *path,
     return fur_writer_commit(w, &err);
 }
 
+/* A skin for the sample (FORMAT.md "Skinning and clips"): 2 joints (1 a child of 0),
+ * vertices 0-1 on joint 0, 2 on joint 1, 3 half on each; one clip "Wave" of 1 s
+ * with a LINEAR rotation on joint 1 (2 keys) and a CUBICSPLINE translation on
+ * joint 0 (2 keys). The chunks are bytes, for tests to break. ANIM offsets:
+ * 0 clip count; clip header at 16 (name size, channel count, duration), name at 32;
+ * channel 0 at 36 (joint, path, interpolation, key count), times at 52, values at 60;
+ * channel 1 at 92, times at 108, values at 116; 188 bytes in all. */
+typedef struct fur_sample_skin {
+    uint16_t joints[16];
+    float weights[16];
+    uint8_t skin[16 + 2 * 176];
+    uint8_t anim[188];
+    int leave_out;              /* a chunk type not to write (0: none) */
+} fur_sample_skin;
+
+static inline void fur_sample_put32(uint8_t *d, size_t off, uint32_t v) { memcpy(d + off, &v, 4); }
+static inline void fur_sample_putf(uint8_t *d, size_t off, float v) { memcpy(d + off, &v, 4); }
+
+static inline void fur_sample_skin_init(fur_sample_skin *k)
+{
+    memset(k, 0, sizeof *k);
+    static const uint16_t J[16] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0};
+    static const float W[16] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0.5f, 0.5f, 0, 0};
+    memcpy(k->joints, J, sizeof J);
+    memcpy(k->weights, W, sizeof W);
+    fur_sample_put32(k->skin, 0, 2);
+    for (int j = 0; j < 2; j++) {
+        fur_joint jt;
+        memset(&jt, 0, sizeof jt);
+        jt.parent = j == 0 ? FUR_NO_PARENT : 0;
+        jt.translation[1] = j == 0 ? 0.0f : 1.0f;
+        jt.rotation[3] = 1;
+        jt.scale[0] = jt.scale[1] = jt.scale[2] = 1;
+        for (int e = 0; e < 16; e += 5)
+            jt.base[e] = jt.inverse_bind[e] = 1;
+        jt.inverse_bind[13] = j == 0 ? 0.0f : -1.0f;
+        memcpy(k->skin + 16 + 176 * j, &jt, sizeof jt);
+    }
+    uint8_t *a = k->anim;
+    fur_sample_put32(a, 0, 1);
+    fur_sample_put32(a, 16, 4);
+    fur_sample_put32(a, 20, 2);
+    fur_sample_putf(a, 24, 1.0f);
+    memcpy(a + 32, "Wave", 4);
+    const uint32_t c0[4] = {1, FUR_ANIM_ROTATION, FUR_INTERP_LINEAR, 2};
+    const float t0[2] = {0, 1}, v0[8] = {0, 0, 0, 1, 0, 0, 0.70710678f, 0.70710678f};
+    memcpy(a + 36, c0, sizeof c0);
+    memcpy(a + 52, t0, sizeof t0);
+    memcpy(a + 60, v0, sizeof v0);
+    const uint32_t c1[4] = {0, FUR_ANIM_TRANSLATION, FUR_INTERP_CUBICSPLINE, 2};
+    const float t1[2] = {0, 0.5f};
+    float v1[18] = {0};
+    v1[3 + 0] = 0, v1[9 + 3 + 0] = 2; /* values (0,0,0) then (2,0,0); tangents 0 */
+    memcpy(a + 92, c1, sizeof c1);
+    memcpy(a + 108, t1, sizeof t1);
+    memcpy(a + 116, v1, sizeof v1);
+}
+
+/* fur_sample_write's extra: writes VJNT, VWGT, SKIN and ANIM from user (a fur_sample_skin). */
+static inline fur_result fur_sample_add_skin(fur_writer *w, void *user)
+{
+    const fur_sample_skin *k = (const fur_sample_skin *)user;
+    const struct { uint32_t type; const void *data; uint64_t size; } c[] = {
+        {FUR_CHUNK_VJNT, k->joints, sizeof k->joints},
+        {FUR_CHUNK_VWGT, k->weights, sizeof k->weights},
+        {FUR_CHUNK_SKIN, k->skin, sizeof k->skin},
+        {FUR_CHUNK_ANIM, k->anim, sizeof k->anim},
+    };
+    fur_result r = FUR_OK;
+    for (size_t i = 0; r == FUR_OK && i < sizeof c / sizeof c[0]; i++)
+        if ((int)c[i].type != k->leave_out)
+            r = fur_writer_add(w, c[i].type, 0, c[i].data, c[i].size, NULL);
+    return r;
+}
+
 #endif

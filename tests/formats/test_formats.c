@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include <dirent.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,11 +91,10 @@ static void test_round_trip(void **state)
     fur_close(a);
 }
 
-static void test_every_truncation(void **state)
+static void check_truncations(const char *path)
 {
-    (void)state;
     size_t n;
-    uint8_t *d = test_slurp(path_in("a.fur"), &n);
+    uint8_t *d = test_slurp(path, &n);
     for (size_t len = 0; len < n; len++)
         if (open_bytes(d, len) != FUR_ERR_TRUNCATED)
             fail_msg("truncated at %zu of %zu: not reported as truncated", len, n);
@@ -102,12 +102,17 @@ static void test_every_truncation(void **state)
     free(d);
 }
 
-/* Every single-bit flip anywhere is refused, each with the error for where it lands. */
-static void test_every_bit_flip(void **state)
+static void test_every_truncation(void **state)
 {
     (void)state;
+    check_truncations(path_in("a.fur"));
+}
+
+/* Every single-bit flip anywhere is refused, each with the error for where it lands. */
+static void check_bit_flips(const char *path)
+{
     size_t n;
-    uint8_t *d = test_slurp(path_in("a.fur"), &n);
+    uint8_t *d = test_slurp(path, &n);
     fur_asset *a = NULL;
     assert_int_equal(fur_open_memory(d, n, 0, "a", &a, NULL), FUR_OK);
     uint64_t first_chunk = fur_asset_chunk(a, 0)->offset;
@@ -138,6 +143,137 @@ static void test_every_bit_flip(void **state)
     free(d);
 }
 
+static void test_every_bit_flip(void **state)
+{
+    (void)state;
+    check_bit_flips(path_in("a.fur"));
+}
+
+/* --- 2.1: VJNT, VWGT, SKIN, ANIM --- */
+
+static void test_skin_round_trip(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_sample_init(&s);
+    fur_sample_skin k;
+    fur_sample_skin_init(&k);
+    assert_int_equal(fur_sample_write(&s, path_in("skin.fur"), 0, fur_sample_add_skin, &k), FUR_OK);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    if (fur_open_file(path_in("skin.fur"), &a, &err) != FUR_OK)
+        fail_msg("%s", err.message);
+    const fur_view *v = fur_asset_view(a);
+    assert_memory_equal(v->vertex_joints, k.joints, sizeof k.joints);
+    assert_memory_equal(v->vertex_weights, k.weights, sizeof k.weights);
+    assert_int_equal(v->joint_count, 2);
+    assert_int_equal(v->joints[0].parent, FUR_NO_PARENT);
+    assert_int_equal(v->joints[1].parent, 0);
+    assert_true(v->joints[1].inverse_bind[13] == -1.0f);
+    assert_int_equal(v->clip_count, 1);
+    const fur_clip *c = &v->clips[0];
+    assert_int_equal(c->name_size, 4);
+    assert_memory_equal(c->name, "Wave", 4);
+    assert_true(c->duration == 1.0f);
+    assert_int_equal(c->channel_count, 2);
+    assert_int_equal(c->channels[0].joint, 1);
+    assert_int_equal(c->channels[0].path, FUR_ANIM_ROTATION);
+    assert_int_equal(c->channels[1].interpolation, FUR_INTERP_CUBICSPLINE);
+    assert_true(c->channels[1].times[1] == 0.5f);
+    assert_true(c->channels[1].values[12] == 2.0f); /* key 1's value (after its in-tangent) */
+    assert_int_equal((uintptr_t)v->joints % 16, 0);
+    fur_close(a);
+    /* an asset without them has them NULL */
+    assert_int_equal(fur_open_file(path_in("a.fur"), &a, &err), FUR_OK);
+    v = fur_asset_view(a);
+    assert_null(v->joints);
+    assert_null(v->vertex_joints);
+    assert_null(v->clips);
+    assert_int_equal(v->clip_count, 0);
+    fur_close(a);
+}
+
+static void test_skin_truncations_and_flips(void **state)
+{
+    (void)state;
+    check_truncations(path_in("skin.fur"));
+    check_bit_flips(path_in("skin.fur"));
+}
+
+/* Writes the sample with a broken skin (checksums right) and expects a layout error naming what. */
+static void expect_skin_layout(fur_sample_skin *k, const char *name, const char *what)
+{
+    fur_sample s;
+    fur_sample_init(&s);
+    assert_int_equal(fur_sample_write(&s, path_in(name), 0, fur_sample_add_skin, k), FUR_OK);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    fur_result r = fur_open_file(path_in(name), &a, &err);
+    fur_close(a);
+    if (r != FUR_ERR_LAYOUT || !strstr(err.message, what) || !strstr(err.message, name))
+        fail_msg("%s: %s '%s', expected layout naming '%s'", name, fur_result_name(r), err.message, what);
+}
+
+static void test_skin_layout_checks(void **state)
+{
+    (void)state;
+    fur_sample_skin k;
+    fur_sample_skin_init(&k);
+    k.joints[5] = 2; /* 2 joints */
+    expect_skin_layout(&k, "s1.fur", "VJNT: vertex 1: joint 2 of 2");
+    fur_sample_skin_init(&k);
+    k.weights[12] = 0.25f; /* sums to 0.75 */
+    expect_skin_layout(&k, "s2.fur", "VWGT: vertex 3: weights sum");
+    fur_sample_skin_init(&k);
+    k.weights[0] = NAN;
+    expect_skin_layout(&k, "s3.fur", "VWGT: vertex 0: weight");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.skin, 16 + 176, 1); /* joint 1 its own parent */
+    expect_skin_layout(&k, "s4.fur", "SKIN: joint 1: parent 1");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.skin, 16, 1); /* joint 0's parent after it */
+    expect_skin_layout(&k, "s5.fur", "SKIN: joint 0: parent 1");
+    fur_sample_skin_init(&k);
+    fur_sample_putf(k.skin, 16 + 176 + 112, NAN); /* inverse bind */
+    expect_skin_layout(&k, "s6.fur", "SKIN: joint 1");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.skin, 0, 3); /* 3 joints in the bytes of 2 */
+    expect_skin_layout(&k, "s7.fur", "SKIN: 368 bytes for 3 joints");
+    fur_sample_skin_init(&k);
+    fur_sample_putf(k.anim, 56, 0.0f); /* channel 0 times 0, 0 */
+    expect_skin_layout(&k, "a1.fur", "clip 0 channel 0: key time 1");
+    fur_sample_skin_init(&k);
+    fur_sample_putf(k.anim, 108, NAN);
+    expect_skin_layout(&k, "a2.fur", "clip 0 channel 1: key time 0");
+    fur_sample_skin_init(&k);
+    fur_sample_putf(k.anim, 120, INFINITY); /* a value */
+    expect_skin_layout(&k, "a3.fur", "clip 0 channel 1: a value is not finite");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.anim, 48, 1000000000u); /* 10^9 keys in 188 bytes */
+    expect_skin_layout(&k, "a4.fur", "1000000000 keys need");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.anim, 0, 1000000000u); /* 10^9 clips */
+    expect_skin_layout(&k, "a5.fur", "1000000000 clips do not fit");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.anim, 20, 1000000000u); /* 10^9 channels */
+    expect_skin_layout(&k, "a6.fur", "1000000000 channels do not fit");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.anim, 36, 2); /* joint 2 of 2 */
+    expect_skin_layout(&k, "a7.fur", "clip 0 channel 0: joint 2 of 2");
+    fur_sample_skin_init(&k);
+    fur_sample_put32(k.anim, 44, 3); /* no such interpolation */
+    expect_skin_layout(&k, "a8.fur", "interpolation 3");
+    fur_sample_skin_init(&k);
+    fur_sample_putf(k.anim, 24, 0.75f); /* duration before channel 0's last key (1) */
+    expect_skin_layout(&k, "a9.fur", "past the duration");
+    fur_sample_skin_init(&k);
+    fur_sample_putf(k.anim, 60 + 16 + 12, 0.5f); /* rotation key 1 (0, 0, 0.707, 0.5): not unit */
+    expect_skin_layout(&k, "a10.fur", "rotation key 1 is not a unit quaternion");
+    fur_sample_skin_init(&k);
+    k.leave_out = FUR_CHUNK_SKIN;
+    expect_skin_layout(&k, "a11.fur", "come together");
+}
+
 static void reseal_header(uint8_t *d)
 {
     uint64_t c = fur_checksum(d, 56);
@@ -149,19 +285,20 @@ static void test_newer_major(void **state)
     (void)state;
     size_t n;
     uint8_t *d = test_slurp(path_in("a.fur"), &n);
-    assert_int_equal(d[8], 2); /* the writer writes 2.0 */
-    assert_int_equal(d[9] | d[10] | d[11], 0);
+    assert_int_equal(d[8], 2); /* the writer writes 2.1 */
+    assert_int_equal(d[9] | d[11], 0);
+    assert_int_equal(d[10], 1);
     d[8] = 3; /* major 3, header checksum made right: a genuine newer file */
     reseal_header(d);
     fur_asset *a = NULL;
     fur_error err = {0};
     assert_int_equal(fur_open_memory(d, n, 0, "new.fur", &a, &err), FUR_ERR_VERSION);
     assert_non_null(strstr(err.message, "new.fur"));
-    assert_non_null(strstr(err.message, "3.0"));
+    assert_non_null(strstr(err.message, "3.1"));
     d[8] = 1; /* an older major (1.0 had 64-byte fins): refused as well */
     reseal_header(d);
     assert_int_equal(fur_open_memory(d, n, 0, "old.fur", &a, &err), FUR_ERR_VERSION);
-    assert_non_null(strstr(err.message, "1.0"));
+    assert_non_null(strstr(err.message, "1.1"));
     d[8] = 2;
     d[10] = 7; /* a newer minor is read */
     reseal_header(d);
@@ -782,6 +919,8 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),       cmocka_unit_test(test_every_truncation),
         cmocka_unit_test(test_every_bit_flip),   cmocka_unit_test(test_newer_major),
+        cmocka_unit_test(test_skin_round_trip), cmocka_unit_test(test_skin_truncations_and_flips),
+        cmocka_unit_test(test_skin_layout_checks),
         cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
         cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),

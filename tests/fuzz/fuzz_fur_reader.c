@@ -57,6 +57,29 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (uint32_t l = 0; l < v->base.levels; l++)
         touch(v->base.level_data[l], v->base.level_size[l]);
     touch(v->meta, v->meta_size);
+    /* Skinned assets: every joint index and every clip's keys inside. */
+    if (v->joints) {
+        touch(v->joints, sizeof(fur_joint) * (uint64_t)v->joint_count);
+        touch(v->vertex_joints, 8ull * p->vertex_count);
+        touch(v->vertex_weights, 16ull * p->vertex_count);
+        for (uint64_t i = 0; i < 4ull * p->vertex_count; i++)
+            touch(&v->joints[v->vertex_joints[i]], sizeof(fur_joint));
+        for (uint32_t j = 0; j < v->joint_count; j++)
+            if (v->joints[j].parent >= 0)
+                touch(&v->joints[v->joints[j].parent], sizeof(fur_joint));
+    }
+    for (uint32_t c = 0; c < v->clip_count; c++) {
+        const fur_clip *clip = &v->clips[c];
+        touch(clip->name, clip->name_size);
+        for (uint32_t k = 0; k < clip->channel_count; k++) {
+            const fur_channel *ch = &clip->channels[k];
+            const uint64_t nv = (uint64_t)ch->key_count * (ch->path == FUR_ANIM_ROTATION ? 4 : 3) *
+                                (ch->interpolation == FUR_INTERP_CUBICSPLINE ? 3 : 1);
+            touch(ch->times, 4ull * ch->key_count);
+            touch(ch->values, 4 * nv);
+            touch(&v->joints[ch->joint], sizeof(fur_joint));
+        }
+    }
     fur_close(a);
     return 0;
 }

@@ -1,5 +1,6 @@
 /* make_fur_seeds.c — writes seed inputs for the .fur reader's fuzzer:
- * the valid sample asset, and variants with an unknown optional chunk and no META. */
+ * the valid sample asset, and variants with an unknown optional chunk, no META,
+ * and a skin with an animation clip (VJNT, VWGT, SKIN, ANIM). */
 #include <stdio.h>
 
 #include "fur_sample.h"
@@ -26,5 +27,9 @@ int main(int argc, char **argv)
     bad |= fur_sample_write(&s, p, 0, add_optional, NULL) != FUR_OK;
     snprintf(p, sizeof p, "%s/sample-nometa.fur", argv[1]);
     bad |= fur_sample_write(&s, p, FUR_CHUNK_META, NULL, NULL) != FUR_OK;
+    fur_sample_skin k;
+    fur_sample_skin_init(&k);
+    snprintf(p, sizeof p, "%s/sample-skin.fur", argv[1]);
+    bad |= fur_sample_write(&s, p, 0, fur_sample_add_skin, &k) != FUR_OK;
     return bad;
 }

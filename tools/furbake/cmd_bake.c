@@ -20,6 +20,9 @@ static const char bake_usage[] =
     "the fur UV layout, and the bake's parameters. Written atomically: an interrupted bake\n"
     "leaves no partial file and keeps the previous one. A mesh with validation errors is\n"
     "refused (the same report as furbake validate) unless --force.\n"
+    "A skinned glTF bakes in its skeleton's rest pose and keeps its joints, per-vertex\n"
+    "joint weights and the animation clips on those joints; morph targets and channels\n"
+    "on other nodes are left out (counted on stderr and in --json \"left_out\").\n"
     "\n"
     "MESH: .gltf .glb .obj .ply .off .stl .drc, or builtin:sphere[:N] / builtin:torus[:N].\n"
     "\n"
@@ -147,8 +150,31 @@ static void print_stats(const bake_stats *s)
     fprintf(stderr, "; total %.1f ms\n", 1e3 * s->total_seconds);
 }
 
+/* What the import left out, for the report: {name, count}. */
+typedef struct left_item {
+    const char *text, *key;
+    uint32_t n;
+} left_item;
+
+static size_t left_out_items(const bake_mesh *mesh, left_item out[5])
+{
+    const bake_left_out *l = &mesh->left_out;
+    const left_item all[5] = {
+        {"morph targets", "morph_targets", l->morph_targets},
+        {"morph weight animation channels", "morph_channels", l->morph_channels},
+        {"animation channels on nodes that are not joints of the kept skin", "other_channels", l->other_channels},
+        {"animation clips with no joint channel", "clips", l->clips},
+        {"skins (the scene's primitives are not all skinned by one skin)", "skins", l->skins},
+    };
+    size_t n = 0;
+    for (size_t i = 0; i < 5; i++)
+        if (all[i].n)
+            out[n++] = all[i];
+    return n;
+}
+
 static int write_json(const char *path, const char *out, const bake_stats *s, const bake_report *report,
-                      int baked)
+                      const bake_mesh *mesh, int baked)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "schema", "furbake.bake/1");
@@ -174,6 +200,14 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
         for (int i = 0; i < BAKE_STAGE_COUNT_; i++)
             cJSON_AddNumberToObject(sec, bake_stage_name((bake_stage)i), s->seconds[i]);
         cJSON_AddNumberToObject(sec, "total", s->total_seconds);
+        cJSON *sk = cJSON_AddObjectToObject(root, "skin");
+        cJSON_AddNumberToObject(sk, "joints", mesh->skin ? mesh->skin->joint_count : 0);
+        cJSON_AddNumberToObject(sk, "clips", mesh->skin ? mesh->skin->clip_count : 0);
+        cJSON *lo = cJSON_AddObjectToObject(root, "left_out");
+        left_item items[5];
+        size_t n = left_out_items(mesh, items);
+        for (size_t i = 0; i < n; i++)
+            cJSON_AddNumberToObject(lo, items[i].key, items[i].n);
     }
     cJSON_AddItemToObject(root, "validation", cli_json_report(report));
     bake_error err = {0};
@@ -389,7 +423,7 @@ int cmd_bake(int argc, char **argv)
         /* The mesh's own faults exit 1; parameters the mesh cannot take, 2; files, 3. */
         rc = cli_exit_code(r);
         if (json)
-            write_json(json, out, &stats, report, 0);
+            write_json(json, out, &stats, report, mesh, 0);
         goto done;
     }
     if (!quiet && stats.fins == 0)
@@ -398,6 +432,13 @@ int cmd_bake(int argc, char **argv)
     if (!quiet && stats.hairs == 0)
         fprintf(stderr, "furbake bake: warning: the asset has no hairs (none landed inside the texture, or the "
                         "density and length maps removed them all)\n");
+    left_item items[5];
+    const size_t nleft = left_out_items(mesh, items);
+    for (size_t i = 0; !quiet && i < nleft; i++)
+        fprintf(stderr, "furbake bake: note: %u %s left out\n", items[i].n, items[i].text);
+    if (!quiet && mesh->skin)
+        fprintf(stderr, "furbake bake: skin of %u joints and %u animation clips kept\n", mesh->skin->joint_count,
+                mesh->skin->clip_count);
     if (!quiet) {
         fprintf(stderr, "%s: baked %s: %u triangles, %u fins, %llu hairs on a %ux%u hair map, %.1f MB in %.2f s\n",
                 mesh_arg, out, stats.triangles, stats.fins, (unsigned long long)stats.hairs, stats.hair_size,
@@ -405,7 +446,7 @@ int cmd_bake(int argc, char **argv)
         if (verbose)
             print_stats(&stats);
     }
-    if (json && write_json(json, out, &stats, report, 1))
+    if (json && write_json(json, out, &stats, report, mesh, 1))
         rc = EXIT_UNREADABLE;
     if (depfile) {
         const char *extra[] = {length_map, density_map, d.color_image};

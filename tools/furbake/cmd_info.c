@@ -5,6 +5,7 @@
 #include "fur/fur.h"
 
 #include <getopt.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -12,7 +13,8 @@ static const char info_usage[] =
     "usage: furbake info ASSET.fur [--json]\n"
     "\n"
     "Lists every chunk of a .fur asset with its offset, size and checksum status, and\n"
-    "the bake parameters; says whether the runtime would load it.\n"
+    "the bake parameters; a skinned asset's skin (joint count) and animation clips\n"
+    "(name, duration, channel count); says whether the runtime would load it.\n"
     "\n"
     "  --json       the same as JSON on stdout\n"
     "  -h, --help   this text\n"
@@ -25,7 +27,18 @@ static const char *status_name(int s)
     return s == FUR_CHUNK_OK ? "ok" : s == FUR_CHUNK_BAD_CHECKSUM ? "bad-checksum" : "out-of-bounds";
 }
 
-static void print_text(const char *path, const fur_inspection *in)
+/* A clip's name as a NUL-terminated copy (the asset's bytes are not terminated). */
+static char *clip_name(const fur_clip *c)
+{
+    char *s = malloc((size_t)c->name_size + 1);
+    if (s) {
+        memcpy(s, c->name, c->name_size);
+        s[c->name_size] = 0;
+    }
+    return s;
+}
+
+static void print_text(const char *path, const fur_inspection *in, const fur_view *v)
 {
     cli_print_safe(stdout, path);
     fputs(": ", stdout);
@@ -52,6 +65,16 @@ static void print_text(const char *path, const fur_inspection *in)
                (double)p->bounds_min[2], (double)p->bounds_max[0], (double)p->bounds_max[1],
                (double)p->bounds_max[2]);
     }
+    if (v && v->joints) {
+        printf("skin: %u joints, %u clips\n", v->joint_count, v->clip_count);
+        for (uint32_t i = 0; i < v->clip_count; i++) {
+            char *name = clip_name(&v->clips[i]);
+            printf("  clip %u: ", i);
+            cli_print_safe(stdout, name ? name : "");
+            printf(", %g s, %u channels\n", (double)v->clips[i].duration, v->clips[i].channel_count);
+            free(name);
+        }
+    }
     if (in->meta) {
         /* META comes from the file: a broken asset's may hold anything (escape sequences). */
         fputs("meta: ", stdout);
@@ -60,7 +83,7 @@ static void print_text(const char *path, const fur_inspection *in)
     }
 }
 
-static void print_json(const char *path, const fur_inspection *in)
+static void print_json(const char *path, const fur_inspection *in, const fur_view *v)
 {
     printf("{\n\"schema\": \"furbake.info/1\",\n\"file\": ");
     cli_json_string(stdout, path);
@@ -95,6 +118,18 @@ static void print_json(const char *path, const fur_inspection *in)
                (double)p->length_variation, (double)p->taper, p->seed, (double)p->bounds_min[0],
                (double)p->bounds_min[1], (double)p->bounds_min[2], (double)p->bounds_max[0],
                (double)p->bounds_max[1], (double)p->bounds_max[2]);
+    }
+    if (v && v->joints) {
+        printf(",\n\"skin\": {\"joints\": %u},\n\"clips\": [", v->joint_count);
+        for (uint32_t i = 0; i < v->clip_count; i++) {
+            char *name = clip_name(&v->clips[i]);
+            printf("%s\n  {\"name\": ", i ? "," : "");
+            cli_json_string(stdout, name ? name : "");
+            printf(", \"duration\": %.9g, \"channels\": %u}", (double)v->clips[i].duration,
+                   v->clips[i].channel_count);
+            free(name);
+        }
+        printf("\n]");
     }
     /* The reader proves META is a UTF-8 JSON object when the asset is whole; a broken asset's may be
      * anything, so it is embedded only then. */
@@ -132,10 +167,17 @@ int cmd_info(int argc, char **argv)
         fprintf(stderr, "furbake info: %s\n", err.message);
         return EXIT_UNREADABLE;
     }
+    /* A whole asset is opened for what only the full reader lays out (the clips). */
+    fur_asset *asset = NULL;
+    fur_error aerr = {0};
+    if (in.verdict == FUR_OK && fur_open_file(path, &asset, &aerr) != FUR_OK)
+        asset = NULL;
+    const fur_view *v = asset ? fur_asset_view(asset) : NULL;
     if (json)
-        print_json(path, &in);
+        print_json(path, &in, v);
     else
-        print_text(path, &in);
+        print_text(path, &in, v);
+    fur_close(asset);
     if (in.verdict != FUR_OK && !json) {
         fputs("furbake info: ", stderr);
         cli_print_safe(stderr, in.verdict_error.message);

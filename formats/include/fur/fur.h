@@ -36,13 +36,15 @@ extern "C" {
 #endif
 
 #define FUR_VERSION_MAJOR 2
-#define FUR_VERSION_MINOR 0
+#define FUR_VERSION_MINOR 1
 #define FUR_HEADER_SIZE 64u
 #define FUR_TABLE_ENTRY_SIZE 32u
 #define FUR_CHUNK_ALIGN 64u
 #define FUR_MAX_CHUNKS 1024u        /* more is no asset of ours: refuse before allocating */
 #define FUR_MAX_TEXTURE_SIDE 16384u /* GL 3.3 drivers offer no larger textures */
 #define FUR_MAX_FIN_SEGMENTS 64u
+#define FUR_MAX_JOINTS 65535u       /* VJNT indices are u16 */
+#define FUR_MAX_CLIP_NAME 1024u
 
 typedef enum fur_result {
     FUR_OK = 0,
@@ -86,7 +88,12 @@ enum {
     FUR_CHUNK_FINS = FUR_FOURCC('F', 'I', 'N', 'S'),
     FUR_CHUNK_HAIR = FUR_FOURCC('H', 'A', 'I', 'R'),
     FUR_CHUNK_BASE = FUR_FOURCC('B', 'A', 'S', 'E'),
-    FUR_CHUNK_META = FUR_FOURCC('M', 'E', 'T', 'A')
+    FUR_CHUNK_META = FUR_FOURCC('M', 'E', 'T', 'A'),
+    /* 2.1: skinning and animation clips (optional) */
+    FUR_CHUNK_VJNT = FUR_FOURCC('V', 'J', 'N', 'T'),
+    FUR_CHUNK_VWGT = FUR_FOURCC('V', 'W', 'G', 'T'),
+    FUR_CHUNK_SKIN = FUR_FOURCC('S', 'K', 'I', 'N'),
+    FUR_CHUNK_ANIM = FUR_FOURCC('A', 'N', 'I', 'M')
 };
 
 enum { FUR_CHUNK_REQUIRED = 1u << 0 };
@@ -122,11 +129,43 @@ typedef struct fur_texture {
     uint64_t level_size[FUR_MAX_LEVELS];
 } fur_texture;
 
+/* SKIN joint records (FORMAT.md "SKIN"), 176 bytes, parents before children. The joint's rest
+ * world matrix is world(parent) * base * T * R * S (world(parent) = identity for a root), its
+ * skinning matrix world * inverse_bind. Matrices are column-major; rotation is x, y, z, w. */
+#define FUR_NO_PARENT (-1)
+typedef struct fur_joint {
+    int32_t parent; /* < this joint's index, or FUR_NO_PARENT */
+    uint32_t reserved;
+    float translation[3], rotation[4], scale[3];
+    float base[16];
+    float inverse_bind[16];
+} fur_joint;
+
+/* ANIM clips, as the reader lays them out (the bytes are FORMAT.md "ANIM"). */
+enum { FUR_ANIM_TRANSLATION = 1, FUR_ANIM_ROTATION = 2, FUR_ANIM_SCALE = 3 };
+enum { FUR_INTERP_LINEAR = 0, FUR_INTERP_STEP = 1, FUR_INTERP_CUBICSPLINE = 2 };
+typedef struct fur_channel {
+    uint32_t joint;         /* < joint_count */
+    uint32_t path;          /* FUR_ANIM_*: 3 floats per value (translation, scale), 4 (rotation) */
+    uint32_t interpolation; /* FUR_INTERP_* */
+    uint32_t key_count;     /* >= 1 */
+    const float *times;     /* key_count, >= 0, strictly increasing, <= the clip's duration */
+    const float *values;    /* key_count values; CUBICSPLINE: in-tangent, value, out-tangent per key */
+} fur_channel;
+typedef struct fur_clip {
+    const char *name;       /* UTF-8, not NUL-terminated: name_size bytes */
+    uint32_t name_size;
+    float duration;         /* seconds, >= every channel's last key time */
+    uint32_t channel_count; /* >= 1 */
+    const fur_channel *channels;
+} fur_clip;
+
 /* Compile-time checks that the structs are the file's bytes. */
 #ifndef __cplusplus
 _Static_assert(sizeof(fur_params) == 128, "PARM is 128 bytes");
 _Static_assert(sizeof(fur_edge) == 16, "EDGE entries are 16 bytes");
 _Static_assert(sizeof(fur_fin) == 16, "FINS entries are 16 bytes");
+_Static_assert(sizeof(fur_joint) == 176, "SKIN joints are 176 bytes");
 #endif
 
 typedef struct fur_chunk_info {
@@ -147,6 +186,13 @@ typedef struct fur_view {
     fur_texture hair, base;
     const char *meta; /* not NUL-terminated: meta_size bytes */
     uint64_t meta_size;
+    /* 2.1, skinned assets (NULL / 0 when absent; VJNT, VWGT and SKIN come together). */
+    const uint16_t *vertex_joints;  /* VJNT: 4 per vertex, each < joint_count */
+    const float *vertex_weights;    /* VWGT: 4 per vertex, each in [0,1], summing to 1 */
+    uint32_t joint_count;
+    const fur_joint *joints;        /* SKIN */
+    uint32_t clip_count;
+    const fur_clip *clips;          /* ANIM (arrays the asset owns, pointing into its bytes) */
 } fur_view;
 
 enum {

@@ -87,6 +87,58 @@ typedef struct bake_primitive {
     uint32_t triangle_count;
 } bake_primitive;
 
+/* Skinning (glTF 2.0 §3.7.3) and the animation clips that move the joints. */
+#define BAKE_MAX_JOINTS 65535u      /* joint indices are stored as uint16 */
+
+/* One joint, parents before children. Its rest world matrix is
+ * world(parent) * base * T * R * S (world(parent) = identity for a root joint);
+ * base holds the transforms of the nodes between the parent joint (or the
+ * scene root) and this joint that are not joints themselves. */
+typedef struct bake_joint {
+    int32_t parent;              /* index of the parent joint (< this joint's index), or -1 */
+    float translation[3], rotation[4], scale[3]; /* rest local TRS; rotation x, y, z, w */
+    float base[16];              /* column-major */
+    float inverse_bind[16];      /* column-major */
+} bake_joint;
+
+typedef enum bake_anim_path { BAKE_ANIM_TRANSLATION = 1, BAKE_ANIM_ROTATION = 2, BAKE_ANIM_SCALE = 3 } bake_anim_path;
+typedef enum bake_anim_interp { BAKE_ANIM_LINEAR = 0, BAKE_ANIM_STEP = 1, BAKE_ANIM_CUBICSPLINE = 2 } bake_anim_interp;
+
+/* One animated property of one joint: key times (strictly increasing, >= 0)
+ * and values, 3 (translation, scale) or 4 (rotation) floats per key;
+ * CUBICSPLINE keys hold in-tangent, value, out-tangent (3 times as many). */
+typedef struct bake_anim_channel {
+    uint32_t joint;
+    uint32_t path;               /* bake_anim_path */
+    uint32_t interpolation;      /* bake_anim_interp */
+    uint32_t key_count;
+    float *times;
+    float *values;
+} bake_anim_channel;
+
+typedef struct bake_anim_clip {
+    char *name;                  /* "" when unnamed */
+    float duration;              /* the last key time over its channels */
+    uint32_t channel_count;
+    bake_anim_channel *channels;
+} bake_anim_clip;
+
+typedef struct bake_skin {
+    uint32_t joint_count;
+    bake_joint *joints;
+    uint32_t clip_count;
+    bake_anim_clip *clips;
+} bake_skin;
+
+/* What a glTF import read but left out, for the bake's report. */
+typedef struct bake_left_out {
+    uint32_t morph_targets;      /* morph targets of instanced primitives */
+    uint32_t morph_channels;     /* animation channels on morph weights */
+    uint32_t other_channels;     /* animation channels on nodes that are not joints of the kept skin */
+    uint32_t clips;              /* clips with no channel left */
+    uint32_t skins;              /* skins not kept (the scene's primitives are not all skinned by one skin) */
+} bake_left_out;
+
 typedef struct bake_mesh {
     char *source;               /* path it was read from (for messages), or a generator name */
 
@@ -96,6 +148,14 @@ typedef struct bake_mesh {
     float *tangents;            /* 4 * vertex_count (xyz, w = handedness), or NULL */
     uint32_t uv_set_count;
     float *uv[BAKE_MAX_UV_SETS];/* 2 * vertex_count each; u right, v down (glTF convention) */
+    /* Skinned meshes: positions, normals and tangents are the skeleton's rest
+     * pose; per vertex 4 joint indices (< skin->joint_count) and their weights
+     * (each in [0,1], summing to 1; unused slots weight 0). All three NULL when
+     * the mesh is not skinned. */
+    uint16_t *joints;           /* 4 * vertex_count */
+    float *weights;             /* 4 * vertex_count */
+    bake_skin *skin;
+    bake_left_out left_out;
 
     uint32_t triangle_count;
     uint32_t *indices;          /* 3 * triangle_count, counter-clockwise front faces */

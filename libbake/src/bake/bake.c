@@ -378,6 +378,62 @@ static void bounds(const bake_mesh *mesh, float lo[3], float hi[3])
             lo[k] = hi[k] = 0;
 }
 
+/* SKIN and ANIM (FORMAT.md) of a skinned mesh, into the writer. */
+static fur_result write_skin(fur_writer *w, const bake_skin *skin, fur_error *err)
+{
+    const uint32_t head[4] = {skin->joint_count, 0, 0, 0};
+    fur_result fr = fur_writer_begin_chunk(w, FUR_CHUNK_SKIN, 0, err);
+    if (fr == FUR_OK)
+        fr = fur_writer_append(w, head, sizeof head, err);
+    for (uint32_t j = 0; fr == FUR_OK && j < skin->joint_count; j++) {
+        const bake_joint *b = &skin->joints[j];
+        fur_joint o;
+        memset(&o, 0, sizeof o);
+        o.parent = b->parent;
+        memcpy(o.translation, b->translation, sizeof o.translation);
+        memcpy(o.rotation, b->rotation, sizeof o.rotation);
+        memcpy(o.scale, b->scale, sizeof o.scale);
+        memcpy(o.base, b->base, sizeof o.base);
+        memcpy(o.inverse_bind, b->inverse_bind, sizeof o.inverse_bind);
+        fr = fur_writer_append(w, &o, sizeof o, err);
+    }
+    if (fr != FUR_OK || skin->clip_count == 0)
+        return fr;
+    const uint32_t ahead[4] = {skin->clip_count, 0, 0, 0};
+    fr = fur_writer_begin_chunk(w, FUR_CHUNK_ANIM, 0, err);
+    if (fr == FUR_OK)
+        fr = fur_writer_append(w, ahead, sizeof ahead, err);
+    for (uint32_t c = 0; fr == FUR_OK && c < skin->clip_count; c++) {
+        const bake_anim_clip *clip = &skin->clips[c];
+        size_t n = strlen(clip->name);
+        if (n > FUR_MAX_CLIP_NAME) {
+            n = FUR_MAX_CLIP_NAME;
+            while (n > 0 && (clip->name[n] & 0xC0) == 0x80)
+                n--; /* cut a long name at a character boundary */
+        }
+        uint32_t ch[4] = {(uint32_t)n, clip->channel_count, 0, 0};
+        memcpy(&ch[2], &clip->duration, 4);
+        const uint8_t zero[4] = {0, 0, 0, 0};
+        fr = fur_writer_append(w, ch, sizeof ch, err);
+        if (fr == FUR_OK && n)
+            fr = fur_writer_append(w, clip->name, n, err);
+        if (fr == FUR_OK && n % 4)
+            fr = fur_writer_append(w, zero, 4 - n % 4, err);
+        for (uint32_t k = 0; fr == FUR_OK && k < clip->channel_count; k++) {
+            const bake_anim_channel *a = &clip->channels[k];
+            const uint32_t rec[4] = {a->joint, a->path, a->interpolation, a->key_count};
+            const uint64_t nv = (uint64_t)a->key_count * (a->path == BAKE_ANIM_ROTATION ? 4 : 3) *
+                                (a->interpolation == BAKE_ANIM_CUBICSPLINE ? 3 : 1);
+            fr = fur_writer_append(w, rec, sizeof rec, err);
+            if (fr == FUR_OK)
+                fr = fur_writer_append(w, a->times, 4 * (uint64_t)a->key_count, err);
+            if (fr == FUR_OK)
+                fr = fur_writer_append(w, a->values, 4 * nv, err);
+        }
+    }
+    return fr;
+}
+
 static bake_result stage_write(bake_run *run)
 {
     const bake_mesh *mesh = run->mesh;
@@ -420,6 +476,9 @@ static bake_result stage_write(bake_run *run)
         {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, run->topo.weld.remap, 4 * V},
         {FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, run->fins.edges, sizeof *run->fins.edges * (uint64_t)run->fins.edge_count},
         {FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, run->fins.fins, sizeof *run->fins.fins * (uint64_t)run->fins.fin_count},
+        /* skinned meshes: FORMAT.md "Skinning and clips" */
+        {FUR_CHUNK_VJNT, 0, mesh->skin ? mesh->joints : NULL, 8 * V},
+        {FUR_CHUNK_VWGT, 0, mesh->skin ? mesh->weights : NULL, 16 * V},
     };
     fur_writer *w = NULL;
     fur_error ferr = {0};
@@ -434,6 +493,8 @@ static bake_result stage_write(bake_run *run)
         fr = fur_writer_add_texture(w, FUR_CHUNK_BASE, FUR_CHUNK_REQUIRED, run->base.size, run->base.size,
                                     run->base.levels, FUR_TEXTURE_RGBA8,
                                     (const uint8_t *const *)run->base.level, &ferr);
+    if (fr == FUR_OK && mesh->skin && mesh->joints && mesh->weights)
+        fr = write_skin(w, mesh->skin, &ferr);
     if (fr == FUR_OK)
         fr = fur_writer_add(w, FUR_CHUNK_META, 0, meta, strlen(meta), &ferr);
     if (fr == FUR_OK)

@@ -157,6 +157,13 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
         int ok = grow(&mesh->positions, NV, 3) && grow(&mesh->normals, NV, 3);
         for (uint32_t s = 0; ok && s < mesh->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
             ok = grow(&mesh->uv[s], NV, 2);
+        ok = ok && grow(&mesh->weights, NV, 4);
+        if (ok && mesh->joints) {
+            uint16_t *j = bake_realloc(mesh->joints, bake_mul_size(NV, 4 * sizeof *j));
+            ok = j != NULL;
+            if (j)
+                mesh->joints = j;
+        }
         if (!ok) {
             bake_free(src_of);
             goto fail;
@@ -168,6 +175,10 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
             for (uint32_t s = 0; s < mesh->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
                 if (mesh->uv[s])
                     memcpy(&mesh->uv[s][2 * (size_t)k], &mesh->uv[s][2 * (size_t)s0], 2 * sizeof(float));
+            if (mesh->joints)
+                memcpy(&mesh->joints[4 * (size_t)k], &mesh->joints[4 * (size_t)s0], 4 * sizeof *mesh->joints);
+            if (mesh->weights)
+                memcpy(&mesh->weights[4 * (size_t)k], &mesh->weights[4 * (size_t)s0], 4 * sizeof(float));
         }
     }
     for (uint32_t k = 0; k < NV; k++) {

@@ -26,6 +26,8 @@ size_t bake_mul_size(size_t count, size_t size);
 
 /* Records a file the import read (see bake_mesh.files); duplicates are kept once. */
 bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path);
+/* Frees a skin and its clips (mesh.c). NULL is a no-op. */
+void bake_skin_free(bake_skin *skin);
 
 /* The diagonal of the positions' bounding box (NaN or infinite for such positions;
  * 0 without vertices). */

@@ -134,6 +134,24 @@ void bake_mesh_set_image_pixels(bake_mesh *mesh, uint32_t i, uint32_t width, uin
     img->rgba = rgba;
 }
 
+void bake_skin_free(bake_skin *s)
+{
+    if (!s)
+        return;
+    for (uint32_t i = 0; s->clips && i < s->clip_count; i++) {
+        bake_anim_clip *c = &s->clips[i];
+        bake_free(c->name);
+        for (uint32_t k = 0; c->channels && k < c->channel_count; k++) {
+            bake_free(c->channels[k].times);
+            bake_free(c->channels[k].values);
+        }
+        bake_free(c->channels);
+    }
+    bake_free(s->clips);
+    bake_free(s->joints);
+    bake_free(s);
+}
+
 void bake_mesh_free(bake_mesh *m)
 {
     if (!m)
@@ -144,6 +162,9 @@ void bake_mesh_free(bake_mesh *m)
     bake_free(m->tangents);
     for (uint32_t s = 0; s < BAKE_MAX_UV_SETS; s++)
         bake_free(m->uv[s]);
+    bake_free(m->joints);
+    bake_free(m->weights);
+    bake_skin_free(m->skin);
     bake_free(m->indices);
     bake_free(m->triangle_primitive);
     bake_free(m->primitives);

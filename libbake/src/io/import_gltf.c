@@ -10,7 +10,14 @@
  * NORMAL, TANGENT and TEXCOORD_0..3. An attribute is kept only when every
  * instanced primitive has it (UV sets: the leading TEXCOORD_n present in all
  * of them), so no vertex gets made-up values; the rest are dropped.
- * Morph targets and skinning are not applied (the bind pose is read).
+ * Skinned primitives (glTF 2.0 §3.7.3): their vertices are placed in the
+ * skeleton's rest pose (v' = sum_i w_i * jointWorld_i * inverseBind_i * v, the
+ * mesh node's own transform ignored, as the spec says), and when every
+ * instanced primitive is skinned by the same skin its JOINTS_n/WEIGHTS_n (the
+ * strongest 4 influences, normalised), its joints (parents before children)
+ * and the animation channels on those joints are kept (bake_mesh.skin).
+ * Morph targets and channels on other nodes are left out and counted
+ * (bake_mesh.left_out).
  */
 #include "asset_ref.h"
 #include "gltf_internal.h"
@@ -30,8 +37,14 @@
 #define GLTF_MAX_INSTANCES (1u << 20)
 #define GLTF_MAX_NODE_DEPTH 512
 
-typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDICES } sem;
-static const char *const sem_names[] = {"POSITION", "NORMAL", "TANGENT", "TEXCOORD", "indices"};
+typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDICES, SEM_JOINTS, SEM_WEIGHTS } sem;
+static const char *const sem_names[] = {"POSITION", "NORMAL", "TANGENT", "TEXCOORD", "indices",
+                                        "JOINTS",   "WEIGHTS"};
+
+/* JOINTS_n / WEIGHTS_n sets read per vertex (folded to the strongest 4 influences). */
+#define GLTF_MAX_JOINT_SETS 4
+/* Keys of one animation sampler, and animation data in all. */
+#define GLTF_MAX_KEYS (1u << 24)
 
 /* External files: the rule (asset_ref.h), and the buffers read (depfiles). */
 typedef struct gltf_files {
@@ -50,6 +63,8 @@ typedef struct ctx {
     const gltf_draco_table *draco;
     bake_error *err;
     int quantized; /* KHR_mesh_quantization is used: more component types allowed */
+    struct skin_state *skins; /* per glTF skin: skinning matrices, joint order */
+    int64_t kept_skin;        /* the skin whose joints and weights are kept, or -1 */
 } ctx;
 
 #define PFX "%s: mesh %u primitive %u: "
@@ -98,6 +113,8 @@ static int type_allowed(sem s, int64_t t, int normalized, int quantized)
     case SEM_TEXCOORD:
         return f || ((u8 || u16) && normalized) || (quantized && (i8 || u8 || i16 || u16));
     case SEM_INDICES: return (u8 || u16 || t == BAKE_GLTF_UNSIGNED_INT) && !normalized;
+    case SEM_JOINTS: return (u8 || u16) && !normalized;
+    case SEM_WEIGHTS: return f || ((u8 || u16) && normalized);
     }
     return 0;
 }
@@ -516,6 +533,10 @@ typedef struct plan {
     int64_t mode, material;
     const gltf_draco_prim *draco;
     uint64_t vcount, icount, tris;
+    int64_t skin;                     /* the instancing node's skin, or -1 */
+    int64_t jnt[GLTF_MAX_JOINT_SETS], wgt[GLTF_MAX_JOINT_SETS];
+    uint32_t jw_sets;                 /* leading JOINTS_n/WEIGHTS_n pairs present */
+    uint32_t targets;                 /* morph targets (left out) */
 } plan;
 
 typedef struct plans {
@@ -629,6 +650,33 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
             pl->uv_count++;
     }
 
+    /* Skinning attributes: the leading JOINTS_n/WEIGHTS_n pairs. */
+    pl->jw_sets = 0;
+    pl->targets = p->target_count;
+    for (uint32_t k = 0; k < GLTF_MAX_JOINT_SETS; k++) {
+        char jn[24], wn[24];
+        snprintf(jn, sizeof jn, "JOINTS_%u", k);
+        snprintf(wn, sizeof wn, "WEIGHTS_%u", k);
+        int64_t ja = find_attr(p, jn), wa = find_attr(p, wn);
+        if (ja < 0 || wa < 0)
+            break;
+        const int64_t ai[2] = {ja, wa};
+        const sem ss[2] = {SEM_JOINTS, SEM_WEIGHTS};
+        for (int q = 0; q < 2; q++) {
+            r = check_accessor(c, mi, pi, ai[q], ss[q], 4, draco_has(pl->draco, q ? wn : jn, NULL), &v);
+            if (r != BAKE_OK)
+                return r;
+            if (v.a->count != pl->vcount)
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      PFX "accessor %lld (%s) has %llu elements, POSITION has %llu",
+                                      c->name, mi, pi, (long long)ai[q], q ? wn : jn,
+                                      (unsigned long long)v.a->count, (unsigned long long)pl->vcount);
+        }
+        pl->jnt[k] = ja;
+        pl->wgt[k] = wa;
+        pl->jw_sets++;
+    }
+
     /* From the pre-pass, which may have hidden it from tinygltf. */
     pl->indices = info->indices;
     if (pl->draco && pl->indices < 0)
@@ -652,7 +700,7 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
 }
 
 static bake_result add_instances(const ctx *c, plans *ps, uint32_t mi, int64_t node,
-                                 const double m[16])
+                                 int64_t skin, const double m[16])
 {
     const bake_gltf_mesh *mesh = &c->doc->meshes[mi];
     for (uint32_t pi = 0; pi < mesh->primitive_count; pi++) {
@@ -674,6 +722,12 @@ static bake_result add_instances(const ctx *c, plans *ps, uint32_t mi, int64_t n
         if (r != BAKE_OK)
             return r;
         pl->node = node;
+        pl->skin = skin;
+        if (skin >= 0 && pl->jw_sets == 0)
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  PFX "is skinned by node %lld (skin %lld) but has no JOINTS_0 and "
+                                  "WEIGHTS_0",
+                                  c->name, mi, pi, (long long)node, (long long)skin);
         memcpy(pl->m, m, sizeof pl->m);
         ps->n++;
     }
@@ -716,10 +770,13 @@ static bake_result visit(walk *w, int64_t ni, const double parent[16], uint32_t 
             return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: mesh %lld does not exist",
                                   c->name, (long long)ni, (long long)n->mesh);
         /* glTF 2.0 §3.7.3 (skins): the transform of a skinned mesh's node is
-         * ignored; without animation its vertices are the bind pose as stored. */
+         * ignored; its joints place its vertices (read_instance). */
+        if (n->skin < -1 || n->skin >= (int64_t)c->doc->skin_count)
+            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: skin %lld does not exist",
+                                  c->name, (long long)ni, (long long)n->skin);
         double id[16];
         mat_identity(id);
-        r = add_instances(c, w->ps, (uint32_t)n->mesh, ni, n->skin >= 0 ? id : world);
+        r = add_instances(c, w->ps, (uint32_t)n->mesh, ni, n->skin, n->skin >= 0 ? id : world);
         if (r != BAKE_OK)
             return r;
     }
@@ -738,7 +795,7 @@ static bake_result collect(const ctx *c, plans *ps)
     mat_identity(id);
     if (d->scene_count == 0) {
         for (uint32_t mi = 0; mi < d->mesh_count; mi++) {
-            bake_result r = add_instances(c, ps, mi, -1, id);
+            bake_result r = add_instances(c, ps, mi, -1, -1, id);
             if (r != BAKE_OK)
                 return r;
         }
@@ -757,6 +814,556 @@ static bake_result collect(const ctx *c, plans *ps)
         r = visit(&w, s->nodes[k], id, 0);
     bake_free(w.visited);
     return r;
+}
+
+/* --- skins and animations ------------------------------------------------ */
+
+typedef struct skin_state {
+    int ready;
+    uint32_t joint_count;
+    double *skinning;     /* 16 per joint, in the file's joint order: world(joint) * inverseBind */
+    uint32_t *new_index;  /* the file's joint k -> its index parents-first */
+    bake_joint *joints;   /* parents-first */
+} skin_state;
+
+static void skin_states_free(skin_state *s, uint32_t n)
+{
+    for (uint32_t i = 0; s && i < n; i++) {
+        bake_free(s[i].skinning);
+        bake_free(s[i].new_index);
+        bake_free(s[i].joints);
+    }
+    bake_free(s);
+}
+
+/* Each node's parent (-1 for roots), refusing a node with two parents and
+ * cycles (glTF 2.0 §3.5.2: the nodes form disjoint strict trees). */
+static bake_result node_parents(const ctx *c, int64_t **out)
+{
+    const bake_gltf_doc *d = c->doc;
+    int64_t *parent = bake_malloc(bake_mul_size(d->node_count, sizeof *parent));
+    if (!parent)
+        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+    for (uint32_t n = 0; n < d->node_count; n++)
+        parent[n] = -1;
+    for (uint32_t n = 0; n < d->node_count; n++)
+        for (uint32_t k = 0; k < d->nodes[n].child_count; k++) {
+            int ch = d->nodes[n].children[k];
+            bake_result r = BAKE_OK;
+            if (ch < 0 || (uint32_t)ch >= d->node_count)
+                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %u: child %d does not exist",
+                                   c->name, n, ch);
+            else if ((uint32_t)ch == n)
+                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                                   "%s: node %u lists itself as a child (a cycle in the node hierarchy)",
+                                   c->name, n);
+            else if (parent[ch] >= 0)
+                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                                   "%s: node %d has two parents (nodes %lld and %u): the node "
+                                   "hierarchy must be a set of disjoint trees",
+                                   c->name, ch, (long long)parent[ch], n);
+            if (r != BAKE_OK) {
+                bake_free(parent);
+                return r;
+            }
+            parent[ch] = n;
+        }
+    /* With one parent each, a cycle is a walk up that never reaches a root. */
+    for (uint32_t n = 0; n < d->node_count; n++) {
+        int64_t p = parent[n];
+        for (uint32_t steps = 0; p >= 0; steps++, p = parent[p])
+            if (steps > d->node_count || p == n) {
+                bake_free(parent);
+                return bake_error_set(c->err, BAKE_ERR_DATA,
+                                      "%s: node %u: the node hierarchy has a cycle through it",
+                                      c->name, n);
+            }
+    }
+    *out = parent;
+    return BAKE_OK;
+}
+
+/* The product of the local matrices of node `from`'s ancestors below `stop`
+ * (exclusive; -1: up to the root), times from's own when with_self. */
+static bake_result chain_matrix(const ctx *c, const int64_t *parent, int64_t from, int64_t stop,
+                                int with_self, double out[16])
+{
+    double acc[16], local[16];
+    mat_identity(acc);
+    int64_t n = with_self ? from : parent[from];
+    while (n >= 0 && n != stop) {
+        bake_result r = node_local(c, n, local);
+        if (r != BAKE_OK)
+            return r;
+        mat_mul(local, acc, acc); /* ancestors multiply from the left */
+        n = parent[n];
+    }
+    memcpy(out, acc, sizeof acc);
+    return BAKE_OK;
+}
+
+/* A node's rest translation, rotation and scale (a matrix is decomposed; glTF
+ * 2.0 §3.5.3: animated nodes use TRS, so a matrix is a rest pose only). */
+static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], float s[3])
+{
+    const bake_gltf_node *n = &c->doc->nodes[ni];
+    double m[16];
+    bake_result r = node_local(c, ni, m);
+    if (r != BAKE_OK)
+        return r;
+    if (!n->matrix_len) {
+        double tt[3] = {0, 0, 0}, ss[3] = {1, 1, 1}, qq[4] = {0, 0, 0, 1};
+        if (n->translation_len)
+            memcpy(tt, n->translation, sizeof tt);
+        if (n->scale_len)
+            memcpy(ss, n->scale, sizeof ss);
+        if (n->rotation_len)
+            memcpy(qq, n->rotation, sizeof qq);
+        double ql = sqrt(qq[0] * qq[0] + qq[1] * qq[1] + qq[2] * qq[2] + qq[3] * qq[3]);
+        if (!(ql > 0.0) || !isfinite(ql))
+            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: rotation is not a unit quaternion",
+                                  c->name, (long long)ni);
+        for (int k = 0; k < 3; k++) {
+            t[k] = (float)tt[k];
+            s[k] = (float)ss[k];
+        }
+        for (int k = 0; k < 4; k++)
+            q[k] = (float)(qq[k] / ql);
+    } else {
+        double sc[3];
+        for (int col = 0; col < 3; col++)
+            sc[col] = sqrt(m[col * 4] * m[col * 4] + m[col * 4 + 1] * m[col * 4 + 1] +
+                           m[col * 4 + 2] * m[col * 4 + 2]);
+        const double det = m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
+                           m[8] * (m[1] * m[6] - m[5] * m[2]);
+        if (det < 0)
+            sc[0] = -sc[0];
+        if (!(sc[0] != 0 && sc[1] != 0 && sc[2] != 0))
+            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: matrix has a zero scale",
+                                  c->name, (long long)ni);
+        double R[9];
+        for (int col = 0; col < 3; col++)
+            for (int row = 0; row < 3; row++)
+                R[col * 3 + row] = m[col * 4 + row] / sc[col];
+        /* rotation matrix (column-major) to quaternion (Shepperd) */
+        double w, x, y, z, tr = R[0] + R[4] + R[8];
+        if (tr > 0) {
+            double k = 2 * sqrt(tr + 1);
+            w = k / 4, x = (R[5] - R[7]) / k, y = (R[6] - R[2]) / k, z = (R[1] - R[3]) / k;
+        } else if (R[0] > R[4] && R[0] > R[8]) {
+            double k = 2 * sqrt(1 + R[0] - R[4] - R[8]);
+            w = (R[5] - R[7]) / k, x = k / 4, y = (R[3] + R[1]) / k, z = (R[6] + R[2]) / k;
+        } else if (R[4] > R[8]) {
+            double k = 2 * sqrt(1 + R[4] - R[0] - R[8]);
+            w = (R[6] - R[2]) / k, x = (R[3] + R[1]) / k, y = k / 4, z = (R[7] + R[5]) / k;
+        } else {
+            double k = 2 * sqrt(1 + R[8] - R[0] - R[4]);
+            w = (R[1] - R[3]) / k, x = (R[6] + R[2]) / k, y = (R[7] + R[5]) / k, z = k / 4;
+        }
+        double ql = sqrt(w * w + x * x + y * y + z * z);
+        q[0] = (float)(x / ql), q[1] = (float)(y / ql), q[2] = (float)(z / ql), q[3] = (float)(w / ql);
+        for (int k = 0; k < 3; k++) {
+            t[k] = (float)m[12 + k];
+            s[k] = (float)sc[k];
+        }
+    }
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(t[k]) || !isfinite(s[k]))
+            return bake_error_set(c->err, BAKE_ERR_DATA,
+                                  "%s: node %lld: translation or scale is not finite", c->name,
+                                  (long long)ni);
+    return BAKE_OK;
+}
+
+/* Reads a non-mesh accessor (skins, animations) as floats: comps per element
+ * (a MAT4 when matrix), FLOAT, or normalized integers when norm_ok (glTF 2.0
+ * §3.11: rotation outputs). Sparse accessors are not read. */
+static bake_result read_data(const ctx *c, const char *what, int64_t ai, uint32_t comps, int matrix,
+                             int norm_ok, uint64_t *count, float **out)
+{
+    const bake_gltf_doc *d = c->doc;
+    *out = NULL;
+    if (ai < 0 || ai >= d->accessor_count)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld does not exist", c->name,
+                              what, (long long)ai);
+    const bake_gltf_accessor *a = &d->accessors[ai];
+    if (a->components != comps || a->is_matrix != matrix)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld has %u components, %u expected",
+                              c->name, what, (long long)ai, a->components, comps);
+    const int64_t t = a->component_type;
+    const int ok = (t == BAKE_GLTF_FLOAT && !a->normalized) ||
+                   (norm_ok && a->normalized && t >= BAKE_GLTF_BYTE && t <= BAKE_GLTF_UNSIGNED_SHORT);
+    if (!ok)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld is %s%s, which glTF does not allow there",
+                              c->name, what, (long long)ai, a->normalized ? "normalized " : "",
+                              component_name(t));
+    if (a->count == 0 || a->count > GLTF_MAX_KEYS)
+        return bake_error_set(c->err, a->count ? BAKE_ERR_UNSUPPORTED : BAKE_ERR_DATA,
+                              "%s: %s: accessor %lld has %llu elements (1..%u are read)", c->name, what,
+                              (long long)ai, (unsigned long long)a->count, GLTF_MAX_KEYS);
+    if (a->sparse)
+        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: %s: accessor %lld is sparse, which furbake does not read there",
+                              c->name, what, (long long)ai);
+    if (a->view < 0)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld has no bufferView", c->name,
+                              what, (long long)ai);
+    const uint8_t *data;
+    uint64_t len, vstride;
+    char w2[160];
+    snprintf(w2, sizeof w2, "%s: accessor %lld", what, (long long)ai);
+    bake_result r = view_bytes(c, w2, a->view, &data, &len, &vstride);
+    if (r != BAKE_OK)
+        return r;
+    const uint32_t csize = component_size(t);
+    const uint64_t elem = (uint64_t)comps * csize;
+    const uint64_t stride = vstride ? vstride : elem;
+    const uint64_t total = d->views[a->view].offset + a->offset;
+    if (vstride && vstride < elem)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: byteStride %llu is smaller than an element",
+                              c->name, what, (long long)ai, (unsigned long long)vstride);
+    if (total % csize != 0 || stride % csize != 0)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld is not aligned to its component size",
+                              c->name, what, (long long)ai);
+    if (a->offset > len || len - a->offset < elem || (a->count - 1) > (len - a->offset - elem) / stride)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld reads past the end of bufferView %lld",
+                              c->name, what, (long long)ai, (long long)a->view);
+    float *f = bake_malloc(bake_mul_size(a->count, elem / csize * sizeof(float)));
+    if (!f)
+        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+    const uint8_t *base = data + a->offset;
+    for (uint64_t i = 0; i < a->count; i++)
+        for (uint32_t j = 0; j < comps; j++) {
+            f[i * comps + j] = component_float(base + i * stride + j * csize, t, a->normalized);
+            if (!isfinite(f[i * comps + j])) {
+                bake_free(f);
+                return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: element %llu is not finite (NaN or infinite)",
+                                      c->name, what, (long long)ai, (unsigned long long)i);
+            }
+        }
+    *count = a->count;
+    *out = f;
+    return BAKE_OK;
+}
+
+/* Checks skin si and computes its skinning matrices and joint order. */
+static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si, skin_state *st)
+{
+    const bake_gltf_doc *d = c->doc;
+    const bake_gltf_skin *sk = &d->skins[si];
+    const uint32_t J = sk->joint_count;
+    if (J == 0)
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld has no joints", c->name, (long long)si);
+    if (J > BAKE_MAX_JOINTS)
+        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: skin %lld has %u joints, more than %u",
+                              c->name, (long long)si, J, BAKE_MAX_JOINTS);
+    int32_t *joint_of = bake_malloc(bake_mul_size(d->node_count, sizeof *joint_of));
+    uint32_t *depth = bake_calloc(J, sizeof *depth);
+    float *ib = NULL;
+    st->skinning = bake_malloc(bake_mul_size(J, 16 * sizeof(double)));
+    st->new_index = bake_malloc(bake_mul_size(J, sizeof *st->new_index));
+    st->joints = bake_calloc(J, sizeof *st->joints);
+    st->joint_count = J;
+    bake_result r = BAKE_OK;
+    if (!joint_of || !depth || !st->skinning || !st->new_index || !st->joints) {
+        r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        goto done;
+    }
+    for (uint32_t n = 0; n < d->node_count; n++)
+        joint_of[n] = -1;
+    for (uint32_t k = 0; k < J; k++) {
+        int n = sk->joints[k];
+        if (n < 0 || (uint32_t)n >= d->node_count) {
+            r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: joint %u: node %d does not exist",
+                               c->name, (long long)si, k, n);
+            goto done;
+        }
+        if (joint_of[n] >= 0) {
+            r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: node %d is joint %d and joint %u",
+                               c->name, (long long)si, n, joint_of[n], k);
+            goto done;
+        }
+        joint_of[n] = (int32_t)k;
+    }
+    if (sk->inverse_bind_matrices >= 0) {
+        char what[64];
+        snprintf(what, sizeof what, "skin %lld inverseBindMatrices", (long long)si);
+        uint64_t n = 0;
+        r = read_data(c, what, sk->inverse_bind_matrices, 16, 1, 0, &n, &ib);
+        if (r != BAKE_OK)
+            goto done;
+        if (n < J) {
+            r = bake_error_set(c->err, BAKE_ERR_DATA,
+                               "%s: skin %lld: inverseBindMatrices accessor %lld has %llu matrices for %u joints",
+                               c->name, (long long)si, (long long)sk->inverse_bind_matrices,
+                               (unsigned long long)n, J);
+            goto done;
+        }
+    }
+    /* per joint: parent joint, base (non-joint nodes between), rest TRS, skinning matrix */
+    int32_t *parent_joint = bake_malloc(bake_mul_size(J, sizeof *parent_joint));
+    if (!parent_joint) {
+        r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        goto done;
+    }
+    for (uint32_t k = 0; r == BAKE_OK && k < J; k++) {
+        const int64_t node = sk->joints[k];
+        int64_t up = parent[node];
+        while (up >= 0 && joint_of[up] < 0)
+            up = parent[up];
+        parent_joint[k] = up >= 0 ? joint_of[up] : -1;
+        bake_joint *o = &st->joints[k]; /* file order for now */
+        double base[16], world[16], inv[16];
+        r = chain_matrix(c, parent, node, up, 0, base);
+        if (r == BAKE_OK)
+            r = chain_matrix(c, parent, node, -1, 1, world);
+        if (r == BAKE_OK)
+            r = node_trs(c, node, o->translation, o->rotation, o->scale);
+        if (r != BAKE_OK)
+            break;
+        for (int e = 0; e < 16; e++) {
+            o->base[e] = (float)base[e];
+            inv[e] = ib ? ib[16 * (size_t)k + e] : (e % 5 == 0 ? 1.0 : 0.0);
+            o->inverse_bind[e] = (float)inv[e];
+        }
+        mat_mul(world, inv, st->skinning + 16 * (size_t)k);
+    }
+    /* depth = joint ancestors (acyclic: node_parents checked), then parents first, stable */
+    uint32_t maxd = 0;
+    for (uint32_t k = 0; r == BAKE_OK && k < J; k++) {
+        uint32_t dd = 0;
+        for (int32_t p = parent_joint[k]; p >= 0; p = parent_joint[p])
+            dd++;
+        depth[k] = dd;
+        maxd = dd > maxd ? dd : maxd;
+    }
+    if (r == BAKE_OK) {
+        uint32_t next = 0;
+        for (uint32_t dd = 0; dd <= maxd; dd++)
+            for (uint32_t k = 0; k < J; k++)
+                if (depth[k] == dd)
+                    st->new_index[k] = next++;
+        bake_joint *sorted = bake_malloc(bake_mul_size(J, sizeof *sorted));
+        if (!sorted) {
+            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        } else {
+            for (uint32_t k = 0; k < J; k++) {
+                sorted[st->new_index[k]] = st->joints[k];
+                sorted[st->new_index[k]].parent =
+                    parent_joint[k] >= 0 ? (int32_t)st->new_index[parent_joint[k]] : -1;
+            }
+            bake_free(st->joints);
+            st->joints = sorted;
+            st->ready = 1;
+        }
+    }
+    bake_free(parent_joint);
+done:
+    bake_free(ib);
+    bake_free(depth);
+    bake_free(joint_of);
+    return r;
+}
+
+static const char *anim_label(const bake_gltf_animation *a) { return a->name && a->name[0] ? a->name : "unnamed"; }
+
+/* The clips of the document whose channels move the kept skin's joints. */
+static bake_result read_clips(const ctx *c, int64_t si, const skin_state *st, bake_mesh *m)
+{
+    const bake_gltf_doc *d = c->doc;
+    bake_skin *skin = m->skin;
+    int32_t *joint_of = bake_malloc(bake_mul_size(d->node_count, sizeof *joint_of));
+    if (!joint_of)
+        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+    for (uint32_t n = 0; n < d->node_count; n++)
+        joint_of[n] = -1;
+    for (uint32_t k = 0; k < d->skins[si].joint_count; k++)
+        joint_of[d->skins[si].joints[k]] = (int32_t)st->new_index[k];
+    bake_result r = BAKE_OK;
+    skin->clips = bake_calloc(d->animation_count, sizeof *skin->clips);
+    if (!skin->clips) {
+        bake_free(joint_of);
+        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+    }
+    uint64_t total_keys = 0;
+    for (uint32_t ai = 0; r == BAKE_OK && ai < d->animation_count; ai++) {
+        const bake_gltf_animation *an = &d->animations[ai];
+        bake_anim_clip *clip = &skin->clips[skin->clip_count];
+        clip->channels = bake_calloc(an->channel_count, sizeof *clip->channels);
+        if (!clip->channels || bake_mesh_set_string(&clip->name, an->name ? an->name : "") != BAKE_OK) {
+            bake_free(clip->channels);
+            clip->channels = NULL;
+            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            break;
+        }
+        skin->clip_count++;
+        for (uint32_t ci = 0; ci < an->channel_count; ci++) {
+            const bake_gltf_anim_channel *ch = &an->channels[ci];
+            if (ch->sampler < 0 || ch->sampler >= (int64_t)an->sampler_count) {
+                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) channel %u: sampler %lld does not exist",
+                                   c->name, ai, anim_label(an), ci, (long long)ch->sampler);
+                break;
+            }
+            if (ch->target_node < -1 || ch->target_node >= (int64_t)d->node_count) {
+                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) channel %u: node %lld does not exist",
+                                   c->name, ai, anim_label(an), ci, (long long)ch->target_node);
+                break;
+            }
+            const char *path = ch->path ? ch->path : "";
+            uint32_t kind = strcmp(path, "translation") == 0 ? BAKE_ANIM_TRANSLATION
+                            : strcmp(path, "rotation") == 0  ? BAKE_ANIM_ROTATION
+                            : strcmp(path, "scale") == 0     ? BAKE_ANIM_SCALE
+                                                             : 0;
+            if (strcmp(path, "weights") == 0) {
+                m->left_out.morph_channels++;
+                continue;
+            }
+            if (!kind || ch->target_node < 0 || joint_of[ch->target_node] < 0) {
+                m->left_out.other_channels++;
+                continue;
+            }
+            const bake_gltf_anim_sampler *sa = &an->samplers[ch->sampler];
+            const char *ip = sa->interpolation ? sa->interpolation : "LINEAR";
+            uint32_t interp = strcmp(ip, "LINEAR") == 0 ? BAKE_ANIM_LINEAR
+                              : strcmp(ip, "STEP") == 0 ? BAKE_ANIM_STEP
+                              : strcmp(ip, "CUBICSPLINE") == 0 ? BAKE_ANIM_CUBICSPLINE : 99;
+            if (interp == 99) {
+                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) sampler %lld: unknown interpolation '%s'",
+                                   c->name, ai, anim_label(an), (long long)ch->sampler, ip);
+                break;
+            }
+            char what[BAKE_ERROR_MESSAGE_MAX / 4];
+            snprintf(what, sizeof what, "animation %u (%s) sampler %lld input", ai, anim_label(an),
+                     (long long)ch->sampler);
+            bake_anim_channel *o = &clip->channels[clip->channel_count];
+            uint64_t n = 0, nv = 0;
+            r = read_data(c, what, sa->input, 1, 0, 0, &n, &o->times);
+            if (r != BAKE_OK)
+                break;
+            clip->channel_count++; /* owns times now */
+            for (uint64_t k = 0; k < n; k++)
+                if ((k == 0 && o->times[0] < 0) || (k > 0 && !(o->times[k] > o->times[k - 1]))) {
+                    r = bake_error_set(c->err, BAKE_ERR_DATA,
+                                       "%s: %s: accessor %lld: time %llu (%g) is %s", c->name, what,
+                                       (long long)sa->input, (unsigned long long)k, (double)o->times[k],
+                                       k == 0 ? "negative" : "not greater than the one before (key times must increase)");
+                    break;
+                }
+            if (r != BAKE_OK)
+                break;
+            const uint32_t comps = kind == BAKE_ANIM_ROTATION ? 4 : 3;
+            snprintf(what, sizeof what, "animation %u (%s) sampler %lld output", ai, anim_label(an),
+                     (long long)ch->sampler);
+            r = read_data(c, what, sa->output, comps, 0, kind == BAKE_ANIM_ROTATION, &nv, &o->values);
+            if (r != BAKE_OK)
+                break;
+            const uint64_t want = interp == BAKE_ANIM_CUBICSPLINE ? 3 * n : n;
+            if (nv != want) {
+                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                                   "%s: %s: accessor %lld has %llu values, %s needs %llu for %llu keys",
+                                   c->name, what, (long long)sa->output, (unsigned long long)nv, ip,
+                                   (unsigned long long)want, (unsigned long long)n);
+                break;
+            }
+            total_keys += nv;
+            if (total_keys > GLTF_MAX_KEYS) {
+                r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: the animations hold more than %u keys",
+                                   c->name, GLTF_MAX_KEYS);
+                break;
+            }
+            o->joint = (uint32_t)joint_of[ch->target_node];
+            o->path = kind;
+            o->interpolation = interp;
+            o->key_count = (uint32_t)n;
+            if (o->times[n - 1] > clip->duration)
+                clip->duration = o->times[n - 1];
+        }
+        if (r == BAKE_OK && clip->channel_count == 0) {
+            m->left_out.clips++;
+            bake_free(clip->name);
+            bake_free(clip->channels);
+            memset(clip, 0, sizeof *clip);
+            skin->clip_count--;
+        }
+    }
+    bake_free(joint_of);
+    return r;
+}
+
+/* A skinned instance's vertices in the rest pose, and (kept) its joints and weights. */
+static bake_result skin_instance(const ctx *c, const plan *pl, const float *jsets, const float *wsets,
+                                 int keep, uint32_t vbase, bake_mesh *m, float *pos, float *nrm, float *tan)
+{
+    const skin_state *st = &c->skins[pl->skin];
+    const uint32_t vcount = (uint32_t)pl->vcount;
+    for (uint32_t v = 0; v < vcount; v++) {
+        uint32_t jn[4 * GLTF_MAX_JOINT_SETS];
+        double wt[4 * GLTF_MAX_JOINT_SETS];
+        uint32_t n = 0;
+        for (uint32_t s = 0; s < pl->jw_sets; s++)
+            for (int k = 0; k < 4; k++) {
+                const float jf = jsets[((size_t)s * vcount + v) * 4 + k];
+                const float wf = wsets[((size_t)s * vcount + v) * 4 + k];
+                if (!(jf >= 0) || jf != floorf(jf) || jf >= (float)st->joint_count)
+                    return bake_error_set(c->err, BAKE_ERR_DATA,
+                                          PFX "vertex %u: JOINTS_%u names joint %g, skin %lld has %u joints",
+                                          c->name, pl->mi, pl->pi, v, s, (double)jf, (long long)pl->skin,
+                                          st->joint_count);
+                if (!(wf >= 0) || !isfinite(wf))
+                    return bake_error_set(c->err, BAKE_ERR_DATA,
+                                          PFX "vertex %u: WEIGHTS_%u holds %g (weights are finite and not negative)",
+                                          c->name, pl->mi, pl->pi, v, s, (double)wf);
+                if (wf == 0)
+                    continue;
+                uint32_t j = (uint32_t)jf, q = 0;
+                while (q < n && jn[q] != j)
+                    q++;
+                if (q == n) {
+                    jn[n] = j;
+                    wt[n++] = 0;
+                }
+                wt[q] += wf;
+            }
+        /* the strongest 4 (selection by weight, ties to the earlier) */
+        for (uint32_t a = 0; a < n && a < 4; a++) {
+            uint32_t best = a;
+            for (uint32_t b = a + 1; b < n; b++)
+                if (wt[b] > wt[best])
+                    best = b;
+            uint32_t tj = jn[a];
+            double tw = wt[a];
+            jn[a] = jn[best], wt[a] = wt[best];
+            jn[best] = tj, wt[best] = tw;
+        }
+        if (n > 4)
+            n = 4;
+        double sum = 0;
+        for (uint32_t a = 0; a < n; a++)
+            sum += wt[a];
+        if (!(sum > 0)) { /* no influence: the first joint the vertex names holds it */
+            n = 1;
+            jn[0] = (uint32_t)jsets[(size_t)v * 4];
+            wt[0] = sum = 1;
+        }
+        double M[16] = {0};
+        for (uint32_t a = 0; a < n; a++) {
+            wt[a] /= sum;
+            const double *S = st->skinning + 16 * (size_t)jn[a];
+            for (int e = 0; e < 16; e++)
+                M[e] += wt[a] * S[e];
+        }
+        if (keep) {
+            for (uint32_t a = 0; a < 4; a++) {
+                m->joints[4 * ((size_t)vbase + v) + a] = (uint16_t)(a < n ? st->new_index[jn[a]] : 0);
+                m->weights[4 * ((size_t)vbase + v) + a] = a < n ? (float)wt[a] : 0.0f;
+            }
+        }
+        xform x;
+        xform_init(&x, M);
+        x.identity = 0;
+        xform_apply(&x, 1, pos + 3 * (size_t)v, nrm ? nrm + 3 * (size_t)v : NULL,
+                    tan ? tan + 4 * (size_t)v : NULL);
+    }
+    return BAKE_OK;
 }
 
 /* --- reading a primitive instance ---------------------------------------- */
@@ -830,11 +1437,12 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
     bake_mesh *m = oc->m;
     bake_gltf_draco_mesh dm = {0};
     uint32_t *raw = NULL;
+    float *jsets = NULL;
     bake_result r = BAKE_OK;
     const uint32_t vcount = (uint32_t)pl->vcount;
 
     if (pl->draco) {
-        uint32_t ids[3 + BAKE_MAX_UV_SETS], nids = 0, id;
+        uint32_t ids[3 + BAKE_MAX_UV_SETS + 2 * GLTF_MAX_JOINT_SETS], nids = 0, id;
         if (draco_has(pl->draco, "POSITION", &id))
             ids[nids++] = id;
         if ((want & BAKE_MESH_NORMALS) && draco_has(pl->draco, "NORMAL", &id))
@@ -845,6 +1453,15 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
         for (uint32_t s = 0; s < uv_sets; s++)
             if (draco_has(pl->draco, uvn[s], &id))
                 ids[nids++] = id;
+        for (uint32_t s = 0; pl->skin >= 0 && s < pl->jw_sets; s++) {
+            char jn[24], wn[24];
+            snprintf(jn, sizeof jn, "JOINTS_%u", s);
+            snprintf(wn, sizeof wn, "WEIGHTS_%u", s);
+            if (draco_has(pl->draco, jn, &id))
+                ids[nids++] = id;
+            if (draco_has(pl->draco, wn, &id))
+                ids[nids++] = id;
+        }
         r = draco_decode(c, pl, ids, nids, &dm);
         if (r != BAKE_OK)
             goto done;
@@ -866,7 +1483,30 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
         goto done;
     xform x;
     xform_init(&x, pl->m);
-    xform_apply(&x, vcount, pos, nrm, tan);
+    if (pl->skin >= 0) {
+        /* glTF 2.0 §3.7.3: the rest pose through the joints; the node's transform is ignored. */
+        const size_t per_set = (size_t)vcount * 4;
+        jsets = bake_malloc(bake_mul_size(per_set * pl->jw_sets, 2 * sizeof(float)));
+        if (!jsets) {
+            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            goto done;
+        }
+        float *wsets = jsets + per_set * pl->jw_sets;
+        for (uint32_t s = 0; r == BAKE_OK && s < pl->jw_sets; s++) {
+            char jn[24], wn[24];
+            snprintf(jn, sizeof jn, "JOINTS_%u", s);
+            snprintf(wn, sizeof wn, "WEIGHTS_%u", s);
+            r = read_attr(c, pl, jn, pl->jnt[s], SEM_JOINTS, 4, &dm, jsets + per_set * s);
+            if (r == BAKE_OK)
+                r = read_attr(c, pl, wn, pl->wgt[s], SEM_WEIGHTS, 4, &dm, wsets + per_set * s);
+        }
+        if (r == BAKE_OK)
+            r = skin_instance(c, pl, jsets, wsets, pl->skin == c->kept_skin, oc->vbase, m, pos, nrm, tan);
+        if (r != BAKE_OK)
+            goto done;
+    } else {
+        xform_apply(&x, vcount, pos, nrm, tan);
+    }
 
     /* Indices as the primitive lists them, then triangles by mode. */
     if (pl->draco) {
@@ -927,6 +1567,7 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
     oc->tbase += (uint32_t)pl->tris;
     oc->prim++;
 done:
+    bake_free(jsets);
     bake_free(raw);
     bake_gltf_draco_mesh_free(&dm);
     return r;
@@ -1111,9 +1752,12 @@ static int extension_supported(const char *e)
 
 /* --- the importer -------------------------------------------------------- */
 
-static bake_result build(const ctx *c, const char *path, const char *dir,
+static bake_result build(const ctx *c0, const char *path, const char *dir,
                          const bake_import_desc *desc, bake_mesh **out)
 {
+    ctx cc = *c0;
+    const ctx *c = &cc;
+    int64_t *parent = NULL;
     const bake_gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->extensions_required_count; i++)
         if (!extension_supported(d->extensions_required[i]))
@@ -1159,6 +1803,54 @@ static bake_result build(const ctx *c, const char *path, const char *dir,
         goto fail;
     }
     m->source_vertex_count = source_verts;
+    /* Skins: every skin an instance uses places its vertices; one skin is kept
+     * when every instance is skinned by it. */
+    int any_skin = 0;
+    cc.kept_skin = ps.n ? ps.p[0].skin : -1;
+    for (size_t i = 0; i < ps.n; i++) {
+        any_skin |= ps.p[i].skin >= 0;
+        if (ps.p[i].skin != cc.kept_skin)
+            cc.kept_skin = -1;
+        m->left_out.morph_targets += ps.p[i].targets;
+    }
+    if (any_skin) {
+        r = node_parents(c, &parent);
+        if (r == BAKE_OK && !(cc.skins = bake_calloc(d->skin_count, sizeof *cc.skins)))
+            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        for (size_t i = 0; r == BAKE_OK && i < ps.n; i++)
+            if (ps.p[i].skin >= 0 && !cc.skins[ps.p[i].skin].ready)
+                r = skin_prepare(c, parent, ps.p[i].skin, &cc.skins[ps.p[i].skin]);
+        if (r != BAKE_OK)
+            goto fail;
+        if (cc.kept_skin < 0) {
+            for (uint32_t k = 0; k < d->skin_count; k++)
+                m->left_out.skins += cc.skins[k].ready;
+        } else {
+            m->joints = bake_malloc(bake_mul_size(m->vertex_count, 4 * sizeof *m->joints));
+            m->weights = bake_malloc(bake_mul_size(m->vertex_count, 4 * sizeof *m->weights));
+            m->skin = bake_calloc(1, sizeof *m->skin);
+            if (!m->joints || !m->weights || !m->skin) {
+                r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+                goto fail;
+            }
+            skin_state *st = &cc.skins[cc.kept_skin];
+            m->skin->joint_count = st->joint_count;
+            m->skin->joints = st->joints;
+            st->joints = NULL;
+            r = read_clips(c, cc.kept_skin, st, m);
+            if (r != BAKE_OK)
+                goto fail;
+        }
+    }
+    if (cc.kept_skin < 0) /* animations only move kept joints */
+        for (uint32_t a = 0; a < d->animation_count; a++)
+            for (uint32_t k = 0; k < d->animations[a].channel_count; k++) {
+                const char *pth = d->animations[a].channels[k].path;
+                if (pth && strcmp(pth, "weights") == 0)
+                    m->left_out.morph_channels++;
+                else
+                    m->left_out.other_channels++;
+            }
     out_cursor oc = {m, 0, 0, 0};
     for (size_t i = 0; i < ps.n; i++) {
         r = read_instance(c, &ps.p[i], want, uv_sets, &oc);
@@ -1175,10 +1867,14 @@ static bake_result build(const ctx *c, const char *path, const char *dir,
     if (r != BAKE_OK)
         goto fail;
     bake_free(ps.p);
+    bake_free(parent);
+    skin_states_free(cc.skins, d->skin_count);
     *out = m;
     return BAKE_OK;
 fail:
     bake_free(ps.p);
+    bake_free(parent);
+    skin_states_free(cc.skins, d->skin_count);
     bake_mesh_free(m);
     return r;
 }
@@ -1295,7 +1991,7 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
                                name, mi);
             goto done;
         }
-    ctx c = {name, &files, doc, &draco, err, 0};
+    ctx c = {name, &files, doc, &draco, err, 0, NULL, -1};
     for (uint32_t i = 0; i < doc->extensions_used_count; i++)
         if (strcmp(doc->extensions_used[i], "KHR_mesh_quantization") == 0)
             c.quantized = 1;
