@@ -223,6 +223,32 @@ static void test_bake_keeps_skin_and_clips(void **state)
         assert_memory_equal(v->clips[c].name, names[c], strlen(names[c]));
         assert_int_equal(v->clips[c].channel_count, 21); /* the file's channels, all on joints */
     }
+    /* The rest pose skins onto itself: world (parent * base * T * R * S, in double here) times
+     * the kept inverse bind is the identity for every joint. */
+    double W[24][16];
+    for (uint32_t k = 0; k < v->joint_count; k++) {
+        const fur_joint *jt = &v->joints[k];
+        cJSON *n = cJSON_CreateObject();
+        cJSON_AddItemToObject(n, "translation", cJSON_CreateFloatArray(jt->translation, 3));
+        cJSON_AddItemToObject(n, "rotation", cJSON_CreateFloatArray(jt->rotation, 4));
+        cJSON_AddItemToObject(n, "scale", cJSON_CreateFloatArray(jt->scale, 3));
+        double trs[16], base[16], bt[16], ib[16], id[16];
+        mat_trs(n, trs);
+        cJSON_Delete(n);
+        for (int e = 0; e < 16; e++) {
+            base[e] = jt->base[e];
+            ib[e] = jt->inverse_bind[e];
+        }
+        mul(base, trs, bt);
+        if (jt->parent >= 0)
+            mul(W[jt->parent], bt, W[k]);
+        else
+            memcpy(W[k], bt, sizeof bt);
+        mul(W[k], ib, id);
+        for (int e = 0; e < 16; e++)
+            if (fabs(id[e] - (e % 5 == 0 ? 1.0 : 0.0)) > (e >= 12 ? 1e-3 : 1e-5))
+                fail_msg("joint %u: world * inverse bind [%d] = %g", k, e, id[e]);
+    }
     /* the mesh's weights as the file has them (Fox: WEIGHTS_0 only, already normalised) */
     for (uint32_t i = 0; i < v->params->vertex_count; i++) {
         double s = 0;

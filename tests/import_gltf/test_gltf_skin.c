@@ -170,6 +170,11 @@ static void test_rest_pose_z_up(void **state)
     /* joint A's base is everything above it (the root's rotation): column 1 is R(0,1,0) = (0,0,-1) */
     assert_true(fabs(m->skin->joints[0].base[4 + 2] + 1.0) < 1e-6);
     assert_true(fabs(m->skin->joints[1].translation[2] - 2.0) < 1e-6);
+    /* the inverse bind kept is the inverse of B's rest world R T(0,0,2): T(0,0,-2) R^T, whose
+     * translation is (0, 0, -2) and whose column 1 is R^T(0, 1, 0) = (0, 0, 1) */
+    const float *ib = m->skin->joints[1].inverse_bind;
+    assert_near3(ib + 12, 0, 0, -2);
+    assert_near3(ib + 4, 0, 0, 1);
     bake_mesh_free(m);
     remove(path);
     free(path);

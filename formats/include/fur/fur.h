@@ -131,7 +131,8 @@ typedef struct fur_texture {
 
 /* SKIN joint records (FORMAT.md "SKIN"), 176 bytes, parents before children. The joint's rest
  * world matrix is world(parent) * base * T * R * S (world(parent) = identity for a root), its
- * skinning matrix world * inverse_bind. Matrices are column-major; rotation is x, y, z, w. */
+ * skinning matrix world * inverse_bind (inverse_bind: the inverse of the rest world matrix, since
+ * VPOS holds the rest pose). Matrices are column-major; rotation is x, y, z, w. */
 #define FUR_NO_PARENT (-1)
 typedef struct fur_joint {
     int32_t parent; /* < this joint's index, or FUR_NO_PARENT */

@@ -98,7 +98,8 @@ typedef struct bake_joint {
     int32_t parent;              /* index of the parent joint (< this joint's index), or -1 */
     float translation[3], rotation[4], scale[3]; /* rest local TRS; rotation x, y, z, w */
     float base[16];              /* column-major */
-    float inverse_bind[16];      /* column-major */
+    float inverse_bind[16];      /* column-major: the inverse of the rest world matrix (the vertices
+                                  * are in the rest pose, which so skins onto itself) */
 } bake_joint;
 
 typedef enum bake_anim_path { BAKE_ANIM_TRANSLATION = 1, BAKE_ANIM_ROTATION = 2, BAKE_ANIM_SCALE = 3 } bake_anim_path;

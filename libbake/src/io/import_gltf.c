@@ -1045,6 +1045,30 @@ static bake_result read_data(const ctx *c, const char *what, int64_t ai, uint32_
     return BAKE_OK;
 }
 
+/* The inverse of an affine column-major matrix; 0 when it is singular or not finite. */
+static int affine_inverse(const double m[16], double out[16])
+{
+    const double a = m[0], b = m[4], cc = m[8], d = m[1], e = m[5], f = m[9], g = m[2], h = m[6], i = m[10];
+    const double det = a * (e * i - f * h) - b * (d * i - f * g) + cc * (d * h - e * g);
+    if (!isfinite(det) || fabs(det) < 1e-300)
+        return 0;
+    const double inv[9] = {/* row-major inverse of the 3x3 part */
+                           (e * i - f * h) / det,  (cc * h - b * i) / det, (b * f - cc * e) / det,
+                           (f * g - d * i) / det,  (a * i - cc * g) / det, (cc * d - a * f) / det,
+                           (d * h - e * g) / det,  (b * g - a * h) / det,  (a * e - b * d) / det};
+    memset(out, 0, 16 * sizeof *out);
+    for (int row = 0; row < 3; row++) {
+        for (int col = 0; col < 3; col++)
+            out[col * 4 + row] = inv[row * 3 + col];
+        out[12 + row] = -(inv[row * 3] * m[12] + inv[row * 3 + 1] * m[13] + inv[row * 3 + 2] * m[14]);
+    }
+    out[15] = 1;
+    for (int k = 0; k < 16; k++)
+        if (!isfinite(out[k]))
+            return 0;
+    return 1;
+}
+
 /* Checks skin si and computes its skinning matrices and joint order. */
 static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si, skin_state *st)
 {
@@ -1123,9 +1147,21 @@ static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si,
         for (int e = 0; e < 16; e++) {
             o->base[e] = (float)base[e];
             inv[e] = ib ? ib[16 * (size_t)k + e] : (e % 5 == 0 ? 1.0 : 0.0);
-            o->inverse_bind[e] = (float)inv[e];
         }
         mat_mul(world, inv, st->skinning + 16 * (size_t)k);
+        /* The vertices are baked in the rest pose, so the asset's inverse bind matrix is
+         * the inverse of the rest world matrix: the rest pose skins onto itself (FORMAT.md
+         * "SKIN"); the file's bind matrices live on in the baked vertices. */
+        double rest_inv[16];
+        if (!affine_inverse(world, rest_inv)) {
+            r = bake_error_set(c->err, BAKE_ERR_DATA,
+                               "%s: skin %lld: joint %u (node %lld): its rest transform cannot be inverted "
+                               "(a zero or non-finite scale)",
+                               c->name, (long long)si, k, (long long)node);
+            break;
+        }
+        for (int e = 0; e < 16; e++)
+            o->inverse_bind[e] = (float)rest_inv[e];
     }
     /* depth = joint ancestors (acyclic: node_parents checked), then parents first, stable */
     uint32_t maxd = 0;
