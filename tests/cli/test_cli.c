@@ -936,6 +936,71 @@ static void test_regen_tangents_and_uv(void **state)
     free(uvh[0]), free(uvh[1]);
 }
 
+/* A skinned glTF: bake --json reports the skin kept, info lists it and its clips (text and
+ * --json); a morph-target file's bake reports what it left out even when it is refused.
+ * Shared data (Fox: 24 joints, clips Survey, Walk, Run; AnimatedMorphCube: 2 targets, 1
+ * weights channel). */
+static void test_skinned_bake_and_info(void **state)
+{
+    (void)state;
+    const char *data = testdata_dir();
+    if (!data) {
+        print_message("SKIP: shared test data not found\n");
+        skip();
+    }
+    char args[4096];
+    snprintf(args, sizeof args, "bake %s/gltf/Fox/Fox.gltf -o %s/fox.fur --hair-size 256 --json %s/fox.json", data,
+             work, work);
+    assert_int_equal(run(args), 0);
+    char *err = last_stderr();
+    assert_non_null(strstr(err, "skin of 24 joints and 3 animation clips kept"));
+    assert_null(strstr(err, "left out"));
+    free(err);
+    cJSON *j = load_json("fox.json");
+    assert_int_equal((int)num_at(j, "skin", "joints"), 24);
+    assert_int_equal((int)num_at(j, "skin", "clips"), 3);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(j, "left_out")), 0);
+    cJSON_Delete(j);
+    snprintf(args, sizeof args, "info %s/fox.fur > %s/fox-info.txt", work, work);
+    assert_int_equal(run(args), 0);
+    char path[1100];
+    snprintf(path, sizeof path, "%s/fox-info.txt", work);
+    char *text = (char *)test_slurp(path, NULL);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "skin: 24 joints, 3 clips"));
+    assert_non_null(strstr(text, "clip 0: Survey, 3.41667 s, 21 channels"));
+    assert_non_null(strstr(text, "clip 2: Run, 1.15833 s, 21 channels"));
+    free(text);
+    snprintf(args, sizeof args, "info %s/fox.fur --json > %s/fox-info.json", work, work);
+    assert_int_equal(run(args), 0);
+    j = load_json("fox-info.json");
+    assert_int_equal((int)num_at(j, "skin", "joints"), 24);
+    const cJSON *clips = cJSON_GetObjectItemCaseSensitive(j, "clips");
+    assert_int_equal(cJSON_GetArraySize(clips), 3);
+    static const char *const names[3] = {"Survey", "Walk", "Run"};
+    for (int i = 0; i < 3; i++) {
+        const cJSON *c = cJSON_GetArrayItem(clips, i);
+        assert_string_equal(cJSON_GetObjectItemCaseSensitive(c, "name")->valuestring, names[i]);
+        assert_int_equal((int)num_at(c, "channels", NULL), 21);
+    }
+    /* Walk: the file's last key time (accessor max), 0.708333 s */
+    assert_true(fabs(num_at(cJSON_GetArrayItem(clips, 1), "duration", NULL) - 0.708333) < 1e-5);
+    cJSON_Delete(j);
+
+    /* no UVs: refused, and the report still says what the import left out */
+    snprintf(args, sizeof args, "bake %s/gltf/AnimatedMorphCube/AnimatedMorphCube.gltf -o %s/cube.fur --json %s/cube.json",
+             data, work, work);
+    assert_int_equal(run(args), 1);
+    err = last_stderr();
+    assert_non_null(strstr(err, "2 morph targets left out"));
+    assert_non_null(strstr(err, "1 morph weight animation channels left out"));
+    free(err);
+    j = load_json("cube.json");
+    assert_int_equal((int)num_at(j, "left_out", "morph_targets"), 2);
+    assert_int_equal((int)num_at(j, "left_out", "morph_channels"), 1);
+    cJSON_Delete(j);
+}
+
 static void test_help_lists_commands(void **state)
 {
     (void)state;
@@ -981,6 +1046,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_keep_nonmanifold_fins),
         cmocka_unit_test(test_length_and_density_maps),
         cmocka_unit_test(test_regen_tangents_and_uv),
+        cmocka_unit_test(test_skinned_bake_and_info),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -90,7 +90,8 @@ static void expect_error(const char *path, const char *what1, const char *what2)
  * which turns Z-up into Y-up: R(x, y, z) = (x, z, -y). Its children: node 1, the
  * skinned mesh, translated by (100, 0, 0) (ignored: glTF 2.0 §3.7.3), and node 2,
  * joint A at the origin, whose child node 3, joint B, sits at (0, 0, 2) (Z-up).
- * Inverse bind matrices are the identity, so a vertex v weighted (wA, wB) goes to
+ * Nodes 4, 5, 6 are B's children at (0, 0, 1), (0, 0, 2), (0, 0, 3) (z 3, 4, 5 in all;
+ * joints only where a skin lists them). Inverse bind matrices are the identity, so a vertex v weighted (wA, wB) goes to
  * wA R v + wB R (v + (0, 0, 2)) = R (v + (0, 0, 2 wB)). */
 #define ROT_X_M90 "[-0.70710678118654752,0,0,0.70710678118654752]"
 
@@ -116,7 +117,8 @@ static char *write_skinned(const char *name, const skin_file *f, gb *b)
              "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
              "\"nodes\":[{\"name\":\"root\",\"rotation\":" ROT_X_M90 ",\"children\":[1,2]},"
              "{\"mesh\":0,\"skin\":0,\"translation\":[100,0,0]},"
-             "{\"name\":\"A\",\"children\":[3]},{\"name\":\"B\",\"translation\":[0,0,2]}],"
+             "{\"name\":\"A\",\"children\":[3]},{\"name\":\"B\",\"translation\":[0,0,2],\"children\":[4,5,6]},"
+             "{\"translation\":[0,0,1]},{\"translation\":[0,0,2]},{\"translation\":[0,0,3]}],"
              "\"skins\":[{\"joints\":%s}],"
              "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d,\"NORMAL\":%d,\"JOINTS_0\":%d,"
              "\"WEIGHTS_0\":%d%s},\"indices\":%d}]}]%s",
@@ -225,6 +227,39 @@ static void test_fold_sets(void **state)
     assert_true(m->weights[2] == 0 && m->weights[3] == 0);
     /* R (v + (0, 0, 2 * 0.6)) for v = (0, 0, 0) */
     assert_near3(&m->positions[0], 0, 1.2, 0);
+    bake_mesh_free(m);
+    remove(path);
+    free(path);
+}
+
+/* Five influences fold to the strongest four: joints [A, B, 4, 5, 6] (z 0, 2, 3, 4, 5);
+ * vertex 0 has 0.1 A, 0.2 B, 0.3 n4, 0.15 n5 in set 0 and 0.25 n6 in set 1: A (the weakest)
+ * goes, the rest are renormalised by 0.9 and listed strongest first: n4 1/3, n6 0.25/0.9,
+ * B 0.2/0.9, n5 0.15/0.9; the vertex moves to z = (0.9 + 1.25 + 0.4 + 0.6) / 0.9 = 3.5. */
+static void test_strongest_four(void **state)
+{
+    (void)state;
+    gb b = {0};
+    skin_file f = quad();
+    f.skin_joints = "[2,3,4,5,6]";
+    f.joints[0][0] = 0, f.joints[0][1] = 1, f.joints[0][2] = 2, f.joints[0][3] = 3;
+    f.weights[0][0] = 0.1f, f.weights[0][1] = 0.2f, f.weights[0][2] = 0.3f, f.weights[0][3] = 0.15f;
+    const uint8_t j1[4][4] = {{4, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+    const float w1[4][4] = {{0.25f, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+    gb_add(&b, j1, sizeof j1, "\"componentType\":5121,\"count\":4,\"type\":\"VEC4\"");
+    gb_add(&b, w1, sizeof w1, "\"componentType\":5126,\"count\":4,\"type\":\"VEC4\"");
+    f.extra_attrs = ",\"JOINTS_1\":0,\"WEIGHTS_1\":1";
+    char *path = write_skinned("four.gltf", &f, &b);
+    bake_mesh *m = import_ok(path);
+    assert_int_equal(m->skin->joint_count, 5);
+    const int want_j[4] = {2, 4, 1, 3};
+    const double want_w[4] = {0.3 / 0.9, 0.25 / 0.9, 0.2 / 0.9, 0.15 / 0.9};
+    for (int k = 0; k < 4; k++) {
+        assert_int_equal(m->joints[k], want_j[k]);
+        if (fabs(m->weights[k] - want_w[k]) > 1e-6)
+            fail_msg("weight %d: %g, expected %g", k, (double)m->weights[k], want_w[k]);
+    }
+    assert_near3(&m->positions[0], 0, 3.5, 0);
     bake_mesh_free(m);
     remove(path);
     free(path);
@@ -400,6 +435,7 @@ int main(void)
         cmocka_unit_test(test_rest_pose_z_up),
         cmocka_unit_test(test_parents_first),
         cmocka_unit_test(test_fold_sets),
+        cmocka_unit_test(test_strongest_four),
         cmocka_unit_test(test_clip_kept),
         cmocka_unit_test(test_cubic_needs_three_values_per_key),
         cmocka_unit_test(test_hostile_keys),

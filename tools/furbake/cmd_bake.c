@@ -203,12 +203,13 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
         cJSON *sk = cJSON_AddObjectToObject(root, "skin");
         cJSON_AddNumberToObject(sk, "joints", mesh->skin ? mesh->skin->joint_count : 0);
         cJSON_AddNumberToObject(sk, "clips", mesh->skin ? mesh->skin->clip_count : 0);
-        cJSON *lo = cJSON_AddObjectToObject(root, "left_out");
-        left_item items[5];
-        size_t n = left_out_items(mesh, items);
-        for (size_t i = 0; i < n; i++)
-            cJSON_AddNumberToObject(lo, items[i].key, items[i].n);
     }
+    /* what the import left out, also when the bake was refused */
+    cJSON *lo = cJSON_AddObjectToObject(root, "left_out");
+    left_item items[5];
+    size_t n = left_out_items(mesh, items);
+    for (size_t i = 0; i < n; i++)
+        cJSON_AddNumberToObject(lo, items[i].key, items[i].n);
     cJSON_AddItemToObject(root, "validation", cli_json_report(report));
     bake_error err = {0};
     int rc = cli_write_json(path, root, &err);
@@ -411,6 +412,10 @@ int cmd_bake(int argc, char **argv)
                                                     (const char *const *)mesh->files, mesh->file_count)))
         goto done;
     cli_progress prog;
+    left_item items[5];
+    const size_t nleft = left_out_items(mesh, items);
+    for (size_t i = 0; !quiet && i < nleft; i++)
+        fprintf(stderr, "furbake bake: note: %u %s left out\n", items[i].n, items[i].text);
     cli_progress_init(&prog, "bake", quiet ? 0 : mesh->triangle_count);
     d.progress = cli_progress_update;
     d.progress_user = &prog;
@@ -432,10 +437,6 @@ int cmd_bake(int argc, char **argv)
     if (!quiet && stats.hairs == 0)
         fprintf(stderr, "furbake bake: warning: the asset has no hairs (none landed inside the texture, or the "
                         "density and length maps removed them all)\n");
-    left_item items[5];
-    const size_t nleft = left_out_items(mesh, items);
-    for (size_t i = 0; !quiet && i < nleft; i++)
-        fprintf(stderr, "furbake bake: note: %u %s left out\n", items[i].n, items[i].text);
     if (!quiet && mesh->skin)
         fprintf(stderr, "furbake bake: skin of %u joints and %u animation clips kept\n", mesh->skin->joint_count,
                 mesh->skin->clip_count);
