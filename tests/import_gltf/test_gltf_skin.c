@@ -414,6 +414,32 @@ static void test_cyclic_joints(void **state)
     free(path);
 }
 
+/* A skin listing a node that does not exist, and one whose inverse bind matrix holds a NaN. */
+static void test_bad_skin_joints_and_matrices(void **state)
+{
+    (void)state;
+    gb b = {0};
+    skin_file f = quad();
+    f.skin_joints = "[2,42]";
+    char *path = write_skinned("skin_node.gltf", &f, &b);
+    expect_error(path, "skin 0: joint 1: node 42 does not exist", NULL);
+    remove(path);
+    free(path);
+
+    gb b2 = {0};
+    float ib[2][16] = {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
+    ib[1][13] = NAN;
+    int ai = gb_add(&b2, ib, sizeof ib, "\"componentType\":5126,\"count\":2,\"type\":\"MAT4\"");
+    char joints[64];
+    snprintf(joints, sizeof joints, "[2,3],\"inverseBindMatrices\":%d", ai);
+    skin_file g = quad();
+    g.skin_joints = joints;
+    path = write_skinned("skin_nan.gltf", &g, &b2);
+    expect_error(path, "skin 0 inverseBindMatrices: accessor 0: element 1 is not finite", NULL);
+    remove(path);
+    free(path);
+}
+
 static void test_negative_weight(void **state)
 {
     (void)state;
@@ -443,6 +469,7 @@ int main(void)
         cmocka_unit_test(test_joint_out_of_range),
         cmocka_unit_test(test_cyclic_joints),
         cmocka_unit_test(test_negative_weight),
+        cmocka_unit_test(test_bad_skin_joints_and_matrices),
     };
     int r = cmocka_run_group_tests(tests, NULL, NULL);
     rmdir(g_dir);
