@@ -131,7 +131,8 @@ static void test_grid_without_normals(void **state)
 }
 
 /* Two halves share the seam column; the left half's UVs mirror the right's.
- * Exactly the seam vertices split: the left side gets copies with w = -1. */
+ * Exactly the seam vertices split: the left side gets copies with w = -1 (carrying every
+ * attribute, skinning joints and weights included). */
 static void test_mirror_seam_splits(void **state)
 {
     (void)state;
@@ -142,6 +143,14 @@ static void test_mirror_seam_splits(void **state)
     memcpy(old_idx, m->indices, 3 * sizeof *old_idx * m->triangle_count);
     float *old_uv1 = malloc(2 * sizeof(float) * nv);
     memcpy(old_uv1, m->uv[1], 2 * sizeof(float) * nv);
+    /* skinned: each vertex its own joints and weights, which a copy must carry */
+    m->joints = malloc(4 * sizeof *m->joints * nv);
+    m->weights = malloc(4 * sizeof *m->weights * nv);
+    for (uint32_t v = 0; v < nv; v++)
+        for (int k = 0; k < 4; k++) {
+            m->joints[4 * v + k] = (uint16_t)(3 * v + (uint32_t)k);
+            m->weights[4 * v + k] = (float)(v + 1) / (float)(k + 2);
+        }
     bake_error err;
     assert_int_equal(bake_mesh_generate_tangents(m, 0, &err), BAKE_OK);
     assert_int_equal(m->vertex_count, nv + rows + 1);
@@ -167,6 +176,8 @@ static void test_mirror_seam_splits(void **state)
                 assert_memory_equal(&m->normals[3 * v], &m->normals[3 * o], 3 * sizeof(float));
                 assert_memory_equal(&m->uv[0][2 * v], &m->uv[0][2 * o], 2 * sizeof(float));
                 assert_memory_equal(&m->uv[1][2 * v], &old_uv1[2 * o], 2 * sizeof(float));
+                assert_memory_equal(&m->joints[4 * v], &m->joints[4 * o], 4 * sizeof *m->joints);
+                assert_memory_equal(&m->weights[4 * v], &m->weights[4 * o], 4 * sizeof *m->weights);
             }
         }
     }
