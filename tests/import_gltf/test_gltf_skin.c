@@ -377,6 +377,46 @@ static void test_billion_keys(void **state)
     free(path);
 }
 
+/* Rotation keys are normalised (glTF requires unit quaternions: rounding is forgiven), a zero
+ * one is refused; a clip name that is not UTF-8 comes out with '?' for the bad byte. */
+static char *write_rotations(const char *name, const float rot[2][4])
+{
+    gb b = {0};
+    const float times[2] = {0, 1};
+    int ti = gb_add(&b, times, sizeof times, "\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\"");
+    int ri = gb_add(&b, rot, 8 * sizeof(float), "\"componentType\":5126,\"count\":2,\"type\":\"VEC4\"");
+    char extra[512];
+    snprintf(extra, sizeof extra,
+             ",\"animations\":[{\"name\":\"Bad\\u00ff\",\"samplers\":[{\"input\":%d,\"output\":%d}],"
+             "\"channels\":[{\"sampler\":0,\"target\":{\"node\":3,\"path\":\"rotation\"}}]}]",
+             ti, ri);
+    skin_file f = quad();
+    f.extra = extra;
+    return write_skinned(name, &f, &b);
+}
+
+static void test_rotation_keys(void **state)
+{
+    (void)state;
+    const float rot[2][4] = {{0, 0, 0, 2}, {0, 0, 3, 3}};
+    char *path = write_rotations("rot.gltf", rot);
+    bake_mesh *m = import_ok(path);
+    const float *q = m->skin->clips[0].channels[0].values;
+    assert_near3(q, 0, 0, 0);
+    assert_true(fabs(q[3] - 1) < 1e-6);
+    assert_near3(q + 4, 0, 0, 0.70710678);
+    assert_true(fabs(q[7] - 0.70710678) < 1e-6);
+    assert_string_equal(m->skin->clips[0].name, "Bad\xc3\xbf"); /* U+00FF is valid UTF-8: kept */
+    bake_mesh_free(m);
+    remove(path);
+    free(path);
+    const float zero[2][4] = {{0, 0, 0, 1}, {0, 0, 0, 0}};
+    path = write_rotations("rot0.gltf", zero);
+    expect_error(path, "sampler 0 output: accessor 1: rotation 1 is zero", NULL);
+    remove(path);
+    free(path);
+}
+
 static void test_joint_out_of_range(void **state)
 {
     (void)state;
@@ -466,6 +506,7 @@ int main(void)
         cmocka_unit_test(test_cubic_needs_three_values_per_key),
         cmocka_unit_test(test_hostile_keys),
         cmocka_unit_test(test_billion_keys),
+        cmocka_unit_test(test_rotation_keys),
         cmocka_unit_test(test_joint_out_of_range),
         cmocka_unit_test(test_cyclic_joints),
         cmocka_unit_test(test_negative_weight),

@@ -1200,6 +1200,28 @@ done:
     return r;
 }
 
+/* Replaces each byte that is not part of a well-formed UTF-8 sequence with '?', in place
+ * (clip names go into the asset, whose reader takes UTF-8 only). */
+static void utf8_fix(char *t)
+{
+    unsigned char *p = (unsigned char *)t;
+    while (*p) {
+        const unsigned char c = *p;
+        size_t len = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+        for (size_t i = 1; i < len; i++)
+            if ((p[i] & 0xC0) != 0x80) /* also stops at the NUL */
+                len = 0;
+        if (len > 1 && ((c == 0xE0 && p[1] < 0xA0) || (c == 0xED && p[1] > 0x9F) || (c == 0xF0 && p[1] < 0x90) ||
+                        (c == 0xF4 && p[1] > 0x8F)))
+            len = 0;
+        if (!len) {
+            *p++ = '?';
+            continue;
+        }
+        p += len;
+    }
+}
+
 static const char *anim_label(const bake_gltf_animation *a) { return a->name && a->name[0] ? a->name : "unnamed"; }
 
 /* The clips of the document whose channels move the kept skin's joints. */
@@ -1232,6 +1254,7 @@ static bake_result read_clips(const ctx *c, int64_t si, const skin_state *st, ba
             break;
         }
         skin->clip_count++;
+        utf8_fix(clip->name);
         for (uint32_t ci = 0; ci < an->channel_count; ci++) {
             const bake_gltf_anim_channel *ch = &an->channels[ci];
             if (ch->sampler < 0 || ch->sampler >= (int64_t)an->sampler_count) {
@@ -1299,6 +1322,24 @@ static bake_result read_clips(const ctx *c, int64_t si, const skin_state *st, ba
                                    c->name, what, (long long)sa->output, (unsigned long long)nv, ip,
                                    (unsigned long long)want, (unsigned long long)n);
                 break;
+            }
+            if (kind == BAKE_ANIM_ROTATION) {
+                /* glTF: rotation values are unit quaternions; rounding and quantisation are
+                 * normalised away, a zero one is refused (tangents stay as they are) */
+                const uint64_t step = interp == BAKE_ANIM_CUBICSPLINE ? 12 : 4, first = interp == BAKE_ANIM_CUBICSPLINE ? 4 : 0;
+                for (uint64_t k = 0; k < n; k++) {
+                    float *q = o->values + k * step + first;
+                    const double l = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
+                    if (!(l > 1e-6)) {
+                        r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: rotation %llu is zero",
+                                           c->name, what, (long long)sa->output, (unsigned long long)k);
+                        break;
+                    }
+                    for (int e = 0; e < 4; e++)
+                        q[e] = (float)(q[e] / l);
+                }
+                if (r != BAKE_OK)
+                    break;
             }
             total_keys += nv;
             if (total_keys > GLTF_MAX_KEYS) {
