@@ -162,7 +162,7 @@ static size_t left_out_items(const bake_mesh *mesh, left_item out[5])
     const left_item all[5] = {
         {"morph targets", "morph_targets", l->morph_targets},
         {"morph weight animation channels", "morph_channels", l->morph_channels},
-        {"animation channels on nodes that are not joints of the kept skin", "other_channels", l->other_channels},
+        {"animation channels on nodes that are not joints of a kept skin", "other_channels", l->other_channels},
         {"animation clips with no joint channel", "clips", l->clips},
         {"skins (the scene's primitives are not all skinned by one skin)", "skins", l->skins},
     };

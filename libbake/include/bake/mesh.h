@@ -135,7 +135,8 @@ typedef struct bake_skin {
 typedef struct bake_left_out {
     uint32_t morph_targets;      /* morph targets of instanced primitives */
     uint32_t morph_channels;     /* animation channels on morph weights */
-    uint32_t other_channels;     /* animation channels on nodes that are not joints of the kept skin */
+    uint32_t other_channels;     /* animation channels on nodes that are not joints of a kept skin
+                                  * (all of them when no skin is kept) */
     uint32_t clips;              /* clips with no channel left */
     uint32_t skins;              /* skins not kept (the scene's primitives are not all skinned by one skin) */
 } bake_left_out;
