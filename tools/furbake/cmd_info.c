@@ -131,16 +131,18 @@ static void print_json(const char *path, const fur_inspection *in, const fur_vie
         cJSON_AddItemToObject(j, "bounds_max", cJSON_CreateDoubleArray(hi, 3));
     }
     if (v && v->joints) {
-        printf(",\n\"skin\": {\"joints\": %u},\n\"clips\": [", v->joint_count);
+        cJSON *skin = cJSON_AddObjectToObject(root, "skin");
+        cJSON_AddNumberToObject(skin, "joints", v->joint_count);
+        cJSON *clips = cJSON_AddArrayToObject(root, "clips");
         for (uint32_t i = 0; i < v->clip_count; i++) {
             char *name = clip_name(&v->clips[i]);
-            printf("%s\n  {\"name\": ", i ? "," : "");
-            cli_json_string(stdout, name ? name : "");
-            printf(", \"duration\": %.9g, \"channels\": %u}", (double)v->clips[i].duration,
-                   v->clips[i].channel_count);
+            cJSON *j = cJSON_CreateObject();
+            cli_json_add_string(j, "name", name ? name : "");
+            cJSON_AddNumberToObject(j, "duration", v->clips[i].duration);
+            cJSON_AddNumberToObject(j, "channels", v->clips[i].channel_count);
+            cJSON_AddItemToArray(clips, j);
             free(name);
         }
-        printf("\n]");
     }
     /* The reader proves META is a UTF-8 JSON object when the asset is whole; a broken asset's may be
      * anything, so it is embedded only then. */
