@@ -27,3 +27,5 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE bake_objects m)
 endforeach()
 target_link_libraries(bench_bake PRIVATE furbake::openmesh_baseline meshoptimizer::meshoptimizer)
+# The clip sampler is the runtime's (furrt/clip.h: no GL).
+target_link_libraries(bench_clip PRIVATE furbake::runtime)
