@@ -38,16 +38,6 @@ bake_result bake_fins_build(const bake_mesh *mesh, const bake_weld *weld, const 
                             int keep_nonmanifold, bake_fin_set *out, bake_error *err);
 void bake_fin_set_free(bake_fin_set *set);
 
-/* The same records in blocks, for streaming them into the writer without
- * holding them all: counts first (edge_count, fin_count, boundary and
- * non-manifold edges; no arrays), then edges [first, first + n) into
- * edge_out (n records, may be NULL) and their fins into fin_out (may be NULL);
- * returns the number of fins written. */
-void bake_fins_count(const bake_edges *edges, int keep_nonmanifold, bake_fin_set *counts);
-uint32_t bake_fins_emit(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
-                        int keep_nonmanifold, uint32_t first, uint32_t n, fur_edge *edge_out,
-                        fur_fin *fin_out);
-
 /* basecolor.c: the base colour texture in the fur UV layout, RGBA8 (sRGB), with
  * a mip chain (averaged in linear light). levels[0] is size x size. */
 typedef struct bake_texture {

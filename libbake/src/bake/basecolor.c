@@ -63,12 +63,16 @@ static void sample(const image_ref *img, const float lut[256], double u, double 
     memcpy(out, acc, sizeof acc);
 }
 
-/* The material (or flat colour) triangle t is drawn with, and its image (NULL for none). */
-static const bake_image *triangle_paint(const bake_mesh *m, uint32_t t, const float *flat_color, float factor[4])
+/* The colour factor triangle t is drawn with (its material's, or the flat colour), its
+ * image (NULL for none) and, when material is not NULL, its material (NULL for none). */
+static const bake_image *triangle_paint(const bake_mesh *m, uint32_t t, const float *flat_color, float factor[4],
+                                        const bake_material **material_out)
 {
     uint32_t prim = m->triangle_primitive ? m->triangle_primitive[t] : 0;
     int32_t mat = prim < m->primitive_count ? m->primitives[prim].material : -1;
     const bake_material *material = mat >= 0 && (uint32_t)mat < m->material_count ? &m->materials[mat] : NULL;
+    if (material_out)
+        *material_out = material;
     factor[0] = factor[1] = factor[2] = factor[3] = 1;
     if (flat_color)
         memcpy(factor, flat_color, 4 * sizeof *factor);
@@ -85,11 +89,11 @@ static int uniform_color(const bake_mesh *m, const uint8_t *override_rgba, const
 {
     if (override_rgba || m->triangle_count == 0)
         return 0;
-    if (triangle_paint(m, 0, flat_color, c))
+    if (triangle_paint(m, 0, flat_color, c, NULL))
         return 0;
     for (uint32_t t = 1; t < m->triangle_count; t++) {
         float f[4];
-        if (triangle_paint(m, t, flat_color, f) || memcmp(f, c, sizeof f) != 0)
+        if (triangle_paint(m, t, flat_color, f, NULL) || memcmp(f, c, sizeof f) != 0)
             return 0;
     }
     return 1;
@@ -153,13 +157,13 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
     const float *fuv = m->uv[fur_uv_set];
     for (uint32_t t = 0; t < m->triangle_count; t++) {
         float factor[4];
-        const bake_image *im = triangle_paint(m, t, flat_color, factor);
+        const bake_material *material;
+        const bake_image *im = triangle_paint(m, t, flat_color, factor, &material);
         image_ref img = {0};
         const float *tuv = fuv;
         if (override_rgba) {
             img = (image_ref){override_rgba, override_w, override_h};
         } else if (im) {
-            const bake_material *material = &m->materials[m->primitives[m->triangle_primitive ? m->triangle_primitive[t] : 0].material];
             img = (image_ref){im->rgba, im->width, im->height};
             if (material->base_color_uv < m->uv_set_count)
                 tuv = m->uv[material->base_color_uv];

@@ -12,33 +12,30 @@
 
 #include <string.h>
 
-void bake_fins_count(const bake_edges *edges, int keep_nonmanifold, bake_fin_set *c)
+bake_result bake_fins_build(const bake_mesh *m, const bake_weld *weld, const bake_edges *edges,
+                            int keep_nonmanifold, bake_fin_set *out, bake_error *err)
 {
-    memset(c, 0, sizeof *c);
-    c->edge_count = edges->edge_count;
-    for (uint32_t e = 0; e < edges->edge_count; e++) {
-        const uint32_t nf = bake_edge_faces(edges, e);
-        c->boundary_edges += nf == 1;
-        c->nonmanifold_edges += nf > 2;
+    memset(out, 0, sizeof *out);
+    const uint32_t E = edges->edge_count;
+    out->edge_count = E;
+    out->edges = bake_alloc_large(E, sizeof *out->edges);
+    out->fins = bake_alloc_large(E, sizeof *out->fins);
+    if (!out->edges || !out->fins) {
+        bake_fin_set_free(out);
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: fins: out of memory (%u edges)", m->source, E);
     }
-    c->fin_count = c->edge_count - (keep_nonmanifold ? 0 : c->nonmanifold_edges);
-}
-
-uint32_t bake_fins_emit(const bake_mesh *m, const bake_weld *weld, const bake_edges *edges,
-                        int keep_nonmanifold, uint32_t first, uint32_t n, fur_edge *edge_out,
-                        fur_fin *fin_out)
-{
     uint32_t F = 0;
-    for (uint32_t e = first; e < first + n; e++) {
+    for (uint32_t e = 0; e < E; e++) {
         const uint32_t nf = bake_edge_faces(edges, e);
+        out->boundary_edges += nf == 1;
+        out->nonmanifold_edges += nf > 2;
         const uint32_t h0 = edges->he[edges->first[e]];
         const uint32_t t0 = h0 / 3, t1 = nf >= 2 ? edges->he[edges->first[e] + 1] / 3 : FUR_NO_FACE;
         const uint32_t v0 = edges->verts[2 * e];
-        if (edge_out)
-            edge_out[e - first] = (fur_edge){v0, edges->verts[2 * e + 1], t0, t1};
-        if (!fin_out || (nf > 2 && !keep_nonmanifold))
+        out->edges[e] = (fur_edge){v0, edges->verts[2 * e + 1], t0, t1};
+        if (nf > 2 && !keep_nonmanifold)
             continue;
-        fur_fin *f = &fin_out[F++];
+        fur_fin *f = &out->fins[F++];
         /* The edge's vertices as face t0 has them, v0's end first. */
         uint32_t a = m->indices[h0], b = m->indices[3 * t0 + (h0 % 3 + 1) % 3];
         if (weld->remap[a] != v0) {
@@ -52,21 +49,7 @@ uint32_t bake_fins_emit(const bake_mesh *m, const bake_weld *weld, const bake_ed
         f->flags = nf == 1 ? FUR_FIN_BOUNDARY : nf > 2 ? FUR_FIN_NONMANIFOLD : 0;
         /* Its face normals, length and UVs are the reader's to derive (FORMAT.md "FINS entries"). */
     }
-    return F;
-}
-
-bake_result bake_fins_build(const bake_mesh *m, const bake_weld *weld, const bake_edges *edges,
-                            int keep_nonmanifold, bake_fin_set *out, bake_error *err)
-{
-    bake_fins_count(edges, keep_nonmanifold, out);
-    const uint32_t E = out->edge_count;
-    out->edges = bake_alloc_large(E, sizeof *out->edges);
-    out->fins = bake_alloc_large(E, sizeof *out->fins);
-    if (!out->edges || !out->fins) {
-        bake_fin_set_free(out);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: fins: out of memory (%u edges)", m->source, E);
-    }
-    out->fin_count = bake_fins_emit(m, weld, edges, keep_nonmanifold, 0, E, out->edges, out->fins);
+    out->fin_count = F;
     return BAKE_OK;
 }
 
