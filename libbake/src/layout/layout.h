@@ -1,0 +1,59 @@
+/* layout.h — the fur UV layout: charts, their flattening and their packing into
+ * [0,1]^2, for meshes whose own UVs cannot carry fur (they overlap, tile, stretch,
+ * or are missing). Internal to libbake; the bake's "layout" stage calls it.
+ *
+ * Charts: the mesh's own UV islands (when desc->uv is given), cut at UV seams and
+ * wherever a chart would overlap itself (mirrored halves become two charts); faces
+ * without usable UVs (missing, degenerate, non-finite) get charts grown from the
+ * surface (normal clustering, a flattening that cannot fold, checked for overlap).
+ * Each chart is scaled by its world area (uniform texel density over the surface),
+ * rotated to a tight bounding box and packed without overlap, at least
+ * desc->gutter_texels texels (at desc->texture_size) from every other chart and
+ * from the square's border. Deterministic: the same input gives the same layout.
+ */
+#ifndef BAKE_LAYOUT_H
+#define BAKE_LAYOUT_H
+
+#include "core.h"
+#include "topology.h"
+
+typedef struct bake_layout_desc {
+    const float *uv;        /* the mesh UV set charts start from (2 floats per vertex), or NULL:
+                               every chart is grown from the surface */
+    uint32_t texture_size;  /* the hair texture's side; gutters are texels of it (0 = 2048) */
+    double gutter_texels;   /* G: the least gap between charts and to the border (0 = 4) */
+    const uint8_t *skip;    /* triangle_count bytes, non-zero: left out (bad index, NaN
+                               position); may be NULL */
+} bake_layout_desc;
+
+typedef struct bake_layout {
+    uint32_t triangle_count;
+    float *corner_uv;         /* 6 * triangle_count: fur UV of corner k of triangle t at
+                                 [6t + 2k], [6t + 2k + 1], inside [0,1]; 0 for skipped */
+    uint32_t *triangle_chart; /* triangle_count: chart of each triangle, UINT32_MAX if skipped */
+    uint32_t chart_count;
+    uint32_t charts_from_uv;  /* charts taken from the mesh's UVs (after cutting) */
+    uint32_t charts_grown;    /* charts grown from the surface */
+    double efficiency;        /* sum of the charts' UV areas / the square's area (1) */
+    double scale;             /* UV units per world unit, the same for every chart */
+} bake_layout;
+
+/* Builds the layout of mesh over its welded topology (weld, edges: as validation
+ * built them). BAKE_ERR_ARGUMENT for a NULL argument, BAKE_ERR_NOMEM, and
+ * BAKE_ERR_DATA when no triangle has world area (nothing to lay out). */
+bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
+                              const bake_layout_desc *desc, bake_layout *out, bake_error *err);
+
+/* Applies a layout to mesh: vertices whose corners got different fur UVs are split
+ * (every attribute copied: normals, tangents, UV sets, joints, weights), the
+ * indices rewritten, and the fur UVs appended as a new UV set, its index in
+ * *fur_uv_set. *split_src (bake_malloc'ed; NULL when nothing split) gets the
+ * source vertex of each appended vertex, *split_count their number, for
+ * bake_weld_extend. BAKE_ERR_UNSUPPORTED when the mesh already has
+ * BAKE_MAX_UV_SETS sets. */
+bake_result bake_layout_apply(bake_mesh *mesh, const bake_layout *layout, uint32_t *fur_uv_set,
+                              uint32_t **split_src, uint32_t *split_count, bake_error *err);
+
+void bake_layout_free(bake_layout *layout);
+
+#endif
