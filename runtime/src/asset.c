@@ -94,9 +94,11 @@ static void upload(furrt_asset *a, const fur_view *v)
 {
     const fur_params *p = v->params;
     uint64_t nv = p->vertex_count;
-    glGenBuffers(FURRT_ASSET_BUFFERS, a->buffers);
+    /* The joint and weight buffers and the skinning vertex array: skinned assets only. */
+    int skinned = v->vertex_joints != NULL;
+    glGenBuffers(skinned ? FURRT_ASSET_BUFFERS : FURRT_BUF_JOINTS, a->buffers);
     glGenTextures(FURRT_ASSET_TEXTURES, a->textures);
-    glGenVertexArrays(FURRT_ASSET_VAOS, a->vaos);
+    glGenVertexArrays(skinned ? FURRT_ASSET_VAOS : FURRT_VAO_SKIN, a->vaos);
 
     glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
     upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_POS], 12 * nv, v->positions);
@@ -129,10 +131,33 @@ static void upload(furrt_asset *a, const fur_view *v)
     buffer_texture(a->textures[FURRT_TEX_TAN], GL_RGBA32F, a->buffers[FURRT_BUF_TAN]);
     buffer_texture(a->textures[FURRT_TEX_FINU], GL_RGBA32UI, a->buffers[FURRT_BUF_FINS]);
     buffer_texture(a->textures[FURRT_TEX_FINF], GL_RGBA32F, a->buffers[FURRT_BUF_FINS]);
+    buffer_texture(a->textures[FURRT_TEX_TIDX], GL_R32UI, a->buffers[FURRT_BUF_IDX]);
     glBindTexture(GL_TEXTURE_BUFFER, 0);
     /* Core profiles draw only with a vertex array bound: the fins' has no attributes. */
     glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
     glBindVertexArray(0);
+
+    /* Skinned assets: the skinning pass (skin.c) reads the rest pose with its joints (u16 x 4,
+     * as integers) and weights (f32 x 4) from a vertex array of its own. */
+    if (skinned) {
+        glBindVertexArray(a->vaos[FURRT_VAO_SKIN]);
+        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_POS]);
+        glVertexAttribPointer(FURRT_ATTR_POS, 3, GL_FLOAT, GL_FALSE, 12, NULL);
+        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_NRM]);
+        glVertexAttribPointer(FURRT_ATTR_NRM, 3, GL_FLOAT, GL_FALSE, 12, NULL);
+        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_TAN]);
+        glVertexAttribPointer(FURRT_ATTR_TAN, 4, GL_FLOAT, GL_FALSE, 16, NULL);
+        upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_JOINTS], 8 * nv, v->vertex_joints);
+        glVertexAttribIPointer(FURRT_ATTR_JOINTS, 4, GL_UNSIGNED_SHORT, 8, NULL);
+        upload_buffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_WEIGHTS], 16 * nv, v->vertex_weights);
+        glVertexAttribPointer(FURRT_ATTR_WEIGHTS, 4, GL_FLOAT, GL_FALSE, 16, NULL);
+        const GLuint attrs[] = {FURRT_ATTR_POS, FURRT_ATTR_NRM, FURRT_ATTR_TAN, FURRT_ATTR_JOINTS,
+                                FURRT_ATTR_WEIGHTS};
+        for (size_t i = 0; i < sizeof attrs / sizeof attrs[0]; i++)
+            glEnableVertexAttribArray(attrs[i]);
+        glBindVertexArray(0);
+        glBindBuffer(GL_ARRAY_BUFFER, 0);
+    }
 
     unpack_state us;
     unpack_save_and_reset(&us);
@@ -187,6 +212,7 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     }
     uint64_t texels = 3ull * p->vertex_count > 4ull * p->fin_count ? 3ull * p->vertex_count
                                                                        : 4ull * p->fin_count;
+    texels = texels > 3ull * p->triangle_count ? texels : 3ull * p->triangle_count;
     /* One draw covers all fins: its vertex count must fit a GLsizei. */
     uint64_t fin_vertices = (uint64_t)p->fin_count * (2ull * p->fin_segments + 4);
     if (texels > (uint64_t)rt->max_texture_buffer_texels || fin_vertices > 0x7FFFFFFFull) {
@@ -225,6 +251,7 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     info->hair_size[1] = v->hair.height;
     info->base_size[0] = v->base.width;
     info->base_size[1] = v->base.height;
+    info->joint_count = v->vertex_joints ? v->joint_count : 0;
     a->index_count = 3 * p->triangle_count;
     furrt_result cr = furrt__build_fin_clusters(rt, a, v);
     GLenum e = furrt__gl_error();
@@ -263,6 +290,7 @@ void furrt_asset_destroy(furrt *rt, furrt_asset *a)
         return;
     }
     furrt__destroy_motions(rt, a);
+    furrt__destroy_skins(rt, a);
     if (a->prev)
         a->prev->next = a->next;
     else

@@ -63,6 +63,9 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     if (motion && (motion->rt != rt || motion->asset != a))
         return furrt__fail(&rt->logger, NULL, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
                            "furrt_draw: the motion state was made for another asset");
+    if (d->skin && (d->skin->rt != rt || d->skin->asset != a))
+        return furrt__fail(&rt->logger, NULL, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
+                           "furrt_draw: the skin was made for another asset");
     GLenum pending = furrt__gl_error();
     if (pending != GL_NO_ERROR)
         furrt__log(&rt->logger, FURRT_LOG_WARNING, FURRT_LOGID_GL_ERROR,
@@ -168,6 +171,11 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         u.motion[0] = cbrtf(fabsf(glm_mat3_det(m3))) * length;
         u.motion[1] = motion->curvature > 0.0f ? motion->curvature : 2.0f;
     }
+    /* Deformed vertices (a skin's, or the motion state's own): the fins recompute their faces'
+     * normals from them (fin_vs). */
+    const furrt_vertices *dv = furrt__deformed(d->skin, motion);
+    int deformed = dv != NULL;
+    u.motion[2] = deformed ? 1.0f : 0.0f;
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, rt->ubo);
     glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof u, &u);
 
@@ -179,18 +187,20 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         [FURRT_TEX_TAN] = {FURRT_UNIT_TAN, GL_TEXTURE_BUFFER},
         [FURRT_TEX_FINU] = {FURRT_UNIT_FINU, GL_TEXTURE_BUFFER},
         [FURRT_TEX_FINF] = {FURRT_UNIT_FINF, GL_TEXTURE_BUFFER},
+        [FURRT_TEX_TIDX] = {FURRT_UNIT_TIDX, GL_TEXTURE_BUFFER},
     };
     int fins = !d->disable_fins && a->info.fin_count > 0 && length > 0.0f;
     int shells_on = !d->disable_shells && length > 0.0f;
-    /* The buffer textures feed only the fins. */
-    int ntex = fins ? FURRT_ASSET_TEXTURES : FURRT_TEX_BASE + 1;
-    int deformed = motion && motion->deformed;
+    /* The buffer textures feed only the fins; the triangles only deformed ones. */
+    int ntex = !fins ? FURRT_TEX_BASE + 1 : deformed ? FURRT_ASSET_TEXTURES : FURRT_TEX_TIDX;
     for (int i = 0; i < ntex; i++) {
         GLuint tex = a->textures[i];
         if (deformed && i == FURRT_TEX_POS)
-            tex = motion->tex[FURRT_MTEX_VPOS];
+            tex = dv->tex_pos;
         if (deformed && i == FURRT_TEX_NRM)
-            tex = motion->tex[FURRT_MTEX_VNRM];
+            tex = dv->tex_nrm;
+        if (deformed && i == FURRT_TEX_TAN && dv->tex_tan)
+            tex = dv->tex_tan;
         glActiveTexture(GL_TEXTURE0 + units[i][0]);
         glBindTexture(units[i][1], tex);
     }
@@ -201,7 +211,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         glBindTexture(GL_TEXTURE_2D, motion->tex[FURRT_MTEX_DISP]);
     }
     glActiveTexture(GL_TEXTURE0);
-    GLuint mesh_vao = motion ? furrt__motion_vao(motion) : a->vaos[FURRT_VAO_MESH];
+    GLuint mesh_vao = deformed ? dv->vao : a->vaos[FURRT_VAO_MESH];
 
     uint32_t calls = 0;
     glEnable(GL_DEPTH_TEST);

@@ -74,7 +74,8 @@ void furrt__fin_record(const fur_view *v, uint32_t i, furrt_fin_record *r)
     const fur_fin *f = &v->fins[i];
     const fur_edge *e = &v->edges[f->edge];
     memset(r, 0, sizeof *r);
-    r->edge = f->edge;
+    r->face0 = e->f0;
+    r->face1 = e->f1 != FUR_NO_FACE ? e->f1 : e->f0;
     r->va = f->va;
     r->vb = f->vb;
     r->flags = f->flags;

@@ -14,14 +14,17 @@ enum {
     FURRT_UNIT_POS = 2, /* buffer texture over VPOS, R32F: 3 texels per vertex */
     FURRT_UNIT_NRM = 3, /* buffer texture over VNRM, R32F */
     FURRT_UNIT_TAN = 4, /* buffer texture over VTAN, RGBA32F */
-    FURRT_UNIT_FINU = 5, /* buffer texture over the fin records, RGBA32UI: texel 4i = edge, va, vb, flags */
+    FURRT_UNIT_FINU = 5, /* buffer texture over the fin records, RGBA32UI: texel 4i = face0, va, vb,
+                            flags; 4i+2 .w = face1 */
     FURRT_UNIT_FINF = 6, /* the same, RGBA32F: texels 4i+1..3 = n0|len, n1|-, uva|uvb (furrt_fin_record) */
     FURRT_UNIT_MSTATE = 7, /* motion: hair state (a, b, va, vb) */
-    FURRT_UNIT_MDISP = 8   /* motion: world displacement per hair length, energy */
+    FURRT_UNIT_MDISP = 8,  /* motion: world displacement per hair length, energy */
+    FURRT_UNIT_TIDX = 9    /* buffer texture over TIDX, R32UI: deformed fins' face normals */
 };
 
-/* Vertex attribute locations of the mesh programs. */
-enum { FURRT_ATTR_POS = 0, FURRT_ATTR_NRM = 1, FURRT_ATTR_TAN = 2, FURRT_ATTR_UV = 3 };
+/* Vertex attribute locations of the mesh programs (and the skinning pass's joints, weights). */
+enum { FURRT_ATTR_POS = 0, FURRT_ATTR_NRM = 1, FURRT_ATTR_TAN = 2, FURRT_ATTR_UV = 3,
+       FURRT_ATTR_JOINTS = 4, FURRT_ATTR_WEIGHTS = 5 };
 
 enum {
     FURRT_PROG_BASE,
@@ -32,6 +35,7 @@ enum {
     FURRT_PROG_MPOS,    /* motion: the UV-space position pass */
     FURRT_PROG_MDILATE, /* motion: gutter dilation */
     FURRT_PROG_MUPDATE, /* motion: the hair update */
+    FURRT_PROG_SKIN,    /* skinning: linear blend skinning into transform feedback */
     FURRT_PROG_COUNT
 };
 
@@ -50,11 +54,13 @@ typedef struct furrt_frame_ubo {
     float motion[4];         /* x hair length (world units), y curvature exponent */
 } furrt_frame_ubo;
 
-enum { FURRT_ASSET_BUFFERS = 6, FURRT_ASSET_TEXTURES = 7, FURRT_ASSET_VAOS = 2 };
-enum { FURRT_BUF_POS, FURRT_BUF_NRM, FURRT_BUF_TAN, FURRT_BUF_UV, FURRT_BUF_IDX, FURRT_BUF_FINS };
+enum { FURRT_ASSET_BUFFERS = 8, FURRT_ASSET_TEXTURES = 8, FURRT_ASSET_VAOS = 3 };
+enum { FURRT_BUF_POS, FURRT_BUF_NRM, FURRT_BUF_TAN, FURRT_BUF_UV, FURRT_BUF_IDX, FURRT_BUF_FINS,
+       FURRT_BUF_JOINTS, FURRT_BUF_WEIGHTS /* skinned assets only (0 otherwise) */ };
 enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_TAN, FURRT_TEX_FINU,
-       FURRT_TEX_FINF };
-enum { FURRT_VAO_MESH, FURRT_VAO_FINS /* no attributes: fins come from gl_VertexID */ };
+       FURRT_TEX_FINF, FURRT_TEX_TIDX };
+enum { FURRT_VAO_MESH, FURRT_VAO_FINS /* no attributes: fins come from gl_VertexID */,
+       FURRT_VAO_SKIN /* skinned assets: rest pose, joints and weights for the skinning pass */ };
 
 /* Fin clusters (fins.c): consecutive FINS records culled together on the CPU per frame. */
 #define FURRT_FIN_CLUSTER 8u
@@ -79,6 +85,36 @@ struct furrt_asset {
     GLsizei *run_count;
 };
 
+/* vertices.c: a drawn instance's own vertex positions, normals and (skins) tangents, in a
+ * vertex array with the asset's other streams (UVs, triangles), and buffer textures over
+ * them for the fins: what a motion state's furrt_motion_set_vertices and a skin write into,
+ * and what draws and position passes then read instead of the asset's. */
+typedef struct furrt_vertices {
+    GLuint vbo_pos, vbo_nrm, vbo_tan; /* vbo_tan 0: the asset's tangents */
+    GLuint vao;
+    GLuint tex_pos, tex_nrm, tex_tan; /* buffer textures: R32F, R32F, RGBA32F (tex_tan 0: the
+                                         asset's) */
+} furrt_vertices;
+/* Makes the buffers (normals, and tangents when own_tangents, start as the asset's copies;
+ * positions undefined) and the vertex array; restores the bindings it changes. */
+void furrt__vertices_make(furrt_vertices *v, const furrt_asset *a, int own_tangents);
+void furrt__vertices_release(furrt_vertices *v);
+
+/* skin.c: a drawn instance's skinned vertices (furrt.h "skinning"). */
+struct furrt_skin {
+    furrt *rt;
+    const furrt_asset *asset;
+    furrt_skin *prev, *next; /* the runtime's list of live skins */
+    furrt_vertices verts;
+    GLuint joints_buf, joints_tex; /* the matrices: a buffer texture, RGBA32F, 4 texels per joint */
+};
+/* skin.c: destroys the skins of asset (all of them when asset is NULL). */
+void furrt__destroy_skins(furrt *rt, const furrt_asset *asset);
+
+/* The vertices a draw or a position pass reads: the skin's, else the motion state's own
+ * (furrt_motion_set_vertices), else NULL (the asset's). */
+const furrt_vertices *furrt__deformed(const furrt_skin *skin, const furrt_motion *motion);
+
 /* motion.c: a drawn instance's motion state (furrt.h "motion"). */
 enum {
     FURRT_MTEX_RAW_POS, FURRT_MTEX_RAW_TU, FURRT_MTEX_RAW_TV, /* the position pass, undilated */
@@ -87,7 +123,6 @@ enum {
     FURRT_MTEX_TV0, FURRT_MTEX_TV1,                            /* and the last (dP/dv alike) */
     FURRT_MTEX_STATE0, FURRT_MTEX_STATE1,                      /* hair state, ping-pong */
     FURRT_MTEX_DISP,                                           /* world displacement, energy */
-    FURRT_MTEX_VPOS, FURRT_MTEX_VNRM,                          /* buffer textures, deformed */
     FURRT_MTEX_COUNT
 };
 enum { FURRT_MFBO_RAW, FURRT_MFBO_DILATE, FURRT_MFBO_UPDATE, FURRT_MFBO_COUNT };
@@ -99,10 +134,10 @@ struct furrt_motion {
     uint32_t res, dilate;
     GLuint tex[FURRT_MTEX_COUNT];
     GLuint fbo[FURRT_MFBO_COUNT];
-    GLuint vbo_pos, vbo_nrm; /* deformed vertices (made on the first furrt_motion_set_vertices) */
-    GLuint vao_mesh;         /* the asset's streams with the deformed positions and normals */
+    furrt_vertices verts;    /* deformed vertices (made on the first furrt_motion_set_vertices) */
     GLuint vao_empty;        /* full-screen passes */
-    int deformed;
+    int deformed;            /* verts are in effect */
+    int skinned;             /* the last step's position pass read a skin's vertices */
     int ring;                /* slot (0..2) of the newest position frame */
     int history;             /* position frames known, 0..3 */
     int basis;               /* 0 or 1: which TU/TV pair holds this frame's basis */
@@ -125,6 +160,7 @@ struct furrt {
     GLint max_texture_size, max_texture_buffer_texels;
     furrt_asset *assets;
     furrt_motion *motions;
+    furrt_skin *skins;
 };
 
 void *furrt__alloc(const furrt_allocator *a, size_t size);
@@ -156,13 +192,16 @@ GLenum furrt__gl_error(void);
 const char *furrt__gl_error_name(GLenum e);
 
 /* fins.c */
-/* What the fin vertex shader reads per fin (4 texels of 16 bytes): the FINS entry, and what
- * FORMAT.md "FINS entries" derives from EDGE, TIDX, VPOS, VNRM and VUVF: the unit normals of
- * the edge's faces (n1 = n0 on a boundary), the edge's length and the fur UVs of va and vb. */
+/* What the fin vertex shader reads per fin (4 texels of 16 bytes): the FINS entry's vertices
+ * and flags, the edge's two faces (face1 = face0 on a boundary: a deformed mesh's fins
+ * recompute their normals from them), and what FORMAT.md "FINS entries" derives from EDGE,
+ * TIDX, VPOS, VNRM and VUVF: the unit normals of the edge's faces (n1 = n0 on a boundary),
+ * the edge's length and the fur UVs of va and vb. */
 typedef struct furrt_fin_record {
-    uint32_t edge, va, vb, flags;
+    uint32_t face0, va, vb, flags;
     float n0[3], length;
-    float n1[3], pad; /* pad: 0 */
+    float n1[3];
+    uint32_t face1;
     float uva[2], uvb[2];
 } furrt_fin_record;
 _Static_assert(sizeof(furrt_fin_record) == 64, "a fin record is 4 texels of 16 bytes");
@@ -180,8 +219,6 @@ uint32_t furrt__select_fins(const furrt_asset *a, const float model[16], const f
 
 /* motion.c: destroys the motion states of asset (all of them when asset is NULL). */
 void furrt__destroy_motions(furrt *rt, const furrt_asset *asset);
-/* The vertex array a motion state's passes and draws use (its deformed vertices or the asset's). */
-GLuint furrt__motion_vao(const furrt_motion *m);
 
 /* shaders.c: builds the three programs into rt->programs (once, in furrt_create). */
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err);

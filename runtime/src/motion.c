@@ -61,20 +61,13 @@ static void clear_state(furrt_motion *m)
     memset(m->omega_prev, 0, sizeof m->omega_prev);
 }
 
-/* The vertex array the position pass and the draws use: the asset's, or one over the
- * deformed vertices (with the asset's tangents, UVs and triangles). */
-GLuint furrt__motion_vao(const furrt_motion *m)
-{
-    return m->deformed ? m->vao_mesh : m->asset->vaos[FURRT_VAO_MESH];
-}
-
 static void release(furrt_motion *m)
 {
     glDeleteTextures(FURRT_MTEX_COUNT, m->tex);
     glDeleteFramebuffers(FURRT_MFBO_COUNT, m->fbo);
-    GLuint bufs[2] = {m->vbo_pos, m->vbo_nrm}, vaos[2] = {m->vao_mesh, m->vao_empty};
-    glDeleteBuffers(2, bufs);
-    glDeleteVertexArrays(2, vaos);
+    glDeleteVertexArrays(1, &m->vao_empty);
+    if (m->verts.vao)
+        furrt__vertices_release(&m->verts);
 }
 
 furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
@@ -113,7 +106,7 @@ furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
     glGenTextures(FURRT_MTEX_COUNT, m->tex);
     glGenFramebuffers(FURRT_MFBO_COUNT, m->fbo);
     glGenVertexArrays(1, &m->vao_empty);
-    for (int i = 0; i < FURRT_MTEX_VPOS; i++)
+    for (int i = 0; i < FURRT_MTEX_COUNT; i++)
         float_texture(m->tex[i], res);
     glBindTexture(GL_TEXTURE_2D, 0);
     /* RGBA32F is colour-renderable in GL 3.3 core; check all three layouts anyway. */
@@ -143,7 +136,7 @@ furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
     rt->motions = m;
     furrt__log(&rt->logger, FURRT_LOG_INFO, FURRT_LOGID_MOTION_CREATED,
                "motion state: %ux%u texels, dilation %u, %.1f MiB of float textures", res, res,
-               dil, (double)FURRT_MTEX_VPOS * 16.0 * res * res / (1024.0 * 1024.0));
+               dil, (double)FURRT_MTEX_COUNT * 16.0 * res * res / (1024.0 * 1024.0));
     *out = m;
     return FURRT_OK;
 }
@@ -217,47 +210,16 @@ furrt_result furrt_motion_set_vertices(furrt *rt, furrt_motion *m, const float *
                            "furrt_motion_set_vertices: %u vertices given, the asset has %u",
                            vertex_count, a->info.vertex_count);
     GLsizeiptr bytes = (GLsizeiptr)12 * (GLsizeiptr)vertex_count;
-    GLint old_vao = 0, old_buf = 0;
-    glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &old_vao);
+    GLint old_buf = 0;
     glGetIntegerv(GL_ARRAY_BUFFER_BINDING, &old_buf);
-    if (!m->vao_mesh) {
-        /* First use: the instance's own position and normal buffers (the normals start as
-         * the asset's), in a vertex array with the asset's other streams. */
-        glGenBuffers(1, &m->vbo_pos);
-        glGenBuffers(1, &m->vbo_nrm);
-        glGenVertexArrays(1, &m->vao_mesh);
-        glBindBuffer(GL_COPY_READ_BUFFER, a->buffers[FURRT_BUF_NRM]);
-        glBindBuffer(GL_COPY_WRITE_BUFFER, m->vbo_nrm);
-        glBufferData(GL_COPY_WRITE_BUFFER, bytes, NULL, GL_DYNAMIC_DRAW);
-        glCopyBufferSubData(GL_COPY_READ_BUFFER, GL_COPY_WRITE_BUFFER, 0, 0, bytes);
-        glBindBuffer(GL_ARRAY_BUFFER, m->vbo_pos);
-        glBufferData(GL_ARRAY_BUFFER, bytes, NULL, GL_DYNAMIC_DRAW);
-        glBindVertexArray(m->vao_mesh);
-        glBindBuffer(GL_ARRAY_BUFFER, m->vbo_pos);
-        glVertexAttribPointer(FURRT_ATTR_POS, 3, GL_FLOAT, GL_FALSE, 12, NULL);
-        glBindBuffer(GL_ARRAY_BUFFER, m->vbo_nrm);
-        glVertexAttribPointer(FURRT_ATTR_NRM, 3, GL_FLOAT, GL_FALSE, 12, NULL);
-        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_TAN]);
-        glVertexAttribPointer(FURRT_ATTR_TAN, 4, GL_FLOAT, GL_FALSE, 16, NULL);
-        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_UV]);
-        glVertexAttribPointer(FURRT_ATTR_UV, 2, GL_FLOAT, GL_FALSE, 8, NULL);
-        for (GLuint i = 0; i < 4; i++)
-            glEnableVertexAttribArray(i);
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, a->buffers[FURRT_BUF_IDX]);
-        glBindVertexArray((GLuint)old_vao);
-        /* The fins read positions and normals through buffer textures (fin_vs). */
-        glBindTexture(GL_TEXTURE_BUFFER, m->tex[FURRT_MTEX_VPOS]);
-        glTexBuffer(GL_TEXTURE_BUFFER, GL_R32F, m->vbo_pos);
-        glBindTexture(GL_TEXTURE_BUFFER, m->tex[FURRT_MTEX_VNRM]);
-        glTexBuffer(GL_TEXTURE_BUFFER, GL_R32F, m->vbo_nrm);
-        glBindTexture(GL_TEXTURE_BUFFER, 0);
-        glBindBuffer(GL_COPY_READ_BUFFER, 0);
-        glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
-    }
-    glBindBuffer(GL_ARRAY_BUFFER, m->vbo_pos);
+    /* First use: the instance's own position and normal buffers (the normals start as the
+     * asset's), with the asset's tangents. */
+    if (!m->verts.vao)
+        furrt__vertices_make(&m->verts, a, 0);
+    glBindBuffer(GL_ARRAY_BUFFER, m->verts.vbo_pos);
     glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, positions);
     if (normals) {
-        glBindBuffer(GL_ARRAY_BUFFER, m->vbo_nrm);
+        glBindBuffer(GL_ARRAY_BUFFER, m->verts.vbo_nrm);
         glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, normals);
     }
     glBindBuffer(GL_ARRAY_BUFFER, (GLuint)old_buf);
@@ -328,6 +290,9 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
                            "furrt_motion_step: dt %g must be a positive number of seconds",
                            (double)d->dt);
     const furrt_motion_params *p = &d->params;
+    if (d->skin && (d->skin->rt != rt || d->skin->asset != m->asset))
+        return furrt__fail(&rt->logger, err, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
+                           "furrt_motion_step: the skin was made for another asset");
     if ((unsigned)p->model > FURRT_MOTION_REPORT)
         return furrt__fail(&rt->logger, err, FURRT_ERR_ARGUMENT, FURRT_LOGID_ARGUMENT,
                            "furrt_motion_step: unknown motion model %d", (int)p->model);
@@ -414,7 +379,9 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     glUseProgram(prog);
     glUniformMatrix4fv(loc(prog, "u_mmodel"), 1, GL_FALSE, model);
     glUniform1f(loc(prog, "u_res"), (float)m->res);
-    glBindVertexArray(furrt__motion_vao(m));
+    const furrt_vertices *dv = furrt__deformed(d->skin, m);
+    glBindVertexArray(dv ? dv->vao : m->asset->vaos[FURRT_VAO_MESH]);
+    m->skinned = d->skin != NULL;
     glDrawElements(GL_TRIANGLES, (GLsizei)m->asset->index_count, GL_UNSIGNED_INT, NULL);
 
     /* 2. dilation, into the next ring slot and the bases */
@@ -511,7 +478,7 @@ void furrt_motion_get_info(const furrt_motion *m, furrt_motion_info *info)
     info->damping = m->damping;
     info->bend_limit = m->bend_limit;
     info->curvature = m->curvature;
-    info->deformed = m->deformed != 0;
+    info->deformed = m->deformed != 0 || m->skinned != 0;
 }
 
 furrt_result furrt_motion_read(furrt *rt, const furrt_motion *m, furrt_motion_channel channel,

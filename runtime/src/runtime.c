@@ -20,7 +20,7 @@ const char *furrt_log_id_name(furrt_log_id id)
         "NONE",         "CONTEXT",       "SHADER_COMPILE", "PROGRAM_LINK",
         "ASSET_OPEN",   "ASSET_LIMIT",   "GL_ERROR",       "PARAM_CLAMPED",
         "ASSETS_ALIVE", "ALLOC",         "ASSET_LOADED",   "ARGUMENT",
-        "MOTION_ALIVE", "MOTION_CREATED", "FRAMEBUFFER",
+        "MOTION_ALIVE", "MOTION_CREATED", "FRAMEBUFFER", "SKIN_ALIVE",
     };
     return (unsigned)id < FURRT_LOGID_COUNT_ ? names[id] : "UNKNOWN";
 }
@@ -184,6 +184,7 @@ void furrt_destroy(furrt *rt)
     if (!rt)
         return;
     furrt__destroy_motions(rt, NULL);
+    furrt__destroy_skins(rt, NULL);
     if (rt->assets) {
         uint32_t n = 0;
         for (furrt_asset *a = rt->assets; a; a = a->next)
@@ -219,6 +220,16 @@ uint32_t furrt_enumerate_gl_objects(const furrt *rt,
                 fn(user_data, (kind), (name));  \
         }                                       \
     } while (0)
+#define FURRT_EMIT_VERTICES(v)                               \
+    do {                                                     \
+        FURRT_EMIT(FURRT_GL_BUFFER, (v)->vbo_pos);           \
+        FURRT_EMIT(FURRT_GL_BUFFER, (v)->vbo_nrm);           \
+        FURRT_EMIT(FURRT_GL_BUFFER, (v)->vbo_tan);           \
+        FURRT_EMIT(FURRT_GL_TEXTURE, (v)->tex_pos);          \
+        FURRT_EMIT(FURRT_GL_TEXTURE, (v)->tex_nrm);          \
+        FURRT_EMIT(FURRT_GL_TEXTURE, (v)->tex_tan);          \
+        FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, (v)->vao);         \
+    } while (0)
     for (int i = 0; i < FURRT_PROG_COUNT; i++)
         FURRT_EMIT(FURRT_GL_PROGRAM, rt->programs[i]);
     FURRT_EMIT(FURRT_GL_BUFFER, rt->ubo);
@@ -235,11 +246,15 @@ uint32_t furrt_enumerate_gl_objects(const furrt *rt,
             FURRT_EMIT(FURRT_GL_TEXTURE, m->tex[i]);
         for (int i = 0; i < FURRT_MFBO_COUNT; i++)
             FURRT_EMIT(FURRT_GL_FRAMEBUFFER, m->fbo[i]);
-        FURRT_EMIT(FURRT_GL_BUFFER, m->vbo_pos);
-        FURRT_EMIT(FURRT_GL_BUFFER, m->vbo_nrm);
-        FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, m->vao_mesh);
+        FURRT_EMIT_VERTICES(&m->verts);
         FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, m->vao_empty);
     }
+    for (const furrt_skin *k = rt->skins; k; k = k->next) {
+        FURRT_EMIT_VERTICES(&k->verts);
+        FURRT_EMIT(FURRT_GL_BUFFER, k->joints_buf);
+        FURRT_EMIT(FURRT_GL_TEXTURE, k->joints_tex);
+    }
+#undef FURRT_EMIT_VERTICES
 #undef FURRT_EMIT
     return n;
 }

@@ -19,7 +19,7 @@ static const char common_src[] =
     "    vec4 u_tint;        /* rgb, w root shade */\n"
     "    vec4 u_spec;        /* x exponent, y shift, z taper, w hair length */\n"
     "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments, w band in radii */\n"
-    "    vec4 u_motion;      /* x hair length (world), y curvature exponent k */\n"
+    "    vec4 u_motion;      /* x hair length (world), y curvature exponent k, z 1: deformed */\n"
     "};\n"
     "vec3 fur_view_vec(vec3 wpos) {\n"
     "    return u_eye.w > 0.5 ? u_view_dir.xyz : normalize(u_eye.xyz - wpos);\n"
@@ -145,11 +145,12 @@ static const char shell_fs[] =
 #define FURRT_STR(x) FURRT_STR_(x)
 static const char fin_vs[] =
     "#define FURRT_FIN_MIN_DIHEDRAL " FURRT_STR(FURRT_FIN_MIN_DIHEDRAL) "\n"
-    "uniform usamplerBuffer u_finu; /* per fin: edge, va, vb, flags */\n"
+    "uniform usamplerBuffer u_finu; /* per fin: face0, va, vb, flags; texel 2 .w: face1 */\n"
     "uniform samplerBuffer u_finf;  /* per fin, texels 1..3: n0|length, n1|-, uva|uvb */\n"
     "uniform samplerBuffer u_pos;\n"
     "uniform samplerBuffer u_nrm;\n"
     "uniform samplerBuffer u_tan;\n"
+    "uniform usamplerBuffer u_tidx; /* the triangles (deformed meshes) */\n"
     "out vec2 v_st;\n"
     "flat out vec4 v_uvab;\n"
     "flat out vec2 v_band;\n"
@@ -159,6 +160,15 @@ static const char fin_vs[] =
     "vec3 fetch3(samplerBuffer b, uint v) {\n"
     "    int i = int(v) * 3;\n"
     "    return vec3(texelFetch(b, i).r, texelFetch(b, i + 1).r, texelFetch(b, i + 2).r);\n"
+    "}\n"
+    "/* A face's unit normal from the (deformed) vertices; the baked one if it has no area. */\n"
+    "vec3 face_normal(uint f, vec3 baked) {\n"
+    "    int i = 3 * int(f);\n"
+    "    vec3 a = fetch3(u_pos, texelFetch(u_tidx, i).r);\n"
+    "    vec3 b = fetch3(u_pos, texelFetch(u_tidx, i + 1).r);\n"
+    "    vec3 c = fetch3(u_pos, texelFetch(u_tidx, i + 2).r);\n"
+    "    vec3 n = cross(b - a, c - a);\n"
+    "    return dot(n, n) > 0.0 ? normalize(n) : baked;\n"
     "}\n"
     "void main() {\n"
     "    int segments = int(u_shells.z);\n"
@@ -171,6 +181,10 @@ static const char fin_vs[] =
     "    vec4 n0 = texelFetch(u_finf, 4 * fin + 1);\n"
     "    vec4 n1 = texelFetch(u_finf, 4 * fin + 2);\n"
     "    vec4 uvab = texelFetch(u_finf, 4 * fin + 3);\n"
+    "    if (u_motion.z > 0.5) { /* deformed: the faces' normals now, not the baked ones */\n"
+    "        n0.xyz = face_normal(rec.x, n0.xyz);\n"
+    "        n1.xyz = face_normal(texelFetch(u_finu, 4 * fin + 2).w, n1.xyz);\n"
+    "    }\n"
     "    vec3 pa = fetch3(u_pos, rec.y);\n"
     "    vec3 pb = fetch3(u_pos, rec.z);\n"
     "    vec3 mid = (u_model * vec4(0.5 * (pa + pb), 1.0)).xyz;\n"
@@ -448,8 +462,45 @@ static const char mupdate_fs[] =
     "    o_disp = vec4(sw, energy);\n"
     "}\n";
 
+/* --- skinning (skin.c; furrt.h "skinning") ----------------------------------------- */
+
+/* Linear blend skinning, one vertex per invocation, captured by transform feedback (no
+ * fragment stage: rasterisation is off). M = the weighted sum of the vertex's joint
+ * matrices; normals go through cof(M), which is det(M) M^-T: the cross products of M's
+ * columns, right for any invertible M (non-uniform scale, mirroring) and free of a
+ * per-vertex inverse; the tangent's w (handedness) is kept. */
+static const char skin_vs[] =
+    "layout(location = 0) in vec3 a_pos;\n"
+    "layout(location = 1) in vec3 a_nrm;\n"
+    "layout(location = 2) in vec4 a_tan;\n"
+    "layout(location = 4) in uvec4 a_joints;\n"
+    "layout(location = 5) in vec4 a_weights;\n"
+    "uniform samplerBuffer u_joints; /* 4 texels (columns) per joint */\n"
+    "out vec3 o_pos;\n"
+    "out vec3 o_nrm;\n"
+    "out vec4 o_tan;\n"
+    "mat4 joint(uint j) {\n"
+    "    int i = 4 * int(j);\n"
+    "    return mat4(texelFetch(u_joints, i), texelFetch(u_joints, i + 1),\n"
+    "                texelFetch(u_joints, i + 2), texelFetch(u_joints, i + 3));\n"
+    "}\n"
+    "void main() {\n"
+    "    mat4 m = a_weights.x * joint(a_joints.x) + a_weights.y * joint(a_joints.y)\n"
+    "           + a_weights.z * joint(a_joints.z) + a_weights.w * joint(a_joints.w);\n"
+    "    o_pos = (m * vec4(a_pos, 1.0)).xyz;\n"
+    "    mat3 c = mat3(cross(m[1].xyz, m[2].xyz), cross(m[2].xyz, m[0].xyz),\n"
+    "                  cross(m[0].xyz, m[1].xyz));\n"
+    "    vec3 n = c * a_nrm;\n"
+    "    o_nrm = dot(n, n) > 0.0 ? normalize(n) : a_nrm;\n"
+    "    vec3 t = mat3(m) * a_tan.xyz;\n"
+    "    o_tan = vec4(dot(t, t) > 0.0 ? normalize(t) : a_tan.xyz, a_tan.w);\n"
+    "    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);\n"
+    "}\n";
+static const char *const skin_varyings[] = {"o_pos", "o_nrm", "o_tan"};
+
 static const char *const program_names[FURRT_PROG_COUNT] = {
-    "base", "shell", "fin", "motion shell", "motion fin", "position pass", "dilation", "update"};
+    "base", "shell", "fin", "motion shell", "motion fin", "position pass", "dilation", "update",
+    "skinning"};
 
 static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *program,
                       const char *define, const char *body, int with_shading)
@@ -474,28 +525,36 @@ static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *pro
     return s;
 }
 
-/* define goes into both stages; vs_shading: the vertex shader lights (the fins'). */
+/* define goes into both stages; vs_shading: the vertex shader lights (the fins'). fs NULL:
+ * a vertex-only program whose outputs `varyings` (varying_count of them, one buffer each) go
+ * to transform feedback. */
 static furrt_result link(furrt *rt, furrt_error *err, int which, const char *define,
-                         const char *vs, const char *fs, int vs_shading, int fs_shading)
+                         const char *vs, const char *fs, int vs_shading, int fs_shading,
+                         const char *const *varyings, int varying_count)
 {
     const char *name = program_names[which];
     GLuint v = compile(rt, err, GL_VERTEX_SHADER, name, define, vs, vs_shading);
     if (!v)
         return FURRT_ERR_SHADER;
-    GLuint f = compile(rt, err, GL_FRAGMENT_SHADER, name, define, fs, fs_shading);
-    if (!f) {
+    GLuint f = fs ? compile(rt, err, GL_FRAGMENT_SHADER, name, define, fs, fs_shading) : 0;
+    if (fs && !f) {
         glDeleteShader(v);
         return FURRT_ERR_SHADER;
     }
     GLuint p = glCreateProgram();
     glAttachShader(p, v);
-    glAttachShader(p, f);
+    if (f)
+        glAttachShader(p, f);
+    if (varying_count > 0)
+        glTransformFeedbackVaryings(p, varying_count, varyings, GL_SEPARATE_ATTRIBS);
     glLinkProgram(p);
     /* A linked program keeps its code: the shader objects can go now. */
     glDetachShader(p, v);
-    glDetachShader(p, f);
     glDeleteShader(v);
-    glDeleteShader(f);
+    if (f) {
+        glDetachShader(p, f);
+        glDeleteShader(f);
+    }
     GLint ok = GL_FALSE;
     glGetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
@@ -511,12 +570,13 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *def
     static const struct { const char *name; GLint unit; } samplers[] = {
         {"u_hair", FURRT_UNIT_HAIR}, {"u_base", FURRT_UNIT_BASE}, {"u_pos", FURRT_UNIT_POS},
         {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},   {"u_finu", FURRT_UNIT_FINU},
-        {"u_finf", FURRT_UNIT_FINF}, {"u_mstate", FURRT_UNIT_MSTATE},
+        {"u_finf", FURRT_UNIT_FINF}, {"u_mstate", FURRT_UNIT_MSTATE}, {"u_tidx", FURRT_UNIT_TIDX},
         {"u_mdisp", FURRT_UNIT_MDISP},
         /* the motion passes' inputs (motion.c binds them to these units) */
         {"u_rpos", 0}, {"u_rtu", 1}, {"u_rtv", 2},
         {"u_p0", 0}, {"u_p1", 1}, {"u_p2", 2}, {"u_tu", 3}, {"u_tv", 4}, {"u_state", 5},
         {"u_tu1", 6}, {"u_tv1", 7},
+        {"u_joints", 0}, /* skin.c */
     };
     glUseProgram(p);
     for (size_t i = 0; i < sizeof samplers / sizeof samplers[0]; i++) {
@@ -535,6 +595,8 @@ furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
     static const struct {
         const char *define, *vs, *fs;
         int vs_shading, fs_shading;
+        const char *const *varyings;
+        int varying_count;
     } progs[FURRT_PROG_COUNT] = {
         [FURRT_PROG_BASE] = {"#define FUR_BASE 1\n", mesh_vs, base_fs, 0, 1},
         [FURRT_PROG_SHELL] = {"", mesh_vs, shell_fs, 0, 1},
@@ -544,11 +606,12 @@ furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
         [FURRT_PROG_MPOS] = {"", mpos_vs, mpos_fs, 0, 0},
         [FURRT_PROG_MDILATE] = {"", fullscreen_vs, mdilate_fs, 0, 0},
         [FURRT_PROG_MUPDATE] = {"", fullscreen_vs, mupdate_fs, 0, 0},
+        [FURRT_PROG_SKIN] = {"", skin_vs, NULL, 0, 0, skin_varyings, 3},
     };
     furrt_result r = FURRT_OK;
     for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++)
         r = link(rt, err, i, progs[i].define, progs[i].vs, progs[i].fs, progs[i].vs_shading,
-                 progs[i].fs_shading);
+                 progs[i].fs_shading, progs[i].varyings, progs[i].varying_count);
     if (r == FURRT_OK) {
         GLenum e = furrt__gl_error();
         if (e != GL_NO_ERROR)

@@ -16,3 +16,11 @@ target_include_directories(test_runtime_api PRIVATE ${PROJECT_SOURCE_DIR}/runtim
 furbake_test(test_furview SOURCES test_furview.c LIBS PkgConfig::STB_T
              ARGS $<TARGET_FILE:furview> $<TARGET_FILE:furbake>
                   ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview)
+
+# GPU skinning on the shared Fox (skips without ../shared/data).
+furbake_test(test_skin SOURCES test_skin.c ${furview_dir}/offscreen.c
+             LIBS furbake::runtime furbake::formats PkgConfig::EGL_T PkgConfig::STB_T
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_test_skin
+                  ${FURBAKE_DATA_DIR})
+target_include_directories(test_skin PRIVATE ${furview_dir})
+target_include_directories(test_skin SYSTEM PRIVATE ${CGLM_INCLUDE_DIRS})

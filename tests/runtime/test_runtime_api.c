@@ -189,10 +189,11 @@ static void test_every_gl_object_released(void **state)
     furrt *rt = NULL;
     furrt_error err;
     assert_int_equal(furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, &err), FURRT_OK);
-    /* Shaders are deleted once linked: 8 programs (base, shell, fin, the motion variants of
-     * shell and fin, the three motion passes) and 1 uniform buffer remain. */
-    assert_int_equal(created[K_SHADER], 16);
-    assert_int_equal(live_count, 9);
+    /* Shaders are deleted once linked: 9 programs (base, shell, fin, the motion variants of
+     * shell and fin, the three motion passes, the vertex-only skinning pass) and 1 uniform
+     * buffer remain. */
+    assert_int_equal(created[K_SHADER], 17);
+    assert_int_equal(live_count, 10);
     furrt_asset *a = NULL, *b = NULL;
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, &err), FURRT_OK);
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &b, &err), FURRT_OK);
@@ -201,16 +202,17 @@ static void test_every_gl_object_released(void **state)
     assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
     assert_int_equal(harness_render(rt, b, &d, NULL), FURRT_OK);
 
-    /* Per asset: 6 buffers (4 vertex streams, indices, fins), 7 textures (hair, base and
-     * five buffer textures: positions, normals, tangents, fin records twice), 2 vertex arrays. */
-    assert_int_equal(live_count, 9 + 2 * 15);
+    /* Per asset: 6 buffers (4 vertex streams, indices, fins), 8 textures (hair, base and
+     * six buffer textures: positions, normals, tangents, fin records twice, triangles), 2
+     * vertex arrays (an unskinned asset has no joint, weight or skinning objects). */
+    assert_int_equal(live_count, 10 + 2 * 16);
     names before = {0};
     assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
     for (int i = 0; i < before.n; i++)
         assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_TRUE);
 
     furrt_asset_destroy(rt, a);
-    assert_int_equal(live_count, 9 + 15);
+    assert_int_equal(live_count, 10 + 16);
     furrt_destroy(rt); /* b still alive: freed with a warning */
     assert_int_equal(log.count[FURRT_LOGID_ASSETS_ALIVE], 1);
     assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);
@@ -611,7 +613,8 @@ static void test_fin_records_derived(void **state)
         const fur_fin *f = &v->fins[i];
         const fur_edge *e = &v->edges[f->edge];
         const furrt_fin_record *r = &rec[i];
-        assert_int_equal(r->edge, f->edge);
+        assert_int_equal(r->face0, e->f0);
+        assert_int_equal(r->face1, e->f1 == FUR_NO_FACE ? e->f0 : e->f1);
         assert_int_equal(r->va, f->va);
         assert_int_equal(r->vb, f->vb);
         assert_int_equal(r->flags, f->flags);
@@ -639,7 +642,6 @@ static void test_fin_records_derived(void **state)
         worst_len = dl > worst_len ? dl : worst_len;
         assert_true(r->uva[0] == v->fur_uv[2 * f->va] && r->uva[1] == v->fur_uv[2 * f->va + 1]);
         assert_true(r->uvb[0] == v->fur_uv[2 * f->vb] && r->uvb[1] == v->fur_uv[2 * f->vb + 1]);
-        assert_true(r->pad == 0.0f);
     }
     print_message("%u fin records: normals within %.2g, lengths within %.2g (relative)\n", F, worst_n,
                   worst_len);

@@ -43,8 +43,9 @@
  * WHAT IT DOES NOT
  *   Create windows or contexts (it works on the caller's current OpenGL 3.3 core
  *   context), load anything but .fur files, sort transparent objects for you, animate
- *   the object (you hand in its model matrix, or its deformed vertices, each frame), or
- *   collide hair with anything.
+ *   the object on its own (you hand in its model matrix, its deformed vertices, or a skinned
+ *   asset's joint matrices each frame; furrt/clip.h samples the asset's clips into those),
+ *   or collide hair with anything.
  *
  * STEP BY STEP
  *   1. Make an OpenGL 3.3 core context current (libepoxy resolves the entry points).
@@ -59,7 +60,10 @@
  *   5. Per frame: furrt_draw(rt, a, &(furrt_draw_desc){ .model = M, .view = V, .proj = P,
  *      .shell_count = 48, .motion = m }, NULL); every field left 0 takes the default
  *      given beside it.
- *   6. furrt_motion_destroy(rt, m); furrt_asset_destroy(rt, a); furrt_destroy(rt); with the
+ *      Skinned assets (optional), per drawn instance: furrt_skin *k; furrt_skin_create(rt, a,
+ *      &k, &err); per frame, before the step and the draw: furrt_skin_update(rt, k,
+ *      joint_matrices, joint_count, &err), then .skin = k in both descriptors.
+ *   6. furrt_skin_destroy, furrt_motion_destroy(rt, m); furrt_asset_destroy(rt, a); furrt_destroy(rt); with the
  *      context still current: every GL object the runtime made is deleted.
  *
  * ERRORS AND LOGGING
@@ -72,7 +76,7 @@
  * GL STATE
  *   furrt_draw() sets what it needs and leaves: program 0, vertex array 0, blending
  *   off, depth test on with GL_LESS, depth writes on, face culling off, alpha-to-coverage
- *   off, the active texture unit GL_TEXTURE0; texture units 0..8 may hold its textures.
+ *   off, the active texture unit GL_TEXTURE0; texture units 0..9 may hold its textures.
  *   furrt_motion_step() leaves the same, and restores the framebuffer binding, the
  *   viewport and GL_FRAMEBUFFER_SRGB. furrt_asset_load() restores the pixel-unpack state
  *   it changes.
@@ -140,6 +144,8 @@ typedef enum furrt_log_id {
                                         still alive (they are freed with it) */
     FURRT_LOGID_MOTION_CREATED = 13, /* info: a motion state was made (resolution, memory) */
     FURRT_LOGID_FRAMEBUFFER = 14,    /* a float render target is incomplete on this GL */
+    FURRT_LOGID_SKIN_ALIVE = 15,     /* an asset or the runtime was destroyed with skins still
+                                        alive (they are freed with it) */
     FURRT_LOGID_COUNT_
 } furrt_log_id;
 
@@ -163,6 +169,7 @@ typedef struct furrt_allocator {
 typedef struct furrt furrt;
 typedef struct furrt_asset furrt_asset;
 typedef struct furrt_motion furrt_motion;
+typedef struct furrt_skin furrt_skin;
 
 typedef struct furrt_desc {
     furrt_logger logger;       /* default: silent */
@@ -196,6 +203,7 @@ typedef struct furrt_asset_info {
     float hair_length, hair_radius, taper;
     float bounds_min[3], bounds_max[3];
     uint32_t hair_size[2], base_size[2]; /* level-0 width, height */
+    uint32_t joint_count;    /* skinned assets (VJNT, VWGT, SKIN): the skin's joints; else 0 */
 } furrt_asset_info;
 void furrt_asset_get_info(const furrt_asset *asset, furrt_asset_info *info);
 
@@ -240,6 +248,10 @@ typedef struct furrt_draw_desc {
                                    this asset): shells back-trace, fins bend along it, and its
                                    deformed vertices (furrt_motion_set_vertices) are drawn.
                                    NULL = straight hair on the asset's own vertices */
+    const furrt_skin *skin;     /* the drawn instance's skinned vertices (furrt_skin_update'd
+                                   this frame; pass the same to furrt_motion_step): base, shells
+                                   and fins are drawn on them, before the motion state's
+                                   furrt_motion_set_vertices. NULL = not skinned */
 } furrt_draw_desc;
 
 typedef struct furrt_draw_stats {
@@ -350,6 +362,8 @@ typedef struct furrt_motion_step_desc {
     float model[16];           /* the instance's object-to-world matrix this frame; 0 = identity */
     float dt;                  /* seconds since the previous step (> 0) */
     furrt_motion_params params;
+    const furrt_skin *skin;    /* skinned vertices for the position pass (the ones drawn this
+                                  frame), so the hair feels the deformation; NULL = none */
 } furrt_motion_step_desc;
 
 /* Runs the position pass and advances the hair by dt (GL state: as furrt_draw() leaves it,
@@ -377,7 +391,8 @@ typedef struct furrt_motion_info {
     double time;            /* simulated seconds since creation or reset */
     float hair_length;      /* L, world units (the asset's, times the model's scale) */
     float stiffness, damping, bend_limit, curvature; /* as resolved at the last step */
-    bool deformed;          /* furrt_motion_set_vertices is in effect */
+    bool deformed;          /* furrt_motion_set_vertices is in effect, or the last step's
+                               position pass read a skin */
 } furrt_motion_info;
 void furrt_motion_get_info(const furrt_motion *motion, furrt_motion_info *info);
 
@@ -386,6 +401,38 @@ void furrt_motion_get_info(const furrt_motion *motion, furrt_motion_info *info);
 furrt_result furrt_motion_read(furrt *rt, const furrt_motion *motion,
                                furrt_motion_channel channel, float *out, size_t count,
                                furrt_error *err);
+
+/* --- skinning -----------------------------------------------------------
+ * A skinned asset (furbake bakes a skinned glTF into VJNT, VWGT and SKIN: FORMAT.md) is
+ * deformed per drawn instance by linear blend skinning on the GPU: furrt_skin_update() runs
+ * one vertex pass (transform feedback, no rasterisation) over the asset's rest-pose vertices,
+ *     p' = M p,  n' = cof(M) n (normalised),  t' = M t (normalised, w kept),
+ *     M  = sum over the vertex's 4 influences of weight_i * matrices[joint_i]
+ * (cof(M) = det(M) M^-T, the cofactor matrix: right for normals under any invertible M), into
+ * the skin's own vertex buffers. Draws and motion steps given the skin read those instead of
+ * the asset's: the base mesh, the shells, the fins and the UV-space position pass all see the
+ * same deformation, once per frame whatever the shell count. Assets and draws without a skin
+ * pay nothing for it. The matrices are object space: world[j] * inverse_bind[j] per joint,
+ * what furrt_clip_skinning() (furrt/clip.h) gives from an asset's clip; at the rest pose they
+ * are all identity. Fin culling falls back to the vertex shader alone (the load-time cluster
+ * bounds describe the rest pose), as for furrt_motion_set_vertices. */
+
+/* Makes a skin for one drawn instance of a skinned asset (FURRT_ERR_ARGUMENT for an asset
+ * without one); it starts at the rest pose. */
+furrt_result furrt_skin_create(furrt *rt, const furrt_asset *asset, furrt_skin **out,
+                               furrt_error *err);
+/* NULL is a no-op. Call with the context current. */
+void furrt_skin_destroy(furrt *rt, furrt_skin *skin);
+
+/* Deforms the skin's vertices with joint_count (= the asset's) column-major matrices, 16
+ * floats each (non-finite values are refused). GL state: as furrt_draw() leaves it. */
+furrt_result furrt_skin_update(furrt *rt, furrt_skin *skin, const float *matrices,
+                               uint32_t joint_count, furrt_error *err);
+
+/* Reads the skinned vertices back (tests, tools; stalls the GPU): vertex_count * 3 floats
+ * each into positions and normals, * 4 into tangents; any may be NULL. */
+furrt_result furrt_skin_read(furrt *rt, const furrt_skin *skin, float *positions, float *normals,
+                             float *tangents, furrt_error *err);
 
 /* --- introspection (tests, tools) --------------------------------------- */
 typedef enum furrt_gl_kind {
