@@ -15,7 +15,7 @@ target_include_directories(test_runtime_api PRIVATE ${PROJECT_SOURCE_DIR}/runtim
 # furview --headless end to end (PNG output, sequences, exit codes, corrupt assets).
 furbake_test(test_furview SOURCES test_furview.c LIBS PkgConfig::STB_T
              ARGS $<TARGET_FILE:furview> $<TARGET_FILE:furbake>
-                  ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview)
+                  ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview ${FURBAKE_DATA_DIR})
 
 # GPU skinning on the shared Fox (skips without ../shared/data).
 furbake_test(test_skin SOURCES test_skin.c ${furview_dir}/offscreen.c

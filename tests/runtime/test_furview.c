@@ -1,7 +1,8 @@
 /* test_furview.c — furview --headless end to end: a PNG of the right size with fur in it,
  * numbered sequences with --out-dir whose frames turn the way the object does (a striped
- * sphere followed frame by frame), usage errors, and a corrupt asset refused with the
- * formats reader's message and exit status 3. */
+ * sphere followed frame by frame), usage errors, a corrupt asset refused with the
+ * formats reader's message and exit status 3, and a skinned asset's clips (the shared Fox):
+ * --clip by name and index, --clip-time, looping, errors. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -18,7 +19,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
-static const char *furview, *furbake, *work;
+static const char *furview, *furbake, *work, *data;
 static char asset[1024];
 
 static int run(const char *args)
@@ -354,15 +355,75 @@ static void test_errors(void **state)
     assert_non_null(strstr(err, "ASSET_OPEN"));
 }
 
+/* The shared Fox's clips (Survey 3.41667 s, Walk, Run 1.15833 s: furbake info), the hair
+ * straight (--no-motion) so that a frame depends on the pose alone. */
+static void test_clips(void **state)
+{
+    (void)state;
+    char fox_src[1024], fox[1100], cmd[4096], args[4096];
+    snprintf(fox_src, sizeof fox_src, "%s/gltf/Fox/Fox.gltf", data);
+    struct stat st;
+    if (stat(fox_src, &st) != 0) {
+        print_message("skipped: %s is missing (the shared test data)\n", fox_src);
+        skip();
+    }
+    snprintf(fox, sizeof fox, "%s/fox.fur", work);
+    snprintf(cmd, sizeof cmd, "'%s' bake '%s' -o '%s' --hair-size 256 --base-size 128 -q", furbake,
+             fox_src, fox);
+    assert_int_equal(system(cmd), 0);
+    const char *common = "--headless --size 96x64 --yaw 90 --no-motion --scale 0.01 -q";
+    char a[1200], b[1200], c[1200], d[1200], e[1200];
+    snprintf(a, sizeof a, "%s/run-0.5.png", work);
+    snprintf(b, sizeof b, "%s/run-0.3+12.png", work);
+    snprintf(c, sizeof c, "%s/run-looped.png", work);
+    snprintf(d, sizeof d, "%s/run-0.png", work);
+    snprintf(e, sizeof e, "%s/index-2.png", work);
+    /* the pose at 0.5 s directly, and 12 frames of 1/60 s after 0.3 s: the same pose */
+    snprintf(args, sizeof args, "'%s' %s --clip Run --clip-time 0.5 --out '%s'", fox, common, a);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "'%s' %s --clip Run --clip-time 0.3 --frames 13 --dt 0.01666667 "
+             "--out '%s'", fox, common, b);
+    assert_int_equal(run(args), 0);
+    /* one whole clip later: the clip loops */
+    snprintf(args, sizeof args, "'%s' %s --clip Run --clip-time %.5f --out '%s'", fox, common,
+             0.5 + 1.15833, c);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "'%s' %s --clip Run --out '%s'", fox, common, d);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "'%s' %s --clip 2 --clip-time 0.5 --out '%s'", fox, common, e);
+    assert_int_equal(run(args), 0);
+    int w, h;
+    double lit = lit_fraction(a, &w, &h);
+    int moved = png_diff(a, d), same = png_diff(a, b), looped = png_diff(a, c), index = png_diff(a, e);
+    print_message("Run: %.0f%% lit; 0.5 s against 0 s: %d pixels differ; 0.3 s + 12 frames: %d; "
+                  "a clip later: %d; clip index 2: %d\n", 100 * lit, moved, same, looped, index);
+    assert_true(lit > 0.05);
+    assert_true(moved > 50);  /* the fox is in another pose */
+    assert_true(same <= 3);   /* time advances by --dt per frame */
+    assert_true(looped <= 3); /* wraps at the clip's duration */
+    assert_int_equal(index, 0); /* clip 2 is Run */
+    snprintf(args, sizeof args, "'%s' %s --clip Gallop --out '%s'", fox, common, a);
+    assert_int_equal(run(args), 2);
+    char *err = slurp("stderr.txt");
+    assert_non_null(strstr(err, "no clip 'Gallop'"));
+    assert_non_null(strstr(err, "'Survey'"));
+    snprintf(args, sizeof args, "'%s' %s --clip 3 --out '%s'", fox, common, a);
+    assert_int_equal(run(args), 2);
+    snprintf(args, sizeof args, "'%s' %s --clip Run --out '%s'", asset, common, a);
+    assert_int_equal(run(args), 2);
+    assert_non_null(strstr(slurp("stderr.txt"), "has no skin"));
+}
+
 int main(int argc, char **argv)
 {
-    if (argc < 4) {
-        fprintf(stderr, "usage: test_furview FURVIEW FURBAKE WORKDIR\n");
+    if (argc < 5) {
+        fprintf(stderr, "usage: test_furview FURVIEW FURBAKE WORKDIR DATADIR\n");
         return 1;
     }
     furview = argv[1];
     furbake = argv[2];
     work = argv[3];
+    data = argv[4];
     mkdir(work, 0777);
     snprintf(asset, sizeof asset, "%s/sphere.fur", work);
     char cmd[4096];
@@ -401,6 +462,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_no_motion_vs_motion),
         cmocka_unit_test(test_tint),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_clips),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

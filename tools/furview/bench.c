@@ -10,7 +10,12 @@
  * position pass, dilation, the update with the sub-steps of a 1/60 s frame) against one
  * 32-shell frame with fins, target under 10%; and the same frame drawn with the motion state
  * (back-traced shells, bent fin strips) against it without. The figures are rows of
- * ./dev bench's table on stdout (tools/bench/bench_util.h); the rest goes to stderr. */
+ * ./dev bench's table on stdout (tools/bench/bench_util.h); the rest goes to stderr.
+ *
+ * A skinned asset (./dev bench bakes the shared Fox) measures skinning instead: a 32-shell
+ * frame with fins at the rest pose, against the same frame with the clip sampled, the skin
+ * updated (furrt_skin_update) and drawn on the skin; target: skinning adds under 20%. And the
+ * same pair with a motion step each frame (the position pass then reads the skin too). */
 #include "offscreen.h"
 #include "view.h"
 
@@ -49,6 +54,69 @@ static double frame_ms(furrt *rt, furrt_asset *asset, const furrt_draw_desc *dra
     return now_ms() - t0;
 }
 
+/* The skinning rows (a skinned asset): see the header. */
+static int bench_skin(furrt *rt, furrt_asset *asset, view_player *pl, const furrt_draw_desc *base,
+                      const view_options *opt)
+{
+    int failed = 0;
+    furrt_draw_desc plain = *base, skinned = *base;
+    plain.shell_count = skinned.shell_count = 32;
+    skinned.skin = pl->skin;
+    furrt_motion *motion = NULL;
+    furrt_error err;
+    if (furrt_motion_create(rt, asset, NULL, &motion, &err))
+        return -1;
+    furrt_motion_step_desc msd = {.dt = 1.0f / 60.0f};
+    view_model_matrix(opt, 0.0f, msd.model);
+    static double s[4][MAX_RUNS];
+    for (int r = 0; r < WARMUP + RUNS; r++) {
+        double t[4];
+        /* a: the frame unskinned; b: clip + skin + the frame on the skin */
+        t[0] = frame_ms(rt, asset, &plain, &failed);
+        glFinish();
+        double t0 = now_ms();
+        if (view_player_pose(pl, 1.0 / 60.0))
+            failed = 1;
+        double ms = frame_ms(rt, asset, &skinned, &failed);
+        (void)ms;
+        t[1] = now_ms() - t0; /* the pose (clip and skin) and the frame */
+        /* c, d: the same with a motion step each */
+        furrt_draw_desc pm = plain, sm = skinned;
+        pm.motion = sm.motion = motion;
+        msd.skin = NULL;
+        glFinish();
+        t0 = now_ms();
+        if (furrt_motion_step(rt, motion, &msd, &err))
+            failed = 1;
+        frame_ms(rt, asset, &pm, &failed);
+        t[2] = now_ms() - t0;
+        t0 = now_ms();
+        if (view_player_pose(pl, 1.0 / 60.0))
+            failed = 1;
+        msd.skin = pl->skin;
+        if (furrt_motion_step(rt, motion, &msd, &err))
+            failed = 1;
+        frame_ms(rt, asset, &sm, &failed);
+        t[3] = now_ms() - t0;
+        if (r >= WARMUP)
+            for (int c = 0; c < 4; c++)
+                s[c][r - WARMUP] = t[c];
+    }
+    double med[4];
+    for (int c = 0; c < 4; c++) {
+        qsort(s[c], (size_t)RUNS, sizeof(double), cmp_double);
+        med[c] = s[c][RUNS / 2];
+    }
+    furrt_motion_destroy(rt, motion);
+    char fig[160];
+    snprintf(fig, sizeof fig, "furview: skinned 32-shell frame (%u joints, clip, skin, draw)",
+             pl->view->joint_count);
+    bench_row(fig, med[1], "ms", "the frame unskinned", med[0], BENCH_RATIO_AT_MOST, 1.2);
+    bench_row("furview: the same with a motion step (position pass on the skin)", med[3], "ms",
+              "unskinned with motion", med[2], BENCH_RATIO_AT_MOST, 1.2);
+    return failed ? -1 : 0;
+}
+
 int view_bench(const view_options *opt)
 {
     char msg[256];
@@ -64,14 +132,17 @@ int view_bench(const view_options *opt)
     furrt *rt = NULL;
     furrt_asset *asset = NULL;
     furrt_error err;
+    view_player player;
+    memset(&player, 0, sizeof player);
     if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
         goto done;
-    if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, &asset, &err)) {
-        rc = err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+    int pr = view_player_open(&player, rt, opt, &asset, &err);
+    if (pr) {
+        rc = pr == -2 ? EXIT_USAGE : err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
         goto done;
     }
     furrt_asset_info info;
-    furrt_asset_get_info(asset, &info);
+    view_scaled_info(opt, asset, &info);
     view_camera cam = opt->camera;
     view_camera_fit(&cam, &info);
     furrt_draw_desc base = opt->draw;
@@ -82,6 +153,10 @@ int view_bench(const view_options *opt)
             info.triangle_count, info.fin_count, info.fin_segments, opt->width, opt->height,
             opt->samples ? " MSAA" : "", (const char *)glGetString(GL_RENDERER));
     fprintf(stderr, "median of %d frames per configuration, each bracketed by glFinish\n", RUNS);
+    if (player.skin) {
+        rc = bench_skin(rt, asset, &player, &base, opt) ? EXIT_FAIL : EXIT_OK;
+        goto done;
+    }
     /* The configurations take turns frame by frame, so that load from other processes on
      * the machine falls on all of them alike; each one's median is taken afterwards. */
     enum { CONFIGS = 9 };
@@ -175,6 +250,7 @@ int view_bench(const view_options *opt)
     furrt_motion_destroy(rt, motion);
     rc = failed ? EXIT_FAIL : EXIT_OK;
 done:
+    view_player_close(&player);
     furrt_asset_destroy(rt, asset);
     furrt_destroy(rt);
     offscreen_destroy(&os);

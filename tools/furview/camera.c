@@ -52,3 +52,22 @@ void view_log(void *user, furrt_log_level level, furrt_log_id id, const char *me
             level == FURRT_LOG_ERROR ? "error" : level == FURRT_LOG_WARNING ? "warning" : "info",
             furrt_log_id_name(id), message);
 }
+
+void view_model_matrix(const view_options *opt, float degrees, float model[16])
+{
+    view_spin_matrix(degrees, model);
+    float s = opt->scale > 0.0f ? opt->scale : 1.0f;
+    for (int i = 0; i < 12; i++)
+        model[i] *= s;
+}
+
+void view_scaled_info(const view_options *opt, const furrt_asset *asset, furrt_asset_info *info)
+{
+    furrt_asset_get_info(asset, info);
+    float s = opt->scale > 0.0f ? opt->scale : 1.0f;
+    for (int i = 0; i < 3; i++) {
+        info->bounds_min[i] *= s;
+        info->bounds_max[i] *= s;
+    }
+    info->hair_length *= s;
+}

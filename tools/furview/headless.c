@@ -37,11 +37,14 @@ int view_headless(const view_options *opt)
     float *scratch = NULL;
     furrt_motion *motion = NULL;
     FILE *trace = NULL;
+    view_player player;
+    memset(&player, 0, sizeof player);
     const view_motion *vm = &opt->motion;
     if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
         goto done;
-    if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, &asset, &err)) {
-        rc = err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+    int pr = view_player_open(&player, rt, opt, &asset, &err);
+    if (pr) {
+        rc = pr == -2 ? EXIT_USAGE : err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
         goto done;
     }
     if (opt->out_dir && mkdir(opt->out_dir, 0777) != 0) {
@@ -52,7 +55,7 @@ int view_headless(const view_options *opt)
         }
     }
     furrt_asset_info info;
-    furrt_asset_get_info(asset, &info);
+    view_scaled_info(opt, asset, &info);
     view_camera cam = opt->camera;
     view_camera_fit(&cam, &info);
     furrt_draw_desc d = opt->draw;
@@ -60,13 +63,16 @@ int view_headless(const view_options *opt)
     pixels = malloc((size_t)opt->width * (size_t)opt->height * 4);
     if (!pixels)
         goto done;
-    furrt_motion_step_desc step = {.dt = vm->dt, .params = vm->params};
+    furrt_motion_step_desc step = {.dt = vm->dt, .params = vm->params, .skin = player.skin};
+    /* Frame 0 shows the clip at --clip-time; the hair settles in that pose. */
+    if (view_player_pose(&player, 0.0))
+        goto done;
     if (vm->enabled) {
         if (furrt_motion_create(rt, asset, &(furrt_motion_desc){.resolution = vm->resolution},
                                 &motion, &err))
             goto done;
         /* The hair settles under gravity (and wind) before the script starts. */
-        view_spin_matrix(0.0f, step.model);
+        view_model_matrix(opt, 0.0f, step.model);
         for (double t = 0.0; t < vm->settle - 1e-9; t += vm->dt)
             if (furrt_motion_step(rt, motion, &step, &err))
                 goto done;
@@ -86,12 +92,16 @@ int view_headless(const view_options *opt)
         }
     }
     d.motion = motion;
+    d.skin = player.skin;
     double angle = 0.0;
     for (int f = 0; f < opt->frames; f++) {
         double t = f * (double)vm->dt;
-        if (f > 0)
+        if (f > 0) {
             angle += view_turn_angle(vm, t - vm->dt, t);
-        view_spin_matrix((float)angle + opt->spin * (float)f, d.model);
+            if (view_player_pose(&player, vm->dt))
+                goto done;
+        }
+        view_model_matrix(opt, (float)angle + opt->spin * (float)f, d.model);
         if (motion) {
             memcpy(step.model, d.model, sizeof step.model);
             if (furrt_motion_step(rt, motion, &step, &err))
@@ -137,6 +147,7 @@ done:
     free(scratch);
     free(pixels);
     furrt_motion_destroy(rt, motion);
+    view_player_close(&player);
     furrt_asset_destroy(rt, asset);
     furrt_destroy(rt);
     offscreen_destroy(&os);

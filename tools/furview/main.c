@@ -18,6 +18,10 @@ static const char usage[] =
     "camera:   --yaw DEG  --pitch DEG  --distance D (default: fit)  --fov DEG (35)\n"
     "          --spin DEG  object turn per frame about +Y (default 0; 360/frames with\n"
     "          --out-dir and --no-motion)\n"
+    "          --scale S  the object's size: asset units to metres, for the motion's SI\n"
+    "          defaults (e.g. 0.01 for a model in centimetres; default 1)\n"
+    "clips:    a skinned asset plays a clip, looping: --clip NAME|INDEX (default the first)\n"
+    "          --clip-time SECONDS (into the clip at frame 0; then --dt per frame)\n"
     "shells:   --shells N (1..256, default 32)  --length SCALE  --no-shells  --no-base\n"
     "          --lod [FULL_PX]  fewer shells when the object is small on screen\n"
     "fins:     --no-fins  --fin-fade S (3)  --fin-band RADII (3)\n"
@@ -39,7 +43,8 @@ static const char usage[] =
     "\n"
     "window keys: drag = orbit, wheel = zoom, space = spin, up/down = shells x2 / /2,\n"
     "             F fins, S shells, B base mesh, R reset, Esc quit;\n"
-    "             T turn (accelerate / brake), G gravity, W wind, M motion\n"
+    "             T turn (accelerate / brake), G gravity, W wind, M motion;\n"
+    "             C / shift+C next / previous clip, P pause the clip\n"
     "exit status: 0 success, 1 failure, 2 usage error, 3 the asset cannot be loaded\n";
 
 static int parse_float(const char *s, float *out)
@@ -178,6 +183,20 @@ int main(int argc, char **argv)
                          : !strcmp(a, "--tint") ? o.draw.tint : o.background;
             if (parse_vec3(v, dst))
                 BAD();
+        } else if (!strcmp(a, "--clip")) {
+            NEED_ARG();
+            o.clip = v;
+        } else if (!strcmp(a, "--clip-time") || !strcmp(a, "--scale")) {
+            NEED_ARG();
+            if (parse_float(v, &f))
+                BAD();
+            if (!strcmp(a, "--scale")) {
+                if (!(f > 0 && f < 1e6f))
+                    BAD();
+                o.scale = f;
+            } else {
+                o.clip_time = f;
+            }
         } else if (!strcmp(a, "--shells")) {
             NEED_ARG();
             if (parse_int(v, 1, (int)FURRT_MAX_SHELLS, &n))

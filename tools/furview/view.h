@@ -2,6 +2,7 @@
 #ifndef FURVIEW_VIEW_H
 #define FURVIEW_VIEW_H
 
+#include "furrt/clip.h"
 #include "furrt/furrt.h"
 
 #include <stdio.h>
@@ -55,8 +56,46 @@ typedef struct view_options {
     view_camera camera;
     furrt_draw_desc draw;
     view_motion motion;
+    float scale;         /* the model's scale: asset units to metres, for the motion's SI
+                            defaults (gravity, stiffness); 0 = 1 */
+    const char *clip;    /* skinned assets: the clip to play, by name or index (NULL: the first) */
+    float clip_time;     /* seconds into the clip at frame 0 */
     int quiet;
 } view_options;
+
+/* The loaded asset and, when it is skinned, its clip playback (player.c). */
+typedef struct view_player {
+    furrt *rt;
+    void *data;          /* the file's bytes, kept while a skinned asset's clips are read */
+    size_t size;
+    fur_asset *file;     /* the clips' reader over data (skinned assets) */
+    const fur_view *view;
+    furrt_skin *skin;    /* NULL: not skinned */
+    int clip;            /* -1: none (the rest pose) */
+    int paused;
+    double time;         /* seconds into the clip (wrapped when sampled) */
+    furrt_trs *local;
+    float *world, *matrices;
+} view_player;
+
+/* Reads opt->asset once, uploads it (*asset) and, for a skinned asset, makes the skin and
+ * picks opt->clip. Returns 0, -1 (err says why when err->code is set), or -2 for a --clip the
+ * asset cannot play (message printed). */
+int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,
+                     furrt_error *err);
+/* Advances the clip by dt (unless paused) and skins the asset at the new time; a no-op for
+ * an unskinned asset. Returns 0 or -1. */
+int view_player_pose(view_player *p, double dt);
+/* Steps to the next (step 1) or previous (-1) clip, from its start. */
+void view_player_next(view_player *p, int step);
+/* The current clip's name (not NUL-terminated: *length bytes). */
+const char *view_player_clip_name(const view_player *p, int *length);
+void view_player_close(view_player *p);
+
+/* The model matrix of a frame: the turn about +Y times the uniform scale opt->scale. */
+void view_model_matrix(const view_options *opt, float degrees, float model[16]);
+/* The asset's info with its bounds scaled by opt->scale (for fitting the camera). */
+void view_scaled_info(const view_options *opt, const furrt_asset *asset, furrt_asset_info *info);
 
 /* Fits the camera's distance to the asset when it is 0, targets its centre. */
 void view_camera_fit(view_camera *cam, const furrt_asset_info *info);

@@ -1,4 +1,5 @@
-/* window.c — furview's window (GLFW): orbit, zoom, spin, shell count and toggles. */
+/* window.c — furview's window (GLFW): orbit, zoom, spin, shell count and toggles; a skinned
+ * asset plays its clips (C / Shift+C: next / previous clip, P: pause). */
 #include "view.h"
 
 #include <epoxy/gl.h>
@@ -17,6 +18,7 @@ typedef struct window_state {
     /* motion: T turns the object up at TURN_ACCEL to TURN_RATE and brakes it again */
     int motion_on, gravity_on, wind_on, turning;
     float rate; /* deg/s now */
+    view_player *player;
 } window_state;
 
 enum { TURN_RATE = 180, TURN_ACCEL = 360 };
@@ -25,7 +27,6 @@ static const float window_wind[3] = {6.0f, 0.0f, 2.0f};
 static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
 {
     (void)scancode;
-    (void)mods;
     if (action != GLFW_PRESS && action != GLFW_REPEAT)
         return;
     window_state *s = glfwGetWindowUserPointer(w);
@@ -42,6 +43,8 @@ static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
     case GLFW_KEY_G: s->gravity_on = !s->gravity_on; break;
     case GLFW_KEY_W: s->wind_on = !s->wind_on; break;
     case GLFW_KEY_M: s->motion_on = !s->motion_on; break;
+    case GLFW_KEY_C: view_player_next(s->player, mods & GLFW_MOD_SHIFT ? -1 : 1); break;
+    case GLFW_KEY_P: s->player->paused = !s->player->paused; break;
     case GLFW_KEY_R:
         s->cam = s->cam0;
         s->draw = s->opt.draw;
@@ -109,16 +112,22 @@ int view_window(const view_options *opt)
     furrt_asset *asset = NULL;
     furrt_motion *motion = NULL;
     furrt_error err;
+    view_player player;
+    memset(&player, 0, sizeof player);
     if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
         goto done;
-    if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, &asset, &err)) {
-        rc = err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+    int pr = view_player_open(&player, rt, opt, &asset, &err);
+    if (pr) {
+        rc = pr == -2 ? EXIT_USAGE : err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
         goto done;
     }
+    if (view_player_pose(&player, 0.0))
+        goto done;
     furrt_asset_info info;
-    furrt_asset_get_info(asset, &info);
+    view_scaled_info(opt, asset, &info);
     window_state s;
     memset(&s, 0, sizeof s);
+    s.player = &player;
     s.opt = *opt;
     s.cam = opt->camera;
     view_camera_fit(&s.cam, &info);
@@ -161,10 +170,16 @@ int view_window(const view_options *opt)
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         furrt_draw_desc d = s.draw;
         view_camera_matrices(&s.cam, fh > 0 ? (float)fw / (float)fh : 1.0f, d.view, d.proj);
-        view_spin_matrix(s.angle, d.model);
+        view_model_matrix(opt, s.angle, d.model);
         d.viewport_height = (uint32_t)fh;
+        if (view_player_pose(&player, dt)) {
+            rc = EXIT_FAIL;
+            break;
+        }
+        d.skin = player.skin;
         if (s.motion_on) {
-            furrt_motion_step_desc sd = {.dt = dt, .params = opt->motion.params};
+            furrt_motion_step_desc sd = {.dt = dt, .params = opt->motion.params,
+                                         .skin = player.skin};
             memcpy(sd.model, d.model, sizeof sd.model);
             sd.params.no_gravity = !s.gravity_on;
             if (!s.wind_on)
@@ -192,12 +207,18 @@ int view_window(const view_options *opt)
         frames++;
         if (now - title_time >= 0.5) {
             char title[256];
-            char motion_text[96] = "no motion";
+            char motion_text[96] = "no motion", clip_text[96] = "";
+            if (player.skin) {
+                int len;
+                const char *cn = view_player_clip_name(&player, &len);
+                snprintf(clip_text, sizeof clip_text, " - clip %.*s%s", len > 40 ? 40 : len, cn,
+                         player.paused ? " (paused)" : "");
+            }
             if (s.motion_on)
                 snprintf(motion_text, sizeof motion_text, "turn %.0f deg/s, gravity %s, wind %s",
                          (double)s.rate, s.gravity_on ? "on" : "off", s.wind_on ? "on" : "off");
-            snprintf(title, sizeof title, "furview - %s - %u shells%s - %s - %.0f fps", name,
-                     stats.shells, stats.fins ? " + fins" : "", motion_text,
+            snprintf(title, sizeof title, "furview - %s%s - %u shells%s - %s - %.0f fps", name,
+                     clip_text, stats.shells, stats.fins ? " + fins" : "", motion_text,
                      (double)frames / (now - title_time));
             glfwSetWindowTitle(win, title);
             title_time = now;
@@ -206,6 +227,7 @@ int view_window(const view_options *opt)
     }
 done:
     furrt_motion_destroy(rt, motion);
+    view_player_close(&player);
     furrt_asset_destroy(rt, asset);
     furrt_destroy(rt);
     glfwDestroyWindow(win);

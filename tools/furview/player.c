@@ -1,0 +1,159 @@
+#define _POSIX_C_SOURCE 200809L
+/* player.c — furview's asset loading and clip playback: the file is read once; the GL
+ * upload and, for a skinned asset, the clip sampler (furrt/clip.h) read the same bytes.
+ * Per frame, view_player_pose() samples the chosen clip at the player's time (looping)
+ * into the skin (furrt_skin_update), which the motion step and the draw then read. */
+#include "view.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Reads a whole regular file into *data (malloc'ed). */
+static int read_file(const char *path, void **data, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "furview: cannot open %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    void *buf = NULL;
+    long n = -1;
+    if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0)
+        buf = malloc(n > 0 ? (size_t)n : 1);
+    if (!buf || (n > 0 && fread(buf, 1, (size_t)n, f) != (size_t)n)) {
+        fprintf(stderr, "furview: cannot read %s\n", path);
+        free(buf);
+        fclose(f);
+        return -1;
+    }
+    fclose(f);
+    *data = buf;
+    *size = (size_t)n;
+    return 0;
+}
+
+int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,
+                     furrt_error *err)
+{
+    memset(p, 0, sizeof *p);
+    p->clip = -1;
+    p->rt = rt;
+    memset(err, 0, sizeof *err);
+    if (read_file(opt->asset, &p->data, &p->size)) {
+        err->code = FURRT_ERR_ASSET;
+        return -1;
+    }
+    if (furrt_asset_load(rt, &(furrt_asset_desc){.data = p->data, .size = p->size,
+                                                 .name = opt->asset},
+                         asset, err))
+        return -1;
+    furrt_asset_info info;
+    furrt_asset_get_info(*asset, &info);
+    if (info.joint_count == 0) {
+        free(p->data); /* nothing more to read from the bytes */
+        p->data = NULL;
+        if (opt->clip) {
+            fprintf(stderr, "furview: --clip: %s has no skin and no clips\n", opt->asset);
+            return -2;
+        }
+        return 0;
+    }
+    /* The same bytes, checked again by the reader (cheap next to the upload), stay open for
+     * the clips. */
+    fur_error fe;
+    if (fur_open_memory(p->data, p->size, FUR_OPEN_NO_COPY, opt->asset, &p->file, &fe) != FUR_OK) {
+        fprintf(stderr, "furview: %s\n", fe.message);
+        return -1;
+    }
+    p->view = fur_asset_view(p->file);
+    uint32_t nj = p->view->joint_count;
+    p->local = malloc(sizeof *p->local * nj);
+    p->world = malloc(sizeof(float) * 16 * nj);
+    p->matrices = malloc(sizeof(float) * 16 * nj);
+    if (!p->local || !p->world || !p->matrices) {
+        fprintf(stderr, "furview: out of memory\n");
+        return -1;
+    }
+    if (furrt_skin_create(rt, *asset, &p->skin, err))
+        return -1;
+    if (p->view->clip_count == 0) {
+        if (opt->clip) {
+            fprintf(stderr, "furview: --clip: %s has a skin but no clips\n", opt->asset);
+            return -2;
+        }
+        return view_player_pose(p, 0.0) ? -1 : 0; /* the rest pose */
+    }
+    p->clip = 0;
+    if (opt->clip) {
+        p->clip = furrt_clip_find(p->view, opt->clip);
+        char *end;
+        long i = strtol(opt->clip, &end, 10);
+        if (p->clip < 0 && *opt->clip && !*end && i >= 0 && i < (long)p->view->clip_count)
+            p->clip = (int)i;
+        if (p->clip < 0) {
+            fprintf(stderr, "furview: --clip: %s has no clip '%s'; its clips:", opt->asset,
+                    opt->clip);
+            for (uint32_t c = 0; c < p->view->clip_count; c++)
+                fprintf(stderr, " %u '%.*s'", c, (int)p->view->clips[c].name_size,
+                        p->view->clips[c].name);
+            fputc('\n', stderr);
+            return -2;
+        }
+    }
+    p->time = opt->clip_time;
+    return 0;
+}
+
+const char *view_player_clip_name(const view_player *p, int *length)
+{
+    if (p->clip < 0) {
+        *length = 4;
+        return "none";
+    }
+    const fur_clip *c = &p->view->clips[p->clip];
+    *length = (int)c->name_size;
+    return c->name;
+}
+
+void view_player_next(view_player *p, int step)
+{
+    if (p->clip < 0)
+        return;
+    int n = (int)p->view->clip_count;
+    p->clip = ((p->clip + step) % n + n) % n;
+    p->time = 0.0;
+}
+
+int view_player_pose(view_player *p, double dt)
+{
+    if (!p->skin)
+        return 0;
+    if (!p->paused)
+        p->time += dt;
+    float t = p->clip >= 0 ? furrt_clip_time(p->view, (uint32_t)p->clip, (float)p->time,
+                                             FURRT_CLIP_LOOP)
+                           : 0.0f;
+    if (furrt_clip_skinning(p->view, p->clip, t, FURRT_CLIP_LOOP, p->local, p->world,
+                            p->matrices) != FURRT_CLIP_OK) {
+        fprintf(stderr, "furview: cannot sample clip %d\n", p->clip);
+        return -1;
+    }
+    furrt_error err;
+    if (furrt_skin_update(p->rt, p->skin, p->matrices, p->view->joint_count, &err)) {
+        fprintf(stderr, "furview: %s\n", err.message);
+        return -1;
+    }
+    return 0;
+}
+
+void view_player_close(view_player *p)
+{
+    furrt_skin_destroy(p->rt, p->skin);
+    fur_close(p->file);
+    free(p->local);
+    free(p->world);
+    free(p->matrices);
+    free(p->data);
+    memset(p, 0, sizeof *p);
+}
