@@ -10,6 +10,15 @@
  *               the UV checks (so their times overlap validate's):
  *     weld      positions welded across UV and normal seams (exact, or epsilon)
  *     adjacency welded edges with their one or two faces; non-manifold edges noted
+ *   layout      the fur UV layout (fur_uv): under auto, when the mesh's own UVs fail
+ *               the fur checks and only UV checks (uv.*: missing, overlap, outside
+ *               [0,1] beyond a tile shift) fail, and always under repack, the bake
+ *               lays the fur out itself: charts cut from the mesh's UV islands (or
+ *               grown from the surface), at one texel density, packed into [0,1]
+ *               with gutter_texels between them; vertices whose corners got different
+ *               fur UVs are split (they join their source's welded vertex: edges and
+ *               fins do not change). The new UV set is validated again on the same
+ *               weld and edges; that report is the bake's, the first failure its reason.
  *   normals     smooth area-weighted normals over the weld, when the file has none
  *   tangents    MikkTSpace-compatible (bake/tangents.h) where the file has none
  *               (or always with regen_tangents); may split vertices on mirror seams
@@ -20,8 +29,10 @@
  *   write       the asset, written atomically (temporary file + rename)
  * The weld and the edges are built once and serve validation, normals and fins.
  *
- * The fur UV layout is the mesh's chosen UV set (after --fix-tiles) when it
- * passes the fur checks. Deterministic: the same mesh and options give a
+ * The fur UV layout (VUVF) is the mesh's chosen UV set (after --fix-tiles) when it
+ * passes the fur checks, else (fur_uv auto or repack) the layout the bake made; the
+ * base colour is then resampled from the material's UVs (kept as VUVM) into it, and
+ * tangents follow it. Deterministic: the same mesh and options give a
  * byte-identical file.
  */
 #ifndef BAKE_ASSET_H
@@ -39,6 +50,7 @@ typedef enum bake_stage { /* in the order they run */
     BAKE_STAGE_VALIDATE = 0,
     BAKE_STAGE_WELD,      /* inside validate */
     BAKE_STAGE_ADJACENCY, /* inside validate */
+    BAKE_STAGE_LAYOUT,    /* the fur UV layout, when the bake makes one */
     BAKE_STAGE_NORMALS,
     BAKE_STAGE_TANGENTS,
     BAKE_STAGE_FINS,
@@ -50,6 +62,17 @@ typedef enum bake_stage { /* in the order they run */
 
 BAKE_API const char *bake_stage_name(bake_stage stage); /* "validate", "normals", ... */
 
+/* Where the fur is laid out (bake_desc.fur_uv). */
+typedef enum bake_fur_uv {
+    BAKE_FUR_UV_AUTO = 0, /* the mesh's UVs when they pass; a layout of the bake's own when only
+                           * UV checks fail (uv.missing, uv.overlap, uv.outside_unfixable, ...) */
+    BAKE_FUR_UV_MESH,     /* the mesh's UVs, or refused (validation errors) */
+    BAKE_FUR_UV_REPACK,   /* always a layout of the bake's own, charts from the mesh's UV islands */
+    BAKE_FUR_UV_COUNT_
+} bake_fur_uv;
+
+BAKE_API const char *bake_fur_uv_name(bake_fur_uv mode); /* "auto", "mesh", "repack" */
+
 typedef struct bake_desc {
     uint32_t uv_set;              /* the UV set to check and to lay the fur out in (default 0) */
     bake_hair_desc hair;          /* zero fields take bake_hair_defaults(); hair.uv_set is set from uv_set */
@@ -57,6 +80,9 @@ typedef struct bake_desc {
     double weld_epsilon;          /* 0 = exact position weld */
     int keep_nonmanifold_fins;    /* 0: drop fins on non-manifold edges (default); 1: keep them */
     int fix_tiles;                /* shift islands into [0,1] where a whole-tile shift fixes them */
+    bake_fur_uv fur_uv;           /* the fur UV layout: auto (default), mesh, repack */
+    double gutter_texels;         /* a layout the bake makes: the least gap between charts and to the
+                                   * border, in texels of the hair texture (at least 2048); 0 = 4 */
     int force;                    /* bake despite validation errors */
     int regen_tangents;           /* ignore the file's tangents */
     /* Base colour: color_image (a path, read through the mesh's UVs like the
@@ -68,7 +94,8 @@ typedef struct bake_desc {
     uint32_t base_size;           /* base colour texture side; 0 = the hair texture's, at most 2048 */
     bake_validate_desc validate;  /* severity overrides etc.; the bake validates with its own copy,
                                    * uv_set, weld_epsilon and progress set from above */
-    const char *write_maps_dir;   /* when set, also write hair.png, hair-distance.png, base.png there */
+    const char *write_maps_dir;   /* when set, also write hair-height.png, hair-distance.png, base.png
+                                   * and layout.png (the fur UV layout's overlay) there */
     bake_progress_fn progress;    /* stage: bake_stage_name(), or a check's code during validate */
     void *progress_user;
 } bake_desc;
@@ -80,6 +107,12 @@ typedef struct bake_stats {
     uint32_t edges, boundary_edges, nonmanifold_edges, fins;
     uint32_t split_vertices;      /* added by the tangent stage */
     uint32_t fixed_islands;       /* shifted by fix_tiles */
+    int repacked;                 /* the bake made the fur UV layout (layout stage) */
+    bake_check layout_reason;     /* repacked under auto: the first UV error of the mesh's own UVs;
+                                   * BAKE_CHECK_COUNT_ otherwise (not repacked, or repack asked for) */
+    uint32_t charts;              /* the layout's charts (0 when not repacked) */
+    double efficiency;            /* the layout's charts' area / [0,1]^2 (0 when not repacked) */
+    uint32_t layout_split_vertices; /* vertices the layout split (its charts' seams) */
     uint32_t hair_size, base_size;
     uint64_t hairs;
     uint64_t asset_bytes;
@@ -91,9 +124,10 @@ typedef struct bake_stats {
  * vertex would weld into one: no edges, no fins), and what bake_hair_plan_make
  * refuses (no hair, too many hairs, too many texels to draw).
  * Bakes mesh into a .fur at out_path. mesh is modified: generated normals and
- * tangents, vertices split at tangent seams (indices rewritten), and with
- * fix_tiles a UV set appended for the shifted fur layout (the mesh's own stays as
- * read). desc is not changed (defaults are filled into the bake's own copy). *report (may be NULL) receives the
+ * tangents, vertices split at tangent and layout seams (indices rewritten), and
+ * with fix_tiles or a layout of the bake's own a UV set appended for the fur
+ * layout (the mesh's own stay as read); a repacked mesh's tangents are the fur
+ * layout's (the file's, if any, compared as with regen_tangents). desc is not changed (defaults are filled into the bake's own copy). *report (may be NULL) receives the
  * validation report, also when the bake is refused; the caller frees it.
  * mesh->source, when it names a readable file, is hashed (XXH64) into the metadata. */
 BAKE_API bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_path,

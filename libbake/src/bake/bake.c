@@ -10,6 +10,7 @@
 #include "bake/image.h"
 #include "bake/tangents.h"
 #include "bake_internal.h"
+#include "layout.h"
 
 #include <cJSON.h>
 #include <errno.h>
@@ -124,6 +125,18 @@ static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hai
     cJSON_AddBoolToObject(opt, "fix_tiles", d->fix_tiles);
     cJSON_AddBoolToObject(opt, "forced", d->force && report->failed);
     cJSON_AddBoolToObject(opt, "regen_tangents", d->regen_tangents);
+    /* The layout as made, not the mode asked for: a mesh that passes bakes to the
+     * same bytes under auto and mesh. */
+    cJSON *fu = cJSON_AddObjectToObject(opt, "fur_uv");
+    cJSON_AddBoolToObject(fu, "repacked", stats->repacked);
+    if (stats->repacked) {
+        cJSON_AddStringToObject(fu, "reason", stats->layout_reason < BAKE_CHECK_COUNT_
+                                                  ? bake_check_code(stats->layout_reason) : "requested");
+        cJSON_AddNumberToObject(fu, "gutter_texels", d->gutter_texels);
+        cJSON_AddNumberToObject(fu, "charts", stats->charts);
+        cJSON_AddNumberToObject(fu, "efficiency", stats->efficiency);
+        cJSON_AddNumberToObject(fu, "split_vertices", stats->layout_split_vertices);
+    }
     cJSON *res = cJSON_AddObjectToObject(root, "result");
     cJSON_AddNumberToObject(res, "hairs", (double)hair->hair_count);
     cJSON_AddNumberToObject(res, "fins", stats->fins);
@@ -154,8 +167,11 @@ static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hai
     return text ? utf8_clean(text) : NULL;
 }
 
+/* The fur UV layout's overlay (bake_report_overlay of the report on it), layout.png. */
+#define LAYOUT_OVERLAY_SIZE 1024u
+
 static bake_result write_maps(const char *dir, const bake_hair_map *hair, const bake_texture *base,
-                              bake_error *err)
+                              const bake_mesh *mesh, const bake_report *report, bake_error *err)
 {
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
         return bake_error_set(err, BAKE_ERR_IO, "%s: cannot create directory: %s", dir, strerror(errno));
@@ -180,6 +196,19 @@ static bake_result write_maps(const char *dir, const bake_hair_map *hair, const 
         snprintf(path, sizeof path, "%s/base.png", dir);
         r = bake_image_write_png(path, base->size, base->size, base->level[0], err);
     }
+    if (r == BAKE_OK) {
+        const size_t n = (size_t)LAYOUT_OVERLAY_SIZE * LAYOUT_OVERLAY_SIZE * 4;
+        uint8_t *ov = bake_malloc(n);
+        if (!ov)
+            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
+        snprintf(path, sizeof path, "%s/layout.png", dir);
+        r = bake_report_overlay(mesh, report, LAYOUT_OVERLAY_SIZE, ov);
+        if (r != BAKE_OK)
+            bake_error_set(err, r, "%s: cannot draw the layout overlay", path);
+        else
+            r = bake_image_write_png(path, LAYOUT_OVERLAY_SIZE, LAYOUT_OVERLAY_SIZE, ov, err);
+        bake_free(ov);
+    }
     return r;
 }
 
@@ -191,6 +220,7 @@ typedef struct bake_run {
     bake_stats *stats;
     bake_error *err;
     uint32_t fur_uv;          /* the UV set the fur is laid out in */
+    int repack;               /* the layout stage makes the fur UV layout */
     bake_topology topo;       /* weld + adjacency: validation, normals and fins use it */
     bake_report *report;
     bake_fin_set fins;
@@ -219,6 +249,32 @@ static void report_progress(bake_run *run, const char *stage, double fraction)
 static void validate_progress(void *user, const char *stage, double fraction)
 {
     report_progress(user, stage, fraction);
+}
+
+/* Whether every error of report is a UV check's (uv.*: the set is missing, overlaps,
+ * lies outside [0,1], or a uv.* check raised to error): a layout of the bake's own
+ * fixes those; mesh.nonfinite, mesh.index_range and the rest it cannot. */
+static int only_uv_errors(const bake_report *report)
+{
+    int any = 0;
+    for (uint32_t i = 0; i < report->finding_count; i++) {
+        const bake_finding *f = &report->findings[i];
+        if (f->severity != BAKE_SEVERITY_ERROR)
+            continue;
+        if (strncmp(bake_check_code(f->check), "uv.", 3) != 0)
+            return 0;
+        any = 1;
+    }
+    return any;
+}
+
+/* The first error of report (the reason a layout was made), BAKE_CHECK_COUNT_ for none. */
+static bake_check first_error(const bake_report *report)
+{
+    for (uint32_t i = 0; i < report->finding_count; i++)
+        if (report->findings[i].severity == BAKE_SEVERITY_ERROR)
+            return report->findings[i].check;
+    return BAKE_CHECK_COUNT_;
 }
 
 static bake_result stage_validate(bake_run *run)
@@ -253,10 +309,14 @@ static bake_result stage_validate(bake_run *run)
     }
     if (r != BAKE_OK)
         return r;
-    if (run->report->failed && !d->force)
+    run->repack = d->fur_uv == BAKE_FUR_UV_REPACK ||
+                  (d->fur_uv == BAKE_FUR_UV_AUTO && run->report->failed && only_uv_errors(run->report));
+    if (run->report->failed && !run->repack && !d->force)
         return bake_error_set(run->err, BAKE_ERR_VALIDATION,
-                              "%s: validation errors: the mesh cannot carry fur as it is (bake --force to bake anyway)",
-                              mesh->source);
+                              "%s: validation errors: the mesh cannot carry fur as it is (bake --force to bake anyway%s)",
+                              mesh->source,
+                              d->fur_uv == BAKE_FUR_UV_MESH && only_uv_errors(run->report)
+                                  ? ", or --fur-uv auto to lay the fur out anew" : "");
     /* What no option bakes around: triangles topology had to leave out. */
     if (run->report->bad_index_triangles || run->report->nonfinite_triangles) {
         for (uint32_t t = 0; t < mesh->triangle_count; t++)
@@ -266,11 +326,77 @@ static bake_result stage_validate(bake_run *run)
                                       "no bake, not even forced, can place fur on it",
                                       mesh->source, t);
     }
-    if (run->fur_uv >= mesh->uv_set_count)
+    if (run->fur_uv >= mesh->uv_set_count && !run->repack)
         return bake_error_set(run->err, BAKE_ERR_DATA,
                               "%s: no UV set %u: fur needs a UV layout to live in (the mesh has %u UV sets)",
                               mesh->source, run->fur_uv, mesh->uv_set_count);
     d->hair.uv_set = run->fur_uv;
+    return BAKE_OK;
+}
+
+/* The fur UV layout of the bake's own (layout.h), when stage_validate chose one:
+ * built over the weld and edges validation made, applied (layout seams split
+ * vertices, which join their source's welded vertex like tangent splits), and
+ * validated again on the same topology. The new report replaces the first; the
+ * first one's leading error is kept as the reason. */
+static bake_result stage_layout(bake_run *run)
+{
+    bake_mesh *mesh = run->mesh;
+    bake_desc *d = &run->d;
+    bake_stats *stats = run->stats;
+    if (!run->repack)
+        return BAKE_OK;
+    stats->layout_reason = d->fur_uv == BAKE_FUR_UV_AUTO ? first_error(run->report) : BAKE_CHECK_COUNT_;
+    bake_layout_desc ld = {0};
+    /* Charts start from the set the fur would have used (after --fix-tiles), where it exists. */
+    if (run->fur_uv < mesh->uv_set_count && run->fur_uv < BAKE_MAX_UV_SETS)
+        ld.uv = mesh->uv[run->fur_uv];
+    /* Gutters in texels of the hair texture; at least the validation's size (2048 by
+     * default), so that the revalidated layout meets them as furbake validate counts them. */
+    uint32_t ts = d->validate.texture_size ? d->validate.texture_size : 2048;
+    if (d->hair.size > ts)
+        ts = d->hair.size;
+    if (d->base_size > ts)
+        ts = d->base_size;
+    ld.texture_size = ts;
+    ld.gutter_texels = d->gutter_texels;
+    ld.skip = run->topo.skip;
+    bake_layout layout;
+    memset(&layout, 0, sizeof layout);
+    bake_result r = bake_layout_build(mesh, &run->topo.weld, &run->topo.edges, &ld, &layout, run->err);
+    if (r != BAKE_OK) {
+        bake_layout_free(&layout);
+        return r;
+    }
+    uint32_t fur_set = 0, split_count = 0, *split_src = NULL;
+    const uint32_t before = mesh->vertex_count;
+    r = bake_layout_apply(mesh, &layout, &fur_set, &split_src, &split_count, run->err);
+    stats->charts = layout.chart_count;
+    stats->efficiency = layout.efficiency;
+    bake_layout_free(&layout);
+    if (r == BAKE_OK) {
+        stats->layout_split_vertices = mesh->vertex_count - before;
+        /* Split vertices copy a vertex's position: they join its welded id, and the
+         * edges (over welded ids and triangle corners) stay as they are: so do the fins. */
+        if (bake_weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
+            r = bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: layout: out of memory", mesh->source);
+    }
+    bake_free(split_src);
+    if (r != BAKE_OK)
+        return r;
+    stats->repacked = 1;
+    run->fur_uv = fur_set;
+    d->hair.uv_set = fur_set;
+    d->validate.uv_set = fur_set;
+    bake_report_free(run->report);
+    run->report = NULL;
+    r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err); /* same topology */
+    if (r != BAKE_OK)
+        return r;
+    if (run->report->failed && !d->force)
+        return bake_error_set(run->err, BAKE_ERR_VALIDATION,
+                              "%s: the fur UV layout the bake made (UV set %u, %u charts) fails the fur checks",
+                              mesh->source, fur_set, stats->charts);
     return BAKE_OK;
 }
 
@@ -285,7 +411,9 @@ static bake_result stage_tangents(bake_run *run)
     bake_stats *stats = run->stats;
     const uint32_t before = mesh->vertex_count;
     float *file_tangents = NULL;
-    if (mesh->tangents && run->d.regen_tangents) {
+    /* A layout of the bake's own turns and moves charts: the file's tangents (of its
+     * own UVs) no longer follow the fur layout, so they are regenerated (and compared). */
+    if (mesh->tangents && (run->d.regen_tangents || run->stats->repacked)) {
         file_tangents = mesh->tangents;
         mesh->tangents = NULL;
     }
@@ -348,13 +476,13 @@ static bake_result stage_base(bake_run *run)
             return r;
     }
     uint32_t bs = d->base_size ? d->base_size : (run->hair->size < 2048 ? run->hair->size : 2048);
-    bake_result r = bake_base_color(run->mesh, run->fur_uv, bs, color, color_w, color_h,
+    bake_result r = bake_base_color(run->mesh, run->fur_uv, d->uv_set, bs, color, color_w, color_h,
                                     d->has_flat_color ? d->flat_color : NULL, &run->base, run->err);
     bake_free(color);
     if (r == BAKE_OK) {
         run->stats->base_size = run->base.size;
         if (d->write_maps_dir)
-            r = write_maps(d->write_maps_dir, run->hair, &run->base, run->err);
+            r = write_maps(d->write_maps_dir, run->hair, &run->base, run->mesh, run->report, run->err);
     }
     return r;
 }
@@ -462,7 +590,8 @@ static bake_result stage_write(bake_run *run)
     char *meta = meta_json(mesh, d, hair, run->report, stats);
 
     const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
-    const int vuvm = run->fur_uv != d->uv_set && memcmp(mesh->uv[d->uv_set], mesh->uv[run->fur_uv], 8 * V) != 0;
+    const int vuvm = run->fur_uv != d->uv_set && d->uv_set < mesh->uv_set_count && mesh->uv[d->uv_set] &&
+                     memcmp(mesh->uv[d->uv_set], mesh->uv[run->fur_uv], 8 * V) != 0;
     const struct { uint32_t type; uint32_t flags; const void *data; uint64_t size; } chunks[] = {
         {FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &p, sizeof p},
         {FUR_CHUNK_VPOS, FUR_CHUNK_REQUIRED, mesh->positions, 12 * V},
@@ -470,7 +599,7 @@ static bake_result stage_write(bake_run *run)
         {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, mesh->tangents, 16 * V},
         {FUR_CHUNK_VUVF, FUR_CHUNK_REQUIRED, mesh->uv[run->fur_uv], 8 * V},
         /* the mesh's own UVs only where they differ from the fur layout (--fix-tiles
-         * shifted islands): FORMAT.md "VUVM" */
+         * shifted islands, a layout of the bake's own): FORMAT.md "VUVM" */
         {FUR_CHUNK_VUVM, 0, vuvm ? mesh->uv[d->uv_set] : NULL, vuvm ? 8 * V : 0},
         {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
         {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, run->topo.weld.remap, 4 * V},
@@ -519,6 +648,7 @@ static const struct {
     double share;
 } stages[] = {
     {BAKE_STAGE_VALIDATE, stage_validate, 0.35}, /* with weld and adjacency inside */
+    {BAKE_STAGE_LAYOUT, stage_layout, 0.05},
     {BAKE_STAGE_NORMALS, stage_normals, 0.02},
     {BAKE_STAGE_TANGENTS, stage_tangents, 0.13},
     {BAKE_STAGE_FINS, stage_fins, 0.08},
@@ -529,7 +659,7 @@ static const struct {
 _Static_assert(sizeof stages / sizeof stages[0] == BAKE_STAGE_COUNT_ - 2, "every stage runs once");
 
 static const char *const stage_names[BAKE_STAGE_COUNT_] = {
-    "validate", "weld", "adjacency", "normals", "tangents", "fins", "hair", "base", "write",
+    "validate", "weld", "adjacency", "layout", "normals", "tangents", "fins", "hair", "base", "write",
 };
 
 const char *bake_stage_name(bake_stage s)
@@ -537,9 +667,19 @@ const char *bake_stage_name(bake_stage s)
     return (unsigned)s < BAKE_STAGE_COUNT_ ? stage_names[s] : "unknown";
 }
 
+const char *bake_fur_uv_name(bake_fur_uv mode)
+{
+    static const char *const names[BAKE_FUR_UV_COUNT_] = {"auto", "mesh", "repack"};
+    return (unsigned)mode < BAKE_FUR_UV_COUNT_ ? names[mode] : "unknown";
+}
+
 /* Parameters this mesh cannot take: refused before any work. */
 static bake_result check_parameters(const bake_mesh *mesh, const bake_desc *d, bake_error *err)
 {
+    if ((unsigned)d->fur_uv >= BAKE_FUR_UV_COUNT_)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "fur_uv %d: auto, mesh or repack", (int)d->fur_uv);
+    if (!(d->gutter_texels >= 0) || !isfinite(d->gutter_texels) || d->gutter_texels > 256)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "gutter %g texels: must be in 0..256", d->gutter_texels);
     if (d->fin_segments > FUR_MAX_FIN_SEGMENTS)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "fin segments %u: at most %u", d->fin_segments,
                               FUR_MAX_FIN_SEGMENTS);
@@ -590,6 +730,9 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_p
     bake_desc *d = &run.d;
     if (d->fin_segments == 0)
         d->fin_segments = 4;
+    if (d->gutter_texels == 0)
+        d->gutter_texels = 4;
+    run.stats->layout_reason = BAKE_CHECK_COUNT_;
     run.fur_uv = d->uv_set;
     d->hair.uv_set = d->uv_set;
     d->validate.uv_set = d->uv_set;

@@ -39,12 +39,14 @@ bake_result bake_fins_build(const bake_mesh *mesh, const bake_weld *weld, const 
 void bake_fin_set_free(bake_fin_set *set);
 
 /* basecolor.c: the base colour texture in the fur UV layout, RGBA8 (sRGB), with
- * a mip chain (averaged in linear light). levels[0] is size x size. */
+ * a mip chain (averaged in linear light). levels[0] is size x size. Material
+ * textures are read through their material's UV set; an override image through
+ * color_uv_set (the mesh's own UVs; the fur layout where the mesh has none). */
 typedef struct bake_texture {
     uint32_t size, levels;
     uint8_t *level[16];
 } bake_texture;
-bake_result bake_base_color(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t size,
+bake_result bake_base_color(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
                             const float *flat_color, bake_texture *out, bake_error *err);
 void bake_texture_free(bake_texture *t);

@@ -3,7 +3,9 @@
  * Every triangle is rasterised in fur-UV space; at each covered texel centre
  * the triangle's material colour is looked up: its base colour texture read
  * through the material's own UV set (bilinear, REPEAT, as glTF samples by
- * default), times its base colour factor, in linear light. Texels no triangle
+ * default), times its base colour factor, in linear light. The fur layout may
+ * be the mesh's UVs, their tile-shifted copy, or a layout the bake made (charts
+ * moved and turned): the colour always comes through the material's UVs. Texels no triangle
  * covers are filled from their covered neighbours (a few rings, so mip levels
  * do not bleed background into the fur at UV seams), the rest with the mean.
  * Mips average 2x2 in linear light. Rows run from v = 0 up (GL order).
@@ -123,7 +125,7 @@ static bake_result fill_uniform(const bake_mesh *m, uint32_t size, const uint8_t
     return BAKE_OK;
 }
 
-bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t size,
+bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
                             const float *flat_color, bake_texture *out, bake_error *err)
 {
@@ -155,6 +157,8 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
         return bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
     }
     const float *fuv = m->uv[fur_uv_set];
+    const float *cuv = color_uv_set < m->uv_set_count && color_uv_set < BAKE_MAX_UV_SETS && m->uv[color_uv_set]
+                           ? m->uv[color_uv_set] : fuv;
     for (uint32_t t = 0; t < m->triangle_count; t++) {
         float factor[4];
         const bake_material *material;
@@ -163,6 +167,7 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t si
         const float *tuv = fuv;
         if (override_rgba) {
             img = (image_ref){override_rgba, override_w, override_h};
+            tuv = cuv;
         } else if (im) {
             img = (image_ref){im->rgba, im->width, im->height};
             if (material->base_color_uv < m->uv_set_count)
