@@ -19,7 +19,9 @@ static const char bake_usage[] =
     "adjacency and fin strips, the hair-height texture with its mips, the base colour in\n"
     "the fur UV layout, and the bake's parameters. Written atomically: an interrupted bake\n"
     "leaves no partial file and keeps the previous one. A mesh with validation errors is\n"
-    "refused (the same report as furbake validate) unless --force.\n"
+    "refused (the same report as furbake validate) unless --force; one whose only errors\n"
+    "are its UVs' (missing, overlapping, outside [0,1]) gets a fur UV layout of the bake's\n"
+    "own instead (--fur-uv auto), validated again before it is baked.\n"
     "A skinned glTF bakes in its skeleton's rest pose and keeps its joints, per-vertex\n"
     "joint weights and the animation clips on those joints; morph targets and channels\n"
     "on other nodes are left out (counted on stderr and in --json \"left_out\").\n"
@@ -39,6 +41,13 @@ static const char bake_usage[] =
     "mesh:\n"
     "  --uv N                 UV set to use (default 0)\n"
     "  --fix-tiles            shift UV islands by whole tiles into [0,1] where that fixes them\n"
+    "  --fur-uv auto|mesh|repack  the fur UV layout: auto (default) keeps the mesh's UVs when\n"
+    "                         they pass the fur checks and lays the fur out anew when only UV\n"
+    "                         checks fail (uv.missing, uv.overlap, uv.outside_unfixable, ...;\n"
+    "                         said on stderr); mesh refuses such a mesh; repack always lays it\n"
+    "                         out anew (charts from the mesh's UV islands, one texel density)\n"
+    "  --gutter G             texels between charts of a new layout, at the hair texture's\n"
+    "                         size and at least 2048 (default 4)\n"
     "  --fin-segments S       quads per fin strip for moving (bent) fur, 1..64 (default 4);\n"
     "                         without motion the straight fins are drawn as one quad\n"
     "  --weld-epsilon E       weld positions closer than E (default 0: exact)\n"
@@ -53,7 +62,8 @@ static const char bake_usage[] =
     "  --ignore CODE,...      --severity CODE=SEV,...   as in furbake validate\n"
     "output:\n"
     "  -o, --output OUT.fur   the asset (required)\n"
-    "  --write-maps DIR       also write the hair and base colour maps as PNGs for inspection\n"
+    "  --write-maps DIR       also write the hair and base colour maps and the fur UV layout's\n"
+    "                         overlay (layout.png) as PNGs for inspection\n"
     "  --json FILE|-          bake report: stage timings, counts, the validation report\n"
     "  --depfile FILE         Make-style dependencies of OUT.fur (the mesh and every file it read)\n"
     "  -q, --quiet            no summary;  -v, --verbose  stage timings on stderr\n"
@@ -65,8 +75,9 @@ static const char bake_usage[] =
     "\n"
     "exit status: 0 baked, 1 the mesh is at fault (validation errors, no triangles, an index\n"
     "             out of range, an unsupported primitive, a mesh even --force cannot bake,\n"
-    "             e.g. without UVs), 2 usage error (bad option values, outputs refused,\n"
-    "             parameters this mesh cannot take: no hair, too many hairs, too much work),\n"
+    "             e.g. without UVs under --fur-uv mesh), 2 usage error (bad option values,\n"
+    "             outputs refused, parameters this mesh cannot take: no hair, too many\n"
+    "             hairs, too much work),\n"
     "             3 an input cannot be read or the output cannot be written\n";
 
 static int hex_digit(char c)
@@ -175,7 +186,7 @@ static size_t left_out_items(const bake_mesh *mesh, left_item out[5])
 }
 
 static int write_json(const char *path, const char *out, const bake_stats *s, const bake_report *report,
-                      const bake_mesh *mesh, int baked)
+                      const bake_mesh *mesh, bake_fur_uv mode, int baked)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "schema", "furbake.bake/1");
@@ -201,6 +212,18 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
         for (int i = 0; i < BAKE_STAGE_COUNT_; i++)
             cJSON_AddNumberToObject(sec, bake_stage_name((bake_stage)i), s->seconds[i]);
         cJSON_AddNumberToObject(sec, "total", s->total_seconds);
+        cJSON *fu = cJSON_AddObjectToObject(root, "fur_uv");
+        cJSON_AddStringToObject(fu, "mode", bake_fur_uv_name(mode));
+        cJSON_AddBoolToObject(fu, "repacked", s->repacked);
+        if (s->repacked) {
+            if (s->layout_reason < BAKE_CHECK_COUNT_)
+                cJSON_AddStringToObject(fu, "reason", bake_check_code(s->layout_reason));
+            else
+                cJSON_AddStringToObject(fu, "reason", "requested");
+            cJSON_AddNumberToObject(fu, "charts", s->charts);
+            cJSON_AddNumberToObject(fu, "efficiency", s->efficiency);
+            cJSON_AddNumberToObject(fu, "split_vertices", s->layout_split_vertices);
+        }
         cJSON *sk = cJSON_AddObjectToObject(root, "skin");
         cJSON_AddNumberToObject(sk, "joints", mesh->skin ? mesh->skin->joint_count : 0);
         cJSON_AddNumberToObject(sk, "clips", mesh->skin ? mesh->skin->clip_count : 0);
@@ -223,7 +246,7 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
 enum { OPT_DENSITY = 300, OPT_LENGTH, OPT_VARIATION, OPT_RADIUS, OPT_TAPER, OPT_HAIR_SIZE, OPT_SEED,
        OPT_LENGTH_MAP, OPT_DENSITY_MAP, OPT_UV, OPT_FIX_TILES, OPT_FIN_SEGMENTS, OPT_WELD, OPT_KEEP_NM,
        OPT_REGEN, OPT_COLOR, OPT_BASE_SIZE, OPT_FORCE, OPT_IGNORE, OPT_SEVERITY, OPT_WRITE_MAPS, OPT_JSON,
-       OPT_DEPFILE, OPT_ALLOW_OUTSIDE };
+       OPT_DEPFILE, OPT_ALLOW_OUTSIDE, OPT_FUR_UV, OPT_GUTTER };
 
 int cmd_bake(int argc, char **argv)
 {
@@ -239,6 +262,8 @@ int cmd_bake(int argc, char **argv)
         {"density-map", required_argument, 0, OPT_DENSITY_MAP},
         {"uv", required_argument, 0, OPT_UV},
         {"fix-tiles", no_argument, 0, OPT_FIX_TILES},
+        {"fur-uv", required_argument, 0, OPT_FUR_UV},
+        {"gutter", required_argument, 0, OPT_GUTTER},
         {"fin-segments", required_argument, 0, OPT_FIN_SEGMENTS},
         {"weld-epsilon", required_argument, 0, OPT_WELD},
         {"keep-nonmanifold-fins", no_argument, 0, OPT_KEEP_NM},
@@ -304,6 +329,16 @@ int cmd_bake(int argc, char **argv)
             if (cli_parse_u32(optarg, &d.uv_set) || d.uv_set >= BAKE_MAX_UV_SETS) goto usage_bad;
             break;
         case OPT_FIX_TILES: d.fix_tiles = 1; break;
+        case OPT_FUR_UV:
+            if (strcmp(optarg, "auto") == 0) d.fur_uv = BAKE_FUR_UV_AUTO;
+            else if (strcmp(optarg, "mesh") == 0) d.fur_uv = BAKE_FUR_UV_MESH;
+            else if (strcmp(optarg, "repack") == 0) d.fur_uv = BAKE_FUR_UV_REPACK;
+            else goto usage_bad;
+            break;
+        case OPT_GUTTER:
+            if (cli_parse_double(optarg, &d.gutter_texels) || d.gutter_texels < 1 || d.gutter_texels > 256)
+                goto usage_bad;
+            break;
         case OPT_FIN_SEGMENTS:
             if (cli_parse_u32(optarg, &d.fin_segments) || d.fin_segments < 1 || d.fin_segments > 64)
                 goto usage_bad;
@@ -357,9 +392,9 @@ int cmd_bake(int argc, char **argv)
     }
     const char *mesh_arg = argv[optind];
     /* Outputs that would destroy an input or each other: refused before any work. */
-    char maps[3][4200];
-    static const char *const map_names[3] = {"hair-height.png", "hair-distance.png", "base.png"};
-    for (int i = 0; i < 3; i++)
+    char maps[4][4200];
+    static const char *const map_names[4] = {"hair-height.png", "hair-distance.png", "base.png", "layout.png"};
+    for (int i = 0; i < 4; i++)
         snprintf(maps[i], sizeof maps[i], "%s/%s", d.write_maps_dir ? d.write_maps_dir : ".", map_names[i]);
     cli_output outs[] = {
         {"-o", out, 0},
@@ -368,6 +403,7 @@ int cmd_bake(int argc, char **argv)
         {"--write-maps", d.write_maps_dir ? maps[0] : NULL, 0},
         {"--write-maps", d.write_maps_dir ? maps[1] : NULL, 0},
         {"--write-maps", d.write_maps_dir ? maps[2] : NULL, 0},
+        {"--write-maps", d.write_maps_dir ? maps[3] : NULL, 0},
     };
     const size_t nouts = sizeof outs / sizeof outs[0];
     if (strcmp(out, "-") == 0) {
@@ -429,7 +465,7 @@ int cmd_bake(int argc, char **argv)
         /* The mesh's own faults exit 1; parameters the mesh cannot take, 2; files, 3. */
         rc = cli_exit_code(r);
         if (json)
-            write_json(json, out, &stats, report, mesh, 0);
+            write_json(json, out, &stats, report, mesh, d.fur_uv, 0);
         goto done;
     }
     if (!quiet && stats.fins == 0)
@@ -438,6 +474,11 @@ int cmd_bake(int argc, char **argv)
     if (!quiet && stats.hairs == 0)
         fprintf(stderr, "furbake bake: warning: the asset has no hairs (none landed inside the texture, or the "
                         "density and length maps removed them all)\n");
+    if (!quiet && stats.repacked)
+        fprintf(stderr, "furbake bake: %s: %s%s: the fur is laid out anew: %u charts, packing efficiency %.1f%%\n",
+                mesh_arg, stats.layout_reason < BAKE_CHECK_COUNT_ ? "the mesh's UVs fail " : "--fur-uv repack",
+                stats.layout_reason < BAKE_CHECK_COUNT_ ? bake_check_code(stats.layout_reason) : "",
+                stats.charts, 100.0 * stats.efficiency);
     if (!quiet && mesh->skin)
         fprintf(stderr, "furbake bake: skin of %u joints and %u animation clips kept\n", mesh->skin->joint_count,
                 mesh->skin->clip_count);
@@ -448,7 +489,7 @@ int cmd_bake(int argc, char **argv)
         if (verbose)
             print_stats(&stats);
     }
-    if (json && write_json(json, out, &stats, report, mesh, 1))
+    if (json && write_json(json, out, &stats, report, mesh, d.fur_uv, 1))
         rc = EXIT_UNREADABLE;
     if (depfile) {
         const char *extra[] = {length_map, density_map, d.color_image};
