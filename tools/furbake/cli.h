@@ -33,6 +33,11 @@ bake_result cli_load_mesh(const char *arg, bake_mesh **out, bake_error *err);
 /* --allow-outside DIR: files a mesh refers to may also lie in dir (at most
  * 16; 0 on success). */
 int cli_allow_outside(const char *dir);
+/* fur_mesh.c: whether path is a .fur asset (its magic bytes, whatever its name), and
+ * the asset as a mesh for validation: VUVF as UV set 0, VUVM (when the asset has
+ * it: the mesh's own UVs) as set 1. A damaged asset is BAKE_ERR_FORMAT. */
+int cli_is_fur_file(const char *path);
+bake_result cli_load_fur(const char *path, bake_mesh **out, bake_error *err);
 /* Whether arg names a built-in mesh. */
 int cli_is_builtin(const char *arg);
 

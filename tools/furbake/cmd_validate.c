@@ -11,16 +11,20 @@
 #include <sys/stat.h>
 
 static const char validate_usage[] =
-    "usage: furbake validate MESH... [options]\n"
+    "usage: furbake validate MESH|ASSET.fur... [options]\n"
     "\n"
     "Checks whether meshes can carry fur: UVs present and inside [0,1], no UV overlap\n"
     "(exact test), no NaN/Inf or bad indices; reports flips, degenerate triangles,\n"
     "coverage, islands, gutters, stretch, texel density and the welded topology.\n"
     "\n"
     "MESH is a .gltf .glb .obj .ply .off .stl or .drc file, a directory (every mesh\n"
-    "below it, one report each plus a total; each real folder and file once however\n"
-    "links lead to it; hidden entries, dangling links and special files skipped and\n"
-    "counted), or builtin:sphere[:N] / builtin:torus[:N].\n"
+    "and asset below it, one report each plus a total; each real folder and file once\n"
+    "however links lead to it; hidden entries, dangling links and special files skipped\n"
+    "and counted), or builtin:sphere[:N] / builtin:torus[:N].\n"
+    "ASSET.fur (known by its magic bytes, whatever its name): a baked asset's fur UV\n"
+    "layout (VUVF) gets the same checks, report and overlay; --uv 1 checks the mesh's\n"
+    "own UVs it keeps (VUVM) where the bake laid the fur out anew. A damaged asset\n"
+    "cannot be read (exit 3, the reader's reason).\n"
     "\n"
     "options:\n"
     "  --uv N                 UV set to check (default 0)\n"
@@ -201,7 +205,7 @@ static int walk_dir(input_list *l, const char *dir, int depth, walk_state *w)
             } else
                 rc |= walk_dir(l, p, depth + 1, w);
         } else if (S_ISREG(st.st_mode)) {
-            if (bake_file_kind_of(p) != BAKE_FILE_UNKNOWN) {
+            if (bake_file_kind_of(p) != BAKE_FILE_UNKNOWN || cli_is_fur_file(p)) {
                 int seen = seen_add(&w->files, &st);
                 if (seen < 0)
                     rc = -1;
@@ -569,7 +573,9 @@ int cmd_validate(int argc, char **argv)
         bake_error err = {0};
         bake_mesh *mesh = NULL;
         bake_report *report = NULL;
-        bake_result lr = cli_load_mesh(in->path, &mesh, &err);
+        /* A baked asset (its magic bytes, whatever its name): its fur UV layout. */
+        bake_result lr = cli_is_fur_file(in->path) ? cli_load_fur(in->path, &mesh, &err)
+                                                   : cli_load_mesh(in->path, &mesh, &err);
         if (lr != BAKE_OK) {
             /* The mesh's content at fault (no triangles, a bad index) fails it; a
              * file that cannot be read is unreadable; a bad builtin: is usage. */
