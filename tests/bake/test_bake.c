@@ -541,6 +541,7 @@ static void test_base_colour_gltf(void **state)
         d.uv_set = cases[k].fur_set;
         d.base_size = 256;
         d.force = 1; /* validation findings do not matter here; overlaps are not compared */
+        d.fur_uv = BAKE_FUR_UV_MESH; /* the fur in the texture's own UVs (auto would lay it out anew) */
         assert_int_equal(bake_asset(m, &d, path_in("gltf-base.fur"), NULL, NULL, &err), BAKE_OK);
         bake_mesh_free(m);
         int w, h, ch;
@@ -620,6 +621,7 @@ static void test_refuses_invalid(void **state)
     fclose(f);
     bake_mesh *m = overlapping_quads();
     bake_desc d = small_desc();
+    d.fur_uv = BAKE_FUR_UV_MESH; /* the mesh's UVs or nothing (auto would lay the fur out anew) */
     bake_report *rep = NULL;
     bake_error err = {0};
     assert_int_equal(bake_asset(m, &d, out, &rep, NULL, &err), BAKE_ERR_VALIDATION);

@@ -381,24 +381,28 @@ static void test_bake_info_depfile(void **state)
     snprintf(args, sizeof args, "info %s/nonexistent.fur", work);
     assert_int_equal(run(args), 3);
 
-    /* A mesh with errors is refused (exit 1), nothing written; --force bakes it. */
+    /* A mesh with errors is refused (exit 1) under --fur-uv mesh, nothing written; --force bakes it. */
     snprintf(path, sizeof path, "%s/overlap.obj", work);
     write_overlap_obj(path);
-    snprintf(args, sizeof args, "bake %s -o %s/refused.fur --hair-size 64", path, work);
+    snprintf(args, sizeof args, "bake %s -o %s/refused.fur --hair-size 64 --fur-uv mesh", path, work);
     assert_int_equal(run(args), 1);
     struct stat st;
     snprintf(path, sizeof path, "%s/refused.fur", work);
     assert_int_not_equal(stat(path, &st), 0);
-    snprintf(args, sizeof args, "bake %s/overlap.obj -o %s/refused.fur --hair-size 64 --force -q", work, work);
+    snprintf(args, sizeof args, "bake %s/overlap.obj -o %s/refused.fur --hair-size 64 --force -q --fur-uv mesh",
+             work, work);
     assert_int_equal(run(args), 0);
     assert_int_equal(stat(path, &st), 0);
-    /* No UVs at all: even --force cannot bake it; the mesh's fault, exit 1. */
+    /* No UVs at all, under --fur-uv mesh: even --force cannot bake it; the mesh's fault,
+     * exit 1. Under auto (the default) the bake lays the fur out itself. */
     snprintf(path, sizeof path, "%s/nouv.obj", work);
     f = fopen(path, "w");
     fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", f);
     fclose(f);
-    snprintf(args, sizeof args, "bake %s -o %s/nouv.fur --force", path, work);
+    snprintf(args, sizeof args, "bake %s -o %s/nouv.fur --force --fur-uv mesh", path, work);
     assert_int_equal(run(args), 1);
+    snprintf(args, sizeof args, "bake %s -o %s/nouv.fur -q", path, work);
+    assert_int_equal(run(args), 0);
     assert_int_equal(run("bake builtin:sphere"), 2);                 /* no -o */
     assert_int_equal(run("bake builtin:sphere -o x.fur --hair-size 100"), 2); /* not a power of two */
 }
@@ -987,8 +991,9 @@ static void test_skinned_bake_and_info(void **state)
     assert_true(fabs(num_at(cJSON_GetArrayItem(clips, 1), "duration", NULL) - 0.708333) < 1e-5);
     cJSON_Delete(j);
 
-    /* no UVs: refused, and the report still says what the import left out */
-    snprintf(args, sizeof args, "bake %s/gltf/AnimatedMorphCube/AnimatedMorphCube.gltf -o %s/cube.fur --json %s/cube.json",
+    /* no UVs, under --fur-uv mesh: refused, and the report still says what the import left out */
+    snprintf(args, sizeof args,
+             "bake %s/gltf/AnimatedMorphCube/AnimatedMorphCube.gltf -o %s/cube.fur --json %s/cube.json --fur-uv mesh",
              data, work, work);
     assert_int_equal(run(args), 1);
     err = last_stderr();
