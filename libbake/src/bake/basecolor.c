@@ -168,10 +168,12 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t co
         if (override_rgba) {
             img = (image_ref){override_rgba, override_w, override_h};
             tuv = cuv;
-        } else if (im) {
+        } else if (im && material->base_color_uv < m->uv_set_count && m->uv[material->base_color_uv]) {
+            /* Only through the texture's own UVs: a mesh without them (its fur laid
+             * out by the bake) gets the factor alone, never the image read through
+             * a layout it was not painted in. */
             img = (image_ref){im->rgba, im->width, im->height};
-            if (material->base_color_uv < m->uv_set_count)
-                tuv = m->uv[material->base_color_uv];
+            tuv = m->uv[material->base_color_uv];
         }
         const uint32_t *ix = &m->indices[3 * (size_t)t];
         double px[3], py[3];
