@@ -24,6 +24,7 @@
 #include <sys/wait.h>
 
 #include "bake/bake.h"
+#include "bake/image.h"
 #include "fur/fur.h"
 #include "testdata.h"
 #include "testutil.h"
@@ -298,17 +299,45 @@ static int interior(const uint8_t *cov, uint32_t size, double x, double y, doubl
 
 /* The baked colour against the source: random surface points (a triangle by area, uniform
  * barycentrics) away from fur-UV chart borders; the source texture through the mesh's own
- * UVs as imported, the asset's BASE level 0 through VUVF, both bilinear; sRGB bytes. */
+ * UVs as imported, the asset's BASE level 0 through VUVF, both bilinear; sRGB bytes. The
+ * Duck's own texture is smooth almost everywhere; the third case paints it with value noise
+ * (--color IMG, read through the mesh's UVs), where a layout off by half a texel shows. */
+#define NOISE 128
 static void test_colour_matches_source(void **state)
 {
     (void)state;
-    const size_t cases[] = {0, 1};
+    char noise[1024];
+    snprintf(noise, sizeof noise, "%s/noise.png", work);
+    {
+        uint8_t *px = malloc(NOISE * NOISE * 4);
+        for (int k = 0; k < NOISE * NOISE; k++) {
+            for (int c = 0; c < 3; c++)
+                px[4 * k + c] = (uint8_t)(rnd() * 256);
+            px[4 * k + 3] = 255;
+        }
+        assert_int_equal(bake_image_write_png(noise, NOISE, NOISE, px, NULL), BAKE_OK);
+        free(px);
+    }
+    const struct { size_t mesh; int noise; } cases[] = {{0, 0}, {1, 0}, {0, 1}};
     for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
-        const size_t i = cases[ci];
-        bake_mesh_i(i);
-        char src[1200], out[1024];
+        const size_t i = cases[ci].mesh;
+        char src[1200], out[1024], label[256];
         snprintf(src, sizeof src, "%s/%s", data, meshes[i].path);
-        asset_path(meshes[i].name, out, sizeof out);
+        if (cases[ci].noise) {
+            char args[4096];
+            snprintf(out, sizeof out, "%s/%s-noise.fur", work, meshes[i].name);
+            snprintf(args, sizeof args, "bake '%s' -o '%s' " BAKE_OPTS " --color '%s'", src, out, noise);
+            assert_int_equal(run(args), 0);
+            snprintf(label, sizeof label, "%s, painted with noise", meshes[i].name);
+        } else {
+            bake_mesh_i(i);
+            asset_path(meshes[i].name, out, sizeof out);
+            snprintf(label, sizeof label, "%s", meshes[i].name);
+        }
+        uint32_t nw = 0, nh = 0;
+        uint8_t *nrgba = NULL;
+        if (cases[ci].noise)
+            assert_int_equal(bake_image_load(noise, &nw, &nh, &nrgba, NULL), BAKE_OK);
         bake_mesh *m = NULL;
         bake_error err = {0};
         assert_int_equal(bake_import(src, NULL, &m, &err), BAKE_OK);
@@ -352,12 +381,16 @@ static void test_colour_matches_source(void **state)
             const bake_primitive *p = &m->primitives[m->triangle_primitive[t]];
             const bake_material *mat = &m->materials[p->material];
             const bake_image *im = &m->images[mat->base_color_image];
+            const uint32_t set = cases[ci].noise ? 0 : mat->base_color_uv; /* --color: the mesh's UVs */
             for (int k = 0; k < 3; k++) {
-                mu += bc[k] * m->uv[mat->base_color_uv][2 * m->indices[3 * t + k]];
-                mv += bc[k] * m->uv[mat->base_color_uv][2 * m->indices[3 * t + k] + 1];
+                mu += bc[k] * m->uv[set][2 * m->indices[3 * t + k]];
+                mv += bc[k] * m->uv[set][2 * m->indices[3 * t + k] + 1];
             }
             double want[3], got[3];
-            bilinear(im->rgba, im->width, im->height, 1, mu, mv, want);
+            if (cases[ci].noise)
+                bilinear(nrgba, nw, nh, 1, mu, mv, want);
+            else
+                bilinear(im->rgba, im->width, im->height, 1, mu, mv, want);
             bilinear(fv->base.level_data[0], S, S, 0, fu, fvv, got);
             for (int k = 0; k < 3; k++) {
                 double e = fabs(to_srgb255(want[k] * mat->base_color[k]) - to_srgb255(got[k]));
@@ -368,7 +401,8 @@ static void test_colour_matches_source(void **state)
         }
         const double mean = err_sum / (3.0 * (double)n);
         print_message("%s: %zu points away from chart borders (of %zu tried), mean colour error %.3f/255, worst %.1f\n",
-                      meshes[i].name, n, tried, mean, worst);
+                      label, n, tried, mean, worst);
+        bake_free(nrgba);
         assert_true(n >= 1000);
         assert_true(mean < 3.0);
         free(cum);
@@ -555,6 +589,60 @@ static void test_mesh_mode_refuses(void **state)
     free(e);
 }
 
+/* Two quads stacked in 3D whose UVs are the same square (overlap 100%); nan: one position NaN. */
+static bake_mesh *stacked_quads(int nan)
+{
+    bake_mesh *m = bake_mesh_create("stacked", 8, 4, BAKE_MESH_NORMALS, 1, 1, 0, 0);
+    assert_non_null(m);
+    for (uint32_t v = 0; v < 8; v++) {
+        const float x = (float)((v & 1) ^ ((v >> 1) & 1)), y = (float)((v >> 1) & 1);
+        m->positions[3 * v] = x;
+        m->positions[3 * v + 1] = y;
+        m->positions[3 * v + 2] = (float)(v / 4);
+        m->normals[3 * v] = m->normals[3 * v + 1] = 0;
+        m->normals[3 * v + 2] = 1;
+        m->uv[0][2 * v] = 0.1f + 0.8f * x;
+        m->uv[0][2 * v + 1] = 0.1f + 0.8f * y;
+    }
+    if (nan)
+        m->positions[3 * 5] = NAN;
+    const uint32_t I[12] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+    memcpy(m->indices, I, sizeof I);
+    m->primitives[0].triangle_count = 4;
+    return m;
+}
+
+/* In the library: auto repacks a mesh whose only errors are its UVs', and refuses one with an
+ * error no layout fixes (mesh.nonfinite), as before; the kept report is the new layout's. */
+static void test_auto_only_for_uv_errors(void **state)
+{
+    (void)state;
+    char out[1024];
+    snprintf(out, sizeof out, "%s/stacked.fur", work);
+    bake_desc d = {0};
+    d.hair.size = 64;
+    d.base_size = 64;
+    bake_stats st;
+    bake_report *rep = NULL;
+    bake_error err = {0};
+    bake_mesh *m = stacked_quads(0);
+    assert_int_equal(bake_asset(m, &d, out, &rep, &st, &err), BAKE_OK);
+    assert_true(st.repacked);
+    assert_int_equal(st.layout_reason, BAKE_CHECK_UV_OVERLAP);
+    assert_non_null(rep);
+    assert_false(rep->failed);
+    assert_int_equal(rep->overlap_pairs, 0);
+    assert_int_equal(rep->uv_set, 1); /* the new set, after the mesh's own */
+    bake_report_free(rep);
+    bake_mesh_free(m);
+    m = stacked_quads(1);
+    assert_int_equal(bake_asset(m, &d, out, &rep, &st, &err), BAKE_ERR_VALIDATION);
+    assert_false(st.repacked);
+    assert_non_null(bake_report_finding(rep, BAKE_CHECK_NONFINITE));
+    bake_report_free(rep);
+    bake_mesh_free(m);
+}
+
 /* validate of a damaged asset: a clear error naming the file and what is wrong (exit 3);
  * an asset is known by its magic bytes whatever its name; --write-maps draws layout.png. */
 static void test_validate_assets(void **state)
@@ -635,6 +723,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_passing_mesh_and_modes),
         cmocka_unit_test(test_mesh_mode_refuses),
+        cmocka_unit_test(test_auto_only_for_uv_errors),
         cmocka_unit_test(test_validate_assets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
