@@ -4,6 +4,7 @@
 #   src/validate/  the fur checks, the report (JSON) and its overlay picture
 #   src/bake/      the bake's stages (normals, tangents, fins, hair, base colour) and
 #                  the driver that runs them into a .fur
+#   src/layout/    the fur UV layout: charts, their flattening and packing
 # and the thin C++17 bridges to tinygltf, Draco, OpenMesh and OpenImageIO in import/.
 #
 # Everything is compiled once into an object library (bake_objects); the shared
@@ -45,6 +46,7 @@ target_include_directories(bake_objects
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/io>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/validate>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/bake>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/layout>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/import)
 target_include_directories(bake_objects SYSTEM PRIVATE /usr/include/cjson)
 # Debian's libdraco.so exports its own copy of tinygltf's symbols: link the

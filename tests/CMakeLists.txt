@@ -17,7 +17,7 @@ function(furbake_test name)
 endfunction()
 
 # One folder per area; each has its own CMakeLists.txt.
-foreach(area mesh formats import_gltf import_mesh validate tangents hairmap bake cli install fuzz runtime clip)
+foreach(area mesh formats import_gltf import_mesh validate tangents hairmap bake layout cli install fuzz runtime clip)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,0 +1,619 @@
+/* charts.c — the layout's charts: which triangles are laid out together.
+ *
+ * 1. Mesh UV charts (when a UV set is given). A triangle's UVs are usable when
+ *    they are finite and have area, and so does the triangle in 3D. UV islands
+ *    are the triangles joined across welded edges (two faces) whose UVs agree
+ *    at both ends. Inside each island, charts grow breadth-first from the
+ *    lowest unassigned triangle: a neighbour across such an edge joins when
+ *    its UV winding is the seed's and its UV triangle does not overlap any
+ *    triangle already in the chart (a uniform grid over the island's UV box
+ *    finds the candidates, so a chart costs O(its size)). Mirrored halves that
+ *    share a UV region so split into two charts (their windings differ), and a
+ *    region used twice with the same winding is cut where it would overlap.
+ *    A chart whose own stretch varies too much for uniform texel density
+ *    (per-triangle density beyond LAY_UV_MAX_DEV of its mean, or a spread over
+ *    LAY_UV_MAX_CV) gives its triangles back to step 2.
+ * 2. Surface charts for every triangle still without one. Phase one grows
+ *    breadth-first over consistently oriented welded edges while a face's
+ *    normal stays within LAY_CONE_DEG of the chart's running (area-weighted)
+ *    mean normal. Phase two projects the candidates onto the plane of the final
+ *    mean normal and grows again from the seed, accepting a face only when it
+ *    is still within the cone of that normal (so it cannot flip) and does not
+ *    overlap the faces accepted before it; the rest go back for later charts.
+ *    A chart is edge-connected, so it is one island in the validator's sense.
+ *    Faces without area (3D-degenerate) join any neighbouring chart unchecked
+ *    (their UV triangle has no interior, it cannot overlap) and become charts of
+ *    their own only when nothing else is left.
+ *
+ * Everything runs in triangle order on one thread: the result is determined by
+ * the input alone. The corner coordinates each chart is checked in are left in
+ * c->loc (mesh UVs or the projection); flatten.c normalises them.
+ */
+#include "layout_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+/* --- exact-enough triangle overlap -------------------------------------- */
+
+/* 1 when the interiors of triangles a and b (6 doubles each) intersect:
+ * no edge line of either has the other on its closed outer side (separating
+ * axes, as the validator's uv.overlap). Touching is not overlapping. */
+static int tri_overlap(const double *a, const double *b)
+{
+    const double sa = lay_orient(a[0], a[1], a[2], a[3], a[4], a[5]);
+    const double sb = lay_orient(b[0], b[1], b[2], b[3], b[4], b[5]);
+    if (sa == 0 || sb == 0)
+        return 0;
+    for (int k = 0; k < 3; k++) {
+        const double *p = &a[2 * k], *q = &a[2 * ((k + 1) % 3)];
+        int out = 1;
+        for (int j = 0; j < 3 && out; j++) {
+            double o = lay_orient(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
+            out = sa > 0 ? o <= 0 : o >= 0;
+        }
+        if (out)
+            return 0;
+    }
+    for (int k = 0; k < 3; k++) {
+        const double *p = &b[2 * k], *q = &b[2 * ((k + 1) % 3)];
+        int out = 1;
+        for (int j = 0; j < 3 && out; j++) {
+            double o = lay_orient(p[0], p[1], q[0], q[1], a[2 * j], a[2 * j + 1]);
+            out = sb > 0 ? o <= 0 : o >= 0;
+        }
+        if (out)
+            return 0;
+    }
+    return 1;
+}
+
+/* --- the overlap grid --------------------------------------------------- */
+
+/* A triangle covering more cells than this is kept in a list every query scans
+ * (bounded work for a few huge triangles among many small ones). */
+#define GRID_BIG_CELLS 64
+
+typedef struct grid_node {
+    uint32_t tri;
+    int32_t next;
+} grid_node;
+
+typedef struct ogrid {
+    const double *loc;
+    double x0, y0, inv;
+    uint32_t gx, gy;
+    int32_t *head;
+    size_t head_cap;
+    grid_node *node;
+    size_t ncount, ncap;
+    uint32_t *used;
+    size_t ucount, ucap;
+    uint32_t *big;
+    size_t bcount, bcap;
+    int nomem;
+} ogrid;
+
+static int grow_buf(void **p, size_t *cap, size_t need, size_t elem)
+{
+    if (need <= *cap)
+        return 1;
+    size_t n = *cap ? *cap : 64;
+    while (n < need)
+        n += n / 2 + 16;
+    void *q = bake_realloc(*p, bake_mul_size(n, elem));
+    if (!q)
+        return 0;
+    *p = q;
+    *cap = n;
+    return 1;
+}
+
+/* Sets the grid over box [x0,x1] x [y0,y1] for about n triangles. */
+static int grid_setup(ogrid *g, double x0, double y0, double x1, double y1, uint32_t n)
+{
+    double w = x1 - x0, h = y1 - y0;
+    double area = w * h;
+    double cell = area > 0 ? sqrt(area / (double)(n ? n : 1)) : (w > h ? w : h) / (n ? n : 1);
+    if (!(cell > 0) || !isfinite(cell))
+        cell = 1;
+    double fx = ceil(w / cell), fy = ceil(h / cell);
+    const double maxc = 2.0 * n + 16;
+    if (fx < 1)
+        fx = 1;
+    if (fy < 1)
+        fy = 1;
+    while (fx * fy > maxc) { /* thin boxes: keep the cell count bounded */
+        cell *= 1.5;
+        fx = ceil(w / cell);
+        fy = ceil(h / cell);
+        fx = fx < 1 ? 1 : fx;
+        fy = fy < 1 ? 1 : fy;
+    }
+    g->x0 = x0;
+    g->y0 = y0;
+    g->inv = 1 / cell;
+    g->gx = (uint32_t)fx;
+    g->gy = (uint32_t)fy;
+    size_t cells = (size_t)g->gx * g->gy;
+    if (cells > g->head_cap) {
+        bake_free(g->head);
+        g->head = bake_malloc(bake_mul_size(cells, sizeof *g->head));
+        if (!g->head) {
+            g->head_cap = 0;
+            return 0;
+        }
+        g->head_cap = cells;
+        for (size_t i = 0; i < cells; i++)
+            g->head[i] = -1;
+    } else {
+        /* heads beyond the previous use were never set */
+    }
+    g->ncount = g->ucount = g->bcount = 0;
+    return 1;
+}
+
+static void grid_range(const ogrid *g, const double *t, uint32_t r[4])
+{
+    double mnx = t[0], mxx = t[0], mny = t[1], mxy = t[1];
+    for (int k = 1; k < 3; k++) {
+        mnx = t[2 * k] < mnx ? t[2 * k] : mnx;
+        mxx = t[2 * k] > mxx ? t[2 * k] : mxx;
+        mny = t[2 * k + 1] < mny ? t[2 * k + 1] : mny;
+        mxy = t[2 * k + 1] > mxy ? t[2 * k + 1] : mxy;
+    }
+    double f[4] = {(mnx - g->x0) * g->inv, (mny - g->y0) * g->inv, (mxx - g->x0) * g->inv,
+                   (mxy - g->y0) * g->inv};
+    uint32_t lim[4] = {g->gx - 1, g->gy - 1, g->gx - 1, g->gy - 1};
+    for (int i = 0; i < 4; i++) {
+        double v = f[i];
+        r[i] = v > 0 ? (v < (double)lim[i] ? (uint32_t)v : lim[i]) : 0;
+    }
+}
+
+static void grid_insert(ogrid *g, uint32_t t)
+{
+    const double *p = &g->loc[6 * (size_t)t];
+    uint32_t r[4];
+    grid_range(g, p, r);
+    size_t cells = (size_t)(r[2] - r[0] + 1) * (r[3] - r[1] + 1);
+    if (cells > GRID_BIG_CELLS) {
+        if (!grow_buf((void **)&g->big, &g->bcap, g->bcount + 1, sizeof *g->big)) {
+            g->nomem = 1;
+            return;
+        }
+        g->big[g->bcount++] = t;
+        return;
+    }
+    if (!grow_buf((void **)&g->node, &g->ncap, g->ncount + cells, sizeof *g->node) ||
+        !grow_buf((void **)&g->used, &g->ucap, g->ucount + cells, sizeof *g->used)) {
+        g->nomem = 1;
+        return;
+    }
+    for (uint32_t y = r[1]; y <= r[3]; y++)
+        for (uint32_t x = r[0]; x <= r[2]; x++) {
+            uint32_t cell = y * g->gx + x;
+            if (g->head[cell] < 0)
+                g->used[g->ucount++] = cell;
+            g->node[g->ncount] = (grid_node){t, g->head[cell]};
+            g->head[cell] = (int32_t)g->ncount++;
+        }
+}
+
+/* 1 when triangle t overlaps a triangle in the grid. */
+static int grid_hit(const ogrid *g, uint32_t t)
+{
+    const double *p = &g->loc[6 * (size_t)t];
+    for (size_t i = 0; i < g->bcount; i++)
+        if (tri_overlap(p, &g->loc[6 * (size_t)g->big[i]]))
+            return 1;
+    uint32_t r[4];
+    grid_range(g, p, r);
+    for (uint32_t y = r[1]; y <= r[3]; y++)
+        for (uint32_t x = r[0]; x <= r[2]; x++)
+            for (int32_t n = g->head[y * g->gx + x]; n >= 0; n = g->node[n].next)
+                if (tri_overlap(p, &g->loc[6 * (size_t)g->node[n].tri]))
+                    return 1;
+    return 0;
+}
+
+static void grid_clear(ogrid *g)
+{
+    for (size_t i = 0; i < g->ucount; i++)
+        g->head[g->used[i]] = -1;
+    g->ncount = g->ucount = g->bcount = 0;
+}
+
+static void grid_free(ogrid *g)
+{
+    bake_free(g->head);
+    bake_free(g->node);
+    bake_free(g->used);
+    bake_free(g->big);
+}
+
+/* --- helpers ------------------------------------------------------------ */
+
+/* The other half-edge of h's edge when it has exactly two faces, else LAY_NONE. */
+static uint32_t mate(const lay_ctx *c, uint32_t h)
+{
+    uint32_t e = c->edges->he_edge[h];
+    if (e == BAKE_NO_EDGE || bake_edge_faces(c->edges, e) != 2)
+        return LAY_NONE;
+    const uint32_t *he = &c->edges->he[c->edges->first[e]];
+    return he[0] == h ? he[1] : he[0];
+}
+
+static uint32_t wid(const lay_ctx *c, uint32_t t, uint32_t k)
+{
+    return c->weld->remap[c->mesh->indices[3 * (size_t)t + k]];
+}
+
+/* Whether h and its mate h2 run the shared edge in opposite directions
+ * (consistently oriented faces). */
+static int opposite(const lay_ctx *c, uint32_t h, uint32_t h2)
+{
+    return wid(c, h2 / 3, h2 % 3) == wid(c, h / 3, (h % 3 + 1) % 3);
+}
+
+/* 1 when the UVs of h's two ends equal those of its mate's at the same welded vertices. */
+static int same_uv_edge(const lay_ctx *c, uint32_t h, uint32_t h2)
+{
+    const uint32_t *I = c->mesh->indices;
+    const float *U = c->uv;
+    uint32_t t = h / 3, k = h % 3, t2 = h2 / 3, k2 = h2 % 3;
+    uint32_t a0 = I[3 * (size_t)t + k], a1 = I[3 * (size_t)t + (k + 1) % 3];
+    uint32_t b0 = I[3 * (size_t)t2 + k2], b1 = I[3 * (size_t)t2 + (k2 + 1) % 3];
+    if (!opposite(c, h, h2)) { /* same direction: b0 pairs a0 */
+        uint32_t x = b0;
+        b0 = b1;
+        b1 = x;
+    }
+    /* now b1 is at a0's welded vertex and b0 at a1's */
+    return U[2 * (size_t)a0] == U[2 * (size_t)b1] && U[2 * (size_t)a0 + 1] == U[2 * (size_t)b1 + 1] &&
+           U[2 * (size_t)a1] == U[2 * (size_t)b0] && U[2 * (size_t)a1 + 1] == U[2 * (size_t)b0 + 1];
+}
+
+static double loc_area2(const lay_ctx *c, uint32_t t)
+{
+    const double *p = &c->loc[6 * (size_t)t];
+    return lay_orient(p[0], p[1], p[2], p[3], p[4], p[5]);
+}
+
+static bake_result add_chart(lay_ctx *c, uint32_t from_uv, uint32_t *id)
+{
+    if (c->chart_count == c->chart_cap) {
+        size_t cap = c->chart_cap;
+        if (!grow_buf((void **)&c->charts, &cap, (size_t)c->chart_count + 1, sizeof *c->charts))
+            return BAKE_ERR_NOMEM;
+        c->chart_cap = (uint32_t)(cap > UINT32_MAX ? UINT32_MAX : cap);
+    }
+    lay_chart *ch = &c->charts[c->chart_count];
+    memset(ch, 0, sizeof *ch);
+    ch->from_uv = from_uv;
+    *id = c->chart_count++;
+    return BAKE_OK;
+}
+
+/* --- 1. mesh UV charts -------------------------------------------------- */
+
+static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *g)
+{
+    const uint32_t T = c->T;
+    const uint32_t *I = c->mesh->indices;
+    for (uint32_t t = 0; t < T; t++)
+        if (c->uv_ok[t])
+            for (int k = 0; k < 3; k++) {
+                const float *u = &c->uv[2 * (size_t)I[3 * (size_t)t + k]];
+                c->loc[6 * (size_t)t + 2 * k] = u[0];
+                c->loc[6 * (size_t)t + 2 * k + 1] = u[1];
+            }
+    /* islands: union-find over UV-continuous edges (parent in queue, reused) */
+    uint32_t *parent = queue;
+    for (uint32_t t = 0; t < T; t++)
+        parent[t] = t;
+    for (uint32_t h = 0; h < 3 * T; h++) {
+        uint32_t t = h / 3;
+        if (!c->uv_ok[t])
+            continue;
+        uint32_t h2 = mate(c, h);
+        if (h2 == LAY_NONE || h2 < h || !c->uv_ok[h2 / 3] || !same_uv_edge(c, h, h2))
+            continue;
+        bake_uf_union(parent, t, h2 / 3);
+    }
+    /* members of each island, by root (the lowest triangle): counting sort into tmp */
+    uint32_t *start = bake_calloc((size_t)T + 1, sizeof *start);
+    if (!start)
+        return BAKE_ERR_NOMEM;
+    for (uint32_t t = 0; t < T; t++)
+        if (c->uv_ok[t])
+            start[bake_uf_find(parent, t) + 1]++;
+    for (uint32_t t = 0; t < T; t++)
+        start[t + 1] += start[t];
+    uint32_t *fill = bake_malloc(bake_mul_size(T ? T : 1, sizeof *fill));
+    if (!fill) {
+        bake_free(start);
+        return BAKE_ERR_NOMEM;
+    }
+    memcpy(fill, start, (size_t)T * sizeof *fill);
+    for (uint32_t t = 0; t < T; t++)
+        if (c->uv_ok[t])
+            tmp[fill[bake_uf_find(parent, t)]++] = t;
+    bake_free(fill);
+
+    bake_result res = BAKE_OK;
+    for (uint32_t root = 0; root < T && res == BAKE_OK; root++) {
+        uint32_t b = start[root], n = start[root + 1] - b;
+        if (!n)
+            continue;
+        const uint32_t *mem = &tmp[b];
+        double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+        for (uint32_t i = 0; i < n; i++) {
+            const double *p = &c->loc[6 * (size_t)mem[i]];
+            for (int k = 0; k < 3; k++) {
+                x0 = p[2 * k] < x0 ? p[2 * k] : x0;
+                x1 = p[2 * k] > x1 ? p[2 * k] : x1;
+                y0 = p[2 * k + 1] < y0 ? p[2 * k + 1] : y0;
+                y1 = p[2 * k + 1] > y1 ? p[2 * k + 1] : y1;
+            }
+        }
+        if (!grid_setup(g, x0, y0, x1, y1, n)) {
+            res = BAKE_ERR_NOMEM;
+            break;
+        }
+        for (uint32_t i = 0; i < n && res == BAKE_OK; i++) {
+            uint32_t seed = mem[i];
+            if (c->tri_chart[seed] != LAY_NONE || !c->uv_ok[seed])
+                continue;
+            uint32_t id;
+            if ((res = add_chart(c, 1, &id)) != BAKE_OK)
+                break;
+            const int sign = loc_area2(c, seed) > 0 ? 1 : -1;
+            uint32_t qn = 0;
+            /* the queue's array is the union-find's: the islands are listed in tmp
+             * already, so parent is no longer needed */
+            queue[qn++] = seed;
+            c->tri_chart[seed] = id;
+            grid_insert(g, seed);
+            for (uint32_t qi = 0; qi < qn; qi++) {
+                uint32_t t = queue[qi];
+                for (uint32_t k = 0; k < 3; k++) {
+                    uint32_t h = 3 * t + k, h2 = mate(c, h);
+                    if (h2 == LAY_NONE)
+                        continue;
+                    uint32_t t2 = h2 / 3;
+                    if (c->tri_chart[t2] != LAY_NONE || !c->uv_ok[t2] || !same_uv_edge(c, h, h2))
+                        continue;
+                    if ((loc_area2(c, t2) > 0 ? 1 : -1) != sign || grid_hit(g, t2))
+                        continue;
+                    c->tri_chart[t2] = id;
+                    grid_insert(g, t2);
+                    queue[qn++] = t2;
+                }
+            }
+            grid_clear(g);
+            if (g->nomem) {
+                res = BAKE_ERR_NOMEM;
+                break;
+            }
+            /* density spread inside the chart */
+            double wa = 0, ua = 0;
+            for (uint32_t q = 0; q < qn; q++) {
+                wa += c->world_area[queue[q]];
+                ua += 0.5 * fabs(loc_area2(c, queue[q]));
+            }
+            double mean = sqrt(ua / wa), maxdev = 0, var = 0;
+            for (uint32_t q = 0; q < qn; q++) {
+                uint32_t t = queue[q];
+                double r = sqrt(0.5 * fabs(loc_area2(c, t)) / c->world_area[t]) / mean - 1;
+                maxdev = fabs(r) > maxdev ? fabs(r) : maxdev;
+                var += r * r;
+            }
+            double cv = sqrt(var / qn);
+            if (!(maxdev <= LAY_UV_MAX_DEV) || !(cv <= LAY_UV_MAX_CV)) {
+                /* back to the surface: never a UV chart again */
+                for (uint32_t q = 0; q < qn; q++) {
+                    c->tri_chart[queue[q]] = LAY_NONE;
+                    c->uv_ok[queue[q]] = 0;
+                }
+                c->chart_count--;
+                continue;
+            }
+            c->charts[id].world_area = wa;
+        }
+    }
+    bake_free(start);
+    return res;
+}
+
+/* --- 2. surface charts -------------------------------------------------- */
+
+static void tri_normal(const lay_ctx *c, uint32_t t, double n[3])
+{
+    const uint32_t *i = &c->mesh->indices[3 * (size_t)t];
+    const float *P = c->mesh->positions;
+    const float *a = &P[3 * (size_t)i[0]], *b = &P[3 * (size_t)i[1]], *d = &P[3 * (size_t)i[2]];
+    double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
+    double e2[3] = {(double)d[0] - a[0], (double)d[1] - a[1], (double)d[2] - a[2]};
+    n[0] = 0.5 * (e1[1] * e2[2] - e1[2] * e2[1]);
+    n[1] = 0.5 * (e1[2] * e2[0] - e1[0] * e2[2]);
+    n[2] = 0.5 * (e1[0] * e2[1] - e1[1] * e2[0]);
+}
+
+static void project(lay_ctx *c, uint32_t t, const double e1[3], const double e2[3])
+{
+    const uint32_t *i = &c->mesh->indices[3 * (size_t)t];
+    const float *P = c->mesh->positions;
+    for (int k = 0; k < 3; k++) {
+        const float *p = &P[3 * (size_t)i[k]];
+        c->loc[6 * (size_t)t + 2 * k] = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+        c->loc[6 * (size_t)t + 2 * k + 1] = e2[0] * p[0] + e2[1] * p[1] + e2[2] * p[2];
+    }
+}
+
+static int in_pool(const lay_ctx *c, uint32_t t)
+{
+    return c->tri_chart[t] == LAY_NONE && !lay_skipped(c, t);
+}
+
+static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uint32_t *mark,
+                                 uint32_t stamp, ogrid *g)
+{
+    const double cosc = cos(LAY_CONE_DEG * 3.14159265358979323846 / 180);
+    double N[3];
+    tri_normal(c, seed, N);
+    /* phase one: candidates within the cone of the running mean normal */
+    uint32_t qn = 0;
+    queue[qn++] = seed;
+    mark[seed] = stamp;
+    for (uint32_t qi = 0; qi < qn; qi++) {
+        uint32_t t = queue[qi];
+        for (uint32_t k = 0; k < 3; k++) {
+            uint32_t h = 3 * t + k, h2 = mate(c, h);
+            if (h2 == LAY_NONE)
+                continue;
+            uint32_t t2 = h2 / 3;
+            if (mark[t2] == stamp || !in_pool(c, t2) || !opposite(c, h, h2))
+                continue;
+            if (!c->degenerate[t2]) {
+                double n[3];
+                tri_normal(c, t2, n);
+                double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+                double dot = (n[0] * N[0] + n[1] * N[1] + n[2] * N[2]) / (ln * c->world_area[t2]);
+                if (!(dot >= cosc))
+                    continue;
+                N[0] += n[0];
+                N[1] += n[1];
+                N[2] += n[2];
+            }
+            mark[t2] = stamp;
+            queue[qn++] = t2;
+        }
+    }
+    double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+    double nz[3] = {0, 0, 1};
+    if (ln > 0 && isfinite(ln)) {
+        nz[0] = N[0] / ln;
+        nz[1] = N[1] / ln;
+        nz[2] = N[2] / ln;
+    }
+    double e1[3], e2[3];
+    lay_plane_basis(nz, e1, e2);
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (uint32_t q = 0; q < qn; q++) {
+        uint32_t t = queue[q];
+        project(c, t, e1, e2);
+        const double *p = &c->loc[6 * (size_t)t];
+        for (int k = 0; k < 3; k++) {
+            x0 = p[2 * k] < x0 ? p[2 * k] : x0;
+            x1 = p[2 * k] > x1 ? p[2 * k] : x1;
+            y0 = p[2 * k + 1] < y0 ? p[2 * k + 1] : y0;
+            y1 = p[2 * k + 1] > y1 ? p[2 * k + 1] : y1;
+        }
+    }
+    if (!grid_setup(g, x0, y0, x1, y1, qn))
+        return BAKE_ERR_NOMEM;
+    uint32_t id;
+    bake_result res = add_chart(c, 0, &id);
+    if (res != BAKE_OK)
+        return res;
+    /* phase two: from the seed again, in the final plane, without overlap */
+    const uint32_t cand = stamp, taken = stamp + 1;
+    uint32_t an = 0;
+    queue[an++] = seed;
+    mark[seed] = taken;
+    c->tri_chart[seed] = id;
+    if (!c->degenerate[seed])
+        grid_insert(g, seed);
+    /* queue[0..an) are accepted; phase one's list beyond is no longer needed */
+    double wa = c->world_area[seed];
+    for (uint32_t qi = 0; qi < an; qi++) {
+        uint32_t t = queue[qi];
+        for (uint32_t k = 0; k < 3; k++) {
+            uint32_t h = 3 * t + k, h2 = mate(c, h);
+            if (h2 == LAY_NONE)
+                continue;
+            uint32_t t2 = h2 / 3;
+            if (mark[t2] != cand || !opposite(c, h, h2))
+                continue;
+            if (!c->degenerate[t2]) {
+                double n[3];
+                tri_normal(c, t2, n);
+                double dot = (n[0] * nz[0] + n[1] * nz[1] + n[2] * nz[2]) / c->world_area[t2];
+                if (!(dot >= cosc) || !(loc_area2(c, t2) > 0) || grid_hit(g, t2))
+                    continue;
+                grid_insert(g, t2);
+            }
+            mark[t2] = taken;
+            c->tri_chart[t2] = id;
+            wa += c->world_area[t2];
+            /* the accepted list grows behind the read position; phase one's
+             * entries it overwrites were all marked (cand or taken) already */
+            queue[an++] = t2;
+        }
+    }
+    grid_clear(g);
+    c->charts[id].world_area = wa;
+    return g->nomem ? BAKE_ERR_NOMEM : BAKE_OK;
+}
+
+bake_result lay_charts(lay_ctx *c)
+{
+    const uint32_t T = c->T;
+    uint32_t *queue = bake_malloc(bake_mul_size(T ? T : 1, sizeof *queue));
+    uint32_t *tmp = bake_malloc(bake_mul_size(T ? T : 1, sizeof *tmp));
+    ogrid g;
+    memset(&g, 0, sizeof g);
+    g.loc = c->loc;
+    bake_result res = BAKE_ERR_NOMEM;
+    if (!queue || !tmp)
+        goto done;
+    for (uint32_t t = 0; t < T; t++)
+        c->tri_chart[t] = LAY_NONE;
+    if (c->uv && (res = uv_charts(c, queue, tmp, &g)) != BAKE_OK)
+        goto done;
+    c->charts_from_uv_count = c->chart_count;
+    /* tmp becomes the phase marks: 0 is no stamp */
+    uint32_t *mark = tmp;
+    memset(mark, 0, (size_t)T * sizeof *mark);
+    uint32_t stamp = 1;
+    res = BAKE_OK;
+    for (int pass = 0; pass < 2 && res == BAKE_OK; pass++)
+        for (uint32_t t = 0; t < T && res == BAKE_OK; t++) {
+            if (!in_pool(c, t) || (pass == 0 && c->degenerate[t]))
+                continue;
+            if (stamp > UINT32_MAX - 2) {
+                memset(mark, 0, (size_t)T * sizeof *mark);
+                stamp = 1;
+            }
+            res = surface_chart(c, t, queue, mark, stamp, &g);
+            stamp += 2;
+        }
+done:
+    grid_free(&g);
+    bake_free(queue);
+    bake_free(tmp);
+    return res;
+}
+
+bake_result lay_order(lay_ctx *c)
+{
+    const uint32_t C = c->chart_count;
+    uint32_t *fill = bake_calloc((size_t)C + 1, sizeof *fill);
+    if (!fill)
+        return BAKE_ERR_NOMEM;
+    for (uint32_t t = 0; t < c->T; t++)
+        if (c->tri_chart[t] != LAY_NONE)
+            fill[c->tri_chart[t] + 1]++;
+    for (uint32_t i = 0; i < C; i++) {
+        fill[i + 1] += fill[i];
+        c->charts[i].first = fill[i];
+        c->charts[i].count = fill[i + 1] - fill[i];
+    }
+    c->laid_count = fill[C];
+    for (uint32_t t = 0; t < c->T; t++)
+        if (c->tri_chart[t] != LAY_NONE)
+            c->order[fill[c->tri_chart[t]]++] = t;
+    bake_free(fill);
+    return BAKE_OK;
+}

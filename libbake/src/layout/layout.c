@@ -1,0 +1,341 @@
+/* layout.c — bake_layout_build(): the steps in order (areas and usable UVs
+ * here, then charts.c, flatten.c, pack.c); bake_layout_apply(): the fur UVs
+ * onto the mesh as a new UV set, splitting vertices at the new seams.
+ *
+ * Not here: welding and adjacency (the caller's, as validation built them;
+ * apply's split vertices join their sources' welded ids through
+ * bake_weld_extend, so the welded topology and the fins do not change).
+ */
+#include "layout_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+static int degenerate_rel(double twice, double l0, double l1, double l2)
+{
+    double m = l0 > l1 ? l0 : l1;
+    m = m > l2 ? m : l2;
+    return !(fabs(twice) > LAY_DEGENERATE_REL * m);
+}
+
+static void areas(lay_ctx *c)
+{
+    const uint32_t *I = c->mesh->indices;
+    const float *P = c->mesh->positions, *U = c->uv;
+    double total = 0;
+    for (uint32_t t = 0; t < c->T; t++) {
+        c->world_area[t] = 0;
+        c->degenerate[t] = 1;
+        c->uv_ok[t] = 0;
+        if (lay_skipped(c, t))
+            continue;
+        const uint32_t *i = &I[3 * (size_t)t];
+        const float *a = &P[3 * (size_t)i[0]], *b = &P[3 * (size_t)i[1]], *d = &P[3 * (size_t)i[2]];
+        double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
+        double e2[3] = {(double)d[0] - a[0], (double)d[1] - a[1], (double)d[2] - a[2]};
+        double e3[3] = {e2[0] - e1[0], e2[1] - e1[1], e2[2] - e1[2]};
+        double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2],
+               z = e1[0] * e2[1] - e1[1] * e2[0];
+        double twice = sqrt(x * x + y * y + z * z);
+        if (!isfinite(twice))
+            continue;
+        c->world_area[t] = 0.5 * twice;
+        total += 0.5 * twice;
+        c->degenerate[t] = (uint8_t)degenerate_rel(
+            twice, e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2],
+            e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
+        if (!U || c->degenerate[t])
+            continue;
+        const float *p = &U[2 * (size_t)i[0]], *q = &U[2 * (size_t)i[1]], *s = &U[2 * (size_t)i[2]];
+        int finite = 1;
+        for (int k = 0; k < 2; k++)
+            finite &= isfinite(p[k]) && isfinite(q[k]) && isfinite(s[k]) && fabsf(p[k]) < 1e6f &&
+                      fabsf(q[k]) < 1e6f && fabsf(s[k]) < 1e6f;
+        if (!finite)
+            continue;
+        double o = lay_orient(p[0], p[1], q[0], q[1], s[0], s[1]);
+        double f1u = (double)q[0] - p[0], f1v = (double)q[1] - p[1];
+        double f2u = (double)s[0] - p[0], f2v = (double)s[1] - p[1];
+        double f3u = f2u - f1u, f3v = f2v - f1v;
+        if (degenerate_rel(o, f1u * f1u + f1v * f1v, f2u * f2u + f2v * f2v, f3u * f3u + f3v * f3v))
+            continue;
+        /* the map from UV to the triangle's plane, J = E F^-1 (E: the 3D edges in a
+         * frame of the plane, F: the UV edges); its singular values s1 >= s2 say how
+         * much a UV circle is squashed on the surface */
+        double l1 = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+        double ex = (e2[0] * e1[0] + e2[1] * e1[1] + e2[2] * e1[2]) / l1, ey = twice / l1;
+        double j00 = (l1 * f2v - ex * f1v) / o, j01 = (-l1 * f2u + ex * f1u) / o;
+        double j10 = (-ey * f1v) / o, j11 = (ey * f1u) / o;
+        double S = j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11, D = fabs(j00 * j11 - j01 * j10);
+        double disc = sqrt(fmax(S * S - 4 * D * D, 0));
+        double s1 = sqrt(0.5 * (S + disc)), s2 = sqrt(fmax(0.5 * (S - disc), 0));
+        c->uv_ok[t] = s2 > 0 && s1 <= LAY_UV_MAX_ANISO * s2;
+    }
+    c->total_world = total;
+}
+
+static void ctx_free(lay_ctx *c)
+{
+    bake_free(c->world_area);
+    bake_free(c->degenerate);
+    bake_free(c->uv_ok);
+    bake_free(c->loc);
+    bake_free(c->charts);
+    bake_free(c->order);
+}
+
+bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
+                              const bake_layout_desc *desc, bake_layout *out, bake_error *err)
+{
+    if (out)
+        memset(out, 0, sizeof *out);
+    if (!mesh || !weld || !edges || !desc || !out)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_layout_build: NULL argument");
+    const char *src = mesh->source ? mesh->source : "(mesh)";
+    const uint32_t T = mesh->triangle_count, V = mesh->vertex_count;
+    if ((T && (!mesh->indices || !mesh->positions)) || T > UINT32_MAX / 3 || weld->vertex_count != V ||
+        edges->triangle_count != T)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                              "%s: layout: the weld (%u vertices) or edges (%u triangles) do not match "
+                              "the mesh (%u vertices, %u triangles)",
+                              src, weld->vertex_count, edges->triangle_count, V, T);
+    for (uint32_t t = 0; t < T; t++)
+        if (!(desc->skip && desc->skip[t]))
+            for (int k = 0; k < 3; k++)
+                if (mesh->indices[3 * (size_t)t + k] >= V)
+                    return bake_error_set(err, BAKE_ERR_DATA,
+                                          "%s: layout: triangle %u: vertex index %u out of range (%u "
+                                          "vertices) and not skipped",
+                                          src, t, mesh->indices[3 * (size_t)t + k], V);
+    lay_ctx ctx;
+    memset(&ctx, 0, sizeof ctx);
+    lay_ctx *c = &ctx;
+    c->mesh = mesh;
+    c->weld = weld;
+    c->edges = edges;
+    c->uv = desc->uv;
+    c->skip = desc->skip;
+    c->T = T;
+    c->texture_size = desc->texture_size ? desc->texture_size : 2048;
+    c->gutter = desc->gutter_texels > 0 ? desc->gutter_texels : 4;
+    if (!isfinite(c->gutter) || c->gutter > c->texture_size / 4.0)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: layout: gutter of %g texels at %u: too wide",
+                              src, c->gutter, c->texture_size);
+    const size_t T1 = T ? T : 1;
+    c->world_area = bake_alloc_large(T1, sizeof *c->world_area);
+    c->degenerate = bake_malloc(T1);
+    c->uv_ok = bake_malloc(T1);
+    c->loc = bake_alloc_large(6 * T1, sizeof *c->loc);
+    c->order = bake_alloc_large(T1, sizeof *c->order);
+    out->corner_uv = bake_alloc_large(6 * T1, sizeof *out->corner_uv);
+    out->triangle_chart = bake_alloc_large(T1, sizeof *out->triangle_chart);
+    bake_result r = BAKE_ERR_NOMEM;
+    if (!c->world_area || !c->degenerate || !c->uv_ok || !c->loc || !c->order || !out->corner_uv ||
+        !out->triangle_chart)
+        goto fail;
+    c->tri_chart = out->triangle_chart;
+    areas(c);
+    if (!(c->total_world > 0)) {
+        r = BAKE_ERR_DATA;
+        bake_error_set(err, r, "%s: layout: no triangle has area (nothing to lay out)", src);
+        goto fail_set;
+    }
+    if ((r = lay_charts(c)) != BAKE_OK || (r = lay_order(c)) != BAKE_OK || (r = lay_normalise(c)) != BAKE_OK)
+        goto fail;
+    memset(out->corner_uv, 0, 6 * T1 * sizeof *out->corner_uv);
+    r = lay_pack(c, out->corner_uv, &out->scale);
+    if (r == BAKE_ERR_DATA) {
+        bake_error_set(err, r,
+                       "%s: layout: %u charts do not fit in a %u texture with %g-texel gutters "
+                       "(a triangle soup? weld it first)",
+                       src, c->chart_count, c->texture_size, c->gutter);
+        goto fail_set;
+    }
+    if (r != BAKE_OK)
+        goto fail;
+    out->triangle_count = T;
+    out->chart_count = c->chart_count;
+    out->charts_from_uv = c->charts_from_uv_count;
+    out->charts_grown = c->chart_count - c->charts_from_uv_count;
+    double eff = 0;
+    for (uint32_t t = 0; t < T; t++) {
+        if (c->tri_chart[t] == LAY_NONE)
+            continue;
+        const float *u = &out->corner_uv[6 * (size_t)t];
+        eff += 0.5 * fabs(lay_orient(u[0], u[1], u[2], u[3], u[4], u[5]));
+    }
+    out->efficiency = eff;
+    ctx_free(c);
+    return BAKE_OK;
+
+fail:
+    bake_error_set(err, r, "%s: layout: %s", src, r == BAKE_ERR_NOMEM ? "out of memory" : bake_result_name(r));
+fail_set:
+    ctx_free(c);
+    bake_layout_free(out);
+    return r;
+}
+
+void bake_layout_free(bake_layout *layout)
+{
+    if (!layout)
+        return;
+    bake_free(layout->corner_uv);
+    bake_free(layout->triangle_chart);
+    memset(layout, 0, sizeof *layout);
+}
+
+/* --- apply -------------------------------------------------------------- */
+
+typedef struct vslot {
+    float u, v;
+    uint32_t next; /* the next copy of the same source vertex, or LAY_NONE */
+    uint32_t src;
+    int claimed;
+} vslot;
+
+static int grow_f(float **arr, uint32_t n, uint32_t width)
+{
+    if (!*arr)
+        return 1;
+    float *p = bake_realloc(*arr, bake_mul_size(n, width * sizeof *p));
+    if (!p)
+        return 0;
+    *arr = p;
+    return 1;
+}
+
+bake_result bake_layout_apply(bake_mesh *mesh, const bake_layout *layout, uint32_t *fur_uv_set,
+                              uint32_t **split_src, uint32_t *split_count, bake_error *err)
+{
+    if (split_src)
+        *split_src = NULL;
+    if (split_count)
+        *split_count = 0;
+    if (!mesh || !layout || !fur_uv_set || !layout->corner_uv)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_layout_apply: NULL argument");
+    const char *src = mesh->source ? mesh->source : "(mesh)";
+    if (layout->triangle_count != mesh->triangle_count)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: layout of %u triangles applied to %u", src,
+                              layout->triangle_count, mesh->triangle_count);
+    if (mesh->uv_set_count >= BAKE_MAX_UV_SETS)
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                              "%s: layout: the mesh has %u UV sets already, no room for the fur UVs", src,
+                              mesh->uv_set_count);
+    const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
+    const size_t corners = 3 * (size_t)T;
+    size_t cap = (size_t)V + V / 8 + 16, n = V;
+    vslot *slot = bake_alloc_large(cap, sizeof *slot);
+    uint32_t *corner = bake_alloc_large(corners ? corners : 1, sizeof *corner);
+    float *fur = NULL;
+    uint32_t *src_of = NULL;
+    bake_result r = BAKE_ERR_NOMEM;
+    if (!slot || !corner)
+        goto fail;
+    for (uint32_t v = 0; v < V; v++)
+        slot[v] = (vslot){0, 0, LAY_NONE, v, 0};
+    for (size_t ci = 0; ci < corners; ci++) {
+        uint32_t v = mesh->indices[ci];
+        corner[ci] = v;
+        if (layout->triangle_chart[ci / 3] == LAY_NONE || v >= V)
+            continue; /* skipped triangles keep their vertices */
+        float fu = layout->corner_uv[2 * ci], fv = layout->corner_uv[2 * ci + 1];
+        if (!slot[v].claimed) {
+            slot[v].u = fu;
+            slot[v].v = fv;
+            slot[v].claimed = 1;
+            continue;
+        }
+        uint32_t u = v;
+        for (;;) {
+            if (slot[u].u == fu && slot[u].v == fv)
+                break;
+            if (slot[u].next == LAY_NONE) {
+                if (n >= BAKE_MAX_VERTICES) {
+                    r = BAKE_ERR_DATA;
+                    goto fail;
+                }
+                if (n == cap) {
+                    size_t ncap = cap + cap / 2;
+                    vslot *p = bake_realloc(slot, bake_mul_size(ncap, sizeof *p));
+                    if (!p)
+                        goto fail;
+                    slot = p;
+                    cap = ncap;
+                }
+                slot[n] = (vslot){fu, fv, LAY_NONE, v, 1};
+                slot[u].next = (uint32_t)n;
+                u = (uint32_t)n++;
+                break;
+            }
+            u = slot[u].next;
+        }
+        corner[ci] = u;
+    }
+    /* everything allocated before the mesh changes, so a failure leaves it as it was */
+    const uint32_t NV = (uint32_t)n;
+    fur = bake_alloc_large(NV ? NV : 1, 2 * sizeof *fur);
+    if (!fur)
+        goto fail;
+    if (NV > V) {
+        src_of = bake_malloc(bake_mul_size(NV - V, sizeof *src_of));
+        if (!src_of)
+            goto fail;
+        for (uint32_t k = V; k < NV; k++)
+            src_of[k - V] = slot[k].src;
+        int ok = grow_f(&mesh->positions, NV, 3) && grow_f(&mesh->normals, NV, 3) &&
+                 grow_f(&mesh->tangents, NV, 4) && grow_f(&mesh->weights, NV, 4);
+        for (uint32_t s = 0; ok && s < mesh->uv_set_count; s++)
+            ok = grow_f(&mesh->uv[s], NV, 2);
+        if (ok && mesh->joints) {
+            uint16_t *j = bake_realloc(mesh->joints, bake_mul_size(NV, 4 * sizeof *j));
+            ok = j != NULL;
+            if (j)
+                mesh->joints = j;
+        }
+        if (!ok)
+            goto fail; /* the arrays are only larger: the mesh is still valid */
+        for (uint32_t k = V; k < NV; k++) {
+            size_t s0 = slot[k].src;
+            memcpy(&mesh->positions[3 * (size_t)k], &mesh->positions[3 * s0], 3 * sizeof(float));
+            if (mesh->normals)
+                memcpy(&mesh->normals[3 * (size_t)k], &mesh->normals[3 * s0], 3 * sizeof(float));
+            if (mesh->tangents)
+                memcpy(&mesh->tangents[4 * (size_t)k], &mesh->tangents[4 * s0], 4 * sizeof(float));
+            for (uint32_t s = 0; s < mesh->uv_set_count; s++)
+                if (mesh->uv[s])
+                    memcpy(&mesh->uv[s][2 * (size_t)k], &mesh->uv[s][2 * s0], 2 * sizeof(float));
+            if (mesh->joints)
+                memcpy(&mesh->joints[4 * (size_t)k], &mesh->joints[4 * s0], 4 * sizeof *mesh->joints);
+            if (mesh->weights)
+                memcpy(&mesh->weights[4 * (size_t)k], &mesh->weights[4 * s0], 4 * sizeof(float));
+        }
+    }
+    for (uint32_t k = 0; k < NV; k++) {
+        fur[2 * (size_t)k] = slot[k].u;
+        fur[2 * (size_t)k + 1] = slot[k].v;
+    }
+    memcpy(mesh->indices, corner, corners * sizeof *corner);
+    mesh->vertex_count = NV;
+    *fur_uv_set = mesh->uv_set_count;
+    mesh->uv[mesh->uv_set_count++] = fur;
+    if (split_src)
+        *split_src = src_of;
+    else
+        bake_free(src_of);
+    if (split_count)
+        *split_count = NV - V;
+    bake_free(slot);
+    bake_free(corner);
+    return BAKE_OK;
+
+fail:
+    bake_free(slot);
+    bake_free(corner);
+    bake_free(fur);
+    bake_free(src_of);
+    if (r == BAKE_ERR_DATA)
+        return bake_error_set(err, r, "%s: layout: splitting the fur UV seams needs more than %u vertices",
+                              src, BAKE_MAX_VERTICES);
+    return bake_error_set(err, r, "%s: layout: out of memory (%u vertices, %u triangles)", src, V, T);
+}

@@ -1,0 +1,97 @@
+/* layout_internal.h — what the layout's steps share (layout.c runs them in order):
+ *
+ *   charts.c   cuts the mesh's UV islands into charts that do not overlap
+ *              themselves and grows charts from the surface for the rest;
+ *   flatten.c  plane projection, the per-chart density normalisation and the
+ *              rotation to the minimum-area bounding box;
+ *   pack.c     the raster (skyline) packer and the search for the global scale.
+ *
+ * Between the steps a chart is a list of triangles with local 2D corner
+ * coordinates (lay_ctx.loc, in world units once flatten.c has normalised them,
+ * so every chart has the same texel density at the same scale).
+ */
+#ifndef BAKE_LAYOUT_INTERNAL_H
+#define BAKE_LAYOUT_INTERNAL_H
+
+#include "layout.h"
+
+#define LAY_NONE UINT32_MAX
+
+/* A triangle is degenerate (no area) when twice its area is at most this
+ * fraction of its longest edge squared: the validator's test (BV_DEGENERATE_REL). */
+#define LAY_DEGENERATE_REL 1e-6
+
+/* Surface charts: a face joins while its normal stays within this cone of the
+ * chart's mean normal; the flattened density then varies by sqrt(cos) of the
+ * angle (at 40 deg: 12% at the rim; Duck, bunny and the truck come out at a
+ * per-triangle spread (CV) of about 3%). */
+#define LAY_CONE_DEG 40.0
+
+/* A mesh UV chart is kept when its per-triangle density (sqrt(uv area / world
+ * area)) stays within this fraction of its mean; else it is re-flattened from
+ * the surface. */
+#define LAY_UV_MAX_DEV 0.10
+/* A mesh UV triangle is not used when it squashes a circle on the surface
+ * into an ellipse more elongated than this (area stretch alone is what
+ * density measures; hair also needs the shape). */
+#define LAY_UV_MAX_ANISO 1.5
+#define LAY_UV_MAX_CV 0.025
+
+typedef struct lay_chart {
+    uint32_t first, count; /* its triangles: lay_ctx.order[first .. first + count) */
+    uint32_t from_uv;      /* 1: cut from the mesh UVs, 0: grown from the surface */
+    double world_area;     /* sum of its triangles' world areas */
+    double uv_area;        /* sum of |local area| (world units^2 after normalising) */
+    double w, h;           /* its local bounding box after rotation: [0,w] x [0,h] */
+} lay_chart;
+
+typedef struct lay_ctx {
+    const bake_mesh *mesh;
+    const bake_weld *weld;
+    const bake_edges *edges;
+    const float *uv;           /* the mesh UV set, or NULL */
+    const uint8_t *skip;       /* may be NULL */
+    uint32_t T;
+    uint32_t texture_size;
+    double gutter;             /* texels */
+
+    double *world_area;        /* T */
+    uint8_t *degenerate;       /* T: zero world area (or skipped) */
+    uint8_t *uv_ok;            /* T: usable mesh UVs */
+    double *loc;               /* 6 T: local corner coordinates */
+    uint32_t *tri_chart;       /* T: chart, LAY_NONE unassigned / skipped */
+
+    lay_chart *charts;
+    uint32_t chart_count, chart_cap;
+    uint32_t charts_from_uv_count; /* charts [0, this) are cut from the mesh UVs */
+    uint32_t *order;           /* T: triangles grouped by chart (filled by lay_order) */
+    uint32_t laid_count;       /* triangles in charts */
+    double total_world;
+} lay_ctx;
+
+static inline int lay_skipped(const lay_ctx *c, uint32_t t) { return c->skip && c->skip[t]; }
+
+static inline double lay_orient(double ax, double ay, double bx, double by, double cx, double cy)
+{
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+/* charts.c */
+bake_result lay_charts(lay_ctx *c);
+/* Groups triangles by chart into c->order (counting sort, in triangle order
+ * within a chart) and sets each chart's first/count. */
+bake_result lay_order(lay_ctx *c);
+
+/* flatten.c */
+/* An orthonormal basis (e1, e2) of the plane with unit normal n (deterministic). */
+void lay_plane_basis(const double n[3], double e1[3], double e2[3]);
+/* Scales every chart to world units (sqrt(world area / local area)), mirrors
+ * charts wound clockwise, rotates each to its minimum-area bounding box with
+ * the origin at its lower-left corner, and fills w, h, uv_area. */
+bake_result lay_normalise(lay_ctx *c);
+
+/* pack.c: finds the largest scale (UV units per world unit) at which every
+ * chart fits in [0,1]^2 with the gutter, places them and writes corner_uv. */
+bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale);
+
+#endif

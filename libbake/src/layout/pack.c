@@ -1,0 +1,450 @@
+/* pack.c — places the normalised charts (flatten.c) in [0,1]^2 at one global
+ * scale, at least the gutter apart, and writes the corner UVs.
+ *
+ * The packing grid has P cells across the square (P = texture_size, at most
+ * PACK_MAX_CELLS; a cell is then texture_size / P texels) and the gutter is
+ * d = ceil(G / cell) cells.
+ *
+ * At a trial scale s every chart is rasterised conservatively: a cell is
+ * taken when the chart's (closed) triangles come within LAY_RASTER_EPS of
+ * it, and only each column's lowest and highest taken cell are kept (and each
+ * row's, for the chart turned a quarter). Charts are then placed one after the
+ * other, largest first, Tetris fashion on a skyline (per grid column, one past
+ * the highest cell any chart takes there; everything below counts as full):
+ * each chart, in both turns, goes to the column where its lowest cells,
+ * lowered by d and widened by d to each side, clear the skyline at the least
+ * height. Two charts then never take cells less than d + 1 apart in x or in
+ * y, so no point of one is nearer than d cells (>= G texels) to a point of the
+ * other; the border is kept the same way (columns d..P-d-1, rows from d, the
+ * top row of any chart at most P - d - 1). Exact, not approximate: the
+ * rasteriser misses no cell a chart touches.
+ *
+ * The scale: the largest that fits is bracketed between what must fit and
+ * what cannot (all area packed without loss, s = 1 / sqrt(world area)), two
+ * trial scales at a time (one per thread, bake_run2), until they are within
+ * PACK_SCALE_TOL. Each trial depends on its scale alone, so the result is
+ * deterministic.
+ */
+#include "layout_internal.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PACK_MAX_CELLS 4096u
+#define PACK_SCALE_TOL 0.01
+#define PACK_ROUNDS 10
+/* How close (in cells) a triangle must come to a cell to take it: far above the
+ * float rounding of the UVs written (1e-7 of the square, 4e-4 cells at 4096). */
+#define LAY_RASTER_EPS 0.01
+/* The chart's local origin sits this far inside its first cell. */
+#define PACK_MARGIN 0.02
+
+typedef struct chart_raster {
+    int32_t wr, hr;   /* cells taken: columns [0,wr), rows [0,hr) */
+    uint32_t prof;    /* offset of its profiles in trial.prof: colmin, colmax (wr each),
+                         rowmin, rowmax (hr each) */
+} chart_raster;
+
+typedef struct trial {
+    double s;          /* UV units per world unit */
+    int fits;
+    int nomem;
+    chart_raster *cr;  /* chart_count */
+    int32_t *prof;
+    size_t prof_count, prof_cap;
+    int32_t *place;    /* 3 per chart: x, y (cells of its raster's origin), turned */
+    int32_t used;      /* rows used (with the top gutter) */
+} trial;
+
+typedef struct pack_ctx {
+    lay_ctx *c;
+    uint32_t P;        /* cells across */
+    int32_t d;         /* gutter in cells */
+    uint32_t *sorted;  /* charts in packing order */
+    trial tr[2];
+} pack_ctx;
+
+/* y range of triangle p within the vertical slab [xa, xb] (cells), or 0 when
+ * it does not reach the slab. */
+static int slab_range(const double *p, double xa, double xb, double *ymin, double *ymax)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < 3; k++) {
+        double px = p[2 * k], py = p[2 * k + 1], qx = p[2 * ((k + 1) % 3)], qy = p[2 * ((k + 1) % 3) + 1];
+        double ex0 = px < qx ? px : qx, ex1 = px < qx ? qx : px;
+        double a = ex0 > xa ? ex0 : xa, b = ex1 < xb ? ex1 : xb;
+        if (a > b)
+            continue;
+        double ya, yb;
+        if (px == qx) {
+            ya = py;
+            yb = qy;
+        } else {
+            double m = (qy - py) / (qx - px);
+            ya = py + (a - px) * m;
+            yb = py + (b - px) * m;
+        }
+        lo = ya < lo ? ya : lo;
+        lo = yb < lo ? yb : lo;
+        hi = ya > hi ? ya : hi;
+        hi = yb > hi ? yb : hi;
+    }
+    if (lo > hi)
+        return 0;
+    *ymin = lo;
+    *ymax = hi;
+    return 1;
+}
+
+static int32_t cell_floor(double v) { return (int32_t)floor(v); }
+
+/* Marks triangle q (cell coordinates, 6 doubles) in the profiles: for each
+ * column it reaches, the rows it reaches (colmin/colmax, n columns), with eps. */
+static void raster_tri(const double *q, int32_t *cmin, int32_t *cmax, int32_t ncol, int32_t nrow)
+{
+    double x0 = q[0], x1 = q[0];
+    for (int k = 1; k < 3; k++) {
+        x0 = q[2 * k] < x0 ? q[2 * k] : x0;
+        x1 = q[2 * k] > x1 ? q[2 * k] : x1;
+    }
+    int32_t i0 = cell_floor(x0 - LAY_RASTER_EPS), i1 = cell_floor(x1 + LAY_RASTER_EPS);
+    i0 = i0 < 0 ? 0 : i0;
+    i1 = i1 >= ncol ? ncol - 1 : i1;
+    for (int32_t i = i0; i <= i1; i++) {
+        double lo, hi;
+        if (!slab_range(q, i - LAY_RASTER_EPS, i + 1 + LAY_RASTER_EPS, &lo, &hi))
+            continue;
+        int32_t r0 = cell_floor(lo - LAY_RASTER_EPS), r1 = cell_floor(hi + LAY_RASTER_EPS);
+        r0 = r0 < 0 ? 0 : r0;
+        r1 = r1 >= nrow ? nrow - 1 : r1;
+        if (r0 < cmin[i])
+            cmin[i] = r0;
+        if (r1 > cmax[i])
+            cmax[i] = r1;
+    }
+}
+
+/* Rasterises every chart at t->s. */
+static int raster_all(pack_ctx *pc, trial *t)
+{
+    lay_ctx *c = pc->c;
+    const double k = t->s * pc->P;
+    t->prof_count = 0;
+    for (uint32_t i = 0; i < c->chart_count; i++) {
+        const lay_chart *ch = &c->charts[i];
+        double w = PACK_MARGIN + ch->w * k, h = PACK_MARGIN + ch->h * k;
+        if (!(w < (double)pc->P + 1) || !(h < (double)pc->P + 1))
+            return 0; /* larger than the square: cannot fit */
+        chart_raster *r = &t->cr[i];
+        r->wr = cell_floor(w + LAY_RASTER_EPS) + 1;
+        r->hr = cell_floor(h + LAY_RASTER_EPS) + 1;
+        size_t need = t->prof_count + 2 * (size_t)r->wr + 2 * (size_t)r->hr;
+        if (need > t->prof_cap) {
+            size_t cap = need + need / 2 + 1024;
+            int32_t *p = bake_realloc(t->prof, bake_mul_size(cap, sizeof *p));
+            if (!p) {
+                t->nomem = 1;
+                return 0;
+            }
+            t->prof = p;
+            t->prof_cap = cap;
+        }
+        r->prof = (uint32_t)t->prof_count;
+        int32_t *cmin = &t->prof[t->prof_count], *cmax = cmin + r->wr;
+        int32_t *rmin = cmax + r->wr, *rmax = rmin + r->hr;
+        t->prof_count = need;
+        for (int32_t j = 0; j < r->wr; j++) {
+            cmin[j] = INT32_MAX;
+            cmax[j] = INT32_MIN;
+        }
+        for (int32_t j = 0; j < r->hr; j++) {
+            rmin[j] = INT32_MAX;
+            rmax[j] = INT32_MIN;
+        }
+        const uint32_t *tri = &c->order[ch->first];
+        for (uint32_t m = 0; m < ch->count; m++) {
+            const double *p = &c->loc[6 * (size_t)tri[m]];
+            double q[6], qt[6];
+            for (int j = 0; j < 3; j++) {
+                q[2 * j] = PACK_MARGIN + p[2 * j] * k;
+                q[2 * j + 1] = PACK_MARGIN + p[2 * j + 1] * k;
+                qt[2 * j] = q[2 * j + 1]; /* rows as columns: each row's column range */
+                qt[2 * j + 1] = q[2 * j];
+            }
+            raster_tri(q, cmin, cmax, r->wr, r->hr);
+            raster_tri(qt, rmin, rmax, r->hr, r->wr);
+        }
+    }
+    return 1;
+}
+
+/* Places one chart (profile lo/hi over n columns) on the skyline: the column x of
+ * its dilated profile's left edge with the lowest top; returns that top (the
+ * chart's highest row + 1), or INT32_MAX when it does not fit across. */
+static int32_t best_spot(const pack_ctx *pc, const int32_t *sky, const int32_t *botd, int32_t nd,
+                         int32_t topmax, int32_t *bx, int32_t *by)
+{
+    int32_t best = INT32_MAX;
+    const int32_t P = (int32_t)pc->P;
+    for (int32_t x = 0; x + nd <= P; x++) {
+        int32_t y = 0;
+        int32_t limit = best == INT32_MAX ? INT32_MAX : best - topmax; /* y must stay below */
+        int i = 0;
+        for (; i < nd; i++) {
+            int32_t v = sky[x + i] - botd[i];
+            if (v > y) {
+                y = v;
+                if (y >= limit)
+                    break;
+            }
+        }
+        if (i < nd)
+            continue;
+        if (y + topmax < best) {
+            best = y + topmax;
+            *bx = x;
+            *by = y;
+        }
+    }
+    return best;
+}
+
+static int cmp_size(const void *a, const void *b, void *ctx);
+
+static void pack_trial(pack_ctx *pc, trial *t)
+{
+    lay_ctx *c = pc->c;
+    const int32_t P = (int32_t)pc->P, d = pc->d;
+    t->fits = 0;
+    if (!raster_all(pc, t))
+        return;
+    int32_t *sky = bake_calloc(P, sizeof *sky);
+    int32_t maxn = 0;
+    for (uint32_t i = 0; i < c->chart_count; i++) {
+        int32_t n = t->cr[i].wr > t->cr[i].hr ? t->cr[i].wr : t->cr[i].hr;
+        maxn = n > maxn ? n : maxn;
+    }
+    int32_t *botd = bake_malloc(bake_mul_size((size_t)maxn + 2 * (size_t)d + 1, sizeof *botd));
+    if (!sky || !botd) {
+        t->nomem = 1;
+        bake_free(sky);
+        bake_free(botd);
+        return;
+    }
+    int32_t used = 0;
+    int ok = 1;
+    for (uint32_t oi = 0; oi < c->chart_count && ok; oi++) {
+        uint32_t ci = pc->sorted[oi];
+        const chart_raster *r = &t->cr[ci];
+        int32_t bestv = INT32_MAX, bx = 0, by = 0, bturn = 0;
+        for (int turn = 0; turn < 2; turn++) {
+            /* turned a quarter counter-clockwise, (x, y) -> (hr - y, x): column j of the
+             * turned chart is row hr - 1 - j of the chart */
+            int32_t n = turn ? r->hr : r->wr;
+            const int32_t *lo = &t->prof[r->prof + (turn ? 2 * (uint32_t)r->wr : 0)];
+            const int32_t *hi = lo + n;
+            int32_t topmax = INT32_MIN;
+            for (int32_t j = 0; j < n; j++) {
+                int32_t v = hi[turn ? n - 1 - j : j];
+                topmax = v > topmax ? v : topmax;
+            }
+            /* dilated bottom: column i of the dilated profile covers columns i - 2d .. i */
+            const int32_t nd = n + 2 * d;
+            for (int32_t i = 0; i < nd; i++) {
+                int32_t m = INT32_MAX;
+                for (int32_t j = i - 2 * d; j <= i; j++)
+                    if (j >= 0 && j < n) {
+                        int32_t v = lo[turn ? n - 1 - j : j];
+                        m = v < m ? v : m;
+                    }
+                botd[i] = m == INT32_MAX ? INT32_MAX / 2 : m - d;
+            }
+            int32_t x, y;
+            int32_t v = best_spot(pc, sky, botd, nd, topmax + 1, &x, &y);
+            if (v < bestv) {
+                bestv = v;
+                bx = x;
+                by = y;
+                bturn = turn;
+            }
+        }
+        if (bestv == INT32_MAX || bestv + d > P) {
+            ok = 0;
+            break;
+        }
+        /* raise the skyline over the chart's own columns */
+        int32_t n = bturn ? r->hr : r->wr;
+        const int32_t *hi = &t->prof[r->prof + (bturn ? 2 * (uint32_t)r->wr : 0)] + n;
+        for (int32_t j = 0; j < n; j++) {
+            int32_t v = hi[bturn ? n - 1 - j : j];
+            if (v == INT32_MIN)
+                continue;
+            int32_t top = by + v + 1;
+            if (top > sky[bx + d + j])
+                sky[bx + d + j] = top;
+        }
+        t->place[3 * ci] = bx + d;
+        t->place[3 * ci + 1] = by;
+        t->place[3 * ci + 2] = bturn;
+        used = bestv > used ? bestv : used;
+    }
+    bake_free(sky);
+    bake_free(botd);
+    t->used = used + d;
+    t->fits = ok && t->used <= P;
+}
+
+static void trial_part(void *ctx, uint32_t part)
+{
+    pack_ctx *pc = ctx;
+    if (pc->tr[part].s > 0)
+        pack_trial(pc, &pc->tr[part]);
+}
+
+/* Packing order: the larger side first, then the chart index. */
+static int cmp_size(const void *a, const void *b, void *ctx)
+{
+    const lay_chart *ch = ctx;
+    uint32_t i = *(const uint32_t *)a, j = *(const uint32_t *)b;
+    double si = ch[i].w, sj = ch[j].w; /* w >= h after flatten.c */
+    if (si != sj)
+        return si > sj ? -1 : 1;
+    if (ch[i].h != ch[j].h)
+        return ch[i].h > ch[j].h ? -1 : 1;
+    return (i > j) - (i < j);
+}
+
+/* qsort has no context argument in C11: a small merge sort with one. */
+static void sort_ctx(uint32_t *a, uint32_t *tmp, size_t n, void *ctx)
+{
+    if (n < 2)
+        return;
+    size_t h = n / 2;
+    sort_ctx(a, tmp, h, ctx);
+    sort_ctx(a + h, tmp, n - h, ctx);
+    size_t i = 0, j = h, k = 0;
+    while (i < h && j < n)
+        tmp[k++] = cmp_size(&a[j], &a[i], ctx) < 0 ? a[j++] : a[i++];
+    while (i < h)
+        tmp[k++] = a[i++];
+    while (j < n)
+        tmp[k++] = a[j++];
+    memcpy(a, tmp, n * sizeof *a);
+}
+
+static void trial_free(trial *t)
+{
+    bake_free(t->cr);
+    bake_free(t->prof);
+    bake_free(t->place);
+}
+
+bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
+{
+    pack_ctx pc;
+    memset(&pc, 0, sizeof pc);
+    pc.c = c;
+    pc.P = c->texture_size < PACK_MAX_CELLS ? c->texture_size : PACK_MAX_CELLS;
+    const double cell_texels = (double)c->texture_size / pc.P;
+    pc.d = (int32_t)ceil(c->gutter / cell_texels - 1e-9);
+    if (pc.d < 0)
+        pc.d = 0;
+    const uint32_t C = c->chart_count;
+    bake_result res = BAKE_ERR_NOMEM;
+    uint32_t *tmp = NULL;
+    int32_t *best_place = NULL;
+    pc.sorted = bake_malloc(bake_mul_size(C, sizeof *pc.sorted));
+    tmp = bake_malloc(bake_mul_size(C, sizeof *tmp));
+    best_place = bake_malloc(bake_mul_size(3 * (size_t)C, sizeof *best_place));
+    for (int i = 0; i < 2; i++) {
+        pc.tr[i].cr = bake_malloc(bake_mul_size(C, sizeof *pc.tr[i].cr));
+        pc.tr[i].place = bake_malloc(bake_mul_size(3 * (size_t)C, sizeof *pc.tr[i].place));
+    }
+    if (!pc.sorted || !tmp || !best_place || !pc.tr[0].cr || !pc.tr[1].cr || !pc.tr[0].place ||
+        !pc.tr[1].place)
+        goto done;
+    for (uint32_t i = 0; i < C; i++)
+        pc.sorted[i] = i;
+    sort_ctx(pc.sorted, tmp, C, c->charts);
+
+    /* bracket: hi cannot fit (no loss at all); lo fits once a trial has */
+    double hi = 1 / sqrt(c->total_world), lo = 0, best_s = 0;
+    for (int round = 0; round < PACK_ROUNDS; round++) {
+        double s1, s2;
+        if (lo == 0) {
+            s1 = hi * 0.62;
+            s2 = hi * 0.82;
+        } else {
+            if (hi / lo <= 1 + PACK_SCALE_TOL)
+                break;
+            s1 = lo + (hi - lo) / 3;
+            s2 = lo + 2 * (hi - lo) / 3;
+        }
+        pc.tr[0].s = s1;
+        pc.tr[1].s = s2;
+        bake_run2(trial_part, &pc, c->laid_count >= 2048 ? 2 : 1);
+        if (pc.tr[0].nomem || pc.tr[1].nomem)
+            goto done;
+        int f1 = pc.tr[0].fits, f2 = pc.tr[1].fits;
+        if (f2) {
+            lo = s2;
+            best_s = s2;
+            memcpy(best_place, pc.tr[1].place, 3 * (size_t)C * sizeof *best_place);
+        } else if (f1) {
+            lo = s1;
+            hi = s2;
+            best_s = s1;
+            memcpy(best_place, pc.tr[0].place, 3 * (size_t)C * sizeof *best_place);
+        } else {
+            hi = s1;
+            if (lo == 0 && round == PACK_ROUNDS - 1)
+                break;
+        }
+    }
+    if (!(best_s > 0)) {
+        res = BAKE_ERR_DATA;
+        goto done;
+    }
+    /* the corner UVs of the best trial's placement (its rasters are redone for
+     * the turned charts' heights) */
+    {
+        trial *t = &pc.tr[0];
+        t->s = best_s;
+        if (!raster_all(&pc, t)) {
+            res = t->nomem ? BAKE_ERR_NOMEM : BAKE_ERR_INTERNAL;
+            goto done;
+        }
+        const double k = best_s * pc.P, inv = 1.0 / pc.P;
+        for (uint32_t ci = 0; ci < C; ci++) {
+            const lay_chart *ch = &c->charts[ci];
+            const int32_t *pl = &best_place[3 * ci];
+            const int32_t hr = t->cr[ci].hr;
+            const uint32_t *tri = &c->order[ch->first];
+            for (uint32_t m = 0; m < ch->count; m++) {
+                const double *p = &c->loc[6 * (size_t)tri[m]];
+                float *o = &corner_uv[6 * (size_t)tri[m]];
+                for (int j = 0; j < 3; j++) {
+                    double x = PACK_MARGIN + p[2 * j] * k, y = PACK_MARGIN + p[2 * j + 1] * k;
+                    if (pl[2]) {
+                        double x2 = hr - y;
+                        y = x;
+                        x = x2;
+                    }
+                    o[2 * j] = (float)((pl[0] + x) * inv);
+                    o[2 * j + 1] = (float)((pl[1] + y) * inv);
+                }
+            }
+        }
+    }
+    *scale = best_s;
+    res = BAKE_OK;
+done:
+    bake_free(pc.sorted);
+    bake_free(tmp);
+    bake_free(best_place);
+    trial_free(&pc.tr[0]);
+    trial_free(&pc.tr[1]);
+    return res;
+}

@@ -1,0 +1,503 @@
+/* test_layout.c — the fur UV layout (libbake/src/layout/): charts, packing and
+ * the vertex split, on meshes made here and on the shared data's Duck (glTF and
+ * Draco), CesiumMilkTruck and bunny.obj (no UVs).
+ *
+ * Every layout is checked twice, by independent means: by the validator on the
+ * mesh after bake_layout_apply (its overlap test is exact; outside, gutter,
+ * flipped, texel density), and here by brute force: every pair of triangles of
+ * different charts whose boxes come within the gutter is measured (segment to
+ * segment, or 0 when one holds a corner of the other), every triangle is at
+ * least the gutter from the border, and the UV area is summed again for the
+ * efficiency. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake/bake.h"
+#include "layout.h"
+#include "testdata.h"
+#include "topology.h"
+
+#define TEX 2048u
+#define GUTTER 4.0
+
+/* --- meshes ------------------------------------------------------------- */
+
+static bake_mesh *new_mesh(uint32_t nv, uint32_t nt, uint32_t uv_sets)
+{
+    bake_mesh *m = bake_mesh_create("synthetic", nv, nt, 0, uv_sets, 1, 0, 0);
+    assert_non_null(m);
+    m->primitives[0].material = -1;
+    m->primitives[0].triangle_count = nt;
+    return m;
+}
+
+/* nx * ny quads on z = 0, x in [-1, 1], y in [0, 1]; uv: 0 none, 1 mirrored
+ * (u = |x|, v = y: both halves on the same UV square, the seam at x = 0
+ * shared), 2 plain (u = (x + 1) / 2). Vertices are shared (one per grid point). */
+static bake_mesh *grid_mesh(int nx, int ny, int uv)
+{
+    uint32_t nv = (uint32_t)((nx + 1) * (ny + 1)), nt = (uint32_t)(2 * nx * ny);
+    bake_mesh *m = new_mesh(nv, nt, uv ? 1 : 0);
+    for (int j = 0; j <= ny; j++)
+        for (int i = 0; i <= nx; i++) {
+            uint32_t v = (uint32_t)(j * (nx + 1) + i);
+            float x = -1 + 2.0f * i / nx, y = (float)j / ny;
+            m->positions[3 * v] = x;
+            m->positions[3 * v + 1] = y;
+            m->positions[3 * v + 2] = 0;
+            if (uv) {
+                m->uv[0][2 * v] = uv == 1 ? fabsf(x) : (x + 1) / 2;
+                m->uv[0][2 * v + 1] = y;
+            }
+        }
+    uint32_t t = 0;
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            uint32_t a = (uint32_t)(j * (nx + 1) + i), b = a + 1, c = a + (uint32_t)nx + 1, d = c + 1;
+            uint32_t *I = &m->indices[3 * t];
+            I[0] = a, I[1] = b, I[2] = d, I[3] = a, I[4] = d, I[5] = c;
+            t += 2;
+        }
+    return m;
+}
+
+/* A cube of 8 shared vertices, 12 outward triangles, no UVs. */
+static bake_mesh *cube_mesh(void)
+{
+    bake_mesh *m = new_mesh(8, 12, 0);
+    for (uint32_t v = 0; v < 8; v++) {
+        m->positions[3 * v] = (v & 1) ? 1.0f : -1.0f;
+        m->positions[3 * v + 1] = (v & 2) ? 1.0f : -1.0f;
+        m->positions[3 * v + 2] = (v & 4) ? 1.0f : -1.0f;
+    }
+    const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (int f = 0; f < 6; f++) {
+        uint32_t *I = &m->indices[6 * f];
+        I[0] = q[f][0], I[1] = q[f][1], I[2] = q[f][2];
+        I[3] = q[f][0], I[4] = q[f][2], I[5] = q[f][3];
+    }
+    return m;
+}
+
+typedef struct topo {
+    bake_weld weld;
+    bake_edges edges;
+} topo;
+
+static void topo_build(const bake_mesh *m, topo *t)
+{
+    memset(t, 0, sizeof *t);
+    assert_int_equal(bake_weld_positions(m->positions, m->vertex_count, 0, &t->weld), BAKE_OK);
+    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &t->weld, NULL, &t->edges), BAKE_OK);
+}
+
+static void topo_free(topo *t)
+{
+    bake_weld_free(&t->weld);
+    bake_edges_free(&t->edges);
+}
+
+static void build(const bake_mesh *m, const topo *tp, int use_uv, bake_layout *L)
+{
+    bake_layout_desc d = {0};
+    d.uv = use_uv && m->uv_set_count ? m->uv[0] : NULL;
+    d.texture_size = TEX;
+    d.gutter_texels = GUTTER;
+    bake_error err = {0};
+    bake_result r = bake_layout_build(m, &tp->weld, &tp->edges, &d, L, &err);
+    if (r != BAKE_OK)
+        fail_msg("layout: %s", err.message);
+}
+
+/* --- the brute-force checks --------------------------------------------- */
+
+static double seg_d2(const double *a, const double *b, const double *p)
+{
+    double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+    double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double ex = a[0] + t * dx - p[0], ey = a[1] + t * dy - p[1];
+    return ex * ex + ey * ey;
+}
+
+static double orient(const double *a, const double *b, const double *c)
+{
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+static int seg_cross(const double *a, const double *b, const double *c, const double *d)
+{
+    double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+    return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0)) && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0;
+}
+
+static int inside(const double *t, const double *p)
+{
+    double a = orient(&t[0], &t[2], p), b = orient(&t[2], &t[4], p), c = orient(&t[4], &t[0], p);
+    return (a >= 0 && b >= 0 && c >= 0) || (a <= 0 && b <= 0 && c <= 0);
+}
+
+/* Distance between two triangles (6 doubles each), 0 when they meet. */
+static double tri_dist(const double *p, const double *q)
+{
+    for (int k = 0; k < 3; k++)
+        if (inside(p, &q[2 * k]) || inside(q, &p[2 * k]))
+            return 0;
+    double best = INFINITY;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            const double *a = &p[2 * i], *b = &p[2 * ((i + 1) % 3)], *c = &q[2 * j], *d = &q[2 * ((j + 1) % 3)];
+            if (seg_cross(a, b, c, d))
+                return 0;
+            double v[4] = {seg_d2(c, d, a), seg_d2(c, d, b), seg_d2(a, b, c), seg_d2(a, b, d)};
+            for (int k = 0; k < 4; k++)
+                best = v[k] < best ? v[k] : best;
+        }
+    return sqrt(best);
+}
+
+typedef struct tbox {
+    double x0, x1, y0, y1;
+    uint32_t t;
+} tbox;
+
+static int cmp_box(const void *a, const void *b)
+{
+    const tbox *p = a, *q = b;
+    return (p->x0 > q->x0) - (p->x0 < q->x0);
+}
+
+/* The least gap (texels) between triangles of different charts and to the
+ * border, and the summed UV area. */
+static void brute(const bake_layout *L, double *gap, double *border, double *area)
+{
+    const uint32_t T = L->triangle_count;
+    tbox *b = malloc(T * sizeof *b);
+    assert_non_null(b);
+    uint32_t n = 0;
+    double a = 0, bd = INFINITY;
+    for (uint32_t t = 0; t < T; t++) {
+        if (L->triangle_chart[t] == UINT32_MAX)
+            continue;
+        const float *u = &L->corner_uv[6 * t];
+        tbox x = {u[0], u[0], u[1], u[1], t};
+        for (int k = 1; k < 3; k++) {
+            x.x0 = fmin(x.x0, u[2 * k]);
+            x.x1 = fmax(x.x1, u[2 * k]);
+            x.y0 = fmin(x.y0, u[2 * k + 1]);
+            x.y1 = fmax(x.y1, u[2 * k + 1]);
+        }
+        bd = fmin(bd, fmin(fmin(x.x0, x.y0), fmin(1 - x.x1, 1 - x.y1)));
+        a += 0.5 * fabs(((double)u[2] - u[0]) * ((double)u[5] - u[1]) - ((double)u[3] - u[1]) * ((double)u[4] - u[0]));
+        b[n++] = x;
+    }
+    qsort(b, n, sizeof *b, cmp_box);
+    const double g = GUTTER / TEX;
+    double best = INFINITY;
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t j = i + 1; j < n && b[j].x0 <= b[i].x1 + g; j++) {
+            if (b[j].y0 > b[i].y1 + g || b[i].y0 > b[j].y1 + g)
+                continue;
+            if (L->triangle_chart[b[i].t] == L->triangle_chart[b[j].t])
+                continue;
+            double p[6], q[6];
+            for (int k = 0; k < 6; k++) {
+                p[k] = L->corner_uv[6 * b[i].t + k];
+                q[k] = L->corner_uv[6 * b[j].t + k];
+            }
+            double d = tri_dist(p, q);
+            best = d < best ? d : best;
+        }
+    free(b);
+    *gap = best * TEX;
+    *border = bd * TEX;
+    *area = a;
+}
+
+/* Both checks, on a copy of the mesh's data taken by the caller (m is changed). */
+static void check_layout(bake_mesh *m, const bake_layout *L, const char *name)
+{
+    double gap, border, area;
+    brute(L, &gap, &border, &area);
+    uint32_t set = 0, *split = NULL, nsplit = 0;
+    bake_error err = {0};
+    assert_int_equal(bake_layout_apply(m, L, &set, &split, &nsplit, &err), BAKE_OK);
+    bake_validate_desc vd = {0};
+    vd.uv_set = set;
+    vd.texture_size = TEX;
+    vd.min_gutter_texels = GUTTER;
+    bake_report *r = NULL;
+    assert_int_equal(bake_validate(m, &vd, &r, &err), BAKE_OK);
+    printf("%-22s charts %5u (uv %4u, grown %4u)  efficiency %.1f%% (summed %.1f%%)  density cv %.2f%%  "
+           "gutter %.2f texels (validator %.2f)  border %.2f  islands %u  split %u\n",
+           name, L->chart_count, L->charts_from_uv, L->charts_grown, 100 * L->efficiency, 100 * area,
+           100 * r->texel_density.cv, gap, r->min_gutter_texels, border, r->island_count, nsplit);
+    assert_int_equal(r->overlap_pairs, 0);
+    assert_int_equal(r->outside_triangles, 0);
+    assert_int_equal(r->flipped, 0);
+    assert_true(r->min_gutter_texels >= GUTTER);
+    assert_true(r->texel_density.cv < 0.05);
+    assert_true(gap >= GUTTER);
+    assert_true(border >= GUTTER);
+    assert_true(fabs(area - L->efficiency) < 1e-6);
+    /* every chart is one island: the validator's islands are the charts */
+    assert_int_equal(r->island_count, L->chart_count);
+    bake_report_free(r);
+    bake_free(split);
+}
+
+/* --- synthetic ------------------------------------------------------------ */
+
+static void test_mirror_two_charts(void **state)
+{
+    (void)state;
+    bake_mesh *m = grid_mesh(8, 4, 1);
+    topo tp;
+    topo_build(m, &tp);
+    bake_layout L;
+    build(m, &tp, 1, &L);
+    /* the two halves share one UV square wound oppositely: two charts, from the UVs */
+    assert_int_equal(L.chart_count, 2);
+    assert_int_equal(L.charts_from_uv, 2);
+    assert_int_equal(L.charts_grown, 0);
+    for (uint32_t t = 0; t < m->triangle_count; t++) {
+        const float *p = &m->positions[3 * m->indices[3 * t]], *q = &m->positions[3 * m->indices[3 * t + 1]],
+                    *s = &m->positions[3 * m->indices[3 * t + 2]];
+        int left = p[0] + q[0] + s[0] < 0;
+        assert_int_equal(L.triangle_chart[t], L.triangle_chart[left ? 0 : m->triangle_count - 1]);
+    }
+    assert_true(L.triangle_chart[0] != L.triangle_chart[m->triangle_count - 1]);
+    check_layout(m, &L, "mirrored grid");
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+
+    /* the same grid with one plain UV map stays one chart */
+    m = grid_mesh(8, 4, 2);
+    topo_build(m, &tp);
+    build(m, &tp, 1, &L);
+    assert_int_equal(L.chart_count, 1);
+    assert_int_equal(L.charts_from_uv, 1);
+    check_layout(m, &L, "plain grid");
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+}
+
+static void test_apply_split(void **state)
+{
+    (void)state;
+    /* 2 x 1 quads, u = |x|: the two halves become two charts, cut along x = 0,
+     * where two vertices (1 and 4) are shared: 6 + 2 vertices */
+    bake_mesh *m = bake_mesh_create("synthetic", 6, 4, BAKE_MESH_NORMALS | BAKE_MESH_TANGENTS, 2, 1, 0, 0);
+    assert_non_null(m);
+    bake_mesh *g = grid_mesh(2, 1, 1);
+    memcpy(m->positions, g->positions, 18 * sizeof(float));
+    memcpy(m->indices, g->indices, 12 * sizeof(uint32_t));
+    memcpy(m->uv[0], g->uv[0], 12 * sizeof(float));
+    bake_mesh_free(g);
+    m->joints = bake_malloc(6 * 4 * sizeof *m->joints);
+    m->weights = bake_malloc(6 * 4 * sizeof *m->weights);
+    for (uint32_t v = 0; v < 6; v++) {
+        for (int k = 0; k < 3; k++)
+            m->normals[3 * v + k] = (float)(10 * v + k);
+        for (int k = 0; k < 4; k++) {
+            m->tangents[4 * v + k] = (float)(100 * v + k);
+            m->joints[4 * v + k] = (uint16_t)(v + k);
+            m->weights[4 * v + k] = (float)v / 8 + (float)k / 64;
+        }
+        m->uv[1][2 * v] = 7.0f * v;
+        m->uv[1][2 * v + 1] = -3.0f * v;
+    }
+    topo tp;
+    topo_build(m, &tp);
+    const uint32_t edges0 = tp.edges.edge_count;
+    bake_layout L;
+    build(m, &tp, 1, &L);
+    assert_int_equal(L.chart_count, 2);
+    uint32_t set = 9, *split = NULL, nsplit = 0;
+    bake_error err = {0};
+    assert_int_equal(bake_layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_OK);
+    assert_int_equal(set, 2);
+    assert_int_equal(m->uv_set_count, 3);
+    assert_int_equal(nsplit, 2);
+    assert_int_equal(m->vertex_count, 8);
+    assert_non_null(split);
+    /* the copies are of the seam vertices 1 and 4, in corner order */
+    assert_int_equal(split[0] + split[1], 5);
+    assert_true(split[0] == 1 || split[0] == 4);
+    for (uint32_t i = 0; i < 2; i++) {
+        uint32_t k = 6 + i, s = split[i];
+        assert_memory_equal(&m->positions[3 * k], &m->positions[3 * s], 3 * sizeof(float));
+        assert_memory_equal(&m->normals[3 * k], &m->normals[3 * s], 3 * sizeof(float));
+        assert_memory_equal(&m->tangents[4 * k], &m->tangents[4 * s], 4 * sizeof(float));
+        assert_memory_equal(&m->joints[4 * k], &m->joints[4 * s], 4 * sizeof *m->joints);
+        assert_memory_equal(&m->weights[4 * k], &m->weights[4 * s], 4 * sizeof(float));
+        assert_memory_equal(&m->uv[0][2 * k], &m->uv[0][2 * s], 2 * sizeof(float));
+        assert_memory_equal(&m->uv[1][2 * k], &m->uv[1][2 * s], 2 * sizeof(float));
+    }
+    /* every corner reads its fur UV through the new set */
+    for (uint32_t c = 0; c < 12; c++)
+        assert_memory_equal(&m->uv[2][2 * m->indices[c]], &L.corner_uv[2 * c], 2 * sizeof(float));
+    /* the welded topology is unchanged: the same edges through weld + extend */
+    assert_int_equal(bake_weld_extend(&tp.weld, m->vertex_count, split), BAKE_OK);
+    bake_edges e2 = {0};
+    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &tp.weld, NULL, &e2), BAKE_OK);
+    assert_int_equal(e2.edge_count, edges0);
+    assert_memory_equal(e2.he_edge, tp.edges.he_edge, 12 * sizeof(uint32_t));
+    bake_edges_free(&e2);
+    bake_free(split);
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+
+    /* a cube without UVs: six faces, six grown charts; each of the 8 corners is
+     * on three faces, so 8 * 3 vertices */
+    m = cube_mesh();
+    topo_build(m, &tp);
+    const uint32_t ecube = tp.edges.edge_count;
+    build(m, &tp, 0, &L);
+    assert_int_equal(L.chart_count, 6);
+    assert_int_equal(L.charts_grown, 6);
+    assert_int_equal(bake_layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_OK);
+    assert_int_equal(m->vertex_count, 24);
+    assert_int_equal(nsplit, 16);
+    assert_int_equal(bake_weld_extend(&tp.weld, m->vertex_count, split), BAKE_OK);
+    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &tp.weld, NULL, &e2), BAKE_OK);
+    assert_int_equal(e2.edge_count, ecube);
+    bake_edges_free(&e2);
+    bake_free(split);
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+
+    /* no room for another UV set */
+    m = grid_mesh(2, 1, 1);
+    topo_build(m, &tp);
+    build(m, &tp, 1, &L);
+    m->uv_set_count = BAKE_MAX_UV_SETS; /* the extra sets stay NULL: not read before the refusal */
+    assert_int_equal(bake_layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_ERR_UNSUPPORTED);
+    m->uv_set_count = 1;
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+}
+
+static void test_cube_surface(void **state)
+{
+    (void)state;
+    bake_mesh *m = cube_mesh();
+    topo tp;
+    topo_build(m, &tp);
+    bake_layout L;
+    build(m, &tp, 0, &L);
+    check_layout(m, &L, "cube (no UVs)");
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+}
+
+static void test_no_area(void **state)
+{
+    (void)state;
+    bake_mesh *m = grid_mesh(2, 1, 0);
+    for (uint32_t v = 0; v < m->vertex_count; v++)
+        m->positions[3 * v + 1] = 0; /* every triangle collapses onto the x axis */
+    topo tp;
+    topo_build(m, &tp);
+    bake_layout_desc d = {0};
+    bake_layout L;
+    bake_error err = {0};
+    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
+    assert_non_null(strstr(err.message, "synthetic"));
+    assert_int_equal(bake_layout_build(NULL, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_ARGUMENT);
+    topo_free(&tp);
+    bake_mesh_free(m);
+}
+
+/* --- the shared data ------------------------------------------------------ */
+
+static const char *data_dir;
+
+static void check_file(const char *rel, double min_eff)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", data_dir, rel);
+    bake_mesh *m = NULL;
+    bake_error err = {0};
+    bake_import_desc id = {.skip_images = 1};
+    if (bake_import(path, &id, &m, &err) != BAKE_OK)
+        fail_msg("%s: %s", path, err.message);
+    topo tp;
+    topo_build(m, &tp);
+    bake_layout L, L2;
+    build(m, &tp, 1, &L);
+    /* determinism: the same input, the same bytes */
+    build(m, &tp, 1, &L2);
+    assert_int_equal(L.chart_count, L2.chart_count);
+    assert_memory_equal(L.corner_uv, L2.corner_uv, 6 * (size_t)m->triangle_count * sizeof(float));
+    bake_layout_free(&L2);
+    check_layout(m, &L, strrchr(rel, '/') + 1);
+    assert_true(L.efficiency >= min_eff);
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+}
+
+static void test_duck(void **state)
+{
+    (void)state;
+    check_file("gltf/Duck/Duck.glb", 0.6);
+}
+
+static void test_duck_draco(void **state)
+{
+    (void)state;
+    check_file("gltf/Duck/Duck_draco.glb", 0.6);
+}
+
+static void test_truck(void **state)
+{
+    (void)state;
+    check_file("gltf/CesiumMilkTruck/CesiumMilkTruck.gltf", 0.6);
+}
+
+static void test_bunny(void **state)
+{
+    (void)state;
+    check_file("mesh/bunny.obj", 0.6);
+}
+
+int main(void)
+{
+    const struct CMUnitTest synthetic[] = {
+        cmocka_unit_test(test_mirror_two_charts),
+        cmocka_unit_test(test_apply_split),
+        cmocka_unit_test(test_cube_surface),
+        cmocka_unit_test(test_no_area),
+    };
+    int fails = cmocka_run_group_tests_name("layout (synthetic)", synthetic, NULL, NULL);
+    data_dir = testdata_dir();
+    if (!data_dir) {
+        fprintf(stderr, "SKIP: shared test data not found (FURBAKE_DATA_DIR=%s): the asset layouts were not "
+                        "checked\n",
+                getenv("FURBAKE_DATA_DIR") ? getenv("FURBAKE_DATA_DIR") : "(unset)");
+        return fails ? 1 : 77;
+    }
+    const struct CMUnitTest data[] = {
+        cmocka_unit_test(test_duck),
+        cmocka_unit_test(test_duck_draco),
+        cmocka_unit_test(test_truck),
+        cmocka_unit_test(test_bunny),
+    };
+    fails += cmocka_run_group_tests_name("layout (shared data)", data, NULL, NULL);
+    return fails ? 1 : 0;
+}
