@@ -41,7 +41,7 @@ static bake_mesh *new_mesh(uint32_t nv, uint32_t nt, uint32_t uv_sets)
 
 /* nx * ny quads on z = 0, x in [-1, 1], y in [0, 1]; uv: 0 none, 1 mirrored
  * (u = |x|, v = y: both halves on the same UV square, the seam at x = 0
- * shared), 2 plain (u = (x + 1) / 2). Vertices are shared (one per grid point). */
+ * shared), 2 plain (u = (x + 1) / 2, v = y / 2: without distortion). Vertices are shared (one per grid point). */
 static bake_mesh *grid_mesh(int nx, int ny, int uv)
 {
     uint32_t nv = (uint32_t)((nx + 1) * (ny + 1)), nt = (uint32_t)(2 * nx * ny);
@@ -55,7 +55,7 @@ static bake_mesh *grid_mesh(int nx, int ny, int uv)
             m->positions[3 * v + 2] = 0;
             if (uv) {
                 m->uv[0][2 * v] = uv == 1 ? fabsf(x) : (x + 1) / 2;
-                m->uv[0][2 * v + 1] = y;
+                m->uv[0][2 * v + 1] = uv == 1 ? y : y / 2;
             }
         }
     uint32_t t = 0;
