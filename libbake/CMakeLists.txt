@@ -2,7 +2,8 @@
 #   src/core/      the mesh model, errors, allocation, welding and edge adjacency
 #   src/io/        mesh files in (the importers' C side) and out (GLB), built-in meshes
 #   src/validate/  the fur checks, the report (JSON) and its overlay picture
-#   src/layout/    the fur UV layout the bake makes when a mesh's own UVs cannot carry fur
+#   src/layout/    the fur UV layout: charts, their flattening and packing, which the bake
+#                  makes when a mesh's own UVs cannot carry fur
 #   src/bake/      the bake's stages (layout, normals, tangents, fins, hair, base colour)
 #                  and the driver that runs them into a .fur
 # and the thin C++17 bridges to tinygltf, Draco, OpenMesh and OpenImageIO in import/.
