@@ -647,7 +647,7 @@ static const struct {
     bake_stage_fn run;
     double share;
 } stages[] = {
-    {BAKE_STAGE_VALIDATE, stage_validate, 0.35}, /* with weld and adjacency inside */
+    {BAKE_STAGE_VALIDATE, stage_validate, 0.30}, /* with weld and adjacency inside */
     {BAKE_STAGE_LAYOUT, stage_layout, 0.05},
     {BAKE_STAGE_NORMALS, stage_normals, 0.02},
     {BAKE_STAGE_TANGENTS, stage_tangents, 0.13},
