@@ -589,6 +589,66 @@ static void test_mesh_mode_refuses(void **state)
     free(e);
 }
 
+/* --length-map under a layout the bake made: painted over the mesh's UVs, read through them.
+ * The map is black (no hair) where the mesh's u < 0.5, white elsewhere; at random surface
+ * points the asset's HAIR level 0 (through VUVF) has hair on the white side only. */
+static void test_maps_follow_mesh_uv(void **state)
+{
+    (void)state;
+    char map[1024], out[1024], args[4096], src[1200];
+    snprintf(map, sizeof map, "%s/half.png", work);
+    uint8_t *px = malloc(64 * 64 * 4);
+    for (int k = 0; k < 64 * 64; k++) {
+        const uint8_t g = (k % 64) < 32 ? 0 : 255;
+        px[4 * k] = px[4 * k + 1] = px[4 * k + 2] = g;
+        px[4 * k + 3] = 255;
+    }
+    assert_int_equal(bake_image_write_png(map, 64, 64, px, NULL), BAKE_OK);
+    free(px);
+    snprintf(src, sizeof src, "%s/%s", data, meshes[0].path);
+    snprintf(out, sizeof out, "%s/duck-map.fur", work);
+    snprintf(args, sizeof args, "bake '%s' -o '%s' --hair-size 1024 --base-size 64 -q --length-map '%s'", src, out,
+             map);
+    assert_int_equal(run(args), 0);
+    bake_mesh *m = NULL;
+    assert_int_equal(bake_import(src, NULL, &m, NULL), BAKE_OK);
+    fur_asset *a = NULL;
+    assert_int_equal(fur_open_file(out, &a, NULL), FUR_OK);
+    const fur_view *fv = fur_asset_view(a);
+    const uint32_t S = fv->hair.width;
+    size_t n[2] = {0, 0}, hair[2] = {0, 0};
+    for (int it = 0; it < 40000; it++) {
+        const uint32_t t = (uint32_t)(rnd() * m->triangle_count) % m->triangle_count;
+        double b1 = rnd(), b2 = rnd();
+        if (b1 + b2 > 1) {
+            b1 = 1 - b1;
+            b2 = 1 - b2;
+        }
+        const double bc[3] = {1 - b1 - b2, b1, b2};
+        double mu = 0, fu = 0, fvv = 0;
+        for (int k = 0; k < 3; k++) {
+            mu += bc[k] * m->uv[0][2 * m->indices[3 * t + k]];
+            fu += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k]];
+            fvv += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k] + 1];
+        }
+        mu -= floor(mu);
+        if (mu > 0.4 && mu < 0.6)
+            continue; /* hair footprints reach a little past the map's edge */
+        const int side = mu >= 0.5;
+        const uint32_t x = (uint32_t)(fu * S), y = (uint32_t)(fvv * S);
+        n[side]++;
+        hair[side] += fv->hair.level_data[0][2 * ((size_t)(y < S ? y : S - 1) * S + (x < S ? x : S - 1))] > 0;
+    }
+    fur_close(a);
+    bake_mesh_free(m);
+    const double f0 = (double)hair[0] / n[0], f1 = (double)hair[1] / n[1];
+    print_message("--length-map black for mesh u < 0.5: hair at %.4f of %zu points there, %.4f of %zu elsewhere\n",
+                  f0, n[0], f1, n[1]);
+    assert_true(n[0] > 1000 && n[1] > 1000);
+    assert_true(f0 < 0.01);
+    assert_true(f1 > 0.1);
+}
+
 /* Two quads stacked in 3D whose UVs are the same square (overlap 100%); nan: one position NaN. */
 static bake_mesh *stacked_quads(int nan)
 {
@@ -724,6 +784,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_passing_mesh_and_modes),
         cmocka_unit_test(test_mesh_mode_refuses),
         cmocka_unit_test(test_auto_only_for_uv_errors),
+        cmocka_unit_test(test_maps_follow_mesh_uv),
         cmocka_unit_test(test_validate_assets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

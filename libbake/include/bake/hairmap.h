@@ -59,6 +59,11 @@ typedef struct bake_hair_desc {
      * map scales the hair's length. NULL = 1 everywhere. */
     const uint8_t *length_map; uint32_t length_map_w, length_map_h;
     const uint8_t *density_map; uint32_t density_map_w, density_map_h;
+    /* With has_map_uv_set, the maps are read through UV set map_uv_set instead of
+     * uv_set (the bake: the mesh's own UVs, where it laid the fur out anew and the
+     * maps were painted over the mesh's layout); the same barycentric point. */
+    int has_map_uv_set;
+    uint32_t map_uv_set;
 } bake_hair_desc;
 
 typedef struct bake_hair_map {

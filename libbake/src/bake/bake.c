@@ -385,6 +385,11 @@ static bake_result stage_layout(bake_run *run)
     if (r != BAKE_OK)
         return r;
     stats->repacked = 1;
+    /* Length and density maps were painted over the mesh's UVs, not a layout made now. */
+    if (ld.uv) {
+        d->hair.has_map_uv_set = 1;
+        d->hair.map_uv_set = run->fur_uv;
+    }
     run->fur_uv = fur_set;
     d->hair.uv_set = fur_set;
     d->validate.uv_set = fur_set;

@@ -381,6 +381,10 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
     const uint32_t size = map->size;
     const double fsize = size;
     uint64_t candidates = 0, placed = 0;
+    /* the maps' own UV set, when they have one (the mesh's UVs under a layout the bake made) */
+    const float *muv = (d->length_map || d->density_map) && d->has_map_uv_set &&
+                               d->map_uv_set < m->uv_set_count && d->map_uv_set < BAKE_MAX_UV_SETS
+                           ? m->uv[d->map_uv_set] : NULL;
     for (uint32_t t = 0; t < m->triangle_count; t++) {
         const uint32_t *ix = &m->indices[3 * (size_t)t];
         double p0[3], p1[3], p2[3], t0[2], t1[2], t2[2], e1[3], e2[3];
@@ -415,12 +419,18 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
             double b1 = r1 * (1 - r2), b2 = r1 * r2, b0 = 1 - b1 - b2;
             double u = b0 * t0[0] + b1 * t1[0] + b2 * t2[0];
             double v = b0 * t0[1] + b1 * t1[1] + b2 * t2[1];
+            double mu = u, mv = v;
+            if (muv) {
+                mu = b0 * muv[2 * (size_t)ix[0]] + b1 * muv[2 * (size_t)ix[1]] + b2 * muv[2 * (size_t)ix[2]];
+                mv = b0 * muv[2 * (size_t)ix[0] + 1] + b1 * muv[2 * (size_t)ix[1] + 1] +
+                     b2 * muv[2 * (size_t)ix[2] + 1];
+            }
             if (d->density_map &&
-                !(ua < sample_map(d->density_map, d->density_map_w, d->density_map_h, u, v)))
+                !(ua < sample_map(d->density_map, d->density_map_w, d->density_map_h, mu, mv)))
                 continue;
             double h = 1 - d->length_variation * ul;
             if (d->length_map)
-                h *= sample_map(d->length_map, d->length_map_w, d->length_map_h, u, v);
+                h *= sample_map(d->length_map, d->length_map_w, d->length_map_h, mu, mv);
             double rf = h * 255.0 + 0.5;
             if (!(rf >= 1))
                 continue; /* shorter than half a height step: no hair */
