@@ -16,7 +16,9 @@
  * 2. Surface charts for every triangle still without one. Phase one grows
  *    breadth-first over consistently oriented welded edges while a face's
  *    normal stays within LAY_CONE_DEG of the chart's running (area-weighted)
- *    mean normal. Phase two projects the candidates onto the plane of the final
+ *    mean normal and of the seed's (the running mean alone drifts along a
+ *    tube: phase one would then sweep far more faces than phase two keeps,
+ *    and every chart would cost that again). Phase two projects the candidates onto the plane of the final
  *    mean normal and grows again from the seed, accepting a face only when it
  *    is still within the cone of that normal (so it cannot flip) and does not
  *    overlap the faces accepted before it; the rest go back for later charts.
@@ -460,8 +462,11 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
                                  uint32_t stamp, ogrid *g)
 {
     const double cosc = cos(LAY_CONE_DEG * 3.14159265358979323846 / 180);
-    double N[3];
+    double N[3], n0[3];
     tri_normal(c, seed, N);
+    const double l0 = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+    for (int k = 0; k < 3; k++)
+        n0[k] = l0 > 0 ? N[k] / l0 : 0;
     /* phase one: candidates within the cone of the running mean normal */
     uint32_t qn = 0;
     queue[qn++] = seed;
@@ -480,7 +485,8 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
                 tri_normal(c, t2, n);
                 double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
                 double dot = (n[0] * N[0] + n[1] * N[1] + n[2] * N[2]) / (ln * c->world_area[t2]);
-                if (!(dot >= cosc))
+                double dot0 = (n[0] * n0[0] + n[1] * n0[1] + n[2] * n0[2]) / c->world_area[t2];
+                if (!(dot >= cosc) || !(dot0 >= cosc))
                     continue;
                 N[0] += n[0];
                 N[1] += n[1];

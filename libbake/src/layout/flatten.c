@@ -193,3 +193,63 @@ bake_result lay_normalise(lay_ctx *c)
     bake_run2(normalise_part, &j, c->laid_count >= 4096 ? 2 : 1);
     return j.nomem[0] || j.nomem[1] ? BAKE_ERR_NOMEM : BAKE_OK;
 }
+
+/* Whether half-edge h (in chart ch) has its neighbour across in the same chart
+ * with the same two corner points. */
+static int inner_edge(const lay_ctx *c, uint32_t h)
+{
+    uint32_t e = c->edges->he_edge[h];
+    if (e == BAKE_NO_EDGE || bake_edge_faces(c->edges, e) != 2)
+        return 0;
+    const uint32_t *he = &c->edges->he[c->edges->first[e]];
+    uint32_t h2 = he[0] == h ? he[1] : he[0], t = h / 3, t2 = h2 / 3;
+    if (c->tri_chart[t2] != c->tri_chart[t])
+        return 0;
+    const double *p = &c->loc[6 * (size_t)t], *q = &c->loc[6 * (size_t)t2];
+    uint32_t a = h % 3, b = (a + 1) % 3, a2 = h2 % 3, b2 = (a2 + 1) % 3;
+    int same = p[2 * a] == q[2 * a2] && p[2 * a + 1] == q[2 * a2 + 1] && p[2 * b] == q[2 * b2] &&
+               p[2 * b + 1] == q[2 * b2 + 1];
+    int swapped = p[2 * a] == q[2 * b2] && p[2 * a + 1] == q[2 * b2 + 1] && p[2 * b] == q[2 * a2] &&
+                  p[2 * b + 1] == q[2 * a2 + 1];
+    return same || swapped;
+}
+
+bake_result lay_outline(lay_ctx *c)
+{
+    const uint32_t C = c->chart_count;
+    c->seg_first = bake_malloc(bake_mul_size((size_t)C + 1, sizeof *c->seg_first));
+    if (!c->seg_first)
+        return BAKE_ERR_NOMEM;
+    size_t n = 0;
+    for (uint32_t i = 0; i < C; i++) {
+        c->seg_first[i] = (uint32_t)n;
+        const lay_chart *ch = &c->charts[i];
+        for (uint32_t m = 0; m < ch->count; m++) {
+            uint32_t t = c->order[ch->first + m];
+            for (uint32_t k = 0; k < 3; k++)
+                n += !inner_edge(c, 3 * t + k);
+        }
+    }
+    c->seg_first[C] = (uint32_t)n;
+    c->seg = bake_alloc_large(n ? n : 1, 4 * sizeof *c->seg);
+    if (!c->seg)
+        return BAKE_ERR_NOMEM;
+    n = 0;
+    for (uint32_t i = 0; i < C; i++) {
+        const lay_chart *ch = &c->charts[i];
+        for (uint32_t m = 0; m < ch->count; m++) {
+            uint32_t t = c->order[ch->first + m];
+            const double *p = &c->loc[6 * (size_t)t];
+            for (uint32_t k = 0; k < 3; k++)
+                if (!inner_edge(c, 3 * t + k)) {
+                    uint32_t k1 = (k + 1) % 3;
+                    double *s = &c->seg[4 * n++];
+                    s[0] = p[2 * k];
+                    s[1] = p[2 * k + 1];
+                    s[2] = p[2 * k1];
+                    s[3] = p[2 * k1 + 1];
+                }
+        }
+    }
+    return BAKE_OK;
+}

@@ -82,6 +82,8 @@ static void ctx_free(lay_ctx *c)
     bake_free(c->loc);
     bake_free(c->charts);
     bake_free(c->order);
+    bake_free(c->seg);
+    bake_free(c->seg_first);
 }
 
 bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
@@ -140,7 +142,8 @@ bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, cons
         bake_error_set(err, r, "%s: layout: no triangle has area (nothing to lay out)", src);
         goto fail_set;
     }
-    if ((r = lay_charts(c)) != BAKE_OK || (r = lay_order(c)) != BAKE_OK || (r = lay_normalise(c)) != BAKE_OK)
+    if ((r = lay_charts(c)) != BAKE_OK || (r = lay_order(c)) != BAKE_OK || (r = lay_normalise(c)) != BAKE_OK ||
+        (r = lay_outline(c)) != BAKE_OK)
         goto fail;
     memset(out->corner_uv, 0, 6 * T1 * sizeof *out->corner_uv);
     r = lay_pack(c, out->corner_uv, &out->scale);

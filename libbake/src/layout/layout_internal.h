@@ -66,6 +66,10 @@ typedef struct lay_ctx {
     uint32_t charts_from_uv_count; /* charts [0, this) are cut from the mesh UVs */
     uint32_t *order;           /* T: triangles grouped by chart (filled by lay_order) */
     uint32_t laid_count;       /* triangles in charts */
+    double *seg;               /* the charts' outlines: 4 doubles (x0 y0 x1 y1) per edge of a
+                                  triangle whose neighbour across is not in the chart at the
+                                  same local coordinates (lay_outline) */
+    uint32_t *seg_first;       /* chart_count + 1: chart i's are seg[4 * seg_first[i] ..) */
     double total_world;
 } lay_ctx;
 
@@ -89,6 +93,10 @@ void lay_plane_basis(const double n[3], double e1[3], double e2[3]);
  * charts wound clockwise, rotates each to its minimum-area bounding box with
  * the origin at its lower-left corner, and fills w, h, uv_area. */
 bake_result lay_normalise(lay_ctx *c);
+/* Lists each chart's outline edges (c->seg): where a chart's extent in any
+ * direction is decided (the extremes of a union of triangles lie on its
+ * border), so the packer's raster reads them instead of every triangle. */
+bake_result lay_outline(lay_ctx *c);
 
 /* pack.c: finds the largest scale (UV units per world unit) at which every
  * chart fits in [0,1]^2 with the gutter, places them and writes corner_uv. */

@@ -40,6 +40,8 @@
 #define LAY_RASTER_EPS 0.01
 /* The chart's local origin sits this far inside its first cell. */
 #define PACK_MARGIN 0.02
+/* Up to this many charts the bitmap packer (holes filled) runs, beyond it the skyline. */
+#define PACK_BITMAP_CHARTS 4096u
 
 typedef struct chart_raster {
     int32_t wr, hr;   /* cells taken: columns [0,wr), rows [0,hr) */
@@ -66,56 +68,31 @@ typedef struct pack_ctx {
     trial tr[2];
 } pack_ctx;
 
-/* y range of triangle p within the vertical slab [xa, xb] (cells), or 0 when
- * it does not reach the slab. */
-static int slab_range(const double *p, double xa, double xb, double *ymin, double *ymax)
+static int32_t cell_floor(double v) { return (int32_t)floor(v); }
+
+/* Marks segment q (cell coordinates: x0 y0 x1 y1) in the profiles: for each
+ * column it reaches (with LAY_RASTER_EPS), the rows its part in that column
+ * reaches (cmin/cmax, ncol columns, rows clamped to nrow). */
+static void raster_seg(const double *q, int32_t *cmin, int32_t *cmax, int32_t ncol, int32_t nrow)
 {
-    double lo = INFINITY, hi = -INFINITY;
-    for (int k = 0; k < 3; k++) {
-        double px = p[2 * k], py = p[2 * k + 1], qx = p[2 * ((k + 1) % 3)], qy = p[2 * ((k + 1) % 3) + 1];
-        double ex0 = px < qx ? px : qx, ex1 = px < qx ? qx : px;
-        double a = ex0 > xa ? ex0 : xa, b = ex1 < xb ? ex1 : xb;
-        if (a > b)
-            continue;
+    const double px = q[0], py = q[1], qx = q[2], qy = q[3];
+    const double x0 = px < qx ? px : qx, x1 = px < qx ? qx : px;
+    int32_t i0 = cell_floor(x0 - LAY_RASTER_EPS), i1 = cell_floor(x1 + LAY_RASTER_EPS);
+    i0 = i0 < 0 ? 0 : i0;
+    i1 = i1 >= ncol ? ncol - 1 : i1;
+    const double m = px != qx ? (qy - py) / (qx - px) : 0;
+    for (int32_t i = i0; i <= i1; i++) {
+        double a = x0 > i - LAY_RASTER_EPS ? x0 : i - LAY_RASTER_EPS;
+        double b = x1 < i + 1 + LAY_RASTER_EPS ? x1 : i + 1 + LAY_RASTER_EPS;
         double ya, yb;
         if (px == qx) {
             ya = py;
             yb = qy;
         } else {
-            double m = (qy - py) / (qx - px);
             ya = py + (a - px) * m;
             yb = py + (b - px) * m;
         }
-        lo = ya < lo ? ya : lo;
-        lo = yb < lo ? yb : lo;
-        hi = ya > hi ? ya : hi;
-        hi = yb > hi ? yb : hi;
-    }
-    if (lo > hi)
-        return 0;
-    *ymin = lo;
-    *ymax = hi;
-    return 1;
-}
-
-static int32_t cell_floor(double v) { return (int32_t)floor(v); }
-
-/* Marks triangle q (cell coordinates, 6 doubles) in the profiles: for each
- * column it reaches, the rows it reaches (colmin/colmax, n columns), with eps. */
-static void raster_tri(const double *q, int32_t *cmin, int32_t *cmax, int32_t ncol, int32_t nrow)
-{
-    double x0 = q[0], x1 = q[0];
-    for (int k = 1; k < 3; k++) {
-        x0 = q[2 * k] < x0 ? q[2 * k] : x0;
-        x1 = q[2 * k] > x1 ? q[2 * k] : x1;
-    }
-    int32_t i0 = cell_floor(x0 - LAY_RASTER_EPS), i1 = cell_floor(x1 + LAY_RASTER_EPS);
-    i0 = i0 < 0 ? 0 : i0;
-    i1 = i1 >= ncol ? ncol - 1 : i1;
-    for (int32_t i = i0; i <= i1; i++) {
-        double lo, hi;
-        if (!slab_range(q, i - LAY_RASTER_EPS, i + 1 + LAY_RASTER_EPS, &lo, &hi))
-            continue;
+        double lo = ya < yb ? ya : yb, hi = ya < yb ? yb : ya;
         int32_t r0 = cell_floor(lo - LAY_RASTER_EPS), r1 = cell_floor(hi + LAY_RASTER_EPS);
         r0 = r0 < 0 ? 0 : r0;
         r1 = r1 >= nrow ? nrow - 1 : r1;
@@ -163,18 +140,13 @@ static int raster_all(pack_ctx *pc, trial *t)
             rmin[j] = INT32_MAX;
             rmax[j] = INT32_MIN;
         }
-        const uint32_t *tri = &c->order[ch->first];
-        for (uint32_t m = 0; m < ch->count; m++) {
-            const double *p = &c->loc[6 * (size_t)tri[m]];
-            double q[6], qt[6];
-            for (int j = 0; j < 3; j++) {
-                q[2 * j] = PACK_MARGIN + p[2 * j] * k;
-                q[2 * j + 1] = PACK_MARGIN + p[2 * j + 1] * k;
-                qt[2 * j] = q[2 * j + 1]; /* rows as columns: each row's column range */
-                qt[2 * j + 1] = q[2 * j];
-            }
-            raster_tri(q, cmin, cmax, r->wr, r->hr);
-            raster_tri(qt, rmin, rmax, r->hr, r->wr);
+        for (uint32_t m = c->seg_first[i]; m < c->seg_first[i + 1]; m++) {
+            const double *p = &c->seg[4 * (size_t)m];
+            double q[4] = {PACK_MARGIN + p[0] * k, PACK_MARGIN + p[1] * k, PACK_MARGIN + p[2] * k,
+                           PACK_MARGIN + p[3] * k};
+            double qt[4] = {q[1], q[0], q[3], q[2]}; /* rows as columns: each row's column range */
+            raster_seg(q, cmin, cmax, r->wr, r->hr);
+            raster_seg(qt, rmin, rmax, r->hr, r->wr);
         }
     }
     return 1;
@@ -213,13 +185,10 @@ static int32_t best_spot(const pack_ctx *pc, const int32_t *sky, const int32_t *
 
 static int cmp_size(const void *a, const void *b, void *ctx);
 
-static void pack_trial(pack_ctx *pc, trial *t)
+static void pack_skyline(pack_ctx *pc, trial *t)
 {
     lay_ctx *c = pc->c;
     const int32_t P = (int32_t)pc->P, d = pc->d;
-    t->fits = 0;
-    if (!raster_all(pc, t))
-        return;
     int32_t *sky = bake_calloc(P, sizeof *sky);
     int32_t maxn = 0;
     for (uint32_t i = 0; i < c->chart_count; i++) {
@@ -294,6 +263,208 @@ static void pack_trial(pack_ctx *pc, trial *t)
     bake_free(botd);
     t->used = used + d;
     t->fits = ok && t->used <= P;
+}
+
+/* --- the bitmap packer ---------------------------------------------------- */
+
+/* Row j of the chart's raster, turned or not: the cells [*lo, *hi] (lo > hi: none).
+ * Turned a quarter counter-clockwise, (x, y) -> (hr - y, x): row j of the turned
+ * chart is column j of the chart, its cells hr - 1 - (that column's rows). */
+static void chart_row(const trial *t, const chart_raster *r, int turn, int32_t j, int32_t *lo,
+                      int32_t *hi)
+{
+    const int32_t *cmin = &t->prof[r->prof], *cmax = cmin + r->wr, *rmin = cmax + r->wr,
+                  *rmax = rmin + r->hr;
+    if (!turn) {
+        *lo = rmin[j];
+        *hi = rmax[j];
+    } else if (cmax[j] == INT32_MIN) {
+        *lo = 1;
+        *hi = 0;
+    } else {
+        *lo = r->hr - 1 - cmax[j];
+        *hi = r->hr - 1 - cmin[j];
+    }
+}
+
+/* The highest set bit of row in [a, b], or -1. */
+static int32_t last_set(const uint64_t *row, int32_t a, int32_t b)
+{
+    int32_t wa = a >> 6, wb = b >> 6;
+    for (int32_t w = wb; w >= wa; w--) {
+        uint64_t m = row[w];
+        if (w == wb && (b & 63) != 63)
+            m &= (UINT64_C(2) << (b & 63)) - 1;
+        if (w == wa)
+            m &= ~((UINT64_C(1) << (a & 63)) - 1);
+        if (m)
+            return (w << 6) + 63 - __builtin_clzll(m);
+    }
+    return -1;
+}
+
+/* The longest run of clear bits among the first P of row. */
+static int32_t longest_free(const uint64_t *row, int32_t words, int32_t P)
+{
+    int32_t best = 0, run = 0;
+    for (int32_t w = 0; w < words; w++) {
+        uint64_t m = row[w];
+        int32_t bits = P - 64 * w < 64 ? P - 64 * w : 64;
+        if (m == 0) {
+            run += bits;
+        } else {
+            for (int32_t b = 0; b < bits; b++) {
+                if (m >> b & 1) {
+                    best = run > best ? run : best;
+                    run = 0;
+                } else {
+                    run++;
+                }
+            }
+        }
+    }
+    return run > best ? run : best;
+}
+
+/* First fit (lowest row, then leftmost column) of the dilated rows dlo/dhi
+ * (nd rows, wd columns) in occ, searching rows below ylimit; 1 when found. */
+static int first_fit(const uint64_t *occ, const int32_t *maxfree, int32_t words, int32_t P,
+                     const int32_t *dlo, const int32_t *dhi, int32_t nd, int32_t wd, int32_t ylimit,
+                     int32_t *bx, int32_t *by)
+{
+    int32_t hot = 0; /* the row that failed last: the next spot likely fails there too */
+    int32_t rhot = 0;
+    for (int32_t y = 0; y + nd <= P && y < ylimit; y++) {
+        /* a row whose longest free run is shorter than the chart's span there rules y out */
+        int short_run = 0;
+        for (int32_t k = -1; k < nd && !short_run; k++) {
+            int32_t i = k < 0 ? rhot : k;
+            if (dlo[i] <= dhi[i] && maxfree[y + i] < dhi[i] - dlo[i] + 1) {
+                short_run = 1;
+                rhot = i;
+            }
+        }
+        if (short_run)
+            continue;
+        int32_t x = 0;
+        while (x + wd <= P) {
+            int32_t next = -1;
+            for (int32_t k = -1; k < nd; k++) {
+                int32_t i = k < 0 ? hot : k;
+                if (dlo[i] > dhi[i] || (k >= 0 && i == hot))
+                    continue;
+                int32_t b = last_set(&occ[(size_t)(y + i) * words], x + dlo[i], x + dhi[i]);
+                if (b >= 0) {
+                    next = b - dlo[i] + 1;
+                    hot = i;
+                    break;
+                }
+            }
+            if (next < 0) {
+                *bx = x;
+                *by = y;
+                return 1;
+            }
+            x = next;
+        }
+    }
+    return 0;
+}
+
+static void pack_bitmap(pack_ctx *pc, trial *t)
+{
+    lay_ctx *c = pc->c;
+    const int32_t P = (int32_t)pc->P, d = pc->d, words = (P + 63) / 64;
+    uint64_t *occ = bake_calloc((size_t)P * words, sizeof *occ);
+    int32_t *maxfree = bake_malloc(bake_mul_size(P, sizeof *maxfree));
+    int32_t maxn = 0;
+    for (uint32_t i = 0; i < c->chart_count; i++) {
+        int32_t n = t->cr[i].wr > t->cr[i].hr ? t->cr[i].wr : t->cr[i].hr;
+        maxn = n > maxn ? n : maxn;
+    }
+    const size_t nbuf = (size_t)maxn + 2 * (size_t)d + 1;
+    int32_t *dlo = bake_malloc(bake_mul_size(4 * nbuf, sizeof *dlo));
+    if (!occ || !dlo || !maxfree) {
+        t->nomem = 1;
+        bake_free(occ);
+        bake_free(dlo);
+        bake_free(maxfree);
+        return;
+    }
+    for (int32_t y = 0; y < P; y++)
+        maxfree[y] = P;
+    int32_t *dhi = dlo + nbuf, *blo = dhi + nbuf, *bhi = blo + nbuf;
+    int ok = 1;
+    for (uint32_t oi = 0; oi < c->chart_count && ok; oi++) {
+        uint32_t ci = pc->sorted[oi];
+        const chart_raster *r = &t->cr[ci];
+        int32_t bestv = INT32_MAX, bx = 0, by = 0, bturn = 0;
+        for (int turn = 0; turn < 2; turn++) {
+            const int32_t w = turn ? r->hr : r->wr, h = turn ? r->wr : r->hr;
+            const int32_t nd = h + 2 * d, wd = w + 2 * d;
+            if (nd > P || wd > P)
+                continue;
+            /* dilated row i covers the chart's rows i - 2d .. i, widened by d each side
+             * (in the dilated frame, the chart's column j is column j + d) */
+            for (int32_t i = 0; i < nd; i++) {
+                int32_t lo = INT32_MAX, hi = INT32_MIN;
+                for (int32_t j = i - 2 * d; j <= i; j++)
+                    if (j >= 0 && j < h) {
+                        int32_t a, b;
+                        chart_row(t, r, turn, j, &a, &b);
+                        if (a <= b) {
+                            lo = a < lo ? a : lo;
+                            hi = b > hi ? b : hi;
+                        }
+                    }
+                blo[i] = lo;
+                bhi[i] = hi == INT32_MIN ? INT32_MIN : hi + 2 * d;
+            }
+            int32_t x, y;
+            /* only a spot whose top is lower than the best so far is of use */
+            int32_t ylimit = bestv == INT32_MAX ? P : bestv - nd + 1;
+            if (first_fit(occ, maxfree, words, P, blo, bhi, nd, wd, ylimit, &x, &y) && y + nd < bestv) {
+                bestv = y + nd;
+                bx = x;
+                by = y;
+                bturn = turn;
+                memcpy(dlo, blo, (size_t)nd * sizeof *dlo);
+                memcpy(dhi, bhi, (size_t)nd * sizeof *dhi);
+            }
+        }
+        if (bestv == INT32_MAX) {
+            ok = 0;
+            break;
+        }
+        /* occupy the chart's own cells (row spans) */
+        const int32_t h = bturn ? r->wr : r->hr;
+        for (int32_t j = 0; j < h; j++) {
+            int32_t a, b;
+            chart_row(t, r, bturn, j, &a, &b);
+            uint64_t *row = &occ[(size_t)(by + d + j) * words];
+            for (int32_t x = bx + d + a; x <= bx + d + b; x++)
+                row[x >> 6] |= UINT64_C(1) << (x & 63);
+            maxfree[by + d + j] = longest_free(row, words, P);
+        }
+        t->place[3 * ci] = bx + d;
+        t->place[3 * ci + 1] = by + d;
+        t->place[3 * ci + 2] = bturn;
+    }
+    bake_free(occ);
+    bake_free(dlo);
+    bake_free(maxfree);
+    t->fits = ok;
+}
+
+static void pack_trial(pack_ctx *pc, trial *t)
+{
+    t->fits = 0;
+    if (!raster_all(pc, t))
+        return;
+    if (pc->c->chart_count <= PACK_BITMAP_CHARTS)
+        pack_bitmap(pc, t);
+    else
+        pack_skyline(pc, t);
 }
 
 static void trial_part(void *ctx, uint32_t part)
