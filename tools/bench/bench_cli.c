@@ -9,14 +9,9 @@
  *   furbake bake DIR/torus.glb -o DIR/t.fur --hair-size 2048
  *   furbake validate DIR/torus.glb
  *   furbake info DIR/t.fur
+ *   furbake bake DIR/torus.glb -o DIR/t-repack.fur --hair-size 2048 --fur-uv repack
+ *     (the fur laid out anew by the bake, against the first bake, in the torus's own UVs)
  *   and the baseline: a process that reads the same file into memory (bench_cli --read FILE)
- *
- * and, on a 100k-triangle torus (DIR/torus100k.glb; the layout engine on the 1M torus takes
- * tens of seconds a run, too long for ./dev bench), the bake that lays the fur out anew
- * against the same bake in the mesh's own UVs:
- *
- *   furbake bake DIR/torus100k.glb -o DIR/t100k.fur --hair-size 2048 --fur-uv repack
- *   furbake bake DIR/torus100k.glb -o DIR/t100k.fur --hair-size 2048 --fur-uv mesh
  *
  * Each is fork + exec + wait4: wall time from before the fork to after wait4, peak
  * resident memory from wait4's rusage (ru_maxrss), medians. The children's output goes to
@@ -151,15 +146,13 @@ int main(int argc, char **argv)
     }
     runs = runs < 1 ? 1 : runs > MAX_RUNS ? MAX_RUNS : runs;
     mkdir(dir, 0777);
-    char glb[PATH_MAX], fur[PATH_MAX], glb100k[PATH_MAX], fur100k[PATH_MAX];
+    char glb[PATH_MAX], fur[PATH_MAX], fur_repack[PATH_MAX];
     snprintf(glb, sizeof glb, "%s/torus.glb", dir);
     snprintf(fur, sizeof fur, "%s/t.fur", dir);
-    snprintf(glb100k, sizeof glb100k, "%s/torus100k.glb", dir);
-    snprintf(fur100k, sizeof fur100k, "%s/t100k.fur", dir);
+    snprintf(fur_repack, sizeof fur_repack, "%s/t-repack.fur", dir);
     double w, m;
     char *gen_argv[] = {gen, "--triangles", tris, "-o", glb, NULL};
-    char *gen100k_argv[] = {gen, "--triangles", "100000", "-o", glb100k, NULL};
-    if (spawn(gen_argv, &w, &m) != 0 || spawn(gen100k_argv, &w, &m) != 0) {
+    if (spawn(gen_argv, &w, &m) != 0) {
         fprintf(stderr, "bench_cli: %s failed\n", gen);
         return 1;
     }
@@ -169,10 +162,8 @@ int main(int argc, char **argv)
     job info = {.name = "furbake info", .argv = {furbake, "info", fur, NULL}};
     job read_glb = {.name = "read torus.glb", .argv = {self, "--read", glb, NULL}};
     job read_fur = {.name = "read t.fur", .argv = {self, "--read", fur, NULL}};
-    job repack = {.name = "bake 100k repack",
-                  .argv = {furbake, "bake", glb100k, "-o", fur100k, "--hair-size", "2048", "--fur-uv", "repack", NULL}};
-    job own_uv = {.name = "bake 100k mesh UVs",
-                  .argv = {furbake, "bake", glb100k, "-o", fur100k, "--hair-size", "2048", "--fur-uv", "mesh", NULL}};
+    job repack = {.name = "furbake bake repack",
+                  .argv = {furbake, "bake", glb, "-o", fur_repack, "--hair-size", "2048", "--fur-uv", "repack", NULL}};
     /* the first bake writes t.fur for the first info; every bake writes the same file */
     for (int r = 0; r < runs; r++) {
         run(&read_glb, r);
@@ -180,13 +171,12 @@ int main(int argc, char **argv)
         run(&validate, r);
         run(&read_fur, r);
         run(&info, r);
-        run(&own_uv, r);
         run(&repack, r);
     }
     fprintf(stderr, "bench_cli: %s triangles, %d runs each, medians (wall s, peak RSS MB):\n", tris, runs);
-    job *all[] = {&read_glb, &bake, &validate, &read_fur, &info, &own_uv, &repack};
-    double wall[7], rss[7];
-    for (int k = 0; k < 7; k++) {
+    job *all[] = {&read_glb, &bake, &validate, &read_fur, &info, &repack};
+    double wall[6], rss[6];
+    for (int k = 0; k < 6; k++) {
         wall[k] = bench_median(all[k]->wall, runs);
         rss[k] = bench_median(all[k]->rss, runs) / 1e6;
         fprintf(stderr, "  %-18s %8.3f s %8.1f MB\n", all[k]->name, wall[k], rss[k]);
@@ -210,8 +200,8 @@ int main(int argc, char **argv)
     bench_row("furbake bake torus.glb --hair-size 2048: wall", wall[1], "s", "read torus.glb", wall[0],
               BENCH_AT_MOST, 1.5);
     bench_row("furbake bake: peak RSS", rss[1], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
-    bench_row("furbake bake torus100k.glb --fur-uv repack: wall", wall[6], "s", "--fur-uv mesh", wall[5],
-              BENCH_INFO, 0);
+    bench_row("furbake bake torus.glb --fur-uv repack: wall", wall[5], "s", "the bake above", wall[1], BENCH_INFO,
+              0);
     bench_row("furbake validate torus.glb: wall", wall[2], "s", "read torus.glb", wall[0], BENCH_AT_MOST, 0.6);
     bench_row("furbake validate: peak RSS", rss[2], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
     bench_row("furbake info t.fur: wall", wall[4], "s", "read t.fur", wall[3], BENCH_RATIO_AT_MOST, 1.2);
