@@ -717,8 +717,23 @@ static void test_validate_assets(void **state)
     FILE *f = fopen(renamed, "wb");
     fwrite(d, 1, n, f);
     fclose(f);
-    snprintf(args, sizeof args, "validate %s --json %s/renamed.json -q", renamed, work);
+    snprintf(args, sizeof args, "validate %s --json %s/renamed.json --overlay %s/renamed.png --overlay-size 256 -q",
+             renamed, work, work);
     assert_int_equal(run(args), 0);
+    {
+        char png[1024];
+        snprintf(png, sizeof png, "%s/renamed.png", work);
+        uint32_t w = 0, h = 0;
+        uint8_t *rgba = NULL;
+        assert_int_equal(bake_image_load(png, &w, &h, &rgba, NULL), BAKE_OK);
+        assert_int_equal(w, 256);
+        size_t lit = 0;
+        for (size_t i = 0; i < (size_t)w * h; i++)
+            lit += rgba[4 * i] > 100; /* the charts, grey to orange; the background and grid are dark */
+        print_message("overlay of the bunny asset: %.3f of the pixels are charts\n", (double)lit / (w * h));
+        assert_true(lit > w * h / 2); /* the layout covers over 60% of the square (less its outlines) */
+        bake_free(rgba);
+    }
     cJSON *j = load_json("renamed.json");
     assert_string_equal(at(j, "result", NULL, NULL)->valuestring, "pass");
     cJSON_Delete(j);
