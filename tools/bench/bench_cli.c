@@ -9,6 +9,8 @@
  *   furbake bake DIR/torus.glb -o DIR/t.fur --hair-size 2048
  *   furbake validate DIR/torus.glb
  *   furbake info DIR/t.fur
+ *   furbake bake DIR/torus.glb -o DIR/t-repack.fur --hair-size 2048 --fur-uv repack
+ *     (the fur laid out anew by the bake, against the first bake, in the torus's own UVs)
  *   and the baseline: a process that reads the same file into memory (bench_cli --read FILE)
  *
  * Each is fork + exec + wait4: wall time from before the fork to after wait4, peak
@@ -144,9 +146,10 @@ int main(int argc, char **argv)
     }
     runs = runs < 1 ? 1 : runs > MAX_RUNS ? MAX_RUNS : runs;
     mkdir(dir, 0777);
-    char glb[PATH_MAX], fur[PATH_MAX];
+    char glb[PATH_MAX], fur[PATH_MAX], fur_repack[PATH_MAX];
     snprintf(glb, sizeof glb, "%s/torus.glb", dir);
     snprintf(fur, sizeof fur, "%s/t.fur", dir);
+    snprintf(fur_repack, sizeof fur_repack, "%s/t-repack.fur", dir);
     double w, m;
     char *gen_argv[] = {gen, "--triangles", tris, "-o", glb, NULL};
     if (spawn(gen_argv, &w, &m) != 0) {
@@ -159,6 +162,8 @@ int main(int argc, char **argv)
     job info = {.name = "furbake info", .argv = {furbake, "info", fur, NULL}};
     job read_glb = {.name = "read torus.glb", .argv = {self, "--read", glb, NULL}};
     job read_fur = {.name = "read t.fur", .argv = {self, "--read", fur, NULL}};
+    job repack = {.name = "furbake bake repack",
+                  .argv = {furbake, "bake", glb, "-o", fur_repack, "--hair-size", "2048", "--fur-uv", "repack", NULL}};
     /* the first bake writes t.fur for the first info; every bake writes the same file */
     for (int r = 0; r < runs; r++) {
         run(&read_glb, r);
@@ -166,11 +171,12 @@ int main(int argc, char **argv)
         run(&validate, r);
         run(&read_fur, r);
         run(&info, r);
+        run(&repack, r);
     }
     fprintf(stderr, "bench_cli: %s triangles, %d runs each, medians (wall s, peak RSS MB):\n", tris, runs);
-    job *all[] = {&read_glb, &bake, &validate, &read_fur, &info};
-    double wall[5], rss[5];
-    for (int k = 0; k < 5; k++) {
+    job *all[] = {&read_glb, &bake, &validate, &read_fur, &info, &repack};
+    double wall[6], rss[6];
+    for (int k = 0; k < 6; k++) {
         wall[k] = bench_median(all[k]->wall, runs);
         rss[k] = bench_median(all[k]->rss, runs) / 1e6;
         fprintf(stderr, "  %-18s %8.3f s %8.1f MB\n", all[k]->name, wall[k], rss[k]);
@@ -194,6 +200,8 @@ int main(int argc, char **argv)
     bench_row("furbake bake torus.glb --hair-size 2048: wall", wall[1], "s", "read torus.glb", wall[0],
               BENCH_AT_MOST, 1.5);
     bench_row("furbake bake: peak RSS", rss[1], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
+    bench_row("furbake bake torus.glb --fur-uv repack: wall", wall[5], "s", "the bake above", wall[1], BENCH_INFO,
+              0);
     bench_row("furbake validate torus.glb: wall", wall[2], "s", "read torus.glb", wall[0], BENCH_AT_MOST, 0.6);
     bench_row("furbake validate: peak RSS", rss[2], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
     bench_row("furbake info t.fur: wall", wall[4], "s", "read t.fur", wall[3], BENCH_RATIO_AT_MOST, 1.2);
