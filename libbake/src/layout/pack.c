@@ -33,7 +33,9 @@
 #include <string.h>
 
 #define PACK_MAX_CELLS 4096u
-#define PACK_SCALE_TOL 0.01
+#define PACK_SCALE_TOL 0.004
+/* The skyline (many small charts) gains less from a finer scale than it costs. */
+#define PACK_SCALE_TOL_SKYLINE 0.015
 #define PACK_ROUNDS 10
 /* How close (in cells) a triangle must come to a cell to take it: far above the
  * float rounding of the UVs written (1e-7 of the square, 4e-4 cells at 4096). */
@@ -155,12 +157,17 @@ static int raster_all(pack_ctx *pc, trial *t)
 /* Places one chart (profile lo/hi over n columns) on the skyline: the column x of
  * its dilated profile's left edge with the lowest top; returns that top (the
  * chart's highest row + 1), or INT32_MAX when it does not fit across. */
-static int32_t best_spot(const pack_ctx *pc, const int32_t *sky, const int32_t *botd, int32_t nd,
-                         int32_t topmax, int32_t *bx, int32_t *by)
+static int32_t best_spot(const pack_ctx *pc, const int32_t *sky, const int32_t *steps, int32_t nsteps,
+                         const int32_t *botd, int32_t nd, int32_t topmax, int32_t *bx, int32_t *by)
 {
     int32_t best = INT32_MAX;
     const int32_t P = (int32_t)pc->P;
-    for (int32_t x = 0; x + nd <= P; x++) {
+    /* candidates: the chart's left edge on a step of the skyline, or its right
+     * edge against one (where a skyline packer puts things) */
+    for (int32_t k = 0; k < 2 * nsteps; k++) {
+        int32_t x = k < nsteps ? steps[k] : steps[k - nsteps] - nd;
+        if (x < 0 || x + nd > P)
+            continue;
         int32_t y = 0;
         int32_t limit = best == INT32_MAX ? INT32_MAX : best - topmax; /* y must stay below */
         int i = 0;
@@ -189,7 +196,7 @@ static void pack_skyline(pack_ctx *pc, trial *t)
 {
     lay_ctx *c = pc->c;
     const int32_t P = (int32_t)pc->P, d = pc->d;
-    int32_t *sky = bake_calloc(P, sizeof *sky);
+    int32_t *sky = bake_calloc(2 * (size_t)P + 2, sizeof *sky), *steps = sky + P;
     int32_t maxn = 0;
     for (uint32_t i = 0; i < c->chart_count; i++) {
         int32_t n = t->cr[i].wr > t->cr[i].hr ? t->cr[i].wr : t->cr[i].hr;
@@ -208,6 +215,13 @@ static void pack_skyline(pack_ctx *pc, trial *t)
         uint32_t ci = pc->sorted[oi];
         const chart_raster *r = &t->cr[ci];
         int32_t bestv = INT32_MAX, bx = 0, by = 0, bturn = 0;
+        /* the skyline's steps: 0, every x where it changes height, and P */
+        int32_t nsteps = 0;
+        steps[nsteps++] = 0;
+        for (int32_t x = 1; x < P; x++)
+            if (sky[x] != sky[x - 1])
+                steps[nsteps++] = x;
+        steps[nsteps++] = P;
         for (int turn = 0; turn < 2; turn++) {
             /* turned a quarter counter-clockwise, (x, y) -> (hr - y, x): column j of the
              * turned chart is row hr - 1 - j of the chart */
@@ -231,7 +245,7 @@ static void pack_skyline(pack_ctx *pc, trial *t)
                 botd[i] = m == INT32_MAX ? INT32_MAX / 2 : m - d;
             }
             int32_t x, y;
-            int32_t v = best_spot(pc, sky, botd, nd, topmax + 1, &x, &y);
+            int32_t v = best_spot(pc, sky, steps, nsteps, botd, nd, topmax + 1, &x, &y);
             if (v < bestv) {
                 bestv = v;
                 bx = x;
@@ -267,24 +281,37 @@ static void pack_skyline(pack_ctx *pc, trial *t)
 
 /* --- the bitmap packer ---------------------------------------------------- */
 
-/* Row j of the chart's raster, turned or not: the cells [*lo, *hi] (lo > hi: none).
- * Turned a quarter counter-clockwise, (x, y) -> (hr - y, x): row j of the turned
- * chart is column j of the chart, its cells hr - 1 - (that column's rows). */
+/* Row j of the chart's raster turned by turn quarters counter-clockwise: the
+ * cells [*lo, *hi] (lo > hi: none). A turn maps the cell grid onto itself, so
+ * the turned raster is the raster of the turned chart. */
 static void chart_row(const trial *t, const chart_raster *r, int turn, int32_t j, int32_t *lo,
                       int32_t *hi)
 {
     const int32_t *cmin = &t->prof[r->prof], *cmax = cmin + r->wr, *rmin = cmax + r->wr,
                   *rmax = rmin + r->hr;
-    if (!turn) {
-        *lo = rmin[j];
-        *hi = rmax[j];
-    } else if (cmax[j] == INT32_MIN) {
-        *lo = 1;
-        *hi = 0;
-    } else {
-        *lo = r->hr - 1 - cmax[j];
-        *hi = r->hr - 1 - cmin[j];
+    int32_t a, b;
+    switch (turn) {
+    case 0: /* as rasterised */
+        a = rmin[j];
+        b = rmax[j];
+        break;
+    case 1: /* (x, y) -> (hr - y, x): row j is column j, mirrored */
+        a = cmax[j] == INT32_MIN ? INT32_MAX : r->hr - 1 - cmax[j];
+        b = cmax[j] == INT32_MIN ? INT32_MIN : r->hr - 1 - cmin[j];
+        break;
+    case 2: /* (x, y) -> (wr - x, hr - y): row j is row hr - 1 - j, mirrored */
+        j = r->hr - 1 - j;
+        a = rmax[j] == INT32_MIN ? INT32_MAX : r->wr - 1 - rmax[j];
+        b = rmax[j] == INT32_MIN ? INT32_MIN : r->wr - 1 - rmin[j];
+        break;
+    default: /* (x, y) -> (y, wr - x): row j is column wr - 1 - j */
+        j = r->wr - 1 - j;
+        a = cmin[j];
+        b = cmax[j];
+        break;
     }
+    *lo = a;
+    *hi = b;
 }
 
 /* The highest set bit of row in [a, b], or -1. */
@@ -399,8 +426,8 @@ static void pack_bitmap(pack_ctx *pc, trial *t)
         uint32_t ci = pc->sorted[oi];
         const chart_raster *r = &t->cr[ci];
         int32_t bestv = INT32_MAX, bx = 0, by = 0, bturn = 0;
-        for (int turn = 0; turn < 2; turn++) {
-            const int32_t w = turn ? r->hr : r->wr, h = turn ? r->wr : r->hr;
+        for (int turn = 0; turn < 4; turn++) {
+            const int32_t w = turn & 1 ? r->hr : r->wr, h = turn & 1 ? r->wr : r->hr;
             const int32_t nd = h + 2 * d, wd = w + 2 * d;
             if (nd > P || wd > P)
                 continue;
@@ -437,7 +464,7 @@ static void pack_bitmap(pack_ctx *pc, trial *t)
             break;
         }
         /* occupy the chart's own cells (row spans) */
-        const int32_t h = bturn ? r->wr : r->hr;
+        const int32_t h = bturn & 1 ? r->wr : r->hr;
         for (int32_t j = 0; j < h; j++) {
             int32_t a, b;
             chart_row(t, r, bturn, j, &a, &b);
@@ -479,7 +506,7 @@ static int cmp_size(const void *a, const void *b, void *ctx)
 {
     const lay_chart *ch = ctx;
     uint32_t i = *(const uint32_t *)a, j = *(const uint32_t *)b;
-    double si = ch[i].w, sj = ch[j].w; /* w >= h after flatten.c */
+    double si = ch[i].w * ch[i].h, sj = ch[j].w * ch[j].h;
     if (si != sj)
         return si > sj ? -1 : 1;
     if (ch[i].h != ch[j].h)
@@ -548,7 +575,7 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
             s1 = hi * 0.62;
             s2 = hi * 0.82;
         } else {
-            if (hi / lo <= 1 + PACK_SCALE_TOL)
+            if (hi / lo <= 1 + (C <= PACK_BITMAP_CHARTS ? PACK_SCALE_TOL : PACK_SCALE_TOL_SKYLINE))
                 break;
             s1 = lo + (hi - lo) / 3;
             s2 = lo + 2 * (hi - lo) / 3;
@@ -591,17 +618,29 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
         for (uint32_t ci = 0; ci < C; ci++) {
             const lay_chart *ch = &c->charts[ci];
             const int32_t *pl = &best_place[3 * ci];
-            const int32_t hr = t->cr[ci].hr;
+            const int32_t hr = t->cr[ci].hr, wr = t->cr[ci].wr;
             const uint32_t *tri = &c->order[ch->first];
             for (uint32_t m = 0; m < ch->count; m++) {
                 const double *p = &c->loc[6 * (size_t)tri[m]];
                 float *o = &corner_uv[6 * (size_t)tri[m]];
                 for (int j = 0; j < 3; j++) {
                     double x = PACK_MARGIN + p[2 * j] * k, y = PACK_MARGIN + p[2 * j + 1] * k;
-                    if (pl[2]) {
-                        double x2 = hr - y;
-                        y = x;
-                        x = x2;
+                    double x2 = x;
+                    switch (pl[2]) {
+                    case 1:
+                        x = hr - y;
+                        y = x2;
+                        break;
+                    case 2:
+                        x = wr - x;
+                        y = hr - y;
+                        break;
+                    case 3:
+                        x = y;
+                        y = wr - x2;
+                        break;
+                    default:
+                        break;
                     }
                     o[2 * j] = (float)((pl[0] + x) * inv);
                     o[2 * j + 1] = (float)((pl[1] + y) * inv);
