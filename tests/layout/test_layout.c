@@ -280,6 +280,32 @@ static void test_mirror_two_charts(void **state)
     topo_free(&tp);
     bake_mesh_free(m);
 
+    /* a strip whose UVs wind 1.5 times round a thin annulus, conformally (no
+     * squashing, 2% density spread), the same winding throughout: the second lap
+     * overlaps the first, so two charts, cut where the first lap closes */
+    m = grid_mesh(60, 1, 2);
+    const float k = 3 * 3.14159265f / 2; /* angle k x over x in [-1, 1]: 540 degrees */
+    for (uint32_t v = 0; v < m->vertex_count; v++) {
+        float x = m->positions[3 * v], y = m->positions[3 * v + 1] * 0.01f;
+        m->positions[3 * v + 1] = y;
+        m->uv[0][2 * v] = 0.5f + 0.3f * expf(k * y) * cosf(k * x);
+        m->uv[0][2 * v + 1] = 0.5f + 0.3f * expf(k * y) * sinf(k * x);
+    }
+    topo_build(m, &tp);
+    build(m, &tp, 1, &L);
+    assert_int_equal(L.chart_count, 2);
+    assert_int_equal(L.charts_from_uv, 2);
+    /* the first lap (two thirds of the strip, from x = -1) is chart 0 */
+    uint32_t lap1 = 0;
+    for (uint32_t t = 0; t < m->triangle_count; t++)
+        lap1 += L.triangle_chart[t] == L.triangle_chart[0];
+    printf("wound strip: %u of %u triangles in the first lap's chart\n", lap1, m->triangle_count);
+    assert_true(lap1 >= 78 && lap1 <= 82); /* 120 * 2/3, give or take the triangles at the cut */
+    check_layout(m, &L, "wound strip");
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+
     /* the same grid with one plain UV map stays one chart */
     m = grid_mesh(8, 4, 2);
     topo_build(m, &tp);
@@ -391,6 +417,84 @@ static void test_apply_split(void **state)
     bake_mesh_free(m);
 }
 
+/* Mesh UVs the fur cannot use go back to the surface: a grid mapped
+ * conformally (no squashing) but at a scale growing 1.8x across (texel density
+ * varies), one squashed 2:1 (uniform density, but circles become ellipses),
+ * and one whose UVs are NaN. */
+static void test_unusable_uvs(void **state)
+{
+    (void)state;
+    for (int kind = 0; kind < 3; kind++) {
+        bake_mesh *m = grid_mesh(8, 4, 2);
+        for (uint32_t v = 0; v < m->vertex_count; v++) {
+            float x = m->positions[3 * v], y = m->positions[3 * v + 1];
+            if (kind == 0) { /* u + iv = exp(0.3 (x + iy)) / 2: conformal, its scale 1.8x across */
+                m->uv[0][2 * v] = 0.5f * expf(0.3f * x) * cosf(0.3f * y);
+                m->uv[0][2 * v + 1] = 0.5f * expf(0.3f * x) * sinf(0.3f * y);
+            } else if (kind == 1)
+                m->uv[0][2 * v + 1] = y; /* u = (x + 1) / 2, v = y: 2:1 */
+            else
+                m->uv[0][2 * v] = NAN;
+        }
+        topo tp;
+        topo_build(m, &tp);
+        bake_layout L;
+        build(m, &tp, 1, &L);
+        assert_int_equal(L.charts_from_uv, 0);
+        assert_int_equal(L.chart_count, 1); /* a plane: one surface chart */
+        assert_int_equal(L.charts_grown, 1);
+        check_layout(m, &L, kind == 0 ? "stretched UVs" : kind == 1 ? "squashed UVs" : "NaN UVs");
+        bake_layout_free(&L);
+        topo_free(&tp);
+        bake_mesh_free(m);
+    }
+}
+
+/* Skipped triangles (a bad index) stay out; a triangle without area joins a
+ * neighbour's chart (its UV triangle has no interior: it cannot overlap). */
+static void test_skip_and_degenerate(void **state)
+{
+    (void)state;
+    bake_mesh *g = grid_mesh(4, 2, 0);
+    bake_mesh *m = new_mesh(g->vertex_count, g->triangle_count + 1, 0);
+    memcpy(m->positions, g->positions, 3 * (size_t)g->vertex_count * sizeof(float));
+    memcpy(m->indices, g->indices, 3 * (size_t)g->triangle_count * sizeof(uint32_t));
+    const uint32_t deg = g->triangle_count;
+    bake_mesh_free(g);
+    /* grid points 0, 1, 2 lie on y = 0: (1, 0, 2) has no area, and runs its edges
+     * 1-0 and 2-1 against the grid's triangles 0 and 2 */
+    m->indices[3 * deg] = 1, m->indices[3 * deg + 1] = 0, m->indices[3 * deg + 2] = 2;
+    /* triangle 0 gets a corner index out of range: skipped by the caller's mask */
+    const uint32_t bad = m->vertex_count + 5;
+    m->indices[2] = bad;
+    uint8_t skip[17] = {1};
+    topo tp;
+    memset(&tp, 0, sizeof tp);
+    assert_int_equal(bake_weld_positions(m->positions, m->vertex_count, 0, &tp.weld), BAKE_OK);
+    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &tp.weld, skip, &tp.edges), BAKE_OK);
+    bake_layout_desc d = {.texture_size = TEX, .gutter_texels = GUTTER, .skip = skip};
+    bake_layout L;
+    bake_error err = {0};
+    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_OK);
+    assert_int_equal(L.triangle_chart[0], UINT32_MAX);
+    for (int k = 0; k < 6; k++)
+        assert_true(L.corner_uv[k] == 0);
+    for (uint32_t t = 1; t < m->triangle_count; t++)
+        assert_true(L.triangle_chart[t] < L.chart_count);
+    assert_int_equal(L.chart_count, 1);
+    assert_int_equal(L.triangle_chart[deg], L.triangle_chart[2]);
+    /* without the mask, the bad index is refused by name */
+    d.skip = NULL;
+    bake_layout L2;
+    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L2, &err), BAKE_ERR_DATA);
+    assert_non_null(strstr(err.message, "triangle 0"));
+    check_layout(m, &L, "skip + degenerate");
+    assert_int_equal(m->indices[2], bad); /* the skipped triangle is left as it was */
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+}
+
 static void test_cube_surface(void **state)
 {
     (void)state;
@@ -481,6 +585,8 @@ int main(void)
     const struct CMUnitTest synthetic[] = {
         cmocka_unit_test(test_mirror_two_charts),
         cmocka_unit_test(test_apply_split),
+        cmocka_unit_test(test_unusable_uvs),
+        cmocka_unit_test(test_skip_and_degenerate),
         cmocka_unit_test(test_cube_surface),
         cmocka_unit_test(test_no_area),
     };
