@@ -1,7 +1,7 @@
 /* bench_layout.c — the fur UV layout (libbake/src/layout/) on a 1M-triangle mesh
  * that must be cut and repacked everywhere.
  *
- *   bench_layout [--runs R] [--patch N]
+ *   bench_layout [--runs R] [MESH...]
  *
  * The mesh: a torus (radii 4 and 1) of 1400 x 350 quads (980,000 triangles,
  * the quads about square) cut into patches of 7 x 7 quads (98 triangles),
@@ -13,10 +13,13 @@
  * bake_layout_build + bake_layout_apply on a fresh copy of the mesh, at the
  * defaults (texture 2048, gutter 4 texels). Prints the median of R runs
  * (default 5) against the issue's 1 s, and the chart count and packing
- * efficiency as figures without a target.
+ * efficiency as figures without a target. Each MESH (e.g. the shared data's
+ * Duck.glb) is laid out the same way from its UV set 0 (or its surface when
+ * it has none), a row without a target each.
  */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime under -std=c11 */
 
+#include "bake/import.h"
 #include "layout.h"
 #include "topology.h"
 
@@ -67,18 +70,66 @@ static bake_mesh *patched_torus(uint32_t nu, uint32_t nv, uint32_t pu, uint32_t 
     return m;
 }
 
+/* bake_layout_build on one imported mesh, R runs: the median time, as a row. */
+static int bench_file(const char *path, int runs)
+{
+    bake_mesh *m = NULL;
+    bake_error err = {0};
+    bake_import_desc id = {.skip_images = 1};
+    if (bake_import(path, &id, &m, &err) != BAKE_OK) {
+        fprintf(stderr, "bench_layout: %s\n", err.message);
+        return 1;
+    }
+    bake_weld w = {0};
+    bake_edges e = {0};
+    if (bake_weld_positions(m->positions, m->vertex_count, 0, &w) != BAKE_OK ||
+        bake_edges_build(m->indices, m->triangle_count, &w, NULL, &e) != BAKE_OK) {
+        fprintf(stderr, "bench_layout: %s: weld/edges failed\n", path);
+        return 1;
+    }
+    bake_layout_desc d = {.uv = m->uv_set_count ? m->uv[0] : NULL};
+    double t[MAX_RUNS];
+    bake_layout L = {0};
+    for (int k = 0; k < runs; k++) {
+        bake_layout_free(&L);
+        double t0 = bench_now();
+        if (bake_layout_build(m, &w, &e, &d, &L, &err) != BAKE_OK) {
+            fprintf(stderr, "bench_layout: %s\n", err.message);
+            return 1;
+        }
+        t[k] = bench_now() - t0;
+    }
+    const char *base = strrchr(path, '/');
+    char fig[200];
+    snprintf(fig, sizeof fig, "layout build: %s, %u triangles, %u charts (%u from its UVs), efficiency %.1f%%",
+             base ? base + 1 : path, m->triangle_count, L.chart_count, L.charts_from_uv, 100 * L.efficiency);
+    bench_row(fig, bench_median(t, runs), "s", NULL, NAN, BENCH_INFO, 0);
+    bake_layout_free(&L);
+    bake_weld_free(&w);
+    bake_edges_free(&e);
+    bake_mesh_free(m);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     int runs = 5;
+    const char *files[16];
+    int nfiles = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc) {
             runs = atoi(argv[++i]);
+        } else if (argv[i][0] != '-' && nfiles < 16) {
+            files[nfiles++] = argv[i];
         } else {
-            fprintf(stderr, "usage: bench_layout [--runs R]\n");
+            fprintf(stderr, "usage: bench_layout [--runs R] [MESH...]\n");
             return 2;
         }
     }
     runs = runs < 1 ? 1 : runs > MAX_RUNS ? MAX_RUNS : runs;
+    for (int i = 0; i < nfiles; i++)
+        if (bench_file(files[i], runs))
+            return 1;
     double tb[MAX_RUNS], ta[MAX_RUNS], tt[MAX_RUNS];
     uint32_t charts = 0, tris = 0, verts = 0, verts_after = 0, grown = 0;
     double eff = 0;

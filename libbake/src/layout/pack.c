@@ -2,28 +2,35 @@
  * scale, at least the gutter apart, and writes the corner UVs.
  *
  * The packing grid has P cells across the square (P = texture_size, at most
- * PACK_MAX_CELLS; a cell is then texture_size / P texels) and the gutter is
- * d = ceil(G / cell) cells.
+ * PACK_BITMAP_CELLS for the bitmap packer and PACK_MAX_CELLS for the skyline;
+ * a cell is then texture_size / P texels) and the gutter is d = ceil(G / cell)
+ * cells.
  *
- * At a trial scale s every chart is rasterised conservatively: a cell is
- * taken when the chart's (closed) triangles come within LAY_RASTER_EPS of
- * it, and only each column's lowest and highest taken cell are kept (and each
- * row's, for the chart turned a quarter). Charts are then placed one after the
- * other, largest first, Tetris fashion on a skyline (per grid column, one past
- * the highest cell any chart takes there; everything below counts as full):
- * each chart, in both turns, goes to the column where its lowest cells,
- * lowered by d and widened by d to each side, clear the skyline at the least
- * height. Two charts then never take cells less than d + 1 apart in x or in
- * y, so no point of one is nearer than d cells (>= G texels) to a point of the
- * other; the border is kept the same way (columns d..P-d-1, rows from d, the
- * top row of any chart at most P - d - 1). Exact, not approximate: the
- * rasteriser misses no cell a chart touches.
+ * At a trial scale s every chart is rasterised conservatively from its outline
+ * (flatten.c's lay_outline: the extremes of a union of triangles lie on its
+ * border): for each column its lowest and highest cell within LAY_RASTER_EPS
+ * of the chart, and the same for each row; everything between counts as the
+ * chart's. Charts are placed one after the other, largest box first:
+ *  - up to PACK_BITMAP_CHARTS charts, first fit in an occupancy bitmap (lowest
+ *    row, then leftmost column; holes between charts are filled), in the
+ *    quarter turn whose top ends lowest, the chart's cells dilated by d in x
+ *    and y (each row's span widened by d and merged with the d rows either
+ *    side) tested against the cells taken so far. Rows whose longest free run is
+ *    shorter than the chart's span there are skipped whole; a failed test skips
+ *    past the highest taken cell it met;
+ *  - beyond that (many small charts), Tetris fashion on a skyline (per column,
+ *    one past the highest cell taken; everything below counts as full), at
+ *    the skyline's steps, in two turns.
+ * Either way two charts never take cells less than d + 1 apart in x or in y,
+ * so no point of one is nearer than d cells (>= G texels) to a point of the
+ * other; the border is kept the same way (the dilated cells stay inside the
+ * grid). Exact, not approximate: the rasteriser misses no cell a chart touches,
+ * and LAY_RASTER_EPS is far above the float rounding of the UVs written.
  *
- * The scale: the largest that fits is bracketed between what must fit and
- * what cannot (all area packed without loss, s = 1 / sqrt(world area)), two
- * trial scales at a time (one per thread, bake_run2), until they are within
- * PACK_SCALE_TOL. Each trial depends on its scale alone, so the result is
- * deterministic.
+ * The scale: the largest that fits is bracketed between what fits and what
+ * cannot (all area packed without loss, s = 1 / sqrt(world area)), two trial
+ * scales at a time (one per thread, bake_run2), to PACK_SCALE_TOL. Each trial
+ * depends on its scale alone, so the result is deterministic.
  */
 #include "layout_internal.h"
 
@@ -33,6 +40,9 @@
 #include <string.h>
 
 #define PACK_MAX_CELLS 4096u
+/* The bitmap packer's grid: its search grows with the grid's area, and Duck,
+ * bunny and the truck pack within 1% as well at 1024 as at 2048 (4x faster). */
+#define PACK_BITMAP_CELLS 1024u
 #define PACK_SCALE_TOL 0.004
 /* The skyline (many small charts) gains less from a finer scale than it costs. */
 #define PACK_SCALE_TOL_SKYLINE 0.015
@@ -544,7 +554,8 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
     pack_ctx pc;
     memset(&pc, 0, sizeof pc);
     pc.c = c;
-    pc.P = c->texture_size < PACK_MAX_CELLS ? c->texture_size : PACK_MAX_CELLS;
+    const uint32_t cap = c->chart_count <= PACK_BITMAP_CHARTS ? PACK_BITMAP_CELLS : PACK_MAX_CELLS;
+    pc.P = c->texture_size < cap ? c->texture_size : cap;
     const double cell_texels = (double)c->texture_size / pc.P;
     pc.d = (int32_t)ceil(c->gutter / cell_texels - 1e-9);
     if (pc.d < 0)
