@@ -523,6 +523,29 @@ static void test_no_area(void **state)
     assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
     assert_non_null(strstr(err.message, "synthetic"));
     assert_int_equal(bake_layout_build(NULL, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_ARGUMENT);
+    /* a non-finite position the caller did not skip is refused by name */
+    m->positions[1] = 1;
+    m->positions[3 * 4] = NAN;
+    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
+    assert_non_null(strstr(err.message, "non-finite"));
+    topo_free(&tp);
+    bake_mesh_free(m);
+
+    /* a soup of 200 separate triangles cannot fit a 64-texel square with
+     * 4-texel gutters (at most 64^2 / 5^2 = 163 charts): refused, not tried */
+    m = new_mesh(600, 200, 0);
+    for (uint32_t t = 0; t < 200; t++)
+        for (uint32_t k = 0; k < 3; k++) {
+            uint32_t v = 3 * t + k;
+            m->positions[3 * v] = (float)(t % 20) * 3 + (k == 1);
+            m->positions[3 * v + 1] = (float)(t / 20) * 3 + (k == 2);
+            m->indices[v] = v;
+        }
+    topo_build(m, &tp);
+    d.texture_size = 64;
+    d.gutter_texels = 4;
+    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
+    assert_non_null(strstr(err.message, "200 charts do not fit"));
     topo_free(&tp);
     bake_mesh_free(m);
 }

@@ -111,12 +111,16 @@ static int grow_buf(void **p, size_t *cap, size_t need, size_t elem)
     return 1;
 }
 
-/* Sets the grid over box [x0,x1] x [y0,y1] for about n triangles. */
-static int grid_setup(ogrid *g, double x0, double y0, double x1, double y1, uint32_t n)
+/* Sets the grid over box [x0,x1] x [y0,y1] for about n triangles of mean box
+ * side tri (cells are at least that: where triangles are stacked many deep, as
+ * in a region mapped many times over, a cell holds one chart's few). */
+static int grid_setup(ogrid *g, double x0, double y0, double x1, double y1, uint32_t n, double tri)
 {
     double w = x1 - x0, h = y1 - y0;
     double area = w * h;
     double cell = area > 0 ? sqrt(area / (double)(n ? n : 1)) : (w > h ? w : h) / (n ? n : 1);
+    if (tri > cell && isfinite(tri))
+        cell = tri;
     if (!(cell > 0) || !isfinite(cell))
         cell = 1;
     double fx = ceil(w / cell), fy = ceil(h / cell);
@@ -153,6 +157,19 @@ static int grid_setup(ogrid *g, double x0, double y0, double x1, double y1, uint
     }
     g->ncount = g->ucount = g->bcount = 0;
     return 1;
+}
+
+/* The larger side of a triangle's box. */
+static double tri_side(const double *p)
+{
+    double mnx = p[0], mxx = p[0], mny = p[1], mxy = p[1];
+    for (int k = 1; k < 3; k++) {
+        mnx = p[2 * k] < mnx ? p[2 * k] : mnx;
+        mxx = p[2 * k] > mxx ? p[2 * k] : mxx;
+        mny = p[2 * k + 1] < mny ? p[2 * k + 1] : mny;
+        mxy = p[2 * k + 1] > mxy ? p[2 * k + 1] : mxy;
+    }
+    return mxx - mnx > mxy - mny ? mxx - mnx : mxy - mny;
 }
 
 static void grid_range(const ogrid *g, const double *t, uint32_t r[4])
@@ -349,9 +366,10 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *
         if (!n)
             continue;
         const uint32_t *mem = &tmp[b];
-        double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+        double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, side = 0;
         for (uint32_t i = 0; i < n; i++) {
             const double *p = &c->loc[6 * (size_t)mem[i]];
+            side += tri_side(p);
             for (int k = 0; k < 3; k++) {
                 x0 = p[2 * k] < x0 ? p[2 * k] : x0;
                 x1 = p[2 * k] > x1 ? p[2 * k] : x1;
@@ -359,7 +377,7 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *
                 y1 = p[2 * k + 1] > y1 ? p[2 * k + 1] : y1;
             }
         }
-        if (!grid_setup(g, x0, y0, x1, y1, n)) {
+        if (!grid_setup(g, x0, y0, x1, y1, n, side / n)) {
             res = BAKE_ERR_NOMEM;
             break;
         }
@@ -505,11 +523,12 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
     }
     double e1[3], e2[3];
     lay_plane_basis(nz, e1, e2);
-    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, side = 0;
     for (uint32_t q = 0; q < qn; q++) {
         uint32_t t = queue[q];
         project(c, t, e1, e2);
         const double *p = &c->loc[6 * (size_t)t];
+        side += tri_side(p);
         for (int k = 0; k < 3; k++) {
             x0 = p[2 * k] < x0 ? p[2 * k] : x0;
             x1 = p[2 * k] > x1 ? p[2 * k] : x1;
@@ -517,7 +536,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
             y1 = p[2 * k + 1] > y1 ? p[2 * k + 1] : y1;
         }
     }
-    if (!grid_setup(g, x0, y0, x1, y1, qn))
+    if (!grid_setup(g, x0, y0, x1, y1, qn, side / qn))
         return BAKE_ERR_NOMEM;
     uint32_t id;
     bake_result res = add_chart(c, 0, &id);

@@ -103,12 +103,20 @@ bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, cons
                               src, weld->vertex_count, edges->triangle_count, V, T);
     for (uint32_t t = 0; t < T; t++)
         if (!(desc->skip && desc->skip[t]))
-            for (int k = 0; k < 3; k++)
-                if (mesh->indices[3 * (size_t)t + k] >= V)
+            for (int k = 0; k < 3; k++) {
+                uint32_t v = mesh->indices[3 * (size_t)t + k];
+                if (v >= V)
                     return bake_error_set(err, BAKE_ERR_DATA,
                                           "%s: layout: triangle %u: vertex index %u out of range (%u "
                                           "vertices) and not skipped",
-                                          src, t, mesh->indices[3 * (size_t)t + k], V);
+                                          src, t, v, V);
+                const float *p = &mesh->positions[3 * (size_t)v];
+                if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+                    return bake_error_set(err, BAKE_ERR_DATA,
+                                          "%s: layout: triangle %u: vertex %u has a non-finite position "
+                                          "and the triangle is not skipped",
+                                          src, t, v);
+            }
     lay_ctx ctx;
     memset(&ctx, 0, sizeof ctx);
     lay_ctx *c = &ctx;

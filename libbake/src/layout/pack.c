@@ -172,11 +172,11 @@ static int32_t best_spot(const pack_ctx *pc, const int32_t *sky, const int32_t *
 {
     int32_t best = INT32_MAX;
     const int32_t P = (int32_t)pc->P;
-    /* candidates: the chart's left edge on a step of the skyline, or its right
-     * edge against one (where a skyline packer puts things) */
-    for (int32_t k = 0; k < 2 * nsteps; k++) {
-        int32_t x = k < nsteps ? steps[k] : steps[k - nsteps] - nd;
-        if (x < 0 || x + nd > P)
+    /* candidates: the chart's left edge on a step of the skyline (right-aligned
+     * candidates as well cost twice as much and gained nothing on the bench) */
+    for (int32_t k = 0; k < nsteps; k++) {
+        int32_t x = steps[k];
+        if (x + nd > P)
             continue;
         int32_t y = 0;
         int32_t limit = best == INT32_MAX ? INT32_MAX : best - topmax; /* y must stay below */
@@ -574,6 +574,12 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
     if (!pc.sorted || !tmp || !best_place || !pc.tr[0].cr || !pc.tr[1].cr || !pc.tr[0].place ||
         !pc.tr[1].place)
         goto done;
+    /* every chart takes at least a cell and a gutter's worth beside it: more
+     * than fit is refused before any trial (a triangle soup of millions) */
+    if ((double)C * (1.0 + pc.d) * (1.0 + pc.d) > (double)pc.P * pc.P) {
+        res = BAKE_ERR_DATA;
+        goto done;
+    }
     for (uint32_t i = 0; i < C; i++)
         pc.sorted[i] = i;
     sort_ctx(pc.sorted, tmp, C, c->charts);
