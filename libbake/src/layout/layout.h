@@ -39,8 +39,16 @@ typedef struct bake_layout {
 } bake_layout;
 
 /* Builds the layout of mesh over its welded topology (weld, edges: as validation
- * built them). BAKE_ERR_ARGUMENT for a NULL argument, BAKE_ERR_NOMEM, and
- * BAKE_ERR_DATA when no triangle has world area (nothing to lay out). */
+ * built them). BAKE_ERR_ARGUMENT for a NULL argument (or a weld/edges of another
+ * mesh, a gutter over a quarter of the texture), BAKE_ERR_NOMEM, and
+ * BAKE_ERR_DATA when no triangle has world area (nothing to lay out), when a
+ * triangle not in desc->skip has an index out of range or a non-finite
+ * position, or when the charts cannot fit the square with their gutters at any
+ * scale (e.g. a soup of more separate triangles than texture_size^2 / (G+1)^2).
+ * Mesh UV charts are kept only where their UVs are usable for fur: finite, not
+ * degenerate, squashing a circle by at most LAY_UV_MAX_ANISO, and a chart's
+ * texel density within LAY_UV_MAX_DEV of its mean (layout_internal.h); the rest
+ * is grown from the surface. */
 bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
                               const bake_layout_desc *desc, bake_layout *out, bake_error *err);
 
