@@ -2,28 +2,35 @@
  * scale, at least the gutter apart, and writes the corner UVs.
  *
  * The packing grid has P cells across the square (P = texture_size, at most
- * PACK_MAX_CELLS; a cell is then texture_size / P texels) and the gutter is
- * d = ceil(G / cell) cells.
+ * PACK_BITMAP_CELLS for the bitmap packer and PACK_MAX_CELLS for the skyline;
+ * a cell is then texture_size / P texels) and the gutter is d = ceil(G / cell)
+ * cells.
  *
- * At a trial scale s every chart is rasterised conservatively: a cell is
- * taken when the chart's (closed) triangles come within LAY_RASTER_EPS of
- * it, and only each column's lowest and highest taken cell are kept (and each
- * row's, for the chart turned a quarter). Charts are then placed one after the
- * other, largest first, Tetris fashion on a skyline (per grid column, one past
- * the highest cell any chart takes there; everything below counts as full):
- * each chart, in both turns, goes to the column where its lowest cells,
- * lowered by d and widened by d to each side, clear the skyline at the least
- * height. Two charts then never take cells less than d + 1 apart in x or in
- * y, so no point of one is nearer than d cells (>= G texels) to a point of the
- * other; the border is kept the same way (columns d..P-d-1, rows from d, the
- * top row of any chart at most P - d - 1). Exact, not approximate: the
- * rasteriser misses no cell a chart touches.
+ * At a trial scale s every chart is rasterised conservatively from its outline
+ * (flatten.c's lay_outline: the extremes of a union of triangles lie on its
+ * border): for each column its lowest and highest cell within LAY_RASTER_EPS
+ * of the chart, and the same for each row; everything between counts as the
+ * chart's. Charts are placed one after the other, largest box first:
+ *  - up to PACK_BITMAP_CHARTS charts, first fit in an occupancy bitmap (lowest
+ *    row, then leftmost column; holes between charts are filled), in the
+ *    quarter turn whose top ends lowest, the chart's cells dilated by d in x
+ *    and y (each row's span widened by d and merged with the d rows either
+ *    side) tested against the cells taken so far. Rows whose longest free run is
+ *    shorter than the chart's span there are skipped whole; a failed test skips
+ *    past the highest taken cell it met;
+ *  - beyond that (many small charts), Tetris fashion on a skyline (per column,
+ *    one past the highest cell taken; everything below counts as full), at
+ *    the skyline's steps, in two turns.
+ * Either way two charts never take cells less than d + 1 apart in x or in y,
+ * so no point of one is nearer than d cells (>= G texels) to a point of the
+ * other; the border is kept the same way (the dilated cells stay inside the
+ * grid). Exact, not approximate: the rasteriser misses no cell a chart touches,
+ * and LAY_RASTER_EPS is far above the float rounding of the UVs written.
  *
- * The scale: the largest that fits is bracketed between what must fit and
- * what cannot (all area packed without loss, s = 1 / sqrt(world area)), two
- * trial scales at a time (one per thread, bake_run2), until they are within
- * PACK_SCALE_TOL. Each trial depends on its scale alone, so the result is
- * deterministic.
+ * The scale: the largest that fits is bracketed between what fits and what
+ * cannot (all area packed without loss, s = 1 / sqrt(world area)), two trial
+ * scales at a time (one per thread, bake_run2), to PACK_SCALE_TOL. Each trial
+ * depends on its scale alone, so the result is deterministic.
  */
 #include "layout_internal.h"
 
@@ -33,7 +40,12 @@
 #include <string.h>
 
 #define PACK_MAX_CELLS 4096u
-#define PACK_SCALE_TOL 0.01
+/* The bitmap packer's grid: its search grows with the grid's area, and Duck,
+ * bunny and the truck pack within 1% as well at 1024 as at 2048 (4x faster). */
+#define PACK_BITMAP_CELLS 1024u
+#define PACK_SCALE_TOL 0.004
+/* The skyline (many small charts) gains less from a finer scale than it costs. */
+#define PACK_SCALE_TOL_SKYLINE 0.015
 #define PACK_ROUNDS 10
 /* How close (in cells) a triangle must come to a cell to take it: far above the
  * float rounding of the UVs written (1e-7 of the square, 4e-4 cells at 4096). */
@@ -155,12 +167,17 @@ static int raster_all(pack_ctx *pc, trial *t)
 /* Places one chart (profile lo/hi over n columns) on the skyline: the column x of
  * its dilated profile's left edge with the lowest top; returns that top (the
  * chart's highest row + 1), or INT32_MAX when it does not fit across. */
-static int32_t best_spot(const pack_ctx *pc, const int32_t *sky, const int32_t *botd, int32_t nd,
-                         int32_t topmax, int32_t *bx, int32_t *by)
+static int32_t best_spot(const pack_ctx *pc, const int32_t *sky, const int32_t *steps, int32_t nsteps,
+                         const int32_t *botd, int32_t nd, int32_t topmax, int32_t *bx, int32_t *by)
 {
     int32_t best = INT32_MAX;
     const int32_t P = (int32_t)pc->P;
-    for (int32_t x = 0; x + nd <= P; x++) {
+    /* candidates: the chart's left edge on a step of the skyline (right-aligned
+     * candidates as well cost twice as much and gained nothing on the bench) */
+    for (int32_t k = 0; k < nsteps; k++) {
+        int32_t x = steps[k];
+        if (x + nd > P)
+            continue;
         int32_t y = 0;
         int32_t limit = best == INT32_MAX ? INT32_MAX : best - topmax; /* y must stay below */
         int i = 0;
@@ -189,7 +206,7 @@ static void pack_skyline(pack_ctx *pc, trial *t)
 {
     lay_ctx *c = pc->c;
     const int32_t P = (int32_t)pc->P, d = pc->d;
-    int32_t *sky = bake_calloc(P, sizeof *sky);
+    int32_t *sky = bake_calloc(2 * (size_t)P + 2, sizeof *sky), *steps = sky + P;
     int32_t maxn = 0;
     for (uint32_t i = 0; i < c->chart_count; i++) {
         int32_t n = t->cr[i].wr > t->cr[i].hr ? t->cr[i].wr : t->cr[i].hr;
@@ -208,6 +225,13 @@ static void pack_skyline(pack_ctx *pc, trial *t)
         uint32_t ci = pc->sorted[oi];
         const chart_raster *r = &t->cr[ci];
         int32_t bestv = INT32_MAX, bx = 0, by = 0, bturn = 0;
+        /* the skyline's steps: 0, every x where it changes height, and P */
+        int32_t nsteps = 0;
+        steps[nsteps++] = 0;
+        for (int32_t x = 1; x < P; x++)
+            if (sky[x] != sky[x - 1])
+                steps[nsteps++] = x;
+        steps[nsteps++] = P;
         for (int turn = 0; turn < 2; turn++) {
             /* turned a quarter counter-clockwise, (x, y) -> (hr - y, x): column j of the
              * turned chart is row hr - 1 - j of the chart */
@@ -231,7 +255,7 @@ static void pack_skyline(pack_ctx *pc, trial *t)
                 botd[i] = m == INT32_MAX ? INT32_MAX / 2 : m - d;
             }
             int32_t x, y;
-            int32_t v = best_spot(pc, sky, botd, nd, topmax + 1, &x, &y);
+            int32_t v = best_spot(pc, sky, steps, nsteps, botd, nd, topmax + 1, &x, &y);
             if (v < bestv) {
                 bestv = v;
                 bx = x;
@@ -267,24 +291,37 @@ static void pack_skyline(pack_ctx *pc, trial *t)
 
 /* --- the bitmap packer ---------------------------------------------------- */
 
-/* Row j of the chart's raster, turned or not: the cells [*lo, *hi] (lo > hi: none).
- * Turned a quarter counter-clockwise, (x, y) -> (hr - y, x): row j of the turned
- * chart is column j of the chart, its cells hr - 1 - (that column's rows). */
+/* Row j of the chart's raster turned by turn quarters counter-clockwise: the
+ * cells [*lo, *hi] (lo > hi: none). A turn maps the cell grid onto itself, so
+ * the turned raster is the raster of the turned chart. */
 static void chart_row(const trial *t, const chart_raster *r, int turn, int32_t j, int32_t *lo,
                       int32_t *hi)
 {
     const int32_t *cmin = &t->prof[r->prof], *cmax = cmin + r->wr, *rmin = cmax + r->wr,
                   *rmax = rmin + r->hr;
-    if (!turn) {
-        *lo = rmin[j];
-        *hi = rmax[j];
-    } else if (cmax[j] == INT32_MIN) {
-        *lo = 1;
-        *hi = 0;
-    } else {
-        *lo = r->hr - 1 - cmax[j];
-        *hi = r->hr - 1 - cmin[j];
+    int32_t a, b;
+    switch (turn) {
+    case 0: /* as rasterised */
+        a = rmin[j];
+        b = rmax[j];
+        break;
+    case 1: /* (x, y) -> (hr - y, x): row j is column j, mirrored */
+        a = cmax[j] == INT32_MIN ? INT32_MAX : r->hr - 1 - cmax[j];
+        b = cmax[j] == INT32_MIN ? INT32_MIN : r->hr - 1 - cmin[j];
+        break;
+    case 2: /* (x, y) -> (wr - x, hr - y): row j is row hr - 1 - j, mirrored */
+        j = r->hr - 1 - j;
+        a = rmax[j] == INT32_MIN ? INT32_MAX : r->wr - 1 - rmax[j];
+        b = rmax[j] == INT32_MIN ? INT32_MIN : r->wr - 1 - rmin[j];
+        break;
+    default: /* (x, y) -> (y, wr - x): row j is column wr - 1 - j */
+        j = r->wr - 1 - j;
+        a = cmin[j];
+        b = cmax[j];
+        break;
     }
+    *lo = a;
+    *hi = b;
 }
 
 /* The highest set bit of row in [a, b], or -1. */
@@ -399,8 +436,8 @@ static void pack_bitmap(pack_ctx *pc, trial *t)
         uint32_t ci = pc->sorted[oi];
         const chart_raster *r = &t->cr[ci];
         int32_t bestv = INT32_MAX, bx = 0, by = 0, bturn = 0;
-        for (int turn = 0; turn < 2; turn++) {
-            const int32_t w = turn ? r->hr : r->wr, h = turn ? r->wr : r->hr;
+        for (int turn = 0; turn < 4; turn++) {
+            const int32_t w = turn & 1 ? r->hr : r->wr, h = turn & 1 ? r->wr : r->hr;
             const int32_t nd = h + 2 * d, wd = w + 2 * d;
             if (nd > P || wd > P)
                 continue;
@@ -437,7 +474,7 @@ static void pack_bitmap(pack_ctx *pc, trial *t)
             break;
         }
         /* occupy the chart's own cells (row spans) */
-        const int32_t h = bturn ? r->wr : r->hr;
+        const int32_t h = bturn & 1 ? r->wr : r->hr;
         for (int32_t j = 0; j < h; j++) {
             int32_t a, b;
             chart_row(t, r, bturn, j, &a, &b);
@@ -479,7 +516,7 @@ static int cmp_size(const void *a, const void *b, void *ctx)
 {
     const lay_chart *ch = ctx;
     uint32_t i = *(const uint32_t *)a, j = *(const uint32_t *)b;
-    double si = ch[i].w, sj = ch[j].w; /* w >= h after flatten.c */
+    double si = ch[i].w * ch[i].h, sj = ch[j].w * ch[j].h;
     if (si != sj)
         return si > sj ? -1 : 1;
     if (ch[i].h != ch[j].h)
@@ -517,7 +554,8 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
     pack_ctx pc;
     memset(&pc, 0, sizeof pc);
     pc.c = c;
-    pc.P = c->texture_size < PACK_MAX_CELLS ? c->texture_size : PACK_MAX_CELLS;
+    const uint32_t cap = c->chart_count <= PACK_BITMAP_CHARTS ? PACK_BITMAP_CELLS : PACK_MAX_CELLS;
+    pc.P = c->texture_size < cap ? c->texture_size : cap;
     const double cell_texels = (double)c->texture_size / pc.P;
     pc.d = (int32_t)ceil(c->gutter / cell_texels - 1e-9);
     if (pc.d < 0)
@@ -536,6 +574,12 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
     if (!pc.sorted || !tmp || !best_place || !pc.tr[0].cr || !pc.tr[1].cr || !pc.tr[0].place ||
         !pc.tr[1].place)
         goto done;
+    /* every chart takes at least a cell and a gutter's worth beside it: more
+     * than fit is refused before any trial (a triangle soup of millions) */
+    if ((double)C * (1.0 + pc.d) * (1.0 + pc.d) > (double)pc.P * pc.P) {
+        res = BAKE_ERR_DATA;
+        goto done;
+    }
     for (uint32_t i = 0; i < C; i++)
         pc.sorted[i] = i;
     sort_ctx(pc.sorted, tmp, C, c->charts);
@@ -548,7 +592,7 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
             s1 = hi * 0.62;
             s2 = hi * 0.82;
         } else {
-            if (hi / lo <= 1 + PACK_SCALE_TOL)
+            if (hi / lo <= 1 + (C <= PACK_BITMAP_CHARTS ? PACK_SCALE_TOL : PACK_SCALE_TOL_SKYLINE))
                 break;
             s1 = lo + (hi - lo) / 3;
             s2 = lo + 2 * (hi - lo) / 3;
@@ -591,17 +635,29 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
         for (uint32_t ci = 0; ci < C; ci++) {
             const lay_chart *ch = &c->charts[ci];
             const int32_t *pl = &best_place[3 * ci];
-            const int32_t hr = t->cr[ci].hr;
+            const int32_t hr = t->cr[ci].hr, wr = t->cr[ci].wr;
             const uint32_t *tri = &c->order[ch->first];
             for (uint32_t m = 0; m < ch->count; m++) {
                 const double *p = &c->loc[6 * (size_t)tri[m]];
                 float *o = &corner_uv[6 * (size_t)tri[m]];
                 for (int j = 0; j < 3; j++) {
                     double x = PACK_MARGIN + p[2 * j] * k, y = PACK_MARGIN + p[2 * j + 1] * k;
-                    if (pl[2]) {
-                        double x2 = hr - y;
-                        y = x;
-                        x = x2;
+                    double x2 = x;
+                    switch (pl[2]) {
+                    case 1:
+                        x = hr - y;
+                        y = x2;
+                        break;
+                    case 2:
+                        x = wr - x;
+                        y = hr - y;
+                        break;
+                    case 3:
+                        x = y;
+                        y = wr - x2;
+                        break;
+                    default:
+                        break;
                     }
                     o[2 * j] = (float)((pl[0] + x) * inv);
                     o[2 * j + 1] = (float)((pl[1] + y) * inv);
