@@ -23,6 +23,12 @@
  *    is still within the cone of that normal (so it cannot flip) and does not
  *    overlap the faces accepted before it; the rest go back for later charts.
  *    A chart is edge-connected, so it is one island in the validator's sense.
+ *    A chart that fills less than LAY_COMPACT_MIN of its tightest box (a ring
+ *    or a C: the faces within the cone round the top of a torus) is taken
+ *    back and grown again from its seed within half its reach (centroid
+ *    distance), up to LAY_RING_RETRIES times: packed, its hole would count as
+ *    full (Duck 66 -> 69%, bunny 67 -> 69%, truck 66 -> 74%, a 1M UV torus
+ *    49 -> 63%, for 1.3x the charts).
  *    Faces without area (3D-degenerate) join any neighbouring chart unchecked
  *    (their UV triangle has no interior, it cannot overlap) and become charts of
  *    their own only when nothing else is left.
@@ -476,12 +482,29 @@ static int in_pool(const lay_ctx *c, uint32_t t)
     return c->tri_chart[t] == LAY_NONE && !lay_skipped(c, t);
 }
 
+static void centroid(const lay_ctx *c, uint32_t t, double m[3])
+{
+    const uint32_t *i = &c->mesh->indices[3 * (size_t)t];
+    const float *P = c->mesh->positions;
+    for (int k = 0; k < 3; k++)
+        m[k] = ((double)P[3 * (size_t)i[0] + k] + P[3 * (size_t)i[1] + k] + P[3 * (size_t)i[2] + k]) / 3;
+}
+
+/* Grows one surface chart from seed (see the top), its faces' centroids within
+ * sqrt(r2max) of the seed's. *compact gets how much of its tightest box (of 16
+ * directions) it fills (a ring or a C of faces, which packs as badly as its
+ * whole box, fills little), *far2 the largest
+ * squared distance of a face's centroid from the seed's, *count its faces
+ * (queue[0..count)). */
 static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uint32_t *mark,
-                                 uint32_t stamp, ogrid *g)
+                                 uint32_t stamp, ogrid *g, double r2max, double *compact,
+                                 double *far2, uint32_t *count)
 {
     const double cosc = cos(LAY_CONE_DEG * 3.14159265358979323846 / 180);
-    double N[3], n0[3];
+    double N[3], n0[3], c0[3];
     tri_normal(c, seed, N);
+    centroid(c, seed, c0);
+    *far2 = 0;
     const double l0 = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
     for (int k = 0; k < 3; k++)
         n0[k] = l0 > 0 ? N[k] / l0 : 0;
@@ -497,6 +520,12 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
                 continue;
             uint32_t t2 = h2 / 3;
             if (mark[t2] == stamp || !in_pool(c, t2) || !opposite(c, h, h2))
+                continue;
+            double ct[3];
+            centroid(c, t2, ct);
+            double d2 = (ct[0] - c0[0]) * (ct[0] - c0[0]) + (ct[1] - c0[1]) * (ct[1] - c0[1]) +
+                        (ct[2] - c0[2]) * (ct[2] - c0[2]);
+            if (d2 > r2max)
                 continue;
             if (!c->degenerate[t2]) {
                 double n[3];
@@ -572,6 +601,11 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
             mark[t2] = taken;
             c->tri_chart[t2] = id;
             wa += c->world_area[t2];
+            double ct[3];
+            centroid(c, t2, ct);
+            double d2 = (ct[0] - c0[0]) * (ct[0] - c0[0]) + (ct[1] - c0[1]) * (ct[1] - c0[1]) +
+                        (ct[2] - c0[2]) * (ct[2] - c0[2]);
+            *far2 = d2 > *far2 ? d2 : *far2;
             /* the accepted list grows behind the read position; phase one's
              * entries it overwrites were all marked (cand or taken) already */
             queue[an++] = t2;
@@ -579,7 +613,40 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
     }
     grid_clear(g);
     c->charts[id].world_area = wa;
+    /* fill: projected area over the least of its boxes in 16 directions (a ring
+     * or a C of faces fills little of any box; a strip in any direction fills
+     * most of one) */
+    double best = INFINITY, pa = 0;
+    for (uint32_t q = 0; q < an; q++)
+        pa += 0.5 * fabs(loc_area2(c, queue[q]));
+    for (int dir = 0; dir < 16; dir++) {
+        const double ang = dir * 3.14159265358979323846 / 32, cx = cos(ang), sy = sin(ang);
+        double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+        for (uint32_t q = 0; q < an; q++) {
+            const double *p = &c->loc[6 * (size_t)queue[q]];
+            for (int k = 0; k < 3; k++) {
+                double u = p[2 * k] * cx + p[2 * k + 1] * sy, v = -p[2 * k] * sy + p[2 * k + 1] * cx;
+                u0 = u < u0 ? u : u0;
+                u1 = u > u1 ? u : u1;
+                v0 = v < v0 ? v : v0;
+                v1 = v > v1 ? v : v1;
+            }
+        }
+        double area = (u1 - u0) * (v1 - v0);
+        best = area < best ? area : best;
+    }
+    *compact = best > 0 ? pa / best : 1;
+    *count = an;
     return g->nomem ? BAKE_ERR_NOMEM : BAKE_OK;
+}
+
+/* Takes the last chart back: its faces (queue[0..n), as surface_chart left
+ * them) return to the pool. */
+static void drop_chart(lay_ctx *c, const uint32_t *queue, uint32_t n)
+{
+    for (uint32_t q = 0; q < n; q++)
+        c->tri_chart[queue[q]] = LAY_NONE;
+    c->chart_count--;
 }
 
 bake_result lay_charts(lay_ctx *c)
@@ -611,8 +678,22 @@ bake_result lay_charts(lay_ctx *c)
                 memset(mark, 0, (size_t)T * sizeof *mark);
                 stamp = 1;
             }
-            res = surface_chart(c, t, queue, mark, stamp, &g);
-            stamp += 2;
+            /* a ring or a C (the faces within the cone round the top of a torus) is
+             * grown again within half its reach until it is compact */
+            double r2 = INFINITY, far2, compact;
+            uint32_t n;
+            for (int attempt = 0;; attempt++) {
+                res = surface_chart(c, t, queue, mark, stamp, &g, r2, &compact, &far2, &n);
+                stamp += 2;
+                if (res != BAKE_OK || compact >= LAY_COMPACT_MIN || attempt == LAY_RING_RETRIES || !(far2 > 0))
+                    break;
+                drop_chart(c, queue, n);
+                r2 = far2 / 4;
+                if (stamp > UINT32_MAX - 2) {
+                    memset(mark, 0, (size_t)T * sizeof *mark);
+                    stamp = 1;
+                }
+            }
         }
 done:
     grid_free(&g);

@@ -26,6 +26,12 @@
  * angle (at 40 deg: 12% at the rim; Duck, bunny and the truck come out at a
  * per-triangle spread (CV) of about 3%). */
 #define LAY_CONE_DEG 40.0
+/* A surface chart filling less than this of its tightest box (a ring or a C of
+ * faces within the cone round the top of a torus, whose hole packs as if full)
+ * is grown again within half its reach from the seed, at most LAY_RING_RETRIES
+ * times. */
+#define LAY_COMPACT_MIN 0.5
+#define LAY_RING_RETRIES 4
 
 /* A mesh UV chart is kept when its per-triangle density (sqrt(uv area / world
  * area)) stays within this fraction of its mean; else it is re-flattened from
