@@ -490,15 +490,43 @@ static void centroid(const lay_ctx *c, uint32_t t, double m[3])
         m[k] = ((double)P[3 * (size_t)i[0] + k] + P[3 * (size_t)i[1] + k] + P[3 * (size_t)i[2] + k]) / 3;
 }
 
+/* How much of its tightest box (of 16 directions) the projected triangles
+ * list[0..n) fill: a ring or a C of faces fills little of any box; a strip in
+ * any direction fills most of one. */
+static double fill_of(const lay_ctx *c, const uint32_t *list, uint32_t n)
+{
+    double best = INFINITY, pa = 0;
+    for (uint32_t q = 0; q < n; q++)
+        pa += 0.5 * fabs(loc_area2(c, list[q]));
+    for (int dir = 0; dir < 16; dir++) {
+        const double ang = dir * 3.14159265358979323846 / 32, cx = cos(ang), sy = sin(ang);
+        double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+        for (uint32_t q = 0; q < n; q++) {
+            const double *p = &c->loc[6 * (size_t)list[q]];
+            for (int k = 0; k < 3; k++) {
+                double u = p[2 * k] * cx + p[2 * k + 1] * sy, v = -p[2 * k] * sy + p[2 * k + 1] * cx;
+                u0 = u < u0 ? u : u0;
+                u1 = u > u1 ? u : u1;
+                v0 = v < v0 ? v : v0;
+                v1 = v > v1 ? v : v1;
+            }
+        }
+        double area = (u1 - u0) * (v1 - v0);
+        best = area < best ? area : best;
+    }
+    return best > 0 ? pa / best : 1;
+}
+
 /* Grows one surface chart from seed (see the top), its faces' centroids within
  * sqrt(r2max) of the seed's. *compact gets how much of its tightest box (of 16
  * directions) it fills (a ring or a C of faces, which packs as badly as its
  * whole box, fills little), *far2 the largest
  * squared distance of a face's centroid from the seed's, *count its faces
- * (queue[0..count)). */
+ * (queue[0..count)). With may_retry, candidates that already fill too little
+ * make no chart (*count 0): the caller tries again within a smaller reach. */
 static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uint32_t *mark,
-                                 uint32_t stamp, ogrid *g, double r2max, double *compact,
-                                 double *far2, uint32_t *count)
+                                 uint32_t stamp, ogrid *g, double r2max, int may_retry,
+                                 double *compact, double *far2, uint32_t *count)
 {
     const double cosc = cos(LAY_CONE_DEG * 3.14159265358979323846 / 180);
     double N[3], n0[3], c0[3];
@@ -510,6 +538,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
         n0[k] = l0 > 0 ? N[k] / l0 : 0;
     /* phase one: candidates within the cone of the running mean normal */
     uint32_t qn = 0;
+    double far1 = 0;
     queue[qn++] = seed;
     mark[seed] = stamp;
     for (uint32_t qi = 0; qi < qn; qi++) {
@@ -541,6 +570,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
             }
             mark[t2] = stamp;
             queue[qn++] = t2;
+            far1 = d2 > far1 ? d2 : far1;
         }
     }
     double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
@@ -564,6 +594,11 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
             y0 = p[2 * k + 1] < y0 ? p[2 * k + 1] : y0;
             y1 = p[2 * k + 1] > y1 ? p[2 * k + 1] : y1;
         }
+    }
+    *count = 0;
+    if (may_retry && far1 > 0 && (*compact = fill_of(c, queue, qn)) < LAY_COMPACT_MIN) {
+        *far2 = far1; /* a ring already: no phase two */
+        return BAKE_OK;
     }
     if (!grid_setup(g, x0, y0, x1, y1, qn, side / qn))
         return BAKE_ERR_NOMEM;
@@ -613,29 +648,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
     }
     grid_clear(g);
     c->charts[id].world_area = wa;
-    /* fill: projected area over the least of its boxes in 16 directions (a ring
-     * or a C of faces fills little of any box; a strip in any direction fills
-     * most of one) */
-    double best = INFINITY, pa = 0;
-    for (uint32_t q = 0; q < an; q++)
-        pa += 0.5 * fabs(loc_area2(c, queue[q]));
-    for (int dir = 0; dir < 16; dir++) {
-        const double ang = dir * 3.14159265358979323846 / 32, cx = cos(ang), sy = sin(ang);
-        double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
-        for (uint32_t q = 0; q < an; q++) {
-            const double *p = &c->loc[6 * (size_t)queue[q]];
-            for (int k = 0; k < 3; k++) {
-                double u = p[2 * k] * cx + p[2 * k + 1] * sy, v = -p[2 * k] * sy + p[2 * k + 1] * cx;
-                u0 = u < u0 ? u : u0;
-                u1 = u > u1 ? u : u1;
-                v0 = v < v0 ? v : v0;
-                v1 = v > v1 ? v : v1;
-            }
-        }
-        double area = (u1 - u0) * (v1 - v0);
-        best = area < best ? area : best;
-    }
-    *compact = best > 0 ? pa / best : 1;
+    *compact = fill_of(c, queue, an);
     *count = an;
     return g->nomem ? BAKE_ERR_NOMEM : BAKE_OK;
 }
@@ -683,11 +696,13 @@ bake_result lay_charts(lay_ctx *c)
             double r2 = INFINITY, far2, compact;
             uint32_t n;
             for (int attempt = 0;; attempt++) {
-                res = surface_chart(c, t, queue, mark, stamp, &g, r2, &compact, &far2, &n);
+                const int last = attempt == LAY_RING_RETRIES;
+                res = surface_chart(c, t, queue, mark, stamp, &g, r2, !last, &compact, &far2, &n);
                 stamp += 2;
-                if (res != BAKE_OK || compact >= LAY_COMPACT_MIN || attempt == LAY_RING_RETRIES || !(far2 > 0))
+                if (res != BAKE_OK || (n && (compact >= LAY_COMPACT_MIN || last || !(far2 > 0))))
                     break;
-                drop_chart(c, queue, n);
+                if (n)
+                    drop_chart(c, queue, n);
                 r2 = far2 / 4;
                 if (stamp > UINT32_MAX - 2) {
                     memset(mark, 0, (size_t)T * sizeof *mark);
