@@ -11,22 +11,16 @@
 #include "bake/tangents.h"
 
 #include "bake_internal.h"
+#include "split.h"
 #include "tangents_internal.h"
 
 #include <math.h>
 #include <string.h>
 
-#define NONE UINT32_MAX
 
 /* Frames closer than this per component count as one (float noise only:
  * corners of one group share their frame exactly). */
 #define SAME_FRAME_EPS 1e-5f
-
-typedef struct vert_slot {
-    uint32_t frame; /* NONE until a corner claims the vertex */
-    uint32_t next;  /* the next copy of the same source vertex, or NONE */
-    uint32_t src;   /* the source vertex it copies */
-} vert_slot;
 
 static int same_frame(const float *a, const float *b)
 {
@@ -34,17 +28,11 @@ static int same_frame(const float *a, const float *b)
            fabsf(a[1] - b[1]) <= SAME_FRAME_EPS && fabsf(a[2] - b[2]) <= SAME_FRAME_EPS;
 }
 
-/* Grows a per-vertex float array to n vertices of width floats; the mesh stays
- * valid if this fails (the array is only larger). */
-static int grow(float **arr, uint32_t n, uint32_t width)
+/* bake_split_corners' comparison: two frame ids hold the same frame. */
+static int same_frame_id(const void *ctx, uint32_t a, uint32_t b)
 {
-    if (!*arr)
-        return 1;
-    float *p = bake_realloc(*arr, bake_mul_size(n, width * sizeof *p));
-    if (!p)
-        return 0;
-    *arr = p;
-    return 1;
+    const float *frames = ctx;
+    return same_frame(&frames[4 * (size_t)a], &frames[4 * (size_t)b]);
 }
 
 bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err)
@@ -88,7 +76,7 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
     uint32_t *corner = bake_alloc_large(corners, sizeof *corner);
     float *frames = NULL;
     uint32_t frame_count = 0;
-    vert_slot *slot = NULL;
+    bake_split split = {0};
     float *tangents = NULL;
     bake_result r = BAKE_ERR_NOMEM;
     if (!corner)
@@ -97,51 +85,15 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
                                 mesh->indices, corner, &frames, &frame_count);
     if (r != BAKE_OK)
         goto fail;
+
+    /* Frames to vertices (split.h); corner[c] becomes c's (possibly new) vertex. */
+    r = bake_split_corners(mesh->indices, corners, V, corner, same_frame_id, frames, &split);
+    if (r != BAKE_OK)
+        goto fail;
     r = BAKE_ERR_NOMEM;
 
-    /* Assign frames to vertices; corner[c] becomes c's (possibly new) vertex. */
-    size_t cap = (size_t)V + V / 16 + 16, n = V;
-    slot = bake_alloc_large(cap, sizeof *slot);
-    if (!slot)
-        goto fail;
-    for (uint32_t v = 0; v < V; v++)
-        slot[v] = (vert_slot){NONE, NONE, v};
-    for (size_t c = 0; c < corners; c++) {
-        uint32_t v = mesh->indices[c], f = corner[c];
-        if (slot[v].frame == NONE) {
-            slot[v].frame = f;
-            corner[c] = v;
-            continue;
-        }
-        uint32_t u = v;
-        for (;;) {
-            if (slot[u].frame == f || same_frame(&frames[4 * (size_t)slot[u].frame], &frames[4 * (size_t)f]))
-                break;
-            if (slot[u].next == NONE) {
-                if (n >= BAKE_MAX_VERTICES) {
-                    r = BAKE_ERR_DATA;
-                    goto fail;
-                }
-                if (n == cap) {
-                    size_t ncap = cap + cap / 2;
-                    vert_slot *p = bake_realloc(slot, bake_mul_size(ncap, sizeof *p));
-                    if (!p)
-                        goto fail;
-                    slot = p;
-                    cap = ncap;
-                }
-                slot[n] = (vert_slot){f, NONE, v};
-                slot[u].next = (uint32_t)n;
-                u = (uint32_t)n++;
-                break;
-            }
-            u = slot[u].next;
-        }
-        corner[c] = u;
-    }
-
     /* Allocate everything before changing the mesh, so a failure leaves it as it was. */
-    const uint32_t NV = (uint32_t)n;
+    const uint32_t NV = split.vertex_count;
     uint32_t *src_of = NULL;
     tangents = bake_alloc_large(NV, 4 * sizeof *tangents);
     if (!tangents)
@@ -150,62 +102,36 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
         src_of = bake_malloc(bake_mul_size(NV - V, sizeof *src_of));
         if (!src_of)
             goto fail;
-        for (uint32_t k = V; k < NV; k++)
-            src_of[k - V] = slot[k].src;
+        memcpy(src_of, split.src, (NV - V) * sizeof *src_of);
     }
-    if (NV > V) {
-        int ok = grow(&mesh->positions, NV, 3) && grow(&mesh->normals, NV, 3);
-        for (uint32_t s = 0; ok && s < mesh->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
-            ok = grow(&mesh->uv[s], NV, 2);
-        ok = ok && grow(&mesh->weights, NV, 4);
-        if (ok && mesh->joints) {
-            uint16_t *j = bake_realloc(mesh->joints, bake_mul_size(NV, 4 * sizeof *j));
-            ok = j != NULL;
-            if (j)
-                mesh->joints = j;
-        }
-        if (!ok) {
-            bake_free(src_of);
-            goto fail;
-        }
-        for (uint32_t k = V; k < NV; k++) {
-            uint32_t s0 = slot[k].src;
-            memcpy(&mesh->positions[3 * (size_t)k], &mesh->positions[3 * (size_t)s0], 3 * sizeof(float));
-            memcpy(&mesh->normals[3 * (size_t)k], &mesh->normals[3 * (size_t)s0], 3 * sizeof(float));
-            for (uint32_t s = 0; s < mesh->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
-                if (mesh->uv[s])
-                    memcpy(&mesh->uv[s][2 * (size_t)k], &mesh->uv[s][2 * (size_t)s0], 2 * sizeof(float));
-            if (mesh->joints)
-                memcpy(&mesh->joints[4 * (size_t)k], &mesh->joints[4 * (size_t)s0], 4 * sizeof *mesh->joints);
-            if (mesh->weights)
-                memcpy(&mesh->weights[4 * (size_t)k], &mesh->weights[4 * (size_t)s0], 4 * sizeof(float));
-        }
+    if (bake_mesh_append_copies(mesh, split.src, NV - V) != BAKE_OK) {
+        bake_free(src_of);
+        goto fail;
     }
     for (uint32_t k = 0; k < NV; k++) {
         float *d = &tangents[4 * (size_t)k];
-        if (slot[k].frame == NONE) {
+        if (split.vertex_key[k] == BAKE_SPLIT_KEEP) {
             /* referenced by no triangle: no tangent (zero, which compare skips) */
             d[0] = d[1] = d[2] = 0;
             d[3] = 1;
         } else {
-            memcpy(d, &frames[4 * (size_t)slot[k].frame], 4 * sizeof *d);
+            memcpy(d, &frames[4 * (size_t)split.vertex_key[k]], 4 * sizeof *d);
         }
     }
     memcpy(mesh->indices, corner, corners * sizeof *corner);
     bake_free(mesh->tangents);
     mesh->tangents = tangents;
-    mesh->vertex_count = NV;
     if (split_src)
         *split_src = src_of;
     bake_free(corner);
     bake_free(frames);
-    bake_free(slot);
+    bake_split_free(&split);
     return BAKE_OK;
 
 fail:
     bake_free(corner);
     bake_free(frames);
-    bake_free(slot);
+    bake_split_free(&split);
     bake_free(tangents);
     if (r == BAKE_ERR_DATA)
         return bake_error_set(err, r, "%s: tangents: splitting seams needs more than %u vertices", src,

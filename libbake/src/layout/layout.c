@@ -7,6 +7,7 @@
  * bake_weld_extend, so the welded topology and the fins do not change).
  */
 #include "layout_internal.h"
+#include "split.h"
 
 #include <math.h>
 #include <string.h>
@@ -198,22 +199,11 @@ void bake_layout_free(bake_layout *layout)
 
 /* --- apply -------------------------------------------------------------- */
 
-typedef struct vslot {
-    float u, v;
-    uint32_t next; /* the next copy of the same source vertex, or LAY_NONE */
-    uint32_t src;
-    int claimed;
-} vslot;
-
-static int grow_f(float **arr, uint32_t n, uint32_t width)
+/* bake_split_corners' comparison: two corners got the same fur UV. */
+static int same_uv(const void *ctx, uint32_t a, uint32_t b)
 {
-    if (!*arr)
-        return 1;
-    float *p = bake_realloc(*arr, bake_mul_size(n, width * sizeof *p));
-    if (!p)
-        return 0;
-    *arr = p;
-    return 1;
+    const float *uv = ctx;
+    return uv[2 * (size_t)a] == uv[2 * (size_t)b] && uv[2 * (size_t)a + 1] == uv[2 * (size_t)b + 1];
 }
 
 bake_result bake_layout_apply(bake_mesh *mesh, const bake_layout *layout, uint32_t *fur_uv_set,
@@ -235,56 +225,25 @@ bake_result bake_layout_apply(bake_mesh *mesh, const bake_layout *layout, uint32
                               mesh->uv_set_count);
     const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
     const size_t corners = 3 * (size_t)T;
-    size_t cap = (size_t)V + V / 8 + 16, n = V;
-    vslot *slot = bake_alloc_large(cap, sizeof *slot);
+    /* Each corner's key is the corner itself (its UV is corner_uv[2c]); skipped triangles
+     * keep their vertices (split.h). */
     uint32_t *corner = bake_alloc_large(corners ? corners : 1, sizeof *corner);
+    bake_split split = {0};
     float *fur = NULL;
     uint32_t *src_of = NULL;
     bake_result r = BAKE_ERR_NOMEM;
-    if (!slot || !corner)
+    if (!corner)
         goto fail;
-    for (uint32_t v = 0; v < V; v++)
-        slot[v] = (vslot){0, 0, LAY_NONE, v, 0};
-    for (size_t ci = 0; ci < corners; ci++) {
-        uint32_t v = mesh->indices[ci];
-        corner[ci] = v;
-        if (layout->triangle_chart[ci / 3] == LAY_NONE || v >= V)
-            continue; /* skipped triangles keep their vertices */
-        float fu = layout->corner_uv[2 * ci], fv = layout->corner_uv[2 * ci + 1];
-        if (!slot[v].claimed) {
-            slot[v].u = fu;
-            slot[v].v = fv;
-            slot[v].claimed = 1;
-            continue;
-        }
-        uint32_t u = v;
-        for (;;) {
-            if (slot[u].u == fu && slot[u].v == fv)
-                break;
-            if (slot[u].next == LAY_NONE) {
-                if (n >= BAKE_MAX_VERTICES) {
-                    r = BAKE_ERR_DATA;
-                    goto fail;
-                }
-                if (n == cap) {
-                    size_t ncap = cap + cap / 2;
-                    vslot *p = bake_realloc(slot, bake_mul_size(ncap, sizeof *p));
-                    if (!p)
-                        goto fail;
-                    slot = p;
-                    cap = ncap;
-                }
-                slot[n] = (vslot){fu, fv, LAY_NONE, v, 1};
-                slot[u].next = (uint32_t)n;
-                u = (uint32_t)n++;
-                break;
-            }
-            u = slot[u].next;
-        }
-        corner[ci] = u;
-    }
+    for (size_t ci = 0; ci < corners; ci++)
+        corner[ci] = layout->triangle_chart[ci / 3] == LAY_NONE || mesh->indices[ci] >= V
+                         ? BAKE_SPLIT_KEEP
+                         : (uint32_t)ci;
+    r = bake_split_corners(mesh->indices, corners, V, corner, same_uv, layout->corner_uv, &split);
+    if (r != BAKE_OK)
+        goto fail;
+    r = BAKE_ERR_NOMEM;
     /* everything allocated before the mesh changes, so a failure leaves it as it was */
-    const uint32_t NV = (uint32_t)n;
+    const uint32_t NV = split.vertex_count;
     fur = bake_alloc_large(NV ? NV : 1, 2 * sizeof *fur);
     if (!fur)
         goto fail;
@@ -292,42 +251,16 @@ bake_result bake_layout_apply(bake_mesh *mesh, const bake_layout *layout, uint32
         src_of = bake_malloc(bake_mul_size(NV - V, sizeof *src_of));
         if (!src_of)
             goto fail;
-        for (uint32_t k = V; k < NV; k++)
-            src_of[k - V] = slot[k].src;
-        int ok = grow_f(&mesh->positions, NV, 3) && grow_f(&mesh->normals, NV, 3) &&
-                 grow_f(&mesh->tangents, NV, 4) && grow_f(&mesh->weights, NV, 4);
-        for (uint32_t s = 0; ok && s < mesh->uv_set_count; s++)
-            ok = grow_f(&mesh->uv[s], NV, 2);
-        if (ok && mesh->joints) {
-            uint16_t *j = bake_realloc(mesh->joints, bake_mul_size(NV, 4 * sizeof *j));
-            ok = j != NULL;
-            if (j)
-                mesh->joints = j;
-        }
-        if (!ok)
-            goto fail; /* the arrays are only larger: the mesh is still valid */
-        for (uint32_t k = V; k < NV; k++) {
-            size_t s0 = slot[k].src;
-            memcpy(&mesh->positions[3 * (size_t)k], &mesh->positions[3 * s0], 3 * sizeof(float));
-            if (mesh->normals)
-                memcpy(&mesh->normals[3 * (size_t)k], &mesh->normals[3 * s0], 3 * sizeof(float));
-            if (mesh->tangents)
-                memcpy(&mesh->tangents[4 * (size_t)k], &mesh->tangents[4 * s0], 4 * sizeof(float));
-            for (uint32_t s = 0; s < mesh->uv_set_count; s++)
-                if (mesh->uv[s])
-                    memcpy(&mesh->uv[s][2 * (size_t)k], &mesh->uv[s][2 * s0], 2 * sizeof(float));
-            if (mesh->joints)
-                memcpy(&mesh->joints[4 * (size_t)k], &mesh->joints[4 * s0], 4 * sizeof *mesh->joints);
-            if (mesh->weights)
-                memcpy(&mesh->weights[4 * (size_t)k], &mesh->weights[4 * s0], 4 * sizeof(float));
-        }
+        memcpy(src_of, split.src, (NV - V) * sizeof *src_of);
     }
+    if (bake_mesh_append_copies(mesh, split.src, NV - V) != BAKE_OK)
+        goto fail; /* the arrays are only larger: the mesh is still valid */
     for (uint32_t k = 0; k < NV; k++) {
-        fur[2 * (size_t)k] = slot[k].u;
-        fur[2 * (size_t)k + 1] = slot[k].v;
+        uint32_t key = split.vertex_key[k];
+        fur[2 * (size_t)k] = key == BAKE_SPLIT_KEEP ? 0.0f : layout->corner_uv[2 * (size_t)key];
+        fur[2 * (size_t)k + 1] = key == BAKE_SPLIT_KEEP ? 0.0f : layout->corner_uv[2 * (size_t)key + 1];
     }
     memcpy(mesh->indices, corner, corners * sizeof *corner);
-    mesh->vertex_count = NV;
     *fur_uv_set = mesh->uv_set_count;
     mesh->uv[mesh->uv_set_count++] = fur;
     if (split_src)
@@ -336,12 +269,12 @@ bake_result bake_layout_apply(bake_mesh *mesh, const bake_layout *layout, uint32
         bake_free(src_of);
     if (split_count)
         *split_count = NV - V;
-    bake_free(slot);
+    bake_split_free(&split);
     bake_free(corner);
     return BAKE_OK;
 
 fail:
-    bake_free(slot);
+    bake_split_free(&split);
     bake_free(corner);
     bake_free(fur);
     bake_free(src_of);
