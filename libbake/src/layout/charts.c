@@ -44,6 +44,22 @@
 
 /* --- exact-enough triangle overlap -------------------------------------- */
 
+/* Whether some edge of triangle a (orientation sa) has all of b on or beyond it. */
+static int edge_separates(const double *a, double sa, const double *b)
+{
+    for (int k = 0; k < 3; k++) {
+        const double *p = &a[2 * k], *q = &a[2 * ((k + 1) % 3)];
+        int out = 1;
+        for (int j = 0; j < 3 && out; j++) {
+            double o = lay_orient(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
+            out = sa > 0 ? o <= 0 : o >= 0;
+        }
+        if (out)
+            return 1;
+    }
+    return 0;
+}
+
 /* 1 when the interiors of triangles a and b (6 doubles each) intersect:
  * no edge line of either has the other on its closed outer side (separating
  * axes, as the validator's uv.overlap). Touching is not overlapping. */
@@ -53,27 +69,7 @@ static int tri_overlap(const double *a, const double *b)
     const double sb = lay_orient(b[0], b[1], b[2], b[3], b[4], b[5]);
     if (sa == 0 || sb == 0)
         return 0;
-    for (int k = 0; k < 3; k++) {
-        const double *p = &a[2 * k], *q = &a[2 * ((k + 1) % 3)];
-        int out = 1;
-        for (int j = 0; j < 3 && out; j++) {
-            double o = lay_orient(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
-            out = sa > 0 ? o <= 0 : o >= 0;
-        }
-        if (out)
-            return 0;
-    }
-    for (int k = 0; k < 3; k++) {
-        const double *p = &b[2 * k], *q = &b[2 * ((k + 1) % 3)];
-        int out = 1;
-        for (int j = 0; j < 3 && out; j++) {
-            double o = lay_orient(p[0], p[1], q[0], q[1], a[2 * j], a[2 * j + 1]);
-            out = sb > 0 ? o <= 0 : o >= 0;
-        }
-        if (out)
-            return 0;
-    }
-    return 1;
+    return !edge_separates(a, sa, b) && !edge_separates(b, sb, a);
 }
 
 /* --- the overlap grid --------------------------------------------------- */
