@@ -331,7 +331,8 @@ static void test_scene_choice(void **state)
     free(p);
 }
 
-/* Attributes are kept only where every primitive has them. */
+/* NORMAL and TANGENT are kept only where every primitive has them; a leading
+ * TEXCOORD_n where any has it, NaN on the vertices of those without. */
 static void test_attribute_union(void **state)
 {
     (void)state;
@@ -351,7 +352,81 @@ static void test_attribute_union(void **state)
                          "{\"buffer\":0,\"byteOffset\":72,\"byteLength\":24}]");
     bake_mesh *m = import_ok(p);
     assert_null(m->normals);
+    assert_int_equal(m->uv_set_count, 2);
+    assert_int_equal(m->vertex_count, 6);
+    for (uint32_t v = 0; v < 6; v++) {
+        /* set 0: both primitives read accessor 2, (buf[18 + 2k], buf[19 + 2k]) */
+        assert_true(m->uv[0][2 * v] == buf[18 + 2 * (v % 3)]);
+        assert_true(m->uv[0][2 * v + 1] == buf[19 + 2 * (v % 3)]);
+        /* set 1: only the second primitive (vertices 3..5) has it */
+        assert_int_equal(isnan(m->uv[1][2 * v]) != 0, v < 3);
+        assert_int_equal(isnan(m->uv[1][2 * v + 1]) != 0, v < 3);
+    }
+    bake_mesh_free(m);
+    remove(p);
+    free(p);
+}
+
+/* A textured primitive beside one without TEXCOORD_0 (CesiumMilkTruck's body and glass):
+ * the set is kept, NaN on the second's vertices; validation counts the second's
+ * triangles under uv.missing, not mesh.nonfinite. */
+static void test_partial_texcoord(void **state)
+{
+    (void)state;
+    /* primitive 0: a quad (4 vertices, 2 triangles) with UVs; primitive 1: a
+     * triangle strip of 5 vertices (3 triangles) without */
+    float buf[12 + 8 + 15];
+    const float quad[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    const float uv[8] = {0, 0, 0.5f, 0, 0.5f, 0.5f, 0, 0.5f};
+    const float strip[15] = {2, 0, 0, 3, 0, 0, 2, 1, 0, 3, 1, 0, 2, 2, 0};
+    memcpy(buf, quad, sizeof quad);
+    memcpy(buf + 12, uv, sizeof uv);
+    memcpy(buf + 20, strip, sizeof strip);
+    const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+    uint8_t bytes[sizeof buf + sizeof idx];
+    memcpy(bytes, buf, sizeof buf);
+    memcpy(bytes + sizeof buf, idx, sizeof idx);
+    char *p = write_gltf("partial_uv.gltf", bytes, sizeof bytes,
+                         "\"meshes\":[{\"primitives\":["
+                         "{\"attributes\":{\"POSITION\":0,\"TEXCOORD_0\":1},\"indices\":3},"
+                         "{\"attributes\":{\"POSITION\":2},\"mode\":5}]}],"
+                         "\"accessors\":[" ACC_VEC3(0, 4) ","
+                         "{\"bufferView\":1,\"componentType\":5126,\"count\":4,\"type\":\"VEC2\"},"
+                         ACC_VEC3(2, 5) ","
+                         "{\"bufferView\":3,\"componentType\":5123,\"count\":6,\"type\":\"SCALAR\"}],"
+                         "\"bufferViews\":[{\"buffer\":0,\"byteLength\":48},"
+                         "{\"buffer\":0,\"byteOffset\":48,\"byteLength\":32},"
+                         "{\"buffer\":0,\"byteOffset\":80,\"byteLength\":60},"
+                         "{\"buffer\":0,\"byteOffset\":140,\"byteLength\":12}]");
+    bake_mesh *m = import_ok(p);
+    assert_int_equal(m->vertex_count, 4 + 5);
+    assert_int_equal(m->triangle_count, 2 + 3);
     assert_int_equal(m->uv_set_count, 1);
+    assert_non_null(m->uv[0]);
+    uint32_t nan_vertices = 0;
+    for (uint32_t v = 0; v < m->vertex_count; v++) {
+        int un = isnan(m->uv[0][2 * v]) != 0, vn = isnan(m->uv[0][2 * v + 1]) != 0;
+        assert_int_equal(un, vn);
+        nan_vertices += un;
+        if (v < 4) {
+            assert_true(m->uv[0][2 * v] == uv[2 * v]);
+            assert_true(m->uv[0][2 * v + 1] == uv[2 * v + 1]);
+        }
+    }
+    assert_int_equal(nan_vertices, 5); /* exactly the strip's vertices */
+
+    bake_report *r = NULL;
+    bake_error err = {0};
+    assert_int_equal(bake_validate(m, NULL, &r, &err), BAKE_OK);
+    assert_null(bake_report_finding(r, BAKE_CHECK_NONFINITE));
+    const bake_finding *f = bake_report_finding(r, BAKE_CHECK_UV_MISSING);
+    assert_non_null(f);
+    assert_int_equal(f->severity, BAKE_SEVERITY_ERROR);
+    assert_int_equal(f->count, 3); /* the strip's 5 - 2 triangles */
+    assert_non_null(strstr(f->message, "3 triangles have no UVs in set 0"));
+    for (uint32_t t = 0; t < 5; t++)
+        assert_int_equal(r->triangle_island[t] == UINT32_MAX, m->triangle_primitive[t] == 1);
+    bake_report_free(r);
     bake_mesh_free(m);
     remove(p);
     free(p);
@@ -599,6 +674,7 @@ int main(void)
         cmocka_unit_test(test_node_cycle),
         cmocka_unit_test(test_scene_choice),
         cmocka_unit_test(test_attribute_union),
+        cmocka_unit_test(test_partial_texcoord),
         cmocka_unit_test(test_lines_unsupported),
         cmocka_unit_test(test_accessor_past_end),
         cmocka_unit_test(test_index_out_of_range),

@@ -4,10 +4,12 @@
  *   .gltf .glb  glTF 2.0 (tinygltf), incl. KHR_draco_mesh_compression, sparse
  *               accessors, strips and fans; every primitive of the default
  *               scene (or of all meshes when there is none), node transforms applied;
- *               NORMAL, TANGENT and TEXCOORD_n are kept only when every primitive
- *               read has them; an image that cannot be read keeps width 0
- *   .obj .ply .off .stl   through OpenMesh; per-corner texcoords kept,
- *               polygons triangulated; an OBJ material's map_Kd is the base colour
+ *               NORMAL and TANGENT are kept only when every primitive read
+ *               has them; a leading TEXCOORD_n when any has it, NaN on the
+ *               vertices of those without; an image that cannot be read keeps width 0
+ *   .obj .ply .off .stl   through OpenMesh; per-corner texcoords kept (NaN on
+ *               the corners of faces without), polygons triangulated; an OBJ
+ *               material's map_Kd is the base colour
  *   .drc        a raw Draco mesh
  * Images (base colour) are decoded with OpenImageIO.
  *

@@ -149,7 +149,7 @@ typedef struct bake_mesh {
     float *normals;             /* 3 * vertex_count, or NULL when the file has none */
     float *tangents;            /* 4 * vertex_count (xyz, w = handedness), or NULL */
     uint32_t uv_set_count;
-    float *uv[BAKE_MAX_UV_SETS];/* 2 * vertex_count each; u right, v down (glTF convention) */
+    float *uv[BAKE_MAX_UV_SETS];/* 2 * vertex_count each; u right, v down (glTF convention); NaN: no UV (its primitive lacks the set) */
     /* Skinned meshes: positions, normals and tangents are the skeleton's rest
      * pose; per vertex 4 joint indices (< skin->joint_count) and their weights
      * (each in [0,1], summing to 1; unused slots weight 0). All three NULL when

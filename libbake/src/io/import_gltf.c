@@ -7,9 +7,13 @@
  * What is read: every primitive instanced by the default scene (scene 0 when
  * the file names none; every mesh once, untransformed, when it has no
  * scenes), with node transforms applied. Per vertex: POSITION (required),
- * NORMAL, TANGENT and TEXCOORD_0..3. An attribute is kept only when every
- * instanced primitive has it (UV sets: the leading TEXCOORD_n present in all
- * of them), so no vertex gets made-up values; the rest are dropped.
+ * NORMAL, TANGENT and TEXCOORD_0..3. NORMAL and TANGENT are kept only when
+ * every instanced primitive has them, so no vertex gets made-up values. UV
+ * sets: each leading TEXCOORD_n that at least one instanced primitive has is
+ * kept (a textured body beside untextured glass keeps its texture), and the
+ * vertices of the primitives without it get NaN in that set: "this vertex
+ * has no UV", which validation counts under uv.missing, the layout gives
+ * surface charts and the base colour paints with the material's factor.
  * Skinned primitives (glTF 2.0 §3.7.3): their vertices are placed in the
  * skeleton's rest pose (v' = sum_i w_i * jointWorld_i * inverseBind_i * v, the
  * mesh node's own transform ignored, as the spec says), and when every
@@ -1527,7 +1531,7 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
         if ((want & BAKE_MESH_TANGENTS) && draco_has(pl->draco, "TANGENT", &id))
             ids[nids++] = id;
         static const char *const uvn[] = {"TEXCOORD_0", "TEXCOORD_1", "TEXCOORD_2", "TEXCOORD_3"};
-        for (uint32_t s = 0; s < uv_sets; s++)
+        for (uint32_t s = 0; s < uv_sets && s < pl->uv_count; s++)
             if (draco_has(pl->draco, uvn[s], &id))
                 ids[nids++] = id;
         for (uint32_t s = 0; pl->skin >= 0 && s < pl->jw_sets; s++) {
@@ -1553,9 +1557,16 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
     if (r == BAKE_OK && tan)
         r = read_attr(c, pl, "TANGENT", pl->tan, SEM_TANGENT, 4, &dm, tan);
     static const char *const uvn[] = {"TEXCOORD_0", "TEXCOORD_1", "TEXCOORD_2", "TEXCOORD_3"};
-    for (uint32_t s = 0; r == BAKE_OK && s < uv_sets; s++)
-        r = read_attr(c, pl, uvn[s], pl->uv[s], SEM_TEXCOORD, 2, &dm,
-                      m->uv[s] + 2 * (size_t)oc->vbase);
+    for (uint32_t s = 0; r == BAKE_OK && s < uv_sets; s++) {
+        float *dst = m->uv[s] + 2 * (size_t)oc->vbase;
+        if (s < pl->uv_count) {
+            r = read_attr(c, pl, uvn[s], pl->uv[s], SEM_TEXCOORD, 2, &dm, dst);
+        } else {
+            /* a set this primitive lacks (or has after a gap): no UV here */
+            for (size_t k = 0; k < 2 * (size_t)vcount; k++)
+                dst[k] = NAN;
+        }
+    }
     if (r != BAKE_OK)
         goto done;
     xform x;
@@ -1848,7 +1859,7 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
         goto fail;
     uint64_t verts = 0, tris = 0, source_verts = 0;
     unsigned want = BAKE_MESH_NORMALS | BAKE_MESH_TANGENTS;
-    uint32_t uv_sets = BAKE_MAX_UV_SETS;
+    uint32_t uv_sets = 0; /* the most leading TEXCOORD_n of any instance */
     for (size_t i = 0; i < ps.n; i++) {
         const plan *pl = &ps.p[i];
         verts += pl->vcount;
@@ -1858,7 +1869,7 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
             want &= ~(unsigned)BAKE_MESH_NORMALS;
         if (pl->tan < 0)
             want &= ~(unsigned)BAKE_MESH_TANGENTS;
-        if (pl->uv_count < uv_sets)
+        if (pl->uv_count > uv_sets)
             uv_sets = pl->uv_count;
         if (verts > GLTF_MAX_OUT_VERTICES || tris > GLTF_MAX_OUT_TRIANGLES) {
             r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
