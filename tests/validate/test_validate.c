@@ -785,6 +785,77 @@ static void test_nonfinite_normal(void **state)
     free(b);
 }
 
+/* A non-finite UV of the chosen set is "no UV" (the glTF importer writes NaN where a
+ * primitive lacks the set): its triangles are uv.missing (an error, counting them),
+ * not mesh.nonfinite, and stay out of the UV checks. Other UV sets are not this
+ * validation's: NaN there is no finding. */
+static void test_nonfinite_uv_is_missing(void **state)
+{
+    (void)state;
+    mb *b = mb_new();
+    mb_grid(b, 3, 3, 0, 0, 0, 1, 1, 0, 0, 1, 1);
+    const uint32_t bad = 5; /* an inner vertex of the 4x4 vertex grid */
+    const float u_was = b->uv[2 * bad];
+    b->uv[2 * bad] = NAN;
+    bake_mesh *m = mb_mesh(b, 1);
+    uint32_t users = 0; /* counted from the indices */
+    for (uint32_t t = 0; t < b->nt; t++)
+        users += b->idx[3 * t] == bad || b->idx[3 * t + 1] == bad || b->idx[3 * t + 2] == bad;
+    assert_int_equal(users, 6);
+    bake_report *r = validate_or_die(m, NULL);
+    assert_null(bake_report_finding(r, BAKE_CHECK_NONFINITE));
+    assert_int_equal(r->nonfinite_values, 0);
+    assert_int_equal(r->nonfinite_triangles, 0);
+    const bake_finding *f = bake_report_finding(r, BAKE_CHECK_UV_MISSING);
+    assert_non_null(f);
+    assert_int_equal(f->severity, BAKE_SEVERITY_ERROR);
+    assert_int_equal(f->count, users);
+    assert_int_equal(r->no_uv_triangles, users);
+    assert_non_null(strstr(f->message, "6 triangles have no UVs in set 0"));
+    assert_int_equal(f->examples[0].other, bad);
+    assert_true(isnan(f->examples[0].value));
+    assert_true(r->failed);
+    /* out of the UV checks: no island or area for them, the other 12 still checked */
+    uint32_t in_island = 0;
+    for (uint32_t t = 0; t < r->triangle_count; t++)
+        in_island += r->triangle_island[t] != UINT32_MAX;
+    assert_int_equal(in_island, b->nt - users);
+    assert_int_equal(r->island_count, 1);
+    assert_true(fabs(r->uv_area - (double)(b->nt - users) / b->nt) < 1e-6);
+    /* topology sees every triangle: a 3x3 grid has 12 border edges */
+    assert_int_equal(r->boundary_edges, 12);
+    bake_report_free(r);
+    bake_mesh_free(m);
+
+    /* NaN in a second UV set only: set 0 validates clean of both findings */
+    b->uv[2 * bad] = u_was;
+    m = bake_mesh_create("test:two-sets", b->nv, b->nt, BAKE_MESH_NORMALS, 2, 1, 1, 0);
+    assert_non_null(m);
+    memcpy(m->positions, b->pos, sizeof(float) * 3 * b->nv);
+    memcpy(m->normals, b->nrm, sizeof(float) * 3 * b->nv);
+    memcpy(m->uv[0], b->uv, sizeof(float) * 2 * b->nv);
+    memcpy(m->uv[1], b->uv, sizeof(float) * 2 * b->nv);
+    memcpy(m->indices, b->idx, sizeof(uint32_t) * 3 * b->nt);
+    m->primitives[0].triangle_count = b->nt;
+    m->uv[1][2 * bad + 1] = NAN;
+    r = validate_or_die(m, NULL);
+    assert_null(bake_report_finding(r, BAKE_CHECK_NONFINITE));
+    assert_null(bake_report_finding(r, BAKE_CHECK_UV_MISSING));
+    assert_false(r->failed);
+    bake_report_free(r);
+    /* ... and validating set 1 finds them */
+    bake_validate_desc d = desc0();
+    d.uv_set = 1;
+    r = validate_or_die(m, &d);
+    f = bake_report_finding(r, BAKE_CHECK_UV_MISSING);
+    assert_non_null(f);
+    assert_int_equal(f->count, users);
+    assert_non_null(strstr(f->message, "in set 1 (their primitive has no TEXCOORD_1"));
+    bake_report_free(r);
+    bake_mesh_free(m);
+    free(b);
+}
+
 static void test_index_range(void **state)
 {
     (void)state;
@@ -981,6 +1052,7 @@ int main(void)
         cmocka_unit_test(test_gutter_known),
         cmocka_unit_test(test_uv_missing),
         cmocka_unit_test(test_nonfinite_normal),
+        cmocka_unit_test(test_nonfinite_uv_is_missing),
         cmocka_unit_test(test_index_range),
         cmocka_unit_test(test_override_ignore),
         cmocka_unit_test(test_examples_capped),

@@ -37,9 +37,9 @@ typedef enum bake_severity {
 
 /* The checks. The order is the report's order; codes never change. */
 typedef enum bake_check {
-    BAKE_CHECK_UV_MISSING = 0,        /* "uv.missing": the chosen UV set does not exist */
+    BAKE_CHECK_UV_MISSING = 0,        /* "uv.missing": the chosen UV set does not exist, or triangles have no (finite) UVs in it */
     BAKE_CHECK_INDEX_RANGE,           /* "mesh.index_range": triangle indices >= vertex_count */
-    BAKE_CHECK_NONFINITE,             /* "mesh.nonfinite": NaN/Inf in positions, normals, tangents or UVs */
+    BAKE_CHECK_NONFINITE,             /* "mesh.nonfinite": NaN/Inf in positions, normals or tangents */
     BAKE_CHECK_UV_OUTSIDE_UNFIXABLE,  /* "uv.outside_unfixable": islands outside [0,1] no whole-tile shift brings in */
     BAKE_CHECK_UV_OUTSIDE_FIXABLE,    /* "uv.outside_fixable": islands outside [0,1] a whole-tile shift brings in */
     BAKE_CHECK_UV_OVERLAP,            /* "uv.overlap": UV triangles whose areas overlap */
@@ -135,6 +135,7 @@ typedef struct bake_report {
 
     /* data */
     uint64_t bad_index_triangles, nonfinite_values, nonfinite_triangles;
+    uint64_t no_uv_triangles;  /* triangles on a non-finite UV of the chosen set (uv.missing) */
     uint64_t degenerate_uv, degenerate_3d, flipped;
     /* outside [0,1] */
     uint64_t outside_triangles, outside_islands, fixable_islands;

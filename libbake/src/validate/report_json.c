@@ -88,6 +88,7 @@ char *bake_report_to_json(const bake_report *r)
     add_num(data, "bad_index_triangles", (double)r->bad_index_triangles);
     add_num(data, "nonfinite_values", (double)r->nonfinite_values);
     add_num(data, "nonfinite_triangles", (double)r->nonfinite_triangles);
+    add_num(data, "no_uv_triangles", (double)r->no_uv_triangles);
     add_num(data, "degenerate_uv_triangles", (double)r->degenerate_uv);
     add_num(data, "degenerate_3d_triangles", (double)r->degenerate_3d);
     add_num(data, "flipped_triangles", (double)r->flipped);
