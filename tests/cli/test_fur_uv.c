@@ -301,7 +301,9 @@ static int interior(const uint8_t *cov, uint32_t size, double x, double y, doubl
  * barycentrics) away from fur-UV chart borders; the source texture through the mesh's own
  * UVs as imported, the asset's BASE level 0 through VUVF, both bilinear; sRGB bytes. The
  * Duck's own texture is smooth almost everywhere; the third case paints it with value noise
- * (--color IMG, read through the mesh's UVs), where a layout off by half a texel shows. */
+ * (--color IMG, read through the mesh's UVs), where a layout off by half a texel shows.
+ * CesiumMilkTruck's body and wheels are textured, its glass and window trim have no
+ * TEXCOORD_0 (NaN as imported): those points must be their material's factor. */
 #define NOISE 128
 static void test_colour_matches_source(void **state)
 {
@@ -318,7 +320,7 @@ static void test_colour_matches_source(void **state)
         assert_int_equal(bake_image_write_png(noise, NOISE, NOISE, px, NULL), BAKE_OK);
         free(px);
     }
-    const struct { size_t mesh; int noise; } cases[] = {{0, 0}, {1, 0}, {0, 1}};
+    const struct { size_t mesh; int noise; } cases[] = {{0, 0}, {1, 0}, {0, 1}, {2, 0}};
     for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
         const size_t i = cases[ci].mesh;
         char src[1200], out[1024], label[256];
@@ -355,9 +357,12 @@ static void test_colour_matches_source(void **state)
             total += tri_area3(&m->positions[3 * ix[0]], &m->positions[3 * ix[1]], &m->positions[3 * ix[2]]);
             cum[t] = total;
         }
-        double err_sum = 0, worst = 0;
-        size_t n = 0, tried = 0;
-        for (; tried < 20000 && n < 3000; tried++) {
+        /* textured points (the source image through the material's UVs) and flat ones
+         * (a material without an image, or a primitive without those UVs: its factor) */
+        double err_sum = 0, worst = 0, flat_sum = 0, flat_worst = 0;
+        size_t n = 0, nflat = 0, tried = 0;
+        const size_t want_flat = i == 2 ? 300 : 0; /* the truck's glass and trim */
+        for (; tried < 40000 && (n < 3000 || nflat < want_flat); tried++) {
             double r = rnd() * total;
             uint32_t lo = 0, hi = T - 1;
             while (lo < hi) {
@@ -380,24 +385,37 @@ static void test_colour_matches_source(void **state)
                 continue;
             const bake_primitive *p = &m->primitives[m->triangle_primitive[t]];
             const bake_material *mat = &m->materials[p->material];
-            const bake_image *im = &m->images[mat->base_color_image];
+            const bake_image *im = mat->base_color_image >= 0 ? &m->images[mat->base_color_image] : NULL;
             const uint32_t set = cases[ci].noise ? 0 : mat->base_color_uv; /* --color: the mesh's UVs */
-            for (int k = 0; k < 3; k++) {
-                mu += bc[k] * m->uv[set][2 * m->indices[3 * t + k]];
-                mv += bc[k] * m->uv[set][2 * m->indices[3 * t + k] + 1];
+            int textured = (cases[ci].noise || (im && im->rgba)) && set < m->uv_set_count;
+            for (int k = 0; textured && k < 3; k++) {
+                const float *c = &m->uv[set][2 * m->indices[3 * t + k]];
+                textured = isfinite(c[0]) && isfinite(c[1]);
+                mu += bc[k] * c[0];
+                mv += bc[k] * c[1];
             }
-            double want[3], got[3];
-            if (cases[ci].noise)
+            if (textured ? n >= 3000 : nflat >= 300)
+                continue; /* enough of this kind, the loop goes on for the other */
+            double want[3] = {1, 1, 1}, got[3];
+            if (textured && cases[ci].noise)
                 bilinear(nrgba, nw, nh, 1, mu, mv, want);
-            else
+            else if (textured)
                 bilinear(im->rgba, im->width, im->height, 1, mu, mv, want);
             bilinear(fv->base.level_data[0], S, S, 0, fu, fvv, got);
             for (int k = 0; k < 3; k++) {
                 double e = fabs(to_srgb255(want[k] * mat->base_color[k]) - to_srgb255(got[k]));
-                err_sum += e;
-                worst = fmax(worst, e);
+                if (textured) {
+                    err_sum += e;
+                    worst = fmax(worst, e);
+                } else {
+                    flat_sum += e;
+                    flat_worst = fmax(flat_worst, e);
+                }
             }
-            n++;
+            if (textured)
+                n++;
+            else
+                nflat++;
         }
         const double mean = err_sum / (3.0 * (double)n);
         print_message("%s: %zu points away from chart borders (of %zu tried), mean colour error %.3f/255, worst %.1f\n",
@@ -405,6 +423,14 @@ static void test_colour_matches_source(void **state)
         bake_free(nrgba);
         assert_true(n >= 1000);
         assert_true(mean < 3.0);
+        if (nflat) { /* the truck's glass and window trim: their material factors */
+            const double fmean = flat_sum / (3.0 * (double)nflat);
+            print_message("%s: %zu points on primitives without texture UVs, mean error against their "
+                          "material factor %.3f/255, worst %.1f\n",
+                          label, nflat, fmean, flat_worst);
+            assert_true(fmean < 3.0);
+        }
+        assert_true(nflat >= want_flat);
         free(cum);
         free(cov);
         fur_close(a);
@@ -649,6 +675,63 @@ static void test_maps_follow_mesh_uv(void **state)
     assert_true(f1 > 0.1);
 }
 
+/* CesiumMilkTruck under a black --length-map: the map is read through the mesh's UVs, so
+ * the body and wheels get no hair; the glass and window trim have no TEXCOORD_0 (NaN as
+ * imported) and keep scale 1 there, never a map read at NaN. */
+static void test_maps_without_mesh_uv(void **state)
+{
+    (void)state;
+    char map[1024], out[1024], args[4096], src[1200];
+    snprintf(map, sizeof map, "%s/black.png", work);
+    uint8_t px[16 * 16 * 4];
+    for (int k = 0; k < 16 * 16; k++) {
+        px[4 * k] = px[4 * k + 1] = px[4 * k + 2] = 0;
+        px[4 * k + 3] = 255;
+    }
+    assert_int_equal(bake_image_write_png(map, 16, 16, px, NULL), BAKE_OK);
+    snprintf(src, sizeof src, "%s/%s", data, meshes[2].path);
+    snprintf(out, sizeof out, "%s/truck-map.fur", work);
+    snprintf(args, sizeof args, "bake '%s' -o '%s' --hair-size 1024 --base-size 64 -q --length-map '%s'", src, out,
+             map);
+    assert_int_equal(run(args), 0);
+    bake_mesh *m = NULL;
+    assert_int_equal(bake_import(src, NULL, &m, NULL), BAKE_OK);
+    fur_asset *a = NULL;
+    assert_int_equal(fur_open_file(out, &a, NULL), FUR_OK);
+    const fur_view *fv = fur_asset_view(a);
+    assert_int_equal(fv->params->triangle_count, m->triangle_count);
+    const uint32_t S = fv->hair.width;
+    size_t n[2] = {0, 0}, hair[2] = {0, 0}; /* [1]: no mesh UVs */
+    for (int it = 0; it < 200000 && (n[0] < 5000 || n[1] < 5000); it++) {
+        const uint32_t t = (uint32_t)(rnd() * m->triangle_count) % m->triangle_count;
+        const uint32_t *ix = &m->indices[3 * t];
+        const int no_uv = isnan(m->uv[0][2 * ix[0]]) || isnan(m->uv[0][2 * ix[1]]) || isnan(m->uv[0][2 * ix[2]]);
+        double b1 = rnd(), b2 = rnd();
+        if (b1 + b2 > 1) {
+            b1 = 1 - b1;
+            b2 = 1 - b2;
+        }
+        const double bc[3] = {1 - b1 - b2, b1, b2};
+        double fu = 0, fvv = 0;
+        for (int k = 0; k < 3; k++) {
+            fu += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k]];
+            fvv += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k] + 1];
+        }
+        const uint32_t x = (uint32_t)(fu * S), y = (uint32_t)(fvv * S);
+        n[no_uv]++;
+        hair[no_uv] += fv->hair.level_data[0][2 * ((size_t)(y < S ? y : S - 1) * S + (x < S ? x : S - 1))] > 0;
+    }
+    fur_close(a);
+    bake_mesh_free(m);
+    const double f0 = (double)hair[0] / n[0], f1 = (double)hair[1] / n[1];
+    print_message("truck, black --length-map: hair at %.4f of %zu points on textured primitives, %.4f of %zu on "
+                  "primitives without TEXCOORD_0\n",
+                  f0, n[0], f1, n[1]);
+    assert_true(n[0] >= 5000 && n[1] >= 5000);
+    assert_true(f0 < 0.01);
+    assert_true(f1 > 0.1);
+}
+
 /* Two quads stacked in 3D whose UVs are the same square (overlap 100%); nan: one position NaN. */
 static bake_mesh *stacked_quads(int nan)
 {
@@ -800,6 +883,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_mesh_mode_refuses),
         cmocka_unit_test(test_auto_only_for_uv_errors),
         cmocka_unit_test(test_maps_follow_mesh_uv),
+        cmocka_unit_test(test_maps_without_mesh_uv),
         cmocka_unit_test(test_validate_assets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -5,7 +5,9 @@
  * through the material's own UV set (bilinear, REPEAT, as glTF samples by
  * default), times its base colour factor, in linear light. The fur layout may
  * be the mesh's UVs, their tile-shifted copy, or a layout the bake made (charts
- * moved and turned): the colour always comes through the material's UVs. Texels no triangle
+ * moved and turned): the colour always comes through the material's UVs; a
+ * triangle without finite ones there (its primitive had no TEXCOORD_n) takes
+ * the material's factor alone. Texels no triangle
  * covers are filled from their covered neighbours (a few rings, so mip levels
  * do not bleed background into the fur at UV seams), the rest with the mean.
  * Mips average 2x2 in linear light. Rows run from v = 0 up (GL order).
@@ -176,6 +178,13 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t co
             tuv = m->uv[material->base_color_uv];
         }
         const uint32_t *ix = &m->indices[3 * (size_t)t];
+        /* No UV here (NaN where the importer found no TEXCOORD_n for this
+         * triangle's primitive, or a broken value): the factor alone, never
+         * the image read at NaN. */
+        if (img.rgba)
+            for (int k = 0; k < 3; k++)
+                if (!isfinite(tuv[2 * (size_t)ix[k]]) || !isfinite(tuv[2 * (size_t)ix[k] + 1]))
+                    img.rgba = NULL;
         double px[3], py[3];
         for (int k = 0; k < 3; k++) {
             px[k] = fuv[2 * (size_t)ix[k]] * size;

@@ -9,7 +9,8 @@
  *      one more with probability frac(density * area), each root uniform in the
  *      triangle (sqrt-barycentric sampling, Osada et al. 2002, "Shape
  *      Distributions", eq. 1), thinned by the density map, its length scaled by
- *      the variation and the length map.
+ *      the variation and the length map (read through the maps' UV set where
+ *      it is given; a triangle without finite UVs there gets scale 1).
  *   4. Raster: the world disc of radius r around the root, pulled back into UV
  *      through the triangle's UV->surface Jacobian (an ellipse in UV), keeping
  *      the taller hair per texel (bake_hair_texel_key).
@@ -411,6 +412,11 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
         footprint f;
         if (!make_footprint(e1, e2, t0, t1, t2, fsize, d->radius, &f))
             continue; /* no UV area: nowhere to draw them */
+        /* The maps at this triangle: through its map UVs where all are finite;
+         * a triangle without them (its primitive had no TEXCOORD_n) gets scale 1. */
+        int maps = d->length_map || d->density_map;
+        for (int k = 0; maps && muv && k < 3; k++)
+            maps = isfinite(muv[2 * (size_t)ix[k]]) && isfinite(muv[2 * (size_t)ix[k] + 1]);
         for (uint64_t k = 0; k < n; k++) {
             /* four draws per hair whatever the options, so that switching a
              * map on does not reshuffle the hairs it leaves in place */
@@ -425,11 +431,11 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
                 mv = b0 * muv[2 * (size_t)ix[0] + 1] + b1 * muv[2 * (size_t)ix[1] + 1] +
                      b2 * muv[2 * (size_t)ix[2] + 1];
             }
-            if (d->density_map &&
+            if (maps && d->density_map &&
                 !(ua < sample_map(d->density_map, d->density_map_w, d->density_map_h, mu, mv)))
                 continue;
             double h = 1 - d->length_variation * ul;
-            if (d->length_map)
+            if (maps && d->length_map)
                 h *= sample_map(d->length_map, d->length_map_w, d->length_map_h, mu, mv);
             double rf = h * 255.0 + 0.5;
             if (!(rf >= 1))
