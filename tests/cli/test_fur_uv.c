@@ -303,7 +303,8 @@ static int interior(const uint8_t *cov, uint32_t size, double x, double y, doubl
  * Duck's own texture is smooth almost everywhere; the third case paints it with value noise
  * (--color IMG, read through the mesh's UVs), where a layout off by half a texel shows.
  * CesiumMilkTruck's body and wheels are textured, its glass and window trim have no
- * TEXCOORD_0 (NaN as imported): those points must be their material's factor. */
+ * TEXCOORD_0 (NaN as imported): those points must be their material's factor, also when
+ * --color IMG paints every triangle through the mesh's UVs (an image without UVs there). */
 #define NOISE 128
 static void test_colour_matches_source(void **state)
 {
@@ -320,7 +321,7 @@ static void test_colour_matches_source(void **state)
         assert_int_equal(bake_image_write_png(noise, NOISE, NOISE, px, NULL), BAKE_OK);
         free(px);
     }
-    const struct { size_t mesh; int noise; } cases[] = {{0, 0}, {1, 0}, {0, 1}, {2, 0}};
+    const struct { size_t mesh; int noise; } cases[] = {{0, 0}, {1, 0}, {0, 1}, {2, 0}, {2, 1}};
     for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
         const size_t i = cases[ci].mesh;
         char src[1200], out[1024], label[256];
