@@ -427,6 +427,28 @@ static void test_partial_texcoord(void **state)
     for (uint32_t t = 0; t < 5; t++)
         assert_int_equal(r->triangle_island[t] == UINT32_MAX, m->triangle_primitive[t] == 1);
     bake_report_free(r);
+
+    /* The GLB export writes no TEXCOORD_0 for the second primitive; reimported, the
+     * same vertices are NaN again. */
+    char *glb = malloc(strlen(g_dir) + 32);
+    sprintf(glb, "%s/partial_uv.glb", g_dir);
+    assert_int_equal(bake_export_glb(m, glb, &err), BAKE_OK);
+    size_t n = 0;
+    uint8_t *bytes_out = tu_read(glb, &n);
+    assert_non_null(bytes_out);
+    size_t found = 0;
+    for (size_t k = 0; k + 10 <= n; k++)
+        found += memcmp(bytes_out + k, "TEXCOORD_0", 10) == 0;
+    assert_int_equal(found, 1); /* the first primitive's only */
+    free(bytes_out);
+    bake_mesh *back = import_ok(glb);
+    assert_int_equal(back->vertex_count, m->vertex_count);
+    assert_int_equal(back->uv_set_count, 1);
+    for (uint32_t v = 0; v < back->vertex_count; v++)
+        assert_int_equal(isnan(back->uv[0][2 * v]) != 0, isnan(m->uv[0][2 * v]) != 0);
+    bake_mesh_free(back);
+    remove(glb);
+    free(glb);
     bake_mesh_free(m);
     remove(p);
     free(p);

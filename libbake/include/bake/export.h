@@ -14,7 +14,8 @@ extern "C" {
 /* Writes mesh as a binary glTF 2.0 file (.glb): one glTF mesh with one
  * primitive per bake_primitive (all triangles in one primitive when the mesh
  * has none), each with the vertices its triangles use (POSITION with min/max,
- * NORMAL, TANGENT, every UV set as TEXCOORD_n; uint32 indices), one material
+ * NORMAL, TANGENT, each UV set as TEXCOORD_n up to the first one the
+ * primitive's vertices do not have at all (all NaN); uint32 indices), one material
  * per bake_material with its base colour factor, one node, one scene. Images
  * are not written. Positions are written as they are (world space).
  * Writes a temporary file beside path and renames it, so an interrupted write

@@ -3,7 +3,9 @@
  * Layout (glTF 2.0 §4, GLB file format): 12-byte header, JSON chunk (space-padded), BIN
  * chunk (zero-padded). Each bake_primitive becomes a glTF primitive with its
  * own compacted vertices, so importing the file gives back the same vertices
- * and triangles in the same order. Every accessor has its own tightly packed
+ * and triangles in the same order (a UV set none of a primitive's vertices has,
+ * all NaN, is not written for it: reimported, those vertices get NaN again).
+ * Every accessor has its own tightly packed
  * bufferView; all elements are 4-byte types, so everything stays aligned.
  */
 #define _POSIX_C_SOURCE 200809L /* getpid */
@@ -25,6 +27,15 @@ typedef struct group {
     uint32_t *tris;   /* triangle indices into the mesh */
     uint32_t *verts;  /* used mesh vertices, ascending */
 } group;
+
+/* Whether some vertex of gr has a finite (u, v) in uv. */
+static int any_finite_uv(const float *uv, const group *gr)
+{
+    for (uint32_t k = 0; k < gr->vert_count; k++)
+        if (isfinite(uv[2 * (size_t)gr->verts[k]]) && isfinite(uv[2 * (size_t)gr->verts[k] + 1]))
+            return 1;
+    return 0;
+}
 
 typedef struct bin {
     uint8_t *data;
@@ -293,6 +304,11 @@ bake_result bake_export_glb(const bake_mesh *m, const char *path, bake_error *er
         if (ok && m->tangents)
             ok = add_attribute(attrs, "TANGENT", views, accessors, &b, m->tangents, 4, gr, 0);
         for (uint32_t s = 0; ok && s < m->uv_set_count; s++) {
+            /* A set none of the group's vertices has (NaN: the importer's "no UV")
+             * is left out, and the ones after it (glTF reads leading sets), so the
+             * file says "no TEXCOORD_n" instead of listing NaN. */
+            if (!m->uv[s] || !any_finite_uv(m->uv[s], gr))
+                break;
             char nm[24];
             snprintf(nm, sizeof nm, "TEXCOORD_%u", s);
             ok = m->uv[s] && add_attribute(attrs, nm, views, accessors, &b, m->uv[s], 2, gr, 0);
