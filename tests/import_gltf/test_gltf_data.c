@@ -1,7 +1,8 @@
 /* test_gltf_data.c — the real glTF assets in ../shared/data/gltf.
  *
  * 1. every .gltf/.glb imports, with vertex, triangle and primitive counts
- *    computed from the file's own JSON (node instancing followed here);
+ *    computed from the file's own JSON (node instancing followed here), and
+ *    NaN in UV set 0 on exactly the vertices of primitives without TEXCOORD_0;
  * 2. each Draco file decodes to the triangles of its plain twin;
  * 3. images: the external PNG and the GLB-embedded one decode to their
  *    IHDR sizes (data: URI images: test_gltf_synthetic.c, the data has none).
@@ -25,6 +26,8 @@ static const char *g_data;
 
 typedef struct expect {
     uint64_t vertices, triangles, primitives;
+    uint64_t uv_primitives;  /* instances with TEXCOORD_0 */
+    uint64_t no_uv_vertices; /* vertices of instances without it (NaN in set 0) */
 } expect;
 
 static void count_mesh(const cJSON *root, int mesh, expect *e)
@@ -48,6 +51,10 @@ static void count_mesh(const cJSON *root, int mesh, expect *e)
         e->vertices += nv;
         e->triangles += mode == 4 ? n / 3 : (n >= 3 ? n - 2 : 0);
         e->primitives++;
+        if (tu_int(attrs, "TEXCOORD_0", -1) >= 0)
+            e->uv_primitives++;
+        else
+            e->no_uv_vertices += nv;
     }
 }
 
@@ -66,7 +73,7 @@ static void count_node(const cJSON *root, int node, expect *e, int depth)
 
 static expect expected_counts(const cJSON *root)
 {
-    expect e = {0, 0, 0};
+    expect e = {0, 0, 0, 0, 0};
     const cJSON *scenes = cJSON_GetObjectItemCaseSensitive(root, "scenes");
     if (cJSON_GetArraySize(scenes) == 0) {
         for (int m = 0; m < cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "meshes")); m++)
@@ -126,6 +133,18 @@ static void test_every_asset_imports(void **state)
             assert_int_equal(m->source_vertex_count, e.vertices);
             assert_int_equal(m->triangle_count, e.triangles);
             assert_int_equal(m->primitive_count, e.primitives);
+            /* TEXCOORD_0 is kept when any instance has it; NaN on the others' vertices
+             * (CesiumMilkTruck: its glass and window trim) */
+            assert_int_equal(m->uv_set_count >= 1, e.uv_primitives > 0);
+            if (m->uv_set_count) {
+                uint64_t nan_v = 0;
+                for (uint32_t v = 0; v < m->vertex_count; v++)
+                    nan_v += isnan(m->uv[0][2 * v]) && isnan(m->uv[0][2 * v + 1]);
+                if (e.no_uv_vertices)
+                    printf("  %-48s %6llu vertices without TEXCOORD_0 (expected %llu)\n", f->d_name,
+                           (unsigned long long)nan_v, (unsigned long long)e.no_uv_vertices);
+                assert_int_equal(nan_v, e.no_uv_vertices);
+            }
             /* Each primitive's triangles are its own contiguous range. */
             for (uint32_t p = 0; p < m->primitive_count; p++)
                 for (uint32_t t = 0; t < m->primitives[p].triangle_count; t++)
