@@ -51,7 +51,7 @@ static int edge_separates(const double *a, double sa, const double *b)
         const double *p = &a[2 * k], *q = &a[2 * ((k + 1) % 3)];
         int out = 1;
         for (int j = 0; j < 3 && out; j++) {
-            double o = lay_orient(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
+            double o = bake_orient2(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
             out = sa > 0 ? o <= 0 : o >= 0;
         }
         if (out)
@@ -65,8 +65,8 @@ static int edge_separates(const double *a, double sa, const double *b)
  * axes, as the validator's uv.overlap). Touching is not overlapping. */
 static int tri_overlap(const double *a, const double *b)
 {
-    const double sa = lay_orient(a[0], a[1], a[2], a[3], a[4], a[5]);
-    const double sb = lay_orient(b[0], b[1], b[2], b[3], b[4], b[5]);
+    const double sa = bake_orient2(a[0], a[1], a[2], a[3], a[4], a[5]);
+    const double sb = bake_orient2(b[0], b[1], b[2], b[3], b[4], b[5]);
     if (sa == 0 || sb == 0)
         return 0;
     return !edge_separates(a, sa, b) && !edge_separates(b, sb, a);
@@ -298,7 +298,7 @@ static int same_uv_edge(const lay_ctx *c, uint32_t h, uint32_t h2)
 static double loc_area2(const lay_ctx *c, uint32_t t)
 {
     const double *p = &c->loc[6 * (size_t)t];
-    return lay_orient(p[0], p[1], p[2], p[3], p[4], p[5]);
+    return bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]);
 }
 
 static bake_result add_chart(lay_ctx *c, uint32_t from_uv, uint32_t *id)

@@ -63,12 +63,12 @@ static uint32_t hull(pt2 *p, uint32_t n, pt2 *h)
     qsort(p, n, sizeof *p, cmp_pt);
     uint32_t k = 0;
     for (uint32_t i = 0; i < n; i++) {
-        while (k >= 2 && lay_orient(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
+        while (k >= 2 && bake_orient2(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
             k--;
         h[k++] = p[i];
     }
     for (uint32_t i = n - 1, lo = k + 1; i-- > 0;) {
-        while (k >= lo && lay_orient(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
+        while (k >= lo && bake_orient2(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
             k--;
         h[k++] = p[i];
     }
@@ -90,7 +90,7 @@ static void normalise_chart(lay_ctx *c, lay_chart *ch, pt2 *pts, pt2 *hl)
     double ua = 0;
     for (uint32_t i = 0; i < ch->count; i++) {
         const double *p = &c->loc[6 * (size_t)tri[i]];
-        ua += 0.5 * lay_orient(p[0], p[1], p[2], p[3], p[4], p[5]);
+        ua += 0.5 * bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]);
     }
     const double mirror = ua < 0 ? -1 : 1;
     ua = fabs(ua);

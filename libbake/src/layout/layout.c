@@ -12,13 +12,6 @@
 #include <math.h>
 #include <string.h>
 
-static int degenerate_rel(double twice, double l0, double l1, double l2)
-{
-    double m = l0 > l1 ? l0 : l1;
-    m = m > l2 ? m : l2;
-    return !(fabs(twice) > LAY_DEGENERATE_REL * m);
-}
-
 static void areas(lay_ctx *c)
 {
     const uint32_t *I = c->mesh->indices;
@@ -42,7 +35,7 @@ static void areas(lay_ctx *c)
             continue;
         c->world_area[t] = 0.5 * twice;
         total += 0.5 * twice;
-        c->degenerate[t] = (uint8_t)degenerate_rel(
+        c->degenerate[t] = (uint8_t)bake_degenerate(
             twice, e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2],
             e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
         if (!U || c->degenerate[t])
@@ -54,11 +47,11 @@ static void areas(lay_ctx *c)
                       fabsf(q[k]) < 1e6f && fabsf(s[k]) < 1e6f;
         if (!finite)
             continue;
-        double o = lay_orient(p[0], p[1], q[0], q[1], s[0], s[1]);
+        double o = bake_orient2(p[0], p[1], q[0], q[1], s[0], s[1]);
         double f1u = (double)q[0] - p[0], f1v = (double)q[1] - p[1];
         double f2u = (double)s[0] - p[0], f2v = (double)s[1] - p[1];
         double f3u = f2u - f1u, f3v = f2v - f1v;
-        if (degenerate_rel(o, f1u * f1u + f1v * f1v, f2u * f2u + f2v * f2v, f3u * f3u + f3v * f3v))
+        if (bake_degenerate(o, f1u * f1u + f1v * f1v, f2u * f2u + f2v * f2v, f3u * f3u + f3v * f3v))
             continue;
         /* the map from UV to the triangle's plane, J = E F^-1 (E: the 3D edges in a
          * frame of the plane, F: the UV edges); its singular values s1 >= s2 say how
@@ -174,7 +167,7 @@ bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, cons
         if (c->tri_chart[t] == LAY_NONE)
             continue;
         const float *u = &out->corner_uv[6 * (size_t)t];
-        eff += 0.5 * fabs(lay_orient(u[0], u[1], u[2], u[3], u[4], u[5]));
+        eff += 0.5 * fabs(bake_orient2(u[0], u[1], u[2], u[3], u[4], u[5]));
     }
     out->efficiency = eff;
     ctx_free(c);

@@ -13,13 +13,10 @@
 #ifndef BAKE_LAYOUT_INTERNAL_H
 #define BAKE_LAYOUT_INTERNAL_H
 
+#include "geom.h"
 #include "layout.h"
 
 #define LAY_NONE UINT32_MAX
-
-/* A triangle is degenerate (no area) when twice its area is at most this
- * fraction of its longest edge squared: the validator's test (BV_DEGENERATE_REL). */
-#define LAY_DEGENERATE_REL 1e-6
 
 /* Surface charts: a face joins while its normal stays within this cone of the
  * chart's mean normal; the flattened density then varies by sqrt(cos) of the
@@ -80,11 +77,6 @@ typedef struct lay_ctx {
 } lay_ctx;
 
 static inline int lay_skipped(const lay_ctx *c, uint32_t t) { return c->skip && c->skip[t]; }
-
-static inline double lay_orient(double ax, double ay, double bx, double by, double cx, double cy)
-{
-    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-}
 
 /* charts.c */
 bake_result lay_charts(lay_ctx *c);

@@ -40,10 +40,10 @@ static double pt_seg2(double px, double py, double ax, double ay, double bx, dou
  * realises it (the crossing's neighbourhood when they cross), for the example. */
 static double seg_dist2(const seg *a, const seg *b, double *mx, double *my)
 {
-    double o1 = bv_orient(a->x0, a->y0, a->x1, a->y1, b->x0, b->y0);
-    double o2 = bv_orient(a->x0, a->y0, a->x1, a->y1, b->x1, b->y1);
-    double o3 = bv_orient(b->x0, b->y0, b->x1, b->y1, a->x0, a->y0);
-    double o4 = bv_orient(b->x0, b->y0, b->x1, b->y1, a->x1, a->y1);
+    double o1 = bake_orient2(a->x0, a->y0, a->x1, a->y1, b->x0, b->y0);
+    double o2 = bake_orient2(a->x0, a->y0, a->x1, a->y1, b->x1, b->y1);
+    double o3 = bake_orient2(b->x0, b->y0, b->x1, b->y1, a->x0, a->y0);
+    double o4 = bake_orient2(b->x0, b->y0, b->x1, b->y1, a->x1, a->y1);
     if (((o1 < 0 && o2 > 0) || (o1 > 0 && o2 < 0)) && ((o3 < 0 && o4 > 0) || (o3 > 0 && o4 < 0))) {
         *mx = 0.25 * ((double)a->x0 + a->x1 + b->x0 + b->x1);
         *my = 0.25 * ((double)a->y0 + a->y1 + b->y0 + b->y1);

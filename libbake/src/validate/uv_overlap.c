@@ -12,7 +12,7 @@
  *     Collision Detection, 5.2.1 / 4.4): the pair is disjoint when one
  *     triangle lies entirely on the closed outer side of an edge line of the
  *     other. The orientation signs are exact for float input (see
- *     bv_orient), so triangles that share an edge or a vertex and lie side by
+ *     bake_orient2), so triangles that share an edge or a vertex and lie side by
  *     side are "touching", never "overlapping", without any epsilon.
  *  2. Pairs that survive have interiors that intersect; their intersection
  *     polygon is A clipped by B's three edge half-planes (Sutherland and
@@ -52,7 +52,7 @@ static void load_tri(const bv_ctx *c, uint32_t t, pt v[3])
     }
 }
 
-static double orient(pt a, pt b, pt d) { return bv_orient(a.x, a.y, b.x, b.y, d.x, d.y); }
+static double orient(pt a, pt b, pt d) { return bake_orient2(a.x, a.y, b.x, b.y, d.x, d.y); }
 
 /* 1 when an edge line of a has all of b on its closed outer side. */
 static int separates(const pt a[3], const pt b[3])

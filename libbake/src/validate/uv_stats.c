@@ -4,15 +4,6 @@
 
 #include <string.h>
 
-/* Twice the area is "zero" when below BV_DEGENERATE_REL times the longest
- * edge squared (scale-free: a triangle's shape decides, not its size). */
-static int degenerate(double twice_area, double l0, double l1, double l2)
-{
-    double lmax = l0 > l1 ? l0 : l1;
-    lmax = lmax > l2 ? lmax : l2;
-    return fabs(twice_area) <= BV_DEGENERATE_REL * lmax;
-}
-
 static void uv_centroid(const bv_ctx *c, uint32_t t, bake_example *e)
 {
     if (!c->uv || c->skip_uv[t])
@@ -44,7 +35,7 @@ bake_result bv_areas(bv_ctx *c)
         double twice = sqrt(x * x + y * y + z * z);
         c->world_area[t] = 0.5 * twice;
         world += 0.5 * twice;
-        if (degenerate(twice, e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
+        if (bake_degenerate(twice, e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
                        e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2],
                        e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2])) {
             deg3++;
@@ -58,13 +49,13 @@ bake_result bv_areas(bv_ctx *c)
         if (c->skip_uv[t])
             continue;
         const float *p = &U[2 * (size_t)i[0]], *q = &U[2 * (size_t)i[1]], *s = &U[2 * (size_t)i[2]];
-        double o = bv_orient(p[0], p[1], q[0], q[1], s[0], s[1]);
+        double o = bake_orient2(p[0], p[1], q[0], q[1], s[0], s[1]);
         double f1u = (double)q[0] - p[0], f1v = (double)q[1] - p[1];
         double f2u = (double)s[0] - p[0], f2v = (double)s[1] - p[1];
         double f3u = f2u - f1u, f3v = f2v - f1v;
         c->uv_area[t] = 0.5 * o;
         uvsum += 0.5 * fabs(o);
-        if (degenerate(o, f1u * f1u + f1v * f1v, f2u * f2u + f2v * f2v, f3u * f3u + f3v * f3v)) {
+        if (bake_degenerate(o, f1u * f1u + f1v * f1v, f2u * f2u + f2v * f2v, f3u * f3u + f3v * f3v)) {
             deguv++;
             r->triangle_flags[t] |= BAKE_TRI_DEGENERATE_UV;
             bake_example e = bv_example();
@@ -98,12 +89,12 @@ bake_result bv_areas(bv_ctx *c)
     if (deg3)
         bv_note_set(c, BAKE_CHECK_MESH_DEGENERATE, deg3, BAKE_SEVERITY_WARNING,
                     "%llu triangles have zero area in 3D (height below %g of their longest edge)",
-                    (unsigned long long)deg3, BV_DEGENERATE_REL);
+                    (unsigned long long)deg3, BAKE_DEGENERATE_REL);
     if (deguv)
         bv_note_set(c, BAKE_CHECK_UV_DEGENERATE, deguv, BAKE_SEVERITY_WARNING,
                     "%llu triangles have zero area in UV set %u (height below %g of their "
                     "longest edge)",
-                    (unsigned long long)deguv, c->d.uv_set, BV_DEGENERATE_REL);
+                    (unsigned long long)deguv, c->d.uv_set, BAKE_DEGENERATE_REL);
     return BAKE_OK;
 }
 

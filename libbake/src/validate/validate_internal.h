@@ -5,6 +5,7 @@
 
 #include "bake/validate.h"
 #include "core.h"
+#include "geom.h"
 #include "topology.h"
 
 #include <math.h>
@@ -73,20 +74,6 @@ void bv_note_set(bv_ctx *c, bake_check check, uint64_t count, bake_severity sev,
 /* Reports progress (main thread only). */
 void bv_progress(bv_ctx *c, const char *stage, double fraction);
 double bv_now(void);
-
-/* Degenerate: twice the area at most this fraction of the longest edge squared,
- * i.e. the height over the longest edge is below 1e-6 of that edge. Float data
- * rounds coordinates at about 6e-8 relative, so collinear points written as
- * floats land below this; real slivers (1:10^5 aspect) stay above it. */
-#define BV_DEGENERATE_REL 1e-6
-
-/* 2D orientation in double. With float inputs of moderate range the
- * differences and products are exact and only the final subtraction rounds,
- * so the sign is exact: the overlap test decides "touching" without epsilon. */
-static inline double bv_orient(double ax, double ay, double bx, double by, double cx, double cy)
-{
-    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-}
 
 /* data_checks.c */
 bake_result bv_check_indices(bv_ctx *c);
