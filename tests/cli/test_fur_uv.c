@@ -255,6 +255,36 @@ static double rnd(void)
     return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
 }
 
+/* Uniform random barycentric coordinates over a triangle. */
+static void random_bary(double bc[3])
+{
+    double b1 = rnd(), b2 = rnd();
+    if (b1 + b2 > 1) {
+        b1 = 1 - b1;
+        b2 = 1 - b2;
+    }
+    bc[0] = 1 - b1 - b2;
+    bc[1] = b1;
+    bc[2] = b2;
+}
+
+/* The fur UV at barycentric bc of the asset's triangle t. */
+static void fur_uv_at(const fur_view *fv, uint32_t t, const double bc[3], double *u, double *v)
+{
+    *u = *v = 0;
+    for (int k = 0; k < 3; k++) {
+        *u += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k]];
+        *v += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k] + 1];
+    }
+}
+
+/* Whether the asset's HAIR level 0 has a hair at fur UV (u, v) (nearest texel). */
+static int hair_at(const fur_view *fv, double u, double v)
+{
+    const uint32_t S = fv->hair.width, x = (uint32_t)(u * S), y = (uint32_t)(v * S);
+    return fv->hair.level_data[0][2 * ((size_t)(y < S ? y : S - 1) * S + (x < S ? x : S - 1))] > 0;
+}
+
 /* Texel centres of a size x size raster inside some triangle of the fur layout. */
 static uint8_t *coverage(const fur_view *fv, uint32_t size)
 {
@@ -371,17 +401,10 @@ static void test_colour_matches_source(void **state)
                 if (cum[mid] < r) lo = mid + 1; else hi = mid;
             }
             const uint32_t t = lo;
-            double b1 = rnd(), b2 = rnd();
-            if (b1 + b2 > 1) {
-                b1 = 1 - b1;
-                b2 = 1 - b2;
-            }
-            const double bc[3] = {1 - b1 - b2, b1, b2};
-            double fu = 0, fvv = 0, mu = 0, mv = 0;
-            for (int k = 0; k < 3; k++) {
-                fu += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k]];
-                fvv += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k] + 1];
-            }
+            double bc[3];
+            random_bary(bc);
+            double fu, fvv, mu = 0, mv = 0;
+            fur_uv_at(fv, t, bc, &fu, &fvv);
             if (!interior(cov, S, fu * S, fvv * S, 3.0))
                 continue;
             const bake_primitive *p = &m->primitives[m->triangle_primitive[t]];
@@ -616,55 +639,56 @@ static void test_mesh_mode_refuses(void **state)
     free(e);
 }
 
+/* Bakes meshes[mesh] with a --length-map of size x size pixels, black in columns below
+ * white_from and white from there, into WORK/name.fur; hands back the source as imported
+ * and the opened asset. */
+static void bake_with_length_map(size_t mesh, const char *name, int size, int white_from, bake_mesh **m,
+                                 fur_asset **a)
+{
+    char map[1024], out[1024], args[4096], src[1200];
+    snprintf(map, sizeof map, "%s/%s.png", work, name);
+    uint8_t *px = malloc((size_t)size * size * 4);
+    assert_non_null(px);
+    for (int k = 0; k < size * size; k++) {
+        const uint8_t g = (k % size) < white_from ? 0 : 255;
+        px[4 * k] = px[4 * k + 1] = px[4 * k + 2] = g;
+        px[4 * k + 3] = 255;
+    }
+    assert_int_equal(bake_image_write_png(map, (uint32_t)size, (uint32_t)size, px, NULL), BAKE_OK);
+    free(px);
+    snprintf(src, sizeof src, "%s/%s", data, meshes[mesh].path);
+    asset_path(name, out, sizeof out);
+    snprintf(args, sizeof args, "bake '%s' -o '%s' --hair-size 1024 --base-size 64 -q --length-map '%s'", src, out,
+             map);
+    assert_int_equal(run(args), 0);
+    assert_int_equal(bake_import(src, NULL, m, NULL), BAKE_OK);
+    assert_int_equal(fur_open_file(out, a, NULL), FUR_OK);
+}
+
 /* --length-map under a layout the bake made: painted over the mesh's UVs, read through them.
  * The map is black (no hair) where the mesh's u < 0.5, white elsewhere; at random surface
  * points the asset's HAIR level 0 (through VUVF) has hair on the white side only. */
 static void test_maps_follow_mesh_uv(void **state)
 {
     (void)state;
-    char map[1024], out[1024], args[4096], src[1200];
-    snprintf(map, sizeof map, "%s/half.png", work);
-    uint8_t *px = malloc(64 * 64 * 4);
-    for (int k = 0; k < 64 * 64; k++) {
-        const uint8_t g = (k % 64) < 32 ? 0 : 255;
-        px[4 * k] = px[4 * k + 1] = px[4 * k + 2] = g;
-        px[4 * k + 3] = 255;
-    }
-    assert_int_equal(bake_image_write_png(map, 64, 64, px, NULL), BAKE_OK);
-    free(px);
-    snprintf(src, sizeof src, "%s/%s", data, meshes[0].path);
-    snprintf(out, sizeof out, "%s/duck-map.fur", work);
-    snprintf(args, sizeof args, "bake '%s' -o '%s' --hair-size 1024 --base-size 64 -q --length-map '%s'", src, out,
-             map);
-    assert_int_equal(run(args), 0);
     bake_mesh *m = NULL;
-    assert_int_equal(bake_import(src, NULL, &m, NULL), BAKE_OK);
     fur_asset *a = NULL;
-    assert_int_equal(fur_open_file(out, &a, NULL), FUR_OK);
+    bake_with_length_map(0, "duck-map", 64, 32, &m, &a);
     const fur_view *fv = fur_asset_view(a);
-    const uint32_t S = fv->hair.width;
     size_t n[2] = {0, 0}, hair[2] = {0, 0};
     for (int it = 0; it < 40000; it++) {
         const uint32_t t = (uint32_t)(rnd() * m->triangle_count) % m->triangle_count;
-        double b1 = rnd(), b2 = rnd();
-        if (b1 + b2 > 1) {
-            b1 = 1 - b1;
-            b2 = 1 - b2;
-        }
-        const double bc[3] = {1 - b1 - b2, b1, b2};
-        double mu = 0, fu = 0, fvv = 0;
-        for (int k = 0; k < 3; k++) {
+        double bc[3], fu, fvv, mu = 0;
+        random_bary(bc);
+        for (int k = 0; k < 3; k++)
             mu += bc[k] * m->uv[0][2 * m->indices[3 * t + k]];
-            fu += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k]];
-            fvv += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k] + 1];
-        }
+        fur_uv_at(fv, t, bc, &fu, &fvv);
         mu -= floor(mu);
         if (mu > 0.4 && mu < 0.6)
             continue; /* hair footprints reach a little past the map's edge */
         const int side = mu >= 0.5;
-        const uint32_t x = (uint32_t)(fu * S), y = (uint32_t)(fvv * S);
         n[side]++;
-        hair[side] += fv->hair.level_data[0][2 * ((size_t)(y < S ? y : S - 1) * S + (x < S ? x : S - 1))] > 0;
+        hair[side] += hair_at(fv, fu, fvv);
     }
     fur_close(a);
     bake_mesh_free(m);
@@ -682,45 +706,21 @@ static void test_maps_follow_mesh_uv(void **state)
 static void test_maps_without_mesh_uv(void **state)
 {
     (void)state;
-    char map[1024], out[1024], args[4096], src[1200];
-    snprintf(map, sizeof map, "%s/black.png", work);
-    uint8_t px[16 * 16 * 4];
-    for (int k = 0; k < 16 * 16; k++) {
-        px[4 * k] = px[4 * k + 1] = px[4 * k + 2] = 0;
-        px[4 * k + 3] = 255;
-    }
-    assert_int_equal(bake_image_write_png(map, 16, 16, px, NULL), BAKE_OK);
-    snprintf(src, sizeof src, "%s/%s", data, meshes[2].path);
-    snprintf(out, sizeof out, "%s/truck-map.fur", work);
-    snprintf(args, sizeof args, "bake '%s' -o '%s' --hair-size 1024 --base-size 64 -q --length-map '%s'", src, out,
-             map);
-    assert_int_equal(run(args), 0);
     bake_mesh *m = NULL;
-    assert_int_equal(bake_import(src, NULL, &m, NULL), BAKE_OK);
     fur_asset *a = NULL;
-    assert_int_equal(fur_open_file(out, &a, NULL), FUR_OK);
+    bake_with_length_map(2, "truck-map", 16, 16, &m, &a);
     const fur_view *fv = fur_asset_view(a);
     assert_int_equal(fv->params->triangle_count, m->triangle_count);
-    const uint32_t S = fv->hair.width;
     size_t n[2] = {0, 0}, hair[2] = {0, 0}; /* [1]: no mesh UVs */
     for (int it = 0; it < 200000 && (n[0] < 5000 || n[1] < 5000); it++) {
         const uint32_t t = (uint32_t)(rnd() * m->triangle_count) % m->triangle_count;
         const uint32_t *ix = &m->indices[3 * t];
         const int no_uv = isnan(m->uv[0][2 * ix[0]]) || isnan(m->uv[0][2 * ix[1]]) || isnan(m->uv[0][2 * ix[2]]);
-        double b1 = rnd(), b2 = rnd();
-        if (b1 + b2 > 1) {
-            b1 = 1 - b1;
-            b2 = 1 - b2;
-        }
-        const double bc[3] = {1 - b1 - b2, b1, b2};
-        double fu = 0, fvv = 0;
-        for (int k = 0; k < 3; k++) {
-            fu += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k]];
-            fvv += bc[k] * fv->fur_uv[2 * fv->triangles[3 * t + k] + 1];
-        }
-        const uint32_t x = (uint32_t)(fu * S), y = (uint32_t)(fvv * S);
+        double bc[3], fu, fvv;
+        random_bary(bc);
+        fur_uv_at(fv, t, bc, &fu, &fvv);
         n[no_uv]++;
-        hair[no_uv] += fv->hair.level_data[0][2 * ((size_t)(y < S ? y : S - 1) * S + (x < S ? x : S - 1))] > 0;
+        hair[no_uv] += hair_at(fv, fu, fvv);
     }
     fur_close(a);
     bake_mesh_free(m);
