@@ -1,37 +1,13 @@
 #define _POSIX_C_SOURCE 200809L
-/* player.c — furview's asset loading and clip playback: the file is read once; the GL
- * upload and, for a skinned asset, the clip sampler (furrt/clip.h) read the same bytes.
+/* player.c — furview's asset loading and clip playback: the formats reader opens the file
+ * once; the GL upload and, for a skinned asset, the clip sampler (furrt/clip.h) read the
+ * same bytes.
  * Per frame, view_player_pose() samples the chosen clip at the player's time (looping)
  * into the skin (furrt_skin_update), which the motion step and the draw then read. */
 #include "view.h"
 
-#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* Reads a whole regular file into *data (malloc'ed). */
-static int read_file(const char *path, void **data, size_t *size)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        fprintf(stderr, "furview: cannot open %s: %s\n", path, strerror(errno));
-        return -1;
-    }
-    void *buf = NULL;
-    long n = -1;
-    if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0)
-        buf = malloc(n > 0 ? (size_t)n : 1);
-    if (!buf || (n > 0 && fread(buf, 1, (size_t)n, f) != (size_t)n)) {
-        fprintf(stderr, "furview: cannot read %s\n", path);
-        free(buf);
-        fclose(f);
-        return -1;
-    }
-    fclose(f);
-    *data = buf;
-    *size = (size_t)n;
-    return 0;
-}
 
 int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,
                      furrt_error *err)
@@ -40,32 +16,32 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
     p->clip = -1;
     p->rt = rt;
     memset(err, 0, sizeof *err);
-    if (read_file(opt->asset, &p->data, &p->size)) {
+    /* The formats reader opens it (a regular file, read once, checked); the upload reads
+     * those bytes in place. */
+    fur_error fe;
+    memset(&fe, 0, sizeof fe);
+    if (fur_open_file(opt->asset, &p->file, &fe) != FUR_OK) {
+        view_log(NULL, FURRT_LOG_ERROR, FURRT_LOGID_ASSET_OPEN, fe.message);
         err->code = FURRT_ERR_ASSET;
         return -1;
     }
-    if (furrt_asset_load(rt, &(furrt_asset_desc){.data = p->data, .size = p->size,
-                                                 .name = opt->asset},
+    uint64_t size = 0;
+    const uint8_t *bytes = fur_asset_bytes(p->file, &size);
+    if (furrt_asset_load(rt, &(furrt_asset_desc){.data = bytes, .size = (size_t)size, .name = opt->asset},
                          asset, err))
         return -1;
     furrt_asset_info info;
     furrt_asset_get_info(*asset, &info);
     if (info.joint_count == 0) {
-        free(p->data); /* nothing more to read from the bytes */
-        p->data = NULL;
+        fur_close(p->file); /* everything lives in GL now */
+        p->file = NULL;
         if (opt->clip) {
             fprintf(stderr, "furview: --clip: %s has no skin and no clips\n", opt->asset);
             return -2;
         }
         return 0;
     }
-    /* The same bytes, checked again by the reader (cheap next to the upload), stay open for
-     * the clips. */
-    fur_error fe;
-    if (fur_open_memory(p->data, p->size, FUR_OPEN_NO_COPY, opt->asset, &p->file, &fe) != FUR_OK) {
-        fprintf(stderr, "furview: %s\n", fe.message);
-        return -1;
-    }
+    /* A skinned asset's reader stays open for the clips. */
     p->view = fur_asset_view(p->file);
     uint32_t nj = p->view->joint_count;
     p->local = malloc(sizeof *p->local * nj);
@@ -154,6 +130,5 @@ void view_player_close(view_player *p)
     free(p->local);
     free(p->world);
     free(p->matrices);
-    free(p->data);
     memset(p, 0, sizeof *p);
 }

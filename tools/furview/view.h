@@ -66,9 +66,8 @@ typedef struct view_options {
 /* The loaded asset and, when it is skinned, its clip playback (player.c). */
 typedef struct view_player {
     furrt *rt;
-    void *data;          /* the file's bytes, kept while a skinned asset's clips are read */
-    size_t size;
-    fur_asset *file;     /* the clips' reader over data (skinned assets) */
+    fur_asset *file;     /* the file as the formats reader holds it (kept for a skinned
+                            asset's clips) */
     const fur_view *view;
     furrt_skin *skin;    /* NULL: not skinned */
     int clip;            /* -1: none (the rest pose) */
@@ -78,7 +77,7 @@ typedef struct view_player {
     float *world, *matrices;
 } view_player;
 
-/* Reads opt->asset once, uploads it (*asset) and, for a skinned asset, makes the skin and
+/* Opens opt->asset (read once), uploads it (*asset) and, for a skinned asset, makes the skin and
  * picks opt->clip. Returns 0, -1 (err says why when err->code is set), or -2 for a --clip the
  * asset cannot play (message printed). */
 int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,

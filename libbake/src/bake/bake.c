@@ -369,13 +369,12 @@ static bake_result stage_layout(bake_run *run)
         return r;
     }
     uint32_t fur_set = 0, split_count = 0, *split_src = NULL;
-    const uint32_t before = mesh->vertex_count;
     r = bake_layout_apply(mesh, &layout, &fur_set, &split_src, &split_count, run->err);
     stats->charts = layout.chart_count;
     stats->efficiency = layout.efficiency;
     bake_layout_free(&layout);
     if (r == BAKE_OK) {
-        stats->layout_split_vertices = mesh->vertex_count - before;
+        stats->layout_split_vertices = split_count;
         /* Split vertices copy a vertex's position: they join its welded id, and the
          * edges (over welded ids and triangle corners) stay as they are: so do the fins. */
         if (bake_weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
