@@ -13,6 +13,7 @@
  * Mips average 2x2 in linear light. Rows run from v = 0 up (GL order).
  */
 #include "bake_internal.h"
+#include "geom.h"
 
 #include <math.h>
 #include <string.h>
@@ -181,10 +182,8 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t co
         /* No UV here (NaN where the importer found no TEXCOORD_n for this
          * triangle's primitive, or a broken value): the factor alone, never
          * the image read at NaN. */
-        if (img.rgba)
-            for (int k = 0; k < 3; k++)
-                if (!isfinite(tuv[2 * (size_t)ix[k]]) || !isfinite(tuv[2 * (size_t)ix[k] + 1]))
-                    img.rgba = NULL;
+        if (img.rgba && !bake_corner_uvs_finite(tuv, ix))
+            img.rgba = NULL;
         double px[3], py[3];
         for (int k = 0; k < 3; k++) {
             px[k] = fuv[2 * (size_t)ix[k]] * size;

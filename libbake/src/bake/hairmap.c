@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "bake_internal.h"
+#include "geom.h"
 #include "hair_internal.h"
 #include "rng.h"
 
@@ -414,9 +415,7 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
             continue; /* no UV area: nowhere to draw them */
         /* The maps at this triangle: through its map UVs where all are finite;
          * a triangle without them (its primitive had no TEXCOORD_n) gets scale 1. */
-        int maps = d->length_map || d->density_map;
-        for (int k = 0; maps && muv && k < 3; k++)
-            maps = isfinite(muv[2 * (size_t)ix[k]]) && isfinite(muv[2 * (size_t)ix[k] + 1]);
+        const int maps = (d->length_map || d->density_map) && (!muv || bake_corner_uvs_finite(muv, ix));
         for (uint64_t k = 0; k < n; k++) {
             /* four draws per hair whatever the options, so that switching a
              * map on does not reshuffle the hairs it leaves in place */

@@ -4,6 +4,8 @@
 #define BAKE_GEOM_H
 
 #include <math.h>
+#include <stddef.h>
+#include <stdint.h>
 
 /* Degenerate: twice the area at most this fraction of the longest edge squared,
  * i.e. the height over the longest edge is below 1e-6 of that edge (scale-free:
@@ -27,6 +29,16 @@ static inline int bake_degenerate(double twice, double l0, double l1, double l2)
     double m = l0 > l1 ? l0 : l1;
     m = m > l2 ? m : l2;
     return !(fabs(twice) > BAKE_DEGENERATE_REL * m);
+}
+
+/* Whether triangle ix's three corners have finite values in uv (2 floats per vertex): a
+ * NaN is "this vertex has no UV" (the glTF importer's fill for a primitive without the set). */
+static inline int bake_corner_uvs_finite(const float *uv, const uint32_t *ix)
+{
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(uv[2 * (size_t)ix[k]]) || !isfinite(uv[2 * (size_t)ix[k] + 1]))
+            return 0;
+    return 1;
 }
 
 #endif
