@@ -94,7 +94,10 @@ enum {
     FUR_CHUNK_VJNT = FUR_FOURCC('V', 'J', 'N', 'T'),
     FUR_CHUNK_VWGT = FUR_FOURCC('V', 'W', 'G', 'T'),
     FUR_CHUNK_SKIN = FUR_FOURCC('S', 'K', 'I', 'N'),
-    FUR_CHUNK_ANIM = FUR_FOURCC('A', 'N', 'I', 'M')
+    FUR_CHUNK_ANIM = FUR_FOURCC('A', 'N', 'I', 'M'),
+    /* 2.2: the groom (optional) */
+    FUR_CHUNK_GROM = FUR_FOURCC('G', 'R', 'O', 'M'),
+    FUR_CHUNK_GSHP = FUR_FOURCC('G', 'S', 'H', 'P')
 };
 
 enum { FUR_CHUNK_REQUIRED = 1u << 0 };
@@ -162,12 +165,25 @@ typedef struct fur_clip {
     const fur_channel *channels;
 } fur_clip;
 
+/* GSHP (FORMAT.md "GSHP"), 64 bytes: the strand shape the runtime draws. */
+typedef struct fur_shape {
+    float clump_size;     /* world units between clump centres; 0: no clumps */
+    float clump;          /* 0..1: how far the tips gather toward their clump's centre */
+    float curl;           /* turns per hair length L (0..16); 0: no curl */
+    float curl_radius;    /* world units (0..L) */
+    float undercoat_density, undercoat_length; /* the undercoat's scales (0, 0: none); in HAIR already */
+    float uv_per_world;   /* fur UV units per world unit (area-weighted median): converts clump_size */
+    uint32_t flags;       /* 0 */
+    uint8_t reserved[32]; /* zero */
+} fur_shape;
+
 /* Compile-time checks that the structs are the file's bytes. */
 #ifndef __cplusplus
 _Static_assert(sizeof(fur_params) == 128, "PARM is 128 bytes");
 _Static_assert(sizeof(fur_edge) == 16, "EDGE entries are 16 bytes");
 _Static_assert(sizeof(fur_fin) == 16, "FINS entries are 16 bytes");
 _Static_assert(sizeof(fur_joint) == 176, "SKIN joints are 176 bytes");
+_Static_assert(sizeof(fur_shape) == 64, "GSHP is 64 bytes");
 #endif
 
 typedef struct fur_chunk_info {
@@ -195,6 +211,9 @@ typedef struct fur_view {
     const fur_joint *joints;        /* SKIN */
     uint32_t clip_count;
     const fur_clip *clips;          /* ANIM (arrays the asset owns, pointing into its bytes) */
+    /* 2.2, groomed assets (zero / NULL when absent; GROM and GSHP come together). */
+    fur_texture groom;              /* GROM: RG8, HAIR's level-0 size, 1 level; levels 0 when absent */
+    const fur_shape *shape;         /* GSHP */
 } fur_view;
 
 enum {
