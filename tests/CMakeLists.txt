@@ -2,8 +2,34 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # Tests that read ../shared/data get its path in FURBAKE_DATA_DIR and skip
-# (exit 77, reported as skipped with a message) when it is absent.
+# (exit 77, reported as skipped with a message) when it is absent. With
+# FURBAKE_REQUIRE_DATA (./dev sets it under CI=true) a skip is a failure: a CI run
+# that checked nothing must not pass.
+option(FURBAKE_REQUIRE_DATA "A test that skips for want of the shared data fails" OFF)
 set(FURBAKE_TEST_ENV "FURBAKE_DATA_DIR=${FURBAKE_DATA_DIR}")
+if(FURBAKE_REQUIRE_DATA)
+  set(FURBAKE_SKIP_CODE "")
+else()
+  set(FURBAKE_SKIP_CODE SKIP_RETURN_CODE 77)
+endif()
+
+# Labels, for choosing a subset (ctest -L / -LE): every test is `quick` or `slow`
+# (`./dev test --quick` runs the quick ones of the plain build), the GL tests (tests/runtime)
+# are also `render`, the libFuzzer runs `libfuzzer`. Slow: over about 10 s in the plain build.
+set(FURBAKE_SLOW_TESTS test_cli test_fur_uv test_layout test_furview test_motion install_consumer)
+# furbake_test_labels(NAME): sets NAME's labels by the rule above.
+function(furbake_test_labels name)
+  if(name IN_LIST FURBAKE_SLOW_TESTS)
+    set(labels slow)
+  else()
+    set(labels quick)
+  endif()
+  get_filename_component(area ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  if(area STREQUAL "runtime")
+    list(APPEND labels render)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}")
+endfunction()
 
 # furbake_test(NAME SOURCES... [LIBS ...] [ARGS ...]): a cmocka test program.
 function(furbake_test name)
@@ -13,11 +39,14 @@ function(furbake_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA ${T_LIBS} m)
   add_test(NAME ${name} COMMAND ${name} ${T_ARGS})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${FURBAKE_TEST_ENV}" SKIP_RETURN_CODE 77)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${FURBAKE_TEST_ENV}" ${FURBAKE_SKIP_CODE})
+  furbake_test_labels(${name})
 endfunction()
 
 # One folder per area; each has its own CMakeLists.txt.
-foreach(area mesh formats import_gltf import_mesh validate tangents hairmap bake layout cli install fuzz runtime clip)
+set(furbake_test_areas mesh formats import_gltf import_mesh validate tangents hairmap bake layout cli install
+    fuzz runtime clip)
+foreach(area ${furbake_test_areas})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -17,16 +17,54 @@ set_tests_properties(fuzz_seeds_fur_write PROPERTIES FIXTURES_SETUP fur_seeds FI
 add_test(NAME fuzz_replay_fur_reader
          COMMAND replay_fur_reader ${CMAKE_CURRENT_SOURCE_DIR}/corpus/fur ${fur_seeds})
 set_tests_properties(fuzz_replay_fur_reader PROPERTIES FIXTURES_REQUIRED fur_seeds)
+foreach(t fuzz_seeds_fur fuzz_seeds_fur_write fuzz_replay_fur_reader)
+  furbake_test_labels(${t})
+endforeach()
 
-# libFuzzer needs clang; the plain build runs it for a bounded time as a smoke test.
-find_program(FURBAKE_CLANG clang)
-if(FURBAKE_CLANG AND NOT FURBAKE_SANITIZE)
-  add_test(NAME fuzz_fur_reader_libfuzzer
-    COMMAND ${CMAKE_COMMAND} -DCLANG=${FURBAKE_CLANG} -DSRC=${PROJECT_SOURCE_DIR}
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/libfuzzer -DSEEDS=${fur_seeds}
-            -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/fur
+# furbake_libfuzzer(NAME RUNS SEEDS LIBS... ): with a clang build (-DFURBAKE_FUZZ=ON,
+# CC=clang CXX=clang++; all code is then instrumented for coverage, see the top
+# CMakeLists.txt), a real libFuzzer binary NAME from NAME's sources, run by the test
+# NAME_libfuzzer (label libfuzzer; ./dev test runs them) for a fixed number of inputs
+# from seed 1 over SEEDS: every fresh clone tries the same sequence, the one last seen
+# passing; FURBAKE_FUZZ_SECONDS caps the time on a slow machine (a prefix of the same
+# sequence). One rule for every fuzz target.
+set(furbake_fuzzers)
+function(furbake_libfuzzer name runs seeds)
+  if(NOT (FURBAKE_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang"))
+    return()
+  endif()
+  cmake_parse_arguments(F "" "" "SOURCES;LIBS;DEFINES;FIXTURES" ${ARGN})
+  add_executable(${name} ${F_SOURCES})
+  target_compile_definitions(${name} PRIVATE ${F_DEFINES})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE ${F_LIBS})
+  # libbake's C++ under UBSan needs clang's C++ UBSan runtime: link as C++
+  set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
+  string(REPLACE ";" "|" seeds "${seeds}") # one argument; the script splits it
+  add_test(NAME ${name}_libfuzzer
+    COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${name}>
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/libfuzzer-${name} "-DSEEDS=${seeds}"
+            -DSECONDS=${FURBAKE_FUZZ_SECONDS} -DRUNS=${runs}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.cmake)
-  set_tests_properties(fuzz_fur_reader_libfuzzer PROPERTIES FIXTURES_REQUIRED fur_seeds TIMEOUT 300)
+  set_tests_properties(${name}_libfuzzer PROPERTIES LABELS "libfuzzer;slow" TIMEOUT 120)
+  if(F_FIXTURES)
+    set_tests_properties(${name}_libfuzzer PROPERTIES FIXTURES_REQUIRED "${F_FIXTURES}")
+  endif()
+  set(furbake_fuzzers ${furbake_fuzzers} ${name} PARENT_SCOPE)
+endfunction()
+
+# The .fur reader, over the committed corpus and the generated seeds: its own copy of the
+# reader, built to ignore checksum mismatches (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+# so that mutated inputs reach the layout checks behind them.
+file(GLOB fur_reader_sources ${PROJECT_SOURCE_DIR}/formats/src/*.c)
+furbake_libfuzzer(fuzz_fur_reader 300000 "${CMAKE_CURRENT_SOURCE_DIR}/corpus/fur;${fur_seeds}"
+                  SOURCES fuzz_fur_reader.c ${fur_reader_sources} LIBS Threads::Threads m
+                  DEFINES FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION FIXTURES fur_seeds)
+if(TARGET fuzz_fur_reader)
+  target_include_directories(fuzz_fur_reader PRIVATE ${PROJECT_SOURCE_DIR}/formats/include
+                             ${PROJECT_SOURCE_DIR}/formats/src)
+  set_target_properties(fuzz_fur_reader PROPERTIES LINKER_LANGUAGE C)
 endif()
 
 # The importers: one target per file kind (the extension picks the reader),
@@ -46,37 +84,18 @@ foreach(kind glb gltf obj ply off stl drc)
   endif()
   add_test(NAME fuzz_replay_import_${kind}
            COMMAND replay_import_${kind} --ext .${kind} ${seed_dir} ${data_dirs})
-  # With a clang build (-DFURBAKE_FUZZ=ON, CC=clang CXX=clang++; all code is
-  # then instrumented for coverage, see the top CMakeLists.txt): real libFuzzer
-  # binaries, each run for a fixed short time over its seeds (label libfuzzer;
-  # ./dev test runs them).
-  if(FURBAKE_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
-    add_executable(fuzz_import_${kind} fuzz_import.c)
-    target_compile_definitions(fuzz_import_${kind} PRIVATE FUZZ_EXT=".${kind}")
-    target_compile_options(fuzz_import_${kind} PRIVATE -fsanitize=fuzzer)
-    target_link_options(fuzz_import_${kind} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(fuzz_import_${kind} PRIVATE furbake::bake)
-    # libbake's C++ under UBSan needs clang's C++ UBSan runtime: link as C++
-    set_target_properties(fuzz_import_${kind} PROPERTIES LINKER_LANGUAGE CXX)
-    list(APPEND fuzz_import_targets fuzz_import_${kind})
-    # A fixed number of inputs from seed 1 (about 12 s each on a 2-core machine): every
-    # fresh clone tries the same sequence, the one last seen passing; FURBAKE_FUZZ_SECONDS
-    # caps the time on a slow machine (a prefix of the same sequence).
-    set(runs_glb 140000)
-    set(runs_gltf 120000)
-    set(runs_obj 120000)
-    set(runs_ply 45000)
-    set(runs_off 240000)
-    set(runs_stl 120000)
-    set(runs_drc 45000)
-    add_test(NAME fuzz_import_${kind}_libfuzzer
-      COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:fuzz_import_${kind}>
-              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/libfuzzer-${kind} -DSEEDS=${seed_dir}
-              -DSECONDS=${FURBAKE_FUZZ_SECONDS} -DRUNS=${runs_${kind}}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer_import.cmake)
-    set_tests_properties(fuzz_import_${kind}_libfuzzer PROPERTIES LABELS libfuzzer TIMEOUT 120)
-  endif()
+  furbake_test_labels(fuzz_replay_import_${kind})
+  # About 12 s each on a 2-core machine.
+  set(runs_glb 140000)
+  set(runs_gltf 120000)
+  set(runs_obj 120000)
+  set(runs_ply 45000)
+  set(runs_off 240000)
+  set(runs_stl 120000)
+  set(runs_drc 45000)
+  furbake_libfuzzer(fuzz_import_${kind} ${runs_${kind}} ${seed_dir}
+                    SOURCES fuzz_import.c DEFINES FUZZ_EXT=".${kind}" LIBS furbake::bake)
 endforeach()
-if(fuzz_import_targets)
-  add_custom_target(fuzz_importers DEPENDS ${fuzz_import_targets})
+if(furbake_fuzzers)
+  add_custom_target(fuzzers DEPENDS ${furbake_fuzzers} make_fur_seeds)
 endif()

@@ -1,17 +1,29 @@
-# Builds the .fur reader's fuzz target with clang + libFuzzer + ASan/UBSan and
-# runs it for a bounded time over the committed corpus and the generated seeds.
-file(MAKE_DIRECTORY ${OUT}/corpus)
-file(GLOB fur_sources ${SRC}/formats/src/*.c)
-execute_process(COMMAND ${CLANG} -std=c11 -O1 -g -fsanitize=fuzzer,address,undefined
-                  -fno-sanitize-recover=undefined -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -I${SRC}/formats/include -I${SRC}/formats/src
-                  ${fur_sources} ${SRC}/tests/fuzz/fuzz_fur_reader.c -lm -o ${OUT}/fuzz_fur_reader
-                RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "building the fuzzer with clang failed")
+# Runs one libFuzzer binary for a fixed number of inputs over its committed
+# seeds (new inputs go to a scratch corpus in the build folder, which later
+# runs start from; a fresh clone starts from the seeds alone). A crash, a leak, a timeout (-timeout, one input) or more
+# than 2 GB of memory fails the test; libFuzzer leaves the input as crash-*.
+file(MAKE_DIRECTORY ${WORK}/corpus)
+string(REPLACE "|" ";" SEEDS "${SEEDS}") # seed folders, |-separated
+if(NOT SECONDS)
+  set(SECONDS 60)
 endif()
-execute_process(COMMAND ${OUT}/fuzz_fur_reader -seed=1 -max_total_time=20 -rss_limit_mb=2048
-                  -print_final_stats=1 ${OUT}/corpus ${CORPUS} ${SEEDS}
+# A fixed seed: every run tries the same sequence of inputs (cut short on a slower machine),
+# so a red run is a finding to fix, not bad luck.
+# Draco reserves memory from the counts a stream declares before it reads the data (4.6 GB
+# of address space for a 100-byte .drc): a reservation that is never touched, or fails as
+# bad_alloc and is reported. Its target allows single allocations up to 8 GB; what is really
+# used stays bounded by -rss_limit_mb.
+set(malloc_limit "")
+if(FUZZER MATCHES "_drc$")
+  set(malloc_limit -malloc_limit_mb=8192)
+endif()
+if(NOT RUNS)
+  set(RUNS 100000)
+endif()
+execute_process(COMMAND ${FUZZER} -seed=1 -runs=${RUNS} ${malloc_limit} -max_total_time=${SECONDS}
+                  -timeout=10 -rss_limit_mb=2048
+                  -print_final_stats=1 -artifact_prefix=${WORK}/ ${WORK}/corpus ${SEEDS}
                 RESULT_VARIABLE rc)
 if(rc)
-  message(FATAL_ERROR "the fuzzer found a crash (see above)")
+  message(FATAL_ERROR "the fuzzer found a crash, hang or leak (see above; input in ${WORK})")
 endif()

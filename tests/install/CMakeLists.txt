@@ -9,3 +9,4 @@ add_test(NAME install_consumer
     -DSANITIZE=${FURBAKE_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_consumer PROPERTIES RUN_SERIAL TRUE)
+furbake_test_labels(install_consumer)
