@@ -205,7 +205,7 @@ static void test_gltf_buffer_outside(void **state)
 
     /* a link inside the folder that leads outside: the same words whether
      * its target exists or not, and no length */
-    char link[PATH_MAX * 2], target[PATH_MAX * 2];
+    char link[PATH_MAX * 2], target[PATH_MAX * 3];
     snprintf(link, sizeof link, "%s/l1.bin", asset);
     assert_int_equal(symlink(abs, link), 0);
     snprintf(link, sizeof link, "%s/l2.bin", asset);
@@ -229,6 +229,30 @@ static void test_gltf_buffer_outside(void **state)
     snprintf(link, sizeof link, "%s/lsub", asset);
     assert_int_equal(symlink(outside, link), 0);
     fails(gltf("lsub.gltf", "lsub/secret.bin", NULL), NULL, BAKE_ERR_DATA, "leads outside", NULL);
+
+    /* a sibling folder whose name extends the asset's (ROOT/asset -> ROOT/asset2) is
+     * outside: the rule compares whole path components, not a prefix of the string */
+    char sibling[PATH_MAX + 32];
+    snprintf(sibling, sizeof sibling, "%s2", asset);
+    assert_int_equal(mkdir(sibling, 0700), 0);
+    put(sibling, "x.bin", tri, sizeof tri);
+    fails(gltf("sib.gltf", "../asset2/x.bin", NULL), NULL, BAKE_ERR_DATA, "\"../asset2/x.bin\"",
+          "leads outside");
+    snprintf(link, sizeof link, "%s/lsib.bin", asset);
+    snprintf(target, sizeof target, "%s/x.bin", sibling);
+    assert_int_equal(symlink(target, link), 0);
+    fails(gltf("lsib.gltf", "lsib.bin", NULL), NULL, BAKE_ERR_DATA, "leads outside", NULL);
+    {   /* and an allowed folder does not let in its longer-named sibling either */
+        char outside2[PATH_MAX + 32];
+        snprintf(outside2, sizeof outside2, "%s2", outside);
+        assert_int_equal(mkdir(outside2, 0700), 0);
+        put(outside2, "y.bin", tri, sizeof tri);
+        const char *allow1[] = {outside};
+        bake_import_desc d1 = {0};
+        d1.allow_outside = allow1;
+        d1.allow_outside_count = 1;
+        fails(gltf("sib2.gltf", "../outside2/y.bin", NULL), &d1, BAKE_ERR_DATA, "leads outside", NULL);
+    }
 
     /* a trusted pipeline widens the rule */
     const char *allow[] = {outside};
