@@ -5,3 +5,7 @@ target_include_directories(test_cli SYSTEM PRIVATE /usr/include/cjson)
 furbake_test(test_fur_uv SOURCES test_fur_uv.c LIBS furbake::bake furbake::formats cjson
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_fur_uv)
 target_include_directories(test_fur_uv SYSTEM PRIVATE /usr/include/cjson)
+# The JSON reports of validate, bake and info, field by field, on meshes with answers by hand.
+furbake_test(test_reports SOURCES test_reports.c LIBS cjson xxhash
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_reports)
+target_include_directories(test_reports SYSTEM PRIVATE /usr/include/cjson)
