@@ -4,7 +4,7 @@
 #define BAKE_CORE_H
 
 #include "bake/mesh.h"
-#include "alloc_large.h"
+#include "alloc.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -16,13 +16,6 @@ bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, .
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
-
-/* Library allocation: everything the library owns goes through these (and bake_free). */
-void *bake_malloc(size_t size);
-void *bake_calloc(size_t count, size_t size);
-void *bake_realloc(void *p, size_t size);
-/* count * size, or SIZE_MAX when that overflows (so the allocation fails). */
-size_t bake_mul_size(size_t count, size_t size);
 
 /* Records a file the import read (see bake_mesh.files); duplicates are kept once. */
 bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path);

@@ -1,4 +1,4 @@
-/* mesh.c — the bake_mesh allocation tree, result names, errors, allocation. */
+/* mesh.c — the bake_mesh allocation tree, result names, errors. */
 #include "bake/mesh.h"
 #include "bake_internal.h"
 
@@ -7,21 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-void *bake_malloc(size_t size) { return bake_huge_hint(malloc(size ? size : 1), size); }
-void *bake_calloc(size_t count, size_t size)
-{
-    return bake_huge_hint(calloc(count ? count : 1, size ? size : 1), bake_mul_size(count, size));
-}
-void *bake_realloc(void *p, size_t size) { return bake_huge_hint(realloc(p, size ? size : 1), size); }
-void bake_free(void *p) { free(p); }
-
-size_t bake_mul_size(size_t count, size_t size)
-{
-    if (size != 0 && count > SIZE_MAX / size)
-        return SIZE_MAX;
-    return count * size;
-}
 
 #ifndef FURBAKE_VERSION
 #define FURBAKE_VERSION "0.0.0"

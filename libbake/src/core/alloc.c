@@ -1,4 +1,5 @@
-/* alloc_large.c — huge pages for the library's large blocks.
+/* alloc.c — every allocation of the library: bake_malloc, bake_calloc, bake_realloc,
+ * bake_free, the overflow-safe size product, and huge pages for large blocks.
  *
  * The import and the bake stages touch hundreds of megabytes of fresh memory
  * per call. Measured on the project's build machine (a VM), first-touching
@@ -27,6 +28,21 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+
+size_t bake_mul_size(size_t count, size_t size)
+{
+    if (size != 0 && count > SIZE_MAX / size)
+        return SIZE_MAX;
+    return count * size;
+}
+
+void *bake_malloc(size_t size) { return bake_huge_hint(malloc(size ? size : 1), size); }
+void *bake_calloc(size_t count, size_t size)
+{
+    return bake_huge_hint(calloc(count ? count : 1, size ? size : 1), bake_mul_size(count, size));
+}
+void *bake_realloc(void *p, size_t size) { return bake_huge_hint(realloc(p, size ? size : 1), size); }
+void bake_free(void *p) { free(p); }
 
 void *bake_alloc_large(size_t count, size_t size)
 {
