@@ -2,7 +2,7 @@
  * rule of asset_ref.h, and reading regular files without blocking. */
 #define _GNU_SOURCE /* O_CLOEXEC, O_NOCTTY, realpath */
 #include "asset_ref.h"
-#include "import_internal.h"
+#include "paths.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -1,39 +1,9 @@
 /* import.c — bake_import(): picks the importer by the file's extension. */
 #include "import_internal.h"
+#include "paths.h"
 
-#include <ctype.h>
 #include <string.h>
 #include <sys/stat.h>
-
-const char *bake_path_basename(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    return slash ? slash + 1 : path;
-}
-
-static int ext_is(const char *ext, const char *want)
-{
-    for (; *ext && *want; ext++, want++)
-        if (tolower((unsigned char)*ext) != *want)
-            return 0;
-    return *ext == 0 && *want == 0;
-}
-
-bake_file_kind bake_file_kind_of(const char *path)
-{
-    const char *base = bake_path_basename(path);
-    const char *dot = strrchr(base, '.');
-    if (!dot)
-        return BAKE_FILE_UNKNOWN;
-    dot++;
-    if (ext_is(dot, "gltf") || ext_is(dot, "glb"))
-        return BAKE_FILE_GLTF;
-    if (ext_is(dot, "obj") || ext_is(dot, "ply") || ext_is(dot, "off") || ext_is(dot, "stl"))
-        return BAKE_FILE_POLY;
-    if (ext_is(dot, "drc"))
-        return BAKE_FILE_DRACO;
-    return BAKE_FILE_UNKNOWN;
-}
 
 bake_result bake_import(const char *path, const bake_import_desc *desc, bake_mesh **out,
                         bake_error *err)

@@ -4,6 +4,7 @@
 
 #include "bake/import.h"
 #include "core.h"
+#include "paths.h"
 
 /* glTF 2.0 .gltf/.glb (import_gltf.c, over the tinygltf bridge). */
 bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bake_mesh **out,
@@ -14,8 +15,5 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
 /* Raw Draco .drc (import_draco.c, over the Draco bridge). */
 bake_result bake_import_draco(const char *path, const bake_import_desc *desc, bake_mesh **out,
                               bake_error *err);
-
-/* The last path component, for messages. */
-const char *bake_path_basename(const char *path);
 
 #endif
