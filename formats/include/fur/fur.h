@@ -49,7 +49,7 @@ extern "C" {
 
 typedef enum fur_result {
     FUR_OK = 0,
-    FUR_ERR_IO,        /* the file cannot be opened, mapped, read or written */
+    FUR_ERR_IO,        /* the file cannot be opened, read or written */
     FUR_ERR_TRUNCATED, /* shorter than its header, table or a chunk says */
     FUR_ERR_MAGIC,     /* not a .fur file */
     FUR_ERR_VERSION,   /* a major version this reader does not know */
@@ -237,7 +237,7 @@ const fur_view *fur_asset_view(const fur_asset *asset);
 uint32_t fur_asset_chunk_count(const fur_asset *asset);
 const fur_chunk_info *fur_asset_chunk(const fur_asset *asset, uint32_t i);
 uint16_t fur_asset_minor_version(const fur_asset *asset);
-/* The whole file's bytes (mapped or copied). */
+/* The whole file's bytes (the reader's copy, or the caller's block under FUR_OPEN_NO_COPY). */
 const uint8_t *fur_asset_bytes(const fur_asset *asset, uint64_t *size);
 
 /* Inspection for tools (furbake info): what a file says about itself, even when
