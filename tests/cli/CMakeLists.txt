@@ -5,3 +5,6 @@ target_include_directories(test_cli SYSTEM PRIVATE /usr/include/cjson)
 furbake_test(test_fur_uv SOURCES test_fur_uv.c LIBS furbake::bake furbake::formats cjson
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_fur_uv)
 target_include_directories(test_fur_uv SYSTEM PRIVATE /usr/include/cjson)
+# --depfile read by a real GNU make and a real ninja (both in debian-packages.txt).
+furbake_test(test_depfile SOURCES test_depfile.c LIBS furbake::bake
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_depfile)

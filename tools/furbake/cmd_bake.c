@@ -66,7 +66,10 @@ static const char bake_usage[] =
     "  --write-maps DIR       also write the hair and base colour maps and the fur UV layout's\n"
     "                         overlay (layout.png) as PNGs for inspection\n"
     "  --json FILE|-          bake report: stage timings, counts, the validation report\n"
-    "  --depfile FILE         Make-style dependencies of OUT.fur (the mesh and every file it read)\n"
+    "  --depfile FILE         Make-style dependencies of OUT.fur (the mesh, every file it read\n"
+    "                         and the image options), read alike by GNU make and ninja; names\n"
+    "                         neither can hold (control characters, \\ ; | = * ? [ ] & ^ ` < >\n"
+    "                         quotes, a trailing ')', '%' in OUT.fur) are refused with exit 2\n"
     "  -q, --quiet            no summary;  -v, --verbose  stage timings on stderr\n"
     "  -h, --help             this text\n"
     "\n"
@@ -115,12 +118,69 @@ static int load_map(const char *path, uint8_t **rgba, uint32_t *w, uint32_t *h)
     return 0;
 }
 
-/* A Make rule: target, then each dependency, with spaces escaped. */
+/* --- the depfile: one Make rule that GNU make and ninja read alike ---
+ *
+ * Both were tried on every printable ASCII character (tests/cli/test_depfile.c
+ * runs both on the names this accepts). Written escaped: a space and '#' as
+ * "\ " and "\#", '$' as "$$", ':' as "\:", a leading '~' (make's home
+ * folder) behind "./". Refused, as neither can hold them: control characters
+ * (a newline would start a recipe line), '\', ';' (a recipe after it), '|'
+ * (order-only), '=' (a target-specific variable), '*' '?' '[' ']' (make globs
+ * them), '&' '^' '`' '<' '>' quotes (ninja ends a name there), a name ending in
+ * ')' (make's archive members), and '%' in the target (a pattern rule). */
+static int depfile_char_ok(unsigned char c, int target)
+{
+    if (c >= 0x80 || (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'))
+        return 1;
+    return strchr(target ? "+,-./_~(){}@!:#$ " : "+,-./_~(){}@!:#$ %", c) != NULL;
+}
+
+/* NULL when the depfile can hold name, else why not (a static string). */
+static const char *depfile_refusal(const char *name, int target)
+{
+    static char why[64];
+    size_t n = strlen(name);
+    if (n == 0)
+        return "an empty name";
+    for (const unsigned char *p = (const unsigned char *)name; *p; p++)
+        if (!depfile_char_ok(*p, target)) {
+            if (*p < 0x20 || *p == 0x7f)
+                snprintf(why, sizeof why, "control character 0x%02x", *p);
+            else
+                snprintf(why, sizeof why, "character '%c'", *p);
+            return why;
+        }
+    if (name[n - 1] == ')')
+        return "a name ending in ')'";
+    return NULL;
+}
+
+/* 0, or EXIT_USAGE after saying which name the depfile cannot hold. */
+static int depfile_check(const char *name, int target)
+{
+    const char *why = depfile_refusal(name, target);
+    if (!why)
+        return 0;
+    /* the name as C would spell it: its control characters must not reach the terminal */
+    fputs("furbake bake: --depfile: the file name \"", stderr);
+    for (const unsigned char *p = (const unsigned char *)name; *p; p++)
+        if (*p == '\n' || *p == '\t' || *p == '\\' || *p == '"')
+            fprintf(stderr, "\\%c", *p == '\n' ? 'n' : *p == '\t' ? 't' : *p);
+        else if (*p < 0x20 || *p == 0x7f)
+            fprintf(stderr, "\\x%02x", *p);
+        else
+            fputc(*p, stderr);
+    fprintf(stderr, "\" holds %s, which Make and ninja cannot read in a dependency: refusing\n", why);
+    return EXIT_USAGE;
+}
+
 static void depfile_path(FILE *f, const char *p)
 {
     fputc(' ', f);
+    if (*p == '~')
+        fputs("./", f);
     for (; *p; p++) {
-        if (*p == ' ' || *p == '#' || *p == '\\')
+        if (*p == ' ' || *p == '#' || *p == ':')
             fputc('\\', f);
         if (*p == '$')
             fputc('$', f);
@@ -424,6 +484,17 @@ int cmd_bake(int argc, char **argv)
         if (bad_out)
             return bad_out;
     }
+    if (depfile) {
+        /* The names a depfile would hold, as far as they are known before the import. */
+        const char *names[] = {cli_is_builtin(mesh_arg) ? NULL : mesh_arg, length_map, density_map,
+                               d.color_image};
+        int bad_name = depfile_check(out, 1);
+        for (size_t i = 0; !bad_name && i < sizeof names / sizeof names[0]; i++)
+            if (names[i])
+                bad_name = depfile_check(names[i], 0);
+        if (bad_name)
+            return bad_name;
+    }
     uint8_t *lmap = NULL, *dmap = NULL;
     if (length_map && load_map(length_map, &lmap, &d.hair.length_map_w, &d.hair.length_map_h))
         return EXIT_UNREADABLE;
@@ -448,6 +519,11 @@ int cmd_bake(int argc, char **argv)
     /* The files the mesh referenced (materials, textures, buffers) are inputs too. */
     if (mesh->file_count && (rc = cli_check_outputs("furbake bake", outs, nouts,
                                                     (const char *const *)mesh->files, mesh->file_count)))
+        goto done;
+    /* ... and the names of those files, before the bake writes anything. */
+    for (uint32_t i = 0; depfile && !rc && i < mesh->file_count; i++)
+        rc = depfile_check(mesh->files[i], 0);
+    if (rc)
         goto done;
     cli_progress prog;
     left_item items[5];
