@@ -1,8 +1,8 @@
 # formats/: the .fur container — spec (FORMAT.md), reader and writer. C on libc and POSIX:
 # threads (large files are checked on two threads), open/fstat/ftruncate/fsync/rename for
-# the atomic writer, and on Linux madvise for huge pages under whole-file buffers (a hint);
+# the atomic output files (O_TMPFILE, linkat, flock; src/fur_outfile.c), and on Linux madvise for huge pages under whole-file buffers (a hint);
 # xxHash comes in as Debian's header, compiled inline (no library to link).
-add_library(formats STATIC src/fur_read.c src/fur_write.c src/fur_inspect.c src/checksum.c)
+add_library(formats STATIC src/fur_read.c src/fur_write.c src/fur_outfile.c src/fur_inspect.c src/checksum.c)
 add_library(furbake::formats ALIAS formats)
 set_target_properties(formats PROPERTIES OUTPUT_NAME furbake_formats EXPORT_NAME formats)
 furbake_target(formats)

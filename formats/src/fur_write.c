@@ -1,168 +1,35 @@
-/* fur_write.c — the .fur writer: streamed into a temporary file, renamed when whole.
+/* fur_write.c — the .fur writer: streamed into an atomic output file (fur_outfile.c).
  *
  * Chunks go straight to the temporary file (no copy of the asset in memory);
- * the header and table are written last into room reserved at the start, so a
- * crash at any point leaves at most a stray temporary file, never a partial
- * .fur under the target name, and the previous file stays until the rename.
+ * the header and table are written last into room reserved at the start. The
+ * file is renamed over the target only when whole (fur.h, "Output files").
  */
 #define _POSIX_C_SOURCE 200809L
 #include "fur/fur.h"
 #include "fur_internal.h"
 
-#include <dirent.h>
 #include <errno.h>
-#include <fcntl.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 /* Room reserved for the table: a writer takes at most this many chunks. */
 #define FUR_WRITER_MAX_CHUNKS 64u
 
 struct fur_writer {
-    char *path, *tmp;
-    int fd;
-    int slot; /* in the temporary-file table, or -1 */
-    uint64_t pos;          /* where the next byte goes */
+    fur_outfile *file; /* the atomic output file (fur_outfile.c) */
+    const char *path;
+    uint64_t pos;      /* where the next byte goes */
     uint32_t count;
     fur_chunk_info chunks[FUR_WRITER_MAX_CHUNKS];
     int chunk_open;
     fur_hasher hash;
 };
 
-/* --- temporary files: removed on catchable signals, stale ones on the next write ---
- *
- * Every open writer's temporary path sits in a fixed table (no allocation), so
- * a signal handler can unlink them with async-signal-safe calls only. A slot
- * is claimed by compare-and-swap (0 free, 1 being filled, 2 live). */
-#define TEMP_SLOTS 16
-#define TEMP_PATH_MAX 4096
-static volatile sig_atomic_t temp_state[TEMP_SLOTS];
-static char temp_path[TEMP_SLOTS][TEMP_PATH_MAX];
-static int temp_register(const char *path);
-static void temp_unregister(int slot);
-
-int fur_temp_track(const char *path)
-{
-    return temp_register(path);
-}
-
-void fur_temp_untrack(int slot)
-{
-    temp_unregister(slot);
-}
-
-static int temp_register(const char *path)
-{
-    size_t n = strlen(path);
-    if (n >= TEMP_PATH_MAX)
-        return -1;
-    for (int i = 0; i < TEMP_SLOTS; i++)
-        if (__sync_bool_compare_and_swap(&temp_state[i], 0, 1)) {
-            memcpy(temp_path[i], path, n + 1);
-            __sync_synchronize();
-            temp_state[i] = 2;
-            return i;
-        }
-    return -1; /* more open writers than slots: this one is not cleaned on a signal */
-}
-
-static void temp_unregister(int slot)
-{
-    if (slot >= 0 && slot < TEMP_SLOTS)
-        temp_state[slot] = 0;
-}
-
-void fur_writer_remove_temporaries(void)
-{
-    for (int i = 0; i < TEMP_SLOTS; i++)
-        if (temp_state[i] == 2)
-            unlink(temp_path[i]);
-}
-
-static void on_fatal_signal(int sig)
-{
-    int saved = errno;
-    fur_writer_remove_temporaries();
-    errno = saved;
-    /* SA_RESETHAND restored the default action: re-raise to die of the signal. */
-    raise(sig);
-}
-
-void fur_writer_cleanup_on_signals(void)
-{
-    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE};
-    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
-        struct sigaction old;
-        if (sigaction(sigs[i], NULL, &old) != 0 || old.sa_handler != SIG_DFL || (old.sa_flags & SA_SIGINFO))
-            continue; /* the program handles (or ignores) it itself */
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_fatal_signal;
-        sigemptyset(&sa.sa_mask);
-        sa.sa_flags = SA_RESETHAND;
-        sigaction(sigs[i], &sa, NULL);
-    }
-}
-
-/* Removes our stale temporary files for target dir/base: ".BASE.tmp-PID-XXXXXX"
- * whose process no longer lives, or any ".BASE.tmp-..." (older writers had no
- * pid in the name) not written to for a minute. Only regular files of our user. */
-#define FUR_STALE_SECONDS 60
-static void remove_stale(const char *dir, size_t dir_len, const char *base)
-{
-    char dpath[TEMP_PATH_MAX], prefix[TEMP_PATH_MAX], full[TEMP_PATH_MAX];
-    if (dir_len + 2 > sizeof dpath || strlen(base) + 7 > sizeof prefix)
-        return;
-    if (dir_len)
-        memcpy(dpath, dir, dir_len);
-    else
-        dpath[dir_len++] = '.';
-    dpath[dir_len] = 0;
-    int plen = snprintf(prefix, sizeof prefix, ".%s.tmp-", base);
-    DIR *d = opendir(dpath);
-    if (!d)
-        return;
-    const time_t now = time(NULL);
-    struct dirent *e;
-    while ((e = readdir(d))) {
-        if (strncmp(e->d_name, prefix, (size_t)plen) != 0)
-            continue;
-        if (snprintf(full, sizeof full, "%s/%s", dpath, e->d_name) >= (int)sizeof full)
-            continue;
-        struct stat st;
-        if (lstat(full, &st) != 0 || !S_ISREG(st.st_mode) || st.st_uid != geteuid())
-            continue;
-        const char *rest = e->d_name + plen;
-        char *end;
-        long pid = strtol(rest, &end, 10);
-        int dead = end != rest && *end == '-' && pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH;
-        if (dead || now - st.st_mtime > FUR_STALE_SECONDS)
-            unlink(full);
-    }
-    closedir(d);
-}
-
 static fur_result write_at(fur_writer *w, const void *data, uint64_t size, uint64_t at, fur_error *err)
 {
-    const uint8_t *p = data;
-    while (size) {
-        size_t n = size > (1u << 30) ? (1u << 30) : (size_t)size;
-        ssize_t k = pwrite(w->fd, p, n, (off_t)at);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return fur_set_error(err, FUR_ERR_IO, "%s: write failed: %s", w->path,
-                                 k < 0 ? strerror(errno) : "no space");
-        p += k;
-        at += (uint64_t)k;
-        size -= (uint64_t)k;
-    }
-    return FUR_OK;
+    return fur_outfile_pwrite(w->file, data, size, at, err);
 }
 
 fur_result fur_writer_create(const char *path, fur_writer **out, fur_error *err)
@@ -171,29 +38,14 @@ fur_result fur_writer_create(const char *path, fur_writer **out, fur_error *err)
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_create: bad arguments");
     *out = NULL;
     fur_writer *w = calloc(1, sizeof *w);
-    size_t n = strlen(path);
-    if (!w || !(w->path = malloc(n + 1)) || !(w->tmp = malloc(n + 32))) {
-        if (w)
-            free(w->path);
-        free(w);
+    if (!w)
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
-    }
-    memcpy(w->path, path, n + 1);
-    /* The temporary file sits beside the target, so the rename never crosses filesystems. */
-    const char *slash = strrchr(path, '/');
-    size_t dir = slash ? (size_t)(slash - path) + 1 : 0;
-    remove_stale(path, dir > 1 ? dir - 1 : dir, path + dir);
-    snprintf(w->tmp, n + 32, "%.*s.%s.tmp-%ld-XXXXXX", (int)dir, path, path + dir, (long)getpid());
-    w->fd = mkstemp(w->tmp);
-    if (w->fd < 0) {
-        fur_result r = fur_set_error(err, FUR_ERR_IO, "%s: cannot create a temporary file beside it: %s",
-                                     path, strerror(errno));
-        free(w->tmp);
-        free(w->path);
+    fur_result r = fur_outfile_open(path, &w->file, err);
+    if (r != FUR_OK) {
         free(w);
         return r;
     }
-    w->slot = temp_register(w->tmp);
+    w->path = fur_outfile_path(w->file);
     w->pos = fur_align64(FUR_HEADER_SIZE + (uint64_t)FUR_WRITER_MAX_CHUNKS * FUR_TABLE_ENTRY_SIZE);
     *out = w;
     return FUR_OK;
@@ -254,21 +106,12 @@ fur_result fur_writer_add(fur_writer *w, uint32_t type, uint32_t flags, const vo
     return r != FUR_OK ? r : fur_writer_append(w, data, size, err);
 }
 
-static void writer_free(fur_writer *w)
-{
-    temp_unregister(w->slot);
-    free(w->tmp);
-    free(w->path);
-    free(w);
-}
-
 void fur_writer_abort(fur_writer *w)
 {
     if (!w)
         return;
-    close(w->fd);
-    unlink(w->tmp);
-    writer_free(w);
+    fur_outfile_abort(w->file);
+    free(w);
 }
 
 fur_result fur_writer_commit(fur_writer *w, fur_error *err)
@@ -303,28 +146,17 @@ fur_result fur_writer_commit(fur_writer *w, fur_error *err)
 
     /* Padding and the reserved table room read as zeros: ftruncate fills them. */
     fur_result r = FUR_OK;
-    if (ftruncate(w->fd, (off_t)file_size) != 0)
+    if (ftruncate(fur_outfile_fd(w->file), (off_t)file_size) != 0)
         r = fur_set_error(err, FUR_ERR_IO, "%s: cannot size the file: %s", w->path, strerror(errno));
     if (r == FUR_OK)
         r = write_at(w, table, table_size, FUR_HEADER_SIZE, err);
     if (r == FUR_OK)
         r = write_at(w, header, sizeof header, 0, err);
-    if (r == FUR_OK && fsync(w->fd) != 0)
-        r = fur_set_error(err, FUR_ERR_IO, "%s: fsync failed: %s", w->path, strerror(errno));
-    if (close(w->fd) != 0 && r == FUR_OK)
-        r = fur_set_error(err, FUR_ERR_IO, "%s: close failed: %s", w->path, strerror(errno));
-    /* The file is private to its creator from mkstemp (0600): give it the usual mode. */
-    if (r == FUR_OK) {
-        mode_t mask = umask(0);
-        umask(mask);
-        chmod(w->tmp, 0666 & ~mask);
-    }
-    if (r == FUR_OK && rename(w->tmp, w->path) != 0)
-        r = fur_set_error(err, FUR_ERR_IO, "%s: cannot rename the finished file into place: %s", w->path,
-                          strerror(errno));
-    if (r != FUR_OK)
-        unlink(w->tmp);
-    writer_free(w);
+    if (r == FUR_OK)
+        r = fur_outfile_commit(w->file, err);
+    else
+        fur_outfile_abort(w->file);
+    free(w);
     return r;
 }
 

@@ -270,38 +270,38 @@ BRIDGE_API bake_result bake_image_bridge_load_memory(const void *data, size_t si
     }
 }
 
-BRIDGE_API bake_result bake_image_bridge_write_png(const char *path, uint32_t width, uint32_t height,
-                                            const uint8_t *rgba, bake_error *err)
+/* The PNG file's bytes in memory (bake_malloc'd): the library writes them through the
+ * one atomic output file (formats, fur_outfile). */
+BRIDGE_API bake_result bake_image_bridge_encode_png(uint32_t width, uint32_t height, const uint8_t *rgba,
+                                                    uint8_t **png, size_t *png_size, bake_error *err)
 {
-    if (!path || !rgba || width == 0 || height == 0)
+    if (!rgba || !png || !png_size || width == 0 || height == 0)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: bad arguments");
-    std::string tmp;
+    *png = nullptr;
+    *png_size = 0;
     try {
-        std::string p(path);
-        size_t slash = p.find_last_of('/');
-        std::string dir = slash == std::string::npos ? std::string() : p.substr(0, slash + 1);
-        tmp = dir + ".furbake-tmp-" + std::to_string((long)getpid()) + ".png";
+        std::vector<unsigned char> bytes;
+        OIIO::Filesystem::IOVecOutput proxy(bytes);
         auto out = OIIO::ImageOutput::create("png");
         if (!out)
-            return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: no PNG writer", path);
+            return bake_error_set(err, BAKE_ERR_INTERNAL, "no PNG writer");
         OIIO::ImageSpec spec((int)width, (int)height, 4, OIIO::TypeDesc::UINT8);
-        if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgba) ||
-            !out->close()) {
+        if (!out->set_ioproxy(&proxy) || !out->open("memory.png", spec) ||
+            !out->write_image(OIIO::TypeDesc::UINT8, rgba) || !out->close()) {
             std::string msg = out->geterror();
-            std::remove(tmp.c_str());
-            return bake_error_set(err, BAKE_ERR_IO, "%s: cannot write: %s", path, msg.c_str());
+            return bake_error_set(err, BAKE_ERR_INTERNAL, "cannot encode a PNG: %s", msg.c_str());
         }
-        if (std::rename(tmp.c_str(), path) != 0) {
-            std::remove(tmp.c_str());
-            return bake_error_set(err, BAKE_ERR_IO, "%s: cannot write: %s", path,
-                                  std::strerror(errno));
-        }
+        uint8_t *copy = static_cast<uint8_t *>(bake_malloc(bytes.size() ? bytes.size() : 1));
+        if (!copy)
+            return bake_error_set(err, BAKE_ERR_NOMEM, "out of memory");
+        if (!bytes.empty())
+            std::memcpy(copy, bytes.data(), bytes.size());
+        *png = copy;
+        *png_size = bytes.size();
         return BAKE_OK;
     } catch (const std::exception &e) {
-        if (!tmp.empty()) std::remove(tmp.c_str());
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: image writer failed: %s", path, e.what());
+        return bake_error_set(err, BAKE_ERR_INTERNAL, "image writer failed: %s", e.what());
     } catch (...) {
-        if (!tmp.empty()) std::remove(tmp.c_str());
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: image writer failed", path);
+        return bake_error_set(err, BAKE_ERR_INTERNAL, "image writer failed");
     }
 }

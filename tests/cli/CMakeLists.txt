@@ -8,3 +8,7 @@ target_include_directories(test_fur_uv SYSTEM PRIVATE /usr/include/cjson)
 # --depfile read by a real GNU make and a real ninja (both in debian-packages.txt).
 furbake_test(test_depfile SOURCES test_depfile.c LIBS furbake::bake
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_depfile)
+# Outputs of real furbake processes: signals mid-write, a paused writer, write failures (EFBIG).
+furbake_test(test_write_atomic SOURCES test_write_atomic.c LIBS furbake::formats
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_write_atomic)
+set_tests_properties(test_write_atomic PROPERTIES TIMEOUT 120)

@@ -1,6 +1,6 @@
 /* test_formats.c — the .fur container: round trip, every truncation, every bit flip,
  * versions, unknown and missing chunks, layout checks, atomic writes. */
-#define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -8,12 +8,15 @@
 #include <cmocka.h>
 
 #include <dirent.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -414,9 +417,17 @@ static void test_atomic_write(void **state)
     fur_writer *w = NULL;
     assert_int_equal(fur_writer_create(p, &w, NULL), FUR_OK);
     assert_int_equal(fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL), FUR_OK);
+    assert_int_equal(count_temp_files(), 0); /* O_TMPFILE: no name until the commit */
+    fur_writer_abort(w);
+    assert_int_equal(count_temp_files(), 0);
+    /* the named way (filesystems without O_TMPFILE): one locked temporary file, gone on abort */
+    setenv("FURBAKE_OUTFILE_NAMED", "1", 1);
+    assert_int_equal(fur_writer_create(p, &w, NULL), FUR_OK);
+    assert_int_equal(fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL), FUR_OK);
     assert_int_equal(count_temp_files(), 1);
     fur_writer_abort(w);
     assert_int_equal(count_temp_files(), 0);
+    unsetenv("FURBAKE_OUTFILE_NAMED");
     size_t n1;
     uint8_t *after = test_slurp(p, &n1);
     assert_int_equal(n0, n1);
@@ -443,42 +454,41 @@ static void test_atomic_write(void **state)
     fur_writer_abort(w);
 }
 
-/* SIGTERM / SIGINT in the middle of a write: the handler removes the temporary
- * file and the process still dies of the signal. */
-static void test_signal_removes_temp(void **state)
+/* A writer killed (SIGKILL, which no handler sees) half way: with O_TMPFILE it
+ * leaves nothing; the named way leaves its file, which the next write to the same
+ * target removes, its lock having died with it. The target is never touched. */
+static void test_killed_writer_leaves_nothing(void **state)
 {
     (void)state;
-    const int sigs[] = {SIGTERM, SIGINT};
-    for (int i = 0; i < 2; i++) {
+    for (int named = 0; named < 2; named++) {
         assert_int_equal(count_temp_files(), 0);
         pid_t pid = fork();
         assert_true(pid >= 0);
         if (pid == 0) {
-            fur_writer_cleanup_on_signals();
+            if (named)
+                setenv("FURBAKE_OUTFILE_NAMED", "1", 1);
             fur_sample s;
             fur_sample_init(&s);
             fur_writer *w = NULL;
             if (fur_writer_create(path_in("sig.fur"), &w, NULL) != FUR_OK ||
                 fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL) != FUR_OK)
                 _exit(10);
-            /* a program's own temporary file, tracked in the same table */
-            FILE *t = fopen(path_in("text.json.tmp-1"), "w");
-            if (!t || fur_temp_track(path_in("text.json.tmp-1")) < 0)
-                _exit(13);
-            fclose(t);
-            if (count_temp_files() != 2)
-                _exit(11);
-            raise(sigs[i]);
-            _exit(12); /* not reached: the signal's default action ends the process */
+            raise(SIGKILL);
+            _exit(12);
         }
         int st = 0;
         assert_int_equal(waitpid(pid, &st, 0), pid);
         assert_true(WIFSIGNALED(st));
-        assert_int_equal(WTERMSIG(st), sigs[i]);
+        assert_int_equal(WTERMSIG(st), SIGKILL);
+        assert_int_equal(count_temp_files(), named);
+        struct stat sb;
+        assert_int_not_equal(stat(path_in("sig.fur"), &sb), 0);
+        fur_sample s;
+        fur_sample_init(&s);
+        assert_int_equal(fur_sample_write(&s, path_in("sig.fur"), 0, NULL, NULL), FUR_OK);
         assert_int_equal(count_temp_files(), 0);
+        unlink(path_in("sig.fur"));
     }
-    struct stat sb;
-    assert_int_not_equal(stat(path_in("sig.fur"), &sb), 0);
 }
 
 static void touch_temp(const char *name, time_t age)
@@ -490,32 +500,173 @@ static void touch_temp(const char *name, time_t age)
     assert_int_equal(utimensat(AT_FDCWD, path_in(name), ts, 0), 0);
 }
 
-/* What SIGKILL leaves is removed by the next write to the same target: temp
- * files of a dead process, or a minute old; a live writer's fresh file and
- * other targets' files stay. */
+/* What a killed writer leaves is removed by the next write to the same target:
+ * every ".NAME.tmp-*" nobody holds a lock on, whatever its age or the pid in its
+ * name. One a live writer holds locked stays, even an hour old and named after a
+ * pid that does not exist here (a writer in another PID namespace); so do other
+ * targets' files, and a FIFO of such a name does not block the sweep. */
 static void test_stale_temps_removed(void **state)
 {
     (void)state;
-    char live[64], live_old[64];
-    snprintf(live, sizeof live, ".st.fur.tmp-%ld-AAAAAA", (long)getppid());
-    snprintf(live_old, sizeof live_old, ".st.fur.tmp-%ld-BBBBBB", (long)getppid());
-    touch_temp(".st.fur.tmp-2147483646-CCCCCC", 0); /* no such process */
-    touch_temp(live, 0);
-    touch_temp(live_old, 120);
-    touch_temp(".st.fur.tmp-DDDDDD", 120);            /* an old writer's name, old */
-    touch_temp(".other.fur.tmp-2147483646-EEEEEE", 0); /* another target's */
+    touch_temp(".st.fur.tmp-2147483646-CCCCCC", 0); /* an older version's name, fresh */
+    touch_temp(".st.fur.tmp-DDDDDD", 0);            /* fresh, unlocked: a SIGKILLed writer's */
+    touch_temp(".st.fur.tmp-2147483645-LIVE00", 3600);
+    touch_temp(".other.fur.tmp-EEEEEE", 0); /* another target's */
+    assert_int_equal(mkfifo(path_in(".st.fur.tmp-FIFO00"), 0600), 0);
+    int held = open(path_in(".st.fur.tmp-2147483645-LIVE00"), O_RDWR);
+    assert_true(held >= 0);
+    assert_int_equal(flock(held, LOCK_EX), 0);
     fur_sample s;
     fur_sample_init(&s);
     assert_int_equal(fur_sample_write(&s, path_in("st.fur"), 0, NULL, NULL), FUR_OK);
     struct stat sb;
     assert_int_not_equal(stat(path_in(".st.fur.tmp-2147483646-CCCCCC"), &sb), 0);
-    assert_int_not_equal(stat(path_in(live_old), &sb), 0);
     assert_int_not_equal(stat(path_in(".st.fur.tmp-DDDDDD"), &sb), 0);
-    assert_int_equal(stat(path_in(live), &sb), 0);
-    assert_int_equal(stat(path_in(".other.fur.tmp-2147483646-EEEEEE"), &sb), 0);
-    unlink(path_in(live));
-    unlink(path_in(".other.fur.tmp-2147483646-EEEEEE"));
+    assert_int_equal(stat(path_in(".st.fur.tmp-2147483645-LIVE00"), &sb), 0);
+    assert_int_equal(stat(path_in(".other.fur.tmp-EEEEEE"), &sb), 0);
+    assert_int_equal(lstat(path_in(".st.fur.tmp-FIFO00"), &sb), 0);
+    /* the lock gone, the next write takes it */
+    close(held);
+    assert_int_equal(fur_sample_write(&s, path_in("st.fur"), 0, NULL, NULL), FUR_OK);
+    assert_int_not_equal(stat(path_in(".st.fur.tmp-2147483645-LIVE00"), &sb), 0);
+    unlink(path_in(".other.fur.tmp-EEEEEE"));
+    unlink(path_in(".st.fur.tmp-FIFO00"));
     assert_int_equal(count_temp_files(), 0);
+}
+
+/* Two writers of one target, the first paused (SIGSTOP) with its named temporary
+ * file aged far past any "stale after a minute" rule: the second writes the
+ * target, and the first, continued, still finishes its own write. */
+static void test_paused_writer_keeps_its_file(void **state)
+{
+    (void)state;
+    int ready[2];
+    assert_int_equal(pipe(ready), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        setenv("FURBAKE_OUTFILE_NAMED", "1", 1);
+        fur_sample s;
+        fur_sample_init(&s);
+        fur_writer *w = NULL;
+        fur_error err = {0};
+        if (fur_writer_create(path_in("two.fur"), &w, NULL) != FUR_OK ||
+            fur_writer_add(w, FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &s.params, sizeof s.params, NULL) != FUR_OK)
+            _exit(10);
+        if (write(ready[1], "r", 1) != 1)
+            _exit(11);
+        raise(SIGSTOP);
+        _exit(fur_writer_commit(w, &err) == FUR_OK ? 0 : 13);
+    }
+    close(ready[1]);
+    char c;
+    assert_int_equal(read(ready[0], &c, 1), 1);
+    close(ready[0]);
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, WUNTRACED), pid);
+    assert_true(WIFSTOPPED(st));
+    /* its file, an hour old */
+    DIR *d = opendir(work);
+    char name[512] = "";
+    for (struct dirent *e; (e = readdir(d));)
+        if (strncmp(e->d_name, ".two.fur.tmp-", 13) == 0)
+            snprintf(name, sizeof name, "%s", e->d_name);
+    closedir(d);
+    assert_true(name[0] != 0);
+    struct timespec ts[2] = {{time(NULL) - 3600, 0}, {time(NULL) - 3600, 0}};
+    assert_int_equal(utimensat(AT_FDCWD, path_in(name), ts, 0), 0);
+    fur_sample s;
+    fur_sample_init(&s);
+    int kept = 1;
+    for (int named = 0; named < 2; named++) {
+        if (named)
+            setenv("FURBAKE_OUTFILE_NAMED", "1", 1);
+        assert_int_equal(fur_sample_write(&s, path_in("two.fur"), 0, NULL, NULL), FUR_OK);
+        struct stat sb;
+        kept = kept && stat(path_in(name), &sb) == 0;
+    }
+    unsetenv("FURBAKE_OUTFILE_NAMED");
+    kill(pid, SIGCONT); /* before any assertion: a failed one must not leave it stopped */
+    assert_true(kept);
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 0);
+    assert_int_equal(count_temp_files(), 0);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    assert_int_not_equal(fur_open_file(path_in("two.fur"), &a, &err), FUR_ERR_IO); /* the child's, whole */
+    fur_close(a);
+    unlink(path_in("two.fur"));
+}
+
+/* Output files: all new bytes or all old ones; a write that fails (here past a
+ * file size limit, EFBIG) fails the commit with the target's name and leaves the
+ * old file; an existing FIFO as target is replaced without being opened. */
+static void test_outfile(void **state)
+{
+    (void)state;
+    const char *p = path_in("out.txt");
+    assert_int_equal(fur_outfile_write_all(p, "old\n", 4, NULL), FUR_OK);
+    fur_outfile *o = NULL;
+    assert_int_equal(fur_outfile_open(p, &o, NULL), FUR_OK);
+    FILE *f = fur_outfile_stream(o);
+    assert_non_null(f);
+    for (int i = 0; i < 1000; i++)
+        fprintf(f, "line %d\n", i);
+    size_t n = 0;
+    uint8_t *d = test_slurp(p, &n);
+    assert_int_equal(n, 4); /* not yet */
+    free(d);
+    assert_int_equal(fur_outfile_commit(o, NULL), FUR_OK);
+    d = test_slurp(p, &n);
+    assert_int_equal(n, 10 * 7 + 90 * 8 + 900 * 9); /* "line 0\n" .. "line 999\n" */
+    free(d);
+    struct stat sb;
+    assert_int_equal(stat(p, &sb), 0);
+    mode_t mask = umask(0);
+    umask(mask);
+    assert_int_equal(sb.st_mode & 0777, 0666 & ~mask);
+    assert_int_equal(count_temp_files(), 0);
+    /* past a 64 KiB size limit, both ways of making the file */
+    for (int named = 0; named < 2; named++) {
+        pid_t pid = fork();
+        assert_true(pid >= 0);
+        if (pid == 0) {
+            if (named)
+                setenv("FURBAKE_OUTFILE_NAMED", "1", 1);
+            struct rlimit rl = {65536, 65536};
+            signal(SIGXFSZ, SIG_IGN);
+            if (setrlimit(RLIMIT_FSIZE, &rl) != 0)
+                _exit(10);
+            static uint8_t big[100000];
+            fur_error err = {0};
+            if (fur_outfile_write_all(p, big, sizeof big, &err) != FUR_ERR_IO)
+                _exit(11);
+            if (!strstr(err.message, p) || !strstr(err.message, strerror(EFBIG)))
+                _exit(12);
+            /* through a stream: the failure shows at the commit */
+            if (fur_outfile_open(p, &o, NULL) != FUR_OK || !(f = fur_outfile_stream(o)))
+                _exit(13);
+            fwrite(big, 1, sizeof big, f);
+            if (fur_outfile_commit(o, &err) != FUR_ERR_IO || !strstr(err.message, p))
+                _exit(14);
+            _exit(0);
+        }
+        int st = 0;
+        assert_int_equal(waitpid(pid, &st, 0), pid);
+        assert_true(WIFEXITED(st));
+        assert_int_equal(WEXITSTATUS(st), 0);
+        d = test_slurp(p, &n);
+        assert_int_equal(n, 8890); /* the old file, whole */
+        free(d);
+        assert_int_equal(count_temp_files(), 0);
+    }
+    /* a FIFO as target: replaced, never opened (an open would block) */
+    const char *fifo = path_in("fifo.txt");
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(fur_outfile_write_all(fifo, "x", 1, NULL), FUR_OK);
+    assert_int_equal(lstat(fifo, &sb), 0);
+    assert_true(S_ISREG(sb.st_mode));
 }
 
 /* A file truncated right after its size was taken (cp over an asset being
@@ -923,8 +1074,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_skin_layout_checks),
         cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),
         cmocka_unit_test(test_atomic_write),     cmocka_unit_test(test_not_a_fur),
-        cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_signal_removes_temp),
-        cmocka_unit_test(test_stale_temps_removed), cmocka_unit_test(test_truncated_while_opening),
+        cmocka_unit_test(test_open_into_buffer), cmocka_unit_test(test_killed_writer_leaves_nothing),
+        cmocka_unit_test(test_stale_temps_removed), cmocka_unit_test(test_paused_writer_keeps_its_file),
+        cmocka_unit_test(test_outfile), cmocka_unit_test(test_truncated_while_opening),
         cmocka_unit_test(test_format_promises), cmocka_unit_test(test_fin_records),
         cmocka_unit_test(test_every_fin_bit_flip_resealed), cmocka_unit_test(test_inspect),
     };

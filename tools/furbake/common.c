@@ -185,27 +185,20 @@ int cli_write_text(const char *path, const char *text, bake_error *err)
         }
         return 0;
     }
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 32);
-    if (!tmp) {
+    size_t n = strlen(text);
+    char *line = malloc(n + 2);
+    if (!line) {
         cli_error(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
         return -1;
     }
-    snprintf(tmp, n + 32, "%s.tmp%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    int slot = f ? fur_temp_track(tmp) : -1; /* removed if a signal ends us meanwhile */
-    int ok = f != NULL;
-    ok = ok && fputs(text, f) >= 0 && fputc('\n', f) >= 0;
-    if (f)
-        ok = (fclose(f) == 0) && ok;
-    ok = ok && rename(tmp, path) == 0;
-    if (!ok) {
-        cli_error(err, BAKE_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-        remove(tmp);
-    }
-    fur_temp_untrack(slot);
-    free(tmp);
-    return ok ? 0 : -1;
+    memcpy(line, text, n);
+    line[n] = '\n';
+    fur_error ferr = {0};
+    int rc = fur_outfile_write_all(path, line, n + 1, &ferr) == FUR_OK ? 0 : -1;
+    if (rc)
+        cli_error(err, BAKE_ERR_IO, "%s", ferr.message);
+    free(line);
+    return rc;
 }
 
 void cli_json_add_string(cJSON *obj, const char *name, const char *s)

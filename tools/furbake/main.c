@@ -30,8 +30,6 @@ int main(int argc, char **argv)
         fputs(usage, stderr);
         return EXIT_USAGE;
     }
-    /* An interrupted bake leaves no temporary asset behind. */
-    fur_writer_cleanup_on_signals();
     const char *cmd = argv[1];
     if (strcmp(cmd, "validate") == 0)
         return cmd_validate(argc - 1, argv + 1);

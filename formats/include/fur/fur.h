@@ -22,6 +22,9 @@
  *   target and renamed over it, so an interrupted write never leaves a partial
  *   .fur and never destroys the previous one. fur_writer_abort() discards.
  *
+ *   Output files.  fur_outfile_*(): that same atomic write for any file (the
+ *   writer uses it; so do every output of furbake and furview).
+ *
  * Nothing here allocates behind your back except the fur_asset / fur_writer
  * objects themselves, freed by fur_close() / fur_writer_commit()/abort().
  * The header compiles as C and as C++.
@@ -31,6 +34,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -267,21 +271,51 @@ fur_result fur_writer_append(fur_writer *w, const void *data, uint64_t size, fur
 fur_result fur_writer_commit(fur_writer *w, fur_error *err);
 void fur_writer_abort(fur_writer *w);
 
-/* The temporary file of every open writer is named ".NAME.tmp-PID-XXXXXX" beside
- * the target. fur_writer_create() first removes stale ones of the same target
- * (of this user): those whose process no longer lives, and any not written to
- * for a minute. fur_writer_cleanup_on_signals() installs handlers for SIGINT,
- * SIGTERM, SIGHUP, SIGQUIT and SIGPIPE (those still at their default action)
- * that remove the open writers' temporary files and then re-raise the signal;
- * fur_writer_remove_temporaries() does that removal and is async-signal-safe,
- * for programs with handlers of their own. SIGKILL cannot be caught: the next
- * write to the same target removes what it leaves. */
-void fur_writer_cleanup_on_signals(void);
-void fur_writer_remove_temporaries(void);
-/* Other temporary files of a program (its own atomic writes) in the same table:
- * track returns a slot (-1 when the table is full), untrack frees it. */
-int fur_temp_track(const char *path);
-void fur_temp_untrack(int slot);
+/* The writer's file is a fur_outfile (below): what is said there holds for it. */
+
+/* --- output files: the one atomic write of every furbake tool ----------------
+ *
+ * fur_outfile_open() makes a temporary file in the target's folder; the bytes go
+ * to it (fur_outfile_write / _pwrite, or fur_outfile_stream's FILE*, or the
+ * descriptor itself); fur_outfile_commit() checks that every write succeeded,
+ * fsyncs, and renames it over the target, then frees; fur_outfile_abort()
+ * discards. The target thus holds its old bytes or all the new ones, never a part
+ * and never an empty file, and any failure (a full disk, EFBIG, a failed fsync,
+ * close or rename) is FUR_ERR_IO with the target's name and strerror. An
+ * existing target is replaced, not written through: a symbolic link is replaced
+ * by the file, a FIFO or device is never opened. The new file's mode is 0666
+ * less the umask.
+ *
+ * Temporary files. Where the folder's filesystem has O_TMPFILE (ext4, xfs, btrfs,
+ * tmpfs) the file has no name until commit: a process ended in any way, SIGKILL
+ * included, leaves nothing. Commit names it ".NAME.tmp-XXXXXX" and renames it
+ * over NAME with every catchable signal blocked (pthread_sigmask) for those two
+ * calls. Elsewhere, or with the environment variable FURBAKE_OUTFILE_NAMED=1 (for
+ * tests), the file is ".NAME.tmp-XXXXXX" from the start, and a signal that ends
+ * the process leaves it. Either way the writer holds flock(LOCK_EX) on it while
+ * it lives, and every fur_outfile_open() first removes the ".NAME.tmp-*" beside
+ * its target (older versions wrote ".NAME.tmp-PID-XXXXXX") that no process holds
+ * locked: a killed writer's, never a live one's, however long that one is paused
+ * or in whatever PID namespace it runs. The library installs no signal handler
+ * and keeps no process-wide state. */
+typedef struct fur_outfile fur_outfile;
+
+fur_result fur_outfile_open(const char *path, fur_outfile **out, fur_error *err);
+/* Sequential writes, or writes at an offset (the file grows as needed). */
+fur_result fur_outfile_write(fur_outfile *f, const void *data, size_t size, fur_error *err);
+fur_result fur_outfile_pwrite(fur_outfile *f, const void *data, uint64_t size, uint64_t at,
+                              fur_error *err);
+/* The descriptor (for ftruncate and the like), and the target's path as given. */
+int fur_outfile_fd(const fur_outfile *f);
+const char *fur_outfile_path(const fur_outfile *f);
+/* A stdio stream onto the file (fprintf); commit flushes it and checks it. Use it
+ * or the calls above, not both. NULL when out of memory. */
+FILE *fur_outfile_stream(fur_outfile *f);
+/* Checks, fsyncs, renames over the target and frees (also on failure). */
+fur_result fur_outfile_commit(fur_outfile *f, fur_error *err);
+void fur_outfile_abort(fur_outfile *f);
+/* open, write, commit: a whole file from memory. */
+fur_result fur_outfile_write_all(const char *path, const void *data, size_t size, fur_error *err);
 
 /* The texture chunk bytes for levels given as pointers (FORMAT.md "Textures"): header,
  * level table, 16-aligned level data. Returns the size; writes only when out is not NULL. */

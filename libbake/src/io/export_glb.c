@@ -11,6 +11,7 @@
 #define _POSIX_C_SOURCE 200809L /* getpid */
 #include "bake/export.h"
 #include "core.h"
+#include "fur/fur.h"
 
 #include <cJSON.h>
 
@@ -217,38 +218,33 @@ static bake_result write_file(const char *path, const char *json, const bin *b, 
     if (total > UINT32_MAX)
         return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: mesh too large for GLB (4 GiB)",
                               path);
-    size_t pl = strlen(path);
-    char *tmp = bake_malloc(pl + 32);
-    if (!tmp)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
-    snprintf(tmp, pl + 32, "%s.tmp-%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    if (!f) {
-        bake_result r =
-            bake_error_set(err, BAKE_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-        bake_free(tmp);
-        return r;
-    }
+    fur_outfile *f = NULL;
+    fur_error ferr = {0};
+    fur_result fr = fur_outfile_open(path, &f, &ferr);
     uint32_t hdr[5] = {0x46546C67u, 2, (uint32_t)total, (uint32_t)jpad, 0x4E4F534Au};
     static const char spaces[4] = {' ', ' ', ' ', ' '};
     static const uint8_t zeros[4] = {0, 0, 0, 0};
     /* GLB is little-endian; so are the machines furbake builds for. */
-    int ok = fwrite(hdr, 4, 5, f) == 5 && fwrite(json, 1, jl, f) == jl &&
-             fwrite(spaces, 1, jpad - jl, f) == jpad - jl;
-    if (ok && b->size) {
+    if (fr == FUR_OK)
+        fr = fur_outfile_write(f, hdr, sizeof hdr, &ferr);
+    if (fr == FUR_OK)
+        fr = fur_outfile_write(f, json, jl, &ferr);
+    if (fr == FUR_OK)
+        fr = fur_outfile_write(f, spaces, jpad - jl, &ferr);
+    if (fr == FUR_OK && b->size) {
         uint32_t ch[2] = {(uint32_t)bpad, 0x004E4942u};
-        ok = fwrite(ch, 4, 2, f) == 2 && fwrite(b->data, 1, b->size, f) == b->size &&
-             fwrite(zeros, 1, bpad - b->size, f) == bpad - b->size;
+        fr = fur_outfile_write(f, ch, sizeof ch, &ferr);
+        if (fr == FUR_OK)
+            fr = fur_outfile_write(f, b->data, b->size, &ferr);
+        if (fr == FUR_OK)
+            fr = fur_outfile_write(f, zeros, bpad - b->size, &ferr);
     }
-    ok = (fclose(f) == 0) && ok;
-    if (!ok || rename(tmp, path) != 0) {
-        bake_result r =
-            bake_error_set(err, BAKE_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-        remove(tmp);
-        bake_free(tmp);
-        return r;
-    }
-    bake_free(tmp);
+    if (fr == FUR_OK)
+        fr = fur_outfile_commit(f, &ferr); /* fsync, rename; frees */
+    else
+        fur_outfile_abort(f);
+    if (fr != FUR_OK)
+        return bake_error_set(err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s", ferr.message);
     return BAKE_OK;
 }
 

@@ -6,6 +6,7 @@
 #define _GNU_SOURCE
 #include "bake/image.h"
 #include "core.h"
+#include "fur/fur.h"
 
 #include <dlfcn.h>
 #include <limits.h>
@@ -20,12 +21,12 @@
 typedef bake_result (*load_fn)(const char *, uint32_t *, uint32_t *, uint8_t **, bake_error *);
 typedef bake_result (*load_memory_fn)(const void *, size_t, const char *, uint32_t *, uint32_t *,
                                       uint8_t **, bake_error *);
-typedef bake_result (*write_png_fn)(const char *, uint32_t, uint32_t, const uint8_t *, bake_error *);
+typedef bake_result (*encode_png_fn)(uint32_t, uint32_t, const uint8_t *, uint8_t **, size_t *, bake_error *);
 
 static struct {
     load_fn load;
     load_memory_fn load_memory;
-    write_png_fn write_png;
+    encode_png_fn encode_png;
     char why[PATH_MAX + 256]; /* why the module is not there */
 } bridge;
 static pthread_once_t bridge_once = PTHREAD_ONCE_INIT;
@@ -64,18 +65,18 @@ static void bridge_load(void)
     memcpy(&bind_fn, &bind, sizeof bind);
     bind_fn(bake_error_set, bake_malloc);
     void *load = symbol(h, "bake_image_bridge_load"), *load_memory = symbol(h, "bake_image_bridge_load_memory"),
-         *write_png = symbol(h, "bake_image_bridge_write_png");
-    if (!load || !load_memory || !write_png)
+         *encode_png = symbol(h, "bake_image_bridge_encode_png");
+    if (!load || !load_memory || !encode_png)
         return;
     memcpy(&bridge.load, &load, sizeof load); /* object to function pointer: POSIX allows it */
     memcpy(&bridge.load_memory, &load_memory, sizeof load_memory);
-    memcpy(&bridge.write_png, &write_png, sizeof write_png);
+    memcpy(&bridge.encode_png, &encode_png, sizeof encode_png);
 }
 
 static int bridge_ready(const char *what, bake_error *err, bake_result *r)
 {
     pthread_once(&bridge_once, bridge_load);
-    if (bridge.load && bridge.load_memory && bridge.write_png)
+    if (bridge.load && bridge.load_memory && bridge.encode_png)
         return 1;
     *r = bake_error_set(err, BAKE_ERR_INTERNAL, "%s: the image reader cannot be loaded: %s", what, bridge.why);
     return 0;
@@ -97,9 +98,27 @@ bake_result bake_image_load_memory(const void *data, size_t size, const char *na
                : r;
 }
 
+/* Encoded in memory by the module, written by the one atomic output file of every tool
+ * (fur/fur.h, "Output files"): all of a PNG or none, every write checked. */
 bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t height, const uint8_t *rgba,
                                  bake_error *err)
 {
     bake_result r;
-    return bridge_ready(path ? path : "image", err, &r) ? bridge.write_png(path, width, height, rgba, err) : r;
+    if (!path || !*path)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: no path");
+    if (!bridge_ready(path, err, &r))
+        return r;
+    uint8_t *png = NULL;
+    size_t size = 0;
+    r = bridge.encode_png(width, height, rgba, &png, &size, err);
+    if (r != BAKE_OK) {
+        char why[sizeof err->message];
+        snprintf(why, sizeof why, "%s", err ? err->message : "");
+        return bake_error_set(err, r, "%s: %s", path, why);
+    }
+    fur_error ferr = {0};
+    if (fur_outfile_write_all(path, png, size, &ferr) != FUR_OK)
+        r = bake_error_set(err, ferr.code == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s", ferr.message);
+    bake_free(png);
+    return r;
 }
