@@ -1,3 +1,4 @@
+add_subdirectory(common)
 add_subdirectory(furbake)
 add_subdirectory(furview)
 add_subdirectory(bench)

@@ -12,3 +12,6 @@ furbake_test(test_depfile SOURCES test_depfile.c LIBS furbake::bake
 furbake_test(test_write_atomic SOURCES test_write_atomic.c LIBS furbake::formats
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_write_atomic)
 set_tests_properties(test_write_atomic PROPERTIES TIMEOUT 120)
+# Outputs never destroy inputs (validate --overlay over a whole run); failed writes exit 3.
+furbake_test(test_outputs SOURCES test_outputs.c LIBS furbake::bake
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_outputs)

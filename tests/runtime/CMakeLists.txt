@@ -17,6 +17,10 @@ furbake_test(test_furview SOURCES test_furview.c LIBS PkgConfig::STB_T
              ARGS $<TARGET_FILE:furview> $<TARGET_FILE:furbake>
                   ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview ${FURBAKE_DATA_DIR})
 
+# furview's outputs: never the asset or a FIFO (exit 2), failed writes exit 3 (RLIMIT_FSIZE).
+furbake_test(test_furview_outputs SOURCES test_furview_outputs.c
+             ARGS $<TARGET_FILE:furview> $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview_outputs)
+
 # GPU skinning on the shared Fox (skips without ../shared/data).
 furbake_test(test_skin SOURCES test_skin.c ${furview_dir}/offscreen.c
              LIBS furbake::runtime furbake::formats PkgConfig::EGL_T PkgConfig::STB_T

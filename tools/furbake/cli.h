@@ -2,6 +2,7 @@
 #ifndef FURBAKE_CLI_H
 #define FURBAKE_CLI_H
 
+#include "outputs.h"
 #include "bake/bake.h"
 
 #include <cJSON.h>
@@ -76,17 +77,7 @@ int cli_write_json(const char *path, const cJSON *root, bake_error *err);
 /* s for a terminal: control characters and bytes that are not UTF-8 as \xNN. */
 void cli_print_safe(FILE *f, const char *s);
 
-/* An output file and the option that named it, for cli_check_outputs. */
-typedef struct cli_output {
-    const char *option; /* "-o", "--json", ... */
-    const char *path;   /* NULL: not given */
-    int may_be_stdout;  /* "-" means standard output */
-} cli_output;
-/* Refuses (message on stderr, returns EXIT_USAGE) an output that is empty,
- * names an existing non-regular file, names one of the inputs (device and
- * inode, or normalised path) or another output; 0 when all are fine. */
-int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, const char *const *inputs,
-                      size_t nin);
+/* Outputs: tool_check_outputs (tools/common/outputs.h), shared with furview. */
 
 int cmd_validate(int argc, char **argv);
 int cmd_bake(int argc, char **argv);

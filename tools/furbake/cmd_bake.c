@@ -457,7 +457,7 @@ int cmd_bake(int argc, char **argv)
     static const char *const map_names[4] = {"hair-height.png", "hair-distance.png", "base.png", "layout.png"};
     for (int i = 0; i < 4; i++)
         snprintf(maps[i], sizeof maps[i], "%s/%s", d.write_maps_dir ? d.write_maps_dir : ".", map_names[i]);
-    cli_output outs[] = {
+    tool_output outs[] = {
         {"-o", out, 0},
         {"--json", json, 1},
         {"--depfile", depfile, 1},
@@ -479,8 +479,8 @@ int cmd_bake(int argc, char **argv)
         }
     }
     {
-        const char *ins[] = {mesh_arg, length_map, density_map, d.color_image};
-        int bad_out = cli_check_outputs("furbake bake", outs, nouts, ins, 4);
+        const char *ins[] = {cli_is_builtin(mesh_arg) ? NULL : mesh_arg, length_map, density_map, d.color_image};
+        int bad_out = tool_check_outputs("furbake bake", outs, nouts, ins, NULL, 4);
         if (bad_out)
             return bad_out;
     }
@@ -517,8 +517,8 @@ int cmd_bake(int argc, char **argv)
         goto done;
     }
     /* The files the mesh referenced (materials, textures, buffers) are inputs too. */
-    if (mesh->file_count && (rc = cli_check_outputs("furbake bake", outs, nouts,
-                                                    (const char *const *)mesh->files, mesh->file_count)))
+    if (mesh->file_count && (rc = tool_check_outputs("furbake bake", outs, nouts,
+                                                     (const char *const *)mesh->files, NULL, mesh->file_count)))
         goto done;
     /* ... and the names of those files, before the bake writes anything. */
     for (uint32_t i = 0; depfile && !rc && i < mesh->file_count; i++)

@@ -378,6 +378,80 @@ static char *overlay_name(const char *dir, const char *display)
     return p;
 }
 
+/* The outputs of a whole run: --json and each mesh's overlay. */
+typedef struct run_outputs {
+    tool_output *outs;
+    char **names; /* the overlay names of a batch, one per input */
+    size_t count, nnames;
+} run_outputs;
+
+static void free_run_outputs(run_outputs *ro)
+{
+    for (size_t i = 0; ro->names && i < ro->nnames; i++)
+        free(ro->names[i]);
+    free(ro->names);
+    free(ro->outs);
+    memset(ro, 0, sizeof *ro);
+}
+
+/* Each referenced file of every mesh (materials, textures, buffers) against every
+ * output of the run, before any is written: one mesh's overlay must not be another
+ * mesh's texture. The meshes are imported for their file lists only (an import
+ * that fails is reported by the run itself). Returns 0 or an exit status. */
+static int check_referenced_files(const input_list *inputs, const run_outputs *ro)
+{
+    size_t n = 0, cap = 0;
+    char **files = NULL, **notes = NULL;
+    int rc = 0;
+    for (size_t i = 0; i < inputs->count && !rc; i++) {
+        const input *in = &inputs->items[i];
+        if (cli_is_builtin(in->path))
+            continue;
+        bake_mesh *m = NULL;
+        bake_error e = {0};
+        bake_result lr = cli_is_fur_file(in->path) ? cli_load_fur(in->path, &m, &e) : cli_load_mesh(in->path, &m, &e);
+        for (uint32_t k = 0; lr == BAKE_OK && k < m->file_count && !rc; k++) {
+            if (n == cap) {
+                size_t nc = cap ? 2 * cap : 64;
+                char **f = realloc(files, nc * sizeof *f), **t = f ? realloc(notes, nc * sizeof *t) : NULL;
+                if (f)
+                    files = f;
+                if (t)
+                    notes = t;
+                if (!f || !t) {
+                    rc = EXIT_UNREADABLE;
+                    break;
+                }
+                cap = nc;
+            }
+            size_t nl = strlen(in->display) + 32;
+            files[n] = strdup(m->files[k]);
+            notes[n] = malloc(nl);
+            if (!files[n] || !notes[n]) {
+                free(files[n]);
+                free(notes[n]);
+                rc = EXIT_UNREADABLE;
+                break;
+            }
+            snprintf(notes[n], nl, "(a file %s refers to)", in->display);
+            n++;
+        }
+        bake_mesh_free(m);
+    }
+    if (rc)
+        fprintf(stderr, "furbake validate: out of memory\n");
+    else
+        rc = tool_check_outputs("furbake validate", ro->outs, ro->count, (const char *const *)files,
+                                (const char *const *)notes, n);
+    for (size_t i = 0; i < n; i++) {
+        free(files[i]);
+        free(notes[i]);
+    }
+    free(files);
+    free(notes);
+    return rc;
+}
+
 enum { OPT_UV = 256, OPT_SIZE, OPT_JSON, OPT_OVERLAY, OPT_OVERLAY_SIZE, OPT_IGNORE, OPT_SEVERITY,
        OPT_MAX_ISSUES, OPT_TOLERANCE, OPT_OVERLAP, OPT_WELD, OPT_ALLOW_OUTSIDE };
 
@@ -511,19 +585,20 @@ int cmd_validate(int argc, char **argv)
         }
     }
     /* Outputs that would destroy an input or each other: refused before any work. */
+    run_outputs ro = {0};
     {
         size_t nin = inputs.count;
         const char **ins = malloc((nin ? nin : 1) * sizeof *ins);
-        cli_output *outs = malloc((nin + 2) * sizeof *outs);
-        char **names = calloc(nin ? nin : 1, sizeof *names);
-        size_t nouts = 0;
-        int bad_out = !ins || !outs || !names ? EXIT_UNREADABLE : 0;
+        ro.outs = malloc((nin + 2) * sizeof *ro.outs);
+        ro.names = calloc(nin ? nin : 1, sizeof *ro.names);
+        ro.nnames = nin;
+        int bad_out = !ins || !ro.outs || !ro.names ? EXIT_UNREADABLE : 0;
         if (!bad_out) {
             for (size_t i = 0; i < nin; i++)
-                ins[i] = inputs.items[i].path;
-            outs[nouts++] = (cli_output){"--json", json_path, 1};
+                ins[i] = cli_is_builtin(inputs.items[i].path) ? NULL : inputs.items[i].path;
+            ro.outs[ro.count++] = (tool_output){"--json", json_path, 1};
             if (overlay_path && !batch)
-                outs[nouts++] = (cli_output){"--overlay", overlay_path, 0};
+                ro.outs[ro.count++] = (tool_output){"--overlay", overlay_path, 0};
             if (overlay_path && batch) {
                 struct stat st;
                 if (!*overlay_path || (stat(overlay_path, &st) == 0 && !S_ISDIR(st.st_mode))) {
@@ -532,18 +607,18 @@ int cmd_validate(int argc, char **argv)
                     bad_out = EXIT_USAGE;
                 }
                 for (size_t i = 0; i < nin && !bad_out; i++)
-                    if ((names[i] = overlay_name(overlay_path, inputs.items[i].display)))
-                        outs[nouts++] = (cli_output){"--overlay", names[i], 0};
+                    if ((ro.names[i] = overlay_name(overlay_path, inputs.items[i].display)))
+                        ro.outs[ro.count++] = (tool_output){"--overlay", ro.names[i], 0};
             }
         }
         if (!bad_out)
-            bad_out = cli_check_outputs("furbake validate", outs, nouts, ins, nin);
-        for (size_t i = 0; names && i < nin; i++)
-            free(names[i]);
-        free(names);
-        free(outs);
+            bad_out = tool_check_outputs("furbake validate", ro.outs, ro.count, ins, NULL, nin);
+        /* A batch's overlays are written one mesh at a time: every mesh's files are checked first. */
+        if (!bad_out && overlay_path && batch)
+            bad_out = check_referenced_files(&inputs, &ro);
         free(ins);
         if (bad_out) {
+            free_run_outputs(&ro);
             free_inputs(&inputs);
             return bad_out;
         }
@@ -552,11 +627,13 @@ int cmd_validate(int argc, char **argv)
         size_t n = strlen(overlay_path);
         if (n >= 4 && strcmp(overlay_path + n - 4, ".png") == 0) {
             fprintf(stderr, "furbake validate: with several meshes, --overlay names a directory\n");
+            free_run_outputs(&ro);
             return EXIT_USAGE;
         }
         if (mkdir(overlay_path, 0777) != 0 && errno != EEXIST) {
             fprintf(stderr, "furbake validate: %s: cannot create directory: %s\n", overlay_path,
                     strerror(errno));
+            free_run_outputs(&ro);
             return EXIT_UNREADABLE;
         }
     }
@@ -594,11 +671,8 @@ int cmd_validate(int argc, char **argv)
         }
         if (mesh->file_count) {
             /* The files the mesh refers to (materials, textures, buffers) are inputs too. */
-            char *ov = overlay_path ? (batch ? overlay_name(overlay_path, in->display) : strdup(overlay_path)) : NULL;
-            cli_output mo[2] = {{"--json", json_path, 1}, {"--overlay", ov, 0}};
-            int bad_out = cli_check_outputs("furbake validate", mo, 2, (const char *const *)mesh->files,
-                                            mesh->file_count);
-            free(ov);
+            int bad_out = tool_check_outputs("furbake validate", ro.outs, ro.count,
+                                             (const char *const *)mesh->files, NULL, mesh->file_count);
             if (bad_out) {
                 bake_mesh_free(mesh);
                 usage_fault = 1;
@@ -676,6 +750,7 @@ int cmd_validate(int argc, char **argv)
     if (batch && !quiet)
         fprintf(stderr, "%zu mesh%s: %zu passed, %zu failed, %zu unreadable\n", inputs.count,
                 inputs.count == 1 ? "" : "es", passed, failed, unreadable);
+    free_run_outputs(&ro);
     free_inputs(&inputs);
     if (usage_fault)
         return EXIT_USAGE;

@@ -11,6 +11,6 @@ furbake_target(furview)
 target_include_directories(furview SYSTEM PRIVATE ${CGLM_VIEW_INCLUDE_DIRS})
 # --bench prints rows in the format of the benchmarks (tools/bench/bench_util.h, header only)
 target_include_directories(furview PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
-target_link_libraries(furview PRIVATE furbake::runtime furbake::formats
+target_link_libraries(furview PRIVATE tool_common furbake::runtime furbake::formats
                       PkgConfig::GLFW PkgConfig::EGL PkgConfig::STB m)
 install(TARGETS furview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,20 +3,62 @@
 #include "offscreen.h"
 #include "view.h"
 
+#include "fur/fur.h"
+
 #include <stb_image_write.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
+typedef struct png_bytes {
+    uint8_t *data;
+    size_t size, cap;
+    int failed;
+} png_bytes;
+
+static void png_append(void *user, void *data, int size)
+{
+    png_bytes *b = user;
+    if (b->failed || size <= 0)
+        return;
+    if (b->size + (size_t)size > b->cap) {
+        size_t cap = b->cap ? b->cap : 65536;
+        while (cap < b->size + (size_t)size)
+            cap *= 2;
+        uint8_t *d = realloc(b->data, cap);
+        if (!d) {
+            b->failed = 1;
+            return;
+        }
+        b->data = d;
+        b->cap = cap;
+    }
+    memcpy(b->data + b->size, data, (size_t)size);
+    b->size += (size_t)size;
+}
+
+/* Encoded in memory, then written whole through the one atomic output file of the
+ * tools (fur/fur.h, "Output files"): all of a PNG under path or none, every write
+ * checked. 0, or -1 after saying why (naming path). */
 static int write_png(const char *path, const uint8_t *rgba, int w, int h)
 {
     uint8_t *rgb = malloc((size_t)w * (size_t)h * 3);
-    if (!rgb)
-        return -1;
-    for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
-        memcpy(rgb + 3 * i, rgba + 4 * i, 3);
-    int ok = stbi_write_png(path, w, h, 3, rgb, w * 3);
+    png_bytes b = {0};
+    int ok = rgb != NULL;
+    if (ok) {
+        for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+            memcpy(rgb + 3 * i, rgba + 4 * i, 3);
+        ok = stbi_write_png_to_func(png_append, &b, w, h, 3, rgb, w * 3) && !b.failed;
+    }
     free(rgb);
+    fur_error err = {0};
+    if (!ok)
+        fprintf(stderr, "furview: %s: cannot encode the PNG: out of memory\n", path);
+    else if (fur_outfile_write_all(path, b.data, b.size, &err) != FUR_OK) {
+        fprintf(stderr, "furview: %s\n", err.message);
+        ok = 0;
+    }
+    free(b.data);
     return ok ? 0 : -1;
 }
 
@@ -37,6 +79,7 @@ int view_headless(const view_options *opt)
     float *scratch = NULL;
     furrt_motion *motion = NULL;
     FILE *trace = NULL;
+    fur_outfile *trace_file = NULL;
     view_player player;
     memset(&player, 0, sizeof player);
     const view_motion *vm = &opt->motion;
@@ -82,9 +125,11 @@ int view_headless(const view_options *opt)
         if (!scratch)
             goto done;
         if (vm->trace) {
-            trace = fopen(vm->trace, "w");
-            if (!trace) {
-                fprintf(stderr, "furview: cannot write %s\n", vm->trace);
+            fur_error ferr = {0};
+            if (fur_outfile_open(vm->trace, &trace_file, &ferr) != FUR_OK ||
+                !(trace = fur_outfile_stream(trace_file))) {
+                fprintf(stderr, "furview: %s\n", ferr.message[0] ? ferr.message : "out of memory");
+                rc = EXIT_IO;
                 goto done;
             }
             fprintf(trace, "time,angle_deg,angular_velocity_deg_s,mean_disp,max_disp,"
@@ -130,7 +175,7 @@ int view_headless(const view_options *opt)
                 snprintf(path, sizeof path, "%s", opt->out);
             offscreen_read_rgba8(&os, pixels);
             if (write_png(path, pixels, opt->width, opt->height)) {
-                fprintf(stderr, "furview: cannot write %s\n", path);
+                rc = EXIT_IO;
                 goto done;
             }
             if (!opt->quiet)
@@ -140,9 +185,15 @@ int view_headless(const view_options *opt)
     }
     rc = EXIT_OK;
 done:
-    if (trace && fclose(trace) != 0) {
-        fprintf(stderr, "furview: cannot write %s\n", vm->trace);
-        rc = EXIT_FAIL;
+    /* The trace is renamed into place only when the whole run succeeded. */
+    if (trace_file && rc == EXIT_OK) {
+        fur_error ferr = {0};
+        if (fur_outfile_commit(trace_file, &ferr) != FUR_OK) {
+            fprintf(stderr, "furview: %s\n", ferr.message);
+            rc = EXIT_IO;
+        }
+    } else {
+        fur_outfile_abort(trace_file);
     }
     free(scratch);
     free(pixels);

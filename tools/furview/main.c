@@ -2,6 +2,8 @@
 /* main.c — furview: look at a .fur asset in a window, or render it headless to PNG. */
 #include "view.h"
 
+#include "outputs.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -45,7 +47,35 @@ static const char usage[] =
     "             F fins, S shells, B base mesh, R reset, Esc quit;\n"
     "             T turn (accelerate / brake), G gravity, W wind, M motion;\n"
     "             C / shift+C next / previous clip, P pause the clip\n"
-    "exit status: 0 success, 1 failure, 2 usage error, 3 the asset cannot be loaded\n";
+    "outputs (--out, each --out-dir frame, --trace) are written whole or not at all, and\n"
+    "must not be the asset (also through a link), each other, or a FIFO or device: such\n"
+    "outputs are refused before any work\n"
+    "exit status: 0 success, 1 failure, 2 usage error (outputs refused), 3 the asset cannot\n"
+    "             be loaded or an output cannot be written\n";
+
+/* The outputs never destroy the asset, each other or what is not a regular file (a
+ * FIFO would block the write): --out, --trace, and each frame --out-dir will write,
+ * checked before any work by the rule furbake's outputs follow (tools/common). */
+static int check_outputs(const view_options *o)
+{
+    const char *const ins[] = {o->asset};
+    tool_output outs[2] = {{"--trace", o->motion.trace, 0}, {"--out", o->out, 0}};
+    int rc = tool_check_outputs("furview", outs, 2, ins, NULL, 1);
+    if (rc || !o->out_dir)
+        return rc;
+    size_t n = strlen(o->out_dir) + 32;
+    char *frame = malloc(n);
+    if (!frame)
+        return TOOL_EXIT_IO;
+    /* one frame at a time against the trace and the asset (frame names differ by construction) */
+    for (int f = 0; f < o->frames && !rc; f++) {
+        snprintf(frame, n, "%s/frame_%04d.png", o->out_dir, f);
+        outs[1] = (tool_output){"--out-dir", frame, 0};
+        rc = tool_check_outputs("furview", outs, 2, ins, NULL, 1);
+    }
+    free(frame);
+    return rc;
+}
 
 static int parse_float(const char *s, float *out)
 {
@@ -308,6 +338,9 @@ int main(int argc, char **argv)
             fprintf(stderr, "furview: --headless needs --out FRAME.png or --out-dir DIR\n");
             return EXIT_USAGE;
         }
+        int bad = check_outputs(&o);
+        if (bad)
+            return bad;
         /* A turntable by default for a still sequence; with motion the script turns it. */
         if (isnan(o.spin))
             o.spin = o.out_dir && o.frames > 1 && !o.motion.enabled ? 360.0f / (float)o.frames

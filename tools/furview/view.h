@@ -7,7 +7,8 @@
 
 #include <stdio.h>
 
-enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_ASSET = 3 };
+/* 3: the asset cannot be read, or an output cannot be written (the furbake tools' rule). */
+enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_ASSET = 3, EXIT_IO = 3 };
 
 typedef struct view_camera {
     float yaw, pitch;  /* degrees: orbit around the target */

@@ -1,4 +1,5 @@
-/* outputs.c — outputs that would destroy an input or each other, refused before any work.
+/* outputs.c — outputs that would destroy an input or each other, refused before any work:
+ * the one check of furbake and furview (libc only).
  *
  * Existing files are compared by device and inode (so "a.obj", "./a.obj", a hard
  * link or a symbolic link to it are one file); files not there yet by their
@@ -6,7 +7,9 @@
  * output that exists must be a regular file: the writers rename a finished
  * temporary file over the target, which would replace a device node or a FIFO. */
 #define _DEFAULT_SOURCE
-#include "cli.h"
+#include "outputs.h"
+
+#include <stdio.h>
 
 #include <errno.h>
 #include <limits.h>
@@ -99,8 +102,8 @@ static int same(const file_key *a, const file_key *b)
     return a->norm && b->norm && strcmp(a->norm, b->norm) == 0;
 }
 
-int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, const char *const *inputs,
-                      size_t nin)
+int tool_check_outputs(const char *cmd, const tool_output *outs, size_t nout, const char *const *inputs,
+                       const char *const *notes, size_t nin)
 {
     int rc = 0;
     file_key *ok = calloc(nout ? nout : 1, sizeof *ok), *ik = calloc(nin ? nin : 1, sizeof *ik);
@@ -108,20 +111,20 @@ int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, cons
         free(ok);
         free(ik);
         fprintf(stderr, "%s: out of memory\n", cmd);
-        return EXIT_UNREADABLE;
+        return TOOL_EXIT_IO;
     }
     for (size_t j = 0; j < nin; j++)
-        if (inputs[j] && !cli_is_builtin(inputs[j])) {
+        if (inputs[j]) {
             struct stat ist;
             key_of(inputs[j], &ik[j], &ist);
         }
     for (size_t i = 0; i < nout && !rc; i++) {
-        const cli_output *o = &outs[i];
+        const tool_output *o = &outs[i];
         if (!o->path)
             continue;
         if (!*o->path) {
             fprintf(stderr, "%s: %s: empty file name\n", cmd, o->option);
-            rc = EXIT_USAGE;
+            rc = TOOL_EXIT_USAGE;
             break;
         }
         if (o->may_be_stdout && strcmp(o->path, "-") == 0)
@@ -131,23 +134,23 @@ int cli_check_outputs(const char *cmd, const cli_output *outs, size_t nout, cons
         if (ok[i].exists && !S_ISREG(st.st_mode)) {
             fprintf(stderr, "%s: %s %s: %s, not a regular file: refusing to replace it\n", cmd, o->option,
                     o->path, S_ISDIR(st.st_mode) ? "a directory" : "exists");
-            rc = EXIT_USAGE;
+            rc = TOOL_EXIT_USAGE;
             break;
         }
         for (size_t j = 0; j < nin && !rc; j++) {
-            if (!inputs[j] || cli_is_builtin(inputs[j]))
+            if (!inputs[j])
                 continue;
             if (same(&ok[i], &ik[j])) {
-                fprintf(stderr, "%s: %s %s is the input %s: refusing to overwrite it\n", cmd, o->option,
-                        o->path, inputs[j]);
-                rc = EXIT_USAGE;
+                fprintf(stderr, "%s: %s %s is the input %s%s%s: refusing to overwrite it\n", cmd, o->option,
+                        o->path, inputs[j], notes && notes[j] ? " " : "", notes && notes[j] ? notes[j] : "");
+                rc = TOOL_EXIT_USAGE;
             }
         }
         for (size_t j = 0; j < i && !rc; j++)
             if (outs[j].path && (ok[j].exists || ok[j].norm) && same(&ok[i], &ok[j])) {
                 fprintf(stderr, "%s: %s %s and %s %s name the same file\n", cmd, outs[j].option, outs[j].path,
                         o->option, o->path);
-                rc = EXIT_USAGE;
+                rc = TOOL_EXIT_USAGE;
             }
     }
     for (size_t i = 0; i < nout; i++)
