@@ -69,15 +69,15 @@ static char *dir_of(const char *path)
     return d;
 }
 
-/* Six random name characters from the clock, the pid and a counter (mkstemp's alphabet). */
-static void random_suffix(char out[7])
+/* Six name characters (mkstemp's alphabet) from the clock, the pid, the object's address
+ * and the try: a name taken is tried again (O_EXCL, linkat's EEXIST), so no state is kept. */
+static void random_suffix(const fur_outfile *o, int tries, char out[7])
 {
     static const char abc[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
-    static unsigned counter;
     struct timespec ts;
     clock_gettime(CLOCK_REALTIME, &ts);
     uint64_t x = (uint64_t)ts.tv_nsec * 0x9E3779B97F4A7C15ull ^ (uint64_t)ts.tv_sec ^
-                 ((uint64_t)getpid() << 32) ^ (uint64_t)__atomic_add_fetch(&counter, 1, __ATOMIC_RELAXED) * 0xBF58476D1CE4E5B9ull;
+                 ((uint64_t)getpid() << 32) ^ (uint64_t)(uintptr_t)o * 0xBF58476D1CE4E5B9ull ^ (uint64_t)tries;
     for (int i = 0; i < 6; i++) {
         x ^= x >> 29;
         x *= 0x94D049BB133111EBull;
@@ -163,7 +163,7 @@ static int open_named(fur_outfile *o)
 {
     for (int tries = 0; tries < 100; tries++) {
         char suffix[7];
-        random_suffix(suffix);
+        random_suffix(o, tries, suffix);
         if (set_tmp_name(o, suffix))
             return -1;
         int fd = openat(o->dirfd, o->tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
@@ -289,7 +289,7 @@ static int link_unnamed(fur_outfile *o)
     snprintf(proc, sizeof proc, "/proc/self/fd/%d", o->fd);
     for (int tries = 0; tries < 100; tries++) {
         char suffix[7];
-        random_suffix(suffix);
+        random_suffix(o, tries, suffix);
         if (set_tmp_name(o, suffix))
             return -1;
         if (linkat(o->fd, "", o->dirfd, o->tmp, AT_EMPTY_PATH) == 0)
