@@ -45,6 +45,8 @@ static pid_t start(char *const argv[], spawn_opts o)
             _exit(126);
         dup2(fd, 1);
         dup2(fd, 2);
+        struct rlimit no_core = {0, 0}; /* SIGQUIT dumps core by default */
+        setrlimit(RLIMIT_CORE, &no_core);
         if (o.named)
             setenv("FURBAKE_OUTFILE_NAMED", "1", 1);
         if (o.fsize > 0) {
