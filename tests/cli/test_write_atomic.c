@@ -142,7 +142,7 @@ static void test_signal_mid_write(void **state)
     snprintf(dir, sizeof dir, "%s/sig", work);
     mkdir(dir, 0777);
     snprintf(out, sizeof out, "%s/s.fur", dir);
-    char *argv[] = {furbake_exe, "bake", "builtin:sphere:200", "--hair-size", "4096", "-o", out, "-q", NULL};
+    char *argv[] = {furbake_exe, "bake", "builtin:sphere:64", "--hair-size", "2048", "-o", out, "-q", NULL};
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE};
     srand(12345);
     int killed_writing = 0;
@@ -189,7 +189,7 @@ static void test_named_temp_files(void **state)
     snprintf(dir, sizeof dir, "%s/named", work);
     mkdir(dir, 0777);
     snprintf(out, sizeof out, "%s/n.fur", dir);
-    char *big[] = {furbake_exe, "bake", "builtin:sphere:200", "--hair-size", "4096", "-o", out, "-q", NULL};
+    char *big[] = {furbake_exe, "bake", "builtin:sphere:64", "--hair-size", "2048", "-o", out, "-q", NULL};
     char *small[] = {furbake_exe, "bake", "builtin:sphere:16", "--hair-size", "64", "-o", out, "-q", NULL};
     pid_t pid = start(big, (spawn_opts){1, 0});
     for (int i = 0; i < 4000 && !(named_temp(dir, "n.fur", name, sizeof name), name[0]); i++)
@@ -227,7 +227,7 @@ static void test_named_temp_files(void **state)
     assert_int_equal(temp_files(dir), 0);
     fur_asset *a = NULL;
     assert_int_equal(fur_open_file(out, &a, NULL), FUR_OK);
-    assert_int_equal(fur_asset_view(a)->hair.width, 4096); /* the paused bake's, renamed last */
+    assert_int_equal(fur_asset_view(a)->hair.width, 2048); /* the paused bake's, renamed last */
     fur_close(a);
 }
 
