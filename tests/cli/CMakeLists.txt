@@ -9,3 +9,13 @@ target_include_directories(test_fur_uv SYSTEM PRIVATE /usr/include/cjson)
 furbake_test(test_reports SOURCES test_reports.c LIBS cjson xxhash
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_reports)
 target_include_directories(test_reports SYSTEM PRIVATE /usr/include/cjson)
+# --depfile read by a real GNU make and a real ninja (both in debian-packages.txt).
+furbake_test(test_depfile SOURCES test_depfile.c LIBS furbake::bake
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_depfile)
+# Outputs of real furbake processes: signals mid-write, a paused writer, write failures (EFBIG).
+furbake_test(test_write_atomic SOURCES test_write_atomic.c LIBS furbake::formats
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_write_atomic)
+set_tests_properties(test_write_atomic PROPERTIES TIMEOUT 120)
+# Outputs never destroy inputs (validate --overlay over a whole run); failed writes exit 3.
+furbake_test(test_outputs SOURCES test_outputs.c LIBS furbake::bake
+             ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_outputs)
