@@ -9,12 +9,14 @@
 #define _DEFAULT_SOURCE
 #include "fur/fur.h"
 #include "fur_internal.h"
+#include "fur_vertex.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -353,8 +355,6 @@ static int meta_valid(const uint8_t *d, uint64_t n)
     return j.p == j.end;
 }
 
-static int finite_nonneg(float x) { return isfinite(x) && x >= 0.0f; }
-
 /* A fuzzing build ignores checksum mismatches so mutated inputs reach the layout
  * checks behind them (the fuzzer cannot forge XXH64); never in a real build. */
 #ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
@@ -375,11 +375,12 @@ typedef struct scan_counts {
 typedef struct chunk_check {
     int io_error;  /* reading from the file failed (-1) or found it shorter (1) */
     int checksum_ok;
-    int scanned;   /* the index scan ran over the whole chunk */
-    int scan_ok;   /* ... and found every index in range */
+    int scanned;   /* the scan ran over the whole chunk */
+    int scan_ok;   /* ... and found every index in range, every vertex record right */
+    float lo[3], hi[3]; /* VPOS: the positions' min and max */
 } chunk_check;
 
-enum { SCAN_NONE = 0, SCAN_TIDX, SCAN_WELD, SCAN_EDGE, SCAN_FINS };
+enum { SCAN_NONE = 0, SCAN_TIDX, SCAN_WELD, SCAN_EDGE, SCAN_FINS, SCAN_VPOS, SCAN_VNRM, SCAN_VTAN, SCAN_VUVF };
 
 static int scan_kind(uint32_t type, uint64_t size, const scan_counts *n)
 {
@@ -389,12 +390,25 @@ static int scan_kind(uint32_t type, uint64_t size, const scan_counts *n)
     if (type == FUR_CHUNK_WELD && size == 4 * n->V) return SCAN_WELD;
     if (type == FUR_CHUNK_EDGE && size == 16 * n->E) return SCAN_EDGE;
     if (type == FUR_CHUNK_FINS && size % 16 == 0) return SCAN_FINS;
+    if (type == FUR_CHUNK_VPOS && size == 12 * n->V) return SCAN_VPOS;
+    if (type == FUR_CHUNK_VNRM && size == 12 * n->V) return SCAN_VNRM;
+    if (type == FUR_CHUNK_VTAN && size == 16 * n->V) return SCAN_VTAN;
+    if (type == FUR_CHUNK_VUVF && size == 8 * n->V) return SCAN_VUVF;
     return SCAN_NONE;
 }
 
-/* 1 when every index in the block is in range (branch-free accumulation). */
-static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const scan_counts *n)
+/* 1 when every index in the block is in range and every vertex record is what
+ * FORMAT.md promises (branch-free accumulation; fur_vertex.c for the vertex chunks). */
+static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const scan_counts *n, chunk_check *out)
 {
+    const float *fl = (const float *)(const void *)p;
+    switch (kind) {
+    case SCAN_VPOS: return fur_vpos_block(fl, bytes / 12, out->lo, out->hi);
+    case SCAN_VNRM: return fur_vnrm_block(fl, bytes / 12);
+    case SCAN_VTAN: return fur_vtan_block(fl, bytes / 16);
+    case SCAN_VUVF: return fur_finite_block(fl, bytes / 4);
+    default: break;
+    }
     uint32_t bad = 0;
     if (kind == SCAN_TIDX || kind == SCAN_WELD) {
         const uint32_t *x = (const uint32_t *)(const void *)p;
@@ -427,9 +441,13 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_
     fur_hasher h;
     fur_hasher_reset(&h);
     int ok = 1;
-    /* 64 KiB: a multiple of every record size the scan reads (4, 16), and small enough that a
-     * block just read stays in cache for the hash and the scan. */
-    const uint64_t block = 1u << 16;
+    for (int k = 0; k < 3; k++) {
+        out->lo[k] = INFINITY;
+        out->hi[k] = -INFINITY;
+    }
+    /* 48 KiB: a multiple of every record size the scan reads (4, 8, 12, 16), and small enough
+     * that a block just read stays in cache for the hash and the scan. */
+    const uint64_t block = 48u << 10;
     for (uint64_t o = 0; o < c->size; o += block) {
         uint64_t len = c->size - o < block ? c->size - o : block;
         int rc = fill_range(a, c->offset + o, len);
@@ -439,7 +457,7 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const scan_
         }
         fur_hasher_update(&h, d + c->offset + o, (size_t)len);
         if (kind != SCAN_NONE)
-            ok &= scan_block(kind, d + c->offset + o, len, n);
+            ok &= scan_block(kind, d + c->offset + o, len, n, out);
     }
     out->checksum_ok = !CHECKSUM_BAD(fur_hasher_digest(&h), c->checksum);
     out->scanned = kind != SCAN_NONE;
@@ -711,6 +729,47 @@ static fur_result check_skin(fur_asset *a, const char *name, const fur_chunk_inf
     return FUR_OK;
 }
 
+/* VPOS, VNRM, VTAN and VUVF against FORMAT.md, and PARM's bounds against VPOS: the
+ * positions' exact min and max (the bake takes them from the same f32 values). A chunk
+ * the checksum pass scanned and found right (*_ok) is not walked again. */
+static fur_result check_vertices(const char *name, const fur_view *v, uint64_t V, const chunk_check *pos_check,
+                                 int pos_ok, int nrm_ok, int tan_ok, int uvf_ok, fur_error *err)
+{
+    const struct { uint32_t type; const float *d; int ok; } chunk[] = {
+        {FUR_CHUNK_VPOS, v->positions, pos_ok}, {FUR_CHUNK_VNRM, v->normals, nrm_ok},
+        {FUR_CHUNK_VTAN, v->tangents, tan_ok},  {FUR_CHUNK_VUVF, v->fur_uv, uvf_ok},
+    };
+    char tag[5];
+    for (size_t i = 0; i < sizeof chunk / sizeof chunk[0]; i++) {
+        uint64_t at = 0;
+        const char *why = chunk[i].ok ? NULL : fur_vertex_fault(chunk[i].type, chunk[i].d, V, &at);
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: vertex %llu: %s", name,
+                                 fur_fourcc_str(chunk[i].type, tag), (unsigned long long)at, why);
+    }
+    float lo[3], hi[3];
+    if (pos_ok) {
+        memcpy(lo, pos_check->lo, sizeof lo);
+        memcpy(hi, pos_check->hi, sizeof hi);
+    } else {
+        for (int k = 0; k < 3; k++) {
+            lo[k] = INFINITY;
+            hi[k] = -INFINITY;
+        }
+        fur_vpos_block(v->positions, V, lo, hi);
+    }
+    const float *bmin = v->params->bounds_min, *bmax = v->params->bounds_max;
+    for (int k = 0; k < 3; k++)
+        if (bmin[k] != lo[k] || bmax[k] != hi[k])
+            return fur_set_error(err, FUR_ERR_LAYOUT,
+                                 "%s: chunk PARM: bounds (%g %g %g) .. (%g %g %g) are not VPOS's min and max "
+                                 "(%g %g %g) .. (%g %g %g)",
+                                 name, (double)bmin[0], (double)bmin[1], (double)bmin[2], (double)bmax[0],
+                                 (double)bmax[1], (double)bmax[2], (double)lo[0], (double)lo[1], (double)lo[2],
+                                 (double)hi[0], (double)hi[1], (double)hi[2]);
+    return FUR_OK;
+}
+
 /* The layouts of the chunks of this version. */
 static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_info *by_known[],
                                 const chunk_check *by_known_check[], fur_error *err)
@@ -737,13 +796,22 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                              "edges %llu, fins %llu, fin segments %u)",
                              name, (unsigned long long)V, (unsigned long long)T, (unsigned long long)W,
                              (unsigned long long)E, (unsigned long long)F, p->fin_segments);
-    if (!finite_nonneg(p->hair_length) || !finite_nonneg(p->hair_radius) || !finite_nonneg(p->density) ||
-        !finite_nonneg(p->length_variation) || !finite_nonneg(p->taper) || p->taper > 1.0f)
-        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: a hair parameter is negative or not finite",
-                             name);
-    if (p->length_variation > 1.0f)
-        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: length_variation %g is not in 0..1", name,
-                             (double)p->length_variation);
+    /* FORMAT.md "PARM": hair_length, hair_radius and density positive, length_variation and
+     * taper in 0..1, every one finite. */
+    static const struct { size_t at; const char *field; int fraction; } hair[] = {
+        {offsetof(fur_params, hair_length), "hair_length", 0},
+        {offsetof(fur_params, hair_radius), "hair_radius", 0},
+        {offsetof(fur_params, density), "density", 0},
+        {offsetof(fur_params, length_variation), "length_variation", 1},
+        {offsetof(fur_params, taper), "taper", 1},
+    };
+    for (size_t i = 0; i < sizeof hair / sizeof hair[0]; i++) {
+        float x;
+        memcpy(&x, (const uint8_t *)p + hair[i].at, sizeof x);
+        if (hair[i].fraction ? !(x >= 0.0f && x <= 1.0f) : !(x > 0.0f && isfinite(x)))
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: %s %g is not %s", name, hair[i].field,
+                                 (double)x, hair[i].fraction ? "in 0..1" : "positive and finite");
+    }
     for (int i = 0; i < 3; i++)
         if (!isfinite(p->bounds_min[i]) || !isfinite(p->bounds_max[i]) || p->bounds_min[i] > p->bounds_max[i])
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: bounds are not finite or inverted", name);
@@ -788,10 +856,15 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     v->edges = (const fur_edge *)DATA(known_index(FUR_CHUNK_EDGE));
     v->fins = (const fur_fin *)DATA(known_index(FUR_CHUNK_FINS));
 
-    /* Index ranges: done in the checksum pass; the loops below run only when that
-     * pass could not scan a chunk or found something, to name the element. */
+    /* Index ranges and vertex records: done in the checksum pass; the loops below run only
+     * when that pass could not scan a chunk or found something, to name the element. */
 #define SCANNED_OK(t) (by_known_check[known_index(t)] && by_known_check[known_index(t)]->scanned && \
                        by_known_check[known_index(t)]->scan_ok)
+    fur_result vr = check_vertices(name, v, V, by_known_check[known_index(FUR_CHUNK_VPOS)],
+                                   SCANNED_OK(FUR_CHUNK_VPOS), SCANNED_OK(FUR_CHUNK_VNRM),
+                                   SCANNED_OK(FUR_CHUNK_VTAN), SCANNED_OK(FUR_CHUNK_VUVF), err);
+    if (vr != FUR_OK)
+        return vr;
     if (!SCANNED_OK(FUR_CHUNK_TIDX))
         for (uint64_t i = 0; i < 3 * T; i++)
             if (v->triangles[i] >= V)

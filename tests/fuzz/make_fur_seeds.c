@@ -1,6 +1,10 @@
 /* make_fur_seeds.c — writes seed inputs for the .fur reader's fuzzer:
  * the valid sample asset, and variants with an unknown optional chunk, no META,
- * and a skin with an animation clip (VJNT, VWGT, SKIN, ANIM). */
+ * and a skin with an animation clip (VJNT, VWGT, SKIN, ANIM); and assets that break one
+ * promise of FORMAT.md each with valid checksums (a NaN position, a zero normal, a tangent
+ * w of 0, an infinite fur UV, hair_length 0, bounds wider than VPOS), which the reader
+ * refuses, so mutations start next to those checks. */
+#include <math.h>
 #include <stdio.h>
 
 #include "fur_sample.h"
@@ -27,6 +31,22 @@ int main(int argc, char **argv)
     bad |= fur_sample_write(&s, p, 0, add_optional, NULL) != FUR_OK;
     snprintf(p, sizeof p, "%s/sample-nometa.fur", argv[1]);
     bad |= fur_sample_write(&s, p, FUR_CHUNK_META, NULL, NULL) != FUR_OK;
+    static const char *const broken[] = {"nan-position", "zero-normal", "tangent-w0", "inf-fur-uv",
+                                         "zero-hair-length", "wide-bounds"};
+    for (int i = 0; i < 6; i++) {
+        fur_sample b;
+        fur_sample_init(&b);
+        switch (i) {
+        case 0: b.positions[4] = NAN; break;
+        case 1: b.normals[3] = b.normals[4] = b.normals[5] = 0.0f; break;
+        case 2: b.tangents[7] = 0.0f; break;
+        case 3: b.uv[5] = INFINITY; break;
+        case 4: b.params.hair_length = 0.0f; break;
+        default: b.params.bounds_max[1] = 1.5f; break;
+        }
+        snprintf(p, sizeof p, "%s/bad-%s.fur", argv[1], broken[i]);
+        bad |= fur_sample_write(&b, p, 0, NULL, NULL) != FUR_OK;
+    }
     fur_sample_skin k;
     fur_sample_skin_init(&k);
     snprintf(p, sizeof p, "%s/sample-skin.fur", argv[1]);

@@ -44,6 +44,8 @@ extern "C" {
 #define FUR_MAX_CHUNKS 1024u        /* more is no asset of ours: refuse before allocating */
 #define FUR_MAX_TEXTURE_SIDE 16384u /* GL 3.3 drivers offer no larger textures */
 #define FUR_MAX_FIN_SEGMENTS 64u
+/* VNRM normals and VTAN tangents (xyz) are unit length within this (FORMAT.md). */
+#define FUR_UNIT_TOLERANCE 1e-3f
 #define FUR_MAX_JOINTS 65535u       /* VJNT indices are u16 */
 #define FUR_MAX_CLIP_NAME 1024u
 

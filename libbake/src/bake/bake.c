@@ -406,7 +406,10 @@ static bake_result stage_layout(bake_run *run)
 
 static bake_result stage_normals(bake_run *run)
 {
-    return run->mesh->normals ? BAKE_OK : bake_mesh_generate_normals(run->mesh, &run->topo.weld, run->err);
+    bake_result r = run->mesh->normals ? BAKE_OK : bake_mesh_generate_normals(run->mesh, &run->topo.weld, run->err);
+    if (r == BAKE_OK)
+        bake_normals_conform(run->mesh); /* a file's zero or unnormalised normals (frames.c) */
+    return r;
 }
 
 static bake_result stage_tangents(bake_run *run)
@@ -443,6 +446,8 @@ static bake_result stage_tangents(bake_run *run)
     if (r == BAKE_OK && bake_weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
         r = bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: tangents: out of memory", mesh->source);
     bake_free(split_src);
+    if (r == BAKE_OK)
+        bake_tangents_conform(mesh); /* a file's, or a zero one where the UVs give none (frames.c) */
     return r;
 }
 

@@ -26,6 +26,12 @@ bake_result bake_mesh_generate_normals(bake_mesh *mesh, const bake_weld *weld, b
 bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_weld *weld,
                                    uint32_t **split_src, bake_error *err);
 
+/* frames.c: the mesh's normals / tangents made what the asset promises (unit length within
+ * FUR_UNIT_TOLERANCE, tangent w = +-1): those that are not are repaired (frames.c says how);
+ * returns how many were. Triangles with an index out of range are skipped. */
+uint32_t bake_normals_conform(bake_mesh *mesh);
+uint32_t bake_tangents_conform(bake_mesh *mesh);
+
 /* fins.c: the EDGE and FINS chunk records from the welded edges.
  * skip (triangle_count, may be NULL) marks triangles left out of topology. */
 typedef struct bake_fin_set {

@@ -21,6 +21,7 @@
  */
 #include "bake/hairmap.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -255,12 +256,13 @@ static bake_result check(const bake_mesh *mesh, const bake_hair_desc *d, bake_er
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: size %u is not a power of two in 1..%u", src, d->size,
                               MAX_SIZE);
-    if (!(d->length > 0) || !isfinite(d->length) || !(d->radius > 0) || !isfinite(d->radius) ||
-        !(d->density > 0) || !isfinite(d->density))
+    /* positive and finite also as the asset's f32 (FORMAT.md "PARM"): 1e-50 would be 0 there */
+    const float fl = (float)d->length, fr = (float)d->radius, fd = (float)d->density;
+    if (!(fl > 0) || !isfinite(fl) || !(fr > 0) || !isfinite(fr) || !(fd > 0) || !isfinite(fd))
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
-                              "%s: hair map: length %g, radius %g, density %g must be positive "
-                              "(a mesh without extent has no default)",
-                              src, d->length, d->radius, d->density);
+                              "%s: hair map: length %g, radius %g, density %g must be positive and within "
+                              "the range of a 32-bit float, %g..%g (a mesh without extent has no default)",
+                              src, d->length, d->radius, d->density, 1.4e-45, (double)FLT_MAX);
     if (!(d->length_variation >= 0 && d->length_variation <= 1) || !(d->taper >= 0 && d->taper <= 1))
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: length_variation %g and taper %g must lie in 0..1", src,
