@@ -16,6 +16,9 @@ target_include_directories(test_runtime_api PRIVATE ${PROJECT_SOURCE_DIR}/runtim
 furbake_test(test_furview SOURCES test_furview.c LIBS PkgConfig::STB_T
              ARGS $<TARGET_FILE:furview> $<TARGET_FILE:furbake>
                   ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview ${FURBAKE_DATA_DIR})
+# furview's up-front refusals: the motion's work, option ranges, numbers below float range.
+furbake_test(test_furview_limits SOURCES test_furview_limits.c
+             ARGS $<TARGET_FILE:furview> $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_test_furview_limits)
 
 # GPU skinning on the shared Fox (skips without ../shared/data).
 furbake_test(test_skin SOURCES test_skin.c ${furview_dir}/offscreen.c

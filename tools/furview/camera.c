@@ -1,6 +1,8 @@
 /* camera.c — the orbit camera and the object's spin. */
 #include "view.h"
 
+#include <float.h>
+
 #include <cglm/cglm.h>
 #include <math.h>
 #include <string.h>
@@ -70,4 +72,20 @@ void view_scaled_info(const view_options *opt, const furrt_asset *asset, furrt_a
         info->bounds_max[i] *= s;
     }
     info->hair_length *= s;
+}
+
+int view_scale_check(const view_options *opt, const furrt_asset_info *info)
+{
+    const double s = opt->scale > 0.0f ? opt->scale : 1.0;
+    const double L = (double)info->hair_length * s;
+    double extent = 0.0;
+    for (int i = 0; i < 3; i++)
+        extent = fmax(extent, fmax(fabs((double)info->bounds_min[i]), fabs((double)info->bounds_max[i])) * s);
+    if (L >= FLT_MIN && L <= FLT_MAX && extent <= FLT_MAX)
+        return 0;
+    fprintf(stderr,
+            "furview: --scale %g: %s's hair length %g and extent %g become %g and %g world units, outside "
+            "the float range the motion and the draw need (%g..%g)\n",
+            s, opt->asset, (double)info->hair_length, extent / s, L, extent, (double)FLT_MIN, (double)FLT_MAX);
+    return -1;
 }

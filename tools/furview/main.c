@@ -3,6 +3,7 @@
 #include "view.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,7 +20,7 @@ static const char usage[] =
     "          --spin DEG  object turn per frame about +Y (default 0; 360/frames with\n"
     "          --out-dir and --no-motion)\n"
     "          --scale S  the object's size: asset units to metres, for the motion's SI\n"
-    "          defaults (e.g. 0.01 for a model in centimetres; default 1)\n"
+    "          defaults (1e-6..1e6, e.g. 0.01 for a model in centimetres; default 1)\n"
     "clips:    a skinned asset plays a clip, looping: --clip NAME|INDEX (default the first)\n"
     "          --clip-time SECONDS (into the clip at frame 0; then --dt per frame)\n"
     "shells:   --shells N (1..256, default 32)  --length SCALE  --no-shells  --no-base\n"
@@ -34,12 +35,16 @@ static const char usage[] =
     "          --wind X,Y,Z (units/s^2)  --gust F (0..1)  --drag D (1/s, default 1)\n"
     "          --stiffness K (1/s^2; default: gravity bends the hair 35%)  --damping Z (ratio, 0.25)\n"
     "          --bend-limit DEG (60)  --curvature K (2)  --motion-model spring|report\n"
-    "          --motion-res N (256)  --settle S (seconds at rest before frame 0; default 2)\n"
+    "          --motion-res N (256)  --settle S (seconds at rest before frame 0, 0..30; default 2)\n"
     "script:   --turn DEG_PER_S (about world +Y; > 0: its front moves right)\n"
     "          --turn-accel DEG_PER_S2\n"
-    "          --stop-at SECONDS (brake to rest)  --dt SECONDS (per frame, default 1/60)\n"
+    "          --stop-at SECONDS (brake to rest)  --dt SECONDS (per frame, (0, 1], default 1/60)\n"
     "          --trace FILE.csv (per frame: time, angle, angular velocity, mean and max tip\n"
     "          displacement per hair length, mean displacement along the travel, energy)\n"
+    "work:     bounded (headless, with motion; more is refused with status 2): a motion step costs\n"
+    "          res^2 x (64 + its sub-steps: dt x 240, dt counted at most 1 s), res = --motion-res;\n"
+    "          the settle's ceil(settle / dt) steps at most 1.07e9 (twice the default's), the run's\n"
+    "          settle and --frames steps together at most 1.72e10 (3735 frames of the defaults)\n"
     "\n"
     "window keys: drag = orbit, wheel = zoom, space = spin, up/down = shells x2 / /2,\n"
     "             F fins, S shells, B base mesh, R reset, Esc quit;\n"
@@ -47,14 +52,17 @@ static const char usage[] =
     "             C / shift+C next / previous clip, P pause the clip\n"
     "exit status: 0 success, 1 failure, 2 usage error, 3 the asset cannot be loaded\n";
 
+/* A finite number within float range. A value too small for a float (1e-45, 1e-50) is not
+ * an error here: it is that value rounded (a denormal, or 0), which the option's range
+ * check then takes or refuses by name. */
 static int parse_float(const char *s, float *out)
 {
     char *end;
     errno = 0;
-    float v = strtof(s, &end);
-    if (errno || end == s || *end || !isfinite(v))
+    double v = strtod(s, &end); /* ERANGE with a tiny v is underflow: the rounding below */
+    if (end == s || *end || !isfinite(v) || fabs(v) > FLT_MAX)
         return -1;
-    *out = v;
+    *out = (float)v;
     return 0;
 }
 
@@ -122,6 +130,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "furview: bad value '%s' for %s\n", v, a);              \
         return EXIT_USAGE;                                                      \
     } while (0)
+#define BAD_NUMBER()                                                            \
+    do {                                                                        \
+        fprintf(stderr, "furview: bad value '%s' for %s: not a finite number of at most "\
+                        "3.4e38 in size\n", v, a);                              \
+        return EXIT_USAGE;                                                      \
+    } while (0)
+#define RANGE(ok, range)                                                        \
+    do {                                                                        \
+        if (!(ok)) {                                                            \
+            fprintf(stderr, "furview: %s %s is out of range: %s\n", a, v, range); \
+            return EXIT_USAGE;                                                  \
+        }                                                                       \
+    } while (0)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -161,15 +182,15 @@ int main(int argc, char **argv)
                    !strcmp(a, "--root-shade")) {
             NEED_ARG();
             if (parse_float(v, &f))
-                BAD();
+                BAD_NUMBER();
             if (!strcmp(a, "--yaw")) o.camera.yaw = f;
             else if (!strcmp(a, "--pitch")) o.camera.pitch = f;
-            else if (!strcmp(a, "--distance")) { if (f <= 0) BAD(); o.camera.distance = f; }
-            else if (!strcmp(a, "--fov")) { if (f <= 1 || f >= 170) BAD(); o.camera.fov = f; }
+            else if (!strcmp(a, "--distance")) { RANGE(f > 0, "D > 0"); o.camera.distance = f; }
+            else if (!strcmp(a, "--fov")) { RANGE(f > 1 && f < 170, "DEG between 1 and 170"); o.camera.fov = f; }
             else if (!strcmp(a, "--spin")) o.spin = f;
-            else if (!strcmp(a, "--length")) { if (f <= 0) BAD(); o.draw.length_scale = f; }
-            else if (!strcmp(a, "--fin-fade")) { if (f <= 0) BAD(); o.draw.fin_fade = f; }
-            else if (!strcmp(a, "--fin-band")) { if (f <= 0) BAD(); o.draw.fin_band = f; }
+            else if (!strcmp(a, "--length")) { RANGE(f > 0, "SCALE > 0"); o.draw.length_scale = f; }
+            else if (!strcmp(a, "--fin-fade")) { RANGE(f > 0, "S > 0"); o.draw.fin_fade = f; }
+            else if (!strcmp(a, "--fin-band")) { RANGE(f > 0, "RADII > 0"); o.draw.fin_band = f; }
             else if (!strcmp(a, "--ambient")) o.draw.ambient = f;
             else if (!strcmp(a, "--specular")) o.draw.specular = f;
             else if (!strcmp(a, "--spec-exp")) o.draw.specular_exponent = f;
@@ -189,10 +210,9 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--clip-time") || !strcmp(a, "--scale")) {
             NEED_ARG();
             if (parse_float(v, &f))
-                BAD();
+                BAD_NUMBER();
             if (!strcmp(a, "--scale")) {
-                if (!(f > 0 && f < 1e6f))
-                    BAD();
+                RANGE(f >= 1e-6f && f <= 1e6f, "S in 1e-6..1e6");
                 o.scale = f;
             } else {
                 o.clip_time = f;
@@ -251,26 +271,26 @@ int main(int argc, char **argv)
                    !strcmp(a, "--bend-limit") || !strcmp(a, "--curvature")) {
             NEED_ARG();
             if (parse_float(v, &f))
-                BAD();
+                BAD_NUMBER();
             furrt_motion_params *mp = &o.motion.params;
             if (!strcmp(a, "--turn")) o.motion.turn = f;
-            else if (!strcmp(a, "--turn-accel")) { if (f < 0) BAD(); o.motion.turn_accel = f; }
-            else if (!strcmp(a, "--stop-at")) { if (f < 0) BAD(); o.motion.stop_at = f; }
-            else if (!strcmp(a, "--dt")) { if (f <= 0 || f > 1) BAD(); o.motion.dt = f; }
-            else if (!strcmp(a, "--settle")) { if (f < 0 || f > 600) BAD(); o.motion.settle = f; }
-            else if (!strcmp(a, "--stiffness")) { if (f <= 0) BAD(); mp->stiffness = f; }
-            else if (!strcmp(a, "--damping")) { if (f <= 0) BAD(); mp->damping = f; }
-            else if (!strcmp(a, "--gust")) { if (f < 0 || f > 1) BAD(); mp->wind_gust = f; }
+            else if (!strcmp(a, "--turn-accel")) { RANGE(f >= 0, "DEG_PER_S2 >= 0"); o.motion.turn_accel = f; }
+            else if (!strcmp(a, "--stop-at")) { RANGE(f >= 0, "SECONDS >= 0"); o.motion.stop_at = f; }
+            else if (!strcmp(a, "--dt")) { RANGE(f > 0 && f <= 1, "SECONDS in (0, 1]"); o.motion.dt = f; }
+            else if (!strcmp(a, "--settle")) { RANGE(f >= 0 && f <= VIEW_MAX_SETTLE, "SECONDS in 0..30"); o.motion.settle = f; }
+            else if (!strcmp(a, "--stiffness")) { RANGE(f > 0, "K > 0"); mp->stiffness = f; }
+            else if (!strcmp(a, "--damping")) { RANGE(f > 0, "Z > 0"); mp->damping = f; }
+            else if (!strcmp(a, "--gust")) { RANGE(f >= 0 && f <= 1, "F in 0..1"); mp->wind_gust = f; }
             else if (!strcmp(a, "--drag")) {
-                if (f < 0) BAD();
+                RANGE(f >= 0, "D >= 0");
                 mp->drag = f;
                 mp->no_drag = f == 0.0f;
             }
             else if (!strcmp(a, "--bend-limit")) {
-                if (f <= 0 || f > 85) BAD();
+                RANGE(f > 0 && f <= 85, "DEG in (0, 85]");
                 mp->bend_limit = f * 3.14159265f / 180.0f;
             }
-            else { if (f < 1 || f > 4) BAD(); mp->curvature = f; }
+            else { RANGE(f >= 1 && f <= 4, "K in 1..4"); mp->curvature = f; }
         } else if (a[0] == '-') {
             fprintf(stderr, "furview: unknown option '%s'\n\n%s", a, usage);
             return EXIT_USAGE;
@@ -283,6 +303,8 @@ int main(int argc, char **argv)
     }
 #undef NEED_ARG
 #undef BAD
+#undef BAD_NUMBER
+#undef RANGE
     if (o.bench) {
         if (!o.headless || !o.asset) {
             fprintf(stderr, "furview: --bench runs headless on an asset: furview ASSET.fur "
@@ -303,6 +325,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "furview: --trace measures the motion: drop --no-motion\n");
         return EXIT_USAGE;
     }
+    if (view_motion_check(&o))
+        return EXIT_USAGE;
     if (o.headless) {
         if (!o.out == !o.out_dir) {
             fprintf(stderr, "furview: --headless needs --out FRAME.png or --out-dir DIR\n");

@@ -1,9 +1,49 @@
-/* motion_script.c — furview's scripted turn (--turn, --turn-accel, --stop-at) and the
- * per-frame trace measured from the motion state (--trace). */
+/* motion_script.c — furview's scripted turn (--turn, --turn-accel, --stop-at), the bound
+ * on the motion's work (--dt, --settle, --frames) and the per-frame trace measured from the
+ * motion state (--trace). */
 #include "view.h"
 
 #include <math.h>
 #include <stdlib.h>
+
+/* The work a headless run with motion asks of furrt_motion_step() (view.h), checked before
+ * any is done. */
+int view_motion_check(const view_options *o)
+{
+    const view_motion *vm = &o->motion;
+    if (!vm->enabled || !o->headless)
+        return 0; /* the window steps once per displayed frame, by the clock */
+    const double dt = vm->dt, settle = vm->settle, res = vm->resolution ? vm->resolution : 256.0;
+    const double texels = res * res;
+    const double settle_calls = settle > 1e-9 ? ceil((settle - 1e-9) / dt) : 0.0;
+    const double step_time = dt < 1.0 ? dt : 1.0;
+    const double settle_work = texels * (VIEW_STEP_WEIGHT * settle_calls +
+                                         settle_calls * step_time / VIEW_MOTION_SUBSTEP);
+    const double calls = settle_calls + o->frames;
+    const double run_work = texels * (VIEW_STEP_WEIGHT * calls + calls * step_time / VIEW_MOTION_SUBSTEP);
+    const char *what = NULL;
+    double work = 0, limit = 0;
+    /* a limit reached exactly (--settle 4 at the default dt, in float) is not over it */
+    if (settle_work > VIEW_MAX_SETTLE_WORK * (1 + 1e-6)) {
+        what = "before the first frame";
+        work = settle_work;
+        limit = VIEW_MAX_SETTLE_WORK;
+    } else if (run_work > VIEW_MAX_RUN_WORK * (1 + 1e-6)) {
+        what = "over the run";
+        work = run_work;
+        limit = VIEW_MAX_RUN_WORK;
+    }
+    if (!what)
+        return 0;
+    fprintf(stderr,
+            "furview: --settle %g, --dt %g, --frames %d, --motion-res %.0f: %.3g motion steps and %.3g "
+            "sub-steps of 1/%.0f s %s, %.3g texel-steps of work, more than %.3g: give a larger --dt, "
+            "a shorter --settle, fewer --frames or a smaller --motion-res (furview --help, \"work:\")\n",
+            settle, dt, o->frames, res, what[0] == 'b' ? settle_calls : calls,
+            (what[0] == 'b' ? settle_calls : calls) * step_time / VIEW_MOTION_SUBSTEP, 1.0 / VIEW_MOTION_SUBSTEP,
+            what, work, limit);
+    return -1;
+}
 
 float view_turn_rate(const view_motion *vm, double t)
 {

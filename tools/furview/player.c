@@ -32,6 +32,8 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
         return -1;
     furrt_asset_info info;
     furrt_asset_get_info(*asset, &info);
+    if (view_scale_check(opt, &info))
+        return -2;
     if (info.joint_count == 0) {
         fur_close(p->file); /* everything lives in GL now */
         p->file = NULL;

@@ -30,6 +30,21 @@ typedef struct view_motion {
     const char *trace;     /* CSV, a row per frame */
 } view_motion;
 
+/* The motion's work in a headless run, bounded before any is done (motion_script.c). Each
+ * furrt_motion_step() call runs the motion's passes once over motion-res^2 texels, about the
+ * cost of VIEW_STEP_WEIGHT sub-steps (measured on llvmpipe), plus whole sub-steps of
+ * VIEW_MOTION_SUBSTEP (furrt's default, which furview keeps) for the time it covers (at most
+ * 1 s, furrt's max_frame_time). The settle takes ceil(settle / dt) calls before frame 0, each
+ * frame one more. Work = motion-res^2 x (VIEW_STEP_WEIGHT x calls + sub-steps):
+ *   before frame 0 at most VIEW_MAX_SETTLE_WORK, twice the default settle's (2 s at 1/60 s
+ *   per step on 256^2 texels: 120 calls, 480 sub-steps);
+ *   over the whole run at most VIEW_MAX_RUN_WORK (256^2 x 2^18: the default settle and 3735 frames). */
+#define VIEW_MOTION_SUBSTEP (1.0 / 240.0)
+#define VIEW_STEP_WEIGHT 64.0
+#define VIEW_MAX_SETTLE 30
+#define VIEW_MAX_SETTLE_WORK (2.0 * 65536.0 * (VIEW_STEP_WEIGHT * 120.0 + 480.0))
+#define VIEW_MAX_RUN_WORK (65536.0 * 262144.0)
+
 /* Angular velocity of the script at time t (deg/s), and the angle turned from t0 to t1. */
 float view_turn_rate(const view_motion *vm, double t);
 double view_turn_angle(const view_motion *vm, double t0, double t1);
@@ -95,6 +110,9 @@ void view_player_close(view_player *p);
 void view_model_matrix(const view_options *opt, float degrees, float model[16]);
 /* The asset's info with its bounds scaled by opt->scale (for fitting the camera). */
 void view_scaled_info(const view_options *opt, const furrt_asset *asset, furrt_asset_info *info);
+/* 0 when --scale keeps the asset's hair length and extent within float range (a normal,
+ * positive hair length), else -1 with a message naming --scale (a usage error). */
+int view_scale_check(const view_options *opt, const furrt_asset_info *info);
 
 /* Fits the camera's distance to the asset when it is 0, targets its centre. */
 void view_camera_fit(view_camera *cam, const furrt_asset_info *info);
@@ -106,6 +124,8 @@ void view_spin_matrix(float degrees, float model[16]);
 /* A logger that prints warnings and errors to stderr with their message ids. */
 void view_log(void *user, furrt_log_level level, furrt_log_id id, const char *message);
 
+/* 0 when the motion's work is within the bounds above, else -1 with a message (exit 2). */
+int view_motion_check(const view_options *opt);
 int view_headless(const view_options *opt);
 int view_window(const view_options *opt);
 int view_bench(const view_options *opt);
