@@ -256,13 +256,12 @@ static bake_result check(const bake_mesh *mesh, const bake_hair_desc *d, bake_er
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: size %u is not a power of two in 1..%u", src, d->size,
                               MAX_SIZE);
-    /* positive and finite also as the asset's f32 (FORMAT.md "PARM"): 1e-50 would be 0 there */
-    const float fl = (float)d->length, fr = (float)d->radius, fd = (float)d->density;
-    if (!(fl > 0) || !isfinite(fl) || !(fr > 0) || !isfinite(fr) || !(fd > 0) || !isfinite(fd))
+    if (!(d->length > 0) || !isfinite(d->length) || !(d->radius > 0) || !isfinite(d->radius) ||
+        !(d->density > 0) || !isfinite(d->density))
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
-                              "%s: hair map: length %g, radius %g, density %g must be positive and within "
-                              "the range of a 32-bit float, %g..%g (a mesh without extent has no default)",
-                              src, d->length, d->radius, d->density, 1.4e-45, (double)FLT_MAX);
+                              "%s: hair map: length %g, radius %g, density %g must be positive "
+                              "(a mesh without extent has no default)",
+                              src, d->length, d->radius, d->density);
     if (!(d->length_variation >= 0 && d->length_variation <= 1) || !(d->taper >= 0 && d->taper <= 1))
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: length_variation %g and taper %g must lie in 0..1", src,
@@ -339,6 +338,13 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
                               "%s: hair map: %s places %.3g hairs on %.3g units^2 of surface: no hair at all "
                               "(give a higher --density%s)",
                               src, why, hairs, area, default_density ? ", a smaller --hair-radius or --length" : "");
+    /* The asset stores them as f32 (FORMAT.md "PARM": positive, finite): 1e-50 would be 0 there. */
+    const float fl = (float)d.length, fr = (float)d.radius, fd = (float)d.density;
+    if (!(fl > 0) || !isfinite(fl) || !(fr > 0) || !isfinite(fr) || !(fd > 0) || !isfinite(fd))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                              "%s: hair map: length %g, radius %g, %s: each must lie within the range of the "
+                              "asset's 32-bit floats, %g..%g",
+                              src, d.length, d.radius, why, 1.4e-45, (double)FLT_MAX);
     /* The texels the raster would touch: each hair's footprint on its triangle. */
     double texels = 0;
     for (uint32_t t = 0; t < mesh->triangle_count; t++) {
