@@ -1,8 +1,8 @@
 /* cmd_validate.c — `furbake validate`: the fur checks as a content-pipeline step. */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+#include "dir_walk.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -18,9 +18,9 @@ static const char validate_usage[] =
     "coverage, islands, gutters, stretch, texel density and the welded topology.\n"
     "\n"
     "MESH is a .gltf .glb .obj .ply .off .stl or .drc file, a directory (every mesh\n"
-    "and asset below it, one report each plus a total; each real folder and file once\n"
-    "however links lead to it; hidden entries, dangling links and special files skipped\n"
-    "and counted), or builtin:sphere[:N] / builtin:torus[:N].\n"
+    "and asset below it at any depth, one report each plus a total; each real folder and\n"
+    "file once however links lead to it; hidden entries, dangling links and special files\n"
+    "skipped and counted; none found is an error), or builtin:sphere[:N] / builtin:torus[:N].\n"
     "ASSET.fur (known by its magic bytes, whatever its name): a baked asset's fur UV\n"
     "layout (VUVF) gets the same checks, report and overlay; --uv 1 checks the mesh's\n"
     "own UVs it keeps (VUVM) where the bake laid the fur out anew. A damaged asset\n"
@@ -58,9 +58,9 @@ static const char validate_usage[] =
     "each other, and must be regular files where they exist: refused before any work.\n"
     "Numbers are decimal.\n"
     "\n"
-    "exit status: 0 no errors, 1 errors found (validation errors, or a mesh whose content\n"
+    "exit status: 0 no errors, 1 errors found (validation errors, a mesh whose content\n"
     "             cannot be used: no triangles, an index out of range, an unsupported\n"
-    "             primitive), 2 usage error (bad option values, outputs refused, an\n"
+    "             primitive, or a directory with no mesh or asset below it), 2 usage error (bad option values, outputs refused, an\n"
     "             unknown builtin:), 3 an input cannot be read or an output not written\n";
 
 typedef struct input {
@@ -102,129 +102,10 @@ static void free_inputs(input_list *l)
     l->count = l->cap = 0;
 }
 
-static int cmp_str(const void *a, const void *b)
+/* dir_walk's callback: each mesh found goes on the input list. */
+static int found_input(void *user, const char *path)
 {
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-/* The real folders and files a walk has seen (device and inode), so that
- * symbolic links (to "..", to a sibling, twice to one place) never make it
- * visit a folder or report a file twice. */
-typedef struct seen_set {
-    struct { dev_t dev; ino_t ino; } *items;
-    size_t count, cap;
-} seen_set;
-
-/* 1 when (dev, ino) was already there, else adds it and returns 0 (-1: no memory). */
-static int seen_add(seen_set *s, const struct stat *st)
-{
-    for (size_t i = 0; i < s->count; i++)
-        if (s->items[i].dev == st->st_dev && s->items[i].ino == st->st_ino)
-            return 1;
-    if (s->count == s->cap) {
-        size_t cap = s->cap ? 2 * s->cap : 64;
-        void *n = realloc(s->items, cap * sizeof *s->items);
-        if (!n)
-            return -1;
-        s->items = n;
-        s->cap = cap;
-    }
-    s->items[s->count].dev = st->st_dev;
-    s->items[s->count].ino = st->st_ino;
-    s->count++;
-    return 0;
-}
-
-typedef struct walk_state {
-    seen_set dirs, files;
-    size_t hidden, dangling, revisits, other, too_deep;
-    int verbose;
-} walk_state;
-
-/* Adds every mesh file below dir, in sorted order (reports are reproducible):
- * each real folder and file once; dotfiles, dangling links and entries that
- * are neither folders nor regular files are skipped and counted. */
-static int walk_dir(input_list *l, const char *dir, int depth, walk_state *w)
-{
-    if (depth > 64) {
-        w->too_deep++;
-        return 0;
-    }
-    DIR *d = opendir(dir);
-    if (!d)
-        return -1;
-    char **names = NULL;
-    size_t n = 0, cap = 0;
-    struct dirent *e;
-    while ((e = readdir(d))) {
-        if (e->d_name[0] == '.') {
-            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
-                w->hidden++;
-                if (w->verbose)
-                    fprintf(stderr, "furbake validate: skipped hidden %s/%s\n", dir, e->d_name);
-            }
-            continue;
-        }
-        if (n == cap) {
-            cap = cap ? cap * 2 : 32;
-            char **nn = realloc(names, cap * sizeof *nn);
-            if (!nn)
-                break;
-            names = nn;
-        }
-        names[n++] = strdup(e->d_name);
-    }
-    closedir(d);
-    if (n)
-        qsort(names, n, sizeof *names, cmp_str);
-    int rc = 0;
-    for (size_t i = 0; i < n; i++) {
-        size_t len = strlen(dir) + strlen(names[i]) + 2;
-        char *p = malloc(len);
-        if (!p) {
-            rc = -1;
-            break;
-        }
-        snprintf(p, len, "%s/%s", dir, names[i]);
-        struct stat st;
-        if (stat(p, &st) != 0) {
-            struct stat lst;
-            if (lstat(p, &lst) == 0 && S_ISLNK(lst.st_mode)) {
-                w->dangling++;
-                if (w->verbose)
-                    fprintf(stderr, "furbake validate: skipped %s: a link to nothing\n", p);
-            }
-        } else if (S_ISDIR(st.st_mode)) {
-            int seen = seen_add(&w->dirs, &st);
-            if (seen < 0)
-                rc = -1;
-            else if (seen) {
-                w->revisits++;
-                if (w->verbose)
-                    fprintf(stderr, "furbake validate: skipped %s: a folder already visited\n", p);
-            } else
-                rc |= walk_dir(l, p, depth + 1, w);
-        } else if (S_ISREG(st.st_mode)) {
-            if (bake_file_kind_of(p) != BAKE_FILE_UNKNOWN || cli_is_fur_file(p)) {
-                int seen = seen_add(&w->files, &st);
-                if (seen < 0)
-                    rc = -1;
-                else if (seen)
-                    w->revisits++;
-                else
-                    rc |= push_input(l, p, p);
-            }
-        } else {
-            w->other++;
-            if (w->verbose)
-                fprintf(stderr, "furbake validate: skipped %s: not a regular file\n", p);
-        }
-        free(p);
-    }
-    for (size_t i = 0; i < n; i++)
-        free(names[i]);
-    free(names);
-    return rc;
+    return push_input(user, path, path);
 }
 
 /* Parses "a,b,c" codes into a mask; returns the bad code or NULL. */
@@ -468,29 +349,33 @@ int cmd_validate(int argc, char **argv)
     }
 
     input_list inputs = {0};
-    int batch = argc - optind > 1, any_unreadable = 0;
+    int batch = argc - optind > 1, any_unreadable = 0, empty_dirs = 0;
     for (int i = optind; i < argc; i++) {
         struct stat st;
         if (!cli_is_builtin(argv[i]) && stat(argv[i], &st) == 0 && S_ISDIR(st.st_mode)) {
             batch = 1;
             size_t before = inputs.count;
-            walk_state w = {0};
-            w.verbose = verbose;
-            if (seen_add(&w.dirs, &st) < 0 || walk_dir(&inputs, argv[i], 0, &w) != 0) {
-                fprintf(stderr, "furbake validate: %s: cannot read directory\n", argv[i]);
+            dir_walk_stats w;
+            int wr = dir_walk(argv[i], verbose, found_input, &inputs, &w);
+            if (wr == -1) {
+                fprintf(stderr, "furbake validate: %s: out of memory\n", argv[i]);
                 any_unreadable = 1;
-            } else if (inputs.count == before && !quiet)
-                fprintf(stderr, "furbake validate: %s: no meshes found\n", argv[i]);
-            if (!quiet && (w.hidden || w.dangling || w.revisits || w.other || w.too_deep))
+            } else if (wr != 0) {
+                any_unreadable = 1; /* dir_walk named the folder or entry */
+            } else if (inputs.count == before) {
+                /* a folder given to check that holds nothing to check is an error: a pipeline
+                 * must not pass having checked nothing */
+                fprintf(stderr, "furbake validate: %s: no meshes found (in %zu folder%s)\n", argv[i], w.folders,
+                        w.folders == 1 ? "" : "s");
+                empty_dirs++;
+            }
+            if (!quiet && (w.hidden || w.dangling || w.revisits || w.other))
                 fprintf(stderr,
                         "furbake validate: %s: skipped %zu hidden entr%s, %zu dangling link%s, %zu folder%s or "
-                        "file%s already visited (links), %zu special file%s, %zu folder%s nested too deep%s\n",
+                        "file%s already visited (links), %zu special file%s%s\n",
                         argv[i], w.hidden, w.hidden == 1 ? "y" : "ies", w.dangling, w.dangling == 1 ? "" : "s",
                         w.revisits, w.revisits == 1 ? "" : "s", w.revisits == 1 ? "" : "s", w.other,
-                        w.other == 1 ? "" : "s", w.too_deep, w.too_deep == 1 ? "" : "s",
-                        verbose ? "" : " (-v lists them)");
-            free(w.dirs.items);
-            free(w.files.items);
+                        w.other == 1 ? "" : "s", verbose ? "" : " (-v lists them)");
         } else if (push_input(&inputs, argv[i], argv[i]) != 0) {
             fprintf(stderr, "furbake validate: out of memory\n");
             return EXIT_UNREADABLE;
@@ -681,7 +566,7 @@ int cmd_validate(int argc, char **argv)
         return EXIT_USAGE;
     if (unreadable || any_unreadable || write_failed)
         return EXIT_UNREADABLE;
-    return failed ? EXIT_ERRORS : EXIT_PASS;
+    return failed || empty_dirs ? EXIT_ERRORS : EXIT_PASS;
 
 usage_bad:
     fprintf(stderr, "furbake validate: bad value '%s' for --%s\n", optarg, opts[li].name);
