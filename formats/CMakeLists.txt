@@ -2,7 +2,7 @@
 # threads (large files are checked on two threads), open/fstat/ftruncate/fsync/rename for
 # the atomic writer, and on Linux madvise for huge pages under whole-file buffers (a hint);
 # xxHash comes in as Debian's header, compiled inline (no library to link).
-add_library(formats STATIC src/fur_read.c src/fur_vertex.c src/fur_write.c src/fur_inspect.c src/checksum.c)
+add_library(formats STATIC src/fur_read.c src/fur_json.c src/fur_vertex.c src/fur_write.c src/fur_inspect.c src/checksum.c)
 add_library(furbake::formats ALIAS formats)
 set_target_properties(formats PROPERTIES OUTPUT_NAME furbake_formats EXPORT_NAME formats)
 furbake_target(formats)

@@ -3,12 +3,14 @@
  * Order of checks (each failure has its own code, FORMAT.md "Reader errors"):
  * magic, header checksum, version, header fields, table bounds and checksum,
  * table entries, chunk checksums, then the layouts of the chunks this version
- * knows (sizes from PARM's counts, every index range, texture level tables).
+ * knows (sizes from PARM's counts, every index range, the vertex records and
+ * bounds (fur_vertex.c), texture level tables, META (fur_json.c)).
  * All arithmetic on sizes from the file is done in uint64 with overflow checks.
  */
 #define _DEFAULT_SOURCE
 #include "fur/fur.h"
 #include "fur_internal.h"
+#include "fur_json.h"
 #include "fur_vertex.h"
 
 #include <errno.h>
@@ -177,182 +179,6 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
         lh = lh > 1 ? lh / 2 : 1;
     }
     return FUR_OK;
-}
-
-/* --- META: UTF-8 JSON (RFC 8259) whose top level is an object ------------- */
-
-/* Length of the UTF-8 sequence at p (at most n bytes): 1..4, or 0 when it is
- * not well-formed (overlong, a surrogate, above U+10FFFF, cut short). */
-static size_t utf8_len(const uint8_t *p, size_t n)
-{
-    uint8_t c = p[0];
-    if (c < 0x80)
-        return 1;
-    size_t len = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
-    if (!len || len > n)
-        return 0;
-    for (size_t i = 1; i < len; i++)
-        if ((p[i] & 0xC0) != 0x80)
-            return 0;
-    if ((c == 0xE0 && p[1] < 0xA0) || (c == 0xED && p[1] > 0x9F) || (c == 0xF0 && p[1] < 0x90) ||
-        (c == 0xF4 && p[1] > 0x8F))
-        return 0;
-    return len;
-}
-
-typedef struct json_in {
-    const uint8_t *p, *end;
-} json_in;
-
-#define JSON_MAX_DEPTH 64
-
-static void json_ws(json_in *j)
-{
-    while (j->p < j->end && (*j->p == ' ' || *j->p == '\t' || *j->p == '\n' || *j->p == '\r'))
-        j->p++;
-}
-
-static int json_lit(json_in *j, const char *w)
-{
-    size_t n = strlen(w);
-    if ((size_t)(j->end - j->p) < n || memcmp(j->p, w, n) != 0)
-        return 0;
-    j->p += n;
-    return 1;
-}
-
-static int is_digit(uint8_t c) { return c >= '0' && c <= '9'; }
-static int is_hex(uint8_t c) { return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
-
-static int json_string(json_in *j)
-{
-    if (j->p >= j->end || *j->p != '"')
-        return 0;
-    j->p++;
-    while (j->p < j->end) {
-        uint8_t c = *j->p;
-        if (c == '"') {
-            j->p++;
-            return 1;
-        }
-        if (c < 0x20)
-            return 0;
-        if (c == '\\') {
-            if (j->end - j->p < 2)
-                return 0;
-            uint8_t e = j->p[1];
-            if (e == 'u') {
-                if (j->end - j->p < 6)
-                    return 0;
-                for (int k = 2; k < 6; k++)
-                    if (!is_hex(j->p[k]))
-                        return 0;
-                j->p += 6;
-            } else if (strchr("\"\\/bfnrt", e) && e) {
-                j->p += 2;
-            } else {
-                return 0;
-            }
-            continue;
-        }
-        size_t n = utf8_len(j->p, (size_t)(j->end - j->p));
-        if (!n)
-            return 0;
-        j->p += n;
-    }
-    return 0;
-}
-
-static int json_number(json_in *j)
-{
-    const uint8_t *p = j->p, *e = j->end;
-    if (p < e && *p == '-')
-        p++;
-    if (p >= e || !is_digit(*p))
-        return 0;
-    if (*p == '0')
-        p++;
-    else
-        while (p < e && is_digit(*p))
-            p++;
-    if (p < e && *p == '.') {
-        p++;
-        if (p >= e || !is_digit(*p))
-            return 0;
-        while (p < e && is_digit(*p))
-            p++;
-    }
-    if (p < e && (*p == 'e' || *p == 'E')) {
-        p++;
-        if (p < e && (*p == '+' || *p == '-'))
-            p++;
-        if (p >= e || !is_digit(*p))
-            return 0;
-        while (p < e && is_digit(*p))
-            p++;
-    }
-    j->p = p;
-    return 1;
-}
-
-static int json_value(json_in *j, int depth)
-{
-    json_ws(j);
-    if (j->p >= j->end || depth > JSON_MAX_DEPTH)
-        return 0;
-    uint8_t c = *j->p;
-    if (c == '{' || c == '[') {
-        const uint8_t close = c == '{' ? '}' : ']';
-        j->p++;
-        json_ws(j);
-        if (j->p < j->end && *j->p == close) {
-            j->p++;
-            return 1;
-        }
-        for (;;) {
-            if (c == '{') {
-                json_ws(j);
-                if (!json_string(j))
-                    return 0;
-                json_ws(j);
-                if (j->p >= j->end || *j->p != ':')
-                    return 0;
-                j->p++;
-            }
-            if (!json_value(j, depth + 1))
-                return 0;
-            json_ws(j);
-            if (j->p >= j->end)
-                return 0;
-            if (*j->p == close) {
-                j->p++;
-                return 1;
-            }
-            if (*j->p != ',')
-                return 0;
-            j->p++;
-        }
-    }
-    if (c == '"')
-        return json_string(j);
-    if (c == 't')
-        return json_lit(j, "true");
-    if (c == 'f')
-        return json_lit(j, "false");
-    if (c == 'n')
-        return json_lit(j, "null");
-    return json_number(j);
-}
-
-/* 1 when [d, d + n) is one JSON object in UTF-8 (whitespace around it allowed). */
-static int meta_valid(const uint8_t *d, uint64_t n)
-{
-    json_in j = {d, d + n};
-    json_ws(&j);
-    if (j.p >= j.end || *j.p != '{' || !json_value(&j, 0))
-        return 0;
-    json_ws(&j);
-    return j.p == j.end;
 }
 
 /* A fuzzing build ignores checksum mismatches so mutated inputs reach the layout
@@ -579,7 +405,7 @@ static fur_result walk_anim(const char *name, const uint8_t *d, uint64_t size, u
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk ANIM: clip %u: name past the end", name, ci);
         int name_ok = memchr(d + o, 0, name_size) == NULL;
         for (uint64_t k = 0; name_ok && k < name_size;) {
-            size_t n = utf8_len(d + o + k, name_size - k);
+            size_t n = fur_utf8_len(d + o + k, name_size - k);
             name_ok = n != 0;
             k += n;
         }
@@ -939,7 +765,7 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
         return r;
     int kt = known_index(FUR_CHUNK_META);
     if (by_known[kt]) {
-        if (!meta_valid(DATA(kt), SIZE(kt)))
+        if (!fur_meta_valid(DATA(kt), SIZE(kt)))
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk META: not a UTF-8 JSON object", name);
         v->meta = (const char *)DATA(kt);
         v->meta_size = SIZE(kt);
