@@ -41,9 +41,11 @@ static bake_mesh *grid(void)
             m->positions[3 * v] = x;
             m->positions[3 * v + 1] = y;
             m->positions[3 * v + 2] = 0;
-            m->normals[3 * v + 2] = 1;
-            m->tangents[4 * v] = 1;
-            m->tangents[4 * v + 3] = 1;
+            /* every component written: bake_mesh_create's arrays are not zeroed (its comment
+             * says they are; under ASan they hold 0xbe bytes) */
+            const float n[3] = {0, 0, 1}, t[4] = {1, 0, 0, 1};
+            memcpy(&m->normals[3 * v], n, sizeof n);
+            memcpy(&m->tangents[4 * v], t, sizeof t);
             m->uv[0][2 * v] = x;
             m->uv[0][2 * v + 1] = y;
         }
