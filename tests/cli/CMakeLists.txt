@@ -19,3 +19,8 @@ set_tests_properties(test_write_atomic PROPERTIES TIMEOUT 120)
 # Outputs never destroy inputs (validate --overlay over a whole run); failed writes exit 3.
 furbake_test(test_outputs SOURCES test_outputs.c LIBS furbake::bake
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_outputs)
+# validate DIR's walk: any depth, many folders (its (device, inode) set), empty folders an error.
+furbake_test(test_validate_walk SOURCES test_validate_walk.c ${PROJECT_SOURCE_DIR}/tools/furbake/seen_set.c
+             LIBS cjson ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_walk)
+target_include_directories(test_validate_walk SYSTEM PRIVATE /usr/include/cjson)
+target_include_directories(test_validate_walk PRIVATE ${PROJECT_SOURCE_DIR}/tools/furbake)
