@@ -10,7 +10,14 @@
  * turns up. Border edges are listed in a uniform grid (cells at least the
  * radius) with their boxes grown by half the radius, so two edges within the
  * radius share a cell; a pair is measured once, in the cell of its grown
- * boxes' overlap corner. When no two islands come within the radius, min_gutter_texels is
+ * boxes' overlap corner. The work is bounded whatever the UVs: a cell's
+ * edges of one island are stepped over as a run, the grid coarsens while the
+ * edges would fill more than BV_GUTTER_ENTRIES cell entries, and the search
+ * stops after BV_GUTTER_PAIRS pairs of edges of different islands (plus 64 per
+ * border edge), which only stacked or crowded islands reach: then the
+ * smallest distance measured is an upper bound, the count of close pairs a
+ * lower one, and the finding a warning that says so (stacked islands are
+ * uv.overlap's errors anyway). When no two islands come within the radius, min_gutter_texels is
  * INFINITY (as with one island) and the message says so: gutters wider than
  * the radius are never a bleeding problem. The layout is not wrapped: islands
  * in different tiles are as far apart as their coordinates say.
@@ -21,6 +28,12 @@
 #include <string.h>
 
 #define BV_GUTTER_RADIUS 32.0
+/* Bounds on the work, whatever the UVs (stacked islands, slivers side by
+ * side): the grid's cell entries (beyond 16 per border edge) and the pairs
+ * of border edges of different islands looked at (beyond 64 per border edge),
+ * summed over the passes. Measured meshes stay far below both. */
+#define BV_GUTTER_ENTRIES (1u << 22)
+#define BV_GUTTER_PAIRS (1ull << 21)
 
 typedef struct seg {
     float x0, y0, x1, y1;
@@ -69,18 +82,74 @@ static int64_t cell_of(double v, double v0, double s, int64_t g)
 }
 
 /* One search with radius R (UV units): every pair of border edges of
- * different islands within R is measured. Returns 0 or BAKE_ERR_NOMEM;
- * *found tells whether any pair was within R. */
+ * different islands within R is measured, until the work budget runs out.
+ * Returns 0 or BAKE_ERR_NOMEM. */
 typedef struct gutter_best {
     double d2, u, v;
     uint32_t i, j;
     uint64_t close;
+    uint64_t work;   /* pairs of border edges of different islands looked at, all passes */
+    uint64_t budget; /* the most work allowed */
+    int capped;      /* the budget ran out: d2 is an upper bound, close a lower one */
 } gutter_best;
+
+typedef struct gutter_grid {
+    double X0, Y0, sx, sy;
+    int64_t gx, gy;
+} gutter_grid;
+
+/* The cells segment q's box grown by half covers. */
+static void seg_cells(const gutter_grid *g, const seg *q, double half, int64_t cc[4])
+{
+    cc[0] = cell_of(fmin(q->x0, q->x1) - half, g->X0, g->sx, g->gx);
+    cc[1] = cell_of(fmax(q->x0, q->x1) + half, g->X0, g->sx, g->gx);
+    cc[2] = cell_of(fmin(q->y0, q->y1) - half, g->Y0, g->sy, g->gy);
+    cc[3] = cell_of(fmax(q->y0, q->y1) + half, g->Y0, g->sy, g->gy);
+}
+
+static uint64_t grid_entries(const gutter_grid *g, const seg *S, uint32_t ns, double half)
+{
+    uint64_t entries = 0;
+    for (uint32_t i = 0; i < ns; i++) {
+        int64_t cc[4];
+        seg_cells(g, &S[i], half, cc);
+        entries += (uint64_t)(cc[1] - cc[0] + 1) * (uint64_t)(cc[3] - cc[2] + 1);
+    }
+    return entries;
+}
+
+static void measure_pair(bv_ctx *c, const seg *S, uint32_t ia, uint32_t ib, double R, double limit,
+                         gutter_best *best)
+{
+    const seg *A = &S[ia], *B = &S[ib];
+    double mx, my, d2 = seg_dist2(A, B, &mx, &my);
+    if (d2 > R * R)
+        return;
+    double d = sqrt(d2);
+    if (d < limit) {
+        best->close++;
+        bake_example e = bv_example();
+        e.triangle = A->tri;
+        e.other = B->tri;
+        e.island = A->island;
+        e.value = d * c->d.texture_size;
+        e.u = mx;
+        e.v = my;
+        bv_add_example(&c->note[BAKE_CHECK_UV_GUTTER].ex, &e);
+    }
+    if (d2 < best->d2) {
+        best->d2 = d2;
+        best->i = ia;
+        best->j = ib;
+        best->u = mx;
+        best->v = my;
+    }
+}
 
 static bake_result gutter_pass(bv_ctx *c, const seg *S, uint32_t ns, double R, double limit,
                                gutter_best *best)
 {
-    const double half = 0.5 * R, ts = c->d.texture_size;
+    const double half = 0.5 * R;
     double X0 = INFINITY, Y0 = INFINITY, X1 = -INFINITY, Y1 = -INFINITY;
     for (uint32_t i = 0; i < ns; i++) {
         X0 = fmin(X0, fmin(S[i].x0, S[i].x1));
@@ -92,8 +161,12 @@ static bake_result gutter_pass(bv_ctx *c, const seg *S, uint32_t ns, double R, d
     Y0 -= half;
     X1 += half;
     Y1 += half;
-    /* cells of at least R, at most ~4 per border edge */
-    double W = X1 - X0, H = Y1 - Y0;
+    /* cells of at least R, at most ~4 per border edge; coarser while the
+     * edges' grown boxes would take more than BV_GUTTER_ENTRIES cells in all
+     * (long edges across a fine grid: stacked or sliver UVs). Any cell size
+     * finds every pair: two edges within R share the cell of their grown
+     * boxes' overlap corner. */
+    const double W = X1 - X0, H = Y1 - Y0;
     double fx = fmax(1, floor(W / R)), fy = fmax(1, floor(H / R));
     double maxcells = 4.0 * ns + 64;
     if (fx * fy > maxcells) {
@@ -101,92 +174,98 @@ static bake_result gutter_pass(bv_ctx *c, const seg *S, uint32_t ns, double R, d
         fx = fmax(1, floor(fx / f));
         fy = fmax(1, floor(fy / f));
     }
-    const int64_t gx = (int64_t)fx, gy = (int64_t)fy;
-    const double sx = (double)gx / W, sy = (double)gy / H;
-    size_t ncells = (size_t)(gx * gy);
+    const uint64_t max_entries = 16 * (uint64_t)ns + BV_GUTTER_ENTRIES;
+    gutter_grid g;
+    uint64_t entries;
+    for (;;) {
+        g.gx = (int64_t)fx;
+        g.gy = (int64_t)fy;
+        g.X0 = X0;
+        g.Y0 = Y0;
+        g.sx = (double)g.gx / W;
+        g.sy = (double)g.gy / H;
+        entries = grid_entries(&g, S, ns, half);
+        if (entries <= max_entries || (fx == 1 && fy == 1))
+            break;
+        fx = fmax(1, floor(fx / 2));
+        fy = fmax(1, floor(fy / 2));
+    }
+    const int64_t gx = g.gx;
+    size_t ncells = (size_t)(g.gx * g.gy);
     uint32_t *start = bake_calloc(ncells + 1, sizeof *start);
     if (!start)
         return BAKE_ERR_NOMEM;
-    uint64_t entries = 0;
-    for (uint32_t i = 0; i < ns; i++) {
-        const seg *q = &S[i];
-        int64_t cx0 = cell_of(fmin(q->x0, q->x1) - half, X0, sx, gx);
-        int64_t cx1 = cell_of(fmax(q->x0, q->x1) + half, X0, sx, gx);
-        int64_t cy0 = cell_of(fmin(q->y0, q->y1) - half, Y0, sy, gy);
-        int64_t cy1 = cell_of(fmax(q->y0, q->y1) + half, Y0, sy, gy);
-        entries += (uint64_t)(cx1 - cx0 + 1) * (uint64_t)(cy1 - cy0 + 1);
-        for (int64_t y = cy0; y <= cy1; y++)
-            for (int64_t x = cx0; x <= cx1; x++)
-                start[(size_t)(y * gx + x) + 1]++;
-    }
-    uint32_t *items =
-        entries <= UINT32_MAX ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items)) : NULL;
-    if (!items) {
+    uint32_t *items = entries <= UINT32_MAX
+                          ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items))
+                          : NULL;
+    /* per cell list position: the end of its run of one island's edges */
+    uint32_t *run_end = items ? bake_malloc(bake_mul_size((size_t)entries + 1, sizeof *run_end)) : NULL;
+    if (!items || !run_end) {
         bake_free(start);
+        bake_free(items);
         return BAKE_ERR_NOMEM;
+    }
+    for (uint32_t i = 0; i < ns; i++) {
+        int64_t cc[4];
+        seg_cells(&g, &S[i], half, cc);
+        for (int64_t y = cc[2]; y <= cc[3]; y++)
+            for (int64_t x = cc[0]; x <= cc[1]; x++)
+                start[(size_t)(y * gx + x) + 1]++;
     }
     for (size_t k = 0; k < ncells; k++)
         start[k + 1] += start[k];
     for (uint32_t i = 0; i < ns; i++) {
-        const seg *q = &S[i];
-        int64_t cx0 = cell_of(fmin(q->x0, q->x1) - half, X0, sx, gx);
-        int64_t cx1 = cell_of(fmax(q->x0, q->x1) + half, X0, sx, gx);
-        int64_t cy0 = cell_of(fmin(q->y0, q->y1) - half, Y0, sy, gy);
-        int64_t cy1 = cell_of(fmax(q->y0, q->y1) + half, Y0, sy, gy);
-        for (int64_t y = cy0; y <= cy1; y++)
-            for (int64_t x = cx0; x <= cx1; x++)
+        int64_t cc[4];
+        seg_cells(&g, &S[i], half, cc);
+        for (int64_t y = cc[2]; y <= cc[3]; y++)
+            for (int64_t x = cc[0]; x <= cc[1]; x++)
                 items[start[(size_t)(y * gx + x)]++] = i;
     }
     for (size_t k = ncells; k > 0; k--)
         start[k] = start[k - 1];
     start[0] = 0;
-    bv_examples *ex = &c->note[BAKE_CHECK_UV_GUTTER].ex;
-    for (size_t cell = 0; cell < ncells; cell++) {
+    /* The pairs a cell lists are its edges' pairs of different islands: a run
+     * of one island's edges is stepped over at once, so a cell costs at most
+     * twice its pairs of different islands plus its edges, and the pairs are
+     * what the budget counts. */
+    for (size_t cell = 0; cell < ncells && !best->capped; cell++) {
         const uint32_t *L = items + start[cell];
+        uint32_t *run = run_end + start[cell];
         uint32_t n = start[cell + 1] - start[cell];
         int64_t cx = (int64_t)(cell % (size_t)gx), cy = (int64_t)(cell / (size_t)gx);
-        for (uint32_t a = 0; a + 1 < n; a++) {
+        if (n)
+            run[n - 1] = n;
+        for (uint32_t p = n - 1; n && p-- > 0;)
+            run[p] = S[L[p]].island == S[L[p + 1]].island ? run[p + 1] : p + 1;
+        for (uint32_t a = 0; a + 1 < n && !best->capped; a++) {
             const seg *A = &S[L[a]];
             double ax0 = fmin(A->x0, A->x1) - half, ax1 = fmax(A->x0, A->x1) + half;
             double ay0 = fmin(A->y0, A->y1) - half, ay1 = fmax(A->y0, A->y1) + half;
-            for (uint32_t b = a + 1; b < n; b++) {
+            for (uint32_t b = a + 1; b < n;) {
                 const seg *B = &S[L[b]];
-                if (A->island == B->island)
+                if (A->island == B->island) {
+                    b = run[b];
                     continue;
+                }
+                b++;
+                if (++best->work > best->budget) {
+                    best->capped = 1;
+                    break;
+                }
                 double bx0 = fmin(B->x0, B->x1) - half, bx1 = fmax(B->x0, B->x1) + half;
                 double by0 = fmin(B->y0, B->y1) - half, by1 = fmax(B->y0, B->y1) + half;
                 if (ax0 > bx1 || bx0 > ax1 || ay0 > by1 || by0 > ay1)
                     continue;
-                if (cell_of(fmax(ax0, bx0), X0, sx, gx) != cx ||
-                    cell_of(fmax(ay0, by0), Y0, sy, gy) != cy)
+                if (cell_of(fmax(ax0, bx0), g.X0, g.sx, g.gx) != cx ||
+                    cell_of(fmax(ay0, by0), g.Y0, g.sy, g.gy) != cy)
                     continue;
-                double mx, my, d2 = seg_dist2(A, B, &mx, &my);
-                if (d2 > R * R)
-                    continue;
-                double d = sqrt(d2);
-                if (d < limit) {
-                    best->close++;
-                    bake_example e = bv_example();
-                    e.triangle = A->tri;
-                    e.other = B->tri;
-                    e.island = A->island;
-                    e.value = d * ts;
-                    e.u = mx;
-                    e.v = my;
-                    bv_add_example(ex, &e);
-                }
-                if (d2 < best->d2) {
-                    best->d2 = d2;
-                    best->i = L[a];
-                    best->j = L[b];
-                    best->u = mx;
-                    best->v = my;
-                }
+                measure_pair(c, S, L[a], (uint32_t)(B - S), R, limit, best);
             }
         }
     }
     bake_free(start);
     bake_free(items);
+    bake_free(run_end);
     return BAKE_OK;
 }
 
@@ -227,13 +306,13 @@ bake_result bv_gutter(bv_ctx *c)
      * widen only while nothing turns up: the first pass that finds a pair has
      * found the smallest gap. The first radius covers every pair closer than
      * min_gutter_texels, which the warning counts. */
-    gutter_best best = {INFINITY, NAN, NAN, 0, 0, 0};
+    gutter_best best = {INFINITY, NAN, NAN, 0, 0, 0, 0, 64 * (uint64_t)ns + BV_GUTTER_PAIRS, 0};
     double rad = 2 * min_tx > 4 ? 2 * min_tx : 4;
     for (;;) {
         if (rad > radius_tx)
             rad = radius_tx;
         res = gutter_pass(c, S, ns, rad / ts, min_tx / ts, &best);
-        if (res != BAKE_OK || best.d2 < INFINITY || rad >= radius_tx)
+        if (res != BAKE_OK || best.d2 < INFINITY || rad >= radius_tx || best.capped)
             break;
         rad *= 4;
     }
@@ -258,7 +337,25 @@ bake_result bv_gutter(bv_ctx *c)
             bv_add_example(ex, &e);
         }
     }
-    if (best.close)
+    if (best.capped && !(best.d2 < INFINITY))
+        bv_note_set(c, BAKE_CHECK_UV_GUTTER, 0, BAKE_SEVERITY_WARNING,
+                    "the gutter search stopped after %llu pairs of border edges of different "
+                    "islands near each other (stacked or crowded UVs) before it found two within "
+                    "%.4g texels at %u",
+                    (unsigned long long)best.budget, rad, c->d.texture_size);
+    else if (best.capped)
+        /* more pairs than the budget lie within the search radius: stacked
+         * or sliver UVs; what was measured still bounds the answer */
+        bv_note_set(c, BAKE_CHECK_UV_GUTTER, best.close, BAKE_SEVERITY_WARNING,
+                    "the gutter search stopped after %llu pairs of border edges of different "
+                    "islands within %.4g texels (stacked or crowded UVs): the "
+                    "smallest gutter is %s%.4g texels at %u (islands %lld and %lld); at "
+                    "least %llu pairs are closer than %.4g texels",
+                    (unsigned long long)best.budget, rad, best.d2 > 0 ? "at most " : "",
+                    r->min_gutter_texels, c->d.texture_size,
+                    (long long)r->gutter_islands[0], (long long)r->gutter_islands[1],
+                    (unsigned long long)best.close, min_tx);
+    else if (best.close)
         bv_note_set(c, BAKE_CHECK_UV_GUTTER, best.close, BAKE_SEVERITY_WARNING,
                     "the smallest gutter is %.4g texels at %u (islands %lld and %lld); %llu pairs "
                     "of border edges are closer than %.4g texels",
