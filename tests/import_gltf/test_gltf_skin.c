@@ -454,6 +454,83 @@ static void test_cyclic_joints(void **state)
     free(path);
 }
 
+/* A triangle on skin 0 (node 0, in the scene) whose joints are the listed
+ * nodes; nodes 1..chain form one chain (node k + 1 the child of node k),
+ * outside the scene; `joints` of them, from node 1 on, are the skin's joints. */
+static char *write_chain(const char *name, uint32_t chain, uint32_t joints)
+{
+    gb b = {0};
+    const uint16_t idx[3] = {0, 1, 2};
+    const float pos[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    const uint8_t j[3][4] = {{0}, {0}, {0}};
+    const float w[3][4] = {{1}, {1}, {1}};
+    int ai = gb_add(&b, idx, sizeof idx, "\"componentType\":5123,\"count\":3,\"type\":\"SCALAR\"");
+    int ap = gb_add(&b, pos, sizeof pos, "\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"");
+    int aj = gb_add(&b, j, sizeof j, "\"componentType\":5121,\"count\":3,\"type\":\"VEC4\"");
+    int aw = gb_add(&b, w, sizeof w, "\"componentType\":5126,\"count\":3,\"type\":\"VEC4\"");
+    size_t cap = 64 * (size_t)chain + 16 * (size_t)joints + 1024, n = 0;
+    char *body = malloc(cap);
+    assert_non_null(body);
+    n += (size_t)snprintf(body + n, cap - n, "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0,\"skin\":0}");
+    for (uint32_t k = 1; k <= chain; k++)
+        n += k < chain ? (size_t)snprintf(body + n, cap - n, ",{\"children\":[%u]}", k + 1)
+                       : (size_t)snprintf(body + n, cap - n, ",{}");
+    n += (size_t)snprintf(body + n, cap - n, "],\"skins\":[{\"joints\":[");
+    for (uint32_t k = 1; k <= joints; k++)
+        n += (size_t)snprintf(body + n, cap - n, "%s%u", k > 1 ? "," : "", k);
+    n += (size_t)snprintf(body + n, cap - n,
+                          "]}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":%d,"
+                          "\"JOINTS_0\":%d,\"WEIGHTS_0\":%d},\"indices\":%d}]}]",
+                          ap, aj, aw, ai);
+    assert_true(n < cap);
+    char *path = write_file(name, &b, body);
+    free(body);
+    return path;
+}
+
+/* The scene walk's depth limit (512 ancestors) holds for joints outside the
+ * scene too: a chain whose last joint has 512 ancestors imports, one with 513
+ * is refused naming that joint, and a chain of 20,000 joints (13 s to walk
+ * each joint's ancestors before) is refused at once. */
+static void test_joint_chain_depth(void **state)
+{
+    (void)state;
+    char *path = write_chain("chain513.gltf", 513, 513);
+    bake_mesh *m = import_ok(path);
+    assert_non_null(m->skin);
+    assert_int_equal(m->skin->joint_count, 513);
+    for (uint32_t k = 0; k < 513; k++)
+        assert_int_equal(m->skin->joints[k].parent, (int32_t)k - 1);
+    bake_mesh_free(m);
+    remove(path);
+    free(path);
+
+    path = write_chain("chain514.gltf", 514, 514);
+    expect_error(path, "skin 0: joint 513: node hierarchy deeper than 512 at node 514", NULL);
+    remove(path);
+    free(path);
+
+    path = write_chain("chain20k.gltf", 20000, 20000);
+    expect_error(path, "skin 0: joint 513: node hierarchy deeper than 512", NULL);
+    remove(path);
+    free(path);
+}
+
+/* 100,000 plain nodes in one chain beside a skinned mesh: they are no joints
+ * and not in the scene, so the mesh imports; finding each node's ancestors
+ * once (not by a walk up from every node: 14 s before) keeps it linear. */
+static void test_long_plain_chain(void **state)
+{
+    (void)state;
+    char *path = write_chain("plain100k.gltf", 100000, 1);
+    bake_mesh *m = import_ok(path);
+    assert_non_null(m->skin);
+    assert_int_equal(m->skin->joint_count, 1);
+    bake_mesh_free(m);
+    remove(path);
+    free(path);
+}
+
 /* A skin listing a node that does not exist, and one whose inverse bind matrix holds a NaN. */
 static void test_bad_skin_joints_and_matrices(void **state)
 {
@@ -509,6 +586,8 @@ int main(void)
         cmocka_unit_test(test_rotation_keys),
         cmocka_unit_test(test_joint_out_of_range),
         cmocka_unit_test(test_cyclic_joints),
+        cmocka_unit_test(test_joint_chain_depth),
+        cmocka_unit_test(test_long_plain_chain),
         cmocka_unit_test(test_negative_weight),
         cmocka_unit_test(test_bad_skin_joints_and_matrices),
     };

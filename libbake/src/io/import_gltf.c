@@ -840,20 +840,28 @@ static void skin_states_free(skin_state *s, uint32_t n)
     bake_free(s);
 }
 
-/* Each node's parent (-1 for roots), refusing a node with two parents and
- * cycles (glTF 2.0 §3.5.2: the nodes form disjoint strict trees). */
-static bake_result node_parents(const ctx *c, int64_t **out)
+/* Each node's parent (-1 for roots) and depth (its ancestors), refusing a node
+ * with two parents and cycles (glTF 2.0 §3.5.2: the nodes form disjoint strict
+ * trees). Linear: each node's depth is found once, walking up only to the
+ * first node whose depth is known. */
+static bake_result node_parents(const ctx *c, int64_t **out, uint32_t **depth_out)
 {
     const bake_gltf_doc *d = c->doc;
     int64_t *parent = bake_malloc(bake_mul_size(d->node_count, sizeof *parent));
-    if (!parent)
+    uint32_t *depth = bake_malloc(bake_mul_size(d->node_count, sizeof *depth));
+    uint32_t *path = bake_malloc(bake_mul_size(d->node_count, sizeof *path));
+    if (!parent || !depth || !path) {
+        bake_free(parent);
+        bake_free(depth);
+        bake_free(path);
         return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+    }
+    bake_result r = BAKE_OK;
     for (uint32_t n = 0; n < d->node_count; n++)
         parent[n] = -1;
-    for (uint32_t n = 0; n < d->node_count; n++)
-        for (uint32_t k = 0; k < d->nodes[n].child_count; k++) {
+    for (uint32_t n = 0; r == BAKE_OK && n < d->node_count; n++)
+        for (uint32_t k = 0; r == BAKE_OK && k < d->nodes[n].child_count; k++) {
             int ch = d->nodes[n].children[k];
-            bake_result r = BAKE_OK;
             if (ch < 0 || (uint32_t)ch >= d->node_count)
                 r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %u: child %d does not exist",
                                    c->name, n, ch);
@@ -866,24 +874,40 @@ static bake_result node_parents(const ctx *c, int64_t **out)
                                    "%s: node %d has two parents (nodes %lld and %u): the node "
                                    "hierarchy must be a set of disjoint trees",
                                    c->name, ch, (long long)parent[ch], n);
-            if (r != BAKE_OK) {
-                bake_free(parent);
-                return r;
-            }
-            parent[ch] = n;
+            else
+                parent[ch] = n;
         }
-    /* With one parent each, a cycle is a walk up that never reaches a root. */
-    for (uint32_t n = 0; n < d->node_count; n++) {
-        int64_t p = parent[n];
-        for (uint32_t steps = 0; p >= 0; steps++, p = parent[p])
-            if (steps > d->node_count || p == n) {
-                bake_free(parent);
-                return bake_error_set(c->err, BAKE_ERR_DATA,
-                                      "%s: node %u: the node hierarchy has a cycle through it",
-                                      c->name, n);
-            }
+    /* depth UINT32_MAX: not known yet; UINT32_MAX - 1: on the walk now (met
+     * again, the walk has gone round a cycle) */
+    const uint32_t unknown = UINT32_MAX, walking = UINT32_MAX - 1;
+    for (uint32_t n = 0; n < d->node_count; n++)
+        depth[n] = unknown;
+    for (uint32_t n = 0; r == BAKE_OK && n < d->node_count; n++) {
+        uint32_t len = 0;
+        int64_t p = n;
+        while (p >= 0 && depth[p] == unknown) {
+            depth[p] = walking;
+            path[len++] = (uint32_t)p;
+            p = parent[p];
+        }
+        if (p >= 0 && depth[p] == walking) {
+            r = bake_error_set(c->err, BAKE_ERR_DATA,
+                               "%s: node %lld: the node hierarchy has a cycle through it", c->name,
+                               (long long)p);
+            break;
+        }
+        uint32_t dd = p >= 0 ? depth[p] + 1 : 0;
+        while (len > 0)
+            depth[path[--len]] = dd++;
+    }
+    bake_free(path);
+    if (r != BAKE_OK) {
+        bake_free(parent);
+        bake_free(depth);
+        return r;
     }
     *out = parent;
+    *depth_out = depth;
     return BAKE_OK;
 }
 
@@ -1074,7 +1098,8 @@ static int affine_inverse(const double m[16], double out[16])
 }
 
 /* Checks skin si and computes its skinning matrices and joint order. */
-static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si, skin_state *st)
+static bake_result skin_prepare(const ctx *c, const int64_t *parent, const uint32_t *node_depth,
+                                int64_t si, skin_state *st)
 {
     const bake_gltf_doc *d = c->doc;
     const bake_gltf_skin *sk = &d->skins[si];
@@ -1108,6 +1133,14 @@ static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si,
         if (joint_of[n] >= 0) {
             r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: node %d is joint %d and joint %u",
                                c->name, (long long)si, n, joint_of[n], k);
+            goto done;
+        }
+        /* the scene walk's depth limit, also for joints outside the scene:
+         * it bounds each joint's walk up to its ancestors */
+        if (node_depth[n] > GLTF_MAX_NODE_DEPTH) {
+            r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                               "%s: skin %lld: joint %u: node hierarchy deeper than %u at node %d",
+                               c->name, (long long)si, k, GLTF_MAX_NODE_DEPTH, n);
             goto done;
         }
         joint_of[n] = (int32_t)k;
@@ -1846,6 +1879,7 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
     ctx cc = *c0;
     const ctx *c = &cc;
     int64_t *parent = NULL;
+    uint32_t *node_depth = NULL;
     const bake_gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->extensions_required_count; i++)
         if (!extension_supported(d->extensions_required[i]))
@@ -1902,12 +1936,12 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
         m->left_out.morph_targets += ps.p[i].targets;
     }
     if (any_skin) {
-        r = node_parents(c, &parent);
+        r = node_parents(c, &parent, &node_depth);
         if (r == BAKE_OK && !(cc.skins = bake_calloc(d->skin_count, sizeof *cc.skins)))
             r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         for (size_t i = 0; r == BAKE_OK && i < ps.n; i++)
             if (ps.p[i].skin >= 0 && !cc.skins[ps.p[i].skin].ready)
-                r = skin_prepare(c, parent, ps.p[i].skin, &cc.skins[ps.p[i].skin]);
+                r = skin_prepare(c, parent, node_depth, ps.p[i].skin, &cc.skins[ps.p[i].skin]);
         if (r != BAKE_OK)
             goto fail;
         if (cc.kept_skin < 0) {
@@ -1956,12 +1990,14 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
         goto fail;
     bake_free(ps.p);
     bake_free(parent);
+    bake_free(node_depth);
     skin_states_free(cc.skins, d->skin_count);
     *out = m;
     return BAKE_OK;
 fail:
     bake_free(ps.p);
     bake_free(parent);
+    bake_free(node_depth);
     skin_states_free(cc.skins, d->skin_count);
     bake_mesh_free(m);
     return r;
