@@ -5,3 +5,5 @@ target_include_directories(test_cli SYSTEM PRIVATE /usr/include/cjson)
 furbake_test(test_fur_uv SOURCES test_fur_uv.c LIBS furbake::bake furbake::formats cjson
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_fur_uv)
 target_include_directories(test_fur_uv SYSTEM PRIVATE /usr/include/cjson)
+# Skinned glTF files made in the test, baked and read back (furbake info).
+furbake_test(test_cli_skin SOURCES test_cli_skin.c ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_skin)

@@ -574,6 +574,9 @@ static bake_result stage_write(bake_run *run)
     bake_stats *stats = run->stats;
     stats->vertices = mesh->vertex_count;
     stats->triangles = mesh->triangle_count;
+    bake_result sr = bake_skin_check(mesh, run->err);
+    if (sr != BAKE_OK)
+        return sr;
 
     fur_params p;
     memset(&p, 0, sizeof p);

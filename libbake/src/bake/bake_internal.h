@@ -15,6 +15,10 @@
 bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
                              bake_topology *topo, bake_report **out, bake_error *err);
 
+/* skin_check.c: the mesh's skin and clips against the formats reader's rules
+ * for SKIN and ANIM (BAKE_ERR_DATA naming the joint or channel at fault). */
+bake_result bake_skin_check(const bake_mesh *mesh, bake_error *err);
+
 /* normals.c: smooth normals, area-weighted (angle-free, as most DCC tools), over
  * the welded positions (weld, or an exact weld of its own when NULL), into
  * mesh->normals (allocated). Triangles with an index out of range must not be passed. */

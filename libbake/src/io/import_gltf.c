@@ -28,6 +28,7 @@
 
 #include "bake/image.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -930,6 +931,22 @@ static bake_result chain_matrix(const ctx *c, const int64_t *parent, int64_t fro
     return BAKE_OK;
 }
 
+/* Whether v keeps its meaning as a 32-bit float (the asset's SKIN is f32):
+ * finite, and not a non-zero value that underflows to a subnormal or zero. */
+static int f32_fits(double v)
+{
+    const float f = (float)v;
+    return isfinite(f) && (v == 0 || fabsf(f) >= FLT_MIN);
+}
+
+static int f32_fits_all(const double *v, int n)
+{
+    for (int k = 0; k < n; k++)
+        if (!f32_fits(v[k]))
+            return 0;
+    return 1;
+}
+
 /* A node's rest translation, rotation and scale (a matrix is decomposed; glTF
  * 2.0 §3.5.3: animated nodes use TRS, so a matrix is a rest pose only). */
 static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], float s[3])
@@ -996,10 +1013,14 @@ static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], fl
         }
     }
     for (int k = 0; k < 3; k++)
-        if (!isfinite(t[k]) || !isfinite(s[k]))
+        if (!isfinite(t[k]) || !f32_fits(s[k]))
             return bake_error_set(c->err, BAKE_ERR_DATA,
-                                  "%s: node %lld: translation or scale is not finite", c->name,
-                                  (long long)ni);
+                                  "%s: node %lld: translation or scale is not finite in 32-bit floats",
+                                  c->name, (long long)ni);
+    const double ql = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
+    if (!(fabs(ql - 1) <= 1e-3))
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: rotation is not a unit quaternion",
+                              c->name, (long long)ni);
     return BAKE_OK;
 }
 
@@ -1095,6 +1116,24 @@ static int affine_inverse(const double m[16], double out[16])
         if (!isfinite(out[k]))
             return 0;
     return 1;
+}
+
+/* For a chain product (chain_matrix's) that does not fit in 32-bit floats:
+ * the node whose local matrix first takes the product up the chain (or, when
+ * inverse, its inverse) out of that range; -1 when none does. */
+static int64_t chain_culprit(const ctx *c, const int64_t *parent, int64_t from, int64_t stop,
+                             int with_self, int inverse)
+{
+    double acc[16], local[16], inv[16];
+    mat_identity(acc);
+    for (int64_t n = with_self ? from : parent[from]; n >= 0 && n != stop; n = parent[n]) {
+        if (node_local(c, n, local) != BAKE_OK)
+            return n;
+        mat_mul(local, acc, acc);
+        if (!f32_fits_all(acc, 16) || (inverse && (!affine_inverse(acc, inv) || !f32_fits_all(inv, 16))))
+            return n;
+    }
+    return -1;
 }
 
 /* Checks skin si and computes its skinning matrices and joint order. */
@@ -1199,6 +1238,23 @@ static bake_result skin_prepare(const ctx *c, const int64_t *parent, const uint3
         }
         for (int e = 0; e < 16; e++)
             o->inverse_bind[e] = (float)rest_inv[e];
+        /* FORMAT.md "SKIN": the asset holds these as 32-bit floats, which the
+         * reader takes only finite: a scale along the chain that overflows
+         * (or underflows) them is the file's, named here rather than written */
+        const int base_bad = !f32_fits_all(base, 16), inv_bad = !f32_fits_all(rest_inv, 16);
+        if (base_bad || inv_bad) {
+            int64_t at = base_bad ? chain_culprit(c, parent, node, up, 0, 0)
+                                  : chain_culprit(c, parent, node, -1, 1, 1);
+            r = bake_error_set(c->err, BAKE_ERR_DATA,
+                               "%s: skin %lld: joint %u (node %lld): its %s does not fit in "
+                               "32-bit floats: the scale along its node chain is too large or too "
+                               "small at node %lld",
+                               c->name, (long long)si, k, (long long)node,
+                               base_bad ? "base matrix (the nodes between it and its parent joint)"
+                                        : "inverse bind matrix (the inverse of its rest transform)",
+                               (long long)(at >= 0 ? at : node));
+            break;
+        }
     }
     /* depth = joint ancestors (acyclic: node_parents checked), then parents first, stable */
     uint32_t maxd = 0;
