@@ -46,6 +46,11 @@ typedef struct bake_dracomesh {
 bake_result bake_dracomesh_decode(const char *name, const void *data, size_t size,
                                   bake_dracomesh *out, bake_error *err);
 
+/* draco_check.c: the counts the stream's connectivity header declares, checked
+ * against its size before Draco reserves memory from them (BAKE_ERR_FORMAT
+ * naming the count). bake_dracomesh_decode runs it first. */
+bake_result bake_draco_check_counts(const char *name, const void *data, size_t size, bake_error *err);
+
 /* Frees the arrays (not the struct); zeroes it. */
 void bake_dracomesh_free(bake_dracomesh *m);
 

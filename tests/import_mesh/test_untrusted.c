@@ -21,7 +21,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "bake/bake.h"
@@ -598,6 +600,157 @@ static void test_ply_bounded(void **state)
     fails(in_asset("ver.ply"), NULL, BAKE_ERR_UNSUPPORTED, "PLY version '2.0'", NULL);
 }
 
+/* ---- Draco ---------------------------------------------------------------- */
+
+/* Draco's bitstream (2.2): "DRACO", version 2.2, a mesh (1), edgebreaker (1),
+ * flags; the traversal type; varints: encoded vertices, faces; attribute data
+ * u8; varints: symbols, split symbols; then data (zeros here). */
+static size_t varint(uint8_t *o, uint32_t v)
+{
+    size_t n = 0;
+    do {
+        o[n] = (uint8_t)(v & 0x7f);
+        v >>= 7;
+        o[n] |= v ? 0x80 : 0;
+        n++;
+    } while (v);
+    return n;
+}
+
+static size_t drc_edgebreaker(uint8_t *o, int metadata, uint32_t verts, uint32_t faces, uint32_t symbols,
+                              size_t pad)
+{
+    static const uint8_t head[11] = {'D', 'R', 'A', 'C', 'O', 2, 2, 1, 1, 0, 0};
+    size_t n = sizeof head;
+    memcpy(o, head, n);
+    if (metadata) {
+        o[10] = 0x80; /* flags 0x8000 */
+        /* no attribute metadata; the file's: one entry "a" = 1 byte, one sub-metadata "b" (empty) */
+        static const uint8_t md[] = {0, 1, 1, 'a', 1, 42, 1, 1, 'b', 0, 0};
+        memcpy(o + n, md, sizeof md);
+        n += sizeof md;
+    }
+    o[n++] = 0; /* standard traversal */
+    n += varint(o + n, verts);
+    n += varint(o + n, faces);
+    o[n++] = 1;
+    n += varint(o + n, symbols);
+    n += varint(o + n, 0);
+    memset(o + n, 0, pad);
+    return n + pad;
+}
+
+/* Sequential (method 0), 2.2: varints faces, points; connectivity method u8. */
+static size_t drc_sequential(uint8_t *o, uint32_t faces, uint32_t points, size_t pad)
+{
+    static const uint8_t head[11] = {'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0};
+    size_t n = sizeof head;
+    memcpy(o, head, n);
+    n += varint(o + n, faces);
+    n += varint(o + n, points);
+    o[n++] = 1;
+    memset(o + n, 0, pad);
+    return n + pad;
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define UNDER_ASAN 1
+#endif
+#endif
+
+/* The import in a child whose address space is capped at 1 GB (the sanitizer
+ * reserves more than that for itself: there the cap is left out): returns
+ * the result, and the message in msg. A decoder that reserved memory from
+ * the declared counts gets BAKE_ERR_NOMEM (or dies) there. */
+static bake_result import_capped(const char *path, char *msg, size_t cap)
+{
+    int fd[2];
+    assert_int_equal(pipe(fd), 0);
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        close(fd[0]);
+#ifndef UNDER_ASAN
+        struct rlimit rl = {1ul << 30, 1ul << 30};
+        setrlimit(RLIMIT_AS, &rl);
+#endif
+        alarm(30);
+        bake_mesh *m = NULL;
+        bake_error e = {0};
+        int32_t r = (int32_t)bake_import(path, NULL, &m, &e);
+        bake_mesh_free(m);
+        if (write(fd[1], &r, sizeof r) != sizeof r || write(fd[1], e.message, sizeof e.message) < 0)
+            _exit(2);
+        _exit(0);
+    }
+    close(fd[1]);
+    int32_t r = -1;
+    char buf[sizeof ((bake_error *)0)->message] = {0};
+    ssize_t got = read(fd[0], &r, sizeof r);
+    size_t have = 0;
+    while (got == sizeof r && have < sizeof buf) {
+        ssize_t k = read(fd[0], buf + have, sizeof buf - have);
+        if (k <= 0)
+            break;
+        have += (size_t)k;
+    }
+    close(fd[0]);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    if (got != sizeof r || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
+        fail_msg("%s: the import died (status %d): it reserved memory from the declared counts?", path, st);
+    buf[sizeof buf - 1] = 0;
+    snprintf(msg, cap, "%s", buf);
+    return (bake_result)r;
+}
+
+static void refused_capped(const char *name, const char *what)
+{
+    char msg[512];
+    bake_result r = import_capped(in_asset(name), msg, sizeof msg);
+    if (r != BAKE_ERR_FORMAT || !strstr(msg, "declares") || !strstr(msg, what))
+        fail_msg("%s: %s: '%s' should refuse the declared %s", name, bake_result_name(r), msg, what);
+}
+
+/* A .drc of a hundred bytes declaring up to 2^32 faces, vertices or points:
+ * Draco reserved gigabytes from the connectivity header (24 GB and 224 s for
+ * 1.4e9 faces). Each count is bounded by the stream's size (256 per byte)
+ * before Draco runs, also behind Draco metadata; a count at the bound passes
+ * on to Draco, which refuses the data it lacks. */
+static void test_draco_declared_counts(void **state)
+{
+    (void)state;
+    uint8_t b[256];
+    size_t n = drc_edgebreaker(b, 0, 1000, 0x55555555u, 0x40000000u, 60);
+    put(asset, "faces.drc", b, n);
+    refused_capped("faces.drc", "1431655765 faces");
+    n = drc_edgebreaker(b, 0, 0xffffffffu, 3, 3, 60);
+    put(asset, "verts.drc", b, n);
+    refused_capped("verts.drc", "4294967295 vertices");
+    n = drc_edgebreaker(b, 1, 1000, 0x55555555u, 0x40000000u, 60);
+    put(asset, "meta.drc", b, n);
+    refused_capped("meta.drc", "1431655765 faces");
+    n = drc_sequential(b, 1, 0xffffffffu, 60);
+    put(asset, "points.drc", b, n);
+    refused_capped("points.drc", "4294967295 points");
+
+    /* at the bound: 100 bytes, 25,600 faces and symbols; Draco decides (it
+     * finds no valid data), within the cap */
+    n = drc_edgebreaker(b, 0, 100, 256 * 100, 256 * 100, 0);
+    n = drc_edgebreaker(b, 0, 100, 256 * 100, 256 * 100, 100 - n);
+    assert_int_equal(n, 100);
+    put(asset, "edge.drc", b, n);
+    char msg[512];
+    bake_result r = import_capped(in_asset("edge.drc"), msg, sizeof msg);
+    assert_int_not_equal(r, BAKE_OK);
+    assert_int_not_equal(r, BAKE_ERR_NOMEM);
+    assert_null(strstr(msg, "declares"));
+}
+
 /* ---- OFF ----------------------------------------------------------------- */
 
 /* OpenMesh reads OFF values from the stream whatever the lines; one it cannot
@@ -667,6 +820,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_obj_values, setup, teardown),
         cmocka_unit_test_setup_teardown(test_ply_bounded, setup, teardown),
         cmocka_unit_test_setup_teardown(test_off_values, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_draco_declared_counts, setup, teardown),
         cmocka_unit_test_setup_teardown(test_image_load_not_regular, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
