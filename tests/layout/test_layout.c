@@ -544,8 +544,10 @@ static void test_no_area(void **state)
     topo_build(m, &tp);
     d.texture_size = 64;
     d.gutter_texels = 4;
-    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
+    /* a parameter this mesh cannot take (README: exit 2), not the content's fault */
+    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_ARGUMENT);
     assert_non_null(strstr(err.message, "200 charts do not fit"));
+    assert_non_null(strstr(err.message, "--gutter"));
     topo_free(&tp);
     bake_mesh_free(m);
 }

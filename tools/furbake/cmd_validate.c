@@ -52,7 +52,7 @@ static const char validate_usage[] =
     "  uv.outside_fixable uv.overlap uv.flipped uv.degenerate mesh.degenerate\n"
     "  topo.nonmanifold_edges topo.nonmanifold_vertices topo.boundary_edges\n"
     "  topo.components uv.islands uv.gutter uv.coverage uv.stretch uv.texel_density\n"
-    "  mesh.no_hair_area\n"
+    "  mesh.no_hair_area uv.low_coverage\n"
     "\n"
     "Outputs (--json, --overlay) must not name an input (a mesh or a file it refers to) or\n"
     "each other, and must be regular files where they exist: refused before any work.\n"

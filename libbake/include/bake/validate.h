@@ -56,6 +56,7 @@ typedef enum bake_check {
     BAKE_CHECK_UV_STRETCH,            /* "uv.stretch": 3D area / UV area per triangle */
     BAKE_CHECK_UV_TEXEL_DENSITY,      /* "uv.texel_density": texels per world unit at texture_size */
     BAKE_CHECK_NO_HAIR_AREA,          /* "mesh.no_hair_area": no triangle has area both in 3D and in UV */
+    BAKE_CHECK_UV_LOW_COVERAGE,       /* "uv.low_coverage": the UVs cover under 1% of [0,1]^2 (few texels, few hairs) */
     BAKE_CHECK_COUNT_
 } bake_check;
 

@@ -694,6 +694,10 @@ static bake_result check_parameters(const bake_mesh *mesh, const bake_desc *d, b
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d->weld_epsilon);
     if (d->weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
         double diag = bake_mesh_diagonal(mesh);
+        if (diag == 0) /* the content's fault, whatever the epsilon */
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: the mesh has no extent (it collapses to a point): nothing to weld",
+                                  mesh->source);
         if (isfinite(diag) && d->weld_epsilon >= diag)
             return bake_error_set(err, BAKE_ERR_ARGUMENT,
                                   "%s: weld epsilon %g is at least the mesh's size (bounding-box diagonal %g): "

@@ -298,6 +298,15 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
     bake_hair_desc d = *desc;
     const int default_length = d.length == 0, default_radius = d.radius == 0, default_density = d.density == 0;
     bake_hair_defaults(mesh, &d);
+    /* A default derived from a mesh without extent (it collapses to a point):
+     * the content is at fault (exit 1), as validation's mesh.no_hair_area
+     * says of it, not the parameters. */
+    if ((default_length && !(d.length > 0)) || (default_radius && !(d.radius > 0)) ||
+        (default_density && !(d.density > 0)))
+        return bake_error_set(err, BAKE_ERR_DATA,
+                              "%s: hair map: the mesh has no extent (it collapses to a point): no "
+                              "default hair length, radius or density can be derived from it",
+                              mesh->source ? mesh->source : "mesh");
     bake_result r = check(mesh, &d, err);
     if (r != BAKE_OK)
         return r;

@@ -150,9 +150,12 @@ bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, cons
     memset(out->corner_uv, 0, 6 * T1 * sizeof *out->corner_uv);
     r = lay_pack(c, out->corner_uv, &out->scale);
     if (r == BAKE_ERR_DATA) {
+        /* a parameter this mesh cannot take (README: exit 2): gutters this
+         * wide leave no room for this many charts */
+        r = BAKE_ERR_ARGUMENT;
         bake_error_set(err, r,
-                       "%s: layout: %u charts do not fit in a %u texture with %g-texel gutters "
-                       "(a triangle soup? weld it first)",
+                       "%s: layout: %u charts do not fit in a %u texture with %g-texel gutters: "
+                       "give a smaller --gutter (a triangle soup? weld it first)",
                        src, c->chart_count, c->texture_size, c->gutter);
         goto fail_set;
     }

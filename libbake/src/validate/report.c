@@ -23,6 +23,7 @@ static const char *const check_codes[BAKE_CHECK_COUNT_] = {
     [BAKE_CHECK_UV_STRETCH] = "uv.stretch",
     [BAKE_CHECK_UV_TEXEL_DENSITY] = "uv.texel_density",
     [BAKE_CHECK_NO_HAIR_AREA] = "mesh.no_hair_area",
+    [BAKE_CHECK_UV_LOW_COVERAGE] = "uv.low_coverage",
 };
 
 static const char *const severity_names[BAKE_SEVERITY_COUNT_] = {"info", "warning", "error"};

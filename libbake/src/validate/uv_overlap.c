@@ -31,6 +31,9 @@
  */
 #include "validate_internal.h"
 
+/* uv.low_coverage: a warning below this fraction of [0,1]^2 */
+#define BV_LOW_COVERAGE 0.01
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -654,6 +657,18 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
     bv_note_set(c, BAKE_CHECK_UV_COVERAGE, m, BAKE_SEVERITY_INFO,
                 "the UV triangles cover %.4g%% of [0,1]^2 (overlap counted once%s)",
                 100 * r->coverage, bounded ? "; a lower bound: the overlap was too large to resolve exactly" : "");
+    /* Texels carry the hairs: a layout that leaves nearly all of the texture
+     * empty (a long thin chart scaled to fit, UVs in one corner) gets few
+     * texels on the surface and few hairs. A bounded coverage is only a lower
+     * bound, so it says nothing here. */
+    const double ts = c->d.texture_size;
+    if (!bounded && r->coverage > 0 && r->coverage < BV_LOW_COVERAGE)
+        bv_note_set(c, BAKE_CHECK_UV_LOW_COVERAGE, 1, BAKE_SEVERITY_WARNING,
+                    "the UV triangles cover only %.3g%% of [0,1]^2 (under %g%%): about %.0f texels of "
+                    "the %ux%u texture carry the surface, so the hair map holds few hairs (scale "
+                    "the UVs up, or cut a long thin chart)",
+                    100 * r->coverage, 100 * BV_LOW_COVERAGE, r->coverage * ts * ts,
+                    c->d.texture_size, c->d.texture_size);
     bake_free(inside_of);
     bake_free(plist);
     *coverage_seconds = bv_now() - t0;

@@ -1,0 +1,179 @@
+/* test_cli_codes.c — exit codes as the README gives them (0 ok, 1 the input's
+ * content, 2 a parameter this mesh cannot take, 3 unreadable) where bake and
+ * validate must agree, and the uv.low_coverage warning. Meshes are written
+ * here. */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <cmocka.h>
+#include <cJSON.h>
+
+#include "testutil.h"
+
+static const char *furbake_exe;
+static const char *work;
+
+static int run(const char *args)
+{
+    char cmd[8192];
+    if (snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s 2>stderr.txt", work, furbake_exe, args) >= (int)sizeof cmd)
+        return -1;
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void stderr_has(const char *what)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/stderr.txt", work);
+    char *t = (char *)test_slurp(path, NULL);
+    assert_non_null(t);
+    if (!strstr(t, what))
+        fail_msg("stderr should say '%s': %s", what, t);
+    free(t);
+}
+
+static FILE *open_in_work(const char *name)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", work, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    return f;
+}
+
+/* The finding with this code in a validate --json report, or NULL. */
+static cJSON *report_finding(cJSON *rep, const char *code)
+{
+    cJSON *f;
+    cJSON_ArrayForEach(f, cJSON_GetObjectItemCaseSensitive(rep, "findings"))
+    {
+        const cJSON *c = cJSON_GetObjectItemCaseSensitive(f, "code");
+        if (cJSON_IsString(c) && strcmp(c->valuestring, code) == 0)
+            return f;
+    }
+    return NULL;
+}
+
+static cJSON *load(const char *name)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", work, name);
+    char *t = (char *)test_slurp(path, NULL);
+    assert_non_null(t);
+    cJSON *j = cJSON_Parse(t);
+    free(t);
+    assert_non_null(j);
+    return j;
+}
+
+/* 200 separate unit triangles: a new layout has 200 charts, and with 256-texel
+ * gutters at 2048 at most (2048 / 256)^2 = 64 fit, whatever their scale: the
+ * gutter is a parameter this mesh cannot take (2), not a fault of it. */
+static void test_gutter_too_wide(void **state)
+{
+    (void)state;
+    FILE *f = open_in_work("soup.obj");
+    for (int t = 0; t < 200; t++)
+        fprintf(f, "v %d 0 0\nv %d 0 0\nv %d 1 0\n", 3 * t, 3 * t + 1, 3 * t);
+    for (int t = 0; t < 200; t++)
+        fprintf(f, "f %d %d %d\n", 3 * t + 1, 3 * t + 2, 3 * t + 3);
+    fclose(f);
+    assert_int_equal(run("bake soup.obj -o soup.fur --fur-uv repack --gutter 256 --length 0.5 --hair-size 256"), 2);
+    stderr_has("200 charts do not fit");
+    stderr_has("--gutter");
+    /* the same soup with the default gutter fits */
+    assert_int_equal(run("bake soup.obj -o soup.fur --fur-uv repack --length 0.5 --hair-size 256"), 0);
+}
+
+/* Two triangles on one point: the content is at fault, for bake (with or
+ * without parameters, and with a weld epsilon) as for validate. */
+static void test_point_mesh(void **state)
+{
+    (void)state;
+    FILE *f = open_in_work("point.obj");
+    fputs("v 1 1 1\nv 1 1 1\nv 1 1 1\nv 1 1 1\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+          "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n",
+          f);
+    fclose(f);
+    assert_int_equal(run("validate point.obj"), 1);
+    assert_int_equal(run("bake point.obj -o point.fur"), 1);
+    assert_int_equal(run("bake point.obj -o point.fur --force"), 1);
+    stderr_has("no extent");
+    assert_int_equal(run("bake point.obj -o point.fur --length 1 --density 10 --hair-radius 0.1"), 1);
+    assert_int_equal(run("bake point.obj -o point.fur --weld-epsilon 0.001"), 1);
+    stderr_has("no extent");
+    struct stat st;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/point.fur", work);
+    assert_int_not_equal(stat(path, &st), 0);
+}
+
+/* One quad whose UVs span [0, w] x [0, 0.1]: coverage 0.1 w. Under 1%
+ * (w = 0.05: 0.5%) uv.low_coverage warns; at 2% (w = 0.2) it does not. */
+static void write_quad(const char *name, double w)
+{
+    FILE *f = open_in_work(name);
+    fprintf(f, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt %g 0\nvt %g 0.1\nvt 0 0.1\nf 1/1 2/2 3/3 4/4\n", w, w);
+    fclose(f);
+}
+
+static void test_low_coverage(void **state)
+{
+    (void)state;
+    write_quad("small.obj", 0.05);
+    assert_int_equal(run("validate small.obj --json small.json"), 0);
+    cJSON *j = load("small.json");
+    cJSON *lc = report_finding(j, "uv.low_coverage");
+    assert_non_null(lc);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(lc, "severity")->valuestring, "warning");
+    assert_non_null(strstr(cJSON_GetObjectItemCaseSensitive(lc, "message")->valuestring, "0.5%"));
+    cJSON_Delete(j);
+
+    write_quad("fine.obj", 0.2);
+    assert_int_equal(run("validate fine.obj --json fine.json"), 0);
+    j = load("fine.json");
+    assert_null(report_finding(j, "uv.low_coverage"));
+    cJSON_Delete(j);
+
+    /* a 5000:1 strip, laid out anew: one chart scaled to fit [0,1] covers
+     * at most 1/5000 of it; validating the asset warns */
+    FILE *f = open_in_work("strip.obj");
+    const int n = 2000;
+    for (int i = 0; i <= n; i++)
+        fprintf(f, "v %g 0 0\nv %g 1 0\n", 5000.0 * i / n, 5000.0 * i / n);
+    for (int i = 0; i < n; i++)
+        fprintf(f, "f %d %d %d %d\n", 2 * i + 1, 2 * i + 3, 2 * i + 4, 2 * i + 2);
+    fclose(f);
+    assert_int_equal(run("bake strip.obj -o strip.fur --fur-uv repack --hair-size 1024"), 0);
+    assert_int_equal(run("validate strip.fur --json strip.json"), 0);
+    j = load("strip.json");
+    lc = report_finding(j, "uv.low_coverage");
+    assert_non_null(lc);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(lc, "severity")->valuestring, "warning");
+    cJSON_Delete(j);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: %s FURBAKE WORKDIR\n", argv[0]);
+        return 2;
+    }
+    furbake_exe = argv[1];
+    work = argv[2];
+    mkdir(work, 0755);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_gutter_too_wide),
+        cmocka_unit_test(test_point_mesh),
+        cmocka_unit_test(test_low_coverage),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
