@@ -3,3 +3,4 @@ furbake_test(test_bake SOURCES test_bake.c LIBS furbake::bake furbake::formats P
 furbake_test(test_adjacency SOURCES test_adjacency.c LIBS bake_objects furbake::openmesh_baseline)
 furbake_test(test_bake_frames SOURCES test_bake_frames.c LIBS furbake::bake furbake::formats
              ARGS ${CMAKE_CURRENT_BINARY_DIR}/work-frames)
+furbake_test(test_bake_skin SOURCES test_bake_skin.c LIBS furbake::bake furbake::formats ARGS ${CMAKE_CURRENT_BINARY_DIR}/work_skin)

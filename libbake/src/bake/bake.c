@@ -579,6 +579,9 @@ static bake_result stage_write(bake_run *run)
     bake_stats *stats = run->stats;
     stats->vertices = mesh->vertex_count;
     stats->triangles = mesh->triangle_count;
+    bake_result sr = bake_skin_check(mesh, run->err);
+    if (sr != BAKE_OK)
+        return sr;
 
     fur_params p;
     memset(&p, 0, sizeof p);
@@ -696,6 +699,10 @@ static bake_result check_parameters(const bake_mesh *mesh, const bake_desc *d, b
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d->weld_epsilon);
     if (d->weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
         double diag = bake_mesh_diagonal(mesh);
+        if (diag == 0) /* the content's fault, whatever the epsilon */
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: the mesh has no extent (it collapses to a point): nothing to weld",
+                                  mesh->source);
         if (isfinite(diag) && d->weld_epsilon >= diag)
             return bake_error_set(err, BAKE_ERR_ARGUMENT,
                                   "%s: weld epsilon %g is at least the mesh's size (bounding-box diagonal %g): "
