@@ -12,7 +12,7 @@
  */
 #include "bake_internal.h"
 
-#include "alloc_large.h"
+#include "alloc.h"
 
 #include <math.h>
 #include <string.h>
