@@ -555,6 +555,46 @@ static fur_result check_skin(fur_asset *a, const char *name, const fur_chunk_inf
     return FUR_OK;
 }
 
+/* PARM's own fields (FORMAT.md "PARM"): counts, hair parameters, bounds, flags, reserved. */
+static fur_result check_params(const char *name, const fur_params *p, fur_error *err)
+{
+    const uint64_t V = p->vertex_count, T = p->triangle_count, W = p->welded_count,
+                   E = p->edge_count, F = p->fin_count;
+    if (V < 3 || T < 1 || W < 1 || W > V || F > E || p->fin_segments < 1 ||
+        p->fin_segments > FUR_MAX_FIN_SEGMENTS)
+        return fur_set_error(err, FUR_ERR_LAYOUT,
+                             "%s: chunk PARM: inconsistent counts (vertices %llu, triangles %llu, welded %llu, "
+                             "edges %llu, fins %llu, fin segments %u)",
+                             name, (unsigned long long)V, (unsigned long long)T, (unsigned long long)W,
+                             (unsigned long long)E, (unsigned long long)F, p->fin_segments);
+    /* FORMAT.md "PARM": hair_length, hair_radius and density positive, length_variation and
+     * taper in 0..1, every one finite. */
+    static const struct { size_t at; const char *field; int fraction; } hair[] = {
+        {offsetof(fur_params, hair_length), "hair_length", 0},
+        {offsetof(fur_params, hair_radius), "hair_radius", 0},
+        {offsetof(fur_params, density), "density", 0},
+        {offsetof(fur_params, length_variation), "length_variation", 1},
+        {offsetof(fur_params, taper), "taper", 1},
+    };
+    for (size_t i = 0; i < sizeof hair / sizeof hair[0]; i++) {
+        float x;
+        memcpy(&x, (const uint8_t *)p + hair[i].at, sizeof x);
+        if (hair[i].fraction ? !(x >= 0.0f && x <= 1.0f) : !(x > 0.0f && isfinite(x)))
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: %s %g is not %s", name, hair[i].field,
+                                 (double)x, hair[i].fraction ? "in 0..1" : "positive and finite");
+    }
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(p->bounds_min[i]) || !isfinite(p->bounds_max[i]) || p->bounds_min[i] > p->bounds_max[i])
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: bounds are not finite or inverted", name);
+    if (p->flags & ~(uint32_t)FUR_PARAMS_NONMANIFOLD_FINS)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: unknown flags 0x%x", name, p->flags);
+    for (size_t i = 0; i < sizeof p->reserved; i++)
+        if (p->reserved[i])
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: reserved byte %zu is not zero", name,
+                                 76 + i);
+    return FUR_OK;
+}
+
 /* VPOS, VNRM, VTAN and VUVF against FORMAT.md, and PARM's bounds against VPOS: the
  * positions' exact min and max (the bake takes them from the same f32 values). A chunk
  * the checksum pass scanned and found right (*_ok) is not walked again. */
@@ -615,38 +655,9 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     const fur_params *p = (const fur_params *)DATA(kp);
     const uint64_t V = p->vertex_count, T = p->triangle_count, W = p->welded_count,
                    E = p->edge_count, F = p->fin_count;
-    if (V < 3 || T < 1 || W < 1 || W > V || F > E || p->fin_segments < 1 ||
-        p->fin_segments > FUR_MAX_FIN_SEGMENTS)
-        return fur_set_error(err, FUR_ERR_LAYOUT,
-                             "%s: chunk PARM: inconsistent counts (vertices %llu, triangles %llu, welded %llu, "
-                             "edges %llu, fins %llu, fin segments %u)",
-                             name, (unsigned long long)V, (unsigned long long)T, (unsigned long long)W,
-                             (unsigned long long)E, (unsigned long long)F, p->fin_segments);
-    /* FORMAT.md "PARM": hair_length, hair_radius and density positive, length_variation and
-     * taper in 0..1, every one finite. */
-    static const struct { size_t at; const char *field; int fraction; } hair[] = {
-        {offsetof(fur_params, hair_length), "hair_length", 0},
-        {offsetof(fur_params, hair_radius), "hair_radius", 0},
-        {offsetof(fur_params, density), "density", 0},
-        {offsetof(fur_params, length_variation), "length_variation", 1},
-        {offsetof(fur_params, taper), "taper", 1},
-    };
-    for (size_t i = 0; i < sizeof hair / sizeof hair[0]; i++) {
-        float x;
-        memcpy(&x, (const uint8_t *)p + hair[i].at, sizeof x);
-        if (hair[i].fraction ? !(x >= 0.0f && x <= 1.0f) : !(x > 0.0f && isfinite(x)))
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: %s %g is not %s", name, hair[i].field,
-                                 (double)x, hair[i].fraction ? "in 0..1" : "positive and finite");
-    }
-    for (int i = 0; i < 3; i++)
-        if (!isfinite(p->bounds_min[i]) || !isfinite(p->bounds_max[i]) || p->bounds_min[i] > p->bounds_max[i])
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: bounds are not finite or inverted", name);
-    if (p->flags & ~(uint32_t)FUR_PARAMS_NONMANIFOLD_FINS)
-        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: unknown flags 0x%x", name, p->flags);
-    for (size_t i = 0; i < sizeof p->reserved; i++)
-        if (p->reserved[i])
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk PARM: reserved byte %zu is not zero", name,
-                                 76 + i);
+    fur_result pr = check_params(name, p, err);
+    if (pr != FUR_OK)
+        return pr;
 
     static const struct { uint32_t type; uint64_t per; char count; } sized[] = {
         {FUR_CHUNK_VPOS, 12, 'V'}, {FUR_CHUNK_VNRM, 12, 'V'}, {FUR_CHUNK_VTAN, 16, 'V'},
