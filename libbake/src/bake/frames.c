@@ -30,6 +30,8 @@ static double len2(const float *v) { return (double)v[0] * v[0] + (double)v[1] *
 /* Normalises v in place when it has a finite, nonzero length; 0 when it has none. */
 static int normalise(float *v, double l2)
 {
+    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
+        return 0; /* no direction (fmax below would pass a NaN over) */
     if (!(l2 > 0) || !isfinite(l2)) {
         /* a vector whose squared length overflows (or underflows) may still have a
          * direction: scale it by its largest component first */
