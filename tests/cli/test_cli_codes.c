@@ -2,7 +2,7 @@
  * content, 2 a parameter this mesh cannot take, 3 unreadable) where bake and
  * validate must agree, and the uv.low_coverage warning. Meshes are written
  * here. */
-#define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -167,7 +167,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: %s FURBAKE WORKDIR\n", argv[0]);
         return 2;
     }
-    furbake_exe = argv[1];
+    /* the commands run in WORKDIR: the program's path must not be relative */
+    char *exe = realpath(argv[1], NULL);
+    furbake_exe = exe ? exe : argv[1];
     work = argv[2];
     mkdir(work, 0755);
     const struct CMUnitTest tests[] = {
@@ -175,5 +177,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_point_mesh),
         cmocka_unit_test(test_low_coverage),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    int r = cmocka_run_group_tests(tests, NULL, NULL);
+    free(exe);
+    return r;
 }
