@@ -169,7 +169,7 @@ public:
     void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3f &) override {}
     void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4f &) override {}
     void set_status(OpenMesh::FaceHandle, const OpenMesh::Attributes::StatusInfo &) override {}
-    // OBJ map_Kd references: import_poly.c reads the .mtl itself (OpenMesh keeps
+    // OBJ map_Kd references: obj_mtl.c reads the .mtl itself (OpenMesh keeps
     // no material names per face), so these are not needed.
     void add_texture_information(int, std::string) override {}
 
@@ -258,7 +258,8 @@ extern "C" bake_result bake_polymesh_read(const char *path, const char *name, co
     std::memset(out, 0, sizeof *out);
     try {
         // OpenMesh's readers print to stderr through these streams, in their
-        // words and for things import_poly.c reports itself: silence them.
+        // words and for things import_poly.c and poly_check.c report
+        // themselves: silence them.
         omerr().disable();
         omlog().disable();
         omout().disable();
