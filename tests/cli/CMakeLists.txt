@@ -25,7 +25,8 @@ furbake_test(test_validate_walk SOURCES test_validate_walk.c ${PROJECT_SOURCE_DI
 target_include_directories(test_validate_walk SYSTEM PRIVATE /usr/include/cjson)
 target_include_directories(test_validate_walk PRIVATE ${PROJECT_SOURCE_DIR}/tools/furbake)
 # Skinned glTF files made in the test, baked and read back (furbake info).
-furbake_test(test_cli_skin SOURCES test_cli_skin.c ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_skin)
+furbake_test(test_cli_skin SOURCES test_cli_skin.c LIBS cjson ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_skin)
+target_include_directories(test_cli_skin SYSTEM PRIVATE /usr/include/cjson)
 # Exit codes bake and validate must agree on, and uv.low_coverage, on meshes written in the test.
 furbake_test(test_cli_codes SOURCES test_cli_codes.c LIBS cjson ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_codes)
 target_include_directories(test_cli_codes SYSTEM PRIVATE /usr/include/cjson)

@@ -20,32 +20,16 @@
 #include "bake/image.h"
 #include "fur_sample.h"
 #include "testdata.h"
+#include "cli_run.h"
 #include "testutil.h"
 
 static const char *furbake_exe;
 static const char *work;
 
 /* Runs furbake with args (a shell fragment); returns its exit status. */
-static int run(const char *args)
-{
-    char cmd[8192];
-    if (snprintf(cmd, sizeof cmd, "'%s' %s 2>%s/stderr.txt", furbake_exe, args, work) >= (int)sizeof cmd)
-        return -1;
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+static int run(const char *args) { return test_cli_run(furbake_exe, work, args); }
 
-static cJSON *load_json(const char *name)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", work, name);
-    char *text = (char *)test_slurp(path, NULL);
-    assert_non_null(text);
-    cJSON *j = cJSON_Parse(text);
-    free(text);
-    assert_non_null(j);
-    return j;
-}
+static cJSON *load_json(const char *name) { return test_load_json(work, name); }
 
 static double num_at(const cJSON *j, const char *a, const char *b)
 {
@@ -69,14 +53,7 @@ static const cJSON *finding(const cJSON *report, const char *code)
 }
 
 /* The stderr of the last run(). */
-static char *last_stderr(void)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/stderr.txt", work);
-    char *t = (char *)test_slurp(path, NULL);
-    assert_non_null(t);
-    return t;
-}
+static char *last_stderr(void) { return test_cli_stderr(work); }
 
 static void write_text(const char *path, const char *text)
 {

@@ -15,28 +15,15 @@
 #include <sys/wait.h>
 #include <cmocka.h>
 
+#include "cli_run.h"
 #include "testutil.h"
 
 static const char *furbake_exe;
 static const char *work;
 
-static int run(const char *args)
-{
-    char cmd[8192];
-    if (snprintf(cmd, sizeof cmd, "'%s' %s 2>%s/stderr.txt", furbake_exe, args, work) >= (int)sizeof cmd)
-        return -1;
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+static int run(const char *args) { return test_cli_run(furbake_exe, work, args); }
 
-static char *last_stderr(void)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/stderr.txt", work);
-    char *t = (char *)test_slurp(path, NULL);
-    assert_non_null(t);
-    return t;
-}
+static char *last_stderr(void) { return test_cli_stderr(work); }
 
 /* A unit quad (z = 0, normal +z, UVs [0,1]^2) whose vertices all follow joint
  * 0 (node 1, the root joint "A"), so the vertices stay where they are whatever

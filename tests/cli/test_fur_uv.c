@@ -27,6 +27,7 @@
 #include "bake/image.h"
 #include "fur/fur.h"
 #include "testdata.h"
+#include "cli_run.h"
 #include "testutil.h"
 
 static const char *furbake_exe;
@@ -36,32 +37,11 @@ static const char *data;
 #define GUTTER 4.0        /* the default --gutter, texels at 2048 */
 #define MIN_EFFICIENCY 0.60
 
-static int run(const char *args)
-{
-    char cmd[8192];
-    if (snprintf(cmd, sizeof cmd, "'%s' %s 2>%s/stderr.txt", furbake_exe, args, work) >= (int)sizeof cmd)
-        return -1;
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+static int run(const char *args) { return test_cli_run(furbake_exe, work, args); }
 
-static char *last_stderr(void)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/stderr.txt", work);
-    return (char *)test_slurp(path, NULL);
-}
+static char *last_stderr(void) { return test_cli_stderr(work); }
 
-static cJSON *load_json(const char *name)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", work, name);
-    char *text = (char *)test_slurp(path, NULL);
-    cJSON *j = cJSON_Parse(text);
-    free(text);
-    assert_non_null(j);
-    return j;
-}
+static cJSON *load_json(const char *name) { return test_load_json(work, name); }
 
 static const cJSON *at(const cJSON *j, const char *a, const char *b, const char *c)
 {

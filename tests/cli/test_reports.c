@@ -22,49 +22,18 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <xxhash.h>
 
-#include "testutil.h"
+#include "cli_run.h"
 
 static const char *furbake_exe;
 static const char *work;
 
 #define GAP 10.0 /* texels at 2048 between gap.obj's squares */
 
-static int run(const char *args)
-{
-    char cmd[8192];
-    if (snprintf(cmd, sizeof cmd, "'%s' %s 2>%s/stderr.txt", furbake_exe, args, work) >= (int)sizeof cmd)
-        return -1;
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static cJSON *load_json(const char *name)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", work, name);
-    char *text = (char *)test_slurp(path, NULL);
-    assert_non_null(text);
-    cJSON *j = cJSON_Parse(text);
-    free(text);
-    assert_non_null(j);
-    return j;
-}
-
-/* The number at a dotted path ("stats.overlap.pairs"); fails the test when it is not one. */
-static double num(const cJSON *j, const char *path)
-{
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", path);
-    const cJSON *x = j;
-    for (char *save = NULL, *k = strtok_r(buf, ".", &save); k; k = strtok_r(NULL, ".", &save))
-        x = cJSON_GetObjectItemCaseSensitive(x, k);
-    if (!cJSON_IsNumber(x))
-        fail_msg("%s is not a number", path);
-    return x->valuedouble;
-}
+static int run(const char *args) { return test_cli_run(furbake_exe, work, args); }
+static cJSON *load_json(const char *name) { return test_load_json(work, name); }
+static double num(const cJSON *j, const char *path) { return test_json_num(j, path); }
 
 static void near(const cJSON *j, const char *path, double want, double tol)
 {
