@@ -112,7 +112,7 @@ static const known_chunk known[] = {
     {FUR_CHUNK_VUVF, 1}, {FUR_CHUNK_VUVM, 0}, {FUR_CHUNK_TIDX, 1}, {FUR_CHUNK_WELD, 1},
     {FUR_CHUNK_EDGE, 1}, {FUR_CHUNK_FINS, 1}, {FUR_CHUNK_HAIR, 1}, {FUR_CHUNK_BASE, 1},
     {FUR_CHUNK_META, 0}, {FUR_CHUNK_VJNT, 0}, {FUR_CHUNK_VWGT, 0}, {FUR_CHUNK_SKIN, 0},
-    {FUR_CHUNK_ANIM, 0},
+    {FUR_CHUNK_ANIM, 0}, {FUR_CHUNK_GROM, 0}, {FUR_CHUNK_GSHP, 0},
 };
 #define KNOWN_COUNT (sizeof known / sizeof known[0])
 
@@ -711,6 +711,60 @@ static fur_result check_skin(fur_asset *a, const char *name, const fur_chunk_inf
     return FUR_OK;
 }
 
+/* 2.2: GROM and GSHP come together (FORMAT.md "Chunks added in version 2.2: the groom"): GROM an
+ * RG8 texture of HAIR's level-0 size with one level, GSHP 64 bytes with every field in range. */
+static fur_result check_groom(fur_asset *a, const char *name, const fur_chunk_info *gr, const fur_chunk_info *gs,
+                              fur_error *err)
+{
+    if (!gr && !gs)
+        return FUR_OK;
+    if (!gr || !gs)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s without %s: GROM and GSHP come together", name,
+                             gr ? "GROM" : "GSHP", gr ? "GSHP" : "GROM");
+    fur_view *v = &a->view;
+    fur_texture t;
+    memset(&t, 0, sizeof t);
+    fur_result r = check_texture(name, "GROM", a->bytes + gr->offset, gr->size, FUR_TEXTURE_RG8, &t, err);
+    if (r != FUR_OK)
+        return r;
+    if (t.width != v->hair.width || t.height != v->hair.height || t.levels != 1)
+        return fur_set_error(err, FUR_ERR_LAYOUT,
+                             "%s: chunk GROM: %ux%u with %u levels, expected HAIR's level-0 size %ux%u and 1 level",
+                             name, t.width, t.height, t.levels, v->hair.width, v->hair.height);
+    if (gs->size != sizeof(fur_shape))
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk GSHP: %llu bytes, expected %zu", name,
+                             (unsigned long long)gs->size, sizeof(fur_shape));
+    const fur_shape *s = (const fur_shape *)(const void *)(a->bytes + gs->offset);
+    const float L = v->params->hair_length;
+    const struct { const char *field; float x, lo, hi; } f[] = {
+        {"clump_size", s->clump_size, 0.0f, INFINITY}, {"clump", s->clump, 0.0f, 1.0f},
+        {"curl", s->curl, 0.0f, 16.0f}, {"curl_radius", s->curl_radius, 0.0f, L},
+        {"undercoat_density", s->undercoat_density, 0.0f, INFINITY},
+        {"undercoat_length", s->undercoat_length, 0.0f, 1.0f},
+        {"uv_per_world", s->uv_per_world, 0.0f, INFINITY},
+    };
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+        if (!isfinite(f[i].x) || f[i].x < f[i].lo || f[i].x > f[i].hi)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk GSHP: %s %g is not finite in %g..%g", name,
+                                 f[i].field, (double)f[i].x, (double)f[i].lo, (double)f[i].hi);
+    if (!(s->uv_per_world > 0.0f))
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk GSHP: uv_per_world %g is not > 0", name,
+                             (double)s->uv_per_world);
+    if ((s->undercoat_density > 0.0f) != (s->undercoat_length > 0.0f))
+        return fur_set_error(err, FUR_ERR_LAYOUT,
+                             "%s: chunk GSHP: undercoat_density %g and undercoat_length %g: both 0 or both > 0",
+                             name, (double)s->undercoat_density, (double)s->undercoat_length);
+    if (s->flags)
+        return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk GSHP: unknown flags 0x%x", name, s->flags);
+    for (size_t i = 0; i < sizeof s->reserved; i++)
+        if (s->reserved[i])
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk GSHP: reserved byte %zu is not zero", name,
+                                 32 + i);
+    v->groom = t;
+    v->shape = s;
+    return FUR_OK;
+}
+
 /* The layouts of the chunks of this version. */
 static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_info *by_known[],
                                 const chunk_check *by_known_check[], fur_error *err)
@@ -862,6 +916,9 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
         return r;
     r = check_skin(a, name, by_known[known_index(FUR_CHUNK_VJNT)], by_known[known_index(FUR_CHUNK_VWGT)],
                    by_known[known_index(FUR_CHUNK_SKIN)], by_known[known_index(FUR_CHUNK_ANIM)], V, err);
+    if (r != FUR_OK)
+        return r;
+    r = check_groom(a, name, by_known[known_index(FUR_CHUNK_GROM)], by_known[known_index(FUR_CHUNK_GSHP)], err);
     if (r != FUR_OK)
         return r;
     int kt = known_index(FUR_CHUNK_META);

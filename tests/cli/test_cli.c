@@ -345,10 +345,10 @@ static void test_bake_info_depfile(void **state)
     j = load_json("info.json");
     assert_true(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(j, "ok")));
     const cJSON *chunks = cJSON_GetObjectItemCaseSensitive(j, "chunks");
-    /* Format 2.1; no VUVM: the quad's UVs needed no tile shift, so they are VUVF's; no skin. */
+    /* Format 2.2; no VUVM: the quad's UVs needed no tile shift, so they are VUVF's; no skin. */
     const cJSON *ver = cJSON_GetObjectItemCaseSensitive(j, "version");
     assert_int_equal((int)cJSON_GetArrayItem(ver, 0)->valuedouble, 2);
-    assert_int_equal((int)cJSON_GetArrayItem(ver, 1)->valuedouble, 1);
+    assert_int_equal((int)cJSON_GetArrayItem(ver, 1)->valuedouble, 2);
     assert_null(cJSON_GetObjectItemCaseSensitive(j, "skin"));
     assert_int_equal(cJSON_GetArraySize(chunks), 12);
     for (int i = 0; i < cJSON_GetArraySize(chunks); i++) {

@@ -191,4 +191,52 @@ static inline fur_result fur_sample_add_skin(fur_writer *w, void *user)
     return r;
 }
 
+/* A groom for the sample (FORMAT.md "Chunks added in version 2.2"): GROM RG8 8x8 (HAIR's level-0
+ * size), one level; GSHP with every field in range. Tests break the fields. */
+typedef struct fur_sample_groom {
+    uint32_t width, height, levels, format; /* GROM's texture header (8, 8, 1, RG8) */
+    uint8_t grom[8 * 8 * 4 * 2];            /* room for an RGBA8 or a second level */
+    fur_shape shape;
+    uint64_t shape_size;                    /* bytes of GSHP written (64) */
+    int leave_out;                          /* a chunk type not to write (0: none) */
+} fur_sample_groom;
+
+static inline void fur_sample_groom_init(fur_sample_groom *g)
+{
+    memset(g, 0, sizeof *g);
+    g->width = g->height = 8;
+    g->levels = 1;
+    g->format = FUR_TEXTURE_RG8;
+    for (size_t i = 0; i < sizeof g->grom; i++)
+        g->grom[i] = (uint8_t)(128 + (int)(i % 7) - 3);
+    g->shape.clump_size = 0.1f;
+    g->shape.clump = 0.5f;
+    g->shape.curl = 2.0f;
+    g->shape.curl_radius = 0.02f;
+    g->shape.undercoat_density = 2.0f;
+    g->shape.undercoat_length = 0.5f;
+    g->shape.uv_per_world = 0.25f;
+    g->shape_size = sizeof g->shape;
+}
+
+/* fur_sample_write's extra: writes GROM and GSHP from user (a fur_sample_groom). */
+static inline fur_result fur_sample_add_groom(fur_writer *w, void *user)
+{
+    const fur_sample_groom *g = (const fur_sample_groom *)user;
+    const uint64_t bpp = g->format == FUR_TEXTURE_RG8 ? 2 : 4;
+    const uint8_t *levels[2] = {g->grom, g->grom + (uint64_t)g->width * g->height * bpp};
+    uint64_t n = fur_texture_encode(g->width, g->height, g->levels, g->format, levels, NULL);
+    uint8_t *tex = malloc(n);
+    if (!tex)
+        return FUR_ERR_NOMEM;
+    fur_texture_encode(g->width, g->height, g->levels, g->format, levels, tex);
+    fur_result r = FUR_OK;
+    if (g->leave_out != (int)FUR_CHUNK_GROM)
+        r = fur_writer_add(w, FUR_CHUNK_GROM, 0, tex, n, NULL);
+    free(tex);
+    if (r == FUR_OK && g->leave_out != (int)FUR_CHUNK_GSHP)
+        r = fur_writer_add(w, FUR_CHUNK_GSHP, 0, &g->shape, g->shape_size, NULL);
+    return r;
+}
+
 #endif

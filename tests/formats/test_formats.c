@@ -285,20 +285,20 @@ static void test_newer_major(void **state)
     (void)state;
     size_t n;
     uint8_t *d = test_slurp(path_in("a.fur"), &n);
-    assert_int_equal(d[8], 2); /* the writer writes 2.1 */
+    assert_int_equal(d[8], 2); /* the writer writes 2.2 */
     assert_int_equal(d[9] | d[11], 0);
-    assert_int_equal(d[10], 1);
+    assert_int_equal(d[10], 2);
     d[8] = 3; /* major 3, header checksum made right: a genuine newer file */
     reseal_header(d);
     fur_asset *a = NULL;
     fur_error err = {0};
     assert_int_equal(fur_open_memory(d, n, 0, "new.fur", &a, &err), FUR_ERR_VERSION);
     assert_non_null(strstr(err.message, "new.fur"));
-    assert_non_null(strstr(err.message, "3.1"));
+    assert_non_null(strstr(err.message, "3.2"));
     d[8] = 1; /* an older major (1.0 had 64-byte fins): refused as well */
     reseal_header(d);
     assert_int_equal(fur_open_memory(d, n, 0, "old.fur", &a, &err), FUR_ERR_VERSION);
-    assert_non_null(strstr(err.message, "1.1"));
+    assert_non_null(strstr(err.message, "1.2"));
     d[8] = 2;
     d[10] = 7; /* a newer minor is read */
     reseal_header(d);

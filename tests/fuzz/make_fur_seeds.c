@@ -1,6 +1,6 @@
 /* make_fur_seeds.c — writes seed inputs for the .fur reader's fuzzer:
  * the valid sample asset, and variants with an unknown optional chunk, no META,
- * and a skin with an animation clip (VJNT, VWGT, SKIN, ANIM). */
+ * a skin with an animation clip (VJNT, VWGT, SKIN, ANIM), and a groom (GROM, GSHP). */
 #include <stdio.h>
 
 #include "fur_sample.h"
@@ -31,5 +31,9 @@ int main(int argc, char **argv)
     fur_sample_skin_init(&k);
     snprintf(p, sizeof p, "%s/sample-skin.fur", argv[1]);
     bad |= fur_sample_write(&s, p, 0, fur_sample_add_skin, &k) != FUR_OK;
+    fur_sample_groom g;
+    fur_sample_groom_init(&g);
+    snprintf(p, sizeof p, "%s/sample-groom.fur", argv[1]);
+    bad |= fur_sample_write(&s, p, 0, fur_sample_add_groom, &g) != FUR_OK;
     return bad;
 }

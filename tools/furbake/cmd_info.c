@@ -14,7 +14,8 @@ static const char info_usage[] =
     "\n"
     "Lists every chunk of a .fur asset with its offset, size and checksum status, and\n"
     "the bake parameters; a skinned asset's skin (joint count) and animation clips\n"
-    "(name, duration, channel count); says whether the runtime would load it.\n"
+    "(name, duration, channel count); a groomed asset's strand shape (GSHP: clumps,\n"
+    "curl, undercoat); says whether the runtime would load it.\n"
     "\n"
     "  --json       the same as JSON on stdout\n"
     "  -h, --help   this text\n"
@@ -74,6 +75,14 @@ static void print_text(const char *path, const fur_inspection *in, const fur_vie
             printf(", %g s, %u channels\n", (double)v->clips[i].duration, v->clips[i].channel_count);
             free(name);
         }
+    }
+    if (v && v->shape) {
+        const fur_shape *g = v->shape;
+        printf("groom: %ux%u lean texels; clump size %g, clump %g, curl %g turns, curl radius %g, "
+               "undercoat density x%g length x%g, %g UV/unit\n",
+               v->groom.width, v->groom.height, (double)g->clump_size, (double)g->clump, (double)g->curl,
+               (double)g->curl_radius, (double)g->undercoat_density, (double)g->undercoat_length,
+               (double)g->uv_per_world);
     }
     if (in->meta) {
         /* META comes from the file: a broken asset's may hold anything (escape sequences). */
@@ -143,6 +152,19 @@ static void print_json(const char *path, const fur_inspection *in, const fur_vie
             cJSON_AddItemToArray(clips, j);
             free(name);
         }
+    }
+    if (v && v->shape) {
+        const fur_shape *g = v->shape;
+        cJSON *j = cJSON_AddObjectToObject(root, "groom");
+        cJSON_AddNumberToObject(j, "width", v->groom.width);
+        cJSON_AddNumberToObject(j, "height", v->groom.height);
+        const struct { const char *name; double value; } fields[] = {
+            {"clump_size", g->clump_size}, {"clump", g->clump}, {"curl", g->curl},
+            {"curl_radius", g->curl_radius}, {"undercoat_density", g->undercoat_density},
+            {"undercoat_length", g->undercoat_length}, {"uv_per_world", g->uv_per_world},
+        };
+        for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++)
+            cJSON_AddNumberToObject(j, fields[i].name, fields[i].value);
     }
     /* The reader proves META is a UTF-8 JSON object when the asset is whole; a broken asset's may be
      * anything, so it is embedded only then. */

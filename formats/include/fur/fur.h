@@ -37,7 +37,7 @@ extern "C" {
 #endif
 
 #define FUR_VERSION_MAJOR 2
-#define FUR_VERSION_MINOR 1
+#define FUR_VERSION_MINOR 2
 #define FUR_HEADER_SIZE 64u
 #define FUR_TABLE_ENTRY_SIZE 32u
 #define FUR_CHUNK_ALIGN 64u
