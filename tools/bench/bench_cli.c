@@ -182,15 +182,31 @@ int main(int argc, char **argv)
         fprintf(stderr, "  %-18s %8.3f s %8.1f MB\n", all[k]->name, wall[k], rss[k]);
     }
 
-    /* The asset's bytes beyond its two textures, per triangle. */
+    /* The asset's bytes beyond its three textures, per triangle; the groom's (GROM + GSHP) per
+     * texel of HAIR's level 0: the per-texel charge (without the two chunks' fixed 48 + 64 header
+     * and shape bytes) and the whole. */
     fur_inspection in;
     fur_error err;
-    double per_tri = NAN, fur_mb = file_size(fur) / 1e6;
+    double per_tri = NAN, fur_mb = file_size(fur) / 1e6, groom_per_texel = NAN, groom_whole = NAN;
     if (fur_inspect_file(fur, &in, &err) == FUR_OK && in.has_params && in.params.triangle_count) {
-        uint64_t tex = 0;
-        for (uint32_t c = 0; c < in.chunk_count; c++)
-            if (in.chunks[c].type == FUR_CHUNK_HAIR || in.chunks[c].type == FUR_CHUNK_BASE)
+        uint64_t tex = 0, groom = 0, hair_texels = 0;
+        for (uint32_t c = 0; c < in.chunk_count; c++) {
+            const uint32_t type = in.chunks[c].type;
+            if (type == FUR_CHUNK_HAIR || type == FUR_CHUNK_BASE || type == FUR_CHUNK_GROM)
                 tex += in.chunks[c].size;
+            if (type == FUR_CHUNK_GROM || type == FUR_CHUNK_GSHP)
+                groom += in.chunks[c].size;
+        }
+        fur_asset *a = NULL;
+        if (fur_open_file(fur, &a, &err) == FUR_OK) {
+            const fur_view *v = fur_asset_view(a);
+            hair_texels = (uint64_t)v->hair.width * v->hair.height;
+            fur_close(a);
+        }
+        if (hair_texels && groom) {
+            groom_whole = (double)groom / (double)hair_texels;
+            groom_per_texel = (double)(groom - (32 + 16) - sizeof(fur_shape)) / (double)hair_texels;
+        }
         per_tri = ((double)in.actual_size - (double)tex) / in.params.triangle_count;
         fur_inspection_free(&in);
     } else {
@@ -207,6 +223,9 @@ int main(int argc, char **argv)
     bench_row("furbake info t.fur: wall", wall[4], "s", "read t.fur", wall[3], BENCH_RATIO_AT_MOST, 1.2);
     bench_row("furbake info t.fur: peak RSS", rss[4], "MB", "t.fur's size", fur_mb, BENCH_RATIO_AT_MOST, 1.1);
     bench_row("read t.fur (process): peak RSS", rss[3], "MB", "t.fur's size", fur_mb, BENCH_INFO, 0);
-    bench_row("t.fur bytes/triangle beyond HAIR+BASE", per_tri, "B", NULL, NAN, BENCH_AT_MOST, 120);
+    bench_row("t.fur bytes/triangle beyond HAIR+BASE+GROM", per_tri, "B", NULL, NAN, BENCH_AT_MOST, 120);
+    bench_row("t.fur groom (GROM+GSHP) bytes/HAIR texel, per texel", groom_per_texel, "B", NULL, NAN, BENCH_AT_MOST, 2);
+    bench_row("t.fur groom (GROM+GSHP) bytes/HAIR texel, with its 112 fixed bytes", groom_whole, "B", NULL, NAN,
+              BENCH_INFO, 0);
     return 0;
 }

@@ -39,6 +39,22 @@ static const char bake_usage[] =
     "  --length-map IMG       grey image over the mesh's UVs scaling hair length\n"
     "  --density-map IMG      grey image over the mesh's UVs scaling hair density\n"
     "                         (read through the fur UV layout where the mesh has no UVs)\n"
+    "  --undercoat D,L        a second, denser and shorter population in the same texture:\n"
+    "                         D (1..16) times the density, L (0 < L <= 1) times the length\n"
+    "groom (the way the hair lies; without a source it stands straight):\n"
+    "  --comb X,Y,Z           object-space direction: each hair leans toward its projection\n"
+    "                         onto the surface, standing straight where that vanishes (fading\n"
+    "                         over the last 10 degrees to the normal)\n"
+    "  --lean DEG             the lean from the normal, 0..85 (default 45); needs --comb or\n"
+    "                         --comb-map\n"
+    "  --comb-map IMG         tangent-space flow map over the mesh's UVs: R along +U (right),\n"
+    "                         G up the image (\"green up\", as Flowmap Painter, Houdini and\n"
+    "                         Unity paint them), 128 = none; the vector's length (at most 1)\n"
+    "                         times --lean is the angle\n"
+    "  --clump-size S         world units between clump centres (default 0: no clumps)\n"
+    "  --clump C              0..1: how far the tips gather toward their clump's centre (default 0)\n"
+    "  --curl N               turns per hair length, 0..16 (default 0)\n"
+    "  --curl-radius R        world units, 0..the hair length (default 0)\n"
     "mesh:\n"
     "  --uv N                 UV set to use (default 0)\n"
     "  --fix-tiles            shift UV islands by whole tiles into [0,1] where that fixes them\n"
@@ -187,7 +203,7 @@ static size_t left_out_items(const bake_mesh *mesh, left_item out[5])
 }
 
 static int write_json(const char *path, const char *out, const bake_stats *s, const bake_report *report,
-                      const bake_mesh *mesh, bake_fur_uv mode, int baked)
+                      const bake_mesh *mesh, const bake_desc *d, int baked)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "schema", "furbake.bake/1");
@@ -214,7 +230,7 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
             cJSON_AddNumberToObject(sec, bake_stage_name((bake_stage)i), s->seconds[i]);
         cJSON_AddNumberToObject(sec, "total", s->total_seconds);
         cJSON *fu = cJSON_AddObjectToObject(root, "fur_uv");
-        cJSON_AddStringToObject(fu, "mode", bake_fur_uv_name(mode));
+        cJSON_AddStringToObject(fu, "mode", bake_fur_uv_name(d->fur_uv));
         cJSON_AddBoolToObject(fu, "repacked", s->repacked);
         if (s->repacked) {
             if (s->layout_reason < BAKE_CHECK_COUNT_)
@@ -225,6 +241,24 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
             cJSON_AddNumberToObject(fu, "efficiency", s->efficiency);
             cJSON_AddNumberToObject(fu, "split_vertices", s->layout_split_vertices);
         }
+        cJSON *g = cJSON_AddObjectToObject(root, "groom");
+        cJSON_AddStringToObject(g, "source", bake_groom_source_name(s->groom_source));
+        if (d->groom.has_comb) {
+            const double cv[3] = {d->groom.comb[0], d->groom.comb[1], d->groom.comb[2]};
+            cJSON_AddItemToObject(g, "comb", cJSON_CreateDoubleArray(cv, 3));
+        }
+        if (s->groom_source == BAKE_GROOM_COMB || s->groom_source == BAKE_GROOM_COMB_MAP)
+            cJSON_AddNumberToObject(g, "lean", s->groom_lean_deg);
+        const struct { const char *name; double value; } gf[] = {
+            {"clump_size", d->groom.clump_size}, {"clump", d->groom.clump}, {"curl", d->groom.curl},
+            {"curl_radius", d->groom.curl_radius}, {"uv_per_world", s->uv_per_world},
+            {"leaning_texels", (double)s->groom_leaning_texels}, {"bytes", (double)s->groom_bytes},
+            {"bytes_per_hair_texel", s->hair_size ? (double)s->groom_bytes / ((double)s->hair_size * s->hair_size) : 0},
+        };
+        for (size_t i = 0; i < sizeof gf / sizeof gf[0]; i++)
+            cJSON_AddNumberToObject(g, gf[i].name, gf[i].value);
+        const double uc[2] = {d->hair.undercoat_density, d->hair.undercoat_length};
+        cJSON_AddItemToObject(g, "undercoat", cJSON_CreateDoubleArray(uc, 2));
         cJSON *sk = cJSON_AddObjectToObject(root, "skin");
         cJSON_AddNumberToObject(sk, "joints", mesh->skin ? mesh->skin->joint_count : 0);
         cJSON_AddNumberToObject(sk, "clips", mesh->skin ? mesh->skin->clip_count : 0);
@@ -247,7 +281,29 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
 enum { OPT_DENSITY = 300, OPT_LENGTH, OPT_VARIATION, OPT_RADIUS, OPT_TAPER, OPT_HAIR_SIZE, OPT_SEED,
        OPT_LENGTH_MAP, OPT_DENSITY_MAP, OPT_UV, OPT_FIX_TILES, OPT_FIN_SEGMENTS, OPT_WELD, OPT_KEEP_NM,
        OPT_REGEN, OPT_COLOR, OPT_BASE_SIZE, OPT_FORCE, OPT_IGNORE, OPT_SEVERITY, OPT_WRITE_MAPS, OPT_JSON,
-       OPT_DEPFILE, OPT_ALLOW_OUTSIDE, OPT_FUR_UV, OPT_GUTTER };
+       OPT_DEPFILE, OPT_ALLOW_OUTSIDE, OPT_FUR_UV, OPT_GUTTER, OPT_COMB, OPT_LEAN, OPT_COMB_MAP,
+       OPT_CLUMP_SIZE, OPT_CLUMP, OPT_CURL, OPT_CURL_RADIUS, OPT_UNDERCOAT };
+
+/* n comma-separated decimal numbers, exactly. */
+static int parse_list(const char *s, int n, double *out)
+{
+    char buf[256];
+    if (strlen(s) >= sizeof buf)
+        return -1;
+    strcpy(buf, s);
+    char *p = buf;
+    for (int i = 0; i < n; i++) {
+        char *end = strchr(p, ',');
+        if ((i < n - 1) != (end != NULL))
+            return -1;
+        if (end)
+            *end = 0;
+        if (cli_parse_double(p, &out[i]))
+            return -1;
+        p = end ? end + 1 : p;
+    }
+    return 0;
+}
 
 int cmd_bake(int argc, char **argv)
 {
@@ -278,6 +334,14 @@ int cmd_bake(int argc, char **argv)
         {"json", required_argument, 0, OPT_JSON},
         {"depfile", required_argument, 0, OPT_DEPFILE},
         {"allow-outside", required_argument, 0, OPT_ALLOW_OUTSIDE},
+        {"comb", required_argument, 0, OPT_COMB},
+        {"lean", required_argument, 0, OPT_LEAN},
+        {"comb-map", required_argument, 0, OPT_COMB_MAP},
+        {"clump-size", required_argument, 0, OPT_CLUMP_SIZE},
+        {"clump", required_argument, 0, OPT_CLUMP},
+        {"curl", required_argument, 0, OPT_CURL},
+        {"curl-radius", required_argument, 0, OPT_CURL_RADIUS},
+        {"undercoat", required_argument, 0, OPT_UNDERCOAT},
         {"output", required_argument, 0, 'o'},
         {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'},
@@ -287,7 +351,10 @@ int cmd_bake(int argc, char **argv)
     bake_desc d = {0};
     d.hair.taper = 0.5;
     d.hair.seed = 1;
+    d.groom.use_attribute = 1;
     const char *out = NULL, *json = NULL, *depfile = NULL, *length_map = NULL, *density_map = NULL;
+    const char *comb_map = NULL;
+    double pair[3];
     int quiet = 0, verbose = 0, c, li = 0;
     const char *bad;
     double x;
@@ -323,6 +390,37 @@ int cmd_bake(int argc, char **argv)
         case OPT_SEED:
             if (cli_parse_u32(optarg, &u)) goto usage_bad;
             d.hair.seed = u;
+            break;
+        case OPT_COMB:
+            if (parse_list(optarg, 3, d.groom.comb) ||
+                !(fabs(d.groom.comb[0]) + fabs(d.groom.comb[1]) + fabs(d.groom.comb[2]) > 0) ||
+                !isfinite(d.groom.comb[0] + d.groom.comb[1] + d.groom.comb[2]))
+                goto usage_bad;
+            d.groom.has_comb = 1;
+            break;
+        case OPT_LEAN:
+            if (cli_parse_double(optarg, &d.groom.lean_deg) || d.groom.lean_deg < 0 || d.groom.lean_deg > 85)
+                goto usage_bad;
+            d.groom.has_lean = 1;
+            break;
+        case OPT_COMB_MAP: comb_map = optarg; break;
+        case OPT_CLUMP_SIZE:
+            if (cli_parse_double(optarg, &d.groom.clump_size) || d.groom.clump_size < 0) goto usage_bad;
+            break;
+        case OPT_CLUMP:
+            if (cli_parse_double(optarg, &d.groom.clump) || d.groom.clump < 0 || d.groom.clump > 1) goto usage_bad;
+            break;
+        case OPT_CURL:
+            if (cli_parse_double(optarg, &d.groom.curl) || d.groom.curl < 0 || d.groom.curl > 16) goto usage_bad;
+            break;
+        case OPT_CURL_RADIUS:
+            if (cli_parse_double(optarg, &d.groom.curl_radius) || d.groom.curl_radius < 0) goto usage_bad;
+            break;
+        case OPT_UNDERCOAT:
+            if (parse_list(optarg, 2, pair) || pair[0] < 1 || pair[0] > 16 || !(pair[1] > 0) || pair[1] > 1)
+                goto usage_bad;
+            d.hair.undercoat_density = pair[0];
+            d.hair.undercoat_length = pair[1];
             break;
         case OPT_LENGTH_MAP: length_map = optarg; break;
         case OPT_DENSITY_MAP: density_map = optarg; break;
@@ -392,6 +490,20 @@ int cmd_bake(int argc, char **argv)
         return EXIT_USAGE;
     }
     const char *mesh_arg = argv[optind];
+    /* The groom's combinations and the curl radius against a given length, before any work. */
+    if (d.groom.has_lean && !d.groom.has_comb && !comb_map) {
+        fprintf(stderr, "furbake bake: --lean needs a direction: give --comb or --comb-map\n");
+        return EXIT_USAGE;
+    }
+    if (d.groom.has_comb && comb_map) {
+        fprintf(stderr, "furbake bake: --comb and --comb-map: give one of them\n");
+        return EXIT_USAGE;
+    }
+    if (d.hair.length > 0 && d.groom.curl_radius > d.hair.length) {
+        fprintf(stderr, "furbake bake: --curl-radius %g: at most the hair length (--length %g)\n",
+                d.groom.curl_radius, d.hair.length);
+        return EXIT_USAGE;
+    }
     /* Outputs that would destroy an input or each other: refused before any work. */
     char maps[4][4200];
     static const char *const map_names[4] = {"hair-height.png", "hair-distance.png", "base.png", "layout.png"};
@@ -419,8 +531,8 @@ int cmd_bake(int argc, char **argv)
         }
     }
     {
-        const char *ins[] = {mesh_arg, length_map, density_map, d.color_image};
-        int bad_out = cli_check_outputs("furbake bake", outs, nouts, ins, 4);
+        const char *ins[] = {mesh_arg, length_map, density_map, d.color_image, comb_map};
+        int bad_out = cli_check_outputs("furbake bake", outs, nouts, ins, 5);
         if (bad_out)
             return bad_out;
     }
@@ -431,8 +543,15 @@ int cmd_bake(int argc, char **argv)
         bake_free(lmap);
         return EXIT_UNREADABLE;
     }
+    uint8_t *cmap = NULL;
+    if (comb_map && load_map(comb_map, &cmap, &d.groom.comb_map_w, &d.groom.comb_map_h)) {
+        bake_free(lmap);
+        bake_free(dmap);
+        return EXIT_UNREADABLE;
+    }
     d.hair.length_map = lmap;
     d.hair.density_map = dmap;
+    d.groom.comb_map = cmap;
 
     int rc = EXIT_PASS;
     bake_error err = {0};
@@ -466,7 +585,7 @@ int cmd_bake(int argc, char **argv)
         /* The mesh's own faults exit 1; parameters the mesh cannot take, 2; files, 3. */
         rc = cli_exit_code(r);
         if (json)
-            write_json(json, out, &stats, report, mesh, d.fur_uv, 0);
+            write_json(json, out, &stats, report, mesh, &d, 0);
         goto done;
     }
     if (!quiet && stats.fins == 0)
@@ -490,11 +609,11 @@ int cmd_bake(int argc, char **argv)
         if (verbose)
             print_stats(&stats);
     }
-    if (json && write_json(json, out, &stats, report, mesh, d.fur_uv, 1))
+    if (json && write_json(json, out, &stats, report, mesh, &d, 1))
         rc = EXIT_UNREADABLE;
     if (depfile) {
-        const char *extra[] = {length_map, density_map, d.color_image};
-        if (write_depfile(depfile, out, mesh, mesh_arg, extra, 3))
+        const char *extra[] = {length_map, density_map, d.color_image, comb_map};
+        if (write_depfile(depfile, out, mesh, mesh_arg, extra, 4))
             rc = EXIT_UNREADABLE;
     }
 
@@ -503,6 +622,7 @@ done:
     bake_mesh_free(mesh);
     bake_free(lmap);
     bake_free(dmap);
+    bake_free(cmap);
     return rc;
 
 usage_bad:

@@ -24,7 +24,8 @@
  *               (or always with regen_tangents); may split vertices on mirror seams
  *               (they join their source's welded vertex: edges do not change)
  *   fins        the EDGE and FINS records: one fin per eligible edge
- *   hair        the hair-height texture and its mips (bake/hairmap.h)
+ *   hair        the hair-height texture and its mips (bake/hairmap.h), then the groom
+ *               (bake/groom.h): the lean per texel in the final layout's tangent frames
  *   base        base colour resampled into the fur UV layout, with mips
  *   write       the asset, written atomically (temporary file + rename)
  * The weld and the edges are built once and serve validation, normals and fins.
@@ -38,6 +39,7 @@
 #ifndef BAKE_ASSET_H
 #define BAKE_ASSET_H
 
+#include "bake/groom.h"
 #include "bake/hairmap.h"
 #include "bake/mesh.h"
 #include "bake/validate.h"
@@ -76,6 +78,8 @@ BAKE_API const char *bake_fur_uv_name(bake_fur_uv mode); /* "auto", "mesh", "rep
 typedef struct bake_desc {
     uint32_t uv_set;              /* the UV set to check and to lay the fur out in (default 0) */
     bake_hair_desc hair;          /* zero fields take bake_hair_defaults(); hair.uv_set is set from uv_set */
+    bake_groom_desc groom;        /* the groom (GROM, GSHP); zero: straight hair, no clumps or curl;
+                                   * a comb map is read through the same UV set as the hair maps */
     uint32_t fin_segments;        /* segments per fin strip, 1..64; 0 = 4 */
     double weld_epsilon;          /* 0 = exact position weld */
     int keep_nonmanifold_fins;    /* 0: drop fins on non-manifold edges (default); 1: keep them */
@@ -116,13 +120,19 @@ typedef struct bake_stats {
     uint32_t hair_size, base_size;
     uint64_t hairs;
     uint64_t asset_bytes;
+    bake_groom_source groom_source; /* what the groom was made from */
+    double groom_lean_deg;        /* the comb's or comb map's full lean (0 otherwise) */
+    double uv_per_world;          /* GSHP's */
+    uint64_t groom_leaning_texels; /* covered texels whose hair leans */
+    uint64_t groom_bytes;         /* GROM + GSHP chunk bytes */
     double tangent_mean_deg, tangent_max_deg; /* vs the file's tangents, when it had them; else NAN */
 } bake_stats;
 
 /* Parameters the mesh cannot take are refused with BAKE_ERR_ARGUMENT before any
  * stage runs: a weld epsilon at least the mesh's bounding-box diagonal (every
  * vertex would weld into one: no edges, no fins), and what bake_hair_plan_make
- * refuses (no hair, too many hairs, too many texels to draw).
+ * refuses (no hair, too many hairs, too many texels to draw), and what bake_groom_check
+ * refuses (against the hair length after defaults).
  * Bakes mesh into a .fur at out_path. mesh is modified: generated normals and
  * tangents, vertices split at tangent and layout seams (indices rewritten), and
  * with fix_tiles or a layout of the bake's own a UV set appended for the fur

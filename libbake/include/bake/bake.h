@@ -8,6 +8,7 @@
  *   bake/primitives.h  generated UV-mapped sphere and torus
  *   bake/tangents.h    MikkTSpace-compatible tangent frames
  *   bake/hairmap.h     the hair-height texture
+ *   bake/groom.h       the groom: hair direction per texel, strand shape
  *   bake/asset.h       the whole bake into a .fur asset
  */
 #ifndef BAKE_BAKE_H
@@ -20,5 +21,6 @@
 #include "bake/primitives.h"
 #include "bake/tangents.h"
 #include "bake/hairmap.h"
+#include "bake/groom.h"
 #include "bake/asset.h"
 #endif

@@ -52,6 +52,12 @@ typedef struct bake_hair_desc {
     double taper;             /* 0..1, stored in the asset (the texel's G channel serves it);
                                * the bake only checks it: the writer takes it from here */
     uint64_t seed;            /* random seed; same seed, same texture */
+    /* The undercoat: a second population drawn into the same texture after the first (the
+     * taller hair wins each texel, as within one population), undercoat_density times as
+     * dense (1..16) and undercoat_length times as long (0 < l <= 1), with the same radius,
+     * variation and maps, from random streams of its own (the first population's hairs do
+     * not move when it is switched on). Both 0: none. */
+    double undercoat_density, undercoat_length;
     /* Optional grey maps in the fur UV layout: RGBA8 as bake_image_load returns
      * them (w * h * 4 bytes, row 0 = v 0), R channel used, 0..255 -> 0..1,
      * sampled bilinearly at the hair's root (clamped at the border). The density
@@ -87,12 +93,12 @@ BAKE_API void bake_hair_defaults(const bake_mesh *mesh, bake_hair_desc *desc);
 
 /* What a bake of desc on mesh would do, computed in one pass over the triangles
  * before any texel is drawn, and the limits it is held to:
- *   - at most 2^28 hairs expected (density x world area), whether the density
- *     was given or derived from the radius;
+ *   - at most 2^28 hairs expected (density x world area, times 1 + undercoat_density
+ *     with an undercoat), whether the density was given or derived from the radius;
  *   - at least one hair expected: a density (given or derived) that places none
  *     on this mesh is refused;
  *   - at most 2^31 texels drawn (each hair's footprint, its world disc pulled
- *     back into UV, clamped to the texture): a radius that makes each hair cover
+ *     back into UV, clamped to the texture; both populations): a radius that makes each hair cover
  *     much of the texture is refused before the work is spent.
  * Refusals are BAKE_ERR_ARGUMENT with a message naming the parameter and how
  * it was derived; a mesh without any surface area is BAKE_ERR_DATA. */
@@ -100,7 +106,7 @@ typedef struct bake_hair_plan {
     bake_hair_desc desc;      /* with defaults filled in */
     uint32_t size;            /* the texture side it would use */
     double area;              /* world area of the triangles that can hold hairs */
-    double expected_hairs;    /* density x area */
+    double expected_hairs;    /* density x area (x (1 + undercoat_density)) */
     double expected_texels;   /* texels drawn, summed over the hairs' footprints */
 } bake_hair_plan;
 #define BAKE_HAIR_MAX_HAIRS (1ull << 28)
@@ -112,7 +118,7 @@ BAKE_API bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_
  * above (desc itself is not changed). BAKE_ERR_ARGUMENT for a missing UV set, a
  * size that is not a power of two in 1..16384, a non-positive length, radius or
  * density (a mesh without extent has no default length), variation or taper
- * outside 0..1, a map of size 0, and what bake_hair_plan_make refuses (too many
+ * outside 0..1, an undercoat outside its ranges (or only one of its scales 0), a map of size 0, and what bake_hair_plan_make refuses (too many
  * or no hairs, too many texels); BAKE_ERR_DATA for a vertex index out of range.
  * *out is NULL on failure. */
 BAKE_API bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map **out,

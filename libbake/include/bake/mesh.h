@@ -154,6 +154,9 @@ typedef struct bake_mesh {
      * pose; per vertex 4 joint indices (< skin->joint_count) and their weights
      * (each in [0,1], summing to 1; unused slots weight 0). All three NULL when
      * the mesh is not skinned. */
+    /* The groom's per-vertex comb (glTF _FUR_COMB; bake/groom.h): 3 * vertex_count,
+     * object space like the positions, its length the lean's sine; NULL when absent. */
+    float *comb;
     uint16_t *joints;           /* 4 * vertex_count */
     float *weights;             /* 4 * vertex_count */
     bake_skin *skin;

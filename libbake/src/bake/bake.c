@@ -92,7 +92,7 @@ static char *utf8_clean(char *text)
 }
 
 static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hair_map *hair,
-                       const bake_report *report, const bake_stats *stats)
+                       const bake_groom *groom, const bake_report *report, const bake_stats *stats)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON *tool = cJSON_AddObjectToObject(root, "tool");
@@ -125,6 +125,7 @@ static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hai
     cJSON_AddBoolToObject(opt, "fix_tiles", d->fix_tiles);
     cJSON_AddBoolToObject(opt, "forced", d->force && report->failed);
     cJSON_AddBoolToObject(opt, "regen_tangents", d->regen_tangents);
+    bake_groom_meta(opt, &d->groom, &d->hair, groom);
     /* The layout as made, not the mode asked for: a mesh that passes bakes to the
      * same bytes under auto and mesh. */
     cJSON *fu = cJSON_AddObjectToObject(opt, "fur_uv");
@@ -225,6 +226,7 @@ typedef struct bake_run {
     bake_report *report;
     bake_fin_set fins;
     bake_hair_map *hair;
+    bake_groom *groom;
     bake_texture base;
     /* progress: the current stage's share of the whole */
     double progress_at, progress_share;
@@ -466,6 +468,18 @@ static bake_result stage_hair(bake_run *run)
         return r;
     run->stats->hair_size = run->hair->size;
     run->stats->hairs = run->hair->hair_count;
+    /* The groom after the tangents, in the asset's final layout, at the hair's level-0 size;
+     * a comb map is read through the hair maps' UV set (the mesh's own under a new layout). */
+    bake_groom_desc g = run->d.groom;
+    g.has_map_uv_set = run->d.hair.has_map_uv_set;
+    g.map_uv_set = run->d.hair.map_uv_set;
+    r = bake_groom_generate(run->mesh, run->fur_uv, run->hair->size, &g, &run->groom, run->err);
+    if (r != BAKE_OK)
+        return r;
+    run->stats->groom_source = run->groom->source;
+    run->stats->groom_lean_deg = run->groom->lean_deg;
+    run->stats->uv_per_world = run->groom->uv_per_world;
+    run->stats->groom_leaning_texels = run->groom->leaning_texels;
     return BAKE_OK;
 }
 
@@ -591,7 +605,10 @@ static bake_result stage_write(bake_run *run)
     p.seed = (uint32_t)d->hair.seed;
     bounds(mesh, p.bounds_min, p.bounds_max);
     p.flags = d->keep_nonmanifold_fins ? FUR_PARAMS_NONMANIFOLD_FINS : 0;
-    char *meta = meta_json(mesh, d, hair, run->report, stats);
+    char *meta = meta_json(mesh, d, hair, run->groom, run->report, stats);
+    fur_shape shape;
+    bake_groom_shape(&d->groom, &d->hair, run->groom->uv_per_world, &shape);
+    const uint8_t *groom_level[1] = {run->groom->texels};
 
     const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
     const int vuvm = run->fur_uv != d->uv_set && d->uv_set < mesh->uv_set_count && mesh->uv[d->uv_set] &&
@@ -626,6 +643,13 @@ static bake_result stage_write(bake_run *run)
         fr = fur_writer_add_texture(w, FUR_CHUNK_BASE, FUR_CHUNK_REQUIRED, run->base.size, run->base.size,
                                     run->base.levels, FUR_TEXTURE_RGBA8,
                                     (const uint8_t *const *)run->base.level, &ferr);
+    if (fr == FUR_OK)
+        fr = fur_writer_add_texture(w, FUR_CHUNK_GROM, 0, run->groom->size, run->groom->size, 1, FUR_TEXTURE_RG8,
+                                    groom_level, &ferr);
+    if (fr == FUR_OK)
+        fr = fur_writer_add(w, FUR_CHUNK_GSHP, 0, &shape, sizeof shape, &ferr);
+    stats->groom_bytes = fur_texture_encode(run->groom->size, run->groom->size, 1, FUR_TEXTURE_RG8, groom_level,
+                                            NULL) + sizeof shape;
     if (fr == FUR_OK && mesh->skin && mesh->joints && mesh->weights)
         fr = write_skin(w, mesh->skin, &ferr);
     if (fr == FUR_OK)
@@ -697,6 +721,13 @@ static bake_result check_parameters(const bake_mesh *mesh, const bake_desc *d, b
                                   "every vertex would weld into one, leaving no edges and no fins",
                                   mesh->source, d->weld_epsilon, diag);
     }
+    {
+        bake_hair_desc h = d->hair;
+        bake_hair_defaults(mesh, &h);
+        bake_result gr = bake_groom_check(&d->groom, h.length, err);
+        if (gr != BAKE_OK)
+            return gr;
+    }
     if (d->uv_set < mesh->uv_set_count && d->uv_set < BAKE_MAX_UV_SETS && mesh->uv[d->uv_set]) {
         bake_hair_plan plan;
         bake_error perr = {0};
@@ -762,6 +793,7 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_p
     bake_topology_free(&run.topo);
     bake_texture_free(&run.base);
     bake_hair_map_free(run.hair);
+    bake_groom_free(run.groom);
     if (report_out)
         *report_out = run.report;
     else

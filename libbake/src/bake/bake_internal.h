@@ -51,6 +51,13 @@ bake_result bake_base_color(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t
                             const float *flat_color, bake_texture *out, bake_error *err);
 void bake_texture_free(bake_texture *t);
 
+/* groom.c: GSHP from the groom's desc, the hair's (undercoat) and the layout's scale; and the
+ * groom's part of META's "bake" object. */
+void bake_groom_shape(const bake_groom_desc *g, const bake_hair_desc *hair, double uv_per_world, fur_shape *out);
+struct cJSON;
+void bake_groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_hair_desc *hair,
+                     const bake_groom *groom);
+
 /* fix_tiles.c: shifts every fixable island of report into [0,1]; returns how many. */
 uint32_t bake_fix_tiles(bake_mesh *mesh, uint32_t uv_set, const bake_report *report);
 

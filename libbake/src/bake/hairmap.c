@@ -10,7 +10,9 @@
  *      triangle (sqrt-barycentric sampling, Osada et al. 2002, "Shape
  *      Distributions", eq. 1), thinned by the density map, its length scaled by
  *      the variation and the length map (read through the maps' UV set where
- *      it is given; a triangle without finite UVs there gets scale 1).
+ *      it is given; a triangle without finite UVs there gets scale 1). With an
+ *      undercoat, a second pass places its population the same way (denser,
+ *      shorter, streams of its own) into the same texels.
  *   4. Raster: the world disc of radius r around the root, pulled back into UV
  *      through the triangle's UV->surface Jacobian (an ellipse in UV), keeping
  *      the taller hair per texel (bake_hair_texel_key).
@@ -265,6 +267,11 @@ static bake_result check(const bake_mesh *mesh, const bake_hair_desc *d, bake_er
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: length_variation %g and taper %g must lie in 0..1", src,
                               d->length_variation, d->taper);
+    const double ud = d->undercoat_density, ul = d->undercoat_length;
+    if (!((ud == 0 && ul == 0) || (ud >= 1 && ud <= 16 && ul > 0 && ul <= 1)))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                              "%s: hair map: undercoat %g,%g: the density scale 1..16 and the length scale "
+                              "in (0, 1], or both 0 for none", src, ud, ul);
     if (!map_ok(d->length_map, d->length_map_w, d->length_map_h) ||
         !map_ok(d->density_map, d->density_map_w, d->density_map_h))
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: a length or density map has "
@@ -325,7 +332,8 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
     if (!(area > 0)) /* the mesh's fault, not the parameters' */
         return bake_error_set(err, BAKE_ERR_DATA, "%s: hair map: no triangle has surface area: no hair can stand",
                               src);
-    double hairs = d.density * area;
+    const double populations = 1 + d.undercoat_density; /* the undercoat's hairs count too */
+    double hairs = d.density * area * populations;
     if (!(hairs <= (double)MAX_HAIRS))
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: %s places %.3g hairs on %.3g units^2, more than %llu: give a "
@@ -351,7 +359,7 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
         footprint f;
         if (!make_footprint(e1, e2, t0, t1, t2, size, d.radius, &f))
             continue;
-        texels += d.density * wa * footprint_texels(&f, size);
+        texels += d.density * populations * wa * footprint_texels(&f, size);
     }
     if (!(texels <= (double)BAKE_HAIR_MAX_TEXELS))
         return bake_error_set(err, BAKE_ERR_ARGUMENT,
@@ -387,13 +395,19 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
     const float *muv = (d->length_map || d->density_map) && d->has_map_uv_set &&
                                d->map_uv_set < m->uv_set_count && d->map_uv_set < BAKE_MAX_UV_SETS
                            ? m->uv[d->map_uv_set] : NULL;
-    for (uint32_t t = 0; t < m->triangle_count; t++) {
+    /* population 0 the coat, 1 the undercoat (its own streams: 2^32 + triangle) */
+    const int populations = d->undercoat_density > 0 ? 2 : 1;
+    for (uint64_t pt = 0; pt < (uint64_t)populations * m->triangle_count; pt++) {
+        const int pop = pt >= m->triangle_count;
+        const uint32_t t = (uint32_t)(pop ? pt - m->triangle_count : pt);
+        const double pop_density = pop ? d->density * d->undercoat_density : d->density;
+        const double pop_length = pop ? d->undercoat_length : 1.0;
         const uint32_t *ix = &m->indices[3 * (size_t)t];
         double p0[3], p1[3], p2[3], t0[2], t1[2], t2[2], e1[3], e2[3];
         corner(m, uv, ix[0], p0, t0);
         corner(m, uv, ix[1], p1, t1);
         corner(m, uv, ix[2], p2, t2);
-        double lambda = d->density * tri_world(p0, p1, p2, e1, e2);
+        double lambda = pop_density * tri_world(p0, p1, p2, e1, e2);
         if (!(lambda > 0))
             continue;
         if (lambda > (double)(MAX_HAIRS - candidates))
@@ -404,7 +418,7 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
                                   (unsigned long long)MAX_HAIRS, t);
         /* floor + Bernoulli: the expected count is exactly density * area, with
          * less spread than a Poisson count, and one draw per triangle */
-        bake_rng rng = bake_rng_stream(d->seed, t);
+        bake_rng rng = bake_rng_stream(d->seed, pop ? (1ull << 32) + t : t);
         double whole = floor(lambda);
         uint64_t n = (uint64_t)whole + (bake_rng_unit(&rng) < lambda - whole);
         if (n == 0)
@@ -433,7 +447,7 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
             if (maps && d->density_map &&
                 !(ua < sample_map(d->density_map, d->density_map_w, d->density_map_h, mu, mv)))
                 continue;
-            double h = 1 - d->length_variation * ul;
+            double h = pop_length * (1 - d->length_variation * ul);
             if (maps && d->length_map)
                 h *= sample_map(d->length_map, d->length_map_w, d->length_map_h, mu, mv);
             double rf = h * 255.0 + 0.5;

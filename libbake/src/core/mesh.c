@@ -167,6 +167,7 @@ void bake_mesh_free(bake_mesh *m)
         bake_free(m->uv[s]);
     bake_free(m->joints);
     bake_free(m->weights);
+    bake_free(m->comb);
     bake_skin_free(m->skin);
     bake_free(m->indices);
     bake_free(m->triangle_primitive);

@@ -106,12 +106,12 @@ bake_result bake_mesh_append_copies(bake_mesh *m, const uint32_t *src, uint32_t 
         void **arr;
         size_t bytes;
     } attr;
-    attr a[5 + BAKE_MAX_UV_SETS] = {
+    attr a[6 + BAKE_MAX_UV_SETS] = {
         {(void **)&m->positions, 3 * sizeof(float)}, {(void **)&m->normals, 3 * sizeof(float)},
         {(void **)&m->tangents, 4 * sizeof(float)},  {(void **)&m->joints, 4 * sizeof(uint16_t)},
-        {(void **)&m->weights, 4 * sizeof(float)},
+        {(void **)&m->weights, 4 * sizeof(float)},   {(void **)&m->comb, 3 * sizeof(float)},
     };
-    int na = 5;
+    int na = 6;
     for (uint32_t s = 0; s < m->uv_set_count && s < BAKE_MAX_UV_SETS; s++)
         a[na++] = (attr){(void **)&m->uv[s], 2 * sizeof(float)};
     for (int i = 0; i < na; i++)

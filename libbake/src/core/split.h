@@ -11,7 +11,7 @@
  *      vertex).
  *   2. bake_mesh_append_copies(): appends those copies to the mesh with every
  *      attribute of their source vertex (positions, normals, tangents, every UV
- *      set, joints, weights).
+ *      set, joints, weights, the groom's comb).
  * The caller then writes its per-vertex values and rewrites mesh->indices. */
 #ifndef BAKE_SPLIT_H
 #define BAKE_SPLIT_H
