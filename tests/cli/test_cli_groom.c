@@ -1,6 +1,6 @@
 /* test_cli_groom.c — `furbake bake`'s groom and strand-shape options end to end: each range
  * refused before any work (exit 2, the option named, no asset written), the groom reported in
- * --json and META and written to GROM / GSHP. */
+ * --json and META and written to GROM / GSHP, the soft-silhouette defaults recorded. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -90,7 +90,8 @@ static const cJSON *at(const cJSON *j, const char *a, const char *b)
     return b ? cJSON_GetObjectItemCaseSensitive(x, b) : x;
 }
 
-/* The groom options reach --json, META and GSHP; a default bake has straight hair. */
+/* The groom options reach --json, META and GSHP; a default bake has pointed tips and varied
+ * lengths (taper 1, length variation 0.5) and straight hair. */
 static void test_groom_reported(void **state)
 {
     (void)state;
@@ -129,6 +130,8 @@ static void test_groom_reported(void **state)
     snprintf(path, sizeof path, "%s/d.fur", work);
     assert_int_equal(fur_open_file(path, &a, &err), FUR_OK);
     v = fur_asset_view(a);
+    assert_true(v->params->taper == 1.0f);
+    assert_true(v->params->length_variation == 0.5f);
     for (size_t i = 0; i < v->groom.level_size[0]; i++)
         assert_int_equal(v->groom.level_data[0][i], 128);
     fur_close(a);
@@ -141,7 +144,7 @@ static void test_groom_reported(void **state)
     assert_int_equal(run("bake --help > help.txt"), 0);
     text = slurp_in("help.txt");
     const char *words[] = {"--comb X,Y,Z", "--lean DEG", "--comb-map IMG", "green up", "--clump-size", "--curl-radius",
-                           "--undercoat D,L"};
+                           "--undercoat D,L", "(default 1: pointed)", "(default 0.5)"};
     for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
         if (!strstr(text, words[i]))
             fail_msg("--help lacks '%s'", words[i]);

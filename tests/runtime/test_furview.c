@@ -427,9 +427,11 @@ int main(int argc, char **argv)
     mkdir(work, 0777);
     snprintf(asset, sizeof asset, "%s/sphere.fur", work);
     char cmd[4096];
+    /* The hair as baked before the soft-silhouette defaults (taper 0.5, one length): the
+     * pictures compared below count fin-edge pixels, which pointed, varied tips multiply. */
     snprintf(cmd, sizeof cmd,
              "'%s' bake builtin:sphere:32 -o '%s' --length 0.15 --hair-radius 0.02 "
-             "--hair-size 256 --base-size 64 --color '#966038' -q",
+             "--taper 0.5 --length-variation 0 --hair-size 256 --base-size 64 --color '#966038' -q",
              furbake, asset);
     if (system(cmd) != 0) {
         fprintf(stderr, "%s failed\n", cmd);
@@ -449,7 +451,7 @@ int main(int argc, char **argv)
     snprintf(stripe, sizeof stripe, "%s/stripe.fur", work);
     snprintf(cmd, sizeof cmd,
              "'%s' bake builtin:sphere:32 -o '%s' --length 0.15 --hair-radius 0.02 "
-             "--hair-size 256 --base-size 64 --color '%s' -q",
+             "--taper 0.5 --length-variation 0 --hair-size 256 --base-size 64 --color '%s' -q",
              furbake, stripe, png);
     if (!stbi_write_png(png, 64, 32, 3, img, 64 * 3) || system(cmd) != 0) {
         fprintf(stderr, "%s failed\n", cmd);

@@ -31,9 +31,9 @@ static const char bake_usage[] =
     "hair (defaults derived from the mesh's size):\n"
     "  --density D            hairs per world unit^2 of surface\n"
     "  --length L             longest hair, world units (default 2% of the bounding box diagonal)\n"
-    "  --length-variation V   0..1: hairs are L * (1 - V * random) long (default 0)\n"
+    "  --length-variation V   0..1: hairs are L * (1 - V * random) long (default 0.5)\n"
     "  --hair-radius R        hair radius, world units (default L / 20)\n"
-    "  --taper T              0..1: how much a hair thins toward its tip (default 0.5)\n"
+    "  --taper T              0..1: how much a hair thins toward its tip (default 1: pointed)\n"
     "  --hair-size auto|N     hair-height texture side, a power of two (default auto)\n"
     "  --seed N               random seed (default 1)\n"
     "  --length-map IMG       grey image over the mesh's UVs scaling hair length\n"
@@ -349,7 +349,9 @@ int cmd_bake(int argc, char **argv)
         {0, 0, 0, 0},
     };
     bake_desc d = {0};
-    d.hair.taper = 0.5;
+    /* Pointed tips and lengths varied by half: a soft silhouette by default (README "Defaults"). */
+    d.hair.taper = 1.0;
+    d.hair.length_variation = 0.5;
     d.hair.seed = 1;
     d.groom.use_attribute = 1;
     const char *out = NULL, *json = NULL, *depfile = NULL, *length_map = NULL, *density_map = NULL;
