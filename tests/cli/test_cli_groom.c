@@ -144,11 +144,125 @@ static void test_groom_reported(void **state)
     assert_int_equal(run("bake --help > help.txt"), 0);
     text = slurp_in("help.txt");
     const char *words[] = {"--comb X,Y,Z", "--lean DEG", "--comb-map IMG", "green up", "--clump-size", "--curl-radius",
-                           "--undercoat D,L", "(default 1: pointed)", "(default 0.5)"};
+                           "--undercoat D,L", "_FUR_COMB", "(default 1: pointed)", "(default 0.5)"};
     for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
         if (!strstr(text, words[i]))
             fail_msg("--help lacks '%s'", words[i]);
     free(text);
+}
+
+/* A unit quad in z = 0 (normal +z, UVs v down the image) with a _FUR_COMB of (0.3, 0.4, 0)
+ * (length 0.5: a lean of 30 degrees) on every vertex, under a node scaling x by 2 and turning
+ * 90 degrees about z. */
+enum { COMB_NONE, COMB_GOOD, COMB_BYTES, COMB_NAN };
+static void write_comb_gltf(const char *name, int with_comb)
+{
+    float buf[4 * 3 + 4 * 3 + 4 * 2 + 4 * 3];
+    const float P[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, N[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const float UV[8] = {0, 1, 1, 1, 1, 0, 0, 0};
+    memcpy(buf, P, sizeof P);
+    memcpy(buf + 12, N, sizeof N);
+    memcpy(buf + 24, UV, sizeof UV);
+    for (int v = 0; v < 4; v++) {
+        buf[32 + 3 * v] = with_comb == COMB_NAN && v == 2 ? NAN : 0.3f;
+        buf[33 + 3 * v] = 0.4f;
+        buf[34 + 3 * v] = 0.0f;
+    }
+    const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s.bin", work, name);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fwrite(buf, sizeof buf, 1, f);
+    fwrite(idx, sizeof idx, 1, f);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/%s.gltf", work, name);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f,
+            "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+            "\"nodes\":[{\"mesh\":0,\"scale\":[2,1,1],\"rotation\":[0,0,0.70710678,0.70710678]}],"
+            "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"NORMAL\":1,\"TEXCOORD_0\":2%s},"
+            "\"indices\":4}]}],"
+            "\"buffers\":[{\"uri\":\"%s.bin\",\"byteLength\":%zu}],"
+            "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":%zu},"
+            "{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":12}],"
+            "\"accessors\":[{\"bufferView\":0,\"byteOffset\":0,\"componentType\":5126,\"count\":4,\"type\":\"VEC3\","
+            "\"min\":[0,0,0],\"max\":[1,1,0]},"
+            "{\"bufferView\":0,\"byteOffset\":48,\"componentType\":5126,\"count\":4,\"type\":\"VEC3\"},"
+            "{\"bufferView\":0,\"byteOffset\":96,\"componentType\":5126,\"count\":4,\"type\":\"VEC2\"},"
+            "{\"bufferView\":0,\"byteOffset\":128,\"componentType\":%d,\"count\":4,\"type\":\"VEC3\"},"
+            "{\"bufferView\":1,\"componentType\":5123,\"count\":6,\"type\":\"SCALAR\"}]}\n",
+            with_comb ? ",\"_FUR_COMB\":3" : "", name, sizeof buf + sizeof idx, sizeof buf, sizeof buf,
+            with_comb == COMB_BYTES ? 5121 : 5126);
+    fclose(f);
+}
+
+/* The GROM texel at the middle of the asset's texture, as a world vector through its VTAN/VNRM
+ * (every vertex of the quad has the same frame). */
+static void lean_at_centre(const char *name, double L[3])
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", work, name);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    if (fur_open_file(path, &a, &err) != FUR_OK)
+        fail_msg("%s", err.message);
+    const fur_view *v = fur_asset_view(a);
+    const uint32_t W = v->groom.width, x = W / 2 + 3, y = W / 2 - 5;
+    const uint8_t *q = v->groom.level_data[0] + 2 * ((size_t)y * W + x);
+    const double gx = (q[0] - 128.0) / 127.0, gy = (q[1] - 128.0) / 127.0;
+    const float *T = v->tangents, *N = v->normals;
+    const double w = T[3];
+    const double B[3] = {w * (N[1] * T[2] - N[2] * T[1]), w * (N[2] * T[0] - N[0] * T[2]),
+                         w * (N[0] * T[1] - N[1] * T[0])};
+    for (int k = 0; k < 3; k++)
+        L[k] = gx * T[k] + gy * B[k];
+    fur_close(a);
+}
+
+/* _FUR_COMB from a glTF: carried through the node as a direction (the linear part: x scaled by 2,
+ * then turned 90 degrees about z: (0.3, 0.4, 0) -> (0.6, 0.4, 0) -> (-0.4, 0.6, 0)), its length
+ * (the lean's sine, 0.5) kept; --comb takes precedence over it; a file without it: straight. */
+static void test_comb_attribute(void **state)
+{
+    (void)state;
+    write_comb_gltf("combed", COMB_GOOD);
+    write_comb_gltf("plain", COMB_NONE);
+    assert_int_equal(run("bake combed.gltf -o combed.fur --hair-size 64 -q --json combed.json"), 0);
+    char *text = slurp_in("combed.json");
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    assert_string_equal(at(at(j, "groom", NULL), "source", NULL)->valuestring, "attribute");
+    cJSON_Delete(j);
+    double L[3];
+    lean_at_centre("combed.fur", L);
+    const double n = sqrt(0.4 * 0.4 + 0.6 * 0.6), want[3] = {-0.4 / n * 0.5, 0.6 / n * 0.5, 0};
+    const double tol = 1.5 / 127;
+    for (int k = 0; k < 3; k++)
+        if (fabs(L[k] - want[k]) > tol)
+            fail_msg("lean (%g %g %g), want (%g %g %g)", L[0], L[1], L[2], want[0], want[1], want[2]);
+    /* --comb over the attribute */
+    assert_int_equal(run("bake combed.gltf -o over.fur --hair-size 64 -q --comb 1,0,0 --lean 60"), 0);
+    lean_at_centre("over.fur", L);
+    if (fabs(L[0] - sin(60 * 3.14159265358979 / 180)) > tol || fabs(L[1]) > tol)
+        fail_msg("--comb 1,0,0 --lean 60: lean (%g %g %g)", L[0], L[1], L[2]);
+    assert_int_equal(run("bake plain.gltf -o plain.fur --hair-size 64 -q"), 0);
+    lean_at_centre("plain.fur", L);
+    assert_true(L[0] == 0 && L[1] == 0 && L[2] == 0);
+    /* a _FUR_COMB that is not VEC3 float, or not finite: the file's fault, named */
+    write_comb_gltf("bytes", COMB_BYTES);
+    write_comb_gltf("nan", COMB_NAN);
+    static const char *const bad[2][2] = {{"bytes", "_FUR_COMB"}, {"nan", "_FUR_COMB (accessor 3) of vertex 2 is not finite"}};
+    for (int i = 0; i < 2; i++) {
+        char args[256];
+        snprintf(args, sizeof args, "bake %s.gltf -o bad.fur --hair-size 64 -q", bad[i][0]);
+        int rc = run(args);
+        char *err = slurp_in("stderr.txt");
+        if (rc != 1 || !strstr(err, bad[i][1]))
+            fail_msg("%s: exit %d, '%s' (want 1 naming '%s')", bad[i][0], rc, err, bad[i][1]);
+        free(err);
+    }
 }
 
 int main(int argc, char **argv)
@@ -166,6 +280,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_range_refusals),
         cmocka_unit_test(test_groom_reported),
+        cmocka_unit_test(test_comb_attribute),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -51,6 +51,8 @@ static const char bake_usage[] =
     "                         G up the image (\"green up\", as Flowmap Painter, Houdini and\n"
     "                         Unity paint them), 128 = none; the vector's length (at most 1)\n"
     "                         times --lean is the angle\n"
+    "                         (a glTF vertex attribute _FUR_COMB, object space, its length the\n"
+    "                         lean's sine, is used when neither --comb nor --comb-map is given)\n"
     "  --clump-size S         world units between clump centres (default 0: no clumps)\n"
     "  --clump C              0..1: how far the tips gather toward their clump's centre (default 0)\n"
     "  --curl N               turns per hair length, 0..16 (default 0)\n"

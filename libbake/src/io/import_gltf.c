@@ -14,6 +14,9 @@
  * vertices of the primitives without it get NaN in that set: "this vertex
  * has no UV", which validation counts under uv.missing, the layout gives
  * surface charts and the base colour paints with the material's factor.
+ * The groom's optional _FUR_COMB (VEC3 float, bake/groom.h) is kept when any
+ * instanced primitive has it (0, straight, on the others), carried through the
+ * node transform as a direction with its length kept (read_comb).
  * Skinned primitives (glTF 2.0 §3.7.3): their vertices are placed in the
  * skeleton's rest pose (v' = sum_i w_i * jointWorld_i * inverseBind_i * v, the
  * mesh node's own transform ignored, as the spec says), and when every
@@ -41,9 +44,10 @@
 #define GLTF_MAX_INSTANCES (1u << 20)
 #define GLTF_MAX_NODE_DEPTH 512
 
-typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDICES, SEM_JOINTS, SEM_WEIGHTS } sem;
+typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDICES, SEM_JOINTS, SEM_WEIGHTS,
+                  SEM_COMB } sem;
 static const char *const sem_names[] = {"POSITION", "NORMAL", "TANGENT", "TEXCOORD", "indices",
-                                        "JOINTS",   "WEIGHTS"};
+                                        "JOINTS",   "WEIGHTS", "_FUR_COMB"};
 
 /* JOINTS_n / WEIGHTS_n sets read per vertex (folded to the strongest 4 influences). */
 #define GLTF_MAX_JOINT_SETS 4
@@ -119,6 +123,7 @@ static int type_allowed(sem s, int64_t t, int normalized, int quantized)
     case SEM_INDICES: return (u8 || u16 || t == BAKE_GLTF_UNSIGNED_INT) && !normalized;
     case SEM_JOINTS: return (u8 || u16) && !normalized;
     case SEM_WEIGHTS: return f || ((u8 || u16) && normalized);
+    case SEM_COMB: return f; /* the groom's comb (bake/groom.h): VEC3 float */
     }
     return 0;
 }
@@ -541,6 +546,7 @@ typedef struct plan {
     int64_t jnt[GLTF_MAX_JOINT_SETS], wgt[GLTF_MAX_JOINT_SETS];
     uint32_t jw_sets;                 /* leading JOINTS_n/WEIGHTS_n pairs present */
     uint32_t targets;                 /* morph targets (left out) */
+    int64_t comb;                     /* the groom's _FUR_COMB accessor, or -1 */
 } plan;
 
 typedef struct plans {
@@ -575,6 +581,23 @@ static const char *mode_name(int64_t mode)
 
 /* Checks primitive (mi, pi) as far as it can without reading its data, and
  * counts its vertices and triangles. */
+
+/* The groom's optional per-vertex comb, glTF attribute _FUR_COMB (bake/groom.h): VEC3 float in
+ * the mesh's object space, its length the lean's sine; pl->comb its accessor or -1. */
+static bake_result plan_comb(const ctx *c, uint32_t mi, uint32_t pi, const bake_gltf_primitive *p, plan *pl)
+{
+    acc_view v;
+    pl->comb = find_attr(p, "_FUR_COMB");
+    if (pl->comb < 0)
+        return BAKE_OK;
+    bake_result r = check_accessor(c, mi, pi, pl->comb, SEM_COMB, 3, draco_has(pl->draco, "_FUR_COMB", NULL), &v);
+    if (r == BAKE_OK && v.a->count != pl->vcount)
+        r = bake_error_set(c->err, BAKE_ERR_DATA, PFX "accessor %lld (_FUR_COMB) has %llu elements, POSITION has %llu",
+                           c->name, mi, pi, (long long)pl->comb, (unsigned long long)v.a->count,
+                           (unsigned long long)pl->vcount);
+    return r;
+}
+
 static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *pl)
 {
     const bake_gltf_primitive *p = &c->doc->meshes[mi].primitives[pi];
@@ -653,6 +676,10 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
         if (k >= 2 && !uv_gap)
             pl->uv_count++;
     }
+
+    r = plan_comb(c, mi, pi, p, pl);
+    if (r != BAKE_OK)
+        return r;
 
     /* Skinning attributes: the leading JOINTS_n/WEIGHTS_n pairs. */
     pl->jw_sets = 0;
@@ -1512,6 +1539,37 @@ static bake_result read_attr(const ctx *c, const plan *pl, const char *name, int
     return read_floats(c, pl->mi, pl->pi, ai, &v, out);
 }
 
+/* Reads an instance's comb into out (3 per vertex) and carries it through the instance's
+ * transform as a direction (the matrix's linear part, as tangents are), keeping each vector's
+ * own length (the lean's sine); a skinned instance's (mtx NULL) is taken as written. Zero where
+ * the primitive has none. Non-finite values are the file's fault. */
+static bake_result read_comb(const ctx *c, const plan *pl, const bake_gltf_draco_mesh *dm, const double *mtx,
+                             float *out)
+{
+    const size_t n = (size_t)pl->vcount;
+    if (pl->comb < 0) {
+        memset(out, 0, 3 * n * sizeof *out);
+        return BAKE_OK;
+    }
+    bake_result r = read_attr(c, pl, "_FUR_COMB", pl->comb, SEM_COMB, 3, dm, out);
+    for (size_t v = 0; r == BAKE_OK && v < n; v++) {
+        float *q = out + 3 * v;
+        const double x = q[0], y = q[1], z = q[2], len = sqrt(x * x + y * y + z * z);
+        if (!isfinite(len))
+            return bake_error_set(c->err, BAKE_ERR_DATA, PFX "_FUR_COMB (accessor %lld) of vertex %zu is not finite",
+                                  c->name, pl->mi, pl->pi, (long long)pl->comb, v);
+        if (!mtx || len == 0)
+            continue;
+        double o[3];
+        for (int k = 0; k < 3; k++)
+            o[k] = mtx[k] * x + mtx[4 + k] * y + mtx[8 + k] * z;
+        const double ol = sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+        for (int k = 0; k < 3; k++)
+            q[k] = ol > 0 ? (float)(o[k] * len / ol) : 0.0f;
+    }
+    return r;
+}
+
 static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, uint32_t uv_sets,
                                  out_cursor *oc)
 {
@@ -1523,7 +1581,9 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
     const uint32_t vcount = (uint32_t)pl->vcount;
 
     if (pl->draco) {
-        uint32_t ids[3 + BAKE_MAX_UV_SETS + 2 * GLTF_MAX_JOINT_SETS], nids = 0, id;
+        uint32_t ids[4 + BAKE_MAX_UV_SETS + 2 * GLTF_MAX_JOINT_SETS], nids = 0, id;
+        if (m->comb && draco_has(pl->draco, "_FUR_COMB", &id))
+            ids[nids++] = id;
         if (draco_has(pl->draco, "POSITION", &id))
             ids[nids++] = id;
         if ((want & BAKE_MESH_NORMALS) && draco_has(pl->draco, "NORMAL", &id))
@@ -1567,6 +1627,8 @@ static bake_result read_instance(const ctx *c, const plan *pl, unsigned want, ui
                 dst[k] = NAN;
         }
     }
+    if (r == BAKE_OK && m->comb)
+        r = read_comb(c, pl, &dm, pl->skin >= 0 ? NULL : pl->m, m->comb + 3 * (size_t)oc->vbase);
     if (r != BAKE_OK)
         goto done;
     xform x;
@@ -1891,6 +1953,11 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
         goto fail;
     }
     m->source_vertex_count = source_verts;
+    for (size_t i = 0; i < ps.n && !m->comb; i++)
+        if (ps.p[i].comb >= 0 && !(m->comb = bake_malloc(bake_mul_size(m->vertex_count, 3 * sizeof *m->comb)))) {
+            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            goto fail;
+        }
     /* Skins: every skin an instance uses places its vertices; one skin is kept
      * when every instance is skinned by it. */
     int any_skin = 0;
