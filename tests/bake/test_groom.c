@@ -191,12 +191,13 @@ static void test_comb_formula(void **state)
     bake_mesh_free(m);
 }
 
-/* A flow map painted in one UV rectangle (R 255: along +u at full strength): hairs there lean
- * --lean degrees along the surface's +u direction (from the triangle's own positions and UVs),
- * everywhere else they stand straight. */
-static void test_comb_map_region(void **state)
+/* A flow map painted in one UV rectangle of the mesh's UVs (R 255: along +u at full strength):
+ * hairs there lean --lean degrees along the surface's +u direction (from the triangle's own
+ * positions and mesh UVs), everywhere else they stand straight. In the mesh's own UVs, and under
+ * a fur layout of the bake's own (--fur-uv repack: charts turned and moved, the map still read
+ * through the mesh's UVs, VUVM, and its direction carried onto the new charts). */
+static void check_comb_map(int repack)
 {
-    (void)state;
     const uint32_t MW = 64;
     uint8_t *map = malloc(MW * MW * 4);
     for (uint32_t y = 0; y < MW; y++)
@@ -214,15 +215,23 @@ static void test_comb_map_region(void **state)
     d.groom.comb_map_w = d.groom.comb_map_h = MW;
     d.groom.has_lean = 1;
     d.groom.lean_deg = 40;
-    fur_asset *a = bake_open(m, &d, "combmap.fur", NULL);
+    d.fur_uv = repack ? BAKE_FUR_UV_REPACK : BAKE_FUR_UV_AUTO;
+    fur_asset *a = bake_open(m, &d, repack ? "combmap-repack.fur" : "combmap.fur", NULL);
     const fur_view *v = fur_asset_view(a);
+    const float *muv = v->mesh_uv ? v->mesh_uv : v->fur_uv;
+    assert_true(!repack || v->mesh_uv);
     size_t in = 0, out = 0;
     for (uint32_t y = 0; y < v->groom.height; y += 2)
         for (uint32_t x = 0; x < v->groom.width; x += 2) {
             surf s;
             if (!surface_at(v, x, y, &s))
                 continue;
-            const double u = (x + 0.5) / v->groom.width, w = (y + 0.5) / v->groom.height;
+            const uint32_t *tx = &v->triangles[3 * s.tri];
+            double u = 0, w = 0;
+            for (int i = 0; i < 3; i++) {
+                u += s.b[i] * muv[2 * tx[i]];
+                w += s.b[i] * muv[2 * tx[i] + 1];
+            }
             const double margin = 1.5 / MW; /* bilinear blending reaches one map texel past the paint */
             int inside = u > 0.25 + margin && u < 0.5 - margin && w > 0.375 + margin && w < 0.625 - margin;
             int outside = u < 0.25 - margin || u > 0.5 + margin || w < 0.375 - margin || w > 0.625 + margin;
@@ -235,7 +244,7 @@ static void test_comb_map_region(void **state)
                 const uint32_t *ix = &v->triangles[3 * s.tri];
                 const float *P0 = &v->positions[3 * ix[0]], *P1 = &v->positions[3 * ix[1]],
                             *P2 = &v->positions[3 * ix[2]];
-                const float *t0 = &v->fur_uv[2 * ix[0]], *t1 = &v->fur_uv[2 * ix[1]], *t2 = &v->fur_uv[2 * ix[2]];
+                const float *t0 = &muv[2 * ix[0]], *t1 = &muv[2 * ix[1]], *t2 = &muv[2 * ix[2]];
                 double d1u = t1[0] - t0[0], d1v = t1[1] - t0[1], d2u = t2[0] - t0[0], d2v = t2[1] - t0[1];
                 double det = d1u * d2v - d2u * d1v, du[3];
                 for (int k = 0; k < 3; k++)
@@ -253,11 +262,19 @@ static void test_comb_map_region(void **state)
                 in++;
             }
         }
-    printf("comb map: %zu texels inside lean along +u, %zu outside stand straight\n", in, out);
+    printf("comb map%s: %zu texels inside lean along +u, %zu outside stand straight\n",
+           repack ? " under a layout of the bake's own" : "", in, out);
     assert_true(in > 200 && out > 2000);
     fur_close(a);
     bake_mesh_free(m);
     free(map);
+}
+
+static void test_comb_map_region(void **state)
+{
+    (void)state;
+    check_comb_map(0);
+    check_comb_map(1);
 }
 
 /* Reference: the world-area-weighted median of sqrt(uv area / world area) (FORMAT.md GSHP). */
