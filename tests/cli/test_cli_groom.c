@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "bake/image.h"
 #include "fur/fur.h"
 #include "testutil.h"
 
@@ -96,7 +97,7 @@ static void test_groom_reported(void **state)
 {
     (void)state;
     assert_int_equal(run("bake builtin:sphere:16 -o g.fur --hair-size 64 -q --comb 1,0,0 --lean 30 --clump-size 0.05 "
-                         "--clump 0.6 --curl 2 --curl-radius 0.01 --undercoat 2,0.5 --json g.json"), 0);
+                         "--clump 0.6 --curl 2 --curl-radius 0.01 --undercoat 2,0.5 --json g.json --write-maps ."), 0);
     char *text = slurp_in("g.json");
     cJSON *j = cJSON_Parse(text);
     free(text);
@@ -123,6 +124,22 @@ static void test_groom_reported(void **state)
     assert_string_equal(at(mg, "source", NULL)->valuestring, "comb");
     assert_true(at(mg, "curl", NULL)->valuedouble == 2);
     cJSON_Delete(meta);
+    /* --write-maps: groom.png holds GROM's texels (R, G; B 128), row 0 = v 0 */
+    snprintf(path, sizeof path, "%s/groom.png", work);
+    uint32_t w = 0, h = 0;
+    uint8_t *px = NULL;
+    assert_int_equal(bake_image_load(path, &w, &h, &px, NULL), BAKE_OK);
+    assert_int_equal(w, v->groom.width);
+    assert_int_equal(h, v->groom.height);
+    size_t leaning = 0;
+    for (size_t i = 0; i < (size_t)w * h; i++) {
+        assert_int_equal(px[4 * i], v->groom.level_data[0][2 * i]);
+        assert_int_equal(px[4 * i + 1], v->groom.level_data[0][2 * i + 1]);
+        assert_int_equal(px[4 * i + 2], 128);
+        leaning += px[4 * i] != 128 || px[4 * i + 1] != 128;
+    }
+    assert_true(leaning > (size_t)w * h / 2);
+    bake_free(px);
     fur_close(a);
 
     /* defaults */

@@ -81,7 +81,7 @@ static const char bake_usage[] =
     "  --ignore CODE,...      --severity CODE=SEV,...   as in furbake validate\n"
     "output:\n"
     "  -o, --output OUT.fur   the asset (required)\n"
-    "  --write-maps DIR       also write the hair and base colour maps and the fur UV layout's\n"
+    "  --write-maps DIR       also write the hair, groom and base colour maps and the fur UV layout's\n"
     "                         overlay (layout.png) as PNGs for inspection\n"
     "  --json FILE|-          bake report: stage timings, counts, the validation report\n"
     "  --depfile FILE         Make-style dependencies of OUT.fur (the mesh and every file it read)\n"
@@ -509,9 +509,10 @@ int cmd_bake(int argc, char **argv)
         return EXIT_USAGE;
     }
     /* Outputs that would destroy an input or each other: refused before any work. */
-    char maps[4][4200];
-    static const char *const map_names[4] = {"hair-height.png", "hair-distance.png", "base.png", "layout.png"};
-    for (int i = 0; i < 4; i++)
+    char maps[5][4200];
+    static const char *const map_names[5] = {"hair-height.png", "hair-distance.png", "base.png", "layout.png",
+                                             "groom.png"};
+    for (int i = 0; i < 5; i++)
         snprintf(maps[i], sizeof maps[i], "%s/%s", d.write_maps_dir ? d.write_maps_dir : ".", map_names[i]);
     cli_output outs[] = {
         {"-o", out, 0},
@@ -521,6 +522,7 @@ int cmd_bake(int argc, char **argv)
         {"--write-maps", d.write_maps_dir ? maps[1] : NULL, 0},
         {"--write-maps", d.write_maps_dir ? maps[2] : NULL, 0},
         {"--write-maps", d.write_maps_dir ? maps[3] : NULL, 0},
+        {"--write-maps", d.write_maps_dir ? maps[4] : NULL, 0},
     };
     const size_t nouts = sizeof outs / sizeof outs[0];
     if (strcmp(out, "-") == 0) {

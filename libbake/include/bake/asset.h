@@ -98,8 +98,9 @@ typedef struct bake_desc {
     uint32_t base_size;           /* base colour texture side; 0 = the hair texture's, at most 2048 */
     bake_validate_desc validate;  /* severity overrides etc.; the bake validates with its own copy,
                                    * uv_set, weld_epsilon and progress set from above */
-    const char *write_maps_dir;   /* when set, also write hair-height.png, hair-distance.png, base.png
-                                   * and layout.png (the fur UV layout's overlay) there */
+    const char *write_maps_dir;   /* when set, also write hair-height.png, hair-distance.png, base.png,
+                                   * groom.png (GROM's R, G; B 128) and layout.png (the fur UV
+                                   * layout's overlay) there */
     bake_progress_fn progress;    /* stage: bake_stage_name(), or a check's code during validate */
     void *progress_user;
 } bake_desc;

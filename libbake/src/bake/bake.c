@@ -501,6 +501,8 @@ static bake_result stage_base(bake_run *run)
         run->stats->base_size = run->base.size;
         if (d->write_maps_dir)
             r = write_maps(d->write_maps_dir, run->hair, &run->base, run->mesh, run->report, run->err);
+        if (r == BAKE_OK && d->write_maps_dir)
+            r = bake_groom_write_png(d->write_maps_dir, run->groom, run->err);
     }
     return r;
 }

@@ -54,6 +54,8 @@ void bake_texture_free(bake_texture *t);
 /* groom.c: GSHP from the groom's desc, the hair's (undercoat) and the layout's scale; and the
  * groom's part of META's "bake" object. */
 void bake_groom_shape(const bake_groom_desc *g, const bake_hair_desc *hair, double uv_per_world, fur_shape *out);
+/* groom.png in dir (--write-maps): the GROM texels as R, G, with B 128, rows from v = 0 down. */
+bake_result bake_groom_write_png(const char *dir, const bake_groom *groom, bake_error *err);
 struct cJSON;
 void bake_groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_hair_desc *hair,
                      const bake_groom *groom);

@@ -6,8 +6,10 @@
  * from their covered neighbours. Everything is a pure function of the mesh and desc.
  */
 #include "bake/groom.h"
+#include "bake/image.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -523,4 +525,23 @@ void bake_groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_ha
     const double u[2] = {hair->undercoat_density, hair->undercoat_length};
     cJSON_AddItemToObject(j, "undercoat", cJSON_CreateDoubleArray(u, 2));
     cJSON_AddNumberToObject(j, "uv_per_world", groom->uv_per_world);
+}
+
+bake_result bake_groom_write_png(const char *dir, const bake_groom *g, bake_error *err)
+{
+    const size_t n = bake_mul_size(g->size, g->size);
+    uint8_t *img = bake_malloc(bake_mul_size(n, 4));
+    if (!img)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
+    for (size_t i = 0; i < n; i++) {
+        img[4 * i] = g->texels[2 * i];
+        img[4 * i + 1] = g->texels[2 * i + 1];
+        img[4 * i + 2] = 128;
+        img[4 * i + 3] = 255;
+    }
+    char path[4096];
+    snprintf(path, sizeof path, "%s/groom.png", dir);
+    bake_result r = bake_image_write_png(path, g->size, g->size, img, err);
+    bake_free(img);
+    return r;
 }
