@@ -1,8 +1,8 @@
 /* cmd_validate.c — `furbake validate`: the fur checks as a content-pipeline step. */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
+#include "dir_walk.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -18,9 +18,9 @@ static const char validate_usage[] =
     "coverage, islands, gutters, stretch, texel density and the welded topology.\n"
     "\n"
     "MESH is a .gltf .glb .obj .ply .off .stl or .drc file, a directory (every mesh\n"
-    "and asset below it, one report each plus a total; each real folder and file once\n"
-    "however links lead to it; hidden entries, dangling links and special files skipped\n"
-    "and counted), or builtin:sphere[:N] / builtin:torus[:N].\n"
+    "and asset below it at any depth, one report each plus a total; each real folder and\n"
+    "file once however links lead to it; hidden entries, dangling links and special files\n"
+    "skipped and counted; none found is an error), or builtin:sphere[:N] / builtin:torus[:N].\n"
     "ASSET.fur (known by its magic bytes, whatever its name): a baked asset's fur UV\n"
     "layout (VUVF) gets the same checks, report and overlay; --uv 1 checks the mesh's\n"
     "own UVs it keeps (VUVM) where the bake laid the fur out anew. A damaged asset\n"
@@ -52,15 +52,15 @@ static const char validate_usage[] =
     "  uv.outside_fixable uv.overlap uv.flipped uv.degenerate mesh.degenerate\n"
     "  topo.nonmanifold_edges topo.nonmanifold_vertices topo.boundary_edges\n"
     "  topo.components uv.islands uv.gutter uv.coverage uv.stretch uv.texel_density\n"
-    "  mesh.no_hair_area\n"
+    "  mesh.no_hair_area uv.low_coverage\n"
     "\n"
     "Outputs (--json, --overlay) must not name an input (a mesh or a file it refers to) or\n"
     "each other, and must be regular files where they exist: refused before any work.\n"
     "Numbers are decimal.\n"
     "\n"
-    "exit status: 0 no errors, 1 errors found (validation errors, or a mesh whose content\n"
+    "exit status: 0 no errors, 1 errors found (validation errors, a mesh whose content\n"
     "             cannot be used: no triangles, an index out of range, an unsupported\n"
-    "             primitive), 2 usage error (bad option values, outputs refused, an\n"
+    "             primitive, or a directory with no mesh or asset below it), 2 usage error (bad option values, outputs refused, an\n"
     "             unknown builtin:), 3 an input cannot be read or an output not written\n";
 
 typedef struct input {
@@ -102,129 +102,10 @@ static void free_inputs(input_list *l)
     l->count = l->cap = 0;
 }
 
-static int cmp_str(const void *a, const void *b)
+/* dir_walk's callback: each mesh found goes on the input list. */
+static int found_input(void *user, const char *path)
 {
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-/* The real folders and files a walk has seen (device and inode), so that
- * symbolic links (to "..", to a sibling, twice to one place) never make it
- * visit a folder or report a file twice. */
-typedef struct seen_set {
-    struct { dev_t dev; ino_t ino; } *items;
-    size_t count, cap;
-} seen_set;
-
-/* 1 when (dev, ino) was already there, else adds it and returns 0 (-1: no memory). */
-static int seen_add(seen_set *s, const struct stat *st)
-{
-    for (size_t i = 0; i < s->count; i++)
-        if (s->items[i].dev == st->st_dev && s->items[i].ino == st->st_ino)
-            return 1;
-    if (s->count == s->cap) {
-        size_t cap = s->cap ? 2 * s->cap : 64;
-        void *n = realloc(s->items, cap * sizeof *s->items);
-        if (!n)
-            return -1;
-        s->items = n;
-        s->cap = cap;
-    }
-    s->items[s->count].dev = st->st_dev;
-    s->items[s->count].ino = st->st_ino;
-    s->count++;
-    return 0;
-}
-
-typedef struct walk_state {
-    seen_set dirs, files;
-    size_t hidden, dangling, revisits, other, too_deep;
-    int verbose;
-} walk_state;
-
-/* Adds every mesh file below dir, in sorted order (reports are reproducible):
- * each real folder and file once; dotfiles, dangling links and entries that
- * are neither folders nor regular files are skipped and counted. */
-static int walk_dir(input_list *l, const char *dir, int depth, walk_state *w)
-{
-    if (depth > 64) {
-        w->too_deep++;
-        return 0;
-    }
-    DIR *d = opendir(dir);
-    if (!d)
-        return -1;
-    char **names = NULL;
-    size_t n = 0, cap = 0;
-    struct dirent *e;
-    while ((e = readdir(d))) {
-        if (e->d_name[0] == '.') {
-            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
-                w->hidden++;
-                if (w->verbose)
-                    fprintf(stderr, "furbake validate: skipped hidden %s/%s\n", dir, e->d_name);
-            }
-            continue;
-        }
-        if (n == cap) {
-            cap = cap ? cap * 2 : 32;
-            char **nn = realloc(names, cap * sizeof *nn);
-            if (!nn)
-                break;
-            names = nn;
-        }
-        names[n++] = strdup(e->d_name);
-    }
-    closedir(d);
-    if (n)
-        qsort(names, n, sizeof *names, cmp_str);
-    int rc = 0;
-    for (size_t i = 0; i < n; i++) {
-        size_t len = strlen(dir) + strlen(names[i]) + 2;
-        char *p = malloc(len);
-        if (!p) {
-            rc = -1;
-            break;
-        }
-        snprintf(p, len, "%s/%s", dir, names[i]);
-        struct stat st;
-        if (stat(p, &st) != 0) {
-            struct stat lst;
-            if (lstat(p, &lst) == 0 && S_ISLNK(lst.st_mode)) {
-                w->dangling++;
-                if (w->verbose)
-                    fprintf(stderr, "furbake validate: skipped %s: a link to nothing\n", p);
-            }
-        } else if (S_ISDIR(st.st_mode)) {
-            int seen = seen_add(&w->dirs, &st);
-            if (seen < 0)
-                rc = -1;
-            else if (seen) {
-                w->revisits++;
-                if (w->verbose)
-                    fprintf(stderr, "furbake validate: skipped %s: a folder already visited\n", p);
-            } else
-                rc |= walk_dir(l, p, depth + 1, w);
-        } else if (S_ISREG(st.st_mode)) {
-            if (bake_file_kind_of(p) != BAKE_FILE_UNKNOWN || cli_is_fur_file(p)) {
-                int seen = seen_add(&w->files, &st);
-                if (seen < 0)
-                    rc = -1;
-                else if (seen)
-                    w->revisits++;
-                else
-                    rc |= push_input(l, p, p);
-            }
-        } else {
-            w->other++;
-            if (w->verbose)
-                fprintf(stderr, "furbake validate: skipped %s: not a regular file\n", p);
-        }
-        free(p);
-    }
-    for (size_t i = 0; i < n; i++)
-        free(names[i]);
-    free(names);
-    return rc;
+    return push_input(user, path, path);
 }
 
 /* Parses "a,b,c" codes into a mask; returns the bad code or NULL. */
@@ -378,6 +259,80 @@ static char *overlay_name(const char *dir, const char *display)
     return p;
 }
 
+/* The outputs of a whole run: --json and each mesh's overlay. */
+typedef struct run_outputs {
+    tool_output *outs;
+    char **names; /* the overlay names of a batch, one per input */
+    size_t count, nnames;
+} run_outputs;
+
+static void free_run_outputs(run_outputs *ro)
+{
+    for (size_t i = 0; ro->names && i < ro->nnames; i++)
+        free(ro->names[i]);
+    free(ro->names);
+    free(ro->outs);
+    memset(ro, 0, sizeof *ro);
+}
+
+/* Each referenced file of every mesh (materials, textures, buffers) against every
+ * output of the run, before any is written: one mesh's overlay must not be another
+ * mesh's texture. The meshes are imported for their file lists only (an import
+ * that fails is reported by the run itself). Returns 0 or an exit status. */
+static int check_referenced_files(const input_list *inputs, const run_outputs *ro)
+{
+    size_t n = 0, cap = 0;
+    char **files = NULL, **notes = NULL;
+    int rc = 0;
+    for (size_t i = 0; i < inputs->count && !rc; i++) {
+        const input *in = &inputs->items[i];
+        if (cli_is_builtin(in->path))
+            continue;
+        bake_mesh *m = NULL;
+        bake_error e = {0};
+        bake_result lr = cli_is_fur_file(in->path) ? cli_load_fur(in->path, &m, &e) : cli_load_mesh(in->path, &m, &e);
+        for (uint32_t k = 0; lr == BAKE_OK && k < m->file_count && !rc; k++) {
+            if (n == cap) {
+                size_t nc = cap ? 2 * cap : 64;
+                char **f = realloc(files, nc * sizeof *f), **t = f ? realloc(notes, nc * sizeof *t) : NULL;
+                if (f)
+                    files = f;
+                if (t)
+                    notes = t;
+                if (!f || !t) {
+                    rc = EXIT_UNREADABLE;
+                    break;
+                }
+                cap = nc;
+            }
+            size_t nl = strlen(in->display) + 32;
+            files[n] = strdup(m->files[k]);
+            notes[n] = malloc(nl);
+            if (!files[n] || !notes[n]) {
+                free(files[n]);
+                free(notes[n]);
+                rc = EXIT_UNREADABLE;
+                break;
+            }
+            snprintf(notes[n], nl, "(a file %s refers to)", in->display);
+            n++;
+        }
+        bake_mesh_free(m);
+    }
+    if (rc)
+        fprintf(stderr, "furbake validate: out of memory\n");
+    else
+        rc = tool_check_outputs("furbake validate", ro->outs, ro->count, (const char *const *)files,
+                                (const char *const *)notes, n);
+    for (size_t i = 0; i < n; i++) {
+        free(files[i]);
+        free(notes[i]);
+    }
+    free(files);
+    free(notes);
+    return rc;
+}
+
 enum { OPT_UV = 256, OPT_SIZE, OPT_JSON, OPT_OVERLAY, OPT_OVERLAY_SIZE, OPT_IGNORE, OPT_SEVERITY,
        OPT_MAX_ISSUES, OPT_TOLERANCE, OPT_OVERLAP, OPT_WELD, OPT_ALLOW_OUTSIDE };
 
@@ -468,29 +423,33 @@ int cmd_validate(int argc, char **argv)
     }
 
     input_list inputs = {0};
-    int batch = argc - optind > 1, any_unreadable = 0;
+    int batch = argc - optind > 1, any_unreadable = 0, empty_dirs = 0;
     for (int i = optind; i < argc; i++) {
         struct stat st;
         if (!cli_is_builtin(argv[i]) && stat(argv[i], &st) == 0 && S_ISDIR(st.st_mode)) {
             batch = 1;
             size_t before = inputs.count;
-            walk_state w = {0};
-            w.verbose = verbose;
-            if (seen_add(&w.dirs, &st) < 0 || walk_dir(&inputs, argv[i], 0, &w) != 0) {
-                fprintf(stderr, "furbake validate: %s: cannot read directory\n", argv[i]);
+            dir_walk_stats w;
+            int wr = dir_walk(argv[i], verbose, found_input, &inputs, &w);
+            if (wr == -1) {
+                fprintf(stderr, "furbake validate: %s: out of memory\n", argv[i]);
                 any_unreadable = 1;
-            } else if (inputs.count == before && !quiet)
-                fprintf(stderr, "furbake validate: %s: no meshes found\n", argv[i]);
-            if (!quiet && (w.hidden || w.dangling || w.revisits || w.other || w.too_deep))
+            } else if (wr != 0) {
+                any_unreadable = 1; /* dir_walk named the folder or entry */
+            } else if (inputs.count == before) {
+                /* a folder given to check that holds nothing to check is an error: a pipeline
+                 * must not pass having checked nothing */
+                fprintf(stderr, "furbake validate: %s: no meshes found (in %zu folder%s)\n", argv[i], w.folders,
+                        w.folders == 1 ? "" : "s");
+                empty_dirs++;
+            }
+            if (!quiet && (w.hidden || w.dangling || w.revisits || w.other))
                 fprintf(stderr,
                         "furbake validate: %s: skipped %zu hidden entr%s, %zu dangling link%s, %zu folder%s or "
-                        "file%s already visited (links), %zu special file%s, %zu folder%s nested too deep%s\n",
+                        "file%s already visited (links), %zu special file%s%s\n",
                         argv[i], w.hidden, w.hidden == 1 ? "y" : "ies", w.dangling, w.dangling == 1 ? "" : "s",
                         w.revisits, w.revisits == 1 ? "" : "s", w.revisits == 1 ? "" : "s", w.other,
-                        w.other == 1 ? "" : "s", w.too_deep, w.too_deep == 1 ? "" : "s",
-                        verbose ? "" : " (-v lists them)");
-            free(w.dirs.items);
-            free(w.files.items);
+                        w.other == 1 ? "" : "s", verbose ? "" : " (-v lists them)");
         } else if (push_input(&inputs, argv[i], argv[i]) != 0) {
             fprintf(stderr, "furbake validate: out of memory\n");
             return EXIT_UNREADABLE;
@@ -511,19 +470,20 @@ int cmd_validate(int argc, char **argv)
         }
     }
     /* Outputs that would destroy an input or each other: refused before any work. */
+    run_outputs ro = {0};
     {
         size_t nin = inputs.count;
         const char **ins = malloc((nin ? nin : 1) * sizeof *ins);
-        cli_output *outs = malloc((nin + 2) * sizeof *outs);
-        char **names = calloc(nin ? nin : 1, sizeof *names);
-        size_t nouts = 0;
-        int bad_out = !ins || !outs || !names ? EXIT_UNREADABLE : 0;
+        ro.outs = malloc((nin + 2) * sizeof *ro.outs);
+        ro.names = calloc(nin ? nin : 1, sizeof *ro.names);
+        ro.nnames = nin;
+        int bad_out = !ins || !ro.outs || !ro.names ? EXIT_UNREADABLE : 0;
         if (!bad_out) {
             for (size_t i = 0; i < nin; i++)
-                ins[i] = inputs.items[i].path;
-            outs[nouts++] = (cli_output){"--json", json_path, 1};
+                ins[i] = cli_is_builtin(inputs.items[i].path) ? NULL : inputs.items[i].path;
+            ro.outs[ro.count++] = (tool_output){"--json", json_path, 1};
             if (overlay_path && !batch)
-                outs[nouts++] = (cli_output){"--overlay", overlay_path, 0};
+                ro.outs[ro.count++] = (tool_output){"--overlay", overlay_path, 0};
             if (overlay_path && batch) {
                 struct stat st;
                 if (!*overlay_path || (stat(overlay_path, &st) == 0 && !S_ISDIR(st.st_mode))) {
@@ -532,18 +492,18 @@ int cmd_validate(int argc, char **argv)
                     bad_out = EXIT_USAGE;
                 }
                 for (size_t i = 0; i < nin && !bad_out; i++)
-                    if ((names[i] = overlay_name(overlay_path, inputs.items[i].display)))
-                        outs[nouts++] = (cli_output){"--overlay", names[i], 0};
+                    if ((ro.names[i] = overlay_name(overlay_path, inputs.items[i].display)))
+                        ro.outs[ro.count++] = (tool_output){"--overlay", ro.names[i], 0};
             }
         }
         if (!bad_out)
-            bad_out = cli_check_outputs("furbake validate", outs, nouts, ins, nin);
-        for (size_t i = 0; names && i < nin; i++)
-            free(names[i]);
-        free(names);
-        free(outs);
+            bad_out = tool_check_outputs("furbake validate", ro.outs, ro.count, ins, NULL, nin);
+        /* A batch's overlays are written one mesh at a time: every mesh's files are checked first. */
+        if (!bad_out && overlay_path && batch)
+            bad_out = check_referenced_files(&inputs, &ro);
         free(ins);
         if (bad_out) {
+            free_run_outputs(&ro);
             free_inputs(&inputs);
             return bad_out;
         }
@@ -552,11 +512,13 @@ int cmd_validate(int argc, char **argv)
         size_t n = strlen(overlay_path);
         if (n >= 4 && strcmp(overlay_path + n - 4, ".png") == 0) {
             fprintf(stderr, "furbake validate: with several meshes, --overlay names a directory\n");
+            free_run_outputs(&ro);
             return EXIT_USAGE;
         }
         if (mkdir(overlay_path, 0777) != 0 && errno != EEXIST) {
             fprintf(stderr, "furbake validate: %s: cannot create directory: %s\n", overlay_path,
                     strerror(errno));
+            free_run_outputs(&ro);
             return EXIT_UNREADABLE;
         }
     }
@@ -594,11 +556,8 @@ int cmd_validate(int argc, char **argv)
         }
         if (mesh->file_count) {
             /* The files the mesh refers to (materials, textures, buffers) are inputs too. */
-            char *ov = overlay_path ? (batch ? overlay_name(overlay_path, in->display) : strdup(overlay_path)) : NULL;
-            cli_output mo[2] = {{"--json", json_path, 1}, {"--overlay", ov, 0}};
-            int bad_out = cli_check_outputs("furbake validate", mo, 2, (const char *const *)mesh->files,
-                                            mesh->file_count);
-            free(ov);
+            int bad_out = tool_check_outputs("furbake validate", ro.outs, ro.count,
+                                             (const char *const *)mesh->files, NULL, mesh->file_count);
             if (bad_out) {
                 bake_mesh_free(mesh);
                 usage_fault = 1;
@@ -676,12 +635,13 @@ int cmd_validate(int argc, char **argv)
     if (batch && !quiet)
         fprintf(stderr, "%zu mesh%s: %zu passed, %zu failed, %zu unreadable\n", inputs.count,
                 inputs.count == 1 ? "" : "es", passed, failed, unreadable);
+    free_run_outputs(&ro);
     free_inputs(&inputs);
     if (usage_fault)
         return EXIT_USAGE;
     if (unreadable || any_unreadable || write_failed)
         return EXIT_UNREADABLE;
-    return failed ? EXIT_ERRORS : EXIT_PASS;
+    return failed || empty_dirs ? EXIT_ERRORS : EXIT_PASS;
 
 usage_bad:
     fprintf(stderr, "furbake validate: bad value '%s' for --%s\n", optarg, opts[li].name);

@@ -408,7 +408,10 @@ static bake_result stage_layout(bake_run *run)
 
 static bake_result stage_normals(bake_run *run)
 {
-    return run->mesh->normals ? BAKE_OK : bake_mesh_generate_normals(run->mesh, &run->topo.weld, run->err);
+    bake_result r = run->mesh->normals ? BAKE_OK : bake_mesh_generate_normals(run->mesh, &run->topo.weld, run->err);
+    if (r == BAKE_OK)
+        bake_normals_conform(run->mesh); /* a file's zero or unnormalised normals (frames.c) */
+    return r;
 }
 
 static bake_result stage_tangents(bake_run *run)
@@ -445,6 +448,8 @@ static bake_result stage_tangents(bake_run *run)
     if (r == BAKE_OK && bake_weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
         r = bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: tangents: out of memory", mesh->source);
     bake_free(split_src);
+    if (r == BAKE_OK)
+        bake_tangents_conform(mesh); /* a file's, or a zero one where the UVs give none (frames.c) */
     return r;
 }
 
@@ -590,6 +595,9 @@ static bake_result stage_write(bake_run *run)
     bake_stats *stats = run->stats;
     stats->vertices = mesh->vertex_count;
     stats->triangles = mesh->triangle_count;
+    bake_result sr = bake_skin_check(mesh, run->err);
+    if (sr != BAKE_OK)
+        return sr;
 
     fur_params p;
     memset(&p, 0, sizeof p);
@@ -717,6 +725,10 @@ static bake_result check_parameters(const bake_mesh *mesh, const bake_desc *d, b
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d->weld_epsilon);
     if (d->weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
         double diag = bake_mesh_diagonal(mesh);
+        if (diag == 0) /* the content's fault, whatever the epsilon */
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: the mesh has no extent (it collapses to a point): nothing to weld",
+                                  mesh->source);
         if (isfinite(diag) && d->weld_epsilon >= diag)
             return bake_error_set(err, BAKE_ERR_ARGUMENT,
                                   "%s: weld epsilon %g is at least the mesh's size (bounding-box diagonal %g): "

@@ -15,6 +15,10 @@
 bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
                              bake_topology *topo, bake_report **out, bake_error *err);
 
+/* skin_check.c: the mesh's skin and clips against the formats reader's rules
+ * for SKIN and ANIM (BAKE_ERR_DATA naming the joint or channel at fault). */
+bake_result bake_skin_check(const bake_mesh *mesh, bake_error *err);
+
 /* normals.c: smooth normals, area-weighted (angle-free, as most DCC tools), over
  * the welded positions (weld, or an exact weld of its own when NULL), into
  * mesh->normals (allocated). Triangles with an index out of range must not be passed. */
@@ -25,6 +29,12 @@ bake_result bake_mesh_generate_normals(bake_mesh *mesh, const bake_weld *weld, b
  * split) = the source vertex of each vertex appended at a seam. */
 bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_weld *weld,
                                    uint32_t **split_src, bake_error *err);
+
+/* frames.c: the mesh's normals / tangents made what the asset promises (unit length within
+ * FUR_UNIT_TOLERANCE, tangent w = +-1): those that are not are repaired (frames.c says how);
+ * returns how many were. Triangles with an index out of range are skipped. */
+uint32_t bake_normals_conform(bake_mesh *mesh);
+uint32_t bake_tangents_conform(bake_mesh *mesh);
 
 /* fins.c: the EDGE and FINS chunk records from the welded edges.
  * skip (triangle_count, may be NULL) marks triangles left out of topology. */

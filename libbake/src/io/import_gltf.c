@@ -31,6 +31,7 @@
 
 #include "bake/image.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -867,20 +868,28 @@ static void skin_states_free(skin_state *s, uint32_t n)
     bake_free(s);
 }
 
-/* Each node's parent (-1 for roots), refusing a node with two parents and
- * cycles (glTF 2.0 §3.5.2: the nodes form disjoint strict trees). */
-static bake_result node_parents(const ctx *c, int64_t **out)
+/* Each node's parent (-1 for roots) and depth (its ancestors), refusing a node
+ * with two parents and cycles (glTF 2.0 §3.5.2: the nodes form disjoint strict
+ * trees). Linear: each node's depth is found once, walking up only to the
+ * first node whose depth is known. */
+static bake_result node_parents(const ctx *c, int64_t **out, uint32_t **depth_out)
 {
     const bake_gltf_doc *d = c->doc;
     int64_t *parent = bake_malloc(bake_mul_size(d->node_count, sizeof *parent));
-    if (!parent)
+    uint32_t *depth = bake_malloc(bake_mul_size(d->node_count, sizeof *depth));
+    uint32_t *path = bake_malloc(bake_mul_size(d->node_count, sizeof *path));
+    if (!parent || !depth || !path) {
+        bake_free(parent);
+        bake_free(depth);
+        bake_free(path);
         return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+    }
+    bake_result r = BAKE_OK;
     for (uint32_t n = 0; n < d->node_count; n++)
         parent[n] = -1;
-    for (uint32_t n = 0; n < d->node_count; n++)
-        for (uint32_t k = 0; k < d->nodes[n].child_count; k++) {
+    for (uint32_t n = 0; r == BAKE_OK && n < d->node_count; n++)
+        for (uint32_t k = 0; r == BAKE_OK && k < d->nodes[n].child_count; k++) {
             int ch = d->nodes[n].children[k];
-            bake_result r = BAKE_OK;
             if (ch < 0 || (uint32_t)ch >= d->node_count)
                 r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %u: child %d does not exist",
                                    c->name, n, ch);
@@ -893,24 +902,40 @@ static bake_result node_parents(const ctx *c, int64_t **out)
                                    "%s: node %d has two parents (nodes %lld and %u): the node "
                                    "hierarchy must be a set of disjoint trees",
                                    c->name, ch, (long long)parent[ch], n);
-            if (r != BAKE_OK) {
-                bake_free(parent);
-                return r;
-            }
-            parent[ch] = n;
+            else
+                parent[ch] = n;
         }
-    /* With one parent each, a cycle is a walk up that never reaches a root. */
-    for (uint32_t n = 0; n < d->node_count; n++) {
-        int64_t p = parent[n];
-        for (uint32_t steps = 0; p >= 0; steps++, p = parent[p])
-            if (steps > d->node_count || p == n) {
-                bake_free(parent);
-                return bake_error_set(c->err, BAKE_ERR_DATA,
-                                      "%s: node %u: the node hierarchy has a cycle through it",
-                                      c->name, n);
-            }
+    /* depth UINT32_MAX: not known yet; UINT32_MAX - 1: on the walk now (met
+     * again, the walk has gone round a cycle) */
+    const uint32_t unknown = UINT32_MAX, walking = UINT32_MAX - 1;
+    for (uint32_t n = 0; n < d->node_count; n++)
+        depth[n] = unknown;
+    for (uint32_t n = 0; r == BAKE_OK && n < d->node_count; n++) {
+        uint32_t len = 0;
+        int64_t p = n;
+        while (p >= 0 && depth[p] == unknown) {
+            depth[p] = walking;
+            path[len++] = (uint32_t)p;
+            p = parent[p];
+        }
+        if (p >= 0 && depth[p] == walking) {
+            r = bake_error_set(c->err, BAKE_ERR_DATA,
+                               "%s: node %lld: the node hierarchy has a cycle through it", c->name,
+                               (long long)p);
+            break;
+        }
+        uint32_t dd = p >= 0 ? depth[p] + 1 : 0;
+        while (len > 0)
+            depth[path[--len]] = dd++;
+    }
+    bake_free(path);
+    if (r != BAKE_OK) {
+        bake_free(parent);
+        bake_free(depth);
+        return r;
     }
     *out = parent;
+    *depth_out = depth;
     return BAKE_OK;
 }
 
@@ -931,6 +956,22 @@ static bake_result chain_matrix(const ctx *c, const int64_t *parent, int64_t fro
     }
     memcpy(out, acc, sizeof acc);
     return BAKE_OK;
+}
+
+/* Whether v keeps its meaning as a 32-bit float (the asset's SKIN is f32):
+ * finite, and not a non-zero value that underflows to a subnormal or zero. */
+static int f32_fits(double v)
+{
+    const float f = (float)v;
+    return isfinite(f) && (v == 0 || fabsf(f) >= FLT_MIN);
+}
+
+static int f32_fits_all(const double *v, int n)
+{
+    for (int k = 0; k < n; k++)
+        if (!f32_fits(v[k]))
+            return 0;
+    return 1;
 }
 
 /* A node's rest translation, rotation and scale (a matrix is decomposed; glTF
@@ -999,10 +1040,14 @@ static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], fl
         }
     }
     for (int k = 0; k < 3; k++)
-        if (!isfinite(t[k]) || !isfinite(s[k]))
+        if (!isfinite(t[k]) || !f32_fits(s[k]))
             return bake_error_set(c->err, BAKE_ERR_DATA,
-                                  "%s: node %lld: translation or scale is not finite", c->name,
-                                  (long long)ni);
+                                  "%s: node %lld: translation or scale is not finite in 32-bit floats",
+                                  c->name, (long long)ni);
+    const double ql = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
+    if (!(fabs(ql - 1) <= 1e-3))
+        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: rotation is not a unit quaternion",
+                              c->name, (long long)ni);
     return BAKE_OK;
 }
 
@@ -1100,8 +1145,27 @@ static int affine_inverse(const double m[16], double out[16])
     return 1;
 }
 
+/* For a chain product (chain_matrix's) that does not fit in 32-bit floats:
+ * the node whose local matrix first takes the product up the chain (or, when
+ * inverse, its inverse) out of that range; -1 when none does. */
+static int64_t chain_culprit(const ctx *c, const int64_t *parent, int64_t from, int64_t stop,
+                             int with_self, int inverse)
+{
+    double acc[16], local[16], inv[16];
+    mat_identity(acc);
+    for (int64_t n = with_self ? from : parent[from]; n >= 0 && n != stop; n = parent[n]) {
+        if (node_local(c, n, local) != BAKE_OK)
+            return n;
+        mat_mul(local, acc, acc);
+        if (!f32_fits_all(acc, 16) || (inverse && (!affine_inverse(acc, inv) || !f32_fits_all(inv, 16))))
+            return n;
+    }
+    return -1;
+}
+
 /* Checks skin si and computes its skinning matrices and joint order. */
-static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si, skin_state *st)
+static bake_result skin_prepare(const ctx *c, const int64_t *parent, const uint32_t *node_depth,
+                                int64_t si, skin_state *st)
 {
     const bake_gltf_doc *d = c->doc;
     const bake_gltf_skin *sk = &d->skins[si];
@@ -1135,6 +1199,14 @@ static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si,
         if (joint_of[n] >= 0) {
             r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: node %d is joint %d and joint %u",
                                c->name, (long long)si, n, joint_of[n], k);
+            goto done;
+        }
+        /* the scene walk's depth limit, also for joints outside the scene:
+         * it bounds each joint's walk up to its ancestors */
+        if (node_depth[n] > GLTF_MAX_NODE_DEPTH) {
+            r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+                               "%s: skin %lld: joint %u: node hierarchy deeper than %u at node %d",
+                               c->name, (long long)si, k, GLTF_MAX_NODE_DEPTH, n);
             goto done;
         }
         joint_of[n] = (int32_t)k;
@@ -1193,6 +1265,23 @@ static bake_result skin_prepare(const ctx *c, const int64_t *parent, int64_t si,
         }
         for (int e = 0; e < 16; e++)
             o->inverse_bind[e] = (float)rest_inv[e];
+        /* FORMAT.md "SKIN": the asset holds these as 32-bit floats, which the
+         * reader takes only finite: a scale along the chain that overflows
+         * (or underflows) them is the file's, named here rather than written */
+        const int base_bad = !f32_fits_all(base, 16), inv_bad = !f32_fits_all(rest_inv, 16);
+        if (base_bad || inv_bad) {
+            int64_t at = base_bad ? chain_culprit(c, parent, node, up, 0, 0)
+                                  : chain_culprit(c, parent, node, -1, 1, 1);
+            r = bake_error_set(c->err, BAKE_ERR_DATA,
+                               "%s: skin %lld: joint %u (node %lld): its %s does not fit in "
+                               "32-bit floats: the scale along its node chain is too large or too "
+                               "small at node %lld",
+                               c->name, (long long)si, k, (long long)node,
+                               base_bad ? "base matrix (the nodes between it and its parent joint)"
+                                        : "inverse bind matrix (the inverse of its rest transform)",
+                               (long long)(at >= 0 ? at : node));
+            break;
+        }
     }
     /* depth = joint ancestors (acyclic: node_parents checked), then parents first, stable */
     uint32_t maxd = 0;
@@ -1908,6 +1997,7 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
     ctx cc = *c0;
     const ctx *c = &cc;
     int64_t *parent = NULL;
+    uint32_t *node_depth = NULL;
     const bake_gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->extensions_required_count; i++)
         if (!extension_supported(d->extensions_required[i]))
@@ -1969,12 +2059,12 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
         m->left_out.morph_targets += ps.p[i].targets;
     }
     if (any_skin) {
-        r = node_parents(c, &parent);
+        r = node_parents(c, &parent, &node_depth);
         if (r == BAKE_OK && !(cc.skins = bake_calloc(d->skin_count, sizeof *cc.skins)))
             r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         for (size_t i = 0; r == BAKE_OK && i < ps.n; i++)
             if (ps.p[i].skin >= 0 && !cc.skins[ps.p[i].skin].ready)
-                r = skin_prepare(c, parent, ps.p[i].skin, &cc.skins[ps.p[i].skin]);
+                r = skin_prepare(c, parent, node_depth, ps.p[i].skin, &cc.skins[ps.p[i].skin]);
         if (r != BAKE_OK)
             goto fail;
         if (cc.kept_skin < 0) {
@@ -2023,12 +2113,14 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
         goto fail;
     bake_free(ps.p);
     bake_free(parent);
+    bake_free(node_depth);
     skin_states_free(cc.skins, d->skin_count);
     *out = m;
     return BAKE_OK;
 fail:
     bake_free(ps.p);
     bake_free(parent);
+    bake_free(node_depth);
     skin_states_free(cc.skins, d->skin_count);
     bake_mesh_free(m);
     return r;
