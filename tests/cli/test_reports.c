@@ -248,6 +248,8 @@ static void test_bake_and_info_reports(void **state)
         {"PARM", 128}, {"VPOS", 12 * 8}, {"VNRM", 12 * 8}, {"VTAN", 16 * 8}, {"VUVF", 8 * 8},
         {"TIDX", 12 * 4}, {"WELD", 4 * 8}, {"EDGE", 16 * 10}, {"FINS", 16 * 10},
         {"HAIR", texture_chunk_size(4096, 2)}, {"BASE", texture_chunk_size(64, 4)},
+        /* 2.2: the groom, one RG8 level of HAIR's size after its 32-byte header and one level entry */
+        {"GROM", 32 + 16 + 4096ull * 4096 * 2}, {"GSHP", 64},
     };
     size_t matched = 0;
     const cJSON *c;
@@ -269,6 +271,11 @@ static void test_bake_and_info_reports(void **state)
             }
     }
     assert_int_equal(matched, sizeof want / sizeof *want);
+    /* the shape: no clumps, curl or undercoat; 2 x 2 squares on 0.25 x 0.25 of UV: 0.125 per unit */
+    near(in, "groom.clump", 0, 0);
+    near(in, "groom.curl", 0, 0);
+    near(in, "groom.undercoat_density", 0, 0);
+    near(in, "groom.uv_per_world", 0.125, 1e-7);
     free(bytes);
     cJSON_Delete(in);
 }

@@ -1,7 +1,7 @@
 /* make_fur_seeds.c — writes seed inputs for the .fur reader's fuzzer:
  * the valid sample asset, and variants with an unknown optional chunk, no META,
- * and a skin with an animation clip (VJNT, VWGT, SKIN, ANIM); and assets that break one
- * promise of FORMAT.md each with valid checksums (a NaN position, a zero normal, a tangent
+ * and a skin with an animation clip (VJNT, VWGT, SKIN, ANIM); a groom (GROM, GSHP); and assets that
+ * break one promise of FORMAT.md each with valid checksums (a NaN position, a zero normal, a tangent
  * w of 0, an infinite fur UV, hair_length 0, bounds wider than VPOS), which the reader
  * refuses, so mutations start next to those checks. */
 #include <math.h>
@@ -51,5 +51,9 @@ int main(int argc, char **argv)
     fur_sample_skin_init(&k);
     snprintf(p, sizeof p, "%s/sample-skin.fur", argv[1]);
     bad |= fur_sample_write(&s, p, 0, fur_sample_add_skin, &k) != FUR_OK;
+    fur_sample_groom g;
+    fur_sample_groom_init(&g);
+    snprintf(p, sizeof p, "%s/sample-groom.fur", argv[1]);
+    bad |= fur_sample_write(&s, p, 0, fur_sample_add_groom, &g) != FUR_OK;
     return bad;
 }
