@@ -390,7 +390,7 @@ static void test_bake_info_depfile(void **state)
     fclose(f);
     snprintf(args, sizeof args, "bake %s -o %s/nouv.fur --force --fur-uv mesh", path, work);
     assert_int_equal(run(args), 1);
-    snprintf(args, sizeof args, "bake %s -o %s/nouv.fur -q", path, work);
+    snprintf(args, sizeof args, "bake %s -o %s/nouv.fur --hair-size 256 --base-size 64 -q", path, work);
     assert_int_equal(run(args), 0);
     assert_int_equal(run("bake builtin:sphere"), 2);                 /* no -o */
     assert_int_equal(run("bake builtin:sphere -o x.fur --hair-size 100"), 2); /* not a power of two */
@@ -803,7 +803,7 @@ static void test_keep_nonmanifold_fins(void **state)
                     "f 1/1 2/2 3/3\nf 2/5 1/4 4/6\nf 1/7 2/8 5/9\n");
     int fins[2];
     for (int keep = 0; keep < 2; keep++) {
-        snprintf(args, sizeof args, "bake %s -o %s/fan%d.fur --json %s/fan%d.json -q %s", obj, work,
+        snprintf(args, sizeof args, "bake %s -o %s/fan%d.fur --json %s/fan%d.json --hair-size 256 --base-size 64 -q %s", obj, work,
                  keep, work, keep, keep ? "--keep-nonmanifold-fins" : "");
         assert_int_equal(run(args), 0);
         char name[64];
@@ -894,9 +894,9 @@ static void test_regen_tangents_and_uv(void **state)
     snprintf(src, sizeof src, "%s/gltf/Sphere/sphere.gltf", data);
     snprintf(a0, sizeof a0, "%s/tan0.fur", work);
     snprintf(a1, sizeof a1, "%s/tan1.fur", work);
-    snprintf(args, sizeof args, "bake %s -o %s --json %s/tan0.json -q", src, a0, work);
+    snprintf(args, sizeof args, "bake %s -o %s --json %s/tan0.json --hair-size 256 --base-size 64 -q", src, a0, work);
     assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "bake %s -o %s --regen-tangents --json %s/tan1.json -q", src, a1, work);
+    snprintf(args, sizeof args, "bake %s -o %s --regen-tangents --json %s/tan1.json --hair-size 256 --base-size 64 -q", src, a1, work);
     assert_int_equal(run(args), 0);
     cJSON *j0 = load_json("tan0.json"), *j1 = load_json("tan1.json");
     assert_null(cJSON_GetObjectItemCaseSensitive(j0, "tangents_vs_file_deg"));
@@ -914,7 +914,7 @@ static void test_regen_tangents_and_uv(void **state)
     for (int k = 0; k < 2; k++) {
         snprintf(a0, sizeof a0, "%s/uv%d.fur", work, k);
         /* set 1 overlaps itself: baked anyway for the test */
-        snprintf(args, sizeof args, "bake %s -o %s --uv %d --force -q", src, a0, k);
+        snprintf(args, sizeof args, "bake %s -o %s --uv %d --force --hair-size 256 --base-size 64 -q", src, a0, k);
         assert_int_equal(run(args), 0);
         char name[64];
         snprintf(name, sizeof name, "uv%d-info.json", k);
