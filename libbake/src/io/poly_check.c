@@ -118,6 +118,19 @@ bake_result poly_check_obj_values(const char *name, uint64_t line_no, const char
     return BAKE_OK;
 }
 
+/* The integer t[0..n) spells (is_number(t, n, 1) holds), saturated at +-2^62: read within
+ * the span, as strtoll would read past it to the end of the file's bytes. */
+static long long span_integer(const char *t, size_t n)
+{
+    size_t i = t[0] == '+' || t[0] == '-';
+    long long v = 0;
+    for (; i < n && v < (1ll << 62) / 10; i++)
+        v = 10 * v + (t[i] - '0');
+    if (i < n)
+        v = 1ll << 62;
+    return t[0] == '-' ? -v : v;
+}
+
 /* An OBJ f line's corners: at least one, each v, v/vt, v//vn or v/vt/vn with nonzero
  * integers (OpenMesh's reader asserts on others). */
 bake_result poly_check_obj_face(const char *name, uint64_t line_no, const char *rest,
@@ -144,7 +157,7 @@ bake_result poly_check_obj_face(const char *name, uint64_t line_no, const char *
             if (empty ? !(part == 1 && q < i) : !is_number(rest + p, q - p, 1))
                 ok = 0;
             else if (!empty) {
-                long long v = strtoll(rest + p, NULL, 10);
+                long long v = span_integer(rest + p, q - p);
                 ok = v != 0 && v > -2147483647LL && v < 2147483647LL;
             }
             part++;
