@@ -77,6 +77,9 @@ static void asset_release_gl(furrt_asset *a)
     glDeleteVertexArrays(FURRT_ASSET_VAOS, a->vaos);
     glDeleteTextures(FURRT_ASSET_TEXTURES, a->textures);
     glDeleteBuffers(FURRT_ASSET_BUFFERS, a->buffers);
+    glDeleteBuffers(1, &a->strand_buf);
+    glDeleteVertexArrays(1, &a->strand_vao);
+    a->strand_buf = a->strand_vao = 0;
     memset(a->vaos, 0, sizeof a->vaos);
     memset(a->textures, 0, sizeof a->textures);
     memset(a->buffers, 0, sizeof a->buffers);
@@ -96,8 +99,8 @@ static void upload(furrt_asset *a, const fur_view *v)
     uint64_t nv = p->vertex_count;
     /* The joint and weight buffers and the skinning vertex array: skinned assets only. */
     int skinned = v->vertex_joints != NULL;
-    glGenBuffers(skinned ? FURRT_ASSET_BUFFERS : FURRT_BUF_JOINTS, a->buffers);
-    glGenTextures(FURRT_ASSET_TEXTURES, a->textures);
+    glGenBuffers(skinned ? FURRT_BUF_DUV : FURRT_BUF_JOINTS, a->buffers);
+    glGenTextures(FURRT_TEX_GROOM, a->textures); /* the groom's: groom.c */
     glGenVertexArrays(skinned ? FURRT_ASSET_VAOS : FURRT_VAO_SKIN, a->vaos);
 
     glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
@@ -254,6 +257,14 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     info->joint_count = v->vertex_joints ? v->joint_count : 0;
     a->index_count = 3 * p->triangle_count;
     furrt_result cr = furrt__build_fin_clusters(rt, a, v);
+    if (cr == FURRT_OK) {
+        unpack_state us;
+        unpack_save_and_reset(&us);
+        cr = furrt__upload_groom(rt, a, v);
+        unpack_restore(&us);
+    }
+    if (cr == FURRT_OK)
+        cr = furrt__build_strands(rt, a, v);
     GLenum e = furrt__gl_error();
     fur_close(fa); /* everything lives in GL now */
 

@@ -165,7 +165,25 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
      * t * length, linear in t, so PARM.fin_segments quads make the same surface at
      * fin_segments times the vertex-shader runs (the fins' largest fixed cost on a software
      * GL). Bent hair is a curve: then the fins are strips of PARM.fin_segments quads. */
-    u.shells[2] = motion ? (float)a->info.fin_segments : 1.0f;
+    /* The groom (FORMAT.md "The groomed hair"): its shape goes to the shaders in fur UV and
+     * object units. Clumped or curled hair is a curve too; a lean alone is straight. The
+     * motion programs draw a groomed asset's hair straight (the groom is not yet their rest
+     * state). */
+    int groomed = a->groomed && !motion;
+    if (groomed) {
+        const fur_shape *sh = &a->shape;
+        u.gshape[0] = sh->clump_size * sh->uv_per_world;
+        u.gshape[1] = sh->clump;
+        u.gshape[2] = sh->curl;
+        u.gshape[3] = sh->curl_radius;
+        memcpy(&u.gmisc[0], &a->seed, sizeof(float));
+        /* Without clumps, the curl's phase changes from cell to cell of 4 hair radii. */
+        u.gmisc[1] = (sh->clump_size > 0.0f ? sh->clump_size : 4.0f * a->info.hair_radius) *
+                     sh->uv_per_world;
+    }
+    int curved = motion || (groomed && ((a->shape.clump_size > 0.0f && a->shape.clump > 0.0f) ||
+                                        a->shape.curl > 0.0f));
+    u.shells[2] = curved ? (float)a->info.fin_segments : 1.0f;
     if (motion) {
         /* The hair length in world units: the model's scale times the drawn length. */
         u.motion[0] = cbrtf(fabsf(glm_mat3_det(m3))) * length;
@@ -176,6 +194,20 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     const furrt_vertices *dv = furrt__deformed(d->skin, motion);
     int deformed = dv != NULL;
     u.motion[2] = deformed ? 1.0f : 0.0f;
+    uint32_t segments = d->strand_segments ? d->strand_segments : 8u;
+    segments = segments > 64u ? 64u : segments;
+    if (d->strands) {
+        float vh = (float)d->viewport_height;
+        if (vh <= 0.0f) {
+            GLint vp[4] = {0, 0, 0, 0};
+            glGetIntegerv(GL_VIEWPORT, vp);
+            vh = (float)vp[3];
+        }
+        u.strand[0] = (float)segments;
+        u.strand[1] = a->info.hair_radius;
+        u.strand[2] = 2.0f / (fabsf(proj[1][1]) * (vh > 0.0f ? vh : 1.0f));
+        u.strand[3] = cbrtf(fabsf(glm_mat3_det(m3)));
+    }
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, rt->ubo);
     glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof u, &u);
 
@@ -189,10 +221,14 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         [FURRT_TEX_FINF] = {FURRT_UNIT_FINF, GL_TEXTURE_BUFFER},
         [FURRT_TEX_TIDX] = {FURRT_UNIT_TIDX, GL_TEXTURE_BUFFER},
     };
-    int fins = !d->disable_fins && a->info.fin_count > 0 && length > 0.0f;
-    int shells_on = !d->disable_shells && length > 0.0f;
-    /* The buffer textures feed only the fins; the triangles only deformed ones. */
-    int ntex = !fins ? FURRT_TEX_BASE + 1 : deformed ? FURRT_ASSET_TEXTURES : FURRT_TEX_TIDX;
+    int strands = d->strands && a->strand_count > 0 && length > 0.0f;
+    int fins = !strands && !d->disable_fins && a->info.fin_count > 0 && length > 0.0f;
+    int shells_on = !strands && !d->disable_shells && length > 0.0f;
+    /* The buffer textures feed only the fins and strands; the triangles only deformed fins
+     * and strands. */
+    int ntex = strands ? FURRT_TEX_TIDX + 1
+               : !fins ? FURRT_TEX_BASE + 1
+               : deformed ? FURRT_TEX_TIDX + 1 : FURRT_TEX_TIDX;
     for (int i = 0; i < ntex; i++) {
         GLuint tex = a->textures[i];
         if (deformed && i == FURRT_TEX_POS)
@@ -203,6 +239,12 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
             tex = dv->tex_tan;
         glActiveTexture(GL_TEXTURE0 + units[i][0]);
         glBindTexture(units[i][1], tex);
+    }
+    if (groomed) {
+        glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_GROOM);
+        glBindTexture(GL_TEXTURE_2D, a->textures[FURRT_TEX_GROOM]);
+        glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_DUV);
+        glBindTexture(GL_TEXTURE_BUFFER, a->textures[FURRT_TEX_DUV]);
     }
     if (motion) {
         glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_MSTATE);
@@ -225,7 +267,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         glDrawElements(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL);
         calls++;
     }
-    if (shells_on || fins) {
+    if (shells_on || fins || strands) {
         if (d->alpha_to_coverage) {
             glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
         } else {
@@ -255,7 +297,9 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         if (runs > 0) {
             glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
             glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
-            glUseProgram(rt->programs[motion ? FURRT_PROG_FIN_MOTION : FURRT_PROG_FIN]);
+            glUseProgram(rt->programs[motion    ? FURRT_PROG_FIN_MOTION
+                                      : groomed ? FURRT_PROG_FIN_GROOM
+                                                : FURRT_PROG_FIN]);
             glMultiDrawArrays(GL_TRIANGLE_STRIP, a->run_first, a->run_count, (GLsizei)runs);
             glEnable(GL_CULL_FACE);
             glBindVertexArray(mesh_vao);
@@ -265,9 +309,21 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
 
     if (shells_on) {
         /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
-        glUseProgram(rt->programs[motion ? FURRT_PROG_SHELL_MOTION : FURRT_PROG_SHELL]);
+        glUseProgram(rt->programs[motion    ? FURRT_PROG_SHELL_MOTION
+                                  : groomed ? FURRT_PROG_SHELL_GROOM
+                                            : FURRT_PROG_SHELL]);
         glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
                                 (GLsizei)shells);
+        calls++;
+    }
+    if (strands) {
+        glDisable(GL_CULL_FACE); /* a ribbon is seen from both sides */
+        glBindVertexArray(a->strand_vao);
+        glUseProgram(rt->programs[motion    ? FURRT_PROG_STRANDS_MOTION
+                                  : groomed ? FURRT_PROG_STRANDS_GROOM
+                                            : FURRT_PROG_STRANDS]);
+        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, (GLsizei)(2 * segments + 2),
+                              (GLsizei)a->strand_count);
         calls++;
     }
     /* Leave the state furrt.h promises. */

@@ -19,12 +19,15 @@ enum {
     FURRT_UNIT_FINF = 6, /* the same, RGBA32F: texels 4i+1..3 = n0|len, n1|-, uva|uvb (furrt_fin_record) */
     FURRT_UNIT_MSTATE = 7, /* motion: hair state (a, b, va, vb) */
     FURRT_UNIT_MDISP = 8,  /* motion: world displacement per hair length, energy */
-    FURRT_UNIT_TIDX = 9    /* buffer texture over TIDX, R32UI: deformed fins' face normals */
+    FURRT_UNIT_TIDX = 9,   /* buffer texture over TIDX, R32UI: deformed fins' face normals */
+    FURRT_UNIT_GROOM = 10, /* groomed assets: GROM, the lean vector per texel (RG8) */
+    FURRT_UNIT_DUV = 11    /* groomed assets: buffer texture over the per-vertex UV map, RGBA32F */
 };
 
 /* Vertex attribute locations of the mesh programs (and the skinning pass's joints, weights). */
 enum { FURRT_ATTR_POS = 0, FURRT_ATTR_NRM = 1, FURRT_ATTR_TAN = 2, FURRT_ATTR_UV = 3,
-       FURRT_ATTR_JOINTS = 4, FURRT_ATTR_WEIGHTS = 5 };
+       FURRT_ATTR_JOINTS = 4, FURRT_ATTR_WEIGHTS = 5,
+       FURRT_ATTR_DUV = 6 /* groomed assets: the UV offsets of the unit T and B (asset.c) */ };
 
 enum {
     FURRT_PROG_BASE,
@@ -36,6 +39,11 @@ enum {
     FURRT_PROG_MDILATE, /* motion: gutter dilation */
     FURRT_PROG_MUPDATE, /* motion: the hair update */
     FURRT_PROG_SKIN,    /* skinning: linear blend skinning into transform feedback */
+    FURRT_PROG_SHELL_GROOM, /* groomed assets (FUR_GROOM): the shells and fins along the */
+    FURRT_PROG_FIN_GROOM,   /* groomed centreline (FORMAT.md "The groomed hair") */
+    FURRT_PROG_STRANDS,     /* explicit strands (strands.c): straight, groomed, with motion */
+    FURRT_PROG_STRANDS_GROOM,
+    FURRT_PROG_STRANDS_MOTION,
     FURRT_PROG_COUNT
 };
 
@@ -52,13 +60,20 @@ typedef struct furrt_frame_ubo {
     float spec[4];           /* x exponent, y shift, z taper, w hair length (object units) */
     float shells[4];         /* x 1/N, y fin band half width (object units), z fin segments, w band in radii */
     float motion[4];         /* x hair length (world units), y curvature exponent */
+    float gshape[4];         /* groomed: x clump cell side (fur UV; 0 none), y clump, z curl (turns
+                                per L), w curl radius (object units) */
+    float gmisc[4];          /* groomed: x the seed's bits (u32), y curl phase cell side (fur UV) */
+    float strand[4];         /* strands: x segments, y hair radius (object), z a pixel's world size
+                                at clip w 1, w the model's scale */
 } furrt_frame_ubo;
 
-enum { FURRT_ASSET_BUFFERS = 8, FURRT_ASSET_TEXTURES = 8, FURRT_ASSET_VAOS = 3 };
+enum { FURRT_ASSET_BUFFERS = 9, FURRT_ASSET_TEXTURES = 10, FURRT_ASSET_VAOS = 3 };
 enum { FURRT_BUF_POS, FURRT_BUF_NRM, FURRT_BUF_TAN, FURRT_BUF_UV, FURRT_BUF_IDX, FURRT_BUF_FINS,
-       FURRT_BUF_JOINTS, FURRT_BUF_WEIGHTS /* skinned assets only (0 otherwise) */ };
+       FURRT_BUF_JOINTS, FURRT_BUF_WEIGHTS /* skinned assets only (0 otherwise) */,
+       FURRT_BUF_DUV /* groomed assets only (0 otherwise) */ };
 enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_TAN, FURRT_TEX_FINU,
-       FURRT_TEX_FINF, FURRT_TEX_TIDX };
+       FURRT_TEX_FINF, FURRT_TEX_TIDX,
+       FURRT_TEX_GROOM, FURRT_TEX_DUV /* groomed assets only (0 otherwise) */ };
 enum { FURRT_VAO_MESH, FURRT_VAO_FINS /* no attributes: fins come from gl_VertexID */,
        FURRT_VAO_SKIN /* skinned assets: rest pose, joints and weights for the skinning pass */ };
 
@@ -82,6 +97,11 @@ struct furrt_asset {
     uint32_t cluster_count;
     furrt_fin_cluster *clusters;
     GLint *run_first; /* per-frame scratch for glMultiDrawArrays, cluster_count long */
+    int groomed;      /* GROM and GSHP: the shape below, the groom texture and UV map */
+    fur_shape shape;
+    uint32_t seed;    /* PARM.seed: the clump hash's */
+    GLuint strand_buf, strand_vao; /* the roots (strands.c), one instance each */
+    uint32_t strand_count;
     GLsizei *run_count;
 };
 
@@ -216,6 +236,15 @@ furrt_result furrt__build_fin_clusters(furrt *rt, furrt_asset *a, const fur_view
 uint32_t furrt__select_fins(const furrt_asset *a, const float model[16], const float eye_world[3],
                             const float toward_viewer[3], int ortho, float fade, GLsizei per_fin,
                             uint32_t *runs);
+
+/* groom.c: a groomed asset's (GROM and GSHP) groom texture, its per-vertex UV map (the fur-UV
+ * offsets of the unit T and B: vertex attribute FURRT_ATTR_DUV and buffer texture
+ * FURRT_TEX_DUV) and shape; nothing for other assets. FURRT_ERR_NOMEM when scratch fails. */
+furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v);
+
+/* strands.c: finds the hairs' roots in HAIR's level 0 and places them on the mesh into
+ * a->strand_buf / strand_vao / strand_count. FURRT_ERR_NOMEM when scratch fails. */
+furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v);
 
 /* motion.c: destroys the motion states of asset (all of them when asset is NULL). */
 void furrt__destroy_motions(furrt *rt, const furrt_asset *asset);

@@ -240,6 +240,8 @@ uint32_t furrt_enumerate_gl_objects(const furrt *rt,
             FURRT_EMIT(FURRT_GL_TEXTURE, a->textures[i]);
         for (int i = 0; i < FURRT_ASSET_VAOS; i++)
             FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, a->vaos[i]);
+        FURRT_EMIT(FURRT_GL_BUFFER, a->strand_buf);
+        FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, a->strand_vao);
     }
     for (const furrt_motion *m = rt->motions; m; m = m->next) {
         for (int i = 0; i < FURRT_MTEX_COUNT; i++)

@@ -20,6 +20,9 @@ static const char common_src[] =
     "    vec4 u_spec;        /* x exponent, y shift, z taper, w hair length */\n"
     "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments, w band in radii */\n"
     "    vec4 u_motion;      /* x hair length (world), y curvature exponent k, z 1: deformed */\n"
+    "    vec4 u_gshape;      /* groomed: x clump cell (UV), y clump, z curl, w curl radius */\n"
+    "    vec4 u_gmisc;       /* groomed: x seed (bits), y curl phase cell (UV) */\n"
+    "    vec4 u_strand;      /* strands: x segments, y hair radius, z pixel at w 1, w scale */\n"
     "};\n"
     "vec3 fur_view_vec(vec3 wpos) {\n"
     "    return u_eye.w > 0.5 ? u_view_dir.xyz : normalize(u_eye.xyz - wpos);\n"
@@ -61,18 +64,74 @@ static const char shade_src[] =
     "    return mix(u_tint.w, 1.0, h) * (base * lit + spec);\n"
     "}\n";
 
+/* The groomed hair (FORMAT.md "The groomed hair"), FUR_GROOM programs: the lean g at a fur
+ * UV, the clump hash and cells, and the curl's offset. J maps (T, B) coordinates to fur UV
+ * (the vertex's UV offsets of the unit T and B, groom.c). */
+static const char groom_src[] =
+    "#ifdef FUR_GROOM\n"
+    "uniform sampler2D u_groom;\n"
+    "vec2 fur_lean(vec2 uv) {\n"
+    "    vec2 g = (textureLod(u_groom, uv, 0.0).rg * 255.0 - 128.0) / 127.0;\n"
+    "    const float smax = 0.99619469809; /* sin 85 degrees */\n"
+    "    float m = dot(g, g);\n"
+    "    return m > smax * smax ? g * (smax / sqrt(m)) : g;\n"
+    "}\n"
+    "uint fur_hash(ivec2 ij) {\n"
+    "    uint x = uint(ij.x) * 0x9E3779B1u + uint(ij.y) * 0x85EBCA77u + floatBitsToUint(u_gmisc.x);\n"
+    "    x ^= x >> 16; x *= 0x7FEB352Du; x ^= x >> 15; x *= 0x846CA68Bu; x ^= x >> 16;\n"
+    "    return x;\n"
+    "}\n"
+    "/* The nearest cell centre to p among the 3x3 cells of side s around it; returns its h2. */\n"
+    "float fur_cell(vec2 p, float s, out vec2 c) {\n"
+    "    ivec2 ij = ivec2(floor(p / s));\n"
+    "    float best = 1e30, h2 = 0.0;\n"
+    "    c = p;\n"
+    "    for (int dj = -1; dj <= 1; dj++)\n"
+    "        for (int di = -1; di <= 1; di++) {\n"
+    "            ivec2 q = ij + ivec2(di, dj);\n"
+    "            uint x = fur_hash(q);\n"
+    "            vec2 cc = (vec2(q) + vec2(float(x & 0x3FFu), float((x >> 10) & 0x3FFu)) / 1024.0) * s;\n"
+    "            vec2 d = cc - p;\n"
+    "            if (dot(d, d) < best) { best = dot(d, d); c = cc; h2 = float(x >> 20) / 4096.0; }\n"
+    "        }\n"
+    "    return h2;\n"
+    "}\n"
+    "/* The curl's offset at arc a (T, B, N coordinates) for lean g, cos theta ct, phase phi. */\n"
+    "vec3 fur_curl(vec2 g, float ct, float a, float L, float phi) {\n"
+    "    vec3 e = vec3(g, ct);\n"
+    "    vec3 bp = normalize(cross(e, vec3(1.0, 0.0, 0.0)));\n"
+    "    vec3 tp = cross(bp, e);\n"
+    "    float psi = 6.28318530718 * u_gshape.z * a / L + phi;\n"
+    "    return u_gshape.w * ((cos(psi) - cos(phi)) * tp + (sin(psi) - sin(phi)) * bp);\n"
+    "}\n"
+    "/* The clump pull k(a) = clump (a/L)^2, kept below 1 so that it inverts. */\n"
+    "float fur_pull(float a, float L) {\n"
+    "    float q = a / L;\n"
+    "    return min(u_gshape.y * q * q, 0.95);\n"
+    "}\n"
+    "#endif\n";
+
 /* Base mesh (FUR_BASE) and shells: one vertex shader. Shell i = gl_InstanceID. */
 static const char mesh_vs[] =
     "layout(location = 0) in vec3 a_pos;\n"
     "layout(location = 1) in vec3 a_nrm;\n"
     "layout(location = 2) in vec4 a_tan;\n"
     "layout(location = 3) in vec2 a_uv;\n"
+    "#ifdef FUR_GROOM\n"
+    "layout(location = 6) in vec4 a_duv;\n"
+    "out vec4 v_duv;\n"
+    "out float v_tw;\n"
+    "#endif\n"
     "out vec2 v_uv;\n"
     "out vec3 v_n;\n"
     "out vec3 v_tg;\n"
     "out vec3 v_wpos;\n"
     "flat out float v_h;\n"
     "void main() {\n"
+    "#ifdef FUR_GROOM\n"
+    "    v_duv = a_duv;\n"
+    "    v_tw = a_tan.w;\n"
+    "#endif\n"
     "#ifdef FUR_BASE\n"
     "    float h = 0.0;\n"
     "#else\n"
@@ -113,6 +172,10 @@ static const char base_fs[] =
  * and its root lies back along the displacement, at UV - L (a, b) t^k. */
 static const char shell_fs[] =
     "uniform sampler2D u_hair;\n"
+    "#ifdef FUR_GROOM\n"
+    "in vec4 v_duv;\n"
+    "in float v_tw;\n"
+    "#endif\n"
     MESH_FS_INTERFACE
     "void main() {\n"
     "    vec2 uv = v_uv;\n"
@@ -126,6 +189,35 @@ static const char shell_fs[] =
     "    t = min(v_h / c, 1.0);\n"
     "    uv = v_uv - ab * (u_motion.x * pow(t, u_motion.y));\n"
     "    T = fur_bent_dir(T, s, c, t);\n"
+    "#endif\n"
+    "#ifdef FUR_GROOM\n"
+    "    /* The shell at normal height z meets the hair at arc a = z / cos(theta); its root\n"
+    "     * lies back along the lean (g read again there), the clump pull inverted about\n"
+    "     * the nearest clump centre c, r = (x - k c) / (1 - k), and the curl's offset. */\n"
+    "    float L = u_spec.w;\n"
+    "    float z = v_h * L;\n"
+    "    mat2 J = mat2(v_duv.xy, v_duv.zw);\n"
+    "    vec2 g = fur_lean(uv);\n"
+    "    float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
+    "    vec2 q = uv - J * ((z / ct) * g);\n"
+    "    g = fur_lean(q);\n"
+    "    ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
+    "    float arc = z / ct;\n"
+    "    q = uv - J * (arc * g);\n"
+    "    float phi = 0.0;\n"
+    "    vec2 cc;\n"
+    "    if (u_gshape.x > 0.0) {\n"
+    "        phi = fur_cell(q, u_gshape.x, cc);\n"
+    "        float k = fur_pull(arc, L);\n"
+    "        q = (q - k * cc) / (1.0 - k);\n"
+    "    } else if (u_gshape.z > 0.0) {\n"
+    "        phi = fur_cell(q, u_gmisc.y, cc);\n"
+    "    }\n"
+    "    if (u_gshape.z > 0.0) q -= J * fur_curl(g, ct, arc, L, phi).xy;\n"
+    "    uv = q;\n"
+    "    t = arc / L;\n"
+    "    vec3 Nw = normalize(v_n), Tw = normalize(v_tg - Nw * dot(Nw, v_tg));\n"
+    "    T = normalize(ct * Nw + g.x * Tw + g.y * (v_tw * cross(Nw, Tw)));\n"
     "#endif\n"
     "    vec2 hg = texture(u_hair, uv).rg;\n"
     "    vec2 fw = max(fwidth(hg), vec2(1.0 / 255.0, 1.0 / 64.0));\n"
@@ -151,6 +243,9 @@ static const char fin_vs[] =
     "uniform samplerBuffer u_nrm;\n"
     "uniform samplerBuffer u_tan;\n"
     "uniform usamplerBuffer u_tidx; /* the triangles (deformed meshes) */\n"
+    "#ifdef FUR_GROOM\n"
+    "uniform samplerBuffer u_duv;   /* per vertex: the UV offsets of the unit T and B */\n"
+    "#endif\n"
     "out vec2 v_st;\n"
     "flat out vec4 v_uvab;\n"
     "flat out vec2 v_band;\n"
@@ -219,6 +314,36 @@ static const char fin_vs[] =
     "    vec4 w = u_model * vec4(side == 0 ? pa : pb, 1.0);\n"
     "    w.xyz += u_motion.x * (c * t * N + pow(t, u_motion.y) * s);\n"
     "    vec3 T = fur_bent_dir(N, s, c, t);\n"
+    "#elif defined(FUR_GROOM)\n"
+    "    /* The groomed centreline x(a) of the hair at the vertex (FORMAT.md), a = t L. */\n"
+    "    vec2 ruv = side == 0 ? uvab.xy : uvab.zw;\n"
+    "    vec4 tan4 = texelFetch(u_tan, int(vi));\n"
+    "    vec4 duv = texelFetch(u_duv, int(vi));\n"
+    "    vec3 No = normalize(n);\n"
+    "    vec3 To = normalize(tan4.xyz - No * dot(No, tan4.xyz));\n"
+    "    vec3 Bo = tan4.w * cross(No, To);\n"
+    "    float L = u_spec.w, arc = t * L;\n"
+    "    vec2 g = fur_lean(ruv);\n"
+    "    float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
+    "    vec3 off = arc * (ct * No + g.x * To + g.y * Bo);\n"
+    "    mat2 J = mat2(duv.xy, duv.zw);\n"
+    "    float phi = 0.0;\n"
+    "    vec2 cc;\n"
+    "    if (u_gshape.x > 0.0) {\n"
+    "        phi = fur_cell(ruv, u_gshape.x, cc);\n"
+    "        if (abs(determinant(J)) > 0.0) {\n"
+    "            vec2 tb = inverse(J) * (fur_pull(arc, L) * (cc - ruv));\n"
+    "            off += tb.x * To + tb.y * Bo;\n"
+    "        }\n"
+    "    } else if (u_gshape.z > 0.0) {\n"
+    "        phi = fur_cell(ruv, u_gmisc.y, cc);\n"
+    "    }\n"
+    "    if (u_gshape.z > 0.0) {\n"
+    "        vec3 cu = fur_curl(g, ct, arc, L, phi);\n"
+    "        off += cu.x * To + cu.y * Bo + cu.z * No;\n"
+    "    }\n"
+    "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + off, 1.0);\n"
+    "    vec3 T = normalize(mat3(u_model) * (ct * No + g.x * To + g.y * Bo));\n"
     "#else\n"
     "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + n * (t * u_spec.w), 1.0);\n"
     "    vec3 T = normalize(wn);\n"
@@ -289,6 +414,113 @@ static const char fin_fs[] =
     "    if (alpha <= 0.0) discard;\n"
     "    vec3 base = textureLod(u_base, best_uv, lod).rgb;\n"
     "    o_color = vec4(mix(u_tint.w, 1.0, h) * (base * v_lit + v_spec), alpha);\n"
+    "}\n";
+
+/* Strands (strands.c): one instance per hair, a triangle strip of 2 (S + 1) vertices along
+ * its centreline x(a) (FORMAT.md "The groomed hair"; straight along N without a groom; bent
+ * as the shells bend it with motion), a camera-facing ribbon 2 r (1 - taper a / l) wide,
+ * at least a pixel wide with its alpha scaled to the true width (a thin hair covers that part
+ * of the pixel). The root's frame comes from its triangle's (deformed) vertices. */
+static const char strand_vs[] =
+    "layout(location = 0) in uint a_tri;\n"
+    "layout(location = 1) in vec2 a_bary;\n"
+    "layout(location = 2) in vec3 a_uvl; /* root UV, length / L */\n"
+    "layout(location = 3) in vec3 a_pu;\n"
+    "layout(location = 4) in vec3 a_pv;\n"
+    "uniform samplerBuffer u_pos;\n"
+    "uniform samplerBuffer u_nrm;\n"
+    "uniform samplerBuffer u_tan;\n"
+    "uniform usamplerBuffer u_tidx;\n"
+    "flat out vec2 v_uv;\n"
+    "out float v_t;\n"
+    "out float v_alpha;\n"
+    "out vec3 v_lit;\n"
+    "out vec3 v_spec;\n"
+    "vec3 fetch3(samplerBuffer b, uint v) {\n"
+    "    int i = int(v) * 3;\n"
+    "    return vec3(texelFetch(b, i).r, texelFetch(b, i + 1).r, texelFetch(b, i + 2).r);\n"
+    "}\n"
+    "/* The rest centreline at arc a (object space). */\n"
+    "vec3 centre(vec3 P, vec3 N, vec3 T, vec3 B, float a, float L) {\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec2 uv = a_uvl.xy;\n"
+    "    vec2 g = fur_lean(uv);\n"
+    "    float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
+    "    vec3 off = a * (ct * N + g.x * T + g.y * B);\n"
+    "    float phi = 0.0;\n"
+    "    vec2 cc;\n"
+    "    if (u_gshape.x > 0.0) {\n"
+    "        phi = fur_cell(uv, u_gshape.x, cc);\n"
+    "        vec2 d = fur_pull(a, L) * (cc - uv);\n"
+    "        off += d.x * a_pu + d.y * a_pv;\n"
+    "    } else if (u_gshape.z > 0.0) {\n"
+    "        phi = fur_cell(uv, u_gmisc.y, cc);\n"
+    "    }\n"
+    "    if (u_gshape.z > 0.0) {\n"
+    "        vec3 cu = fur_curl(g, ct, a, L, phi);\n"
+    "        off += cu.x * T + cu.y * B + cu.z * N;\n"
+    "    }\n"
+    "    return P + off;\n"
+    "#else\n"
+    "    return P + a * N;\n"
+    "#endif\n"
+    "}\n"
+    "void main() {\n"
+    "    int S = int(u_strand.x);\n"
+    "    int seg = min(gl_VertexID >> 1, S);\n"
+    "    float sgn = float(gl_VertexID & 1) * 2.0 - 1.0;\n"
+    "    int tb = 3 * int(a_tri);\n"
+    "    uint i0 = texelFetch(u_tidx, tb).r, i1 = texelFetch(u_tidx, tb + 1).r,\n"
+    "         i2 = texelFetch(u_tidx, tb + 2).r;\n"
+    "    vec3 bw = vec3(1.0 - a_bary.x - a_bary.y, a_bary);\n"
+    "    vec3 P = bw.x * fetch3(u_pos, i0) + bw.y * fetch3(u_pos, i1) + bw.z * fetch3(u_pos, i2);\n"
+    "    vec3 N = normalize(bw.x * fetch3(u_nrm, i0) + bw.y * fetch3(u_nrm, i1) +\n"
+    "                       bw.z * fetch3(u_nrm, i2));\n"
+    "    vec4 t0 = texelFetch(u_tan, int(i0));\n"
+    "    vec3 tt = bw.x * t0.xyz + bw.y * texelFetch(u_tan, int(i1)).xyz +\n"
+    "              bw.z * texelFetch(u_tan, int(i2)).xyz;\n"
+    "    vec3 T = normalize(tt - N * dot(N, tt));\n"
+    "    vec3 B = (t0.w < 0.0 ? -1.0 : 1.0) * cross(N, T);\n"
+    "    float L = u_spec.w, ell = a_uvl.z * L;\n"
+    "    float a = ell * float(seg) / float(S);\n"
+    "    float da = 0.02 * ell;\n"
+    "    float a2 = seg == S ? a - da : a + da;\n"
+    "    vec3 x0 = (u_model * vec4(centre(P, N, T, B, a, L), 1.0)).xyz;\n"
+    "    vec3 x1 = (u_model * vec4(centre(P, N, T, B, a2, L), 1.0)).xyz;\n"
+    "    vec3 Nw = normalize(mat3(u_normal_matrix) * N);\n"
+    "#ifdef FUR_MOTION\n"
+    "    vec3 s = textureLod(u_mdisp, a_uvl.xy, 0.0).xyz;\n"
+    "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
+    "    vec3 root = (u_model * vec4(P, 1.0)).xyz;\n"
+    "    float tp0 = a / L, tp1 = a2 / L;\n"
+    "    x0 = root + u_motion.x * (c * tp0 * Nw + pow(tp0, u_motion.y) * s);\n"
+    "    x1 = root + u_motion.x * (c * tp1 * Nw + pow(tp1, u_motion.y) * s);\n"
+    "#endif\n"
+    "    vec3 dir = normalize(seg == S ? x0 - x1 : x1 - x0);\n"
+    "    vec3 V = fur_view_vec(x0);\n"
+    "    vec3 side = cross(dir, V);\n"
+    "    side = dot(side, side) > 1e-12 ? normalize(side) : normalize(cross(dir, Nw + vec3(0.1)));\n"
+    "    float r = u_strand.y * u_strand.w * (1.0 - u_spec.z * float(seg) / float(S));\n"
+    "    vec4 clip = u_view_proj * vec4(x0, 1.0);\n"
+    "    float pix = u_strand.z * abs(clip.w);\n"
+    "    float width = max(2.0 * r, pix);\n"
+    "    v_alpha = 2.0 * r / width;\n"
+    "    gl_Position = u_view_proj * vec4(x0 + side * (0.5 * width * sgn), 1.0);\n"
+    "    v_uv = a_uvl.xy;\n"
+    "    v_t = a / L;\n"
+    "    fur_light(Nw, dir, mat3(u_model) * T, x0, v_lit, v_spec);\n"
+    "}\n";
+static const char strand_fs[] =
+    "uniform sampler2D u_base;\n"
+    "flat in vec2 v_uv;\n"
+    "in float v_t;\n"
+    "in float v_alpha;\n"
+    "in vec3 v_lit;\n"
+    "in vec3 v_spec;\n"
+    "out vec4 o_color;\n"
+    "void main() {\n"
+    "    vec3 base = texture(u_base, v_uv).rgb;\n"
+    "    o_color = vec4(mix(u_tint.w, 1.0, v_t) * (base * v_lit + v_spec), v_alpha);\n"
     "}\n";
 
 /* --- the motion passes (motion.c; furrt.h "motion") ------------------------------- */
@@ -504,16 +736,17 @@ static const char *const skin_varyings[] = {"o_pos", "o_nrm", "o_tan"};
 
 static const char *const program_names[FURRT_PROG_COUNT] = {
     "base", "shell", "fin", "motion shell", "motion fin", "position pass", "dilation", "update",
-    "skinning"};
+    "skinning", "groomed shell", "groomed fin", "strands", "groomed strands", "motion strands"};
 
 static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *program,
                       const char *define, const char *body, int with_shading)
 {
-    const char *parts[4] = {common_src, define, with_shading ? shade_src : "", body};
+    const char *parts[5] = {common_src, define, with_shading ? shade_src : "",
+                            with_shading ? groom_src : "", body};
     GLuint s = glCreateShader(stage);
     if (!s)
         return 0;
-    glShaderSource(s, 4, parts, NULL);
+    glShaderSource(s, 5, parts, NULL);
     glCompileShader(s);
     GLint ok = GL_FALSE;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -575,7 +808,7 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *def
         {"u_hair", FURRT_UNIT_HAIR}, {"u_base", FURRT_UNIT_BASE}, {"u_pos", FURRT_UNIT_POS},
         {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},   {"u_finu", FURRT_UNIT_FINU},
         {"u_finf", FURRT_UNIT_FINF}, {"u_mstate", FURRT_UNIT_MSTATE}, {"u_tidx", FURRT_UNIT_TIDX},
-        {"u_mdisp", FURRT_UNIT_MDISP},
+        {"u_mdisp", FURRT_UNIT_MDISP}, {"u_groom", FURRT_UNIT_GROOM}, {"u_duv", FURRT_UNIT_DUV},
         /* the motion passes' inputs (motion.c binds them to these units) */
         {"u_rpos", 0}, {"u_rtu", 1}, {"u_rtv", 2},
         {"u_p0", 0}, {"u_p1", 1}, {"u_p2", 2}, {"u_tu", 3}, {"u_tv", 4}, {"u_state", 5},
@@ -596,6 +829,7 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *def
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
 {
     static const char motion[] = "#define FUR_MOTION 1\n";
+    static const char groom[] = "#define FUR_GROOM 1\n";
     static const struct {
         const char *define, *vs, *fs;
         int vs_shading, fs_shading;
@@ -611,6 +845,11 @@ furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
         [FURRT_PROG_MDILATE] = {"", fullscreen_vs, mdilate_fs, 0, 0},
         [FURRT_PROG_MUPDATE] = {"", fullscreen_vs, mupdate_fs, 0, 0},
         [FURRT_PROG_SKIN] = {"", skin_vs, NULL, 0, 0, skin_varyings, 3},
+        [FURRT_PROG_SHELL_GROOM] = {groom, mesh_vs, shell_fs, 0, 1},
+        [FURRT_PROG_FIN_GROOM] = {groom, fin_vs, fin_fs, 1, 1},
+        [FURRT_PROG_STRANDS] = {"", strand_vs, strand_fs, 1, 1},
+        [FURRT_PROG_STRANDS_GROOM] = {groom, strand_vs, strand_fs, 1, 1},
+        [FURRT_PROG_STRANDS_MOTION] = {motion, strand_vs, strand_fs, 1, 1},
     };
     furrt_result r = FURRT_OK;
     for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++)

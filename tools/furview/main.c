@@ -25,6 +25,8 @@ static const char usage[] =
     "shells:   --shells N (1..256, default 32)  --length SCALE  --no-shells  --no-base\n"
     "          --lod [FULL_PX]  fewer shells when the object is small on screen\n"
     "fins:     --no-fins  --fin-fade S (3)  --fin-band RADII (3)\n"
+    "strands:  --strands  every hair as an explicit tapered strand instead of shells and\n"
+    "          fins (the reference they approximate)  --strand-segments N (1..64, 8)\n"
     "light:    --light X,Y,Z  --light-color R,G,B  --ambient A  --specular S\n"
     "          --spec-exp P  --spec-shift S  --tint R,G,B  --root-shade F\n"
     "output:   --msaa N  --a2c (alpha-to-coverage; needs --msaa)  --background R,G,B\n"
@@ -210,6 +212,14 @@ int main(int argc, char **argv)
             }
         } else if (!strcmp(a, "--no-fins")) {
             o.draw.disable_fins = true;
+        } else if (!strcmp(a, "--strands")) {
+            o.draw.strands = true;
+        } else if (!strcmp(a, "--strand-segments")) {
+            NEED_ARG();
+            int segs = 0;
+            if (parse_int(v, 1, 64, &segs))
+                BAD();
+            o.draw.strand_segments = (uint32_t)segs;
         } else if (!strcmp(a, "--no-shells")) {
             o.draw.disable_shells = true;
         } else if (!strcmp(a, "--no-base")) {

@@ -252,6 +252,15 @@ typedef struct furrt_draw_desc {
                                    this frame; pass the same to furrt_motion_step): base, shells
                                    and fins are drawn on them, before the motion state's
                                    furrt_motion_set_vertices. NULL = not skinned */
+    bool strands;               /* draw the hairs as explicit strands instead of shells and fins:
+                                   the reference they approximate. Each hair of HAIR's level 0
+                                   (its root: the texel where G is least, R > 0, found at load)
+                                   is a camera-facing ribbon along the centreline that shells
+                                   and fins draw (FORMAT.md "The groomed hair"; bent by .motion
+                                   as the shells bend it), 2 hair_radius (1 - taper a / l) wide
+                                   (at least a pixel, its alpha scaled to the true width), lit
+                                   as the shells are, coloured from BASE at the root */
+    uint32_t strand_segments;   /* segments per strand, 1..64; 0 = 8 */
 } furrt_draw_desc;
 
 typedef struct furrt_draw_stats {
@@ -262,7 +271,17 @@ typedef struct furrt_draw_stats {
     float projected_size_px; /* the projected diameter of the bounding sphere the LOD used */
 } furrt_draw_stats;
 
-/* Draws the asset into the current framebuffer. stats may be NULL. */
+/* Draws the asset into the current framebuffer. stats may be NULL.
+ * A groomed asset (GROM and GSHP, FORMAT.md "Chunks added in version 2.2") draws its hairs
+ * along the groomed centreline x(a) of FORMAT.md "The groomed hair": a shell at height h
+ * (world z = h L) meets a hair at arc a = z / cos(theta), and back-traces its root there:
+ * UV - J (a g) (J: the fur-UV offsets of the unit T and B, per vertex from VPOS, VUVF and TIDX,
+ * area-weighted over the vertex's triangles), the clump pull inverted about the nearest clump
+ * centre c (r = (x - k c) / (1 - k)), less the curl's offset; the hair is drawn where a <= l
+ * and its tapered cross-section covers. Fins are strips along the same centreline from the
+ * edge's vertices; strands (.strands) follow it exactly. With .motion, a groomed asset is
+ * drawn with straight hair bent by the motion state (the groom is not yet the spring's rest
+ * state). */
 furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_desc *desc,
                         furrt_draw_stats *stats);
 

@@ -1,0 +1,123 @@
+/* groom.c — a groomed asset's GL side (FORMAT.md "Chunks added in version 2.2: the groom"):
+ * the GROM texture and, per vertex, the fur-UV offsets of the unit tangent T and bitangent B,
+ * which take the groomed centreline's world offsets to fur UV in the shaders. */
+#include "furrt_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Per vertex: the UV offsets of moving by the unit T and the unit B along the surface (u, v
+ * of each: 4 floats). Per triangle the layout is affine: dP = Pu du + Pv dv, and a tangent
+ * vector f has the UV offset (ju . f, jv . f), ju, jv the dual basis of Pu, Pv. The duals are
+ * averaged over the vertex's triangles weighted by their world area (a fur UV layout splits
+ * its vertices at chart borders, so no average mixes two charts), then applied to the
+ * vertex's own T and B (B = w cross(N, T), FORMAT.md "GROM"). */
+/* acc: 7 floats per vertex of scratch (the sums of ju, jv and the area). */
+static void vertex_duv(const fur_view *v, float *duv, float *acc)
+{
+    const fur_params *p = v->params;
+    const float *pos = v->positions, *uv = v->fur_uv;
+    memset(acc, 0, sizeof(float) * 7 * p->vertex_count);
+    for (uint32_t t = 0; t < p->triangle_count; t++) {
+        const uint32_t *ix = v->triangles + 3 * (size_t)t;
+        const float *p0 = pos + 3 * (size_t)ix[0], *p1 = pos + 3 * (size_t)ix[1],
+                    *p2 = pos + 3 * (size_t)ix[2];
+        const float *u0 = uv + 2 * (size_t)ix[0], *u1 = uv + 2 * (size_t)ix[1],
+                    *u2 = uv + 2 * (size_t)ix[2];
+        double e1[3], e2[3], d1[2] = {u1[0] - u0[0], u1[1] - u0[1]},
+                             d2[2] = {u2[0] - u0[0], u2[1] - u0[1]};
+        for (int k = 0; k < 3; k++) {
+            e1[k] = (double)p1[k] - p0[k];
+            e2[k] = (double)p2[k] - p0[k];
+        }
+        double det = d1[0] * d2[1] - d1[1] * d2[0];
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        double area = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (!(fabs(det) > 0.0) || !(area > 0.0))
+            continue;
+        double pu[3], pv[3];
+        for (int k = 0; k < 3; k++) {
+            pu[k] = (e1[k] * d2[1] - e2[k] * d1[1]) / det;
+            pv[k] = (e2[k] * d1[0] - e1[k] * d2[0]) / det;
+        }
+        double guu = 0, guv = 0, gvv = 0;
+        for (int k = 0; k < 3; k++) {
+            guu += pu[k] * pu[k];
+            guv += pu[k] * pv[k];
+            gvv += pv[k] * pv[k];
+        }
+        double gdet = guu * gvv - guv * guv;
+        if (!(gdet > 1e-24 * guu * gvv) || !isfinite(gdet))
+            continue;
+        for (int c = 0; c < 3; c++) {
+            float *o = acc + 7 * (size_t)ix[c];
+            o[6] += (float)area;
+            for (int k = 0; k < 3; k++) {
+                o[k] += (float)(area * (gvv * pu[k] - guv * pv[k]) / gdet);
+                o[3 + k] += (float)(area * (guu * pv[k] - guv * pu[k]) / gdet);
+            }
+        }
+    }
+    for (uint32_t i = 0; i < p->vertex_count; i++) {
+        const float *o = acc + 7 * (size_t)i, *nr = v->normals + 3 * (size_t)i,
+                    *tg = v->tangents + 4 * (size_t)i;
+        double w = o[6] > 0.0f ? 1.0 / o[6] : 0.0; /* the weights' sum */
+        double ju[3] = {o[0] * w, o[1] * w, o[2] * w}, jv[3] = {o[3] * w, o[4] * w, o[5] * w};
+        double T[3] = {tg[0], tg[1], tg[2]}, N[3] = {nr[0], nr[1], nr[2]};
+        double B[3] = {tg[3] * (N[1] * T[2] - N[2] * T[1]), tg[3] * (N[2] * T[0] - N[0] * T[2]),
+                       tg[3] * (N[0] * T[1] - N[1] * T[0])};
+        float *d = duv + 4 * (size_t)i;
+        d[0] = (float)(ju[0] * T[0] + ju[1] * T[1] + ju[2] * T[2]);
+        d[1] = (float)(jv[0] * T[0] + jv[1] * T[1] + jv[2] * T[2]);
+        d[2] = (float)(ju[0] * B[0] + ju[1] * B[1] + ju[2] * B[2]);
+        d[3] = (float)(jv[0] * B[0] + jv[1] * B[1] + jv[2] * B[2]);
+    }
+}
+
+furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
+{
+    if (!v->shape || v->groom.levels == 0)
+        return FURRT_OK;
+    const fur_params *p = v->params;
+    size_t nv = p->vertex_count;
+    float *duv = furrt__alloc(&rt->allocator, sizeof(float) * 4 * (nv ? nv : 1));
+    float *acc = furrt__alloc(&rt->allocator, sizeof(float) * 7 * (nv ? nv : 1));
+    if (!duv || !acc) {
+        furrt__free(&rt->allocator, duv);
+        furrt__free(&rt->allocator, acc);
+        return FURRT_ERR_NOMEM;
+    }
+    vertex_duv(v, duv, acc);
+    furrt__free(&rt->allocator, acc);
+
+    glGenBuffers(1, &a->buffers[FURRT_BUF_DUV]);
+    glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_DUV]);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(16 * (nv ? nv : 1)), duv, GL_STATIC_DRAW);
+    furrt__free(&rt->allocator, duv);
+    glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
+    glVertexAttribPointer(FURRT_ATTR_DUV, 4, GL_FLOAT, GL_FALSE, 16, NULL);
+    glEnableVertexAttribArray(FURRT_ATTR_DUV);
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+
+    glGenTextures(2, &a->textures[FURRT_TEX_GROOM]);
+    glBindTexture(GL_TEXTURE_BUFFER, a->textures[FURRT_TEX_DUV]);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, a->buffers[FURRT_BUF_DUV]);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    /* GROM: one level, bilinear, clamped (the caller set the unpack state). */
+    glBindTexture(GL_TEXTURE_2D, a->textures[FURRT_TEX_GROOM]);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RG8, (GLsizei)v->groom.width, (GLsizei)v->groom.height, 0,
+                 GL_RG, GL_UNSIGNED_BYTE, v->groom.level_data[0]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    a->groomed = 1;
+    a->shape = *v->shape;
+    a->seed = p->seed;
+    return FURRT_OK;
+}

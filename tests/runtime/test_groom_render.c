@@ -1,0 +1,199 @@
+/* test_groom_render.c — measured properties of fins and groomed fur on llvmpipe (256x256,
+ * orthographic, linear float target): shells and fins against explicit strands of the same
+ * hairs. */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "harness.h"
+
+#define SIZE 256
+#define R_SPHERE 1.0
+#define L_HAIR 0.3
+
+static furrt *rt;
+static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned;
+
+static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
+
+/* A close view of the right-hand silhouette: x in [1.0, 1.4], y in [-0.2, 0.2]. */
+#define SIL_CX 1.2f
+#define SIL_HALF 0.2f
+
+/* Coverage (alpha) across the right-hand silhouette, in tenths of the hair length out from
+ * the sphere, over the pixels within 0.15 of the equator (where the view is a side view). */
+static void silhouette_profile(const furrt_asset *a, bool strands, double prof[10],
+                               double *gaps)
+{
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
+    harness_ortho_at(&d, SIL_CX, 0.0f, SIL_HALF);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    int n[10] = {0}, mid = 0, open = 0;
+    for (int k = 0; k < 10; k++)
+        prof[k] = 0.0;
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, SIL_HALF, &x, &y);
+            double h = (sqrt(x * x + y * y) - R_SPHERE) / L_HAIR;
+            if (h < 0.0 || h >= 1.0 || fabs(y) > 0.15)
+                continue;
+            int k = (int)(h * 10.0);
+            float al = px(H.img, i, j)[3];
+            prof[k] += al;
+            n[k]++;
+            if (h >= 0.4 && h < 0.6) {
+                mid++;
+                open += al < 0.1f;
+            }
+        }
+    for (int k = 0; k < 10; k++)
+        prof[k] /= n[k] > 0 ? n[k] : 1;
+    *gaps = (double)open / (mid > 0 ? mid : 1);
+}
+
+/* Both profiles; returns the largest difference. */
+static double compare_profiles(const furrt_asset *a, const char *what, double gaps[2])
+{
+    double ps[10], pr[10];
+    silhouette_profile(a, false, ps, &gaps[0]);
+    silhouette_profile(a, true, pr, &gaps[1]);
+    double worst = 0.0;
+    print_message("%s: coverage across the silhouette (shells+fins / strands)\n", what);
+    for (int k = 0; k < 10; k++) {
+        print_message("  %.1f..%.1f L: %.3f / %.3f\n", k / 10.0, (k + 1) / 10.0, ps[k], pr[k]);
+        worst = fmax(worst, fabs(ps[k] - pr[k]));
+    }
+    print_message("  largest difference %.3f (at most 0.15); at 0.4..0.6 L %.3f / %.3f of the "
+                  "pixels have alpha < 0.1\n", worst, gaps[0], gaps[1]);
+    return worst;
+}
+
+/* Shells and fins against the strands of the same hairs: the coverage profile across the
+ * silhouette agrees within 0.15 at every tenth of the hair length on dense fur (solid out to
+ * 0.7 of the length: a grazing ray crosses a few hundred hairs). On sparse fur the strands
+ * leave gaps at mid-length and shells + fins leave as many (within 0.1 of the pixels); there
+ * the profile agrees within 0.2: the fins fade in over the lowest quarter of the hair (so that
+ * they draw no line along the silhouette), which thin fur shows at its roots. */
+static void test_profile_matches_strands(void **state)
+{
+    (void)state;
+    double g[2];
+    assert_true(compare_profiles(dense, "dense", g) <= 0.15);
+    assert_true(compare_profiles(sparse, "sparse", g) <= 0.2);
+    assert_true(g[1] > 0.15);             /* the strands have gaps */
+    assert_true(fabs(g[0] - g[1]) < 0.1); /* and shells + fins as many */
+}
+
+/* A copy of the asset at src with a groom added (FORMAT.md "Chunks added in version 2.2"):
+ * the lean g = (gx, gy) (T, B coordinates) in every texel, and the shape. The chunks are
+ * written through the formats writer, so the reader checks them as it checks a bake's. */
+static const char *add_groom(const char *src, const char *name, float gx, float gy,
+                             const fur_shape *shape)
+{
+    static char path[1024];
+    snprintf(path, sizeof path, "%s/%s", H.work, name);
+    fur_asset *in = NULL;
+    fur_writer *w = NULL;
+    if (fur_open_file(src, &in, NULL) != FUR_OK || fur_writer_create(path, &w, NULL) != FUR_OK)
+        return NULL;
+    uint64_t size = 0;
+    const uint8_t *bytes = fur_asset_bytes(in, &size);
+    fur_result r = FUR_OK;
+    for (uint32_t i = 0; r == FUR_OK && i < fur_asset_chunk_count(in); i++) {
+        const fur_chunk_info *c = fur_asset_chunk(in, i);
+        r = fur_writer_add(w, c->type, c->flags, bytes + c->offset, c->size, NULL);
+    }
+    const fur_texture *hair = &fur_asset_view(in)->hair;
+    size_t n = (size_t)hair->width * hair->height;
+    uint8_t *g = malloc(2 * n);
+    for (size_t k = 0; k < n; k++) {
+        g[2 * k] = (uint8_t)lrintf(128.0f + 127.0f * gx);
+        g[2 * k + 1] = (uint8_t)lrintf(128.0f + 127.0f * gy);
+    }
+    const uint8_t *levels[1] = {g};
+    uint64_t tn = fur_texture_encode(hair->width, hair->height, 1, FUR_TEXTURE_RG8, levels, NULL);
+    uint8_t *tex = malloc(tn);
+    fur_texture_encode(hair->width, hair->height, 1, FUR_TEXTURE_RG8, levels, tex);
+    if (r == FUR_OK)
+        r = fur_writer_add(w, FUR_CHUNK_GROM, 0, tex, tn, NULL);
+    if (r == FUR_OK)
+        r = fur_writer_add(w, FUR_CHUNK_GSHP, 0, shape, sizeof *shape, NULL);
+    free(tex);
+    free(g);
+    fur_close(in);
+    if (r != FUR_OK) {
+        fur_writer_abort(w);
+        return NULL;
+    }
+    return fur_writer_commit(w, NULL) == FUR_OK ? path : NULL;
+}
+
+static furrt_asset *load(const char *path)
+{
+    furrt_asset *a = NULL;
+    furrt_error err;
+    if (!path || furrt_asset_load(rt, &(furrt_asset_desc){.path = path}, &a, &err)) {
+        fprintf(stderr, "load %s: %s\n", path ? path : "(none)", path ? err.message : "");
+        return NULL;
+    }
+    return a;
+}
+
+/* Bakes builtin:sphere:48 (hairs 0.3 long) into WORK/name with extra options; the path. */
+static const char *bake(const char *name, const char *extra, char *path, size_t size)
+{
+    char cmd[4096];
+    snprintf(path, size, "%s/%s", H.work, name);
+    snprintf(cmd, sizeof cmd,
+             "'%s' bake builtin:sphere:48 -o '%s' --length 0.3 --seed 7 --base-size 64 -q %s",
+             harness_furbake, path, extra);
+    int sys = system(cmd);
+    return WIFEXITED(sys) && WEXITSTATUS(sys) == 0 ? path : NULL;
+}
+
+static char dense_path[1024], sparse_path[1024];
+
+static int setup(void **state)
+{
+    (void)state;
+    if (furrt_create(NULL, &rt, NULL))
+        return -1;
+    dense = load(bake("dense.fur", "", dense_path, sizeof dense_path));
+    sparse = load(bake("sparse.fur", "--density 40", sparse_path, sizeof sparse_path));
+    if (!dense || !sparse)
+        return -1;
+    fur_shape plain = {.uv_per_world = 0.1f};
+    float s60 = (float)sin(60.0 * H_PI / 180.0);
+    combed_t = load(add_groom(dense_path, "comb_t.fur", s60, 0.0f, &plain));
+    combed_b = load(add_groom(dense_path, "comb_b.fur", 0.0f, s60, &plain));
+    unleaned = load(add_groom(dense_path, "unleaned.fur", 0.0f, 0.0f, &plain));
+    return combed_t && combed_b && unleaned ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    furrt_destroy(rt);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_groom_render FURBAKE WORKDIR\n");
+        return 1;
+    }
+    harness_furbake = argv[1];
+    if (harness_init(argv[2], SIZE))
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_profile_matches_strands),
+    };
+    int rc = cmocka_run_group_tests(tests, setup, teardown);
+    harness_free();
+    return rc;
+}
