@@ -16,6 +16,7 @@
 
 static furrt *rt;
 static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned;
+static char dense_path[1024], sparse_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
 
@@ -88,6 +89,102 @@ static void test_profile_matches_strands(void **state)
     assert_true(fabs(g[0] - g[1]) < 0.1); /* and shells + fins as many */
 }
 
+/* The luminance's structure tensor over the body seen face-on (within 0.7 of the centre):
+ * the hairs' direction on screen (degrees, [0, 180): perpendicular to the dominant gradient)
+ * and the coherence (l1 - l2) / (l1 + l2), 0 for no preferred direction. */
+static double hair_direction(const furrt_asset *a, double *coherence)
+{
+    furrt_draw_desc d = {.shell_count = 32};
+    harness_ortho(&d, 1.4f);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    double jxx = 0, jyy = 0, jxy = 0;
+    for (int j = 1; j + 1 < SIZE; j++)
+        for (int i = 1; i + 1 < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, 1.4f, &x, &y);
+            if (x * x + y * y > 0.49)
+                continue;
+#define LUM(ii, jj) (0.2126 * px(H.img, ii, jj)[0] + 0.7152 * px(H.img, ii, jj)[1] + \
+                     0.0722 * px(H.img, ii, jj)[2])
+            double gx = LUM(i + 1, j) - LUM(i - 1, j);
+            double gy = LUM(i, j - 1) - LUM(i, j + 1); /* rows run down, y up */
+#undef LUM
+            jxx += gx * gx, jyy += gy * gy, jxy += gx * gy;
+        }
+    double tr = jxx + jyy, disc = sqrt((jxx - jyy) * (jxx - jyy) + 4 * jxy * jxy);
+    *coherence = tr > 0 ? disc / tr : 0.0;
+    double grad = 0.5 * atan2(2 * jxy, jxx - jyy) * 180.0 / H_PI;
+    double dir = fmod(grad + 90.0 + 360.0, 180.0);
+    return dir;
+}
+
+/* Difference of two directions modulo 180 degrees, in [0, 90]. */
+static double angle_diff(double a, double b)
+{
+    double d = fmod(fabs(a - b), 180.0);
+    return d > 90.0 ? 180.0 - d : d;
+}
+
+/* The screen directions (orthographic from +z) of T and B at the vertex nearest the view
+ * centre, from the asset's own VTAN and VNRM (B = w cross(N, T), FORMAT.md "GROM"). */
+static void front_frame(const char *path, double *t_deg, double *b_deg)
+{
+    fur_asset *fa = NULL;
+    assert_int_equal(fur_open_file(path, &fa, NULL), FUR_OK);
+    const fur_view *v = fur_asset_view(fa);
+    uint32_t best = 0;
+    for (uint32_t i = 0; i < v->params->vertex_count; i++)
+        if (v->positions[3 * i + 2] > v->positions[3 * best + 2])
+            best = i;
+    const float *t = v->tangents + 4 * (size_t)best, *n = v->normals + 3 * (size_t)best;
+    double bx = t[3] * (n[1] * t[2] - n[2] * t[1]), by = t[3] * (n[2] * t[0] - n[0] * t[2]);
+    *t_deg = fmod(atan2(t[1], t[0]) * 180.0 / H_PI + 360.0, 180.0);
+    *b_deg = fmod(atan2(by, bx) * 180.0 / H_PI + 360.0, 180.0);
+    fur_close(fa);
+}
+
+/* A lean of 60 degrees along T (or B) everywhere: face-on, the hairs run along T's (B's)
+ * screen direction, coherently; straight hair has no preferred direction. */
+static void test_comb_direction(void **state)
+{
+    (void)state;
+    double td, bd, ct, cb, c0, cu;
+    front_frame(dense_path, &td, &bd);
+    double dt = hair_direction(combed_t, &ct);
+    double db = hair_direction(combed_b, &cb);
+    hair_direction(dense, &c0);
+    hair_direction(unleaned, &cu);
+    print_message("T on screen %.1f deg, B %.1f deg; combed along T: hairs at %.1f deg "
+                  "(coherence %.2f), along B: %.1f deg (%.2f); straight: coherence %.2f, "
+                  "a zero groom %.2f\n", td, bd, dt, ct, db, cb, c0, cu);
+    assert_true(angle_diff(dt, td) < 15.0);
+    assert_true(angle_diff(db, bd) < 15.0);
+    assert_true(ct > 0.3 && cb > 0.3);
+    assert_true(c0 < 0.15 && cu < 0.15);
+}
+
+/* A groom of zero lean, no clumps and no curl draws what the ungroomed asset draws. */
+static void test_zero_groom_draws_straight(void **state)
+{
+    (void)state;
+    furrt_draw_desc d = {.shell_count = 32};
+    harness_ortho(&d, 1.4f);
+    assert_int_equal(harness_render(rt, dense, &d, NULL), FURRT_OK);
+    float *a = harness_copy();
+    assert_int_equal(harness_render(rt, unleaned, &d, NULL), FURRT_OK);
+    double mx = 0;
+    int differ = 0;
+    for (int k = 0; k < SIZE * SIZE * 4; k++) {
+        double e = fabs(a[k] - H.img[k]);
+        mx = fmax(mx, e);
+        differ += e > 1.0 / 255;
+    }
+    print_message("zero groom vs none: %d channel values differ by more than 1/255 "
+                  "(largest %.4f)\n", differ, mx);
+    assert_true(differ <= SIZE * SIZE * 4 / 1000);
+    free(a);
+}
+
 /* A copy of the asset at src with a groom added (FORMAT.md "Chunks added in version 2.2"):
  * the lean g = (gx, gy) (T, B coordinates) in every texel, and the shape. The chunks are
  * written through the formats writer, so the reader checks them as it checks a bake's. */
@@ -155,7 +252,6 @@ static const char *bake(const char *name, const char *extra, char *path, size_t 
     return WIFEXITED(sys) && WEXITSTATUS(sys) == 0 ? path : NULL;
 }
 
-static char dense_path[1024], sparse_path[1024];
 
 static int setup(void **state)
 {
@@ -192,6 +288,8 @@ int main(int argc, char **argv)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_profile_matches_strands),
+        cmocka_unit_test(test_comb_direction),
+        cmocka_unit_test(test_zero_groom_draws_straight),
     };
     int rc = cmocka_run_group_tests(tests, setup, teardown);
     harness_free();
