@@ -166,10 +166,9 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
      * fin_segments times the vertex-shader runs (the fins' largest fixed cost on a software
      * GL). Bent hair is a curve: then the fins are strips of PARM.fin_segments quads. */
     /* The groom (FORMAT.md "The groomed hair"): its shape goes to the shaders in fur UV and
-     * object units. Clumped or curled hair is a curve too; a lean alone is straight. The
-     * motion programs draw a groomed asset's hair straight (the groom is not yet their rest
-     * state). */
-    int groomed = a->groomed && !motion;
+     * object units. Clumped or curled hair is a curve too; a lean alone is straight. With
+     * motion, the groom's lean is the rest state the motion state bends the hair from. */
+    int groomed = a->groomed;
     if (groomed) {
         const fur_shape *sh = &a->shape;
         u.gshape[0] = sh->clump_size * sh->uv_per_world;
@@ -246,6 +245,12 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_DUV);
         glBindTexture(GL_TEXTURE_BUFFER, a->textures[FURRT_TEX_DUV]);
     }
+    if (motion && groomed) {
+        glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_MTU);
+        glBindTexture(GL_TEXTURE_2D, motion->tex[FURRT_MTEX_TU0 + motion->basis]);
+        glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_MTV);
+        glBindTexture(GL_TEXTURE_2D, motion->tex[FURRT_MTEX_TV0 + motion->basis]);
+    }
     if (motion) {
         glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_MSTATE);
         glBindTexture(GL_TEXTURE_2D, motion->tex[FURRT_MTEX_STATE0 + motion->state]);
@@ -297,9 +302,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         if (runs > 0) {
             glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
             glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
-            glUseProgram(rt->programs[motion    ? FURRT_PROG_FIN_MOTION
-                                      : groomed ? FURRT_PROG_FIN_GROOM
-                                                : FURRT_PROG_FIN]);
+            glUseProgram(rt->programs[motion ? (groomed ? FURRT_PROG_FIN_MOTION_GROOM
+                                                        : FURRT_PROG_FIN_MOTION)
+                                             : groomed ? FURRT_PROG_FIN_GROOM
+                                                       : FURRT_PROG_FIN]);
             glMultiDrawArrays(GL_TRIANGLE_STRIP, a->run_first, a->run_count, (GLsizei)runs);
             glEnable(GL_CULL_FACE);
             glBindVertexArray(mesh_vao);
@@ -309,9 +315,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
 
     if (shells_on) {
         /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
-        glUseProgram(rt->programs[motion    ? FURRT_PROG_SHELL_MOTION
-                                  : groomed ? FURRT_PROG_SHELL_GROOM
-                                            : FURRT_PROG_SHELL]);
+        glUseProgram(rt->programs[motion ? (groomed ? FURRT_PROG_SHELL_MOTION_GROOM
+                                                    : FURRT_PROG_SHELL_MOTION)
+                                         : groomed ? FURRT_PROG_SHELL_GROOM
+                                                   : FURRT_PROG_SHELL]);
         glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
                                 (GLsizei)shells);
         calls++;
@@ -319,9 +326,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     if (strands) {
         glDisable(GL_CULL_FACE); /* a ribbon is seen from both sides */
         glBindVertexArray(a->strand_vao);
-        glUseProgram(rt->programs[motion    ? FURRT_PROG_STRANDS_MOTION
-                                  : groomed ? FURRT_PROG_STRANDS_GROOM
-                                            : FURRT_PROG_STRANDS]);
+        glUseProgram(rt->programs[motion ? (groomed ? FURRT_PROG_STRANDS_MOTION_GROOM
+                                                    : FURRT_PROG_STRANDS_MOTION)
+                                         : groomed ? FURRT_PROG_STRANDS_GROOM
+                                                   : FURRT_PROG_STRANDS]);
         glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, (GLsizei)(2 * segments + 2),
                               (GLsizei)a->strand_count);
         calls++;

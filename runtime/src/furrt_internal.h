@@ -21,7 +21,9 @@ enum {
     FURRT_UNIT_MDISP = 8,  /* motion: world displacement per hair length, energy */
     FURRT_UNIT_TIDX = 9,   /* buffer texture over TIDX, R32UI: deformed fins' face normals */
     FURRT_UNIT_GROOM = 10, /* groomed assets: GROM, the lean vector per texel (RG8) */
-    FURRT_UNIT_DUV = 11    /* groomed assets: buffer texture over the per-vertex UV map, RGBA32F */
+    FURRT_UNIT_DUV = 11,   /* groomed assets: buffer texture over the per-vertex UV map, RGBA32F */
+    FURRT_UNIT_MTU = 12,   /* groomed assets with motion: dP/du | s_g.a, dP/dv | s_g.b */
+    FURRT_UNIT_MTV = 13
 };
 
 /* Vertex attribute locations of the mesh programs (and the skinning pass's joints, weights). */
@@ -44,6 +46,10 @@ enum {
     FURRT_PROG_STRANDS,     /* explicit strands (strands.c): straight, groomed, with motion */
     FURRT_PROG_STRANDS_GROOM,
     FURRT_PROG_STRANDS_MOTION,
+    FURRT_PROG_SHELL_MOTION_GROOM, /* groomed assets with motion: the groom is the rest state */
+    FURRT_PROG_FIN_MOTION_GROOM,
+    FURRT_PROG_STRANDS_MOTION_GROOM,
+    FURRT_PROG_MPOS_GROOM,         /* the position pass writing the groom's rest state */
     FURRT_PROG_COUNT
 };
 

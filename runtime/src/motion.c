@@ -375,8 +375,12 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     attach(m->fbo[FURRT_MFBO_RAW], &m->tex[FURRT_MTEX_RAW_POS], 3);
     for (int i = 0; i < 3; i++)
         glClearBufferfv(GL_COLOR, i, zero);
-    GLuint prog = rt->programs[FURRT_PROG_MPOS];
+    /* A groomed asset's pass also writes the groom's rest state (shaders.c mpos_fs). */
+    int groomed = m->asset->groomed;
+    GLuint prog = rt->programs[groomed ? FURRT_PROG_MPOS_GROOM : FURRT_PROG_MPOS];
     glUseProgram(prog);
+    if (groomed)
+        bind_tex(FURRT_UNIT_GROOM, m->asset->textures[FURRT_TEX_GROOM]);
     glUniformMatrix4fv(loc(prog, "u_mmodel"), 1, GL_FALSE, model);
     glUniform1f(loc(prog, "u_res"), (float)m->res);
     const furrt_vertices *dv = furrt__deformed(d->skin, m);
@@ -384,6 +388,8 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     m->skinned = d->skin != NULL;
     glDrawElements(GL_TRIANGLES, (GLsizei)m->asset->index_count, GL_UNSIGNED_INT, NULL);
 
+    if (groomed)
+        bind_tex(FURRT_UNIT_GROOM, 0);
     /* 2. dilation, into the next ring slot and the bases */
     int slot = m->history == 0 ? 0 : (m->ring + 1) % 3;
     int basis = m->history == 0 ? 0 : 1 - m->basis;

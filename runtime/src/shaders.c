@@ -39,6 +39,22 @@ static const char shade_src[] =
     "    float k = u_motion.y;\n"
     "    return normalize(c * N + s * (k * pow(max(t, 1e-3), k - 1.0)));\n"
     "}\n"
+    "#ifdef FUR_GROOM\n"
+    "/* A groomed asset's bent hair p(t) = root + L (c t N + t s_g + t^k (s - s_g)): straight\n"
+    " * and leaning at rest (s = s_g, FORMAT.md 'The groomed hair'); motion bends it from there.\n"
+    " * s_g comes from the position pass, in the w of its dP/du and dP/dv. */\n"
+    "uniform sampler2D u_mtu;\n"
+    "uniform sampler2D u_mtv;\n"
+    "vec3 fur_groom_rest(vec2 uv, out vec2 abg) {\n"
+    "    vec4 tu = textureLod(u_mtu, uv, 0.0), tv = textureLod(u_mtv, uv, 0.0);\n"
+    "    abg = vec2(tu.w, tv.w);\n"
+    "    return abg.x * tu.xyz + abg.y * tv.xyz;\n"
+    "}\n"
+    "vec3 fur_groom_dir(vec3 N, vec3 s, vec3 sg, float c, float t) {\n"
+    "    float k = u_motion.y;\n"
+    "    return normalize(c * N + sg + (s - sg) * (k * pow(max(t, 1e-3), k - 1.0)));\n"
+    "}\n"
+    "#endif\n"
     "#endif\n"
     "/* The light at a point along a hair of direction T (the normal N when it stands\n"
     " * straight), split so that colour = depth * (base * tint * diffuse + spec): fins\n"
@@ -187,10 +203,17 @@ static const char shell_fs[] =
     "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    if (v_h > c) discard;\n"
     "    t = min(v_h / c, 1.0);\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec2 abg;\n"
+    "    vec3 sg = fur_groom_rest(v_uv, abg);\n"
+    "    uv = v_uv - u_motion.x * (t * abg + pow(t, u_motion.y) * (ab - abg));\n"
+    "    T = fur_groom_dir(T, s, sg, c, t);\n"
+    "#else\n"
     "    uv = v_uv - ab * (u_motion.x * pow(t, u_motion.y));\n"
     "    T = fur_bent_dir(T, s, c, t);\n"
     "#endif\n"
-    "#ifdef FUR_GROOM\n"
+    "#endif\n"
+    "#if defined(FUR_GROOM) && !defined(FUR_MOTION)\n"
     "    /* The shell at normal height z meets the hair at arc a = z / cos(theta); its root\n"
     "     * lies back along the lean (g read again there), the clump pull inverted about\n"
     "     * the nearest clump centre c, r = (x - k c) / (1 - k), and the curl's offset. */\n"
@@ -312,8 +335,15 @@ static const char fin_vs[] =
     "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    vec3 N = normalize(wn);\n"
     "    vec4 w = u_model * vec4(side == 0 ? pa : pb, 1.0);\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec2 abg;\n"
+    "    vec3 sg = fur_groom_rest(side == 0 ? uvab.xy : uvab.zw, abg);\n"
+    "    w.xyz += u_motion.x * (c * t * N + t * sg + pow(t, u_motion.y) * (s - sg));\n"
+    "    vec3 T = fur_groom_dir(N, s, sg, c, t);\n"
+    "#else\n"
     "    w.xyz += u_motion.x * (c * t * N + pow(t, u_motion.y) * s);\n"
     "    vec3 T = fur_bent_dir(N, s, c, t);\n"
+    "#endif\n"
     "#elif defined(FUR_GROOM)\n"
     "    /* The groomed centreline x(a) of the hair at the vertex (FORMAT.md), a = t L. */\n"
     "    vec2 ruv = side == 0 ? uvab.xy : uvab.zw;\n"
@@ -493,8 +523,15 @@ static const char strand_vs[] =
     "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    vec3 root = (u_model * vec4(P, 1.0)).xyz;\n"
     "    float tp0 = a / L, tp1 = a2 / L;\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec2 abg;\n"
+    "    vec3 sg = fur_groom_rest(a_uvl.xy, abg);\n"
+    "    x0 = root + u_motion.x * (c * tp0 * Nw + tp0 * sg + pow(tp0, u_motion.y) * (s - sg));\n"
+    "    x1 = root + u_motion.x * (c * tp1 * Nw + tp1 * sg + pow(tp1, u_motion.y) * (s - sg));\n"
+    "#else\n"
     "    x0 = root + u_motion.x * (c * tp0 * Nw + pow(tp0, u_motion.y) * s);\n"
     "    x1 = root + u_motion.x * (c * tp1 * Nw + pow(tp1, u_motion.y) * s);\n"
+    "#endif\n"
     "#endif\n"
     "    vec3 dir = normalize(seg == S ? x0 - x1 : x1 - x0);\n"
     "    vec3 V = fur_view_vec(x0);\n"
@@ -533,20 +570,56 @@ static const char mpos_vs[] =
     "layout(location = 3) in vec2 a_uv;\n"
     "uniform mat4 u_mmodel;\n"
     "out vec3 v_w;\n"
+    "#ifdef FUR_GROOM\n"
+    "layout(location = 1) in vec3 a_nrm;\n"
+    "layout(location = 2) in vec4 a_tan;\n"
+    "out vec3 v_n;\n"
+    "out vec4 v_t;\n"
+    "out vec2 v_uv;\n"
+    "#endif\n"
     "void main() {\n"
     "    v_w = (u_mmodel * vec4(a_pos, 1.0)).xyz;\n"
+    "#ifdef FUR_GROOM\n"
+    "    v_n = transpose(inverse(mat3(u_mmodel))) * a_nrm;\n"
+    "    v_t = vec4(mat3(u_mmodel) * a_tan.xyz, a_tan.w);\n"
+    "    v_uv = a_uv;\n"
+    "#endif\n"
     "    gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);\n"
     "}\n";
+/* Groomed assets (FUR_GROOM) also write the groom's rest state s_g into the w of dP/du and
+ * dP/dv: the lean as a world tangent vector g.x T + g.y B, in the (a, b) coordinates of the
+ * hair state (the dual basis of dP/du, dP/dv); the other assets leave 0 there. */
 static const char mpos_fs[] =
     "uniform float u_res;\n"
     "in vec3 v_w;\n"
+    "#ifdef FUR_GROOM\n"
+    "in vec3 v_n;\n"
+    "in vec4 v_t;\n"
+    "in vec2 v_uv;\n"
+    "#endif\n"
     "layout(location = 0) out vec4 o_pos;\n"
     "layout(location = 1) out vec4 o_tu;\n"
     "layout(location = 2) out vec4 o_tv;\n"
     "void main() {\n"
     "    o_pos = vec4(v_w, 1.0);\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec3 tu = dFdx(v_w) * u_res, tv = dFdy(v_w) * u_res;\n"
+    "    vec3 gm = vec3(dot(tu, tu), dot(tu, tv), dot(tv, tv));\n"
+    "    float det = gm.x * gm.z - gm.y * gm.y;\n"
+    "    vec2 sg = vec2(0.0);\n"
+    "    if (det > 1e-12 * gm.x * gm.z) {\n"
+    "        vec3 ju = (gm.z * tu - gm.y * tv) / det, jv = (gm.x * tv - gm.y * tu) / det;\n"
+    "        vec3 N = normalize(v_n), T = normalize(v_t.xyz - N * dot(N, v_t.xyz));\n"
+    "        vec2 g = fur_lean(v_uv);\n"
+    "        vec3 gw = g.x * T + g.y * (v_t.w < 0.0 ? -1.0 : 1.0) * cross(N, T);\n"
+    "        sg = vec2(dot(ju, gw), dot(jv, gw));\n"
+    "    }\n"
+    "    o_tu = vec4(tu, sg.x);\n"
+    "    o_tv = vec4(tv, sg.y);\n"
+    "#else\n"
     "    o_tu = vec4(dFdx(v_w) * u_res, 0.0);\n"
     "    o_tv = vec4(dFdy(v_w) * u_res, 0.0);\n"
+    "#endif\n"
     "}\n";
 
 /* One triangle over the whole target, from gl_VertexID. */
@@ -623,7 +696,11 @@ static const char mupdate_fs[] =
     "float metric(vec2 x, vec2 y, vec3 g) {\n"
     "    return x.x * y.x * g.x + (x.x * y.y + x.y * y.x) * g.y + x.y * y.y * g.z;\n"
     "}\n"
-    "/* The bend limit: |s| <= smax in world length; the outward velocity goes. */\n"
+    "/* The bend limit: |s - s_g| <= smax in world length (measured from the groom's rest\n"
+    " * state s_g, 0 for straight hair); the outward velocity goes. And |s| itself stays within\n"
+    " * sin(1.5 rad), the largest bend limit, so that a leaning hair pushed further still rises\n"
+    " * (c = sqrt(1 - |s|^2) > 0); straight hair never reaches it. */\n"
+    "const float SMAX_ALL = 0.9975;\n"
     "void limit(inout vec2 s, inout vec2 v, vec3 g, float smax) {\n"
     "    float s2 = metric(s, s, g);\n"
     "    if (s2 > smax * smax) {\n"
@@ -638,7 +715,9 @@ static const char mupdate_fs[] =
     "void main() {\n"
     "    ivec2 p = ivec2(gl_FragCoord.xy);\n"
     "    vec4 P0 = texelFetch(u_p0, p, 0);\n"
-    "    vec3 tu = texelFetch(u_tu, p, 0).xyz, tv = texelFetch(u_tv, p, 0).xyz;\n"
+    "    vec4 tu4 = texelFetch(u_tu, p, 0), tv4 = texelFetch(u_tv, p, 0);\n"
+    "    vec3 tu = tu4.xyz, tv = tv4.xyz;\n"
+    "    vec2 sg = vec2(tu4.w, tv4.w); /* the groom's rest state (0: straight) */\n"
     "    vec3 g = vec3(dot(tu, tu), dot(tu, tv), dot(tv, tv));\n"
     "    float det = g.x * g.z - g.y * g.y;\n"
     "    if (P0.w == 0.0 || !(det > 1e-12 * g.x * g.z)) {\n"
@@ -664,6 +743,7 @@ static const char mupdate_fs[] =
     "    }\n"
     "    vec4 st = texelFetch(u_state, p, 0);\n"
     "    vec2 s = st.xy, v = st.zw;\n"
+    "    if (u_history == 1) { s = sg; v = vec2(0.0); } /* after a reset: at rest */\n"
     "    float inv_l = u_gust.w, k = u_spring.x, c = u_spring.y, smax = u_spring.z;\n"
     "    float wphase = dot(P0.xyz, u_gust_k);\n"
     "    if (u_model_kind == 0) {\n"
@@ -677,23 +757,29 @@ static const char mupdate_fs[] =
     "        for (int i = 0; i < n; i++) {\n"
     "            float w = 1.0 + u_wind.w * gust(u_gust.x + float(i) * u_gust.y - wphase);\n"
     "            /* Implicit Euler: v1 = v + h (f - k s1 - c v1), s1 = s + h v1. */\n"
-    "            v = (v + h * (fc + w * fw - k * s)) / den;\n"
+    "            v = (v + h * (fc + w * fw - k * (s - sg))) / den;\n"
     "            s += h * v;\n"
-    "            limit(s, v, g, smax);\n"
+    "            vec2 e = s - sg;\n"
+    "            limit(e, v, g, smax);\n"
+    "            s = sg + e;\n"
+    "            limit(s, v, g, SMAX_ALL);\n"
     "        }\n"
     "    } else {\n"
     "        float w = 1.0 + u_wind.w * gust(u_gust.x - wphase);\n"
     "        vec3 f = u_grav.xyz + w * u_wind.xyz + cross(P0.xyz - u_origin, u_report.xyz);\n"
-    "        vec2 target = vec2(dot(ju, f), dot(jv, f)) * (inv_l / k);\n"
+    "        vec2 target = sg + vec2(dot(ju, f), dot(jv, f)) * (inv_l / k);\n"
     "        vec2 s1 = mix(s, target, u_report.w);\n"
     "        v = (s1 - s) / u_dt.x;\n"
-    "        s = s1;\n"
-    "        limit(s, v, g, smax);\n"
+    "        vec2 e = s1 - sg;\n"
+    "        limit(e, v, g, smax);\n"
+    "        s = sg + e;\n"
+    "        limit(s, v, g, SMAX_ALL);\n"
     "    }\n"
     "    vec3 sw = s.x * tu + s.y * tv;\n"
     "    vec3 vw = v.x * tu + v.y * tv;\n"
     "    float L = u_spring.w;\n"
-    "    float energy = 0.5 * L * L * (dot(vw, vw) + k * dot(sw, sw)) - L * dot(u_grav.xyz, sw);\n"
+    "    vec3 ew = (s.x - sg.x) * tu + (s.y - sg.y) * tv; /* the bend away from the groom */\n"
+    "    float energy = 0.5 * L * L * (dot(vw, vw) + k * dot(ew, ew)) - L * dot(u_grav.xyz, ew);\n"
     "    o_state = vec4(s, v);\n"
     "    o_disp = vec4(sw, energy);\n"
     "}\n";
@@ -736,7 +822,8 @@ static const char *const skin_varyings[] = {"o_pos", "o_nrm", "o_tan"};
 
 static const char *const program_names[FURRT_PROG_COUNT] = {
     "base", "shell", "fin", "motion shell", "motion fin", "position pass", "dilation", "update",
-    "skinning", "groomed shell", "groomed fin", "strands", "groomed strands", "motion strands"};
+    "skinning", "groomed shell", "groomed fin", "strands", "groomed strands", "motion strands",
+    "groomed motion shell", "groomed motion fin", "groomed motion strands", "groomed position pass"};
 
 static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *program,
                       const char *define, const char *body, int with_shading)
@@ -809,6 +896,7 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *def
         {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},   {"u_finu", FURRT_UNIT_FINU},
         {"u_finf", FURRT_UNIT_FINF}, {"u_mstate", FURRT_UNIT_MSTATE}, {"u_tidx", FURRT_UNIT_TIDX},
         {"u_mdisp", FURRT_UNIT_MDISP}, {"u_groom", FURRT_UNIT_GROOM}, {"u_duv", FURRT_UNIT_DUV},
+        {"u_mtu", FURRT_UNIT_MTU}, {"u_mtv", FURRT_UNIT_MTV},
         /* the motion passes' inputs (motion.c binds them to these units) */
         {"u_rpos", 0}, {"u_rtu", 1}, {"u_rtv", 2},
         {"u_p0", 0}, {"u_p1", 1}, {"u_p2", 2}, {"u_tu", 3}, {"u_tv", 4}, {"u_state", 5},
@@ -830,6 +918,7 @@ furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
 {
     static const char motion[] = "#define FUR_MOTION 1\n";
     static const char groom[] = "#define FUR_GROOM 1\n";
+    static const char motion_groom[] = "#define FUR_MOTION 1\n#define FUR_GROOM 1\n";
     static const struct {
         const char *define, *vs, *fs;
         int vs_shading, fs_shading;
@@ -850,6 +939,10 @@ furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
         [FURRT_PROG_STRANDS] = {"", strand_vs, strand_fs, 1, 1},
         [FURRT_PROG_STRANDS_GROOM] = {groom, strand_vs, strand_fs, 1, 1},
         [FURRT_PROG_STRANDS_MOTION] = {motion, strand_vs, strand_fs, 1, 1},
+        [FURRT_PROG_SHELL_MOTION_GROOM] = {motion_groom, mesh_vs, shell_fs, 0, 1},
+        [FURRT_PROG_FIN_MOTION_GROOM] = {motion_groom, fin_vs, fin_fs, 1, 1},
+        [FURRT_PROG_STRANDS_MOTION_GROOM] = {motion_groom, strand_vs, strand_fs, 1, 1},
+        [FURRT_PROG_MPOS_GROOM] = {groom, mpos_vs, mpos_fs, 0, 1},
     };
     furrt_result r = FURRT_OK;
     for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++)

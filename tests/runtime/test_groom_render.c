@@ -185,6 +185,79 @@ static void test_zero_groom_draws_straight(void **state)
     free(a);
 }
 
+/* Mean world displacement per hair length (FURRT_MOTION_DISPLACEMENT) over the covered
+ * texels of a motion state: its length, and its part along +y (world). */
+static void mean_displacement(furrt_motion *m, double *len, double *down, double *y)
+{
+    furrt_motion_info mi;
+    furrt_motion_get_info(m, &mi);
+    size_t n = (size_t)mi.resolution * mi.resolution;
+    float *pos = malloc(sizeof(float) * 4 * n), *disp = malloc(sizeof(float) * 4 * n);
+    assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_POSITION, pos, 4 * n, NULL), FURRT_OK);
+    assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_DISPLACEMENT, disp, 4 * n, NULL), FURRT_OK);
+    double sl = 0, sd = 0, sy = 0;
+    int c = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (pos[4 * k + 3] != 1.0f)
+            continue;
+        /* near the equator's front, where B (the +v direction) runs along -y or +y */
+        if (fabs(pos[4 * k + 1]) > 0.3 || pos[4 * k + 2] < 0.7)
+            continue;
+        const float *d = disp + 4 * k;
+        sl += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        sd += d[1];
+        sy += pos[4 * k + 1];
+        c++;
+    }
+    assert_true(c > 10);
+    *len = sl / c;
+    *down = sd / c;
+    *y = sy / c;
+    free(pos);
+    free(disp);
+}
+
+/* The groom is the spring's rest state: a sphere combed 60 degrees along B, turned about +y
+ * and stopped, settles back to its groom (|s| = sin 60 = 0.866 along B), not to the normal
+ * (|s| = 0); and it starts there after a reset. */
+static void test_motion_settles_to_groom(void **state)
+{
+    (void)state;
+    furrt_motion *m = NULL;
+    assert_int_equal(furrt_motion_create(rt, combed_b, &(furrt_motion_desc){.resolution = 64},
+                                         &m, NULL), FURRT_OK);
+    furrt_motion_params p = {.no_gravity = true};
+    double len0, d0, y0, len1, d1, y1, len2, d2, y2;
+    furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = p};
+    assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+    mean_displacement(m, &len0, &d0, &y0);
+    /* a turn about +y at 3 rad/s for half a second, then still */
+    double angle = 0.0, turned = 0.0;
+    for (int f = 0; f < 30; f++) {
+        angle += 3.0 / 60.0;
+        float c = (float)cos(angle), s = (float)sin(angle);
+        float model[16] = {c, 0, -s, 0, 0, 1, 0, 0, s, 0, c, 0, 0, 0, 0, 1};
+        memcpy(sd.model, model, sizeof model);
+        assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+        if (f == 3) {
+            mean_displacement(m, &len1, &d1, &y1);
+            turned = len1;
+        }
+    }
+    for (int f = 0; f < 600; f++)
+        assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+    mean_displacement(m, &len2, &d2, &y2);
+    double sg = sin(60.0 * H_PI / 180.0);
+    print_message("combed 60 deg along B: |s| %.3f at the start (sin 60 = %.3f), %.3f while "
+                  "turning, %.3f settled; its y part %.3f / %.3f\n",
+                  len0, sg, turned, len2, d0, d2);
+    assert_true(fabs(len0 - sg) < 0.05);
+    assert_true(fabs(len2 - sg) < 0.05);
+    assert_true(fabs(d2 - d0) < 0.05);
+    assert_true(fabs(turned - sg) > 0.02); /* the turn did push it */
+    furrt_motion_destroy(rt, m);
+}
+
 /* A copy of the asset at src with a groom added (FORMAT.md "Chunks added in version 2.2"):
  * the lean g = (gx, gy) (T, B coordinates) in every texel, and the shape. The chunks are
  * written through the formats writer, so the reader checks them as it checks a bake's. */
@@ -290,6 +363,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_profile_matches_strands),
         cmocka_unit_test(test_comb_direction),
         cmocka_unit_test(test_zero_groom_draws_straight),
+        cmocka_unit_test(test_motion_settles_to_groom),
     };
     int rc = cmocka_run_group_tests(tests, setup, teardown);
     harness_free();

@@ -189,12 +189,12 @@ static void test_every_gl_object_released(void **state)
     furrt *rt = NULL;
     furrt_error err;
     assert_int_equal(furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, &err), FURRT_OK);
-    /* Shaders are deleted once linked: 14 programs (base, shell, fin, the motion variants of
+    /* Shaders are deleted once linked: 18 programs (base, shell, fin, the motion variants of
      * shell and fin, the three motion passes, the vertex-only skinning pass, the groomed
-     * shell and fin, the strands straight, groomed and with motion) and 1 uniform buffer
-     * remain. */
-    assert_int_equal(created[K_SHADER], 27);
-    assert_int_equal(live_count, 15);
+     * shell and fin, the strands straight, groomed and with motion, the groomed motion shell,
+     * fin and strands, the groomed position pass) and 1 uniform buffer remain. */
+    assert_int_equal(created[K_SHADER], 35);
+    assert_int_equal(live_count, 19);
     furrt_asset *a = NULL, *b = NULL;
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, &err), FURRT_OK);
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &b, &err), FURRT_OK);
@@ -207,14 +207,14 @@ static void test_every_gl_object_released(void **state)
      * (hair, base and six buffer textures: positions, normals, tangents, fin records twice,
      * triangles), 3 vertex arrays (mesh, fins, strands; an unskinned asset has no joint,
      * weight or skinning objects, an ungroomed one no groom texture or UV map). */
-    assert_int_equal(live_count, 15 + 2 * 18);
+    assert_int_equal(live_count, 19 + 2 * 18);
     names before = {0};
     assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
     for (int i = 0; i < before.n; i++)
         assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_TRUE);
 
     furrt_asset_destroy(rt, a);
-    assert_int_equal(live_count, 15 + 18);
+    assert_int_equal(live_count, 19 + 18);
     furrt_destroy(rt); /* b still alive: freed with a warning */
     assert_int_equal(log.count[FURRT_LOGID_ASSETS_ALIVE], 1);
     assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);

@@ -279,9 +279,10 @@ typedef struct furrt_draw_stats {
  * area-weighted over the vertex's triangles), the clump pull inverted about the nearest clump
  * centre c (r = (x - k c) / (1 - k)), less the curl's offset; the hair is drawn where a <= l
  * and its tapered cross-section covers. Fins are strips along the same centreline from the
- * edge's vertices; strands (.strands) follow it exactly. With .motion, a groomed asset is
- * drawn with straight hair bent by the motion state (the groom is not yet the spring's rest
- * state). */
+ * edge's vertices; strands (.strands) follow it exactly. With .motion, the groom's lean is
+ * the spring's rest state (furrt.h "motion"), and the hair is the bent curve
+ * root + L (c t N + t s_g + t^k (s - s_g)): straight and leaning at rest; clumps and curl are
+ * not drawn with motion. */
 furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_desc *desc,
                         furrt_draw_stats *stats);
 
@@ -306,10 +307,13 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_de
  *               centred where the change happened: no half-frame lag, whatever the frame
  *               rate; P' projects onto the tangent plane of that moment, the last frame's)
  *     f       = gravity + wind(t, p) - drag * v_root                 (world, per unit mass)
- *     d''     = P(f) - stiffness * d - 2 damping sqrt(stiffness) d'  (P: onto the tangent plane)
+ *     d''     = P(f) - stiffness * (d - d_g) - 2 damping sqrt(stiffness) d'  (P: onto the tangent
+ *               plane; d_g the groom's rest state, L (g.x T + g.y B) for a groomed asset
+ *               (FORMAT.md "GROM"), written by the position pass; 0 otherwise)
  *   integrated in fixed sub-steps of `substep` seconds (implicit Euler: stable for any
  *   stiffness; a frame's left-over time is carried to the next), the bend clamped to
- *   bend_limit after each sub-step (outward velocity removed), so the result does not depend
+ *   bend_limit after each sub-step (measured from d_g; and |d| / L <= sin 1.5 rad; outward
+ *   velocity removed), so the result does not depend
  *   on the frame rate and a long frame (a 0.5 s hitch) stays stable.
  *   FURRT_MOTION_REPORT is the original report's model for comparison: s = mix(s_prev,
  *   P(gravity + wind + p x alpha) / (stiffness L), report_blend) per frame, with p the texel's
@@ -334,15 +338,16 @@ typedef struct furrt_motion_desc {
                             0 = 3 */
 } furrt_motion_desc;
 
-/* Makes a motion state for drawing `asset` (at rest: straight hair, no history). */
+/* Makes a motion state for drawing `asset` (at rest: straight hair, or a groomed asset's groom;
+ * no history). */
 furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
                                  const furrt_motion_desc *desc, furrt_motion **out,
                                  furrt_error *err);
 /* NULL is a no-op. Call with the context current. */
 void furrt_motion_destroy(furrt *rt, furrt_motion *motion);
 
-/* Straight hair, at rest, no position history (the next step starts from standstill).
- * Deformed vertices stay. */
+/* Straight hair (a groomed asset: its groom), at rest, no position history (the next step
+ * starts from standstill). Deformed vertices stay. */
 void furrt_motion_reset(furrt *rt, furrt_motion *motion);
 
 /* Deforming meshes: the instance's vertex positions and normals (object space, f32[3] each,
