@@ -79,6 +79,16 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
 {
     if (!v->shape || v->groom.levels == 0)
         return FURRT_OK;
+    /* A groom that leaves every hair straight (every texel (128, 128)), unclumped and uncurled
+     * draws what no groom draws: the asset takes the straight-hair programs, at their cost. */
+    const fur_shape *sh = v->shape;
+    int shaped = (sh->clump_size > 0.0f && sh->clump > 0.0f) || (sh->curl > 0.0f && sh->curl_radius > 0.0f);
+    int leans = 0;
+    const uint8_t *gt = v->groom.level_data[0];
+    for (uint64_t i = 0; !leans && i < 2ull * v->groom.width * v->groom.height; i++)
+        leans = gt[i] != 128;
+    if (!shaped && !leans)
+        return FURRT_OK;
     const fur_params *p = v->params;
     size_t nv = p->vertex_count;
     float *duv = furrt__alloc(&rt->allocator, sizeof(float) * 4 * (nv ? nv : 1));

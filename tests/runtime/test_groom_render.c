@@ -15,7 +15,7 @@
 #define L_HAIR 0.3
 
 static furrt *rt;
-static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned;
+static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x;
 static char dense_path[1024], sparse_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
@@ -157,32 +157,40 @@ static void test_comb_direction(void **state)
     print_message("T on screen %.1f deg, B %.1f deg; combed along T: hairs at %.1f deg "
                   "(coherence %.2f), along B: %.1f deg (%.2f); straight: coherence %.2f, "
                   "a zero groom %.2f\n", td, bd, dt, ct, db, cb, c0, cu);
+    /* The bake's own comb (furbake bake --comb): seen from +z the front's tangent plane is
+     * the screen, so --comb 0,-1,0 leans the hair down it (vertical, 90 deg) and --comb 1,0,0
+     * along it (horizontal, 0 deg). */
+    double cv, ch;
+    double dv = hair_direction(cli_down, &cv), dh = hair_direction(cli_x, &ch);
+    print_message("--comb 0,-1,0 --lean 60: hairs at %.1f deg (coherence %.2f); --comb 1,0,0: "
+                  "%.1f deg (%.2f)\n", dv, cv, dh, ch);
+    assert_true(angle_diff(dv, 90.0) < 15.0 && cv > 0.3);
+    assert_true(angle_diff(dh, 0.0) < 15.0 && ch > 0.3);
     assert_true(angle_diff(dt, td) < 15.0);
     assert_true(angle_diff(db, bd) < 15.0);
     assert_true(ct > 0.3 && cb > 0.3);
     assert_true(c0 < 0.15 && cu < 0.15);
 }
 
-/* A groom of zero lean, no clumps and no curl draws what the ungroomed asset draws. */
+/* A groom of zero lean, no clumps and no curl draws exactly what the same asset without
+ * GROM and GSHP draws, fins, shells and strands. */
 static void test_zero_groom_draws_straight(void **state)
 {
     (void)state;
-    furrt_draw_desc d = {.shell_count = 32};
-    harness_ortho(&d, 1.4f);
-    assert_int_equal(harness_render(rt, dense, &d, NULL), FURRT_OK);
-    float *a = harness_copy();
-    assert_int_equal(harness_render(rt, unleaned, &d, NULL), FURRT_OK);
-    double mx = 0;
-    int differ = 0;
-    for (int k = 0; k < SIZE * SIZE * 4; k++) {
-        double e = fabs(a[k] - H.img[k]);
-        mx = fmax(mx, e);
-        differ += e > 1.0 / 255;
+    for (int strands = 0; strands < 2; strands++) {
+        furrt_draw_desc d = {.shell_count = 32, .strands = strands};
+        harness_ortho(&d, 1.4f);
+        assert_int_equal(harness_render(rt, plain, &d, NULL), FURRT_OK);
+        float *a = harness_copy();
+        assert_int_equal(harness_render(rt, unleaned, &d, NULL), FURRT_OK);
+        double mx = 0;
+        for (int k = 0; k < SIZE * SIZE * 4; k++)
+            mx = fmax(mx, fabs(a[k] - H.img[k]));
+        print_message("zero groom vs none%s: largest difference %.6f\n",
+                      strands ? ", strands" : "", mx);
+        assert_true(mx == 0.0);
+        free(a);
     }
-    print_message("zero groom vs none: %d channel values differ by more than 1/255 "
-                  "(largest %.4f)\n", differ, mx);
-    assert_true(differ <= SIZE * SIZE * 4 / 1000);
-    free(a);
 }
 
 /* Mean world displacement per hair length (FURRT_MOTION_DISPLACEMENT) over the covered
@@ -258,7 +266,8 @@ static void test_motion_settles_to_groom(void **state)
     furrt_motion_destroy(rt, m);
 }
 
-/* A copy of the asset at src with a groom added (FORMAT.md "Chunks added in version 2.2"):
+/* A copy of the asset at src with its groom replaced (shape NULL: no groom, a 2.1 asset's
+ * chunks) (FORMAT.md "Chunks added in version 2.2"):
  * the lean g = (gx, gy) (T, B coordinates) in every texel, and the shape. The chunks are
  * written through the formats writer, so the reader checks them as it checks a bake's. */
 static const char *add_groom(const char *src, const char *name, float gx, float gy,
@@ -275,7 +284,8 @@ static const char *add_groom(const char *src, const char *name, float gx, float 
     fur_result r = FUR_OK;
     for (uint32_t i = 0; r == FUR_OK && i < fur_asset_chunk_count(in); i++) {
         const fur_chunk_info *c = fur_asset_chunk(in, i);
-        r = fur_writer_add(w, c->type, c->flags, bytes + c->offset, c->size, NULL);
+        if (c->type != FUR_CHUNK_GROM && c->type != FUR_CHUNK_GSHP) /* the bake's own groom */
+            r = fur_writer_add(w, c->type, c->flags, bytes + c->offset, c->size, NULL);
     }
     const fur_texture *hair = &fur_asset_view(in)->hair;
     size_t n = (size_t)hair->width * hair->height;
@@ -288,9 +298,9 @@ static const char *add_groom(const char *src, const char *name, float gx, float 
     uint64_t tn = fur_texture_encode(hair->width, hair->height, 1, FUR_TEXTURE_RG8, levels, NULL);
     uint8_t *tex = malloc(tn);
     fur_texture_encode(hair->width, hair->height, 1, FUR_TEXTURE_RG8, levels, tex);
-    if (r == FUR_OK)
+    if (r == FUR_OK && shape)
         r = fur_writer_add(w, FUR_CHUNK_GROM, 0, tex, tn, NULL);
-    if (r == FUR_OK)
+    if (r == FUR_OK && shape)
         r = fur_writer_add(w, FUR_CHUNK_GSHP, 0, shape, sizeof *shape, NULL);
     free(tex);
     free(g);
@@ -335,12 +345,18 @@ static int setup(void **state)
     sparse = load(bake("sparse.fur", "--density 40", sparse_path, sizeof sparse_path));
     if (!dense || !sparse)
         return -1;
-    fur_shape plain = {.uv_per_world = 0.1f};
+    fur_shape flat = {.uv_per_world = 0.1f};
     float s60 = (float)sin(60.0 * H_PI / 180.0);
-    combed_t = load(add_groom(dense_path, "comb_t.fur", s60, 0.0f, &plain));
-    combed_b = load(add_groom(dense_path, "comb_b.fur", 0.0f, s60, &plain));
-    unleaned = load(add_groom(dense_path, "unleaned.fur", 0.0f, 0.0f, &plain));
-    return combed_t && combed_b && unleaned ? 0 : -1;
+    combed_t = load(add_groom(dense_path, "comb_t.fur", s60, 0.0f, &flat));
+    combed_b = load(add_groom(dense_path, "comb_b.fur", 0.0f, s60, &flat));
+    unleaned = load(add_groom(dense_path, "unleaned.fur", 0.0f, 0.0f, &flat));
+    plain = load(add_groom(dense_path, "plain.fur", 0.0f, 0.0f, NULL));
+    char p1[1024], p2[1024];
+    cli_down = load(bake("comb_down.fur", "--comb 0,-1,0 --lean 60", p1, sizeof p1));
+    cli_x = load(bake("comb_x.fur", "--comb 1,0,0", p2, sizeof p2));
+    if (!cli_down || !cli_x)
+        return -1;
+    return combed_t && combed_b && unleaned && plain ? 0 : -1;
 }
 
 static int teardown(void **state)

@@ -206,7 +206,8 @@ static void test_every_gl_object_released(void **state)
     /* Per asset: 7 buffers (4 vertex streams, indices, fins, the strands' roots), 8 textures
      * (hair, base and six buffer textures: positions, normals, tangents, fin records twice,
      * triangles), 3 vertex arrays (mesh, fins, strands; an unskinned asset has no joint,
-     * weight or skinning objects, an ungroomed one no groom texture or UV map). */
+     * weight or skinning objects; an uncombed, unclumped, uncurled bake's groom draws as none,
+     * without a groom texture or UV map). */
     assert_int_equal(live_count, 19 + 2 * 18);
     names before = {0};
     assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
