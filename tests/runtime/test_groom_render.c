@@ -15,7 +15,8 @@
 #define L_HAIR 0.3
 
 static furrt *rt;
-static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x;
+static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
+    *clumped;
 static char dense_path[1024], sparse_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
@@ -193,6 +194,54 @@ static void test_zero_groom_draws_straight(void **state)
     }
 }
 
+/* Along the right-hand silhouette near the tips (0.75..0.95 of the hair length out), the
+ * coverage in bins of 0.02 world units along y (|y| < 0.18): its spread across bins. */
+static double tip_spread(const furrt_asset *a, bool strands)
+{
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
+    harness_ortho_at(&d, SIL_CX, 0.0f, SIL_HALF);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    enum { BINS = 18 };
+    double sum[BINS] = {0};
+    int n[BINS] = {0};
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, SIL_HALF, &x, &y);
+            double h = (sqrt(x * x + y * y) - R_SPHERE) / L_HAIR;
+            int b = (int)floor((y + 0.18) / 0.02);
+            if (h < 0.75 || h > 0.95 || b < 0 || b >= BINS)
+                continue;
+            sum[b] += px(H.img, i, j)[3];
+            n[b]++;
+        }
+    double m = 0, m2 = 0;
+    for (int b = 0; b < BINS; b++) {
+        double v = sum[b] / (n[b] ? n[b] : 1);
+        m += v / BINS;
+        m2 += v * v / BINS;
+    }
+    return sqrt(fmax(m2 - m * m, 0.0));
+}
+
+/* Clumps gather the tips toward their clump's centre: near the tips the silhouette's coverage
+ * comes in tufts with gaps between them, so it varies along the silhouette far more than
+ * unclumped fur's, in the strands and in shells + fins alike; and across the silhouette shells +
+ * fins still follow the strands within 0.15. */
+static void test_clumps_leave_gaps(void **state)
+{
+    (void)state;
+    double g[2];
+    double wc = compare_profiles(clumped, "clumped (--clump-size 0.15 --clump 0.8)", g);
+    double s0 = tip_spread(dense, false), s1 = tip_spread(clumped, false);
+    double r0 = tip_spread(dense, true), r1 = tip_spread(clumped, true);
+    print_message("coverage spread along the silhouette near the tips: unclumped %.3f "
+                  "(strands %.3f), clumped %.3f (strands %.3f)\n", s0, r0, s1, r1);
+    assert_true(wc <= 0.15);
+    assert_true(r1 > 1.5 * r0); /* the strands' tufts */
+    assert_true(s1 > 1.3 * s0); /* and the shells' (weaker: 32 shells blur a tuft's edge) */
+}
+
 /* Mean world displacement per hair length (FURRT_MOTION_DISPLACEMENT) over the covered
  * texels of a motion state: its length, and its part along +y (world). */
 static void mean_displacement(furrt_motion *m, double *len, double *down, double *y)
@@ -354,7 +403,9 @@ static int setup(void **state)
     char p1[1024], p2[1024];
     cli_down = load(bake("comb_down.fur", "--comb 0,-1,0 --lean 60", p1, sizeof p1));
     cli_x = load(bake("comb_x.fur", "--comb 1,0,0", p2, sizeof p2));
-    if (!cli_down || !cli_x)
+    char p3[1024];
+    clumped = load(bake("clumped.fur", "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
+    if (!cli_down || !cli_x || !clumped)
         return -1;
     return combed_t && combed_b && unleaned && plain ? 0 : -1;
 }
@@ -380,6 +431,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_comb_direction),
         cmocka_unit_test(test_zero_groom_draws_straight),
         cmocka_unit_test(test_motion_settles_to_groom),
+        cmocka_unit_test(test_clumps_leave_gaps),
     };
     int rc = cmocka_run_group_tests(tests, setup, teardown);
     harness_free();
