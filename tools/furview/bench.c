@@ -117,6 +117,68 @@ static int bench_skin(furrt *rt, furrt_asset *asset, view_player *pl, const furr
     return failed ? -1 : 0;
 }
 
+/* The strands' cost against the 32-shell frame with fins, and with --groomed G.fur (the same
+ * mesh groomed: clumped, curled), G's frame and motion step against the asset's. The four
+ * take turns frame by frame like the other configurations. */
+static int bench_groom(furrt *rt, furrt_asset *asset, const furrt_draw_desc *full,
+                       const view_options *opt)
+{
+    furrt_asset *groomed = NULL;
+    furrt_error err;
+    if (opt->bench_groomed &&
+        furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->bench_groomed}, &groomed, &err)) {
+        fprintf(stderr, "furview bench: %s\n", err.message);
+        return -1;
+    }
+    furrt_motion *m[2] = {NULL, NULL};
+    int failed = 0;
+    if (furrt_motion_create(rt, asset, NULL, &m[0], &err) ||
+        (groomed && furrt_motion_create(rt, groomed, NULL, &m[1], &err)))
+        failed = 1;
+    furrt_draw_desc strands = *full;
+    strands.strands = true;
+    static double t[5][MAX_RUNS];
+    furrt_motion_step_desc msd = {.dt = 1.0f / 60.0f};
+    for (int r = 0; !failed && r < WARMUP + RUNS; r++) {
+        double v[5] = {0, 0, 0, 0, 0};
+        v[0] = frame_ms(rt, asset, full, &failed);
+        v[1] = frame_ms(rt, asset, &strands, &failed);
+        view_spin_matrix(2.0f * (float)r, msd.model);
+        for (int g = 0; g < (groomed ? 2 : 1); g++) {
+            if (g)
+                v[2] = frame_ms(rt, groomed, full, &failed);
+            glFinish();
+            double t0 = now_ms();
+            if (furrt_motion_step(rt, m[g], &msd, &err))
+                failed = 1;
+            glFinish();
+            v[3 + g] = now_ms() - t0;
+        }
+        if (r >= WARMUP)
+            for (int c = 0; c < 5; c++)
+                t[c][r - WARMUP] = v[c];
+    }
+    double med[5];
+    for (int c = 0; c < 5; c++) {
+        qsort(t[c], (size_t)RUNS, sizeof(double), cmp_double);
+        med[c] = t[c][RUNS / 2];
+    }
+    if (!failed) {
+        bench_row("furview: --strands frame (8 segments per hair)", med[1], "ms",
+                  "32 shells+fins frame", med[0], BENCH_INFO, 0);
+        if (groomed) {
+            bench_row("furview: groomed 32 shells+fins frame (--groomed)", med[2], "ms",
+                      "the plain frame", med[0], BENCH_RATIO_AT_MOST, 1.15);
+            bench_row("furview: a motion step with the groom (256^2)", med[4], "ms", "without",
+                      med[3], BENCH_RATIO_AT_MOST, 1.05);
+        }
+    }
+    furrt_motion_destroy(rt, m[0]);
+    furrt_motion_destroy(rt, m[1]);
+    furrt_asset_destroy(rt, groomed);
+    return failed ? -1 : 0;
+}
+
 int view_bench(const view_options *opt)
 {
     char msg[256];
@@ -248,6 +310,8 @@ int view_bench(const view_options *opt)
               BENCH_RATIO_AT_MOST, 0.10);
     bench_row("furview: that frame drawn with the motion state", mmed[2], "ms", "without", mmed[1], BENCH_INFO, 0);
     furrt_motion_destroy(rt, motion);
+    if (bench_groom(rt, asset, &full, opt))
+        failed = 1;
     rc = failed ? EXIT_FAIL : EXIT_OK;
 done:
     view_player_close(&player);

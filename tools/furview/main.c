@@ -14,6 +14,8 @@ static const char usage[] =
     "       furview ASSET.fur --headless --bench [--size 512x512] [--frames N]\n"
     "                         shell, fin and motion costs against a base-mesh draw\n"
     "                         (./dev bench bakes its asset: builtin:sphere:316, 100k triangles)\n"
+    "                         [--groomed G.fur]: the same mesh groomed, its frame and motion\n"
+    "                         step against the asset's\n"
     "\n"
     "camera:   --yaw DEG  --pitch DEG  --distance D (default: fit)  --fov DEG (35)\n"
     "          --spin DEG  object turn per frame about +Y (default 0; 360/frames with\n"
@@ -133,6 +135,9 @@ int main(int argc, char **argv)
             o.headless = 1;
         } else if (!strcmp(a, "--bench")) {
             o.bench = 1;
+        } else if (!strcmp(a, "--groomed")) {
+            NEED_ARG();
+            o.bench_groomed = v;
         } else if (!strcmp(a, "-q")) {
             o.quiet = 1;
         } else if (!strcmp(a, "--size")) {

@@ -47,6 +47,8 @@ int view_trace_measure(furrt *rt, const furrt_motion *m, float *scratch, view_tr
 typedef struct view_options {
     const char *asset;
     int headless, bench;
+    const char *bench_groomed; /* --bench --groomed G.fur: the same mesh groomed, measured
+                                  against the asset */
     int width, height;
     int frames;          /* headless: frames rendered (the last is written with --out) */
     const char *out, *out_dir;
