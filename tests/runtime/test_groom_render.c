@@ -243,8 +243,8 @@ static void test_clumps_leave_gaps(void **state)
 }
 
 /* Mean world displacement per hair length (FURRT_MOTION_DISPLACEMENT) over the covered
- * texels of a motion state: its length, and its part along +y (world). */
-static void mean_displacement(furrt_motion *m, double *len, double *down, double *y)
+ * texels of a motion state near the front's equator: its length, its y and its x part. */
+static void mean_displacement(furrt_motion *m, double *len, double *down, double *xs)
 {
     furrt_motion_info mi;
     furrt_motion_get_info(m, &mi);
@@ -252,7 +252,7 @@ static void mean_displacement(furrt_motion *m, double *len, double *down, double
     float *pos = malloc(sizeof(float) * 4 * n), *disp = malloc(sizeof(float) * 4 * n);
     assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_POSITION, pos, 4 * n, NULL), FURRT_OK);
     assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_DISPLACEMENT, disp, 4 * n, NULL), FURRT_OK);
-    double sl = 0, sd = 0, sy = 0;
+    double sl = 0, sd = 0, sx = 0;
     int c = 0;
     for (size_t k = 0; k < n; k++) {
         if (pos[4 * k + 3] != 1.0f)
@@ -263,13 +263,13 @@ static void mean_displacement(furrt_motion *m, double *len, double *down, double
         const float *d = disp + 4 * k;
         sl += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         sd += d[1];
-        sy += pos[4 * k + 1];
+        sx += d[0];
         c++;
     }
     assert_true(c > 10);
     *len = sl / c;
     *down = sd / c;
-    *y = sy / c;
+    *xs = sx / c;
     free(pos);
     free(disp);
 }
@@ -284,10 +284,10 @@ static void test_motion_settles_to_groom(void **state)
     assert_int_equal(furrt_motion_create(rt, combed_b, &(furrt_motion_desc){.resolution = 64},
                                          &m, NULL), FURRT_OK);
     furrt_motion_params p = {.no_gravity = true};
-    double len0, d0, y0, len1, d1, y1, len2, d2, y2;
+    double len0, d0, x0, len1, d1, x1 = 0, len2, d2, x2;
     furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = p};
     assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
-    mean_displacement(m, &len0, &d0, &y0);
+    mean_displacement(m, &len0, &d0, &x0);
     /* a turn about +y at 3 rad/s for half a second, then still */
     double angle = 0.0, turned = 0.0;
     for (int f = 0; f < 30; f++) {
@@ -297,21 +297,22 @@ static void test_motion_settles_to_groom(void **state)
         memcpy(sd.model, model, sizeof model);
         assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
         if (f == 3) {
-            mean_displacement(m, &len1, &d1, &y1);
-            turned = len1;
+            mean_displacement(m, &len1, &d1, &x1);
+            turned = x1;
         }
     }
     for (int f = 0; f < 600; f++)
         assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
-    mean_displacement(m, &len2, &d2, &y2);
+    mean_displacement(m, &len2, &d2, &x2);
     double sg = sin(60.0 * H_PI / 180.0);
-    print_message("combed 60 deg along B: |s| %.3f at the start (sin 60 = %.3f), %.3f while "
-                  "turning, %.3f settled; its y part %.3f / %.3f\n",
-                  len0, sg, turned, len2, d0, d2);
+    print_message("combed 60 deg along B: |s| %.3f at the start (sin 60 = %.3f), %.3f settled; "
+                  "its y part %.3f / %.3f; its x part %.3f, %.3f while turning, %.3f settled\n",
+                  len0, sg, len2, d0, d2, x0, turned, x2);
     assert_true(fabs(len0 - sg) < 0.05);
     assert_true(fabs(len2 - sg) < 0.05);
     assert_true(fabs(d2 - d0) < 0.05);
-    assert_true(fabs(turned - sg) > 0.02); /* the turn did push it */
+    assert_true(fabs(turned - x0) > 0.02); /* the turn did push it */
+    assert_true(fabs(x2 - x0) < 0.02);     /* and it came back */
     furrt_motion_destroy(rt, m);
 }
 
