@@ -96,6 +96,12 @@ static void test_headless_png(void **state)
     /* The fur ring must be there (more than half of it lit), and nothing beyond it but
      * antialiased edges. */
     assert_true(lit > disc + 0.5 * (fur - disc) && lit < fur * 1.1);
+    /* --strands: the same hairs as strands, over the same disc and ring */
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --strands --out '%s'", asset, png);
+    assert_int_equal(run(args), 0);
+    double lit_s = lit_fraction(png, &w, &h);
+    print_message("--strands: %.3f of the pixels\n", lit_s);
+    assert_true(lit_s > disc + 0.5 * (fur - disc) && lit_s < fur * 1.1);
 }
 
 /* The stripe asset: green, with a red meridian band at u 0.70..0.80 (image columns 45..50
@@ -332,6 +338,8 @@ static void test_errors(void **state)
     assert_int_equal(run("x.fur --headless --motion-model spline --out y.png"), 2);
     assert_int_equal(run("x.fur --headless --gravity 1,2 --out y.png"), 2);
     assert_int_equal(run("x.fur --headless --dt 0 --out y.png"), 2);
+    assert_int_equal(run("x.fur --headless --strands --strand-segments 0 --out y.png"), 2);
+    assert_int_equal(run("x.fur --headless --strand-segments 65 --out y.png"), 2);
     assert_int_equal(run("x.fur --headless --no-motion --trace t.csv --out y.png"), 2);
     snprintf(bad, sizeof bad, "%s/bad.fur", work);
     FILE *in = fopen(asset, "rb"), *out = fopen(bad, "wb");
