@@ -255,6 +255,12 @@ furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v);
 /* motion.c: destroys the motion states of asset (all of them when asset is NULL). */
 void furrt__destroy_motions(furrt *rt, const furrt_asset *asset);
 
+/* glsl_groom.c, glsl_motion.c: GLSL sources shaders.c compiles (each after the common header,
+ * the shading and the groom's functions where a program includes them). */
+extern const char furrt__groom_src[], furrt__strand_vs[], furrt__strand_fs[];
+extern const char furrt__mpos_vs[], furrt__mpos_fs[], furrt__fullscreen_vs[], furrt__mdilate_fs[],
+    furrt__mupdate_fs[];
+
 /* shaders.c: builds the three programs into rt->programs (once, in furrt_create). */
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err);
 void furrt__delete_programs(furrt *rt);
