@@ -379,8 +379,16 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     int groomed = m->asset->groomed;
     GLuint prog = rt->programs[groomed ? FURRT_PROG_MPOS_GROOM : FURRT_PROG_MPOS];
     glUseProgram(prog);
-    if (groomed)
+    if (groomed) {
         bind_tex(FURRT_UNIT_GROOM, m->asset->textures[FURRT_TEX_GROOM]);
+        mat4 mm;
+        mat3 m3, nm;
+        memcpy(mm, model, sizeof mm);
+        glm_mat4_pick3(mm, m3);
+        glm_mat3_inv(m3, nm);
+        glm_mat3_transpose(nm);
+        glUniformMatrix3fv(loc(prog, "u_mnormal"), 1, GL_FALSE, (const float *)nm);
+    }
     glUniformMatrix4fv(loc(prog, "u_mmodel"), 1, GL_FALSE, model);
     glUniform1f(loc(prog, "u_res"), (float)m->res);
     const furrt_vertices *dv = furrt__deformed(d->skin, m);
