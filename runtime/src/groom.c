@@ -1,6 +1,7 @@
 /* groom.c — a groomed asset's GL side (FORMAT.md "Chunks added in version 2.2: the groom"):
  * the GROM texture and, per vertex, the fur-UV offsets of the unit tangent T and bitangent B,
- * which take the groomed centreline's world offsets to fur UV in the shaders. */
+ * with which the fins take a clump's UV pull to the surface (shells take the same map exactly
+ * per triangle from screen derivatives, shell_fs). */
 #include "furrt_internal.h"
 
 #include <math.h>
