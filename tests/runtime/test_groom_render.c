@@ -10,13 +10,15 @@
 
 #include "harness.h"
 
+#include <stb_image_write.h>
+
 #define SIZE 256
 #define R_SPHERE 1.0
 #define L_HAIR 0.3
 
 static furrt *rt;
 static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
-    *clumped, *curled, *sparse_curled;
+    *clumped, *curled, *sparse_curled, *comb_mapped;
 static char dense_path[1024], sparse_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
@@ -93,7 +95,14 @@ static void test_profile_matches_strands(void **state)
 /* The luminance's structure tensor over the body seen face-on (within 0.7 of the centre):
  * the hairs' direction on screen (degrees, [0, 180): perpendicular to the dominant gradient)
  * and the coherence (l1 - l2) / (l1 + l2), 0 for no preferred direction. */
+static double hair_direction_in(const furrt_asset *a, int side, double *coherence);
 static double hair_direction(const furrt_asset *a, double *coherence)
+{
+    return hair_direction_in(a, 0, coherence);
+}
+
+/* The same over one half of the body: side -1 the left (x < 0), +1 the right, 0 both. */
+static double hair_direction_in(const furrt_asset *a, int side, double *coherence)
 {
     furrt_draw_desc d = {.shell_count = 32};
     harness_ortho(&d, 1.4f);
@@ -103,7 +112,7 @@ static double hair_direction(const furrt_asset *a, double *coherence)
         for (int i = 1; i + 1 < SIZE; i++) {
             double x, y;
             harness_pixel_xy(i, j, 1.4f, &x, &y);
-            if (x * x + y * y > 0.49)
+            if (x * x + y * y > 0.49 || (side < 0 && x > -0.05) || (side > 0 && x < 0.05))
                 continue;
 #define LUM(ii, jj) (0.2126 * px(H.img, ii, jj)[0] + 0.7152 * px(H.img, ii, jj)[1] + \
                      0.0722 * px(H.img, ii, jj)[2])
@@ -354,6 +363,22 @@ static void test_motion_settles_to_groom(void **state)
     furrt_motion_destroy(rt, m);
 }
 
+/* A comb map (furbake bake --comb-map, R along +u) painted over the band u 0.55..0.75 of
+ * builtin:sphere, neutral (128, 128) elsewhere: u 0.75 is the meridian facing +z and u < 0.75 lies
+ * toward -x there (phi = 360 u, x = sin(theta) cos(phi); libbake/src/io/primitives.c), so
+ * face-on the left half of the body is combed and the right half is not. */
+static void test_comb_map_only_where_painted(void **state)
+{
+    (void)state;
+    double cl, cr;
+    hair_direction_in(comb_mapped, -1, &cl);
+    hair_direction_in(comb_mapped, 1, &cr);
+    print_message("comb map on u 0.55..0.75: coherence %.2f on the left (painted), %.2f on the "
+                  "right\n", cl, cr);
+    assert_true(cl > 0.3);
+    assert_true(cr < 0.15);
+}
+
 /* A copy of the asset at src with its groom replaced (shape NULL: no groom, a 2.1 asset's
  * chunks) (FORMAT.md "Chunks added in version 2.2"):
  * the lean g = (gx, gy) (T, B coordinates) in every texel, and the shape. The chunks are
@@ -448,7 +473,22 @@ static int setup(void **state)
     curled = load(bake("curled.fur", "--curl 2 --curl-radius 0.03", p4, sizeof p4));
     sparse_curled = load(bake("sparse_curled.fur", "--density 40 --curl 2 --curl-radius 0.03", p5,
                               sizeof p5));
-    if (!cli_down || !cli_x || !clumped || !curled || !sparse_curled)
+    /* the comb map: 64 x 32, R = 255 (along +u) in columns 35..47 (u 0.55..0.75) */
+    char img[1100], extra[1200], p6[1024];
+    snprintf(img, sizeof img, "%s/comb_map.png", H.work);
+    static uint8_t cm[64 * 32 * 3];
+    for (int y = 0; y < 32; y++)
+        for (int x = 0; x < 64; x++) {
+            uint8_t *q = cm + 3 * (y * 64 + x);
+            q[0] = x >= 35 && x < 48 ? 255 : 128;
+            q[1] = 128;
+            q[2] = 0;
+        }
+    if (!stbi_write_png(img, 64, 32, 3, cm, 64 * 3))
+        return -1;
+    snprintf(extra, sizeof extra, "--comb-map '%s' --lean 60", img);
+    comb_mapped = load(bake("comb_map.fur", extra, p6, sizeof p6));
+    if (!cli_down || !cli_x || !clumped || !curled || !sparse_curled || !comb_mapped)
         return -1;
     return combed_t && combed_b && unleaned && plain ? 0 : -1;
 }
@@ -472,6 +512,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_profile_matches_strands),
         cmocka_unit_test(test_comb_direction),
+        cmocka_unit_test(test_comb_map_only_where_painted),
         cmocka_unit_test(test_zero_groom_draws_straight),
         cmocka_unit_test(test_motion_settles_to_groom),
         cmocka_unit_test(test_clumps_leave_gaps),
