@@ -274,15 +274,17 @@ typedef struct furrt_draw_stats {
 /* Draws the asset into the current framebuffer. stats may be NULL.
  * A groomed asset (GROM and GSHP, FORMAT.md "Chunks added in version 2.2") draws its hairs
  * along the groomed centreline x(a) of FORMAT.md "The groomed hair": a shell at height h
- * (world z = h L) meets a hair at arc a = z / cos(theta), and back-traces its root there:
- * UV - J (a g) (J: the fur-UV offsets of the unit T and B, per vertex from VPOS, VUVF and TIDX,
- * area-weighted over the vertex's triangles), the clump pull inverted about the nearest clump
- * centre c (r = (x - k c) / (1 - k)), less the curl's offset; the hair is drawn where a <= l
- * and its tapered cross-section covers. Fins are strips along the same centreline from the
- * edge's vertices; strands (.strands) follow it exactly. With .motion, the groom's lean is
- * the spring's rest state (furrt.h "motion"), and the hair is the bent curve
- * root + L (c t N + t s_g + t^k (s - s_g)): straight and leaning at rest; clumps and curl are
- * not drawn with motion. */
+ * (world z = h L) meets a hair at arc a = z / cos(theta) (g read at the fragment: the field is
+ * smooth), and back-traces its root there: UV - J (a g) (J: the fur-UV offsets of the unit T
+ * and B, exact per triangle from the screen derivatives of the base position and the UV), the
+ * clump pull inverted about the nearest clump centre c (r = (x - k c) / (1 - k); only roots
+ * whose own clump is c), less the curl's offset; the hair is drawn where a <= l and its
+ * tapered cross-section covers. Fins are strips along the same centreline from the edge's
+ * vertices; strands (.strands) follow it exactly. A groom that is straight everywhere, with
+ * no clumps and no curl, draws exactly as no groom. With .motion, the groom's lean is the
+ * spring's rest state ("motion" below), and the hair is the bent curve
+ * root + L (c t N + t g + t^k (s - s_g)), g from the smooth frame, c = sqrt(1 - |g + s - s_g|^2):
+ * straight and leaning at rest; clumps and curl are not drawn with motion. */
 furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_desc *desc,
                         furrt_draw_stats *stats);
 
@@ -312,8 +314,9 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_de
  *               (FORMAT.md "GROM"), written by the position pass; 0 otherwise)
  *   integrated in fixed sub-steps of `substep` seconds (implicit Euler: stable for any
  *   stiffness; a frame's left-over time is carried to the next), the bend clamped to
- *   bend_limit after each sub-step (measured from d_g; and |d| / L <= sin 1.5 rad; outward
- *   velocity removed), so the result does not depend
+ *   bend_limit after each sub-step (measured from d_g; a groomed texel's |d| / L also within
+ *   the larger of sin(bend_limit) and |d_g| / L; outward velocity removed), so the result does
+ *   not depend
  *   on the frame rate and a long frame (a 0.5 s hitch) stays stable.
  *   FURRT_MOTION_REPORT is the original report's model for comparison: s = mix(s_prev,
  *   P(gravity + wind + p x alpha) / (stiffness L), report_blend) per frame, with p the texel's
