@@ -20,6 +20,9 @@ static const char common_src[] =
     "    vec4 u_spec;        /* x exponent, y shift, z taper, w hair length */\n"
     "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments, w band in radii */\n"
     "    vec4 u_motion;      /* x hair length (world), y curvature exponent k, z 1: deformed */\n"
+    "    vec4 u_gshape;      /* groomed: x clump cell (UV), y clump, z curl, w curl radius */\n"
+    "    vec4 u_gmisc;       /* groomed: x seed (bits), y curl phase cell (UV) */\n"
+    "    vec4 u_strand;      /* strands: x segments, y hair radius, z pixel at w 1, w scale */\n"
     "};\n"
     "vec3 fur_view_vec(vec3 wpos) {\n"
     "    return u_eye.w > 0.5 ? u_view_dir.xyz : normalize(u_eye.xyz - wpos);\n"
@@ -67,12 +70,22 @@ static const char mesh_vs[] =
     "layout(location = 1) in vec3 a_nrm;\n"
     "layout(location = 2) in vec4 a_tan;\n"
     "layout(location = 3) in vec2 a_uv;\n"
+    "#ifdef FUR_GROOM\n"
+    "out vec3 v_bpos; /* object space, on the base mesh: its triangle's dP/du, dP/dv */\n"
+    "out vec3 v_no;\n"
+    "out vec4 v_to;\n"
+    "#endif\n"
     "out vec2 v_uv;\n"
     "out vec3 v_n;\n"
     "out vec3 v_tg;\n"
     "out vec3 v_wpos;\n"
     "flat out float v_h;\n"
     "void main() {\n"
+    "#ifdef FUR_GROOM\n"
+    "    v_bpos = a_pos;\n"
+    "    v_no = a_nrm;\n"
+    "    v_to = a_tan;\n"
+    "#endif\n"
     "#ifdef FUR_BASE\n"
     "    float h = 0.0;\n"
     "#else\n"
@@ -113,6 +126,11 @@ static const char base_fs[] =
  * and its root lies back along the displacement, at UV - L (a, b) t^k. */
 static const char shell_fs[] =
     "uniform sampler2D u_hair;\n"
+    "#ifdef FUR_GROOM\n"
+    "in vec3 v_bpos;\n"
+    "in vec3 v_no;\n"
+    "in vec4 v_to;\n"
+    "#endif\n"
     MESH_FS_INTERFACE
     "void main() {\n"
     "    vec2 uv = v_uv;\n"
@@ -121,19 +139,104 @@ static const char shell_fs[] =
     "#ifdef FUR_MOTION\n"
     "    vec2 ab = texture(u_mstate, v_uv).xy;\n"
     "    vec3 s = texture(u_mdisp, v_uv).xyz;\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec2 abg;\n"
+    "    vec3 sgf, gw = fur_groom_rest(v_uv, T, v_tg, v_to.w, abg, sgf);\n"
+    "    vec3 sw = gw + (s - sgf);\n"
+    "    float c = sqrt(max(1.0 - dot(sw, sw), 0.0));\n"
+    "    if (v_h > c) discard;\n"
+    "    t = min(v_h / c, 1.0);\n"
+    "    uv = v_uv - u_motion.x * (t * abg + pow(t, u_motion.y) * (ab - abg));\n"
+    "    T = fur_groom_dir(T, sw, gw, c, t);\n"
+    "#else\n"
     "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    if (v_h > c) discard;\n"
     "    t = min(v_h / c, 1.0);\n"
     "    uv = v_uv - ab * (u_motion.x * pow(t, u_motion.y));\n"
     "    T = fur_bent_dir(T, s, c, t);\n"
     "#endif\n"
+    "#endif\n"
+    "#if defined(FUR_GROOM) && !defined(FUR_MOTION)\n"
+    "    /* The shell at normal height z meets the hair at arc a = z / cos(theta); its root\n"
+    "     * lies back along the lean (g read again there), the clump pull inverted about\n"
+    "     * the nearest clump centre c, r = (x - k c) / (1 - k), and the curl's offset. */\n"
+    "    float L = u_spec.w;\n"
+    "    float z = v_h * L;\n"
+    "    /* J: the UV offsets of the unit T and B, exact over the base triangle: its dP/du,\n"
+    "     * dP/dv from the screen derivatives of the base position and the UV (both affine\n"
+    "     * over it), and their dual basis. */\n"
+    "    vec2 ux = dFdx(uv), uy = dFdy(uv);\n"
+    "    mat2 M = mat2(ux, uy);\n"
+    "    float md = determinant(M);\n"
+    "    mat2 J = mat2(0.0);\n"
+    "    vec3 No = normalize(v_no), To = normalize(v_to.xyz - No * dot(No, v_to.xyz));\n"
+    "    vec3 Bo = (v_to.w < 0.0 ? -1.0 : 1.0) * cross(No, To);\n"
+    "    if (abs(md) > 0.0) {\n"
+    "        mat2 Mi = inverse(M);\n"
+    "        vec3 px = dFdx(v_bpos), py = dFdy(v_bpos);\n"
+    "        vec3 pu = Mi[0][0] * px + Mi[0][1] * py, pv = Mi[1][0] * px + Mi[1][1] * py;\n"
+    "        float guu = dot(pu, pu), guv = dot(pu, pv), gvv = dot(pv, pv);\n"
+    "        float gd = guu * gvv - guv * guv;\n"
+    "        if (gd > 1e-12 * guu * gvv) {\n"
+    "            vec3 ju = (gvv * pu - guv * pv) / gd, jv = (guu * pv - guv * pu) / gd;\n"
+    "            J = mat2(dot(ju, To), dot(jv, To), dot(ju, Bo), dot(jv, Bo));\n"
+    "        }\n"
+    "    }\n"
+    "    /* The lean is smooth: the fragment's own stands for the root's (one fetch). */\n"
+    "    vec2 g = fur_lean(uv);\n"
+    "    float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
+    "    float arc = z / ct;\n"
+    "    vec2 q = uv - J * (arc * g);\n"
+    "    float phi = 0.0;\n"
+    "    vec2 cc;\n"
+    "    if (u_gshape.x > 0.0) {\n"
+    "        phi = fur_cell(q, u_gshape.x, cc);\n"
+    "        float k = fur_pull(arc, L);\n"
+    "        q = (q - k * cc) / (1.0 - k);\n"
+    "        /* Only a root whose own clump is this one was pulled here: between the clumps\n"
+    "         * near the tips there are gaps. */\n"
+    "        vec2 c2;\n"
+    "        fur_cell(q, u_gshape.x, c2);\n"
+    "        if (any(greaterThan(abs(c2 - cc), vec2(1e-4 * u_gshape.x)))) discard;\n"
+    "    } else if (u_gshape.z > 0.0) {\n"
+    "        phi = fur_cell(q, u_gmisc.y, cc);\n"
+    "    }\n"
+    "    if (u_gshape.z > 0.0) q -= J * fur_curl(g, ct, arc, L, phi).xy;\n"
+    "    /* A root traced out of the layout (across a chart's border to its UV edge) is not\n"
+    "     * there: its clamped texels would draw one hair over and over. */\n"
+    "    if (any(lessThan(q, vec2(0.0))) || any(greaterThan(q, vec2(1.0)))) discard;\n"
+    "    uv = q;\n"
+    "    t = arc / L;\n"
+    "    if (t > 1.0) discard; /* past the longest hair */\n"
+    "    vec3 Nw = normalize(v_n), Tw = normalize(v_tg - Nw * dot(Nw, v_tg));\n"
+    "    T = normalize(ct * Nw + g.x * Tw + g.y * ((v_to.w < 0.0 ? -1.0 : 1.0) * cross(Nw, Tw)));\n"
+    "#endif\n"
+    "#ifdef FUR_GROOM\n"
+    "    /* The level of detail of the fragment's own footprint: the back-trace's derivatives\n"
+    "     * (a clump's pull magnifies them 1 / (1 - k) times, a strong lean's change across a\n"
+    "     * curved body too) would pick coarse levels, whose texels keep the tallest of their\n"
+    "     * hairs: solid fur. */\n"
+    "    vec2 lx = dFdx(v_uv), ly = dFdy(v_uv);\n"
+    "    vec2 hg = textureGrad(u_hair, uv, lx, ly).rg;\n"
+    "#else\n"
     "    vec2 hg = texture(u_hair, uv).rg;\n"
+    "#endif\n"
     "    vec2 fw = max(fwidth(hg), vec2(1.0 / 255.0, 1.0 / 64.0));\n"
+    "#ifdef FUR_GROOM\n"
+    "    /* Where the back-trace runs fast across the pixels (a lean near a UV pole), the\n"
+    "     * texels read in neighbouring pixels are far apart: an edge over fwidth would half\n"
+    "     * cover everything. A hair's edge spans at most a quarter of its R and G. */\n"
+    "    fw = min(fw, vec2(0.25));\n"
+    "#endif\n"
     "    float keep = 1.0 - u_spec.z * t / max(hg.r, 1.0 / 255.0);\n"
     "    float a = min(clamp((keep - hg.g) / fw.y + 0.5, 0.0, 1.0),\n"
     "                  clamp((hg.r - t) / fw.x + 0.5, 0.0, 1.0));\n"
     "    if (hg.r <= 0.0 || a <= 0.0) discard;\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec3 base = textureGrad(u_base, uv, lx, ly).rgb;\n"
+    "#else\n"
     "    vec3 base = texture(u_base, uv).rgb;\n"
+    "#endif\n"
     "    o_color = vec4(fur_shade(base, v_n, T, v_tg, v_wpos, t), a);\n"
     "}\n";
 
@@ -151,6 +254,9 @@ static const char fin_vs[] =
     "uniform samplerBuffer u_nrm;\n"
     "uniform samplerBuffer u_tan;\n"
     "uniform usamplerBuffer u_tidx; /* the triangles (deformed meshes) */\n"
+    "#ifdef FUR_GROOM\n"
+    "uniform samplerBuffer u_duv;   /* per vertex: the UV offsets of the unit T and B */\n"
+    "#endif\n"
     "out vec2 v_st;\n"
     "flat out vec4 v_uvab;\n"
     "flat out vec2 v_band;\n"
@@ -214,11 +320,51 @@ static const char fin_vs[] =
     "#ifdef FUR_MOTION\n"
     "    /* The bent hair at the vertex's UV (furrt.h): root + L (c t N + t^k s). */\n"
     "    vec3 s = textureLod(u_mdisp, side == 0 ? uvab.xy : uvab.zw, 0.0).xyz;\n"
-    "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    vec3 N = normalize(wn);\n"
     "    vec4 w = u_model * vec4(side == 0 ? pa : pb, 1.0);\n"
+    "#ifdef FUR_GROOM\n"
+    "    vec2 abg;\n"
+    "    vec3 sgf, gw = fur_groom_rest(side == 0 ? uvab.xy : uvab.zw, N, wt,\n"
+    "                                  texelFetch(u_tan, int(vi)).w, abg, sgf);\n"
+    "    vec3 sw = gw + (s - sgf);\n"
+    "    float c = sqrt(max(1.0 - dot(sw, sw), 0.0));\n"
+    "    w.xyz += u_motion.x * (c * t * N + t * gw + pow(t, u_motion.y) * (s - sgf));\n"
+    "    vec3 T = fur_groom_dir(N, sw, gw, c, t);\n"
+    "#else\n"
+    "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    w.xyz += u_motion.x * (c * t * N + pow(t, u_motion.y) * s);\n"
     "    vec3 T = fur_bent_dir(N, s, c, t);\n"
+    "#endif\n"
+    "#elif defined(FUR_GROOM)\n"
+    "    /* The groomed centreline x(a) of the hair at the vertex (FORMAT.md), a = t L. */\n"
+    "    vec2 ruv = side == 0 ? uvab.xy : uvab.zw;\n"
+    "    vec4 tan4 = texelFetch(u_tan, int(vi));\n"
+    "    vec4 duv = texelFetch(u_duv, int(vi));\n"
+    "    vec3 No = normalize(n);\n"
+    "    vec3 To = normalize(tan4.xyz - No * dot(No, tan4.xyz));\n"
+    "    vec3 Bo = tan4.w * cross(No, To);\n"
+    "    float L = u_spec.w, arc = t * L;\n"
+    "    vec2 g = fur_lean(ruv);\n"
+    "    float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
+    "    vec3 off = arc * (ct * No + g.x * To + g.y * Bo);\n"
+    "    mat2 J = mat2(duv.xy, duv.zw);\n"
+    "    float phi = 0.0;\n"
+    "    vec2 cc;\n"
+    "    if (u_gshape.x > 0.0) {\n"
+    "        phi = fur_cell(ruv, u_gshape.x, cc);\n"
+    "        if (abs(determinant(J)) > 0.0) {\n"
+    "            vec2 tb = inverse(J) * (fur_pull(arc, L) * (cc - ruv));\n"
+    "            off += tb.x * To + tb.y * Bo;\n"
+    "        }\n"
+    "    } else if (u_gshape.z > 0.0) {\n"
+    "        phi = fur_cell(ruv, u_gmisc.y, cc);\n"
+    "    }\n"
+    "    if (u_gshape.z > 0.0) {\n"
+    "        vec3 cu = fur_curl(g, ct, arc, L, phi);\n"
+    "        off += cu.x * To + cu.y * Bo + cu.z * No;\n"
+    "    }\n"
+    "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + off, 1.0);\n"
+    "    vec3 T = normalize(mat3(u_model) * (ct * No + g.x * To + g.y * Bo));\n"
     "#else\n"
     "    vec4 w = u_model * vec4((side == 0 ? pa : pb) + n * (t * u_spec.w), 1.0);\n"
     "    vec3 T = normalize(wn);\n"
@@ -262,12 +408,16 @@ static const char fin_fs[] =
     "    /* A sample lies up to half a spacing (band/N radii) across from the axis of the hair\n"
     "     * it hits, so its G overstates the distance along the fin; take off the mean square\n"
     "     * of that offset, (band/N)^2 / 3, so that hairs keep their width on the fin. */\n"
-    "    float off = u_shells.w / float(FUR_BAND_SAMPLES);\n"
+    "    /* Samples no further apart than the thinnest hair here is wide (its radius is\n"
+    "     * 1 - taper h of the root's at the top of the longest hair): n >= band / keep. */\n"
+    "    float kmin = max(1.0 - u_spec.z * h, 0.05);\n"
+    "    int n = clamp(int(ceil(u_shells.w / kmin)), FUR_BAND_SAMPLES, 2 * FUR_BAND_SAMPLES);\n"
+    "    float off = u_shells.w / float(n);\n"
     "    float off2 = off * off / 3.0;\n"
     "    float best = 0.0;\n"
     "    vec2 best_uv = uv0;\n"
-    "    for (int k = 0; k < FUR_BAND_SAMPLES; k++) {\n"
-    "        float d = (float(k) + 0.5) * (2.0 / float(FUR_BAND_SAMPLES)) - 1.0;\n"
+    "    for (int k = 0; k < n; k++) {\n"
+    "        float d = (float(k) + 0.5) * (2.0 / float(n)) - 1.0;\n"
     "        vec2 uv = uv0 + v_band * d;\n"
     "        vec2 hg = textureLod(u_hair, uv, lod).rg;\n"
     "        if (hg.r > 0.0) {\n"
@@ -285,181 +435,6 @@ static const char fin_fs[] =
     "    if (alpha <= 0.0) discard;\n"
     "    vec3 base = textureLod(u_base, best_uv, lod).rgb;\n"
     "    o_color = vec4(mix(u_tint.w, 1.0, h) * (base * v_lit + v_spec), alpha);\n"
-    "}\n";
-
-/* --- the motion passes (motion.c; furrt.h "motion") ------------------------------- */
-
-/* The UV-space position pass: the mesh laid out flat in its fur UV layout. dP/du and dP/dv
- * come from the screen-space derivatives: position is affine in UV over a triangle, and the
- * helper pixels of a 2x2 quad extrapolate the same triangle, so they are exact per triangle. */
-static const char mpos_vs[] =
-    "layout(location = 0) in vec3 a_pos;\n"
-    "layout(location = 3) in vec2 a_uv;\n"
-    "uniform mat4 u_mmodel;\n"
-    "out vec3 v_w;\n"
-    "void main() {\n"
-    "    v_w = (u_mmodel * vec4(a_pos, 1.0)).xyz;\n"
-    "    gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);\n"
-    "}\n";
-static const char mpos_fs[] =
-    "uniform float u_res;\n"
-    "in vec3 v_w;\n"
-    "layout(location = 0) out vec4 o_pos;\n"
-    "layout(location = 1) out vec4 o_tu;\n"
-    "layout(location = 2) out vec4 o_tv;\n"
-    "void main() {\n"
-    "    o_pos = vec4(v_w, 1.0);\n"
-    "    o_tu = vec4(dFdx(v_w) * u_res, 0.0);\n"
-    "    o_tv = vec4(dFdy(v_w) * u_res, 0.0);\n"
-    "}\n";
-
-/* One triangle over the whole target, from gl_VertexID. */
-static const char fullscreen_vs[] =
-    "void main() {\n"
-    "    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));\n"
-    "    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);\n"
-    "}\n";
-
-/* Gutters: an empty texel takes the three values of the nearest covered texel within
- * u_dilate texels (the first in scan order among equals: deterministic), marked w = 0.5. */
-static const char mdilate_fs[] =
-    "uniform sampler2D u_rpos;\n"
-    "uniform sampler2D u_rtu;\n"
-    "uniform sampler2D u_rtv;\n"
-    "uniform int u_dilate;\n"
-    "layout(location = 0) out vec4 o_pos;\n"
-    "layout(location = 1) out vec4 o_tu;\n"
-    "layout(location = 2) out vec4 o_tv;\n"
-    "void main() {\n"
-    "    ivec2 p = ivec2(gl_FragCoord.xy);\n"
-    "    ivec2 size = textureSize(u_rpos, 0);\n"
-    "    vec4 c = texelFetch(u_rpos, p, 0);\n"
-    "    ivec2 q = p;\n"
-    "    float mark = 1.0;\n"
-    "    if (c.w == 0.0) {\n"
-    "        int best = 1 << 30;\n"
-    "        for (int dy = -u_dilate; dy <= u_dilate; dy++)\n"
-    "            for (int dx = -u_dilate; dx <= u_dilate; dx++) {\n"
-    "                ivec2 r = p + ivec2(dx, dy);\n"
-    "                int d2 = dx * dx + dy * dy;\n"
-    "                if (d2 >= best || any(lessThan(r, ivec2(0))) || any(greaterThanEqual(r, size)))\n"
-    "                    continue;\n"
-    "                if (texelFetch(u_rpos, r, 0).w > 0.0) { best = d2; q = r; }\n"
-    "            }\n"
-    "        if (best == (1 << 30)) {\n"
-    "            o_pos = vec4(0.0); o_tu = vec4(0.0); o_tv = vec4(0.0);\n"
-    "            return;\n"
-    "        }\n"
-    "        mark = 0.5;\n"
-    "    }\n"
-    "    o_pos = vec4(texelFetch(u_rpos, q, 0).xyz, mark);\n"
-    "    o_tu = texelFetch(u_rtu, q, 0);\n"
-    "    o_tv = texelFetch(u_rtv, q, 0);\n"
-    "}\n";
-
-/* The hair update, per texel (furrt.h "motion"; tests/runtime/motion_ref.c is the same
- * update in plain C). The displacement s and velocity v are coordinates (a, b) in the basis
- * Tu = dP/du, Tv = dP/dv per hair length L: a world vector f in the tangent plane has the
- * coordinates (ju . f, jv . f), with ju, jv the dual basis (its normal part drops out). */
-static const char mupdate_fs[] =
-    "uniform sampler2D u_p0;\n"
-    "uniform sampler2D u_p1;\n"
-    "uniform sampler2D u_p2;\n"
-    "uniform sampler2D u_tu;\n"
-    "uniform sampler2D u_tv;\n"
-    "uniform sampler2D u_state;\n"
-    "uniform sampler2D u_tu1;  /* the last frame's basis */\n"
-    "uniform sampler2D u_tv1;\n"
-    "uniform vec4 u_dt;      /* x dt (this frame), y dt (the previous), z sub-step, w sub-steps */\n"
-    "uniform int u_history;  /* position frames known: 1, 2 or 3 */\n"
-    "uniform int u_model_kind; /* 0 spring, 1 report */\n"
-    "uniform vec4 u_grav;    /* xyz gravity, w drag */\n"
-    "uniform vec4 u_wind;    /* xyz wind, w gust fraction */\n"
-    "uniform vec4 u_gust;    /* x phase at the first sub-step (cycles), y phase per sub-step,\n"
-    "                           w 1 / L */\n"
-    "uniform vec3 u_gust_k;  /* the gusts' wave vector: cycles per world unit along the wind */\n"
-    "uniform vec4 u_spring;  /* x stiffness, y damping coefficient, z sin(bend limit), w L */\n"
-    "uniform vec4 u_report;  /* xyz angular acceleration, w blend */\n"
-    "uniform vec3 u_origin;  /* the object's origin, world (report model) */\n"
-    "layout(location = 0) out vec4 o_state;\n"
-    "layout(location = 1) out vec4 o_disp;\n"
-    "const float TWO_PI = 6.28318530718;\n"
-    "float metric(vec2 x, vec2 y, vec3 g) {\n"
-    "    return x.x * y.x * g.x + (x.x * y.y + x.y * y.x) * g.y + x.y * y.y * g.z;\n"
-    "}\n"
-    "/* The bend limit: |s| <= smax in world length; the outward velocity goes. */\n"
-    "void limit(inout vec2 s, inout vec2 v, vec3 g, float smax) {\n"
-    "    float s2 = metric(s, s, g);\n"
-    "    if (s2 > smax * smax) {\n"
-    "        s *= smax / sqrt(s2);\n"
-    "        float out_v = metric(v, s, g) / (smax * smax);\n"
-    "        if (out_v > 0.0) v -= out_v * s;\n"
-    "    }\n"
-    "}\n"
-    "float gust(float phase) {\n"
-    "    return 0.6 * sin(TWO_PI * phase) + 0.4 * sin(TWO_PI * (2.3 * phase + 0.37));\n"
-    "}\n"
-    "void main() {\n"
-    "    ivec2 p = ivec2(gl_FragCoord.xy);\n"
-    "    vec4 P0 = texelFetch(u_p0, p, 0);\n"
-    "    vec3 tu = texelFetch(u_tu, p, 0).xyz, tv = texelFetch(u_tv, p, 0).xyz;\n"
-    "    vec3 g = vec3(dot(tu, tu), dot(tu, tv), dot(tv, tv));\n"
-    "    float det = g.x * g.z - g.y * g.y;\n"
-    "    if (P0.w == 0.0 || !(det > 1e-12 * g.x * g.z)) {\n"
-    "        o_state = vec4(0.0); o_disp = vec4(0.0);\n"
-    "        return;\n"
-    "    }\n"
-    "    vec3 ju = (g.z * tu - g.y * tv) / det, jv = (g.x * tv - g.y * tu) / det;\n"
-    "    vec3 P1 = texelFetch(u_p1, p, 0).xyz, P2 = texelFetch(u_p2, p, 0).xyz;\n"
-    "    vec3 vroot = u_history >= 2 ? (P0.xyz - P1) / u_dt.x : vec3(0.0);\n"
-    "    /* The root's change of velocity: the mean velocity over this frame less the mean\n"
-    "     * over the last (after a reset, from standstill), centred on the frame's start,\n"
-    "     * where it is applied as an impulse, in the tangent plane of that moment: the last\n"
-    "     * frame's basis (with this frame's, a turning object would feel a tangential push\n"
-    "     * of order v w^2 dt, which depends on the frame rate). */\n"
-    "    vec3 dvroot = vroot - (u_history >= 3 ? (P1 - P2) / u_dt.y : vec3(0.0));\n"
-    "    vec3 pu = texelFetch(u_tu1, p, 0).xyz, pv = texelFetch(u_tv1, p, 0).xyz;\n"
-    "    vec3 pg = vec3(dot(pu, pu), dot(pu, pv), dot(pv, pv));\n"
-    "    float pdet = pg.x * pg.z - pg.y * pg.y;\n"
-    "    vec2 dvt = vec2(0.0);\n"
-    "    if (pdet > 1e-12 * pg.x * pg.z) {\n"
-    "        vec3 pju = (pg.z * pu - pg.y * pv) / pdet, pjv = (pg.x * pv - pg.y * pu) / pdet;\n"
-    "        dvt = vec2(dot(pju, dvroot), dot(pjv, dvroot));\n"
-    "    }\n"
-    "    vec4 st = texelFetch(u_state, p, 0);\n"
-    "    vec2 s = st.xy, v = st.zw;\n"
-    "    float inv_l = u_gust.w, k = u_spring.x, c = u_spring.y, smax = u_spring.z;\n"
-    "    float wphase = dot(P0.xyz, u_gust_k);\n"
-    "    if (u_model_kind == 0) {\n"
-    "        vec3 f = u_grav.xyz - u_grav.w * vroot;\n"
-    "        vec2 fc = vec2(dot(ju, f), dot(jv, f)) * inv_l;\n"
-    "        v -= dvt * inv_l;\n"
-    "        vec2 fw = vec2(dot(ju, u_wind.xyz), dot(jv, u_wind.xyz)) * inv_l;\n"
-    "        float h = u_dt.z;\n"
-    "        int n = int(u_dt.w);\n"
-    "        float den = 1.0 + h * c + h * h * k;\n"
-    "        for (int i = 0; i < n; i++) {\n"
-    "            float w = 1.0 + u_wind.w * gust(u_gust.x + float(i) * u_gust.y - wphase);\n"
-    "            /* Implicit Euler: v1 = v + h (f - k s1 - c v1), s1 = s + h v1. */\n"
-    "            v = (v + h * (fc + w * fw - k * s)) / den;\n"
-    "            s += h * v;\n"
-    "            limit(s, v, g, smax);\n"
-    "        }\n"
-    "    } else {\n"
-    "        float w = 1.0 + u_wind.w * gust(u_gust.x - wphase);\n"
-    "        vec3 f = u_grav.xyz + w * u_wind.xyz + cross(P0.xyz - u_origin, u_report.xyz);\n"
-    "        vec2 target = vec2(dot(ju, f), dot(jv, f)) * (inv_l / k);\n"
-    "        vec2 s1 = mix(s, target, u_report.w);\n"
-    "        v = (s1 - s) / u_dt.x;\n"
-    "        s = s1;\n"
-    "        limit(s, v, g, smax);\n"
-    "    }\n"
-    "    vec3 sw = s.x * tu + s.y * tv;\n"
-    "    vec3 vw = v.x * tu + v.y * tv;\n"
-    "    float L = u_spring.w;\n"
-    "    float energy = 0.5 * L * L * (dot(vw, vw) + k * dot(sw, sw)) - L * dot(u_grav.xyz, sw);\n"
-    "    o_state = vec4(s, v);\n"
-    "    o_disp = vec4(sw, energy);\n"
     "}\n";
 
 /* --- skinning (skin.c; furrt.h "skinning") ----------------------------------------- */
@@ -500,16 +475,18 @@ static const char *const skin_varyings[] = {"o_pos", "o_nrm", "o_tan"};
 
 static const char *const program_names[FURRT_PROG_COUNT] = {
     "base", "shell", "fin", "motion shell", "motion fin", "position pass", "dilation", "update",
-    "skinning"};
+    "skinning", "groomed shell", "groomed fin", "strands", "groomed strands", "motion strands",
+    "groomed motion shell", "groomed motion fin", "groomed motion strands", "groomed position pass"};
 
 static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *program,
                       const char *define, const char *body, int with_shading)
 {
-    const char *parts[4] = {common_src, define, with_shading ? shade_src : "", body};
+    const char *parts[5] = {common_src, define, with_shading ? shade_src : "",
+                            with_shading ? furrt__groom_src : "", body};
     GLuint s = glCreateShader(stage);
     if (!s)
         return 0;
-    glShaderSource(s, 4, parts, NULL);
+    glShaderSource(s, 5, parts, NULL);
     glCompileShader(s);
     GLint ok = GL_FALSE;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -571,7 +548,8 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *def
         {"u_hair", FURRT_UNIT_HAIR}, {"u_base", FURRT_UNIT_BASE}, {"u_pos", FURRT_UNIT_POS},
         {"u_nrm", FURRT_UNIT_NRM},   {"u_tan", FURRT_UNIT_TAN},   {"u_finu", FURRT_UNIT_FINU},
         {"u_finf", FURRT_UNIT_FINF}, {"u_mstate", FURRT_UNIT_MSTATE}, {"u_tidx", FURRT_UNIT_TIDX},
-        {"u_mdisp", FURRT_UNIT_MDISP},
+        {"u_mdisp", FURRT_UNIT_MDISP}, {"u_groom", FURRT_UNIT_GROOM}, {"u_duv", FURRT_UNIT_DUV},
+        {"u_mtu", FURRT_UNIT_MTU}, {"u_mtv", FURRT_UNIT_MTV},
         /* the motion passes' inputs (motion.c binds them to these units) */
         {"u_rpos", 0}, {"u_rtu", 1}, {"u_rtv", 2},
         {"u_p0", 0}, {"u_p1", 1}, {"u_p2", 2}, {"u_tu", 3}, {"u_tv", 4}, {"u_state", 5},
@@ -592,6 +570,8 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *def
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
 {
     static const char motion[] = "#define FUR_MOTION 1\n";
+    static const char groom[] = "#define FUR_GROOM 1\n";
+    static const char motion_groom[] = "#define FUR_MOTION 1\n#define FUR_GROOM 1\n";
     static const struct {
         const char *define, *vs, *fs;
         int vs_shading, fs_shading;
@@ -603,10 +583,19 @@ furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
         [FURRT_PROG_FIN] = {"", fin_vs, fin_fs, 1, 1},
         [FURRT_PROG_SHELL_MOTION] = {motion, mesh_vs, shell_fs, 0, 1},
         [FURRT_PROG_FIN_MOTION] = {motion, fin_vs, fin_fs, 1, 1},
-        [FURRT_PROG_MPOS] = {"", mpos_vs, mpos_fs, 0, 0},
-        [FURRT_PROG_MDILATE] = {"", fullscreen_vs, mdilate_fs, 0, 0},
-        [FURRT_PROG_MUPDATE] = {"", fullscreen_vs, mupdate_fs, 0, 0},
+        [FURRT_PROG_MPOS] = {"", furrt__mpos_vs, furrt__mpos_fs, 0, 0},
+        [FURRT_PROG_MDILATE] = {"", furrt__fullscreen_vs, furrt__mdilate_fs, 0, 0},
+        [FURRT_PROG_MUPDATE] = {"", furrt__fullscreen_vs, furrt__mupdate_fs, 0, 0},
         [FURRT_PROG_SKIN] = {"", skin_vs, NULL, 0, 0, skin_varyings, 3},
+        [FURRT_PROG_SHELL_GROOM] = {groom, mesh_vs, shell_fs, 0, 1},
+        [FURRT_PROG_FIN_GROOM] = {groom, fin_vs, fin_fs, 1, 1},
+        [FURRT_PROG_STRANDS] = {"", furrt__strand_vs, furrt__strand_fs, 1, 1},
+        [FURRT_PROG_STRANDS_GROOM] = {groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
+        [FURRT_PROG_STRANDS_MOTION] = {motion, furrt__strand_vs, furrt__strand_fs, 1, 1},
+        [FURRT_PROG_SHELL_MOTION_GROOM] = {motion_groom, mesh_vs, shell_fs, 0, 1},
+        [FURRT_PROG_FIN_MOTION_GROOM] = {motion_groom, fin_vs, fin_fs, 1, 1},
+        [FURRT_PROG_STRANDS_MOTION_GROOM] = {motion_groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
+        [FURRT_PROG_MPOS_GROOM] = {groom, furrt__mpos_vs, furrt__mpos_fs, 0, 1},
     };
     furrt_result r = FURRT_OK;
     for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++)

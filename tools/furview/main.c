@@ -17,6 +17,8 @@ static const char usage[] =
     "       furview ASSET.fur --headless --bench [--size 512x512] [--frames N]\n"
     "                         shell, fin and motion costs against a base-mesh draw\n"
     "                         (./dev bench bakes its asset: builtin:sphere:316, 100k triangles)\n"
+    "                         [--groomed G.fur]: the same mesh groomed, its frame and motion\n"
+    "                         step against the asset's\n"
     "\n"
     "camera:   --yaw DEG  --pitch DEG  --distance D (default: fit)  --fov DEG (35)\n"
     "          --spin DEG  object turn per frame about +Y (default 0; 360/frames with\n"
@@ -28,6 +30,8 @@ static const char usage[] =
     "shells:   --shells N (1..256, default 32)  --length SCALE  --no-shells  --no-base\n"
     "          --lod [FULL_PX]  fewer shells when the object is small on screen\n"
     "fins:     --no-fins  --fin-fade S (3)  --fin-band RADII (3)\n"
+    "strands:  --strands  every hair as an explicit tapered strand instead of shells and\n"
+    "          fins (the reference they approximate)  --strand-segments N (1..64, 8)\n"
     "light:    --light X,Y,Z  --light-color R,G,B  --ambient A  --specular S\n"
     "          --spec-exp P  --spec-shift S  --tint R,G,B  --root-shade F\n"
     "output:   --msaa N  --a2c (alpha-to-coverage; needs --msaa)  --background R,G,B\n"
@@ -182,6 +186,9 @@ int main(int argc, char **argv)
             o.headless = 1;
         } else if (!strcmp(a, "--bench")) {
             o.bench = 1;
+        } else if (!strcmp(a, "--groomed")) {
+            NEED_ARG();
+            o.bench_groomed = v;
         } else if (!strcmp(a, "-q")) {
             o.quiet = 1;
         } else if (!strcmp(a, "--size")) {
@@ -260,6 +267,14 @@ int main(int argc, char **argv)
             }
         } else if (!strcmp(a, "--no-fins")) {
             o.draw.disable_fins = true;
+        } else if (!strcmp(a, "--strands")) {
+            o.draw.strands = true;
+        } else if (!strcmp(a, "--strand-segments")) {
+            NEED_ARG();
+            int segs = 0;
+            if (parse_int(v, 1, 64, &segs))
+                BAD();
+            o.draw.strand_segments = (uint32_t)segs;
         } else if (!strcmp(a, "--no-shells")) {
             o.draw.disable_shells = true;
         } else if (!strcmp(a, "--no-base")) {

@@ -252,6 +252,15 @@ typedef struct furrt_draw_desc {
                                    this frame; pass the same to furrt_motion_step): base, shells
                                    and fins are drawn on them, before the motion state's
                                    furrt_motion_set_vertices. NULL = not skinned */
+    bool strands;               /* draw the hairs as explicit strands instead of shells and fins:
+                                   the reference they approximate. Each hair of HAIR's level 0
+                                   (its root: the texel where G is least, R > 0, found at load)
+                                   is a camera-facing ribbon along the centreline that shells
+                                   and fins draw (FORMAT.md "The groomed hair"; bent by .motion
+                                   as the shells bend it), 2 hair_radius (1 - taper a / l) wide
+                                   (at least a pixel, its alpha scaled to the true width), lit
+                                   as the shells are, coloured from BASE at the root */
+    uint32_t strand_segments;   /* segments per strand, 1..64; 0 = 8 */
 } furrt_draw_desc;
 
 typedef struct furrt_draw_stats {
@@ -262,7 +271,20 @@ typedef struct furrt_draw_stats {
     float projected_size_px; /* the projected diameter of the bounding sphere the LOD used */
 } furrt_draw_stats;
 
-/* Draws the asset into the current framebuffer. stats may be NULL. */
+/* Draws the asset into the current framebuffer. stats may be NULL.
+ * A groomed asset (GROM and GSHP, FORMAT.md "Chunks added in version 2.2") draws its hairs
+ * along the groomed centreline x(a) of FORMAT.md "The groomed hair": a shell at height h
+ * (world z = h L) meets a hair at arc a = z / cos(theta) (g read at the fragment: the field is
+ * smooth), and back-traces its root there: UV - J (a g) (J: the fur-UV offsets of the unit T
+ * and B, exact per triangle from the screen derivatives of the base position and the UV), the
+ * clump pull inverted about the nearest clump centre c (r = (x - k c) / (1 - k); only roots
+ * whose own clump is c), less the curl's offset; the hair is drawn where a <= l and its
+ * tapered cross-section covers. Fins are strips along the same centreline from the edge's
+ * vertices; strands (.strands) follow it exactly. A groom that is straight everywhere, with
+ * no clumps and no curl, draws exactly as no groom. With .motion, the groom's lean is the
+ * spring's rest state ("motion" below), and the hair is the bent curve
+ * root + L (c t N + t g + t^k (s - s_g)), g from the smooth frame, c = sqrt(1 - |g + s - s_g|^2):
+ * straight and leaning at rest; clumps and curl are not drawn with motion. */
 furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_desc *desc,
                         furrt_draw_stats *stats);
 
@@ -287,10 +309,14 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_de
  *               centred where the change happened: no half-frame lag, whatever the frame
  *               rate; P' projects onto the tangent plane of that moment, the last frame's)
  *     f       = gravity + wind(t, p) - drag * v_root                 (world, per unit mass)
- *     d''     = P(f) - stiffness * d - 2 damping sqrt(stiffness) d'  (P: onto the tangent plane)
+ *     d''     = P(f) - stiffness * (d - d_g) - 2 damping sqrt(stiffness) d'  (P: onto the tangent
+ *               plane; d_g the groom's rest state, L (g.x T + g.y B) for a groomed asset
+ *               (FORMAT.md "GROM"), written by the position pass; 0 otherwise)
  *   integrated in fixed sub-steps of `substep` seconds (implicit Euler: stable for any
  *   stiffness; a frame's left-over time is carried to the next), the bend clamped to
- *   bend_limit after each sub-step (outward velocity removed), so the result does not depend
+ *   bend_limit after each sub-step (measured from d_g; a groomed texel's |d| / L also within
+ *   the larger of sin(bend_limit) and |d_g| / L; outward velocity removed), so the result does
+ *   not depend
  *   on the frame rate and a long frame (a 0.5 s hitch) stays stable.
  *   FURRT_MOTION_REPORT is the original report's model for comparison: s = mix(s_prev,
  *   P(gravity + wind + p x alpha) / (stiffness L), report_blend) per frame, with p the texel's
@@ -315,15 +341,16 @@ typedef struct furrt_motion_desc {
                             0 = 3 */
 } furrt_motion_desc;
 
-/* Makes a motion state for drawing `asset` (at rest: straight hair, no history). */
+/* Makes a motion state for drawing `asset` (at rest: straight hair, or a groomed asset's groom;
+ * no history). */
 furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
                                  const furrt_motion_desc *desc, furrt_motion **out,
                                  furrt_error *err);
 /* NULL is a no-op. Call with the context current. */
 void furrt_motion_destroy(furrt *rt, furrt_motion *motion);
 
-/* Straight hair, at rest, no position history (the next step starts from standstill).
- * Deformed vertices stay. */
+/* Straight hair (a groomed asset: its groom), at rest, no position history (the next step
+ * starts from standstill). Deformed vertices stay. */
 void furrt_motion_reset(furrt *rt, furrt_motion *motion);
 
 /* Deforming meshes: the instance's vertex positions and normals (object space, f32[3] each,

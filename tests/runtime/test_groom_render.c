@@ -1,0 +1,524 @@
+/* test_groom_render.c — measured properties of fins and groomed fur on llvmpipe (256x256,
+ * orthographic, linear float target): shells and fins against explicit strands of the same
+ * hairs. */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "harness.h"
+
+#include <stb_image_write.h>
+
+#define SIZE 256
+#define R_SPHERE 1.0
+#define L_HAIR 0.3
+
+static furrt *rt;
+static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
+    *clumped, *curled, *sparse_curled, *comb_mapped;
+static char dense_path[1024], sparse_path[1024];
+
+static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
+
+/* A close view of the right-hand silhouette: x in [1.0, 1.4], y in [-0.2, 0.2]. */
+#define SIL_CX 1.2f
+#define SIL_HALF 0.2f
+
+/* Coverage (alpha) across the right-hand silhouette, in tenths of the hair length out from
+ * the sphere, over the pixels within 0.15 of the equator (where the view is a side view). */
+static void silhouette_profile(const furrt_asset *a, bool strands, double prof[10],
+                               double *gaps)
+{
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
+    harness_ortho_at(&d, SIL_CX, 0.0f, SIL_HALF);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    int n[10] = {0}, mid = 0, open = 0;
+    for (int k = 0; k < 10; k++)
+        prof[k] = 0.0;
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, SIL_HALF, &x, &y);
+            double h = (sqrt(x * x + y * y) - R_SPHERE) / L_HAIR;
+            if (h < 0.0 || h >= 1.0 || fabs(y) > 0.15)
+                continue;
+            int k = (int)(h * 10.0);
+            float al = px(H.img, i, j)[3];
+            prof[k] += al;
+            n[k]++;
+            if (h >= 0.4 && h < 0.6) {
+                mid++;
+                open += al < 0.1f;
+            }
+        }
+    for (int k = 0; k < 10; k++)
+        prof[k] /= n[k] > 0 ? n[k] : 1;
+    *gaps = (double)open / (mid > 0 ? mid : 1);
+}
+
+/* Both profiles; returns the largest difference. */
+static double compare_profiles(const furrt_asset *a, const char *what, double gaps[2])
+{
+    double ps[10], pr[10];
+    silhouette_profile(a, false, ps, &gaps[0]);
+    silhouette_profile(a, true, pr, &gaps[1]);
+    double worst = 0.0;
+    print_message("%s: coverage across the silhouette (shells+fins / strands)\n", what);
+    for (int k = 0; k < 10; k++) {
+        print_message("  %.1f..%.1f L: %.3f / %.3f\n", k / 10.0, (k + 1) / 10.0, ps[k], pr[k]);
+        worst = fmax(worst, fabs(ps[k] - pr[k]));
+    }
+    print_message("  largest difference %.3f (at most 0.15); at 0.4..0.6 L %.3f / %.3f of the "
+                  "pixels have alpha < 0.1\n", worst, gaps[0], gaps[1]);
+    return worst;
+}
+
+/* Shells and fins against the strands of the same hairs: the coverage profile across the
+ * silhouette agrees within 0.15 at every tenth of the hair length on dense fur (solid out to
+ * 0.7 of the length: a grazing ray crosses a few hundred hairs). On sparse fur the strands
+ * leave gaps at mid-length and shells + fins leave as many (within 0.1 of the pixels); there
+ * the profile agrees within 0.2: the fins fade in over the lowest quarter of the hair (so that
+ * they draw no line along the silhouette), which thin fur shows at its roots. */
+static void test_profile_matches_strands(void **state)
+{
+    (void)state;
+    double g[2];
+    assert_true(compare_profiles(dense, "dense", g) <= 0.15);
+    assert_true(compare_profiles(sparse, "sparse", g) <= 0.2);
+    assert_true(g[1] > 0.15);             /* the strands have gaps */
+    assert_true(fabs(g[0] - g[1]) < 0.1); /* and shells + fins as many */
+}
+
+/* The luminance's structure tensor over the body seen face-on (within 0.7 of the centre):
+ * the hairs' direction on screen (degrees, [0, 180): perpendicular to the dominant gradient)
+ * and the coherence (l1 - l2) / (l1 + l2), 0 for no preferred direction. */
+static double hair_direction_in(const furrt_asset *a, int side, double *coherence);
+static double hair_direction(const furrt_asset *a, double *coherence)
+{
+    return hair_direction_in(a, 0, coherence);
+}
+
+/* The same over one half of the body: side -1 the left (x < 0), +1 the right, 0 both. */
+static double hair_direction_in(const furrt_asset *a, int side, double *coherence)
+{
+    furrt_draw_desc d = {.shell_count = 32};
+    harness_ortho(&d, 1.4f);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    double jxx = 0, jyy = 0, jxy = 0;
+    for (int j = 1; j + 1 < SIZE; j++)
+        for (int i = 1; i + 1 < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, 1.4f, &x, &y);
+            if (x * x + y * y > 0.49 || (side < 0 && x > -0.05) || (side > 0 && x < 0.05))
+                continue;
+#define LUM(ii, jj) (0.2126 * px(H.img, ii, jj)[0] + 0.7152 * px(H.img, ii, jj)[1] + \
+                     0.0722 * px(H.img, ii, jj)[2])
+            double gx = LUM(i + 1, j) - LUM(i - 1, j);
+            double gy = LUM(i, j - 1) - LUM(i, j + 1); /* rows run down, y up */
+#undef LUM
+            jxx += gx * gx, jyy += gy * gy, jxy += gx * gy;
+        }
+    double tr = jxx + jyy, disc = sqrt((jxx - jyy) * (jxx - jyy) + 4 * jxy * jxy);
+    *coherence = tr > 0 ? disc / tr : 0.0;
+    double grad = 0.5 * atan2(2 * jxy, jxx - jyy) * 180.0 / H_PI;
+    double dir = fmod(grad + 90.0 + 360.0, 180.0);
+    return dir;
+}
+
+/* Difference of two directions modulo 180 degrees, in [0, 90]. */
+static double angle_diff(double a, double b)
+{
+    double d = fmod(fabs(a - b), 180.0);
+    return d > 90.0 ? 180.0 - d : d;
+}
+
+/* The screen directions (orthographic from +z) of T and B at the vertex nearest the view
+ * centre, from the asset's own VTAN and VNRM (B = w cross(N, T), FORMAT.md "GROM"). */
+static void front_frame(const char *path, double *t_deg, double *b_deg)
+{
+    fur_asset *fa = NULL;
+    assert_int_equal(fur_open_file(path, &fa, NULL), FUR_OK);
+    const fur_view *v = fur_asset_view(fa);
+    uint32_t best = 0;
+    for (uint32_t i = 0; i < v->params->vertex_count; i++)
+        if (v->positions[3 * i + 2] > v->positions[3 * best + 2])
+            best = i;
+    const float *t = v->tangents + 4 * (size_t)best, *n = v->normals + 3 * (size_t)best;
+    double bx = t[3] * (n[1] * t[2] - n[2] * t[1]), by = t[3] * (n[2] * t[0] - n[0] * t[2]);
+    *t_deg = fmod(atan2(t[1], t[0]) * 180.0 / H_PI + 360.0, 180.0);
+    *b_deg = fmod(atan2(by, bx) * 180.0 / H_PI + 360.0, 180.0);
+    fur_close(fa);
+}
+
+/* A lean of 60 degrees along T (or B) everywhere: face-on, the hairs run along T's (B's)
+ * screen direction, coherently; straight hair has no preferred direction. */
+static void test_comb_direction(void **state)
+{
+    (void)state;
+    double td, bd, ct, cb, c0, cu;
+    front_frame(dense_path, &td, &bd);
+    double dt = hair_direction(combed_t, &ct);
+    double db = hair_direction(combed_b, &cb);
+    hair_direction(dense, &c0);
+    hair_direction(unleaned, &cu);
+    print_message("T on screen %.1f deg, B %.1f deg; combed along T: hairs at %.1f deg "
+                  "(coherence %.2f), along B: %.1f deg (%.2f); straight: coherence %.2f, "
+                  "a zero groom %.2f\n", td, bd, dt, ct, db, cb, c0, cu);
+    /* The bake's own comb (furbake bake --comb): seen from +z the front's tangent plane is
+     * the screen, so --comb 0,-1,0 leans the hair down it (vertical, 90 deg) and --comb 1,0,0
+     * along it (horizontal, 0 deg). */
+    double cv, ch;
+    double dv = hair_direction(cli_down, &cv), dh = hair_direction(cli_x, &ch);
+    print_message("--comb 0,-1,0 --lean 60: hairs at %.1f deg (coherence %.2f); --comb 1,0,0: "
+                  "%.1f deg (%.2f)\n", dv, cv, dh, ch);
+    assert_true(angle_diff(dv, 90.0) < 15.0 && cv > 0.3);
+    assert_true(angle_diff(dh, 0.0) < 15.0 && ch > 0.3);
+    assert_true(angle_diff(dt, td) < 15.0);
+    assert_true(angle_diff(db, bd) < 15.0);
+    assert_true(ct > 0.3 && cb > 0.3);
+    assert_true(c0 < 0.15 && cu < 0.15);
+}
+
+/* A groom of zero lean, no clumps and no curl draws exactly what the same asset without
+ * GROM and GSHP draws, fins, shells and strands. */
+static void test_zero_groom_draws_straight(void **state)
+{
+    (void)state;
+    for (int strands = 0; strands < 2; strands++) {
+        furrt_draw_desc d = {.shell_count = 32, .strands = strands};
+        harness_ortho(&d, 1.4f);
+        assert_int_equal(harness_render(rt, plain, &d, NULL), FURRT_OK);
+        float *a = harness_copy();
+        assert_int_equal(harness_render(rt, unleaned, &d, NULL), FURRT_OK);
+        double mx = 0;
+        for (int k = 0; k < SIZE * SIZE * 4; k++)
+            mx = fmax(mx, fabs(a[k] - H.img[k]));
+        print_message("zero groom vs none%s: largest difference %.6f\n",
+                      strands ? ", strands" : "", mx);
+        assert_true(mx == 0.0);
+        free(a);
+    }
+}
+
+/* Along the right-hand silhouette near the tips (0.75..0.95 of the hair length out), the
+ * coverage in bins of 0.02 world units along y (|y| < 0.18): its spread across bins. */
+static double tip_spread(const furrt_asset *a, bool strands)
+{
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
+    harness_ortho_at(&d, SIL_CX, 0.0f, SIL_HALF);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    enum { BINS = 18 };
+    double sum[BINS] = {0};
+    int n[BINS] = {0};
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, SIL_HALF, &x, &y);
+            double h = (sqrt(x * x + y * y) - R_SPHERE) / L_HAIR;
+            int b = (int)floor((y + 0.18) / 0.02);
+            if (h < 0.75 || h > 0.95 || b < 0 || b >= BINS)
+                continue;
+            sum[b] += px(H.img, i, j)[3];
+            n[b]++;
+        }
+    double m = 0, m2 = 0;
+    for (int b = 0; b < BINS; b++) {
+        double v = sum[b] / (n[b] ? n[b] : 1);
+        m += v / BINS;
+        m2 += v * v / BINS;
+    }
+    return sqrt(fmax(m2 - m * m, 0.0));
+}
+
+/* Clumps gather the tips toward their clump's centre: near the tips the silhouette's coverage
+ * comes in tufts with gaps between them, so it varies along the silhouette far more than
+ * unclumped fur's, in the strands and in shells + fins alike; and across the silhouette shells +
+ * fins still follow the strands within 0.15. */
+static void test_clumps_leave_gaps(void **state)
+{
+    (void)state;
+    double g[2];
+    double wc = compare_profiles(clumped, "clumped (--clump-size 0.15 --clump 0.8)", g);
+    double s0 = tip_spread(dense, false), s1 = tip_spread(clumped, false);
+    double r0 = tip_spread(dense, true), r1 = tip_spread(clumped, true);
+    print_message("coverage spread along the silhouette near the tips: unclumped %.3f "
+                  "(strands %.3f), clumped %.3f (strands %.3f)\n", s0, r0, s1, r1);
+    assert_true(wc <= 0.15);
+    assert_true(r1 > 1.5 * r0); /* the strands' tufts */
+    assert_true(s1 > 1.3 * s0); /* and the shells' (weaker: 32 shells blur a tuft's edge) */
+}
+
+/* Face-on, the mean coverage (alpha, base off) within 0.7 of the centre. */
+static double face_cover(const furrt_asset *a, bool strands)
+{
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
+    harness_ortho(&d, 1.4f);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    double sum = 0;
+    int n = 0;
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, 1.4f, &x, &y);
+            if (x * x + y * y > 0.49)
+                continue;
+            sum += px(H.img, i, j)[3];
+            n++;
+        }
+    return sum / n;
+}
+
+/* Curl (--curl 2 --curl-radius 0.03, twice the hair radius): seen from above, a curled hair
+ * circles its straight axis, 0.03 out, so it covers a ring around its root rather than a
+ * disc: the coat covers more face-on, in the strands and in shells + fins by about the same
+ * factor (within 20% of each other). The silhouette profile is printed, not held to 0.15:
+ * shells + fins draw curled tips thinner than the strands (0.55 against 0.78 at 0.9..1 L). */
+static void test_curl_covers_more(void **state)
+{
+    (void)state;
+    double g[2];
+    compare_profiles(curled, "curled (--curl 2 --curl-radius 0.03)", g);
+    double s0 = face_cover(sparse, false), s1 = face_cover(sparse_curled, false);
+    double r0 = face_cover(sparse, true), r1 = face_cover(sparse_curled, true);
+    print_message("face-on coverage of sparse fur: straight %.3f (strands %.3f), curled %.3f "
+                  "(strands %.3f): x%.2f (strands x%.2f)\n", s0, r0, s1, r1, s1 / s0, r1 / r0);
+    assert_true(r1 > 1.3 * r0 && s1 > 1.3 * s0);
+    assert_true(fabs(s1 / s0 - r1 / r0) < 0.2 * (r1 / r0));
+}
+
+/* Mean world displacement per hair length (FURRT_MOTION_DISPLACEMENT) over the covered
+ * texels of a motion state near the front's equator: its length, its y and its x part. */
+static void mean_displacement(furrt_motion *m, double *len, double *down, double *xs)
+{
+    furrt_motion_info mi;
+    furrt_motion_get_info(m, &mi);
+    size_t n = (size_t)mi.resolution * mi.resolution;
+    float *pos = malloc(sizeof(float) * 4 * n), *disp = malloc(sizeof(float) * 4 * n);
+    assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_POSITION, pos, 4 * n, NULL), FURRT_OK);
+    assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_DISPLACEMENT, disp, 4 * n, NULL), FURRT_OK);
+    double sl = 0, sd = 0, sx = 0;
+    int c = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (pos[4 * k + 3] != 1.0f)
+            continue;
+        /* near the equator's front, where B (the +v direction) runs along -y or +y */
+        if (fabs(pos[4 * k + 1]) > 0.3 || pos[4 * k + 2] < 0.7)
+            continue;
+        const float *d = disp + 4 * k;
+        sl += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        sd += d[1];
+        sx += d[0];
+        c++;
+    }
+    assert_true(c > 10);
+    *len = sl / c;
+    *down = sd / c;
+    *xs = sx / c;
+    free(pos);
+    free(disp);
+}
+
+/* The groom is the spring's rest state: a sphere combed 60 degrees along B, turned about +y
+ * and stopped, settles back to its groom (|s| = sin 60 = 0.866 along B), not to the normal
+ * (|s| = 0); and it starts there after a reset. */
+static void test_motion_settles_to_groom(void **state)
+{
+    (void)state;
+    furrt_motion *m = NULL;
+    assert_int_equal(furrt_motion_create(rt, combed_b, &(furrt_motion_desc){.resolution = 64},
+                                         &m, NULL), FURRT_OK);
+    furrt_motion_params p = {.no_gravity = true};
+    double len0, d0, x0, len1, d1, x1 = 0, len2, d2, x2;
+    furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = p};
+    assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+    mean_displacement(m, &len0, &d0, &x0);
+    /* a turn about +y at 3 rad/s for half a second, then still */
+    double angle = 0.0, turned = 0.0;
+    for (int f = 0; f < 30; f++) {
+        angle += 3.0 / 60.0;
+        float c = (float)cos(angle), s = (float)sin(angle);
+        float model[16] = {c, 0, -s, 0, 0, 1, 0, 0, s, 0, c, 0, 0, 0, 0, 1};
+        memcpy(sd.model, model, sizeof model);
+        assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+        if (f == 3) {
+            mean_displacement(m, &len1, &d1, &x1);
+            turned = x1;
+        }
+    }
+    for (int f = 0; f < 600; f++)
+        assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+    mean_displacement(m, &len2, &d2, &x2);
+    double sg = sin(60.0 * H_PI / 180.0);
+    print_message("combed 60 deg along B: |s| %.3f at the start (sin 60 = %.3f), %.3f settled; "
+                  "its y part %.3f / %.3f; its x part %.3f, %.3f while turning, %.3f settled\n",
+                  len0, sg, len2, d0, d2, x0, turned, x2);
+    assert_true(fabs(len0 - sg) < 0.05);
+    assert_true(fabs(len2 - sg) < 0.05);
+    assert_true(fabs(d2 - d0) < 0.05);
+    assert_true(fabs(turned - x0) > 0.02); /* the turn did push it */
+    assert_true(fabs(x2 - x0) < 0.02);     /* and it came back */
+    furrt_motion_destroy(rt, m);
+}
+
+/* A comb map (furbake bake --comb-map, R along +u) painted over the band u 0.55..0.75 of
+ * builtin:sphere, neutral (128, 128) elsewhere: u 0.75 is the meridian facing +z and u < 0.75 lies
+ * toward -x there (phi = 360 u, x = sin(theta) cos(phi); libbake/src/io/primitives.c), so
+ * face-on the left half of the body is combed and the right half is not. */
+static void test_comb_map_only_where_painted(void **state)
+{
+    (void)state;
+    double cl, cr;
+    hair_direction_in(comb_mapped, -1, &cl);
+    hair_direction_in(comb_mapped, 1, &cr);
+    print_message("comb map on u 0.55..0.75: coherence %.2f on the left (painted), %.2f on the "
+                  "right\n", cl, cr);
+    assert_true(cl > 0.3);
+    assert_true(cr < 0.15);
+}
+
+/* A copy of the asset at src with its groom replaced (shape NULL: no groom, a 2.1 asset's
+ * chunks) (FORMAT.md "Chunks added in version 2.2"):
+ * the lean g = (gx, gy) (T, B coordinates) in every texel, and the shape. The chunks are
+ * written through the formats writer, so the reader checks them as it checks a bake's. */
+static const char *add_groom(const char *src, const char *name, float gx, float gy,
+                             const fur_shape *shape)
+{
+    static char path[1024];
+    snprintf(path, sizeof path, "%s/%s", H.work, name);
+    fur_asset *in = NULL;
+    fur_writer *w = NULL;
+    if (fur_open_file(src, &in, NULL) != FUR_OK || fur_writer_create(path, &w, NULL) != FUR_OK)
+        return NULL;
+    uint64_t size = 0;
+    const uint8_t *bytes = fur_asset_bytes(in, &size);
+    fur_result r = FUR_OK;
+    for (uint32_t i = 0; r == FUR_OK && i < fur_asset_chunk_count(in); i++) {
+        const fur_chunk_info *c = fur_asset_chunk(in, i);
+        if (c->type != FUR_CHUNK_GROM && c->type != FUR_CHUNK_GSHP) /* the bake's own groom */
+            r = fur_writer_add(w, c->type, c->flags, bytes + c->offset, c->size, NULL);
+    }
+    const fur_texture *hair = &fur_asset_view(in)->hair;
+    size_t n = (size_t)hair->width * hair->height;
+    uint8_t *g = malloc(2 * n);
+    for (size_t k = 0; k < n; k++) {
+        g[2 * k] = (uint8_t)lrintf(128.0f + 127.0f * gx);
+        g[2 * k + 1] = (uint8_t)lrintf(128.0f + 127.0f * gy);
+    }
+    const uint8_t *levels[1] = {g};
+    uint64_t tn = fur_texture_encode(hair->width, hair->height, 1, FUR_TEXTURE_RG8, levels, NULL);
+    uint8_t *tex = malloc(tn);
+    fur_texture_encode(hair->width, hair->height, 1, FUR_TEXTURE_RG8, levels, tex);
+    if (r == FUR_OK && shape)
+        r = fur_writer_add(w, FUR_CHUNK_GROM, 0, tex, tn, NULL);
+    if (r == FUR_OK && shape)
+        r = fur_writer_add(w, FUR_CHUNK_GSHP, 0, shape, sizeof *shape, NULL);
+    free(tex);
+    free(g);
+    fur_close(in);
+    if (r != FUR_OK) {
+        fur_writer_abort(w);
+        return NULL;
+    }
+    return fur_writer_commit(w, NULL) == FUR_OK ? path : NULL;
+}
+
+static furrt_asset *load(const char *path)
+{
+    furrt_asset *a = NULL;
+    furrt_error err;
+    if (!path || furrt_asset_load(rt, &(furrt_asset_desc){.path = path}, &a, &err)) {
+        fprintf(stderr, "load %s: %s\n", path ? path : "(none)", path ? err.message : "");
+        return NULL;
+    }
+    return a;
+}
+
+/* Bakes builtin:sphere:48 (hairs 0.3 long) into WORK/name with extra options; the path. */
+static const char *bake(const char *name, const char *extra, char *path, size_t size)
+{
+    char cmd[4096];
+    snprintf(path, size, "%s/%s", H.work, name);
+    snprintf(cmd, sizeof cmd,
+             "'%s' bake builtin:sphere:48 -o '%s' --length 0.3 --seed 7 --base-size 64 -q %s",
+             harness_furbake, path, extra);
+    int sys = system(cmd);
+    return WIFEXITED(sys) && WEXITSTATUS(sys) == 0 ? path : NULL;
+}
+
+
+static int setup(void **state)
+{
+    (void)state;
+    if (furrt_create(NULL, &rt, NULL))
+        return -1;
+    dense = load(bake("dense.fur", "", dense_path, sizeof dense_path));
+    sparse = load(bake("sparse.fur", "--density 40", sparse_path, sizeof sparse_path));
+    if (!dense || !sparse)
+        return -1;
+    fur_shape flat = {.uv_per_world = 0.1f};
+    float s60 = (float)sin(60.0 * H_PI / 180.0);
+    combed_t = load(add_groom(dense_path, "comb_t.fur", s60, 0.0f, &flat));
+    combed_b = load(add_groom(dense_path, "comb_b.fur", 0.0f, s60, &flat));
+    unleaned = load(add_groom(dense_path, "unleaned.fur", 0.0f, 0.0f, &flat));
+    plain = load(add_groom(dense_path, "plain.fur", 0.0f, 0.0f, NULL));
+    char p1[1024], p2[1024];
+    cli_down = load(bake("comb_down.fur", "--comb 0,-1,0 --lean 60", p1, sizeof p1));
+    cli_x = load(bake("comb_x.fur", "--comb 1,0,0", p2, sizeof p2));
+    char p3[1024];
+    clumped = load(bake("clumped.fur", "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
+    char p4[1024], p5[1024];
+    curled = load(bake("curled.fur", "--curl 2 --curl-radius 0.03", p4, sizeof p4));
+    sparse_curled = load(bake("sparse_curled.fur", "--density 40 --curl 2 --curl-radius 0.03", p5,
+                              sizeof p5));
+    /* the comb map: 64 x 32, R = 255 (along +u) in columns 35..47 (u 0.55..0.75) */
+    char img[1100], extra[1200], p6[1024];
+    snprintf(img, sizeof img, "%s/comb_map.png", H.work);
+    static uint8_t cm[64 * 32 * 3];
+    for (int y = 0; y < 32; y++)
+        for (int x = 0; x < 64; x++) {
+            uint8_t *q = cm + 3 * (y * 64 + x);
+            q[0] = x >= 35 && x < 48 ? 255 : 128;
+            q[1] = 128;
+            q[2] = 0;
+        }
+    if (!stbi_write_png(img, 64, 32, 3, cm, 64 * 3))
+        return -1;
+    snprintf(extra, sizeof extra, "--comb-map '%s' --lean 60", img);
+    comb_mapped = load(bake("comb_map.fur", extra, p6, sizeof p6));
+    if (!cli_down || !cli_x || !clumped || !curled || !sparse_curled || !comb_mapped)
+        return -1;
+    return combed_t && combed_b && unleaned && plain ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    furrt_destroy(rt);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_groom_render FURBAKE WORKDIR\n");
+        return 1;
+    }
+    harness_furbake = argv[1];
+    if (harness_init(argv[2], SIZE))
+        return 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_profile_matches_strands),
+        cmocka_unit_test(test_comb_direction),
+        cmocka_unit_test(test_comb_map_only_where_painted),
+        cmocka_unit_test(test_zero_groom_draws_straight),
+        cmocka_unit_test(test_motion_settles_to_groom),
+        cmocka_unit_test(test_clumps_leave_gaps),
+        cmocka_unit_test(test_curl_covers_more),
+    };
+    int rc = cmocka_run_group_tests(tests, setup, teardown);
+    harness_free();
+    return rc;
+}
