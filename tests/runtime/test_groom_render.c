@@ -19,7 +19,8 @@
 static furrt *rt;
 static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
     *clumped, *curled, *sparse_curled, *comb_mapped;
-static char dense_path[1024], sparse_path[1024];
+static furrt_asset *deflt;
+static char dense_path[1024], sparse_path[1024], default_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
 
@@ -90,6 +91,42 @@ static void test_profile_matches_strands(void **state)
     assert_true(compare_profiles(sparse, "sparse", g) <= 0.2);
     assert_true(g[1] > 0.15);             /* the strands have gaps */
     assert_true(fabs(g[0] - g[1]) < 0.1); /* and shells + fins as many */
+}
+
+/* Where a silhouette profile first falls to c, in tenths of L: linear between the bins'
+ * centres ((k + 0.5) tenths); 10 when it never does. */
+static double profile_crossing(const double prof[10], double c)
+{
+    if (prof[0] <= c)
+        return 0.5;
+    for (int k = 1; k < 10; k++)
+        if (prof[k] <= c)
+            return (k - 0.5) + (prof[k - 1] - c) / (prof[k - 1] - prof[k]);
+    return 10.0;
+}
+
+/* A bake with no shape options has a soft silhouette: the coverage across it falls from 0.9
+ * to 0.1 over at least a fifth of the hair length (pointed tips of varied length), in the
+ * shells and fins and in the strands of the same hairs; half-tapered hairs of one length (the
+ * pinned shape, the defaults before) fall within a tenth. */
+static void test_default_silhouette_soft(void **state)
+{
+    (void)state;
+    const furrt_asset *assets[2] = {deflt, dense};
+    const char *names[2] = {"default shape", "pinned shape"};
+    double span[2][2];
+    for (int a = 0; a < 2; a++)
+        for (int strands = 0; strands < 2; strands++) {
+            double prof[10], gaps;
+            silhouette_profile(assets[a], strands, prof, &gaps);
+            double h90 = profile_crossing(prof, 0.9) / 10.0, h10 = profile_crossing(prof, 0.1) / 10.0;
+            span[a][strands] = h10 - h90;
+            print_message("%s, %s: 0.9 at %.2f L, 0.1 at %.2f L: over %.2f L\n", names[a],
+                          strands ? "strands" : "shells+fins", h90, h10, h10 - h90);
+        }
+    assert_true(span[0][0] >= 0.2);
+    assert_true(span[0][1] >= 0.2);
+    assert_true(span[1][0] < span[0][0]);
 }
 
 /* The luminance's structure tensor over the body seen face-on (within 0.7 of the centre):
@@ -436,7 +473,11 @@ static furrt_asset *load(const char *path)
     return a;
 }
 
-/* Bakes builtin:sphere:48 (hairs 0.3 long) into WORK/name with extra options; the path. */
+/* Bakes builtin:sphere:48 (hairs 0.3 long) into WORK/name with extra options; the path.
+ * The strand shape is pinned (half-tapered hairs of one length, the bake's defaults until
+ * pointed tips and varied lengths became them), so these tests see the groom alone;
+ * test_default_silhouette_soft bakes with the defaults. */
+#define PINNED_SHAPE "--taper 0.5 --length-variation 0 "
 static const char *bake(const char *name, const char *extra, char *path, size_t size)
 {
     char cmd[4096];
@@ -454,9 +495,10 @@ static int setup(void **state)
     (void)state;
     if (furrt_create(NULL, &rt, NULL))
         return -1;
-    dense = load(bake("dense.fur", "", dense_path, sizeof dense_path));
-    sparse = load(bake("sparse.fur", "--density 40", sparse_path, sizeof sparse_path));
-    if (!dense || !sparse)
+    dense = load(bake("dense.fur", PINNED_SHAPE, dense_path, sizeof dense_path));
+    deflt = load(bake("default.fur", "", default_path, sizeof default_path));
+    sparse = load(bake("sparse.fur", PINNED_SHAPE "--density 40", sparse_path, sizeof sparse_path));
+    if (!dense || !sparse || !deflt)
         return -1;
     fur_shape flat = {.uv_per_world = 0.1f};
     float s60 = (float)sin(60.0 * H_PI / 180.0);
@@ -465,13 +507,13 @@ static int setup(void **state)
     unleaned = load(add_groom(dense_path, "unleaned.fur", 0.0f, 0.0f, &flat));
     plain = load(add_groom(dense_path, "plain.fur", 0.0f, 0.0f, NULL));
     char p1[1024], p2[1024];
-    cli_down = load(bake("comb_down.fur", "--comb 0,-1,0 --lean 60", p1, sizeof p1));
-    cli_x = load(bake("comb_x.fur", "--comb 1,0,0", p2, sizeof p2));
+    cli_down = load(bake("comb_down.fur", PINNED_SHAPE "--comb 0,-1,0 --lean 60", p1, sizeof p1));
+    cli_x = load(bake("comb_x.fur", PINNED_SHAPE "--comb 1,0,0", p2, sizeof p2));
     char p3[1024];
-    clumped = load(bake("clumped.fur", "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
+    clumped = load(bake("clumped.fur", PINNED_SHAPE "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
     char p4[1024], p5[1024];
-    curled = load(bake("curled.fur", "--curl 2 --curl-radius 0.03", p4, sizeof p4));
-    sparse_curled = load(bake("sparse_curled.fur", "--density 40 --curl 2 --curl-radius 0.03", p5,
+    curled = load(bake("curled.fur", PINNED_SHAPE "--curl 2 --curl-radius 0.03", p4, sizeof p4));
+    sparse_curled = load(bake("sparse_curled.fur", PINNED_SHAPE "--density 40 --curl 2 --curl-radius 0.03", p5,
                               sizeof p5));
     /* the comb map: 64 x 32, R = 255 (along +u) in columns 35..47 (u 0.55..0.75) */
     char img[1100], extra[1200], p6[1024];
@@ -486,7 +528,7 @@ static int setup(void **state)
         }
     if (!stbi_write_png(img, 64, 32, 3, cm, 64 * 3))
         return -1;
-    snprintf(extra, sizeof extra, "--comb-map '%s' --lean 60", img);
+    snprintf(extra, sizeof extra, PINNED_SHAPE "--comb-map '%s' --lean 60", img);
     comb_mapped = load(bake("comb_map.fur", extra, p6, sizeof p6));
     if (!cli_down || !cli_x || !clumped || !curled || !sparse_curled || !comb_mapped)
         return -1;
@@ -511,6 +553,7 @@ int main(int argc, char **argv)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_profile_matches_strands),
+        cmocka_unit_test(test_default_silhouette_soft),
         cmocka_unit_test(test_comb_direction),
         cmocka_unit_test(test_comb_map_only_where_painted),
         cmocka_unit_test(test_zero_groom_draws_straight),
