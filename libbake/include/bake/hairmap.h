@@ -72,10 +72,12 @@ typedef struct bake_hair_desc {
     uint32_t map_uv_set;
 } bake_hair_desc;
 
+/* Mip levels of the largest texture (16384 wide: FORMAT.md's limit): 15. */
+#define BAKE_HAIR_MAX_LEVELS 15
 typedef struct bake_hair_map {
     uint32_t size;            /* width = height */
     uint32_t levels;          /* full mip chain down to 1x1 */
-    uint8_t *level[16];       /* RG8 texels, rows from v = 0 upwards in memory (GL order) */
+    uint8_t *level[BAKE_HAIR_MAX_LEVELS]; /* RG8 texels, rows from v = 0 upwards in memory (GL order) */
     uint64_t hair_count;      /* hairs drawn (kept by the density map, non-zero height,
                                * root inside the texture); some may be hidden by taller ones */
     double hair_length;       /* the length R = 255 stands for (the desc's length) */

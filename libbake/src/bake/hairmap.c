@@ -396,7 +396,7 @@ void bake_hair_map_free(bake_hair_map *map)
 {
     if (!map)
         return;
-    for (uint32_t i = 0; i < 16; i++)
+    for (uint32_t i = 0; i < BAKE_HAIR_MAX_LEVELS; i++)
         bake_free(map->level[i]);
     bake_free(map);
 }
