@@ -1,7 +1,6 @@
 /* bake/asset.h — bake a mesh into a .fur asset (formats/FORMAT.md).
  *
- * The stages, in order (each timed in bake_stats, each a function of one
- * signature in the driver's table, libbake/src/bake/bake.c):
+ * The stages, in order (each timed in bake_stats):
  *   validate    the fur checks (bake/validate.h); --fix-tiles shifts islands that a
  *               whole-tile shift brings into [0,1], then validation runs again; a mesh
  *               with errors is refused (BAKE_ERR_VALIDATION) unless forced, and one with
