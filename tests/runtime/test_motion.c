@@ -729,6 +729,59 @@ static furrt_motion *windy(furrt_asset *a, double *sx, double *c)
     return m;
 }
 
+/* The mean s_x over the top of the sphere (world y > 0.97, |z| < 0.2): where wind along +x
+ * lies in the tangent plane. */
+static double top_sx(const furrt_motion *m)
+{
+    float *pos = read_channel(m, FURRT_MOTION_POSITION), *disp = read_channel(m, FURRT_MOTION_DISPLACEMENT);
+    furrt_motion_info mi;
+    furrt_motion_get_info(m, &mi);
+    double x = 0;
+    int n = 0;
+    for (size_t i = 0; i < (size_t)mi.resolution * mi.resolution; i++)
+        if (pos[4 * i + 3] == 1.0f && pos[4 * i + 1] > 0.97f && fabs(pos[4 * i + 2]) < 0.2f) {
+            x += disp[4 * i];
+            n++;
+        }
+    free(pos);
+    free(disp);
+    assert_true(n > 5);
+    return x / n;
+}
+
+/* Gusts: a steady wind holds the hair still once it settles; the same wind with gusts of up
+ * to 60% of its strength, once a second, keeps it swinging by a good part of its bend, around
+ * about the same mean (the gusts' own mean is zero). */
+static void test_wind_gusts(void **state)
+{
+    (void)state;
+    furrt_motion *m[2] = {make_motion(64), make_motion(64)};
+    furrt_motion_params p[2] = {
+        {.no_gravity = true, .wind = {5.0f, 0, 0}, .stiffness = 60.0f},
+        {.no_gravity = true, .wind = {5.0f, 0, 0}, .stiffness = 60.0f, .wind_gust = 0.6f, .wind_gust_hz = 1.0f},
+    };
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, mean[2] = {0, 0};
+    const int settle = 240, frames = 120; /* 4 s to settle (the spring's time constant is 0.3 s), then 2 s */
+    for (int k = 0; k < 2; k++) {
+        for (int f = 0; f < settle; f++)
+            step(m[k], NULL, 1.0f / 60.0f, &p[k]);
+        for (int f = 0; f < frames; f++) {
+            step(m[k], NULL, 1.0f / 60.0f, &p[k]);
+            double sx = top_sx(m[k]);
+            lo[k] = fmin(lo[k], sx);
+            hi[k] = fmax(hi[k], sx);
+            mean[k] += sx / frames;
+        }
+        furrt_motion_destroy(rt, m[k]);
+    }
+    print_message("wind +x at the top: steady s_x %.4f (swing %.2g), gusty mean %.4f, swing %.4f\n", mean[0],
+                  hi[0] - lo[0], mean[1], hi[1] - lo[1]);
+    assert_true(mean[0] > 0.01);
+    assert_true(hi[0] - lo[0] < 0.01 * mean[0]);
+    assert_true(hi[1] - lo[1] > 0.3 * mean[0]);
+    assert_true(fabs(mean[1] - mean[0]) < 0.35 * mean[0]);
+}
+
 /* The top row (world y) of the last render holding coverage above 0.05. */
 static double top_of_coverage(float half)
 {
@@ -1022,6 +1075,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_render_hangs_down),
         cmocka_unit_test(test_zero_motion_draws_straight),
         cmocka_unit_test(test_fins_follow_state),
+        cmocka_unit_test(test_wind_gusts),
         cmocka_unit_test(test_shells_back_trace),
         cmocka_unit_test(test_deforming_mesh),
         cmocka_unit_test(test_objects_and_arguments),
