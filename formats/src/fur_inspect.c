@@ -1,6 +1,7 @@
 /* fur_inspect.c — a lenient look at a .fur file for tools, beside the strict open. */
 #define _DEFAULT_SOURCE
 #include "fur/fur.h"
+#include "fur/file.h"
 #include "fur_internal.h"
 
 #include <errno.h>
@@ -47,15 +48,13 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
     memset(out, 0, sizeof *out);
     /* Read, never mapped (a file truncated meanwhile is just shorter); only a
      * regular file, opened without blocking (a FIFO would block open()). */
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    if (fd < 0)
-        return fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        int dir = S_ISDIR(st.st_mode);
-        close(fd);
-        return fur_set_error(err, FUR_ERR_IO, "%s: %s", path, dir ? "is a directory" : "not a regular file");
-    }
+    int not_regular;
+    int fd = fur_open_regular(path, &st, &not_regular);
+    if (fd < 0)
+        return not_regular ? fur_set_error(err, FUR_ERR_IO, "%s: %s", path,
+                                           S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file")
+                           : fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     /* One buffer of the file's size, filled once by the checked read (each block hashed and
      * scanned while in cache, on two threads for large files): a whole asset costs one read,
      * and every chunk's checksum is then known to match. Only a broken one is read again, as

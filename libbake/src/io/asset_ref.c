@@ -4,6 +4,8 @@
 #include "asset_ref.h"
 #include "paths.h"
 
+#include "fur/file.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -259,31 +261,6 @@ static const char *kind_of(mode_t m)
     return "a special file";
 }
 
-/* Opens path for reading without blocking (a FIFO would block open()), then
- * checks that what was opened is a regular file. */
-static int open_regular(const char *path, struct stat *st, int *not_regular)
-{
-    *not_regular = 0;
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0)
-        return -1;
-    if (fstat(fd, st) != 0) {
-        int e = errno;
-        close(fd);
-        errno = e;
-        return -1;
-    }
-    if (!S_ISREG(st->st_mode)) {
-        *not_regular = 1;
-        close(fd);
-        return -1;
-    }
-    int fl = fcntl(fd, F_GETFL);
-    if (fl >= 0)
-        (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
-    return fd;
-}
-
 bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char *ref,
                            const char *file, const char *what, size_t max, uint8_t **data,
                            size_t *size, char **dep_path, bake_error *err)
@@ -322,7 +299,7 @@ bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char 
                               file, what, shown, kind_of(st.st_mode));
     }
     int not_regular;
-    int fd = open_regular(real, &st, &not_regular);
+    int fd = fur_open_regular(real, &st, &not_regular);
     int e = errno;
     free(real);
     if (fd < 0) {
@@ -365,7 +342,7 @@ bake_result bake_read_regular_file(const char *path, const char *name, size_t ma
     *size = 0;
     struct stat st;
     int not_regular;
-    int fd = open_regular(path, &st, &not_regular);
+    int fd = fur_open_regular(path, &st, &not_regular);
     if (fd < 0) {
         if (not_regular)
             return bake_error_set(err, BAKE_ERR_IO, "%s: %s, not a regular file", name,
