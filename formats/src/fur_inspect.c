@@ -1,7 +1,6 @@
 /* fur_inspect.c — a lenient look at a .fur file for tools, beside the strict open. */
 #define _DEFAULT_SOURCE
 #include "fur/fur.h"
-#include "fur/file.h"
 #include "fur_internal.h"
 
 #include <errno.h>
@@ -48,18 +47,16 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
     memset(out, 0, sizeof *out);
     /* Read, never mapped (a file truncated meanwhile is just shorter); only a
      * regular file, opened without blocking (a FIFO would block open()). */
-    struct stat st;
-    int not_regular;
-    int fd = fur_open_regular(path, &st, &not_regular);
-    if (fd < 0)
-        return not_regular ? fur_set_error(err, FUR_ERR_IO, "%s: %s", path,
-                                           S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file")
-                           : fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    int fd;
+    uint64_t fsize;
+    fur_result opened = fur_open_input(path, &fd, &fsize, err);
+    if (opened != FUR_OK)
+        return opened;
     /* One buffer of the file's size, filled once by the checked read (each block hashed and
      * scanned while in cache, on two threads for large files): a whole asset costs one read,
      * and every chunk's checksum is then known to match. Only a broken one is read again, as
      * it is, for the lenient look below and the verdict on those bytes. */
-    uint64_t cap = (uint64_t)st.st_size, n = cap;
+    uint64_t cap = fsize, n = cap;
     uint8_t *d = fur_buffer_alloc(cap);
     if (!d) {
         close(fd);

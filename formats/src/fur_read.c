@@ -9,7 +9,6 @@
  */
 #define _DEFAULT_SOURCE
 #include "fur/fur.h"
-#include "fur/file.h"
 #include "fur_internal.h"
 #include "fur_json.h"
 #include "fur_vertex.h"
@@ -1043,15 +1042,10 @@ void *fur_buffer_alloc(uint64_t size)
 /* Opens path for reading: a regular file, its size taken once (then the test hook). */
 static fur_result open_regular(const char *path, int *fd_out, uint64_t *size, fur_error *err)
 {
-    struct stat st;
-    int not_regular;
-    int fd = fur_open_regular(path, &st, &not_regular);
-    if (fd < 0)
-        return not_regular ? fur_set_error(err, FUR_ERR_IO, "%s: %s", path,
-                                           S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file")
-                           : fur_set_error(err, FUR_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    *fd_out = fd;
-    *size = (uint64_t)st.st_size;
+    fur_result r = fur_open_input(path, fd_out, size, err);
+    if (r != FUR_OK)
+        return r;
+    int fd = *fd_out;
     if (fur_test_hook_after_size)
         fur_test_hook_after_size(fd, path);
     return FUR_OK;
