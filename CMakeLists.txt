@@ -16,6 +16,7 @@ endif()
 option(FURBAKE_WERROR "Treat warnings in our own code as errors" OFF)
 option(FURBAKE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FURBAKE_TESTS "Build the test suite" ON)
+option(FURBAKE_BENCH "Build the benchmark programs (tools/bench)" ON)
 option(FURBAKE_FUZZ "With clang: also build libFuzzer binaries for the importers" OFF)
 set(FURBAKE_FUZZ_SECONDS 60 CACHE STRING "The most time each importer's libFuzzer test may take")
 set(FURBAKE_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH

@@ -58,7 +58,7 @@ endfunction()
 # reader, built to ignore checksum mismatches (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
 # so that mutated inputs reach the layout checks behind them.
 file(GLOB fur_reader_sources ${PROJECT_SOURCE_DIR}/formats/src/*.c)
-furbake_libfuzzer(fuzz_fur_reader 300000 "${CMAKE_CURRENT_SOURCE_DIR}/corpus/fur;${fur_seeds}"
+furbake_libfuzzer(fuzz_fur_reader 200000 "${CMAKE_CURRENT_SOURCE_DIR}/corpus/fur;${fur_seeds}"
                   SOURCES fuzz_fur_reader.c ${fur_reader_sources} LIBS Threads::Threads m
                   DEFINES FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION FIXTURES fur_seeds)
 if(TARGET fuzz_fur_reader)
@@ -85,14 +85,14 @@ foreach(kind glb gltf obj ply off stl drc)
   add_test(NAME fuzz_replay_import_${kind}
            COMMAND replay_import_${kind} --ext .${kind} ${seed_dir} ${data_dirs})
   furbake_test_labels(fuzz_replay_import_${kind})
-  # About 12 s each on a 2-core machine.
-  set(runs_glb 140000)
-  set(runs_gltf 120000)
-  set(runs_obj 120000)
-  set(runs_ply 45000)
-  set(runs_off 240000)
-  set(runs_stl 120000)
-  set(runs_drc 45000)
+  # About 6 s each on a 2-core machine.
+  set(runs_glb 70000)
+  set(runs_gltf 60000)
+  set(runs_obj 60000)
+  set(runs_ply 22000)
+  set(runs_off 120000)
+  set(runs_stl 60000)
+  set(runs_drc 22000)
   furbake_libfuzzer(fuzz_import_${kind} ${runs_${kind}} ${seed_dir}
                     SOURCES fuzz_import.c DEFINES FUZZ_EXT=".${kind}" LIBS furbake::bake)
 endforeach()

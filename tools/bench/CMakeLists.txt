@@ -13,6 +13,12 @@ target_include_directories(openmesh_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
                                                   ${PROJECT_SOURCE_DIR}/libbake/include)
 target_link_libraries(openmesh_baseline PRIVATE OpenMeshCore)
 
+# The programs themselves (not the baseline library, which a test uses): ./dev leaves them
+# out of the sanitizer build, where nothing runs them.
+if(NOT FURBAKE_BENCH)
+  return()
+endif()
+
 # A mesh none of our generators made: a UV torus GLB, by its own writer (no libbake).
 add_executable(gen_torus gen_torus.c)
 furbake_target(gen_torus)
