@@ -52,18 +52,17 @@ static int rd_u32(rd *r, uint32_t *v)
     return 1;
 }
 
-/* Draco's DecodeVarint for uint32: at most 5 bytes, 7 bits each. */
+/* Draco's DecodeVarint for uint32 as Draco 1.5 reads it: up to 6 bytes (its depth limit,
+ * sizeof + 1), 7 bits each, the value kept modulo 2^32 (its shifts drop the high bits). */
 static int rd_varint(rd *r, uint32_t *v)
 {
     uint64_t x = 0;
-    for (int k = 0; k < 5; k++) {
+    for (int k = 0; k < 6; k++) {
         uint32_t b;
         if (!rd_u8(r, &b))
             return 0;
         x |= (uint64_t)(b & 0x7f) << (7 * k);
         if (!(b & 0x80)) {
-            if (x > UINT32_MAX)
-                return 0;
             *v = (uint32_t)x;
             return 1;
         }
@@ -180,8 +179,9 @@ bake_result bake_draco_check_counts(const char *name, const void *data, size_t s
              rd_count(&r, vi, &count[n + 2]) && rd_count(&r, vi, &count[n + 3]);
         n += 4;
     }
-    if (!ok)
-        return BAKE_OK; /* a header cut short: Draco refuses it before it reserves */
+    /* Every count read is checked, also when a later one cannot be read: Draco may reserve
+     * from the first before it fails on the next (a header cut short leaves the rest 0). */
+    (void)ok;
     for (int k = 0; k < n; k++)
         if (count[k] > most)
             return bake_error_set(err, BAKE_ERR_FORMAT,
