@@ -227,6 +227,55 @@ static void test_fins_fade_face_on(void **state)
         free(img[k]);
 }
 
+/* The fin fade on a fin whose silhouette measure is known: a valley of two faces meeting along
+ * the x axis with normals n0, n1 = (0, +-sin a, cos a), a = 45 deg, turned about x by b so that
+ * the view (+z) is (0, sin b, cos b) in the mesh's frame. Then c0 + c1 = 2 cos a cos b and
+ * c0 - c1 = 2 sin a sin b: s = cot b (furrt.h, fin_fade). The fin's coverage with the default
+ * fade (3), over its coverage with fade 10 (weight 1 for s up to 5) at the same view, is the
+ * weight 1 - smoothstep(1.5, 3, s): the fin's alpha is its hairs' coverage times the weight,
+ * and nothing else changes with the fade. (The valley's border fins have c0 = c1: their s is
+ * 2 |c0| / FURRT_FIN_MIN_DIHEDRAL, over 50 here, so neither fade shows them.) */
+static void test_fin_fade_weight(void **state)
+{
+    (void)state;
+    char obj[1100], fur[1100], cmd[4096];
+    snprintf(obj, sizeof obj, "%s/valley.obj", H.work);
+    snprintf(fur, sizeof fur, "%s/valley.fur", H.work);
+    FILE *f = fopen(obj, "w");
+    assert_non_null(f);
+    const double c = sqrt(0.5); /* cos 45 = sin 45 */
+    fprintf(f, "v -1 0 0\nv 1 0 0\nv 0 %.9f %.9f\nv 0 %.9f %.9f\n", -c, c, c, c);
+    fprintf(f, "vt 0.1 0.5\nvt 0.9 0.5\nvt 0.5 0.1\nvt 0.5 0.9\n");
+    fprintf(f, "f 1/1 3/3 2/2\nf 1/1 2/2 4/4\n");
+    assert_int_equal(fclose(f), 0);
+    snprintf(cmd, sizeof cmd, "'%s' bake '%s' -o '%s' --length 0.3 --hair-radius 0.01 --density 3000 "
+             "--hair-size 1024 --base-size 64 --seed 3 -q", harness_furbake, obj, fur);
+    assert_int_equal(system(cmd), 0);
+    furrt_asset *valley = NULL;
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = fur}, &valley, NULL), FURRT_OK);
+    static const double sils[] = {1.0, 1.4, 1.8, 2.25, 2.6, 3.0, 4.0};
+    for (size_t k = 0; k < sizeof sils / sizeof *sils; k++) {
+        const double b = atan(1.0 / sils[k]), cb = cos(b), sb = sin(b);
+        double sum[2];
+        for (int wide = 0; wide < 2; wide++) {
+            furrt_draw_desc d = {.disable_shells = true, .disable_base = true, .fin_fade = wide ? 10.0f : 0.0f};
+            harness_ortho(&d, 1.2f);
+            const float model[16] = {1, 0, 0, 0, 0, (float)cb, (float)sb, 0, 0, (float)-sb, (float)cb, 0, 0, 0, 0, 1};
+            memcpy(d.model, model, sizeof model);
+            assert_int_equal(harness_render(rt, valley, &d, NULL), FURRT_OK);
+            sum[wide] = 0;
+            for (size_t i = 0; i < (size_t)SIZE * SIZE; i++)
+                sum[wide] += H.img[4 * i + 3];
+        }
+        double t = fmin(fmax((sils[k] - 1.5) / 1.5, 0.0), 1.0), want = 1.0 - t * t * (3.0 - 2.0 * t);
+        print_message("fin at s = %.2f: coverage %.1f of %.1f under fade 10: weight %.3f (smoothstep: %.3f)\n", sils[k],
+                      sum[0], sum[1], sum[0] / sum[1], want);
+        assert_true(sum[1] > 50.0); /* the fin shows hairs */
+        assert_true(fabs(sum[0] / sum[1] - want) < 0.01);
+    }
+    furrt_asset_destroy(rt, valley);
+}
+
 /* The sphere's tangent at a point: along u, which runs around the y axis; its sign is read
  * from the asset's VTAN (setup), so the shift test does not assume the builtin's UV
  * direction. */
@@ -492,6 +541,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup(test_more_shells_fewer_gaps, reset_view),
         cmocka_unit_test_setup(test_fins_fill_silhouette_gaps, reset_view),
         cmocka_unit_test_setup(test_fins_fade_face_on, reset_view),
+        cmocka_unit_test_setup(test_fin_fade_weight, reset_view),
         cmocka_unit_test_setup(test_kajiya_kay_brightness, reset_view),
         cmocka_unit_test_setup(test_root_darkening, reset_view),
         cmocka_unit_test_setup(test_two_colour_fur, reset_view),
