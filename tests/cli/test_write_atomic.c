@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -178,6 +179,21 @@ static void test_signal_mid_write(void **state)
     assert_true(killed_writing >= 5); /* most signals came while the file was being written */
 }
 
+/* Whether the file dir/name is locked by someone else (its writer holds it from just after
+ * creating it: a writer paused before that could still lose it to a sweep, and then makes
+ * another). */
+static int held(const char *dir, const char *name)
+{
+    char p[2048];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    int fd = open(p, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return 0;
+    int locked = flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+    close(fd); /* releases the lock if we took it */
+    return locked;
+}
+
 /* The named way (FURBAKE_OUTFILE_NAMED=1, as on filesystems without O_TMPFILE): a
  * signal leaves the temporary file (no handler), which the next bake removes. A
  * bake paused with its temporary file aged an hour keeps it while another bake of
@@ -202,7 +218,7 @@ static void test_named_temp_files(void **state)
     assert_int_equal(temp_files(dir), 0);
 
     pid = start(big, (spawn_opts){1, 0});
-    for (int i = 0; i < 4000 && !(named_temp(dir, "n.fur", name, sizeof name), name[0]); i++)
+    for (int i = 0; i < 4000 && !(named_temp(dir, "n.fur", name, sizeof name), name[0] && held(dir, name)); i++)
         sleep_ms(2);
     assert_true(name[0] != 0);
     kill(pid, SIGSTOP);
