@@ -7,7 +7,8 @@
  *
  * value is the median; baseline is what the figure is held against, measured in the same
  * run ("-" when there is none); ratio = value / baseline; verdict is ok or MISS against the
- * target, "-" for a figure without one. ./dev bench collects the rows of every benchmark
+ * target, "-" for a figure without one, and "unresolved" for a difference of timings whose
+ * spread reaches zero (bench_row_diff: noise larger than the figure, judged neither way). ./dev bench collects the rows of every benchmark
  * and prints them as one table. Header only: furview's --bench includes it too.
  */
 #ifndef FURBAKE_BENCH_UTIL_H
@@ -94,6 +95,34 @@ static inline void bench_row(const char *figure, double value, const char *unit,
         snprintf(t, sizeof t, "-");
     }
     printf("@row\t%s\t%s\t%s\t%s\t%s\t%s\n", figure, v, b, r, t, verdict);
+    fflush(stdout);
+}
+
+/* A figure that is a difference of two timings taken in the same rounds (d[r] = one config's
+ * time minus another's in round r, n rounds): the median of the paired differences, shown with
+ * their quartiles. Where the lower quartile is not above zero the noise is as large as the
+ * figure: the row says so ("unresolved") and is not judged. d is sorted in place. */
+static inline void bench_row_diff(const char *figure, double *d, int n, const char *unit, const char *base_name,
+                                  double base, bench_target kind, double target)
+{
+    qsort(d, (size_t)n, sizeof *d, bench_cmp_double);
+    double med = bench_median(d, n), q1 = d[n / 4], q3 = d[(3 * n) / 4 < n ? (3 * n) / 4 : n - 1];
+    char fig[256];
+    snprintf(fig, sizeof fig, "%s [quartiles %.3g..%.3g %s]", figure, q1, q3, unit);
+    if (q1 > 0) {
+        bench_row(fig, med, unit, base_name, base, kind, target);
+        return;
+    }
+    char v[64], b[160];
+    bench_format(v, sizeof v, med, unit);
+    if (base_name) {
+        char bv[64];
+        bench_format(bv, sizeof bv, base, unit);
+        snprintf(b, sizeof b, "%s %s", base_name, bv);
+    } else {
+        snprintf(b, sizeof b, "-");
+    }
+    printf("@row\t%s\t%s\t%s\t-\t%s\tunresolved\n", fig, v, b, kind == BENCH_INFO ? "-" : "judged when resolved");
     fflush(stdout);
 }
 

@@ -239,6 +239,15 @@ int view_bench(const view_options *opt)
             if (r >= WARMUP)
                 samples[c][r - WARMUP] = ms;
         }
+    /* The derived figures from paired differences, round by round (before the sort). */
+    static double d_base[MAX_RUNS], d_shell[4][MAX_RUNS], d_fins[4][MAX_RUNS];
+    for (int r = 0; r < RUNS; r++) {
+        d_base[r] = samples[1][r] - samples[0][r];
+        for (int i = 1; i < 4; i++) {
+            d_shell[i][r] = (samples[1 + 2 * i][r] - samples[1][r]) / counts[i];
+            d_fins[i][r] = samples[2 + 2 * i][r] - samples[1 + 2 * i][r];
+        }
+    }
     double med[CONFIGS], lo[CONFIGS];
     for (int c = 0; c < CONFIGS; c++) {
         qsort(samples[c], (size_t)RUNS, sizeof(double), cmp_double);
@@ -256,19 +265,18 @@ int view_bench(const view_options *opt)
         fprintf(stderr, "%8u %13.3f (%6.3f) %13.3f (%6.3f) ms\n", counts[i], t[i][0], lo[1 + 2 * i], t[i][1],
                 lo[2 + 2 * i]);
     }
-    double base_ms = t[0][0] - clear;
+    double base_ms = bench_median(d_base, RUNS);
     char fig[128];
     bench_row("furview: clear only", clear, "ms", NULL, NAN, BENCH_INFO, 0);
-    bench_row("furview: one base-mesh draw", base_ms, "ms", NULL, NAN, BENCH_INFO, 0);
+    bench_row_diff("furview: one base-mesh draw", d_base, RUNS, "ms", NULL, NAN, BENCH_INFO, 0);
     /* judged at 64 shells, where the per-shell figure is least noisy */
     for (int i = 1; i < 4; i++) {
-        double shell = (t[i][0] - t[0][0]) / counts[i];
-        double fins = t[i][1] - t[i][0];
+        double shell = bench_median(d_shell[i], RUNS);
         bench_target kind = counts[i] == 64 ? BENCH_RATIO_AT_MOST : BENCH_INFO;
         snprintf(fig, sizeof fig, "furview: a shell (of %u)", counts[i]);
-        bench_row(fig, shell, "ms", "base draw", base_ms, kind, 1.1);
+        bench_row_diff(fig, d_shell[i], RUNS, "ms", "base draw", base_ms, kind, 1.1);
         snprintf(fig, sizeof fig, "furview: all fins (with %u shells)", counts[i]);
-        bench_row(fig, fins, "ms", "a shell", shell, kind, 2.0);
+        bench_row_diff(fig, d_fins[i], RUNS, "ms", "a shell", shell, kind, 2.0);
     }
     snprintf(fig, sizeof fig, "furview: fins submitted after the cluster test (of %u)", info.fin_count);
     bench_row(fig, st.fins, "fins", "all", info.fin_count, BENCH_INFO, 0);
