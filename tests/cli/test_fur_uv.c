@@ -850,9 +850,7 @@ int main(int argc, char **argv)
     work = argv[2];
     TESTDATA_REQUIRE(dir);
     data = dir;
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    if (system(cmd) != 0)
+    if (test_fresh_dir(work) != 0)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_layouts_validate_clean),

@@ -22,43 +22,15 @@
 #include <unistd.h>
 
 #include "bake/image.h"
+#include "spawn.h"
 #include "testutil.h"
 
 static char *furbake_exe;
 static char work[1024];
 
-/* Runs furbake with args in work (stdout, stderr to work/log.txt) under a file size
- * limit of fsize bytes (0: none); returns the exit status, 128 + signal if killed. */
-static int run(long fsize, char *const args[])
-{
-    char *argv[32];
-    int n = 0;
-    argv[n++] = furbake_exe;
-    for (; args[n - 1] && n < 31; n++)
-        argv[n] = args[n - 1];
-    argv[n] = NULL;
-    pid_t pid = fork();
-    if (pid == 0) {
-        char log[1200];
-        snprintf(log, sizeof log, "%s/log.txt", work);
-        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        if (fd < 0 || chdir(work) != 0)
-            _exit(126);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        if (fsize > 0) {
-            struct rlimit rl = {(rlim_t)fsize, (rlim_t)fsize};
-            signal(SIGXFSZ, SIG_IGN);
-            if (setrlimit(RLIMIT_FSIZE, &rl) != 0)
-                _exit(125);
-        }
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int st;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
+/* Runs furbake with args in work (output in work/log.txt) under a file size limit of fsize
+ * bytes (0: none); the exit status, 128 + signal if killed. */
+static int run(long fsize, char *const args[]) { return test_run_limited(furbake_exe, args, work, fsize, 0); }
 
 static char *log_text(void)
 {
@@ -213,9 +185,7 @@ int main(int argc, char **argv)
     }
     furbake_exe = argv[1];
     snprintf(work, sizeof work, "%s", argv[2]);
-    char cmd[2200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    if (system(cmd) != 0)
+    if (test_fresh_dir(work) != 0)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_overlay_never_replaces_another_meshes_file),

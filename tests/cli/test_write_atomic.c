@@ -255,9 +255,7 @@ int main(int argc, char **argv)
     }
     furbake_exe = argv[1];
     snprintf(work, sizeof work, "%s", argv[2]);
-    char cmd[2200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    if (system(cmd) != 0)
+    if (test_fresh_dir(work) != 0)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_signal_mid_write),

@@ -31,4 +31,13 @@ static inline uint8_t *test_slurp(const char *path, size_t *size)
     return d;
 }
 
+/* Empties dir, making it (and its parents) where missing; 0 on success. */
+static inline int test_fresh_dir(const char *dir)
+{
+    char cmd[4200];
+    if (snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", dir, dir) >= (int)sizeof cmd)
+        return -1;
+    return system(cmd) == 0 ? 0 : -1;
+}
+
 #endif

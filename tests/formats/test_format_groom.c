@@ -184,9 +184,7 @@ static void test_groom_layout_checks(void **state)
 int main(int argc, char **argv)
 {
     snprintf(work, sizeof work, "%s", argc > 1 ? argv[1] : "fur-groom-work");
-    char cmd[2200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    if (system(cmd) != 0)
+    if (test_fresh_dir(work) != 0)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_groom_round_trip), cmocka_unit_test(test_older_minor_loads),

@@ -1063,9 +1063,7 @@ static void test_not_a_fur(void **state)
 int main(int argc, char **argv)
 {
     snprintf(work, sizeof work, "%s", argc > 1 ? argv[1] : "fur-work");
-    char cmd[2200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    if (system(cmd) != 0)
+    if (test_fresh_dir(work) != 0)
         return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),       cmocka_unit_test(test_every_truncation),

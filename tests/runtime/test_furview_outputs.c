@@ -21,43 +21,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "spawn.h"
 #include "testutil.h"
 
 static char *furview, *furbake;
 static char work[1024];
 
-/* Runs prog with args in work (output to work/log.txt) under a file size limit
- * (0: none) and a 20 s alarm (a blocked open would end as 128 + SIGALRM). */
+/* Runs prog with args in work (output in work/log.txt) under a file size limit (0: none)
+ * and a 20 s alarm (a blocked open would end as 128 + SIGALRM). */
 static int run(const char *prog, long fsize, char *const args[])
 {
-    char *argv[40];
-    int n = 0;
-    argv[n++] = (char *)(uintptr_t)prog;
-    for (; args[n - 1] && n < 39; n++)
-        argv[n] = args[n - 1];
-    argv[n] = NULL;
-    pid_t pid = fork();
-    if (pid == 0) {
-        char log[1200];
-        snprintf(log, sizeof log, "%s/log.txt", work);
-        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        if (fd < 0 || chdir(work) != 0)
-            _exit(126);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        if (fsize > 0) {
-            struct rlimit rl = {(rlim_t)fsize, (rlim_t)fsize};
-            signal(SIGXFSZ, SIG_IGN);
-            if (setrlimit(RLIMIT_FSIZE, &rl) != 0)
-                _exit(125);
-        }
-        alarm(20);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int st;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return test_run_limited(prog, args, work, fsize, 20);
 }
 
 static const char *in_work(const char *name)
@@ -189,9 +163,7 @@ int main(int argc, char **argv)
     furview = argv[1];
     furbake = argv[2];
     snprintf(work, sizeof work, "%s", argv[3]);
-    char cmd[2200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
-    if (system(cmd) != 0)
+    if (test_fresh_dir(work) != 0)
         return 1;
     char *bake[] = {"bake", "builtin:sphere:16", "--hair-size", "64", "-o", "a.fur", "-q", NULL};
     if (run(furbake, 0, bake) != 0) {
