@@ -30,14 +30,7 @@
 
 static char work[1024];
 
-static const char *path_in(const char *name)
-{
-    static char buf[4][1200];
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", work, name);
-    return buf[k];
-}
+static const char *path_in(const char *name) { return test_path_in(work, name); }
 
 static bake_mesh *sphere(uint32_t segments)
 {

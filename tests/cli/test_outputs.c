@@ -39,14 +39,7 @@ static char *log_text(void)
     return (char *)test_slurp(p, NULL);
 }
 
-static const char *in_work(const char *name)
-{
-    static char buf[4][1200];
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", work, name);
-    return buf[k];
-}
+static const char *in_work(const char *name) { return test_path_in(work, name); }
 
 static void put(const char *name, const char *text)
 {

@@ -5,6 +5,7 @@
 
 #include "fur/fur.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -237,6 +238,21 @@ static inline fur_result fur_sample_add_groom(fur_writer *w, void *user)
     if (r == FUR_OK && g->leave_out != (int)FUR_CHUNK_GSHP)
         r = fur_writer_add(w, FUR_CHUNK_GSHP, 0, &g->shape, g->shape_size, NULL);
     return r;
+}
+
+/* Whether opening path is refused as FUR_ERR_LAYOUT with a message naming both name and
+ * what; why (n bytes) says what happened instead when it is not. */
+static inline int fur_sample_refused_as_layout(const char *path, const char *name, const char *what, char *why,
+                                               size_t n)
+{
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    fur_result r = fur_open_file(path, &a, &err);
+    fur_close(a);
+    int ok = r == FUR_ERR_LAYOUT && strstr(err.message, what) && strstr(err.message, name);
+    if (!ok)
+        snprintf(why, n, "%s: %s '%s', expected layout naming '%s'", name, fur_result_name(r), err.message, what);
+    return ok;
 }
 
 #endif

@@ -31,6 +31,17 @@ static inline uint8_t *test_slurp(const char *path, size_t *size)
     return d;
 }
 
+/* dir/name in one of four rotating buffers (four may be in use at once, e.g. as the
+ * arguments of one call). */
+static inline const char *test_path_in(const char *dir, const char *name)
+{
+    static char buf[4][4200];
+    static int k;
+    k = (k + 1) % 4;
+    snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
+    return buf[k];
+}
+
 /* Empties dir, making it (and its parents) where missing; 0 on success. */
 static inline int test_fresh_dir(const char *dir)
 {

@@ -136,12 +136,9 @@ static void test_groom_truncations_and_flips(void **state)
 static void expect_layout(fur_sample_groom *g, const char *name, const char *what)
 {
     assert_int_equal(write_groomed(g, name), FUR_OK);
-    fur_asset *a = NULL;
-    fur_error err = {0};
-    fur_result r = fur_open_file(path_in(name), &a, &err);
-    fur_close(a);
-    if (r != FUR_ERR_LAYOUT || !strstr(err.message, what) || !strstr(err.message, name))
-        fail_msg("%s: %s '%s', expected layout naming '%s'", name, fur_result_name(r), err.message, what);
+    char why[600];
+    if (!fur_sample_refused_as_layout(path_in(name), name, what, why, sizeof why))
+        fail_msg("%s", why);
 }
 
 static void test_groom_layout_checks(void **state)

@@ -209,12 +209,9 @@ static void expect_skin_layout(fur_sample_skin *k, const char *name, const char 
     fur_sample s;
     fur_sample_init(&s);
     assert_int_equal(fur_sample_write(&s, path_in(name), 0, fur_sample_add_skin, k), FUR_OK);
-    fur_asset *a = NULL;
-    fur_error err = {0};
-    fur_result r = fur_open_file(path_in(name), &a, &err);
-    fur_close(a);
-    if (r != FUR_ERR_LAYOUT || !strstr(err.message, what) || !strstr(err.message, name))
-        fail_msg("%s: %s '%s', expected layout naming '%s'", name, fur_result_name(r), err.message, what);
+    char why[600];
+    if (!fur_sample_refused_as_layout(path_in(name), name, what, why, sizeof why))
+        fail_msg("%s", why);
 }
 
 static void test_skin_layout_checks(void **state)

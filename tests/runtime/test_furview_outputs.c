@@ -34,14 +34,7 @@ static int run(const char *prog, long fsize, char *const args[])
     return test_run_limited(prog, args, work, fsize, 20);
 }
 
-static const char *in_work(const char *name)
-{
-    static char buf[4][1200];
-    static int k;
-    k = (k + 1) % 4;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", work, name);
-    return buf[k];
-}
+static const char *in_work(const char *name) { return test_path_in(work, name); }
 
 static int present(const char *name)
 {

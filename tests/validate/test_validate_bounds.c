@@ -21,6 +21,19 @@ static uint64_t pair_budget(uint64_t border_edges) { return 64 * border_edges + 
 /* uv.gutter of a mesh whose islands touch each other (stacked or side by
  * side): the smallest gutter is exactly 0; the search stops early and says so;
  * its count of close pairs is a lower bound within the budget. */
+static void expect_touching(const bake_report *r, uint32_t islands, uint64_t border_edges);
+
+/* Validates b's mesh (then frees it and b) and expects what expect_touching says. */
+static void validate_touching(mb *b, uint32_t islands, uint64_t border_edges)
+{
+    bake_mesh *m = mb_mesh(b, 1);
+    bake_report *r = validate_or_die(m, NULL);
+    expect_touching(r, islands, border_edges);
+    bake_report_free(r);
+    bake_mesh_free(m);
+    free(b);
+}
+
 static void expect_touching(const bake_report *r, uint32_t islands, uint64_t border_edges)
 {
     assert_int_equal(r->island_count, islands);
@@ -52,12 +65,7 @@ static void test_stacked_triangles(void **state)
         uint32_t v2 = mb_vertex(b, x, 1, 0, 0.1f, 0.9f);
         mb_tri(b, v0, v1, v2);
     }
-    bake_mesh *m = mb_mesh(b, 1);
-    bake_report *r = validate_or_die(m, NULL);
-    expect_touching(r, n, 3 * n);
-    bake_report_free(r);
-    bake_mesh_free(m);
-    free(b);
+    validate_touching(b, n, 3 * n);
 }
 
 /* 1,000 quads each mapped to all of [0,1]^2: 4,000 border edges on the four
@@ -69,12 +77,7 @@ static void test_stacked_quads(void **state)
     mb *b = mb_new();
     for (uint32_t i = 0; i < n; i++)
         mb_grid(b, 1, 1, 3.0f * (float)i, 0, 0, 1, 1, 0, 0, 1, 1);
-    bake_mesh *m = mb_mesh(b, 1);
-    bake_report *r = validate_or_die(m, NULL);
-    expect_touching(r, n, 4 * n);
-    bake_report_free(r);
-    bake_mesh_free(m);
-    free(b);
+    validate_touching(b, n, 4 * n);
 }
 
 /* 5,000 full-height slivers side by side across [0,1]: sliver i spans
@@ -92,12 +95,7 @@ static void test_side_by_side_slivers(void **state)
         uint32_t v2 = mb_vertex(b, x, 1, 0, u0, 1);
         mb_tri(b, v0, v1, v2);
     }
-    bake_mesh *m = mb_mesh(b, 1);
-    bake_report *r = validate_or_die(m, NULL);
-    expect_touching(r, n, 3 * n);
-    bake_report_free(r);
-    bake_mesh_free(m);
-    free(b);
+    validate_touching(b, n, 3 * n);
 }
 
 /* 1,500 nested squares about (0.5, 0.5), half sides 0.45 - k * 1e-5: no two
