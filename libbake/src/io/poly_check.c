@@ -577,6 +577,18 @@ bake_result poly_check_off(const char *name, uint8_t *data, size_t size, bake_er
     for (size_t i = 0; i < size; i++)
         if (data[i] == '\r' && (i + 1 >= size || data[i + 1] != '\n'))
             data[i] = '\n';
+    /* OpenMesh reads a file as binary OFF when its first line holds "BINARY" anywhere, a
+     * comment included: this check reads text only, so such a header is refused before the
+     * comments are blanked (a binary body's counts would go unchecked to OpenMesh). */
+    size_t header_end = 0;
+    while (header_end < size && data[header_end] != '\n')
+        header_end++;
+    int binary = 0;
+    for (size_t i = 0; i + 6 <= header_end && !binary; i++)
+        binary = memcmp(data + i, "BINARY", 6) == 0;
+    if (binary)
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: binary OFF (\"BINARY\" in the header line) is not supported",
+                              name);
     for (size_t i = 0; i < size; i++)
         if (data[i] == '#')
             while (i < size && data[i] != '\n' && data[i] != '\r')
