@@ -15,11 +15,9 @@
  *        vertices through buffer textures over the uploaded buffers; each fin shows the hairs of
  *        a band of the hair-height texture along its edge, projected onto it, and fades
  *        in only near the silhouette (edge normal against the view direction), so fins
- *        and shells never show the same hair twice. Fins facing the viewer are dropped:
- *        clusters of 8 fins by a CPU test per frame against bounds computed once at
- *        load (in the pass over FINS, EDGE, TIDX and VPOS that makes the fin records, because a software GL
- *        cannot afford the fin vertex shader for every fin), single fins in the vertex
- *        shader; they cost no fragments. The fins go before the shells: they fill the
+ *        and shells never show the same hair twice. Fins facing the viewer cost no
+ *        fragments and little vertex work: they are culled per frame on the CPU in
+ *        clusters of 8 (bounds made at load) and singly in the vertex shader. The fins go before the shells: they fill the
  *        gaps between the shells where those are seen edge-on, and the shells in front
  *        of a fin (which write no depth) cover it, as hair in front would;
  *     3. N shells, inner to outer, in one instanced draw: shell i is the mesh pushed
