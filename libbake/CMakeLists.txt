@@ -41,6 +41,10 @@ set_target_properties(bake_objects PROPERTIES
 target_compile_definitions(bake_objects PRIVATE FURBAKE_VERSION="${PROJECT_VERSION}"
   BAKE_IMAGE_MODULE="$<TARGET_FILE_NAME:bake_image>")
 add_dependencies(bake_objects bake_image)
+# tinygltf's implementation (with nlohmann/json's templates) is the costliest file of every
+# build, and most of that is full debug info for those templates: line tables are enough for
+# a stack trace through it (about a third less compile time per build, three builds in ./dev test).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/import/gltf_bridge.cpp PROPERTIES COMPILE_OPTIONS -g1)
 target_include_directories(bake_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/core>
