@@ -6,6 +6,7 @@
 #                  makes when a mesh's own UVs cannot carry fur
 #   src/bake/      the bake's stages (layout, normals, tangents, fins, hair, base colour)
 #                  and the driver that runs them into a .fur
+#   src/blocks/    the public building blocks (include/bake/blocks.h) the stages call
 # and the thin C++17 bridges to tinygltf, Draco, OpenMesh and OpenImageIO in import/.
 #
 # Everything is compiled once into an object library (bake_objects); the shared
@@ -48,6 +49,7 @@ target_include_directories(bake_objects
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/validate>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/bake>
          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/layout>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/blocks>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/import)
 target_include_directories(bake_objects SYSTEM PRIVATE /usr/include/cjson)
 # Debian's libdraco.so exports its own copy of tinygltf's symbols: link the

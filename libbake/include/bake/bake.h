@@ -38,6 +38,8 @@
  *   bake/hairmap.h     the hair-height texture
  *   bake/groom.h       the groom: hair direction per texel, strand shape
  *   bake/asset.h       the whole bake into a .fur asset
+ *   bake/blocks.h      the bake's algorithms on arrays you own (weld, adjacency and fins,
+ *                      tangents, fur UV layout, hair-height map, validation): no bake_mesh
  */
 #ifndef BAKE_BAKE_H
 #define BAKE_BAKE_H
@@ -51,4 +53,5 @@
 #include "bake/hairmap.h"
 #include "bake/groom.h"
 #include "bake/asset.h"
+#include "bake/blocks.h"
 #endif

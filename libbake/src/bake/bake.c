@@ -10,6 +10,7 @@
 #include "bake/image.h"
 #include "bake/tangents.h"
 #include "bake_internal.h"
+#include "blocks_internal.h"
 #include "layout.h"
 
 #include <cJSON.h>
@@ -225,7 +226,9 @@ typedef struct bake_run {
     bake_topology topo;       /* weld + adjacency: validation, normals and fins use it */
     bake_report *report;
     bake_fin_set fins;
-    bake_hair_map *hair;
+    bake_hair_map *hair;      /* &hair_map once the hair stage ran */
+    bake_hair_map hair_map;   /* its levels point into hair_texels */
+    uint8_t *hair_texels;
     bake_groom *groom;
     bake_texture base;
     /* progress: the current stage's share of the whole */
@@ -279,6 +282,15 @@ static bake_check first_error(const bake_report *report)
     return BAKE_CHECK_COUNT_;
 }
 
+/* The fur checks through the validation block (blocks/block_validate.c) on the mesh's
+ * arrays, with the weld and edges in run->topo (built by the first call, reused after). */
+static bake_result validate_run(bake_run *run)
+{
+    const bake_arrays a = bake_arrays_of(run->mesh, run->d.validate.uv_set);
+    return bake_arrays_validate_on(&a, run->d.validate.uv_set, run->mesh->uv_set_count, &run->d.validate,
+                                   &run->topo, &run->report, run->err);
+}
+
 static bake_result stage_validate(bake_run *run)
 {
     bake_mesh *mesh = run->mesh;
@@ -286,7 +298,7 @@ static bake_result stage_validate(bake_run *run)
     /* Validation welds and builds the edges on its second thread beside the UV
      * checks and hands them over; they are charged to weld and adjacency (and
      * overlap validate's own time). */
-    bake_result r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err);
+    bake_result r = validate_run(run);
     run->stats->seconds[BAKE_STAGE_WELD] = run->topo.weld_seconds;
     run->stats->seconds[BAKE_STAGE_ADJACENCY] = run->topo.edges_seconds;
     run->stats->welded_vertices = run->topo.weld.welded_count;
@@ -307,7 +319,7 @@ static bake_result stage_validate(bake_run *run)
         bake_report_free(run->report);
         run->report = NULL;
         d->validate.uv_set = run->fur_uv;
-        r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err); /* same topology */
+        r = validate_run(run); /* same topology */
     }
     if (r != BAKE_OK)
         return r;
@@ -363,13 +375,33 @@ static bake_result stage_layout(bake_run *run)
     ld.texture_size = ts;
     ld.gutter_texels = d->gutter_texels;
     ld.skip = run->topo.skip;
+    /* The layout block (blocks/block_layout.c) into the layout's arrays. */
+    const uint32_t T = mesh->triangle_count;
     bake_layout layout;
     memset(&layout, 0, sizeof layout);
-    bake_result r = bake_layout_build(mesh, &run->topo.weld, &run->topo.edges, &ld, &layout, run->err);
+    layout.corner_uv = bake_alloc_large(bake_arrays_fur_layout_bound(T ? T : 1), sizeof *layout.corner_uv);
+    layout.triangle_chart = bake_alloc_large(T ? T : 1, sizeof *layout.triangle_chart);
+    if (!layout.corner_uv || !layout.triangle_chart) {
+        bake_layout_free(&layout);
+        return bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: layout: out of memory", mesh->source);
+    }
+    const bake_arrays arrays = bake_arrays_of(mesh, run->fur_uv);
+    const bake_edges *e = &run->topo.edges;
+    const bake_adjacency adj = {e->edge_count, e->verts, e->first, e->he, e->he_edge};
+    const bake_fur_layout_desc fd = {ld.texture_size, ld.gutter_texels};
+    bake_fur_layout_info info;
+    bake_result r = bake_arrays_fur_layout(&arrays, run->topo.weld.remap, run->topo.weld.welded_count, &adj,
+                                           ld.skip, &fd, layout.corner_uv, layout.triangle_chart, &info, run->err);
     if (r != BAKE_OK) {
         bake_layout_free(&layout);
         return r;
     }
+    layout.triangle_count = T;
+    layout.chart_count = info.chart_count;
+    layout.charts_from_uv = info.charts_from_uv;
+    layout.charts_grown = info.charts_grown;
+    layout.efficiency = info.efficiency;
+    layout.scale = info.scale;
     uint32_t fur_set = 0, split_count = 0, *split_src = NULL;
     r = bake_layout_apply(mesh, &layout, &fur_set, &split_src, &split_count, run->err);
     stats->charts = layout.chart_count;
@@ -396,7 +428,7 @@ static bake_result stage_layout(bake_run *run)
     d->validate.uv_set = fur_set;
     bake_report_free(run->report);
     run->report = NULL;
-    r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err); /* same topology */
+    r = validate_run(run); /* same topology */
     if (r != BAKE_OK)
         return r;
     if (run->report->failed && !d->force)
@@ -468,9 +500,40 @@ static bake_result stage_fins(bake_run *run)
 
 static bake_result stage_hair(bake_run *run)
 {
-    bake_result r = bake_hair_generate(run->mesh, &run->d.hair, &run->hair, run->err);
+    /* The hair block (blocks/block_hair.c): its plan for the size, then the texture with its
+     * mips into one buffer, which run->hair's levels point into. */
+    const bake_mesh *mesh = run->mesh;
+    const bake_hair_desc *hd = &run->d.hair;
+    const bake_arrays arrays = bake_arrays_of(mesh, hd->uv_set);
+    const float *map_uv = hd->has_map_uv_set && hd->map_uv_set < mesh->uv_set_count &&
+                                  hd->map_uv_set < BAKE_MAX_UV_SETS
+                              ? mesh->uv[hd->map_uv_set] : NULL;
+    bake_hair_plan plan;
+    bake_result r = bake_arrays_hair_plan(&arrays, map_uv, 0, hd, &plan, run->err);
     if (r != BAKE_OK)
         return r;
+    bake_hair_desc sized = *hd;
+    sized.size = plan.size;
+    const size_t bytes = bake_arrays_hair_map_bound(plan.size);
+    run->hair_texels = bake_alloc_large(bytes, 1);
+    if (!run->hair_texels)
+        return bake_error_set(run->err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", plan.size, plan.size);
+    bake_hair_info info;
+    r = bake_arrays_hair_map(&arrays, map_uv, 0, &sized, run->hair_texels, bytes, &info, run->err);
+    if (r != BAKE_OK)
+        return r;
+    bake_hair_map *h = &run->hair_map;
+    memset(h, 0, sizeof *h);
+    h->size = info.size;
+    h->levels = info.levels;
+    size_t at = 0;
+    for (uint32_t l = 0, s = info.size; l < info.levels; at += 2 * (size_t)s * s, l++, s /= 2)
+        h->level[l] = run->hair_texels + at;
+    h->hair_count = info.hair_count;
+    h->hair_length = info.length;
+    h->hair_radius = info.radius;
+    h->density = info.density;
+    run->hair = h;
     run->stats->hair_size = run->hair->size;
     run->stats->hairs = run->hair->hair_count;
     /* The groom after the tangents, in the asset's final layout, at the hair's level-0 size;
@@ -806,7 +869,7 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_p
     bake_fin_set_free(&run.fins);
     bake_topology_free(&run.topo);
     bake_texture_free(&run.base);
-    bake_hair_map_free(run.hair);
+    bake_free(run.hair_texels);
     bake_groom_free(run.groom);
     if (report_out)
         *report_out = run.report;

@@ -9,8 +9,15 @@
  * asked, since no single pair of faces decides their silhouette.
  */
 #include "bake_internal.h"
+#include "blocks_internal.h"
 
 #include <string.h>
+
+/* The asset's records are the block's (bake/blocks.h), byte for byte. */
+_Static_assert(sizeof(fur_edge) == sizeof(bake_edge_record) && sizeof(fur_fin) == sizeof(bake_fin),
+               "EDGE and FINS records as the blocks write them");
+_Static_assert(FUR_NO_FACE == BAKE_ARRAYS_NO_FACE && (unsigned)FUR_FIN_BOUNDARY == (unsigned)BAKE_ARRAYS_FIN_BOUNDARY &&
+               (unsigned)FUR_FIN_NONMANIFOLD == (unsigned)BAKE_ARRAYS_FIN_NONMANIFOLD, "the same face and flag values");
 
 bake_result bake_fins_build(const bake_mesh *m, const bake_weld *weld, const bake_edges *edges,
                             int keep_nonmanifold, bake_fin_set *out, bake_error *err)
@@ -19,37 +26,24 @@ bake_result bake_fins_build(const bake_mesh *m, const bake_weld *weld, const bak
     const uint32_t E = edges->edge_count;
     out->edge_count = E;
     out->edges = bake_alloc_large(E, sizeof *out->edges);
-    out->fins = bake_alloc_large(E, sizeof *out->fins);
+    out->fins = bake_alloc_large(bake_arrays_fins_bound(E), sizeof *out->fins);
     if (!out->edges || !out->fins) {
         bake_fin_set_free(out);
         return bake_error_set(err, BAKE_ERR_NOMEM, "%s: fins: out of memory (%u edges)", m->source, E);
     }
-    uint32_t F = 0;
-    for (uint32_t e = 0; e < E; e++) {
-        const uint32_t nf = bake_edge_faces(edges, e);
-        out->boundary_edges += nf == 1;
-        out->nonmanifold_edges += nf > 2;
-        const uint32_t h0 = edges->he[edges->first[e]];
-        const uint32_t t0 = h0 / 3, t1 = nf >= 2 ? edges->he[edges->first[e] + 1] / 3 : FUR_NO_FACE;
-        const uint32_t v0 = edges->verts[2 * e];
-        out->edges[e] = (fur_edge){v0, edges->verts[2 * e + 1], t0, t1};
-        if (nf > 2 && !keep_nonmanifold)
-            continue;
-        fur_fin *f = &out->fins[F++];
-        /* The edge's vertices as face t0 has them, v0's end first. */
-        uint32_t a = m->indices[h0], b = m->indices[3 * t0 + (h0 % 3 + 1) % 3];
-        if (weld->remap[a] != v0) {
-            uint32_t s = a;
-            a = b;
-            b = s;
-        }
-        f->edge = e;
-        f->va = a;
-        f->vb = b;
-        f->flags = nf == 1 ? FUR_FIN_BOUNDARY : nf > 2 ? FUR_FIN_NONMANIFOLD : 0;
-        /* Its face normals, length and UVs are the reader's to derive (FORMAT.md "FINS entries"). */
+    /* the public block (blocks/block_topology.c) over the mesh's arrays */
+    const bake_arrays a = bake_arrays_of(m, 0);
+    const bake_adjacency adj = {E, edges->verts, edges->first, edges->he, edges->he_edge};
+    bake_fin_counts n;
+    bake_result r = bake_arrays_fins(&a, weld->remap, &adj, keep_nonmanifold, (bake_edge_record *)out->edges,
+                                     (bake_fin *)out->fins, &n, err);
+    if (r != BAKE_OK) {
+        bake_fin_set_free(out);
+        return r;
     }
-    out->fin_count = F;
+    out->fin_count = n.fins;
+    out->boundary_edges = n.boundary_edges;
+    out->nonmanifold_edges = n.nonmanifold_edges;
     return BAKE_OK;
 }
 

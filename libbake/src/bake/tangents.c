@@ -1,39 +1,18 @@
-/* tangents.c — bake_mesh_generate_tangents(): MikkTSpace frames per vertex.
+/* tangents.c — bake_mesh_generate_tangents(): MikkTSpace frames per vertex, on a bake_mesh.
  *
- * The frames come per triangle corner (tangents_mikk.c). A GPU wants one per
- * vertex, so a vertex whose corners got different frames (the two sides of a
- * mirror seam have opposite w; fans separated by a degenerate triangle can
- * differ too) is split: the corners with the first frame met (in index order)
- * keep the vertex, each further frame gets an appended copy of it with all its
- * attributes, and those corners' indices are rewritten. This is what exporters
- * do when they weld by (position, normal, UV, tangent).
+ * The frames and the vertex splits at seams are the tangent block's
+ * (blocks/block_tangents.c, bake/blocks.h); here they are put onto the mesh: split
+ * vertices appended with all their attributes, the indices rewritten.
  */
 #include "bake/tangents.h"
 
 #include "bake_internal.h"
+#include "blocks_internal.h"
 #include "split.h"
-#include "tangents_internal.h"
 
 #include <math.h>
 #include <string.h>
 
-
-/* Frames closer than this per component count as one (float noise only:
- * corners of one group share their frame exactly). */
-#define SAME_FRAME_EPS 1e-5f
-
-static int same_frame(const float *a, const float *b)
-{
-    return a[3] == b[3] && fabsf(a[0] - b[0]) <= SAME_FRAME_EPS &&
-           fabsf(a[1] - b[1]) <= SAME_FRAME_EPS && fabsf(a[2] - b[2]) <= SAME_FRAME_EPS;
-}
-
-/* bake_split_corners' comparison: two frame ids hold the same frame. */
-static int same_frame_id(const void *ctx, uint32_t a, uint32_t b)
-{
-    const float *frames = ctx;
-    return same_frame(&frames[4 * (size_t)a], &frames[4 * (size_t)b]);
-}
 
 bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err)
 {
@@ -73,70 +52,47 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
             return r;
     }
 
+    /* The tangent block (blocks/block_tangents.c) into arrays at its bound, then onto the
+     * mesh: everything is allocated before the mesh changes, so a failure leaves it as it was. */
+    const size_t bound = bake_arrays_tangents_bound(V, T);
     uint32_t *corner = bake_alloc_large(corners, sizeof *corner);
-    float *frames = NULL;
-    uint32_t frame_count = 0;
-    bake_split split = {0};
-    float *tangents = NULL;
+    float *tangents = bake_alloc_large(bound, 4 * sizeof *tangents);
+    uint32_t *src_of = bake_alloc_large(bound - V, sizeof *src_of);
+    uint32_t NV = 0;
     bake_result r = BAKE_ERR_NOMEM;
-    if (!corner)
-        goto fail;
-    r = bake_mikk_corner_frames(V, mesh->positions, mesh->normals, mesh->uv[uv_set], T,
-                                mesh->indices, corner, &frames, &frame_count);
-    if (r != BAKE_OK)
-        goto fail;
-
-    /* Frames to vertices (split.h); corner[c] becomes c's (possibly new) vertex. */
-    r = bake_split_corners(mesh->indices, corners, V, corner, same_frame_id, frames, &split);
-    if (r != BAKE_OK)
-        goto fail;
-    r = BAKE_ERR_NOMEM;
-
-    /* Allocate everything before changing the mesh, so a failure leaves it as it was. */
-    const uint32_t NV = split.vertex_count;
-    uint32_t *src_of = NULL;
-    tangents = bake_alloc_large(NV, 4 * sizeof *tangents);
-    if (!tangents)
-        goto fail;
-    if (split_src && NV > V) {
-        src_of = bake_malloc(bake_mul_size(NV - V, sizeof *src_of));
-        if (!src_of)
-            goto fail;
-        memcpy(src_of, split.src, (NV - V) * sizeof *src_of);
-    }
-    if (bake_mesh_append_copies(mesh, split.src, NV - V) != BAKE_OK) {
-        bake_free(src_of);
+    if (!corner || !tangents || !src_of) {
+        bake_error_set(err, r, "%s: tangents: out of memory (%u vertices, %u triangles)", src, V, T);
         goto fail;
     }
-    for (uint32_t k = 0; k < NV; k++) {
-        float *d = &tangents[4 * (size_t)k];
-        if (split.vertex_key[k] == BAKE_SPLIT_KEEP) {
-            /* referenced by no triangle: no tangent (zero, which compare skips) */
-            d[0] = d[1] = d[2] = 0;
-            d[3] = 1;
-        } else {
-            memcpy(d, &frames[4 * (size_t)split.vertex_key[k]], 4 * sizeof *d);
-        }
+    const bake_arrays a = bake_arrays_of(mesh, uv_set);
+    r = bake_arrays_tangents(&a, tangents, corner, src_of, &NV, err);
+    if (r != BAKE_OK)
+        goto fail;
+    float *shrunk = bake_realloc(tangents, bake_mul_size(NV, 4 * sizeof *tangents));
+    if (shrunk)
+        tangents = shrunk;
+    if (bake_mesh_append_copies(mesh, src_of, NV - V) != BAKE_OK) {
+        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: tangents: out of memory (%u vertices, %u triangles)", src,
+                           V, T);
+        goto fail;
     }
     memcpy(mesh->indices, corner, corners * sizeof *corner);
     bake_free(mesh->tangents);
     mesh->tangents = tangents;
-    if (split_src)
-        *split_src = src_of;
+    if (split_src && NV > V) {
+        uint32_t *s = bake_realloc(src_of, bake_mul_size(NV - V, sizeof *s));
+        *split_src = s ? s : src_of;
+    } else {
+        bake_free(src_of);
+    }
     bake_free(corner);
-    bake_free(frames);
-    bake_split_free(&split);
     return BAKE_OK;
 
 fail:
     bake_free(corner);
-    bake_free(frames);
-    bake_split_free(&split);
     bake_free(tangents);
-    if (r == BAKE_ERR_DATA)
-        return bake_error_set(err, r, "%s: tangents: splitting seams needs more than %u vertices", src,
-                              BAKE_MAX_VERTICES);
-    return bake_error_set(err, r, "%s: tangents: out of memory (%u vertices, %u triangles)", src, V, T);
+    bake_free(src_of);
+    return r;
 }
 
 uint32_t bake_tangents_compare(const float *a, const float *b, uint32_t vertex_count, double *mean,

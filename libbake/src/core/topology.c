@@ -1,6 +1,7 @@
 /* topology.c — edges of a welded mesh (counting sort), vertex fans and
  * connected components (union-find). */
 #include "topology.h"
+#include "bake/blocks.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -76,28 +77,20 @@ static uint32_t he_hi(const uint32_t *indices, const bake_weld *w, uint32_t h)
 
 #define SHORT_BUCKET 64
 
-bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_weld *w,
-                             const uint8_t *skip, bake_edges *out)
+bake_result bake_edges_fill(const uint32_t *indices, uint32_t T, const bake_weld *w, const uint8_t *skip,
+                            uint32_t *verts, uint32_t *first, uint32_t *he, uint32_t *he_edge,
+                            uint32_t *edge_count)
 {
-    if (!out || !w || (T && !indices))
-        return BAKE_ERR_ARGUMENT;
-    memset(out, 0, sizeof *out);
-    out->triangle_count = T;
     const uint32_t W = w->welded_count;
     uint32_t *start = bake_calloc((size_t)W + 1, sizeof *start);
-    out->he_edge = bake_malloc(bake_mul_size(T, 3 * sizeof *out->he_edge));
-    if (!start || !out->he_edge) {
-        bake_free(start);
-        bake_edges_free(out);
+    if (!start)
         return BAKE_ERR_NOMEM;
-    }
     /* count half-edges per lower welded id */
     size_t H = 0;
     uint32_t c[3];
     for (uint32_t t = 0; t < T; t++) {
         if (!tri_corners(indices, w, skip, t, c)) {
-            out->he_edge[3 * (size_t)t] = out->he_edge[3 * (size_t)t + 1] =
-                out->he_edge[3 * (size_t)t + 2] = BAKE_NO_EDGE;
+            he_edge[3 * (size_t)t] = he_edge[3 * (size_t)t + 1] = he_edge[3 * (size_t)t + 2] = BAKE_NO_EDGE;
             continue;
         }
         for (int k = 0; k < 3; k++) {
@@ -112,13 +105,6 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_wel
         start[v] = sum;
         sum += n;
     }
-    uint32_t *he = bake_malloc(bake_mul_size(H ? H : 1, sizeof *he));
-    if (!he) {
-        bake_free(start);
-        bake_edges_free(out);
-        return BAKE_ERR_NOMEM;
-    }
-    out->he = he;
     /* scatter in half-edge order: each bucket comes out sorted by half-edge */
     for (uint32_t t = 0; t < T; t++) {
         if (!tri_corners(indices, w, skip, t, c))
@@ -132,14 +118,11 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_wel
      * Each bucket is sorted by the higher id (stable), then its edges are
      * written. Short buckets (all of them in a typical mesh) sort in a local
      * array, long ones (fans around one vertex) with qsort. There are at most
-     * H edges: verts and first get that much address space, of which only the
-     * part written is ever touched, and are shrunk at the end. */
-    out->verts = bake_malloc(bake_mul_size(H ? H : 1, 2 * sizeof *out->verts));
-    out->first = bake_malloc(bake_mul_size(H + 1, sizeof *out->first));
+     * H edges (the caller's verts and first have room for 3T). */
     uint32_t *big = NULL;
     size_t big_cap = 0;
     uint32_t e = 0;
-    int oom = !out->verts || !out->first;
+    int oom = 0;
     for (uint32_t v = 0, b0 = 0; v < W && !oom; b0 = start[v], v++) {
         uint32_t n = start[v] - b0, *L = he + b0;
         uint32_t local[2 * SHORT_BUCKET], *P = local;
@@ -175,21 +158,50 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_wel
         }
         for (uint32_t i = 0; i < n; i++) {
             if (i == 0 || P[2 * i] != P[2 * (i - 1)]) {
-                out->verts[2 * (size_t)e] = v;
-                out->verts[2 * (size_t)e + 1] = P[2 * i];
-                out->first[e++] = b0 + i;
+                verts[2 * (size_t)e] = v;
+                verts[2 * (size_t)e + 1] = P[2 * i];
+                first[e++] = b0 + i;
             }
             L[i] = P[2 * i + 1];
-            out->he_edge[L[i]] = e - 1;
+            he_edge[L[i]] = e - 1;
         }
     }
     bake_free(big);
     bake_free(start);
-    if (oom) {
+    if (oom)
+        return BAKE_ERR_NOMEM;
+    first[e] = (uint32_t)H;
+    *edge_count = e;
+    return BAKE_OK;
+}
+
+bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_weld *w,
+                             const uint8_t *skip, bake_edges *out)
+{
+    if (!out || !w || (T && !indices) || T > UINT32_MAX / 3)
+        return BAKE_ERR_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    out->triangle_count = T;
+    /* At most 3T edges and half-edges: the arrays get that much address space, of
+     * which only the part written is ever touched, and are shrunk at the end. */
+    const size_t H = 3 * (size_t)T;
+    out->verts = bake_malloc(bake_mul_size(H ? H : 1, 2 * sizeof *out->verts));
+    out->first = bake_malloc(bake_mul_size(H + 1, sizeof *out->first));
+    out->he = bake_malloc(bake_mul_size(H ? H : 1, sizeof *out->he));
+    out->he_edge = bake_malloc(bake_mul_size(H ? H : 1, sizeof *out->he_edge));
+    if (!out->verts || !out->first || !out->he || !out->he_edge) {
         bake_edges_free(out);
         return BAKE_ERR_NOMEM;
     }
-    out->first[e] = (uint32_t)H;
+    /* through the public block (blocks/block_topology.c), so the bake's edges are its edges */
+    const bake_arrays a = {.vertex_count = w->vertex_count, .triangle_count = T, .indices = indices};
+    bake_adjacency adj = {0, out->verts, out->first, out->he, out->he_edge};
+    bake_result r = bake_arrays_adjacency(&a, w->remap, w->welded_count, skip, &adj, NULL);
+    if (r != BAKE_OK) {
+        bake_edges_free(out);
+        return r;
+    }
+    const uint32_t e = adj.edge_count;
     out->edge_count = e;
     uint32_t *q = bake_realloc(out->verts, bake_mul_size(e ? e : 1, 2 * sizeof *q));
     if (q)
@@ -197,6 +209,10 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_wel
     q = bake_realloc(out->first, bake_mul_size((size_t)e + 1, sizeof *q));
     if (q)
         out->first = q;
+    const size_t used = out->first[e];
+    q = bake_realloc(out->he, bake_mul_size(used ? used : 1, sizeof *q));
+    if (q)
+        out->he = q;
     return BAKE_OK;
 }
 

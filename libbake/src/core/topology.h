@@ -36,6 +36,13 @@ typedef struct bake_weld {
 bake_result bake_weld_positions(const float *positions, uint32_t vertex_count, double epsilon,
                                 bake_weld *out);
 
+/* The weld engine behind bake_weld_positions and the public bake_arrays_weld (bake/blocks.h):
+ * the same rule into the caller's arrays, remap (vertex_count), first (vertex_count
+ * entries at most; may be NULL) and *welded_count. epsilon NaN or +-infinite:
+ * BAKE_ERR_ARGUMENT. */
+bake_result bake_weld_positions_into(const float *positions, uint32_t vertex_count, double epsilon,
+                                     uint32_t *remap, uint32_t *first, uint32_t *welded_count);
+
 /* One attribute array of a weld key: width floats per vertex. */
 typedef struct bake_weld_attr {
     const float *data;
@@ -85,6 +92,13 @@ static inline uint32_t bake_edge_faces(const bake_edges *e, uint32_t edge)
 bake_result bake_edges_build(const uint32_t *indices, uint32_t triangle_count,
                              const bake_weld *weld, const uint8_t *skip, bake_edges *out);
 void bake_edges_free(bake_edges *edges);
+
+/* The engine behind bake_edges_build and the public bake_arrays_adjacency (bake/blocks.h):
+ * the same edges into the caller's arrays (verts 6T, first 3T + 1, he and he_edge 3T);
+ * indices must be in range for triangles not skipped, remap < weld->welded_count. */
+bake_result bake_edges_fill(const uint32_t *indices, uint32_t triangle_count, const bake_weld *weld,
+                            const uint8_t *skip, uint32_t *verts, uint32_t *first, uint32_t *he,
+                            uint32_t *he_edge, uint32_t *edge_count);
 
 /* The weld and edges of one mesh, built once and shared by every stage that needs
  * them (validation's topology checks, normals, fins). Validation builds it

@@ -10,6 +10,7 @@
  * the vertices whose hash has its top bit (equal keys have equal hashes) into
  * its own half of the table: still in index order, so the result is the same. */
 #include "topology.h"
+#include "bake/blocks.h"
 
 #include <math.h>
 #include <string.h>
@@ -202,6 +203,24 @@ bake_result bake_weld_keys(uint32_t vertex_count, const bake_weld_attr *attrs, u
     return BAKE_OK;
 }
 
+/* rep[] into dense ids in the order of each id's first vertex (rep[v] <= v, so its id
+ * is known when v is reached), in place; first[] (may be NULL) gets each id's first vertex. */
+static uint32_t dense_ids(uint32_t n, uint32_t *remap, uint32_t *first)
+{
+    uint32_t count = 0;
+    for (uint32_t v = 0; v < n; v++) {
+        uint32_t rep = remap[v];
+        if (rep == v) {
+            if (first)
+                first[count] = v;
+            remap[v] = count++;
+        } else {
+            remap[v] = remap[rep];
+        }
+    }
+    return count;
+}
+
 bake_result bake_weld_exact(uint32_t n, const float *a, unsigned ad, const float *b, unsigned bd,
                             bake_weld *out)
 {
@@ -210,24 +229,12 @@ bake_result bake_weld_exact(uint32_t n, const float *a, unsigned ad, const float
     if (weld_alloc(out, n) != BAKE_OK)
         return BAKE_ERR_NOMEM;
     const bake_weld_attr attrs[2] = {{a, ad}, {b, bd}};
-    /* rep into remap, then dense ids in the order of each id's first vertex
-     * (rep[v] <= v, so its id is known when v is reached) */
     bake_result r = bake_weld_keys(n, attrs, bd ? 2 : 1, 1, out->remap);
     if (r != BAKE_OK) {
         bake_weld_free(out);
         return r;
     }
-    uint32_t count = 0;
-    for (uint32_t v = 0; v < n; v++) {
-        uint32_t rep = out->remap[v];
-        if (rep == v) {
-            out->first[count] = v;
-            out->remap[v] = count++;
-        } else {
-            out->remap[v] = out->remap[rep];
-        }
-    }
-    out->welded_count = count;
+    out->welded_count = dense_ids(n, out->remap, out->first);
     weld_shrink(out);
     return BAKE_OK;
 }
@@ -278,31 +285,38 @@ static weld_cell *cell_find(weld_cell *cells, size_t mask, int64_t x, int64_t y,
     }
 }
 
-bake_result bake_weld_positions(const float *p, uint32_t n, double epsilon, bake_weld *out)
+bake_result bake_weld_positions_into(const float *p, uint32_t n, double epsilon, uint32_t *remap,
+                                     uint32_t *first, uint32_t *welded_count)
 {
-    if (!(epsilon > 0))
-        return bake_weld_exact(n, p, 3, NULL, 0, out);
-    if (!out || !p || !isfinite(epsilon))
+    if (!p || !remap || !welded_count || !isfinite(epsilon))
         return BAKE_ERR_ARGUMENT;
-    if (weld_alloc(out, n) != BAKE_OK)
-        return BAKE_ERR_NOMEM;
+    *welded_count = 0;
+    if (!(epsilon > 0)) {
+        const bake_weld_attr attr = {p, 3};
+        bake_result r = bake_weld_keys(n, &attr, 1, 1, remap);
+        if (r == BAKE_OK)
+            *welded_count = dense_ids(n, remap, first);
+        return r;
+    }
     size_t cap = table_capacity(n);
     weld_cell *cells = bake_calloc(cap, sizeof *cells);
-    uint32_t *next = bake_malloc(bake_mul_size(n, sizeof *next)); /* per welded id */
-    if (!cells || !next) {
+    uint32_t *next = bake_malloc(bake_mul_size(n, sizeof *next));   /* per welded id */
+    uint32_t *own_first = first ? NULL : bake_malloc(bake_mul_size(n, sizeof *own_first));
+    if (!cells || !next || (!first && !own_first)) {
         bake_free(cells);
         bake_free(next);
-        bake_weld_free(out);
+        bake_free(own_first);
         return BAKE_ERR_NOMEM;
     }
+    uint32_t *fst = first ? first : own_first; /* the candidates' first vertices */
     const size_t mask = cap - 1;
     const double inv = 1.0 / epsilon, eps2 = epsilon * epsilon;
     uint32_t count = 0;
     for (uint32_t v = 0; v < n; v++) {
         const float *q = &p[3 * (size_t)v];
         if (!isfinite(q[0]) || !isfinite(q[1]) || !isfinite(q[2])) {
-            out->first[count] = v;
-            out->remap[v] = count++;
+            fst[count] = v;
+            remap[v] = count++;
             continue;
         }
         int64_t cx = cell_coord(q[0], inv), cy = cell_coord(q[1], inv), cz = cell_coord(q[2], inv);
@@ -314,7 +328,7 @@ bake_result bake_weld_positions(const float *p, uint32_t n, double epsilon, bake
                     for (uint32_t id = c ? c->head : 0; id != 0; id = next[id - 1]) {
                         if (id - 1 >= best)
                             continue;
-                        const float *r = &p[3 * (size_t)out->first[id - 1]];
+                        const float *r = &p[3 * (size_t)fst[id - 1]];
                         double ex = (double)q[0] - r[0], ey = (double)q[1] - r[1],
                                ez = (double)q[2] - r[2];
                         if (ex * ex + ey * ey + ez * ez <= eps2)
@@ -322,18 +336,37 @@ bake_result bake_weld_positions(const float *p, uint32_t n, double epsilon, bake
                     }
                 }
         if (best != UINT32_MAX) {
-            out->remap[v] = best;
+            remap[v] = best;
             continue;
         }
         weld_cell *c = cell_find(cells, mask, cx, cy, cz, 1);
-        out->first[count] = v;
+        fst[count] = v;
         next[count] = c->head;
         c->head = count + 1;
-        out->remap[v] = count++;
+        remap[v] = count++;
     }
     bake_free(cells);
     bake_free(next);
-    out->welded_count = count;
+    bake_free(own_first);
+    *welded_count = count;
+    return BAKE_OK;
+}
+
+bake_result bake_weld_positions(const float *p, uint32_t n, double epsilon, bake_weld *out)
+{
+    if (!(epsilon > 0))
+        epsilon = 0; /* exact, NaN included */
+    if (!out || !p || !isfinite(epsilon))
+        return BAKE_ERR_ARGUMENT;
+    if (weld_alloc(out, n) != BAKE_OK)
+        return BAKE_ERR_NOMEM;
+    /* through the public block (blocks/block_topology.c), so the bake welds as it does */
+    const bake_arrays a = {.vertex_count = n, .positions = p};
+    bake_result r = bake_arrays_weld(&a, epsilon, out->remap, out->first, &out->welded_count, NULL);
+    if (r != BAKE_OK) {
+        bake_weld_free(out);
+        return r;
+    }
     weld_shrink(out);
     return BAKE_OK;
 }

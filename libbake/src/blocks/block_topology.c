@@ -1,0 +1,132 @@
+/* block_topology.c — the weld, edge adjacency and fin blocks of bake/blocks.h: the
+ * caller's arrays checked and packed, then the engines the bake runs (core/weld.c,
+ * core/topology.c); bake_weld_positions, bake_edges_build and bake_fins_build (the
+ * bake's) are built on these, so both give the same bytes. */
+#include "blocks_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+size_t bake_arrays_weld_bound(uint32_t vertex_count)
+{
+    return vertex_count;
+}
+
+bake_result bake_arrays_weld(const bake_arrays *a, double epsilon, uint32_t *remap, uint32_t *first,
+                             uint32_t *welded_count, bake_error *err)
+{
+    if (welded_count)
+        *welded_count = 0;
+    if (!a || !remap || !welded_count || (a->vertex_count && !a->positions))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: weld: positions, remap and welded_count are required",
+                              bake_arrays_name(a));
+    if (!isfinite(epsilon))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: weld: epsilon %g: must be finite",
+                              bake_arrays_name(a), epsilon);
+    if (a->vertex_count > BAKE_MAX_VERTICES)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: weld: %u vertices: at most %u", bake_arrays_name(a),
+                              a->vertex_count, BAKE_MAX_VERTICES);
+    const float *p;
+    float *scratch;
+    bake_result r = bake_arrays_packed(a, "positions", a->positions, a->position_stride, 3, &p, &scratch, err);
+    if (r == BAKE_OK && a->vertex_count) {
+        r = bake_weld_positions_into(p, a->vertex_count, epsilon > 0 ? epsilon : 0, remap, first, welded_count);
+        if (r != BAKE_OK)
+            bake_error_set(err, r, "%s: weld: %s", bake_arrays_name(a),
+                           r == BAKE_ERR_NOMEM ? "out of memory" : bake_result_name(r));
+    }
+    bake_free(scratch);
+    return r;
+}
+
+size_t bake_arrays_adjacency_bound(uint32_t triangle_count)
+{
+    return 3 * (size_t)triangle_count;
+}
+
+bake_result bake_arrays_adjacency(const bake_arrays *a, const uint32_t *remap, uint32_t welded_count,
+                                  const uint8_t *skip, bake_adjacency *adj, bake_error *err)
+{
+    if (adj)
+        adj->edge_count = 0;
+    const char *name = bake_arrays_name(a);
+    if (!a || !adj || (a->triangle_count && (!a->indices || !remap || !adj->edge_verts || !adj->edge_first ||
+                                             !adj->edge_corners || !adj->corner_edge)) ||
+        (!a->triangle_count && !adj->edge_first))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: adjacency: indices, remap and the four edge arrays "
+                              "are required", name);
+    const uint32_t T = a->triangle_count, V = a->vertex_count;
+    if (T > UINT32_MAX / 3)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: adjacency: %u triangles: too many", name, T);
+    for (size_t c = 0; c < 3 * (size_t)T; c++) {
+        if (skip && skip[c / 3])
+            continue;
+        const uint32_t v = a->indices[c];
+        if (v >= V)
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: adjacency: triangle %zu: vertex index %u out of range (%u vertices)", name,
+                                  c / 3, v, V);
+        if (remap[v] >= welded_count)
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: adjacency: vertex %u: welded id %u out of range (%u welded vertices)", name,
+                                  v, remap[v], welded_count);
+    }
+    const bake_weld w = {V, welded_count, bake_view_ptr(remap), NULL};
+    bake_result r = bake_edges_fill(a->indices, T, &w, skip, adj->edge_verts, adj->edge_first, adj->edge_corners,
+                                    adj->corner_edge, &adj->edge_count);
+    if (r != BAKE_OK)
+        return bake_error_set(err, r, "%s: adjacency: out of memory (%u welded vertices)", name, welded_count);
+    return BAKE_OK;
+}
+
+size_t bake_arrays_fins_bound(uint32_t edge_count)
+{
+    return edge_count;
+}
+
+bake_result bake_arrays_fins(const bake_arrays *a, const uint32_t *remap, const bake_adjacency *adj,
+                             int keep_nonmanifold, bake_edge_record *edges, bake_fin *fins,
+                             bake_fin_counts *counts, bake_error *err)
+{
+    const char *name = bake_arrays_name(a);
+    if (counts)
+        memset(counts, 0, sizeof *counts);
+    if (!a || !adj || !counts)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: fins: arrays, adjacency and counts are required", name);
+    const uint32_t E = adj->edge_count;
+    if (E && (!a->indices || !remap || !adj->edge_verts || !adj->edge_first || !adj->edge_corners || !edges ||
+              !fins))
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: fins: indices, remap, the edges and both outputs "
+                              "are required", name);
+    const size_t corners = 3 * (size_t)a->triangle_count;
+    uint32_t F = 0;
+    for (uint32_t e = 0; e < E; e++) {
+        const uint32_t nf = adj->edge_first[e + 1] - adj->edge_first[e];
+        const uint32_t h0 = nf ? adj->edge_corners[adj->edge_first[e]] : UINT32_MAX;
+        if (nf == 0 || h0 >= corners || (nf >= 2 && adj->edge_corners[adj->edge_first[e] + 1] >= corners))
+            return bake_error_set(err, BAKE_ERR_DATA, "%s: fins: edge %u: no corner, or one out of range "
+                                  "(%zu corners)", name, e, corners);
+        counts->boundary_edges += nf == 1;
+        counts->nonmanifold_edges += nf > 2;
+        const uint32_t t0 = h0 / 3;
+        const uint32_t t1 = nf >= 2 ? adj->edge_corners[adj->edge_first[e] + 1] / 3 : BAKE_ARRAYS_NO_FACE;
+        const uint32_t v0 = adj->edge_verts[2 * (size_t)e];
+        edges[e] = (bake_edge_record){v0, adj->edge_verts[2 * (size_t)e + 1], t0, t1};
+        if (nf > 2 && !keep_nonmanifold)
+            continue;
+        /* The edge's vertices as face t0 has them, v0's end first. */
+        uint32_t va = a->indices[h0], vb = a->indices[3 * (size_t)t0 + (h0 % 3 + 1) % 3];
+        if (va >= a->vertex_count || vb >= a->vertex_count)
+            return bake_error_set(err, BAKE_ERR_DATA, "%s: fins: triangle %u: vertex index out of range "
+                                  "(%u vertices)", name, t0, a->vertex_count);
+        if (remap[va] != v0) {
+            uint32_t s = va;
+            va = vb;
+            vb = s;
+        }
+        fins[F++] = (bake_fin){e, va, vb,
+                               nf == 1 ? BAKE_ARRAYS_FIN_BOUNDARY : nf > 2 ? BAKE_ARRAYS_FIN_NONMANIFOLD : 0u};
+    }
+    counts->fins = F;
+    return BAKE_OK;
+}

@@ -1,0 +1,40 @@
+/* blocks_internal.h — what the public building blocks (bake/blocks.h) share: stride
+ * handling, and the entry the bake's validate stage calls (it hands the weld and
+ * edges over to the later stages). Internal to libbake. */
+#ifndef BAKE_BLOCKS_INTERNAL_H
+#define BAKE_BLOCKS_INTERNAL_H
+
+#include "bake/blocks.h"
+
+#include <stdint.h>
+#include "core.h"
+#include "topology.h"
+
+/* A read-only array in a view whose struct has non-const fields (bake_mesh, bake_weld,
+ * bake_edges): the algorithms behind the blocks only read those views. */
+static inline void *bake_view_ptr(const void *p)
+{
+    return (void *)(uintptr_t)p;
+}
+
+/* arrays->name, or "mesh". */
+const char *bake_arrays_name(const bake_arrays *a);
+
+/* width floats per vertex (vertex_count of them) packed: *out = data itself when stride
+ * is 0 or 4 * width, else a copy into *scratch (bake_malloc'ed; the caller frees it, also
+ * on failure). NULL data gives *out = NULL. BAKE_ERR_ARGUMENT names `what` for a stride
+ * that is not a multiple of 4 or shorter than the element. */
+bake_result bake_arrays_packed(const bake_arrays *a, const char *what, const float *data, size_t stride,
+                               uint32_t width, const float **out, float **scratch, bake_error *err);
+
+/* A view of a bake_mesh's arrays (packed; the UVs of set uv_set, NULL when it has none). */
+bake_arrays bake_arrays_of(const bake_mesh *mesh, uint32_t uv_set);
+
+/* bake_arrays_validate with the bake's extras: the UVs stand for UV set uv_set of a mesh
+ * with uv_set_count sets (the report and its messages say so), and topo as in
+ * bake_validate_on (the weld and edges handed over, or reused). */
+bake_result bake_arrays_validate_on(const bake_arrays *a, uint32_t uv_set, uint32_t uv_set_count,
+                                    const bake_validate_desc *desc, bake_topology *topo, bake_report **out,
+                                    bake_error *err);
+
+#endif
