@@ -5,3 +5,4 @@ furbake_test(test_groom SOURCES test_groom.c LIBS furbake::bake furbake::formats
 furbake_test(test_bake_frames SOURCES test_bake_frames.c LIBS furbake::bake furbake::formats
              ARGS ${CMAKE_CURRENT_BINARY_DIR}/work-frames)
 furbake_test(test_bake_skin SOURCES test_bake_skin.c LIBS furbake::bake furbake::formats ARGS ${CMAKE_CURRENT_BINARY_DIR}/work_skin)
+furbake_test(test_blocks SOURCES test_blocks.c LIBS furbake::bake)
