@@ -421,7 +421,7 @@ static void test_hair_map_known_texels(void **state)
     uint8_t *tex = malloc(bytes);
     bake_hair_info info;
     bake_error err = {0};
-    assert_int_equal(bake_arrays_hair_map(&a, NULL, 0, &d, tex, bytes, &info, &err), BAKE_OK);
+    assert_int_equal(bake_arrays_hair_map(&a, NULL, 0, &plan, tex, bytes, &info, &err), BAKE_OK);
     assert_int_equal(info.size, 16);
     assert_int_equal(info.levels, 5);
     assert_int_equal(info.hair_count, 8);
@@ -461,11 +461,13 @@ static void test_hair_map_known_texels(void **state)
         muv[i][1] = 2.5f / 16;
         muv[i][2] = -1;
     }
-    assert_int_equal(bake_arrays_hair_map(&a, &muv[0][0], sizeof muv[0], &d, tex, bytes, &info, &err), BAKE_OK);
+    bake_hair_plan mplan;
+    assert_int_equal(bake_arrays_hair_plan(&a, &muv[0][0], sizeof muv[0], &d, &mplan, NULL), BAKE_OK);
+    assert_int_equal(bake_arrays_hair_map(&a, &muv[0][0], sizeof muv[0], &mplan, tex, bytes, &info, &err), BAKE_OK);
     assert_int_equal(tex[2 * (16 * 9 + 5)], 128);
     assert_int_equal(tex[2 * (16 * 2 + 12)], 128);
     /* too small a buffer is refused, with the size it needs */
-    assert_int_equal(bake_arrays_hair_map(&a, NULL, 0, &d, tex, bytes - 1, &info, &err), BAKE_ERR_ARGUMENT);
+    assert_int_equal(bake_arrays_hair_map(&a, NULL, 0, &plan, tex, bytes - 1, &info, &err), BAKE_ERR_ARGUMENT);
     assert_non_null(strstr(err.message, "682 bytes"));
     free(tex);
 }

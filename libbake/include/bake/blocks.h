@@ -33,7 +33,8 @@
  *   bake_arrays_fins       edges -> edge records and fin records (formats/FORMAT.md EDGE, FINS)
  *   bake_arrays_fur_layout positions (+ UVs) + remap + edges -> a fur UV per triangle corner
  *   bake_arrays_tangents   positions, normals, UVs -> a tangent per vertex (seams split)
- *   bake_arrays_hair_map   positions, fur UVs -> the hair-height texture and its mips
+ *   bake_arrays_hair_plan  positions, fur UVs -> the hair texture's size, the defaults
+ *   bake_arrays_hair_map   positions, fur UVs, the plan -> the hair-height texture and its mips
  *   bake_arrays_validate   the fur checks (bake/validate.h) on your arrays
  *
  * The header compiles as C11 and as C++.
@@ -234,7 +235,8 @@ BAKE_API size_t bake_arrays_hair_map_bound(uint32_t size);
  * refusals. Reads: positions, uvs (the fur layout: required), indices; map_uvs (2
  * floats per vertex, map_uv_stride bytes apart; may be NULL) is the UV set the length
  * and density maps are read through (NULL: uvs). desc->uv_set, has_map_uv_set and
- * map_uv_set are ignored. Cost: O(triangle_count), no scratch beyond packed copies. */
+ * map_uv_set are ignored. Cost: O(triangle_count), no scratch beyond packed copies of
+ * strided inputs. */
 BAKE_API bake_result bake_arrays_hair_plan(const bake_arrays *arrays, const float *map_uvs, size_t map_uv_stride,
                                            const bake_hair_desc *desc, bake_hair_plan *plan, bake_error *err);
 
@@ -245,15 +247,16 @@ typedef struct bake_hair_info {
 } bake_hair_info;
 
 /* The hair-height texture (bake/hairmap.h: the rules, the texel encoding) with its mip
- * chain, into texels (texels_size bytes, at least bake_arrays_hair_map_bound of the
- * planned size: call bake_arrays_hair_plan first when desc->size is 0).
- * Reads: as bake_arrays_hair_plan (and desc's maps). Writes: every byte of the chain;
- * *info (may be NULL). Errors: those of bake_hair_generate, and BAKE_ERR_ARGUMENT
- * when texels_size is too small (the message gives the size needed).
- * Cost: O(hairs x their footprint in texels) plus O(size^2) for the mips; scratch: the
- * texture once more (freed before it returns). */
+ * chain, as plan says (bake_arrays_hair_plan's, on these arrays and map UVs: its desc with
+ * defaults and its size), into texels (texels_size bytes, at least
+ * bake_arrays_hair_map_bound(plan->size)). Reads: as bake_arrays_hair_plan (and the desc's
+ * maps). Writes: every byte of the chain; *info (may be NULL). Errors: BAKE_ERR_ARGUMENT
+ * for a plan size that is no power of two in 1..16384 or texels_size too small (the
+ * message gives the size needed), BAKE_ERR_ARGUMENT past 2^28 hairs.
+ * Cost: O(hairs x their footprint in texels) plus O(size^2) for the mips; no scratch
+ * beyond packed copies of strided inputs. */
 BAKE_API bake_result bake_arrays_hair_map(const bake_arrays *arrays, const float *map_uvs, size_t map_uv_stride,
-                                          const bake_hair_desc *desc, uint8_t *texels, size_t texels_size,
+                                          const bake_hair_plan *plan, uint8_t *texels, size_t texels_size,
                                           bake_hair_info *info, bake_error *err);
 
 /* ---- validation ------------------------------------------------------------------------- */

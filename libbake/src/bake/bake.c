@@ -375,33 +375,14 @@ static bake_result stage_layout(bake_run *run)
     ld.texture_size = ts;
     ld.gutter_texels = d->gutter_texels;
     ld.skip = run->topo.skip;
-    /* The layout block (blocks/block_layout.c) into the layout's arrays. */
-    const uint32_t T = mesh->triangle_count;
     bake_layout layout;
     memset(&layout, 0, sizeof layout);
-    layout.corner_uv = bake_alloc_large(bake_arrays_fur_layout_bound(T ? T : 1), sizeof *layout.corner_uv);
-    layout.triangle_chart = bake_alloc_large(T ? T : 1, sizeof *layout.triangle_chart);
-    if (!layout.corner_uv || !layout.triangle_chart) {
-        bake_layout_free(&layout);
-        return bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: layout: out of memory", mesh->source);
-    }
-    const bake_arrays arrays = bake_arrays_of(mesh, run->fur_uv);
-    const bake_edges *e = &run->topo.edges;
-    const bake_adjacency adj = {e->edge_count, e->verts, e->first, e->he, e->he_edge};
-    const bake_fur_layout_desc fd = {ld.texture_size, ld.gutter_texels};
-    bake_fur_layout_info info;
-    bake_result r = bake_arrays_fur_layout(&arrays, run->topo.weld.remap, run->topo.weld.welded_count, &adj,
-                                           ld.skip, &fd, layout.corner_uv, layout.triangle_chart, &info, run->err);
+    /* through the layout block (blocks/block_layout.c) */
+    bake_result r = bake_layout_arrays(mesh, &run->topo.weld, &run->topo.edges, &ld, &layout, run->err);
     if (r != BAKE_OK) {
         bake_layout_free(&layout);
         return r;
     }
-    layout.triangle_count = T;
-    layout.chart_count = info.chart_count;
-    layout.charts_from_uv = info.charts_from_uv;
-    layout.charts_grown = info.charts_grown;
-    layout.efficiency = info.efficiency;
-    layout.scale = info.scale;
     uint32_t fur_set = 0, split_count = 0, *split_src = NULL;
     r = bake_layout_apply(mesh, &layout, &fur_set, &split_src, &split_count, run->err);
     stats->charts = layout.chart_count;
@@ -500,40 +481,11 @@ static bake_result stage_fins(bake_run *run)
 
 static bake_result stage_hair(bake_run *run)
 {
-    /* The hair block (blocks/block_hair.c): its plan for the size, then the texture with its
-     * mips into one buffer, which run->hair's levels point into. */
-    const bake_mesh *mesh = run->mesh;
-    const bake_hair_desc *hd = &run->d.hair;
-    const bake_arrays arrays = bake_arrays_of(mesh, hd->uv_set);
-    const float *map_uv = hd->has_map_uv_set && hd->map_uv_set < mesh->uv_set_count &&
-                                  hd->map_uv_set < BAKE_MAX_UV_SETS
-                              ? mesh->uv[hd->map_uv_set] : NULL;
-    bake_hair_plan plan;
-    bake_result r = bake_arrays_hair_plan(&arrays, map_uv, 0, hd, &plan, run->err);
+    /* through the hair block (blocks/block_hair.c): run->hair's levels point into hair_texels */
+    bake_result r = bake_hair_arrays(run->mesh, &run->d.hair, &run->hair_map, &run->hair_texels, run->err);
     if (r != BAKE_OK)
         return r;
-    bake_hair_desc sized = *hd;
-    sized.size = plan.size;
-    const size_t bytes = bake_arrays_hair_map_bound(plan.size);
-    run->hair_texels = bake_alloc_large(bytes, 1);
-    if (!run->hair_texels)
-        return bake_error_set(run->err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", plan.size, plan.size);
-    bake_hair_info info;
-    r = bake_arrays_hair_map(&arrays, map_uv, 0, &sized, run->hair_texels, bytes, &info, run->err);
-    if (r != BAKE_OK)
-        return r;
-    bake_hair_map *h = &run->hair_map;
-    memset(h, 0, sizeof *h);
-    h->size = info.size;
-    h->levels = info.levels;
-    size_t at = 0;
-    for (uint32_t l = 0, s = info.size; l < info.levels; at += 2 * (size_t)s * s, l++, s /= 2)
-        h->level[l] = run->hair_texels + at;
-    h->hair_count = info.hair_count;
-    h->hair_length = info.length;
-    h->hair_radius = info.radius;
-    h->density = info.density;
-    run->hair = h;
+    run->hair = &run->hair_map;
     run->stats->hair_size = run->hair->size;
     run->stats->hairs = run->hair->hair_count;
     /* The groom after the tangents, in the asset's final layout, at the hair's level-0 size;

@@ -4,6 +4,8 @@
 
 #include <stdint.h>
 
+#include "bake/hairmap.h"
+
 /* Orders two RG8 hair texels: the taller hair wins; at equal height the texel
  * nearer its hair's axis (smaller G) wins. An empty texel (R = 0) loses to any
  * hair. Equal keys mean equal texels, so a max over keys is order-independent. */
@@ -15,5 +17,12 @@ static inline uint32_t bake_hair_texel_key(const uint8_t *t)
 /* hair_mips.c: fills dst (size/2 x size/2 RG8) from src (size x size RG8, size >= 2),
  * each texel the winner (bake_hair_texel_key) of its four children. */
 void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst);
+
+/* hairmap.c: rules 3 to 5 (placement, raster, mips) of the plan (bake_hair_plan_make's, on
+ * this mesh) into level[0 .. log2(size)] (size >> l squared RG8 texels each; level 0 zeroed
+ * by the caller): bake_hair_generate's drawing, which the hair block (bake/blocks.h) calls
+ * on the caller's buffer. *hair_count gets the hairs drawn. */
+bake_result bake_hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, uint8_t *const level[],
+                           uint64_t *hair_count, bake_error *err);
 
 #endif

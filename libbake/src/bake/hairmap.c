@@ -494,7 +494,6 @@ bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc
     if (r != BAKE_OK)
         return r;
     const bake_hair_desc d = plan.desc;
-    const float *uv = mesh->uv[d.uv_set];
     const uint32_t size = plan.size;
 
     bake_hair_map *map = bake_calloc(1, sizeof *map);
@@ -512,13 +511,29 @@ bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc
             return bake_error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", s, s);
         }
     }
-    r = place(mesh, uv, &d, map, err);
+    r = bake_hair_draw(mesh, &plan, map->level, &map->hair_count, err);
     if (r != BAKE_OK) {
         bake_hair_map_free(map);
         return r;
     }
-    for (uint32_t l = 1, s = size; l < map->levels; l++, s /= 2)
-        bake_hair_mip_down(map->level[l - 1], s, map->level[l]);
     *out = map;
+    return BAKE_OK;
+}
+
+bake_result bake_hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, uint8_t *const level[],
+                           uint64_t *hair_count, bake_error *err)
+{
+    bake_hair_map map;
+    memset(&map, 0, sizeof map);
+    map.size = plan->size;
+    map.levels = log2u(plan->size) + 1;
+    for (uint32_t l = 0; l < map.levels; l++)
+        map.level[l] = level[l];
+    bake_result r = place(mesh, mesh->uv[plan->desc.uv_set], &plan->desc, &map, err);
+    if (r != BAKE_OK)
+        return r;
+    for (uint32_t l = 1, s = map.size; l < map.levels; l++, s /= 2)
+        bake_hair_mip_down(map.level[l - 1], s, map.level[l]);
+    *hair_count = map.hair_count;
     return BAKE_OK;
 }

@@ -56,8 +56,8 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
      * mesh: everything is allocated before the mesh changes, so a failure leaves it as it was. */
     const size_t bound = bake_arrays_tangents_bound(V, T);
     uint32_t *corner = bake_alloc_large(corners, sizeof *corner);
-    float *tangents = bake_alloc_large(bound, 4 * sizeof *tangents);
-    uint32_t *src_of = bake_alloc_large(bound - V, sizeof *src_of);
+    float *tangents = bake_malloc(bake_mul_size(bound, 4 * sizeof *tangents));
+    uint32_t *src_of = bake_malloc(bake_mul_size(bound - V, sizeof *src_of));
     uint32_t NV = 0;
     bake_result r = BAKE_ERR_NOMEM;
     if (!corner || !tangents || !src_of) {

@@ -1,8 +1,9 @@
 /* block_hair.c — the hair-height map block of bake/blocks.h: the caller's arrays as a
- * mesh view (UV set 0 the fur layout, set 1 the maps' UVs), then bake_hair_plan_make /
- * bake_hair_generate (bake/hairmap.c), whose texture is copied into the caller's buffer.
+ * mesh view (UV set 0 the fur layout, set 1 the maps' UVs), then bake_hair_plan_make and
+ * bake_hair_draw (bake/hairmap.c: bake_hair_generate's drawing) into the caller's buffer.
  * The bake's hair stage runs through it. */
 #include "blocks_internal.h"
+#include "hair_internal.h"
 
 #include <string.h>
 
@@ -63,6 +64,21 @@ static void free3(float *s[3])
         bake_free(s[k]);
 }
 
+/* Zeroes n bytes, without writing where they are zero already: a buffer fresh from calloc
+ * (the bake's) keeps its untouched pages unmapped, as bake_hair_generate's levels do. */
+static void clear(uint8_t *p, size_t n)
+{
+    enum { STEP = 4096 };
+    for (size_t at = 0; at < n; at += STEP) {
+        const size_t len = n - at < STEP ? n - at : STEP;
+        size_t k = 0;
+        while (k < len && p[at + k] == 0)
+            k++;
+        if (k < len)
+            memset(p + at + k, 0, len - k);
+    }
+}
+
 bake_result bake_arrays_hair_plan(const bake_arrays *a, const float *map_uvs, size_t map_uv_stride,
                                   const bake_hair_desc *desc, bake_hair_plan *plan, bake_error *err)
 {
@@ -81,44 +97,86 @@ bake_result bake_arrays_hair_plan(const bake_arrays *a, const float *map_uvs, si
 }
 
 bake_result bake_arrays_hair_map(const bake_arrays *a, const float *map_uvs, size_t map_uv_stride,
-                                 const bake_hair_desc *desc, uint8_t *texels, size_t texels_size,
+                                 const bake_hair_plan *plan, uint8_t *texels, size_t texels_size,
                                  bake_hair_info *info, bake_error *err)
 {
     if (info)
         memset(info, 0, sizeof *info);
-    if (!texels)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: texels is NULL", bake_arrays_name(a));
+    const char *src = bake_arrays_name(a);
+    if (!plan || !texels)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: plan and texels are required", src);
+    const size_t need = bake_arrays_hair_map_bound(plan->size);
+    if (need == 0)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: the plan's size %u is not a power of two "
+                              "in 1..%u (a plan from bake_arrays_hair_plan?)", src, plan->size, MAX_SIZE);
+    if (texels_size < need)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+                              "%s: hair map: %zu bytes of texels hold less than the %ux%u texture's chain (%zu bytes)",
+                              src, texels_size, plan->size, plan->size, need);
     bake_mesh view;
-    bake_hair_desc d;
+    bake_hair_plan p = *plan;
     float *scratch[3];
-    bake_hair_map *map = NULL;
-    bake_result r = hair_view(a, map_uvs, map_uv_stride, desc, &view, &d, scratch, err);
-    if (r == BAKE_OK)
-        r = bake_hair_generate(&view, &d, &map, err);
+    bake_result r = hair_view(a, map_uvs, map_uv_stride, &plan->desc, &view, &p.desc, scratch, err);
+    if (r != BAKE_OK) {
+        free3(scratch);
+        return r;
+    }
+    /* the chain in one buffer, level 0 cleared (no hair yet) */
+    uint8_t *level[BAKE_HAIR_MAX_LEVELS] = {NULL};
+    uint32_t levels = 0;
+    size_t at = 0;
+    for (uint32_t s = p.size;; s /= 2) {
+        level[levels++] = texels + at;
+        at += 2 * (size_t)s * s;
+        if (s == 1)
+            break;
+    }
+    clear(texels, 2 * (size_t)p.size * p.size);
+    uint64_t hairs = 0;
+    r = bake_hair_draw(&view, &p, level, &hairs, err);
     free3(scratch);
     if (r != BAKE_OK)
         return r;
-    const size_t need = bake_arrays_hair_map_bound(map->size);
-    if (texels_size < need) {
-        r = bake_error_set(err, BAKE_ERR_ARGUMENT,
-                           "%s: hair map: %zu bytes of texels hold less than the %ux%u texture's chain (%zu bytes)",
-                           bake_arrays_name(a), texels_size, map->size, map->size, need);
-        bake_hair_map_free(map);
-        return r;
-    }
-    size_t at = 0;
-    for (uint32_t l = 0, s = map->size; l < map->levels; l++, s /= 2) {
-        memcpy(texels + at, map->level[l], 2 * (size_t)s * s);
-        at += 2 * (size_t)s * s;
-    }
     if (info) {
-        info->size = map->size;
-        info->levels = map->levels;
-        info->hair_count = map->hair_count;
-        info->length = map->hair_length;
-        info->radius = map->hair_radius;
-        info->density = map->density;
+        info->size = p.size;
+        info->levels = levels;
+        info->hair_count = hairs;
+        info->length = p.desc.length;
+        info->radius = p.desc.radius;
+        info->density = p.desc.density;
     }
-    bake_hair_map_free(map);
+    return BAKE_OK;
+}
+
+bake_result bake_hair_arrays(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map *map,
+                             uint8_t **texels, bake_error *err)
+{
+    memset(map, 0, sizeof *map);
+    *texels = NULL;
+    const bake_arrays arrays = bake_arrays_of(mesh, desc->uv_set);
+    const float *map_uv = desc->has_map_uv_set && desc->map_uv_set < mesh->uv_set_count &&
+                                  desc->map_uv_set < BAKE_MAX_UV_SETS
+                              ? mesh->uv[desc->map_uv_set] : NULL;
+    bake_hair_plan plan;
+    bake_result r = bake_arrays_hair_plan(&arrays, map_uv, 0, desc, &plan, err);
+    if (r != BAKE_OK)
+        return r;
+    const size_t bytes = bake_arrays_hair_map_bound(plan.size);
+    *texels = bake_calloc(bytes, 1); /* zero pages: the block leaves them unwritten (clear) */
+    if (!*texels)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", plan.size, plan.size);
+    bake_hair_info info;
+    r = bake_arrays_hair_map(&arrays, map_uv, 0, &plan, *texels, bytes, &info, err);
+    if (r != BAKE_OK)
+        return r;
+    map->size = info.size;
+    map->levels = info.levels;
+    size_t at = 0;
+    for (uint32_t l = 0, s = info.size; l < info.levels; at += 2 * (size_t)s * s, l++, s /= 2)
+        map->level[l] = *texels + at;
+    map->hair_count = info.hair_count;
+    map->hair_length = info.length;
+    map->hair_radius = info.radius;
+    map->density = info.density;
     return BAKE_OK;
 }

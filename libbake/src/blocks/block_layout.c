@@ -81,3 +81,30 @@ bake_result bake_arrays_fur_layout(const bake_arrays *a, const uint32_t *remap, 
     bake_free(su);
     return r;
 }
+
+bake_result bake_layout_arrays(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
+                               const bake_layout_desc *ld, bake_layout *out, bake_error *err)
+{
+    memset(out, 0, sizeof *out);
+    const uint32_t T = mesh->triangle_count;
+    out->corner_uv = bake_alloc_large(bake_arrays_fur_layout_bound(T ? T : 1), sizeof *out->corner_uv);
+    out->triangle_chart = bake_alloc_large(T ? T : 1, sizeof *out->triangle_chart);
+    if (!out->corner_uv || !out->triangle_chart)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: layout: out of memory", mesh->source);
+    bake_arrays arrays = bake_arrays_of(mesh, BAKE_MAX_UV_SETS);
+    arrays.uvs = ld->uv;
+    const bake_adjacency adj = {edges->edge_count, edges->verts, edges->first, edges->he, edges->he_edge};
+    const bake_fur_layout_desc fd = {ld->texture_size, ld->gutter_texels};
+    bake_fur_layout_info info;
+    bake_result r = bake_arrays_fur_layout(&arrays, weld->remap, weld->welded_count, &adj, ld->skip, &fd,
+                                           out->corner_uv, out->triangle_chart, &info, err);
+    if (r != BAKE_OK)
+        return r;
+    out->triangle_count = T;
+    out->chart_count = info.chart_count;
+    out->charts_from_uv = info.charts_from_uv;
+    out->charts_grown = info.charts_grown;
+    out->efficiency = info.efficiency;
+    out->scale = info.scale;
+    return BAKE_OK;
+}

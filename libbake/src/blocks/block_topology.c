@@ -98,27 +98,30 @@ bake_result bake_arrays_fins(const bake_arrays *a, const uint32_t *remap, const 
               !fins))
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: fins: indices, remap, the edges and both outputs "
                               "are required", name);
+    /* locals: the outputs are uint32 too, and could alias the inputs' fields */
     const size_t corners = 3 * (size_t)a->triangle_count;
-    uint32_t F = 0;
+    const uint32_t V = a->vertex_count, *idx = a->indices, *first = adj->edge_first, *he = adj->edge_corners,
+                   *ev = adj->edge_verts;
+    uint32_t F = 0, boundary = 0, nonmanifold = 0;
     for (uint32_t e = 0; e < E; e++) {
-        const uint32_t nf = adj->edge_first[e + 1] - adj->edge_first[e];
-        const uint32_t h0 = nf ? adj->edge_corners[adj->edge_first[e]] : UINT32_MAX;
-        if (nf == 0 || h0 >= corners || (nf >= 2 && adj->edge_corners[adj->edge_first[e] + 1] >= corners))
+        const uint32_t nf = first[e + 1] - first[e];
+        const uint32_t h0 = nf ? he[first[e]] : UINT32_MAX;
+        if (nf == 0 || h0 >= corners || (nf >= 2 && he[first[e] + 1] >= corners))
             return bake_error_set(err, BAKE_ERR_DATA, "%s: fins: edge %u: no corner, or one out of range "
                                   "(%zu corners)", name, e, corners);
-        counts->boundary_edges += nf == 1;
-        counts->nonmanifold_edges += nf > 2;
+        boundary += nf == 1;
+        nonmanifold += nf > 2;
         const uint32_t t0 = h0 / 3;
-        const uint32_t t1 = nf >= 2 ? adj->edge_corners[adj->edge_first[e] + 1] / 3 : BAKE_ARRAYS_NO_FACE;
-        const uint32_t v0 = adj->edge_verts[2 * (size_t)e];
-        edges[e] = (bake_edge_record){v0, adj->edge_verts[2 * (size_t)e + 1], t0, t1};
+        const uint32_t t1 = nf >= 2 ? he[first[e] + 1] / 3 : BAKE_ARRAYS_NO_FACE;
+        const uint32_t v0 = ev[2 * (size_t)e];
+        edges[e] = (bake_edge_record){v0, ev[2 * (size_t)e + 1], t0, t1};
         if (nf > 2 && !keep_nonmanifold)
             continue;
         /* The edge's vertices as face t0 has them, v0's end first. */
-        uint32_t va = a->indices[h0], vb = a->indices[3 * (size_t)t0 + (h0 % 3 + 1) % 3];
-        if (va >= a->vertex_count || vb >= a->vertex_count)
+        uint32_t va = idx[h0], vb = idx[3 * (size_t)t0 + (h0 % 3 + 1) % 3];
+        if (va >= V || vb >= V)
             return bake_error_set(err, BAKE_ERR_DATA, "%s: fins: triangle %u: vertex index out of range "
-                                  "(%u vertices)", name, t0, a->vertex_count);
+                                  "(%u vertices)", name, t0, V);
         if (remap[va] != v0) {
             uint32_t s = va;
             va = vb;
@@ -128,5 +131,7 @@ bake_result bake_arrays_fins(const bake_arrays *a, const uint32_t *remap, const 
                                nf == 1 ? BAKE_ARRAYS_FIN_BOUNDARY : nf > 2 ? BAKE_ARRAYS_FIN_NONMANIFOLD : 0u};
     }
     counts->fins = F;
+    counts->boundary_edges = boundary;
+    counts->nonmanifold_edges = nonmanifold;
     return BAKE_OK;
 }

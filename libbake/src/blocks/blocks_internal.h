@@ -37,4 +37,19 @@ bake_result bake_arrays_validate_on(const bake_arrays *a, uint32_t uv_set, uint3
                                     const bake_validate_desc *desc, bake_topology *topo, bake_report **out,
                                     bake_error *err);
 
+/* The bake's layout stage through bake_arrays_fur_layout: bake_layout_build's contract
+ * (layout.h; ld->uv the mesh's UV set or NULL), its arrays allocated here (free with
+ * bake_layout_free, also on failure). */
+struct bake_layout_desc;
+struct bake_layout;
+bake_result bake_layout_arrays(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
+                               const struct bake_layout_desc *ld, struct bake_layout *out, bake_error *err);
+
+/* The bake's hair stage through bake_arrays_hair_plan and bake_arrays_hair_map: the texture
+ * of bake_hair_generate(mesh, desc) into *texels (bake_malloc'ed, the chain in one buffer;
+ * the caller frees it, also on failure) and *map, a view whose levels point into it (not
+ * for bake_hair_map_free). */
+bake_result bake_hair_arrays(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map *map,
+                             uint8_t **texels, bake_error *err);
+
 #endif
