@@ -75,8 +75,8 @@ BAKE_API size_t bake_arrays_weld_bound(uint32_t vertex_count);
  * Reads: positions (vertex_count). epsilon <= 0: positions bit-exactly equal (-0 == +0)
  * weld; epsilon > 0 (finite): a vertex joins the lowest-numbered earlier welded vertex
  * whose first vertex lies within epsilon (Euclidean, in double), else starts a new one
- * (greedy in vertex order, not transitive, as DCC tools' "weld distance"). A NaN or
- * infinite position never welds with anything.
+ * (greedy in vertex order, not transitive, as DCC tools' "weld distance"); there a NaN
+ * or infinite position welds with nothing (the exact weld compares bits only).
  * Writes: remap[v] (vertex_count) the welded id of v, dense 0..*welded_count-1, numbered
  * in the order of each id's first vertex; first[w] (may be NULL; bake_arrays_weld_bound)
  * the lowest vertex with id w; *welded_count.
@@ -210,8 +210,8 @@ BAKE_API size_t bake_arrays_fur_layout_bound(uint32_t triangle_count);
  * triangle t at [6t + 2k], [6t + 2k + 1], in [0,1]; 0 for skipped triangles),
  * triangle_chart (triangle_count: its chart, UINT32_MAX for skipped), *info (may be NULL).
  * Vertices whose corners got different UVs are yours to split.
- * Errors: BAKE_ERR_ARGUMENT (NULL arrays, adjacency of another mesh, a gutter over a
- * quarter of the texture, more charts than fit with their gutters), BAKE_ERR_DATA (no
+ * Errors: BAKE_ERR_ARGUMENT (NULL arrays, a gutter over a quarter of the texture, more
+ * charts than fit with their gutters), BAKE_ERR_DATA (a remap entry >= welded_count; no
  * triangle with area; an index out of range or a NaN position in a triangle not
  * skipped). Cost: grows with the triangles (cutting, growing and flattening charts) and
  * with the charts (the packing); scratch: the layout's per-triangle and per-chart working
