@@ -10,6 +10,7 @@
 #include "bake/image.h"
 #include "bake/tangents.h"
 #include "bake_internal.h"
+#include "blocks_internal.h"
 #include "layout.h"
 
 #include <cJSON.h>
@@ -225,7 +226,9 @@ typedef struct bake_run {
     bake_topology topo;       /* weld + adjacency: validation, normals and fins use it */
     bake_report *report;
     bake_fin_set fins;
-    bake_hair_map *hair;
+    bake_hair_map *hair;      /* &hair_map once the hair stage ran */
+    bake_hair_map hair_map;   /* its levels point into hair_texels */
+    uint8_t *hair_texels;
     bake_groom *groom;
     bake_texture base;
     /* progress: the current stage's share of the whole */
@@ -279,6 +282,15 @@ static bake_check first_error(const bake_report *report)
     return BAKE_CHECK_COUNT_;
 }
 
+/* The fur checks through the validation block (blocks/block_validate.c) on the mesh's
+ * arrays, with the weld and edges in run->topo (built by the first call, reused after). */
+static bake_result validate_run(bake_run *run)
+{
+    const bake_arrays a = bake_arrays_of(run->mesh, run->d.validate.uv_set);
+    return bake_arrays_validate_on(&a, run->d.validate.uv_set, run->mesh->uv_set_count, &run->d.validate,
+                                   &run->topo, &run->report, run->err);
+}
+
 static bake_result stage_validate(bake_run *run)
 {
     bake_mesh *mesh = run->mesh;
@@ -286,7 +298,7 @@ static bake_result stage_validate(bake_run *run)
     /* Validation welds and builds the edges on its second thread beside the UV
      * checks and hands them over; they are charged to weld and adjacency (and
      * overlap validate's own time). */
-    bake_result r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err);
+    bake_result r = validate_run(run);
     run->stats->seconds[BAKE_STAGE_WELD] = run->topo.weld_seconds;
     run->stats->seconds[BAKE_STAGE_ADJACENCY] = run->topo.edges_seconds;
     run->stats->welded_vertices = run->topo.weld.welded_count;
@@ -307,7 +319,7 @@ static bake_result stage_validate(bake_run *run)
         bake_report_free(run->report);
         run->report = NULL;
         d->validate.uv_set = run->fur_uv;
-        r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err); /* same topology */
+        r = validate_run(run); /* same topology */
     }
     if (r != BAKE_OK)
         return r;
@@ -365,7 +377,8 @@ static bake_result stage_layout(bake_run *run)
     ld.skip = run->topo.skip;
     bake_layout layout;
     memset(&layout, 0, sizeof layout);
-    bake_result r = bake_layout_build(mesh, &run->topo.weld, &run->topo.edges, &ld, &layout, run->err);
+    /* through the layout block (blocks/block_layout.c) */
+    bake_result r = bake_layout_arrays(mesh, &run->topo.weld, &run->topo.edges, &ld, &layout, run->err);
     if (r != BAKE_OK) {
         bake_layout_free(&layout);
         return r;
@@ -396,7 +409,7 @@ static bake_result stage_layout(bake_run *run)
     d->validate.uv_set = fur_set;
     bake_report_free(run->report);
     run->report = NULL;
-    r = bake_validate_on(mesh, &d->validate, &run->topo, &run->report, run->err); /* same topology */
+    r = validate_run(run); /* same topology */
     if (r != BAKE_OK)
         return r;
     if (run->report->failed && !d->force)
@@ -468,9 +481,11 @@ static bake_result stage_fins(bake_run *run)
 
 static bake_result stage_hair(bake_run *run)
 {
-    bake_result r = bake_hair_generate(run->mesh, &run->d.hair, &run->hair, run->err);
+    /* through the hair block (blocks/block_hair.c): run->hair's levels point into hair_texels */
+    bake_result r = bake_hair_arrays(run->mesh, &run->d.hair, &run->hair_map, &run->hair_texels, run->err);
     if (r != BAKE_OK)
         return r;
+    run->hair = &run->hair_map;
     run->stats->hair_size = run->hair->size;
     run->stats->hairs = run->hair->hair_count;
     /* The groom after the tangents, in the asset's final layout, at the hair's level-0 size;
@@ -806,7 +821,7 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_p
     bake_fin_set_free(&run.fins);
     bake_topology_free(&run.topo);
     bake_texture_free(&run.base);
-    bake_hair_map_free(run.hair);
+    bake_free(run.hair_texels);
     bake_groom_free(run.groom);
     if (report_out)
         *report_out = run.report;
