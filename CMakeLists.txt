@@ -61,4 +61,5 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/furbakeConfigVersion.cmak
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/furbakeConfig.cmake
               ${PROJECT_BINARY_DIR}/furbakeConfigVersion.cmake
+              cmake/furbakeAddAsset.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furbake)

@@ -1,4 +1,5 @@
 # Script mode: install, then configure/build/run a consumer of the installed package.
+cmake_policy(VERSION 3.25)
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
@@ -60,6 +61,59 @@ foreach(mode cmake pkgconfig)
     message(FATAL_ERROR "runtime consumer (${mode}) drew too little: ${out}")
   endif()
   message(STATUS "runtime consumer (${mode}): ${out}")
+endforeach()
+
+# furbake_add_asset(): an outside project bakes two assets (a quad with its own texture each)
+# under Ninja and under Make. The first build bakes both; a second, nothing; after one
+# asset's texture is touched, that asset alone. The build tool prints the bake's COMMENT
+# once per bake it runs.
+foreach(name a b)
+  set(d ${WORK_DIR}/meshes/${name})
+  file(MAKE_DIRECTORY ${d})
+  file(COPY_FILE ${WORK_DIR}/maps/base.png ${d}/tex.png)
+  file(WRITE ${d}/quad.mtl "newmtl fur\nKd 1 1 1\nmap_Kd tex.png\n")
+  file(WRITE ${d}/quad.obj "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                           "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl fur\nf 1/1 2/2 3/3 4/4\n")
+endforeach()
+# asset_build(DIR WHAT EXPECTED...): builds DIR; exactly the EXPECTED assets were baked.
+function(asset_build dir what)
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${dir} --parallel 2 RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "assets (${dir}, ${what}): build failed: ${out} ${err}")
+  endif()
+  foreach(name a b)
+    string(REGEX MATCHALL "Baking fur asset assets/${name}\\.fur" hits "${out}")
+    list(LENGTH hits n)
+    set(want 0)
+    if(name IN_LIST ARGN)
+      set(want 1)
+    endif()
+    if(NOT n EQUAL want)
+      message(FATAL_ERROR "assets (${dir}, ${what}): ${name}.fur baked ${n} times, expected ${want}:\n${out}")
+    endif()
+  endforeach()
+endfunction()
+foreach(gen Ninja "Unix Makefiles")
+  string(REPLACE " " "_" tag "${gen}")
+  set(b ${WORK_DIR}/assets-${tag})
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/../assets -B ${b} -G ${gen}
+                    -DCMAKE_PREFIX_PATH=${prefix} -DMESH_DIR=${WORK_DIR}/meshes
+                  RESULT_VARIABLE rc OUTPUT_QUIET)
+  if(rc)
+    message(FATAL_ERROR "assets (${gen}): configure failed")
+  endif()
+  asset_build(${b} "first build" a b)
+  foreach(name a b)
+    if(NOT EXISTS ${b}/assets/${name}.fur OR NOT EXISTS ${b}/fur_${name}.fur.d)
+      message(FATAL_ERROR "assets (${gen}): no ${name}.fur or no depfile")
+    endif()
+  endforeach()
+  asset_build(${b} "nothing touched")
+  file(TOUCH ${WORK_DIR}/meshes/a/tex.png)
+  asset_build(${b} "a's texture touched" a)
+  asset_build(${b} "nothing touched since")
+  message(STATUS "furbake_add_asset (${gen}): each asset re-baked when its texture changed, and only then")
 endforeach()
 
 # The shared library exports exactly the functions its installed headers declare
