@@ -34,3 +34,8 @@ target_include_directories(test_cli_skin SYSTEM PRIVATE /usr/include/cjson)
 # Exit codes bake and validate must agree on, and uv.low_coverage, on meshes written in the test.
 furbake_test(test_cli_codes SOURCES test_cli_codes.c LIBS cjson ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_codes)
 target_include_directories(test_cli_codes SYSTEM PRIVATE /usr/include/cjson)
+# validate --junit read back by Python's xml.etree.ElementTree, as CI plugins read it.
+find_program(FURBAKE_PYTHON3 python3 REQUIRED)
+add_test(NAME test_junit COMMAND ${FURBAKE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_junit.py
+         $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_junit)
+furbake_test_labels(test_junit)

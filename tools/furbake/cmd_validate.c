@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 #include "dir_walk.h"
+#include "junit.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -9,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 static const char validate_usage[] =
     "usage: furbake validate MESH|ASSET.fur... [options]\n"
@@ -30,6 +32,9 @@ static const char validate_usage[] =
     "  --uv N                 UV set to check (default 0)\n"
     "  --size N               texture size for texel figures (default 2048)\n"
     "  --json FILE|-          write the JSON report (docs/validate-report.md) to FILE or stdout\n"
+    "  --junit FILE|-         write a JUnit XML report for CI: a testcase per mesh, each failing\n"
+    "                         check a <failure> (type and message: its code), warnings as\n"
+    "                         <system-out>, a mesh that cannot be read an <error>\n"
     "  --overlay FILE.png     write the overlay picture; with several meshes, a directory\n"
     "  --overlay-size N       overlay picture size in pixels (default 1024)\n"
     "  --ignore CODE,...      drop these findings (the check still runs)\n"
@@ -54,7 +59,7 @@ static const char validate_usage[] =
     "  topo.components uv.islands uv.gutter uv.coverage uv.stretch uv.texel_density\n"
     "  mesh.no_hair_area uv.low_coverage\n"
     "\n"
-    "Outputs (--json, --overlay) must not name an input (a mesh or a file it refers to) or\n"
+    "Outputs (--json, --junit, --overlay) must not name an input (a mesh or a file it refers to) or\n"
     "each other, and must be regular files where they exist: refused before any work.\n"
     "Numbers are decimal.\n"
     "\n"
@@ -334,7 +339,14 @@ static int check_referenced_files(const input_list *inputs, const run_outputs *r
 }
 
 enum { OPT_UV = 256, OPT_SIZE, OPT_JSON, OPT_OVERLAY, OPT_OVERLAY_SIZE, OPT_IGNORE, OPT_SEVERITY,
-       OPT_MAX_ISSUES, OPT_TOLERANCE, OPT_OVERLAP, OPT_WELD, OPT_ALLOW_OUTSIDE };
+       OPT_MAX_ISSUES, OPT_TOLERANCE, OPT_OVERLAP, OPT_WELD, OPT_ALLOW_OUTSIDE, OPT_JUNIT };
+
+static double now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 int cmd_validate(int argc, char **argv)
 {
@@ -351,13 +363,14 @@ int cmd_validate(int argc, char **argv)
         {"overlap-threshold", required_argument, 0, OPT_OVERLAP},
         {"weld-epsilon", required_argument, 0, OPT_WELD},
         {"allow-outside", required_argument, 0, OPT_ALLOW_OUTSIDE},
+        {"junit", required_argument, 0, OPT_JUNIT},
         {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
     bake_validate_desc desc = {0};
-    const char *json_path = NULL, *overlay_path = NULL;
+    const char *json_path = NULL, *overlay_path = NULL, *junit_path = NULL;
     uint32_t overlay_size = 1024;
     int quiet = 0, verbose = 0, c, li = 0;
     const char *bad;
@@ -374,6 +387,7 @@ int cmd_validate(int argc, char **argv)
                 goto usage_bad;
             break;
         case OPT_JSON: json_path = optarg; break;
+        case OPT_JUNIT: junit_path = optarg; break;
         case OPT_OVERLAY: overlay_path = optarg; break;
         case OPT_OVERLAY_SIZE:
             if (cli_parse_u32(optarg, &overlay_size) || overlay_size < 16 || overlay_size > 16384)
@@ -419,6 +433,10 @@ int cmd_validate(int argc, char **argv)
     }
     if (optind >= argc) {
         fprintf(stderr, "furbake validate: no mesh given\n\n%s", validate_usage);
+        return EXIT_USAGE;
+    }
+    if (json_path && junit_path && !strcmp(json_path, "-") && !strcmp(junit_path, "-")) {
+        fprintf(stderr, "furbake validate: --json - and --junit -: only one report can go to stdout\n");
         return EXIT_USAGE;
     }
 
@@ -474,7 +492,7 @@ int cmd_validate(int argc, char **argv)
     {
         size_t nin = inputs.count;
         const char **ins = malloc((nin ? nin : 1) * sizeof *ins);
-        ro.outs = malloc((nin + 2) * sizeof *ro.outs);
+        ro.outs = malloc((nin + 3) * sizeof *ro.outs);
         ro.names = calloc(nin ? nin : 1, sizeof *ro.names);
         ro.nnames = nin;
         int bad_out = !ins || !ro.outs || !ro.names ? EXIT_UNREADABLE : 0;
@@ -482,6 +500,7 @@ int cmd_validate(int argc, char **argv)
             for (size_t i = 0; i < nin; i++)
                 ins[i] = cli_is_builtin(inputs.items[i].path) ? NULL : inputs.items[i].path;
             ro.outs[ro.count++] = (tool_output){"--json", json_path, 1};
+            ro.outs[ro.count++] = (tool_output){"--junit", junit_path, 1};
             if (overlay_path && !batch)
                 ro.outs[ro.count++] = (tool_output){"--overlay", overlay_path, 0};
             if (overlay_path && batch) {
@@ -527,6 +546,14 @@ int cmd_validate(int argc, char **argv)
      * one report, or with several inputs a batch of them. */
     cJSON *files = json_path ? cJSON_CreateArray() : NULL;
     const int json = files != NULL;
+    cli_junit *junit = junit_path ? cli_junit_new() : NULL;
+    if (junit_path && !junit) {
+        fprintf(stderr, "furbake validate: out of memory\n");
+        cJSON_Delete(files);
+        free_run_outputs(&ro);
+        free_inputs(&inputs);
+        return EXIT_UNREADABLE;
+    }
 
     size_t passed = 0, failed = 0, unreadable = 0;
     int write_failed = 0, usage_fault = 0;
@@ -535,6 +562,7 @@ int cmd_validate(int argc, char **argv)
         bake_error err = {0};
         bake_mesh *mesh = NULL;
         bake_report *report = NULL;
+        double t0 = now_seconds();
         /* A baked asset (its magic bytes, whatever its name): its fur UV layout. */
         bake_result lr = cli_is_fur_file(in->path) ? cli_load_fur(in->path, &mesh, &err)
                                                    : cli_load_mesh(in->path, &mesh, &err);
@@ -552,6 +580,10 @@ int cmd_validate(int argc, char **argv)
             fprintf(stderr, "furbake validate: %s\n", err.message);
             if (json)
                 cJSON_AddItemToArray(files, error_item(in->display, result, lr, err.message));
+            if (junit && code != EXIT_USAGE &&
+                cli_junit_problem(junit, in->display, code == EXIT_ERRORS, bake_result_name(lr), err.message,
+                                  now_seconds() - t0))
+                write_failed = 1;
             continue;
         }
         if (mesh->file_count) {
@@ -576,10 +608,15 @@ int cmd_validate(int argc, char **argv)
             fprintf(stderr, "furbake validate: %s: %s\n", in->display, err.message);
             if (json)
                 cJSON_AddItemToArray(files, error_item(in->display, "unreadable", r, err.message));
+            if (junit && cli_junit_problem(junit, in->display, 0, bake_result_name(r), err.message,
+                                           now_seconds() - t0))
+                write_failed = 1;
             bake_mesh_free(mesh);
             continue;
         }
         report->source = in->display;
+        if (junit && cli_junit_report(junit, in->display, report, now_seconds() - t0))
+            write_failed = 1;
         if (report->failed)
             failed++;
         else
@@ -632,6 +669,14 @@ int cmd_validate(int argc, char **argv)
         cJSON_Delete(doc);
     }
     cJSON_Delete(files);
+    if (junit && !usage_fault) {
+        bake_error err = {0};
+        if (cli_junit_write(junit, junit_path, &err) != 0) {
+            fprintf(stderr, "furbake validate: %s\n", err.message);
+            write_failed = 1;
+        }
+    }
+    cli_junit_free(junit);
     if (batch && !quiet)
         fprintf(stderr, "%zu mesh%s: %zu passed, %zu failed, %zu unreadable\n", inputs.count,
                 inputs.count == 1 ? "" : "es", passed, failed, unreadable);
