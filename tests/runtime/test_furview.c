@@ -75,6 +75,20 @@ static int png_diff(const char *a, const char *b)
     return d;
 }
 
+/* furview's framing of the unit sphere with hair of this length (radius R = 1 + length, hair
+ * straight): the camera at distance D sees the sphere's outline under a half-angle asin(R / D),
+ * and frames it to 0.9 of the 35-degree view's half-height (the square or landscape frames
+ * here): tan(asin(R / D)) = 0.9 tan(17.5 deg), so D = R / sin(atan(0.9 tan(17.5 deg))). */
+static double unit_distance(double length)
+{
+    return (1.0 + length) / sin(atan(0.9 * tan(35.0 * 3.14159265358979 / 360.0)));
+}
+
+static double unit_radius_px(int size, double length)
+{
+    return 1.0 / unit_distance(length) / tan(35.0 * 3.14159265358979 / 360.0) * size / 2.0;
+}
+
 static void test_headless_png(void **state)
 {
     (void)state;
@@ -86,9 +100,9 @@ static void test_headless_png(void **state)
     double lit = lit_fraction(png, &w, &h);
     assert_int_equal(w, 160);
     assert_int_equal(h, 120);
-    /* The default camera fits the bounding sphere of [-1,1]^3 plus the hair (sqrt 3 + 0.15)
-     * with 15% margin into a 35-degree view: the unit sphere's disc, and the fur around it. */
-    double fov = 35.0 * 3.14159265358979 / 180.0, d = 1.15 * (sqrt(3.0) + 0.15) / sin(fov / 2);
+    /* The default camera frames the drawn sphere (radius 1 + 0.15 with its hair) into 0.9 of
+     * the 35-degree view's height (unit_distance): the unit sphere's disc, and the fur around it. */
+    double fov = 35.0 * 3.14159265358979 / 180.0, d = unit_distance(0.15);
     double r_px = 1.0 / d / tan(fov / 2) * h / 2.0;
     double disc = 3.14159265358979 * r_px * r_px / (w * h), fur = disc * 1.15 * 1.15;
     print_message("frame.png: %.3f of the pixels show the furry sphere (disc %.3f, with fur %.3f)\n",
@@ -129,18 +143,6 @@ static double stripe_x(const char *png, int *count)
     stbi_image_free(px);
     *count = k;
     return k ? sx / k : 0;
-}
-
-static double unit_distance(double length)
-{
-    /* furview's fit (as in test_headless_png): the bounding sphere of [-1,1]^3 plus the hair,
-     * with 15% margin, into a 35-degree view */
-    return 1.15 * (sqrt(3.0) + length) / sin(35.0 * 3.14159265358979 / 360.0);
-}
-
-static double unit_radius_px(int size, double length)
-{
-    return 1.0 / unit_distance(length) / tan(35.0 * 3.14159265358979 / 360.0) * size / 2.0;
 }
 
 /* The front of a sphere turned by a degrees about +Y (right-handed: the front moves right,
@@ -422,6 +424,157 @@ static void test_clips(void **state)
     assert_non_null(strstr(slurp("stderr.txt"), "has no skin"));
 }
 
+/* The object's bounding box in a frame: pixels that differ from the background (0.03 linear,
+ * 48 in sRGB) by more than 12 levels. Returns how many; box[] = x0, y0, x1, y1 (inclusive). */
+static int object_box(const char *png, int *w, int *h, int box[4])
+{
+    int n, k = 0;
+    unsigned char *px = stbi_load(png, w, h, &n, 3);
+    assert_non_null(px);
+    box[0] = *w;
+    box[1] = *h;
+    box[2] = box[3] = -1;
+    for (int j = 0; j < *h; j++)
+        for (int i = 0; i < *w; i++) {
+            const unsigned char *q = &px[3 * (j * *w + i)];
+            if (abs(q[0] - 48) > 12 || abs(q[1] - 48) > 12 || abs(q[2] - 48) > 12) {
+                box[0] = i < box[0] ? i : box[0];
+                box[1] = j < box[1] ? j : box[1];
+                box[2] = i > box[2] ? i : box[2];
+                box[3] = j > box[3] ? j : box[3];
+                k++;
+            }
+        }
+    stbi_image_free(px);
+    return k;
+}
+
+/* How much of the frame the box fills (its larger dimension, each as a share of the frame's),
+ * and that it is centred (within 4% of the frame) and clear of the frame's edges. */
+static double check_filled(const char *what, const int box[4], int w, int h)
+{
+    double fx = (box[2] - box[0] + 1.0) / w, fy = (box[3] - box[1] + 1.0) / h, f = fx > fy ? fx : fy;
+    double cx = 0.5 * (box[0] + box[2] + 1.0) / w - 0.5, cy = 0.5 * (box[1] + box[3] + 1.0) / h - 0.5;
+    print_message("%s: box %d,%d..%d,%d of %dx%d: %.3f x %.3f of the frame, centre off by %+.3f, %+.3f\n", what,
+                  box[0], box[1], box[2], box[3], w, h, fx, fy, cx, cy);
+    assert_true(box[0] > 0 && box[1] > 0 && box[2] < w - 1 && box[3] < h - 1);
+    assert_true(fabs(cx) < 0.04 && fabs(cy) < 0.04);
+    return f;
+}
+
+/* A unit quad (z = 0, normal +z, UVs [0,1]^2) skinned to one joint whose clip "Slide" moves it
+ * from x = 0 to x = 2 over 1 s (LINEAR): the quad at rest covers x 0..1, over the clip 0..3. */
+typedef struct slide_bin {
+    float pos[4][3], nrm[4][3], uv[4][2];
+    uint8_t jnt[4][4];
+    float wgt[4][4];
+    float times[2], moves[2][3];
+    uint16_t idx[6];
+} slide_bin;
+
+static void write_slide(const char *gltf, const char *bin_name)
+{
+    slide_bin b = {
+        {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+        {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}},
+        {{0, 0}, {1, 0}, {1, 1}, {0, 1}},
+        {{0}, {0}, {0}, {0}},
+        {{1, 0, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}},
+        {0, 1},
+        {{0, 0, 0}, {2, 0, 0}},
+        {0, 1, 2, 0, 2, 3},
+    };
+    char path[1100];
+    snprintf(path, sizeof path, "%s/%s", work, bin_name);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(&b, sizeof b, 1, f), 1);
+    assert_int_equal(fclose(f), 0);
+    f = fopen(gltf, "w");
+    assert_non_null(f);
+    fprintf(f,
+            "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],"
+            "\"nodes\":[{\"mesh\":0,\"skin\":0},{\"name\":\"A\"}],\"skins\":[{\"joints\":[1]}],"
+            "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"NORMAL\":1,"
+            "\"TEXCOORD_0\":2,\"JOINTS_0\":3,\"WEIGHTS_0\":4},\"indices\":5}]}],"
+            "\"animations\":[{\"name\":\"Slide\",\"samplers\":[{\"input\":6,\"output\":7,\"interpolation\":\"LINEAR\"}],"
+            "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}}]}],"
+            "\"buffers\":[{\"uri\":\"%s\",\"byteLength\":%zu}],"
+            "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":48},"
+            "{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":48},{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":32},"
+            "{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":16},{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":64},"
+            "{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":12},{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":8},"
+            "{\"buffer\":0,\"byteOffset\":%zu,\"byteLength\":24}],"
+            "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":4,\"type\":\"VEC3\","
+            "\"min\":[0,0,0],\"max\":[1,1,0]},"
+            "{\"bufferView\":1,\"componentType\":5126,\"count\":4,\"type\":\"VEC3\"},"
+            "{\"bufferView\":2,\"componentType\":5126,\"count\":4,\"type\":\"VEC2\"},"
+            "{\"bufferView\":3,\"componentType\":5121,\"count\":4,\"type\":\"VEC4\"},"
+            "{\"bufferView\":4,\"componentType\":5126,\"count\":4,\"type\":\"VEC4\"},"
+            "{\"bufferView\":5,\"componentType\":5123,\"count\":6,\"type\":\"SCALAR\"},"
+            "{\"bufferView\":6,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\",\"min\":[0],\"max\":[1]},"
+            "{\"bufferView\":7,\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"}]}",
+            bin_name, sizeof b, offsetof(slide_bin, pos), offsetof(slide_bin, nrm), offsetof(slide_bin, uv),
+            offsetof(slide_bin, jnt), offsetof(slide_bin, wgt), offsetof(slide_bin, idx),
+            offsetof(slide_bin, times), offsetof(slide_bin, moves));
+    assert_int_equal(fclose(f), 0);
+}
+
+/* The default camera frames what is drawn, as a model viewer does: the object's larger
+ * projected dimension fills 0.8..0.95 of the frame (furview aims at 0.9; the hair's thin
+ * tips may not reach the threshold), centred. A still sphere at the default yaw and pitch
+ * (the old fit, the bounding sphere of the box with 15% margin, filled 0.45); and a skinned
+ * quad whose clip slides it two widths to the right: framed over the whole clip, so its
+ * frames together fill the frame and none leaves it (the rest pose's fit would lose the
+ * quad past the frame's right edge). */
+static void test_framing(void **state)
+{
+    (void)state;
+    char png[1200], args[4096], cmd[4096], gltf[1100], fur[1100], dir[1100];
+    int w, h, box[4];
+    snprintf(png, sizeof png, "%s/framed.png", work);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --no-motion --out '%s' -q", asset, png);
+    assert_int_equal(run(args), 0);
+    assert_true(object_box(png, &w, &h, box) > 100);
+    double f = check_filled("sphere, default camera", box, w, h);
+    assert_true(f >= 0.8 && f <= 0.95);
+
+    snprintf(gltf, sizeof gltf, "%s/slide.gltf", work);
+    snprintf(fur, sizeof fur, "%s/slide.fur", work);
+    write_slide(gltf, "slide.bin");
+    snprintf(cmd, sizeof cmd, "'%s' bake '%s' -o '%s' --hair-size 64 --base-size 16 --length 0.05 "
+             "--color '#c08040' -q", furbake, gltf, fur);
+    assert_int_equal(system(cmd), 0);
+    /* frames at clip times 0, 0.2475, ..., 0.99 s: the quad at x 0..1 up to 1.98..2.98 */
+    snprintf(dir, sizeof dir, "%s/slide", work);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --no-motion --yaw 0 --pitch 0 --spin 0 "
+             "--clip Slide --frames 5 --dt 0.2475 --out-dir '%s' -q", fur, dir);
+    assert_int_equal(run(args), 0);
+    int all[4] = {1 << 30, 1 << 30, -1, -1}, first_x1 = 0;
+    for (int k = 0; k < 5; k++) {
+        snprintf(png, sizeof png, "%s/frame_%04d.png", dir, k);
+        assert_true(object_box(png, &w, &h, box) > 50);
+        char what[64];
+        snprintf(what, sizeof what, "slide frame %d", k);
+        print_message("%s: x %d..%d\n", what, box[0], box[2]);
+        assert_true(box[0] > 0 && box[1] > 0 && box[2] < w - 1 && box[3] < h - 1);
+        if (k == 0)
+            first_x1 = box[2];
+        else
+            assert_true(box[0] > all[0]); /* it slides right */
+        all[0] = box[0] < all[0] ? box[0] : all[0];
+        all[1] = box[1] < all[1] ? box[1] : all[1];
+        all[2] = box[2] > all[2] ? box[2] : all[2];
+        all[3] = box[3] > all[3] ? box[3] : all[3];
+    }
+    f = check_filled("slide, all frames", all, w, h);
+    assert_true(f >= 0.8 && f <= 0.95);
+    /* the first frame's quad is a third of the clip's sweep (1 of 2.98 units, less perspective) */
+    double third = (double)(first_x1 - all[0] + 1) / (all[2] - all[0] + 1);
+    print_message("slide: the first frame's quad is %.3f of the sweep\n", third);
+    assert_true(third > 0.25 && third < 0.42);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 5) {
@@ -473,6 +626,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_tint),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_clips),
+        cmocka_unit_test(test_framing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

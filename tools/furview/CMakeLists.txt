@@ -5,7 +5,7 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(CGLM_VIEW REQUIRED IMPORTED_TARGET cglm)
 
-add_executable(furview main.c camera.c headless.c window.c bench.c offscreen.c motion_script.c
+add_executable(furview main.c camera.c framing.c headless.c window.c bench.c offscreen.c motion_script.c
                        player.c)
 furbake_target(furview)
 target_include_directories(furview SYSTEM PRIVATE ${CGLM_VIEW_INCLUDE_DIRS})

@@ -206,7 +206,7 @@ int view_bench(const view_options *opt)
     furrt_asset_info info;
     view_scaled_info(opt, asset, &info);
     view_camera cam = opt->camera;
-    view_camera_fit(&cam, &info);
+    view_camera_fit(&cam, &info, &player, (float)opt->width / (float)opt->height);
     furrt_draw_desc base = opt->draw;
     view_camera_matrices(&cam, (float)opt->width / (float)opt->height, base.view, base.proj);
     glClearColor(0.03f, 0.03f, 0.03f, 1.0f);

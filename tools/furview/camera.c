@@ -7,8 +7,10 @@
 #include <math.h>
 #include <string.h>
 
-void view_camera_fit(view_camera *cam, const furrt_asset_info *info)
+void view_camera_fit(view_camera *cam, const furrt_asset_info *info, const view_player *p, float aspect)
 {
+    if (cam->distance <= 0.0f && p && view_camera_frame(cam, p->frame_points, p->frame_count, aspect) == 0)
+        return;
     vec3 ext;
     for (int i = 0; i < 3; i++) {
         cam->target[i] = 0.5f * (info->bounds_min[i] + info->bounds_max[i]);

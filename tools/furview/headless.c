@@ -100,7 +100,7 @@ int view_headless(const view_options *opt)
     furrt_asset_info info;
     view_scaled_info(opt, asset, &info);
     view_camera cam = opt->camera;
-    view_camera_fit(&cam, &info);
+    view_camera_fit(&cam, &info, &player, (float)opt->width / (float)opt->height);
     furrt_draw_desc d = opt->draw;
     view_camera_matrices(&cam, (float)opt->width / (float)opt->height, d.view, d.proj);
     pixels = malloc((size_t)opt->width * (size_t)opt->height * 4);

@@ -35,6 +35,10 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
     if (view_scale_check(opt, &info))
         return -2;
     if (info.joint_count == 0) {
+        if (view_frame_collect(p, fur_asset_view(p->file), opt, info.hair_length)) {
+            fprintf(stderr, "furview: out of memory\n");
+            return -1;
+        }
         fur_close(p->file); /* everything lives in GL now */
         p->file = NULL;
         if (opt->clip) {
@@ -60,6 +64,10 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
             fprintf(stderr, "furview: --clip: %s has a skin but no clips\n", opt->asset);
             return -2;
         }
+        if (view_frame_collect(p, p->view, opt, info.hair_length)) {
+            fprintf(stderr, "furview: out of memory\n");
+            return -1;
+        }
         return view_player_pose(p, 0.0) ? -1 : 0; /* the rest pose */
     }
     p->clip = 0;
@@ -80,6 +88,10 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
         }
     }
     p->time = opt->clip_time;
+    if (view_frame_collect(p, p->view, opt, info.hair_length)) {
+        fprintf(stderr, "furview: out of memory\n");
+        return -1;
+    }
     return 0;
 }
 
@@ -132,5 +144,6 @@ void view_player_close(view_player *p)
     free(p->local);
     free(p->world);
     free(p->matrices);
+    free(p->frame_points);
     memset(p, 0, sizeof *p);
 }

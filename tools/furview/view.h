@@ -93,6 +93,8 @@ typedef struct view_player {
     double time;         /* seconds into the clip (wrapped when sampled) */
     furrt_trs *local;
     float *world, *matrices;
+    float *frame_points; /* what the camera fits (framing.c): frame_count points, x y z */
+    size_t frame_count;
 } view_player;
 
 /* Opens opt->asset (read once), uploads it (*asset) and, for a skinned asset, makes the skin and
@@ -117,8 +119,15 @@ void view_scaled_info(const view_options *opt, const furrt_asset *asset, furrt_a
  * positive hair length), else -1 with a message naming --scale (a usage error). */
 int view_scale_check(const view_options *opt, const furrt_asset_info *info);
 
-/* Fits the camera's distance to the asset when it is 0, targets its centre. */
-void view_camera_fit(view_camera *cam, const furrt_asset_info *info);
+/* Fits the camera to the asset when its distance is 0: framed on the player's points at this
+ * aspect (width / height), or, without them, the bounding sphere. A given distance keeps the
+ * camera there, aimed at the bounds' centre. */
+void view_camera_fit(view_camera *cam, const furrt_asset_info *info, const view_player *p, float aspect);
+/* framing.c: the points the drawn object reaches (vertices and hair tips, over the clip and
+ * the turn; view_player_open calls it), and the nearest camera along cam's direction that
+ * frames them (0, or -1 leaving cam alone when its distance is set or there are none). */
+int view_frame_collect(view_player *p, const fur_view *v, const view_options *opt, float hair_length);
+int view_camera_frame(view_camera *cam, const float *pts, size_t n, float aspect);
 /* Fills view and proj for an aspect ratio (width / height). */
 void view_camera_matrices(const view_camera *cam, float aspect, float view[16], float proj[16]);
 /* A rotation of the object about the world y axis by degrees, as a column-major matrix. */

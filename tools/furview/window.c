@@ -130,7 +130,7 @@ int view_window(const view_options *opt)
     s.player = &player;
     s.opt = *opt;
     s.cam = opt->camera;
-    view_camera_fit(&s.cam, &info);
+    view_camera_fit(&s.cam, &info, &player, (float)opt->width / (float)opt->height);
     s.cam0 = s.cam;
     s.draw = opt->draw;
     s.motion_on = opt->motion.enabled;
