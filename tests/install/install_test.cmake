@@ -63,15 +63,20 @@ foreach(mode cmake pkgconfig)
   message(STATUS "runtime consumer (${mode}): ${out}")
 endforeach()
 
-# furbake_add_asset(): an outside project bakes two assets (a quad with its own texture each)
-# under Ninja and under Make. The first build bakes both; a second, nothing; after one
-# asset's texture is touched, that asset alone. The build tool prints the bake's COMMENT
-# once per bake it runs.
+# furbake_add_asset(): an outside project bakes two assets under Ninja and under Make: a
+# quad with a texture (a) and one with a material of plain colour (b; a bake that reads an
+# image loads the image module, about half a second, so one is enough). The first build bakes
+# both; a second, nothing; after a's texture is touched, a alone; after b's material, b alone.
+# The build tool prints the bake's COMMENT once per bake it runs.
 foreach(name a b)
   set(d ${WORK_DIR}/meshes/${name})
   file(MAKE_DIRECTORY ${d})
-  file(COPY_FILE ${WORK_DIR}/maps/base.png ${d}/tex.png)
-  file(WRITE ${d}/quad.mtl "newmtl fur\nKd 1 1 1\nmap_Kd tex.png\n")
+  if(name STREQUAL "a")
+    file(COPY_FILE ${WORK_DIR}/maps/base.png ${d}/tex.png)
+    file(WRITE ${d}/quad.mtl "newmtl fur\nKd 1 1 1\nmap_Kd tex.png\n")
+  else()
+    file(WRITE ${d}/quad.mtl "newmtl fur\nKd 0.8 0.5 0.2\n")
+  endif()
   file(WRITE ${d}/quad.obj "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
                            "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl fur\nf 1/1 2/2 3/3 4/4\n")
 endforeach()
@@ -104,6 +109,29 @@ foreach(gen Ninja "Unix Makefiles")
     message(FATAL_ERROR "assets (${gen}): configure failed")
   endif()
   asset_build(${b} "first build" a b)
+  if(gen STREQUAL "Ninja")
+    # Independent bakes run at once: in ninja's log (start and end in ms, v5) the two
+    # first bakes overlap in time.
+    file(STRINGS ${b}/.ninja_log log REGEX "^[0-9]+\t[0-9]+\t[0-9]+\tassets/[ab]\.fur\t")
+    set(spans "")
+    foreach(row ${log})
+      string(REPLACE "\t" ";" f "${row}")
+      list(GET f 0 t0)
+      list(GET f 1 t1)
+      list(APPEND spans ${t0} ${t1})
+    endforeach()
+    list(LENGTH spans n)
+    if(NOT n EQUAL 4)
+      message(FATAL_ERROR "assets (Ninja): expected two bakes in .ninja_log, got: ${log}")
+    endif()
+    list(GET spans 0 a0)
+    list(GET spans 1 a1)
+    list(GET spans 2 b0)
+    list(GET spans 3 b1)
+    if(NOT (a0 LESS b1 AND b0 LESS a1))
+      message(FATAL_ERROR "assets (Ninja): the two bakes ran one after the other (${a0}..${a1}, ${b0}..${b1} ms)")
+    endif()
+  endif()
   foreach(name a b)
     if(NOT EXISTS ${b}/assets/${name}.fur OR NOT EXISTS ${b}/fur_${name}.fur.d)
       message(FATAL_ERROR "assets (${gen}): no ${name}.fur or no depfile")
@@ -112,8 +140,9 @@ foreach(gen Ninja "Unix Makefiles")
   asset_build(${b} "nothing touched")
   file(TOUCH ${WORK_DIR}/meshes/a/tex.png)
   asset_build(${b} "a's texture touched" a)
-  asset_build(${b} "nothing touched since")
-  message(STATUS "furbake_add_asset (${gen}): each asset re-baked when its texture changed, and only then")
+  file(TOUCH ${WORK_DIR}/meshes/b/quad.mtl)
+  asset_build(${b} "b's material touched" b)
+  message(STATUS "furbake_add_asset (${gen}): an asset re-baked when a file it reads changed, and only then")
 endforeach()
 
 # The shared library exports exactly the functions its installed headers declare
