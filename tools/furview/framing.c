@@ -20,7 +20,7 @@
 #define VIEW_FRAME_CLIP_SAMPLES 24
 #define VIEW_FRAME_TURNS 16
 #define VIEW_FRAME_FILL 0.9f
-#define VIEW_FRAME_MAX_POINTS (8u << 20)
+#define VIEW_FRAME_MAX_POINTS (1u << 21) /* beyond, every k-th vertex (24 MB at most) */
 
 /* Appends p and p + len * n (n normalised) to out. */
 static void push_pair(float *out, size_t *k, const float p[3], const float n[3], float len, float s)
@@ -155,6 +155,10 @@ int view_camera_frame(view_camera *cam, const float *pts, size_t n, float aspect
         z[i] = glm_vec3_dot(q, b);
         zmax = fmax(zmax, z[i]);
         span = fmax(span, glm_vec3_norm(q));
+    }
+    if (!(span > 0.0) || !isfinite(span) || !isfinite(zmax)) {
+        free(x); /* a single point, or a pose out of float range: the bounding sphere's fit */
+        return -1;
     }
     double ty = tan(0.5 * (double)glm_rad(cam->fov)) * VIEW_FRAME_FILL, tx = ty * aspect;
     /* Every point in front of the near plane (at 0.05 D, view_camera_matrices). */
