@@ -35,3 +35,6 @@ endforeach()
 target_link_libraries(bench_bake PRIVATE furbake::openmesh_baseline meshoptimizer::meshoptimizer)
 # The clip sampler is the runtime's (furrt/clip.h: no GL).
 target_link_libraries(bench_clip PRIVATE furbake::runtime)
+# The layout bench reads the bake's --json report.
+target_link_libraries(bench_layout_cli PRIVATE cjson)
+target_include_directories(bench_layout_cli SYSTEM PRIVATE /usr/include/cjson)
