@@ -42,221 +42,10 @@
 #include <math.h>
 #include <string.h>
 
-/* --- exact-enough triangle overlap -------------------------------------- */
-
-/* Whether some edge of triangle a (orientation sa) has all of b on or beyond it. */
-static int edge_separates(const double *a, double sa, const double *b)
-{
-    for (int k = 0; k < 3; k++) {
-        const double *p = &a[2 * k], *q = &a[2 * ((k + 1) % 3)];
-        int out = 1;
-        for (int j = 0; j < 3 && out; j++) {
-            double o = bake_orient2(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
-            out = sa > 0 ? o <= 0 : o >= 0;
-        }
-        if (out)
-            return 1;
-    }
-    return 0;
-}
-
-/* 1 when the interiors of triangles a and b (6 doubles each) intersect:
- * no edge line of either has the other on its closed outer side (separating
- * axes, as the validator's uv.overlap). Touching is not overlapping. */
-static int tri_overlap(const double *a, const double *b)
-{
-    const double sa = bake_orient2(a[0], a[1], a[2], a[3], a[4], a[5]);
-    const double sb = bake_orient2(b[0], b[1], b[2], b[3], b[4], b[5]);
-    if (sa == 0 || sb == 0)
-        return 0;
-    return !edge_separates(a, sa, b) && !edge_separates(b, sb, a);
-}
-
-/* --- the overlap grid --------------------------------------------------- */
-
-/* A triangle covering more cells than this is kept in a list every query scans
- * (bounded work for a few huge triangles among many small ones). */
-#define GRID_BIG_CELLS 64
-
-typedef struct grid_node {
-    uint32_t tri;
-    int32_t next;
-} grid_node;
-
-typedef struct ogrid {
-    const double *loc;
-    double x0, y0, inv;
-    uint32_t gx, gy;
-    int32_t *head;
-    size_t head_cap;
-    grid_node *node;
-    size_t ncount, ncap;
-    uint32_t *used;
-    size_t ucount, ucap;
-    uint32_t *big;
-    size_t bcount, bcap;
-    int nomem;
-} ogrid;
-
-static int grow_buf(void **p, size_t *cap, size_t need, size_t elem)
-{
-    if (need <= *cap)
-        return 1;
-    size_t n = *cap ? *cap : 64;
-    while (n < need)
-        n += n / 2 + 16;
-    void *q = bake_realloc(*p, bake_mul_size(n, elem));
-    if (!q)
-        return 0;
-    *p = q;
-    *cap = n;
-    return 1;
-}
-
-/* Sets the grid over box [x0,x1] x [y0,y1] for about n triangles of mean box
- * side tri (cells are at least that: where triangles are stacked many deep, as
- * in a region mapped many times over, a cell holds one chart's few). */
-static int grid_setup(ogrid *g, double x0, double y0, double x1, double y1, uint32_t n, double tri)
-{
-    double w = x1 - x0, h = y1 - y0;
-    double area = w * h;
-    double cell = area > 0 ? sqrt(area / (double)(n ? n : 1)) : (w > h ? w : h) / (n ? n : 1);
-    if (tri > cell && isfinite(tri))
-        cell = tri;
-    if (!(cell > 0) || !isfinite(cell))
-        cell = 1;
-    double fx = ceil(w / cell), fy = ceil(h / cell);
-    const double maxc = 2.0 * n + 16;
-    if (fx < 1)
-        fx = 1;
-    if (fy < 1)
-        fy = 1;
-    while (fx * fy > maxc) { /* thin boxes: keep the cell count bounded */
-        cell *= 1.5;
-        fx = ceil(w / cell);
-        fy = ceil(h / cell);
-        fx = fx < 1 ? 1 : fx;
-        fy = fy < 1 ? 1 : fy;
-    }
-    g->x0 = x0;
-    g->y0 = y0;
-    g->inv = 1 / cell;
-    g->gx = (uint32_t)fx;
-    g->gy = (uint32_t)fy;
-    size_t cells = (size_t)g->gx * g->gy;
-    if (cells > g->head_cap) {
-        bake_free(g->head);
-        g->head = bake_malloc(bake_mul_size(cells, sizeof *g->head));
-        if (!g->head) {
-            g->head_cap = 0;
-            return 0;
-        }
-        g->head_cap = cells;
-        for (size_t i = 0; i < cells; i++)
-            g->head[i] = -1;
-    } else {
-        /* heads beyond the previous use were never set */
-    }
-    g->ncount = g->ucount = g->bcount = 0;
-    return 1;
-}
-
-/* The larger side of a triangle's box. */
-static double tri_side(const double *p)
-{
-    double mnx = p[0], mxx = p[0], mny = p[1], mxy = p[1];
-    for (int k = 1; k < 3; k++) {
-        mnx = p[2 * k] < mnx ? p[2 * k] : mnx;
-        mxx = p[2 * k] > mxx ? p[2 * k] : mxx;
-        mny = p[2 * k + 1] < mny ? p[2 * k + 1] : mny;
-        mxy = p[2 * k + 1] > mxy ? p[2 * k + 1] : mxy;
-    }
-    return mxx - mnx > mxy - mny ? mxx - mnx : mxy - mny;
-}
-
-static void grid_range(const ogrid *g, const double *t, uint32_t r[4])
-{
-    double mnx = t[0], mxx = t[0], mny = t[1], mxy = t[1];
-    for (int k = 1; k < 3; k++) {
-        mnx = t[2 * k] < mnx ? t[2 * k] : mnx;
-        mxx = t[2 * k] > mxx ? t[2 * k] : mxx;
-        mny = t[2 * k + 1] < mny ? t[2 * k + 1] : mny;
-        mxy = t[2 * k + 1] > mxy ? t[2 * k + 1] : mxy;
-    }
-    double f[4] = {(mnx - g->x0) * g->inv, (mny - g->y0) * g->inv, (mxx - g->x0) * g->inv,
-                   (mxy - g->y0) * g->inv};
-    uint32_t lim[4] = {g->gx - 1, g->gy - 1, g->gx - 1, g->gy - 1};
-    for (int i = 0; i < 4; i++) {
-        double v = f[i];
-        r[i] = v > 0 ? (v < (double)lim[i] ? (uint32_t)v : lim[i]) : 0;
-    }
-}
-
-static void grid_insert(ogrid *g, uint32_t t)
-{
-    const double *p = &g->loc[6 * (size_t)t];
-    uint32_t r[4];
-    grid_range(g, p, r);
-    size_t cells = (size_t)(r[2] - r[0] + 1) * (r[3] - r[1] + 1);
-    if (cells > GRID_BIG_CELLS) {
-        if (!grow_buf((void **)&g->big, &g->bcap, g->bcount + 1, sizeof *g->big)) {
-            g->nomem = 1;
-            return;
-        }
-        g->big[g->bcount++] = t;
-        return;
-    }
-    if (!grow_buf((void **)&g->node, &g->ncap, g->ncount + cells, sizeof *g->node) ||
-        !grow_buf((void **)&g->used, &g->ucap, g->ucount + cells, sizeof *g->used)) {
-        g->nomem = 1;
-        return;
-    }
-    for (uint32_t y = r[1]; y <= r[3]; y++)
-        for (uint32_t x = r[0]; x <= r[2]; x++) {
-            uint32_t cell = y * g->gx + x;
-            if (g->head[cell] < 0)
-                g->used[g->ucount++] = cell;
-            g->node[g->ncount] = (grid_node){t, g->head[cell]};
-            g->head[cell] = (int32_t)g->ncount++;
-        }
-}
-
-/* 1 when triangle t overlaps a triangle in the grid. */
-static int grid_hit(const ogrid *g, uint32_t t)
-{
-    const double *p = &g->loc[6 * (size_t)t];
-    for (size_t i = 0; i < g->bcount; i++)
-        if (tri_overlap(p, &g->loc[6 * (size_t)g->big[i]]))
-            return 1;
-    uint32_t r[4];
-    grid_range(g, p, r);
-    for (uint32_t y = r[1]; y <= r[3]; y++)
-        for (uint32_t x = r[0]; x <= r[2]; x++)
-            for (int32_t n = g->head[y * g->gx + x]; n >= 0; n = g->node[n].next)
-                if (tri_overlap(p, &g->loc[6 * (size_t)g->node[n].tri]))
-                    return 1;
-    return 0;
-}
-
-static void grid_clear(ogrid *g)
-{
-    for (size_t i = 0; i < g->ucount; i++)
-        g->head[g->used[i]] = -1;
-    g->ncount = g->ucount = g->bcount = 0;
-}
-
-static void grid_free(ogrid *g)
-{
-    bake_free(g->head);
-    bake_free(g->node);
-    bake_free(g->used);
-    bake_free(g->big);
-}
-
 /* --- helpers ------------------------------------------------------------ */
 
 /* The other half-edge of h's edge when it has exactly two faces, else LAY_NONE. */
-static uint32_t mate(const lay_ctx *c, uint32_t h)
+uint32_t lay_mate(const lay_ctx *c, uint32_t h)
 {
     uint32_t e = c->edges->he_edge[h];
     if (e == BAKE_NO_EDGE || bake_edge_faces(c->edges, e) != 2)
@@ -305,7 +94,7 @@ static bake_result add_chart(lay_ctx *c, uint32_t from_uv, uint32_t *id)
 {
     if (c->chart_count == c->chart_cap) {
         size_t cap = c->chart_cap;
-        if (!grow_buf((void **)&c->charts, &cap, (size_t)c->chart_count + 1, sizeof *c->charts))
+        if (!lay_grow_buf((void **)&c->charts, &cap, (size_t)c->chart_count + 1, sizeof *c->charts))
             return BAKE_ERR_NOMEM;
         c->chart_cap = (uint32_t)(cap > UINT32_MAX ? UINT32_MAX : cap);
     }
@@ -318,7 +107,7 @@ static bake_result add_chart(lay_ctx *c, uint32_t from_uv, uint32_t *id)
 
 /* --- 1. mesh UV charts -------------------------------------------------- */
 
-static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *g)
+static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, lay_grid *g)
 {
     const uint32_t T = c->T;
     const uint32_t *I = c->mesh->indices;
@@ -337,7 +126,7 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *
         uint32_t t = h / 3;
         if (!c->uv_ok[t])
             continue;
-        uint32_t h2 = mate(c, h);
+        uint32_t h2 = lay_mate(c, h);
         if (h2 == LAY_NONE || h2 < h || !c->uv_ok[h2 / 3] || !same_uv_edge(c, h, h2))
             continue;
         bake_uf_union(parent, t, h2 / 3);
@@ -371,7 +160,7 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *
         double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, side = 0;
         for (uint32_t i = 0; i < n; i++) {
             const double *p = &c->loc[6 * (size_t)mem[i]];
-            side += tri_side(p);
+            side += lay_tri_side(p);
             for (int k = 0; k < 3; k++) {
                 x0 = p[2 * k] < x0 ? p[2 * k] : x0;
                 x1 = p[2 * k] > x1 ? p[2 * k] : x1;
@@ -379,7 +168,7 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *
                 y1 = p[2 * k + 1] > y1 ? p[2 * k + 1] : y1;
             }
         }
-        if (!grid_setup(g, x0, y0, x1, y1, n, side / n)) {
+        if (!lay_grid_setup(g, x0, y0, x1, y1, n, side / n)) {
             res = BAKE_ERR_NOMEM;
             break;
         }
@@ -396,24 +185,24 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *
              * already, so parent is no longer needed */
             queue[qn++] = seed;
             c->tri_chart[seed] = id;
-            grid_insert(g, seed);
+            lay_grid_insert(g, seed);
             for (uint32_t qi = 0; qi < qn; qi++) {
                 uint32_t t = queue[qi];
                 for (uint32_t k = 0; k < 3; k++) {
-                    uint32_t h = 3 * t + k, h2 = mate(c, h);
+                    uint32_t h = 3 * t + k, h2 = lay_mate(c, h);
                     if (h2 == LAY_NONE)
                         continue;
                     uint32_t t2 = h2 / 3;
                     if (c->tri_chart[t2] != LAY_NONE || !c->uv_ok[t2] || !same_uv_edge(c, h, h2))
                         continue;
-                    if ((loc_area2(c, t2) > 0 ? 1 : -1) != sign || grid_hit(g, t2))
+                    if ((loc_area2(c, t2) > 0 ? 1 : -1) != sign || lay_grid_hit(g, t2))
                         continue;
                     c->tri_chart[t2] = id;
-                    grid_insert(g, t2);
+                    lay_grid_insert(g, t2);
                     queue[qn++] = t2;
                 }
             }
-            grid_clear(g);
+            lay_grid_clear(g);
             if (g->nomem) {
                 res = BAKE_ERR_NOMEM;
                 break;
@@ -450,7 +239,7 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, ogrid *
 
 /* --- 2. surface charts -------------------------------------------------- */
 
-static void tri_normal(const lay_ctx *c, uint32_t t, double n[3])
+void lay_tri_normal(const lay_ctx *c, uint32_t t, double n[3])
 {
     const uint32_t *i = &c->mesh->indices[3 * (size_t)t];
     const float *P = c->mesh->positions;
@@ -462,7 +251,7 @@ static void tri_normal(const lay_ctx *c, uint32_t t, double n[3])
     n[2] = 0.5 * (e1[0] * e2[1] - e1[1] * e2[0]);
 }
 
-static void project(lay_ctx *c, uint32_t t, const double e1[3], const double e2[3])
+void lay_project(lay_ctx *c, uint32_t t, const double e1[3], const double e2[3])
 {
     const uint32_t *i = &c->mesh->indices[3 * (size_t)t];
     const float *P = c->mesh->positions;
@@ -521,12 +310,12 @@ static double fill_of(const lay_ctx *c, const uint32_t *list, uint32_t n)
  * (queue[0..count)). With may_retry, candidates that already fill too little
  * make no chart (*count 0): the caller tries again within a smaller reach. */
 static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uint32_t *mark,
-                                 uint32_t stamp, ogrid *g, double r2max, int may_retry,
+                                 uint32_t stamp, lay_grid *g, double r2max, int may_retry,
                                  double *compact, double *far2, uint32_t *count)
 {
     const double cosc = cos(LAY_CONE_DEG * 3.14159265358979323846 / 180);
     double N[3], n0[3], c0[3];
-    tri_normal(c, seed, N);
+    lay_tri_normal(c, seed, N);
     centroid(c, seed, c0);
     *far2 = 0;
     const double l0 = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
@@ -540,7 +329,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
     for (uint32_t qi = 0; qi < qn; qi++) {
         uint32_t t = queue[qi];
         for (uint32_t k = 0; k < 3; k++) {
-            uint32_t h = 3 * t + k, h2 = mate(c, h);
+            uint32_t h = 3 * t + k, h2 = lay_mate(c, h);
             if (h2 == LAY_NONE)
                 continue;
             uint32_t t2 = h2 / 3;
@@ -554,7 +343,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
                 continue;
             if (!c->degenerate[t2]) {
                 double n[3];
-                tri_normal(c, t2, n);
+                lay_tri_normal(c, t2, n);
                 double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
                 double dot = (n[0] * N[0] + n[1] * N[1] + n[2] * N[2]) / (ln * c->world_area[t2]);
                 double dot0 = (n[0] * n0[0] + n[1] * n0[1] + n[2] * n0[2]) / c->world_area[t2];
@@ -581,9 +370,9 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, side = 0;
     for (uint32_t q = 0; q < qn; q++) {
         uint32_t t = queue[q];
-        project(c, t, e1, e2);
+        lay_project(c, t, e1, e2);
         const double *p = &c->loc[6 * (size_t)t];
-        side += tri_side(p);
+        side += lay_tri_side(p);
         for (int k = 0; k < 3; k++) {
             x0 = p[2 * k] < x0 ? p[2 * k] : x0;
             x1 = p[2 * k] > x1 ? p[2 * k] : x1;
@@ -596,12 +385,13 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
         *far2 = far1; /* a ring already: no phase two */
         return BAKE_OK;
     }
-    if (!grid_setup(g, x0, y0, x1, y1, qn, side / qn))
+    if (!lay_grid_setup(g, x0, y0, x1, y1, qn, side / qn))
         return BAKE_ERR_NOMEM;
     uint32_t id;
     bake_result res = add_chart(c, 0, &id);
     if (res != BAKE_OK)
         return res;
+    memcpy(c->charts[id].n, nz, sizeof nz);
     /* phase two: from the seed again, in the final plane, without overlap */
     const uint32_t cand = stamp, taken = stamp + 1;
     uint32_t an = 0;
@@ -609,13 +399,13 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
     mark[seed] = taken;
     c->tri_chart[seed] = id;
     if (!c->degenerate[seed])
-        grid_insert(g, seed);
+        lay_grid_insert(g, seed);
     /* queue[0..an) are accepted; phase one's list beyond is no longer needed */
     double wa = c->world_area[seed];
     for (uint32_t qi = 0; qi < an; qi++) {
         uint32_t t = queue[qi];
         for (uint32_t k = 0; k < 3; k++) {
-            uint32_t h = 3 * t + k, h2 = mate(c, h);
+            uint32_t h = 3 * t + k, h2 = lay_mate(c, h);
             if (h2 == LAY_NONE)
                 continue;
             uint32_t t2 = h2 / 3;
@@ -623,11 +413,11 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
                 continue;
             if (!c->degenerate[t2]) {
                 double n[3];
-                tri_normal(c, t2, n);
+                lay_tri_normal(c, t2, n);
                 double dot = (n[0] * nz[0] + n[1] * nz[1] + n[2] * nz[2]) / c->world_area[t2];
-                if (!(dot >= cosc) || !(loc_area2(c, t2) > 0) || grid_hit(g, t2))
+                if (!(dot >= cosc) || !(loc_area2(c, t2) > 0) || lay_grid_hit(g, t2))
                     continue;
-                grid_insert(g, t2);
+                lay_grid_insert(g, t2);
             }
             mark[t2] = taken;
             c->tri_chart[t2] = id;
@@ -642,7 +432,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
             queue[an++] = t2;
         }
     }
-    grid_clear(g);
+    lay_grid_clear(g);
     c->charts[id].world_area = wa;
     *compact = fill_of(c, queue, an);
     *count = an;
@@ -663,7 +453,7 @@ bake_result lay_charts(lay_ctx *c)
     const uint32_t T = c->T;
     uint32_t *queue = bake_malloc(bake_mul_size(T ? T : 1, sizeof *queue));
     uint32_t *tmp = bake_malloc(bake_mul_size(T ? T : 1, sizeof *tmp));
-    ogrid g;
+    lay_grid g;
     memset(&g, 0, sizeof g);
     g.loc = c->loc;
     bake_result res = BAKE_ERR_NOMEM;
@@ -707,7 +497,7 @@ bake_result lay_charts(lay_ctx *c)
             }
         }
 done:
-    grid_free(&g);
+    lay_grid_free(&g);
     bake_free(queue);
     bake_free(tmp);
     return res;

@@ -144,7 +144,7 @@ bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, cons
         bake_error_set(err, r, "%s: layout: no triangle has area (nothing to lay out)", src);
         goto fail_set;
     }
-    if ((r = lay_charts(c)) != BAKE_OK || (r = lay_order(c)) != BAKE_OK || (r = lay_normalise(c)) != BAKE_OK ||
+    if ((r = lay_charts(c)) != BAKE_OK || (r = lay_merge(c)) != BAKE_OK || (r = lay_order(c)) != BAKE_OK || (r = lay_normalise(c)) != BAKE_OK ||
         (r = lay_outline(c)) != BAKE_OK)
         goto fail;
     memset(out->corner_uv, 0, 6 * T1 * sizeof *out->corner_uv);

@@ -6,6 +6,8 @@
  * wherever a chart would overlap itself (mirrored halves become two charts); faces
  * without usable UVs (missing, degenerate, non-finite) get charts grown from the
  * surface (normal clustering, a flattening that cannot fold, checked for overlap).
+ * Neighbouring charts are then merged where their union still flattens within
+ * the same bound (every chart border is a fur seam).
  * Each chart is scaled by its world area (uniform texel density over the surface),
  * rotated to a tight bounding box and packed without overlap, at least
  * desc->gutter_texels texels (at desc->texture_size) from every other chart and

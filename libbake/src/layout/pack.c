@@ -40,9 +40,10 @@
 #include <string.h>
 
 #define PACK_MAX_CELLS 4096u
-/* The bitmap packer's grid: its search grows with the grid's area, and Duck,
- * bunny and the truck pack within 1% as well at 1024 as at 2048 (4x faster). */
-#define PACK_BITMAP_CELLS 1024u
+/* The bitmap packer's grid: its search grows faster than the grid's area, and
+ * Duck, bunny, the truck and the scan-like bench mesh pack within about 1% as
+ * well at 512 as at 1024 (3-7x faster; at 1024 within 1% of 2048). */
+#define PACK_BITMAP_CELLS 512u
 #define PACK_SCALE_TOL 0.004
 /* The skyline (many small charts) gains less from a finer scale than it costs. */
 #define PACK_SCALE_TOL_SKYLINE 0.015
