@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "bake/bake.h"
+#include "geom.h"
 #include "layout.h"
 #include "testdata.h"
 #include "topology.h"
@@ -552,6 +553,29 @@ static void test_no_area(void **state)
     bake_mesh_free(m);
 }
 
+/* --- the 3D triangle measure validation shares (geom.h) --------------------- */
+
+/* Twice the area by hand, the degenerate rule at its threshold (height 1e-6 of the
+ * longest edge), and corners that are not finite: no area, degenerate. */
+static void test_tri3_measure(void **state)
+{
+    (void)state;
+    const float o[3] = {1, 2, 3}, x[3] = {4, 2, 3}, y[3] = {1, 6, 3};
+    bake_tri3 m = bake_tri3_measure(o, x, y);
+    assert_true(fabs(m.twice - 12.0) < 1e-12); /* legs 3 and 4 */
+    assert_false(m.degenerate);
+    assert_true(m.e1[0] == 3 && m.e2[1] == 4);
+    /* a sliver of height h over a base of 1: degenerate below h = 1e-6 */
+    const float b0[3] = {0, 0, 0}, b1[3] = {1, 0, 0}, hi[3] = {0.5f, 4e-6f, 0}, lo[3] = {0.5f, 2.5e-7f, 0};
+    assert_false(bake_tri3_measure(b0, b1, hi).degenerate);
+    assert_true(bake_tri3_measure(b0, b1, lo).degenerate);
+    const float inf[3] = {INFINITY, 0, 0}, nan[3] = {0, NAN, 0};
+    m = bake_tri3_measure(o, x, inf);
+    assert_true(m.twice == 0 && m.degenerate);
+    m = bake_tri3_measure(nan, x, y);
+    assert_true(m.twice == 0 && m.degenerate);
+}
+
 /* --- merging: fewer charts on noisy surfaces -------------------------------- */
 
 /* Deterministic noise in [-1, 1] (splitmix64 of k). */
@@ -800,6 +824,7 @@ int main(void)
         cmocka_unit_test(test_skip_and_degenerate),
         cmocka_unit_test(test_cube_surface),
         cmocka_unit_test(test_no_area),
+        cmocka_unit_test(test_tri3_measure),
         cmocka_unit_test(test_merge_noisy_cube),
         cmocka_unit_test(test_merge_noisy_torus),
         cmocka_unit_test(test_merge_noisy_sphere),

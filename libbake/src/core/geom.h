@@ -31,6 +31,40 @@ static inline int bake_degenerate(double twice, double l0, double l1, double l2)
     return !(fabs(twice) > BAKE_DEGENERATE_REL * m);
 }
 
+/* The 3D measure of a triangle, one rule for validation and the fur UV layout: its
+ * edges from the first corner (in double), twice its area, and whether it is degenerate
+ * (bake_degenerate against its longest edge). A corner that is not finite, or an area
+ * that is not, gives twice = 0 and degenerate: no area to carry hair, and sums of areas
+ * stay finite. */
+typedef struct bake_tri3 {
+    double e1[3], e2[3]; /* b - a, d - a */
+    double twice;        /* twice the area, 0 when not finite */
+    int degenerate;
+} bake_tri3;
+
+static inline bake_tri3 bake_tri3_measure(const float *a, const float *b, const float *d)
+{
+    bake_tri3 m;
+    double e3[3];
+    for (int k = 0; k < 3; k++) {
+        m.e1[k] = (double)b[k] - a[k];
+        m.e2[k] = (double)d[k] - a[k];
+        e3[k] = m.e2[k] - m.e1[k];
+    }
+    double x = m.e1[1] * m.e2[2] - m.e1[2] * m.e2[1], y = m.e1[2] * m.e2[0] - m.e1[0] * m.e2[2],
+           z = m.e1[0] * m.e2[1] - m.e1[1] * m.e2[0];
+    m.twice = sqrt(x * x + y * y + z * z);
+    if (!isfinite(m.twice)) {
+        m.twice = 0;
+        m.degenerate = 1;
+        return m;
+    }
+    m.degenerate = bake_degenerate(m.twice, m.e1[0] * m.e1[0] + m.e1[1] * m.e1[1] + m.e1[2] * m.e1[2],
+                                   m.e2[0] * m.e2[0] + m.e2[1] * m.e2[1] + m.e2[2] * m.e2[2],
+                                   e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
+    return m;
+}
+
 /* Whether triangle ix's three corners have finite values in uv (2 floats per vertex): a
  * NaN is "this vertex has no UV" (the glTF importer's fill for a primitive without the set). */
 static inline int bake_corner_uvs_finite(const float *uv, const uint32_t *ix)

@@ -24,20 +24,11 @@ static void areas(lay_ctx *c)
         if (lay_skipped(c, t))
             continue;
         const uint32_t *i = &I[3 * (size_t)t];
-        const float *a = &P[3 * (size_t)i[0]], *b = &P[3 * (size_t)i[1]], *d = &P[3 * (size_t)i[2]];
-        double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
-        double e2[3] = {(double)d[0] - a[0], (double)d[1] - a[1], (double)d[2] - a[2]};
-        double e3[3] = {e2[0] - e1[0], e2[1] - e1[1], e2[2] - e1[2]};
-        double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2],
-               z = e1[0] * e2[1] - e1[1] * e2[0];
-        double twice = sqrt(x * x + y * y + z * z);
-        if (!isfinite(twice))
-            continue;
+        const bake_tri3 m = bake_tri3_measure(&P[3 * (size_t)i[0]], &P[3 * (size_t)i[1]], &P[3 * (size_t)i[2]]);
+        const double *e1 = m.e1, *e2 = m.e2, twice = m.twice;
         c->world_area[t] = 0.5 * twice;
         total += 0.5 * twice;
-        c->degenerate[t] = (uint8_t)bake_degenerate(
-            twice, e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2],
-            e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
+        c->degenerate[t] = (uint8_t)m.degenerate;
         if (!U || c->degenerate[t])
             continue;
         const float *p = &U[2 * (size_t)i[0]], *q = &U[2 * (size_t)i[1]], *s = &U[2 * (size_t)i[2]];

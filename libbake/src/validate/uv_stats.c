@@ -26,18 +26,11 @@ bake_result bv_areas(bv_ctx *c)
         if (c->skip_topo[t])
             continue;
         const uint32_t *i = &idx[3 * (size_t)t];
-        const float *a = &P[3 * (size_t)i[0]], *b = &P[3 * (size_t)i[1]], *d = &P[3 * (size_t)i[2]];
-        double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
-        double e2[3] = {(double)d[0] - a[0], (double)d[1] - a[1], (double)d[2] - a[2]};
-        double e3[3] = {e2[0] - e1[0], e2[1] - e1[1], e2[2] - e1[2]};
-        double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2],
-               z = e1[0] * e2[1] - e1[1] * e2[0];
-        double twice = sqrt(x * x + y * y + z * z);
+        const bake_tri3 m = bake_tri3_measure(&P[3 * (size_t)i[0]], &P[3 * (size_t)i[1]], &P[3 * (size_t)i[2]]);
+        const double twice = m.twice;
         c->world_area[t] = 0.5 * twice;
         world += 0.5 * twice;
-        if (bake_degenerate(twice, e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
-                       e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2],
-                       e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2])) {
+        if (m.degenerate) {
             deg3++;
             r->triangle_flags[t] |= BAKE_TRI_DEGENERATE_3D;
             bake_example e = bv_example();
