@@ -105,7 +105,48 @@ static bake_result add_chart(lay_ctx *c, uint32_t from_uv, uint32_t *id)
     return BAKE_OK;
 }
 
+/* --- the flood fill every chart grows by -------------------------------- */
+
+/* Whether the triangle t2 across half-edge h (its mate h2) joins; when it does,
+ * the callback has marked it (so it is not offered again). */
+typedef int (*take_fn)(lay_ctx *c, void *ctx, uint32_t h, uint32_t h2, uint32_t t2);
+
+/* Breadth-first from queue[0..qn) across two-face edges: each neighbour that
+ * take() accepts is appended. Returns the new length. */
+static uint32_t flood(lay_ctx *c, uint32_t *queue, uint32_t qn, take_fn take, void *ctx)
+{
+    for (uint32_t qi = 0; qi < qn; qi++) {
+        const uint32_t t = queue[qi];
+        for (uint32_t k = 0; k < 3; k++) {
+            uint32_t h = 3 * t + k, h2 = lay_mate(c, h);
+            if (h2 != LAY_NONE && take(c, ctx, h, h2, h2 / 3))
+                queue[qn++] = h2 / 3;
+        }
+    }
+    return qn;
+}
+
 /* --- 1. mesh UV charts -------------------------------------------------- */
+
+/* A mesh UV chart's neighbour joins across a UV-continuous edge when it has
+ * usable UVs wound as the seed's and overlaps nothing in the chart. */
+typedef struct uv_grow {
+    lay_grid *g;
+    uint32_t id;
+    int sign;
+} uv_grow;
+
+static int take_uv(lay_ctx *c, void *ctx, uint32_t h, uint32_t h2, uint32_t t2)
+{
+    uv_grow *u = ctx;
+    if (c->tri_chart[t2] != LAY_NONE || !c->uv_ok[t2] || !same_uv_edge(c, h, h2))
+        return 0;
+    if ((loc_area2(c, t2) > 0 ? 1 : -1) != u->sign || lay_grid_hit(u->g, t2))
+        return 0;
+    c->tri_chart[t2] = u->id;
+    lay_grid_insert(u->g, t2);
+    return 1;
+}
 
 static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, lay_grid *g)
 {
@@ -186,22 +227,8 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, lay_gri
             queue[qn++] = seed;
             c->tri_chart[seed] = id;
             lay_grid_insert(g, seed);
-            for (uint32_t qi = 0; qi < qn; qi++) {
-                uint32_t t = queue[qi];
-                for (uint32_t k = 0; k < 3; k++) {
-                    uint32_t h = 3 * t + k, h2 = lay_mate(c, h);
-                    if (h2 == LAY_NONE)
-                        continue;
-                    uint32_t t2 = h2 / 3;
-                    if (c->tri_chart[t2] != LAY_NONE || !c->uv_ok[t2] || !same_uv_edge(c, h, h2))
-                        continue;
-                    if ((loc_area2(c, t2) > 0 ? 1 : -1) != sign || lay_grid_hit(g, t2))
-                        continue;
-                    c->tri_chart[t2] = id;
-                    lay_grid_insert(g, t2);
-                    queue[qn++] = t2;
-                }
-            }
+            uv_grow ug = {g, id, sign};
+            qn = flood(c, queue, qn, take_uv, &ug);
             lay_grid_clear(g);
             if (g->nomem) {
                 res = BAKE_ERR_NOMEM;
@@ -302,6 +329,82 @@ static double fill_of(const lay_ctx *c, const uint32_t *list, uint32_t n)
     return best > 0 ? pa / best : 1;
 }
 
+/* What a surface chart's two floods share (see surface_chart). */
+typedef struct surf_grow {
+    const double *c0;  /* the seed's centroid */
+    double r2max;      /* the reach (squared centroid distance) */
+    double cosc;       /* the cone's cosine */
+    double N[3];       /* phase one: the running area-weighted normal */
+    double n0[3];      /* the seed's unit normal */
+    uint32_t *mark, cand, taken;
+    double far2;       /* the largest squared centroid distance taken */
+    lay_grid *g;       /* phase two: the overlap grid, the plane's normal, the chart */
+    const double *nz;
+    uint32_t id;
+    double wa;         /* phase two: the chart's world area */
+} surf_grow;
+
+static double centroid_d2(const lay_ctx *c, uint32_t t, const double *c0)
+{
+    double ct[3];
+    centroid(c, t, ct);
+    return (ct[0] - c0[0]) * (ct[0] - c0[0]) + (ct[1] - c0[1]) * (ct[1] - c0[1]) + (ct[2] - c0[2]) * (ct[2] - c0[2]);
+}
+
+/* Phase one: a pool face across a consistently oriented edge, within reach and
+ * within the cones of the running mean normal and the seed's. */
+static int take_candidate(lay_ctx *c, void *ctx, uint32_t h, uint32_t h2, uint32_t t2)
+{
+    surf_grow *s = ctx;
+    if (s->mark[t2] == s->cand || !in_pool(c, t2) || !opposite(c, h, h2))
+        return 0;
+    double d2 = centroid_d2(c, t2, s->c0);
+    if (d2 > s->r2max)
+        return 0;
+    if (!c->degenerate[t2]) {
+        double n[3], *N = s->N;
+        const double *n0 = s->n0;
+        lay_tri_normal(c, t2, n);
+        double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+        double dot = (n[0] * N[0] + n[1] * N[1] + n[2] * N[2]) / (ln * c->world_area[t2]);
+        double dot0 = (n[0] * n0[0] + n[1] * n0[1] + n[2] * n0[2]) / c->world_area[t2];
+        if (!(dot >= s->cosc) || !(dot0 >= s->cosc))
+            return 0;
+        N[0] += n[0];
+        N[1] += n[1];
+        N[2] += n[2];
+    }
+    s->mark[t2] = s->cand;
+    s->far2 = d2 > s->far2 ? d2 : s->far2;
+    return 1;
+}
+
+/* Phase two: a candidate across a consistently oriented edge, within the cone
+ * of the final plane, wound as the surface there and overlapping nothing taken. */
+static int take_accepted(lay_ctx *c, void *ctx, uint32_t h, uint32_t h2, uint32_t t2)
+{
+    surf_grow *s = ctx;
+    if (s->mark[t2] != s->cand || !opposite(c, h, h2))
+        return 0;
+    if (!c->degenerate[t2]) {
+        double n[3];
+        const double *nz = s->nz;
+        lay_tri_normal(c, t2, n);
+        double dot = (n[0] * nz[0] + n[1] * nz[1] + n[2] * nz[2]) / c->world_area[t2];
+        if (!(dot >= s->cosc) || !(loc_area2(c, t2) > 0) || lay_grid_hit(s->g, t2))
+            return 0;
+        lay_grid_insert(s->g, t2);
+    }
+    s->mark[t2] = s->taken;
+    c->tri_chart[t2] = s->id;
+    s->wa += c->world_area[t2];
+    double d2 = centroid_d2(c, t2, s->c0);
+    s->far2 = d2 > s->far2 ? d2 : s->far2;
+    /* the accepted list grows behind the read position; phase one's entries it
+     * overwrites were all marked (cand or taken) already */
+    return 1;
+}
+
 /* Grows one surface chart from seed (see the top), its faces' centroids within
  * sqrt(r2max) of the seed's. *compact gets how much of its tightest box (of 16
  * directions) it fills (a ring or a C of faces, which packs as badly as its
@@ -323,41 +426,14 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
         n0[k] = l0 > 0 ? N[k] / l0 : 0;
     /* phase one: candidates within the cone of the running mean normal */
     uint32_t qn = 0;
-    double far1 = 0;
     queue[qn++] = seed;
     mark[seed] = stamp;
-    for (uint32_t qi = 0; qi < qn; qi++) {
-        uint32_t t = queue[qi];
-        for (uint32_t k = 0; k < 3; k++) {
-            uint32_t h = 3 * t + k, h2 = lay_mate(c, h);
-            if (h2 == LAY_NONE)
-                continue;
-            uint32_t t2 = h2 / 3;
-            if (mark[t2] == stamp || !in_pool(c, t2) || !opposite(c, h, h2))
-                continue;
-            double ct[3];
-            centroid(c, t2, ct);
-            double d2 = (ct[0] - c0[0]) * (ct[0] - c0[0]) + (ct[1] - c0[1]) * (ct[1] - c0[1]) +
-                        (ct[2] - c0[2]) * (ct[2] - c0[2]);
-            if (d2 > r2max)
-                continue;
-            if (!c->degenerate[t2]) {
-                double n[3];
-                lay_tri_normal(c, t2, n);
-                double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
-                double dot = (n[0] * N[0] + n[1] * N[1] + n[2] * N[2]) / (ln * c->world_area[t2]);
-                double dot0 = (n[0] * n0[0] + n[1] * n0[1] + n[2] * n0[2]) / c->world_area[t2];
-                if (!(dot >= cosc) || !(dot0 >= cosc))
-                    continue;
-                N[0] += n[0];
-                N[1] += n[1];
-                N[2] += n[2];
-            }
-            mark[t2] = stamp;
-            queue[qn++] = t2;
-            far1 = d2 > far1 ? d2 : far1;
-        }
-    }
+    surf_grow sg = {.c0 = c0, .r2max = r2max, .cosc = cosc, .mark = mark, .cand = stamp};
+    memcpy(sg.N, N, sizeof N);
+    memcpy(sg.n0, n0, sizeof n0);
+    qn = flood(c, queue, qn, take_candidate, &sg);
+    memcpy(N, sg.N, sizeof N);
+    const double far1 = sg.far2;
     double ln = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
     double nz[3] = {0, 0, 1};
     if (ln > 0 && isfinite(ln)) {
@@ -393,7 +469,7 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
         return res;
     memcpy(c->charts[id].n, nz, sizeof nz);
     /* phase two: from the seed again, in the final plane, without overlap */
-    const uint32_t cand = stamp, taken = stamp + 1;
+    const uint32_t taken = stamp + 1;
     uint32_t an = 0;
     queue[an++] = seed;
     mark[seed] = taken;
@@ -401,37 +477,15 @@ static bake_result surface_chart(lay_ctx *c, uint32_t seed, uint32_t *queue, uin
     if (!c->degenerate[seed])
         lay_grid_insert(g, seed);
     /* queue[0..an) are accepted; phase one's list beyond is no longer needed */
-    double wa = c->world_area[seed];
-    for (uint32_t qi = 0; qi < an; qi++) {
-        uint32_t t = queue[qi];
-        for (uint32_t k = 0; k < 3; k++) {
-            uint32_t h = 3 * t + k, h2 = lay_mate(c, h);
-            if (h2 == LAY_NONE)
-                continue;
-            uint32_t t2 = h2 / 3;
-            if (mark[t2] != cand || !opposite(c, h, h2))
-                continue;
-            if (!c->degenerate[t2]) {
-                double n[3];
-                lay_tri_normal(c, t2, n);
-                double dot = (n[0] * nz[0] + n[1] * nz[1] + n[2] * nz[2]) / c->world_area[t2];
-                if (!(dot >= cosc) || !(loc_area2(c, t2) > 0) || lay_grid_hit(g, t2))
-                    continue;
-                lay_grid_insert(g, t2);
-            }
-            mark[t2] = taken;
-            c->tri_chart[t2] = id;
-            wa += c->world_area[t2];
-            double ct[3];
-            centroid(c, t2, ct);
-            double d2 = (ct[0] - c0[0]) * (ct[0] - c0[0]) + (ct[1] - c0[1]) * (ct[1] - c0[1]) +
-                        (ct[2] - c0[2]) * (ct[2] - c0[2]);
-            *far2 = d2 > *far2 ? d2 : *far2;
-            /* the accepted list grows behind the read position; phase one's
-             * entries it overwrites were all marked (cand or taken) already */
-            queue[an++] = t2;
-        }
-    }
+    sg.g = g;
+    sg.nz = nz;
+    sg.taken = taken;
+    sg.id = id;
+    sg.wa = c->world_area[seed];
+    sg.far2 = 0;
+    an = flood(c, queue, an, take_accepted, &sg);
+    const double wa = sg.wa;
+    *far2 = sg.far2;
     lay_grid_clear(g);
     c->charts[id].world_area = wa;
     *compact = fill_of(c, queue, an);
