@@ -18,10 +18,15 @@
  *
  * Each is baked R times (default 5), taking turns, as
  *   furbake bake X.obj -o X.fur --json X.json -q
- * fork + exec + wait4: wall time from before the fork to after wait4. The bake's JSON
+ * fork + exec + wait4: wall time from before the fork to after wait4, CPU time (user +
+ * system) from wait4's rusage, which a busy machine disturbs less. The bake's JSON
  * gives its layout stage (seconds.layout, which includes validating the new layout),
  * the chart count, the packing efficiency and the new layout's texel-density CV
- * (validation.stats.texel_density.cv). Rows: medians with min and max.
+ * (validation.stats.texel_density.cv). Rows: medians with min and max. The issue's
+ * targets: the 20k scan in 1 s with at most 400 charts, 65% packing and a CV of at most
+ * 5%; the 2k mesh in 0.2 s; the 200k scan in at most 12x the 20k scan's time. Each is
+ * judged on the whole process and on the bake's layout stage (the rest of a bake, its
+ * validation, hair map and write, is not the layout's).
  */
 #define _GNU_SOURCE
 #include <cJSON.h>
@@ -239,7 +244,7 @@ static int write_obj(const char *path, uint32_t n, double noise_edges, int uv)
 
 /* --- the runs ----------------------------------------------------------- */
 
-static int spawn(char *const argv[], double *wall)
+static int spawn(char *const argv[], double *wall, double *cpu)
 {
     fflush(stdout);
     double t0 = bench_now();
@@ -257,6 +262,8 @@ static int spawn(char *const argv[], double *wall)
     if (wait4(pid, &status, 0, &ru) != pid)
         return -1;
     *wall = bench_now() - t0;
+    *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+           1e-6 * (double)ru.ru_stime.tv_usec;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -276,7 +283,7 @@ typedef struct mesh_job {
     double noise;
     int uv;
     char obj[PATH_MAX], fur[PATH_MAX], json[PATH_MAX];
-    double wall[MAX_RUNS], layout[MAX_RUNS];
+    double wall[MAX_RUNS], cpu[MAX_RUNS], layout[MAX_RUNS];
     double charts, efficiency, cv;
     uint32_t triangles;
 } mesh_job;
@@ -284,11 +291,11 @@ typedef struct mesh_job {
 static int bake_once(char *furbake, mesh_job *j, int r)
 {
     char *argv[] = {furbake, "bake", j->obj, "-o", j->fur, "--json", j->json, "-q", NULL};
-    int rc = spawn(argv, &j->wall[r]);
+    int rc = spawn(argv, &j->wall[r], &j->cpu[r]);
     j->layout[r] = NAN;
     if (rc != 0) {
         fprintf(stderr, "bench_layout_cli: furbake bake %s exited with %d\n", j->obj, rc);
-        j->wall[r] = NAN;
+        j->wall[r] = j->cpu[r] = NAN;
         return 1;
     }
     FILE *f = fopen(j->json, "rb");
@@ -367,39 +374,40 @@ int main(int argc, char **argv)
             bad |= bake_once(furbake, &jobs[k], r);
     if (bad)
         return 1;
-    double med[3], mn[3], mx[3], lmed[3], lmn[3], lmx[3];
+    double med[3], mn[3], mx[3], lmed[3], lmn[3], lmx[3], cmed[3], cmn[3], cmx[3];
     for (int k = 0; k < 3; k++) {
         spread(jobs[k].wall, runs, &med[k], &mn[k], &mx[k]);
         spread(jobs[k].layout, runs, &lmed[k], &lmn[k], &lmx[k]);
+        spread(jobs[k].cpu, runs, &cmed[k], &cmn[k], &cmx[k]);
         fprintf(stderr,
                 "bench_layout_cli: %s: %u triangles, %.0f charts, efficiency %.1f%%, texel density CV %.2f%%; "
-                "bake median %.3f s (min %.3f, max %.3f), layout stage %.3f s (min %.3f, max %.3f), %d runs\n",
+                "bake median %.3f s (min %.3f, max %.3f), cpu %.3f s (min %.3f, max %.3f), layout stage %.3f s (min %.3f, "
+                "max %.3f), %d runs\n",
                 jobs[k].name, jobs[k].triangles, jobs[k].charts, 100 * jobs[k].efficiency, 100 * jobs[k].cv, med[k],
-                mn[k], mx[k], lmed[k], lmn[k], lmx[k], runs);
+                mn[k], mx[k], cmed[k], cmn[k], cmx[k], lmed[k], lmn[k], lmx[k], runs);
     }
     char fig[256];
     const mesh_job *s = &jobs[0], *l = &jobs[1], *b = &jobs[2];
-    snprintf(fig, sizeof fig, "furbake bake scan20k.obj (%u tris, UVs overlap): wall [min %.3f, max %.3f]",
-             s->triangles, mn[0], mx[0]);
+    snprintf(fig, sizeof fig, "furbake bake scan20k.obj (%u tris, UVs overlap): wall [min %.3f, max %.3f; cpu %.3f]",
+             s->triangles, mn[0], mx[0], cmed[0]);
     bench_row(fig, med[0], "s", NULL, NAN, BENCH_AT_MOST, 1.0);
-    snprintf(fig, sizeof fig, "  of which the layout stage [min %.3f, max %.3f]", lmn[0], lmx[0]);
-    bench_row(fig, lmed[0], "s", NULL, NAN, BENCH_INFO, 0);
+    snprintf(fig, sizeof fig, "  scan20k: the bake's layout stage [min %.3f, max %.3f]", lmn[0], lmx[0]);
+    bench_row(fig, lmed[0], "s", NULL, NAN, BENCH_AT_MOST, 1.0);
     bench_row("  scan20k: charts", s->charts, "", NULL, NAN, BENCH_AT_MOST, 400);
-    bench_row("  scan20k: packing efficiency", 100 * s->efficiency, "%", NULL, NAN, BENCH_INFO, 0);
-    printf("@row\t  scan20k: packing efficiency >= 65%%\t%.1f %%\t-\t-\t>= 65 %%\t%s\n", 100 * s->efficiency,
+    printf("@row\t  scan20k: packing efficiency\t%.1f %%\t-\t-\t>= 65 %%\t%s\n", 100 * s->efficiency,
            s->efficiency >= 0.65 ? "ok" : "MISS");
     bench_row("  scan20k: texel density CV", 100 * s->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
-    snprintf(fig, sizeof fig, "furbake bake lowpoly2k.obj (%u tris, no UVs): wall [min %.3f, max %.3f]",
-             l->triangles, mn[1], mx[1]);
+    snprintf(fig, sizeof fig, "furbake bake lowpoly2k.obj (%u tris, no UVs): wall [min %.3f, max %.3f; cpu %.3f]",
+             l->triangles, mn[1], mx[1], cmed[1]);
     bench_row(fig, med[1], "s", NULL, NAN, BENCH_AT_MOST, 0.2);
-    snprintf(fig, sizeof fig, "  of which the layout stage [min %.3f, max %.3f]; %.0f charts, %.1f%%, CV %.2f%%",
-             lmn[1], lmx[1], l->charts, 100 * l->efficiency, 100 * l->cv);
-    bench_row(fig, lmed[1], "s", NULL, NAN, BENCH_INFO, 0);
+    snprintf(fig, sizeof fig, "  lowpoly2k: the bake's layout stage [min %.3f, max %.3f]; %.0f charts, %.1f%%",
+             lmn[1], lmx[1], l->charts, 100 * l->efficiency);
+    bench_row(fig, lmed[1], "s", NULL, NAN, BENCH_AT_MOST, 0.2);
     bench_row("  lowpoly2k: texel density CV", 100 * l->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
-    snprintf(fig, sizeof fig, "furbake bake scan200k.obj (%u tris): wall [min %.3f, max %.3f]; %.0f charts, %.1f%%",
-             b->triangles, mn[2], mx[2], b->charts, 100 * b->efficiency);
+    snprintf(fig, sizeof fig, "furbake bake scan200k.obj (%u tris): wall [min %.3f, max %.3f; cpu %.3f]; %.0f charts, %.1f%%",
+             b->triangles, mn[2], mx[2], cmed[2], b->charts, 100 * b->efficiency);
     bench_row(fig, med[2], "s", "scan20k", med[0], BENCH_RATIO_AT_MOST, 12);
-    snprintf(fig, sizeof fig, "  of which the layout stage [min %.3f, max %.3f]", lmn[2], lmx[2]);
+    snprintf(fig, sizeof fig, "  scan200k: the bake's layout stage [min %.3f, max %.3f]", lmn[2], lmx[2]);
     bench_row(fig, lmed[2], "s", "scan20k's", lmed[0], BENCH_RATIO_AT_MOST, 12);
     bench_row("  scan200k: texel density CV", 100 * b->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
     return 0;
