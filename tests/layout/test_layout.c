@@ -739,6 +739,46 @@ static void test_merge_noisy_torus(void **state)
     bake_mesh_free(m);
 }
 
+/* A flat 4 x 4 grid (no UVs) with one face folded down 90 degrees on a border
+ * edge, a flap: no plane takes both within a cone, but the flap unfolds about its
+ * edge without distortion, so the layout is one chart (two before hinging),
+ * one island, and every face keeps the same density exactly. */
+static void test_merge_hinged_flap(void **state)
+{
+    (void)state;
+    bake_mesh *g = grid_mesh(4, 4, 0);
+    bake_mesh *m = new_mesh(g->vertex_count + 1, g->triangle_count + 1, 0);
+    memcpy(m->positions, g->positions, 3 * sizeof(float) * g->vertex_count);
+    memcpy(m->indices, g->indices, 3 * sizeof(uint32_t) * g->triangle_count);
+    /* the grid's first triangle runs (-1,0) -> (-0.5,0) along y = 0: the flap the other way */
+    const uint32_t x = g->vertex_count, a = 0, b = 1;
+    m->positions[3 * x] = -0.75f;
+    m->positions[3 * x + 1] = 0;
+    m->positions[3 * x + 2] = -0.5f;
+    uint32_t *I = &m->indices[3 * g->triangle_count];
+    I[0] = b, I[1] = a, I[2] = x;
+    bake_mesh_free(g);
+    topo tp;
+    topo_build(m, &tp);
+    bake_layout L;
+    build(m, &tp, 0, &L);
+    assert_int_equal(L.chart_count, 1);
+    /* uv area / world area one constant: the grid's faces 0.5 x 0.25 / 2, the flap 0.5 x 0.5 / 2 */
+    double ratio = NAN;
+    for (uint32_t t = 0; t < m->triangle_count; t++) {
+        const float *u = &L.corner_uv[6 * t];
+        double ua = 0.5 * fabs(((double)u[2] - u[0]) * ((double)u[5] - u[1]) - ((double)u[3] - u[1]) * ((double)u[4] - u[0]));
+        double wa = t == m->triangle_count - 1 ? 0.125 : 0.0625;
+        if (t == 0)
+            ratio = ua / wa;
+        assert_true(fabs(ua / wa / ratio - 1) < 1e-4);
+    }
+    check_layout(m, &L, "hinged flap");
+    bake_layout_free(&L);
+    topo_free(&tp);
+    bake_mesh_free(m);
+}
+
 /* A noisy sphere (a spherified cube, 24 x 24 quads per face, 6,912 triangles, no
  * UVs; radial noise of 0.15 edge lengths): packed at least 65% full with a
  * density CV of at most 5%, in few charts. */
@@ -826,6 +866,7 @@ int main(void)
         cmocka_unit_test(test_no_area),
         cmocka_unit_test(test_tri3_measure),
         cmocka_unit_test(test_merge_noisy_cube),
+        cmocka_unit_test(test_merge_hinged_flap),
         cmocka_unit_test(test_merge_noisy_torus),
         cmocka_unit_test(test_merge_noisy_sphere),
     };

@@ -13,6 +13,9 @@
  *  - does not overlap the host's faces or the guest's others (overlap_grid.c),
  * and the union still fills at least LAY_MERGE_FILL of its tightest box (of 16
  * directions, as charts.c measures rings), or as much as the host did alone.
+ * A guest of one face that fails the cone may instead be unfolded about its one
+ * edge on the host's border (hinge(): nearly isometric, at any fold angle: a
+ * low-poly mesh's lone faces and a scan's spikes), when that does not overlap.
  * Otherwise the guest keeps its own coordinates. Small guests (a scan's noisy
  * faces) may lean further (LAY_MERGE_SMALL_CONE_DEG); a host takes larger ones
  * only up to LAY_MERGE_SHARE of the surface (layout_internal.h).
@@ -119,6 +122,61 @@ static void push_neighbours(merge_ctx *m, uint32_t a, uint32_t b, uint32_t *qn)
         }
 }
 
+/* A single face t with one edge on host b's border, unfolded about that edge into
+ * the host's plane: the edge's ends take the host's coordinates there, the third
+ * corner keeps its distance from the edge's line (world units) and its place along
+ * the edge (scaled as the host's flattening scaled the edge), on the side away
+ * from the host's face. Isometric but for that scaling, whatever the fold angle.
+ * 1 when placed (c->loc[t] set, wound counter-clockwise). */
+static int hinge(lay_ctx *c, uint32_t t, uint32_t b)
+{
+    uint32_t hk = 3, h2 = LAY_NONE, n = 0;
+    for (uint32_t k = 0; k < 3; k++) {
+        uint32_t x = lay_mate(c, 3 * t + k);
+        if (x != LAY_NONE && c->tri_chart[x / 3] == b) {
+            hk = k;
+            h2 = x;
+            n++;
+        }
+    }
+    if (n != 1)
+        return 0;
+    const uint32_t *I = c->mesh->indices, *R = c->weld->remap;
+    const uint32_t t2 = h2 / 3, k1 = (hk + 1) % 3, k2 = (hk + 2) % 3;
+    uint32_t j0 = h2 % 3, j1 = (j0 + 1) % 3;
+    if (R[I[3 * (size_t)t2 + j0]] != R[I[3 * (size_t)t + hk]]) {
+        uint32_t x = j0;
+        j0 = j1;
+        j1 = x;
+    }
+    if (R[I[3 * (size_t)t2 + j0]] != R[I[3 * (size_t)t + hk]] || R[I[3 * (size_t)t2 + j1]] != R[I[3 * (size_t)t + k1]])
+        return 0;
+    const double *q = &c->loc[6 * (size_t)t2];
+    const double ax2 = q[2 * j0], ay2 = q[2 * j0 + 1], bx2 = q[2 * j1], by2 = q[2 * j1 + 1];
+    const float *P = c->mesh->positions;
+    const float *A = &P[3 * (size_t)I[3 * (size_t)t + hk]], *B = &P[3 * (size_t)I[3 * (size_t)t + k1]],
+                *X = &P[3 * (size_t)I[3 * (size_t)t + k2]];
+    double ab[3], ax[3];
+    for (int k = 0; k < 3; k++) {
+        ab[k] = (double)B[k] - A[k];
+        ax[k] = (double)X[k] - A[k];
+    }
+    const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    const double cx = ab[1] * ax[2] - ab[2] * ax[1], cy = ab[2] * ax[0] - ab[0] * ax[2],
+                 cz = ab[0] * ax[1] - ab[1] * ax[0];
+    const double ex = bx2 - ax2, ey = by2 - ay2, l = sqrt(ex * ex + ey * ey);
+    if (!(l2 > 0) || !(l > 0))
+        return 0;
+    const double s = (ax[0] * ab[0] + ax[1] * ab[1] + ax[2] * ab[2]) / l2, hgt = sqrt(cx * cx + cy * cy + cz * cz) / sqrt(l2);
+    double *p = &c->loc[6 * (size_t)t];
+    p[2 * hk] = ax2, p[2 * hk + 1] = ay2;
+    p[2 * k1] = bx2, p[2 * k1 + 1] = by2;
+    /* left of A -> B (the host's face, wound the other way along the edge, lies right) */
+    p[2 * k2] = ax2 + s * ex - hgt * ey / l;
+    p[2 * k2 + 1] = ay2 + s * ey + hgt * ex / l;
+    return bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0;
+}
+
 /* Tries guest a on host b (plane axes e1, e2, normal n; its extents *ext): 1 when it joined. */
 static int try_guest(merge_ctx *m, uint32_t a, uint32_t b, const double e1[3], const double e2[3],
                      const double n[3], extents *ext, double host_fill)
@@ -145,8 +203,11 @@ static int try_guest(merge_ctx *m, uint32_t a, uint32_t b, const double e1[3], c
             lay_tri_normal(c, t, tn);
             double dot = (tn[0] * n[0] + tn[1] * n[1] + tn[2] * n[2]) / c->world_area[t];
             if (!(dot >= cosc) || !(bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0) || lay_grid_hit(&m->g, t)) {
-                ok = 0;
-                break;
+                /* a single face that projects badly may still unfold about its edge */
+                if (na != 1 || !hinge(c, t, b) || lay_grid_hit(&m->g, t)) {
+                    ok = 0;
+                    break;
+                }
             }
             lay_grid_insert(&m->g, t);
         }
