@@ -1,4 +1,4 @@
-/* gltf_internal.h — the pieces of the glTF importer (import_gltf.c, gltf_container.c). */
+/* gltf_internal.h — the container and JSON checks of the glTF importer (gltf_container.c), for its parts (gltf_import.h). */
 #ifndef BAKE_GLTF_INTERNAL_H
 #define BAKE_GLTF_INTERNAL_H
 
