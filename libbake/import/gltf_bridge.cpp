@@ -226,7 +226,7 @@ void convert(Holder &h)
 }
 
 // tinygltf's file access, replaced: every external buffer is read through the
-// C side's callback (asset_ref.h's rule, regular files only). tinygltf joins
+// C side's callback (the import's resolver: by default asset_ref.h's rule). tinygltf joins
 // the uri to the base folder we give it, "" here, so the path it passes is
 // the decoded uri itself; it also tries ".", which FileExists never lets it
 // reach.
@@ -255,7 +255,7 @@ bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::strin
         fa->failed = true;
         return false;
     }
-    uint8_t *data = nullptr;
+    const uint8_t *data = nullptr;
     size_t size = 0;
     if (fa->read(fa->user, uri.c_str(), &data, &size, &fa->err) != BAKE_OK) {
         fa->failed = true;
@@ -263,13 +263,7 @@ bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::strin
             *err = "refused";
         return false;
     }
-    try {
-        out->assign(data, data + size);
-    } catch (...) {
-        bake_free(data);
-        throw;
-    }
-    bake_free(data);
+    out->assign(data, data + size); // the bytes stay the C side's
     return true;
 }
 

@@ -175,8 +175,9 @@ typedef struct bake_gltf_doc {
 } bake_gltf_doc;
 
 /* Reads the external file a buffer's uri names (uri as tinygltf decoded
- * it); fills *data (bake_malloc'ed) and *size, or err. */
-typedef bake_result (*bake_gltf_read_fn)(void *user, const char *uri, uint8_t **data,
+ * it); fills *data and *size, or err. The bytes stay the caller's: valid
+ * until bake_gltf_doc_load returns (the model keeps a copy). */
+typedef bake_result (*bake_gltf_read_fn)(void *user, const char *uri, const uint8_t **data,
                                          size_t *size, bake_error *err);
 
 /* Parses glTF JSON (binary = 0) or a GLB container (binary = 1) held in

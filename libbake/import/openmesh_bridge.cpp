@@ -23,6 +23,21 @@
 
 namespace {
 
+// The OFF reader's stream read takes the header flags (NOFF, STOFF, COFF, ...)
+// from reader state that only can_u_read sets: publicly from a file name (it
+// opens the file), privately from a stream. A mesh read from memory has no
+// file, so the stream overload is reached the one standard way that passes an
+// access check: a member pointer named in an explicit instantiation
+// ([temp.spec.general]: access is not checked there).
+using OffHeaderFn = bool (OpenMesh::IO::_OFFReader_::*)(std::istream &) const;
+struct OffHeaderTag {
+    friend OffHeaderFn off_header_fn(OffHeaderTag);
+};
+template <OffHeaderFn F> struct OffHeaderAccess {
+    friend OffHeaderFn off_header_fn(OffHeaderTag) { return F; }
+};
+template struct OffHeaderAccess<&OpenMesh::IO::_OFFReader_::can_u_read>;
+
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // Records the readers' calls. Handles are our own indices; the readers only
@@ -250,8 +265,7 @@ extern "C" void bake_polymesh_free(bake_polymesh *m)
     std::memset(m, 0, sizeof *m);
 }
 
-extern "C" bake_result bake_polymesh_read(const char *path, const char *name, const void *data,
-                                          size_t size,
+extern "C" bake_result bake_polymesh_read(const char *name, const void *data, size_t size,
                                           bake_poly_format fmt, bake_polymesh *out,
                                           bake_error *err)
 {
@@ -276,13 +290,16 @@ extern "C" bake_result bake_polymesh_read(const char *path, const char *name, co
             // single value and loses its place in the file (ascii and binary).
             opt += IO::Options::Custom;
             break;
-        case BAKE_POLY_OFF:
+        case BAKE_POLY_OFF: {
             ext = "off";
             // The OFF reader's stream read uses the header flags its last
-            // can_u_read(filename) found (reader state, not per call): set them.
-            if (!IO::OFFReader().can_u_read(std::string(path)))
+            // can_u_read found (reader state, not per call): set them.
+            std::istringstream head(std::string((const char *)data, size < 4096 ? size : 4096),
+                                    std::ios_base::in | std::ios_base::binary);
+            if (!(IO::OFFReader().*off_header_fn(OffHeaderTag{}))(head))
                 return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a readable OFF file", name);
             break;
+        }
         case BAKE_POLY_STL_ASCII: ext = "stl"; break;
         case BAKE_POLY_STL_BINARY:
             ext = "stl";

@@ -72,10 +72,8 @@ typedef struct bake_polymesh {
 } bake_polymesh;
 
 /* Parses size bytes of a file of kind fmt (name is used in messages) into *out.
- * path is the file the bytes came from: OpenMesh's OFF reader takes the header
- * flags (NOFF, STOFF, COFF) only from its can_u_read(path), which the stream
- * read does not call. On failure *out is left empty (safe to free). Never throws. */
-bake_result bake_polymesh_read(const char *path, const char *name, const void *data, size_t size,
+ * On failure *out is left empty (safe to free). Never throws. */
+bake_result bake_polymesh_read(const char *name, const void *data, size_t size,
                                bake_poly_format fmt, bake_polymesh *out, bake_error *err);
 
 /* Frees the arrays (not the struct); zeroes it. */

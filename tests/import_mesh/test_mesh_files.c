@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "bake/bake.h"
 #include "testdata.h"
@@ -398,6 +399,53 @@ static void test_drc_twins(void **state)
     bake_mesh_free(ply);
 }
 
+/* Every small mesh file read from memory (no resolver: no other file read)
+ * gives the same geometry as the path import, bit for bit: .drc, .ply, .stl,
+ * .obj alike. */
+static void test_memory_equals_path(void **state)
+{
+    const char *dir = *state;
+    char mdir[1024];
+    snprintf(mdir, sizeof mdir, "%s/mesh", dir);
+    DIR *d = opendir(mdir);
+    assert_non_null(d);
+    int checked = 0, drc = 0;
+    struct dirent *de;
+    while ((de = readdir(d))) {
+        char path[1400];
+        path_in(path, sizeof path, dir, de->d_name);
+        struct stat st;
+        if (de->d_name[0] == '.' || stat(path, &st) != 0 || st.st_size > 200000)
+            continue;
+        bake_mesh *a = import_ok(path);
+        size_t n;
+        char *bytes = slurp(path, &n);
+        bake_mesh *b = NULL;
+        bake_error e = {0};
+        bake_result r = bake_import_memory(bytes, n, de->d_name, NULL, NULL, &b, &e);
+        free(bytes);
+        if (r != BAKE_OK)
+            fail_msg("%s from memory: %s: %s", de->d_name, bake_result_name(r), e.message);
+        assert_int_equal(a->vertex_count, b->vertex_count);
+        assert_int_equal(a->triangle_count, b->triangle_count);
+        assert_memory_equal(a->positions, b->positions, 12 * (size_t)a->vertex_count);
+        assert_memory_equal(a->indices, b->indices, 12 * (size_t)a->triangle_count);
+        assert_int_equal(!a->normals, !b->normals);
+        if (a->normals)
+            assert_memory_equal(a->normals, b->normals, 12 * (size_t)a->vertex_count);
+        assert_int_equal(a->uv_set_count, b->uv_set_count);
+        for (uint32_t k = 0; k < a->uv_set_count; k++)
+            assert_memory_equal(a->uv[k], b->uv[k], 8 * (size_t)a->vertex_count);
+        drc += !strcasecmp(ext_of(de->d_name), "drc");
+        checked++;
+        bake_mesh_free(a);
+        bake_mesh_free(b);
+    }
+    closedir(d);
+    assert_true(checked >= 5);
+    assert_true(drc >= 1);
+}
+
 /* 2. cube.obj keeps each corner's own vt (and position): every corner checked
  * against the test's parse, with v flipped to the bake mesh's v-down convention. */
 static void test_cube_obj_corner_uvs(void **state)
@@ -513,6 +561,7 @@ int main(void)
         cmocka_unit_test_prestate(test_drc_twins, st),
         cmocka_unit_test_prestate(test_cube_obj_corner_uvs, st),
         cmocka_unit_test_prestate(test_cube_quads, st),
+        cmocka_unit_test_prestate(test_memory_equals_path, st),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

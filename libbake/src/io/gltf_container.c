@@ -1,4 +1,4 @@
-/* gltf_container.c — the bytes around a glTF document: reading the file,
+/* gltf_container.c — the bytes around a glTF document:
  * splitting a GLB container, and the JSON pre-pass that finds Draco
  * primitives before tinygltf sees the document (see gltf_bridge.cpp for why
  * tinygltf's own Draco path stays off).
@@ -40,13 +40,6 @@ static void wr32(uint8_t *p, uint32_t v)
     p[1] = (uint8_t)(v >> 8);
     p[2] = (uint8_t)(v >> 16);
     p[3] = (uint8_t)(v >> 24);
-}
-
-bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
-                           bake_error *err)
-{
-    /* tinygltf takes sizes as unsigned int, and GLB's length field is 32 bits. */
-    return bake_read_regular_file(path, name, GLTF_MAX_FILE_SIZE, bytes, size, err);
 }
 
 int gltf_is_glb(const uint8_t *bytes, size_t size)

@@ -12,8 +12,8 @@
 #ifndef BAKE_GLTF_IMPORT_H
 #define BAKE_GLTF_IMPORT_H
 
-#include "asset_ref.h"
 #include "gltf_internal.h"
+#include "resolve.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -34,14 +34,13 @@ typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDI
 /* Keys of one animation sampler, and animation data in all. */
 #define GLTF_MAX_KEYS (1u << 24)
 
-/* External files: the rule (asset_ref.h), and the buffers read (depfiles). */
+/* External files: the resolver, and the buffers read through it. */
 typedef struct gltf_files {
-    const bake_refs *refs;
-    const char *dir;
+    const bake_import_resolver *res; /* NULL: none */
     const char *name;
-    char **deps;
-    uint32_t dep_count, dep_cap;
-    uint32_t buffer_no;
+    bake_resolved *held; /* buffers' bytes, until the document is loaded */
+    char **deps;         /* their names (depfiles) */
+    uint32_t count, cap;
 } gltf_files;
 
 typedef struct ctx {
@@ -180,7 +179,7 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
 
 bake_result gltf_copy_materials(const ctx *c, bake_mesh *m);
 /* Images (decoded when decode); a missing or broken one keeps width 0. */
-bake_result gltf_copy_images(const ctx *c, const char *dir, int decode, bake_mesh *m);
+bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m);
 /* Whether a required extension is one furbake can honour. */
 int gltf_extension_supported(const char *e);
 

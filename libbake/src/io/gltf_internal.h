@@ -8,16 +8,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* The largest .gltf/.glb furbake reads: GLB's length field and tinygltf's
- * sizes are 32 bits. */
-#define GLTF_MAX_FILE_SIZE 0xFFFFFFF0u
-
 /* The uri the pre-pass gives an image tinygltf could not parse. */
 #define GLTF_UNREADABLE_IMAGE "furbake:unreadable-image"
-
-/* Reads the whole file (NUL-terminated, size excludes the NUL). */
-bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
-                           bake_error *err);
 
 /* A GLB container's chunks (pointers into the file's bytes). */
 typedef struct gltf_glb {

@@ -1,5 +1,5 @@
 /* gltf_material.c — materials (base colour factor and texture) and images:
- * embedded, in a bufferView, or in a file read under the reference rule. */
+ * embedded, in a bufferView, or in a file read through the resolver. */
 #include "gltf_import.h"
 #include "bake/image.h"
 
@@ -87,7 +87,7 @@ static char *decode_uri(const char *uri)
 
 /* Images are optional for the mesh: one that is missing or does not decode
  * keeps its reference with width 0 (validation reports it). */
-bake_result gltf_copy_images(const ctx *c, const char *dir, int decode, bake_mesh *m)
+bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m)
 {
     const bake_gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->image_count; i++) {
@@ -102,8 +102,8 @@ bake_result gltf_copy_images(const ctx *c, const char *dir, int decode, bake_mes
                 char *ref = decode_uri(s->uri);
                 char what[32];
                 snprintf(what, sizeof what, "image %u uri", i);
-                bake_result r = ref ? bake_refs_check_text(c->files->refs, dir, ref, c->name,
-                                                           what, c->err)
+                const bake_import_ref q = {ref, "", c->name, what, GLTF_MAX_IMAGE_FILE, 1};
+                bake_result r = ref ? bake_resolve_check(c->files->res, &q, c->err)
                                     : bake_error_set(c->err, BAKE_ERR_DATA,
                                                      "%s: image %u: uri holds a %%00 (NUL) escape",
                                                      c->name, i);
@@ -135,28 +135,25 @@ bake_result gltf_copy_images(const ctx *c, const char *dir, int decode, bake_mes
                                       "%s: image %u: uri holds a %%00 (NUL) escape", c->name, i);
             char what[32];
             snprintf(what, sizeof what, "image %u uri", i);
-            uint8_t *bytes = NULL;
-            size_t nbytes = 0;
-            char *dep = NULL;
-            r = bake_refs_read(c->files->refs, dir, ref, c->name, what, GLTF_MAX_IMAGE_FILE,
-                               &bytes, &nbytes, &dep, &ierr);
+            const bake_import_ref q = {ref, "", c->name, what, GLTF_MAX_IMAGE_FILE, 0};
+            bake_resolved file;
+            r = bake_resolve_read(c->files->res, &q, &file, &ierr);
             bake_free(ref);
             if (r == BAKE_ERR_DATA || r == BAKE_ERR_NOMEM) {
-                /* refused by the rule: the asset's fault, not a broken image */
+                /* refused by the resolver: the asset's fault, not a broken image */
                 if (c->err)
                     *c->err = ierr;
                 return r;
             }
             if (r == BAKE_OK) {
-                r = bake_image_load_memory(bytes, nbytes, label, &w, &h, &rgba, &ierr);
-                bake_free(bytes);
-                if (r == BAKE_OK && bake_mesh_add_file(m, dep) != BAKE_OK) {
-                    bake_free(dep);
+                r = bake_image_load_memory(file.data, file.size, label, &w, &h, &rgba, &ierr);
+                if (r == BAKE_OK && bake_mesh_add_file(m, file.dep) != BAKE_OK) {
+                    bake_resolve_release(c->files->res, &file);
                     bake_free(rgba);
                     return BAKE_ERR_NOMEM;
                 }
+                bake_resolve_release(c->files->res, &file);
             }
-            bake_free(dep);
         }
         if (r == BAKE_OK)
             bake_mesh_set_image_pixels(m, i, w, h, rgba);

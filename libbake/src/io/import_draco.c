@@ -19,20 +19,16 @@
 static const char *const type_names[] = {"POSITION", "NORMAL", "COLOR", "TEX_COORD", "GENERIC",
                                          "other"};
 
-bake_result bake_import_draco(const char *path, const bake_import_desc *desc, bake_mesh **out,
-                              bake_error *err)
+bake_result bake_import_draco(const char *path, const uint8_t *data, size_t size,
+                              const bake_import_desc *desc, const bake_import_resolver *res,
+                              bake_mesh **out, bake_error *err)
 {
-    (void)desc; /* a .drc file has no images */
+    (void)desc; /* a .drc file has no images, and refers to no file */
+    (void)res;
     *out = NULL;
     const char *name = bake_path_basename(path);
-    uint8_t *data;
-    size_t size;
-    bake_result r = bake_read_file(path, &data, &size, err);
-    if (r != BAKE_OK)
-        return r;
     bake_dracomesh dm;
-    r = bake_dracomesh_decode(name, data, size, &dm, err);
-    bake_free(data);
+    bake_result r = bake_dracomesh_decode(name, data, size, &dm, err);
     if (r != BAKE_OK)
         return r;
 

@@ -33,8 +33,8 @@
 #include <stdio.h>
 #include <string.h>
 
-static bake_result build(const ctx *c0, const char *path, const char *dir,
-                         const bake_import_desc *desc, bake_mesh **out)
+static bake_result build(const ctx *c0, const char *path, const bake_import_desc *desc,
+                         bake_mesh **out)
 {
     ctx cc = *c0;
     const ctx *c = &cc;
@@ -146,9 +146,9 @@ static bake_result build(const ctx *c0, const char *path, const char *dir,
     }
     r = gltf_copy_materials(c, m);
     if (r == BAKE_OK)
-        r = gltf_copy_images(c, dir, !desc->skip_images, m);
+        r = gltf_copy_images(c, !desc->skip_images, m);
     /* External buffers are files the mesh depends on (depfiles). */
-    for (uint32_t i = 0; r == BAKE_OK && i < c->files->dep_count; i++)
+    for (uint32_t i = 0; r == BAKE_OK && i < c->files->count; i++)
         if (bake_mesh_add_file(m, c->files->deps[i]) != BAKE_OK)
             r = BAKE_ERR_NOMEM;
     if (r != BAKE_OK)
@@ -168,57 +168,64 @@ fail:
     return r;
 }
 
-/* tinygltf's only way to a file: a buffer's uri, under the rule. */
-static bake_result read_buffer_file(void *user, const char *uri, uint8_t **data, size_t *size,
-                                    bake_error *err)
+/* tinygltf's only way to a file: a buffer's uri, through the resolver. The
+ * bytes are held until the document is loaded (the bridge copies them). */
+static bake_result read_buffer_file(void *user, const char *uri, const uint8_t **data,
+                                    size_t *size, bake_error *err)
 {
     gltf_files *f = user;
-    char what[32];
-    snprintf(what, sizeof what, "buffer uri");
-    char *dep = NULL;
-    bake_result r = bake_refs_read(f->refs, f->dir, uri, f->name, what, GLTF_MAX_FILE_SIZE, data,
-                                   size, &dep, err);
+    if (f->count == f->cap) {
+        uint32_t cap = f->cap ? 2 * f->cap : 4;
+        bake_resolved *h = cap < f->cap ? NULL : bake_realloc(f->held, bake_mul_size(cap, sizeof *h));
+        char **d = h ? bake_realloc(f->deps, bake_mul_size(cap, sizeof *d)) : NULL;
+        if (h)
+            f->held = h;
+        if (!d)
+            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", f->name);
+        f->deps = d;
+        f->cap = cap;
+    }
+    const bake_import_ref ref = {uri, "", f->name, "buffer uri", GLTF_MAX_FILE_SIZE, 0};
+    bake_resolved *h = &f->held[f->count];
+    bake_result r = bake_resolve_read(f->res, &ref, h, err);
     if (r != BAKE_OK)
         return r;
-    if (f->dep_count == f->dep_cap) {
-        uint32_t cap = f->dep_cap ? 2 * f->dep_cap : 4;
-        char **d = cap < f->dep_cap ? NULL : bake_realloc(f->deps, bake_mul_size(cap, sizeof *d));
-        if (!d) {
-            bake_free(dep);
-            bake_free(*data);
-            *data = NULL;
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", f->name);
-        }
-        f->deps = d;
-        f->dep_cap = cap;
-    }
-    f->deps[f->dep_count++] = dep;
+    f->deps[f->count++] = h->dep; /* a file the mesh depends on (depfiles) */
+    h->dep = NULL;
+    *data = h->data;
+    *size = h->size;
     return BAKE_OK;
 }
 
-bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bake_mesh **out,
-                             bake_error *err)
+/* Hands the buffers' bytes back to the resolver (their names stay). */
+static void release_buffers(gltf_files *f)
 {
-    static const bake_import_desc defaults = {0};
+    for (uint32_t i = 0; f->held && i < f->count; i++)
+        bake_resolve_release(f->res, &f->held[i]);
+    bake_free(f->held);
+    f->held = NULL;
+}
+
+bake_result bake_import_gltf(const char *source, const uint8_t *file, size_t size,
+                             const bake_import_desc *desc, const bake_import_resolver *res,
+                             bake_mesh **out, bake_error *err)
+{
     *out = NULL;
-    if (!desc)
-        desc = &defaults;
-    const char *name = bake_path_basename(path);
-    uint8_t *file = NULL, *composed = NULL;
-    char *rewritten = NULL, *dir = NULL;
-    size_t size = 0;
+    const char *name = bake_path_basename(source);
+    uint8_t *composed = NULL;
+    char *rewritten = NULL;
     gltf_draco_table draco = {0};
     bake_gltf_doc *doc = NULL;
-    bake_refs refs = {0};
-    gltf_files files = {0};
+    gltf_files files = {res, name, NULL, NULL, 0, 0};
+    bake_result r = BAKE_OK;
 
-    bake_result r = gltf_read_file(path, name, &file, &size, err);
-    if (r != BAKE_OK)
-        return r;
+    if (size > GLTF_MAX_FILE_SIZE)
+        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: the file: larger than furbake reads",
+                              name);
     /* The container is told by its magic; a .glb that is not one says so. */
     const int binary = gltf_is_glb(file, size);
     const size_t ext_len = strlen(name);
-    if (!binary && bake_file_kind_of(path) == BAKE_FILE_GLTF && ext_len >= 4 &&
+    if (!binary && bake_file_kind_of(source) == BAKE_FILE_GLTF && ext_len >= 4 &&
         (name[ext_len - 1] | 0x20) == 'b' && name[ext_len - 4] == '.') {
         r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
         goto done;
@@ -251,23 +258,8 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
             goto done;
         bytes = composed;
     }
-    const char *slash = strrchr(path, '/');
-    const char *dir_src = slash ? path : ".";
-    size_t dl = !slash ? 1 : slash == path ? 1 : (size_t)(slash - path);
-    dir = bake_malloc(dl + 1);
-    if (!dir) {
-        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
-        goto done;
-    }
-    memcpy(dir, dir_src, dl);
-    dir[dl] = 0;
-    r = bake_refs_init(&refs, path, desc, err);
-    if (r != BAKE_OK)
-        goto done;
-    files.refs = &refs;
-    files.dir = dir;
-    files.name = name;
     r = bake_gltf_doc_load(bytes, bytes_size, binary, read_buffer_file, &files, name, &doc, err);
+    release_buffers(&files);
     if (r != BAKE_OK)
         goto done;
     if (doc->mesh_count != draco.mesh_count || (doc->mesh_count && !draco.mesh_first)) {
@@ -284,17 +276,15 @@ bake_result bake_import_gltf(const char *path, const bake_import_desc *desc, bak
     for (uint32_t i = 0; i < doc->extensions_used_count; i++)
         if (strcmp(doc->extensions_used[i], "KHR_mesh_quantization") == 0)
             c.quantized = 1;
-    r = build(&c, path, dir, desc, out);
+    r = build(&c, source, desc, out);
 done:
-    for (uint32_t i = 0; i < files.dep_count; i++)
+    release_buffers(&files);
+    for (uint32_t i = 0; i < files.count; i++)
         bake_free(files.deps[i]);
     bake_free(files.deps);
-    bake_refs_free(&refs);
     bake_gltf_doc_free(doc);
     gltf_draco_table_free(&draco);
-    bake_free(dir);
     bake_free(rewritten);
     bake_free(composed);
-    bake_free(file);
     return r;
 }

@@ -1,7 +1,7 @@
 /* import_poly.c — OBJ, PLY, OFF and STL into a bake_mesh, over the OpenMesh
  * bridge (polymesh.h: the file's polygons on the file's vertices). The file is
  * checked before OpenMesh reads it (poly_check.c), an OBJ's materials read
- * beside it (obj_mtl.c); here what OpenMesh read becomes the mesh: normals and
+ * through the import's resolver (obj_mtl.c); here what OpenMesh read becomes the mesh: normals and
  * texcoords per corner, usemtl groups as primitives, materials and their images.
  *
  * What each format gives:
@@ -28,7 +28,6 @@
  * Vertex indices in messages are as the file writes them (OBJ 1-based, PLY/OFF
  * 0-based); face numbers count the file's faces from 0.
  */
-#include "asset_ref.h"
 #include "import_internal.h"
 #include "mesh_build.h"
 #include "obj_mtl.h"
@@ -90,22 +89,20 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
         char *ref = poly_join_path("", src->map_kd); /* '\\' made '/' */
         if (!ref)
             return BAKE_ERR_NOMEM;
+        const bake_import_ref q = {ref, src->map_kd_dir, src->map_kd_mtl, "map_Kd",
+                                   OBJ_MAX_IMAGE_FILE, desc->skip_images};
         if (desc->skip_images) {
-            /* not read, but a reference the rule refuses is still the asset's fault */
-            bake_result r = bake_refs_check_text(om->refs, src->map_kd_dir, ref, src->map_kd_mtl,
-                                                 "map_Kd", err);
+            /* not read, but a reference the resolver refuses is still the asset's fault */
+            bake_result r = bake_resolve_check(om->res, &q, err);
             bake_free(ref);
             if (r != BAKE_OK)
                 return r;
         } else {
             uint32_t w = 0, h = 0;
-            uint8_t *rgba = NULL, *bytes = NULL;
-            size_t nbytes = 0;
-            char *dep = NULL;
+            uint8_t *rgba = NULL;
+            bake_resolved file;
             bake_error ierr;
-            bake_result r = bake_refs_read(om->refs, src->map_kd_dir, ref, src->map_kd_mtl,
-                                           "map_Kd", OBJ_MAX_IMAGE_FILE, &bytes, &nbytes, &dep,
-                                           &ierr);
+            bake_result r = bake_resolve_read(om->res, &q, &file, &ierr);
             bake_free(ref);
             if (r == BAKE_ERR_DATA || r == BAKE_ERR_NOMEM) {
                 if (err)
@@ -114,17 +111,17 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
             }
             /* A missing or broken image keeps its reference with width 0. */
             if (r == BAKE_OK)
-                r = bake_image_load_memory(bytes, nbytes, src->map_kd_path, &w, &h, &rgba, &ierr);
-            bake_free(bytes);
+                r = bake_image_load_memory(file.data, file.size, src->map_kd_path, &w, &h, &rgba,
+                                           &ierr);
             if (r == BAKE_OK) {
                 bake_mesh_set_image_pixels(m, images, w, h, rgba);
-                r = bake_mesh_add_file(m, dep);
+                r = bake_mesh_add_file(m, file.dep);
             } else if (ierr.code == BAKE_ERR_NOMEM) {
                 r = BAKE_ERR_NOMEM;
             } else {
                 r = BAKE_OK;
             }
-            bake_free(dep);
+            bake_resolve_release(om->res, &file);
             if (r != BAKE_OK)
                 return BAKE_ERR_NOMEM;
         }
@@ -133,8 +130,9 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
     return BAKE_OK;
 }
 
-bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bake_mesh **out,
-                             bake_error *err)
+bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
+                             const bake_import_desc *desc, const bake_import_resolver *res,
+                             bake_mesh **out, bake_error *err)
 {
     *out = NULL;
     const char *name = bake_path_basename(path);
@@ -149,12 +147,7 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
     else
         fmt = BAKE_POLY_STL_ASCII;
 
-    uint8_t *data;
-    size_t size;
-    bake_result r = bake_read_file(path, &data, &size, err);
-    if (r != BAKE_OK)
-        return r;
-
+    bake_result r = BAKE_OK;
     uint64_t stl_facets = 0;
     if (fmt == BAKE_POLY_STL_ASCII)
         r = poly_check_stl(name, data, size, &fmt, &stl_facets, err);
@@ -171,26 +164,21 @@ bake_result bake_import_poly(const char *path, const bake_import_desc *desc, bak
     uint32_t *face_group = NULL, *group_mat = NULL;
     bake_mesh *m = NULL;
 
-    bake_refs refs;
-    memset(&refs, 0, sizeof refs);
     if (r == BAKE_OK && fmt == BAKE_POLY_OBJ) {
         /* before OpenMesh: it would open the mtllib files itself, by name,
-         * anywhere (and block on a FIFO); we read them under the rule of
-         * asset_ref.h, then hide the lines from it */
+         * anywhere (and block on a FIFO); we read them through the resolver,
+         * then hide the lines from it */
         /* lone CR line ends made LF: OpenMesh reads lines to LF only */
         for (size_t i = 0; i < size; i++)
             if (data[i] == '\r' && (i + 1 >= size || data[i + 1] != '\n'))
                 data[i] = '\n';
-        r = bake_refs_init(&refs, path, desc, err);
-        om.refs = &refs;
-        if (r == BAKE_OK)
-            r = obj_scan_materials(path, data, size, &om, err);
+        om.res = res;
+        r = obj_scan_materials(path, data, size, &om, err);
         if (r == BAKE_OK)
             obj_hide_mtllib(data, size);
     }
     if (r == BAKE_OK)
-        r = bake_polymesh_read(path, name, data, size, fmt, &pm, err);
-    bake_free(data);
+        r = bake_polymesh_read(name, data, size, fmt, &pm, err);
     if (r != BAKE_OK)
         goto done;
 
@@ -352,7 +340,6 @@ done:
         bake_mesh_free(m);
         m = NULL;
     }
-    bake_refs_free(&refs);
     bake_polymesh_free(&pm);
     obj_materials_free(&om);
     bake_free(normals);

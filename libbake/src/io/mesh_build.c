@@ -24,12 +24,6 @@
 #include <stdio.h>
 #include <string.h>
 
-bake_result bake_read_file(const char *path, uint8_t **data, size_t *size, bake_error *err)
-{
-    /* regular files only, opened without blocking (asset_ref.c) */
-    return bake_read_regular_file(path, path, (size_t)1 << 32, data, size, err);
-}
-
 /* ---- triangulation ------------------------------------------------------- */
 
 size_t bake_triangulate_work_size(size_t n)

@@ -1,14 +1,10 @@
-/* mesh_build.h — shared by the OBJ/PLY/OFF/STL and Draco importers: reading a
- * file into memory, and building a bake_mesh from polygons whose corners carry
+/* mesh_build.h — shared by the OBJ/PLY/OFF/STL and Draco importers:
+ * building a bake_mesh from polygons whose corners carry
  * their own attributes (triangulation, vertex splitting, primitive grouping). */
 #ifndef BAKE_MESH_BUILD_H
 #define BAKE_MESH_BUILD_H
 
 #include "core.h"
-
-/* Reads the whole file (a regular file, at most 4 GiB). Empty files are
- * BAKE_ERR_EMPTY, unreadable ones and other than regular files BAKE_ERR_IO. *data is bake_malloc'ed, one zero byte past *size. */
-bake_result bake_read_file(const char *path, uint8_t **data, size_t *size, bake_error *err);
 
 typedef struct bake_corner_input {
     const char *name;               /* file name for messages */

@@ -1,6 +1,6 @@
 /* obj_mtl.c — an OBJ's materials: its mtllib and usemtl lines, the .mtl files
- * they name (Wavefront MTL: newmtl, Kd, d, Tr, map_Kd; read under the rule of
- * asset_ref.h), and the material of each face OpenMesh keeps. OpenMesh's OBJ
+ * they name (Wavefront MTL: newmtl, Kd, d, Tr, map_Kd; read through the
+ * import's resolver, resolve.h), and the material of each face OpenMesh keeps. OpenMesh's OBJ
  * reader exposes no material per face, and would open the mtllib files itself,
  * by name, anywhere: import_poly.c has the lines read here, then hidden from it.
  * The same pass checks each v/vt/vn/f line (poly_check.h).
@@ -104,18 +104,16 @@ static float parse_float(const char **s, const char *end, int *ok)
 }
 
 /* Reads one .mtl file (Wavefront MTL: newmtl, Kd, d, Tr, map_Kd), ref as the
- * OBJ's mtllib names it, relative to obj_dir. A missing file is not an error:
- * the materials keep their defaults. One the rule of asset_ref.h refuses (a
- * path outside the asset's folder, a FIFO, a device) is. */
-static bake_result read_mtl(const char *obj_name, const char *obj_dir, const char *mtl_ref,
-                            obj_materials *om, bake_error *err)
+ * OBJ's mtllib names it. A missing file is not an error: the materials keep
+ * their defaults. One the resolver refuses (by default: a path outside the
+ * asset's folder, a FIFO, a device) is. */
+static bake_result read_mtl(const char *obj_name, const char *mtl_ref, obj_materials *om,
+                            bake_error *err)
 {
-    uint8_t *data;
-    size_t size;
     bake_error rerr;
-    char *mtl_path = NULL;
-    bake_result rr = bake_refs_read(om->refs, obj_dir, mtl_ref, obj_name, "mtllib", OBJ_MAX_MTL_SIZE,
-                                    &data, &size, &mtl_path, &rerr);
+    bake_resolved file;
+    const bake_import_ref q = {mtl_ref, "", obj_name, "mtllib", OBJ_MAX_MTL_SIZE, 0};
+    bake_result rr = bake_resolve_read(om->res, &q, &file, &rerr);
     if (rr == BAKE_ERR_DATA || rr == BAKE_ERR_NOMEM) {
         if (err)
             *err = rerr;
@@ -124,14 +122,17 @@ static bake_result read_mtl(const char *obj_name, const char *obj_dir, const cha
     if (rr != BAKE_OK)
         return BAKE_OK;
     if (om->mtl_count < sizeof om->mtl_files / sizeof om->mtl_files[0] &&
-        bake_mesh_set_string(&om->mtl_files[om->mtl_count], mtl_path) == BAKE_OK)
+        bake_mesh_set_string(&om->mtl_files[om->mtl_count], file.dep) == BAKE_OK)
         om->mtl_count++;
-    char *dir = dir_of(mtl_path);
+    /* the .mtl's place relative to the OBJ's folder: its map_Kd are relative to it */
+    char *mtl_path = poly_join_path("", mtl_ref);
+    char *dir = mtl_path ? dir_of(mtl_path) : NULL;
     if (!dir) {
-        bake_free(data);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
+        bake_resolve_release(om->res, &file);
+        bake_free(mtl_path);
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", obj_name);
     }
-    poly_line_reader lr = {(const char *)data, (const char *)data + size};
+    poly_line_reader lr = {(const char *)file.data, (const char *)file.data + file.size};
     const char *line, *w, *rest;
     size_t ln, wn, rn;
     uint32_t cur = UINT32_MAX;
@@ -191,7 +192,7 @@ static bake_result read_mtl(const char *obj_name, const char *obj_dir, const cha
     if (r == BAKE_ERR_NOMEM && err && err->code != BAKE_ERR_NOMEM)
         bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
     bake_free(dir);
-    bake_free(data);
+    bake_resolve_release(om->res, &file);
     bake_free(mtl_path);
     return r;
 }
@@ -203,9 +204,6 @@ bake_result obj_scan_materials(const char *path, const uint8_t *data, size_t siz
                                obj_materials *om, bake_error *err)
 {
     const char *name = bake_path_basename(path);
-    char *dir = dir_of(path);
-    if (!dir)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     poly_line_reader lr = {(const char *)data, (const char *)data + size};
     const char *line, *w, *rest;
     size_t ln, wn, rn;
@@ -230,7 +228,7 @@ bake_result obj_scan_materials(const char *path, const uint8_t *data, size_t siz
                 size_t fn, tn;
                 poly_first_word(rest, rn, &f, &fn, &tail, &tn);
                 char *raw = dup_n(f, fn), *ref = raw ? poly_join_path("", raw) : NULL;
-                r = ref ? read_mtl(name, dir, ref, om, err)
+                r = ref ? read_mtl(name, ref, om, err)
                         : bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
                 bake_free(raw);
                 bake_free(ref);
@@ -296,7 +294,6 @@ bake_result obj_scan_materials(const char *path, const uint8_t *data, size_t siz
             om->face_material[om->faces++] = cur;
         }
     }
-    bake_free(dir);
     return r;
 }
 

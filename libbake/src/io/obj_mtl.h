@@ -3,7 +3,7 @@
 #ifndef BAKE_IO_OBJ_MTL_H
 #define BAKE_IO_OBJ_MTL_H
 
-#include "asset_ref.h"
+#include "resolve.h"
 #include "core.h"
 
 #include <stddef.h>
@@ -14,7 +14,7 @@ typedef struct obj_material {
     float color[4];
     char *map_kd;      /* as written, or NULL */
     char *map_kd_path; /* joined to the .mtl's folder (identifies the image) */
-    char *map_kd_dir;  /* the .mtl's folder, as the path was given */
+    char *map_kd_dir;  /* the .mtl's folder relative to the OBJ's: "" or ending in '/' */
     char *map_kd_mtl;  /* the .mtl's name, for messages */
 } obj_material;
 
@@ -26,14 +26,14 @@ typedef struct obj_materials {
     int any_usemtl;
     char *mtl_files[16];     /* the .mtl files read (for depfiles) */
     uint32_t mtl_count;
-    const bake_refs *refs;   /* what references may read */
+    const bake_import_resolver *res; /* reads the references (NULL: none) */
 } obj_materials;
 
 /* Frees what om holds and zeroes it. */
 void obj_materials_free(obj_materials *om);
 
 /* Reads the OBJ's mtllib/usemtl lines (data, size: the whole file) into om,
- * whose refs the caller sets: the .mtl files, read under that rule, and the
+ * whose res the caller sets: the .mtl files, read through it, and the
  * material of each face OpenMesh keeps (a face line with at least 3 distinct
  * vertex indices, as OpenMesh's reader counts them). Checks each v/vt/vn/f
  * line on the way (poly_check_obj_values, poly_check_obj_face). A missing .mtl
