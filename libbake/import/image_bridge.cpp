@@ -1,5 +1,5 @@
-// image_bridge.cpp — bake/image.h over OpenImageIO. Converts pixels to RGBA8;
-// no other logic. Every exception is caught and returned as a result code.
+// image_bridge.cpp — bake/image.h over OpenImageIO: decodes images held in memory
+// (libbake reads the files) and encodes PNGs. Converts pixels to RGBA8; no other logic. Every exception is caught and returned as a result code.
 // Built as a module of its own, which src/image_module.c loads on the first
 // image call (bake_image_X calls bake_image_bridge_X).
 #include "bake/image.h"
@@ -9,13 +9,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cctype>
-#include <cerrno>
 #include <cstdio>
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <cstring>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 // libbake's error and allocation functions are hidden in its shared library: it
@@ -193,41 +189,6 @@ bool png_clean(const uint8_t *d, size_t n, std::vector<uint8_t> &out, std::strin
 }
 
 } // namespace
-
-BRIDGE_API bake_result bake_image_bridge_load(const char *path, uint32_t *width, uint32_t *height,
-                                       uint8_t **rgba, bake_error *err)
-{
-    *rgba = nullptr;
-    try {
-        // Regular files only: OpenImageIO's format probe blocks on a FIFO and
-        // reads a device such as /dev/zero without end. Opened without
-        // blocking to look.
-        int fd = ::open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-        struct stat st;
-        if (fd < 0)
-            return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open image: %s", path,
-                                  std::strerror(errno));
-        const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
-        ::close(fd);
-        if (!regular)
-            return bake_error_set(err, BAKE_ERR_IO, "%s: not a regular file", path);
-        OIIO::ImageSpec config;
-        config.attribute("oiio:UnassociatedAlpha", 1); // the file's colours, not times alpha
-        auto in = OIIO::ImageInput::open(path, &config);
-        if (!in) {
-            std::string msg = OIIO::geterror();
-            return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open image: %s", path,
-                                  msg.c_str());
-        }
-        bake_result r = read_rgba(in.get(), path, width, height, rgba, err);
-        in->close();
-        return r;
-    } catch (const std::exception &e) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed: %s", path, e.what());
-    } catch (...) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed", path);
-    }
-}
 
 BRIDGE_API bake_result bake_image_bridge_load_memory(const void *data, size_t size, const char *name,
                                               uint32_t *width, uint32_t *height, uint8_t **rgba,

@@ -12,7 +12,9 @@
 extern "C" {
 #endif
 
-/* Decodes the file at path into a malloc'ed RGBA8 buffer (free with bake_free). */
+/* Decodes the file at path into a malloc'ed RGBA8 buffer (free with bake_free). Only a
+ * regular file is read (opened once, without blocking; a FIFO, device or folder is
+ * BAKE_ERR_IO), whole, then decoded as bake_image_load_memory() does. */
 BAKE_API bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height, uint8_t **rgba,
                             bake_error *err);
 

@@ -5,6 +5,7 @@
  * without images. */
 #define _GNU_SOURCE
 #include "bake/image.h"
+#include "asset_ref.h"
 #include "core.h"
 #include "fur/fur.h"
 
@@ -18,13 +19,14 @@
 #error "BAKE_IMAGE_MODULE: the image module's file name (libbake/CMakeLists.txt)"
 #endif
 
-typedef bake_result (*load_fn)(const char *, uint32_t *, uint32_t *, uint8_t **, bake_error *);
+/* The largest image file bake_image_load reads. */
+#define IMAGE_MAX_FILE ((size_t)1 << 30)
+
 typedef bake_result (*load_memory_fn)(const void *, size_t, const char *, uint32_t *, uint32_t *,
                                       uint8_t **, bake_error *);
 typedef bake_result (*encode_png_fn)(uint32_t, uint32_t, const uint8_t *, uint8_t **, size_t *, bake_error *);
 
 static struct {
-    load_fn load;
     load_memory_fn load_memory;
     encode_png_fn encode_png;
     char why[PATH_MAX + 256]; /* why the module is not there */
@@ -64,11 +66,11 @@ static void bridge_load(void)
     void (*bind_fn)(bake_result (*)(bake_error *, bake_result, const char *, ...), void *(*)(size_t));
     memcpy(&bind_fn, &bind, sizeof bind);
     bind_fn(bake_error_set, bake_malloc);
-    void *load = symbol(h, "bake_image_bridge_load"), *load_memory = symbol(h, "bake_image_bridge_load_memory"),
+    void *load_memory = symbol(h, "bake_image_bridge_load_memory"),
          *encode_png = symbol(h, "bake_image_bridge_encode_png");
-    if (!load || !load_memory || !encode_png)
+    if (!load_memory || !encode_png)
         return;
-    memcpy(&bridge.load, &load, sizeof load); /* object to function pointer: POSIX allows it */
+    /* object to function pointer: POSIX allows it */
     memcpy(&bridge.load_memory, &load_memory, sizeof load_memory);
     memcpy(&bridge.encode_png, &encode_png, sizeof encode_png);
 }
@@ -76,17 +78,36 @@ static void bridge_load(void)
 static int bridge_ready(const char *what, bake_error *err, bake_result *r)
 {
     pthread_once(&bridge_once, bridge_load);
-    if (bridge.load && bridge.load_memory && bridge.encode_png)
+    if (bridge.load_memory && bridge.encode_png)
         return 1;
     *r = bake_error_set(err, BAKE_ERR_INTERNAL, "%s: the image reader cannot be loaded: %s", what, bridge.why);
     return 0;
 }
 
+/* The file is read here, with the one regular-file open of the project
+ * (asset_ref.h: regular files only, opened without blocking, once: OpenImageIO's
+ * format probe would block on a FIFO and read a device without end), then
+ * decoded from memory. */
 bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height, uint8_t **rgba,
                             bake_error *err)
 {
+    if (rgba)
+        *rgba = NULL;
+    if (!path || !width || !height || !rgba)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_image_load: path and outputs are required");
     bake_result r;
-    return bridge_ready(path ? path : "image", err, &r) ? bridge.load(path, width, height, rgba, err) : r;
+    if (!bridge_ready(path, err, &r))
+        return r;
+    uint8_t *bytes;
+    size_t size;
+    r = bake_read_regular_file(path, path, IMAGE_MAX_FILE, &bytes, &size, err);
+    if (r == BAKE_ERR_EMPTY) /* an image that cannot be read, as before: not a mesh's emptiness */
+        return bake_error_set(err, BAKE_ERR_IO, "%s: empty file", path);
+    if (r != BAKE_OK)
+        return r;
+    r = bridge.load_memory(bytes, size, path, width, height, rgba, err);
+    bake_free(bytes);
+    return r;
 }
 
 bake_result bake_image_load_memory(const void *data, size_t size, const char *name, uint32_t *width,
