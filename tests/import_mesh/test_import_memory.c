@@ -245,6 +245,43 @@ static void test_no_resolver(void **state)
     assert_int_equal(bake_import_memory(glb, 0, "tri.glb", NULL, NULL, &m, &err), BAKE_ERR_EMPTY);
 }
 
+/* A GLB whose JSON chunk is padded with zeros and which carries a chunk of an
+ * unknown type after BIN (both allowed) imports as the plain one does. */
+static void test_glb_not_canonical(void **state)
+{
+    (void)state;
+    uint8_t glb[2048], odd[2048];
+    size_t n = glb_bytes(glb, sizeof glb);
+    uint32_t jl;
+    memcpy(&jl, glb + 12, 4);
+    const char *json = (const char *)glb + 20;
+    size_t used = jl;
+    while (used > 0 && json[used - 1] == ' ')
+        used--;
+    used = (used + 3) & ~(size_t)3; /* the text and its spaces to a multiple of 4 */
+    /* JSON: that, then 4 zero bytes */
+    uint32_t jp = (uint32_t)(used + 4);
+    memcpy(odd, glb, 20);
+    memcpy(odd + 12, &jp, 4);
+    memcpy(odd + 20, json, used);
+    memset(odd + 20 + used, 0, jp - used);
+    size_t at = 20 + jp, bin_chunk = n - (20 + jl);
+    memcpy(odd + at, glb + 20 + jl, bin_chunk);
+    at += bin_chunk;
+    const uint32_t extra[3] = {4, 0x54584554u /* "TEXT" */, 0x21212121u};
+    memcpy(odd + at, extra, sizeof extra);
+    at += sizeof extra;
+    uint32_t total = (uint32_t)at;
+    memcpy(odd + 8, &total, 4);
+    bake_mesh *m = NULL;
+    bake_error err;
+    bake_result r = bake_import_memory(odd, at, "odd.glb", NULL, NULL, &m, &err);
+    if (r != BAKE_OK)
+        fail_msg("odd.glb: %s", err.message);
+    expect_triangle(m);
+    bake_mesh_free(m);
+}
+
 /* A resolver that refuses fails the import with its code and its message; one
  * that fails without a message gets one naming the reference; a served empty
  * file is refused as empty. */
@@ -415,6 +452,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_gltf_served_from_memory),
         cmocka_unit_test(test_no_resolver),
+        cmocka_unit_test(test_glb_not_canonical),
         cmocka_unit_test(test_refusing_resolver),
         cmocka_unit_test(test_obj_mtl_from_memory),
         cmocka_unit_test(test_poly_formats_from_memory),

@@ -116,6 +116,18 @@ bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_gl
     return BAKE_OK;
 }
 
+int gltf_glb_is_canonical(const uint8_t *bytes, size_t size, const gltf_glb *g)
+{
+    /* What gltf_glb_compose writes for g, byte for byte: the JSON chunk first
+     * and unpadded by zeros (json_size a multiple of 4 and the whole chunk),
+     * then a non-empty BIN chunk or none, and nothing else (no other chunks,
+     * no trailing bytes: the total length would differ). */
+    if (g->json != bytes + 20 || g->json_size % 4 != 0 || (g->has_bin && g->bin_size == 0))
+        return 0;
+    uint64_t total = 20 + (uint64_t)g->json_size + (g->has_bin ? 8 + (uint64_t)g->bin_size : 0);
+    return total == size && (!g->has_bin || g->bin == bytes + 28 + g->json_size);
+}
+
 bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_size,
                              const uint8_t *bin, size_t bin_size, uint8_t **bytes, size_t *size,
                              bake_error *err)

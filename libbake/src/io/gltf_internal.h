@@ -23,6 +23,9 @@ typedef struct gltf_glb {
 int gltf_is_glb(const uint8_t *bytes, size_t size);
 bake_result gltf_glb_split(const char *name, const uint8_t *bytes, size_t size, gltf_glb *out,
                            bake_error *err);
+/* Whether bytes, split into g, are already what gltf_glb_compose would make
+ * of g (then tinygltf can be given them as they are). */
+int gltf_glb_is_canonical(const uint8_t *bytes, size_t size, const gltf_glb *g);
 /* A canonical GLB (header, JSON chunk, BIN chunk when bin_size > 0). */
 bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_size,
                              const uint8_t *bin, size_t bin_size, uint8_t **bytes, size_t *size,

@@ -250,7 +250,10 @@ bake_result bake_import_gltf(const char *source, const uint8_t *file, size_t siz
     }
     const uint8_t *bytes = json;
     size_t bytes_size = json_size;
-    if (binary) {
+    if (binary && !rewritten && gltf_glb_is_canonical(file, size, &glb)) {
+        bytes = file; /* already canonical: no copy (the BIN chunk is most of a GLB) */
+        bytes_size = size;
+    } else if (binary) {
         /* tinygltf gets a canonical container: JSON, then BIN if not empty. */
         r = gltf_glb_compose(name, json, json_size, glb.bin, glb.has_bin ? glb.bin_size : 0,
                              &composed, &bytes_size, err);
