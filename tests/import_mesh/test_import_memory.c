@@ -282,6 +282,32 @@ static void test_glb_not_canonical(void **state)
     bake_mesh_free(m);
 }
 
+/* A GLB buffer longer than its BIN chunk is refused as malformed, naming the
+ * sizes; one exactly as long as the chunk imports. */
+static void test_glb_bin_too_short(void **state)
+{
+    (void)state;
+    uint8_t glb[2048];
+    size_t n = glb_bytes(glb, sizeof glb);
+    bake_mesh *m = NULL;
+    bake_error err;
+    const char *key = "\"buffers\":[{\"byteLength\":36}";
+    uint8_t *len = NULL;
+    const size_t kl = strlen(key);
+    for (size_t i = 20; i + kl <= n && !len; i++)
+        if (memcmp(glb + i, key, kl) == 0)
+            len = glb + i + kl - 3; /* the "36" */
+    assert_non_null(len);
+    memcpy(len, "40", 2);
+    assert_int_equal(bake_import_memory(glb, n, "long.glb", NULL, NULL, &m, &err), BAKE_ERR_FORMAT);
+    assert_null(m);
+    assert_non_null(strstr(err.message, "byteLength 40 is more than the GLB's BIN chunk (36 bytes)"));
+    memcpy(len, "36", 2);
+    assert_int_equal(bake_import_memory(glb, n, "long.glb", NULL, NULL, &m, &err), BAKE_OK);
+    expect_triangle(m);
+    bake_mesh_free(m);
+}
+
 /* A resolver that refuses fails the import with its code and its message; one
  * that fails without a message gets one naming the reference; a served empty
  * file is refused as empty. */
@@ -453,6 +479,7 @@ int main(void)
         cmocka_unit_test(test_gltf_served_from_memory),
         cmocka_unit_test(test_no_resolver),
         cmocka_unit_test(test_glb_not_canonical),
+        cmocka_unit_test(test_glb_bin_too_short),
         cmocka_unit_test(test_refusing_resolver),
         cmocka_unit_test(test_obj_mtl_from_memory),
         cmocka_unit_test(test_poly_formats_from_memory),

@@ -475,7 +475,31 @@ static int neutralize_images(cJSON *root)
     return changed;
 }
 
-bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
+/* glb_bin: the buffers in the BIN chunk (no uri) get GLTF_GLB_BIN_URI.
+ * Returns whether one did, or -1 when out of memory. */
+static int mark_bin_buffers(cJSON *root)
+{
+    cJSON *buffers = cJSON_GetObjectItemCaseSensitive(root, "buffers"), *b;
+    int changed = 0;
+    if (!cJSON_IsArray(buffers))
+        return 0;
+    cJSON_ArrayForEach(b, buffers)
+    {
+        const cJSON *len = cJSON_IsObject(b) ? cJSON_GetObjectItemCaseSensitive(b, "byteLength")
+                                             : NULL;
+        /* walk_integers made a byteLength that is a number a size in 0..2^53 */
+        if (!cJSON_IsNumber(len) || cJSON_GetObjectItemCaseSensitive(b, "uri"))
+            continue;
+        char uri[sizeof GLTF_GLB_BIN_URI + 24];
+        snprintf(uri, sizeof uri, GLTF_GLB_BIN_URI "%llu", (unsigned long long)len->valuedouble);
+        if (!cJSON_AddStringToObject(b, "uri", uri))
+            return -1;
+        changed = 1;
+    }
+    return changed;
+}
+
+bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size, int glb_bin,
                               gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
                               bake_error *err)
 {
@@ -575,6 +599,14 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
         }
     }
     any |= neutralize_images(root);
+    if (glb_bin) {
+        int marked = mark_bin_buffers(root);
+        if (marked < 0) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        any |= marked;
+    }
     if (any) {
         char *s = cJSON_PrintUnformatted(root);
         if (!s) {

@@ -38,6 +38,8 @@ typedef enum sem { SEM_POSITION, SEM_NORMAL, SEM_TANGENT, SEM_TEXCOORD, SEM_INDI
 typedef struct gltf_files {
     const bake_import_resolver *res; /* NULL: none */
     const char *name;
+    const uint8_t *glb_bin;          /* a GLB's BIN chunk (GLTF_GLB_BIN_URI), or NULL */
+    size_t glb_bin_size;
     bake_resolved *held; /* buffers' bytes, until the document is loaded */
     char **deps;         /* their names (depfiles) */
     uint32_t count, cap;

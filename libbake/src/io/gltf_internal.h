@@ -11,6 +11,13 @@
 /* The uri the pre-pass gives an image tinygltf could not parse. */
 #define GLTF_UNREADABLE_IMAGE "furbake:unreadable-image"
 
+/* The uri the pre-pass gives a GLB buffer that lives in the BIN chunk, followed
+ * by its byteLength in decimal: tinygltf then asks for the BIN bytes through
+ * the buffer callback (one copy into its buffer) rather than zero-filling a
+ * buffer and copying the chunk into it, and the container given to it needs
+ * no BIN chunk (no copy of the file). */
+#define GLTF_GLB_BIN_URI "furbake:glb-bin#"
+
 /* A GLB container's chunks (pointers into the file's bytes). */
 typedef struct gltf_glb {
     const uint8_t *json;
@@ -58,8 +65,10 @@ typedef struct gltf_draco_table {
  * enum or sparse offset outside 0..INT32_MAX, a negative or fractional size); records every primitive's indices and Draco
  * extension in table and, when tinygltf would refuse an indices accessor
  * (Draco, or no bufferView), returns the JSON without those "indices" in
- * *rewritten (bake_free it). */
-bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
+ * *rewritten (bake_free it). glb_bin: the JSON is a GLB's with a non-empty
+ * BIN chunk; every buffer without a uri (and with a number for byteLength) is
+ * then given GLTF_GLB_BIN_URI and its byteLength, and *rewritten is set. */
+bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size, int glb_bin,
                               gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
                               bake_error *err);
 const gltf_draco_prim *gltf_prim_info(const gltf_draco_table *t, uint32_t mesh, uint32_t prim);

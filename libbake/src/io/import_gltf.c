@@ -31,6 +31,7 @@
 #include "gltf_import.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static bake_result build(const ctx *c0, const char *path, const bake_import_desc *desc,
@@ -174,6 +175,20 @@ static bake_result read_buffer_file(void *user, const char *uri, const uint8_t *
                                     size_t *size, bake_error *err)
 {
     gltf_files *f = user;
+    const size_t ml = sizeof GLTF_GLB_BIN_URI - 1;
+    if (f->glb_bin && strncmp(uri, GLTF_GLB_BIN_URI, ml) == 0) {
+        /* the BIN chunk itself (the pre-pass wrote this uri and the byteLength) */
+        char *end = NULL;
+        unsigned long long n = strtoull(uri + ml, &end, 10);
+        if (end == uri + ml || *end || n > f->glb_bin_size)
+            return bake_error_set(err, BAKE_ERR_FORMAT,
+                                  "%s: a buffer's byteLength %s is more than the GLB's BIN chunk "
+                                  "(%zu bytes)",
+                                  f->name, uri + ml, f->glb_bin_size);
+        *data = f->glb_bin;
+        *size = (size_t)n;
+        return BAKE_OK;
+    }
     if (f->count == f->cap) {
         uint32_t cap = f->cap ? 2 * f->cap : 4;
         bake_resolved *h = cap < f->cap ? NULL : bake_realloc(f->held, bake_mul_size(cap, sizeof *h));
@@ -216,7 +231,7 @@ bake_result bake_import_gltf(const char *source, const uint8_t *file, size_t siz
     char *rewritten = NULL;
     gltf_draco_table draco = {0};
     bake_gltf_doc *doc = NULL;
-    gltf_files files = {res, name, NULL, NULL, 0, 0};
+    gltf_files files = {res, name, NULL, 0, NULL, NULL, 0, 0};
     bake_result r = BAKE_OK;
 
     if (size > GLTF_MAX_FILE_SIZE)
@@ -241,7 +256,14 @@ bake_result bake_import_gltf(const char *source, const uint8_t *file, size_t siz
         json_size = glb.json_size;
     }
     size_t rewritten_size = 0;
-    r = gltf_json_prepass(name, json, json_size, &draco, &rewritten, &rewritten_size, err);
+    /* The BIN chunk reaches tinygltf through read_buffer_file, not in the container. */
+    const int glb_bin = binary && glb.has_bin && glb.bin_size > 0;
+    if (glb_bin) {
+        files.glb_bin = glb.bin;
+        files.glb_bin_size = glb.bin_size;
+    }
+    r = gltf_json_prepass(name, json, json_size, glb_bin, &draco, &rewritten, &rewritten_size,
+                          err);
     if (r != BAKE_OK)
         goto done;
     if (rewritten) {
@@ -255,8 +277,8 @@ bake_result bake_import_gltf(const char *source, const uint8_t *file, size_t siz
         bytes_size = size;
     } else if (binary) {
         /* tinygltf gets a canonical container: JSON, then BIN if not empty. */
-        r = gltf_glb_compose(name, json, json_size, glb.bin, glb.has_bin ? glb.bin_size : 0,
-                             &composed, &bytes_size, err);
+        size_t bin_size = glb.has_bin && !glb_bin ? glb.bin_size : 0;
+        r = gltf_glb_compose(name, json, json_size, glb.bin, bin_size, &composed, &bytes_size, err);
         if (r != BAKE_OK)
             goto done;
         bytes = composed;
