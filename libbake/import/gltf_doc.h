@@ -45,7 +45,8 @@ enum {
 typedef struct bake_gltf_buffer {
     const uint8_t *data;
     size_t size;
-    const char *uri;         /* as written: a file, a data: URI, or "" (GLB BIN chunk) */
+    const char *uri;         /* as written: a file or a data: URI; a GLB BIN chunk's is the
+                              * pre-pass's GLTF_GLB_BIN_URI (gltf_internal.h) */
 } bake_gltf_buffer;
 
 typedef struct bake_gltf_view {

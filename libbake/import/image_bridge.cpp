@@ -1,5 +1,6 @@
 // image_bridge.cpp — bake/image.h over OpenImageIO: decodes images held in memory
-// (libbake reads the files) and encodes PNGs. Converts pixels to RGBA8; no other logic. Every exception is caught and returned as a result code.
+// (libbake reads the files) and encodes PNGs. Converts pixels to RGBA8; no other
+// logic. Every exception is caught and returned as a result code.
 // Built as a module of its own, which src/image_module.c loads on the first
 // image call (bake_image_X calls bake_image_bridge_X).
 #include "bake/image.h"
