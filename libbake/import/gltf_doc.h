@@ -45,7 +45,8 @@ enum {
 typedef struct bake_gltf_buffer {
     const uint8_t *data;
     size_t size;
-    const char *uri;         /* as written: a file, a data: URI, or "" (GLB BIN chunk) */
+    const char *uri;         /* as written: a file or a data: URI; a GLB BIN chunk's is the
+                              * pre-pass's GLTF_GLB_BIN_URI (gltf_internal.h) */
 } bake_gltf_buffer;
 
 typedef struct bake_gltf_view {
@@ -175,8 +176,9 @@ typedef struct bake_gltf_doc {
 } bake_gltf_doc;
 
 /* Reads the external file a buffer's uri names (uri as tinygltf decoded
- * it); fills *data (bake_malloc'ed) and *size, or err. */
-typedef bake_result (*bake_gltf_read_fn)(void *user, const char *uri, uint8_t **data,
+ * it); fills *data and *size, or err. The bytes stay the caller's: valid
+ * until bake_gltf_doc_load returns (the model keeps a copy). */
+typedef bake_result (*bake_gltf_read_fn)(void *user, const char *uri, const uint8_t **data,
                                          size_t *size, bake_error *err);
 
 /* Parses glTF JSON (binary = 0) or a GLB container (binary = 1) held in

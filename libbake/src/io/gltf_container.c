@@ -1,4 +1,4 @@
-/* gltf_container.c — the bytes around a glTF document: reading the file,
+/* gltf_container.c — the bytes around a glTF document:
  * splitting a GLB container, and the JSON pre-pass that finds Draco
  * primitives before tinygltf sees the document (see gltf_bridge.cpp for why
  * tinygltf's own Draco path stays off).
@@ -40,13 +40,6 @@ static void wr32(uint8_t *p, uint32_t v)
     p[1] = (uint8_t)(v >> 8);
     p[2] = (uint8_t)(v >> 16);
     p[3] = (uint8_t)(v >> 24);
-}
-
-bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
-                           bake_error *err)
-{
-    /* tinygltf takes sizes as unsigned int, and GLB's length field is 32 bits. */
-    return bake_read_regular_file(path, name, GLTF_MAX_FILE_SIZE, bytes, size, err);
 }
 
 int gltf_is_glb(const uint8_t *bytes, size_t size)
@@ -121,6 +114,18 @@ bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_gl
     if (!out->json)
         return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB has no JSON chunk", name);
     return BAKE_OK;
+}
+
+int gltf_glb_is_canonical(const uint8_t *bytes, size_t size, const gltf_glb *g)
+{
+    /* What gltf_glb_compose writes for g, byte for byte: the JSON chunk first
+     * and unpadded by zeros (json_size a multiple of 4 and the whole chunk),
+     * then a non-empty BIN chunk or none, and nothing else (no other chunks,
+     * no trailing bytes: the total length would differ). */
+    if (g->json != bytes + 20 || g->json_size % 4 != 0 || (g->has_bin && g->bin_size == 0))
+        return 0;
+    uint64_t total = 20 + (uint64_t)g->json_size + (g->has_bin ? 8 + (uint64_t)g->bin_size : 0);
+    return total == size && (!g->has_bin || g->bin == bytes + 28 + g->json_size);
 }
 
 bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_size,
@@ -470,7 +475,31 @@ static int neutralize_images(cJSON *root)
     return changed;
 }
 
-bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
+/* glb_bin: the buffers in the BIN chunk (no uri) get GLTF_GLB_BIN_URI.
+ * Returns whether one did, or -1 when out of memory. */
+static int mark_bin_buffers(cJSON *root)
+{
+    cJSON *buffers = cJSON_GetObjectItemCaseSensitive(root, "buffers"), *b;
+    int changed = 0;
+    if (!cJSON_IsArray(buffers))
+        return 0;
+    cJSON_ArrayForEach(b, buffers)
+    {
+        const cJSON *len = cJSON_IsObject(b) ? cJSON_GetObjectItemCaseSensitive(b, "byteLength")
+                                             : NULL;
+        /* walk_integers made a byteLength that is a number a size in 0..2^53 */
+        if (!cJSON_IsNumber(len) || cJSON_GetObjectItemCaseSensitive(b, "uri"))
+            continue;
+        char uri[sizeof GLTF_GLB_BIN_URI + 24];
+        snprintf(uri, sizeof uri, GLTF_GLB_BIN_URI "%llu", (unsigned long long)len->valuedouble);
+        if (!cJSON_AddStringToObject(b, "uri", uri))
+            return -1;
+        changed = 1;
+    }
+    return changed;
+}
+
+bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size, int glb_bin,
                               gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
                               bake_error *err)
 {
@@ -570,6 +599,14 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
         }
     }
     any |= neutralize_images(root);
+    if (glb_bin) {
+        int marked = mark_bin_buffers(root);
+        if (marked < 0) {
+            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            goto done;
+        }
+        any |= marked;
+    }
     if (any) {
         char *s = cJSON_PrintUnformatted(root);
         if (!s) {

@@ -1,4 +1,4 @@
-/* gltf_internal.h — the pieces of the glTF importer (import_gltf.c, gltf_container.c). */
+/* gltf_internal.h — the container and JSON checks of the glTF importer (gltf_container.c), for its parts (gltf_import.h). */
 #ifndef BAKE_GLTF_INTERNAL_H
 #define BAKE_GLTF_INTERNAL_H
 
@@ -8,16 +8,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* The largest .gltf/.glb furbake reads: GLB's length field and tinygltf's
- * sizes are 32 bits. */
-#define GLTF_MAX_FILE_SIZE 0xFFFFFFF0u
-
 /* The uri the pre-pass gives an image tinygltf could not parse. */
 #define GLTF_UNREADABLE_IMAGE "furbake:unreadable-image"
 
-/* Reads the whole file (NUL-terminated, size excludes the NUL). */
-bake_result gltf_read_file(const char *path, const char *name, uint8_t **bytes, size_t *size,
-                           bake_error *err);
+/* The uri the pre-pass gives a GLB buffer that lives in the BIN chunk, followed
+ * by its byteLength in decimal: tinygltf then asks for the BIN bytes through
+ * the buffer callback (one copy into its buffer) rather than zero-filling a
+ * buffer and copying the chunk into it, and the container given to it needs
+ * no BIN chunk (no copy of the file). */
+#define GLTF_GLB_BIN_URI "furbake:glb-bin#"
 
 /* A GLB container's chunks (pointers into the file's bytes). */
 typedef struct gltf_glb {
@@ -31,6 +30,9 @@ typedef struct gltf_glb {
 int gltf_is_glb(const uint8_t *bytes, size_t size);
 bake_result gltf_glb_split(const char *name, const uint8_t *bytes, size_t size, gltf_glb *out,
                            bake_error *err);
+/* Whether bytes, split into g, are already what gltf_glb_compose would make
+ * of g (then tinygltf can be given them as they are). */
+int gltf_glb_is_canonical(const uint8_t *bytes, size_t size, const gltf_glb *g);
 /* A canonical GLB (header, JSON chunk, BIN chunk when bin_size > 0). */
 bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_size,
                              const uint8_t *bin, size_t bin_size, uint8_t **bytes, size_t *size,
@@ -63,8 +65,10 @@ typedef struct gltf_draco_table {
  * enum or sparse offset outside 0..INT32_MAX, a negative or fractional size); records every primitive's indices and Draco
  * extension in table and, when tinygltf would refuse an indices accessor
  * (Draco, or no bufferView), returns the JSON without those "indices" in
- * *rewritten (bake_free it). */
-bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size,
+ * *rewritten (bake_free it). glb_bin: the JSON is a GLB's with a non-empty
+ * BIN chunk; every buffer without a uri (and with a number for byteLength) is
+ * then given GLTF_GLB_BIN_URI and its byteLength, and *rewritten is set. */
+bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size, int glb_bin,
                               gltf_draco_table *table, char **rewritten, size_t *rewritten_size,
                               bake_error *err);
 const gltf_draco_prim *gltf_prim_info(const gltf_draco_table *t, uint32_t mesh, uint32_t prim);
