@@ -16,7 +16,7 @@ endif()
 # Labels, for choosing a subset (ctest -L / -LE): every test is `quick` or `slow`
 # (`./dev test --quick` runs the quick ones of the plain build), the GL tests (tests/runtime)
 # are also `render`, the libFuzzer runs `libfuzzer`. Slow: over about 10 s in the plain build.
-set(FURBAKE_SLOW_TESTS test_cli test_fur_uv test_layout test_furview test_motion install_consumer)
+set(FURBAKE_SLOW_TESTS test_cli test_fur_uv test_furview test_motion install_consumer)
 # furbake_test_labels(NAME): sets NAME's labels by the rule above.
 function(furbake_test_labels name)
   if(name IN_LIST FURBAKE_SLOW_TESTS)
