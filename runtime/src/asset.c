@@ -261,6 +261,8 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
         unpack_state us;
         unpack_save_and_reset(&us);
         cr = furrt__upload_groom(rt, a, v);
+        if (cr == FURRT_OK)
+            cr = furrt__upload_roots(rt, a, v);
         unpack_restore(&us);
     }
     if (cr == FURRT_OK)

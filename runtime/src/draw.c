@@ -92,7 +92,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
                                        0.0f, 1e6f);
     float length = a->info.hair_length * length_scale;
     float fade = clampf_logged(rt, "fin_fade", furrt__or_default(d->fin_fade, 3.0f), 1e-3f, 100.0f);
-    float band = clampf_logged(rt, "fin_band", furrt__or_default(d->fin_band, 3.0f), 0.0f, 64.0f);
+    float band = clampf_logged(rt, "fin_band", furrt__or_default(d->fin_band, 4.5f), 0.0f, 64.0f);
     float ambient = clampf_logged(rt, "ambient", furrt__or_default(d->ambient, 0.2f), 0.0f, 1e3f);
     float spec = clampf_logged(rt, "specular", furrt__or_default(d->specular, 0.3f), 0.0f, 1e3f);
     float spec_exp = clampf_logged(rt, "specular_exponent",
@@ -180,6 +180,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         u.gmisc[1] = (sh->clump_size > 0.0f ? sh->clump_size : 4.0f * a->info.hair_radius) *
                      sh->uv_per_world;
     }
+    u.gmisc[2] = (float)(a->hair_levels > 0 ? a->hair_levels - 1 : 0);
     int curved = motion || (groomed && ((a->shape.clump_size > 0.0f && a->shape.clump > 0.0f) ||
                                         a->shape.curl > 0.0f));
     u.shells[2] = curved ? (float)a->info.fin_segments : 1.0f;
@@ -238,6 +239,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
             tex = dv->tex_tan;
         glActiveTexture(GL_TEXTURE0 + units[i][0]);
         glBindTexture(units[i][1], tex);
+    }
+    if (fins) {
+        glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_ROOT);
+        glBindTexture(GL_TEXTURE_2D, a->textures[FURRT_TEX_ROOT]);
     }
     if (groomed) {
         glActiveTexture(GL_TEXTURE0 + FURRT_UNIT_GROOM);

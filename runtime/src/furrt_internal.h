@@ -23,7 +23,8 @@ enum {
     FURRT_UNIT_GROOM = 10, /* groomed assets: GROM, the lean vector per texel (RG8) */
     FURRT_UNIT_DUV = 11,   /* groomed assets: buffer texture over the per-vertex UV map, RGBA32F */
     FURRT_UNIT_MTU = 12,   /* groomed assets with motion: dP/du | s_g.a, dP/dv | s_g.b */
-    FURRT_UNIT_MTV = 13
+    FURRT_UNIT_MTV = 13,
+    FURRT_UNIT_ROOT = 14   /* the root map (roots.c): per HAIR texel its hair's root, RG16UI */
 };
 
 /* Vertex attribute locations of the mesh programs (and the skinning pass's joints, weights). */
@@ -68,18 +69,20 @@ typedef struct furrt_frame_ubo {
     float motion[4];         /* x hair length (world units), y curvature exponent */
     float gshape[4];         /* groomed: x clump cell side (fur UV; 0 none), y clump, z curl (turns
                                 per L), w curl radius (object units) */
-    float gmisc[4];          /* groomed: x the seed's bits (u32), y curl phase cell side (fur UV) */
+    float gmisc[4];          /* groomed: x the seed's bits (u32), y curl phase cell side (fur UV);
+                                every asset: z HAIR's last level */
     float strand[4];         /* strands: x segments, y hair radius (object), z a pixel's world size
                                 at clip w 1, w the model's scale */
 } furrt_frame_ubo;
 
-enum { FURRT_ASSET_BUFFERS = 9, FURRT_ASSET_TEXTURES = 10, FURRT_ASSET_VAOS = 3 };
+enum { FURRT_ASSET_BUFFERS = 9, FURRT_ASSET_TEXTURES = 11, FURRT_ASSET_VAOS = 3 };
 enum { FURRT_BUF_POS, FURRT_BUF_NRM, FURRT_BUF_TAN, FURRT_BUF_UV, FURRT_BUF_IDX, FURRT_BUF_FINS,
        FURRT_BUF_JOINTS, FURRT_BUF_WEIGHTS /* skinned assets only (0 otherwise) */,
        FURRT_BUF_DUV /* groomed assets only (0 otherwise) */ };
 enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_TAN, FURRT_TEX_FINU,
        FURRT_TEX_FINF, FURRT_TEX_TIDX,
-       FURRT_TEX_GROOM, FURRT_TEX_DUV /* groomed assets only (0 otherwise) */ };
+       FURRT_TEX_GROOM, FURRT_TEX_DUV /* groomed assets only (0 otherwise) */,
+       FURRT_TEX_ROOT /* the root map (roots.c) */ };
 enum { FURRT_VAO_MESH, FURRT_VAO_FINS /* no attributes: fins come from gl_VertexID */,
        FURRT_VAO_SKIN /* skinned assets: rest pose, joints and weights for the skinning pass */ };
 
@@ -108,6 +111,7 @@ struct furrt_asset {
     uint32_t seed;    /* PARM.seed: the clump hash's */
     GLuint strand_buf, strand_vao; /* the roots (strands.c), one instance each */
     uint32_t strand_count;
+    uint32_t hair_levels; /* HAIR's mip levels (the root map's too) */
     GLsizei *run_count;
 };
 
@@ -251,6 +255,12 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v);
 /* strands.c: finds the hairs' roots in HAIR's level 0 and places them on the mesh into
  * a->strand_buf / strand_vao / strand_count. FURRT_ERR_NOMEM when scratch fails. */
 furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v);
+/* Is HAIR level-0 texel (x, y) (w x h texels t, RG8) its hair's root (strands.c). */
+int furrt__hair_is_root(const uint8_t *t, int w, int h, int x, int y);
+
+/* roots.c: the root map FURRT_TEX_ROOT over HAIR's levels. FURRT_ERR_NOMEM when scratch
+ * fails. */
+furrt_result furrt__upload_roots(furrt *rt, furrt_asset *a, const fur_view *v);
 
 /* motion.c: destroys the motion states of asset (all of them when asset is NULL). */
 void furrt__destroy_motions(furrt *rt, const furrt_asset *asset);

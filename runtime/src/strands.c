@@ -23,7 +23,7 @@ _Static_assert(sizeof(strand_root) == 48, "a root is 48 bytes");
 
 /* Is texel (x, y) its hair's root: R > 0, G within half a radius, and no neighbour of the
  * same hair (the same R) nearer the axis (ties: the first in scan order wins). */
-static int is_root(const uint8_t *t, int w, int h, int x, int y)
+int furrt__hair_is_root(const uint8_t *t, int w, int h, int x, int y)
 {
     const uint8_t *c = t + 2 * ((size_t)y * w + x);
     if (c[0] == 0 || c[1] > 127)
@@ -143,7 +143,7 @@ furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v)
     size_t count = 0;
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++)
-            count += (size_t)is_root(t, w, h, x, y);
+            count += (size_t)furrt__hair_is_root(t, w, h, x, y);
     strand_root *roots = furrt__alloc(&rt->allocator, sizeof(strand_root) * (count ? count : 1));
     uint32_t *list = NULL;
     uint32_t *start = roots ? bucket(rt, v, &list) : NULL;
@@ -154,7 +154,7 @@ furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v)
     size_t n = 0;
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
-            if (!is_root(t, w, h, x, y))
+            if (!furrt__hair_is_root(t, w, h, x, y))
                 continue;
             strand_root *r = &roots[n];
             r->uv[0] = ((float)x + 0.5f) / (float)w;

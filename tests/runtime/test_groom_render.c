@@ -19,7 +19,7 @@
 static furrt *rt;
 static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
     *clumped, *curled, *sparse_curled, *comb_mapped;
-static furrt_asset *deflt;
+static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped;
 static char dense_path[1024], sparse_path[1024], default_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
@@ -60,12 +60,45 @@ static void silhouette_profile(const furrt_asset *a, bool strands, double prof[1
     *gaps = (double)open / (mid > 0 ? mid : 1);
 }
 
+/* The two silhouette renders of the last compare_profiles (shells + fins, strands). */
+static float *last_shells, *last_strands;
+
+/* Per pixel: the mean, over the fur pixels of the silhouette view (as silhouette_profile
+ * picks them), of |coverage of shells + fins - coverage of the strands|, each averaged over
+ * the w x w pixels around it. */
+static double pixel_difference(int w)
+{
+    double sum = 0;
+    int m = 0;
+    for (int j = 0; j + w <= SIZE; j++)
+        for (int i = 0; i + w <= SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i + w / 2, j + w / 2, SIL_HALF, &x, &y);
+            double h = (sqrt(x * x + y * y) - R_SPHERE) / L_HAIR;
+            if (h < 0.0 || h >= 1.0 || fabs(y) > 0.15)
+                continue;
+            double a = 0, b = 0;
+            for (int jj = j; jj < j + w; jj++)
+                for (int ii = i; ii < i + w; ii++) {
+                    a += last_shells[4 * ((size_t)jj * SIZE + ii) + 3];
+                    b += last_strands[4 * ((size_t)jj * SIZE + ii) + 3];
+                }
+            sum += fabs(a - b) / (w * w);
+            m++;
+        }
+    return sum / (m > 0 ? m : 1);
+}
+
 /* Both profiles; returns the largest difference. */
 static double compare_profiles(const furrt_asset *a, const char *what, double gaps[2])
 {
     double ps[10], pr[10];
     silhouette_profile(a, false, ps, &gaps[0]);
+    free(last_shells);
+    last_shells = harness_copy();
     silhouette_profile(a, true, pr, &gaps[1]);
+    free(last_strands);
+    last_strands = harness_copy();
     double worst = 0.0;
     print_message("%s: coverage across the silhouette (shells+fins / strands)\n", what);
     for (int k = 0; k < 10; k++) {
@@ -78,17 +111,37 @@ static double compare_profiles(const furrt_asset *a, const char *what, double ga
 }
 
 /* Shells and fins against the strands of the same hairs: the coverage profile across the
- * silhouette agrees within 0.15 at every tenth of the hair length on dense fur (solid out to
- * 0.7 of the length: a grazing ray crosses a few hundred hairs). On sparse fur the strands
- * leave gaps at mid-length and shells + fins leave as many (within 0.1 of the pixels); there
- * the profile agrees within 0.2: the fins fade in over the lowest quarter of the hair (so that
- * they draw no line along the silhouette), which thin fur shows at its roots. */
+ * silhouette agrees within 0.15 at every tenth of the hair length on the default shape (pointed
+ * tips of varied length: soft, with gaps between the hairs from mid-length on), combed and
+ * curled, and on dense fur of the pinned shape (solid out to 0.7 of the length: a grazing ray
+ * crosses a few hundred hairs). On sparse fur the strands leave gaps at mid-length and
+ * shells + fins leave as many (within 0.1 of the pixels); there the profile agrees within 0.2:
+ * the fins fade in over the lowest quarter of the hair (so that they draw no line along the
+ * silhouette), which thin fur shows at its roots.
+ * Per pixel: N shells place a hair's coverage along it in steps of L / N (a shell fragment
+ * stands for the hair between it and the next), so below that scale the two renders cannot
+ * agree and above it they must as the profile does: coverage averaged over windows of
+ * L / N (rounded up to whole pixels: 0.3 / 32 world units are 6 pixels here) differs from the
+ * strands' by at most 0.15 on average over the fur. */
 static void test_profile_matches_strands(void **state)
 {
     (void)state;
     double g[2];
-    assert_true(compare_profiles(dense, "dense", g) <= 0.15);
-    assert_true(compare_profiles(sparse, "sparse", g) <= 0.2);
+    const int shells = 32; /* silhouette_profile's */
+    int win = (int)ceil(L_HAIR / shells / (2.0 * SIL_HALF / SIZE));
+    const furrt_asset *shapes[3] = {deflt, deflt_combed, deflt_curled};
+    const char *names[3] = {"default shape", "default shape, --comb 0,-1,0",
+                            "default shape, --curl 2 --curl-radius 0.03"};
+    for (int k = 0; k < 3; k++) {
+        double worst = compare_profiles(shapes[k], names[k], g);
+        double px = pixel_difference(win), px1 = pixel_difference(1);
+        print_message("  per pixel: mean |difference| %.3f over %dx%d windows (at most 0.15), "
+                      "%.3f pixel by pixel\n", px, win, win, px1);
+        assert_true(worst <= 0.15);
+        assert_true(px <= 0.15);
+    }
+    assert_true(compare_profiles(dense, "dense (pinned shape)", g) <= 0.15);
+    assert_true(compare_profiles(sparse, "sparse (pinned shape)", g) <= 0.2);
     assert_true(g[1] > 0.15);             /* the strands have gaps */
     assert_true(fabs(g[0] - g[1]) < 0.1); /* and shells + fins as many */
 }
@@ -278,7 +331,8 @@ static void test_clumps_leave_gaps(void **state)
 {
     (void)state;
     double g[2];
-    double wc = compare_profiles(clumped, "clumped (--clump-size 0.15 --clump 0.8)", g);
+    double wc = compare_profiles(deflt_clumped, "default shape, clumped (--clump-size 0.15 "
+                                 "--clump 0.8)", g);
     double s0 = tip_spread(dense, false), s1 = tip_spread(clumped, false);
     double r0 = tip_spread(dense, true), r1 = tip_spread(clumped, true);
     print_message("coverage spread along the silhouette near the tips: unclumped %.3f "
@@ -311,13 +365,13 @@ static double face_cover(const furrt_asset *a, bool strands)
 /* Curl (--curl 2 --curl-radius 0.03, twice the hair radius): seen from above, a curled hair
  * circles its straight axis, 0.03 out, so it covers a ring around its root rather than a
  * disc: the coat covers more face-on, in the strands and in shells + fins by about the same
- * factor (within 20% of each other). The silhouette profile is printed, not held to 0.15:
- * shells + fins draw curled tips thinner than the strands (0.55 against 0.78 at 0.9..1 L). */
+ * factor (within 20% of each other); across the silhouette shells + fins follow the strands
+ * within 0.15 (pinned shape; test_profile_matches_strands holds the default shape to it). */
 static void test_curl_covers_more(void **state)
 {
     (void)state;
     double g[2];
-    compare_profiles(curled, "curled (--curl 2 --curl-radius 0.03)", g);
+    assert_true(compare_profiles(curled, "curled (--curl 2 --curl-radius 0.03)", g) <= 0.15);
     double s0 = face_cover(sparse, false), s1 = face_cover(sparse_curled, false);
     double r0 = face_cover(sparse, true), r1 = face_cover(sparse_curled, true);
     print_message("face-on coverage of sparse fur: straight %.3f (strands %.3f), curled %.3f "
@@ -498,7 +552,11 @@ static int setup(void **state)
     dense = load(bake("dense.fur", PINNED_SHAPE, dense_path, sizeof dense_path));
     deflt = load(bake("default.fur", "", default_path, sizeof default_path));
     sparse = load(bake("sparse.fur", PINNED_SHAPE "--density 40", sparse_path, sizeof sparse_path));
-    if (!dense || !sparse || !deflt)
+    char q1[1024], q2[1024], q3[1024];
+    deflt_combed = load(bake("default_combed.fur", "--comb 0,-1,0", q1, sizeof q1));
+    deflt_curled = load(bake("default_curled.fur", "--curl 2 --curl-radius 0.03", q2, sizeof q2));
+    deflt_clumped = load(bake("default_clumped.fur", "--clump-size 0.15 --clump 0.8", q3, sizeof q3));
+    if (!dense || !sparse || !deflt || !deflt_combed || !deflt_curled || !deflt_clumped)
         return -1;
     fur_shape flat = {.uv_per_world = 0.1f};
     float s60 = (float)sin(60.0 * H_PI / 180.0);
@@ -538,6 +596,8 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
+    free(last_shells);
+    free(last_strands);
     furrt_destroy(rt);
     return 0;
 }

@@ -203,19 +203,19 @@ static void test_every_gl_object_released(void **state)
     assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
     assert_int_equal(harness_render(rt, b, &d, NULL), FURRT_OK);
 
-    /* Per asset: 7 buffers (4 vertex streams, indices, fins, the strands' roots), 8 textures
-     * (hair, base and six buffer textures: positions, normals, tangents, fin records twice,
-     * triangles), 3 vertex arrays (mesh, fins, strands; an unskinned asset has no joint,
+    /* Per asset: 7 buffers (4 vertex streams, indices, fins, the strands' roots), 9 textures
+     * (hair, its root map, base and six buffer textures: positions, normals, tangents, fin
+     * records twice, triangles), 3 vertex arrays (mesh, fins, strands; an unskinned asset has no joint,
      * weight or skinning objects; an uncombed, unclumped, uncurled bake's groom draws as none,
      * without a groom texture or UV map). */
-    assert_int_equal(live_count, 19 + 2 * 18);
+    assert_int_equal(live_count, 19 + 2 * 19);
     names before = {0};
     assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
     for (int i = 0; i < before.n; i++)
         assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_TRUE);
 
     furrt_asset_destroy(rt, a);
-    assert_int_equal(live_count, 19 + 18);
+    assert_int_equal(live_count, 19 + 19);
     furrt_destroy(rt); /* b still alive: freed with a warning */
     assert_int_equal(log.count[FURRT_LOGID_ASSETS_ALIVE], 1);
     assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);

@@ -29,7 +29,7 @@ static const char usage[] =
     "          --clip-time SECONDS (into the clip at frame 0; then --dt per frame)\n"
     "shells:   --shells N (1..256, default 32)  --length SCALE  --no-shells  --no-base\n"
     "          --lod [FULL_PX]  fewer shells when the object is small on screen\n"
-    "fins:     --no-fins  --fin-fade S (3)  --fin-band RADII (3)\n"
+    "fins:     --no-fins  --fin-fade S (3)  --fin-band RADII (4.5)\n"
     "strands:  --strands  every hair as an explicit tapered strand instead of shells and\n"
     "          fins (the reference they approximate)  --strand-segments N (1..64, 8)\n"
     "light:    --light X,Y,Z  --light-color R,G,B  --ambient A  --specular S\n"

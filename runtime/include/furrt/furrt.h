@@ -13,7 +13,8 @@
  *        straight; PARM.fin_segments when a motion state bends them), built in
  *        the vertex shader from gl_VertexID (fin and corner) reading the records and
  *        vertices through buffer textures over the uploaded buffers; each fin shows the hairs of
- *        a band of the hair-height texture along its edge, projected onto it, and fades
+ *        a band of the hair-height texture along its edge, projected onto it (each at its
+ *        tapered width around its root, found at load in a root map per texel), and fades
  *        in only near the silhouette (edge normal against the view direction), so fins
  *        and shells never show the same hair twice. Fins facing the viewer are dropped:
  *        clusters of 8 fins by a CPU test per frame against bounds computed once at
@@ -230,7 +231,7 @@ typedef struct furrt_draw_desc {
                                 is < 1 on a silhouette edge and grows by about 2 per edge away;
                                 a fin's weight falls from 1 to 0 as s goes fin_fade/2 -> fin_fade;
                                 0 = 3 */
-    float fin_band;          /* half width of the band of hairs a fin shows, in hair radii; 0 = 3 */
+    float fin_band;          /* half width of the band of hairs a fin shows, in hair radii; 0 = 4.5 */
     bool alpha_to_coverage;  /* soft edges by alpha-to-coverage and depth writes (use an MSAA
                                 target) instead of blending; default off */
     furrt_lod lod;
