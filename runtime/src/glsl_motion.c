@@ -17,29 +17,29 @@ const char furrt__mpos_vs[] =
     "layout(location = 1) in vec3 a_nrm;\n"
     "layout(location = 2) in vec4 a_tan;\n"
     "uniform mat3 u_mnormal; /* the inverse transpose of u_mmodel's 3x3 */\n"
-    "out vec3 v_n;\n"
-    "out vec4 v_t;\n"
-    "out vec2 v_uv;\n"
+    "out vec3 v_gw; /* the lean as a world tangent vector g.x T + g.y B, at the vertex */\n"
     "#endif\n"
     "void main() {\n"
     "    v_w = (u_mmodel * vec4(a_pos, 1.0)).xyz;\n"
     "#ifdef FUR_GROOM\n"
-    "    v_n = u_mnormal * a_nrm;\n"
-    "    v_t = vec4(mat3(u_mmodel) * a_tan.xyz, a_tan.w);\n"
-    "    v_uv = a_uv;\n"
+    "    vec3 N = normalize(u_mnormal * a_nrm), Tt = mat3(u_mmodel) * a_tan.xyz;\n"
+    "    vec3 T = normalize(Tt - N * dot(N, Tt));\n"
+    "    vec2 g = fur_lean(a_uv);\n"
+    "    v_gw = g.x * T + g.y * (a_tan.w < 0.0 ? -1.0 : 1.0) * cross(N, T);\n"
     "#endif\n"
     "    gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);\n"
     "}\n";
 /* Groomed assets (FUR_GROOM) also write the groom's rest state s_g into the w of dP/du and
  * dP/dv: the lean as a world tangent vector g.x T + g.y B, in the (a, b) coordinates of the
- * hair state (the dual basis of dP/du, dP/dv); the other assets leave 0 there. */
+ * hair state (the dual basis of dP/du, dP/dv); the other assets leave 0 there. The lean vector
+ * is made per vertex and interpolated (one varying, not the frame's nine: the pass draws every
+ * triangle, most of them a texel or less). The draw reconstructs s_g from the same textures
+ * (fur_groom_rest), so a hair at rest draws its per-fragment lean whatever s_g holds. */
 const char furrt__mpos_fs[] =
     "uniform float u_res;\n"
     "in vec3 v_w;\n"
     "#ifdef FUR_GROOM\n"
-    "in vec3 v_n;\n"
-    "in vec4 v_t;\n"
-    "in vec2 v_uv;\n"
+    "in vec3 v_gw;\n"
     "#endif\n"
     "layout(location = 0) out vec4 o_pos;\n"
     "layout(location = 1) out vec4 o_tu;\n"
@@ -53,10 +53,7 @@ const char furrt__mpos_fs[] =
     "    vec2 sg = vec2(0.0);\n"
     "    if (det > 1e-12 * gm.x * gm.z) {\n"
     "        vec3 ju = (gm.z * tu - gm.y * tv) / det, jv = (gm.x * tv - gm.y * tu) / det;\n"
-    "        vec3 N = normalize(v_n), T = normalize(v_t.xyz - N * dot(N, v_t.xyz));\n"
-    "        vec2 g = fur_lean(v_uv);\n"
-    "        vec3 gw = g.x * T + g.y * (v_t.w < 0.0 ? -1.0 : 1.0) * cross(N, T);\n"
-    "        sg = vec2(dot(ju, gw), dot(jv, gw));\n"
+    "        sg = vec2(dot(ju, v_gw), dot(jv, v_gw));\n"
     "    }\n"
     "    o_tu = vec4(tu, sg.x);\n"
     "    o_tv = vec4(tv, sg.y);\n"
