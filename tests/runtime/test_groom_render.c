@@ -295,9 +295,12 @@ static void test_zero_groom_draws_straight(void **state)
 
 /* Along the right-hand silhouette near the tips (0.75..0.95 of the hair length out), the
  * coverage in bins of 0.02 world units along y (|y| < 0.18): its spread across bins. */
+static furrt_motion *at_rest; /* tip_spread and face_cover draw with it when set */
+
 static double tip_spread(const furrt_asset *a, bool strands)
 {
-    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands,
+                         .motion = at_rest};
     harness_ortho_at(&d, SIL_CX, 0.0f, SIL_HALF);
     assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
     enum { BINS = 18 };
@@ -345,7 +348,8 @@ static void test_clumps_leave_gaps(void **state)
 /* Face-on, the mean coverage (alpha, base off) within 0.7 of the centre. */
 static double face_cover(const furrt_asset *a, bool strands)
 {
-    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands,
+                         .motion = at_rest};
     harness_ortho(&d, 1.4f);
     assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
     double sum = 0;
@@ -468,6 +472,45 @@ static void test_comb_map_only_where_painted(void **state)
                   "right\n", cl, cr);
     assert_true(cl > 0.3);
     assert_true(cr < 0.15);
+}
+
+/* A motion state for a, settled at rest without gravity (3 steps): the groom's rest shape. */
+static furrt_motion *rest_motion(const furrt_asset *a)
+{
+    furrt_motion *m = NULL;
+    assert_int_equal(furrt_motion_create(rt, a, &(furrt_motion_desc){.resolution = 128}, &m, NULL),
+                     FURRT_OK);
+    furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = {.no_gravity = true}};
+    for (int f = 0; f < 3; f++)
+        assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+    return m;
+}
+
+/* Clumps and curl are drawn with motion too (the spring's rest shape is the groomed one):
+ * drawn with a motion state at rest, clumped fur keeps its tufts near the tips (the spread of
+ * coverage along the silhouette as in test_clumps_leave_gaps, in shells + fins and in the
+ * strands) and curled fur covers more face-on as in test_curl_covers_more. */
+static void test_clumps_and_curl_with_motion(void **state)
+{
+    (void)state;
+    double sp[2][2], cv[2][2];
+    const furrt_asset *spread_of[2] = {dense, clumped}, *cover_of[2] = {sparse, sparse_curled};
+    for (int k = 0; k < 2; k++)
+        for (int strands = 0; strands < 2; strands++) {
+            at_rest = rest_motion(spread_of[k]);
+            sp[k][strands] = tip_spread(spread_of[k], strands);
+            furrt_motion_destroy(rt, at_rest);
+            at_rest = rest_motion(cover_of[k]);
+            cv[k][strands] = face_cover(cover_of[k], strands);
+            furrt_motion_destroy(rt, at_rest);
+            at_rest = NULL;
+        }
+    print_message("with motion at rest: tip spread unclumped %.3f (strands %.3f), clumped %.3f "
+                  "(strands %.3f); face-on cover straight %.3f (strands %.3f), curled %.3f "
+                  "(strands %.3f)\n", sp[0][0], sp[0][1], sp[1][0], sp[1][1], cv[0][0], cv[0][1],
+                  cv[1][0], cv[1][1]);
+    assert_true(sp[1][1] > 1.5 * sp[0][1] && sp[1][0] > 1.3 * sp[0][0]);
+    assert_true(cv[1][1] > 1.3 * cv[0][1] && cv[1][0] > 1.3 * cv[0][0]);
 }
 
 /* A copy of the asset at src with its groom replaced (shape NULL: no groom, a 2.1 asset's
@@ -620,6 +663,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_motion_settles_to_groom),
         cmocka_unit_test(test_clumps_leave_gaps),
         cmocka_unit_test(test_curl_covers_more),
+        cmocka_unit_test(test_clumps_and_curl_with_motion),
     };
     int rc = cmocka_run_group_tests(tests, setup, teardown);
     harness_free();

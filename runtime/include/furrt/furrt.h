@@ -277,7 +277,7 @@ typedef struct furrt_draw_stats {
  * along the groomed centreline x(a) of FORMAT.md "The groomed hair": a shell at height h
  * (world z = h L) meets a hair at arc a = z / cos(theta) (g read at the fragment: the field is
  * smooth), and back-traces its root there: UV - J (a g) (J: the fur-UV offsets of the unit T
- * and B, exact per triangle from the screen derivatives of the base position and the UV), the
+ * and B, per vertex: the triangles' dual bases on the vertex's T and B, interpolated), the
  * clump pull inverted about the nearest clump centre c (r = (x - k c) / (1 - k); only roots
  * whose own clump is c), less the curl's offset; the hair is drawn where a <= l and its
  * tapered cross-section covers. Fins are strips along the same centreline from the edge's
@@ -285,7 +285,8 @@ typedef struct furrt_draw_stats {
  * no clumps and no curl, draws exactly as no groom. With .motion, the groom's lean is the
  * spring's rest state ("motion" below), and the hair is the bent curve
  * root + L (c t N + t g + t^k (s - s_g)), g from the smooth frame, c = sqrt(1 - |g + s - s_g|^2):
- * straight and leaning at rest; clumps and curl are not drawn with motion. */
+ * leaning at rest, with the clump pull and the curl's offset added about it as about the
+ * straight hair (in the rest frame). */
 furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_desc *desc,
                         furrt_draw_stats *stats);
 
