@@ -76,7 +76,9 @@ furrt_result furrt__upload_roots(furrt *rt, furrt_asset *a, const fur_view *v)
     size_t n = (size_t)w * h;
     uint16_t *cur = furrt__alloc(&rt->allocator, sizeof(uint16_t) * 2 * n);
     uint32_t *queue = furrt__alloc(&rt->allocator, sizeof(uint32_t) * n);
-    uint16_t *next = furrt__alloc(&rt->allocator, sizeof(uint16_t) * 2 * (n / 4 + 1));
+    /* A level is at most half the one above, and not less than one texel a side: at most
+     * half of level 0 (a texture one texel wide halves in height only). */
+    uint16_t *next = furrt__alloc(&rt->allocator, sizeof(uint16_t) * 2 * (n / 2 + 1));
     if (!cur || !queue || !next) {
         furrt__free(&rt->allocator, cur);
         furrt__free(&rt->allocator, queue);
