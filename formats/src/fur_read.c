@@ -132,7 +132,7 @@ static int is_pow2(uint32_t x) { return x && !(x & (x - 1)); }
 
 /* Checks a texture chunk and fills t with pointers into it. */
 static fur_result check_texture(const char *name, const char *tag, const uint8_t *d, uint64_t size,
-                                uint32_t want_format, fur_texture *t, fur_error *err)
+                                uint32_t want_format, uint32_t alt_format, fur_texture *t, fur_error *err)
 {
     if (size < 32)
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, shorter than its 32-byte header",
@@ -141,9 +141,14 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
     if (!is_pow2(w) || !is_pow2(h) || w > FUR_MAX_TEXTURE_SIDE || h > FUR_MAX_TEXTURE_SIDE)
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: size %ux%u is not a power of two up to %u",
                              name, tag, w, h, FUR_MAX_TEXTURE_SIDE);
-    if (format != want_format)
+    /* alt_format (0: none): the block-compressed format 2.3 allows in the chunk */
+    if (format != want_format && (alt_format == 0 || format != alt_format)) {
+        if (alt_format)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: format %u, expected %u or %u", name, tag,
+                                 format, want_format, alt_format);
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: format %u, expected %u", name, tag,
                              format, want_format);
+    }
     uint32_t max_levels = 1;
     for (uint32_t s = w > h ? w : h; s > 1; s >>= 1)
         max_levels++;
@@ -157,7 +162,6 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
     if (size < 32 + 16ull * levels)
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: level table past the chunk's end",
                              name, tag);
-    const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
     t->width = w;
     t->height = h;
     t->levels = levels;
@@ -165,7 +169,7 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
     uint32_t lw = w, lh = h;
     for (uint32_t l = 0; l < levels; l++) {
         uint64_t off = fur_rd64(d + 32 + 16 * l), sz = fur_rd64(d + 40 + 16 * l);
-        uint64_t want = (uint64_t)lw * lh * bpp;
+        uint64_t want = fur_texture_level_bytes(format, lw, lh);
         if (sz != want)
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: level %u holds %llu bytes, %ux%u needs %llu",
                                  name, tag, l, (unsigned long long)sz, lw, lh, (unsigned long long)want);
@@ -556,7 +560,7 @@ static fur_result check_skin(fur_asset *a, const char *name, const fur_chunk_inf
 }
 
 /* 2.2: GROM and GSHP come together (FORMAT.md "Chunks added in version 2.2: the groom"): GROM an
- * RG8 texture of HAIR's level-0 size with one level, GSHP 64 bytes with every field in range. */
+ * RG8 texture of HAIR's level-0 size (or, 2.3, 1x1) with one level, GSHP 64 bytes with every field in range. */
 static fur_result check_groom(fur_asset *a, const char *name, const fur_chunk_info *gr, const fur_chunk_info *gs,
                               fur_error *err)
 {
@@ -568,12 +572,15 @@ static fur_result check_groom(fur_asset *a, const char *name, const fur_chunk_in
     fur_view *v = &a->view;
     fur_texture t;
     memset(&t, 0, sizeof t);
-    fur_result r = check_texture(name, "GROM", a->bytes + gr->offset, gr->size, FUR_TEXTURE_RG8, &t, err);
+    fur_result r = check_texture(name, "GROM", a->bytes + gr->offset, gr->size, FUR_TEXTURE_RG8, 0, &t, err);
     if (r != FUR_OK)
         return r;
-    if (t.width != v->hair.width || t.height != v->hair.height || t.levels != 1)
+    /* 2.3: a groom the same everywhere may be one texel */
+    const int full = t.width == v->hair.width && t.height == v->hair.height;
+    if (!(full || (t.width == 1 && t.height == 1)) || t.levels != 1)
         return fur_set_error(err, FUR_ERR_LAYOUT,
-                             "%s: chunk GROM: %ux%u with %u levels, expected HAIR's level-0 size %ux%u and 1 level",
+                             "%s: chunk GROM: %ux%u with %u levels, expected HAIR's level-0 size %ux%u (or 1x1) "
+                             "and 1 level",
                              name, t.width, t.height, t.levels, v->hair.width, v->hair.height);
     if (gs->size != sizeof(fur_shape))
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk GSHP: %llu bytes, expected %zu", name,
@@ -819,9 +826,9 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                                  (unsigned long long)i, f->edge, f->va, f->vb, why);
     }
     int kh = known_index(FUR_CHUNK_HAIR), kb = known_index(FUR_CHUNK_BASE);
-    fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, &v->hair, err);
+    fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, FUR_TEXTURE_RGTC2, &v->hair, err);
     if (r == FUR_OK)
-        r = check_texture(name, "BASE", DATA(kb), SIZE(kb), FUR_TEXTURE_RGBA8, &v->base, err);
+        r = check_texture(name, "BASE", DATA(kb), SIZE(kb), FUR_TEXTURE_RGBA8, FUR_TEXTURE_BC1, &v->base, err);
     if (r != FUR_OK)
         return r;
     r = check_skin(a, name, by_known[known_index(FUR_CHUNK_VJNT)], by_known[known_index(FUR_CHUNK_VWGT)],

@@ -166,7 +166,6 @@ fur_result fur_writer_commit(fur_writer *w, fur_error *err)
 static uint64_t texture_header(uint32_t width, uint32_t height, uint32_t levels, uint32_t format,
                                uint8_t *head, uint64_t *level_size)
 {
-    const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
     const uint64_t head_size = (32 + 16ull * levels + 15) & ~(uint64_t)15;
     if (head) {
         memset(head, 0, (size_t)head_size);
@@ -178,7 +177,7 @@ static uint64_t texture_header(uint32_t width, uint32_t height, uint32_t levels,
     uint64_t pos = head_size;
     uint32_t w = width, h = height;
     for (uint32_t l = 0; l < levels; l++) {
-        uint64_t size = (uint64_t)w * h * bpp;
+        uint64_t size = fur_texture_level_bytes(format, w, h);
         if (head) {
             fur_wr64(head + 32 + 16 * l, pos);
             fur_wr64(head + 40 + 16 * l, size);
@@ -216,7 +215,7 @@ fur_result fur_writer_add_texture(fur_writer *w, uint32_t type, uint32_t flags, 
 {
     static const uint8_t zeros[16];
     if (!w || !level_data || levels == 0 || levels > FUR_MAX_LEVELS ||
-        (format != FUR_TEXTURE_RG8 && format != FUR_TEXTURE_RGBA8))
+        fur_texture_level_bytes(format, 1, 1) == 0)
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_add_texture: bad arguments");
     uint8_t head[32 + 16 * FUR_MAX_LEVELS + 16];
     uint64_t level_size[FUR_MAX_LEVELS];

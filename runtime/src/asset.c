@@ -39,14 +39,24 @@ static void unpack_restore(const unpack_state *s)
     glBindBuffer(GL_PIXEL_UNPACK_BUFFER, (GLuint)s->pbo);
 }
 
-static void upload_texture(GLuint tex, const fur_texture *t, GLenum internal, GLenum format,
-                           GLenum min_filter)
+/* Block-compressed levels go to GL as they are (compressed is their GL format), except where
+ * decode is set: then each is decoded (fur_texture_decode, into scratch) and uploaded as internal. */
+static void upload_texture(GLuint tex, const fur_texture *t, GLenum internal, GLenum format, GLenum compressed,
+                           int decode, uint8_t *scratch, GLenum min_filter)
 {
     glBindTexture(GL_TEXTURE_2D, tex);
     uint32_t w = t->width, h = t->height;
     for (uint32_t l = 0; l < t->levels; l++) {
-        glTexImage2D(GL_TEXTURE_2D, (GLint)l, (GLint)internal, (GLsizei)w, (GLsizei)h, 0, format,
-                     GL_UNSIGNED_BYTE, t->level_data[l]);
+        if (compressed && !decode)
+            glCompressedTexImage2D(GL_TEXTURE_2D, (GLint)l, compressed, (GLsizei)w, (GLsizei)h, 0,
+                                   (GLsizei)t->level_size[l], t->level_data[l]);
+        else if (compressed) {
+            fur_texture_decode(t->format, w, h, t->level_data[l], scratch);
+            glTexImage2D(GL_TEXTURE_2D, (GLint)l, (GLint)internal, (GLsizei)w, (GLsizei)h, 0, format,
+                         GL_UNSIGNED_BYTE, scratch);
+        } else
+            glTexImage2D(GL_TEXTURE_2D, (GLint)l, (GLint)internal, (GLsizei)w, (GLsizei)h, 0, format,
+                         GL_UNSIGNED_BYTE, t->level_data[l]);
         w = w > 1 ? w / 2 : 1;
         h = h > 1 ? h / 2 : 1;
     }
@@ -93,7 +103,7 @@ static void asset_free_cpu(furrt *rt, furrt_asset *a)
     furrt__free(&rt->allocator, a);
 }
 
-static void upload(furrt_asset *a, const fur_view *v)
+static void upload(const furrt *rt, furrt_asset *a, const fur_view *v, uint8_t *scratch)
 {
     const fur_params *p = v->params;
     uint64_t nv = p->vertex_count;
@@ -164,10 +174,14 @@ static void upload(furrt_asset *a, const fur_view *v)
 
     unpack_state us;
     unpack_save_and_reset(&us);
-    upload_texture(a->textures[FURRT_TEX_HAIR], &v->hair, GL_RG8, GL_RG, GL_LINEAR_MIPMAP_LINEAR);
+    /* RGTC2 is core GL 3.0; BC1 needs S3TC with sRGB (rt->s3tc_srgb), else it is decoded here. */
+    upload_texture(a->textures[FURRT_TEX_HAIR], &v->hair, GL_RG8, GL_RG,
+                   v->hair.format == FUR_TEXTURE_RGTC2 ? GL_COMPRESSED_RG_RGTC2 : 0, 0, NULL,
+                   GL_LINEAR_MIPMAP_LINEAR);
     /* BASE is sRGB (FORMAT.md): the sampler returns linear colour. */
     upload_texture(a->textures[FURRT_TEX_BASE], &v->base, GL_SRGB8_ALPHA8, GL_RGBA,
-                   GL_LINEAR_MIPMAP_LINEAR);
+                   v->base.format == FUR_TEXTURE_BC1 ? GL_COMPRESSED_SRGB_S3TC_DXT1_EXT : 0, !rt->s3tc_srgb,
+                   scratch, GL_LINEAR_MIPMAP_LINEAR);
     glBindTexture(GL_TEXTURE_2D, 0);
     unpack_restore(&us);
 }
@@ -228,7 +242,12 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     }
 
     furrt_asset *a = furrt__alloc(&rt->allocator, sizeof *a);
-    if (!a) {
+    /* a BC1 base colour this GL cannot take is decoded level by level into scratch */
+    const int decode = v->base.format == FUR_TEXTURE_BC1 && !rt->s3tc_srgb;
+    uint8_t *scratch = decode ? furrt__alloc(&rt->allocator, 4ull * v->base.width * v->base.height) : NULL;
+    if (!a || (decode && !scratch)) {
+        furrt__free(&rt->allocator, a);
+        furrt__free(&rt->allocator, scratch);
         fur_close(fa);
         return furrt__fail(log, err, FURRT_ERR_NOMEM, FURRT_LOGID_ALLOC,
                            "%s: out of memory", name);
@@ -238,7 +257,8 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
         furrt__log(log, FURRT_LOG_WARNING, FURRT_LOGID_GL_ERROR,
                    "furrt_asset_load: %s was pending before the call (not the runtime's)",
                    furrt__gl_error_name(pending));
-    upload(a, v);
+    upload(rt, a, v, scratch);
+    furrt__free(&rt->allocator, scratch);
 
     furrt_asset_info *info = &a->info;
     info->vertex_count = p->vertex_count;

@@ -184,6 +184,7 @@ struct furrt {
     GLuint programs[FURRT_PROG_COUNT];
     GLuint ubo;
     GLint max_texture_size, max_texture_buffer_texels;
+    int s3tc_srgb;           /* BC1 sRGB levels go to GL as they are (else decoded: asset.c) */
     furrt_asset *assets;
     furrt_motion *motions;
     furrt_skin *skins;

@@ -140,6 +140,15 @@ furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v)
     const fur_texture *hair = &v->hair;
     int w = (int)hair->width, h = (int)hair->height;
     const uint8_t *t = hair->level_data[0];
+    /* RGTC2: the roots are found in the decoded level (compression may move or split a few) */
+    uint8_t *decoded = NULL;
+    if (hair->format == FUR_TEXTURE_RGTC2) {
+        decoded = furrt__alloc(&rt->allocator, 2ull * (size_t)w * (size_t)h);
+        if (!decoded)
+            return FURRT_ERR_NOMEM;
+        fur_texture_decode(hair->format, hair->width, hair->height, t, decoded);
+        t = decoded;
+    }
     size_t count = 0;
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++)
@@ -149,6 +158,7 @@ furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v)
     uint32_t *start = roots ? bucket(rt, v, &list) : NULL;
     if (!roots || !start) {
         furrt__free(&rt->allocator, roots);
+        furrt__free(&rt->allocator, decoded);
         return FURRT_ERR_NOMEM;
     }
     size_t n = 0;
@@ -164,6 +174,7 @@ furrt_result furrt__build_strands(furrt *rt, furrt_asset *a, const fur_view *v)
         }
     furrt__free(&rt->allocator, start);
     furrt__free(&rt->allocator, list);
+    furrt__free(&rt->allocator, decoded);
 
     glGenBuffers(1, &a->strand_buf);
     glGenVertexArrays(1, &a->strand_vao);

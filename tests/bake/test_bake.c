@@ -756,8 +756,9 @@ static void test_image_library_on_first_use(void **state)
     uint32_t w = 0, h = 0;
     uint8_t *rgba = NULL;
     assert_int_equal(bake_image_load(path_in("maps/base.png"), &w, &h, &rgba, &err), BAKE_OK);
-    assert_int_equal(w, 128);
-    assert_int_equal(h, 128);
+    /* one flat colour: one 4x4 block holds it (bake_desc.base_size 0 follows the input) */
+    assert_int_equal(w, 4);
+    assert_int_equal(h, 4);
     bake_free(rgba);
     bake_mesh_free(m);
 }

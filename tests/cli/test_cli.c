@@ -322,11 +322,11 @@ static void test_bake_info_depfile(void **state)
     j = load_json("info.json");
     assert_true(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(j, "ok")));
     const cJSON *chunks = cJSON_GetObjectItemCaseSensitive(j, "chunks");
-    /* Format 2.2; no VUVM: the quad's UVs needed no tile shift, so they are VUVF's; no skin; the
+    /* Format 2.3; no VUVM: the quad's UVs needed no tile shift, so they are VUVF's; no skin; the
      * groom's GROM and GSHP (straight: no source), listed by type, and its shape. */
     const cJSON *ver = cJSON_GetObjectItemCaseSensitive(j, "version");
     assert_int_equal((int)cJSON_GetArrayItem(ver, 0)->valuedouble, 2);
-    assert_int_equal((int)cJSON_GetArrayItem(ver, 1)->valuedouble, 2);
+    assert_int_equal((int)cJSON_GetArrayItem(ver, 1)->valuedouble, 3);
     assert_null(cJSON_GetObjectItemCaseSensitive(j, "skin"));
     assert_int_equal(cJSON_GetArraySize(chunks), 14);
     int groom_chunks = 0;
@@ -336,13 +336,14 @@ static void test_bake_info_depfile(void **state)
         groom_chunks += strcmp(type, "GROM") == 0 || strcmp(type, "GSHP") == 0;
         if (strcmp(type, "GSHP") == 0)
             assert_int_equal((int)num_at(c, "size", NULL), 64);
-        if (strcmp(type, "GROM") == 0) /* 32-byte header, one level entry, 64 x 64 RG8 */
-            assert_int_equal((int)num_at(c, "size", NULL), 32 + 16 + 64 * 64 * 2);
+        if (strcmp(type, "GROM") == 0) /* 32-byte header, one level entry, straight: 1 x 1 RG8 (2.3),
+                                      * padded to 16 */
+            assert_int_equal((int)num_at(c, "size", NULL), 32 + 16 + 16);
         assert_string_not_equal(cJSON_GetObjectItemCaseSensitive(c, "type")->valuestring, "VUVM");
         assert_string_equal(cJSON_GetObjectItemCaseSensitive(c, "status")->valuestring, "ok");
     }
     assert_int_equal(groom_chunks, 2);
-    assert_int_equal((int)num_at(j, "groom", "width"), 64);
+    assert_int_equal((int)num_at(j, "groom", "width"), 1);
     assert_true(num_at(j, "groom", "uv_per_world") == 1); /* the unit quad on UVs [0,1]^2 */
     assert_true(num_at(j, "groom", "curl") == 0);
     uint64_t vpos_off = (uint64_t)num_at(cJSON_GetArrayItem(chunks, 1), "offset", NULL);

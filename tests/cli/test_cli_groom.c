@@ -226,7 +226,8 @@ static void lean_at_centre(const char *name, double L[3])
     if (fur_open_file(path, &a, &err) != FUR_OK)
         fail_msg("%s", err.message);
     const fur_view *v = fur_asset_view(a);
-    const uint32_t W = v->groom.width, x = W / 2 + 3, y = W / 2 - 5;
+    /* a groom the same everywhere is one texel (FORMAT.md, 2.3) */
+    const uint32_t W = v->groom.width, x = W > 1 ? W / 2 + 3 : 0, y = W > 1 ? W / 2 - 5 : 0;
     const uint8_t *q = v->groom.level_data[0] + 2 * ((size_t)y * W + x);
     const double gx = (q[0] - 128.0) / 127.0, gy = (q[1] - 128.0) / 127.0;
     const float *T = v->tangents, *N = v->normals;

@@ -81,7 +81,8 @@ static const struct {
     {"bunny", "mesh/bunny.obj", "uv.missing"},
 };
 #define NMESH (sizeof meshes / sizeof meshes[0])
-#define BAKE_OPTS "--hair-size 1024 --base-size 1024 -q"
+/* Texels as drawn (uncompressed): these tests read HAIR and BASE level 0 directly. */
+#define BAKE_OPTS "--hair-size 1024 --base-size 1024 --hair-format rg8 --base-format rgba8 -q"
 
 static void asset_path(const char *name, char *out, size_t n) { snprintf(out, n, "%s/%s.fur", work, name); }
 
@@ -638,7 +639,7 @@ static void bake_with_length_map(size_t mesh, const char *name, int size, int wh
     free(px);
     snprintf(src, sizeof src, "%s/%s", data, meshes[mesh].path);
     asset_path(name, out, sizeof out);
-    snprintf(args, sizeof args, "bake '%s' -o '%s' --hair-size 1024 --base-size 64 -q --length-map '%s'", src, out,
+    snprintf(args, sizeof args, "bake '%s' -o '%s' --hair-size 1024 --base-size 64 --hair-format rg8 -q --length-map '%s'", src, out,
              map);
     assert_int_equal(run(args), 0);
     assert_int_equal(bake_import(src, NULL, m, NULL), BAKE_OK);

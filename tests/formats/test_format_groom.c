@@ -45,7 +45,7 @@ static void test_groom_round_trip(void **state)
     fur_error err = {0};
     if (fur_open_file(path_in("groom.fur"), &a, &err) != FUR_OK)
         fail_msg("%s", err.message);
-    assert_int_equal(fur_asset_minor_version(a), 2); /* this writer writes 2.2 */
+    assert_int_equal(fur_asset_minor_version(a), 3); /* this writer writes 2.3 */
     const fur_view *v = fur_asset_view(a);
     assert_int_equal(v->groom.width, 8);
     assert_int_equal(v->groom.height, 8);
@@ -85,7 +85,7 @@ static void test_older_minor_loads(void **state)
     (void)state;
     size_t n;
     uint8_t *d = test_slurp(path_in("plain.fur"), &n);
-    assert_int_equal(d[10], 2);
+    assert_int_equal(d[10], 3);
     d[10] = 1;
     uint64_t c = fur_checksum(d, 56);
     memcpy(d + 56, &c, 8);

@@ -280,25 +280,70 @@ static void reseal_header(uint8_t *d)
     memcpy(d + 56, &c, 8);
 }
 
+/* The block formats' sizes and decoders (FORMAT.md "Block-compressed formats") on blocks whose
+ * texels follow by hand: a BC4 block of each mode, a four-colour BC1 block. */
+static void test_block_decode(void **state)
+{
+    (void)state;
+    assert_int_equal(fur_texture_level_bytes(FUR_TEXTURE_RGTC2, 1, 1), 16);
+    assert_int_equal(fur_texture_level_bytes(FUR_TEXTURE_RGTC2, 8, 8), 64);
+    assert_int_equal(fur_texture_level_bytes(FUR_TEXTURE_BC1, 8, 2), 16);
+    assert_int_equal(fur_texture_level_bytes(FUR_TEXTURE_RG8, 8, 2), 32);
+    assert_int_equal(fur_texture_level_bytes(99, 8, 2), 0);
+    /* R: r0 200 > r1 60, texel i has index i % 8: 200, 60, then 180 .. 80 in steps of 20.
+     * G: r0 40 <= r1 140, index i % 8: 40, 140, 60, 80, 100, 120, 0, 255. */
+    uint8_t blk[16] = {200, 60, 0, 0, 0, 0, 0, 0, 40, 140};
+    uint64_t bits = 0;
+    for (int i = 0; i < 16; i++)
+        bits |= (uint64_t)(i % 8) << (3 * i);
+    for (int i = 0; i < 6; i++)
+        blk[2 + i] = blk[10 + i] = (uint8_t)(bits >> (8 * i));
+    uint8_t rg[2 * 16];
+    assert_int_equal(fur_texture_decode(FUR_TEXTURE_RGTC2, 4, 4, blk, rg), 0);
+    static const uint8_t want_r[8] = {200, 60, 180, 160, 140, 120, 100, 80};
+    static const uint8_t want_g[8] = {40, 140, 60, 80, 100, 120, 0, 255};
+    for (int i = 0; i < 16; i++) {
+        assert_int_equal(rg[2 * i], want_r[i % 8]);
+        assert_int_equal(rg[2 * i + 1], want_g[i % 8]);
+    }
+    /* a 2x1 level keeps the first two texels of its block */
+    uint8_t small[4];
+    assert_int_equal(fur_texture_decode(FUR_TEXTURE_RGTC2, 2, 1, blk, small), 0);
+    assert_int_equal(small[2], 60);
+    assert_int_equal(small[3], 140);
+    /* BC1: c0 red (0xF800) > c1 blue (0x001F), index i % 4: red, blue, 2/3 red + 1/3 blue
+     * (170, 0, 85), 1/3 red + 2/3 blue (85, 0, 170); alpha 255 */
+    uint8_t bc1[8] = {0x00, 0xF8, 0x1F, 0x00, 0xE4, 0xE4, 0xE4, 0xE4};
+    uint8_t rgba[4 * 16];
+    assert_int_equal(fur_texture_decode(FUR_TEXTURE_BC1, 4, 4, bc1, rgba), 0);
+    static const uint8_t want[4][3] = {{255, 0, 0}, {0, 0, 255}, {170, 0, 85}, {85, 0, 170}};
+    for (int i = 0; i < 16; i++) {
+        for (int k = 0; k < 3; k++)
+            assert_int_equal(rgba[4 * i + k], want[i % 4][k]);
+        assert_int_equal(rgba[4 * i + 3], 255);
+    }
+    assert_int_equal(fur_texture_decode(FUR_TEXTURE_RG8, 4, 4, bc1, rgba), -1);
+}
+
 static void test_newer_major(void **state)
 {
     (void)state;
     size_t n;
     uint8_t *d = test_slurp(path_in("a.fur"), &n);
-    assert_int_equal(d[8], 2); /* the writer writes 2.2 */
+    assert_int_equal(d[8], 2); /* the writer writes 2.3 */
     assert_int_equal(d[9] | d[11], 0);
-    assert_int_equal(d[10], 2);
+    assert_int_equal(d[10], 3);
     d[8] = 3; /* major 3, header checksum made right: a genuine newer file */
     reseal_header(d);
     fur_asset *a = NULL;
     fur_error err = {0};
     assert_int_equal(fur_open_memory(d, n, 0, "new.fur", &a, &err), FUR_ERR_VERSION);
     assert_non_null(strstr(err.message, "new.fur"));
-    assert_non_null(strstr(err.message, "3.2"));
+    assert_non_null(strstr(err.message, "3.3"));
     d[8] = 1; /* an older major (1.0 had 64-byte fins): refused as well */
     reseal_header(d);
     assert_int_equal(fur_open_memory(d, n, 0, "old.fur", &a, &err), FUR_ERR_VERSION);
-    assert_non_null(strstr(err.message, "1.2"));
+    assert_non_null(strstr(err.message, "1.3"));
     d[8] = 2;
     d[10] = 7; /* a newer minor is read */
     reseal_header(d);
@@ -1065,6 +1110,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),       cmocka_unit_test(test_every_truncation),
         cmocka_unit_test(test_every_bit_flip),   cmocka_unit_test(test_newer_major),
+        cmocka_unit_test(test_block_decode),
         cmocka_unit_test(test_skin_round_trip), cmocka_unit_test(test_skin_truncations_and_flips),
         cmocka_unit_test(test_skin_layout_checks),
         cmocka_unit_test(test_unknown_and_missing_chunks), cmocka_unit_test(test_layout_checks),

@@ -75,6 +75,83 @@ static int png_diff(const char *a, const char *b)
     return d;
 }
 
+/* Mean absolute difference (0..255, over the 3 channels) between two PNGs of one size, over the
+ * pixels either shows the object in (off the background by more than lit_fraction's margin). */
+static double object_error(const char *a, const char *b)
+{
+    int w1, h1, w2, h2, n;
+    unsigned char *p = stbi_load(a, &w1, &h1, &n, 3), *q = stbi_load(b, &w2, &h2, &n, 3);
+    assert_non_null(p);
+    assert_non_null(q);
+    assert_int_equal(w1, w2);
+    assert_int_equal(h1, h2);
+    double sum = 0;
+    int count = 0;
+    for (int i = 0; i < w1 * h1; i++) {
+        int lit_p = abs(p[3 * i] - 48) > 12 || abs(p[3 * i + 1] - 48) > 12;
+        int lit_q = abs(q[3 * i] - 48) > 12 || abs(q[3 * i + 1] - 48) > 12;
+        if (!lit_p && !lit_q)
+            continue;
+        for (int k = 0; k < 3; k++)
+            sum += abs(p[3 * i + k] - q[3 * i + k]);
+        count += 3;
+    }
+    stbi_image_free(p);
+    stbi_image_free(q);
+    return count ? sum / count : 0;
+}
+
+/* Block-compressed textures, the bake's default (HAIR RGTC2, BASE BC1), draw what the same bake
+ * uncompressed (RG8, RGBA8) draws on a fixed camera: a mean per-pixel error over the object of at
+ * most 2/255, and the hair's coverage (the fur alone, --no-base) within 1%. The base colour is a
+ * patchwork with grain (BC1 has detail and edges to lose), the hair the default soft silhouette
+ * on the map the bake sizes for it (512^2). */
+static void test_compressed_textures(void **state)
+{
+    (void)state;
+    char png[1024], cmd[4096];
+    snprintf(png, sizeof png, "%s/noise.png", work);
+    static unsigned char img[128 * 64 * 3];
+    uint32_t x32 = 12345;
+    for (int i = 0; i < 128 * 64; i++) {
+        int y = i / 128, x = i % 128;
+        x32 = x32 * 1664525u + 1013904223u;
+        int grain = (int)(x32 >> 28), band = (x / 8 + y / 8) % 2 ? 60 : 0; /* fur-like grain, patches */
+        img[3 * i] = (unsigned char)(90 + x / 2 + band + grain);
+        img[3 * i + 1] = (unsigned char)(50 + y + band / 2 + grain);
+        img[3 * i + 2] = (unsigned char)(30 + (x + y) / 4 + grain);
+    }
+    assert_true(stbi_write_png(png, 128, 64, 3, img, 128 * 3));
+    const char *formats[2] = {"--hair-format rg8 --base-format rgba8", ""};
+    const char *names[2] = {"raw", "packed"};
+    double cover[2];
+    char shot[2][1100], fur_only[2][1100];
+    for (int i = 0; i < 2; i++) {
+        char fur[1100];
+        snprintf(fur, sizeof fur, "%s/%s.fur", work, names[i]);
+        snprintf(cmd, sizeof cmd, "'%s' bake builtin:sphere:24 -o '%s' --length 0.15 --hair-radius 0.02 "
+                 "--color '%s' %s -q", furbake, fur, png, formats[i]);
+        assert_int_equal(system(cmd), 0);
+        snprintf(shot[i], sizeof shot[i], "%s/%s.png", work, names[i]);
+        snprintf(fur_only[i], sizeof fur_only[i], "%s/%s-fur.png", work, names[i]);
+        snprintf(cmd, sizeof cmd, "'%s' --headless --size 160x160 --no-motion --yaw 30 --pitch 20 --out '%s' -q",
+                 fur, shot[i]);
+        assert_int_equal(run(cmd), 0);
+        snprintf(cmd, sizeof cmd, "'%s' --headless --size 160x160 --no-motion --yaw 30 --pitch 20 --no-base "
+                 "--out '%s' -q", fur, fur_only[i]);
+        assert_int_equal(run(cmd), 0);
+        int w, h;
+        cover[i] = lit_fraction(fur_only[i], &w, &h);
+    }
+    double err = object_error(shot[0], shot[1]), err_fur = object_error(fur_only[0], fur_only[1]);
+    double dc = fabs(cover[1] - cover[0]) / cover[0];
+    print_message("compressed vs uncompressed: mean error %.3f/255 (fur alone %.3f/255), coverage %.4f vs %.4f "
+                  "(%.2f%%)\n", err, err_fur, cover[1], cover[0], 100 * dc);
+    assert_true(cover[0] > 0.1);
+    assert_true(err <= 2.0 && err_fur <= 2.0);
+    assert_true(dc <= 0.01);
+}
+
 static void test_headless_png(void **state)
 {
     (void)state;
@@ -473,6 +550,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_tint),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_clips),
+        cmocka_unit_test(test_compressed_textures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

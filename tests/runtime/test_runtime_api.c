@@ -13,6 +13,8 @@
 #include "furrt_internal.h"
 #include "harness.h"
 
+#include <stb_image_write.h>
+
 #define SIZE 64
 
 /* --- GL object ledger: libepoxy calls through public function pointers; wrapping them
@@ -674,6 +676,57 @@ static void test_no_context(void **state)
     assert_int_equal(furrt_create(NULL, NULL, NULL), FURRT_ERR_ARGUMENT);
 }
 
+/* A BC1 base colour decoded on the CPU (FURRT_DECODE_BC1: what a GL without S3TC gets) draws
+ * what the GL's own decoding of the same blocks draws: within 2/255 per channel, the rounding
+ * of the interpolated colours the BC1 definition leaves open. Red with the decoder's colours
+ * 2 and 3 swapped. */
+static void test_bc1_decoded_on_cpu(void **state)
+{
+    (void)state;
+    char png[1024], fur[1024];
+    snprintf(png, sizeof png, "%s/bc1.png", H.work);
+    static unsigned char img[64 * 64 * 3];
+    for (int i = 0; i < 64 * 64; i++) {
+        int x = i % 64, y = i / 64;
+        img[3 * i] = (unsigned char)(x * 4);
+        img[3 * i + 1] = (unsigned char)(y * 4);
+        img[3 * i + 2] = (unsigned char)((x ^ y) * 4);
+    }
+    assert_true(stbi_write_png(png, 64, 64, 3, img, 64 * 3));
+    char extra[1200];
+    snprintf(extra, sizeof extra, "--hair-size 128 --color '%s'", png);
+    assert_non_null(harness_bake("bc1.fur", extra, fur, sizeof fur));
+    float *img_gl = NULL;
+    for (int decode = 0; decode < 2; decode++) {
+        furrt *rt = NULL;
+        furrt_asset *a = NULL;
+        furrt_desc rd = {.flags = decode ? FURRT_DECODE_BC1 : 0};
+        assert_int_equal(furrt_create(&rd, &rt, NULL), FURRT_OK);
+        if (!decode)
+            print_message("this GL %s BC1 sRGB textures\n", rt->s3tc_srgb ? "takes" : "lacks (both decode)");
+        assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = fur}, &a, NULL), FURRT_OK);
+        furrt_draw_desc d = {.shell_count = 16};
+        harness_ortho(&d, 1.3f);
+        assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+        if (!decode) {
+            img_gl = harness_copy();
+        } else {
+            double mx = 0;
+            size_t lit = 0;
+            for (size_t k = 0; k < 4ull * H.w * H.h; k++) {
+                mx = fmax(mx, fabs(img_gl[k] - H.img[k]));
+                lit += H.img[k] > 0.05f;
+            }
+            print_message("CPU-decoded BC1 vs the GL's: largest difference %.4f\n", mx);
+            assert_true(lit > (size_t)H.w * H.h / 4);
+            assert_true(mx <= 2.0 / 255);
+        }
+        furrt_asset_destroy(rt, a);
+        furrt_destroy(rt);
+    }
+    free(img_gl);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -699,6 +752,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_lod),
         cmocka_unit_test(test_alpha_to_coverage),
         cmocka_unit_test(test_no_context),
+        cmocka_unit_test(test_bc1_decoded_on_cpu),
     };
     int rc = cmocka_run_group_tests(tests, setup, NULL);
     harness_free();

@@ -89,7 +89,7 @@ static int spawn(char *const argv[], double *wall, double *rss)
 
 typedef struct job {
     const char *name;
-    char *argv[12];
+    char *argv[16];
     double wall[MAX_RUNS], rss[MAX_RUNS];
 } job;
 
@@ -109,6 +109,30 @@ static double file_size(const char *path)
     return stat(path, &sb) == 0 ? (double)sb.st_size : NAN;
 }
 
+/* The asset sizes issue 20 sets targets for, each against the same bake with uncompressed
+ * textures: the torus (--hair-size 2048) and, when given, the shared Fox (default options). */
+static void asset_sizes(char *furbake, char *glb, char *fox, const char *dir)
+{
+    char packed[PATH_MAX], raw[PATH_MAX];
+    char *mesh[2] = {glb, fox};
+    const char *name[2] = {"torus.glb --hair-size 2048", "Fox (defaults)"};
+    const double target[2] = {60, 8};
+    for (int k = 0; k < 2 && mesh[k]; k++) {
+        snprintf(packed, sizeof packed, "%s/size-%d.fur", dir, k);
+        snprintf(raw, sizeof raw, "%s/size-%d-raw.fur", dir, k);
+        char *hs = k == 0 ? "--hair-size" : NULL; /* the Fox: every option its default */
+        job a = {.name = "bake", .argv = {furbake, "bake", mesh[k], "-o", packed, "-q", hs, "2048", NULL}};
+        job b = {.name = "bake raw", .argv = {furbake, "bake", mesh[k], "-o", raw, "-q", "--hair-format",
+                                            "rg8", "--base-format", "rgba8", hs, "2048", NULL}};
+        run(&a, 0);
+        run(&b, 0);
+        char row[128];
+        snprintf(row, sizeof row, "asset size: %s", name[k]);
+        bench_row(row, file_size(packed) / 1e6, "MB", "uncompressed textures", file_size(raw) / 1e6, BENCH_AT_MOST,
+                  target[k]);
+    }
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 3 && strcmp(argv[1], "--read") == 0)
@@ -125,6 +149,7 @@ int main(int argc, char **argv)
     snprintf(furbake, sizeof furbake, "%s/../furbake/furbake", here);
     snprintf(gen, sizeof gen, "%s/gen_torus", here);
     const char *dir = "out/bench";
+    char *fox = NULL;
     char *tris = "1000000";
     int runs = 3;
     for (int i = 1; i < argc; i++) {
@@ -138,9 +163,11 @@ int main(int argc, char **argv)
             tris = argv[++i];
         else if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
             runs = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--fox") == 0 && i + 1 < argc)
+            fox = argv[++i];
         else {
             fprintf(stderr, "usage: bench_cli [--furbake PATH] [--gen PATH] [--dir DIR] [--triangles N] "
-                            "[--runs R]\n");
+                            "[--runs R] [--fox FOX.gltf]\n");
             return 2;
         }
     }
@@ -227,5 +254,6 @@ int main(int argc, char **argv)
     bench_row("t.fur groom (GROM+GSHP) bytes/HAIR texel, per texel", groom_per_texel, "B", NULL, NAN, BENCH_AT_MOST, 2);
     bench_row("t.fur groom (GROM+GSHP) bytes/HAIR texel, with its 112 fixed bytes", groom_whole, "B", NULL, NAN,
               BENCH_INFO, 0);
+    asset_sizes(furbake, glb, fox, dir);
     return 0;
 }

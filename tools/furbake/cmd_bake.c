@@ -73,7 +73,13 @@ static const char bake_usage[] =
     "  --keep-nonmanifold-fins  keep fins on non-manifold edges (default: dropped)\n"
     "  --regen-tangents       compute tangents even where the file has them\n"
     "  --color IMG|#RRGGBB    base colour: an image read through the mesh's UVs, or a flat colour\n"
-    "  --base-size N          base colour texture side (default: the hair texture's, at most 2048)\n"
+    "  --base-size N          base colour texture side (default: follows the input: the colour\n"
+    "                         image's larger side rounded up to a power of two, at most the\n"
+    "                         hair texture's and 2048; 4 for one flat colour)\n"
+    "  --hair-format rgtc2|rg8  the hair texture's texels: block-compressed RGTC2 (BC5, 1 byte\n"
+    "                         a texel; default) or RG8 (2 bytes)\n"
+    "  --base-format bc1|rgba8  the base colour's: BC1 (half a byte a texel, no alpha;\n"
+    "                         default) or RGBA8 (4 bytes)\n"
     "  --allow-outside DIR    files the mesh refers to may also lie in DIR (default: only\n"
     "                         in the mesh file's folder); repeatable\n"
     "  --force                bake despite validation errors (not triangles with an index\n"
@@ -278,7 +284,8 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
             {"edges", s->edges}, {"boundary_edges", s->boundary_edges}, {"nonmanifold_edges", s->nonmanifold_edges},
             {"fins", s->fins}, {"split_vertices", s->split_vertices}, {"fixed_islands", s->fixed_islands},
             {"hairs", (double)s->hairs}, {"hair_size", s->hair_size}, {"base_size", s->base_size},
-            {"asset_bytes", (double)s->asset_bytes},
+            {"asset_bytes", (double)s->asset_bytes}, {"hair_bytes", (double)s->hair_bytes},
+            {"base_bytes", (double)s->base_bytes},
         };
         for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++)
             cJSON_AddNumberToObject(c, counts[i].name, counts[i].value);
@@ -344,7 +351,7 @@ enum { OPT_DENSITY = 300, OPT_LENGTH, OPT_VARIATION, OPT_RADIUS, OPT_TAPER, OPT_
        OPT_LENGTH_MAP, OPT_DENSITY_MAP, OPT_UV, OPT_FIX_TILES, OPT_FIN_SEGMENTS, OPT_WELD, OPT_KEEP_NM,
        OPT_REGEN, OPT_COLOR, OPT_BASE_SIZE, OPT_FORCE, OPT_IGNORE, OPT_SEVERITY, OPT_WRITE_MAPS, OPT_JSON,
        OPT_DEPFILE, OPT_ALLOW_OUTSIDE, OPT_FUR_UV, OPT_GUTTER, OPT_COMB, OPT_LEAN, OPT_COMB_MAP,
-       OPT_CLUMP_SIZE, OPT_CLUMP, OPT_CURL, OPT_CURL_RADIUS, OPT_UNDERCOAT };
+       OPT_CLUMP_SIZE, OPT_CLUMP, OPT_CURL, OPT_CURL_RADIUS, OPT_UNDERCOAT, OPT_HAIR_FORMAT, OPT_BASE_FORMAT };
 
 /* n comma-separated decimal numbers, exactly. */
 static int parse_list(const char *s, int n, double *out)
@@ -404,6 +411,8 @@ int cmd_bake(int argc, char **argv)
         {"curl", required_argument, 0, OPT_CURL},
         {"curl-radius", required_argument, 0, OPT_CURL_RADIUS},
         {"undercoat", required_argument, 0, OPT_UNDERCOAT},
+        {"hair-format", required_argument, 0, OPT_HAIR_FORMAT},
+        {"base-format", required_argument, 0, OPT_BASE_FORMAT},
         {"output", required_argument, 0, 'o'},
         {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'},
@@ -416,6 +425,8 @@ int cmd_bake(int argc, char **argv)
     d.hair.length_variation = 0.5;
     d.hair.seed = 1;
     d.groom.use_attribute = 1;
+    /* Block-compressed textures by default (README "Asset size"). */
+    d.compress_hair = d.compress_base = 1;
     const char *out = NULL, *json = NULL, *depfile = NULL, *length_map = NULL, *density_map = NULL;
     const char *comb_map = NULL;
     double pair[3];
@@ -523,6 +534,14 @@ int cmd_bake(int argc, char **argv)
             if (cli_parse_u32(optarg, &d.base_size) || d.base_size < 1 || d.base_size > 16384 ||
                 (d.base_size & (d.base_size - 1)))
                 goto usage_bad;
+            break;
+        case OPT_HAIR_FORMAT:
+            if (strcmp(optarg, "rgtc2") && strcmp(optarg, "rg8")) goto usage_bad;
+            d.compress_hair = strcmp(optarg, "rgtc2") == 0;
+            break;
+        case OPT_BASE_FORMAT:
+            if (strcmp(optarg, "bc1") && strcmp(optarg, "rgba8")) goto usage_bad;
+            d.compress_base = strcmp(optarg, "bc1") == 0;
             break;
         case OPT_FORCE: d.force = 1; break;
         case OPT_IGNORE:

@@ -13,9 +13,10 @@ static const char info_usage[] =
     "usage: furbake info ASSET.fur [--json]\n"
     "\n"
     "Lists every chunk of a .fur asset with its offset, size and checksum status, and\n"
-    "the bake parameters; a skinned asset's skin (joint count) and animation clips\n"
-    "(name, duration, channel count); a groomed asset's strand shape (GSHP: clumps,\n"
-    "curl, undercoat); says whether the runtime would load it.\n"
+    "the bake parameters; the textures' sizes and texel formats (RG8 or RGTC2, RGBA8 or\n"
+    "BC1); a skinned asset's skin (joint count) and animation clips (name, duration,\n"
+    "channel count); a groomed asset's strand shape (GSHP: clumps, curl, undercoat);\n"
+    "says whether the runtime would load it.\n"
     "\n"
     "  --json       the same as JSON on stdout\n"
     "  -h, --help   this text\n"
@@ -29,6 +30,13 @@ static const char *status_name(int s)
 }
 
 /* A clip's name as a NUL-terminated copy (the asset's bytes are not terminated). */
+/* A texture's texel format as FORMAT.md names it. */
+static const char *format_name(uint32_t f)
+{
+    return f == FUR_TEXTURE_RG8 ? "RG8" : f == FUR_TEXTURE_RGBA8 ? "RGBA8" : f == FUR_TEXTURE_RGTC2 ? "RGTC2"
+         : f == FUR_TEXTURE_BC1 ? "BC1" : "unknown";
+}
+
 static char *clip_name(const fur_clip *c)
 {
     char *s = malloc((size_t)c->name_size + 1);
@@ -66,6 +74,10 @@ static void print_text(const char *path, const fur_inspection *in, const fur_vie
                (double)p->bounds_min[2], (double)p->bounds_max[0], (double)p->bounds_max[1],
                (double)p->bounds_max[2]);
     }
+    if (v)
+        printf("textures: HAIR %ux%u %s, %u levels; BASE %ux%u %s, %u levels\n", v->hair.width, v->hair.height,
+               format_name(v->hair.format), v->hair.levels, v->base.width, v->base.height,
+               format_name(v->base.format), v->base.levels);
     if (v && v->joints) {
         printf("skin: %u joints, %u clips\n", v->joint_count, v->clip_count);
         for (uint32_t i = 0; i < v->clip_count; i++) {
@@ -138,6 +150,17 @@ static void print_json(const char *path, const fur_inspection *in, const fur_vie
         const double hi[3] = {p->bounds_max[0], p->bounds_max[1], p->bounds_max[2]};
         cJSON_AddItemToObject(j, "bounds_min", cJSON_CreateDoubleArray(lo, 3));
         cJSON_AddItemToObject(j, "bounds_max", cJSON_CreateDoubleArray(hi, 3));
+    }
+    if (v) {
+        cJSON *tex = cJSON_AddObjectToObject(root, "textures");
+        const fur_texture *t[2] = {&v->hair, &v->base};
+        for (int i = 0; i < 2; i++) {
+            cJSON *j = cJSON_AddObjectToObject(tex, i ? "base" : "hair");
+            cJSON_AddNumberToObject(j, "width", t[i]->width);
+            cJSON_AddNumberToObject(j, "height", t[i]->height);
+            cJSON_AddNumberToObject(j, "levels", t[i]->levels);
+            cJSON_AddStringToObject(j, "format", format_name(t[i]->format));
+        }
     }
     if (v && v->joints) {
         cJSON *skin = cJSON_AddObjectToObject(root, "skin");

@@ -41,7 +41,7 @@ extern "C" {
 #endif
 
 #define FUR_VERSION_MAJOR 2
-#define FUR_VERSION_MINOR 2
+#define FUR_VERSION_MINOR 3
 #define FUR_HEADER_SIZE 64u
 #define FUR_TABLE_ENTRY_SIZE 32u
 #define FUR_CHUNK_ALIGN 64u
@@ -131,7 +131,11 @@ typedef struct fur_fin {
     uint32_t edge, va, vb, flags;
 } fur_fin;
 
-enum { FUR_TEXTURE_RG8 = 1, FUR_TEXTURE_RGBA8 = 2 };
+/* Texel formats (FORMAT.md "Textures"). 2.3 added the block-compressed ones: 4x4 texel
+ * blocks, ceil(w/4) * ceil(h/4) of them per level, rows of blocks from v = 0 upwards.
+ * RGTC2 (BC5, GL_COMPRESSED_RG_RGTC2, core in GL 3.0): 16 bytes a block, for HAIR;
+ * BC1 (DXT1 without alpha, GL_COMPRESSED_SRGB_S3TC_DXT1_EXT): 8 bytes a block, for BASE. */
+enum { FUR_TEXTURE_RG8 = 1, FUR_TEXTURE_RGBA8 = 2, FUR_TEXTURE_RGTC2 = 3, FUR_TEXTURE_BC1 = 4 };
 #define FUR_MAX_LEVELS 15
 typedef struct fur_texture {
     uint32_t width, height, levels, format;
@@ -218,7 +222,7 @@ typedef struct fur_view {
     uint32_t clip_count;
     const fur_clip *clips;          /* ANIM (arrays the asset owns, pointing into its bytes) */
     /* 2.2, groomed assets (zero / NULL when absent; GROM and GSHP come together). */
-    fur_texture groom;              /* GROM: RG8, HAIR's level-0 size, 1 level; levels 0 when absent */
+    fur_texture groom;              /* GROM: RG8, HAIR's level-0 size or (2.3) 1x1, 1 level; levels 0 when absent */
     const fur_shape *shape;         /* GSHP */
 } fur_view;
 
@@ -337,6 +341,14 @@ fur_result fur_outfile_commit(fur_outfile *f, fur_error *err);
 void fur_outfile_abort(fur_outfile *f);
 /* open, write, commit: a whole file from memory. */
 fur_result fur_outfile_write_all(const char *path, const void *data, size_t size, fur_error *err);
+
+/* Bytes of one width x height level in format (FUR_TEXTURE_*); 0 for an unknown format. */
+uint64_t fur_texture_level_bytes(uint32_t format, uint32_t width, uint32_t height);
+/* Decodes one level as FORMAT.md "Textures" defines the block formats: RGTC2 into RG8
+ * (2 bytes a texel), BC1 into RGBA8 (alpha 255); dst holds width * height texels, rows as
+ * stored. For a GL without the compressed format, and for tools that read texels. Returns 0,
+ * or -1 for a format that is not block-compressed. */
+int fur_texture_decode(uint32_t format, uint32_t width, uint32_t height, const uint8_t *src, uint8_t *dst);
 
 /* The texture chunk bytes for levels given as pointers (FORMAT.md "Textures"): header,
  * level table, 16-aligned level data. Returns the size; writes only when out is not NULL. */

@@ -94,7 +94,10 @@ typedef struct bake_desc {
     const char *color_image;
     int has_flat_color;
     float flat_color[4];          /* linear RGBA */
-    uint32_t base_size;           /* base colour texture side; 0 = the hair texture's, at most 2048 */
+    uint32_t base_size;           /* base colour texture side; 0 = follows the input: the smallest power
+                                   * of two at least the larger side of the largest image it reads, at
+                                   * most the hair texture's and 2048; 4 for one flat colour; the hair
+                                   * texture's (at most 2048) for several colours without an image */
     bake_validate_desc validate;  /* severity overrides etc.; the bake validates with its own copy,
                                    * uv_set, weld_epsilon and progress set from above */
     const char *write_maps_dir;   /* when set, also write hair-height.png, hair-distance.png, base.png,
@@ -102,6 +105,9 @@ typedef struct bake_desc {
                                    * layout's overlay) there */
     bake_progress_fn progress;    /* stage: bake_stage_name(), or a check's code during validate */
     void *progress_user;
+    /* Block compression (FORMAT.md "Textures", 2.3): HAIR as RGTC2 (BC5) instead of RG8, BASE as
+     * BC1 instead of RGBA8 (its alpha, which the runtime does not read, dropped). 0: uncompressed. */
+    int compress_hair, compress_base;
 } bake_desc;
 
 typedef struct bake_stats {
@@ -126,6 +132,8 @@ typedef struct bake_stats {
     uint64_t groom_leaning_texels; /* covered texels whose hair leans */
     uint64_t groom_bytes;         /* GROM + GSHP chunk bytes */
     double tangent_mean_deg, tangent_max_deg; /* vs the file's tangents, when it had them; else NAN */
+    uint32_t hair_format, base_format; /* as written: fur.h's FUR_TEXTURE_* */
+    uint64_t hair_bytes, base_bytes;   /* HAIR and BASE chunk bytes */
 } bake_stats;
 
 /* Parameters the mesh cannot take are refused with BAKE_ERR_ARGUMENT before any

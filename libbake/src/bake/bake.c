@@ -498,7 +498,10 @@ static bake_result stage_base(bake_run *run)
         if (r != BAKE_OK)
             return r;
     }
-    uint32_t bs = d->base_size ? d->base_size : (run->hair->size < 2048 ? run->hair->size : 2048);
+    uint32_t cap = run->hair->size < 2048 ? run->hair->size : 2048;
+    uint32_t bs = d->base_size ? d->base_size
+                               : bake_base_color_auto_size(run->mesh, color_w, color_h,
+                                                           d->has_flat_color ? d->flat_color : NULL, cap);
     bake_result r = bake_base_color(run->mesh, run->fur_uv, d->uv_set, bs, color, color_w, color_h,
                                     d->has_flat_color ? d->flat_color : NULL, &run->base, run->err);
     bake_free(color);
@@ -647,19 +650,14 @@ static bake_result stage_write(bake_run *run)
         if (chunks[i].data)
             fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
     if (fr == FUR_OK)
-        fr = fur_writer_add_texture(w, FUR_CHUNK_HAIR, FUR_CHUNK_REQUIRED, hair->size, hair->size, hair->levels,
-                                    FUR_TEXTURE_RG8, (const uint8_t *const *)hair->level, &ferr);
+        fr = bake_write_textures(w, hair, &run->base, d->compress_hair, d->compress_base, stats, &ferr);
+    /* a groom the same everywhere (straight hair) is one texel (FORMAT.md "GROM", 2.3) */
+    const uint32_t gs = bake_groom_uniform(run->groom) ? 1 : run->groom->size;
     if (fr == FUR_OK)
-        fr = fur_writer_add_texture(w, FUR_CHUNK_BASE, FUR_CHUNK_REQUIRED, run->base.size, run->base.size,
-                                    run->base.levels, FUR_TEXTURE_RGBA8,
-                                    (const uint8_t *const *)run->base.level, &ferr);
-    if (fr == FUR_OK)
-        fr = fur_writer_add_texture(w, FUR_CHUNK_GROM, 0, run->groom->size, run->groom->size, 1, FUR_TEXTURE_RG8,
-                                    groom_level, &ferr);
+        fr = fur_writer_add_texture(w, FUR_CHUNK_GROM, 0, gs, gs, 1, FUR_TEXTURE_RG8, groom_level, &ferr);
     if (fr == FUR_OK)
         fr = fur_writer_add(w, FUR_CHUNK_GSHP, 0, &shape, sizeof shape, &ferr);
-    stats->groom_bytes = fur_texture_encode(run->groom->size, run->groom->size, 1, FUR_TEXTURE_RG8, groom_level,
-                                            NULL) + sizeof shape;
+    stats->groom_bytes = fur_texture_encode(gs, gs, 1, FUR_TEXTURE_RG8, groom_level, NULL) + sizeof shape;
     if (fr == FUR_OK && mesh->skin && mesh->joints && mesh->weights)
         fr = write_skin(w, mesh->skin, &ferr);
     if (fr == FUR_OK)

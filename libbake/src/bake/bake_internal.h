@@ -60,6 +60,22 @@ bake_result bake_base_color(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
                             const float *flat_color, bake_texture *out, bake_error *err);
 void bake_texture_free(bake_texture *t);
+/* The default base colour side: the smallest power of two at least the larger side of the
+ * largest image the base colour reads (override_w x override_h, or the materials' images the
+ * triangles use), at most cap; 4 (one block) when it reads no image (flat colours). */
+uint32_t bake_base_color_auto_size(const bake_mesh *mesh, uint32_t override_w, uint32_t override_h,
+                                   const float *flat_color, uint32_t cap);
+
+/* texcompress.c: levels (size x size, halving) block-compressed into format, FUR_TEXTURE_RGTC2
+ * from RG8 or FUR_TEXTURE_BC1 from RGBA8 (alpha dropped); out[l] (levels entries) gets
+ * fur_texture_level_bytes() bytes each, freed with bake_free. */
+bake_result bake_texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
+                                  uint8_t **out, bake_error *err);
+/* HAIR and BASE into the writer, each compressed where asked (stats: their formats and bytes). */
+fur_result bake_write_textures(fur_writer *w, const bake_hair_map *hair, const bake_texture *base, int compress_hair,
+                               int compress_base, bake_stats *stats, fur_error *err);
+/* 1 when every GROM texel is (128, 128): hair standing straight everywhere. */
+int bake_groom_uniform(const bake_groom *groom);
 
 /* groom.c: GSHP from the groom's desc, the hair's (undercoat) and the layout's scale; and the
  * groom's part of META's "bake" object. */

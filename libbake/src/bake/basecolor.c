@@ -128,6 +128,29 @@ static bake_result fill_uniform(const bake_mesh *m, uint32_t size, const uint8_t
     return BAKE_OK;
 }
 
+uint32_t bake_base_color_auto_size(const bake_mesh *m, uint32_t override_w, uint32_t override_h,
+                                   const float *flat_color, uint32_t cap)
+{
+    float c[4];
+    if (!override_w && uniform_color(m, NULL, flat_color, c))
+        return cap < 4 ? cap : 4; /* one colour: one block holds it */
+    uint32_t side = override_w > override_h ? override_w : override_h;
+    for (uint32_t t = 0; !override_w && t < m->triangle_count; t++) {
+        float f[4];
+        const bake_image *im = triangle_paint(m, t, flat_color, f, NULL);
+        if (im) {
+            side = im->width > side ? im->width : side;
+            side = im->height > side ? im->height : side;
+        }
+    }
+    if (side == 0)
+        return cap; /* several colours, no image: their borders as sharp as the hair map's */
+    uint32_t s = 1;
+    while (s < side && s < cap)
+        s <<= 1;
+    return s;
+}
+
 bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
                             const float *flat_color, bake_texture *out, bake_error *err)

@@ -171,9 +171,19 @@ typedef struct furrt_asset furrt_asset;
 typedef struct furrt_motion furrt_motion;
 typedef struct furrt_skin furrt_skin;
 
+/* furrt_desc.flags */
+enum {
+    /* Decode BC1 base colours on the CPU even where the GL has S3TC (tests of that path). Without
+     * GL_EXT_texture_compression_s3tc and sRGB S3TC formats (GL_EXT_texture_sRGB or
+     * GL_EXT_texture_compression_s3tc_srgb; not core in GL 3.3) the runtime always does:
+     * the level is uploaded as SRGB8_ALPHA8, 8 times the GPU memory. RGTC2 is core (GL 3.0). */
+    FURRT_DECODE_BC1 = 1u << 0
+};
+
 typedef struct furrt_desc {
     furrt_logger logger;       /* default: silent */
     furrt_allocator allocator; /* default: malloc / free */
+    unsigned flags;            /* FURRT_DECODE_BC1 */
 } furrt_desc;
 
 /* Creates the runtime on the current GL context and compiles its shaders (once).

@@ -1,0 +1,189 @@
+/* texcompress.c — a texture's levels block-compressed for the file (FORMAT.md "Textures",
+ * 2.3): RG8 into RGTC2 (two BC4 blocks, R then G; the fit below) and RGBA8 into BC1 without
+ * alpha through Debian's stb_dxt.h (C, public domain; compiled here, static). Blocks past a level's edge
+ * (levels under 4 texels wide) repeat its last column and row. */
+#include "bake_internal.h"
+
+#include "alloc.h"
+#include "core.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wcast-qual"
+#pragma GCC diagnostic ignored "-Wmissing-prototypes"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#define STB_DXT_STATIC
+#define STB_DXT_IMPLEMENTATION
+#include <stb/stb_dxt.h>
+#pragma GCC diagnostic pop
+
+/* The palette of BC4 end points r0, r1 (FORMAT.md "Block-compressed formats"), as decoded. */
+static void bc4_palette(unsigned r0, unsigned r1, unsigned pal[8])
+{
+    pal[0] = r0;
+    pal[1] = r1;
+    if (r0 > r1) {
+        for (unsigned k = 2; k < 8; k++)
+            pal[k] = ((8 - k) * r0 + (k - 1) * r1 + 3) / 7;
+    } else {
+        for (unsigned k = 2; k < 6; k++)
+            pal[k] = ((6 - k) * r0 + (k - 1) * r1 + 2) / 5;
+        pal[6] = 0;
+        pal[7] = 255;
+    }
+}
+
+/* Squared error of v[16] under end points r0, r1, each texel at its nearest palette entry
+ * (its index into idx). */
+static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t idx[16])
+{
+    unsigned pal[8], sse = 0;
+    bc4_palette(r0, r1, pal);
+    for (int i = 0; i < 16; i++) {
+        unsigned best = ~0u;
+        for (uint8_t k = 0; k < 8; k++) {
+            int d = (int)v[i] - (int)pal[k];
+            if ((unsigned)(d * d) < best) {
+                best = (unsigned)(d * d);
+                idx[i] = k;
+            }
+        }
+        sse += best;
+    }
+    return sse;
+}
+
+/* One BC4 block of a HAIR channel. Both the hair height and the distance to the axis are 0
+ * outside the hairs, and the distance reaches 255 at their rims: the six-value mode (0 and 255
+ * for free, six steps between the block's other least and greatest values) keeps 0, the rim
+ * and the two end values exact, which stb_dxt's eight-value fit over min..max does not (a block
+ * with 0 and two heights comes out exact). The one of the two fits with the smaller error. */
+static void bc4_encode(const uint8_t v[16], uint8_t out[8])
+{
+    unsigned lo = 255, hi = 0, mn = 255, mx = 0;
+    for (int i = 0; i < 16; i++) {
+        mn = v[i] < mn ? v[i] : mn;
+        mx = v[i] > mx ? v[i] : mx;
+        if (v[i] != 0 && v[i] != 255) {
+            lo = v[i] < lo ? v[i] : lo;
+            hi = v[i] > hi ? v[i] : hi;
+        }
+    }
+    if (lo > hi)
+        lo = hi = 0; /* only 0 and 255: the free values */
+    uint8_t idx[16], alt[16];
+    unsigned r0 = lo, r1 = hi, sse = bc4_fit(v, lo, hi, idx);
+    if (mx > mn && bc4_fit(v, mx, mn, alt) < sse) {
+        r0 = mx;
+        r1 = mn;
+        memcpy(idx, alt, sizeof idx);
+    }
+    out[0] = (uint8_t)r0;
+    out[1] = (uint8_t)r1;
+    uint64_t bits = 0;
+    for (int i = 0; i < 16; i++)
+        bits |= (uint64_t)idx[i] << (3 * i);
+    for (int i = 0; i < 6; i++)
+        out[2 + i] = (uint8_t)(bits >> (8 * i));
+}
+
+/* One level: in is w x h texels of `texel` bytes (2: RG8, 4: RGBA8). */
+static void compress_level(const uint8_t *in, uint32_t w, uint32_t h, size_t texel, uint8_t *out)
+{
+    const uint32_t bw = (w + 3) / 4, bh = (h + 3) / 4;
+    const size_t block = texel == 2 ? 16 : 8;
+    for (uint32_t by = 0; by < bh; by++)
+        for (uint32_t bx = 0; bx < bw; bx++) {
+            uint8_t px[64];
+            for (uint32_t y = 0; y < 4; y++)
+                for (uint32_t x = 0; x < 4; x++) {
+                    uint32_t sx = 4 * bx + x < w ? 4 * bx + x : w - 1, sy = 4 * by + y < h ? 4 * by + y : h - 1;
+                    memcpy(px + texel * (4 * y + x), in + texel * ((size_t)sy * w + sx), texel);
+                }
+            uint8_t *dst = out + block * ((size_t)by * bw + bx);
+            if (texel == 2) {
+                uint8_t r[16], g[16];
+                for (int i = 0; i < 16; i++) {
+                    r[i] = px[2 * i];
+                    g[i] = px[2 * i + 1];
+                }
+                bc4_encode(r, dst);
+                bc4_encode(g, dst + 8);
+            } else
+                stb_compress_dxt_block(dst, px, 0, STB_DXT_HIGHQUAL);
+        }
+}
+
+bake_result bake_texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
+                                  uint8_t **out, bake_error *err)
+{
+    if (format != FUR_TEXTURE_RGTC2 && format != FUR_TEXTURE_BC1)
+        return bake_error_set(err, BAKE_ERR_ARGUMENT, "texture compression: format %u is not a block format", format);
+    memset(out, 0, sizeof *out * levels);
+    uint32_t s = size;
+    for (uint32_t l = 0; l < levels; l++, s = s > 1 ? s / 2 : 1) {
+        out[l] = bake_alloc_large((size_t)fur_texture_level_bytes(format, s, s), 1);
+        if (!out[l]) {
+            for (uint32_t k = 0; k < l; k++)
+                bake_free(out[k]);
+            return bake_error_set(err, BAKE_ERR_NOMEM, "texture compression: out of memory");
+        }
+        compress_level(in[l], s, s, format == FUR_TEXTURE_RGTC2 ? 2 : 4, out[l]);
+    }
+    return BAKE_OK;
+}
+
+/* One texture chunk: as it is, or its levels compressed into block_format first. */
+static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint32_t levels, uint32_t raw_format,
+                              uint32_t block_format, const uint8_t *const *level, uint32_t *format_out,
+                              uint64_t *bytes_out, fur_error *err)
+{
+    uint8_t *packed[FUR_MAX_LEVELS] = {0};
+    const uint8_t *const *data = level;
+    uint32_t format = raw_format;
+    if (block_format) {
+        bake_error be;
+        memset(&be, 0, sizeof be);
+        if (bake_texture_compress(block_format, size, levels, level, packed, &be) != BAKE_OK) {
+            if (err) {
+                err->code = FUR_ERR_NOMEM;
+                snprintf(err->message, sizeof err->message, "texture compression: out of memory");
+            }
+            return FUR_ERR_NOMEM;
+        }
+        data = (const uint8_t *const *)packed;
+        format = block_format;
+    }
+    fur_result r = fur_writer_add_texture(w, type, FUR_CHUNK_REQUIRED, size, size, levels, format, data, err);
+    *format_out = format;
+    *bytes_out = fur_texture_encode(size, size, levels, format, data, NULL);
+    for (uint32_t l = 0; l < levels; l++)
+        bake_free(packed[l]);
+    return r;
+}
+
+fur_result bake_write_textures(fur_writer *w, const bake_hair_map *hair, const bake_texture *base, int compress_hair,
+                               int compress_base, bake_stats *stats, fur_error *err)
+{
+    fur_result r = add_texture(w, FUR_CHUNK_HAIR, hair->size, hair->levels, FUR_TEXTURE_RG8,
+                               compress_hair ? FUR_TEXTURE_RGTC2 : 0, (const uint8_t *const *)hair->level,
+                               &stats->hair_format, &stats->hair_bytes, err);
+    if (r == FUR_OK)
+        r = add_texture(w, FUR_CHUNK_BASE, base->size, base->levels, FUR_TEXTURE_RGBA8,
+                        compress_base ? FUR_TEXTURE_BC1 : 0, (const uint8_t *const *)base->level,
+                        &stats->base_format, &stats->base_bytes, err);
+    return r;
+}
+
+int bake_groom_uniform(const bake_groom *groom)
+{
+    const size_t n = 2 * (size_t)groom->size * groom->size;
+    for (size_t i = 0; i < n; i++)
+        if (groom->texels[i] != 128)
+            return 0;
+    return 1;
+}
