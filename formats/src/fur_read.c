@@ -39,6 +39,8 @@ struct fur_asset {
     uint8_t *fill;
     fur_clip *clips;       /* ANIM, laid out by the reader */
     fur_channel *channels;
+    fur_fin *fins;         /* 2.3, an empty FINS: the fins the reader derived */
+    float *normals, *tangents; /* 2.3, compact VNRM / VTAN: unpacked by the reader */
 };
 
 void (*fur_test_hook_after_size)(int fd, const char *path);
@@ -697,6 +699,32 @@ static fur_result check_vertices(const char *name, const fur_view *v, uint64_t V
     return FUR_OK;
 }
 
+/* 2.3: compact VNRM and VTAN (FORMAT.md "Compact vertex chunks") unpacked into arrays the asset
+ * owns, which the view then points at; the checks below see the f32 layouts. */
+static fur_result unpack_vertices(fur_asset *a, const char *name, uint64_t V, int nrm, int tan, fur_error *err)
+{
+    fur_view *v = &a->view;
+    if (nrm) {
+        a->normals = malloc(12 * (V ? V : 1));
+        if (!a->normals)
+            return fur_set_error(err, FUR_ERR_NOMEM, "%s: chunk VNRM: out of memory", name);
+        fur_vnrm_unpack((const int16_t *)(const void *)v->normals, V, a->normals);
+        v->normals = a->normals;
+    }
+    if (tan) {
+        a->tangents = malloc(16 * (V ? V : 1));
+        if (!a->tangents)
+            return fur_set_error(err, FUR_ERR_NOMEM, "%s: chunk VTAN: out of memory", name);
+        uint64_t at = 0;
+        const char *why = fur_vtan_unpack((const int16_t *)(const void *)v->tangents, V, a->tangents, &at);
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk VTAN: vertex %llu: %s", name,
+                                 (unsigned long long)at, why);
+        v->tangents = a->tangents;
+    }
+    return FUR_OK;
+}
+
 /* The layouts of the chunks of this version. */
 static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_info *by_known[],
                                 const chunk_check *by_known_check[], fur_error *err)
@@ -732,6 +760,10 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
             continue;
         uint64_t n = sized[i].count == 'V' ? V : sized[i].count == 'T' ? T : sized[i].count == 'E' ? E : F;
         uint64_t want = n * sized[i].per; /* n < 2^32, per <= 16: no overflow */
+        if (sized[i].type == FUR_CHUNK_FINS && SIZE(k) == 0 && F == E)
+            continue; /* 2.3: every edge's fin, derived below */
+        if ((sized[i].type == FUR_CHUNK_VNRM && SIZE(k) == 4 * V) || (sized[i].type == FUR_CHUNK_VTAN && SIZE(k) == 8 * V))
+            continue; /* 2.3: compact, unpacked below */
         if (SIZE(k) != want)
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, %llu %s need %llu", name,
                                  fur_fourcc_str(sized[i].type, tag), (unsigned long long)SIZE(k),
@@ -746,6 +778,10 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     v->positions = (const float *)DATA(known_index(FUR_CHUNK_VPOS));
     v->normals = (const float *)DATA(known_index(FUR_CHUNK_VNRM));
     v->tangents = (const float *)DATA(known_index(FUR_CHUNK_VTAN));
+    fur_result ur = unpack_vertices(a, name, V, SIZE(known_index(FUR_CHUNK_VNRM)) == 4 * V,
+                                    SIZE(known_index(FUR_CHUNK_VTAN)) == 8 * V, err);
+    if (ur != FUR_OK)
+        return ur;
     v->fur_uv = (const float *)DATA(known_index(FUR_CHUNK_VUVF));
     int km = known_index(FUR_CHUNK_VUVM);
     v->mesh_uv = by_known[km] ? (const float *)DATA(km) : NULL;
@@ -780,6 +816,18 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                 return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk EDGE: edge %llu (%u-%u, faces %u %u) out of range",
                                      name, (unsigned long long)i, e->v0, e->v1, e->f0, e->f1);
         }
+    if (F > 0 && SIZE(known_index(FUR_CHUNK_FINS)) == 0) {
+        a->fins = malloc(sizeof *a->fins * F);
+        if (!a->fins)
+            return fur_set_error(err, FUR_ERR_NOMEM, "%s: chunk FINS: out of memory deriving %llu fins", name,
+                                 (unsigned long long)F);
+        uint64_t at = 0;
+        const char *why = fur_fins_derive(v->edges, E, v->triangles, v->weld, a->fins, &at);
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: empty, and edge %llu has no fin: %s", name,
+                                 (unsigned long long)at, why);
+        v->fins = a->fins;
+    }
     if (!SCANNED_OK(FUR_CHUNK_FINS))
         for (uint64_t i = 0; i < F; i++) {
             const fur_fin *f = &v->fins[i];
@@ -1166,6 +1214,9 @@ void fur_close(fur_asset *a)
     free(a->chunks);
     free(a->clips);
     free(a->channels);
+    free(a->fins);
+    free(a->normals);
+    free(a->tangents);
     free(a);
 }
 

@@ -94,3 +94,70 @@ const char *fur_vertex_fault(uint32_t type, const float *d, uint64_t V, uint64_t
     }
     return NULL;
 }
+
+const char *fur_fins_derive(const fur_edge *edges, uint64_t E, const uint32_t *tidx, const uint32_t *weld,
+                            fur_fin *out, uint64_t *edge_at_fault)
+{
+    for (uint64_t i = 0; i < E; i++) {
+        const fur_edge *e = &edges[i];
+        const uint32_t *t = &tidx[3 * (uint64_t)e->f0];
+        out[i] = (fur_fin){(uint32_t)i, 0, 0, e->f1 == FUR_NO_FACE ? FUR_FIN_BOUNDARY : 0};
+        int found = 0;
+        for (int c = 0; c < 3 && !found; c++) {
+            const uint32_t a = t[c], b = t[(c + 1) % 3];
+            if (weld[a] == e->v0 && weld[b] == e->v1) {
+                out[i].va = a;
+                out[i].vb = b;
+                found = 1;
+            } else if (weld[a] == e->v1 && weld[b] == e->v0) {
+                out[i].va = b;
+                out[i].vb = a;
+                found = 1;
+            }
+        }
+        if (!found) {
+            *edge_at_fault = i;
+            return "no side of its face f0 welds to the edge's v0 and v1";
+        }
+    }
+    return NULL;
+}
+
+/* Octahedral unit vector from two snorm16 (GL's rule: max(c / 32767, -1)). */
+static void oct_decode(int16_t a, int16_t b, float out[3])
+{
+    float x = (float)a / 32767.0f, y = (float)b / 32767.0f;
+    x = x < -1.0f ? -1.0f : x;
+    y = y < -1.0f ? -1.0f : y;
+    float z = 1.0f - fabsf(x) - fabsf(y);
+    if (z < 0.0f) {
+        float fx = (1.0f - fabsf(y)) * (x < 0.0f ? -1.0f : 1.0f);
+        float fy = (1.0f - fabsf(x)) * (y < 0.0f ? -1.0f : 1.0f);
+        x = fx;
+        y = fy;
+    }
+    float len = sqrtf(x * x + y * y + z * z); /* >= 1/sqrt(3): |x| + |y| + |z| = 1 */
+    out[0] = x / len;
+    out[1] = y / len;
+    out[2] = z / len;
+}
+
+void fur_vnrm_unpack(const int16_t *in, uint64_t V, float *out)
+{
+    for (uint64_t i = 0; i < V; i++)
+        oct_decode(in[2 * i], in[2 * i + 1], out + 3 * i);
+}
+
+const char *fur_vtan_unpack(const int16_t *in, uint64_t V, float *out, uint64_t *vertex)
+{
+    for (uint64_t i = 0; i < V; i++) {
+        const int16_t *t = in + 4 * i;
+        if ((t[2] != 1 && t[2] != -1) || t[3] != 0) {
+            *vertex = i;
+            return t[3] != 0 ? "reserved i16 not zero" : "w is not exactly +1 or -1";
+        }
+        oct_decode(t[0], t[1], out + 4 * i);
+        out[4 * i + 3] = (float)t[2];
+    }
+    return NULL;
+}

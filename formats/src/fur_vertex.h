@@ -18,4 +18,10 @@ int fur_finite_block(const float *f, uint64_t count);                         /*
  * why; NULL when every vertex is right. */
 const char *fur_vertex_fault(uint32_t type, const float *d, uint64_t V, uint64_t *vertex);
 
+/* 2.3 compact VNRM (octahedral snorm16 x 2 a vertex) and VTAN (octahedral snorm16 x 2, i16 w = +1
+ * or -1, i16 zero) into the f32 layouts (FORMAT.md "Compact vertex chunks"). The tangents'
+ * returns NULL, or why vertex *vertex is wrong. */
+void fur_vnrm_unpack(const int16_t *in, uint64_t V, float *out);
+const char *fur_vtan_unpack(const int16_t *in, uint64_t V, float *out, uint64_t *vertex);
+
 #endif

@@ -141,11 +141,13 @@ static void check_generated(bake_primitive_kind kind, uint32_t S, uint32_t R)
     assert_int_equal(p->triangle_count, T);
     assert_int_equal(p->welded_count, W);
     assert_int_equal(p->edge_count, E);
-    /* 16 bytes a fin (FORMAT.md 2.0), and no VUVM: the mesh's UVs are the fur's. */
+    /* FINS empty: a closed manifold has a fin on every edge, which the reader derives from EDGE
+     * (FORMAT.md 2.3; the records below are those); and no VUVM: the mesh's UVs are the fur's. */
+    assert_int_equal(p->fin_count, p->edge_count);
     for (uint32_t i = 0; i < fur_asset_chunk_count(a); i++) {
         const fur_chunk_info *c = fur_asset_chunk(a, i);
         if (c->type == FUR_CHUNK_FINS)
-            assert_int_equal(c->size, 16ull * p->fin_count);
+            assert_int_equal(c->size, 0);
         assert_int_not_equal(c->type, FUR_CHUNK_VUVM);
     }
     assert_null(v->mesh_uv);

@@ -20,6 +20,7 @@
 
 #include "bake/asset.h"
 #include "bake/mesh.h"
+#include "bake/primitives.h"
 #include "fur/fur.h"
 
 static char work[1024];
@@ -154,6 +155,95 @@ static void test_hair_parameters_fit_f32(void **state)
     }
 }
 
+static double angle_deg(const float *a, const float *b)
+{
+    double c = (a[0] * (double)b[0] + a[1] * (double)b[1] + a[2] * (double)b[2]) /
+               sqrt((a[0] * (double)a[0] + a[1] * (double)a[1] + a[2] * (double)a[2]) *
+                    (b[0] * (double)b[0] + b[1] * (double)b[1] + b[2] * (double)b[2]));
+    return acos(c > 1 ? 1 : c) * 180 / 3.14159265358979;
+}
+
+/* Compact vertices (FORMAT.md "Compact vertex chunks", 2.3): a sphere baked with f32 and with
+ * octahedral VNRM and VTAN reads back the same frames within 0.003 degrees (16-bit octahedral
+ * steps of 1/32767 over an octant's diagonal of length 1: at most about 0.0025 degrees) and the
+ * same tangent signs; the chunks are 4 and 8 bytes a vertex. A compact VTAN whose w is 2 or whose
+ * reserved i16 is set is refused, naming the vertex. Red with the decoder's octahedral fold left
+ * out (the lower hemisphere's normals come out mirrored). */
+static void test_compact_vertices(void **state)
+{
+    (void)state;
+    char path[2][1200];
+    fur_asset *a[2] = {NULL, NULL};
+    for (int c = 0; c < 2; c++) {
+        bake_primitive_desc pd = {.kind = BAKE_PRIM_SPHERE, .segments = 24};
+        bake_mesh *m = NULL;
+        assert_int_equal(bake_primitive_generate(&pd, &m, NULL), BAKE_OK);
+        snprintf(path[c], sizeof path[c], "%s/%s.fur", work, c ? "compact" : "f32");
+        bake_desc d = desc();
+        d.compact_vertices = c;
+        bake_error err = {0};
+        if (bake_asset(m, &d, path[c], NULL, NULL, &err) != BAKE_OK)
+            fail_msg("bake: %s", err.message);
+        bake_mesh_free(m);
+        fur_error ferr = {0};
+        if (fur_open_file(path[c], &a[c], &ferr) != FUR_OK)
+            fail_msg("%s: %s", path[c], ferr.message);
+    }
+    const fur_view *f = fur_asset_view(a[0]), *k = fur_asset_view(a[1]);
+    const uint32_t V = f->params->vertex_count;
+    assert_int_equal(k->params->vertex_count, V);
+    for (uint32_t i = 0; i < fur_asset_chunk_count(a[1]); i++) {
+        const fur_chunk_info *ci = fur_asset_chunk(a[1], i);
+        if (ci->type == FUR_CHUNK_VNRM)
+            assert_int_equal(ci->size, 4ull * V);
+        if (ci->type == FUR_CHUNK_VTAN)
+            assert_int_equal(ci->size, 8ull * V);
+    }
+    double worst_n = 0, worst_t = 0;
+    for (uint32_t i = 0; i < V; i++) {
+        worst_n = fmax(worst_n, angle_deg(&f->normals[3 * i], &k->normals[3 * i]));
+        worst_t = fmax(worst_t, angle_deg(&f->tangents[4 * i], &k->tangents[4 * i]));
+        assert_true(f->tangents[4 * i + 3] == k->tangents[4 * i + 3]);
+    }
+    print_message("compact vertices: normals within %.5f deg, tangents within %.5f deg\n", worst_n, worst_t);
+    assert_true(worst_n <= 0.003 && worst_t <= 0.003);
+    const fur_chunk_info vt = *fur_asset_chunk(a[1], 3);
+    assert_int_equal(vt.type, FUR_CHUNK_VTAN);
+    fur_close(a[0]);
+    fur_close(a[1]);
+    /* w 2, then the reserved i16 set, on vertex 5: chunk checksum, table and header resealed */
+    size_t n = 0;
+    FILE *fp = fopen(path[1], "rb");
+    assert_non_null(fp);
+    fseek(fp, 0, SEEK_END);
+    n = (size_t)ftell(fp);
+    rewind(fp);
+    uint8_t *b = malloc(n);
+    assert_true(fread(b, 1, n, fp) == n);
+    fclose(fp);
+    for (int bad = 0; bad < 2; bad++) {
+        int16_t *t = (int16_t *)(void *)(b + vt.offset + 8 * 5);
+        t[2] = bad == 0 ? 2 : 1;
+        t[3] = bad == 0 ? 0 : 7;
+        uint64_t cs = fur_checksum(b + vt.offset, (size_t)vt.size), ts;
+        memcpy(b + 64 + 32 * 3 + 24, &cs, 8);
+        uint32_t count;
+        memcpy(&count, b + 16, 4);
+        ts = fur_checksum(b + 64, 32ull * count);
+        memcpy(b + 40, &ts, 8);
+        uint64_t hs = fur_checksum(b, 56);
+        memcpy(b + 56, &hs, 8);
+        fur_asset *x = NULL;
+        fur_error ferr = {0};
+        assert_int_equal(fur_open_memory(b, n, 0, "bad.fur", &x, &ferr), FUR_ERR_LAYOUT);
+        print_message("%s\n", ferr.message);
+        assert_non_null(strstr(ferr.message, "VTAN"));
+        assert_non_null(strstr(ferr.message, "vertex 5"));
+        assert_non_null(strstr(ferr.message, bad == 0 ? "w is not" : "reserved"));
+    }
+    free(b);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -165,6 +255,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_repairs),
         cmocka_unit_test(test_hair_parameters_fit_f32),
+        cmocka_unit_test(test_compact_vertices),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

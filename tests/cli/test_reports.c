@@ -174,16 +174,17 @@ static void test_validate_gutter_report(void **state)
     cJSON_Delete(r);
 }
 
-/* A texture chunk's size for a square texture of side n with every level (FORMAT.md "Textures"). */
-static uint64_t texture_chunk_size(uint32_t n, uint32_t bpp)
+/* A block-compressed texture chunk's size (FORMAT.md "Textures", 2.3) for a square texture of side n
+ * with every level: ceil(side / 4)^2 blocks of block bytes a level, each padded to 16. */
+static uint64_t block_chunk_size(uint32_t n, uint32_t block)
 {
     uint32_t levels = 1;
     while ((n >> (levels - 1)) > 1)
         levels++;
     uint64_t pos = (32 + 16ull * levels + 15) & ~15ull;
     for (uint32_t l = 0; l < levels; l++) {
-        uint64_t s = (uint64_t)(n >> l) * (n >> l) * bpp;
-        pos = (pos + s + 15) & ~15ull; /* each level padded to 16 bytes, the last too */
+        uint64_t b = ((n >> l) + 3) / 4;
+        pos = (pos + b * b * block + 15) & ~15ull;
     }
     return pos;
 }
@@ -245,11 +246,13 @@ static void test_bake_and_info_reports(void **state)
     uint8_t *bytes = test_slurp(fur, &fsize);
     assert_non_null(bytes);
     const struct { const char *type; uint64_t size; } want[] = {
-        {"PARM", 128}, {"VPOS", 12 * 8}, {"VNRM", 12 * 8}, {"VTAN", 16 * 8}, {"VUVF", 8 * 8},
-        {"TIDX", 12 * 4}, {"WELD", 4 * 8}, {"EDGE", 16 * 10}, {"FINS", 16 * 10},
-        {"HAIR", texture_chunk_size(4096, 2)}, {"BASE", texture_chunk_size(64, 4)},
-        /* 2.2: the groom, one RG8 level of HAIR's size after its 32-byte header and one level entry */
-        {"GROM", 32 + 16 + 4096ull * 4096 * 2}, {"GSHP", 64},
+        /* 2.3 by default: compact normals (4 bytes) and tangents (8), FINS derived from EDGE (one fin
+         * an edge: empty), HAIR RGTC2 (16 bytes a 4x4 block), BASE BC1 (8) */
+        {"PARM", 128}, {"VPOS", 12 * 8}, {"VNRM", 4 * 8}, {"VTAN", 8 * 8}, {"VUVF", 8 * 8},
+        {"TIDX", 12 * 4}, {"WELD", 4 * 8}, {"EDGE", 16 * 10}, {"FINS", 0},
+        {"HAIR", block_chunk_size(4096, 16)}, {"BASE", block_chunk_size(64, 8)},
+        /* the groom, straight: one RG8 texel (2.3), padded to 16, after its 32-byte header and one level entry */
+        {"GROM", 32 + 16 + 16}, {"GSHP", 64},
     };
     size_t matched = 0;
     const cJSON *c;

@@ -239,6 +239,41 @@ static void test_bounds(void **state)
     accepted_as(&s, "bounds of the moved vertex", 1);
 }
 
+static fur_result add_empty_fins(fur_writer *w, void *user)
+{
+    (void)user;
+    static const uint8_t none[1];
+    return fur_writer_add(w, FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, none, 0, NULL);
+}
+
+/* 2.3, an empty FINS (FORMAT.md "FINS entries"): the reader derives one fin per edge, the sample's
+ * own by hand (fin e on edge e, va = v0 and vb = v1 under the identity weld, no flags); an edge
+ * whose face f0 has no side welding to its ends is refused, naming it; fewer fins than edges with
+ * an empty FINS is a size error. Red with the derivation's swapped-side case taken as found. */
+static void test_fins_derived(void **state)
+{
+    (void)state;
+    fur_sample s;
+    fur_sample_init(&s);
+    snprintf(path, sizeof path, "%s/derived.fur", work);
+    assert_int_equal(fur_sample_write(&s, path, FUR_CHUNK_FINS, add_empty_fins, NULL), FUR_OK);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    if (fur_open_file(path, &a, &err) != FUR_OK)
+        fail_msg("%s", err.message);
+    assert_memory_equal(fur_asset_view(a)->fins, s.fins, sizeof s.fins);
+    fur_close(a);
+    s.edges[2].f0 = 0; /* edge 0-3 on face (0, 1, 2): no such side */
+    assert_int_equal(fur_sample_write(&s, path, FUR_CHUNK_FINS, add_empty_fins, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path, &a, &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "FINS: empty, and edge 2 has no fin"));
+    fur_sample_init(&s);
+    s.params.fin_count = 5;
+    assert_int_equal(fur_sample_write(&s, path, FUR_CHUNK_FINS, add_empty_fins, NULL), FUR_OK);
+    assert_int_equal(fur_open_file(path, &a, &err), FUR_ERR_LAYOUT);
+    assert_non_null(strstr(err.message, "FINS"));
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -252,6 +287,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_vuvm_may_hold_nan),
         cmocka_unit_test(test_params),
         cmocka_unit_test(test_bounds),
+        cmocka_unit_test(test_fins_derived),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

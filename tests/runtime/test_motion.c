@@ -1015,9 +1015,11 @@ static int setup(void **state)
     (void)state;
     if (harness_init(H.work, SIZE))
         return -1;
-    /* RG8 hair: test_zero_motion_draws_straight compares the straight and the back-traced shell
-     * paths to 1e-5, and llvmpipe filters an RGTC2 texture 2e-4 apart between them */
-    if (!harness_bake("sphere.fur", "--color '#c8c8c8' --hair-format rg8", sphere_path, sizeof sphere_path))
+    /* RG8 hair and f32 frames: test_zero_motion_draws_straight compares the straight and the
+     * back-traced shell paths to 1e-5; llvmpipe filters an RGTC2 texture 2e-4 apart between them,
+     * and the two paths round octahedral-decoded frames 1e-4 apart */
+    if (!harness_bake("sphere.fur", "--color '#c8c8c8' --hair-format rg8 --vertex-format f32", sphere_path,
+                      sizeof sphere_path))
         return -1;
     /* 16 stripes along u, red and green: the base colour shows where a hair's root is */
     enum { SW = 256, SH = 16 };

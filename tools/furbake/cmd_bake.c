@@ -80,6 +80,8 @@ static const char bake_usage[] =
     "                         a texel; default) or RG8 (2 bytes)\n"
     "  --base-format bc1|rgba8  the base colour's: BC1 (half a byte a texel, no alpha;\n"
     "                         default) or RGBA8 (4 bytes)\n"
+    "  --vertex-format compact|f32  normals and tangents as octahedral 16-bit pairs (4 and 8\n"
+    "                         bytes a vertex, within 0.003 degrees; default) or f32 (12, 16)\n"
     "  --allow-outside DIR    files the mesh refers to may also lie in DIR (default: only\n"
     "                         in the mesh file's folder); repeatable\n"
     "  --force                bake despite validation errors (not triangles with an index\n"
@@ -351,7 +353,8 @@ enum { OPT_DENSITY = 300, OPT_LENGTH, OPT_VARIATION, OPT_RADIUS, OPT_TAPER, OPT_
        OPT_LENGTH_MAP, OPT_DENSITY_MAP, OPT_UV, OPT_FIX_TILES, OPT_FIN_SEGMENTS, OPT_WELD, OPT_KEEP_NM,
        OPT_REGEN, OPT_COLOR, OPT_BASE_SIZE, OPT_FORCE, OPT_IGNORE, OPT_SEVERITY, OPT_WRITE_MAPS, OPT_JSON,
        OPT_DEPFILE, OPT_ALLOW_OUTSIDE, OPT_FUR_UV, OPT_GUTTER, OPT_COMB, OPT_LEAN, OPT_COMB_MAP,
-       OPT_CLUMP_SIZE, OPT_CLUMP, OPT_CURL, OPT_CURL_RADIUS, OPT_UNDERCOAT, OPT_HAIR_FORMAT, OPT_BASE_FORMAT };
+       OPT_CLUMP_SIZE, OPT_CLUMP, OPT_CURL, OPT_CURL_RADIUS, OPT_UNDERCOAT, OPT_HAIR_FORMAT, OPT_BASE_FORMAT,
+       OPT_VERTEX_FORMAT };
 
 /* n comma-separated decimal numbers, exactly. */
 static int parse_list(const char *s, int n, double *out)
@@ -413,6 +416,7 @@ int cmd_bake(int argc, char **argv)
         {"undercoat", required_argument, 0, OPT_UNDERCOAT},
         {"hair-format", required_argument, 0, OPT_HAIR_FORMAT},
         {"base-format", required_argument, 0, OPT_BASE_FORMAT},
+        {"vertex-format", required_argument, 0, OPT_VERTEX_FORMAT},
         {"output", required_argument, 0, 'o'},
         {"quiet", no_argument, 0, 'q'},
         {"verbose", no_argument, 0, 'v'},
@@ -427,6 +431,7 @@ int cmd_bake(int argc, char **argv)
     d.groom.use_attribute = 1;
     /* Block-compressed textures by default (README "Asset size"). */
     d.compress_hair = d.compress_base = 1;
+    d.compact_vertices = 1;
     const char *out = NULL, *json = NULL, *depfile = NULL, *length_map = NULL, *density_map = NULL;
     const char *comb_map = NULL;
     double pair[3];
@@ -542,6 +547,10 @@ int cmd_bake(int argc, char **argv)
         case OPT_BASE_FORMAT:
             if (strcmp(optarg, "bc1") && strcmp(optarg, "rgba8")) goto usage_bad;
             d.compress_base = strcmp(optarg, "bc1") == 0;
+            break;
+        case OPT_VERTEX_FORMAT:
+            if (strcmp(optarg, "compact") && strcmp(optarg, "f32")) goto usage_bad;
+            d.compact_vertices = strcmp(optarg, "compact") == 0;
             break;
         case OPT_FORCE: d.force = 1; break;
         case OPT_IGNORE:

@@ -13,10 +13,10 @@ static const char info_usage[] =
     "usage: furbake info ASSET.fur [--json]\n"
     "\n"
     "Lists every chunk of a .fur asset with its offset, size and checksum status, and\n"
-    "the bake parameters; the textures' sizes and texel formats (RG8 or RGTC2, RGBA8 or\n"
-    "BC1); a skinned asset's skin (joint count) and animation clips (name, duration,\n"
-    "channel count); a groomed asset's strand shape (GSHP: clumps, curl, undercoat);\n"
-    "says whether the runtime would load it.\n"
+    "the bake parameters; how normals, tangents and fins are stored; the textures' sizes\n"
+    "and texel formats (RG8 or RGTC2, RGBA8 or BC1); a skinned asset's skin (joint count)\n"
+    "and animation clips (name, duration, channel count); a groomed asset's strand shape\n"
+    "(GSHP: clumps, curl, undercoat); says whether the runtime would load it.\n"
     "\n"
     "  --json       the same as JSON on stdout\n"
     "  -h, --help   this text\n"
@@ -35,6 +35,24 @@ static const char *format_name(uint32_t f)
 {
     return f == FUR_TEXTURE_RG8 ? "RG8" : f == FUR_TEXTURE_RGBA8 ? "RGBA8" : f == FUR_TEXTURE_RGTC2 ? "RGTC2"
          : f == FUR_TEXTURE_BC1 ? "BC1" : "unknown";
+}
+
+/* How the vertex and fin chunks are stored (FORMAT.md 2.3: compact VNRM, VTAN; an empty FINS). */
+static void stream_encodings(const fur_inspection *in, const fur_view *v, const char **nrm, const char **tan,
+                             const char **fins)
+{
+    const uint64_t V = v->params->vertex_count;
+    *nrm = *tan = "f32";
+    *fins = v->params->fin_count ? "stored" : "none";
+    for (uint32_t i = 0; i < in->chunk_count; i++) {
+        const fur_chunk_info *c = &in->chunks[i];
+        if (c->type == FUR_CHUNK_VNRM && c->size == 4 * V)
+            *nrm = "octahedral snorm16";
+        if (c->type == FUR_CHUNK_VTAN && c->size == 8 * V)
+            *tan = "octahedral snorm16";
+        if (c->type == FUR_CHUNK_FINS && c->size == 0 && v->params->fin_count)
+            *fins = "derived from EDGE";
+    }
 }
 
 static char *clip_name(const fur_clip *c)
@@ -73,6 +91,11 @@ static void print_text(const char *path, const fur_inspection *in, const fur_vie
         printf("bounds: (%g %g %g) .. (%g %g %g)\n", (double)p->bounds_min[0], (double)p->bounds_min[1],
                (double)p->bounds_min[2], (double)p->bounds_max[0], (double)p->bounds_max[1],
                (double)p->bounds_max[2]);
+    }
+    if (v) {
+        const char *nrm, *tan, *fins;
+        stream_encodings(in, v, &nrm, &tan, &fins);
+        printf("encoding: normals %s, tangents %s, fins %s\n", nrm, tan, fins);
     }
     if (v)
         printf("textures: HAIR %ux%u %s, %u levels; BASE %ux%u %s, %u levels\n", v->hair.width, v->hair.height,
@@ -152,6 +175,12 @@ static void print_json(const char *path, const fur_inspection *in, const fur_vie
         cJSON_AddItemToObject(j, "bounds_max", cJSON_CreateDoubleArray(hi, 3));
     }
     if (v) {
+        const char *nrm, *tan, *fins;
+        stream_encodings(in, v, &nrm, &tan, &fins);
+        cJSON *enc = cJSON_AddObjectToObject(root, "encoding");
+        cJSON_AddStringToObject(enc, "normals", nrm);
+        cJSON_AddStringToObject(enc, "tangents", tan);
+        cJSON_AddStringToObject(enc, "fins", fins);
         cJSON *tex = cJSON_AddObjectToObject(root, "textures");
         const fur_texture *t[2] = {&v->hair, &v->base};
         for (int i = 0; i < 2; i++) {

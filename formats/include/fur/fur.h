@@ -342,6 +342,14 @@ void fur_outfile_abort(fur_outfile *f);
 /* open, write, commit: a whole file from memory. */
 fur_result fur_outfile_write_all(const char *path, const void *data, size_t size, fur_error *err);
 
+/* The fins an empty FINS chunk stands for (2.3, FORMAT.md "FINS entries"): fin i on edge i, va and
+ * vb the ends of the first side (corners c, c + 1 of face f0, c = 0, 1, 2) that welds to the edge's
+ * v0 and v1, va at v0's, flags boundary where f1 is FUR_NO_FACE. Every index must be in range.
+ * Returns NULL, or why edge *edge_at_fault has no fin. A writer leaves FINS empty only where its
+ * fins are exactly these. */
+const char *fur_fins_derive(const fur_edge *edges, uint64_t E, const uint32_t *tidx, const uint32_t *weld,
+                            fur_fin *out, uint64_t *edge_at_fault);
+
 /* Bytes of one width x height level in format (FUR_TEXTURE_*); 0 for an unknown format. */
 uint64_t fur_texture_level_bytes(uint32_t format, uint32_t width, uint32_t height);
 /* Decodes one level as FORMAT.md "Textures" defines the block formats: RGTC2 into RG8

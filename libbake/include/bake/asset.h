@@ -108,6 +108,9 @@ typedef struct bake_desc {
     /* Block compression (FORMAT.md "Textures", 2.3): HAIR as RGTC2 (BC5) instead of RG8, BASE as
      * BC1 instead of RGBA8 (its alpha, which the runtime does not read, dropped). 0: uncompressed. */
     int compress_hair, compress_base;
+    /* Compact vertices (FORMAT.md "Compact vertex chunks", 2.3): VNRM and VTAN as octahedral snorm16
+     * (4 and 8 bytes a vertex instead of 12 and 16; directions within 0.003 degrees). 0: f32. */
+    int compact_vertices;
 } bake_desc;
 
 typedef struct bake_stats {

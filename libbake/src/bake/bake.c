@@ -624,13 +624,19 @@ static bake_result stage_write(bake_run *run)
     const uint8_t *groom_level[1] = {run->groom->texels};
 
     const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
+    const int fins_derived = bake_fins_derivable(mesh, run->topo.weld.remap, &run->fins);
+    int16_t *pn = NULL, *pt = NULL; /* compact VNRM, VTAN (FORMAT.md 2.3) */
+    if (d->compact_vertices && bake_vertices_pack(mesh, &pn, &pt, run->err) != BAKE_OK) {
+        bake_free(meta);
+        return BAKE_ERR_NOMEM;
+    }
     const int vuvm = run->fur_uv != d->uv_set && d->uv_set < mesh->uv_set_count && mesh->uv[d->uv_set] &&
                      memcmp(mesh->uv[d->uv_set], mesh->uv[run->fur_uv], 8 * V) != 0;
     const struct { uint32_t type; uint32_t flags; const void *data; uint64_t size; } chunks[] = {
         {FUR_CHUNK_PARM, FUR_CHUNK_REQUIRED, &p, sizeof p},
         {FUR_CHUNK_VPOS, FUR_CHUNK_REQUIRED, mesh->positions, 12 * V},
-        {FUR_CHUNK_VNRM, FUR_CHUNK_REQUIRED, mesh->normals, 12 * V},
-        {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, mesh->tangents, 16 * V},
+        {FUR_CHUNK_VNRM, FUR_CHUNK_REQUIRED, pn ? (const void *)pn : mesh->normals, pn ? 4 * V : 12 * V},
+        {FUR_CHUNK_VTAN, FUR_CHUNK_REQUIRED, pt ? (const void *)pt : mesh->tangents, pt ? 8 * V : 16 * V},
         {FUR_CHUNK_VUVF, FUR_CHUNK_REQUIRED, mesh->uv[run->fur_uv], 8 * V},
         /* the mesh's own UVs only where they differ from the fur layout (--fix-tiles
          * shifted islands, a layout of the bake's own): FORMAT.md "VUVM" */
@@ -638,7 +644,9 @@ static bake_result stage_write(bake_run *run)
         {FUR_CHUNK_TIDX, FUR_CHUNK_REQUIRED, mesh->indices, 12 * T},
         {FUR_CHUNK_WELD, FUR_CHUNK_REQUIRED, run->topo.weld.remap, 4 * V},
         {FUR_CHUNK_EDGE, FUR_CHUNK_REQUIRED, run->fins.edges, sizeof *run->fins.edges * (uint64_t)run->fins.edge_count},
-        {FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, run->fins.fins, sizeof *run->fins.fins * (uint64_t)run->fins.fin_count},
+        /* empty where the reader derives every fin from EDGE (FORMAT.md "FINS entries", 2.3) */
+        {FUR_CHUNK_FINS, FUR_CHUNK_REQUIRED, run->fins.fins,
+         fins_derived ? 0 : sizeof *run->fins.fins * (uint64_t)run->fins.fin_count},
         /* skinned meshes: FORMAT.md "Skinning and clips" */
         {FUR_CHUNK_VJNT, 0, mesh->skin ? mesh->joints : NULL, 8 * V},
         {FUR_CHUNK_VWGT, 0, mesh->skin ? mesh->weights : NULL, 16 * V},
@@ -667,6 +675,8 @@ static bake_result stage_write(bake_run *run)
     else if (w)
         fur_writer_abort(w);
     bake_free(meta);
+    bake_free(pn);
+    bake_free(pt);
     if (fr != FUR_OK)
         return bake_error_set(run->err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s",
                               ferr.message[0] ? ferr.message : "cannot write the asset");

@@ -47,6 +47,9 @@ typedef struct bake_fin_set {
 bake_result bake_fins_build(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
                             int keep_nonmanifold, bake_fin_set *out, bake_error *err);
 void bake_fin_set_free(bake_fin_set *set);
+/* 1 when the set is one fin per edge, each what fur_fins_derive gives (FORMAT.md 2.3): the bake then
+ * writes FINS empty and the reader derives them. */
+int bake_fins_derivable(const bake_mesh *mesh, const uint32_t *weld, const bake_fin_set *set);
 
 /* basecolor.c: the base colour texture in the fur UV layout, RGBA8 (sRGB), with
  * a mip chain (averaged in linear light). levels[0] is size x size. Material
@@ -74,6 +77,9 @@ bake_result bake_texture_compress(uint32_t format, uint32_t size, uint32_t level
 /* HAIR and BASE into the writer, each compressed where asked (stats: their formats and bytes). */
 fur_result bake_write_textures(fur_writer *w, const bake_hair_map *hair, const bake_texture *base, int compress_hair,
                                int compress_base, bake_stats *stats, fur_error *err);
+/* vpack.c: VNRM and VTAN in their compact 2.3 layouts (octahedral snorm16; FORMAT.md "Compact vertex
+ * chunks"), 4 and 8 bytes a vertex; freed with bake_free. */
+bake_result bake_vertices_pack(const bake_mesh *mesh, int16_t **normals, int16_t **tangents, bake_error *err);
 /* 1 when every GROM texel is (128, 128): hair standing straight everywhere. */
 int bake_groom_uniform(const bake_groom *groom);
 

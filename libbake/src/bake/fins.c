@@ -59,3 +59,17 @@ void bake_fin_set_free(bake_fin_set *s)
     bake_free(s->fins);
     memset(s, 0, sizeof *s);
 }
+
+int bake_fins_derivable(const bake_mesh *m, const uint32_t *weld, const bake_fin_set *s)
+{
+    if (s->fin_count != s->edge_count || s->fin_count == 0)
+        return 0;
+    fur_fin *d = bake_alloc_large(s->fin_count, sizeof *d);
+    if (!d)
+        return 0; /* the full chunk then: nothing is lost but bytes */
+    uint64_t at = 0;
+    int same = fur_fins_derive(s->edges, s->edge_count, m->indices, weld, d, &at) == NULL &&
+               memcmp(d, s->fins, sizeof *d * (size_t)s->fin_count) == 0;
+    bake_free(d);
+    return same;
+}
