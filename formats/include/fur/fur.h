@@ -204,7 +204,9 @@ typedef struct fur_chunk_info {
 
 typedef struct fur_asset fur_asset;
 
-/* Typed pointers into an opened asset (valid until fur_close). Optional chunks are NULL. */
+/* Typed pointers into an opened asset (valid until fur_close). Optional chunks are NULL. Always in
+ * the f32 / 16-byte layouts: a compact VNRM or VTAN, or an empty FINS (2.3), points at arrays the
+ * reader unpacked or derived, which the asset owns. */
 typedef struct fur_view {
     const fur_params *params;
     const float *positions, *normals, *tangents, *fur_uv, *mesh_uv; /* mesh_uv: NULL when VUVM is absent (= fur_uv) */
