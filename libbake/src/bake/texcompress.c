@@ -7,6 +7,7 @@
 #include "alloc.h"
 #include "core.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -73,11 +74,16 @@ static void bc4_encode(const uint8_t v[16], uint8_t out[8])
             hi = v[i] > hi ? v[i] : hi;
         }
     }
+    if (mn == mx) { /* one value (most blocks: no hair at all): both end points, every index 0 */
+        memset(out, 0, 8);
+        out[0] = out[1] = (uint8_t)mn;
+        return;
+    }
     if (lo > hi)
         lo = hi = 0; /* only 0 and 255: the free values */
     uint8_t idx[16], alt[16];
     unsigned r0 = lo, r1 = hi, sse = bc4_fit(v, lo, hi, idx);
-    if (mx > mn && bc4_fit(v, mx, mn, alt) < sse) {
+    if (sse > 0 && bc4_fit(v, mx, mn, alt) < sse) {
         r0 = mx;
         r1 = mn;
         memcpy(idx, alt, sizeof idx);
@@ -91,12 +97,21 @@ static void bc4_encode(const uint8_t v[16], uint8_t out[8])
         out[2 + i] = (uint8_t)(bits >> (8 * i));
 }
 
-/* One level: in is w x h texels of `texel` bytes (2: RG8, 4: RGBA8). */
-static void compress_level(const uint8_t *in, uint32_t w, uint32_t h, size_t texel, uint8_t *out)
+/* Block rows [by0, by1) of one level: in is w x h texels of `texel` bytes (2: RG8, 4: RGBA8). */
+typedef struct level_job {
+    const uint8_t *in;
+    uint32_t w, h, by0, by1;
+    size_t texel;
+    uint8_t *out;
+} level_job;
+
+static void compress_rows(const level_job *j)
 {
-    const uint32_t bw = (w + 3) / 4, bh = (h + 3) / 4;
-    const size_t block = texel == 2 ? 16 : 8;
-    for (uint32_t by = 0; by < bh; by++)
+    const uint8_t *in = j->in;
+    const uint32_t w = j->w, h = j->h, bw = (w + 3) / 4;
+    const size_t texel = j->texel, block = texel == 2 ? 16 : 8;
+    uint8_t *out = j->out;
+    for (uint32_t by = j->by0; by < j->by1; by++)
         for (uint32_t bx = 0; bx < bw; bx++) {
             uint8_t px[64];
             for (uint32_t y = 0; y < 4; y++)
@@ -116,6 +131,31 @@ static void compress_level(const uint8_t *in, uint32_t w, uint32_t h, size_t tex
             } else
                 stb_compress_dxt_block(dst, px, 0, STB_DXT_HIGHQUAL);
         }
+}
+
+static void *compress_thread(void *arg)
+{
+    compress_rows(arg);
+    return NULL;
+}
+
+/* One level, its block rows split between this thread and one more when it is large (the bytes
+ * are the same either way: each block depends on its own texels only). */
+static void compress_level(const uint8_t *in, uint32_t w, uint32_t h, size_t texel, uint8_t *out)
+{
+    const uint32_t bh = (h + 3) / 4;
+    level_job a = {in, w, h, 0, bh, texel, out}, b = a;
+    pthread_t t;
+    if ((uint64_t)w * h >= (1u << 18)) {
+        a.by1 = b.by0 = bh / 2;
+        if (pthread_create(&t, NULL, compress_thread, &b) == 0) {
+            compress_rows(&a);
+            pthread_join(t, NULL);
+            return;
+        }
+        a.by1 = bh; /* no thread: all here */
+    }
+    compress_rows(&a);
 }
 
 bake_result bake_texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
