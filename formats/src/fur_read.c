@@ -39,6 +39,8 @@ struct fur_asset {
     uint8_t *fill;
     fur_clip *clips;       /* ANIM, laid out by the reader */
     fur_channel *channels;
+    fur_fin *fins;         /* 2.3, an empty FINS: the fins the reader derived */
+    float *normals, *tangents; /* 2.3, compact VNRM / VTAN: unpacked by the reader */
 };
 
 void (*fur_test_hook_after_size)(int fd, const char *path);
@@ -132,7 +134,7 @@ static int is_pow2(uint32_t x) { return x && !(x & (x - 1)); }
 
 /* Checks a texture chunk and fills t with pointers into it. */
 static fur_result check_texture(const char *name, const char *tag, const uint8_t *d, uint64_t size,
-                                uint32_t want_format, fur_texture *t, fur_error *err)
+                                uint32_t want_format, uint32_t alt_format, fur_texture *t, fur_error *err)
 {
     if (size < 32)
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, shorter than its 32-byte header",
@@ -141,9 +143,14 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
     if (!is_pow2(w) || !is_pow2(h) || w > FUR_MAX_TEXTURE_SIDE || h > FUR_MAX_TEXTURE_SIDE)
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: size %ux%u is not a power of two up to %u",
                              name, tag, w, h, FUR_MAX_TEXTURE_SIDE);
-    if (format != want_format)
+    /* alt_format (0: none): the block-compressed format 2.3 allows in the chunk */
+    if (format != want_format && (alt_format == 0 || format != alt_format)) {
+        if (alt_format)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: format %u, expected %u or %u", name, tag,
+                                 format, want_format, alt_format);
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: format %u, expected %u", name, tag,
                              format, want_format);
+    }
     uint32_t max_levels = 1;
     for (uint32_t s = w > h ? w : h; s > 1; s >>= 1)
         max_levels++;
@@ -157,7 +164,6 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
     if (size < 32 + 16ull * levels)
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: level table past the chunk's end",
                              name, tag);
-    const uint64_t bpp = format == FUR_TEXTURE_RG8 ? 2 : 4;
     t->width = w;
     t->height = h;
     t->levels = levels;
@@ -165,7 +171,7 @@ static fur_result check_texture(const char *name, const char *tag, const uint8_t
     uint32_t lw = w, lh = h;
     for (uint32_t l = 0; l < levels; l++) {
         uint64_t off = fur_rd64(d + 32 + 16 * l), sz = fur_rd64(d + 40 + 16 * l);
-        uint64_t want = (uint64_t)lw * lh * bpp;
+        uint64_t want = fur_texture_level_bytes(format, lw, lh);
         if (sz != want)
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: level %u holds %llu bytes, %ux%u needs %llu",
                                  name, tag, l, (unsigned long long)sz, lw, lh, (unsigned long long)want);
@@ -556,7 +562,7 @@ static fur_result check_skin(fur_asset *a, const char *name, const fur_chunk_inf
 }
 
 /* 2.2: GROM and GSHP come together (FORMAT.md "Chunks added in version 2.2: the groom"): GROM an
- * RG8 texture of HAIR's level-0 size with one level, GSHP 64 bytes with every field in range. */
+ * RG8 texture of HAIR's level-0 size (or, 2.3, 1x1) with one level, GSHP 64 bytes with every field in range. */
 static fur_result check_groom(fur_asset *a, const char *name, const fur_chunk_info *gr, const fur_chunk_info *gs,
                               fur_error *err)
 {
@@ -568,12 +574,15 @@ static fur_result check_groom(fur_asset *a, const char *name, const fur_chunk_in
     fur_view *v = &a->view;
     fur_texture t;
     memset(&t, 0, sizeof t);
-    fur_result r = check_texture(name, "GROM", a->bytes + gr->offset, gr->size, FUR_TEXTURE_RG8, &t, err);
+    fur_result r = check_texture(name, "GROM", a->bytes + gr->offset, gr->size, FUR_TEXTURE_RG8, 0, &t, err);
     if (r != FUR_OK)
         return r;
-    if (t.width != v->hair.width || t.height != v->hair.height || t.levels != 1)
+    /* 2.3: a groom the same everywhere may be one texel */
+    const int full = t.width == v->hair.width && t.height == v->hair.height;
+    if (!(full || (t.width == 1 && t.height == 1)) || t.levels != 1)
         return fur_set_error(err, FUR_ERR_LAYOUT,
-                             "%s: chunk GROM: %ux%u with %u levels, expected HAIR's level-0 size %ux%u and 1 level",
+                             "%s: chunk GROM: %ux%u with %u levels, expected HAIR's level-0 size %ux%u (or 1x1) "
+                             "and 1 level",
                              name, t.width, t.height, t.levels, v->hair.width, v->hair.height);
     if (gs->size != sizeof(fur_shape))
         return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk GSHP: %llu bytes, expected %zu", name,
@@ -690,6 +699,32 @@ static fur_result check_vertices(const char *name, const fur_view *v, uint64_t V
     return FUR_OK;
 }
 
+/* 2.3: compact VNRM and VTAN (FORMAT.md "Compact vertex chunks") unpacked into arrays the asset
+ * owns, which the view then points at; the checks below see the f32 layouts. */
+static fur_result unpack_vertices(fur_asset *a, const char *name, uint64_t V, int nrm, int tan, fur_error *err)
+{
+    fur_view *v = &a->view;
+    if (nrm) {
+        a->normals = malloc(12 * (V ? V : 1));
+        if (!a->normals)
+            return fur_set_error(err, FUR_ERR_NOMEM, "%s: chunk VNRM: out of memory", name);
+        fur_vnrm_unpack((const int16_t *)(const void *)v->normals, V, a->normals);
+        v->normals = a->normals;
+    }
+    if (tan) {
+        a->tangents = malloc(16 * (V ? V : 1));
+        if (!a->tangents)
+            return fur_set_error(err, FUR_ERR_NOMEM, "%s: chunk VTAN: out of memory", name);
+        uint64_t at = 0;
+        const char *why = fur_vtan_unpack((const int16_t *)(const void *)v->tangents, V, a->tangents, &at);
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk VTAN: vertex %llu: %s", name,
+                                 (unsigned long long)at, why);
+        v->tangents = a->tangents;
+    }
+    return FUR_OK;
+}
+
 /* The layouts of the chunks of this version. */
 static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_info *by_known[],
                                 const chunk_check *by_known_check[], fur_error *err)
@@ -725,6 +760,10 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
             continue;
         uint64_t n = sized[i].count == 'V' ? V : sized[i].count == 'T' ? T : sized[i].count == 'E' ? E : F;
         uint64_t want = n * sized[i].per; /* n < 2^32, per <= 16: no overflow */
+        if (sized[i].type == FUR_CHUNK_FINS && SIZE(k) == 0 && F == E)
+            continue; /* 2.3: every edge's fin, derived below */
+        if ((sized[i].type == FUR_CHUNK_VNRM && SIZE(k) == 4 * V) || (sized[i].type == FUR_CHUNK_VTAN && SIZE(k) == 8 * V))
+            continue; /* 2.3: compact, unpacked below */
         if (SIZE(k) != want)
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: %llu bytes, %llu %s need %llu", name,
                                  fur_fourcc_str(sized[i].type, tag), (unsigned long long)SIZE(k),
@@ -739,6 +778,10 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
     v->positions = (const float *)DATA(known_index(FUR_CHUNK_VPOS));
     v->normals = (const float *)DATA(known_index(FUR_CHUNK_VNRM));
     v->tangents = (const float *)DATA(known_index(FUR_CHUNK_VTAN));
+    fur_result ur = unpack_vertices(a, name, V, SIZE(known_index(FUR_CHUNK_VNRM)) == 4 * V,
+                                    SIZE(known_index(FUR_CHUNK_VTAN)) == 8 * V, err);
+    if (ur != FUR_OK)
+        return ur;
     v->fur_uv = (const float *)DATA(known_index(FUR_CHUNK_VUVF));
     int km = known_index(FUR_CHUNK_VUVM);
     v->mesh_uv = by_known[km] ? (const float *)DATA(km) : NULL;
@@ -773,6 +816,18 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                 return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk EDGE: edge %llu (%u-%u, faces %u %u) out of range",
                                      name, (unsigned long long)i, e->v0, e->v1, e->f0, e->f1);
         }
+    if (F > 0 && SIZE(known_index(FUR_CHUNK_FINS)) == 0) {
+        a->fins = malloc(sizeof *a->fins * F);
+        if (!a->fins)
+            return fur_set_error(err, FUR_ERR_NOMEM, "%s: chunk FINS: out of memory deriving %llu fins", name,
+                                 (unsigned long long)F);
+        uint64_t at = 0;
+        const char *why = fur_fins_derive(v->edges, E, v->triangles, v->weld, a->fins, &at);
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: empty, and edge %llu has no fin: %s", name,
+                                 (unsigned long long)at, why);
+        v->fins = a->fins;
+    }
     if (!SCANNED_OK(FUR_CHUNK_FINS))
         for (uint64_t i = 0; i < F; i++) {
             const fur_fin *f = &v->fins[i];
@@ -819,9 +874,9 @@ static fur_result check_layouts(fur_asset *a, const char *name, const fur_chunk_
                                  (unsigned long long)i, f->edge, f->va, f->vb, why);
     }
     int kh = known_index(FUR_CHUNK_HAIR), kb = known_index(FUR_CHUNK_BASE);
-    fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, &v->hair, err);
+    fur_result r = check_texture(name, "HAIR", DATA(kh), SIZE(kh), FUR_TEXTURE_RG8, FUR_TEXTURE_RGTC2, &v->hair, err);
     if (r == FUR_OK)
-        r = check_texture(name, "BASE", DATA(kb), SIZE(kb), FUR_TEXTURE_RGBA8, &v->base, err);
+        r = check_texture(name, "BASE", DATA(kb), SIZE(kb), FUR_TEXTURE_RGBA8, FUR_TEXTURE_BC1, &v->base, err);
     if (r != FUR_OK)
         return r;
     r = check_skin(a, name, by_known[known_index(FUR_CHUNK_VJNT)], by_known[known_index(FUR_CHUNK_VWGT)],
@@ -1159,6 +1214,9 @@ void fur_close(fur_asset *a)
     free(a->chunks);
     free(a->clips);
     free(a->channels);
+    free(a->fins);
+    free(a->normals);
+    free(a->tangents);
     free(a);
 }
 

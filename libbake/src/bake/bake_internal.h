@@ -47,6 +47,9 @@ typedef struct bake_fin_set {
 bake_result bake_fins_build(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
                             int keep_nonmanifold, bake_fin_set *out, bake_error *err);
 void bake_fin_set_free(bake_fin_set *set);
+/* 1 when the set is one fin per edge, each what fur_fins_derive gives (FORMAT.md 2.3): the bake then
+ * writes FINS empty and the reader derives them. */
+int bake_fins_derivable(const bake_mesh *mesh, const uint32_t *weld, const bake_fin_set *set);
 
 /* basecolor.c: the base colour texture in the fur UV layout, RGBA8 (sRGB), with
  * a mip chain (averaged in linear light). levels[0] is size x size. Material
@@ -60,6 +63,25 @@ bake_result bake_base_color(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
                             const float *flat_color, bake_texture *out, bake_error *err);
 void bake_texture_free(bake_texture *t);
+/* The default base colour side: the smallest power of two at least the larger side of the
+ * largest image the base colour reads (override_w x override_h, or the materials' images the
+ * triangles use), at most cap; 4 (one block) when it reads no image (flat colours). */
+uint32_t bake_base_color_auto_size(const bake_mesh *mesh, uint32_t override_w, uint32_t override_h,
+                                   const float *flat_color, uint32_t cap);
+
+/* texcompress.c: levels (size x size, halving) block-compressed into format, FUR_TEXTURE_RGTC2
+ * from RG8 or FUR_TEXTURE_BC1 from RGBA8 (alpha dropped); out[l] (levels entries) gets
+ * fur_texture_level_bytes() bytes each, freed with bake_free. */
+bake_result bake_texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
+                                  uint8_t **out, bake_error *err);
+/* HAIR and BASE into the writer, each compressed where asked (stats: their formats and bytes). */
+fur_result bake_write_textures(fur_writer *w, const bake_hair_map *hair, const bake_texture *base, int compress_hair,
+                               int compress_base, bake_stats *stats, fur_error *err);
+/* vpack.c: VNRM and VTAN in their compact 2.3 layouts (octahedral snorm16; FORMAT.md "Compact vertex
+ * chunks"), 4 and 8 bytes a vertex; freed with bake_free. */
+bake_result bake_vertices_pack(const bake_mesh *mesh, int16_t **normals, int16_t **tangents, bake_error *err);
+/* 1 when every GROM texel is (128, 128): hair standing straight everywhere. */
+int bake_groom_uniform(const bake_groom *groom);
 
 /* groom.c: GSHP from the groom's desc, the hair's (undercoat) and the layout's scale; and the
  * groom's part of META's "bake" object. */
