@@ -4,7 +4,7 @@
  *
  * With --mesh (./dev bench passes gen_torus's torus.glb) that file is baked; without, a
  * generated UV sphere of about N triangles written as GLB. Rows (bench_util.h), medians
- * of R runs (default 3): import and each stage; the total; weld + adjacency + fins;
+ * with min..max of R runs (default 3): import and each stage; the total; weld + adjacency + fins;
  * our weld + adjacency against OpenMesh's half-edge build and meshoptimizer's
  * meshopt_generateAdjacencyIndexBuffer on the same triangles (both baselines timed in
  * the same runs); the peak memory of a fresh process doing import + bake beyond the
@@ -12,7 +12,7 @@
  * same buffer.
  *
  * Targets (issue): total bake < 2 s with a 2048^2 hair map; weld + adjacency + fins
- * < 0.2 s; tangents <= 0.12 s; peak memory < 400 bytes per triangle plus the textures;
+ * < 0.2 s; tangents <= 0.10 s; peak memory < 400 bytes per triangle plus the textures;
  * open + check <= 1.2x reading the file.
  */
 #define _GNU_SOURCE
@@ -98,8 +98,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (runs < 1)
-        runs = 1;
+    runs = runs < 1 ? 1 : runs > 64 ? 64 : runs;
     char dir[512], glb[600], fur[600];
     if (keep)
         snprintf(dir, sizeof dir, "%s", keep);
@@ -127,7 +126,7 @@ int main(int argc, char **argv)
     }
     double t_import[64], t_total[64], t_stage[BAKE_STAGE_COUNT_][64], t_om[64], t_mo[64];
     bake_stats st = {0};
-    for (int r = 0; r < runs && r < 64; r++) {
+    for (int r = 0; r < runs; r++) {
         double t0 = bench_now();
         bake_mesh *m = NULL;
         if (bake_import(glb, NULL, &m, &err) != BAKE_OK) {
@@ -175,29 +174,32 @@ int main(int argc, char **argv)
         fur_close(a);
         bake_mesh_free(m);
     }
-    double imp = bench_median(t_import, runs), total = bench_median(t_total, runs);
-    double stage[BAKE_STAGE_COUNT_];
-    for (int s = 0; s < BAKE_STAGE_COUNT_; s++)
-        stage[s] = bench_median(t_stage[s], runs);
+    /* per run: import + stages, and the sums the topology rows name */
+    double t_all[64], t_topo[64], t_adj[64];
+    for (int r = 0; r < runs; r++) {
+        t_all[r] = t_import[r] + t_total[r];
+        t_adj[r] = t_stage[BAKE_STAGE_WELD][r] + t_stage[BAKE_STAGE_ADJACENCY][r];
+        t_topo[r] = t_adj[r] + t_stage[BAKE_STAGE_FINS][r];
+    }
     fprintf(stderr, "bench_bake: %s, %u triangles, hair map %u^2, %d runs (medians)\n", what, T, hair_size, runs);
     char fig[160];
     snprintf(fig, sizeof fig, "bake in-process (%s): import", what);
-    bench_row(fig, 1e3 * imp, "ms", NULL, NAN, BENCH_INFO, 0);
+    bench_row_runs(fig, t_import, runs, 1e3, "ms", NULL, NULL, 0, BENCH_INFO, 0);
     for (int s = 0; s < BAKE_STAGE_COUNT_; s++) {
         snprintf(fig, sizeof fig, "bake in-process: stage %s", bake_stage_name((bake_stage)s));
         if (s == BAKE_STAGE_TANGENTS)
-            bench_row(fig, 1e3 * stage[s], "ms", NULL, NAN, BENCH_AT_MOST, 120);
+            bench_row_runs(fig, t_stage[s], runs, 1e3, "ms", NULL, NULL, 0, BENCH_AT_MOST, 100);
         else
-            bench_row(fig, 1e3 * stage[s], "ms", NULL, NAN, BENCH_INFO, 0);
+            bench_row_runs(fig, t_stage[s], runs, 1e3, "ms", NULL, NULL, 0, BENCH_INFO, 0);
     }
-    double topo = stage[BAKE_STAGE_WELD] + stage[BAKE_STAGE_ADJACENCY] + stage[BAKE_STAGE_FINS];
-    double adj = stage[BAKE_STAGE_WELD] + stage[BAKE_STAGE_ADJACENCY];
-    double om = bench_median(t_om, runs), mo = bench_median(t_mo, runs);
-    bench_row("bake in-process: stages total", 1e3 * total, "ms", NULL, NAN, BENCH_AT_MOST, 2000);
-    bench_row("bake in-process: import + stages", 1e3 * (imp + total), "ms", NULL, NAN, BENCH_AT_MOST, 2000);
-    bench_row("bake in-process: weld + adjacency + fins", 1e3 * topo, "ms", NULL, NAN, BENCH_AT_MOST, 200);
-    bench_row("adjacency: our weld + adjacency", 1e3 * adj, "ms", "OpenMesh half-edge", 1e3 * om, BENCH_INFO, 0);
-    bench_row("adjacency: our weld + adjacency", 1e3 * adj, "ms", "meshopt adjacency", 1e3 * mo, BENCH_INFO, 0);
+    bench_row_runs("bake in-process: stages total", t_total, runs, 1e3, "ms", NULL, NULL, 0, BENCH_AT_MOST, 2000);
+    bench_row_runs("bake in-process: import + stages", t_all, runs, 1e3, "ms", NULL, NULL, 0, BENCH_AT_MOST, 2000);
+    bench_row_runs("bake in-process: weld + adjacency + fins", t_topo, runs, 1e3, "ms", NULL, NULL, 0, BENCH_AT_MOST,
+                   200);
+    bench_row_runs("adjacency: our weld + adjacency", t_adj, runs, 1e3, "ms", "OpenMesh half-edge", t_om, runs,
+                   BENCH_INFO, 0);
+    bench_row_runs("adjacency: our weld + adjacency", t_adj, runs, 1e3, "ms", "meshopt adjacency", t_mo, runs,
+                   BENCH_INFO, 0);
 
     /* Peak memory of a fresh process doing import + bake. */
     char cmd[2048];
@@ -258,11 +260,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_bake: the baked asset did not open\n");
         return 1;
     }
-    double tr = bench_median(t_read, 11), ti = bench_median(t_into, 11), tm = bench_median(t_map, 11);
-    bench_row("open + check the asset into a buffer", 1e3 * ti, "ms", "read into it", 1e3 * tr,
-              BENCH_RATIO_AT_MOST, 1.2);
-    bench_row("open + check the asset (fur_open_file)", 1e3 * tm, "ms", "read into a buffer", 1e3 * tr,
-              BENCH_INFO, 0);
+    bench_row_runs("open + check the asset into a buffer", t_into, 11, 1e3, "ms", "read into it", t_read, 11,
+                   BENCH_RATIO_AT_MOST, 1.2);
+    bench_row_runs("open + check the asset (fur_open_file)", t_map, 11, 1e3, "ms", "read into a buffer", t_read, 11,
+                   BENCH_INFO, 0);
     if (!keep) {
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
         if (system(cmd) != 0)

@@ -4,7 +4,7 @@
  *
  * Writes a UV torus of about N triangles (default 1000000) with gen_torus (not our
  * generators, not our exporter) to DIR/torus.glb (default out/bench), then runs, R
- * times each (default 3), taking turns so that load from elsewhere falls on all alike:
+ * times each (default 5), taking turns so that load from elsewhere falls on all alike:
  *
  *   furbake bake DIR/torus.glb -o DIR/t.fur --hair-size 2048
  *   furbake validate DIR/torus.glb
@@ -14,7 +14,7 @@
  *   and the baseline: a process that reads the same file into memory (bench_cli --read FILE)
  *
  * Each is fork + exec + wait4: wall time from before the fork to after wait4, peak
- * resident memory from wait4's rusage (ru_maxrss), medians. The children's output goes to
+ * resident memory from wait4's rusage (ru_maxrss), medians with min..max. The children's output goes to
  * stderr. furbake and gen_torus are found beside this program in the build tree
  * (../furbake/furbake, ./gen_torus) unless given.
  */
@@ -126,7 +126,7 @@ int main(int argc, char **argv)
     snprintf(gen, sizeof gen, "%s/gen_torus", here);
     const char *dir = "out/bench";
     char *tris = "1000000";
-    int runs = 3;
+    int runs = 5;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--furbake") == 0 && i + 1 < argc)
             snprintf(furbake, sizeof furbake, "%s", argv[++i]);
@@ -175,11 +175,9 @@ int main(int argc, char **argv)
     }
     fprintf(stderr, "bench_cli: %s triangles, %d runs each, medians (wall s, peak RSS MB):\n", tris, runs);
     job *all[] = {&read_glb, &bake, &validate, &read_fur, &info, &repack};
-    double wall[6], rss[6];
     for (int k = 0; k < 6; k++) {
-        wall[k] = bench_median(all[k]->wall, runs);
-        rss[k] = bench_median(all[k]->rss, runs) / 1e6;
-        fprintf(stderr, "  %-18s %8.3f s %8.1f MB\n", all[k]->name, wall[k], rss[k]);
+        bench_stat sw = bench_stats(all[k]->wall, runs, 1), sm = bench_stats(all[k]->rss, runs, 1e-6);
+        fprintf(stderr, "  %-18s %8.3f s (%.3f..%.3f) %8.1f MB\n", all[k]->name, sw.med, sw.min, sw.max, sm.med);
     }
 
     /* The asset's bytes beyond its three textures, per triangle; the groom's (GROM + GSHP) per
@@ -213,16 +211,23 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_cli: cannot inspect %s\n", fur);
     }
 
-    bench_row("furbake bake torus.glb --hair-size 2048: wall", wall[1], "s", "read torus.glb", wall[0],
-              BENCH_AT_MOST, 1.5);
-    bench_row("furbake bake: peak RSS", rss[1], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
-    bench_row("furbake bake torus.glb --fur-uv repack: wall", wall[5], "s", "the bake above", wall[1], BENCH_INFO,
-              0);
-    bench_row("furbake validate torus.glb: wall", wall[2], "s", "read torus.glb", wall[0], BENCH_AT_MOST, 0.6);
-    bench_row("furbake validate: peak RSS", rss[2], "MB", "read torus.glb", rss[0], BENCH_INFO, 0);
-    bench_row("furbake info t.fur: wall", wall[4], "s", "read t.fur", wall[3], BENCH_RATIO_AT_MOST, 1.2);
-    bench_row("furbake info t.fur: peak RSS", rss[4], "MB", "t.fur's size", fur_mb, BENCH_RATIO_AT_MOST, 1.1);
-    bench_row("read t.fur (process): peak RSS", rss[3], "MB", "t.fur's size", fur_mb, BENCH_INFO, 0);
+    /* whole-process figures with their spread over the runs (bench_util.h) */
+    bench_row_runs("furbake bake torus.glb --hair-size 2048: wall", bake.wall, runs, 1, "s", "read torus.glb",
+                   read_glb.wall, runs, BENCH_AT_MOST, 1.0);
+    bench_row_runs("furbake bake: peak RSS", bake.rss, runs, 1e-6, "MB", "read torus.glb", read_glb.rss, runs,
+                   BENCH_INFO, 0);
+    bench_row_runs("furbake bake torus.glb --fur-uv repack: wall", repack.wall, runs, 1, "s", "the bake above",
+                   bake.wall, runs, BENCH_INFO, 0);
+    bench_row_runs("furbake validate torus.glb: wall", validate.wall, runs, 1, "s", "read torus.glb", read_glb.wall,
+                   runs, BENCH_AT_MOST, 0.6);
+    bench_row_runs("furbake validate: peak RSS", validate.rss, runs, 1e-6, "MB", "read torus.glb", read_glb.rss,
+                   runs, BENCH_INFO, 0);
+    bench_row_runs("furbake info t.fur: wall", info.wall, runs, 1, "s", "read t.fur", read_fur.wall, runs,
+                   BENCH_RATIO_AT_MOST, 1.2);
+    bench_row_stat("furbake info t.fur: peak RSS", bench_stats(info.rss, runs, 1e-6), "MB", "t.fur's size",
+                   bench_exact(fur_mb), BENCH_RATIO_AT_MOST, 1.1);
+    bench_row_stat("read t.fur (process): peak RSS", bench_stats(read_fur.rss, runs, 1e-6), "MB", "t.fur's size",
+                   bench_exact(fur_mb), BENCH_INFO, 0);
     bench_row("t.fur bytes/triangle beyond HAIR+BASE+GROM", per_tri, "B", NULL, NAN, BENCH_AT_MOST, 120);
     bench_row("t.fur groom (GROM+GSHP) bytes/HAIR texel, per texel", groom_per_texel, "B", NULL, NAN, BENCH_AT_MOST, 2);
     bench_row("t.fur groom (GROM+GSHP) bytes/HAIR texel, with its 112 fixed bytes", groom_whole, "B", NULL, NAN,

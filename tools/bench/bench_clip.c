@@ -245,8 +245,8 @@ int main(int argc, char **argv)
     }
     fprintf(stderr, "bench_clip: %d joints, %d channels of %d keys; checksum %g\n", JOINTS, 3 * JOINTS, KEYS,
             check);
-    bench_row("clip sampling: 100 joints, 300 channels (furrt_clip_skinning)", bench_median(t, BATCHES), "us",
-              NULL, NAN, BENCH_AT_MOST, TARGET_US);
+    bench_row_runs("clip sampling: 100 joints, 300 channels (furrt_clip_skinning)", t, BATCHES, 1, "us", NULL,
+                   NULL, 0, BENCH_AT_MOST, TARGET_US);
     free(local);
     free(world);
     free(skin);

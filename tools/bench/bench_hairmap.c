@@ -44,12 +44,12 @@ int main(int argc, char **argv)
         hairs = map->hair_count;
         bake_hair_map_free(map);
     }
-    double med = bench_median(t, RUNS);
+    bench_stat st = bench_stats(t, RUNS, 1);
     fprintf(stderr, "bench_hairmap: %u triangles, %ux%u, %llu hairs placed: median %.3f s of %d (min %.3f max %.3f)\n",
-            mesh->triangle_count, size, size, (unsigned long long)hairs, med, RUNS, t[0], t[RUNS - 1]);
+            mesh->triangle_count, size, size, (unsigned long long)hairs, st.med, RUNS, st.min, st.max);
     char fig[128];
     snprintf(fig, sizeof fig, "hair map %u^2 (generated sphere, %u triangles)", size, mesh->triangle_count);
-    bench_row(fig, med, "s", NULL, NAN, BENCH_AT_MOST, BUDGET_S);
+    bench_row_stat(fig, st, "s", NULL, bench_exact(NAN), BENCH_AT_MOST, BUDGET_S);
     bake_mesh_free(mesh);
     return 0;
 }

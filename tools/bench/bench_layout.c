@@ -103,7 +103,7 @@ static int bench_file(const char *path, int runs)
     char fig[200];
     snprintf(fig, sizeof fig, "layout build: %s, %u triangles, %u charts (%u from its UVs), efficiency %.1f%%",
              base ? base + 1 : path, m->triangle_count, L.chart_count, L.charts_from_uv, 100 * L.efficiency);
-    bench_row(fig, bench_median(t, runs), "s", NULL, NAN, BENCH_INFO, 0);
+    bench_row_runs(fig, t, runs, 1, "s", NULL, NULL, 0, BENCH_INFO, 0);
     bake_layout_free(&L);
     bake_weld_free(&w);
     bake_edges_free(&e);
@@ -175,14 +175,15 @@ int main(int argc, char **argv)
     }
     bake_weld_free(&weld);
     bake_edges_free(&edges);
-    double mb = bench_median(tb, runs), ma = bench_median(ta, runs), mt = bench_median(tt, runs);
+    bench_stat st = bench_stats(tt, runs, 1);
+    double mb = bench_median(tb, runs), ma = bench_median(ta, runs), mt = st.med;
     fprintf(stderr,
             "bench_layout: %u triangles, %u vertices (%u after apply), %u charts (%u grown from the "
             "surface), efficiency %.1f%%: median of %d: build %.3f s + apply %.3f s = %.3f s (min %.3f, max %.3f)\n",
-            tris, verts, verts_after, charts, grown, 100 * eff, runs, mb, ma, mt, tt[0], tt[runs - 1]);
+            tris, verts, verts_after, charts, grown, 100 * eff, runs, mb, ma, mt, st.min, st.max);
     char fig[160];
     snprintf(fig, sizeof fig, "layout build + apply: patched torus, %u triangles, %u charts", tris, charts);
-    bench_row(fig, mt, "s", NULL, NAN, BENCH_AT_MOST, TARGET_S);
+    bench_row_stat(fig, st, "s", NULL, bench_exact(NAN), BENCH_AT_MOST, TARGET_S);
     bench_row("layout: packing efficiency (chart area / square)", 100 * eff, "%", NULL, NAN, BENCH_INFO, 0);
     return 0;
 }

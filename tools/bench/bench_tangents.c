@@ -5,7 +5,7 @@
  * With MESH (./dev bench passes gen_torus's torus.glb) the file is imported once per
  * run; without, a UV torus of about N triangles (default 1000000) is generated per run.
  * Neither is timed: each run times one call on a fresh mesh. Prints the median of R runs
- * (default 7) as a row against the fixed target of 0.12 s (there is no reference
+ * (default 7) with min..max as a row against the fixed target of 0.10 s (there is no reference
  * implementation in Debian 12 to hold it against: meshoptimizer has no tangent
  * generator), and min/max on stderr.
  */
@@ -23,7 +23,7 @@
 #include "bench_util.h"
 
 #define MAX_RUNS 51
-#define TARGET_S 0.12
+#define TARGET_S 0.10
 
 int main(int argc, char **argv)
 {
@@ -66,7 +66,7 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    double med = bench_median(t, runs);
+    bench_stat st = bench_stats(t, runs, 1);
     char figure[160];
     if (path) {
         const char *base = strrchr(path, '/');
@@ -76,7 +76,7 @@ int main(int argc, char **argv)
     }
     fprintf(stderr, "bench_tangents: %u triangles, %u vertices (%u after splits): median of %d %.3f s "
                     "(min %.3f, max %.3f)\n",
-            tris, verts, verts_after, runs, med, t[0], t[runs - 1]);
-    bench_row(figure, med, "s", NULL, NAN, BENCH_AT_MOST, TARGET_S);
+            tris, verts, verts_after, runs, st.med, st.min, st.max);
+    bench_row_stat(figure, st, "s", NULL, bench_exact(NAN), BENCH_AT_MOST, TARGET_S);
     return 0;
 }

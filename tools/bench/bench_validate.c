@@ -48,13 +48,14 @@ static int validate_runs(const bake_mesh *mesh, int runs, const char *label, dou
     char fig[160];
     for (int c = 0; c < BAKE_CHECK_COUNT_; c++) {
         snprintf(fig, sizeof fig, "validate %s: check %s", label, bake_check_code((bake_check)c));
-        bench_row(fig, 1e3 * bench_median(per[c], runs), "ms", NULL, NAN, BENCH_INFO, 0);
+        bench_row_runs(fig, per[c], runs, 1e3, "ms", NULL, NULL, 0, BENCH_INFO, 0);
     }
-    *wall_med = bench_median(wall, runs);
+    bench_stat ws = bench_stats(wall, runs, 1);
+    *wall_med = ws.med;
     /* topology runs on a second thread beside the UV checks: the wall is less than the sum */
     double target = TARGET_SECONDS * (double)mesh->triangle_count / 1e6;
     snprintf(fig, sizeof fig, "validate %s: all checks (wall)", label);
-    bench_row(fig, *wall_med, "s", NULL, NAN, BENCH_AT_MOST, target);
+    bench_row_stat(fig, ws, "s", NULL, bench_exact(NAN), BENCH_AT_MOST, target);
     fprintf(stderr, "bench_validate %s: findings: %u, failed: %d, islands %u, overlap pairs %llu, coverage %.6f, "
                     "components %u, boundary edges %llu\n",
             label, last->finding_count, last->failed, last->island_count,
@@ -105,7 +106,7 @@ int main(int argc, char **argv)
         }
         fprintf(stderr, "bench_validate: %s: %u vertices, %u triangles, %d runs\n", path, mesh->vertex_count,
                 mesh->triangle_count, runs);
-        bench_row("validate MESH: import", 1e3 * bench_median(imp, runs), "ms", NULL, NAN, BENCH_INFO, 0);
+        bench_row_runs("validate MESH: import", imp, runs, 1e3, "ms", NULL, NULL, 0, BENCH_INFO, 0);
     } else {
         bake_primitive_desc d;
         memset(&d, 0, sizeof d);
@@ -150,13 +151,14 @@ int main(int argc, char **argv)
             imp[k] = bench_now() - t0;
         }
         remove(glb);
-        double imp_med = bench_median(imp, runs), wall_glb = 0;
+        bench_stat imp_st = bench_stats(imp, runs, 1e3);
+        double wall_glb = 0;
         snprintf(label, sizeof label, "%s GLB", kind);
         rc = validate_runs(from_file, runs, label, &wall_glb);
         snprintf(label, sizeof label, "validate %s GLB: import", kind);
-        bench_row(label, 1e3 * imp_med, "ms", NULL, NAN, BENCH_INFO, 0);
-        snprintf(label, sizeof label, "validate %s GLB: import + all checks", kind);
-        bench_row(label, imp_med + wall_glb, "s", NULL, NAN, BENCH_INFO, 0);
+        bench_row_stat(label, imp_st, "ms", NULL, bench_exact(NAN), BENCH_INFO, 0);
+        snprintf(label, sizeof label, "validate %s GLB: import + all checks (sum of medians)", kind);
+        bench_row(label, 1e-3 * imp_st.med + wall_glb, "s", NULL, NAN, BENCH_INFO, 0);
         bake_mesh_free(from_file);
     }
     bake_mesh_free(mesh);

@@ -29,12 +29,7 @@
 enum { WARMUP = 3, MAX_RUNS = 201 };
 static int RUNS = 21; /* --frames N overrides */
 
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
+static double now_ms(void) { return 1e3 * bench_now(); }
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -102,18 +97,13 @@ static int bench_skin(furrt *rt, furrt_asset *asset, view_player *pl, const furr
             for (int c = 0; c < 4; c++)
                 s[c][r - WARMUP] = t[c];
     }
-    double med[4];
-    for (int c = 0; c < 4; c++) {
-        qsort(s[c], (size_t)RUNS, sizeof(double), cmp_double);
-        med[c] = s[c][RUNS / 2];
-    }
     furrt_motion_destroy(rt, motion);
     char fig[160];
     snprintf(fig, sizeof fig, "furview: skinned 32-shell frame (%u joints, clip, skin, draw)",
              pl->view->joint_count);
-    bench_row(fig, med[1], "ms", "the frame unskinned", med[0], BENCH_RATIO_AT_MOST, 1.2);
-    bench_row("furview: the same with a motion step (position pass on the skin)", med[3], "ms",
-              "unskinned with motion", med[2], BENCH_RATIO_AT_MOST, 1.2);
+    bench_row_runs(fig, s[1], RUNS, 1, "ms", "the frame unskinned", s[0], RUNS, BENCH_RATIO_AT_MOST, 1.2);
+    bench_row_runs("furview: the same with a motion step (position pass on the skin)", s[3], RUNS, 1, "ms",
+                   "unskinned with motion", s[2], RUNS, BENCH_RATIO_AT_MOST, 1.2);
     return failed ? -1 : 0;
 }
 
@@ -158,19 +148,14 @@ static int bench_groom(furrt *rt, furrt_asset *asset, const furrt_draw_desc *ful
             for (int c = 0; c < 5; c++)
                 t[c][r - WARMUP] = v[c];
     }
-    double med[5];
-    for (int c = 0; c < 5; c++) {
-        qsort(t[c], (size_t)RUNS, sizeof(double), cmp_double);
-        med[c] = t[c][RUNS / 2];
-    }
     if (!failed) {
-        bench_row("furview: --strands frame (8 segments per hair)", med[1], "ms",
-                  "32 shells+fins frame", med[0], BENCH_INFO, 0);
+        bench_row_runs("furview: --strands frame (8 segments per hair)", t[1], RUNS, 1, "ms",
+                       "32 shells+fins frame", t[0], RUNS, BENCH_INFO, 0);
         if (groomed) {
-            bench_row("furview: groomed 32 shells+fins frame (--groomed)", med[2], "ms",
-                      "the plain frame", med[0], BENCH_RATIO_AT_MOST, 1.15);
-            bench_row("furview: a motion step with the groom (256^2)", med[4], "ms", "without",
-                      med[3], BENCH_RATIO_AT_MOST, 1.05);
+            bench_row_runs("furview: groomed 32 shells+fins frame (--groomed)", t[2], RUNS, 1, "ms",
+                           "the plain frame", t[0], RUNS, BENCH_RATIO_AT_MOST, 1.15);
+            bench_row_runs("furview: a motion step with the groom (256^2)", t[4], RUNS, 1, "ms", "without",
+                           t[3], RUNS, BENCH_RATIO_AT_MOST, 1.05);
         }
     }
     furrt_motion_destroy(rt, m[0]);
@@ -248,6 +233,7 @@ int view_bench(const view_options *opt)
             d_fins[i][r] = samples[2 + 2 * i][r] - samples[1 + 2 * i][r];
         }
     }
+    bench_stat clear = bench_stats(samples[0], RUNS, 1);
     double med[CONFIGS], lo[CONFIGS];
     for (int c = 0; c < CONFIGS; c++) {
         qsort(samples[c], (size_t)RUNS, sizeof(double), cmp_double);
@@ -256,7 +242,6 @@ int view_bench(const view_options *opt)
     }
     furrt_draw_stats st = {0};
     furrt_draw(rt, asset, &cfg[1], &st);
-    double clear = med[0];
     double t[4][2];
     fprintf(stderr, "%8s %22s %22s\n", "shells", "no fins: median (min)", "fins: median (min)");
     for (int i = 0; i < 4; i++) {
@@ -267,7 +252,7 @@ int view_bench(const view_options *opt)
     }
     double base_ms = bench_median(d_base, RUNS);
     char fig[128];
-    bench_row("furview: clear only", clear, "ms", NULL, NAN, BENCH_INFO, 0);
+    bench_row_stat("furview: clear only", clear, "ms", NULL, bench_exact(NAN), BENCH_INFO, 0);
     bench_row_diff("furview: one base-mesh draw", d_base, RUNS, "ms", NULL, NAN, BENCH_INFO, 0);
     /* judged at 64 shells, where the per-shell figure is least noisy */
     for (int i = 1; i < 4; i++) {
@@ -305,18 +290,14 @@ int view_bench(const view_options *opt)
             msamples[2][r - WARMUP] = tm;
         }
     }
-    double mmed[3];
-    for (int c = 0; c < 3; c++) {
-        qsort(msamples[c], (size_t)RUNS, sizeof(double), cmp_double);
-        mmed[c] = msamples[c][RUNS / 2];
-    }
     furrt_motion_info mi;
     furrt_motion_get_info(motion, &mi);
     fprintf(stderr, "motion %ux%u, %u sub-steps per 1/60 s frame\n", mi.resolution, mi.resolution,
             mi.last_substeps);
-    bench_row("furview: a motion step (256^2)", mmed[0], "ms", "32 shells+fins frame", mmed[1],
-              BENCH_RATIO_AT_MOST, 0.10);
-    bench_row("furview: that frame drawn with the motion state", mmed[2], "ms", "without", mmed[1], BENCH_INFO, 0);
+    bench_row_runs("furview: a motion step (256^2)", msamples[0], RUNS, 1, "ms", "32 shells+fins frame",
+                   msamples[1], RUNS, BENCH_RATIO_AT_MOST, 0.10);
+    bench_row_runs("furview: that frame drawn with the motion state", msamples[2], RUNS, 1, "ms", "without",
+                   msamples[1], RUNS, BENCH_INFO, 0);
     furrt_motion_destroy(rt, motion);
     if (bench_groom(rt, asset, &full, opt))
         failed = 1;
