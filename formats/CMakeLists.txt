@@ -4,7 +4,8 @@
 # for huge pages under whole-file buffers (a hint);
 # xxHash comes in as Debian's header, compiled inline (no library to link).
 add_library(formats STATIC src/fur_read.c src/fur_json.c src/fur_vertex.c src/fur_write.c src/fur_outfile.c
-                           src/fur_file.c src/fur_inspect.c src/checksum.c)
+                           src/fur_file.c src/fur_inspect.c src/checksum.c
+                           src/fur_blocks.c)
 add_library(furbake::formats ALIAS formats)
 set_target_properties(formats PROPERTIES OUTPUT_NAME furbake_formats EXPORT_NAME formats)
 furbake_target(formats)

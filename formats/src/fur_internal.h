@@ -51,6 +51,24 @@ fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffe
  * file's size is taken (to truncate the file there). NULL in every program. */
 extern void (*fur_test_hook_after_size)(int fd, const char *path);
 
+/* The output file's block writer (fur_blocks.c): blocks of up to FUR_BLOCK_SIZE bytes written
+ * on a thread of their own, around the page cache (O_DIRECT) where the filesystem takes it.
+ * Offsets and sizes of blocks are multiples of FUR_BLOCK_ALIGN except for a last block's
+ * size. While it is open only it writes to fd. */
+#define FUR_BLOCK_SIZE (4u * 1024 * 1024)
+#define FUR_BLOCK_ALIGN 4096u
+typedef struct fur_blocks fur_blocks;
+/* NULL when out of memory (write yourself then). */
+fur_blocks *fur_blocks_open(int fd);
+/* The buffer to fill next, FUR_BLOCK_SIZE bytes (waits until it has been written). */
+uint8_t *fur_blocks_next(fur_blocks *b);
+/* Hands the buffer fur_blocks_next gave over: n bytes for offset at. 0, or the errno of a
+ * failed write (a failure may show only at fur_blocks_close). */
+int fur_blocks_put(fur_blocks *b, uint64_t n, uint64_t at);
+/* Waits for every write, drops O_DIRECT from fd, frees: 0 or the first failure's errno
+ * (ENOSPC where a write wrote nothing). NULL is a no-op. */
+int fur_blocks_close(fur_blocks *b);
+
 /* Streaming checksum for the writer. */
 typedef struct fur_hasher {
     _Alignas(8) unsigned char state[96]; /* XXH64_state_t (88 bytes), opaque here */

@@ -15,6 +15,16 @@
  * bytes go to ".NAME.tmp-XXXXXX" from mkstemp, held under flock(LOCK_EX) for
  * its whole life.
  *
+ * Staging: what fur_outfile_write and _pwrite hand over in order (each write at or a
+ * little after the end so far, the gap zeros: the .fur writer's chunks, a PNG, a JSON text)
+ * is gathered in memory. The first 4 KiB stay there until commit, so that a header written
+ * last (the .fur writer's) patches memory instead of the file; past them the bytes go out
+ * in blocks of 4 MiB through the block writer (fur_blocks.c: on a thread of its own, around
+ * the page cache where the filesystem takes it), the first 4 KiB at commit through the
+ * cache. Any other write (backwards past the first 4 KiB, far ahead) or fur_outfile_stream
+ * ends staging: what is held goes to the file and the rest is written as it comes. The
+ * bytes are the same either way, and the file is fsynced at commit before it is named.
+ *
  * Stale temporary files: every open removes the ".NAME.tmp-*" beside its target
  * (older furbakes named them ".NAME.tmp-PID-XXXXXX") that nobody holds a lock
  * on. A live one is always locked by its writer, however long it is paused and
@@ -46,7 +56,19 @@ struct fur_outfile {
     int named;      /* 1: mkstemp file under flock; 0: unnamed O_TMPFILE */
     int failed;     /* a write failed: commit refuses */
     FILE *stream;   /* fur_outfile_stream(), or NULL */
+    uint64_t pos;   /* where fur_outfile_write writes next */
+    /* Staging (above): the bytes [0, end) are in the file, in head (below FUR_STAGE_HEAD)
+     * or in stage (from stage_at); staged = 0 once it has ended. */
+    int staged;
+    uint64_t end;      /* the end of the bytes written so far */
+    fur_blocks *blocks; /* the block writer, once the head is full (NULL: none yet) */
+    uint8_t *stage;    /* its buffer being filled, for the bytes from stage_at; or NULL */
+    uint64_t stage_at; /* a multiple of FUR_BLOCK_SIZE past the head */
+    uint8_t head[4096];
 };
+
+#define FUR_STAGE_HEAD 4096u     /* held until commit */
+#define FUR_STAGE_GAP (1u << 20) /* a write further ahead ends staging */
 
 static const char *base_of(const char *path)
 {
@@ -205,6 +227,8 @@ fur_result fur_outfile_open(const char *path, fur_outfile **out, fur_error *err)
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
     }
     o->fd = -1;
+    o->staged = 1;
+    o->stage_at = FUR_STAGE_HEAD;
     o->dirfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     free(dir);
     if (o->dirfd < 0) {
@@ -233,11 +257,9 @@ static fur_result write_failed(fur_outfile *o, int e, fur_error *err)
     return fur_set_error(err, FUR_ERR_IO, "%s: write failed: %s", o->path, e ? strerror(e) : "no space");
 }
 
-fur_result fur_outfile_pwrite(fur_outfile *o, const void *data, uint64_t size, uint64_t at, fur_error *err)
+/* size bytes at at, every byte or an error. */
+static fur_result write_span(fur_outfile *o, const uint8_t *p, uint64_t size, uint64_t at, fur_error *err)
 {
-    if (!o || (!data && size))
-        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_outfile_pwrite: bad arguments");
-    const uint8_t *p = data;
     while (size) {
         size_t n = size > (1u << 30) ? (1u << 30) : (size_t)size;
         ssize_t k = pwrite(o->fd, p, n, (off_t)at);
@@ -252,21 +274,106 @@ fur_result fur_outfile_pwrite(fur_outfile *o, const void *data, uint64_t size, u
     return FUR_OK;
 }
 
+/* Ends staging: the stage's bytes to the block writer, which finishes, then the head. */
+static fur_result unstage(fur_outfile *o, fur_error *err)
+{
+    if (!o->staged)
+        return FUR_OK;
+    o->staged = 0;
+    int e = 0;
+    if (o->stage && o->end > o->stage_at)
+        e = fur_blocks_put(o->blocks, o->end - o->stage_at, o->stage_at);
+    o->stage = NULL;
+    const int closed = fur_blocks_close(o->blocks);
+    o->blocks = NULL;
+    e = e ? e : closed;
+    if (e)
+        return write_failed(o, e, err);
+    return write_span(o, o->head, o->end < FUR_STAGE_HEAD ? o->end : FUR_STAGE_HEAD, 0, err);
+}
+
+/* Appends size bytes at o->end (data NULL: zeros) to the head, then to the stage, handing
+ * each full block to the block writer; without memory for one, ends staging and writes them. */
+static fur_result stage_append(fur_outfile *o, const uint8_t *data, uint64_t size, fur_error *err)
+{
+    while (size) {
+        uint8_t *dst;
+        uint64_t room;
+        if (o->end < FUR_STAGE_HEAD) {
+            dst = o->head + o->end;
+            room = FUR_STAGE_HEAD - o->end;
+        } else {
+            if (!o->blocks && !(o->blocks = fur_blocks_open(o->fd))) {
+                /* no memory for it: the rest unstaged (zeros: a hole reads as zeros) */
+                fur_result r = unstage(o, err);
+                if (r == FUR_OK && data)
+                    r = write_span(o, data, size, o->end, err);
+                o->end += size;
+                return r;
+            }
+            if (!o->stage)
+                o->stage = fur_blocks_next(o->blocks);
+            dst = o->stage + (o->end - o->stage_at);
+            room = o->stage_at + FUR_BLOCK_SIZE - o->end;
+        }
+        const uint64_t n = size < room ? size : room;
+        if (data) {
+            memcpy(dst, data, (size_t)n);
+            data += n;
+        } else {
+            memset(dst, 0, (size_t)n);
+        }
+        o->end += n;
+        size -= n;
+        if (o->stage && o->end == o->stage_at + FUR_BLOCK_SIZE) {
+            int e = fur_blocks_put(o->blocks, FUR_BLOCK_SIZE, o->stage_at);
+            o->stage = NULL;
+            o->stage_at += FUR_BLOCK_SIZE;
+            if (e)
+                return write_failed(o, e, err);
+        }
+    }
+    return FUR_OK;
+}
+
+fur_result fur_outfile_pwrite(fur_outfile *o, const void *data, uint64_t size, uint64_t at, fur_error *err)
+{
+    if (!o || (!data && size))
+        return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_outfile_pwrite: bad arguments");
+    if (o->failed)
+        return fur_set_error(err, FUR_ERR_IO, "%s: an earlier write failed", o->path);
+    if (!size)
+        return FUR_OK;
+    const uint8_t *p = data;
+    if (o->staged) {
+        if (at >= o->end && at - o->end <= FUR_STAGE_GAP) {
+            fur_result r = stage_append(o, NULL, at - o->end, err);
+            if (r == FUR_OK && o->staged)
+                return stage_append(o, p, size, err);
+            if (r != FUR_OK)
+                return r;
+        } else if (at + size <= o->end && at + size <= FUR_STAGE_HEAD) {
+            memcpy(o->head + at, p, (size_t)size); /* the held head patched */
+            return FUR_OK;
+        } else {
+            fur_result r = unstage(o, err);
+            if (r != FUR_OK)
+                return r;
+        }
+    }
+    if (at + size > o->end)
+        o->end = at + size;
+    return write_span(o, p, size, at, err);
+}
+
 fur_result fur_outfile_write(fur_outfile *o, const void *data, size_t size, fur_error *err)
 {
     if (!o || (!data && size))
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_outfile_write: bad arguments");
-    const uint8_t *p = data;
-    while (size) {
-        ssize_t k = write(o->fd, p, size > (1u << 30) ? (1u << 30) : size);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return write_failed(o, k < 0 ? errno : 0, err);
-        p += k;
-        size -= (size_t)k;
-    }
-    return FUR_OK;
+    fur_result r = fur_outfile_pwrite(o, data, size, o->pos, err);
+    if (r == FUR_OK)
+        o->pos += size;
+    return r;
 }
 
 FILE *fur_outfile_stream(fur_outfile *o)
@@ -274,10 +381,17 @@ FILE *fur_outfile_stream(fur_outfile *o)
     if (!o)
         return NULL;
     if (!o->stream) {
+        if (unstage(o, NULL) != FUR_OK)
+            return NULL;
         int fd = dup(o->fd);
         o->stream = fd >= 0 ? fdopen(fd, "w") : NULL;
         if (!o->stream && fd >= 0)
             close(fd);
+        /* the stream writes from the descriptor's position: after what the calls above wrote */
+        if (o->stream && lseek(fd, (off_t)o->pos, SEEK_SET) < 0) {
+            fclose(o->stream);
+            o->stream = NULL;
+        }
     }
     return o->stream;
 }
@@ -320,6 +434,8 @@ fur_result fur_outfile_commit(fur_outfile *o, fur_error *err)
     }
     if (r == FUR_OK && o->failed)
         r = fur_set_error(err, FUR_ERR_IO, "%s: an earlier write failed", o->path);
+    if (r == FUR_OK)
+        r = unstage(o, err);
     if (r == FUR_OK && fsync(o->fd) != 0)
         r = fur_set_error(err, FUR_ERR_IO, "%s: fsync failed: %s", o->path, strerror(errno));
     if (r == FUR_OK && o->named) {
@@ -363,6 +479,7 @@ void fur_outfile_abort(fur_outfile *o)
         fclose(o->stream);
     if (o->named && o->tmp && o->fd >= 0)
         unlinkat(o->dirfd, o->tmp, 0); /* before the close drops our lock */
+    fur_blocks_close(o->blocks); /* waits for its thread */
     if (o->fd >= 0)
         close(o->fd);
     if (o->dirfd >= 0)

@@ -1,26 +1,28 @@
 /* fur_write.c — the .fur writer: streamed into an atomic output file (fur_outfile.c).
  *
- * Chunks go straight to the temporary file (no copy of the asset in memory);
- * the header and table are written last into room reserved at the start. The
- * file is renamed over the target only when whole (fur.h, "Output files").
+ * Chunks go to the temporary file as they come (no copy of the asset in memory:
+ * the output file stages them in blocks, see fur_outfile.c), checksummed on the
+ * way in slices; the header and table are written last into room reserved at the
+ * start. The file is renamed over the target only when whole (fur.h, "Output files").
  */
 #define _POSIX_C_SOURCE 200809L
 #include "fur/fur.h"
 #include "fur_internal.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* Room reserved for the table: a writer takes at most this many chunks. */
 #define FUR_WRITER_MAX_CHUNKS 64u
+/* fur_writer_append checksums and writes a chunk's bytes this many at a time. */
+#define FUR_WRITER_SLICE (256u * 1024)
 
 struct fur_writer {
     fur_outfile *file; /* the atomic output file (fur_outfile.c) */
     const char *path;
     uint64_t pos;      /* where the next byte goes */
+    uint64_t written;  /* the end of the bytes written so far */
     uint32_t count;
     fur_chunk_info chunks[FUR_WRITER_MAX_CHUNKS];
     int chunk_open;
@@ -29,6 +31,8 @@ struct fur_writer {
 
 static fur_result write_at(fur_writer *w, const void *data, uint64_t size, uint64_t at, fur_error *err)
 {
+    if (size && at + size > w->written)
+        w->written = at + size;
     return fur_outfile_pwrite(w->file, data, size, at, err);
 }
 
@@ -91,11 +95,18 @@ fur_result fur_writer_append(fur_writer *w, const void *data, uint64_t size, fur
     if (!w || !w->chunk_open || (!data && size))
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_writer_append: no chunk begun");
     fur_chunk_info *c = &w->chunks[w->count - 1];
-    fur_result r = write_at(w, data, size, c->offset + c->size, err);
-    if (r != FUR_OK)
-        return r;
-    fur_hasher_update(&w->hash, data, (size_t)size);
-    c->size += size;
+    /* in slices that stay in the cache from the checksum to the file's copy */
+    const uint8_t *p = data;
+    while (size) {
+        const uint64_t n = size < FUR_WRITER_SLICE ? size : FUR_WRITER_SLICE;
+        fur_hasher_update(&w->hash, p, (size_t)n);
+        fur_result r = write_at(w, p, n, c->offset + c->size, err);
+        if (r != FUR_OK)
+            return r;
+        c->size += n;
+        p += n;
+        size -= n;
+    }
     return FUR_OK;
 }
 
@@ -144,10 +155,15 @@ fur_result fur_writer_commit(fur_writer *w, fur_error *err)
     fur_wr64(header + 40, fur_checksum(table, table_size));
     fur_wr64(header + 56, fur_checksum(header, 56));
 
-    /* Padding and the reserved table room read as zeros: ftruncate fills them. */
+    /* The padding after the last chunk, zeros (between chunks and in the reserved table room
+     * the output file wrote zeros already: it fills what a write skips); then the table and
+     * the header, which land in the first block the output file holds until its commit. */
+    static const uint8_t zeros[64];
     fur_result r = FUR_OK;
-    if (ftruncate(fur_outfile_fd(w->file), (off_t)file_size) != 0)
-        r = fur_set_error(err, FUR_ERR_IO, "%s: cannot size the file: %s", w->path, strerror(errno));
+    while (r == FUR_OK && w->written < file_size) {
+        const uint64_t n = file_size - w->written < sizeof zeros ? file_size - w->written : sizeof zeros;
+        r = write_at(w, zeros, n, w->written, err);
+    }
     if (r == FUR_OK)
         r = write_at(w, table, table_size, FUR_HEADER_SIZE, err);
     if (r == FUR_OK)

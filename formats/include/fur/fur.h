@@ -307,6 +307,15 @@ void fur_writer_abort(fur_writer *w);
  * by the file, a FIFO or device is never opened. The new file's mode is 0666
  * less the umask.
  *
+ * Writing. Writes in order (each at or a little after the end so far; the gap reads
+ * as zeros) are gathered: the first 4 KiB stay in memory until commit (a header
+ * written last patches them there), the rest goes out in blocks of 4 MiB on a thread
+ * of the outfile's own, around the page cache (O_DIRECT) where the filesystem takes
+ * it, so a large file costs about what the disk takes and the first read after it
+ * reads the disk. Other writes (backwards past the first 4 KiB, far ahead) and
+ * fur_outfile_stream end the gathering: the rest is written as it comes. A failed
+ * write may show at a later call or at commit, never later than that.
+ *
  * Temporary files. Where the folder's filesystem has O_TMPFILE (ext4, xfs, btrfs,
  * tmpfs) the file has no name until commit: a process ended in any way, SIGKILL
  * included, leaves nothing. Commit names it ".NAME.tmp-XXXXXX" and renames it
@@ -326,7 +335,8 @@ fur_result fur_outfile_open(const char *path, fur_outfile **out, fur_error *err)
 fur_result fur_outfile_write(fur_outfile *f, const void *data, size_t size, fur_error *err);
 fur_result fur_outfile_pwrite(fur_outfile *f, const void *data, uint64_t size, uint64_t at,
                               fur_error *err);
-/* The descriptor (for ftruncate and the like), and the target's path as given. */
+/* The descriptor (for fstat, fchmod and the like: bytes written by the calls above may be
+ * in memory until commit), and the target's path as given. */
 int fur_outfile_fd(const fur_outfile *f);
 const char *fur_outfile_path(const fur_outfile *f);
 /* A stdio stream onto the file (fprintf); commit flushes it and checks it. Use it
