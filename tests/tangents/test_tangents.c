@@ -133,10 +133,8 @@ static void test_grid_without_normals(void **state)
 /* Two halves share the seam column; the left half's UVs mirror the right's.
  * Exactly the seam vertices split: the left side gets copies with w = -1 (carrying every
  * attribute, skinning joints and weights included). */
-static void test_mirror_seam_splits(void **state)
+static void check_mirror_seam(uint32_t n, uint32_t rows)
 {
-    (void)state;
-    const uint32_t n = 4, rows = 3;
     bake_mesh *m = make_grid(-(int)n, 2 * n, rows, UV_MIRROR_SEAM, 1, 2);
     const uint32_t nv = m->vertex_count;
     uint32_t *old_idx = malloc(3 * sizeof *old_idx * m->triangle_count);
@@ -154,8 +152,9 @@ static void test_mirror_seam_splits(void **state)
     bake_error err;
     assert_int_equal(bake_mesh_generate_tangents(m, 0, &err), BAKE_OK);
     assert_int_equal(m->vertex_count, nv + rows + 1);
-    uint32_t copy_of[8];
-    memset(copy_of, 0xff, sizeof copy_of);
+    uint32_t *copy_of = malloc((rows + 1) * sizeof *copy_of);
+    assert_non_null(copy_of);
+    memset(copy_of, 0xff, (rows + 1) * sizeof *copy_of);
     for (uint32_t t = 0; t < m->triangle_count; t++) {
         /* the triangle's side: its centroid's x */
         float cx = 0;
@@ -183,12 +182,36 @@ static void test_mirror_seam_splits(void **state)
     }
     for (uint32_t k = 0; k < rows + 1; k++) { /* every copy used, of distinct vertices */
         assert_true(copy_of[k] != UINT32_MAX);
-        for (uint32_t l = 0; l < k; l++)
+        for (uint32_t l = 0; l < k && rows < 64; l++)
             assert_true(copy_of[k] != copy_of[l]);
     }
+    if (rows >= 64) { /* distinct, without the square loop: seen once each */
+        uint8_t *seen = calloc(nv, 1);
+        assert_non_null(seen);
+        for (uint32_t k = 0; k < rows + 1; k++) {
+            assert_int_equal(seen[copy_of[k]], 0);
+            seen[copy_of[k]] = 1;
+        }
+        free(seen);
+    }
+    free(copy_of);
     free(old_idx);
     free(old_uv1);
     bake_mesh_free(m);
+}
+
+static void test_mirror_seam_splits(void **state)
+{
+    (void)state;
+    check_mirror_seam(4, 3);
+}
+
+/* The same at 66,560 triangles, past the size from which the groups are walked on two
+ * threads (each half of the vertices on its own): the same answers. */
+static void test_mirror_seam_splits_large(void **state)
+{
+    (void)state;
+    check_mirror_seam(128, 130);
 }
 
 /* A column of triangles with zero UV area (u does not change across it):
@@ -532,6 +555,7 @@ int main(void)
         cmocka_unit_test(test_grid_v_along_y),
         cmocka_unit_test(test_grid_without_normals),
         cmocka_unit_test(test_mirror_seam_splits),
+        cmocka_unit_test(test_mirror_seam_splits_large),
         cmocka_unit_test(test_zero_uv_area_groups_with_neighbours),
         cmocka_unit_test(test_degenerate_triangles),
         cmocka_unit_test(test_sphere),

@@ -38,13 +38,19 @@
  *     keep the reference's initial space: (1,0,0) with w = -1.
  *
  * Speed: each corner's share of its group's tangent (step 6: its angle times
- * the projected dP/du) depends on the corner alone, so it is computed in a
- * per-triangle pass after step 4 (into the memory step 4's edges used), and the
- * walk of step 5 only adds the shares up, in the walk's order: the same float
- * operations in the same order as evaluating each group afterwards. The weld,
- * steps 3 and 4 and the shares run on two threads for large meshes, each
- * thread on its own range of triangles, vertices or hash-table half, so the
- * result is the same as on one thread, bit for bit.
+ * the projected dP/du) depends on the corner alone, and a group holds the
+ * corners of one welded vertex only, so the walk of step 5 adds up the shares
+ * in the walk's order (the same float operations in the same order as
+ * evaluating each group afterwards) and the groups of different vertices do
+ * not touch. The weld, steps 3 and 4 run on two threads for large meshes, each
+ * on its own range of triangles, vertices or hash-table half; the walk runs
+ * on two threads over the two halves of the welded vertex ids, each corner's
+ * share computed as it joins its group. The one thing walks of different
+ * vertices share is a GROUP_WITH_ANY triangle, which takes the orientation of
+ * the first group to reach it: a mesh with such triangles is walked once, in
+ * corner order, over shares computed beforehand on two threads. Either way
+ * the frames are the same, bit for bit, as on one thread (their numbering
+ * differs, which nothing downstream reads).
  *
  * UVs: glTF's v runs down the image; the exporters (Blender) run MikkTSpace
  * on v-up coordinates, 1 - v. We negate the v differences instead, which is
@@ -166,11 +172,10 @@ typedef struct mikk_ctx {
     uint8_t *flags;
     float *tri_os;         /* 3 floats per triangle: tri_derivs' dP/du */
     size_t degenerate[2];  /* per part */
+    size_t with_any[2];    /* per part: good GROUP_WITH_ANY triangles */
     uint32_t *cnt[2];      /* step 4: per part, edges per bucket, then where the part's next goes */
-    /* One block, first step 4's edges, then (its bytes reused: fresh memory costs
-     * more than the work here) 3 floats per corner, its share of its group's tangent. */
-    edge_entry *edges;
-    float *share;
+    edge_entry *edges;     /* step 4 */
+    float *share;          /* the serial walk's: 3 floats per corner (share_part), or NULL */
 } mikk_ctx;
 
 /* Steps 2 and 3 for triangle t over welded ids tw: its flags, and in *os its
@@ -218,7 +223,7 @@ static inline uint8_t tri_derivs(const mikk_ctx *x, const uint32_t *tw, vec3 *os
 static void tri_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
-    size_t degenerate = 0;
+    size_t degenerate = 0, with_any = 0;
     for (size_t t = bake_part_begin(x->triangle_count, part),
                 te = bake_part_end(x->triangle_count, part);
          t < te; t++) {
@@ -231,15 +236,37 @@ static void tri_part(void *pc, uint32_t part)
         x->tri_os[3 * t + 1] = os.y;
         x->tri_os[3 * t + 2] = os.z;
         degenerate += x->flags[t] == TRI_DEGENERATE;
+        with_any += (x->flags[t] & TRI_GROUP_WITH_ANY) != 0; /* a degenerate one has no other flag */
     }
     x->degenerate[part] = degenerate;
+    x->with_any[part] = with_any;
 }
 
-/* Step 6 per corner of part's triangles (EvalTspace without the sum): dP/du
- * projected on the plane of the vertex normal, times the corner's angle between
- * its edges projected on that plane. The reference normalises both edges first,
- * we divide once (same value up to rounding; a zero edge gives cos 0 in both).
- * Degenerate and GROUP_WITH_ANY triangles add nothing to a group: left unset. */
+/* Step 6 for corner i of triangle t (EvalTspace without the sum): dP/du projected on
+ * the plane of the vertex normal, times the corner's angle between its edges projected
+ * on that plane. The reference normalises both edges first, we divide once (same value
+ * up to rounding; a zero edge gives cos 0 in both). */
+static inline vec3 corner_share(const mikk_ctx *x, size_t t, int i)
+{
+    const uint32_t *tw = &x->w[3 * t];
+    const vec3 os = load3(&x->tri_os[3 * t]);
+    const vec3 p = load3(&x->positions[3 * (size_t)tw[i]]);
+    const vec3 pa = load3(&x->positions[3 * (size_t)tw[(i + 2) % 3]]);
+    const vec3 pb = load3(&x->positions[3 * (size_t)tw[(i + 1) % 3]]);
+    const vec3 n = load3(&x->normals[3 * (size_t)tw[i]]);
+    const vec3 pos = project_normalize(n, os);
+    const vec3 e1 = sub3(pa, p), e2 = sub3(pb, p);
+    const vec3 a1 = sub3(e1, scale3(dot3(n, e1), n));
+    const vec3 a2 = sub3(e2, scale3(dot3(n, e2), n));
+    const float den = sqrtf(dot3(a1, a1)) * sqrtf(dot3(a2, a2));
+    float cosa = den > 0 ? dot3(a1, a2) / den : 0.0f;
+    cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
+    const float angle = acosf(cosa);
+    return scale3(angle, pos);
+}
+
+/* Step 6 per corner of part's triangles into x->share (the walk's order-dependent path,
+ * below). Degenerate and GROUP_WITH_ANY triangles add nothing to a group: left unset. */
 static void share_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
@@ -248,24 +275,12 @@ static void share_part(void *pc, uint32_t part)
          t < te; t++) {
         if (x->flags[t] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
             continue;
-        const uint32_t *tw = &x->w[3 * t];
-        const vec3 os = load3(&x->tri_os[3 * t]);
-        const vec3 p[3] = {load3(&x->positions[3 * (size_t)tw[0]]), load3(&x->positions[3 * (size_t)tw[1]]),
-                           load3(&x->positions[3 * (size_t)tw[2]])};
         float *sh = &x->share[9 * t];
         for (int i = 0; i < 3; i++) {
-            const vec3 n = load3(&x->normals[3 * (size_t)tw[i]]);
-            const vec3 pos = project_normalize(n, os);
-            const vec3 e1 = sub3(p[(i + 2) % 3], p[i]), e2 = sub3(p[(i + 1) % 3], p[i]);
-            const vec3 a1 = sub3(e1, scale3(dot3(n, e1), n));
-            const vec3 a2 = sub3(e2, scale3(dot3(n, e2), n));
-            const float den = sqrtf(dot3(a1, a1)) * sqrtf(dot3(a2, a2));
-            float cosa = den > 0 ? dot3(a1, a2) / den : 0.0f;
-            cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
-            const float angle = acosf(cosa);
-            sh[3 * i + 0] = angle * pos.x;
-            sh[3 * i + 1] = angle * pos.y;
-            sh[3 * i + 2] = angle * pos.z;
+            const vec3 v = corner_share(x, t, i);
+            sh[3 * i + 0] = v.x;
+            sh[3 * i + 1] = v.y;
+            sh[3 * i + 2] = v.z;
         }
     }
 }
@@ -378,6 +393,113 @@ static bake_result build_neighbors(mikk_ctx *x, int threads)
     return r;
 }
 
+/* The groups one walk makes (below): their frames, 4 floats each, numbered from 1. */
+typedef struct group_list {
+    float *frames;
+    size_t n, cap;
+    u32vec stack;
+    int failed; /* out of memory */
+} group_list;
+
+/* Steps 5 and 6 for the corners at welded vertices [vlo, vhi): from each good corner
+ * not yet in a group, in corner order, a group is walked and evaluated as soon as it is
+ * complete: its members' shares added in the order the walk reaches them (GROUP_WITH_ANY
+ * triangles' corners add none), then normalised. Group g is grp[c] = g (1-based in out).
+ * A group holds corners of one welded vertex only, so walks over disjoint vertex ranges
+ * touch disjoint corners; they do touch the same triangles' flags where a GROUP_WITH_ANY
+ * triangle takes the orientation of the first group that reaches it, so a mesh with such
+ * triangles is walked once, over all vertices. share: the shares precomputed (share_part),
+ * or NULL: each computed when its corner joins a group (each corner joins one at most). */
+static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32_t vlo, uint32_t vhi,
+                        group_list *out)
+{
+    const uint32_t *w = x->w, *nb = x->nb;
+    const float *share = x->share;
+    u32vec *stack = &out->stack;
+    for (uint32_t f = 0; f < x->triangle_count; f++) {
+        if (flags[f] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
+            continue;
+        for (uint32_t i = 0; i < 3; i++) {
+            const uint32_t c0 = 3 * f + i;
+            const uint32_t vrep = w[c0];
+            if (vrep < vlo || vrep >= vhi || grp[c0] != NONE)
+                continue;
+            if (out->n >= (size_t)UINT32_MAX - 2) /* an id never NONE */
+                goto fail;
+            const uint32_t g = (uint32_t)out->n + 1;
+            const uint8_t orient = flags[f] & TRI_ORIENT;
+            stack->n = 0;
+            grp[c0] = g;
+            vec3 sum = {0, 0, 0}, s0 = share ? load3(&share[3 * (size_t)c0]) : corner_share(x, f, (int)i);
+            sum.x += s0.x;
+            sum.y += s0.y;
+            sum.z += s0.z;
+            /* AssignRecur as an explicit stack: R pushed first, so L is walked first. */
+            if (nb[prev3(c0)] != NONE && !u32vec_push(stack, nb[prev3(c0)]))
+                goto fail;
+            if (nb[c0] != NONE && !u32vec_push(stack, nb[c0]))
+                goto fail;
+            while (stack->n > 0) {
+                const uint32_t t = stack->v[--stack->n];
+                const uint32_t *tw = &w[3 * (size_t)t];
+                const uint32_t k = tw[0] == vrep ? 0 : (tw[1] == vrep ? 1 : 2);
+                const uint32_t c = 3 * t + k;
+                if (grp[c] != NONE)
+                    continue; /* ours already, or another group's */
+                if ((flags[t] & TRI_GROUP_WITH_ANY) && grp[3 * t] == NONE &&
+                    grp[3 * t + 1] == NONE && grp[3 * t + 2] == NONE)
+                    flags[t] = (uint8_t)((flags[t] & ~TRI_ORIENT) | orient);
+                if ((flags[t] & TRI_ORIENT) != orient)
+                    continue;
+                grp[c] = g;
+                if (!(flags[t] & TRI_GROUP_WITH_ANY)) {
+                    const vec3 sc = share ? load3(&share[3 * (size_t)c]) : corner_share(x, t, (int)k);
+                    sum.x += sc.x;
+                    sum.y += sc.y;
+                    sum.z += sc.z;
+                }
+                if (nb[prev3(c)] != NONE && !u32vec_push(stack, nb[prev3(c)]))
+                    goto fail;
+                if (nb[c] != NONE && !u32vec_push(stack, nb[c]))
+                    goto fail;
+            }
+            if (out->n == out->cap) {
+                size_t cap = out->cap ? 2 * out->cap : (size_t)(vhi - vlo) + 1; /* about one group per vertex */
+                float *p = bake_realloc(out->frames, bake_mul_size(cap, 4 * sizeof *p));
+                if (!p)
+                    goto fail;
+                out->frames = p;
+                out->cap = cap;
+            }
+            float *o = &out->frames[4 * out->n++];
+            sum = normalize_safe(sum);
+            o[0] = sum.x;
+            o[1] = sum.y;
+            o[2] = sum.z;
+            o[3] = orient ? 1.0f : -1.0f;
+        }
+    }
+    return;
+fail:
+    out->failed = 1;
+}
+
+/* The parallel walk's parts: the lower and the upper half of the welded vertex ids. */
+typedef struct walk_ctx {
+    const mikk_ctx *x;
+    uint32_t *grp;
+    uint8_t *flags;
+    group_list part[2];
+} walk_ctx;
+
+static void walk_part(void *pc, uint32_t part)
+{
+    walk_ctx *k = pc;
+    const uint32_t V = k->x->vertex_count;
+    walk_groups(k->x, k->grp, k->flags, (uint32_t)bake_part_begin(V, part), (uint32_t)bake_part_end(V, part),
+                &k->part[part]);
+}
+
 bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *positions,
                                     const float *normals, const float *uv,
                                     uint32_t triangle_count, const uint32_t *indices,
@@ -395,15 +517,14 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     uint32_t *nb = bake_alloc_large(corners, sizeof *nb);
     uint8_t *flags = bake_alloc_large(triangle_count, 1);
     float *tri_os = bake_alloc_large(triangle_count, 3 * sizeof *tri_os);
-    /* step 4's edges, then the corners' shares (mikk_ctx) */
-    void *scratch = bake_alloc_large(corners, 3 * sizeof(float) > sizeof(edge_entry) ? 3 * sizeof(float)
-                                                                                     : sizeof(edge_entry));
+    edge_entry *edges = bake_alloc_large(corners, sizeof *edges);
+    float *share = NULL;
     uint32_t *first_good = NULL;
-    u32vec stack = {0};
+    walk_ctx wk = {0};
     float *frames = NULL;
-    size_t frame_n = 0, frame_cap = 0;
+    size_t frame_n = 0;
     uint32_t *grp = corner_frame; /* NONE: not (yet) in a group */
-    if (!rep || !w || !nb || !flags || !tri_os || !scratch)
+    if (!rep || !w || !nb || !flags || !tri_os || !edges)
         goto done;
 
     /* 1. Weld. */
@@ -419,93 +540,56 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
      * group-with-any. */
     mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
                   .positions = positions, .normals = normals, .uv = uv, .indices = indices,
-                  .rep = rep, .w = w, .nb = nb, .flags = flags, .tri_os = tri_os, .edges = scratch, .share = scratch};
+                  .rep = rep, .w = w, .nb = nb, .flags = flags, .tri_os = tri_os, .edges = edges};
     bake_run2(tri_part, &x, threads);
     const size_t degenerate = x.degenerate[0] + x.degenerate[1];
+    const size_t with_any = x.with_any[0] + x.with_any[1];
 
     /* 4. Neighbours across shared edges. */
     r = build_neighbors(&x, threads);
     if (r != BAKE_OK)
         goto done;
     r = BAKE_ERR_NOMEM;
+    bake_free(edges);
+    edges = x.edges = NULL;
 
-    /* 6., each corner's share, over the edges (no longer needed). */
-    bake_run2(share_part, &x, threads);
-    const float *share = x.share;
-
-    /* 5. + 6. Groups, each evaluated as soon as it is complete: its members'
-     * shares added in the order the walk reaches them (GROUP_WITH_ANY
-     * triangles' corners add none), then normalised. */
+    /* 5. + 6. Groups (walk_groups). Without GROUP_WITH_ANY triangles the two halves of
+     * the welded vertices are walked on two threads, each corner's share computed as it
+     * joins; with them, all at once in corner order over shares computed beforehand. */
     for (size_t c = 0; c < corners; c++)
         grp[c] = NONE;
-    frame_cap = (size_t)vertex_count + 1; /* about one group per vertex */
-    frames = bake_alloc_large(frame_cap, 4 * sizeof *frames);
+    wk.x = &x;
+    wk.grp = grp;
+    wk.flags = flags;
+    if (with_any == 0 && threads > 1) {
+        bake_run2(walk_part, &wk, threads);
+    } else {
+        share = bake_alloc_large(corners, 3 * sizeof *share);
+        if (!share)
+            goto done;
+        x.share = share;
+        bake_run2(share_part, &x, threads);
+        walk_groups(&x, grp, flags, 0, vertex_count, &wk.part[0]);
+    }
+    if (wk.part[0].failed || wk.part[1].failed)
+        goto done;
+    /* the frames: the reference's initial space, the lower half's groups, the upper half's
+     * (its ids move up past the lower half's) */
+    frame_n = 1 + wk.part[0].n + wk.part[1].n;
+    if (frame_n > UINT32_MAX - 1)
+        goto done;
+    frames = bake_alloc_large(frame_n, 4 * sizeof *frames);
     if (!frames)
         goto done;
-    frames[0] = 1, frames[1] = 0, frames[2] = 0, frames[3] = -1; /* the reference's initial space */
-    frame_n = 1;
-    for (uint32_t f = 0; f < triangle_count; f++) {
-        if (flags[f] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
-            continue;
-        for (uint32_t i = 0; i < 3; i++) {
-            const uint32_t c0 = 3 * f + i;
-            if (grp[c0] != NONE)
-                continue;
-            if (frame_n > UINT32_MAX - 1)
-                goto done;
-            const uint32_t g = (uint32_t)frame_n;
-            const uint32_t vrep = w[c0];
-            const uint8_t orient = flags[f] & TRI_ORIENT;
-            stack.n = 0;
-            grp[c0] = g;
-            vec3 sum = {0, 0, 0};
-            sum.x += share[3 * (size_t)c0];
-            sum.y += share[3 * (size_t)c0 + 1];
-            sum.z += share[3 * (size_t)c0 + 2];
-            /* AssignRecur as an explicit stack: R pushed first, so L is walked first. */
-            if (nb[prev3(c0)] != NONE && !u32vec_push(&stack, nb[prev3(c0)]))
-                goto done;
-            if (nb[c0] != NONE && !u32vec_push(&stack, nb[c0]))
-                goto done;
-            while (stack.n > 0) {
-                const uint32_t t = stack.v[--stack.n];
-                const uint32_t *tw = &w[3 * (size_t)t];
-                const uint32_t k = tw[0] == vrep ? 0 : (tw[1] == vrep ? 1 : 2);
-                const uint32_t c = 3 * t + k;
-                if (grp[c] != NONE)
-                    continue; /* ours already, or another group's */
-                if ((flags[t] & TRI_GROUP_WITH_ANY) && grp[3 * t] == NONE &&
-                    grp[3 * t + 1] == NONE && grp[3 * t + 2] == NONE)
-                    flags[t] = (uint8_t)((flags[t] & ~TRI_ORIENT) | orient);
-                if ((flags[t] & TRI_ORIENT) != orient)
-                    continue;
-                grp[c] = g;
-                if (!(flags[t] & TRI_GROUP_WITH_ANY)) {
-                    const float *s = &share[3 * (size_t)c];
-                    sum.x += s[0];
-                    sum.y += s[1];
-                    sum.z += s[2];
-                }
-                if (nb[prev3(c)] != NONE && !u32vec_push(&stack, nb[prev3(c)]))
-                    goto done;
-                if (nb[c] != NONE && !u32vec_push(&stack, nb[c]))
-                    goto done;
-            }
-            if (frame_n == frame_cap) {
-                size_t cap = 2 * frame_cap;
-                float *p = bake_realloc(frames, bake_mul_size(cap, 4 * sizeof *p));
-                if (!p)
-                    goto done;
-                frames = p;
-                frame_cap = cap;
-            }
-            float *out = &frames[4 * frame_n++];
-            sum = normalize_safe(sum);
-            out[0] = sum.x;
-            out[1] = sum.y;
-            out[2] = sum.z;
-            out[3] = orient ? 1.0f : -1.0f;
-        }
+    frames[0] = 1, frames[1] = 0, frames[2] = 0, frames[3] = -1;
+    if (wk.part[0].n)
+        memcpy(frames + 4, wk.part[0].frames, wk.part[0].n * 4 * sizeof *frames);
+    if (wk.part[1].n) {
+        memcpy(frames + 4 * (1 + wk.part[0].n), wk.part[1].frames, wk.part[1].n * 4 * sizeof *frames);
+        const uint32_t upper = (uint32_t)bake_part_begin(vertex_count, 1), shift = (uint32_t)wk.part[0].n;
+        for (size_t c = 0; c < corners; c++)
+            if (grp[c] != NONE && w[c] >= upper)
+                grp[c] += shift;
     }
 
     /* 7. Degenerate corners copy the first good corner at their welded index. */
@@ -537,9 +621,13 @@ done:
     bake_free(nb);
     bake_free(flags);
     bake_free(tri_os);
-    bake_free(scratch);
+    bake_free(edges);
+    bake_free(share);
     bake_free(first_good);
-    bake_free(stack.v);
+    for (int p = 0; p < 2; p++) {
+        bake_free(wk.part[p].frames);
+        bake_free(wk.part[p].stack.v);
+    }
     bake_free(frames);
     return r;
 }
