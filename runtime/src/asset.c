@@ -90,6 +90,7 @@ static void asset_free_cpu(furrt *rt, furrt_asset *a)
     furrt__free(&rt->allocator, a->clusters);
     furrt__free(&rt->allocator, a->run_first);
     furrt__free(&rt->allocator, a->run_count);
+    furrt__free(&rt->allocator, a->skeleton_block);
     furrt__free(&rt->allocator, a);
 }
 
@@ -265,6 +266,8 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     }
     if (cr == FURRT_OK)
         cr = furrt__build_strands(rt, a, v);
+    if (cr == FURRT_OK)
+        cr = furrt__keep_skeleton(rt, a, v); /* for the clip sampler: the file is not kept */
     GLenum e = furrt__gl_error();
     fur_close(fa); /* everything lives in GL now */
 

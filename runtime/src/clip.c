@@ -34,8 +34,9 @@ static void quat_normalize(float *q)
 {
     const double l = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
     if (l > 1e-12) {
+        const double inv = 1.0 / l; /* in double: the same floats as dividing, but one division */
         for (int k = 0; k < 4; k++)
-            q[k] = (float)(q[k] / l);
+            q[k] = (float)(q[k] * inv);
     } else {
         q[0] = q[1] = q[2] = 0.0f;
         q[3] = 1.0f;
@@ -67,8 +68,10 @@ static void slerp(const float *a, const float *b0, float u, float *out)
     quat_normalize(out);
 }
 
-/* One channel at time t into out (3 or 4 floats). */
-static void sample_channel(const fur_channel *ch, float t, float *out)
+/* One channel at time t into out (3 or 4 floats). *hint: the key the previous channel
+ * found (the channels of a clip mostly share their key times), taken where it brackets t,
+ * and set to the key found. */
+static void sample_channel(const fur_channel *ch, float t, float *out, uint32_t *hint)
 {
     const uint32_t C = ch->path == FUR_ANIM_ROTATION ? 4 : 3;
     const int cubic = ch->interpolation == FUR_INTERP_CUBICSPLINE;
@@ -83,14 +86,19 @@ static void sample_channel(const fur_channel *ch, float t, float *out)
         memcpy(out, val + (size_t)(n - 1) * stride + first, C * sizeof *out);
         return;
     }
-    /* the key k with times[k] <= t < times[k + 1] */
-    uint32_t lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        const uint32_t mid = lo + (hi - lo) / 2;
-        if (ch->times[mid] <= t)
-            lo = mid;
-        else
-            hi = mid;
+    /* the key k with times[k] <= t < times[k + 1] (one: the times increase strictly) */
+    uint32_t lo = *hint;
+    if (!(lo + 1 < n && ch->times[lo] <= t && t < ch->times[lo + 1])) {
+        uint32_t hi = n - 1;
+        lo = 0;
+        while (hi - lo > 1) {
+            const uint32_t mid = lo + (hi - lo) / 2;
+            if (ch->times[mid] <= t)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        *hint = lo;
     }
     const float t0 = ch->times[lo], t1 = ch->times[lo + 1];
     const float dt = t1 - t0, u = (t - t0) / dt;
@@ -131,24 +139,31 @@ int furrt_clip_sample_local(const fur_view *v, int clip, float time, furrt_clip_
         return FURRT_CLIP_OK;
     const fur_clip *c = &v->clips[clip];
     const float t = furrt_clip_time(v, (uint32_t)clip, time, wrap);
+    uint32_t hint = 0;
     for (uint32_t k = 0; k < c->channel_count; k++) {
         const fur_channel *ch = &c->channels[k];
         furrt_trs *o = &local[ch->joint];
-        sample_channel(ch, t, ch->path == FUR_ANIM_TRANSLATION ? o->t : ch->path == FUR_ANIM_ROTATION ? o->r : o->s);
+        sample_channel(ch, t, ch->path == FUR_ANIM_TRANSLATION ? o->t : ch->path == FUR_ANIM_ROTATION ? o->r : o->s,
+                       &hint);
     }
     return FURRT_CLIP_OK;
 }
 
-/* out = a * b, column-major 4x4 (out may not alias). */
-static void mat_mul(const float *a, const float *b, float *out)
+/* out = a * b, column-major 4x4 (out may not alias): each column of out is a's columns
+ * weighted by b's column, summed k = 0..3 (whole columns at a time, which the compiler
+ * turns into vector operations). */
+static void mat_mul(const float *restrict a, const float *restrict b, float *restrict out)
 {
-    for (int col = 0; col < 4; col++)
-        for (int row = 0; row < 4; row++) {
-            float s = 0.0f;
-            for (int k = 0; k < 4; k++)
-                s += a[k * 4 + row] * b[col * 4 + k];
-            out[col * 4 + row] = s;
-        }
+    for (int col = 0; col < 4; col++) {
+        const float *bc = b + col * 4;
+        float c[4];
+        for (int row = 0; row < 4; row++)
+            c[row] = a[row] * bc[0];
+        for (int k = 1; k < 4; k++)
+            for (int row = 0; row < 4; row++)
+                c[row] += a[k * 4 + row] * bc[k];
+        memcpy(out + col * 4, c, sizeof c);
+    }
 }
 
 static void trs_matrix(const furrt_trs *p, float *m)

@@ -109,7 +109,12 @@ struct furrt_asset {
     GLuint strand_buf, strand_vao; /* the roots (strands.c), one instance each */
     uint32_t strand_count;
     GLsizei *run_count;
+    fur_view skeleton;    /* its skin and clips for the clip sampler (skeleton.c), or all zero */
+    void *skeleton_block; /* what skeleton's arrays live in, or NULL */
 };
+
+/* skeleton.c: keeps a copy of v's skin and clips in a->skeleton (none: all zero). */
+furrt_result furrt__keep_skeleton(furrt *rt, furrt_asset *a, const fur_view *v);
 
 /* vertices.c: a drawn instance's own vertex positions, normals and (skins) tangents, in a
  * vertex array with the asset's other streams (UVs, triangles), and buffer textures over

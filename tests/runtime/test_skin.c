@@ -9,6 +9,9 @@
  *     drawn unskinned under the same rigid model matrix (so every draw reads the skin);
  *   - hair reacts to the clip: mean displacement during Run well above Survey's, settling
  *     once the clip is paused;
+ *   - the skin and clips a loaded asset keeps (furrt_asset_skeleton): the same skinning
+ *     matrices, bit for bit, as the formats reader's view of the file at every clip's times,
+ *     also once the bytes it was loaded from are overwritten; none for an unskinned asset;
  *   - arguments: unskinned assets, joint counts, non-finite matrices, foreign skins.
  * Skips (77) when ../shared/data is missing. */
 #define _POSIX_C_SOURCE 200809L
@@ -414,6 +417,65 @@ static void test_run_moves_hair_more_than_survey(void **state)
     assert_true(survey_held < bound);
 }
 
+/* Every clip (and the rest pose) sampled at n times from view into out: 16 * joints floats
+ * per sample. */
+static void sample_all(const fur_view *view, float *out, int n)
+{
+    uint32_t nj = view->joint_count;
+    furrt_trs *local = malloc(sizeof *local * nj);
+    float *world = malloc(sizeof(float) * 16 * nj);
+    assert_non_null(local);
+    assert_non_null(world);
+    for (int c = -1; c < (int)view->clip_count; c++)
+        for (int i = 0; i < n; i++, out += 16 * nj)
+            assert_int_equal(furrt_clip_skinning(view, c, 0.173f * (float)i, FURRT_CLIP_LOOP, local, world, out),
+                             FURRT_CLIP_OK);
+    free(local);
+    free(world);
+}
+
+static void test_skeleton_kept_by_the_asset(void **state)
+{
+    (void)state;
+    const int n = 23;
+    const size_t floats = (size_t)16 * fv->joint_count * n * (fv->clip_count + 1);
+    float *want = malloc(floats * sizeof *want), *got = malloc(floats * sizeof *got);
+    assert_non_null(want);
+    assert_non_null(got);
+    sample_all(fv, want, n);
+    const fur_view *sk = furrt_asset_skeleton(fox);
+    assert_non_null(sk);
+    assert_int_equal(sk->joint_count, fv->joint_count);
+    assert_int_equal(sk->clip_count, fv->clip_count);
+    for (uint32_t c = 0; c < fv->clip_count; c++) {
+        assert_int_equal(sk->clips[c].name_size, fv->clips[c].name_size);
+        assert_memory_equal(sk->clips[c].name, fv->clips[c].name, fv->clips[c].name_size);
+    }
+    assert_int_equal(furrt_clip_find(sk, "Run"), furrt_clip_find(fv, "Run"));
+    sample_all(sk, got, n);
+    assert_memory_equal(got, want, floats * sizeof *got);
+    /* loaded from memory that is then overwritten: the asset's copy is its own */
+    uint64_t size = 0;
+    const uint8_t *bytes = fur_asset_bytes(fox_file, &size);
+    uint8_t *copy = malloc((size_t)size);
+    assert_non_null(copy);
+    memcpy(copy, bytes, (size_t)size);
+    furrt_asset *again = NULL;
+    furrt_error err;
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.data = copy, .size = (size_t)size}, &again, &err),
+                     FURRT_OK);
+    memset(copy, 0x55, (size_t)size);
+    free(copy);
+    memset(got, 0, floats * sizeof *got);
+    sample_all(furrt_asset_skeleton(again), got, n);
+    assert_memory_equal(got, want, floats * sizeof *got);
+    furrt_asset_destroy(rt, again);
+    assert_null(furrt_asset_skeleton(sphere));
+    assert_null(furrt_asset_skeleton(NULL));
+    free(want);
+    free(got);
+}
+
 static void test_arguments(void **state)
 {
     (void)state;
@@ -517,6 +579,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_position_pass_skinned),
         cmocka_unit_test(test_rigid_skin_equals_model),
         cmocka_unit_test(test_run_moves_hair_more_than_survey),
+        cmocka_unit_test(test_skeleton_kept_by_the_asset),
         cmocka_unit_test(test_arguments),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

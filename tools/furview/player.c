@@ -1,7 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
-/* player.c — furview's asset loading and clip playback: the formats reader opens the file
- * once; the GL upload and, for a skinned asset, the clip sampler (furrt/clip.h) read the
- * same bytes.
+/* player.c — furview's asset loading and clip playback: the runtime reads and checks the
+ * file once (furrt_asset_load) and keeps a skinned asset's skin and clips, which the clip
+ * sampler (furrt/clip.h) reads from the loaded asset (furrt_asset_skeleton).
  * Per frame, view_player_pose() samples the chosen clip at the player's time (looping)
  * into the skin (furrt_skin_update), which the motion step and the draw then read. */
 #include "view.h"
@@ -16,35 +16,26 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
     p->clip = -1;
     p->rt = rt;
     memset(err, 0, sizeof *err);
-    /* The formats reader opens it (a regular file, read once, checked); the upload reads
-     * those bytes in place. */
-    fur_error fe;
-    memset(&fe, 0, sizeof fe);
-    if (fur_open_file(opt->asset, &p->file, &fe) != FUR_OK) {
-        view_log(NULL, FURRT_LOG_ERROR, FURRT_LOGID_ASSET_OPEN, fe.message);
-        err->code = FURRT_ERR_ASSET;
-        return -1;
-    }
-    uint64_t size = 0;
-    const uint8_t *bytes = fur_asset_bytes(p->file, &size);
-    if (furrt_asset_load(rt, &(furrt_asset_desc){.data = bytes, .size = (size_t)size, .name = opt->asset},
-                         asset, err))
+    /* a regular file, read once and checked by the runtime (its errors go to the log) */
+    if (furrt_asset_load(rt, &(furrt_asset_desc){.path = opt->asset}, asset, err))
         return -1;
     furrt_asset_info info;
     furrt_asset_get_info(*asset, &info);
     if (view_scale_check(opt, &info))
         return -2;
     if (info.joint_count == 0) {
-        fur_close(p->file); /* everything lives in GL now */
-        p->file = NULL;
         if (opt->clip) {
             fprintf(stderr, "furview: --clip: %s has no skin and no clips\n", opt->asset);
             return -2;
         }
         return 0;
     }
-    /* A skinned asset's reader stays open for the clips. */
-    p->view = fur_asset_view(p->file);
+    /* the skin and clips the asset kept */
+    p->view = furrt_asset_skeleton(*asset);
+    if (!p->view) {
+        fprintf(stderr, "furview: %s: the skin is missing\n", opt->asset);
+        return -1;
+    }
     uint32_t nj = p->view->joint_count;
     p->local = malloc(sizeof *p->local * nj);
     p->world = malloc(sizeof(float) * 16 * nj);
@@ -128,7 +119,6 @@ int view_player_pose(view_player *p, double dt)
 void view_player_close(view_player *p)
 {
     furrt_skin_destroy(p->rt, p->skin);
-    fur_close(p->file);
     free(p->local);
     free(p->world);
     free(p->matrices);

@@ -84,9 +84,7 @@ typedef struct view_options {
 /* The loaded asset and, when it is skinned, its clip playback (player.c). */
 typedef struct view_player {
     furrt *rt;
-    fur_asset *file;     /* the file as the formats reader holds it (kept for a skinned
-                            asset's clips) */
-    const fur_view *view;
+    const fur_view *view; /* a skinned asset's skin and clips (furrt_asset_skeleton) */
     furrt_skin *skin;    /* NULL: not skinned */
     int clip;            /* -1: none (the rest pose) */
     int paused;
@@ -95,7 +93,7 @@ typedef struct view_player {
     float *world, *matrices;
 } view_player;
 
-/* Opens opt->asset (read once), uploads it (*asset) and, for a skinned asset, makes the skin and
+/* Loads opt->asset (read and checked once, by the runtime), uploads it (*asset) and, for a skinned asset, makes the skin and
  * picks opt->clip. Returns 0, -1 (err says why when err->code is set), or -2 for a --clip the
  * asset cannot play (message printed). */
 int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,

@@ -16,6 +16,9 @@
  *     3. furrt_skin_matrices(): skinning matrices world[j] * inverse_bind[j], what a
  *        vertex shader blends with the asset's VJNT/VWGT.
  *   furrt_clip_skinning() does all three. Matrices are column-major float[16] per joint.
+ *   They read the skin and clips of a fur_view: the one furrt_asset_skeleton() gives for an
+ *   asset the runtime loaded (the file read and checked once, by furrt_asset_load), or a
+ *   formats reader's own (fur_asset_view).
  *
  * SAFETY
  *   The reader (fur_open_*) has already refused every hostile skin or clip (indices,
@@ -44,6 +47,14 @@ enum { FURRT_CLIP_OK = 0, FURRT_CLIP_ERR_ARGUMENT = -1 };
 typedef struct furrt_trs {
     float t[3], r[4], s[3];
 } furrt_trs;
+
+typedef struct furrt_asset furrt_asset; /* furrt/furrt.h */
+
+/* A loaded asset's skin and clips, as the functions here read them: a fur_view holding
+ * joint_count, joints, clip_count and clips (everything else zero), copied at load, owned
+ * by the asset and valid while it lives (no GL context needed to read it). NULL for an
+ * asset without a skin, or NULL. */
+const fur_view *furrt_asset_skeleton(const furrt_asset *asset);
 
 /* The index of the clip named name (exact bytes), or -1. */
 int furrt_clip_find(const fur_view *v, const char *name);
