@@ -33,5 +33,6 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE bake_objects m)
 endforeach()
 target_link_libraries(bench_bake PRIVATE furbake::openmesh_baseline meshoptimizer::meshoptimizer)
+target_link_libraries(bench_tangents PRIVATE meshoptimizer::meshoptimizer)
 # The clip sampler is the runtime's (furrt/clip.h: no GL).
 target_link_libraries(bench_clip PRIVATE furbake::runtime)

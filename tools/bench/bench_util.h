@@ -12,8 +12,9 @@
  * for a figure without one, and "unresolved" for a difference of timings whose spread
  * reaches zero (bench_row_diff: noise larger than the figure, judged neither way).
  *
- * machine says whether the row counts. A row is "noisy" when, while it was measured, the
- * machine was busy with other work or its samples scattered:
+ * machine says whether a timing (a figure in s, ms or us) counts; a size or a count shows
+ * "-" and always counts. A timing is "noisy" when, while it was measured, the machine was
+ * busy with other work or its samples scattered:
  *   - others' CPU: the share of all the machine's CPU time (/proc/stat: user, nice, system,
  *     irq, softirq and steal, on every CPU) that was not this benchmark's own or its waited-for
  *     children's (/proc/self/stat), over the row's measurement, above BENCH_NOISY_OTHERS (10%);
@@ -230,11 +231,19 @@ static inline void bench_machine(char *buf, size_t size, double spread)
         snprintf(buf, size, "quiet: %s", o);
 }
 
-static inline void bench_emit(const char *figure, const char *v, const char *spread, const char *b, const char *r,
-                              const char *t, const char *verdict, double rel_spread)
+/* A figure in s, ms or us is a timing, which the machine's load can disturb; a size or a
+ * count is not (its machine column is "-", and it always counts). */
+static inline int bench_is_timing(const char *unit)
 {
-    char m[64];
-    bench_machine(m, sizeof m, rel_spread);
+    return !strcmp(unit, "s") || !strcmp(unit, "ms") || !strcmp(unit, "us");
+}
+
+static inline void bench_emit(const char *figure, const char *v, const char *spread, const char *b, const char *r,
+                              const char *t, const char *verdict, double rel_spread, const char *unit)
+{
+    char m[64] = "-";
+    if (bench_is_timing(unit))
+        bench_machine(m, sizeof m, rel_spread);
     printf("@row\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", figure, v, spread, b, r, t, verdict, m);
     fflush(stdout);
 }
@@ -295,7 +304,7 @@ static inline void bench_row_stat(const char *figure, bench_stat value, const ch
     const double ratio = has_base ? value.med / base.med : NAN;
     bench_format_ratio(r, sizeof r, ratio);
     const char *verdict = bench_judge(value.med, ratio, unit, kind, target, t, sizeof t);
-    bench_emit(figure, v, sp, b, r, t, verdict, fmax(bench_spread(value), has_base ? bench_spread(base) : 0));
+    bench_emit(figure, v, sp, b, r, t, verdict, fmax(bench_spread(value), has_base ? bench_spread(base) : 0), unit);
 }
 
 /* One row of one number each (a size, a count): bench_row_stat without a spread. */
@@ -337,10 +346,10 @@ static inline void bench_row_diff(const char *figure, double *d, int n, const ch
         const double ratio = base_name && base > 0 ? s.med / base : NAN;
         bench_format_ratio(r, sizeof r, ratio);
         const char *verdict = bench_judge(s.med, ratio, unit, kind, target, t, sizeof t);
-        bench_emit(fig, v, sp, b, r, t, verdict, 0);
+        bench_emit(fig, v, sp, b, r, t, verdict, 0, unit);
         return;
     }
-    bench_emit(fig, v, sp, b, "-", kind == BENCH_INFO ? "-" : "judged when resolved", "unresolved", 0);
+    bench_emit(fig, v, sp, b, "-", kind == BENCH_INFO ? "-" : "judged when resolved", "unresolved", 0, unit);
 }
 
 #endif
