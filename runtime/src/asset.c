@@ -100,6 +100,7 @@ static void asset_free_cpu(furrt *rt, furrt_asset *a)
     furrt__free(&rt->allocator, a->clusters);
     furrt__free(&rt->allocator, a->run_first);
     furrt__free(&rt->allocator, a->run_count);
+    furrt__free(&rt->allocator, a->skeleton_block);
     furrt__free(&rt->allocator, a);
 }
 
@@ -186,25 +187,34 @@ static void upload(const furrt *rt, furrt_asset *a, const fur_view *v, uint8_t *
     unpack_restore(&us);
 }
 
+/* Closes the reader's asset the load opened (not one the caller handed in). */
+static void fur_done(const furrt_asset_desc *desc, fur_asset *fa)
+{
+    if (!desc->asset)
+        fur_close(fa);
+}
+
 furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_asset **out,
                               furrt_error *err)
 {
     if (err)
         memset(err, 0, sizeof *err);
-    if (!rt || !desc || !out || (!desc->path && !desc->data) || (desc->path && desc->data))
+    const int sources = (desc && desc->path) + (desc && desc->data) + (desc && desc->asset);
+    if (!rt || !desc || !out || sources != 1)
         return furrt__fail(rt ? &rt->logger : NULL, err, FURRT_ERR_ARGUMENT,
                            FURRT_LOGID_ARGUMENT,
-                           "furrt_asset_load: needs a runtime, out, and either path or data");
+                           "furrt_asset_load: needs a runtime, out, and one of path, data or asset");
     *out = NULL;
     const furrt_logger *log = &rt->logger;
     const char *name = desc->path ? desc->path : desc->name ? desc->name : "memory";
 
-    fur_asset *fa = NULL;
+    /* the caller's reader asset is used as it is (and not closed here: fur_done) */
+    fur_asset *fa = desc->asset ? desc->asset : NULL;
     fur_error fe;
     memset(&fe, 0, sizeof fe);
-    fur_result fr = desc->path
-                        ? fur_open_file(desc->path, &fa, &fe)
-                        : fur_open_memory(desc->data, desc->size, FUR_OPEN_NO_COPY, name, &fa, &fe);
+    fur_result fr = desc->asset  ? FUR_OK
+                    : desc->path ? fur_open_file(desc->path, &fa, &fe)
+                                 : fur_open_memory(desc->data, desc->size, FUR_OPEN_NO_COPY, name, &fa, &fe);
     if (fr != FUR_OK) {
         furrt_result r = furrt__fail(log, err, FURRT_ERR_ASSET, FURRT_LOGID_ASSET_OPEN, "%s",
                                      fe.message[0] ? fe.message : fur_result_name(fr));
@@ -220,7 +230,7 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     for (int i = 0; i < 2; i++) {
         if (texs[i]->width > (uint32_t)rt->max_texture_size ||
             texs[i]->height > (uint32_t)rt->max_texture_size) {
-            fur_close(fa);
+            fur_done(desc, fa);
             return furrt__fail(log, err, FURRT_ERR_LIMIT, FURRT_LOGID_ASSET_LIMIT,
                                "%s: %s texture %ux%u exceeds GL_MAX_TEXTURE_SIZE %d", name,
                                i == 0 ? "HAIR" : "BASE", texs[i]->width, texs[i]->height,
@@ -233,7 +243,7 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     /* One draw covers all fins: its vertex count must fit a GLsizei. */
     uint64_t fin_vertices = (uint64_t)p->fin_count * (2ull * p->fin_segments + 4);
     if (texels > (uint64_t)rt->max_texture_buffer_texels || fin_vertices > 0x7FFFFFFFull) {
-        fur_close(fa);
+        fur_done(desc, fa);
         return furrt__fail(log, err, FURRT_ERR_LIMIT, FURRT_LOGID_ASSET_LIMIT,
                            "%s: %u vertices and %u fins need %llu buffer-texture texels "
                            "(GL_MAX_TEXTURE_BUFFER_SIZE is %d) and %llu fin vertices",
@@ -248,7 +258,7 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     if (!a || (decode && !scratch)) {
         furrt__free(&rt->allocator, a);
         furrt__free(&rt->allocator, scratch);
-        fur_close(fa);
+        fur_done(desc, fa);
         return furrt__fail(log, err, FURRT_ERR_NOMEM, FURRT_LOGID_ALLOC,
                            "%s: out of memory", name);
     }
@@ -287,8 +297,10 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     }
     if (cr == FURRT_OK)
         cr = furrt__build_strands(rt, a, v);
+    if (cr == FURRT_OK)
+        cr = furrt__keep_skeleton(rt, a, v); /* for the clip sampler: the file is not kept */
     GLenum e = furrt__gl_error();
-    fur_close(fa); /* everything lives in GL now */
+    fur_done(desc, fa); /* everything lives in GL now */
 
     if (e != GL_NO_ERROR || cr != FURRT_OK) {
         asset_release_gl(a);

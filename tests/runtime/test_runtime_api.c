@@ -334,6 +334,21 @@ static void test_memory_asset_and_allocator(void **state)
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.data = bytes, .size = (size_t)size},
                                       &a, &err),
                      FURRT_OK);
+    /* From an asset the formats reader opened: uploaded from it, left open for the caller
+     * (still readable after the load), and only one source at a time. */
+    fur_asset *fa = NULL;
+    fur_error fe;
+    assert_int_equal(fur_open_memory(bytes, (size_t)size, 0, "api.fur", &fa, &fe), FUR_OK);
+    furrt_asset *b = NULL;
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.asset = fa, .data = bytes, .size = (size_t)size},
+                                      &b, &err), FURRT_ERR_ARGUMENT);
+    assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.asset = fa}, &b, &err), FURRT_OK);
+    assert_int_equal(fur_asset_view(fa)->params->triangle_count, 2 * 48 * 24 - 2 * 48);
+    furrt_asset_info binfo;
+    furrt_asset_get_info(b, &binfo);
+    assert_int_equal(binfo.triangle_count, 2 * 48 * 24 - 2 * 48);
+    fur_close(fa);
+    furrt_asset_destroy(rt, b);
     free(bytes); /* uploaded: the runtime keeps no pointer into it */
     furrt_asset_info info;
     furrt_asset_get_info(a, &info);

@@ -1,7 +1,8 @@
 #define _POSIX_C_SOURCE 200809L
-/* player.c — furview's asset loading and clip playback: the formats reader opens the file
- * once; the GL upload and, for a skinned asset, the clip sampler (furrt/clip.h) read the
- * same bytes.
+/* player.c — furview's asset loading and clip playback: the formats reader reads and checks
+ * the file once; the runtime uploads from it (furrt_asset_desc.asset), the framing reads its
+ * vertices, and the loaded asset keeps a skinned asset's skin and clips, which the clip
+ * sampler (furrt/clip.h) reads from it (furrt_asset_skeleton).
  * Per frame, view_player_pose() samples the chosen clip at the player's time (looping)
  * into the skin (furrt_skin_update), which the motion step and the draw then read. */
 #include "view.h"
@@ -9,46 +10,35 @@
 #include <stdlib.h>
 #include <string.h>
 
-int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,
-                     furrt_error *err)
+/* The rest of view_player_open, with the file's view fv (for the framing: the drawn vertices). */
+static int player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,
+                       furrt_error *err, fur_asset *file)
 {
-    memset(p, 0, sizeof *p);
-    p->clip = -1;
-    p->rt = rt;
-    memset(err, 0, sizeof *err);
-    /* The formats reader opens it (a regular file, read once, checked); the upload reads
-     * those bytes in place. */
-    fur_error fe;
-    memset(&fe, 0, sizeof fe);
-    if (fur_open_file(opt->asset, &p->file, &fe) != FUR_OK) {
-        view_log(NULL, FURRT_LOG_ERROR, FURRT_LOGID_ASSET_OPEN, fe.message);
-        err->code = FURRT_ERR_ASSET;
-        return -1;
-    }
-    uint64_t size = 0;
-    const uint8_t *bytes = fur_asset_bytes(p->file, &size);
-    if (furrt_asset_load(rt, &(furrt_asset_desc){.data = bytes, .size = (size_t)size, .name = opt->asset},
-                         asset, err))
+    const fur_view *fv = fur_asset_view(file);
+    /* uploaded from the reader's asset: the file is read and checked once */
+    if (furrt_asset_load(rt, &(furrt_asset_desc){.asset = file}, asset, err))
         return -1;
     furrt_asset_info info;
     furrt_asset_get_info(*asset, &info);
     if (view_scale_check(opt, &info))
         return -2;
     if (info.joint_count == 0) {
-        if (view_frame_collect(p, fur_asset_view(p->file), opt, info.hair_length)) {
+        if (view_frame_collect(p, fv, opt, info.hair_length)) {
             fprintf(stderr, "furview: out of memory\n");
             return -1;
         }
-        fur_close(p->file); /* everything lives in GL now */
-        p->file = NULL;
         if (opt->clip) {
             fprintf(stderr, "furview: --clip: %s has no skin and no clips\n", opt->asset);
             return -2;
         }
         return 0;
     }
-    /* A skinned asset's reader stays open for the clips. */
-    p->view = fur_asset_view(p->file);
+    /* the skin and clips the asset kept */
+    p->view = furrt_asset_skeleton(*asset);
+    if (!p->view) {
+        fprintf(stderr, "furview: %s: the skin is missing\n", opt->asset);
+        return -1;
+    }
     uint32_t nj = p->view->joint_count;
     p->local = malloc(sizeof *p->local * nj);
     p->world = malloc(sizeof(float) * 16 * nj);
@@ -64,7 +54,7 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
             fprintf(stderr, "furview: --clip: %s has a skin but no clips\n", opt->asset);
             return -2;
         }
-        if (view_frame_collect(p, p->view, opt, info.hair_length)) {
+        if (view_frame_collect(p, fv, opt, info.hair_length)) {
             fprintf(stderr, "furview: out of memory\n");
             return -1;
         }
@@ -88,11 +78,33 @@ int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_a
         }
     }
     p->time = opt->clip_time;
-    if (view_frame_collect(p, p->view, opt, info.hair_length)) {
+    if (view_frame_collect(p, fv, opt, info.hair_length)) {
         fprintf(stderr, "furview: out of memory\n");
         return -1;
     }
     return 0;
+}
+
+int view_player_open(view_player *p, furrt *rt, const view_options *opt, furrt_asset **asset,
+                     furrt_error *err)
+{
+    memset(p, 0, sizeof *p);
+    p->clip = -1;
+    p->rt = rt;
+    memset(err, 0, sizeof *err);
+    /* A regular file, read once and checked by the formats reader; the runtime uploads from
+     * it, the framing reads its vertices; the clips stay with the loaded asset. */
+    fur_asset *file = NULL;
+    fur_error fe;
+    memset(&fe, 0, sizeof fe);
+    if (fur_open_file(opt->asset, &file, &fe) != FUR_OK) {
+        view_log(NULL, FURRT_LOG_ERROR, FURRT_LOGID_ASSET_OPEN, fe.message);
+        err->code = FURRT_ERR_ASSET;
+        return -1;
+    }
+    int r = player_open(p, rt, opt, asset, err, file);
+    fur_close(file);
+    return r;
 }
 
 const char *view_player_clip_name(const view_player *p, int *length)
@@ -140,7 +152,6 @@ int view_player_pose(view_player *p, double dt)
 void view_player_close(view_player *p)
 {
     furrt_skin_destroy(p->rt, p->skin);
-    fur_close(p->file);
     free(p->local);
     free(p->world);
     free(p->matrices);

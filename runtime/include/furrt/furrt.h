@@ -90,6 +90,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+struct fur_asset; /* fur/fur.h: the formats reader's asset */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -199,6 +201,8 @@ typedef struct furrt_asset_desc {
     const void *data;   /* a .fur in memory, size bytes (read in place, not kept) */
     size_t size;
     const char *name;   /* names the memory asset in messages (default "memory") */
+    struct fur_asset *asset;       /* or: an asset the formats reader opened (fur/fur.h, checked there):
+                             * uploaded from it, not read or checked again; the caller closes it */
 } furrt_asset_desc;
 
 /* Loads and uploads an asset. On a corrupt asset: FURRT_ERR_ASSET, err->fur_code and the
