@@ -3,7 +3,7 @@
 set(furview_dir ${PROJECT_SOURCE_DIR}/tools/furview)
 pkg_check_modules(EGL_T REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(STB_T REQUIRED IMPORTED_TARGET stb)
-foreach(t test_render test_runtime_api test_motion test_fur_uv_render test_groom_render)
+foreach(t test_render test_runtime_api test_motion test_fur_uv_render test_groom_render test_seam_render)
   furbake_test(${t} SOURCES ${t}.c ${furview_dir}/offscreen.c
                LIBS furbake::runtime furbake::formats PkgConfig::EGL_T PkgConfig::STB_T
                ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_${t})

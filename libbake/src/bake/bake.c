@@ -12,6 +12,7 @@
 #include "bake_internal.h"
 #include "blocks_internal.h"
 #include "layout.h"
+#include "seams.h"
 
 #include <cJSON.h>
 #include <errno.h>
@@ -486,6 +487,14 @@ static bake_result stage_hair(bake_run *run)
     if (r != BAKE_OK)
         return r;
     run->hair = &run->hair_map;
+    /* A layout of the bake's own: its chart borders are cuts, the hair continues over them (seams.h). */
+    if (run->stats->repacked) {
+        r = bake_seams_hair(run->mesh, run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
+                            run->hair_map.level, run->hair_map.levels, run->hair_map.size, BAKE_SEAM_BAND, NULL,
+                            NULL, run->err);
+        if (r != BAKE_OK)
+            return r;
+    }
     run->stats->hair_size = run->hair->size;
     run->stats->hairs = run->hair->hair_count;
     /* The groom after the tangents, in the asset's final layout, at the hair's level-0 size;
