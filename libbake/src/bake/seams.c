@@ -24,7 +24,7 @@ typedef struct seam_ctx {
     const uint8_t *orig;    /* level 0 as the raster left it */
     uint8_t *tex;           /* level 0, changed */
     float *best;            /* size^2: distance to the nearest claiming edge (gutter texels) */
-    int64_t *src;           /* size^2: the texel that claim reads, -1 none */
+    uint32_t *src;          /* size^2: the texel that claim reads, UINT32_MAX none (size <= 16384) */
 } seam_ctx;
 
 static void tpt(const seam_ctx *c, uint32_t v, double p[2])
@@ -121,7 +121,7 @@ static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, 
             if (!c->covered[i] && h >= 0) {
                 if (d < c->best[i]) { /* ties: the earlier edge */
                     c->best[i] = (float)d;
-                    c->src[i] = (int64_t)q;
+                    c->src[i] = (uint32_t)q;
                 }
             } else if (c->covered[i] && h < 0 && -h * len <= w && !c->covered[q]) {
                 merge(c->tex + 2 * i, c->orig + 2 * q); /* the neighbour's hairs over the cut */
@@ -157,7 +157,7 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
     seam_ctx c = {uv, size, band, NULL, NULL, level[0], NULL, NULL};
     uint8_t *covered = bake_calloc(texels, 1), *orig = bake_malloc(texels * 2);
     float *best = bake_malloc(texels * sizeof *best);
-    int64_t *src = bake_malloc(texels * sizeof *src);
+    uint32_t *src = bake_malloc(texels * sizeof *src);
     if (!covered || !orig || !best || !src) {
         bake_free(covered);
         bake_free(orig);
@@ -169,7 +169,7 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
     memcpy(orig, level[0], texels * 2);
     for (size_t i = 0; i < texels; i++) {
         best[i] = INFINITY;
-        src[i] = -1;
+        src[i] = UINT32_MAX;
     }
     cover(m, uv, skip, size, covered);
     c.covered = covered;
@@ -202,7 +202,7 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
     }
     uint64_t ng = 0, ni = 0;
     for (size_t i = 0; i < texels; i++) {
-        if (src[i] >= 0)
+        if (src[i] != UINT32_MAX)
             merge(level[0] + 2 * i, orig + 2 * (size_t)src[i]);
         if (level[0][2 * i] != orig[2 * i] || level[0][2 * i + 1] != orig[2 * i + 1]) {
             if (covered[i])
