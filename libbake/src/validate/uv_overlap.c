@@ -241,6 +241,18 @@ static int y_range(const pt v[3], double x, double *lo, double *hi)
     return a < b;
 }
 
+/* The slabs the sweep integrates over: the gaps between the sorted xs[0..k)
+ * inside [0,1]. */
+static uint64_t count_slabs(const double *xs, size_t k)
+{
+    uint64_t slabs = 0;
+    for (size_t i = 0; i + 1 < k; i++) {
+        double x0 = xs[i] < 0 ? 0 : xs[i], x1 = xs[i + 1] > 1 ? 1 : xs[i + 1];
+        slabs += x1 > x0;
+    }
+    return slabs;
+}
+
 #define UNION_WORK_BUDGET (64ull << 20)
 
 /* The union's area inside [0,1]^2 of the cluster's members (indices into ids),
@@ -271,6 +283,14 @@ static double cluster_union(const bv_ctx *c, const uint32_t *ids, const uint32_t
             }
         }
     }
+    /* The sweep costs nm per slab, and the slabs are at least those between
+     * the x above (the pairs' crossings only add more): a cluster over the
+     * budget by these alone is known before the crossings are sought. */
+    qsort(xs, k, sizeof *xs, cmp_double);
+    if (*work + count_slabs(xs, k) * nm > UNION_WORK_BUDGET) {
+        *work = UNION_WORK_BUDGET + 1;
+        goto out;
+    }
     for (uint32_t i = 0; i < np; i++) {
         pt P[3], Q[3];
         load_tri(c, ids[pairs[pair_ix[i]].a], P);
@@ -283,6 +303,16 @@ static double cluster_union(const bv_ctx *c, const uint32_t *ids, const uint32_t
             }
     }
     qsort(xs, k, sizeof *xs, cmp_double);
+    /* The sweep costs nm per slab: a cluster over the budget is known before
+     * sweeping it (the slab by slab check gave the same answer, at the cost of
+     * the whole budget spent for nothing). Once over, every later cluster with
+     * a slab is over too. */
+    uint64_t slabs = count_slabs(xs, k);
+    if (slabs && *work + slabs * nm > UNION_WORK_BUDGET) {
+        *work = UNION_WORK_BUDGET + 1;
+        goto out;
+    }
+    *work += slabs * nm;
     double area = 0;
     for (size_t i = 0; i + 1 < k; i++) {
         double x0 = xs[i] < 0 ? 0 : xs[i], x1 = xs[i + 1] > 1 ? 1 : xs[i + 1];
@@ -290,9 +320,6 @@ static double cluster_union(const bv_ctx *c, const uint32_t *ids, const uint32_t
             continue;
         double xm = 0.5 * (x0 + x1);
         uint32_t n = 0;
-        *work += nm;
-        if (*work > UNION_WORK_BUDGET)
-            goto out;
         for (uint32_t t = 0; t < nm; t++) {
             double lo, hi;
             if (!y_range(&tri[3 * (size_t)t], xm, &lo, &hi))
