@@ -138,6 +138,48 @@ static void test_nested_squares(void **state)
     free(b);
 }
 
+/* uv.overlap on stacked UVs, the answer by construction: a copies of the UV
+ * triangle T = (1/4,1/4) (3/4,1/4) (1/4,3/4) and c copies of the square's other
+ * half U = (3/4,1/4) (3/4,3/4) (1/4,3/4), each copy its own island, their
+ * corners in all six orders (both windings) in turn. Every two copies of one
+ * triangle overlap over the whole triangle (1/8); T and U only touch along the
+ * diagonal. So a(a-1)/2 + c(c-1)/2 pairs, every triangle in one, an area of 1/8
+ * per pair, and the union is the square [1/4,3/4]^2. */
+static void test_stacked_overlap_count(void **state)
+{
+    (void)state;
+    const uint32_t a = 60, c = 41;
+    static const float tri[2][3][2] = {{{0.25f, 0.25f}, {0.75f, 0.25f}, {0.25f, 0.75f}},
+                                       {{0.75f, 0.25f}, {0.75f, 0.75f}, {0.25f, 0.75f}}};
+    static const int order[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
+    mb *b = mb_new();
+    for (uint32_t i = 0; i < a + c; i++) {
+        const float(*t)[2] = tri[i < a ? 0 : 1];
+        const int *o = order[i % 6];
+        float x = 3.0f * (float)i;
+        uint32_t v[3];
+        for (int k = 0; k < 3; k++)
+            v[k] = mb_vertex(b, x + (float)(k == 1), (float)(k == 2), 0, t[o[k]][0], t[o[k]][1]);
+        mb_tri(b, v[0], v[1], v[2]);
+    }
+    bake_mesh *m = mb_mesh(b, 1);
+    bake_report *r = validate_or_die(m, NULL);
+    uint64_t pairs = (uint64_t)a * (a - 1) / 2 + (uint64_t)c * (c - 1) / 2;
+    assert_int_equal(r->overlap_pairs, pairs);
+    assert_int_equal(r->overlap_triangles, a + c);
+    assert_true(fabs(r->overlap_area - 0.125 * (double)pairs) < 1e-9 * (double)pairs);
+    assert_true(fabs(r->coverage - 0.25) < 1e-9);
+    const bake_finding *f = bake_report_finding(r, BAKE_CHECK_UV_OVERLAP);
+    assert_non_null(f);
+    assert_int_equal(f->count, pairs);
+    assert_true(f->example_count >= 1 && fabs(f->examples[0].value - 0.125) < 1e-12);
+    if (strstr(f->message, "lower bound"))
+        fail_msg("the pair search stopped early: %s", f->message);
+    bake_report_free(r);
+    bake_mesh_free(m);
+    free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -145,6 +187,7 @@ int main(void)
         cmocka_unit_test(test_stacked_quads),
         cmocka_unit_test(test_side_by_side_slivers),
         cmocka_unit_test(test_nested_squares),
+        cmocka_unit_test(test_stacked_overlap_count),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -21,6 +21,12 @@
  *     triangle's is round-off of the clip and is not counted.
  * Degenerate UV triangles have no interior and take no part.
  *
+ * Stacked UVs (many triangles on the same UV triangle) make quadratic cells:
+ * pairs of triangles with bit-identical UV points get the narrow phase's answer
+ * from a memo (see pair_memo), and a broad phase that will exceed the pair
+ * budget is known by a cheap first pass, so its pairs are not kept for the
+ * coverage (which cannot use a truncated list). Both give the same numbers.
+ *
  * Coverage: the area of the union of the UV triangles inside [0,1]^2. Triangles
  * that overlap nothing add their area inside the square (clipped the same
  * way); each cluster of overlapping triangles adds the exact area of its union
@@ -439,6 +445,128 @@ out:
     return result;
 }
 
+/* --- stacked UVs: pairs of identical UV triangles, their narrow phase once --------
+ *
+ * Where many triangles lie on the same UV triangle (instanced or mirrored parts
+ * sharing one chart), the broad phase hands the narrow phase the same pair of
+ * triangles over and over. Triangles whose three UV points are bit for bit the
+ * same (in any order) form a group; a pair inside one group is the canonical
+ * triangle's points in the two vertex orders (and the second's winding), so the
+ * narrow phase's answer (separated or not, the intersection area and its part
+ * inside [0,1]^2) is a function of (group, order of the first, order of the
+ * second, the second's winding), kept in a small direct-mapped memo. The same
+ * inputs give the same doubles: the counts, areas and flags are those of the
+ * pair by pair test, only cheaper. */
+
+#define BV_NO_GROUP UINT32_MAX
+#define MEMO_BITS 12
+
+typedef struct tri_key {
+    uint32_t bits[6]; /* the three points' (u, v) bits, sorted */
+    uint32_t j;
+} tri_key;
+
+static int cmp_tri_key(const void *a, const void *b)
+{
+    const tri_key *x = a, *y = b;
+    int d = memcmp(x->bits, y->bits, sizeof x->bits);
+    return d ? d : (x->j > y->j) - (x->j < y->j);
+}
+
+/* The points of triangle t as bits: key's sorted points, and in order[k] the rank
+ * of vertex k among them. */
+static void tri_key_of(const bv_ctx *c, uint32_t t, uint32_t bits[6], uint8_t *order)
+{
+    uint64_t p[3];
+    const uint32_t *i = &c->mesh->indices[3 * (size_t)t];
+    for (int k = 0; k < 3; k++) {
+        uint32_t u, v;
+        memcpy(&u, &c->uv[2 * (size_t)i[k]], 4);
+        memcpy(&v, &c->uv[2 * (size_t)i[k] + 1], 4);
+        p[k] = (uint64_t)u << 32 | v;
+    }
+    int r[3];
+    for (int k = 0; k < 3; k++)
+        r[k] = (p[(k + 1) % 3] < p[k]) + (p[(k + 2) % 3] < p[k]) + (k > 0 && p[0] == p[k]) +
+               (k > 1 && p[1] == p[k]);
+    for (int k = 0; k < 3; k++) {
+        bits[2 * r[k]] = (uint32_t)(p[k] >> 32);
+        bits[2 * r[k] + 1] = (uint32_t)p[k];
+    }
+    *order = (uint8_t)(r[0] * 9 + r[1] * 3 + r[2]);
+}
+
+/* group[j] and order[j] for the m triangles ids[]: group BV_NO_GROUP for a
+ * triangle that no other shares. Returns 0 when memory ran out. */
+static int tri_groups(const bv_ctx *c, const uint32_t *ids, uint32_t m, uint32_t *group, uint8_t *order)
+{
+    tri_key *key = bake_malloc(bake_mul_size(m, sizeof *key));
+    if (!key)
+        return 0;
+    for (uint32_t j = 0; j < m; j++) {
+        tri_key_of(c, ids[j], key[j].bits, &order[j]);
+        key[j].j = j;
+    }
+    qsort(key, m, sizeof *key, cmp_tri_key);
+    uint32_t ng = 0;
+    for (uint32_t i = 0; i < m;) {
+        uint32_t e = i + 1;
+        while (e < m && memcmp(key[e].bits, key[i].bits, sizeof key[i].bits) == 0)
+            e++;
+        for (uint32_t q = i; q < e; q++)
+            group[key[q].j] = e - i > 1 ? ng : BV_NO_GROUP;
+        ng += e - i > 1;
+        i = e;
+    }
+    bake_free(key);
+    return 1;
+}
+
+typedef struct pair_memo {
+    uint32_t group_a, group_b;
+    uint8_t order_a, order_b, flip_b, state; /* 0 empty, 1 separated, 2 not: ai, in_unit */
+    double ai, in_unit;
+} pair_memo;
+
+static pair_memo *memo_slot(pair_memo *memo, uint32_t ga, uint32_t gb, uint8_t oa, uint8_t ob, uint8_t fb,
+                            int *hit)
+{
+    uint64_t h = (((uint64_t)ga << 32 | gb) * 27 + oa) * 54 + (uint64_t)ob * 2 + fb;
+    pair_memo *e = &memo[(h * 0x9E3779B97F4A7C15ull) >> (64 - MEMO_BITS)];
+    *hit = e->state && e->group_a == ga && e->group_b == gb && e->order_a == oa && e->order_b == ob &&
+           e->flip_b == fb;
+    return e;
+}
+
+/* 1 when the broad phase hands the narrow phase more than budget pairs (boxes
+ * whose interiors meet, each in the cell of its intersection's lower-left
+ * corner: the loop of bv_overlap without the narrow phase). The pairs found are
+ * then a lower bound that the coverage cannot use, so they need not be kept. */
+static int over_budget(const grid *g, const uint32_t *start, const uint32_t *items, size_t ncells,
+                       const float *box, uint64_t budget)
+{
+    uint64_t tests = 0;
+    for (size_t cell = 0; cell < ncells; cell++) {
+        const uint32_t *L = items + start[cell];
+        uint32_t n = start[cell + 1] - start[cell];
+        int64_t cx = (int64_t)(cell % (size_t)g->gx), cy = (int64_t)(cell / (size_t)g->gx);
+        for (uint32_t a = 0; a + 1 < n; a++) {
+            const float *A = &box[4 * (size_t)L[a]];
+            for (uint32_t b = a + 1; b < n; b++) {
+                const float *B = &box[4 * (size_t)L[b]];
+                if (!(A[0] < B[2] && B[0] < A[2] && A[1] < B[3] && B[1] < A[3]))
+                    continue;
+                float mx = A[0] > B[0] ? A[0] : B[0], my = A[1] > B[1] ? A[1] : B[1];
+                if (cell_of(mx, g->x0, g->sx, g->gx) != cx || cell_of(my, g->y0, g->sy, g->gy) != cy)
+                    continue;
+                if (++tests > budget)
+                    return 1;
+            }
+        }
+    }
+    return 0;
+}
+
 bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
 {
     bake_report *r = c->r;
@@ -490,6 +618,9 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
     uint32_t *start = NULL, *items = NULL;
     bv_examples *ex = &c->note[BAKE_CHECK_UV_OVERLAP].ex;
     pt buf[CLIP_MAX], tmp[CLIP_MAX];
+    uint32_t *group = NULL;
+    uint8_t *order = NULL;
+    pair_memo *memo = NULL;
     if (m >= 2) {
         /* grid: cells about the mean box; at most ~2 cells per triangle, and
          * coarser while boxes would make too many entries (huge triangles) */
@@ -556,7 +687,23 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
         for (size_t k = ncells; k > 0; k--)
             start[k] = start[k - 1];
         start[0] = 0;
+        group = bake_malloc(bake_mul_size(m, sizeof *group));
+        order = bake_malloc(m);
+        memo = bake_calloc((size_t)1 << MEMO_BITS, sizeof *memo);
+        if (!group || !order || !memo || !tri_groups(c, ids, m, group, order)) {
+            bake_free(ids);
+            bake_free(box);
+            bake_free(start);
+            bake_free(items);
+            bake_free(group);
+            bake_free(order);
+            bake_free(memo);
+            return BAKE_ERR_NOMEM;
+        }
         const uint64_t budget = 64ull * m + (1ull << 22);
+        /* (on stacked UVs the pairs found before the budget ran out would take
+         * 16 bytes each, a gigabyte for a million triangles, for nothing) */
+        plist_lost = over_budget(&g, start, items, ncells, box, budget);
         const double progress_every = ncells / 16.0 + 1;
         double next_progress = progress_every;
         for (size_t cell = 0; cell < ncells && !truncated; cell++) {
@@ -581,20 +728,45 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
                         break;
                     }
                     uint32_t ti = ids[L[a]], tj = ids[L[b]];
-                    pt P[3], Q[3];
-                    load_tri(c, ti, P);
-                    load_tri(c, tj, Q);
-                    if (separates(P, Q) || separates(Q, P))
-                        continue;
-                    /* clip P by Q (Q's edges counter-clockwise) */
-                    pt qc[3] = {Q[0], Q[1], Q[2]};
-                    if (c->uv_area[tj] < 0) {
-                        qc[1] = Q[2];
-                        qc[2] = Q[1];
+                    pair_memo *mo = NULL;
+                    int hit = 0, k = 0;
+                    double ai, in_unit = 0;
+                    if (group[L[a]] != BV_NO_GROUP && group[L[b]] != BV_NO_GROUP)
+                        mo = memo_slot(memo, group[L[a]], group[L[b]], order[L[a]], order[L[b]],
+                                       c->uv_area[tj] < 0, &hit);
+                    if (hit && ex->count >= ex->cap) {
+                        if (mo->state == 1)
+                            continue;
+                        ai = mo->ai;
+                        in_unit = mo->in_unit;
+                    } else {
+                        pt P[3], Q[3];
+                        load_tri(c, ti, P);
+                        load_tri(c, tj, Q);
+                        int sep = separates(P, Q) || separates(Q, P);
+                        if (mo)
+                            *mo = (pair_memo){group[L[a]], group[L[b]], order[L[a]], order[L[b]],
+                                              c->uv_area[tj] < 0, 1, 0, 0};
+                        if (sep)
+                            continue;
+                        /* clip P by Q (Q's edges counter-clockwise) */
+                        pt qc[3] = {Q[0], Q[1], Q[2]};
+                        if (c->uv_area[tj] < 0) {
+                            qc[1] = Q[2];
+                            qc[2] = Q[1];
+                        }
+                        memcpy(buf, P, sizeof P);
+                        k = clip_convex(buf, 3, tmp, qc, 3);
+                        ai = fabs(poly_area(buf, k));
+                        pt cp[CLIP_MAX], ctmp[CLIP_MAX];
+                        memcpy(cp, buf, (size_t)k * sizeof *cp);
+                        in_unit = area_in_unit(cp, k, ctmp);
+                        if (mo) {
+                            mo->state = 2;
+                            mo->ai = ai;
+                            mo->in_unit = in_unit;
+                        }
                     }
-                    memcpy(buf, P, sizeof P);
-                    int k = clip_convex(buf, 3, tmp, qc, 3);
-                    double ai = fabs(poly_area(buf, k));
                     double amin = fabs(c->uv_area[ti]) < fabs(c->uv_area[tj]) ? fabs(c->uv_area[ti])
                                                                               : fabs(c->uv_area[tj]);
                     if (!(ai > BV_OVERLAP_REL * amin))
@@ -618,7 +790,6 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
                         e.v = sy / k;
                         bv_add_example(ex, &e);
                     }
-                    double in_unit = area_in_unit(buf, k, tmp);
                     cover_overlap += in_unit;
                     if (!plist_lost && pairs > plist_cap) {
                         size_t cap = plist_cap ? 2 * plist_cap : 256;
@@ -636,6 +807,9 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
             }
         }
     }
+    bake_free(group);
+    bake_free(order);
+    bake_free(memo);
     uint64_t tris = 0;
     for (uint32_t j = 0; j < m; j++)
         tris += (r->triangle_flags[ids[j]] & BAKE_TRI_OVERLAP) != 0;
