@@ -545,6 +545,13 @@ static pair_memo *memo_slot(pair_memo *memo, uint32_t ga, uint32_t gb, uint8_t o
 static int over_budget(const grid *g, const uint32_t *start, const uint32_t *items, size_t ncells,
                        const float *box, uint64_t budget)
 {
+    uint64_t most = 0; /* every pair of each cell: an upper bound, often enough */
+    for (size_t cell = 0; cell < ncells && most <= budget; cell++) {
+        uint64_t n = start[cell + 1] - start[cell];
+        most += n * (n - 1) / 2 * (n > 1);
+    }
+    if (most <= budget)
+        return 0;
     uint64_t tests = 0;
     for (size_t cell = 0; cell < ncells; cell++) {
         const uint32_t *L = items + start[cell];
