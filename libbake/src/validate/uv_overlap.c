@@ -113,10 +113,16 @@ static double poly_area(const pt *v, int n)
  * result is in buf, its vertex count returned. tmp is scratch. */
 static int clip_convex(pt *buf, int n, pt *tmp, const pt *clip, int m)
 {
+    pt *in = buf, *out = tmp;
     for (int k = 0; k < m && n > 0; k++) {
-        n = clip_edge(buf, n, tmp, clip[k], clip[(k + 1) % m]);
-        memcpy(buf, tmp, (size_t)n * sizeof *buf);
+        n = clip_edge(in, n, out, clip[k], clip[(k + 1) % m]);
+        pt *t = in;
+        in = out;
+        out = t;
     }
+    if (in != buf)
+        for (int i = 0; i < n; i++)
+            buf[i] = in[i];
     return n;
 }
 
@@ -765,10 +771,10 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
                         memcpy(buf, P, sizeof P);
                         k = clip_convex(buf, 3, tmp, qc, 3);
                         ai = fabs(poly_area(buf, k));
-                        pt cp[CLIP_MAX], ctmp[CLIP_MAX];
-                        memcpy(cp, buf, (size_t)k * sizeof *cp);
-                        in_unit = area_in_unit(cp, k, ctmp);
                         if (mo) {
+                            pt cp[CLIP_MAX], ctmp[CLIP_MAX];
+                            memcpy(cp, buf, (size_t)k * sizeof *cp);
+                            in_unit = area_in_unit(cp, k, ctmp);
                             mo->state = 2;
                             mo->ai = ai;
                             mo->in_unit = in_unit;
@@ -797,6 +803,8 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
                         e.v = sy / k;
                         bv_add_example(ex, &e);
                     }
+                    if (!mo)
+                        in_unit = area_in_unit(buf, k, tmp);
                     cover_overlap += in_unit;
                     if (!plist_lost && pairs > plist_cap) {
                         size_t cap = plist_cap ? 2 * plist_cap : 256;
