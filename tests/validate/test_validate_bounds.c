@@ -144,11 +144,13 @@ static void test_nested_squares(void **state)
  * corners in all six orders (both windings) in turn. Every two copies of one
  * triangle overlap over the whole triangle (1/8); T and U only touch along the
  * diagonal. So a(a-1)/2 + c(c-1)/2 pairs, every triangle in one, an area of 1/8
- * per pair, and the union is the square [1/4,3/4]^2. */
+ * per pair, and the union is the square [1/4,3/4]^2. (Enough copies that the
+ * cells are crowded: the check then answers pairs of identical triangles from
+ * its memo.) */
 static void test_stacked_overlap_count(void **state)
 {
     (void)state;
-    const uint32_t a = 60, c = 41;
+    const uint32_t a = 300, c = 201;
     static const float tri[2][3][2] = {{{0.25f, 0.25f}, {0.75f, 0.25f}, {0.25f, 0.75f}},
                                        {{0.75f, 0.25f}, {0.75f, 0.75f}, {0.25f, 0.75f}}};
     static const int order[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};

@@ -549,14 +549,9 @@ static pair_memo *memo_slot(pair_memo *memo, uint32_t ga, uint32_t gb, uint8_t o
  * corner: the loop of bv_overlap without the narrow phase). The pairs found are
  * then a lower bound that the coverage cannot use, so they need not be kept. */
 static int over_budget(const grid *g, const uint32_t *start, const uint32_t *items, size_t ncells,
-                       const float *box, uint64_t budget)
+                       const float *box, uint64_t budget, uint64_t most)
 {
-    uint64_t most = 0; /* every pair of each cell: an upper bound, often enough */
-    for (size_t cell = 0; cell < ncells && most <= budget; cell++) {
-        uint64_t n = start[cell + 1] - start[cell];
-        most += n * (n - 1) / 2 * (n > 1);
-    }
-    if (most <= budget)
+    if (most <= budget) /* every pair of each cell: an upper bound, often enough */
         return 0;
     uint64_t tests = 0;
     for (size_t cell = 0; cell < ncells; cell++) {
@@ -700,10 +695,23 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
         for (size_t k = ncells; k > 0; k--)
             start[k] = start[k - 1];
         start[0] = 0;
+        const uint64_t budget = 64ull * m + (1ull << 22);
+        /* the pairs of each cell, up to where it matters: the memo pays for its
+         * sort only where cells are crowded (stacked UVs); where they are not,
+         * every triangle is a group of its own. Only the speed depends on it. */
+        const uint64_t crowded = 128ull * m, most_cap = budget > crowded ? budget : crowded;
+        uint64_t most = 0;
+        for (size_t cell = 0; cell < ncells && most <= most_cap; cell++) {
+            uint64_t n = start[cell + 1] - start[cell];
+            most += n * (n - 1) / 2 * (n > 1);
+        }
         group = bake_malloc(bake_mul_size(m, sizeof *group));
         order = bake_malloc(m);
         memo = bake_calloc((size_t)1 << MEMO_BITS, sizeof *memo);
-        if (!group || !order || !memo || !tri_groups(c, ids, m, group, order)) {
+        if (group && most <= crowded)
+            for (uint32_t j = 0; j < m; j++)
+                group[j] = BV_NO_GROUP;
+        if (!group || !order || !memo || (most > crowded && !tri_groups(c, ids, m, group, order))) {
             bake_free(ids);
             bake_free(box);
             bake_free(start);
@@ -713,10 +721,9 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
             bake_free(memo);
             return BAKE_ERR_NOMEM;
         }
-        const uint64_t budget = 64ull * m + (1ull << 22);
         /* (on stacked UVs the pairs found before the budget ran out would take
          * 16 bytes each, a gigabyte for a million triangles, for nothing) */
-        plist_lost = over_budget(&g, start, items, ncells, box, budget);
+        plist_lost = over_budget(&g, start, items, ncells, box, budget, most);
         const double progress_every = ncells / 16.0 + 1;
         double next_progress = progress_every;
         for (size_t cell = 0; cell < ncells && !truncated; cell++) {
