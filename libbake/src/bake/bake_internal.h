@@ -6,14 +6,7 @@
 #include "fur/fur.h"
 #include "core.h"
 #include "topology.h"
-
-/* validate.c: bake_validate() that hands its position weld and edges to the
- * caller's stages: with topo->weld.remap set, validation uses topo as given
- * (built with the desc's weld_epsilon and bake_topology_skip's mask); else it
- * builds them (on its second thread, beside the UV checks) and leaves them in
- * *topo for the caller to free with bake_topology_free. */
-bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
-                             bake_topology *topo, bake_report **out, bake_error *err);
+#include "validate_stage.h"
 
 /* skin_check.c: the mesh's skin and clips against the formats reader's rules
  * for SKIN and ANIM (BAKE_ERR_DATA naming the joint or channel at fault). */
@@ -92,7 +85,5 @@ struct cJSON;
 void bake_groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_hair_desc *hair,
                      const bake_groom *groom);
 
-/* fix_tiles.c: shifts every fixable island of report into [0,1]; returns how many. */
-uint32_t bake_fix_tiles(bake_mesh *mesh, uint32_t uv_set, const bake_report *report);
 
 #endif

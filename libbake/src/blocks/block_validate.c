@@ -3,7 +3,7 @@
  * runs through bake_arrays_validate_on, which keeps the UV set's number and hands the
  * weld and edges over to the later stages. */
 #include "blocks_internal.h"
-#include "bake_internal.h"
+#include "validate_stage.h"
 
 #include <string.h>
 

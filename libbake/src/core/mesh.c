@@ -1,6 +1,6 @@
 /* mesh.c — the bake_mesh allocation tree, result names, errors. */
 #include "bake/mesh.h"
-#include "bake_internal.h"
+#include "core.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -2,7 +2,7 @@
  * Under REPEAT wrapping a whole-tile shift leaves the look unchanged, so an
  * island that validation found fixable (bake_island.fixable, with its shift)
  * is moved; islands that straddle a tile border are left for the report. */
-#include "bake_internal.h"
+#include "validate_stage.h"
 
 uint32_t bake_fix_tiles(bake_mesh *m, uint32_t uv_set, const bake_report *report)
 {

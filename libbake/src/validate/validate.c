@@ -19,7 +19,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "validate_internal.h"
-#include "bake_internal.h"
+#include "validate_stage.h"
 
 #include <pthread.h>
 #include <stdarg.h>
