@@ -283,6 +283,57 @@ static void test_bake_and_info_reports(void **state)
     cJSON_Delete(in);
 }
 
+/* Each member of want (an object) is in got and equal to it, skipping the member named skip. */
+static void members_equal(const cJSON *want, const cJSON *got, const char *skip, const char *what)
+{
+    const cJSON *w;
+    cJSON_ArrayForEach(w, want)
+    {
+        if (skip && strcmp(w->string, skip) == 0)
+            continue;
+        const cJSON *g = cJSON_GetObjectItemCaseSensitive(got, w->string);
+        if (!g || !cJSON_Compare(w, g, 1)) {
+            char *wt = cJSON_PrintUnformatted(w), *gt = g ? cJSON_PrintUnformatted(g) : NULL;
+            fail_msg("%s.%s: %s in one, %s in the other", what, w->string, wt, gt ? gt : "missing");
+        }
+    }
+}
+
+/* META and `bake --json` describe the same bake: where they overlap (the fur UV layout, the
+ * counts, the texture sizes) they say the same. overlap.obj fails uv.overlap, so auto repacks it
+ * and the layout's description has all its members. */
+static void test_meta_matches_bake_json(void **state)
+{
+    (void)state;
+    write_mesh("overlap.obj", 1);
+    char args[4096];
+    snprintf(args, sizeof args, "bake %s/overlap.obj -o %s/overlap.fur --length 0.1 --density 50 --hair-size 256 "
+             "--base-size 64 --json %s/overlap-bake.json", work, work, work);
+    assert_int_equal(run(args), 0);
+    snprintf(args, sizeof args, "info %s/overlap.fur --json > %s/overlap-info.json", work, work);
+    assert_int_equal(run(args), 0);
+    cJSON *b = load_json("overlap-bake.json"), *in = load_json("overlap-info.json");
+    const cJSON *meta = cJSON_GetObjectItemCaseSensitive(in, "meta");
+    const cJSON *mbake = cJSON_GetObjectItemCaseSensitive(meta, "bake");
+    const cJSON *mfu = cJSON_GetObjectItemCaseSensitive(mbake, "fur_uv");
+    const cJSON *jfu = cJSON_GetObjectItemCaseSensitive(b, "fur_uv");
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(mfu, "repacked")));
+    assert_string_equal(str(mfu, "reason"), "uv.overlap");
+    /* both ways: META's layout in --json's, and --json's (but the mode asked for) in META's */
+    members_equal(mfu, jfu, NULL, "fur_uv");
+    members_equal(jfu, mfu, "mode", "fur_uv");
+    assert_string_equal(str(jfu, "mode"), "auto");
+    const cJSON *counts = cJSON_GetObjectItemCaseSensitive(b, "counts");
+    members_equal(cJSON_GetObjectItemCaseSensitive(meta, "result"), counts, NULL, "result/counts");
+    const char *sizes[] = {"hair_size", "base_size"};
+    for (size_t i = 0; i < 2; i++)
+        assert_true(cJSON_Compare(cJSON_GetObjectItemCaseSensitive(mbake, sizes[i]),
+                                  cJSON_GetObjectItemCaseSensitive(counts, sizes[i]), 1));
+    near(b, "counts.hair_size", 256, 0);
+    cJSON_Delete(b);
+    cJSON_Delete(in);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -296,6 +347,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_validate_overlap_report),
         cmocka_unit_test(test_validate_gutter_report),
         cmocka_unit_test(test_bake_and_info_reports),
+        cmocka_unit_test(test_meta_matches_bake_json),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -300,18 +300,17 @@ static int write_json(const char *path, const char *out, const bake_stats *s, co
         for (int i = 0; i < BAKE_STAGE_COUNT_; i++)
             cJSON_AddNumberToObject(sec, bake_stage_name((bake_stage)i), s->seconds[i]);
         cJSON_AddNumberToObject(sec, "total", s->total_seconds);
+        /* the mode asked for, then the layout as made: META's description of it (bake/asset.h) */
         cJSON *fu = cJSON_AddObjectToObject(root, "fur_uv");
         cJSON_AddStringToObject(fu, "mode", bake_fur_uv_name(d->fur_uv));
-        cJSON_AddBoolToObject(fu, "repacked", s->repacked);
-        if (s->repacked) {
-            if (s->layout_reason < BAKE_CHECK_COUNT_)
-                cJSON_AddStringToObject(fu, "reason", bake_check_code(s->layout_reason));
-            else
-                cJSON_AddStringToObject(fu, "reason", "requested");
-            cJSON_AddNumberToObject(fu, "charts", s->charts);
-            cJSON_AddNumberToObject(fu, "efficiency", s->efficiency);
-            cJSON_AddNumberToObject(fu, "split_vertices", s->layout_split_vertices);
+        char *made = bake_stats_fur_uv_json(s);
+        cJSON *desc = made ? cJSON_Parse(made) : NULL;
+        bake_free(made);
+        while (desc && desc->child) {
+            cJSON *item = cJSON_DetachItemViaPointer(desc, desc->child);
+            cJSON_AddItemToObject(fu, item->string, item);
         }
+        cJSON_Delete(desc);
         cJSON *g = cJSON_AddObjectToObject(root, "groom");
         cJSON_AddStringToObject(g, "source", bake_groom_source_name(s->groom_source));
         if (d->groom.has_comb) {

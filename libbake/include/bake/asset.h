@@ -126,6 +126,7 @@ typedef struct bake_stats {
     uint32_t charts;              /* the layout's charts (0 when not repacked) */
     double efficiency;            /* the layout's charts' area / [0,1]^2 (0 when not repacked) */
     uint32_t layout_split_vertices; /* vertices the layout split (its charts' seams) */
+    double layout_gutter_texels;  /* the layout's least gap between charts (0 when not repacked) */
     uint32_t hair_size, base_size;
     uint64_t hairs;
     uint64_t asset_bytes;
@@ -138,6 +139,14 @@ typedef struct bake_stats {
     uint32_t hair_format, base_format; /* as written: fur.h's FUR_TEXTURE_* */
     uint64_t hair_bytes, base_bytes;   /* HAIR and BASE chunk bytes */
 } bake_stats;
+
+/* The fur UV layout as the bake made it (not the mode asked for), as JSON text:
+ * {"repacked": bool} and, when repacked, "reason" (the check code of the mesh's first UV
+ * error under auto, else "requested"), "gutter_texels", "charts", "efficiency",
+ * "split_vertices". The asset's META carries this object as "bake"."fur_uv", and
+ * `furbake bake --json` as "fur_uv" (after the "mode" asked for): one description, so the
+ * two cannot drift. Returns text to free with bake_free(), or NULL when out of memory. */
+BAKE_API char *bake_stats_fur_uv_json(const bake_stats *stats);
 
 /* Parameters the mesh cannot take are refused with BAKE_ERR_ARGUMENT before any
  * stage runs: a weld epsilon at least the mesh's bounding-box diagonal (every

@@ -130,16 +130,7 @@ static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hai
     bake_groom_meta(opt, &d->groom, &d->hair, groom);
     /* The layout as made, not the mode asked for: a mesh that passes bakes to the
      * same bytes under auto and mesh. */
-    cJSON *fu = cJSON_AddObjectToObject(opt, "fur_uv");
-    cJSON_AddBoolToObject(fu, "repacked", stats->repacked);
-    if (stats->repacked) {
-        cJSON_AddStringToObject(fu, "reason", stats->layout_reason < BAKE_CHECK_COUNT_
-                                                  ? bake_check_code(stats->layout_reason) : "requested");
-        cJSON_AddNumberToObject(fu, "gutter_texels", d->gutter_texels);
-        cJSON_AddNumberToObject(fu, "charts", stats->charts);
-        cJSON_AddNumberToObject(fu, "efficiency", stats->efficiency);
-        cJSON_AddNumberToObject(fu, "split_vertices", stats->layout_split_vertices);
-    }
+    cJSON_AddItemToObject(opt, "fur_uv", bake_fur_uv_describe(stats));
     cJSON *res = cJSON_AddObjectToObject(root, "result");
     cJSON_AddNumberToObject(res, "hairs", (double)hair->hair_count);
     cJSON_AddNumberToObject(res, "fins", stats->fins);
@@ -362,6 +353,7 @@ static bake_result stage_layout(bake_run *run)
     if (!run->repack)
         return BAKE_OK;
     stats->layout_reason = d->fur_uv == BAKE_FUR_UV_AUTO ? first_error(run->report) : BAKE_CHECK_COUNT_;
+    stats->layout_gutter_texels = d->gutter_texels;
     bake_layout_desc ld = {0};
     /* Charts start from the set the fur would have used (after --fix-tiles), where it exists. */
     if (run->fur_uv < mesh->uv_set_count && run->fur_uv < BAKE_MAX_UV_SETS)

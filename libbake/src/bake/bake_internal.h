@@ -92,6 +92,10 @@ struct cJSON;
 void bake_groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_hair_desc *hair,
                      const bake_groom *groom);
 
+/* describe.c: the fur UV layout's description (bake_stats_fur_uv_json's object), which META's
+ * "bake" object embeds as "fur_uv"; NULL when out of memory. */
+struct cJSON *bake_fur_uv_describe(const bake_stats *stats);
+
 /* fix_tiles.c: shifts every fixable island of report into [0,1]; returns how many. */
 uint32_t bake_fix_tiles(bake_mesh *mesh, uint32_t uv_set, const bake_report *report);
 
