@@ -3,7 +3,8 @@
 # the atomic output files (O_TMPFILE, linkat, flock; src/fur_outfile.c), and on Linux madvise
 # for huge pages under whole-file buffers (a hint);
 # xxHash comes in as Debian's header, compiled inline (no library to link).
-add_library(formats STATIC src/fur_read.c src/fur_json.c src/fur_vertex.c src/fur_write.c src/fur_outfile.c
+add_library(formats STATIC src/fur_read.c src/fur_table.c src/fur_scan.c src/fur_layout.c src/fur_skin.c
+                           src/fur_result.c src/fur_json.c src/fur_vertex.c src/fur_write.c src/fur_outfile.c
                            src/fur_file.c src/fur_inspect.c src/checksum.c
                            src/fur_texcodec.c src/fur_blocks.c)
 add_library(furbake::formats ALIAS formats)
