@@ -312,10 +312,7 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
                            "%s: %s while uploading the asset", name, furrt__gl_error_name(e));
     }
     a->rt = rt;
-    a->next = rt->assets;
-    if (rt->assets)
-        rt->assets->prev = a;
-    rt->assets = a;
+    FURRT__LIST_PUSH(rt->assets, a);
     furrt__log(log, FURRT_LOG_INFO, FURRT_LOGID_ASSET_LOADED,
                "%s: %u vertices, %u triangles, %u fins x %u segments, hair %ux%u, base %ux%u",
                name, info->vertex_count, info->triangle_count, info->fin_count,
@@ -336,12 +333,7 @@ void furrt_asset_destroy(furrt *rt, furrt_asset *a)
     }
     furrt__destroy_motions(rt, a);
     furrt__destroy_skins(rt, a);
-    if (a->prev)
-        a->prev->next = a->next;
-    else
-        rt->assets = a->next;
-    if (a->next)
-        a->next->prev = a->prev;
+    FURRT__LIST_REMOVE(rt->assets, a);
     asset_release_gl(a);
     GLenum e = furrt__gl_error();
     if (e != GL_NO_ERROR)

@@ -95,6 +95,29 @@ typedef struct furrt_fin_cluster {
     float dihedral;          /* the largest per-fin bound factor (fins.c, fin_dihedral) */
 } furrt_fin_cluster;
 
+/* The runtime's lists of live objects (assets, skins, motion states; struct furrt): intrusive
+ * and doubly linked through each object's own prev and next, newest first, like <sys/queue.h>'s
+ * LIST_INSERT_HEAD and LIST_REMOVE. head is the list (rt->assets, ...), obj an object of its type. */
+#define FURRT__LIST_PUSH(head, obj)                                                                \
+    do {                                                                                           \
+        (obj)->prev = NULL;                                                                        \
+        (obj)->next = (head);                                                                      \
+        if (head)                                                                                  \
+            (head)->prev = (obj);                                                                  \
+        (head) = (obj);                                                                            \
+    } while (0)
+/* Takes obj out of the list head; obj must be in it. */
+#define FURRT__LIST_REMOVE(head, obj)                                                              \
+    do {                                                                                           \
+        if ((obj)->prev)                                                                           \
+            (obj)->prev->next = (obj)->next;                                                       \
+        else                                                                                       \
+            (head) = (obj)->next;                                                                  \
+        if ((obj)->next)                                                                           \
+            (obj)->next->prev = (obj)->prev;                                                       \
+        (obj)->prev = (obj)->next = NULL;                                                          \
+    } while (0)
+
 struct furrt_asset {
     furrt *rt;
     furrt_asset *prev, *next; /* the runtime's list of live assets */

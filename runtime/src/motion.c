@@ -130,10 +130,7 @@ furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
                            "furrt_motion_create: %s while making the motion textures",
                            furrt__gl_error_name(e));
     }
-    m->next = rt->motions;
-    if (rt->motions)
-        rt->motions->prev = m;
-    rt->motions = m;
+    FURRT__LIST_PUSH(rt->motions, m);
     furrt__log(&rt->logger, FURRT_LOG_INFO, FURRT_LOGID_MOTION_CREATED,
                "motion state: %ux%u texels, dilation %u, %.1f MiB of float textures", res, res,
                dil, (double)FURRT_MTEX_COUNT * 16.0 * res * res / (1024.0 * 1024.0));
@@ -150,12 +147,7 @@ void furrt_motion_destroy(furrt *rt, furrt_motion *m)
                    "furrt_motion_destroy: the motion state belongs to another runtime");
         return;
     }
-    if (m->prev)
-        m->prev->next = m->next;
-    else
-        rt->motions = m->next;
-    if (m->next)
-        m->next->prev = m->prev;
+    FURRT__LIST_REMOVE(rt->motions, m);
     release(m);
     GLenum e = furrt__gl_error();
     if (e != GL_NO_ERROR)

@@ -56,10 +56,7 @@ furrt_result furrt_skin_create(furrt *rt, const furrt_asset *asset, furrt_skin *
                            "furrt_skin_create: %s while making the skin's buffers",
                            furrt__gl_error_name(e));
     }
-    k->next = rt->skins;
-    if (rt->skins)
-        rt->skins->prev = k;
-    rt->skins = k;
+    FURRT__LIST_PUSH(rt->skins, k);
     *out = k;
     return FURRT_OK;
 }
@@ -73,12 +70,7 @@ void furrt_skin_destroy(furrt *rt, furrt_skin *k)
                    "furrt_skin_destroy: the skin belongs to another runtime");
         return;
     }
-    if (k->prev)
-        k->prev->next = k->next;
-    else
-        rt->skins = k->next;
-    if (k->next)
-        k->next->prev = k->prev;
+    FURRT__LIST_REMOVE(rt->skins, k);
     furrt__vertices_release(&k->verts);
     glDeleteBuffers(1, &k->joints_buf);
     glDeleteTextures(1, &k->joints_tex);
