@@ -6,7 +6,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(CGLM_VIEW REQUIRED IMPORTED_TARGET cglm)
 
 add_executable(furview main.c camera.c framing.c headless.c window.c bench.c offscreen.c motion_script.c
-                       player.c)
+                       player.c scene.c)
 furbake_target(furview)
 target_include_directories(furview SYSTEM PRIVATE ${CGLM_VIEW_INCLUDE_DIRS})
 # --bench prints rows in the format of the benchmarks (tools/bench/bench_util.h, header only)

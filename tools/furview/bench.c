@@ -175,23 +175,20 @@ int view_bench(const view_options *opt)
         fprintf(stderr, "furview: %s\n", msg);
         return EXIT_FAIL;
     }
-    int quiet = 1, rc = EXIT_FAIL, failed = 0;
+    int rc = EXIT_FAIL, failed = 0;
     furrt *rt = NULL;
     furrt_asset *asset = NULL;
     furrt_error err;
-    view_player player;
-    memset(&player, 0, sizeof player);
-    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
-        goto done;
-    int pr = view_player_open(&player, rt, opt, &asset, &err);
-    if (pr) {
-        rc = pr == -2 ? EXIT_USAGE : err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+    view_scene sc;
+    int sr = view_scene_open(&sc, opt, 1, &err);
+    rt = sc.rt;
+    asset = sc.asset;
+    if (sr) {
+        rc = sr;
         goto done;
     }
-    furrt_asset_info info;
-    view_scaled_info(opt, asset, &info);
-    view_camera cam = opt->camera;
-    view_camera_fit(&cam, &info, &player, (float)opt->width / (float)opt->height);
+    const furrt_asset_info info = sc.info;
+    view_camera cam = sc.cam;
     furrt_draw_desc base = opt->draw;
     view_camera_matrices(&cam, (float)opt->width / (float)opt->height, base.view, base.proj);
     glClearColor(0.03f, 0.03f, 0.03f, 1.0f);
@@ -200,8 +197,8 @@ int view_bench(const view_options *opt)
             info.triangle_count, info.fin_count, info.fin_segments, opt->width, opt->height,
             opt->samples ? " MSAA" : "", (const char *)glGetString(GL_RENDERER));
     fprintf(stderr, "median of %d frames per configuration, each bracketed by glFinish\n", RUNS);
-    if (player.skin) {
-        rc = bench_skin(rt, asset, &player, &base, opt) ? EXIT_FAIL : EXIT_OK;
+    if (sc.player.skin) {
+        rc = bench_skin(rt, asset, &sc.player, &base, opt) ? EXIT_FAIL : EXIT_OK;
         goto done;
     }
     /* The configurations take turns frame by frame, so that load from other processes on
@@ -303,9 +300,7 @@ int view_bench(const view_options *opt)
         failed = 1;
     rc = failed ? EXIT_FAIL : EXIT_OK;
 done:
-    view_player_close(&player);
-    furrt_asset_destroy(rt, asset);
-    furrt_destroy(rt);
+    view_scene_close(&sc);
     offscreen_destroy(&os);
     return rc;
 }

@@ -71,7 +71,7 @@ int view_headless(const view_options *opt)
         fprintf(stderr, "furview: %s\n", msg);
         return EXIT_FAIL;
     }
-    int quiet = opt->quiet, rc = EXIT_FAIL;
+    int rc = EXIT_FAIL;
     furrt *rt = NULL;
     furrt_asset *asset = NULL;
     furrt_error err;
@@ -80,14 +80,13 @@ int view_headless(const view_options *opt)
     furrt_motion *motion = NULL;
     FILE *trace = NULL;
     fur_outfile *trace_file = NULL;
-    view_player player;
-    memset(&player, 0, sizeof player);
     const view_motion *vm = &opt->motion;
-    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
-        goto done;
-    int pr = view_player_open(&player, rt, opt, &asset, &err);
-    if (pr) {
-        rc = pr == -2 ? EXIT_USAGE : err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+    view_scene sc;
+    int sr = view_scene_open(&sc, opt, opt->quiet, &err);
+    rt = sc.rt;
+    asset = sc.asset;
+    if (sr) {
+        rc = sr;
         goto done;
     }
     if (opt->out_dir && mkdir(opt->out_dir, 0777) != 0) {
@@ -97,18 +96,15 @@ int view_headless(const view_options *opt)
             goto done;
         }
     }
-    furrt_asset_info info;
-    view_scaled_info(opt, asset, &info);
-    view_camera cam = opt->camera;
-    view_camera_fit(&cam, &info, &player, (float)opt->width / (float)opt->height);
+    view_camera cam = sc.cam;
     furrt_draw_desc d = opt->draw;
     view_camera_matrices(&cam, (float)opt->width / (float)opt->height, d.view, d.proj);
     pixels = malloc((size_t)opt->width * (size_t)opt->height * 4);
     if (!pixels)
         goto done;
-    furrt_motion_step_desc step = {.dt = vm->dt, .params = vm->params, .skin = player.skin};
+    furrt_motion_step_desc step = {.dt = vm->dt, .params = vm->params, .skin = sc.player.skin};
     /* Frame 0 shows the clip at --clip-time; the hair settles in that pose. */
-    if (view_player_pose(&player, 0.0))
+    if (view_player_pose(&sc.player, 0.0))
         goto done;
     if (vm->enabled) {
         if (furrt_motion_create(rt, asset, &(furrt_motion_desc){.resolution = vm->resolution},
@@ -137,13 +133,13 @@ int view_headless(const view_options *opt)
         }
     }
     d.motion = motion;
-    d.skin = player.skin;
+    d.skin = sc.player.skin;
     double angle = 0.0;
     for (int f = 0; f < opt->frames; f++) {
         double t = f * (double)vm->dt;
         if (f > 0) {
             angle += view_turn_angle(vm, t - vm->dt, t);
-            if (view_player_pose(&player, vm->dt))
+            if (view_player_pose(&sc.player, vm->dt))
                 goto done;
         }
         view_model_matrix(opt, (float)angle + opt->spin * (float)f, d.model);
@@ -198,9 +194,7 @@ done:
     free(scratch);
     free(pixels);
     furrt_motion_destroy(rt, motion);
-    view_player_close(&player);
-    furrt_asset_destroy(rt, asset);
-    furrt_destroy(rt);
+    view_scene_close(&sc);
     offscreen_destroy(&os);
     return rc;
 }

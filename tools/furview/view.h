@@ -131,6 +131,24 @@ void view_camera_matrices(const view_camera *cam, float aspect, float view[16], 
 /* A rotation of the object about the world y axis by degrees, as a column-major matrix. */
 void view_spin_matrix(float degrees, float model[16]);
 
+/* scene.c: what every front end sets up on the current GL context, in this order: the
+ * runtime (logging through view_log unless quiet), the asset and its player
+ * (view_player_open), the asset's scaled info and opt->camera fitted to it at the output's
+ * aspect. quiet lives here because the logger points at it: keep s in place while open. */
+typedef struct view_scene {
+    int quiet;
+    furrt *rt;
+    furrt_asset *asset;
+    view_player player;
+    furrt_asset_info info;
+    view_camera cam;
+} view_scene;
+/* 0, or the exit code: EXIT_USAGE (a --clip the asset cannot play), EXIT_ASSET (err: the file
+ * at fault), EXIT_FAIL. Call view_scene_close either way. */
+int view_scene_open(view_scene *s, const view_options *opt, int quiet, furrt_error *err);
+/* Closes the player, destroys the asset and the runtime; zeroed s: a no-op. */
+void view_scene_close(view_scene *s);
+
 /* A logger that prints warnings and errors to stderr with their message ids. */
 void view_log(void *user, furrt_log_level level, furrt_log_id id, const char *message);
 

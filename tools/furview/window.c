@@ -107,30 +107,26 @@ int view_window(const view_options *opt)
     glfwMakeContextCurrent(win);
     glfwSwapInterval(0); /* the title shows real frame rates */
 
-    int quiet = opt->quiet, rc = EXIT_FAIL;
+    int rc = EXIT_FAIL;
     furrt *rt = NULL;
     furrt_asset *asset = NULL;
     furrt_motion *motion = NULL;
     furrt_error err;
-    view_player player;
-    memset(&player, 0, sizeof player);
-    if (furrt_create(&(furrt_desc){.logger = {.func = view_log, .user_data = &quiet}}, &rt, &err))
-        goto done;
-    int pr = view_player_open(&player, rt, opt, &asset, &err);
-    if (pr) {
-        rc = pr == -2 ? EXIT_USAGE : err.code == FURRT_ERR_ASSET ? EXIT_ASSET : EXIT_FAIL;
+    view_scene sc;
+    int sr = view_scene_open(&sc, opt, opt->quiet, &err);
+    rt = sc.rt;
+    asset = sc.asset;
+    if (sr) {
+        rc = sr;
         goto done;
     }
-    if (view_player_pose(&player, 0.0))
+    if (view_player_pose(&sc.player, 0.0))
         goto done;
-    furrt_asset_info info;
-    view_scaled_info(opt, asset, &info);
     window_state s;
     memset(&s, 0, sizeof s);
-    s.player = &player;
+    s.player = &sc.player;
     s.opt = *opt;
-    s.cam = opt->camera;
-    view_camera_fit(&s.cam, &info, &player, (float)opt->width / (float)opt->height);
+    s.cam = sc.cam;
     s.cam0 = s.cam;
     s.draw = opt->draw;
     s.motion_on = opt->motion.enabled;
@@ -172,14 +168,14 @@ int view_window(const view_options *opt)
         view_camera_matrices(&s.cam, fh > 0 ? (float)fw / (float)fh : 1.0f, d.view, d.proj);
         view_model_matrix(opt, s.angle, d.model);
         d.viewport_height = (uint32_t)fh;
-        if (view_player_pose(&player, dt)) {
+        if (view_player_pose(&sc.player, dt)) {
             rc = EXIT_FAIL;
             break;
         }
-        d.skin = player.skin;
+        d.skin = sc.player.skin;
         if (s.motion_on) {
             furrt_motion_step_desc sd = {.dt = dt, .params = opt->motion.params,
-                                         .skin = player.skin};
+                                         .skin = sc.player.skin};
             memcpy(sd.model, d.model, sizeof sd.model);
             sd.params.no_gravity = !s.gravity_on;
             if (!s.wind_on)
@@ -208,11 +204,11 @@ int view_window(const view_options *opt)
         if (now - title_time >= 0.5) {
             char title[256];
             char motion_text[96] = "no motion", clip_text[96] = "";
-            if (player.skin) {
+            if (sc.player.skin) {
                 int len;
-                const char *cn = view_player_clip_name(&player, &len);
+                const char *cn = view_player_clip_name(&sc.player, &len);
                 snprintf(clip_text, sizeof clip_text, " - clip %.*s%s", len > 40 ? 40 : len, cn,
-                         player.paused ? " (paused)" : "");
+                         sc.player.paused ? " (paused)" : "");
             }
             if (s.motion_on)
                 snprintf(motion_text, sizeof motion_text, "turn %.0f deg/s, gravity %s, wind %s",
@@ -227,9 +223,7 @@ int view_window(const view_options *opt)
     }
 done:
     furrt_motion_destroy(rt, motion);
-    view_player_close(&player);
-    furrt_asset_destroy(rt, asset);
-    furrt_destroy(rt);
+    view_scene_close(&sc);
     glfwDestroyWindow(win);
     glfwTerminate();
     return rc;
