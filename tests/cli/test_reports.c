@@ -325,6 +325,9 @@ static void test_meta_matches_bake_json(void **state)
     assert_string_equal(str(jfu, "mode"), "auto");
     const cJSON *counts = cJSON_GetObjectItemCaseSensitive(b, "counts");
     members_equal(cJSON_GetObjectItemCaseSensitive(meta, "result"), counts, NULL, "result/counts");
+    /* the groom: META's members all in --json's (which adds its sizes) */
+    members_equal(cJSON_GetObjectItemCaseSensitive(mbake, "groom"), cJSON_GetObjectItemCaseSensitive(b, "groom"),
+                  NULL, "groom");
     const char *sizes[] = {"hair_size", "base_size"};
     for (size_t i = 0; i < 2; i++)
         assert_true(cJSON_Compare(cJSON_GetObjectItemCaseSensitive(mbake, sizes[i]),
