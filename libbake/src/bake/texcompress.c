@@ -10,6 +10,9 @@
 #include <pthread.h>
 #include <stdio.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wshadow"
@@ -39,11 +42,30 @@ static void bc4_palette(unsigned r0, unsigned r1, unsigned pal[8])
 }
 
 /* Squared error of v[16] under end points r0, r1, each texel at its nearest palette entry
- * (its index into idx). */
+ * (its index into idx; of equally near entries the first). With SSE2 all 16 texels at once:
+ * |v - pal[k]| as bytes (saturating differences both ways), the strictly smaller one kept,
+ * so the indices and the error are those of the loop below. */
 static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t idx[16])
 {
     unsigned pal[8], sse = 0;
     bc4_palette(r0, r1, pal);
+#ifdef __SSE2__
+    const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)v), bias = _mm_set1_epi8((char)0x80);
+    __m128i best = _mm_set1_epi8((char)0xff), bi = _mm_setzero_si128();
+    for (int k = 0; k < 8; k++) {
+        const __m128i p = _mm_set1_epi8((char)pal[k]);
+        const __m128i d = _mm_or_si128(_mm_subs_epu8(x, p), _mm_subs_epu8(p, x));
+        const __m128i lt = _mm_cmplt_epi8(_mm_xor_si128(d, bias), _mm_xor_si128(best, bias));
+        best = _mm_min_epu8(best, d);
+        bi = _mm_or_si128(_mm_andnot_si128(lt, bi), _mm_and_si128(lt, _mm_set1_epi8((char)k)));
+    }
+    _mm_storeu_si128((__m128i *)(void *)idx, bi);
+    const __m128i z = _mm_setzero_si128(), lo = _mm_unpacklo_epi8(best, z), hi = _mm_unpackhi_epi8(best, z);
+    __m128i s = _mm_add_epi32(_mm_madd_epi16(lo, lo), _mm_madd_epi16(hi, hi));
+    s = _mm_add_epi32(s, _mm_shuffle_epi32(s, _MM_SHUFFLE(1, 0, 3, 2)));
+    s = _mm_add_epi32(s, _mm_shuffle_epi32(s, _MM_SHUFFLE(2, 3, 0, 1)));
+    sse = (unsigned)_mm_cvtsi128_si32(s);
+#else
     for (int i = 0; i < 16; i++) {
         unsigned best = ~0u;
         for (uint8_t k = 0; k < 8; k++) {
@@ -55,6 +77,7 @@ static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t i
         }
         sse += best;
     }
+#endif
     return sse;
 }
 
