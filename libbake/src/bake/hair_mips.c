@@ -19,6 +19,10 @@ void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
         const uint8_t *r1 = r0 + row;
         uint8_t *d = dst + (size_t)y * half * 2;
         for (uint32_t x = 0; x < half; x++, r0 += 4, r1 += 4, d += 2) {
+            if ((r0[0] | r0[2] | r1[0] | r1[2]) == 0) { /* no hair among the four: all keys 0, the first wins */
+                memcpy(d, r0, 2);
+                continue;
+            }
             const uint8_t *best = r0;
             uint32_t bk = bake_hair_texel_key(r0);
             const uint8_t *c[3] = {r0 + 2, r1, r1 + 2};

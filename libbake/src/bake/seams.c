@@ -23,8 +23,9 @@ typedef struct seam_ctx {
     const uint8_t *covered; /* size^2: the centre lies in some triangle */
     const uint8_t *orig;    /* level 0 as the raster left it */
     uint8_t *tex;           /* level 0, changed */
-    float *best;            /* size^2: distance to the nearest claiming edge (gutter texels) */
-    uint32_t *src;          /* size^2: the texel that claim reads, UINT32_MAX none (size <= 16384) */
+    float *best;            /* size^2: distance to the nearest claiming edge (gutter texels; where src) */
+    uint32_t *src;          /* size^2: 1 + the texel that claim reads, 0 none (size <= 16384): zeroed
+                             * memory, so pages no claim reaches are never written */
 } seam_ctx;
 
 static void tpt(const seam_ctx *c, uint32_t v, double p[2])
@@ -102,7 +103,7 @@ static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, 
         n2[0] = -n2[0];
         n2[1] = -n2[1];
     }
-    const double S = c->size, w = c->band, len = sqrt(l2);
+    const double S = c->size, w = c->band, len = sqrt(l2), w2 = w * w * (1 + 1e-9);
     int64_t x0 = (int64_t)fmax(0, floor(fmin(A[0], B[0]) - w)), x1 = (int64_t)fmin(S - 1, ceil(fmax(A[0], B[0]) + w));
     int64_t y0 = (int64_t)fmax(0, floor(fmin(A[1], B[1]) - w)), y1 = (int64_t)fmin(S - 1, ceil(fmax(A[1], B[1]) + w));
     for (int64_t py = y0; py <= y1; py++)
@@ -110,7 +111,10 @@ static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, 
             const double dx = px + 0.5 - A[0], dy = py + 0.5 - A[1];
             const double s = (dx * e[0] + dy * e[1]) / l2, h = (dx * n[0] + dy * n[1]) / l2;
             const double sc = s < 0 ? 0 : s > 1 ? 1 : s;
-            const double d = hypot(dx - sc * e[0], dy - sc * e[1]);
+            const double ex = dx - sc * e[0], ey = dy - sc * e[1], d2 = ex * ex + ey * ey;
+            if (d2 > w2) /* surely past the band (w2 a little over w^2): hypot's d would be too */
+                continue;
+            const double d = hypot(ex, ey);
             if (!(d <= w))
                 continue;
             const double qx = A2[0] + s * e2[0] + h * n2[0], qy = A2[1] + s * e2[1] + h * n2[1];
@@ -119,9 +123,9 @@ static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, 
             const size_t i = (size_t)py * c->size + (size_t)px;
             const size_t q = (size_t)qy * c->size + (size_t)qx;
             if (!c->covered[i] && h >= 0) {
-                if (d < c->best[i]) { /* ties: the earlier edge */
+                if (!c->src[i] || d < c->best[i]) { /* ties: the earlier edge */
                     c->best[i] = (float)d;
-                    c->src[i] = (uint32_t)q;
+                    c->src[i] = (uint32_t)q + 1;
                 }
             } else if (c->covered[i] && h < 0 && -h * len <= w && !c->covered[q]) {
                 merge(c->tex + 2 * i, c->orig + 2 * q); /* the neighbour's hairs over the cut */
@@ -157,7 +161,7 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
     seam_ctx c = {uv, size, band, NULL, NULL, level[0], NULL, NULL};
     uint8_t *covered = bake_calloc(texels, 1), *orig = bake_malloc(texels * 2);
     float *best = bake_malloc(texels * sizeof *best);
-    uint32_t *src = bake_malloc(texels * sizeof *src);
+    uint32_t *src = bake_calloc(texels, sizeof *src);
     if (!covered || !orig || !best || !src) {
         bake_free(covered);
         bake_free(orig);
@@ -167,10 +171,6 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
                               m->source ? m->source : "mesh", size, size);
     }
     memcpy(orig, level[0], texels * 2);
-    for (size_t i = 0; i < texels; i++) {
-        best[i] = INFINITY;
-        src[i] = UINT32_MAX;
-    }
     cover(m, uv, skip, size, covered);
     c.covered = covered;
     c.orig = orig;
@@ -202,8 +202,8 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
     }
     uint64_t ng = 0, ni = 0;
     for (size_t i = 0; i < texels; i++) {
-        if (src[i] != UINT32_MAX)
-            merge(level[0] + 2 * i, orig + 2 * (size_t)src[i]);
+        if (src[i])
+            merge(level[0] + 2 * i, orig + 2 * (size_t)(src[i] - 1));
         if (level[0][2 * i] != orig[2 * i] || level[0][2 * i + 1] != orig[2 * i + 1]) {
             if (covered[i])
                 ni++;
