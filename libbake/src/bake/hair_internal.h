@@ -11,7 +11,8 @@
  * hair. Equal keys mean equal texels, so a max over keys is order-independent. */
 static inline uint32_t bake_hair_texel_key(const uint8_t *t)
 {
-    return t[0] ? ((uint32_t)t[0] << 8) | (uint32_t)(255u - t[1]) : 0u;
+    /* t[0] ? t[0] << 8 | (255 - t[1]) : 0, without a branch */
+    return (((uint32_t)t[0] << 8) | (uint32_t)(255u - t[1])) & (0u - (uint32_t)(t[0] != 0));
 }
 
 /* hair_mips.c: fills dst (size/2 x size/2 RG8) from src (size x size RG8, size >= 2),

@@ -19,19 +19,15 @@ void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
         const uint8_t *r1 = r0 + row;
         uint8_t *d = dst + (size_t)y * half * 2;
         for (uint32_t x = 0; x < half; x++, r0 += 4, r1 += 4, d += 2) {
-            if ((r0[0] | r0[2] | r1[0] | r1[2]) == 0) { /* no hair among the four: all keys 0, the first wins */
-                memcpy(d, r0, 2);
-                continue;
-            }
+            /* the first of the greatest keys, without branches the hairs would mispredict */
+            const uint8_t *c[4] = {r0, r0 + 2, r1, r1 + 2};
             const uint8_t *best = r0;
             uint32_t bk = bake_hair_texel_key(r0);
-            const uint8_t *c[3] = {r0 + 2, r1, r1 + 2};
-            for (int i = 0; i < 3; i++) {
-                uint32_t k = bake_hair_texel_key(c[i]);
-                if (k > bk) {
-                    bk = k;
-                    best = c[i];
-                }
+            for (int i = 1; i < 4; i++) {
+                const uint32_t k = bake_hair_texel_key(c[i]);
+                const int gt = k > bk;
+                bk = gt ? k : bk;
+                best = gt ? c[i] : best;
             }
             memcpy(d, best, 2);
         }

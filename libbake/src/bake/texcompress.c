@@ -89,6 +89,28 @@ static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t i
 static void bc4_encode(const uint8_t v[16], uint8_t out[8])
 {
     unsigned lo = 255, hi = 0, mn = 255, mx = 0;
+#ifdef __SSE2__
+    {
+        /* least and greatest value, and of the values other than 0 and 255 (those as 255 for the least,
+         * 0 for the greatest: what the loop below leaves where there are none) */
+        const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)v);
+        const __m128i free_ =
+            _mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()), _mm_cmpeq_epi8(x, _mm_set1_epi8(-1)));
+        __m128i a = x, b = x, c = _mm_or_si128(x, free_), e = _mm_andnot_si128(free_, x);
+#define BC4_FOLD(n)                                                                                          \
+    a = _mm_min_epu8(a, _mm_srli_si128(a, n)), b = _mm_max_epu8(b, _mm_srli_si128(b, n)),                   \
+    c = _mm_min_epu8(c, _mm_srli_si128(c, n)), e = _mm_max_epu8(e, _mm_srli_si128(e, n))
+        BC4_FOLD(8);
+        BC4_FOLD(4);
+        BC4_FOLD(2);
+        BC4_FOLD(1);
+#undef BC4_FOLD
+        mn = (unsigned)_mm_cvtsi128_si32(a) & 255;
+        mx = (unsigned)_mm_cvtsi128_si32(b) & 255;
+        lo = (unsigned)_mm_cvtsi128_si32(c) & 255;
+        hi = (unsigned)_mm_cvtsi128_si32(e) & 255;
+    }
+#else
     for (int i = 0; i < 16; i++) {
         mn = v[i] < mn ? v[i] : mn;
         mx = v[i] > mx ? v[i] : mx;
@@ -97,6 +119,7 @@ static void bc4_encode(const uint8_t v[16], uint8_t out[8])
             hi = v[i] > hi ? v[i] : hi;
         }
     }
+#endif
     if (mn == mx) { /* one value (most blocks: no hair at all): both end points, every index 0 */
         memset(out, 0, 8);
         out[0] = out[1] = (uint8_t)mn;
