@@ -159,13 +159,34 @@ static void compress_rows(const level_job *j)
     uint8_t *out = j->out;
     for (uint32_t by = j->by0; by < j->by1; by++)
         for (uint32_t bx = 0; bx < bw; bx++) {
+            uint8_t *dst = out + block * ((size_t)by * bw + bx);
+#ifdef __SSE2__
+            if (texel == 2 && 4 * bx + 3 < w && 4 * by + 3 < h) { /* a whole block: four rows of 8 bytes */
+                const uint8_t *p = in + 2 * ((size_t)4 * by * w + 4 * bx);
+                const size_t row = 2 * (size_t)w;
+                const __m128i a = _mm_unpacklo_epi64(_mm_loadl_epi64((const __m128i *)(const void *)p),
+                                                     _mm_loadl_epi64((const __m128i *)(const void *)(p + row)));
+                const __m128i b = _mm_unpacklo_epi64(_mm_loadl_epi64((const __m128i *)(const void *)(p + 2 * row)),
+                                                     _mm_loadl_epi64((const __m128i *)(const void *)(p + 3 * row)));
+                if (_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_or_si128(a, b), _mm_setzero_si128())) == 0xffff) {
+                    memset(dst, 0, 16); /* no hair: both channels 0, as bc4_encode's one value */
+                    continue;
+                }
+                const __m128i lo = _mm_set1_epi16(0xff);
+                uint8_t r[16], g[16];
+                _mm_storeu_si128((__m128i *)(void *)r, _mm_packus_epi16(_mm_and_si128(a, lo), _mm_and_si128(b, lo)));
+                _mm_storeu_si128((__m128i *)(void *)g, _mm_packus_epi16(_mm_srli_epi16(a, 8), _mm_srli_epi16(b, 8)));
+                bc4_encode(r, dst);
+                bc4_encode(g, dst + 8);
+                continue;
+            }
+#endif
             uint8_t px[64];
             for (uint32_t y = 0; y < 4; y++)
                 for (uint32_t x = 0; x < 4; x++) {
                     uint32_t sx = 4 * bx + x < w ? 4 * bx + x : w - 1, sy = 4 * by + y < h ? 4 * by + y : h - 1;
                     memcpy(px + texel * (4 * y + x), in + texel * ((size_t)sy * w + sx), texel);
                 }
-            uint8_t *dst = out + block * ((size_t)by * bw + bx);
             if (texel == 2) {
                 uint8_t r[16], g[16];
                 for (int i = 0; i < 16; i++) {
