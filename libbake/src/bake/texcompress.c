@@ -10,6 +10,9 @@
 #include <pthread.h>
 #include <stdio.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wshadow"
@@ -39,11 +42,30 @@ static void bc4_palette(unsigned r0, unsigned r1, unsigned pal[8])
 }
 
 /* Squared error of v[16] under end points r0, r1, each texel at its nearest palette entry
- * (its index into idx). */
+ * (its index into idx; of equally near entries the first). With SSE2 all 16 texels at once:
+ * |v - pal[k]| as bytes (saturating differences both ways), the strictly smaller one kept,
+ * so the indices and the error are those of the loop below. */
 static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t idx[16])
 {
     unsigned pal[8], sse = 0;
     bc4_palette(r0, r1, pal);
+#ifdef __SSE2__
+    const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)v), bias = _mm_set1_epi8((char)0x80);
+    __m128i best = _mm_set1_epi8((char)0xff), bi = _mm_setzero_si128();
+    for (int k = 0; k < 8; k++) {
+        const __m128i p = _mm_set1_epi8((char)pal[k]);
+        const __m128i d = _mm_or_si128(_mm_subs_epu8(x, p), _mm_subs_epu8(p, x));
+        const __m128i lt = _mm_cmplt_epi8(_mm_xor_si128(d, bias), _mm_xor_si128(best, bias));
+        best = _mm_min_epu8(best, d);
+        bi = _mm_or_si128(_mm_andnot_si128(lt, bi), _mm_and_si128(lt, _mm_set1_epi8((char)k)));
+    }
+    _mm_storeu_si128((__m128i *)(void *)idx, bi);
+    const __m128i z = _mm_setzero_si128(), lo = _mm_unpacklo_epi8(best, z), hi = _mm_unpackhi_epi8(best, z);
+    __m128i s = _mm_add_epi32(_mm_madd_epi16(lo, lo), _mm_madd_epi16(hi, hi));
+    s = _mm_add_epi32(s, _mm_shuffle_epi32(s, _MM_SHUFFLE(1, 0, 3, 2)));
+    s = _mm_add_epi32(s, _mm_shuffle_epi32(s, _MM_SHUFFLE(2, 3, 0, 1)));
+    sse = (unsigned)_mm_cvtsi128_si32(s);
+#else
     for (int i = 0; i < 16; i++) {
         unsigned best = ~0u;
         for (uint8_t k = 0; k < 8; k++) {
@@ -55,6 +77,7 @@ static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t i
         }
         sse += best;
     }
+#endif
     return sse;
 }
 
@@ -66,6 +89,28 @@ static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t i
 static void bc4_encode(const uint8_t v[16], uint8_t out[8])
 {
     unsigned lo = 255, hi = 0, mn = 255, mx = 0;
+#ifdef __SSE2__
+    {
+        /* least and greatest value, and of the values other than 0 and 255 (those as 255 for the least,
+         * 0 for the greatest: what the loop below leaves where there are none) */
+        const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)v);
+        const __m128i free_ =
+            _mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()), _mm_cmpeq_epi8(x, _mm_set1_epi8(-1)));
+        __m128i a = x, b = x, c = _mm_or_si128(x, free_), e = _mm_andnot_si128(free_, x);
+#define BC4_FOLD(n)                                                                                          \
+    a = _mm_min_epu8(a, _mm_srli_si128(a, n)), b = _mm_max_epu8(b, _mm_srli_si128(b, n)),                   \
+    c = _mm_min_epu8(c, _mm_srli_si128(c, n)), e = _mm_max_epu8(e, _mm_srli_si128(e, n))
+        BC4_FOLD(8);
+        BC4_FOLD(4);
+        BC4_FOLD(2);
+        BC4_FOLD(1);
+#undef BC4_FOLD
+        mn = (unsigned)_mm_cvtsi128_si32(a) & 255;
+        mx = (unsigned)_mm_cvtsi128_si32(b) & 255;
+        lo = (unsigned)_mm_cvtsi128_si32(c) & 255;
+        hi = (unsigned)_mm_cvtsi128_si32(e) & 255;
+    }
+#else
     for (int i = 0; i < 16; i++) {
         mn = v[i] < mn ? v[i] : mn;
         mx = v[i] > mx ? v[i] : mx;
@@ -74,6 +119,7 @@ static void bc4_encode(const uint8_t v[16], uint8_t out[8])
             hi = v[i] > hi ? v[i] : hi;
         }
     }
+#endif
     if (mn == mx) { /* one value (most blocks: no hair at all): both end points, every index 0 */
         memset(out, 0, 8);
         out[0] = out[1] = (uint8_t)mn;
@@ -113,13 +159,34 @@ static void compress_rows(const level_job *j)
     uint8_t *out = j->out;
     for (uint32_t by = j->by0; by < j->by1; by++)
         for (uint32_t bx = 0; bx < bw; bx++) {
+            uint8_t *dst = out + block * ((size_t)by * bw + bx);
+#ifdef __SSE2__
+            if (texel == 2 && 4 * bx + 3 < w && 4 * by + 3 < h) { /* a whole block: four rows of 8 bytes */
+                const uint8_t *p = in + 2 * ((size_t)4 * by * w + 4 * bx);
+                const size_t row = 2 * (size_t)w;
+                const __m128i a = _mm_unpacklo_epi64(_mm_loadl_epi64((const __m128i *)(const void *)p),
+                                                     _mm_loadl_epi64((const __m128i *)(const void *)(p + row)));
+                const __m128i b = _mm_unpacklo_epi64(_mm_loadl_epi64((const __m128i *)(const void *)(p + 2 * row)),
+                                                     _mm_loadl_epi64((const __m128i *)(const void *)(p + 3 * row)));
+                if (_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_or_si128(a, b), _mm_setzero_si128())) == 0xffff) {
+                    memset(dst, 0, 16); /* no hair: both channels 0, as bc4_encode's one value */
+                    continue;
+                }
+                const __m128i lo = _mm_set1_epi16(0xff);
+                uint8_t r[16], g[16];
+                _mm_storeu_si128((__m128i *)(void *)r, _mm_packus_epi16(_mm_and_si128(a, lo), _mm_and_si128(b, lo)));
+                _mm_storeu_si128((__m128i *)(void *)g, _mm_packus_epi16(_mm_srli_epi16(a, 8), _mm_srli_epi16(b, 8)));
+                bc4_encode(r, dst);
+                bc4_encode(g, dst + 8);
+                continue;
+            }
+#endif
             uint8_t px[64];
             for (uint32_t y = 0; y < 4; y++)
                 for (uint32_t x = 0; x < 4; x++) {
                     uint32_t sx = 4 * bx + x < w ? 4 * bx + x : w - 1, sy = 4 * by + y < h ? 4 * by + y : h - 1;
                     memcpy(px + texel * (4 * y + x), in + texel * ((size_t)sy * w + sx), texel);
                 }
-            uint8_t *dst = out + block * ((size_t)by * bw + bx);
             if (texel == 2) {
                 uint8_t r[16], g[16];
                 for (int i = 0; i < 16; i++) {
