@@ -32,7 +32,8 @@ target_include_directories(test_validate_walk PRIVATE ${PROJECT_SOURCE_DIR}/tool
 furbake_test(test_cli_skin SOURCES test_cli_skin.c LIBS cjson ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_skin)
 target_include_directories(test_cli_skin SYSTEM PRIVATE /usr/include/cjson)
 # Exit codes bake and validate must agree on, and uv.low_coverage, on meshes written in the test.
-furbake_test(test_cli_codes SOURCES test_cli_codes.c LIBS cjson ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_codes)
+furbake_test(test_cli_codes SOURCES test_cli_codes.c LIBS cjson ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_codes
+             $<TARGET_FILE:bake>)
 target_include_directories(test_cli_codes SYSTEM PRIVATE /usr/include/cjson)
 # validate --junit read back by Python's xml.etree.ElementTree, as CI plugins read it.
 find_program(FURBAKE_PYTHON3 python3 REQUIRED)

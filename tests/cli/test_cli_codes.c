@@ -19,6 +19,7 @@
 
 static const char *furbake_exe;
 static const char *work;
+static const char *bake_library; /* libfurbake_bake's file */
 
 static int run(const char *args)
 {
@@ -161,23 +162,75 @@ static void test_low_coverage(void **state)
     cJSON_Delete(j);
 }
 
+/* A furbake whose image reader (the OpenImageIO module beside libfurbake_bake) cannot be
+ * loaded fails a textured bake with exit 3, saying so, and writes nothing; it does not bake the
+ * mesh without its texture and exit 0. The same mesh bakes with the reader in place. The copy
+ * of the program and library, without the module, runs through LD_LIBRARY_PATH. */
+static void test_no_image_reader(void **state)
+{
+    (void)state;
+    static const unsigned char png[] = { /* 2x2 RGB, every texel (200, 100, 50) */
+        0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+        0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x02, 0x08, 0x02, 0x00, 0x00, 0x00, 0xfd, 0xd4, 0x9a,
+        0x73, 0x00, 0x00, 0x00, 0x10, 0x49, 0x44, 0x41, 0x54, 0x78, 0x9c, 0x63, 0x38, 0x91, 0x62, 0x04,
+        0x44, 0x0c, 0x10, 0x0a, 0x00, 0x28, 0xae, 0x05, 0x79, 0x42, 0xe1, 0x27, 0xee, 0x00, 0x00, 0x00,
+        0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+    char path[2048], cmd[8192];
+    snprintf(path, sizeof path, "%s/tex.png", work);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(png, 1, sizeof png, f), sizeof png);
+    assert_int_equal(fclose(f), 0);
+    snprintf(path, sizeof path, "%s/tex.mtl", work);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "newmtl m\nKd 1 1 1\nmap_Kd tex.png\n");
+    assert_int_equal(fclose(f), 0);
+    snprintf(path, sizeof path, "%s/tex.obj", work);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "mtllib tex.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+               "vt 0.1 0.1\nvt 0.9 0.1\nvt 0.9 0.9\nvt 0.1 0.9\nvn 0 0 1\n"
+               "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n");
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(run("bake tex.obj -o with.fur --hair-size 64 -q"), 0);
+    /* the copy: the program and the library (under its soname), no module */
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && rm -rf noimg without.fur && mkdir noimg && cp '%s' noimg/furbake && cp '%s' noimg/ && "
+             "ln -s \"$(basename '%s')\" noimg/libfurbake_bake.so.0 && "
+             "LD_LIBRARY_PATH=noimg noimg/furbake bake tex.obj -o without.fur --hair-size 64 -q 2>stderr.txt",
+             work, furbake_exe, bake_library, bake_library);
+    int st = system(cmd);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 3);
+    stderr_has("the image reader cannot be loaded");
+    stderr_has("tex.png");
+    snprintf(path, sizeof path, "%s/without.fur", work);
+    struct stat sb;
+    assert_int_not_equal(stat(path, &sb), 0);
+}
+
 int main(int argc, char **argv)
 {
-    if (argc < 3) {
-        fprintf(stderr, "usage: %s FURBAKE WORKDIR\n", argv[0]);
+    if (argc < 4) {
+        fprintf(stderr, "usage: %s FURBAKE WORKDIR LIBFURBAKE_BAKE\n", argv[0]);
         return 2;
     }
     /* the commands run in WORKDIR: the program's path must not be relative */
     char *exe = realpath(argv[1], NULL);
     furbake_exe = exe ? exe : argv[1];
     work = argv[2];
+    char *lib = realpath(argv[3], NULL);
+    bake_library = lib ? lib : argv[3];
     mkdir(work, 0755);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_gutter_too_wide),
         cmocka_unit_test(test_point_mesh),
         cmocka_unit_test(test_low_coverage),
+        cmocka_unit_test(test_no_image_reader),
     };
     int r = cmocka_run_group_tests(tests, NULL, NULL);
     free(exe);
+    free(lib);
     return r;
 }

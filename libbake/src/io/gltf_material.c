@@ -115,7 +115,7 @@ bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m)
         }
         char label[BAKE_ERROR_MESSAGE_MAX / 2];
         snprintf(label, sizeof label, "%s: image %u", c->name, i);
-        bake_error ierr;
+        bake_error ierr = {0};
         ctx ic = *c; /* a broken image is not the mesh's error: messages go to ierr */
         ic.err = &ierr;
         uint32_t w = 0, h = 0;
@@ -155,10 +155,18 @@ bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m)
                 bake_resolve_release(c->files->res, &file);
             }
         }
-        if (r == BAKE_OK)
+        if (r == BAKE_OK) {
             bake_mesh_set_image_pixels(m, i, w, h, rgba);
-        else
+        } else {
             bake_free(rgba);
+            /* no image reader at all is an installation fault, not a broken image: the
+             * import fails with the reason instead of dropping every texture */
+            if (ierr.code == BAKE_ERR_INTERNAL) {
+                if (c->err)
+                    *c->err = ierr;
+                return BAKE_ERR_INTERNAL;
+            }
+        }
     }
     return BAKE_OK;
 }

@@ -101,7 +101,7 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
             uint32_t w = 0, h = 0;
             uint8_t *rgba = NULL;
             bake_resolved file;
-            bake_error ierr;
+            bake_error ierr = {0};
             bake_result r = bake_resolve_read(om->res, &q, &file, &ierr);
             bake_free(ref);
             if (r == BAKE_ERR_DATA || r == BAKE_ERR_NOMEM) {
@@ -116,14 +116,18 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
             if (r == BAKE_OK) {
                 bake_mesh_set_image_pixels(m, images, w, h, rgba);
                 r = bake_mesh_add_file(m, file.dep);
-            } else if (ierr.code == BAKE_ERR_NOMEM) {
-                r = BAKE_ERR_NOMEM;
+            } else if (ierr.code == BAKE_ERR_NOMEM || ierr.code == BAKE_ERR_INTERNAL) {
+                /* out of memory, or no image reader at all (an installation fault, not the
+                 * image's): the import fails with the reason */
+                r = ierr.code;
+                if (err)
+                    *err = ierr;
             } else {
                 r = BAKE_OK;
             }
             bake_resolve_release(om->res, &file);
             if (r != BAKE_OK)
-                return BAKE_ERR_NOMEM;
+                return r == BAKE_ERR_INTERNAL ? r : BAKE_ERR_NOMEM;
         }
         images++;
     }
