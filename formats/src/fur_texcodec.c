@@ -21,9 +21,8 @@ uint64_t fur_texture_level_bytes(uint32_t format, uint32_t width, uint32_t heigh
  * index per texel (48 bits, little-endian, texel 0 lowest): r0 > r1 gives r0, r1 and six
  * values between them; otherwise r0, r1, four between, 0 and 255. Interpolants round to
  * nearest. */
-static void bc4_block(const uint8_t *b, uint8_t out[16])
+void fur_bc4_palette(unsigned r0, unsigned r1, unsigned pal[8])
 {
-    unsigned r0 = b[0], r1 = b[1], pal[8];
     pal[0] = r0;
     pal[1] = r1;
     if (r0 > r1) {
@@ -35,6 +34,12 @@ static void bc4_block(const uint8_t *b, uint8_t out[16])
         pal[6] = 0;
         pal[7] = 255;
     }
+}
+
+static void bc4_block(const uint8_t *b, uint8_t out[16])
+{
+    unsigned pal[8];
+    fur_bc4_palette(b[0], b[1], pal);
     uint64_t bits = 0;
     for (int i = 0; i < 6; i++)
         bits |= (uint64_t)b[2 + i] << (8 * i);

@@ -32,7 +32,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bench_util.h"
+#include "bench_proc.h"
 
 #define MAX_RUNS 15
 
@@ -64,29 +64,6 @@ static int read_mode(const char *path)
     return got == size ? (int)(sum & 0) : 1;
 }
 
-/* Runs argv as a child; *wall in s, *rss in bytes. Returns the exit status, -1 on failure. */
-static int spawn(char *const argv[], double *wall, double *rss)
-{
-    fflush(stdout);
-    double t0 = bench_now();
-    pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        dup2(STDERR_FILENO, STDOUT_FILENO); /* only rows on our stdout */
-        execv(argv[0], argv);
-        fprintf(stderr, "bench_cli: cannot run %s: %s\n", argv[0], strerror(errno));
-        _exit(127);
-    }
-    int status = 0;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid)
-        return -1;
-    *wall = bench_now() - t0;
-    *rss = 1024.0 * (double)ru.ru_maxrss;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 typedef struct job {
     const char *name;
     char *argv[16];
@@ -95,7 +72,7 @@ typedef struct job {
 
 static int run(job *j, int r)
 {
-    int rc = spawn(j->argv, &j->wall[r], &j->rss[r]);
+    int rc = bench_spawn("bench_cli", j->argv, &j->wall[r], NULL, &j->rss[r]);
     if (rc != 0) {
         fprintf(stderr, "bench_cli: %s exited with %d\n", j->name, rc);
         j->wall[r] = j->rss[r] = NAN;
@@ -137,17 +114,11 @@ int main(int argc, char **argv)
 {
     if (argc == 3 && strcmp(argv[1], "--read") == 0)
         return read_mode(argv[2]);
-    char self[PATH_MAX], here[PATH_MAX], furbake[PATH_MAX + 32], gen[PATH_MAX + 32];
-    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n <= 0) {
-        fprintf(stderr, "bench_cli: cannot find myself\n");
+    char self[PATH_MAX + 32], furbake[PATH_MAX + 32], gen[PATH_MAX + 32];
+    if (bench_beside_self("bench_cli", "bench_cli", self, sizeof self) ||
+        bench_beside_self("bench_cli", "../furbake/furbake", furbake, sizeof furbake) ||
+        bench_beside_self("bench_cli", "gen_torus", gen, sizeof gen))
         return 1;
-    }
-    self[n] = 0;
-    snprintf(here, sizeof here, "%s", self);
-    dirname(here);
-    snprintf(furbake, sizeof furbake, "%s/../furbake/furbake", here);
-    snprintf(gen, sizeof gen, "%s/gen_torus", here);
     const char *dir = "out/bench";
     char *fox = NULL;
     char *tris = "1000000";
@@ -179,7 +150,7 @@ int main(int argc, char **argv)
     snprintf(fur_repack, sizeof fur_repack, "%s/t-repack.fur", dir);
     double w, m;
     char *gen_argv[] = {gen, "--triangles", tris, "-o", glb, NULL};
-    if (spawn(gen_argv, &w, &m) != 0) {
+    if (bench_spawn("bench_cli", gen_argv, &w, NULL, &m) != 0) {
         fprintf(stderr, "bench_cli: %s failed\n", gen);
         return 1;
     }

@@ -41,7 +41,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bench_util.h"
+#include "bench_proc.h"
 
 #define MAX_RUNS 15
 
@@ -244,29 +244,6 @@ static int write_obj(const char *path, uint32_t n, double noise_edges, int uv)
 
 /* --- the runs ----------------------------------------------------------- */
 
-static int spawn(char *const argv[], double *wall, double *cpu)
-{
-    fflush(stdout);
-    double t0 = bench_now();
-    pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        dup2(STDERR_FILENO, STDOUT_FILENO); /* only rows on our stdout */
-        execv(argv[0], argv);
-        fprintf(stderr, "bench_layout_cli: cannot run %s: %s\n", argv[0], strerror(errno));
-        _exit(127);
-    }
-    int status = 0;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid)
-        return -1;
-    *wall = bench_now() - t0;
-    *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
-           1e-6 * (double)ru.ru_stime.tv_usec;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 static cJSON *json_path(cJSON *j, const char *a, const char *b, const char *c, const char *d)
 {
     const char *k[4] = {a, b, c, d};
@@ -291,7 +268,7 @@ typedef struct mesh_job {
 static int bake_once(char *furbake, mesh_job *j, int r)
 {
     char *argv[] = {furbake, "bake", j->obj, "-o", j->fur, "--json", j->json, "-q", NULL};
-    int rc = spawn(argv, &j->wall[r], &j->cpu[r]);
+    int rc = bench_spawn("bench_layout_cli", argv, &j->wall[r], &j->cpu[r], NULL);
     j->layout[r] = NAN;
     if (rc != 0) {
         fprintf(stderr, "bench_layout_cli: furbake bake %s exited with %d\n", j->obj, rc);
@@ -319,26 +296,11 @@ static int bake_once(char *furbake, mesh_job *j, int r)
     return 0;
 }
 
-/* The median of v[0..n) with its min and max (sorts v). */
-static void spread(double *v, int n, double *med, double *mn, double *mx)
-{
-    *med = bench_median(v, n);
-    *mn = v[0];
-    *mx = v[n - 1];
-}
-
 int main(int argc, char **argv)
 {
-    char self[PATH_MAX], here[PATH_MAX], furbake[PATH_MAX + 32];
-    ssize_t sn = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (sn <= 0) {
-        fprintf(stderr, "bench_layout_cli: cannot find myself\n");
+    char furbake[PATH_MAX + 32];
+    if (bench_beside_self("bench_layout_cli", "../furbake/furbake", furbake, sizeof furbake))
         return 1;
-    }
-    self[sn] = 0;
-    snprintf(here, sizeof here, "%s", self);
-    dirname(here);
-    snprintf(furbake, sizeof furbake, "%s/../furbake/furbake", here);
     const char *dir = "out/bench";
     int runs = 5;
     for (int i = 1; i < argc; i++) {
@@ -376,9 +338,9 @@ int main(int argc, char **argv)
         return 1;
     double med[3], mn[3], mx[3], lmed[3], lmn[3], lmx[3], cmed[3], cmn[3], cmx[3];
     for (int k = 0; k < 3; k++) {
-        spread(jobs[k].wall, runs, &med[k], &mn[k], &mx[k]);
-        spread(jobs[k].layout, runs, &lmed[k], &lmn[k], &lmx[k]);
-        spread(jobs[k].cpu, runs, &cmed[k], &cmn[k], &cmx[k]);
+        bench_median_range(jobs[k].wall, runs, &med[k], &mn[k], &mx[k]);
+        bench_median_range(jobs[k].layout, runs, &lmed[k], &lmn[k], &lmx[k]);
+        bench_median_range(jobs[k].cpu, runs, &cmed[k], &cmn[k], &cmx[k]);
         fprintf(stderr,
                 "bench_layout_cli: %s: %u triangles, %.0f charts, efficiency %.1f%%, texel density CV %.2f%%; "
                 "bake median %.3f s (min %.3f, max %.3f), cpu %.3f s (min %.3f, max %.3f), layout stage %.3f s (min %.3f, "

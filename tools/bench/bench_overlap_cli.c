@@ -31,7 +31,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bench_util.h"
+#include "bench_proc.h"
 
 #define MAX_RUNS 15
 
@@ -127,25 +127,11 @@ static int validate_once(char *furbake, job *j, int r)
     return 0;
 }
 
-static void spread(double *v, int n, double *med, double *mn, double *mx)
-{
-    *med = bench_median(v, n);
-    *mn = v[0];
-    *mx = v[n - 1];
-}
-
 int main(int argc, char **argv)
 {
-    char self[PATH_MAX], here[PATH_MAX], furbake[PATH_MAX + 32];
-    ssize_t sn = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (sn <= 0) {
-        fprintf(stderr, "bench_overlap_cli: cannot find myself\n");
+    char furbake[PATH_MAX + 32];
+    if (bench_beside_self("bench_overlap_cli", "../furbake/furbake", furbake, sizeof furbake))
         return 1;
-    }
-    self[sn] = 0;
-    snprintf(here, sizeof here, "%s", self);
-    dirname(here);
-    snprintf(furbake, sizeof furbake, "%s/../furbake/furbake", here);
     const char *dir = "out/bench";
     int runs = 5;
     for (int i = 1; i < argc; i++) {
@@ -186,9 +172,9 @@ int main(int argc, char **argv)
     for (int k = 0; k < nj; k++) {
         job *j = &jobs[k];
         double med, mn, mx, omed, omn, omx, cmed, cmn, cmx;
-        spread(j->wall, runs, &med, &mn, &mx);
-        spread(j->overlap, runs, &omed, &omn, &omx);
-        spread(j->coverage, runs, &cmed, &cmn, &cmx);
+        bench_median_range(j->wall, runs, &med, &mn, &mx);
+        bench_median_range(j->overlap, runs, &omed, &omn, &omx);
+        bench_median_range(j->coverage, runs, &cmed, &cmn, &cmx);
         char fig[256];
         snprintf(fig, sizeof fig, "furbake validate %s.obj: wall [min %.3f, max %.3f]", j->name, mn, mx);
         bench_row(fig, med, "s", NULL, NAN, BENCH_INFO, 0);

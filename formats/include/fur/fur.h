@@ -369,6 +369,9 @@ uint64_t fur_texture_level_bytes(uint32_t format, uint32_t width, uint32_t heigh
  * stored. For a GL without the compressed format, and for tools that read texels. Returns 0,
  * or -1 for a format that is not block-compressed. */
 int fur_texture_decode(uint32_t format, uint32_t width, uint32_t height, const uint8_t *src, uint8_t *dst);
+/* The eight values of a BC4 block with end points r0, r1 (FORMAT.md "Block-compressed formats"),
+ * as the decoder reads them: the one palette an encoder must fit against. */
+void fur_bc4_palette(unsigned r0, unsigned r1, unsigned pal[8]);
 
 /* The texture chunk bytes for levels given as pointers (FORMAT.md "Textures"): header,
  * level table, 16-aligned level data. Returns the size; writes only when out is not NULL. */

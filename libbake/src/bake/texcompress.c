@@ -25,22 +25,6 @@
 #include <stb/stb_dxt.h>
 #pragma GCC diagnostic pop
 
-/* The palette of BC4 end points r0, r1 (FORMAT.md "Block-compressed formats"), as decoded. */
-static void bc4_palette(unsigned r0, unsigned r1, unsigned pal[8])
-{
-    pal[0] = r0;
-    pal[1] = r1;
-    if (r0 > r1) {
-        for (unsigned k = 2; k < 8; k++)
-            pal[k] = ((8 - k) * r0 + (k - 1) * r1 + 3) / 7;
-    } else {
-        for (unsigned k = 2; k < 6; k++)
-            pal[k] = ((6 - k) * r0 + (k - 1) * r1 + 2) / 5;
-        pal[6] = 0;
-        pal[7] = 255;
-    }
-}
-
 /* Squared error of v[16] under end points r0, r1, each texel at its nearest palette entry
  * (its index into idx; of equally near entries the first). With SSE2 all 16 texels at once:
  * |v - pal[k]| as bytes (saturating differences both ways), the strictly smaller one kept,
@@ -48,7 +32,7 @@ static void bc4_palette(unsigned r0, unsigned r1, unsigned pal[8])
 static unsigned bc4_fit(const uint8_t v[16], unsigned r0, unsigned r1, uint8_t idx[16])
 {
     unsigned pal[8], sse = 0;
-    bc4_palette(r0, r1, pal);
+    fur_bc4_palette(r0, r1, pal);
 #ifdef __SSE2__
     const __m128i x = _mm_loadu_si128((const __m128i *)(const void *)v), bias = _mm_set1_epi8((char)0x80);
     __m128i best = _mm_set1_epi8((char)0xff), bi = _mm_setzero_si128();
