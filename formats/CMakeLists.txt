@@ -6,7 +6,7 @@
 add_library(formats STATIC src/fur_read.c src/fur_table.c src/fur_scan.c src/fur_layout.c src/fur_skin.c
                            src/fur_result.c src/fur_json.c src/fur_vertex.c src/fur_write.c src/fur_outfile.c
                            src/fur_file.c src/fur_inspect.c src/checksum.c
-                           src/fur_texcodec.c src/fur_blocks.c)
+                           src/fur_texcodec.c src/fur_blocks.c src/fur_message.c)
 add_library(furbake::formats ALIAS formats)
 set_target_properties(formats PROPERTIES OUTPUT_NAME furbake_formats EXPORT_NAME formats)
 furbake_target(formats)

@@ -32,6 +32,8 @@ static inline uint64_t fur_align64(uint64_t x) { return (x + 63u) & ~(uint64_t)6
 /* fur_open_regular (fur/file.h) with the reader's messages: FUR_ERR_IO naming path and
  * what it is when it is no regular file or cannot be opened; *size from fstat (fur_file.c). */
 fur_result fur_open_input(const char *path, int *fd, uint64_t *size, fur_error *err);
+/* err (if not NULL) set to code and a printf-formatted message, cut as fur/message.h says;
+ * returns code (fur_result.c). */
 fur_result fur_set_error(fur_error *err, fur_result code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))

@@ -1,10 +1,10 @@
-/* fur_result.c — the reader's results as text: their names, the error setter, and chunk types
- * as four printable characters. */
+/* fur_result.c — the reader's results as text: their names, the error setter (formatting
+ * through fur/message.h), and chunk types as four printable characters. */
 #include "fur/fur.h"
+#include "fur/message.h"
 #include "fur_internal.h"
 
 #include <stdarg.h>
-#include <stdio.h>
 
 static const char *const result_names[FUR_RESULT_COUNT_] = {
     "ok", "io", "truncated", "magic", "version", "header", "table", "checksum",
@@ -22,7 +22,7 @@ fur_result fur_set_error(fur_error *err, fur_result code, const char *fmt, ...)
         va_list ap;
         va_start(ap, fmt);
         err->code = code;
-        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        fur_message_vformat(err->message, sizeof err->message, fmt, ap);
         va_end(ap);
     }
     return code;

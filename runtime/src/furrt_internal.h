@@ -225,7 +225,8 @@ struct furrt {
 void *furrt__alloc(const furrt_allocator *a, size_t size);
 void furrt__free(const furrt_allocator *a, void *p);
 
-/* Logs (when a logger is set) and, for errors, fills err (may be NULL); returns code. */
+/* Logs (when a logger is set) and, for errors, fills err (may be NULL); returns code. The
+ * message is formatted by fur/message.h (up to 1023 bytes), cut again to err's buffer. */
 furrt_result furrt__fail(const furrt_logger *log, furrt_error *err, furrt_result code,
                          furrt_log_id id, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));

@@ -3,9 +3,9 @@
  * It calls no other runtime file (runtime.c, which creates and destroys the runtime and its
  * objects, is above it). */
 #include "furrt_internal.h"
+#include "fur/message.h"
 
 #include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,7 +49,7 @@ void furrt__free(const furrt_allocator *a, void *p)
 static void vlog(const furrt_logger *log, furrt_log_level level, furrt_log_id id, char *buf,
                  size_t cap, const char *fmt, va_list ap)
 {
-    vsnprintf(buf, cap, fmt, ap);
+    fur_message_vformat(buf, cap, fmt, ap);
     if (log && log->func)
         log->func(log->user_data, level, id, buf);
 }
@@ -76,11 +76,8 @@ furrt_result furrt__fail(const furrt_logger *log, furrt_error *err, furrt_result
     va_end(ap);
     if (err) {
         err->code = code;
-        /* Truncation is intended: the logger got the whole text. */
-        size_t n = strlen(buf);
-        n = n < sizeof err->message - 1 ? n : sizeof err->message - 1;
-        memcpy(err->message, buf, n);
-        err->message[n] = '\0';
+        /* Cut to err's buffer where it is shorter: the logger got the whole text. */
+        fur_message_copy(err->message, sizeof err->message, buf);
     }
     return code;
 }

@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "fur/message.h"
 #include "fur_internal.h"
 #include "fur_sample.h"
 #include "testutil.h"
@@ -1102,6 +1103,71 @@ static void test_not_a_fur(void **state)
     assert_int_equal(fur_open_file(path_in("empty.fur"), &a, &err), FUR_ERR_TRUNCATED);
 }
 
+/* The one message formatter (fur/message.h): a message longer than its buffer is cut to the
+ * buffer's size less the NUL, and back to the start of a UTF-8 character it would split;
+ * the byte counts below are the characters' UTF-8 lengths (é 2, € 3, U+1F600 4). */
+static void test_message_truncation(void **state)
+{
+    (void)state;
+    char buf[64];
+    assert_int_equal(fur_message_format(buf, sizeof buf, "%s: triangle %d", "a.obj", 7), 17);
+    assert_string_equal(buf, "a.obj: triangle 7");
+    /* ASCII: exactly cap - 1 bytes are kept. */
+    assert_int_equal(fur_message_format(buf, 5, "%s", "abcd"), 4);
+    assert_string_equal(buf, "abcd");
+    assert_int_equal(fur_message_format(buf, 4, "%s", "abcd"), 3);
+    assert_string_equal(buf, "abc");
+    assert_int_equal(fur_message_format(buf, 8, "%d", 1234567890), 7);
+    assert_string_equal(buf, "1234567");
+    /* "a" + é (C3 A9): 3 bytes. */
+    assert_int_equal(fur_message_format(buf, 4, "a%s", "\xC3\xA9"), 3);
+    assert_string_equal(buf, "a\xC3\xA9");
+    assert_int_equal(fur_message_format(buf, 3, "a%s", "\xC3\xA9"), 1);
+    assert_string_equal(buf, "a");
+    /* "ab" + € (E2 82 AC): a cut after 1 or 2 of its bytes keeps "ab". */
+    assert_int_equal(fur_message_format(buf, 5, "ab%s", "\xE2\x82\xAC"), 2);
+    assert_string_equal(buf, "ab");
+    assert_int_equal(fur_message_format(buf, 4, "ab%s", "\xE2\x82\xAC"), 2);
+    assert_int_equal(fur_message_format(buf, 6, "ab%s", "\xE2\x82\xAC"), 5);
+    assert_string_equal(buf, "ab\xE2\x82\xAC");
+    /* "x" + U+1F600 (F0 9F 98 80): cuts after 1, 2 or 3 of its bytes keep "x". */
+    for (size_t cap = 3; cap <= 5; cap++) {
+        assert_int_equal(fur_message_format(buf, cap, "x%s!", "\xF0\x9F\x98\x80"), 1);
+        assert_string_equal(buf, "x");
+    }
+    assert_int_equal(fur_message_format(buf, 6, "x%s!", "\xF0\x9F\x98\x80"), 5);
+    assert_string_equal(buf, "x\xF0\x9F\x98\x80");
+    /* Bytes that are no UTF-8 (lone continuation bytes) are kept as they are. */
+    assert_int_equal(fur_message_copy(buf, 5, "ab\x80\x80\x80z"), 4);
+    assert_memory_equal(buf, "ab\x80\x80", 5);
+    /* Copying cuts the same way; cap 1 keeps nothing, cap 0 writes nothing. */
+    assert_int_equal(fur_message_copy(buf, 3, "a\xC3\xA9"), 1);
+    assert_string_equal(buf, "a");
+    assert_int_equal(fur_message_copy(buf, 1, "abc"), 0);
+    assert_string_equal(buf, "");
+    buf[0] = 'q';
+    assert_int_equal(fur_message_format(buf, 0, "%s", "abc"), 0);
+    assert_int_equal(fur_message_copy(buf, 0, "abc"), 0);
+    assert_int_equal(buf[0], 'q');
+    /* What the C library cannot format (é has no multibyte form in the C locale: %ls fails
+     * with EILSEQ) is said so, not left half-written. */
+    assert_int_equal(fur_message_format(buf, sizeof buf, "a%lsb", L"\u00e9"),
+                     strlen(FUR_MESSAGE_UNFORMATTABLE));
+    assert_string_equal(buf, FUR_MESSAGE_UNFORMATTABLE);
+    /* Through fur_error (256 bytes): a 300-byte path is cut to 255 bytes, at a whole é
+     * (2 bytes each: 2 * 127 = 254 bytes, the 128th would end at byte 256). */
+    char path[301];
+    for (int i = 0; i < 150; i++)
+        memcpy(path + 2 * i, "\xC3\xA9", 2);
+    path[300] = '\0';
+    fur_error err = {0};
+    assert_int_equal(fur_set_error(&err, FUR_ERR_IO, "%s", path), FUR_ERR_IO);
+    assert_int_equal(err.code, FUR_ERR_IO);
+    assert_int_equal(strlen(err.message), 254);
+    assert_memory_equal(err.message, path, 254);
+    assert_int_equal(fur_set_error(NULL, FUR_ERR_TABLE, "%s", path), FUR_ERR_TABLE);
+}
+
 int main(int argc, char **argv)
 {
     snprintf(work, sizeof work, "%s", argc > 1 ? argv[1] : "fur-work");
@@ -1120,6 +1186,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_outfile), cmocka_unit_test(test_truncated_while_opening),
         cmocka_unit_test(test_format_promises), cmocka_unit_test(test_fin_records),
         cmocka_unit_test(test_every_fin_bit_flip_resealed), cmocka_unit_test(test_inspect),
+        cmocka_unit_test(test_message_truncation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

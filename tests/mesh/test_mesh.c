@@ -21,6 +21,14 @@ static void test_result_names(void **state)
     assert_int_equal(bake_error_set(&err, BAKE_ERR_DATA, "%s: triangle %d", "a.obj", 7), BAKE_ERR_DATA);
     assert_int_equal(err.code, BAKE_ERR_DATA);
     assert_string_equal(err.message, "a.obj: triangle 7");
+    /* Longer than the buffer: cut to its size less the NUL, before a character it would split
+     * (formats' fur/message.h): 510 bytes of 'x', then a 2-byte é that does not fit. */
+    char long_name[513];
+    memset(long_name, 'x', 510);
+    memcpy(long_name + 510, "\xC3\xA9", 3);
+    assert_int_equal(bake_error_set(&err, BAKE_ERR_IO, "%s", long_name), BAKE_ERR_IO);
+    assert_int_equal(strlen(err.message), 510);
+    assert_int_equal(strspn(err.message, "x"), 510);
 }
 
 static void test_file_kinds(void **state)

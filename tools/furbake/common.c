@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include "fur/fur.h"
+#include "fur/message.h"
 
 #include <errno.h>
 #include <math.h>
@@ -121,7 +122,7 @@ bake_result cli_error(bake_error *err, bake_result code, const char *fmt, ...)
         err->code = code;
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        fur_message_vformat(err->message, sizeof err->message, fmt, ap);
         va_end(ap);
     }
     return code;

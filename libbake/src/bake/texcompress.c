@@ -6,9 +6,9 @@
 
 #include "alloc.h"
 #include "core.h"
+#include "fur/message.h"
 
 #include <pthread.h>
-#include <stdio.h>
 #include <string.h>
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -242,7 +242,7 @@ static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint3
         if (bake_texture_compress(block_format, size, levels, level, packed, &be) != BAKE_OK) {
             if (err) {
                 err->code = FUR_ERR_NOMEM;
-                snprintf(err->message, sizeof err->message, "texture compression: out of memory");
+                fur_message_copy(err->message, sizeof err->message, "texture compression: out of memory");
             }
             return FUR_ERR_NOMEM;
         }

@@ -10,7 +10,8 @@
 extern "C" {
 #endif
 
-/* Sets err (if not NULL) to code and a printf-formatted message; returns code. */
+/* Sets err (if not NULL) to code and a printf-formatted message, cut to the buffer as
+ * fur/message.h says; returns code. */
 bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))

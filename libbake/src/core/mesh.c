@@ -1,6 +1,7 @@
 /* mesh.c — the bake_mesh allocation tree, result names, errors. */
 #include "bake/mesh.h"
 #include "core.h"
+#include "fur/message.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -29,7 +30,7 @@ bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, .
         va_list ap;
         va_start(ap, fmt);
         err->code = code;
-        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        fur_message_vformat(err->message, sizeof err->message, fmt, ap);
         va_end(ap);
     }
     return code;

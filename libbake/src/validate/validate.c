@@ -20,10 +20,10 @@
 #define _POSIX_C_SOURCE 200809L
 #include "validate_internal.h"
 #include "validate_stage.h"
+#include "fur/message.h"
 
 #include <pthread.h>
 #include <stdarg.h>
-#include <stdio.h>
 #include <string.h>
 #include <time.h>
 
@@ -69,7 +69,7 @@ void bv_note_set(bv_ctx *c, bake_check check, uint64_t count, bake_severity sev,
     n->severity = sev;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(n->message, sizeof n->message, fmt, ap);
+    fur_message_vformat(n->message, sizeof n->message, fmt, ap);
     va_end(ap);
 }
 
