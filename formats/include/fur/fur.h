@@ -2,12 +2,13 @@
  * checking large files on two cores, POSIX file calls for the atomic writer, and on Linux a
  * huge-page hint (madvise) for whole-file buffers; xxHash compiled inline from its header).
  *
- * The byte layout is formats/FORMAT.md. This header is the whole API:
+ * The byte layout is formats/FORMAT.md. This header is the whole API of the container (beside
+ * it, fur/file.h and fur/message.h hold what furbake's libraries and tools share):
  *
  *   Reading.  fur_open_file() reads a file into memory it owns (no mapping: a
  *   file truncated while it loads is reported as FUR_ERR_TRUNCATED, never a
  *   SIGBUS), fur_open_memory() reads a block you hold, fur_open_file_into()
- *   reads a file into a buffer you hold. Both check everything before they hand out a pointer: the header and
+ *   reads a file into a buffer you hold. All three check everything before they hand out a pointer: the header and
  *   its checksum, the chunk table (bounds, order, alignment, overlap), every
  *   chunk's checksum, and for the chunks of this version their sizes, counts,
  *   index ranges and texture levels. THE READER IS SAFE ON UNTRUSTED BYTES:
