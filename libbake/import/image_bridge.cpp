@@ -112,22 +112,25 @@ uint32_t be32(const uint8_t *p)
     return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
 }
 
-uint32_t crc32_png(const uint8_t *p, size_t n)
-{
-    static uint32_t table[256];
-    static bool ready = false;
-    if (!ready) { // idempotent: racing threads write the same values
+struct crc_table {
+    uint32_t v[256];
+    crc_table()
+    {
         for (uint32_t i = 0; i < 256; i++) {
             uint32_t c = i;
             for (int k = 0; k < 8; k++)
                 c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-            table[i] = c;
+            v[i] = c;
         }
-        ready = true;
     }
+};
+
+uint32_t crc32_png(const uint8_t *p, size_t n)
+{
+    static const crc_table table; // C++11: initialised once, before any thread reads it
     uint32_t c = 0xFFFFFFFFu;
     for (size_t i = 0; i < n; i++)
-        c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
+        c = table.v[(c ^ p[i]) & 0xFF] ^ (c >> 8);
     return c ^ 0xFFFFFFFFu;
 }
 
