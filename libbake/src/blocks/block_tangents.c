@@ -1,5 +1,5 @@
 /* block_tangents.c — the tangent-frame block of bake/blocks.h: MikkTSpace frames per
- * corner (bake/tangents_mikk.c), then one vertex per distinct frame (core/split.c).
+ * corner (tangents_mikk.c), then one vertex per distinct frame (core/split.c).
  * The bake's tangent stage (bake/tangents.c) runs through it.
  *
  * A vertex whose corners got different frames (the two sides of a mirror seam have

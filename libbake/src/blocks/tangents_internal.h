@@ -3,7 +3,8 @@
  *   (core/weld.c     bake_weld_keys: vertices with bitwise-identical attributes -> one
  *                    representative, the start of MikkTSpace's grouping)
  *   tangents_mikk.c  MikkTSpace per-corner tangent frames
- *   tangents.c       the public entry: checks, per-vertex output, vertex splitting
+ *   block_tangents.c the tangent block over caller arrays: frames, vertex splitting
+ *   (bake/tangents.c the public entry on a bake_mesh, through the block)
  */
 #ifndef BAKE_TANGENTS_INTERNAL_H
 #define BAKE_TANGENTS_INTERNAL_H

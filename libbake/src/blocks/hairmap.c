@@ -28,7 +28,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "bake_internal.h"
+#include "core.h"
 #include "geom.h"
 #include "hair_internal.h"
 #include "rng.h"
