@@ -4,5 +4,5 @@ furbake_test(test_validate_topology SOURCES test_validate_topology.c meshgen.c L
 # The weld / edge layer is internal (libbake/src/core/topology.h, hidden in the
 # shared library); the later bake stages build on it, so it is tested directly,
 # linked from libbake's objects.
-furbake_test(test_topology_internal SOURCES test_topology_internal.c LIBS bake_objects)
+furbake_test(test_topology_internal SOURCES test_topology_internal.c LIBS bake_objects bake_headers_core)
 furbake_test(test_validate_bounds SOURCES test_validate_bounds.c meshgen.c LIBS furbake::bake)

@@ -32,6 +32,9 @@ foreach(src ${bench_sources})
   # Benchmarks time internal stages too: they link the library's objects.
   target_link_libraries(${name} PRIVATE bake_objects m)
 endforeach()
+# The internal headers of the layer each one times (libbake/CMakeLists.txt).
+target_link_libraries(bench_layout PRIVATE bake_headers_layout)
+target_link_libraries(bench_tangents PRIVATE bake_headers_core)
 target_link_libraries(bench_bake PRIVATE furbake::openmesh_baseline meshoptimizer::meshoptimizer)
 target_link_libraries(bench_tangents PRIVATE meshoptimizer::meshoptimizer)
 # The clip sampler is the runtime's (furrt/clip.h: no GL).
