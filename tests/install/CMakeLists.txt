@@ -10,3 +10,10 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_consumer PROPERTIES RUN_SERIAL TRUE)
 furbake_test_labels(install_consumer)
+
+# What the shared library exports: the public headers' names only (no bake__ internal).
+add_test(NAME library_exports
+  COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:furbake::bake>
+    -DHEADERS=${PROJECT_SOURCE_DIR}/libbake/include/bake -DNM=${CMAKE_NM}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.cmake)
+furbake_test_labels(library_exports)
