@@ -17,3 +17,8 @@ add_test(NAME library_exports
     -DHEADERS=${PROJECT_SOURCE_DIR}/libbake/include/bake -DNM=${CMAKE_NM}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.cmake)
 furbake_test_labels(library_exports)
+
+# The layers of libbake's folders: no include with a path steps around their include directories.
+add_test(NAME library_layers
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/libbake -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
+furbake_test_labels(library_layers)
