@@ -10,3 +10,15 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_consumer PROPERTIES RUN_SERIAL TRUE)
 furbake_test_labels(install_consumer)
+
+# What the shared library exports: the public headers' names only (no bake__ internal).
+add_test(NAME library_exports
+  COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:furbake::bake>
+    -DHEADERS=${PROJECT_SOURCE_DIR}/libbake/include/bake -DNM=${CMAKE_NM}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.cmake)
+furbake_test_labels(library_exports)
+
+# The layers of libbake's folders: no include with a path steps around their include directories.
+add_test(NAME library_layers
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/libbake -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
+furbake_test_labels(library_layers)
