@@ -18,6 +18,9 @@ static inline uint32_t bake_hair_texel_key(const uint8_t *t)
 /* hair_mips.c: fills dst (size/2 x size/2 RG8) from src (size x size RG8, size >= 2),
  * each texel the winner (bake_hair_texel_key) of its four children. */
 void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst);
+/* The same over dst's texels [x0, x1) x [y0, y1) only. */
+void bake_hair_mip_down_rect(const uint8_t *src, uint32_t size, uint8_t *dst, uint32_t x0, uint32_t x1, uint32_t y0,
+                             uint32_t y1);
 
 /* hairmap.c: rules 3 to 5 (placement, raster, mips) of the plan (bake_hair_plan_make's, on
  * this mesh) into level[0 .. log2(size)] (size >> l squared RG8 texels each; level 0 zeroed

@@ -10,15 +10,16 @@
 
 #include <string.h>
 
-void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
+void bake_hair_mip_down_rect(const uint8_t *src, uint32_t size, uint8_t *dst, uint32_t x0, uint32_t x1, uint32_t y0,
+                             uint32_t y1)
 {
     const uint32_t half = size / 2;
     const size_t row = (size_t)size * 2; /* bytes per source row */
-    for (uint32_t y = 0; y < half; y++) {
-        const uint8_t *r0 = src + (size_t)(2 * y) * row;
+    for (uint32_t y = y0; y < y1; y++) {
+        const uint8_t *r0 = src + (size_t)(2 * y) * row + 4 * (size_t)x0;
         const uint8_t *r1 = r0 + row;
-        uint8_t *d = dst + (size_t)y * half * 2;
-        for (uint32_t x = 0; x < half; x++, r0 += 4, r1 += 4, d += 2) {
+        uint8_t *d = dst + ((size_t)y * half + x0) * 2;
+        for (uint32_t x = x0; x < x1; x++, r0 += 4, r1 += 4, d += 2) {
             /* the first of the greatest keys, without branches the hairs would mispredict */
             const uint8_t *c[4] = {r0, r0 + 2, r1, r1 + 2};
             const uint8_t *best = r0;
@@ -32,4 +33,9 @@ void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
             memcpy(d, best, 2);
         }
     }
+}
+
+void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
+{
+    bake_hair_mip_down_rect(src, size, dst, 0, size / 2, 0, size / 2);
 }

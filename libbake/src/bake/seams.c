@@ -16,17 +16,71 @@
 #include "geom.h"
 #include "hair_internal.h"
 
+/* The work goes tile by tile (TILE x TILE texels), each tile against the border sides whose
+ * band box reaches it, in the edges' order, its gutter claims in the tile's own scratch. Per
+ * tile, made when first needed: its coverage (from the triangles binned to it) and its level-0
+ * texels as the raster left them, saved before its first change. A small bake's borders reach
+ * a fraction of the map; nothing scans or clears the whole of it. */
+#define TILE_LOG 5
+#define TILE (1u << TILE_LOG)
+#define TILE_TEXELS (TILE * TILE)
+_Static_assert(TILE <= 64, "a tile row of coverage is one 64-bit word");
+
+typedef struct seam_tile {
+    uint64_t *covered; /* TILE rows of bits: the centre lies in some triangle (NULL: not yet made) */
+    uint8_t *orig;    /* TILE^2 RG8: level 0 before this tile's first change (NULL: unchanged) */
+} seam_tile;
+
+/* One side of a border edge, in texel space: t's edge from A along e (n across it, away from
+ * t's third corner), the neighbour's from A2 along e2 (n2 towards its third corner), and the
+ * box of texels within the band. */
+typedef struct seam_side {
+    double A[2], e[2], n[2], A2[2], e2[2], n2[2], l2, len;
+    int64_t x0, x1, y0, y1;
+} seam_side;
+
+/* One tile's gutter claims: best the distance to the nearest claiming edge (where src), src
+ * 1 + the texel that claim reads, 0 none. */
+typedef struct seam_claims {
+    float best[TILE_TEXELS];
+    uint32_t src[TILE_TEXELS];
+} seam_claims;
+
 typedef struct seam_ctx {
+    const bake_mesh *m;
     const float *uv;
-    uint32_t size;
+    const uint8_t *skip;
+    uint32_t size, tiles_x; /* tiles_x: tiles per row (and column) */
     double band;
-    const uint8_t *covered; /* size^2: the centre lies in some triangle */
-    const uint8_t *orig;    /* level 0 as the raster left it */
     uint8_t *tex;           /* level 0, changed */
-    float *best;            /* size^2: distance to the nearest claiming edge (gutter texels; where src) */
-    uint32_t *src;          /* size^2: 1 + the texel that claim reads, 0 none (size <= 16384): zeroed
-                             * memory, so pages no claim reaches are never written */
+    seam_tile *tiles;
+    const uint32_t *bin_first, *bin_tri; /* the triangles whose covered texels may lie in a tile */
+    uint8_t **chunks;       /* the tiles' parts, carved from chunks of CHUNK bytes */
+    size_t chunk_count, chunk_used;
+    int nomem;
 } seam_ctx;
+
+#define CHUNK ((size_t)1 << 20)
+
+/* bytes (a multiple of 8, at most CHUNK) of zeroed scratch; NULL (and nomem) when out of memory. */
+static void *take(seam_ctx *c, size_t bytes)
+{
+    if (!c->chunk_count || c->chunk_used + bytes > CHUNK) {
+        uint8_t **grown = bake_realloc(c->chunks, (c->chunk_count + 1) * sizeof *grown);
+        uint8_t *fresh = grown ? bake_calloc(CHUNK, 1) : NULL;
+        if (grown)
+            c->chunks = grown;
+        if (!fresh) {
+            c->nomem = 1;
+            return NULL;
+        }
+        c->chunks[c->chunk_count++] = fresh;
+        c->chunk_used = 0;
+    }
+    void *p = c->chunks[c->chunk_count - 1] + c->chunk_used;
+    c->chunk_used += bytes;
+    return p;
+}
 
 static void tpt(const seam_ctx *c, uint32_t v, double p[2])
 {
@@ -34,52 +88,177 @@ static void tpt(const seam_ctx *c, uint32_t v, double p[2])
     p[1] = (double)c->uv[2 * (size_t)v + 1] * c->size;
 }
 
-static void merge(uint8_t *dst, const uint8_t *s)
+static seam_tile *tile_at(const seam_ctx *c, size_t x, size_t y)
 {
-    if (bake_hair_texel_key(s) > bake_hair_texel_key(dst)) {
-        dst[0] = s[0];
-        dst[1] = s[1];
-    }
+    return &c->tiles[(y >> TILE_LOG) * c->tiles_x + (x >> TILE_LOG)];
 }
 
-/* Every triangle's covered texel centres (a centre on an edge counts), into covered. */
-static void cover(const bake_mesh *m, const float *uv, const uint8_t *skip, uint32_t size, uint8_t *covered)
+static size_t in_tile(size_t x, size_t y)
 {
-    for (uint32_t t = 0; t < m->triangle_count; t++) {
-        const uint32_t *ix = &m->indices[3 * (size_t)t];
-        if ((skip && skip[t]) || !bake_corner_uvs_finite(uv, ix))
-            continue;
-        double x[3], y[3];
-        for (int i = 0; i < 3; i++) {
-            x[i] = (double)uv[2 * (size_t)ix[i]] * size;
-            y[i] = (double)uv[2 * (size_t)ix[i] + 1] * size;
+    return ((y & (TILE - 1)) << TILE_LOG) | (x & (TILE - 1));
+}
+
+/* Triangle t's texel-space corners and the range of texel centres its box holds; 0 where
+ * it covers none (skipped, non-finite UVs, no UV area). */
+static int tri_box(const seam_ctx *c, uint32_t t, double x[3], double y[3], double *sg, int64_t box[4])
+{
+    const uint32_t *ix = &c->m->indices[3 * (size_t)t];
+    if ((c->skip && c->skip[t]) || !bake_corner_uvs_finite(c->uv, ix))
+        return 0;
+    const uint32_t size = c->size;
+    for (int i = 0; i < 3; i++) {
+        x[i] = (double)c->uv[2 * (size_t)ix[i]] * size;
+        y[i] = (double)c->uv[2 * (size_t)ix[i] + 1] * size;
+    }
+    double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+    if (area == 0 || !isfinite(area))
+        return 0;
+    *sg = area > 0 ? 1 : -1;
+    double lx = fmin(x[0], fmin(x[1], x[2])), hx = fmax(x[0], fmax(x[1], x[2]));
+    double ly = fmin(y[0], fmin(y[1], y[2])), hy = fmax(y[0], fmax(y[1], y[2]));
+    box[0] = (int64_t)fmax(0, floor(lx - 0.5));
+    box[1] = (int64_t)fmin(size - 1.0, ceil(hx - 0.5));
+    box[2] = (int64_t)fmax(0, floor(ly - 0.5));
+    box[3] = (int64_t)fmin(size - 1.0, ceil(hy - 0.5));
+    return box[0] <= box[1] && box[2] <= box[3];
+}
+
+/* Each triangle into the tiles its box of texel centres overlaps (counted, then filled). */
+static int bin_triangles(seam_ctx *c, uint32_t **first_out, uint32_t **tri_out)
+{
+    const size_t nt = (size_t)c->tiles_x * c->tiles_x;
+    uint32_t *first = bake_calloc(nt + 1, sizeof *first), *tri = NULL;
+    if (!first)
+        return 0;
+    uint64_t total = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        for (uint32_t t = 0; t < c->m->triangle_count; t++) {
+            double x[3], y[3], sg;
+            int64_t b[4];
+            if (!tri_box(c, t, x, y, &sg, b))
+                continue;
+            for (int64_t ty = b[2] >> TILE_LOG; ty <= b[3] >> TILE_LOG; ty++)
+                for (int64_t tx = b[0] >> TILE_LOG; tx <= b[1] >> TILE_LOG; tx++) {
+                    const size_t k = (size_t)ty * c->tiles_x + (size_t)tx;
+                    if (pass == 0)
+                        first[k + 1]++;
+                    else
+                        tri[first[k]++] = t;
+                }
         }
-        double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-        if (area == 0 || !isfinite(area))
+        if (pass == 0) {
+            for (size_t k = 0; k < nt; k++)
+                total += first[k + 1];
+            if (total > UINT32_MAX || !(tri = bake_malloc((size_t)(total ? total : 1) * sizeof *tri))) {
+                bake_free(first);
+                return 0;
+            }
+            for (size_t k = 0; k < nt; k++)
+                first[k + 1] += first[k];
+        } else { /* first[k] now the end of k's list: shift back to starts */
+            for (size_t k = nt; k > 0; k--)
+                first[k] = first[k - 1];
+            first[0] = 0;
+        }
+    }
+    *first_out = first;
+    *tri_out = tri;
+    return 1;
+}
+
+/* Tile k's coverage from the triangles binned to it: 0 when out of memory. */
+static __attribute__((noinline)) int cover_tile(seam_ctx *c, seam_tile *tl, size_t k)
+{
+    uint64_t *cov = take(c, TILE * sizeof *cov);
+    if (!cov)
+        return 0;
+    const int64_t tx0 = (int64_t)((k % c->tiles_x) << TILE_LOG), ty0 = (int64_t)((k / c->tiles_x) << TILE_LOG);
+    for (uint32_t j = c->bin_first[k]; j < c->bin_first[k + 1]; j++) {
+        double X[3], Y[3], sg;
+        int64_t b[4];
+        if (!tri_box(c, c->bin_tri[j], X, Y, &sg, b))
             continue;
-        const double sg = area > 0 ? 1 : -1;
-        double lx = fmin(x[0], fmin(x[1], x[2])), hx = fmax(x[0], fmax(x[1], x[2]));
-        double ly = fmin(y[0], fmin(y[1], y[2])), hy = fmax(y[0], fmax(y[1], y[2]));
-        int64_t x0 = (int64_t)fmax(0, floor(lx - 0.5)), x1 = (int64_t)fmin(size - 1.0, ceil(hx - 0.5));
-        int64_t y0 = (int64_t)fmax(0, floor(ly - 0.5)), y1 = (int64_t)fmin(size - 1.0, ceil(hy - 0.5));
+        const int64_t x0 = b[0] > tx0 ? b[0] : tx0, x1 = b[1] < tx0 + TILE - 1 ? b[1] : tx0 + TILE - 1;
+        const int64_t y0 = b[2] > ty0 ? b[2] : ty0, y1 = b[3] < ty0 + TILE - 1 ? b[3] : ty0 + TILE - 1;
         for (int64_t py = y0; py <= y1; py++)
             for (int64_t px = x0; px <= x1; px++) {
                 double cx = px + 0.5, cy = py + 0.5;
                 int in = 1;
                 for (int i = 0; i < 3 && in; i++) {
-                    int j = (i + 1) % 3;
-                    double f = sg * ((x[j] - x[i]) * (cy - y[i]) - (y[j] - y[i]) * (cx - x[i]));
+                    int n = (i + 1) % 3;
+                    double f = sg * ((X[n] - X[i]) * (cy - Y[i]) - (Y[n] - Y[i]) * (cx - X[i]));
                     in = f >= 0;
                 }
                 if (in)
-                    covered[(size_t)py * size + (size_t)px] = 1;
+                    cov[py - ty0] |= (uint64_t)1 << (px - tx0);
             }
+    }
+    tl->covered = cov;
+    return 1;
+}
+
+/* Whether texel (x, y)'s centre lies in some triangle (a centre on an edge counts): the tile's
+ * coverage, made on first use. */
+static inline int covered_at(seam_ctx *c, size_t x, size_t y)
+{
+    const size_t k = (y >> TILE_LOG) * c->tiles_x + (x >> TILE_LOG);
+    seam_tile *tl = &c->tiles[k];
+    if (!tl->covered && !cover_tile(c, tl, k))
+        return 0;
+    return (int)(tl->covered[y & (TILE - 1)] >> (x & (TILE - 1))) & 1;
+}
+
+/* Level 0 at (x, y) as the raster left it. */
+static const uint8_t *orig_at(const seam_ctx *c, size_t x, size_t y)
+{
+    const seam_tile *tl = tile_at(c, x, y);
+    return tl->orig ? tl->orig + 2 * in_tile(x, y) : c->tex + 2 * (y * c->size + x);
+}
+
+/* Tile (x, y)'s level-0 texels saved, before its first change: 0 when out of memory. */
+static __attribute__((noinline)) int save_tile(seam_ctx *c, seam_tile *tl, size_t x, size_t y)
+{
+    uint8_t *o = take(c, 2 * TILE_TEXELS);
+    if (!o)
+        return 0;
+    const size_t X0 = x & ~(size_t)(TILE - 1), Y0 = y & ~(size_t)(TILE - 1);
+    const size_t w = c->size - X0 < TILE ? c->size - X0 : TILE, h = c->size - Y0 < TILE ? c->size - Y0 : TILE;
+    for (size_t r = 0; r < h; r++)
+        memcpy(o + 2 * (r << TILE_LOG), c->tex + 2 * ((Y0 + r) * c->size + X0), 2 * w);
+    tl->orig = o;
+    return 1;
+}
+
+/* Level 0 at (x, y) takes s where s is the taller hair (bake_hair_texel_key), the tile's
+ * texels saved first. */
+static inline void merge_at(seam_ctx *c, size_t x, size_t y, const uint8_t *s)
+{
+    uint8_t *dst = c->tex + 2 * (y * c->size + x);
+    if (bake_hair_texel_key(s) <= bake_hair_texel_key(dst))
+        return;
+    const uint8_t v[2] = {s[0], s[1]}; /* s may lie in the tile about to be saved: read first */
+    seam_tile *tl = tile_at(c, x, y);
+    if (!tl->orig && !save_tile(c, tl, x, y))
+        return;
+    dst[0] = v[0];
+    dst[1] = v[1];
+}
+
+/* Gutter texel (x, y) claimed at distance d by the texel q reads: the nearest claim wins, of
+ * equal ones the earlier. */
+static void claim(seam_claims *cl, size_t x, size_t y, double d, size_t q)
+{
+    const size_t i = in_tile(x, y);
+    if (!cl->src[i] || d < cl->best[i]) { /* ties: the earlier edge */
+        cl->best[i] = (float)d;
+        cl->src[i] = (uint32_t)q + 1;
     }
 }
 
 /* One side of a border edge: t's edge a-b (third corner ct) against the neighbour's
- * a2-b2 (third corner c2), the same surface edge. */
-static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, uint32_t b2, uint32_t c2)
+ * a2-b2 (third corner c2), the same surface edge; 0 where it has no UV extent. */
+static int side_make(const seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, uint32_t b2, uint32_t c2,
+                     seam_side *sd)
 {
     double A[2], B[2], C[2], A2[2], B2[2], C2[2];
     tpt(c, a, A);
@@ -94,7 +273,7 @@ static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, 
     const double ct_side = n[0] * (C[0] - A[0]) + n[1] * (C[1] - A[1]);
     const double c2_side = n2[0] * (C2[0] - A2[0]) + n2[1] * (C2[1] - A2[1]);
     if (!(l2 > 1e-12) || !isfinite(l2) || ct_side == 0 || c2_side == 0 || !isfinite(ct_side + c2_side))
-        return; /* no UV extent: nothing to continue */
+        return 0; /* no UV extent: nothing to continue */
     if (ct_side > 0) {
         n[0] = -n[0];
         n[1] = -n[1];
@@ -103,9 +282,24 @@ static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, 
         n2[0] = -n2[0];
         n2[1] = -n2[1];
     }
-    const double S = c->size, w = c->band, len = sqrt(l2), w2 = w * w * (1 + 1e-9);
-    int64_t x0 = (int64_t)fmax(0, floor(fmin(A[0], B[0]) - w)), x1 = (int64_t)fmin(S - 1, ceil(fmax(A[0], B[0]) + w));
-    int64_t y0 = (int64_t)fmax(0, floor(fmin(A[1], B[1]) - w)), y1 = (int64_t)fmin(S - 1, ceil(fmax(A[1], B[1]) + w));
+    const double S = c->size, w = c->band;
+    *sd = (seam_side){{A[0], A[1]}, {e[0], e[1]}, {n[0], n[1]}, {A2[0], A2[1]}, {e2[0], e2[1]}, {n2[0], n2[1]},
+                      l2, sqrt(l2), 0, 0, 0, 0};
+    sd->x0 = (int64_t)fmax(0, floor(fmin(A[0], B[0]) - w));
+    sd->x1 = (int64_t)fmin(S - 1, ceil(fmax(A[0], B[0]) + w));
+    sd->y0 = (int64_t)fmax(0, floor(fmin(A[1], B[1]) - w));
+    sd->y1 = (int64_t)fmin(S - 1, ceil(fmax(A[1], B[1]) + w));
+    return sd->x0 <= sd->x1 && sd->y0 <= sd->y1;
+}
+
+/* Side sd over texels [x0, x1] x [y0, y1] (inside one tile): a gutter texel on its far side
+ * within the band is claimed, a covered one on its near side takes the neighbour's gutter. */
+static void side_run(seam_ctx *c, const seam_side *sd, int64_t x0, int64_t x1, int64_t y0, int64_t y1,
+                     seam_claims *cl)
+{
+    const double S = c->size, w = c->band, w2 = w * w * (1 + 1e-9), w2in = w * w * (1 - 1e-9), l2 = sd->l2,
+                 len = sd->len;
+    const double *A = sd->A, *e = sd->e, *n = sd->n, *A2 = sd->A2, *e2 = sd->e2, *n2 = sd->n2;
     for (int64_t py = y0; py <= y1; py++)
         for (int64_t px = x0; px <= x1; px++) {
             const double dx = px + 0.5 - A[0], dy = py + 0.5 - A[1];
@@ -114,23 +308,132 @@ static void side(seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uint32_t a2, 
             const double ex = dx - sc * e[0], ey = dy - sc * e[1], d2 = ex * ex + ey * ey;
             if (d2 > w2) /* surely past the band (w2 a little over w^2): hypot's d would be too */
                 continue;
-            const double d = hypot(ex, ey);
+            /* d = hypot(ex, ey) is surely within the band where d2 is a little under w^2 */
+            const double d = d2 < w2in ? -1 : hypot(ex, ey);
             if (!(d <= w))
                 continue;
             const double qx = A2[0] + s * e2[0] + h * n2[0], qy = A2[1] + s * e2[1] + h * n2[1];
             if (!(qx >= 0 && qx < S && qy >= 0 && qy < S))
                 continue;
-            const size_t i = (size_t)py * c->size + (size_t)px;
-            const size_t q = (size_t)qy * c->size + (size_t)qx;
-            if (!c->covered[i] && h >= 0) {
-                if (!c->src[i] || d < c->best[i]) { /* ties: the earlier edge */
-                    c->best[i] = (float)d;
-                    c->src[i] = (uint32_t)q + 1;
-                }
-            } else if (c->covered[i] && h < 0 && -h * len <= w && !c->covered[q]) {
-                merge(c->tex + 2 * i, c->orig + 2 * q); /* the neighbour's hairs over the cut */
-            }
+            const size_t ix = (size_t)px, iy = (size_t)py, jx = (size_t)qx, jy = (size_t)qy;
+            const int cov = covered_at(c, ix, iy);
+            if (!cov && h >= 0)
+                claim(cl, ix, iy, d < 0 ? hypot(ex, ey) : d, jy * c->size + jx);
+            else if (cov && h < 0 && -h * len <= w && !covered_at(c, jx, jy))
+                merge_at(c, ix, iy, orig_at(c, jx, jy)); /* the neighbour's hairs over the cut */
         }
+}
+
+/* Each side into the tiles its box overlaps, in order (counted, then filled). */
+static int bin_sides(const seam_ctx *c, const seam_side *sides, uint32_t count, uint32_t **first_out,
+                     uint32_t **list_out)
+{
+    const size_t nt = (size_t)c->tiles_x * c->tiles_x;
+    uint32_t *first = bake_calloc(nt + 1, sizeof *first), *list = NULL;
+    if (!first)
+        return 0;
+    uint64_t total = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        for (uint32_t j = 0; j < count; j++) {
+            const seam_side *sd = &sides[j];
+            for (int64_t ty = sd->y0 >> TILE_LOG; ty <= sd->y1 >> TILE_LOG; ty++)
+                for (int64_t tx = sd->x0 >> TILE_LOG; tx <= sd->x1 >> TILE_LOG; tx++) {
+                    const size_t k = (size_t)ty * c->tiles_x + (size_t)tx;
+                    if (pass == 0)
+                        first[k + 1]++;
+                    else
+                        list[first[k]++] = j;
+                }
+        }
+        if (pass == 0) {
+            for (size_t k = 0; k < nt; k++)
+                total += first[k + 1];
+            if (total > UINT32_MAX || !(list = bake_malloc((size_t)(total ? total : 1) * sizeof *list))) {
+                bake_free(first);
+                return 0;
+            }
+            for (size_t k = 0; k < nt; k++)
+                first[k + 1] += first[k];
+        } else { /* first[k] now the end of k's list: shift back to starts */
+            for (size_t k = nt; k > 0; k--)
+                first[k] = first[k - 1];
+            first[0] = 0;
+        }
+    }
+    *first_out = first;
+    *list_out = list;
+    return 1;
+}
+
+/* Tile k against its sides, then its gutter claims applied (each reads level 0 as the raster
+ * left it). */
+static void run_tile(seam_ctx *c, size_t k, const seam_side *sides, const uint32_t *first, const uint32_t *list,
+                     seam_claims *cl)
+{
+    const int64_t X0 = (int64_t)((k % c->tiles_x) << TILE_LOG), Y0 = (int64_t)((k / c->tiles_x) << TILE_LOG);
+    int claims = 0;
+    for (uint32_t j = first[k]; j < first[k + 1]; j++) {
+        const seam_side *sd = &sides[list[j]];
+        const int64_t x0 = sd->x0 > X0 ? sd->x0 : X0, x1 = sd->x1 < X0 + TILE - 1 ? sd->x1 : X0 + TILE - 1;
+        const int64_t y0 = sd->y0 > Y0 ? sd->y0 : Y0, y1 = sd->y1 < Y0 + TILE - 1 ? sd->y1 : Y0 + TILE - 1;
+        if (!claims) {
+            memset(cl->src, 0, sizeof cl->src);
+            claims = 1;
+        }
+        side_run(c, sd, x0, x1, y0, y1, cl);
+    }
+    if (!claims)
+        return;
+    for (size_t i = 0; i < TILE_TEXELS; i++)
+        if (cl->src[i]) {
+            const size_t q = cl->src[i] - 1;
+            merge_at(c, (size_t)X0 + (i & (TILE - 1)), (size_t)Y0 + (i >> TILE_LOG), orig_at(c, q % c->size, q / c->size));
+        }
+}
+
+/* The texels that changed, counted. */
+static void count_changes(seam_ctx *c, uint64_t *ng, uint64_t *ni)
+{
+    const size_t nt = (size_t)c->tiles_x * c->tiles_x;
+    for (size_t k = 0; k < nt; k++) {
+        const seam_tile *tl = &c->tiles[k];
+        if (!tl->orig)
+            continue;
+        const size_t X0 = (k % c->tiles_x) << TILE_LOG, Y0 = (k / c->tiles_x) << TILE_LOG;
+        for (size_t y = Y0; y < Y0 + TILE && y < c->size; y++)
+            for (size_t x = X0; x < X0 + TILE && x < c->size; x++) {
+                const uint8_t *o = tl->orig + 2 * in_tile(x, y), *t = c->tex + 2 * (y * c->size + x);
+                if (t[0] != o[0] || t[1] != o[1]) {
+                    if (covered_at(c, x, y))
+                        (*ni)++;
+                    else
+                        (*ng)++;
+                }
+            }
+    }
+}
+
+/* The coarser levels again over the changed tiles only (their parents, level by level). */
+static void remip(const seam_ctx *c, uint8_t *const level[], uint32_t levels)
+{
+    const size_t nt = (size_t)c->tiles_x * c->tiles_x;
+    for (uint32_t l = 1; l < levels; l++)
+        for (size_t k = 0; k < nt; k++) {
+            if (!c->tiles[k].orig)
+                continue;
+            const uint32_t X0 = (uint32_t)((k % c->tiles_x) << TILE_LOG), Y0 = (uint32_t)((k / c->tiles_x) << TILE_LOG);
+            const uint32_t X1 = X0 + TILE < c->size ? X0 + TILE : c->size, Y1 = Y0 + TILE < c->size ? Y0 + TILE : c->size;
+            bake_hair_mip_down_rect(level[l - 1], c->size >> (l - 1), level[l], X0 >> l, ((X1 - 1) >> l) + 1, Y0 >> l,
+                                    ((Y1 - 1) >> l) + 1);
+        }
+}
+
+static void free_scratch(seam_ctx *c)
+{
+    for (size_t k = 0; k < c->chunk_count; k++)
+        bake_free(c->chunks[k]);
+    bake_free(c->chunks);
+    bake_free(c->tiles);
 }
 
 /* The corners of half-edge h = 3t + k: from k, to k + 1, and the third. */
@@ -157,26 +460,16 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
         *inner_texels = 0;
     if (!uv || size == 0 || !(band > 0) || edges->triangle_count != m->triangle_count)
         return BAKE_OK;
-    const size_t texels = (size_t)size * size;
-    seam_ctx c = {uv, size, band, NULL, NULL, level[0], NULL, NULL};
-    uint8_t *covered = bake_calloc(texels, 1), *orig = bake_malloc(texels * 2);
-    float *best = bake_malloc(texels * sizeof *best);
-    uint32_t *src = bake_calloc(texels, sizeof *src);
-    if (!covered || !orig || !best || !src) {
-        bake_free(covered);
-        bake_free(orig);
-        bake_free(best);
-        bake_free(src);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: hair map seams: out of memory for %ux%u",
-                              m->source ? m->source : "mesh", size, size);
-    }
-    memcpy(orig, level[0], texels * 2);
-    cover(m, uv, skip, size, covered);
-    c.covered = covered;
-    c.orig = orig;
-    c.best = best;
-    c.src = src;
-    for (uint32_t e = 0; e < edges->edge_count; e++) {
+    seam_ctx c = {m, uv, skip, size, (size + TILE - 1) / TILE, band, level[0], NULL, NULL, NULL, NULL, 0, 0, 0};
+    const size_t nt = (size_t)c.tiles_x * c.tiles_x;
+    uint32_t *bin_first = NULL, *bin_tri = NULL, *side_first = NULL, *side_list = NULL, nsides = 0, cap = 0;
+    seam_side *sides = NULL;
+    seam_claims *claims = bake_malloc(sizeof *claims);
+    c.tiles = bake_calloc(nt, sizeof *c.tiles);
+    int ok = c.tiles && claims && bin_triangles(&c, &bin_first, &bin_tri);
+    c.bin_first = bin_first;
+    c.bin_tri = bin_tri;
+    for (uint32_t e = 0; ok && e < edges->edge_count; e++) {
         if (bake_edge_faces(edges, e) != 2)
             continue; /* a border of the surface, or a non-manifold edge: no one neighbour */
         const uint32_t ha = edges->he[edges->first[e]], hb = edges->he[edges->first[e] + 1];
@@ -197,26 +490,36 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
             continue;
         if (same_uv(uv, a0, b0) && same_uv(uv, a1, b1))
             continue; /* inside a chart */
-        side(&c, a0, a1, ac, b0, b1, bc);
-        side(&c, b0, b1, bc, a0, a1, ac);
-    }
-    uint64_t ng = 0, ni = 0;
-    for (size_t i = 0; i < texels; i++) {
-        if (src[i])
-            merge(level[0] + 2 * i, orig + 2 * (size_t)(src[i] - 1));
-        if (level[0][2 * i] != orig[2 * i] || level[0][2 * i + 1] != orig[2 * i + 1]) {
-            if (covered[i])
-                ni++;
-            else
-                ng++;
+        if (nsides + 2 > cap) {
+            cap = cap ? 2 * cap : 256;
+            seam_side *grown = cap < UINT32_MAX / 2 ? bake_realloc(sides, (size_t)cap * sizeof *sides) : NULL;
+            if (!grown) {
+                ok = 0;
+                break;
+            }
+            sides = grown;
         }
+        nsides += (uint32_t)side_make(&c, a0, a1, ac, b0, b1, bc, &sides[nsides]);
+        nsides += (uint32_t)side_make(&c, b0, b1, bc, a0, a1, ac, &sides[nsides]);
     }
-    bake_free(covered);
-    bake_free(orig);
-    bake_free(best);
-    bake_free(src);
-    for (uint32_t l = 1, s = size; l < levels; l++, s /= 2)
-        bake_hair_mip_down(level[l - 1], s, level[l]);
+    ok = ok && bin_sides(&c, sides, nsides, &side_first, &side_list);
+    for (size_t k = 0; ok && k < nt; k++)
+        run_tile(&c, k, sides, side_first, side_list, claims);
+    uint64_t ng = 0, ni = 0;
+    if (ok && !c.nomem && (gutter_texels || inner_texels))
+        count_changes(&c, &ng, &ni);
+    if (ok && !c.nomem)
+        remip(&c, level, levels);
+    free_scratch(&c);
+    bake_free(bin_first);
+    bake_free(bin_tri);
+    bake_free(side_first);
+    bake_free(side_list);
+    bake_free(sides);
+    bake_free(claims);
+    if (!ok || c.nomem)
+        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: hair map seams: out of memory for %ux%u",
+                              m->source ? m->source : "mesh", size, size);
     if (gutter_texels)
         *gutter_texels = ng;
     if (inner_texels)

@@ -15,7 +15,8 @@
  *     and the neighbour chart's gutter value at the same surface point (the neighbour's
  *     hairs that spill over the cut), so hairs rooted near a cut show on both sides.
  * Values are read from level 0 as the raster left it, so the result does not depend on the
- * order of the edges. The coarser levels are built again from the new level 0. */
+ * order of the edges. The coarser levels are built again where level 0 changed (they must
+ * hold level 0's mips on entry, as bake_hair_draw leaves them). */
 #ifndef BAKE_SEAMS_H
 #define BAKE_SEAMS_H
 
@@ -26,7 +27,7 @@
  * first three mips to read hair, not empty gutter, at a chart's border. */
 #define BAKE_SEAM_BAND 8.0
 
-/* level[0..levels) as bake_hair_draw made them (size x size RG8 at level 0); uv the fur
+/* level[0..levels) as bake_hair_draw made them (size x size RG8 at level 0, its mips above); uv the fur
  * layout's UV set; skip (triangle_count, may be NULL) the triangles topology left out.
  * *gutter_texels / *inner_texels (may be NULL) get how many texels changed. Only
  * BAKE_ERR_NOMEM fails. */
