@@ -254,7 +254,9 @@ typedef struct bake_hair_info {
  * for a plan size that is no power of two in 1..16384 or texels_size too small (the
  * message gives the size needed), BAKE_ERR_ARGUMENT past 2^28 hairs.
  * Cost: O(hairs x their footprint in texels) plus O(size^2) for the mips; no scratch
- * beyond packed copies of strided inputs. */
+ * beyond packed copies of strided inputs. A texture 512 or more wide with at least 1e5
+ * texels of hair is drawn by a second thread too, each thread its half of the rows (the
+ * bytes are the same). */
 BAKE_API bake_result bake_arrays_hair_map(const bake_arrays *arrays, const float *map_uvs, size_t map_uv_stride,
                                           const bake_hair_plan *plan, uint8_t *texels, size_t texels_size,
                                           bake_hair_info *info, bake_error *err);

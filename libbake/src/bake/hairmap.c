@@ -19,11 +19,13 @@
  *   5. Mips (hair_mips.c).
  * Every random draw comes from the triangle's own counter-based stream (rng.h),
  * and the per-texel "keep the larger key" is commutative, so the bytes depend
- * on the inputs and the seed only, not on processing order.
+ * on the inputs and the seed only, not on processing order. A large raster runs
+ * on two threads, each placing every hair and drawing its half of the rows.
  */
 #include "bake/hairmap.h"
 
 #include <float.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -212,14 +214,15 @@ static inline int32_t clampi(double v, int32_t lo, int32_t hi)
 
 /* Draws one hair rooted at texel-space (cx, cy): every texel whose centre lies
  * inside the ellipse, clamped to the texture, row spans solved exactly; plus
- * the root's own texel always, so a hair thinner than a texel still shows. */
+ * the root's own texel always, so a hair thinner than a texel still shows.
+ * Only rows [rows[0], rows[1]) are written (a thread's share of the texture). */
 static void draw_hair(uint8_t *tex, uint32_t size, double cx, double cy, const footprint *f,
-                      uint8_t r)
+                      uint8_t r, const int32_t rows[2])
 {
     const int32_t last = (int32_t)size - 1;
     if (f->ellipse) {
-        int32_t y0 = clampi(ceil(cy - f->ey - 0.5), 0, last + 1);
-        int32_t y1 = clampi(floor(cy + f->ey - 0.5), -1, last);
+        int32_t y0 = clampi(ceil(cy - f->ey - 0.5), rows[0], rows[1]);
+        int32_t y1 = clampi(floor(cy + f->ey - 0.5), rows[0] - 1, rows[1] - 1);
         for (int32_t y = y0; y <= y1; y++) {
             double dy = y + 0.5 - cy;
             /* qa dx^2 + 2 qb dy dx + qc dy^2 - 1 <= 0 */
@@ -238,6 +241,8 @@ static void draw_hair(uint8_t *tex, uint32_t size, double cx, double cy, const f
         }
     }
     uint32_t rx = (uint32_t)cx, ry = (uint32_t)cy;
+    if ((int32_t)ry < rows[0] || (int32_t)ry >= rows[1])
+        return;
     double dx = rx + 0.5 - cx, dy = ry + 0.5 - cy;
     plot(tex, size, rx, ry, r,
          f->ellipse ? f->qa * dx * dx + 2 * f->qb * dx * dy + f->qc * dy * dy : 0.0);
@@ -401,9 +406,10 @@ void bake_hair_map_free(bake_hair_map *map)
     bake_free(map);
 }
 
-/* Rules 3 and 4 over all triangles. */
+/* Rules 3 and 4 over all triangles, drawing rows [rows[0], rows[1]) of level 0 only (every
+ * hair is placed, and counted, whichever rows it reaches). */
 static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_desc *d,
-                         bake_hair_map *map, bake_error *err)
+                         bake_hair_map *map, const int32_t rows[2], bake_error *err)
 {
     const uint32_t size = map->size;
     const double fsize = size;
@@ -473,7 +479,7 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
             double cx = u * fsize, cy = v * fsize;
             if (!(cx >= 0 && cx < fsize && cy >= 0 && cy < fsize))
                 continue; /* root outside the texture (UVs outside [0,1]) */
-            draw_hair(map->level[0], size, cx, cy, &f, rf >= 255 ? 255 : (uint8_t)rf);
+            draw_hair(map->level[0], size, cx, cy, &f, rf >= 255 ? 255 : (uint8_t)rf, rows);
             placed++;
         }
     }
@@ -520,6 +526,23 @@ bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc
     return BAKE_OK;
 }
 
+/* One thread's rows of the raster (place's). */
+typedef struct place_job {
+    const bake_mesh *mesh;
+    const bake_hair_plan *plan;
+    bake_hair_map *map;
+    int32_t rows[2];
+    bake_error err;
+    bake_result r;
+} place_job;
+
+static void *place_thread(void *arg)
+{
+    place_job *j = arg;
+    j->r = place(j->mesh, j->mesh->uv[j->plan->desc.uv_set], &j->plan->desc, j->map, j->rows, &j->err);
+    return NULL;
+}
+
 bake_result bake_hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, uint8_t *const level[],
                            uint64_t *hair_count, bake_error *err)
 {
@@ -529,7 +552,19 @@ bake_result bake_hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, ui
     map.levels = log2u(plan->size) + 1;
     for (uint32_t l = 0; l < map.levels; l++)
         map.level[l] = level[l];
-    bake_result r = place(mesh, mesh->uv[plan->desc.uv_set], &plan->desc, &map, err);
+    /* A large raster in two threads, each its half of the rows: every texel keeps the larger
+     * key of the hairs that reach it, so the bytes are the same however the rows are shared. */
+    const int32_t all[2] = {0, (int32_t)map.size};
+    place_job upper = {mesh, plan, &map, {(int32_t)map.size / 2, (int32_t)map.size}, {0}, BAKE_OK};
+    bake_hair_map upper_map = map; /* the other thread's count lands here, not in map */
+    upper.map = &upper_map;
+    pthread_t t;
+    const int split = map.size >= 512 && plan->expected_texels >= 1e5 &&
+                      pthread_create(&t, NULL, place_thread, &upper) == 0;
+    const int32_t lower[2] = {0, (int32_t)map.size / 2};
+    bake_result r = place(mesh, mesh->uv[plan->desc.uv_set], &plan->desc, &map, split ? lower : all, err);
+    if (split)
+        pthread_join(t, NULL); /* the same placement, so the same result and count */
     if (r != BAKE_OK)
         return r;
     for (uint32_t l = 1, s = map.size; l < map.levels; l++, s /= 2)
