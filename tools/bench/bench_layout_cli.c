@@ -1,7 +1,7 @@
 /* bench_layout_cli.c — the fur UV layout as a user meets it: whole `furbake bake`
  * processes on meshes of the two shapes that need a layout of the bake's own.
  *
- *   bench_layout_cli [--furbake PATH] [--dir DIR] [--runs R]
+ *   bench_layout_cli [--furbake PATH] [--dir DIR] [--runs R] [--only NAME] [--baseline PATH]
  *
  * Writes three OBJ files to DIR (default out/bench), by its own writer (no libbake):
  *
@@ -27,6 +27,12 @@
  * 5%; the 2k mesh in 0.2 s; the 200k scan in at most 12x the 20k scan's time. Each is
  * judged on the whole process and on the bake's layout stage (the rest of a bake, its
  * validation, hair map and write, is not the layout's).
+ *
+ * --only NAME bakes that mesh alone (its rows only). --baseline PATH (another furbake, say
+ * one built from an earlier commit in a folder of its own) bakes each mesh with it too, in
+ * the same rounds just before the current one, into X.base.fur: a row of its wall time,
+ * one of the current's against it (medians, their ranges, the ratio), and whether the two
+ * assets are byte-identical (stderr, and the exit status 1 where they differ).
  */
 #define _GNU_SOURCE
 #include <cJSON.h>
@@ -259,11 +265,42 @@ typedef struct mesh_job {
     uint32_t n;
     double noise;
     int uv;
-    char obj[PATH_MAX], fur[PATH_MAX], json[PATH_MAX];
-    double wall[MAX_RUNS], cpu[MAX_RUNS], layout[MAX_RUNS];
+    char obj[PATH_MAX], fur[PATH_MAX], json[PATH_MAX], bfur[PATH_MAX], bjson[PATH_MAX];
+    double wall[MAX_RUNS], cpu[MAX_RUNS], layout[MAX_RUNS], bwall[MAX_RUNS], bcpu[MAX_RUNS];
     double charts, efficiency, cv;
     uint32_t triangles;
 } mesh_job;
+
+/* The baseline's bake of j in round r: its times only. */
+static int bake_baseline(char *furbake, mesh_job *j, int r)
+{
+    char *argv[] = {furbake, "bake", j->obj, "-o", j->bfur, "--json", j->bjson, "-q", NULL};
+    int rc = bench_spawn("bench_layout_cli", argv, &j->bwall[r], &j->bcpu[r], NULL);
+    if (rc != 0) {
+        fprintf(stderr, "bench_layout_cli: %s bake %s exited with %d\n", furbake, j->obj, rc);
+        j->bwall[r] = j->bcpu[r] = NAN;
+        return 1;
+    }
+    return 0;
+}
+
+/* 1 where files a and b differ (or one cannot be read). */
+static int files_differ(const char *a, const char *b)
+{
+    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+    int differ = !fa || !fb;
+    while (!differ) {
+        int x = getc(fa), y = getc(fb);
+        differ = x != y;
+        if (x == EOF)
+            break;
+    }
+    if (fa)
+        fclose(fa);
+    if (fb)
+        fclose(fb);
+    return differ;
+}
 
 static int bake_once(char *furbake, mesh_job *j, int r)
 {
@@ -301,7 +338,8 @@ int main(int argc, char **argv)
     char furbake[PATH_MAX + 32];
     if (bench_beside_self("bench_layout_cli", "../furbake/furbake", furbake, sizeof furbake))
         return 1;
-    const char *dir = "out/bench";
+    const char *dir = "out/bench", *only = NULL;
+    char baseline[PATH_MAX] = "";
     int runs = 5;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--furbake") == 0 && i + 1 < argc)
@@ -310,8 +348,13 @@ int main(int argc, char **argv)
             dir = argv[++i];
         else if (strcmp(argv[i], "--runs") == 0 && i + 1 < argc)
             runs = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc)
+            only = argv[++i];
+        else if (strcmp(argv[i], "--baseline") == 0 && i + 1 < argc)
+            snprintf(baseline, sizeof baseline, "%s", argv[++i]);
         else {
-            fprintf(stderr, "usage: bench_layout_cli [--furbake PATH] [--dir DIR] [--runs R]\n");
+            fprintf(stderr, "usage: bench_layout_cli [--furbake PATH] [--dir DIR] [--runs R] [--only NAME] "
+                            "[--baseline PATH]\n");
             return 2;
         }
     }
@@ -322,22 +365,37 @@ int main(int argc, char **argv)
         {.name = "lowpoly2k", .n = 10, .noise = 0, .uv = 0},
         {.name = "scan200k", .n = 101, .noise = 0.15, .uv = 1},
     };
+    int use[3], any = 0;
     for (int k = 0; k < 3; k++) {
         mesh_job *j = &jobs[k];
+        use[k] = !only || strcmp(only, j->name) == 0;
+        any |= use[k];
         snprintf(j->obj, sizeof j->obj, "%s/%s.obj", dir, j->name);
         snprintf(j->fur, sizeof j->fur, "%s/%s.fur", dir, j->name);
         snprintf(j->json, sizeof j->json, "%s/%s.json", dir, j->name);
-        if (write_obj(j->obj, j->n, j->noise, j->uv))
+        snprintf(j->bfur, sizeof j->bfur, "%s/%s.base.fur", dir, j->name);
+        snprintf(j->bjson, sizeof j->bjson, "%s/%s.base.json", dir, j->name);
+        if (use[k] && write_obj(j->obj, j->n, j->noise, j->uv))
             return 1;
+    }
+    if (!any) {
+        fprintf(stderr, "bench_layout_cli: --only %s: no such mesh (scan20k, lowpoly2k, scan200k)\n", only);
+        return 2;
     }
     int bad = 0;
     for (int r = 0; r < runs; r++)
         for (int k = 0; k < 3; k++)
-            bad |= bake_once(furbake, &jobs[k], r);
+            if (use[k]) {
+                if (baseline[0])
+                    bad |= bake_baseline(baseline, &jobs[k], r);
+                bad |= bake_once(furbake, &jobs[k], r);
+            }
     if (bad)
         return 1;
     double med[3], mn[3], mx[3], lmed[3], lmn[3], lmx[3], cmed[3], cmn[3], cmx[3];
     for (int k = 0; k < 3; k++) {
+        if (!use[k])
+            continue;
         bench_median_range(jobs[k].wall, runs, &med[k], &mn[k], &mx[k]);
         bench_median_range(jobs[k].layout, runs, &lmed[k], &lmn[k], &lmx[k]);
         bench_median_range(jobs[k].cpu, runs, &cmed[k], &cmn[k], &cmx[k]);
@@ -350,27 +408,53 @@ int main(int argc, char **argv)
     }
     char fig[256];
     const mesh_job *s = &jobs[0], *l = &jobs[1], *b = &jobs[2];
-    snprintf(fig, sizeof fig, "furbake bake scan20k.obj (%u tris, UVs overlap): wall [min %.3f, max %.3f; cpu %.3f]",
-             s->triangles, mn[0], mx[0], cmed[0]);
-    bench_row(fig, med[0], "s", NULL, NAN, BENCH_AT_MOST, 1.0);
-    snprintf(fig, sizeof fig, "  scan20k: the bake's layout stage [min %.3f, max %.3f]", lmn[0], lmx[0]);
-    bench_row(fig, lmed[0], "s", NULL, NAN, BENCH_AT_MOST, 1.0);
-    bench_row("  scan20k: charts", s->charts, "", NULL, NAN, BENCH_AT_MOST, 400);
-    printf("@row\t  scan20k: packing efficiency\t%.1f %%\t-\t-\t>= 65 %%\t%s\n", 100 * s->efficiency,
-           s->efficiency >= 0.65 ? "ok" : "MISS");
-    bench_row("  scan20k: texel density CV", 100 * s->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
-    snprintf(fig, sizeof fig, "furbake bake lowpoly2k.obj (%u tris, no UVs): wall [min %.3f, max %.3f; cpu %.3f]",
-             l->triangles, mn[1], mx[1], cmed[1]);
-    bench_row(fig, med[1], "s", NULL, NAN, BENCH_AT_MOST, 0.2);
-    snprintf(fig, sizeof fig, "  lowpoly2k: the bake's layout stage [min %.3f, max %.3f]; %.0f charts, %.1f%%",
-             lmn[1], lmx[1], l->charts, 100 * l->efficiency);
-    bench_row(fig, lmed[1], "s", NULL, NAN, BENCH_AT_MOST, 0.2);
-    bench_row("  lowpoly2k: texel density CV", 100 * l->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
-    snprintf(fig, sizeof fig, "furbake bake scan200k.obj (%u tris): wall [min %.3f, max %.3f; cpu %.3f]; %.0f charts, %.1f%%",
-             b->triangles, mn[2], mx[2], cmed[2], b->charts, 100 * b->efficiency);
-    bench_row(fig, med[2], "s", "scan20k", med[0], BENCH_RATIO_AT_MOST, 12);
-    snprintf(fig, sizeof fig, "  scan200k: the bake's layout stage [min %.3f, max %.3f]", lmn[2], lmx[2]);
-    bench_row(fig, lmed[2], "s", "scan20k's", lmed[0], BENCH_RATIO_AT_MOST, 12);
-    bench_row("  scan200k: texel density CV", 100 * b->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
-    return 0;
+    if (use[0]) {
+        snprintf(fig, sizeof fig,
+                 "furbake bake scan20k.obj (%u tris, UVs overlap): wall [min %.3f, max %.3f; cpu %.3f]",
+                 s->triangles, mn[0], mx[0], cmed[0]);
+        bench_row(fig, med[0], "s", NULL, NAN, BENCH_AT_MOST, 1.0);
+        snprintf(fig, sizeof fig, "  scan20k: the bake's layout stage [min %.3f, max %.3f]", lmn[0], lmx[0]);
+        bench_row(fig, lmed[0], "s", NULL, NAN, BENCH_AT_MOST, 1.0);
+        bench_row("  scan20k: charts", s->charts, "", NULL, NAN, BENCH_AT_MOST, 400);
+        printf("@row\t  scan20k: packing efficiency\t%.1f %%\t-\t-\t>= 65 %%\t%s\n", 100 * s->efficiency,
+               s->efficiency >= 0.65 ? "ok" : "MISS");
+        bench_row("  scan20k: texel density CV", 100 * s->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
+    }
+    if (use[1]) {
+        snprintf(fig, sizeof fig, "furbake bake lowpoly2k.obj (%u tris, no UVs): wall [min %.3f, max %.3f; cpu %.3f]",
+                 l->triangles, mn[1], mx[1], cmed[1]);
+        bench_row(fig, med[1], "s", NULL, NAN, BENCH_AT_MOST, 0.2);
+        snprintf(fig, sizeof fig, "  lowpoly2k: the bake's layout stage [min %.3f, max %.3f]; %.0f charts, %.1f%%",
+                 lmn[1], lmx[1], l->charts, 100 * l->efficiency);
+        bench_row(fig, lmed[1], "s", NULL, NAN, BENCH_AT_MOST, 0.2);
+        bench_row("  lowpoly2k: texel density CV", 100 * l->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
+    }
+    if (use[2]) {
+        snprintf(fig, sizeof fig,
+                 "furbake bake scan200k.obj (%u tris): wall [min %.3f, max %.3f; cpu %.3f]; %.0f charts, %.1f%%",
+                 b->triangles, mn[2], mx[2], cmed[2], b->charts, 100 * b->efficiency);
+        bench_row(fig, med[2], "s", use[0] ? "scan20k" : NULL, use[0] ? med[0] : NAN,
+                  use[0] ? BENCH_RATIO_AT_MOST : BENCH_INFO, 12);
+        snprintf(fig, sizeof fig, "  scan200k: the bake's layout stage [min %.3f, max %.3f]", lmn[2], lmx[2]);
+        bench_row(fig, lmed[2], "s", use[0] ? "scan20k's" : NULL, use[0] ? lmed[0] : NAN,
+                  use[0] ? BENCH_RATIO_AT_MOST : BENCH_INFO, 12);
+        bench_row("  scan200k: texel density CV", 100 * b->cv, "%", NULL, NAN, BENCH_AT_MOST, 5);
+    }
+    int differ = 0;
+    for (int k = 0; k < 3 && baseline[0]; k++) {
+        const mesh_job *j = &jobs[k];
+        if (!use[k])
+            continue;
+        const int d = files_differ(j->fur, j->bfur);
+        differ |= d;
+        fprintf(stderr, "bench_layout_cli: %s: the asset against the baseline's: %s\n", j->name,
+                d ? "the bytes DIFFER" : "byte-identical");
+        double bc = bench_median(jobs[k].bcpu, runs);
+        snprintf(fig, sizeof fig, "  %s: the baseline's bake (%s): wall [cpu %.3f]", j->name, baseline, bc);
+        bench_row_runs(fig, j->bwall, runs, 1.0, "s", NULL, NULL, 0, BENCH_INFO, NAN);
+        snprintf(fig, sizeof fig, "  %s: this bake against the baseline's, same rounds: wall [cpu %.3f]%s", j->name,
+                 cmed[k], d ? "; the assets DIFFER" : "; the assets are byte-identical");
+        bench_row_runs(fig, j->wall, runs, 1.0, "s", "baseline", j->bwall, runs, BENCH_INFO, NAN);
+    }
+    return differ;
 }
