@@ -64,8 +64,8 @@ static void free3(float *s[3])
         bake_free(s[k]);
 }
 
-/* Zeroes n bytes, without writing where they are zero already: a buffer fresh from calloc
- * (the bake's) keeps its untouched pages unmapped, as bake_hair_generate's levels do. */
+/* Zeroes n bytes of a caller's buffer, without writing where they are zero already (its
+ * untouched pages stay unmapped). */
 static void clear(uint8_t *p, size_t n)
 {
     enum { STEP = 4096 };
@@ -96,9 +96,12 @@ bake_result bake_arrays_hair_plan(const bake_arrays *a, const float *map_uvs, si
     return r;
 }
 
-bake_result bake_arrays_hair_map(const bake_arrays *a, const float *map_uvs, size_t map_uv_stride,
-                                 const bake_hair_plan *plan, uint8_t *texels, size_t texels_size,
-                                 bake_hair_info *info, bake_error *err)
+/* bake_arrays_hair_map; zeroed: level 0 is known to be zero already (the bake's calloc), so
+ * not even read before the raster (a read faults a page in, zeroed, on this thread alone,
+ * where the raster's threads would share that work). */
+static bake_result hair_map(const bake_arrays *a, const float *map_uvs, size_t map_uv_stride,
+                            const bake_hair_plan *plan, uint8_t *texels, size_t texels_size, int zeroed,
+                            bake_hair_info *info, bake_error *err)
 {
     if (info)
         memset(info, 0, sizeof *info);
@@ -131,7 +134,8 @@ bake_result bake_arrays_hair_map(const bake_arrays *a, const float *map_uvs, siz
         if (s == 1)
             break;
     }
-    clear(texels, 2 * (size_t)p.size * p.size);
+    if (!zeroed)
+        clear(texels, 2 * (size_t)p.size * p.size);
     uint64_t hairs = 0;
     r = bake_hair_draw(&view, &p, level, &hairs, err);
     free3(scratch);
@@ -148,6 +152,13 @@ bake_result bake_arrays_hair_map(const bake_arrays *a, const float *map_uvs, siz
     return BAKE_OK;
 }
 
+bake_result bake_arrays_hair_map(const bake_arrays *a, const float *map_uvs, size_t map_uv_stride,
+                                 const bake_hair_plan *plan, uint8_t *texels, size_t texels_size,
+                                 bake_hair_info *info, bake_error *err)
+{
+    return hair_map(a, map_uvs, map_uv_stride, plan, texels, texels_size, 0, info, err);
+}
+
 bake_result bake_hair_arrays(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map *map,
                              uint8_t **texels, bake_error *err)
 {
@@ -162,11 +173,11 @@ bake_result bake_hair_arrays(const bake_mesh *mesh, const bake_hair_desc *desc, 
     if (r != BAKE_OK)
         return r;
     const size_t bytes = bake_arrays_hair_map_bound(plan.size);
-    *texels = bake_calloc(bytes, 1); /* zero pages: the block leaves them unwritten (clear) */
+    *texels = bake_calloc(bytes, 1); /* zero pages: the block leaves them untouched */
     if (!*texels)
         return bake_error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", plan.size, plan.size);
     bake_hair_info info;
-    r = bake_arrays_hair_map(&arrays, map_uv, 0, &plan, *texels, bytes, &info, err);
+    r = hair_map(&arrays, map_uv, 0, &plan, *texels, bytes, 1, &info, err);
     if (r != BAKE_OK)
         return r;
     map->size = info.size;
