@@ -292,6 +292,46 @@ static int side_make(const seam_ctx *c, uint32_t a, uint32_t b, uint32_t ct, uin
     return sd->x0 <= sd->x1 && sd->y0 <= sd->y1;
 }
 
+/* The x interval [*lo, *hi] where the row y = cy meets the capsule of radius r around the segment
+ * from A along e (l2 = |e|^2, len = |e|): the hull of the row's intervals in the disks at both
+ * ends and in the band along it (the capsule is convex). 0 where the row misses it. */
+static int capsule_row(const double A[2], const double e[2], double l2, double len, double r, double cy, double *lo,
+                       double *hi)
+{
+    double a = INFINITY, b = -INFINITY;
+    for (int end = 0; end < 2; end++) { /* the disks */
+        const double ox = A[0] + end * e[0], dy = cy - (A[1] + end * e[1]);
+        if (fabs(dy) <= r) {
+            const double hw = sqrt(r * r - dy * dy);
+            a = fmin(a, ox - hw);
+            b = fmax(b, ox + hw);
+        }
+    }
+    /* the band: 0 <= ((x - Ax) ex + dy ey) / l2 <= 1 and |(x - Ax) ey - dy ex| / len <= r */
+    const double dy = cy - A[1];
+    double sa = -INFINITY, sb = INFINITY, pa = -INFINITY, pb = INFINITY;
+    if (e[0] != 0) {
+        const double u = A[0] - dy * e[1] / e[0], v = A[0] + (l2 - dy * e[1]) / e[0];
+        sa = fmin(u, v);
+        sb = fmax(u, v);
+    } else if (!(dy * e[1] >= 0 && dy * e[1] <= l2))
+        sa = INFINITY;
+    if (e[1] != 0) {
+        const double u = A[0] + (dy * e[0] - r * len) / e[1], v = A[0] + (dy * e[0] + r * len) / e[1];
+        pa = fmin(u, v);
+        pb = fmax(u, v);
+    } else if (!(fabs(dy * e[0]) <= r * len))
+        pa = INFINITY;
+    const double ba = fmax(sa, pa), bb = fmin(sb, pb);
+    if (ba <= bb) {
+        a = fmin(a, ba);
+        b = fmax(b, bb);
+    }
+    *lo = a;
+    *hi = b;
+    return a <= b && isfinite(a) && isfinite(b);
+}
+
 /* Side sd over texels [x0, x1] x [y0, y1] (inside one tile): a gutter texel on its far side
  * within the band is claimed, a covered one on its near side takes the neighbour's gutter. */
 static void side_run(seam_ctx *c, const seam_side *sd, int64_t x0, int64_t x1, int64_t y0, int64_t y1,
@@ -300,8 +340,18 @@ static void side_run(seam_ctx *c, const seam_side *sd, int64_t x0, int64_t x1, i
     const double S = c->size, w = c->band, w2 = w * w * (1 + 1e-9), w2in = w * w * (1 - 1e-9), l2 = sd->l2,
                  len = sd->len;
     const double *A = sd->A, *e = sd->e, *n = sd->n, *A2 = sd->A2, *e2 = sd->e2, *n2 = sd->n2;
-    for (int64_t py = y0; py <= y1; py++)
-        for (int64_t px = x0; px <= x1; px++) {
+    /* a row's texels past the band are skipped: its capsule interval, a texel wider each side
+     * (the test below decides the rest) */
+    const double reach = w * (1 + 1e-6) + 1e-6;
+    for (int64_t py = y0; py <= y1; py++) {
+        double lo, hi;
+        if (!capsule_row(A, e, l2, len, reach, py + 0.5, &lo, &hi))
+            continue;
+        const double fx0 = fmax(floor(lo) - 1, (double)x0), fx1 = fmin(ceil(hi) + 1, (double)x1);
+        if (!(fx0 <= fx1))
+            continue;
+        const int64_t rx0 = (int64_t)fx0, rx1 = (int64_t)fx1;
+        for (int64_t px = rx0; px <= rx1; px++) {
             const double dx = px + 0.5 - A[0], dy = py + 0.5 - A[1];
             const double s = (dx * e[0] + dy * e[1]) / l2, h = (dx * n[0] + dy * n[1]) / l2;
             const double sc = s < 0 ? 0 : s > 1 ? 1 : s;
@@ -322,6 +372,7 @@ static void side_run(seam_ctx *c, const seam_side *sd, int64_t x0, int64_t x1, i
             else if (cov && h < 0 && -h * len <= w && !covered_at(c, jx, jy))
                 merge_at(c, ix, iy, orig_at(c, jx, jy)); /* the neighbour's hairs over the cut */
         }
+    }
 }
 
 /* Each side into the tiles its box overlaps, in order (counted, then filled). */
