@@ -11,24 +11,29 @@
 #include "seams.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <string.h>
 
 #include "geom.h"
 #include "hair_internal.h"
 
 /* The work goes tile by tile (TILE x TILE texels), each tile against the border sides whose
- * band box reaches it, in the edges' order, its gutter claims in the tile's own scratch. Per
- * tile, made when first needed: its coverage (from the triangles binned to it) and its level-0
- * texels as the raster left them, saved before its first change. A small bake's borders reach
- * a fraction of the map; nothing scans or clears the whole of it. */
+ * band box reaches it, in the edges' order, its gutter claims in the tile's own scratch, its
+ * changes into a copy of its own texels: level 0 itself stays as the raster left it (what every
+ * read wants) until the changed tiles are copied back. A tile's coverage is made (from the
+ * triangles binned to it) when a side first reads it, by whichever thread, and published
+ * once. The tiles are handed out to two threads: a tile writes only its own parts and reads
+ * only level 0 and coverage, so the bytes do not depend on who ran it. A small bake's
+ * borders reach a fraction of the map; nothing scans or clears the whole of it. */
 #define TILE_LOG 5
 #define TILE (1u << TILE_LOG)
 #define TILE_TEXELS (TILE * TILE)
 _Static_assert(TILE <= 64, "a tile row of coverage is one 64-bit word");
 
 typedef struct seam_tile {
-    uint64_t *covered; /* TILE rows of bits: the centre lies in some triangle (NULL: not yet made) */
-    uint8_t *orig;    /* TILE^2 RG8: level 0 before this tile's first change (NULL: unchanged) */
+    _Atomic(uint64_t *) covered; /* TILE rows of bits: the centre lies in some triangle (NULL: not yet) */
+    uint8_t *out;                /* TILE^2 RG8: the tile's level 0 with its changes (NULL: unchanged) */
 } seam_tile;
 
 /* One side of a border edge, in texel space: t's edge from A along e (n across it, away from
@@ -52,33 +57,44 @@ typedef struct seam_ctx {
     const uint8_t *skip;
     uint32_t size, tiles_x; /* tiles_x: tiles per row (and column) */
     double band;
-    uint8_t *tex;           /* level 0, changed */
+    uint8_t *tex;           /* level 0 as the raster left it, until the copy back */
     seam_tile *tiles;
     const uint32_t *bin_first, *bin_tri; /* the triangles whose covered texels may lie in a tile */
-    uint8_t **chunks;       /* the tiles' parts, carved from chunks of CHUNK bytes */
+    const seam_side *sides;
+    const uint32_t *side_first, *side_list; /* the sides whose box reaches a tile, in order */
+    const uint32_t *work;   /* the tiles with sides */
+    size_t work_count;
+    atomic_size_t next;     /* the next of work to hand out */
+} seam_ctx;
+
+/* One thread's part: its scratch, carved from chunks of CHUNK bytes, and a tile's claims. */
+typedef struct seam_worker {
+    seam_ctx *c;
+    uint8_t **chunks;
     size_t chunk_count, chunk_used;
     int nomem;
-} seam_ctx;
+    seam_claims claims;
+} seam_worker;
 
 #define CHUNK ((size_t)1 << 20)
 
 /* bytes (a multiple of 8, at most CHUNK) of zeroed scratch; NULL (and nomem) when out of memory. */
-static void *take(seam_ctx *c, size_t bytes)
+static void *take(seam_worker *w, size_t bytes)
 {
-    if (!c->chunk_count || c->chunk_used + bytes > CHUNK) {
-        uint8_t **grown = bake_realloc(c->chunks, (c->chunk_count + 1) * sizeof *grown);
+    if (!w->chunk_count || w->chunk_used + bytes > CHUNK) {
+        uint8_t **grown = bake_realloc(w->chunks, (w->chunk_count + 1) * sizeof *grown);
         uint8_t *fresh = grown ? bake_calloc(CHUNK, 1) : NULL;
         if (grown)
-            c->chunks = grown;
+            w->chunks = grown;
         if (!fresh) {
-            c->nomem = 1;
+            w->nomem = 1;
             return NULL;
         }
-        c->chunks[c->chunk_count++] = fresh;
-        c->chunk_used = 0;
+        w->chunks[w->chunk_count++] = fresh;
+        w->chunk_used = 0;
     }
-    void *p = c->chunks[c->chunk_count - 1] + c->chunk_used;
-    c->chunk_used += bytes;
+    void *p = w->chunks[w->chunk_count - 1] + w->chunk_used;
+    w->chunk_used += bytes;
     return p;
 }
 
@@ -167,11 +183,12 @@ static int bin_triangles(seam_ctx *c, uint32_t **first_out, uint32_t **tri_out)
 }
 
 /* Tile k's coverage from the triangles binned to it: 0 when out of memory. */
-static __attribute__((noinline)) int cover_tile(seam_ctx *c, seam_tile *tl, size_t k)
+static __attribute__((noinline)) const uint64_t *cover_tile(seam_worker *w, seam_tile *tl, size_t k)
 {
-    uint64_t *cov = take(c, TILE * sizeof *cov);
+    const seam_ctx *c = w->c;
+    uint64_t *cov = take(w, TILE * sizeof *cov);
     if (!cov)
-        return 0;
+        return NULL;
     const int64_t tx0 = (int64_t)((k % c->tiles_x) << TILE_LOG), ty0 = (int64_t)((k / c->tiles_x) << TILE_LOG);
     for (uint32_t j = c->bin_first[k]; j < c->bin_first[k + 1]; j++) {
         double X[3], Y[3], sg;
@@ -193,55 +210,81 @@ static __attribute__((noinline)) int cover_tile(seam_ctx *c, seam_tile *tl, size
                     cov[py - ty0] |= (uint64_t)1 << (px - tx0);
             }
     }
-    tl->covered = cov;
-    return 1;
+    uint64_t *none = NULL; /* the first made is kept (another thread's is the same) */
+    if (!atomic_compare_exchange_strong_explicit(&tl->covered, &none, cov, memory_order_acq_rel,
+                                                 memory_order_acquire))
+        return none;
+    return cov;
 }
 
-/* Whether texel (x, y)'s centre lies in some triangle (a centre on an edge counts): the tile's
- * coverage, made on first use. */
-static inline int covered_at(seam_ctx *c, size_t x, size_t y)
+/* Texel (x, y) tested against tile k's triangles one by one: where its tile's coverage could
+ * not be made (out of memory; the bake fails then). */
+static __attribute__((noinline)) int covered_slow(const seam_ctx *c, size_t k, size_t x, size_t y)
 {
+    const double cx = (double)x + 0.5, cy = (double)y + 0.5;
+    for (uint32_t j = c->bin_first[k]; j < c->bin_first[k + 1]; j++) {
+        double X[3], Y[3], sg;
+        int64_t b[4];
+        if (!tri_box(c, c->bin_tri[j], X, Y, &sg, b) || (int64_t)x < b[0] || (int64_t)x > b[1] ||
+            (int64_t)y < b[2] || (int64_t)y > b[3])
+            continue;
+        int in = 1;
+        for (int i = 0; i < 3 && in; i++) {
+            int n = (i + 1) % 3;
+            double f = sg * ((X[n] - X[i]) * (cy - Y[i]) - (Y[n] - Y[i]) * (cx - X[i]));
+            in = f >= 0;
+        }
+        if (in)
+            return 1;
+    }
+    return 0;
+}
+
+/* Whether texel (x, y)'s centre lies in some triangle (a centre on an edge counts). */
+static inline int covered_at(seam_worker *w, size_t x, size_t y)
+{
+    const seam_ctx *c = w->c;
     const size_t k = (y >> TILE_LOG) * c->tiles_x + (x >> TILE_LOG);
     seam_tile *tl = &c->tiles[k];
-    if (!tl->covered && !cover_tile(c, tl, k))
-        return 0;
-    return (int)(tl->covered[y & (TILE - 1)] >> (x & (TILE - 1))) & 1;
+    const uint64_t *cov = atomic_load_explicit(&tl->covered, memory_order_acquire);
+    if (!cov && !(cov = cover_tile(w, tl, k)))
+        return covered_slow(c, k, x, y);
+    return (int)(cov[y & (TILE - 1)] >> (x & (TILE - 1))) & 1;
 }
 
 /* Level 0 at (x, y) as the raster left it. */
 static const uint8_t *orig_at(const seam_ctx *c, size_t x, size_t y)
 {
-    const seam_tile *tl = tile_at(c, x, y);
-    return tl->orig ? tl->orig + 2 * in_tile(x, y) : c->tex + 2 * (y * c->size + x);
+    return c->tex + 2 * (y * c->size + x);
 }
 
-/* Tile (x, y)'s level-0 texels saved, before its first change: 0 when out of memory. */
-static __attribute__((noinline)) int save_tile(seam_ctx *c, seam_tile *tl, size_t x, size_t y)
+/* Tile (x, y)'s copy of its level-0 texels, before its first change: 0 when out of memory. */
+static __attribute__((noinline)) int save_tile(seam_worker *wk, seam_tile *tl, size_t x, size_t y)
 {
-    uint8_t *o = take(c, 2 * TILE_TEXELS);
+    const seam_ctx *c = wk->c;
+    uint8_t *o = take(wk, 2 * TILE_TEXELS);
     if (!o)
         return 0;
     const size_t X0 = x & ~(size_t)(TILE - 1), Y0 = y & ~(size_t)(TILE - 1);
     const size_t w = c->size - X0 < TILE ? c->size - X0 : TILE, h = c->size - Y0 < TILE ? c->size - Y0 : TILE;
     for (size_t r = 0; r < h; r++)
         memcpy(o + 2 * (r << TILE_LOG), c->tex + 2 * ((Y0 + r) * c->size + X0), 2 * w);
-    tl->orig = o;
+    tl->out = o;
     return 1;
 }
 
-/* Level 0 at (x, y) takes s where s is the taller hair (bake_hair_texel_key), the tile's
- * texels saved first. */
-static inline void merge_at(seam_ctx *c, size_t x, size_t y, const uint8_t *s)
+/* The tile's level 0 at (x, y) takes s where s is the taller hair (bake_hair_texel_key). */
+static inline void merge_at(seam_worker *w, size_t x, size_t y, const uint8_t *s)
 {
-    uint8_t *dst = c->tex + 2 * (y * c->size + x);
-    if (bake_hair_texel_key(s) <= bake_hair_texel_key(dst))
+    seam_tile *tl = tile_at(w->c, x, y);
+    const uint8_t *cur = tl->out ? tl->out + 2 * in_tile(x, y) : orig_at(w->c, x, y);
+    if (bake_hair_texel_key(s) <= bake_hair_texel_key(cur))
         return;
-    const uint8_t v[2] = {s[0], s[1]}; /* s may lie in the tile about to be saved: read first */
-    seam_tile *tl = tile_at(c, x, y);
-    if (!tl->orig && !save_tile(c, tl, x, y))
+    if (!tl->out && !save_tile(w, tl, x, y))
         return;
-    dst[0] = v[0];
-    dst[1] = v[1];
+    uint8_t *dst = tl->out + 2 * in_tile(x, y);
+    dst[0] = s[0];
+    dst[1] = s[1];
 }
 
 /* Gutter texel (x, y) claimed at distance d by the texel q reads: the nearest claim wins, of
@@ -334,9 +377,10 @@ static int capsule_row(const double A[2], const double e[2], double l2, double l
 
 /* Side sd over texels [x0, x1] x [y0, y1] (inside one tile): a gutter texel on its far side
  * within the band is claimed, a covered one on its near side takes the neighbour's gutter. */
-static void side_run(seam_ctx *c, const seam_side *sd, int64_t x0, int64_t x1, int64_t y0, int64_t y1,
-                     seam_claims *cl)
+static void side_run(seam_worker *wk, const seam_side *sd, int64_t x0, int64_t x1, int64_t y0, int64_t y1)
 {
+    const seam_ctx *c = wk->c;
+    seam_claims *cl = &wk->claims;
     const double S = c->size, w = c->band, w2 = w * w * (1 + 1e-9), w2in = w * w * (1 - 1e-9), l2 = sd->l2,
                  len = sd->len;
     const double *A = sd->A, *e = sd->e, *n = sd->n, *A2 = sd->A2, *e2 = sd->e2, *n2 = sd->n2;
@@ -366,11 +410,11 @@ static void side_run(seam_ctx *c, const seam_side *sd, int64_t x0, int64_t x1, i
             if (!(qx >= 0 && qx < S && qy >= 0 && qy < S))
                 continue;
             const size_t ix = (size_t)px, iy = (size_t)py, jx = (size_t)qx, jy = (size_t)qy;
-            const int cov = covered_at(c, ix, iy);
+            const int cov = covered_at(wk, ix, iy);
             if (!cov && h >= 0)
                 claim(cl, ix, iy, d < 0 ? hypot(ex, ey) : d, jy * c->size + jx);
-            else if (cov && h < 0 && -h * len <= w && !covered_at(c, jx, jy))
-                merge_at(c, ix, iy, orig_at(c, jx, jy)); /* the neighbour's hairs over the cut */
+            else if (cov && h < 0 && -h * len <= w && !covered_at(wk, jx, jy))
+                merge_at(wk, ix, iy, orig_at(c, jx, jy)); /* the neighbour's hairs over the cut */
         }
     }
 }
@@ -418,9 +462,12 @@ static int bin_sides(const seam_ctx *c, const seam_side *sides, uint32_t count, 
 
 /* Tile k against its sides, then its gutter claims applied (each reads level 0 as the raster
  * left it). */
-static void run_tile(seam_ctx *c, size_t k, const seam_side *sides, const uint32_t *first, const uint32_t *list,
-                     seam_claims *cl)
+static void run_tile(seam_worker *w, size_t k)
 {
+    const seam_ctx *c = w->c;
+    const seam_side *sides = c->sides;
+    const uint32_t *first = c->side_first, *list = c->side_list;
+    seam_claims *cl = &w->claims;
     const int64_t X0 = (int64_t)((k % c->tiles_x) << TILE_LOG), Y0 = (int64_t)((k / c->tiles_x) << TILE_LOG);
     int claims = 0;
     for (uint32_t j = first[k]; j < first[k + 1]; j++) {
@@ -431,31 +478,33 @@ static void run_tile(seam_ctx *c, size_t k, const seam_side *sides, const uint32
             memset(cl->src, 0, sizeof cl->src);
             claims = 1;
         }
-        side_run(c, sd, x0, x1, y0, y1, cl);
+        side_run(w, sd, x0, x1, y0, y1);
     }
     if (!claims)
         return;
     for (size_t i = 0; i < TILE_TEXELS; i++)
         if (cl->src[i]) {
             const size_t q = cl->src[i] - 1;
-            merge_at(c, (size_t)X0 + (i & (TILE - 1)), (size_t)Y0 + (i >> TILE_LOG), orig_at(c, q % c->size, q / c->size));
+            merge_at(w, (size_t)X0 + (i & (TILE - 1)), (size_t)Y0 + (i >> TILE_LOG),
+                     orig_at(c, q % c->size, q / c->size));
         }
 }
 
-/* The texels that changed, counted. */
-static void count_changes(seam_ctx *c, uint64_t *ng, uint64_t *ni)
+/* The texels that changed, counted (before the copy back). */
+static void count_changes(seam_worker *w, uint64_t *ng, uint64_t *ni)
 {
+    const seam_ctx *c = w->c;
     const size_t nt = (size_t)c->tiles_x * c->tiles_x;
     for (size_t k = 0; k < nt; k++) {
         const seam_tile *tl = &c->tiles[k];
-        if (!tl->orig)
+        if (!tl->out)
             continue;
         const size_t X0 = (k % c->tiles_x) << TILE_LOG, Y0 = (k / c->tiles_x) << TILE_LOG;
         for (size_t y = Y0; y < Y0 + TILE && y < c->size; y++)
             for (size_t x = X0; x < X0 + TILE && x < c->size; x++) {
-                const uint8_t *o = tl->orig + 2 * in_tile(x, y), *t = c->tex + 2 * (y * c->size + x);
+                const uint8_t *t = tl->out + 2 * in_tile(x, y), *o = c->tex + 2 * (y * c->size + x);
                 if (t[0] != o[0] || t[1] != o[1]) {
-                    if (covered_at(c, x, y))
+                    if (covered_at(w, x, y))
                         (*ni)++;
                     else
                         (*ng)++;
@@ -465,26 +514,67 @@ static void count_changes(seam_ctx *c, uint64_t *ng, uint64_t *ni)
 }
 
 /* The coarser levels again over the changed tiles only (their parents, level by level). */
+/* The changed tiles into level 0. */
+static void copy_back(const seam_ctx *c)
+{
+    const size_t nt = (size_t)c->tiles_x * c->tiles_x;
+    for (size_t k = 0; k < nt; k++) {
+        const seam_tile *tl = &c->tiles[k];
+        if (!tl->out)
+            continue;
+        const size_t X0 = (k % c->tiles_x) << TILE_LOG, Y0 = (k / c->tiles_x) << TILE_LOG;
+        const size_t w = c->size - X0 < TILE ? c->size - X0 : TILE, h = c->size - Y0 < TILE ? c->size - Y0 : TILE;
+        for (size_t r = 0; r < h; r++)
+            memcpy(c->tex + 2 * ((Y0 + r) * c->size + X0), tl->out + 2 * (r << TILE_LOG), 2 * w);
+    }
+}
+
 static void remip(const seam_ctx *c, uint8_t *const level[], uint32_t levels)
 {
     const size_t nt = (size_t)c->tiles_x * c->tiles_x;
     for (uint32_t l = 1; l < levels; l++)
         for (size_t k = 0; k < nt; k++) {
-            if (!c->tiles[k].orig)
+            if (!c->tiles[k].out)
                 continue;
             const uint32_t X0 = (uint32_t)((k % c->tiles_x) << TILE_LOG), Y0 = (uint32_t)((k / c->tiles_x) << TILE_LOG);
-            const uint32_t X1 = X0 + TILE < c->size ? X0 + TILE : c->size, Y1 = Y0 + TILE < c->size ? Y0 + TILE : c->size;
+            const uint32_t X1 = X0 + TILE < c->size ? X0 + TILE : c->size;
+            const uint32_t Y1 = Y0 + TILE < c->size ? Y0 + TILE : c->size;
             bake_hair_mip_down_rect(level[l - 1], c->size >> (l - 1), level[l], X0 >> l, ((X1 - 1) >> l) + 1, Y0 >> l,
                                     ((Y1 - 1) >> l) + 1);
         }
 }
 
-static void free_scratch(seam_ctx *c)
+static void free_worker(seam_worker *w)
 {
-    for (size_t k = 0; k < c->chunk_count; k++)
-        bake_free(c->chunks[k]);
-    bake_free(c->chunks);
-    bake_free(c->tiles);
+    for (size_t k = 0; k < w->chunk_count; k++)
+        bake_free(w->chunks[k]);
+    bake_free(w->chunks);
+}
+
+/* The current pass's tiles, one at a time, until none is left. */
+static void *work_pass(void *arg)
+{
+    seam_worker *w = arg;
+    seam_ctx *c = w->c;
+    for (;;) {
+        const size_t j = atomic_fetch_add(&c->next, 1);
+        if (j >= c->work_count)
+            return NULL;
+        run_tile(w, c->work[j]);
+    }
+}
+
+/* The tiles work[0..count): on this thread and, when there are enough of them, one more. */
+static void run_pass(seam_ctx *c, seam_worker w[2], const uint32_t *work, size_t count)
+{
+    c->work = work;
+    c->work_count = count;
+    atomic_store(&c->next, 0);
+    pthread_t t;
+    const int two = count >= 16 && pthread_create(&t, NULL, work_pass, &w[1]) == 0;
+    work_pass(&w[0]);
+    if (two)
+        pthread_join(t, NULL);
 }
 
 /* The corners of half-edge h = 3t + k: from k, to k + 1, and the third. */
@@ -511,13 +601,23 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
         *inner_texels = 0;
     if (!uv || size == 0 || !(band > 0) || edges->triangle_count != m->triangle_count)
         return BAKE_OK;
-    seam_ctx c = {m, uv, skip, size, (size + TILE - 1) / TILE, band, level[0], NULL, NULL, NULL, NULL, 0, 0, 0};
+    seam_ctx c;
+    memset(&c, 0, sizeof c);
+    c.m = m;
+    c.uv = uv;
+    c.skip = skip;
+    c.size = size;
+    c.tiles_x = (size + TILE - 1) / TILE;
+    c.band = band;
+    c.tex = level[0];
     const size_t nt = (size_t)c.tiles_x * c.tiles_x;
     uint32_t *bin_first = NULL, *bin_tri = NULL, *side_first = NULL, *side_list = NULL, nsides = 0, cap = 0;
+    uint32_t *work = NULL;
+    size_t nwork = 0;
     seam_side *sides = NULL;
-    seam_claims *claims = bake_malloc(sizeof *claims);
+    seam_worker *w = bake_calloc(2, sizeof *w);
     c.tiles = bake_calloc(nt, sizeof *c.tiles);
-    int ok = c.tiles && claims && bin_triangles(&c, &bin_first, &bin_tri);
+    int ok = c.tiles && w && bin_triangles(&c, &bin_first, &bin_tri);
     c.bin_first = bin_first;
     c.bin_tri = bin_tri;
     for (uint32_t e = 0; ok && e < edges->edge_count; e++) {
@@ -553,22 +653,38 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
         nsides += (uint32_t)side_make(&c, a0, a1, ac, b0, b1, bc, &sides[nsides]);
         nsides += (uint32_t)side_make(&c, b0, b1, bc, a0, a1, ac, &sides[nsides]);
     }
-    ok = ok && bin_sides(&c, sides, nsides, &side_first, &side_list);
-    for (size_t k = 0; ok && k < nt; k++)
-        run_tile(&c, k, sides, side_first, side_list, claims);
+    ok = ok && bin_sides(&c, sides, nsides, &side_first, &side_list) && (work = bake_malloc(nt * sizeof *work));
+    c.sides = sides;
+    c.side_first = side_first;
+    c.side_list = side_list;
+    if (ok) {
+        w[0].c = w[1].c = &c;
+        for (size_t k = 0; k < nt; k++)
+            if (side_first[k + 1] > side_first[k])
+                work[nwork++] = (uint32_t)k;
+        run_pass(&c, w, work, nwork);
+    }
+    const int nomem = !ok || w[0].nomem || w[1].nomem;
     uint64_t ng = 0, ni = 0;
-    if (ok && !c.nomem && (gutter_texels || inner_texels))
-        count_changes(&c, &ng, &ni);
-    if (ok && !c.nomem)
+    if (!nomem && (gutter_texels || inner_texels))
+        count_changes(&w[0], &ng, &ni);
+    if (!nomem) {
+        copy_back(&c);
         remip(&c, level, levels);
-    free_scratch(&c);
+    }
+    if (w) {
+        free_worker(&w[0]);
+        free_worker(&w[1]);
+    }
+    bake_free(w);
+    bake_free(c.tiles);
     bake_free(bin_first);
     bake_free(bin_tri);
     bake_free(side_first);
     bake_free(side_list);
     bake_free(sides);
-    bake_free(claims);
-    if (!ok || c.nomem)
+    bake_free(work);
+    if (nomem)
         return bake_error_set(err, BAKE_ERR_NOMEM, "%s: hair map seams: out of memory for %ux%u",
                               m->source ? m->source : "mesh", size, size);
     if (gutter_texels)
