@@ -197,9 +197,11 @@ static int make_footprint(const double e1[3], const double e2[3], const double t
 
 static inline void plot(uint8_t *tex, uint32_t size, uint32_t x, uint32_t y, uint8_t r, double q2)
 {
+    uint8_t *t = tex + 2 * ((size_t)y * size + x);
+    if (t[0] > r)
+        return; /* a taller hair is there: whatever g, this key is smaller */
     double q = q2 > 0 ? sqrt(q2) * 255.0 : 0.0;
     uint8_t g = q >= 255.0 ? 255 : (uint8_t)(q + 0.5);
-    uint8_t *t = tex + 2 * ((size_t)y * size + x);
     uint32_t k = ((uint32_t)r << 8) | (255u - g);
     if (k > bake_hair_texel_key(t)) {
         t[0] = r;
