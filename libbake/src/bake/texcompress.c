@@ -120,9 +120,17 @@ static void bc4_encode(const uint8_t v[16], uint8_t out[8])
     }
     out[0] = (uint8_t)r0;
     out[1] = (uint8_t)r1;
-    uint64_t bits = 0;
-    for (int i = 0; i < 16; i++)
-        bits |= (uint64_t)idx[i] << (3 * i);
+    /* the sixteen 3-bit indices, eight bytes at a time: pairs into 6 bits, fours into 12, eights into 24 */
+    uint64_t half[2];
+    for (int k = 0; k < 2; k++) {
+        uint64_t x = 0;
+        for (int i = 7; i >= 0; i--)
+            x = x << 8 | idx[8 * k + i];
+        x = (x | x >> 5) & 0x003f003f003f003full;
+        x = (x | x >> 10) & 0x00000fff00000fffull;
+        half[k] = (x | x >> 20) & 0xffffffull;
+    }
+    const uint64_t bits = half[0] | half[1] << 24;
     for (int i = 0; i < 6; i++)
         out[2 + i] = (uint8_t)(bits >> (8 * i));
 }
