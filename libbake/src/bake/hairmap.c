@@ -20,7 +20,8 @@
  * Every random draw comes from the triangle's own counter-based stream (rng.h),
  * and the per-texel "keep the larger key" is commutative, so the bytes depend
  * on the inputs and the seed only, not on processing order. A large raster runs
- * on two threads, each placing every hair and drawing its half of the rows.
+ * on two threads, each placing every hair and drawing its half of the rows,
+ * then the mips of its half.
  */
 #include "bake/hairmap.h"
 
@@ -538,10 +539,25 @@ typedef struct place_job {
     bake_result r;
 } place_job;
 
+/* The mips of one half of the rows (upper: the second), down to the last level two texels
+ * high; returns that level + 1, where the whole levels go on. A coarse row depends on the two
+ * finer rows above it only, so each half's rows are final once its own raster is done. */
+static uint32_t half_mips(const bake_hair_map *map, int upper)
+{
+    uint32_t l = 1;
+    for (uint32_t s = map->size; l < map->levels && s / 2 >= 2; l++, s /= 2) {
+        const uint32_t h = s / 2;
+        bake_hair_mip_down_rect(map->level[l - 1], s, map->level[l], 0, h, upper ? h / 2 : 0, upper ? h : h / 2);
+    }
+    return l;
+}
+
 static void *place_thread(void *arg)
 {
     place_job *j = arg;
     j->r = place(j->mesh, j->mesh->uv[j->plan->desc.uv_set], &j->plan->desc, j->map, j->rows, &j->err);
+    if (j->r == BAKE_OK)
+        (void)half_mips(j->map, 1);
     return NULL;
 }
 
@@ -565,11 +581,14 @@ bake_result bake_hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, ui
                       pthread_create(&t, NULL, place_thread, &upper) == 0;
     const int32_t lower[2] = {0, (int32_t)map.size / 2};
     bake_result r = place(mesh, mesh->uv[plan->desc.uv_set], &plan->desc, &map, split ? lower : all, err);
+    uint32_t from = 1; /* the first mip level still to make whole */
+    if (split && r == BAKE_OK)
+        from = half_mips(&map, 0);
     if (split)
         pthread_join(t, NULL); /* the same placement, so the same result and count */
     if (r != BAKE_OK)
         return r;
-    for (uint32_t l = 1, s = map.size; l < map.levels; l++, s /= 2)
+    for (uint32_t l = from, s = map.size >> (from - 1); l < map.levels; l++, s /= 2)
         bake_hair_mip_down(map.level[l - 1], s, map.level[l]);
     *hair_count = map.hair_count;
     return BAKE_OK;
