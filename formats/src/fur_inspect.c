@@ -2,6 +2,7 @@
 #define _DEFAULT_SOURCE
 #include "fur/fur.h"
 #include "fur_internal.h"
+#include "fur_read_internal.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -44,7 +45,14 @@ static int read_all(int fd, uint8_t **d, uint64_t *cap, uint64_t *n)
 
 fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *err)
 {
+    return fur_inspect_file_asset(path, out, NULL, err);
+}
+
+fur_result fur_inspect_file_asset(const char *path, fur_inspection *out, fur_asset **asset, fur_error *err)
+{
     memset(out, 0, sizeof *out);
+    if (asset)
+        *asset = NULL;
     /* Read, never mapped (a file truncated meanwhile is just shorter); only a
      * regular file, opened without blocking (a FIFO would block open()). */
     int fd;
@@ -55,7 +63,8 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
     /* One buffer of the file's size, filled once by the checked read (each block hashed and
      * scanned while in cache, on two threads for large files): a whole asset costs one read,
      * and every chunk's checksum is then known to match. Only a broken one is read again, as
-     * it is, for the lenient look below and the verdict on those bytes. */
+     * it is, for the lenient look below and the verdict on those bytes. Opened lean: what the
+     * file stores compact or leaves to be derived is checked a block at a time, never held. */
     uint64_t cap = fsize, n = cap;
     uint8_t *d = fur_buffer_alloc(cap);
     if (!d) {
@@ -63,9 +72,14 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory for %llu bytes", path, (unsigned long long)cap);
     }
     fur_asset *a = NULL;
-    out->verdict = fur_open_fd_into(fd, path, n, d, &a, &out->verdict_error);
-    fur_close(a);
+    out->verdict = fur_open_fd_lean(fd, path, n, d, &a, &out->verdict_error);
     int whole = out->verdict == FUR_OK;
+    if (whole && asset) {
+        a->owned = d; /* the asset's bytes: the lenient look below reads them while it is open */
+        *asset = a;
+    } else {
+        fur_close(a);
+    }
     if (!whole) {
         int rc = read_all(fd, &d, &cap, &n);
         if (rc != 0) {
@@ -105,7 +119,12 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
         out->chunks = calloc(count ? count : 1, sizeof *out->chunks);
         out->chunk_status = calloc(count ? count : 1, sizeof *out->chunk_status);
         if (!out->chunks || !out->chunk_status) {
-            free(d);
+            if (asset && *asset) {
+                fur_close(*asset); /* frees d */
+                *asset = NULL;
+            } else {
+                free(d);
+            }
             fur_inspection_free(out);
             return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory", path);
         }
@@ -131,7 +150,8 @@ fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *er
             }
         }
     }
-    free(d);
+    if (!(asset && *asset))
+        free(d);
     return FUR_OK;
 }
 

@@ -46,6 +46,9 @@ void *fur_buffer_alloc(uint64_t size);
  * size it has taken: the same checks, reading into buffer (64-byte aligned, size bytes). */
 fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
                             fur_error *err);
+/* The same, opened lean (fur_read_internal.h: what fur_inspect_file_asset hands out). */
+fur_result fur_open_fd_lean(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
+                            fur_error *err);
 
 /* Tests only: called by fur_open_file / fur_open_file_into right after the
  * file's size is taken (to truncate the file there). NULL in every program. */

@@ -170,17 +170,50 @@ static fur_result check_params(const char *name, const fur_params *p, fur_error 
 /* VPOS, VNRM, VTAN and VUVF against FORMAT.md, and PARM's bounds against VPOS: the
  * positions' exact min and max (the bake takes them from the same f32 values). A chunk
  * the checksum pass scanned and found right (*_ok) is not walked again. */
-static fur_result check_vertices(const char *name, const fur_view *v, uint64_t V, const fur__chunk_check *pos_check,
-                                 int pos_ok, int nrm_ok, int tan_ok, int uvf_ok, fur_error *err)
+/* A lean open's blocks (fur_read_internal.h): vertices or fins checked at a time. */
+#define LEAN_BLOCK 2048u
+
+/* Lean: the first vertex at fault in a compact VNRM or VTAN (in: its snorm16 records), unpacked a
+ * block at a time into scratch: with unpack_only the unpack's own fault (VTAN's w or zero), else
+ * fur_vertex_fault's on the f32 layout, the same faults in the same order as on the whole array. */
+static const char *compact_fault(uint32_t type, const int16_t *in, uint64_t V, int unpack_only, uint64_t *vertex)
 {
-    const struct { uint32_t type; const float *d; int ok; } chunk[] = {
-        {FUR_CHUNK_VPOS, v->positions, pos_ok}, {FUR_CHUNK_VNRM, v->normals, nrm_ok},
-        {FUR_CHUNK_VTAN, v->tangents, tan_ok},  {FUR_CHUNK_VUVF, v->fur_uv, uvf_ok},
+    float buf[4 * LEAN_BLOCK];
+    const uint64_t per = type == FUR_CHUNK_VNRM ? 2 : 4; /* snorm16 values a vertex */
+    for (uint64_t b = 0; b < V; b += LEAN_BLOCK) {
+        const uint64_t n = V - b < LEAN_BLOCK ? V - b : LEAN_BLOCK;
+        uint64_t at = 0;
+        const char *why = NULL;
+        if (type == FUR_CHUNK_VNRM)
+            fur_vnrm_unpack(in + per * b, n, buf);
+        else
+            why = fur_vtan_unpack(in + per * b, n, buf, &at);
+        if (!why && !unpack_only)
+            why = fur_vertex_fault(type, buf, n, &at);
+        if (why) {
+            *vertex = b + at;
+            return why;
+        }
+    }
+    return NULL;
+}
+
+static fur_result check_vertices(const char *name, const fur_view *v, uint64_t V, const fur__chunk_check *pos_check,
+                                 int pos_ok, int nrm_ok, int tan_ok, int uvf_ok, int nrm_compact, int tan_compact,
+                                 fur_error *err)
+{
+    /* compact: a lean open's VNRM / VTAN, still snorm16 (unpack_vertices) */
+    const struct { uint32_t type; const float *d; int ok, compact; } chunk[] = {
+        {FUR_CHUNK_VPOS, v->positions, pos_ok, 0}, {FUR_CHUNK_VNRM, v->normals, nrm_ok, nrm_compact},
+        {FUR_CHUNK_VTAN, v->tangents, tan_ok, tan_compact},  {FUR_CHUNK_VUVF, v->fur_uv, uvf_ok, 0},
     };
     char tag[5];
     for (size_t i = 0; i < sizeof chunk / sizeof chunk[0]; i++) {
         uint64_t at = 0;
-        const char *why = chunk[i].ok ? NULL : fur_vertex_fault(chunk[i].type, chunk[i].d, V, &at);
+        const char *why = chunk[i].ok ? NULL
+                        : chunk[i].compact ? compact_fault(chunk[i].type, (const int16_t *)(const void *)chunk[i].d,
+                                                           V, 0, &at)
+                                           : fur_vertex_fault(chunk[i].type, chunk[i].d, V, &at);
         if (why)
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk %s: vertex %llu: %s", name,
                                  fur_fourcc_str(chunk[i].type, tag), (unsigned long long)at, why);
@@ -210,9 +243,21 @@ static fur_result check_vertices(const char *name, const fur_view *v, uint64_t V
 
 /* 2.3: compact VNRM and VTAN (FORMAT.md "Compact vertex chunks") unpacked into arrays the asset
  * owns, which the view then points at; the checks below see the f32 layouts. */
-static fur_result unpack_vertices(fur_asset *a, const char *name, uint64_t V, int nrm, int tan, fur_error *err)
+static fur_result unpack_vertices(fur_asset *a, const char *name, uint64_t V, int nrm, int tan, int tan_scanned_ok,
+                                  fur_error *err)
 {
     fur_view *v = &a->view;
+    if (a->lean) {
+        /* kept as they are: the unpack's own faults now (unless the checksum pass found none),
+         * the f32 checks in check_vertices */
+        uint64_t at = 0;
+        const char *why = tan && !tan_scanned_ok ? compact_fault(FUR_CHUNK_VTAN, (const int16_t *)(const void *)v->tangents, V, 1, &at)
+                              : NULL;
+        if (why)
+            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk VTAN: vertex %llu: %s", name,
+                                 (unsigned long long)at, why);
+        return FUR_OK;
+    }
     if (nrm) {
         a->normals = malloc(12 * (V ? V : 1));
         if (!a->normals)
@@ -234,11 +279,10 @@ static fur_result unpack_vertices(fur_asset *a, const char *name, uint64_t V, in
     return FUR_OK;
 }
 
-/* EDGE's order and each fin against the chunks its geometry comes from; indices are in range. */
-static fur_result check_edge_order_and_fins(const fur_view *v, const char *name, uint64_t E, uint64_t F,
-                                            fur_error *err)
+/* EDGE's order (FORMAT.md "EDGE": sorted by (v0, v1), each once): 0, or the error at the first
+ * edge out of order. */
+static fur_result check_edge_order(const fur_view *v, const char *name, uint64_t E, fur_error *err)
 {
-    /* Edges sorted by (v0, v1), each once (FORMAT.md "EDGE"). */
     for (uint64_t i = 1; i < E; i++) {
         const fur_edge *a0 = &v->edges[i - 1], *a1 = &v->edges[i];
         if (a1->v0 < a0->v0 || (a1->v0 == a0->v0 && a1->v1 <= a0->v1))
@@ -248,34 +292,87 @@ static fur_result check_edge_order_and_fins(const fur_view *v, const char *name,
                                  name, (unsigned long long)i, a1->v0, a1->v1, (unsigned long long)(i - 1), a0->v0,
                                  a0->v1);
     }
-    /* Each fin against the chunks its geometry comes from (FORMAT.md "FINS entries"): sorted by
-     * edge with each edge at most once, its vertices the edge's ends (va at v0's) and corners of
-     * face f0, its flags what EDGE and PARM say. Indices are in range by now. */
-    const int nonmanifold_kept = (v->params->flags & FUR_PARAMS_NONMANIFOLD_FINS) != 0;
-    for (uint64_t i = 0; i < F; i++) {
-        const fur_fin *f = &v->fins[i];
-        const fur_edge *e = &v->edges[f->edge];
-        const uint32_t *t = &v->triangles[3 * (uint64_t)e->f0];
-        const char *why = NULL;
-        if (i > 0 && f->edge <= v->fins[i - 1].edge)
-            why = "not after the previous fin's edge (fins are sorted by edge, each edge at most once)";
-        else if (v->weld[f->va] != e->v0 || v->weld[f->vb] != e->v1)
-            why = "va and vb do not weld to the edge's v0 and v1";
-        else if ((t[0] != f->va && t[1] != f->va && t[2] != f->va) ||
-                 (t[0] != f->vb && t[1] != f->vb && t[2] != f->vb))
-            why = "va and vb are not both corners of the edge's face f0";
-        else if ((f->flags & (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD)) == (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD))
-            why = "flagged both boundary (one face) and non-manifold (more than two)";
-        else if (((f->flags & FUR_FIN_BOUNDARY) != 0) != (e->f1 == FUR_NO_FACE))
-            why = e->f1 == FUR_NO_FACE ? "the edge has one face but the fin is not flagged boundary"
-                                       : "flagged boundary but the edge has two faces";
-        else if ((f->flags & FUR_FIN_NONMANIFOLD) && !nonmanifold_kept)
-            why = "flagged non-manifold but PARM says fins on non-manifold edges are not kept";
-        if (why)
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu (edge %u, vertices %u %u): %s", name,
-                                 (unsigned long long)i, f->edge, f->va, f->vb, why);
-    }
     return FUR_OK;
+}
+
+/* A fin against the chunks its geometry comes from (FORMAT.md "FINS entries"): sorted by edge with
+ * each edge at most once (prev: the fin before, NULL for the first), its vertices the edge's ends
+ * (va at v0's) and corners of face f0, its flags what EDGE and PARM say. Indices are in range by
+ * now. NULL, or why it is wrong. */
+static const char *fin_fault(const fur_view *v, const fur_fin *f, const fur_fin *prev)
+{
+    const int nonmanifold_kept = (v->params->flags & FUR_PARAMS_NONMANIFOLD_FINS) != 0;
+    const fur_edge *e = &v->edges[f->edge];
+    const uint32_t *t = &v->triangles[3 * (uint64_t)e->f0];
+    if (prev && f->edge <= prev->edge)
+        return "not after the previous fin's edge (fins are sorted by edge, each edge at most once)";
+    if (v->weld[f->va] != e->v0 || v->weld[f->vb] != e->v1)
+        return "va and vb do not weld to the edge's v0 and v1";
+    if ((t[0] != f->va && t[1] != f->va && t[2] != f->va) || (t[0] != f->vb && t[1] != f->vb && t[2] != f->vb))
+        return "va and vb are not both corners of the edge's face f0";
+    if ((f->flags & (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD)) == (FUR_FIN_BOUNDARY | FUR_FIN_NONMANIFOLD))
+        return "flagged both boundary (one face) and non-manifold (more than two)";
+    if (((f->flags & FUR_FIN_BOUNDARY) != 0) != (e->f1 == FUR_NO_FACE))
+        return e->f1 == FUR_NO_FACE ? "the edge has one face but the fin is not flagged boundary"
+                                    : "flagged boundary but the edge has two faces";
+    if ((f->flags & FUR_FIN_NONMANIFOLD) && !nonmanifold_kept)
+        return "flagged non-manifold but PARM says fins on non-manifold edges are not kept";
+    return NULL;
+}
+
+static fur_result fin_error(const char *name, uint64_t i, const fur_fin *f, const char *why, fur_error *err)
+{
+    return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: fin %llu (edge %u, vertices %u %u): %s", name,
+                         (unsigned long long)i, f->edge, f->va, f->vb, why);
+}
+
+/* EDGE's order, then each fin (v->fins[0..F)). */
+static fur_result check_edge_order_and_fins(const fur_view *v, const char *name, uint64_t E, uint64_t F,
+                                            fur_error *err)
+{
+    fur_result r = check_edge_order(v, name, E, err);
+    for (uint64_t i = 0; r == FUR_OK && i < F; i++) {
+        const char *why = fin_fault(v, &v->fins[i], i ? &v->fins[i - 1] : NULL);
+        if (why)
+            r = fin_error(name, i, &v->fins[i], why, err);
+    }
+    return r;
+}
+
+static fur_result derive_error(const char *name, uint64_t at, const char *why, fur_error *err)
+{
+    return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: empty, and edge %llu has no fin: %s", name,
+                         (unsigned long long)at, why);
+}
+
+/* Lean, an empty FINS (F == E): the fins derived a block at a time and checked as they come, with
+ * the errors in the whole-array order: a fin that cannot be derived, EDGE's order, a fin at fault. */
+static fur_result check_derived_fins_lean(const fur_view *v, const char *name, uint64_t E, fur_error *err)
+{
+    fur_fin buf[LEAN_BLOCK], prev = {0}, bad = {0};
+    const char *bad_why = NULL;
+    uint64_t bad_at = 0;
+    for (uint64_t b = 0; b < E; b += LEAN_BLOCK) {
+        const uint64_t n = E - b < LEAN_BLOCK ? E - b : LEAN_BLOCK;
+        uint64_t at = 0;
+        const char *why = fur_fins_derive(v->edges + b, n, v->triangles, v->weld, buf, &at);
+        if (why)
+            return derive_error(name, b + at, why, err);
+        for (uint64_t j = 0; j < n && !bad_why; j++) {
+            buf[j].edge = (uint32_t)(b + j); /* derived fin i is on edge i */
+            why = fin_fault(v, &buf[j], b + j ? &prev : NULL);
+            if (why) {
+                bad_why = why;
+                bad_at = b + j;
+                bad = buf[j];
+            }
+            prev = buf[j];
+        }
+    }
+    fur_result r = check_edge_order(v, name, E, err);
+    if (r == FUR_OK && bad_why)
+        r = fin_error(name, bad_at, &bad, bad_why, err);
+    return r;
 }
 
 /* The layouts of the chunks of this version. */
@@ -331,8 +428,12 @@ fur_result fur__check_layouts(fur_asset *a, const char *name, const fur_chunk_in
     v->positions = (const float *)DATA(fur__known_index(FUR_CHUNK_VPOS));
     v->normals = (const float *)DATA(fur__known_index(FUR_CHUNK_VNRM));
     v->tangents = (const float *)DATA(fur__known_index(FUR_CHUNK_VTAN));
+    /* Index ranges and vertex records: done in the checksum pass; the loops below run only
+     * when that pass could not scan a chunk or found something, to name the element. */
+#define SCANNED_OK(t) (by_known_check[fur__known_index(t)] && by_known_check[fur__known_index(t)]->scanned && \
+                       by_known_check[fur__known_index(t)]->scan_ok)
     fur_result ur = unpack_vertices(a, name, V, SIZE(fur__known_index(FUR_CHUNK_VNRM)) == 4 * V,
-                                    SIZE(fur__known_index(FUR_CHUNK_VTAN)) == 8 * V, err);
+                                    SIZE(fur__known_index(FUR_CHUNK_VTAN)) == 8 * V, SCANNED_OK(FUR_CHUNK_VTAN), err);
     if (ur != FUR_OK)
         return ur;
     v->fur_uv = (const float *)DATA(fur__known_index(FUR_CHUNK_VUVF));
@@ -343,13 +444,11 @@ fur_result fur__check_layouts(fur_asset *a, const char *name, const fur_chunk_in
     v->edges = (const fur_edge *)DATA(fur__known_index(FUR_CHUNK_EDGE));
     v->fins = (const fur_fin *)DATA(fur__known_index(FUR_CHUNK_FINS));
 
-    /* Index ranges and vertex records: done in the checksum pass; the loops below run only
-     * when that pass could not scan a chunk or found something, to name the element. */
-#define SCANNED_OK(t) (by_known_check[fur__known_index(t)] && by_known_check[fur__known_index(t)]->scanned && \
-                       by_known_check[fur__known_index(t)]->scan_ok)
     fur_result vr = check_vertices(name, v, V, by_known_check[fur__known_index(FUR_CHUNK_VPOS)],
                                    SCANNED_OK(FUR_CHUNK_VPOS), SCANNED_OK(FUR_CHUNK_VNRM),
-                                   SCANNED_OK(FUR_CHUNK_VTAN), SCANNED_OK(FUR_CHUNK_VUVF), err);
+                                   SCANNED_OK(FUR_CHUNK_VTAN), SCANNED_OK(FUR_CHUNK_VUVF),
+                                   a->lean && SIZE(fur__known_index(FUR_CHUNK_VNRM)) == 4 * V,
+                                   a->lean && SIZE(fur__known_index(FUR_CHUNK_VTAN)) == 8 * V, err);
     if (vr != FUR_OK)
         return vr;
     if (!SCANNED_OK(FUR_CHUNK_TIDX))
@@ -369,7 +468,10 @@ fur_result fur__check_layouts(fur_asset *a, const char *name, const fur_chunk_in
                 return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk EDGE: edge %llu (%u-%u, faces %u %u) out of range",
                                      name, (unsigned long long)i, e->v0, e->v1, e->f0, e->f1);
         }
-    if (F > 0 && SIZE(fur__known_index(FUR_CHUNK_FINS)) == 0) {
+    const int derived = F > 0 && SIZE(fur__known_index(FUR_CHUNK_FINS)) == 0;
+    if (derived && a->lean) {
+        v->fins = NULL; /* checked below a block at a time, not kept */
+    } else if (derived) {
         a->fins = malloc(sizeof *a->fins * F);
         if (!a->fins)
             return fur_set_error(err, FUR_ERR_NOMEM, "%s: chunk FINS: out of memory deriving %llu fins", name,
@@ -377,11 +479,10 @@ fur_result fur__check_layouts(fur_asset *a, const char *name, const fur_chunk_in
         uint64_t at = 0;
         const char *why = fur_fins_derive(v->edges, E, v->triangles, v->weld, a->fins, &at);
         if (why)
-            return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk FINS: empty, and edge %llu has no fin: %s", name,
-                                 (unsigned long long)at, why);
+            return derive_error(name, at, why, err);
         v->fins = a->fins;
     }
-    if (!SCANNED_OK(FUR_CHUNK_FINS))
+    if (!SCANNED_OK(FUR_CHUNK_FINS) && v->fins) /* derived fins are in range as they are made */
         for (uint64_t i = 0; i < F; i++) {
             const fur_fin *f = &v->fins[i];
             if (f->edge >= E || f->va >= V || f->vb >= V || (f->flags & ~3u))
@@ -389,7 +490,8 @@ fur_result fur__check_layouts(fur_asset *a, const char *name, const fur_chunk_in
                                      name, (unsigned long long)i, f->edge, f->va, f->vb);
         }
 #undef SCANNED_OK
-    fur_result fr = check_edge_order_and_fins(v, name, E, F, err);
+    fur_result fr = derived && a->lean ? check_derived_fins_lean(v, name, E, err)
+                                       : check_edge_order_and_fins(v, name, E, F, err);
     if (fr != FUR_OK)
         return fr;
     int kh = fur__known_index(FUR_CHUNK_HAIR), kb = fur__known_index(FUR_CHUNK_BASE);
@@ -411,6 +513,12 @@ fur_result fur__check_layouts(fur_asset *a, const char *name, const fur_chunk_in
             return fur_set_error(err, FUR_ERR_LAYOUT, "%s: chunk META: not a UTF-8 JSON object", name);
         v->meta = (const char *)DATA(kt);
         v->meta_size = SIZE(kt);
+    }
+    if (a->lean) { /* checked, not held (fur_read_internal.h) */
+        v->positions = v->normals = v->tangents = v->fur_uv = NULL;
+        fur_texture *t[3] = {&v->hair, &v->base, &v->groom};
+        for (int i = 0; i < 3; i++)
+            memset(t[i]->level_data, 0, sizeof t[i]->level_data);
     }
 #undef DATA
 #undef SIZE

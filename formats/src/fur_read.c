@@ -28,16 +28,20 @@ void (*fur_test_hook_after_size)(int fd, const char *path);
 /* fur_read_internal.h */
 int fur__fill_range(const fur_asset *a, uint64_t off, uint64_t len)
 {
-    if (a->fd < 0)
-        return 0;
+    return a->fd < 0 ? 0 : fur__read_at(a->fd, a->fill + off, off, len);
+}
+
+int fur__read_at(int fd, uint8_t *dst, uint64_t off, uint64_t len)
+{
     while (len) {
-        ssize_t k = pread(a->fd, a->fill + off, len > (1u << 30) ? (1u << 30) : (size_t)len, (off_t)off);
+        ssize_t k = pread(fd, dst, len > (1u << 30) ? (1u << 30) : (size_t)len, (off_t)off);
         if (k < 0 && errno == EINTR)
             continue;
         if (k == 0)
             return 1;
         if (k < 0)
             return -1;
+        dst += k;
         off += (uint64_t)k;
         len -= (uint64_t)k;
     }
@@ -201,8 +205,8 @@ fur_result fur_open_file_into(const char *path, void *buffer, size_t capacity, f
     return read_checked(a, path, out, err);
 }
 
-fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
-                            fur_error *err)
+static fur_result open_fd(int fd, const char *path, uint64_t size, void *buffer, int lean, fur_asset **out,
+                          fur_error *err)
 {
     if (!path || !out || !buffer || (uintptr_t)buffer % FUR_CHUNK_ALIGN || fd < 0)
         return fur_set_error(err, FUR_ERR_ARGUMENT, "fur_open_fd_into: bad arguments");
@@ -219,7 +223,20 @@ fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffe
     a->fill = buffer;
     a->bytes = buffer;
     a->size = size;
+    a->lean = lean;
     return read_checked(a, path, out, err);
+}
+
+fur_result fur_open_fd_into(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
+                            fur_error *err)
+{
+    return open_fd(fd, path, size, buffer, 0, out, err);
+}
+
+fur_result fur_open_fd_lean(int fd, const char *path, uint64_t size, void *buffer, fur_asset **out,
+                            fur_error *err)
+{
+    return open_fd(fd, path, size, buffer, 1, out, err);
 }
 
 void fur_close(fur_asset *a)

@@ -21,6 +21,10 @@ struct fur_asset {
     fur_channel *channels;
     fur_fin *fins;         /* 2.3, an empty FINS: the fins the reader derived */
     float *normals, *tangents; /* 2.3, compact VNRM / VTAN: unpacked by the reader */
+    /* Opened for a look only (fur_inspect_file_asset): the vertex chunks the checksum pass scans
+     * and the texels are read through a block of scratch (fur_scan.c), compact VNRM / VTAN and
+     * derived fins checked a block at a time (fur_layout.c); none of them is held. */
+    int lean;
 };
 
 /* A fuzzing build ignores checksum mismatches so mutated inputs reach the layout
@@ -55,6 +59,10 @@ typedef struct fur__chunk_check {
     float lo[3], hi[3]; /* VPOS: the positions' min and max */
 } fur__chunk_check;
 
+/* The checksum pass's block: 48 KiB. */
+#define FUR__SCAN_BLOCK (48u << 10)
+/* fur_read.c: reads [off, off + len) of fd into dst; 0, -1 on a read error, 1 when the file ends early. */
+int fur__read_at(int fd, uint8_t *dst, uint64_t off, uint64_t len);
 /* fur_read.c: reads [off, off + len) of the file into the buffer when the asset is read from a
  * file descriptor (a no-op otherwise); 0 on success, -1 on a read error, 1 when the file ends
  * early: it shrank after its size was taken. */

@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Checksums and index scans in one pass over each chunk, 64 KiB at a time:
@@ -14,12 +15,17 @@
  * checking the indices costs next to nothing beyond the hash. Large files
  * split their chunks over two threads (greedy by size). */
 
-enum { SCAN_NONE = 0, SCAN_TIDX, SCAN_WELD, SCAN_EDGE, SCAN_FINS, SCAN_VPOS, SCAN_VNRM, SCAN_VTAN, SCAN_VUVF };
+enum {
+    SCAN_NONE = 0, SCAN_TIDX, SCAN_WELD, SCAN_EDGE, SCAN_FINS, SCAN_VPOS, SCAN_VNRM, SCAN_VTAN, SCAN_VUVF,
+    SCAN_VNRM16, SCAN_VTAN16 /* a lean open's compact VNRM / VTAN (2.3), unpacked a few at a time */
+};
 
-static int scan_kind(uint32_t type, uint64_t size, const fur__scan_counts *n)
+static int scan_kind(uint32_t type, uint64_t size, const fur__scan_counts *n, int lean)
 {
     if (!n->valid)
         return SCAN_NONE;
+    if (lean && type == FUR_CHUNK_VNRM && size == 4 * n->V) return SCAN_VNRM16;
+    if (lean && type == FUR_CHUNK_VTAN && size == 8 * n->V) return SCAN_VTAN16;
     if (type == FUR_CHUNK_TIDX && size == 12 * n->T) return SCAN_TIDX;
     if (type == FUR_CHUNK_WELD && size == 4 * n->V) return SCAN_WELD;
     if (type == FUR_CHUNK_EDGE && size == 16 * n->E) return SCAN_EDGE;
@@ -36,6 +42,23 @@ static int scan_kind(uint32_t type, uint64_t size, const fur__scan_counts *n)
 static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const fur__scan_counts *n, fur__chunk_check *out)
 {
     const float *fl = (const float *)(const void *)p;
+    if (kind == SCAN_VNRM16 || kind == SCAN_VTAN16) {
+        const int16_t *in = (const int16_t *)(const void *)p;
+        const uint64_t per = kind == SCAN_VNRM16 ? 4 : 8, count = bytes / per;
+        float f[4 * 1024];
+        int ok = 1;
+        for (uint64_t b = 0; b < count; b += 1024) {
+            const uint64_t k = count - b < 1024 ? count - b : 1024;
+            uint64_t at;
+            if (kind == SCAN_VNRM16) {
+                fur_vnrm_unpack(in + 2 * b, k, f);
+                ok &= fur_vnrm_block(f, k);
+            } else {
+                ok &= fur_vtan_unpack(in + 4 * b, k, f, &at) == NULL && fur_vtan_block(f, k);
+            }
+        }
+        return ok;
+    }
     switch (kind) {
     case SCAN_VPOS: return fur_vpos_block(fl, bytes / 12, out->lo, out->hi);
     case SCAN_VNRM: return fur_vnrm_block(fl, bytes / 12);
@@ -64,10 +87,26 @@ static int scan_block(int kind, const uint8_t *p, uint64_t bytes, const fur__sca
     return !bad;
 }
 
-static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const fur__scan_counts *n, fur__chunk_check *out)
+/* A lean open (fur_read_internal.h) reads what only the scan needs (the vertex chunks scanned,
+ * the texels behind a texture's level table) through a block of scratch, never into the asset's
+ * buffer; a chunk the scan finds at fault is then read in whole, for the layout checks to name the
+ * element. The prefix of a texture the layout checks read: its header and largest level table. */
+#define LEAN_TEXTURE_HEAD (32u + 16u * FUR_MAX_LEVELS)
+
+static int is_texture(uint32_t type)
+{
+    return type == FUR_CHUNK_HAIR || type == FUR_CHUNK_BASE || type == FUR_CHUNK_GROM;
+}
+
+static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const fur__scan_counts *n, uint8_t *scratch,
+                        fur__chunk_check *out)
 {
     const uint8_t *d = a->bytes;
-    const int kind = scan_kind(c->type, c->size, n);
+    const int kind = scan_kind(c->type, c->size, n, a->lean);
+    /* streamed: bytes from head on go through scratch (lean, read from the file) */
+    const int streamed = a->lean && a->fd >= 0 && scratch && (kind >= SCAN_VPOS || is_texture(c->type));
+    const uint64_t head = !streamed ? c->size : is_texture(c->type) && c->size > LEAN_TEXTURE_HEAD
+                                                    ? LEAN_TEXTURE_HEAD : is_texture(c->type) ? c->size : 0;
     if (kind == SCAN_NONE && a->fd < 0) {
         out->checksum_ok = !CHECKSUM_BAD(fur_checksum(d + c->offset, (size_t)c->size), c->checksum);
         return;
@@ -79,23 +118,33 @@ static void check_chunk(const fur_asset *a, const fur_chunk_info *c, const fur__
         out->lo[k] = INFINITY;
         out->hi[k] = -INFINITY;
     }
-    /* 48 KiB: a multiple of every record size the scan reads (4, 8, 12, 16), and small enough
-     * that a block just read stays in cache for the hash and the scan. */
-    const uint64_t block = 48u << 10;
-    for (uint64_t o = 0; o < c->size; o += block) {
-        uint64_t len = c->size - o < block ? c->size - o : block;
-        int rc = fur__fill_range(a, c->offset + o, len);
+    /* FUR__SCAN_BLOCK: a multiple of every record size the scan reads (4, 8, 12, 16), and small
+     * enough that a block just read stays in cache for the hash and the scan. */
+    for (uint64_t o = 0; o < c->size;) {
+        uint64_t len = c->size - o < FUR__SCAN_BLOCK ? c->size - o : FUR__SCAN_BLOCK;
+        const uint8_t *p = d + c->offset + o;
+        int rc;
+        if (o < head) { /* into the asset's buffer: all of it, or a texture's head */
+            len = head - o < len ? head - o : len;
+            rc = fur__fill_range(a, c->offset + o, len);
+        } else { /* streamed: into scratch only */
+            rc = fur__read_at(a->fd, scratch, c->offset + o, len);
+            p = scratch;
+        }
         if (rc != 0) {
             out->io_error = rc;
             return;
         }
-        fur_hasher_update(&h, d + c->offset + o, (size_t)len);
+        fur_hasher_update(&h, p, (size_t)len);
         if (kind != SCAN_NONE)
-            ok &= scan_block(kind, d + c->offset + o, len, n, out);
+            ok &= scan_block(kind, p, len, n, out);
+        o += len;
     }
     out->checksum_ok = !CHECKSUM_BAD(fur_hasher_digest(&h), c->checksum);
     out->scanned = kind != SCAN_NONE;
     out->scan_ok = ok;
+    if (streamed && out->checksum_ok && !ok) /* at fault: the layout checks name the element */
+        out->io_error = fur__fill_range(a, c->offset, c->size);
 }
 
 typedef struct check_job {
@@ -110,8 +159,11 @@ typedef struct check_job {
 static void *run_job(void *arg)
 {
     const check_job *j = arg;
+    /* a lean open's scratch block (NULL without memory: every chunk is then read in whole) */
+    uint8_t *scratch = j->a->lean ? fur_buffer_alloc(FUR__SCAN_BLOCK) : NULL;
     for (uint32_t i = 0; i < j->count; i++)
-        check_chunk(j->a, &j->chunks[j->order[i]], j->n, &j->results[j->order[i]]);
+        check_chunk(j->a, &j->chunks[j->order[i]], j->n, scratch, &j->results[j->order[i]]);
+    free(scratch);
     return NULL;
 }
 

@@ -22,6 +22,7 @@
 #include "bake/mesh.h"
 #include "bake/primitives.h"
 #include "fur/fur.h"
+#include "testutil.h"
 
 static char work[1024];
 static char out[1200];
@@ -244,6 +245,127 @@ static void test_compact_vertices(void **state)
     free(b);
 }
 
+/* Writes b (n bytes) to path with chunk i's checksum, the table's and the header's made right. */
+static void reseal_write(const char *path, uint8_t *b, size_t n, uint32_t i)
+{
+    uint64_t off, size, c;
+    uint32_t count;
+    memcpy(&off, b + 64 + 32 * i + 8, 8);
+    memcpy(&size, b + 64 + 32 * i + 16, 8);
+    memcpy(&count, b + 16, 4);
+    c = fur_checksum(b + off, (size_t)size);
+    memcpy(b + 64 + 32 * i + 24, &c, 8);
+    c = fur_checksum(b + 64, 32ull * count);
+    memcpy(b + 40, &c, 8);
+    c = fur_checksum(b, 56);
+    memcpy(b + 56, &c, 8);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_true(fwrite(b, 1, n, fp) == n);
+    fclose(fp);
+}
+
+/* The inspection's verdict on path is fur_open_file's, word for word, and names want. */
+static void inspect_agrees(const char *path, const char *want)
+{
+    fur_asset *x = NULL, *y = NULL;
+    fur_error e1 = {0}, e2 = {0};
+    fur_inspection in;
+    fur_result r = fur_open_file(path, &x, &e1);
+    fur_close(x);
+    assert_int_equal(fur_inspect_file_asset(path, &in, &y, &e2), FUR_OK);
+    print_message("%s | %s\n", e1.message, in.verdict_error.message);
+    assert_int_equal(in.verdict, r);
+    assert_string_equal(in.verdict_error.message, e1.message);
+    assert_null(y);
+    assert_non_null(strstr(e1.message, want));
+    fur_inspection_free(&in);
+}
+
+/* fur_inspect_file_asset checks a baked asset's compact VNRM / VTAN and derived fins a block of
+ * 2048 at a time without holding them: a whole one gives the same view as fur_open_file less the
+ * normals, tangents and fins; broken ones (resealed), each past the first block, are refused with
+ * the full reader's verdict and message: a tangent w of 2, an edge whose face f0 has no side on
+ * it, two edges out of order. Red with the lean checks' loops stopped after the first block. */
+static void test_lean_inspection(void **state)
+{
+    (void)state;
+    char path[1200], bad[1200];
+    bake_primitive_desc pd = {.kind = BAKE_PRIM_SPHERE, .segments = 72};
+    bake_mesh *m = NULL;
+    assert_int_equal(bake_primitive_generate(&pd, &m, NULL), BAKE_OK);
+    snprintf(path, sizeof path, "%s/lean.fur", work);
+    snprintf(bad, sizeof bad, "%s/lean-bad.fur", work);
+    bake_desc d = desc();
+    d.compact_vertices = 1;
+    bake_error err = {0};
+    if (bake_asset(m, &d, path, NULL, NULL, &err) != BAKE_OK)
+        fail_msg("bake: %s", err.message);
+    bake_mesh_free(m);
+    fur_asset *full = NULL, *lean = NULL;
+    fur_error ferr = {0};
+    fur_inspection in;
+    assert_int_equal(fur_open_file(path, &full, &ferr), FUR_OK);
+    assert_int_equal(fur_inspect_file_asset(path, &in, &lean, &ferr), FUR_OK);
+    assert_int_equal(in.verdict, FUR_OK);
+    assert_non_null(lean);
+    const fur_view *f = fur_asset_view(full), *l = fur_asset_view(lean);
+    const uint32_t V = f->params->vertex_count, E = f->params->edge_count;
+    print_message("lean inspection: %u vertices, %u edges\n", V, E);
+    assert_true(V > 2048 && E > 2 * 2048);
+    assert_memory_equal(l->params, f->params, sizeof *f->params);
+    assert_memory_equal(l->triangles, f->triangles, 12ull * f->params->triangle_count);
+    assert_memory_equal(l->edges, f->edges, 16ull * E);
+    assert_null(l->positions);
+    assert_null(l->hair.level_data[0]);
+    assert_int_equal(l->hair.width, f->hair.width);
+    assert_int_equal(l->hair.levels, f->hair.levels);
+    assert_int_equal(l->hair.format, f->hair.format);
+    assert_memory_equal(l->hair.level_size, f->hair.level_size, sizeof f->hair.level_size);
+    assert_null(l->normals);
+    assert_null(l->tangents);
+    assert_null(l->fins);
+    assert_non_null(f->fins);
+    fur_inspection_free(&in);
+    uint32_t vtan = 0, edge = 0;
+    for (uint32_t i = 0; i < fur_asset_chunk_count(full); i++) {
+        vtan = fur_asset_chunk(full, i)->type == FUR_CHUNK_VTAN ? i : vtan;
+        edge = fur_asset_chunk(full, i)->type == FUR_CHUNK_EDGE ? i : edge;
+    }
+    const fur_chunk_info vt = *fur_asset_chunk(full, vtan), ed = *fur_asset_chunk(full, edge);
+    assert_int_equal(vt.size, 8ull * V);
+    assert_int_equal(ed.size, 16ull * E);
+    fur_close(full);
+    fur_close(lean);
+    size_t n = 0;
+    uint8_t *b = test_slurp(path, &n);
+    char want[64];
+    /* w 2 on vertex V - 3 */
+    int16_t *t = (int16_t *)(void *)(b + vt.offset + 8ull * (V - 3));
+    const int16_t w = t[2];
+    t[2] = 2;
+    reseal_write(bad, b, n, vtan);
+    snprintf(want, sizeof want, "VTAN: vertex %u: w is not", V - 3);
+    inspect_agrees(bad, want);
+    t[2] = w;
+    reseal_write(bad, b, n, vtan);
+    /* edge E - 5 on a face far from it */
+    fur_edge *e = (fur_edge *)(void *)(b + ed.offset);
+    const fur_edge keep = e[E - 5], keep2 = e[E - 9];
+    e[E - 5].f0 = e[0].f0 == e[E - 5].f0 ? e[0].f1 : e[0].f0;
+    reseal_write(bad, b, n, edge);
+    snprintf(want, sizeof want, "empty, and edge %u has no fin", E - 5);
+    inspect_agrees(bad, want);
+    e[E - 5] = keep;
+    /* edges E - 10 and E - 9 swapped */
+    e[E - 9] = e[E - 10];
+    e[E - 10] = keep2;
+    reseal_write(bad, b, n, edge);
+    snprintf(want, sizeof want, "EDGE: edge %u ", E - 9);
+    inspect_agrees(bad, want);
+    free(b);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -256,6 +378,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_repairs),
         cmocka_unit_test(test_hair_parameters_fit_f32),
         cmocka_unit_test(test_compact_vertices),
+        cmocka_unit_test(test_lean_inspection),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -11,7 +11,9 @@
  *   furbake info DIR/t.fur
  *   furbake bake DIR/torus.glb -o DIR/t-repack.fur --hair-size 2048 --fur-uv repack
  *     (the fur laid out anew by the bake, against the first bake, in the torus's own UVs)
- *   and the baseline: a process that reads the same file into memory (bench_cli --read FILE)
+ *   and the baseline: a process that reads the same file into memory (bench_cli --read FILE),
+ *   t.fur read once untimed before it and info (the bake writes around the page cache), so both
+ *   find it cached
  *
  * Each is fork + exec + wait4: wall time from before the fork to after wait4, peak
  * resident memory from wait4's rusage (ru_maxrss), medians with min..max. The children's output goes to
@@ -67,15 +69,15 @@ static int read_mode(const char *path)
 typedef struct job {
     const char *name;
     char *argv[16];
-    double wall[MAX_RUNS], rss[MAX_RUNS];
+    double wall[MAX_RUNS], cpu[MAX_RUNS], rss[MAX_RUNS];
 } job;
 
 static int run(job *j, int r)
 {
-    int rc = bench_spawn("bench_cli", j->argv, &j->wall[r], NULL, &j->rss[r]);
+    int rc = bench_spawn("bench_cli", j->argv, &j->wall[r], &j->cpu[r], &j->rss[r]);
     if (rc != 0) {
         fprintf(stderr, "bench_cli: %s exited with %d\n", j->name, rc);
-        j->wall[r] = j->rss[r] = NAN;
+        j->wall[r] = j->cpu[r] = j->rss[r] = NAN;
     }
     return rc;
 }
@@ -162,20 +164,26 @@ int main(int argc, char **argv)
     job read_fur = {.name = "read t.fur", .argv = {self, "--read", fur, NULL}};
     job repack = {.name = "furbake bake repack",
                   .argv = {furbake, "bake", glb, "-o", fur_repack, "--hair-size", "2048", "--fur-uv", "repack", NULL}};
-    /* the first bake writes t.fur for the first info; every bake writes the same file */
+    /* the first bake writes t.fur for the first info; every bake writes the same file. The bake
+     * writes around the page cache (O_DIRECT), so t.fur is read once untimed before the pair that
+     * reads it: the baseline and info both find it in the cache, neither pays the disk for the other. */
+    job warm_fur = {.name = "warm t.fur", .argv = {self, "--read", fur, NULL}};
     for (int r = 0; r < runs; r++) {
         run(&read_glb, r);
         run(&bake, r);
         run(&validate, r);
+        run(&warm_fur, r);
         run(&read_fur, r);
         run(&info, r);
         run(&repack, r);
     }
-    fprintf(stderr, "bench_cli: %s triangles, %d runs each, medians (wall s, peak RSS MB):\n", tris, runs);
+    fprintf(stderr, "bench_cli: %s triangles, %d runs each, medians (wall s, CPU s, peak RSS MB):\n", tris, runs);
     job *all[] = {&read_glb, &bake, &validate, &read_fur, &info, &repack};
     for (int k = 0; k < 6; k++) {
         bench_stat sw = bench_stats(all[k]->wall, runs, 1), sm = bench_stats(all[k]->rss, runs, 1e-6);
-        fprintf(stderr, "  %-18s %8.3f s (%.3f..%.3f) %8.1f MB\n", all[k]->name, sw.med, sw.min, sw.max, sm.med);
+        bench_stat sc = bench_stats(all[k]->cpu, runs, 1);
+        fprintf(stderr, "  %-18s %8.3f s (%.3f..%.3f)  cpu %.3f s (%.3f..%.3f) %8.1f MB\n", all[k]->name, sw.med,
+                sw.min, sw.max, sc.med, sc.min, sc.max, sm.med);
     }
 
     /* The asset's bytes beyond its three textures, per triangle; the groom's (GROM + GSHP) per

@@ -256,15 +256,13 @@ int cmd_info(int argc, char **argv)
         fprintf(stderr, "furbake info: %s: is a directory, not a .fur asset\n", path);
         return EXIT_UNREADABLE;
     }
-    if (fur_inspect_file(path, &in, &err) != FUR_OK) {
+    /* One read: the inspection, and a whole asset's view for what only the full reader lays out
+     * (textures, the skin and clips, the groom). */
+    fur_asset *asset = NULL;
+    if (fur_inspect_file_asset(path, &in, &asset, &err) != FUR_OK) {
         fprintf(stderr, "furbake info: %s\n", err.message);
         return EXIT_UNREADABLE;
     }
-    /* A whole asset is opened for what only the full reader lays out (the clips). */
-    fur_asset *asset = NULL;
-    fur_error aerr = {0};
-    if (in.verdict == FUR_OK && fur_open_file(path, &asset, &aerr) != FUR_OK)
-        asset = NULL;
     const fur_view *v = asset ? fur_asset_view(asset) : NULL;
     if (json)
         print_json(path, &in, v);

@@ -276,6 +276,14 @@ typedef struct fur_inspection {
 } fur_inspection;
 
 fur_result fur_inspect_file(const char *path, fur_inspection *out, fur_error *err);
+/* The same, and where the asset is whole (verdict FUR_OK) and asset is not NULL, *asset is it,
+ * read once for both (else NULL; fur_close frees it). Opened for a look, not to draw: every check
+ * of fur_open_file ran, but the per-vertex chunks, the texels and the fins of an empty FINS (2.3)
+ * were checked a block at a time as they were read and are not held: the view's positions,
+ * normals, tangents, fur_uv, the textures' level_data and (derived) fins are NULL; its params,
+ * triangles, weld, edges, mesh_uv, the textures' sizes, formats and levels, the skin, clips,
+ * groom shape and META are there. */
+fur_result fur_inspect_file_asset(const char *path, fur_inspection *out, fur_asset **asset, fur_error *err);
 void fur_inspection_free(fur_inspection *in);
 
 /* "VPOS" for a type; buf must hold 5 bytes. */
