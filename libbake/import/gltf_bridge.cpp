@@ -263,7 +263,13 @@ bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::strin
             *err = "refused";
         return false;
     }
-    out->assign(data, data + size); // the bytes stay the C side's
+    // the bytes stay the C side's: tinygltf keeps its own copy (it checks the size). Reserved
+    // first and marked for huge pages (alloc.c: first-touching 4 KiB pages is most of the
+    // copy's cost, about 3.5 ms a MiB against 0.2 on 2 MiB pages), then copied in once.
+    out->clear();
+    out->reserve(size);
+    bake_huge_hint(out->data(), size);
+    out->assign(data, data + size);
     return true;
 }
 

@@ -76,7 +76,9 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
                            V, T);
         goto fail;
     }
-    memcpy(mesh->indices, corner, corners * sizeof *corner);
+    bake_free(mesh->indices); /* the rewritten indices become the mesh's (no copy) */
+    mesh->indices = corner;
+    corner = NULL;
     bake_free(mesh->tangents);
     mesh->tangents = tangents;
     if (split_src && NV > V) {
