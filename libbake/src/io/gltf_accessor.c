@@ -290,6 +290,15 @@ bake_result gltf_read_floats(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai,
                              const acc_view *v, float *out)
 {
     const bake_gltf_accessor *a = v->a;
+    if (v->base && a->component_type == BAKE_GLTF_FLOAT) { /* the bits as they are: copied */
+        const size_t row = (size_t)v->comps * 4;
+        if (v->stride == row)
+            memcpy(out, v->base, (size_t)a->count * row);
+        else
+            for (uint64_t i = 0; i < a->count; i++)
+                memcpy(out + i * v->comps, v->base + i * v->stride, row);
+        return a->sparse ? read_sparse(c, mi, pi, ai, v, out, NULL) : BAKE_OK;
+    }
     for (uint64_t i = 0; i < a->count; i++)
         for (uint32_t j = 0; j < v->comps; j++)
             out[i * v->comps + j] =
@@ -303,8 +312,11 @@ bake_result gltf_read_u32(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai, co
                           uint32_t *out)
 {
     const bake_gltf_accessor *a = v->a;
-    for (uint64_t i = 0; i < a->count; i++)
-        out[i] = v->base ? component_u32(v->base + i * v->stride, a->component_type) : 0;
+    if (v->base && a->component_type == BAKE_GLTF_UNSIGNED_INT && v->stride == 4)
+        memcpy(out, v->base, (size_t)a->count * 4); /* tightly packed u32: copied */
+    else
+        for (uint64_t i = 0; i < a->count; i++)
+            out[i] = v->base ? component_u32(v->base + i * v->stride, a->component_type) : 0;
     return a->sparse ? read_sparse(c, mi, pi, ai, v, NULL, out) : BAKE_OK;
 }
 

@@ -101,6 +101,7 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
     bake_mesh *m = oc->m;
     bake_gltf_draco_mesh dm = {0};
     uint32_t *raw = NULL;
+    int raw_is_tri = 0; /* raw is the mesh's own indices (read in place), not ours to free */
     float *jsets = NULL;
     bake_result r = BAKE_OK;
     const uint32_t vcount = (uint32_t)pl->vcount;
@@ -183,12 +184,17 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
         gltf_xform_apply(&x, vcount, pos, nrm, tan);
     }
 
-    /* Indices as the primitive lists them, then triangles by mode. */
+    /* Indices as the primitive lists them, then triangles by mode. A list of triangles is read
+     * straight into the mesh's indices (then shifted and turned in place): no scratch copy. */
+    uint32_t *tri = m->indices + 3 * (size_t)oc->tbase;
+    const int in_place = !pl->draco && pl->indices >= 0 && pl->mode == BAKE_GLTF_TRIANGLES &&
+                         pl->icount == 3 * pl->tris;
     if (pl->draco) {
         raw = dm.faces;
         dm.faces = NULL;
     } else if (pl->indices >= 0) {
-        raw = bake_malloc(bake_mul_size(pl->icount, sizeof *raw));
+        raw = in_place ? tri : bake_malloc(bake_mul_size(pl->icount, sizeof *raw));
+        raw_is_tri = in_place;
         if (!raw) {
             r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
             goto done;
@@ -211,8 +217,7 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
                 goto done;
             }
     const int flip = x.det < 0; /* a mirroring transform turns the winding around */
-    uint32_t *tri = m->indices + 3 * (size_t)oc->tbase;
-    for (uint64_t t = 0; t < pl->tris; t++) {
+    for (uint64_t t = 0; t < pl->tris; t++) { /* in place: triangle t reads only its own three */
         uint64_t k[3];
         if (pl->mode == BAKE_GLTF_TRIANGLES) {
             k[0] = 3 * t, k[1] = 3 * t + 1, k[2] = 3 * t + 2;
@@ -243,7 +248,8 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
     oc->prim++;
 done:
     bake_free(jsets);
-    bake_free(raw);
+    if (!raw_is_tri)
+        bake_free(raw);
     bake_gltf_draco_mesh_free(&dm);
     return r;
 }
