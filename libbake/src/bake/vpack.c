@@ -56,6 +56,25 @@ static void oct_encode(const float n[3], int16_t out[2])
         }
 }
 
+typedef struct pack_ctx {
+    const bake_mesh *m;
+    int16_t *normals, *tangents;
+} pack_ctx;
+
+/* One half of the vertices (core.h's parts): each vertex's records depend on it alone. */
+static void pack_part(void *pc, uint32_t part)
+{
+    const pack_ctx *x = pc;
+    const size_t V = x->m->vertex_count;
+    for (size_t i = bake_part_begin(V, part), e = bake_part_end(V, part); i < e; i++) {
+        oct_encode(&x->m->normals[3 * i], &x->normals[2 * i]);
+        int16_t *t = &x->tangents[4 * i];
+        oct_encode(&x->m->tangents[4 * i], t);
+        t[2] = x->m->tangents[4 * i + 3] < 0 ? -1 : 1;
+        t[3] = 0;
+    }
+}
+
 bake_result bake_vertices_pack(const bake_mesh *m, int16_t **normals, int16_t **tangents, bake_error *err)
 {
     const size_t V = m->vertex_count;
@@ -67,12 +86,7 @@ bake_result bake_vertices_pack(const bake_mesh *m, int16_t **normals, int16_t **
         *normals = *tangents = NULL;
         return bake_error_set(err, BAKE_ERR_NOMEM, "%s: compact vertices: out of memory", m->source);
     }
-    for (size_t i = 0; i < V; i++) {
-        oct_encode(&m->normals[3 * i], &(*normals)[2 * i]);
-        int16_t *t = &(*tangents)[4 * i];
-        oct_encode(&m->tangents[4 * i], t);
-        t[2] = m->tangents[4 * i + 3] < 0 ? -1 : 1;
-        t[3] = 0;
-    }
+    pack_ctx x = {m, *normals, *tangents};
+    bake_run2(pack_part, &x, V >= BAKE_THREAD_MIN ? 2 : 1);
     return BAKE_OK;
 }
