@@ -72,7 +72,12 @@ fur_result fur_inspect_file_asset(const char *path, fur_inspection *out, fur_ass
         return fur_set_error(err, FUR_ERR_NOMEM, "%s: out of memory for %llu bytes", path, (unsigned long long)cap);
     }
     fur_asset *a = NULL;
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+    /* every chunk is hashed below from the buffer (checksums are not trusted there): read all of it */
+    out->verdict = fur_open_fd_into(fd, path, n, d, &a, &out->verdict_error);
+#else
     out->verdict = fur_open_fd_lean(fd, path, n, d, &a, &out->verdict_error);
+#endif
     int whole = out->verdict == FUR_OK;
     if (whole && asset) {
         a->owned = d; /* the asset's bytes: the lenient look below reads them while it is open */
