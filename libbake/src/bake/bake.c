@@ -494,7 +494,10 @@ static bake_result stage_hair(bake_run *run)
     bake_groom_desc g = run->d.groom;
     g.has_map_uv_set = run->d.hair.has_map_uv_set;
     g.map_uv_set = run->d.hair.map_uv_set;
-    r = bake_groom_generate(run->mesh, run->fur_uv, run->hair->size, &g, &run->groom, run->err);
+    const bake_seam_cuts cuts = {run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
+                                 BAKE_SEAM_BAND};
+    r = bake_groom_generate_cut(run->mesh, run->fur_uv, run->hair->size, &g, run->stats->repacked ? &cuts : NULL,
+                                &run->groom, run->err);
     if (r != BAKE_OK)
         return r;
     run->stats->groom_source = run->groom->source;
@@ -518,8 +521,11 @@ static bake_result stage_base(bake_run *run)
     uint32_t bs = d->base_size ? d->base_size
                                : bake_base_color_auto_size(run->mesh, color_w, color_h,
                                                            d->has_flat_color ? d->flat_color : NULL, cap);
-    bake_result r = bake_base_color(run->mesh, run->fur_uv, d->uv_set, bs, color, color_w, color_h,
-                                    d->has_flat_color ? d->flat_color : NULL, &run->base, run->err);
+    const bake_seam_cuts cuts = {run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
+                                 BAKE_SEAM_BAND};
+    bake_result r = bake_base_color_cut(run->mesh, run->fur_uv, d->uv_set, bs, color, color_w, color_h,
+                                        d->has_flat_color ? d->flat_color : NULL,
+                                        run->stats->repacked ? &cuts : NULL, &run->base, run->err);
     bake_free(color);
     if (r == BAKE_OK) {
         run->stats->base_size = run->base.size;

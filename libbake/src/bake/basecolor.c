@@ -14,6 +14,7 @@
  */
 #include "bake_internal.h"
 #include "geom.h"
+#include "seams.h"
 
 #include <math.h>
 #include <string.h>
@@ -155,6 +156,15 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t co
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
                             const float *flat_color, bake_texture *out, bake_error *err)
 {
+    return bake_base_color_cut(m, fur_uv_set, color_uv_set, size, override_rgba, override_w, override_h, flat_color,
+                               NULL, out, err);
+}
+
+bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
+                                const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
+                                const float *flat_color, const bake_seam_cuts *cuts, bake_texture *out,
+                                bake_error *err)
+{
     memset(out, 0, sizeof *out);
     if (size < 1 || size > FUR_MAX_TEXTURE_SIDE || (size & (size - 1)))
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: base colour size %u is not a power of two",
@@ -242,6 +252,15 @@ bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t co
                     d[k] = c[k] * factor[k];
                 covered[(size_t)y * size + (size_t)x] = 1;
             }
+    }
+    /* A layout of the bake's own: the far chart's colour over each cut first (seams.h). */
+    if (cuts) {
+        bake_result r = bake_seams_color(m, cuts, size, lin, covered, err);
+        if (r != BAKE_OK) {
+            bake_free(lin);
+            bake_free(covered);
+            return r;
+        }
     }
     /* Fill uncovered texels from covered neighbours, ring by ring: each ring
      * visits only the texels next to the last one (a frontier list). */

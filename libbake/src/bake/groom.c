@@ -17,6 +17,7 @@
 
 #include "bake_internal.h"
 #include "geom.h"
+#include "seams.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -439,6 +440,12 @@ static void dilate(uint8_t *tex, uint8_t *mask, uint32_t size)
 bake_result bake_groom_generate(const bake_mesh *m, uint32_t uv_set, uint32_t size, const bake_groom_desc *d,
                                 bake_groom **out, bake_error *err)
 {
+    return bake_groom_generate_cut(m, uv_set, size, d, NULL, out, err);
+}
+
+bake_result bake_groom_generate_cut(const bake_mesh *m, uint32_t uv_set, uint32_t size, const bake_groom_desc *d,
+                                    const bake_seam_cuts *cuts, bake_groom **out, bake_error *err)
+{
     if (!out)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_groom_generate: out is NULL");
     *out = NULL;
@@ -488,6 +495,14 @@ bake_result bake_groom_generate(const bake_mesh *m, uint32_t uv_set, uint32_t si
         raster_job job = {.c = &c, .uv = m->uv[uv_set], .size = size, .tex = g->texels, .mask = mask};
         bake_run2(raster_part, &job, m->triangle_count >= 1024 && size >= 256 ? 2 : 1);
         g->leaning_texels = job.leaning[0] + job.leaning[1];
+        if (cuts) { /* a layout of the bake's own: the far chart's lean over each cut (seams.h) */
+            bake_result r = bake_seams_groom(m, cuts, size, g->texels, mask, err);
+            if (r != BAKE_OK) {
+                bake_free(mask);
+                bake_groom_free(g);
+                return r;
+            }
+        }
         dilate(g->texels, mask, size);
     }
     bake_free(mask);

@@ -21,6 +21,8 @@
 
 #include "core.h"
 #include "topology.h"
+#include "bake/groom.h"
+#include "bake_internal.h"
 
 /* How far (texels of level 0) a cut is continued: enough for the bilinear filter and the
  * first three mips to read hair, not empty gutter, at a chart's border. */
@@ -33,5 +35,49 @@
 bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld *weld, const bake_edges *edges,
                             const uint8_t *skip, uint8_t *const level[], uint32_t levels, uint32_t size,
                             double band, uint64_t *gutter_texels, uint64_t *inner_texels, bake_error *err);
+
+/* The cuts of a fur layout for the groom and the base colour, which are continued over them the
+ * same way: a gutter texel (its centre in no triangle) within band texels of a border edge of
+ * triangle t, on the far side (and at most a texel past the edge's ends), belongs to the nearest
+ * such edge (then the lower edge index), and takes the value of the texel holding the same
+ * surface point in the neighbour's chart (unfolded about the edge, as above), or the nearest of
+ * the four around that point, where that texel was drawn and its centre lies in the neighbour's
+ * chart (reached from the neighbour by walking across edges inside the chart, never a cut); a
+ * texel without one is left to the gutter filling. Values are read from drawn texels only and
+ * written to undrawn ones only, so the order of the edges does not matter. The texels written
+ * count as drawn for the gutter filling that follows. */
+typedef struct bake_seam_cuts {
+    const float *uv; /* the fur layout's UV set */
+    const bake_weld *weld;
+    const bake_edges *edges;
+    const uint8_t *skip; /* triangle_count, may be NULL */
+    double band;         /* texels of the texture continued */
+} bake_seam_cuts;
+
+/* The base colour in linear light (4 floats a texel, size^2), covered[i] 1 where the raster drew:
+ * the colour copied as it is. Only BAKE_ERR_NOMEM fails. */
+bake_result bake_seams_color(const bake_mesh *m, const bake_seam_cuts *cuts, uint32_t size, float *lin,
+                             uint8_t *covered, bake_error *err);
+
+/* The groom (RG8 tangent-space lean, size^2), mask[i] 1 where the raster drew: the far chart's
+ * lean is a world vector through its frame at the texel read (the vertex frames interpolated at
+ * that point, clamped into the far triangle), written in the near triangle's frame at the nearest
+ * point of the edge, projected onto its tangent plane with its length kept. Needs the mesh's
+ * normals and tangents (nothing is done without). Only BAKE_ERR_NOMEM fails. */
+bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cuts, uint32_t size, uint8_t *tex,
+                             uint8_t *mask, bake_error *err);
+
+/* groom.c: bake_groom_generate with the cuts continued (bake_seams_groom) before the gutters
+ * are grown; cuts NULL: bake_groom_generate. */
+bake_result bake_groom_generate_cut(const bake_mesh *mesh, uint32_t uv_set, uint32_t size,
+                                    const bake_groom_desc *desc, const bake_seam_cuts *cuts, bake_groom **out,
+                                    bake_error *err);
+
+/* basecolor.c: bake_base_color with the cuts continued (bake_seams_color) before the gutters are
+ * filled; cuts NULL: bake_base_color. */
+bake_result bake_base_color_cut(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
+                                const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
+                                const float *flat_color, const bake_seam_cuts *cuts, bake_texture *out,
+                                bake_error *err);
 
 #endif
