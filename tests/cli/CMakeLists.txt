@@ -6,7 +6,7 @@ furbake_test(test_fur_uv SOURCES test_fur_uv.c LIBS furbake::bake furbake::forma
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_fur_uv)
 target_include_directories(test_fur_uv SYSTEM PRIVATE /usr/include/cjson)
 # The groom and strand-shape options of furbake bake.
-furbake_test(test_cli_groom SOURCES test_cli_groom.c LIBS furbake::bake furbake::formats cjson
+furbake_test(test_cli_groom SOURCES test_cli_groom.c LIBS furbake::bake furbake::formats furbake::runtime cjson
              ARGS $<TARGET_FILE:furbake> ${CMAKE_CURRENT_BINARY_DIR}/work_groom)
 target_include_directories(test_cli_groom SYSTEM PRIVATE /usr/include/cjson)
 # The JSON reports of validate, bake and info, field by field, on meshes with answers by hand.

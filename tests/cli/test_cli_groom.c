@@ -18,6 +18,7 @@
 
 #include "bake/image.h"
 #include "fur/fur.h"
+#include "furrt/clip.h"
 #include "testutil.h"
 
 static const char *furbake_exe;
@@ -283,6 +284,203 @@ static void test_comb_attribute(void **state)
     }
 }
 
+/* A two-joint bar along x (0..2, 0.2 across: four long faces of their own vertices, each its own
+ * UV strip), rings at x = 0, 0.5 and 1 on joint 0, at 1.5 and 2 on joint 1, every vertex combed
+ * _FUR_COMB (0.5, 0, 0): along the bar, a lean of 30 degrees. Joint 0 (the root, at the origin)
+ * rests turned 90 degrees about z, joint 1 sits at x = 1 under it; the inverse binds are those of
+ * the bar unturned (joint 0 the identity, joint 1 a shift by -1 in x), so the rest pose (the
+ * asset's) is the bar along +y. One clip turns joint 1 90 degrees about z from t = 0 to t = 1. */
+static void write_skinned_bar(const char *name)
+{
+    enum { NV = 40, NT = 32 };
+    float pos[NV * 3], nrm[NV * 3], uv[NV * 2], comb[NV * 3], wgt[NV * 4];
+    uint8_t jnt[NV * 4];
+    uint16_t idx[NT * 3];
+    const float h = 0.1f;
+    /* the faces' normals and their across directions */
+    static const float fn[4][3] = {{0, 0, 1}, {0, 0, -1}, {0, 1, 0}, {0, -1, 0}};
+    static const float fa[4][3] = {{0, 1, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 1}};
+    int nt = 0;
+    for (int f = 0; f < 4; f++)
+        for (int i = 0; i < 5; i++)
+            for (int j = 0; j < 2; j++) {
+                const int v = f * 10 + i * 2 + j;
+                const float c = j ? h : -h;
+                for (int k = 0; k < 3; k++) {
+                    pos[3 * v + k] = (k == 0 ? 0.5f * i : 0) + h * fn[f][k] + c * fa[f][k];
+                    nrm[3 * v + k] = fn[f][k];
+                    comb[3 * v + k] = k == 0 ? 0.5f : 0;
+                }
+                uv[2 * v] = 0.25f * f + 0.02f + 0.21f * j;
+                uv[2 * v + 1] = 0.05f + 0.225f * i;
+                for (int k = 0; k < 4; k++) {
+                    wgt[4 * v + k] = k == 0;
+                    jnt[4 * v + k] = (uint8_t)(k == 0 && i >= 3);
+                }
+            }
+    for (int f = 0; f < 4; f++)
+        for (int i = 0; i < 4; i++) {
+            const int a = f * 10 + i * 2, q[2][3] = {{a, a + 2, a + 3}, {a, a + 3, a + 1}};
+            for (int t = 0; t < 2; t++) {
+                int x = q[t][0], y = q[t][1], z = q[t][2];
+                float e1[3], e2[3];
+                for (int k = 0; k < 3; k++) {
+                    e1[k] = pos[3 * y + k] - pos[3 * x + k];
+                    e2[k] = pos[3 * z + k] - pos[3 * x + k];
+                }
+                const float cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                     e1[0] * e2[1] - e1[1] * e2[0]};
+                if (cr[0] * fn[f][0] + cr[1] * fn[f][1] + cr[2] * fn[f][2] < 0) {
+                    int tmp = y;
+                    y = z;
+                    z = tmp;
+                }
+                idx[nt++] = (uint16_t)x, idx[nt++] = (uint16_t)y, idx[nt++] = (uint16_t)z;
+            }
+        }
+    const float ibm[32] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1,
+                           1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0, 0, 1};
+    const float times[2] = {0, 1}, rot[8] = {0, 0, 0, 1, 0, 0, 0.70710678f, 0.70710678f};
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s.bin", work, name);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fwrite(pos, sizeof pos, 1, fp);   /* 0 */
+    fwrite(nrm, sizeof nrm, 1, fp);   /* 480 */
+    fwrite(uv, sizeof uv, 1, fp);     /* 960 */
+    fwrite(comb, sizeof comb, 1, fp); /* 1280 */
+    fwrite(wgt, sizeof wgt, 1, fp);   /* 1760 */
+    fwrite(jnt, sizeof jnt, 1, fp);   /* 2400 */
+    fwrite(idx, sizeof idx, 1, fp);   /* 2560 */
+    fwrite(ibm, sizeof ibm, 1, fp);   /* 2752 */
+    fwrite(times, sizeof times, 1, fp); /* 2880 */
+    fwrite(rot, sizeof rot, 1, fp);   /* 2888 */
+    fclose(fp);
+    snprintf(path, sizeof path, "%s/%s.gltf", work, name);
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    fprintf(fp,
+            "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],"
+            "\"nodes\":[{\"mesh\":0,\"skin\":0},{\"rotation\":[0,0,0.70710678,0.70710678],\"children\":[2]},"
+            "{\"translation\":[1,0,0]}],"
+            "\"skins\":[{\"joints\":[1,2],\"inverseBindMatrices\":7}],"
+            "\"animations\":[{\"channels\":[{\"sampler\":0,\"target\":{\"node\":2,\"path\":\"rotation\"}}],"
+            "\"samplers\":[{\"input\":8,\"output\":9,\"interpolation\":\"LINEAR\"}]}],"
+            "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"NORMAL\":1,\"TEXCOORD_0\":2,"
+            "\"_FUR_COMB\":3,\"WEIGHTS_0\":4,\"JOINTS_0\":5},\"indices\":6}]}],"
+            "\"buffers\":[{\"uri\":\"%s.bin\",\"byteLength\":2920}],"
+            "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":2560},"
+            "{\"buffer\":0,\"byteOffset\":2560,\"byteLength\":192},"
+            "{\"buffer\":0,\"byteOffset\":2752,\"byteLength\":128},"
+            "{\"buffer\":0,\"byteOffset\":2880,\"byteLength\":40}],"
+            "\"accessors\":[{\"bufferView\":0,\"byteOffset\":0,\"componentType\":5126,\"count\":40,\"type\":\"VEC3\","
+            "\"min\":[0,-0.1,-0.1],\"max\":[2,0.1,0.1]},"
+            "{\"bufferView\":0,\"byteOffset\":480,\"componentType\":5126,\"count\":40,\"type\":\"VEC3\"},"
+            "{\"bufferView\":0,\"byteOffset\":960,\"componentType\":5126,\"count\":40,\"type\":\"VEC2\"},"
+            "{\"bufferView\":0,\"byteOffset\":1280,\"componentType\":5126,\"count\":40,\"type\":\"VEC3\"},"
+            "{\"bufferView\":0,\"byteOffset\":1760,\"componentType\":5126,\"count\":40,\"type\":\"VEC4\"},"
+            "{\"bufferView\":0,\"byteOffset\":2400,\"componentType\":5121,\"count\":40,\"type\":\"VEC4\"},"
+            "{\"bufferView\":1,\"componentType\":5123,\"count\":96,\"type\":\"SCALAR\"},"
+            "{\"bufferView\":2,\"componentType\":5126,\"count\":2,\"type\":\"MAT4\"},"
+            "{\"bufferView\":3,\"byteOffset\":0,\"componentType\":5126,\"count\":2,\"type\":\"SCALAR\","
+            "\"min\":[0],\"max\":[1]},"
+            "{\"bufferView\":3,\"byteOffset\":8,\"componentType\":5126,\"count\":2,\"type\":\"VEC4\"}]}\n",
+            name);
+    fclose(fp);
+}
+
+/* _FUR_COMB on a skinned mesh is carried into the rest pose with its vertex, and the groom, kept
+ * in the tangent frames, follows the skin: at each face of the bar that one joint moves, the
+ * GROM texel at its centre, read through the face's VTAN/VNRM skinned by the runtime's own
+ * matrices for the clip (furrt_clip_skinning), lies along the bar as posed there, 0.5 long (the
+ * comb's sine): +y on joint 0 (at rest and posed: the root does not move), -x on joint 1 posed
+ * at t = 1 (its 90 degrees on top of the root's). */
+static void test_comb_follows_the_skin(void **state)
+{
+    (void)state;
+    write_skinned_bar("bar");
+    assert_int_equal(run("bake bar.gltf -o bar.fur --hair-size 64 -q --json bar.json"), 0);
+    char *text = slurp_in("bar.json");
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    assert_string_equal(at(at(j, "groom", NULL), "source", NULL)->valuestring, "attribute");
+    cJSON_Delete(j);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/bar.fur", work);
+    fur_asset *a = NULL;
+    fur_error err = {0};
+    if (fur_open_file(path, &a, &err) != FUR_OK)
+        fail_msg("%s", err.message);
+    const fur_view *v = fur_asset_view(a);
+    assert_int_equal(v->joint_count, 2);
+    assert_true(v->clip_count == 1);
+    furrt_trs local[2];
+    float world[32], skin[2][32];
+    assert_int_equal(furrt_clip_skinning(v, -1, 0, FURRT_CLIP_CLAMP, local, world, skin[0]), FURRT_CLIP_OK);
+    assert_int_equal(furrt_clip_skinning(v, 0, 1, FURRT_CLIP_CLAMP, local, world, skin[1]), FURRT_CLIP_OK);
+    const uint32_t W = v->groom.width;
+    assert_true(W > 1);
+    int checked[2] = {0, 0};
+    for (uint32_t t = 0; t < v->params->triangle_count; t++) {
+        const uint32_t *ix = &v->triangles[3 * (size_t)t];
+        int jt = -1;
+        for (int c = 0; c < 3; c++) {
+            const uint32_t q = ix[c];
+            const int jq = v->vertex_weights[4 * q] == 1.0f ? v->vertex_joints[4 * q] : -2;
+            jt = c == 0 || jt == jq ? jq : -2;
+        }
+        if (jt < 0)
+            continue; /* the faces between the joints bend with both */
+        double u = 0, w = 0, T[3] = {0, 0, 0}, N[3] = {0, 0, 0}, hs = 0;
+        for (int c = 0; c < 3; c++) {
+            u += v->fur_uv[2 * ix[c]] / 3.0;
+            w += v->fur_uv[2 * ix[c] + 1] / 3.0;
+            hs += v->tangents[4 * ix[c] + 3];
+            for (int k = 0; k < 3; k++) {
+                T[k] += v->tangents[4 * ix[c] + k] / 3.0;
+                N[k] += v->normals[3 * ix[c] + k] / 3.0;
+            }
+        }
+        const uint8_t *g = v->groom.level_data[0] + 2 * ((size_t)(w * W) * W + (size_t)(u * W));
+        const double gx = (g[0] - 128.0) / 127.0, gy = (g[1] - 128.0) / 127.0;
+        for (int pose = 0; pose < 2; pose++) {
+            /* the frame skinned (a rigid joint: its rotation carries T and N alike) */
+            const float *M = skin[pose] + 16 * jt;
+            double Tp[3], Np[3];
+            for (int k = 0; k < 3; k++) {
+                Tp[k] = M[k] * T[0] + M[4 + k] * T[1] + M[8 + k] * T[2];
+                Np[k] = M[k] * N[0] + M[4 + k] * N[1] + M[8 + k] * N[2];
+            }
+            const double nn = sqrt(Np[0] * Np[0] + Np[1] * Np[1] + Np[2] * Np[2]);
+            for (int k = 0; k < 3; k++)
+                Np[k] /= nn;
+            const double tn = Tp[0] * Np[0] + Tp[1] * Np[1] + Tp[2] * Np[2];
+            for (int k = 0; k < 3; k++)
+                Tp[k] -= tn * Np[k];
+            const double tl = sqrt(Tp[0] * Tp[0] + Tp[1] * Tp[1] + Tp[2] * Tp[2]);
+            for (int k = 0; k < 3; k++)
+                Tp[k] /= tl;
+            const double sg = hs < 0 ? -1 : 1;
+            const double Bp[3] = {sg * (Np[1] * Tp[2] - Np[2] * Tp[1]), sg * (Np[2] * Tp[0] - Np[0] * Tp[2]),
+                                  sg * (Np[0] * Tp[1] - Np[1] * Tp[0])};
+            double L[3];
+            for (int k = 0; k < 3; k++)
+                L[k] = gx * Tp[k] + gy * Bp[k];
+            /* the bar's direction there: +y at rest; joint 1 at t = 1 turned to -x */
+            const double want[3] = {pose == 1 && jt == 1 ? -0.5 : 0, pose == 1 && jt == 1 ? 0 : 0.5, 0};
+            const double tol = 2.5 / 127;
+            for (int k = 0; k < 3; k++)
+                if (fabs(L[k] - want[k]) > tol)
+                    fail_msg("face %u (joint %d, %s): lean (%.3f %.3f %.3f), want (%.3f %.3f %.3f)", t, jt,
+                             pose ? "posed" : "rest", L[0], L[1], L[2], want[0], want[1], want[2]);
+        }
+        checked[jt]++;
+    }
+    print_message("faces checked: %d on joint 0, %d on joint 1\n", checked[0], checked[1]);
+    assert_true(checked[0] >= 8 && checked[1] >= 4);
+    fur_close(a);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -297,6 +495,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_range_refusals),
         cmocka_unit_test(test_groom_reported),
         cmocka_unit_test(test_comb_attribute),
+        cmocka_unit_test(test_comb_follows_the_skin),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -155,10 +155,11 @@ bake_result gltf_node_parents(const ctx *c, int64_t **out, uint32_t **depth_out)
 /* Checks skin si and computes its skinning matrices and joint order. */
 bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_t *node_depth,
                               int64_t si, skin_state *st);
-/* A skinned instance's vertices in the rest pose, and (keep) its joints and weights. */
+/* A skinned instance's vertices in the rest pose, and (keep) its joints and weights; comb (NULL
+ * for none) is carried as a direction through the same blend, each vector's length kept. */
 bake_result gltf_skin_instance(const ctx *c, const plan *pl, const float *jsets,
                                const float *wsets, int keep, uint32_t vbase, bake_mesh *m,
-                               float *pos, float *nrm, float *tan);
+                               float *pos, float *nrm, float *tan, float *comb);
 
 /* --- gltf_clip.c --------------------------------------------------------- */
 

@@ -66,7 +66,8 @@ static bake_result read_attr(const ctx *c, const plan *pl, const char *name, int
 
 /* Reads an instance's comb into out (3 per vertex) and carries it through the instance's
  * transform as a direction (the matrix's linear part, as tangents are), keeping each vector's
- * own length (the lean's sine); a skinned instance's (mtx NULL) is taken as written. Zero where
+ * own length (the lean's sine); a skinned instance's (mtx NULL) is taken as written here and
+ * carried into the rest pose with its vertex (gltf_skin_instance). Zero where
  * the primitive has none. Non-finite values are the file's fault. */
 static bake_result read_comb(const ctx *c, const plan *pl, const bake_gltf_draco_mesh *dm, const double *mtx,
                              float *out)
@@ -176,7 +177,8 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
                 r = read_attr(c, pl, wn, pl->wgt[s], SEM_WEIGHTS, 4, &dm, wsets + per_set * s);
         }
         if (r == BAKE_OK)
-            r = gltf_skin_instance(c, pl, jsets, wsets, pl->skin == c->kept_skin, oc->vbase, m, pos, nrm, tan);
+            r = gltf_skin_instance(c, pl, jsets, wsets, pl->skin == c->kept_skin, oc->vbase, m, pos, nrm, tan,
+                                   m->comb ? m->comb + 3 * (size_t)oc->vbase : NULL);
         if (r != BAKE_OK)
             goto done;
     } else {

@@ -403,8 +403,24 @@ done:
 
 
 /* A skinned instance's vertices in the rest pose, and (kept) its joints and weights. */
+/* A comb vector (object space, its length the lean's sine) into the rest pose: the blend's
+ * linear part, as a tangent, its own length kept. */
+static void skin_comb(const double M[16], float *q)
+{
+    const double x = q[0], y = q[1], z = q[2], len = sqrt(x * x + y * y + z * z);
+    if (!(len > 0))
+        return;
+    double o[3];
+    for (int k = 0; k < 3; k++)
+        o[k] = M[k] * x + M[4 + k] * y + M[8 + k] * z;
+    const double ol = sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+    for (int k = 0; k < 3; k++)
+        q[k] = ol > 0 && isfinite(ol) ? (float)(o[k] * len / ol) : 0.0f;
+}
+
 bake_result gltf_skin_instance(const ctx *c, const plan *pl, const float *jsets, const float *wsets,
-                               int keep, uint32_t vbase, bake_mesh *m, float *pos, float *nrm, float *tan)
+                               int keep, uint32_t vbase, bake_mesh *m, float *pos, float *nrm, float *tan,
+                               float *comb)
 {
     const skin_state *st = &c->skins[pl->skin];
     const uint32_t vcount = (uint32_t)pl->vcount;
@@ -475,6 +491,8 @@ bake_result gltf_skin_instance(const ctx *c, const plan *pl, const float *jsets,
         x.identity = 0;
         gltf_xform_apply(&x, 1, pos + 3 * (size_t)v, nrm ? nrm + 3 * (size_t)v : NULL,
                     tan ? tan + 4 * (size_t)v : NULL);
+        if (comb)
+            skin_comb(M, comb + 3 * (size_t)v);
     }
     return BAKE_OK;
 }
