@@ -16,7 +16,10 @@
  * normal), so the fur inside the body away from the borders gives the reference: the
  * borders may have no larger share of hole pixels than it. Four views (front, right, back,
  * left), orthographic over the middle of the body (half its box, so a texel of the 2048
- * hair map is about half a pixel), 256 px, 32 shells. */
+ * hair map is about half a pixel), 256 px, 32 shells.
+ * No dark line either: each border pixel the fur covers is compared with the mean of the fur
+ * within 4 px of it off the borders (colour over alpha, luminance); over a view, border pixels
+ * may be no more than 3% darker than their surroundings on average. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -101,9 +104,17 @@ static int differ(const float *uv, uint32_t a, uint32_t b)
     return uv[2 * (size_t)a] != uv[2 * (size_t)b] || uv[2 * (size_t)a + 1] != uv[2 * (size_t)b + 1];
 }
 
+/* The luminance of a read-back pixel's colour (over its alpha: the fur's own colour). */
+static double luminance(const float *px)
+{
+    return (0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]) / px[3];
+}
+
 typedef struct counts {
     int inner, border, border_holes, other_holes, cuts;
     double border_alpha, other_alpha;
+    int local_n;        /* border pixels the fur covers, with fur off the borders around them */
+    double local_ratio; /* summed: their luminance over the mean of that fur's */
 } counts;
 
 static counts measure(float yaw)
@@ -130,7 +141,7 @@ static counts measure(float yaw)
                     in = base[(j + dj) * SIZE + i + di];
             inner[j * SIZE + i] = (unsigned char)in;
         }
-    counts c = {0, 0, 0, 0, 0, 0, 0};
+    counts c = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const uint32_t edges = v->params->edge_count;
     for (uint32_t e = 0; e < edges; e++) {
         const fur_edge *g = &v->edges[e];
@@ -180,6 +191,29 @@ static counts measure(float yaw)
             c.other_holes += hole;
         }
     }
+    /* each border pixel the fur covers against the fur around it (within 4 px) off the borders */
+    for (int j = 4; j < SIZE - 4; j++)
+        for (int i = 4; i < SIZE - 4; i++) {
+            const int k = j * SIZE + i;
+            if (!inner[k] || !border[k] || H.img[4 * k + 3] < 0.5f)
+                continue;
+            double sum = 0;
+            int n = 0;
+            for (int dj = -4; dj <= 4; dj++)
+                for (int di = -4; di <= 4; di++) {
+                    const int q = (j + dj) * SIZE + i + di;
+                    const float *px = &H.img[4 * q];
+                    if (!inner[q] || border[q] || px[3] < 0.5f)
+                        continue;
+                    sum += luminance(px);
+                    n++;
+                }
+            if (n < 8)
+                continue;
+            const float *px = &H.img[4 * k];
+            c.local_ratio += luminance(px) / (sum / n);
+            c.local_n++;
+        }
     free(depth);
     free(base);
     free(inner);
@@ -203,6 +237,11 @@ static void test_chart_borders_without_holes(void **state)
         assert_true(c.border > 100); /* and they show */
         print_message("       mean fur alpha: %.4f along the borders, %.4f elsewhere\n", c.border_alpha / c.border,
                       c.other_alpha / (c.inner - c.border));
+        const double dark = c.local_ratio / c.local_n;
+        print_message("       fur luminance along the borders over the fur around them: %.4f (%d px)\n", dark,
+                      c.local_n);
+        /* a darker line along the borders (a gutter read as black: 0.92 to 0.95 here) */
+        assert_true(c.local_n > 1000 && dark >= 0.97);
         border += c.border;
         holes += c.border_holes;
         other += c.other_holes;
