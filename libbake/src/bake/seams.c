@@ -289,14 +289,14 @@ static int unfold_make(const seam_ctx *c, const uint32_t a[3], const uint32_t b[
     return 1;
 }
 
-/* Texel centre (px, py) against side u: its s (unclamped), h, distance to the edge segment. */
-static void unfold_at(const unfold *u, double px, double py, double *s, double *h, double *d)
+/* Texel centre (px, py) against side u: its s (unclamped), h, squared distance to the edge segment. */
+static void unfold_at(const unfold *u, double px, double py, double *s, double *h, double *d2)
 {
     const double dx = px - u->A[0], dy = py - u->A[1];
     *s = (dx * u->e[0] + dy * u->e[1]) / u->l2;
     *h = (dx * u->n[0] + dy * u->n[1]) / u->l2;
-    const double sc = *s < 0 ? 0 : *s > 1 ? 1 : *s;
-    *d = hypot(dx - sc * u->e[0], dy - sc * u->e[1]);
+    const double sc = *s < 0 ? 0 : *s > 1 ? 1 : *s, ex = dx - sc * u->e[0], ey = dy - sc * u->e[1];
+    *d2 = ex * ex + ey * ey;
 }
 
 /* Texel-space point p in triangle t's UVs: its weights w; 0 where t has no UV area. */
@@ -322,6 +322,7 @@ static uint32_t walk_to(const bake_mesh *m, const bake_seam_cuts *cu, const seam
                         const double p[2], double w[3])
 {
     const bake_edges *edges = cu->edges;
+    uint32_t prev = UINT32_MAX;
     for (int step = 0; step < SEAM_WALK; step++) {
         if (!weights_in(c, m, t, p, w))
             return UINT32_MAX;
@@ -348,19 +349,22 @@ static uint32_t walk_to(const bake_mesh *m, const bake_seam_cuts *cu, const seam
         }
         if (!same_uv(cu->uv, f, f2) || !same_uv(cu->uv, to, to2))
             return UINT32_MAX; /* a cut: another chart */
+        if (t2 == prev)
+            return UINT32_MAX; /* back where it came from: p is on neither (rounding at an edge) */
+        prev = t;
         t = t2;
     }
     return UINT32_MAX;
 }
 
 /* The claims of the gutter texels (centre in no triangle) on the far side of a cut, within band
- * texels of it and at most a texel past its ends: who[i] = 1 + 2 e + side (side 1: the edge's
- * second face is the near one), the nearest edge (then the lower edge, then side 0) deciding,
+ * texels of it and at most a texel past its ends: who[i] = tag, the cut side's 1 + index (edges
+ * in order, the first face's side first), the nearest edge (then the lower tag) deciding,
  * whether or not its read succeeds (claim_get): a texel nearer another chart's border is that
  * chart's. */
 static void claim_side(const seam_ctx *c, const unfold *u, uint32_t tag, float *best, uint32_t *who)
 {
-    const double S = c->size, w = c->band;
+    const double S = c->size, w = c->band, w2 = w * w;
     const double ax = u->A[0], ay = u->A[1], bx = ax + u->e[0], by = ay + u->e[1];
     int64_t x0 = (int64_t)fmax(0, floor(fmin(ax, bx) - w)), x1 = (int64_t)fmin(S - 1, ceil(fmax(ax, bx) + w));
     int64_t y0 = (int64_t)fmax(0, floor(fmin(ay, by) - w)), y1 = (int64_t)fmin(S - 1, ceil(fmax(ay, by) + w));
@@ -369,21 +373,29 @@ static void claim_side(const seam_ctx *c, const unfold *u, uint32_t tag, float *
             const size_t i = (size_t)py * c->size + (size_t)px;
             if (c->covered[i])
                 continue;
-            double s, h, d;
-            unfold_at(u, px + 0.5, py + 0.5, &s, &h, &d);
+            double s, h, d2;
+            unfold_at(u, px + 0.5, py + 0.5, &s, &h, &d2);
             const double past = s < 0 ? -s : s > 1 ? s - 1 : 0; /* beyond the edge's ends */
-            if (!(d <= w) || !(h >= 0) || !(past * past * u->l2 <= 1) || (who[i] && !(d < best[i])))
+            if (!(d2 <= w2) || !(h >= 0) || !(past * past * u->l2 <= 1) || (who[i] && !(d2 < best[i])))
                 continue;
-            best[i] = (float)d; /* the nearest decides, whether or not its read succeeds (claim_get) */
+            best[i] = (float)d2; /* the nearest decides, whether or not its read succeeds (claim_get) */
             who[i] = tag;
         }
 }
 
+/* One side of a cut as its claims read it: the near face's corners, the far face, the unfolding. */
+typedef struct cut_side {
+    uint32_t near[3], far;
+    unfold u;
+} cut_side;
+
 typedef struct claims {
     seam_ctx c;
     uint8_t *covered;
-    float *best;
-    uint32_t *who;
+    float *best;   /* squared distance to the claiming edge, where who */
+    uint32_t *who; /* 1 + index into sides, 0 none */
+    cut_side *sides;
+    uint32_t nsides;
 } claims;
 
 static void claims_free(claims *k)
@@ -391,6 +403,7 @@ static void claims_free(claims *k)
     bake_free(k->covered);
     bake_free(k->best);
     bake_free(k->who);
+    bake_free(k->sides);
 }
 
 static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, const char *what,
@@ -408,15 +421,30 @@ static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uin
     }
     cover(m, cu->uv, cu->skip, size, k->covered);
     k->c = (seam_ctx){cu->uv, size, cu->band, k->covered, NULL, NULL, NULL, NULL};
+    uint32_t cap = 0;
     for (uint32_t e = 0; e < cu->edges->edge_count; e++) {
         uint32_t ha, hb, a[3], b[3];
         if (!cut_of(m, cu, e, &ha, &hb, a, b))
             continue;
-        unfold u;
-        if (unfold_make(&k->c, a, b, &u))
-            claim_side(&k->c, &u, 1 + 2 * e, k->best, k->who);
-        if (unfold_make(&k->c, b, a, &u))
-            claim_side(&k->c, &u, 2 + 2 * e, k->best, k->who);
+        if (k->nsides + 2 > cap) {
+            cap = cap ? 2 * cap : 1024;
+            cut_side *g = bake_realloc(k->sides, (size_t)cap * sizeof *g);
+            if (!g) {
+                claims_free(k);
+                return bake_error_set(err, BAKE_ERR_NOMEM, "%s: %s seams: out of memory",
+                                      m->source ? m->source : "mesh", what);
+            }
+            k->sides = g;
+        }
+        for (int o = 0; o < 2; o++) {
+            cut_side *cs = &k->sides[k->nsides];
+            memcpy(cs->near, o ? b : a, sizeof cs->near);
+            cs->far = o ? ha / 3 : hb / 3;
+            if (unfold_make(&k->c, o ? b : a, o ? a : b, &cs->u)) {
+                k->nsides++; /* in edge order, side 0 first: the ties' order */
+                claim_side(&k->c, &cs->u, k->nsides, k->best, k->who);
+            }
+        }
     }
     return BAKE_OK;
 }
@@ -427,18 +455,14 @@ static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uin
 static uint32_t claim_get(const bake_mesh *m, const bake_seam_cuts *cu, const claims *k, size_t i, uint32_t a[3],
                           double *sc, size_t *j, double wq[3])
 {
-    const uint32_t tag = k->who[i] - 1, e = tag / 2;
-    uint32_t ha, hb, x[3], y[3], b[3];
-    cut_of(m, cu, e, &ha, &hb, x, y);
-    memcpy(a, tag & 1 ? y : x, sizeof x);
-    memcpy(b, tag & 1 ? x : y, sizeof x);
-    unfold u;
-    unfold_make(&k->c, a, b, &u);
+    const cut_side *cs = &k->sides[k->who[i] - 1];
+    const unfold *u = &cs->u;
+    memcpy(a, cs->near, sizeof cs->near);
     const uint32_t size = k->c.size;
-    double s, h, d;
-    unfold_at(&u, (double)(i % size) + 0.5, (double)(i / size) + 0.5, &s, &h, &d);
+    double s, h, d2;
+    unfold_at(u, (double)(i % size) + 0.5, (double)(i / size) + 0.5, &s, &h, &d2);
     *sc = s < 0 ? 0 : s > 1 ? 1 : s;
-    const double qx = u.A2[0] + s * u.e2[0] + h * u.n2[0], qy = u.A2[1] + s * u.e2[1] + h * u.n2[1];
+    const double qx = u->A2[0] + s * u->e2[0] + h * u->n2[0], qy = u->A2[1] + s * u->e2[1] + h * u->n2[1];
     /* the texel holding q, else the nearest other of the four around q, whose centre lies in the
      * far chart (reached from the far face without crossing a cut) and was drawn */
     const double fx = floor(qx - 0.5), fy = floor(qy - 0.5);
@@ -461,7 +485,7 @@ static uint32_t claim_get(const bake_mesh *m, const bake_seam_cuts *cu, const cl
         *j = (size_t)cand[n][1] * size + (size_t)cand[n][0];
         if (!k->covered[*j])
             continue;
-        const uint32_t t = walk_to(m, cu, &k->c, tag & 1 ? ha / 3 : hb / 3, cand[n], wq);
+        const uint32_t t = walk_to(m, cu, &k->c, cs->far, cand[n], wq);
         if (t != UINT32_MAX)
             return t;
     }
@@ -540,25 +564,36 @@ static uint8_t groom_q(double g)
     return (uint8_t)floor(q + 0.5);
 }
 
-bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, uint8_t *tex,
-                             uint8_t *mask, bake_error *err)
+/* The groom's claims over texels [part's half) (bake_run2): each writes its own texel only, from
+ * texels no claim writes, so the halves do not meet. */
+typedef struct groom_job {
+    const bake_mesh *m;
+    const bake_seam_cuts *cu;
+    claims *k;
+    uint8_t *tex;
+    const uint8_t *mask;
+} groom_job;
+
+static void groom_part(void *ctx, uint32_t part)
 {
-    if (!m->normals || !m->tangents)
-        return BAKE_OK;
-    claims k;
-    bake_result r = claims_make(m, cu, size, "groom", &k, err);
-    if (r != BAKE_OK)
-        return r;
-    const size_t texels = (size_t)size * size;
-    for (size_t i = 0; i < texels; i++) {
-        if (!k.who[i])
+    groom_job *g = ctx;
+    const bake_mesh *m = g->m;
+    claims *k = g->k;
+    uint8_t *tex = g->tex;
+    const size_t texels = (size_t)k->c.size * k->c.size;
+    for (size_t i = bake_part_begin(texels, part), end = bake_part_end(texels, part); i < end; i++) {
+        if (!k->who[i])
             continue;
         uint32_t a[3], b[3];
         double sc, wq[3];
         size_t j;
-        const uint32_t tq = claim_get(m, cu, &k, i, a, &sc, &j, wq);
-        if (tq == UINT32_MAX || mask[i] || mask[j] != 1) {
-            k.who[i] = 0;
+        const uint32_t tq = claim_get(m, g->cu, k, i, a, &sc, &j, wq);
+        if (tq == UINT32_MAX || g->mask[i] || g->mask[j] != 1) {
+            k->who[i] = 0;
+            continue;
+        }
+        if (tex[2 * j] == 128 && tex[2 * j + 1] == 128) { /* straight in any frame */
+            tex[2 * i] = tex[2 * i + 1] = 128;
             continue;
         }
         /* the far chart's lean at the texel read, through the frame of the triangle holding its
@@ -568,7 +603,7 @@ bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cu, uint3
         const double wa[3] = {1 - sc, sc, 0};
         double Fb[3][3], Fa[3][3];
         if (!frame_at(m, b, wq, handedness(m, b), Fb) || !frame_at(m, a, wa, handedness(m, a), Fa)) {
-            k.who[i] = 0;
+            k->who[i] = 0;
             continue;
         }
         const double gx = (tex[2 * j] - 128.0) / 127.0, gy = (tex[2 * j + 1] - 128.0) / 127.0;
@@ -588,6 +623,20 @@ bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cu, uint3
         tex[2 * i] = groom_q(ox);
         tex[2 * i + 1] = groom_q(oy);
     }
+}
+
+bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, uint8_t *tex,
+                             uint8_t *mask, bake_error *err)
+{
+    if (!m->normals || !m->tangents)
+        return BAKE_OK;
+    claims k;
+    bake_result r = claims_make(m, cu, size, "groom", &k, err);
+    if (r != BAKE_OK)
+        return r;
+    const size_t texels = (size_t)size * size;
+    groom_job job = {m, cu, &k, tex, mask};
+    bake_run2(groom_part, &job, size >= 256 ? 2 : 1);
     for (size_t i = 0; i < texels; i++)
         if (k.who[i])
             mask[i] = 1; /* continued: a source for the dilation, once no claim reads any more */
