@@ -141,9 +141,10 @@ static int sample_side(const side *sd, double s, double d, double L[3], double r
                          sg * (N[0] * T[1] - N[1] * T[0])};
     for (int k = 0; k < 3; k++)
         L[k] = g[0] * T[k] + g[1] * B[k];
-    const double Wb = v->base.width, scale = Wb / v->groom.width;
-    bilinear(v->base.level_data[0], v->base.width, 4, p[0] * scale, p[1] * scale, rgb);
-    (void)Wb;
+    const double scale = (double)v->base.width / v->groom.width;
+    double rgba[4];
+    bilinear(v->base.level_data[0], v->base.width, 4, p[0] * scale, p[1] * scale, rgba);
+    memcpy(rgb, rgba, 3 * sizeof *rgb);
     return 1;
 }
 
