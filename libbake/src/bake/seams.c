@@ -390,8 +390,7 @@ typedef struct cut_side {
 } cut_side;
 
 typedef struct claims {
-    seam_ctx c;
-    uint8_t *covered;
+    seam_ctx c;      /* c.covered: the texture's own drawn texels (1), 0 elsewhere */
     float *best;   /* squared distance to the claiming edge, where who */
     uint32_t *who; /* 1 + index into sides, 0 none */
     cut_side *sides;
@@ -400,27 +399,25 @@ typedef struct claims {
 
 static void claims_free(claims *k)
 {
-    bake_free(k->covered);
     bake_free(k->best);
     bake_free(k->who);
     bake_free(k->sides);
 }
 
-static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, const char *what,
-                               claims *k, bake_error *err)
+/* drawn (size^2): 1 where the texture's raster drew, 0 elsewhere (the gutter). */
+static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, const uint8_t *drawn,
+                               const char *what, claims *k, bake_error *err)
 {
     memset(k, 0, sizeof *k);
     const size_t texels = (size_t)size * size;
-    k->covered = bake_calloc(texels, 1);
     k->best = bake_malloc(texels * sizeof *k->best);
     k->who = bake_calloc(texels, sizeof *k->who);
-    if (!k->covered || !k->best || !k->who) {
+    if (!k->best || !k->who) {
         claims_free(k);
         return bake_error_set(err, BAKE_ERR_NOMEM, "%s: %s seams: out of memory for %ux%u",
                               m->source ? m->source : "mesh", what, size, size);
     }
-    cover(m, cu->uv, cu->skip, size, k->covered);
-    k->c = (seam_ctx){cu->uv, size, cu->band, k->covered, NULL, NULL, NULL, NULL};
+    k->c = (seam_ctx){cu->uv, size, cu->band, drawn, NULL, NULL, NULL, NULL};
     uint32_t cap = 0;
     for (uint32_t e = 0; e < cu->edges->edge_count; e++) {
         uint32_t ha, hb, a[3], b[3];
@@ -483,7 +480,7 @@ static uint32_t claim_get(const bake_mesh *m, const bake_seam_cuts *cu, const cl
         if (!(cand[n][0] > 0 && cand[n][0] < size && cand[n][1] > 0 && cand[n][1] < size))
             continue;
         *j = (size_t)cand[n][1] * size + (size_t)cand[n][0];
-        if (!k->covered[*j])
+        if (!k->c.covered[*j])
             continue;
         const uint32_t t = walk_to(m, cu, &k->c, cs->far, cand[n], wq);
         if (t != UINT32_MAX)
@@ -496,7 +493,7 @@ bake_result bake_seams_color(const bake_mesh *m, const bake_seam_cuts *cu, uint3
                              uint8_t *covered, bake_error *err)
 {
     claims k;
-    bake_result r = claims_make(m, cu, size, "base colour", &k, err);
+    bake_result r = claims_make(m, cu, size, covered, "base colour", &k, err);
     if (r != BAKE_OK)
         return r;
     const size_t texels = (size_t)size * size;
@@ -631,7 +628,7 @@ bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cu, uint3
     if (!m->normals || !m->tangents)
         return BAKE_OK;
     claims k;
-    bake_result r = claims_make(m, cu, size, "groom", &k, err);
+    bake_result r = claims_make(m, cu, size, mask, "groom", &k, err);
     if (r != BAKE_OK)
         return r;
     const size_t texels = (size_t)size * size;

@@ -37,7 +37,7 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
                             double band, uint64_t *gutter_texels, uint64_t *inner_texels, bake_error *err);
 
 /* The cuts of a fur layout for the groom and the base colour, which are continued over them the
- * same way: a gutter texel (its centre in no triangle) within band texels of a border edge of
+ * same way: a gutter texel (one the texture's raster did not draw) within band texels of a border edge of
  * triangle t, on the far side (and at most a texel past the edge's ends), belongs to the nearest
  * such edge (then the lower edge index), and takes the value of the texel holding the same
  * surface point in the neighbour's chart (unfolded about the edge, as above), or the nearest of
@@ -54,12 +54,13 @@ typedef struct bake_seam_cuts {
     double band;         /* texels of the texture continued */
 } bake_seam_cuts;
 
-/* The base colour in linear light (4 floats a texel, size^2), covered[i] 1 where the raster drew:
- * the colour copied as it is. Only BAKE_ERR_NOMEM fails. */
+/* The base colour in linear light (4 floats a texel, size^2), covered[i] 1 where the raster drew
+ * (0 elsewhere; "drawn" above): the colour copied as it is. Only BAKE_ERR_NOMEM fails. */
 bake_result bake_seams_color(const bake_mesh *m, const bake_seam_cuts *cuts, uint32_t size, float *lin,
                              uint8_t *covered, bake_error *err);
 
-/* The groom (RG8 tangent-space lean, size^2), mask[i] 1 where the raster drew: the far chart's
+/* The groom (RG8 tangent-space lean, size^2), mask[i] 1 where the raster drew (0 elsewhere;
+ * "drawn" above): the far chart's
  * lean is a world vector through its frame at the texel read (the vertex frames interpolated at
  * that point, clamped into the far triangle), written in the near triangle's frame at the nearest
  * point of the edge, projected onto its tangent plane with its length kept. Needs the mesh's
