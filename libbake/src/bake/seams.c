@@ -357,7 +357,7 @@ static uint32_t walk_to(const bake_mesh *m, const bake_seam_cuts *cu, const seam
     return UINT32_MAX;
 }
 
-/* The claims of the gutter texels (centre in no triangle) on the far side of a cut, within band
+/* The claims of the gutter texels (not drawn) on the far side of a cut, within band
  * texels of it and at most a texel past its ends: who[i] = tag, the cut side's 1 + index (edges
  * in order, the first face's side first), the nearest edge (then the lower tag) deciding,
  * whether or not its read succeeds (claim_get): a texel nearer another chart's border is that
