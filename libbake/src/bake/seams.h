@@ -82,4 +82,20 @@ bake_result bake_base_color_cut(const bake_mesh *mesh, uint32_t fur_uv_set, uint
                                 const float *flat_color, const bake_seam_cuts *cuts, bake_texture *out,
                                 bake_error *err);
 
+/* The corners of half-edge h = 3t + k: from k, to k + 1, and the third. */
+static inline void bake_seam_he_corners(const bake_mesh *m, uint32_t h, uint32_t *from, uint32_t *to,
+                                        uint32_t *third)
+{
+    const uint32_t *ix = &m->indices[3 * (size_t)(h / 3)];
+    *from = ix[h % 3];
+    *to = ix[(h + 1) % 3];
+    *third = ix[(h + 2) % 3];
+}
+
+/* Whether corners a and b sit at the same UV. */
+static inline int bake_seam_same_uv(const float *uv, uint32_t a, uint32_t b)
+{
+    return uv[2 * (size_t)a] == uv[2 * (size_t)b] && uv[2 * (size_t)a + 1] == uv[2 * (size_t)b + 1];
+}
+
 #endif
