@@ -311,6 +311,14 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
         return furrt__fail(log, err, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,
                            "%s: %s while uploading the asset", name, furrt__gl_error_name(e));
     }
+    /* The groomed programs with this shape's clump and curl compiled in (shaders.c): built
+     * by the first asset that needs them, kept by the runtime. */
+    furrt_result sr = a->groomed ? furrt__build_shape_programs(rt, a->shape_variant, err) : FURRT_OK;
+    if (sr != FURRT_OK) {
+        asset_release_gl(a);
+        asset_free_cpu(rt, a);
+        return sr;
+    }
     a->rt = rt;
     FURRT__LIST_PUSH(rt->assets, a);
     furrt__log(log, FURRT_LOG_INFO, FURRT_LOGID_ASSET_LOADED,

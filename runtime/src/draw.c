@@ -169,6 +169,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
      * object units. Clumped or curled hair is a curve too; a lean alone is straight. With
      * motion, the groom's lean is the rest state the motion state bends the hair from. */
     int groomed = a->groomed;
+    int variant = groomed ? a->shape_variant : 0; /* the clump and curl compiled in (shaders.c) */
     if (groomed) {
         const fur_shape *sh = &a->shape;
         u.gshape[0] = sh->clump_size * sh->uv_per_world;
@@ -307,10 +308,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         if (runs > 0) {
             glDisable(GL_CULL_FACE); /* a fin is seen from both sides */
             glBindVertexArray(a->vaos[FURRT_VAO_FINS]);
-            glUseProgram(rt->programs[motion ? (groomed ? FURRT_PROG_FIN_MOTION_GROOM
-                                                        : FURRT_PROG_FIN_MOTION)
-                                             : groomed ? FURRT_PROG_FIN_GROOM
-                                                       : FURRT_PROG_FIN]);
+            glUseProgram(furrt__program(rt, motion ? (groomed ? FURRT_PROG_FIN_MOTION_GROOM
+                                                             : FURRT_PROG_FIN_MOTION)
+                                                  : groomed ? FURRT_PROG_FIN_GROOM
+                                                            : FURRT_PROG_FIN, variant));
             glMultiDrawArrays(GL_TRIANGLE_STRIP, a->run_first, a->run_count, (GLsizei)runs);
             glEnable(GL_CULL_FACE);
             glBindVertexArray(mesh_vao);
@@ -320,10 +321,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
 
     if (shells_on) {
         /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
-        glUseProgram(rt->programs[motion ? (groomed ? FURRT_PROG_SHELL_MOTION_GROOM
-                                                    : FURRT_PROG_SHELL_MOTION)
-                                         : groomed ? FURRT_PROG_SHELL_GROOM
-                                                   : FURRT_PROG_SHELL]);
+        glUseProgram(furrt__program(rt, motion ? (groomed ? FURRT_PROG_SHELL_MOTION_GROOM
+                                                         : FURRT_PROG_SHELL_MOTION)
+                                              : groomed ? FURRT_PROG_SHELL_GROOM
+                                                        : FURRT_PROG_SHELL, variant));
         glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
                                 (GLsizei)shells);
         calls++;
@@ -331,10 +332,10 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     if (strands) {
         glDisable(GL_CULL_FACE); /* a ribbon is seen from both sides */
         glBindVertexArray(a->strand_vao);
-        glUseProgram(rt->programs[motion ? (groomed ? FURRT_PROG_STRANDS_MOTION_GROOM
-                                                    : FURRT_PROG_STRANDS_MOTION)
-                                         : groomed ? FURRT_PROG_STRANDS_GROOM
-                                                   : FURRT_PROG_STRANDS]);
+        glUseProgram(furrt__program(rt, motion ? (groomed ? FURRT_PROG_STRANDS_MOTION_GROOM
+                                                         : FURRT_PROG_STRANDS_MOTION)
+                                              : groomed ? FURRT_PROG_STRANDS_GROOM
+                                                        : FURRT_PROG_STRANDS, variant));
         glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, (GLsizei)(2 * segments + 2),
                               (GLsizei)a->strand_count);
         calls++;

@@ -53,6 +53,10 @@ enum {
     FURRT_PROG_MPOS_GROOM,         /* the position pass writing the groom's rest state */
     FURRT_PROG_COUNT
 };
+/* The groomed programs' variants (shaders.c): FUR_CLUMP and FUR_CURL compiled in only where the
+ * asset's shape has them (a software GL runs both sides of a uniform branch). Variant 0, the
+ * lean alone, is built with the rest in furrt_create; the others when an asset needs them. */
+enum { FURRT_SHAPE_CLUMP = 1, FURRT_SHAPE_CURL = 2, FURRT_SHAPE_VARIANTS = 4 };
 
 /* The per-draw uniform block (std140; mirrors FurFrame in shaders.c). */
 typedef struct furrt_frame_ubo {
@@ -130,6 +134,7 @@ struct furrt_asset {
     furrt_fin_cluster *clusters;
     GLint *run_first; /* per-frame scratch for glMultiDrawArrays, cluster_count long */
     int groomed;      /* GROM and GSHP: the shape below, the groom texture and UV map */
+    int shape_variant; /* FURRT_SHAPE_* of the shape: which groomed programs draw it */
     fur_shape shape;
     uint32_t seed;    /* PARM.seed: the clump hash's */
     GLuint strand_buf, strand_vao; /* the roots (strands.c), one instance each */
@@ -214,6 +219,7 @@ struct furrt {
     furrt_logger logger;
     furrt_allocator allocator;
     GLuint programs[FURRT_PROG_COUNT];
+    GLuint shaped[FURRT_SHAPE_VARIANTS - 1][FURRT_PROG_COUNT]; /* variants 1..3, groomed only */
     GLuint ubo;
     GLint max_texture_size, max_texture_buffer_texels;
     int s3tc_srgb;           /* BC1 sRGB levels go to GL as they are (else decoded: asset.c) */
@@ -302,6 +308,10 @@ extern const char furrt__mpos_vs[], furrt__mpos_fs[], furrt__fullscreen_vs[], fu
 
 /* shaders.c: builds the three programs into rt->programs (once, in furrt_create). */
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err);
+/* Builds the groomed programs of shape variant `variant` (FURRT_SHAPE_*) unless built. */
+furrt_result furrt__build_shape_programs(furrt *rt, int variant, furrt_error *err);
+/* The program `which` for an asset of shape variant `variant` (0 for ungroomed programs). */
+GLuint furrt__program(const furrt *rt, int which, int variant);
 void furrt__delete_programs(furrt *rt);
 
 #endif

@@ -129,6 +129,8 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
     glBindTexture(GL_TEXTURE_2D, 0);
     a->groomed = 1;
     a->shape = *v->shape;
+    a->shape_variant = (sh->clump_size > 0.0f && sh->clump > 0.0f ? FURRT_SHAPE_CLUMP : 0) |
+                       (sh->curl > 0.0f && sh->curl_radius > 0.0f ? FURRT_SHAPE_CURL : 0);
     a->seed = p->seed;
     return FURRT_OK;
 }

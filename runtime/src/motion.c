@@ -369,7 +369,8 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
         glClearBufferfv(GL_COLOR, i, zero);
     /* A groomed asset's pass also writes the groom's rest state (shaders.c mpos_fs). */
     int groomed = m->asset->groomed;
-    GLuint prog = rt->programs[groomed ? FURRT_PROG_MPOS_GROOM : FURRT_PROG_MPOS];
+    GLuint prog = furrt__program(rt, groomed ? FURRT_PROG_MPOS_GROOM : FURRT_PROG_MPOS,
+                                 groomed ? m->asset->shape_variant : 0);
     glUseProgram(prog);
     if (groomed) {
         bind_tex(FURRT_UNIT_GROOM, m->asset->textures[FURRT_TEX_GROOM]);

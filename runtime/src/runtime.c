@@ -120,8 +120,11 @@ uint32_t furrt_enumerate_gl_objects(const furrt *rt,
         FURRT_EMIT(FURRT_GL_TEXTURE, (v)->tex_tan);          \
         FURRT_EMIT(FURRT_GL_VERTEX_ARRAY, (v)->vao);         \
     } while (0)
-    for (int i = 0; i < FURRT_PROG_COUNT; i++)
+    for (int i = 0; i < FURRT_PROG_COUNT; i++) {
         FURRT_EMIT(FURRT_GL_PROGRAM, rt->programs[i]);
+        for (int v = 0; v < FURRT_SHAPE_VARIANTS - 1; v++)
+            FURRT_EMIT(FURRT_GL_PROGRAM, rt->shaped[v][i]);
+    }
     FURRT_EMIT(FURRT_GL_BUFFER, rt->ubo);
     for (const furrt_asset *a = rt->assets; a; a = a->next) {
         for (int i = 0; i < FURRT_ASSET_BUFFERS; i++)

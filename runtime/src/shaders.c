@@ -1,5 +1,7 @@
 /* shaders.c — the built-in GLSL 3.30 programs: base mesh, shells, fins. Compiled once per
- * runtime (furrt_create); shaders are deleted as soon as their program links. */
+ * runtime (furrt_create); the groomed programs' clump and curl variants when an asset first
+ * needs them (furrt_asset_load), kept per runtime; shaders are deleted as soon as their
+ * program links. */
 #include "furrt_internal.h"
 
 #include <stdio.h>
@@ -148,12 +150,12 @@ static const char shell_fs[] =
     "    T = fur_groom_dir(T, sw, gw, c, t);\n"
     "    /* Clumps and curl about the bent hair as about the straight one (fur_unshape; the\n"
     "     * curl's offset in the rest frame). */\n"
-    "    if (u_gshape.x > 0.0 || u_gshape.z > 0.0) {\n"
-    "        vec2 g0 = fur_lean(v_uv);\n"
-    "        if (!fur_unshape(uv, mat2(v_duv.xy, v_duv.zw), g0,\n"
-    "                         sqrt(max(1.0 - dot(g0, g0), 1e-4)), t * u_spec.w, u_spec.w))\n"
-    "            discard;\n"
-    "    }\n"
+    "#if defined(FUR_CLUMP) || defined(FUR_CURL)\n"
+    "    vec2 g0 = fur_lean(v_uv);\n"
+    "    if (!fur_unshape(uv, mat2(v_duv.xy, v_duv.zw), g0,\n"
+    "                     sqrt(max(1.0 - dot(g0, g0), 1e-4)), t * u_spec.w, u_spec.w))\n"
+    "        discard;\n"
+    "#endif\n"
     "#else\n"
     "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    if (v_h > c) discard;\n"
@@ -304,7 +306,8 @@ static const char fin_vs[] =
     "    w.xyz += u_motion.x * (c * t * N + t * gw + pow(t, u_motion.y) * (s - sgf));\n"
     "    vec3 T = fur_groom_dir(N, sw, gw, c, t);\n"
     "    /* Clumps and curl about the bent hair as about the straight one (in the rest frame). */\n"
-    "    if (u_gshape.x > 0.0 || u_gshape.z > 0.0) {\n"
+    "#if defined(FUR_CLUMP) || defined(FUR_CURL)\n"
+    "    {\n"
     "        vec2 ruv = side == 0 ? uvab.xy : uvab.zw;\n"
     "        vec4 tan4 = texelFetch(u_tan, int(vi)), duv = texelFetch(u_duv, int(vi));\n"
     "        vec3 No = normalize(n), To = normalize(tan4.xyz - No * dot(No, tan4.xyz));\n"
@@ -312,6 +315,7 @@ static const char fin_vs[] =
     "        w.xyz += mat3(u_model) * fur_shape_offset(ruv, g, sqrt(max(1.0 - dot(g, g), 1e-4)),\n"
     "                     No, To, tan4.w * cross(No, To), mat2(duv.xy, duv.zw), t * u_spec.w, u_spec.w);\n"
     "    }\n"
+    "#endif\n"
     "#else\n"
     "    float c = sqrt(max(1.0 - dot(s, s), 0.0));\n"
     "    w.xyz += u_motion.x * (c * t * N + pow(t, u_motion.y) * s);\n"
@@ -481,10 +485,11 @@ static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *pro
     return s;
 }
 
-/* define goes into both stages; vs_shading: the vertex shader lights (the fins'). fs NULL:
+/* define goes into both stages; the program goes to *out; vs_shading: the vertex shader lights
+ * (the fins'). fs NULL:
  * a vertex-only program whose outputs `varyings` (varying_count of them, one buffer each) go
  * to transform feedback. */
-static furrt_result link(furrt *rt, furrt_error *err, int which, const char *define,
+static furrt_result link(furrt *rt, furrt_error *err, int which, GLuint *out, const char *define,
                          const char *vs, const char *fs, int vs_shading, int fs_shading,
                          const char *const *varyings, int varying_count)
 {
@@ -542,52 +547,88 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, const char *def
             glUniform1i(loc, samplers[i].unit);
     }
     glUseProgram(0);
-    rt->programs[which] = p;
+    *out = p;
+    return FURRT_OK;
+}
+
+static const char def_motion[] = "#define FUR_MOTION 1\n";
+static const char def_groom[] = "#define FUR_GROOM 1\n";
+static const char def_motion_groom[] = "#define FUR_MOTION 1\n#define FUR_GROOM 1\n";
+static const struct {
+    const char *define, *vs, *fs;
+    int vs_shading, fs_shading;
+    const char *const *varyings;
+    int varying_count;
+} progs[FURRT_PROG_COUNT] = {
+    [FURRT_PROG_BASE] = {"#define FUR_BASE 1\n", mesh_vs, base_fs, 0, 1},
+    [FURRT_PROG_SHELL] = {"", mesh_vs, shell_fs, 0, 1},
+    [FURRT_PROG_FIN] = {"", fin_vs, fin_fs, 1, 1},
+    [FURRT_PROG_SHELL_MOTION] = {def_motion, mesh_vs, shell_fs, 0, 1},
+    [FURRT_PROG_FIN_MOTION] = {def_motion, fin_vs, fin_fs, 1, 1},
+    [FURRT_PROG_MPOS] = {"", furrt__mpos_vs, furrt__mpos_fs, 0, 0},
+    [FURRT_PROG_MDILATE] = {"", furrt__fullscreen_vs, furrt__mdilate_fs, 0, 0},
+    [FURRT_PROG_MUPDATE] = {"", furrt__fullscreen_vs, furrt__mupdate_fs, 0, 0},
+    [FURRT_PROG_SKIN] = {"", skin_vs, NULL, 0, 0, skin_varyings, 3},
+    [FURRT_PROG_SHELL_GROOM] = {def_groom, mesh_vs, shell_fs, 0, 1},
+    [FURRT_PROG_FIN_GROOM] = {def_groom, fin_vs, fin_fs, 1, 1},
+    [FURRT_PROG_STRANDS] = {"", furrt__strand_vs, furrt__strand_fs, 1, 1},
+    [FURRT_PROG_STRANDS_GROOM] = {def_groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
+    [FURRT_PROG_STRANDS_MOTION] = {def_motion, furrt__strand_vs, furrt__strand_fs, 1, 1},
+    [FURRT_PROG_SHELL_MOTION_GROOM] = {def_motion_groom, mesh_vs, shell_fs, 0, 1},
+    [FURRT_PROG_FIN_MOTION_GROOM] = {def_motion_groom, fin_vs, fin_fs, 1, 1},
+    [FURRT_PROG_STRANDS_MOTION_GROOM] = {def_motion_groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
+    [FURRT_PROG_MPOS_GROOM] = {def_groom, furrt__mpos_vs, furrt__mpos_fs, 1, 0},
+};
+
+/* The programs whose code depends on the shape variant (those with FUR_GROOM). */
+static int is_groomed(int which)
+{
+    return progs[which].define == def_groom || progs[which].define == def_motion_groom;
+}
+
+static furrt_result check_gl(furrt *rt, furrt_error *err)
+{
+    GLenum e = furrt__gl_error();
+    if (e != GL_NO_ERROR)
+        return furrt__fail(&rt->logger, err, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,
+                           "furrt: %s while building the shaders", furrt__gl_error_name(e));
     return FURRT_OK;
 }
 
 furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
 {
-    static const char motion[] = "#define FUR_MOTION 1\n";
-    static const char groom[] = "#define FUR_GROOM 1\n";
-    static const char motion_groom[] = "#define FUR_MOTION 1\n#define FUR_GROOM 1\n";
-    static const struct {
-        const char *define, *vs, *fs;
-        int vs_shading, fs_shading;
-        const char *const *varyings;
-        int varying_count;
-    } progs[FURRT_PROG_COUNT] = {
-        [FURRT_PROG_BASE] = {"#define FUR_BASE 1\n", mesh_vs, base_fs, 0, 1},
-        [FURRT_PROG_SHELL] = {"", mesh_vs, shell_fs, 0, 1},
-        [FURRT_PROG_FIN] = {"", fin_vs, fin_fs, 1, 1},
-        [FURRT_PROG_SHELL_MOTION] = {motion, mesh_vs, shell_fs, 0, 1},
-        [FURRT_PROG_FIN_MOTION] = {motion, fin_vs, fin_fs, 1, 1},
-        [FURRT_PROG_MPOS] = {"", furrt__mpos_vs, furrt__mpos_fs, 0, 0},
-        [FURRT_PROG_MDILATE] = {"", furrt__fullscreen_vs, furrt__mdilate_fs, 0, 0},
-        [FURRT_PROG_MUPDATE] = {"", furrt__fullscreen_vs, furrt__mupdate_fs, 0, 0},
-        [FURRT_PROG_SKIN] = {"", skin_vs, NULL, 0, 0, skin_varyings, 3},
-        [FURRT_PROG_SHELL_GROOM] = {groom, mesh_vs, shell_fs, 0, 1},
-        [FURRT_PROG_FIN_GROOM] = {groom, fin_vs, fin_fs, 1, 1},
-        [FURRT_PROG_STRANDS] = {"", furrt__strand_vs, furrt__strand_fs, 1, 1},
-        [FURRT_PROG_STRANDS_GROOM] = {groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
-        [FURRT_PROG_STRANDS_MOTION] = {motion, furrt__strand_vs, furrt__strand_fs, 1, 1},
-        [FURRT_PROG_SHELL_MOTION_GROOM] = {motion_groom, mesh_vs, shell_fs, 0, 1},
-        [FURRT_PROG_FIN_MOTION_GROOM] = {motion_groom, fin_vs, fin_fs, 1, 1},
-        [FURRT_PROG_STRANDS_MOTION_GROOM] = {motion_groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
-        [FURRT_PROG_MPOS_GROOM] = {groom, furrt__mpos_vs, furrt__mpos_fs, 1, 0},
-    };
     furrt_result r = FURRT_OK;
     for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++)
-        r = link(rt, err, i, progs[i].define, progs[i].vs, progs[i].fs, progs[i].vs_shading,
+        r = link(rt, err, i, &rt->programs[i], progs[i].define, progs[i].vs, progs[i].fs,
+                 progs[i].vs_shading, progs[i].fs_shading, progs[i].varyings,
+                 progs[i].varying_count);
+    return r == FURRT_OK ? check_gl(rt, err) : r;
+}
+
+furrt_result furrt__build_shape_programs(furrt *rt, int variant, furrt_error *err)
+{
+    if (variant <= 0 || variant >= FURRT_SHAPE_VARIANTS)
+        return FURRT_OK;
+    GLuint *slot = rt->shaped[variant - 1];
+    furrt_result r = FURRT_OK;
+    for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++) {
+        if (!is_groomed(i) || slot[i])
+            continue;
+        char define[160];
+        snprintf(define, sizeof define, "%s%s%s", progs[i].define,
+                 variant & FURRT_SHAPE_CLUMP ? "#define FUR_CLUMP 1\n" : "",
+                 variant & FURRT_SHAPE_CURL ? "#define FUR_CURL 1\n" : "");
+        r = link(rt, err, i, &slot[i], define, progs[i].vs, progs[i].fs, progs[i].vs_shading,
                  progs[i].fs_shading, progs[i].varyings, progs[i].varying_count);
-    if (r == FURRT_OK) {
-        GLenum e = furrt__gl_error();
-        if (e != GL_NO_ERROR)
-            r = furrt__fail(&rt->logger, err, FURRT_ERR_GL, FURRT_LOGID_GL_ERROR,
-                            "furrt_create: %s while building the shaders",
-                            furrt__gl_error_name(e));
     }
-    return r;
+    return r == FURRT_OK ? check_gl(rt, err) : r;
+}
+
+GLuint furrt__program(const furrt *rt, int which, int variant)
+{
+    if (variant > 0 && variant < FURRT_SHAPE_VARIANTS && is_groomed(which))
+        return rt->shaped[variant - 1][which];
+    return rt->programs[which];
 }
 
 void furrt__delete_programs(furrt *rt)
@@ -596,5 +637,10 @@ void furrt__delete_programs(furrt *rt)
         if (rt->programs[i])
             glDeleteProgram(rt->programs[i]);
         rt->programs[i] = 0;
+        for (int v = 0; v < FURRT_SHAPE_VARIANTS - 1; v++) {
+            if (rt->shaped[v][i])
+                glDeleteProgram(rt->shaped[v][i]);
+            rt->shaped[v][i] = 0;
+        }
     }
 }
