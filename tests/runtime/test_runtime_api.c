@@ -742,6 +742,55 @@ static void test_bc1_decoded_on_cpu(void **state)
     free(img_gl);
 }
 
+static void count_program(void *user, furrt_gl_kind kind, GLuint name)
+{
+    (void)name;
+    if (kind == FURRT_GL_PROGRAM)
+        ++*(int *)user;
+}
+
+static int programs_of(const furrt *rt)
+{
+    int n = 0;
+    furrt_enumerate_gl_objects(rt, count_program, &n);
+    return n;
+}
+
+/* The groomed programs are compiled per shape: a lean-only groom draws with the 18 programs
+ * furrt_create builds; the first clumped and curled asset adds its variant of the 7 groomed
+ * ones (shell, fin, strands, each with and without motion, and the groomed position pass),
+ * a second asset of the same shape none; a clumped-only asset its own 7; all of them go with
+ * the runtime. */
+static void test_groom_variants_built_once(void **state)
+{
+    (void)state;
+    char lean[1024], both[1024], clump[1024];
+    assert_non_null(harness_bake("v_lean.fur", "--hair-size 128 --comb 0,-1,0 --lean 45", lean, sizeof lean));
+    assert_non_null(harness_bake("v_both.fur", "--hair-size 128 --comb 0,-1,0 --lean 45 --clump-size 0.3 "
+                                               "--clump 0.5 --curl 2 --curl-radius 0.02", both, sizeof both));
+    assert_non_null(harness_bake("v_clump.fur", "--hair-size 128 --clump-size 0.3 --clump 0.5", clump,
+                                 sizeof clump));
+    ledger_reset();
+    furrt *rt = NULL;
+    assert_int_equal(furrt_create(NULL, &rt, NULL), FURRT_OK);
+    assert_int_equal(programs_of(rt), 18);
+    furrt_asset *a[4] = {NULL, NULL, NULL, NULL};
+    const char *paths[4] = {lean, both, both, clump};
+    const int expect[4] = {18, 25, 25, 32};
+    furrt_draw_desc d = ortho_desc();
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = paths[i]}, &a[i], NULL), FURRT_OK);
+        assert_int_equal(programs_of(rt), expect[i]);
+        assert_int_equal(harness_render(rt, a[i], &d, NULL), FURRT_OK);
+    }
+    assert_int_equal(created[K_PROGRAM], 32);
+    for (int i = 0; i < 4; i++)
+        furrt_asset_destroy(rt, a[i]);
+    assert_int_equal(programs_of(rt), 32); /* kept for the next asset of these shapes */
+    furrt_destroy(rt);
+    assert_int_equal(live_count, 0);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -768,6 +817,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_alpha_to_coverage),
         cmocka_unit_test(test_no_context),
         cmocka_unit_test(test_bc1_decoded_on_cpu),
+        cmocka_unit_test(test_groom_variants_built_once),
     };
     int rc = cmocka_run_group_tests(tests, setup, NULL);
     harness_free();
