@@ -1,7 +1,8 @@
 /* block_topology.c — the weld, edge adjacency and fin blocks of bake/blocks.h: the
  * caller's arrays checked and packed, then the engines the bake runs (core/weld.c,
- * core/topology.c); bake_weld_positions, bake_edges_build and bake_fins_build (the
- * bake's) are built on these, so both give the same bytes. */
+ * core/topology.c: bake_weld_positions_into and bake_edges_fill_checked, which the
+ * bake's bake_weld_positions and bake_edges_build run too); the bake's bake_fins_build
+ * (bake/fins.c) is built on the fins block, so each gives the same bytes. */
 #include "blocks_internal.h"
 
 #include <math.h>
@@ -55,28 +56,12 @@ bake_result bake_arrays_adjacency(const bake_arrays *a, const uint32_t *remap, u
         (!a->triangle_count && !adj->edge_first))
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: adjacency: indices, remap and the four edge arrays "
                               "are required", name);
-    const uint32_t T = a->triangle_count, V = a->vertex_count;
+    const uint32_t T = a->triangle_count;
     if (T > UINT32_MAX / 3)
         return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: adjacency: %u triangles: too many", name, T);
-    for (size_t c = 0; c < 3 * (size_t)T; c++) {
-        if (skip && skip[c / 3])
-            continue;
-        const uint32_t v = a->indices[c];
-        if (v >= V)
-            return bake_error_set(err, BAKE_ERR_DATA,
-                                  "%s: adjacency: triangle %zu: vertex index %u out of range (%u vertices)", name,
-                                  c / 3, v, V);
-        if (remap[v] >= welded_count)
-            return bake_error_set(err, BAKE_ERR_DATA,
-                                  "%s: adjacency: vertex %u: welded id %u out of range (%u welded vertices)", name,
-                                  v, remap[v], welded_count);
-    }
-    const bake_weld w = {V, welded_count, bake_view_ptr(remap), NULL};
-    bake_result r = bake_edges_fill(a->indices, T, &w, skip, adj->edge_verts, adj->edge_first, adj->edge_corners,
-                                    adj->corner_edge, &adj->edge_count);
-    if (r != BAKE_OK)
-        return bake_error_set(err, r, "%s: adjacency: out of memory (%u welded vertices)", name, welded_count);
-    return BAKE_OK;
+    const bake_weld w = {a->vertex_count, welded_count, bake_view_ptr(remap), NULL};
+    return bake_edges_fill_checked(name, a->indices, T, &w, skip, adj->edge_verts, adj->edge_first,
+                                   adj->edge_corners, adj->corner_edge, &adj->edge_count, err);
 }
 
 size_t bake_arrays_fins_bound(uint32_t edge_count)

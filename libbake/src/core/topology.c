@@ -1,7 +1,6 @@
 /* topology.c — edges of a welded mesh (counting sort), vertex fans and
  * connected components (union-find). */
 #include "topology.h"
-#include "bake/blocks.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -175,6 +174,30 @@ bake_result bake_edges_fill(const uint32_t *indices, uint32_t T, const bake_weld
     return BAKE_OK;
 }
 
+bake_result bake_edges_fill_checked(const char *name, const uint32_t *indices, uint32_t T, const bake_weld *w,
+                                    const uint8_t *skip, uint32_t *verts, uint32_t *first, uint32_t *he,
+                                    uint32_t *he_edge, uint32_t *edge_count, bake_error *err)
+{
+    const uint32_t V = w->vertex_count;
+    for (size_t c = 0; c < 3 * (size_t)T; c++) {
+        if (skip && skip[c / 3])
+            continue;
+        const uint32_t v = indices[c];
+        if (v >= V)
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: adjacency: triangle %zu: vertex index %u out of range (%u vertices)", name,
+                                  c / 3, v, V);
+        if (w->remap[v] >= w->welded_count)
+            return bake_error_set(err, BAKE_ERR_DATA,
+                                  "%s: adjacency: vertex %u: welded id %u out of range (%u welded vertices)", name,
+                                  v, w->remap[v], w->welded_count);
+    }
+    bake_result r = bake_edges_fill(indices, T, w, skip, verts, first, he, he_edge, edge_count);
+    if (r != BAKE_OK)
+        return bake_error_set(err, r, "%s: adjacency: out of memory (%u welded vertices)", name, w->welded_count);
+    return BAKE_OK;
+}
+
 bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_weld *w,
                              const uint8_t *skip, bake_edges *out)
 {
@@ -193,15 +216,15 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_wel
         bake_edges_free(out);
         return BAKE_ERR_NOMEM;
     }
-    /* through the public block (blocks/block_topology.c), so the bake's edges are its edges */
-    const bake_arrays a = {.vertex_count = w->vertex_count, .triangle_count = T, .indices = indices};
-    bake_adjacency adj = {0, out->verts, out->first, out->he, out->he_edge};
-    bake_result r = bake_arrays_adjacency(&a, w->remap, w->welded_count, skip, &adj, NULL);
+    /* the checked engine the public block bake_arrays_adjacency (blocks/block_topology.c) runs
+     * too, so both give the same edges */
+    uint32_t e = 0;
+    bake_result r = bake_edges_fill_checked("mesh", indices, T, w, skip, out->verts, out->first, out->he,
+                                            out->he_edge, &e, NULL);
     if (r != BAKE_OK) {
         bake_edges_free(out);
         return r;
     }
-    const uint32_t e = adj.edge_count;
     out->edge_count = e;
     uint32_t *q = bake_realloc(out->verts, bake_mul_size(e ? e : 1, 2 * sizeof *q));
     if (q)

@@ -100,6 +100,14 @@ bake_result bake_edges_fill(const uint32_t *indices, uint32_t triangle_count, co
                             const uint8_t *skip, uint32_t *verts, uint32_t *first, uint32_t *he,
                             uint32_t *he_edge, uint32_t *edge_count);
 
+/* bake_edges_fill with its precondition checked first: BAKE_ERR_DATA, named "NAME: adjacency:
+ * ..." in err (may be NULL), for a triangle not skipped with an index >= weld->vertex_count or
+ * a vertex whose welded id is >= weld->welded_count; BAKE_ERR_NOMEM likewise. What
+ * bake_edges_build and the public bake_arrays_adjacency (bake/blocks.h) run. */
+bake_result bake_edges_fill_checked(const char *name, const uint32_t *indices, uint32_t triangle_count,
+                                    const bake_weld *weld, const uint8_t *skip, uint32_t *verts, uint32_t *first,
+                                    uint32_t *he, uint32_t *he_edge, uint32_t *edge_count, bake_error *err);
+
 /* The weld and edges of one mesh, built once and shared by every stage that needs
  * them (validation's topology checks, normals, fins). Validation builds it
  * (bake_validate_on); skip marks the triangles it left out: an index >= the

@@ -10,7 +10,6 @@
  * the vertices whose hash has its top bit (equal keys have equal hashes) into
  * its own half of the table: still in index order, so the result is the same. */
 #include "topology.h"
-#include "bake/blocks.h"
 
 #include <math.h>
 #include <string.h>
@@ -360,9 +359,12 @@ bake_result bake_weld_positions(const float *p, uint32_t n, double epsilon, bake
         return BAKE_ERR_ARGUMENT;
     if (weld_alloc(out, n) != BAKE_OK)
         return BAKE_ERR_NOMEM;
-    /* through the public block (blocks/block_topology.c), so the bake welds as it does */
-    const bake_arrays a = {.vertex_count = n, .positions = p};
-    bake_result r = bake_arrays_weld(&a, epsilon, out->remap, out->first, &out->welded_count, NULL);
+    /* the engine the public block bake_arrays_weld (blocks/block_topology.c) runs too, so
+     * both weld alike */
+    bake_result r = n > BAKE_MAX_VERTICES ? BAKE_ERR_ARGUMENT : BAKE_OK;
+    out->welded_count = 0;
+    if (r == BAKE_OK && n)
+        r = bake_weld_positions_into(p, n, epsilon, out->remap, out->first, &out->welded_count);
     if (r != BAKE_OK) {
         bake_weld_free(out);
         return r;
