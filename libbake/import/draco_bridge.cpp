@@ -99,9 +99,6 @@ extern "C" bake_result bake_dracomesh_decode(const char *name, const void *data,
                                              bake_dracomesh *out, bake_error *err)
 {
     std::memset(out, 0, sizeof *out);
-    bake_result pre = bake_draco_check_counts(name, data, size, err);
-    if (pre != BAKE_OK)
-        return pre;
     try {
         draco::DecoderBuffer buf;
         buf.Init((const char *)data, size);

@@ -42,14 +42,11 @@ typedef struct bake_dracomesh {
 } bake_dracomesh;
 
 /* Decodes size bytes of a .drc file (name for messages) into *out. A point
- * cloud is BAKE_ERR_UNSUPPORTED. On failure *out is empty (safe to free). */
+ * cloud is BAKE_ERR_UNSUPPORTED. On failure *out is empty (safe to free).
+ * Draco reserves memory from the counts the stream declares: the caller checks
+ * them first (io/draco_check.h). */
 bake_result bake_dracomesh_decode(const char *name, const void *data, size_t size,
                                   bake_dracomesh *out, bake_error *err);
-
-/* draco_check.c: the counts the stream's connectivity header declares, checked
- * against its size before Draco reserves memory from them (BAKE_ERR_FORMAT
- * naming the count). bake_dracomesh_decode runs it first. */
-bake_result bake_draco_check_counts(const char *name, const void *data, size_t size, bake_error *err);
 
 /* Frees the arrays (not the struct); zeroes it. */
 void bake_dracomesh_free(bake_dracomesh *m);

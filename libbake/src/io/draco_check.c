@@ -22,7 +22,7 @@
  * well above any real file, so memory stays proportional to the file's size.
  * What cannot be read here (an unknown version or method, a truncated header)
  * is left to Draco, which refuses it before it reserves anything. */
-#include "dracomesh.h"
+#include "draco_check.h"
 #include "core.h"
 
 #include <string.h>

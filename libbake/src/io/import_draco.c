@@ -10,6 +10,7 @@
  * .drc files are made by draco_encoder from OBJ/PLY, whose v points up.
  * source_vertex_count is the POSITION attribute's value count.
  */
+#include "draco_check.h"
 #include "dracomesh.h"
 #include "import_internal.h"
 #include "mesh_build.h"
@@ -27,8 +28,12 @@ bake_result bake_import_draco(const char *path, const uint8_t *data, size_t size
     (void)res;
     *out = NULL;
     const char *name = bake_path_basename(path);
+    /* before Draco reserves memory from the counts (the bridge only converts) */
+    bake_result r = bake_draco_check_counts(name, data, size, err);
+    if (r != BAKE_OK)
+        return r;
     bake_dracomesh dm;
-    bake_result r = bake_dracomesh_decode(name, data, size, &dm, err);
+    r = bake_dracomesh_decode(name, data, size, &dm, err);
     if (r != BAKE_OK)
         return r;
 
