@@ -77,6 +77,9 @@ function(bake_layer folder)
   add_library(bake_headers_${folder} INTERFACE)
   target_include_directories(bake_headers_${folder} INTERFACE ${dirs})
   set(bake_layer_targets ${bake_layer_targets} bake_${folder} PARENT_SCOPE)
+  # for the library_layers test (tests/install): which folders each may call into
+  set_property(GLOBAL APPEND PROPERTY bake_layer_folders ${folder})
+  set_property(GLOBAL PROPERTY bake_layer_below_${folder} ${L_BELOW})
 endfunction()
 
 file(GLOB bake_core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.c)

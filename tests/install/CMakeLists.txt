@@ -18,7 +18,16 @@ add_test(NAME library_exports
     -P ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.cmake)
 furbake_test_labels(library_exports)
 
-# The layers of libbake's folders: no include with a path steps around their include directories.
+# The layers of libbake's folders: no include with a path steps around their include directories,
+# no folder's objects call a function defined only in a folder above it, and no two call each other.
+get_property(layer_folders GLOBAL PROPERTY bake_layer_folders)
+set(layer_objects "set(folders ${layer_folders})\n")
+foreach(f ${layer_folders})
+  get_property(below GLOBAL PROPERTY bake_layer_below_${f})
+  string(APPEND layer_objects "set(below_${f} ${below})\nset(objects_${f} \"$<TARGET_OBJECTS:bake_${f}>\")\n")
+endforeach()
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layer_objects.cmake CONTENT "${layer_objects}")
 add_test(NAME library_layers
-  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/libbake -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/libbake -DNM=${CMAKE_NM}
+    -DOBJECTS=${CMAKE_CURRENT_BINARY_DIR}/layer_objects.cmake -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
 furbake_test_labels(library_layers)
