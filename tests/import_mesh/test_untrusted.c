@@ -762,6 +762,25 @@ static void test_draco_declared_counts(void **state)
     put(asset, "points.drc", b, n);
     refused_capped("points.drc", "4294967295 points");
 
+    /* the same stream as a glTF primitive's KHR_draco_mesh_compression bufferView */
+    n = drc_edgebreaker(b, 0, 1000, 0x55555555u, 0x40000000u, 60);
+    put(asset, "faces.bin", b, n);
+    char json[1024];
+    snprintf(json, sizeof json,
+             "{\"asset\":{\"version\":\"2.0\"},"
+             "\"extensionsUsed\":[\"KHR_draco_mesh_compression\"],"
+             "\"extensionsRequired\":[\"KHR_draco_mesh_compression\"],"
+             "\"buffers\":[{\"uri\":\"faces.bin\",\"byteLength\":%zu}],"
+             "\"bufferViews\":[{\"buffer\":0,\"byteLength\":%zu}],"
+             "\"accessors\":[{\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+             "\"min\":[0,0,0],\"max\":[1,1,0]},{\"componentType\":5125,\"count\":3,\"type\":\"SCALAR\"}],"
+             "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0},\"indices\":1,"
+             "\"extensions\":{\"KHR_draco_mesh_compression\":{\"bufferView\":0,"
+             "\"attributes\":{\"POSITION\":0}}}}]}]}",
+             n, n);
+    put_text(asset, "faces.gltf", json);
+    refused_capped("faces.gltf", "1431655765 faces");
+
     /* at the bound: 100 bytes, 25,600 faces and symbols; Draco decides (it
      * finds no valid data), within the cap */
     n = drc_edgebreaker(b, 0, 100, 256 * 100, 256 * 100, 0);

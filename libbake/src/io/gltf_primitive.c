@@ -2,6 +2,8 @@
  * output mesh: attributes, indices by mode, transforms, skinning, the comb. */
 #include "gltf_import.h"
 
+#include "draco_check.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -20,6 +22,10 @@ static bake_result draco_decode(const ctx *c, const plan *pl, const uint32_t *id
         return r;
     char label[BAKE_ERROR_MESSAGE_MAX / 2];
     snprintf(label, sizeof label, "%s: mesh %u primitive %u", c->name, pl->mi, pl->pi);
+    /* the counts the stream declares, against its size, before Draco reserves memory for them */
+    r = bake_draco_check_counts(label, data, (size_t)len, c->err);
+    if (r != BAKE_OK)
+        return r;
     r = bake_gltf_draco_decode(data, (size_t)len, ids, nids, label, dm, c->err);
     if (r != BAKE_OK)
         return r;
