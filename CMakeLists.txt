@@ -29,6 +29,15 @@ if(FURBAKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # How an executable links (tests/install passes it on to an outside project).
+  set(FURBAKE_SANITIZE_EXE_LINK_FLAGS -fsanitize=address,undefined)
+  if(CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    # clang links the sanitizer runtimes into each executable; libbake's C++ under UBSan
+    # (vptr checks) needs their C++ part, and libstdc++, in the C programs too.
+    set(cxx_runtime -fsanitize-link-c++-runtime -lstdc++)
+    add_link_options("$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:${cxx_runtime}>")
+    list(APPEND FURBAKE_SANITIZE_EXE_LINK_FLAGS ${cxx_runtime})
+  endif()
 endif()
 
 # libFuzzer builds: every target is instrumented for coverage (the fuzz

@@ -8,7 +8,11 @@ target_compile_options(furbake_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor -Woverloaded-virtual>
   # The C++ libraries' templates, inlined into our bridges at -O2, trip GCC 12's
   # maybe-uninitialized heuristics inside libstdc++ headers: false positives.
-  $<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>
+  $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>
+  # clang (the sanitizer build): the same set as GCC's. Its -Wextra also flags a designated
+  # element's positional initializer that leaves trailing members zero, and its -Wformat=2
+  # a vprintf-style helper's format parameter, which GCC accepts.
+  $<$<C_COMPILER_ID:Clang>:-Wno-missing-field-initializers -Wno-format-nonliteral>
   $<$<BOOL:${FURBAKE_WERROR}>:-Werror>)
 
 # furbake_target(NAME): our warnings on an own target.

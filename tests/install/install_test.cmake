@@ -30,14 +30,16 @@ if(rc OR NOT EXISTS ${WORK_DIR}/maps/base.png)
   message(FATAL_ERROR "the installed furbake could not write its maps: ${rc}")
 endif()
 set(flags "")
-if(SANITIZE)
+set(link_flags "")
+if(SANITIZE_LINK)
   set(flags "-fsanitize=address,undefined")
+  list(JOIN SANITIZE_LINK " " link_flags)
 endif()
 foreach(mode cmake pkgconfig)
   set(b ${WORK_DIR}/build-${mode})
   execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${b} -G ${GENERATOR}
-                    -DCMAKE_PREFIX_PATH=${prefix} -DMODE=${mode}
-                    "-DCMAKE_C_FLAGS=${flags}" "-DCMAKE_EXE_LINKER_FLAGS=${flags}"
+                    -DCMAKE_PREFIX_PATH=${prefix} -DMODE=${mode} -DCMAKE_C_COMPILER=${COMPILER}
+                    "-DCMAKE_C_FLAGS=${flags}" "-DCMAKE_EXE_LINKER_FLAGS=${link_flags}"
                   RESULT_VARIABLE rc)
   if(rc)
     message(FATAL_ERROR "consumer (${mode}) configure failed")
