@@ -302,7 +302,8 @@ static void test_headless_sequence(void **state)
 }
 
 /* A scripted turn with --trace: one row a frame, the angle the script says, hair lagging
- * while the turn speeds up, and settling after the stop. */
+ * while the turn speeds up, and settling after the stop. The trace is the motion state's,
+ * the same at any view size (drawing the 300 frames at 64x64 cost five times the run). */
 static void test_motion_trace(void **state)
 {
     (void)state;
@@ -310,7 +311,7 @@ static void test_motion_trace(void **state)
     snprintf(csv, sizeof csv, "%s/trace.csv", work);
     snprintf(png, sizeof png, "%s/turn.png", work);
     snprintf(args, sizeof args,
-             "'%s' --headless --size 64x64 --frames 300 --turn 180 --turn-accel 360 --stop-at 1.5 "
+             "'%s' --headless --size 16x16 --frames 300 --turn 180 --turn-accel 360 --stop-at 1.5 "
              "--gravity 0,0,0 --settle 0 --motion-res 64 --trace '%s' --out '%s' -q",
              asset, csv, png);
     assert_int_equal(run(args), 0);
