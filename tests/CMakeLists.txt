@@ -17,6 +17,9 @@ endif()
 # (`./dev test --quick` runs the quick ones of the plain build), the GL tests (tests/runtime)
 # are also `render`, the libFuzzer runs `libfuzzer`. Slow: over about 10 s in the plain build.
 set(FURBAKE_SLOW_TESTS test_cli test_fur_uv test_furview test_motion install_consumer)
+# The costliest under the sanitizers, costliest first (the order of their times there).
+set(FURBAKE_COSTLY_TESTS test_fur_uv test_cli test_furview test_depfile test_groom_render test_outputs
+    install_consumer test_furview_limits test_motion)
 # furbake_test_labels(NAME): sets NAME's labels by the rule above.
 function(furbake_test_labels name)
   if(name IN_LIST FURBAKE_SLOW_TESTS)
@@ -29,6 +32,14 @@ function(furbake_test_labels name)
     list(APPEND labels render)
   endif()
   set_tests_properties(${name} PROPERTIES LABELS "${labels}")
+  # A fresh clone has no timings yet (ctest keeps them in Testing/Temporary): the costliest
+  # start first, so that -j does not end on one long test with the other core idle.
+  list(FIND FURBAKE_COSTLY_TESTS ${name} rank)
+  if(rank GREATER -1)
+    list(LENGTH FURBAKE_COSTLY_TESTS n)
+    math(EXPR cost "100 * (${n} - ${rank})")
+    set_tests_properties(${name} PROPERTIES COST ${cost})
+  endif()
 endfunction()
 
 # furbake_test(NAME SOURCES... [LIBS ...] [ARGS ...]): a cmocka test program.

@@ -10,5 +10,4 @@ add_test(NAME install_consumer
     -DCOMPILER=${CMAKE_C_COMPILER}
     "-DSANITIZE_LINK=${FURBAKE_SANITIZE_EXE_LINK_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(install_consumer PROPERTIES RUN_SERIAL TRUE)
 furbake_test_labels(install_consumer)
