@@ -14,7 +14,7 @@
 
 namespace {
 
-bake_draco_attr_type type_of(draco::GeometryAttribute::Type t)
+bake__draco_attr_type type_of(draco::GeometryAttribute::Type t)
 {
     switch (t) {
     case draco::GeometryAttribute::POSITION: return BAKE_DRACO_POSITION;
@@ -26,17 +26,17 @@ bake_draco_attr_type type_of(draco::GeometryAttribute::Type t)
     }
 }
 
-bake_result copy_mesh(const char *name, const draco::Mesh &mesh, bake_dracomesh *out,
+bake_result copy_mesh(const char *name, const draco::Mesh &mesh, bake__dracomesh *out,
                       bake_error *err)
 {
     out->point_count = mesh.num_points();
     out->face_count = mesh.num_faces();
-    out->faces = (uint32_t *)bake_malloc(bake_mul_size(out->face_count, 3 * sizeof(uint32_t)));
+    out->faces = (uint32_t *)bake__malloc(bake__mul_size(out->face_count, 3 * sizeof(uint32_t)));
     const int32_t na = mesh.num_attributes();
-    out->attributes = (bake_draco_attribute *)bake_calloc(na > 0 ? (size_t)na : 0,
-                                                          sizeof(bake_draco_attribute));
+    out->attributes = (bake__draco_attribute *)bake__calloc(na > 0 ? (size_t)na : 0,
+                                                          sizeof(bake__draco_attribute));
     if (!out->faces || !out->attributes)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     for (uint32_t f = 0; f < out->face_count; f++) {
         const draco::Mesh::Face &face = mesh.face(draco::FaceIndex(f));
         for (int k = 0; k < 3; k++)
@@ -54,23 +54,23 @@ bake_result copy_mesh(const char *name, const draco::Mesh &mesh, bake_dracomesh 
         case draco::DT_FLOAT32: case draco::DT_FLOAT64:
             break;
         default:
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: attribute %d: data type %d is not a number type", name,
                                   (int)a, (int)att->data_type());
         }
-        bake_draco_attribute *dst = &out->attributes[out->attribute_count++];
+        bake__draco_attribute *dst = &out->attributes[out->attribute_count++];
         dst->type = type_of(att->attribute_type());
         dst->components = att->num_components();
         dst->value_count = (uint32_t)att->size();
-        dst->values = (float *)bake_malloc(
-            bake_mul_size(dst->value_count, bake_mul_size(dst->components, sizeof(float))));
-        dst->point_value = (uint32_t *)bake_malloc(bake_mul_size(out->point_count, sizeof(uint32_t)));
+        dst->values = (float *)bake__malloc(
+            bake__mul_size(dst->value_count, bake__mul_size(dst->components, sizeof(float))));
+        dst->point_value = (uint32_t *)bake__malloc(bake__mul_size(out->point_count, sizeof(uint32_t)));
         if (!dst->values || !dst->point_value)
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
         for (uint32_t v = 0; v < dst->value_count; v++)
             if (!att->ConvertValue<float>(draco::AttributeValueIndex(v), (int8_t)dst->components,
                                           &dst->values[(size_t)v * dst->components]))
-                return bake_error_set(err, BAKE_ERR_FORMAT,
+                return bake__error_set(err, BAKE_ERR_FORMAT,
                                       "%s: attribute %d: value %u cannot be converted to float",
                                       name, (int)a, v);
         for (uint32_t p = 0; p < out->point_count; p++)
@@ -81,7 +81,7 @@ bake_result copy_mesh(const char *name, const draco::Mesh &mesh, bake_dracomesh 
 
 } // namespace
 
-extern "C" void bake_dracomesh_free(bake_dracomesh *m)
+extern "C" void bake__dracomesh_free(bake__dracomesh *m)
 {
     if (!m)
         return;
@@ -95,8 +95,8 @@ extern "C" void bake_dracomesh_free(bake_dracomesh *m)
     std::memset(m, 0, sizeof *m);
 }
 
-extern "C" bake_result bake_dracomesh_decode(const char *name, const void *data, size_t size,
-                                             bake_dracomesh *out, bake_error *err)
+extern "C" bake_result bake__dracomesh_decode(const char *name, const void *data, size_t size,
+                                             bake__dracomesh *out, bake_error *err)
 {
     std::memset(out, 0, sizeof *out);
     try {
@@ -104,34 +104,34 @@ extern "C" bake_result bake_dracomesh_decode(const char *name, const void *data,
         buf.Init((const char *)data, size);
         auto kind = draco::Decoder::GetEncodedGeometryType(&buf);
         if (!kind.ok())
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a Draco file: %s", name,
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: not a Draco file: %s", name,
                                   kind.status().error_msg());
         if (kind.value() == draco::POINT_CLOUD)
-            return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+            return bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                                   "%s: a Draco point cloud, not a mesh (no faces)", name);
         if (kind.value() != draco::TRIANGULAR_MESH)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: unknown Draco geometry type %d",
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: unknown Draco geometry type %d",
                                   name, (int)kind.value());
         draco::Decoder decoder;
         auto decoded = decoder.DecodeMeshFromBuffer(&buf);
         if (!decoded.ok())
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: Draco cannot decode it: %s", name,
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: Draco cannot decode it: %s", name,
                                   decoded.status().error_msg());
         std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
         if (!mesh)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: Draco decoded no mesh", name);
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: Draco decoded no mesh", name);
         bake_result r = copy_mesh(name, *mesh, out, err);
         if (r != BAKE_OK)
-            bake_dracomesh_free(out);
+            bake__dracomesh_free(out);
         return r;
     } catch (const std::bad_alloc &) {
-        bake_dracomesh_free(out);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory while decoding", name);
+        bake__dracomesh_free(out);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory while decoding", name);
     } catch (const std::exception &e) {
-        bake_dracomesh_free(out);
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: Draco failed: %s", name, e.what());
+        bake__dracomesh_free(out);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: Draco failed: %s", name, e.what());
     } catch (...) {
-        bake_dracomesh_free(out);
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: Draco failed", name);
+        bake__dracomesh_free(out);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: Draco failed", name);
     }
 }

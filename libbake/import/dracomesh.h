@@ -16,40 +16,40 @@
 extern "C" {
 #endif
 
-typedef enum bake_draco_attr_type {
+typedef enum bake__draco_attr_type {
     BAKE_DRACO_POSITION,
     BAKE_DRACO_NORMAL,
     BAKE_DRACO_COLOR,
     BAKE_DRACO_TEX_COORD,
     BAKE_DRACO_GENERIC,
     BAKE_DRACO_OTHER
-} bake_draco_attr_type;
+} bake__draco_attr_type;
 
-typedef struct bake_draco_attribute {
-    bake_draco_attr_type type;
+typedef struct bake__draco_attribute {
+    bake__draco_attr_type type;
     uint32_t components;     /* floats per value */
     uint32_t value_count;    /* unique values (PointAttribute::size()) */
     float *values;           /* components * value_count */
     uint32_t *point_value;   /* point_count: the value index of each point */
-} bake_draco_attribute;
+} bake__draco_attribute;
 
-typedef struct bake_dracomesh {
+typedef struct bake__dracomesh {
     uint32_t point_count;
     uint32_t face_count;
     uint32_t *faces;         /* 3 * face_count point ids */
     uint32_t attribute_count;
-    bake_draco_attribute *attributes;
-} bake_dracomesh;
+    bake__draco_attribute *attributes;
+} bake__dracomesh;
 
 /* Decodes size bytes of a .drc file (name for messages) into *out. A point
  * cloud is BAKE_ERR_UNSUPPORTED. On failure *out is empty (safe to free).
  * Draco reserves memory from the counts the stream declares: the caller checks
  * them first (io/draco_check.h). */
-bake_result bake_dracomesh_decode(const char *name, const void *data, size_t size,
-                                  bake_dracomesh *out, bake_error *err);
+bake_result bake__dracomesh_decode(const char *name, const void *data, size_t size,
+                                  bake__dracomesh *out, bake_error *err);
 
 /* Frees the arrays (not the struct); zeroes it. */
-void bake_dracomesh_free(bake_dracomesh *m);
+void bake__dracomesh_free(bake__dracomesh *m);
 
 #ifdef __cplusplus
 }

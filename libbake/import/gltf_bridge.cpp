@@ -13,7 +13,7 @@
 // truncates indices to the accessor's type and copies a byte stride that does
 // not match the converted data. On untrusted files that is out-of-bounds reads
 // and writes, so it stays off; import_gltf.c checks the extension and calls
-// bake_gltf_draco_decode() below on a checked byte range (libdraco.a).
+// bake__gltf_draco_decode() below on a checked byte range (libdraco.a).
 //
 // Images: TINYGLTF_NO_STB_IMAGE (we decode with OpenImageIO, on the C side)
 // and TINYGLTF_NO_EXTERNAL_IMAGE (the C side reads external images, so a
@@ -42,24 +42,24 @@ namespace {
 
 struct Holder {
     tinygltf::Model model;
-    std::vector<bake_gltf_buffer> buffers;
-    std::vector<bake_gltf_view> views;
-    std::vector<bake_gltf_accessor> accessors;
-    std::vector<std::vector<bake_gltf_attribute>> attributes; // per primitive
-    std::vector<std::vector<bake_gltf_primitive>> primitives; // per mesh
-    std::vector<bake_gltf_mesh> meshes;
-    std::vector<bake_gltf_node> nodes;
-    std::vector<bake_gltf_scene> scenes;
-    std::vector<bake_gltf_skin> skins;
-    std::vector<std::vector<bake_gltf_anim_channel>> channels; // per animation
-    std::vector<std::vector<bake_gltf_anim_sampler>> samplers; // per animation
-    std::vector<bake_gltf_animation> animations;
-    std::vector<bake_gltf_material> materials;
+    std::vector<bake__gltf_buffer> buffers;
+    std::vector<bake__gltf_view> views;
+    std::vector<bake__gltf_accessor> accessors;
+    std::vector<std::vector<bake__gltf_attribute>> attributes; // per primitive
+    std::vector<std::vector<bake__gltf_primitive>> primitives; // per mesh
+    std::vector<bake__gltf_mesh> meshes;
+    std::vector<bake__gltf_node> nodes;
+    std::vector<bake__gltf_scene> scenes;
+    std::vector<bake__gltf_skin> skins;
+    std::vector<std::vector<bake__gltf_anim_channel>> channels; // per animation
+    std::vector<std::vector<bake__gltf_anim_sampler>> samplers; // per animation
+    std::vector<bake__gltf_animation> animations;
+    std::vector<bake__gltf_material> materials;
     std::vector<int64_t> texture_sources;
-    std::vector<bake_gltf_image> images;
+    std::vector<bake__gltf_image> images;
     std::vector<const char *> extensions_used;
     std::vector<const char *> extensions_required;
-    bake_gltf_doc doc;
+    bake__gltf_doc doc;
 };
 
 // tinygltf's image callback. A data: URI image arrives decoded from base64: we
@@ -110,7 +110,7 @@ void convert(Holder &h)
     for (const auto &v : m.bufferViews)
         h.views.push_back({v.buffer, v.byteOffset, v.byteLength, v.byteStride});
     for (const auto &a : m.accessors) {
-        bake_gltf_accessor c{};
+        bake__gltf_accessor c{};
         c.view = a.bufferView;
         c.offset = a.byteOffset;
         c.component_type = a.componentType;
@@ -127,9 +127,9 @@ void convert(Holder &h)
         h.accessors.push_back(c);
     }
     for (const auto &mesh : m.meshes) {
-        std::vector<bake_gltf_primitive> prims;
+        std::vector<bake__gltf_primitive> prims;
         for (const auto &p : mesh.primitives) {
-            std::vector<bake_gltf_attribute> attrs;
+            std::vector<bake__gltf_attribute> attrs;
             for (const auto &kv : p.attributes)
                 attrs.push_back({kv.first.c_str(), kv.second});
             h.attributes.push_back(std::move(attrs));
@@ -143,7 +143,7 @@ void convert(Holder &h)
         h.meshes.push_back({m.meshes[i].name.c_str(), h.primitives[i].data(),
                             (uint32_t)h.primitives[i].size()});
     for (const auto &n : m.nodes) {
-        bake_gltf_node c{};
+        bake__gltf_node c{};
         c.mesh = n.mesh;
         c.skin = n.skin;
         c.children = n.children.data();
@@ -163,10 +163,10 @@ void convert(Holder &h)
     for (const auto &sk : m.skins)
         h.skins.push_back({sk.inverseBindMatrices, sk.joints.data(), (uint32_t)sk.joints.size()});
     for (const auto &an : m.animations) {
-        std::vector<bake_gltf_anim_channel> ch;
+        std::vector<bake__gltf_anim_channel> ch;
         for (const auto &c : an.channels)
             ch.push_back({c.sampler, c.target_node, c.target_path.c_str()});
-        std::vector<bake_gltf_anim_sampler> sa;
+        std::vector<bake__gltf_anim_sampler> sa;
         for (const auto &s : an.samplers)
             sa.push_back({s.input, s.output, s.interpolation.c_str()});
         h.channels.push_back(std::move(ch));
@@ -193,8 +193,8 @@ void convert(Holder &h)
     for (const auto &e : m.extensionsRequired)
         h.extensions_required.push_back(e.c_str());
 
-    bake_gltf_doc &d = h.doc;
-    d = bake_gltf_doc{};
+    bake__gltf_doc &d = h.doc;
+    d = bake__gltf_doc{};
     d.buffers = h.buffers.data();
     d.buffer_count = (uint32_t)h.buffers.size();
     d.views = h.views.data();
@@ -231,7 +231,7 @@ void convert(Holder &h)
 // the decoded uri itself; it also tries ".", which FileExists never lets it
 // reach.
 struct FileAccess {
-    bake_gltf_read_fn read;
+    bake__gltf_read_fn read;
     void *user;
     bake_error err;
     bool failed = false;
@@ -251,7 +251,7 @@ bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::strin
     if (fa->failed)
         return false;
     if (uri.find('\0') != std::string::npos) {
-        bake_error_set(&fa->err, BAKE_ERR_DATA, "a buffer uri holds a %%00 (NUL) escape");
+        bake__error_set(&fa->err, BAKE_ERR_DATA, "a buffer uri holds a %%00 (NUL) escape");
         fa->failed = true;
         return false;
     }
@@ -268,7 +268,7 @@ bool fs_read(std::vector<unsigned char> *out, std::string *err, const std::strin
     // copy's cost, about 3.5 ms a MiB against 0.2 on 2 MiB pages), then copied in once.
     out->clear();
     out->reserve(size);
-    bake_huge_hint(out->data(), size);
+    bake__huge_hint(out->data(), size);
     out->assign(data, data + size);
     return true;
 }
@@ -285,14 +285,14 @@ bake_result io_or_format(const std::string &msg)
 
 } // namespace
 
-extern "C" bake_result bake_gltf_doc_load(const uint8_t *bytes, size_t size, int binary,
-                                          bake_gltf_read_fn read, void *read_user,
-                                          const char *name, bake_gltf_doc **out,
+extern "C" bake_result bake__gltf_doc_load(const uint8_t *bytes, size_t size, int binary,
+                                          bake__gltf_read_fn read, void *read_user,
+                                          const char *name, bake__gltf_doc **out,
                                           bake_error *err)
 {
     *out = nullptr;
     if (size > UINT32_MAX)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: larger than 4 GiB", name);
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: larger than 4 GiB", name);
     try {
         std::unique_ptr<Holder> h(new Holder());
         tinygltf::TinyGLTF loader;
@@ -323,29 +323,29 @@ extern "C" bake_result bake_gltf_doc_load(const uint8_t *bytes, size_t size, int
             std::string msg = one_line(terr.empty() ? twarn : terr);
             if (msg.empty())
                 msg = "not a valid glTF file";
-            return bake_error_set(err, io_or_format(msg), "%s: %s", name, msg.c_str());
+            return bake__error_set(err, io_or_format(msg), "%s: %s", name, msg.c_str());
         }
         convert(*h);
         *out = &h.release()->doc;
         return BAKE_OK;
     } catch (const std::bad_alloc &) {
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     } catch (const std::exception &e) {
         // tinygltf raises from std containers on some malformed input (e.g. a
         // GLB buffer of byteLength 0); that is the file's fault, not ours.
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: malformed glTF: %s", name, e.what());
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: malformed glTF: %s", name, e.what());
     } catch (...) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: glTF reader failed", name);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: glTF reader failed", name);
     }
 }
 
-extern "C" void bake_gltf_doc_free(bake_gltf_doc *doc)
+extern "C" void bake__gltf_doc_free(bake__gltf_doc *doc)
 {
     if (doc)
         delete static_cast<Holder *>(doc->impl_);
 }
 
-extern "C" void bake_gltf_draco_mesh_free(bake_gltf_draco_mesh *m)
+extern "C" void bake__gltf_draco_mesh_free(bake__gltf_draco_mesh *m)
 {
     if (!m)
         return;
@@ -353,36 +353,36 @@ extern "C" void bake_gltf_draco_mesh_free(bake_gltf_draco_mesh *m)
     for (uint32_t i = 0; m->attributes && i < m->attribute_count; i++)
         bake_free(m->attributes[i].values);
     bake_free(m->attributes);
-    *m = bake_gltf_draco_mesh{};
+    *m = bake__gltf_draco_mesh{};
 }
 
-extern "C" bake_result bake_gltf_draco_decode(const uint8_t *data, size_t size,
+extern "C" bake_result bake__gltf_draco_decode(const uint8_t *data, size_t size,
                                               const uint32_t *ids, uint32_t id_count,
-                                              const char *name, bake_gltf_draco_mesh *out,
+                                              const char *name, bake__gltf_draco_mesh *out,
                                               bake_error *err)
 {
-    *out = bake_gltf_draco_mesh{};
+    *out = bake__gltf_draco_mesh{};
     try {
         draco::DecoderBuffer buffer;
         buffer.Init(reinterpret_cast<const char *>(data), size);
         auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
         if (!type.ok() || type.value() != draco::TRIANGULAR_MESH)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a Draco triangle mesh", name);
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: not a Draco triangle mesh", name);
         draco::Decoder decoder;
         auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
         if (!decoded.ok())
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: Draco: %s", name,
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: Draco: %s", name,
                                   decoded.status().error_msg());
         std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
         if (mesh->num_points() > BAKE_MAX_VERTICES || mesh->num_faces() > UINT32_MAX / 3)
-            return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: Draco mesh too large", name);
+            return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: Draco mesh too large", name);
         out->point_count = mesh->num_points();
         out->face_count = mesh->num_faces();
-        out->faces = (uint32_t *)bake_malloc(bake_mul_size(out->face_count, 3 * sizeof(uint32_t)));
-        out->attributes = (bake_gltf_draco_attribute *)bake_calloc(id_count, sizeof *out->attributes);
+        out->faces = (uint32_t *)bake__malloc(bake__mul_size(out->face_count, 3 * sizeof(uint32_t)));
+        out->attributes = (bake__gltf_draco_attribute *)bake__calloc(id_count, sizeof *out->attributes);
         if (!out->faces || !out->attributes) {
-            bake_gltf_draco_mesh_free(out);
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            bake__gltf_draco_mesh_free(out);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
         }
         out->attribute_count = id_count;
         for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
@@ -393,44 +393,44 @@ extern "C" bake_result bake_gltf_draco_decode(const uint8_t *data, size_t size,
         for (uint32_t a = 0; a < id_count; a++) {
             const draco::PointAttribute *pa = mesh->GetAttributeByUniqueId(ids[a]);
             if (!pa) {
-                bake_gltf_draco_mesh_free(out);
-                return bake_error_set(err, BAKE_ERR_DATA, "%s: Draco stream has no attribute %u",
+                bake__gltf_draco_mesh_free(out);
+                return bake__error_set(err, BAKE_ERR_DATA, "%s: Draco stream has no attribute %u",
                                       name, ids[a]);
             }
             const uint32_t nc = pa->num_components();
             if (nc == 0 || nc > 4) {
-                bake_gltf_draco_mesh_free(out);
-                return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                bake__gltf_draco_mesh_free(out);
+                return bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                                       "%s: Draco attribute %u has %u components", name, ids[a], nc);
             }
-            bake_gltf_draco_attribute *o = &out->attributes[a];
+            bake__gltf_draco_attribute *o = &out->attributes[a];
             o->unique_id = ids[a];
             o->components = nc;
-            o->values = (float *)bake_malloc(
-                bake_mul_size(bake_mul_size(out->point_count, nc), sizeof(float)));
+            o->values = (float *)bake__malloc(
+                bake__mul_size(bake__mul_size(out->point_count, nc), sizeof(float)));
             if (!o->values) {
-                bake_gltf_draco_mesh_free(out);
-                return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                bake__gltf_draco_mesh_free(out);
+                return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             }
             for (draco::PointIndex p(0); p < mesh->num_points(); ++p)
                 if (!pa->ConvertValue<float>(pa->mapped_index(p), (int8_t)nc,
                                                    o->values + (size_t)p.value() * nc)) {
-                    bake_gltf_draco_mesh_free(out);
-                    return bake_error_set(err, BAKE_ERR_DATA,
+                    bake__gltf_draco_mesh_free(out);
+                    return bake__error_set(err, BAKE_ERR_DATA,
                                           "%s: Draco attribute %u: value %u cannot be read",
                                           name, ids[a], p.value());
                 }
         }
         return BAKE_OK;
     } catch (const std::bad_alloc &) {
-        bake_gltf_draco_mesh_free(out);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        bake__gltf_draco_mesh_free(out);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     } catch (const std::exception &e) {
-        bake_gltf_draco_mesh_free(out);
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: Draco decoder failed: %s", name,
+        bake__gltf_draco_mesh_free(out);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: Draco decoder failed: %s", name,
                               e.what());
     } catch (...) {
-        bake_gltf_draco_mesh_free(out);
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: Draco decoder failed", name);
+        bake__gltf_draco_mesh_free(out);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: Draco decoder failed", name);
     }
 }

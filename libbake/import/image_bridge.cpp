@@ -16,7 +16,7 @@
 #include <vector>
 
 // libbake's error and allocation functions are hidden in its shared library: it
-// hands them over when it loads this module (bake_image_bridge_bind, before any
+// hands them over when it loads this module (bake__image_bridge_bind, before any
 // other call), and the code below calls them by their usual names.
 #define BRIDGE_API extern "C" __attribute__((visibility("default")))
 typedef bake_result (*error_set_fn)(bake_error *, bake_result, const char *, ...)
@@ -24,13 +24,13 @@ typedef bake_result (*error_set_fn)(bake_error *, bake_result, const char *, ...
 typedef void *(*malloc_fn)(size_t);
 static error_set_fn host_error_set;
 static malloc_fn host_malloc;
-BRIDGE_API void bake_image_bridge_bind(error_set_fn error_set, malloc_fn alloc)
+BRIDGE_API void bake__image_bridge_bind(error_set_fn error_set, malloc_fn alloc)
 {
     host_error_set = error_set;
     host_malloc = alloc;
 }
-#define bake_error_set host_error_set
-#define bake_malloc host_malloc
+#define bake__error_set host_error_set
+#define bake__malloc host_malloc
 
 // Images larger than this on either side are refused: a bogus header must not
 // make us allocate gigabytes. 16384 is the largest texture GL 3.3 drivers offer.
@@ -43,21 +43,21 @@ bake_result read_rgba(OIIO::ImageInput *in, const char *name, uint32_t *w, uint3
 {
     const OIIO::ImageSpec &spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: image has no pixels", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: image has no pixels", name);
     if ((uint32_t)spec.width > BAKE_MAX_IMAGE_SIDE || (uint32_t)spec.height > BAKE_MAX_IMAGE_SIDE)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: image is %dx%d, larger than %u",
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: image is %dx%d, larger than %u",
                               name, spec.width, spec.height, BAKE_MAX_IMAGE_SIDE);
     const size_t pixels = (size_t)spec.width * (size_t)spec.height;
     const int nc = spec.nchannels;
     std::vector<uint8_t> raw(pixels * (size_t)nc);
     if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, raw.data())) {
         std::string msg = in->geterror();
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: cannot decode image: %s", name,
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: cannot decode image: %s", name,
                               msg.c_str());
     }
-    uint8_t *out = (uint8_t *)bake_malloc(pixels * 4);
+    uint8_t *out = (uint8_t *)bake__malloc(pixels * 4);
     if (!out)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     for (size_t i = 0; i < pixels; i++) {
         const uint8_t *s = &raw[i * (size_t)nc];
         uint8_t *d = &out[i * 4];
@@ -194,7 +194,7 @@ bool png_clean(const uint8_t *d, size_t n, std::vector<uint8_t> &out, std::strin
 
 } // namespace
 
-BRIDGE_API bake_result bake_image_bridge_load_memory(const void *data, size_t size, const char *name,
+BRIDGE_API bake_result bake__image_bridge_load_memory(const void *data, size_t size, const char *name,
                                               uint32_t *width, uint32_t *height, uint8_t **rgba,
                                               bake_error *err)
 {
@@ -204,12 +204,12 @@ BRIDGE_API bake_result bake_image_bridge_load_memory(const void *data, size_t si
         if (!fmt)
             fmt = format_of_name(name);
         if (!fmt)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: unknown image format", name);
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: unknown image format", name);
         std::vector<uint8_t> png;
         if (std::strcmp(fmt, "png") == 0) {
             std::string why;
             if (!png_clean((const uint8_t *)data, size, png, why))
-                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PNG %s", name, why.c_str());
+                return bake__error_set(err, BAKE_ERR_FORMAT, "%s: PNG %s", name, why.c_str());
             data = png.data();
             size = png.size();
         }
@@ -218,30 +218,30 @@ BRIDGE_API bake_result bake_image_bridge_load_memory(const void *data, size_t si
         config.attribute("oiio:UnassociatedAlpha", 1); // the file's colours, not times alpha
         auto in = OIIO::ImageInput::create(fmt);
         if (!in || !in->set_ioproxy(&proxy))
-            return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: no %s reader", name, fmt);
+            return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: no %s reader", name, fmt);
         OIIO::ImageSpec spec;
         if (!in->open(std::string("memory.") + fmt, spec, config)) {
             std::string msg = in->geterror();
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: cannot decode %s image: %s", name,
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: cannot decode %s image: %s", name,
                                   fmt, msg.c_str());
         }
         bake_result r = read_rgba(in.get(), name, width, height, rgba, err);
         in->close();
         return r;
     } catch (const std::exception &e) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed: %s", name, e.what());
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed: %s", name, e.what());
     } catch (...) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed", name);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed", name);
     }
 }
 
-/* The PNG file's bytes in memory (bake_malloc'd): the library writes them through the
+/* The PNG file's bytes in memory (bake__malloc'd): the library writes them through the
  * one atomic output file (formats, fur_outfile). */
-BRIDGE_API bake_result bake_image_bridge_encode_png(uint32_t width, uint32_t height, const uint8_t *rgba,
+BRIDGE_API bake_result bake__image_bridge_encode_png(uint32_t width, uint32_t height, const uint8_t *rgba,
                                                     uint8_t **png, size_t *png_size, bake_error *err)
 {
     if (!rgba || !png || !png_size || width == 0 || height == 0)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: bad arguments");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: bad arguments");
     *png = nullptr;
     *png_size = 0;
     try {
@@ -249,24 +249,24 @@ BRIDGE_API bake_result bake_image_bridge_encode_png(uint32_t width, uint32_t hei
         OIIO::Filesystem::IOVecOutput proxy(bytes);
         auto out = OIIO::ImageOutput::create("png");
         if (!out)
-            return bake_error_set(err, BAKE_ERR_INTERNAL, "no PNG writer");
+            return bake__error_set(err, BAKE_ERR_INTERNAL, "no PNG writer");
         OIIO::ImageSpec spec((int)width, (int)height, 4, OIIO::TypeDesc::UINT8);
         if (!out->set_ioproxy(&proxy) || !out->open("memory.png", spec) ||
             !out->write_image(OIIO::TypeDesc::UINT8, rgba) || !out->close()) {
             std::string msg = out->geterror();
-            return bake_error_set(err, BAKE_ERR_INTERNAL, "cannot encode a PNG: %s", msg.c_str());
+            return bake__error_set(err, BAKE_ERR_INTERNAL, "cannot encode a PNG: %s", msg.c_str());
         }
-        uint8_t *copy = static_cast<uint8_t *>(bake_malloc(bytes.size() ? bytes.size() : 1));
+        uint8_t *copy = static_cast<uint8_t *>(bake__malloc(bytes.size() ? bytes.size() : 1));
         if (!copy)
-            return bake_error_set(err, BAKE_ERR_NOMEM, "out of memory");
+            return bake__error_set(err, BAKE_ERR_NOMEM, "out of memory");
         if (!bytes.empty())
             std::memcpy(copy, bytes.data(), bytes.size());
         *png = copy;
         *png_size = bytes.size();
         return BAKE_OK;
     } catch (const std::exception &e) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "image writer failed: %s", e.what());
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "image writer failed: %s", e.what());
     } catch (...) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "image writer failed");
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "image writer failed");
     }
 }

@@ -240,7 +240,7 @@ bool copy_face_texcoord_property(Recorder &rec)
 template <typename T>
 bool copy_out(const std::vector<T> &v, T **dst)
 {
-    *dst = (T *)bake_malloc(bake_mul_size(v.size(), sizeof(T)));
+    *dst = (T *)bake__malloc(bake__mul_size(v.size(), sizeof(T)));
     if (!*dst)
         return false;
     if (!v.empty())
@@ -250,7 +250,7 @@ bool copy_out(const std::vector<T> &v, T **dst)
 
 } // namespace
 
-extern "C" void bake_polymesh_free(bake_polymesh *m)
+extern "C" void bake__polymesh_free(bake__polymesh *m)
 {
     if (!m)
         return;
@@ -265,8 +265,8 @@ extern "C" void bake_polymesh_free(bake_polymesh *m)
     std::memset(m, 0, sizeof *m);
 }
 
-extern "C" bake_result bake_polymesh_read(const char *name, const void *data, size_t size,
-                                          bake_poly_format fmt, bake_polymesh *out,
+extern "C" bake_result bake__polymesh_read(const char *name, const void *data, size_t size,
+                                          bake__poly_format fmt, bake__polymesh *out,
                                           bake_error *err)
 {
     std::memset(out, 0, sizeof *out);
@@ -297,7 +297,7 @@ extern "C" bake_result bake_polymesh_read(const char *name, const void *data, si
             std::istringstream head(std::string((const char *)data, size < 4096 ? size : 4096),
                                     std::ios_base::in | std::ios_base::binary);
             if (!(IO::OFFReader().*off_header_fn(OffHeaderTag{}))(head))
-                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a readable OFF file", name);
+                return bake__error_set(err, BAKE_ERR_FORMAT, "%s: not a readable OFF file", name);
             break;
         }
         case BAKE_POLY_STL_ASCII: ext = "stl"; break;
@@ -310,7 +310,7 @@ extern "C" bake_result bake_polymesh_read(const char *name, const void *data, si
         std::istringstream in(std::string((const char *)data, size),
                               std::ios_base::in | std::ios_base::binary);
         if (!IO::IOManager().read(in, ext, rec, opt))
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: OpenMesh cannot read it as %s (malformed or truncated)", name,
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: OpenMesh cannot read it as %s (malformed or truncated)", name,
                                   fmt == BAKE_POLY_OBJ   ? "OBJ"
                                   : fmt == BAKE_POLY_PLY ? "PLY"
                                   : fmt == BAKE_POLY_OFF ? "OFF"
@@ -337,18 +337,18 @@ extern "C" bake_result bake_polymesh_read(const char *name, const void *data, si
         if (ok && rec.any_cuv)
             ok = copy_out(rec.cuv, &out->corner_uvs);
         if (!ok) {
-            bake_polymesh_free(out);
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            bake__polymesh_free(out);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
         }
         return BAKE_OK;
     } catch (const std::bad_alloc &) {
-        bake_polymesh_free(out);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory while reading", name);
+        bake__polymesh_free(out);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory while reading", name);
     } catch (const std::exception &e) {
-        bake_polymesh_free(out);
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: OpenMesh failed: %s", name, e.what());
+        bake__polymesh_free(out);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: OpenMesh failed: %s", name, e.what());
     } catch (...) {
-        bake_polymesh_free(out);
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: OpenMesh failed", name);
+        bake__polymesh_free(out);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: OpenMesh failed", name);
     }
 }

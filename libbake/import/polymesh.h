@@ -39,17 +39,17 @@
 extern "C" {
 #endif
 
-typedef enum bake_poly_format {
+typedef enum bake__poly_format {
     BAKE_POLY_OBJ,
     BAKE_POLY_PLY,
     BAKE_POLY_OFF,
     BAKE_POLY_STL_ASCII,
     BAKE_POLY_STL_BINARY
-} bake_poly_format;
+} bake__poly_format;
 
 #define BAKE_POLY_UV_COUNT_ODD 0xffffffffu
 
-typedef struct bake_polymesh {
+typedef struct bake__polymesh {
     uint64_t vertex_count;      /* add_vertex calls */
     float *positions;           /* 3 * vertex_count */
     float *vertex_normals;      /* 3 * vertex_count (NaN where not set), or NULL when none was set */
@@ -69,15 +69,15 @@ typedef struct bake_polymesh {
     int has_declared;           /* the reader announced counts through reserve() (PLY, OFF) */
     uint64_t declared_vertices;
     uint64_t declared_faces;
-} bake_polymesh;
+} bake__polymesh;
 
 /* Parses size bytes of a file of kind fmt (name is used in messages) into *out.
  * On failure *out is left empty (safe to free). Never throws. */
-bake_result bake_polymesh_read(const char *name, const void *data, size_t size,
-                               bake_poly_format fmt, bake_polymesh *out, bake_error *err);
+bake_result bake__polymesh_read(const char *name, const void *data, size_t size,
+                               bake__poly_format fmt, bake__polymesh *out, bake_error *err);
 
 /* Frees the arrays (not the struct); zeroes it. */
-void bake_polymesh_free(bake_polymesh *m);
+void bake__polymesh_free(bake__polymesh *m);
 
 #ifdef __cplusplus
 }

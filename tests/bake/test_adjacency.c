@@ -29,12 +29,12 @@ static void check_mesh(const char *path)
     if (bake_import(path, &idesc, &m, &err) != BAKE_OK) {
         fail_msg("%s: import failed: %s", path, err.message);
     }
-    bake_weld weld = {0};
-    bake_edges edges = {0};
-    assert_int_equal(bake_weld_positions(m->positions, m->vertex_count, 0.0, &weld), BAKE_OK);
-    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &weld, NULL, &edges), BAKE_OK);
-    bake_fin_set fins = {0};
-    assert_int_equal(bake_fins_build(m, &weld, &edges, 1, &fins, &err), BAKE_OK);
+    bake__weld weld = {0};
+    bake__edges edges = {0};
+    assert_int_equal(bake__weld_positions(m->positions, m->vertex_count, 0.0, &weld), BAKE_OK);
+    assert_int_equal(bake__edges_build(m->indices, m->triangle_count, &weld, NULL, &edges), BAKE_OK);
+    bake__fin_set fins = {0};
+    assert_int_equal(bake__fins_build(m, &weld, &edges, 1, &fins, &err), BAKE_OK);
 
     /* Triangles with two corners on one welded vertex have no edges in ours; OpenMesh refuses them. */
     uint64_t collapsed = 0;
@@ -67,8 +67,8 @@ static void check_mesh(const char *path)
     } else {
         /* OpenMesh refuses faces only at complex edges or vertices: ours must see them. */
         assert_true(om.failed_faces > collapsed);
-        uint32_t *fans = bake_calloc(weld.welded_count, sizeof *fans);
-        assert_int_equal(bake_vertex_fans(m->indices, &weld, &edges, fans), BAKE_OK);
+        uint32_t *fans = bake__calloc(weld.welded_count, sizeof *fans);
+        assert_int_equal(bake__vertex_fans(m->indices, &weld, &edges, fans), BAKE_OK);
         uint32_t nm_vertices = 0;
         for (uint32_t v = 0; v < weld.welded_count; v++)
             nm_vertices += fans[v] > 1;
@@ -92,9 +92,9 @@ static void check_mesh(const char *path)
             assert_int_equal(hit, 2);
         }
     }
-    bake_fin_set_free(&fins);
-    bake_edges_free(&edges);
-    bake_weld_free(&weld);
+    bake__fin_set_free(&fins);
+    bake__edges_free(&edges);
+    bake__weld_free(&weld);
     bake_mesh_free(m);
     meshes_checked++;
 }
@@ -150,27 +150,27 @@ static void test_known_topology(void **state)
     memset(m->uv[0], 0, 6 * 2 * sizeof(float));
     const uint32_t I[12] = {0, 1, 2, 1, 0, 3, 0, 1, 4, 5, 2, 3};
     memcpy(m->indices, I, sizeof I);
-    bake_weld weld = {0};
-    bake_edges edges = {0};
-    bake_fin_set fins = {0};
+    bake__weld weld = {0};
+    bake__edges edges = {0};
+    bake__fin_set fins = {0};
     bake_error err = {0};
-    assert_int_equal(bake_weld_positions(m->positions, 6, 0.0, &weld), BAKE_OK);
-    assert_int_equal(bake_edges_build(m->indices, 4, &weld, NULL, &edges), BAKE_OK);
-    assert_int_equal(bake_fins_build(m, &weld, &edges, 0, &fins, &err), BAKE_OK);
+    assert_int_equal(bake__weld_positions(m->positions, 6, 0.0, &weld), BAKE_OK);
+    assert_int_equal(bake__edges_build(m->indices, 4, &weld, NULL, &edges), BAKE_OK);
+    assert_int_equal(bake__fins_build(m, &weld, &edges, 0, &fins, &err), BAKE_OK);
     /* edges: 0-1 (3 faces), 0-2, 1-2, 0-3, 1-3, 0-4, 1-4, 5-2, 2-3, 3-5 */
     assert_int_equal(fins.edge_count, 10);
     assert_int_equal(fins.nonmanifold_edges, 1);
     assert_int_equal(fins.boundary_edges, 9);
     assert_int_equal(fins.fin_count, 9); /* the non-manifold edge's fin dropped by default */
-    bake_fin_set_free(&fins);
-    assert_int_equal(bake_fins_build(m, &weld, &edges, 1, &fins, &err), BAKE_OK);
+    bake__fin_set_free(&fins);
+    assert_int_equal(bake__fins_build(m, &weld, &edges, 1, &fins, &err), BAKE_OK);
     assert_int_equal(fins.fin_count, 10);
     bench_openmesh_counts om;
     assert_int_equal(bench_openmesh_adjacency(m->indices, 4, weld.remap, weld.welded_count, &om, &err), BAKE_OK);
     assert_int_equal(om.failed_faces, 1); /* the third face on 0-1 */
-    bake_fin_set_free(&fins);
-    bake_edges_free(&edges);
-    bake_weld_free(&weld);
+    bake__fin_set_free(&fins);
+    bake__edges_free(&edges);
+    bake__weld_free(&weld);
     bake_mesh_free(m);
 }
 

@@ -56,24 +56,24 @@ bake_mesh *grid_mesh(int nx, int ny, int uv)
 void topo_build(const bake_mesh *m, topo *t)
 {
     memset(t, 0, sizeof *t);
-    assert_int_equal(bake_weld_positions(m->positions, m->vertex_count, 0, &t->weld), BAKE_OK);
-    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &t->weld, NULL, &t->edges), BAKE_OK);
+    assert_int_equal(bake__weld_positions(m->positions, m->vertex_count, 0, &t->weld), BAKE_OK);
+    assert_int_equal(bake__edges_build(m->indices, m->triangle_count, &t->weld, NULL, &t->edges), BAKE_OK);
 }
 
 void topo_free(topo *t)
 {
-    bake_weld_free(&t->weld);
-    bake_edges_free(&t->edges);
+    bake__weld_free(&t->weld);
+    bake__edges_free(&t->edges);
 }
 
-void build(const bake_mesh *m, const topo *tp, int use_uv, bake_layout *L)
+void build(const bake_mesh *m, const topo *tp, int use_uv, bake__layout *L)
 {
-    bake_layout_desc d = {0};
+    bake__layout_desc d = {0};
     d.uv = use_uv && m->uv_set_count ? m->uv[0] : NULL;
     d.texture_size = TEX;
     d.gutter_texels = GUTTER;
     bake_error err = {0};
-    bake_result r = bake_layout_build(m, &tp->weld, &tp->edges, &d, L, &err);
+    bake_result r = bake__layout_build(m, &tp->weld, &tp->edges, &d, L, &err);
     if (r != BAKE_OK)
         fail_msg("layout: %s", err.message);
 }
@@ -138,7 +138,7 @@ static int cmp_box(const void *a, const void *b)
 
 /* The least gap (texels) between triangles of different charts and to the
  * border, and the summed UV area. */
-static void brute(const bake_layout *L, double *gap, double *border, double *area)
+static void brute(const bake__layout *L, double *gap, double *border, double *area)
 {
     const uint32_t T = L->triangle_count;
     tbox *b = malloc(T * sizeof *b);
@@ -184,13 +184,13 @@ static void brute(const bake_layout *L, double *gap, double *border, double *are
 }
 
 /* Both checks, on a copy of the mesh's data taken by the caller (m is changed). */
-void check_layout(bake_mesh *m, const bake_layout *L, const char *name)
+void check_layout(bake_mesh *m, const bake__layout *L, const char *name)
 {
     double gap, border, area;
     brute(L, &gap, &border, &area);
     uint32_t set = 0, *split = NULL, nsplit = 0;
     bake_error err = {0};
-    assert_int_equal(bake_layout_apply(m, L, &set, &split, &nsplit, &err), BAKE_OK);
+    assert_int_equal(bake__layout_apply(m, L, &set, &split, &nsplit, &err), BAKE_OK);
     bake_validate_desc vd = {0};
     vd.uv_set = set;
     vd.texture_size = TEX;

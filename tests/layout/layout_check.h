@@ -14,8 +14,8 @@
 #define GUTTER 4.0
 
 typedef struct topo {
-    bake_weld weld;
-    bake_edges edges;
+    bake__weld weld;
+    bake__edges edges;
 } topo;
 
 /* A mesh of nv vertices, nt triangles, uv_sets UV sets, one primitive (cmocka-asserted). */
@@ -25,9 +25,9 @@ bake_mesh *new_mesh(uint32_t nv, uint32_t nt, uint32_t uv_sets);
 bake_mesh *grid_mesh(int nx, int ny, int uv);
 void topo_build(const bake_mesh *m, topo *t);
 void topo_free(topo *t);
-/* bake_layout_build at TEX and GUTTER, from UV set 0 when use_uv; fails the test on an error. */
-void build(const bake_mesh *m, const topo *tp, int use_uv, bake_layout *L);
+/* bake__layout_build at TEX and GUTTER, from UV set 0 when use_uv; fails the test on an error. */
+void build(const bake_mesh *m, const topo *tp, int use_uv, bake__layout *L);
 /* Both checks (m is changed: the layout is applied); prints a line under name. */
-void check_layout(bake_mesh *m, const bake_layout *L, const char *name);
+void check_layout(bake_mesh *m, const bake__layout *L, const char *name);
 
 #endif

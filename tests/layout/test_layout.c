@@ -3,7 +3,7 @@
  * Draco), CesiumMilkTruck and bunny.obj (no UVs).
  *
  * Every layout is checked twice, by independent means: by the validator on the
- * mesh after bake_layout_apply (its overlap test is exact; outside, gutter,
+ * mesh after bake__layout_apply (its overlap test is exact; outside, gutter,
  * flipped, texel density), and here by brute force: every pair of triangles of
  * different charts whose boxes come within the gutter is measured (segment to
  * segment, or 0 when one holds a corner of the other), every triangle is at
@@ -51,7 +51,7 @@ static void test_mirror_two_charts(void **state)
     bake_mesh *m = grid_mesh(8, 4, 1);
     topo tp;
     topo_build(m, &tp);
-    bake_layout L;
+    bake__layout L;
     build(m, &tp, 1, &L);
     /* the two halves share one UV square wound oppositely: two charts, from the UVs */
     assert_int_equal(L.chart_count, 2);
@@ -65,7 +65,7 @@ static void test_mirror_two_charts(void **state)
     }
     assert_true(L.triangle_chart[0] != L.triangle_chart[m->triangle_count - 1]);
     check_layout(m, &L, "mirrored grid");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 
@@ -91,7 +91,7 @@ static void test_mirror_two_charts(void **state)
     printf("wound strip: %u of %u triangles in the first lap's chart\n", lap1, m->triangle_count);
     assert_true(lap1 >= 78 && lap1 <= 82); /* 120 * 2/3, give or take the triangles at the cut */
     check_layout(m, &L, "wound strip");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 
@@ -102,7 +102,7 @@ static void test_mirror_two_charts(void **state)
     assert_int_equal(L.chart_count, 1);
     assert_int_equal(L.charts_from_uv, 1);
     check_layout(m, &L, "plain grid");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }
@@ -119,8 +119,8 @@ static void test_apply_split(void **state)
     memcpy(m->indices, g->indices, 12 * sizeof(uint32_t));
     memcpy(m->uv[0], g->uv[0], 12 * sizeof(float));
     bake_mesh_free(g);
-    m->joints = bake_malloc(6 * 4 * sizeof *m->joints);
-    m->weights = bake_malloc(6 * 4 * sizeof *m->weights);
+    m->joints = bake__malloc(6 * 4 * sizeof *m->joints);
+    m->weights = bake__malloc(6 * 4 * sizeof *m->weights);
     for (uint32_t v = 0; v < 6; v++) {
         for (int k = 0; k < 3; k++)
             m->normals[3 * v + k] = (float)(10 * v + k);
@@ -135,12 +135,12 @@ static void test_apply_split(void **state)
     topo tp;
     topo_build(m, &tp);
     const uint32_t edges0 = tp.edges.edge_count;
-    bake_layout L;
+    bake__layout L;
     build(m, &tp, 1, &L);
     assert_int_equal(L.chart_count, 2);
     uint32_t set = 9, *split = NULL, nsplit = 0;
     bake_error err = {0};
-    assert_int_equal(bake_layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_OK);
+    assert_int_equal(bake__layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_OK);
     assert_int_equal(set, 2);
     assert_int_equal(m->uv_set_count, 3);
     assert_int_equal(nsplit, 2);
@@ -163,14 +163,14 @@ static void test_apply_split(void **state)
     for (uint32_t c = 0; c < 12; c++)
         assert_memory_equal(&m->uv[2][2 * m->indices[c]], &L.corner_uv[2 * c], 2 * sizeof(float));
     /* the welded topology is unchanged: the same edges through weld + extend */
-    assert_int_equal(bake_weld_extend(&tp.weld, m->vertex_count, split), BAKE_OK);
-    bake_edges e2 = {0};
-    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &tp.weld, NULL, &e2), BAKE_OK);
+    assert_int_equal(bake__weld_extend(&tp.weld, m->vertex_count, split), BAKE_OK);
+    bake__edges e2 = {0};
+    assert_int_equal(bake__edges_build(m->indices, m->triangle_count, &tp.weld, NULL, &e2), BAKE_OK);
     assert_int_equal(e2.edge_count, edges0);
     assert_memory_equal(e2.he_edge, tp.edges.he_edge, 12 * sizeof(uint32_t));
-    bake_edges_free(&e2);
+    bake__edges_free(&e2);
     bake_free(split);
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 
@@ -182,15 +182,15 @@ static void test_apply_split(void **state)
     build(m, &tp, 0, &L);
     assert_int_equal(L.chart_count, 6);
     assert_int_equal(L.charts_grown, 6);
-    assert_int_equal(bake_layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_OK);
+    assert_int_equal(bake__layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_OK);
     assert_int_equal(m->vertex_count, 24);
     assert_int_equal(nsplit, 16);
-    assert_int_equal(bake_weld_extend(&tp.weld, m->vertex_count, split), BAKE_OK);
-    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &tp.weld, NULL, &e2), BAKE_OK);
+    assert_int_equal(bake__weld_extend(&tp.weld, m->vertex_count, split), BAKE_OK);
+    assert_int_equal(bake__edges_build(m->indices, m->triangle_count, &tp.weld, NULL, &e2), BAKE_OK);
     assert_int_equal(e2.edge_count, ecube);
-    bake_edges_free(&e2);
+    bake__edges_free(&e2);
     bake_free(split);
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 
@@ -199,9 +199,9 @@ static void test_apply_split(void **state)
     topo_build(m, &tp);
     build(m, &tp, 1, &L);
     m->uv_set_count = BAKE_MAX_UV_SETS; /* the extra sets stay NULL: not read before the refusal */
-    assert_int_equal(bake_layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_ERR_UNSUPPORTED);
+    assert_int_equal(bake__layout_apply(m, &L, &set, &split, &nsplit, &err), BAKE_ERR_UNSUPPORTED);
     m->uv_set_count = 1;
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }
@@ -227,13 +227,13 @@ static void test_unusable_uvs(void **state)
         }
         topo tp;
         topo_build(m, &tp);
-        bake_layout L;
+        bake__layout L;
         build(m, &tp, 1, &L);
         assert_int_equal(L.charts_from_uv, 0);
         assert_int_equal(L.chart_count, 1); /* a plane: one surface chart */
         assert_int_equal(L.charts_grown, 1);
         check_layout(m, &L, kind == 0 ? "stretched UVs" : kind == 1 ? "squashed UVs" : "NaN UVs");
-        bake_layout_free(&L);
+        bake__layout_free(&L);
         topo_free(&tp);
         bake_mesh_free(m);
     }
@@ -259,12 +259,12 @@ static void test_skip_and_degenerate(void **state)
     uint8_t skip[17] = {1};
     topo tp;
     memset(&tp, 0, sizeof tp);
-    assert_int_equal(bake_weld_positions(m->positions, m->vertex_count, 0, &tp.weld), BAKE_OK);
-    assert_int_equal(bake_edges_build(m->indices, m->triangle_count, &tp.weld, skip, &tp.edges), BAKE_OK);
-    bake_layout_desc d = {.texture_size = TEX, .gutter_texels = GUTTER, .skip = skip};
-    bake_layout L;
+    assert_int_equal(bake__weld_positions(m->positions, m->vertex_count, 0, &tp.weld), BAKE_OK);
+    assert_int_equal(bake__edges_build(m->indices, m->triangle_count, &tp.weld, skip, &tp.edges), BAKE_OK);
+    bake__layout_desc d = {.texture_size = TEX, .gutter_texels = GUTTER, .skip = skip};
+    bake__layout L;
     bake_error err = {0};
-    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_OK);
+    assert_int_equal(bake__layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_OK);
     assert_int_equal(L.triangle_chart[0], UINT32_MAX);
     for (int k = 0; k < 6; k++)
         assert_true(L.corner_uv[k] == 0);
@@ -274,12 +274,12 @@ static void test_skip_and_degenerate(void **state)
     assert_int_equal(L.triangle_chart[deg], L.triangle_chart[2]);
     /* without the mask, the bad index is refused by name */
     d.skip = NULL;
-    bake_layout L2;
-    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L2, &err), BAKE_ERR_DATA);
+    bake__layout L2;
+    assert_int_equal(bake__layout_build(m, &tp.weld, &tp.edges, &d, &L2, &err), BAKE_ERR_DATA);
     assert_non_null(strstr(err.message, "triangle 0"));
     check_layout(m, &L, "skip + degenerate");
     assert_int_equal(m->indices[2], bad); /* the skipped triangle is left as it was */
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }
@@ -290,10 +290,10 @@ static void test_cube_surface(void **state)
     bake_mesh *m = cube_mesh();
     topo tp;
     topo_build(m, &tp);
-    bake_layout L;
+    bake__layout L;
     build(m, &tp, 0, &L);
     check_layout(m, &L, "cube (no UVs)");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }
@@ -306,16 +306,16 @@ static void test_no_area(void **state)
         m->positions[3 * v + 1] = 0; /* every triangle collapses onto the x axis */
     topo tp;
     topo_build(m, &tp);
-    bake_layout_desc d = {0};
-    bake_layout L;
+    bake__layout_desc d = {0};
+    bake__layout L;
     bake_error err = {0};
-    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
+    assert_int_equal(bake__layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
     assert_non_null(strstr(err.message, "synthetic"));
-    assert_int_equal(bake_layout_build(NULL, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_ARGUMENT);
+    assert_int_equal(bake__layout_build(NULL, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_ARGUMENT);
     /* a non-finite position the caller did not skip is refused by name */
     m->positions[1] = 1;
     m->positions[3 * 4] = NAN;
-    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
+    assert_int_equal(bake__layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_DATA);
     assert_non_null(strstr(err.message, "non-finite"));
     topo_free(&tp);
     bake_mesh_free(m);
@@ -334,7 +334,7 @@ static void test_no_area(void **state)
     d.texture_size = 64;
     d.gutter_texels = 4;
     /* a parameter this mesh cannot take (README: exit 2), not the content's fault */
-    assert_int_equal(bake_layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_ARGUMENT);
+    assert_int_equal(bake__layout_build(m, &tp.weld, &tp.edges, &d, &L, &err), BAKE_ERR_ARGUMENT);
     assert_non_null(strstr(err.message, "200 charts do not fit"));
     assert_non_null(strstr(err.message, "--gutter"));
     topo_free(&tp);
@@ -356,16 +356,16 @@ static void check_file(const char *rel, double min_eff)
         fail_msg("%s: %s", path, err.message);
     topo tp;
     topo_build(m, &tp);
-    bake_layout L, L2;
+    bake__layout L, L2;
     build(m, &tp, 1, &L);
     /* determinism: the same input, the same bytes */
     build(m, &tp, 1, &L2);
     assert_int_equal(L.chart_count, L2.chart_count);
     assert_memory_equal(L.corner_uv, L2.corner_uv, 6 * (size_t)m->triangle_count * sizeof(float));
-    bake_layout_free(&L2);
+    bake__layout_free(&L2);
     check_layout(m, &L, strrchr(rel, '/') + 1);
     assert_true(L.efficiency >= min_eff);
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }

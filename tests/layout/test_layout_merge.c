@@ -24,18 +24,18 @@ static void test_tri3_measure(void **state)
 {
     (void)state;
     const float o[3] = {1, 2, 3}, x[3] = {4, 2, 3}, y[3] = {1, 6, 3};
-    bake_tri3 m = bake_tri3_measure(o, x, y);
+    bake__tri3 m = bake__tri3_measure(o, x, y);
     assert_true(fabs(m.twice - 12.0) < 1e-12); /* legs 3 and 4 */
     assert_false(m.degenerate);
     assert_true(m.e1[0] == 3 && m.e2[1] == 4);
     /* a sliver of height h over a base of 1: degenerate below h = 1e-6 */
     const float b0[3] = {0, 0, 0}, b1[3] = {1, 0, 0}, hi[3] = {0.5f, 4e-6f, 0}, lo[3] = {0.5f, 2.5e-7f, 0};
-    assert_false(bake_tri3_measure(b0, b1, hi).degenerate);
-    assert_true(bake_tri3_measure(b0, b1, lo).degenerate);
+    assert_false(bake__tri3_measure(b0, b1, hi).degenerate);
+    assert_true(bake__tri3_measure(b0, b1, lo).degenerate);
     const float inf[3] = {INFINITY, 0, 0}, nan[3] = {0, NAN, 0};
-    m = bake_tri3_measure(o, x, inf);
+    m = bake__tri3_measure(o, x, inf);
     assert_true(m.twice == 0 && m.degenerate);
-    m = bake_tri3_measure(nan, x, y);
+    m = bake__tri3_measure(nan, x, y);
     assert_true(m.twice == 0 && m.degenerate);
 }
 
@@ -105,7 +105,7 @@ static bake_mesh *noisy_cube(int n, double amp, int sphere)
 /* The per-triangle texel density sqrt(uv area / world area) of a layout: its CV
  * (standard deviation / mean over the laid-out triangles with area), computed
  * here from the corner UVs and the positions alone. */
-static double density_cv(const bake_mesh *m, const bake_layout *L)
+static double density_cv(const bake_mesh *m, const bake__layout *L)
 {
     double sum = 0, sum2 = 0;
     uint32_t n = 0;
@@ -147,14 +147,14 @@ static void test_merge_noisy_cube(void **state)
     bake_mesh *m = noisy_cube(16, 0.3, 0);
     topo tp;
     topo_build(m, &tp);
-    bake_layout L;
+    bake__layout L;
     build(m, &tp, 0, &L);
     printf("noisy cube: %u charts, efficiency %.1f%%\n", L.chart_count, 100 * L.efficiency);
     assert_true(L.chart_count >= 6);
     assert_true(L.chart_count <= 12);
     assert_true(density_cv(m, &L) <= 0.05);
     check_layout(m, &L, "noisy cube");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }
@@ -188,7 +188,7 @@ static void test_merge_noisy_torus(void **state)
         }
     topo tp;
     topo_build(m, &tp);
-    bake_layout L;
+    bake__layout L;
     build(m, &tp, 0, &L);
     double cv = density_cv(m, &L);
     printf("noisy torus: %u charts, efficiency %.1f%%, density cv %.2f%%\n", L.chart_count, 100 * L.efficiency,
@@ -197,7 +197,7 @@ static void test_merge_noisy_torus(void **state)
     assert_true(cv <= 0.05);
     assert_true(L.efficiency >= 0.6);
     check_layout(m, &L, "noisy torus");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }
@@ -223,7 +223,7 @@ static void test_merge_hinged_flap(void **state)
     bake_mesh_free(g);
     topo tp;
     topo_build(m, &tp);
-    bake_layout L;
+    bake__layout L;
     build(m, &tp, 0, &L);
     assert_int_equal(L.chart_count, 1);
     /* uv area / world area one constant: the grid's faces 0.5 x 0.25 / 2, the flap 0.5 x 0.5 / 2 */
@@ -237,7 +237,7 @@ static void test_merge_hinged_flap(void **state)
         assert_true(fabs(ua / wa / ratio - 1) < 1e-4);
     }
     check_layout(m, &L, "hinged flap");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }
@@ -251,7 +251,7 @@ static void test_merge_noisy_sphere(void **state)
     bake_mesh *m = noisy_cube(24, 0.15, 1);
     topo tp;
     topo_build(m, &tp);
-    bake_layout L;
+    bake__layout L;
     build(m, &tp, 0, &L);
     double cv = density_cv(m, &L);
     printf("noisy sphere: %u charts, efficiency %.1f%%, density cv %.2f%%\n", L.chart_count, 100 * L.efficiency,
@@ -260,7 +260,7 @@ static void test_merge_noisy_sphere(void **state)
     assert_true(cv <= 0.05);
     assert_true(L.efficiency >= 0.65);
     check_layout(m, &L, "noisy sphere");
-    bake_layout_free(&L);
+    bake__layout_free(&L);
     topo_free(&tp);
     bake_mesh_free(m);
 }

@@ -18,7 +18,7 @@ static void test_result_names(void **state)
     assert_string_equal(bake_result_name(BAKE_ERR_FORMAT), "format");
     assert_string_equal(bake_result_name((bake_result)999), "unknown");
     bake_error err;
-    assert_int_equal(bake_error_set(&err, BAKE_ERR_DATA, "%s: triangle %d", "a.obj", 7), BAKE_ERR_DATA);
+    assert_int_equal(bake__error_set(&err, BAKE_ERR_DATA, "%s: triangle %d", "a.obj", 7), BAKE_ERR_DATA);
     assert_int_equal(err.code, BAKE_ERR_DATA);
     assert_string_equal(err.message, "a.obj: triangle 7");
     /* Longer than the buffer: cut to its size less the NUL, before a character it would split
@@ -26,7 +26,7 @@ static void test_result_names(void **state)
     char long_name[513];
     memset(long_name, 'x', 510);
     memcpy(long_name + 510, "\xC3\xA9", 3);
-    assert_int_equal(bake_error_set(&err, BAKE_ERR_IO, "%s", long_name), BAKE_ERR_IO);
+    assert_int_equal(bake__error_set(&err, BAKE_ERR_IO, "%s", long_name), BAKE_ERR_IO);
     assert_int_equal(strlen(err.message), 510);
     assert_int_equal(strspn(err.message, "x"), 510);
 }
@@ -59,7 +59,7 @@ static void test_create_limits(void **state)
     bake_mesh_free(m);
     assert_null(bake_mesh_create("t", 1, UINT32_MAX, 0, 0, 0, 0, 0));
     assert_null(bake_mesh_create("t", 1, 1, 0, BAKE_MAX_UV_SETS + 1, 0, 0, 0));
-    assert_int_equal(bake_mul_size(SIZE_MAX / 2, 3), SIZE_MAX);
+    assert_int_equal(bake__mul_size(SIZE_MAX / 2, 3), SIZE_MAX);
 }
 
 /* Every generated primitive: the documented triangle count, UVs in [0,1],

@@ -23,7 +23,7 @@
 #define COMPRESS_BUDGET_S 0.1 /* a tenth of the 1M-triangle bake's 1 s */
 
 /* libbake/src/bake/bake_internal.h: the bake's block compression of a texture's levels. */
-bake_result bake_texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
+bake_result bake__texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
                                   uint8_t **out, bake_error *err);
 
 /* The map's RGTC2 compression, RUNS times: its row. 0 on success. */
@@ -34,7 +34,7 @@ static int bench_compress(const bake_hair_map *map)
         uint8_t *out[BAKE_HAIR_MAX_LEVELS] = {0};
         bake_error err = {0};
         double t0 = bench_now();
-        if (bake_texture_compress(FUR_TEXTURE_RGTC2, map->size, map->levels, (const uint8_t *const *)map->level, out,
+        if (bake__texture_compress(FUR_TEXTURE_RGTC2, map->size, map->levels, (const uint8_t *const *)map->level, out,
                                   &err) != BAKE_OK) {
             fprintf(stderr, "bench_hairmap: %s\n", err.message);
             return 1;

@@ -10,7 +10,7 @@
  * and pack them all. (Their UVs are usable: the quads' aspect stays within
  * 0.75..1.25 and the density within a patch within 3%.) The weld and edges are built
  * once (as validation builds them, untimed); each run times
- * bake_layout_build + bake_layout_apply on a fresh copy of the mesh, at the
+ * bake__layout_build + bake__layout_apply on a fresh copy of the mesh, at the
  * defaults (texture 2048, gutter 4 texels). Prints the median of R runs
  * (default 5) against the issue's 1 s, and the chart count and packing
  * efficiency as figures without a target. Each MESH (e.g. the shared data's
@@ -70,7 +70,7 @@ static bake_mesh *patched_torus(uint32_t nu, uint32_t nv, uint32_t pu, uint32_t 
     return m;
 }
 
-/* bake_layout_build on one imported mesh, R runs: the median time, as a row. */
+/* bake__layout_build on one imported mesh, R runs: the median time, as a row. */
 static int bench_file(const char *path, int runs)
 {
     bake_mesh *m = NULL;
@@ -80,20 +80,20 @@ static int bench_file(const char *path, int runs)
         fprintf(stderr, "bench_layout: %s\n", err.message);
         return 1;
     }
-    bake_weld w = {0};
-    bake_edges e = {0};
-    if (bake_weld_positions(m->positions, m->vertex_count, 0, &w) != BAKE_OK ||
-        bake_edges_build(m->indices, m->triangle_count, &w, NULL, &e) != BAKE_OK) {
+    bake__weld w = {0};
+    bake__edges e = {0};
+    if (bake__weld_positions(m->positions, m->vertex_count, 0, &w) != BAKE_OK ||
+        bake__edges_build(m->indices, m->triangle_count, &w, NULL, &e) != BAKE_OK) {
         fprintf(stderr, "bench_layout: %s: weld/edges failed\n", path);
         return 1;
     }
-    bake_layout_desc d = {.uv = m->uv_set_count ? m->uv[0] : NULL};
+    bake__layout_desc d = {.uv = m->uv_set_count ? m->uv[0] : NULL};
     double t[MAX_RUNS];
-    bake_layout L = {0};
+    bake__layout L = {0};
     for (int k = 0; k < runs; k++) {
-        bake_layout_free(&L);
+        bake__layout_free(&L);
         double t0 = bench_now();
-        if (bake_layout_build(m, &w, &e, &d, &L, &err) != BAKE_OK) {
+        if (bake__layout_build(m, &w, &e, &d, &L, &err) != BAKE_OK) {
             fprintf(stderr, "bench_layout: %s\n", err.message);
             return 1;
         }
@@ -104,9 +104,9 @@ static int bench_file(const char *path, int runs)
     snprintf(fig, sizeof fig, "layout build: %s, %u triangles, %u charts (%u from its UVs), efficiency %.1f%%",
              base ? base + 1 : path, m->triangle_count, L.chart_count, L.charts_from_uv, 100 * L.efficiency);
     bench_row_runs(fig, t, runs, 1, "s", NULL, NULL, 0, BENCH_INFO, 0);
-    bake_layout_free(&L);
-    bake_weld_free(&w);
-    bake_edges_free(&e);
+    bake__layout_free(&L);
+    bake__weld_free(&w);
+    bake__edges_free(&e);
     bake_mesh_free(m);
     return 0;
 }
@@ -133,30 +133,30 @@ int main(int argc, char **argv)
     double tb[MAX_RUNS], ta[MAX_RUNS], tt[MAX_RUNS];
     uint32_t charts = 0, tris = 0, verts = 0, verts_after = 0, grown = 0;
     double eff = 0;
-    bake_weld weld = {0};
-    bake_edges edges = {0};
+    bake__weld weld = {0};
+    bake__edges edges = {0};
     for (int k = 0; k < runs; k++) {
         bake_mesh *m = patched_torus(1400, 350, 7, 7);
         if (!m) {
             fprintf(stderr, "bench_layout: out of memory\n");
             return 1;
         }
-        if (k == 0 && (bake_weld_positions(m->positions, m->vertex_count, 0, &weld) != BAKE_OK ||
-                       bake_edges_build(m->indices, m->triangle_count, &weld, NULL, &edges) != BAKE_OK)) {
+        if (k == 0 && (bake__weld_positions(m->positions, m->vertex_count, 0, &weld) != BAKE_OK ||
+                       bake__edges_build(m->indices, m->triangle_count, &weld, NULL, &edges) != BAKE_OK)) {
             fprintf(stderr, "bench_layout: weld/edges failed\n");
             return 1;
         }
         tris = m->triangle_count;
         verts = m->vertex_count;
-        bake_layout_desc d = {.uv = m->uv[0]};
-        bake_layout L;
+        bake__layout_desc d = {.uv = m->uv[0]};
+        bake__layout L;
         bake_error err = {0};
         uint32_t set, *split = NULL, nsplit = 0;
         double t0 = bench_now();
-        bake_result r = bake_layout_build(m, &weld, &edges, &d, &L, &err);
+        bake_result r = bake__layout_build(m, &weld, &edges, &d, &L, &err);
         double t1 = bench_now();
         if (r == BAKE_OK)
-            r = bake_layout_apply(m, &L, &set, &split, &nsplit, &err);
+            r = bake__layout_apply(m, &L, &set, &split, &nsplit, &err);
         double t2 = bench_now();
         if (r != BAKE_OK) {
             fprintf(stderr, "bench_layout: %s\n", err.message);
@@ -170,11 +170,11 @@ int main(int argc, char **argv)
         eff = L.efficiency;
         verts_after = m->vertex_count;
         bake_free(split);
-        bake_layout_free(&L);
+        bake__layout_free(&L);
         bake_mesh_free(m);
     }
-    bake_weld_free(&weld);
-    bake_edges_free(&edges);
+    bake__weld_free(&weld);
+    bake__edges_free(&edges);
     bench_stat st = bench_stats(tt, runs, 1);
     double mb = bench_median(tb, runs), ma = bench_median(ta, runs), mt = st.med;
     fprintf(stderr,

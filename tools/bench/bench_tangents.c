@@ -8,7 +8,7 @@
  * (default 7) with min..max as a row against the fixed target of 0.10 s (there is no reference
  * implementation in Debian 12 to hold it against: meshoptimizer has no tangent
  * generator), and min/max on stderr. Beside it, the tangents' first step, the weld of
- * vertices with bit-identical position, normal and UV (bake_weld_keys), against
+ * vertices with bit-identical position, normal and UV (bake__weld_keys), against
  * meshoptimizer's meshopt_generateVertexRemapMulti on the same three streams (the same
  * job), timed in the same runs on the mesh before its tangents.
  */
@@ -69,9 +69,9 @@ int main(int argc, char **argv)
             if (!remap)
                 return 1;
             memset(remap, 0, (size_t)verts * sizeof *remap);
-            const bake_weld_attr key[3] = {{m->positions, 3}, {m->normals, 3}, {m->uv[0], 2}};
+            const bake__weld_attr key[3] = {{m->positions, 3}, {m->normals, 3}, {m->uv[0], 2}};
             double w0 = bench_now();
-            if (bake_weld_keys(verts, key, 3, 0, remap) != BAKE_OK)
+            if (bake__weld_keys(verts, key, 3, 0, remap) != BAKE_OK)
                 return 1;
             t_weld[i] = bench_now() - w0;
             const struct meshopt_Stream streams[3] = {{m->positions, 12, 12}, {m->normals, 12, 12}, {m->uv[0], 8, 8}};

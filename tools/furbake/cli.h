@@ -22,7 +22,7 @@ enum {
  * internal) 3. */
 int cli_exit_code(bake_result r);
 
-/* bake_error_set for the tool (that one is hidden in the library): err (if not NULL) set to
+/* bake__error_set for the tool (that one is hidden in the library): err (if not NULL) set to
  * code and a printf-formatted message, cut as fur/message.h says; returns code. */
 bake_result cli_error(bake_error *err, bake_result code, const char *fmt, ...)
 #if defined(__GNUC__)

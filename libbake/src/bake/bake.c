@@ -1,6 +1,6 @@
-/* bake.c — bake_asset(): a table of stages run in order over one bake_run.
+/* bake.c — bake_asset(): a table of stages run in order over one bake__run.
  *
- * Every stage is a function of one signature (bake_run *) -> bake_result that
+ * Every stage is a function of one signature (bake__run *) -> bake_result that
  * reads what earlier stages left in the run and adds its own part; the driver
  * times each one into bake_stats.seconds[stage] and reports progress the same
  * way for all. Weld and adjacency are built inside validate (on its second
@@ -57,11 +57,11 @@ static uint64_t hash_file(const char *path, int *ok)
 /* META must be UTF-8 (FORMAT.md) but file names are any bytes: each byte that
  * is not part of a well-formed UTF-8 sequence becomes U+FFFD (inside a JSON
  * string, where cJSON put it). Takes text (cJSON's allocation); returns a
- * bake_malloc'd copy or NULL. */
+ * bake__malloc'd copy or NULL. */
 static char *utf8_clean(char *text)
 {
     size_t n = strlen(text);
-    char *out = n < (SIZE_MAX - 1) / 3 ? bake_malloc(3 * n + 1) : NULL;
+    char *out = n < (SIZE_MAX - 1) / 3 ? bake__malloc(3 * n + 1) : NULL;
     if (out) {
         size_t k = 0;
         const unsigned char *p = (const unsigned char *)text, *e = p + n;
@@ -127,10 +127,10 @@ static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hai
     cJSON_AddBoolToObject(opt, "fix_tiles", d->fix_tiles);
     cJSON_AddBoolToObject(opt, "forced", d->force && report->failed);
     cJSON_AddBoolToObject(opt, "regen_tangents", d->regen_tangents);
-    bake_groom_meta(opt, &d->groom, &d->hair, groom);
+    bake__groom_meta(opt, &d->groom, &d->hair, groom);
     /* The layout as made, not the mode asked for: a mesh that passes bakes to the
      * same bytes under auto and mesh. */
-    cJSON_AddItemToObject(opt, "fur_uv", bake_fur_uv_describe(stats));
+    cJSON_AddItemToObject(opt, "fur_uv", bake__fur_uv_describe(stats));
     cJSON *res = cJSON_AddObjectToObject(root, "result");
     cJSON_AddNumberToObject(res, "hairs", (double)hair->hair_count);
     cJSON_AddNumberToObject(res, "fins", stats->fins);
@@ -164,15 +164,15 @@ static char *meta_json(const bake_mesh *mesh, const bake_desc *d, const bake_hai
 /* The fur UV layout's overlay (bake_report_overlay of the report on it), layout.png. */
 #define LAYOUT_OVERLAY_SIZE 1024u
 
-static bake_result write_maps(const char *dir, const bake_hair_map *hair, const bake_texture *base,
+static bake_result write_maps(const char *dir, const bake_hair_map *hair, const bake__texture *base,
                               const bake_mesh *mesh, const bake_report *report, bake_error *err)
 {
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return bake_error_set(err, BAKE_ERR_IO, "%s: cannot create directory: %s", dir, strerror(errno));
+        return bake__error_set(err, BAKE_ERR_IO, "%s: cannot create directory: %s", dir, strerror(errno));
     const uint32_t s = hair->size;
-    uint8_t *img = bake_malloc((size_t)s * s * 4);
+    uint8_t *img = bake__malloc((size_t)s * s * 4);
     if (!img)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
     char path[4096];
     bake_result r = BAKE_OK;
     for (int ch = 0; ch < 2 && r == BAKE_OK; ch++) {
@@ -192,13 +192,13 @@ static bake_result write_maps(const char *dir, const bake_hair_map *hair, const 
     }
     if (r == BAKE_OK) {
         const size_t n = (size_t)LAYOUT_OVERLAY_SIZE * LAYOUT_OVERLAY_SIZE * 4;
-        uint8_t *ov = bake_malloc(n);
+        uint8_t *ov = bake__malloc(n);
         if (!ov)
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
         snprintf(path, sizeof path, "%s/layout.png", dir);
         r = bake_report_overlay(mesh, report, LAYOUT_OVERLAY_SIZE, ov);
         if (r != BAKE_OK)
-            bake_error_set(err, r, "%s: cannot draw the layout overlay", path);
+            bake__error_set(err, r, "%s: cannot draw the layout overlay", path);
         else
             r = bake_image_write_png(path, LAYOUT_OVERLAY_SIZE, LAYOUT_OVERLAY_SIZE, ov, err);
         bake_free(ov);
@@ -207,7 +207,7 @@ static bake_result write_maps(const char *dir, const bake_hair_map *hair, const 
 }
 
 
-typedef struct bake_run {
+typedef struct bake__run {
     bake_mesh *mesh;
     bake_desc d;              /* the caller's desc with defaults filled in */
     const char *out_path;
@@ -215,19 +215,19 @@ typedef struct bake_run {
     bake_error *err;
     uint32_t fur_uv;          /* the UV set the fur is laid out in */
     int repack;               /* the layout stage makes the fur UV layout */
-    bake_topology topo;       /* weld + adjacency: validation, normals and fins use it */
+    bake__topology topo;       /* weld + adjacency: validation, normals and fins use it */
     bake_report *report;
-    bake_fin_set fins;
+    bake__fin_set fins;
     bake_hair_map *hair;      /* &hair_map once the hair stage ran */
     bake_hair_map hair_map;   /* its levels point into hair_texels */
     uint8_t *hair_texels;
     bake_groom *groom;
-    bake_texture base;
+    bake__texture base;
     /* progress: the current stage's share of the whole */
     double progress_at, progress_share;
-} bake_run;
+} bake__run;
 
-typedef bake_result (*bake_stage_fn)(bake_run *run);
+typedef bake_result (*bake__stage_fn)(bake__run *run);
 
 static double now(void)
 {
@@ -236,7 +236,7 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void report_progress(bake_run *run, const char *stage, double fraction)
+static void report_progress(bake__run *run, const char *stage, double fraction)
 {
     if (run->d.progress)
         run->d.progress(run->d.progress_user, stage, run->progress_at + run->progress_share * fraction);
@@ -276,14 +276,14 @@ static bake_check first_error(const bake_report *report)
 
 /* The fur checks through the validation block (blocks/block_validate.c) on the mesh's
  * arrays, with the weld and edges in run->topo (built by the first call, reused after). */
-static bake_result validate_run(bake_run *run)
+static bake_result validate_run(bake__run *run)
 {
-    const bake_arrays a = bake_arrays_of(run->mesh, run->d.validate.uv_set);
-    return bake_arrays_validate_on(&a, run->d.validate.uv_set, run->mesh->uv_set_count, &run->d.validate,
+    const bake_arrays a = bake__arrays_of(run->mesh, run->d.validate.uv_set);
+    return bake__arrays_validate_on(&a, run->d.validate.uv_set, run->mesh->uv_set_count, &run->d.validate,
                                    &run->topo, &run->report, run->err);
 }
 
-static bake_result stage_validate(bake_run *run)
+static bake_result stage_validate(bake__run *run)
 {
     bake_mesh *mesh = run->mesh;
     bake_desc *d = &run->d;
@@ -297,17 +297,17 @@ static bake_result stage_validate(bake_run *run)
     if (r == BAKE_OK && d->fix_tiles && run->report->fixable_islands) {
         /* The fur layout becomes a UV set of its own, so the mesh's stays as read. */
         if (mesh->uv_set_count >= BAKE_MAX_UV_SETS)
-            return bake_error_set(run->err, BAKE_ERR_UNSUPPORTED,
+            return bake__error_set(run->err, BAKE_ERR_UNSUPPORTED,
                                   "%s: --fix-tiles needs a free UV set slot (the mesh has %u)", mesh->source,
                                   mesh->uv_set_count);
-        float *copy = bake_malloc(bake_mul_size(mesh->vertex_count, 2 * sizeof(float)));
+        float *copy = bake__malloc(bake__mul_size(mesh->vertex_count, 2 * sizeof(float)));
         if (!copy)
-            return bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: out of memory", mesh->source);
+            return bake__error_set(run->err, BAKE_ERR_NOMEM, "%s: out of memory", mesh->source);
         memcpy(copy, mesh->uv[d->uv_set], (size_t)mesh->vertex_count * 2 * sizeof(float));
         run->fur_uv = mesh->uv_set_count;
         mesh->uv[run->fur_uv] = copy;
         mesh->uv_set_count++;
-        run->stats->fixed_islands = bake_fix_tiles(mesh, run->fur_uv, run->report);
+        run->stats->fixed_islands = bake__fix_tiles(mesh, run->fur_uv, run->report);
         bake_report_free(run->report);
         run->report = NULL;
         d->validate.uv_set = run->fur_uv;
@@ -318,7 +318,7 @@ static bake_result stage_validate(bake_run *run)
     run->repack = d->fur_uv == BAKE_FUR_UV_REPACK ||
                   (d->fur_uv == BAKE_FUR_UV_AUTO && run->report->failed && only_uv_errors(run->report));
     if (run->report->failed && !run->repack && !d->force)
-        return bake_error_set(run->err, BAKE_ERR_VALIDATION,
+        return bake__error_set(run->err, BAKE_ERR_VALIDATION,
                               "%s: validation errors: the mesh cannot carry fur as it is (bake --force to bake anyway%s)",
                               mesh->source,
                               d->fur_uv == BAKE_FUR_UV_MESH && only_uv_errors(run->report)
@@ -327,13 +327,13 @@ static bake_result stage_validate(bake_run *run)
     if (run->report->bad_index_triangles || run->report->nonfinite_triangles) {
         for (uint32_t t = 0; t < mesh->triangle_count; t++)
             if (run->topo.skip[t])
-                return bake_error_set(run->err, BAKE_ERR_DATA,
+                return bake__error_set(run->err, BAKE_ERR_DATA,
                                       "%s: triangle %u: an index out of range or a NaN/Inf position: "
                                       "no bake, not even forced, can place fur on it",
                                       mesh->source, t);
     }
     if (run->fur_uv >= mesh->uv_set_count && !run->repack)
-        return bake_error_set(run->err, BAKE_ERR_DATA,
+        return bake__error_set(run->err, BAKE_ERR_DATA,
                               "%s: no UV set %u: fur needs a UV layout to live in (the mesh has %u UV sets)",
                               mesh->source, run->fur_uv, mesh->uv_set_count);
     d->hair.uv_set = run->fur_uv;
@@ -345,7 +345,7 @@ static bake_result stage_validate(bake_run *run)
  * vertices, which join their source's welded vertex like tangent splits), and
  * validated again on the same topology. The new report replaces the first; the
  * first one's leading error is kept as the reason. */
-static bake_result stage_layout(bake_run *run)
+static bake_result stage_layout(bake__run *run)
 {
     bake_mesh *mesh = run->mesh;
     bake_desc *d = &run->d;
@@ -354,7 +354,7 @@ static bake_result stage_layout(bake_run *run)
         return BAKE_OK;
     stats->layout_reason = d->fur_uv == BAKE_FUR_UV_AUTO ? first_error(run->report) : BAKE_CHECK_COUNT_;
     stats->layout_gutter_texels = d->gutter_texels;
-    bake_layout_desc ld = {0};
+    bake__layout_desc ld = {0};
     /* Charts start from the set the fur would have used (after --fix-tiles), where it exists. */
     if (run->fur_uv < mesh->uv_set_count && run->fur_uv < BAKE_MAX_UV_SETS)
         ld.uv = mesh->uv[run->fur_uv];
@@ -368,25 +368,25 @@ static bake_result stage_layout(bake_run *run)
     ld.texture_size = ts;
     ld.gutter_texels = d->gutter_texels;
     ld.skip = run->topo.skip;
-    bake_layout layout;
+    bake__layout layout;
     memset(&layout, 0, sizeof layout);
     /* through the layout block (blocks/block_layout.c) */
-    bake_result r = bake_layout_arrays(mesh, &run->topo.weld, &run->topo.edges, &ld, &layout, run->err);
+    bake_result r = bake__layout_arrays(mesh, &run->topo.weld, &run->topo.edges, &ld, &layout, run->err);
     if (r != BAKE_OK) {
-        bake_layout_free(&layout);
+        bake__layout_free(&layout);
         return r;
     }
     uint32_t fur_set = 0, split_count = 0, *split_src = NULL;
-    r = bake_layout_apply(mesh, &layout, &fur_set, &split_src, &split_count, run->err);
+    r = bake__layout_apply(mesh, &layout, &fur_set, &split_src, &split_count, run->err);
     stats->charts = layout.chart_count;
     stats->efficiency = layout.efficiency;
-    bake_layout_free(&layout);
+    bake__layout_free(&layout);
     if (r == BAKE_OK) {
         stats->layout_split_vertices = split_count;
         /* Split vertices copy a vertex's position: they join its welded id, and the
          * edges (over welded ids and triangle corners) stay as they are: so do the fins. */
-        if (bake_weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
-            r = bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: layout: out of memory", mesh->source);
+        if (bake__weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
+            r = bake__error_set(run->err, BAKE_ERR_NOMEM, "%s: layout: out of memory", mesh->source);
     }
     bake_free(split_src);
     if (r != BAKE_OK)
@@ -406,21 +406,21 @@ static bake_result stage_layout(bake_run *run)
     if (r != BAKE_OK)
         return r;
     if (run->report->failed && !d->force)
-        return bake_error_set(run->err, BAKE_ERR_VALIDATION,
+        return bake__error_set(run->err, BAKE_ERR_VALIDATION,
                               "%s: the fur UV layout the bake made (UV set %u, %u charts) fails the fur checks",
                               mesh->source, fur_set, stats->charts);
     return BAKE_OK;
 }
 
-static bake_result stage_normals(bake_run *run)
+static bake_result stage_normals(bake__run *run)
 {
-    bake_result r = run->mesh->normals ? BAKE_OK : bake_mesh_generate_normals(run->mesh, &run->topo.weld, run->err);
+    bake_result r = run->mesh->normals ? BAKE_OK : bake__mesh_generate_normals(run->mesh, &run->topo.weld, run->err);
     if (r == BAKE_OK)
-        bake_normals_conform(run->mesh); /* a file's zero or unnormalised normals (frames.c) */
+        bake__normals_conform(run->mesh); /* a file's zero or unnormalised normals (frames.c) */
     return r;
 }
 
-static bake_result stage_tangents(bake_run *run)
+static bake_result stage_tangents(bake__run *run)
 {
     bake_mesh *mesh = run->mesh;
     bake_stats *stats = run->stats;
@@ -436,7 +436,7 @@ static bake_result stage_tangents(bake_run *run)
     uint32_t *split_src = NULL;
     /* Tangents follow the layout the runtime samples (tile shifts do not change them). */
     if (!mesh->tangents)
-        r = bake_tangents_generate(mesh, run->fur_uv, &run->topo.weld, &split_src, run->err);
+        r = bake__tangents_generate(mesh, run->fur_uv, &run->topo.weld, &split_src, run->err);
     if (r == BAKE_OK && file_tangents) {
         /* Split vertices are appended: the first `before` still match the file's. */
         bake_tangents_compare(file_tangents, mesh->tangents, before, &stats->tangent_mean_deg,
@@ -451,17 +451,17 @@ static bake_result stage_tangents(bake_run *run)
     stats->split_vertices = mesh->vertex_count - before;
     /* Split vertices copy a vertex's position: they join its welded id, and the
      * edges (over welded ids and triangle corners) stay as they are. */
-    if (r == BAKE_OK && bake_weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
-        r = bake_error_set(run->err, BAKE_ERR_NOMEM, "%s: tangents: out of memory", mesh->source);
+    if (r == BAKE_OK && bake__weld_extend(&run->topo.weld, mesh->vertex_count, split_src) != BAKE_OK)
+        r = bake__error_set(run->err, BAKE_ERR_NOMEM, "%s: tangents: out of memory", mesh->source);
     bake_free(split_src);
     if (r == BAKE_OK)
-        bake_tangents_conform(mesh); /* a file's, or a zero one where the UVs give none (frames.c) */
+        bake__tangents_conform(mesh); /* a file's, or a zero one where the UVs give none (frames.c) */
     return r;
 }
 
-static bake_result stage_fins(bake_run *run)
+static bake_result stage_fins(bake__run *run)
 {
-    bake_result r = bake_fins_build(run->mesh, &run->topo.weld, &run->topo.edges,
+    bake_result r = bake__fins_build(run->mesh, &run->topo.weld, &run->topo.edges,
                                     run->d.keep_nonmanifold_fins, &run->fins, run->err);
     if (r != BAKE_OK)
         return r;
@@ -472,16 +472,16 @@ static bake_result stage_fins(bake_run *run)
     return BAKE_OK;
 }
 
-static bake_result stage_hair(bake_run *run)
+static bake_result stage_hair(bake__run *run)
 {
     /* through the hair block (blocks/block_hair.c): run->hair's levels point into hair_texels */
-    bake_result r = bake_hair_arrays(run->mesh, &run->d.hair, &run->hair_map, &run->hair_texels, run->err);
+    bake_result r = bake__hair_arrays(run->mesh, &run->d.hair, &run->hair_map, &run->hair_texels, run->err);
     if (r != BAKE_OK)
         return r;
     run->hair = &run->hair_map;
     /* A layout of the bake's own: its chart borders are cuts, the hair continues over them (seams.h). */
     if (run->stats->repacked) {
-        r = bake_seams_hair(run->mesh, run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
+        r = bake__seams_hair(run->mesh, run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
                             run->hair_map.level, run->hair_map.levels, run->hair_map.size, BAKE_SEAM_BAND, NULL,
                             NULL, run->err);
         if (r != BAKE_OK)
@@ -494,9 +494,9 @@ static bake_result stage_hair(bake_run *run)
     bake_groom_desc g = run->d.groom;
     g.has_map_uv_set = run->d.hair.has_map_uv_set;
     g.map_uv_set = run->d.hair.map_uv_set;
-    const bake_seam_cuts cuts = {run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
+    const bake__seam_cuts cuts = {run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
                                  BAKE_SEAM_BAND};
-    r = bake_groom_generate_cut(run->mesh, run->fur_uv, run->hair->size, &g, run->stats->repacked ? &cuts : NULL,
+    r = bake__groom_generate_cut(run->mesh, run->fur_uv, run->hair->size, &g, run->stats->repacked ? &cuts : NULL,
                                 &run->groom, run->err);
     if (r != BAKE_OK)
         return r;
@@ -507,7 +507,7 @@ static bake_result stage_hair(bake_run *run)
     return BAKE_OK;
 }
 
-static bake_result stage_base(bake_run *run)
+static bake_result stage_base(bake__run *run)
 {
     const bake_desc *d = &run->d;
     uint8_t *color = NULL;
@@ -519,11 +519,11 @@ static bake_result stage_base(bake_run *run)
     }
     uint32_t cap = run->hair->size < 2048 ? run->hair->size : 2048;
     uint32_t bs = d->base_size ? d->base_size
-                               : bake_base_color_auto_size(run->mesh, color_w, color_h,
+                               : bake__base_color_auto_size(run->mesh, color_w, color_h,
                                                            d->has_flat_color ? d->flat_color : NULL, cap);
-    const bake_seam_cuts cuts = {run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
+    const bake__seam_cuts cuts = {run->mesh->uv[run->fur_uv], &run->topo.weld, &run->topo.edges, run->topo.skip,
                                  BAKE_SEAM_BAND};
-    bake_result r = bake_base_color_cut(run->mesh, run->fur_uv, d->uv_set, bs, color, color_w, color_h,
+    bake_result r = bake__base_color_cut(run->mesh, run->fur_uv, d->uv_set, bs, color, color_w, color_h,
                                         d->has_flat_color ? d->flat_color : NULL,
                                         run->stats->repacked ? &cuts : NULL, &run->base, run->err);
     bake_free(color);
@@ -532,7 +532,7 @@ static bake_result stage_base(bake_run *run)
         if (d->write_maps_dir)
             r = write_maps(d->write_maps_dir, run->hair, &run->base, run->mesh, run->report, run->err);
         if (r == BAKE_OK && d->write_maps_dir)
-            r = bake_groom_write_png(d->write_maps_dir, run->groom, run->err);
+            r = bake__groom_write_png(d->write_maps_dir, run->groom, run->err);
     }
     return r;
 }
@@ -612,7 +612,7 @@ static fur_result write_skin(fur_writer *w, const bake_skin *skin, fur_error *er
     return fr;
 }
 
-static bake_result stage_write(bake_run *run)
+static bake_result stage_write(bake__run *run)
 {
     const bake_mesh *mesh = run->mesh;
     const bake_desc *d = &run->d;
@@ -620,7 +620,7 @@ static bake_result stage_write(bake_run *run)
     bake_stats *stats = run->stats;
     stats->vertices = mesh->vertex_count;
     stats->triangles = mesh->triangle_count;
-    bake_result sr = bake_skin_check(mesh, run->err);
+    bake_result sr = bake__skin_check(mesh, run->err);
     if (sr != BAKE_OK)
         return sr;
 
@@ -642,13 +642,13 @@ static bake_result stage_write(bake_run *run)
     p.flags = d->keep_nonmanifold_fins ? FUR_PARAMS_NONMANIFOLD_FINS : 0;
     char *meta = meta_json(mesh, d, hair, run->groom, run->report, stats);
     fur_shape shape;
-    bake_groom_shape(&d->groom, &d->hair, run->groom->uv_per_world, &shape);
+    bake__groom_shape(&d->groom, &d->hair, run->groom->uv_per_world, &shape);
     const uint8_t *groom_level[1] = {run->groom->texels};
 
     const uint64_t V = mesh->vertex_count, T = mesh->triangle_count;
-    const int fins_derived = bake_fins_derivable(mesh, run->topo.weld.remap, &run->fins);
+    const int fins_derived = bake__fins_derivable(mesh, run->topo.weld.remap, &run->fins);
     int16_t *pn = NULL, *pt = NULL; /* compact VNRM, VTAN (FORMAT.md 2.3) */
-    if (d->compact_vertices && bake_vertices_pack(mesh, &pn, &pt, run->err) != BAKE_OK) {
+    if (d->compact_vertices && bake__vertices_pack(mesh, &pn, &pt, run->err) != BAKE_OK) {
         bake_free(meta);
         return BAKE_ERR_NOMEM;
     }
@@ -680,9 +680,9 @@ static bake_result stage_write(bake_run *run)
         if (chunks[i].data)
             fr = fur_writer_add(w, chunks[i].type, chunks[i].flags, chunks[i].data, chunks[i].size, &ferr);
     if (fr == FUR_OK)
-        fr = bake_write_textures(w, hair, &run->base, d->compress_hair, d->compress_base, stats, &ferr);
+        fr = bake__write_textures(w, hair, &run->base, d->compress_hair, d->compress_base, stats, &ferr);
     /* a groom the same everywhere (straight hair) is one texel (FORMAT.md "GROM", 2.3) */
-    const uint32_t gs = bake_groom_uniform(run->groom) ? 1 : run->groom->size;
+    const uint32_t gs = bake__groom_uniform(run->groom) ? 1 : run->groom->size;
     if (fr == FUR_OK)
         fr = fur_writer_add_texture(w, FUR_CHUNK_GROM, 0, gs, gs, 1, FUR_TEXTURE_RG8, groom_level, &ferr);
     if (fr == FUR_OK)
@@ -700,7 +700,7 @@ static bake_result stage_write(bake_run *run)
     bake_free(pn);
     bake_free(pt);
     if (fr != FUR_OK)
-        return bake_error_set(run->err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s",
+        return bake__error_set(run->err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s",
                               ferr.message[0] ? ferr.message : "cannot write the asset");
     struct stat st;
     if (stat(run->out_path, &st) == 0)
@@ -712,7 +712,7 @@ static bake_result stage_write(bake_run *run)
  * bake's time, measured on meshes of 0.1-1M triangles; only the bar uses it). */
 static const struct {
     bake_stage stage;
-    bake_stage_fn run;
+    bake__stage_fn run;
     double share;
 } stages[] = {
     {BAKE_STAGE_VALIDATE, stage_validate, 0.30}, /* with weld and adjacency inside */
@@ -745,22 +745,22 @@ const char *bake_fur_uv_name(bake_fur_uv mode)
 static bake_result check_parameters(const bake_mesh *mesh, const bake_desc *d, bake_error *err)
 {
     if ((unsigned)d->fur_uv >= BAKE_FUR_UV_COUNT_)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "fur_uv %d: auto, mesh or repack", (int)d->fur_uv);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "fur_uv %d: auto, mesh or repack", (int)d->fur_uv);
     if (!(d->gutter_texels >= 0) || !isfinite(d->gutter_texels) || d->gutter_texels > 256)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "gutter %g texels: must be in 0..256", d->gutter_texels);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "gutter %g texels: must be in 0..256", d->gutter_texels);
     if (d->fin_segments > FUR_MAX_FIN_SEGMENTS)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "fin segments %u: at most %u", d->fin_segments,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "fin segments %u: at most %u", d->fin_segments,
                               FUR_MAX_FIN_SEGMENTS);
     if (!(d->weld_epsilon >= 0) || !isfinite(d->weld_epsilon))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d->weld_epsilon);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "weld epsilon %g: must be finite and >= 0", d->weld_epsilon);
     if (d->weld_epsilon > 0 && mesh->positions && mesh->vertex_count) {
-        double diag = bake_mesh_diagonal(mesh);
+        double diag = bake__mesh_diagonal(mesh);
         if (diag == 0) /* the content's fault, whatever the epsilon */
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: the mesh has no extent (it collapses to a point): nothing to weld",
                                   mesh->source);
         if (isfinite(diag) && d->weld_epsilon >= diag)
-            return bake_error_set(err, BAKE_ERR_ARGUMENT,
+            return bake__error_set(err, BAKE_ERR_ARGUMENT,
                                   "%s: weld epsilon %g is at least the mesh's size (bounding-box diagonal %g): "
                                   "every vertex would weld into one, leaving no edges and no fins",
                                   mesh->source, d->weld_epsilon, diag);
@@ -792,11 +792,11 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_p
     if (report_out)
         *report_out = NULL;
     if (!mesh || !desc || !out_path)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: mesh, desc and out_path are required");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: mesh, desc and out_path are required");
     if ((mesh->vertex_count && !mesh->positions) || (mesh->triangle_count && !mesh->indices))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: %s: no mesh data",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_asset: %s: no mesh data",
                               mesh->source ? mesh->source : "(null)");
-    bake_run run;
+    bake__run run;
     memset(&run, 0, sizeof run);
     bake_stats local_stats;
     run.mesh = mesh;
@@ -833,9 +833,9 @@ bake_result bake_asset(bake_mesh *mesh, const bake_desc *desc, const char *out_p
     }
     run.stats->total_seconds = now() - t_start;
 
-    bake_fin_set_free(&run.fins);
-    bake_topology_free(&run.topo);
-    bake_texture_free(&run.base);
+    bake__fin_set_free(&run.fins);
+    bake__topology_free(&run.topo);
+    bake__texture_free(&run.base);
     bake_free(run.hair_texels);
     bake_groom_free(run.groom);
     if (report_out)

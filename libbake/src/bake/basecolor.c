@@ -106,7 +106,7 @@ static int uniform_color(const bake_mesh *m, const uint8_t *override_rgba, const
 }
 
 static bake_result fill_uniform(const bake_mesh *m, uint32_t size, const uint8_t enc[SRGB_LUT_SIZE + 1],
-                                const float c[4], bake_texture *out, bake_error *err)
+                                const float c[4], bake__texture *out, bake_error *err)
 {
     uint8_t texel[4];
     for (int k = 0; k < 3; k++)
@@ -118,10 +118,10 @@ static bake_result fill_uniform(const bake_mesh *m, uint32_t size, const uint8_t
         out->levels++;
     uint32_t s = size;
     for (uint32_t l = 0; l < out->levels; l++, s = s > 1 ? s / 2 : 1) {
-        out->level[l] = bake_alloc_large((size_t)s * s, 4);
+        out->level[l] = bake__alloc_large((size_t)s * s, 4);
         if (!out->level[l]) {
-            bake_texture_free(out);
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
+            bake__texture_free(out);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
         }
         for (size_t i = 0; i < (size_t)s * s; i++)
             memcpy(&out->level[l][4 * i], texel, 4);
@@ -129,7 +129,7 @@ static bake_result fill_uniform(const bake_mesh *m, uint32_t size, const uint8_t
     return BAKE_OK;
 }
 
-uint32_t bake_base_color_auto_size(const bake_mesh *m, uint32_t override_w, uint32_t override_h,
+uint32_t bake__base_color_auto_size(const bake_mesh *m, uint32_t override_w, uint32_t override_h,
                                    const float *flat_color, uint32_t cap)
 {
     float c[4];
@@ -152,22 +152,22 @@ uint32_t bake_base_color_auto_size(const bake_mesh *m, uint32_t override_w, uint
     return s;
 }
 
-bake_result bake_base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
+bake_result bake__base_color(const bake_mesh *m, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
                             const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
-                            const float *flat_color, bake_texture *out, bake_error *err)
+                            const float *flat_color, bake__texture *out, bake_error *err)
 {
-    return bake_base_color_cut(m, fur_uv_set, color_uv_set, size, override_rgba, override_w, override_h, flat_color,
+    return bake__base_color_cut(m, fur_uv_set, color_uv_set, size, override_rgba, override_w, override_h, flat_color,
                                NULL, out, err);
 }
 
-bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
+bake_result bake__base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
                                 const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
-                                const float *flat_color, const bake_seam_cuts *cuts, bake_texture *out,
+                                const float *flat_color, const bake__seam_cuts *cuts, bake__texture *out,
                                 bake_error *err)
 {
     memset(out, 0, sizeof *out);
     if (size < 1 || size > FUR_MAX_TEXTURE_SIDE || (size & (size - 1)))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: base colour size %u is not a power of two",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: base colour size %u is not a power of two",
                               m->source, size);
     float lut[256];
     for (int i = 0; i < 256; i++)
@@ -181,8 +181,8 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
     float uniform[4];
     if (uniform_color(m, override_rgba, flat_color, uniform))
         return fill_uniform(m, size, enc, uniform, out, err);
-    float *lin = bake_alloc_large(texels, 4 * sizeof(float));
-    uint8_t *covered = bake_alloc_large(texels, 1);
+    float *lin = bake__alloc_large(texels, 4 * sizeof(float));
+    uint8_t *covered = bake__alloc_large(texels, 1);
     if (lin)
         memset(lin, 0, texels * 4 * sizeof(float));
     if (covered)
@@ -190,7 +190,7 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
     if (!lin || !covered) {
         bake_free(lin);
         bake_free(covered);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
     }
     const float *fuv = m->uv[fur_uv_set];
     const float *cuv = color_uv_set < m->uv_set_count && color_uv_set < BAKE_MAX_UV_SETS && m->uv[color_uv_set]
@@ -215,7 +215,7 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
         /* No UV here (NaN where the importer found no TEXCOORD_n for this
          * triangle's primitive, or a broken value): the factor alone, never
          * the image read at NaN. */
-        if (img.rgba && !bake_corner_uvs_finite(tuv, ix))
+        if (img.rgba && !bake__corner_uvs_finite(tuv, ix))
             img.rgba = NULL;
         double px[3], py[3];
         for (int k = 0; k < 3; k++) {
@@ -255,7 +255,7 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
     }
     /* A layout of the bake's own: the far chart's colour over each cut first (seams.h). */
     if (cuts) {
-        bake_result r = bake_seams_color(m, cuts, size, lin, covered, err);
+        bake_result r = bake__seams_color(m, cuts, size, lin, covered, err);
         if (r != BAKE_OK) {
             bake_free(lin);
             bake_free(covered);
@@ -284,7 +284,7 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
                     continue;
                 if (nfront == cap) {
                     cap = cap ? 2 * cap : 4096;
-                    uint32_t *g = bake_realloc(front, cap * sizeof *g);
+                    uint32_t *g = bake__realloc(front, cap * sizeof *g);
                     if (!g)
                         break;
                     front = g;
@@ -317,7 +317,7 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
         /* The ring becomes a source; its uncovered neighbours form the next. */
         size_t nnext = 0, cap = nfront * 2 + 16;
         bake_free(next);
-        next = bake_malloc(cap * sizeof *next);
+        next = bake__malloc(cap * sizeof *next);
         for (size_t f = 0; f < nfront; f++)
             covered[front[f]] = 1;
         for (size_t f = 0; next && f < nfront; f++) {
@@ -333,7 +333,7 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
                         continue;
                     if (nnext == cap) {
                         cap *= 2;
-                        uint32_t *g = bake_realloc(next, cap * sizeof *g);
+                        uint32_t *g = bake__realloc(next, cap * sizeof *g);
                         if (!g)
                             break;
                         next = g;
@@ -373,9 +373,9 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
     uint32_t s = size;
     bake_result r = BAKE_OK;
     for (uint32_t l = 0; l < levels; l++) {
-        out->level[l] = bake_alloc_large((size_t)s * s, 4);
+        out->level[l] = bake__alloc_large((size_t)s * s, 4);
         if (!out->level[l]) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: base colour: out of memory", m->source);
             break;
         }
         for (size_t i = 0; i < (size_t)s * s; i++) {
@@ -399,11 +399,11 @@ bake_result bake_base_color_cut(const bake_mesh *m, uint32_t fur_uv_set, uint32_
     bake_free(lin);
     bake_free(covered);
     if (r != BAKE_OK)
-        bake_texture_free(out);
+        bake__texture_free(out);
     return r;
 }
 
-void bake_texture_free(bake_texture *t)
+void bake__texture_free(bake__texture *t)
 {
     for (int l = 0; l < 16; l++)
         bake_free(t->level[l]);

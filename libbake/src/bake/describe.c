@@ -7,7 +7,7 @@
 #include <cJSON.h>
 #include <string.h>
 
-cJSON *bake_fur_uv_describe(const bake_stats *stats)
+cJSON *bake__fur_uv_describe(const bake_stats *stats)
 {
     cJSON *fu = cJSON_CreateObject();
     if (!fu)
@@ -28,14 +28,14 @@ char *bake_stats_fur_uv_json(const bake_stats *stats)
 {
     if (!stats)
         return NULL;
-    cJSON *fu = bake_fur_uv_describe(stats);
+    cJSON *fu = bake__fur_uv_describe(stats);
     char *text = fu ? cJSON_PrintUnformatted(fu) : NULL;
     cJSON_Delete(fu);
     if (!text)
         return NULL;
     /* bake_free's text, not cJSON's: the caller frees what the library returns one way */
     size_t n = strlen(text) + 1;
-    char *out = bake_malloc(n);
+    char *out = bake__malloc(n);
     if (out)
         memcpy(out, text, n);
     cJSON_free(text);

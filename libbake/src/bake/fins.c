@@ -19,26 +19,26 @@ _Static_assert(sizeof(fur_edge) == sizeof(bake_edge_record) && sizeof(fur_fin) =
 _Static_assert(FUR_NO_FACE == BAKE_ARRAYS_NO_FACE && (unsigned)FUR_FIN_BOUNDARY == (unsigned)BAKE_ARRAYS_FIN_BOUNDARY &&
                (unsigned)FUR_FIN_NONMANIFOLD == (unsigned)BAKE_ARRAYS_FIN_NONMANIFOLD, "the same face and flag values");
 
-bake_result bake_fins_build(const bake_mesh *m, const bake_weld *weld, const bake_edges *edges,
-                            int keep_nonmanifold, bake_fin_set *out, bake_error *err)
+bake_result bake__fins_build(const bake_mesh *m, const bake__weld *weld, const bake__edges *edges,
+                            int keep_nonmanifold, bake__fin_set *out, bake_error *err)
 {
     memset(out, 0, sizeof *out);
     const uint32_t E = edges->edge_count;
     out->edge_count = E;
-    out->edges = bake_alloc_large(E, sizeof *out->edges);
-    out->fins = bake_alloc_large(bake_arrays_fins_bound(E), sizeof *out->fins);
+    out->edges = bake__alloc_large(E, sizeof *out->edges);
+    out->fins = bake__alloc_large(bake_arrays_fins_bound(E), sizeof *out->fins);
     if (!out->edges || !out->fins) {
-        bake_fin_set_free(out);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: fins: out of memory (%u edges)", m->source, E);
+        bake__fin_set_free(out);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: fins: out of memory (%u edges)", m->source, E);
     }
     /* the public block (blocks/block_topology.c) over the mesh's arrays */
-    const bake_arrays a = bake_arrays_of(m, 0);
+    const bake_arrays a = bake__arrays_of(m, 0);
     const bake_adjacency adj = {E, edges->verts, edges->first, edges->he, edges->he_edge};
     bake_fin_counts n;
     bake_result r = bake_arrays_fins(&a, weld->remap, &adj, keep_nonmanifold, (bake_edge_record *)out->edges,
                                      (bake_fin *)out->fins, &n, err);
     if (r != BAKE_OK) {
-        bake_fin_set_free(out);
+        bake__fin_set_free(out);
         return r;
     }
     out->fin_count = n.fins;
@@ -47,18 +47,18 @@ bake_result bake_fins_build(const bake_mesh *m, const bake_weld *weld, const bak
     return BAKE_OK;
 }
 
-void bake_fin_set_free(bake_fin_set *s)
+void bake__fin_set_free(bake__fin_set *s)
 {
     bake_free(s->edges);
     bake_free(s->fins);
     memset(s, 0, sizeof *s);
 }
 
-int bake_fins_derivable(const bake_mesh *m, const uint32_t *weld, const bake_fin_set *s)
+int bake__fins_derivable(const bake_mesh *m, const uint32_t *weld, const bake__fin_set *s)
 {
     if (s->fin_count != s->edge_count || s->fin_count == 0)
         return 0;
-    fur_fin *d = bake_alloc_large(s->fin_count, sizeof *d);
+    fur_fin *d = bake__alloc_large(s->fin_count, sizeof *d);
     if (!d)
         return 0; /* the full chunk then: nothing is lost but bytes */
     uint64_t at = 0;

@@ -56,7 +56,7 @@ static int normalise(float *v, double l2)
 static void face_normals(bake_mesh *m)
 {
     const size_t V = m->vertex_count;
-    double *s = bake_alloc_large(V, 3 * sizeof *s);
+    double *s = bake__alloc_large(V, 3 * sizeof *s);
     if (s) {
         memset(s, 0, V * 3 * sizeof *s);
         for (size_t t = 0; t < m->triangle_count; t++) {
@@ -94,7 +94,7 @@ static void face_normals(bake_mesh *m)
     bake_free(s);
 }
 
-uint32_t bake_normals_conform(bake_mesh *m)
+uint32_t bake__normals_conform(bake_mesh *m)
 {
     uint32_t fixed = 0, lost = 0;
     if (!m->normals)
@@ -131,7 +131,7 @@ static void perpendicular(const float *n, float *t)
         t[k] = (float)(p[k] / l);
 }
 
-uint32_t bake_tangents_conform(bake_mesh *m)
+uint32_t bake__tangents_conform(bake_mesh *m)
 {
     uint32_t fixed = 0;
     if (!m->tangents)

@@ -33,32 +33,32 @@ static int in_range(double x, double lo, double hi) { return isfinite(x) && x >=
 bake_result bake_groom_check(const bake_groom_desc *d, double L, bake_error *err)
 {
     if (!d)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "groom: no desc");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "groom: no desc");
     if (d->has_comb) {
         double n = sqrt(d->comb[0] * d->comb[0] + d->comb[1] * d->comb[1] + d->comb[2] * d->comb[2]);
         if (!(n > 0) || !isfinite(n))
-            return bake_error_set(err, BAKE_ERR_ARGUMENT, "--comb %g,%g,%g: the direction needs a finite, "
+            return bake__error_set(err, BAKE_ERR_ARGUMENT, "--comb %g,%g,%g: the direction needs a finite, "
                                   "non-zero length", d->comb[0], d->comb[1], d->comb[2]);
     }
     if (d->has_comb && d->comb_map)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "--comb and --comb-map: give one of them");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "--comb and --comb-map: give one of them");
     if (d->has_lean && !d->has_comb && !d->comb_map)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "--lean %g without --comb or --comb-map: a lean needs a direction", d->lean_deg);
     if (d->has_lean && !in_range(d->lean_deg, 0, BAKE_GROOM_MAX_LEAN))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "--lean %g: degrees from the normal, 0..%g", d->lean_deg,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "--lean %g: degrees from the normal, 0..%g", d->lean_deg,
                               BAKE_GROOM_MAX_LEAN);
     if (d->comb_map && (d->comb_map_w == 0 || d->comb_map_h == 0))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "--comb-map: the image has no size");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "--comb-map: the image has no size");
     if (!in_range(d->clump_size, 0, INFINITY))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "--clump-size %g: world units, >= 0", d->clump_size);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "--clump-size %g: world units, >= 0", d->clump_size);
     if (!in_range(d->clump, 0, 1))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "--clump %g: 0..1", d->clump);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "--clump %g: 0..1", d->clump);
     if (!in_range(d->curl, 0, BAKE_GROOM_MAX_CURL))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "--curl %g: turns per hair length, 0..%g", d->curl,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "--curl %g: turns per hair length, 0..%g", d->curl,
                               BAKE_GROOM_MAX_CURL);
     if (!in_range(d->curl_radius, 0, L))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "--curl-radius %g: world units, 0..the hair length %g",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "--curl-radius %g: world units, 0..the hair length %g",
                               d->curl_radius, L);
     return BAKE_OK;
 }
@@ -110,7 +110,7 @@ static double tri_ratio(const bake_mesh *m, const float *uv, uint32_t t, double 
 {
     const uint32_t *ix = &m->indices[3 * (size_t)t];
     *wa_out = 0;
-    if (!bake_corner_uvs_finite(uv, ix))
+    if (!bake__corner_uvs_finite(uv, ix))
         return 0;
     double e1[3], e2[3], c[3];
     sub3(&m->positions[3 * (size_t)ix[1]], &m->positions[3 * (size_t)ix[0]], e1);
@@ -118,7 +118,7 @@ static double tri_ratio(const bake_mesh *m, const float *uv, uint32_t t, double 
     cross3(e1, e2, c);
     double wa = 0.5 * sqrt(dot3(c, c));
     const float *a = &uv[2 * (size_t)ix[0]], *b = &uv[2 * (size_t)ix[1]], *d = &uv[2 * (size_t)ix[2]];
-    double ua = 0.5 * fabs(bake_orient2(a[0], a[1], b[0], b[1], d[0], d[1]));
+    double ua = 0.5 * fabs(bake__orient2(a[0], a[1], b[0], b[1], d[0], d[1]));
     double q = sqrt(ua / wa);
     if (!(wa > 0) || !isfinite(wa) || !(q > 0) || !isfinite(q))
         return 0;
@@ -134,8 +134,8 @@ static double tri_ratio(const bake_mesh *m, const float *uv, uint32_t t, double 
 static double uv_per_world(const bake_mesh *m, const float *uv)
 {
     const uint32_t T = m->triangle_count;
-    ratio_w *all = bake_malloc(bake_mul_size(T ? T : 1, sizeof *all));
-    double *bins = bake_calloc(MEDIAN_BINS, sizeof *bins);
+    ratio_w *all = bake__malloc(bake__mul_size(T ? T : 1, sizeof *all));
+    double *bins = bake__calloc(MEDIAN_BINS, sizeof *bins);
     if (!all || !bins) {
         bake_free(all);
         bake_free(bins);
@@ -235,7 +235,7 @@ typedef struct groom_ctx {
 static int map_jacobian(const groom_ctx *c, const uint32_t *ix, double ju[3], double jv[3])
 {
     const float *uv = c->muv;
-    if (!bake_corner_uvs_finite(uv, ix))
+    if (!bake__corner_uvs_finite(uv, ix))
         return 0;
     double e1[3], e2[3];
     sub3(&c->m->positions[3 * (size_t)ix[1]], &c->m->positions[3 * (size_t)ix[0]], e1);
@@ -314,14 +314,14 @@ static void raster(const groom_ctx *c, const float *uv, uint32_t t, uint32_t siz
 {
     const bake_mesh *m = c->m;
     const uint32_t *ix = &m->indices[3 * (size_t)t];
-    if (!bake_corner_uvs_finite(uv, ix))
+    if (!bake__corner_uvs_finite(uv, ix))
         return;
     double x[3], y[3];
     for (int i = 0; i < 3; i++) {
         x[i] = (double)uv[2 * (size_t)ix[i]] * size;
         y[i] = (double)uv[2 * (size_t)ix[i] + 1] * size;
     }
-    double area = bake_orient2(x[0], y[0], x[1], y[1], x[2], y[2]);
+    double area = bake__orient2(x[0], y[0], x[1], y[1], x[2], y[2]);
     if (area == 0 || !isfinite(area))
         return;
     double lo_x = fmin(x[0], fmin(x[1], x[2])), hi_x = fmax(x[0], fmax(x[1], x[2]));
@@ -348,8 +348,8 @@ static void raster(const groom_ctx *c, const float *uv, uint32_t t, uint32_t siz
     for (int64_t py = y0; py <= y1; py++)
         for (int64_t px = x0; px <= x1; px++) {
             double cx = px + 0.5, cy = py + 0.5;
-            double b[3] = {bake_orient2(x[1], y[1], x[2], y[2], cx, cy) / area,
-                           bake_orient2(x[2], y[2], x[0], y[0], cx, cy) / area, 0};
+            double b[3] = {bake__orient2(x[1], y[1], x[2], y[2], cx, cy) / area,
+                           bake__orient2(x[2], y[2], x[0], y[0], cx, cy) / area, 0};
             b[2] = 1 - b[0] - b[1];
             if (b[0] < 0 || b[1] < 0 || b[2] < 0)
                 continue;
@@ -401,7 +401,7 @@ typedef struct raster_job {
 static void raster_part(void *ctx, uint32_t part)
 {
     raster_job *j = ctx;
-    const uint32_t row0 = (uint32_t)bake_part_begin(j->size, part), row1 = (uint32_t)bake_part_end(j->size, part);
+    const uint32_t row0 = (uint32_t)bake__part_begin(j->size, part), row1 = (uint32_t)bake__part_end(j->size, part);
     for (uint32_t t = 0; t < j->c->m->triangle_count; t++)
         raster(j->c, j->uv, t, j->size, row0, row1, j->tex, j->mask, &j->leaning[part]);
 }
@@ -440,21 +440,21 @@ static void dilate(uint8_t *tex, uint8_t *mask, uint32_t size)
 bake_result bake_groom_generate(const bake_mesh *m, uint32_t uv_set, uint32_t size, const bake_groom_desc *d,
                                 bake_groom **out, bake_error *err)
 {
-    return bake_groom_generate_cut(m, uv_set, size, d, NULL, out, err);
+    return bake__groom_generate_cut(m, uv_set, size, d, NULL, out, err);
 }
 
-bake_result bake_groom_generate_cut(const bake_mesh *m, uint32_t uv_set, uint32_t size, const bake_groom_desc *d,
-                                    const bake_seam_cuts *cuts, bake_groom **out, bake_error *err)
+bake_result bake__groom_generate_cut(const bake_mesh *m, uint32_t uv_set, uint32_t size, const bake_groom_desc *d,
+                                    const bake__seam_cuts *cuts, bake_groom **out, bake_error *err)
 {
     if (!out)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_groom_generate: out is NULL");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_groom_generate: out is NULL");
     *out = NULL;
     const char *src = m && m->source ? m->source : "mesh";
     if (!m || !d || uv_set >= m->uv_set_count || uv_set >= BAKE_MAX_UV_SETS || !m->uv[uv_set] || !size ||
         size > 16384)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: groom: no UV set %u or size %u", src, uv_set, size);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: groom: no UV set %u or size %u", src, uv_set, size);
     if (!m->normals || !m->tangents)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: groom: the mesh needs normals and tangents", src);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: groom: the mesh needs normals and tangents", src);
     groom_ctx c = {.m = m, .d = d, .source = BAKE_GROOM_NONE};
     const double lean = (d->has_lean ? d->lean_deg : BAKE_GROOM_DEFAULT_LEAN) * DEG;
     if (d->has_comb) {
@@ -471,15 +471,15 @@ bake_result bake_groom_generate_cut(const bake_mesh *m, uint32_t uv_set, uint32_
     } else if (d->use_attribute && m->comb) {
         c.source = BAKE_GROOM_ATTRIBUTE;
     }
-    bake_groom *g = bake_calloc(1, sizeof *g);
-    const size_t texels = bake_mul_size(size, size);
-    uint8_t *mask = g && c.source != BAKE_GROOM_NONE ? bake_calloc(texels, 1) : g ? bake_malloc(1) : NULL;
+    bake_groom *g = bake__calloc(1, sizeof *g);
+    const size_t texels = bake__mul_size(size, size);
+    uint8_t *mask = g && c.source != BAKE_GROOM_NONE ? bake__calloc(texels, 1) : g ? bake__malloc(1) : NULL;
     if (g)
-        g->texels = bake_malloc(bake_mul_size(texels, 2));
+        g->texels = bake__malloc(bake__mul_size(texels, 2));
     if (!g || !mask || !g->texels) {
         bake_free(mask);
         bake_groom_free(g);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: groom: out of memory for %ux%u", src, size, size);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: groom: out of memory for %ux%u", src, size, size);
     }
     memset(g->texels, 128, texels * 2);
     g->size = size;
@@ -489,14 +489,14 @@ bake_result bake_groom_generate_cut(const bake_mesh *m, uint32_t uv_set, uint32_
     if (!(g->uv_per_world > 0)) {
         bake_free(mask);
         bake_groom_free(g);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: groom: out of memory", src);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: groom: out of memory", src);
     }
     if (c.source != BAKE_GROOM_NONE) {
         raster_job job = {.c = &c, .uv = m->uv[uv_set], .size = size, .tex = g->texels, .mask = mask};
-        bake_run2(raster_part, &job, m->triangle_count >= 1024 && size >= 256 ? 2 : 1);
+        bake__run2(raster_part, &job, m->triangle_count >= 1024 && size >= 256 ? 2 : 1);
         g->leaning_texels = job.leaning[0] + job.leaning[1];
         if (cuts) { /* a layout of the bake's own: the far chart's lean over each cut (seams.h) */
-            bake_result r = bake_seams_groom(m, cuts, size, g->texels, mask, err);
+            bake_result r = bake__seams_groom(m, cuts, size, g->texels, mask, err);
             if (r != BAKE_OK) {
                 bake_free(mask);
                 bake_groom_free(g);
@@ -510,7 +510,7 @@ bake_result bake_groom_generate_cut(const bake_mesh *m, uint32_t uv_set, uint32_
     return BAKE_OK;
 }
 
-void bake_groom_shape(const bake_groom_desc *g, const bake_hair_desc *hair, double upw, fur_shape *o)
+void bake__groom_shape(const bake_groom_desc *g, const bake_hair_desc *hair, double upw, fur_shape *o)
 {
     memset(o, 0, sizeof *o);
     o->clump_size = (float)g->clump_size;
@@ -522,7 +522,7 @@ void bake_groom_shape(const bake_groom_desc *g, const bake_hair_desc *hair, doub
     o->uv_per_world = (float)upw;
 }
 
-void bake_groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_hair_desc *hair,
+void bake__groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_hair_desc *hair,
                      const bake_groom *groom)
 {
     cJSON *j = cJSON_AddObjectToObject(bake, "groom");
@@ -542,12 +542,12 @@ void bake_groom_meta(struct cJSON *bake, const bake_groom_desc *g, const bake_ha
     cJSON_AddNumberToObject(j, "uv_per_world", groom->uv_per_world);
 }
 
-bake_result bake_groom_write_png(const char *dir, const bake_groom *g, bake_error *err)
+bake_result bake__groom_write_png(const char *dir, const bake_groom *g, bake_error *err)
 {
-    const size_t n = bake_mul_size(g->size, g->size);
-    uint8_t *img = bake_malloc(bake_mul_size(n, 4));
+    const size_t n = bake__mul_size(g->size, g->size);
+    uint8_t *img = bake__malloc(bake__mul_size(n, 4));
     if (!img)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", dir);
     for (size_t i = 0; i < n; i++) {
         img[4 * i] = g->texels[2 * i];
         img[4 * i + 1] = g->texels[2 * i + 1];

@@ -6,27 +6,27 @@
 #include <math.h>
 #include <string.h>
 
-bake_result bake_mesh_generate_normals(bake_mesh *m, const bake_weld *given, bake_error *err)
+bake_result bake__mesh_generate_normals(bake_mesh *m, const bake__weld *given, bake_error *err)
 {
-    bake_weld own = {0};
+    bake__weld own = {0};
     if (!given) {
-        bake_result r = bake_weld_positions(m->positions, m->vertex_count, 0.0, &own);
+        bake_result r = bake__weld_positions(m->positions, m->vertex_count, 0.0, &own);
         if (r != BAKE_OK)
-            return bake_error_set(err, r, "%s: normals: cannot weld positions", m->source);
+            return bake__error_set(err, r, "%s: normals: cannot weld positions", m->source);
     } else if (given->vertex_count != m->vertex_count) {
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: normals: the weld has %u vertices, the mesh %u",
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: normals: the weld has %u vertices, the mesh %u",
                               m->source, given->vertex_count, m->vertex_count);
     }
-    const bake_weld weld = given ? *given : own;
-    double *acc = bake_alloc_large(weld.welded_count, 3 * sizeof(double));
-    float *normals = bake_alloc_large(m->vertex_count, 3 * sizeof(float));
+    const bake__weld weld = given ? *given : own;
+    double *acc = bake__alloc_large(weld.welded_count, 3 * sizeof(double));
+    float *normals = bake__alloc_large(m->vertex_count, 3 * sizeof(float));
     if (acc)
         memset(acc, 0, (size_t)weld.welded_count * 3 * sizeof(double));
     if (!acc || !normals) {
         bake_free(acc);
         bake_free(normals);
-        bake_weld_free(&own);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: normals: out of memory", m->source);
+        bake__weld_free(&own);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: normals: out of memory", m->source);
     }
     for (uint32_t t = 0; t < m->triangle_count; t++) {
         const uint32_t *ix = &m->indices[3 * (size_t)t];
@@ -49,7 +49,7 @@ bake_result bake_mesh_generate_normals(bake_mesh *m, const bake_weld *given, bak
             normals[3 * (size_t)v + j] = len > 0 ? (float)(n[j] / len) : (j == 2 ? 1.0f : 0.0f);
     }
     bake_free(acc);
-    bake_weld_free(&own);
+    bake__weld_free(&own);
     bake_free(m->normals);
     m->normals = normals;
     return BAKE_OK;

@@ -1,5 +1,5 @@
 /* seam_maps.c — the groom and the base colour continued over the cuts of a fur UV layout
- * (bake_seams_groom, bake_seams_color in seams.h); seams.c does the same for the hair map.
+ * (bake__seams_groom, bake__seams_color in seams.h); seams.c does the same for the hair map.
  *
  * Texel space as in seams.c: texel (x, y) covers [x, x + 1) x [y, y + 1) of uv * size. Each
  * empty gutter texel near a cut takes the texel at the same surface point in the chart across
@@ -26,21 +26,21 @@ static void tpt(const maps_ctx *c, uint32_t v, double p[2])
     p[1] = (double)c->uv[2 * (size_t)v + 1] * c->size;
 }
 
-/* --- The groom and the base colour over the cuts (bake_seams_groom, bake_seams_color) ---------- */
+/* --- The groom and the base colour over the cuts (bake__seams_groom, bake__seams_color) ---------- */
 
 /* Border edge e as two sides: corners (from, to, third) of each face, the second face's from and to
  * on the first's welded vertices; 0 when e is no cut of the layout (seams.h). */
-static int cut_of(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t e, uint32_t *ha_out, uint32_t *hb_out,
+static int cut_of(const bake_mesh *m, const bake__seam_cuts *cu, uint32_t e, uint32_t *ha_out, uint32_t *hb_out,
                   uint32_t a[3], uint32_t b[3])
 {
-    const bake_edges *edges = cu->edges;
-    if (bake_edge_faces(edges, e) != 2)
+    const bake__edges *edges = cu->edges;
+    if (bake__edge_faces(edges, e) != 2)
         return 0;
     const uint32_t ha = edges->he[edges->first[e]], hb = edges->he[edges->first[e] + 1];
     if (cu->skip && (cu->skip[ha / 3] || cu->skip[hb / 3]))
         return 0;
-    bake_seam_he_corners(m, ha, &a[0], &a[1], &a[2]);
-    bake_seam_he_corners(m, hb, &b[0], &b[1], &b[2]);
+    bake__seam_he_corners(m, ha, &a[0], &a[1], &a[2]);
+    bake__seam_he_corners(m, hb, &b[0], &b[1], &b[2]);
     const uint32_t *remap = cu->weld->remap;
     if (remap[b[0]] != remap[a[0]]) {
         uint32_t tmp = b[0];
@@ -49,10 +49,10 @@ static int cut_of(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t e, uint
     }
     if (remap[b[0]] != remap[a[0]] || remap[b[1]] != remap[a[1]])
         return 0;
-    if (!bake_corner_uvs_finite(cu->uv, &m->indices[3 * (size_t)(ha / 3)]) ||
-        !bake_corner_uvs_finite(cu->uv, &m->indices[3 * (size_t)(hb / 3)]))
+    if (!bake__corner_uvs_finite(cu->uv, &m->indices[3 * (size_t)(ha / 3)]) ||
+        !bake__corner_uvs_finite(cu->uv, &m->indices[3 * (size_t)(hb / 3)]))
         return 0;
-    if (bake_seam_same_uv(cu->uv, a[0], b[0]) && bake_seam_same_uv(cu->uv, a[1], b[1]))
+    if (bake__seam_same_uv(cu->uv, a[0], b[0]) && bake__seam_same_uv(cu->uv, a[1], b[1]))
         return 0;
     *ha_out = ha;
     *hb_out = hb;
@@ -120,10 +120,10 @@ static int weights_in(const maps_ctx *c, const bake_mesh *m, uint32_t t, const d
  * across the edges inside the chart (both faces with the same UVs on the edge) towards p, at
  * most SEAM_WALK steps; UINT32_MAX where the walk would cross a cut or the surface's border. */
 #define SEAM_WALK 32
-static uint32_t walk_to(const bake_mesh *m, const bake_seam_cuts *cu, const maps_ctx *c, uint32_t t,
+static uint32_t walk_to(const bake_mesh *m, const bake__seam_cuts *cu, const maps_ctx *c, uint32_t t,
                         const double p[2], double w[3])
 {
-    const bake_edges *edges = cu->edges;
+    const bake__edges *edges = cu->edges;
     uint32_t prev = UINT32_MAX;
     for (int step = 0; step < SEAM_WALK; step++) {
         if (!weights_in(c, m, t, p, w))
@@ -135,21 +135,21 @@ static uint32_t walk_to(const bake_mesh *m, const bake_seam_cuts *cu, const maps
             return t;
         /* out across the edge facing corner k: half-edge from corner k + 1 to k + 2 */
         const uint32_t h = 3 * t + (uint32_t)(k + 1) % 3, e = edges->he_edge[h];
-        if (e == BAKE_NO_EDGE || bake_edge_faces(edges, e) != 2)
+        if (e == BAKE_NO_EDGE || bake__edge_faces(edges, e) != 2)
             return UINT32_MAX;
         const uint32_t h2 = edges->he[edges->first[e]] == h ? edges->he[edges->first[e] + 1] : edges->he[edges->first[e]];
         const uint32_t t2 = h2 / 3;
-        if ((cu->skip && cu->skip[t2]) || !bake_corner_uvs_finite(cu->uv, &m->indices[3 * (size_t)t2]))
+        if ((cu->skip && cu->skip[t2]) || !bake__corner_uvs_finite(cu->uv, &m->indices[3 * (size_t)t2]))
             return UINT32_MAX;
         uint32_t f, to, third, f2, to2, third2;
-        bake_seam_he_corners(m, h, &f, &to, &third);
-        bake_seam_he_corners(m, h2, &f2, &to2, &third2);
+        bake__seam_he_corners(m, h, &f, &to, &third);
+        bake__seam_he_corners(m, h2, &f2, &to2, &third2);
         if (cu->weld->remap[f2] != cu->weld->remap[f]) {
             uint32_t tmp = f2;
             f2 = to2;
             to2 = tmp;
         }
-        if (!bake_seam_same_uv(cu->uv, f, f2) || !bake_seam_same_uv(cu->uv, to, to2))
+        if (!bake__seam_same_uv(cu->uv, f, f2) || !bake__seam_same_uv(cu->uv, to, to2))
             return UINT32_MAX; /* a cut: another chart */
         if (t2 == prev)
             return UINT32_MAX; /* back where it came from: p is on neither (rounding at an edge) */
@@ -207,16 +207,16 @@ static void claims_free(claims *k)
 }
 
 /* drawn (size^2): 1 where the texture's raster drew, 0 elsewhere (the gutter). */
-static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, const uint8_t *drawn,
+static bake_result claims_make(const bake_mesh *m, const bake__seam_cuts *cu, uint32_t size, const uint8_t *drawn,
                                const char *what, claims *k, bake_error *err)
 {
     memset(k, 0, sizeof *k);
     const size_t texels = (size_t)size * size;
-    k->best = bake_malloc(texels * sizeof *k->best);
-    k->who = bake_calloc(texels, sizeof *k->who);
+    k->best = bake__malloc(texels * sizeof *k->best);
+    k->who = bake__calloc(texels, sizeof *k->who);
     if (!k->best || !k->who) {
         claims_free(k);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: %s seams: out of memory for %ux%u",
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: %s seams: out of memory for %ux%u",
                               m->source ? m->source : "mesh", what, size, size);
     }
     k->c = (maps_ctx){cu->uv, size, cu->band, drawn};
@@ -227,10 +227,10 @@ static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uin
             continue;
         if (k->nsides + 2 > cap) {
             cap = cap ? 2 * cap : 1024;
-            cut_side *g = bake_realloc(k->sides, (size_t)cap * sizeof *g);
+            cut_side *g = bake__realloc(k->sides, (size_t)cap * sizeof *g);
             if (!g) {
                 claims_free(k);
-                return bake_error_set(err, BAKE_ERR_NOMEM, "%s: %s seams: out of memory",
+                return bake__error_set(err, BAKE_ERR_NOMEM, "%s: %s seams: out of memory",
                                       m->source ? m->source : "mesh", what);
             }
             k->sides = g;
@@ -251,7 +251,7 @@ static bake_result claims_make(const bake_mesh *m, const bake_seam_cuts *cu, uin
 /* Claim who at texel i: the near face's corners a (from, to, third), the near edge's parameter sc
  * (clamped) at the texel, the texel j it reads and the far chart's triangle holding j's centre
  * (returned, its weights there in wq); UINT32_MAX where no texel around the point qualifies. */
-static uint32_t claim_get(const bake_mesh *m, const bake_seam_cuts *cu, const claims *k, size_t i, uint32_t a[3],
+static uint32_t claim_get(const bake_mesh *m, const bake__seam_cuts *cu, const claims *k, size_t i, uint32_t a[3],
                           double *sc, size_t *j, double wq[3])
 {
     const cut_side *cs = &k->sides[k->who[i] - 1];
@@ -291,7 +291,7 @@ static uint32_t claim_get(const bake_mesh *m, const bake_seam_cuts *cu, const cl
     return UINT32_MAX;
 }
 
-bake_result bake_seams_color(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, float *lin,
+bake_result bake__seams_color(const bake_mesh *m, const bake__seam_cuts *cu, uint32_t size, float *lin,
                              uint8_t *covered, bake_error *err)
 {
     claims k;
@@ -363,11 +363,11 @@ static uint8_t groom_q(double g)
     return (uint8_t)floor(q + 0.5);
 }
 
-/* The groom's claims over texels [part's half) (bake_run2): each writes its own texel only, from
+/* The groom's claims over texels [part's half) (bake__run2): each writes its own texel only, from
  * texels no claim writes, so the halves do not meet. */
 typedef struct groom_job {
     const bake_mesh *m;
-    const bake_seam_cuts *cu;
+    const bake__seam_cuts *cu;
     claims *k;
     uint8_t *tex;
     const uint8_t *mask;
@@ -380,7 +380,7 @@ static void groom_part(void *ctx, uint32_t part)
     claims *k = g->k;
     uint8_t *tex = g->tex;
     const size_t texels = (size_t)k->c.size * k->c.size;
-    for (size_t i = bake_part_begin(texels, part), end = bake_part_end(texels, part); i < end; i++) {
+    for (size_t i = bake__part_begin(texels, part), end = bake__part_end(texels, part); i < end; i++) {
         if (!k->who[i])
             continue;
         uint32_t a[3], b[3];
@@ -424,7 +424,7 @@ static void groom_part(void *ctx, uint32_t part)
     }
 }
 
-bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cu, uint32_t size, uint8_t *tex,
+bake_result bake__seams_groom(const bake_mesh *m, const bake__seam_cuts *cu, uint32_t size, uint8_t *tex,
                              uint8_t *mask, bake_error *err)
 {
     if (!m->normals || !m->tangents)
@@ -435,7 +435,7 @@ bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cu, uint3
         return r;
     const size_t texels = (size_t)size * size;
     groom_job job = {m, cu, &k, tex, mask};
-    bake_run2(groom_part, &job, size >= 256 ? 2 : 1);
+    bake__run2(groom_part, &job, size >= 256 ? 2 : 1);
     for (size_t i = 0; i < texels; i++)
         if (k.who[i])
             mask[i] = 1; /* continued: a source for the dilation, once no claim reads any more */

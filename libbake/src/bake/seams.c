@@ -82,8 +82,8 @@ typedef struct seam_worker {
 static void *take(seam_worker *w, size_t bytes)
 {
     if (!w->chunk_count || w->chunk_used + bytes > CHUNK) {
-        uint8_t **grown = bake_realloc(w->chunks, (w->chunk_count + 1) * sizeof *grown);
-        uint8_t *fresh = grown ? bake_calloc(CHUNK, 1) : NULL;
+        uint8_t **grown = bake__realloc(w->chunks, (w->chunk_count + 1) * sizeof *grown);
+        uint8_t *fresh = grown ? bake__calloc(CHUNK, 1) : NULL;
         if (grown)
             w->chunks = grown;
         if (!fresh) {
@@ -119,7 +119,7 @@ static size_t in_tile(size_t x, size_t y)
 static int tri_box(const seam_ctx *c, uint32_t t, double x[3], double y[3], double *sg, int64_t box[4])
 {
     const uint32_t *ix = &c->m->indices[3 * (size_t)t];
-    if ((c->skip && c->skip[t]) || !bake_corner_uvs_finite(c->uv, ix))
+    if ((c->skip && c->skip[t]) || !bake__corner_uvs_finite(c->uv, ix))
         return 0;
     const uint32_t size = c->size;
     for (int i = 0; i < 3; i++) {
@@ -143,7 +143,7 @@ static int tri_box(const seam_ctx *c, uint32_t t, double x[3], double y[3], doub
 static int bin_triangles(seam_ctx *c, uint32_t **first_out, uint32_t **tri_out)
 {
     const size_t nt = (size_t)c->tiles_x * c->tiles_x;
-    uint32_t *first = bake_calloc(nt + 1, sizeof *first), *tri = NULL;
+    uint32_t *first = bake__calloc(nt + 1, sizeof *first), *tri = NULL;
     if (!first)
         return 0;
     uint64_t total = 0;
@@ -165,7 +165,7 @@ static int bin_triangles(seam_ctx *c, uint32_t **first_out, uint32_t **tri_out)
         if (pass == 0) {
             for (size_t k = 0; k < nt; k++)
                 total += first[k + 1];
-            if (total > UINT32_MAX || !(tri = bake_malloc((size_t)(total ? total : 1) * sizeof *tri))) {
+            if (total > UINT32_MAX || !(tri = bake__malloc((size_t)(total ? total : 1) * sizeof *tri))) {
                 bake_free(first);
                 return 0;
             }
@@ -273,12 +273,12 @@ static __attribute__((noinline)) int save_tile(seam_worker *wk, seam_tile *tl, s
     return 1;
 }
 
-/* The tile's level 0 at (x, y) takes s where s is the taller hair (bake_hair_texel_key). */
+/* The tile's level 0 at (x, y) takes s where s is the taller hair (bake__hair_texel_key). */
 static inline void merge_at(seam_worker *w, size_t x, size_t y, const uint8_t *s)
 {
     seam_tile *tl = tile_at(w->c, x, y);
     const uint8_t *cur = tl->out ? tl->out + 2 * in_tile(x, y) : orig_at(w->c, x, y);
-    if (bake_hair_texel_key(s) <= bake_hair_texel_key(cur))
+    if (bake__hair_texel_key(s) <= bake__hair_texel_key(cur))
         return;
     if (!tl->out && !save_tile(w, tl, x, y))
         return;
@@ -424,7 +424,7 @@ static int bin_sides(const seam_ctx *c, const seam_side *sides, uint32_t count, 
                      uint32_t **list_out)
 {
     const size_t nt = (size_t)c->tiles_x * c->tiles_x;
-    uint32_t *first = bake_calloc(nt + 1, sizeof *first), *list = NULL;
+    uint32_t *first = bake__calloc(nt + 1, sizeof *first), *list = NULL;
     if (!first)
         return 0;
     uint64_t total = 0;
@@ -443,7 +443,7 @@ static int bin_sides(const seam_ctx *c, const seam_side *sides, uint32_t count, 
         if (pass == 0) {
             for (size_t k = 0; k < nt; k++)
                 total += first[k + 1];
-            if (total > UINT32_MAX || !(list = bake_malloc((size_t)(total ? total : 1) * sizeof *list))) {
+            if (total > UINT32_MAX || !(list = bake__malloc((size_t)(total ? total : 1) * sizeof *list))) {
                 bake_free(first);
                 return 0;
             }
@@ -539,7 +539,7 @@ static void remip(const seam_ctx *c, uint8_t *const level[], uint32_t levels)
             const uint32_t X0 = (uint32_t)((k % c->tiles_x) << TILE_LOG), Y0 = (uint32_t)((k / c->tiles_x) << TILE_LOG);
             const uint32_t X1 = X0 + TILE < c->size ? X0 + TILE : c->size;
             const uint32_t Y1 = Y0 + TILE < c->size ? Y0 + TILE : c->size;
-            bake_hair_mip_down_rect(level[l - 1], c->size >> (l - 1), level[l], X0 >> l, ((X1 - 1) >> l) + 1, Y0 >> l,
+            bake__hair_mip_down_rect(level[l - 1], c->size >> (l - 1), level[l], X0 >> l, ((X1 - 1) >> l) + 1, Y0 >> l,
                                     ((Y1 - 1) >> l) + 1);
         }
 }
@@ -577,7 +577,7 @@ static void run_pass(seam_ctx *c, seam_worker w[2], const uint32_t *work, size_t
         pthread_join(t, NULL);
 }
 
-bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld *weld, const bake_edges *edges,
+bake_result bake__seams_hair(const bake_mesh *m, const float *uv, const bake__weld *weld, const bake__edges *edges,
                             const uint8_t *skip, uint8_t *const level[], uint32_t levels, uint32_t size,
                             double band, uint64_t *gutter_texels, uint64_t *inner_texels, bake_error *err)
 {
@@ -601,20 +601,20 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
     uint32_t *work = NULL;
     size_t nwork = 0;
     seam_side *sides = NULL;
-    seam_worker *w = bake_calloc(2, sizeof *w);
-    c.tiles = bake_calloc(nt, sizeof *c.tiles);
+    seam_worker *w = bake__calloc(2, sizeof *w);
+    c.tiles = bake__calloc(nt, sizeof *c.tiles);
     int ok = c.tiles && w && bin_triangles(&c, &bin_first, &bin_tri);
     c.bin_first = bin_first;
     c.bin_tri = bin_tri;
     for (uint32_t e = 0; ok && e < edges->edge_count; e++) {
-        if (bake_edge_faces(edges, e) != 2)
+        if (bake__edge_faces(edges, e) != 2)
             continue; /* a border of the surface, or a non-manifold edge: no one neighbour */
         const uint32_t ha = edges->he[edges->first[e]], hb = edges->he[edges->first[e] + 1];
         if (skip && (skip[ha / 3] || skip[hb / 3]))
             continue;
         uint32_t a0, a1, ac, b0, b1, bc;
-        bake_seam_he_corners(m, ha, &a0, &a1, &ac);
-        bake_seam_he_corners(m, hb, &b0, &b1, &bc);
+        bake__seam_he_corners(m, ha, &a0, &a1, &ac);
+        bake__seam_he_corners(m, hb, &b0, &b1, &bc);
         if (weld->remap[b0] != weld->remap[a0]) { /* the usual, opposite direction */
             uint32_t tmp = b0;
             b0 = b1;
@@ -622,14 +622,14 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
         }
         if (weld->remap[b0] != weld->remap[a0] || weld->remap[b1] != weld->remap[a1])
             continue;
-        if (!bake_corner_uvs_finite(uv, &m->indices[3 * (size_t)(ha / 3)]) ||
-            !bake_corner_uvs_finite(uv, &m->indices[3 * (size_t)(hb / 3)]))
+        if (!bake__corner_uvs_finite(uv, &m->indices[3 * (size_t)(ha / 3)]) ||
+            !bake__corner_uvs_finite(uv, &m->indices[3 * (size_t)(hb / 3)]))
             continue;
-        if (bake_seam_same_uv(uv, a0, b0) && bake_seam_same_uv(uv, a1, b1))
+        if (bake__seam_same_uv(uv, a0, b0) && bake__seam_same_uv(uv, a1, b1))
             continue; /* inside a chart */
         if (nsides + 2 > cap) {
             cap = cap ? 2 * cap : 256;
-            seam_side *grown = cap < UINT32_MAX / 2 ? bake_realloc(sides, (size_t)cap * sizeof *sides) : NULL;
+            seam_side *grown = cap < UINT32_MAX / 2 ? bake__realloc(sides, (size_t)cap * sizeof *sides) : NULL;
             if (!grown) {
                 ok = 0;
                 break;
@@ -639,7 +639,7 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
         nsides += (uint32_t)side_make(&c, a0, a1, ac, b0, b1, bc, &sides[nsides]);
         nsides += (uint32_t)side_make(&c, b0, b1, bc, a0, a1, ac, &sides[nsides]);
     }
-    ok = ok && bin_sides(&c, sides, nsides, &side_first, &side_list) && (work = bake_malloc(nt * sizeof *work));
+    ok = ok && bin_sides(&c, sides, nsides, &side_first, &side_list) && (work = bake__malloc(nt * sizeof *work));
     c.sides = sides;
     c.side_first = side_first;
     c.side_list = side_list;
@@ -671,7 +671,7 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
     bake_free(sides);
     bake_free(work);
     if (nomem)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: hair map seams: out of memory for %ux%u",
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: hair map seams: out of memory for %ux%u",
                               m->source ? m->source : "mesh", size, size);
     if (gutter_texels)
         *gutter_texels = ng;

@@ -4,19 +4,19 @@
  * lie in different places in UV. The hair raster draws each hair with its own triangle's
  * mapping only, so the texels just outside a chart (its gutter) hold height 0, and the
  * hairs of the chart across the cut are missing there: the runtime's bilinear filter and
- * mips then read a hole or a thin line along every border. bake_seams_hair continues the
+ * mips then read a hole or a thin line along every border. bake__seams_hair continues the
  * map over each cut through the edge adjacency:
  *   - a gutter texel (its centre inside no triangle) within `band` texels of a border edge
  *     of triangle t, on the far side of the edge, takes the value at the same surface point
  *     in the neighbouring triangle's chart (the neighbour unfolded about the shared edge),
- *     keeping the taller hair (bake_hair_texel_key) of that and its own; of several border
+ *     keeping the taller hair (bake__hair_texel_key) of that and its own; of several border
  *     edges within reach, the nearest one (then the lowest edge index) decides;
  *   - a texel inside t within `band` texels of the edge takes the taller of its own value
  *     and the neighbour chart's gutter value at the same surface point (the neighbour's
  *     hairs that spill over the cut), so hairs rooted near a cut show on both sides.
  * Values are read from level 0 as the raster left it, so the result does not depend on the
  * order of the edges. The coarser levels are built again where level 0 changed (they must
- * hold level 0's mips on entry, as bake_hair_draw leaves them). */
+ * hold level 0's mips on entry, as bake__hair_draw leaves them). */
 #ifndef BAKE_SEAMS_H
 #define BAKE_SEAMS_H
 
@@ -29,11 +29,11 @@
  * first three mips to read hair, not empty gutter, at a chart's border. */
 #define BAKE_SEAM_BAND 8.0
 
-/* level[0..levels) as bake_hair_draw made them (size x size RG8 at level 0, its mips above); uv the fur
+/* level[0..levels) as bake__hair_draw made them (size x size RG8 at level 0, its mips above); uv the fur
  * layout's UV set; skip (triangle_count, may be NULL) the triangles topology left out.
  * *gutter_texels / *inner_texels (may be NULL) get how many texels changed. Only
  * BAKE_ERR_NOMEM fails. */
-bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld *weld, const bake_edges *edges,
+bake_result bake__seams_hair(const bake_mesh *m, const float *uv, const bake__weld *weld, const bake__edges *edges,
                             const uint8_t *skip, uint8_t *const level[], uint32_t levels, uint32_t size,
                             double band, uint64_t *gutter_texels, uint64_t *inner_texels, bake_error *err);
 
@@ -47,17 +47,17 @@ bake_result bake_seams_hair(const bake_mesh *m, const float *uv, const bake_weld
  * texel without one is left to the gutter filling. Values are read from drawn texels only and
  * written to undrawn ones only, so the order of the edges does not matter. The texels written
  * count as drawn for the gutter filling that follows. */
-typedef struct bake_seam_cuts {
+typedef struct bake__seam_cuts {
     const float *uv; /* the fur layout's UV set */
-    const bake_weld *weld;
-    const bake_edges *edges;
+    const bake__weld *weld;
+    const bake__edges *edges;
     const uint8_t *skip; /* triangle_count, may be NULL */
     double band;         /* texels of the texture continued */
-} bake_seam_cuts;
+} bake__seam_cuts;
 
 /* The base colour in linear light (4 floats a texel, size^2), covered[i] 1 where the raster drew
  * (0 elsewhere; "drawn" above): the colour copied as it is. Only BAKE_ERR_NOMEM fails. */
-bake_result bake_seams_color(const bake_mesh *m, const bake_seam_cuts *cuts, uint32_t size, float *lin,
+bake_result bake__seams_color(const bake_mesh *m, const bake__seam_cuts *cuts, uint32_t size, float *lin,
                              uint8_t *covered, bake_error *err);
 
 /* The groom (RG8 tangent-space lean, size^2), mask[i] 1 where the raster drew (0 elsewhere;
@@ -66,24 +66,24 @@ bake_result bake_seams_color(const bake_mesh *m, const bake_seam_cuts *cuts, uin
  * that point, clamped into the far triangle), written in the near triangle's frame at the nearest
  * point of the edge, projected onto its tangent plane with its length kept. Needs the mesh's
  * normals and tangents (nothing is done without). Only BAKE_ERR_NOMEM fails. */
-bake_result bake_seams_groom(const bake_mesh *m, const bake_seam_cuts *cuts, uint32_t size, uint8_t *tex,
+bake_result bake__seams_groom(const bake_mesh *m, const bake__seam_cuts *cuts, uint32_t size, uint8_t *tex,
                              uint8_t *mask, bake_error *err);
 
-/* groom.c: bake_groom_generate with the cuts continued (bake_seams_groom) before the gutters
+/* groom.c: bake_groom_generate with the cuts continued (bake__seams_groom) before the gutters
  * are grown; cuts NULL: bake_groom_generate. */
-bake_result bake_groom_generate_cut(const bake_mesh *mesh, uint32_t uv_set, uint32_t size,
-                                    const bake_groom_desc *desc, const bake_seam_cuts *cuts, bake_groom **out,
+bake_result bake__groom_generate_cut(const bake_mesh *mesh, uint32_t uv_set, uint32_t size,
+                                    const bake_groom_desc *desc, const bake__seam_cuts *cuts, bake_groom **out,
                                     bake_error *err);
 
-/* basecolor.c: bake_base_color with the cuts continued (bake_seams_color) before the gutters are
- * filled; cuts NULL: bake_base_color. */
-bake_result bake_base_color_cut(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
+/* basecolor.c: bake__base_color with the cuts continued (bake__seams_color) before the gutters are
+ * filled; cuts NULL: bake__base_color. */
+bake_result bake__base_color_cut(const bake_mesh *mesh, uint32_t fur_uv_set, uint32_t color_uv_set, uint32_t size,
                                 const uint8_t *override_rgba, uint32_t override_w, uint32_t override_h,
-                                const float *flat_color, const bake_seam_cuts *cuts, bake_texture *out,
+                                const float *flat_color, const bake__seam_cuts *cuts, bake__texture *out,
                                 bake_error *err);
 
 /* The corners of half-edge h = 3t + k: from k, to k + 1, and the third. */
-static inline void bake_seam_he_corners(const bake_mesh *m, uint32_t h, uint32_t *from, uint32_t *to,
+static inline void bake__seam_he_corners(const bake_mesh *m, uint32_t h, uint32_t *from, uint32_t *to,
                                         uint32_t *third)
 {
     const uint32_t *ix = &m->indices[3 * (size_t)(h / 3)];
@@ -93,7 +93,7 @@ static inline void bake_seam_he_corners(const bake_mesh *m, uint32_t h, uint32_t
 }
 
 /* Whether corners a and b sit at the same UV. */
-static inline int bake_seam_same_uv(const float *uv, uint32_t a, uint32_t b)
+static inline int bake__seam_same_uv(const float *uv, uint32_t a, uint32_t b)
 {
     return uv[2 * (size_t)a] == uv[2 * (size_t)b] && uv[2 * (size_t)a + 1] == uv[2 * (size_t)b + 1];
 }

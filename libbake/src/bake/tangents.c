@@ -16,38 +16,38 @@
 
 bake_result bake_mesh_generate_tangents(bake_mesh *mesh, uint32_t uv_set, bake_error *err)
 {
-    return bake_tangents_generate(mesh, uv_set, NULL, NULL, err);
+    return bake__tangents_generate(mesh, uv_set, NULL, NULL, err);
 }
 
-bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_weld *weld,
+bake_result bake__tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake__weld *weld,
                                    uint32_t **split_src, bake_error *err)
 {
     if (split_src)
         *split_src = NULL;
     if (!mesh)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_mesh_generate_tangents: no mesh");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_mesh_generate_tangents: no mesh");
     const char *src = mesh->source ? mesh->source : "(mesh)";
     if (uv_set >= mesh->uv_set_count || uv_set >= BAKE_MAX_UV_SETS || !mesh->uv[uv_set])
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: UV set %u does not exist (%u sets)",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: UV set %u does not exist (%u sets)",
                               src, uv_set, mesh->uv_set_count);
     if (mesh->triangle_count == 0)
-        return bake_error_set(err, BAKE_ERR_EMPTY, "%s: tangents: no triangles", src);
+        return bake__error_set(err, BAKE_ERR_EMPTY, "%s: tangents: no triangles", src);
     if (!mesh->positions || !mesh->indices)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: mesh has no positions or indices",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: mesh has no positions or indices",
                               src);
     if (mesh->triangle_count > UINT32_MAX / 3 || mesh->vertex_count > BAKE_MAX_VERTICES)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: %u triangles / %u vertices: too many",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: %u triangles / %u vertices: too many",
                               src, mesh->triangle_count, mesh->vertex_count);
     const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
     const size_t corners = 3 * (size_t)T;
     for (size_t c = 0; c < corners; c++)
         if (mesh->indices[c] >= V)
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: tangents: triangle %zu: vertex index %u out of range (%u vertices)",
                                   src, c / 3, mesh->indices[c], V);
 
     if (!mesh->normals) {
-        bake_result r = bake_mesh_generate_normals(mesh, weld, err); /* the bake's normals stage (normals.c) */
+        bake_result r = bake__mesh_generate_normals(mesh, weld, err); /* the bake's normals stage (normals.c) */
         if (r != BAKE_OK)
             return r;
     }
@@ -55,24 +55,24 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
     /* The tangent block (blocks/block_tangents.c) into arrays at its bound, then onto the
      * mesh: everything is allocated before the mesh changes, so a failure leaves it as it was. */
     const size_t bound = bake_arrays_tangents_bound(V, T);
-    uint32_t *corner = bake_alloc_large(corners, sizeof *corner);
-    float *tangents = bake_malloc(bake_mul_size(bound, 4 * sizeof *tangents));
-    uint32_t *src_of = bake_malloc(bake_mul_size(bound - V, sizeof *src_of));
+    uint32_t *corner = bake__alloc_large(corners, sizeof *corner);
+    float *tangents = bake__malloc(bake__mul_size(bound, 4 * sizeof *tangents));
+    uint32_t *src_of = bake__malloc(bake__mul_size(bound - V, sizeof *src_of));
     uint32_t NV = 0;
     bake_result r = BAKE_ERR_NOMEM;
     if (!corner || !tangents || !src_of) {
-        bake_error_set(err, r, "%s: tangents: out of memory (%u vertices, %u triangles)", src, V, T);
+        bake__error_set(err, r, "%s: tangents: out of memory (%u vertices, %u triangles)", src, V, T);
         goto fail;
     }
-    const bake_arrays a = bake_arrays_of(mesh, uv_set);
+    const bake_arrays a = bake__arrays_of(mesh, uv_set);
     r = bake_arrays_tangents(&a, tangents, corner, src_of, &NV, err);
     if (r != BAKE_OK)
         goto fail;
-    float *shrunk = bake_realloc(tangents, bake_mul_size(NV, 4 * sizeof *tangents));
+    float *shrunk = bake__realloc(tangents, bake__mul_size(NV, 4 * sizeof *tangents));
     if (shrunk)
         tangents = shrunk;
-    if (bake_mesh_append_copies(mesh, src_of, NV - V) != BAKE_OK) {
-        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: tangents: out of memory (%u vertices, %u triangles)", src,
+    if (bake__mesh_append_copies(mesh, src_of, NV - V) != BAKE_OK) {
+        r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: tangents: out of memory (%u vertices, %u triangles)", src,
                            V, T);
         goto fail;
     }
@@ -82,7 +82,7 @@ bake_result bake_tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake_
     bake_free(mesh->tangents);
     mesh->tangents = tangents;
     if (split_src && NV > V) {
-        uint32_t *s = bake_realloc(src_of, bake_mul_size(NV - V, sizeof *s));
+        uint32_t *s = bake__realloc(src_of, bake__mul_size(NV - V, sizeof *s));
         *split_src = s ? s : src_of;
     } else {
         bake_free(src_of);

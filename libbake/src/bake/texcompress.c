@@ -217,19 +217,19 @@ static void compress_level(const uint8_t *in, uint32_t w, uint32_t h, size_t tex
     compress_rows(&a);
 }
 
-bake_result bake_texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
+bake_result bake__texture_compress(uint32_t format, uint32_t size, uint32_t levels, const uint8_t *const *in,
                                   uint8_t **out, bake_error *err)
 {
     if (format != FUR_TEXTURE_RGTC2 && format != FUR_TEXTURE_BC1)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "texture compression: format %u is not a block format", format);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "texture compression: format %u is not a block format", format);
     memset(out, 0, sizeof *out * levels);
     uint32_t s = size;
     for (uint32_t l = 0; l < levels; l++, s = s > 1 ? s / 2 : 1) {
-        out[l] = bake_alloc_large((size_t)fur_texture_level_bytes(format, s, s), 1);
+        out[l] = bake__alloc_large((size_t)fur_texture_level_bytes(format, s, s), 1);
         if (!out[l]) {
             for (uint32_t k = 0; k < l; k++)
                 bake_free(out[k]);
-            return bake_error_set(err, BAKE_ERR_NOMEM, "texture compression: out of memory");
+            return bake__error_set(err, BAKE_ERR_NOMEM, "texture compression: out of memory");
         }
         compress_level(in[l], s, s, format == FUR_TEXTURE_RGTC2 ? 2 : 4, out[l]);
     }
@@ -247,7 +247,7 @@ static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint3
     if (block_format) {
         bake_error be;
         memset(&be, 0, sizeof be);
-        if (bake_texture_compress(block_format, size, levels, level, packed, &be) != BAKE_OK) {
+        if (bake__texture_compress(block_format, size, levels, level, packed, &be) != BAKE_OK) {
             if (err) {
                 err->code = FUR_ERR_NOMEM;
                 fur_message_copy(err->message, sizeof err->message, "texture compression: out of memory");
@@ -265,7 +265,7 @@ static fur_result add_texture(fur_writer *w, uint32_t type, uint32_t size, uint3
     return r;
 }
 
-fur_result bake_write_textures(fur_writer *w, const bake_hair_map *hair, const bake_texture *base, int compress_hair,
+fur_result bake__write_textures(fur_writer *w, const bake_hair_map *hair, const bake__texture *base, int compress_hair,
                                int compress_base, bake_stats *stats, fur_error *err)
 {
     fur_result r = add_texture(w, FUR_CHUNK_HAIR, hair->size, hair->levels, FUR_TEXTURE_RG8,
@@ -278,7 +278,7 @@ fur_result bake_write_textures(fur_writer *w, const bake_hair_map *hair, const b
     return r;
 }
 
-int bake_groom_uniform(const bake_groom *groom)
+int bake__groom_uniform(const bake_groom *groom)
 {
     const size_t n = 2 * (size_t)groom->size * groom->size;
     for (size_t i = 0; i < n; i++)

@@ -66,7 +66,7 @@ static void pack_part(void *pc, uint32_t part)
 {
     const pack_ctx *x = pc;
     const size_t V = x->m->vertex_count;
-    for (size_t i = bake_part_begin(V, part), e = bake_part_end(V, part); i < e; i++) {
+    for (size_t i = bake__part_begin(V, part), e = bake__part_end(V, part); i < e; i++) {
         oct_encode(&x->m->normals[3 * i], &x->normals[2 * i]);
         int16_t *t = &x->tangents[4 * i];
         oct_encode(&x->m->tangents[4 * i], t);
@@ -75,18 +75,18 @@ static void pack_part(void *pc, uint32_t part)
     }
 }
 
-bake_result bake_vertices_pack(const bake_mesh *m, int16_t **normals, int16_t **tangents, bake_error *err)
+bake_result bake__vertices_pack(const bake_mesh *m, int16_t **normals, int16_t **tangents, bake_error *err)
 {
     const size_t V = m->vertex_count;
-    *normals = bake_alloc_large(V ? V : 1, 4);
-    *tangents = bake_alloc_large(V ? V : 1, 8);
+    *normals = bake__alloc_large(V ? V : 1, 4);
+    *tangents = bake__alloc_large(V ? V : 1, 8);
     if (!*normals || !*tangents) {
         bake_free(*normals);
         bake_free(*tangents);
         *normals = *tangents = NULL;
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: compact vertices: out of memory", m->source);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: compact vertices: out of memory", m->source);
     }
     pack_ctx x = {m, *normals, *tangents};
-    bake_run2(pack_part, &x, V >= BAKE_THREAD_MIN ? 2 : 1);
+    bake__run2(pack_part, &x, V >= BAKE_THREAD_MIN ? 2 : 1);
     return BAKE_OK;
 }

@@ -4,12 +4,12 @@
 
 #include <string.h>
 
-const char *bake_arrays_name(const bake_arrays *a)
+const char *bake__arrays_name(const bake_arrays *a)
 {
     return a && a->name ? a->name : "mesh";
 }
 
-bake_result bake_arrays_packed(const bake_arrays *a, const char *what, const float *data, size_t stride,
+bake_result bake__arrays_packed(const bake_arrays *a, const char *what, const float *data, size_t stride,
                                uint32_t width, const float **out, float **scratch, bake_error *err)
 {
     *out = NULL;
@@ -18,18 +18,18 @@ bake_result bake_arrays_packed(const bake_arrays *a, const char *what, const flo
     if (stride == 0)
         stride = packed;
     if (stride % sizeof(float) != 0 || stride < packed)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: %s stride %zu bytes: must be a multiple of 4 and at least %zu (0: packed)",
-                              bake_arrays_name(a), what, stride, packed);
+                              bake__arrays_name(a), what, stride, packed);
     if (!data || stride == packed) {
         *out = data;
         return BAKE_OK;
     }
     const uint32_t n = a->vertex_count;
-    float *copy = bake_malloc(bake_mul_size(n ? n : 1, packed));
+    float *copy = bake__malloc(bake__mul_size(n ? n : 1, packed));
     if (!copy)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory for a packed copy of the %s (%u vertices)",
-                              bake_arrays_name(a), what, n);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory for a packed copy of the %s (%u vertices)",
+                              bake__arrays_name(a), what, n);
     const size_t step = stride / sizeof(float);
     for (size_t v = 0; v < n; v++)
         memcpy(&copy[v * width], &data[v * step], packed);
@@ -38,7 +38,7 @@ bake_result bake_arrays_packed(const bake_arrays *a, const char *what, const flo
     return BAKE_OK;
 }
 
-bake_arrays bake_arrays_of(const bake_mesh *m, uint32_t uv_set)
+bake_arrays bake__arrays_of(const bake_mesh *m, uint32_t uv_set)
 {
     bake_arrays a;
     memset(&a, 0, sizeof a);

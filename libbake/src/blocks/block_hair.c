@@ -1,6 +1,6 @@
 /* block_hair.c — the hair-height map block of bake/blocks.h: the caller's arrays as a
  * mesh view (UV set 0 the fur layout, set 1 the maps' UVs), then bake_hair_plan_make and
- * bake_hair_draw (bake/hairmap.c: bake_hair_generate's drawing) into the caller's buffer.
+ * bake__hair_draw (bake/hairmap.c: bake_hair_generate's drawing) into the caller's buffer.
  * The bake's hair stage runs through it. */
 #include "blocks_internal.h"
 #include "hair_internal.h"
@@ -27,30 +27,30 @@ static bake_result hair_view(const bake_arrays *a, const float *map_uvs, size_t 
                              bake_error *err)
 {
     scratch[0] = scratch[1] = scratch[2] = NULL;
-    const char *src = bake_arrays_name(a);
+    const char *src = bake__arrays_name(a);
     if (!a || !desc || (a->vertex_count && !a->positions) || (a->triangle_count && !a->indices) || !a->uvs)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: positions, indices, UVs (the fur layout) and "
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: positions, indices, UVs (the fur layout) and "
                               "a desc are required", src);
     if (a->triangle_count > UINT32_MAX / 3)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: %u triangles: too many", src,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: %u triangles: too many", src,
                               a->triangle_count);
     const float *p, *uv, *muv;
-    bake_result r = bake_arrays_packed(a, "positions", a->positions, a->position_stride, 3, &p, &scratch[0], err);
+    bake_result r = bake__arrays_packed(a, "positions", a->positions, a->position_stride, 3, &p, &scratch[0], err);
     if (r == BAKE_OK)
-        r = bake_arrays_packed(a, "UVs", a->uvs, a->uv_stride, 2, &uv, &scratch[1], err);
+        r = bake__arrays_packed(a, "UVs", a->uvs, a->uv_stride, 2, &uv, &scratch[1], err);
     if (r == BAKE_OK)
-        r = bake_arrays_packed(a, "map UVs", map_uvs, map_uv_stride, 2, &muv, &scratch[2], err);
+        r = bake__arrays_packed(a, "map UVs", map_uvs, map_uv_stride, 2, &muv, &scratch[2], err);
     if (r != BAKE_OK)
         return r;
     memset(view, 0, sizeof *view);
-    view->source = bake_view_ptr(a->name); /* messages only */
+    view->source = bake__view_ptr(a->name); /* messages only */
     view->vertex_count = a->vertex_count;
-    view->positions = bake_view_ptr(p);
+    view->positions = bake__view_ptr(p);
     view->triangle_count = a->triangle_count;
-    view->indices = bake_view_ptr(a->indices);
+    view->indices = bake__view_ptr(a->indices);
     view->uv_set_count = muv ? 2 : 1;
-    view->uv[0] = bake_view_ptr(uv);
-    view->uv[1] = bake_view_ptr(muv);
+    view->uv[0] = bake__view_ptr(uv);
+    view->uv[1] = bake__view_ptr(muv);
     *d = *desc;
     d->uv_set = 0;
     d->has_map_uv_set = muv != NULL;
@@ -85,7 +85,7 @@ bake_result bake_arrays_hair_plan(const bake_arrays *a, const float *map_uvs, si
     if (plan)
         memset(plan, 0, sizeof *plan);
     if (!plan)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: plan is NULL", bake_arrays_name(a));
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: plan is NULL", bake__arrays_name(a));
     bake_mesh view;
     bake_hair_desc d;
     float *scratch[3];
@@ -105,15 +105,15 @@ static bake_result hair_map(const bake_arrays *a, const float *map_uvs, size_t m
 {
     if (info)
         memset(info, 0, sizeof *info);
-    const char *src = bake_arrays_name(a);
+    const char *src = bake__arrays_name(a);
     if (!plan || !texels)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: plan and texels are required", src);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: plan and texels are required", src);
     const size_t need = bake_arrays_hair_map_bound(plan->size);
     if (need == 0)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: the plan's size %u is not a power of two "
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: the plan's size %u is not a power of two "
                               "in 1..%u (a plan from bake_arrays_hair_plan?)", src, plan->size, MAX_SIZE);
     if (texels_size < need)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: %zu bytes of texels hold less than the %ux%u texture's chain (%zu bytes)",
                               src, texels_size, plan->size, plan->size, need);
     bake_mesh view;
@@ -137,7 +137,7 @@ static bake_result hair_map(const bake_arrays *a, const float *map_uvs, size_t m
     if (!zeroed)
         clear(texels, 2 * (size_t)p.size * p.size);
     uint64_t hairs = 0;
-    r = bake_hair_draw(&view, &p, level, &hairs, err);
+    r = bake__hair_draw(&view, &p, level, &hairs, err);
     free3(scratch);
     if (r != BAKE_OK)
         return r;
@@ -159,12 +159,12 @@ bake_result bake_arrays_hair_map(const bake_arrays *a, const float *map_uvs, siz
     return hair_map(a, map_uvs, map_uv_stride, plan, texels, texels_size, 0, info, err);
 }
 
-bake_result bake_hair_arrays(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map *map,
+bake_result bake__hair_arrays(const bake_mesh *mesh, const bake_hair_desc *desc, bake_hair_map *map,
                              uint8_t **texels, bake_error *err)
 {
     memset(map, 0, sizeof *map);
     *texels = NULL;
-    const bake_arrays arrays = bake_arrays_of(mesh, desc->uv_set);
+    const bake_arrays arrays = bake__arrays_of(mesh, desc->uv_set);
     const float *map_uv = desc->has_map_uv_set && desc->map_uv_set < mesh->uv_set_count &&
                                   desc->map_uv_set < BAKE_MAX_UV_SETS
                               ? mesh->uv[desc->map_uv_set] : NULL;
@@ -173,9 +173,9 @@ bake_result bake_hair_arrays(const bake_mesh *mesh, const bake_hair_desc *desc, 
     if (r != BAKE_OK)
         return r;
     const size_t bytes = bake_arrays_hair_map_bound(plan.size);
-    *texels = bake_calloc(bytes, 1); /* zero pages: the block leaves them untouched */
+    *texels = bake__calloc(bytes, 1); /* zero pages: the block leaves them untouched */
     if (!*texels)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", plan.size, plan.size);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", plan.size, plan.size);
     bake_hair_info info;
     r = hair_map(&arrays, map_uv, 0, &plan, *texels, bytes, 1, &info, err);
     if (r != BAKE_OK)

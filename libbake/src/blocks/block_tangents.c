@@ -24,7 +24,7 @@ static int same_frame(const float *a, const float *b)
            fabsf(a[1] - b[1]) <= SAME_FRAME_EPS && fabsf(a[2] - b[2]) <= SAME_FRAME_EPS;
 }
 
-/* bake_split_corners' comparison: two frame ids hold the same frame. */
+/* bake__split_corners' comparison: two frame ids hold the same frame. */
 static int same_frame_id(const void *ctx, uint32_t a, uint32_t b)
 {
     const float *frames = ctx;
@@ -39,51 +39,51 @@ size_t bake_arrays_tangents_bound(uint32_t vertex_count, uint32_t triangle_count
 bake_result bake_arrays_tangents(const bake_arrays *a, float *tangents, uint32_t *indices_out,
                                  uint32_t *vertex_source, uint32_t *vertex_count_out, bake_error *err)
 {
-    const char *src = bake_arrays_name(a);
+    const char *src = bake__arrays_name(a);
     if (vertex_count_out)
         *vertex_count_out = 0;
     if (!a || !tangents || !indices_out || !vertex_source || !vertex_count_out)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: the arrays and all four outputs are required",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: the arrays and all four outputs are required",
                               src);
     if (a->triangle_count == 0)
-        return bake_error_set(err, BAKE_ERR_EMPTY, "%s: tangents: no triangles", src);
+        return bake__error_set(err, BAKE_ERR_EMPTY, "%s: tangents: no triangles", src);
     if (!a->positions || !a->normals || !a->uvs || !a->indices)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: positions, normals, UVs and indices are "
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: positions, normals, UVs and indices are "
                               "required", src);
     if (a->triangle_count > UINT32_MAX / 3 || a->vertex_count > BAKE_MAX_VERTICES)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: %u triangles / %u vertices: too many", src,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: %u triangles / %u vertices: too many", src,
                               a->triangle_count, a->vertex_count);
     if (indices_out == a->indices)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: indices_out may not be the input indices",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: tangents: indices_out may not be the input indices",
                               src);
     const uint32_t V = a->vertex_count, T = a->triangle_count;
     const size_t corners = 3 * (size_t)T;
     for (size_t c = 0; c < corners; c++)
         if (a->indices[c] >= V)
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: tangents: triangle %zu: vertex index %u out of range (%u vertices)", src,
                                   c / 3, a->indices[c], V);
     const float *p, *n, *uv;
     float *sp = NULL, *sn = NULL, *su = NULL, *frames = NULL;
-    bake_split split = {0};
-    bake_result r = bake_arrays_packed(a, "positions", a->positions, a->position_stride, 3, &p, &sp, err);
+    bake__split split = {0};
+    bake_result r = bake__arrays_packed(a, "positions", a->positions, a->position_stride, 3, &p, &sp, err);
     if (r == BAKE_OK)
-        r = bake_arrays_packed(a, "normals", a->normals, a->normal_stride, 3, &n, &sn, err);
+        r = bake__arrays_packed(a, "normals", a->normals, a->normal_stride, 3, &n, &sn, err);
     if (r == BAKE_OK)
-        r = bake_arrays_packed(a, "UVs", a->uvs, a->uv_stride, 2, &uv, &su, err);
+        r = bake__arrays_packed(a, "UVs", a->uvs, a->uv_stride, 2, &uv, &su, err);
     if (r != BAKE_OK)
         goto done;
     /* Frames per corner: indices_out holds each corner's frame id, then (split.h) its vertex. */
     uint32_t frame_count = 0;
-    r = bake_mikk_corner_frames(V, p, n, uv, T, a->indices, indices_out, &frames, &frame_count);
+    r = bake__mikk_corner_frames(V, p, n, uv, T, a->indices, indices_out, &frames, &frame_count);
     if (r == BAKE_OK)
-        r = bake_split_corners(a->indices, corners, V, indices_out, same_frame_id, frames, &split);
+        r = bake__split_corners(a->indices, corners, V, indices_out, same_frame_id, frames, &split);
     if (r != BAKE_OK) {
         if (r == BAKE_ERR_DATA)
-            bake_error_set(err, r, "%s: tangents: splitting seams needs more than %u vertices", src,
+            bake__error_set(err, r, "%s: tangents: splitting seams needs more than %u vertices", src,
                            BAKE_MAX_VERTICES);
         else
-            bake_error_set(err, r, "%s: tangents: out of memory (%u vertices, %u triangles)", src, V, T);
+            bake__error_set(err, r, "%s: tangents: out of memory (%u vertices, %u triangles)", src, V, T);
         goto done;
     }
     const uint32_t NV = split.vertex_count;
@@ -101,7 +101,7 @@ bake_result bake_arrays_tangents(const bake_arrays *a, float *tangents, uint32_t
         memcpy(vertex_source, split.src, (size_t)(NV - V) * sizeof *vertex_source);
     *vertex_count_out = NV;
 done:
-    bake_split_free(&split);
+    bake__split_free(&split);
     bake_free(frames);
     bake_free(sp);
     bake_free(sn);

@@ -4,7 +4,7 @@
  * grey haze. Instead each coarser texel takes the tallest hair among its four
  * children, height and distance-to-axis together, so distant fur thins out
  * into fewer, whole hairs. Ties go to the texel nearest the axis; see
- * bake_hair_texel_key.
+ * bake__hair_texel_key.
  */
 #include "hair_internal.h"
 
@@ -15,7 +15,7 @@
 
 #ifdef __SSE2__
 /* Four coarse texels from 8 texels of each of two source rows, as the loop below makes them.
- * A texel is a 16-bit lane (R low, G high); its key (bake_hair_texel_key) is R << 8 | 255 - G,
+ * A texel is a 16-bit lane (R low, G high); its key (bake__hair_texel_key) is R << 8 | 255 - G,
  * 0 where R is 0. The greatest of four keys gives the texel back (equal keys, equal texels);
  * where all four are 0 the first child is kept. Keys are compared as signed after flipping
  * their top bit. */
@@ -39,7 +39,7 @@ static inline __m128i mip4(__m128i a, __m128i b)
 }
 #endif
 
-void bake_hair_mip_down_rect(const uint8_t *src, uint32_t size, uint8_t *dst, uint32_t x0, uint32_t x1, uint32_t y0,
+void bake__hair_mip_down_rect(const uint8_t *src, uint32_t size, uint8_t *dst, uint32_t x0, uint32_t x1, uint32_t y0,
                              uint32_t y1)
 {
     const uint32_t half = size / 2;
@@ -58,9 +58,9 @@ void bake_hair_mip_down_rect(const uint8_t *src, uint32_t size, uint8_t *dst, ui
             /* the first of the greatest keys, without branches the hairs would mispredict */
             const uint8_t *c[4] = {r0, r0 + 2, r1, r1 + 2};
             const uint8_t *best = r0;
-            uint32_t bk = bake_hair_texel_key(r0);
+            uint32_t bk = bake__hair_texel_key(r0);
             for (int i = 1; i < 4; i++) {
-                const uint32_t k = bake_hair_texel_key(c[i]);
+                const uint32_t k = bake__hair_texel_key(c[i]);
                 const int gt = k > bk;
                 bk = gt ? k : bk;
                 best = gt ? c[i] : best;
@@ -70,7 +70,7 @@ void bake_hair_mip_down_rect(const uint8_t *src, uint32_t size, uint8_t *dst, ui
     }
 }
 
-void bake_hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
+void bake__hair_mip_down(const uint8_t *src, uint32_t size, uint8_t *dst)
 {
-    bake_hair_mip_down_rect(src, size, dst, 0, size / 2, 0, size / 2);
+    bake__hair_mip_down_rect(src, size, dst, 0, size / 2, 0, size / 2);
 }

@@ -15,7 +15,7 @@
  *      shorter, streams of its own) into the same texels.
  *   4. Raster: the world disc of radius r around the root, pulled back into UV
  *      through the triangle's UV->surface Jacobian (an ellipse in UV), keeping
- *      the taller hair per texel (bake_hair_texel_key).
+ *      the taller hair per texel (bake__hair_texel_key).
  *   5. Mips (hair_mips.c).
  * Every random draw comes from the triangle's own counter-based stream (rng.h),
  * and the per-texel "keep the larger key" is commutative, so the bytes depend
@@ -52,7 +52,7 @@ void bake_hair_defaults(const bake_mesh *mesh, bake_hair_desc *desc)
     if (!desc)
         return;
     if (desc->length == 0 && mesh && mesh->positions && mesh->vertex_count > 0)
-        desc->length = 0.02 * bake_mesh_diagonal(mesh);
+        desc->length = 0.02 * bake__mesh_diagonal(mesh);
     if (desc->radius == 0)
         desc->radius = desc->length / 20;
     if (desc->density == 0 && desc->radius > 0)
@@ -204,7 +204,7 @@ static inline void plot(uint8_t *tex, uint32_t size, uint32_t x, uint32_t y, uin
     double q = q2 > 0 ? sqrt(q2) * 255.0 : 0.0;
     uint8_t g = q >= 255.0 ? 255 : (uint8_t)(q + 0.5);
     uint32_t k = ((uint32_t)r << 8) | (255u - g);
-    if (k > bake_hair_texel_key(t)) {
+    if (k > bake__hair_texel_key(t)) {
         t[0] = r;
         t[1] = g;
     }
@@ -253,41 +253,41 @@ static void draw_hair(uint8_t *tex, uint32_t size, double cx, double cy, const f
 
 static int map_ok(const uint8_t *img, uint32_t w, uint32_t h)
 {
-    return !img || (w > 0 && h > 0 && bake_mul_size(bake_mul_size(w, h), 4) != SIZE_MAX);
+    return !img || (w > 0 && h > 0 && bake__mul_size(bake__mul_size(w, h), 4) != SIZE_MAX);
 }
 
 static bake_result check(const bake_mesh *mesh, const bake_hair_desc *d, bake_error *err)
 {
     const char *src = mesh->source ? mesh->source : "mesh";
     if (d->uv_set >= mesh->uv_set_count || d->uv_set >= BAKE_MAX_UV_SETS || !mesh->uv[d->uv_set])
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: no UV set %u (mesh has %u)",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: no UV set %u (mesh has %u)",
                               src, d->uv_set, mesh->uv_set_count);
     if (d->size && (!is_pow2(d->size) || d->size > MAX_SIZE))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: size %u is not a power of two in 1..%u", src, d->size,
                               MAX_SIZE);
     if (!(d->length > 0) || !isfinite(d->length) || !(d->radius > 0) || !isfinite(d->radius) ||
         !(d->density > 0) || !isfinite(d->density))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: length %g, radius %g, density %g must be positive "
                               "(a mesh without extent has no default)",
                               src, d->length, d->radius, d->density);
     if (!(d->length_variation >= 0 && d->length_variation <= 1) || !(d->taper >= 0 && d->taper <= 1))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: length_variation %g and taper %g must lie in 0..1", src,
                               d->length_variation, d->taper);
     const double ud = d->undercoat_density, ul = d->undercoat_length;
     if (!((ud == 0 && ul == 0) || (ud >= 1 && ud <= 16 && ul > 0 && ul <= 1)))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: undercoat %g,%g: the density scale 1..16 and the length scale "
                               "in (0, 1], or both 0 for none", src, ud, ul);
     if (!map_ok(d->length_map, d->length_map_w, d->length_map_h) ||
         !map_ok(d->density_map, d->density_map_w, d->density_map_h))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: a length or density map has "
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "%s: hair map: a length or density map has "
                               "no size", src);
     for (size_t i = 0; i < 3 * (size_t)mesh->triangle_count; i++)
         if (mesh->indices[i] >= mesh->vertex_count)
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: triangle %zu: vertex index %u out of range (%u vertices)", src,
                                   i / 3, mesh->indices[i], mesh->vertex_count);
     return BAKE_OK;
@@ -309,7 +309,7 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
                                 bake_error *err)
 {
     if (!mesh || !desc || !plan)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_plan_make: mesh, desc or plan is NULL");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_plan_make: mesh, desc or plan is NULL");
     memset(plan, 0, sizeof *plan);
     bake_hair_desc d = *desc;
     const int default_length = d.length == 0, default_radius = d.radius == 0, default_density = d.density == 0;
@@ -319,7 +319,7 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
      * says of it, not the parameters. */
     if ((default_length && !(d.length > 0)) || (default_radius && !(d.radius > 0)) ||
         (default_density && !(d.density > 0)))
-        return bake_error_set(err, BAKE_ERR_DATA,
+        return bake__error_set(err, BAKE_ERR_DATA,
                               "%s: hair map: the mesh has no extent (it collapses to a point): no "
                               "default hair length, radius or density can be derived from it",
                               mesh->source ? mesh->source : "mesh");
@@ -348,25 +348,25 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
             area += wa;
     }
     if (!(area > 0)) /* the mesh's fault, not the parameters' */
-        return bake_error_set(err, BAKE_ERR_DATA, "%s: hair map: no triangle has surface area: no hair can stand",
+        return bake__error_set(err, BAKE_ERR_DATA, "%s: hair map: no triangle has surface area: no hair can stand",
                               src);
     const double populations = 1 + d.undercoat_density; /* the undercoat's hairs count too */
     double hairs = d.density * area * populations;
     if (!(hairs <= (double)MAX_HAIRS))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: %s places %.3g hairs on %.3g units^2, more than %llu: give a "
                               "lower --density%s",
                               src, why, hairs, area, (unsigned long long)MAX_HAIRS,
                               default_density ? " (or a larger --hair-radius or --length)" : "");
     if (!(hairs >= 1))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: %s places %.3g hairs on %.3g units^2 of surface: no hair at all "
                               "(give a higher --density%s)",
                               src, why, hairs, area, default_density ? ", a smaller --hair-radius or --length" : "");
     /* The asset stores them as f32 (FORMAT.md "PARM": positive, finite): 1e-50 would be 0 there. */
     const float fl = (float)d.length, fr = (float)d.radius, fd = (float)d.density;
     if (!(fl > 0) || !isfinite(fl) || !(fr > 0) || !isfinite(fr) || !(fd > 0) || !isfinite(fd))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: length %g, radius %g, %s: each must lie within the range of the "
                               "asset's 32-bit floats, %g..%g",
                               src, d.length, d.radius, why, 1.4e-45, (double)FLT_MAX);
@@ -387,7 +387,7 @@ bake_result bake_hair_plan_make(const bake_mesh *mesh, const bake_hair_desc *des
         texels += d.density * populations * wa * footprint_texels(&f, size);
     }
     if (!(texels <= (double)BAKE_HAIR_MAX_TEXELS))
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "%s: hair map: hair radius %g%s: %.3g hairs would draw %.3g texels of a %ux%u "
                               "texture (%.3g per hair), more than %llu: give a smaller --hair-radius or --density",
                               src, d.radius, default_radius ? " (the length / 20)" : "", hairs, texels, size, size,
@@ -437,16 +437,16 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
         if (!(lambda > 0))
             continue;
         if (lambda > (double)(MAX_HAIRS - candidates))
-            return bake_error_set(err, BAKE_ERR_ARGUMENT,
+            return bake__error_set(err, BAKE_ERR_ARGUMENT,
                                   "%s: hair map: density %g places more than %llu hairs (reached at "
                                   "triangle %u)",
                                   m->source ? m->source : "mesh", d->density,
                                   (unsigned long long)MAX_HAIRS, t);
         /* floor + Bernoulli: the expected count is exactly density * area, with
          * less spread than a Poisson count, and one draw per triangle */
-        bake_rng rng = bake_rng_stream(d->seed, pop ? (1ull << 32) + t : t);
+        bake__rng rng = bake__rng_stream(d->seed, pop ? (1ull << 32) + t : t);
         double whole = floor(lambda);
-        uint64_t n = (uint64_t)whole + (bake_rng_unit(&rng) < lambda - whole);
+        uint64_t n = (uint64_t)whole + (bake__rng_unit(&rng) < lambda - whole);
         if (n == 0)
             continue;
         candidates += n;
@@ -455,12 +455,12 @@ static bake_result place(const bake_mesh *m, const float *uv, const bake_hair_de
             continue; /* no UV area: nowhere to draw them */
         /* The maps at this triangle: through its map UVs where all are finite;
          * a triangle without them (its primitive had no TEXCOORD_n) gets scale 1. */
-        const int maps = (d->length_map || d->density_map) && (!muv || bake_corner_uvs_finite(muv, ix));
+        const int maps = (d->length_map || d->density_map) && (!muv || bake__corner_uvs_finite(muv, ix));
         for (uint64_t k = 0; k < n; k++) {
             /* four draws per hair whatever the options, so that switching a
              * map on does not reshuffle the hairs it leaves in place */
-            double r1 = sqrt(bake_rng_unit(&rng)), r2 = bake_rng_unit(&rng);
-            double ul = bake_rng_unit(&rng), ua = bake_rng_unit(&rng);
+            double r1 = sqrt(bake__rng_unit(&rng)), r2 = bake__rng_unit(&rng);
+            double ul = bake__rng_unit(&rng), ua = bake__rng_unit(&rng);
             double b1 = r1 * (1 - r2), b2 = r1 * r2, b0 = 1 - b1 - b2;
             double u = b0 * t0[0] + b1 * t1[0] + b2 * t2[0];
             double v = b0 * t0[1] + b1 * t1[1] + b2 * t2[1];
@@ -494,10 +494,10 @@ bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc
                                bake_error *err)
 {
     if (!out)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_generate: out is NULL");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_generate: out is NULL");
     *out = NULL;
     if (!mesh || !desc)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_generate: mesh or desc is NULL");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_hair_generate: mesh or desc is NULL");
     bake_hair_plan plan;
     bake_result r = bake_hair_plan_make(mesh, desc, &plan, err);
     if (r != BAKE_OK)
@@ -505,22 +505,22 @@ bake_result bake_hair_generate(const bake_mesh *mesh, const bake_hair_desc *desc
     const bake_hair_desc d = plan.desc;
     const uint32_t size = plan.size;
 
-    bake_hair_map *map = bake_calloc(1, sizeof *map);
+    bake_hair_map *map = bake__calloc(1, sizeof *map);
     if (!map)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory");
+        return bake__error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory");
     map->size = size;
     map->levels = log2u(size) + 1;
     map->hair_length = d.length;
     map->hair_radius = d.radius;
     map->density = d.density;
     for (uint32_t l = 0, s = size; l < map->levels; l++, s /= 2) {
-        map->level[l] = bake_calloc(bake_mul_size(s, s), 2);
+        map->level[l] = bake__calloc(bake__mul_size(s, s), 2);
         if (!map->level[l]) {
             bake_hair_map_free(map);
-            return bake_error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", s, s);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "hair map: out of memory for %ux%u", s, s);
         }
     }
-    r = bake_hair_draw(mesh, &plan, map->level, &map->hair_count, err);
+    r = bake__hair_draw(mesh, &plan, map->level, &map->hair_count, err);
     if (r != BAKE_OK) {
         bake_hair_map_free(map);
         return r;
@@ -547,7 +547,7 @@ static uint32_t half_mips(const bake_hair_map *map, int upper)
     uint32_t l = 1;
     for (uint32_t s = map->size; l < map->levels && s / 2 >= 2; l++, s /= 2) {
         const uint32_t h = s / 2;
-        bake_hair_mip_down_rect(map->level[l - 1], s, map->level[l], 0, h, upper ? h / 2 : 0, upper ? h : h / 2);
+        bake__hair_mip_down_rect(map->level[l - 1], s, map->level[l], 0, h, upper ? h / 2 : 0, upper ? h : h / 2);
     }
     return l;
 }
@@ -561,7 +561,7 @@ static void *place_thread(void *arg)
     return NULL;
 }
 
-bake_result bake_hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, uint8_t *const level[],
+bake_result bake__hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, uint8_t *const level[],
                            uint64_t *hair_count, bake_error *err)
 {
     bake_hair_map map;
@@ -589,7 +589,7 @@ bake_result bake_hair_draw(const bake_mesh *mesh, const bake_hair_plan *plan, ui
     if (r != BAKE_OK)
         return r;
     for (uint32_t l = from, s = map.size >> (from - 1); l < map.levels; l++, s /= 2)
-        bake_hair_mip_down(map.level[l - 1], s, map.level[l]);
+        bake__hair_mip_down(map.level[l - 1], s, map.level[l]);
     *hair_count = map.hair_count;
     return BAKE_OK;
 }

@@ -131,7 +131,7 @@ static int u32vec_grow(u32vec *a)
 {
     {
         size_t cap = a->cap ? 2 * a->cap : 64;
-        uint32_t *p = bake_realloc(a->v, bake_mul_size(cap, sizeof *p));
+        uint32_t *p = bake__realloc(a->v, bake__mul_size(cap, sizeof *p));
         if (!p)
             return 0;
         a->v = p;
@@ -163,7 +163,7 @@ static int edge_cmp(const void *pa, const void *pb)
     return a->corner < b->corner ? -1 : a->corner > b->corner;
 }
 
-/* What the parallel parts of bake_mikk_corner_frames share. */
+/* What the parallel parts of bake__mikk_corner_frames share. */
 typedef struct mikk_ctx {
     uint32_t vertex_count, triangle_count;
     const float *positions, *normals, *uv;
@@ -224,8 +224,8 @@ static void tri_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
     size_t degenerate = 0, with_any = 0;
-    for (size_t t = bake_part_begin(x->triangle_count, part),
-                te = bake_part_end(x->triangle_count, part);
+    for (size_t t = bake__part_begin(x->triangle_count, part),
+                te = bake__part_end(x->triangle_count, part);
          t < te; t++) {
         uint32_t *tw = &x->w[3 * t];
         for (size_t i = 0; i < 3; i++)
@@ -270,8 +270,8 @@ static inline vec3 corner_share(const mikk_ctx *x, size_t t, int i)
 static void share_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
-    for (size_t t = bake_part_begin(x->triangle_count, part),
-                te = bake_part_end(x->triangle_count, part);
+    for (size_t t = bake__part_begin(x->triangle_count, part),
+                te = bake__part_end(x->triangle_count, part);
          t < te; t++) {
         if (x->flags[t] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
             continue;
@@ -291,7 +291,7 @@ static void count_part(void *pc, uint32_t part)
     mikk_ctx *x = pc;
     uint32_t *cnt = x->cnt[part];
     memset(cnt, 0, (size_t)x->vertex_count * sizeof *cnt);
-    for (size_t c = 3 * bake_part_begin(x->triangle_count, part), ce = 3 * bake_part_end(x->triangle_count, part);
+    for (size_t c = 3 * bake__part_begin(x->triangle_count, part), ce = 3 * bake__part_end(x->triangle_count, part);
          c < ce; c++) {
         x->nb[c] = NONE;
         if (x->flags[c / 3] & TRI_DEGENERATE)
@@ -306,7 +306,7 @@ static void scatter_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
     uint32_t *at = x->cnt[part];
-    for (size_t c = 3 * bake_part_begin(x->triangle_count, part), ce = 3 * bake_part_end(x->triangle_count, part);
+    for (size_t c = 3 * bake__part_begin(x->triangle_count, part), ce = 3 * bake__part_end(x->triangle_count, part);
          c < ce; c++) {
         if (x->flags[c / 3] & TRI_DEGENERATE)
             continue;
@@ -324,7 +324,7 @@ static void pair_part(void *pc, uint32_t part)
     const uint32_t *end_of = x->cnt[1]; /* after scattering: where each bucket ends */
     const uint32_t *w = x->w;
     uint32_t *nb = x->nb;
-    size_t v = bake_part_begin(x->vertex_count, part), ve = bake_part_end(x->vertex_count, part);
+    size_t v = bake__part_begin(x->vertex_count, part), ve = bake__part_end(x->vertex_count, part);
     size_t begin = v == 0 ? 0 : end_of[v - 1];
     for (; v < ve; v++) {
         size_t end = end_of[v];
@@ -370,11 +370,11 @@ static void pair_part(void *pc, uint32_t part)
 static bake_result build_neighbors(mikk_ctx *x, int threads)
 {
     const uint32_t V = x->vertex_count;
-    x->cnt[0] = bake_alloc_large(V, sizeof(uint32_t));
-    x->cnt[1] = bake_alloc_large(V, sizeof(uint32_t));
+    x->cnt[0] = bake__alloc_large(V, sizeof(uint32_t));
+    x->cnt[1] = bake__alloc_large(V, sizeof(uint32_t));
     bake_result r = BAKE_ERR_NOMEM;
     if (x->cnt[0] && x->cnt[1]) {
-        bake_run2(count_part, x, threads);
+        bake__run2(count_part, x, threads);
         /* where each part's edges of bucket v start: part 0's, then part 1's */
         uint32_t at = 0;
         for (uint32_t v = 0; v < V; v++) {
@@ -383,8 +383,8 @@ static bake_result build_neighbors(mikk_ctx *x, int threads)
             x->cnt[1][v] = at + n0;
             at += n0 + n1;
         }
-        bake_run2(scatter_part, x, threads);
-        bake_run2(pair_part, x, threads);
+        bake__run2(scatter_part, x, threads);
+        bake__run2(pair_part, x, threads);
         r = BAKE_OK;
     }
     bake_free(x->cnt[0]);
@@ -465,7 +465,7 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
             }
             if (out->n == out->cap) {
                 size_t cap = out->cap ? 2 * out->cap : (size_t)(vhi - vlo) + 1; /* about one group per vertex */
-                float *p = bake_realloc(out->frames, bake_mul_size(cap, 4 * sizeof *p));
+                float *p = bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p));
                 if (!p)
                     goto fail;
                 out->frames = p;
@@ -496,11 +496,11 @@ static void walk_part(void *pc, uint32_t part)
 {
     walk_ctx *k = pc;
     const uint32_t V = k->x->vertex_count;
-    walk_groups(k->x, k->grp, k->flags, (uint32_t)bake_part_begin(V, part), (uint32_t)bake_part_end(V, part),
+    walk_groups(k->x, k->grp, k->flags, (uint32_t)bake__part_begin(V, part), (uint32_t)bake__part_end(V, part),
                 &k->part[part]);
 }
 
-bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *positions,
+bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positions,
                                     const float *normals, const float *uv,
                                     uint32_t triangle_count, const uint32_t *indices,
                                     uint32_t *corner_frame, float **frames_out,
@@ -512,12 +512,12 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     /* a second thread pays off from about this size on */
     const int threads = triangle_count >= BAKE_THREAD_MIN ? 2 : 1;
     bake_result r = BAKE_ERR_NOMEM;
-    uint32_t *rep = bake_alloc_large(vertex_count, sizeof *rep);
-    uint32_t *w = bake_alloc_large(corners, sizeof *w);
-    uint32_t *nb = bake_alloc_large(corners, sizeof *nb);
-    uint8_t *flags = bake_alloc_large(triangle_count, 1);
-    float *tri_os = bake_alloc_large(triangle_count, 3 * sizeof *tri_os);
-    edge_entry *edges = bake_alloc_large(corners, sizeof *edges);
+    uint32_t *rep = bake__alloc_large(vertex_count, sizeof *rep);
+    uint32_t *w = bake__alloc_large(corners, sizeof *w);
+    uint32_t *nb = bake__alloc_large(corners, sizeof *nb);
+    uint8_t *flags = bake__alloc_large(triangle_count, 1);
+    float *tri_os = bake__alloc_large(triangle_count, 3 * sizeof *tri_os);
+    edge_entry *edges = bake__alloc_large(corners, sizeof *edges);
     float *share = NULL;
     uint32_t *first_good = NULL;
     walk_ctx wk = {0};
@@ -529,8 +529,8 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
 
     /* 1. Weld. */
     {
-        const bake_weld_attr key[3] = {{positions, 3}, {normals, 3}, {uv, 2}};
-        r = bake_weld_keys(vertex_count, key, 3, 0, rep);
+        const bake__weld_attr key[3] = {{positions, 3}, {normals, 3}, {uv, 2}};
+        r = bake__weld_keys(vertex_count, key, 3, 0, rep);
         if (r != BAKE_OK)
             goto done;
         r = BAKE_ERR_NOMEM;
@@ -541,7 +541,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
                   .positions = positions, .normals = normals, .uv = uv, .indices = indices,
                   .rep = rep, .w = w, .nb = nb, .flags = flags, .tri_os = tri_os, .edges = edges};
-    bake_run2(tri_part, &x, threads);
+    bake__run2(tri_part, &x, threads);
     const size_t degenerate = x.degenerate[0] + x.degenerate[1];
     const size_t with_any = x.with_any[0] + x.with_any[1];
 
@@ -562,13 +562,13 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     wk.grp = grp;
     wk.flags = flags;
     if (with_any == 0 && threads > 1) {
-        bake_run2(walk_part, &wk, threads);
+        bake__run2(walk_part, &wk, threads);
     } else {
-        share = bake_alloc_large(corners, 3 * sizeof *share);
+        share = bake__alloc_large(corners, 3 * sizeof *share);
         if (!share)
             goto done;
         x.share = share;
-        bake_run2(share_part, &x, threads);
+        bake__run2(share_part, &x, threads);
         walk_groups(&x, grp, flags, 0, vertex_count, &wk.part[0]);
     }
     if (wk.part[0].failed || wk.part[1].failed)
@@ -578,7 +578,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
     frame_n = 1 + wk.part[0].n + wk.part[1].n;
     if (frame_n > UINT32_MAX - 1)
         goto done;
-    frames = bake_alloc_large(frame_n, 4 * sizeof *frames);
+    frames = bake__alloc_large(frame_n, 4 * sizeof *frames);
     if (!frames)
         goto done;
     frames[0] = 1, frames[1] = 0, frames[2] = 0, frames[3] = -1;
@@ -586,7 +586,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
         memcpy(frames + 4, wk.part[0].frames, wk.part[0].n * 4 * sizeof *frames);
     if (wk.part[1].n) {
         memcpy(frames + 4 * (1 + wk.part[0].n), wk.part[1].frames, wk.part[1].n * 4 * sizeof *frames);
-        const uint32_t upper = (uint32_t)bake_part_begin(vertex_count, 1), shift = (uint32_t)wk.part[0].n;
+        const uint32_t upper = (uint32_t)bake__part_begin(vertex_count, 1), shift = (uint32_t)wk.part[0].n;
         for (size_t c = 0; c < corners; c++)
             if (grp[c] != NONE && w[c] >= upper)
                 grp[c] += shift;
@@ -594,7 +594,7 @@ bake_result bake_mikk_corner_frames(uint32_t vertex_count, const float *position
 
     /* 7. Degenerate corners copy the first good corner at their welded index. */
     if (degenerate) {
-        first_good = bake_alloc_large(vertex_count, sizeof *first_good);
+        first_good = bake__alloc_large(vertex_count, sizeof *first_good);
         if (!first_good)
             goto done;
         memset(first_good, 0xff, (size_t)vertex_count * sizeof *first_good);

@@ -18,13 +18,13 @@
  * With float inputs of moderate range the differences and products are exact and only
  * the final subtraction rounds, so the sign is exact: the overlap tests decide
  * "touching" without an epsilon. */
-static inline double bake_orient2(double ax, double ay, double bx, double by, double cx, double cy)
+static inline double bake__orient2(double ax, double ay, double bx, double by, double cx, double cy)
 {
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
 }
 
 /* Whether twice an area is zero against the squared edge lengths l0, l1, l2 (NaN is). */
-static inline int bake_degenerate(double twice, double l0, double l1, double l2)
+static inline int bake__degenerate(double twice, double l0, double l1, double l2)
 {
     double m = l0 > l1 ? l0 : l1;
     m = m > l2 ? m : l2;
@@ -33,18 +33,18 @@ static inline int bake_degenerate(double twice, double l0, double l1, double l2)
 
 /* The 3D measure of a triangle, one rule for validation and the fur UV layout: its
  * edges from the first corner (in double), twice its area, and whether it is degenerate
- * (bake_degenerate against its longest edge). A corner that is not finite, or an area
+ * (bake__degenerate against its longest edge). A corner that is not finite, or an area
  * that is not, gives twice = 0 and degenerate: no area to carry hair, and sums of areas
  * stay finite. */
-typedef struct bake_tri3 {
+typedef struct bake__tri3 {
     double e1[3], e2[3]; /* b - a, d - a */
     double twice;        /* twice the area, 0 when not finite */
     int degenerate;
-} bake_tri3;
+} bake__tri3;
 
-static inline bake_tri3 bake_tri3_measure(const float *a, const float *b, const float *d)
+static inline bake__tri3 bake__tri3_measure(const float *a, const float *b, const float *d)
 {
-    bake_tri3 m;
+    bake__tri3 m;
     double e3[3];
     for (int k = 0; k < 3; k++) {
         m.e1[k] = (double)b[k] - a[k];
@@ -59,7 +59,7 @@ static inline bake_tri3 bake_tri3_measure(const float *a, const float *b, const 
         m.degenerate = 1;
         return m;
     }
-    m.degenerate = bake_degenerate(m.twice, m.e1[0] * m.e1[0] + m.e1[1] * m.e1[1] + m.e1[2] * m.e1[2],
+    m.degenerate = bake__degenerate(m.twice, m.e1[0] * m.e1[0] + m.e1[1] * m.e1[1] + m.e1[2] * m.e1[2],
                                    m.e2[0] * m.e2[0] + m.e2[1] * m.e2[1] + m.e2[2] * m.e2[2],
                                    e3[0] * e3[0] + e3[1] * e3[1] + e3[2] * e3[2]);
     return m;
@@ -67,7 +67,7 @@ static inline bake_tri3 bake_tri3_measure(const float *a, const float *b, const 
 
 /* Whether triangle ix's three corners have finite values in uv (2 floats per vertex): a
  * NaN is "this vertex has no UV" (the glTF importer's fill for a primitive without the set). */
-static inline int bake_corner_uvs_finite(const float *uv, const uint32_t *ix)
+static inline int bake__corner_uvs_finite(const float *uv, const uint32_t *ix)
 {
     for (int k = 0; k < 3; k++)
         if (!isfinite(uv[2 * (size_t)ix[k]]) || !isfinite(uv[2 * (size_t)ix[k] + 1]))

@@ -24,7 +24,7 @@ const char *bake_result_name(bake_result r)
     return (unsigned)r < BAKE_RESULT_COUNT_ ? names[r] : "unknown";
 }
 
-bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, ...)
+bake_result bake__error_set(bake_error *err, bake_result code, const char *fmt, ...)
 {
     if (err) {
         va_list ap;
@@ -39,7 +39,7 @@ bake_result bake_error_set(bake_error *err, bake_result code, const char *fmt, .
 bake_result bake_mesh_set_string(char **dst, const char *s)
 {
     size_t n = strlen(s ? s : "");
-    char *copy = bake_malloc(n + 1);
+    char *copy = bake__malloc(n + 1);
     if (!copy)
         return BAKE_ERR_NOMEM;
     memcpy(copy, s ? s : "", n + 1);
@@ -55,7 +55,7 @@ bake_mesh *bake_mesh_create(const char *source, uint32_t vertex_count, uint32_t 
     if (vertex_count > BAKE_MAX_VERTICES || uv_sets > BAKE_MAX_UV_SETS ||
         triangle_count > UINT32_MAX / 3)
         return NULL;
-    bake_mesh *m = bake_calloc(1, sizeof *m);
+    bake_mesh *m = bake__calloc(1, sizeof *m);
     if (!m)
         return NULL;
     int ok = bake_mesh_set_string(&m->source, source) == BAKE_OK;
@@ -65,18 +65,18 @@ bake_mesh *bake_mesh_create(const char *source, uint32_t vertex_count, uint32_t 
     m->primitive_count = primitive_count;
     m->material_count = material_count;
     m->image_count = image_count;
-    ok = ok && (m->positions = bake_malloc(bake_mul_size(vertex_count, 3 * sizeof(float))));
+    ok = ok && (m->positions = bake__malloc(bake__mul_size(vertex_count, 3 * sizeof(float))));
     if (flags & BAKE_MESH_NORMALS)
-        ok = ok && (m->normals = bake_malloc(bake_mul_size(vertex_count, 3 * sizeof(float))));
+        ok = ok && (m->normals = bake__malloc(bake__mul_size(vertex_count, 3 * sizeof(float))));
     if (flags & BAKE_MESH_TANGENTS)
-        ok = ok && (m->tangents = bake_malloc(bake_mul_size(vertex_count, 4 * sizeof(float))));
+        ok = ok && (m->tangents = bake__malloc(bake__mul_size(vertex_count, 4 * sizeof(float))));
     for (uint32_t s = 0; s < uv_sets; s++)
-        ok = ok && (m->uv[s] = bake_malloc(bake_mul_size(vertex_count, 2 * sizeof(float))));
-    ok = ok && (m->indices = bake_malloc(bake_mul_size(triangle_count, 3 * sizeof(uint32_t))));
-    ok = ok && (m->triangle_primitive = bake_calloc(triangle_count, sizeof(uint32_t)));
-    ok = ok && (m->primitives = bake_calloc(primitive_count, sizeof *m->primitives));
-    ok = ok && (m->materials = bake_calloc(material_count, sizeof *m->materials));
-    ok = ok && (m->images = bake_calloc(image_count, sizeof *m->images));
+        ok = ok && (m->uv[s] = bake__malloc(bake__mul_size(vertex_count, 2 * sizeof(float))));
+    ok = ok && (m->indices = bake__malloc(bake__mul_size(triangle_count, 3 * sizeof(uint32_t))));
+    ok = ok && (m->triangle_primitive = bake__calloc(triangle_count, sizeof(uint32_t)));
+    ok = ok && (m->primitives = bake__calloc(primitive_count, sizeof *m->primitives));
+    ok = ok && (m->materials = bake__calloc(material_count, sizeof *m->materials));
+    ok = ok && (m->images = bake__calloc(image_count, sizeof *m->images));
     for (uint32_t i = 0; ok && i < material_count; i++) {
         bake_material *mat = &m->materials[i];
         mat->base_color[0] = mat->base_color[1] = mat->base_color[2] = mat->base_color[3] = 1.0f;
@@ -97,12 +97,12 @@ bake_mesh *bake_mesh_create(const char *source, uint32_t vertex_count, uint32_t 
     return m;
 }
 
-bake_result bake_mesh_add_file(bake_mesh *mesh, const char *path)
+bake_result bake__mesh_add_file(bake_mesh *mesh, const char *path)
 {
     for (uint32_t i = 0; i < mesh->file_count; i++)
         if (strcmp(mesh->files[i], path) == 0)
             return BAKE_OK;
-    char **files = bake_realloc(mesh->files, (mesh->file_count + 1) * sizeof *files);
+    char **files = bake__realloc(mesh->files, (mesh->file_count + 1) * sizeof *files);
     if (!files)
         return BAKE_ERR_NOMEM;
     mesh->files = files;
@@ -123,7 +123,7 @@ void bake_mesh_set_image_pixels(bake_mesh *mesh, uint32_t i, uint32_t width, uin
     img->rgba = rgba;
 }
 
-void bake_skin_free(bake_skin *s)
+void bake__skin_free(bake_skin *s)
 {
     if (!s)
         return;
@@ -154,7 +154,7 @@ void bake_mesh_free(bake_mesh *m)
     bake_free(m->joints);
     bake_free(m->weights);
     bake_free(m->comb);
-    bake_skin_free(m->skin);
+    bake__skin_free(m->skin);
     bake_free(m->indices);
     bake_free(m->triangle_primitive);
     bake_free(m->primitives);
@@ -175,7 +175,7 @@ void bake_mesh_free(bake_mesh *m)
     bake_free(m);
 }
 
-double bake_mesh_diagonal(const bake_mesh *mesh)
+double bake__mesh_diagonal(const bake_mesh *mesh)
 {
     if (!mesh || !mesh->positions || mesh->vertex_count == 0)
         return 0.0;

@@ -9,12 +9,12 @@ typedef struct slot {
     uint32_t src;  /* the source vertex it copies */
 } slot;
 
-bake_result bake_split_corners(const uint32_t *indices, size_t corners, uint32_t V, uint32_t *key,
-                               bake_split_same_fn same, const void *ctx, bake_split *out)
+bake_result bake__split_corners(const uint32_t *indices, size_t corners, uint32_t V, uint32_t *key,
+                               bake__split_same_fn same, const void *ctx, bake__split *out)
 {
     memset(out, 0, sizeof *out);
     size_t cap = (size_t)V + V / 16 + 16, n = V;
-    slot *s = bake_malloc(bake_mul_size(cap, sizeof *s));
+    slot *s = bake__malloc(bake__mul_size(cap, sizeof *s));
     if (!s)
         return BAKE_ERR_NOMEM;
     for (uint32_t v = 0; v < V; v++)
@@ -42,7 +42,7 @@ bake_result bake_split_corners(const uint32_t *indices, size_t corners, uint32_t
             }
             if (n == cap) {
                 size_t ncap = cap + cap / 2;
-                slot *p = bake_realloc(s, bake_mul_size(ncap, sizeof *p));
+                slot *p = bake__realloc(s, bake__mul_size(ncap, sizeof *p));
                 if (!p) {
                     bake_free(s);
                     return BAKE_ERR_NOMEM;
@@ -58,10 +58,10 @@ bake_result bake_split_corners(const uint32_t *indices, size_t corners, uint32_t
         key[c] = u;
     }
     const uint32_t NV = (uint32_t)n;
-    out->vertex_key = bake_malloc(bake_mul_size(NV ? NV : 1, sizeof *out->vertex_key));
-    out->src = NV > V ? bake_malloc(bake_mul_size(NV - V, sizeof *out->src)) : NULL;
+    out->vertex_key = bake__malloc(bake__mul_size(NV ? NV : 1, sizeof *out->vertex_key));
+    out->src = NV > V ? bake__malloc(bake__mul_size(NV - V, sizeof *out->src)) : NULL;
     if (!out->vertex_key || (NV > V && !out->src)) {
-        bake_split_free(out);
+        bake__split_free(out);
         bake_free(s);
         return BAKE_ERR_NOMEM;
     }
@@ -75,7 +75,7 @@ bake_result bake_split_corners(const uint32_t *indices, size_t corners, uint32_t
     return BAKE_OK;
 }
 
-void bake_split_free(bake_split *split)
+void bake__split_free(bake__split *split)
 {
     bake_free(split->vertex_key);
     bake_free(split->src);
@@ -87,14 +87,14 @@ static int grow(void **arr, uint32_t n, size_t bytes)
 {
     if (!*arr)
         return 1;
-    void *p = bake_realloc(*arr, bake_mul_size(n, bytes));
+    void *p = bake__realloc(*arr, bake__mul_size(n, bytes));
     if (!p)
         return 0;
     *arr = p;
     return 1;
 }
 
-bake_result bake_mesh_append_copies(bake_mesh *m, const uint32_t *src, uint32_t count)
+bake_result bake__mesh_append_copies(bake_mesh *m, const uint32_t *src, uint32_t count)
 {
     if (count == 0)
         return BAKE_OK;

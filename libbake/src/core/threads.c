@@ -1,10 +1,10 @@
-/* threads.c — bake_run2(): a job in two parts, the second on its own thread. */
+/* threads.c — bake__run2(): a job in two parts, the second on its own thread. */
 #include "core.h"
 
 #include <pthread.h>
 
 typedef struct part_thread {
-    bake_part_fn fn;
+    bake__part_fn fn;
     void *ctx;
 } part_thread;
 
@@ -15,7 +15,7 @@ static void *part_thread_main(void *p)
     return NULL;
 }
 
-void bake_run2(bake_part_fn fn, void *ctx, int threads)
+void bake__run2(bake__part_fn fn, void *ctx, int threads)
 {
     part_thread t = {fn, ctx};
     pthread_t th;

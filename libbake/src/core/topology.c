@@ -5,11 +5,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-bake_result bake_weld_extend(bake_weld *w, uint32_t n, const uint32_t *src)
+bake_result bake__weld_extend(bake__weld *w, uint32_t n, const uint32_t *src)
 {
     if (n <= w->vertex_count)
         return n == w->vertex_count ? BAKE_OK : BAKE_ERR_ARGUMENT;
-    uint32_t *remap = bake_realloc(w->remap, bake_mul_size(n, sizeof *remap));
+    uint32_t *remap = bake__realloc(w->remap, bake__mul_size(n, sizeof *remap));
     if (!remap)
         return BAKE_ERR_NOMEM;
     w->remap = remap;
@@ -23,17 +23,17 @@ bake_result bake_weld_extend(bake_weld *w, uint32_t n, const uint32_t *src)
     return BAKE_OK;
 }
 
-void bake_topology_free(bake_topology *t)
+void bake__topology_free(bake__topology *t)
 {
     if (!t)
         return;
     bake_free(t->skip);
-    bake_weld_free(&t->weld);
-    bake_edges_free(&t->edges);
+    bake__weld_free(&t->weld);
+    bake__edges_free(&t->edges);
     memset(t, 0, sizeof *t);
 }
 
-void bake_edges_free(bake_edges *e)
+void bake__edges_free(bake__edges *e)
 {
     if (!e)
         return;
@@ -45,7 +45,7 @@ void bake_edges_free(bake_edges *e)
 }
 
 /* The welded corners of triangle t, or 0 when it is skipped or collapsed. */
-static int tri_corners(const uint32_t *indices, const bake_weld *w, const uint8_t *skip,
+static int tri_corners(const uint32_t *indices, const bake__weld *w, const uint8_t *skip,
                        uint32_t t, uint32_t c[3])
 {
     if (skip && skip[t])
@@ -66,7 +66,7 @@ static int he_entry_cmp(const void *pa, const void *pb)
 }
 
 /* The higher welded id of half-edge h's ends. */
-static uint32_t he_hi(const uint32_t *indices, const bake_weld *w, uint32_t h)
+static uint32_t he_hi(const uint32_t *indices, const bake__weld *w, uint32_t h)
 {
     uint32_t t = h / 3, k = h % 3;
     uint32_t a = w->remap[indices[3 * (size_t)t + k]];
@@ -76,12 +76,12 @@ static uint32_t he_hi(const uint32_t *indices, const bake_weld *w, uint32_t h)
 
 #define SHORT_BUCKET 64
 
-bake_result bake_edges_fill(const uint32_t *indices, uint32_t T, const bake_weld *w, const uint8_t *skip,
+bake_result bake__edges_fill(const uint32_t *indices, uint32_t T, const bake__weld *w, const uint8_t *skip,
                             uint32_t *verts, uint32_t *first, uint32_t *he, uint32_t *he_edge,
                             uint32_t *edge_count)
 {
     const uint32_t W = w->welded_count;
-    uint32_t *start = bake_calloc((size_t)W + 1, sizeof *start);
+    uint32_t *start = bake__calloc((size_t)W + 1, sizeof *start);
     if (!start)
         return BAKE_ERR_NOMEM;
     /* count half-edges per lower welded id */
@@ -127,7 +127,7 @@ bake_result bake_edges_fill(const uint32_t *indices, uint32_t T, const bake_weld
         uint32_t local[2 * SHORT_BUCKET], *P = local;
         if (n > SHORT_BUCKET) {
             if (2 * (size_t)n > big_cap) {
-                uint32_t *q = bake_realloc(big, bake_mul_size(n, 2 * sizeof *q));
+                uint32_t *q = bake__realloc(big, bake__mul_size(n, 2 * sizeof *q));
                 if (!q) {
                     oom = 1;
                     break;
@@ -174,7 +174,7 @@ bake_result bake_edges_fill(const uint32_t *indices, uint32_t T, const bake_weld
     return BAKE_OK;
 }
 
-bake_result bake_edges_fill_checked(const char *name, const uint32_t *indices, uint32_t T, const bake_weld *w,
+bake_result bake__edges_fill_checked(const char *name, const uint32_t *indices, uint32_t T, const bake__weld *w,
                                     const uint8_t *skip, uint32_t *verts, uint32_t *first, uint32_t *he,
                                     uint32_t *he_edge, uint32_t *edge_count, bake_error *err)
 {
@@ -184,22 +184,22 @@ bake_result bake_edges_fill_checked(const char *name, const uint32_t *indices, u
             continue;
         const uint32_t v = indices[c];
         if (v >= V)
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: adjacency: triangle %zu: vertex index %u out of range (%u vertices)", name,
                                   c / 3, v, V);
         if (w->remap[v] >= w->welded_count)
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: adjacency: vertex %u: welded id %u out of range (%u welded vertices)", name,
                                   v, w->remap[v], w->welded_count);
     }
-    bake_result r = bake_edges_fill(indices, T, w, skip, verts, first, he, he_edge, edge_count);
+    bake_result r = bake__edges_fill(indices, T, w, skip, verts, first, he, he_edge, edge_count);
     if (r != BAKE_OK)
-        return bake_error_set(err, r, "%s: adjacency: out of memory (%u welded vertices)", name, w->welded_count);
+        return bake__error_set(err, r, "%s: adjacency: out of memory (%u welded vertices)", name, w->welded_count);
     return BAKE_OK;
 }
 
-bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_weld *w,
-                             const uint8_t *skip, bake_edges *out)
+bake_result bake__edges_build(const uint32_t *indices, uint32_t T, const bake__weld *w,
+                             const uint8_t *skip, bake__edges *out)
 {
     if (!out || !w || (T && !indices) || T > UINT32_MAX / 3)
         return BAKE_ERR_ARGUMENT;
@@ -208,51 +208,51 @@ bake_result bake_edges_build(const uint32_t *indices, uint32_t T, const bake_wel
     /* At most 3T edges and half-edges: the arrays get that much address space, of
      * which only the part written is ever touched, and are shrunk at the end. */
     const size_t H = 3 * (size_t)T;
-    out->verts = bake_malloc(bake_mul_size(H ? H : 1, 2 * sizeof *out->verts));
-    out->first = bake_malloc(bake_mul_size(H + 1, sizeof *out->first));
-    out->he = bake_malloc(bake_mul_size(H ? H : 1, sizeof *out->he));
-    out->he_edge = bake_malloc(bake_mul_size(H ? H : 1, sizeof *out->he_edge));
+    out->verts = bake__malloc(bake__mul_size(H ? H : 1, 2 * sizeof *out->verts));
+    out->first = bake__malloc(bake__mul_size(H + 1, sizeof *out->first));
+    out->he = bake__malloc(bake__mul_size(H ? H : 1, sizeof *out->he));
+    out->he_edge = bake__malloc(bake__mul_size(H ? H : 1, sizeof *out->he_edge));
     if (!out->verts || !out->first || !out->he || !out->he_edge) {
-        bake_edges_free(out);
+        bake__edges_free(out);
         return BAKE_ERR_NOMEM;
     }
     /* the checked engine the public block bake_arrays_adjacency (blocks/block_topology.c) runs
      * too, so both give the same edges */
     uint32_t e = 0;
-    bake_result r = bake_edges_fill_checked("mesh", indices, T, w, skip, out->verts, out->first, out->he,
+    bake_result r = bake__edges_fill_checked("mesh", indices, T, w, skip, out->verts, out->first, out->he,
                                             out->he_edge, &e, NULL);
     if (r != BAKE_OK) {
-        bake_edges_free(out);
+        bake__edges_free(out);
         return r;
     }
     out->edge_count = e;
-    uint32_t *q = bake_realloc(out->verts, bake_mul_size(e ? e : 1, 2 * sizeof *q));
+    uint32_t *q = bake__realloc(out->verts, bake__mul_size(e ? e : 1, 2 * sizeof *q));
     if (q)
         out->verts = q;
-    q = bake_realloc(out->first, bake_mul_size((size_t)e + 1, sizeof *q));
+    q = bake__realloc(out->first, bake__mul_size((size_t)e + 1, sizeof *q));
     if (q)
         out->first = q;
     const size_t used = out->first[e];
-    q = bake_realloc(out->he, bake_mul_size(used ? used : 1, sizeof *q));
+    q = bake__realloc(out->he, bake__mul_size(used ? used : 1, sizeof *q));
     if (q)
         out->he = q;
     return BAKE_OK;
 }
 
 /* The corner of half-edge h that sits on welded vertex x. */
-static uint32_t he_corner_at(const uint32_t *indices, const bake_weld *w, uint32_t h, uint32_t x)
+static uint32_t he_corner_at(const uint32_t *indices, const bake__weld *w, uint32_t h, uint32_t x)
 {
     uint32_t t = h / 3, k = h % 3;
     return w->remap[indices[3 * (size_t)t + k]] == x ? h : 3 * t + (k + 1) % 3;
 }
 
-bake_result bake_vertex_fans(const uint32_t *indices, const bake_weld *w, const bake_edges *E,
+bake_result bake__vertex_fans(const uint32_t *indices, const bake__weld *w, const bake__edges *E,
                              uint32_t *fans)
 {
     if (!w || !E || !fans)
         return BAKE_ERR_ARGUMENT;
     const size_t C = (size_t)E->triangle_count * 3;
-    uint32_t *parent = bake_malloc(bake_mul_size(C, sizeof *parent));
+    uint32_t *parent = bake__malloc(bake__mul_size(C, sizeof *parent));
     if (!parent)
         return BAKE_ERR_NOMEM;
     memset(fans, 0, (size_t)w->welded_count * sizeof *fans);
@@ -271,7 +271,7 @@ bake_result bake_vertex_fans(const uint32_t *indices, const bake_weld *w, const 
             uint32_t x = E->verts[2 * (size_t)e + end];
             uint32_t c0 = he_corner_at(indices, w, h0, x);
             for (uint32_t i = f0 + 1; i < f1; i++)
-                fans[x] -= (uint32_t)bake_uf_union(parent, c0,
+                fans[x] -= (uint32_t)bake__uf_union(parent, c0,
                                                    he_corner_at(indices, w, E->he[i], x));
         }
     }
@@ -279,14 +279,14 @@ bake_result bake_vertex_fans(const uint32_t *indices, const bake_weld *w, const 
     return BAKE_OK;
 }
 
-bake_result bake_components(const uint32_t *indices, uint32_t T, const bake_weld *w,
+bake_result bake__components(const uint32_t *indices, uint32_t T, const bake__weld *w,
                             const uint8_t *skip, uint32_t *component, uint32_t *count)
 {
     if (!w || !count || (T && !indices))
         return BAKE_ERR_ARGUMENT;
     const uint32_t W = w->welded_count;
-    uint32_t *parent = bake_malloc(bake_mul_size(W, sizeof *parent));
-    uint32_t *label = bake_malloc(bake_mul_size(W, sizeof *label));
+    uint32_t *parent = bake__malloc(bake__mul_size(W, sizeof *parent));
+    uint32_t *label = bake__malloc(bake__mul_size(W, sizeof *label));
     if (!parent || !label) {
         bake_free(parent);
         bake_free(label);
@@ -301,8 +301,8 @@ bake_result bake_components(const uint32_t *indices, uint32_t T, const bake_weld
             continue;
         const uint32_t *i = &indices[3 * (size_t)t];
         uint32_t a = w->remap[i[0]], b = w->remap[i[1]], c = w->remap[i[2]];
-        bake_uf_union(parent, a, b);
-        bake_uf_union(parent, b, c);
+        bake__uf_union(parent, a, b);
+        bake__uf_union(parent, b, c);
     }
     uint32_t n = 0;
     for (uint32_t t = 0; t < T; t++) {
@@ -311,7 +311,7 @@ bake_result bake_components(const uint32_t *indices, uint32_t T, const bake_weld
                 component[t] = UINT32_MAX;
             continue;
         }
-        uint32_t r = bake_uf_find(parent, w->remap[indices[3 * (size_t)t]]);
+        uint32_t r = bake__uf_find(parent, w->remap[indices[3 * (size_t)t]]);
         if (label[r] == UINT32_MAX)
             label[r] = n++;
         if (component)

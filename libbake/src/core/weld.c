@@ -1,6 +1,6 @@
 /* weld.c — vertex welding, for every stage that welds: exact (a hash of the
  * key's bits: positions, position + UV, or the tangent stage's position +
- * normal + UV; bake_weld_keys is the one engine) or within an epsilon (uniform
+ * normal + UV; bake__weld_keys is the one engine) or within an epsilon (uniform
  * grid of epsilon-sized cells). Open-addressing tables in flat arrays, vertices
  * taken in index order, so every result is deterministic.
  *
@@ -34,27 +34,27 @@ static size_t table_capacity(uint32_t n)
     return cap;
 }
 
-static bake_result weld_alloc(bake_weld *w, uint32_t n)
+static bake_result weld_alloc(bake__weld *w, uint32_t n)
 {
     memset(w, 0, sizeof *w);
     w->vertex_count = n;
-    w->remap = bake_malloc(bake_mul_size(n, sizeof *w->remap));
-    w->first = bake_malloc(bake_mul_size(n, sizeof *w->first));
+    w->remap = bake__malloc(bake__mul_size(n, sizeof *w->remap));
+    w->first = bake__malloc(bake__mul_size(n, sizeof *w->first));
     if (!w->remap || !w->first) {
-        bake_weld_free(w);
+        bake__weld_free(w);
         return BAKE_ERR_NOMEM;
     }
     return BAKE_OK;
 }
 
-static void weld_shrink(bake_weld *w)
+static void weld_shrink(bake__weld *w)
 {
-    uint32_t *f = bake_realloc(w->first, bake_mul_size(w->welded_count, sizeof *f));
+    uint32_t *f = bake__realloc(w->first, bake__mul_size(w->welded_count, sizeof *f));
     if (f)
         w->first = f;
 }
 
-void bake_weld_free(bake_weld *w)
+void bake__weld_free(bake__weld *w)
 {
     if (!w)
         return;
@@ -65,7 +65,7 @@ void bake_weld_free(bake_weld *w)
 
 #define MAX_KEY_WORDS 16
 
-static inline uint32_t key_words(const bake_weld_attr *attrs, uint32_t attr_count, int canon_zero,
+static inline uint32_t key_words(const bake__weld_attr *attrs, uint32_t attr_count, int canon_zero,
                           uint32_t v, uint32_t *key)
 {
     uint32_t n = 0;
@@ -100,7 +100,7 @@ static inline uint64_t hash_words(const uint32_t *key, uint32_t n)
 typedef struct keys_ctx {
     uint32_t vertex_count, words, attr_count;
     int canon_zero;
-    const bake_weld_attr *attrs;
+    const bake__weld_attr *attrs;
     uint64_t *hashes; /* per vertex */
     uint64_t *table;  /* two halves of half_mask + 1 slots */
     uint64_t half_mask;
@@ -111,8 +111,8 @@ static void hash_part(void *pc, uint32_t part)
 {
     keys_ctx *x = pc;
     uint32_t key[MAX_KEY_WORDS];
-    for (size_t v = bake_part_begin(x->vertex_count, part),
-                ve = bake_part_end(x->vertex_count, part);
+    for (size_t v = bake__part_begin(x->vertex_count, part),
+                ve = bake__part_end(x->vertex_count, part);
          v < ve; v++) {
         key_words(x->attrs, x->attr_count, x->canon_zero, (uint32_t)v, key);
         x->hashes[v] = hash_words(key, x->words);
@@ -168,7 +168,7 @@ static void insert_part(void *pc, uint32_t part)
     }
 }
 
-bake_result bake_weld_keys(uint32_t vertex_count, const bake_weld_attr *attrs, uint32_t attr_count,
+bake_result bake__weld_keys(uint32_t vertex_count, const bake__weld_attr *attrs, uint32_t attr_count,
                            int canon_zero, uint32_t *rep)
 {
     uint32_t words = 0;
@@ -185,8 +185,8 @@ bake_result bake_weld_keys(uint32_t vertex_count, const bake_weld_attr *attrs, u
     uint64_t half = 16;
     while (half <= vertex_count)
         half <<= 1;
-    uint64_t *table = bake_alloc_large((size_t)(2 * half), sizeof *table);
-    uint64_t *hashes = bake_alloc_large(vertex_count, sizeof *hashes);
+    uint64_t *table = bake__alloc_large((size_t)(2 * half), sizeof *table);
+    uint64_t *hashes = bake__alloc_large(vertex_count, sizeof *hashes);
     if (!table || !hashes) {
         bake_free(table);
         bake_free(hashes);
@@ -195,8 +195,8 @@ bake_result bake_weld_keys(uint32_t vertex_count, const bake_weld_attr *attrs, u
     memset(table, 0, (size_t)(2 * half) * sizeof *table);
     keys_ctx x = {vertex_count, words, attr_count, canon_zero, attrs, hashes, table, half - 1, rep};
     const int threads = vertex_count >= BAKE_THREAD_MIN ? 2 : 1;
-    bake_run2(hash_part, &x, threads);
-    bake_run2(insert_part, &x, threads);
+    bake__run2(hash_part, &x, threads);
+    bake__run2(insert_part, &x, threads);
     bake_free(table);
     bake_free(hashes);
     return BAKE_OK;
@@ -220,17 +220,17 @@ static uint32_t dense_ids(uint32_t n, uint32_t *remap, uint32_t *first)
     return count;
 }
 
-bake_result bake_weld_exact(uint32_t n, const float *a, unsigned ad, const float *b, unsigned bd,
-                            bake_weld *out)
+bake_result bake__weld_exact(uint32_t n, const float *a, unsigned ad, const float *b, unsigned bd,
+                            bake__weld *out)
 {
     if (!out || !a || ad == 0 || ad + bd > MAX_KEY_WORDS || (bd && !b))
         return BAKE_ERR_ARGUMENT;
     if (weld_alloc(out, n) != BAKE_OK)
         return BAKE_ERR_NOMEM;
-    const bake_weld_attr attrs[2] = {{a, ad}, {b, bd}};
-    bake_result r = bake_weld_keys(n, attrs, bd ? 2 : 1, 1, out->remap);
+    const bake__weld_attr attrs[2] = {{a, ad}, {b, bd}};
+    bake_result r = bake__weld_keys(n, attrs, bd ? 2 : 1, 1, out->remap);
     if (r != BAKE_OK) {
-        bake_weld_free(out);
+        bake__weld_free(out);
         return r;
     }
     out->welded_count = dense_ids(n, out->remap, out->first);
@@ -284,23 +284,23 @@ static weld_cell *cell_find(weld_cell *cells, size_t mask, int64_t x, int64_t y,
     }
 }
 
-bake_result bake_weld_positions_into(const float *p, uint32_t n, double epsilon, uint32_t *remap,
+bake_result bake__weld_positions_into(const float *p, uint32_t n, double epsilon, uint32_t *remap,
                                      uint32_t *first, uint32_t *welded_count)
 {
     if (!p || !remap || !welded_count || !isfinite(epsilon))
         return BAKE_ERR_ARGUMENT;
     *welded_count = 0;
     if (!(epsilon > 0)) {
-        const bake_weld_attr attr = {p, 3};
-        bake_result r = bake_weld_keys(n, &attr, 1, 1, remap);
+        const bake__weld_attr attr = {p, 3};
+        bake_result r = bake__weld_keys(n, &attr, 1, 1, remap);
         if (r == BAKE_OK)
             *welded_count = dense_ids(n, remap, first);
         return r;
     }
     size_t cap = table_capacity(n);
-    weld_cell *cells = bake_calloc(cap, sizeof *cells);
-    uint32_t *next = bake_malloc(bake_mul_size(n, sizeof *next));   /* per welded id */
-    uint32_t *own_first = first ? NULL : bake_malloc(bake_mul_size(n, sizeof *own_first));
+    weld_cell *cells = bake__calloc(cap, sizeof *cells);
+    uint32_t *next = bake__malloc(bake__mul_size(n, sizeof *next));   /* per welded id */
+    uint32_t *own_first = first ? NULL : bake__malloc(bake__mul_size(n, sizeof *own_first));
     if (!cells || !next || (!first && !own_first)) {
         bake_free(cells);
         bake_free(next);
@@ -351,7 +351,7 @@ bake_result bake_weld_positions_into(const float *p, uint32_t n, double epsilon,
     return BAKE_OK;
 }
 
-bake_result bake_weld_positions(const float *p, uint32_t n, double epsilon, bake_weld *out)
+bake_result bake__weld_positions(const float *p, uint32_t n, double epsilon, bake__weld *out)
 {
     if (!(epsilon > 0))
         epsilon = 0; /* exact, NaN included */
@@ -364,9 +364,9 @@ bake_result bake_weld_positions(const float *p, uint32_t n, double epsilon, bake
     bake_result r = n > BAKE_MAX_VERTICES ? BAKE_ERR_ARGUMENT : BAKE_OK;
     out->welded_count = 0;
     if (r == BAKE_OK && n)
-        r = bake_weld_positions_into(p, n, epsilon, out->remap, out->first, &out->welded_count);
+        r = bake__weld_positions_into(p, n, epsilon, out->remap, out->first, &out->welded_count);
     if (r != BAKE_OK) {
-        bake_weld_free(out);
+        bake__weld_free(out);
         return r;
     }
     weld_shrink(out);

@@ -15,7 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-const char *bake_ref_printable(const char *ref, char *out, size_t n)
+const char *bake__ref_printable(const char *ref, char *out, size_t n)
 {
     size_t k = 0, len = strlen(ref);
     for (size_t i = 0; i < len && k + 1 < n; i++) {
@@ -28,7 +28,7 @@ const char *bake_ref_printable(const char *ref, char *out, size_t n)
     return out;
 }
 
-void bake_refs_free(bake_refs *r)
+void bake__refs_free(bake__refs *r)
 {
     if (!r)
         return;
@@ -38,7 +38,7 @@ void bake_refs_free(bake_refs *r)
     memset(r, 0, sizeof *r);
 }
 
-bake_result bake_refs_init(bake_refs *r, const char *mesh_path, const bake_import_desc *desc,
+bake_result bake__refs_init(bake__refs *r, const char *mesh_path, const bake_import_desc *desc,
                            bake_error *err)
 {
     memset(r, 0, sizeof *r);
@@ -52,13 +52,13 @@ bake_result bake_refs_init(bake_refs *r, const char *mesh_path, const bake_impor
         snprintf(dir, sizeof dir, "%.*s", (int)(slash - mesh_path), mesh_path);
     r->root = realpath(dir, NULL);
     if (!r->root)
-        return bake_error_set(err, BAKE_ERR_IO, "%s: cannot resolve its folder: %s",
-                              bake_path_basename(mesh_path), strerror(errno));
+        return bake__error_set(err, BAKE_ERR_IO, "%s: cannot resolve its folder: %s",
+                              bake__path_basename(mesh_path), strerror(errno));
     if (!desc)
         return BAKE_OK;
     if (desc->allow_outside_count > BAKE_REFS_MAX_ALLOW) {
-        bake_refs_free(r);
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "more than %d allow_outside folders",
+        bake__refs_free(r);
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "more than %d allow_outside folders",
                               BAKE_REFS_MAX_ALLOW);
     }
     for (uint32_t i = 0; i < desc->allow_outside_count; i++) {
@@ -67,8 +67,8 @@ bake_result bake_refs_init(bake_refs *r, const char *mesh_path, const bake_impor
         char *real = a && a[0] ? realpath(a, NULL) : NULL;
         if (!real || stat(real, &st) != 0 || !S_ISDIR(st.st_mode)) {
             free(real);
-            bake_refs_free(r);
-            return bake_error_set(err, BAKE_ERR_ARGUMENT, "--allow-outside %s: not a folder",
+            bake__refs_free(r);
+            return bake__error_set(err, BAKE_ERR_ARGUMENT, "--allow-outside %s: not a folder",
                                   a ? a : "(null)");
         }
         r->allow[r->allow_count++] = real;
@@ -85,7 +85,7 @@ static int is_below(const char *path, const char *dir)
     return strncmp(path, dir, n) == 0 && (path[n] == 0 || path[n] == '/');
 }
 
-static int allowed(const bake_refs *r, const char *path)
+static int allowed(const bake__refs *r, const char *path)
 {
     if (is_below(path, r->root))
         return 1;
@@ -145,22 +145,22 @@ static int has_scheme(const char *ref)
 
 /* The text check: fills joined (absolute, normalised) from the real path of
  * base_dir and ref. */
-static bake_result check_text(const bake_refs *r, const char *base_dir, const char *ref,
+static bake_result check_text(const bake__refs *r, const char *base_dir, const char *ref,
                               const char *file, const char *what, char *joined, size_t jn,
                               bake_error *err)
 {
     char shown[160];
-    bake_ref_printable(ref, shown, sizeof shown);
+    bake__ref_printable(ref, shown, sizeof shown);
     if (!ref[0])
-        return bake_error_set(err, BAKE_ERR_DATA, "%s: %s: empty file reference", file, what);
+        return bake__error_set(err, BAKE_ERR_DATA, "%s: %s: empty file reference", file, what);
     if (has_scheme(ref))
-        return bake_error_set(err, BAKE_ERR_DATA,
+        return bake__error_set(err, BAKE_ERR_DATA,
                               "%s: %s \"%s\": a URI scheme, not a file beside the asset "
                               "(furbake reads only files in the asset's folder)",
                               file, what, shown);
     const int absolute = ref[0] == '/';
     if (absolute && r->allow_count == 0)
-        return bake_error_set(err, BAKE_ERR_DATA,
+        return bake__error_set(err, BAKE_ERR_DATA,
                               "%s: %s \"%s\": an absolute path (furbake reads only files in the "
                               "asset's folder; see --allow-outside)",
                               file, what, shown);
@@ -168,24 +168,24 @@ static bake_result check_text(const bake_refs *r, const char *base_dir, const ch
     if (!absolute) {
         base = realpath(base_dir && base_dir[0] ? base_dir : ".", NULL);
         if (!base)
-            return bake_error_set(err, BAKE_ERR_IO, "%s: %s \"%s\": cannot resolve the folder: %s",
+            return bake__error_set(err, BAKE_ERR_IO, "%s: %s \"%s\": cannot resolve the folder: %s",
                                   file, what, shown, strerror(errno));
     }
     int n = absolute ? snprintf(joined, jn, "%s", ref) : snprintf(joined, jn, "%s/%s", base, ref);
     free(base);
     if (n < 0 || (size_t)n >= jn)
-        return bake_error_set(err, BAKE_ERR_DATA, "%s: %s \"%s\": path too long", file, what,
+        return bake__error_set(err, BAKE_ERR_DATA, "%s: %s \"%s\": path too long", file, what,
                               shown);
     normalise(joined);
     if (!allowed(r, joined))
-        return bake_error_set(err, BAKE_ERR_DATA,
+        return bake__error_set(err, BAKE_ERR_DATA,
                               "%s: %s \"%s\" leads outside the asset's folder (refused; see "
                               "--allow-outside)",
                               file, what, shown);
     return BAKE_OK;
 }
 
-bake_result bake_refs_check_text(const bake_refs *r, const char *base_dir, const char *ref,
+bake_result bake__refs_check_text(const bake__refs *r, const char *base_dir, const char *ref,
                                  const char *file, const char *what, bake_error *err)
 {
     char joined[PATH_MAX];
@@ -220,13 +220,13 @@ static bake_result read_fd(int fd, const char *file, const char *what, const cha
                            bake_error *err)
 {
     if ((uint64_t)st->st_size > max)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %s%s%s%s: larger than furbake reads",
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %s%s%s%s: larger than furbake reads",
                               file, what, shown ? " \"" : "", shown ? shown : "",
                               shown ? "\"" : "");
     size_t n = (size_t)st->st_size;
-    uint8_t *b = bake_malloc(n + 1);
+    uint8_t *b = bake__malloc(n + 1);
     if (!b)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", file);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", file);
     size_t got = 0;
     while (got < n) {
         ssize_t k = read(fd, b + got, n - got);
@@ -238,7 +238,7 @@ static bake_result read_fd(int fd, const char *file, const char *what, const cha
     }
     if (got != n) {
         bake_free(b);
-        return bake_error_set(err, BAKE_ERR_IO, "%s: %s%s%s%s: read error (changed while read?)",
+        return bake__error_set(err, BAKE_ERR_IO, "%s: %s%s%s%s: read error (changed while read?)",
                               file, what, shown ? " \"" : "", shown ? shown : "",
                               shown ? "\"" : "");
     }
@@ -261,7 +261,7 @@ static const char *kind_of(mode_t m)
     return "a special file";
 }
 
-bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char *ref,
+bake_result bake__refs_read(const bake__refs *r, const char *base_dir, const char *ref,
                            const char *file, const char *what, size_t max, uint8_t **data,
                            size_t *size, char **dep_path, bake_error *err)
 {
@@ -273,21 +273,21 @@ bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char 
     bake_result res = check_text(r, base_dir, ref, file, what, joined, sizeof joined, err);
     if (res != BAKE_OK)
         return res;
-    bake_ref_printable(ref, shown, sizeof shown);
+    bake__ref_printable(ref, shown, sizeof shown);
     char *real = realpath(joined, NULL);
     if (!real) {
         int e = errno;
         if (through_link(joined))
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: %s \"%s\": missing, or a link that leads outside the "
                                   "asset's folder (refused)",
                                   file, what, shown);
-        return bake_error_set(err, BAKE_ERR_IO, "%s: %s \"%s\": %s", file, what, shown,
+        return bake__error_set(err, BAKE_ERR_IO, "%s: %s \"%s\": %s", file, what, shown,
                               e == ENOENT || e == ENOTDIR ? "no such file" : strerror(e));
     }
     if (!allowed(r, real)) {
         free(real);
-        return bake_error_set(err, BAKE_ERR_DATA,
+        return bake__error_set(err, BAKE_ERR_DATA,
                               "%s: %s \"%s\": missing, or a link that leads outside the asset's "
                               "folder (refused)",
                               file, what, shown);
@@ -295,7 +295,7 @@ bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char 
     struct stat st;
     if (stat(real, &st) == 0 && !S_ISREG(st.st_mode)) {
         free(real);
-        return bake_error_set(err, BAKE_ERR_DATA, "%s: %s \"%s\" is %s, not a regular file (refused)",
+        return bake__error_set(err, BAKE_ERR_DATA, "%s: %s \"%s\" is %s, not a regular file (refused)",
                               file, what, shown, kind_of(st.st_mode));
     }
     int not_regular;
@@ -304,10 +304,10 @@ bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char 
     free(real);
     if (fd < 0) {
         if (not_regular)
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: %s \"%s\" is %s, not a regular file (refused)", file, what,
                                   shown, kind_of(st.st_mode));
-        return bake_error_set(err, BAKE_ERR_IO, "%s: %s \"%s\": cannot open: %s", file, what,
+        return bake__error_set(err, BAKE_ERR_IO, "%s: %s \"%s\": cannot open: %s", file, what,
                               shown, strerror(e));
     }
     res = read_fd(fd, file, what, shown, &st, max, data, size, err);
@@ -315,16 +315,16 @@ bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char 
     if (res == BAKE_OK && *size == 0) {
         bake_free(*data);
         *data = NULL;
-        return bake_error_set(err, BAKE_ERR_EMPTY, "%s: %s \"%s\" is empty", file, what, shown);
+        return bake__error_set(err, BAKE_ERR_EMPTY, "%s: %s \"%s\" is empty", file, what, shown);
     }
     if (res == BAKE_OK && dep_path) {
         size_t bl = base_dir ? strlen(base_dir) : 0, rl = strlen(ref);
         int abs = ref[0] == '/';
-        char *d = bake_malloc(bl + rl + 2);
+        char *d = bake__malloc(bl + rl + 2);
         if (!d) {
             bake_free(*data);
             *data = NULL;
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", file);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", file);
         }
         if (abs || bl == 0)
             memcpy(d, ref, rl + 1);
@@ -335,7 +335,7 @@ bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char 
     return res;
 }
 
-bake_result bake_read_regular_file(const char *path, const char *name, size_t max, uint8_t **data,
+bake_result bake__read_regular_file(const char *path, const char *name, size_t max, uint8_t **data,
                                    size_t *size, bake_error *err)
 {
     *data = NULL;
@@ -345,16 +345,16 @@ bake_result bake_read_regular_file(const char *path, const char *name, size_t ma
     int fd = fur_open_regular(path, &st, &not_regular);
     if (fd < 0) {
         if (not_regular)
-            return bake_error_set(err, BAKE_ERR_IO, "%s: %s, not a regular file", name,
+            return bake__error_set(err, BAKE_ERR_IO, "%s: %s, not a regular file", name,
                                   kind_of(st.st_mode));
-        return bake_error_set(err, BAKE_ERR_IO, "%s: cannot open: %s", name, strerror(errno));
+        return bake__error_set(err, BAKE_ERR_IO, "%s: cannot open: %s", name, strerror(errno));
     }
     bake_result r = read_fd(fd, name, "the file", NULL, &st, max, data, size, err);
     close(fd);
     if (r == BAKE_OK && *size == 0) {
         bake_free(*data);
         *data = NULL;
-        return bake_error_set(err, BAKE_ERR_EMPTY, "%s: empty file", name);
+        return bake__error_set(err, BAKE_ERR_EMPTY, "%s: empty file", name);
     }
     return r;
 }

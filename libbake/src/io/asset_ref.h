@@ -22,17 +22,17 @@
 
 #define BAKE_REFS_MAX_ALLOW 16
 
-typedef struct bake_refs {
+typedef struct bake__refs {
     char *root;                        /* real path of the asset's folder */
     char *allow[BAKE_REFS_MAX_ALLOW];  /* real paths of the extra folders */
     uint32_t allow_count;
-} bake_refs;
+} bake__refs;
 
 /* The folders references of mesh_path may be read from. Fails (ARGUMENT)
  * when an allow_outside folder is not a folder. */
-bake_result bake_refs_init(bake_refs *r, const char *mesh_path, const bake_import_desc *desc,
+bake_result bake__refs_init(bake__refs *r, const char *mesh_path, const bake_import_desc *desc,
                            bake_error *err);
-void bake_refs_free(bake_refs *r);
+void bake__refs_free(bake__refs *r);
 
 /* Resolves ref, written in file (for messages) whose folder is base_dir (as
  * the path was given; "" or NULL for the current folder), and reads it whole
@@ -42,21 +42,21 @@ void bake_refs_free(bake_refs *r);
  * unreadable, DATA for a reference the rule refuses or one that names
  * something other than a regular file,
  * UNSUPPORTED when larger than max, EMPTY for an empty file. */
-bake_result bake_refs_read(const bake_refs *r, const char *base_dir, const char *ref,
+bake_result bake__refs_read(const bake__refs *r, const char *base_dir, const char *ref,
                            const char *file, const char *what, size_t max, uint8_t **data,
                            size_t *size, char **dep_path, bake_error *err);
 
 /* Only the rule's check on the text of ref (no file is touched): whether it
  * could be read at all. BAKE_OK or DATA with the message. */
-bake_result bake_refs_check_text(const bake_refs *r, const char *base_dir, const char *ref,
+bake_result bake__refs_check_text(const bake__refs *r, const char *base_dir, const char *ref,
                                  const char *file, const char *what, bake_error *err);
 
 /* Reads a mesh file: regular files only, opened without blocking, at most max
  * bytes. name is used in messages. Empty files are EMPTY. */
-bake_result bake_read_regular_file(const char *path, const char *name, size_t max, uint8_t **data,
+bake_result bake__read_regular_file(const char *path, const char *name, size_t max, uint8_t **data,
                                    size_t *size, bake_error *err);
 
 /* ref with control bytes shown as '?', cut to fit out (for messages). */
-const char *bake_ref_printable(const char *ref, char *out, size_t n);
+const char *bake__ref_printable(const char *ref, char *out, size_t n);
 
 #endif

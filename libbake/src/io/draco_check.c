@@ -90,7 +90,7 @@ static int rd_name(rd *r)
 static int skip_metadata(rd *r)
 {
     const size_t max_depth = (r->n - r->at) / 2 + 2;
-    uint32_t *stack = bake_malloc(bake_mul_size(max_depth, sizeof *stack));
+    uint32_t *stack = bake__malloc(bake__mul_size(max_depth, sizeof *stack));
     if (!stack)
         return -1;
     size_t depth = 0;
@@ -128,7 +128,7 @@ static int skip_metadata(rd *r)
 
 static int rd_count(rd *r, int varint, uint32_t *v) { return varint ? rd_varint(r, v) : rd_u32(r, v); }
 
-bake_result bake_draco_check_counts(const char *name, const void *data, size_t size, bake_error *err)
+bake_result bake__draco_check_counts(const char *name, const void *data, size_t size, bake_error *err)
 {
     rd r = {data, size, 0};
     uint32_t major, minor, type, method, f0, f1;
@@ -152,9 +152,9 @@ bake_result bake_draco_check_counts(const char *name, const void *data, size_t s
         if (ok == 1)
             ok = skip_metadata(&r);
         if (ok < 0)
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
         if (!ok)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: Draco metadata is cut short or malformed", name);
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: Draco metadata is cut short or malformed", name);
     }
     const uint64_t most = (uint64_t)DRACO_COUNTS_PER_BYTE * size;
     const char *what[5] = {NULL};
@@ -184,7 +184,7 @@ bake_result bake_draco_check_counts(const char *name, const void *data, size_t s
     (void)ok;
     for (int k = 0; k < n; k++)
         if (count[k] > most)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: the Draco connectivity header declares %u %s in a %zu-byte stream "
                                   "(at most %u per byte): a damaged or hostile file",
                                   name, count[k], what[k], size, DRACO_COUNTS_PER_BYTE);

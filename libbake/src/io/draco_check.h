@@ -9,7 +9,7 @@
 
 /* The counts the stream's connectivity header declares, checked against its size before
  * Draco reserves memory from them (BAKE_ERR_FORMAT naming the count). import_draco.c runs
- * it before bake_dracomesh_decode, gltf_primitive.c before bake_gltf_draco_decode. */
-bake_result bake_draco_check_counts(const char *name, const void *data, size_t size, bake_error *err);
+ * it before bake__dracomesh_decode, gltf_primitive.c before bake__gltf_draco_decode. */
+bake_result bake__draco_check_counts(const char *name, const void *data, size_t size, bake_error *err);
 
 #endif

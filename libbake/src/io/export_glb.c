@@ -51,7 +51,7 @@ static int bin_add(bin *b, const void *src, size_t n, size_t *offset)
         size_t cap = b->cap ? b->cap : 4096;
         while (cap < b->size + n)
             cap = cap > SIZE_MAX / 2 ? SIZE_MAX : cap * 2;
-        uint8_t *d = bake_realloc(b->data, cap);
+        uint8_t *d = bake__realloc(b->data, cap);
         if (!d)
             return 0;
         b->data = d;
@@ -110,18 +110,18 @@ static void groups_free(group *g, uint32_t n)
 static bake_result make_groups(const bake_mesh *m, group **out, uint32_t *count, bake_error *err)
 {
     const uint32_t n = m->primitive_count ? m->primitive_count : 1;
-    group *g = bake_calloc(n, sizeof *g);
-    uint32_t *stamp = bake_malloc(bake_mul_size(m->vertex_count, sizeof *stamp));
+    group *g = bake__calloc(n, sizeof *g);
+    uint32_t *stamp = bake__malloc(bake__mul_size(m->vertex_count, sizeof *stamp));
     if (!g || !stamp) {
         bake_free(g);
         bake_free(stamp);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "bake_export_glb: out of memory");
+        return bake__error_set(err, BAKE_ERR_NOMEM, "bake_export_glb: out of memory");
     }
     bake_result r = BAKE_OK;
     for (uint32_t t = 0; t < m->triangle_count; t++) {
         uint32_t p = m->primitive_count ? m->triangle_primitive[t] : 0;
         if (p >= n) {
-            r = bake_error_set(err, BAKE_ERR_ARGUMENT,
+            r = bake__error_set(err, BAKE_ERR_ARGUMENT,
                                "bake_export_glb: triangle %u names primitive %u of %u", t, p, n);
             goto fail;
         }
@@ -129,10 +129,10 @@ static bake_result make_groups(const bake_mesh *m, group **out, uint32_t *count,
     }
     for (uint32_t p = 0; p < n; p++) {
         g[p].material = m->primitive_count ? m->primitives[p].material : -1;
-        g[p].tris = bake_malloc(bake_mul_size(g[p].tri_count, sizeof *g[p].tris));
-        g[p].verts = bake_malloc(bake_mul_size(bake_mul_size(g[p].tri_count, 3), sizeof(uint32_t)));
+        g[p].tris = bake__malloc(bake__mul_size(g[p].tri_count, sizeof *g[p].tris));
+        g[p].verts = bake__malloc(bake__mul_size(bake__mul_size(g[p].tri_count, 3), sizeof(uint32_t)));
         if (!g[p].tris || !g[p].verts) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "bake_export_glb: out of memory");
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "bake_export_glb: out of memory");
             goto fail;
         }
         g[p].tri_count = 0;
@@ -168,7 +168,7 @@ fail:
 /* Gathers attribute values of the group's vertices (comps floats each). */
 static float *gather(const float *src, uint32_t comps, const group *g)
 {
-    float *o = bake_malloc(bake_mul_size(g->vert_count, comps * sizeof(float)));
+    float *o = bake__malloc(bake__mul_size(g->vert_count, comps * sizeof(float)));
     if (o)
         for (uint32_t i = 0; i < g->vert_count; i++)
             memcpy(o + (size_t)i * comps, src + (size_t)g->verts[i] * comps, comps * sizeof(float));
@@ -216,7 +216,7 @@ static bake_result write_file(const char *path, const char *json, const bin *b, 
     const size_t bpad = (b->size + 3) & ~(size_t)3;
     const uint64_t total = 12 + 8 + (uint64_t)jpad + (b->size ? 8 + (uint64_t)bpad : 0);
     if (total > UINT32_MAX)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: mesh too large for GLB (4 GiB)",
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: mesh too large for GLB (4 GiB)",
                               path);
     fur_outfile *f = NULL;
     fur_error ferr = {0};
@@ -244,7 +244,7 @@ static bake_result write_file(const char *path, const char *json, const bin *b, 
     else
         fur_outfile_abort(f);
     if (fr != FUR_OK)
-        return bake_error_set(err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s", ferr.message);
+        return bake__error_set(err, fr == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s", ferr.message);
     return BAKE_OK;
 }
 
@@ -252,10 +252,10 @@ bake_result bake_export_glb(const bake_mesh *m, const char *path, bake_error *er
 {
     if (!m || !path || !m->positions || !m->indices || m->triangle_count == 0 ||
         m->uv_set_count > BAKE_MAX_UV_SETS)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_export_glb: no mesh or no triangles");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_export_glb: no mesh or no triangles");
     for (uint64_t i = 0; i < 3ull * m->triangle_count; i++)
         if (m->indices[i] >= m->vertex_count)
-            return bake_error_set(err, BAKE_ERR_ARGUMENT,
+            return bake__error_set(err, BAKE_ERR_ARGUMENT,
                                   "bake_export_glb: index %u out of range (%u vertices)",
                                   m->indices[i], m->vertex_count);
     group *g = NULL;
@@ -312,7 +312,7 @@ bake_result bake_export_glb(const bake_mesh *m, const char *path, bake_error *er
         if (!ok)
             break;
         /* Indices renumbered into the group's vertices (verts is sorted). */
-        uint32_t *idx = bake_malloc(bake_mul_size(gr->tri_count, 3 * sizeof(uint32_t)));
+        uint32_t *idx = bake__malloc(bake__mul_size(gr->tri_count, 3 * sizeof(uint32_t)));
         ok = idx != NULL;
         for (uint32_t k = 0; ok && k < gr->tri_count; k++)
             for (int j = 0; j < 3; j++) {
@@ -363,7 +363,7 @@ bake_result bake_export_glb(const bake_mesh *m, const char *path, bake_error *er
         }
     }
     if (!ok)
-        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
+        r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", path);
     else
         r = write_file(path, json, &b, err);
     cJSON_free(json);

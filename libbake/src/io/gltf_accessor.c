@@ -107,20 +107,20 @@ static uint32_t component_u32(const uint8_t *p, int64_t type)
 bake_result gltf_view_bytes(const ctx *c, const char *what, int64_t vi, const uint8_t **data,
                             uint64_t *len, uint64_t *stride)
 {
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     if (vi < 0 || vi >= d->view_count)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: bufferView %lld does not exist",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: bufferView %lld does not exist",
                               c->name, what, (long long)vi);
-    const bake_gltf_view *v = &d->views[vi];
+    const bake__gltf_view *v = &d->views[vi];
     if (v->buffer < 0 || v->buffer >= d->buffer_count)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: bufferView %lld: buffer %lld does not exist",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: bufferView %lld: buffer %lld does not exist",
                               c->name, (long long)vi, (long long)v->buffer);
-    const bake_gltf_buffer *b = &d->buffers[v->buffer];
+    const bake__gltf_buffer *b = &d->buffers[v->buffer];
     if (v->length == 0)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: bufferView %lld has byteLength 0",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: bufferView %lld has byteLength 0",
                               c->name, (long long)vi);
     if (v->offset > b->size || v->length > b->size - v->offset)
-        return bake_error_set(c->err, BAKE_ERR_DATA,
+        return bake__error_set(c->err, BAKE_ERR_DATA,
                               "%s: bufferView %lld (offset %llu, length %llu) reaches past the end "
                               "of buffer %lld (%zu bytes)",
                               c->name, (long long)vi, (unsigned long long)v->offset,
@@ -139,28 +139,28 @@ bake_result gltf_view_bytes(const ctx *c, const char *what, int64_t vi, const ui
 bake_result gltf_check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai, sem s,
                                 uint32_t comps, int declared_only, acc_view *out)
 {
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     memset(out, 0, sizeof *out);
     if (ai < 0 || ai >= d->accessor_count)
-        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "%s accessor %lld does not exist", c->name,
+        return bake__error_set(c->err, BAKE_ERR_DATA, PFX "%s accessor %lld does not exist", c->name,
                               mi, pi, sem_names[s], (long long)ai);
-    const bake_gltf_accessor *a = &d->accessors[ai];
+    const bake__gltf_accessor *a = &d->accessors[ai];
     out->a = a;
     if (a->components != comps || a->is_matrix)
-        return bake_error_set(c->err, BAKE_ERR_DATA,
+        return bake__error_set(c->err, BAKE_ERR_DATA,
                               PFX "accessor %lld (%s) has %u components, %u expected", c->name, mi,
                               pi, (long long)ai, sem_names[s], a->components, comps);
     if (!type_allowed(s, a->component_type, a->normalized, c->quantized))
-        return bake_error_set(c->err, BAKE_ERR_DATA,
+        return bake__error_set(c->err, BAKE_ERR_DATA,
                               PFX "accessor %lld (%s) is %s%s, which glTF does not allow there",
                               c->name, mi, pi, (long long)ai, sem_names[s],
                               a->normalized ? "normalized " : "", gltf_component_name(a->component_type));
     if (a->count == 0)
-        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "accessor %lld has count 0", c->name, mi,
+        return bake__error_set(c->err, BAKE_ERR_DATA, PFX "accessor %lld has count 0", c->name, mi,
                               pi, (long long)ai);
     uint64_t limit = s == SEM_INDICES ? 3ull * GLTF_MAX_OUT_TRIANGLES + 2 : GLTF_MAX_OUT_VERTICES;
     if (a->count > limit)
-        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+        return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                               PFX "accessor %lld has %llu elements, more than furbake reads",
                               c->name, mi, pi, (long long)ai, (unsigned long long)a->count);
     out->csize = gltf_component_size(a->component_type);
@@ -177,11 +177,11 @@ bake_result gltf_check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t 
         if (r != BAKE_OK)
             return r;
         if (s == SEM_INDICES && vstride != 0)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "index accessor %lld: bufferView %lld has a byteStride", c->name,
                                   mi, pi, (long long)ai, (long long)a->view);
         if (vstride != 0 && vstride < elem)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld: byteStride %llu of bufferView %lld is smaller "
                                   "than an element (%llu bytes)",
                                   c->name, mi, pi, (long long)ai, (unsigned long long)vstride,
@@ -189,19 +189,19 @@ bake_result gltf_check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t 
         const uint64_t stride = vstride ? vstride : elem;
         const uint64_t total = d->views[a->view].offset + a->offset;
         if (a->offset % out->csize != 0 || total % out->csize != 0)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld: byte offset %llu is not a multiple of its "
                                   "component size %u",
                                   c->name, mi, pi, (long long)ai, (unsigned long long)total,
                                   out->csize);
         /* glTF 2.0 §3.6.2.4: vertex attribute elements are 4-byte aligned. */
         if (s != SEM_INDICES && (total % 4 != 0 || stride % 4 != 0))
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld (%s) is not aligned to 4 bytes", c->name, mi,
                                   pi, (long long)ai, sem_names[s]);
         if (a->offset > len || len - a->offset < elem ||
             (a->count - 1) > (len - a->offset - elem) / stride)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld reads past the end of bufferView %lld",
                                   c->name, mi, pi, (long long)ai, (long long)a->view);
         out->base = data + a->offset;
@@ -210,7 +210,7 @@ bake_result gltf_check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t 
     if (a->sparse) {
         /* glTF 2.0 §3.6.2.3 (sparse accessors). */
         if (a->sparse_count < 1 || (uint64_t)a->sparse_count > a->count)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld: sparse count %lld is outside 1..%llu", c->name,
                                   mi, pi, (long long)ai, (long long)a->sparse_count,
                                   (unsigned long long)a->count);
@@ -218,7 +218,7 @@ bake_result gltf_check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t 
         if (a->sparse_indices_type != BAKE_GLTF_UNSIGNED_BYTE &&
             a->sparse_indices_type != BAKE_GLTF_UNSIGNED_SHORT &&
             a->sparse_indices_type != BAKE_GLTF_UNSIGNED_INT)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld: sparse indices are %s", c->name, mi, pi,
                                   (long long)ai, gltf_component_name(a->sparse_indices_type));
         const int64_t views[2] = {a->sparse_indices_view, a->sparse_values_view};
@@ -234,17 +234,17 @@ bake_result gltf_check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t 
             if (r != BAKE_OK)
                 return r;
             if (vstride != 0)
-                return bake_error_set(c->err, BAKE_ERR_DATA,
+                return bake__error_set(c->err, BAKE_ERR_DATA,
                                       PFX "accessor %lld: %s bufferView %lld has a byteStride",
                                       c->name, mi, pi, (long long)ai, parts[k], (long long)views[k]);
             const uint64_t need = (uint64_t)a->sparse_count * sizes[k];
             const uint64_t vtotal = d->views[views[k]].offset + (uint64_t)offs[k];
             if (offs[k] < 0 || (uint64_t)offs[k] > len || len - (uint64_t)offs[k] < need)
-                return bake_error_set(c->err, BAKE_ERR_DATA,
+                return bake__error_set(c->err, BAKE_ERR_DATA,
                                       PFX "accessor %lld: %s read past the end of bufferView %lld",
                                       c->name, mi, pi, (long long)ai, parts[k], (long long)views[k]);
             if (vtotal % (k == 0 ? isize : out->csize) != 0)
-                return bake_error_set(c->err, BAKE_ERR_DATA,
+                return bake__error_set(c->err, BAKE_ERR_DATA,
                                       PFX "accessor %lld: %s are not aligned to their component size",
                                       c->name, mi, pi, (long long)ai, parts[k]);
             if (k == 0)
@@ -260,14 +260,14 @@ bake_result gltf_check_accessor(const ctx *c, uint32_t mi, uint32_t pi, int64_t 
 static bake_result read_sparse(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai,
                                const acc_view *v, float *fout, uint32_t *uout)
 {
-    const bake_gltf_accessor *a = v->a;
+    const bake__gltf_accessor *a = v->a;
     const uint32_t isize = gltf_component_size(a->sparse_indices_type);
     const uint64_t elem = (uint64_t)v->comps * v->csize;
     uint64_t prev = 0;
     for (uint64_t k = 0; k < (uint64_t)a->sparse_count; k++) {
         uint64_t idx = component_u32(v->sparse_indices + k * isize, a->sparse_indices_type);
         if (idx >= a->count || (k > 0 && idx <= prev))
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld: sparse index %llu (entry %llu) is out of range "
                                   "or not increasing",
                                   c->name, mi, pi, (long long)ai, (unsigned long long)idx,
@@ -289,7 +289,7 @@ static bake_result read_sparse(const ctx *c, uint32_t mi, uint32_t pi, int64_t a
 bake_result gltf_read_floats(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai,
                              const acc_view *v, float *out)
 {
-    const bake_gltf_accessor *a = v->a;
+    const bake__gltf_accessor *a = v->a;
     if (v->base && a->component_type == BAKE_GLTF_FLOAT) { /* the bits as they are: copied */
         const size_t row = (size_t)v->comps * 4;
         if (v->stride == row)
@@ -311,7 +311,7 @@ bake_result gltf_read_floats(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai,
 bake_result gltf_read_u32(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai, const acc_view *v,
                           uint32_t *out)
 {
-    const bake_gltf_accessor *a = v->a;
+    const bake__gltf_accessor *a = v->a;
     if (v->base && a->component_type == BAKE_GLTF_UNSIGNED_INT && v->stride == 4)
         memcpy(out, v->base, (size_t)a->count * 4); /* tightly packed u32: copied */
     else
@@ -327,31 +327,31 @@ bake_result gltf_read_u32(const ctx *c, uint32_t mi, uint32_t pi, int64_t ai, co
 bake_result gltf_read_data(const ctx *c, const char *what, int64_t ai, uint32_t comps, int matrix,
                            int norm_ok, uint64_t *count, float **out)
 {
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     *out = NULL;
     if (ai < 0 || ai >= d->accessor_count)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld does not exist", c->name,
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld does not exist", c->name,
                               what, (long long)ai);
-    const bake_gltf_accessor *a = &d->accessors[ai];
+    const bake__gltf_accessor *a = &d->accessors[ai];
     if (a->components != comps || a->is_matrix != matrix)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld has %u components, %u expected",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld has %u components, %u expected",
                               c->name, what, (long long)ai, a->components, comps);
     const int64_t t = a->component_type;
     const int ok = (t == BAKE_GLTF_FLOAT && !a->normalized) ||
                    (norm_ok && a->normalized && t >= BAKE_GLTF_BYTE && t <= BAKE_GLTF_UNSIGNED_SHORT);
     if (!ok)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld is %s%s, which glTF does not allow there",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld is %s%s, which glTF does not allow there",
                               c->name, what, (long long)ai, a->normalized ? "normalized " : "",
                               gltf_component_name(t));
     if (a->count == 0 || a->count > GLTF_MAX_KEYS)
-        return bake_error_set(c->err, a->count ? BAKE_ERR_UNSUPPORTED : BAKE_ERR_DATA,
+        return bake__error_set(c->err, a->count ? BAKE_ERR_UNSUPPORTED : BAKE_ERR_DATA,
                               "%s: %s: accessor %lld has %llu elements (1..%u are read)", c->name, what,
                               (long long)ai, (unsigned long long)a->count, GLTF_MAX_KEYS);
     if (a->sparse)
-        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: %s: accessor %lld is sparse, which furbake does not read there",
+        return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: %s: accessor %lld is sparse, which furbake does not read there",
                               c->name, what, (long long)ai);
     if (a->view < 0)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld has no bufferView", c->name,
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld has no bufferView", c->name,
                               what, (long long)ai);
     const uint8_t *data;
     uint64_t len, vstride;
@@ -365,24 +365,24 @@ bake_result gltf_read_data(const ctx *c, const char *what, int64_t ai, uint32_t 
     const uint64_t stride = vstride ? vstride : elem;
     const uint64_t total = d->views[a->view].offset + a->offset;
     if (vstride && vstride < elem)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: byteStride %llu is smaller than an element",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: byteStride %llu is smaller than an element",
                               c->name, what, (long long)ai, (unsigned long long)vstride);
     if (total % csize != 0 || stride % csize != 0)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld is not aligned to its component size",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld is not aligned to its component size",
                               c->name, what, (long long)ai);
     if (a->offset > len || len - a->offset < elem || (a->count - 1) > (len - a->offset - elem) / stride)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld reads past the end of bufferView %lld",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld reads past the end of bufferView %lld",
                               c->name, what, (long long)ai, (long long)a->view);
-    float *f = bake_malloc(bake_mul_size(a->count, elem / csize * sizeof(float)));
+    float *f = bake__malloc(bake__mul_size(a->count, elem / csize * sizeof(float)));
     if (!f)
-        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
     const uint8_t *base = data + a->offset;
     for (uint64_t i = 0; i < a->count; i++)
         for (uint32_t j = 0; j < comps; j++) {
             f[i * comps + j] = gltf_component_float(base + i * stride + j * csize, t, a->normalized);
             if (!isfinite(f[i * comps + j])) {
                 bake_free(f);
-                return bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: element %llu is not finite (NaN or infinite)",
+                return bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: element %llu is not finite (NaN or infinite)",
                                       c->name, what, (long long)ai, (unsigned long long)i);
             }
         }

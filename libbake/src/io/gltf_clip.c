@@ -28,48 +28,48 @@ static void utf8_fix(char *t)
     }
 }
 
-static const char *anim_label(const bake_gltf_animation *a) { return a->name && a->name[0] ? a->name : "unnamed"; }
+static const char *anim_label(const bake__gltf_animation *a) { return a->name && a->name[0] ? a->name : "unnamed"; }
 
 /* The clips of the document whose channels move the kept skin's joints. */
 bake_result gltf_read_clips(const ctx *c, int64_t si, const skin_state *st, bake_mesh *m)
 {
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     bake_skin *skin = m->skin;
-    int32_t *joint_of = bake_malloc(bake_mul_size(d->node_count, sizeof *joint_of));
+    int32_t *joint_of = bake__malloc(bake__mul_size(d->node_count, sizeof *joint_of));
     if (!joint_of)
-        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
     for (uint32_t n = 0; n < d->node_count; n++)
         joint_of[n] = -1;
     for (uint32_t k = 0; k < d->skins[si].joint_count; k++)
         joint_of[d->skins[si].joints[k]] = (int32_t)st->new_index[k];
     bake_result r = BAKE_OK;
-    skin->clips = bake_calloc(d->animation_count, sizeof *skin->clips);
+    skin->clips = bake__calloc(d->animation_count, sizeof *skin->clips);
     if (!skin->clips) {
         bake_free(joint_of);
-        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
     }
     uint64_t total_keys = 0;
     for (uint32_t ai = 0; r == BAKE_OK && ai < d->animation_count; ai++) {
-        const bake_gltf_animation *an = &d->animations[ai];
+        const bake__gltf_animation *an = &d->animations[ai];
         bake_anim_clip *clip = &skin->clips[skin->clip_count];
-        clip->channels = bake_calloc(an->channel_count, sizeof *clip->channels);
+        clip->channels = bake__calloc(an->channel_count, sizeof *clip->channels);
         if (!clip->channels || bake_mesh_set_string(&clip->name, an->name ? an->name : "") != BAKE_OK) {
             bake_free(clip->channels);
             clip->channels = NULL;
-            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
             break;
         }
         skin->clip_count++;
         utf8_fix(clip->name);
         for (uint32_t ci = 0; ci < an->channel_count; ci++) {
-            const bake_gltf_anim_channel *ch = &an->channels[ci];
+            const bake__gltf_anim_channel *ch = &an->channels[ci];
             if (ch->sampler < 0 || ch->sampler >= (int64_t)an->sampler_count) {
-                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) channel %u: sampler %lld does not exist",
+                r = bake__error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) channel %u: sampler %lld does not exist",
                                    c->name, ai, anim_label(an), ci, (long long)ch->sampler);
                 break;
             }
             if (ch->target_node < -1 || ch->target_node >= (int64_t)d->node_count) {
-                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) channel %u: node %lld does not exist",
+                r = bake__error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) channel %u: node %lld does not exist",
                                    c->name, ai, anim_label(an), ci, (long long)ch->target_node);
                 break;
             }
@@ -86,13 +86,13 @@ bake_result gltf_read_clips(const ctx *c, int64_t si, const skin_state *st, bake
                 m->left_out.other_channels++;
                 continue;
             }
-            const bake_gltf_anim_sampler *sa = &an->samplers[ch->sampler];
+            const bake__gltf_anim_sampler *sa = &an->samplers[ch->sampler];
             const char *ip = sa->interpolation ? sa->interpolation : "LINEAR";
             uint32_t interp = strcmp(ip, "LINEAR") == 0 ? BAKE_ANIM_LINEAR
                               : strcmp(ip, "STEP") == 0 ? BAKE_ANIM_STEP
                               : strcmp(ip, "CUBICSPLINE") == 0 ? BAKE_ANIM_CUBICSPLINE : 99;
             if (interp == 99) {
-                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) sampler %lld: unknown interpolation '%s'",
+                r = bake__error_set(c->err, BAKE_ERR_DATA, "%s: animation %u (%s) sampler %lld: unknown interpolation '%s'",
                                    c->name, ai, anim_label(an), (long long)ch->sampler, ip);
                 break;
             }
@@ -107,7 +107,7 @@ bake_result gltf_read_clips(const ctx *c, int64_t si, const skin_state *st, bake
             clip->channel_count++; /* owns times now */
             for (uint64_t k = 0; k < n; k++)
                 if ((k == 0 && o->times[0] < 0) || (k > 0 && !(o->times[k] > o->times[k - 1]))) {
-                    r = bake_error_set(c->err, BAKE_ERR_DATA,
+                    r = bake__error_set(c->err, BAKE_ERR_DATA,
                                        "%s: %s: accessor %lld: time %llu (%g) is %s", c->name, what,
                                        (long long)sa->input, (unsigned long long)k, (double)o->times[k],
                                        k == 0 ? "negative" : "not greater than the one before (key times must increase)");
@@ -123,7 +123,7 @@ bake_result gltf_read_clips(const ctx *c, int64_t si, const skin_state *st, bake
                 break;
             const uint64_t want = interp == BAKE_ANIM_CUBICSPLINE ? 3 * n : n;
             if (nv != want) {
-                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                r = bake__error_set(c->err, BAKE_ERR_DATA,
                                    "%s: %s: accessor %lld has %llu values, %s needs %llu for %llu keys",
                                    c->name, what, (long long)sa->output, (unsigned long long)nv, ip,
                                    (unsigned long long)want, (unsigned long long)n);
@@ -137,7 +137,7 @@ bake_result gltf_read_clips(const ctx *c, int64_t si, const skin_state *st, bake
                     float *q = o->values + k * step + first;
                     const double l = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
                     if (!(l > 1e-6)) {
-                        r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: rotation %llu is zero",
+                        r = bake__error_set(c->err, BAKE_ERR_DATA, "%s: %s: accessor %lld: rotation %llu is zero",
                                            c->name, what, (long long)sa->output, (unsigned long long)k);
                         break;
                     }
@@ -149,7 +149,7 @@ bake_result gltf_read_clips(const ctx *c, int64_t si, const skin_state *st, bake
             }
             total_keys += nv;
             if (total_keys > GLTF_MAX_KEYS) {
-                r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: the animations hold more than %u keys",
+                r = bake__error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: the animations hold more than %u keys",
                                    c->name, GLTF_MAX_KEYS);
                 break;
             }

@@ -57,42 +57,42 @@ bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_gl
 {
     memset(out, 0, sizeof *out);
     if (n < 12)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB header truncated (%zu bytes)", name,
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: GLB header truncated (%zu bytes)", name,
                               n);
     if (rd32(b) != GLB_MAGIC)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
     uint32_t version = rd32(b + 4), length = rd32(b + 8);
     if (version != 2)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: GLB version %u (furbake reads 2)",
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: GLB version %u (furbake reads 2)",
                               name, version);
     if (length != n)
-        return bake_error_set(err, BAKE_ERR_FORMAT,
+        return bake__error_set(err, BAKE_ERR_FORMAT,
                               "%s: GLB header says %u bytes, the file has %zu", name, length, n);
     size_t off = 12;
     unsigned chunk = 0;
     while (off < n) {
         if (n - off < 8)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB chunk %u: header truncated",
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: GLB chunk %u: header truncated",
                                   name, chunk);
         uint32_t clen = rd32(b + off), ctype = rd32(b + off + 4);
         if (clen % 4 != 0)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: GLB chunk %u: length %u is not a multiple of 4", name,
                                   chunk, clen);
         if (clen > n - off - 8)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: GLB chunk %u: %u bytes run past the end of the file", name,
                                   chunk, clen);
         const uint8_t *data = b + off + 8;
         if (chunk == 0 && ctype != GLB_CHUNK_JSON)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB: the first chunk is not JSON",
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: GLB: the first chunk is not JSON",
                                   name);
         if (ctype == GLB_CHUNK_JSON) {
             if (chunk != 0)
-                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB chunk %u: a second JSON chunk",
+                return bake__error_set(err, BAKE_ERR_FORMAT, "%s: GLB chunk %u: a second JSON chunk",
                                       name, chunk);
             if (clen == 0)
-                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB: the JSON chunk is empty",
+                return bake__error_set(err, BAKE_ERR_FORMAT, "%s: GLB: the JSON chunk is empty",
                                       name);
             out->json = data;
             out->json_size = clen;
@@ -101,7 +101,7 @@ bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_gl
                 out->json_size--;
         } else if (ctype == GLB_CHUNK_BIN) {
             if (chunk != 1)
-                return bake_error_set(err, BAKE_ERR_FORMAT,
+                return bake__error_set(err, BAKE_ERR_FORMAT,
                                       "%s: GLB chunk %u: a BIN chunk must be the second chunk",
                                       name, chunk);
             out->bin = data;
@@ -112,7 +112,7 @@ bake_result gltf_glb_split(const char *name, const uint8_t *b, size_t n, gltf_gl
         chunk++;
     }
     if (!out->json)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: GLB has no JSON chunk", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: GLB has no JSON chunk", name);
     return BAKE_OK;
 }
 
@@ -138,10 +138,10 @@ bake_result gltf_glb_compose(const char *name, const uint8_t *json, size_t json_
     size_t bpad = bin_size ? ((bin_size + 3) & ~(size_t)3) : 0;
     uint64_t total = 12 + 8 + (uint64_t)jpad + (bpad ? 8 + (uint64_t)bpad : 0);
     if (total > GLTF_MAX_FILE_SIZE)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: GLB too large", name);
-    uint8_t *o = bake_malloc((size_t)total);
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: GLB too large", name);
+    uint8_t *o = bake__malloc((size_t)total);
     if (!o)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     wr32(o, GLB_MAGIC);
     wr32(o + 4, 2);
     wr32(o + 8, (uint32_t)total);
@@ -178,16 +178,16 @@ static bake_result check_unique_keys(const cJSON *o, const char *name, bake_erro
         for (const cJSON *c = o->child; c; c = c->next)
             n++;
         if (n > 1) {
-            const char **keys = bake_malloc(bake_mul_size(n, sizeof *keys));
+            const char **keys = bake__malloc(bake__mul_size(n, sizeof *keys));
             if (!keys)
-                return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             size_t i = 0;
             for (const cJSON *c = o->child; c; c = c->next)
                 keys[i++] = c->string ? c->string : "";
             qsort(keys, n, sizeof *keys, cmp_str);
             for (i = 1; i < n; i++)
                 if (strcmp(keys[i - 1], keys[i]) == 0) {
-                    bake_result r = bake_error_set(err, BAKE_ERR_FORMAT,
+                    bake_result r = bake__error_set(err, BAKE_ERR_FORMAT,
                                                    "%s: JSON object has the key \"%.64s\" twice",
                                                    name, keys[i]);
                     bake_free(keys);
@@ -248,33 +248,33 @@ static bake_result record_draco(const char *name, uint32_t mi, uint32_t pi, cons
     d->present = 1;
     const cJSON *bv = cJSON_GetObjectItemCaseSensitive(ext, "bufferView");
     if (!json_int(bv, 0, INT32_MAX, &d->view))
-        return bake_error_set(err, BAKE_ERR_DATA,
+        return bake__error_set(err, BAKE_ERR_DATA,
                               "%s: mesh %u primitive %u: KHR_draco_mesh_compression needs an "
                               "integer bufferView",
                               name, mi, pi);
     const cJSON *attrs = cJSON_GetObjectItemCaseSensitive(ext, "attributes");
     if (!cJSON_IsObject(attrs))
-        return bake_error_set(err, BAKE_ERR_DATA,
+        return bake__error_set(err, BAKE_ERR_DATA,
                               "%s: mesh %u primitive %u: KHR_draco_mesh_compression needs an "
                               "attributes object",
                               name, mi, pi);
     uint32_t n = 0;
     for (const cJSON *c = attrs->child; c; c = c->next)
         n++;
-    d->attributes = bake_calloc(n, sizeof *d->attributes);
+    d->attributes = bake__calloc(n, sizeof *d->attributes);
     if (!d->attributes)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     for (const cJSON *c = attrs->child; c; c = c->next) {
         int64_t id;
         if (!json_int(c, 0, UINT32_MAX, &id))
-            return bake_error_set(err, BAKE_ERR_DATA,
+            return bake__error_set(err, BAKE_ERR_DATA,
                                   "%s: mesh %u primitive %u: Draco attribute \"%.64s\" needs an "
                                   "unsigned integer id",
                                   name, mi, pi, c->string ? c->string : "");
         gltf_draco_attr *a = &d->attributes[d->attribute_count++];
         a->id = (uint32_t)id;
         if (bake_mesh_set_string(&a->name, c->string ? c->string : "") != BAKE_OK)
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     }
     return BAKE_OK;
 }
@@ -294,7 +294,7 @@ static int record_indices(const char *name, uint32_t mi, uint32_t pi, cJSON *pri
     if (!idx)
         return 0;
     if (!json_int(idx, 0, INT32_MAX, &d->indices)) {
-        *r = bake_error_set(err, BAKE_ERR_DATA,
+        *r = bake__error_set(err, BAKE_ERR_DATA,
                             "%s: mesh %u primitive %u: indices is not an accessor index", name, mi,
                             pi);
         return 0;
@@ -342,7 +342,7 @@ static bake_result check_number(int_walk *w, const cJSON *v, int kind)
     const double hi = kind < 2 ? (double)INT32_MAX : 9007199254740992.0;
     if (d >= 0 && d <= hi && d == (double)(int64_t)d)
         return BAKE_OK;
-    return bake_error_set(w->err, BAKE_ERR_DATA, "%s: %s is %.17g, which is not %s (an integer in "
+    return bake__error_set(w->err, BAKE_ERR_DATA, "%s: %s is %.17g, which is not %s (an integer in "
                           "0..%.0f)", w->name, w->path, d, what[kind], hi);
 }
 
@@ -403,10 +403,10 @@ static bake_result check_version(const char *name, const cJSON *root, bake_error
         int used = 0;
         if (!v || sscanf(v, "%3u.%3u%n", &major, &minor, &used) != 2 || v[used] != 0 ||
             !(v[0] >= '0' && v[0] <= '9'))
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: asset.%s is missing or not \"2.0\"",
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: asset.%s is missing or not \"2.0\"",
                                   name, k ? "minVersion" : "version");
         if (major != 2 || (k == 1 && minor != 0))
-            return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+            return bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                                   "%s: asset.%s is %s (furbake reads glTF 2.0)", name,
                                   k ? "minVersion" : "version", v);
     }
@@ -508,17 +508,17 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
     *rewritten_size = 0;
     /* glTF 2.0, "JSON Encoding": UTF-8 without a byte order mark. */
     if (size >= 3 && json[0] == 0xEF && json[1] == 0xBB && json[2] == 0xBF)
-        return bake_error_set(err, BAKE_ERR_FORMAT,
+        return bake__error_set(err, BAKE_ERR_FORMAT,
                               "%s: JSON starts with a byte order mark (glTF forbids it)", name);
     const char *end = NULL;
     cJSON *root = cJSON_ParseWithLengthOpts((const char *)json, size, &end, 0);
     if (!root) {
         size_t at = end && end >= (const char *)json ? (size_t)(end - (const char *)json) : 0;
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: invalid JSON near byte %zu", name, at);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: invalid JSON near byte %zu", name, at);
     }
     bake_result r = BAKE_OK;
     if (!cJSON_IsObject(root)) {
-        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: the JSON is not an object", name);
+        r = bake__error_set(err, BAKE_ERR_FORMAT, "%s: the JSON is not an object", name);
         goto done;
     }
     r = check_unique_keys(root, name, err);
@@ -538,9 +538,9 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
     int any = 0;
     const cJSON *m;
     if (mesh_count) {
-        table->mesh_first = bake_calloc((size_t)mesh_count + 1, sizeof *table->mesh_first);
+        table->mesh_first = bake__calloc((size_t)mesh_count + 1, sizeof *table->mesh_first);
         if (!table->mesh_first) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         table->mesh_count = mesh_count;
@@ -553,14 +553,14 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
             if (cJSON_IsArray(ps))
                 prims += (uint64_t)cJSON_GetArraySize(ps);
             if (prims > UINT32_MAX / 2) {
-                r = bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: too many primitives", name);
+                r = bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: too many primitives", name);
                 goto done;
             }
         }
         table->mesh_first[mesh_count] = (uint32_t)prims;
-        table->prims = bake_calloc(prims, sizeof *table->prims);
+        table->prims = bake__calloc(prims, sizeof *table->prims);
         if (!table->prims) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         table->prim_count = (uint32_t)prims;
@@ -602,7 +602,7 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
     if (glb_bin) {
         int marked = mark_bin_buffers(root);
         if (marked < 0) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         any |= marked;
@@ -610,14 +610,14 @@ bake_result gltf_json_prepass(const char *name, const uint8_t *json, size_t size
     if (any) {
         char *s = cJSON_PrintUnformatted(root);
         if (!s) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         size_t len = strlen(s);
-        *rewritten = bake_malloc(len + 1);
+        *rewritten = bake__malloc(len + 1);
         if (!*rewritten) {
             cJSON_free(s);
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         memcpy(*rewritten, s, len + 1);

@@ -40,7 +40,7 @@ typedef struct gltf_files {
     const char *name;
     const uint8_t *glb_bin;          /* a GLB's BIN chunk (GLTF_GLB_BIN_URI), or NULL */
     size_t glb_bin_size;
-    bake_resolved *held; /* buffers' bytes, until the document is loaded */
+    bake__resolved *held; /* buffers' bytes, until the document is loaded */
     char **deps;         /* their names (depfiles) */
     uint32_t count, cap;
 } gltf_files;
@@ -48,7 +48,7 @@ typedef struct gltf_files {
 typedef struct ctx {
     const char *name;
     gltf_files *files;
-    const bake_gltf_doc *doc;
+    const bake__gltf_doc *doc;
     const gltf_draco_table *draco;
     bake_error *err;
     int quantized; /* KHR_mesh_quantization is used: more component types allowed */
@@ -62,7 +62,7 @@ typedef struct ctx {
 
 /* A checked accessor, ready to read. */
 typedef struct acc_view {
-    const bake_gltf_accessor *a;
+    const bake__gltf_accessor *a;
     const uint8_t *base;   /* first element, or NULL when there is no bufferView */
     uint64_t stride;
     uint32_t csize, comps;

@@ -8,14 +8,14 @@
 
 bake_result gltf_copy_materials(const ctx *c, bake_mesh *m)
 {
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->material_count; i++) {
-        const bake_gltf_material *s = &d->materials[i];
+        const bake__gltf_material *s = &d->materials[i];
         bake_material *o = &m->materials[i];
         if (bake_mesh_set_string(&o->name, s->name) != BAKE_OK)
-            return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         if (s->base_color_len != 4)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   "%s: material %u: baseColorFactor has %u numbers, not 4", c->name,
                                   i, s->base_color_len);
         for (int k = 0; k < 4; k++)
@@ -23,19 +23,19 @@ bake_result gltf_copy_materials(const ctx *c, bake_mesh *m)
         o->base_color_image = -1;
         if (s->base_color_texture >= 0) {
             if (s->base_color_texture >= d->texture_count)
-                return bake_error_set(c->err, BAKE_ERR_DATA,
+                return bake__error_set(c->err, BAKE_ERR_DATA,
                                       "%s: material %u: texture %lld does not exist", c->name, i,
                                       (long long)s->base_color_texture);
             int64_t img = d->texture_sources[s->base_color_texture];
             if (img < -1 || img >= d->image_count)
-                return bake_error_set(c->err, BAKE_ERR_DATA,
+                return bake__error_set(c->err, BAKE_ERR_DATA,
                                       "%s: texture %lld: image %lld does not exist", c->name,
                                       (long long)s->base_color_texture, (long long)img);
             /* No source: the image is in an extension (KTX2, WebP) we do not read. */
             o->base_color_image = (int32_t)img;
         }
         if (s->base_color_texcoord < 0 || s->base_color_texcoord > UINT32_MAX)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   "%s: material %u: invalid baseColorTexture texCoord %lld",
                                   c->name, i, (long long)s->base_color_texcoord);
         o->base_color_uv = (uint32_t)s->base_color_texcoord;
@@ -59,7 +59,7 @@ static int hexval(char ch)
 static char *decode_uri(const char *uri)
 {
     size_t ul = strlen(uri);
-    char *o = bake_malloc(ul + 1);
+    char *o = bake__malloc(ul + 1);
     if (!o)
         return NULL;
     size_t k = 0;
@@ -89,13 +89,13 @@ static char *decode_uri(const char *uri)
  * keeps its reference with width 0 (validation reports it). */
 bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m)
 {
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->image_count; i++) {
-        const bake_gltf_image *s = &d->images[i];
+        const bake__gltf_image *s = &d->images[i];
         int data_uri = strncmp(s->uri, "data:", 5) == 0 || strcmp(s->uri, GLTF_UNREADABLE_IMAGE) == 0;
         if (bake_mesh_set_string(&m->images[i].uri, data_uri ? "" : s->uri) != BAKE_OK ||
             bake_mesh_set_string(&m->images[i].name, s->name) != BAKE_OK)
-            return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         if (!decode) {
             /* not read, but a reference the rule refuses is still the asset's fault */
             if (!data_uri && s->uri[0]) {
@@ -103,8 +103,8 @@ bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m)
                 char what[32];
                 snprintf(what, sizeof what, "image %u uri", i);
                 const bake_import_ref q = {ref, "", c->name, what, GLTF_MAX_IMAGE_FILE, 1};
-                bake_result r = ref ? bake_resolve_check(c->files->res, &q, c->err)
-                                    : bake_error_set(c->err, BAKE_ERR_DATA,
+                bake_result r = ref ? bake__resolve_check(c->files->res, &q, c->err)
+                                    : bake__error_set(c->err, BAKE_ERR_DATA,
                                                      "%s: image %u: uri holds a %%00 (NUL) escape",
                                                      c->name, i);
                 bake_free(ref);
@@ -131,13 +131,13 @@ bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m)
         } else if (!data_uri && s->uri[0]) {
             char *ref = decode_uri(s->uri);
             if (!ref)
-                return bake_error_set(c->err, BAKE_ERR_DATA,
+                return bake__error_set(c->err, BAKE_ERR_DATA,
                                       "%s: image %u: uri holds a %%00 (NUL) escape", c->name, i);
             char what[32];
             snprintf(what, sizeof what, "image %u uri", i);
             const bake_import_ref q = {ref, "", c->name, what, GLTF_MAX_IMAGE_FILE, 0};
-            bake_resolved file;
-            r = bake_resolve_read(c->files->res, &q, &file, &ierr);
+            bake__resolved file;
+            r = bake__resolve_read(c->files->res, &q, &file, &ierr);
             bake_free(ref);
             if (r == BAKE_ERR_DATA || r == BAKE_ERR_NOMEM) {
                 /* refused by the resolver: the asset's fault, not a broken image */
@@ -147,12 +147,12 @@ bake_result gltf_copy_images(const ctx *c, int decode, bake_mesh *m)
             }
             if (r == BAKE_OK) {
                 r = bake_image_load_memory(file.data, file.size, label, &w, &h, &rgba, &ierr);
-                if (r == BAKE_OK && bake_mesh_add_file(m, file.dep) != BAKE_OK) {
-                    bake_resolve_release(c->files->res, &file);
+                if (r == BAKE_OK && bake__mesh_add_file(m, file.dep) != BAKE_OK) {
+                    bake__resolve_release(c->files->res, &file);
                     bake_free(rgba);
                     return BAKE_ERR_NOMEM;
                 }
-                bake_resolve_release(c->files->res, &file);
+                bake__resolve_release(c->files->res, &file);
             }
         }
         if (r == BAKE_OK) {

@@ -11,7 +11,7 @@
 /* Decodes a Draco primitive's stream and checks it against its accessors
  * (KHR_draco_mesh_compression: the accessors describe the decoded data). */
 static bake_result draco_decode(const ctx *c, const plan *pl, const uint32_t *ids, uint32_t nids,
-                                bake_gltf_draco_mesh *dm)
+                                bake__gltf_draco_mesh *dm)
 {
     char what[64];
     snprintf(what, sizeof what, "mesh %u primitive %u: Draco", pl->mi, pl->pi);
@@ -23,19 +23,19 @@ static bake_result draco_decode(const ctx *c, const plan *pl, const uint32_t *id
     char label[BAKE_ERROR_MESSAGE_MAX / 2];
     snprintf(label, sizeof label, "%s: mesh %u primitive %u", c->name, pl->mi, pl->pi);
     /* the counts the stream declares, against its size, before Draco reserves memory for them */
-    r = bake_draco_check_counts(label, data, (size_t)len, c->err);
+    r = bake__draco_check_counts(label, data, (size_t)len, c->err);
     if (r != BAKE_OK)
         return r;
-    r = bake_gltf_draco_decode(data, (size_t)len, ids, nids, label, dm, c->err);
+    r = bake__gltf_draco_decode(data, (size_t)len, ids, nids, label, dm, c->err);
     if (r != BAKE_OK)
         return r;
     if (dm->point_count != pl->vcount)
-        return bake_error_set(c->err, BAKE_ERR_DATA,
+        return bake__error_set(c->err, BAKE_ERR_DATA,
                               PFX "Draco stream has %u points, the POSITION accessor says %llu",
                               c->name, pl->mi, pl->pi, dm->point_count,
                               (unsigned long long)pl->vcount);
     if (3ull * dm->face_count != pl->icount)
-        return bake_error_set(c->err, BAKE_ERR_DATA,
+        return bake__error_set(c->err, BAKE_ERR_DATA,
                               PFX "Draco stream has %u triangles, the indices accessor says %llu "
                               "indices",
                               c->name, pl->mi, pl->pi, dm->face_count,
@@ -45,22 +45,22 @@ static bake_result draco_decode(const ctx *c, const plan *pl, const uint32_t *id
 
 /* Reads one attribute of an instance into out (vcount * comps floats). */
 static bake_result read_attr(const ctx *c, const plan *pl, const char *name, int64_t ai, sem s,
-                             uint32_t comps, const bake_gltf_draco_mesh *dm, float *out)
+                             uint32_t comps, const bake__gltf_draco_mesh *dm, float *out)
 {
     uint32_t id;
     if (gltf_draco_has(pl->draco, name, &id)) {
         for (uint32_t k = 0; k < dm->attribute_count; k++)
             if (dm->attributes[k].unique_id == id) {
-                const bake_gltf_draco_attribute *da = &dm->attributes[k];
+                const bake__gltf_draco_attribute *da = &dm->attributes[k];
                 if (da->components != comps)
-                    return bake_error_set(c->err, BAKE_ERR_DATA,
+                    return bake__error_set(c->err, BAKE_ERR_DATA,
                                           PFX "Draco attribute %u (%s) has %u components, %u "
                                           "expected",
                                           c->name, pl->mi, pl->pi, id, name, da->components, comps);
                 memcpy(out, da->values, (size_t)pl->vcount * comps * sizeof(float));
                 return BAKE_OK;
             }
-        return bake_error_set(c->err, BAKE_ERR_INTERNAL, PFX "Draco attribute %u not decoded",
+        return bake__error_set(c->err, BAKE_ERR_INTERNAL, PFX "Draco attribute %u not decoded",
                               c->name, pl->mi, pl->pi, id);
     }
     acc_view v;
@@ -75,7 +75,7 @@ static bake_result read_attr(const ctx *c, const plan *pl, const char *name, int
  * own length (the lean's sine); a skinned instance's (mtx NULL) is taken as written here and
  * carried into the rest pose with its vertex (gltf_skin_instance). Zero where
  * the primitive has none. Non-finite values are the file's fault. */
-static bake_result read_comb(const ctx *c, const plan *pl, const bake_gltf_draco_mesh *dm, const double *mtx,
+static bake_result read_comb(const ctx *c, const plan *pl, const bake__gltf_draco_mesh *dm, const double *mtx,
                              float *out)
 {
     const size_t n = (size_t)pl->vcount;
@@ -88,7 +88,7 @@ static bake_result read_comb(const ctx *c, const plan *pl, const bake_gltf_draco
         float *q = out + 3 * v;
         const double x = q[0], y = q[1], z = q[2], len = sqrt(x * x + y * y + z * z);
         if (!isfinite(len))
-            return bake_error_set(c->err, BAKE_ERR_DATA, PFX "_FUR_COMB (accessor %lld) of vertex %zu is not finite",
+            return bake__error_set(c->err, BAKE_ERR_DATA, PFX "_FUR_COMB (accessor %lld) of vertex %zu is not finite",
                                   c->name, pl->mi, pl->pi, (long long)pl->comb, v);
         if (!mtx || len == 0)
             continue;
@@ -106,7 +106,7 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
                                out_cursor *oc)
 {
     bake_mesh *m = oc->m;
-    bake_gltf_draco_mesh dm = {0};
+    bake__gltf_draco_mesh dm = {0};
     uint32_t *raw = NULL;
     int raw_is_tri = 0; /* raw is the mesh's own indices (read in place), not ours to free */
     float *jsets = NULL;
@@ -169,9 +169,9 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
     if (pl->skin >= 0) {
         /* glTF 2.0 §3.7.3: the rest pose through the joints; the node's transform is ignored. */
         const size_t per_set = (size_t)vcount * 4;
-        jsets = bake_malloc(bake_mul_size(per_set * pl->jw_sets, 2 * sizeof(float)));
+        jsets = bake__malloc(bake__mul_size(per_set * pl->jw_sets, 2 * sizeof(float)));
         if (!jsets) {
-            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
             goto done;
         }
         float *wsets = jsets + per_set * pl->jw_sets;
@@ -201,10 +201,10 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
         raw = dm.faces;
         dm.faces = NULL;
     } else if (pl->indices >= 0) {
-        raw = in_place ? tri : bake_malloc(bake_mul_size(pl->icount, sizeof *raw));
+        raw = in_place ? tri : bake__malloc(bake__mul_size(pl->icount, sizeof *raw));
         raw_is_tri = in_place;
         if (!raw) {
-            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
             goto done;
         }
         acc_view v;
@@ -217,7 +217,7 @@ bake_result gltf_read_instance(const ctx *c, const plan *pl, unsigned want, uint
     if (raw)
         for (uint64_t i = 0; i < pl->icount; i++)
             if (raw[i] >= vcount) {
-                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                r = bake__error_set(c->err, BAKE_ERR_DATA,
                                    PFX "index %u (entry %llu of accessor %lld) is out of range: "
                                    "the primitive has %u vertices",
                                    c->name, pl->mi, pl->pi, raw[i], (unsigned long long)i,
@@ -258,6 +258,6 @@ done:
     bake_free(jsets);
     if (!raw_is_tri)
         bake_free(raw);
-    bake_gltf_draco_mesh_free(&dm);
+    bake__gltf_draco_mesh_free(&dm);
     return r;
 }

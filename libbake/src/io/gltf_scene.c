@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-static int64_t find_attr(const bake_gltf_primitive *p, const char *name)
+static int64_t find_attr(const bake__gltf_primitive *p, const char *name)
 {
     for (uint32_t i = 0; i < p->attribute_count; i++)
         if (p->attributes[i].name && strcmp(p->attributes[i].name, name) == 0)
@@ -35,7 +35,7 @@ static const char *mode_name(int64_t mode)
 
 /* The groom's optional per-vertex comb, glTF attribute _FUR_COMB (bake/groom.h): VEC3 float in
  * the mesh's object space, its length the lean's sine; pl->comb its accessor or -1. */
-static bake_result plan_comb(const ctx *c, uint32_t mi, uint32_t pi, const bake_gltf_primitive *p, plan *pl)
+static bake_result plan_comb(const ctx *c, uint32_t mi, uint32_t pi, const bake__gltf_primitive *p, plan *pl)
 {
     acc_view v;
     pl->comb = find_attr(p, "_FUR_COMB");
@@ -43,7 +43,7 @@ static bake_result plan_comb(const ctx *c, uint32_t mi, uint32_t pi, const bake_
         return BAKE_OK;
     bake_result r = gltf_check_accessor(c, mi, pi, pl->comb, SEM_COMB, 3, gltf_draco_has(pl->draco, "_FUR_COMB", NULL), &v);
     if (r == BAKE_OK && v.a->count != pl->vcount)
-        r = bake_error_set(c->err, BAKE_ERR_DATA, PFX "accessor %lld (_FUR_COMB) has %llu elements, POSITION has %llu",
+        r = bake__error_set(c->err, BAKE_ERR_DATA, PFX "accessor %lld (_FUR_COMB) has %llu elements, POSITION has %llu",
                            c->name, mi, pi, (long long)pl->comb, (unsigned long long)v.a->count,
                            (unsigned long long)pl->vcount);
     return r;
@@ -51,37 +51,37 @@ static bake_result plan_comb(const ctx *c, uint32_t mi, uint32_t pi, const bake_
 
 static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *pl)
 {
-    const bake_gltf_primitive *p = &c->doc->meshes[mi].primitives[pi];
+    const bake__gltf_primitive *p = &c->doc->meshes[mi].primitives[pi];
     pl->mi = mi;
     pl->pi = pi;
     pl->mode = p->mode;
     pl->material = p->material;
     const gltf_draco_prim *info = gltf_prim_info(c->draco, mi, pi);
     if (!info)
-        return bake_error_set(c->err, BAKE_ERR_INTERNAL, PFX "not in the JSON pre-pass", c->name,
+        return bake__error_set(c->err, BAKE_ERR_INTERNAL, PFX "not in the JSON pre-pass", c->name,
                               mi, pi);
     pl->draco = info->present ? info : NULL;
     if (p->mode >= BAKE_GLTF_POINTS && p->mode <= BAKE_GLTF_LINE_STRIP)
-        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+        return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                               PFX "mode %s (%lld) is not supported: furbake reads TRIANGLES, "
                               "TRIANGLE_STRIP and TRIANGLE_FAN",
                               c->name, mi, pi, mode_name(p->mode), (long long)p->mode);
     if (p->mode < BAKE_GLTF_TRIANGLES || p->mode > BAKE_GLTF_TRIANGLE_FAN)
-        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "invalid mode %lld", c->name, mi, pi,
+        return bake__error_set(c->err, BAKE_ERR_DATA, PFX "invalid mode %lld", c->name, mi, pi,
                               (long long)p->mode);
     if (pl->draco && p->mode != BAKE_GLTF_TRIANGLES)
-        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+        return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                               PFX "Draco-compressed primitive with mode %lld (furbake reads "
                               "TRIANGLES)",
                               c->name, mi, pi, (long long)p->mode);
     if (p->material < -1 || p->material >= (int64_t)c->doc->material_count)
-        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "material %lld does not exist", c->name,
+        return bake__error_set(c->err, BAKE_ERR_DATA, PFX "material %lld does not exist", c->name,
                               mi, pi, (long long)p->material);
 
     acc_view v;
     pl->pos = find_attr(p, "POSITION");
     if (pl->pos < 0)
-        return bake_error_set(c->err, BAKE_ERR_DATA, PFX "has no POSITION attribute", c->name, mi,
+        return bake__error_set(c->err, BAKE_ERR_DATA, PFX "has no POSITION attribute", c->name, mi,
                               pi);
     bake_result r = gltf_check_accessor(c, mi, pi, pl->pos, SEM_POSITION, 3,
                                    gltf_draco_has(pl->draco, "POSITION", NULL), &v);
@@ -120,7 +120,7 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
             return r;
         /* glTF 2.0 §3.7.2.1: all attribute accessors of a primitive have the same count. */
         if (v.a->count != pl->vcount)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "accessor %lld (%s) has %llu elements, POSITION has %llu",
                                   c->name, mi, pi, (long long)ai, opt[k].name,
                                   (unsigned long long)v.a->count, (unsigned long long)pl->vcount);
@@ -149,7 +149,7 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
             if (r != BAKE_OK)
                 return r;
             if (v.a->count != pl->vcount)
-                return bake_error_set(c->err, BAKE_ERR_DATA,
+                return bake__error_set(c->err, BAKE_ERR_DATA,
                                       PFX "accessor %lld (%s) has %llu elements, POSITION has %llu",
                                       c->name, mi, pi, (long long)ai[q], q ? wn : jn,
                                       (unsigned long long)v.a->count, (unsigned long long)pl->vcount);
@@ -162,7 +162,7 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
     /* From the pre-pass, which may have hidden it from tinygltf. */
     pl->indices = info->indices;
     if (pl->draco && pl->indices < 0)
-        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+        return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                               PFX "Draco-compressed primitive without indices", c->name, mi, pi);
     if (pl->indices >= 0) {
         r = gltf_check_accessor(c, mi, pi, pl->indices, SEM_INDICES, 1, pl->draco != NULL, &v);
@@ -184,17 +184,17 @@ static bake_result plan_primitive(const ctx *c, uint32_t mi, uint32_t pi, plan *
 static bake_result add_instances(const ctx *c, plans *ps, uint32_t mi, int64_t node,
                                  int64_t skin, const double m[16])
 {
-    const bake_gltf_mesh *mesh = &c->doc->meshes[mi];
+    const bake__gltf_mesh *mesh = &c->doc->meshes[mi];
     for (uint32_t pi = 0; pi < mesh->primitive_count; pi++) {
         if (ps->n >= GLTF_MAX_INSTANCES)
-            return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+            return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                                   "%s: more than %u primitive instances", c->name,
                                   GLTF_MAX_INSTANCES);
         if (ps->n == ps->cap) {
             size_t cap = ps->cap ? ps->cap * 2 : 16;
-            plan *np = bake_realloc(ps->p, bake_mul_size(cap, sizeof *np));
+            plan *np = bake__realloc(ps->p, bake__mul_size(cap, sizeof *np));
             if (!np)
-                return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+                return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
             ps->p = np;
             ps->cap = cap;
         }
@@ -206,7 +206,7 @@ static bake_result add_instances(const ctx *c, plans *ps, uint32_t mi, int64_t n
         pl->node = node;
         pl->skin = skin;
         if (skin >= 0 && pl->jw_sets == 0)
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   PFX "is skinned by node %lld (skin %lld) but has no JOINTS_0 and "
                                   "WEIGHTS_0",
                                   c->name, mi, pi, (long long)node, (long long)skin);
@@ -229,19 +229,19 @@ static bake_result visit(walk *w, int64_t ni, const double parent[16], uint32_t 
 {
     const ctx *c = w->c;
     if (ni < 0 || ni >= c->doc->node_count)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld does not exist", c->name,
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %lld does not exist", c->name,
                               (long long)ni);
     if (w->visited[ni])
-        return bake_error_set(c->err, BAKE_ERR_DATA,
+        return bake__error_set(c->err, BAKE_ERR_DATA,
                               "%s: node %lld is reached twice (the node hierarchy must be a set "
                               "of disjoint trees)",
                               c->name, (long long)ni);
     if (depth > GLTF_MAX_NODE_DEPTH)
-        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+        return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                               "%s: node hierarchy deeper than %u at node %lld", c->name,
                               GLTF_MAX_NODE_DEPTH, (long long)ni);
     w->visited[ni] = 1;
-    const bake_gltf_node *n = &c->doc->nodes[ni];
+    const bake__gltf_node *n = &c->doc->nodes[ni];
     double local[16], world[16];
     bake_result r = gltf_node_local(c, ni, local);
     if (r != BAKE_OK)
@@ -249,12 +249,12 @@ static bake_result visit(walk *w, int64_t ni, const double parent[16], uint32_t 
     gltf_mat_mul(parent, local, world);
     if (n->mesh >= 0 || n->mesh < -1) {
         if (n->mesh >= c->doc->mesh_count || n->mesh < 0)
-            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: mesh %lld does not exist",
+            return bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: mesh %lld does not exist",
                                   c->name, (long long)ni, (long long)n->mesh);
         /* glTF 2.0 §3.7.3 (skins): the transform of a skinned mesh's node is
          * ignored; its joints place its vertices (read_instance). */
         if (n->skin < -1 || n->skin >= (int64_t)c->doc->skin_count)
-            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: skin %lld does not exist",
+            return bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: skin %lld does not exist",
                                   c->name, (long long)ni, (long long)n->skin);
         double id[16];
         gltf_mat_identity(id);
@@ -272,7 +272,7 @@ static bake_result visit(walk *w, int64_t ni, const double parent[16], uint32_t 
 
 bake_result gltf_collect(const ctx *c, plans *ps)
 {
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     double id[16];
     gltf_mat_identity(id);
     if (d->scene_count == 0) {
@@ -285,13 +285,13 @@ bake_result gltf_collect(const ctx *c, plans *ps)
     }
     int64_t si = d->default_scene >= 0 ? d->default_scene : 0;
     if (d->default_scene < -1 || si >= d->scene_count)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: scene %lld does not exist", c->name,
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: scene %lld does not exist", c->name,
                               (long long)d->default_scene);
-    walk w = {c, ps, bake_calloc(d->node_count, 1)};
+    walk w = {c, ps, bake__calloc(d->node_count, 1)};
     if (!w.visited)
-        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
     bake_result r = BAKE_OK;
-    const bake_gltf_scene *s = &d->scenes[si];
+    const bake__gltf_scene *s = &d->scenes[si];
     for (uint32_t k = 0; r == BAKE_OK && k < s->node_count; k++)
         r = visit(&w, s->nodes[k], id, 0);
     bake_free(w.visited);

@@ -24,15 +24,15 @@ void gltf_skin_states_free(skin_state *s, uint32_t n)
  * first node whose depth is known. */
 bake_result gltf_node_parents(const ctx *c, int64_t **out, uint32_t **depth_out)
 {
-    const bake_gltf_doc *d = c->doc;
-    int64_t *parent = bake_malloc(bake_mul_size(d->node_count, sizeof *parent));
-    uint32_t *depth = bake_malloc(bake_mul_size(d->node_count, sizeof *depth));
-    uint32_t *path = bake_malloc(bake_mul_size(d->node_count, sizeof *path));
+    const bake__gltf_doc *d = c->doc;
+    int64_t *parent = bake__malloc(bake__mul_size(d->node_count, sizeof *parent));
+    uint32_t *depth = bake__malloc(bake__mul_size(d->node_count, sizeof *depth));
+    uint32_t *path = bake__malloc(bake__mul_size(d->node_count, sizeof *path));
     if (!parent || !depth || !path) {
         bake_free(parent);
         bake_free(depth);
         bake_free(path);
-        return bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        return bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
     }
     bake_result r = BAKE_OK;
     for (uint32_t n = 0; n < d->node_count; n++)
@@ -41,14 +41,14 @@ bake_result gltf_node_parents(const ctx *c, int64_t **out, uint32_t **depth_out)
         for (uint32_t k = 0; r == BAKE_OK && k < d->nodes[n].child_count; k++) {
             int ch = d->nodes[n].children[k];
             if (ch < 0 || (uint32_t)ch >= d->node_count)
-                r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %u: child %d does not exist",
+                r = bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %u: child %d does not exist",
                                    c->name, n, ch);
             else if ((uint32_t)ch == n)
-                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                r = bake__error_set(c->err, BAKE_ERR_DATA,
                                    "%s: node %u lists itself as a child (a cycle in the node hierarchy)",
                                    c->name, n);
             else if (parent[ch] >= 0)
-                r = bake_error_set(c->err, BAKE_ERR_DATA,
+                r = bake__error_set(c->err, BAKE_ERR_DATA,
                                    "%s: node %d has two parents (nodes %lld and %u): the node "
                                    "hierarchy must be a set of disjoint trees",
                                    c->name, ch, (long long)parent[ch], n);
@@ -69,7 +69,7 @@ bake_result gltf_node_parents(const ctx *c, int64_t **out, uint32_t **depth_out)
             p = parent[p];
         }
         if (p >= 0 && depth[p] == walking) {
-            r = bake_error_set(c->err, BAKE_ERR_DATA,
+            r = bake__error_set(c->err, BAKE_ERR_DATA,
                                "%s: node %lld: the node hierarchy has a cycle through it", c->name,
                                (long long)p);
             break;
@@ -128,7 +128,7 @@ static int f32_fits_all(const double *v, int n)
  * 2.0 §3.5.3: animated nodes use TRS, so a matrix is a rest pose only). */
 static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], float s[3])
 {
-    const bake_gltf_node *n = &c->doc->nodes[ni];
+    const bake__gltf_node *n = &c->doc->nodes[ni];
     double m[16];
     bake_result r = gltf_node_local(c, ni, m);
     if (r != BAKE_OK)
@@ -143,7 +143,7 @@ static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], fl
             memcpy(qq, n->rotation, sizeof qq);
         double ql = sqrt(qq[0] * qq[0] + qq[1] * qq[1] + qq[2] * qq[2] + qq[3] * qq[3]);
         if (!(ql > 0.0) || !isfinite(ql))
-            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: rotation is not a unit quaternion",
+            return bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: rotation is not a unit quaternion",
                                   c->name, (long long)ni);
         for (int k = 0; k < 3; k++) {
             t[k] = (float)tt[k];
@@ -161,7 +161,7 @@ static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], fl
         if (det < 0)
             sc[0] = -sc[0];
         if (!(sc[0] != 0 && sc[1] != 0 && sc[2] != 0))
-            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: matrix has a zero scale",
+            return bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: matrix has a zero scale",
                                   c->name, (long long)ni);
         double R[9];
         for (int col = 0; col < 3; col++)
@@ -191,12 +191,12 @@ static bake_result node_trs(const ctx *c, int64_t ni, float t[3], float q[4], fl
     }
     for (int k = 0; k < 3; k++)
         if (!isfinite(t[k]) || !f32_fits(s[k]))
-            return bake_error_set(c->err, BAKE_ERR_DATA,
+            return bake__error_set(c->err, BAKE_ERR_DATA,
                                   "%s: node %lld: translation or scale is not finite in 32-bit floats",
                                   c->name, (long long)ni);
     const double ql = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
     if (!(fabs(ql - 1) <= 1e-3))
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: rotation is not a unit quaternion",
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: rotation is not a unit quaternion",
                               c->name, (long long)ni);
     return BAKE_OK;
 }
@@ -248,24 +248,24 @@ static int64_t chain_culprit(const ctx *c, const int64_t *parent, int64_t from, 
 bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_t *node_depth,
                               int64_t si, skin_state *st)
 {
-    const bake_gltf_doc *d = c->doc;
-    const bake_gltf_skin *sk = &d->skins[si];
+    const bake__gltf_doc *d = c->doc;
+    const bake__gltf_skin *sk = &d->skins[si];
     const uint32_t J = sk->joint_count;
     if (J == 0)
-        return bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld has no joints", c->name, (long long)si);
+        return bake__error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld has no joints", c->name, (long long)si);
     if (J > BAKE_MAX_JOINTS)
-        return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: skin %lld has %u joints, more than %u",
+        return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED, "%s: skin %lld has %u joints, more than %u",
                               c->name, (long long)si, J, BAKE_MAX_JOINTS);
-    int32_t *joint_of = bake_malloc(bake_mul_size(d->node_count, sizeof *joint_of));
-    uint32_t *depth = bake_calloc(J, sizeof *depth);
+    int32_t *joint_of = bake__malloc(bake__mul_size(d->node_count, sizeof *joint_of));
+    uint32_t *depth = bake__calloc(J, sizeof *depth);
     float *ib = NULL;
-    st->skinning = bake_malloc(bake_mul_size(J, 16 * sizeof(double)));
-    st->new_index = bake_malloc(bake_mul_size(J, sizeof *st->new_index));
-    st->joints = bake_calloc(J, sizeof *st->joints);
+    st->skinning = bake__malloc(bake__mul_size(J, 16 * sizeof(double)));
+    st->new_index = bake__malloc(bake__mul_size(J, sizeof *st->new_index));
+    st->joints = bake__calloc(J, sizeof *st->joints);
     st->joint_count = J;
     bake_result r = BAKE_OK;
     if (!joint_of || !depth || !st->skinning || !st->new_index || !st->joints) {
-        r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         goto done;
     }
     for (uint32_t n = 0; n < d->node_count; n++)
@@ -273,19 +273,19 @@ bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_
     for (uint32_t k = 0; k < J; k++) {
         int n = sk->joints[k];
         if (n < 0 || (uint32_t)n >= d->node_count) {
-            r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: joint %u: node %d does not exist",
+            r = bake__error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: joint %u: node %d does not exist",
                                c->name, (long long)si, k, n);
             goto done;
         }
         if (joint_of[n] >= 0) {
-            r = bake_error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: node %d is joint %d and joint %u",
+            r = bake__error_set(c->err, BAKE_ERR_DATA, "%s: skin %lld: node %d is joint %d and joint %u",
                                c->name, (long long)si, n, joint_of[n], k);
             goto done;
         }
         /* the scene walk's depth limit, also for joints outside the scene:
          * it bounds each joint's walk up to its ancestors */
         if (node_depth[n] > GLTF_MAX_NODE_DEPTH) {
-            r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+            r = bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                                "%s: skin %lld: joint %u: node hierarchy deeper than %u at node %d",
                                c->name, (long long)si, k, GLTF_MAX_NODE_DEPTH, n);
             goto done;
@@ -300,7 +300,7 @@ bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_
         if (r != BAKE_OK)
             goto done;
         if (n < J) {
-            r = bake_error_set(c->err, BAKE_ERR_DATA,
+            r = bake__error_set(c->err, BAKE_ERR_DATA,
                                "%s: skin %lld: inverseBindMatrices accessor %lld has %llu matrices for %u joints",
                                c->name, (long long)si, (long long)sk->inverse_bind_matrices,
                                (unsigned long long)n, J);
@@ -308,9 +308,9 @@ bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_
         }
     }
     /* per joint: parent joint, base (non-joint nodes between), rest TRS, skinning matrix */
-    int32_t *parent_joint = bake_malloc(bake_mul_size(J, sizeof *parent_joint));
+    int32_t *parent_joint = bake__malloc(bake__mul_size(J, sizeof *parent_joint));
     if (!parent_joint) {
-        r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         goto done;
     }
     for (uint32_t k = 0; r == BAKE_OK && k < J; k++) {
@@ -338,7 +338,7 @@ bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_
          * "SKIN"); the file's bind matrices live on in the baked vertices. */
         double rest_inv[16];
         if (!affine_inverse(world, rest_inv)) {
-            r = bake_error_set(c->err, BAKE_ERR_DATA,
+            r = bake__error_set(c->err, BAKE_ERR_DATA,
                                "%s: skin %lld: joint %u (node %lld): its rest transform cannot be inverted "
                                "(a zero or non-finite scale)",
                                c->name, (long long)si, k, (long long)node);
@@ -353,7 +353,7 @@ bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_
         if (base_bad || inv_bad) {
             int64_t at = base_bad ? chain_culprit(c, parent, node, up, 0, 0)
                                   : chain_culprit(c, parent, node, -1, 1, 1);
-            r = bake_error_set(c->err, BAKE_ERR_DATA,
+            r = bake__error_set(c->err, BAKE_ERR_DATA,
                                "%s: skin %lld: joint %u (node %lld): its %s does not fit in "
                                "32-bit floats: the scale along its node chain is too large or too "
                                "small at node %lld",
@@ -379,9 +379,9 @@ bake_result gltf_skin_prepare(const ctx *c, const int64_t *parent, const uint32_
             for (uint32_t k = 0; k < J; k++)
                 if (depth[k] == dd)
                     st->new_index[k] = next++;
-        bake_joint *sorted = bake_malloc(bake_mul_size(J, sizeof *sorted));
+        bake_joint *sorted = bake__malloc(bake__mul_size(J, sizeof *sorted));
         if (!sorted) {
-            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+            r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         } else {
             for (uint32_t k = 0; k < J; k++) {
                 sorted[st->new_index[k]] = st->joints[k];
@@ -433,12 +433,12 @@ bake_result gltf_skin_instance(const ctx *c, const plan *pl, const float *jsets,
                 const float jf = jsets[((size_t)s * vcount + v) * 4 + k];
                 const float wf = wsets[((size_t)s * vcount + v) * 4 + k];
                 if (!(jf >= 0) || jf != floorf(jf) || jf >= (float)st->joint_count)
-                    return bake_error_set(c->err, BAKE_ERR_DATA,
+                    return bake__error_set(c->err, BAKE_ERR_DATA,
                                           PFX "vertex %u: JOINTS_%u names joint %g, skin %lld has %u joints",
                                           c->name, pl->mi, pl->pi, v, s, (double)jf, (long long)pl->skin,
                                           st->joint_count);
                 if (!(wf >= 0) || !isfinite(wf))
-                    return bake_error_set(c->err, BAKE_ERR_DATA,
+                    return bake__error_set(c->err, BAKE_ERR_DATA,
                                           PFX "vertex %u: WEIGHTS_%u holds %g (weights are finite and not negative)",
                                           c->name, pl->mi, pl->pi, v, s, (double)wf);
                 if (wf == 0)

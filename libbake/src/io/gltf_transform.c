@@ -35,18 +35,18 @@ static int mat_is_identity(const double m[16])
 /* glTF 2.0 §3.5.3 (transformations): matrix, or T * R * S. */
 bake_result gltf_node_local(const ctx *c, int64_t ni, double m[16])
 {
-    const bake_gltf_node *n = &c->doc->nodes[ni];
+    const bake__gltf_node *n = &c->doc->nodes[ni];
     gltf_mat_identity(m);
     if (n->matrix_len) {
         if (n->matrix_len != 16)
-            return bake_error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: matrix has %u numbers, not 16",
+            return bake__error_set(c->err, BAKE_ERR_DATA, "%s: node %lld: matrix has %u numbers, not 16",
                                   c->name, (long long)ni, n->matrix_len);
         memcpy(m, n->matrix, 16 * sizeof *m);
         return BAKE_OK;
     }
     if ((n->translation_len && n->translation_len != 3) || (n->scale_len && n->scale_len != 3) ||
         (n->rotation_len && n->rotation_len != 4))
-        return bake_error_set(c->err, BAKE_ERR_DATA,
+        return bake__error_set(c->err, BAKE_ERR_DATA,
                               "%s: node %lld: translation, rotation or scale has the wrong length",
                               c->name, (long long)ni);
     double t[3] = {0, 0, 0}, s[3] = {1, 1, 1}, q[4] = {0, 0, 0, 1};

@@ -60,14 +60,14 @@ static void bridge_load(void)
         return;
     }
     /* The module calls back into this library's hidden error and allocation functions. */
-    void *bind = symbol(h, "bake_image_bridge_bind");
+    void *bind = symbol(h, "bake__image_bridge_bind");
     if (!bind)
         return;
     void (*bind_fn)(bake_result (*)(bake_error *, bake_result, const char *, ...), void *(*)(size_t));
     memcpy(&bind_fn, &bind, sizeof bind);
-    bind_fn(bake_error_set, bake_malloc);
-    void *load_memory = symbol(h, "bake_image_bridge_load_memory"),
-         *encode_png = symbol(h, "bake_image_bridge_encode_png");
+    bind_fn(bake__error_set, bake__malloc);
+    void *load_memory = symbol(h, "bake__image_bridge_load_memory"),
+         *encode_png = symbol(h, "bake__image_bridge_encode_png");
     if (!load_memory || !encode_png)
         return;
     /* object to function pointer: POSIX allows it */
@@ -80,7 +80,7 @@ static int bridge_ready(const char *what, bake_error *err, bake_result *r)
     pthread_once(&bridge_once, bridge_load);
     if (bridge.load_memory && bridge.encode_png)
         return 1;
-    *r = bake_error_set(err, BAKE_ERR_INTERNAL, "%s: the image reader cannot be loaded: %s", what, bridge.why);
+    *r = bake__error_set(err, BAKE_ERR_INTERNAL, "%s: the image reader cannot be loaded: %s", what, bridge.why);
     return 0;
 }
 
@@ -94,15 +94,15 @@ bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height,
     if (rgba)
         *rgba = NULL;
     if (!path || !width || !height || !rgba)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_image_load: path and outputs are required");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_image_load: path and outputs are required");
     bake_result r;
     if (!bridge_ready(path, err, &r))
         return r;
     uint8_t *bytes;
     size_t size;
-    r = bake_read_regular_file(path, path, IMAGE_MAX_FILE, &bytes, &size, err);
+    r = bake__read_regular_file(path, path, IMAGE_MAX_FILE, &bytes, &size, err);
     if (r == BAKE_ERR_EMPTY) /* an image that cannot be read, as before: not a mesh's emptiness */
-        return bake_error_set(err, BAKE_ERR_IO, "%s: empty file", path);
+        return bake__error_set(err, BAKE_ERR_IO, "%s: empty file", path);
     if (r != BAKE_OK)
         return r;
     r = bridge.load_memory(bytes, size, path, width, height, rgba, err);
@@ -126,7 +126,7 @@ bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t heig
 {
     bake_result r;
     if (!path || !*path)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: no path");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: no path");
     if (!bridge_ready(path, err, &r))
         return r;
     uint8_t *png = NULL;
@@ -135,11 +135,11 @@ bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t heig
     if (r != BAKE_OK) {
         char why[sizeof err->message];
         snprintf(why, sizeof why, "%s", err ? err->message : "");
-        return bake_error_set(err, r, "%s: %s", path, why);
+        return bake__error_set(err, r, "%s: %s", path, why);
     }
     fur_error ferr = {0};
     if (fur_outfile_write_all(path, png, size, &ferr) != FUR_OK)
-        r = bake_error_set(err, ferr.code == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s", ferr.message);
+        r = bake__error_set(err, ferr.code == FUR_ERR_NOMEM ? BAKE_ERR_NOMEM : BAKE_ERR_IO, "%s", ferr.message);
     bake_free(png);
     return r;
 }

@@ -20,30 +20,30 @@
 static const char *const type_names[] = {"POSITION", "NORMAL", "COLOR", "TEX_COORD", "GENERIC",
                                          "other"};
 
-bake_result bake_import_draco(const char *path, const uint8_t *data, size_t size,
+bake_result bake__import_draco(const char *path, const uint8_t *data, size_t size,
                               const bake_import_desc *desc, const bake_import_resolver *res,
                               bake_mesh **out, bake_error *err)
 {
     (void)desc; /* a .drc file has no images, and refers to no file */
     (void)res;
     *out = NULL;
-    const char *name = bake_path_basename(path);
+    const char *name = bake__path_basename(path);
     /* before Draco reserves memory from the counts (the bridge only converts) */
-    bake_result r = bake_draco_check_counts(name, data, size, err);
+    bake_result r = bake__draco_check_counts(name, data, size, err);
     if (r != BAKE_OK)
         return r;
-    bake_dracomesh dm;
-    r = bake_dracomesh_decode(name, data, size, &dm, err);
+    bake__dracomesh dm;
+    r = bake__dracomesh_decode(name, data, size, &dm, err);
     if (r != BAKE_OK)
         return r;
 
-    const bake_draco_attribute *pos = NULL, *nrm = NULL, *uv[BAKE_MAX_UV_SETS] = {NULL};
+    const bake__draco_attribute *pos = NULL, *nrm = NULL, *uv[BAKE_MAX_UV_SETS] = {NULL};
     uint32_t uv_sets = 0;
     for (uint32_t a = 0; a < dm.attribute_count && r == BAKE_OK; a++) {
-        const bake_draco_attribute *att = &dm.attributes[a];
+        const bake__draco_attribute *att = &dm.attributes[a];
         for (uint32_t p = 0; p < dm.point_count; p++)
             if (att->point_value[p] >= att->value_count) {
-                r = bake_error_set(err, BAKE_ERR_DATA,
+                r = bake__error_set(err, BAKE_ERR_DATA,
                                    "%s: attribute %u (%s): point %u maps to value %u of %u", name,
                                    a, type_names[att->type], p, att->point_value[p],
                                    att->value_count);
@@ -58,30 +58,30 @@ bake_result bake_import_draco(const char *path, const uint8_t *data, size_t size
             uv[uv_sets++] = att;
     }
     if (r == BAKE_OK && !pos)
-        r = bake_error_set(err, BAKE_ERR_DATA, "%s: mesh has no POSITION attribute", name);
+        r = bake__error_set(err, BAKE_ERR_DATA, "%s: mesh has no POSITION attribute", name);
     if (r == BAKE_OK && (pos->components < 1 || pos->components > 4))
-        r = bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: POSITION has %u components", name,
+        r = bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: POSITION has %u components", name,
                            pos->components);
     for (uint64_t i = 0; r == BAKE_OK && i < 3ull * dm.face_count; i++)
         if (dm.faces[i] >= dm.point_count)
-            r = bake_error_set(err, BAKE_ERR_DATA, "%s: face %llu: point %u out of range (%u points)",
+            r = bake__error_set(err, BAKE_ERR_DATA, "%s: face %llu: point %u out of range (%u points)",
                                name, (unsigned long long)(i / 3), dm.faces[i], dm.point_count);
     if (r == BAKE_OK && dm.face_count == 0)
-        r = bake_error_set(err, BAKE_ERR_EMPTY, "%s: mesh has no faces", name);
+        r = bake__error_set(err, BAKE_ERR_EMPTY, "%s: mesh has no faces", name);
     if (r != BAKE_OK) {
-        bake_dracomesh_free(&dm);
+        bake__dracomesh_free(&dm);
         return r;
     }
 
     const uint64_t corners = 3ull * dm.face_count;
-    float *positions = bake_malloc(bake_mul_size(pos->value_count, 3 * sizeof(float)));
-    uint64_t *face_first = bake_malloc(bake_mul_size((size_t)dm.face_count + 1, sizeof(uint64_t)));
-    int64_t *corner_pos = bake_malloc(bake_mul_size(corners, sizeof(int64_t)));
-    float *corner_nrm = nrm ? bake_malloc(bake_mul_size(corners, 3 * sizeof(float))) : NULL;
+    float *positions = bake__malloc(bake__mul_size(pos->value_count, 3 * sizeof(float)));
+    uint64_t *face_first = bake__malloc(bake__mul_size((size_t)dm.face_count + 1, sizeof(uint64_t)));
+    int64_t *corner_pos = bake__malloc(bake__mul_size(corners, sizeof(int64_t)));
+    float *corner_nrm = nrm ? bake__malloc(bake__mul_size(corners, 3 * sizeof(float))) : NULL;
     float *corner_uv[BAKE_MAX_UV_SETS] = {NULL};
     int ok = positions && face_first && corner_pos && (!nrm || corner_nrm);
     for (uint32_t s = 0; s < uv_sets; s++)
-        ok = ok && (corner_uv[s] = bake_malloc(bake_mul_size(corners, 2 * sizeof(float))));
+        ok = ok && (corner_uv[s] = bake__malloc(bake__mul_size(corners, 2 * sizeof(float))));
     if (ok) {
         for (uint32_t v = 0; v < pos->value_count; v++)
             for (uint32_t k = 0; k < 3; k++)
@@ -101,7 +101,7 @@ bake_result bake_import_draco(const char *path, const uint8_t *data, size_t size
                 corner_uv[s][2 * c + 1] = 1.0f - t[1];
             }
         }
-        bake_corner_input in;
+        bake__corner_input in;
         memset(&in, 0, sizeof in);
         in.name = name;
         in.source = path;
@@ -116,9 +116,9 @@ bake_result bake_import_draco(const char *path, const uint8_t *data, size_t size
             in.corner_uvs[s] = corner_uv[s];
         in.group_count = 1;
         in.source_vertex_count = pos->value_count;
-        r = bake_build_from_corners(&in, 0, 0, out, err);
+        r = bake__build_from_corners(&in, 0, 0, out, err);
     } else {
-        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     }
     bake_free(positions);
     bake_free(face_first);
@@ -126,6 +126,6 @@ bake_result bake_import_draco(const char *path, const uint8_t *data, size_t size
     bake_free(corner_nrm);
     for (uint32_t s = 0; s < uv_sets; s++)
         bake_free(corner_uv[s]);
-    bake_dracomesh_free(&dm);
+    bake__dracomesh_free(&dm);
     return r;
 }

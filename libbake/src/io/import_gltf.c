@@ -41,10 +41,10 @@ static bake_result build(const ctx *c0, const char *path, const bake_import_desc
     const ctx *c = &cc;
     int64_t *parent = NULL;
     uint32_t *node_depth = NULL;
-    const bake_gltf_doc *d = c->doc;
+    const bake__gltf_doc *d = c->doc;
     for (uint32_t i = 0; i < d->extensions_required_count; i++)
         if (!gltf_extension_supported(d->extensions_required[i]))
-            return bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+            return bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                                   "%s: requires extension %s, which furbake does not support",
                                   c->name, d->extensions_required[i]);
     plans ps = {0};
@@ -67,14 +67,14 @@ static bake_result build(const ctx *c0, const char *path, const bake_import_desc
         if (pl->uv_count > uv_sets)
             uv_sets = pl->uv_count;
         if (verts > GLTF_MAX_OUT_VERTICES || tris > GLTF_MAX_OUT_TRIANGLES) {
-            r = bake_error_set(c->err, BAKE_ERR_UNSUPPORTED,
+            r = bake__error_set(c->err, BAKE_ERR_UNSUPPORTED,
                                "%s: the scene has more than %u vertices or triangles", c->name,
                                GLTF_MAX_OUT_VERTICES);
             goto fail;
         }
     }
     if (tris == 0) {
-        r = bake_error_set(c->err, BAKE_ERR_EMPTY,
+        r = bake__error_set(c->err, BAKE_ERR_EMPTY,
                            "%s: no triangles (%zu primitive instances in the %s)", c->name, ps.n,
                            d->scene_count ? "scene" : "file's meshes");
         goto fail;
@@ -82,13 +82,13 @@ static bake_result build(const ctx *c0, const char *path, const bake_import_desc
     m = bake_mesh_create(path, (uint32_t)verts, (uint32_t)tris, want, uv_sets, (uint32_t)ps.n,
                          d->material_count, d->image_count);
     if (!m) {
-        r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         goto fail;
     }
     m->source_vertex_count = source_verts;
     for (size_t i = 0; i < ps.n && !m->comb; i++)
-        if (ps.p[i].comb >= 0 && !(m->comb = bake_malloc(bake_mul_size(m->vertex_count, 3 * sizeof *m->comb)))) {
-            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        if (ps.p[i].comb >= 0 && !(m->comb = bake__malloc(bake__mul_size(m->vertex_count, 3 * sizeof *m->comb)))) {
+            r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
             goto fail;
         }
     /* Skins: every skin an instance uses places its vertices; one skin is kept
@@ -103,8 +103,8 @@ static bake_result build(const ctx *c0, const char *path, const bake_import_desc
     }
     if (any_skin) {
         r = gltf_node_parents(c, &parent, &node_depth);
-        if (r == BAKE_OK && !(cc.skins = bake_calloc(d->skin_count, sizeof *cc.skins)))
-            r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+        if (r == BAKE_OK && !(cc.skins = bake__calloc(d->skin_count, sizeof *cc.skins)))
+            r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
         for (size_t i = 0; r == BAKE_OK && i < ps.n; i++)
             if (ps.p[i].skin >= 0 && !cc.skins[ps.p[i].skin].ready)
                 r = gltf_skin_prepare(c, parent, node_depth, ps.p[i].skin, &cc.skins[ps.p[i].skin]);
@@ -114,11 +114,11 @@ static bake_result build(const ctx *c0, const char *path, const bake_import_desc
             for (uint32_t k = 0; k < d->skin_count; k++)
                 m->left_out.skins += cc.skins[k].ready;
         } else {
-            m->joints = bake_malloc(bake_mul_size(m->vertex_count, 4 * sizeof *m->joints));
-            m->weights = bake_malloc(bake_mul_size(m->vertex_count, 4 * sizeof *m->weights));
-            m->skin = bake_calloc(1, sizeof *m->skin);
+            m->joints = bake__malloc(bake__mul_size(m->vertex_count, 4 * sizeof *m->joints));
+            m->weights = bake__malloc(bake__mul_size(m->vertex_count, 4 * sizeof *m->weights));
+            m->skin = bake__calloc(1, sizeof *m->skin);
             if (!m->joints || !m->weights || !m->skin) {
-                r = bake_error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
+                r = bake__error_set(c->err, BAKE_ERR_NOMEM, "%s: out of memory", c->name);
                 goto fail;
             }
             skin_state *st = &cc.skins[cc.kept_skin];
@@ -150,7 +150,7 @@ static bake_result build(const ctx *c0, const char *path, const bake_import_desc
         r = gltf_copy_images(c, !desc->skip_images, m);
     /* External buffers are files the mesh depends on (depfiles). */
     for (uint32_t i = 0; r == BAKE_OK && i < c->files->count; i++)
-        if (bake_mesh_add_file(m, c->files->deps[i]) != BAKE_OK)
+        if (bake__mesh_add_file(m, c->files->deps[i]) != BAKE_OK)
             r = BAKE_ERR_NOMEM;
     if (r != BAKE_OK)
         goto fail;
@@ -181,7 +181,7 @@ static bake_result read_buffer_file(void *user, const char *uri, const uint8_t *
         char *end = NULL;
         unsigned long long n = strtoull(uri + ml, &end, 10);
         if (end == uri + ml || *end || n > f->glb_bin_size)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: a buffer's byteLength %s is more than the GLB's BIN chunk "
                                   "(%zu bytes)",
                                   f->name, uri + ml, f->glb_bin_size);
@@ -191,18 +191,18 @@ static bake_result read_buffer_file(void *user, const char *uri, const uint8_t *
     }
     if (f->count == f->cap) {
         uint32_t cap = f->cap ? 2 * f->cap : 4;
-        bake_resolved *h = cap < f->cap ? NULL : bake_realloc(f->held, bake_mul_size(cap, sizeof *h));
-        char **d = h ? bake_realloc(f->deps, bake_mul_size(cap, sizeof *d)) : NULL;
+        bake__resolved *h = cap < f->cap ? NULL : bake__realloc(f->held, bake__mul_size(cap, sizeof *h));
+        char **d = h ? bake__realloc(f->deps, bake__mul_size(cap, sizeof *d)) : NULL;
         if (h)
             f->held = h;
         if (!d)
-            return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", f->name);
+            return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", f->name);
         f->deps = d;
         f->cap = cap;
     }
     const bake_import_ref ref = {uri, "", f->name, "buffer uri", GLTF_MAX_FILE_SIZE, 0};
-    bake_resolved *h = &f->held[f->count];
-    bake_result r = bake_resolve_read(f->res, &ref, h, err);
+    bake__resolved *h = &f->held[f->count];
+    bake_result r = bake__resolve_read(f->res, &ref, h, err);
     if (r != BAKE_OK)
         return r;
     f->deps[f->count++] = h->dep; /* a file the mesh depends on (depfiles) */
@@ -216,33 +216,33 @@ static bake_result read_buffer_file(void *user, const char *uri, const uint8_t *
 static void release_buffers(gltf_files *f)
 {
     for (uint32_t i = 0; f->held && i < f->count; i++)
-        bake_resolve_release(f->res, &f->held[i]);
+        bake__resolve_release(f->res, &f->held[i]);
     bake_free(f->held);
     f->held = NULL;
 }
 
-bake_result bake_import_gltf(const char *source, const uint8_t *file, size_t size,
+bake_result bake__import_gltf(const char *source, const uint8_t *file, size_t size,
                              const bake_import_desc *desc, const bake_import_resolver *res,
                              bake_mesh **out, bake_error *err)
 {
     *out = NULL;
-    const char *name = bake_path_basename(source);
+    const char *name = bake__path_basename(source);
     uint8_t *composed = NULL;
     char *rewritten = NULL;
     gltf_draco_table draco = {0};
-    bake_gltf_doc *doc = NULL;
+    bake__gltf_doc *doc = NULL;
     gltf_files files = {res, name, NULL, 0, NULL, NULL, 0, 0};
     bake_result r = BAKE_OK;
 
     if (size > GLTF_MAX_FILE_SIZE)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: the file: larger than furbake reads",
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: the file: larger than furbake reads",
                               name);
     /* The container is told by its magic; a .glb that is not one says so. */
     const int binary = gltf_is_glb(file, size);
     const size_t ext_len = strlen(name);
     if (!binary && bake_file_kind_of(source) == BAKE_FILE_GLTF && ext_len >= 4 &&
         (name[ext_len - 1] | 0x20) == 'b' && name[ext_len - 4] == '.') {
-        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
+        r = bake__error_set(err, BAKE_ERR_FORMAT, "%s: not a GLB file (bad magic)", name);
         goto done;
     }
     gltf_glb glb = {0};
@@ -283,17 +283,17 @@ bake_result bake_import_gltf(const char *source, const uint8_t *file, size_t siz
             goto done;
         bytes = composed;
     }
-    r = bake_gltf_doc_load(bytes, bytes_size, binary, read_buffer_file, &files, name, &doc, err);
+    r = bake__gltf_doc_load(bytes, bytes_size, binary, read_buffer_file, &files, name, &doc, err);
     release_buffers(&files);
     if (r != BAKE_OK)
         goto done;
     if (doc->mesh_count != draco.mesh_count || (doc->mesh_count && !draco.mesh_first)) {
-        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: meshes could not be read", name);
+        r = bake__error_set(err, BAKE_ERR_FORMAT, "%s: meshes could not be read", name);
         goto done;
     }
     for (uint32_t mi = 0; mi < doc->mesh_count; mi++)
         if (doc->meshes[mi].primitive_count != draco.mesh_first[mi + 1] - draco.mesh_first[mi]) {
-            r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: mesh %u: primitives could not be read",
+            r = bake__error_set(err, BAKE_ERR_FORMAT, "%s: mesh %u: primitives could not be read",
                                name, mi);
             goto done;
         }
@@ -307,7 +307,7 @@ done:
     for (uint32_t i = 0; i < files.count; i++)
         bake_free(files.deps[i]);
     bake_free(files.deps);
-    bake_gltf_doc_free(doc);
+    bake__gltf_doc_free(doc);
     gltf_draco_table_free(&draco);
     bake_free(rewritten);
     bake_free(composed);

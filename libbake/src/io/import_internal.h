@@ -15,16 +15,16 @@
 #define GLTF_MAX_FILE_SIZE 0xFFFFFFF0u
 
 /* glTF 2.0 .gltf/.glb (import_gltf.c, over the tinygltf bridge). */
-bake_result bake_import_gltf(const char *source, const uint8_t *data, size_t size,
+bake_result bake__import_gltf(const char *source, const uint8_t *data, size_t size,
                              const bake_import_desc *desc, const bake_import_resolver *res,
                              bake_mesh **out, bake_error *err);
 /* OBJ, PLY, OFF, STL (import_poly.c, over the OpenMesh bridge). data is the
  * caller's own copy, with a zero byte past size: its checks edit it in place. */
-bake_result bake_import_poly(const char *source, uint8_t *data, size_t size,
+bake_result bake__import_poly(const char *source, uint8_t *data, size_t size,
                              const bake_import_desc *desc, const bake_import_resolver *res,
                              bake_mesh **out, bake_error *err);
 /* Raw Draco .drc (import_draco.c, over the Draco bridge). */
-bake_result bake_import_draco(const char *source, const uint8_t *data, size_t size,
+bake_result bake__import_draco(const char *source, const uint8_t *data, size_t size,
                               const bake_import_desc *desc, const bake_import_resolver *res,
                               bake_mesh **out, bake_error *err);
 

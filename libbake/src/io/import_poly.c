@@ -46,7 +46,7 @@
 static float *expand_per_corner(const float *per_vertex, const int64_t *corner_vertex,
                                 uint64_t corners, int comps)
 {
-    float *out = bake_malloc(bake_mul_size(corners, (size_t)comps * sizeof(float)));
+    float *out = bake__malloc(bake__mul_size(corners, (size_t)comps * sizeof(float)));
     if (!out)
         return NULL;
     for (uint64_t c = 0; c < corners; c++)
@@ -62,7 +62,7 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
     for (uint32_t g = 0; g < m->primitive_count; g++)
         m->primitives[g].material = group_mat[g] == UINT32_MAX ? -1 : (int32_t)group_mat[g];
     for (uint32_t i = 0; i < om->mtl_count; i++)
-        if (bake_mesh_add_file(m, om->mtl_files[i]) != BAKE_OK)
+        if (bake__mesh_add_file(m, om->mtl_files[i]) != BAKE_OK)
             return BAKE_ERR_NOMEM;
     uint32_t images = 0;
     for (uint32_t i = 0; i < om->count; i++) {
@@ -93,16 +93,16 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
                                    OBJ_MAX_IMAGE_FILE, desc->skip_images};
         if (desc->skip_images) {
             /* not read, but a reference the resolver refuses is still the asset's fault */
-            bake_result r = bake_resolve_check(om->res, &q, err);
+            bake_result r = bake__resolve_check(om->res, &q, err);
             bake_free(ref);
             if (r != BAKE_OK)
                 return r;
         } else {
             uint32_t w = 0, h = 0;
             uint8_t *rgba = NULL;
-            bake_resolved file;
+            bake__resolved file;
             bake_error ierr = {0};
-            bake_result r = bake_resolve_read(om->res, &q, &file, &ierr);
+            bake_result r = bake__resolve_read(om->res, &q, &file, &ierr);
             bake_free(ref);
             if (r == BAKE_ERR_DATA || r == BAKE_ERR_NOMEM) {
                 if (err)
@@ -115,7 +115,7 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
                                            &ierr);
             if (r == BAKE_OK) {
                 bake_mesh_set_image_pixels(m, images, w, h, rgba);
-                r = bake_mesh_add_file(m, file.dep);
+                r = bake__mesh_add_file(m, file.dep);
             } else if (ierr.code == BAKE_ERR_NOMEM || ierr.code == BAKE_ERR_INTERNAL) {
                 /* out of memory, or no image reader at all (an installation fault, not the
                  * image's): the import fails with the reason */
@@ -125,7 +125,7 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
             } else {
                 r = BAKE_OK;
             }
-            bake_resolve_release(om->res, &file);
+            bake__resolve_release(om->res, &file);
             if (r != BAKE_OK)
                 return r == BAKE_ERR_INTERNAL ? r : BAKE_ERR_NOMEM;
         }
@@ -134,14 +134,14 @@ static bake_result fill_materials(bake_mesh *m, const obj_materials *om, const u
     return BAKE_OK;
 }
 
-bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
+bake_result bake__import_poly(const char *path, uint8_t *data, size_t size,
                              const bake_import_desc *desc, const bake_import_resolver *res,
                              bake_mesh **out, bake_error *err)
 {
     *out = NULL;
-    const char *name = bake_path_basename(path);
+    const char *name = bake__path_basename(path);
     const char *dot = strrchr(name, '.');
-    bake_poly_format fmt;
+    bake__poly_format fmt;
     if (dot && tolower((unsigned char)dot[1]) == 'o' && tolower((unsigned char)dot[2]) == 'b')
         fmt = BAKE_POLY_OBJ;
     else if (dot && tolower((unsigned char)dot[1]) == 'p')
@@ -160,7 +160,7 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
     else if (fmt == BAKE_POLY_OFF)
         r = poly_check_off(name, data, size, err);
 
-    bake_polymesh pm;
+    bake__polymesh pm;
     memset(&pm, 0, sizeof pm);
     obj_materials om;
     memset(&om, 0, sizeof om);
@@ -182,14 +182,14 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
             obj_hide_mtllib(data, size);
     }
     if (r == BAKE_OK)
-        r = bake_polymesh_read(name, data, size, fmt, &pm, err);
+        r = bake__polymesh_read(name, data, size, fmt, &pm, err);
     if (r != BAKE_OK)
         goto done;
 
     /* What the file promised against what was read. */
     if (fmt == BAKE_POLY_PLY && pm.has_declared &&
         (pm.vertex_count < pm.declared_vertices || pm.face_count < pm.declared_faces)) {
-        r = bake_error_set(err, BAKE_ERR_FORMAT,
+        r = bake__error_set(err, BAKE_ERR_FORMAT,
                            "%s: truncated: header declares %llu vertices and %llu faces, file "
                            "holds %llu and %llu",
                            name, (unsigned long long)pm.declared_vertices,
@@ -198,12 +198,12 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
         goto done;
     }
     if (fmt == BAKE_POLY_PLY && pm.stream_failed) {
-        r = bake_error_set(err, BAKE_ERR_FORMAT, "%s: truncated or malformed PLY data: a value cannot be read",
+        r = bake__error_set(err, BAKE_ERR_FORMAT, "%s: truncated or malformed PLY data: a value cannot be read",
                            name);
         goto done;
     }
     if (pm.face_count == 0) {
-        r = bake_error_set(err, pm.vertex_count ? BAKE_ERR_EMPTY : BAKE_ERR_FORMAT,
+        r = bake__error_set(err, pm.vertex_count ? BAKE_ERR_EMPTY : BAKE_ERR_FORMAT,
                            pm.vertex_count ? "%s: no faces (%llu vertices, a point cloud?)"
                                            : "%s: no vertices and no faces",
                            name, (unsigned long long)pm.vertex_count);
@@ -213,7 +213,7 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
         for (uint64_t c = pm.face_first[f]; c < pm.face_first[f + 1]; c++)
             if (pm.corner_vertex[c] < 0 || (uint64_t)pm.corner_vertex[c] >= pm.vertex_count) {
                 long long shown = (long long)pm.corner_vertex[c] + (fmt == BAKE_POLY_OBJ);
-                r = bake_error_set(err, BAKE_ERR_DATA,
+                r = bake__error_set(err, BAKE_ERR_DATA,
                                    "%s: face %llu: vertex index %lld out of range (%llu vertices)",
                                    name, (unsigned long long)f, shown,
                                    (unsigned long long)pm.vertex_count);
@@ -227,7 +227,7 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
         corner_normals = pm.corner_normals;
     else if ((fmt == BAKE_POLY_PLY || fmt == BAKE_POLY_OFF) && pm.vertex_normals) {
         if (!(normals = expand_per_corner(pm.vertex_normals, pm.corner_vertex, corners, 3))) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         corner_normals = normals;
@@ -237,27 +237,27 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
             uint64_t n = pm.face_first[f + 1] - pm.face_first[f];
             uint32_t given = pm.face_uv_count[f];
             if (given == BAKE_POLY_UV_COUNT_ODD) {
-                r = bake_error_set(err, BAKE_ERR_DATA,
+                r = bake__error_set(err, BAKE_ERR_DATA,
                                    "%s: face %llu: texcoord list has an odd number of values",
                                    name, (unsigned long long)f);
                 goto done;
             }
             if (given != 0 && given != n) {
-                r = bake_error_set(err, BAKE_ERR_DATA,
+                r = bake__error_set(err, BAKE_ERR_DATA,
                                    "%s: face %llu: %u texture coordinates for %llu corners (a corner "
                                    "without one, or a texcoord index out of range)",
                                    name, (unsigned long long)f, given, (unsigned long long)n);
                 goto done;
             }
         }
-        uvs = bake_malloc(bake_mul_size(corners, 2 * sizeof(float)));
+        uvs = bake__malloc(bake__mul_size(corners, 2 * sizeof(float)));
         if (uvs)
             memcpy(uvs, pm.corner_uvs, corners * 2 * sizeof(float));
     } else if (pm.vertex_uvs && fmt != BAKE_POLY_OBJ) {
         uvs = expand_per_corner(pm.vertex_uvs, pm.corner_vertex, corners, 2);
     }
     if ((pm.corner_uvs || (pm.vertex_uvs && fmt != BAKE_POLY_OBJ)) && !uvs) {
-        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
         goto done;
     }
     if (uvs)
@@ -268,18 +268,18 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
     uint32_t groups = 1;
     if (fmt == BAKE_POLY_OBJ && om.any_usemtl) {
         if (om.faces != pm.face_count) {
-            r = bake_error_set(err, BAKE_ERR_FORMAT,
+            r = bake__error_set(err, BAKE_ERR_FORMAT,
                                "%s: cannot match usemtl groups to faces: %llu face lines with 3 "
                                "or more vertices, OpenMesh read %llu faces",
                                name, (unsigned long long)om.faces, (unsigned long long)pm.face_count);
             goto done;
         }
-        face_group = bake_malloc(bake_mul_size(pm.face_count, sizeof *face_group));
-        group_mat = bake_malloc(bake_mul_size((size_t)om.count + 1, sizeof *group_mat));
-        uint32_t *mat_group = bake_malloc(bake_mul_size((size_t)om.count + 1, sizeof *mat_group));
+        face_group = bake__malloc(bake__mul_size(pm.face_count, sizeof *face_group));
+        group_mat = bake__malloc(bake__mul_size((size_t)om.count + 1, sizeof *group_mat));
+        uint32_t *mat_group = bake__malloc(bake__mul_size((size_t)om.count + 1, sizeof *mat_group));
         if (!face_group || !group_mat || !mat_group) {
             bake_free(mat_group);
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         for (uint32_t i = 0; i <= om.count; i++)
@@ -296,15 +296,15 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
         }
         bake_free(mat_group);
     } else {
-        group_mat = bake_malloc(sizeof *group_mat);
+        group_mat = bake__malloc(sizeof *group_mat);
         if (!group_mat) {
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
             goto done;
         }
         group_mat[0] = UINT32_MAX;
     }
 
-    bake_corner_input in;
+    bake__corner_input in;
     memset(&in, 0, sizeof in);
     in.name = name;
     in.source = path;
@@ -332,11 +332,11 @@ bake_result bake_import_poly(const char *path, uint8_t *data, size_t size,
             k++;
         image_slots += k == i;
     }
-    r = bake_build_from_corners(&in, om.count, image_slots, &m, err);
+    r = bake__build_from_corners(&in, om.count, image_slots, &m, err);
     if (r == BAKE_OK) {
         r = fill_materials(m, &om, group_mat, desc, err);
         if (r == BAKE_ERR_NOMEM)
-            bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     }
 
 done:
@@ -344,7 +344,7 @@ done:
         bake_mesh_free(m);
         m = NULL;
     }
-    bake_polymesh_free(&pm);
+    bake__polymesh_free(&pm);
     obj_materials_free(&om);
     bake_free(normals);
     bake_free(uvs);

@@ -26,10 +26,10 @@
 
 /* ---- triangulation ------------------------------------------------------- */
 
-size_t bake_triangulate_work_size(size_t n)
+size_t bake__triangulate_work_size(size_t n)
 {
-    size_t a = bake_mul_size(n, 2 * sizeof(double));
-    size_t b = bake_mul_size(n, 2 * sizeof(uint32_t));
+    size_t a = bake__mul_size(n, 2 * sizeof(double));
+    size_t b = bake__mul_size(n, 2 * sizeof(uint32_t));
     return (a == SIZE_MAX || b == SIZE_MAX || a > SIZE_MAX - b) ? SIZE_MAX : a + b;
 }
 
@@ -39,7 +39,7 @@ static double cross2(const double *x, const double *y, uint32_t a, uint32_t b, u
     return (x[b] - x[a]) * (y[c] - y[a]) - (y[b] - y[a]) * (x[c] - x[a]);
 }
 
-void bake_triangulate_polygon(const float *const *pts, uint32_t n, uint32_t *tris, void *work)
+void bake__triangulate_polygon(const float *const *pts, uint32_t n, uint32_t *tris, void *work)
 {
     uint32_t t = 0;
     if (n < 3)
@@ -143,7 +143,7 @@ void bake_triangulate_polygon(const float *const *pts, uint32_t n, uint32_t *tri
 /* ---- vertex splitting ---------------------------------------------------- */
 
 typedef struct split_ctx {
-    const bake_corner_input *in;
+    const bake__corner_input *in;
     uint64_t *rep;     /* vertex -> a corner that made it */
     uint32_t *table;   /* open addressing: vertex + 1, 0 empty */
     uint64_t mask;
@@ -162,7 +162,7 @@ static uint64_t mix(uint64_t h, uint64_t v)
     return h;
 }
 
-static uint64_t corner_hash(const bake_corner_input *in, uint64_t c)
+static uint64_t corner_hash(const bake__corner_input *in, uint64_t c)
 {
     uint64_t h = mix(0x84222325cbf29ce4ull, (uint64_t)in->corner_position[c]);
     if (in->corner_normals)
@@ -177,7 +177,7 @@ static uint64_t corner_hash(const bake_corner_input *in, uint64_t c)
     return h;
 }
 
-static int corner_equal(const bake_corner_input *in, uint64_t a, uint64_t b)
+static int corner_equal(const bake__corner_input *in, uint64_t a, uint64_t b)
 {
     if (in->corner_position[a] != in->corner_position[b])
         return 0;
@@ -192,25 +192,25 @@ static int corner_equal(const bake_corner_input *in, uint64_t a, uint64_t b)
 
 /* ---- the build ----------------------------------------------------------- */
 
-bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t material_count,
+bake_result bake__build_from_corners(const bake__corner_input *in, uint32_t material_count,
                                     uint32_t image_count, bake_mesh **out, bake_error *err)
 {
     *out = NULL;
     const char *name = in->name;
     const uint64_t corners = in->face_first[in->face_count];
     if (in->group_count == 0 || in->uv_sets > BAKE_MAX_UV_SETS)
-        return bake_error_set(err, BAKE_ERR_INTERNAL, "%s: bad build request", name);
+        return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: bad build request", name);
 
     /* Pass 1: check indices, count triangles per group, find the largest polygon. */
-    uint64_t *group_tris = bake_calloc(in->group_count, sizeof(uint64_t));
+    uint64_t *group_tris = bake__calloc(in->group_count, sizeof(uint64_t));
     if (!group_tris)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     uint64_t total_tris = 0, max_n = 3;
     bake_result r = BAKE_OK;
     for (uint64_t f = 0; f < in->face_count && r == BAKE_OK; f++) {
         uint64_t first = in->face_first[f], end = in->face_first[f + 1];
         if (end < first || end > corners) {
-            r = bake_error_set(err, BAKE_ERR_INTERNAL, "%s: face %llu: bad corner range", name,
+            r = bake__error_set(err, BAKE_ERR_INTERNAL, "%s: face %llu: bad corner range", name,
                                (unsigned long long)f);
             break;
         }
@@ -218,7 +218,7 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
             int64_t p = in->corner_position[c];
             if (p < 0 || (uint64_t)p >= in->position_count) {
                 long long shown = in->one_based ? (long long)p + 1 : (long long)p;
-                r = bake_error_set(err, BAKE_ERR_DATA,
+                r = bake__error_set(err, BAKE_ERR_DATA,
                                    "%s: face %llu: vertex index %lld out of range (%llu vertices)",
                                    name, (unsigned long long)f, shown,
                                    (unsigned long long)in->position_count);
@@ -229,13 +229,13 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
         if (r != BAKE_OK || n < 3)
             continue;
         if (n > UINT32_MAX / 3) {
-            r = bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: face %llu: %llu corners, too many",
+            r = bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: face %llu: %llu corners, too many",
                                name, (unsigned long long)f, (unsigned long long)n);
             break;
         }
         uint32_t g = in->face_group ? in->face_group[f] : 0;
         if (g >= in->group_count) {
-            r = bake_error_set(err, BAKE_ERR_INTERNAL, "%s: face %llu: bad group", name,
+            r = bake__error_set(err, BAKE_ERR_INTERNAL, "%s: face %llu: bad group", name,
                                (unsigned long long)f);
             break;
         }
@@ -244,7 +244,7 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
         if (n > max_n)
             max_n = n;
         if (total_tris > UINT32_MAX / 3)
-            r = bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: more than %u triangles", name,
+            r = bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: more than %u triangles", name,
                                UINT32_MAX / 3);
     }
     if (r != BAKE_OK) {
@@ -257,11 +257,11 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
     while (cap < 2 * corners)
         cap *= 2;
     split_ctx sc = {in, NULL, NULL, cap - 1};
-    uint32_t *corner_vertex = bake_malloc(bake_mul_size(corners, sizeof(uint32_t)));
-    sc.table = bake_calloc(cap, sizeof(uint32_t));
-    sc.rep = bake_malloc(bake_mul_size(corners, sizeof(uint64_t)));
+    uint32_t *corner_vertex = bake__malloc(bake__mul_size(corners, sizeof(uint32_t)));
+    sc.table = bake__calloc(cap, sizeof(uint32_t));
+    sc.rep = bake__malloc(bake__mul_size(corners, sizeof(uint64_t)));
     if (!corner_vertex || !sc.table || !sc.rep)
-        r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     uint64_t vertices = 0;
     for (uint64_t f = 0; f < in->face_count && r == BAKE_OK; f++) {
         uint64_t first = in->face_first[f], end = in->face_first[f + 1];
@@ -273,7 +273,7 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
                 uint32_t v = sc.table[slot];
                 if (v == 0) {
                     if (vertices >= BAKE_MAX_VERTICES) {
-                        r = bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: more than %u vertices",
+                        r = bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: more than %u vertices",
                                            name, BAKE_MAX_VERTICES);
                         break;
                     }
@@ -300,7 +300,7 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
                              in->corner_normals ? BAKE_MESH_NORMALS : 0, in->uv_sets,
                              in->group_count, material_count, image_count);
         if (!m)
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     }
     if (r == BAKE_OK) {
         m->source_vertex_count = in->source_vertex_count;
@@ -328,11 +328,11 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
     uint32_t *tris = NULL;
     void *work = NULL;
     if (r == BAKE_OK) {
-        pts = bake_malloc(bake_mul_size(max_n, sizeof *pts));
-        tris = bake_malloc(bake_mul_size(max_n, 3 * sizeof(uint32_t)));
-        work = bake_malloc(bake_triangulate_work_size(max_n));
+        pts = bake__malloc(bake__mul_size(max_n, sizeof *pts));
+        tris = bake__malloc(bake__mul_size(max_n, 3 * sizeof(uint32_t)));
+        work = bake__malloc(bake__triangulate_work_size(max_n));
         if (!pts || !tris || !work)
-            r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+            r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     }
     for (uint64_t f = 0; f < in->face_count && r == BAKE_OK; f++) {
         uint64_t first = in->face_first[f], end = in->face_first[f + 1];
@@ -341,7 +341,7 @@ bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t materi
             continue;
         for (uint32_t k = 0; k < n; k++)
             pts[k] = &in->positions[3 * (uint64_t)in->corner_position[first + k]];
-        bake_triangulate_polygon(pts, n, tris, work);
+        bake__triangulate_polygon(pts, n, tris, work);
         uint32_t g = in->face_group ? in->face_group[f] : 0;
         for (uint32_t t = 0; t < n - 2; t++) {
             uint64_t dst = group_tris[g]++;

@@ -6,7 +6,7 @@
 
 #include "core.h"
 
-typedef struct bake_corner_input {
+typedef struct bake__corner_input {
     const char *name;               /* file name for messages */
     const char *source;             /* path, copied into bake_mesh.source */
     int one_based;                  /* report vertex indices + 1 (OBJ numbering) */
@@ -21,21 +21,21 @@ typedef struct bake_corner_input {
     const uint32_t *face_group;     /* per face, < group_count; NULL: all in group 0 */
     uint32_t group_count;           /* >= 1: one bake_primitive each, in this order */
     uint64_t source_vertex_count;
-} bake_corner_input;
+} bake__corner_input;
 
 /* Builds *out: polygons triangulated (see mesh_build.c), triangles ordered by
  * group, one vertex per unique (position index, normal, UVs) corner (bitwise
  * comparison, so NaN and -0 are values like any other). primitives[g] covers
  * group g; material_count materials and image_count images are allocated with
  * defaults for the caller to fill. */
-bake_result bake_build_from_corners(const bake_corner_input *in, uint32_t material_count,
+bake_result bake__build_from_corners(const bake__corner_input *in, uint32_t material_count,
                                     uint32_t image_count, bake_mesh **out, bake_error *err);
 
 /* Triangulates one polygon of n >= 3 points (3 floats each, pts[i*3]) into
  * n - 2 triangles of local corner numbers, written to tris (3 * (n - 2)).
  * Keeps the polygon's winding. work holds n * 4 doubles + n * 2 uint32
- * (bake_triangulate_work_size). Exposed for the tests' sake via import only. */
-size_t bake_triangulate_work_size(size_t n);
-void bake_triangulate_polygon(const float *const *pts, uint32_t n, uint32_t *tris, void *work);
+ * (bake__triangulate_work_size). Exposed for the tests' sake via import only. */
+size_t bake__triangulate_work_size(size_t n);
+void bake__triangulate_polygon(const float *const *pts, uint32_t n, uint32_t *tris, void *work);
 
 #endif

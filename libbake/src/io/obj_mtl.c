@@ -20,7 +20,7 @@
 
 static char *dup_n(const char *s, size_t n)
 {
-    char *d = bake_malloc(n + 1);
+    char *d = bake__malloc(n + 1);
     if (d) {
         memcpy(d, s, n);
         d[n] = 0;
@@ -71,7 +71,7 @@ static bake_result add_material(obj_materials *om, const char *s, size_t n, uint
         if (om->cap > UINT32_MAX / 4)
             return BAKE_ERR_NOMEM;
         uint32_t cap = om->cap ? om->cap * 2 : 8;
-        obj_material *items = bake_realloc(om->items, bake_mul_size(cap, sizeof *items));
+        obj_material *items = bake__realloc(om->items, bake__mul_size(cap, sizeof *items));
         if (!items)
             return BAKE_ERR_NOMEM;
         om->items = items;
@@ -111,9 +111,9 @@ static bake_result read_mtl(const char *obj_name, const char *mtl_ref, obj_mater
                             bake_error *err)
 {
     bake_error rerr;
-    bake_resolved file;
+    bake__resolved file;
     const bake_import_ref q = {mtl_ref, "", obj_name, "mtllib", OBJ_MAX_MTL_SIZE, 0};
-    bake_result rr = bake_resolve_read(om->res, &q, &file, &rerr);
+    bake_result rr = bake__resolve_read(om->res, &q, &file, &rerr);
     if (rr == BAKE_ERR_DATA || rr == BAKE_ERR_NOMEM) {
         if (err)
             *err = rerr;
@@ -128,9 +128,9 @@ static bake_result read_mtl(const char *obj_name, const char *mtl_ref, obj_mater
     char *mtl_path = poly_join_path("", mtl_ref);
     char *dir = mtl_path ? dir_of(mtl_path) : NULL;
     if (!dir) {
-        bake_resolve_release(om->res, &file);
+        bake__resolve_release(om->res, &file);
         bake_free(mtl_path);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", obj_name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", obj_name);
     }
     poly_line_reader lr = {(const char *)file.data, (const char *)file.data + file.size};
     const char *line, *w, *rest;
@@ -184,15 +184,15 @@ static bake_result read_mtl(const char *obj_name, const char *mtl_ref, obj_mater
             m->map_kd = dup_n(ref, refn);
             if (!m->map_kd || !(m->map_kd_path = poly_join_path(dir, m->map_kd)) ||
                 !(m->map_kd_dir = dup_n(dir, strlen(dir))) ||
-                !(m->map_kd_mtl = dup_n(bake_path_basename(mtl_path),
-                                        strlen(bake_path_basename(mtl_path)))))
-                r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
+                !(m->map_kd_mtl = dup_n(bake__path_basename(mtl_path),
+                                        strlen(bake__path_basename(mtl_path)))))
+                r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
         }
     }
     if (r == BAKE_ERR_NOMEM && err && err->code != BAKE_ERR_NOMEM)
-        bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
+        bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", mtl_path);
     bake_free(dir);
-    bake_resolve_release(om->res, &file);
+    bake__resolve_release(om->res, &file);
     bake_free(mtl_path);
     return r;
 }
@@ -203,7 +203,7 @@ static bake_result read_mtl(const char *obj_name, const char *mtl_ref, obj_mater
 bake_result obj_scan_materials(const char *path, const uint8_t *data, size_t size,
                                obj_materials *om, bake_error *err)
 {
-    const char *name = bake_path_basename(path);
+    const char *name = bake__path_basename(path);
     poly_line_reader lr = {(const char *)data, (const char *)data + size};
     const char *line, *w, *rest;
     size_t ln, wn, rn;
@@ -229,7 +229,7 @@ bake_result obj_scan_materials(const char *path, const uint8_t *data, size_t siz
                 poly_first_word(rest, rn, &f, &fn, &tail, &tn);
                 char *raw = dup_n(f, fn), *ref = raw ? poly_join_path("", raw) : NULL;
                 r = ref ? read_mtl(name, ref, om, err)
-                        : bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                        : bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
                 bake_free(raw);
                 bake_free(ref);
                 rest = tail;
@@ -243,7 +243,7 @@ bake_result obj_scan_materials(const char *path, const uint8_t *data, size_t siz
             if (nmn == 0)
                 cur = UINT32_MAX;
             else if (add_material(om, nm, nmn, &cur) != BAKE_OK)
-                r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
         } else if (poly_word_is(w, wn, "f")) {
             r = poly_check_obj_face(name, line_no, rest, rn, err);
             if (r != BAKE_OK)
@@ -283,9 +283,9 @@ bake_result obj_scan_materials(const char *path, const uint8_t *data, size_t siz
                 continue;
             if (om->faces == cap) {
                 uint64_t ncap = cap ? cap * 2 : 1024;
-                uint32_t *fm = bake_realloc(om->face_material, bake_mul_size(ncap, sizeof *fm));
+                uint32_t *fm = bake__realloc(om->face_material, bake__mul_size(ncap, sizeof *fm));
                 if (!fm) {
-                    r = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+                    r = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
                     break;
                 }
                 om->face_material = fm;

@@ -6,7 +6,7 @@
 #include <ctype.h>
 #include <string.h>
 
-const char *bake_path_basename(const char *path)
+const char *bake__path_basename(const char *path)
 {
     const char *slash = strrchr(path, '/');
     return slash ? slash + 1 : path;
@@ -22,7 +22,7 @@ static int ext_is(const char *ext, const char *want)
 
 bake_file_kind bake_file_kind_of(const char *path)
 {
-    const char *base = bake_path_basename(path);
+    const char *base = bake__path_basename(path);
     const char *dot = strrchr(base, '.');
     if (!dot)
         return BAKE_FILE_UNKNOWN;

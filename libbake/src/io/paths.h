@@ -5,6 +5,6 @@
 #include "bake/import.h"
 
 /* The last path component, for messages. */
-const char *bake_path_basename(const char *path);
+const char *bake__path_basename(const char *path);
 
 #endif

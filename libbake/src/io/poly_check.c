@@ -104,14 +104,14 @@ bake_result poly_check_obj_values(const char *name, uint64_t line_no, const char
         while (i < rn && !isspace((unsigned char)rest[i]))
             i++;
         if (!is_number(rest + b, i - b, 0))
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: line %llu: '%s' value %llu ('%.*s') is not a number", name,
                                   (unsigned long long)line_no, kw, (unsigned long long)got + 1,
                                   (int)(i - b < 32 ? i - b : 32), rest + b);
         got++;
     }
     if (got < need)
-        return bake_error_set(err, BAKE_ERR_FORMAT,
+        return bake__error_set(err, BAKE_ERR_FORMAT,
                               "%s: line %llu: '%s' has %llu values, at least %llu expected", name,
                               (unsigned long long)line_no, kw, (unsigned long long)got,
                               (unsigned long long)need);
@@ -170,7 +170,7 @@ bake_result poly_check_obj_face(const char *name, uint64_t line_no, const char *
                 ok = 0; /* a trailing '/' */
         }
         if (!ok)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: line %llu: face corner %llu ('%.*s') is not v, v/vt, v//vn or "
                                   "v/vt/vn with nonzero indices",
                                   name, (unsigned long long)line_no, (unsigned long long)corner,
@@ -178,7 +178,7 @@ bake_result poly_check_obj_face(const char *name, uint64_t line_no, const char *
     }
     /* OpenMesh's reader asserts on a face without corners (found by fuzzing: "f #...") */
     if (corner == 0)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: face with no corners", name,
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: face with no corners", name,
                               (unsigned long long)line_no);
     return BAKE_OK;
 }
@@ -217,7 +217,7 @@ static int starts_with_word(const uint8_t *data, size_t size, const char *word)
  * A binary file's size must match its count exactly (that is how OpenMesh tells
  * the two apart; a short binary file would otherwise be parsed as text). */
 bake_result poly_check_stl(const char *name, const uint8_t *data, size_t size,
-                           bake_poly_format *fmt, uint64_t *facets, bake_error *err)
+                           bake__poly_format *fmt, uint64_t *facets, bake_error *err)
 {
     if (size >= 84) {
         uint64_t n = le32(data + 80);
@@ -242,12 +242,12 @@ bake_result poly_check_stl(const char *name, const uint8_t *data, size_t size,
         return BAKE_OK;
     }
     if (size < 84)
-        return bake_error_set(err, BAKE_ERR_FORMAT,
+        return bake__error_set(err, BAKE_ERR_FORMAT,
                               "%s: %zu bytes: too short for a binary STL (84-byte header) and "
                               "not ASCII STL (no 'solid')",
                               name, size);
     uint64_t n = le32(data + 80);
-    return bake_error_set(err, BAKE_ERR_FORMAT,
+    return bake__error_set(err, BAKE_ERR_FORMAT,
                           "%s: binary STL header declares %llu triangles (%llu bytes) but the "
                           "file has %zu bytes (truncated?)",
                           name, (unsigned long long)n, (unsigned long long)(84 + 50 * n), size);
@@ -311,7 +311,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
                                 bake_error *err)
 {
     if (size < 4 || memcmp(data, "ply", 3) != 0 || (data[3] != '\n' && data[3] != '\r'))
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not a PLY file (no 'ply' line)", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: not a PLY file (no 'ply' line)", name);
     const char *eh = NULL;
     for (size_t i = 0; i + 10 <= size; i++)
         if (memcmp(data + i, "end_header", 10) == 0) {
@@ -319,7 +319,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
             break;
         }
     if (!eh)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no end_header", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no end_header", name);
     size_t stop = (size_t)(eh - (const char *)data) + 10;
     for (size_t i = 0; i < stop + 1 && i < size; i++)
         if (data[i] == '\r' && (i + 1 >= size || data[i + 1] != '\n'))
@@ -353,7 +353,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
                          : poly_word_is(w, wn, "property") ? (poly_word_is(a, an, "list") ? 4 : 2)
                                                            : -1;
         if (want >= 0 && words != want)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: line %llu: malformed PLY header line '%.*s'", name,
                                   (unsigned long long)line_no, (int)(ln < 60 ? ln : 60), line);
         if (poly_word_is(w, wn, "end_header")) {
@@ -361,7 +361,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
             break;
         } else if (poly_word_is(w, wn, "format")) {
             if (!poly_word_is(b, bn, "1.0"))
-                return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                return bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                                       "%s: line %llu: PLY version '%.*s' (furbake reads 1.0)", name,
                                       (unsigned long long)line_no, (int)(bn < 16 ? bn : 16), b);
             format = poly_word_is(a, an, "ascii")                  ? 0
@@ -369,17 +369,17 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
                      : poly_word_is(a, an, "binary_big_endian")    ? 2
                                                                    : -2;
             if (format < 0)
-                return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: unknown PLY format '%.*s'",
+                return bake__error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: unknown PLY format '%.*s'",
                                       name, (unsigned long long)line_no, (int)(an < 32 ? an : 32), a);
         } else if (poly_word_is(w, wn, "element")) {
             unsigned long long count;
             if (an == 0 || !is_number(b, bn, 1) || b[0] == '-' || b[0] == '+' ||
                 !token_number(b, bn, 1, &count))
-                return bake_error_set(err, BAKE_ERR_FORMAT,
+                return bake__error_set(err, BAKE_ERR_FORMAT,
                                       "%s: line %llu: element needs a name and a count", name,
                                       (unsigned long long)line_no);
             if (nel == PLY_MAX_ELEMENTS)
-                return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: more than %d PLY elements",
+                return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: more than %d PLY elements",
                                       name, PLY_MAX_ELEMENTS);
             ply_element *e = &els[nel++];
             memset(e, 0, sizeof *e);
@@ -387,12 +387,12 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
             e->count = count;
         } else if (poly_word_is(w, wn, "property")) {
             if (nel == 0)
-                return bake_error_set(err, BAKE_ERR_FORMAT,
+                return bake__error_set(err, BAKE_ERR_FORMAT,
                                       "%s: line %llu: a property before any element", name,
                                       (unsigned long long)line_no);
             ply_element *e = &els[nel - 1];
             if (e->prop_count == PLY_MAX_PROPERTIES)
-                return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+                return bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                                       "%s: element %s has more than %d properties", name, e->name,
                                       PLY_MAX_PROPERTIES);
             ply_prop *pr = &e->props[e->prop_count++];
@@ -403,7 +403,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
                 pr->count_size = ply_type(b, bn, &ci);
                 pr->size = ply_type(c, cn, &pr->integer);
                 if (!pr->count_size || !ci || !pr->size || dn == 0)
-                    return bake_error_set(err, BAKE_ERR_FORMAT,
+                    return bake__error_set(err, BAKE_ERR_FORMAT,
                                           "%s: line %llu: bad list property (expected 'property "
                                           "list COUNT_TYPE TYPE NAME' with an integer count type)",
                                           name, (unsigned long long)line_no);
@@ -411,22 +411,22 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
             } else {
                 pr->size = ply_type(a, an, &pr->integer);
                 if (!pr->size || bn == 0)
-                    return bake_error_set(err, BAKE_ERR_FORMAT,
+                    return bake__error_set(err, BAKE_ERR_FORMAT,
                                           "%s: line %llu: bad property (unknown type '%.*s')", name,
                                           (unsigned long long)line_no, (int)(an < 32 ? an : 32), a);
                 snprintf(pr->name, sizeof pr->name, "%.*s", (int)(bn < 31 ? bn : 31), b);
             }
         } else {
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: unknown PLY header line '%.*s'",
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: unknown PLY header line '%.*s'",
                                   name, (unsigned long long)line_no, (int)(wn < 32 ? wn : 32), w);
         }
     }
     if (!body)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no end_header line", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no end_header line", name);
     if (format < 0)
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no format line", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: PLY header has no format line", name);
     if (nel == 0 || !poly_word_is(els[0].name, strlen(els[0].name), "vertex"))
-        return bake_error_set(err, BAKE_ERR_FORMAT,
+        return bake__error_set(err, BAKE_ERR_FORMAT,
                               "%s: PLY header's first element is not 'vertex'", name);
 
     /* counts against the bytes left: an ascii value takes at least 2 bytes
@@ -438,12 +438,12 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
             min += format == 0 ? 2 : (uint64_t)(els[i].props[k].list ? els[i].props[k].count_size
                                                                      : els[i].props[k].size);
         if (min == 0 ? els[i].count > left : els[i].count > left / min)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: header declares %llu %s elements, more than the %zu bytes "
                                   "after the header can hold",
                                   name, els[i].count, els[i].name, left);
         if (els[i].count > BAKE_MAX_VERTICES)
-            return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+            return bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                                   "%s: header declares %llu %s elements, more than furbake reads",
                                   name, els[i].count, els[i].name);
     }
@@ -479,7 +479,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
                         line_no += data[j] == '\n';
                     int integer = pr->list && v == 0 ? 1 : pr->integer;
                     if (!is_number(t, tn, integer))
-                        return bake_error_set(err, BAKE_ERR_FORMAT,
+                        return bake__error_set(err, BAKE_ERR_FORMAT,
                                               "%s: line %llu: %s %llu, property %s: '%.*s' is not "
                                               "%s",
                                               name, (unsigned long long)line_no, e->name, k,
@@ -487,7 +487,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
                                               integer ? "an integer" : "a number");
                     if (pr->list && v == 0) {
                         if (t[0] == '-' || !token_number(t, tn, 1, &n) || n > (size - at) / 2 + 1)
-                            return bake_error_set(err, BAKE_ERR_FORMAT,
+                            return bake__error_set(err, BAKE_ERR_FORMAT,
                                                   "%s: line %llu: %s %llu, property %s: list "
                                                   "count '%.*s' is negative or past the end",
                                                   name, (unsigned long long)line_no, e->name, k,
@@ -496,7 +496,7 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
                 }
                 continue;
             short_file:
-                return bake_error_set(err, BAKE_ERR_FORMAT,
+                return bake__error_set(err, BAKE_ERR_FORMAT,
                                       "%s: truncated: %s %llu of %llu, property %s is missing",
                                       name, e->name, k, e->count, pr->name);
             }
@@ -506,9 +506,9 @@ static bake_result check_ply_in(const char *name, uint8_t *data, size_t size, pl
 
 bake_result poly_check_ply(const char *name, uint8_t *data, size_t size, bake_error *err)
 {
-    ply_element *els = bake_calloc(PLY_MAX_ELEMENTS, sizeof *els);
+    ply_element *els = bake__calloc(PLY_MAX_ELEMENTS, sizeof *els);
     if (!els)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", name);
     bake_result r = check_ply_in(name, data, size, els, err);
     bake_free(els);
     return r;
@@ -561,7 +561,7 @@ static bake_result off_line(const char *name, const uint8_t *d, size_t size, siz
         unsigned long long v;
         if (!is_number(t, tn, integers) ||
             (integers && (t[0] == '-' || !token_number(t, tn, 1, &v) || v > 0x7fffffffull)))
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: '%.*s' is not %s", name,
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: line %llu: '%.*s' is not %s", name,
                                   *line_no, (int)(tn < 32 ? tn : 32), t,
                                   integers ? "a vertex index or count" : "a number");
         (*count)++;
@@ -587,7 +587,7 @@ bake_result poly_check_off(const char *name, uint8_t *data, size_t size, bake_er
     for (size_t i = 0; i + 6 <= header_end && !binary; i++)
         binary = memcmp(data + i, "BINARY", 6) == 0;
     if (binary)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: binary OFF (\"BINARY\" in the header line) is not supported",
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: binary OFF (\"BINARY\" in the header line) is not supported",
                               name);
     for (size_t i = 0; i < size; i++)
         if (data[i] == '#')
@@ -597,7 +597,7 @@ bake_result poly_check_off(const char *name, uint8_t *data, size_t size, bake_er
     const char *line, *w, *rest;
     size_t ln, wn, rn;
     if (!poly_next_line(&lr, &line, &ln))
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: no OFF header", name);
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: no OFF header", name);
     poly_first_word(line, ln, &w, &wn, &rest, &rn);
     size_t k = 0;
     int texcoords = 0, normals = 0;
@@ -608,13 +608,13 @@ bake_result poly_check_off(const char *name, uint8_t *data, size_t size, bake_er
     if (wn > k && w[k] == 'N')
         k++, normals = 1;
     if (wn > k && (w[k] == '4' || w[k] == 'n'))
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %.*s: only 3D OFF is supported",
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED, "%s: %.*s: only 3D OFF is supported",
                               name, (int)wn, w);
     if (!(wn == k + 3 && memcmp(w + k, "OFF", 3) == 0))
-        return bake_error_set(err, BAKE_ERR_FORMAT, "%s: not an OFF file (header '%.*s')", name,
+        return bake__error_set(err, BAKE_ERR_FORMAT, "%s: not an OFF file (header '%.*s')", name,
                               (int)(wn < 40 ? wn : 40), w);
     if (rn > 0)
-        return bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+        return bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                               "%s: '%.*s' after the OFF keyword (binary OFF, or counts on the "
                               "header line) is not supported",
                               name, (int)(rn < 40 ? rn : 40), rest);
@@ -624,11 +624,11 @@ bake_result poly_check_off(const char *name, uint8_t *data, size_t size, bake_er
     unsigned long long cnt[3];
     for (int c = 0; c < 3; c++)
         if (!next_token(data, size, &at, &t, &tn) || !token_number(t, tn, 1, &cnt[c]))
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: OFF header needs vertex, face and edge counts", name);
     /* a vertex takes at least 6 bytes ("0 0 0\n"), a face at least 2 ("0\n") */
     if (cnt[0] > size / 6 + 1 || cnt[1] > size / 2 + 1)
-        return bake_error_set(err, BAKE_ERR_FORMAT,
+        return bake__error_set(err, BAKE_ERR_FORMAT,
                               "%s: header declares %llu vertices and %llu faces, more than its "
                               "%zu bytes can hold",
                               name, cnt[0], cnt[1], size);
@@ -647,10 +647,10 @@ bake_result poly_check_off(const char *name, uint8_t *data, size_t size, bake_er
         if (r != BAKE_OK)
             return r;
         if (got == 0)
-            return bake_error_set(err, BAKE_ERR_FORMAT, "%s: vertex %llu: missing (truncated?)",
+            return bake__error_set(err, BAKE_ERR_FORMAT, "%s: vertex %llu: missing (truncated?)",
                                   name, v);
         if (got != want && !(colors && (got == want + 3 || got == want + 4)))
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: line %llu: vertex %llu has %llu values, %llu expected", name,
                                   line_no, v, got, want);
     }
@@ -661,16 +661,16 @@ bake_result poly_check_off(const char *name, uint8_t *data, size_t size, bake_er
         if (r != BAKE_OK)
             return r;
         if (got == 0)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: face %llu: missing (truncated?)", name, f);
         size_t a2 = first;
         next_token(data, size, &a2, &t, &tn);
         if (!token_number(t, tn, 1, &n) || n > 0x7fffffffull)
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: line %llu: face %llu: bad corner count '%.*s'", name,
                                   line_no, f, (int)(tn < 32 ? tn : 32), t);
         if (got < n + 1 || (got != n + 1 && !colors))
-            return bake_error_set(err, BAKE_ERR_FORMAT,
+            return bake__error_set(err, BAKE_ERR_FORMAT,
                                   "%s: line %llu: face %llu has %llu corners and %llu values", name,
                                   line_no, f, n, got - 1);
     }

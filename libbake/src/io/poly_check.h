@@ -22,7 +22,7 @@ bake_result poly_check_obj_face(const char *name, uint64_t line_no, const char *
 /* STL: binary (its size matching its facet count) or ASCII ("solid"); *fmt and
  * the *facets the file stores. */
 bake_result poly_check_stl(const char *name, const uint8_t *data, size_t size,
-                           bake_poly_format *fmt, uint64_t *facets, bake_error *err);
+                           bake__poly_format *fmt, uint64_t *facets, bake_error *err);
 /* PLY: the header and every value of the body. Makes the header's lone-CR line
  * ends LF in data. */
 bake_result poly_check_ply(const char *name, uint8_t *data, size_t size, bake_error *err);

@@ -57,7 +57,7 @@ int poly_word_is(const char *w, size_t n, const char *kw)
 char *poly_join_path(const char *base, const char *ref)
 {
     size_t bn = ref[0] == '/' ? 0 : strlen(base), rn = strlen(ref);
-    char *p = bake_malloc(bn + rn + 1);
+    char *p = bake__malloc(bn + rn + 1);
     if (!p)
         return NULL;
     memcpy(p, base, bn);

@@ -17,7 +17,7 @@ void poly_first_word(const char *s, size_t n, const char **w, size_t *wn, const 
 /* Whether w[0..n) is kw. */
 int poly_word_is(const char *w, size_t n, const char *kw);
 /* base + ref, ref made to use '/' (references written on Windows use '\'); an
- * absolute ref without base. bake_malloc'ed, NULL when out of memory. */
+ * absolute ref without base. bake__malloc'ed, NULL when out of memory. */
 char *poly_join_path(const char *base, const char *ref);
 
 #endif

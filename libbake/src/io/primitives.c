@@ -147,13 +147,13 @@ bake_result bake_primitive_generate(const bake_primitive_desc *desc, bake_mesh *
                                     bake_error *err)
 {
     if (!desc || !out)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_primitive_generate: bad arguments");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_primitive_generate: bad arguments");
     *out = NULL;
     uint32_t S = desc->segments ? desc->segments : 64;
     uint32_t R = desc->rings ? desc->rings : S / 2;
     double radius = desc->radius > 0 ? desc->radius : 1.0;
     if (S < 3 || R < 2 || S > 100000 || R > 100000)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT,
+        return bake__error_set(err, BAKE_ERR_ARGUMENT,
                               "builtin:%s: segments %u / rings %u out of range (3..100000, 2..100000)",
                               bake_primitive_kind_name(desc->kind), S, R);
     bake_mesh *m;
@@ -162,10 +162,10 @@ bake_result bake_primitive_generate(const bake_primitive_desc *desc, bake_mesh *
     case BAKE_PRIM_TORUS:
         m = make_torus(S, R, radius, desc->minor_radius > 0 ? desc->minor_radius : radius / 3);
         break;
-    default: return bake_error_set(err, BAKE_ERR_ARGUMENT, "unknown primitive kind %d", (int)desc->kind);
+    default: return bake__error_set(err, BAKE_ERR_ARGUMENT, "unknown primitive kind %d", (int)desc->kind);
     }
     if (!m)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "builtin:%s: %ux%u: out of memory or too large",
+        return bake__error_set(err, BAKE_ERR_NOMEM, "builtin:%s: %ux%u: out of memory or too large",
                               bake_primitive_kind_name(desc->kind), S, R);
     m->primitives[0].triangle_count = m->triangle_count;
     m->primitives[0].material = 0;

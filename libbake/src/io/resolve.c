@@ -9,11 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* base + uri (uri alone when absolute), bake_malloc'ed. */
+/* base + uri (uri alone when absolute), bake__malloc'ed. */
 static char *join_ref(const char *base, const char *uri)
 {
     size_t bl = uri[0] == '/' || !base ? 0 : strlen(base), ul = strlen(uri);
-    char *s = bake_malloc(bl + ul + 1);
+    char *s = bake__malloc(bl + ul + 1);
     if (s) {
         memcpy(s, base, bl);
         memcpy(s + bl, uri, ul + 1);
@@ -25,9 +25,9 @@ static bake_result ask(const bake_import_resolver *r, const bake_import_ref *ref
                        bake_import_file *file, bake_error *err)
 {
     char shown[160];
-    bake_ref_printable(ref->uri, shown, sizeof shown);
+    bake__ref_printable(ref->uri, shown, sizeof shown);
     if (!r || !r->read)
-        return bake_error_set(err, BAKE_ERR_IO,
+        return bake__error_set(err, BAKE_ERR_IO,
                               "%s: %s \"%s\": not read (imported from memory without a resolver)",
                               ref->referrer, ref->what, shown);
     bake_error e;
@@ -37,7 +37,7 @@ static bake_result ask(const bake_import_resolver *r, const bake_import_ref *ref
     if (res == BAKE_OK)
         return BAKE_OK;
     if (!e.message[0])
-        return bake_error_set(err, res, "%s: %s \"%s\": not read (%s)", ref->referrer, ref->what,
+        return bake__error_set(err, res, "%s: %s \"%s\": not read (%s)", ref->referrer, ref->what,
                               shown, bake_result_name(res));
     if (err) {
         *err = e;
@@ -46,7 +46,7 @@ static bake_result ask(const bake_import_resolver *r, const bake_import_ref *ref
     return res;
 }
 
-bake_result bake_resolve_check(const bake_import_resolver *r, const bake_import_ref *ref,
+bake_result bake__resolve_check(const bake_import_resolver *r, const bake_import_ref *ref,
                                bake_error *err)
 {
     if (!r || !r->read)
@@ -60,7 +60,7 @@ bake_result bake_resolve_check(const bake_import_resolver *r, const bake_import_
     return res == BAKE_ERR_IO ? BAKE_OK : res;
 }
 
-void bake_resolve_release(const bake_import_resolver *r, bake_resolved *f)
+void bake__resolve_release(const bake_import_resolver *r, bake__resolved *f)
 {
     if (f->held && r && r->release)
         r->release(r->user, &f->file);
@@ -68,8 +68,8 @@ void bake_resolve_release(const bake_import_resolver *r, bake_resolved *f)
     memset(f, 0, sizeof *f);
 }
 
-bake_result bake_resolve_read(const bake_import_resolver *r, const bake_import_ref *ref,
-                              bake_resolved *out, bake_error *err)
+bake_result bake__resolve_read(const bake_import_resolver *r, const bake_import_ref *ref,
+                              bake__resolved *out, bake_error *err)
 {
     memset(out, 0, sizeof *out);
     bake_import_ref q = *ref;
@@ -81,19 +81,19 @@ bake_result bake_resolve_read(const bake_import_resolver *r, const bake_import_r
     }
     out->held = 1;
     char shown[160];
-    bake_ref_printable(ref->uri, shown, sizeof shown);
+    bake__ref_printable(ref->uri, shown, sizeof shown);
     if (out->file.size == 0 || !out->file.data)
-        res = bake_error_set(err, BAKE_ERR_EMPTY, "%s: %s \"%s\" is empty", ref->referrer,
+        res = bake__error_set(err, BAKE_ERR_EMPTY, "%s: %s \"%s\" is empty", ref->referrer,
                              ref->what, shown);
     else if (out->file.size > ref->max_size)
-        res = bake_error_set(err, BAKE_ERR_UNSUPPORTED,
+        res = bake__error_set(err, BAKE_ERR_UNSUPPORTED,
                              "%s: %s \"%s\": larger than furbake reads", ref->referrer, ref->what,
                              shown);
     else if (!(out->dep = out->file.path ? join_ref("", out->file.path)
                                          : join_ref(ref->base, ref->uri)))
-        res = bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", ref->referrer);
+        res = bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", ref->referrer);
     if (res != BAKE_OK) {
-        bake_resolve_release(r, out);
+        bake__resolve_release(r, out);
         return res;
     }
     out->data = out->file.data;
@@ -112,24 +112,24 @@ typedef struct held_file {
 static bake_result file_read(void *user, const bake_import_ref *ref, bake_import_file *file,
                              bake_error *err)
 {
-    bake_file_resolver *f = user;
+    bake__file_resolver *f = user;
     /* the referrer's folder as its path was given (an absolute base stays) */
     char *base_dir = ref->base[0] == '/' ? join_ref("", ref->base) : join_ref(f->dir, ref->base);
     if (!base_dir)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", ref->referrer);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", ref->referrer);
     if (ref->check_only) {
-        bake_result r = bake_refs_check_text(&f->refs, base_dir, ref->uri, ref->referrer,
+        bake_result r = bake__refs_check_text(&f->refs, base_dir, ref->uri, ref->referrer,
                                              ref->what, err);
         bake_free(base_dir);
         return r;
     }
-    held_file *h = bake_calloc(1, sizeof *h);
+    held_file *h = bake__calloc(1, sizeof *h);
     if (!h) {
         bake_free(base_dir);
-        return bake_error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", ref->referrer);
+        return bake__error_set(err, BAKE_ERR_NOMEM, "%s: out of memory", ref->referrer);
     }
     size_t size = 0;
-    bake_result r = bake_refs_read(&f->refs, base_dir, ref->uri, ref->referrer, ref->what,
+    bake_result r = bake__refs_read(&f->refs, base_dir, ref->uri, ref->referrer, ref->what,
                                    ref->max_size, &h->data, &size, &h->dep, err);
     bake_free(base_dir);
     if (r != BAKE_OK) {
@@ -154,20 +154,20 @@ static void file_release(void *user, bake_import_file *file)
     bake_free(h);
 }
 
-bake_result bake_file_resolver_init(bake_file_resolver *f, const char *mesh_path,
+bake_result bake__file_resolver_init(bake__file_resolver *f, const char *mesh_path,
                                     const bake_import_desc *desc, bake_error *err)
 {
     memset(f, 0, sizeof *f);
     const char *slash = strrchr(mesh_path, '/');
     size_t dl = slash ? (size_t)(slash - mesh_path) + 1 : 0;
-    f->dir = bake_malloc(dl + 1);
+    f->dir = bake__malloc(dl + 1);
     if (!f->dir)
-        return bake_error_set(err, BAKE_ERR_NOMEM, "out of memory");
+        return bake__error_set(err, BAKE_ERR_NOMEM, "out of memory");
     memcpy(f->dir, mesh_path, dl);
     f->dir[dl] = 0;
-    bake_result r = bake_refs_init(&f->refs, mesh_path, desc, err);
+    bake_result r = bake__refs_init(&f->refs, mesh_path, desc, err);
     if (r != BAKE_OK) {
-        bake_file_resolver_free(f);
+        bake__file_resolver_free(f);
         return r;
     }
     f->resolver.read = file_read;
@@ -176,9 +176,9 @@ bake_result bake_file_resolver_init(bake_file_resolver *f, const char *mesh_path
     return BAKE_OK;
 }
 
-void bake_file_resolver_free(bake_file_resolver *f)
+void bake__file_resolver_free(bake__file_resolver *f)
 {
-    bake_refs_free(&f->refs);
+    bake__refs_free(&f->refs);
     bake_free(f->dir);
     memset(f, 0, sizeof *f);
 }

@@ -48,7 +48,7 @@
 uint32_t lay_mate(const lay_ctx *c, uint32_t h)
 {
     uint32_t e = c->edges->he_edge[h];
-    if (e == BAKE_NO_EDGE || bake_edge_faces(c->edges, e) != 2)
+    if (e == BAKE_NO_EDGE || bake__edge_faces(c->edges, e) != 2)
         return LAY_NONE;
     const uint32_t *he = &c->edges->he[c->edges->first[e]];
     return he[0] == h ? he[1] : he[0];
@@ -87,7 +87,7 @@ static int same_uv_edge(const lay_ctx *c, uint32_t h, uint32_t h2)
 static double loc_area2(const lay_ctx *c, uint32_t t)
 {
     const double *p = &c->loc[6 * (size_t)t];
-    return bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]);
+    return bake__orient2(p[0], p[1], p[2], p[3], p[4], p[5]);
 }
 
 static bake_result add_chart(lay_ctx *c, uint32_t from_uv, uint32_t *id)
@@ -170,18 +170,18 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, lay_gri
         uint32_t h2 = lay_mate(c, h);
         if (h2 == LAY_NONE || h2 < h || !c->uv_ok[h2 / 3] || !same_uv_edge(c, h, h2))
             continue;
-        bake_uf_union(parent, t, h2 / 3);
+        bake__uf_union(parent, t, h2 / 3);
     }
     /* members of each island, by root (the lowest triangle): counting sort into tmp */
-    uint32_t *start = bake_calloc((size_t)T + 1, sizeof *start);
+    uint32_t *start = bake__calloc((size_t)T + 1, sizeof *start);
     if (!start)
         return BAKE_ERR_NOMEM;
     for (uint32_t t = 0; t < T; t++)
         if (c->uv_ok[t])
-            start[bake_uf_find(parent, t) + 1]++;
+            start[bake__uf_find(parent, t) + 1]++;
     for (uint32_t t = 0; t < T; t++)
         start[t + 1] += start[t];
-    uint32_t *fill = bake_malloc(bake_mul_size(T ? T : 1, sizeof *fill));
+    uint32_t *fill = bake__malloc(bake__mul_size(T ? T : 1, sizeof *fill));
     if (!fill) {
         bake_free(start);
         return BAKE_ERR_NOMEM;
@@ -189,7 +189,7 @@ static bake_result uv_charts(lay_ctx *c, uint32_t *queue, uint32_t *tmp, lay_gri
     memcpy(fill, start, (size_t)T * sizeof *fill);
     for (uint32_t t = 0; t < T; t++)
         if (c->uv_ok[t])
-            tmp[fill[bake_uf_find(parent, t)]++] = t;
+            tmp[fill[bake__uf_find(parent, t)]++] = t;
     bake_free(fill);
 
     bake_result res = BAKE_OK;
@@ -505,8 +505,8 @@ static void drop_chart(lay_ctx *c, const uint32_t *queue, uint32_t n)
 bake_result lay_charts(lay_ctx *c)
 {
     const uint32_t T = c->T;
-    uint32_t *queue = bake_malloc(bake_mul_size(T ? T : 1, sizeof *queue));
-    uint32_t *tmp = bake_malloc(bake_mul_size(T ? T : 1, sizeof *tmp));
+    uint32_t *queue = bake__malloc(bake__mul_size(T ? T : 1, sizeof *queue));
+    uint32_t *tmp = bake__malloc(bake__mul_size(T ? T : 1, sizeof *tmp));
     lay_grid g;
     memset(&g, 0, sizeof g);
     g.loc = c->loc;
@@ -560,7 +560,7 @@ done:
 bake_result lay_order(lay_ctx *c)
 {
     const uint32_t C = c->chart_count;
-    uint32_t *fill = bake_calloc((size_t)C + 1, sizeof *fill);
+    uint32_t *fill = bake__calloc((size_t)C + 1, sizeof *fill);
     if (!fill)
         return BAKE_ERR_NOMEM;
     for (uint32_t t = 0; t < c->T; t++)

@@ -10,7 +10,7 @@
  *     1975), so every edge direction of the convex hull (Andrew's monotone
  *     chain) is tried, then turned upright-or-flat so that w >= h, and moved
  *     so that its box is [0,w] x [0,h].
- * Charts are independent: two threads split them (bake_run2) with the same result.
+ * Charts are independent: two threads split them (bake__run2) with the same result.
  */
 #include "layout_internal.h"
 
@@ -63,12 +63,12 @@ static uint32_t hull(pt2 *p, uint32_t n, pt2 *h)
     qsort(p, n, sizeof *p, cmp_pt);
     uint32_t k = 0;
     for (uint32_t i = 0; i < n; i++) {
-        while (k >= 2 && bake_orient2(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
+        while (k >= 2 && bake__orient2(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
             k--;
         h[k++] = p[i];
     }
     for (uint32_t i = n - 1, lo = k + 1; i-- > 0;) {
-        while (k >= lo && bake_orient2(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
+        while (k >= lo && bake__orient2(h[k - 2].x, h[k - 2].y, h[k - 1].x, h[k - 1].y, p[i].x, p[i].y) <= 0)
             k--;
         h[k++] = p[i];
     }
@@ -90,7 +90,7 @@ static void normalise_chart(lay_ctx *c, lay_chart *ch, pt2 *pts, pt2 *hl)
     double ua = 0;
     for (uint32_t i = 0; i < ch->count; i++) {
         const double *p = &c->loc[6 * (size_t)tri[i]];
-        ua += 0.5 * bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]);
+        ua += 0.5 * bake__orient2(p[0], p[1], p[2], p[3], p[4], p[5]);
     }
     const double mirror = ua < 0 ? -1 : 1;
     ua = fabs(ua);
@@ -167,8 +167,8 @@ static void normalise_part(void *ctx, uint32_t part)
 {
     norm_job *j = ctx;
     lay_ctx *c = j->c;
-    pt2 *pts = bake_malloc(bake_mul_size(3 * (size_t)j->max_count + 1, sizeof *pts));
-    pt2 *hl = bake_malloc(bake_mul_size(3 * (size_t)j->max_count + 2, sizeof *hl));
+    pt2 *pts = bake__malloc(bake__mul_size(3 * (size_t)j->max_count + 1, sizeof *pts));
+    pt2 *hl = bake__malloc(bake__mul_size(3 * (size_t)j->max_count + 2, sizeof *hl));
     if (!pts || !hl) {
         j->nomem[part] = 1;
     } else {
@@ -190,7 +190,7 @@ bake_result lay_normalise(lay_ctx *c)
     norm_job j = {c, 0, {0, 0}};
     for (uint32_t i = 0; i < c->chart_count; i++)
         j.max_count = c->charts[i].count > j.max_count ? c->charts[i].count : j.max_count;
-    bake_run2(normalise_part, &j, c->laid_count >= 4096 ? 2 : 1);
+    bake__run2(normalise_part, &j, c->laid_count >= 4096 ? 2 : 1);
     return j.nomem[0] || j.nomem[1] ? BAKE_ERR_NOMEM : BAKE_OK;
 }
 
@@ -199,7 +199,7 @@ bake_result lay_normalise(lay_ctx *c)
 static int inner_edge(const lay_ctx *c, uint32_t h)
 {
     uint32_t e = c->edges->he_edge[h];
-    if (e == BAKE_NO_EDGE || bake_edge_faces(c->edges, e) != 2)
+    if (e == BAKE_NO_EDGE || bake__edge_faces(c->edges, e) != 2)
         return 0;
     const uint32_t *he = &c->edges->he[c->edges->first[e]];
     uint32_t h2 = he[0] == h ? he[1] : he[0], t = h / 3, t2 = h2 / 3;
@@ -217,7 +217,7 @@ static int inner_edge(const lay_ctx *c, uint32_t h)
 bake_result lay_outline(lay_ctx *c)
 {
     const uint32_t C = c->chart_count;
-    c->seg_first = bake_malloc(bake_mul_size((size_t)C + 1, sizeof *c->seg_first));
+    c->seg_first = bake__malloc(bake__mul_size((size_t)C + 1, sizeof *c->seg_first));
     if (!c->seg_first)
         return BAKE_ERR_NOMEM;
     size_t n = 0;
@@ -231,7 +231,7 @@ bake_result lay_outline(lay_ctx *c)
         }
     }
     c->seg_first[C] = (uint32_t)n;
-    c->seg = bake_alloc_large(n ? n : 1, 4 * sizeof *c->seg);
+    c->seg = bake__alloc_large(n ? n : 1, 4 * sizeof *c->seg);
     if (!c->seg)
         return BAKE_ERR_NOMEM;
     n = 0;

@@ -19,16 +19,16 @@
 #include "core.h"
 #include "topology.h"
 
-typedef struct bake_layout_desc {
+typedef struct bake__layout_desc {
     const float *uv;        /* the mesh UV set charts start from (2 floats per vertex), or NULL:
                                every chart is grown from the surface */
     uint32_t texture_size;  /* the hair texture's side; gutters are texels of it (0 = 2048) */
     double gutter_texels;   /* G: the least gap between charts and to the border (0 = 4) */
     const uint8_t *skip;    /* triangle_count bytes, non-zero: left out (bad index, NaN
                                position); may be NULL */
-} bake_layout_desc;
+} bake__layout_desc;
 
-typedef struct bake_layout {
+typedef struct bake__layout {
     uint32_t triangle_count;
     float *corner_uv;         /* 6 * triangle_count: fur UV of corner k of triangle t at
                                  [6t + 2k], [6t + 2k + 1], inside [0,1]; 0 for skipped */
@@ -38,7 +38,7 @@ typedef struct bake_layout {
     uint32_t charts_grown;    /* charts grown from the surface */
     double efficiency;        /* sum of the charts' UV areas / the square's area (1) */
     double scale;             /* UV units per world unit, the same for every chart */
-} bake_layout;
+} bake__layout;
 
 /* Builds the layout of mesh over its welded topology (weld, edges: as validation
  * built them). BAKE_ERR_ARGUMENT for a NULL argument (or a weld/edges of another
@@ -51,19 +51,19 @@ typedef struct bake_layout {
  * degenerate, squashing a circle by at most LAY_UV_MAX_ANISO, and a chart's
  * texel density within LAY_UV_MAX_DEV of its mean (layout_internal.h); the rest
  * is grown from the surface. */
-bake_result bake_layout_build(const bake_mesh *mesh, const bake_weld *weld, const bake_edges *edges,
-                              const bake_layout_desc *desc, bake_layout *out, bake_error *err);
+bake_result bake__layout_build(const bake_mesh *mesh, const bake__weld *weld, const bake__edges *edges,
+                              const bake__layout_desc *desc, bake__layout *out, bake_error *err);
 
 /* Applies a layout to mesh: vertices whose corners got different fur UVs are split
  * (every attribute copied: normals, tangents, UV sets, joints, weights), the
  * indices rewritten, and the fur UVs appended as a new UV set, its index in
- * *fur_uv_set. *split_src (bake_malloc'ed; NULL when nothing split) gets the
+ * *fur_uv_set. *split_src (bake__malloc'ed; NULL when nothing split) gets the
  * source vertex of each appended vertex, *split_count their number, for
- * bake_weld_extend. BAKE_ERR_UNSUPPORTED when the mesh already has
+ * bake__weld_extend. BAKE_ERR_UNSUPPORTED when the mesh already has
  * BAKE_MAX_UV_SETS sets. */
-bake_result bake_layout_apply(bake_mesh *mesh, const bake_layout *layout, uint32_t *fur_uv_set,
+bake_result bake__layout_apply(bake_mesh *mesh, const bake__layout *layout, uint32_t *fur_uv_set,
                               uint32_t **split_src, uint32_t *split_count, bake_error *err);
 
-void bake_layout_free(bake_layout *layout);
+void bake__layout_free(bake__layout *layout);
 
 #endif

@@ -70,8 +70,8 @@ typedef struct lay_chart {
 
 typedef struct lay_ctx {
     const bake_mesh *mesh;
-    const bake_weld *weld;
-    const bake_edges *edges;
+    const bake__weld *weld;
+    const bake__edges *edges;
     const float *uv;           /* the mesh UV set, or NULL */
     const uint8_t *skip;       /* may be NULL */
     uint32_t T;

@@ -56,7 +56,7 @@ static void extents_init(extents *e)
 
 static void extents_add(const dirs *r, extents *e, const double *p)
 {
-    e->area += 0.5 * fabs(bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]));
+    e->area += 0.5 * fabs(bake__orient2(p[0], p[1], p[2], p[3], p[4], p[5]));
     for (int d = 0; d < DIRS; d++)
         for (int k = 0; k < 3; k++) {
             double u = p[2 * k] * r->c[d] + p[2 * k + 1] * r->s[d];
@@ -174,7 +174,7 @@ static int hinge(lay_ctx *c, uint32_t t, uint32_t b)
     /* left of A -> B (the host's face, wound the other way along the edge, lies right) */
     p[2 * k2] = ax2 + s * ex - hgt * ey / l;
     p[2 * k2 + 1] = ay2 + s * ey + hgt * ex / l;
-    return bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0;
+    return bake__orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0;
 }
 
 /* Tries guest a on host b (plane axes e1, e2, normal n; its extents *ext): 1 when it joined. */
@@ -202,7 +202,7 @@ static int try_guest(merge_ctx *m, uint32_t a, uint32_t b, const double e1[3], c
             double tn[3];
             lay_tri_normal(c, t, tn);
             double dot = (tn[0] * n[0] + tn[1] * n[1] + tn[2] * n[2]) / c->world_area[t];
-            if (!(dot >= cosc) || !(bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0) || lay_grid_hit(&m->g, t)) {
+            if (!(dot >= cosc) || !(bake__orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0) || lay_grid_hit(&m->g, t)) {
                 /* a single face that projects badly may still unfold about its edge */
                 if (na != 1 || !hinge(c, t, b) || lay_grid_hit(&m->g, t)) {
                     ok = 0;
@@ -349,7 +349,7 @@ static void take_ears(merge_ctx *m, uint32_t b, uint32_t *stamp)
             lay_tri_normal(c, t2, tn);
             const double *p = &c->loc[6 * (size_t)t2];
             double dot = (tn[0] * n[0] + tn[1] * n[1] + tn[2] * n[2]) / c->world_area[t2];
-            if (!(dot >= cosc) || !(bake_orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0) ||
+            if (!(dot >= cosc) || !(bake__orient2(p[0], p[1], p[2], p[3], p[4], p[5]) > 0) ||
                 lay_grid_hit(&m->g, t2)) {
                 memcpy(&c->loc[6 * (size_t)t2], save, sizeof save);
                 continue;
@@ -402,13 +402,13 @@ bake_result lay_merge(lay_ctx *c)
     }
     m.c = c;
     m.g.loc = c->loc;
-    m.start = bake_calloc((size_t)C + 1, sizeof *m.start);
-    m.mem = bake_malloc(bake_mul_size(T ? T : 1, sizeof *m.mem));
-    m.count = bake_malloc(bake_mul_size(C, sizeof *m.count));
-    m.state = bake_calloc(C, 1);
-    m.tried = bake_calloc(C, sizeof *m.tried);
-    m.queue = bake_malloc(bake_mul_size(C, sizeof *m.queue));
-    host_key *order = bake_malloc(bake_mul_size(C, sizeof *order));
+    m.start = bake__calloc((size_t)C + 1, sizeof *m.start);
+    m.mem = bake__malloc(bake__mul_size(T ? T : 1, sizeof *m.mem));
+    m.count = bake__malloc(bake__mul_size(C, sizeof *m.count));
+    m.state = bake__calloc(C, 1);
+    m.tried = bake__calloc(C, sizeof *m.tried);
+    m.queue = bake__malloc(bake__mul_size(C, sizeof *m.queue));
+    host_key *order = bake__malloc(bake__mul_size(C, sizeof *order));
     bake_result res = BAKE_ERR_NOMEM;
     if (!m.start || !m.mem || !m.count || !m.state || !m.tried || !m.queue || !order)
         goto done;
@@ -423,7 +423,7 @@ bake_result lay_merge(lay_ctx *c)
             host(&m, order[k].id);
     /* then the ragged borders: ears go to the chart they stick into */
     if (!m.g.nomem) {
-        uint32_t *stamp = bake_calloc(T ? T : 1, sizeof *stamp);
+        uint32_t *stamp = bake__calloc(T ? T : 1, sizeof *stamp);
         if (!stamp)
             goto done;
         for (int pass = 0; pass < LAY_EAR_PASSES && !m.g.nomem; pass++) {

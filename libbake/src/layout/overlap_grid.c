@@ -18,7 +18,7 @@ static int edge_separates(const double *a, double sa, const double *b)
         const double *p = &a[2 * k], *q = &a[2 * ((k + 1) % 3)];
         int out = 1;
         for (int j = 0; j < 3 && out; j++) {
-            double o = bake_orient2(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
+            double o = bake__orient2(p[0], p[1], q[0], q[1], b[2 * j], b[2 * j + 1]);
             out = sa > 0 ? o <= 0 : o >= 0;
         }
         if (out)
@@ -32,8 +32,8 @@ static int edge_separates(const double *a, double sa, const double *b)
  * axes, as the validator's uv.overlap). Touching is not overlapping. */
 static int tri_overlap(const double *a, const double *b)
 {
-    const double sa = bake_orient2(a[0], a[1], a[2], a[3], a[4], a[5]);
-    const double sb = bake_orient2(b[0], b[1], b[2], b[3], b[4], b[5]);
+    const double sa = bake__orient2(a[0], a[1], a[2], a[3], a[4], a[5]);
+    const double sb = bake__orient2(b[0], b[1], b[2], b[3], b[4], b[5]);
     if (sa == 0 || sb == 0)
         return 0;
     return !edge_separates(a, sa, b) && !edge_separates(b, sb, a);
@@ -52,7 +52,7 @@ int lay_grow_buf(void **p, size_t *cap, size_t need, size_t elem)
     size_t n = *cap ? *cap : 64;
     while (n < need)
         n += n / 2 + 16;
-    void *q = bake_realloc(*p, bake_mul_size(n, elem));
+    void *q = bake__realloc(*p, bake__mul_size(n, elem));
     if (!q)
         return 0;
     *p = q;
@@ -93,7 +93,7 @@ int lay_grid_setup(lay_grid *g, double x0, double y0, double x1, double y1, uint
     size_t cells = (size_t)g->gx * g->gy;
     if (cells > g->head_cap) {
         bake_free(g->head);
-        g->head = bake_malloc(bake_mul_size(cells, sizeof *g->head));
+        g->head = bake__malloc(bake__mul_size(cells, sizeof *g->head));
         if (!g->head) {
             g->head_cap = 0;
             return 0;

@@ -29,7 +29,7 @@
  *
  * The scale: the largest that fits is bracketed between what fits and what
  * cannot (all area packed without loss, s = 1 / sqrt(world area)), two trial
- * scales at a time (one per thread, bake_run2), to PACK_SCALE_TOL. Each trial
+ * scales at a time (one per thread, bake__run2), to PACK_SCALE_TOL. Each trial
  * depends on its scale alone, so the result is deterministic.
  */
 #include "layout_internal.h"
@@ -133,7 +133,7 @@ static int raster_all(pack_ctx *pc, trial *t)
         size_t need = t->prof_count + 2 * (size_t)r->wr + 2 * (size_t)r->hr;
         if (need > t->prof_cap) {
             size_t cap = need + need / 2 + 1024;
-            int32_t *p = bake_realloc(t->prof, bake_mul_size(cap, sizeof *p));
+            int32_t *p = bake__realloc(t->prof, bake__mul_size(cap, sizeof *p));
             if (!p) {
                 t->nomem = 1;
                 return 0;
@@ -207,13 +207,13 @@ static void pack_skyline(pack_ctx *pc, trial *t)
 {
     lay_ctx *c = pc->c;
     const int32_t P = (int32_t)pc->P, d = pc->d;
-    int32_t *sky = bake_calloc(2 * (size_t)P + 2, sizeof *sky), *steps = sky + P;
+    int32_t *sky = bake__calloc(2 * (size_t)P + 2, sizeof *sky), *steps = sky + P;
     int32_t maxn = 0;
     for (uint32_t i = 0; i < c->chart_count; i++) {
         int32_t n = t->cr[i].wr > t->cr[i].hr ? t->cr[i].wr : t->cr[i].hr;
         maxn = n > maxn ? n : maxn;
     }
-    int32_t *botd = bake_malloc(bake_mul_size((size_t)maxn + 2 * (size_t)d + 1, sizeof *botd));
+    int32_t *botd = bake__malloc(bake__mul_size((size_t)maxn + 2 * (size_t)d + 1, sizeof *botd));
     if (!sky || !botd) {
         t->nomem = 1;
         bake_free(sky);
@@ -413,15 +413,15 @@ static void pack_bitmap(pack_ctx *pc, trial *t)
 {
     lay_ctx *c = pc->c;
     const int32_t P = (int32_t)pc->P, d = pc->d, words = (P + 63) / 64;
-    uint64_t *occ = bake_calloc((size_t)P * words, sizeof *occ);
-    int32_t *maxfree = bake_malloc(bake_mul_size(P, sizeof *maxfree));
+    uint64_t *occ = bake__calloc((size_t)P * words, sizeof *occ);
+    int32_t *maxfree = bake__malloc(bake__mul_size(P, sizeof *maxfree));
     int32_t maxn = 0;
     for (uint32_t i = 0; i < c->chart_count; i++) {
         int32_t n = t->cr[i].wr > t->cr[i].hr ? t->cr[i].wr : t->cr[i].hr;
         maxn = n > maxn ? n : maxn;
     }
     const size_t nbuf = (size_t)maxn + 2 * (size_t)d + 1;
-    int32_t *dlo = bake_malloc(bake_mul_size(4 * nbuf, sizeof *dlo));
+    int32_t *dlo = bake__malloc(bake__mul_size(4 * nbuf, sizeof *dlo));
     if (!occ || !dlo || !maxfree) {
         t->nomem = 1;
         bake_free(occ);
@@ -565,12 +565,12 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
     bake_result res = BAKE_ERR_NOMEM;
     uint32_t *tmp = NULL;
     int32_t *best_place = NULL;
-    pc.sorted = bake_malloc(bake_mul_size(C, sizeof *pc.sorted));
-    tmp = bake_malloc(bake_mul_size(C, sizeof *tmp));
-    best_place = bake_malloc(bake_mul_size(3 * (size_t)C, sizeof *best_place));
+    pc.sorted = bake__malloc(bake__mul_size(C, sizeof *pc.sorted));
+    tmp = bake__malloc(bake__mul_size(C, sizeof *tmp));
+    best_place = bake__malloc(bake__mul_size(3 * (size_t)C, sizeof *best_place));
     for (int i = 0; i < 2; i++) {
-        pc.tr[i].cr = bake_malloc(bake_mul_size(C, sizeof *pc.tr[i].cr));
-        pc.tr[i].place = bake_malloc(bake_mul_size(3 * (size_t)C, sizeof *pc.tr[i].place));
+        pc.tr[i].cr = bake__malloc(bake__mul_size(C, sizeof *pc.tr[i].cr));
+        pc.tr[i].place = bake__malloc(bake__mul_size(3 * (size_t)C, sizeof *pc.tr[i].place));
     }
     if (!pc.sorted || !tmp || !best_place || !pc.tr[0].cr || !pc.tr[1].cr || !pc.tr[0].place ||
         !pc.tr[1].place)
@@ -600,7 +600,7 @@ bake_result lay_pack(lay_ctx *c, float *corner_uv, double *scale)
         }
         pc.tr[0].s = s1;
         pc.tr[1].s = s2;
-        bake_run2(trial_part, &pc, c->laid_count >= 2048 ? 2 : 1);
+        bake__run2(trial_part, &pc, c->laid_count >= 2048 ? 2 : 1);
         if (pc.tr[0].nomem || pc.tr[1].nomem)
             goto done;
         int f1 = pc.tr[0].fits, f2 = pc.tr[1].fits;

@@ -81,7 +81,7 @@ bake_result bv_check_nonfinite(bv_ctx *c)
     bake_report *r = c->r;
     bv_note *note = &c->note[BAKE_CHECK_NONFINITE];
     bv_note *uvnote = &c->note[BAKE_CHECK_UV_MISSING];
-    uint8_t *mask = bake_calloc(c->V, 1);
+    uint8_t *mask = bake__calloc(c->V, 1);
     if (!mask)
         return BAKE_ERR_NOMEM;
     uint64_t npos = scan(m->positions, 3, c->V, mask, NF_POS);

@@ -4,11 +4,11 @@
  * is moved; islands that straddle a tile border are left for the report. */
 #include "validate_stage.h"
 
-uint32_t bake_fix_tiles(bake_mesh *m, uint32_t uv_set, const bake_report *report)
+uint32_t bake__fix_tiles(bake_mesh *m, uint32_t uv_set, const bake_report *report)
 {
     if (uv_set >= m->uv_set_count || !report->islands || !report->triangle_island)
         return 0;
-    uint8_t *moved = bake_calloc(m->vertex_count, 1);
+    uint8_t *moved = bake__calloc(m->vertex_count, 1);
     if (!moved)
         return 0;
     float *uv = m->uv[uv_set];

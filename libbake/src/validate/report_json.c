@@ -158,7 +158,7 @@ char *bake_report_to_json(const bake_report *r)
         return NULL;
     /* Hand back memory the caller frees with bake_free(). */
     size_t n = strlen(text);
-    char *out = bake_malloc(n + 1);
+    char *out = bake__malloc(n + 1);
     if (out)
         memcpy(out, text, n + 1);
     cJSON_free(text);

@@ -29,8 +29,8 @@ bake_result bv_topology(bv_ctx *c)
     bake_report *r = c->r;
     const uint32_t *idx = c->mesh->indices;
     double t0 = bv_now();
-    bake_weld own_weld = {0};
-    bake_edges own_edges = {0};
+    bake__weld own_weld = {0};
+    bake__edges own_edges = {0};
     uint32_t *fans = NULL, *comp = NULL, *comp_tris = NULL;
     bake_result res = BAKE_OK;
     const int given = c->topo && c->topo->weld.remap;
@@ -41,21 +41,21 @@ bake_result bv_topology(bv_ctx *c)
             (c->T && memcmp(c->topo->skip, c->skip_topo, c->T) != 0))
             return BAKE_ERR_INTERNAL;
     } else {
-        res = bake_weld_positions(c->pos, c->V, c->d.weld_epsilon, &own_weld);
+        res = bake__weld_positions(c->pos, c->V, c->d.weld_epsilon, &own_weld);
         if (res != BAKE_OK)
             return res;
         double tw = bv_now();
-        res = bake_edges_build(idx, c->T, &own_weld, c->skip_topo, &own_edges);
+        res = bake__edges_build(idx, c->T, &own_weld, c->skip_topo, &own_edges);
         if (res != BAKE_OK) {
-            bake_weld_free(&own_weld);
+            bake__weld_free(&own_weld);
             return res;
         }
         if (c->topo) {
             /* Handed out: the caller's stages reuse them (see bv_ctx.topo). */
-            c->topo->skip = bake_malloc(c->T ? c->T : 1);
+            c->topo->skip = bake__malloc(c->T ? c->T : 1);
             if (!c->topo->skip) {
-                bake_weld_free(&own_weld);
-                bake_edges_free(&own_edges);
+                bake__weld_free(&own_weld);
+                bake__edges_free(&own_edges);
                 return BAKE_ERR_NOMEM;
             }
             if (c->T)
@@ -69,8 +69,8 @@ bake_result bv_topology(bv_ctx *c)
             memset(&own_edges, 0, sizeof own_edges);
         }
     }
-    const bake_weld w = c->topo ? c->topo->weld : own_weld;
-    const bake_edges E = c->topo ? c->topo->edges : own_edges;
+    const bake__weld w = c->topo ? c->topo->weld : own_weld;
+    const bake__edges E = c->topo ? c->topo->edges : own_edges;
     r->welded_vertices = w.welded_count;
     r->edges = E.edge_count;
     double t1 = bv_now();
@@ -78,7 +78,7 @@ bake_result bv_topology(bv_ctx *c)
 
     uint64_t boundary = 0, nonmanifold = 0;
     for (uint32_t e = 0; e < E.edge_count; e++) {
-        uint32_t f = bake_edge_faces(&E, e);
+        uint32_t f = bake__edge_faces(&E, e);
         if (f == 2)
             continue;
         bv_note *n = &c->note[f == 1 ? BAKE_CHECK_TOPO_BOUNDARY : BAKE_CHECK_TOPO_NONMANIFOLD_EDGE];
@@ -109,8 +109,8 @@ bake_result bv_topology(bv_ctx *c)
     double t2 = bv_now();
     r->seconds[BAKE_CHECK_TOPO_NONMANIFOLD_EDGE] = t2 - t1;
 
-    fans = bake_malloc(bake_mul_size(w.welded_count ? w.welded_count : 1, sizeof *fans));
-    res = fans ? bake_vertex_fans(idx, &w, &E, fans) : BAKE_ERR_NOMEM;
+    fans = bake__malloc(bake__mul_size(w.welded_count ? w.welded_count : 1, sizeof *fans));
+    res = fans ? bake__vertex_fans(idx, &w, &E, fans) : BAKE_ERR_NOMEM;
     if (res != BAKE_OK)
         goto done;
     uint32_t nmv = 0;
@@ -149,16 +149,16 @@ bake_result bv_topology(bv_ctx *c)
     double t3 = bv_now();
     r->seconds[BAKE_CHECK_TOPO_NONMANIFOLD_VERTEX] = t3 - t2;
 
-    comp = bake_malloc(bake_mul_size(c->T ? c->T : 1, sizeof *comp));
+    comp = bake__malloc(bake__mul_size(c->T ? c->T : 1, sizeof *comp));
     uint32_t ncomp = 0;
-    res = comp ? bake_components(idx, c->T, &w, c->skip_topo, comp, &ncomp) : BAKE_ERR_NOMEM;
+    res = comp ? bake__components(idx, c->T, &w, c->skip_topo, comp, &ncomp) : BAKE_ERR_NOMEM;
     if (res != BAKE_OK)
         goto done;
     r->components = ncomp;
     if (ncomp) {
         bv_examples *ex = &c->note[BAKE_CHECK_TOPO_COMPONENTS].ex;
         uint32_t k = ncomp < ex->cap ? ncomp : ex->cap;
-        comp_tris = bake_calloc(k ? k : 1, sizeof *comp_tris);
+        comp_tris = bake__calloc(k ? k : 1, sizeof *comp_tris);
         if (!comp_tris) {
             res = BAKE_ERR_NOMEM;
             goto done;
@@ -183,7 +183,7 @@ done:
     bake_free(fans);
     bake_free(comp);
     bake_free(comp_tris);
-    bake_edges_free(&own_edges);
-    bake_weld_free(&own_weld);
+    bake__edges_free(&own_edges);
+    bake__weld_free(&own_weld);
     return res;
 }

@@ -53,10 +53,10 @@ static double pt_seg2(double px, double py, double ax, double ay, double bx, dou
  * realises it (the crossing's neighbourhood when they cross), for the example. */
 static double seg_dist2(const seg *a, const seg *b, double *mx, double *my)
 {
-    double o1 = bake_orient2(a->x0, a->y0, a->x1, a->y1, b->x0, b->y0);
-    double o2 = bake_orient2(a->x0, a->y0, a->x1, a->y1, b->x1, b->y1);
-    double o3 = bake_orient2(b->x0, b->y0, b->x1, b->y1, a->x0, a->y0);
-    double o4 = bake_orient2(b->x0, b->y0, b->x1, b->y1, a->x1, a->y1);
+    double o1 = bake__orient2(a->x0, a->y0, a->x1, a->y1, b->x0, b->y0);
+    double o2 = bake__orient2(a->x0, a->y0, a->x1, a->y1, b->x1, b->y1);
+    double o3 = bake__orient2(b->x0, b->y0, b->x1, b->y1, a->x0, a->y0);
+    double o4 = bake__orient2(b->x0, b->y0, b->x1, b->y1, a->x1, a->y1);
     if (((o1 < 0 && o2 > 0) || (o1 > 0 && o2 < 0)) && ((o3 < 0 && o4 > 0) || (o3 > 0 && o4 < 0))) {
         *mx = 0.25 * ((double)a->x0 + a->x1 + b->x0 + b->x1);
         *my = 0.25 * ((double)a->y0 + a->y1 + b->y0 + b->y1);
@@ -192,14 +192,14 @@ static bake_result gutter_pass(bv_ctx *c, const seg *S, uint32_t ns, double R, d
     }
     const int64_t gx = g.gx;
     size_t ncells = (size_t)(g.gx * g.gy);
-    uint32_t *start = bake_calloc(ncells + 1, sizeof *start);
+    uint32_t *start = bake__calloc(ncells + 1, sizeof *start);
     if (!start)
         return BAKE_ERR_NOMEM;
     uint32_t *items = entries <= UINT32_MAX
-                          ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items))
+                          ? bake__malloc(bake__mul_size((size_t)entries, sizeof *items))
                           : NULL;
     /* per cell list position: the end of its run of one island's edges */
-    uint32_t *run_end = items ? bake_malloc(bake_mul_size((size_t)entries + 1, sizeof *run_end)) : NULL;
+    uint32_t *run_end = items ? bake__malloc(bake__mul_size((size_t)entries + 1, sizeof *run_end)) : NULL;
     if (!items || !run_end) {
         bake_free(start);
         bake_free(items);
@@ -278,21 +278,21 @@ bake_result bv_gutter(bv_ctx *c)
         return BAKE_OK;
     const double ts = c->d.texture_size, min_tx = c->d.min_gutter_texels;
     const double radius_tx = BV_GUTTER_RADIUS > 2 * min_tx ? BV_GUTTER_RADIUS : 2 * min_tx;
-    bake_edges E;
-    bake_result res = bake_edges_build(c->mesh->indices, c->T, &c->uv_weld, c->skip_uv, &E);
+    bake__edges E;
+    bake_result res = bake__edges_build(c->mesh->indices, c->T, &c->uv_weld, c->skip_uv, &E);
     if (res != BAKE_OK)
         return res;
     uint32_t ns = 0;
     for (uint32_t e = 0; e < E.edge_count; e++)
-        ns += bake_edge_faces(&E, e) == 1;
-    seg *S = bake_malloc(bake_mul_size(ns ? ns : 1, sizeof *S));
+        ns += bake__edge_faces(&E, e) == 1;
+    seg *S = bake__malloc(bake__mul_size(ns ? ns : 1, sizeof *S));
     if (!S) {
-        bake_edges_free(&E);
+        bake__edges_free(&E);
         return BAKE_ERR_NOMEM;
     }
     ns = 0;
     for (uint32_t e = 0; e < E.edge_count; e++) {
-        if (bake_edge_faces(&E, e) != 1)
+        if (bake__edge_faces(&E, e) != 1)
             continue;
         uint32_t h = E.he[E.first[e]];
         const float *a = &c->uv[2 * (size_t)c->uv_weld.first[E.verts[2 * (size_t)e]]];
@@ -300,7 +300,7 @@ bake_result bv_gutter(bv_ctx *c)
         seg s = {a[0], a[1], b[0], b[1], r->triangle_island[h / 3], h / 3};
         S[ns++] = s;
     }
-    bake_edges_free(&E);
+    bake__edges_free(&E);
     /* The work grows with the square of the radius (every nearby pair of
      * border edges, most of them of one island), so search small first and
      * widen only while nothing turns up: the first pass that finds a pair has

@@ -20,12 +20,12 @@ bake_result bv_islands(bv_ctx *c)
         r->triangle_island[t] = UINT32_MAX;
     if (!c->uv)
         return BAKE_OK;
-    bake_result res = bake_weld_exact(c->V, c->pos, 3, c->uv, 2, &c->uv_weld);
+    bake_result res = bake__weld_exact(c->V, c->pos, 3, c->uv, 2, &c->uv_weld);
     if (res != BAKE_OK)
         return res;
     const uint32_t W = c->uv_weld.welded_count, *remap = c->uv_weld.remap;
     const uint32_t *idx = c->mesh->indices;
-    uint32_t *parent = bake_malloc(bake_mul_size(W ? W : 1, sizeof *parent));
+    uint32_t *parent = bake__malloc(bake__mul_size(W ? W : 1, sizeof *parent));
     if (!parent)
         return BAKE_ERR_NOMEM;
     for (uint32_t v = 0; v < W; v++)
@@ -35,11 +35,11 @@ bake_result bv_islands(bv_ctx *c)
             continue;
         const uint32_t *i = &idx[3 * (size_t)t];
         uint32_t a = remap[i[0]], b = remap[i[1]], d = remap[i[2]];
-        bake_uf_union(parent, a, b);
-        bake_uf_union(parent, b, d);
+        bake__uf_union(parent, a, b);
+        bake__uf_union(parent, b, d);
     }
     /* label roots by first triangle; reuse parent's slots: label[root] */
-    uint32_t *label = bake_malloc(bake_mul_size(W ? W : 1, sizeof *label));
+    uint32_t *label = bake__malloc(bake__mul_size(W ? W : 1, sizeof *label));
     if (!label) {
         bake_free(parent);
         return BAKE_ERR_NOMEM;
@@ -49,14 +49,14 @@ bake_result bv_islands(bv_ctx *c)
     for (uint32_t t = 0; t < c->T; t++) {
         if (c->skip_uv[t])
             continue;
-        uint32_t root = bake_uf_find(parent, remap[idx[3 * (size_t)t]]);
+        uint32_t root = bake__uf_find(parent, remap[idx[3 * (size_t)t]]);
         if (label[root] == UINT32_MAX)
             label[root] = n++;
         r->triangle_island[t] = label[root];
     }
     bake_free(parent);
     bake_free(label);
-    r->islands = bake_calloc(n ? n : 1, sizeof *r->islands);
+    r->islands = bake__calloc(n ? n : 1, sizeof *r->islands);
     if (!r->islands)
         return BAKE_ERR_NOMEM;
     r->island_count = n;

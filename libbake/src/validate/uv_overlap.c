@@ -12,7 +12,7 @@
  *     Collision Detection, 5.2.1 / 4.4): the pair is disjoint when one
  *     triangle lies entirely on the closed outer side of an edge line of the
  *     other. The orientation signs are exact for float input (see
- *     bake_orient2), so triangles that share an edge or a vertex and lie side by
+ *     bake__orient2), so triangles that share an edge or a vertex and lie side by
  *     side are "touching", never "overlapping", without any epsilon.
  *  2. Pairs that survive have interiors that intersect; their intersection
  *     polygon is A clipped by B's three edge half-planes (Sutherland and
@@ -61,7 +61,7 @@ static void load_tri(const bv_ctx *c, uint32_t t, pt v[3])
     }
 }
 
-static double orient(pt a, pt b, pt d) { return bake_orient2(a.x, a.y, b.x, b.y, d.x, d.y); }
+static double orient(pt a, pt b, pt d) { return bake__orient2(a.x, a.y, b.x, b.y, d.x, d.y); }
 
 /* 1 when an edge line of a has all of b on its closed outer side. */
 static int separates(const pt a[3], const pt b[3])
@@ -273,9 +273,9 @@ static double cluster_union(const bv_ctx *c, const uint32_t *ids, const uint32_t
                             const ov_pair *pairs, const uint32_t *pair_ix, uint32_t np, uint64_t *work)
 {
     size_t nx = 2 + 9 * (size_t)nm + 9 * (size_t)np;
-    double *xs = bake_malloc(bake_mul_size(nx, sizeof *xs));
-    pt *tri = bake_malloc(bake_mul_size(nm, sizeof(pt) * 3));
-    ival *iv = bake_malloc(bake_mul_size(nm, sizeof *iv));
+    double *xs = bake__malloc(bake__mul_size(nx, sizeof *xs));
+    pt *tri = bake__malloc(bake__mul_size(nm, sizeof(pt) * 3));
+    ival *iv = bake__malloc(bake__mul_size(nm, sizeof *iv));
     double result = -1;
     if (!xs || !tri || !iv)
         goto out;
@@ -373,9 +373,9 @@ static double coverage_exact(const bv_ctx *c, const uint32_t *ids, uint32_t m, c
                              const ov_pair *pairs, uint64_t np, int *exact)
 {
     *exact = 1;
-    uint32_t *parent = bake_malloc(bake_mul_size(m ? m : 1, sizeof *parent));
-    uint32_t *count = bake_calloc(m ? m : 1, sizeof *count);
-    uint32_t *pcount = bake_calloc(m ? m : 1, sizeof *pcount);
+    uint32_t *parent = bake__malloc(bake__mul_size(m ? m : 1, sizeof *parent));
+    uint32_t *count = bake__calloc(m ? m : 1, sizeof *count);
+    uint32_t *pcount = bake__calloc(m ? m : 1, sizeof *pcount);
     if (!parent || !count || !pcount || np > UINT32_MAX) {
         bake_free(parent);
         bake_free(count);
@@ -402,10 +402,10 @@ static double coverage_exact(const bv_ctx *c, const uint32_t *ids, uint32_t m, c
     for (uint64_t i = 0; i < np; i++)
         pcount[parent[pairs[i].a]]++;
     /* members and pairs of each cluster, grouped by root (counting sort) */
-    uint32_t *mstart = bake_malloc(bake_mul_size((size_t)m + 1, sizeof *mstart));
-    uint32_t *pstart = bake_malloc(bake_mul_size((size_t)m + 1, sizeof *pstart));
-    uint32_t *mem = bake_malloc(bake_mul_size(m ? m : 1, sizeof *mem));
-    uint32_t *pix = bake_malloc(bake_mul_size(np ? (size_t)np : 1, sizeof *pix));
+    uint32_t *mstart = bake__malloc(bake__mul_size((size_t)m + 1, sizeof *mstart));
+    uint32_t *pstart = bake__malloc(bake__mul_size((size_t)m + 1, sizeof *pstart));
+    uint32_t *mem = bake__malloc(bake__mul_size(m ? m : 1, sizeof *mem));
+    uint32_t *pix = bake__malloc(bake__mul_size(np ? (size_t)np : 1, sizeof *pix));
     double result = -1;
     if (!mstart || !pstart || !mem || !pix)
         goto out;
@@ -506,7 +506,7 @@ static void tri_key_of(const bv_ctx *c, uint32_t t, uint32_t bits[6], uint8_t *o
  * triangle that no other shares. Returns 0 when memory ran out. */
 static int tri_groups(const bv_ctx *c, const uint32_t *ids, uint32_t m, uint32_t *group, uint8_t *order)
 {
-    tri_key *key = bake_malloc(bake_mul_size(m, sizeof *key));
+    tri_key *key = bake__malloc(bake__mul_size(m, sizeof *key));
     if (!key)
         return 0;
     for (uint32_t j = 0; j < m; j++) {
@@ -585,8 +585,8 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
     uint32_t m = 0;
     for (uint32_t t = 0; t < c->T; t++)
         m += !c->skip_uv[t] && !(r->triangle_flags[t] & BAKE_TRI_DEGENERATE_UV);
-    uint32_t *ids = bake_malloc(bake_mul_size(m ? m : 1, sizeof *ids));
-    float *box = bake_malloc(bake_mul_size(m ? m : 1, 4 * sizeof *box));
+    uint32_t *ids = bake__malloc(bake__mul_size(m ? m : 1, sizeof *ids));
+    float *box = bake__malloc(bake__mul_size(m ? m : 1, 4 * sizeof *box));
     if (!ids || !box) {
         bake_free(ids);
         bake_free(box);
@@ -646,7 +646,7 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
         }
         grid g = {X0, Y0, 0, 0, (int64_t)ceil(fx), (int64_t)ceil(fy)};
         /* count the entries per cell; coarser while boxes would make too many */
-        start = bake_malloc(bake_mul_size((size_t)(g.gx * g.gy) + 1, sizeof *start));
+        start = bake__malloc(bake__mul_size((size_t)(g.gx * g.gy) + 1, sizeof *start));
         if (!start) {
             bake_free(ids);
             bake_free(box);
@@ -674,7 +674,7 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
             g.gx = (g.gx + 1) / 2;
             g.gy = (g.gy + 1) / 2;
         }
-        items = entries <= UINT32_MAX ? bake_malloc(bake_mul_size((size_t)entries, sizeof *items)) : NULL;
+        items = entries <= UINT32_MAX ? bake__malloc(bake__mul_size((size_t)entries, sizeof *items)) : NULL;
         if (!items) {
             bake_free(ids);
             bake_free(box);
@@ -705,9 +705,9 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
             uint64_t n = start[cell + 1] - start[cell];
             most += n * (n - 1) / 2 * (n > 1);
         }
-        group = bake_malloc(bake_mul_size(m, sizeof *group));
-        order = bake_malloc(m);
-        memo = bake_calloc((size_t)1 << MEMO_BITS, sizeof *memo);
+        group = bake__malloc(bake__mul_size(m, sizeof *group));
+        order = bake__malloc(m);
+        memo = bake__calloc((size_t)1 << MEMO_BITS, sizeof *memo);
         if (group && most <= crowded)
             for (uint32_t j = 0; j < m; j++)
                 group[j] = BV_NO_GROUP;
@@ -815,7 +815,7 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
                     cover_overlap += in_unit;
                     if (!plist_lost && pairs > plist_cap) {
                         size_t cap = plist_cap ? 2 * plist_cap : 256;
-                        ov_pair *np = bake_realloc(plist, bake_mul_size(cap, sizeof *np));
+                        ov_pair *np = bake__realloc(plist, bake__mul_size(cap, sizeof *np));
                         if (np) {
                             plist = np;
                             plist_cap = cap;
@@ -851,7 +851,7 @@ bake_result bv_overlap(bv_ctx *c, double *coverage_seconds)
     /* coverage */
     double t0 = bv_now();
     double inside = 0;
-    double *inside_of = pairs ? bake_malloc(bake_mul_size(m ? m : 1, sizeof *inside_of)) : NULL;
+    double *inside_of = pairs ? bake__malloc(bake__mul_size(m ? m : 1, sizeof *inside_of)) : NULL;
     for (uint32_t j = 0; j < m; j++) {
         const float *B = &box[4 * (size_t)j];
         double a = fabs(c->uv_area[ids[j]]);

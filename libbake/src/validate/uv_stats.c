@@ -26,7 +26,7 @@ bake_result bv_areas(bv_ctx *c)
         if (c->skip_topo[t])
             continue;
         const uint32_t *i = &idx[3 * (size_t)t];
-        const bake_tri3 m = bake_tri3_measure(&P[3 * (size_t)i[0]], &P[3 * (size_t)i[1]], &P[3 * (size_t)i[2]]);
+        const bake__tri3 m = bake__tri3_measure(&P[3 * (size_t)i[0]], &P[3 * (size_t)i[1]], &P[3 * (size_t)i[2]]);
         const double twice = m.twice;
         c->world_area[t] = 0.5 * twice;
         world += 0.5 * twice;
@@ -42,13 +42,13 @@ bake_result bv_areas(bv_ctx *c)
         if (c->skip_uv[t])
             continue;
         const float *p = &U[2 * (size_t)i[0]], *q = &U[2 * (size_t)i[1]], *s = &U[2 * (size_t)i[2]];
-        double o = bake_orient2(p[0], p[1], q[0], q[1], s[0], s[1]);
+        double o = bake__orient2(p[0], p[1], q[0], q[1], s[0], s[1]);
         double f1u = (double)q[0] - p[0], f1v = (double)q[1] - p[1];
         double f2u = (double)s[0] - p[0], f2v = (double)s[1] - p[1];
         double f3u = f2u - f1u, f3v = f2v - f1v;
         c->uv_area[t] = 0.5 * o;
         uvsum += 0.5 * fabs(o);
-        if (bake_degenerate(o, f1u * f1u + f1v * f1v, f2u * f2u + f2v * f2v, f3u * f3u + f3v * f3v)) {
+        if (bake__degenerate(o, f1u * f1u + f1v * f1v, f2u * f2u + f2v * f2v, f3u * f3u + f3v * f3v)) {
             deguv++;
             r->triangle_flags[t] |= BAKE_TRI_DEGENERATE_UV;
             bake_example e = bv_example();
@@ -222,7 +222,7 @@ bake_summary bv_summarize(double *v, size_t n)
 bake_result bv_stretch(bv_ctx *c)
 {
     bake_report *r = c->r;
-    double *v = bake_malloc(bake_mul_size(c->T ? c->T : 1, sizeof *v));
+    double *v = bake__malloc(bake__mul_size(c->T ? c->T : 1, sizeof *v));
     if (!v)
         return BAKE_ERR_NOMEM;
     size_t n = 0;

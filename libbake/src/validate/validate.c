@@ -42,7 +42,7 @@ void bv_add_example(bv_examples *ex, const bake_example *e)
         uint32_t want = ex->capacity ? 2 * ex->capacity : 8;
         if (want > ex->cap)
             want = ex->cap;
-        bake_example *p = bake_realloc(ex->items, bake_mul_size(want, sizeof *p));
+        bake_example *p = bake__realloc(ex->items, bake__mul_size(want, sizeof *p));
         if (!p) {
             ex->failed = 1;
             return;
@@ -114,12 +114,12 @@ static void *topo_thread(void *p)
 
 static bake_report *report_alloc(uint32_t T)
 {
-    bake_report *r = bake_calloc(1, sizeof *r);
+    bake_report *r = bake__calloc(1, sizeof *r);
     if (!r)
         return NULL;
-    r->triangle_flags = bake_calloc(T ? T : 1, sizeof *r->triangle_flags);
-    r->triangle_stretch = bake_calloc(T ? T : 1, sizeof *r->triangle_stretch);
-    r->triangle_island = bake_malloc(bake_mul_size(T ? T : 1, sizeof *r->triangle_island));
+    r->triangle_flags = bake__calloc(T ? T : 1, sizeof *r->triangle_flags);
+    r->triangle_stretch = bake__calloc(T ? T : 1, sizeof *r->triangle_stretch);
+    r->triangle_island = bake__malloc(bake__mul_size(T ? T : 1, sizeof *r->triangle_island));
     if (!r->triangle_flags || !r->triangle_stretch || !r->triangle_island) {
         bake_report_free(r);
         return NULL;
@@ -135,7 +135,7 @@ static bake_report *report_alloc(uint32_t T)
 static bake_result make_findings(bv_ctx *c)
 {
     bake_report *r = c->r;
-    r->findings = bake_calloc(BAKE_CHECK_COUNT_, sizeof *r->findings);
+    r->findings = bake__calloc(BAKE_CHECK_COUNT_, sizeof *r->findings);
     if (!r->findings)
         return BAKE_ERR_NOMEM;
     for (int k = 0; k < BAKE_CHECK_COUNT_; k++) {
@@ -169,7 +169,7 @@ static void ctx_free(bv_ctx *c)
     bake_free(c->skip_uv);
     bake_free(c->uv_area);
     bake_free(c->world_area);
-    bake_weld_free(&c->uv_weld);
+    bake__weld_free(&c->uv_weld);
     for (int k = 0; k < BAKE_CHECK_COUNT_; k++)
         bv_examples_free(&c->note[k].ex);
 }
@@ -186,18 +186,18 @@ static void ctx_free(bv_ctx *c)
 bake_result bake_validate(const bake_mesh *mesh, const bake_validate_desc *desc, bake_report **out,
                           bake_error *err)
 {
-    return bake_validate_on(mesh, desc, NULL, out, err);
+    return bake__validate_on(mesh, desc, NULL, out, err);
 }
 
-bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
-                             bake_topology *topo, bake_report **out, bake_error *err)
+bake_result bake__validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
+                             bake__topology *topo, bake_report **out, bake_error *err)
 {
     if (!out)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_validate: out is NULL");
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_validate: out is NULL");
     *out = NULL;
     if (!mesh || (mesh->vertex_count && !mesh->positions) ||
         (mesh->triangle_count && !mesh->indices) || mesh->triangle_count > UINT32_MAX / 3)
-        return bake_error_set(err, BAKE_ERR_ARGUMENT, "bake_validate: %s: no mesh data",
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_validate: %s: no mesh data",
                               mesh && mesh->source ? mesh->source : "(null)");
     const char *src = mesh->source ? mesh->source : "mesh";
     bv_ctx ctx;
@@ -218,10 +218,10 @@ bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *de
 
     c->r = report_alloc(c->T);
     const size_t T1 = c->T ? c->T : 1;
-    c->skip_topo = bake_calloc(T1, 1);
-    c->skip_uv = bake_calloc(T1, 1);
-    c->uv_area = bake_malloc(bake_mul_size(T1, sizeof *c->uv_area));
-    c->world_area = bake_malloc(bake_mul_size(T1, sizeof *c->world_area));
+    c->skip_topo = bake__calloc(T1, 1);
+    c->skip_uv = bake__calloc(T1, 1);
+    c->uv_area = bake__malloc(bake__mul_size(T1, sizeof *c->uv_area));
+    c->world_area = bake__malloc(bake__mul_size(T1, sizeof *c->world_area));
     if (!c->r || !c->skip_topo || !c->skip_uv || !c->uv_area || !c->world_area) {
         res = BAKE_ERR_NOMEM;
         goto fail;
@@ -298,6 +298,6 @@ fail:
         pthread_join(thread, NULL);
     ctx_free(c);
     bake_report_free(c->r);
-    return bake_error_set(err, res, "%s: validation: %s", src,
+    return bake__error_set(err, res, "%s: validation: %s", src,
                           res == BAKE_ERR_NOMEM ? "out of memory" : bake_result_name(res));
 }

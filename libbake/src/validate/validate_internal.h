@@ -43,8 +43,8 @@ typedef struct bv_ctx {
     double *world_area;   /* T: 3D area (0 for skipped triangles) */
     double uv_area_pos, uv_area_neg; /* sums of positive / negative signed UV areas */
 
-    bake_weld uv_weld;    /* position + UV weld for islands (uv_islands.c, uv_gutter.c) */
-    bake_topology *topo;  /* the position weld and edges: the caller's when topo->weld.remap
+    bake__weld uv_weld;    /* position + UV weld for islands (uv_islands.c, uv_gutter.c) */
+    bake__topology *topo;  /* the position weld and edges: the caller's when topo->weld.remap
                            * is set, else built here into it (NULL: built and freed here) */
 
     bv_note note[BAKE_CHECK_COUNT_];

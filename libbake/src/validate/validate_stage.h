@@ -12,11 +12,11 @@
  * caller's stages: with topo->weld.remap set, validation uses topo as given
  * (built with the desc's weld_epsilon and bake_topology_skip's mask); else it
  * builds them (on its second thread, beside the UV checks) and leaves them in
- * *topo for the caller to free with bake_topology_free. */
-bake_result bake_validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
-                             bake_topology *topo, bake_report **out, bake_error *err);
+ * *topo for the caller to free with bake__topology_free. */
+bake_result bake__validate_on(const bake_mesh *mesh, const bake_validate_desc *desc,
+                             bake__topology *topo, bake_report **out, bake_error *err);
 
 /* fix_tiles.c: shifts every fixable island of report into [0,1]; returns how many. */
-uint32_t bake_fix_tiles(bake_mesh *mesh, uint32_t uv_set, const bake_report *report);
+uint32_t bake__fix_tiles(bake_mesh *mesh, uint32_t uv_set, const bake_report *report);
 
 #endif
