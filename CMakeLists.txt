@@ -40,10 +40,14 @@ if(FURBAKE_SANITIZE)
   endif()
 endif()
 
-# libFuzzer builds: every target is instrumented for coverage (the fuzz
-# targets themselves link -fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
+# libFuzzer builds: the code the fuzz targets reach (the .fur reader in formats/, the
+# importers: libbake's core, import and io folders) is instrumented for coverage, through
+# FURBAKE_COVERAGE_FLAGS on those targets; the fuzz targets themselves link -fsanitize=fuzzer
+# (tests/fuzz/CMakeLists.txt). Nothing else is: the sanitizer tests share this tree, and
+# coverage on the bake's stages (the layout, the hair map, the base colour) doubled their time.
+set(FURBAKE_COVERAGE_FLAGS)
 if(FURBAKE_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(FURBAKE_COVERAGE_FLAGS -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -8,6 +8,7 @@ add_library(formats STATIC src/fur_read.c src/fur_table.c src/fur_scan.c src/fur
                            src/fur_file.c src/fur_inspect.c src/checksum.c
                            src/fur_texcodec.c src/fur_blocks.c src/fur_message.c)
 add_library(furbake::formats ALIAS formats)
+target_compile_options(formats PRIVATE ${FURBAKE_COVERAGE_FLAGS})
 set_target_properties(formats PROPERTIES OUTPUT_NAME furbake_formats EXPORT_NAME formats)
 furbake_target(formats)
 target_include_directories(formats

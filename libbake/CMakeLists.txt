@@ -91,6 +91,11 @@ file(GLOB bake_bake_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ba
 bake_layer(core SOURCES ${bake_core_sources})
 bake_layer(import SOURCES ${bake_bridge_sources} BELOW core)
 bake_layer(io SOURCES ${bake_io_sources} BELOW import core)
+# what the import fuzzers reach (tests/fuzz), instrumented for coverage in a libFuzzer build
+foreach(folder core import io)
+  target_compile_options(bake_${folder} PRIVATE ${FURBAKE_COVERAGE_FLAGS})
+endforeach()
+target_compile_options(bake_image PRIVATE ${FURBAKE_COVERAGE_FLAGS}) # images inside a glTF
 bake_layer(validate SOURCES ${bake_validate_sources} BELOW core)
 bake_layer(layout SOURCES ${bake_layout_sources} BELOW core)
 bake_layer(blocks SOURCES ${bake_blocks_sources} BELOW validate layout core)

@@ -11,6 +11,8 @@ add_test(NAME install_consumer
     "-DSANITIZE_LINK=${FURBAKE_SANITIZE_EXE_LINK_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 furbake_test_labels(install_consumer)
+# the installed package: ./dev test runs it in the plain stage only (label install)
+set_property(TEST install_consumer APPEND PROPERTY LABELS install)
 
 # What the shared library exports: the public headers' names only (no bake__ internal).
 add_test(NAME library_exports
