@@ -166,12 +166,14 @@ static void test_compressed_textures(void **state)
     assert_true(dc <= 0.01);
 }
 
+/* The motion grid at 64^2 (not the default 256^2): the same hairs settle the same way, and the
+ * two seconds of settling before frame 0 cost a quarter as much. */
 static void test_headless_png(void **state)
 {
     (void)state;
     char args[4096], png[1024];
     snprintf(png, sizeof png, "%s/frame.png", work);
-    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --shells 24 --out '%s'", asset, png);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --shells 24 --motion-res 64 --out '%s'", asset, png);
     assert_int_equal(run(args), 0);
     int w, h;
     double lit = lit_fraction(png, &w, &h);
@@ -188,7 +190,7 @@ static void test_headless_png(void **state)
      * antialiased edges. */
     assert_true(lit > disc + 0.5 * (fur - disc) && lit < fur * 1.1);
     /* --strands: the same hairs as strands, over the same disc and ring */
-    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --strands --out '%s'", asset, png);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --strands --motion-res 64 --out '%s'", asset, png);
     assert_int_equal(run(args), 0);
     double lit_s = lit_fraction(png, &w, &h);
     print_message("--strands: %.3f of the pixels\n", lit_s);
@@ -268,7 +270,7 @@ static void test_headless_sequence(void **state)
     /* --spin 15: frames 0, 15, 30, 45 deg, multisampled with alpha-to-coverage. */
     snprintf(dir, sizeof dir, "%s/seq", work);
     snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 4 --out-dir '%s' --yaw 0 --pitch 0 "
-             "--spin 15 --no-fins --msaa 4 --a2c -q", stripe, dir);
+             "--spin 15 --no-fins --msaa 4 --a2c --motion-res 64 -q", stripe, dir);
     assert_int_equal(run(args), 0);
     check_stripe_moves(dir, 4, 15.0, 96, 0.15, 0, xs);
     /* Without --spin, a still (--no-motion) --out-dir sequence turns by 360 / frames: 45 deg
