@@ -56,7 +56,9 @@ bake_result bake__tangents_generate(bake_mesh *mesh, uint32_t uv_set, const bake
      * mesh: everything is allocated before the mesh changes, so a failure leaves it as it was. */
     const size_t bound = bake_arrays_tangents_bound(V, T);
     uint32_t *corner = bake__alloc_large(corners, sizeof *corner);
-    float *tangents = bake__malloc(bake__mul_size(bound, 4 * sizeof *tangents));
+    /* at the bound, of which only the vertices after the splits are touched: on huge pages
+     * (core/alloc.c), as a malloc'ed block's first touch costs several times more */
+    float *tangents = bake__alloc_large(bound, 4 * sizeof *tangents);
     uint32_t *src_of = bake__malloc(bake__mul_size(bound - V, sizeof *src_of));
     uint32_t NV = 0;
     bake_result r = BAKE_ERR_NOMEM;

@@ -168,7 +168,7 @@ typedef struct mikk_ctx {
     uint32_t vertex_count, triangle_count;
     const float *positions, *normals, *uv;
     const uint32_t *indices, *rep;
-    uint32_t *w, *nb;
+    uint32_t *w, *nb, *grp;
     uint8_t *flags;
     float *tri_os;         /* 3 floats per triangle: tri_derivs' dP/du */
     size_t degenerate[2];  /* per part */
@@ -285,7 +285,8 @@ static void share_part(void *pc, uint32_t part)
     }
 }
 
-/* Step 4, first pass: part's edges counted per bucket (the lower welded index). */
+/* Step 4, first pass: part's edges counted per bucket (the lower welded index); the
+ * part's corners start with no neighbour and in no group (step 5). */
 static void count_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
@@ -294,6 +295,7 @@ static void count_part(void *pc, uint32_t part)
     for (size_t c = 3 * bake__part_begin(x->triangle_count, part), ce = 3 * bake__part_end(x->triangle_count, part);
          c < ce; c++) {
         x->nb[c] = NONE;
+        x->grp[c] = NONE;
         if (x->flags[c / 3] & TRI_DEGENERATE)
             continue;
         uint32_t a = x->w[c], b = x->w[next3((uint32_t)c)];
@@ -366,31 +368,22 @@ static void pair_part(void *pc, uint32_t part)
 /* Step 4: nb[3t + i] = the triangle across edge i (corner i to i + 1) of t, or NONE.
  * Edges bucketed by their lower welded index (a counting sort, each part's edges
  * after the previous part's, so a bucket holds its corners in ascending order),
- * then each bucket sorted by (higher index, corner) and paired in that order. */
-static bake_result build_neighbors(mikk_ctx *x, int threads)
+ * then each bucket sorted by (higher index, corner) and paired in that order.
+ * x->cnt: two arrays of vertex_count counters. */
+static void build_neighbors(mikk_ctx *x, int threads)
 {
     const uint32_t V = x->vertex_count;
-    x->cnt[0] = bake__alloc_large(V, sizeof(uint32_t));
-    x->cnt[1] = bake__alloc_large(V, sizeof(uint32_t));
-    bake_result r = BAKE_ERR_NOMEM;
-    if (x->cnt[0] && x->cnt[1]) {
-        bake__run2(count_part, x, threads);
-        /* where each part's edges of bucket v start: part 0's, then part 1's */
-        uint32_t at = 0;
-        for (uint32_t v = 0; v < V; v++) {
-            uint32_t n0 = x->cnt[0][v], n1 = x->cnt[1][v];
-            x->cnt[0][v] = at;
-            x->cnt[1][v] = at + n0;
-            at += n0 + n1;
-        }
-        bake__run2(scatter_part, x, threads);
-        bake__run2(pair_part, x, threads);
-        r = BAKE_OK;
+    bake__run2(count_part, x, threads);
+    /* where each part's edges of bucket v start: part 0's, then part 1's */
+    uint32_t at = 0;
+    for (uint32_t v = 0; v < V; v++) {
+        uint32_t n0 = x->cnt[0][v], n1 = x->cnt[1][v];
+        x->cnt[0][v] = at;
+        x->cnt[1][v] = at + n0;
+        at += n0 + n1;
     }
-    bake_free(x->cnt[0]);
-    bake_free(x->cnt[1]);
-    x->cnt[0] = x->cnt[1] = NULL;
-    return r;
+    bake__run2(scatter_part, x, threads);
+    bake__run2(pair_part, x, threads);
 }
 
 /* The groups one walk makes (below): their frames, 4 floats each, numbered from 1. */
@@ -512,19 +505,24 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
     /* a second thread pays off from about this size on */
     const int threads = triangle_count >= BAKE_THREAD_MIN ? 2 : 1;
     bake_result r = BAKE_ERR_NOMEM;
-    uint32_t *rep = bake__alloc_large(vertex_count, sizeof *rep);
+    /* Fresh memory costs most as page faults (core/alloc.c): the per-vertex arrays (the
+     * weld's representatives, step 4's two counter arrays, step 7's first good corners in
+     * the first of those) and the per-triangle flags share one block, whole huge pages
+     * where the arrays alone would each be too small for them. */
+    uint32_t *small = bake__alloc_large(3 * (size_t)vertex_count + ((size_t)triangle_count + 3) / 4,
+                                        sizeof *small);
+    uint32_t *rep = small;
     uint32_t *w = bake__alloc_large(corners, sizeof *w);
     uint32_t *nb = bake__alloc_large(corners, sizeof *nb);
-    uint8_t *flags = bake__alloc_large(triangle_count, 1);
+    uint8_t *flags = small ? (uint8_t *)(small + 3 * (size_t)vertex_count) : NULL;
     float *tri_os = bake__alloc_large(triangle_count, 3 * sizeof *tri_os);
     edge_entry *edges = bake__alloc_large(corners, sizeof *edges);
     float *share = NULL;
-    uint32_t *first_good = NULL;
     walk_ctx wk = {0};
     float *frames = NULL;
     size_t frame_n = 0;
     uint32_t *grp = corner_frame; /* NONE: not (yet) in a group */
-    if (!rep || !w || !nb || !flags || !tri_os || !edges)
+    if (!small || !w || !nb || !tri_os || !edges)
         goto done;
 
     /* 1. Weld. */
@@ -540,24 +538,20 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
      * group-with-any. */
     mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
                   .positions = positions, .normals = normals, .uv = uv, .indices = indices,
-                  .rep = rep, .w = w, .nb = nb, .flags = flags, .tri_os = tri_os, .edges = edges};
+                  .rep = rep, .w = w, .nb = nb, .grp = grp, .flags = flags, .tri_os = tri_os,
+                  .edges = edges, .cnt = {small + vertex_count, small + 2 * (size_t)vertex_count}};
     bake__run2(tri_part, &x, threads);
     const size_t degenerate = x.degenerate[0] + x.degenerate[1];
     const size_t with_any = x.with_any[0] + x.with_any[1];
 
-    /* 4. Neighbours across shared edges. */
-    r = build_neighbors(&x, threads);
-    if (r != BAKE_OK)
-        goto done;
-    r = BAKE_ERR_NOMEM;
+    /* 4. Neighbours across shared edges (and every corner in no group yet). */
+    build_neighbors(&x, threads);
     bake_free(edges);
     edges = x.edges = NULL;
 
     /* 5. + 6. Groups (walk_groups). Without GROUP_WITH_ANY triangles the two halves of
      * the welded vertices are walked on two threads, each corner's share computed as it
      * joins; with them, all at once in corner order over shares computed beforehand. */
-    for (size_t c = 0; c < corners; c++)
-        grp[c] = NONE;
     wk.x = &x;
     wk.grp = grp;
     wk.flags = flags;
@@ -594,9 +588,7 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
 
     /* 7. Degenerate corners copy the first good corner at their welded index. */
     if (degenerate) {
-        first_good = bake__alloc_large(vertex_count, sizeof *first_good);
-        if (!first_good)
-            goto done;
+        uint32_t *first_good = x.cnt[0]; /* step 4's, done with */
         memset(first_good, 0xff, (size_t)vertex_count * sizeof *first_good);
         for (size_t c = 0; c < corners; c++)
             if (!(flags[c / 3] & TRI_DEGENERATE) && first_good[w[c]] == NONE)
@@ -616,14 +608,12 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
     frames = NULL;
     r = BAKE_OK;
 done:
-    bake_free(rep);
+    bake_free(small);
     bake_free(w);
     bake_free(nb);
-    bake_free(flags);
     bake_free(tri_os);
     bake_free(edges);
     bake_free(share);
-    bake_free(first_good);
     for (int p = 0; p < 2; p++) {
         bake_free(wk.part[p].frames);
         bake_free(wk.part[p].stack.v);
