@@ -458,7 +458,9 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
             }
             if (out->n == out->cap) {
                 size_t cap = out->cap ? 2 * out->cap : (size_t)(vhi - vlo) + 1; /* about one group per vertex */
-                float *p = bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p));
+                /* the first block on huge pages (core/alloc.c), grown as any other */
+                float *p = out->cap ? bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p))
+                                    : bake__alloc_large(cap, 4 * sizeof *p);
                 if (!p)
                     goto fail;
                 out->frames = p;

@@ -14,7 +14,8 @@ bake_result bake__split_corners(const uint32_t *indices, size_t corners, uint32_
 {
     memset(out, 0, sizeof *out);
     size_t cap = (size_t)V + V / 16 + 16, n = V;
-    slot *s = bake__malloc(bake__mul_size(cap, sizeof *s));
+    /* on huge pages (core/alloc.c): a malloc'ed block's first touch costs several times more */
+    slot *s = bake__alloc_large(cap, sizeof *s);
     if (!s)
         return BAKE_ERR_NOMEM;
     for (uint32_t v = 0; v < V; v++)
@@ -58,20 +59,23 @@ bake_result bake__split_corners(const uint32_t *indices, size_t corners, uint32_
         key[c] = u;
     }
     const uint32_t NV = (uint32_t)n;
-    out->vertex_key = bake__malloc(bake__mul_size(NV ? NV : 1, sizeof *out->vertex_key));
     out->src = NV > V ? bake__malloc(bake__mul_size(NV - V, sizeof *out->src)) : NULL;
-    if (!out->vertex_key || (NV > V && !out->src)) {
-        bake__split_free(out);
+    if (NV > V && !out->src) {
         bake_free(s);
         return BAKE_ERR_NOMEM;
     }
+    for (uint32_t k = V; k < NV; k++)
+        out->src[k - V] = s[k].src;
+    /* The keys packed in place at the front of the slots (word k lies in slot k / 3 <= k,
+     * read before it is written), which become vertex_key: no fresh block to fault in. */
+    uint32_t *key_of = (uint32_t *)(void *)s;
     for (uint32_t k = 0; k < NV; k++) {
-        out->vertex_key[k] = s[k].key;
-        if (k >= V)
-            out->src[k - V] = s[k].src;
+        const uint32_t kk = s[k].key;
+        key_of[k] = kk;
     }
+    uint32_t *shrunk = bake__realloc(key_of, bake__mul_size(NV ? NV : 1, sizeof *shrunk));
+    out->vertex_key = shrunk ? shrunk : key_of;
     out->vertex_count = NV;
-    bake_free(s);
     return BAKE_OK;
 }
 
