@@ -391,7 +391,8 @@ typedef struct group_list {
     float *frames;
     size_t n, cap;
     u32vec stack;
-    int failed; /* out of memory */
+    int failed;   /* out of memory */
+    int borrowed; /* frames lie in a block the walk does not own (a part of step 4's edges) */
 } group_list;
 
 /* Steps 5 and 6 for the corners at welded vertices [vlo, vhi): from each good corner
@@ -458,11 +459,15 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
             }
             if (out->n == out->cap) {
                 size_t cap = out->cap ? 2 * out->cap : (size_t)(vhi - vlo) + 1; /* about one group per vertex */
-                /* the first block on huge pages (core/alloc.c), grown as any other */
-                float *p = out->cap ? bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p))
-                                    : bake__alloc_large(cap, 4 * sizeof *p);
+                /* a first or a borrowed block's successor on huge pages (core/alloc.c), then
+                 * grown as any other */
+                float *p = out->cap && !out->borrowed ? bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p))
+                                                      : bake__alloc_large(cap, 4 * sizeof *p);
                 if (!p)
                     goto fail;
+                if (out->borrowed && out->n)
+                    memcpy(p, out->frames, out->n * 4 * sizeof *p);
+                out->borrowed = 0;
                 out->frames = p;
                 out->cap = cap;
             }
@@ -548,8 +553,7 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
 
     /* 4. Neighbours across shared edges (and every corner in no group yet). */
     build_neighbors(&x, threads);
-    bake_free(edges);
-    edges = x.edges = NULL;
+    x.edges = NULL;
 
     /* 5. + 6. Groups (walk_groups). Without GROUP_WITH_ANY triangles the two halves of
      * the welded vertices are walked on two threads, each corner's share computed as it
@@ -557,7 +561,22 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
     wk.x = &x;
     wk.grp = grp;
     wk.flags = flags;
-    if (with_any == 0 && threads > 1) {
+    const int parallel = with_any == 0 && threads > 1;
+    /* Step 4's edges, faulted in and done with, hold the frames (their room for about one
+     * group per welded vertex first, then each walk part's, as walk_groups sizes them)
+     * where they fit: fresh memory is the dearer (core/alloc.c). */
+    const size_t cap0 = parallel ? bake__part_end(vertex_count, 0) - bake__part_begin(vertex_count, 0) + 1
+                                 : (size_t)vertex_count + 1;
+    const size_t cap1 = parallel ? bake__part_end(vertex_count, 1) - bake__part_begin(vertex_count, 1) + 1 : 0;
+    const size_t room = 1 + cap0 + cap1; /* frames the final block holds */
+    const int borrow = (room + cap0 + cap1) * 4 * sizeof(float) <= corners * sizeof(edge_entry);
+    if (borrow) {
+        float *e = (float *)(void *)edges;
+        wk.part[0] = (group_list){.frames = e + 4 * room, .cap = cap0, .borrowed = 1};
+        if (cap1)
+            wk.part[1] = (group_list){.frames = e + 4 * (room + cap0), .cap = cap1, .borrowed = 1};
+    }
+    if (parallel) {
         bake__run2(walk_part, &wk, threads);
     } else {
         share = bake__alloc_large(corners, 3 * sizeof *share);
@@ -574,9 +593,14 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
     frame_n = 1 + wk.part[0].n + wk.part[1].n;
     if (frame_n > UINT32_MAX - 1)
         goto done;
-    frames = bake__alloc_large(frame_n, 4 * sizeof *frames);
-    if (!frames)
-        goto done;
+    if (borrow && frame_n <= room) {
+        frames = (float *)(void *)edges; /* the parts' frames lie after the first room */
+        edges = NULL;
+    } else {
+        frames = bake__alloc_large(frame_n, 4 * sizeof *frames);
+        if (!frames)
+            goto done;
+    }
     frames[0] = 1, frames[1] = 0, frames[2] = 0, frames[3] = -1;
     if (wk.part[0].n)
         memcpy(frames + 4, wk.part[0].frames, wk.part[0].n * 4 * sizeof *frames);
@@ -617,7 +641,8 @@ done:
     bake_free(edges);
     bake_free(share);
     for (int p = 0; p < 2; p++) {
-        bake_free(wk.part[p].frames);
+        if (!wk.part[p].borrowed)
+            bake_free(wk.part[p].frames);
         bake_free(wk.part[p].stack.v);
     }
     bake_free(frames);
