@@ -500,6 +500,30 @@ static void walk_part(void *pc, uint32_t part)
                 &k->part[part]);
 }
 
+/* The corners' group ids after the walk, over two halves of the corners: the upper
+ * vertex half's ids moved up by shift (past the lower half's groups), and with zero set,
+ * no group (NONE) made the initial space 0. */
+typedef struct renumber_ctx {
+    uint32_t *grp;
+    const uint32_t *w;
+    size_t corners;
+    uint32_t upper, shift;
+    int zero;
+} renumber_ctx;
+
+static void renumber_part(void *pc, uint32_t part)
+{
+    const renumber_ctx *k = pc;
+    uint32_t *grp = k->grp;
+    for (size_t c = bake__part_begin(k->corners, part), ce = bake__part_end(k->corners, part); c < ce; c++) {
+        const uint32_t g = grp[c];
+        if (g == NONE)
+            grp[c] = k->zero ? 0 : NONE;
+        else if (k->w[c] >= k->upper)
+            grp[c] = g + k->shift;
+    }
+}
+
 bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positions,
                                     const float *normals, const float *uv,
                                     uint32_t triangle_count, const uint32_t *indices,
@@ -604,13 +628,15 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
     frames[0] = 1, frames[1] = 0, frames[2] = 0, frames[3] = -1;
     if (wk.part[0].n)
         memcpy(frames + 4, wk.part[0].frames, wk.part[0].n * 4 * sizeof *frames);
-    if (wk.part[1].n) {
+    if (wk.part[1].n)
         memcpy(frames + 4 * (1 + wk.part[0].n), wk.part[1].frames, wk.part[1].n * 4 * sizeof *frames);
-        const uint32_t upper = (uint32_t)bake__part_begin(vertex_count, 1), shift = (uint32_t)wk.part[0].n;
-        for (size_t c = 0; c < corners; c++)
-            if (grp[c] != NONE && w[c] >= upper)
-                grp[c] += shift;
-    }
+    /* the upper half's ids moved up, and (without degenerate corners, which step 7 gives
+     * their ids first) the corners in no group to 0, in one pass on two threads */
+    renumber_ctx rn = {.grp = grp, .w = w, .corners = corners,
+                       .upper = wk.part[1].n ? (uint32_t)bake__part_begin(vertex_count, 1) : NONE,
+                       .shift = (uint32_t)wk.part[0].n, .zero = !degenerate};
+    if (wk.part[1].n || !degenerate)
+        bake__run2(renumber_part, &rn, threads);
 
     /* 7. Degenerate corners copy the first good corner at their welded index. */
     if (degenerate) {
@@ -624,10 +650,10 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
                 uint32_t src = first_good[w[c]];
                 grp[c] = src == NONE ? NONE : grp[src];
             }
+        for (size_t c = 0; c < corners; c++)
+            if (grp[c] == NONE)
+                grp[c] = 0;
     }
-    for (size_t c = 0; c < corners; c++)
-        if (grp[c] == NONE)
-            grp[c] = 0;
 
     *frames_out = frames;
     *frame_count_out = (uint32_t)frame_n;
