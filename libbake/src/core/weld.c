@@ -185,20 +185,19 @@ bake_result bake__weld_keys(uint32_t vertex_count, const bake__weld_attr *attrs,
     uint64_t half = 16;
     while (half <= vertex_count)
         half <<= 1;
-    uint64_t *table = bake__alloc_large((size_t)(2 * half), sizeof *table);
-    uint64_t *hashes = bake__alloc_large(vertex_count, sizeof *hashes);
-    if (!table || !hashes) {
-        bake_free(table);
-        bake_free(hashes);
+    /* the hashes after the table in one block: whole huge pages (core/alloc.c), where the
+     * hashes alone (8 bytes a vertex: under 4 MiB up to 524,288 vertices) would fault in
+     * small pages, about 1000 of them at 500k vertices */
+    uint64_t *table = bake__alloc_large((size_t)(2 * half) + vertex_count, sizeof *table);
+    if (!table)
         return BAKE_ERR_NOMEM;
-    }
+    uint64_t *hashes = table + 2 * half;
     memset(table, 0, (size_t)(2 * half) * sizeof *table);
     keys_ctx x = {vertex_count, words, attr_count, canon_zero, attrs, hashes, table, half - 1, rep};
     const int threads = vertex_count >= BAKE_THREAD_MIN ? 2 : 1;
     bake__run2(hash_part, &x, threads);
     bake__run2(insert_part, &x, threads);
     bake_free(table);
-    bake_free(hashes);
     return BAKE_OK;
 }
 
