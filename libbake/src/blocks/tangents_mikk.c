@@ -168,7 +168,7 @@ typedef struct mikk_ctx {
     uint32_t vertex_count, triangle_count;
     const float *positions, *normals, *uv;
     const uint32_t *indices, *rep;
-    uint32_t *w, *nb;
+    uint32_t *w, *nb, *grp;
     uint8_t *flags;
     float *tri_os;         /* 3 floats per triangle: tri_derivs' dP/du */
     size_t degenerate[2];  /* per part */
@@ -285,7 +285,8 @@ static void share_part(void *pc, uint32_t part)
     }
 }
 
-/* Step 4, first pass: part's edges counted per bucket (the lower welded index). */
+/* Step 4, first pass: part's edges counted per bucket (the lower welded index); the
+ * part's corners start with no neighbour and in no group (step 5). */
 static void count_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
@@ -294,6 +295,7 @@ static void count_part(void *pc, uint32_t part)
     for (size_t c = 3 * bake__part_begin(x->triangle_count, part), ce = 3 * bake__part_end(x->triangle_count, part);
          c < ce; c++) {
         x->nb[c] = NONE;
+        x->grp[c] = NONE;
         if (x->flags[c / 3] & TRI_DEGENERATE)
             continue;
         uint32_t a = x->w[c], b = x->w[next3((uint32_t)c)];
@@ -366,31 +368,22 @@ static void pair_part(void *pc, uint32_t part)
 /* Step 4: nb[3t + i] = the triangle across edge i (corner i to i + 1) of t, or NONE.
  * Edges bucketed by their lower welded index (a counting sort, each part's edges
  * after the previous part's, so a bucket holds its corners in ascending order),
- * then each bucket sorted by (higher index, corner) and paired in that order. */
-static bake_result build_neighbors(mikk_ctx *x, int threads)
+ * then each bucket sorted by (higher index, corner) and paired in that order.
+ * x->cnt: two arrays of vertex_count counters. */
+static void build_neighbors(mikk_ctx *x, int threads)
 {
     const uint32_t V = x->vertex_count;
-    x->cnt[0] = bake__alloc_large(V, sizeof(uint32_t));
-    x->cnt[1] = bake__alloc_large(V, sizeof(uint32_t));
-    bake_result r = BAKE_ERR_NOMEM;
-    if (x->cnt[0] && x->cnt[1]) {
-        bake__run2(count_part, x, threads);
-        /* where each part's edges of bucket v start: part 0's, then part 1's */
-        uint32_t at = 0;
-        for (uint32_t v = 0; v < V; v++) {
-            uint32_t n0 = x->cnt[0][v], n1 = x->cnt[1][v];
-            x->cnt[0][v] = at;
-            x->cnt[1][v] = at + n0;
-            at += n0 + n1;
-        }
-        bake__run2(scatter_part, x, threads);
-        bake__run2(pair_part, x, threads);
-        r = BAKE_OK;
+    bake__run2(count_part, x, threads);
+    /* where each part's edges of bucket v start: part 0's, then part 1's */
+    uint32_t at = 0;
+    for (uint32_t v = 0; v < V; v++) {
+        uint32_t n0 = x->cnt[0][v], n1 = x->cnt[1][v];
+        x->cnt[0][v] = at;
+        x->cnt[1][v] = at + n0;
+        at += n0 + n1;
     }
-    bake_free(x->cnt[0]);
-    bake_free(x->cnt[1]);
-    x->cnt[0] = x->cnt[1] = NULL;
-    return r;
+    bake__run2(scatter_part, x, threads);
+    bake__run2(pair_part, x, threads);
 }
 
 /* The groups one walk makes (below): their frames, 4 floats each, numbered from 1. */
@@ -398,7 +391,8 @@ typedef struct group_list {
     float *frames;
     size_t n, cap;
     u32vec stack;
-    int failed; /* out of memory */
+    int failed;   /* out of memory */
+    int borrowed; /* frames lie in a block the walk does not own (a part of step 4's edges) */
 } group_list;
 
 /* Steps 5 and 6 for the corners at welded vertices [vlo, vhi): from each good corner
@@ -465,9 +459,15 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
             }
             if (out->n == out->cap) {
                 size_t cap = out->cap ? 2 * out->cap : (size_t)(vhi - vlo) + 1; /* about one group per vertex */
-                float *p = bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p));
+                /* a first or a borrowed block's successor on huge pages (core/alloc.c), then
+                 * grown as any other */
+                float *p = out->cap && !out->borrowed ? bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p))
+                                                      : bake__alloc_large(cap, 4 * sizeof *p);
                 if (!p)
                     goto fail;
+                if (out->borrowed && out->n)
+                    memcpy(p, out->frames, out->n * 4 * sizeof *p);
+                out->borrowed = 0;
                 out->frames = p;
                 out->cap = cap;
             }
@@ -500,6 +500,30 @@ static void walk_part(void *pc, uint32_t part)
                 &k->part[part]);
 }
 
+/* The corners' group ids after the walk, over two halves of the corners: the upper
+ * vertex half's ids moved up by shift (past the lower half's groups), and with zero set,
+ * no group (NONE) made the initial space 0. */
+typedef struct renumber_ctx {
+    uint32_t *grp;
+    const uint32_t *w;
+    size_t corners;
+    uint32_t upper, shift;
+    int zero;
+} renumber_ctx;
+
+static void renumber_part(void *pc, uint32_t part)
+{
+    const renumber_ctx *k = pc;
+    uint32_t *grp = k->grp;
+    for (size_t c = bake__part_begin(k->corners, part), ce = bake__part_end(k->corners, part); c < ce; c++) {
+        const uint32_t g = grp[c];
+        if (g == NONE)
+            grp[c] = k->zero ? 0 : NONE;
+        else if (k->w[c] >= k->upper)
+            grp[c] = g + k->shift;
+    }
+}
+
 bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positions,
                                     const float *normals, const float *uv,
                                     uint32_t triangle_count, const uint32_t *indices,
@@ -512,19 +536,24 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
     /* a second thread pays off from about this size on */
     const int threads = triangle_count >= BAKE_THREAD_MIN ? 2 : 1;
     bake_result r = BAKE_ERR_NOMEM;
-    uint32_t *rep = bake__alloc_large(vertex_count, sizeof *rep);
+    /* Fresh memory costs most as page faults (core/alloc.c): the per-vertex arrays (the
+     * weld's representatives, step 4's two counter arrays, step 7's first good corners in
+     * the first of those) and the per-triangle flags share one block, whole huge pages
+     * where the arrays alone would each be too small for them. */
+    uint32_t *small = bake__alloc_large(3 * (size_t)vertex_count + ((size_t)triangle_count + 3) / 4,
+                                        sizeof *small);
+    uint32_t *rep = small;
     uint32_t *w = bake__alloc_large(corners, sizeof *w);
     uint32_t *nb = bake__alloc_large(corners, sizeof *nb);
-    uint8_t *flags = bake__alloc_large(triangle_count, 1);
+    uint8_t *flags = small ? (uint8_t *)(small + 3 * (size_t)vertex_count) : NULL;
     float *tri_os = bake__alloc_large(triangle_count, 3 * sizeof *tri_os);
     edge_entry *edges = bake__alloc_large(corners, sizeof *edges);
     float *share = NULL;
-    uint32_t *first_good = NULL;
     walk_ctx wk = {0};
     float *frames = NULL;
     size_t frame_n = 0;
     uint32_t *grp = corner_frame; /* NONE: not (yet) in a group */
-    if (!rep || !w || !nb || !flags || !tri_os || !edges)
+    if (!small || !w || !nb || !tri_os || !edges)
         goto done;
 
     /* 1. Weld. */
@@ -540,28 +569,38 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
      * group-with-any. */
     mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
                   .positions = positions, .normals = normals, .uv = uv, .indices = indices,
-                  .rep = rep, .w = w, .nb = nb, .flags = flags, .tri_os = tri_os, .edges = edges};
+                  .rep = rep, .w = w, .nb = nb, .grp = grp, .flags = flags, .tri_os = tri_os,
+                  .edges = edges, .cnt = {small + vertex_count, small + 2 * (size_t)vertex_count}};
     bake__run2(tri_part, &x, threads);
     const size_t degenerate = x.degenerate[0] + x.degenerate[1];
     const size_t with_any = x.with_any[0] + x.with_any[1];
 
-    /* 4. Neighbours across shared edges. */
-    r = build_neighbors(&x, threads);
-    if (r != BAKE_OK)
-        goto done;
-    r = BAKE_ERR_NOMEM;
-    bake_free(edges);
-    edges = x.edges = NULL;
+    /* 4. Neighbours across shared edges (and every corner in no group yet). */
+    build_neighbors(&x, threads);
+    x.edges = NULL;
 
     /* 5. + 6. Groups (walk_groups). Without GROUP_WITH_ANY triangles the two halves of
      * the welded vertices are walked on two threads, each corner's share computed as it
      * joins; with them, all at once in corner order over shares computed beforehand. */
-    for (size_t c = 0; c < corners; c++)
-        grp[c] = NONE;
     wk.x = &x;
     wk.grp = grp;
     wk.flags = flags;
-    if (with_any == 0 && threads > 1) {
+    const int parallel = with_any == 0 && threads > 1;
+    /* Step 4's edges, faulted in and done with, hold the frames (their room for about one
+     * group per welded vertex first, then each walk part's, as walk_groups sizes them)
+     * where they fit: fresh memory is the dearer (core/alloc.c). */
+    const size_t cap0 = parallel ? bake__part_end(vertex_count, 0) - bake__part_begin(vertex_count, 0) + 1
+                                 : (size_t)vertex_count + 1;
+    const size_t cap1 = parallel ? bake__part_end(vertex_count, 1) - bake__part_begin(vertex_count, 1) + 1 : 0;
+    const size_t room = 1 + cap0 + cap1; /* frames the final block holds */
+    const int borrow = (room + cap0 + cap1) * 4 * sizeof(float) <= corners * sizeof(edge_entry);
+    if (borrow) {
+        float *e = (float *)(void *)edges;
+        wk.part[0] = (group_list){.frames = e + 4 * room, .cap = cap0, .borrowed = 1};
+        if (cap1)
+            wk.part[1] = (group_list){.frames = e + 4 * (room + cap0), .cap = cap1, .borrowed = 1};
+    }
+    if (parallel) {
         bake__run2(walk_part, &wk, threads);
     } else {
         share = bake__alloc_large(corners, 3 * sizeof *share);
@@ -578,25 +617,30 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
     frame_n = 1 + wk.part[0].n + wk.part[1].n;
     if (frame_n > UINT32_MAX - 1)
         goto done;
-    frames = bake__alloc_large(frame_n, 4 * sizeof *frames);
-    if (!frames)
-        goto done;
+    if (borrow && frame_n <= room) {
+        frames = (float *)(void *)edges; /* the parts' frames lie after the first room */
+        edges = NULL;
+    } else {
+        frames = bake__alloc_large(frame_n, 4 * sizeof *frames);
+        if (!frames)
+            goto done;
+    }
     frames[0] = 1, frames[1] = 0, frames[2] = 0, frames[3] = -1;
     if (wk.part[0].n)
         memcpy(frames + 4, wk.part[0].frames, wk.part[0].n * 4 * sizeof *frames);
-    if (wk.part[1].n) {
+    if (wk.part[1].n)
         memcpy(frames + 4 * (1 + wk.part[0].n), wk.part[1].frames, wk.part[1].n * 4 * sizeof *frames);
-        const uint32_t upper = (uint32_t)bake__part_begin(vertex_count, 1), shift = (uint32_t)wk.part[0].n;
-        for (size_t c = 0; c < corners; c++)
-            if (grp[c] != NONE && w[c] >= upper)
-                grp[c] += shift;
-    }
+    /* the upper half's ids moved up, and (without degenerate corners, which step 7 gives
+     * their ids first) the corners in no group to 0, in one pass on two threads */
+    renumber_ctx rn = {.grp = grp, .w = w, .corners = corners,
+                       .upper = wk.part[1].n ? (uint32_t)bake__part_begin(vertex_count, 1) : NONE,
+                       .shift = (uint32_t)wk.part[0].n, .zero = !degenerate};
+    if (wk.part[1].n || !degenerate)
+        bake__run2(renumber_part, &rn, threads);
 
     /* 7. Degenerate corners copy the first good corner at their welded index. */
     if (degenerate) {
-        first_good = bake__alloc_large(vertex_count, sizeof *first_good);
-        if (!first_good)
-            goto done;
+        uint32_t *first_good = x.cnt[0]; /* step 4's, done with */
         memset(first_good, 0xff, (size_t)vertex_count * sizeof *first_good);
         for (size_t c = 0; c < corners; c++)
             if (!(flags[c / 3] & TRI_DEGENERATE) && first_good[w[c]] == NONE)
@@ -606,26 +650,25 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
                 uint32_t src = first_good[w[c]];
                 grp[c] = src == NONE ? NONE : grp[src];
             }
+        for (size_t c = 0; c < corners; c++)
+            if (grp[c] == NONE)
+                grp[c] = 0;
     }
-    for (size_t c = 0; c < corners; c++)
-        if (grp[c] == NONE)
-            grp[c] = 0;
 
     *frames_out = frames;
     *frame_count_out = (uint32_t)frame_n;
     frames = NULL;
     r = BAKE_OK;
 done:
-    bake_free(rep);
+    bake_free(small);
     bake_free(w);
     bake_free(nb);
-    bake_free(flags);
     bake_free(tri_os);
     bake_free(edges);
     bake_free(share);
-    bake_free(first_good);
     for (int p = 0; p < 2; p++) {
-        bake_free(wk.part[p].frames);
+        if (!wk.part[p].borrowed)
+            bake_free(wk.part[p].frames);
         bake_free(wk.part[p].stack.v);
     }
     bake_free(frames);
