@@ -139,19 +139,23 @@ static int tri_box(const seam_ctx *c, uint32_t t, double x[3], double y[3], doub
     return box[0] <= box[1] && box[2] <= box[3];
 }
 
-/* Each triangle into the tiles its box of texel centres overlaps (counted, then filled). */
-static int bin_triangles(seam_ctx *c, uint32_t **first_out, uint32_t **tri_out)
+/* Items 0..count-1 into the tiles their boxes of texels overlap, in order (counted, then
+ * filled): tile k's items are list[first[k] .. first[k + 1]). box gives item i's box
+ * (x0, x1, y0, y1), 0 where it has none. 0 when out of memory. */
+typedef int (*seam_box_fn)(const seam_ctx *c, const void *items, uint32_t i, int64_t box[4]);
+
+static int bin_boxes(const seam_ctx *c, const void *items, uint32_t count, seam_box_fn box, uint32_t **first_out,
+                     uint32_t **list_out)
 {
     const size_t nt = (size_t)c->tiles_x * c->tiles_x;
-    uint32_t *first = bake__calloc(nt + 1, sizeof *first), *tri = NULL;
+    uint32_t *first = bake__calloc(nt + 1, sizeof *first), *list = NULL;
     if (!first)
         return 0;
     uint64_t total = 0;
     for (int pass = 0; pass < 2; pass++) {
-        for (uint32_t t = 0; t < c->m->triangle_count; t++) {
-            double x[3], y[3], sg;
+        for (uint32_t i = 0; i < count; i++) {
             int64_t b[4];
-            if (!tri_box(c, t, x, y, &sg, b))
+            if (!box(c, items, i, b))
                 continue;
             for (int64_t ty = b[2] >> TILE_LOG; ty <= b[3] >> TILE_LOG; ty++)
                 for (int64_t tx = b[0] >> TILE_LOG; tx <= b[1] >> TILE_LOG; tx++) {
@@ -159,13 +163,13 @@ static int bin_triangles(seam_ctx *c, uint32_t **first_out, uint32_t **tri_out)
                     if (pass == 0)
                         first[k + 1]++;
                     else
-                        tri[first[k]++] = t;
+                        list[first[k]++] = i;
                 }
         }
         if (pass == 0) {
             for (size_t k = 0; k < nt; k++)
                 total += first[k + 1];
-            if (total > UINT32_MAX || !(tri = bake__malloc((size_t)(total ? total : 1) * sizeof *tri))) {
+            if (total > UINT32_MAX || !(list = bake__malloc((size_t)(total ? total : 1) * sizeof *list))) {
                 bake_free(first);
                 return 0;
             }
@@ -178,8 +182,15 @@ static int bin_triangles(seam_ctx *c, uint32_t **first_out, uint32_t **tri_out)
         }
     }
     *first_out = first;
-    *tri_out = tri;
+    *list_out = list;
     return 1;
+}
+
+static int triangle_box(const seam_ctx *c, const void *items, uint32_t t, int64_t box[4])
+{
+    (void)items;
+    double x[3], y[3], sg;
+    return tri_box(c, t, x, y, &sg, box);
 }
 
 /* Tile k's coverage from the triangles binned to it: 0 when out of memory. */
@@ -419,44 +430,11 @@ static void side_run(seam_worker *wk, const seam_side *sd, int64_t x0, int64_t x
     }
 }
 
-/* Each side into the tiles its box overlaps, in order (counted, then filled). */
-static int bin_sides(const seam_ctx *c, const seam_side *sides, uint32_t count, uint32_t **first_out,
-                     uint32_t **list_out)
+static int side_box(const seam_ctx *c, const void *items, uint32_t j, int64_t box[4])
 {
-    const size_t nt = (size_t)c->tiles_x * c->tiles_x;
-    uint32_t *first = bake__calloc(nt + 1, sizeof *first), *list = NULL;
-    if (!first)
-        return 0;
-    uint64_t total = 0;
-    for (int pass = 0; pass < 2; pass++) {
-        for (uint32_t j = 0; j < count; j++) {
-            const seam_side *sd = &sides[j];
-            for (int64_t ty = sd->y0 >> TILE_LOG; ty <= sd->y1 >> TILE_LOG; ty++)
-                for (int64_t tx = sd->x0 >> TILE_LOG; tx <= sd->x1 >> TILE_LOG; tx++) {
-                    const size_t k = (size_t)ty * c->tiles_x + (size_t)tx;
-                    if (pass == 0)
-                        first[k + 1]++;
-                    else
-                        list[first[k]++] = j;
-                }
-        }
-        if (pass == 0) {
-            for (size_t k = 0; k < nt; k++)
-                total += first[k + 1];
-            if (total > UINT32_MAX || !(list = bake__malloc((size_t)(total ? total : 1) * sizeof *list))) {
-                bake_free(first);
-                return 0;
-            }
-            for (size_t k = 0; k < nt; k++)
-                first[k + 1] += first[k];
-        } else { /* first[k] now the end of k's list: shift back to starts */
-            for (size_t k = nt; k > 0; k--)
-                first[k] = first[k - 1];
-            first[0] = 0;
-        }
-    }
-    *first_out = first;
-    *list_out = list;
+    (void)c;
+    const seam_side *sd = &((const seam_side *)items)[j];
+    box[0] = sd->x0, box[1] = sd->x1, box[2] = sd->y0, box[3] = sd->y1;
     return 1;
 }
 
@@ -603,7 +581,7 @@ bake_result bake__seams_hair(const bake_mesh *m, const float *uv, const bake__we
     seam_side *sides = NULL;
     seam_worker *w = bake__calloc(2, sizeof *w);
     c.tiles = bake__calloc(nt, sizeof *c.tiles);
-    int ok = c.tiles && w && bin_triangles(&c, &bin_first, &bin_tri);
+    int ok = c.tiles && w && bin_boxes(&c, NULL, c.m->triangle_count, triangle_box, &bin_first, &bin_tri);
     c.bin_first = bin_first;
     c.bin_tri = bin_tri;
     for (uint32_t e = 0; ok && e < edges->edge_count; e++) {
@@ -639,7 +617,8 @@ bake_result bake__seams_hair(const bake_mesh *m, const float *uv, const bake__we
         nsides += (uint32_t)side_make(&c, a0, a1, ac, b0, b1, bc, &sides[nsides]);
         nsides += (uint32_t)side_make(&c, b0, b1, bc, a0, a1, ac, &sides[nsides]);
     }
-    ok = ok && bin_sides(&c, sides, nsides, &side_first, &side_list) && (work = bake__malloc(nt * sizeof *work));
+    ok = ok && bin_boxes(&c, sides, nsides, side_box, &side_first, &side_list) &&
+         (work = bake__malloc(nt * sizeof *work));
     c.sides = sides;
     c.side_first = side_first;
     c.side_list = side_list;
