@@ -20,9 +20,11 @@
  *     +v; ORIENT_PRESERVING when the UV triangle's signed area is > 0;
  *     GROUP_WITH_ANY when the UV area or a derivative is zero.
  *  4. BuildNeighborsFast: triangles sharing an edge (same two welded indices,
- *     opposite directions) are neighbours; edges sorted by (lower index, higher
- *     index, triangle), pairs taken in that order as the reference does for
- *     edges with more than two triangles.
+ *     opposite directions) are neighbours; where more than two triangles share
+ *     one, its sides are taken in the order of the corners they start at
+ *     (3 * triangle + edge), each paired with the first later one of the other
+ *     direction, as the reference's sort by (lower index, higher index,
+ *     triangle) pairs them.
  *  5. Build4RuleGroups / AssignRecur: from each unassigned corner of a good
  *     triangle, a group collects the corners at the same welded index reached by
  *     walking across shared edges through triangles of the same orientation;
@@ -39,18 +41,24 @@
  *
  * Speed: each corner's share of its group's tangent (step 6: its angle times
  * the projected dP/du) depends on the corner alone, and a group holds the
- * corners of one welded vertex only, so the walk of step 5 adds up the shares
- * in the walk's order (the same float operations in the same order as
- * evaluating each group afterwards) and the groups of different vertices do
- * not touch. The weld, steps 3 and 4 run on two threads for large meshes, each
- * on its own range of triangles, vertices or hash-table half; the walk runs
- * on two threads over the two halves of the welded vertex ids, each corner's
- * share computed as it joins its group. The one thing walks of different
- * vertices share is a GROUP_WITH_ANY triangle, which takes the orientation of
- * the first group to reach it: a mesh with such triangles is walked once, in
- * corner order, over shares computed beforehand on two threads. Either way
- * the frames are the same, bit for bit, as on one thread (their numbering
- * differs, which nothing downstream reads).
+ * corners of one welded vertex only, so the groups of different vertices do
+ * not touch and a group's sum can be added up in the walk's order (the same
+ * float operations in the same order as evaluating each group afterwards).
+ * So steps 4-6 run per welded vertex: its corners (a counting sort of the
+ * corners by welded index, ascending within each) are paired across the edges
+ * at it, every edge decided from the same sides at both its ends, then walked
+ * from in corner order as the reference walks them, over their shares
+ * computed beforehand: all of it in a few scratch arrays the size of the
+ * vertex's fan, with no table of neighbours over the whole mesh. The weld,
+ * steps 3 and 4 run on two threads for large meshes, each on its own range of
+ * triangles, vertices or hash-table half, the vertices' steps 4-6 over the two
+ * halves of the welded vertex ids. The one thing walks of different vertices
+ * share is a GROUP_WITH_ANY triangle, which takes the orientation of the
+ * first group to reach it: a mesh with such triangles gets its neighbours per
+ * vertex into a table, and is walked once, in corner order, over shares
+ * computed beforehand on two threads. Either way the frames are the same, bit
+ * for bit, as on one thread (their numbering differs, which nothing
+ * downstream reads).
  *
  * UVs: glTF's v runs down the image; the exporters (Blender) run MikkTSpace
  * on v-up coordinates, 1 - v. We negate the v differences instead, which is
@@ -148,19 +156,21 @@ static inline int u32vec_push(u32vec *a, uint32_t x)
     return 1;
 }
 
-/* An edge as BuildNeighborsFast sorts it: the higher welded index (the lower
- * one is the bucket) and the corner the edge starts at (3 * triangle + edge). */
-typedef struct edge_entry {
-    uint32_t hi;
-    uint32_t corner;
-} edge_entry;
+/* An edge at a welded vertex v as BuildNeighborsFast sorts it (step 4, fan_pair): the
+ * other end, the corner the edge starts at (3 * triangle + edge), and which of v's
+ * corners it belongs to, leaving v (it starts at that corner) or entering it. */
+typedef struct fan_edge {
+    uint32_t other;
+    uint32_t start;
+    uint32_t owner; /* the corner's place in v's list, times 2, plus 1 when entering */
+} fan_edge;
 
-static int edge_cmp(const void *pa, const void *pb)
+static int fan_edge_cmp(const void *pa, const void *pb)
 {
-    const edge_entry *a = pa, *b = pb;
-    if (a->hi != b->hi)
-        return a->hi < b->hi ? -1 : 1;
-    return a->corner < b->corner ? -1 : a->corner > b->corner;
+    const fan_edge *a = pa, *b = pb;
+    if (a->other != b->other)
+        return a->other < b->other ? -1 : 1;
+    return a->start < b->start ? -1 : a->start > b->start;
 }
 
 /* What the parallel parts of bake__mikk_corner_frames share. */
@@ -173,8 +183,9 @@ typedef struct mikk_ctx {
     float *tri_os;         /* 3 floats per triangle: tri_derivs' dP/du */
     size_t degenerate[2];  /* per part */
     size_t with_any[2];    /* per part: good GROUP_WITH_ANY triangles */
-    uint32_t *cnt[2];      /* step 4: per part, edges per bucket, then where the part's next goes */
-    edge_entry *edges;     /* step 4 */
+    uint32_t *cnt[2];      /* step 4: per part, corners per welded vertex, then where the part's next goes */
+    uint32_t *vc;          /* step 4: the good corners by welded vertex (ascending within each) */
+    uint32_t fan_max;      /* step 4: the most corners at one welded vertex */
     float *share;          /* the serial walk's: 3 floats per corner (share_part), or NULL */
 } mikk_ctx;
 
@@ -246,14 +257,8 @@ static void tri_part(void *pc, uint32_t part)
  * the plane of the vertex normal, times the corner's angle between its edges projected
  * on that plane. The reference normalises both edges first, we divide once (same value
  * up to rounding; a zero edge gives cos 0 in both). */
-static inline vec3 corner_share(const mikk_ctx *x, size_t t, int i)
+static inline vec3 share_at(vec3 p, vec3 n, vec3 pa, vec3 pb, vec3 os)
 {
-    const uint32_t *tw = &x->w[3 * t];
-    const vec3 os = load3(&x->tri_os[3 * t]);
-    const vec3 p = load3(&x->positions[3 * (size_t)tw[i]]);
-    const vec3 pa = load3(&x->positions[3 * (size_t)tw[(i + 2) % 3]]);
-    const vec3 pb = load3(&x->positions[3 * (size_t)tw[(i + 1) % 3]]);
-    const vec3 n = load3(&x->normals[3 * (size_t)tw[i]]);
     const vec3 pos = project_normalize(n, os);
     const vec3 e1 = sub3(pa, p), e2 = sub3(pb, p);
     const vec3 a1 = sub3(e1, scale3(dot3(n, e1), n));
@@ -263,6 +268,14 @@ static inline vec3 corner_share(const mikk_ctx *x, size_t t, int i)
     cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
     const float angle = acosf(cosa);
     return scale3(angle, pos);
+}
+
+static inline vec3 corner_share(const mikk_ctx *x, size_t t, int i)
+{
+    const uint32_t *tw = &x->w[3 * t];
+    return share_at(load3(&x->positions[3 * (size_t)tw[i]]), load3(&x->normals[3 * (size_t)tw[i]]),
+                    load3(&x->positions[3 * (size_t)tw[(i + 2) % 3]]),
+                    load3(&x->positions[3 * (size_t)tw[(i + 1) % 3]]), load3(&x->tri_os[3 * t]));
 }
 
 /* Step 6 per corner of part's triangles into x->share (the walk's order-dependent path,
@@ -285,127 +298,202 @@ static void share_part(void *pc, uint32_t part)
     }
 }
 
-/* Step 4, first pass: part's edges counted per bucket (the lower welded index); the
- * part's corners start with no neighbour and in no group (step 5). */
+/* Step 4, first pass: part's corners counted per welded vertex (degenerate triangles'
+ * left out); every corner of the part in no group yet (step 5). */
 static void count_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
     uint32_t *cnt = x->cnt[part];
     memset(cnt, 0, (size_t)x->vertex_count * sizeof *cnt);
-    for (size_t c = 3 * bake__part_begin(x->triangle_count, part), ce = 3 * bake__part_end(x->triangle_count, part);
-         c < ce; c++) {
-        x->nb[c] = NONE;
-        x->grp[c] = NONE;
-        if (x->flags[c / 3] & TRI_DEGENERATE)
+    for (size_t t = bake__part_begin(x->triangle_count, part), te = bake__part_end(x->triangle_count, part);
+         t < te; t++) {
+        const uint32_t *tw = &x->w[3 * t];
+        x->grp[3 * t] = x->grp[3 * t + 1] = x->grp[3 * t + 2] = NONE;
+        if (x->flags[t] & TRI_DEGENERATE)
             continue;
-        uint32_t a = x->w[c], b = x->w[next3((uint32_t)c)];
-        cnt[a < b ? a : b]++;
+        cnt[tw[0]]++;
+        cnt[tw[1]]++;
+        cnt[tw[2]]++;
     }
 }
 
-/* Step 4, second pass: part's edges into their buckets, in corner order. */
+/* Step 4, second pass: part's corners into their welded vertices' lists, in corner order. */
 static void scatter_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
     uint32_t *at = x->cnt[part];
-    for (size_t c = 3 * bake__part_begin(x->triangle_count, part), ce = 3 * bake__part_end(x->triangle_count, part);
-         c < ce; c++) {
-        if (x->flags[c / 3] & TRI_DEGENERATE)
+    for (size_t t = bake__part_begin(x->triangle_count, part), te = bake__part_end(x->triangle_count, part);
+         t < te; t++) {
+        if (x->flags[t] & TRI_DEGENERATE)
             continue;
-        uint32_t a = x->w[c], b = x->w[next3((uint32_t)c)];
-        uint32_t lo = a < b ? a : b;
-        x->edges[at[lo]++] = (edge_entry){a < b ? b : a, (uint32_t)c};
+        for (uint32_t i = 0; i < 3; i++)
+            x->vc[at[x->w[3 * t + i]]++] = (uint32_t)(3 * t + i);
     }
 }
 
-/* Step 4, third pass: the buckets of part's vertices sorted and paired. Each edge
- * lies in one bucket, so the parts write disjoint entries of nb. */
-static void pair_part(void *pc, uint32_t part)
-{
-    mikk_ctx *x = pc;
-    const uint32_t *end_of = x->cnt[1]; /* after scattering: where each bucket ends */
-    const uint32_t *w = x->w;
-    uint32_t *nb = x->nb;
-    size_t v = bake__part_begin(x->vertex_count, part), ve = bake__part_end(x->vertex_count, part);
-    size_t begin = v == 0 ? 0 : end_of[v - 1];
-    for (; v < ve; v++) {
-        size_t end = end_of[v];
-        size_t k = end - begin;
-        edge_entry *e = &x->edges[begin];
-        if (k > 1 && k <= 24) {
-            /* insertion sort: buckets are small (about the vertex valence) */
-            for (size_t i = 1; i < k; i++) {
-                edge_entry y = e[i];
-                size_t j = i;
-                while (j > 0 && edge_cmp(&e[j - 1], &y) > 0) {
-                    e[j] = e[j - 1];
-                    j--;
-                }
-                e[j] = y;
-            }
-        } else if (k > 24) {
-            qsort(e, k, sizeof *e, edge_cmp); /* keys are unique: deterministic */
-        }
-        /* Pair up within runs of equal hi, in sorted order. */
-        for (size_t i = 0; i < k; i++) {
-            uint32_t ca = e[i].corner;
-            if (nb[ca] != NONE)
-                continue;
-            uint32_t a0 = w[ca], a1 = w[next3(ca)];
-            for (size_t j = i + 1; j < k && e[j].hi == e[i].hi; j++) {
-                uint32_t cb = e[j].corner;
-                if (nb[cb] == NONE && w[cb] == a1 && w[next3(cb)] == a0) {
-                    nb[ca] = cb / 3;
-                    nb[cb] = ca / 3;
-                    break;
-                }
-            }
-        }
-        begin = end;
-    }
-}
-
-/* Step 4: nb[3t + i] = the triangle across edge i (corner i to i + 1) of t, or NONE.
- * Edges bucketed by their lower welded index (a counting sort, each part's edges
- * after the previous part's, so a bucket holds its corners in ascending order),
- * then each bucket sorted by (higher index, corner) and paired in that order.
- * x->cnt: two arrays of vertex_count counters. */
-static void build_neighbors(mikk_ctx *x, int threads)
+/* Step 4: the good corners of each welded vertex in ascending order (a counting sort,
+ * each part's corners after the previous part's): x->vc, vertex v's from
+ * x->cnt[1][v - 1] (0 for v = 0) to x->cnt[1][v]. x->cnt: two arrays of vertex_count
+ * counters. */
+static void corners_by_vertex(mikk_ctx *x, int threads)
 {
     const uint32_t V = x->vertex_count;
     bake__run2(count_part, x, threads);
-    /* where each part's edges of bucket v start: part 0's, then part 1's */
-    uint32_t at = 0;
+    /* where each part's corners at vertex v start: part 0's, then part 1's */
+    uint32_t at = 0, most = 0;
     for (uint32_t v = 0; v < V; v++) {
         uint32_t n0 = x->cnt[0][v], n1 = x->cnt[1][v];
         x->cnt[0][v] = at;
         x->cnt[1][v] = at + n0;
         at += n0 + n1;
+        most = n0 + n1 > most ? n0 + n1 : most;
     }
+    x->fan_max = most;
     bake__run2(scatter_part, x, threads);
-    bake__run2(pair_part, x, threads);
+}
+
+/* A welded vertex's corners as steps 4-6 see them, each by its place in the vertex's
+ * list: scratch for up to x->fan_max corners, one per thread. */
+typedef struct fan {
+    uint32_t *in, *out;     /* the welded ids before and after the corner in its triangle */
+    uint32_t *left, *right; /* the corner (its place) across the edge leaving / entering it, or NONE */
+    uint32_t *group;        /* its group (fan_walk), or NONE */
+    uint32_t *stack;        /* fan_walk's: two per corner at most */
+    float *share;           /* 3 per corner: step 6's */
+    fan_edge *edges;        /* 2 per corner: fan_pair's, where it sorts */
+    uint8_t *orient;        /* TRI_ORIENT of the corner's triangle */
+    void *block;
+} fan;
+
+static int fan_alloc(fan *f, size_t k)
+{
+    k = k ? k : 1;
+    const size_t words = 7 * k + 3 * k + 3 * 2 * k; /* the uint32 arrays, share, edges */
+    char *p = bake__malloc(bake__mul_size(k, 4 * (words / k) + 1));
+    f->block = p;
+    if (!p)
+        return 0;
+    uint32_t *u = (uint32_t *)(void *)p;
+    f->in = u, f->out = u + k, f->left = u + 2 * k, f->right = u + 3 * k, f->group = u + 4 * k;
+    f->stack = u + 5 * k;
+    f->share = (float *)(void *)(u + 7 * k);
+    f->edges = (fan_edge *)(void *)(u + 10 * k);
+    f->orient = (uint8_t *)(u + 16 * k);
+    return 1;
+}
+
+/* Step 4 (BuildNeighborsFast) at one welded vertex v, over its k corners (ascending):
+ * left[i] = j where corner j's triangle lies across the edge leaving corner i, and then
+ * right[j] = i. An edge v-u joins a corner leaving v towards u with one entering v from u;
+ * where more than two triangles share it, the reference's order: its sides sorted by the
+ * corners they start at, each joined to the first later one of the other direction not
+ * yet joined. Every edge at v is decided here as at its other end, from the same sides. */
+static void fan_pair(fan *f, const uint32_t *corner, uint32_t k)
+{
+    for (uint32_t i = 0; i < k; i++)
+        f->left[i] = f->right[i] = NONE;
+    if (k <= 16) {
+        /* the usual case: one corner leaving towards u, one entering from it, or none */
+        uint32_t i = 0;
+        for (; i < k; i++) {
+            const uint32_t u = f->out[i];
+            uint32_t leaving = 0, entering = 0, from = 0;
+            for (uint32_t j = 0; j < k; j++) {
+                leaving += f->out[j] == u;
+                if (f->in[j] == u)
+                    entering++, from = j;
+            }
+            if (entering == 0)
+                continue;
+            if (leaving != 1 || entering != 1)
+                break;
+            f->left[i] = from;
+            f->right[from] = i;
+        }
+        if (i == k)
+            return;
+        for (i = 0; i < k; i++)
+            f->left[i] = f->right[i] = NONE;
+    }
+    fan_edge *e = f->edges;
+    const size_t n = 2 * (size_t)k;
+    for (uint32_t i = 0; i < k; i++) {
+        e[2 * i] = (fan_edge){f->out[i], corner[i], 2 * i};
+        e[2 * i + 1] = (fan_edge){f->in[i], prev3(corner[i]), 2 * i + 1};
+    }
+    if (n <= 32) {
+        for (size_t i = 1; i < n; i++) {
+            fan_edge y = e[i];
+            size_t j = i;
+            while (j > 0 && fan_edge_cmp(&e[j - 1], &y) > 0) {
+                e[j] = e[j - 1];
+                j--;
+            }
+            e[j] = y;
+        }
+    } else {
+        qsort(e, n, sizeof *e, fan_edge_cmp); /* keys are unique: deterministic */
+    }
+    for (size_t a = 0; a < n; a++) {
+        const uint32_t oa = e[a].owner;
+        if (((oa & 1) ? f->right : f->left)[oa >> 1] != NONE)
+            continue;
+        for (size_t b = a + 1; b < n && e[b].other == e[a].other; b++) {
+            const uint32_t ob = e[b].owner;
+            if ((ob & 1) == (oa & 1) || ((ob & 1) ? f->right : f->left)[ob >> 1] != NONE)
+                continue;
+            const uint32_t lv = (oa & 1) ? ob >> 1 : oa >> 1, en = (oa & 1) ? oa >> 1 : ob >> 1;
+            f->left[lv] = en;
+            f->right[en] = lv;
+            break;
+        }
+    }
 }
 
 /* The groups one walk makes (below): their frames, 4 floats each, numbered from 1. */
 typedef struct group_list {
     float *frames;
     size_t n, cap;
+    size_t first_cap; /* what a first block holds: about one group per welded vertex */
     u32vec stack;
     int failed;   /* out of memory */
-    int borrowed; /* frames lie in a block the walk does not own (a part of step 4's edges) */
+    int borrowed; /* frames lie in a block the walk does not own */
 } group_list;
 
-/* Steps 5 and 6 for the corners at welded vertices [vlo, vhi): from each good corner
- * not yet in a group, in corner order, a group is walked and evaluated as soon as it is
- * complete: its members' shares added in the order the walk reaches them (GROUP_WITH_ANY
- * triangles' corners add none), then normalised. Group g is grp[c] = g (1-based in out).
- * A group holds corners of one welded vertex only, so walks over disjoint vertex ranges
- * touch disjoint corners; they do touch the same triangles' flags where a GROUP_WITH_ANY
- * triangle takes the orientation of the first group that reaches it, so a mesh with such
- * triangles is walked once, over all vertices. share: the shares precomputed (share_part),
- * or NULL: each computed when its corner joins a group (each corner joins one at most). */
-static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32_t vlo, uint32_t vhi,
-                        group_list *out)
+/* A group's frame (step 6's end): its shares' sum normalised, w from its orientation. */
+static int group_add(group_list *out, vec3 sum, uint8_t orient)
+{
+    if (out->n == out->cap) {
+        size_t cap = out->cap ? 2 * out->cap : out->first_cap;
+        /* a first or a borrowed block's successor on huge pages (core/alloc.c), then
+         * grown as any other */
+        float *p = out->cap && !out->borrowed ? bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p))
+                                              : bake__alloc_large(cap, 4 * sizeof *p);
+        if (!p)
+            return 0;
+        if (out->borrowed && out->n)
+            memcpy(p, out->frames, out->n * 4 * sizeof *p);
+        out->borrowed = 0;
+        out->frames = p;
+        out->cap = cap;
+    }
+    float *o = &out->frames[4 * out->n++];
+    sum = normalize_safe(sum);
+    o[0] = sum.x;
+    o[1] = sum.y;
+    o[2] = sum.z;
+    o[3] = orient ? 1.0f : -1.0f;
+    return 1;
+}
+
+/* Steps 5 and 6 over all corners, for a mesh with GROUP_WITH_ANY triangles: from each
+ * good corner not yet in a group, in corner order, a group is walked and evaluated as
+ * soon as it is complete: its members' shares (share_part) added in the order the walk
+ * reaches them (GROUP_WITH_ANY triangles' corners add none), then normalised. Group g is
+ * grp[c] = g (1-based in out). A group holds corners of one welded vertex only, but a
+ * GROUP_WITH_ANY triangle takes the orientation of the first group that reaches it, so
+ * the walks of different vertices depend on each other's order: one walk, in corner order. */
+static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, group_list *out)
 {
     const uint32_t *w = x->w, *nb = x->nb;
     const float *share = x->share;
@@ -416,7 +504,7 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
         for (uint32_t i = 0; i < 3; i++) {
             const uint32_t c0 = 3 * f + i;
             const uint32_t vrep = w[c0];
-            if (vrep < vlo || vrep >= vhi || grp[c0] != NONE)
+            if (grp[c0] != NONE)
                 continue;
             if (out->n >= (size_t)UINT32_MAX - 2) /* an id never NONE */
                 goto fail;
@@ -424,7 +512,7 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
             const uint8_t orient = flags[f] & TRI_ORIENT;
             stack->n = 0;
             grp[c0] = g;
-            vec3 sum = {0, 0, 0}, s0 = share ? load3(&share[3 * (size_t)c0]) : corner_share(x, f, (int)i);
+            vec3 sum = {0, 0, 0}, s0 = load3(&share[3 * (size_t)c0]);
             sum.x += s0.x;
             sum.y += s0.y;
             sum.z += s0.z;
@@ -447,7 +535,7 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
                     continue;
                 grp[c] = g;
                 if (!(flags[t] & TRI_GROUP_WITH_ANY)) {
-                    const vec3 sc = share ? load3(&share[3 * (size_t)c]) : corner_share(x, t, (int)k);
+                    const vec3 sc = load3(&share[3 * (size_t)c]);
                     sum.x += sc.x;
                     sum.y += sc.y;
                     sum.z += sc.z;
@@ -457,26 +545,8 @@ static void walk_groups(const mikk_ctx *x, uint32_t *grp, uint8_t *flags, uint32
                 if (nb[c] != NONE && !u32vec_push(stack, nb[c]))
                     goto fail;
             }
-            if (out->n == out->cap) {
-                size_t cap = out->cap ? 2 * out->cap : (size_t)(vhi - vlo) + 1; /* about one group per vertex */
-                /* a first or a borrowed block's successor on huge pages (core/alloc.c), then
-                 * grown as any other */
-                float *p = out->cap && !out->borrowed ? bake__realloc(out->frames, bake__mul_size(cap, 4 * sizeof *p))
-                                                      : bake__alloc_large(cap, 4 * sizeof *p);
-                if (!p)
-                    goto fail;
-                if (out->borrowed && out->n)
-                    memcpy(p, out->frames, out->n * 4 * sizeof *p);
-                out->borrowed = 0;
-                out->frames = p;
-                out->cap = cap;
-            }
-            float *o = &out->frames[4 * out->n++];
-            sum = normalize_safe(sum);
-            o[0] = sum.x;
-            o[1] = sum.y;
-            o[2] = sum.z;
-            o[3] = orient ? 1.0f : -1.0f;
+            if (!group_add(out, sum, orient))
+                goto fail;
         }
     }
     return;
@@ -484,20 +554,108 @@ fail:
     out->failed = 1;
 }
 
-/* The parallel walk's parts: the lower and the upper half of the welded vertex ids. */
-typedef struct walk_ctx {
-    const mikk_ctx *x;
-    uint32_t *grp;
-    uint8_t *flags;
-    group_list part[2];
-} walk_ctx;
-
-static void walk_part(void *pc, uint32_t part)
+/* Steps 5 and 6 at one welded vertex, for a mesh without GROUP_WITH_ANY triangles (its
+ * groups depend on its own corners alone): walk_groups' walks from its corners, in
+ * corner order, the same visits in the same order, over fan_pair's neighbours and the
+ * shares computed beforehand; each corner's group id into x->grp. */
+static int fan_walk(const mikk_ctx *x, fan *f, const uint32_t *corner, uint32_t k, group_list *out)
 {
-    walk_ctx *k = pc;
-    const uint32_t V = k->x->vertex_count;
-    walk_groups(k->x, k->grp, k->flags, (uint32_t)bake__part_begin(V, part), (uint32_t)bake__part_end(V, part),
-                &k->part[part]);
+    uint32_t *group = f->group, *stack = f->stack;
+    const uint32_t *left = f->left, *right = f->right;
+    const uint8_t *orient = f->orient;
+    const float *share = f->share;
+    for (uint32_t i = 0; i < k; i++)
+        group[i] = NONE;
+    for (uint32_t i = 0; i < k; i++) {
+        if (group[i] != NONE)
+            continue;
+        if (out->n >= (size_t)UINT32_MAX - 2) /* an id never NONE */
+            return 0;
+        const uint32_t g = (uint32_t)out->n + 1;
+        const uint8_t o = orient[i];
+        uint32_t sp = 0;
+        group[i] = g;
+        vec3 sum = {0, 0, 0};
+        sum.x += share[3 * i];
+        sum.y += share[3 * i + 1];
+        sum.z += share[3 * i + 2];
+        if (right[i] != NONE)
+            stack[sp++] = right[i];
+        if (left[i] != NONE)
+            stack[sp++] = left[i];
+        while (sp > 0) {
+            const uint32_t j = stack[--sp];
+            if (group[j] != NONE || orient[j] != o)
+                continue;
+            group[j] = g;
+            sum.x += share[3 * j];
+            sum.y += share[3 * j + 1];
+            sum.z += share[3 * j + 2];
+            if (right[j] != NONE)
+                stack[sp++] = right[j];
+            if (left[j] != NONE)
+                stack[sp++] = left[j];
+        }
+        if (!group_add(out, sum, o))
+            return 0;
+    }
+    for (uint32_t i = 0; i < k; i++)
+        x->grp[corner[i]] = group[i];
+    return 1;
+}
+
+/* Steps 4-6 per welded vertex over the lower or the upper half of them. walk: pairs and
+ * walks each vertex's corners (fan_walk) into part[p]; otherwise only pairs them, into
+ * x->nb (the triangle across each corner's leaving edge: walk_groups'). */
+typedef struct fan_ctx {
+    const mikk_ctx *x;
+    int walk;
+    group_list part[2];
+} fan_ctx;
+
+static void fan_part(void *pc, uint32_t part)
+{
+    fan_ctx *k = pc;
+    const mikk_ctx *x = k->x;
+    const uint32_t *w = x->w, *end_of = x->cnt[1];
+    group_list *out = &k->part[part];
+    fan f;
+    if (!fan_alloc(&f, x->fan_max)) {
+        out->failed = 1;
+        return;
+    }
+    size_t v = bake__part_begin(x->vertex_count, part), ve = bake__part_end(x->vertex_count, part);
+    size_t begin = v == 0 ? 0 : end_of[v - 1];
+    for (; v < ve; v++) {
+        const uint32_t *corner = &x->vc[begin];
+        const uint32_t n = (uint32_t)(end_of[v] - begin);
+        begin = end_of[v];
+        for (uint32_t i = 0; i < n; i++) {
+            f.in[i] = w[prev3(corner[i])];
+            f.out[i] = w[next3(corner[i])];
+        }
+        fan_pair(&f, corner, n);
+        if (!k->walk) {
+            for (uint32_t i = 0; i < n; i++)
+                x->nb[corner[i]] = f.left[i] == NONE ? NONE : corner[f.left[i]] / 3;
+            continue;
+        }
+        const vec3 p = load3(&x->positions[3 * v]), nrm = load3(&x->normals[3 * v]);
+        for (uint32_t i = 0; i < n; i++) {
+            const uint32_t t = corner[i] / 3;
+            f.orient[i] = x->flags[t] & TRI_ORIENT;
+            const vec3 s = share_at(p, nrm, load3(&x->positions[3 * (size_t)f.in[i]]),
+                                    load3(&x->positions[3 * (size_t)f.out[i]]), load3(&x->tri_os[3 * (size_t)t]));
+            f.share[3 * i] = s.x;
+            f.share[3 * i + 1] = s.y;
+            f.share[3 * i + 2] = s.z;
+        }
+        if (!fan_walk(x, &f, corner, n, out)) {
+            out->failed = 1;
+            break;
+        }
+    }
+    bake_free(f.block);
 }
 
 /* The corners' group ids after the walk, over two halves of the corners: the upper
@@ -544,16 +702,16 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
                                         sizeof *small);
     uint32_t *rep = small;
     uint32_t *w = bake__alloc_large(corners, sizeof *w);
-    uint32_t *nb = bake__alloc_large(corners, sizeof *nb);
+    uint32_t *vc = bake__alloc_large(corners, sizeof *vc);
     uint8_t *flags = small ? (uint8_t *)(small + 3 * (size_t)vertex_count) : NULL;
     float *tri_os = bake__alloc_large(triangle_count, 3 * sizeof *tri_os);
-    edge_entry *edges = bake__alloc_large(corners, sizeof *edges);
-    float *share = NULL;
-    walk_ctx wk = {0};
+    uint32_t *nb = NULL;
+    float *share = NULL, *block = NULL;
+    fan_ctx fk = {0};
     float *frames = NULL;
     size_t frame_n = 0;
     uint32_t *grp = corner_frame; /* NONE: not (yet) in a group */
-    if (!small || !w || !nb || !tri_os || !edges)
+    if (!small || !w || !vc || !tri_os)
         goto done;
 
     /* 1. Weld. */
@@ -569,73 +727,77 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
      * group-with-any. */
     mikk_ctx x = {.vertex_count = vertex_count, .triangle_count = triangle_count,
                   .positions = positions, .normals = normals, .uv = uv, .indices = indices,
-                  .rep = rep, .w = w, .nb = nb, .grp = grp, .flags = flags, .tri_os = tri_os,
-                  .edges = edges, .cnt = {small + vertex_count, small + 2 * (size_t)vertex_count}};
+                  .rep = rep, .w = w, .grp = grp, .flags = flags, .tri_os = tri_os, .vc = vc,
+                  .cnt = {small + vertex_count, small + 2 * (size_t)vertex_count}};
     bake__run2(tri_part, &x, threads);
     const size_t degenerate = x.degenerate[0] + x.degenerate[1];
     const size_t with_any = x.with_any[0] + x.with_any[1];
 
-    /* 4. Neighbours across shared edges (and every corner in no group yet). */
-    build_neighbors(&x, threads);
-    x.edges = NULL;
+    /* 4. The corners of each welded vertex (and every corner in no group yet). */
+    corners_by_vertex(&x, threads);
 
-    /* 5. + 6. Groups (walk_groups). Without GROUP_WITH_ANY triangles the two halves of
-     * the welded vertices are walked on two threads, each corner's share computed as it
-     * joins; with them, all at once in corner order over shares computed beforehand. */
-    wk.x = &x;
-    wk.grp = grp;
-    wk.flags = flags;
-    const int parallel = with_any == 0 && threads > 1;
-    /* Step 4's edges, faulted in and done with, hold the frames (their room for about one
-     * group per welded vertex first, then each walk part's, as walk_groups sizes them)
-     * where they fit: fresh memory is the dearer (core/alloc.c). */
-    const size_t cap0 = parallel ? bake__part_end(vertex_count, 0) - bake__part_begin(vertex_count, 0) + 1
-                                 : (size_t)vertex_count + 1;
-    const size_t cap1 = parallel ? bake__part_end(vertex_count, 1) - bake__part_begin(vertex_count, 1) + 1 : 0;
-    const size_t room = 1 + cap0 + cap1; /* frames the final block holds */
-    const int borrow = (room + cap0 + cap1) * 4 * sizeof(float) <= corners * sizeof(edge_entry);
-    if (borrow) {
-        float *e = (float *)(void *)edges;
-        wk.part[0] = (group_list){.frames = e + 4 * room, .cap = cap0, .borrowed = 1};
-        if (cap1)
-            wk.part[1] = (group_list){.frames = e + 4 * (room + cap0), .cap = cap1, .borrowed = 1};
-    }
-    if (parallel) {
-        bake__run2(walk_part, &wk, threads);
+    /* 4. - 6. Neighbours, groups, frames. Without GROUP_WITH_ANY triangles, per welded
+     * vertex, its corners paired and walked (fan_walk) at once, over the two halves of
+     * the welded vertices on two threads; with them, the pairs into nb, then one walk in
+     * corner order over shares computed beforehand on two threads (walk_groups). */
+    fk.x = &x;
+    fk.walk = with_any == 0;
+    /* One block holds the frames: the reference's initial space, the lower half's groups
+     * in place (with room for about one group per welded vertex in all), then the upper
+     * half's at its end, moved down after the lower half's once both are done (where they
+     * fit; either grows elsewhere as walk_groups sizes it). */
+    const size_t cap0 = fk.walk ? bake__part_end(vertex_count, 0) - bake__part_begin(vertex_count, 0) + 1
+                                : (size_t)vertex_count + 1;
+    const size_t cap1 = fk.walk ? bake__part_end(vertex_count, 1) - bake__part_begin(vertex_count, 1) + 1 : 0;
+    const size_t room = 1 + cap0 + cap1;
+    block = bake__alloc_large(room + cap1, 4 * sizeof *block);
+    if (!block)
+        goto done;
+    fk.part[0] = (group_list){.frames = block + 4, .cap = cap0 + cap1, .first_cap = cap0, .borrowed = 1};
+    if (cap1)
+        fk.part[1] = (group_list){.frames = block + 4 * room, .cap = cap1, .first_cap = cap1, .borrowed = 1};
+    if (fk.walk) {
+        bake__run2(fan_part, &fk, threads);
     } else {
+        nb = bake__alloc_large(corners, sizeof *nb);
         share = bake__alloc_large(corners, 3 * sizeof *share);
-        if (!share)
+        if (!nb || !share)
             goto done;
+        x.nb = nb;
         x.share = share;
+        bake__run2(fan_part, &fk, threads);
+        if (fk.part[0].failed || fk.part[1].failed)
+            goto done;
         bake__run2(share_part, &x, threads);
-        walk_groups(&x, grp, flags, 0, vertex_count, &wk.part[0]);
+        walk_groups(&x, grp, flags, &fk.part[0]);
     }
-    if (wk.part[0].failed || wk.part[1].failed)
+    if (fk.part[0].failed || fk.part[1].failed)
         goto done;
     /* the frames: the reference's initial space, the lower half's groups, the upper half's
      * (its ids move up past the lower half's) */
-    frame_n = 1 + wk.part[0].n + wk.part[1].n;
+    const size_t n0 = fk.part[0].n, n1 = fk.part[1].n;
+    frame_n = 1 + n0 + n1;
     if (frame_n > UINT32_MAX - 1)
         goto done;
-    if (borrow && frame_n <= room) {
-        frames = (float *)(void *)edges; /* the parts' frames lie after the first room */
-        edges = NULL;
+    if (fk.part[0].borrowed && frame_n <= room) {
+        frames = block; /* the lower half's groups in place */
+        block = NULL;
     } else {
         frames = bake__alloc_large(frame_n, 4 * sizeof *frames);
         if (!frames)
             goto done;
+        if (n0)
+            memcpy(frames + 4, fk.part[0].frames, n0 * 4 * sizeof *frames);
     }
     frames[0] = 1, frames[1] = 0, frames[2] = 0, frames[3] = -1;
-    if (wk.part[0].n)
-        memcpy(frames + 4, wk.part[0].frames, wk.part[0].n * 4 * sizeof *frames);
-    if (wk.part[1].n)
-        memcpy(frames + 4 * (1 + wk.part[0].n), wk.part[1].frames, wk.part[1].n * 4 * sizeof *frames);
+    if (n1) /* never overlapping: the upper half's start at room >= frame_n where they came from */
+        memmove(frames + 4 * (1 + n0), fk.part[1].frames, n1 * 4 * sizeof *frames);
     /* the upper half's ids moved up, and (without degenerate corners, which step 7 gives
      * their ids first) the corners in no group to 0, in one pass on two threads */
     renumber_ctx rn = {.grp = grp, .w = w, .corners = corners,
-                       .upper = wk.part[1].n ? (uint32_t)bake__part_begin(vertex_count, 1) : NONE,
-                       .shift = (uint32_t)wk.part[0].n, .zero = !degenerate};
-    if (wk.part[1].n || !degenerate)
+                       .upper = n1 ? (uint32_t)bake__part_begin(vertex_count, 1) : NONE,
+                       .shift = (uint32_t)n0, .zero = !degenerate};
+    if (n1 || !degenerate)
         bake__run2(renumber_part, &rn, threads);
 
     /* 7. Degenerate corners copy the first good corner at their welded index. */
@@ -662,15 +824,16 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
 done:
     bake_free(small);
     bake_free(w);
+    bake_free(vc);
     bake_free(nb);
     bake_free(tri_os);
-    bake_free(edges);
     bake_free(share);
     for (int p = 0; p < 2; p++) {
-        if (!wk.part[p].borrowed)
-            bake_free(wk.part[p].frames);
-        bake_free(wk.part[p].stack.v);
+        if (!fk.part[p].borrowed)
+            bake_free(fk.part[p].frames);
+        bake_free(fk.part[p].stack.v);
     }
+    bake_free(block);
     bake_free(frames);
     return r;
 }
