@@ -48,7 +48,8 @@
  * corners by welded index, ascending within each) are paired across the edges
  * at it, every edge decided from the same sides at both its ends, then walked
  * from in corner order as the reference walks them, over their shares
- * computed beforehand: all of it in a few scratch arrays the size of the
+ * computed beforehand, four corners at a time in SSE2 with the bits of one at
+ * a time (tangents_share.c): all of it in a few scratch arrays the size of the
  * vertex's fan, with no table of neighbours over the whole mesh. The weld,
  * steps 3 and 4 run on two threads for large meshes, each on its own range of
  * triangles, vertices or hash-table half, the vertices' steps 4-6 over the two
@@ -74,7 +75,8 @@
  *    shorter UV diagonal, both halves always in one group, their shared
  *    corners averaged). Our meshes are triangles already, so an exporter that
  *    fed MikkTSpace quads may differ where its diagonal or grouping differs.
- *  - Float detail: acosf for (float)acos, the corner angle's cosine from one
+ *  - Float detail: fdlibm's acosf (glibc's, our own copy in tangents_share.c)
+ *    for (float)acos, the corner angle's cosine from one
  *    division instead of two normalised edges, UV v negated instead of 1 - v:
  *    differences in the last bits only.
  */
@@ -100,29 +102,6 @@ static inline int not_zero(float x) { return fabsf(x) > FLT_MIN; }
 
 static inline uint32_t next3(uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; }
 static inline uint32_t prev3(uint32_t c) { return c % 3 == 0 ? c + 2 : c - 1; }
-
-/* Small vectors by value, so the hot loops keep them in registers. */
-typedef struct vec3 {
-    float x, y, z;
-} vec3;
-
-static inline vec3 load3(const float *p) { return (vec3){p[0], p[1], p[2]}; }
-static inline vec3 sub3(vec3 a, vec3 b) { return (vec3){a.x - b.x, a.y - b.y, a.z - b.z}; }
-static inline float dot3(vec3 a, vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-static inline vec3 scale3(float s, vec3 a) { return (vec3){s * a.x, s * a.y, s * a.z}; }
-
-/* NormalizeSafe: v / |v|, or v itself when its length is 0. */
-static inline vec3 normalize_safe(vec3 v)
-{
-    float len = sqrtf(dot3(v, v));
-    return len != 0.0f ? scale3(1.0f / len, v) : v;
-}
-
-/* v minus its component along n, normalised safely (the reference's "project"). */
-static inline vec3 project_normalize(vec3 n, vec3 v)
-{
-    return normalize_safe(sub3(v, scale3(dot3(n, v), n)));
-}
 
 static inline int veq(const float *a, const float *b)
 {
@@ -253,29 +232,13 @@ static void tri_part(void *pc, uint32_t part)
     x->with_any[part] = with_any;
 }
 
-/* Step 6 for corner i of triangle t (EvalTspace without the sum): dP/du projected on
- * the plane of the vertex normal, times the corner's angle between its edges projected
- * on that plane. The reference normalises both edges first, we divide once (same value
- * up to rounding; a zero edge gives cos 0 in both). */
-static inline vec3 share_at(vec3 p, vec3 n, vec3 pa, vec3 pb, vec3 os)
-{
-    const vec3 pos = project_normalize(n, os);
-    const vec3 e1 = sub3(pa, p), e2 = sub3(pb, p);
-    const vec3 a1 = sub3(e1, scale3(dot3(n, e1), n));
-    const vec3 a2 = sub3(e2, scale3(dot3(n, e2), n));
-    const float den = sqrtf(dot3(a1, a1)) * sqrtf(dot3(a2, a2));
-    float cosa = den > 0 ? dot3(a1, a2) / den : 0.0f;
-    cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
-    const float angle = acosf(cosa);
-    return scale3(angle, pos);
-}
-
-static inline vec3 corner_share(const mikk_ctx *x, size_t t, int i)
+/* Step 6 for corner i of triangle t (tangents_share.c). */
+static inline void corner_share(const mikk_ctx *x, size_t t, int i, float *out)
 {
     const uint32_t *tw = &x->w[3 * t];
-    return share_at(load3(&x->positions[3 * (size_t)tw[i]]), load3(&x->normals[3 * (size_t)tw[i]]),
-                    load3(&x->positions[3 * (size_t)tw[(i + 2) % 3]]),
-                    load3(&x->positions[3 * (size_t)tw[(i + 1) % 3]]), load3(&x->tri_os[3 * t]));
+    bake__mikk_share1(&x->positions[3 * (size_t)tw[i]], &x->normals[3 * (size_t)tw[i]],
+                      &x->positions[3 * (size_t)tw[(i + 2) % 3]], &x->positions[3 * (size_t)tw[(i + 1) % 3]],
+                      &x->tri_os[3 * t], out);
 }
 
 /* Step 6 per corner of part's triangles into x->share (the walk's order-dependent path,
@@ -289,12 +252,8 @@ static void share_part(void *pc, uint32_t part)
         if (x->flags[t] & (TRI_DEGENERATE | TRI_GROUP_WITH_ANY))
             continue;
         float *sh = &x->share[9 * t];
-        for (int i = 0; i < 3; i++) {
-            const vec3 v = corner_share(x, t, i);
-            sh[3 * i + 0] = v.x;
-            sh[3 * i + 1] = v.y;
-            sh[3 * i + 2] = v.z;
-        }
+        for (int i = 0; i < 3; i++)
+            corner_share(x, t, i, &sh[3 * i]);
     }
 }
 
@@ -359,7 +318,9 @@ typedef struct fan {
     uint32_t *left, *right; /* the corner (its place) across the edge leaving / entering it, or NONE */
     uint32_t *group;        /* its group (fan_walk), or NONE */
     uint32_t *stack;        /* fan_walk's: two per corner at most */
-    float *share;           /* 3 per corner: step 6's */
+    size_t stride;          /* the most corners, rounded up to 4: the columns' length */
+    float *cols;            /* step 6's input (bake__mikk_shares): 9 columns */
+    float *share;           /* its output: 3 columns (x, y, z) */
     fan_edge *edges;        /* 2 per corner: fan_pair's, where it sorts */
     uint8_t *orient;        /* TRI_ORIENT of the corner's triangle */
     void *block;
@@ -367,18 +328,21 @@ typedef struct fan {
 
 static int fan_alloc(fan *f, size_t k)
 {
-    k = k ? k : 1;
-    const size_t words = 7 * k + 3 * k + 3 * 2 * k; /* the uint32 arrays, share, edges */
-    char *p = bake__malloc(bake__mul_size(k, 4 * (words / k) + 1));
+    const size_t n = (k + 4) & ~(size_t)3; /* one more, so never 0 */
+    /* 7 words per corner: the uint32 arrays; 12: the columns; 6: the edges; then orient */
+    char *p = bake__malloc(bake__mul_size(n, 25 * sizeof(uint32_t) + 1));
     f->block = p;
     if (!p)
         return 0;
+    memset(p, 0, n * 25 * sizeof(uint32_t)); /* the columns' padding lanes compute zeros */
     uint32_t *u = (uint32_t *)(void *)p;
-    f->in = u, f->out = u + k, f->left = u + 2 * k, f->right = u + 3 * k, f->group = u + 4 * k;
-    f->stack = u + 5 * k;
-    f->share = (float *)(void *)(u + 7 * k);
-    f->edges = (fan_edge *)(void *)(u + 10 * k);
-    f->orient = (uint8_t *)(u + 16 * k);
+    f->in = u, f->out = u + n, f->left = u + 2 * n, f->right = u + 3 * n, f->group = u + 4 * n;
+    f->stack = u + 5 * n;
+    f->stride = n;
+    f->cols = (float *)(void *)(u + 7 * n);
+    f->share = (float *)(void *)(u + 16 * n);
+    f->edges = (fan_edge *)(void *)(u + 19 * n);
+    f->orient = (uint8_t *)(u + 25 * n);
     return 1;
 }
 
@@ -563,7 +527,7 @@ static int fan_walk(const mikk_ctx *x, fan *f, const uint32_t *corner, uint32_t 
     uint32_t *group = f->group, *stack = f->stack;
     const uint32_t *left = f->left, *right = f->right;
     const uint8_t *orient = f->orient;
-    const float *share = f->share;
+    const float *sx = f->share, *sy = sx + f->stride, *sz = sy + f->stride;
     for (uint32_t i = 0; i < k; i++)
         group[i] = NONE;
     for (uint32_t i = 0; i < k; i++) {
@@ -576,9 +540,9 @@ static int fan_walk(const mikk_ctx *x, fan *f, const uint32_t *corner, uint32_t 
         uint32_t sp = 0;
         group[i] = g;
         vec3 sum = {0, 0, 0};
-        sum.x += share[3 * i];
-        sum.y += share[3 * i + 1];
-        sum.z += share[3 * i + 2];
+        sum.x += sx[i];
+        sum.y += sy[i];
+        sum.z += sz[i];
         if (right[i] != NONE)
             stack[sp++] = right[i];
         if (left[i] != NONE)
@@ -588,9 +552,9 @@ static int fan_walk(const mikk_ctx *x, fan *f, const uint32_t *corner, uint32_t 
             if (group[j] != NONE || orient[j] != o)
                 continue;
             group[j] = g;
-            sum.x += share[3 * j];
-            sum.y += share[3 * j + 1];
-            sum.z += share[3 * j + 2];
+            sum.x += sx[j];
+            sum.y += sy[j];
+            sum.z += sz[j];
             if (right[j] != NONE)
                 stack[sp++] = right[j];
             if (left[j] != NONE)
@@ -640,16 +604,18 @@ static void fan_part(void *pc, uint32_t part)
                 x->nb[corner[i]] = f.left[i] == NONE ? NONE : corner[f.left[i]] / 3;
             continue;
         }
-        const vec3 p = load3(&x->positions[3 * v]), nrm = load3(&x->normals[3 * v]);
+        float *col = f.cols;
+        const size_t st = f.stride;
         for (uint32_t i = 0; i < n; i++) {
             const uint32_t t = corner[i] / 3;
+            const float *a = &x->positions[3 * (size_t)f.in[i]], *b = &x->positions[3 * (size_t)f.out[i]];
+            const float *os = &x->tri_os[3 * (size_t)t];
             f.orient[i] = x->flags[t] & TRI_ORIENT;
-            const vec3 s = share_at(p, nrm, load3(&x->positions[3 * (size_t)f.in[i]]),
-                                    load3(&x->positions[3 * (size_t)f.out[i]]), load3(&x->tri_os[3 * (size_t)t]));
-            f.share[3 * i] = s.x;
-            f.share[3 * i + 1] = s.y;
-            f.share[3 * i + 2] = s.z;
+            col[i] = a[0], col[st + i] = a[1], col[2 * st + i] = a[2];
+            col[3 * st + i] = b[0], col[4 * st + i] = b[1], col[5 * st + i] = b[2];
+            col[6 * st + i] = os[0], col[7 * st + i] = os[1], col[8 * st + i] = os[2];
         }
+        bake__mikk_shares(&x->positions[3 * v], &x->normals[3 * v], n, col, st, f.share);
         if (!fan_walk(x, &f, corner, n, out)) {
             out->failed = 1;
             break;

@@ -1,0 +1,165 @@
+/* test_tangents_share.c — the MikkTSpace corner shares (libbake/src/blocks/tangents_share.c).
+ *
+ * Its arc cosine is fdlibm's acosf, which is what the C library's acosf runs on Debian 12
+ * (glibc 2.36): the two must agree bit for bit on a sweep of [-1, 1] and on the special
+ * inputs. The shares of several corners at once (four per SSE2 lane group) must be the
+ * bits of the one-corner version, on random fans and on the corner cases of its formula:
+ * zero edges, straight and folded corners (the cosine clamped to +-1), dP/du along the
+ * normal (nothing left to normalise).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tangents_internal.h"
+
+static uint32_t bits(float x)
+{
+    uint32_t u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+
+static float from_bits(uint32_t u)
+{
+    float x;
+    memcpy(&x, &u, sizeof x);
+    return x;
+}
+
+static void check_acos(float x)
+{
+    const float ours = bake__mikk_acosf(x), libm = acosf(x);
+    if (bits(ours) != bits(libm))
+        fail_msg("acos(%a): %a (0x%08x), the C library's %a (0x%08x)", (double)x, (double)ours, bits(ours),
+                 (double)libm, bits(libm));
+}
+
+static void test_acosf_matches_libm(void **state)
+{
+    (void)state;
+    /* every 211th float of [0, 1] and of [-1, -0], both ends included */
+    for (uint32_t sign = 0; sign <= 1; sign++) {
+        for (uint32_t u = 0; u < 0x3f800000u; u += 211)
+            check_acos(from_bits(u | sign << 31));
+        check_acos(from_bits(0x3f800000u | sign << 31));
+    }
+    /* around the ranges' borders: 2^-26, 0.5, 1 */
+    const uint32_t border[] = {0x32800000u, 0x3f000000u, 0x3f800000u};
+    for (size_t b = 0; b < sizeof border / sizeof *border; b++)
+        for (uint32_t d = 0; d < 64; d++) {
+            check_acos(from_bits(border[b] - 32 + d));
+            check_acos(from_bits((border[b] - 32 + d) | 0x80000000u));
+        }
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 1.0000001f, -1.0000001f, 2.0f, -1e30f, INFINITY,
+                             -INFINITY, NAN, 1e-30f, -1e-45f};
+    for (size_t i = 0; i < sizeof special / sizeof *special; i++)
+        check_acos(special[i]);
+}
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
+
+static float rnd(void) /* in [-1, 1) */
+{
+    rng_state = rng_state * 6364136223846793005ull + 1442695040888963407ull;
+    return (float)((double)(rng_state >> 40) / (double)(1ull << 23) - 1.0);
+}
+
+/* k corners around p, normal n: random edges and dP/du, with the special cases mixed in. */
+static void check_fan(const float *p, const float *n, size_t k, int kind)
+{
+    enum { MAXK = 16, STRIDE = 16 };
+    float in[9 * STRIDE] = {0}, out[3 * STRIDE];
+    for (size_t i = 0; i < k; i++) {
+        float a[3], b[3], os[3];
+        for (int c = 0; c < 3; c++) {
+            a[c] = p[c] + rnd();
+            b[c] = p[c] + rnd();
+            os[c] = rnd();
+        }
+        switch ((kind + i) % 7) {
+        case 1: /* a zero edge */
+            memcpy(a, p, sizeof a);
+            break;
+        case 2: /* straight: b on the far side of p from a, same line */
+            for (int c = 0; c < 3; c++)
+                b[c] = p[c] - 2 * (a[c] - p[c]);
+            break;
+        case 3: /* folded: b on a's side */
+            for (int c = 0; c < 3; c++)
+                b[c] = p[c] + 3 * (a[c] - p[c]);
+            break;
+        case 4: /* dP/du along the normal, and the edges too */
+            memcpy(os, n, sizeof os);
+            for (int c = 0; c < 3; c++)
+                a[c] = p[c] + 2 * n[c];
+            break;
+        case 5: /* a zero dP/du (a triangle without one) */
+            os[0] = os[1] = os[2] = 0;
+            break;
+        default:
+            break;
+        }
+        for (int c = 0; c < 3; c++) {
+            in[c * STRIDE + i] = a[c];
+            in[(3 + c) * STRIDE + i] = b[c];
+            in[(6 + c) * STRIDE + i] = os[c];
+        }
+    }
+    assert_true(k <= MAXK);
+    bake__mikk_shares(p, n, k, in, STRIDE, out);
+    for (size_t i = 0; i < k; i++) {
+        const float a[3] = {in[i], in[STRIDE + i], in[2 * STRIDE + i]};
+        const float b[3] = {in[3 * STRIDE + i], in[4 * STRIDE + i], in[5 * STRIDE + i]};
+        const float os[3] = {in[6 * STRIDE + i], in[7 * STRIDE + i], in[8 * STRIDE + i]};
+        float one[3];
+        bake__mikk_share1(p, n, a, b, os, one);
+        for (int c = 0; c < 3; c++)
+            if (bits(one[c]) != bits(out[c * STRIDE + i]))
+                fail_msg("fan of %zu (kind %d), corner %zu, component %d: %a, one at a time %a", k, kind, i, c,
+                         (double)out[c * STRIDE + i], (double)one[c]);
+    }
+}
+
+static void test_shares_match_one_at_a_time(void **state)
+{
+    (void)state;
+    for (int round = 0; round < 400; round++) {
+        float p[3] = {10 * rnd(), 10 * rnd(), 10 * rnd()}, n[3] = {rnd(), rnd(), rnd()};
+        const float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int c = 0; c < 3; c++)
+            n[c] = len > 0 ? n[c] / len : 0;
+        check_fan(p, n, 1 + (size_t)round % 16, round);
+    }
+    /* a flat fan: the corner angles of a regular hexagon, cos exactly +-0.5 */
+    const float p[3] = {0, 0, 0}, n[3] = {0, 0, 1};
+    check_fan(p, n, 6, 6);
+}
+
+/* The share itself against a hand computation: a right angle in the plane of the normal
+ * +z, dP/du (1, 0, 1) projected to (1, 0, 0): share = pi / 2 * (1, 0, 0). */
+static void test_share_right_angle(void **state)
+{
+    (void)state;
+    const float p[3] = {0, 0, 0}, n[3] = {0, 0, 1}, a[3] = {2, 0, 5}, b[3] = {0, 3, -1}, os[3] = {1, 0, 1};
+    float s[3];
+    bake__mikk_share1(p, n, a, b, os, s);
+    assert_true(fabsf(s[0] - (float)(3.14159265358979323846 / 2)) <= 1e-6f);
+    assert_true(s[1] == 0 && s[2] == 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_acosf_matches_libm),
+        cmocka_unit_test(test_shares_match_one_at_a_time),
+        cmocka_unit_test(test_share_right_angle),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
