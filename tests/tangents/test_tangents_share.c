@@ -2,8 +2,8 @@
  *
  * Its arc cosine is fdlibm's acosf, which is what the C library's acosf runs on Debian 12
  * (glibc 2.36): the two must agree bit for bit on a sweep of [-1, 1] and on the special
- * inputs. The shares of several corners at once (four per SSE2 lane group) must be the
- * bits of the one-corner version, on random fans and on the corner cases of its formula:
+ * inputs. The shares of several corners at once (eight lanes in AVX, four in SSE2, as
+ * the processor has them) must be the bits of the one-corner version, on random fans and on the corner cases of its formula:
  * zero edges, straight and folded corners (the cosine clamped to +-1), dP/du along the
  * normal (nothing left to normalise).
  */
@@ -71,11 +71,13 @@ static float rnd(void) /* in [-1, 1) */
     return (float)((double)(rng_state >> 40) / (double)(1ull << 23) - 1.0);
 }
 
-/* k corners around p, normal n: random edges and dP/du, with the special cases mixed in. */
+/* k corners around p, normal n: random edges and dP/du, with the special cases mixed in;
+ * the shares on each lane width against one at a time. */
 static void check_fan(const float *p, const float *n, size_t k, int kind)
 {
-    enum { MAXK = 16, STRIDE = 16 };
-    float in[9 * STRIDE] = {0}, out[3 * STRIDE];
+    enum { MAXK = 24, STRIDE = 24 };
+    float in[15 * STRIDE] = {0}, out[3 * STRIDE];
+    assert_true(k <= MAXK);
     for (size_t i = 0; i < k; i++) {
         float a[3], b[3], os[3];
         for (int c = 0; c < 3; c++) {
@@ -107,23 +109,31 @@ static void check_fan(const float *p, const float *n, size_t k, int kind)
             break;
         }
         for (int c = 0; c < 3; c++) {
-            in[c * STRIDE + i] = a[c];
-            in[(3 + c) * STRIDE + i] = b[c];
-            in[(6 + c) * STRIDE + i] = os[c];
+            in[c * STRIDE + i] = p[c];
+            in[(3 + c) * STRIDE + i] = n[c];
+            in[(6 + c) * STRIDE + i] = a[c];
+            in[(9 + c) * STRIDE + i] = b[c];
+            in[(12 + c) * STRIDE + i] = os[c];
         }
     }
-    assert_true(k <= MAXK);
-    bake__mikk_shares(p, n, k, in, STRIDE, out);
-    for (size_t i = 0; i < k; i++) {
-        const float a[3] = {in[i], in[STRIDE + i], in[2 * STRIDE + i]};
-        const float b[3] = {in[3 * STRIDE + i], in[4 * STRIDE + i], in[5 * STRIDE + i]};
-        const float os[3] = {in[6 * STRIDE + i], in[7 * STRIDE + i], in[8 * STRIDE + i]};
-        float one[3];
-        bake__mikk_share1(p, n, a, b, os, one);
-        for (int c = 0; c < 3; c++)
-            if (bits(one[c]) != bits(out[c * STRIDE + i]))
-                fail_msg("fan of %zu (kind %d), corner %zu, component %d: %a, one at a time %a", k, kind, i, c,
-                         (double)out[c * STRIDE + i], (double)one[c]);
+    const int widths[] = {0, 8, 4, 1};
+    for (size_t wi = 0; wi < sizeof widths / sizeof *widths; wi++) {
+        memset(out, 0xff, sizeof out);
+        const size_t lanes = bake__mikk_shares(k, in, STRIDE, out, widths[wi]);
+        for (size_t i = 0; i < k; i++) {
+            const float *col = &in[i];
+            const float pp[3] = {col[0], col[STRIDE], col[2 * STRIDE]};
+            const float nn[3] = {col[3 * STRIDE], col[4 * STRIDE], col[5 * STRIDE]};
+            const float a[3] = {col[6 * STRIDE], col[7 * STRIDE], col[8 * STRIDE]};
+            const float b[3] = {col[9 * STRIDE], col[10 * STRIDE], col[11 * STRIDE]};
+            const float os[3] = {col[12 * STRIDE], col[13 * STRIDE], col[14 * STRIDE]};
+            float one[3];
+            bake__mikk_share1(pp, nn, a, b, os, one);
+            for (int c = 0; c < 3; c++)
+                if (bits(one[c]) != bits(out[c * STRIDE + i]))
+                    fail_msg("fan of %zu (kind %d, %zu lanes), corner %zu, component %d: %a, one at a time %a", k,
+                             kind, lanes, i, c, (double)out[c * STRIDE + i], (double)one[c]);
+        }
     }
 }
 
@@ -135,7 +145,7 @@ static void test_shares_match_one_at_a_time(void **state)
         const float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         for (int c = 0; c < 3; c++)
             n[c] = len > 0 ? n[c] / len : 0;
-        check_fan(p, n, 1 + (size_t)round % 16, round);
+        check_fan(p, n, 1 + (size_t)round % 24, round);
     }
     /* a flat fan: the corner angles of a regular hexagon, cos exactly +-0.5 */
     const float p[3] = {0, 0, 0}, n[3] = {0, 0, 1};

@@ -48,10 +48,12 @@ float bake__mikk_acosf(float x);
 void bake__mikk_share1(const float *p, const float *n, const float *a, const float *b, const float *os,
                        float *out);
 
-/* bake__mikk_share1 for k corners at one vertex, the same bits, several at a time:
- * in: 9 columns of stride floats (a's x, y, z, b's, os's), out: 3 (x, y, z).
- * stride >= k rounded up to 4, the columns' entries from k to there set. */
-void bake__mikk_shares(const float *p, const float *n, size_t k, const float *in, size_t stride, float *out);
+/* bake__mikk_share1 for k corners, the same bits, several at a time: in: 15 columns of
+ * stride floats (p's x, y, z, n's, a's, b's, os's), out: 3 (x, y, z); stride >= k rounded
+ * up to 8, the columns' entries from k to there set (to anything). lanes: 0 for the widest
+ * the processor has, or 8 (AVX), 4 (SSE2), 1; returns the lanes it used (fewer where
+ * those are not there). */
+size_t bake__mikk_shares(size_t k, const float *in, size_t stride, float *out, int lanes);
 
 bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positions,
                                     const float *normals, const float *uv,

@@ -311,39 +311,50 @@ static void corners_by_vertex(mikk_ctx *x, int threads)
     bake__run2(scatter_part, x, threads);
 }
 
-/* A welded vertex's corners as steps 4-6 see them, each by its place in the vertex's
- * list: scratch for up to x->fan_max corners, one per thread. */
+/* A batch of welded vertices' corners as steps 4-6 see them, each by its place in the
+ * batch (the vertices' lists one after the other): scratch, one per thread, for up to
+ * FAN_BATCH corners or one vertex's, whichever is more. */
+enum { FAN_BATCH = 128 };
+
 typedef struct fan {
     uint32_t *in, *out;     /* the welded ids before and after the corner in its triangle */
     uint32_t *left, *right; /* the corner (its place) across the edge leaving / entering it, or NONE */
     uint32_t *group;        /* its group (fan_walk), or NONE */
-    uint32_t *stack;        /* fan_walk's: two per corner at most */
-    size_t stride;          /* the most corners, rounded up to 4: the columns' length */
-    float *cols;            /* step 6's input (bake__mikk_shares): 9 columns */
+    uint32_t *stack;        /* fan_walk's: two per corner of a vertex at most */
+    size_t stride;          /* the columns' length: the most corners, rounded up to 8 */
+    float *cols;            /* step 6's input (bake__mikk_shares): 15 columns */
     float *share;           /* its output: 3 columns (x, y, z) */
-    fan_edge *edges;        /* 2 per corner: fan_pair's, where it sorts */
+    fan_edge *edges;        /* 2 per corner of a vertex: fan_pair's, where it sorts */
     uint8_t *orient;        /* TRI_ORIENT of the corner's triangle */
     void *block;
 } fan;
 
-static int fan_alloc(fan *f, size_t k)
+static int fan_alloc(fan *f, size_t fan_max)
 {
-    const size_t n = (k + 4) & ~(size_t)3; /* one more, so never 0 */
-    /* 7 words per corner: the uint32 arrays; 12: the columns; 6: the edges; then orient */
-    char *p = bake__malloc(bake__mul_size(n, 25 * sizeof(uint32_t) + 1));
+    const size_t n = (FAN_BATCH + fan_max + 8) & ~(size_t)7;
+    /* 7 words per corner: the uint32 arrays; 18: the columns; 6: the edges; then orient */
+    char *p = bake__malloc(bake__mul_size(n, 31 * sizeof(uint32_t) + 1));
     f->block = p;
     if (!p)
         return 0;
-    memset(p, 0, n * 25 * sizeof(uint32_t)); /* the columns' padding lanes compute zeros */
+    memset(p, 0, n * 31 * sizeof(uint32_t)); /* the columns' lanes past a batch compute on zeros */
     uint32_t *u = (uint32_t *)(void *)p;
     f->in = u, f->out = u + n, f->left = u + 2 * n, f->right = u + 3 * n, f->group = u + 4 * n;
     f->stack = u + 5 * n;
     f->stride = n;
     f->cols = (float *)(void *)(u + 7 * n);
-    f->share = (float *)(void *)(u + 16 * n);
-    f->edges = (fan_edge *)(void *)(u + 19 * n);
-    f->orient = (uint8_t *)(u + 25 * n);
+    f->share = (float *)(void *)(u + 22 * n);
+    f->edges = (fan_edge *)(void *)(u + 25 * n);
+    f->orient = (uint8_t *)(u + 31 * n);
     return 1;
+}
+
+/* The same scratch from the corner at place at of the batch on (edges and stack shared). */
+static fan fan_from(const fan *f, size_t at)
+{
+    fan s = *f;
+    s.in += at, s.out += at, s.left += at, s.right += at, s.group += at, s.orient += at, s.share += at;
+    return s;
 }
 
 /* Step 4 (BuildNeighborsFast) at one welded vertex v, over its k corners (ascending):
@@ -590,36 +601,50 @@ static void fan_part(void *pc, uint32_t part)
     }
     size_t v = bake__part_begin(x->vertex_count, part), ve = bake__part_end(x->vertex_count, part);
     size_t begin = v == 0 ? 0 : end_of[v - 1];
-    for (; v < ve; v++) {
+    while (v < ve) {
+        /* a batch: vertices v .. vb - 1, FAN_BATCH corners at most unless v has more */
+        size_t vb = v + 1;
+        while (vb < ve && end_of[vb] - begin <= FAN_BATCH)
+            vb++;
         const uint32_t *corner = &x->vc[begin];
-        const uint32_t n = (uint32_t)(end_of[v] - begin);
-        begin = end_of[v];
-        for (uint32_t i = 0; i < n; i++) {
+        const size_t m = end_of[vb - 1] - begin, st = f.stride;
+        for (size_t i = 0; i < m; i++) {
             f.in[i] = w[prev3(corner[i])];
             f.out[i] = w[next3(corner[i])];
         }
-        fan_pair(&f, corner, n);
-        if (!k->walk) {
-            for (uint32_t i = 0; i < n; i++)
-                x->nb[corner[i]] = f.left[i] == NONE ? NONE : corner[f.left[i]] / 3;
-            continue;
+        if (k->walk) {
+            float *col = f.cols;
+            for (size_t i = 0; i < m; i++) {
+                const uint32_t c = corner[i], t = c / 3;
+                const float *p = &x->positions[3 * (size_t)w[c]], *n = &x->normals[3 * (size_t)w[c]];
+                const float *a = &x->positions[3 * (size_t)f.in[i]], *b = &x->positions[3 * (size_t)f.out[i]];
+                const float *os = &x->tri_os[3 * (size_t)t];
+                f.orient[i] = x->flags[t] & TRI_ORIENT;
+                for (int d = 0; d < 3; d++) {
+                    col[d * st + i] = p[d];
+                    col[(3 + d) * st + i] = n[d];
+                    col[(6 + d) * st + i] = a[d];
+                    col[(9 + d) * st + i] = b[d];
+                    col[(12 + d) * st + i] = os[d];
+                }
+            }
+            bake__mikk_shares(m, col, st, f.share, 0);
         }
-        float *col = f.cols;
-        const size_t st = f.stride;
-        for (uint32_t i = 0; i < n; i++) {
-            const uint32_t t = corner[i] / 3;
-            const float *a = &x->positions[3 * (size_t)f.in[i]], *b = &x->positions[3 * (size_t)f.out[i]];
-            const float *os = &x->tri_os[3 * (size_t)t];
-            f.orient[i] = x->flags[t] & TRI_ORIENT;
-            col[i] = a[0], col[st + i] = a[1], col[2 * st + i] = a[2];
-            col[3 * st + i] = b[0], col[4 * st + i] = b[1], col[5 * st + i] = b[2];
-            col[6 * st + i] = os[0], col[7 * st + i] = os[1], col[8 * st + i] = os[2];
+        for (size_t at = 0; v < vb; v++) {
+            const uint32_t n = (uint32_t)(end_of[v] - begin - at);
+            fan s = fan_from(&f, at);
+            fan_pair(&s, corner + at, n);
+            if (!k->walk) {
+                for (uint32_t i = 0; i < n; i++)
+                    x->nb[corner[at + i]] = s.left[i] == NONE ? NONE : corner[at + s.left[i]] / 3;
+            } else if (!fan_walk(x, &s, corner + at, n, out)) {
+                out->failed = 1;
+                bake_free(f.block);
+                return;
+            }
+            at += n;
         }
-        bake__mikk_shares(&x->positions[3 * v], &x->normals[3 * v], n, col, st, f.share);
-        if (!fan_walk(x, &f, corner, n, out)) {
-            out->failed = 1;
-            break;
-        }
+        begin = end_of[vb - 1];
     }
     bake_free(f.block);
 }

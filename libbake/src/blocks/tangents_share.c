@@ -29,7 +29,7 @@
 #include <string.h>
 
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 static const float one = 1.0000000000e+00f,  /* 0x3F800000 */
@@ -127,120 +127,108 @@ void bake__mikk_share1(const float *p3, const float *n3, const float *a3, const 
 }
 
 #if defined(__SSE2__)
-typedef __m128 v4;
+#define V __m128
+#define W 4
+#define LANES(name) name##_sse2
+#define LANES_TARGET
+#define SPLAT _mm_set1_ps
+#define BITS(u) _mm_castsi128_ps(_mm_set1_epi32((int)(u)))
+#define ADD _mm_add_ps
+#define SUB _mm_sub_ps
+#define MUL _mm_mul_ps
+#define DIV _mm_div_ps
+#define SQRT _mm_sqrt_ps
+#define AND _mm_and_ps
+#define OR _mm_or_ps
+#define ANDNOT _mm_andnot_ps
+#define LT _mm_cmplt_ps
+#define LE _mm_cmple_ps
+#define GT _mm_cmpgt_ps
+#define NLT _mm_cmpnlt_ps
+#define NEQ _mm_cmpneq_ps
+#define LOAD _mm_loadu_ps
+#define STORE _mm_storeu_ps
+#define MASK _mm_movemask_ps
+#define ZERO _mm_setzero_ps
+#include "tangents_share_lanes.h"
+#undef V
+#undef W
+#undef LANES
+#undef LANES_TARGET
+#undef SPLAT
+#undef BITS
+#undef ADD
+#undef SUB
+#undef MUL
+#undef DIV
+#undef SQRT
+#undef AND
+#undef OR
+#undef ANDNOT
+#undef LT
+#undef LE
+#undef GT
+#undef NLT
+#undef NEQ
+#undef LOAD
+#undef STORE
+#undef MASK
+#undef ZERO
 
-static inline v4 splat(float x) { return _mm_set1_ps(x); }
-static inline v4 pick(v4 mask, v4 a, v4 b) { return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b)); }
-static inline v4 dot4(v4 ax, v4 ay, v4 az, v4 bx, v4 by, v4 bz)
-{
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
-}
-
-/* bake__mikk_acosf on four lanes; *special: a mask of the lanes it leaves to be redone
- * one at a time (|x| >= 1, |x| <= 2^-26, NaN). */
-static inline v4 acos4(v4 x, int *special)
-{
-    const __m128i ix = _mm_and_si128(_mm_castps_si128(x), _mm_set1_epi32(0x7fffffff));
-    /* signed compares are right for ix <= 0x7fffffff */
-    const __m128i big = _mm_cmpgt_epi32(ix, _mm_set1_epi32(0x3f7fffff));
-    const __m128i tiny = _mm_cmplt_epi32(ix, _mm_set1_epi32(0x32800001));
-    *special = _mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(big, tiny)));
-    const v4 small = _mm_castsi128_ps(_mm_cmplt_epi32(ix, _mm_set1_epi32(0x3f000000)));
-    const v4 neg = _mm_cmplt_ps(x, _mm_setzero_ps());
-    const v4 half = splat(0.5f), vone = splat(one);
-    /* z: x * x, (1 + x) / 2 below -0.5, (1 - x) / 2 above 0.5 */
-    const v4 z = pick(small, _mm_mul_ps(x, x),
-                      _mm_mul_ps(pick(neg, _mm_add_ps(vone, x), _mm_sub_ps(vone, x)), half));
-    v4 p = _mm_add_ps(splat(pS4), _mm_mul_ps(z, splat(pS5)));
-    p = _mm_add_ps(splat(pS3), _mm_mul_ps(z, p));
-    p = _mm_add_ps(splat(pS2), _mm_mul_ps(z, p));
-    p = _mm_add_ps(splat(pS1), _mm_mul_ps(z, p));
-    p = _mm_add_ps(splat(pS0), _mm_mul_ps(z, p));
-    p = _mm_mul_ps(z, p);
-    v4 q = _mm_add_ps(splat(qS3), _mm_mul_ps(z, splat(qS4)));
-    q = _mm_add_ps(splat(qS2), _mm_mul_ps(z, q));
-    q = _mm_add_ps(splat(qS1), _mm_mul_ps(z, q));
-    q = _mm_add_ps(vone, _mm_mul_ps(z, q));
-    const v4 r = _mm_div_ps(p, q);
-    const v4 s = _mm_sqrt_ps(z);
-    /* |x| < 0.5: pio2_hi - (x - (pio2_lo - x * r)) */
-    const v4 rs = _mm_sub_ps(splat(pio2_hi), _mm_sub_ps(x, _mm_sub_ps(splat(pio2_lo), _mm_mul_ps(x, r))));
-    /* x < -0.5: pi - 2 (s + (r s - pio2_lo)) */
-    const v4 rn = _mm_sub_ps(splat(pi),
-                             _mm_mul_ps(splat(2.0f), _mm_add_ps(s, _mm_sub_ps(_mm_mul_ps(r, s), splat(pio2_lo)))));
-    /* x > 0.5: 2 (df + (r s + c)), df = s with its low 12 bits cleared */
-    const v4 df = _mm_and_ps(s, _mm_castsi128_ps(_mm_set1_epi32((int)0xfffff000u)));
-    const v4 c = _mm_div_ps(_mm_sub_ps(z, _mm_mul_ps(df, df)), _mm_add_ps(s, df));
-    const v4 rp = _mm_mul_ps(splat(2.0f), _mm_add_ps(df, _mm_add_ps(_mm_mul_ps(r, s), c)));
-    return pick(small, rs, pick(neg, rn, rp));
-}
-
-/* Four lanes of bake__mikk_share1 (its operations lane by lane), columns at i. */
-static void shares4(const float *p3, const float *n3, const float *in, size_t stride, size_t i, float *out)
-{
-    const v4 px = splat(p3[0]), py = splat(p3[1]), pz = splat(p3[2]);
-    const v4 nx = splat(n3[0]), ny = splat(n3[1]), nz = splat(n3[2]);
-    const v4 ox = _mm_loadu_ps(&in[6 * stride + i]), oy = _mm_loadu_ps(&in[7 * stride + i]),
-             oz = _mm_loadu_ps(&in[8 * stride + i]);
-    /* project_normalize(n, os) */
-    const v4 d = dot4(nx, ny, nz, ox, oy, oz);
-    const v4 vx = _mm_sub_ps(ox, _mm_mul_ps(d, nx)), vy = _mm_sub_ps(oy, _mm_mul_ps(d, ny)),
-             vz = _mm_sub_ps(oz, _mm_mul_ps(d, nz));
-    const v4 len = _mm_sqrt_ps(dot4(vx, vy, vz, vx, vy, vz));
-    const v4 nonzero = _mm_cmpneq_ps(len, _mm_setzero_ps());
-    const v4 inv = _mm_div_ps(splat(1.0f), len);
-    const v4 qx = pick(nonzero, _mm_mul_ps(inv, vx), vx), qy = pick(nonzero, _mm_mul_ps(inv, vy), vy),
-             qz = pick(nonzero, _mm_mul_ps(inv, vz), vz);
-    /* the edges to the corners before (a) and after (b), projected */
-    const v4 e1x = _mm_sub_ps(_mm_loadu_ps(&in[0 * stride + i]), px),
-             e1y = _mm_sub_ps(_mm_loadu_ps(&in[1 * stride + i]), py),
-             e1z = _mm_sub_ps(_mm_loadu_ps(&in[2 * stride + i]), pz);
-    const v4 e2x = _mm_sub_ps(_mm_loadu_ps(&in[3 * stride + i]), px),
-             e2y = _mm_sub_ps(_mm_loadu_ps(&in[4 * stride + i]), py),
-             e2z = _mm_sub_ps(_mm_loadu_ps(&in[5 * stride + i]), pz);
-    const v4 d1 = dot4(nx, ny, nz, e1x, e1y, e1z), d2 = dot4(nx, ny, nz, e2x, e2y, e2z);
-    const v4 a1x = _mm_sub_ps(e1x, _mm_mul_ps(d1, nx)), a1y = _mm_sub_ps(e1y, _mm_mul_ps(d1, ny)),
-             a1z = _mm_sub_ps(e1z, _mm_mul_ps(d1, nz));
-    const v4 a2x = _mm_sub_ps(e2x, _mm_mul_ps(d2, nx)), a2y = _mm_sub_ps(e2y, _mm_mul_ps(d2, ny)),
-             a2z = _mm_sub_ps(e2z, _mm_mul_ps(d2, nz));
-    const v4 den = _mm_mul_ps(_mm_sqrt_ps(dot4(a1x, a1y, a1z, a1x, a1y, a1z)),
-                              _mm_sqrt_ps(dot4(a2x, a2y, a2z, a2x, a2y, a2z)));
-    v4 cosa = pick(_mm_cmpgt_ps(den, _mm_setzero_ps()), _mm_div_ps(dot4(a1x, a1y, a1z, a2x, a2y, a2z), den),
-                   _mm_setzero_ps());
-    cosa = pick(_mm_cmpgt_ps(cosa, splat(1.0f)), splat(1.0f), cosa);
-    cosa = pick(_mm_cmplt_ps(cosa, splat(-1.0f)), splat(-1.0f), cosa);
-    int special;
-    v4 angle = acos4(cosa, &special);
-    if (special) {
-        float a[4], c[4];
-        _mm_storeu_ps(a, angle);
-        _mm_storeu_ps(c, cosa);
-        for (int l = 0; l < 4; l++)
-            if (special >> l & 1)
-                a[l] = bake__mikk_acosf(c[l]);
-        angle = _mm_loadu_ps(a);
-    }
-    _mm_storeu_ps(&out[0 * stride + i], _mm_mul_ps(angle, qx));
-    _mm_storeu_ps(&out[1 * stride + i], _mm_mul_ps(angle, qy));
-    _mm_storeu_ps(&out[2 * stride + i], _mm_mul_ps(angle, qz));
-}
+#if defined(__GNUC__) && defined(__x86_64__)
+/* AVX where the processor has it (eight lanes: the same operations, the same bits) */
+#define HAVE_AVX 1
+#define V __m256
+#define W 8
+#define LANES(name) name##_avx
+#define LANES_TARGET __attribute__((target("avx")))
+#define SPLAT _mm256_set1_ps
+#define BITS(u) _mm256_castsi256_ps(_mm256_set1_epi32((int)(u)))
+#define ADD _mm256_add_ps
+#define SUB _mm256_sub_ps
+#define MUL _mm256_mul_ps
+#define DIV _mm256_div_ps
+#define SQRT _mm256_sqrt_ps
+#define AND _mm256_and_ps
+#define OR _mm256_or_ps
+#define ANDNOT _mm256_andnot_ps
+#define LT(a, b) _mm256_cmp_ps(a, b, _CMP_LT_OQ)
+#define LE(a, b) _mm256_cmp_ps(a, b, _CMP_LE_OQ)
+#define GT(a, b) _mm256_cmp_ps(a, b, _CMP_GT_OQ)
+#define NLT(a, b) _mm256_cmp_ps(a, b, _CMP_NLT_UQ)
+#define NEQ(a, b) _mm256_cmp_ps(a, b, _CMP_NEQ_UQ)
+#define LOAD _mm256_loadu_ps
+#define STORE _mm256_storeu_ps
+#define MASK _mm256_movemask_ps
+#define ZERO _mm256_setzero_ps
+#include "tangents_share_lanes.h"
+#endif
 #endif
 
-void bake__mikk_shares(const float *p3, const float *n3, size_t k, const float *in, size_t stride, float *out)
+size_t bake__mikk_shares(size_t k, const float *in, size_t stride, float *out, int lanes)
 {
     size_t i = 0;
+#if defined(HAVE_AVX)
+    /* (libgcc's constructor has read the processor's features by now) */
+    if ((lanes == 0 || lanes == 8) && __builtin_cpu_supports("avx")) {
+        shares_avx(k, in, stride, out);
+        return 8;
+    }
+#endif
 #if defined(__SSE2__)
-    for (; i < k; i += 4)
-        shares4(p3, n3, in, stride, i, out);
+    if (lanes == 0 || lanes == 4) {
+        shares_sse2(k, in, stride, out);
+        return 4;
+    }
 #endif
     for (; i < k; i++) {
-        const float a[3] = {in[i], in[stride + i], in[2 * stride + i]};
-        const float b[3] = {in[3 * stride + i], in[4 * stride + i], in[5 * stride + i]};
-        const float os[3] = {in[6 * stride + i], in[7 * stride + i], in[8 * stride + i]};
-        float s[3];
-        bake__mikk_share1(p3, n3, a, b, os, s);
+        float col[15], s[3];
+        for (int c = 0; c < 15; c++)
+            col[c] = in[c * stride + i];
+        bake__mikk_share1(col, col + 3, col + 6, col + 9, col + 12, s);
         out[i] = s[0];
         out[stride + i] = s[1];
         out[2 * stride + i] = s[2];
     }
+    return 1;
 }

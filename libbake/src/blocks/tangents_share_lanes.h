@@ -1,0 +1,92 @@
+/* tangents_share_lanes.h — bake__mikk_share1 on W lanes at once, for tangents_share.c,
+ * which includes it once per vector width with the vector type V, LANES(name) naming
+ * this width's functions, LANES_TARGET its target attribute and the operations below
+ * (SPLAT, ADD, SUB, MUL, DIV, SQRT, AND, OR, ANDNOT, LT, LE, GT, NLT, NEQ, LOAD, STORE,
+ * MASK, ZERO). Each lane does bake__mikk_share1's float operations in its order. */
+
+static inline LANES_TARGET V LANES(pick)(V mask, V a, V b) { return OR(AND(mask, a), ANDNOT(mask, b)); }
+
+static inline LANES_TARGET V LANES(dot)(V ax, V ay, V az, V bx, V by, V bz)
+{
+    return ADD(ADD(MUL(ax, bx), MUL(ay, by)), MUL(az, bz));
+}
+
+/* bake__mikk_acosf on W lanes; *special: a mask of the lanes it leaves to be redone one
+ * at a time (|x| >= 1, |x| <= 2^-26, NaN). */
+static inline LANES_TARGET V LANES(acos)(V x, int *special)
+{
+    const V ax = AND(x, BITS(0x7fffffff));
+    *special = MASK(OR(NLT(ax, SPLAT(1.0f)), LE(ax, BITS(0x32800000))));
+    const V small = LT(ax, SPLAT(0.5f)), neg = LT(x, ZERO());
+    const V vone = SPLAT(one);
+    /* z: x * x, (1 + x) / 2 below -0.5, (1 - x) / 2 above 0.5 */
+    const V z = LANES(pick)(small, MUL(x, x), MUL(LANES(pick)(neg, ADD(vone, x), SUB(vone, x)), SPLAT(0.5f)));
+    V p = ADD(SPLAT(pS4), MUL(z, SPLAT(pS5)));
+    p = ADD(SPLAT(pS3), MUL(z, p));
+    p = ADD(SPLAT(pS2), MUL(z, p));
+    p = ADD(SPLAT(pS1), MUL(z, p));
+    p = ADD(SPLAT(pS0), MUL(z, p));
+    p = MUL(z, p);
+    V q = ADD(SPLAT(qS3), MUL(z, SPLAT(qS4)));
+    q = ADD(SPLAT(qS2), MUL(z, q));
+    q = ADD(SPLAT(qS1), MUL(z, q));
+    q = ADD(vone, MUL(z, q));
+    const V r = DIV(p, q);
+    const V s = SQRT(z);
+    /* |x| < 0.5: pio2_hi - (x - (pio2_lo - x * r)) */
+    const V rs = SUB(SPLAT(pio2_hi), SUB(x, SUB(SPLAT(pio2_lo), MUL(x, r))));
+    /* x < -0.5: pi - 2 (s + (r s - pio2_lo)) */
+    const V rn = SUB(SPLAT(pi), MUL(SPLAT(2.0f), ADD(s, SUB(MUL(r, s), SPLAT(pio2_lo)))));
+    /* x > 0.5: 2 (df + (r s + c)), df = s with its low 12 bits cleared */
+    const V df = AND(s, BITS(0xfffff000u));
+    const V c = DIV(SUB(z, MUL(df, df)), ADD(s, df));
+    const V rp = MUL(SPLAT(2.0f), ADD(df, ADD(MUL(r, s), c)));
+    return LANES(pick)(small, rs, LANES(pick)(neg, rn, rp));
+}
+
+/* Lanes i .. i + W - 1 of bake__mikk_shares' columns. */
+static inline LANES_TARGET void LANES(shares_at)(const float *in, size_t stride, size_t i, float *out)
+{
+#define COL(c) LOAD(&in[(c) * stride + i])
+    const V px = COL(0), py = COL(1), pz = COL(2), nx = COL(3), ny = COL(4), nz = COL(5);
+    const V ox = COL(12), oy = COL(13), oz = COL(14);
+    /* project_normalize(n, os) */
+    const V d = LANES(dot)(nx, ny, nz, ox, oy, oz);
+    const V vx = SUB(ox, MUL(d, nx)), vy = SUB(oy, MUL(d, ny)), vz = SUB(oz, MUL(d, nz));
+    const V len = SQRT(LANES(dot)(vx, vy, vz, vx, vy, vz));
+    const V nonzero = NEQ(len, ZERO()), inv = DIV(SPLAT(1.0f), len);
+    const V qx = LANES(pick)(nonzero, MUL(inv, vx), vx), qy = LANES(pick)(nonzero, MUL(inv, vy), vy),
+            qz = LANES(pick)(nonzero, MUL(inv, vz), vz);
+    /* the edges to the corners before (a) and after (b), projected */
+    const V e1x = SUB(COL(6), px), e1y = SUB(COL(7), py), e1z = SUB(COL(8), pz);
+    const V e2x = SUB(COL(9), px), e2y = SUB(COL(10), py), e2z = SUB(COL(11), pz);
+#undef COL
+    const V d1 = LANES(dot)(nx, ny, nz, e1x, e1y, e1z), d2 = LANES(dot)(nx, ny, nz, e2x, e2y, e2z);
+    const V a1x = SUB(e1x, MUL(d1, nx)), a1y = SUB(e1y, MUL(d1, ny)), a1z = SUB(e1z, MUL(d1, nz));
+    const V a2x = SUB(e2x, MUL(d2, nx)), a2y = SUB(e2y, MUL(d2, ny)), a2z = SUB(e2z, MUL(d2, nz));
+    const V den = MUL(SQRT(LANES(dot)(a1x, a1y, a1z, a1x, a1y, a1z)), SQRT(LANES(dot)(a2x, a2y, a2z, a2x, a2y, a2z)));
+    V cosa = LANES(pick)(GT(den, ZERO()), DIV(LANES(dot)(a1x, a1y, a1z, a2x, a2y, a2z), den), ZERO());
+    cosa = LANES(pick)(GT(cosa, SPLAT(1.0f)), SPLAT(1.0f), cosa);
+    cosa = LANES(pick)(LT(cosa, SPLAT(-1.0f)), SPLAT(-1.0f), cosa);
+    int special;
+    V angle = LANES(acos)(cosa, &special);
+    if (special) {
+        float a[W], c[W];
+        STORE(a, angle);
+        STORE(c, cosa);
+        for (int l = 0; l < W; l++)
+            if (special >> l & 1)
+                a[l] = bake__mikk_acosf(c[l]);
+        angle = LOAD(a);
+    }
+    STORE(&out[i], MUL(angle, qx));
+    STORE(&out[stride + i], MUL(angle, qy));
+    STORE(&out[2 * stride + i], MUL(angle, qz));
+}
+
+/* All of bake__mikk_shares' lanes, W at a time (the columns are long enough). */
+static LANES_TARGET void LANES(shares)(size_t k, const float *in, size_t stride, float *out)
+{
+    for (size_t i = 0; i < k; i += W)
+        LANES(shares_at)(in, stride, i, out);
+}
