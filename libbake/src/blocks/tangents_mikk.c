@@ -89,6 +89,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #define NONE UINT32_MAX
 
 enum {
@@ -357,6 +361,33 @@ static fan fan_from(const fan *f, size_t at)
     return s;
 }
 
+/* Which of the first k <= 16 corners (bits) go towards welded id u (*leaving: out[j] == u)
+ * and come from it (*entering: in[j] == u). The arrays hold 16 ids from where they start. */
+static inline void same_ids(const fan *f, uint32_t k, uint32_t u, uint32_t *leaving, uint32_t *entering)
+{
+    const uint32_t keep = (1u << k) - 1;
+#if defined(__SSE2__)
+    const __m128i uu = _mm_set1_epi32((int)u);
+    uint32_t lv = 0, en = 0;
+    for (uint32_t j = 0; j < k; j += 4) {
+        const __m128i o = _mm_loadu_si128((const __m128i *)(const void *)&f->out[j]);
+        const __m128i n = _mm_loadu_si128((const __m128i *)(const void *)&f->in[j]);
+        lv |= (uint32_t)_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(o, uu))) << j;
+        en |= (uint32_t)_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(n, uu))) << j;
+    }
+    *leaving = lv & keep;
+    *entering = en & keep;
+#else
+    uint32_t lv = 0, en = 0;
+    for (uint32_t j = 0; j < k; j++) {
+        lv |= (uint32_t)(f->out[j] == u) << j;
+        en |= (uint32_t)(f->in[j] == u) << j;
+    }
+    *leaving = lv & keep;
+    *entering = en & keep;
+#endif
+}
+
 /* Step 4 (BuildNeighborsFast) at one welded vertex v, over its k corners (ascending):
  * left[i] = j where corner j's triangle lies across the edge leaving corner i, and then
  * right[j] = i. An edge v-u joins a corner leaving v towards u with one entering v from u;
@@ -371,17 +402,13 @@ static void fan_pair(fan *f, const uint32_t *corner, uint32_t k)
         /* the usual case: one corner leaving towards u, one entering from it, or none */
         uint32_t i = 0;
         for (; i < k; i++) {
-            const uint32_t u = f->out[i];
-            uint32_t leaving = 0, entering = 0, from = 0;
-            for (uint32_t j = 0; j < k; j++) {
-                leaving += f->out[j] == u;
-                if (f->in[j] == u)
-                    entering++, from = j;
-            }
+            uint32_t leaving, entering;
+            same_ids(f, k, f->out[i], &leaving, &entering);
             if (entering == 0)
                 continue;
-            if (leaving != 1 || entering != 1)
+            if (leaving != 1u << i || (entering & (entering - 1)))
                 break;
+            const uint32_t from = (uint32_t)__builtin_ctz(entering);
             f->left[i] = from;
             f->right[from] = i;
         }
@@ -539,6 +566,34 @@ static int fan_walk(const mikk_ctx *x, fan *f, const uint32_t *corner, uint32_t 
     const uint32_t *left = f->left, *right = f->right;
     const uint8_t *orient = f->orient;
     const float *sx = f->share, *sy = sx + f->stride, *sz = sy + f->stride;
+    if (k > 0 && out->n < (size_t)UINT32_MAX - 2) {
+        /* The usual case, a closed fan of one orientation: the walk from corner 0 follows
+         * the edges leaving each corner around the fan back to 0 (what it pushes across
+         * the entering edges it has met already), so the group is the whole fan, summed
+         * in the order of that cycle. */
+        vec3 sum = {0, 0, 0};
+        sum.x += sx[0];
+        sum.y += sy[0];
+        sum.z += sz[0];
+        uint32_t j = left[0], steps = 1;
+        uint8_t same = 0;
+        while (j != NONE && j != 0 && steps < k) {
+            same |= orient[j] ^ orient[0];
+            sum.x += sx[j];
+            sum.y += sy[j];
+            sum.z += sz[j];
+            j = left[j];
+            steps++;
+        }
+        if (j == 0 && steps == k && !same) {
+            if (!group_add(out, sum, orient[0]))
+                return 0;
+            const uint32_t g = (uint32_t)out->n;
+            for (uint32_t i = 0; i < k; i++)
+                x->grp[corner[i]] = g;
+            return 1;
+        }
+    }
     for (uint32_t i = 0; i < k; i++)
         group[i] = NONE;
     for (uint32_t i = 0; i < k; i++) {
