@@ -3,6 +3,7 @@
  *   (core/weld.c     bake__weld_keys: vertices with bitwise-identical attributes -> one
  *                    representative, the start of MikkTSpace's grouping)
  *   tangents_mikk.c  MikkTSpace per-corner tangent frames
+ *   tangents_fan.c   its steps 4-6 per welded vertex (tangents_mikk.h: what they share)
  *   tangents_share.c its step 6 per corner: a corner's share of its group's tangent
  *   block_tangents.c the tangent block over caller arrays: frames, vertex splitting
  *   (bake/tangents.c the public entry on a bake_mesh, through the block)
