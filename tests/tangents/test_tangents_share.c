@@ -5,7 +5,7 @@
  * inputs. The shares of several corners at once (eight lanes in AVX, four in SSE2, as
  * the processor has them) must be the bits of the one-corner version, on random fans and on the corner cases of its formula:
  * zero edges, straight and folded corners (the cosine clamped to +-1), dP/du along the
- * normal (nothing left to normalise).
+ * normal (nothing left to normalise). So must the groups' frames normalised several at once.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -152,6 +152,38 @@ static void test_shares_match_one_at_a_time(void **state)
     check_fan(p, n, 6, 6);
 }
 
+/* The frames' normalisation several at a time against normalize_safe one at a time, on
+ * random sums, zero ones (kept as they are), huge and tiny ones; w untouched. */
+static void test_normalize_matches_one_at_a_time(void **state)
+{
+    (void)state;
+    enum { N = 203 };
+    static float frames[4 * N], out[4 * N];
+    for (size_t i = 0; i < N; i++) {
+        const float scale = i % 5 == 0 ? 0.0f : i % 5 == 1 ? 1e18f : i % 5 == 2 ? 1e-18f : 3.0f;
+        for (int c = 0; c < 3; c++)
+            frames[4 * i + c] = scale * rnd();
+        frames[4 * i + 3] = i % 2 ? 1.0f : -1.0f;
+    }
+    const int widths[] = {0, 4, 1};
+    for (size_t wi = 0; wi < sizeof widths / sizeof *widths; wi++) {
+        memcpy(out, frames, sizeof out);
+        bake__mikk_normalize(out, N, widths[wi]);
+        for (size_t i = 0; i < N; i++) {
+            const vec3 v = normalize_safe(load3(&frames[4 * i]));
+            const float want[4] = {v.x, v.y, v.z, frames[4 * i + 3]};
+            for (int c = 0; c < 4; c++)
+                if (bits(want[c]) != bits(out[4 * i + c]))
+                    fail_msg("frame %zu (lanes %d), component %d: %a, one at a time %a", i, widths[wi], c,
+                             (double)out[4 * i + c], (double)want[c]);
+        }
+    }
+    /* a hand value: (3, 0, 4) / 5 */
+    float f[4] = {3, 0, 4, -1};
+    bake__mikk_normalize(f, 1, 0);
+    assert_true(f[0] == 0.6f && f[1] == 0 && f[2] == 0.8f && f[3] == -1);
+}
+
 /* The share itself against a hand computation: a right angle in the plane of the normal
  * +z, dP/du (1, 0, 1) projected to (1, 0, 0): share = pi / 2 * (1, 0, 0). */
 static void test_share_right_angle(void **state)
@@ -169,6 +201,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_acosf_matches_libm),
         cmocka_unit_test(test_shares_match_one_at_a_time),
+        cmocka_unit_test(test_normalize_matches_one_at_a_time),
         cmocka_unit_test(test_share_right_angle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -323,18 +323,22 @@ void bake__mikk_fan_part(void *pc, uint32_t part)
         }
         if (k->walk) {
             float *col = f.cols;
-            for (size_t i = 0; i < m; i++) {
-                const uint32_t c = corner[i], t = c / 3;
-                const float *p = &x->positions[3 * (size_t)w[c]], *n = &x->normals[3 * (size_t)w[c]];
-                const float *a = &x->positions[3 * (size_t)f.in[i]], *b = &x->positions[3 * (size_t)f.out[i]];
-                const float *os = &x->tri_os[3 * (size_t)t];
-                f.orient[i] = x->flags[t] & TRI_ORIENT;
-                for (int d = 0; d < 3; d++) {
-                    col[d * st + i] = p[d];
-                    col[(3 + d) * st + i] = n[d];
-                    col[(6 + d) * st + i] = a[d];
-                    col[(9 + d) * st + i] = b[d];
-                    col[(12 + d) * st + i] = os[d];
+            size_t i = 0;
+            for (size_t u = v; u < vb; u++) {
+                const float *p = &x->positions[3 * u], *n = &x->normals[3 * u];
+                for (const size_t e = end_of[u] - begin; i < e; i++) {
+                    const uint32_t t = corner[i] / 3;
+                    const float *a = &x->positions[3 * (size_t)f.in[i]];
+                    const float *b = &x->positions[3 * (size_t)f.out[i]];
+                    const float *os = &x->tri_os[3 * (size_t)t];
+                    f.orient[i] = x->flags[t] & TRI_ORIENT;
+                    for (int d = 0; d < 3; d++) {
+                        col[d * st + i] = p[d];
+                        col[(3 + d) * st + i] = n[d];
+                        col[(6 + d) * st + i] = a[d];
+                        col[(9 + d) * st + i] = b[d];
+                        col[(12 + d) * st + i] = os[d];
+                    }
                 }
             }
             bake__mikk_shares(m, col, st, f.share, 0);
@@ -355,6 +359,7 @@ void bake__mikk_fan_part(void *pc, uint32_t part)
         }
         begin = end_of[vb - 1];
     }
+    bake__mikk_normalize(out->frames, out->n, 0);
     bake_free(f.block);
 }
 

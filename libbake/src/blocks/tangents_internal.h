@@ -56,6 +56,10 @@ void bake__mikk_share1(const float *p, const float *n, const float *a, const flo
  * those are not there). */
 size_t bake__mikk_shares(size_t k, const float *in, size_t stride, float *out, int lanes);
 
+/* normalize_safe on the xyz of n frames of 4 floats (w kept), the same bits, several
+ * at a time; lanes as for bake__mikk_shares (0, 4 or 1). */
+void bake__mikk_normalize(float *frames, size_t n, int lanes);
+
 bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positions,
                                     const float *normals, const float *uv,
                                     uint32_t triangle_count, const uint32_t *indices,

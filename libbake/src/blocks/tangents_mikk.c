@@ -226,7 +226,6 @@ int bake__mikk_group_add(group_list *out, vec3 sum, uint8_t orient)
         out->cap = cap;
     }
     float *o = &out->frames[4 * out->n++];
-    sum = normalize_safe(sum);
     o[0] = sum.x;
     o[1] = sum.y;
     o[2] = sum.z;
@@ -414,6 +413,8 @@ bake_result bake__mikk_corner_frames(uint32_t vertex_count, const float *positio
             goto done;
         bake__run2(share_part, &x, threads);
         walk_groups(&x, grp, flags, &fk.part[0]);
+        if (!fk.part[0].failed)
+            bake__mikk_normalize(fk.part[0].frames, fk.part[0].n, 0);
     }
     if (fk.part[0].failed || fk.part[1].failed)
         goto done;

@@ -59,8 +59,9 @@ typedef struct fan_ctx {
     group_list part[2];
 } fan_ctx;
 
-/* A group's frame (step 6's end) after the groups in out: its shares' sum normalised, w
- * from its orientation; 0 when out of memory. */
+/* A group's frame (step 6's end) after the groups in out: its shares' sum (normalised
+ * afterwards, all of a list's at once: bake__mikk_normalize), w from its orientation;
+ * 0 when out of memory. */
 int bake__mikk_group_add(group_list *out, vec3 sum, uint8_t orient);
 
 /* Step 4's first half (tangents_fan.c): x->vc and x->cnt[1], x->fan_max. */

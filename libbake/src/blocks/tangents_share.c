@@ -232,3 +232,35 @@ size_t bake__mikk_shares(size_t k, const float *in, size_t stride, float *out, i
     }
     return 1;
 }
+
+void bake__mikk_normalize(float *frames, size_t n, int lanes)
+{
+    size_t i = 0;
+#if defined(__SSE2__)
+    if (lanes == 0 || lanes == 4)
+        for (; i + 4 <= n; i += 4) {
+            float *f = &frames[4 * i];
+            __m128 x = _mm_loadu_ps(f), y = _mm_loadu_ps(f + 4), z = _mm_loadu_ps(f + 8), w = _mm_loadu_ps(f + 12);
+            _MM_TRANSPOSE4_PS(x, y, z, w); /* now the four frames' x, y, z and w */
+            const __m128 len = _mm_sqrt_ps(dot_sse2(x, y, z, x, y, z));
+            const __m128 nonzero = _mm_cmpneq_ps(len, _mm_setzero_ps());
+            const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), len);
+            x = pick_sse2(nonzero, _mm_mul_ps(inv, x), x);
+            y = pick_sse2(nonzero, _mm_mul_ps(inv, y), y);
+            z = pick_sse2(nonzero, _mm_mul_ps(inv, z), z);
+            _MM_TRANSPOSE4_PS(x, y, z, w);
+            _mm_storeu_ps(f, x);
+            _mm_storeu_ps(f + 4, y);
+            _mm_storeu_ps(f + 8, z);
+            _mm_storeu_ps(f + 12, w);
+        }
+#else
+    (void)lanes;
+#endif
+    for (; i < n; i++) {
+        const vec3 v = normalize_safe(load3(&frames[4 * i]));
+        frames[4 * i] = v.x;
+        frames[4 * i + 1] = v.y;
+        frames[4 * i + 2] = v.z;
+    }
+}
