@@ -5,7 +5,8 @@
  * inputs. The shares of several corners at once (eight lanes in AVX, four in SSE2, as
  * the processor has them) must be the bits of the one-corner version, on random fans and on the corner cases of its formula:
  * zero edges, straight and folded corners (the cosine clamped to +-1), dP/du along the
- * normal (nothing left to normalise). So must the groups' frames normalised several at once.
+ * normal (nothing left to normalise). So must the groups' frames normalised several at
+ * once, and the triangles' flags and dP/du (steps 2 and 3).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tangents_internal.h"
+#include "tangents_mikk.h"
 
 static uint32_t bits(float x)
 {
@@ -184,6 +185,79 @@ static void test_normalize_matches_one_at_a_time(void **state)
     assert_true(f[0] == 0.6f && f[1] == 0 && f[2] == 0.8f && f[3] == -1);
 }
 
+/* Steps 2 and 3 several triangles at a time against one at a time, flags and dP/du, on
+ * random triangles and the cases that set the flags: corners at equal positions
+ * (degenerate), zero UV area, UVs along a line, mirrored UVs, an edge with no length in
+ * UV (a zero dP/du), tiny areas near FLT_MIN. */
+static void test_tris_match_one_at_a_time(void **state)
+{
+    (void)state;
+    enum { K = 61, STRIDE = 64 };
+    float in[15 * STRIDE] = {0}, os[3 * STRIDE];
+    uint8_t flags[STRIDE + 8];
+    for (size_t i = 0; i < K; i++) {
+        float v[9], t[6];
+        for (int c = 0; c < 9; c++)
+            v[c] = rnd();
+        for (int c = 0; c < 6; c++)
+            t[c] = rnd();
+        switch (i % 9) {
+        case 1: /* corners 1 and 3 at one position */
+            memcpy(&v[6], &v[0], 3 * sizeof *v);
+            break;
+        case 2: /* zero UV area: all three UVs equal */
+            t[2] = t[4] = t[0], t[3] = t[5] = t[1];
+            break;
+        case 3: /* UVs on a line */
+            t[4] = 2 * t[2] - t[0], t[5] = 2 * t[3] - t[1];
+            break;
+        case 4: /* mirrored: u negated */
+            t[0] = -t[0], t[2] = -t[2], t[4] = -t[4];
+            break;
+        case 5: /* v the same at all corners: dP/dv has no length */
+            t[3] = t[5] = t[1];
+            break;
+        case 6: /* a UV area near FLT_MIN */
+            for (int c = 0; c < 6; c++)
+                t[c] *= 1e-19f;
+            break;
+        case 7: /* corners 2 and 3 at one position */
+            memcpy(&v[6], &v[3], 3 * sizeof *v);
+            break;
+        default:
+            break;
+        }
+        for (int c = 0; c < 9; c++)
+            in[c * STRIDE + i] = v[c];
+        for (int c = 0; c < 6; c++)
+            in[(9 + c) * STRIDE + i] = t[c];
+    }
+    const int widths[] = {0, 8, 4, 1};
+    int seen[16] = {0};
+    for (size_t wi = 0; wi < sizeof widths / sizeof *widths; wi++) {
+        memset(os, 0xff, sizeof os);
+        memset(flags, 0xff, sizeof flags);
+        const size_t lanes = bake__mikk_tris(K, in, STRIDE, os, flags, widths[wi]);
+        for (size_t i = 0; i < K; i++) {
+            float v[9], t[6], one[3];
+            for (int c = 0; c < 9; c++)
+                v[c] = in[c * STRIDE + i];
+            for (int c = 0; c < 6; c++)
+                t[c] = in[(9 + c) * STRIDE + i];
+            const uint8_t f = bake__mikk_tri1(v, v + 3, v + 6, t, t + 2, t + 4, one);
+            seen[f & 15] = 1;
+            if (f != flags[i])
+                fail_msg("triangle %zu (%zu lanes): flags %u, one at a time %u", i, lanes, flags[i], f);
+            for (int c = 0; c < 3; c++)
+                if (bits(one[c]) != bits(os[c * STRIDE + i]))
+                    fail_msg("triangle %zu (%zu lanes), dP/du %d: %a, one at a time %a", i, lanes, c,
+                             (double)os[c * STRIDE + i], (double)one[c]);
+        }
+    }
+    /* every kind of triangle met: degenerate (1), group with any (4, 12), good (0, 8) */
+    assert_true(seen[1] && seen[4] && seen[12] && seen[0] && seen[8]);
+}
+
 /* The share itself against a hand computation: a right angle in the plane of the normal
  * +z, dP/du (1, 0, 1) projected to (1, 0, 0): share = pi / 2 * (1, 0, 0). */
 static void test_share_right_angle(void **state)
@@ -202,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_acosf_matches_libm),
         cmocka_unit_test(test_shares_match_one_at_a_time),
         cmocka_unit_test(test_normalize_matches_one_at_a_time),
+        cmocka_unit_test(test_tris_match_one_at_a_time),
         cmocka_unit_test(test_share_right_angle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -52,7 +52,9 @@
  * each vertex's corners are paired across the edges at it, every edge decided
  * from the same sides at both its ends, and walked from in corner order as
  * the reference walks them (a closed fan of one orientation, which that walk
- * goes round once, summed along its cycle). The weld, steps 3 and 4 run on
+ * goes round once, summed along its cycle), the groups' frames normalised
+ * afterwards, several at once. Steps 2 and 3 take batches of triangles on the
+ * same lanes (tangents_share.c). The weld, steps 3 and 4 run on
  * two threads for large meshes, each on its own range of triangles, vertices
  * or hash-table half, the vertices' steps 4-6 over the two halves of the
  * welded vertex ids. The one thing walks of different vertices share is a
@@ -84,19 +86,10 @@
 #define _POSIX_C_SOURCE 200809L /* pthreads under -std=c11 */
 #include "tangents_mikk.h"
 
-#include <float.h>
 #include <pthread.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* The reference's NotZero(): only true zeros and denormals count as zero. */
-static inline int not_zero(float x) { return fabsf(x) > FLT_MIN; }
-
-static inline int veq(const float *a, const float *b)
-{
-    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
-}
 
 static int u32vec_grow(u32vec *a)
 {
@@ -119,65 +112,41 @@ static inline int u32vec_push(u32vec *a, uint32_t x)
     return 1;
 }
 
-/* Steps 2 and 3 for triangle t over welded ids tw: its flags, and in *os its
- * normalised dP/du with the orientation's sign (zero where it has none). */
-static inline uint8_t tri_derivs(const mikk_ctx *x, const uint32_t *tw, vec3 *os)
-{
-    const float *v1 = &x->positions[3 * (size_t)tw[0]];
-    const float *v2 = &x->positions[3 * (size_t)tw[1]];
-    const float *v3 = &x->positions[3 * (size_t)tw[2]];
-    *os = (vec3){0, 0, 0};
-    if (veq(v1, v2) || veq(v1, v3) || veq(v2, v3))
-        return TRI_DEGENERATE;
-    const float *t1 = &x->uv[2 * (size_t)tw[0]];
-    const float *t2 = &x->uv[2 * (size_t)tw[1]];
-    const float *t3 = &x->uv[2 * (size_t)tw[2]];
-    /* v negated: glTF's v runs down the image, MikkTSpace as the exporters
-     * run it sees v up (Blender hands it 1 - v); see the file comment. */
-    float t21x = t2[0] - t1[0], t21y = t1[1] - t2[1];
-    float t31x = t3[0] - t1[0], t31y = t1[1] - t3[1];
-    float d1[3] = {v2[0] - v1[0], v2[1] - v1[1], v2[2] - v1[2]};
-    float d2[3] = {v3[0] - v1[0], v3[1] - v1[1], v3[2] - v1[2]};
-    float area2 = t21x * t31y - t21y * t31x;
-    /* eq. 18, 19: the derivatives times the signed UV area */
-    float vos[3] = {t31y * d1[0] - t21y * d2[0], t31y * d1[1] - t21y * d2[1],
-                    t31y * d1[2] - t21y * d2[2]};
-    float vot[3] = {-t31x * d1[0] + t21x * d2[0], -t31x * d1[1] + t21x * d2[1],
-                    -t31x * d1[2] + t21x * d2[2]};
-    uint8_t f = TRI_GROUP_WITH_ANY | (area2 > 0 ? TRI_ORIENT : 0);
-    if (not_zero(area2)) {
-        float abs_area = fabsf(area2);
-        float len_os = sqrtf(vos[0] * vos[0] + vos[1] * vos[1] + vos[2] * vos[2]);
-        float len_ot = sqrtf(vot[0] * vot[0] + vot[1] * vot[1] + vot[2] * vot[2]);
-        float s = (f & TRI_ORIENT) ? 1.0f : -1.0f;
-        if (not_zero(len_os)) {
-            float k = s / len_os;
-            *os = (vec3){k * vos[0], k * vos[1], k * vos[2]};
-        }
-        if (not_zero(len_os / abs_area) && not_zero(len_ot / abs_area))
-            f &= (uint8_t)~TRI_GROUP_WITH_ANY;
-    }
-    return f;
-}
+/* Steps 1 (the welded id of each corner), 2 and 3 for part's triangles, in batches of
+ * TRI_BATCH through bake__mikk_tris. */
+enum { TRI_BATCH = 64 };
 
-/* Steps 1 (the welded id of each corner), 2 and 3 for part's triangles. */
 static void tri_part(void *pc, uint32_t part)
 {
     mikk_ctx *x = pc;
     size_t degenerate = 0, with_any = 0;
-    for (size_t t = bake__part_begin(x->triangle_count, part),
-                te = bake__part_end(x->triangle_count, part);
-         t < te; t++) {
-        uint32_t *tw = &x->w[3 * t];
-        for (size_t i = 0; i < 3; i++)
-            tw[i] = x->rep[x->indices[3 * t + i]];
-        vec3 os;
-        x->flags[t] = tri_derivs(x, tw, &os);
-        x->tri_os[3 * t + 0] = os.x;
-        x->tri_os[3 * t + 1] = os.y;
-        x->tri_os[3 * t + 2] = os.z;
-        degenerate += x->flags[t] == TRI_DEGENERATE;
-        with_any += (x->flags[t] & TRI_GROUP_WITH_ANY) != 0; /* a degenerate one has no other flag */
+    float col[15 * TRI_BATCH] = {0}, os[3 * TRI_BATCH];
+    uint8_t fl[TRI_BATCH + 8];
+    for (size_t t0 = bake__part_begin(x->triangle_count, part), te = bake__part_end(x->triangle_count, part);
+         t0 < te; t0 += TRI_BATCH) {
+        const size_t m = te - t0 < TRI_BATCH ? te - t0 : TRI_BATCH;
+        for (size_t i = 0; i < m; i++) {
+            uint32_t *tw = &x->w[3 * (t0 + i)];
+            for (size_t c = 0; c < 3; c++) {
+                tw[c] = x->rep[x->indices[3 * (t0 + i) + c]];
+                const float *p = &x->positions[3 * (size_t)tw[c]], *uv = &x->uv[2 * (size_t)tw[c]];
+                col[(3 * c) * TRI_BATCH + i] = p[0];
+                col[(3 * c + 1) * TRI_BATCH + i] = p[1];
+                col[(3 * c + 2) * TRI_BATCH + i] = p[2];
+                col[(9 + 2 * c) * TRI_BATCH + i] = uv[0];
+                col[(10 + 2 * c) * TRI_BATCH + i] = uv[1];
+            }
+        }
+        bake__mikk_tris(m, col, TRI_BATCH, os, fl, 0);
+        for (size_t i = 0; i < m; i++) {
+            const size_t t = t0 + i;
+            x->flags[t] = fl[i];
+            x->tri_os[3 * t + 0] = os[i];
+            x->tri_os[3 * t + 1] = os[TRI_BATCH + i];
+            x->tri_os[3 * t + 2] = os[2 * TRI_BATCH + i];
+            degenerate += fl[i] == TRI_DEGENERATE;
+            with_any += (fl[i] & TRI_GROUP_WITH_ANY) != 0; /* a degenerate one has no other flag */
+        }
     }
     x->degenerate[part] = degenerate;
     x->with_any[part] = with_any;

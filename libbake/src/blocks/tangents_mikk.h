@@ -59,6 +59,18 @@ typedef struct fan_ctx {
     group_list part[2];
 } fan_ctx;
 
+/* Steps 2 and 3 for one triangle (tangents_share.c) with corners at v1, v2, v3 and UVs
+ * t1, t2, t3: its flags (TRI_*), and in os its normalised dP/du with the orientation's
+ * sign (zero where it has none). */
+uint8_t bake__mikk_tri1(const float *v1, const float *v2, const float *v3, const float *t1, const float *t2,
+                        const float *t3, float *os);
+
+/* bake__mikk_tri1 for k triangles, the same bits, several at a time: in: 15 columns of
+ * stride floats (v1's x, y, z, v2's, v3's, t1's u, v, t2's, t3's), os: 3 columns, flags:
+ * k + 7 bytes; stride >= k rounded up to 8, the columns' entries from k to there set.
+ * lanes as for bake__mikk_shares; returns the lanes it used. */
+size_t bake__mikk_tris(size_t k, const float *in, size_t stride, float *os, uint8_t *flags, int lanes);
+
 /* A group's frame (step 6's end) after the groups in out: its shares' sum (normalised
  * afterwards, all of a list's at once: bake__mikk_normalize), w from its orientation;
  * 0 when out of memory. */

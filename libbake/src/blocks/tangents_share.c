@@ -1,16 +1,18 @@
-/* tangents_share.c — step 6 of MikkTSpace (tangents_mikk.c) per corner: the corner's
- * share of its group's tangent, its angle (between its edges, in the plane of the vertex
- * normal) times its triangle's dP/du projected onto that plane (EvalTspace without the
- * sum), and the arc cosine that angle takes.
+/* tangents_share.c — the arithmetic of MikkTSpace (tangents_mikk.c), several corners or
+ * triangles at a time: step 6 per corner, the corner's share of its group's tangent, its
+ * angle (between its edges, in the plane of the vertex normal) times its triangle's dP/du
+ * projected onto that plane (EvalTspace without the sum), and the arc cosine that angle
+ * takes; a group's frame normalised; steps 2 and 3 per triangle (degenerate, dP/du,
+ * orientation, GROUP_WITH_ANY).
  *
- * The corners of one welded vertex are computed together, four at a time in SSE2 where
- * the compiler targets it: the same float operations in the same order on each lane as
- * bake__mikk_share1 on one corner (no fused multiply-add: ISO C11 does not contract), so
- * the same bits. The arc cosine is fdlibm's acosf (below, with its notice), which is the
- * one glibc's libm runs for floats (Debian 12, glibc 2.36: __ieee754_acosf, the same
- * constants and operations): our own copy gives its bits on every C library, and a vector
- * form of it. Lanes outside its main ranges (|x| >= 1, |x| <= 2^-26, NaN) are redone one
- * at a time.
+ * Eight lanes in AVX where the processor has it (chosen at run time), four in SSE2 where
+ * the compiler targets it (tangents_share_lanes.h, once per width): the same float
+ * operations in the same order on each lane as the one-at-a-time versions here (no fused
+ * multiply-add: ISO C11 does not contract, and AVX has none), so the same bits. The arc
+ * cosine is fdlibm's acosf (below, with its notice), which is the one glibc's libm runs
+ * for floats (Debian 12, glibc 2.36: __ieee754_acosf, the same constants and operations):
+ * our own copy gives its bits on every C library, and a vector form of it. Lanes outside
+ * its main ranges (|x| >= 1, |x| <= 2^-26, NaN) are redone one at a time.
  *
  * fdlibm's e_acosf.c (FreeBSD's and glibc's sysdeps/ieee754/flt-32):
  * Conversion to float by Ian Lance Taylor, Cygnus Support, ian@cygnus.com.
@@ -23,7 +25,9 @@
  * is preserved.
  * ====================================================
  */
-#include "tangents_internal.h"
+#include "tangents_mikk.h"
+
+#include <float.h>
 
 #include <math.h>
 #include <string.h>
@@ -141,6 +145,8 @@ void bake__mikk_share1(const float *p3, const float *n3, const float *a3, const 
 #define AND _mm_and_ps
 #define OR _mm_or_ps
 #define ANDNOT _mm_andnot_ps
+#define XOR _mm_xor_ps
+#define EQ _mm_cmpeq_ps
 #define LT _mm_cmplt_ps
 #define LE _mm_cmple_ps
 #define GT _mm_cmpgt_ps
@@ -165,6 +171,8 @@ void bake__mikk_share1(const float *p3, const float *n3, const float *a3, const 
 #undef AND
 #undef OR
 #undef ANDNOT
+#undef XOR
+#undef EQ
 #undef LT
 #undef LE
 #undef GT
@@ -192,6 +200,8 @@ void bake__mikk_share1(const float *p3, const float *n3, const float *a3, const 
 #define AND _mm256_and_ps
 #define OR _mm256_or_ps
 #define ANDNOT _mm256_andnot_ps
+#define XOR _mm256_xor_ps
+#define EQ(a, b) _mm256_cmp_ps(a, b, _CMP_EQ_OQ)
 #define LT(a, b) _mm256_cmp_ps(a, b, _CMP_LT_OQ)
 #define LE(a, b) _mm256_cmp_ps(a, b, _CMP_LE_OQ)
 #define GT(a, b) _mm256_cmp_ps(a, b, _CMP_GT_OQ)
@@ -263,4 +273,72 @@ void bake__mikk_normalize(float *frames, size_t n, int lanes)
         frames[4 * i + 1] = v.y;
         frames[4 * i + 2] = v.z;
     }
+}
+
+/* The reference's NotZero(): only true zeros and denormals count as zero. */
+static inline int not_zero(float x) { return fabsf(x) > FLT_MIN; }
+
+static inline int veq(const float *a, const float *b)
+{
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+uint8_t bake__mikk_tri1(const float *v1, const float *v2, const float *v3, const float *t1, const float *t2,
+                        const float *t3, float *os)
+{
+    os[0] = os[1] = os[2] = 0;
+    if (veq(v1, v2) || veq(v1, v3) || veq(v2, v3))
+        return TRI_DEGENERATE;
+    /* v negated: glTF's v runs down the image, MikkTSpace as the exporters
+     * run it sees v up (Blender hands it 1 - v); see tangents_mikk.c. */
+    float t21x = t2[0] - t1[0], t21y = t1[1] - t2[1];
+    float t31x = t3[0] - t1[0], t31y = t1[1] - t3[1];
+    float d1[3] = {v2[0] - v1[0], v2[1] - v1[1], v2[2] - v1[2]};
+    float d2[3] = {v3[0] - v1[0], v3[1] - v1[1], v3[2] - v1[2]};
+    float area2 = t21x * t31y - t21y * t31x;
+    /* eq. 18, 19: the derivatives times the signed UV area */
+    float vos[3] = {t31y * d1[0] - t21y * d2[0], t31y * d1[1] - t21y * d2[1],
+                    t31y * d1[2] - t21y * d2[2]};
+    float vot[3] = {-t31x * d1[0] + t21x * d2[0], -t31x * d1[1] + t21x * d2[1],
+                    -t31x * d1[2] + t21x * d2[2]};
+    uint8_t f = TRI_GROUP_WITH_ANY | (area2 > 0 ? TRI_ORIENT : 0);
+    if (not_zero(area2)) {
+        float abs_area = fabsf(area2);
+        float len_os = sqrtf(vos[0] * vos[0] + vos[1] * vos[1] + vos[2] * vos[2]);
+        float len_ot = sqrtf(vot[0] * vot[0] + vot[1] * vot[1] + vot[2] * vot[2]);
+        float s = (f & TRI_ORIENT) ? 1.0f : -1.0f;
+        if (not_zero(len_os)) {
+            float k = s / len_os;
+            os[0] = k * vos[0], os[1] = k * vos[1], os[2] = k * vos[2];
+        }
+        if (not_zero(len_os / abs_area) && not_zero(len_ot / abs_area))
+            f &= (uint8_t)~TRI_GROUP_WITH_ANY;
+    }
+    return f;
+}
+
+size_t bake__mikk_tris(size_t k, const float *in, size_t stride, float *os, uint8_t *flags, int lanes)
+{
+#if defined(HAVE_AVX)
+    if ((lanes == 0 || lanes == 8) && __builtin_cpu_supports("avx")) {
+        tris_avx(k, in, stride, os, flags);
+        return 8;
+    }
+#endif
+#if defined(__SSE2__)
+    if (lanes == 0 || lanes == 4) {
+        tris_sse2(k, in, stride, os, flags);
+        return 4;
+    }
+#endif
+    for (size_t i = 0; i < k; i++) {
+        float col[15], o[3];
+        for (int c = 0; c < 15; c++)
+            col[c] = in[c * stride + i];
+        flags[i] = bake__mikk_tri1(col, col + 3, col + 6, col + 9, col + 11, col + 13, o);
+        os[i] = o[0];
+        os[stride + i] = o[1];
+        os[2 * stride + i] = o[2];
+    }
+    return 1;
 }

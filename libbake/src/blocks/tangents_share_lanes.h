@@ -90,3 +90,49 @@ static LANES_TARGET void LANES(shares)(size_t k, const float *in, size_t stride,
     for (size_t i = 0; i < k; i += W)
         LANES(shares_at)(in, stride, i, out);
 }
+
+/* Lanes i .. i + W - 1 of bake__mikk_tris' columns: bake__mikk_tri1's operations lane by lane. */
+static inline LANES_TARGET void LANES(tris_at)(const float *in, size_t stride, size_t i, float *os, uint8_t *flags)
+{
+#define COL(c) LOAD(&in[(c) * stride + i])
+    const V v1x = COL(0), v1y = COL(1), v1z = COL(2), v2x = COL(3), v2y = COL(4), v2z = COL(5);
+    const V v3x = COL(6), v3y = COL(7), v3z = COL(8);
+    const V t1x = COL(9), t1y = COL(10), t2x = COL(11), t2y = COL(12), t3x = COL(13), t3y = COL(14);
+#undef COL
+    const V degenerate = OR(OR(AND(AND(EQ(v1x, v2x), EQ(v1y, v2y)), EQ(v1z, v2z)),
+                               AND(AND(EQ(v1x, v3x), EQ(v1y, v3y)), EQ(v1z, v3z))),
+                            AND(AND(EQ(v2x, v3x), EQ(v2y, v3y)), EQ(v2z, v3z)));
+    const V t21x = SUB(t2x, t1x), t21y = SUB(t1y, t2y), t31x = SUB(t3x, t1x), t31y = SUB(t1y, t3y);
+    const V d1x = SUB(v2x, v1x), d1y = SUB(v2y, v1y), d1z = SUB(v2z, v1z);
+    const V d2x = SUB(v3x, v1x), d2y = SUB(v3y, v1y), d2z = SUB(v3z, v1z);
+    const V area2 = SUB(MUL(t21x, t31y), MUL(t21y, t31x));
+    const V vosx = SUB(MUL(t31y, d1x), MUL(t21y, d2x)), vosy = SUB(MUL(t31y, d1y), MUL(t21y, d2y)),
+            vosz = SUB(MUL(t31y, d1z), MUL(t21y, d2z));
+    const V nt31x = XOR(t31x, BITS(0x80000000u)); /* -t31x, exactly */
+    const V votx = ADD(MUL(nt31x, d1x), MUL(t21x, d2x)), voty = ADD(MUL(nt31x, d1y), MUL(t21x, d2y)),
+            votz = ADD(MUL(nt31x, d1z), MUL(t21x, d2z));
+    const V orient = GT(area2, ZERO());
+    const V abs_area = AND(area2, BITS(0x7fffffff));
+#define NOT_ZERO(x) GT(AND(x, BITS(0x7fffffff)), SPLAT(FLT_MIN))
+    const V area_nz = NOT_ZERO(area2);
+    const V len_os = SQRT(LANES(dot)(vosx, vosy, vosz, vosx, vosy, vosz));
+    const V len_ot = SQRT(LANES(dot)(votx, voty, votz, votx, voty, votz));
+    const V k = DIV(LANES(pick)(orient, SPLAT(1.0f), SPLAT(-1.0f)), len_os);
+    const V has_os = ANDNOT(degenerate, AND(area_nz, NOT_ZERO(len_os)));
+    const V good = AND(area_nz, AND(NOT_ZERO(DIV(len_os, abs_area)), NOT_ZERO(DIV(len_ot, abs_area))));
+#undef NOT_ZERO
+    STORE(&os[i], AND(has_os, MUL(k, vosx)));
+    STORE(&os[stride + i], AND(has_os, MUL(k, vosy)));
+    STORE(&os[2 * stride + i], AND(has_os, MUL(k, vosz)));
+    const int deg = MASK(degenerate), ori = MASK(orient), any = ~MASK(good);
+    for (int l = 0; l < W; l++)
+        flags[i + (size_t)l] = deg >> l & 1 ? TRI_DEGENERATE
+                                           : (uint8_t)((any >> l & 1 ? TRI_GROUP_WITH_ANY : 0) |
+                                                       (ori >> l & 1 ? TRI_ORIENT : 0));
+}
+
+static LANES_TARGET void LANES(tris)(size_t k, const float *in, size_t stride, float *os, uint8_t *flags)
+{
+    for (size_t i = 0; i < k; i += W)
+        LANES(tris_at)(in, stride, i, os, flags);
+}
