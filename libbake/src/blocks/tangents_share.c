@@ -218,6 +218,7 @@ void bake__mikk_share1(const float *p3, const float *n3, const float *a3, const 
 size_t bake__mikk_shares(size_t k, const float *in, size_t stride, float *out, int lanes)
 {
     size_t i = 0;
+    (void)lanes; /* where there are no vector paths */
 #if defined(HAVE_AVX)
     /* (libgcc's constructor has read the processor's features by now) */
     if ((lanes == 0 || lanes == 8) && __builtin_cpu_supports("avx")) {
@@ -319,6 +320,7 @@ uint8_t bake__mikk_tri1(const float *v1, const float *v2, const float *v3, const
 
 size_t bake__mikk_tris(size_t k, const float *in, size_t stride, float *os, uint8_t *flags, int lanes)
 {
+    (void)lanes; /* where there are no vector paths */
 #if defined(HAVE_AVX)
     if ((lanes == 0 || lanes == 8) && __builtin_cpu_supports("avx")) {
         tris_avx(k, in, stride, os, flags);
