@@ -51,6 +51,7 @@ enum {
     FURRT_PROG_FIN_MOTION_GROOM,
     FURRT_PROG_STRANDS_MOTION_GROOM,
     FURRT_PROG_MPOS_GROOM,         /* the position pass writing the groom's rest state */
+    FURRT_PROG_MDILATE_REST,       /* the dilation carrying it into the bases */
     FURRT_PROG_COUNT
 };
 /* The groomed programs' variants (shaders.c): FUR_CLUMP and FUR_CURL compiled in only where the
@@ -201,6 +202,8 @@ struct furrt_motion {
     GLuint vao_empty;        /* full-screen passes */
     int deformed;            /* verts are in effect */
     int skinned;             /* the last step's position pass read a skin's vertices */
+    GLuint rest;             /* groomed assets: the position pass's s_g, undilated (RG32F) */
+    int rest_object;         /* rest holds s_g of the undeformed mesh in object space */
     int ring;                /* slot (0..2) of the newest position frame */
     int history;             /* position frames known, 0..3 */
     int basis;               /* 0 or 1: which TU/TV pair holds this frame's basis */

@@ -29,12 +29,13 @@ const char furrt__mpos_vs[] =
     "#endif\n"
     "    gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);\n"
     "}\n";
-/* Groomed assets (FUR_GROOM) also write the groom's rest state s_g into the w of dP/du and
- * dP/dv: the lean as a world tangent vector g.x T + g.y B, in the (a, b) coordinates of the
- * hair state (the dual basis of dP/du, dP/dv); the other assets leave 0 there. The lean vector
- * is made per vertex and interpolated (one varying, not the frame's nine: the pass draws every
- * triangle, most of them a texel or less). The draw reconstructs s_g from the same textures
- * (fur_groom_rest), so a hair at rest draws its per-fragment lean whatever s_g holds. */
+/* Groomed assets (FUR_GROOM) also write the groom's rest state s_g (a fourth target, RG32F,
+ * motion.c: the dilation puts it into the w of dP/du and dP/dv): the lean as a world tangent
+ * vector g.x T + g.y B, in the (a, b) coordinates of the hair state (the dual basis of dP/du,
+ * dP/dv); the other assets leave 0 there. The lean vector is made per vertex and interpolated
+ * (one varying, not the frame's nine: the pass draws every triangle, most of them a texel or
+ * less). The draw reconstructs s_g from the same textures (fur_groom_rest), so a hair at rest
+ * draws its per-fragment lean whatever s_g holds. */
 const char furrt__mpos_fs[] =
     "uniform float u_res;\n"
     "in vec3 v_w;\n"
@@ -44,6 +45,9 @@ const char furrt__mpos_fs[] =
     "layout(location = 0) out vec4 o_pos;\n"
     "layout(location = 1) out vec4 o_tu;\n"
     "layout(location = 2) out vec4 o_tv;\n"
+    "#ifdef FUR_GROOM\n"
+    "layout(location = 3) out vec2 o_sg;\n"
+    "#endif\n"
     "void main() {\n"
     "    o_pos = vec4(v_w, 1.0);\n"
     "#ifdef FUR_GROOM\n"
@@ -55,8 +59,9 @@ const char furrt__mpos_fs[] =
     "        vec3 ju = (gm.z * tu - gm.y * tv) / det, jv = (gm.x * tv - gm.y * tu) / det;\n"
     "        sg = vec2(dot(ju, v_gw), dot(jv, v_gw));\n"
     "    }\n"
-    "    o_tu = vec4(tu, sg.x);\n"
-    "    o_tv = vec4(tv, sg.y);\n"
+    "    o_tu = vec4(tu, 0.0);\n"
+    "    o_tv = vec4(tv, 0.0);\n"
+    "    o_sg = sg;\n"
     "#else\n"
     "    o_tu = vec4(dFdx(v_w) * u_res, 0.0);\n"
     "    o_tv = vec4(dFdy(v_w) * u_res, 0.0);\n"
@@ -71,11 +76,18 @@ const char furrt__fullscreen_vs[] =
     "}\n";
 
 /* Gutters: an empty texel takes the three values of the nearest covered texel within
- * u_dilate texels (the first in scan order among equals: deterministic), marked w = 0.5. */
+ * u_dilate texels (the first in scan order among equals: deterministic), marked w = 0.5.
+ * Groomed assets (FUR_REST) take the groom's rest state s_g from u_rsg there, times
+ * u_rest_scale, into the w of dP/du and dP/dv (motion.c: s_g in object space, made once, and
+ * 1 / the model's scale; or this frame's s_g and 1). */
 const char furrt__mdilate_fs[] =
     "uniform sampler2D u_rpos;\n"
     "uniform sampler2D u_rtu;\n"
     "uniform sampler2D u_rtv;\n"
+    "#ifdef FUR_REST\n"
+    "uniform sampler2D u_rsg;\n"
+    "uniform float u_rest_scale;\n"
+    "#endif\n"
     "uniform int u_dilate;\n"
     "layout(location = 0) out vec4 o_pos;\n"
     "layout(location = 1) out vec4 o_tu;\n"
@@ -103,8 +115,14 @@ const char furrt__mdilate_fs[] =
     "        mark = 0.5;\n"
     "    }\n"
     "    o_pos = vec4(texelFetch(u_rpos, q, 0).xyz, mark);\n"
+    "#ifdef FUR_REST\n"
+    "    vec2 sg = texelFetch(u_rsg, q, 0).xy * u_rest_scale;\n"
+    "    o_tu = vec4(texelFetch(u_rtu, q, 0).xyz, sg.x);\n"
+    "    o_tv = vec4(texelFetch(u_rtv, q, 0).xyz, sg.y);\n"
+    "#else\n"
     "    o_tu = texelFetch(u_rtu, q, 0);\n"
     "    o_tv = texelFetch(u_rtv, q, 0);\n"
+    "#endif\n"
     "}\n";
 
 /* The hair update, per texel (furrt.h "motion"; tests/runtime/motion_ref.c is the same

@@ -30,10 +30,10 @@ static void float_texture(GLuint tex, uint32_t res)
 /* Binds fbo with the given colour attachments (count of them) and checks it once. */
 static GLenum attach(GLuint fbo, const GLuint *tex, int count)
 {
-    static const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
-                                   GL_COLOR_ATTACHMENT2};
+    static const GLenum bufs[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
+                                   GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 4; i++)
         glFramebufferTexture2D(GL_FRAMEBUFFER, bufs[i], GL_TEXTURE_2D, i < count ? tex[i] : 0, 0);
     glDrawBuffers(count, bufs);
     return glCheckFramebufferStatus(GL_FRAMEBUFFER);
@@ -64,6 +64,8 @@ static void clear_state(furrt_motion *m)
 static void release(furrt_motion *m)
 {
     glDeleteTextures(FURRT_MTEX_COUNT, m->tex);
+    if (m->rest)
+        glDeleteTextures(1, &m->rest);
     glDeleteFramebuffers(FURRT_MFBO_COUNT, m->fbo);
     glDeleteVertexArrays(1, &m->vao_empty);
     if (m->verts.vao)
@@ -108,9 +110,19 @@ furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
     glGenVertexArrays(1, &m->vao_empty);
     for (int i = 0; i < FURRT_MTEX_COUNT; i++)
         float_texture(m->tex[i], res);
+    if (asset->groomed) {
+        glGenTextures(1, &m->rest);
+        glBindTexture(GL_TEXTURE_2D, m->rest);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RG32F, (GLsizei)res, (GLsizei)res, 0, GL_RG, GL_FLOAT,
+                     NULL);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
     glBindTexture(GL_TEXTURE_2D, 0);
-    /* RGBA32F is colour-renderable in GL 3.3 core; check all three layouts anyway. */
-    GLenum st = attach(m->fbo[FURRT_MFBO_RAW], &m->tex[FURRT_MTEX_RAW_POS], 3);
+    /* RGBA32F and RG32F are colour-renderable in GL 3.3 core; check the layouts anyway. */
+    GLuint raw[4] = {m->tex[FURRT_MTEX_RAW_POS], m->tex[FURRT_MTEX_RAW_TU],
+                     m->tex[FURRT_MTEX_RAW_TV], m->rest};
+    GLenum st = attach(m->fbo[FURRT_MFBO_RAW], raw, m->rest ? 4 : 3);
     if (st == GL_FRAMEBUFFER_COMPLETE)
         st = attach(m->fbo[FURRT_MFBO_DILATE], &m->tex[FURRT_MTEX_POS0], 1);
     if (st == GL_FRAMEBUFFER_COMPLETE)
@@ -133,7 +145,8 @@ furrt_result furrt_motion_create(furrt *rt, const furrt_asset *asset,
     FURRT__LIST_PUSH(rt->motions, m);
     furrt__log(&rt->logger, FURRT_LOG_INFO, FURRT_LOGID_MOTION_CREATED,
                "motion state: %ux%u texels, dilation %u, %.1f MiB of float textures", res, res,
-               dil, (double)FURRT_MTEX_COUNT * 16.0 * res * res / (1024.0 * 1024.0));
+               dil,
+               (FURRT_MTEX_COUNT * 16.0 + (m->rest ? 8.0 : 0.0)) * res * res / (1024.0 * 1024.0));
     *out = m;
     return FURRT_OK;
 }
@@ -267,6 +280,67 @@ static void bind_tex(int unit, GLuint tex)
 
 static GLint loc(GLuint prog, const char *name) { return glGetUniformLocation(prog, name); }
 
+/* Whether the model's 3x3 part is a rotation times a uniform scale c (to 1e-5 of c^2, without
+ * a mirror); *inv_c then 1 / c. Such a model turns and scales dP/du, dP/dv, T and B alike, so
+ * the groom's rest state s_g (dual coordinates of a unit-frame vector) is the object-space
+ * one / c. */
+static int is_similarity(const float model[16], float *inv_c)
+{
+    const float *a = model, *b = model + 4, *c = model + 8;
+    double g[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            const float *x = model + 4 * i, *y = model + 4 * j;
+            g[i][j] = (double)x[0] * y[0] + (double)x[1] * y[1] + (double)x[2] * y[2];
+        }
+    double c2 = (g[0][0] + g[1][1] + g[2][2]) / 3.0;
+    double det = (double)a[0] * ((double)b[1] * c[2] - (double)b[2] * c[1]) -
+                 (double)b[0] * ((double)a[1] * c[2] - (double)a[2] * c[1]) +
+                 (double)c[0] * ((double)a[1] * b[2] - (double)a[2] * b[1]);
+    if (!(c2 > 0.0) || !isfinite(c2) || !(det > 0.0))
+        return 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (fabs(g[i][j] - (i == j ? c2 : 0.0)) > 1e-5 * c2)
+                return 0;
+    *inv_c = (float)(1.0 / sqrt(c2));
+    return 1;
+}
+
+/* The position pass into the raw targets: world positions, dP/du, dP/dv; with groom, the
+ * groom's rest state s_g into m->rest as well (FURRT_PROG_MPOS_GROOM). dv: deformed vertices,
+ * or NULL for the asset's mesh. */
+static void position_pass(furrt *rt, furrt_motion *m, const float model[16],
+                          const furrt_vertices *dv, int groom)
+{
+    static const float zero[4] = {0, 0, 0, 0};
+    GLuint raw[4] = {m->tex[FURRT_MTEX_RAW_POS], m->tex[FURRT_MTEX_RAW_TU],
+                     m->tex[FURRT_MTEX_RAW_TV], m->rest};
+    int targets = groom ? 4 : 3;
+    attach(m->fbo[FURRT_MFBO_RAW], raw, targets);
+    for (int i = 0; i < targets; i++)
+        glClearBufferfv(GL_COLOR, i, zero);
+    GLuint prog = furrt__program(rt, groom ? FURRT_PROG_MPOS_GROOM : FURRT_PROG_MPOS,
+                                 groom ? m->asset->shape_variant : 0);
+    glUseProgram(prog);
+    if (groom) {
+        bind_tex(FURRT_UNIT_GROOM, m->asset->textures[FURRT_TEX_GROOM]);
+        mat4 mm;
+        mat3 m3, nm;
+        memcpy(mm, model, sizeof mm);
+        glm_mat4_pick3(mm, m3);
+        glm_mat3_inv(m3, nm);
+        glm_mat3_transpose(nm);
+        glUniformMatrix3fv(loc(prog, "u_mnormal"), 1, GL_FALSE, (const float *)nm);
+    }
+    glUniformMatrix4fv(loc(prog, "u_mmodel"), 1, GL_FALSE, model);
+    glUniform1f(loc(prog, "u_res"), (float)m->res);
+    glBindVertexArray(dv ? dv->vao : m->asset->vaos[FURRT_VAO_MESH]);
+    glDrawElements(GL_TRIANGLES, (GLsizei)m->asset->index_count, GL_UNSIGNED_INT, NULL);
+    if (groom)
+        bind_tex(FURRT_UNIT_GROOM, 0);
+}
+
 furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_step_desc *d,
                                furrt_error *err)
 {
@@ -361,45 +435,40 @@ furrt_result furrt_motion_step(furrt *rt, furrt_motion *m, const furrt_motion_st
     glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
     glDisable(GL_FRAMEBUFFER_SRGB);
     glViewport(0, 0, (GLsizei)m->res, (GLsizei)m->res);
-    static const float zero[4] = {0, 0, 0, 0};
 
-    /* 1. the position pass, into the raw targets */
-    attach(m->fbo[FURRT_MFBO_RAW], &m->tex[FURRT_MTEX_RAW_POS], 3);
-    for (int i = 0; i < 3; i++)
-        glClearBufferfv(GL_COLOR, i, zero);
-    /* A groomed asset's pass also writes the groom's rest state (shaders.c mpos_fs). */
-    int groomed = m->asset->groomed;
-    GLuint prog = furrt__program(rt, groomed ? FURRT_PROG_MPOS_GROOM : FURRT_PROG_MPOS,
-                                 groomed ? m->asset->shape_variant : 0);
-    glUseProgram(prog);
-    if (groomed) {
-        bind_tex(FURRT_UNIT_GROOM, m->asset->textures[FURRT_TEX_GROOM]);
-        mat4 mm;
-        mat3 m3, nm;
-        memcpy(mm, model, sizeof mm);
-        glm_mat4_pick3(mm, m3);
-        glm_mat3_inv(m3, nm);
-        glm_mat3_transpose(nm);
-        glUniformMatrix3fv(loc(prog, "u_mnormal"), 1, GL_FALSE, (const float *)nm);
-    }
-    glUniformMatrix4fv(loc(prog, "u_mmodel"), 1, GL_FALSE, model);
-    glUniform1f(loc(prog, "u_res"), (float)m->res);
+    /* 1. the position pass, into the raw targets. A groomed asset's s_g depends on the model
+     * only through its scale where the model is a similarity and the mesh undeformed: then it
+     * is made once, in object space (the same pass with the identity), and the frame's pass
+     * is the plain one; else the frame's pass makes it. */
     const furrt_vertices *dv = furrt__deformed(d->skin, m);
-    glBindVertexArray(dv ? dv->vao : m->asset->vaos[FURRT_VAO_MESH]);
     m->skinned = d->skin != NULL;
-    glDrawElements(GL_TRIANGLES, (GLsizei)m->asset->index_count, GL_UNSIGNED_INT, NULL);
+    int groomed = m->asset->groomed;
+    float rest_scale = 1.0f;
+    int groom_pass = groomed && (dv || !is_similarity(model, &rest_scale));
+    if (groomed && !groom_pass && !m->rest_object) {
+        static const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+        position_pass(rt, m, identity, NULL, 1);
+        m->rest_object = 1;
+    }
+    if (groom_pass) {
+        m->rest_object = 0;
+        rest_scale = 1.0f;
+    }
+    position_pass(rt, m, model, dv, groom_pass);
 
-    if (groomed)
-        bind_tex(FURRT_UNIT_GROOM, 0);
     /* 2. dilation, into the next ring slot and the bases */
     int slot = m->history == 0 ? 0 : (m->ring + 1) % 3;
     int basis = m->history == 0 ? 0 : 1 - m->basis;
     GLuint dil[3] = {m->tex[FURRT_MTEX_POS0 + slot], m->tex[FURRT_MTEX_TU0 + basis],
                      m->tex[FURRT_MTEX_TV0 + basis]};
     attach(m->fbo[FURRT_MFBO_DILATE], dil, 3);
-    prog = rt->programs[FURRT_PROG_MDILATE];
+    GLuint prog = rt->programs[groomed ? FURRT_PROG_MDILATE_REST : FURRT_PROG_MDILATE];
     glUseProgram(prog);
     glUniform1i(loc(prog, "u_dilate"), (GLint)m->dilate);
+    if (groomed) {
+        bind_tex(3, m->rest);
+        glUniform1f(loc(prog, "u_rest_scale"), rest_scale);
+    }
     for (int i = 0; i < 3; i++)
         bind_tex(i, m->tex[FURRT_MTEX_RAW_POS + i]);
     glBindVertexArray(m->vao_empty);

@@ -139,6 +139,7 @@ uint32_t furrt_enumerate_gl_objects(const furrt *rt,
     for (const furrt_motion *m = rt->motions; m; m = m->next) {
         for (int i = 0; i < FURRT_MTEX_COUNT; i++)
             FURRT_EMIT(FURRT_GL_TEXTURE, m->tex[i]);
+        FURRT_EMIT(FURRT_GL_TEXTURE, m->rest);
         for (int i = 0; i < FURRT_MFBO_COUNT; i++)
             FURRT_EMIT(FURRT_GL_FRAMEBUFFER, m->fbo[i]);
         FURRT_EMIT_VERTICES(&m->verts);

@@ -535,7 +535,7 @@ static furrt_result link(furrt *rt, furrt_error *err, int which, GLuint *out, co
         {"u_mdisp", FURRT_UNIT_MDISP}, {"u_groom", FURRT_UNIT_GROOM}, {"u_duv", FURRT_UNIT_DUV},
         {"u_mtu", FURRT_UNIT_MTU}, {"u_mtv", FURRT_UNIT_MTV}, {"u_root", FURRT_UNIT_ROOT},
         /* the motion passes' inputs (motion.c binds them to these units) */
-        {"u_rpos", 0}, {"u_rtu", 1}, {"u_rtv", 2},
+        {"u_rpos", 0}, {"u_rtu", 1}, {"u_rtv", 2}, {"u_rsg", 3},
         {"u_p0", 0}, {"u_p1", 1}, {"u_p2", 2}, {"u_tu", 3}, {"u_tv", 4}, {"u_state", 5},
         {"u_tu1", 6}, {"u_tv1", 7},
         {"u_joints", 0}, /* skin.c */
@@ -578,6 +578,8 @@ static const struct {
     [FURRT_PROG_FIN_MOTION_GROOM] = {def_motion_groom, fin_vs, fin_fs, 1, 1},
     [FURRT_PROG_STRANDS_MOTION_GROOM] = {def_motion_groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
     [FURRT_PROG_MPOS_GROOM] = {def_groom, furrt__mpos_vs, furrt__mpos_fs, 1, 0},
+    [FURRT_PROG_MDILATE_REST] = {"#define FUR_REST 1\n", furrt__fullscreen_vs, furrt__mdilate_fs,
+                                 0, 0},
 };
 
 /* The programs whose code depends on the shape variant (those with FUR_GROOM). */

@@ -20,7 +20,7 @@ static furrt *rt;
 static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
     *clumped, *curled, *sparse_curled, *comb_mapped;
 static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped;
-static char dense_path[1024], sparse_path[1024], default_path[1024];
+static char dense_path[1024], sparse_path[1024], default_path[1024], down_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
 
@@ -458,6 +458,97 @@ static void test_motion_settles_to_groom(void **state)
     furrt_motion_destroy(rt, m);
 }
 
+/* The lean of a motion state at rest (its first step: the displacement is the groom's lean
+ * vector, the hair length's world part), model c R + t and the mesh's vertices times k:
+ * against sin 60 times the comb (0, -1, 0) projected onto the sphere's tangent plane, turned by
+ * R. Returns the mean and the largest difference over the covered texels within 30 degrees of
+ * the equator. */
+static void lean_error(const float rot[9], float c, const fur_view *v, float k, double *mean,
+                       double *worst)
+{
+    furrt_motion *m = NULL;
+    assert_int_equal(furrt_motion_create(rt, cli_down, &(furrt_motion_desc){.resolution = 64},
+                                         &m, NULL), FURRT_OK);
+    uint32_t nv = v->params->vertex_count;
+    float *vp = malloc(12 * (size_t)nv);
+    for (uint32_t i = 0; i < 3 * nv; i++)
+        vp[i] = v->positions[i] * k;
+    if (k != 1.0f)
+        assert_int_equal(furrt_motion_set_vertices(rt, m, vp, v->normals, nv, NULL), FURRT_OK);
+    static const float t[3] = {0.5f, -1.0f, 2.0f};
+    furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = {.no_gravity = true}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            sd.model[4 * j + i] = c * rot[3 * i + j];
+    memcpy(sd.model + 12, t, sizeof t);
+    sd.model[15] = 1.0f;
+    assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+    size_t n = 64 * 64;
+    float *pos = malloc(sizeof(float) * 4 * n), *disp = malloc(sizeof(float) * 4 * n);
+    assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_POSITION, pos, 4 * n, NULL), FURRT_OK);
+    assert_int_equal(furrt_motion_read(rt, m, FURRT_MOTION_DISPLACEMENT, disp, 4 * n, NULL), FURRT_OK);
+    double sum = 0, top = 0, s60 = sin(60.0 * H_PI / 180.0);
+    int count = 0;
+    for (size_t q = 0; q < n; q++) {
+        if (pos[4 * q + 3] != 1.0f)
+            continue;
+        double w[3], o[3], r = 0;
+        for (int i = 0; i < 3; i++)
+            w[i] = pos[4 * q + i] - t[i];
+        for (int j = 0; j < 3; j++) { /* object position: R^T (P - t) / c */
+            o[j] = (rot[j] * w[0] + rot[3 + j] * w[1] + rot[6 + j] * w[2]) / c;
+            r += o[j] * o[j];
+        }
+        r = sqrt(r);
+        double ny = o[1] / r;
+        if (fabs(ny) > 0.5)
+            continue;
+        double e[3] = {ny * o[0] / r, -1.0 + ny * ny, ny * o[2] / r}; /* c - n (n . c) */
+        double el = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]), d2 = 0;
+        for (int i = 0; i < 3; i++) {
+            double ew = s60 * (rot[3 * i] * e[0] + rot[3 * i + 1] * e[1] + rot[3 * i + 2] * e[2]) / el;
+            d2 += (disp[4 * q + i] - ew) * (disp[4 * q + i] - ew);
+        }
+        sum += sqrt(d2);
+        top = sqrt(d2) > top ? sqrt(d2) : top;
+        count++;
+    }
+    assert_true(count > 500);
+    *mean = sum / count;
+    *worst = top;
+    free(pos);
+    free(disp);
+    free(vp);
+    furrt_motion_destroy(rt, m);
+}
+
+/* The groom's rest state follows the model and the mesh: a rigid turn with a uniform scale
+ * (made once, in object space), and the vertices deformed (made in the frame's pass). */
+static void test_motion_groom_follows_model(void **state)
+{
+    (void)state;
+    fur_asset *fa = NULL;
+    assert_int_equal(fur_open_file(down_path, &fa, NULL), FUR_OK);
+    const fur_view *v = fur_asset_view(fa);
+    double a = 0.6, ca = cos(a), sa = sin(a);
+    const float id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const float rx[9] = {1, 0, 0, 0, (float)ca, (float)-sa, 0, (float)sa, (float)ca};
+    static const struct { int turned; float c, k; } cases[] = {
+        {0, 1.0f, 1.0f}, {1, 2.0f, 1.0f}, {1, 0.5f, 1.0f}, {1, 2.0f, 1.5f}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double mean, worst;
+        lean_error(cases[i].turned ? rx : id, cases[i].c, v, cases[i].k, &mean, &worst);
+        print_message("lean at rest, model %s x %.1f, vertices x %.1f: |difference| mean %.4f, "
+                      "largest %.4f\n", cases[i].turned ? "turned" : "identity",
+                      (double)cases[i].c, (double)cases[i].k, mean, worst);
+        /* the lean is made per vertex and interpolated: off by up to half a segment's turn
+         * (builtin:sphere:48, 7.5 degrees: sin 60 sin 3.75 = 0.057) and an RG8 step */
+        assert_true(mean < 0.04);
+        assert_true(worst < 0.07);
+    }
+    fur_close(fa);
+}
+
 /* A comb map (furbake bake --comb-map, R along +u) painted over the band u 0.55..0.75 of
  * builtin:sphere, neutral (128, 128) elsewhere: u 0.75 is the meridian facing +z and u < 0.75 lies
  * toward -x there (phi = 360 u, x = sin(theta) cos(phi); libbake/src/io/primitives.c), so
@@ -607,8 +698,9 @@ static int setup(void **state)
     combed_b = load(add_groom(dense_path, "comb_b.fur", 0.0f, s60, &flat));
     unleaned = load(add_groom(dense_path, "unleaned.fur", 0.0f, 0.0f, &flat));
     plain = load(add_groom(dense_path, "plain.fur", 0.0f, 0.0f, NULL));
-    char p1[1024], p2[1024];
-    cli_down = load(bake("comb_down.fur", PINNED_SHAPE "--comb 0,-1,0 --lean 60", p1, sizeof p1));
+    char p2[1024];
+    cli_down = load(bake("comb_down.fur", PINNED_SHAPE "--comb 0,-1,0 --lean 60", down_path,
+                         sizeof down_path));
     cli_x = load(bake("comb_x.fur", PINNED_SHAPE "--comb 1,0,0", p2, sizeof p2));
     char p3[1024];
     clumped = load(bake("clumped.fur", PINNED_SHAPE "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
@@ -661,6 +753,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_comb_map_only_where_painted),
         cmocka_unit_test(test_zero_groom_draws_straight),
         cmocka_unit_test(test_motion_settles_to_groom),
+        cmocka_unit_test(test_motion_groom_follows_model),
         cmocka_unit_test(test_clumps_leave_gaps),
         cmocka_unit_test(test_curl_covers_more),
         cmocka_unit_test(test_clumps_and_curl_with_motion),

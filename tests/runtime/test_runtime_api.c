@@ -191,12 +191,13 @@ static void test_every_gl_object_released(void **state)
     furrt *rt = NULL;
     furrt_error err;
     assert_int_equal(furrt_create(&(furrt_desc){.logger = {record_log, &log}}, &rt, &err), FURRT_OK);
-    /* Shaders are deleted once linked: 18 programs (base, shell, fin, the motion variants of
-     * shell and fin, the three motion passes, the vertex-only skinning pass, the groomed
-     * shell and fin, the strands straight, groomed and with motion, the groomed motion shell,
-     * fin and strands, the groomed position pass) and 1 uniform buffer remain. */
-    assert_int_equal(created[K_SHADER], 35);
-    assert_int_equal(live_count, 19);
+    /* Shaders are deleted once linked: 19 programs (base, shell, fin, the motion variants of
+     * shell and fin, the three motion passes and the groomed assets' dilation, the vertex-only
+     * skinning pass, the groomed shell and fin, the strands straight, groomed and with
+     * motion, the groomed motion shell, fin and strands, the groomed position pass) and 1
+     * uniform buffer remain. */
+    assert_int_equal(created[K_SHADER], 37);
+    assert_int_equal(live_count, 20);
     furrt_asset *a = NULL, *b = NULL;
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &a, &err), FURRT_OK);
     assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = sphere_path}, &b, &err), FURRT_OK);
@@ -210,14 +211,14 @@ static void test_every_gl_object_released(void **state)
      * records twice, triangles), 3 vertex arrays (mesh, fins, strands; an unskinned asset has no joint,
      * weight or skinning objects; an uncombed, unclumped, uncurled bake's groom draws as none,
      * without a groom texture or UV map). */
-    assert_int_equal(live_count, 19 + 2 * 19);
+    assert_int_equal(live_count, 20 + 2 * 19);
     names before = {0};
     assert_int_equal(furrt_enumerate_gl_objects(rt, collect, &before), (uint32_t)live_count);
     for (int i = 0; i < before.n; i++)
         assert_int_equal(gl_is(before.kind[i], before.name[i]), GL_TRUE);
 
     furrt_asset_destroy(rt, a);
-    assert_int_equal(live_count, 19 + 19);
+    assert_int_equal(live_count, 20 + 19);
     furrt_destroy(rt); /* b still alive: freed with a warning */
     assert_int_equal(log.count[FURRT_LOGID_ASSETS_ALIVE], 1);
     assert_int_equal(log.count[FURRT_LOGID_GL_ERROR], 0);
@@ -756,7 +757,7 @@ static int programs_of(const furrt *rt)
     return n;
 }
 
-/* The groomed programs are compiled per shape: a lean-only groom draws with the 18 programs
+/* The groomed programs are compiled per shape: a lean-only groom draws with the 19 programs
  * furrt_create builds; the first clumped and curled asset adds its variant of the 7 groomed
  * ones (shell, fin, strands, each with and without motion, and the groomed position pass),
  * a second asset of the same shape none; a clumped-only asset its own 7; all of them go with
@@ -773,20 +774,20 @@ static void test_groom_variants_built_once(void **state)
     ledger_reset();
     furrt *rt = NULL;
     assert_int_equal(furrt_create(NULL, &rt, NULL), FURRT_OK);
-    assert_int_equal(programs_of(rt), 18);
+    assert_int_equal(programs_of(rt), 19);
     furrt_asset *a[4] = {NULL, NULL, NULL, NULL};
     const char *paths[4] = {lean, both, both, clump};
-    const int expect[4] = {18, 25, 25, 32};
+    const int expect[4] = {19, 26, 26, 33};
     furrt_draw_desc d = ortho_desc();
     for (int i = 0; i < 4; i++) {
         assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = paths[i]}, &a[i], NULL), FURRT_OK);
         assert_int_equal(programs_of(rt), expect[i]);
         assert_int_equal(harness_render(rt, a[i], &d, NULL), FURRT_OK);
     }
-    assert_int_equal(created[K_PROGRAM], 32);
+    assert_int_equal(created[K_PROGRAM], 33);
     for (int i = 0; i < 4; i++)
         furrt_asset_destroy(rt, a[i]);
-    assert_int_equal(programs_of(rt), 32); /* kept for the next asset of these shapes */
+    assert_int_equal(programs_of(rt), 33); /* kept for the next asset of these shapes */
     furrt_destroy(rt);
     assert_int_equal(live_count, 0);
 }

@@ -325,7 +325,9 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *asset, const furrt_draw_de
  *     f       = gravity + wind(t, p) - drag * v_root                 (world, per unit mass)
  *     d''     = P(f) - stiffness * (d - d_g) - 2 damping sqrt(stiffness) d'  (P: onto the tangent
  *               plane; d_g the groom's rest state, L (g.x T + g.y B) for a groomed asset
- *               (FORMAT.md "GROM"), written by the position pass; 0 otherwise)
+ *               (FORMAT.md "GROM"), written by the position pass, or made once in object
+ *               space where the mesh is undeformed and the model a rotation times a uniform
+ *               scale (d_g then follows the model); 0 otherwise)
  *   integrated in fixed sub-steps of `substep` seconds (implicit Euler: stable for any
  *   stiffness; a frame's left-over time is carried to the next), the bend clamped to
  *   bend_limit after each sub-step (measured from d_g; a groomed texel's |d| / L also within
@@ -416,8 +418,9 @@ typedef enum furrt_motion_channel {
     FURRT_MOTION_POSITION = 1,      /* world position (xyz), w: 1 covered, 0.5 a gutter texel
                                        filled from its nearest covered one, 0 empty */
     FURRT_MOTION_PREV_POSITION = 2, /* the previous frame's (w 0 before there is one) */
-    FURRT_MOTION_BASIS_U = 3,       /* dP/du (world units per UV unit), w 0 */
-    FURRT_MOTION_BASIS_V = 4,       /* dP/dv */
+    FURRT_MOTION_BASIS_U = 3,       /* dP/du (world units per UV unit), w: a of d_g / L (a
+                                       groomed asset's rest state; 0 otherwise) */
+    FURRT_MOTION_BASIS_V = 4,       /* dP/dv, w: b of d_g / L */
     FURRT_MOTION_STATE = 5,         /* a, b (displacement), va, vb (its velocity, per s) */
     FURRT_MOTION_DISPLACEMENT = 6,  /* s = d / L in world space (xyz), w: energy per unit mass,
                                        0.5 |d'|^2 + 0.5 stiffness |d|^2 - gravity . d */
