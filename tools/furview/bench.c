@@ -108,8 +108,8 @@ static int bench_skin(furrt *rt, furrt_asset *asset, view_player *pl, const furr
 }
 
 /* The strands' cost against the 32-shell frame with fins, and with --groomed G.fur (the same
- * mesh groomed: clumped, curled), G's frame and motion step against the asset's. The four
- * take turns frame by frame like the other configurations. */
+ * mesh groomed: clumped, curled), G's frame and motion step against the asset's. The frames
+ * take turns round by round like the other configurations, then the two steps. */
 static int bench_groom(furrt *rt, furrt_asset *asset, const furrt_draw_desc *full,
                        const view_options *opt)
 {
@@ -133,10 +133,14 @@ static int bench_groom(furrt *rt, furrt_asset *asset, const furrt_draw_desc *ful
         double v[5] = {0, 0, 0, 0, 0};
         v[0] = frame_ms(rt, asset, full, &failed);
         v[1] = frame_ms(rt, asset, &strands, &failed);
+        if (groomed)
+            v[2] = frame_ms(rt, groomed, full, &failed);
+        /* The two steps back to back after the frames, taking turns at going first: a step
+         * right after a frame pays for part of that frame's memory traffic, and the groomed
+         * frame costs more than the others. */
         view_spin_matrix(2.0f * (float)r, msd.model);
-        for (int g = 0; g < (groomed ? 2 : 1); g++) {
-            if (g)
-                v[2] = frame_ms(rt, groomed, full, &failed);
+        for (int i = 0; i < (groomed ? 2 : 1); i++) {
+            int g = groomed ? (i + r) % 2 : 0;
             glFinish();
             double t0 = now_ms();
             if (furrt_motion_step(rt, m[g], &msd, &err))
