@@ -30,7 +30,8 @@ enum {
 /* Vertex attribute locations of the mesh programs (and the skinning pass's joints, weights). */
 enum { FURRT_ATTR_POS = 0, FURRT_ATTR_NRM = 1, FURRT_ATTR_TAN = 2, FURRT_ATTR_UV = 3,
        FURRT_ATTR_JOINTS = 4, FURRT_ATTR_WEIGHTS = 5,
-       FURRT_ATTR_DUV = 6 /* groomed assets: the UV offsets of the unit T and B (asset.c) */ };
+       FURRT_ATTR_DUV = 6 /* groomed assets: the UV offsets of the unit T and B (asset.c) */,
+       FURRT_ATTR_LEAN = 7 /* groomed assets whose lean is linear per triangle (groom.c) */ };
 
 enum {
     FURRT_PROG_BASE,
@@ -55,8 +56,12 @@ enum {
 };
 /* The groomed programs' variants (shaders.c): FUR_CLUMP and FUR_CURL compiled in only where the
  * asset's shape has them (a software GL runs both sides of a uniform branch). Variant 0, the
- * lean alone, is built with the rest in furrt_create; the others when an asset needs them. */
-enum { FURRT_SHAPE_CLUMP = 1, FURRT_SHAPE_CURL = 2, FURRT_SHAPE_VARIANTS = 4 };
+ * lean alone, is built with the rest in furrt_create; the others when an asset needs them.
+ * FURRT_SHAPE_LEAN_VERTEX (FUR_LEAN_VERTEX): the shells take the lean from the vertices
+ * (attribute FURRT_ATTR_LEAN) instead of the groom texture, where groom.c found it linear
+ * over every triangle; it applies to the shell programs only. */
+enum { FURRT_SHAPE_CLUMP = 1, FURRT_SHAPE_CURL = 2, FURRT_SHAPE_LEAN_VERTEX = 4,
+       FURRT_SHAPE_VARIANTS = 8 };
 
 /* The per-draw uniform block (std140; mirrors FurFrame in shaders.c). */
 typedef struct furrt_frame_ubo {
@@ -79,10 +84,11 @@ typedef struct furrt_frame_ubo {
                                 at clip w 1, w the model's scale */
 } furrt_frame_ubo;
 
-enum { FURRT_ASSET_BUFFERS = 9, FURRT_ASSET_TEXTURES = 11, FURRT_ASSET_VAOS = 3 };
+enum { FURRT_ASSET_BUFFERS = 10, FURRT_ASSET_TEXTURES = 11, FURRT_ASSET_VAOS = 3 };
 enum { FURRT_BUF_POS, FURRT_BUF_NRM, FURRT_BUF_TAN, FURRT_BUF_UV, FURRT_BUF_IDX, FURRT_BUF_FINS,
        FURRT_BUF_JOINTS, FURRT_BUF_WEIGHTS /* skinned assets only (0 otherwise) */,
-       FURRT_BUF_DUV /* groomed assets only (0 otherwise) */ };
+       FURRT_BUF_DUV /* groomed assets only (0 otherwise) */,
+       FURRT_BUF_LEAN /* groomed assets with a lean per vertex only (0 otherwise) */ };
 enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_TAN, FURRT_TEX_FINU,
        FURRT_TEX_FINF, FURRT_TEX_TIDX,
        FURRT_TEX_GROOM, FURRT_TEX_DUV /* groomed assets only (0 otherwise) */,
@@ -219,7 +225,7 @@ struct furrt {
     furrt_logger logger;
     furrt_allocator allocator;
     GLuint programs[FURRT_PROG_COUNT];
-    GLuint shaped[FURRT_SHAPE_VARIANTS - 1][FURRT_PROG_COUNT]; /* variants 1..3, groomed only */
+    GLuint shaped[FURRT_SHAPE_VARIANTS - 1][FURRT_PROG_COUNT]; /* variants 1..7, groomed only */
     GLuint ubo;
     GLint max_texture_size, max_texture_buffer_texels;
     int s3tc_srgb;           /* BC1 sRGB levels go to GL as they are (else decoded: asset.c) */

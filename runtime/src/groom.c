@@ -7,6 +7,87 @@
 #include <math.h>
 #include <string.h>
 
+/* The lean at fur UV (u, v) as the shaders' fur_lean reads it (glsl_groom.c): GROM's level 0
+ * filtered bilinearly (clamped to its edge), each byte b as (b - 128) / 127, a sine above
+ * sin 85 degrees scaled back to it. */
+static void lean_at(const uint8_t *g, uint32_t w, uint32_t h, double u, double v, double out[2])
+{
+    double x = u * w - 0.5, y = v * h - 0.5;
+    double fx = floor(x), fy = floor(y);
+    double ax = x - fx, ay = y - fy;
+    long x0 = (long)fx, y0 = (long)fy, x1 = x0 + 1, y1 = y0 + 1;
+    x0 = x0 < 0 ? 0 : x0 >= (long)w ? (long)w - 1 : x0;
+    x1 = x1 < 0 ? 0 : x1 >= (long)w ? (long)w - 1 : x1;
+    y0 = y0 < 0 ? 0 : y0 >= (long)h ? (long)h - 1 : y0;
+    y1 = y1 < 0 ? 0 : y1 >= (long)h ? (long)h - 1 : y1;
+    for (int c = 0; c < 2; c++) {
+        double t00 = g[2 * ((size_t)y0 * w + (size_t)x0) + c], t10 = g[2 * ((size_t)y0 * w + (size_t)x1) + c];
+        double t01 = g[2 * ((size_t)y1 * w + (size_t)x0) + c], t11 = g[2 * ((size_t)y1 * w + (size_t)x1) + c];
+        double b = (1 - ay) * ((1 - ax) * t00 + ax * t10) + ay * ((1 - ax) * t01 + ax * t11);
+        out[c] = (b - 128.0) / 127.0;
+    }
+    const double smax = 0.99619469809; /* sin 85 degrees */
+    double m = out[0] * out[0] + out[1] * out[1];
+    if (m > smax * smax) {
+        out[0] *= smax / sqrt(m);
+        out[1] *= smax / sqrt(m);
+    }
+}
+
+/* The biggest triangle (its fur-UV box, in GROM texels) whose lean is checked for linearity,
+ * the barycentric steps per texel of it, and the largest difference allowed between the lean
+ * interpolated from the corners and the texture's (one GROM step, 1/127, and a half). */
+enum { LEAN_MAX_TEXELS = 8 };
+static const double LEAN_TOLERANCE = 1.5 / 127.0;
+
+/* The lean at every vertex (2 floats each), and whether it stands for the texture's: whether
+ * over every triangle the lean interpolated from its corners stays within LEAN_TOLERANCE of
+ * GROM's, sampled at least once per texel across the triangle. Triangles wider than
+ * LEAN_MAX_TEXELS texels are not checked: the texture may hold detail inside them, and the
+ * answer is no. */
+static int vertex_lean(const fur_view *v, float *lean)
+{
+    const fur_params *p = v->params;
+    const uint8_t *g = v->groom.level_data[0];
+    uint32_t w = v->groom.width, h = v->groom.height;
+    const float *uv = v->fur_uv;
+    for (uint32_t i = 0; i < p->vertex_count; i++) {
+        double l[2];
+        lean_at(g, w, h, uv[2 * (size_t)i], uv[2 * (size_t)i + 1], l);
+        lean[2 * (size_t)i] = (float)l[0];
+        lean[2 * (size_t)i + 1] = (float)l[1];
+    }
+    for (uint32_t t = 0; t < p->triangle_count; t++) {
+        const uint32_t *ix = v->triangles + 3 * (size_t)t;
+        const float *u[3] = {uv + 2 * (size_t)ix[0], uv + 2 * (size_t)ix[1], uv + 2 * (size_t)ix[2]};
+        double lo[2] = {u[0][0], u[0][1]}, hi[2] = {u[0][0], u[0][1]};
+        for (int c = 1; c < 3; c++)
+            for (int k = 0; k < 2; k++) {
+                lo[k] = fmin(lo[k], u[c][k]);
+                hi[k] = fmax(hi[k], u[c][k]);
+            }
+        double span = fmax((hi[0] - lo[0]) * w, (hi[1] - lo[1]) * h);
+        if (!(span <= LEAN_MAX_TEXELS))
+            return 0;
+        int n = (int)ceil(span) + 1; /* barycentric steps: at most a texel apart */
+        for (int a = 0; a <= n; a++)
+            for (int b = 0; a + b <= n; b++) {
+                double wa = (double)a / n, wb = (double)b / n, wc = 1.0 - wa - wb;
+                double su = wa * u[0][0] + wb * u[1][0] + wc * u[2][0];
+                double sv = wa * u[0][1] + wb * u[1][1] + wc * u[2][1];
+                double ref[2];
+                lean_at(g, w, h, su, sv, ref);
+                for (int k = 0; k < 2; k++) {
+                    double lin = wa * lean[2 * (size_t)ix[0] + k] + wb * lean[2 * (size_t)ix[1] + k] +
+                                 wc * lean[2 * (size_t)ix[2] + k];
+                    if (!(fabs(lin - ref[k]) <= LEAN_TOLERANCE))
+                        return 0;
+                }
+            }
+    }
+    return 1;
+}
+
 /* Per vertex: the UV offsets of moving by the unit T and the unit B along the surface (u, v
  * of each: 4 floats). Per triangle the layout is affine: dP = Pu du + Pv dv, and a tangent
  * vector f has the UV offset (ju . f, jv . f), ju, jv the dual basis of Pu, Pv. The duals are
@@ -100,6 +181,17 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
         return FURRT_ERR_NOMEM;
     }
     vertex_duv(v, duv, acc);
+    /* the scratch (7 floats per vertex) holds the leans (2) */
+    int lean_per_vertex = vertex_lean(v, acc);
+    if (lean_per_vertex) {
+        glGenBuffers(1, &a->buffers[FURRT_BUF_LEAN]);
+        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_LEAN]);
+        glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(8 * (nv ? nv : 1)), acc, GL_STATIC_DRAW);
+        glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
+        glVertexAttribPointer(FURRT_ATTR_LEAN, 2, GL_FLOAT, GL_FALSE, 8, NULL);
+        glEnableVertexAttribArray(FURRT_ATTR_LEAN);
+        glBindVertexArray(0);
+    }
     furrt__free(&rt->allocator, acc);
 
     glGenBuffers(1, &a->buffers[FURRT_BUF_DUV]);
@@ -130,7 +222,8 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
     a->groomed = 1;
     a->shape = *v->shape;
     a->shape_variant = (sh->clump_size > 0.0f && sh->clump > 0.0f ? FURRT_SHAPE_CLUMP : 0) |
-                       (sh->curl > 0.0f && sh->curl_radius > 0.0f ? FURRT_SHAPE_CURL : 0);
+                       (sh->curl > 0.0f && sh->curl_radius > 0.0f ? FURRT_SHAPE_CURL : 0) |
+                       (lean_per_vertex ? FURRT_SHAPE_LEAN_VERTEX : 0);
     a->seed = p->seed;
     return FURRT_OK;
 }

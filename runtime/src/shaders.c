@@ -76,6 +76,10 @@ static const char mesh_vs[] =
     "layout(location = 6) in vec4 a_duv; /* the UV offsets of the unit T and B (groom.c) */\n"
     "out vec4 v_duv;\n"
     "out float v_tw; /* the tangent's handedness */\n"
+    "#ifdef FUR_LEAN_VERTEX\n"
+    "layout(location = 7) in vec2 a_lean; /* the lean at the vertex (groom.c) */\n"
+    "out vec2 v_lean;\n"
+    "#endif\n"
     "#endif\n"
     "out vec2 v_uv;\n"
     "out vec3 v_n;\n"
@@ -86,6 +90,9 @@ static const char mesh_vs[] =
     "#ifdef FUR_GROOM\n"
     "    v_duv = a_duv;\n"
     "    v_tw = a_tan.w;\n"
+    "#ifdef FUR_LEAN_VERTEX\n"
+    "    v_lean = a_lean;\n"
+    "#endif\n"
     "#endif\n"
     "#ifdef FUR_BASE\n"
     "    float h = 0.0;\n"
@@ -130,6 +137,14 @@ static const char shell_fs[] =
     "#ifdef FUR_GROOM\n"
     "in vec4 v_duv;\n"
     "in float v_tw;\n"
+    "/* The lean at the fragment: interpolated from the vertices where it is linear over every\n"
+    " * triangle (groom.c), else read from the groom texture. */\n"
+    "#ifdef FUR_LEAN_VERTEX\n"
+    "in vec2 v_lean;\n"
+    "#define FUR_LEAN_HERE v_lean\n"
+    "#else\n"
+    "#define FUR_LEAN_HERE fur_lean(v_uv)\n"
+    "#endif\n"
     "#endif\n"
     MESH_FS_INTERFACE
     "void main() {\n"
@@ -141,7 +156,8 @@ static const char shell_fs[] =
     "    vec3 s = texture(u_mdisp, v_uv).xyz;\n"
     "#ifdef FUR_GROOM\n"
     "    vec2 abg;\n"
-    "    vec3 sgf, gw = fur_groom_rest(v_uv, T, v_tg, v_tw, abg, sgf);\n"
+    "    vec2 g0 = FUR_LEAN_HERE;\n"
+    "    vec3 sgf, gw = fur_groom_rest(v_uv, g0, T, v_tg, v_tw, abg, sgf);\n"
     "    vec3 sw = gw + (s - sgf);\n"
     "    float c = sqrt(max(1.0 - dot(sw, sw), 0.0));\n"
     "    if (v_h > c) discard;\n"
@@ -151,7 +167,6 @@ static const char shell_fs[] =
     "    /* Clumps and curl about the bent hair as about the straight one (fur_unshape; the\n"
     "     * curl's offset in the rest frame). */\n"
     "#if defined(FUR_CLUMP) || defined(FUR_CURL)\n"
-    "    vec2 g0 = fur_lean(v_uv);\n"
     "    if (!fur_unshape(uv, mat2(v_duv.xy, v_duv.zw), g0,\n"
     "                     sqrt(max(1.0 - dot(g0, g0), 1e-4)), t * u_spec.w, u_spec.w))\n"
     "        discard;\n"
@@ -174,8 +189,8 @@ static const char shell_fs[] =
     "     * bases, area-weighted, on the vertex's T and B), interpolated: the vertex stage's\n"
     "     * work, not a per-fragment solve from screen derivatives. */\n"
     "    mat2 J = mat2(v_duv.xy, v_duv.zw);\n"
-    "    /* The lean is smooth: the fragment's own stands for the root's (one fetch). */\n"
-    "    vec2 g = fur_lean(uv);\n"
+    "    /* The lean is smooth: the fragment's own stands for the root's. */\n"
+    "    vec2 g = FUR_LEAN_HERE;\n"
     "    float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
     "    float arc = z / ct;\n"
     "    vec2 q = uv - J * (arc * g);\n"
@@ -299,7 +314,8 @@ static const char fin_vs[] =
     "    vec4 w = u_model * vec4(side == 0 ? pa : pb, 1.0);\n"
     "#ifdef FUR_GROOM\n"
     "    vec2 abg;\n"
-    "    vec3 sgf, gw = fur_groom_rest(side == 0 ? uvab.xy : uvab.zw, N, wt,\n"
+    "    vec3 sgf, gw = fur_groom_rest(side == 0 ? uvab.xy : uvab.zw,\n"
+    "                                  fur_lean(side == 0 ? uvab.xy : uvab.zw), N, wt,\n"
     "                                  texelFetch(u_tan, int(vi)).w, abg, sgf);\n"
     "    vec3 sw = gw + (s - sgf);\n"
     "    float c = sqrt(max(1.0 - dot(sw, sw), 0.0));\n"
@@ -605,29 +621,40 @@ furrt_result furrt__build_programs(furrt *rt, furrt_error *err)
     return r == FURRT_OK ? check_gl(rt, err) : r;
 }
 
+/* The variant program `which` takes for an asset of variant `variant`: the lean per vertex
+ * concerns the shells only (the fins and strands read the lean per vertex anyway). */
+static int program_variant(int which, int variant)
+{
+    int shells = which == FURRT_PROG_SHELL_GROOM || which == FURRT_PROG_SHELL_MOTION_GROOM;
+    return shells ? variant : variant & ~FURRT_SHAPE_LEAN_VERTEX;
+}
+
 furrt_result furrt__build_shape_programs(furrt *rt, int variant, furrt_error *err)
 {
     if (variant <= 0 || variant >= FURRT_SHAPE_VARIANTS)
         return FURRT_OK;
-    GLuint *slot = rt->shaped[variant - 1];
     furrt_result r = FURRT_OK;
     for (int i = 0; i < FURRT_PROG_COUNT && r == FURRT_OK; i++) {
-        if (!is_groomed(i) || slot[i])
+        int pv = program_variant(i, variant);
+        if (!is_groomed(i) || pv == 0 || rt->shaped[pv - 1][i])
             continue;
-        char define[160];
-        snprintf(define, sizeof define, "%s%s%s", progs[i].define,
-                 variant & FURRT_SHAPE_CLUMP ? "#define FUR_CLUMP 1\n" : "",
-                 variant & FURRT_SHAPE_CURL ? "#define FUR_CURL 1\n" : "");
-        r = link(rt, err, i, &slot[i], define, progs[i].vs, progs[i].fs, progs[i].vs_shading,
-                 progs[i].fs_shading, progs[i].varyings, progs[i].varying_count);
+        char define[192];
+        snprintf(define, sizeof define, "%s%s%s%s", progs[i].define,
+                 pv & FURRT_SHAPE_CLUMP ? "#define FUR_CLUMP 1\n" : "",
+                 pv & FURRT_SHAPE_CURL ? "#define FUR_CURL 1\n" : "",
+                 pv & FURRT_SHAPE_LEAN_VERTEX ? "#define FUR_LEAN_VERTEX 1\n" : "");
+        r = link(rt, err, i, &rt->shaped[pv - 1][i], define, progs[i].vs, progs[i].fs,
+                 progs[i].vs_shading, progs[i].fs_shading, progs[i].varyings,
+                 progs[i].varying_count);
     }
     return r == FURRT_OK ? check_gl(rt, err) : r;
 }
 
 GLuint furrt__program(const furrt *rt, int which, int variant)
 {
-    if (variant > 0 && variant < FURRT_SHAPE_VARIANTS && is_groomed(which))
-        return rt->shaped[variant - 1][which];
+    int pv = variant > 0 && variant < FURRT_SHAPE_VARIANTS ? program_variant(which, variant) : 0;
+    if (pv > 0 && is_groomed(which))
+        return rt->shaped[pv - 1][which];
     return rt->programs[which];
 }
 
