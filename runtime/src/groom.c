@@ -1,7 +1,8 @@
 /* groom.c — a groomed asset's GL side (FORMAT.md "Chunks added in version 2.2: the groom"):
  * the GROM texture and, per vertex, the fur-UV offsets of the unit tangent T and bitangent B,
  * with which the fins take a clump's UV pull to the surface (shells take the same map exactly
- * per triangle from screen derivatives, shell_fs). */
+ * per triangle from screen derivatives, shell_fs), and the lean at every vertex, from which the
+ * shells interpolate it where it is linear over every triangle (FURRT_SHAPE_LEAN_VERTEX). */
 #include "furrt_internal.h"
 
 #include <math.h>
@@ -34,11 +35,12 @@ static void lean_at(const uint8_t *g, uint32_t w, uint32_t h, double u, double v
     }
 }
 
-/* The biggest triangle (its fur-UV box, in GROM texels) whose lean is checked for linearity,
- * the barycentric steps per texel of it, and the largest difference allowed between the lean
- * interpolated from the corners and the texture's (one GROM step, 1/127, and a half). */
+/* The widest triangle (its fur-UV box, in GROM texels) whose lean is checked for linearity,
+ * and the largest difference allowed between the lean interpolated from its corners and the
+ * texture's: three GROM steps (1/127 each), a lean at most 1.4 degrees off, well within what
+ * the shells' back-trace already takes (the lean at the fragment for the root's). */
 enum { LEAN_MAX_TEXELS = 8 };
-static const double LEAN_TOLERANCE = 1.5 / 127.0;
+static const double LEAN_TOLERANCE = 3.0 / 127.0;
 
 /* The lean at every vertex (2 floats each), and whether it stands for the texture's: whether
  * over every triangle the lean interpolated from its corners stays within LEAN_TOLERANCE of

@@ -19,7 +19,7 @@
 static furrt *rt;
 static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
     *clumped, *curled, *sparse_curled, *comb_mapped;
-static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped;
+static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped, *fine_x;
 static char dense_path[1024], sparse_path[1024], default_path[1024], down_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
@@ -264,8 +264,13 @@ static void test_comb_direction(void **state)
     double dv = hair_direction(cli_down, &cv), dh = hair_direction(cli_x, &ch);
     print_message("--comb 0,-1,0 --lean 60: hairs at %.1f deg (coherence %.2f); --comb 1,0,0: "
                   "%.1f deg (%.2f)\n", dv, cv, dh, ch);
+    /* --comb 1,0,0 on a finer sphere, whose shells take the lean from the vertices (groom.c:
+     * it is linear over its triangles; test_runtime_api sees the programs built for it). */
+    double cf, df = hair_direction(fine_x, &cf);
+    print_message("--comb 1,0,0 on builtin:sphere:256, lean from the vertices: %.1f deg (%.2f)\n", df, cf);
     assert_true(angle_diff(dv, 90.0) < 15.0 && cv > 0.3);
     assert_true(angle_diff(dh, 0.0) < 15.0 && ch > 0.3);
+    assert_true(angle_diff(df, 0.0) < 15.0 && cf > 0.3);
     assert_true(angle_diff(dt, td) < 15.0);
     assert_true(angle_diff(db, bd) < 15.0);
     assert_true(ct > 0.3 && cb > 0.3);
@@ -666,15 +671,19 @@ static furrt_asset *load(const char *path)
  * pointed tips and varied lengths became them), so these tests see the groom alone;
  * test_default_silhouette_soft bakes with the defaults. */
 #define PINNED_SHAPE "--taper 0.5 --length-variation 0 "
-static const char *bake(const char *name, const char *extra, char *path, size_t size)
+static const char *bake_mesh(const char *mesh, const char *name, const char *extra, char *path, size_t size)
 {
     char cmd[4096];
     snprintf(path, size, "%s/%s", H.work, name);
     snprintf(cmd, sizeof cmd,
-             "'%s' bake builtin:sphere:48 -o '%s' --length 0.3 --seed 7 --base-size 64 -q %s",
-             harness_furbake, path, extra);
+             "'%s' bake %s -o '%s' --length 0.3 --seed 7 --base-size 64 -q %s",
+             harness_furbake, mesh, path, extra);
     int sys = system(cmd);
     return WIFEXITED(sys) && WEXITSTATUS(sys) == 0 ? path : NULL;
+}
+static const char *bake(const char *name, const char *extra, char *path, size_t size)
+{
+    return bake_mesh("builtin:sphere:48", name, extra, path, size);
 }
 
 
@@ -702,6 +711,9 @@ static int setup(void **state)
     cli_down = load(bake("comb_down.fur", PINNED_SHAPE "--comb 0,-1,0 --lean 60", down_path,
                          sizeof down_path));
     cli_x = load(bake("comb_x.fur", PINNED_SHAPE "--comb 1,0,0", p2, sizeof p2));
+    char pf[1024];
+    fine_x = load(bake_mesh("builtin:sphere:256", "fine_x.fur",
+                            PINNED_SHAPE "--hair-size 512 --comb 1,0,0", pf, sizeof pf));
     char p3[1024];
     clumped = load(bake("clumped.fur", PINNED_SHAPE "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
     char p4[1024], p5[1024];
@@ -723,7 +735,7 @@ static int setup(void **state)
         return -1;
     snprintf(extra, sizeof extra, PINNED_SHAPE "--comb-map '%s' --lean 60", img);
     comb_mapped = load(bake("comb_map.fur", extra, p6, sizeof p6));
-    if (!cli_down || !cli_x || !clumped || !curled || !sparse_curled || !comb_mapped)
+    if (!cli_down || !cli_x || !fine_x || !clumped || !curled || !sparse_curled || !comb_mapped)
         return -1;
     return combed_t && combed_b && unleaned && plain ? 0 : -1;
 }

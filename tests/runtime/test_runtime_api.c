@@ -761,7 +761,13 @@ static int programs_of(const furrt *rt)
  * furrt_create builds; the first clumped and curled asset adds its variant of the 7 groomed
  * ones (shell, fin, strands, each with and without motion, and the groomed position pass),
  * a second asset of the same shape none; a clumped-only asset its own 7; all of them go with
- * the runtime. */
+ * the runtime. Where the lean is linear over every triangle (groom.c), the shells take it
+ * from the vertices: two more shell programs (with and without motion), the shape's other
+ * five shared. A lean equal everywhere is linear: the clumped-only asset (no comb) took its
+ * shells so, and a clumped and curled one without a comb adds two shells to the first
+ * clumped and curled asset's five. The combed sphere:48 at 128 texels is not linear near
+ * its poles, where the comb's projection turns (its shells read the texture); a combed
+ * sphere:256, its triangles under 2 x 4 texels, is (two more). */
 static void test_groom_variants_built_once(void **state)
 {
     (void)state;
@@ -784,10 +790,25 @@ static void test_groom_variants_built_once(void **state)
         assert_int_equal(programs_of(rt), expect[i]);
         assert_int_equal(harness_render(rt, a[i], &d, NULL), FURRT_OK);
     }
-    assert_int_equal(created[K_PROGRAM], 33);
+    char straight[1024], fine[1024], cmd[4096];
+    assert_non_null(harness_bake("v_straight.fur", "--hair-size 128 --clump-size 0.3 --clump 0.5 --curl 2 "
+                                                   "--curl-radius 0.02", straight, sizeof straight));
+    snprintf(fine, sizeof fine, "%s/v_fine.fur", H.work);
+    snprintf(cmd, sizeof cmd, "'%s' bake builtin:sphere:256 -o '%s' -q --hair-size 512 --comb 1,0,0",
+             harness_furbake, fine);
+    assert_int_equal(system(cmd), 0);
+    furrt_asset *b[2] = {NULL, NULL};
+    const char *more[2] = {straight, fine};
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = more[i]}, &b[i], NULL), FURRT_OK);
+        assert_int_equal(programs_of(rt), 35 + 2 * i);
+    }
+    assert_int_equal(created[K_PROGRAM], 37);
     for (int i = 0; i < 4; i++)
         furrt_asset_destroy(rt, a[i]);
-    assert_int_equal(programs_of(rt), 33); /* kept for the next asset of these shapes */
+    for (int i = 0; i < 2; i++)
+        furrt_asset_destroy(rt, b[i]);
+    assert_int_equal(programs_of(rt), 37); /* kept for the next asset of these shapes */
     furrt_destroy(rt);
     assert_int_equal(live_count, 0);
 }
