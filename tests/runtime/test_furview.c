@@ -167,13 +167,14 @@ static void test_compressed_textures(void **state)
 }
 
 /* The motion grid at 64^2 (not the default 256^2): the same hairs settle the same way, and the
- * two seconds of settling before frame 0 cost a quarter as much. */
+ * settling before frame 0 costs a quarter as much; a quarter second of it (not the default
+ * 2 s): what is checked is the framing of the moving fur's ring, not how far it has settled. */
 static void test_headless_png(void **state)
 {
     (void)state;
     char args[4096], png[1024];
     snprintf(png, sizeof png, "%s/frame.png", work);
-    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --shells 24 --motion-res 64 --out '%s'", asset, png);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --shells 24 --motion-res 64 --settle 0.25 --out '%s'", asset, png);
     assert_int_equal(run(args), 0);
     int w, h;
     double lit = lit_fraction(png, &w, &h);
@@ -190,7 +191,7 @@ static void test_headless_png(void **state)
      * antialiased edges. */
     assert_true(lit > disc + 0.5 * (fur - disc) && lit < fur * 1.1);
     /* --strands: the same hairs as strands, over the same disc and ring */
-    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --strands --motion-res 64 --out '%s'", asset, png);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --strands --motion-res 64 --settle 0.25 --out '%s'", asset, png);
     assert_int_equal(run(args), 0);
     double lit_s = lit_fraction(png, &w, &h);
     print_message("--strands: %.3f of the pixels\n", lit_s);
@@ -267,10 +268,11 @@ static void test_headless_sequence(void **state)
     (void)state;
     char args[4096], dir[1024];
     double xs[8], rigid[8];
-    /* --spin 15: frames 0, 15, 30, 45 deg, multisampled with alpha-to-coverage. */
+    /* --spin 15: frames 0, 15, 30, 45 deg, multisampled with alpha-to-coverage (the hair
+     * settled for a quarter second: the stripe's motion is checked, not the settle). */
     snprintf(dir, sizeof dir, "%s/seq", work);
     snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 4 --out-dir '%s' --yaw 0 --pitch 0 "
-             "--spin 15 --no-fins --msaa 4 --a2c --motion-res 64 -q", stripe, dir);
+             "--spin 15 --no-fins --msaa 4 --a2c --motion-res 64 --settle 0.25 -q", stripe, dir);
     assert_int_equal(run(args), 0);
     check_stripe_moves(dir, 4, 15.0, 96, 0.15, 0, xs);
     /* Without --spin, a still (--no-motion) --out-dir sequence turns by 360 / frames: 45 deg
@@ -288,7 +290,8 @@ static void test_headless_sequence(void **state)
     assert_int_equal(behind, 0);
     /* A scripted turn, 600 deg/s from rest at 60 frames a second: 10 deg a frame. The
      * hair's tips keep their world velocity when the turn starts, so the fur's colour trails
-     * the same turn drawn rigid (--no-motion --spin 10). */
+     * the same turn drawn rigid (--no-motion --spin 10). Without gravity the hair at rest
+     * is straight and settling changes nothing (the same frames byte for byte): --settle 0. */
     snprintf(dir, sizeof dir, "%s/rigid", work);
     snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 4 --out-dir '%s' --yaw 0 --pitch 0 "
              "--spin 10 --no-motion -q", stripe, dir);
@@ -296,7 +299,7 @@ static void test_headless_sequence(void **state)
     check_stripe_moves(dir, 4, 10.0, 96, 0.15, 1, rigid);
     snprintf(dir, sizeof dir, "%s/turn", work);
     snprintf(args, sizeof args, "'%s' --headless --size 96x96 --frames 4 --out-dir '%s' --yaw 0 --pitch 0 "
-             "--turn 600 --gravity 0,0,0 --motion-res 32 -q", stripe, dir);
+             "--turn 600 --gravity 0,0,0 --motion-res 32 --settle 0 -q", stripe, dir);
     assert_int_equal(run(args), 0);
     check_stripe_moves(dir, 4, 10.0, 96, 0.15, 0, xs);
     for (int f = 1; f < 4; f++)
@@ -356,7 +359,9 @@ static void test_motion_trace(void **state)
 }
 
 /* --no-motion draws straight hair: the same as a motion state with no forces (but for a few
- * fin edge pixels, drawn as S-quad strips there); gravity's default changes the picture. */
+ * fin edge pixels, drawn as S-quad strips there); gravity's default changes the picture. With
+ * no forces settling changes nothing (the same frame byte for byte): --settle 0; gravity's
+ * half second of settling (not the default 2 s) bends the long hair well past the bound. */
 static void test_no_motion_vs_motion(void **state)
 {
     (void)state;
@@ -367,9 +372,9 @@ static void test_no_motion_vs_motion(void **state)
     const char *common = "--headless --size 128x128 --pitch 0 --length 2 --motion-res 64 -q";
     snprintf(args, sizeof args, "'%s' %s --no-motion --out '%s'", asset, common, a);
     assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "'%s' %s --gravity 0,0,0 --drag 0 --out '%s'", asset, common, b);
+    snprintf(args, sizeof args, "'%s' %s --gravity 0,0,0 --drag 0 --settle 0 --out '%s'", asset, common, b);
     assert_int_equal(run(args), 0);
-    snprintf(args, sizeof args, "'%s' %s --out '%s'", asset, common, c);
+    snprintf(args, sizeof args, "'%s' %s --settle 0.5 --out '%s'", asset, common, c);
     assert_int_equal(run(args), 0);
     int zero = png_diff(a, b), grav = png_diff(a, c);
     print_message("pixels changed against --no-motion: %d with zero forces, %d with gravity (of %d)\n",
