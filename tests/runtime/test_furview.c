@@ -174,7 +174,8 @@ static void test_headless_png(void **state)
     (void)state;
     char args[4096], png[1024];
     snprintf(png, sizeof png, "%s/frame.png", work);
-    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --shells 24 --motion-res 64 --settle 0.25 --out '%s'", asset, png);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --shells 24 --motion-res 64 --settle 0.25 --out '%s'",
+             asset, png);
     assert_int_equal(run(args), 0);
     int w, h;
     double lit = lit_fraction(png, &w, &h);
@@ -191,7 +192,8 @@ static void test_headless_png(void **state)
      * antialiased edges. */
     assert_true(lit > disc + 0.5 * (fur - disc) && lit < fur * 1.1);
     /* --strands: the same hairs as strands, over the same disc and ring */
-    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --strands --motion-res 64 --settle 0.25 --out '%s'", asset, png);
+    snprintf(args, sizeof args, "'%s' --headless --size 160x120 --strands --motion-res 64 --settle 0.25 --out '%s'",
+             asset, png);
     assert_int_equal(run(args), 0);
     double lit_s = lit_fraction(png, &w, &h);
     print_message("--strands: %.3f of the pixels\n", lit_s);
@@ -308,7 +310,9 @@ static void test_headless_sequence(void **state)
 
 /* A scripted turn with --trace: one row a frame, the angle the script says, hair lagging
  * while the turn speeds up, and settling after the stop. The trace is the motion state's,
- * the same at any view size (drawing the 300 frames at 64x64 cost five times the run). */
+ * the same at any view size and whatever is drawn (drawing the 300 frames at 64x64 cost five
+ * times the run; the same trace, byte for byte, with shells, fins and base drawn at 16x16,
+ * cost three times as much under the sanitizers as --no-shells --no-fins --no-base). */
 static void test_motion_trace(void **state)
 {
     (void)state;
@@ -317,7 +321,7 @@ static void test_motion_trace(void **state)
     snprintf(png, sizeof png, "%s/turn.png", work);
     snprintf(args, sizeof args,
              "'%s' --headless --size 16x16 --frames 300 --turn 180 --turn-accel 360 --stop-at 1.5 "
-             "--gravity 0,0,0 --settle 0 --motion-res 64 --trace '%s' --out '%s' -q",
+             "--gravity 0,0,0 --settle 0 --motion-res 64 --no-shells --no-fins --no-base --trace '%s' --out '%s' -q",
              asset, csv, png);
     assert_int_equal(run(args), 0);
     FILE *f = fopen(csv, "r");
