@@ -1,8 +1,6 @@
 /* test_tangents_share.c — the MikkTSpace corner shares (libbake/src/blocks/tangents_share.c).
  *
- * Its arc cosine is fdlibm's acosf, which is what the C library's acosf runs on Debian 12
- * (glibc 2.36): the two must agree bit for bit on a sweep of [-1, 1] and on the special
- * inputs. The shares of several corners at once (eight lanes in AVX, four in SSE2, as
+ * The shares of several corners at once (eight lanes in AVX, four in SSE2, as
  * the processor has them) must be the bits of the one-corner version, on random fans and on the corner cases of its formula:
  * zero edges, straight and folded corners (the cosine clamped to +-1), dP/du along the
  * normal (nothing left to normalise). So must the groups' frames normalised several at
@@ -25,43 +23,6 @@ static uint32_t bits(float x)
     uint32_t u;
     memcpy(&u, &x, sizeof u);
     return u;
-}
-
-static float from_bits(uint32_t u)
-{
-    float x;
-    memcpy(&x, &u, sizeof x);
-    return x;
-}
-
-static void check_acos(float x)
-{
-    const float ours = bake__mikk_acosf(x), libm = acosf(x);
-    if (bits(ours) != bits(libm))
-        fail_msg("acos(%a): %a (0x%08x), the C library's %a (0x%08x)", (double)x, (double)ours, bits(ours),
-                 (double)libm, bits(libm));
-}
-
-static void test_acosf_matches_libm(void **state)
-{
-    (void)state;
-    /* every 211th float of [0, 1] and of [-1, -0], both ends included */
-    for (uint32_t sign = 0; sign <= 1; sign++) {
-        for (uint32_t u = 0; u < 0x3f800000u; u += 211)
-            check_acos(from_bits(u | sign << 31));
-        check_acos(from_bits(0x3f800000u | sign << 31));
-    }
-    /* around the ranges' borders: 2^-26, 0.5, 1 */
-    const uint32_t border[] = {0x32800000u, 0x3f000000u, 0x3f800000u};
-    for (size_t b = 0; b < sizeof border / sizeof *border; b++)
-        for (uint32_t d = 0; d < 64; d++) {
-            check_acos(from_bits(border[b] - 32 + d));
-            check_acos(from_bits((border[b] - 32 + d) | 0x80000000u));
-        }
-    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 1.0000001f, -1.0000001f, 2.0f, -1e30f, INFINITY,
-                             -INFINITY, NAN, 1e-30f, -1e-45f};
-    for (size_t i = 0; i < sizeof special / sizeof *special; i++)
-        check_acos(special[i]);
 }
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
@@ -273,7 +234,6 @@ static void test_share_right_angle(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_acosf_matches_libm),
         cmocka_unit_test(test_shares_match_one_at_a_time),
         cmocka_unit_test(test_normalize_matches_one_at_a_time),
         cmocka_unit_test(test_tris_match_one_at_a_time),

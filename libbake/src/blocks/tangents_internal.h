@@ -40,9 +40,6 @@ static inline vec3 normalize_safe(vec3 v)
     return len != 0.0f ? scale3(1.0f / len, v) : v;
 }
 
-/* tangents_share.c: fdlibm's acosf (glibc's), the same bits on every C library. */
-float bake__mikk_acosf(float x);
-
 /* Step 6 for one corner at position p with vertex normal n (EvalTspace without the sum):
  * its triangle's dP/du os projected on the plane of n, times the corner's angle between
  * its edges to a (the corner before it) and b (after it) projected on that plane: out. */

@@ -78,8 +78,7 @@
  *    shorter UV diagonal, both halves always in one group, their shared
  *    corners averaged). Our meshes are triangles already, so an exporter that
  *    fed MikkTSpace quads may differ where its diagonal or grouping differs.
- *  - Float detail: fdlibm's acosf (glibc's, our own copy in tangents_share.c)
- *    for (float)acos, the corner angle's cosine from one
+ *  - Float detail: acosf for (float)acos, the corner angle's cosine from one
  *    division instead of two normalised edges, UV v negated instead of 1 - v:
  *    differences in the last bits only.
  */

@@ -9,21 +9,8 @@
  * the compiler targets it (tangents_share_lanes.h, once per width): the same float
  * operations in the same order on each lane as the one-at-a-time versions here (no fused
  * multiply-add: ISO C11 does not contract, and AVX has none), so the same bits. The arc
- * cosine is fdlibm's acosf (below, with its notice), which is the one glibc's libm runs
- * for floats (Debian 12, glibc 2.36: __ieee754_acosf, the same constants and operations):
- * our own copy gives its bits on every C library, and a vector form of it. Lanes outside
- * its main ranges (|x| >= 1, |x| <= 2^-26, NaN) are redone one at a time.
- *
- * fdlibm's e_acosf.c (FreeBSD's and glibc's sysdeps/ieee754/flt-32):
- * Conversion to float by Ian Lance Taylor, Cygnus Support, ian@cygnus.com.
- * ====================================================
- * Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
- *
- * Developed at SunPro, a Sun Microsystems, Inc. business.
- * Permission to use, copy, modify, and distribute this
- * software is freely granted, provided that this notice
- * is preserved.
- * ====================================================
+ * cosine is the C library's acosf, one lane at a time (a vector arc cosine would not give
+ * its bits).
  */
 #include "tangents_mikk.h"
 
@@ -35,75 +22,6 @@
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
-
-static const float one = 1.0000000000e+00f,  /* 0x3F800000 */
-    pi = 3.1415925026e+00f,                  /* 0x40490fda */
-    pio2_hi = 1.5707962513e+00f,             /* 0x3fc90fda */
-    pio2_lo = 7.5497894159e-08f,             /* 0x33a22168 */
-    pS0 = 1.6666667163e-01f,                 /* 0x3e2aaaab */
-    pS1 = -3.2556581497e-01f,                /* 0xbea6b090 */
-    pS2 = 2.0121252537e-01f,                 /* 0x3e4e0aa8 */
-    pS3 = -4.0055535734e-02f,                /* 0xbd241146 */
-    pS4 = 7.9153501429e-04f,                 /* 0x3a4f7f04 */
-    pS5 = 3.4793309169e-05f,                 /* 0x3811ef08 */
-    qS1 = -2.4033949375e+00f,                /* 0xc019d139 */
-    qS2 = 2.0209457874e+00f,                 /* 0x4001572d */
-    qS3 = -6.8828397989e-01f,                /* 0xbf303361 */
-    qS4 = 7.7038154006e-02f;                 /* 0x3d9dc62e */
-
-static inline uint32_t bits_of(float x)
-{
-    uint32_t u;
-    memcpy(&u, &x, sizeof u);
-    return u;
-}
-
-static inline float float_of(uint32_t u)
-{
-    float x;
-    memcpy(&x, &u, sizeof x);
-    return x;
-}
-
-float bake__mikk_acosf(float x)
-{
-    float z, p, q, r, w, s, c, df;
-    const uint32_t hx = bits_of(x), ix = hx & 0x7fffffffu;
-    if (ix == 0x3f800000u) /* |x| == 1 */
-        return hx >> 31 ? pi + 2.0f * pio2_lo : 0.0f;
-    if (ix > 0x7f800000u) /* NaN */
-        return (x - x) / (x - x);
-    if (ix > 0x3f800000u) /* |x| > 1: the NaN glibc's wrapper returns there */
-        return NAN;
-    if (ix < 0x3f000000u) { /* |x| < 0.5 */
-        if (ix <= 0x32800000u) /* |x| < 2**-26 */
-            return pio2_hi + pio2_lo;
-        z = x * x;
-        p = z * (pS0 + z * (pS1 + z * (pS2 + z * (pS3 + z * (pS4 + z * pS5)))));
-        q = one + z * (qS1 + z * (qS2 + z * (qS3 + z * qS4)));
-        r = p / q;
-        return pio2_hi - (x - (pio2_lo - x * r));
-    }
-    if (hx >> 31) { /* x < -0.5 */
-        z = (one + x) * 0.5f;
-        p = z * (pS0 + z * (pS1 + z * (pS2 + z * (pS3 + z * (pS4 + z * pS5)))));
-        q = one + z * (qS1 + z * (qS2 + z * (qS3 + z * qS4)));
-        s = sqrtf(z);
-        r = p / q;
-        w = r * s - pio2_lo;
-        return pi - 2.0f * (s + w);
-    }
-    /* x > 0.5 */
-    z = (one - x) * 0.5f;
-    s = sqrtf(z);
-    df = float_of(bits_of(s) & 0xfffff000u);
-    c = (z - df * df) / (s + df);
-    p = z * (pS0 + z * (pS1 + z * (pS2 + z * (pS3 + z * (pS4 + z * pS5)))));
-    q = one + z * (qS1 + z * (qS2 + z * (qS3 + z * qS4)));
-    r = p / q;
-    w = r * s + c;
-    return 2.0f * (df + w);
-}
 
 /* v minus its component along n, normalised safely (the reference's "project"). */
 static inline vec3 project_normalize(vec3 n, vec3 v)
@@ -124,7 +42,7 @@ void bake__mikk_share1(const float *p3, const float *n3, const float *a3, const 
     const float den = sqrtf(dot3(a1, a1)) * sqrtf(dot3(a2, a2));
     float cosa = den > 0 ? dot3(a1, a2) / den : 0.0f;
     cosa = cosa > 1 ? 1 : (cosa < -1 ? -1 : cosa);
-    const float angle = bake__mikk_acosf(cosa);
+    const float angle = acosf(cosa);
     out[0] = angle * pos.x;
     out[1] = angle * pos.y;
     out[2] = angle * pos.z;

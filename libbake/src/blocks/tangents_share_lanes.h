@@ -11,39 +11,6 @@ static inline LANES_TARGET V LANES(dot)(V ax, V ay, V az, V bx, V by, V bz)
     return ADD(ADD(MUL(ax, bx), MUL(ay, by)), MUL(az, bz));
 }
 
-/* bake__mikk_acosf on W lanes; *special: a mask of the lanes it leaves to be redone one
- * at a time (|x| >= 1, |x| <= 2^-26, NaN). */
-static inline LANES_TARGET V LANES(acos)(V x, int *special)
-{
-    const V ax = AND(x, BITS(0x7fffffff));
-    *special = MASK(OR(NLT(ax, SPLAT(1.0f)), LE(ax, BITS(0x32800000))));
-    const V small = LT(ax, SPLAT(0.5f)), neg = LT(x, ZERO());
-    const V vone = SPLAT(one);
-    /* z: x * x, (1 + x) / 2 below -0.5, (1 - x) / 2 above 0.5 */
-    const V z = LANES(pick)(small, MUL(x, x), MUL(LANES(pick)(neg, ADD(vone, x), SUB(vone, x)), SPLAT(0.5f)));
-    V p = ADD(SPLAT(pS4), MUL(z, SPLAT(pS5)));
-    p = ADD(SPLAT(pS3), MUL(z, p));
-    p = ADD(SPLAT(pS2), MUL(z, p));
-    p = ADD(SPLAT(pS1), MUL(z, p));
-    p = ADD(SPLAT(pS0), MUL(z, p));
-    p = MUL(z, p);
-    V q = ADD(SPLAT(qS3), MUL(z, SPLAT(qS4)));
-    q = ADD(SPLAT(qS2), MUL(z, q));
-    q = ADD(SPLAT(qS1), MUL(z, q));
-    q = ADD(vone, MUL(z, q));
-    const V r = DIV(p, q);
-    const V s = SQRT(z);
-    /* |x| < 0.5: pio2_hi - (x - (pio2_lo - x * r)) */
-    const V rs = SUB(SPLAT(pio2_hi), SUB(x, SUB(SPLAT(pio2_lo), MUL(x, r))));
-    /* x < -0.5: pi - 2 (s + (r s - pio2_lo)) */
-    const V rn = SUB(SPLAT(pi), MUL(SPLAT(2.0f), ADD(s, SUB(MUL(r, s), SPLAT(pio2_lo)))));
-    /* x > 0.5: 2 (df + (r s + c)), df = s with its low 12 bits cleared */
-    const V df = AND(s, BITS(0xfffff000u));
-    const V c = DIV(SUB(z, MUL(df, df)), ADD(s, df));
-    const V rp = MUL(SPLAT(2.0f), ADD(df, ADD(MUL(r, s), c)));
-    return LANES(pick)(small, rs, LANES(pick)(neg, rn, rp));
-}
-
 /* Lanes i .. i + W - 1 of bake__mikk_shares' columns. */
 static inline LANES_TARGET void LANES(shares_at)(const float *in, size_t stride, size_t i, float *out)
 {
@@ -68,17 +35,11 @@ static inline LANES_TARGET void LANES(shares_at)(const float *in, size_t stride,
     V cosa = LANES(pick)(GT(den, ZERO()), DIV(LANES(dot)(a1x, a1y, a1z, a2x, a2y, a2z), den), ZERO());
     cosa = LANES(pick)(GT(cosa, SPLAT(1.0f)), SPLAT(1.0f), cosa);
     cosa = LANES(pick)(LT(cosa, SPLAT(-1.0f)), SPLAT(-1.0f), cosa);
-    int special;
-    V angle = LANES(acos)(cosa, &special);
-    if (special) {
-        float a[W], c[W];
-        STORE(a, angle);
-        STORE(c, cosa);
-        for (int l = 0; l < W; l++)
-            if (special >> l & 1)
-                a[l] = bake__mikk_acosf(c[l]);
-        angle = LOAD(a);
-    }
+    float a[W], c[W];
+    STORE(c, cosa);
+    for (int l = 0; l < W; l++)
+        a[l] = acosf(c[l]);
+    const V angle = LOAD(a);
     STORE(&out[i], MUL(angle, qx));
     STORE(&out[stride + i], MUL(angle, qy));
     STORE(&out[2 * stride + i], MUL(angle, qz));
