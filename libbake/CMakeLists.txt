@@ -31,6 +31,8 @@ find_package(draco REQUIRED CONFIG)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(cJSON REQUIRED CONFIG)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# PNG is decoded and encoded in C (src/io/image_png.c): a PNG never loads the OpenImageIO module
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
 find_package(nlohmann_json REQUIRED CONFIG)
 
 # OpenImageIO, with the hundreds of libraries it loads (over a second and 130 MB before main
@@ -101,6 +103,7 @@ bake_layer(layout SOURCES ${bake_layout_sources} BELOW core)
 bake_layer(blocks SOURCES ${bake_blocks_sources} BELOW validate layout core)
 bake_layer(bake SOURCES ${bake_bake_sources} BELOW blocks validate layout core)
 add_dependencies(bake_io bake_image)
+target_link_libraries(bake_io PUBLIC PkgConfig::PNG)
 # tinygltf's implementation (with nlohmann/json's templates) is the costliest file of every
 # build, and most of that is full debug info for those templates: line tables are enough for
 # a stack trace through it (about a third less compile time per build, three builds in ./dev test).
@@ -125,7 +128,8 @@ target_include_directories(bake
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bake PRIVATE
-  furbake::formats draco::draco_static OpenMeshCore xxhash cjson Threads::Threads ${CMAKE_DL_LIBS} m)
+  furbake::formats draco::draco_static OpenMeshCore xxhash cjson Threads::Threads ${CMAKE_DL_LIBS} m
+  PkgConfig::PNG)
 # Only the BAKE_API functions leave the library: the version script hides what
 # hidden visibility cannot reach (libstdc++ template instances, the Draco archive).
 target_link_options(bake PRIVATE

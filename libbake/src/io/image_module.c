@@ -8,6 +8,7 @@
 #include "asset_ref.h"
 #include "core.h"
 #include "fur/fur.h"
+#include "image_png.h"
 
 #include <dlfcn.h>
 #include <limits.h>
@@ -84,7 +85,9 @@ static int bridge_ready(const char *what, bake_error *err, bake_result *r)
     return 0;
 }
 
-/* The file is read here, with the one regular-file open of the project
+/* PNGs (by their signature) are decoded and encoded in C (image_png.c) and never load the
+ * module; every other format goes through it.
+ * The file is read here, with the one regular-file open of the project
  * (asset_ref.h: regular files only, opened without blocking, once: OpenImageIO's
  * format probe would block on a FIFO and read a device without end), then
  * decoded from memory. */
@@ -95,17 +98,14 @@ bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height,
         *rgba = NULL;
     if (!path || !width || !height || !rgba)
         return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_image_load: path and outputs are required");
-    bake_result r;
-    if (!bridge_ready(path, err, &r))
-        return r;
     uint8_t *bytes;
     size_t size;
-    r = bake__read_regular_file(path, path, IMAGE_MAX_FILE, &bytes, &size, err);
+    bake_result r = bake__read_regular_file(path, path, IMAGE_MAX_FILE, &bytes, &size, err);
     if (r == BAKE_ERR_EMPTY) /* an image that cannot be read, as before: not a mesh's emptiness */
         return bake__error_set(err, BAKE_ERR_IO, "%s: empty file", path);
     if (r != BAKE_OK)
         return r;
-    r = bridge.load_memory(bytes, size, path, width, height, rgba, err);
+    r = bake_image_load_memory(bytes, size, path, width, height, rgba, err);
     bake_free(bytes);
     return r;
 }
@@ -113,13 +113,19 @@ bake_result bake_image_load(const char *path, uint32_t *width, uint32_t *height,
 bake_result bake_image_load_memory(const void *data, size_t size, const char *name, uint32_t *width,
                                    uint32_t *height, uint8_t **rgba, bake_error *err)
 {
+    if (rgba)
+        *rgba = NULL;
+    if (!width || !height || !rgba || (!data && size))
+        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_image_load_memory: outputs are required");
+    if (bake__png_is(data, size))
+        return bake__png_decode(data, size, name ? name : "image", width, height, rgba, err);
     bake_result r;
     return bridge_ready(name ? name : "image", err, &r)
                ? bridge.load_memory(data, size, name, width, height, rgba, err)
                : r;
 }
 
-/* Encoded in memory by the module, written by the one atomic output file of every tool
+/* Encoded in memory (image_png.c), written by the one atomic output file of every tool
  * (fur/fur.h, "Output files"): all of a PNG or none, every write checked. */
 bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t height, const uint8_t *rgba,
                                  bake_error *err)
@@ -127,11 +133,9 @@ bake_result bake_image_write_png(const char *path, uint32_t width, uint32_t heig
     bake_result r;
     if (!path || !*path)
         return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: no path");
-    if (!bridge_ready(path, err, &r))
-        return r;
     uint8_t *png = NULL;
     size_t size = 0;
-    r = bridge.encode_png(width, height, rgba, &png, &size, err);
+    r = bake__png_encode(width, height, rgba, &png, &size, err);
     if (r != BAKE_OK) {
         char why[sizeof err->message];
         snprintf(why, sizeof why, "%s", err ? err->message : "");
