@@ -739,9 +739,10 @@ static int oiio_loaded(void)
     return found;
 }
 
-/* OpenImageIO (and what it loads) is not part of a process until an image is read or written:
- * a bake without images leaves it out; --write-maps brings it in, and its PNGs read back. Runs
- * first: nothing in this process has touched an image yet. */
+/* OpenImageIO (and what it loads) is not part of a process until an image other than a PNG is
+ * read: a bake without images leaves it out, and so do --write-maps (PNGs are written in C) and
+ * reading its PNGs back; a BMP brings it in. Runs first: nothing in this process has touched an
+ * image yet. */
 static void test_image_library_on_first_use(void **state)
 {
     (void)state;
@@ -754,13 +755,28 @@ static void test_image_library_on_first_use(void **state)
     d.write_maps_dir = path_in("maps");
     bake_error err = {0};
     assert_int_equal(bake_asset(m, &d, path_in("maps.fur"), NULL, NULL, &err), BAKE_OK);
-    assert_true(oiio_loaded());
+    assert_false(oiio_loaded());
     uint32_t w = 0, h = 0;
     uint8_t *rgba = NULL;
     assert_int_equal(bake_image_load(path_in("maps/base.png"), &w, &h, &rgba, &err), BAKE_OK);
     /* one flat colour: one 4x4 block holds it (bake_desc.base_size 0 follows the input) */
     assert_int_equal(w, 4);
     assert_int_equal(h, 4);
+    bake_free(rgba);
+    assert_false(oiio_loaded());
+    /* a 1x1 BMP (24 bits, BGR, the row padded to 4 bytes): (200, 100, 50) */
+    static const unsigned char bmp[58] = {'B', 'M', 58, 0, 0, 0, 0, 0, 0, 0, 54, 0, 0, 0, 40, 0, 0, 0,
+                                          1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 24, 0, 0, 0, 0, 0, 4, 0, 0, 0,
+                                          0x13, 0x0b, 0, 0, 0x13, 0x0b, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                                          50, 100, 200, 0};
+    assert_int_equal(bake_image_load_memory(bmp, sizeof bmp, "tiny.bmp", &w, &h, &rgba, &err), BAKE_OK);
+    assert_true(oiio_loaded());
+    assert_int_equal(w, 1);
+    assert_int_equal(h, 1);
+    assert_int_equal(rgba[0], 200);
+    assert_int_equal(rgba[1], 100);
+    assert_int_equal(rgba[2], 50);
+    assert_int_equal(rgba[3], 255);
     bake_free(rgba);
     bake_mesh_free(m);
 }

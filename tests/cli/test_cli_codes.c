@@ -162,10 +162,12 @@ static void test_low_coverage(void **state)
     cJSON_Delete(j);
 }
 
-/* A furbake whose image reader (the OpenImageIO module beside libfurbake_bake) cannot be
- * loaded fails a textured bake with exit 3, saying so, and writes nothing; it does not bake the
- * mesh without its texture and exit 0. The same mesh bakes with the reader in place. The copy
- * of the program and library, without the module, runs through LD_LIBRARY_PATH. */
+/* A furbake whose image reader for formats other than PNG (the OpenImageIO module beside
+ * libfurbake_bake) cannot be loaded fails a bake textured with a BMP with exit 3, saying so, and
+ * writes nothing; it does not bake the mesh without its texture and exit 0. The same mesh bakes
+ * with the reader in place. A PNG texture needs no module (PNGs are read in C): the copy bakes
+ * it, to the same asset. The copy of the program and library, without the module, runs through
+ * LD_LIBRARY_PATH. */
 static void test_no_image_reader(void **state)
 {
     (void)state;
@@ -186,25 +188,53 @@ static void test_no_image_reader(void **state)
     assert_non_null(f);
     fprintf(f, "newmtl m\nKd 1 1 1\nmap_Kd tex.png\n");
     assert_int_equal(fclose(f), 0);
-    snprintf(path, sizeof path, "%s/tex.obj", work);
+    /* the same texels as a BMP (2x2, 24 bits, rows bottom-up, BGR, each row padded to 8 bytes) */
+    static const unsigned char bmp[70] = {'B', 'M', 70, 0, 0, 0, 0, 0, 0, 0, 54, 0, 0, 0, 40, 0, 0, 0,
+                                          2, 0, 0, 0, 2, 0, 0, 0, 1, 0, 24, 0, 0, 0, 0, 0, 16, 0, 0, 0,
+                                          0x13, 0x0b, 0, 0, 0x13, 0x0b, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                                          50, 100, 200, 50, 100, 200, 0, 0,
+                                          50, 100, 200, 50, 100, 200, 0, 0};
+    snprintf(path, sizeof path, "%s/tex.bmp", work);
+    f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(bmp, 1, sizeof bmp, f), sizeof bmp);
+    assert_int_equal(fclose(f), 0);
+    snprintf(path, sizeof path, "%s/bmp.mtl", work);
     f = fopen(path, "w");
     assert_non_null(f);
-    fprintf(f, "mtllib tex.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
-               "vt 0.1 0.1\nvt 0.9 0.1\nvt 0.9 0.9\nvt 0.1 0.9\nvn 0 0 1\n"
-               "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n");
+    fprintf(f, "newmtl m\nKd 1 1 1\nmap_Kd tex.bmp\n");
     assert_int_equal(fclose(f), 0);
+    static const char *const objs[][2] = {{"tex.obj", "tex.mtl"}, {"bmp.obj", "bmp.mtl"}};
+    for (int i = 0; i < 2; i++) {
+        snprintf(path, sizeof path, "%s/%s", work, objs[i][0]);
+        f = fopen(path, "w");
+        assert_non_null(f);
+        fprintf(f, "mtllib %s\nusemtl m\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                   "vt 0.1 0.1\nvt 0.9 0.1\nvt 0.9 0.9\nvt 0.1 0.9\nvn 0 0 1\n"
+                   "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n", objs[i][1]);
+        assert_int_equal(fclose(f), 0);
+    }
     assert_int_equal(run("bake tex.obj -o with.fur --hair-size 64 -q"), 0);
+    assert_int_equal(run("bake bmp.obj -o with-bmp.fur --hair-size 64 -q"), 0);
     /* the copy: the program and the library (under its soname), no module */
     snprintf(cmd, sizeof cmd,
              "cd '%s' && rm -rf noimg without.fur && mkdir noimg && cp '%s' noimg/furbake && cp '%s' noimg/ && "
              "ln -s \"$(basename '%s')\" noimg/libfurbake_bake.so.0 && "
-             "LD_LIBRARY_PATH=noimg noimg/furbake bake tex.obj -o without.fur --hair-size 64 -q 2>stderr.txt",
+             "LD_LIBRARY_PATH=noimg noimg/furbake bake tex.obj -o png.fur --hair-size 64 -q 2>stderr.txt",
              work, furbake_exe, bake_library, bake_library);
     int st = system(cmd);
     assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 0); /* the PNG needs no module */
+    snprintf(cmd, sizeof cmd, "cd '%s' && cmp with.fur png.fur", work);
+    assert_int_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && LD_LIBRARY_PATH=noimg noimg/furbake bake bmp.obj -o without.fur --hair-size 64 -q 2>stderr.txt",
+             work);
+    st = system(cmd);
+    assert_true(WIFEXITED(st));
     assert_int_equal(WEXITSTATUS(st), 3);
     stderr_has("the image reader cannot be loaded");
-    stderr_has("tex.png");
+    stderr_has("tex.bmp");
     snprintf(path, sizeof path, "%s/without.fur", work);
     struct stat sb;
     assert_int_not_equal(stat(path, &sb), 0);
