@@ -16,6 +16,7 @@
 #include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
+#include <zlib.h> /* Z_DEFAULT_STRATEGY: a constant, nothing linked */
 
 /* Images larger than this on either side are refused: a bogus header must not make us
  * allocate gigabytes. 16384 is the largest texture GL 3.3 drivers offer. */
@@ -324,6 +325,10 @@ bake_result bake__png_encode(uint32_t width, uint32_t height, const uint8_t *rgb
     } else {
         png_set_write_fn(png, &sink, png_on_write, png_on_flush);
         png_set_user_limits(png, 0x7FFFFFFFu, 0x7FFFFFFFu);
+        /* as OpenImageIO's writer: level 6, zlib's default strategy over libpng's adaptive filters
+         * (libpng's own Z_FILTERED made the hair maps of --write-maps about 40% larger) */
+        png_set_compression_level(png, 6);
+        png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
         png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                      PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
         png_write_info(png, info);
