@@ -1,4 +1,5 @@
-/* bake/image.h — image files in and out (through OpenImageIO).
+/* bake/image.h — image files in and out: PNG (found by its signature) in C with libpng,
+ * every other format through OpenImageIO, loaded on the first such image.
  *
  * Everything is 8-bit RGBA in memory: grey images are expanded, alpha is 255
  * where the file has none, 16-bit and float images are converted.
