@@ -1,6 +1,7 @@
 // image_bridge.cpp — bake/image.h over OpenImageIO: decodes images held in memory
-// (libbake reads the files) and encodes PNGs. Converts pixels to RGBA8; no other
-// logic. Every exception is caught and returned as a result code.
+// (libbake reads the files) other than PNGs (src/io/image_png.c reads and writes
+// those). Converts pixels to RGBA8; no other logic. Every exception is caught and
+// returned as a result code.
 // Built as a module of its own, which src/image_module.c loads on the first
 // image call (bake_image_X calls bake_image_bridge_X).
 #include "bake/image.h"
@@ -107,91 +108,6 @@ const char *format_of_name(const char *name)
     return nullptr;
 }
 
-uint32_t be32(const uint8_t *p)
-{
-    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
-}
-
-struct crc_table {
-    uint32_t v[256];
-    crc_table()
-    {
-        for (uint32_t i = 0; i < 256; i++) {
-            uint32_t c = i;
-            for (int k = 0; k < 8; k++)
-                c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-            v[i] = c;
-        }
-    }
-};
-
-uint32_t crc32_png(const uint8_t *p, size_t n)
-{
-    static const crc_table table; // C++11: initialised once, before any thread reads it
-    uint32_t c = 0xFFFFFFFFu;
-    for (size_t i = 0; i < n; i++)
-        c = table.v[(c ^ p[i]) & 0xFF] ^ (c >> 8);
-    return c ^ 0xFFFFFFFFu;
-}
-
-// A PNG's chunk structure (PNG spec, 5.3: length, type, data, CRC), checked
-// before libpng sees it, and a copy with the critical chunks only (IHDR,
-// PLTE, IDAT, IEND) and tRNS. OpenImageIO creates libpng's reader with its
-// default handlers, which print to stderr ("libpng error: ...", "libpng
-// warning: iCCP: ..."), and its read callback leaks a message when a file
-// ends early (libpng longjmps over it): a truncated file or a bad CRC is
-// refused here in our words, and ancillary chunks (colour profiles, text,
-// gamma: not used for the base colour) never reach libpng.
-bool png_clean(const uint8_t *d, size_t n, std::vector<uint8_t> &out, std::string &why)
-{
-    size_t at = 8;
-    bool ihdr = false, idat = false;
-    out.assign(d, d + 8);
-    while (true) {
-        if (n - at < 12) {
-            why = "truncated (no IEND chunk)";
-            return false;
-        }
-        const uint32_t len = be32(d + at);
-        const uint8_t *type = d + at + 4;
-        if (len > 0x7FFFFFFFu || len > n - at - 12) {
-            why = "truncated (a chunk runs past the end)";
-            return false;
-        }
-        if (crc32_png(type, 4 + (size_t)len) != be32(d + at + 8 + len)) {
-            why = std::string("chunk ") + std::string((const char *)type, 4) + ": bad CRC";
-            for (char &c : why)
-                if ((unsigned char)c < 0x20 || (unsigned char)c > 0x7e)
-                    c = '?';
-            return false;
-        }
-        const bool is_ihdr = std::memcmp(type, "IHDR", 4) == 0;
-        if (at == 8 && !is_ihdr) {
-            why = "the first chunk is not IHDR";
-            return false;
-        }
-        const bool critical = !(type[0] & 0x20);
-        const bool keep = critical || std::memcmp(type, "tRNS", 4) == 0;
-        if (critical && !is_ihdr && std::memcmp(type, "PLTE", 4) != 0 &&
-            std::memcmp(type, "IDAT", 4) != 0 && std::memcmp(type, "IEND", 4) != 0) {
-            why = "an unknown critical chunk";
-            return false;
-        }
-        ihdr |= is_ihdr;
-        idat |= std::memcmp(type, "IDAT", 4) == 0;
-        if (keep)
-            out.insert(out.end(), d + at, d + at + 12 + len);
-        at += 12 + (size_t)len;
-        if (std::memcmp(type, "IEND", 4) == 0)
-            break;
-    }
-    if (!ihdr || !idat) {
-        why = "no image data (IDAT)";
-        return false;
-    }
-    return true;
-}
-
 } // namespace
 
 BRIDGE_API bake_result bake__image_bridge_load_memory(const void *data, size_t size, const char *name,
@@ -205,14 +121,6 @@ BRIDGE_API bake_result bake__image_bridge_load_memory(const void *data, size_t s
             fmt = format_of_name(name);
         if (!fmt)
             return bake__error_set(err, BAKE_ERR_FORMAT, "%s: unknown image format", name);
-        std::vector<uint8_t> png;
-        if (std::strcmp(fmt, "png") == 0) {
-            std::string why;
-            if (!png_clean((const uint8_t *)data, size, png, why))
-                return bake__error_set(err, BAKE_ERR_FORMAT, "%s: PNG %s", name, why.c_str());
-            data = png.data();
-            size = png.size();
-        }
         OIIO::Filesystem::IOMemReader proxy(const_cast<void *>(data), size);
         OIIO::ImageSpec config;
         config.attribute("oiio:UnassociatedAlpha", 1); // the file's colours, not times alpha
@@ -232,41 +140,5 @@ BRIDGE_API bake_result bake__image_bridge_load_memory(const void *data, size_t s
         return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed: %s", name, e.what());
     } catch (...) {
         return bake__error_set(err, BAKE_ERR_INTERNAL, "%s: image reader failed", name);
-    }
-}
-
-/* The PNG file's bytes in memory (bake__malloc'd): the library writes them through the
- * one atomic output file (formats, fur_outfile). */
-BRIDGE_API bake_result bake__image_bridge_encode_png(uint32_t width, uint32_t height, const uint8_t *rgba,
-                                                    uint8_t **png, size_t *png_size, bake_error *err)
-{
-    if (!rgba || !png || !png_size || width == 0 || height == 0)
-        return bake__error_set(err, BAKE_ERR_ARGUMENT, "bake_image_write_png: bad arguments");
-    *png = nullptr;
-    *png_size = 0;
-    try {
-        std::vector<unsigned char> bytes;
-        OIIO::Filesystem::IOVecOutput proxy(bytes);
-        auto out = OIIO::ImageOutput::create("png");
-        if (!out)
-            return bake__error_set(err, BAKE_ERR_INTERNAL, "no PNG writer");
-        OIIO::ImageSpec spec((int)width, (int)height, 4, OIIO::TypeDesc::UINT8);
-        if (!out->set_ioproxy(&proxy) || !out->open("memory.png", spec) ||
-            !out->write_image(OIIO::TypeDesc::UINT8, rgba) || !out->close()) {
-            std::string msg = out->geterror();
-            return bake__error_set(err, BAKE_ERR_INTERNAL, "cannot encode a PNG: %s", msg.c_str());
-        }
-        uint8_t *copy = static_cast<uint8_t *>(bake__malloc(bytes.size() ? bytes.size() : 1));
-        if (!copy)
-            return bake__error_set(err, BAKE_ERR_NOMEM, "out of memory");
-        if (!bytes.empty())
-            std::memcpy(copy, bytes.data(), bytes.size());
-        *png = copy;
-        *png_size = bytes.size();
-        return BAKE_OK;
-    } catch (const std::exception &e) {
-        return bake__error_set(err, BAKE_ERR_INTERNAL, "image writer failed: %s", e.what());
-    } catch (...) {
-        return bake__error_set(err, BAKE_ERR_INTERNAL, "image writer failed");
     }
 }

@@ -25,11 +25,9 @@
 
 typedef bake_result (*load_memory_fn)(const void *, size_t, const char *, uint32_t *, uint32_t *,
                                       uint8_t **, bake_error *);
-typedef bake_result (*encode_png_fn)(uint32_t, uint32_t, const uint8_t *, uint8_t **, size_t *, bake_error *);
 
 static struct {
     load_memory_fn load_memory;
-    encode_png_fn encode_png;
     char why[PATH_MAX + 256]; /* why the module is not there */
 } bridge;
 static pthread_once_t bridge_once = PTHREAD_ONCE_INIT;
@@ -67,19 +65,17 @@ static void bridge_load(void)
     void (*bind_fn)(bake_result (*)(bake_error *, bake_result, const char *, ...), void *(*)(size_t));
     memcpy(&bind_fn, &bind, sizeof bind);
     bind_fn(bake__error_set, bake__malloc);
-    void *load_memory = symbol(h, "bake__image_bridge_load_memory"),
-         *encode_png = symbol(h, "bake__image_bridge_encode_png");
-    if (!load_memory || !encode_png)
+    void *load_memory = symbol(h, "bake__image_bridge_load_memory");
+    if (!load_memory)
         return;
     /* object to function pointer: POSIX allows it */
     memcpy(&bridge.load_memory, &load_memory, sizeof load_memory);
-    memcpy(&bridge.encode_png, &encode_png, sizeof encode_png);
 }
 
 static int bridge_ready(const char *what, bake_error *err, bake_result *r)
 {
     pthread_once(&bridge_once, bridge_load);
-    if (bridge.load_memory && bridge.encode_png)
+    if (bridge.load_memory)
         return 1;
     *r = bake__error_set(err, BAKE_ERR_INTERNAL, "%s: the image reader cannot be loaded: %s", what, bridge.why);
     return 0;
