@@ -60,7 +60,8 @@ enum {
  * lean alone, is built with the rest in furrt_create; the others when an asset needs them.
  * FURRT_SHAPE_LEAN_VERTEX (FUR_LEAN_VERTEX): the shells take the lean from the vertices
  * (attribute FURRT_ATTR_LEAN) instead of the groom texture, where groom.c found it linear
- * over every triangle; it applies to the shell programs only. */
+ * over every triangle (and, clumped, every triangle small against a clump cell), and trace
+ * back per vertex (without motion); it applies to the shell programs only. */
 enum { FURRT_SHAPE_CLUMP = 1, FURRT_SHAPE_CURL = 2, FURRT_SHAPE_LEAN_VERTEX = 4,
        FURRT_SHAPE_VARIANTS = 8 };
 
@@ -79,8 +80,8 @@ typedef struct furrt_frame_ubo {
     float motion[4];         /* x hair length (world units), y curvature exponent */
     float gshape[4];         /* groomed: x clump cell side (fur UV; 0 none), y clump, z curl (turns
                                 per L), w curl radius (object units) */
-    float gmisc[4];          /* groomed: x the seed's bits (u32), y curl phase cell side (fur UV);
-                                every asset: z HAIR's last level */
+    float gmisc[4];          /* groomed: x the seed's bits (u32), y the clump or curl phase cell's
+                                side (fur UV); every asset: z HAIR's last level */
     float strand[4];         /* strands: x segments, y hair radius (object), z a pixel's world size
                                 at clip w 1, w the model's scale */
 } furrt_frame_ubo;
@@ -232,6 +233,7 @@ struct furrt {
     GLuint ubo;
     GLint max_texture_size, max_texture_buffer_texels;
     int s3tc_srgb;           /* BC1 sRGB levels go to GL as they are (else decoded: asset.c) */
+    int groom_per_fragment;  /* FURRT_GROOM_PER_FRAGMENT: no per-vertex lean (groom.c) */
     furrt_asset *assets;
     furrt_motion *motions;
     furrt_skin *skins;

@@ -1,8 +1,9 @@
 /* groom.c — a groomed asset's GL side (FORMAT.md "Chunks added in version 2.2: the groom"):
  * the GROM texture and, per vertex, the fur-UV offsets of the unit tangent T and bitangent B,
  * with which the fins take a clump's UV pull to the surface (shells take the same map exactly
- * per triangle from screen derivatives, shell_fs), and the lean at every vertex, from which the
- * shells interpolate it where it is linear over every triangle (FURRT_SHAPE_LEAN_VERTEX). */
+ * per triangle from screen derivatives, shell_fs), and the lean at every vertex: where it is
+ * linear over every triangle (FURRT_SHAPE_LEAN_VERTEX), the shells trace back per vertex and
+ * the fragments interpolate (shaders.c mesh_vs). */
 #include "furrt_internal.h"
 
 #include <math.h>
@@ -38,16 +39,18 @@ static void lean_at(const uint8_t *g, uint32_t w, uint32_t h, double u, double v
 /* The widest triangle (its fur-UV box, in GROM texels) whose lean is checked for linearity,
  * and the largest difference allowed between the lean interpolated from its corners and the
  * texture's: three GROM steps (1/127 each), a lean at most 1.4 degrees off, well within what
- * the shells' back-trace already takes (the lean at the fragment for the root's). */
-enum { LEAN_MAX_TEXELS = 8 };
+ * the shells' back-trace already takes (the lean at the fragment for the root's). Clumped,
+ * the shells then also find the clump per vertex (glsl_groom.c fur_clump_vertex: exact where
+ * a triangle holds at most two clumps), so no triangle may be wider than a third of a clump
+ * cell either. */
+enum { LEAN_MAX_TEXELS = 8, CLUMP_CELL_PARTS = 3 };
 static const double LEAN_TOLERANCE = 3.0 / 127.0;
 
 /* The lean at every vertex (2 floats each), and whether it stands for the texture's: whether
  * over every triangle the lean interpolated from its corners stays within LEAN_TOLERANCE of
  * GROM's, sampled at least once per texel across the triangle. Triangles wider than
- * LEAN_MAX_TEXELS texels are not checked: the texture may hold detail inside them, and the
- * answer is no. */
-static int vertex_lean(const fur_view *v, float *lean)
+ * max_span texels are not checked: the answer is no. */
+static int vertex_lean(const fur_view *v, float *lean, double max_span)
 {
     const fur_params *p = v->params;
     const uint8_t *g = v->groom.level_data[0];
@@ -69,7 +72,7 @@ static int vertex_lean(const fur_view *v, float *lean)
                 hi[k] = fmax(hi[k], u[c][k]);
             }
         double span = fmax((hi[0] - lo[0]) * w, (hi[1] - lo[1]) * h);
-        if (!(span <= LEAN_MAX_TEXELS))
+        if (!(span <= max_span))
             return 0;
         int n = (int)ceil(span) + 1; /* barycentric steps: at most a texel apart */
         for (int a = 0; a <= n; a++)
@@ -184,7 +187,11 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
     }
     vertex_duv(v, duv, acc);
     /* the scratch (7 floats per vertex) holds the leans (2) */
-    int lean_per_vertex = vertex_lean(v, acc);
+    double max_span = LEAN_MAX_TEXELS;
+    if (sh->clump_size > 0.0f && sh->clump > 0.0f)
+        max_span = fmin(max_span, (double)sh->clump_size * sh->uv_per_world *
+                                      fmin(v->groom.width, v->groom.height) / CLUMP_CELL_PARTS);
+    int lean_per_vertex = !rt->groom_per_fragment && vertex_lean(v, acc, max_span);
     if (lean_per_vertex) {
         glGenBuffers(1, &a->buffers[FURRT_BUF_LEAN]);
         glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_LEAN]);

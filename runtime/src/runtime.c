@@ -45,6 +45,7 @@ furrt_result furrt_create(const furrt_desc *desc, furrt **out, furrt_error *err)
     rt->allocator = desc->allocator;
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &rt->max_texture_size);
     glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &rt->max_texture_buffer_texels);
+    rt->groom_per_fragment = (desc->flags & FURRT_GROOM_PER_FRAGMENT) != 0;
     rt->s3tc_srgb = !(desc->flags & FURRT_DECODE_BC1) && epoxy_has_gl_extension("GL_EXT_texture_compression_s3tc") &&
                     (epoxy_has_gl_extension("GL_EXT_texture_sRGB") ||
                      epoxy_has_gl_extension("GL_EXT_texture_compression_s3tc_srgb"));

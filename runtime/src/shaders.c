@@ -23,7 +23,8 @@ static const char common_src[] =
     "    vec4 u_shells;      /* x 1/N, y fin band half width, z fin segments, w band in radii */\n"
     "    vec4 u_motion;      /* x hair length (world), y curvature exponent k, z 1: deformed */\n"
     "    vec4 u_gshape;      /* groomed: x clump cell (UV), y clump, z curl, w curl radius */\n"
-    "    vec4 u_gmisc;       /* groomed: x seed (bits), y curl phase cell (UV); z HAIR's last level */\n"
+    "    vec4 u_gmisc;       /* groomed: x seed (bits), y clump or curl phase cell (UV); z HAIR's\n"
+    "                         * last level */\n"
     "    vec4 u_strand;      /* strands: x segments, y hair radius, z pixel at w 1, w scale */\n"
     "};\n"
     "vec3 fur_view_vec(vec3 wpos) {\n"
@@ -80,6 +81,19 @@ static const char mesh_vs[] =
     "layout(location = 7) in vec2 a_lean; /* the lean at the vertex (groom.c) */\n"
     "out vec2 v_lean;\n"
     "#endif\n"
+    "#ifdef FUR_TRACE_VERTEX\n"
+    "out vec2 v_q;    /* the root the lean traces back to from this shell (fur UV) */\n"
+    "out float v_t;   /* the hair's parameter there, arc / L */\n"
+    "out vec3 v_hair; /* the hair's direction (world) */\n"
+    "#ifdef FUR_CURL\n"
+    "out vec4 v_curl; /* the curl's basis there (fur_curl_uv) */\n"
+    "#endif\n"
+    "#ifdef FUR_CLUMP_VERTEX\n"
+    "flat out vec4 v_cc; /* fur_clump_vertex */\n"
+    "flat out vec4 v_cp;\n"
+    "out float v_sd;\n"
+    "#endif\n"
+    "#endif\n"
     "#endif\n"
     "out vec2 v_uv;\n"
     "out vec3 v_n;\n"
@@ -105,6 +119,28 @@ static const char mesh_vs[] =
     "    v_tg = mat3(u_model) * a_tan.xyz;\n"
     "    v_uv = a_uv;\n"
     "    v_h = h;\n"
+    "#ifdef FUR_TRACE_VERTEX\n"
+    "    /* The shells' back-trace along the lean (shell_fs) at the vertex: the lean is linear\n"
+    "     * over every triangle (groom.c), and so, to well under a texel, are the root and the\n"
+    "     * curl's basis made from it; the fragments interpolate them. */\n"
+    "    {\n"
+    "        vec2 g = a_lean;\n"
+    "        float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
+    "        float L = u_spec.w, arc = h * L / ct;\n"
+    "        mat2 J = mat2(a_duv.xy, a_duv.zw);\n"
+    "        v_q = a_uv - J * (arc * g);\n"
+    "        v_t = arc / L;\n"
+    "        vec3 Nw = normalize(v_n), Tw = normalize(v_tg - Nw * dot(Nw, v_tg));\n"
+    "        v_hair = ct * Nw + g.x * Tw + g.y * ((a_tan.w < 0.0 ? -1.0 : 1.0) * cross(Nw, Tw));\n"
+    "#ifdef FUR_CURL\n"
+    "        mat2 cb = fur_curl_uv(J, g, ct, arc, L);\n"
+    "        v_curl = vec4(cb[0], cb[1]);\n"
+    "#endif\n"
+    "#ifdef FUR_CLUMP_VERTEX\n"
+    "        fur_clump_vertex(v_q, v_t, v_cc, v_cp, v_sd);\n"
+    "#endif\n"
+    "    }\n"
+    "#endif\n"
     "    gl_Position = u_view_proj * w;\n"
     "}\n";
 
@@ -135,8 +171,25 @@ static const char base_fs[] =
 static const char shell_fs[] =
     "uniform sampler2D u_hair;\n"
     "#ifdef FUR_GROOM\n"
+    "#ifdef FUR_TRACE_VERTEX\n"
+    "in vec2 v_q;\n"
+    "in float v_t;\n"
+    "in vec3 v_hair;\n"
+    "#ifdef FUR_CURL\n"
+    "in vec4 v_curl;\n"
+    "#define FUR_CURL_V mat2(v_curl.xy, v_curl.zw)\n"
+    "#else\n"
+    "#define FUR_CURL_V mat2(0.0)\n"
+    "#endif\n"
+    "#ifdef FUR_CLUMP_VERTEX\n"
+    "flat in vec4 v_cc;\n"
+    "flat in vec4 v_cp;\n"
+    "in float v_sd;\n"
+    "#endif\n"
+    "#else\n"
     "in vec4 v_duv;\n"
     "in float v_tw;\n"
+    "#endif\n"
     "/* The lean at the fragment: interpolated from the vertices where it is linear over every\n"
     " * triangle (groom.c), else read from the groom texture. */\n"
     "#ifdef FUR_LEAN_VERTEX\n"
@@ -167,8 +220,9 @@ static const char shell_fs[] =
     "    /* Clumps and curl about the bent hair as about the straight one (fur_unshape; the\n"
     "     * curl's offset in the rest frame). */\n"
     "#if defined(FUR_CLUMP) || defined(FUR_CURL)\n"
-    "    if (!fur_unshape(uv, mat2(v_duv.xy, v_duv.zw), g0,\n"
-    "                     sqrt(max(1.0 - dot(g0, g0), 1e-4)), t * u_spec.w, u_spec.w))\n"
+    "    if (!fur_unshape(uv, FUR_CURL_UV(mat2(v_duv.xy, v_duv.zw), g0,\n"
+    "                                     sqrt(max(1.0 - dot(g0, g0), 1e-4)), t * u_spec.w, u_spec.w),\n"
+    "                     t))\n"
     "        discard;\n"
     "#endif\n"
     "#else\n"
@@ -184,6 +238,17 @@ static const char shell_fs[] =
     "     * lies back along the lean (g read again there), the clump pull inverted about\n"
     "     * the nearest clump centre c, r = (x - k c) / (1 - k), and the curl's offset. */\n"
     "    float L = u_spec.w;\n"
+    "#ifdef FUR_TRACE_VERTEX\n"
+    "    /* made per vertex (mesh_vs) */\n"
+    "    vec2 q = v_q;\n"
+    "    float arc = v_t * L;\n"
+    "#ifdef FUR_CLUMP_VERTEX\n"
+    "    if (!fur_unshape_pair(q, FUR_CURL_V, v_t, v_cc, v_cp, v_sd)) discard;\n"
+    "#else\n"
+    "    if (!fur_unshape(q, FUR_CURL_V, v_t)) discard;\n"
+    "#endif\n"
+    "    T = normalize(v_hair);\n"
+    "#else\n"
     "    float z = v_h * L;\n"
     "    /* J: the UV offsets of the unit T and B, per vertex (groom.c: the triangles' dual\n"
     "     * bases, area-weighted, on the vertex's T and B), interpolated: the vertex stage's\n"
@@ -194,12 +259,13 @@ static const char shell_fs[] =
     "    float ct = sqrt(max(1.0 - dot(g, g), 1e-4));\n"
     "    float arc = z / ct;\n"
     "    vec2 q = uv - J * (arc * g);\n"
-    "    if (!fur_unshape(q, J, g, ct, arc, L)) discard;\n"
+    "    if (!fur_unshape(q, FUR_CURL_UV(J, g, ct, arc, L), arc / L)) discard;\n"
+    "    vec3 Nw = normalize(v_n), Tw = normalize(v_tg - Nw * dot(Nw, v_tg));\n"
+    "    T = normalize(ct * Nw + g.x * Tw + g.y * ((v_tw < 0.0 ? -1.0 : 1.0) * cross(Nw, Tw)));\n"
+    "#endif\n"
     "    uv = q;\n"
     "    t = arc / L;\n"
     "    if (t > 1.0) discard; /* past the longest hair */\n"
-    "    vec3 Nw = normalize(v_n), Tw = normalize(v_tg - Nw * dot(Nw, v_tg));\n"
-    "    T = normalize(ct * Nw + g.x * Tw + g.y * ((v_tw < 0.0 ? -1.0 : 1.0) * cross(Nw, Tw)));\n"
     "#endif\n"
     "#ifdef FUR_GROOM\n"
     "    /* The level of detail of the fragment's own footprint: the back-trace's derivatives\n"
@@ -501,8 +567,8 @@ static GLuint compile(furrt *rt, furrt_error *err, GLenum stage, const char *pro
     return s;
 }
 
-/* define goes into both stages; the program goes to *out; vs_shading: the vertex shader lights
- * (the fins'). fs NULL:
+/* define goes into both stages; the program goes to *out; vs_shading: the vertex shader has
+ * the shading and groom functions (the fins light per vertex, groomed shells trace). fs NULL:
  * a vertex-only program whose outputs `varyings` (varying_count of them, one buffer each) go
  * to transform feedback. */
 static furrt_result link(furrt *rt, furrt_error *err, int which, GLuint *out, const char *define,
@@ -585,12 +651,12 @@ static const struct {
     [FURRT_PROG_MDILATE] = {"", furrt__fullscreen_vs, furrt__mdilate_fs, 0, 0},
     [FURRT_PROG_MUPDATE] = {"", furrt__fullscreen_vs, furrt__mupdate_fs, 0, 0},
     [FURRT_PROG_SKIN] = {"", skin_vs, NULL, 0, 0, skin_varyings, 3},
-    [FURRT_PROG_SHELL_GROOM] = {def_groom, mesh_vs, shell_fs, 0, 1},
+    [FURRT_PROG_SHELL_GROOM] = {def_groom, mesh_vs, shell_fs, 1, 1},
     [FURRT_PROG_FIN_GROOM] = {def_groom, fin_vs, fin_fs, 1, 1},
     [FURRT_PROG_STRANDS] = {"", furrt__strand_vs, furrt__strand_fs, 1, 1},
     [FURRT_PROG_STRANDS_GROOM] = {def_groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
     [FURRT_PROG_STRANDS_MOTION] = {def_motion, furrt__strand_vs, furrt__strand_fs, 1, 1},
-    [FURRT_PROG_SHELL_MOTION_GROOM] = {def_motion_groom, mesh_vs, shell_fs, 0, 1},
+    [FURRT_PROG_SHELL_MOTION_GROOM] = {def_motion_groom, mesh_vs, shell_fs, 1, 1},
     [FURRT_PROG_FIN_MOTION_GROOM] = {def_motion_groom, fin_vs, fin_fs, 1, 1},
     [FURRT_PROG_STRANDS_MOTION_GROOM] = {def_motion_groom, furrt__strand_vs, furrt__strand_fs, 1, 1},
     [FURRT_PROG_MPOS_GROOM] = {def_groom, furrt__mpos_vs, furrt__mpos_fs, 1, 0},

@@ -19,7 +19,9 @@
 static furrt *rt;
 static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cli_down, *cli_x,
     *clumped, *curled, *sparse_curled, *comb_mapped;
-static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped, *fine_x;
+static furrt *rt_fragment; /* FURRT_GROOM_PER_FRAGMENT */
+static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped, *fine_x, *fine_x_ref,
+    *fine_clumped, *fine_clumped_ref;
 static char dense_path[1024], sparse_path[1024], default_path[1024], down_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
@@ -30,12 +32,12 @@ static const float *px(const float *img, int i, int j) { return img + 4 * ((size
 
 /* Coverage (alpha) across the right-hand silhouette, in tenths of the hair length out from
  * the sphere, over the pixels within 0.15 of the equator (where the view is a side view). */
-static void silhouette_profile(const furrt_asset *a, bool strands, double prof[10],
-                               double *gaps)
+static void silhouette_profile_of(furrt *r, const furrt_asset *a, bool strands, double prof[10],
+                                  double *gaps)
 {
     furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .strands = strands};
     harness_ortho_at(&d, SIL_CX, 0.0f, SIL_HALF);
-    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    assert_int_equal(harness_render(r, a, &d, NULL), FURRT_OK);
     int n[10] = {0}, mid = 0, open = 0;
     for (int k = 0; k < 10; k++)
         prof[k] = 0.0;
@@ -58,6 +60,10 @@ static void silhouette_profile(const furrt_asset *a, bool strands, double prof[1
     for (int k = 0; k < 10; k++)
         prof[k] /= n[k] > 0 ? n[k] : 1;
     *gaps = (double)open / (mid > 0 ? mid : 1);
+}
+static void silhouette_profile(const furrt_asset *a, bool strands, double prof[10], double *gaps)
+{
+    silhouette_profile_of(rt, a, strands, prof, gaps);
 }
 
 /* The two silhouette renders of the last compare_profiles (shells + fins, strands). */
@@ -348,6 +354,93 @@ static void test_clumps_leave_gaps(void **state)
     assert_true(wc <= 0.15);
     assert_true(r1 > 1.5 * r0); /* the strands' tufts */
     assert_true(s1 > 1.3 * s0); /* and the shells' (weaker: 32 shells blur a tuft's edge) */
+}
+
+/* Where the lean is linear over every triangle (groom.c), the shells trace back per vertex and
+ * the fragments interpolate the root; clumped, where also every triangle is under a third of a
+ * clump cell, they find the clump there too (the nearest two centres and the distance to the
+ * clump's edge at the vertices; the bisector of the two tested per fragment: exact but for
+ * the triangles at a corner of three clumps). On sphere:256 at 512 texels both draw what the
+ * per-fragment trace (FURRT_GROOM_PER_FRAGMENT, the texture's lean) draws: the silhouette's
+ * profile within 0.005, its coverage over windows of L / 32 (6 pixels) within 0.004 combed
+ * (the vertex lean's own 0.0017) and 0.0015 clumped and curled, the gaps between the tufts
+ * alike; face-on at most 0.5% of the pixels differ by more than 0.25. Seen: combed 0.001,
+ * 0.0017, 7 of 21272 pixels; clumped 0.002, 0.0006, 74. Broken, they fail: the trace's sign
+ * flipped 0.051, 946 pixels; the clump without the edge distance 0.006, without the bisector
+ * 0.011; the curl's phase a quarter turn off 0.059; the level of detail from the root's
+ * derivatives instead of the fragment's own (coarse levels keep their tallest hairs) 0.111. */
+typedef struct path_difference {
+    double profile, windows, gaps[2]; /* largest profile difference, window mean, gaps v / f */
+    int off, disc;                    /* face-on: pixels off by more than 0.25, of disc */
+} path_difference;
+
+/* a drawn by rt (per vertex where groom.c allows) against ref, the same asset in rt_fragment. */
+static path_difference paths_compared(const furrt_asset *a, const furrt_asset *ref, const char *what)
+{
+    path_difference r = {0};
+    double pv[10], pf[10];
+    int win = (int)ceil(L_HAIR / 32 / (2.0 * SIL_HALF / SIZE));
+    silhouette_profile(a, false, pv, &r.gaps[0]);
+    float *vertex = harness_copy();
+    silhouette_profile_of(rt_fragment, ref, false, pf, &r.gaps[1]);
+    print_message("%s: coverage across the silhouette (per vertex / per fragment)\n", what);
+    for (int k = 0; k < 10; k++) {
+        print_message("  %.1f..%.1f L: %.3f / %.3f\n", k / 10.0, (k + 1) / 10.0, pv[k], pf[k]);
+        r.profile = fmax(r.profile, fabs(pv[k] - pf[k]));
+    }
+    int n = 0;
+    double sum = 0.0;
+    for (int j = 0; j + win <= SIZE; j += win)
+        for (int i = 0; i + win <= SIZE; i += win) {
+            double x = 0.0, y = 0.0;
+            for (int v = j; v < j + win; v++)
+                for (int u = i; u < i + win; u++) {
+                    x += px(vertex, u, v)[3];
+                    y += px(H.img, u, v)[3];
+                }
+            if (x + y > 0.0) {
+                sum += fabs(x - y) / (win * win);
+                n++;
+            }
+        }
+    free(vertex);
+    r.windows = n ? sum / n : 1.0;
+    /* face-on, where the shells draw all of it */
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true};
+    harness_ortho(&d, 1.4f);
+    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
+    float *top = harness_copy();
+    assert_int_equal(harness_render(rt_fragment, ref, &d, NULL), FURRT_OK);
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, 1.4f, &x, &y);
+            if (x * x + y * y > 0.81)
+                continue;
+            r.off += fabs(px(top, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
+            r.disc++;
+        }
+    free(top);
+    print_message("  largest difference %.3f, mean |difference| %.4f over %dx%d windows, gaps %.3f / "
+                  "%.3f; face-on %d of %d pixels off by more than 0.25\n", r.profile, r.windows, win, win,
+                  r.gaps[0], r.gaps[1], r.off, r.disc);
+    return r;
+}
+
+static void test_per_vertex_trace(void **state)
+{
+    (void)state;
+    path_difference x = paths_compared(fine_x, fine_x_ref, "sphere:256, --comb 1,0,0");
+    assert_true(x.profile <= 0.005);
+    assert_true(x.windows <= 0.004);
+    assert_true(x.off <= x.disc / 200);
+    path_difference c = paths_compared(fine_clumped, fine_clumped_ref, "sphere:256, default shape, "
+                                       "--clump-size 0.15 --clump 0.8 --curl 2 --curl-radius 0.03");
+    assert_true(c.profile <= 0.005);
+    assert_true(c.windows <= 0.0015);
+    assert_true(fabs(c.gaps[0] - c.gaps[1]) <= 0.01);
+    assert_true(c.gaps[1] > 0.1); /* there are gaps to match */
+    assert_true(c.off <= c.disc / 200);
 }
 
 /* Face-on, the mean coverage (alpha, base off) within 0.7 of the centre. */
@@ -690,7 +783,8 @@ static const char *bake(const char *name, const char *extra, char *path, size_t 
 static int setup(void **state)
 {
     (void)state;
-    if (furrt_create(NULL, &rt, NULL))
+    if (furrt_create(NULL, &rt, NULL) ||
+        furrt_create(&(furrt_desc){.flags = FURRT_GROOM_PER_FRAGMENT}, &rt_fragment, NULL))
         return -1;
     dense = load(bake("dense.fur", PINNED_SHAPE, dense_path, sizeof dense_path));
     deflt = load(bake("default.fur", "", default_path, sizeof default_path));
@@ -714,8 +808,15 @@ static int setup(void **state)
     char pf[1024];
     fine_x = load(bake_mesh("builtin:sphere:256", "fine_x.fur",
                             PINNED_SHAPE "--hair-size 512 --comb 1,0,0", pf, sizeof pf));
-    char p3[1024];
+    char p3[1024], pf2[1024];
     clumped = load(bake("clumped.fur", PINNED_SHAPE "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
+    fine_clumped = load(bake_mesh("builtin:sphere:256", "fine_clumped.fur",
+                                  "--hair-size 512 --clump-size 0.15 --clump 0.8 --curl 2 --curl-radius 0.03",
+                                  pf2, sizeof pf2));
+    if (!fine_x || !fine_clumped ||
+        furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf}, &fine_x_ref, NULL) ||
+        furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf2}, &fine_clumped_ref, NULL))
+        return -1;
     char p4[1024], p5[1024];
     curled = load(bake("curled.fur", PINNED_SHAPE "--curl 2 --curl-radius 0.03", p4, sizeof p4));
     sparse_curled = load(bake("sparse_curled.fur", PINNED_SHAPE "--density 40 --curl 2 --curl-radius 0.03", p5,
@@ -735,7 +836,8 @@ static int setup(void **state)
         return -1;
     snprintf(extra, sizeof extra, PINNED_SHAPE "--comb-map '%s' --lean 60", img);
     comb_mapped = load(bake("comb_map.fur", extra, p6, sizeof p6));
-    if (!cli_down || !cli_x || !fine_x || !clumped || !curled || !sparse_curled || !comb_mapped)
+    if (!cli_down || !cli_x || !fine_x || !clumped || !curled || !sparse_curled || !comb_mapped ||
+        !fine_clumped)
         return -1;
     return combed_t && combed_b && unleaned && plain ? 0 : -1;
 }
@@ -745,6 +847,7 @@ static int teardown(void **state)
     (void)state;
     free(last_shells);
     free(last_strands);
+    furrt_destroy(rt_fragment);
     furrt_destroy(rt);
     return 0;
 }
@@ -767,6 +870,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_motion_settles_to_groom),
         cmocka_unit_test(test_motion_groom_follows_model),
         cmocka_unit_test(test_clumps_leave_gaps),
+        cmocka_unit_test(test_per_vertex_trace),
         cmocka_unit_test(test_curl_covers_more),
         cmocka_unit_test(test_clumps_and_curl_with_motion),
     };

@@ -765,9 +765,13 @@ static int programs_of(const furrt *rt)
  * from the vertices: two more shell programs (with and without motion), the shape's other
  * five shared. A lean equal everywhere is linear: the clumped-only asset (no comb) took its
  * shells so, and a clumped and curled one without a comb adds two shells to the first
- * clumped and curled asset's five. The combed sphere:48 at 128 texels is not linear near
- * its poles, where the comb's projection turns (its shells read the texture); a combed
- * sphere:256, its triangles under 2 x 4 texels, is (two more). */
+ * clumped and curled asset's five, unless a triangle is wider than a third of a clump cell
+ * (the shells then find the clump per fragment): clump cells of 0.3 are 0.073 across in fur
+ * UV, a third of that narrower than the sphere:48's triangles (up to 0.042: none added),
+ * cells of 1.0 0.24 (two added). The combed
+ * sphere:48 at 128 texels is not linear near its poles, where the comb's projection turns
+ * (its shells read the texture); a combed sphere:256, its triangles under 2 x 4 texels, is
+ * (two more). */
 static void test_groom_variants_built_once(void **state)
 {
     (void)state;
@@ -790,23 +794,26 @@ static void test_groom_variants_built_once(void **state)
         assert_int_equal(programs_of(rt), expect[i]);
         assert_int_equal(harness_render(rt, a[i], &d, NULL), FURRT_OK);
     }
-    char straight[1024], fine[1024], cmd[4096];
-    assert_non_null(harness_bake("v_straight.fur", "--hair-size 128 --clump-size 0.3 --clump 0.5 --curl 2 "
+    char coarse[1024], straight[1024], fine[1024], cmd[4096];
+    assert_non_null(harness_bake("v_coarse.fur", "--hair-size 128 --clump-size 0.3 --clump 0.5 --curl 2 "
+                                                 "--curl-radius 0.02", coarse, sizeof coarse));
+    assert_non_null(harness_bake("v_straight.fur", "--hair-size 128 --clump-size 1 --clump 0.5 --curl 2 "
                                                    "--curl-radius 0.02", straight, sizeof straight));
     snprintf(fine, sizeof fine, "%s/v_fine.fur", H.work);
     snprintf(cmd, sizeof cmd, "'%s' bake builtin:sphere:256 -o '%s' -q --hair-size 512 --comb 1,0,0",
              harness_furbake, fine);
     assert_int_equal(system(cmd), 0);
-    furrt_asset *b[2] = {NULL, NULL};
-    const char *more[2] = {straight, fine};
-    for (int i = 0; i < 2; i++) {
+    furrt_asset *b[3] = {NULL, NULL, NULL};
+    const char *more[3] = {coarse, straight, fine};
+    const int more_expect[3] = {33, 35, 37};
+    for (int i = 0; i < 3; i++) {
         assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = more[i]}, &b[i], NULL), FURRT_OK);
-        assert_int_equal(programs_of(rt), 35 + 2 * i);
+        assert_int_equal(programs_of(rt), more_expect[i]);
     }
     assert_int_equal(created[K_PROGRAM], 37);
     for (int i = 0; i < 4; i++)
         furrt_asset_destroy(rt, a[i]);
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < 3; i++)
         furrt_asset_destroy(rt, b[i]);
     assert_int_equal(programs_of(rt), 37); /* kept for the next asset of these shapes */
     furrt_destroy(rt);

@@ -178,13 +178,17 @@ enum {
      * GL_EXT_texture_compression_s3tc and sRGB S3TC formats (GL_EXT_texture_sRGB or
      * GL_EXT_texture_compression_s3tc_srgb; not core in GL 3.3) the runtime always does:
      * the level is uploaded as SRGB8_ALPHA8, 8 times the GPU memory. RGTC2 is core (GL 3.0). */
-    FURRT_DECODE_BC1 = 1u << 0
+    FURRT_DECODE_BC1 = 1u << 0,
+    /* Shells trace every groomed hair back per fragment, even where the lean is linear over
+     * every triangle and the runtime would trace per vertex and find the clump there (a
+     * reference for tests of that path; it costs more). */
+    FURRT_GROOM_PER_FRAGMENT = 1u << 1
 };
 
 typedef struct furrt_desc {
     furrt_logger logger;       /* default: silent */
     furrt_allocator allocator; /* default: malloc / free */
-    unsigned flags;            /* FURRT_DECODE_BC1 */
+    unsigned flags;            /* FURRT_DECODE_BC1, FURRT_GROOM_PER_FRAGMENT */
 } furrt_desc;
 
 /* Creates the runtime on the current GL context and compiles its shaders (once).
