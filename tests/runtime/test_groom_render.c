@@ -21,7 +21,7 @@ static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cl
     *clumped, *curled, *sparse_curled, *comb_mapped;
 static furrt *rt_fragment; /* FURRT_GROOM_PER_FRAGMENT */
 static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped, *fine_x, *fine_x_ref,
-    *fine_clumped, *fine_clumped_ref;
+    *fine_curled, *fine_curled_ref, *fine_clumped, *fine_clumped_ref;
 static char dense_path[1024], sparse_path[1024], default_path[1024], down_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
@@ -363,12 +363,13 @@ static void test_clumps_leave_gaps(void **state)
  * the triangles at a corner of three clumps). On sphere:256 at 512 texels both draw what the
  * per-fragment trace (FURRT_GROOM_PER_FRAGMENT, the texture's lean) draws: the silhouette's
  * profile within 0.005, its coverage over windows of L / 32 (6 pixels) within 0.004 combed
- * (the vertex lean's own 0.0017) and 0.0015 clumped and curled, the gaps between the tufts
- * alike; face-on at most 0.5% of the pixels differ by more than 0.25. Seen: combed 0.001,
- * 0.0017, 7 of 21272 pixels; clumped 0.002, 0.0006, 74. Broken, they fail: the trace's sign
- * flipped 0.051, 946 pixels; the clump without the edge distance 0.006, without the bisector
- * 0.011; the curl's phase a quarter turn off 0.059; the level of detail from the root's
- * derivatives instead of the fragment's own (coarse levels keep their tallest hairs) 0.111. */
+ * (the vertex lean's own 0.0017) and 0.0015 curled, clumped and curled, the gaps between the
+ * tufts alike; face-on at most 0.5% of the pixels differ by more than 0.25. Seen: combed
+ * 0.001, 0.0017, 7 of 21272 pixels; curled 0 (no lean: the same sums); clumped 0.002, 0.0006,
+ * 74. Broken, they fail: the trace's sign flipped 0.051, 946 pixels; the curl's basis columns
+ * swapped 0.020; the clump without the edge distance 0.006, without the bisector 0.011; the
+ * curl's phase a quarter turn off 0.059; the level of detail from the root's derivatives
+ * instead of the fragment's own (coarse levels keep their tallest hairs) 0.111. */
 typedef struct path_difference {
     double profile, windows, gaps[2]; /* largest profile difference, window mean, gaps v / f */
     int off, disc;                    /* face-on: pixels off by more than 0.25, of disc */
@@ -434,6 +435,11 @@ static void test_per_vertex_trace(void **state)
     assert_true(x.profile <= 0.005);
     assert_true(x.windows <= 0.004);
     assert_true(x.off <= x.disc / 200);
+    path_difference u = paths_compared(fine_curled, fine_curled_ref, "sphere:256, default shape, "
+                                       "--curl 2 --curl-radius 0.03");
+    assert_true(u.profile <= 0.005);
+    assert_true(u.windows <= 0.0015);
+    assert_true(u.off <= u.disc / 200);
     path_difference c = paths_compared(fine_clumped, fine_clumped_ref, "sphere:256, default shape, "
                                        "--clump-size 0.15 --clump 0.8 --curl 2 --curl-radius 0.03");
     assert_true(c.profile <= 0.005);
@@ -808,13 +814,16 @@ static int setup(void **state)
     char pf[1024];
     fine_x = load(bake_mesh("builtin:sphere:256", "fine_x.fur",
                             PINNED_SHAPE "--hair-size 512 --comb 1,0,0", pf, sizeof pf));
-    char p3[1024], pf2[1024];
+    char p3[1024], pf2[1024], pf3[1024];
     clumped = load(bake("clumped.fur", PINNED_SHAPE "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
     fine_clumped = load(bake_mesh("builtin:sphere:256", "fine_clumped.fur",
                                   "--hair-size 512 --clump-size 0.15 --clump 0.8 --curl 2 --curl-radius 0.03",
                                   pf2, sizeof pf2));
-    if (!fine_x || !fine_clumped ||
+    fine_curled = load(bake_mesh("builtin:sphere:256", "fine_curled.fur",
+                                 "--hair-size 512 --curl 2 --curl-radius 0.03", pf3, sizeof pf3));
+    if (!fine_x || !fine_clumped || !fine_curled ||
         furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf}, &fine_x_ref, NULL) ||
+        furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf3}, &fine_curled_ref, NULL) ||
         furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf2}, &fine_clumped_ref, NULL))
         return -1;
     char p4[1024], p5[1024];
