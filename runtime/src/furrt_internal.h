@@ -298,6 +298,9 @@ uint32_t furrt__select_fins(const furrt_asset *a, const float model[16], const f
  * offsets of the unit T and B: vertex attribute FURRT_ATTR_DUV and buffer texture
  * FURRT_TEX_DUV) and shape; nothing for other assets. FURRT_ERR_NOMEM when scratch fails. */
 furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v);
+/* Binds a groomed asset's per-vertex attributes (the UV map, the lean where it is per vertex)
+ * into the bound vertex array: the asset's own, and the deformed vertices' (vertices.c). */
+void furrt__bind_groom_attribs(const furrt_asset *a);
 
 /* strands.c: finds the hairs' roots in HAIR's level 0 and places them on the mesh into
  * a->strand_buf / strand_vao / strand_count. FURRT_ERR_NOMEM when scratch fails. */

@@ -162,6 +162,20 @@ static void vertex_duv(const fur_view *v, float *duv, float *acc)
     }
 }
 
+void furrt__bind_groom_attribs(const furrt_asset *a)
+{
+    if (a->buffers[FURRT_BUF_DUV]) {
+        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_DUV]);
+        glVertexAttribPointer(FURRT_ATTR_DUV, 4, GL_FLOAT, GL_FALSE, 16, NULL);
+        glEnableVertexAttribArray(FURRT_ATTR_DUV);
+    }
+    if (a->buffers[FURRT_BUF_LEAN]) {
+        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_LEAN]);
+        glVertexAttribPointer(FURRT_ATTR_LEAN, 2, GL_FLOAT, GL_FALSE, 8, NULL);
+        glEnableVertexAttribArray(FURRT_ATTR_LEAN);
+    }
+}
+
 furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
 {
     if (!v->shape || v->groom.levels == 0)
@@ -196,10 +210,6 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
         glGenBuffers(1, &a->buffers[FURRT_BUF_LEAN]);
         glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_LEAN]);
         glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(8 * (nv ? nv : 1)), acc, GL_STATIC_DRAW);
-        glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
-        glVertexAttribPointer(FURRT_ATTR_LEAN, 2, GL_FLOAT, GL_FALSE, 8, NULL);
-        glEnableVertexAttribArray(FURRT_ATTR_LEAN);
-        glBindVertexArray(0);
     }
     furrt__free(&rt->allocator, acc);
 
@@ -208,8 +218,7 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
     glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(16 * (nv ? nv : 1)), duv, GL_STATIC_DRAW);
     furrt__free(&rt->allocator, duv);
     glBindVertexArray(a->vaos[FURRT_VAO_MESH]);
-    glVertexAttribPointer(FURRT_ATTR_DUV, 4, GL_FLOAT, GL_FALSE, 16, NULL);
-    glEnableVertexAttribArray(FURRT_ATTR_DUV);
+    furrt__bind_groom_attribs(a);
     glBindVertexArray(0);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
 

@@ -55,11 +55,7 @@ void furrt__vertices_make(furrt_vertices *v, const furrt_asset *a, int own_tange
     glVertexAttribPointer(FURRT_ATTR_UV, 2, GL_FLOAT, GL_FALSE, 8, NULL);
     for (GLuint i = 0; i < 4; i++)
         glEnableVertexAttribArray(i);
-    if (a->buffers[FURRT_BUF_DUV]) { /* groomed: the UV map moves with the vertices' frames */
-        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_DUV]);
-        glVertexAttribPointer(FURRT_ATTR_DUV, 4, GL_FLOAT, GL_FALSE, 16, NULL);
-        glEnableVertexAttribArray(FURRT_ATTR_DUV);
-    }
+    furrt__bind_groom_attribs(a); /* groomed: the UV map moves with the vertices' frames */
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, a->buffers[FURRT_BUF_IDX]);
     glBindVertexArray((GLuint)old_vao);
     glBindBuffer(GL_ARRAY_BUFFER, (GLuint)old_buf);

@@ -23,6 +23,7 @@ static furrt *rt_fragment; /* FURRT_GROOM_PER_FRAGMENT */
 static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped, *fine_x, *fine_x_ref,
     *fine_curled, *fine_curled_ref, *fine_clumped, *fine_clumped_ref;
 static char dense_path[1024], sparse_path[1024], default_path[1024], down_path[1024];
+static char fine_x_path[1024];
 
 static const float *px(const float *img, int i, int j) { return img + 4 * ((size_t)j * SIZE + i); }
 
@@ -684,6 +685,43 @@ static furrt_motion *rest_motion(const furrt_asset *a)
     return m;
 }
 
+/* Deformed vertices (furrt_motion_set_vertices, skinning) are drawn from a vertex array of
+ * their own; an asset with the lean per vertex (fine_x) keeps it there: its rest positions set
+ * as deformed vertices draw its shells as its own vertices do (face-on, a motion state at
+ * rest), at most 0.5% of the pixels off by more than 0.25. */
+static void test_lean_vertex_deformed(void **state)
+{
+    (void)state;
+    fur_asset *fa = NULL;
+    assert_int_equal(fur_open_file(fine_x_path, &fa, NULL), FUR_OK);
+    const fur_view *v = fur_asset_view(fa);
+    furrt_motion *m = rest_motion(fine_x);
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .disable_fins = true, .motion = m};
+    harness_ortho(&d, 1.4f);
+    assert_int_equal(harness_render(rt, fine_x, &d, NULL), FURRT_OK);
+    float *own = harness_copy();
+    assert_int_equal(furrt_motion_set_vertices(rt, m, v->positions, v->normals, v->params->vertex_count,
+                                               NULL), FURRT_OK);
+    furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = {.no_gravity = true}};
+    assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+    assert_int_equal(harness_render(rt, fine_x, &d, NULL), FURRT_OK);
+    int off = 0, disc = 0;
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, 1.4f, &x, &y);
+            if (x * x + y * y > 0.81)
+                continue;
+            off += fabs(px(own, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
+            disc++;
+        }
+    print_message("deformed vertices at rest: %d of %d pixels off by more than 0.25\n", off, disc);
+    assert_true(off <= disc / 200);
+    free(own);
+    furrt_motion_destroy(rt, m);
+    fur_close(fa);
+}
+
 /* Clumps and curl are drawn with motion too (the spring's rest shape is the groomed one):
  * drawn with a motion state at rest, clumped fur keeps its tufts near the tips (the spread of
  * coverage along the silhouette as in test_clumps_leave_gaps, in shells + fins and in the
@@ -814,9 +852,9 @@ static int setup(void **state)
     cli_down = load(bake("comb_down.fur", PINNED_SHAPE "--comb 0,-1,0 --lean 60", down_path,
                          sizeof down_path));
     cli_x = load(bake("comb_x.fur", PINNED_SHAPE "--comb 1,0,0", p2, sizeof p2));
-    char pf[1024];
+    char *pf = fine_x_path;
     fine_x = load(bake_mesh("builtin:sphere:256", "fine_x.fur",
-                            PINNED_SHAPE "--hair-size 512 --comb 1,0,0", pf, sizeof pf));
+                            PINNED_SHAPE "--hair-size 512 --comb 1,0,0", pf, sizeof fine_x_path));
     char p3[1024], pf2[1024], pf3[1024];
     clumped = load(bake("clumped.fur", PINNED_SHAPE "--clump-size 0.15 --clump 0.8", p3, sizeof p3));
     fine_clumped = load(bake_mesh("builtin:sphere:256", "fine_clumped.fur",
@@ -885,6 +923,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_per_vertex_trace),
         cmocka_unit_test(test_curl_covers_more),
         cmocka_unit_test(test_clumps_and_curl_with_motion),
+        cmocka_unit_test(test_lean_vertex_deformed),
     };
     int rc = cmocka_run_group_tests(tests, setup, teardown);
     harness_free();
