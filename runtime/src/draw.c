@@ -325,8 +325,14 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
                                                          : FURRT_PROG_SHELL_MOTION)
                                               : groomed ? FURRT_PROG_SHELL_GROOM
                                                         : FURRT_PROG_SHELL, variant));
+        /* Shells that trace back per vertex clip where their hairs end (mesh_vs). */
+        int clip = !motion && (variant & FURRT_SHAPE_LEAN_VERTEX);
+        if (clip)
+            glEnable(GL_CLIP_DISTANCE0);
         glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
                                 (GLsizei)shells);
+        if (clip)
+            glDisable(GL_CLIP_DISTANCE0);
         calls++;
     }
     if (strands) {
