@@ -314,6 +314,8 @@ furrt_result furrt_asset_load(furrt *rt, const furrt_asset_desc *desc, furrt_ass
     /* The groomed programs with this shape's clump and curl compiled in (shaders.c): built
      * by the first asset that needs them, kept by the runtime. */
     furrt_result sr = a->groomed ? furrt__build_shape_programs(rt, a->shape_variant, err) : FURRT_OK;
+    if (sr == FURRT_OK && a->shell_split) /* and the other part's shells (groom.c) */
+        sr = furrt__build_shape_programs(rt, a->shape_variant & ~FURRT_SHAPE_LEAN_VERTEX, err);
     if (sr != FURRT_OK) {
         asset_release_gl(a);
         asset_free_cpu(rt, a);

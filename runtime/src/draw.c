@@ -47,6 +47,56 @@ static float projected_size(const furrt_asset *a, mat4 model, mat4 view, mat4 pr
     return 2.0f * r * focal / depth;
 }
 
+/* The shells, innermost first (instances are drawn in order, GL 3.3 core 10.5); returns the
+ * draw calls. Shells that trace back per vertex clip where their hairs end (mesh_vs). Split
+ * (groom.c): the part that traces back per vertex, then the rest, shell by shell, so that
+ * every shell still lies over the one below it everywhere; with motion the whole lean is read
+ * from the texture. */
+static uint32_t draw_shells(const furrt *rt, const furrt_asset *a, int which, int variant,
+                            int motion, GLsizei shells)
+{
+    int split = a->shell_split > 0 && (variant & FURRT_SHAPE_LEAN_VERTEX);
+    if (split && motion) {
+        variant &= ~FURRT_SHAPE_LEAN_VERTEX;
+        split = 0;
+    }
+    if (!split) {
+        int clip = !motion && (variant & FURRT_SHAPE_LEAN_VERTEX);
+        glUseProgram(furrt__program(rt, which, variant));
+        if (clip)
+            glEnable(GL_CLIP_DISTANCE0);
+        glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
+                                shells);
+        if (clip)
+            glDisable(GL_CLIP_DISTANCE0);
+        return 1;
+    }
+    GLuint part[2] = {furrt__program(rt, which, variant),
+                      furrt__program(rt, which, variant & ~FURRT_SHAPE_LEAN_VERTEX)};
+    GLint first[2] = {glGetUniformLocation(part[0], "u_shell0"),
+                      glGetUniformLocation(part[1], "u_shell0")};
+    size_t split_at = 3 * (size_t)a->shell_split;
+    GLsizei count[2] = {(GLsizei)split_at, (GLsizei)(a->index_count - split_at)};
+    const void *offset[2] = {NULL, (const void *)(sizeof(uint32_t) * split_at)};
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, a->buffers[FURRT_BUF_SHELL_IDX]);
+    for (GLsizei i = 0; i < shells; i++)
+        for (int k = 0; k < 2; k++) {
+            glUseProgram(part[k]);
+            glUniform1i(first[k], (GLint)i);
+            if (k == 0)
+                glEnable(GL_CLIP_DISTANCE0);
+            glDrawElements(GL_TRIANGLES, count[k], GL_UNSIGNED_INT, offset[k]);
+            if (k == 0)
+                glDisable(GL_CLIP_DISTANCE0);
+        }
+    for (int k = 0; k < 2; k++) { /* the programs are shared with unsplit assets */
+        glUseProgram(part[k]);
+        glUniform1i(first[k], 0);
+    }
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, a->buffers[FURRT_BUF_IDX]);
+    return 2 * (uint32_t)shells;
+}
+
 furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *d,
                         furrt_draw_stats *stats)
 {
@@ -319,22 +369,11 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
         }
     }
 
-    if (shells_on) {
-        /* Instances are drawn in order (GL 3.3 core, 10.5): shell 0, the innermost, first. */
-        glUseProgram(furrt__program(rt, motion ? (groomed ? FURRT_PROG_SHELL_MOTION_GROOM
-                                                         : FURRT_PROG_SHELL_MOTION)
-                                              : groomed ? FURRT_PROG_SHELL_GROOM
-                                                        : FURRT_PROG_SHELL, variant));
-        /* Shells that trace back per vertex clip where their hairs end (mesh_vs). */
-        int clip = !motion && (variant & FURRT_SHAPE_LEAN_VERTEX);
-        if (clip)
-            glEnable(GL_CLIP_DISTANCE0);
-        glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
-                                (GLsizei)shells);
-        if (clip)
-            glDisable(GL_CLIP_DISTANCE0);
-        calls++;
-    }
+    if (shells_on)
+        calls += draw_shells(rt, a, motion ? (groomed ? FURRT_PROG_SHELL_MOTION_GROOM
+                                                      : FURRT_PROG_SHELL_MOTION)
+                                           : groomed ? FURRT_PROG_SHELL_GROOM : FURRT_PROG_SHELL,
+                             variant, motion != NULL, (GLsizei)shells);
     if (strands) {
         glDisable(GL_CULL_FACE); /* a ribbon is seen from both sides */
         glBindVertexArray(a->strand_vao);

@@ -61,7 +61,9 @@ enum {
  * FURRT_SHAPE_LEAN_VERTEX (FUR_LEAN_VERTEX): the shells take the lean from the vertices
  * (attribute FURRT_ATTR_LEAN) instead of the groom texture, where groom.c found it linear
  * over every triangle (and, clumped, every triangle small against a clump cell), and trace
- * back per vertex (without motion); it applies to the shell programs only. */
+ * back per vertex (without motion); it applies to the shell programs only. Where groom.c
+ * found it so over only some triangles (furrt_asset.shell_split), those shells draw so, the
+ * others with the variant without it. */
 enum { FURRT_SHAPE_CLUMP = 1, FURRT_SHAPE_CURL = 2, FURRT_SHAPE_LEAN_VERTEX = 4,
        FURRT_SHAPE_VARIANTS = 8 };
 
@@ -86,11 +88,12 @@ typedef struct furrt_frame_ubo {
                                 at clip w 1, w the model's scale */
 } furrt_frame_ubo;
 
-enum { FURRT_ASSET_BUFFERS = 10, FURRT_ASSET_TEXTURES = 11, FURRT_ASSET_VAOS = 3 };
+enum { FURRT_ASSET_BUFFERS = 11, FURRT_ASSET_TEXTURES = 11, FURRT_ASSET_VAOS = 3 };
 enum { FURRT_BUF_POS, FURRT_BUF_NRM, FURRT_BUF_TAN, FURRT_BUF_UV, FURRT_BUF_IDX, FURRT_BUF_FINS,
        FURRT_BUF_JOINTS, FURRT_BUF_WEIGHTS /* skinned assets only (0 otherwise) */,
        FURRT_BUF_DUV /* groomed assets only (0 otherwise) */,
-       FURRT_BUF_LEAN /* groomed assets with a lean per vertex only (0 otherwise) */ };
+       FURRT_BUF_LEAN /* groomed assets with a lean per vertex only (0 otherwise) */,
+       FURRT_BUF_SHELL_IDX /* the shells' split index buffer (groom.c; 0 unless split) */ };
 enum { FURRT_TEX_HAIR, FURRT_TEX_BASE, FURRT_TEX_POS, FURRT_TEX_NRM, FURRT_TEX_TAN, FURRT_TEX_FINU,
        FURRT_TEX_FINF, FURRT_TEX_TIDX,
        FURRT_TEX_GROOM, FURRT_TEX_DUV /* groomed assets only (0 otherwise) */,
@@ -143,6 +146,8 @@ struct furrt_asset {
     GLint *run_first; /* per-frame scratch for glMultiDrawArrays, cluster_count long */
     int groomed;      /* GROM and GSHP: the shape below, the groom texture and UV map */
     int shape_variant; /* FURRT_SHAPE_* of the shape: which groomed programs draw it */
+    uint32_t shell_split; /* FURRT_SHAPE_LEAN_VERTEX over only these first triangles of
+                           * FURRT_BUF_SHELL_IDX (groom.c); 0: over all of them, or none */
     fur_shape shape;
     uint32_t seed;    /* PARM.seed: the clump hash's */
     GLuint strand_buf, strand_vao; /* the roots (strands.c), one instance each */

@@ -2,8 +2,9 @@
  * the GROM texture and, per vertex, the fur-UV offsets of the unit tangent T and bitangent B,
  * with which the fins take a clump's UV pull to the surface (shells take the same map exactly
  * per triangle from screen derivatives, shell_fs), and the lean at every vertex: where it is
- * linear over every triangle (FURRT_SHAPE_LEAN_VERTEX), the shells trace back per vertex and
- * the fragments interpolate (shaders.c mesh_vs). */
+ * linear over the triangles (FURRT_SHAPE_LEAN_VERTEX), the shells trace back per vertex and
+ * the fragments interpolate (shaders.c mesh_vs); where over some only, the shells are split
+ * (split_shells, draw.c). */
 #include "furrt_internal.h"
 
 #include <math.h>
@@ -46,11 +47,11 @@ static void lean_at(const uint8_t *g, uint32_t w, uint32_t h, double u, double v
 enum { LEAN_MAX_TEXELS = 8, CLUMP_CELL_PARTS = 3 };
 static const double LEAN_TOLERANCE = 3.0 / 127.0;
 
-/* The lean at every vertex (2 floats each), and whether it stands for the texture's: whether
- * over every triangle the lean interpolated from its corners stays within LEAN_TOLERANCE of
- * GROM's, sampled at least once per texel across the triangle. Triangles wider than
- * max_span texels are not checked: the answer is no. */
-static int vertex_lean(const fur_view *v, float *lean, double max_span)
+/* The lean at every vertex (2 floats each), and over which triangles it stands for the
+ * texture's: pass[t] = 1 where the lean interpolated from t's corners stays within
+ * LEAN_TOLERANCE of GROM's, sampled at least once per texel across it (triangles wider than
+ * max_span texels are not checked: no). Returns how many pass. */
+static uint32_t vertex_lean(const fur_view *v, float *lean, double max_span, uint8_t *pass)
 {
     const fur_params *p = v->params;
     const uint8_t *g = v->groom.level_data[0];
@@ -62,9 +63,11 @@ static int vertex_lean(const fur_view *v, float *lean, double max_span)
         lean[2 * (size_t)i] = (float)l[0];
         lean[2 * (size_t)i + 1] = (float)l[1];
     }
+    uint32_t passed = 0;
     for (uint32_t t = 0; t < p->triangle_count; t++) {
         const uint32_t *ix = v->triangles + 3 * (size_t)t;
         const float *u[3] = {uv + 2 * (size_t)ix[0], uv + 2 * (size_t)ix[1], uv + 2 * (size_t)ix[2]};
+        pass[t] = 0;
         double lo[2] = {u[0][0], u[0][1]}, hi[2] = {u[0][0], u[0][1]};
         for (int c = 1; c < 3; c++)
             for (int k = 0; k < 2; k++) {
@@ -73,10 +76,11 @@ static int vertex_lean(const fur_view *v, float *lean, double max_span)
             }
         double span = fmax((hi[0] - lo[0]) * w, (hi[1] - lo[1]) * h);
         if (!(span <= max_span))
-            return 0;
+            continue;
         int n = (int)ceil(span) + 1; /* barycentric steps: at most a texel apart */
-        for (int a = 0; a <= n; a++)
-            for (int b = 0; a + b <= n; b++) {
+        int linear = 1;
+        for (int a = 0; linear && a <= n; a++)
+            for (int b = 0; linear && a + b <= n; b++) {
                 double wa = (double)a / n, wb = (double)b / n, wc = 1.0 - wa - wb;
                 double su = wa * u[0][0] + wb * u[1][0] + wc * u[2][0];
                 double sv = wa * u[0][1] + wb * u[1][1] + wc * u[2][1];
@@ -86,11 +90,28 @@ static int vertex_lean(const fur_view *v, float *lean, double max_span)
                     double lin = wa * lean[2 * (size_t)ix[0] + k] + wb * lean[2 * (size_t)ix[1] + k] +
                                  wc * lean[2 * (size_t)ix[2] + k];
                     if (!(fabs(lin - ref[k]) <= LEAN_TOLERANCE))
-                        return 0;
+                        linear = 0;
                 }
             }
+        pass[t] = (uint8_t)linear;
+        passed += (uint32_t)linear;
     }
-    return 1;
+    return passed;
+}
+
+/* Where only some triangles pass vertex_lean: the shells' own index buffer, those first
+ * (a->shell_split of them), then the rest (draw.c draws the two parts shell by shell). */
+static void split_shells(furrt_asset *a, const fur_view *v, const uint8_t *pass, uint32_t passed,
+                         uint32_t *idx)
+{
+    uint32_t nt = v->params->triangle_count, at[2] = {0, passed};
+    for (uint32_t t = 0; t < nt; t++)
+        memcpy(idx + 3 * (size_t)at[!pass[t]]++, v->triangles + 3 * (size_t)t, 12);
+    glGenBuffers(1, &a->buffers[FURRT_BUF_SHELL_IDX]);
+    /* filled through the array binding: the element binding belongs to a vertex array */
+    glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_SHELL_IDX]);
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(12 * (size_t)nt), idx, GL_STATIC_DRAW);
+    a->shell_split = passed;
 }
 
 /* Per vertex: the UV offsets of moving by the unit T and the unit B along the surface (u, v
@@ -205,7 +226,33 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
     if (sh->clump_size > 0.0f && sh->clump > 0.0f)
         max_span = fmin(max_span, (double)sh->clump_size * sh->uv_per_world *
                                       fmin(v->groom.width, v->groom.height) / CLUMP_CELL_PARTS);
-    int lean_per_vertex = !rt->groom_per_fragment && vertex_lean(v, acc, max_span);
+    /* The lean per vertex where it is linear: over every triangle, or over some of them (the
+     * shells split: those take it, the others read the texture). */
+    uint32_t nt = p->triangle_count, passed = 0;
+    uint8_t *pass = NULL;
+    if (!rt->groom_per_fragment) {
+        pass = furrt__alloc(&rt->allocator, nt ? nt : 1);
+        if (!pass) {
+            furrt__free(&rt->allocator, duv);
+            furrt__free(&rt->allocator, acc);
+            return FURRT_ERR_NOMEM;
+        }
+        passed = vertex_lean(v, acc, max_span, pass);
+    }
+    int lean_per_vertex = passed > 0;
+    if (lean_per_vertex && passed < nt) {
+        uint32_t *idx = furrt__alloc(&rt->allocator, 12 * (size_t)nt);
+        if (idx)
+            split_shells(a, v, pass, passed, idx);
+        furrt__free(&rt->allocator, idx);
+        if (!idx) {
+            furrt__free(&rt->allocator, pass);
+            furrt__free(&rt->allocator, duv);
+            furrt__free(&rt->allocator, acc);
+            return FURRT_ERR_NOMEM;
+        }
+    }
+    furrt__free(&rt->allocator, pass);
     if (lean_per_vertex) {
         glGenBuffers(1, &a->buffers[FURRT_BUF_LEAN]);
         glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_LEAN]);

@@ -67,7 +67,7 @@ static const char shade_src[] =
     "    return mix(u_tint.w, 1.0, h) * (base * lit + spec);\n"
     "}\n";
 
-/* Base mesh (FUR_BASE) and shells: one vertex shader. Shell i = gl_InstanceID. */
+/* Base mesh (FUR_BASE) and shells: one vertex shader. Shell i = u_shell0 + gl_InstanceID. */
 static const char mesh_vs[] =
     "layout(location = 0) in vec3 a_pos;\n"
     "layout(location = 1) in vec3 a_nrm;\n"
@@ -100,6 +100,7 @@ static const char mesh_vs[] =
     "out vec3 v_tg;\n"
     "out vec3 v_wpos;\n"
     "flat out float v_h;\n"
+    "uniform int u_shell0; /* the draw's first shell: 0 but where draw.c draws them one by one */\n"
     "void main() {\n"
     "#ifdef FUR_GROOM\n"
     "    v_duv = a_duv;\n"
@@ -111,7 +112,7 @@ static const char mesh_vs[] =
     "#ifdef FUR_BASE\n"
     "    float h = 0.0;\n"
     "#else\n"
-    "    float h = float(gl_InstanceID + 1) * u_shells.x;\n"
+    "    float h = float(gl_InstanceID + u_shell0 + 1) * u_shells.x;\n"
     "#endif\n"
     "    vec4 w = u_model * vec4(a_pos + a_nrm * (h * u_spec.w), 1.0);\n"
     "    v_wpos = w.xyz;\n"

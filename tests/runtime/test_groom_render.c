@@ -21,7 +21,7 @@ static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cl
     *clumped, *curled, *sparse_curled, *comb_mapped;
 static furrt *rt_fragment; /* FURRT_GROOM_PER_FRAGMENT */
 static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped, *fine_x, *fine_x_ref,
-    *fine_curled, *fine_curled_ref, *fine_clumped, *fine_clumped_ref;
+    *fine_curled, *fine_curled_ref, *fine_clumped, *fine_clumped_ref, *split, *split_ref;
 static char dense_path[1024], sparse_path[1024], default_path[1024], down_path[1024];
 static char fine_x_path[1024];
 
@@ -453,6 +453,48 @@ static void test_per_vertex_trace(void **state)
     assert_true(c.off <= c.disc / 200);
 }
 
+/* Where the lean is linear over some triangles only (the combed sphere:48: not near its poles,
+ * where the comb's projection turns; at 128 texels, its triangles within 8), the shells split (groom.c): those trace back per vertex,
+ * the others per fragment, drawn shell by shell (two draw calls a shell). Together they draw
+ * what the per-fragment trace draws everywhere, within test_per_vertex_trace's combed limits,
+ * and from above the pole. Seen: 0.001, 0.0008, 0 and 0 of 21272 pixels. Broken, they fail:
+ * the per-fragment part left out (from above 1567 pixels off), every draw at the first shell
+ * (0.892). */
+static void test_split_shells(void **state)
+{
+    (void)state;
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .disable_fins = true};
+    harness_ortho(&d, 1.4f);
+    furrt_draw_stats st;
+    assert_int_equal(harness_render(rt, split, &d, &st), FURRT_OK);
+    assert_int_equal(st.draw_calls, 64);
+    assert_int_equal(harness_render(rt_fragment, split_ref, &d, &st), FURRT_OK);
+    assert_int_equal(st.draw_calls, 1);
+    path_difference s = paths_compared(split, split_ref, "sphere:48 at 128 texels, --comb 0,-1,0 --lean 60 (split)");
+    /* and from above (+y toward the camera): the pole, where the per-fragment part is */
+    const float up[16] = {1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1};
+    memcpy(d.model, up, sizeof up);
+    assert_int_equal(harness_render(rt, split, &d, NULL), FURRT_OK);
+    float *top = harness_copy();
+    assert_int_equal(harness_render(rt_fragment, split_ref, &d, NULL), FURRT_OK);
+    int off = 0, disc = 0;
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, 1.4f, &x, &y);
+            if (x * x + y * y > 0.81)
+                continue;
+            off += fabs(px(top, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
+            disc++;
+        }
+    free(top);
+    print_message("  from above: %d of %d pixels off by more than 0.25\n", off, disc);
+    assert_true(s.profile <= 0.01);
+    assert_true(s.windows <= 0.02);
+    assert_true(s.off <= s.disc / 200);
+    assert_true(off <= disc / 200);
+}
+
 /* Face-on, the mean coverage (alpha, base off) within 0.7 of the centre. */
 static double face_cover(const furrt_asset *a, bool strands)
 {
@@ -867,6 +909,10 @@ static int setup(void **state)
         furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf3}, &fine_curled_ref, NULL) ||
         furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf2}, &fine_clumped_ref, NULL))
         return -1;
+    char ps[1024];
+    split = load(bake("split.fur", PINNED_SHAPE "--hair-size 128 --comb 0,-1,0 --lean 60", ps, sizeof ps));
+    if (!split || furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = ps}, &split_ref, NULL))
+        return -1;
     char p4[1024], p5[1024];
     curled = load(bake("curled.fur", PINNED_SHAPE "--curl 2 --curl-radius 0.03", p4, sizeof p4));
     sparse_curled = load(bake("sparse_curled.fur", PINNED_SHAPE "--density 40 --curl 2 --curl-radius 0.03", p5,
@@ -921,6 +967,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_motion_groom_follows_model),
         cmocka_unit_test(test_clumps_leave_gaps),
         cmocka_unit_test(test_per_vertex_trace),
+        cmocka_unit_test(test_split_shells),
         cmocka_unit_test(test_curl_covers_more),
         cmocka_unit_test(test_clumps_and_curl_with_motion),
         cmocka_unit_test(test_lean_vertex_deformed),

@@ -761,17 +761,17 @@ static int programs_of(const furrt *rt)
  * furrt_create builds; the first clumped and curled asset adds its variant of the 7 groomed
  * ones (shell, fin, strands, each with and without motion, and the groomed position pass),
  * a second asset of the same shape none; a clumped-only asset its own 7; all of them go with
- * the runtime. Where the lean is linear over every triangle (groom.c), the shells take it
- * from the vertices: two more shell programs (with and without motion), the shape's other
- * five shared. A lean equal everywhere is linear: the clumped-only asset (no comb) took its
- * shells so, and a clumped and curled one without a comb adds two shells to the first
- * clumped and curled asset's five, unless a triangle is wider than a third of a clump cell
- * (the shells then find the clump per fragment): clump cells of 0.3 are 0.073 across in fur
- * UV, a third of that narrower than the sphere:48's triangles (up to 0.042: none added),
- * cells of 1.0 0.24 (two added). The combed
- * sphere:48 at 128 texels is not linear near its poles, where the comb's projection turns
- * (its shells read the texture); a combed sphere:256, its triangles under 2 x 4 texels, is
- * (two more). */
+ * the runtime. Where the lean is linear over a triangle (groom.c), its shells take it from
+ * the vertices: two more shell programs (with and without motion), the shape's other five
+ * shared; where over some triangles only, the shells split and take both. The combed
+ * sphere:48 at 128 texels is linear but near its poles, where the comb's projection turns:
+ * split, two more (lean only) for the 19. A lean equal everywhere is linear, unless a
+ * triangle is wider than a third of a clump cell (the shells then find the clump per
+ * fragment): clump cells of 0.3 are 0.073 across in fur UV, a third of that narrower than
+ * the sphere:48's triangles (up to 0.042), so the combed and the uncombed clumped assets
+ * take their shells per fragment (none added), cells of 1.0 0.24 (two added to the clumped
+ * and curled five). A combed sphere:256, its triangles under 2 x 4 texels, is linear all
+ * over: the lean-only shells the combed sphere:48 built. */
 static void test_groom_variants_built_once(void **state)
 {
     (void)state;
@@ -787,7 +787,7 @@ static void test_groom_variants_built_once(void **state)
     assert_int_equal(programs_of(rt), 19);
     furrt_asset *a[4] = {NULL, NULL, NULL, NULL};
     const char *paths[4] = {lean, both, both, clump};
-    const int expect[4] = {19, 26, 26, 33};
+    const int expect[4] = {21, 28, 28, 35};
     furrt_draw_desc d = ortho_desc();
     for (int i = 0; i < 4; i++) {
         assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = paths[i]}, &a[i], NULL), FURRT_OK);
@@ -805,7 +805,7 @@ static void test_groom_variants_built_once(void **state)
     assert_int_equal(system(cmd), 0);
     furrt_asset *b[3] = {NULL, NULL, NULL};
     const char *more[3] = {coarse, straight, fine};
-    const int more_expect[3] = {33, 35, 37};
+    const int more_expect[3] = {35, 37, 37};
     for (int i = 0; i < 3; i++) {
         assert_int_equal(furrt_asset_load(rt, &(furrt_asset_desc){.path = more[i]}, &b[i], NULL), FURRT_OK);
         assert_int_equal(programs_of(rt), more_expect[i]);

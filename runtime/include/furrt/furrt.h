@@ -179,8 +179,8 @@ enum {
      * GL_EXT_texture_compression_s3tc_srgb; not core in GL 3.3) the runtime always does:
      * the level is uploaded as SRGB8_ALPHA8, 8 times the GPU memory. RGTC2 is core (GL 3.0). */
     FURRT_DECODE_BC1 = 1u << 0,
-    /* Shells trace every groomed hair back per fragment, even where the lean is linear over
-     * every triangle and the runtime would trace per vertex and find the clump there (a
+    /* Shells trace every groomed hair back per fragment, even over the triangles where the
+     * lean is linear and the runtime would trace per vertex and find the clump there (a
      * reference for tests of that path; it costs more). */
     FURRT_GROOM_PER_FRAGMENT = 1u << 1
 };
