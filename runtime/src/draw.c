@@ -47,8 +47,22 @@ static float projected_size(const furrt_asset *a, mat4 model, mat4 view, mat4 pr
     return 2.0f * r * focal / depth;
 }
 
+/* The clip distances of the shells that trace back per vertex (mesh_vs): where the hairs
+ * end, and clumped, where the gaps between the clumps begin; on, or off again. */
+static void shell_clips(int on, int variant)
+{
+    if (on) {
+        glEnable(GL_CLIP_DISTANCE0);
+        if (variant & FURRT_SHAPE_CLUMP)
+            glEnable(GL_CLIP_DISTANCE1);
+    } else {
+        glDisable(GL_CLIP_DISTANCE0);
+        glDisable(GL_CLIP_DISTANCE1);
+    }
+}
+
 /* The shells, innermost first (instances are drawn in order, GL 3.3 core 10.5); returns the
- * draw calls. Shells that trace back per vertex clip where their hairs end (mesh_vs). Split
+ * draw calls. Shells that trace back per vertex are clipped (shell_clips). Split
  * (groom.c): the part that traces back per vertex, then the rest, shell by shell, so that
  * every shell still lies over the one below it everywhere; with motion the whole lean is read
  * from the texture. */
@@ -63,12 +77,10 @@ static uint32_t draw_shells(const furrt *rt, const furrt_asset *a, int which, in
     if (!split) {
         int clip = !motion && (variant & FURRT_SHAPE_LEAN_VERTEX);
         glUseProgram(furrt__program(rt, which, variant));
-        if (clip)
-            glEnable(GL_CLIP_DISTANCE0);
+        shell_clips(clip, variant);
         glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
                                 shells);
-        if (clip)
-            glDisable(GL_CLIP_DISTANCE0);
+        shell_clips(0, variant);
         return 1;
     }
     GLuint part[2] = {furrt__program(rt, which, variant),
@@ -83,11 +95,9 @@ static uint32_t draw_shells(const furrt *rt, const furrt_asset *a, int which, in
         for (int k = 0; k < 2; k++) {
             glUseProgram(part[k]);
             glUniform1i(first[k], (GLint)i);
-            if (k == 0)
-                glEnable(GL_CLIP_DISTANCE0);
+            shell_clips(k == 0, variant);
             glDrawElements(GL_TRIANGLES, count[k], GL_UNSIGNED_INT, offset[k]);
-            if (k == 0)
-                glDisable(GL_CLIP_DISTANCE0);
+            shell_clips(0, variant);
         }
     for (int k = 0; k < 2; k++) { /* the programs are shared with unsplit assets */
         glUseProgram(part[k]);
