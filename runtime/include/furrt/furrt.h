@@ -284,7 +284,8 @@ typedef struct furrt_draw_stats {
     uint32_t shells;         /* shells drawn (after the LOD) */
     uint32_t fins;           /* fins submitted after the per-cluster test (the vertex shader
                                 drops the faded ones among them) */
-    uint32_t draw_calls;
+    uint32_t draw_calls;     /* the GL draws made: base, fins, shells (one draw for all of
+                                them; two per shell where a groomed asset's are split) */
     float projected_size_px; /* the projected diameter of the bounding sphere the LOD used */
 } furrt_draw_stats;
 
