@@ -47,35 +47,30 @@ static float projected_size(const furrt_asset *a, mat4 model, mat4 view, mat4 pr
     return 2.0f * r * focal / depth;
 }
 
-/* The clip distances of the shells that trace back per vertex (mesh_vs): where the hairs
- * end, and clumped, where the gaps between the clumps begin; on, or off again. */
+/* The clip distances of the shells that trace back per vertex (mesh_vs): 0 where the hairs
+ * end, 1 (clumped) where the gaps between the clumps begin; both off when not on. */
 static void shell_clips(int on, int variant)
 {
-    if (on) {
+    if (on)
         glEnable(GL_CLIP_DISTANCE0);
-        if (variant & FURRT_SHAPE_CLUMP)
-            glEnable(GL_CLIP_DISTANCE1);
-    } else {
+    else
         glDisable(GL_CLIP_DISTANCE0);
+    if (on && (variant & FURRT_SHAPE_CLUMP))
+        glEnable(GL_CLIP_DISTANCE1);
+    else
         glDisable(GL_CLIP_DISTANCE1);
-    }
 }
 
 /* The shells, innermost first (instances are drawn in order, GL 3.3 core 10.5); returns the
- * draw calls. Shells that trace back per vertex are clipped (shell_clips). Split
- * (groom.c): the part that traces back per vertex, then the rest, shell by shell, so that
- * every shell still lies over the one below it everywhere; with motion the whole lean is read
- * from the texture. */
+ * draw calls. Shells that trace back per vertex (the lean per vertex, no motion) are clipped
+ * (shell_clips). Split (groom.c): the part with the lean per vertex, then the rest, shell by
+ * shell, so that every shell still lies over the one below it everywhere. */
 static uint32_t draw_shells(const furrt *rt, const furrt_asset *a, int which, int variant,
                             int motion, GLsizei shells)
 {
-    int split = a->shell_split > 0 && (variant & FURRT_SHAPE_LEAN_VERTEX);
-    if (split && motion) {
-        variant &= ~FURRT_SHAPE_LEAN_VERTEX;
-        split = 0;
-    }
-    if (!split) {
-        int clip = !motion && (variant & FURRT_SHAPE_LEAN_VERTEX);
+    int lean_vertex = (variant & FURRT_SHAPE_LEAN_VERTEX) != 0;
+    int clip = lean_vertex && !motion;
+    if (!lean_vertex || a->shell_split == 0) {
         glUseProgram(furrt__program(rt, which, variant));
         shell_clips(clip, variant);
         glDrawElementsInstanced(GL_TRIANGLES, (GLsizei)a->index_count, GL_UNSIGNED_INT, NULL,
@@ -95,10 +90,9 @@ static uint32_t draw_shells(const furrt *rt, const furrt_asset *a, int which, in
         for (int k = 0; k < 2; k++) {
             glUseProgram(part[k]);
             glUniform1i(first[k], (GLint)i);
-            shell_clips(k == 0, variant);
+            shell_clips(clip && k == 0, variant);
             glDrawElements(GL_TRIANGLES, count[k], GL_UNSIGNED_INT, offset[k]);
-            shell_clips(0, variant);
-        }
+        } /* the last draw's clips were off */
     for (int k = 0; k < 2; k++) { /* the programs are shared with unsplit assets */
         glUseProgram(part[k]);
         glUniform1i(first[k], 0);
@@ -327,6 +321,7 @@ furrt_result furrt_draw(furrt *rt, const furrt_asset *a, const furrt_draw_desc *
     GLuint mesh_vao = deformed ? dv->vao : a->vaos[FURRT_VAO_MESH];
 
     uint32_t calls = 0;
+    shell_clips(0, 0); /* none of its other draws writes a clip distance */
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     glEnable(GL_CULL_FACE);

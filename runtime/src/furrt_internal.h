@@ -62,8 +62,8 @@ enum {
  * (attribute FURRT_ATTR_LEAN) instead of the groom texture, where groom.c found it linear
  * over every triangle (and, clumped, every triangle small against a clump cell), and trace
  * back per vertex (without motion); it applies to the shell programs only. Where groom.c
- * found it so over only some triangles (furrt_asset.shell_split), those shells draw so, the
- * others with the variant without it. */
+ * found it so over only some triangles (furrt_asset.shell_split), those triangles' shells
+ * draw so and the others' with the variant without it, motion or not (draw.c). */
 enum { FURRT_SHAPE_CLUMP = 1, FURRT_SHAPE_CURL = 2, FURRT_SHAPE_LEAN_VERTEX = 4,
        FURRT_SHAPE_VARIANTS = 8 };
 

@@ -9,7 +9,7 @@
 const char furrt__groom_src[] =
     "#ifdef FUR_GROOM\n"
     "#if defined(FUR_LEAN_VERTEX) && !defined(FUR_MOTION)\n"
-    "/* Shells whose lean is linear over every triangle trace back per vertex (shaders.c). */\n"
+    "/* Shells whose lean is linear over their triangles trace back per vertex (shaders.c). */\n"
     "#define FUR_TRACE_VERTEX 1\n"
     "#endif\n"
     "#if defined(FUR_TRACE_VERTEX) && defined(FUR_CLUMP)\n"

@@ -197,6 +197,39 @@ void furrt__bind_groom_attribs(const furrt_asset *a)
     }
 }
 
+/* The lean per vertex (into acc, vertex_lean) where it is linear: over every triangle, or over
+ * some of them (the shells split: those take it, the others read the texture). */
+static furrt_result upload_lean(furrt *rt, furrt_asset *a, const fur_view *v, double max_span,
+                                float *acc, int *per_vertex)
+{
+    *per_vertex = 0;
+    if (rt->groom_per_fragment)
+        return FURRT_OK;
+    uint32_t nt = v->params->triangle_count;
+    size_t nv = v->params->vertex_count;
+    uint8_t *pass = furrt__alloc(&rt->allocator, nt ? nt : 1);
+    if (!pass)
+        return FURRT_ERR_NOMEM;
+    furrt_result r = FURRT_OK;
+    uint32_t passed = vertex_lean(v, acc, max_span, pass);
+    if (passed > 0 && passed < nt) {
+        uint32_t *idx = furrt__alloc(&rt->allocator, 12 * (size_t)nt);
+        if (idx)
+            split_shells(a, v, pass, passed, idx);
+        else
+            r = FURRT_ERR_NOMEM;
+        furrt__free(&rt->allocator, idx);
+    }
+    furrt__free(&rt->allocator, pass);
+    if (r == FURRT_OK && passed > 0) {
+        glGenBuffers(1, &a->buffers[FURRT_BUF_LEAN]);
+        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_LEAN]);
+        glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(8 * (nv ? nv : 1)), acc, GL_STATIC_DRAW);
+        *per_vertex = 1;
+    }
+    return r;
+}
+
 furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
 {
     if (!v->shape || v->groom.levels == 0)
@@ -226,39 +259,13 @@ furrt_result furrt__upload_groom(furrt *rt, furrt_asset *a, const fur_view *v)
     if (sh->clump_size > 0.0f && sh->clump > 0.0f)
         max_span = fmin(max_span, (double)sh->clump_size * sh->uv_per_world *
                                       fmin(v->groom.width, v->groom.height) / CLUMP_CELL_PARTS);
-    /* The lean per vertex where it is linear: over every triangle, or over some of them (the
-     * shells split: those take it, the others read the texture). */
-    uint32_t nt = p->triangle_count, passed = 0;
-    uint8_t *pass = NULL;
-    if (!rt->groom_per_fragment) {
-        pass = furrt__alloc(&rt->allocator, nt ? nt : 1);
-        if (!pass) {
-            furrt__free(&rt->allocator, duv);
-            furrt__free(&rt->allocator, acc);
-            return FURRT_ERR_NOMEM;
-        }
-        passed = vertex_lean(v, acc, max_span, pass);
-    }
-    int lean_per_vertex = passed > 0;
-    if (lean_per_vertex && passed < nt) {
-        uint32_t *idx = furrt__alloc(&rt->allocator, 12 * (size_t)nt);
-        if (idx)
-            split_shells(a, v, pass, passed, idx);
-        furrt__free(&rt->allocator, idx);
-        if (!idx) {
-            furrt__free(&rt->allocator, pass);
-            furrt__free(&rt->allocator, duv);
-            furrt__free(&rt->allocator, acc);
-            return FURRT_ERR_NOMEM;
-        }
-    }
-    furrt__free(&rt->allocator, pass);
-    if (lean_per_vertex) {
-        glGenBuffers(1, &a->buffers[FURRT_BUF_LEAN]);
-        glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_LEAN]);
-        glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(8 * (nv ? nv : 1)), acc, GL_STATIC_DRAW);
-    }
+    int lean_per_vertex = 0;
+    furrt_result r = upload_lean(rt, a, v, max_span, acc, &lean_per_vertex);
     furrt__free(&rt->allocator, acc);
+    if (r != FURRT_OK) {
+        furrt__free(&rt->allocator, duv);
+        return r;
+    }
 
     glGenBuffers(1, &a->buffers[FURRT_BUF_DUV]);
     glBindBuffer(GL_ARRAY_BUFFER, a->buffers[FURRT_BUF_DUV]);

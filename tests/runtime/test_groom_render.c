@@ -21,7 +21,8 @@ static furrt_asset *dense, *sparse, *combed_t, *combed_b, *unleaned, *plain, *cl
     *clumped, *curled, *sparse_curled, *comb_mapped;
 static furrt *rt_fragment; /* FURRT_GROOM_PER_FRAGMENT */
 static furrt_asset *deflt, *deflt_combed, *deflt_curled, *deflt_clumped, *fine_x, *fine_x_ref,
-    *fine_curled, *fine_curled_ref, *fine_clumped, *fine_clumped_ref, *split, *split_ref;
+    *fine_curled, *fine_curled_ref, *fine_clumped, *fine_clumped_ref, *split, *split_ref,
+    *split_clumped, *split_clumped_ref;
 static char dense_path[1024], sparse_path[1024], default_path[1024], down_path[1024];
 static char fine_x_path[1024];
 
@@ -379,6 +380,30 @@ typedef struct path_difference {
     int off, disc;                    /* face-on: pixels off by more than 0.25, of disc */
 } path_difference;
 
+/* The pixels within 0.9 of the centre of an orthographic view of half 1.4 whose coverage
+ * differs by more than 0.25 between a drawn by ra with da and b drawn by rb with db; *disc:
+ * those compared. */
+static int pixels_off(furrt *ra, const furrt_asset *a, const furrt_draw_desc *da, furrt *rb,
+                      const furrt_asset *b, const furrt_draw_desc *db, int *disc)
+{
+    assert_int_equal(harness_render(ra, a, da, NULL), FURRT_OK);
+    float *first = harness_copy();
+    assert_int_equal(harness_render(rb, b, db, NULL), FURRT_OK);
+    int off = 0;
+    *disc = 0;
+    for (int j = 0; j < SIZE; j++)
+        for (int i = 0; i < SIZE; i++) {
+            double x, y;
+            harness_pixel_xy(i, j, 1.4f, &x, &y);
+            if (x * x + y * y > 0.81)
+                continue;
+            off += fabs(px(first, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
+            ++*disc;
+        }
+    free(first);
+    return off;
+}
+
 /* a's shells drawn by rt (per vertex where groom.c allows) against ref's, the same asset in
  * rt_fragment (the fins are the same either way). */
 static path_difference paths_compared(const furrt_asset *a, const furrt_asset *ref, const char *what)
@@ -414,19 +439,7 @@ static path_difference paths_compared(const furrt_asset *a, const furrt_asset *r
     /* face-on */
     furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .disable_fins = true};
     harness_ortho(&d, 1.4f);
-    assert_int_equal(harness_render(rt, a, &d, NULL), FURRT_OK);
-    float *top = harness_copy();
-    assert_int_equal(harness_render(rt_fragment, ref, &d, NULL), FURRT_OK);
-    for (int j = 0; j < SIZE; j++)
-        for (int i = 0; i < SIZE; i++) {
-            double x, y;
-            harness_pixel_xy(i, j, 1.4f, &x, &y);
-            if (x * x + y * y > 0.81)
-                continue;
-            r.off += fabs(px(top, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
-            r.disc++;
-        }
-    free(top);
+    r.off = pixels_off(rt, a, &d, rt_fragment, ref, &d, &r.disc);
     print_message("  largest difference %.3f, mean |difference| %.4f over %dx%d windows, gaps %.3f / "
                   "%.3f; face-on %d of %d pixels off by more than 0.25\n", r.profile, r.windows, win, win,
                   r.gaps[0], r.gaps[1], r.off, r.disc);
@@ -454,45 +467,69 @@ static void test_per_vertex_trace(void **state)
 }
 
 /* Where the lean is linear over some triangles only (the combed sphere:48: not near its poles,
- * where the comb's projection turns; at 128 texels, its triangles within 8), the shells split (groom.c): those trace back per vertex,
- * the others per fragment, drawn shell by shell (two draw calls a shell). Together they draw
- * what the per-fragment trace draws everywhere, within test_per_vertex_trace's combed limits,
- * and from above the pole. Seen: 0.001, 0.0008, 0 and 0 of 21272 pixels. Broken, they fail:
- * the per-fragment part left out (from above 1567 pixels off), every draw at the first shell
- * (0.892). */
+ * where the comb's projection turns; at 128 texels, its triangles within 8), the shells split
+ * (groom.c): those trace back per vertex, the others per fragment, drawn shell by shell (two
+ * draw calls a shell). Together they draw what the per-fragment trace draws everywhere, within
+ * test_per_vertex_trace's combed limits, and from above the pole, lean alone and clumped and
+ * curled (cells of 1.0: the clump found per vertex too), without motion and with a motion state
+ * at rest. The split draw leaves the clip distances off and the shared programs at shell 0:
+ * fine_x (lean per vertex everywhere, the split's first program) draws the same after it.
+ * Seen: lean alone 0.001, 0.0008, 0 and 0 of 21272 pixels, with motion 0; clumped 0.000, 0.0004,
+ * 47 and 37, with motion 0. Broken, they fail: the per-fragment part left out (from above 1567
+ * pixels off, with motion 1569), every draw at the first shell (0.892), u_shell0 left at the
+ * last shell (fine_x then differs in 151992 values), clip distance 0 never disabled. */
+static furrt_motion *rest_motion_in(furrt *r, const furrt_asset *a);
+static void split_compared(const furrt_asset *a, const furrt_asset *ref, const char *what)
+{
+    furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .disable_fins = true};
+    harness_ortho(&d, 1.4f);
+    furrt_draw_stats st;
+    assert_int_equal(harness_render(rt, a, &d, &st), FURRT_OK);
+    assert_int_equal(st.draw_calls, 64);
+    assert_false(glIsEnabled(GL_CLIP_DISTANCE0) || glIsEnabled(GL_CLIP_DISTANCE1));
+    assert_int_equal(harness_render(rt_fragment, ref, &d, &st), FURRT_OK);
+    assert_int_equal(st.draw_calls, 1);
+    path_difference s = paths_compared(a, ref, what);
+    /* from above (+y toward the camera): the pole, where the per-fragment part is */
+    const float up[16] = {1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1};
+    memcpy(d.model, up, sizeof up);
+    int disc, off = pixels_off(rt, a, &d, rt_fragment, ref, &d, &disc);
+    /* and so with a motion state at rest (both parts from the motion programs) */
+    furrt_motion *m = rest_motion_in(rt, a), *mf = rest_motion_in(rt_fragment, ref);
+    furrt_draw_desc dm = d, dmf = d;
+    dm.motion = m;
+    dmf.motion = mf;
+    assert_int_equal(harness_render(rt, a, &dm, &st), FURRT_OK);
+    assert_int_equal(st.draw_calls, 64);
+    int moff = pixels_off(rt, a, &dm, rt_fragment, ref, &dmf, &disc);
+    furrt_motion_destroy(rt, m);
+    furrt_motion_destroy(rt_fragment, mf);
+    print_message("  from above: %d of %d pixels off by more than 0.25; with motion at rest %d\n", off,
+                  disc, moff);
+    assert_true(s.profile <= 0.01);
+    assert_true(s.windows <= 0.02);
+    assert_true(s.off <= s.disc / 200);
+    assert_true(off <= disc / 200);
+    assert_true(moff <= disc / 200);
+}
+
 static void test_split_shells(void **state)
 {
     (void)state;
     furrt_draw_desc d = {.shell_count = 32, .disable_base = true, .disable_fins = true};
     harness_ortho(&d, 1.4f);
-    furrt_draw_stats st;
-    assert_int_equal(harness_render(rt, split, &d, &st), FURRT_OK);
-    assert_int_equal(st.draw_calls, 64);
-    assert_int_equal(harness_render(rt_fragment, split_ref, &d, &st), FURRT_OK);
-    assert_int_equal(st.draw_calls, 1);
-    path_difference s = paths_compared(split, split_ref, "sphere:48 at 128 texels, --comb 0,-1,0 --lean 60 (split)");
-    /* and from above (+y toward the camera): the pole, where the per-fragment part is */
-    const float up[16] = {1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1};
-    memcpy(d.model, up, sizeof up);
-    assert_int_equal(harness_render(rt, split, &d, NULL), FURRT_OK);
-    float *top = harness_copy();
-    assert_int_equal(harness_render(rt_fragment, split_ref, &d, NULL), FURRT_OK);
-    int off = 0, disc = 0;
-    for (int j = 0; j < SIZE; j++)
-        for (int i = 0; i < SIZE; i++) {
-            double x, y;
-            harness_pixel_xy(i, j, 1.4f, &x, &y);
-            if (x * x + y * y > 0.81)
-                continue;
-            off += fabs(px(top, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
-            disc++;
-        }
-    free(top);
-    print_message("  from above: %d of %d pixels off by more than 0.25\n", off, disc);
-    assert_true(s.profile <= 0.01);
-    assert_true(s.windows <= 0.02);
-    assert_true(s.off <= s.disc / 200);
-    assert_true(off <= disc / 200);
+    assert_int_equal(harness_render(rt, fine_x, &d, NULL), FURRT_OK);
+    float *before = harness_copy();
+    split_compared(split, split_ref, "sphere:48 at 128 texels, --comb 0,-1,0 --lean 60 (split)");
+    split_compared(split_clumped, split_clumped_ref, "the same, --clump-size 1 --clump 0.5 --curl 2 "
+                                                     "--curl-radius 0.02 (split)");
+    assert_int_equal(harness_render(rt, fine_x, &d, NULL), FURRT_OK);
+    int changed = 0;
+    for (int k = 0; k < SIZE * SIZE * 4; k++)
+        changed += before[k] != H.img[k];
+    free(before);
+    print_message("fine_x before and after: %d values differ\n", changed);
+    assert_int_equal(changed, 0);
 }
 
 /* Face-on, the mean coverage (alpha, base off) within 0.7 of the centre. */
@@ -716,16 +753,17 @@ static void test_comb_map_only_where_painted(void **state)
 }
 
 /* A motion state for a, settled at rest without gravity (3 steps): the groom's rest shape. */
-static furrt_motion *rest_motion(const furrt_asset *a)
+static furrt_motion *rest_motion_in(furrt *r, const furrt_asset *a)
 {
     furrt_motion *m = NULL;
-    assert_int_equal(furrt_motion_create(rt, a, &(furrt_motion_desc){.resolution = 128}, &m, NULL),
+    assert_int_equal(furrt_motion_create(r, a, &(furrt_motion_desc){.resolution = 128}, &m, NULL),
                      FURRT_OK);
     furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = {.no_gravity = true}};
     for (int f = 0; f < 3; f++)
-        assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
+        assert_int_equal(furrt_motion_step(r, m, &sd, NULL), FURRT_OK);
     return m;
 }
+static furrt_motion *rest_motion(const furrt_asset *a) { return rest_motion_in(rt, a); }
 
 /* Deformed vertices (furrt_motion_set_vertices, skinning) are drawn from a vertex array of
  * their own; an asset with the lean per vertex (fine_x) keeps it there: its rest positions set
@@ -909,9 +947,13 @@ static int setup(void **state)
         furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf3}, &fine_curled_ref, NULL) ||
         furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pf2}, &fine_clumped_ref, NULL))
         return -1;
-    char ps[1024];
+    char ps[1024], pc[1024];
     split = load(bake("split.fur", PINNED_SHAPE "--hair-size 128 --comb 0,-1,0 --lean 60", ps, sizeof ps));
-    if (!split || furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = ps}, &split_ref, NULL))
+    split_clumped = load(bake("split_clumped.fur", PINNED_SHAPE "--hair-size 128 --comb 0,-1,0 --lean 60 "
+                              "--clump-size 1 --clump 0.5 --curl 2 --curl-radius 0.02", pc, sizeof pc));
+    if (!split || !split_clumped ||
+        furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = ps}, &split_ref, NULL) ||
+        furrt_asset_load(rt_fragment, &(furrt_asset_desc){.path = pc}, &split_clumped_ref, NULL))
         return -1;
     char p4[1024], p5[1024];
     curled = load(bake("curled.fur", PINNED_SHAPE "--curl 2 --curl-radius 0.03", p4, sizeof p4));

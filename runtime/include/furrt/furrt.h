@@ -75,7 +75,8 @@
  * GL STATE
  *   furrt_draw() sets what it needs and leaves: program 0, vertex array 0, blending
  *   off, depth test on with GL_LESS, depth writes on, face culling off, alpha-to-coverage
- *   off, the active texture unit GL_TEXTURE0; texture units 0..9 may hold its textures.
+ *   off, clip distances 0 and 1 off, the active texture unit GL_TEXTURE0; texture units
+ *   0..9 may hold its textures.
  *   furrt_motion_step() leaves the same, and restores the framebuffer binding, the
  *   viewport and GL_FRAMEBUFFER_SRGB. furrt_asset_load() restores the pixel-unpack state
  *   it changes.
@@ -285,7 +286,8 @@ typedef struct furrt_draw_stats {
     uint32_t fins;           /* fins submitted after the per-cluster test (the vertex shader
                                 drops the faded ones among them) */
     uint32_t draw_calls;     /* the GL draws made: base, fins, shells (one draw for all of
-                                them; two per shell where a groomed asset's are split) */
+                                them; two per shell where a groomed asset's are split),
+                                strands */
     float projected_size_px; /* the projected diameter of the bounding sphere the LOD used */
 } furrt_draw_stats;
 
