@@ -381,14 +381,10 @@ typedef struct path_difference {
 } path_difference;
 
 /* The pixels within 0.9 of the centre of an orthographic view of half 1.4 whose coverage
- * differs by more than 0.25 between a drawn by ra with da and b drawn by rb with db; *disc:
- * those compared. */
-static int pixels_off(furrt *ra, const furrt_asset *a, const furrt_draw_desc *da, furrt *rb,
-                      const furrt_asset *b, const furrt_draw_desc *db, int *disc)
+ * differs by more than 0.25 between the image first and the last render (H.img); *disc: those
+ * compared. pixels_off: so between a drawn by ra with da and b drawn by rb with db. */
+static int alpha_off(const float *first, int *disc)
 {
-    assert_int_equal(harness_render(ra, a, da, NULL), FURRT_OK);
-    float *first = harness_copy();
-    assert_int_equal(harness_render(rb, b, db, NULL), FURRT_OK);
     int off = 0;
     *disc = 0;
     for (int j = 0; j < SIZE; j++)
@@ -400,6 +396,15 @@ static int pixels_off(furrt *ra, const furrt_asset *a, const furrt_draw_desc *da
             off += fabs(px(first, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
             ++*disc;
         }
+    return off;
+}
+static int pixels_off(furrt *ra, const furrt_asset *a, const furrt_draw_desc *da, furrt *rb,
+                      const furrt_asset *b, const furrt_draw_desc *db, int *disc)
+{
+    assert_int_equal(harness_render(ra, a, da, NULL), FURRT_OK);
+    float *first = harness_copy();
+    assert_int_equal(harness_render(rb, b, db, NULL), FURRT_OK);
+    int off = alpha_off(first, disc);
     free(first);
     return off;
 }
@@ -785,16 +790,7 @@ static void test_lean_vertex_deformed(void **state)
     furrt_motion_step_desc sd = {.dt = 1.0f / 60.0f, .params = {.no_gravity = true}};
     assert_int_equal(furrt_motion_step(rt, m, &sd, NULL), FURRT_OK);
     assert_int_equal(harness_render(rt, fine_x, &d, NULL), FURRT_OK);
-    int off = 0, disc = 0;
-    for (int j = 0; j < SIZE; j++)
-        for (int i = 0; i < SIZE; i++) {
-            double x, y;
-            harness_pixel_xy(i, j, 1.4f, &x, &y);
-            if (x * x + y * y > 0.81)
-                continue;
-            off += fabs(px(own, i, j)[3] - px(H.img, i, j)[3]) > 0.25;
-            disc++;
-        }
+    int disc, off = alpha_off(own, &disc);
     print_message("deformed vertices at rest: %d of %d pixels off by more than 0.25\n", off, disc);
     assert_true(off <= disc / 200);
     free(own);
